@@ -1,0 +1,453 @@
+//! RAE: the agenda of refinement stacks, `Progress` and `Retry`, as in the slides.
+//!
+//! One [`Rae::step`] is one iteration of the slides' outer loop: read the whole input stream
+//! (external tasks and events, command statuses, facts), then call `Progress` once on every
+//! stack of the agenda, in the order the stacks were created, and drop the stacks that emptied.
+//!
+//! An entry of a stack is the slides' `(τ, m, i, tried)`: `m` is the method instance's coroutine
+//! frame, whose program counter is `i`; `τ` is rebuilt from `m`'s parameters when `Retry` needs
+//! it, so it is not stored. Every capacity is a const generic; running out of one is reported
+//! through the trace and handled the way the slides handle a missing candidate, by `Retry`.
+
+use crate::domain::{Coroutine, Domain, Failure, InstanceId, Instances, Step};
+use crate::platform::{CommandId, Input, Outcome, Platform, PlatformError, Status};
+use crate::trace::{Capacity, Event, Trace};
+use heapless::Vec;
+
+/// The number of a refinement stack, given when its external task or event is read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct StackId(pub u16);
+
+impl core::fmt::Display for StackId {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "s{}", self.0)
+    }
+}
+
+/// Counts of inputs the engine dropped or capacities it ran out of, for health monitoring.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Facts from the platform whose value was outside the variable's range.
+    pub rejected_facts: u32,
+    /// Statuses for commands that were not in flight.
+    pub unknown_statuses: u32,
+    /// Times a capacity ran out.
+    pub capacity: u32,
+}
+
+/// One entry `(τ, m, i, tried)` of a refinement stack.
+#[derive(Clone, Debug)]
+struct Entry<D: Domain, const TRIED: usize> {
+    method: D::Method,
+    tried: Vec<InstanceId, TRIED, u8>,
+    /// The command `m[i]` this entry waits for, if `m[i]` is a command.
+    waiting: Option<CommandId>,
+}
+
+/// A refinement stack: the bottom entry serves the external task or event.
+#[derive(Clone, Debug)]
+struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
+    id: StackId,
+    entries: Vec<Entry<D, TRIED>, DEPTH, u8>,
+}
+
+/// A read-only view of one entry of a stack, top first when listed by [`Rae::entries`].
+#[derive(Debug)]
+pub struct EntryView<'a, D: Domain> {
+    /// The method instance `m`, with its frame.
+    pub method: &'a D::Method,
+    /// The instances already tried for this entry's task.
+    pub tried: &'a [InstanceId],
+    /// The command this entry waits for.
+    pub waiting: Option<CommandId>,
+}
+
+/// The refinement acting engine.
+///
+/// - `STACKS`: refinement stacks on the agenda (external tasks and events at once).
+/// - `DEPTH`: entries on one stack.
+/// - `TRIED`: method instances remembered in one entry's `tried`.
+/// - `COMMANDS`: commands in flight at once.
+///
+/// Each is at least 1 and at most 255, checked at compile time.
+pub struct Rae<
+    D: Domain,
+    const STACKS: usize,
+    const DEPTH: usize,
+    const TRIED: usize = 4,
+    const COMMANDS: usize = 4,
+> {
+    state: D::State,
+    agenda: Vec<Stack<D, DEPTH, TRIED>, STACKS, u8>,
+    in_flight: Vec<(CommandId, Status), COMMANDS, u8>,
+    next_command: u16,
+    next_stack: u16,
+    counters: Counters,
+}
+
+impl<D: Domain, const STACKS: usize, const DEPTH: usize, const TRIED: usize, const COMMANDS: usize>
+    Rae<D, STACKS, DEPTH, TRIED, COMMANDS>
+{
+    const CAPACITIES_OK: () = {
+        assert!(STACKS >= 1 && STACKS <= 255, "STACKS must be in 1..=255");
+        assert!(DEPTH >= 1 && DEPTH <= 255, "DEPTH must be in 1..=255");
+        assert!(TRIED >= 1 && TRIED <= 255, "TRIED must be in 1..=255");
+        assert!(COMMANDS >= 1 && COMMANDS <= 255, "COMMANDS must be in 1..=255");
+    };
+
+    /// An engine with an empty agenda, acting from the state `xi`.
+    pub const fn new(xi: D::State) -> Self {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::CAPACITIES_OK;
+        Rae {
+            state: xi,
+            agenda: Vec::new(),
+            in_flight: Vec::new(),
+            next_command: 0,
+            next_stack: 0,
+            counters: Counters {
+                rejected_facts: 0,
+                unknown_statuses: 0,
+                capacity: 0,
+            },
+        }
+    }
+
+    /// The actor's current state ξ.
+    pub fn state(&self) -> &D::State {
+        &self.state
+    }
+
+    /// Whether the agenda is empty.
+    pub fn is_idle(&self) -> bool {
+        self.agenda.is_empty()
+    }
+
+    /// How many stacks are on the agenda.
+    pub fn agenda_len(&self) -> usize {
+        self.agenda.len()
+    }
+
+    /// How many commands are in flight.
+    pub fn commands_in_flight(&self) -> usize {
+        self.in_flight.len()
+    }
+
+    /// What the engine has dropped or run out of so far.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// The ids of the stacks on the agenda, in the order `Progress` visits them.
+    pub fn stacks(&self) -> impl Iterator<Item = StackId> + '_ {
+        self.agenda.iter().map(|s| s.id)
+    }
+
+    /// The entries of stack `id`, top first as the slides write them; empty if there is no such
+    /// stack.
+    pub fn entries(&self, id: StackId) -> impl Iterator<Item = EntryView<'_, D>> + '_ {
+        self.agenda
+            .iter()
+            .filter(move |s| s.id == id)
+            .flat_map(|s| s.entries.iter().rev())
+            .map(|e| EntryView {
+                method: &e.method,
+                tried: &e.tried,
+                waiting: e.waiting,
+            })
+    }
+
+    /// One iteration of the outer loop of `Rae`: drain the platform's inputs, reading external
+    /// tasks and events into new stacks, then `Progress` every stack once.
+    pub fn step<P: Platform<D>, T: Trace<D>>(&mut self, platform: &mut P, trace: &mut T) {
+        while let Some(input) = platform.poll() {
+            match input {
+                Input::Task(task) => self.address(task, platform, trace),
+                Input::Status(id, status) => {
+                    match self.in_flight.iter_mut().find(|(i, _)| *i == id) {
+                        Some(entry) => entry.1 = status,
+                        None => {
+                            self.counters.unknown_statuses += 1;
+                            trace.record(&Event::UnknownStatus { id });
+                        }
+                    }
+                }
+                Input::Fact(fact) => {
+                    let result = D::apply(&mut self.state, &fact);
+                    if result.is_err() {
+                        self.counters.rejected_facts += 1;
+                    }
+                    trace.record(&Event::Fact {
+                        fact: &fact,
+                        result,
+                    });
+                }
+            }
+        }
+        let mut i = 0;
+        while i < self.agenda.len() {
+            self.progress(i, platform, trace);
+            if self.agenda.get(i).is_some_and(|s| s.entries.is_empty()) {
+                self.agenda.remove(i);
+            } else {
+                i += 1;
+            }
+        }
+    }
+
+    /// Reads one external task or event: choose an instance and put a new stack on the agenda.
+    fn address<P: Platform<D>, T: Trace<D>>(&mut self, task: D::Task, p: &mut P, t: &mut T) {
+        t.record(&Event::Read { task: &task });
+        let Some(method) = Instances::<D>::new(&task, &self.state).next() else {
+            Self::output(None, &task, Outcome::FailedToAddress, p, t);
+            return;
+        };
+        if self.agenda.is_full() {
+            self.counters.capacity += 1;
+            t.record(&Event::Capacity {
+                stack: None,
+                capacity: Capacity::Stacks,
+            });
+            Self::output(None, &task, Outcome::FailedToAddress, p, t);
+            return;
+        }
+        let id = StackId(self.next_stack);
+        self.next_stack = self.next_stack.wrapping_add(1);
+        t.record(&Event::Push {
+            stack: id,
+            depth: 0,
+            task: &task,
+            method: &method,
+            retry: false,
+        });
+        let mut entries = Vec::new();
+        // DEPTH >= 1 and the agenda has room, both checked above.
+        let pushed = entries.push(Entry::fresh(method, Vec::new())).is_ok()
+            && self.agenda.push(Stack { id, entries }).is_ok();
+        debug_assert!(pushed);
+    }
+
+    /// `Progress(stack)` for the stack at position `index` of the agenda.
+    fn progress<P: Platform<D>, T: Trace<D>>(&mut self, index: usize, p: &mut P, t: &mut T) {
+        let Rae {
+            state,
+            agenda,
+            in_flight,
+            next_command,
+            counters,
+            ..
+        } = self;
+        let Some(stack) = agenda.get_mut(index) else {
+            return;
+        };
+        let sid = stack.id;
+        let Some(top) = stack.entries.last_mut() else {
+            return;
+        };
+
+        // if i ≠ nil and m[i] is a command: case status(m[i])
+        if let Some(id) = top.waiting {
+            let status = match in_flight.iter().position(|(i, _)| *i == id) {
+                Some(k) => {
+                    let status = in_flight[k].1;
+                    if status != Status::Running {
+                        in_flight.swap_remove(k);
+                    }
+                    status
+                }
+                // Unreachable while the engine alone removes commands from the table.
+                None => Status::Failed(u8::MAX),
+            };
+            t.record(&Event::Status {
+                stack: sid,
+                id,
+                status,
+            });
+            match status {
+                Status::Running => return,
+                Status::Failed(_) => {
+                    Self::retry(stack, state, counters, p, t);
+                    return;
+                }
+                Status::Done => top.waiting = None,
+            }
+        }
+
+        // i ← nextstep(m, i); case type(m[i])
+        match top.method.resume(state) {
+            Step::Assign(fact) => match D::apply(state, &fact) {
+                Ok(()) => t.record(&Event::Assign { stack: sid, fact: &fact }),
+                Err(e) => {
+                    t.record(&Event::Fail {
+                        stack: sid,
+                        method: &top.method,
+                        failure: Failure::Range(e),
+                    });
+                    Self::retry(stack, state, counters, p, t);
+                }
+            },
+            Step::Command(command) => {
+                let id = Self::fresh_command_id(next_command, in_flight);
+                if in_flight.push((id, Status::Running)).is_err() {
+                    counters.capacity += 1;
+                    t.record(&Event::Capacity {
+                        stack: Some(sid),
+                        capacity: Capacity::Commands,
+                    });
+                    Self::retry(stack, state, counters, p, t);
+                    return;
+                }
+                match p.trigger(id, &command) {
+                    Ok(()) => {
+                        top.waiting = Some(id);
+                        t.record(&Event::Trigger {
+                            stack: sid,
+                            id,
+                            command: &command,
+                        });
+                    }
+                    Err(e) => {
+                        in_flight.pop();
+                        t.record(&Event::TriggerFailed {
+                            stack: sid,
+                            command: &command,
+                            error: e.kind(),
+                        });
+                        Self::retry(stack, state, counters, p, t);
+                    }
+                }
+            }
+            Step::Task(sub) => match Instances::<D>::new(&sub, state).next() {
+                None => {
+                    t.record(&Event::NoCandidate {
+                        stack: sid,
+                        task: &sub,
+                    });
+                    Self::retry(stack, state, counters, p, t);
+                }
+                Some(method) => {
+                    if stack.entries.is_full() {
+                        counters.capacity += 1;
+                        t.record(&Event::Capacity {
+                            stack: Some(sid),
+                            capacity: Capacity::Depth,
+                        });
+                        Self::retry(stack, state, counters, p, t);
+                        return;
+                    }
+                    t.record(&Event::Push {
+                        stack: sid,
+                        depth: stack.entries.len(),
+                        task: &sub,
+                        method: &method,
+                        retry: false,
+                    });
+                    let _ = stack.entries.push(Entry::fresh(method, Vec::new()));
+                }
+            },
+            Step::Fail(failure) => {
+                t.record(&Event::Fail {
+                    stack: sid,
+                    method: &top.method,
+                    failure,
+                });
+                Self::retry(stack, state, counters, p, t);
+            }
+            Step::Done => {
+                if let Some(done) = stack.entries.pop() {
+                    t.record(&Event::Pop {
+                        stack: sid,
+                        method: &done.method,
+                    });
+                    if stack.entries.is_empty() {
+                        Self::output(Some(sid), &done.method.task(), Outcome::Accomplished, p, t);
+                    }
+                }
+            }
+        }
+    }
+
+    /// `Retry(stack)`: pop the failed entry, add its instance to `tried`, and push an untried
+    /// instance of the same task chosen in the *current* state; with none left, fail the entry
+    /// below, down to "failed to accomplish" the external task.
+    fn retry<P: Platform<D>, T: Trace<D>>(
+        stack: &mut Stack<D, DEPTH, TRIED>,
+        state: &D::State,
+        counters: &mut Counters,
+        p: &mut P,
+        t: &mut T,
+    ) {
+        while let Some(failed) = stack.entries.pop() {
+            let task = failed.method.task();
+            let mut tried = failed.tried;
+            let room = tried.push(failed.method.instance()).is_ok();
+            t.record(&Event::Retry {
+                stack: stack.id,
+                task: &task,
+                failed: &failed.method,
+                tried: tried.len(),
+            });
+            let next = if room {
+                Instances::<D>::new(&task, state).find(|m| !tried.contains(&m.instance()))
+            } else {
+                counters.capacity += 1;
+                t.record(&Event::Capacity {
+                    stack: Some(stack.id),
+                    capacity: Capacity::Tried,
+                });
+                None
+            };
+            if let Some(method) = next {
+                t.record(&Event::Push {
+                    stack: stack.id,
+                    depth: stack.entries.len(),
+                    task: &task,
+                    method: &method,
+                    retry: true,
+                });
+                // Room is certain: an entry was just popped.
+                let _ = stack.entries.push(Entry::fresh(method, tried));
+                return;
+            }
+            if stack.entries.is_empty() {
+                Self::output(Some(stack.id), &task, Outcome::FailedToAccomplish, p, t);
+            }
+        }
+    }
+
+    fn output<P: Platform<D>, T: Trace<D>>(
+        stack: Option<StackId>,
+        task: &D::Task,
+        outcome: Outcome,
+        p: &mut P,
+        t: &mut T,
+    ) {
+        t.record(&Event::Outcome {
+            stack,
+            task,
+            outcome,
+        });
+        p.report(task, outcome);
+    }
+
+    /// A command id not in flight (ids wrap after 65536 commands).
+    fn fresh_command_id(next: &mut u16, in_flight: &[(CommandId, Status)]) -> CommandId {
+        loop {
+            let id = CommandId(*next);
+            *next = next.wrapping_add(1);
+            if !in_flight.iter().any(|(i, _)| *i == id) {
+                return id;
+            }
+        }
+    }
+}
+
+impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
+    fn fresh(method: D::Method, tried: Vec<InstanceId, TRIED, u8>) -> Self {
+        Entry {
+            method,
+            tried,
+            waiting: None,
+        }
+    }
+}

@@ -1,0 +1,30 @@
+//! The refinement acting engine of *Automated Planning and Acting*, chapter 3.
+//!
+//! This crate is the part that runs on the controller: `#![no_std]`, no `alloc`, every capacity a
+//! const generic and every overflow a reported failure. Domains are written with the `rae-macros`
+//! DSL, which implements [`Domain`] for them; this crate only knows that trait.
+//!
+//! - [`domain`]: the vocabulary shared by generated code and the engine ([`Domain`],
+//!   [`Coroutine`], [`Step`], [`InstanceId`], [`Instances`]).
+//! - [`engine`]: [`Rae`], the agenda of refinement stacks with `Progress` and `Retry` as in the
+//!   slides.
+//! - [`platform`]: the execution platform the engine acts through ([`Platform`], [`Input`]).
+//! - [`trace`]: every push, pop, command, status, retry and outcome, reported through [`Trace`].
+//! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
+#![cfg_attr(not(test), no_std)]
+#![deny(missing_docs)]
+
+pub mod domain;
+pub mod engine;
+pub mod platform;
+pub mod sim;
+pub mod trace;
+
+pub use domain::{Coroutine, Domain, Failure, InstanceId, Instances, Kind, RangeError, Step};
+pub use engine::{Counters, Rae, StackId};
+pub use platform::{CommandId, ErrorKind, Input, Outcome, Platform, PlatformError, Status};
+pub use trace::{Capacity, Event, Trace};
+
+/// Re-exported so generated code can name heapless without the domain crate depending on it.
+#[doc(hidden)]
+pub use heapless;

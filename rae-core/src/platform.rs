@@ -1,0 +1,130 @@
+//! The execution platform: what the engine acts through.
+//!
+//! The in-process simulator ([`crate::sim`]), a serial link and a CAN link are all
+//! implementations of [`Platform`]. The engine triggers commands with an id and learns, through
+//! [`Platform::poll`], their status, the facts that keep ξ up to date, and the input stream of
+//! external tasks and events.
+
+use crate::domain::Domain;
+use core::convert::Infallible;
+use core::fmt;
+
+/// A triggered command's number, unique among the commands in flight.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct CommandId(pub u16);
+
+impl fmt::Display for CommandId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "#{}", self.0)
+    }
+}
+
+/// A command's status, the slides' `status(m[i])`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Still being carried out.
+    Running,
+    /// Finished successfully.
+    Done,
+    /// Finished with a failure; the code is the platform's reason.
+    Failed(u8),
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Status::Running => f.write_str("running"),
+            Status::Done => f.write_str("done"),
+            Status::Failed(code) => write!(f, "failure (reason {code})"),
+        }
+    }
+}
+
+/// One item the platform delivers to the engine.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Input<D: Domain> {
+    /// An external task or an event for the input stream.
+    Task(D::Task),
+    /// A new status of a command in flight.
+    Status(CommandId, Status),
+    /// A state update observed by the platform.
+    Fact(D::Fact),
+}
+
+/// What became of an external task or event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Its refinement stack ran to the end.
+    Accomplished,
+    /// No method instance was applicable when it was read ("failed to address").
+    FailedToAddress,
+    /// Every applicable instance was tried and failed ("failed to accomplish").
+    FailedToAccomplish,
+}
+
+impl fmt::Display for Outcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Outcome::Accomplished => "accomplished",
+            Outcome::FailedToAddress => "failed to address",
+            Outcome::FailedToAccomplish => "failed to accomplish",
+        })
+    }
+}
+
+/// The kinds of error a platform can report when asked to trigger a command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// The platform cannot take another command now.
+    Busy,
+    /// The link to the platform is down.
+    Link,
+    /// Anything else.
+    Other,
+}
+
+impl fmt::Display for ErrorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            ErrorKind::Busy => "platform busy",
+            ErrorKind::Link => "link down",
+            ErrorKind::Other => "platform error",
+        })
+    }
+}
+
+/// A platform's error, seen by the engine through its kind.
+pub trait PlatformError: fmt::Debug {
+    /// What kind of error this is.
+    fn kind(&self) -> ErrorKind;
+}
+
+impl PlatformError for ErrorKind {
+    fn kind(&self) -> ErrorKind {
+        *self
+    }
+}
+
+impl PlatformError for Infallible {
+    fn kind(&self) -> ErrorKind {
+        match *self {}
+    }
+}
+
+/// The execution platform the engine acts through.
+pub trait Platform<D: Domain> {
+    /// What [`Platform::trigger`] can fail with. A failed trigger fails the command.
+    type Error: PlatformError;
+
+    /// Starts `command`; its status will arrive through [`Platform::poll`] under `id`.
+    fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), Self::Error>;
+
+    /// The next input, if any is waiting. The engine drains it at the start of every step.
+    fn poll(&mut self) -> Option<Input<D>>;
+
+    /// The outcome of an external task or event. Ignored unless the platform cares.
+    fn report(&mut self, task: &D::Task, outcome: Outcome) {
+        let _ = (task, outcome);
+    }
+}

@@ -1,0 +1,250 @@
+//! A scripted, allocation-free simulated execution platform.
+//!
+//! [`Sim`] keeps the *true* world (a [`World`], written per domain) apart from the actor's ξ:
+//! the engine only learns what the world's sensors report, as facts. A [`Script`] says when each
+//! external task or event arrives, which command fails on which occurrence, and which exogenous
+//! facts happen when. Time is counted in ticks: [`run`] calls [`Rae::step`] once a tick.
+
+use crate::domain::Domain;
+use crate::engine::Rae;
+use crate::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
+use crate::trace::Trace;
+use heapless::{Deque, Vec};
+
+/// The true world of a simulated platform.
+pub trait World<D: Domain> {
+    /// How many ticks `command` takes from its trigger to its end (at least 1).
+    fn duration(&self, command: &D::Command) -> u32 {
+        let _ = command;
+        1
+    }
+
+    /// Carries `command` out in the true world at its end, calling `observe` with each fact the
+    /// platform's sensors report. `Err(reason)` makes the command fail.
+    fn finish(&mut self, command: &D::Command, observe: &mut dyn FnMut(D::Fact)) -> Result<(), u8>;
+}
+
+/// A scripted command failure: the `occurrence`-th trigger (1-based) of exactly `command` fails
+/// with `reason`, and the world is left as it was.
+#[derive(Clone, Debug)]
+pub struct Fault<D: Domain> {
+    /// The command, arguments included.
+    pub command: D::Command,
+    /// Which trigger of it fails, counting from 1.
+    pub occurrence: u16,
+    /// The platform's reason code.
+    pub reason: u8,
+}
+
+/// What happens when, in a simulated run. Each list is in tick order.
+#[derive(Clone, Debug)]
+pub struct Script<'a, D: Domain> {
+    /// External tasks and events, with the tick they arrive at.
+    pub tasks: &'a [(u32, D::Task)],
+    /// Command failures.
+    pub faults: &'a [Fault<D>],
+    /// Exogenous facts, with the tick they are observed at.
+    pub facts: &'a [(u32, D::Fact)],
+}
+
+/// The most faults a script may hold.
+pub const MAX_FAULTS: usize = 8;
+
+/// A script the simulator cannot play.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ScriptError {
+    /// More than [`MAX_FAULTS`] faults.
+    TooManyFaults,
+}
+
+/// A simulated platform: `INBOX` inputs may wait for the engine, `RUNNING` commands may run at
+/// once. An input that finds the inbox full is dropped and counted in [`Sim::dropped`].
+pub struct Sim<'a, D: Domain, W, const INBOX: usize = 32, const RUNNING: usize = 8> {
+    world: W,
+    script: Script<'a, D>,
+    now: u32,
+    next_task: usize,
+    next_fact: usize,
+    hits: Vec<u16, MAX_FAULTS, u8>,
+    running: Vec<(CommandId, D::Command, u32, Option<u8>), RUNNING, u8>,
+    inbox: Deque<Input<D>, INBOX>,
+    dropped: u32,
+    accomplished: u32,
+    failed: u32,
+}
+
+impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
+    Sim<'a, D, W, INBOX, RUNNING>
+{
+    /// A simulator of `world` playing `script` from tick 0.
+    pub fn new(world: W, script: Script<'a, D>) -> Result<Self, ScriptError> {
+        let mut hits = Vec::new();
+        for _ in script.faults {
+            hits.push(0).map_err(|_| ScriptError::TooManyFaults)?;
+        }
+        Ok(Sim {
+            world,
+            script,
+            now: 0,
+            next_task: 0,
+            next_fact: 0,
+            hits,
+            running: Vec::new(),
+            inbox: Deque::new(),
+            dropped: 0,
+            accomplished: 0,
+            failed: 0,
+        })
+    }
+
+    /// The current tick.
+    pub fn now(&self) -> u32 {
+        self.now
+    }
+
+    /// Moves time on by one tick.
+    pub fn tick(&mut self) {
+        self.now = self.now.saturating_add(1);
+    }
+
+    /// The true world.
+    pub fn world(&self) -> &W {
+        &self.world
+    }
+
+    /// Inputs dropped because the inbox was full.
+    pub fn dropped(&self) -> u32 {
+        self.dropped
+    }
+
+    /// External tasks reported accomplished, and reported failed (to address or accomplish).
+    pub fn outcomes(&self) -> (u32, u32) {
+        (self.accomplished, self.failed)
+    }
+
+    /// Whether the script has nothing more to deliver and no command runs.
+    pub fn is_finished(&self) -> bool {
+        self.next_task == self.script.tasks.len()
+            && self.next_fact == self.script.facts.len()
+            && self.running.is_empty()
+            && self.inbox.is_empty()
+    }
+
+    fn send(&mut self, input: Input<D>) {
+        if self.inbox.push_back(input).is_err() {
+            self.dropped += 1;
+        }
+    }
+
+    /// Delivers what is due at the current tick: scripted tasks and facts, then the ends of
+    /// commands (their facts first, then their status).
+    fn deliver_due(&mut self) {
+        while let Some((at, task)) = self.script.tasks.get(self.next_task) {
+            if *at > self.now {
+                break;
+            }
+            self.next_task += 1;
+            self.send(Input::Task(task.clone()));
+        }
+        while let Some((at, fact)) = self.script.facts.get(self.next_fact) {
+            if *at > self.now {
+                break;
+            }
+            self.next_fact += 1;
+            self.send(Input::Fact(fact.clone()));
+        }
+        let mut k = 0;
+        while k < self.running.len() {
+            if self.running[k].2 > self.now {
+                k += 1;
+                continue;
+            }
+            let (id, command, _, fault) = self.running.remove(k);
+            let status = match fault {
+                Some(reason) => Status::Failed(reason),
+                None => {
+                    let Sim {
+                        world,
+                        inbox,
+                        dropped,
+                        ..
+                    } = self;
+                    let result = world.finish(&command, &mut |fact| {
+                        if inbox.push_back(Input::Fact(fact)).is_err() {
+                            *dropped += 1;
+                        }
+                    });
+                    match result {
+                        Ok(()) => Status::Done,
+                        Err(reason) => Status::Failed(reason),
+                    }
+                }
+            };
+            self.send(Input::Status(id, status));
+        }
+    }
+}
+
+impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize> Platform<D>
+    for Sim<'_, D, W, INBOX, RUNNING>
+{
+    type Error = ErrorKind;
+
+    fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), ErrorKind> {
+        let mut fault = None;
+        for (k, f) in self.script.faults.iter().enumerate() {
+            if f.command == *command {
+                self.hits[k] += 1;
+                if self.hits[k] == f.occurrence {
+                    fault = Some(f.reason);
+                }
+            }
+        }
+        let due = self
+            .now
+            .saturating_add(self.world.duration(command).max(1));
+        self.running
+            .push((id, command.clone(), due, fault))
+            .map_err(|_| ErrorKind::Busy)
+    }
+
+    fn poll(&mut self) -> Option<Input<D>> {
+        self.deliver_due();
+        self.inbox.pop_front()
+    }
+
+    fn report(&mut self, _task: &D::Task, outcome: Outcome) {
+        match outcome {
+            Outcome::Accomplished => self.accomplished += 1,
+            _ => self.failed += 1,
+        }
+    }
+}
+
+/// Runs `rae` against `sim` one step a tick until the agenda is empty and the script is played
+/// out, or `max_ticks` have passed. Returns the ticks used.
+pub fn run<
+    D: Domain,
+    W: World<D>,
+    T: Trace<D>,
+    const STACKS: usize,
+    const DEPTH: usize,
+    const TRIED: usize,
+    const COMMANDS: usize,
+    const INBOX: usize,
+    const RUNNING: usize,
+>(
+    rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
+    sim: &mut Sim<'_, D, W, INBOX, RUNNING>,
+    trace: &mut T,
+    max_ticks: u32,
+) -> u32 {
+    let start = sim.now();
+    loop {
+        rae.step(sim, trace);
+        if (rae.is_idle() && sim.is_finished()) || sim.now() - start >= max_ticks {
+            return sim.now() - start;
+        }
+        sim.tick();
+    }
+}
