@@ -1,1 +1,11 @@
-//! placeholder
+//! Chapter 3's domains, written in the DSL, each with its simulated world.
+//!
+//! - [`fetch`]: a robot fetching containers whose positions it may not know, and reacting to
+//!   emergencies (the slides' running example of RAE).
+//!
+//! The domains are `no_std` like the engine; their simulated worlds and scripted scenarios are
+//! behind the `std` feature because only the host runs them.
+#![cfg_attr(not(feature = "std"), no_std)]
+#![deny(missing_docs)]
+
+pub mod fetch;

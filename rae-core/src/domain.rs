@@ -35,7 +35,11 @@ pub struct RangeError {
 
 impl fmt::Display for RangeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "value {} is outside the range of {}", self.value, self.what)
+        write!(
+            f,
+            "value {} is outside the range of {}",
+            self.value, self.what
+        )
     }
 }
 

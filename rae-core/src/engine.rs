@@ -85,14 +85,22 @@ pub struct Rae<
     counters: Counters,
 }
 
-impl<D: Domain, const STACKS: usize, const DEPTH: usize, const TRIED: usize, const COMMANDS: usize>
-    Rae<D, STACKS, DEPTH, TRIED, COMMANDS>
+impl<
+        D: Domain,
+        const STACKS: usize,
+        const DEPTH: usize,
+        const TRIED: usize,
+        const COMMANDS: usize,
+    > Rae<D, STACKS, DEPTH, TRIED, COMMANDS>
 {
     const CAPACITIES_OK: () = {
         assert!(STACKS >= 1 && STACKS <= 255, "STACKS must be in 1..=255");
         assert!(DEPTH >= 1 && DEPTH <= 255, "DEPTH must be in 1..=255");
         assert!(TRIED >= 1 && TRIED <= 255, "TRIED must be in 1..=255");
-        assert!(COMMANDS >= 1 && COMMANDS <= 255, "COMMANDS must be in 1..=255");
+        assert!(
+            COMMANDS >= 1 && COMMANDS <= 255,
+            "COMMANDS must be in 1..=255"
+        );
     };
 
     /// An engine with an empty agenda, acting from the state `xi`.
@@ -276,7 +284,10 @@ impl<D: Domain, const STACKS: usize, const DEPTH: usize, const TRIED: usize, con
         // i ← nextstep(m, i); case type(m[i])
         match top.method.resume(state) {
             Step::Assign(fact) => match D::apply(state, &fact) {
-                Ok(()) => t.record(&Event::Assign { stack: sid, fact: &fact }),
+                Ok(()) => t.record(&Event::Assign {
+                    stack: sid,
+                    fact: &fact,
+                }),
                 Err(e) => {
                     t.record(&Event::Fail {
                         stack: sid,

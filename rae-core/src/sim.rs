@@ -200,9 +200,7 @@ impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize> Platform<
                 }
             }
         }
-        let due = self
-            .now
-            .saturating_add(self.world.duration(command).max(1));
+        let due = self.now.saturating_add(self.world.duration(command).max(1));
         self.running
             .push((id, command.clone(), due, fault))
             .map_err(|_| ErrorKind::Busy)

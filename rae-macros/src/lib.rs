@@ -1,1 +1,54 @@
-//! placeholder
+//! The domain language: `state!`, `action!`, `task!`, `event!` and `method!` declarations
+//! inside a `#[domain]` module, compiled to plain-data coroutines for `rae-core`.
+//!
+//! The macro runs four stages, one module each: [`parse`] (tokens to declarations),
+//! [`analyse`] (names, objects, ranges), [`lower`] (bodies to a checked control-flow graph) and
+//! [`codegen`] (Rust items). Errors of every stage are collected and reported together.
+
+mod analyse;
+mod codegen;
+mod lower;
+mod parse;
+
+use proc_macro::TokenStream;
+
+/// Compiles a domain module. See the crate's README for the language.
+#[proc_macro_attribute]
+pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
+    let mut errors = Vec::new();
+    if !attr.is_empty() {
+        errors.push(syn::Error::new(
+            proc_macro2::TokenStream::from(attr)
+                .into_iter()
+                .next()
+                .map(|t| t.span())
+                .unwrap_or_else(proc_macro2::Span::call_site),
+            "`#[domain]` takes no arguments",
+        ));
+    }
+    let d = match parse::domain(item.into(), &mut errors) {
+        Ok(d) => d,
+        Err(e) => return e.to_compile_error().into(),
+    };
+    let model = analyse::analyse(&d.decls, &mut errors);
+    let lowered: Vec<_> = (0..model.methods.len())
+        .map(|k| lower::lower(&model, k, &mut errors))
+        .collect();
+    if let Some(first) = errors.pop() {
+        let mut all = first;
+        for e in errors.into_iter().rev() {
+            let mut e = e;
+            e.combine(all);
+            all = e;
+        }
+        return all.to_compile_error().into();
+    }
+    let out = codegen::generate(&d, &model, &lowered);
+    if std::env::var_os("RAE_EXPAND").is_some() {
+        let _ = std::fs::write(
+            std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),
+            out.to_string(),
+        );
+    }
+    out.into()
+}

@@ -1,0 +1,342 @@
+//! Rendering a run: a [`Recorder`] is a [`Trace`] that keeps one line per event and builds the
+//! refinement tree of every stack as the events arrive.
+
+use rae_core::{Domain, Event, Outcome, StackId, Status, Trace};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+/// One line of the log, in the slides' words.
+pub fn describe<D: Domain>(event: &Event<'_, D>) -> String {
+    match event {
+        Event::Read { task } => format!("read {task}"),
+        Event::Push {
+            stack,
+            depth,
+            task,
+            method,
+            retry,
+        } => {
+            let how = if *retry { "Retry chose" } else { "chose" };
+            format!("{stack} {how} {method} for {task}; push at depth {depth}")
+        }
+        Event::Assign { stack, fact } => format!("{stack} assign {fact}"),
+        Event::Trigger { stack, id, command } => format!("{stack} trigger {command} {id}"),
+        Event::Status { stack, id, status } => format!("{stack} status {id} {status}"),
+        Event::TriggerFailed {
+            stack,
+            command,
+            error,
+        } => {
+            format!("{stack} trigger {command} failed: {error}")
+        }
+        Event::Fail {
+            stack,
+            method,
+            failure,
+        } => format!("{stack} {method} failed: {failure}"),
+        Event::NoCandidate { stack, task } => format!("{stack} no candidate for {task}"),
+        Event::Retry {
+            stack,
+            task,
+            failed,
+            tried,
+        } => {
+            format!("{stack} Retry: pop {failed} of {task}, tried {tried}")
+        }
+        Event::Pop { stack, method } => format!("{stack} pop {method}: body done"),
+        Event::Outcome {
+            stack,
+            task,
+            outcome,
+        } => match stack {
+            Some(s) => format!("{s} {outcome} {task}"),
+            None => format!("{outcome} {task}"),
+        },
+        Event::Capacity { stack, capacity } => match stack {
+            Some(s) => format!("{s} capacity: {capacity}"),
+            None => format!("capacity: {capacity}"),
+        },
+        Event::Fact { fact, result } => match result {
+            Ok(()) => format!("fact {fact}"),
+            Err(e) => format!("fact {fact} rejected: {e}"),
+        },
+        Event::UnknownStatus { id } => format!("status for unknown command {id} dropped"),
+        _ => "(event not rendered)".to_string(),
+    }
+}
+
+#[derive(Debug)]
+enum Node {
+    Task {
+        label: String,
+        outcome: Option<Outcome>,
+        children: Vec<usize>,
+    },
+    Method {
+        label: String,
+        end: Option<String>,
+        children: Vec<usize>,
+    },
+    Leaf {
+        label: String,
+        status: Option<String>,
+    },
+}
+
+/// Keeps a run's log and refinement trees.
+#[derive(Debug, Default)]
+pub struct Recorder {
+    /// The tick stamped on the lines recorded next.
+    pub tick: u32,
+    lines: Vec<(u32, String)>,
+    nodes: Vec<Node>,
+    roots: Vec<(StackId, usize)>,
+    /// Per stack: the (task node, method node) of each entry, bottom first.
+    paths: BTreeMap<StackId, Vec<(usize, usize)>>,
+    commands: BTreeMap<(StackId, u16), usize>,
+    /// Whether `fact` lines are kept in the log (they are always counted).
+    pub facts_in_log: bool,
+}
+
+impl Recorder {
+    /// A recorder that leaves platform facts out of the log.
+    pub fn new() -> Self {
+        Recorder::default()
+    }
+
+    /// The log lines, without ticks.
+    pub fn lines(&self) -> Vec<&str> {
+        self.lines.iter().map(|(_, l)| l.as_str()).collect()
+    }
+
+    /// The log, one line per event, each stamped with its tick.
+    pub fn log(&self) -> String {
+        let mut out = String::new();
+        for (t, l) in &self.lines {
+            let _ = writeln!(out, "[t={t:>2}] {l}");
+        }
+        out
+    }
+
+    /// The refinement tree of every stack, in the order the stacks were created.
+    pub fn tree(&self) -> String {
+        let mut out = String::new();
+        for (_, root) in &self.roots {
+            self.draw(*root, "", "", &mut out);
+        }
+        out
+    }
+
+    fn draw(&self, n: usize, first: &str, rest: &str, out: &mut String) {
+        let (label, children) = match &self.nodes[n] {
+            Node::Task {
+                label,
+                outcome,
+                children,
+            } => {
+                let tail = outcome.map(|o| format!("  [{o}]")).unwrap_or_default();
+                (format!("{label}{tail}"), children.as_slice())
+            }
+            Node::Method {
+                label,
+                end,
+                children,
+            } => {
+                let tail = end.as_ref().map(|e| format!("  [{e}]")).unwrap_or_default();
+                (format!("{label}{tail}"), children.as_slice())
+            }
+            Node::Leaf { label, status } => {
+                let tail = status
+                    .as_ref()
+                    .map(|s| format!("  [{s}]"))
+                    .unwrap_or_default();
+                (format!("{label}{tail}"), &[][..])
+            }
+        };
+        let _ = writeln!(out, "{first}{label}");
+        for (k, c) in children.iter().enumerate() {
+            let last = k + 1 == children.len();
+            let (f, r) = if last {
+                ("└─ ", "   ")
+            } else {
+                ("├─ ", "│  ")
+            };
+            self.draw(*c, &format!("{rest}{f}"), &format!("{rest}{r}"), out);
+        }
+    }
+
+    fn add(&mut self, node: Node) -> usize {
+        self.nodes.push(node);
+        self.nodes.len() - 1
+    }
+
+    fn child(&mut self, parent: usize, node: usize) {
+        match &mut self.nodes[parent] {
+            Node::Task { children, .. } | Node::Method { children, .. } => children.push(node),
+            Node::Leaf { .. } => {}
+        }
+    }
+
+    fn top_method(&self, stack: StackId) -> Option<usize> {
+        self.paths
+            .get(&stack)
+            .and_then(|p| p.last())
+            .map(|(_, m)| *m)
+    }
+
+    fn end_top(&mut self, stack: StackId, end: String) {
+        if let Some(m) = self.top_method(stack) {
+            if let Node::Method { end: e, .. } = &mut self.nodes[m] {
+                if e.is_none() {
+                    *e = Some(end);
+                }
+            }
+        }
+    }
+
+    fn grow<D: Domain>(&mut self, event: &Event<'_, D>) {
+        match event {
+            Event::Push {
+                stack,
+                depth,
+                task,
+                method,
+                retry,
+            } => {
+                let method_node = self.add(Node::Method {
+                    label: method.to_string(),
+                    end: None,
+                    children: Vec::new(),
+                });
+                let path = self.paths.entry(*stack).or_default();
+                path.truncate(*depth + usize::from(*retry));
+                let task_node = if *retry {
+                    path.pop().map(|(t, _)| t)
+                } else {
+                    None
+                };
+                let task_node = match task_node {
+                    Some(t) => t,
+                    None => {
+                        let t = self.add(Node::Task {
+                            label: task.to_string(),
+                            outcome: None,
+                            children: Vec::new(),
+                        });
+                        let path = self.paths.entry(*stack).or_default();
+                        match path.last() {
+                            Some((_, parent)) => {
+                                let parent = *parent;
+                                self.child(parent, t);
+                            }
+                            None => self.roots.push((*stack, t)),
+                        }
+                        t
+                    }
+                };
+                self.child(task_node, method_node);
+                self.paths
+                    .entry(*stack)
+                    .or_default()
+                    .push((task_node, method_node));
+            }
+            Event::Trigger { stack, id, command } => {
+                let leaf = self.add(Node::Leaf {
+                    label: command.to_string(),
+                    status: None,
+                });
+                if let Some(m) = self.top_method(*stack) {
+                    self.child(m, leaf);
+                }
+                self.commands.insert((*stack, id.0), leaf);
+            }
+            Event::Status { stack, id, status } => {
+                if let Some(&leaf) = self.commands.get(&(*stack, id.0)) {
+                    if let Node::Leaf { status: s, .. } = &mut self.nodes[leaf] {
+                        *s = Some(match status {
+                            Status::Running => "running".to_string(),
+                            other => other.to_string(),
+                        });
+                    }
+                }
+            }
+            Event::Assign { stack, fact } => {
+                let leaf = self.add(Node::Leaf {
+                    label: format!("{fact}"),
+                    status: Some("assigned".into()),
+                });
+                if let Some(m) = self.top_method(*stack) {
+                    self.child(m, leaf);
+                }
+            }
+            Event::Fail { stack, failure, .. } => {
+                self.end_top(*stack, format!("failed: {failure}"))
+            }
+            Event::NoCandidate { stack, task } => {
+                let leaf = self.add(Node::Leaf {
+                    label: task.to_string(),
+                    status: Some("no candidate".into()),
+                });
+                if let Some(m) = self.top_method(*stack) {
+                    self.child(m, leaf);
+                }
+                self.end_top(*stack, "failed".into());
+            }
+            Event::TriggerFailed {
+                stack,
+                command,
+                error,
+            } => {
+                let leaf = self.add(Node::Leaf {
+                    label: command.to_string(),
+                    status: Some(error.to_string()),
+                });
+                if let Some(m) = self.top_method(*stack) {
+                    self.child(m, leaf);
+                }
+            }
+            Event::Retry { stack, .. } => {
+                self.end_top(*stack, "failed".into());
+                // The entry is popped; the Push that may follow re-extends the path.
+            }
+            Event::Pop { stack, .. } => {
+                self.end_top(*stack, "done".into());
+                if let Some(p) = self.paths.get_mut(stack) {
+                    p.pop();
+                }
+            }
+            Event::Outcome {
+                stack,
+                task,
+                outcome,
+            } => match stack {
+                Some(s) => {
+                    if let Some((_, root)) = self.roots.iter().find(|(id, _)| id == s) {
+                        if let Node::Task { outcome: o, .. } = &mut self.nodes[*root] {
+                            *o = Some(*outcome);
+                        }
+                    }
+                }
+                None => {
+                    let t = self.add(Node::Task {
+                        label: task.to_string(),
+                        outcome: Some(*outcome),
+                        children: Vec::new(),
+                    });
+                    self.roots.push((StackId(u16::MAX), t));
+                }
+            },
+            _ => {}
+        }
+    }
+}
+
+impl<D: Domain> Trace<D> for Recorder {
+    fn record(&mut self, event: &Event<'_, D>) {
+        self.grow(event);
+        if matches!(event, Event::Fact { result: Ok(()), .. }) && !self.facts_in_log {
+            return;
+        }
+        self.lines.push((self.tick, describe(event)));
+    }
+}

@@ -1,0 +1,497 @@
+//! Stage 1: the tokens of a `#[domain] mod` into the declarations it holds.
+//!
+//! Only syntax is checked here. Method bodies and preconditions are Rust-shaped, so syn parses
+//! them as statements and expressions and the later stages give them their meaning.
+
+use proc_macro2::{Span, TokenStream};
+use syn::parse::{Parse, ParseStream, Parser};
+use syn::punctuated::Punctuated;
+use syn::{braced, parenthesized, token, Attribute, Expr, Ident, Item, LitInt, Stmt, Token};
+
+/// A whole domain module.
+pub struct Domain {
+    pub attrs: Vec<Attribute>,
+    pub vis: syn::Visibility,
+    pub ident: Ident,
+    /// Items of the module that are not declarations: passed through untouched.
+    pub items: Vec<Item>,
+    pub decls: Decls,
+}
+
+/// The declarations, in source order within each kind.
+#[derive(Default)]
+pub struct Decls {
+    pub types: Vec<TypeDecl>,
+    pub vars: Vec<VarDecl>,
+    pub rigids: Vec<RigidDecl>,
+    pub commands: Vec<Sig>,
+    pub tasks: Vec<Sig>,
+    pub events: Vec<Sig>,
+    pub methods: Vec<MethodDecl>,
+}
+
+/// `type Robot = { r1, r2 };` or `type Block = 100;`
+pub struct TypeDecl {
+    pub docs: Vec<Attribute>,
+    pub name: Ident,
+    pub objects: Objects,
+}
+
+/// The objects of a type: named, or counted.
+pub enum Objects {
+    Named(Vec<Ident>),
+    Counted(LitInt),
+}
+
+/// `name: type`
+pub struct Param {
+    pub name: Ident,
+    pub ty: TypeExpr,
+}
+
+/// A range: alternatives joined by `|`.
+#[cfg_attr(test, derive(Debug))]
+pub struct TypeExpr {
+    pub span: Span,
+    pub alts: Vec<Alt>,
+}
+
+/// One alternative of a range.
+#[cfg_attr(test, derive(Debug))]
+pub enum Alt {
+    /// An object type, or a symbol such as `unknown`.
+    Name(Ident),
+    /// `nil`, also written `Option<T>`.
+    Nil,
+    /// `bool`.
+    Bool(Span),
+    /// `u8 in 0..=100`.
+    Int {
+        storage: Ident,
+        lo: i64,
+        hi: i64,
+        span: Span,
+    },
+}
+
+/// `loc(r: Robot) -> Location = loc1;`
+pub struct VarDecl {
+    pub docs: Vec<Attribute>,
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub range: TypeExpr,
+    pub default: Option<Expr>,
+}
+
+/// `rigid adjacent(a: Dock, b: Dock) = { (d1, d2), (d2, d1) };`
+pub struct RigidDecl {
+    pub docs: Vec<Attribute>,
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub tuples: Vec<Punctuated<Ident, Token![,]>>,
+}
+
+/// A command, task or event: `take(r: Robot, o: Container, l: Location);`
+pub struct Sig {
+    pub docs: Vec<Attribute>,
+    pub name: Ident,
+    pub params: Vec<Param>,
+}
+
+/// `m_fetch(r: Robot, c: Container) for fetch(r, c) pre: test { body }`
+pub struct MethodDecl {
+    pub docs: Vec<Attribute>,
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub target: Ident,
+    pub target_args: Vec<Ident>,
+    pub pre: Option<Expr>,
+    pub body: Vec<Stmt>,
+}
+
+/// The declaration macros the domain understands.
+const DECLARATION_MACROS: &str = "`state!`, `action!`, `task!`, `event!` or `method!`";
+
+/// Parses the module that `#[domain]` is attached to. Errors are collected, not stopped at.
+pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Domain> {
+    let module: syn::ItemMod = syn::parse2(item)?;
+    let Some((_, content)) = module.content else {
+        return Err(syn::Error::new_spanned(
+            &module.ident,
+            "a domain is an inline module: write `mod name { ... }`",
+        ));
+    };
+    let mut decls = Decls::default();
+    let mut items = Vec::new();
+    for item in content {
+        let Item::Macro(m) = &item else {
+            items.push(item);
+            continue;
+        };
+        let Some(name) = m.mac.path.get_ident().map(|i| i.to_string()) else {
+            items.push(item);
+            continue;
+        };
+        let tokens = m.mac.tokens.clone();
+        let result = match name.as_str() {
+            "state" => state_items.parse2(tokens).map(|(t, v, r)| {
+                decls.types.extend(t);
+                decls.vars.extend(v);
+                decls.rigids.extend(r);
+            }),
+            "action" => many(sig).parse2(tokens).map(|s| decls.commands.extend(s)),
+            "task" => many(sig).parse2(tokens).map(|s| decls.tasks.extend(s)),
+            "event" => many(sig).parse2(tokens).map(|s| decls.events.extend(s)),
+            "method" => many(method).parse2(tokens).map(|s| decls.methods.extend(s)),
+            _ => {
+                if m.mac.path.is_ident("methods") || m.mac.path.is_ident("actions") {
+                    Err(syn::Error::new_spanned(
+                        &m.mac.path,
+                        format!("unknown declaration macro; use {DECLARATION_MACROS}"),
+                    ))
+                } else {
+                    items.push(item);
+                    Ok(())
+                }
+            }
+        };
+        if let Err(e) = result {
+            errors.push(e);
+        }
+    }
+    Ok(Domain {
+        attrs: module.attrs,
+        vis: module.vis,
+        ident: module.ident,
+        items,
+        decls,
+    })
+}
+
+/// Zero or more of `one` until the input ends.
+fn many<T>(one: fn(ParseStream) -> syn::Result<T>) -> impl Fn(ParseStream) -> syn::Result<Vec<T>> {
+    move |input| {
+        let mut out = Vec::new();
+        while !input.is_empty() {
+            out.push(one(input)?);
+        }
+        Ok(out)
+    }
+}
+
+type StateItems = (Vec<TypeDecl>, Vec<VarDecl>, Vec<RigidDecl>);
+
+fn state_items(input: ParseStream) -> syn::Result<StateItems> {
+    let (mut types, mut vars, mut rigids) = (Vec::new(), Vec::new(), Vec::new());
+    while !input.is_empty() {
+        let docs = input.call(Attribute::parse_outer)?;
+        if input.peek(Token![type]) {
+            input.parse::<Token![type]>()?;
+            let name: Ident = input.parse()?;
+            input.parse::<Token![=]>()?;
+            let objects = if input.peek(token::Brace) {
+                let inner;
+                braced!(inner in input);
+                let names = Punctuated::<Ident, Token![,]>::parse_terminated(&inner)?;
+                Objects::Named(names.into_iter().collect())
+            } else if input.peek(LitInt) {
+                Objects::Counted(input.parse()?)
+            } else {
+                return Err(input.error(
+                    "expected the type's objects: `{ a, b, c }`, or a count such as `100`",
+                ));
+            };
+            input.parse::<Token![;]>()?;
+            types.push(TypeDecl {
+                docs,
+                name,
+                objects,
+            });
+        } else if input.peek(Ident)
+            && input.peek2(Ident)
+            && input.fork().parse::<Ident>()? == "rigid"
+        {
+            input.parse::<Ident>()?;
+            let name: Ident = input.parse()?;
+            let params = params(input)?;
+            input.parse::<Token![=]>()?;
+            let inner;
+            braced!(inner in input);
+            let mut tuples = Vec::new();
+            while !inner.is_empty() {
+                if inner.peek(token::Paren) {
+                    let t;
+                    parenthesized!(t in inner);
+                    tuples.push(Punctuated::parse_terminated(&t)?);
+                } else {
+                    let mut one = Punctuated::new();
+                    one.push(inner.parse::<Ident>()?);
+                    tuples.push(one);
+                }
+                if inner.is_empty() {
+                    break;
+                }
+                inner.parse::<Token![,]>()?;
+            }
+            input.parse::<Token![;]>()?;
+            rigids.push(RigidDecl {
+                docs,
+                name,
+                params,
+                tuples,
+            });
+        } else if input.peek(Ident) {
+            let name: Ident = input.parse()?;
+            let params = params(input)?;
+            input.parse::<Token![->]>().map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    format!("expected `->` and the range of state variable `{name}`"),
+                )
+            })?;
+            let range = type_expr(input)?;
+            let default = if input.peek(Token![=]) {
+                input.parse::<Token![=]>()?;
+                Some(input.parse()?)
+            } else {
+                None
+            };
+            input.parse::<Token![;]>()?;
+            vars.push(VarDecl {
+                docs,
+                name,
+                params,
+                range,
+                default,
+            });
+        } else {
+            return Err(input.error(
+                "expected `type Name = ...;`, `rigid name(...) = {...};` or a state variable `name(...) -> range;`",
+            ));
+        }
+    }
+    Ok((types, vars, rigids))
+}
+
+/// `(name: type, ...)`
+fn params(input: ParseStream) -> syn::Result<Vec<Param>> {
+    let inner;
+    parenthesized!(inner in input);
+    let mut out = Vec::new();
+    while !inner.is_empty() {
+        let name: Ident = inner.parse()?;
+        inner.parse::<Token![:]>().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                format!("parameter `{name}` needs a type: `{name}: Type`"),
+            )
+        })?;
+        let ty = type_expr(&inner)?;
+        out.push(Param { name, ty });
+        if inner.is_empty() {
+            break;
+        }
+        inner.parse::<Token![,]>()?;
+    }
+    Ok(out)
+}
+
+/// `A | B | sym`, `Option<T>`, `bool`, `u8 in 0..=100`.
+pub fn type_expr(input: ParseStream) -> syn::Result<TypeExpr> {
+    let span = input.span();
+    let mut alts = Vec::new();
+    loop {
+        alt(input, &mut alts)?;
+        if input.peek(Token![|]) && !input.peek(Token![||]) {
+            input.parse::<Token![|]>()?;
+        } else {
+            break;
+        }
+    }
+    Ok(TypeExpr { span, alts })
+}
+
+fn alt(input: ParseStream, alts: &mut Vec<Alt>) -> syn::Result<()> {
+    let name: Ident = input.call(syn::ext::IdentExt::parse_any).map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected a type, `bool`, `nil` or `u8 in lo..=hi`",
+        )
+    })?;
+    match name.to_string().as_str() {
+        "bool" => alts.push(Alt::Bool(name.span())),
+        "nil" => alts.push(Alt::Nil),
+        "Option" => {
+            input.parse::<Token![<]>()?;
+            let inner = type_expr(input)?;
+            input.parse::<Token![>]>()?;
+            alts.extend(inner.alts);
+            alts.push(Alt::Nil);
+        }
+        "u8" | "i8" | "u16" | "i16" | "i32" => {
+            input.parse::<Token![in]>().map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    format!("an integer range is written `{name} in lo..=hi`"),
+                )
+            })?;
+            let lo = signed(input)?;
+            input.parse::<Token![..=]>()?;
+            let hi = signed(input)?;
+            alts.push(Alt::Int {
+                span: name.span(),
+                storage: name,
+                lo,
+                hi,
+            });
+        }
+        _ => alts.push(Alt::Name(name)),
+    }
+    Ok(())
+}
+
+fn signed(input: ParseStream) -> syn::Result<i64> {
+    let negative = input.peek(Token![-]);
+    if negative {
+        input.parse::<Token![-]>()?;
+    }
+    let lit: LitInt = input.parse()?;
+    let v: i64 = lit.base10_parse()?;
+    Ok(if negative { -v } else { v })
+}
+
+/// `name(params);`
+fn sig(input: ParseStream) -> syn::Result<Sig> {
+    let docs = input.call(Attribute::parse_outer)?;
+    let name: Ident = input.parse()?;
+    let params = params(input)?;
+    if input.peek(token::Brace) {
+        return Err(input.error(
+            "descriptive models (`{ pre: ..., eff: ... }`) are not supported yet; end the declaration with `;`",
+        ));
+    }
+    input.parse::<Token![;]>()?;
+    Ok(Sig { docs, name, params })
+}
+
+/// `name(params) for task(args) [pre: test] { body }`
+fn method(input: ParseStream) -> syn::Result<MethodDecl> {
+    let docs = input.call(Attribute::parse_outer)?;
+    let name: Ident = input.parse()?;
+    let params = params(input)?;
+    input.parse::<Token![for]>().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            format!(
+                "expected `for` and the task method `{name}` serves: `{name}(...) for task(...)`"
+            ),
+        )
+    })?;
+    let target: Ident = input.parse()?;
+    let args;
+    parenthesized!(args in input);
+    let target_args = Punctuated::<Ident, Token![,]>::parse_terminated(&args)?
+        .into_iter()
+        .collect();
+    let mut pre = None;
+    if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
+        let kw: Ident = input.parse()?;
+        if pre.is_some() {
+            return Err(syn::Error::new_spanned(kw, "a method has one `pre:`"));
+        }
+        input.parse::<Token![:]>()?;
+        pre = Some(Expr::parse_without_eager_brace(input)?);
+        if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
+            let again: Ident = input.parse()?;
+            return Err(syn::Error::new_spanned(
+                again,
+                "a method has one `pre:`; join the tests with `&&`",
+            ));
+        }
+    }
+    if !input.peek(token::Brace) {
+        return Err(input.error(format!("expected the body of method `{name}`: `{{ ... }}`")));
+    }
+    let inner;
+    braced!(inner in input);
+    let body = inner.call(syn::Block::parse_within)?;
+    Ok(MethodDecl {
+        docs,
+        name,
+        params,
+        target,
+        target_args,
+        pre,
+        body,
+    })
+}
+
+impl Parse for TypeExpr {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        type_expr(input)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    #[test]
+    fn union_range_with_symbol() {
+        let t: TypeExpr = syn::parse2(quote!(Location | Robot | unknown)).unwrap();
+        let names: Vec<String> = t
+            .alts
+            .iter()
+            .map(|a| match a {
+                Alt::Name(i) => i.to_string(),
+                _ => "?".into(),
+            })
+            .collect();
+        assert_eq!(names, ["Location", "Robot", "unknown"]);
+    }
+
+    #[test]
+    fn option_is_nil_alternative() {
+        let t: TypeExpr = syn::parse2(quote!(Option<Container>)).unwrap();
+        assert!(matches!(t.alts[0], Alt::Name(ref i) if i == "Container"));
+        assert!(matches!(t.alts[1], Alt::Nil));
+    }
+
+    #[test]
+    fn integer_range() {
+        let t: TypeExpr = syn::parse2(quote!(i16 in -5..=100)).unwrap();
+        assert!(matches!(
+            t.alts[0],
+            Alt::Int {
+                lo: -5,
+                hi: 100,
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn method_with_pre_and_body() {
+        let m = method
+            .parse2(quote! {
+                /// doc
+                m_search(r: Robot, c: Container) for search(r, c)
+                pre: pos(c) == unknown
+                { move_to(r, l); fail }
+            })
+            .unwrap();
+        assert_eq!(m.name, "m_search");
+        assert_eq!(m.target, "search");
+        assert_eq!(m.target_args.len(), 2);
+        assert!(m.pre.is_some());
+        assert_eq!(m.body.len(), 2);
+        assert_eq!(m.docs.len(), 1);
+    }
+
+    #[test]
+    fn method_without_for_is_an_error() {
+        let e = method.parse2(quote!(m(r: Robot) { })).err().unwrap();
+        assert!(e.to_string().contains("expected `for`"), "{e}");
+    }
+}
