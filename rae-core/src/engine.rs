@@ -70,6 +70,7 @@ pub struct EntryView<'a, D: Domain> {
 /// - `COMMANDS`: commands in flight at once.
 ///
 /// Each is at least 1 and at most 255, checked at compile time.
+#[derive(Clone)]
 pub struct Rae<
     D: Domain,
     const STACKS: usize,

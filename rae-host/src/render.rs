@@ -94,6 +94,8 @@ pub struct Recorder {
     /// Per stack: the (task node, method node) of each entry, bottom first.
     paths: BTreeMap<StackId, Vec<(usize, usize)>>,
     commands: BTreeMap<(StackId, u16), usize>,
+    /// Per stack: the task node of the entry `Retry` popped last.
+    retried: BTreeMap<StackId, usize>,
     /// Whether `fact` lines are kept in the log (they are always counted).
     pub facts_in_log: bool,
 }
@@ -208,10 +210,9 @@ impl Recorder {
                     end: None,
                     children: Vec::new(),
                 });
-                let path = self.paths.entry(*stack).or_default();
-                path.truncate(*depth + usize::from(*retry));
+                self.paths.entry(*stack).or_default().truncate(*depth);
                 let task_node = if *retry {
-                    path.pop().map(|(t, _)| t)
+                    self.retried.remove(stack)
                 } else {
                     None
                 };
@@ -297,7 +298,10 @@ impl Recorder {
             }
             Event::Retry { stack, .. } => {
                 self.end_top(*stack, "failed".into());
-                // The entry is popped; the Push that may follow re-extends the path.
+                // The entry is popped; a Push by Retry that follows hangs under the same task.
+                if let Some((task, _)) = self.paths.get_mut(stack).and_then(|p| p.pop()) {
+                    self.retried.insert(*stack, task);
+                }
             }
             Event::Pop { stack, .. } => {
                 self.end_top(*stack, "done".into());

@@ -366,8 +366,10 @@ impl<'m> Lower<'m> {
                     return Ok(TExpr { kind, ty });
                 }
                 if name == "nil" {
-                    let mut set = crate::analyse::ObjSet::default();
-                    set.nil = true;
+                    let set = crate::analyse::ObjSet {
+                        nil: true,
+                        ..Default::default()
+                    };
                     return Ok(TExpr {
                         kind: EKind::Const(Const::Obj(0)),
                         ty: Ty::Obj(set),
@@ -644,9 +646,8 @@ impl<'m> Lower<'m> {
                     _ => false,
                 };
                 if !ok {
-                    let msg = if ordered
-                        && matches!((&l.ty, &r.ty), (Ty::Int { .. }, _) | (_, Ty::Int { .. }))
-                        || !ordered
+                    let msg = if !ordered
+                        || matches!((&l.ty, &r.ty), (Ty::Int { .. }, _) | (_, Ty::Int { .. }))
                     {
                         format!(
                             "cannot compare {} with {}",
