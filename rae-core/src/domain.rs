@@ -100,6 +100,9 @@ pub trait Domain: Sized + 'static {
     const NAME: &'static str;
     /// A hash of the domain's declarations, so two ends of a link can refuse a foreign peer.
     const HASH: u32;
+    /// The longest chain of tasks the methods can nest without repeating one: a stack needs at
+    /// least this `DEPTH` before any recursion. Checked when an engine is built.
+    const MIN_DEPTH: usize;
     /// The state ξ: every state variable's value.
     type State: Clone + Default + PartialEq + fmt::Debug;
     /// External tasks, subtasks and events.

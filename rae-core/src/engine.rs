@@ -69,7 +69,8 @@ pub struct EntryView<'a, D: Domain> {
 /// - `TRIED`: method instances remembered in one entry's `tried`.
 /// - `COMMANDS`: commands in flight at once.
 ///
-/// Each is at least 1 and at most 255, checked at compile time.
+/// Each is at least 1 and at most 255, and `DEPTH` at least [`Domain::MIN_DEPTH`], checked at
+/// compile time.
 #[derive(Clone)]
 pub struct Rae<
     D: Domain,
@@ -101,6 +102,10 @@ impl<
         assert!(
             COMMANDS >= 1 && COMMANDS <= 255,
             "COMMANDS must be in 1..=255"
+        );
+        assert!(
+            DEPTH >= D::MIN_DEPTH,
+            "DEPTH is below the domain's task hierarchy (Domain::MIN_DEPTH)"
         );
     };
 

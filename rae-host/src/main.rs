@@ -69,4 +69,8 @@ fn sizes() {
         std::mem::size_of::<Method>()
     );
     println!("domain hash: {:#010x}", <Domain as rae_core::Domain>::HASH);
+    println!(
+        "least stack depth (task hierarchy): {}",
+        <Domain as rae_core::Domain>::MIN_DEPTH
+    );
 }

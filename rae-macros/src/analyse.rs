@@ -430,7 +430,7 @@ impl Analyser {
                 _ => {
                     self.err(
                         syn::spanned::Spanned::span(e),
-                        format!("{what} must be a constant"),
+                        format!("the value of {what} must be a constant"),
                     );
                     return None;
                 }
@@ -454,7 +454,7 @@ impl Analyser {
                 }
             }
             _ => {
-                self.err(syn::spanned::Spanned::span(e), format!("{what} must be a constant: an object, `nil`, `true`, `false` or an integer"));
+                self.err(syn::spanned::Spanned::span(e), format!("the value of {what} must be a constant: an object, `nil`, `true`, `false` or an integer"));
                 return None;
             }
         };
@@ -467,7 +467,7 @@ impl Analyser {
             self.err(
                 syn::spanned::Spanned::span(e),
                 format!(
-                    "{what} `{shown}` is outside the range {}",
+                    "`{shown}` is outside the range of {what} ({})",
                     self.m.describe(ty)
                 ),
             );
@@ -600,7 +600,7 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
         };
         let default = match &v.default {
             Some(e) => a
-                .constant(e, &ty, "default value")
+                .constant(e, &ty, &format!("`{}`", v.name))
                 .unwrap_or(Const::Bool(false)),
             None => a.first_value(&ty),
         };
@@ -908,7 +908,7 @@ mod tests {
         } } });
         assert_eq!(
             errors,
-            ["default value `150` is outside the range integer in 0..=100"]
+            ["`150` is outside the range of `battery` (integer in 0..=100)"]
         );
     }
 

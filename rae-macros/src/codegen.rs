@@ -8,7 +8,7 @@ use crate::analyse::{Const, Model, ParamInfo, SigKind, Storage, Ty};
 use crate::lower::{ArithOp, CmpOp, EKind, Lowered, TExpr, Term};
 use crate::parse::Domain;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
-use quote::{format_ident, quote};
+use quote::{format_ident, quote, quote_spanned};
 
 /// `move_to` → `MoveTo`.
 fn camel(name: &Ident) -> Ident {
@@ -263,7 +263,7 @@ impl Gen<'_> {
             let first = Literal::u32_unsuffixed(t.first);
             let count = Literal::usize_unsuffixed(t.count as usize);
             let last = Literal::u32_unsuffixed(t.first + t.count - 1);
-            out.extend(quote! {
+            out.extend(quote_spanned! {name.span()=>
                 #(#docs)*
                 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
                 pub struct #name;
@@ -407,7 +407,7 @@ impl Gen<'_> {
             let index_fn = self.index_fn(&index, &v.params);
             let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
             let docs = &v.docs;
-            getters.push(quote! {
+            getters.push(quote_spanned! {name.span()=>
                 #(#docs)*
                 pub fn #name(&self, #(#pnames: Obj),*) -> ::core::option::Option<#store> {
                     Self::#index(#(#pnames),*).and_then(|i| self.#name.get(i).copied())
@@ -473,7 +473,7 @@ impl Gen<'_> {
             let index_fn = self.index_fn(&index, &r.params);
             let pnames: Vec<&Ident> = r.params.iter().map(|p| &p.name).collect();
             let docs = &r.docs;
-            rigids.push(quote! {
+            rigids.push(quote_spanned! {name.span()=>
                 const #table_name: [bool; #n] = [#(#cells),*];
                 #index_fn
                 #(#docs)*
@@ -792,10 +792,13 @@ impl Gen<'_> {
         let shown: Vec<TokenStream> = pfields.iter().map(|f| quote!(&self.#f)).collect();
         let fmt = self.fmt_call(&mi.name.to_string(), &shown);
 
-        let item = quote! {
+        let header = quote_spanned! {mi.name.span()=>
             #(#docs)*
             #[derive(Clone, Debug, PartialEq)]
-            pub struct #frame {
+            pub struct
+        };
+        let item = quote! {
+            #header #frame {
                 #(#pdocs pub #pfields: #pstore,)*
                 #(#lfields: #lstore,)*
                 pc: #pc_ty,
@@ -850,7 +853,7 @@ impl Gen<'_> {
 }
 
 /// Generates the module.
-pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered]) -> TokenStream {
+pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered], min_depth: usize) -> TokenStream {
     let repr = Ident::new(
         if m.max_object() < 255 { "u8" } else { "u16" },
         Span::call_site(),
@@ -975,6 +978,7 @@ pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered]) -> TokenStream {
             impl ::rae_core::Domain for Domain {
                 const NAME: &'static str = #name;
                 const HASH: u32 = #hash;
+                const MIN_DEPTH: usize = #min_depth;
                 type State = State;
                 type Task = Task;
                 type Command = Command;

@@ -30,20 +30,20 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         Ok(d) => d,
         Err(e) => return e.to_compile_error().into(),
     };
+    // A declaration that did not parse is missing from the model: checking names against it
+    // would only add errors that follow from the first.
+    if !errors.is_empty() {
+        return combine(errors).to_compile_error().into();
+    }
     let model = analyse::analyse(&d.decls, &mut errors);
     let lowered: Vec<_> = (0..model.methods.len())
         .map(|k| lower::lower(&model, k, &mut errors))
         .collect();
-    if let Some(first) = errors.pop() {
-        let mut all = first;
-        for e in errors.into_iter().rev() {
-            let mut e = e;
-            e.combine(all);
-            all = e;
-        }
-        return all.to_compile_error().into();
+    if !errors.is_empty() {
+        return combine(errors).to_compile_error().into();
     }
-    let out = codegen::generate(&d, &model, &lowered);
+    let min_depth = lower::min_depth(&model, &lowered);
+    let out = codegen::generate(&d, &model, &lowered, min_depth);
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(
             std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),
@@ -51,4 +51,16 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         );
     }
     out.into()
+}
+
+/// All errors as one, in the order they were found.
+fn combine(errors: Vec<syn::Error>) -> syn::Error {
+    let mut iter = errors.into_iter();
+    let mut all = iter
+        .next()
+        .unwrap_or_else(|| syn::Error::new(proc_macro2::Span::call_site(), "no error"));
+    for e in iter {
+        all.combine(e);
+    }
+    all
 }

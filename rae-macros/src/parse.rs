@@ -410,7 +410,11 @@ fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         }
     }
     if !input.peek(token::Brace) {
-        return Err(input.error(format!("expected the body of method `{name}`: `{{ ... }}`")));
+        let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
+        if input.is_empty() {
+            return Err(syn::Error::new(name.span(), msg));
+        }
+        return Err(input.error(msg));
     }
     let inner;
     braced!(inner in input);
