@@ -1,9 +1,10 @@
-//! The domain language: `state!`, `action!`, `task!`, `event!` and `method!` declarations
-//! inside a `#[domain]` module, compiled to plain-data coroutines for `rae-core`.
+#![doc = include_str!("../../docs/dsl.md")]
 //!
-//! The macro runs four stages, one module each: [`parse`] (tokens to declarations),
-//! [`analyse`] (names, objects, ranges), [`lower`] (bodies to a checked control-flow graph) and
-//! [`codegen`] (Rust items). Errors of every stage are collected and reported together.
+//! ## Inside the macro
+//!
+//! Four stages, one module each: `parse` (tokens to declarations), `analyse` (names, objects,
+//! ranges), `lower` (bodies to a checked control-flow graph) and `codegen` (Rust items). Errors
+//! of every stage are collected and reported together.
 
 mod analyse;
 mod codegen;
