@@ -7,6 +7,7 @@
 //! acting engine and the planners apply it to ξ or to a simulated s by the same checked
 //! [`Domain::apply`].
 
+use crate::wire::Codec;
 use core::fmt;
 
 /// Whether a [`Domain::Task`] is a task or an event (the slides' "task:" and "event:" methods).
@@ -106,11 +107,11 @@ pub trait Domain: Sized + 'static {
     /// The state ξ: every state variable's value.
     type State: Clone + Default + PartialEq + fmt::Debug;
     /// External tasks, subtasks and events.
-    type Task: Clone + PartialEq + fmt::Debug + fmt::Display;
+    type Task: Clone + PartialEq + fmt::Debug + fmt::Display + Codec;
     /// The execution platform's commands.
-    type Command: Clone + PartialEq + fmt::Debug + fmt::Display;
+    type Command: Clone + PartialEq + fmt::Debug + fmt::Display + Codec;
     /// One ground assignment `x(args) = value`.
-    type Fact: Clone + PartialEq + fmt::Debug + fmt::Display;
+    type Fact: Clone + PartialEq + fmt::Debug + fmt::Display + Codec;
     /// A method instance with its coroutine frame.
     type Method: Coroutine<Self> + PartialEq + fmt::Debug + fmt::Display;
 

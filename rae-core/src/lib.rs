@@ -11,14 +11,20 @@
 //! - [`platform`]: the execution platform the engine acts through ([`Platform`], [`Input`]).
 //! - [`trace`]: every push, pop, command, status, retry and outcome, reported through [`Trace`].
 //! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
+//! - [`wire`]: the messages between engine and platform and their validated encoding.
+//! - [`frame`]: serial framing (COBS, CRC-16) with a fixed-size accumulator.
+//! - [`link`]: the engine's [`Platform`] over a byte stream.
 #![cfg_attr(not(test), no_std)]
 #![deny(missing_docs)]
 
 pub mod domain;
 pub mod engine;
+pub mod frame;
+pub mod link;
 pub mod platform;
 pub mod sim;
 pub mod trace;
+pub mod wire;
 
 pub use domain::{Coroutine, Domain, Failure, InstanceId, Instances, Kind, RangeError, Step};
 pub use engine::{Counters, Rae, StackId};

@@ -111,6 +111,11 @@ impl Recorder {
         self.lines.iter().map(|(_, l)| l.as_str()).collect()
     }
 
+    /// The log lines with their ticks.
+    pub fn stamped(&self) -> &[(u32, String)] {
+        &self.lines
+    }
+
     /// The log, one line per event, each stamped with its tick.
     pub fn log(&self) -> String {
         let mut out = String::new();

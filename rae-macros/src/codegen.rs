@@ -23,6 +23,10 @@ fn camel(name: &Ident) -> Ident {
     Ident::new(&out, name.span())
 }
 
+/// A variant on the wire: its name and its fields `(name, storage, range, wide)`; a wide field
+/// (a fact's value) is sent as is and checked when applied, not when decoded.
+type WireVariant = (Ident, Vec<(Ident, Storage, Ty, bool)>);
+
 fn doc(text: &str) -> TokenStream {
     quote!(#[doc = #text])
 }
@@ -388,6 +392,112 @@ impl Gen<'_> {
         quote!(#(#parts)*)
     }
 
+    /// How one field is written and read on the wire: (encode, decode into `name`, bytes).
+    /// Decoding checks the value's range, so a wrong object or integer is refused.
+    fn field_codec(
+        &self,
+        name: &Ident,
+        storage: &Storage,
+        ty: &Ty,
+        wide: bool,
+    ) -> (TokenStream, TokenStream, usize) {
+        let repr = &self.repr;
+        let repr_size = if repr == "u8" { 1 } else { 2 };
+        match storage {
+            Storage::Obj => {
+                let test = self.member(ty, &quote!(#name));
+                let check = if wide {
+                    quote!()
+                } else {
+                    quote!(if !#test { return ::core::option::Option::None; })
+                };
+                (
+                    quote!(__w.put(&#name.0.to_le_bytes())?;),
+                    quote! {
+                        let #name = Obj(#repr::from_le_bytes(__r.take(#repr_size)?.try_into().ok()?));
+                        #check
+                    },
+                    repr_size,
+                )
+            }
+            Storage::Bool => (
+                quote!(__w.u8(*#name as u8)?;),
+                quote!(let #name = match __r.u8()? { 0 => false, 1 => true, _ => return ::core::option::Option::None };),
+                1,
+            ),
+            Storage::Int(i) if wide => {
+                let _ = i;
+                (
+                    quote!(__w.put(&#name.to_le_bytes())?;),
+                    quote!(let #name = i32::from_le_bytes(__r.take(4)?.try_into().ok()?);),
+                    4,
+                )
+            }
+            Storage::Int(i) => {
+                let size = match i.to_string().as_str() {
+                    "u8" | "i8" => 1,
+                    "u16" | "i16" => 2,
+                    _ => 4,
+                };
+                let test = self.member(ty, &quote!((#name as i32)));
+                (
+                    quote!(__w.put(&#name.to_le_bytes())?;),
+                    quote! {
+                        let #name = #i::from_le_bytes(__r.take(#size)?.try_into().ok()?);
+                        if !#test { return ::core::option::Option::None; }
+                    },
+                    size,
+                )
+            }
+        }
+    }
+
+    /// `Codec` for an enum whose variant `k` has the given fields.
+    fn codec_impl(&self, ename: &Ident, variants: &[WireVariant]) -> TokenStream {
+        let mut enc = Vec::new();
+        let mut dec = Vec::new();
+        let mut max = 1usize;
+        for (k, (v, fields)) in variants.iter().enumerate() {
+            let tag = Literal::u8_unsuffixed(k as u8);
+            let names: Vec<&Ident> = fields.iter().map(|f| &f.0).collect();
+            let mut e = Vec::new();
+            let mut d = Vec::new();
+            let mut size = 1;
+            for (name, storage, ty, wide) in fields {
+                let (fe, fd, n) = self.field_codec(name, storage, ty, *wide);
+                e.push(fe);
+                d.push(fd);
+                size += n;
+            }
+            max = max.max(size);
+            enc.push(quote!(#ename::#v { #(#names),* } => { __w.u8(#tag)?; #(#e)* }));
+            dec.push(quote!(#tag => { #(#d)* #ename::#v { #(#names),* } }));
+        }
+        let max = Literal::usize_unsuffixed(max);
+        let enc_body = if enc.is_empty() {
+            quote!(match *self {})
+        } else {
+            quote!(match self { #(#enc)* })
+        };
+        quote! {
+            impl ::rae_core::wire::Codec for #ename {
+                const MAX_SIZE: usize = #max;
+                #[allow(unused_variables)]
+                fn encode(&self, __w: &mut ::rae_core::wire::Writer<'_>) -> ::core::result::Result<(), ::rae_core::wire::Full> {
+                    #enc_body
+                    ::core::result::Result::Ok(())
+                }
+                #[allow(unused_variables, unreachable_code)]
+                fn decode(__r: &mut ::rae_core::wire::Reader<'_>) -> ::core::option::Option<Self> {
+                    ::core::option::Option::Some(match __r.u8()? {
+                        #(#dec)*
+                        _ => return ::core::option::Option::None,
+                    })
+                }
+            }
+        }
+    }
+
     fn state_items(&self) -> TokenStream {
         let mut fields = Vec::new();
         let mut defaults = Vec::new();
@@ -485,6 +595,27 @@ impl Gen<'_> {
                 }
             });
         }
+        let fact_variants_codec: Vec<WireVariant> = self
+            .m
+            .vars
+            .iter()
+            .map(|v| {
+                let mut fields: Vec<(Ident, Storage, Ty, bool)> = v
+                    .params
+                    .iter()
+                    .map(|p| (p.name.clone(), p.storage.clone(), p.ty.clone(), false))
+                    .collect();
+                fields.push((
+                    Ident::new("value", Span::call_site()),
+                    v.storage.clone(),
+                    v.ty.clone(),
+                    true,
+                ));
+                (camel(&v.name), fields)
+            })
+            .collect();
+        let fact_codec =
+            self.codec_impl(&Ident::new("Fact", Span::call_site()), &fact_variants_codec);
         let apply_body = if apply.is_empty() {
             quote!(match *f {})
         } else {
@@ -521,6 +652,7 @@ impl Gen<'_> {
                     #fact_fmt_body
                 }
             }
+            #fact_codec
             fn __apply(s: &mut State, f: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
                 #apply_body
             }
@@ -553,6 +685,19 @@ impl Gen<'_> {
             fmts.push(quote!(#ename::#v { #(#pnames),* } => { #call }));
         }
         let d = doc(what);
+        let codec_variants: Vec<WireVariant> = sigs
+            .iter()
+            .map(|s| {
+                (
+                    camel(&s.name),
+                    s.params
+                        .iter()
+                        .map(|p| (p.name.clone(), p.storage.clone(), p.ty.clone(), false))
+                        .collect(),
+                )
+            })
+            .collect();
+        let codec = self.codec_impl(ename, &codec_variants);
         let body = if fmts.is_empty() {
             quote!(match *self {})
         } else {
@@ -567,6 +712,7 @@ impl Gen<'_> {
                     #body
                 }
             }
+            #codec
         }
     }
 

@@ -1,0 +1,337 @@
+//! The engine's end of a wire: a [`Platform`] over any byte stream.
+//!
+//! [`Link`] turns triggers and outcomes into framed [`Message`]s, and the peer's messages into
+//! the engine's [`Input`]s. It keeps the promises a wire needs: a command whose status does not
+//! come back within `timeout` ticks fails; an outcome is repeated until the peer acknowledges
+//! it, so a link that drops and comes back loses none; a peer built from another domain (its
+//! `Hello` hash differs) is refused; every frame that is corrupt, oversize or not a message is
+//! counted and dropped.
+
+use crate::domain::Domain;
+use crate::engine::Rae;
+use crate::frame::{self, Accumulator, Feed, FrameError};
+use crate::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
+use crate::trace::Trace;
+use crate::wire::{DecodeError, Message};
+use embedded_io::{Read, ReadReady, Write};
+use heapless::{Deque, Vec};
+
+/// The reason code of a command that timed out.
+pub const TIMEOUT: u8 = 0xFE;
+
+/// What the link has seen go wrong, for health monitoring.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LinkCounters {
+    /// Frames received whole and valid.
+    pub frames: u32,
+    /// Frames dropped for bad COBS, a bad CRC or truncation.
+    pub corrupt: u32,
+    /// Frames dropped for being longer than the accumulator.
+    pub oversize: u32,
+    /// Valid frames whose payload was not a message of this domain.
+    pub unknown: u32,
+    /// Messages refused because the peer's domain hash differs, or that it should not send.
+    pub refused: u32,
+    /// Inputs dropped because the inbox was full.
+    pub dropped: u32,
+    /// Commands failed by timeout.
+    pub timeouts: u32,
+    /// Writes that failed.
+    pub write_errors: u32,
+}
+
+/// Whether the peer said hello with our domain's hash.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Peer {
+    /// No hello yet.
+    Unknown,
+    /// Same domain.
+    Accepted,
+    /// Another domain: everything but a new hello is refused.
+    Foreign(u32),
+}
+
+/// The engine's platform over the byte stream `io`. `N`: bytes of one frame (at least
+/// [`frame::max_frame`], checked at compile time); `INBOX`: inputs waiting for the engine;
+/// `FLIGHT`: commands awaiting their final status; `OUTCOMES`: outcomes awaiting acknowledgement.
+pub struct Link<
+    D: Domain,
+    IO,
+    const N: usize = 64,
+    const INBOX: usize = 16,
+    const FLIGHT: usize = 8,
+    const OUTCOMES: usize = 4,
+> {
+    io: IO,
+    acc: Accumulator<N>,
+    inbox: Deque<Input<D>, INBOX>,
+    flight: Vec<(CommandId, u32), FLIGHT, u8>,
+    outcomes: Vec<(u16, D::Task, Outcome), OUTCOMES, u8>,
+    next_seq: u16,
+    now: u32,
+    timeout: u32,
+    peer: Peer,
+    sync: Option<u32>,
+    counters: LinkCounters,
+}
+
+impl<
+        D: Domain,
+        IO: Read + ReadReady + Write,
+        const N: usize,
+        const INBOX: usize,
+        const FLIGHT: usize,
+        const OUTCOMES: usize,
+    > Link<D, IO, N, INBOX, FLIGHT, OUTCOMES>
+{
+    const FITS: () = assert!(
+        N >= frame::max_frame::<D>(),
+        "N is smaller than the domain's largest frame"
+    );
+
+    /// A link over `io`; a command not finished `timeout` ticks after its trigger fails.
+    pub fn new(io: IO, timeout: u32) -> Self {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::FITS;
+        Link {
+            io,
+            acc: Accumulator::new(),
+            inbox: Deque::new(),
+            flight: Vec::new(),
+            outcomes: Vec::new(),
+            next_seq: 0,
+            now: 0,
+            timeout,
+            peer: Peer::Unknown,
+            sync: None,
+            counters: LinkCounters::default(),
+        }
+    }
+
+    /// What went wrong so far.
+    pub fn counters(&self) -> LinkCounters {
+        self.counters
+    }
+
+    /// The peer's state.
+    pub fn peer(&self) -> Peer {
+        self.peer
+    }
+
+    /// The byte stream.
+    pub fn io(&mut self) -> &mut IO {
+        &mut self.io
+    }
+
+    /// Sends one message.
+    pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
+        let (mut raw, mut buf) = ([0u8; N], [0u8; N]);
+        let n = frame::encode(message, &mut raw, &mut buf).map_err(|_| ErrorKind::Other)?;
+        self.io.write_all(&buf[..n]).map_err(|_| {
+            self.counters.write_errors += 1;
+            ErrorKind::Link
+        })?;
+        self.io.flush().map_err(|_| ErrorKind::Link)
+    }
+
+    /// Says hello with the domain's hash.
+    pub fn hello(&mut self) -> Result<(), ErrorKind> {
+        self.send(&Message::Hello { hash: D::HASH })
+    }
+
+    /// Moves time on by one tick: commands past their deadline fail, unacknowledged outcomes
+    /// are sent again, and a heartbeat goes out.
+    pub fn tick(&mut self) {
+        self.now = self.now.wrapping_add(1);
+        let mut k = 0;
+        while k < self.flight.len() {
+            let (id, deadline) = self.flight[k];
+            if deadline <= self.now {
+                self.flight.swap_remove(k);
+                self.counters.timeouts += 1;
+                self.push(Input::Status(id, Status::Failed(TIMEOUT)));
+            } else {
+                k += 1;
+            }
+        }
+        for k in 0..self.outcomes.len() {
+            let (seq, task, outcome) = self.outcomes[k].clone();
+            let _ = self.send(&Message::Outcome { seq, task, outcome });
+        }
+        let _ = self.send(&Message::Heartbeat {
+            seq: self.now as u16,
+        });
+    }
+
+    /// The step number of the last `Sync` the peer sent, taken.
+    pub fn take_sync(&mut self) -> Option<u32> {
+        self.sync.take()
+    }
+
+    /// Reads every byte waiting on the stream, while the inbox has room.
+    pub fn pump(&mut self) {
+        let mut byte = [0u8; 1];
+        while !self.inbox.is_full() && self.io.read_ready().unwrap_or(false) {
+            match self.io.read(&mut byte) {
+                Ok(1) => self.byte(byte[0]),
+                _ => break,
+            }
+        }
+    }
+
+    fn push(&mut self, input: Input<D>) {
+        if self.inbox.push_back(input).is_err() {
+            self.counters.dropped += 1;
+        }
+    }
+
+    fn byte(&mut self, b: u8) {
+        let message = match self.acc.feed(b) {
+            Feed::Consumed => return,
+            Feed::Dropped(FrameError::Oversize) => {
+                self.counters.oversize += 1;
+                return;
+            }
+            Feed::Dropped(_) => {
+                self.counters.corrupt += 1;
+                return;
+            }
+            Feed::Frame(payload) => Message::<D>::decode(payload),
+        };
+        match message {
+            Ok(m) => {
+                self.counters.frames += 1;
+                self.receive(m);
+            }
+            Err(
+                DecodeError::UnknownKind(_)
+                | DecodeError::BadFields(_)
+                | DecodeError::TrailingBytes(_),
+            ) => {
+                self.counters.unknown += 1;
+            }
+        }
+    }
+
+    fn receive(&mut self, m: Message<D>) {
+        if let Message::Hello { hash } = m {
+            self.peer = if hash == D::HASH {
+                Peer::Accepted
+            } else {
+                Peer::Foreign(hash)
+            };
+            if self.peer == Peer::Accepted {
+                let _ = self.hello();
+            }
+            return;
+        }
+        if self.peer != Peer::Accepted {
+            self.counters.refused += 1;
+            return;
+        }
+        match m {
+            Message::Status { id, status } => {
+                if status != Status::Running {
+                    if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
+                        self.flight.swap_remove(k);
+                    }
+                }
+                self.push(Input::Status(id, status));
+            }
+            Message::Fact(f) => self.push(Input::Fact(f)),
+            Message::Task(t) => self.push(Input::Task(t)),
+            Message::OutcomeAck { seq } => self.outcomes.retain(|(s, _, _)| *s != seq),
+            Message::Sync { step } => self.sync = Some(step),
+            Message::Heartbeat { .. } => {}
+            _ => self.counters.refused += 1,
+        }
+    }
+}
+
+impl<
+        D: Domain,
+        IO: Read + ReadReady + Write,
+        const N: usize,
+        const INBOX: usize,
+        const FLIGHT: usize,
+        const OUTCOMES: usize,
+    > Platform<D> for Link<D, IO, N, INBOX, FLIGHT, OUTCOMES>
+{
+    type Error = ErrorKind;
+
+    fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), ErrorKind> {
+        if self.peer != Peer::Accepted {
+            return Err(ErrorKind::Link);
+        }
+        self.flight
+            .push((id, self.now.wrapping_add(self.timeout)))
+            .map_err(|_| ErrorKind::Busy)?;
+        self.send(&Message::Trigger {
+            id,
+            command: command.clone(),
+        })
+    }
+
+    fn poll(&mut self) -> Option<Input<D>> {
+        self.pump();
+        self.inbox.pop_front()
+    }
+
+    fn report(&mut self, task: &D::Task, outcome: Outcome) {
+        let seq = self.next_seq;
+        self.next_seq = self.next_seq.wrapping_add(1);
+        if self.outcomes.is_full() {
+            // The oldest unacknowledged outcome gives way; it was sent at least once.
+            self.outcomes.remove(0);
+            self.counters.dropped += 1;
+        }
+        let _ = self.outcomes.push((seq, task.clone(), outcome));
+        let _ = self.send(&Message::Outcome {
+            seq,
+            task: task.clone(),
+            outcome,
+        });
+    }
+}
+
+/// The `Sync` step that tells the engine the run is over.
+pub const END: u32 = u32::MAX;
+
+/// Runs `rae` in lockstep with a simulating peer: wait for the peer's `Sync { step }`, take one
+/// engine step, tick the link, answer `Sync { step }`; until the peer sends [`END`]. Returns the
+/// steps taken. The firmware and the host's tests run the engine through this one loop.
+pub fn lockstep<
+    D: Domain,
+    IO: Read + ReadReady + Write,
+    T: Trace<D>,
+    const STACKS: usize,
+    const DEPTH: usize,
+    const TRIED: usize,
+    const COMMANDS: usize,
+    const N: usize,
+    const INBOX: usize,
+    const FLIGHT: usize,
+    const OUTCOMES: usize,
+>(
+    rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
+    link: &mut Link<D, IO, N, INBOX, FLIGHT, OUTCOMES>,
+    trace: &mut T,
+) -> u32 {
+    let _ = link.hello();
+    let mut steps = 0;
+    loop {
+        let step = loop {
+            link.pump();
+            if let Some(step) = link.take_sync() {
+                break step;
+            }
+        };
+        if step == END {
+            return steps;
+        }
+        rae.step(link, trace);
+        link.tick();
+        steps += 1;
+        let _ = link.send(&Message::Sync { step });
+    }
+}

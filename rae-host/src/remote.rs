@@ -1,0 +1,219 @@
+//! The platform's end of a wire: the host plays a domain's simulated world for an engine that
+//! runs elsewhere (the firmware under QEMU, or a thread in a test), in lockstep.
+//!
+//! Each step: the host sends the inputs due at this tick (new tasks, command statuses, facts) and
+//! a `Sync`; the engine takes one step and answers with its triggers, its outcomes and a `Sync`.
+//! So the run is the same, tick for tick, as the in-process one, and [`wire_lines`] of both can
+//! be compared.
+
+use domains::fetch::sim::{FetchWorld, Scenario};
+use domains::fetch::Domain as Fetch;
+use rae_core::frame::{self, Accumulator, Feed};
+use rae_core::link::END;
+use rae_core::sim::Sim;
+use rae_core::wire::Message;
+use rae_core::{Domain, Input, Platform};
+use std::io::{self, Read, Write};
+
+/// An `embedded-io` view of a std stream that was set non-blocking.
+pub struct StdIo<S> {
+    stream: S,
+    pending: Option<u8>,
+}
+
+impl<S> StdIo<S> {
+    /// Wraps `stream`, which must already be non-blocking.
+    pub fn new(stream: S) -> Self {
+        StdIo {
+            stream,
+            pending: None,
+        }
+    }
+}
+
+impl<S> embedded_io::ErrorType for StdIo<S> {
+    type Error = embedded_io::ErrorKind;
+}
+
+impl<S: Read> embedded_io::ReadReady for StdIo<S> {
+    fn read_ready(&mut self) -> Result<bool, Self::Error> {
+        if self.pending.is_some() {
+            return Ok(true);
+        }
+        let mut b = [0u8; 1];
+        match self.stream.read(&mut b) {
+            Ok(1) => {
+                self.pending = Some(b[0]);
+                Ok(true)
+            }
+            Ok(_) => Err(embedded_io::ErrorKind::BrokenPipe),
+            Err(e) if e.kind() == io::ErrorKind::WouldBlock => Ok(false),
+            Err(_) => Err(embedded_io::ErrorKind::Other),
+        }
+    }
+}
+
+impl<S: Read> embedded_io::Read for StdIo<S> {
+    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
+        if buf.is_empty() {
+            return Ok(0);
+        }
+        loop {
+            if let Some(b) = self.pending.take() {
+                buf[0] = b;
+                return Ok(1);
+            }
+            if !embedded_io::ReadReady::read_ready(self)? {
+                std::thread::yield_now();
+            }
+        }
+    }
+}
+
+impl<S: Write> embedded_io::Write for StdIo<S> {
+    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
+        loop {
+            match self.stream.write(buf) {
+                Ok(n) => return Ok(n),
+                Err(e) if e.kind() == io::ErrorKind::WouldBlock => std::thread::yield_now(),
+                Err(_) => return Err(embedded_io::ErrorKind::Other),
+            }
+        }
+    }
+    fn flush(&mut self) -> Result<(), Self::Error> {
+        self.stream
+            .flush()
+            .map_err(|_| embedded_io::ErrorKind::Other)
+    }
+}
+
+/// The host's side of a lockstep run, over a blocking stream.
+struct Host<S> {
+    stream: S,
+    acc: Accumulator<128>,
+    bytes_sent: usize,
+}
+
+impl<S: Read + Write> Host<S> {
+    fn send(&mut self, m: &Message<Fetch>) -> io::Result<()> {
+        let (mut raw, mut out) = ([0u8; 128], [0u8; 128]);
+        let n = frame::encode(m, &mut raw, &mut out)
+            .map_err(|_| io::Error::other("message too large"))?;
+        self.bytes_sent += n;
+        self.stream.write_all(&out[..n])
+    }
+
+    fn receive(&mut self) -> io::Result<Message<Fetch>> {
+        let mut b = [0u8; 1];
+        loop {
+            self.stream.read_exact(&mut b)?;
+            if let Feed::Frame(payload) = self.acc.feed(b[0]) {
+                match Message::<Fetch>::decode(payload) {
+                    Ok(m) => return Ok(m),
+                    Err(e) => return Err(io::Error::other(format!("undecodable message: {e:?}"))),
+                }
+            }
+        }
+    }
+}
+
+/// What a remote run showed on the wire.
+#[derive(Debug, Default)]
+pub struct WireReport {
+    /// `(tick, line)` for each trigger and each outcome, as [`wire_lines`] writes them.
+    pub lines: Vec<(u32, String)>,
+    /// Steps the engine took.
+    pub steps: u32,
+    /// Bytes the host sent.
+    pub bytes_sent: usize,
+}
+
+/// Plays `scenario` for the engine at the other end of `stream`, for at most `max_ticks`.
+pub fn serve<S: Read + Write>(
+    stream: S,
+    scenario: &Scenario,
+    max_ticks: u32,
+) -> io::Result<WireReport> {
+    let mut host = Host {
+        stream,
+        acc: Accumulator::new(),
+        bytes_sent: 0,
+    };
+    let mut report = WireReport::default();
+    match host.receive()? {
+        Message::Hello { hash } if hash == <Fetch as Domain>::HASH => {}
+        Message::Hello { hash } => {
+            return Err(io::Error::other(format!(
+                "engine runs another domain (hash {hash:#x})"
+            )))
+        }
+        other => return Err(io::Error::other(format!("expected hello, got {other:?}"))),
+    }
+    host.send(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    })?;
+    for f in scenario.known {
+        host.send(&Message::Fact(*f))?;
+    }
+    let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
+        .map_err(|e| io::Error::other(format!("{e:?}")))?;
+    let mut seen = std::collections::BTreeSet::new();
+    for tick in 0..=max_ticks {
+        while let Some(input) = sim.poll() {
+            let m = match input {
+                Input::Task(t) => Message::Task(t),
+                Input::Status(id, status) => Message::Status { id, status },
+                Input::Fact(f) => Message::Fact(f),
+            };
+            host.send(&m)?;
+        }
+        host.send(&Message::Sync { step: tick })?;
+        loop {
+            match host.receive()? {
+                Message::Sync { step } if step == tick => break,
+                Message::Trigger { id, command } => {
+                    report.lines.push((tick, format!("trigger {command} {id}")));
+                    let _ = sim.trigger(id, &command);
+                }
+                Message::Outcome { seq, task, outcome } => {
+                    if seen.insert(seq) {
+                        report.lines.push((tick, format!("{outcome} {task}")));
+                        sim.report(&task, outcome);
+                    }
+                    host.send(&Message::OutcomeAck { seq })?;
+                }
+                _ => {}
+            }
+        }
+        report.steps += 1;
+        let (ok, failed) = sim.outcomes();
+        if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
+            host.send(&Message::Sync { step: END })?;
+            report.bytes_sent = host.bytes_sent;
+            return Ok(report);
+        }
+        sim.tick();
+    }
+    Err(io::Error::other("the scenario did not finish in time"))
+}
+
+/// The lines of an in-process log that cross the wire, with their ticks and without stack
+/// names: triggers and outcomes.
+pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {
+    log.iter()
+        .filter_map(|(t, l)| {
+            let l = match l.split_once(' ') {
+                Some((s, rest))
+                    if s.starts_with('s') && s[1..].chars().all(|c| c.is_ascii_digit()) =>
+                {
+                    rest
+                }
+                _ => l.as_str(),
+            };
+            let keep = l.starts_with("trigger ")
+                || l.starts_with("accomplished ")
+                || l.starts_with("failed to ");
+            keep.then(|| (*t, l.to_string()))
+        })
+        .collect()
+}

@@ -1,0 +1,333 @@
+//! The wire: message encoding, serial framing, the engine's `Link`, and a whole lockstep run
+//! over a socket that must match the in-process run.
+
+use domains::fetch::sim::SCENARIOS;
+use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
+use rae_core::frame::{self, Accumulator, Feed, FrameError};
+use rae_core::link::{Link, Peer, TIMEOUT};
+use rae_core::wire::{DecodeError, Message};
+use rae_core::{CommandId, Domain, Input, Outcome, Platform, Rae, Status};
+use rae_host::remote::{serve, wire_lines, StdIo};
+use std::collections::VecDeque;
+use std::os::unix::net::UnixStream;
+
+fn all_messages() -> Vec<Message<Fetch>> {
+    vec![
+        Message::Hello {
+            hash: <Fetch as Domain>::HASH,
+        },
+        Message::Trigger {
+            id: CommandId(7),
+            command: Command::Take {
+                r: R1,
+                o: C2,
+                l: LOC3,
+            },
+        },
+        Message::Trigger {
+            id: CommandId(8),
+            command: Command::AddressEmergency { l: LOC1, i: 200 },
+        },
+        Message::Status {
+            id: CommandId(7),
+            status: Status::Running,
+        },
+        Message::Status {
+            id: CommandId(7),
+            status: Status::Done,
+        },
+        Message::Status {
+            id: CommandId(7),
+            status: Status::Failed(3),
+        },
+        Message::Fact(Fact::Pos { c: C2, value: LOC3 }),
+        Message::Fact(Fact::View {
+            l: LOC1,
+            value: true,
+        }),
+        Message::Task(Task::Fetch { r: R1, c: C2 }),
+        Message::Task(Task::Emergency { l: LOC1, i: 9 }),
+        Message::Outcome {
+            seq: 3,
+            task: Task::Fetch { r: R1, c: C2 },
+            outcome: Outcome::FailedToAccomplish,
+        },
+        Message::OutcomeAck { seq: 3 },
+        Message::Cancel { id: CommandId(1) },
+        Message::Heartbeat { seq: 5 },
+        Message::Sync { step: 99 },
+    ]
+}
+
+#[test]
+fn every_message_round_trips_within_its_maximum_size() {
+    for m in all_messages() {
+        let mut buf = [0u8; 64];
+        let n = m.encode(&mut buf).unwrap();
+        assert!(n <= Message::<Fetch>::MAX_SIZE, "{m:?} took {n} bytes");
+        assert_eq!(Message::<Fetch>::decode(&buf[..n]), Ok(m));
+    }
+}
+
+#[test]
+fn decoding_refuses_what_is_not_a_message_of_the_domain() {
+    let mut buf = [0u8; 64];
+    let n = Message::<Fetch>::Trigger {
+        id: CommandId(1),
+        command: Command::MoveTo { r: R1, l: LOC1 },
+    }
+    .encode(&mut buf)
+    .unwrap();
+    // An object of the wrong type where a robot must be.
+    let mut wrong = buf;
+    wrong[4] = LOC1.0;
+    assert_eq!(
+        Message::<Fetch>::decode(&wrong[..n]),
+        Err(DecodeError::BadFields(2))
+    );
+    // An unknown command number.
+    let mut unknown = buf;
+    unknown[3] = 200;
+    assert_eq!(
+        Message::<Fetch>::decode(&unknown[..n]),
+        Err(DecodeError::BadFields(2))
+    );
+    assert_eq!(
+        Message::<Fetch>::decode(&buf[..n - 1]),
+        Err(DecodeError::BadFields(2))
+    );
+    assert_eq!(
+        Message::<Fetch>::decode(&[buf[..n].to_vec(), vec![0]].concat()),
+        Err(DecodeError::TrailingBytes(2))
+    );
+    assert_eq!(
+        Message::<Fetch>::decode(&[77]),
+        Err(DecodeError::UnknownKind(77))
+    );
+    assert_eq!(
+        Message::<Fetch>::decode(&[]),
+        Err(DecodeError::BadFields(0))
+    );
+}
+
+fn framed(m: &Message<Fetch>) -> Vec<u8> {
+    let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
+    let n = frame::encode(m, &mut raw, &mut out).unwrap();
+    out[..n].to_vec()
+}
+
+fn feed_all<const N: usize>(
+    acc: &mut Accumulator<N>,
+    bytes: &[u8],
+) -> Vec<Result<Vec<u8>, FrameError>> {
+    let mut out = Vec::new();
+    for &b in bytes {
+        match acc.feed(b) {
+            Feed::Consumed => {}
+            Feed::Frame(p) => out.push(Ok(p.to_vec())),
+            Feed::Dropped(e) => out.push(Err(e)),
+        }
+    }
+    out
+}
+
+#[test]
+fn frames_survive_noise_and_bad_frames_are_dropped() {
+    let m = Message::<Fetch>::Task(Task::Fetch { r: R1, c: C2 });
+    let good = framed(&m);
+    assert!(good.len() <= frame::max_frame::<Fetch>());
+    assert_eq!(*good.last().unwrap(), 0, "a frame ends with its delimiter");
+    assert!(
+        !good[..good.len() - 1].contains(&0),
+        "COBS leaves no zero inside"
+    );
+
+    let mut corrupt = good.clone();
+    corrupt[2] ^= 0x10;
+    let mut acc: Accumulator<32> = Accumulator::new();
+    let mut stream = vec![0, 0];
+    stream.extend(&corrupt);
+    stream.extend([5, 6, 0]); // truncated: too short for a CRC
+    stream.extend(vec![9u8; 40]); // oversize
+    stream.push(0);
+    stream.extend(&good);
+    let got = feed_all(&mut acc, &stream);
+    assert_eq!(got.len(), 4, "{got:?}");
+    assert!(matches!(
+        got[0],
+        Err(FrameError::Crc) | Err(FrameError::Cobs)
+    ));
+    assert!(matches!(
+        got[1],
+        Err(FrameError::Truncated) | Err(FrameError::Cobs)
+    ));
+    assert_eq!(got[2], Err(FrameError::Oversize));
+    let Ok(payload) = &got[3] else {
+        panic!("{got:?}")
+    };
+    assert_eq!(Message::<Fetch>::decode(payload), Ok(m));
+}
+
+/// An in-memory byte stream: what the test pushes into `rx` the link reads; what it writes
+/// lands in `tx`.
+#[derive(Default)]
+struct Pipe {
+    rx: VecDeque<u8>,
+    tx: Vec<u8>,
+}
+
+impl embedded_io::ErrorType for Pipe {
+    type Error = core::convert::Infallible;
+}
+impl embedded_io::Read for Pipe {
+    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
+        let mut n = 0;
+        while n < buf.len() {
+            let Some(b) = self.rx.pop_front() else { break };
+            buf[n] = b;
+            n += 1;
+        }
+        Ok(n)
+    }
+}
+impl embedded_io::ReadReady for Pipe {
+    fn read_ready(&mut self) -> Result<bool, Self::Error> {
+        Ok(!self.rx.is_empty())
+    }
+}
+impl embedded_io::Write for Pipe {
+    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
+        self.tx.extend_from_slice(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+fn sent(pipe: &mut Pipe) -> Vec<Message<Fetch>> {
+    let bytes = std::mem::take(&mut pipe.tx);
+    let mut acc: Accumulator<64> = Accumulator::new();
+    feed_all(&mut acc, &bytes)
+        .into_iter()
+        .map(|f| Message::decode(&f.unwrap()).unwrap())
+        .collect()
+}
+
+fn accepted_link() -> Link<Fetch, Pipe> {
+    let mut link: Link<Fetch, Pipe> = Link::new(Pipe::default(), 3);
+    link.io().rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.peer(), Peer::Accepted);
+    sent(link.io());
+    link
+}
+
+#[test]
+fn a_peer_of_another_domain_is_refused() {
+    let mut link: Link<Fetch, Pipe> = Link::new(Pipe::default(), 3);
+    link.io()
+        .rx
+        .extend(framed(&Message::Hello { hash: 0xdead_beef }));
+    link.io()
+        .rx
+        .extend(framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
+    assert_eq!(link.poll(), None, "its task is not taken");
+    assert_eq!(link.peer(), Peer::Foreign(0xdead_beef));
+    assert_eq!(link.counters().refused, 1);
+    assert!(link
+        .trigger(CommandId(0), &Command::Perceive { l: LOC1 })
+        .is_err());
+}
+
+#[test]
+fn a_command_without_an_answer_fails_after_its_timeout() {
+    let mut link = accepted_link();
+    link.trigger(CommandId(4), &Command::Perceive { l: LOC1 })
+        .unwrap();
+    assert!(matches!(
+        sent(link.io())[..],
+        [Message::Trigger {
+            id: CommandId(4),
+            ..
+        }]
+    ));
+    link.tick();
+    link.tick();
+    assert_eq!(link.poll(), None);
+    link.tick();
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(CommandId(4), Status::Failed(TIMEOUT)))
+    );
+    assert_eq!(link.counters().timeouts, 1);
+}
+
+#[test]
+fn an_outcome_is_repeated_until_acknowledged() {
+    let mut link = accepted_link();
+    let task = Task::Fetch { r: R1, c: C2 };
+    link.report(&task, Outcome::Accomplished);
+    // The link is down: the first copy is lost.
+    sent(link.io());
+    link.tick();
+    let again = sent(link.io());
+    assert!(
+        again.contains(&Message::Outcome {
+            seq: 0,
+            task,
+            outcome: Outcome::Accomplished
+        }),
+        "{again:?}"
+    );
+    link.io().rx.extend(framed(&Message::OutcomeAck { seq: 0 }));
+    assert_eq!(link.poll(), None);
+    link.tick();
+    assert!(!sent(link.io())
+        .iter()
+        .any(|m| matches!(m, Message::Outcome { .. })));
+}
+
+#[test]
+fn garbage_on_the_line_is_counted_and_skipped() {
+    let mut link = accepted_link();
+    link.io().rx.extend([1, 2, 3, 0, 0xff, 0xff, 0]);
+    link.io().rx.extend(framed(&Message::Fact(Fact::View {
+        l: LOC1,
+        value: true,
+    })));
+    assert_eq!(
+        link.poll(),
+        Some(Input::Fact(Fact::View {
+            l: LOC1,
+            value: true
+        }))
+    );
+    assert_eq!(link.counters().corrupt, 2);
+}
+
+#[test]
+fn a_lockstep_run_over_a_socket_matches_the_in_process_run() {
+    for scenario in SCENARIOS {
+        let (engine_end, host_end) = UnixStream::pair().unwrap();
+        engine_end.set_nonblocking(true).unwrap();
+        let engine = std::thread::spawn(move || {
+            let mut rae: Rae<Fetch, 4, 16> = Rae::new(Default::default());
+            let mut link: Link<Fetch, StdIo<UnixStream>, 64, 32> =
+                Link::new(StdIo::new(engine_end), 50);
+            rae_core::link::lockstep(&mut rae, &mut link, &mut ())
+        });
+        let remote = serve(host_end, scenario, 200).unwrap();
+        let steps = engine.join().unwrap();
+        assert_eq!(steps, remote.steps);
+        let local = rae_host::run::fetch(scenario, 200);
+        assert_eq!(
+            remote.lines,
+            wire_lines(local.recorder.stamped()),
+            "scenario {}",
+            scenario.name
+        );
+    }
+}
