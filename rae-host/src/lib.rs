@@ -1,7 +1,9 @@
 //! The host side: runs domains against their simulated platforms and renders what the engine
 //! did, as a log in the slides' words ([`render::Recorder::log`]) and as refinement trees
-//! ([`render::Recorder::tree`]).
+//! ([`render::Recorder::tree`]); plays a scenario for an engine at the other end of a wire
+//! ([`remote`]), such as the firmware booted under QEMU ([`qemu`]).
 
+pub mod qemu;
 pub mod remote;
 pub mod render;
 pub mod run;

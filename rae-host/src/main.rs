@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! rae-host [fetch [SCENARIO...]]   run the fetch scenarios (all by default), log and trees
+//! rae-host qemu [SCENARIO...]      boot the firmware under QEMU and play the scenarios for it
 //! rae-host sizes                   print the engine's memory figures
 //! rae-host list                    list the scenarios
 //! ```
@@ -13,6 +14,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         None | Some("fetch") => fetch(args.get(1..).unwrap_or(&[])),
+        Some("qemu") => qemu(args.get(1..).unwrap_or(&[])),
         Some("sizes") => {
             sizes();
             ExitCode::SUCCESS
@@ -55,6 +57,59 @@ fn fetch(names: &[String]) -> ExitCode {
         );
     }
     ExitCode::SUCCESS
+}
+
+fn qemu(names: &[String]) -> ExitCode {
+    if !rae_host::qemu::available() {
+        eprintln!(
+            "rae-host: `{}` is not installed (Debian: apt-get install qemu-system-arm)",
+            rae_host::qemu::QEMU
+        );
+        return ExitCode::from(2);
+    }
+    let image = match rae_host::qemu::build_firmware() {
+        Ok(i) => i,
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let mut ok = true;
+    for s in SCENARIOS
+        .iter()
+        .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
+    {
+        println!("== firmware under QEMU / {}: {}", s.name, s.about);
+        match rae_host::qemu::run(&image, s) {
+            Ok((report, code)) => {
+                for (t, l) in &report.lines {
+                    println!("[t={t:>2}] {l}");
+                }
+                let local = rae_host::run::fetch(s, 200);
+                let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
+                println!(
+                    "-- {} steps, {} bytes to the firmware, QEMU exit {code}; {}\n",
+                    report.steps,
+                    report.bytes_sent,
+                    if same {
+                        "same as the in-process run"
+                    } else {
+                        "DIFFERS from the in-process run"
+                    }
+                );
+                ok &= same && code == 0;
+            }
+            Err(e) => {
+                println!("-- failed: {e}\n");
+                ok = false;
+            }
+        }
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
 }
 
 fn sizes() {

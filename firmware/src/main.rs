@@ -1,0 +1,36 @@
+//! The fetch domain acting on the no_std engine, on a Cortex-M4, talking to its execution
+//! platform over UART0.
+//!
+//! The host (`rae-host qemu`) plays the platform in lockstep: it sends tasks, statuses and facts,
+//! and a `Sync` per step; the firmware answers with its triggers and outcomes. When the host says
+//! the run is over, the firmware exits QEMU through semihosting with status 0.
+#![no_std]
+#![no_main]
+
+mod uart;
+
+use cortex_m_rt::entry;
+use cortex_m_semihosting::debug;
+use domains::fetch::{Domain as Fetch, State};
+use rae_core::link::{lockstep, Link};
+use rae_core::Rae;
+
+/// The engine: 4 stacks of depth 16, as on the host.
+type Engine = Rae<Fetch, 4, 16>;
+
+#[entry]
+fn main() -> ! {
+    let mut rae: Engine = Rae::new(State::default());
+    let mut link: Link<Fetch, uart::Uart0, 32, 32> = Link::new(uart::Uart0::new(), 50);
+    lockstep(&mut rae, &mut link, &mut ());
+    debug::exit(debug::EXIT_SUCCESS);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    debug::exit(debug::EXIT_FAILURE);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}

@@ -1,0 +1,35 @@
+//! End to end: the firmware boots under QEMU (Cortex-M4, mps2-an386), the host plays each fetch
+//! scenario for it over UART0, and what crosses the wire must be, tick for tick, what the
+//! in-process run does; QEMU's exit code (the firmware's semihosting exit) must be 0.
+//!
+//! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
+
+use domains::fetch::sim::SCENARIOS;
+use rae_host::{qemu, remote, run};
+
+#[test]
+fn the_firmware_acts_every_scenario_as_the_host_does() {
+    if !qemu::available() {
+        assert!(
+            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
+            "RAE_REQUIRE_QEMU is set but {} is missing",
+            qemu::QEMU
+        );
+        eprintln!("skipped: {} is not installed", qemu::QEMU);
+        return;
+    }
+    let image = qemu::build_firmware().expect("the firmware builds");
+    for s in SCENARIOS {
+        let (report, code) =
+            qemu::run(&image, s).unwrap_or_else(|e| panic!("scenario {}: {e}", s.name));
+        assert_eq!(code, 0, "scenario {}: QEMU exit code", s.name);
+        let local = run::fetch(s, 200);
+        assert_eq!(
+            report.lines,
+            remote::wire_lines(local.recorder.stamped()),
+            "scenario {}",
+            s.name
+        );
+        assert!(!report.lines.is_empty());
+    }
+}
