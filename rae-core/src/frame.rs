@@ -1,15 +1,54 @@
-//! Serial framing: a message, its CRC-16, COBS-encoded, ended by a `0x00`.
+//! Serial framing: a message, its CRC-16 (big-endian), COBS-encoded, ended by a `0x00`.
 //!
 //! [`Accumulator`] is fed the bytes of a stream one at a time and hands back each whole, checked
 //! payload; a corrupt, truncated or oversize frame is reported and dropped, and the accumulator
-//! resynchronises at the next `0x00`. Nothing here panics on any input.
+//! resynchronises at the next `0x00`. It undoes COBS and runs the CRC as the bytes arrive, so a
+//! frame is never read twice: the CRC of a payload followed by its own CRC is 0. Nothing here
+//! panics on any input.
 
 use crate::domain::Domain;
 use crate::wire::{Full, Message};
-use crc::{Crc, NoTable, CRC_16_IBM_3740};
 
-/// CRC-16/IBM-3740 (CCITT-FALSE), bitwise: no table in flash.
-const CRC: Crc<u16, NoTable> = Crc::<u16, NoTable>::new(&CRC_16_IBM_3740);
+/// CRC-16/IBM-3740 (CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection), one table
+/// lookup a byte. Written here rather than taken from a crate because the accumulator feeds it
+/// one byte at a time, where a slice-based API costs more than the CRC itself.
+mod crc16 {
+    const fn table() -> [u16; 256] {
+        let mut t = [0u16; 256];
+        let mut i = 0;
+        while i < 256 {
+            let mut c = (i as u16) << 8;
+            let mut k = 0;
+            while k < 8 {
+                c = if c & 0x8000 != 0 {
+                    (c << 1) ^ 0x1021
+                } else {
+                    c << 1
+                };
+                k += 1;
+            }
+            t[i] = c;
+            i += 1;
+        }
+        t
+    }
+
+    static TABLE: [u16; 256] = table();
+
+    /// The CRC before any byte.
+    pub const INIT: u16 = 0xFFFF;
+
+    /// The CRC after one more byte.
+    #[inline(always)]
+    pub fn update(crc: u16, byte: u8) -> u16 {
+        (crc << 8) ^ TABLE[((crc >> 8) as u8 ^ byte) as usize]
+    }
+
+    /// The CRC of `bytes`.
+    pub fn checksum(bytes: &[u8]) -> u16 {
+        bytes.iter().fold(INIT, |c, b| update(c, *b))
+    }
+}
 
 /// The most bytes a frame of `payload` bytes takes on the wire, delimiter included.
 pub const fn frame_size(payload: usize) -> usize {
@@ -29,7 +68,7 @@ pub fn encode<D: Domain>(
     out: &mut [u8],
 ) -> Result<usize, Full> {
     let n = message.encode(raw)?;
-    let crc = CRC.checksum(&raw[..n]).to_le_bytes();
+    let crc = crc16::checksum(&raw[..n]).to_be_bytes();
     raw.get_mut(n..n + 2).ok_or(Full)?.copy_from_slice(&crc);
     let mut enc = cobs::CobsEncoder::new(out);
     enc.push(&raw[..n + 2]).map_err(|_| Full)?;
@@ -62,11 +101,16 @@ pub enum Feed<'a> {
     Dropped(FrameError),
 }
 
-/// Collects a byte stream into frames, `N` bytes at most per frame.
+/// Collects a byte stream into frames, `N` payload bytes at most per frame.
 pub struct Accumulator<const N: usize> {
     buf: [u8; N],
     len: usize,
+    /// Bytes left in the current COBS block; 0 means the next byte is a code byte.
+    left: u8,
+    /// The current block's code byte (0 before the first).
+    code: u8,
     overfull: bool,
+    crc: u16,
 }
 
 impl<const N: usize> Default for Accumulator<N> {
@@ -81,44 +125,79 @@ impl<const N: usize> Accumulator<N> {
         Accumulator {
             buf: [0; N],
             len: 0,
+            left: 0,
+            code: 0,
             overfull: false,
+            crc: crc16::INIT,
+        }
+    }
+
+    fn reset(&mut self) -> usize {
+        self.left = 0;
+        self.code = 0;
+        self.crc = crc16::INIT;
+        core::mem::take(&mut self.len)
+    }
+
+    #[inline(always)]
+    fn push(&mut self, byte: u8) -> bool {
+        if self.len < N {
+            self.buf[self.len] = byte;
+            self.len += 1;
+            self.crc = crc16::update(self.crc, byte);
+            true
+        } else {
+            false
         }
     }
 
     /// Feeds one byte of the stream.
+    #[inline]
     pub fn feed(&mut self, byte: u8) -> Feed<'_> {
-        if byte != 0 {
-            if self.overfull {
-                return Feed::Consumed;
-            }
-            match self.buf.get_mut(self.len) {
-                Some(slot) => {
-                    *slot = byte;
-                    self.len += 1;
-                    return Feed::Consumed;
-                }
-                None => {
-                    self.overfull = true;
-                    self.len = 0;
-                    return Feed::Dropped(FrameError::Oversize);
-                }
-            }
+        if byte == 0 {
+            let (left, overfull) = (self.left, core::mem::take(&mut self.overfull));
+            let crc = self.crc;
+            let n = self.reset();
+            return if overfull || (n == 0 && self.code == 0 && left == 0) {
+                Feed::Consumed
+            } else if left != 0 {
+                Feed::Dropped(FrameError::Cobs)
+            } else if n < 3 {
+                Feed::Dropped(FrameError::Truncated)
+            } else if crc != 0 {
+                Feed::Dropped(FrameError::Crc)
+            } else {
+                Feed::Frame(&self.buf[..n - 2])
+            };
         }
-        let n = core::mem::take(&mut self.len);
-        if core::mem::take(&mut self.overfull) || n == 0 {
+        if self.overfull {
             return Feed::Consumed;
         }
-        let frame = &mut self.buf[..n];
-        let Ok(m) = cobs::decode_in_place(frame) else {
-            return Feed::Dropped(FrameError::Cobs);
+        let stored = if self.left != 0 {
+            // The common case: a data byte inside a block.
+            self.left -= 1;
+            self.push(byte)
+        } else {
+            // A code byte: the block before it ended with a zero unless it was a full block.
+            let zero = self.code != 0 && self.code != 0xFF;
+            self.code = byte;
+            self.left = byte - 1;
+            !zero || self.push(0)
         };
-        if m < 3 {
-            return Feed::Dropped(FrameError::Truncated);
+        if stored {
+            Feed::Consumed
+        } else {
+            self.reset();
+            self.overfull = true;
+            Feed::Dropped(FrameError::Oversize)
         }
-        let (payload, crc) = frame[..m].split_at(m - 2);
-        if CRC.checksum(payload).to_le_bytes() != [crc[0], crc[1]] {
-            return Feed::Dropped(FrameError::Crc);
-        }
-        Feed::Frame(payload)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn crc_matches_the_catalogue_check_value() {
+        assert_eq!(super::crc16::checksum(b"123456789"), 0x29B1);
     }
 }

@@ -4,6 +4,7 @@
 //! rae-host [fetch [SCENARIO...]]   run the fetch scenarios (all by default), log and trees
 //! rae-host qemu [SCENARIO...]      boot the firmware under QEMU and play the scenarios for it
 //! rae-host sizes                   print the engine's memory figures
+//! rae-host wire-sizes              print the bytes each kind of message takes on the wire
 //! rae-host list                    list the scenarios
 //! ```
 
@@ -15,6 +16,10 @@ fn main() -> ExitCode {
     match args.first().map(String::as_str) {
         None | Some("fetch") => fetch(args.get(1..).unwrap_or(&[])),
         Some("qemu") => qemu(args.get(1..).unwrap_or(&[])),
+        Some("wire-sizes") => {
+            wire_sizes();
+            ExitCode::SUCCESS
+        }
         Some("sizes") => {
             sizes();
             ExitCode::SUCCESS
@@ -110,6 +115,70 @@ fn qemu(names: &[String]) -> ExitCode {
     } else {
         ExitCode::FAILURE
     }
+}
+
+fn wire_sizes() {
+    use domains::fetch::*;
+    use rae_core::wire::Message;
+    use rae_core::{CommandId, Outcome, Status};
+    let examples: [(&str, Message<Domain>); 10] = [
+        (
+            "hello",
+            Message::Hello {
+                hash: <Domain as rae_core::Domain>::HASH,
+            },
+        ),
+        (
+            "trigger command",
+            Message::Trigger {
+                id: CommandId(1),
+                command: Command::Take {
+                    r: R1,
+                    o: C2,
+                    l: LOC3,
+                },
+            },
+        ),
+        (
+            "command status",
+            Message::Status {
+                id: CommandId(1),
+                status: Status::Failed(9),
+            },
+        ),
+        (
+            "fact update",
+            Message::Fact(Fact::Pos { c: C2, value: LOC3 }),
+        ),
+        (
+            "new task or event",
+            Message::Task(Task::Emergency { l: LOC4, i: 7 }),
+        ),
+        (
+            "task outcome",
+            Message::Outcome {
+                seq: 1,
+                task: Task::Fetch { r: R1, c: C2 },
+                outcome: Outcome::Accomplished,
+            },
+        ),
+        ("outcome ack", Message::OutcomeAck { seq: 1 }),
+        ("cancel", Message::Cancel { id: CommandId(1) }),
+        ("heartbeat", Message::Heartbeat { seq: 1 }),
+        ("sync", Message::Sync { step: 1 }),
+    ];
+    println!("{:<20} {:>8} {:>13}", "message", "payload", "serial frame");
+    for (name, m) in examples {
+        let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
+        let payload = m.encode(&mut raw).unwrap_or(0);
+        let framed = rae_core::frame::encode(&m, &mut raw, &mut out).unwrap_or(0);
+        println!("{name:<20} {payload:>8} {framed:>13}");
+    }
+    println!(
+        "largest message: {} bytes; largest frame: {} bytes",
+        Message::<Domain>::MAX_SIZE,
+        rae_core::frame::max_frame::<Domain>()
+    );
 }
 
 fn sizes() {

@@ -1,0 +1,142 @@
+//! Instruction counts on the Cortex-M4: the engine's `Progress` and the link's frame decoding,
+//! each run `RUNS` times between two calls of `mark`. `scripts/measure` runs this image under
+//! QEMU with one instruction per translation block and counts the instructions executed between
+//! the marks.
+#![no_std]
+#![no_main]
+
+use core::hint::black_box;
+use cortex_m_rt::entry;
+use cortex_m_semihosting::{debug, hprintln};
+use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};
+use rae_core::frame::{self, Accumulator, Feed};
+use rae_core::wire::Message;
+use rae_core::{CommandId, Input, Platform, Rae, Status};
+
+/// How many times each measured operation runs.
+const RUNS: u32 = 64;
+
+/// A platform that takes every command and never answers, with a task to hand over first.
+struct Silent(Option<Task>);
+
+impl Platform<Fetch> for Silent {
+    type Error = core::convert::Infallible;
+    fn trigger(&mut self, _: CommandId, _: &Command) -> Result<(), Self::Error> {
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        self.0.take().map(Input::Task)
+    }
+}
+
+/// The script finds the instructions between marks by this function's symbol.
+#[inline(never)]
+#[no_mangle]
+pub extern "C" fn rae_measure_mark(n: u32) {
+    black_box(n);
+}
+
+#[entry]
+fn main() -> ! {
+    // Calibration: two marks back to back.
+    rae_measure_mark(0);
+    rae_measure_mark(1);
+
+    // Progress on a stack whose command is still running.
+    let mut rae: Rae<Fetch, 4, 16> = Rae::new(State::default());
+    rae.step(&mut Silent(Some(Task::Fetch { r: R1, c: C2 })), &mut ());
+    rae.step(&mut Silent(None), &mut ());
+    rae_measure_mark(2);
+    for _ in 0..RUNS {
+        rae.step(black_box(&mut Silent(None)), &mut ());
+    }
+    rae_measure_mark(3);
+
+    // Progress that resumes a frame to its next command (a fresh copy each time).
+    let ready: Rae<Fetch, 4, 16> = {
+        let mut r = Rae::new(State::default());
+        r.step(&mut Silent(Some(Task::Fetch { r: R1, c: C2 })), &mut ());
+        r
+    };
+    let mut copies = 0u32;
+    rae_measure_mark(4);
+    for _ in 0..RUNS {
+        let mut r = black_box(&ready).clone();
+        r.step(black_box(&mut Silent(None)), &mut ());
+        copies += r.commands_in_flight() as u32;
+    }
+    rae_measure_mark(5);
+    black_box(copies);
+
+    // Decoding a status frame: every byte through the accumulator, then the message.
+    let (mut raw, mut out) = ([0u8; 32], [0u8; 32]);
+    let status = Message::<Fetch>::Status {
+        id: CommandId(3),
+        status: Status::Done,
+    };
+    let n = frame::encode(&status, &mut raw, &mut out).unwrap_or(0);
+    let mut acc: Accumulator<32> = Accumulator::new();
+    let mut decoded = 0u32;
+    rae_measure_mark(6);
+    for _ in 0..RUNS {
+        for &b in black_box(&out[..n]) {
+            if let Feed::Frame(p) = acc.feed(b) {
+                decoded += Message::<Fetch>::decode(p).is_ok() as u32;
+            }
+        }
+    }
+    rae_measure_mark(7);
+    black_box(decoded);
+
+    // The clone alone, to subtract from the second measure.
+    rae_measure_mark(8);
+    for _ in 0..RUNS {
+        let r = black_box(&ready).clone();
+        black_box(&r);
+    }
+    rae_measure_mark(9);
+
+    hprintln!("runs {}", RUNS);
+    hprintln!(
+        "size_of Rae<fetch, 4, 16> {}",
+        core::mem::size_of::<Rae<Fetch, 4, 16>>()
+    );
+    hprintln!(
+        "size_of Link<fetch, uart, 32, 32> {}",
+        core::mem::size_of::<rae_core::link::Link<Fetch, Silent2, 32, 32>>()
+    );
+    debug::exit(debug::EXIT_SUCCESS);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}
+
+/// A stand-in byte stream of the UART's size (zero), to size the link as the firmware has it.
+struct Silent2;
+impl embedded_io::ErrorType for Silent2 {
+    type Error = core::convert::Infallible;
+}
+impl embedded_io::Read for Silent2 {
+    fn read(&mut self, _: &mut [u8]) -> Result<usize, Self::Error> {
+        Ok(0)
+    }
+}
+impl embedded_io::ReadReady for Silent2 {
+    fn read_ready(&mut self) -> Result<bool, Self::Error> {
+        Ok(false)
+    }
+}
+impl embedded_io::Write for Silent2 {
+    fn write(&mut self, b: &[u8]) -> Result<usize, Self::Error> {
+        Ok(b.len())
+    }
+    fn flush(&mut self) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    debug::exit(debug::EXIT_FAILURE);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}
