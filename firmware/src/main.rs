@@ -13,6 +13,7 @@ use cortex_m_rt::entry;
 use cortex_m_semihosting::debug;
 use domains::fetch::{Domain as Fetch, State};
 use rae_core::link::{lockstep, Link};
+use rae_core::serial::Serial;
 use rae_core::Rae;
 
 /// The engine: 4 stacks of depth 16, as on the host.
@@ -21,7 +22,8 @@ type Engine = Rae<Fetch, 4, 16>;
 #[entry]
 fn main() -> ! {
     let mut rae: Engine = Rae::new(State::default());
-    let mut link: Link<Fetch, uart::Uart0, 32, 32> = Link::new(uart::Uart0::new(), 50);
+    let mut link: Link<Fetch, Serial<uart::Uart0>, 32> =
+        Link::new(Serial::new(uart::Uart0::new()), 50);
     lockstep(&mut rae, &mut link, &mut ());
     debug::exit(debug::EXIT_SUCCESS);
     #[allow(clippy::empty_loop)]

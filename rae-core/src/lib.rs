@@ -13,16 +13,20 @@
 //! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
 //! - [`wire`]: the messages between engine and platform and their validated encoding.
 //! - [`frame`]: serial framing (COBS, CRC-16) with a fixed-size accumulator.
-//! - [`link`]: the engine's [`Platform`] over a byte stream.
+//! - [`link`]: the engine's [`Platform`] over a [`link::Transport`]: [`serial`] frames over a
+//!   byte stream, [`can`] classic CAN frames, [`slcan`] CAN over a serial line.
 #![cfg_attr(not(test), no_std)]
 #![deny(missing_docs)]
 
+pub mod can;
 pub mod domain;
 pub mod engine;
 pub mod frame;
 pub mod link;
 pub mod platform;
+pub mod serial;
 pub mod sim;
+pub mod slcan;
 pub mod trace;
 pub mod wire;
 

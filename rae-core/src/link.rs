@@ -1,34 +1,53 @@
-//! The engine's end of a wire: a [`Platform`] over any byte stream.
+//! The engine's end of a wire: a [`Platform`] over any [`Transport`].
 //!
-//! [`Link`] turns triggers and outcomes into framed [`Message`]s, and the peer's messages into
-//! the engine's [`Input`]s. It keeps the promises a wire needs: a command whose status does not
-//! come back within `timeout` ticks fails; an outcome is repeated until the peer acknowledges
-//! it, so a link that drops and comes back loses none; a peer built from another domain (its
-//! `Hello` hash differs) is refused; every frame that is corrupt, oversize or not a message is
-//! counted and dropped.
+//! [`Link`] turns triggers and outcomes into [`Message`]s, and the peer's messages into the
+//! engine's [`Input`]s. It keeps the promises a wire needs, whatever carries the messages (a
+//! serial line, [`crate::serial::Serial`]; a CAN bus, [`crate::can::CanBus`]): a command whose
+//! status does not come back within `timeout` ticks fails; an outcome is repeated until the peer
+//! acknowledges it, so a link that drops and comes back loses none; a peer built from another
+//! domain (its `Hello` hash differs) is refused; everything received damaged, oversize or not a
+//! message of the domain is counted and dropped.
 
 use crate::domain::Domain;
 use crate::engine::Rae;
-use crate::frame::{self, Accumulator, Feed, FrameError};
 use crate::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
 use crate::trace::Trace;
-use crate::wire::{DecodeError, Message};
-use embedded_io::{Read, ReadReady, Write};
+use crate::wire::Message;
 use heapless::{Deque, Vec};
 
 /// The reason code of a command that timed out.
 pub const TIMEOUT: u8 = 0xFE;
 
+/// Why a transport dropped what it received.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dropped {
+    /// Damaged on the way (bad COBS or CRC, a malformed line).
+    Corrupt,
+    /// Longer than the transport holds.
+    Oversize,
+    /// Intact, but not a message of this domain.
+    Unknown,
+}
+
+/// What carries messages between the engine and its platform.
+pub trait Transport<D: Domain> {
+    /// Sends one message.
+    fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind>;
+    /// The next message received, if one is complete; `Err` says what was dropped instead.
+    /// `None` when nothing more is waiting.
+    fn receive(&mut self) -> Option<Result<Message<D>, Dropped>>;
+}
+
 /// What the link has seen go wrong, for health monitoring.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LinkCounters {
-    /// Frames received whole and valid.
+    /// Messages received whole and valid.
     pub frames: u32,
-    /// Frames dropped for bad COBS, a bad CRC or truncation.
+    /// Frames dropped as damaged.
     pub corrupt: u32,
-    /// Frames dropped for being longer than the accumulator.
+    /// Frames dropped for being longer than the transport holds.
     pub oversize: u32,
-    /// Valid frames whose payload was not a message of this domain.
+    /// Intact frames that were not a message of this domain.
     pub unknown: u32,
     /// Messages refused because the peer's domain hash differs, or that it should not send.
     pub refused: u32,
@@ -36,7 +55,7 @@ pub struct LinkCounters {
     pub dropped: u32,
     /// Commands failed by timeout.
     pub timeouts: u32,
-    /// Writes that failed.
+    /// Sends that failed.
     pub write_errors: u32,
 }
 
@@ -51,19 +70,16 @@ pub enum Peer {
     Foreign(u32),
 }
 
-/// The engine's platform over the byte stream `io`. `N`: bytes of one frame (at least
-/// [`frame::max_frame`], checked at compile time); `INBOX`: inputs waiting for the engine;
+/// The engine's platform over the transport `T`. `INBOX`: inputs waiting for the engine;
 /// `FLIGHT`: commands awaiting their final status; `OUTCOMES`: outcomes awaiting acknowledgement.
 pub struct Link<
     D: Domain,
-    IO,
-    const N: usize = 64,
+    T,
     const INBOX: usize = 16,
     const FLIGHT: usize = 8,
     const OUTCOMES: usize = 4,
 > {
-    io: IO,
-    acc: Accumulator<N>,
+    transport: T,
     inbox: Deque<Input<D>, INBOX>,
     flight: Vec<(CommandId, u32), FLIGHT, u8>,
     outcomes: Vec<(u16, D::Task, Outcome), OUTCOMES, u8>,
@@ -77,25 +93,16 @@ pub struct Link<
 
 impl<
         D: Domain,
-        IO: Read + ReadReady + Write,
-        const N: usize,
+        T: Transport<D>,
         const INBOX: usize,
         const FLIGHT: usize,
         const OUTCOMES: usize,
-    > Link<D, IO, N, INBOX, FLIGHT, OUTCOMES>
+    > Link<D, T, INBOX, FLIGHT, OUTCOMES>
 {
-    const FITS: () = assert!(
-        N >= frame::max_frame::<D>(),
-        "N is smaller than the domain's largest frame"
-    );
-
-    /// A link over `io`; a command not finished `timeout` ticks after its trigger fails.
-    pub fn new(io: IO, timeout: u32) -> Self {
-        #[allow(clippy::let_unit_value)]
-        let () = Self::FITS;
+    /// A link over `transport`; a command not finished `timeout` ticks after its trigger fails.
+    pub fn new(transport: T, timeout: u32) -> Self {
         Link {
-            io,
-            acc: Accumulator::new(),
+            transport,
             inbox: Deque::new(),
             flight: Vec::new(),
             outcomes: Vec::new(),
@@ -118,20 +125,16 @@ impl<
         self.peer
     }
 
-    /// The byte stream.
-    pub fn io(&mut self) -> &mut IO {
-        &mut self.io
+    /// The transport.
+    pub fn transport(&mut self) -> &mut T {
+        &mut self.transport
     }
 
     /// Sends one message.
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        let (mut raw, mut buf) = ([0u8; N], [0u8; N]);
-        let n = frame::encode(message, &mut raw, &mut buf).map_err(|_| ErrorKind::Other)?;
-        self.io.write_all(&buf[..n]).map_err(|_| {
-            self.counters.write_errors += 1;
-            ErrorKind::Link
-        })?;
-        self.io.flush().map_err(|_| ErrorKind::Link)
+        self.transport
+            .send(message)
+            .inspect_err(|_| self.counters.write_errors += 1)
     }
 
     /// Says hello with the domain's hash.
@@ -168,13 +171,18 @@ impl<
         self.sync.take()
     }
 
-    /// Reads every byte waiting on the stream, while the inbox has room.
+    /// Takes every message waiting on the transport, while the inbox has room.
     pub fn pump(&mut self) {
-        let mut byte = [0u8; 1];
-        while !self.inbox.is_full() && self.io.read_ready().unwrap_or(false) {
-            match self.io.read(&mut byte) {
-                Ok(1) => self.byte(byte[0]),
-                _ => break,
+        while !self.inbox.is_full() {
+            match self.transport.receive() {
+                None => break,
+                Some(Ok(m)) => {
+                    self.counters.frames += 1;
+                    self.receive(m);
+                }
+                Some(Err(Dropped::Oversize)) => self.counters.oversize += 1,
+                Some(Err(Dropped::Corrupt)) => self.counters.corrupt += 1,
+                Some(Err(Dropped::Unknown)) => self.counters.unknown += 1,
             }
         }
     }
@@ -182,34 +190,6 @@ impl<
     fn push(&mut self, input: Input<D>) {
         if self.inbox.push_back(input).is_err() {
             self.counters.dropped += 1;
-        }
-    }
-
-    fn byte(&mut self, b: u8) {
-        let message = match self.acc.feed(b) {
-            Feed::Consumed => return,
-            Feed::Dropped(FrameError::Oversize) => {
-                self.counters.oversize += 1;
-                return;
-            }
-            Feed::Dropped(_) => {
-                self.counters.corrupt += 1;
-                return;
-            }
-            Feed::Frame(payload) => Message::<D>::decode(payload),
-        };
-        match message {
-            Ok(m) => {
-                self.counters.frames += 1;
-                self.receive(m);
-            }
-            Err(
-                DecodeError::UnknownKind(_)
-                | DecodeError::BadFields(_)
-                | DecodeError::TrailingBytes(_),
-            ) => {
-                self.counters.unknown += 1;
-            }
         }
     }
 
@@ -250,12 +230,11 @@ impl<
 
 impl<
         D: Domain,
-        IO: Read + ReadReady + Write,
-        const N: usize,
+        T: Transport<D>,
         const INBOX: usize,
         const FLIGHT: usize,
         const OUTCOMES: usize,
-    > Platform<D> for Link<D, IO, N, INBOX, FLIGHT, OUTCOMES>
+    > Platform<D> for Link<D, T, INBOX, FLIGHT, OUTCOMES>
 {
     type Error = ErrorKind;
 
@@ -302,19 +281,18 @@ pub const END: u32 = u32::MAX;
 /// steps taken. The firmware and the host's tests run the engine through this one loop.
 pub fn lockstep<
     D: Domain,
-    IO: Read + ReadReady + Write,
+    X: Transport<D>,
     T: Trace<D>,
     const STACKS: usize,
     const DEPTH: usize,
     const TRIED: usize,
     const COMMANDS: usize,
-    const N: usize,
     const INBOX: usize,
     const FLIGHT: usize,
     const OUTCOMES: usize,
 >(
     rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
-    link: &mut Link<D, IO, N, INBOX, FLIGHT, OUTCOMES>,
+    link: &mut Link<D, X, INBOX, FLIGHT, OUTCOMES>,
     trace: &mut T,
 ) -> u32 {
     let _ = link.hello();

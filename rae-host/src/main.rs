@@ -93,9 +93,8 @@ fn qemu(names: &[String]) -> ExitCode {
                 let local = rae_host::run::fetch(s, 200);
                 let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
                 println!(
-                    "-- {} steps, {} bytes to the firmware, QEMU exit {code}; {}\n",
+                    "-- {} steps, QEMU exit {code}; {}\n",
                     report.steps,
-                    report.bytes_sent,
                     if same {
                         "same as the in-process run"
                     } else {

@@ -1,8 +1,9 @@
 //! Booting the firmware under QEMU (`mps2-an386`, a Cortex-M4) and playing a scenario for it
 //! over its UART0, which QEMU serves on a local TCP port.
 
-use crate::remote::{serve, WireReport};
+use crate::remote::{serve, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
+use rae_core::serial::Serial;
 use std::io;
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
@@ -71,8 +72,9 @@ pub fn run(image: &Path, scenario: &Scenario) -> io::Result<(WireReport, i32)> {
         }
     };
     stream.set_nodelay(true)?;
-    stream.set_read_timeout(Some(Duration::from_secs(20)))?;
-    let report = serve(stream, scenario, 500);
+    stream.set_nonblocking(true)?;
+    let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
+    let report = serve(transport, scenario, 500);
     let deadline = Instant::now() + Duration::from_secs(20);
     let code = loop {
         if let Some(status) = child.try_wait()? {

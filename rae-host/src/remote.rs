@@ -8,12 +8,12 @@
 
 use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
-use rae_core::frame::{self, Accumulator, Feed};
-use rae_core::link::END;
+use rae_core::link::{Transport, END};
 use rae_core::sim::Sim;
 use rae_core::wire::Message;
 use rae_core::{Domain, Input, Platform};
 use std::io::{self, Read, Write};
+use std::time::{Duration, Instant};
 
 /// An `embedded-io` view of a std stream that was set non-blocking.
 pub struct StdIo<S> {
@@ -87,31 +87,33 @@ impl<S: Write> embedded_io::Write for StdIo<S> {
     }
 }
 
-/// The host's side of a lockstep run, over a blocking stream.
-struct Host<S> {
-    stream: S,
-    acc: Accumulator<128>,
-    bytes_sent: usize,
+/// The host's side of a lockstep run, over any transport.
+struct Host<T> {
+    transport: T,
+    timeout: Duration,
 }
 
-impl<S: Read + Write> Host<S> {
+impl<T: Transport<Fetch>> Host<T> {
     fn send(&mut self, m: &Message<Fetch>) -> io::Result<()> {
-        let (mut raw, mut out) = ([0u8; 128], [0u8; 128]);
-        let n = frame::encode(m, &mut raw, &mut out)
-            .map_err(|_| io::Error::other("message too large"))?;
-        self.bytes_sent += n;
-        self.stream.write_all(&out[..n])
+        self.transport
+            .send(m)
+            .map_err(|e| io::Error::other(format!("send: {e}")))
     }
 
+    /// The next message, waiting for it; damaged or foreign frames are skipped.
     fn receive(&mut self) -> io::Result<Message<Fetch>> {
-        let mut b = [0u8; 1];
+        let start = Instant::now();
         loop {
-            self.stream.read_exact(&mut b)?;
-            if let Feed::Frame(payload) = self.acc.feed(b[0]) {
-                match Message::<Fetch>::decode(payload) {
-                    Ok(m) => return Ok(m),
-                    Err(e) => return Err(io::Error::other(format!("undecodable message: {e:?}"))),
+            match self.transport.receive() {
+                Some(Ok(m)) => return Ok(m),
+                Some(Err(_)) => continue,
+                None if start.elapsed() > self.timeout => {
+                    return Err(io::Error::new(
+                        io::ErrorKind::TimedOut,
+                        "the engine went quiet",
+                    ))
                 }
+                None => std::thread::yield_now(),
             }
         }
     }
@@ -124,20 +126,17 @@ pub struct WireReport {
     pub lines: Vec<(u32, String)>,
     /// Steps the engine took.
     pub steps: u32,
-    /// Bytes the host sent.
-    pub bytes_sent: usize,
 }
 
-/// Plays `scenario` for the engine at the other end of `stream`, for at most `max_ticks`.
-pub fn serve<S: Read + Write>(
-    stream: S,
+/// Plays `scenario` for the engine at the other end of `transport`, for at most `max_ticks`.
+pub fn serve<T: Transport<Fetch>>(
+    transport: T,
     scenario: &Scenario,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
     let mut host = Host {
-        stream,
-        acc: Accumulator::new(),
-        bytes_sent: 0,
+        transport,
+        timeout: Duration::from_secs(20),
     };
     let mut report = WireReport::default();
     match host.receive()? {
@@ -189,7 +188,6 @@ pub fn serve<S: Read + Write>(
         let (ok, failed) = sim.outcomes();
         if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
             host.send(&Message::Sync { step: END })?;
-            report.bytes_sent = host.bytes_sent;
             return Ok(report);
         }
         sim.tick();
@@ -216,4 +214,21 @@ pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {
             keep.then(|| (*t, l.to_string()))
         })
         .collect()
+}
+
+/// Runs the fetch engine on its own thread over `engine` while the host plays `scenario` over
+/// `host`: the two ends of one wire. Returns the engine's steps and what the host saw.
+pub fn lockstep_pair<E, H>(engine: E, host: H, scenario: &Scenario) -> (u32, WireReport)
+where
+    E: Transport<Fetch> + Send + 'static,
+    H: Transport<Fetch>,
+{
+    let thread = std::thread::spawn(move || {
+        let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+        let mut link: rae_core::link::Link<Fetch, E, 32> = rae_core::link::Link::new(engine, 50);
+        rae_core::link::lockstep(&mut rae, &mut link, &mut ())
+    });
+    let report = serve(host, scenario, 200).expect("the host plays the scenario to its end");
+    let steps = thread.join().expect("the engine thread ends");
+    (steps, report)
 }

@@ -482,7 +482,7 @@ impl Gen<'_> {
         quote! {
             impl ::rae_core::wire::Codec for #ename {
                 const MAX_SIZE: usize = #max;
-                #[allow(unused_variables)]
+                #[allow(unused_variables, unreachable_code)]
                 fn encode(&self, __w: &mut ::rae_core::wire::Writer<'_>) -> ::core::result::Result<(), ::rae_core::wire::Full> {
                     #enc_body
                     ::core::result::Result::Ok(())

@@ -5,9 +5,10 @@ use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
 use rae_core::frame::{self, Accumulator, Feed, FrameError};
 use rae_core::link::{Link, Peer, TIMEOUT};
+use rae_core::serial::Serial;
 use rae_core::wire::{DecodeError, Message};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Rae, Status};
-use rae_host::remote::{serve, wire_lines, StdIo};
+use rae_host::remote::{lockstep_pair, wire_lines, StdIo};
 use std::collections::VecDeque;
 use std::os::unix::net::UnixStream;
 
@@ -214,24 +215,28 @@ fn sent(pipe: &mut Pipe) -> Vec<Message<Fetch>> {
         .collect()
 }
 
-fn accepted_link() -> Link<Fetch, Pipe> {
-    let mut link: Link<Fetch, Pipe> = Link::new(Pipe::default(), 3);
-    link.io().rx.extend(framed(&Message::Hello {
+type PipeLink = Link<Fetch, Serial<Pipe>>;
+
+fn accepted_link() -> PipeLink {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3);
+    link.transport().io().rx.extend(framed(&Message::Hello {
         hash: <Fetch as Domain>::HASH,
     }));
     assert_eq!(link.poll(), None);
     assert_eq!(link.peer(), Peer::Accepted);
-    sent(link.io());
+    sent(link.transport().io());
     link
 }
 
 #[test]
 fn a_peer_of_another_domain_is_refused() {
-    let mut link: Link<Fetch, Pipe> = Link::new(Pipe::default(), 3);
-    link.io()
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3);
+    link.transport()
+        .io()
         .rx
         .extend(framed(&Message::Hello { hash: 0xdead_beef }));
-    link.io()
+    link.transport()
+        .io()
         .rx
         .extend(framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
     assert_eq!(link.poll(), None, "its task is not taken");
@@ -248,7 +253,7 @@ fn a_command_without_an_answer_fails_after_its_timeout() {
     link.trigger(CommandId(4), &Command::Perceive { l: LOC1 })
         .unwrap();
     assert!(matches!(
-        sent(link.io())[..],
+        sent(link.transport().io())[..],
         [Message::Trigger {
             id: CommandId(4),
             ..
@@ -271,9 +276,9 @@ fn an_outcome_is_repeated_until_acknowledged() {
     let task = Task::Fetch { r: R1, c: C2 };
     link.report(&task, Outcome::Accomplished);
     // The link is down: the first copy is lost.
-    sent(link.io());
+    sent(link.transport().io());
     link.tick();
-    let again = sent(link.io());
+    let again = sent(link.transport().io());
     assert!(
         again.contains(&Message::Outcome {
             seq: 0,
@@ -282,10 +287,13 @@ fn an_outcome_is_repeated_until_acknowledged() {
         }),
         "{again:?}"
     );
-    link.io().rx.extend(framed(&Message::OutcomeAck { seq: 0 }));
+    link.transport()
+        .io()
+        .rx
+        .extend(framed(&Message::OutcomeAck { seq: 0 }));
     assert_eq!(link.poll(), None);
     link.tick();
-    assert!(!sent(link.io())
+    assert!(!sent(link.transport().io())
         .iter()
         .any(|m| matches!(m, Message::Outcome { .. })));
 }
@@ -293,11 +301,14 @@ fn an_outcome_is_repeated_until_acknowledged() {
 #[test]
 fn garbage_on_the_line_is_counted_and_skipped() {
     let mut link = accepted_link();
-    link.io().rx.extend([1, 2, 3, 0, 0xff, 0xff, 0]);
-    link.io().rx.extend(framed(&Message::Fact(Fact::View {
-        l: LOC1,
-        value: true,
-    })));
+    link.transport().io().rx.extend([1, 2, 3, 0, 0xff, 0xff, 0]);
+    link.transport()
+        .io()
+        .rx
+        .extend(framed(&Message::Fact(Fact::View {
+            l: LOC1,
+            value: true,
+        })));
     assert_eq!(
         link.poll(),
         Some(Input::Fact(Fact::View {
@@ -313,14 +324,10 @@ fn a_lockstep_run_over_a_socket_matches_the_in_process_run() {
     for scenario in SCENARIOS {
         let (engine_end, host_end) = UnixStream::pair().unwrap();
         engine_end.set_nonblocking(true).unwrap();
-        let engine = std::thread::spawn(move || {
-            let mut rae: Rae<Fetch, 4, 16> = Rae::new(Default::default());
-            let mut link: Link<Fetch, StdIo<UnixStream>, 64, 32> =
-                Link::new(StdIo::new(engine_end), 50);
-            rae_core::link::lockstep(&mut rae, &mut link, &mut ())
-        });
-        let remote = serve(host_end, scenario, 200).unwrap();
-        let steps = engine.join().unwrap();
+        host_end.set_nonblocking(true).unwrap();
+        let engine: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(engine_end));
+        let host: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(host_end));
+        let (steps, remote) = lockstep_pair(engine, host, scenario);
         assert_eq!(steps, remote.steps);
         let local = rae_host::run::fetch(scenario, 200);
         assert_eq!(

@@ -102,8 +102,9 @@ fn main() -> ! {
         core::mem::size_of::<Rae<Fetch, 4, 16>>()
     );
     hprintln!(
-        "size_of Link<fetch, uart, 32, 32> {}",
-        core::mem::size_of::<rae_core::link::Link<Fetch, Silent2, 32, 32>>()
+        "size_of Link<fetch, Serial<uart, 32>, 32> {}",
+        core::mem::size_of::<rae_core::link::Link<Fetch, rae_core::serial::Serial<Silent2, 32>, 32>>(
+        )
     );
     debug::exit(debug::EXIT_SUCCESS);
     #[allow(clippy::empty_loop)]

@@ -1,0 +1,164 @@
+//! The CAN transport: the identifier scheme, every message in one classic frame, a lockstep run
+//! over an in-process loopback bus, and the same over SLCAN on a socket.
+
+use domains::fetch::sim::SCENARIOS;
+use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC3, R1};
+use embedded_can::{ExtendedId, Frame, Id, StandardId};
+use rae_core::can::{identifier, split, CanBus, CanFrame};
+use rae_core::link::Transport;
+use rae_core::slcan::{self, Slcan, SlcanError};
+use rae_core::wire::Message;
+use rae_core::{CommandId, Outcome, Status};
+use rae_host::remote::{lockstep_pair, wire_lines, StdIo};
+use std::collections::VecDeque;
+use std::os::unix::net::UnixStream;
+use std::sync::{Arc, Mutex};
+
+/// One end of an in-process bus: what it transmits the other end receives.
+struct Loopback {
+    tx: Arc<Mutex<VecDeque<CanFrame>>>,
+    rx: Arc<Mutex<VecDeque<CanFrame>>>,
+}
+
+fn bus() -> (Loopback, Loopback) {
+    let (a, b) = (Arc::default(), Arc::default());
+    (
+        Loopback {
+            tx: Arc::clone(&a),
+            rx: Arc::clone(&b),
+        },
+        Loopback { tx: b, rx: a },
+    )
+}
+
+impl embedded_can::nb::Can for Loopback {
+    type Frame = CanFrame;
+    type Error = embedded_can::ErrorKind;
+    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, Self::Error> {
+        self.tx.lock().unwrap().push_back(*frame);
+        Ok(None)
+    }
+    fn receive(&mut self) -> nb::Result<CanFrame, Self::Error> {
+        self.rx
+            .lock()
+            .unwrap()
+            .pop_front()
+            .ok_or(nb::Error::WouldBlock)
+    }
+}
+
+#[test]
+fn identifiers_carry_kind_and_node() {
+    let id = identifier(3, 42).unwrap();
+    assert_eq!(id.as_raw(), 3 << 7 | 42);
+    assert_eq!(split(Id::Standard(id)), Some((3, 42)));
+    assert_eq!(identifier(16, 0), None);
+    assert_eq!(identifier(1, 128), None);
+    assert_eq!(split(Id::Extended(ExtendedId::new(5).unwrap())), None);
+    assert!(
+        identifier(2, 0).unwrap().as_raw() < identifier(6, 0).unwrap().as_raw(),
+        "triggers win over outcomes"
+    );
+}
+
+#[test]
+fn every_message_fits_one_classic_frame_and_comes_back() {
+    let messages: Vec<Message<Fetch>> = vec![
+        Message::Trigger {
+            id: CommandId(300),
+            command: Command::Take {
+                r: R1,
+                o: C2,
+                l: LOC3,
+            },
+        },
+        Message::Status {
+            id: CommandId(300),
+            status: Status::Failed(7),
+        },
+        Message::Fact(Fact::Pos { c: C2, value: LOC3 }),
+        Message::Task(Task::Fetch { r: R1, c: C2 }),
+        Message::Outcome {
+            seq: 9,
+            task: Task::Fetch { r: R1, c: C2 },
+            outcome: Outcome::Accomplished,
+        },
+        Message::Sync { step: 70_000 },
+    ];
+    let (a, b) = bus();
+    let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));
+    for m in messages {
+        Transport::<Fetch>::send(&mut tx, &m).unwrap();
+        let frame = *tx.controller().tx.lock().unwrap().back().unwrap();
+        assert!(frame.dlc() <= 8);
+        assert_eq!(split(frame.id()), Some((m.kind(), 1)));
+        assert_eq!(Transport::<Fetch>::receive(&mut rx), Some(Ok(m)));
+    }
+    assert_eq!(Transport::<Fetch>::receive(&mut rx), None);
+}
+
+#[test]
+fn a_lockstep_run_over_a_loopback_bus_matches_the_in_process_run() {
+    for scenario in SCENARIOS {
+        let (a, b) = bus();
+        let (steps, remote) = lockstep_pair(CanBus::new(a, 1), CanBus::new(b, 2), scenario);
+        assert_eq!(steps, remote.steps);
+        let local = rae_host::run::fetch(scenario, 200);
+        assert_eq!(
+            remote.lines,
+            wire_lines(local.recorder.stamped()),
+            "scenario {}",
+            scenario.name
+        );
+    }
+}
+
+#[test]
+fn slcan_lines_encode_and_decode() {
+    let f = CanFrame::new(StandardId::new(0x123).unwrap(), &[0x11, 0x22, 0x33]).unwrap();
+    let mut out = [0u8; 27];
+    let n = slcan::encode(&f, &mut out);
+    assert_eq!(&out[..n], b"t1233112233\r");
+    assert_eq!(slcan::decode(b"t1233112233"), Ok(Some(f)));
+    let e = CanFrame::new(ExtendedId::new(0x1ABCDEF0).unwrap(), &[]).unwrap();
+    let n = slcan::encode(&e, &mut out);
+    assert_eq!(&out[..n], b"T1ABCDEF00\r");
+    assert_eq!(slcan::decode(&out[..n - 1]), Ok(Some(e)));
+    assert_eq!(
+        slcan::decode(b"z"),
+        Ok(None),
+        "an adapter's acknowledgement is not a frame"
+    );
+    assert_eq!(slcan::decode(b"t12"), Err(SlcanError::Malformed));
+    assert_eq!(
+        slcan::decode(b"t1239"),
+        Err(SlcanError::Malformed),
+        "length above 8"
+    );
+    assert_eq!(
+        slcan::decode(b"t12321"),
+        Err(SlcanError::Malformed),
+        "data shorter than its length"
+    );
+    assert_eq!(slcan::decode(b"tXYZ0"), Err(SlcanError::Malformed));
+}
+
+#[test]
+fn a_lockstep_run_over_slcan_on_a_socket_matches_the_in_process_run() {
+    for scenario in SCENARIOS {
+        let (engine_end, host_end) = UnixStream::pair().unwrap();
+        engine_end.set_nonblocking(true).unwrap();
+        host_end.set_nonblocking(true).unwrap();
+        let engine = CanBus::new(Slcan::new(StdIo::new(engine_end)), 1);
+        let host = CanBus::new(Slcan::new(StdIo::new(host_end)), 2);
+        let (steps, remote) = lockstep_pair(engine, host, scenario);
+        assert_eq!(steps, remote.steps);
+        let local = rae_host::run::fetch(scenario, 200);
+        assert_eq!(
+            remote.lines,
+            wire_lines(local.recorder.stamped()),
+            "scenario {}",
+            scenario.name
+        );
+    }
+}

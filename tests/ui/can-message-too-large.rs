@@ -1,0 +1,31 @@
+//! A command whose message does not fit a classic CAN frame cannot go over `CanBus`.
+use rae_core::link::Transport;
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Arms.
+        type Arm = { a1 };
+    }
+    action! {
+        /// Move the joints to these angles.
+        pose(a: Arm, j1: i16 in -180..=180, j2: i16 in -180..=180, j3: i16 in -180..=180, j4: i16 in -180..=180);
+    }
+}
+
+struct Nothing;
+impl embedded_can::nb::Can for Nothing {
+    type Frame = rae_core::can::CanFrame;
+    type Error = embedded_can::ErrorKind;
+    fn transmit(&mut self, _: &Self::Frame) -> nb::Result<Option<Self::Frame>, Self::Error> {
+        Ok(None)
+    }
+    fn receive(&mut self) -> nb::Result<Self::Frame, Self::Error> {
+        Err(nb::Error::WouldBlock)
+    }
+}
+
+fn main() {
+    let mut bus = rae_core::can::CanBus::new(Nothing, 1);
+    let _ = Transport::<d::Domain>::send(&mut bus, &rae_core::wire::Message::Heartbeat { seq: 0 });
+}
