@@ -2,10 +2,13 @@
 //!
 //! - [`fetch`]: a robot fetching containers whose positions it may not know, and reacting to
 //!   emergencies (the slides' running example of RAE).
+//! - [`docks`]: robots moving containers between piles at docks (the slides' SeRPE example),
+//!   with descriptive models of its commands.
 //!
 //! The domains are `no_std` like the engine; their simulated worlds and scripted scenarios are
 //! behind the `std` feature because only the host runs them.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 
+pub mod docks;
 pub mod fetch;

@@ -44,6 +44,30 @@ impl fmt::Display for RangeError {
     }
 }
 
+/// Why a command's descriptive model could not be applied.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelError {
+    /// The command was declared without `pre:` / `eff`.
+    NoModel,
+    /// Its precondition does not hold.
+    Precondition,
+    /// An effect's value is outside its variable's range.
+    Range(RangeError),
+    /// Integer arithmetic in an effect overflowed.
+    Overflow,
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::NoModel => f.write_str("the command has no descriptive model"),
+            ModelError::Precondition => f.write_str("its precondition does not hold"),
+            ModelError::Range(e) => e.fmt(f),
+            ModelError::Overflow => f.write_str("integer overflow"),
+        }
+    }
+}
+
 /// Why a method body failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
@@ -104,6 +128,8 @@ pub trait Domain: Sized + 'static {
     /// The longest chain of tasks the methods can nest without repeating one: a stack needs at
     /// least this `DEPTH` before any recursion. Checked when an engine is built.
     const MIN_DEPTH: usize;
+    /// The most effects one command's descriptive model has.
+    const MAX_EFFECTS: usize;
     /// The state ξ: every state variable's value.
     type State: Clone + Default + PartialEq + fmt::Debug;
     /// External tasks, subtasks and events.
@@ -126,6 +152,14 @@ pub trait Domain: Sized + 'static {
         from: u16,
     ) -> Option<(InstanceId, Self::Method)>;
 
+    /// The descriptive model of `command` in `state`: checks its precondition, then calls `emit`
+    /// with each of its effects, all evaluated in `state` (which is not changed).
+    fn model(
+        command: &Self::Command,
+        state: &Self::State,
+        emit: &mut dyn FnMut(Self::Fact),
+    ) -> Result<(), ModelError>;
+
     /// Applies `fact` to `state` if its value is in the variable's range; else leaves `state`
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;
@@ -141,10 +175,15 @@ pub struct Instances<'a, D: Domain> {
 impl<'a, D: Domain> Instances<'a, D> {
     /// The applicable instances of `task` in `state`, in the domain's deterministic order.
     pub fn new(task: &'a D::Task, state: &'a D::State) -> Self {
+        Self::starting_at(task, state, 0)
+    }
+
+    /// The same, from instance number `from` on: how a planner resumes a choice point.
+    pub fn starting_at(task: &'a D::Task, state: &'a D::State, from: u16) -> Self {
         Instances {
             task,
             state,
-            next: Some(0),
+            next: Some(from),
         }
     }
 }

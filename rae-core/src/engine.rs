@@ -172,11 +172,23 @@ impl<
     }
 
     /// One iteration of the outer loop of `Rae`: drain the platform's inputs, reading external
-    /// tasks and events into new stacks, then `Progress` every stack once.
+    /// tasks and events into new stacks, then `Progress` every stack once. Method instances are
+    /// chosen as the slides' "arbitrarily": the first applicable one in the domain's order.
     pub fn step<P: Platform<D>, T: Trace<D>>(&mut self, platform: &mut P, trace: &mut T) {
+        self.step_with(platform, trace, &mut FirstApplicable);
+    }
+
+    /// [`Rae::step`], choosing method instances with `chooser` (for instance a planner: acting
+    /// with lookahead).
+    pub fn step_with<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        platform: &mut P,
+        trace: &mut T,
+        chooser: &mut C,
+    ) {
         while let Some(input) = platform.poll() {
             match input {
-                Input::Task(task) => self.address(task, platform, trace),
+                Input::Task(task) => self.address(task, platform, trace, chooser),
                 Input::Status(id, status) => {
                     match self.in_flight.iter_mut().find(|(i, _)| *i == id) {
                         Some(entry) => entry.1 = status,
@@ -200,7 +212,7 @@ impl<
         }
         let mut i = 0;
         while i < self.agenda.len() {
-            self.progress(i, platform, trace);
+            self.progress(i, platform, trace, chooser);
             if self.agenda.get(i).is_some_and(|s| s.entries.is_empty()) {
                 self.agenda.remove(i);
             } else {
@@ -210,9 +222,15 @@ impl<
     }
 
     /// Reads one external task or event: choose an instance and put a new stack on the agenda.
-    fn address<P: Platform<D>, T: Trace<D>>(&mut self, task: D::Task, p: &mut P, t: &mut T) {
+    fn address<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        task: D::Task,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
         t.record(&Event::Read { task: &task });
-        let Some(method) = Instances::<D>::new(&task, &self.state).next() else {
+        let Some(method) = chooser.choose(&task, &self.state, &[]) else {
             Self::output(None, &task, Outcome::FailedToAddress, p, t);
             return;
         };
@@ -242,7 +260,13 @@ impl<
     }
 
     /// `Progress(stack)` for the stack at position `index` of the agenda.
-    fn progress<P: Platform<D>, T: Trace<D>>(&mut self, index: usize, p: &mut P, t: &mut T) {
+    fn progress<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        index: usize,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
         let Rae {
             state,
             agenda,
@@ -280,7 +304,7 @@ impl<
             match status {
                 Status::Running => return,
                 Status::Failed(_) => {
-                    Self::retry(stack, state, counters, p, t);
+                    Self::retry(stack, state, counters, p, t, chooser);
                     return;
                 }
                 Status::Done => top.waiting = None,
@@ -300,7 +324,7 @@ impl<
                         method: &top.method,
                         failure: Failure::Range(e),
                     });
-                    Self::retry(stack, state, counters, p, t);
+                    Self::retry(stack, state, counters, p, t, chooser);
                 }
             },
             Step::Command(command) => {
@@ -311,7 +335,7 @@ impl<
                         stack: Some(sid),
                         capacity: Capacity::Commands,
                     });
-                    Self::retry(stack, state, counters, p, t);
+                    Self::retry(stack, state, counters, p, t, chooser);
                     return;
                 }
                 match p.trigger(id, &command) {
@@ -330,17 +354,17 @@ impl<
                             command: &command,
                             error: e.kind(),
                         });
-                        Self::retry(stack, state, counters, p, t);
+                        Self::retry(stack, state, counters, p, t, chooser);
                     }
                 }
             }
-            Step::Task(sub) => match Instances::<D>::new(&sub, state).next() {
+            Step::Task(sub) => match chooser.choose(&sub, state, &[]) {
                 None => {
                     t.record(&Event::NoCandidate {
                         stack: sid,
                         task: &sub,
                     });
-                    Self::retry(stack, state, counters, p, t);
+                    Self::retry(stack, state, counters, p, t, chooser);
                 }
                 Some(method) => {
                     if stack.entries.is_full() {
@@ -349,7 +373,7 @@ impl<
                             stack: Some(sid),
                             capacity: Capacity::Depth,
                         });
-                        Self::retry(stack, state, counters, p, t);
+                        Self::retry(stack, state, counters, p, t, chooser);
                         return;
                     }
                     t.record(&Event::Push {
@@ -368,7 +392,7 @@ impl<
                     method: &top.method,
                     failure,
                 });
-                Self::retry(stack, state, counters, p, t);
+                Self::retry(stack, state, counters, p, t, chooser);
             }
             Step::Done => {
                 if let Some(done) = stack.entries.pop() {
@@ -387,12 +411,13 @@ impl<
     /// `Retry(stack)`: pop the failed entry, add its instance to `tried`, and push an untried
     /// instance of the same task chosen in the *current* state; with none left, fail the entry
     /// below, down to "failed to accomplish" the external task.
-    fn retry<P: Platform<D>, T: Trace<D>>(
+    fn retry<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
         stack: &mut Stack<D, DEPTH, TRIED>,
         state: &D::State,
         counters: &mut Counters,
         p: &mut P,
         t: &mut T,
+        chooser: &mut C,
     ) {
         while let Some(failed) = stack.entries.pop() {
             let task = failed.method.task();
@@ -405,7 +430,7 @@ impl<
                 tried: tried.len(),
             });
             let next = if room {
-                Instances::<D>::new(&task, state).find(|m| !tried.contains(&m.instance()))
+                chooser.choose(&task, state, &tried)
             } else {
                 counters.capacity += 1;
                 t.record(&Event::Capacity {
@@ -456,6 +481,33 @@ impl<
                 return id;
             }
         }
+    }
+}
+
+/// How the engine picks a method instance for a task: the slides' "arbitrarily choose
+/// m ∈ Instances(M, τ, ξ) \ tried".
+pub trait Choose<D: Domain> {
+    /// An applicable instance for `task` in `state` that is not in `tried`, or `None`.
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+    ) -> Option<D::Method>;
+}
+
+/// The default choice: the first applicable, untried instance in the domain's order.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FirstApplicable;
+
+impl<D: Domain> Choose<D> for FirstApplicable {
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+    ) -> Option<D::Method> {
+        Instances::<D>::new(task, state).find(|m| !tried.contains(&m.instance()))
     }
 }
 

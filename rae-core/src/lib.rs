@@ -10,6 +10,7 @@
 //!   slides.
 //! - [`platform`]: the execution platform the engine acts through ([`Platform`], [`Input`]).
 //! - [`trace`]: every push, pop, command, status, retry and outcome, reported through [`Trace`].
+//! - [`plan`]: SeRPE, planning with the same methods against the commands' descriptive models.
 //! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
 //! - [`wire`]: the messages between engine and platform and their validated encoding.
 //! - [`frame`]: serial framing (COBS, CRC-16) with a fixed-size accumulator.
@@ -23,6 +24,7 @@ pub mod domain;
 pub mod engine;
 pub mod frame;
 pub mod link;
+pub mod plan;
 pub mod platform;
 pub mod serial;
 pub mod sim;
@@ -30,8 +32,10 @@ pub mod slcan;
 pub mod trace;
 pub mod wire;
 
-pub use domain::{Coroutine, Domain, Failure, InstanceId, Instances, Kind, RangeError, Step};
-pub use engine::{Counters, Rae, StackId};
+pub use domain::{
+    Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, RangeError, Step,
+};
+pub use engine::{Choose, Counters, FirstApplicable, Rae, StackId};
 pub use platform::{CommandId, ErrorKind, Input, Outcome, Platform, PlatformError, Status};
 pub use trace::{Capacity, Event, Trace};
 

@@ -246,3 +246,51 @@ pub fn run<
         sim.tick();
     }
 }
+
+/// A true world that behaves as the commands' descriptive models say: a command whose
+/// precondition does not hold fails (reason [`ModelWorld::PRECONDITION`]) and changes nothing;
+/// otherwise its effects happen and are observed. For domains whose models are the truth, such
+/// as the docks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelWorld<D: Domain> {
+    /// The true state.
+    pub truth: D::State,
+    /// Commands carried out.
+    pub commands: u32,
+}
+
+impl<D: Domain> ModelWorld<D> {
+    /// The reason code of a command whose precondition does not hold.
+    pub const PRECONDITION: u8 = 1;
+    /// The reason code of a command without a model, or whose effects are out of range.
+    pub const UNPREDICTABLE: u8 = 2;
+
+    /// A world in `truth`.
+    pub fn new(truth: D::State) -> Self {
+        ModelWorld { truth, commands: 0 }
+    }
+}
+
+impl<D: Domain> World<D> for ModelWorld<D> {
+    fn finish(&mut self, command: &D::Command, observe: &mut dyn FnMut(D::Fact)) -> Result<(), u8> {
+        let mut next = self.truth.clone();
+        let mut range = false;
+        let mut effects: Vec<D::Fact, 16, u8> = Vec::new();
+        D::model(command, &self.truth, &mut |f| {
+            range |= D::apply(&mut next, &f).is_err() || effects.push(f).is_err();
+        })
+        .map_err(|e| match e {
+            crate::domain::ModelError::Precondition => Self::PRECONDITION,
+            _ => Self::UNPREDICTABLE,
+        })?;
+        if range {
+            return Err(Self::UNPREDICTABLE);
+        }
+        self.truth = next;
+        self.commands += 1;
+        for f in effects {
+            observe(f);
+        }
+        Ok(())
+    }
+}

@@ -92,6 +92,9 @@ pub struct Signature {
     pub name: Ident,
     pub params: Vec<ParamInfo>,
     pub kind: SigKind,
+    /// The descriptive model of a command: its precondition and effects, unchecked yet.
+    pub pre: Option<Expr>,
+    pub eff: Option<Vec<Stmt>>,
 }
 
 pub struct MethodInfo {
@@ -696,11 +699,23 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
                 SigKind::Event => "event",
             };
             let params = a.params(&s.params, &format!("{what} `{}`", s.name));
+            if kind != SigKind::Command {
+                let model = s
+                    .pre
+                    .as_ref()
+                    .map(syn::spanned::Spanned::span)
+                    .or(s.eff.as_ref().map(|(kw, _)| kw.span()));
+                if let Some(span) = model {
+                    a.err(span, format!("only commands have descriptive models; {what} `{}` is refined by methods", s.name));
+                }
+            }
             let sig = Signature {
                 docs: s.docs.clone(),
                 name: s.name.clone(),
                 params,
                 kind,
+                pre: s.pre.clone(),
+                eff: s.eff.as_ref().map(|(_, stmts)| stmts.clone()),
             };
             if kind == SigKind::Command {
                 a.declare_callable(&s.name, Callable::Command(a.m.commands.len()));

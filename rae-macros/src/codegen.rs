@@ -5,7 +5,7 @@
 //! names, so `missing_docs` and type errors point at the declaration.
 
 use crate::analyse::{Const, Model, ParamInfo, SigKind, Storage, Ty};
-use crate::lower::{ArithOp, CmpOp, EKind, Lowered, TExpr, Term};
+use crate::lower::{ArithOp, CmpOp, EKind, Lowered, LoweredModel, TExpr, Term};
 use crate::parse::Domain;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
@@ -40,16 +40,24 @@ struct Gen<'m> {
 /// precondition the instance is not applicable.
 #[derive(Clone, Copy, PartialEq)]
 enum Mode {
+    /// A method body: the method fails.
     Body,
+    /// A method's precondition: the instance is not applicable.
     Pre,
+    /// A command model's precondition: it does not hold.
+    ModelPre,
+    /// A command model's effects: the model fails with the range error.
+    ModelEff,
 }
 
-/// Where an expression is generated: its mode and the frame's field names.
+/// Where an expression is generated: its mode and the names of its parameters and locals
+/// (fields of `self` in a frame, plain bindings in a command model).
 #[derive(Clone, Copy)]
 struct Ctx<'a> {
     mode: Mode,
     params: &'a [Ident],
     locals: &'a [Ident],
+    in_self: bool,
 }
 
 impl Gen<'_> {
@@ -134,6 +142,15 @@ impl Gen<'_> {
     fn fail_range(&self, ctx: Ctx, what: &str, value: TokenStream) -> TokenStream {
         match ctx.mode {
             Mode::Pre => quote!(return false),
+            Mode::ModelPre => {
+                quote!(return ::core::result::Result::Err(::rae_core::ModelError::Precondition))
+            }
+            Mode::ModelEff => quote! {
+                return ::core::result::Result::Err(::rae_core::ModelError::Range(::rae_core::RangeError {
+                    what: #what,
+                    value: #value,
+                }))
+            },
             Mode::Body => quote! {
                 return ::rae_core::Step::Fail(::rae_core::Failure::Range(::rae_core::RangeError {
                     what: #what,
@@ -156,9 +173,14 @@ impl Gen<'_> {
             EKind::Const(c) => self.constant(*c),
             EKind::Param(j) => {
                 let name = &ctx.params[*j];
+                let v = if ctx.in_self {
+                    quote!(self.#name)
+                } else {
+                    quote!(#name)
+                };
                 match &e.ty {
-                    Ty::Int { .. } => quote!((self.#name as i32)),
-                    _ => quote!(self.#name),
+                    Ty::Int { .. } => quote!((#v as i32)),
+                    _ => v,
                 }
             }
             EKind::Local(k) => {
@@ -218,6 +240,12 @@ impl Gen<'_> {
                 };
                 let overflow = match ctx.mode {
                     Mode::Pre => quote!(return false),
+                    Mode::ModelPre => quote!(
+                        return ::core::result::Result::Err(::rae_core::ModelError::Precondition)
+                    ),
+                    Mode::ModelEff => {
+                        quote!(return ::core::result::Result::Err(::rae_core::ModelError::Overflow))
+                    }
                     Mode::Body => {
                         quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Overflow))
                     }
@@ -804,6 +832,7 @@ impl Gen<'_> {
             mode: Mode::Body,
             params: &pfields,
             locals: &lfields,
+            in_self: true,
         };
         let pre_ctx = Ctx {
             mode: Mode::Pre,
@@ -998,8 +1027,71 @@ impl Gen<'_> {
     }
 }
 
+impl Gen<'_> {
+    /// `__model(command, s, emit)`: the descriptive models of the commands.
+    fn models(&self, models: &[Option<LoweredModel>]) -> TokenStream {
+        let mut arms = Vec::new();
+        for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
+            let _ = c;
+            let variant = camel(&sig.name);
+            let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
+            let Some(model) = model else {
+                arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(::rae_core::ModelError::NoModel)));
+                continue;
+            };
+            let pre_ctx = Ctx {
+                mode: Mode::ModelPre,
+                params: &names,
+                locals: &[],
+                in_self: false,
+            };
+            let eff_ctx = Ctx {
+                mode: Mode::ModelEff,
+                ..pre_ctx
+            };
+            let pre = match &model.pre {
+                Some(e) => {
+                    let t = self.expr(e, pre_ctx);
+                    quote!(if !#t { return ::core::result::Result::Err(::rae_core::ModelError::Precondition); })
+                }
+                None => quote!(),
+            };
+            let mut lets = Vec::new();
+            let mut emits = Vec::new();
+            for (k, (var, args, value)) in model.effects.iter().enumerate() {
+                let v = &self.m.vars[*var];
+                let fv = camel(&v.name);
+                let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+                let av: Vec<TokenStream> = args.iter().map(|a| self.expr(a, eff_ctx)).collect();
+                let val = self.expr(value, eff_ctx);
+                let e = format_ident!("__e{}", k);
+                lets.push(quote!(let #e = Fact::#fv { #(#pn: #av,)* value: #val };));
+                emits.push(quote!(emit(#e);));
+            }
+            arms.push(quote!(Command::#variant { #(#names),* } => { #pre #(#lets)* #(#emits)* ::core::result::Result::Ok(()) }));
+        }
+        let body = if arms.is_empty() {
+            quote!(match *command {})
+        } else {
+            quote!(match *command { #(#arms,)* })
+        };
+        quote! {
+            #[allow(unused_variables, unreachable_code, clippy::all)]
+            fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+                #body
+            }
+        }
+    }
+}
+
 /// Generates the module.
-pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered], min_depth: usize) -> TokenStream {
+pub fn generate(
+    d: &Domain,
+    m: &Model,
+    lowered: &[Lowered],
+    models: &[Option<LoweredModel>],
+    min_depth: usize,
+) -> TokenStream {
     let repr = Ident::new(
         if m.max_object() < 255 { "u8" } else { "u16" },
         Span::call_site(),
@@ -1016,6 +1108,13 @@ pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered], min_depth: usize) ->
     let state = g.state_items();
     let commands: Vec<_> = m.commands.iter().collect();
     let tasks: Vec<_> = m.tasks.iter().collect();
+    let model_fn = g.models(models);
+    let max_effects = models
+        .iter()
+        .flatten()
+        .map(|m| m.effects.len())
+        .max()
+        .unwrap_or(0);
     let command_enum = g.sig_enum(
         &Ident::new("Command", Span::call_site()),
         &commands,
@@ -1100,6 +1199,7 @@ pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered], min_depth: usize) ->
             #types
             #state
             #command_enum
+            #model_fn
             #task_enum
             #(#frames)*
 
@@ -1125,6 +1225,7 @@ pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered], min_depth: usize) ->
                 const NAME: &'static str = #name;
                 const HASH: u32 = #hash;
                 const MIN_DEPTH: usize = #min_depth;
+                const MAX_EFFECTS: usize = #max_effects;
                 type State = State;
                 type Task = Task;
                 type Command = Command;
@@ -1136,6 +1237,10 @@ pub fn generate(d: &Domain, m: &Model, lowered: &[Lowered], min_depth: usize) ->
                 #[allow(unused_variables)]
                 fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
                     #instance_body
+                }
+
+                fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+                    __model(command, state, emit)
                 }
 
                 fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {

@@ -40,11 +40,14 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let lowered: Vec<_> = (0..model.methods.len())
         .map(|k| lower::lower(&model, k, &mut errors))
         .collect();
+    let models: Vec<_> = (0..model.commands.len())
+        .map(|k| lower::lower_model(&model, k, &mut errors))
+        .collect();
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
     let min_depth = lower::min_depth(&model, &lowered);
-    let out = codegen::generate(&d, &model, &lowered, min_depth);
+    let out = codegen::generate(&d, &model, &lowered, &models, min_depth);
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(
             std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),

@@ -1083,6 +1083,64 @@ impl<'m> Lower<'m> {
         Some(join)
     }
 
+    /// `x(args) = value` with `x` a state variable: checked, and its parts typed.
+    fn var_assignment(
+        &mut self,
+        call: &syn::ExprCall,
+        right: &Expr,
+    ) -> Option<(usize, Vec<TExpr>, TExpr)> {
+        let name = match &*call.func {
+            Expr::Path(p) => p.path.get_ident().cloned(),
+            _ => None,
+        };
+        let Some(name) = name else {
+            self.err(call.func.span(), "expected a state variable");
+            return None;
+        };
+        match self.m.callables.get(&name.to_string()).copied() {
+            Some(Callable::Var(v)) => {
+                let var = &self.m.vars[v];
+                let args = self
+                    .args(
+                        &name,
+                        &var.params,
+                        &call.args,
+                        call.span(),
+                        "state variable",
+                        true,
+                    )
+                    .ok()?;
+                let value = self.expr(right).ok()?;
+                let ty = var.ty.clone();
+                if !self.m.overlap(&value.ty, &ty) {
+                    let _ = self.coerce(
+                        value,
+                        &ty,
+                        right.span(),
+                        &format!("state variable `{name}`"),
+                    );
+                    return None;
+                }
+                Some((v, args, value))
+            }
+            Some(Callable::Rigid(_)) => {
+                self.err(
+                    name.span(),
+                    format!("`{name}` is a rigid relation; it cannot be assigned"),
+                );
+                None
+            }
+            Some(_) => {
+                self.err(name.span(), format!("`{name}` is not a state variable; only state variables and locals can be assigned"));
+                None
+            }
+            None => {
+                self.err(name.span(), format!("unknown state variable `{name}`"));
+                None
+            }
+        }
+    }
+
     fn assign(&mut self, a: &syn::ExprAssign, cur: usize) -> Option<usize> {
         match &*a.left {
             Expr::Path(p) => {
@@ -1103,64 +1161,20 @@ impl<'m> Lower<'m> {
                 Some(cur)
             }
             Expr::Call(call) => {
-                let name = match &*call.func {
-                    Expr::Path(p) => p.path.get_ident().cloned(),
-                    _ => None,
-                };
-                let Some(name) = name else {
-                    self.err(call.func.span(), "expected a state variable");
+                let Some((var, args, value)) = self.var_assignment(call, &a.right) else {
                     return Some(cur);
                 };
-                match self.m.callables.get(&name.to_string()).copied() {
-                    Some(Callable::Var(v)) => {
-                        let var = &self.m.vars[v];
-                        let Ok(args) = self.args(
-                            &name,
-                            &var.params,
-                            &call.args,
-                            call.span(),
-                            "state variable",
-                            true,
-                        ) else {
-                            return Some(cur);
-                        };
-                        let Ok(value) = self.expr(&a.right) else {
-                            return Some(cur);
-                        };
-                        let ty = var.ty.clone();
-                        let what = format!("state variable `{name}`");
-                        if !self.m.overlap(&value.ty, &ty) {
-                            let _ = self.coerce(value, &ty, a.right.span(), &what);
-                            return Some(cur);
-                        }
-                        let next = self.new_block();
-                        self.end(
-                            cur,
-                            Term::Assign {
-                                var: v,
-                                args,
-                                value,
-                                next,
-                            },
-                        );
-                        Some(next)
-                    }
-                    Some(Callable::Rigid(_)) => {
-                        self.err(
-                            name.span(),
-                            format!("`{name}` is a rigid relation; it cannot be assigned"),
-                        );
-                        Some(cur)
-                    }
-                    Some(_) => {
-                        self.err(name.span(), format!("`{name}` is not a state variable; only state variables and locals can be assigned"));
-                        Some(cur)
-                    }
-                    None => {
-                        self.err(name.span(), format!("unknown state variable `{name}`"));
-                        Some(cur)
-                    }
-                }
+                let next = self.new_block();
+                self.end(
+                    cur,
+                    Term::Assign {
+                        var,
+                        args,
+                        value,
+                        next,
+                    },
+                );
+                Some(next)
             }
             other => {
                 self.err(
@@ -1171,6 +1185,46 @@ impl<'m> Lower<'m> {
             }
         }
     }
+}
+
+/// A command's descriptive model, checked: its precondition and its effects (assignments to
+/// state variables, evaluated together in the state before the command).
+pub struct LoweredModel {
+    pub pre: Option<TExpr>,
+    pub effects: Vec<(usize, Vec<TExpr>, TExpr)>,
+}
+
+/// Checks and lowers the model of command `index`, if it has one.
+pub fn lower_model(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Option<LoweredModel> {
+    let cmd = &m.commands[index];
+    if cmd.pre.is_none() && cmd.eff.is_none() {
+        return None;
+    }
+    let mut l = Lower {
+        m,
+        params: &cmd.params,
+        scopes: Vec::new(),
+        locals: Vec::new(),
+        blocks: Vec::new(),
+        open: Vec::new(),
+        loops: Vec::new(),
+        quants: 0,
+        errors: Vec::new(),
+        in_pre: true,
+    };
+    let pre = cmd.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
+    let mut effects = Vec::new();
+    for stmt in cmd.eff.iter().flatten() {
+        match stmt {
+            Stmt::Expr(Expr::Assign(a), _) => match &*a.left {
+                Expr::Call(call) => effects.extend(l.var_assignment(call, &a.right)),
+                other => l.err(other.span(), "an effect assigns a state variable: `x(args) = value`"),
+            },
+            other => l.err(other.span(), "an effect is an assignment `x(args) = value;`; commands, tasks and control do not belong in a model"),
+        }
+    }
+    errors.append(&mut l.errors);
+    Some(LoweredModel { pre, effects })
 }
 
 /// The longest chain of tasks the bodies can nest without repeating one, counted in entries:

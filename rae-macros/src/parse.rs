@@ -96,6 +96,9 @@ pub struct Sig {
     pub docs: Vec<Attribute>,
     pub name: Ident,
     pub params: Vec<Param>,
+    /// A command's descriptive model: `pre: test` and `eff { assignments }`, for planning.
+    pub pre: Option<Expr>,
+    pub eff: Option<(Ident, Vec<Stmt>)>,
 }
 
 /// `m_fetch(r: Robot, c: Container) for fetch(r, c) pre: test { body }`
@@ -360,18 +363,46 @@ fn signed(input: ParseStream) -> syn::Result<i64> {
     Ok(if negative { -v } else { v })
 }
 
-/// `name(params);`
+/// `name(params) [pre: test] [eff { assignments }];`
 fn sig(input: ParseStream) -> syn::Result<Sig> {
     let docs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
     let params = params(input)?;
-    if input.peek(token::Brace) {
-        return Err(input.error(
-            "descriptive models (`{ pre: ..., eff: ... }`) are not supported yet; end the declaration with `;`",
-        ));
+    let mut pre = None;
+    if peek_word(input, "pre") {
+        input.parse::<Ident>()?;
+        input.parse::<Token![:]>()?;
+        pre = Some(Expr::parse_without_eager_brace(input)?);
     }
-    input.parse::<Token![;]>()?;
-    Ok(Sig { docs, name, params })
+    let mut eff = None;
+    if peek_word(input, "eff") {
+        let kw: Ident = input.parse()?;
+        if !input.peek(token::Brace) {
+            return Err(input.error("effects are written `eff { x(args) = value; ... }`"));
+        }
+        let inner;
+        braced!(inner in input);
+        eff = Some((kw, inner.call(syn::Block::parse_within)?));
+    }
+    if input.peek(token::Brace) {
+        return Err(
+            input.error("a descriptive model is written `pre: test eff { x(args) = value; ... }`")
+        );
+    }
+    if eff.is_none() || input.peek(Token![;]) {
+        input.parse::<Token![;]>()?;
+    }
+    Ok(Sig {
+        docs,
+        name,
+        params,
+        pre,
+        eff,
+    })
+}
+
+fn peek_word(input: ParseStream, word: &str) -> bool {
+    input.peek(Ident) && input.fork().parse::<Ident>().is_ok_and(|i| i == word)
 }
 
 /// `name(params) for task(args) [pre: test] { body }`

@@ -1,0 +1,329 @@
+//! SeRPE, the Sequential Refinement Planning Engine of the slides, without allocation.
+//!
+//! It runs the *same* method coroutines as RAE, but where RAE triggers a command, SeRPE applies
+//! the command's descriptive model (`pre:` / `eff`) to a simulated state `s` and appends the
+//! command to the plan π. The slides' "nondeterministically choose m ∈ Candidates" is a
+//! depth-first search with backtracking: every refinement of a task is a choice point, and a
+//! failure (a body's `fail`, a command whose precondition does not hold, a task without a
+//! candidate) resumes the most recent choice point with its next candidate.
+//!
+//! A choice point is a copy of what the search needs to go back: `s`, the frames of the
+//! refinement stack, and the lengths of π and of the refinement tree. Its cost, written down:
+//! `size_of::<D::State>() + DEPTH * size_of::<D::Method>()` bytes and a copy of that much per
+//! expanded node; at most `LEN` choice points. So the planner's memory is fixed by `DEPTH` and
+//! `LEN`, whatever the problem, and the time per node grows only with the size of the state.
+
+use crate::domain::{Coroutine, Domain, InstanceId, Instances, ModelError, Step};
+use crate::engine::{Choose, FirstApplicable};
+use heapless::Vec;
+
+/// What a planning call found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanOutcome<D: Domain> {
+    /// A plan: read it with [`Serpe::plan`] and [`Serpe::tree`].
+    Found,
+    /// Every choice was tried: no plan exists (within the depth bound, if it was never hit).
+    NoPlan,
+    /// A bound stopped the search.
+    Bound(Bound),
+    /// A command without a descriptive model was met; the planner cannot predict it.
+    NoModel(D::Command),
+}
+
+/// Which bound stopped a search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// More nodes than allowed were expanded.
+    Nodes,
+    /// The refinement stack reached `DEPTH` and no plan was found without going deeper.
+    Depth,
+    /// The plan or the refinement tree reached `LEN`.
+    Length,
+}
+
+/// One refinement in the tree: its depth (0 is the task planned for) and the instance chosen.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refinement<D: Domain> {
+    /// Depth in the refinement tree.
+    pub depth: u8,
+    /// The method instance, with the parameters it was chosen with.
+    pub method: D::Method,
+}
+
+#[derive(Clone)]
+struct Choice<D: Domain, const DEPTH: usize> {
+    state: D::State,
+    stack: Vec<D::Method, DEPTH, u8>,
+    plan_len: u16,
+    tree_len: u16,
+    task: D::Task,
+    next: u16,
+}
+
+/// The planner, with room for a refinement stack of `DEPTH` frames and a plan (and tree) of
+/// `LEN` entries.
+pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize> {
+    state: D::State,
+    stack: Vec<D::Method, DEPTH, u8>,
+    choices: Vec<Choice<D, DEPTH>, LEN, u16>,
+    plan: Vec<D::Command, LEN, u16>,
+    tree: Vec<Refinement<D>, LEN, u16>,
+    nodes: u32,
+    depth_hit: bool,
+}
+
+impl<D: Domain, const DEPTH: usize, const LEN: usize> Default for Serpe<D, DEPTH, LEN> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
+    /// An idle planner.
+    pub fn new() -> Self {
+        const {
+            assert!(DEPTH >= 1 && DEPTH <= 255, "DEPTH must be in 1..=255");
+            assert!(LEN >= 1 && LEN <= 65535, "LEN must be in 1..=65535");
+        };
+        Serpe {
+            state: D::State::default(),
+            stack: Vec::new(),
+            choices: Vec::new(),
+            plan: Vec::new(),
+            tree: Vec::new(),
+            nodes: 0,
+            depth_hit: false,
+        }
+    }
+
+    /// The plan π of the last successful call.
+    pub fn plan(&self) -> &[D::Command] {
+        &self.plan
+    }
+
+    /// The refinement tree of the last successful call, in the order the refinements were
+    /// made: the method instance chosen for each task.
+    pub fn tree(&self) -> &[Refinement<D>] {
+        &self.tree
+    }
+
+    /// The state the plan leads to.
+    pub fn final_state(&self) -> &D::State {
+        &self.state
+    }
+
+    /// Nodes (refinements) expanded by the last call.
+    pub fn nodes(&self) -> u32 {
+        self.nodes
+    }
+
+    /// SeRPE(M, A, s, τ): plans for `task` from `state`, never choosing an instance of `tried`
+    /// for `task` itself, expanding at most `max_nodes` refinements.
+    pub fn run(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        max_nodes: u32,
+    ) -> PlanOutcome<D> {
+        self.state = state.clone();
+        self.stack.clear();
+        self.choices.clear();
+        self.plan.clear();
+        self.tree.clear();
+        self.nodes = 0;
+        self.depth_hit = false;
+        match self.branch(task, tried) {
+            Ok(true) => {}
+            Ok(false) => return PlanOutcome::NoPlan,
+            Err(b) => return PlanOutcome::Bound(b),
+        }
+        loop {
+            if self.nodes > max_nodes {
+                return PlanOutcome::Bound(Bound::Nodes);
+            }
+            let Some(top) = self.stack.last_mut() else {
+                return PlanOutcome::Found;
+            };
+            // Progress-to-finish, one step.
+            let ok = match top.resume(&self.state) {
+                Step::Assign(fact) => D::apply(&mut self.state, &fact).is_ok(),
+                Step::Command(command) => match self.predict(&command) {
+                    Ok(()) => {
+                        if self.plan.push(command).is_err() {
+                            return PlanOutcome::Bound(Bound::Length);
+                        }
+                        true
+                    }
+                    Err(ModelError::NoModel) => return PlanOutcome::NoModel(command),
+                    Err(_) => false,
+                },
+                Step::Task(sub) => {
+                    self.nodes += 1;
+                    if self.stack.is_full() {
+                        self.depth_hit = true;
+                        false
+                    } else {
+                        match self.branch(&sub, &[]) {
+                            Ok(found) => found,
+                            Err(b) => return PlanOutcome::Bound(b),
+                        }
+                    }
+                }
+                Step::Fail(_) => false,
+                Step::Done => {
+                    self.stack.pop();
+                    true
+                }
+            };
+            if !ok && !self.backtrack(tried) {
+                return if self.depth_hit {
+                    PlanOutcome::Bound(Bound::Depth)
+                } else {
+                    PlanOutcome::NoPlan
+                };
+            }
+        }
+    }
+
+    /// γ(s, a): the command's model applied to the simulated state, all effects evaluated in the
+    /// state before it.
+    fn predict(&mut self, command: &D::Command) -> Result<(), ModelError> {
+        let mut next = self.state.clone();
+        let mut range = Ok(());
+        D::model(command, &self.state, &mut |fact| {
+            if let Err(e) = D::apply(&mut next, &fact) {
+                range = Err(ModelError::Range(e));
+            }
+        })?;
+        range?;
+        self.state = next;
+        Ok(())
+    }
+
+    /// A choice point for `task`: its first candidate not in `exclude` is pushed.
+    fn branch(&mut self, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
+        let first =
+            Instances::<D>::new(task, &self.state).find(|m| !exclude.contains(&m.instance()));
+        let Some(method) = first else {
+            return Ok(false);
+        };
+        let choice = Choice {
+            state: self.state.clone(),
+            stack: self.stack.clone(),
+            plan_len: self.plan.len() as u16,
+            tree_len: self.tree.len() as u16,
+            task: task.clone(),
+            next: method.instance().0.saturating_add(1),
+        };
+        if self.choices.push(choice).is_err() {
+            return Err(Bound::Length);
+        }
+        self.enter(method)
+    }
+
+    fn enter(&mut self, method: D::Method) -> Result<bool, Bound> {
+        let depth = self.stack.len() as u8;
+        if self
+            .tree
+            .push(Refinement {
+                depth,
+                method: method.clone(),
+            })
+            .is_err()
+        {
+            return Err(Bound::Length);
+        }
+        // The caller checked that the stack has room.
+        Ok(self.stack.push(method).is_ok())
+    }
+
+    /// Resumes the most recent choice point that has a candidate left; `false` if none has.
+    fn backtrack(&mut self, tried: &[InstanceId]) -> bool {
+        while let Some(c) = self.choices.last_mut() {
+            let exclude = if c.stack.is_empty() { tried } else { &[] };
+            let next = Instances::<D>::starting_at(&c.task, &c.state, c.next)
+                .find(|m| !exclude.contains(&m.instance()));
+            if let Some(method) = next {
+                c.next = method.instance().0.saturating_add(1);
+                self.state = c.state.clone();
+                self.stack = c.stack.clone();
+                self.plan.truncate(c.plan_len as usize);
+                self.tree.truncate(c.tree_len as usize);
+                self.nodes += 1;
+                return self.enter(method).unwrap_or(false);
+            }
+            self.choices.pop();
+        }
+        false
+    }
+}
+
+/// Replays `plan` from `state` against the descriptive models: the state it leads to, or the
+/// position of the first command that cannot be applied and why. How a plan is checked.
+pub fn replay<D: Domain>(
+    state: &D::State,
+    plan: &[D::Command],
+) -> Result<D::State, (usize, ModelError)> {
+    let mut s = state.clone();
+    for (k, command) in plan.iter().enumerate() {
+        let mut next = s.clone();
+        let mut range = Ok(());
+        D::model(command, &s, &mut |fact| {
+            if let Err(e) = D::apply(&mut next, &fact) {
+                range = Err(ModelError::Range(e));
+            }
+        })
+        .and(range)
+        .map_err(|e| (k, e))?;
+        s = next;
+    }
+    Ok(s)
+}
+
+/// Acting with lookahead, REAP-style: RAE asks SeRPE, from the current ξ, which instance to
+/// use for each task (excluding those already tried), and takes the root of the plan found.
+/// Where the planner finds no plan or hits a bound, the default order decides.
+pub struct Lookahead<D: Domain, const DEPTH: usize, const LEN: usize> {
+    /// The planner and its memory.
+    pub planner: Serpe<D, DEPTH, LEN>,
+    /// The node bound of each planning call.
+    pub max_nodes: u32,
+    /// Choices made by a plan.
+    pub planned: u32,
+    /// Choices left to the default order.
+    pub fallbacks: u32,
+}
+
+impl<D: Domain, const DEPTH: usize, const LEN: usize> Lookahead<D, DEPTH, LEN> {
+    /// Lookahead with at most `max_nodes` expanded per choice.
+    pub fn new(max_nodes: u32) -> Self {
+        Lookahead {
+            planner: Serpe::new(),
+            max_nodes,
+            planned: 0,
+            fallbacks: 0,
+        }
+    }
+}
+
+impl<D: Domain, const DEPTH: usize, const LEN: usize> Choose<D> for Lookahead<D, DEPTH, LEN> {
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+    ) -> Option<D::Method> {
+        if matches!(
+            self.planner.run(task, state, tried, self.max_nodes),
+            PlanOutcome::Found
+        ) {
+            if let Some(root) = self.planner.tree().first() {
+                self.planned += 1;
+                return Some(root.method.clone());
+            }
+        }
+        self.fallbacks += 1;
+        <FirstApplicable as Choose<D>>::choose(&mut FirstApplicable, task, state, tried)
+    }
+}

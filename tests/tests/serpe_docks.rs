@@ -1,0 +1,253 @@
+//! SeRPE on the docks domain: the slides' put-in-pile example step by step, generated problems
+//! whose plans are checked by replaying them, the bounds, and acting with lookahead.
+
+use domains::docks::sim::{blocked_dock, generate, slides_s0, Size};
+use domains::docks::{large, slides};
+use rae_core::plan::{replay, Bound, Lookahead, PlanOutcome, Serpe};
+use rae_core::sim::{ModelWorld, Script, Sim};
+use rae_core::{Domain, Rae};
+use rae_host::render::Recorder;
+
+#[test]
+fn put_in_pile_c1_p2_gives_the_slides_plan_and_refinement_tree() {
+    use slides::*;
+    let s0 = slides_s0();
+    let mut serpe: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    let outcome = serpe.run(&Task::PutInPile { c: C1, p: P2 }, &s0, &[], 10_000);
+    assert_eq!(outcome, PlanOutcome::Found);
+    let plan: Vec<String> = serpe.plan().iter().map(|c| c.to_string()).collect();
+    assert_eq!(
+        plan,
+        [
+            "load(r1, c1, nil, p1, d1)",
+            "move_to(r1, d1, d2)",
+            "unload(r1, c1, c2, p2, d2)"
+        ]
+    );
+    let tree: Vec<String> = serpe
+        .tree()
+        .iter()
+        .map(|r| format!("{}{}", "  ".repeat(r.depth as usize), r.method))
+        .collect();
+    assert_eq!(
+        tree,
+        [
+            "m2_put_in_pile(r1, c1, p1, d1, p2, d2)",
+            "  m1_uncover(c1)",
+            "  m2_navigate(r1, d2)",
+        ]
+    );
+    let end = replay::<slides::Domain>(&s0, serpe.plan()).expect("the plan replays");
+    assert_eq!(end, *serpe.final_state());
+    assert_eq!(end.pile(C1), Some(P2));
+    assert_eq!(end.top(P2), Some(C1));
+    assert_eq!(end.pos(C1), Some(C2));
+}
+
+#[test]
+fn nothing_to_do_is_the_empty_plan_of_m1() {
+    use slides::*;
+    let mut serpe: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    assert_eq!(
+        serpe.run(&Task::PutInPile { c: C2, p: P2 }, &slides_s0(), &[], 100),
+        PlanOutcome::Found
+    );
+    assert!(serpe.plan().is_empty());
+    assert_eq!(serpe.tree()[0].method.to_string(), "m1_put_in_pile(c2, p2)");
+}
+
+#[test]
+fn uncovering_moves_what_is_on_top_first() {
+    use slides::*;
+    let s0 = slides_s0();
+    let mut serpe: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    assert_eq!(
+        serpe.run(&Task::PutInPile { c: C3, p: P1 }, &s0, &[], 10_000),
+        PlanOutcome::Found
+    );
+    let plan: Vec<String> = serpe.plan().iter().map(|c| c.to_string()).collect();
+    assert_eq!(
+        plan,
+        [
+            "move_to(r1, d1, d2)",
+            "load(r1, c2, c3, p2, d2)",
+            "unload(r1, c2, nil, p3, d2)",
+            "load(r1, c3, nil, p2, d2)",
+            "move_to(r1, d2, d1)",
+            "unload(r1, c3, c1, p1, d1)",
+        ]
+    );
+    assert!(replay::<slides::Domain>(&s0, serpe.plan()).is_ok());
+}
+
+#[test]
+fn generated_problems_give_plans_that_replay_to_the_goal() {
+    use large::*;
+    for size in [
+        // Two piles a dock, so what is on a container can be set aside at its dock.
+        Size {
+            containers: 4,
+            piles: 4,
+            docks: 2,
+            robots: 1,
+        },
+        Size {
+            containers: 12,
+            piles: 6,
+            docks: 3,
+            robots: 2,
+        },
+        Size {
+            containers: 24,
+            piles: 8,
+            docks: 4,
+            robots: 3,
+        },
+        Size {
+            containers: 48,
+            piles: 12,
+            docks: 6,
+            robots: 3,
+        },
+    ] {
+        let s = generate(size).unwrap();
+        let c = Container::nth(0).unwrap();
+        let target = Pile::nth(1).unwrap();
+        let mut serpe: Serpe<large::Domain, 16, 256> = Serpe::new();
+        let outcome = serpe.run(&Task::PutInPile { c, p: target }, &s, &[], 200_000);
+        assert_eq!(outcome, PlanOutcome::Found, "{size:?}");
+        let end =
+            replay::<large::Domain>(&s, serpe.plan()).unwrap_or_else(|e| panic!("{size:?}: {e:?}"));
+        assert_eq!(end.pile(c), Some(target), "{size:?}");
+        // Everything that was on container0 went somewhere: nothing is lost.
+        let in_piles = Container::iter()
+            .take(size.containers)
+            .filter(|x| end.pile(*x).is_some_and(|p| p != Obj::NIL))
+            .count();
+        assert_eq!(in_piles, size.containers, "{size:?}");
+    }
+}
+
+#[test]
+fn bounds_and_unknown_models_are_reported() {
+    use slides::*;
+    let mut serpe: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    assert_eq!(
+        serpe.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 2),
+        PlanOutcome::Bound(Bound::Nodes)
+    );
+    let mut shallow: Serpe<slides::Domain, 1, 32> = Serpe::new();
+    assert_eq!(
+        shallow.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 10_000),
+        PlanOutcome::Bound(Bound::Depth)
+    );
+    let mut short: Serpe<slides::Domain, 16, 2> = Serpe::new();
+    assert_eq!(
+        short.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 10_000),
+        PlanOutcome::Bound(Bound::Length)
+    );
+
+    // The fetch domain's commands have no models: the planner says which one it met.
+    use domains::fetch;
+    let mut f: Serpe<fetch::Domain, 8, 16> = Serpe::new();
+    let out = f.run(
+        &fetch::Task::Fetch {
+            r: fetch::R1,
+            c: fetch::C2,
+        },
+        &fetch::State::default(),
+        &[],
+        100,
+    );
+    assert_eq!(
+        out,
+        PlanOutcome::NoModel(fetch::Command::MoveTo {
+            r: fetch::R1,
+            l: fetch::LOC1
+        })
+    );
+}
+
+#[test]
+fn a_task_without_any_plan_is_no_plan() {
+    use slides::*;
+    let mut s = slides_s0();
+    // Make every dock unreachable: r1 cannot leave d1, and c3 is at d2.
+    for d in Dock::iter() {
+        for e in Dock::iter() {
+            s.apply(&Fact::Adjacent { d, e, value: false }).unwrap();
+        }
+    }
+    let mut serpe: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    assert_eq!(
+        serpe.run(&Task::PutInPile { c: C3, p: P1 }, &s, &[], 10_000),
+        PlanOutcome::NoPlan
+    );
+}
+
+/// Runs the blocked-dock scenario with plain RAE or with lookahead; returns the recorder.
+fn act(lookahead: bool) -> (Recorder, large::State) {
+    let (s, task) = blocked_dock();
+    let tasks = [(0, task)];
+    let mut rae: Rae<large::Domain, 2, 16> = Rae::new(s.clone());
+    let mut sim: Sim<'_, large::Domain, ModelWorld<large::Domain>> = Sim::new(
+        ModelWorld::new(s),
+        Script {
+            tasks: &tasks,
+            faults: &[],
+            facts: &[],
+        },
+    )
+    .unwrap();
+    let mut rec = Recorder::new();
+    let mut planner: Lookahead<large::Domain, 16, 64> = Lookahead::new(20_000);
+    for _ in 0..400 {
+        if lookahead {
+            rae.step_with(&mut sim, &mut rec, &mut planner);
+        } else {
+            rae.step(&mut sim, &mut rec);
+        }
+        if rae.is_idle() && sim.is_finished() {
+            break;
+        }
+        sim.tick();
+    }
+    (rec, sim.world().truth.clone())
+}
+
+#[test]
+fn lookahead_needs_no_retry_where_plain_rae_retries_and_fails() {
+    let (plain, _) = act(false);
+    let retries = plain
+        .lines()
+        .iter()
+        .filter(|l| l.contains("Retry:"))
+        .count();
+    assert!(retries > 10, "plain RAE retries ({retries})");
+    // robot0 holds the container and drives around the occupied dock: 400 ticks do not end it.
+    assert!(
+        !plain.lines().iter().any(|l| l.contains("accomplished")),
+        "{}",
+        plain.log()
+    );
+
+    let (ahead, world) = act(true);
+    assert_eq!(
+        ahead
+            .lines()
+            .iter()
+            .filter(|l| l.contains("Retry:"))
+            .count(),
+        0,
+        "{}",
+        ahead.log()
+    );
+    assert!(ahead.lines().contains(&"s0 chose m2_put_in_pile(robot1, container0, pile0, dock0, pile1, dock1) for put_in_pile(container0, pile1); push at depth 0"), "{}", ahead.log());
+    assert_eq!(
+        ahead.lines().last().copied(),
+        Some("s0 accomplished put_in_pile(container0, pile1)")
+    );
+    let c = large::Container::nth(0).unwrap();
+    assert_eq!(world.pile(c), large::Pile::nth(1));
+    let _ = <large::Domain as Domain>::NAME;
+}
