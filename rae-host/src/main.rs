@@ -1,7 +1,10 @@
 //! `rae-host`: act in a domain against its simulated platform and show what happened.
 //!
 //! ```text
-//! rae-host [fetch [SCENARIO...]]   run the fetch scenarios (all by default), log and trees
+//! rae-host                         the fetch scenarios, then the docks (the main job)
+//! rae-host fetch [SCENARIO...]     run the fetch scenarios (all by default), log and trees
+//! rae-host docks                   SeRPE on the slides' put-in-pile, then acting with and
+//!                                  without lookahead
 //! rae-host qemu [SCENARIO...]      boot the firmware under QEMU and play the scenarios for it
 //! rae-host sizes                   print the engine's memory figures
 //! rae-host wire-sizes              print the bytes each kind of message takes on the wire
@@ -14,7 +17,16 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
-        None | Some("fetch") => fetch(args.get(1..).unwrap_or(&[])),
+        None => {
+            let code = fetch(&[]);
+            if code == ExitCode::SUCCESS {
+                docks()
+            } else {
+                code
+            }
+        }
+        Some("fetch") => fetch(args.get(1..).unwrap_or(&[])),
+        Some("docks") => docks(),
         Some("qemu") => qemu(args.get(1..).unwrap_or(&[])),
         Some("wire-sizes") => {
             wire_sizes();
@@ -61,6 +73,57 @@ fn fetch(names: &[String]) -> ExitCode {
             report.ticks
         );
     }
+    ExitCode::SUCCESS
+}
+
+fn docks() -> ExitCode {
+    use domains::docks::{sim, slides};
+    use rae_core::plan::{PlanOutcome, Serpe};
+    println!("== docks / SeRPE(put_in_pile(c1, p2)) from the slides' s0");
+    let mut serpe: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    let outcome = serpe.run(
+        &slides::Task::PutInPile {
+            c: slides::C1,
+            p: slides::P2,
+        },
+        &sim::slides_s0(),
+        &[],
+        10_000,
+    );
+    println!("-- outcome: {outcome:?}, {} nodes expanded", serpe.nodes());
+    println!("-- refinement tree");
+    for r in serpe.tree() {
+        println!("{}{}", "   ".repeat(r.depth as usize), r.method);
+    }
+    println!("-- plan");
+    for (k, a) in serpe.plan().iter().enumerate() {
+        println!("{:>2}. {a}", k + 1);
+    }
+    if outcome != PlanOutcome::Found {
+        return ExitCode::FAILURE;
+    }
+    for lookahead in [false, true] {
+        let report = rae_host::run::blocked_dock(lookahead, 400);
+        let how = if lookahead {
+            "acting with lookahead (SeRPE chooses each method)"
+        } else {
+            "plain RAE (first applicable method)"
+        };
+        println!(
+            "\n== docks / blocked dock, {how}: {}",
+            sim::BLOCKED_DOCK_ABOUT
+        );
+        let lines = report.recorder.log();
+        let shown: Vec<&str> = lines.lines().collect();
+        for l in shown.iter().take(30) {
+            println!("{l}");
+        }
+        if shown.len() > 30 {
+            println!("   ... {} more lines", shown.len() - 30);
+        }
+        println!("-- {} ticks; {}", report.ticks, report.recorder.metrics);
+    }
+    println!();
     ExitCode::SUCCESS
 }
 

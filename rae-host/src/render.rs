@@ -96,8 +96,64 @@ pub struct Recorder {
     commands: BTreeMap<(StackId, u16), usize>,
     /// Per stack: the task node of the entry `Retry` popped last.
     retried: BTreeMap<StackId, usize>,
-    /// Whether `fact` lines are kept in the log (they are always counted).
+    /// Whether `fact` lines are kept in the log.
     pub facts_in_log: bool,
+    /// The run's figures so far.
+    pub metrics: Metrics,
+}
+
+/// The figures of a run, as the RAE+UPOM evaluations report them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Metrics {
+    /// External tasks and events read.
+    pub tasks: u32,
+    /// Of those, accomplished.
+    pub accomplished: u32,
+    /// `Retry` calls.
+    pub retries: u32,
+    /// Commands triggered: the run's total command cost, each command costing 1.
+    pub commands: u32,
+}
+
+impl Metrics {
+    /// Accomplished / external tasks.
+    pub fn success_ratio(&self) -> f64 {
+        ratio(self.accomplished, self.tasks)
+    }
+
+    /// Retry calls per external task.
+    pub fn retry_ratio(&self) -> f64 {
+        ratio(self.retries, self.tasks)
+    }
+
+    /// 1 / total command cost (0 when nothing was done).
+    pub fn efficiency(&self) -> f64 {
+        ratio(1, self.commands)
+    }
+}
+
+fn ratio(a: u32, b: u32) -> f64 {
+    if b == 0 {
+        0.0
+    } else {
+        a as f64 / b as f64
+    }
+}
+
+impl std::fmt::Display for Metrics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "success ratio {:.2} ({}/{}), retry ratio {:.2} ({} retries), efficiency {:.3} (1/{} commands)",
+            self.success_ratio(),
+            self.accomplished,
+            self.tasks,
+            self.retry_ratio(),
+            self.retries,
+            self.efficiency(),
+            self.commands
+        )
+    }
 }
 
 impl Recorder {
@@ -343,6 +399,16 @@ impl Recorder {
 impl<D: Domain> Trace<D> for Recorder {
     fn record(&mut self, event: &Event<'_, D>) {
         self.grow(event);
+        match event {
+            Event::Read { .. } => self.metrics.tasks += 1,
+            Event::Retry { .. } => self.metrics.retries += 1,
+            Event::Trigger { .. } => self.metrics.commands += 1,
+            Event::Outcome {
+                outcome: Outcome::Accomplished,
+                ..
+            } => self.metrics.accomplished += 1,
+            _ => {}
+        }
         if matches!(event, Event::Fact { result: Ok(()), .. }) && !self.facts_in_log {
             return;
         }

@@ -46,3 +46,46 @@ pub fn fetch(scenario: &Scenario, max_ticks: u32) -> Report {
         rae,
     }
 }
+
+/// What a docks run left behind.
+pub struct DocksReport {
+    /// Everything the engine did.
+    pub recorder: Recorder,
+    /// Ticks used.
+    pub ticks: u32,
+}
+
+/// Runs the blocked-dock scenario for at most `max_ticks`, with plain RAE or with lookahead.
+pub fn blocked_dock(lookahead: bool, max_ticks: u32) -> DocksReport {
+    use domains::docks::large;
+    use rae_core::plan::Lookahead;
+    use rae_core::sim::{ModelWorld, Script};
+    let (s, task) = domains::docks::sim::blocked_dock();
+    let tasks = [(0, task)];
+    let mut rae: Rae<large::Domain, 2, 16> = Rae::new(s.clone());
+    let script = Script {
+        tasks: &tasks,
+        faults: &[],
+        facts: &[],
+    };
+    let mut sim: Sim<'_, large::Domain, ModelWorld<large::Domain>> =
+        Sim::new(ModelWorld::new(s), script).expect("no faults");
+    let mut recorder = Recorder::new();
+    let mut planner: Lookahead<large::Domain, 16, 64> = Lookahead::new(20_000);
+    loop {
+        recorder.tick = sim.now();
+        if lookahead {
+            rae.step_with(&mut sim, &mut recorder, &mut planner);
+        } else {
+            rae.step(&mut sim, &mut recorder);
+        }
+        if (rae.is_idle() && sim.is_finished()) || sim.now() >= max_ticks {
+            break;
+        }
+        sim.tick();
+    }
+    DocksReport {
+        recorder,
+        ticks: sim.now(),
+    }
+}

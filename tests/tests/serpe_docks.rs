@@ -1,11 +1,9 @@
 //! SeRPE on the docks domain: the slides' put-in-pile example step by step, generated problems
 //! whose plans are checked by replaying them, the bounds, and acting with lookahead.
 
-use domains::docks::sim::{blocked_dock, generate, slides_s0, Size};
+use domains::docks::sim::{generate, slides_s0, Size};
 use domains::docks::{large, slides};
-use rae_core::plan::{replay, Bound, Lookahead, PlanOutcome, Serpe};
-use rae_core::sim::{ModelWorld, Script, Sim};
-use rae_core::{Domain, Rae};
+use rae_core::plan::{replay, Bound, PlanOutcome, Serpe};
 use rae_host::render::Recorder;
 
 #[test]
@@ -185,34 +183,8 @@ fn a_task_without_any_plan_is_no_plan() {
     );
 }
 
-/// Runs the blocked-dock scenario with plain RAE or with lookahead; returns the recorder.
-fn act(lookahead: bool) -> (Recorder, large::State) {
-    let (s, task) = blocked_dock();
-    let tasks = [(0, task)];
-    let mut rae: Rae<large::Domain, 2, 16> = Rae::new(s.clone());
-    let mut sim: Sim<'_, large::Domain, ModelWorld<large::Domain>> = Sim::new(
-        ModelWorld::new(s),
-        Script {
-            tasks: &tasks,
-            faults: &[],
-            facts: &[],
-        },
-    )
-    .unwrap();
-    let mut rec = Recorder::new();
-    let mut planner: Lookahead<large::Domain, 16, 64> = Lookahead::new(20_000);
-    for _ in 0..400 {
-        if lookahead {
-            rae.step_with(&mut sim, &mut rec, &mut planner);
-        } else {
-            rae.step(&mut sim, &mut rec);
-        }
-        if rae.is_idle() && sim.is_finished() {
-            break;
-        }
-        sim.tick();
-    }
-    (rec, sim.world().truth.clone())
+fn act(lookahead: bool) -> (Recorder, ()) {
+    (rae_host::run::blocked_dock(lookahead, 400).recorder, ())
 }
 
 #[test]
@@ -231,7 +203,7 @@ fn lookahead_needs_no_retry_where_plain_rae_retries_and_fails() {
         plain.log()
     );
 
-    let (ahead, world) = act(true);
+    let (ahead, ()) = act(true);
     assert_eq!(
         ahead
             .lines()
@@ -247,7 +219,8 @@ fn lookahead_needs_no_retry_where_plain_rae_retries_and_fails() {
         ahead.lines().last().copied(),
         Some("s0 accomplished put_in_pile(container0, pile1)")
     );
-    let c = large::Container::nth(0).unwrap();
-    assert_eq!(world.pile(c), large::Pile::nth(1));
-    let _ = <large::Domain as Domain>::NAME;
+    assert_eq!(ahead.metrics.retries, 0);
+    assert!(plain.metrics.retry_ratio() > 10.0);
+    assert_eq!(plain.metrics.success_ratio(), 0.0);
+    assert_eq!(ahead.metrics.success_ratio(), 1.0);
 }

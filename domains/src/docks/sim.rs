@@ -108,6 +108,10 @@ pub fn bottom_of_first_pile() -> large::Obj {
     large::Container::nth(0).unwrap_or(large::Obj::NIL)
 }
 
+/// What [`blocked_dock`] shows.
+pub const BLOCKED_DOCK_ABOUT: &str =
+    "put container0 into pile1 at dock1, where robot1 stands; robot0 comes first but cannot get there";
+
 /// The lookahead scenario, on 3 docks: container0 alone in pile0 at dock0, pile1 at dock1;
 /// robot0 at dock2 and robot1 at dock1. The task: put container0 into pile1. Robot0 comes first
 /// in the default order, but once it holds the container it cannot reach dock1, where robot1
