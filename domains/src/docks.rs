@@ -85,6 +85,15 @@ macro_rules! docks {
                     unload(r, c, top(p), p, e)
                 }
 
+                /// Not in the slides: a robot already holds `c` (as after a load, when a
+                /// lookahead actor plans again from the observed state). Bring it to `p`.
+                m3_put_in_pile(r: Robot, c: Container, p: Pile, e: Dock) for put_in_pile(c, p)
+                pre: pos(c) == r && at(p) == e
+                {
+                    if loc(r) != e { navigate(r, e) }
+                    unload(r, c, top(p), p, e)
+                }
+
                 /// Nothing is on `c`.
                 m1_uncover(c: Container) for uncover(c)
                 pre: top(pile(c)) == c

@@ -22,6 +22,12 @@ pub trait World<D: Domain> {
     /// Carries `command` out in the true world at its end, calling `observe` with each fact the
     /// platform's sensors report. `Err(reason)` makes the command fail.
     fn finish(&mut self, command: &D::Command, observe: &mut dyn FnMut(D::Fact)) -> Result<(), u8>;
+
+    /// A scripted exogenous change happens in the true world (it is observed by the engine
+    /// too). By default the world does not model it.
+    fn exogenous(&mut self, fact: &D::Fact) {
+        let _ = fact;
+    }
 }
 
 /// A scripted command failure: the `occurrence`-th trigger (1-based) of exactly `command` fails
@@ -151,6 +157,7 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
                 break;
             }
             self.next_fact += 1;
+            self.world.exogenous(fact);
             self.send(Input::Fact(fact.clone()));
         }
         let mut k = 0;
@@ -272,6 +279,10 @@ impl<D: Domain> ModelWorld<D> {
 }
 
 impl<D: Domain> World<D> for ModelWorld<D> {
+    fn exogenous(&mut self, fact: &D::Fact) {
+        let _ = D::apply(&mut self.truth, fact);
+    }
+
     fn finish(&mut self, command: &D::Command, observe: &mut dyn FnMut(D::Fact)) -> Result<(), u8> {
         let mut next = self.truth.clone();
         let mut range = false;

@@ -12,14 +12,31 @@ type Planner = Serpe<Docks, 16, 256>;
 
 fn serpe(c: &mut Criterion) {
     let mut g = c.benchmark_group("serpe");
-    eprintln!("planner memory: {} bytes (DEPTH 16, LEN 256)", std::mem::size_of::<Planner>());
-    let task = Task::PutInPile { c: Container::nth(0).unwrap(), p: Pile::nth(1).unwrap() };
+    eprintln!(
+        "planner memory: {} bytes (DEPTH 16, LEN 256)",
+        std::mem::size_of::<Planner>()
+    );
+    let task = Task::PutInPile {
+        c: Container::nth(0).unwrap(),
+        p: Pile::nth(1).unwrap(),
+    };
     let mut planner: Box<Planner> = Box::default();
-    for (containers, piles, docks, robots) in [(6, 4, 2, 1), (12, 6, 3, 2), (24, 8, 4, 3), (48, 12, 6, 3)] {
-        let s = generate(Size { containers, piles, docks, robots }).unwrap();
+    for (containers, piles, docks, robots) in
+        [(6, 4, 2, 1), (12, 6, 3, 2), (24, 8, 4, 3), (48, 12, 6, 3)]
+    {
+        let s = generate(Size {
+            containers,
+            piles,
+            docks,
+            robots,
+        })
+        .unwrap();
         assert_eq!(planner.run(&task, &s, &[], 1_000_000), PlanOutcome::Found);
         let nodes = planner.nodes() as u64;
-        eprintln!("{containers} containers: {nodes} nodes, plan of {} commands", planner.plan().len());
+        eprintln!(
+            "{containers} containers: {nodes} nodes, plan of {} commands",
+            planner.plan().len()
+        );
         g.throughput(Throughput::Elements(nodes));
         g.bench_with_input(BenchmarkId::from_parameter(containers), &s, |b, s| {
             b.iter(|| planner.run(black_box(&task), black_box(s), &[], 1_000_000))

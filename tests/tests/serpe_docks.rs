@@ -224,3 +224,60 @@ fn lookahead_needs_no_retry_where_plain_rae_retries_and_fails() {
     assert_eq!(plain.metrics.success_ratio(), 0.0);
     assert_eq!(ahead.metrics.success_ratio(), 1.0);
 }
+
+/// Runs put_in_pile(c1, p2) from the slides' s0 with a lookahead actor; at tick 1 the robot is
+/// pushed from d1 to d3 while it loads, so the load fails.
+fn lookahead_actor(mode: rae_core::plan::LookaheadMode) -> (u32, (u32, u32), slides::State) {
+    use rae_core::plan::LookaheadActor;
+    use rae_core::sim::{ModelWorld, Script, Sim};
+    use slides::*;
+    let s0 = slides_s0();
+    let tasks = [(0, Task::PutInPile { c: C1, p: P2 })];
+    let push = [
+        (1, Fact::Loc { r: R1, value: D3 }),
+        (
+            1,
+            Fact::Occupied {
+                d: D1,
+                value: false,
+            },
+        ),
+        (1, Fact::Occupied { d: D3, value: true }),
+    ];
+    let mut sim: Sim<'_, slides::Domain, ModelWorld<slides::Domain>> = Sim::new(
+        ModelWorld::new(s0.clone()),
+        Script {
+            tasks: &tasks,
+            faults: &[],
+            facts: &push,
+        },
+    )
+    .unwrap();
+    let mut actor: LookaheadActor<slides::Domain, 16, 32> = LookaheadActor::new(mode, s0, 10_000);
+    for _ in 0..50 {
+        actor.step(&mut sim);
+        if actor.is_idle() && sim.is_finished() {
+            break;
+        }
+        sim.tick();
+    }
+    (actor.plans, sim.outcomes(), sim.world().truth.clone())
+}
+
+#[test]
+fn refine_lookahead_plans_before_every_command() {
+    let (plans, outcomes, truth) = lookahead_actor(rae_core::plan::LookaheadMode::Eager);
+    assert_eq!(outcomes, (1, 0));
+    assert_eq!(truth.pile(slides::C1), Some(slides::P2));
+    // load (fails: pushed), move back, load, move, unload: a plan before each, one at the end.
+    assert!(plans >= 5, "{plans}");
+}
+
+#[test]
+fn refine_lazy_lookahead_replans_only_when_the_plan_breaks() {
+    let (plans, outcomes, truth) = lookahead_actor(rae_core::plan::LookaheadMode::Lazy);
+    assert_eq!(outcomes, (1, 0));
+    assert_eq!(truth.pile(slides::C1), Some(slides::P2));
+    assert_eq!(truth.loc(slides::R1), Some(slides::D2));
+    assert_eq!(plans, 2, "the first plan, and one after the push broke it");
+}
