@@ -53,9 +53,19 @@ pub mod model {
         search(r: Robot, c: Container);
     }
 
+    task! {
+        /// Fetch container `c`, through the goal of knowing where it is.
+        fetch_by_goal(r: Robot, c: Container);
+    }
+
     event! {
         /// Emergency number `i` at location `l`.
         emergency(l: Location, i: u8 in 0..=255);
+    }
+
+    goal! {
+        /// Where container `c` is, is known.
+        known(c: Container) = pos(c) != unknown;
     }
 
     method! {
@@ -85,6 +95,23 @@ pub mod model {
                 }
             } else {
                 fail
+            }
+        }
+
+        /// The slides' goal version of m-fetch: achieve knowing where c is, go there, take it.
+        m_fetch_by_goal(r: Robot, c: Container) for fetch_by_goal(r, c) {
+            achieve(known(c));
+            if loc(r) != pos(c) {
+                move_to(r, pos(c))
+            }
+            take(r, c, pos(c))
+        }
+
+        /// Look at every location not seen yet; the goal's monitoring stops it early.
+        m_find_where(r: Robot, c: Container) for known(c) {
+            while exists(|l: Location| view(l) == false) {
+                move_to(r, l);
+                perceive(l)
             }
         }
 

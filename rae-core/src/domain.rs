@@ -17,6 +17,9 @@ pub enum Kind {
     Task,
     /// An occurrence detected by the execution platform.
     Event,
+    /// `achieve(condition)`: a task with monitoring. It succeeds as soon as its condition
+    /// holds, and fails if its method ends without it.
+    Goal,
 }
 
 /// A method instance's number: the method's offset among all instances of the domain plus the
@@ -78,6 +81,8 @@ pub enum Failure {
     Range(RangeError),
     /// Integer arithmetic overflowed (values never wrap).
     Overflow,
+    /// The body of a method for a goal ended and the goal does not hold.
+    GoalNotReached,
 }
 
 impl fmt::Display for Failure {
@@ -86,6 +91,7 @@ impl fmt::Display for Failure {
             Failure::Fail => f.write_str("fail"),
             Failure::Range(e) => e.fmt(f),
             Failure::Overflow => f.write_str("integer overflow"),
+            Failure::GoalNotReached => f.write_str("the body ended and the goal does not hold"),
         }
     }
 }
@@ -141,8 +147,11 @@ pub trait Domain: Sized + 'static {
     /// A method instance with its coroutine frame.
     type Method: Coroutine<Self> + PartialEq + fmt::Debug + fmt::Display;
 
-    /// Whether `task` is a task or an event.
+    /// Whether `task` is a task, an event or a goal.
     fn kind(task: &Self::Task) -> Kind;
+
+    /// Whether goal `task` holds in `state`; `false` for tasks and events.
+    fn holds(task: &Self::Task, state: &Self::State) -> bool;
 
     /// The first applicable instance for `task` in `state` whose number is at least `from`, in
     /// declaration order, then parameter order. [`Instances`] iterates with it.

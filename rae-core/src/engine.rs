@@ -9,7 +9,7 @@
 //! it, so it is not stored. Every capacity is a const generic; running out of one is reported
 //! through the trace and handled the way the slides handle a missing candidate, by `Retry`.
 
-use crate::domain::{Coroutine, Domain, Failure, InstanceId, Instances, Step};
+use crate::domain::{Coroutine, Domain, Failure, InstanceId, Instances, Kind, Step};
 use crate::platform::{CommandId, Input, Outcome, Platform, PlatformError, Status};
 use crate::trace::{Capacity, Event, Trace};
 use heapless::Vec;
@@ -42,6 +42,8 @@ struct Entry<D: Domain, const TRIED: usize> {
     tried: Vec<InstanceId, TRIED, u8>,
     /// The command `m[i]` this entry waits for, if `m[i]` is a command.
     waiting: Option<CommandId>,
+    /// Whether the entry's task is a goal, which `Progress` monitors.
+    goal: bool,
 }
 
 /// A refinement stack: the bottom entry serves the external task or event.
@@ -230,6 +232,10 @@ impl<
         chooser: &mut C,
     ) {
         t.record(&Event::Read { task: &task });
+        if D::holds(&task, &self.state) {
+            Self::output(None, &task, Outcome::Accomplished, p, t);
+            return;
+        }
         let Some(method) = chooser.choose(&task, &self.state, &[]) else {
             Self::output(None, &task, Outcome::FailedToAddress, p, t);
             return;
@@ -279,6 +285,35 @@ impl<
             return;
         };
         let sid = stack.id;
+
+        // Goals are monitored: the lowest goal entry that holds ends, with all above it.
+        if let Some(k) = stack
+            .entries
+            .iter()
+            .position(|e| e.goal && D::holds(&e.method.task(), state))
+        {
+            let goal = stack.entries[k].method.task();
+            while stack.entries.len() > k {
+                if let Some(id) = stack.entries.pop().and_then(|e| e.waiting) {
+                    // A command still running is cancelled; a finished one is forgotten.
+                    if let Some(i) = in_flight.iter().position(|(c, _)| *c == id) {
+                        if in_flight.swap_remove(i).1 == Status::Running {
+                            p.cancel(id);
+                            t.record(&Event::Cancel { stack: sid, id });
+                        }
+                    }
+                }
+            }
+            t.record(&Event::GoalReached {
+                stack: sid,
+                task: &goal,
+            });
+            if stack.entries.is_empty() {
+                Self::output(Some(sid), &goal, Outcome::Accomplished, p, t);
+            }
+            return;
+        }
+
         let Some(top) = stack.entries.last_mut() else {
             return;
         };
@@ -358,6 +393,10 @@ impl<
                     }
                 }
             }
+            Step::Task(sub) if D::holds(&sub, state) => t.record(&Event::GoalReached {
+                stack: sid,
+                task: &sub,
+            }),
             Step::Task(sub) => match chooser.choose(&sub, state, &[]) {
                 None => {
                     t.record(&Event::NoCandidate {
@@ -391,6 +430,14 @@ impl<
                     stack: sid,
                     method: &top.method,
                     failure,
+                });
+                Self::retry(stack, state, counters, p, t, chooser);
+            }
+            Step::Done if top.goal && !D::holds(&top.method.task(), state) => {
+                t.record(&Event::Fail {
+                    stack: sid,
+                    method: &top.method,
+                    failure: Failure::GoalNotReached,
                 });
                 Self::retry(stack, state, counters, p, t, chooser);
             }
@@ -513,10 +560,12 @@ impl<D: Domain> Choose<D> for FirstApplicable {
 
 impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
     fn fresh(method: D::Method, tried: Vec<InstanceId, TRIED, u8>) -> Self {
+        let goal = D::kind(&method.task()) == Kind::Goal;
         Entry {
             method,
             tried,
             waiting: None,
+            goal,
         }
     }
 }

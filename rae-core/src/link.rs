@@ -256,6 +256,13 @@ impl<
         self.inbox.pop_front()
     }
 
+    fn cancel(&mut self, id: CommandId) {
+        if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
+            self.flight.swap_remove(k);
+        }
+        let _ = self.send(&Message::Cancel { id });
+    }
+
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
         let seq = self.next_seq;
         self.next_seq = self.next_seq.wrapping_add(1);

@@ -13,7 +13,7 @@
 //! expanded node; at most `LEN` choice points. So the planner's memory is fixed by `DEPTH` and
 //! `LEN`, whatever the problem, and the time per node grows only with the size of the state.
 
-use crate::domain::{Coroutine, Domain, InstanceId, Instances, ModelError, Step};
+use crate::domain::{Coroutine, Domain, InstanceId, Instances, Kind, ModelError, Step};
 use crate::engine::{Choose, FirstApplicable};
 use crate::platform::{CommandId, Input, Outcome, Platform, Status};
 use heapless::Vec;
@@ -134,6 +134,10 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         self.tree.clear();
         self.nodes = 0;
         self.depth_hit = false;
+        // A goal that holds already needs no plan.
+        if D::holds(task, state) {
+            return PlanOutcome::Found;
+        }
         match self.branch(task, tried) {
             Ok(true) => {}
             Ok(false) => return PlanOutcome::NoPlan,
@@ -142,6 +146,16 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         loop {
             if self.nodes > max_nodes {
                 return PlanOutcome::Bound(Bound::Nodes);
+            }
+            // Progress-to-finish of a goal returns as soon as s ⊨ τ: the lowest goal that holds
+            // ends, with every refinement above it.
+            let reached = self.stack.iter().position(|m| {
+                let t = m.task();
+                D::kind(&t) == Kind::Goal && D::holds(&t, &self.state)
+            });
+            if let Some(k) = reached {
+                self.stack.truncate(k);
+                continue;
             }
             let Some(top) = self.stack.last_mut() else {
                 return PlanOutcome::Found;
@@ -159,6 +173,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
                     Err(ModelError::NoModel) => return PlanOutcome::NoModel(command),
                     Err(_) => false,
                 },
+                Step::Task(sub) if D::holds(&sub, &self.state) => true,
                 Step::Task(sub) => {
                     self.nodes += 1;
                     if self.stack.is_full() {
@@ -173,8 +188,9 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
                 }
                 Step::Fail(_) => false,
                 Step::Done => {
-                    self.stack.pop();
-                    true
+                    // A goal's body that ends without the goal fails.
+                    let done = self.stack.pop().map(|m| m.task());
+                    !done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, &self.state))
                 }
             };
             if !ok && !self.backtrack(tried) {

@@ -123,6 +123,12 @@ pub trait Platform<D: Domain> {
     /// The next input, if any is waiting. The engine drains it at the start of every step.
     fn poll(&mut self) -> Option<Input<D>>;
 
+    /// Stops command `id`, whose result is no longer wanted (its goal was reached, its task
+    /// cancelled). No status is expected for it afterwards. Ignored unless the platform cares.
+    fn cancel(&mut self, id: CommandId) {
+        let _ = id;
+    }
+
     /// The outcome of an external task or event. Ignored unless the platform cares.
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
         let _ = (task, outcome);

@@ -218,6 +218,10 @@ impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize> Platform<
         self.inbox.pop_front()
     }
 
+    fn cancel(&mut self, id: CommandId) {
+        self.running.retain(|(i, ..)| *i != id);
+    }
+
     fn report(&mut self, _task: &D::Task, outcome: Outcome) {
         match outcome {
             Outcome::Accomplished => self.accomplished += 1,

@@ -116,6 +116,21 @@ pub enum Event<'a, D: Domain> {
         /// How many instances of `task` have been tried, this one included.
         tried: usize,
     },
+    /// A goal holds: its entry, and every entry above it, was popped as accomplished; for a
+    /// goal that held before it was refined, nothing was pushed.
+    GoalReached {
+        /// The stack.
+        stack: StackId,
+        /// The goal.
+        task: &'a D::Task,
+    },
+    /// A command was cancelled because its result is no longer wanted.
+    Cancel {
+        /// The stack.
+        stack: StackId,
+        /// The command's id.
+        id: CommandId,
+    },
     /// A body ran to its end and its entry was popped.
     Pop {
         /// The stack.

@@ -67,11 +67,7 @@ fn fetch(names: &[String]) -> ExitCode {
         print!("{}", report.recorder.log());
         println!("-- refinement trees");
         print!("{}", report.recorder.tree());
-        let (ok, failed) = report.outcomes;
-        println!(
-            "-- {} ticks, {ok} accomplished, {failed} failed\n",
-            report.ticks
-        );
+        println!("-- {} ticks; {}\n", report.ticks, report.recorder.metrics);
     }
     ExitCode::SUCCESS
 }

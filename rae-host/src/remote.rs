@@ -170,6 +170,10 @@ pub fn serve<T: Transport<Fetch>>(
         loop {
             match host.receive()? {
                 Message::Sync { step } if step == tick => break,
+                Message::Cancel { id } => {
+                    report.lines.push((tick, format!("cancel {id}")));
+                    sim.cancel(id);
+                }
                 Message::Trigger { id, command } => {
                     report.lines.push((tick, format!("trigger {command} {id}")));
                     let _ = sim.trigger(id, &command);
@@ -196,7 +200,7 @@ pub fn serve<T: Transport<Fetch>>(
 }
 
 /// The lines of an in-process log that cross the wire, with their ticks and without stack
-/// names: triggers and outcomes.
+/// names: triggers, cancellations and outcomes.
 pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {
     log.iter()
         .filter_map(|(t, l)| {
@@ -209,6 +213,7 @@ pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {
                 _ => l.as_str(),
             };
             let keep = l.starts_with("trigger ")
+                || l.starts_with("cancel ")
                 || l.starts_with("accomplished ")
                 || l.starts_with("failed to ");
             keep.then(|| (*t, l.to_string()))

@@ -44,6 +44,8 @@ pub fn describe<D: Domain>(event: &Event<'_, D>) -> String {
             format!("{stack} Retry: pop {failed} of {task}, tried {tried}")
         }
         Event::Pop { stack, method } => format!("{stack} pop {method}: body done"),
+        Event::GoalReached { stack, task } => format!("{stack} goal {task} holds: accomplished"),
+        Event::Cancel { stack, id } => format!("{stack} cancel {id}"),
         Event::Outcome {
             stack,
             task,
@@ -362,6 +364,40 @@ impl Recorder {
                 // The entry is popped; a Push by Retry that follows hangs under the same task.
                 if let Some((task, _)) = self.paths.get_mut(stack).and_then(|p| p.pop()) {
                     self.retried.insert(*stack, task);
+                }
+            }
+            Event::GoalReached { stack, task } => {
+                // The goal's entry and those above it end; a goal that held before it was
+                // refined shows as a leaf.
+                let path = self.paths.get(stack).cloned().unwrap_or_default();
+                let goal = path.iter().position(|(t, _)| matches!(&self.nodes[*t], Node::Task { label, .. } if *label == task.to_string()));
+                match goal {
+                    Some(k) => {
+                        for (_, m) in &path[k..] {
+                            if let Node::Method { end, .. } = &mut self.nodes[*m] {
+                                end.get_or_insert_with(|| "goal reached".into());
+                            }
+                        }
+                        if let Some(p) = self.paths.get_mut(stack) {
+                            p.truncate(k);
+                        }
+                    }
+                    None => {
+                        let leaf = self.add(Node::Leaf {
+                            label: task.to_string(),
+                            status: Some("holds already".into()),
+                        });
+                        if let Some(m) = self.top_method(*stack) {
+                            self.child(m, leaf);
+                        }
+                    }
+                }
+            }
+            Event::Cancel { stack, id } => {
+                if let Some(&leaf) = self.commands.get(&(*stack, id.0)) {
+                    if let Node::Leaf { status, .. } = &mut self.nodes[leaf] {
+                        *status = Some("cancelled".into());
+                    }
                 }
             }
             Event::Pop { stack, .. } => {

@@ -85,6 +85,8 @@ pub enum SigKind {
     Command,
     Task,
     Event,
+    /// `achieve(condition)`: the condition is kept in `pre`.
+    Goal,
 }
 
 pub struct Signature {
@@ -691,15 +693,17 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
         (&d.commands, SigKind::Command),
         (&d.tasks, SigKind::Task),
         (&d.events, SigKind::Event),
+        (&d.goals, SigKind::Goal),
     ] {
         for s in list {
             let what = match kind {
                 SigKind::Command => "command",
                 SigKind::Task => "task",
                 SigKind::Event => "event",
+                SigKind::Goal => "goal",
             };
             let params = a.params(&s.params, &format!("{what} `{}`", s.name));
-            if kind != SigKind::Command {
+            if kind == SigKind::Task || kind == SigKind::Event {
                 let model = s
                     .pre
                     .as_ref()

@@ -299,6 +299,7 @@ impl Gen<'_> {
                 #(#docs)*
                 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
                 pub struct #name;
+                #[allow(dead_code)]
                 impl #name {
                     /// How many objects the type has.
                     pub const COUNT: usize = #count;
@@ -1090,6 +1091,7 @@ pub fn generate(
     m: &Model,
     lowered: &[Lowered],
     models: &[Option<LoweredModel>],
+    goals: &[Option<TExpr>],
     min_depth: usize,
 ) -> TokenStream {
     let repr = Ident::new(
@@ -1154,6 +1156,7 @@ pub fn generate(
     // Instances: per task, its methods in declaration order.
     let mut instance_arms = Vec::new();
     let mut kind_arms = Vec::new();
+    let mut holds_arms = Vec::new();
     for (t, sig) in m.tasks.iter().enumerate() {
         let variant = camel(&sig.name);
         let fields: Vec<&Ident> = sig.params.iter().map(|p| &p.name).collect();
@@ -1173,11 +1176,22 @@ pub fn generate(
         instance_arms.push(
             quote!(Task::#variant { #(#fields),* } => { #(#scans)* ::core::option::Option::None }),
         );
-        let kind = if sig.kind == SigKind::Event {
-            quote!(Event)
-        } else {
-            quote!(Task)
+        let kind = match sig.kind {
+            SigKind::Event => quote!(Event),
+            SigKind::Goal => quote!(Goal),
+            _ => quote!(Task),
         };
+        if let Some(cond) = &goals[t] {
+            let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
+            let ctx = Ctx {
+                mode: Mode::Pre,
+                params: &names,
+                locals: &[],
+                in_self: false,
+            };
+            let c = g.expr(cond, ctx);
+            holds_arms.push(quote!(Task::#variant { #(#fields),* } => #c));
+        }
         kind_arms.push(quote!(Task::#variant { .. } => ::rae_core::Kind::#kind));
     }
     let instance_body = if instance_arms.is_empty() {
@@ -1233,6 +1247,15 @@ pub fn generate(
                 type Method = Method;
 
                 fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+
+                #[allow(unused_variables, unreachable_code, clippy::all)]
+                fn holds(task: &Task, s: &State) -> bool {
+                    match *task {
+                        #(#holds_arms,)*
+                        #[allow(unreachable_patterns)]
+                        _ => false,
+                    }
+                }
 
                 #[allow(unused_variables)]
                 fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {

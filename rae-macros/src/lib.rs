@@ -43,11 +43,14 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let models: Vec<_> = (0..model.commands.len())
         .map(|k| lower::lower_model(&model, k, &mut errors))
         .collect();
+    let goals: Vec<_> = (0..model.tasks.len())
+        .map(|k| lower::lower_goal(&model, k, &mut errors))
+        .collect();
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
     let min_depth = lower::min_depth(&model, &lowered);
-    let out = codegen::generate(&d, &model, &lowered, &models, min_depth);
+    let out = codegen::generate(&d, &model, &lowered, &models, &goals, min_depth);
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(
             std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),

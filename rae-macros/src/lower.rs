@@ -898,6 +898,62 @@ impl<'m> Lower<'m> {
                         self.end(cur, Term::Command { cmd: c, args, next });
                         Some(next)
                     }
+                    None if name == "achieve" => {
+                        let goal = match (call.args.len(), call.args.first()) {
+                            (1, Some(Expr::Call(g))) => g,
+                            _ => {
+                                self.err(
+                                    call.span(),
+                                    "write `achieve(goal(args))` with a goal declared in `goal!`",
+                                );
+                                return Some(cur);
+                            }
+                        };
+                        let gname = match &*goal.func {
+                            Expr::Path(p) => p.path.get_ident().cloned(),
+                            _ => None,
+                        };
+                        let Some(gname) = gname else {
+                            self.err(goal.func.span(), "expected the name of a goal");
+                            return Some(cur);
+                        };
+                        match self.m.callables.get(&gname.to_string()).copied() {
+                            Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
+                                let sig = &self.m.tasks[t];
+                                let Ok(args) = self.args(
+                                    &gname,
+                                    &sig.params,
+                                    &goal.args,
+                                    goal.span(),
+                                    "goal",
+                                    true,
+                                ) else {
+                                    return Some(cur);
+                                };
+                                let next = self.new_block();
+                                self.end(
+                                    cur,
+                                    Term::Task {
+                                        task: t,
+                                        args,
+                                        next,
+                                    },
+                                );
+                                Some(next)
+                            }
+                            _ => {
+                                self.err(gname.span(), format!("`{gname}` is not a goal; `achieve` takes a goal declared in `goal!`"));
+                                Some(cur)
+                            }
+                        }
+                    }
+                    Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
+                        self.err(
+                            name.span(),
+                            format!("`{name}` is a goal: write `achieve({name}(...))`"),
+                        );
+                        Some(cur)
+                    }
                     Some(Callable::Task(t)) => {
                         let sig = &self.m.tasks[t];
                         if sig.kind == SigKind::Event {
@@ -1185,6 +1241,29 @@ impl<'m> Lower<'m> {
             }
         }
     }
+}
+
+/// The condition of goal `index` (an index into `Model::tasks`), checked as a test.
+pub fn lower_goal(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Option<TExpr> {
+    let goal = &m.tasks[index];
+    if goal.kind != SigKind::Goal {
+        return None;
+    }
+    let mut l = Lower {
+        m,
+        params: &goal.params,
+        scopes: Vec::new(),
+        locals: Vec::new(),
+        blocks: Vec::new(),
+        open: Vec::new(),
+        loops: Vec::new(),
+        quants: 0,
+        errors: Vec::new(),
+        in_pre: true,
+    };
+    let cond = goal.pre.as_ref().and_then(|c| l.bool_expr(c).ok());
+    errors.append(&mut l.errors);
+    cond
 }
 
 /// A command's descriptive model, checked: its precondition and its effects (assignments to

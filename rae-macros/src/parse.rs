@@ -27,6 +27,7 @@ pub struct Decls {
     pub commands: Vec<Sig>,
     pub tasks: Vec<Sig>,
     pub events: Vec<Sig>,
+    pub goals: Vec<Sig>,
     pub methods: Vec<MethodDecl>,
 }
 
@@ -113,7 +114,7 @@ pub struct MethodDecl {
 }
 
 /// The declaration macros the domain understands.
-const DECLARATION_MACROS: &str = "`state!`, `action!`, `task!`, `event!` or `method!`";
+const DECLARATION_MACROS: &str = "`state!`, `action!`, `task!`, `event!`, `goal!` or `method!`";
 
 /// Parses the module that `#[domain]` is attached to. Errors are collected, not stopped at.
 pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Domain> {
@@ -145,6 +146,7 @@ pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Do
             "action" => many(sig).parse2(tokens).map(|s| decls.commands.extend(s)),
             "task" => many(sig).parse2(tokens).map(|s| decls.tasks.extend(s)),
             "event" => many(sig).parse2(tokens).map(|s| decls.events.extend(s)),
+            "goal" => many(goal).parse2(tokens).map(|s| decls.goals.extend(s)),
             "method" => many(method).parse2(tokens).map(|s| decls.methods.extend(s)),
             _ => {
                 if m.mac.path.is_ident("methods") || m.mac.path.is_ident("actions") {
@@ -398,6 +400,28 @@ fn sig(input: ParseStream) -> syn::Result<Sig> {
         params,
         pre,
         eff,
+    })
+}
+
+/// `name(params) = condition;`: a goal, kept in `pre`.
+fn goal(input: ParseStream) -> syn::Result<Sig> {
+    let docs = input.call(Attribute::parse_outer)?;
+    let name: Ident = input.parse()?;
+    let params = params(input)?;
+    input.parse::<Token![=]>().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            format!("a goal is written `{name}(...) = condition;`"),
+        )
+    })?;
+    let cond: Expr = input.parse()?;
+    input.parse::<Token![;]>()?;
+    Ok(Sig {
+        docs,
+        name,
+        params,
+        pre: Some(cond),
+        eff: None,
     })
 }
 

@@ -150,7 +150,7 @@ fn a_fact_out_of_range_is_rejected_and_counted() {
             self.0.take()
         }
     }
-    let mut rae: Rae<Shop, 1, 1> = Rae::new(State::default());
+    let mut rae: Rae<Shop, 1, 2> = Rae::new(State::default());
     let mut rec = Recorder::new();
     rae.step(
         &mut Once(Some(Input::Fact(Fact::Battery { r: R2, value: 150 }))),

@@ -7,7 +7,7 @@ use rae_core::frame::{self, Accumulator, Feed, FrameError};
 use rae_core::link::{Link, Peer, TIMEOUT};
 use rae_core::serial::Serial;
 use rae_core::wire::{DecodeError, Message};
-use rae_core::{CommandId, Domain, Input, Outcome, Platform, Rae, Status};
+use rae_core::{CommandId, Domain, Input, Outcome, Platform, Status};
 use rae_host::remote::{lockstep_pair, wire_lines, StdIo};
 use std::collections::VecDeque;
 use std::os::unix::net::UnixStream;

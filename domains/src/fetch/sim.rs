@@ -98,6 +98,8 @@ pub struct Scenario {
     pub tasks: &'static [(u32, Task)],
     /// Command failures.
     pub faults: &'static [Fault<Domain>],
+    /// Exogenous facts the actor is told, with their tick.
+    pub told: &'static [(u32, Fact)],
 }
 
 impl Scenario {
@@ -120,7 +122,7 @@ impl Scenario {
         Script {
             tasks: self.tasks,
             faults: self.faults,
-            facts: &[],
+            facts: self.told,
         }
     }
 }
@@ -137,6 +139,7 @@ pub const SENSOR_FAILURE: Scenario = Scenario {
         occurrence: 1,
         reason: reason::FAULT,
     }],
+    told: &[],
 };
 
 /// c2 is found at the third location searched and taken.
@@ -147,6 +150,7 @@ pub const FOUND_LATER: Scenario = Scenario {
     known: &[],
     tasks: &[(0, Task::Fetch { r: R1, c: C2 })],
     faults: &[],
+    told: &[],
 };
 
 /// The position is known: move there and take.
@@ -157,6 +161,7 @@ pub const KNOWN_POSITION: Scenario = Scenario {
     known: &[Fact::Pos { c: C1, value: LOC2 }],
     tasks: &[(0, Task::Fetch { r: R1, c: C1 })],
     faults: &[],
+    told: &[],
 };
 
 /// An emergency arrives while the robot searches: two stacks progress on the agenda.
@@ -170,6 +175,7 @@ pub const EMERGENCY: Scenario = Scenario {
         (3, Task::Emergency { l: LOC4, i: 7 }),
     ],
     faults: &[],
+    told: &[],
 };
 
 /// A task no method instance applies to.
@@ -180,6 +186,42 @@ pub const UNADDRESSED: Scenario = Scenario {
     known: &[Fact::Pos { c: C1, value: LOC2 }],
     tasks: &[(0, Task::Search { r: R1, c: C1 })],
     faults: &[],
+    told: &[],
+};
+
+/// The goal version: achieve(known(c2)) searches until perceive(loc2) reveals c2, which ends
+/// the search at once; loc3 and loc4 are never visited.
+pub const GOAL_SEARCH: Scenario = Scenario {
+    name: "goal-search",
+    about: "achieve(known(c2)): the search stops as soon as perceive(loc2) shows c2",
+    truth: &[(C1, LOC4), (C2, LOC2), (C3, LOC4)],
+    known: &[],
+    tasks: &[(0, Task::FetchByGoal { r: R1, c: C2 })],
+    faults: &[],
+    told: &[],
+};
+
+/// The goal version, told: while the robot drives to loc1, someone reports c2 at loc4. The goal
+/// holds, m-find-where stops with its move cancelled, and the robot goes to loc4.
+pub const GOAL_TOLD: Scenario = Scenario {
+    name: "goal-told",
+    about: "an exogenous fact pos(c2) = loc4 at tick 2 ends the search early, cancelling its move",
+    truth: &[(C1, LOC3), (C2, LOC4), (C3, LOC3)],
+    known: &[],
+    tasks: &[(0, Task::FetchByGoal { r: R1, c: C2 })],
+    faults: &[],
+    told: &[(2, Fact::Pos { c: C2, value: LOC4 })],
+};
+
+/// The goal version where c2 is nowhere: m-find-where ends without the goal, which fails it.
+pub const GOAL_UNREACHED: Scenario = Scenario {
+    name: "goal-unreached",
+    about: "c2 is at no location: the search ends without the goal, Retry finds nothing, it fails",
+    truth: &[(C1, LOC1), (C3, LOC2)],
+    known: &[],
+    tasks: &[(0, Task::FetchByGoal { r: R1, c: C2 })],
+    faults: &[],
+    told: &[],
 };
 
 /// Every scenario, in the order the host runs them.
@@ -189,4 +231,7 @@ pub const SCENARIOS: &[&Scenario] = &[
     &KNOWN_POSITION,
     &EMERGENCY,
     &UNADDRESSED,
+    &GOAL_SEARCH,
+    &GOAL_TOLD,
+    &GOAL_UNREACHED,
 ];

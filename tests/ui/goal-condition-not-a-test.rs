@@ -1,0 +1,23 @@
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Lamps.
+        type Lamp = { l1 };
+        /// Whether `l` is on.
+        on(l: Lamp) -> bool = false;
+    }
+    task! {
+        /// Light up.
+        light(l: Lamp);
+    }
+    goal! {
+        /// `l` is on.
+        lit(l: Lamp) = l;
+    }
+    method! {
+        /// Reach the goal.
+        m_light(l: Lamp) for light(l) { achieve(lit(l)) }
+    }
+}
+
+fn main() {}
