@@ -150,6 +150,10 @@ pub trait Domain: Sized + 'static {
     /// Whether `task` is a task, an event or a goal.
     fn kind(task: &Self::Task) -> Kind;
 
+    /// The priority of an external task or event on the agenda (declared `priority N`, else 0):
+    /// higher first.
+    fn priority(task: &Self::Task) -> u8;
+
     /// Whether goal `task` holds in `state`; `false` for tasks and events.
     fn holds(task: &Self::Task, state: &Self::State) -> bool;
 

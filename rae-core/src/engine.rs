@@ -50,6 +50,12 @@ struct Entry<D: Domain, const TRIED: usize> {
 #[derive(Clone, Debug)]
 struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
     id: StackId,
+    /// The external task or event.
+    root: D::Task,
+    /// Where it stands on the agenda: higher first.
+    rank: (u8, u8),
+    suspended: bool,
+    deadline: Option<u32>,
     entries: Vec<Entry<D, TRIED>, DEPTH, u8>,
 }
 
@@ -200,6 +206,14 @@ impl<
                         }
                     }
                 }
+                Input::Cancel(task) => self.stop(&task, Outcome::Cancelled, platform, trace),
+                Input::Suspend(task) => self.suspend(&task, true, trace),
+                Input::Resume(task) => self.suspend(&task, false, trace),
+                Input::Deadline(task, at) => {
+                    if let Some(s) = self.agenda.iter_mut().find(|s| s.root == task) {
+                        s.deadline = Some(at);
+                    }
+                }
                 Input::Fact(fact) => {
                     let result = D::apply(&mut self.state, &fact);
                     if result.is_err() {
@@ -212,14 +226,63 @@ impl<
                 }
             }
         }
+        let now = platform.now();
         let mut i = 0;
         while i < self.agenda.len() {
-            self.progress(i, platform, trace, chooser);
+            let stack = &self.agenda[i];
+            if let (Some(at), Some(now)) = (stack.deadline, now) {
+                if now >= at {
+                    let root = stack.root.clone();
+                    self.stop(&root, Outcome::DeadlineMissed, platform, trace);
+                    continue;
+                }
+            }
+            if !stack.suspended {
+                self.progress(i, platform, trace, chooser);
+            }
             if self.agenda.get(i).is_some_and(|s| s.entries.is_empty()) {
                 self.agenda.remove(i);
             } else {
                 i += 1;
             }
+        }
+    }
+
+    /// Drops the stack of external task `root`, cancelling its running commands.
+    fn stop<P: Platform<D>, T: Trace<D>>(
+        &mut self,
+        root: &D::Task,
+        outcome: Outcome,
+        p: &mut P,
+        t: &mut T,
+    ) {
+        let Some(k) = self.agenda.iter().position(|s| s.root == *root) else {
+            return;
+        };
+        let stack = self.agenda.remove(k);
+        for e in stack.entries.iter().rev() {
+            if let Some(id) = e.waiting {
+                if let Some(i) = self.in_flight.iter().position(|(c, _)| *c == id) {
+                    if self.in_flight.swap_remove(i).1 == Status::Running {
+                        p.cancel(id);
+                        t.record(&Event::Cancel {
+                            stack: stack.id,
+                            id,
+                        });
+                    }
+                }
+            }
+        }
+        Self::output(Some(stack.id), root, outcome, p, t);
+    }
+
+    fn suspend<T: Trace<D>>(&mut self, root: &D::Task, suspended: bool, t: &mut T) {
+        if let Some(s) = self.agenda.iter_mut().find(|s| s.root == *root) {
+            s.suspended = suspended;
+            t.record(&Event::Suspended {
+                stack: s.id,
+                suspended,
+            });
         }
     }
 
@@ -260,8 +323,23 @@ impl<
         });
         let mut entries = Vec::new();
         // DEPTH >= 1 and the agenda has room, both checked above.
-        let pushed = entries.push(Entry::fresh(method, Vec::new())).is_ok()
-            && self.agenda.push(Stack { id, entries }).is_ok();
+        let pushed = entries.push(Entry::fresh(method, Vec::new())).is_ok();
+        // The agenda is ordered by priority, then events before tasks, then age.
+        let rank = (D::priority(&task), u8::from(D::kind(&task) == Kind::Event));
+        let at = self
+            .agenda
+            .iter()
+            .position(|s| s.rank < rank)
+            .unwrap_or(self.agenda.len());
+        let stack = Stack {
+            id,
+            root: task,
+            rank,
+            suspended: false,
+            deadline: None,
+            entries,
+        };
+        let pushed = pushed && self.agenda.insert(at, stack).is_ok();
         debug_assert!(pushed);
     }
 

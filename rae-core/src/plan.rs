@@ -430,6 +430,15 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> LookaheadActor<D, DEPTH, L
                 Input::Fact(f) => {
                     let _ = D::apply(&mut self.state, &f);
                 }
+                Input::Cancel(t) if self.task.as_ref() == Some(&t) => {
+                    if let Some((id, Status::Running)) = self.waiting.take() {
+                        p.cancel(id);
+                    }
+                    self.finish(p, &t, Outcome::Cancelled);
+                }
+                // Suspension and deadlines are the refinement engine's; this actor runs one
+                // task straight through.
+                Input::Cancel(_) | Input::Suspend(_) | Input::Resume(_) | Input::Deadline(..) => {}
             }
         }
         let Some(task) = self.task.clone() else {

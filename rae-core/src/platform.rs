@@ -41,7 +41,7 @@ impl fmt::Display for Status {
 }
 
 /// One item the platform delivers to the engine.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub enum Input<D: Domain> {
     /// An external task or an event for the input stream.
     Task(D::Task),
@@ -49,6 +49,31 @@ pub enum Input<D: Domain> {
     Status(CommandId, Status),
     /// A state update observed by the platform.
     Fact(D::Fact),
+    /// Stop the external task or event: its stack is dropped and its running commands are
+    /// cancelled; its outcome is [`Outcome::Cancelled`].
+    Cancel(D::Task),
+    /// Stop progressing the stack of this external task or event until it is resumed.
+    Suspend(D::Task),
+    /// Progress the stack of this external task or event again.
+    Resume(D::Task),
+    /// This external task or event must be accomplished before the platform's clock
+    /// ([`Platform::now`]) reaches the tick; past it, it is dropped as [`Outcome::DeadlineMissed`].
+    Deadline(D::Task, u32),
+}
+
+// By hand: a derive would ask `D: Clone` of the domain marker itself.
+impl<D: Domain> Clone for Input<D> {
+    fn clone(&self) -> Self {
+        match self {
+            Input::Task(t) => Input::Task(t.clone()),
+            Input::Status(id, s) => Input::Status(*id, *s),
+            Input::Fact(f) => Input::Fact(f.clone()),
+            Input::Cancel(t) => Input::Cancel(t.clone()),
+            Input::Suspend(t) => Input::Suspend(t.clone()),
+            Input::Resume(t) => Input::Resume(t.clone()),
+            Input::Deadline(t, at) => Input::Deadline(t.clone(), *at),
+        }
+    }
 }
 
 /// What became of an external task or event.
@@ -60,6 +85,10 @@ pub enum Outcome {
     FailedToAddress,
     /// Every applicable instance was tried and failed ("failed to accomplish").
     FailedToAccomplish,
+    /// The platform cancelled it.
+    Cancelled,
+    /// Its deadline passed.
+    DeadlineMissed,
 }
 
 impl fmt::Display for Outcome {
@@ -68,6 +97,8 @@ impl fmt::Display for Outcome {
             Outcome::Accomplished => "accomplished",
             Outcome::FailedToAddress => "failed to address",
             Outcome::FailedToAccomplish => "failed to accomplish",
+            Outcome::Cancelled => "cancelled",
+            Outcome::DeadlineMissed => "deadline missed for",
         })
     }
 }
@@ -122,6 +153,11 @@ pub trait Platform<D: Domain> {
 
     /// The next input, if any is waiting. The engine drains it at the start of every step.
     fn poll(&mut self) -> Option<Input<D>>;
+
+    /// The platform's clock, in ticks, if it has one: deadlines are read against it.
+    fn now(&self) -> Option<u32> {
+        None
+    }
 
     /// Stops command `id`, whose result is no longer wanted (its goal was reached, its task
     /// cancelled). No status is expected for it afterwards. Ignored unless the platform cares.

@@ -51,6 +51,21 @@ pub struct Script<'a, D: Domain> {
     pub faults: &'a [Fault<D>],
     /// Exogenous facts, with the tick they are observed at.
     pub facts: &'a [(u32, D::Fact)],
+    /// Other inputs of the platform (cancelling, suspending, resuming, deadlines), with their
+    /// tick.
+    pub controls: &'a [(u32, Input<D>)],
+}
+
+impl<'a, D: Domain> Script<'a, D> {
+    /// A script of tasks alone.
+    pub const fn tasks(tasks: &'a [(u32, D::Task)]) -> Self {
+        Script {
+            tasks,
+            faults: &[],
+            facts: &[],
+            controls: &[],
+        }
+    }
 }
 
 /// The most faults a script may hold.
@@ -71,6 +86,7 @@ pub struct Sim<'a, D: Domain, W, const INBOX: usize = 32, const RUNNING: usize =
     now: u32,
     next_task: usize,
     next_fact: usize,
+    next_control: usize,
     hits: Vec<u16, MAX_FAULTS, u8>,
     running: Vec<(CommandId, D::Command, u32, Option<u8>), RUNNING, u8>,
     inbox: Deque<Input<D>, INBOX>,
@@ -94,6 +110,7 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
             now: 0,
             next_task: 0,
             next_fact: 0,
+            next_control: 0,
             hits,
             running: Vec::new(),
             inbox: Deque::new(),
@@ -132,6 +149,7 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
     pub fn is_finished(&self) -> bool {
         self.next_task == self.script.tasks.len()
             && self.next_fact == self.script.facts.len()
+            && self.next_control == self.script.controls.len()
             && self.running.is_empty()
             && self.inbox.is_empty()
     }
@@ -159,6 +177,13 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
             self.next_fact += 1;
             self.world.exogenous(fact);
             self.send(Input::Fact(fact.clone()));
+        }
+        while let Some((at, input)) = self.script.controls.get(self.next_control) {
+            if *at > self.now {
+                break;
+            }
+            self.next_control += 1;
+            self.send(input.clone());
         }
         let mut k = 0;
         while k < self.running.len() {
@@ -220,6 +245,10 @@ impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize> Platform<
 
     fn cancel(&mut self, id: CommandId) {
         self.running.retain(|(i, ..)| *i != id);
+    }
+
+    fn now(&self) -> Option<u32> {
+        Some(self.now)
     }
 
     fn report(&mut self, _task: &D::Task, outcome: Outcome) {

@@ -131,6 +131,13 @@ pub enum Event<'a, D: Domain> {
         /// The command's id.
         id: CommandId,
     },
+    /// The stack was suspended (`true`) or resumed (`false`) by the platform.
+    Suspended {
+        /// The stack.
+        stack: StackId,
+        /// Whether it is now suspended.
+        suspended: bool,
+    },
     /// A body ran to its end and its entry was popped.
     Pop {
         /// The stack.

@@ -258,6 +258,8 @@ impl<D: Domain> Message<D> {
                     Outcome::Accomplished => 0,
                     Outcome::FailedToAddress => 1,
                     Outcome::FailedToAccomplish => 2,
+                    Outcome::Cancelled => 3,
+                    Outcome::DeadlineMissed => 4,
                 })?;
                 task.encode(&mut w)?;
             }
@@ -299,6 +301,8 @@ impl<D: Domain> Message<D> {
                     0 => Outcome::Accomplished,
                     1 => Outcome::FailedToAddress,
                     2 => Outcome::FailedToAccomplish,
+                    3 => Outcome::Cancelled,
+                    4 => Outcome::DeadlineMissed,
                     _ => return Err(bad),
                 };
                 Message::Outcome {

@@ -163,6 +163,10 @@ pub fn serve<T: Transport<Fetch>>(
                 Input::Task(t) => Message::Task(t),
                 Input::Status(id, status) => Message::Status { id, status },
                 Input::Fact(f) => Message::Fact(f),
+                // Cancelling, suspending and deadlines have no message on the wire yet.
+                Input::Cancel(_) | Input::Suspend(_) | Input::Resume(_) | Input::Deadline(..) => {
+                    continue
+                }
             };
             host.send(&m)?;
         }

@@ -46,6 +46,14 @@ pub fn describe<D: Domain>(event: &Event<'_, D>) -> String {
         Event::Pop { stack, method } => format!("{stack} pop {method}: body done"),
         Event::GoalReached { stack, task } => format!("{stack} goal {task} holds: accomplished"),
         Event::Cancel { stack, id } => format!("{stack} cancel {id}"),
+        Event::Suspended {
+            stack,
+            suspended: true,
+        } => format!("{stack} suspended"),
+        Event::Suspended {
+            stack,
+            suspended: false,
+        } => format!("{stack} resumed"),
         Event::Outcome {
             stack,
             task,

@@ -63,11 +63,7 @@ pub fn blocked_dock(lookahead: bool, max_ticks: u32) -> DocksReport {
     let (s, task) = domains::docks::sim::blocked_dock();
     let tasks = [(0, task)];
     let mut rae: Rae<large::Domain, 2, 16> = Rae::new(s.clone());
-    let script = Script {
-        tasks: &tasks,
-        faults: &[],
-        facts: &[],
-    };
+    let script = Script::tasks(&tasks);
     let mut sim: Sim<'_, large::Domain, ModelWorld<large::Domain>> =
         Sim::new(ModelWorld::new(s), script).expect("no faults");
     let mut recorder = Recorder::new();

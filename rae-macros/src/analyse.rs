@@ -97,6 +97,8 @@ pub struct Signature {
     /// The descriptive model of a command: its precondition and effects, unchecked yet.
     pub pre: Option<Expr>,
     pub eff: Option<Vec<Stmt>>,
+    /// Priority on the agenda (tasks and events), 0 by default.
+    pub priority: u8,
 }
 
 pub struct MethodInfo {
@@ -720,6 +722,20 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
                 kind,
                 pre: s.pre.clone(),
                 eff: s.eff.as_ref().map(|(_, stmts)| stmts.clone()),
+                priority: match (&s.priority, kind) {
+                    (None, _) => 0,
+                    (Some(p), SigKind::Task | SigKind::Event) => match p.base10_parse::<u8>() {
+                        Ok(v) => v,
+                        Err(_) => {
+                            a.err(p.span(), "a priority is a number from 0 to 255");
+                            0
+                        }
+                    },
+                    (Some(p), _) => {
+                        a.err(p.span(), format!("only tasks and events have a priority on the agenda; {what} `{}` has none", s.name));
+                        0
+                    }
+                },
             };
             if kind == SigKind::Command {
                 a.declare_callable(&s.name, Callable::Command(a.m.commands.len()));

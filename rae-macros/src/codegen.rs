@@ -1157,6 +1157,7 @@ pub fn generate(
     let mut instance_arms = Vec::new();
     let mut kind_arms = Vec::new();
     let mut holds_arms = Vec::new();
+    let mut priority_arms = Vec::new();
     for (t, sig) in m.tasks.iter().enumerate() {
         let variant = camel(&sig.name);
         let fields: Vec<&Ident> = sig.params.iter().map(|p| &p.name).collect();
@@ -1193,6 +1194,8 @@ pub fn generate(
             holds_arms.push(quote!(Task::#variant { #(#fields),* } => #c));
         }
         kind_arms.push(quote!(Task::#variant { .. } => ::rae_core::Kind::#kind));
+        let priority = sig.priority;
+        priority_arms.push(quote!(Task::#variant { .. } => #priority));
     }
     let instance_body = if instance_arms.is_empty() {
         quote!(match *task {})
@@ -1247,6 +1250,13 @@ pub fn generate(
                 type Method = Method;
 
                 fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+
+                #[allow(unreachable_code)]
+                fn priority(task: &Task) -> u8 {
+                    match *task {
+                        #(#priority_arms,)*
+                    }
+                }
 
                 #[allow(unused_variables, unreachable_code, clippy::all)]
                 fn holds(task: &Task, s: &State) -> bool {

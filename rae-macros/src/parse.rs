@@ -100,6 +100,8 @@ pub struct Sig {
     /// A command's descriptive model: `pre: test` and `eff { assignments }`, for planning.
     pub pre: Option<Expr>,
     pub eff: Option<(Ident, Vec<Stmt>)>,
+    /// A task's or event's priority on the agenda: `priority 3`.
+    pub priority: Option<LitInt>,
 }
 
 /// `m_fetch(r: Robot, c: Container) for fetch(r, c) pre: test { body }`
@@ -370,6 +372,11 @@ fn sig(input: ParseStream) -> syn::Result<Sig> {
     let docs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
     let params = params(input)?;
+    let mut priority = None;
+    if peek_word(input, "priority") {
+        input.parse::<Ident>()?;
+        priority = Some(input.parse::<LitInt>()?);
+    }
     let mut pre = None;
     if peek_word(input, "pre") {
         input.parse::<Ident>()?;
@@ -400,6 +407,7 @@ fn sig(input: ParseStream) -> syn::Result<Sig> {
         params,
         pre,
         eff,
+        priority,
     })
 }
 
@@ -422,6 +430,7 @@ fn goal(input: ParseStream) -> syn::Result<Sig> {
         params,
         pre: Some(cond),
         eff: None,
+        priority: None,
     })
 }
 

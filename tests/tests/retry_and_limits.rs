@@ -85,11 +85,7 @@ fn run<const S: usize, const D: usize, const C: usize>(
     tasks: &[(u32, Task)],
 ) -> (Rae<Shop, S, D, 4, C>, Recorder) {
     let mut rae: Rae<Shop, S, D, 4, C> = Rae::new(State::default());
-    let script = Script {
-        tasks,
-        faults: &[],
-        facts: &[],
-    };
+    let script = Script::tasks(tasks);
     let mut sim: Sim<'_, Shop, Doors> = Sim::new(Doors, script).unwrap();
     let mut rec = Recorder::new();
     rae_core::sim::run(&mut rae, &mut sim, &mut rec, 100);
@@ -231,15 +227,7 @@ fn no_room_for_another_command_in_flight_fails_that_method() {
     }
     let mut rae: Rae<Shop, 4, 4, 4, 1> = Rae::new(State::default());
     let tasks = [(0, Task::OpenDoor { d: D1 }), (0, Task::OpenDoor { d: D1 })];
-    let mut sim: Sim<'_, Shop, Doors> = Sim::new(
-        Doors,
-        Script {
-            tasks: &tasks,
-            faults: &[],
-            facts: &[],
-        },
-    )
-    .unwrap();
+    let mut sim: Sim<'_, Shop, Doors> = Sim::new(Doors, Script::tasks(&tasks)).unwrap();
     let mut seen = Seen::default();
     rae_core::sim::run(&mut rae, &mut sim, &mut seen, 100);
     assert!(seen.0.contains(&Capacity::Commands));

@@ -247,9 +247,8 @@ fn lookahead_actor(mode: rae_core::plan::LookaheadMode) -> (u32, (u32, u32), sli
     let mut sim: Sim<'_, slides::Domain, ModelWorld<slides::Domain>> = Sim::new(
         ModelWorld::new(s0.clone()),
         Script {
-            tasks: &tasks,
-            faults: &[],
             facts: &push,
+            ..Script::tasks(&tasks)
         },
     )
     .unwrap();

@@ -123,6 +123,7 @@ impl Scenario {
             tasks: self.tasks,
             faults: self.faults,
             facts: self.told,
+            controls: &[],
         }
     }
 }
