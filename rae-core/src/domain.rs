@@ -83,6 +83,8 @@ pub enum Failure {
     Overflow,
     /// The body of a method for a goal ended and the goal does not hold.
     GoalNotReached,
+    /// A branch of its `concurrent!` failed.
+    Branch,
 }
 
 impl fmt::Display for Failure {
@@ -92,6 +94,7 @@ impl fmt::Display for Failure {
             Failure::Range(e) => e.fmt(f),
             Failure::Overflow => f.write_str("integer overflow"),
             Failure::GoalNotReached => f.write_str("the body ended and the goal does not hold"),
+            Failure::Branch => f.write_str("a concurrent branch failed"),
         }
     }
 }
@@ -109,6 +112,9 @@ pub enum Step<D: Domain> {
     Command(D::Command),
     /// A subtask to refine.
     Task(D::Task),
+    /// `concurrent!` with this many branches: run branches 1..=n with
+    /// [`Coroutine::resume_branch`], side by side; resume the body when all have ended.
+    Concurrent(u8),
     /// The body failed; `Retry` follows.
     Fail(Failure),
     /// The body reached its end.
@@ -119,6 +125,9 @@ pub enum Step<D: Domain> {
 pub trait Coroutine<D: Domain>: Clone {
     /// Runs the body from where it stopped until its next step, reading (never writing) `state`.
     fn resume(&mut self, state: &D::State) -> Step<D>;
+    /// Runs branch `branch` (1-based) of the body's open `concurrent!` to its next step; branch
+    /// 0 is the body itself.
+    fn resume_branch(&mut self, branch: u8, state: &D::State) -> Step<D>;
     /// The task (or event) this instance serves, rebuilt from its parameters.
     fn task(&self) -> D::Task;
     /// This instance's number.

@@ -1,8 +1,15 @@
 //! RAE: the agenda of refinement stacks, `Progress` and `Retry`, as in the slides.
 //!
 //! One [`Rae::step`] is one iteration of the slides' outer loop: read the whole input stream
-//! (external tasks and events, command statuses, facts), then call `Progress` once on every
-//! stack of the agenda, in the order the stacks were created, and drop the stacks that emptied.
+//! (external tasks and events, command statuses, facts, and the platform's controls), then call
+//! `Progress` once on every stack of the agenda and drop the stacks that are done. The agenda is
+//! ordered by the tasks' declared priority, then events before tasks, then age.
+//!
+//! `concurrent!` splits a stack: the entry whose body reached it waits, and one sub-stack per
+//! branch joins the agenda, progressed like any other stack. A sub-stack's bottom is the branch
+//! of its parent's frame; the subtasks the branch refines are its entries. When every branch has
+//! ended, the body goes on; when one fails, its siblings are dropped (their running commands
+//! cancelled) and the method fails, so `Retry` follows in the parent stack.
 //!
 //! An entry of a stack is the slides' `(τ, m, i, tried)`: `m` is the method instance's coroutine
 //! frame, whose program counter is `i`; `τ` is rebuilt from `m`'s parameters when `Retry` needs
@@ -44,9 +51,12 @@ struct Entry<D: Domain, const TRIED: usize> {
     waiting: Option<CommandId>,
     /// Whether the entry's task is a goal, which `Progress` monitors.
     goal: bool,
+    /// Branches of its `concurrent!` still running; the entry waits while there are any.
+    branches: u8,
 }
 
-/// A refinement stack: the bottom entry serves the external task or event.
+/// A refinement stack: the bottom entry serves the external task or event; a sub-stack's bottom
+/// is a branch of its parent's top entry.
 #[derive(Clone, Debug)]
 struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
     id: StackId,
@@ -56,6 +66,12 @@ struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
     rank: (u8, u8),
     suspended: bool,
     deadline: Option<u32>,
+    /// Done with: swept from the agenda at the end of the step.
+    dead: bool,
+    /// For a sub-stack: the stack that split, and the branch (from 1) this one runs.
+    branch: Option<(StackId, u8)>,
+    /// For a sub-stack: the command its branch itself waits for.
+    branch_waiting: Option<CommandId>,
     entries: Vec<Entry<D, TRIED>, DEPTH, u8>,
 }
 
@@ -72,7 +88,8 @@ pub struct EntryView<'a, D: Domain> {
 
 /// The refinement acting engine.
 ///
-/// - `STACKS`: refinement stacks on the agenda (external tasks and events at once).
+/// - `STACKS`: refinement stacks on the agenda (external tasks and events at once, and the
+///   sub-stacks of concurrent branches).
 /// - `DEPTH`: entries on one stack.
 /// - `TRIED`: method instances remembered in one entry's `tried`.
 /// - `COMMANDS`: commands in flight at once.
@@ -145,7 +162,7 @@ impl<
         self.agenda.is_empty()
     }
 
-    /// How many stacks are on the agenda.
+    /// How many stacks are on the agenda, sub-stacks included.
     pub fn agenda_len(&self) -> usize {
         self.agenda.len()
     }
@@ -210,8 +227,8 @@ impl<
                 Input::Suspend(task) => self.suspend(&task, true, trace),
                 Input::Resume(task) => self.suspend(&task, false, trace),
                 Input::Deadline(task, at) => {
-                    if let Some(s) = self.agenda.iter_mut().find(|s| s.root == task) {
-                        s.deadline = Some(at);
+                    if let Some(s) = self.root_of(&task) {
+                        self.agenda[s].deadline = Some(at);
                     }
                 }
                 Input::Fact(fact) => {
@@ -228,27 +245,32 @@ impl<
         }
         let now = platform.now();
         let mut i = 0;
+        // Splits insert sub-stacks right after their parent; they progress in this step too.
         while i < self.agenda.len() {
             let stack = &self.agenda[i];
-            if let (Some(at), Some(now)) = (stack.deadline, now) {
-                if now >= at {
-                    let root = stack.root.clone();
-                    self.stop(&root, Outcome::DeadlineMissed, platform, trace);
-                    continue;
+            if !stack.dead && !stack.suspended {
+                match (stack.deadline, now) {
+                    (Some(at), Some(now)) if now >= at => {
+                        let root = stack.root.clone();
+                        self.stop(&root, Outcome::DeadlineMissed, platform, trace);
+                    }
+                    _ => self.progress(i, platform, trace, chooser),
                 }
             }
-            if !stack.suspended {
-                self.progress(i, platform, trace, chooser);
-            }
-            if self.agenda.get(i).is_some_and(|s| s.entries.is_empty()) {
-                self.agenda.remove(i);
-            } else {
-                i += 1;
-            }
+            i += 1;
         }
+        self.agenda.retain(|s| !s.dead);
     }
 
-    /// Drops the stack of external task `root`, cancelling its running commands.
+    /// The position of the live stack of external task `root`.
+    fn root_of(&self, root: &D::Task) -> Option<usize> {
+        self.agenda
+            .iter()
+            .position(|s| !s.dead && s.branch.is_none() && s.root == *root)
+    }
+
+    /// Drops the stack of external task `root`, with its sub-stacks, cancelling their running
+    /// commands.
     fn stop<P: Platform<D>, T: Trace<D>>(
         &mut self,
         root: &D::Task,
@@ -256,33 +278,76 @@ impl<
         p: &mut P,
         t: &mut T,
     ) {
-        let Some(k) = self.agenda.iter().position(|s| s.root == *root) else {
-            return;
-        };
-        let stack = self.agenda.remove(k);
-        for e in stack.entries.iter().rev() {
-            if let Some(id) = e.waiting {
-                if let Some(i) = self.in_flight.iter().position(|(c, _)| *c == id) {
-                    if self.in_flight.swap_remove(i).1 == Status::Running {
-                        p.cancel(id);
-                        t.record(&Event::Cancel {
-                            stack: stack.id,
-                            id,
-                        });
-                    }
-                }
-            }
+        if let Some(k) = self.root_of(root) {
+            let id = self.agenda[k].id;
+            self.kill(k, p, t);
+            Self::output(Some(id), root, outcome, p, t);
         }
-        Self::output(Some(stack.id), root, outcome, p, t);
     }
 
     fn suspend<T: Trace<D>>(&mut self, root: &D::Task, suspended: bool, t: &mut T) {
-        if let Some(s) = self.agenda.iter_mut().find(|s| s.root == *root) {
+        // The stack and its sub-stacks share the root task.
+        for s in self
+            .agenda
+            .iter_mut()
+            .filter(|s| !s.dead && s.root == *root)
+        {
             s.suspended = suspended;
-            t.record(&Event::Suspended {
-                stack: s.id,
-                suspended,
-            });
+            if s.branch.is_none() {
+                t.record(&Event::Suspended {
+                    stack: s.id,
+                    suspended,
+                });
+            }
+        }
+    }
+
+    /// Marks stack `k` and its sub-stacks done, cancelling every command they run.
+    fn kill<P: Platform<D>, T: Trace<D>>(&mut self, k: usize, p: &mut P, t: &mut T) {
+        let stack = &mut self.agenda[k];
+        stack.dead = true;
+        let id = stack.id;
+        let waiting = stack.branch_waiting.take().into_iter();
+        let mut ids: Vec<CommandId, DEPTH, u8> = Vec::new();
+        for w in waiting.chain(stack.entries.iter().filter_map(|e| e.waiting)) {
+            let _ = ids.push(w);
+        }
+        for w in ids {
+            Self::cancel(&mut self.in_flight, id, w, p, t);
+        }
+        self.kill_children(id, p, t);
+    }
+
+    /// Drops the sub-stacks of stack `parent`.
+    fn kill_children<P: Platform<D>, T: Trace<D>>(
+        &mut self,
+        parent: StackId,
+        p: &mut P,
+        t: &mut T,
+    ) {
+        let mut j = 0;
+        while j < self.agenda.len() {
+            let s = &self.agenda[j];
+            if !s.dead && s.branch.is_some_and(|(of, _)| of == parent) {
+                self.kill(j, p, t);
+            }
+            j += 1;
+        }
+    }
+
+    /// Forgets command `id`; cancels it on the platform if it still runs.
+    fn cancel<P: Platform<D>, T: Trace<D>>(
+        in_flight: &mut Vec<(CommandId, Status), COMMANDS, u8>,
+        stack: StackId,
+        id: CommandId,
+        p: &mut P,
+        t: &mut T,
+    ) {
+        if let Some(i) = in_flight.iter().position(|(c, _)| *c == id) {
+            if in_flight.swap_remove(i).1 == Status::Running {
+                p.cancel(id);
+                t.record(&Event::Cancel { stack, id });
+            }
         }
     }
 
@@ -312,8 +377,7 @@ impl<
             Self::output(None, &task, Outcome::FailedToAddress, p, t);
             return;
         }
-        let id = StackId(self.next_stack);
-        self.next_stack = self.next_stack.wrapping_add(1);
+        let id = self.fresh_stack_id();
         t.record(&Event::Push {
             stack: id,
             depth: 0,
@@ -337,78 +401,78 @@ impl<
             rank,
             suspended: false,
             deadline: None,
+            dead: false,
+            branch: None,
+            branch_waiting: None,
             entries,
         };
         let pushed = pushed && self.agenda.insert(at, stack).is_ok();
         debug_assert!(pushed);
     }
 
-    /// `Progress(stack)` for the stack at position `index` of the agenda.
+    fn fresh_stack_id(&mut self) -> StackId {
+        loop {
+            let id = StackId(self.next_stack);
+            self.next_stack = self.next_stack.wrapping_add(1);
+            if !self.agenda.iter().any(|s| s.id == id) {
+                return id;
+            }
+        }
+    }
+
+    /// `Progress(stack)` for the stack at position `i` of the agenda.
     fn progress<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
         &mut self,
-        index: usize,
+        i: usize,
         p: &mut P,
         t: &mut T,
         chooser: &mut C,
     ) {
-        let Rae {
-            state,
-            agenda,
-            in_flight,
-            next_command,
-            counters,
-            ..
-        } = self;
-        let Some(stack) = agenda.get_mut(index) else {
-            return;
-        };
-        let sid = stack.id;
+        let sid = self.agenda[i].id;
 
         // Goals are monitored: the lowest goal entry that holds ends, with all above it.
-        if let Some(k) = stack
+        let state = &self.state;
+        let reached = self.agenda[i]
             .entries
             .iter()
-            .position(|e| e.goal && D::holds(&e.method.task(), state))
-        {
-            let goal = stack.entries[k].method.task();
-            while stack.entries.len() > k {
-                if let Some(id) = stack.entries.pop().and_then(|e| e.waiting) {
-                    // A command still running is cancelled; a finished one is forgotten.
-                    if let Some(i) = in_flight.iter().position(|(c, _)| *c == id) {
-                        if in_flight.swap_remove(i).1 == Status::Running {
-                            p.cancel(id);
-                            t.record(&Event::Cancel { stack: sid, id });
-                        }
-                    }
+            .position(|e| e.goal && D::holds(&e.method.task(), state));
+        if let Some(k) = reached {
+            let goal = self.agenda[i].entries[k].method.task();
+            let split = self.agenda[i].entries[k..].iter().any(|e| e.branches > 0);
+            while self.agenda[i].entries.len() > k {
+                if let Some(id) = self.agenda[i].entries.pop().and_then(|e| e.waiting) {
+                    Self::cancel(&mut self.in_flight, sid, id, p, t);
                 }
+            }
+            if split {
+                self.kill_children(sid, p, t);
             }
             t.record(&Event::GoalReached {
                 stack: sid,
                 task: &goal,
             });
-            if stack.entries.is_empty() {
+            if self.agenda[i].entries.is_empty() && self.agenda[i].branch.is_none() {
+                self.agenda[i].dead = true;
                 Self::output(Some(sid), &goal, Outcome::Accomplished, p, t);
             }
             return;
         }
 
-        let Some(top) = stack.entries.last_mut() else {
+        // A sub-stack whose entries are done runs its branch of the parent's frame.
+        let Some(top) = self.agenda[i].entries.last_mut() else {
+            if let Some((parent, k)) = self.agenda[i].branch {
+                self.progress_branch(i, parent, k, p, t, chooser);
+            }
             return;
         };
+        // An entry that split waits for its branches.
+        if top.branches > 0 {
+            return;
+        }
 
         // if i ≠ nil and m[i] is a command: case status(m[i])
         if let Some(id) = top.waiting {
-            let status = match in_flight.iter().position(|(i, _)| *i == id) {
-                Some(k) => {
-                    let status = in_flight[k].1;
-                    if status != Status::Running {
-                        in_flight.swap_remove(k);
-                    }
-                    status
-                }
-                // Unreachable while the engine alone removes commands from the table.
-                None => Status::Failed(u8::MAX),
-            };
+            let status = Self::status(&mut self.in_flight, id);
             t.record(&Event::Status {
                 stack: sid,
                 id,
@@ -416,44 +480,115 @@ impl<
             });
             match status {
                 Status::Running => return,
-                Status::Failed(_) => {
-                    Self::retry(stack, state, counters, p, t, chooser);
-                    return;
-                }
+                Status::Failed(_) => return self.fail(i, p, t, chooser),
                 Status::Done => top.waiting = None,
             }
         }
 
         // i ← nextstep(m, i); case type(m[i])
-        match top.method.resume(state) {
-            Step::Assign(fact) => match D::apply(state, &fact) {
+        let step = top.method.resume(&self.state);
+        self.handle(i, false, step, p, t, chooser);
+    }
+
+    /// One step of branch `k` of the top entry of stack `parent`, run by sub-stack `i`.
+    #[allow(clippy::too_many_arguments)]
+    fn progress_branch<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        i: usize,
+        parent: StackId,
+        k: u8,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
+        let sid = self.agenda[i].id;
+        if let Some(id) = self.agenda[i].branch_waiting {
+            let status = Self::status(&mut self.in_flight, id);
+            t.record(&Event::Status {
+                stack: sid,
+                id,
+                status,
+            });
+            match status {
+                Status::Running => return,
+                Status::Failed(_) => return self.branch_failed(i, p, t, chooser),
+                Status::Done => self.agenda[i].branch_waiting = None,
+            }
+        }
+        let Some(pi) = self.agenda.iter().position(|s| !s.dead && s.id == parent) else {
+            self.agenda[i].dead = true;
+            return;
+        };
+        let Some(frame) = self.agenda[pi].entries.last_mut() else {
+            self.agenda[i].dead = true;
+            return;
+        };
+        let step = frame.method.resume_branch(k, &self.state);
+        self.handle(i, true, step, p, t, chooser);
+    }
+
+    /// The status of command `id`, forgotten once final.
+    fn status(in_flight: &mut Vec<(CommandId, Status), COMMANDS, u8>, id: CommandId) -> Status {
+        match in_flight.iter().position(|(i, _)| *i == id) {
+            Some(k) => {
+                let status = in_flight[k].1;
+                if status != Status::Running {
+                    in_flight.swap_remove(k);
+                }
+                status
+            }
+            // Unreachable while the engine alone removes commands from the table.
+            None => Status::Failed(u8::MAX),
+        }
+    }
+
+    /// The method whose step stack `i` runs: its top entry's, or for a branch its parent's.
+    fn method_of(&self, i: usize, branch: bool) -> Option<&D::Method> {
+        if !branch {
+            return self.agenda[i].entries.last().map(|e| &e.method);
+        }
+        let (parent, _) = self.agenda[i].branch?;
+        let pi = self.agenda.iter().position(|s| !s.dead && s.id == parent)?;
+        self.agenda[pi].entries.last().map(|e| &e.method)
+    }
+
+    /// Carries out the step a body (or, with `branch`, a branch) of stack `i` reached.
+    #[allow(clippy::too_many_arguments)]
+    fn handle<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        i: usize,
+        branch: bool,
+        step: Step<D>,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
+        let sid = self.agenda[i].id;
+        match step {
+            Step::Assign(fact) => match D::apply(&mut self.state, &fact) {
                 Ok(()) => t.record(&Event::Assign {
                     stack: sid,
                     fact: &fact,
                 }),
-                Err(e) => {
-                    t.record(&Event::Fail {
-                        stack: sid,
-                        method: &top.method,
-                        failure: Failure::Range(e),
-                    });
-                    Self::retry(stack, state, counters, p, t, chooser);
-                }
+                Err(e) => self.failed(i, branch, Failure::Range(e), p, t, chooser),
             },
             Step::Command(command) => {
-                let id = Self::fresh_command_id(next_command, in_flight);
-                if in_flight.push((id, Status::Running)).is_err() {
-                    counters.capacity += 1;
+                let id = Self::fresh_command_id(&mut self.next_command, &self.in_flight);
+                if self.in_flight.push((id, Status::Running)).is_err() {
+                    self.counters.capacity += 1;
                     t.record(&Event::Capacity {
                         stack: Some(sid),
                         capacity: Capacity::Commands,
                     });
-                    Self::retry(stack, state, counters, p, t, chooser);
-                    return;
+                    return self.fail_at(i, branch, p, t, chooser);
                 }
                 match p.trigger(id, &command) {
                     Ok(()) => {
-                        top.waiting = Some(id);
+                        let stack = &mut self.agenda[i];
+                        match stack.entries.last_mut() {
+                            Some(top) if !branch => top.waiting = Some(id),
+                            _ => stack.branch_waiting = Some(id),
+                        }
                         t.record(&Event::Trigger {
                             stack: sid,
                             id,
@@ -461,37 +596,37 @@ impl<
                         });
                     }
                     Err(e) => {
-                        in_flight.pop();
+                        self.in_flight.pop();
                         t.record(&Event::TriggerFailed {
                             stack: sid,
                             command: &command,
                             error: e.kind(),
                         });
-                        Self::retry(stack, state, counters, p, t, chooser);
+                        self.fail_at(i, branch, p, t, chooser);
                     }
                 }
             }
-            Step::Task(sub) if D::holds(&sub, state) => t.record(&Event::GoalReached {
+            Step::Task(sub) if D::holds(&sub, &self.state) => t.record(&Event::GoalReached {
                 stack: sid,
                 task: &sub,
             }),
-            Step::Task(sub) => match chooser.choose(&sub, state, &[]) {
+            Step::Task(sub) => match chooser.choose(&sub, &self.state, &[]) {
                 None => {
                     t.record(&Event::NoCandidate {
                         stack: sid,
                         task: &sub,
                     });
-                    Self::retry(stack, state, counters, p, t, chooser);
+                    self.fail_at(i, branch, p, t, chooser);
                 }
                 Some(method) => {
+                    let stack = &mut self.agenda[i];
                     if stack.entries.is_full() {
-                        counters.capacity += 1;
+                        self.counters.capacity += 1;
                         t.record(&Event::Capacity {
                             stack: Some(sid),
                             capacity: Capacity::Depth,
                         });
-                        Self::retry(stack, state, counters, p, t, chooser);
-                        return;
+                        return self.fail_at(i, branch, p, t, chooser);
                     }
                     t.record(&Event::Push {
                         stack: sid,
@@ -503,29 +638,41 @@ impl<
                     let _ = stack.entries.push(Entry::fresh(method, Vec::new()));
                 }
             },
-            Step::Fail(failure) => {
-                t.record(&Event::Fail {
-                    stack: sid,
-                    method: &top.method,
-                    failure,
-                });
-                Self::retry(stack, state, counters, p, t, chooser);
+            Step::Concurrent(_) if branch => {
+                // Refused at compile time; a frame that still asks fails.
+                self.failed(i, branch, Failure::Fail, p, t, chooser)
             }
-            Step::Done if top.goal && !D::holds(&top.method.task(), state) => {
-                t.record(&Event::Fail {
-                    stack: sid,
-                    method: &top.method,
-                    failure: Failure::GoalNotReached,
-                });
-                Self::retry(stack, state, counters, p, t, chooser);
+            Step::Concurrent(n) => self.split(i, n, p, t, chooser),
+            Step::Fail(failure) => self.failed(i, branch, failure, p, t, chooser),
+            Step::Done if branch => {
+                self.agenda[i].dead = true;
+                t.record(&Event::Joined { stack: sid });
+                if let Some((parent, _)) = self.agenda[i].branch {
+                    if let Some(top) = self
+                        .agenda
+                        .iter_mut()
+                        .find(|s| !s.dead && s.id == parent)
+                        .and_then(|s| s.entries.last_mut())
+                    {
+                        top.branches = top.branches.saturating_sub(1);
+                    }
+                }
             }
             Step::Done => {
+                let stack = &mut self.agenda[i];
+                let Some(top) = stack.entries.last() else {
+                    return;
+                };
+                if top.goal && !D::holds(&top.method.task(), &self.state) {
+                    return self.failed(i, false, Failure::GoalNotReached, p, t, chooser);
+                }
                 if let Some(done) = stack.entries.pop() {
                     t.record(&Event::Pop {
                         stack: sid,
                         method: &done.method,
                     });
-                    if stack.entries.is_empty() {
+                    if stack.entries.is_empty() && stack.branch.is_none() {
+                        stack.dead = true;
                         Self::output(Some(sid), &done.method.task(), Outcome::Accomplished, p, t);
                     }
                 }
@@ -533,17 +680,153 @@ impl<
         }
     }
 
-    /// `Retry(stack)`: pop the failed entry, add its instance to `tried`, and push an untried
-    /// instance of the same task chosen in the *current* state; with none left, fail the entry
-    /// below, down to "failed to accomplish" the external task.
-    fn retry<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
-        stack: &mut Stack<D, DEPTH, TRIED>,
-        state: &D::State,
-        counters: &mut Counters,
+    /// The top entry of stack `i` splits into `n` sub-stacks, one per branch.
+    fn split<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        i: usize,
+        n: u8,
         p: &mut P,
         t: &mut T,
         chooser: &mut C,
     ) {
+        if self.agenda.capacity() - self.agenda.len() < n as usize {
+            self.counters.capacity += 1;
+            t.record(&Event::Capacity {
+                stack: Some(self.agenda[i].id),
+                capacity: Capacity::Stacks,
+            });
+            return self.fail_at(i, false, p, t, chooser);
+        }
+        let (sid, root, rank, suspended) = {
+            let s = &self.agenda[i];
+            (s.id, s.root.clone(), s.rank, s.suspended)
+        };
+        if let Some(top) = self.agenda[i].entries.last_mut() {
+            top.branches = n;
+        }
+        let first = StackId(self.next_stack);
+        for k in 1..=n {
+            let id = self.fresh_stack_id();
+            let sub = Stack {
+                id,
+                root: root.clone(),
+                rank,
+                suspended,
+                deadline: None,
+                dead: false,
+                branch: Some((sid, k)),
+                branch_waiting: None,
+                entries: Vec::new(),
+            };
+            // Room was checked above.
+            let _ = self.agenda.insert(i + k as usize, sub);
+        }
+        t.record(&Event::Split {
+            stack: sid,
+            first,
+            count: n,
+        });
+    }
+
+    /// The method stack `i` runs failed with `failure`.
+    #[allow(clippy::too_many_arguments)]
+    fn failed<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        i: usize,
+        branch: bool,
+        failure: Failure,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
+        if let Some(method) = self.method_of(i, branch) {
+            t.record(&Event::Fail {
+                stack: self.agenda[i].id,
+                method,
+                failure,
+            });
+        }
+        self.fail_at(i, branch, p, t, chooser);
+    }
+
+    fn fail_at<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        i: usize,
+        branch: bool,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
+        if branch {
+            self.branch_failed(i, p, t, chooser)
+        } else {
+            self.fail(i, p, t, chooser)
+        }
+    }
+
+    /// `Retry(stack)` for stack `i`; a sub-stack with nothing left to retry fails its branch.
+    fn fail<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        i: usize,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
+        let exhausted = Self::retry(
+            &mut self.agenda[i],
+            &self.state,
+            &mut self.counters,
+            t,
+            chooser,
+        );
+        if let Some(task) = exhausted {
+            if self.agenda[i].branch.is_some() {
+                self.branch_failed(i, p, t, chooser);
+            } else {
+                self.agenda[i].dead = true;
+                Self::output(
+                    Some(self.agenda[i].id),
+                    &task,
+                    Outcome::FailedToAccomplish,
+                    p,
+                    t,
+                );
+            }
+        }
+    }
+
+    /// Branch of sub-stack `i` failed: drop it and its siblings, and fail the method that split.
+    fn branch_failed<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
+        &mut self,
+        i: usize,
+        p: &mut P,
+        t: &mut T,
+        chooser: &mut C,
+    ) {
+        let Some((parent, _)) = self.agenda[i].branch else {
+            return;
+        };
+        self.kill(i, p, t);
+        self.kill_children(parent, p, t);
+        let Some(pi) = self.agenda.iter().position(|s| !s.dead && s.id == parent) else {
+            return;
+        };
+        if let Some(top) = self.agenda[pi].entries.last_mut() {
+            top.branches = 0;
+        }
+        self.failed(pi, false, Failure::Branch, p, t, chooser);
+    }
+
+    /// `Retry(stack)`: pop the failed entry, add its instance to `tried`, and push an untried
+    /// instance of the same task chosen in the *current* state; with none left, fail the entry
+    /// below. Returns the task of the last entry popped when the stack ran out of entries.
+    fn retry<T: Trace<D>, C: Choose<D>>(
+        stack: &mut Stack<D, DEPTH, TRIED>,
+        state: &D::State,
+        counters: &mut Counters,
+        t: &mut T,
+        chooser: &mut C,
+    ) -> Option<D::Task> {
         while let Some(failed) = stack.entries.pop() {
             let task = failed.method.task();
             let mut tried = failed.tried;
@@ -574,12 +857,13 @@ impl<
                 });
                 // Room is certain: an entry was just popped.
                 let _ = stack.entries.push(Entry::fresh(method, tried));
-                return;
+                return None;
             }
             if stack.entries.is_empty() {
-                Self::output(Some(stack.id), &task, Outcome::FailedToAccomplish, p, t);
+                return Some(task);
             }
         }
+        None
     }
 
     fn output<P: Platform<D>, T: Trace<D>>(
@@ -644,6 +928,7 @@ impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
             tried,
             waiting: None,
             goal,
+            branches: 0,
         }
     }
 }

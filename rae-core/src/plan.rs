@@ -29,6 +29,9 @@ pub enum PlanOutcome<D: Domain> {
     Bound(Bound),
     /// A command without a descriptive model was met; the planner cannot predict it.
     NoModel(D::Command),
+    /// A body with `concurrent!` branches was met: SeRPE plans sequential bodies only (the
+    /// interleaving planner, IRT, is not implemented).
+    Concurrent,
 }
 
 /// Which bound stopped a search.
@@ -186,6 +189,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
                         }
                     }
                 }
+                Step::Concurrent(_) => return PlanOutcome::Concurrent,
                 Step::Fail(_) => false,
                 Step::Done => {
                     // A goal's body that ends without the goal fails.

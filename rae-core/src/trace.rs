@@ -131,6 +131,21 @@ pub enum Event<'a, D: Domain> {
         /// The command's id.
         id: CommandId,
     },
+    /// The top entry of a stack reached `concurrent!`: `count` sub-stacks, numbered from
+    /// `first`, run its branches.
+    Split {
+        /// The stack that split.
+        stack: StackId,
+        /// The first sub-stack's id.
+        first: StackId,
+        /// How many branches.
+        count: u8,
+    },
+    /// A branch ended; its sub-stack leaves the agenda.
+    Joined {
+        /// The sub-stack.
+        stack: StackId,
+    },
     /// The stack was suspended (`true`) or resumed (`false`) by the platform.
     Suspended {
         /// The stack.

@@ -46,6 +46,17 @@ pub fn describe<D: Domain>(event: &Event<'_, D>) -> String {
         Event::Pop { stack, method } => format!("{stack} pop {method}: body done"),
         Event::GoalReached { stack, task } => format!("{stack} goal {task} holds: accomplished"),
         Event::Cancel { stack, id } => format!("{stack} cancel {id}"),
+        Event::Split {
+            stack,
+            first,
+            count,
+        } => {
+            let subs: Vec<String> = (0..*count as u16)
+                .map(|k| StackId(first.0 + k).to_string())
+                .collect();
+            format!("{stack} split into {}", subs.join(", "))
+        }
+        Event::Joined { stack } => format!("{stack} branch done"),
         Event::Suspended {
             stack,
             suspended: true,
@@ -106,6 +117,8 @@ pub struct Recorder {
     commands: BTreeMap<(StackId, u16), usize>,
     /// Per stack: the task node of the entry `Retry` popped last.
     retried: BTreeMap<StackId, usize>,
+    /// Per sub-stack: how many path elements stand for its branch, below its entries.
+    bases: BTreeMap<StackId, usize>,
     /// Whether `fact` lines are kept in the log.
     pub facts_in_log: bool,
     /// The run's figures so far.
@@ -281,7 +294,11 @@ impl Recorder {
                     end: None,
                     children: Vec::new(),
                 });
-                self.paths.entry(*stack).or_default().truncate(*depth);
+                let base = self.bases.get(stack).copied().unwrap_or(0);
+                self.paths
+                    .entry(*stack)
+                    .or_default()
+                    .truncate(*depth + base);
                 let task_node = if *retry {
                     self.retried.remove(stack)
                 } else {
@@ -401,6 +418,27 @@ impl Recorder {
                     }
                 }
             }
+            Event::Split {
+                stack,
+                first,
+                count,
+            } => {
+                let parent = self.top_method(*stack);
+                for k in 0..*count as u16 {
+                    let sub = StackId(first.0 + k);
+                    let node = self.add(Node::Method {
+                        label: format!("branch {} ({sub})", k + 1),
+                        end: None,
+                        children: Vec::new(),
+                    });
+                    if let Some(m) = parent {
+                        self.child(m, node);
+                    }
+                    self.paths.insert(sub, vec![(node, node)]);
+                    self.bases.insert(sub, 1);
+                }
+            }
+            Event::Joined { stack } => self.end_top(*stack, "done".into()),
             Event::Cancel { stack, id } => {
                 if let Some(&leaf) = self.commands.get(&(*stack, id.0)) {
                     if let Node::Leaf { status, .. } = &mut self.nodes[leaf] {

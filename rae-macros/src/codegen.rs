@@ -844,7 +844,19 @@ impl Gen<'_> {
             None => quote!(true),
         };
 
-        // The coroutine: one match arm per block, each ending in its terminator.
+        // The coroutine: one match arm per block, each ending in its terminator. Concurrent
+        // branches keep their own program counters, `branch_pcs`; `done_pc` is past every block.
+        let branch_count = l
+            .blocks
+            .iter()
+            .filter_map(|b| match &b.term {
+                Term::Concurrent { branches, .. } => Some(branches.len()),
+                _ => None,
+            })
+            .max()
+            .unwrap_or(0);
+        let done_pc = l.blocks.len();
+        let done_lit = Literal::usize_unsuffixed(done_pc);
         let mut arms = Vec::new();
         for (b, block) in l.blocks.iter().enumerate() {
             let pc = Literal::usize_unsuffixed(b);
@@ -945,6 +957,18 @@ impl Gen<'_> {
                         return ::rae_core::Step::Task(__task);
                     }
                 }
+                Term::Concurrent { branches, next } => {
+                    let n = branches.len() as u8;
+                    let starts = branches.iter().map(|b| Literal::usize_unsuffixed(*b));
+                    let rest =
+                        (branches.len()..branch_count).map(|_| Literal::usize_unsuffixed(done_pc));
+                    let g = goto(*next);
+                    quote! {
+                        self.branch_pcs = [#(#starts,)* #(#rest,)*];
+                        #g
+                        return ::rae_core::Step::Concurrent(#n);
+                    }
+                }
                 Term::Fail => quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Fail);),
                 Term::Done => quote!(return ::rae_core::Step::Done;),
             };
@@ -978,6 +1002,7 @@ impl Gen<'_> {
                 #(#pdocs pub #pfields: #pstore,)*
                 #(#lfields: #lstore,)*
                 pc: #pc_ty,
+                branch_pcs: [#pc_ty; #branch_count],
             }
             #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
             impl #frame {
@@ -991,7 +1016,7 @@ impl Gen<'_> {
                 fn scan(s: &State, from: u16, #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
                     let mut k = from.saturating_sub(Self::OFFSET);
                     while k < Self::COUNT {
-                        let frame = #frame { #(#inits,)* #(#lfields: #linit,)* pc: 0 };
+                        let frame = #frame { #(#inits,)* #(#lfields: #linit,)* pc: 0, branch_pcs: [#done_lit; #branch_count] };
                         if frame.pre(s) {
                             return ::core::option::Option::Some((::rae_core::InstanceId(Self::OFFSET + k), Method::#frame(frame)));
                         }
@@ -1015,6 +1040,23 @@ impl Gen<'_> {
                             _ => return ::rae_core::Step::Done,
                         }
                     }
+                }
+
+                /// Runs branch `branch` (1-based) of the open `concurrent!`, or the body for 0.
+                fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> {
+                    let Some(k) = (branch as usize).checked_sub(1) else {
+                        return self.resume(s);
+                    };
+                    let ::core::option::Option::Some(&pc) = self.branch_pcs.get(k) else {
+                        return ::rae_core::Step::Done;
+                    };
+                    let main = ::core::mem::replace(&mut self.pc, pc);
+                    let step = self.resume(s);
+                    if let ::core::option::Option::Some(slot) = self.branch_pcs.get_mut(k) {
+                        *slot = self.pc;
+                    }
+                    self.pc = main;
+                    step
                 }
             }
             impl ::core::fmt::Display for #frame {
@@ -1145,6 +1187,7 @@ pub fn generate(
         }
     };
     let resume = method_match(quote!(resume(s)));
+    let resume_branch = method_match(quote!(resume_branch(branch, s)));
     let task_of = method_match(quote!(task()));
     let instance = method_match(quote!(instance()));
     let fmt = if names.is_empty() {
@@ -1226,6 +1269,7 @@ pub fn generate(
 
             impl ::rae_core::Coroutine<Domain> for Method {
                 fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
+                fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
                 fn task(&self) -> Task { #task_of }
                 fn instance(&self) -> ::rae_core::InstanceId { #instance }
             }

@@ -107,6 +107,12 @@ pub enum Term {
         args: Vec<TExpr>,
         next: usize,
     },
+    /// `concurrent!`: each branch starts at its block; the method continues at `next` when all
+    /// of them have ended (each ends with `Done`).
+    Concurrent {
+        branches: Vec<usize>,
+        next: usize,
+    },
     Fail,
     Done,
 }
@@ -148,6 +154,7 @@ struct Lower<'m> {
     quants: usize,
     errors: Vec<syn::Error>,
     in_pre: bool,
+    in_branch: bool,
 }
 
 type R<T> = Result<T, ()>;
@@ -849,21 +856,72 @@ impl<'m> Lower<'m> {
                 self.err(i.span(), "items cannot be declared inside a method body");
                 Some(cur)
             }
-            Stmt::Macro(m) => {
+            Stmt::Macro(m) => self.macro_step(&m.mac, cur),
+        }
+    }
+
+    /// `concurrent! { { ... } { ... } ... }`: branches of the body progressed side by side.
+    fn macro_step(&mut self, mac: &syn::Macro, cur: usize) -> Option<usize> {
+        let name = mac
+            .path
+            .get_ident()
+            .map(|i| i.to_string())
+            .unwrap_or_default();
+        if name != "concurrent" {
+            self.err(mac.span(), format!("`{name}!` is not a step; the body's one macro is `concurrent! {{ {{...}} {{...}} }}`"));
+            return Some(cur);
+        }
+        if self.in_branch {
+            self.err(
+                mac.span(),
+                "concurrent branches cannot nest; put the inner branches in a method of their own",
+            );
+            return Some(cur);
+        }
+        let parsed = mac.parse_body_with(|input: syn::parse::ParseStream| {
+            let mut blocks = Vec::new();
+            while !input.is_empty() {
+                blocks.push(input.parse::<syn::Block>()?);
+            }
+            Ok(blocks)
+        });
+        let blocks = match parsed {
+            Ok(b) if b.len() >= 2 => b,
+            Ok(_) => {
                 self.err(
-                    m.span(),
-                    format!(
-                        "`{}!` is not supported in a method body yet",
-                        m.mac
-                            .path
-                            .get_ident()
-                            .map(|i| i.to_string())
-                            .unwrap_or_default()
-                    ),
+                    mac.span(),
+                    "`concurrent!` takes two or more branches: `concurrent! { { ... } { ... } }`",
                 );
-                Some(cur)
+                return Some(cur);
+            }
+            Err(e) => {
+                self.errors.push(e);
+                return Some(cur);
+            }
+        };
+        if blocks.len() > 8 {
+            self.err(mac.span(), "`concurrent!` takes at most 8 branches");
+            return Some(cur);
+        }
+        let entries: Vec<usize> = blocks.iter().map(|_| self.new_block()).collect();
+        let next = self.new_block();
+        self.end(
+            cur,
+            Term::Concurrent {
+                branches: entries.clone(),
+                next,
+            },
+        );
+        let loops = std::mem::take(&mut self.loops);
+        self.in_branch = true;
+        for (b, entry) in blocks.iter().zip(entries) {
+            if let Some(end) = self.stmts(&b.stmts, entry) {
+                self.end(end, Term::Done);
             }
         }
+        self.in_branch = false;
+        self.loops = loops;
+        Some(next)
     }
 
     fn step(&mut self, e: &Expr, cur: usize) -> Option<usize> {
@@ -1064,19 +1122,7 @@ impl<'m> Lower<'m> {
                     }
                 }
             }
-            Expr::Macro(m) => {
-                let name = m
-                    .mac
-                    .path
-                    .get_ident()
-                    .map(|i| i.to_string())
-                    .unwrap_or_default();
-                self.err(
-                    m.span(),
-                    format!("`{name}!` is not supported in a method body yet"),
-                );
-                Some(cur)
-            }
+            Expr::Macro(m) => self.macro_step(&m.mac, cur),
             other => {
                 self.err(other.span(), "not a step of a method body: expected an assignment, a command, a task, `let`, `if`, `while`, `loop`, `break` or `fail`");
                 Some(cur)
@@ -1260,6 +1306,7 @@ pub fn lower_goal(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opti
         quants: 0,
         errors: Vec::new(),
         in_pre: true,
+        in_branch: false,
     };
     let cond = goal.pre.as_ref().and_then(|c| l.bool_expr(c).ok());
     errors.append(&mut l.errors);
@@ -1290,6 +1337,7 @@ pub fn lower_model(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opt
         quants: 0,
         errors: Vec::new(),
         in_pre: true,
+        in_branch: false,
     };
     let pre = cmd.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
     let mut effects = Vec::new();
@@ -1351,6 +1399,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         quants: 0,
         errors: Vec::new(),
         in_pre: true,
+        in_branch: false,
     };
     let pre = method.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
     l.in_pre = false;
@@ -1411,6 +1460,7 @@ mod tests {
                 Term::Assign { .. } => "assign",
                 Term::Command { .. } => "command",
                 Term::Task { .. } => "task",
+                Term::Concurrent { .. } => "concurrent",
                 Term::Fail => "fail",
                 Term::Done => "done",
             })
