@@ -2,6 +2,8 @@
 //!
 //! - [`fetch`]: a robot fetching containers whose positions it may not know, and reacting to
 //!   emergencies (the slides' running example of RAE).
+//! - [`door`]: a robot opening doors of four kinds, with a process command that keeps the
+//!   door's status up to date.
 //! - [`docks`]: robots moving containers between piles at docks (the slides' SeRPE example),
 //!   with descriptive models of its commands.
 //!
@@ -11,4 +13,5 @@
 #![deny(missing_docs)]
 
 pub mod docks;
+pub mod door;
 pub mod fetch;

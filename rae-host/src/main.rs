@@ -5,6 +5,7 @@
 //! rae-host fetch [SCENARIO...]     run the fetch scenarios (all by default), log and trees
 //! rae-host docks                   SeRPE on the slides' put-in-pile, then acting with and
 //!                                  without lookahead
+//! rae-host door                    opening the four kinds of door, and doors that misbehave
 //! rae-host qemu [SCENARIO...]      boot the firmware under QEMU and play the scenarios for it
 //! rae-host sizes                   print the engine's memory figures
 //! rae-host wire-sizes              print the bytes each kind of message takes on the wire
@@ -18,15 +19,18 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         None => {
-            let code = fetch(&[]);
+            let mut code = fetch(&[]);
             if code == ExitCode::SUCCESS {
-                docks()
-            } else {
-                code
+                code = docks();
             }
+            if code == ExitCode::SUCCESS {
+                code = door();
+            }
+            code
         }
         Some("fetch") => fetch(args.get(1..).unwrap_or(&[])),
         Some("docks") => docks(),
+        Some("door") => door(),
         Some("qemu") => qemu(args.get(1..).unwrap_or(&[])),
         Some("wire-sizes") => {
             wire_sizes();
@@ -120,6 +124,18 @@ fn docks() -> ExitCode {
         println!("-- {} ticks; {}", report.ticks, report.recorder.metrics);
     }
     println!();
+    ExitCode::SUCCESS
+}
+
+fn door() -> ExitCode {
+    for s in domains::door::sim::SCENARIOS {
+        let report = rae_host::run::door(s);
+        println!("== door / {}: {}", s.name, s.about);
+        print!("{}", report.recorder.log());
+        println!("-- refinement trees");
+        print!("{}", report.recorder.tree());
+        println!("-- {} ticks; {}\n", report.ticks, report.recorder.metrics);
+    }
     ExitCode::SUCCESS
 }
 

@@ -1,45 +1,54 @@
-//! Running a domain's scenario against its simulator, with a [`Recorder`] watching.
+//! Running a domain's scenario against its simulator, with a [`Recorder`] watching: one engine
+//! step a tick, until the agenda is empty and the script played out, or time is up.
 
 use crate::render::Recorder;
 use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
-use rae_core::sim::Sim;
-use rae_core::Rae;
+use rae_core::sim::{Script, Sim, World};
+use rae_core::{Choose, Domain, FirstApplicable, Rae};
 
-/// The engine the host runs the fetch domain with: 4 stacks of depth 16.
-pub type FetchRae = Rae<Fetch, 4, 16>;
+/// The engine the host runs domains with: 4 stacks of depth 16.
+pub type HostRae<D> = Rae<D, 4, 16>;
+
+/// The engine the host runs the fetch domain with.
+pub type FetchRae = HostRae<Fetch>;
 
 /// What a run left behind.
-pub struct Report {
+pub struct Report<D: Domain, W> {
     /// Everything the engine did.
     pub recorder: Recorder,
     /// The engine after the run.
-    pub rae: FetchRae,
+    pub rae: HostRae<D>,
     /// Ticks used.
     pub ticks: u32,
     /// External tasks accomplished, and failed, as the platform was told.
     pub outcomes: (u32, u32),
     /// The simulator's true world at the end.
-    pub world: FetchWorld,
+    pub world: W,
 }
 
-/// Runs a fetch scenario for at most `max_ticks`, one engine step a tick.
-pub fn fetch(scenario: &Scenario, max_ticks: u32) -> Report {
-    let mut rae = FetchRae::new(scenario.initial_state());
-    let mut sim: Sim<'_, Fetch, FetchWorld> =
-        Sim::new(scenario.world(), scenario.script()).expect("scenario scripts hold few faults");
+/// Acts from `xi` in `world` as `script` says, choosing methods with `chooser`, for at most
+/// `max_ticks`.
+pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
+    xi: D::State,
+    world: W,
+    script: Script<'_, D>,
+    chooser: &mut C,
+    max_ticks: u32,
+) -> Report<D, W> {
+    let mut rae = HostRae::<D>::new(xi);
+    let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
     let mut recorder = Recorder::new();
-    let start = sim.now();
     loop {
         recorder.tick = sim.now();
-        rae.step(&mut sim, &mut recorder);
-        if (rae.is_idle() && sim.is_finished()) || sim.now() - start >= max_ticks {
+        rae.step_with(&mut sim, &mut recorder, chooser);
+        if (rae.is_idle() && sim.is_finished()) || sim.now() >= max_ticks {
             break;
         }
         sim.tick();
     }
     Report {
-        ticks: sim.now() - start,
+        ticks: sim.now(),
         outcomes: sim.outcomes(),
         world: sim.world().clone(),
         recorder,
@@ -47,41 +56,52 @@ pub fn fetch(scenario: &Scenario, max_ticks: u32) -> Report {
     }
 }
 
-/// What a docks run left behind.
-pub struct DocksReport {
-    /// Everything the engine did.
-    pub recorder: Recorder,
-    /// Ticks used.
-    pub ticks: u32,
+/// Runs a fetch scenario for at most `max_ticks`.
+pub fn fetch(scenario: &Scenario, max_ticks: u32) -> Report<Fetch, FetchWorld> {
+    act(
+        scenario.initial_state(),
+        scenario.world(),
+        scenario.script(),
+        &mut FirstApplicable,
+        max_ticks,
+    )
+}
+
+/// Runs a door scenario for at most `max_ticks`.
+pub fn door(
+    scenario: &domains::door::sim::Scenario,
+) -> Report<domains::door::Domain, domains::door::sim::DoorWorld> {
+    act(
+        Default::default(),
+        scenario.world(),
+        scenario.script(),
+        &mut FirstApplicable,
+        200,
+    )
 }
 
 /// Runs the blocked-dock scenario for at most `max_ticks`, with plain RAE or with lookahead.
-pub fn blocked_dock(lookahead: bool, max_ticks: u32) -> DocksReport {
+pub fn blocked_dock(
+    lookahead: bool,
+    max_ticks: u32,
+) -> Report<domains::docks::large::Domain, rae_core::sim::ModelWorld<domains::docks::large::Domain>>
+{
     use domains::docks::large;
     use rae_core::plan::Lookahead;
-    use rae_core::sim::{ModelWorld, Script};
+    use rae_core::sim::ModelWorld;
     let (s, task) = domains::docks::sim::blocked_dock();
     let tasks = [(0, task)];
-    let mut rae: Rae<large::Domain, 2, 16> = Rae::new(s.clone());
-    let script = Script::tasks(&tasks);
-    let mut sim: Sim<'_, large::Domain, ModelWorld<large::Domain>> =
-        Sim::new(ModelWorld::new(s), script).expect("no faults");
-    let mut recorder = Recorder::new();
-    let mut planner: Lookahead<large::Domain, 16, 64> = Lookahead::new(20_000);
-    loop {
-        recorder.tick = sim.now();
-        if lookahead {
-            rae.step_with(&mut sim, &mut recorder, &mut planner);
-        } else {
-            rae.step(&mut sim, &mut recorder);
-        }
-        if (rae.is_idle() && sim.is_finished()) || sim.now() >= max_ticks {
-            break;
-        }
-        sim.tick();
-    }
-    DocksReport {
-        recorder,
-        ticks: sim.now(),
+    let world = ModelWorld::new(s.clone());
+    if lookahead {
+        let mut planner: Lookahead<large::Domain, 16, 64> = Lookahead::new(20_000);
+        act(s, world, Script::tasks(&tasks), &mut planner, max_ticks)
+    } else {
+        act(
+            s,
+            world,
+            Script::tasks(&tasks),
+            &mut FirstApplicable,
+            max_ticks,
+        )
     }
 }

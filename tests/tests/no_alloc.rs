@@ -58,3 +58,18 @@ fn acting_on_every_fetch_scenario_allocates_nothing() {
         assert_eq!(n, 0, "scenario {} allocated {n} times while acting", s.name);
     }
 }
+
+#[test]
+fn acting_on_every_door_scenario_allocates_nothing() {
+    use domains::door::sim::{DoorWorld, SCENARIOS};
+    use domains::door::Domain as Door;
+    for s in SCENARIOS {
+        let mut rae: Rae<Door, 4, 16> = Rae::new(Default::default());
+        let mut sim: Sim<'_, Door, DoorWorld> = Sim::new(s.world(), s.script()).unwrap();
+        let n = allocations(|| {
+            rae_core::sim::run(&mut rae, &mut sim, &mut (), 200);
+        });
+        assert!(rae.is_idle(), "{} finished", s.name);
+        assert_eq!(n, 0, "scenario {} allocated {n} times while acting", s.name);
+    }
+}
