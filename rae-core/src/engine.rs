@@ -472,13 +472,7 @@ impl<
 
         // if i ≠ nil and m[i] is a command: case status(m[i])
         if let Some(id) = top.waiting {
-            let status = Self::status(&mut self.in_flight, id);
-            t.record(&Event::Status {
-                stack: sid,
-                id,
-                status,
-            });
-            match status {
+            match Self::status(&mut self.in_flight, sid, id, t) {
                 Status::Running => return,
                 Status::Failed(_) => return self.fail(i, p, t, chooser),
                 Status::Done => top.waiting = None,
@@ -503,13 +497,7 @@ impl<
     ) {
         let sid = self.agenda[i].id;
         if let Some(id) = self.agenda[i].branch_waiting {
-            let status = Self::status(&mut self.in_flight, id);
-            t.record(&Event::Status {
-                stack: sid,
-                id,
-                status,
-            });
-            match status {
+            match Self::status(&mut self.in_flight, sid, id, t) {
                 Status::Running => return,
                 Status::Failed(_) => return self.branch_failed(i, p, t, chooser),
                 Status::Done => self.agenda[i].branch_waiting = None,
@@ -527,9 +515,14 @@ impl<
         self.handle(i, true, step, p, t, chooser);
     }
 
-    /// The status of command `id`, forgotten once final.
-    fn status(in_flight: &mut Vec<(CommandId, Status), COMMANDS, u8>, id: CommandId) -> Status {
-        match in_flight.iter().position(|(i, _)| *i == id) {
+    /// The status of command `id` as `Progress` sees it (traced), forgotten once final.
+    fn status<T: Trace<D>>(
+        in_flight: &mut Vec<(CommandId, Status), COMMANDS, u8>,
+        stack: StackId,
+        id: CommandId,
+        t: &mut T,
+    ) -> Status {
+        let status = match in_flight.iter().position(|(i, _)| *i == id) {
             Some(k) => {
                 let status = in_flight[k].1;
                 if status != Status::Running {
@@ -539,7 +532,9 @@ impl<
             }
             // Unreachable while the engine alone removes commands from the table.
             None => Status::Failed(u8::MAX),
-        }
+        };
+        t.record(&Event::Status { stack, id, status });
+        status
     }
 
     /// The method whose step stack `i` runs: its top entry's, or for a branch its parent's.

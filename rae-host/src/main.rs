@@ -67,13 +67,22 @@ fn fetch(names: &[String]) -> ExitCode {
         .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
     {
         let report = rae_host::run::fetch(s, 200);
-        println!("== fetch / {}: {}", s.name, s.about);
-        print!("{}", report.recorder.log());
-        println!("-- refinement trees");
-        print!("{}", report.recorder.tree());
-        println!("-- {} ticks; {}\n", report.ticks, report.recorder.metrics);
+        show(
+            &format!("fetch / {}: {}", s.name, s.about),
+            &report.recorder,
+            report.ticks,
+        );
     }
     ExitCode::SUCCESS
+}
+
+/// A run's log, its refinement trees and its metrics.
+fn show(title: &str, recorder: &rae_host::render::Recorder, ticks: u32) {
+    println!("== {title}");
+    print!("{}", recorder.log());
+    println!("-- refinement trees");
+    print!("{}", recorder.tree());
+    println!("-- {ticks} ticks; {}\n", recorder.metrics);
 }
 
 fn docks() -> ExitCode {
@@ -130,11 +139,11 @@ fn docks() -> ExitCode {
 fn door() -> ExitCode {
     for s in domains::door::sim::SCENARIOS {
         let report = rae_host::run::door(s);
-        println!("== door / {}: {}", s.name, s.about);
-        print!("{}", report.recorder.log());
-        println!("-- refinement trees");
-        print!("{}", report.recorder.tree());
-        println!("-- {} ticks; {}\n", report.ticks, report.recorder.metrics);
+        show(
+            &format!("door / {}: {}", s.name, s.about),
+            &report.recorder,
+            report.ticks,
+        );
     }
     ExitCode::SUCCESS
 }

@@ -241,3 +241,20 @@ where
     let steps = thread.join().expect("the engine thread ends");
     (steps, report)
 }
+
+/// A lockstep run over `engine`/`host` ([`lockstep_pair`]) beside the in-process run of the
+/// same scenario: what crossed the wire, and what the in-process run says should have.
+pub fn remote_and_local<E, H>(
+    engine: E,
+    host: H,
+    scenario: &Scenario,
+) -> (WireReport, Vec<(u32, String)>)
+where
+    E: Transport<Fetch> + Send + 'static,
+    H: Transport<Fetch>,
+{
+    let (steps, remote) = lockstep_pair(engine, host, scenario);
+    assert_eq!(steps, remote.steps, "both ends count the same steps");
+    let local = crate::run::fetch(scenario, 200);
+    (remote, wire_lines(local.recorder.stamped()))
+}

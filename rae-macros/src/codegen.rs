@@ -276,6 +276,24 @@ impl Gen<'_> {
         }
     }
 
+    /// `Enum::Variant { param: arg, ... }` for a call of `sig` with `args`.
+    fn build(
+        &self,
+        ename: TokenStream,
+        sig: &crate::analyse::Signature,
+        args: &[TExpr],
+        ctx: Ctx,
+    ) -> TokenStream {
+        let variant = camel(&sig.name);
+        let pn: Vec<&Ident> = sig.params.iter().map(|p| &p.name).collect();
+        let av: Vec<TokenStream> = args
+            .iter()
+            .zip(&sig.params)
+            .map(|(a, p)| self.stored(a, &p.storage, ctx))
+            .collect();
+        quote!(#ename::#variant { #(#pn: #av,)* })
+    }
+
     /// An expression converted to how `storage` holds it.
     fn stored(&self, e: &TExpr, storage: &Storage, ctx: Ctx) -> TokenStream {
         let v = self.expr(e, ctx);
@@ -926,33 +944,19 @@ impl Gen<'_> {
                     }
                 }
                 Term::Command { cmd, args, next } => {
-                    let s = &self.m.commands[*cmd];
-                    let variant = camel(&s.name);
-                    let pn: Vec<&Ident> = s.params.iter().map(|p| &p.name).collect();
-                    let av: Vec<TokenStream> = args
-                        .iter()
-                        .zip(&s.params)
-                        .map(|(a, p)| self.stored(a, &p.storage, body_ctx))
-                        .collect();
+                    let built = self.build(quote!(Command), &self.m.commands[*cmd], args, body_ctx);
                     let g = goto(*next);
                     quote! {
-                        let __command = Command::#variant { #(#pn: #av,)* };
+                        let __command = #built;
                         #g
                         return ::rae_core::Step::Command(__command);
                     }
                 }
                 Term::Task { task, args, next } => {
-                    let s = &self.m.tasks[*task];
-                    let variant = camel(&s.name);
-                    let pn: Vec<&Ident> = s.params.iter().map(|p| &p.name).collect();
-                    let av: Vec<TokenStream> = args
-                        .iter()
-                        .zip(&s.params)
-                        .map(|(a, p)| self.stored(a, &p.storage, body_ctx))
-                        .collect();
+                    let built = self.build(quote!(Task), &self.m.tasks[*task], args, body_ctx);
                     let g = goto(*next);
                     quote! {
-                        let __task = Task::#variant { #(#pn: #av,)* };
+                        let __task = #built;
                         #g
                         return ::rae_core::Step::Task(__task);
                     }

@@ -160,6 +160,23 @@ struct Lower<'m> {
 type R<T> = Result<T, ()>;
 
 impl<'m> Lower<'m> {
+    /// A checker for code whose parameters are `params`, starting in a test (`in_pre`).
+    fn new(m: &'m Model, params: &'m [ParamInfo]) -> Self {
+        Lower {
+            m,
+            params,
+            scopes: Vec::new(),
+            locals: Vec::new(),
+            blocks: Vec::new(),
+            open: Vec::new(),
+            loops: Vec::new(),
+            quants: 0,
+            errors: Vec::new(),
+            in_pre: true,
+            in_branch: false,
+        }
+    }
+
     fn err(&mut self, span: Span, msg: impl std::fmt::Display) {
         self.errors.push(syn::Error::new(span, msg));
     }
@@ -1295,19 +1312,7 @@ pub fn lower_goal(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opti
     if goal.kind != SigKind::Goal {
         return None;
     }
-    let mut l = Lower {
-        m,
-        params: &goal.params,
-        scopes: Vec::new(),
-        locals: Vec::new(),
-        blocks: Vec::new(),
-        open: Vec::new(),
-        loops: Vec::new(),
-        quants: 0,
-        errors: Vec::new(),
-        in_pre: true,
-        in_branch: false,
-    };
+    let mut l = Lower::new(m, &goal.params);
     let cond = goal.pre.as_ref().and_then(|c| l.bool_expr(c).ok());
     errors.append(&mut l.errors);
     cond
@@ -1326,19 +1331,7 @@ pub fn lower_model(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opt
     if cmd.pre.is_none() && cmd.eff.is_none() {
         return None;
     }
-    let mut l = Lower {
-        m,
-        params: &cmd.params,
-        scopes: Vec::new(),
-        locals: Vec::new(),
-        blocks: Vec::new(),
-        open: Vec::new(),
-        loops: Vec::new(),
-        quants: 0,
-        errors: Vec::new(),
-        in_pre: true,
-        in_branch: false,
-    };
+    let mut l = Lower::new(m, &cmd.params);
     let pre = cmd.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
     let mut effects = Vec::new();
     for stmt in cmd.eff.iter().flatten() {
@@ -1388,19 +1381,7 @@ pub fn min_depth(m: &Model, lowered: &[Lowered]) -> usize {
 /// Checks and lowers method `index` of the model.
 pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
     let method = &m.methods[index];
-    let mut l = Lower {
-        m,
-        params: &method.params,
-        scopes: Vec::new(),
-        locals: Vec::new(),
-        blocks: Vec::new(),
-        open: Vec::new(),
-        loops: Vec::new(),
-        quants: 0,
-        errors: Vec::new(),
-        in_pre: true,
-        in_branch: false,
-    };
+    let mut l = Lower::new(m, &method.params);
     let pre = method.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
     l.in_pre = false;
     let entry = l.new_block();

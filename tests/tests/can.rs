@@ -9,7 +9,7 @@ use rae_core::link::Transport;
 use rae_core::slcan::{self, Slcan, SlcanError};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Status};
-use rae_host::remote::{lockstep_pair, wire_lines, StdIo};
+use rae_host::remote::{remote_and_local, StdIo};
 use std::collections::VecDeque;
 use std::os::unix::net::UnixStream;
 use std::sync::{Arc, Mutex};
@@ -101,15 +101,8 @@ fn every_message_fits_one_classic_frame_and_comes_back() {
 fn a_lockstep_run_over_a_loopback_bus_matches_the_in_process_run() {
     for scenario in SCENARIOS {
         let (a, b) = bus();
-        let (steps, remote) = lockstep_pair(CanBus::new(a, 1), CanBus::new(b, 2), scenario);
-        assert_eq!(steps, remote.steps);
-        let local = rae_host::run::fetch(scenario, 200);
-        assert_eq!(
-            remote.lines,
-            wire_lines(local.recorder.stamped()),
-            "scenario {}",
-            scenario.name
-        );
+        let (remote, local) = remote_and_local(CanBus::new(a, 1), CanBus::new(b, 2), scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
     }
 }
 
@@ -151,14 +144,7 @@ fn a_lockstep_run_over_slcan_on_a_socket_matches_the_in_process_run() {
         host_end.set_nonblocking(true).unwrap();
         let engine = CanBus::new(Slcan::new(StdIo::new(engine_end)), 1);
         let host = CanBus::new(Slcan::new(StdIo::new(host_end)), 2);
-        let (steps, remote) = lockstep_pair(engine, host, scenario);
-        assert_eq!(steps, remote.steps);
-        let local = rae_host::run::fetch(scenario, 200);
-        assert_eq!(
-            remote.lines,
-            wire_lines(local.recorder.stamped()),
-            "scenario {}",
-            scenario.name
-        );
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
     }
 }

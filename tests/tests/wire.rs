@@ -8,7 +8,7 @@ use rae_core::link::{Link, Peer, TIMEOUT};
 use rae_core::serial::Serial;
 use rae_core::wire::{DecodeError, Message};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Status};
-use rae_host::remote::{lockstep_pair, wire_lines, StdIo};
+use rae_host::remote::{remote_and_local, StdIo};
 use std::collections::VecDeque;
 use std::os::unix::net::UnixStream;
 
@@ -327,14 +327,7 @@ fn a_lockstep_run_over_a_socket_matches_the_in_process_run() {
         host_end.set_nonblocking(true).unwrap();
         let engine: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(engine_end));
         let host: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(host_end));
-        let (steps, remote) = lockstep_pair(engine, host, scenario);
-        assert_eq!(steps, remote.steps);
-        let local = rae_host::run::fetch(scenario, 200);
-        assert_eq!(
-            remote.lines,
-            wire_lines(local.recorder.stamped()),
-            "scenario {}",
-            scenario.name
-        );
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
     }
 }
