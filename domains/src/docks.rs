@@ -65,6 +65,8 @@ macro_rules! docks {
                 uncover(c: Container);
                 /// Drive `r` along some route to dock `d`.
                 navigate(r: Robot, d: Dock);
+                /// Put `c` into `p` and `other` into `q`, at once (the slides' IRT example).
+                both(c: Container, p: Pile, other: Container, q: Pile);
             }
 
             method! {
@@ -111,6 +113,14 @@ macro_rules! docks {
                     }
                 }
 
+                /// Both at once, as concurrent branches.
+                m_both(c: Container, p: Pile, other: Container, q: Pile) for both(c, p, other, q) {
+                    concurrent! {
+                        { put_in_pile(c, p) }
+                        { put_in_pile(other, q) }
+                    }
+                }
+
                 /// `r` is at `d`.
                 m1_navigate(r: Robot, d: Dock) for navigate(r, d)
                 pre: loc(r) == d
@@ -136,10 +146,11 @@ macro_rules! docks {
 }
 
 docks! {
-    /// The slides' objects: robot r1, containers c1–c3, piles p1–p3, docks d1–d3.
+    /// The slides' objects: robots r1 (and r2, for the IRT example), containers c1–c3, piles
+    /// p1–p3, docks d1–d3.
     slides {
         /// Robots.
-        type Robot = { r1 };
+        type Robot = { r1, r2 };
         /// Containers.
         type Container = { c1, c2, c3 };
         /// Piles.

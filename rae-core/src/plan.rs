@@ -54,21 +54,72 @@ pub struct Refinement<D: Domain> {
     pub method: D::Method,
 }
 
-#[derive(Clone)]
-struct Choice<D: Domain, const DEPTH: usize> {
-    state: D::State,
-    stack: Vec<D::Method, DEPTH, u8>,
-    plan_len: u16,
-    tree_len: u16,
-    task: D::Task,
-    next: u16,
+/// The most threads a plan follows at once: the body and the branches of one `concurrent!`
+/// (three of them), or of nested ones in subtasks.
+pub const THREADS: usize = 4;
+
+/// A line of refinement: the main one, or a branch of a `concurrent!`. A branch thread whose
+/// frames are done runs its branch of the parent thread's top frame.
+struct Thread<D: Domain, const DEPTH: usize> {
+    frames: Vec<D::Method, DEPTH, u8>,
+    /// For a branch: the parent thread and the branch number (from 1).
+    branch: Option<(u8, u8)>,
+    /// Branches of the top frame's `concurrent!` still running.
+    open: u8,
+    done: bool,
 }
 
-/// The planner, with room for a refinement stack of `DEPTH` frames and a plan (and tree) of
-/// `LEN` entries.
+// By hand: a derive would ask `D: Clone` of the domain marker itself.
+impl<D: Domain, const DEPTH: usize> Clone for Thread<D, DEPTH> {
+    fn clone(&self) -> Self {
+        Thread {
+            frames: self.frames.clone(),
+            branch: self.branch,
+            open: self.open,
+            done: self.done,
+        }
+    }
+}
+
+impl<D: Domain, const DEPTH: usize> Thread<D, DEPTH> {
+    fn main() -> Self {
+        Thread {
+            frames: Vec::new(),
+            branch: None,
+            open: 0,
+            done: false,
+        }
+    }
+}
+
+/// What a choice point chooses among.
+enum Pick<D: Domain> {
+    /// The instances of `task`, from instance number `next`, for thread `thread`.
+    Method {
+        task: D::Task,
+        next: u16,
+        thread: u8,
+    },
+    /// Which runnable thread takes the next step (IRT): those not yet tried, as a bit set.
+    Thread { tried: u8 },
+}
+
+struct Choice<D: Domain, const DEPTH: usize> {
+    state: D::State,
+    threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
+    plan_len: u16,
+    tree_len: u16,
+    pick: Pick<D>,
+}
+
+/// The planner, with room for refinement stacks of `DEPTH` frames and a plan (and tree, and
+/// choice points) of `LEN` entries. [`Serpe::run`] is SeRPE: a `concurrent!` met there is
+/// refused; [`Serpe::run_interleaved`] is IRT, which may interleave the branches' steps.
 pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize> {
     state: D::State,
-    stack: Vec<D::Method, DEPTH, u8>,
+    threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
+    active: u8,
+    interleave: Option<bool>,
     choices: Vec<Choice<D, DEPTH>, LEN, u16>,
     plan: Vec<D::Command, LEN, u16>,
     tree: Vec<Refinement<D>, LEN, u16>,
@@ -82,6 +133,12 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Default for Serpe<D, DEPTH
     }
 }
 
+/// How planning goes on after a step.
+enum Next {
+    Go,
+    Fail,
+}
+
 impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
     /// An idle planner.
     pub fn new() -> Self {
@@ -91,7 +148,9 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         };
         Serpe {
             state: D::State::default(),
-            stack: Vec::new(),
+            threads: Vec::new(),
+            active: 0,
+            interleave: None,
             choices: Vec::new(),
             plan: Vec::new(),
             tree: Vec::new(),
@@ -116,13 +175,14 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         &self.state
     }
 
-    /// Nodes (refinements) expanded by the last call.
+    /// Nodes (refinements and interleaving choices) expanded by the last call.
     pub fn nodes(&self) -> u32 {
         self.nodes
     }
 
     /// SeRPE(M, A, s, τ): plans for `task` from `state`, never choosing an instance of `tried`
-    /// for `task` itself, expanding at most `max_nodes` refinements.
+    /// for `task` itself, expanding at most `max_nodes` nodes. A body with `concurrent!`
+    /// branches is refused ([`PlanOutcome::Concurrent`]), as in the slides.
     pub fn run(
         &mut self,
         task: &D::Task,
@@ -130,8 +190,35 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         tried: &[InstanceId],
         max_nodes: u32,
     ) -> PlanOutcome<D> {
+        self.interleave = None;
+        self.search(task, state, tried, max_nodes)
+    }
+
+    /// IRT: SeRPE that follows `concurrent!` branches, each keeping its own order. With
+    /// `interleave`, the search also chooses which branch takes each step; without, the branches
+    /// run one after the other, as a sequential planner would.
+    pub fn run_interleaved(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        interleave: bool,
+        max_nodes: u32,
+    ) -> PlanOutcome<D> {
+        self.interleave = Some(interleave);
+        self.search(task, state, &[], max_nodes)
+    }
+
+    fn search(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        max_nodes: u32,
+    ) -> PlanOutcome<D> {
         self.state = state.clone();
-        self.stack.clear();
+        self.threads.clear();
+        let _ = self.threads.push(Thread::main());
+        self.active = 0;
         self.choices.clear();
         self.plan.clear();
         self.tree.clear();
@@ -141,7 +228,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         if D::holds(task, state) {
             return PlanOutcome::Found;
         }
-        match self.branch(task, tried) {
+        match self.branch(0, task, tried) {
             Ok(true) => {}
             Ok(false) => return PlanOutcome::NoPlan,
             Err(b) => return PlanOutcome::Bound(b),
@@ -150,61 +237,180 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
             if self.nodes > max_nodes {
                 return PlanOutcome::Bound(Bound::Nodes);
             }
-            // Progress-to-finish of a goal returns as soon as s ⊨ τ: the lowest goal that holds
-            // ends, with every refinement above it.
-            let reached = self.stack.iter().position(|m| {
-                let t = m.task();
-                D::kind(&t) == Kind::Goal && D::holds(&t, &self.state)
-            });
-            if let Some(k) = reached {
-                self.stack.truncate(k);
-                continue;
-            }
-            let Some(top) = self.stack.last_mut() else {
+            self.monitor_goals();
+            if self
+                .threads
+                .first()
+                .is_none_or(|t| t.frames.is_empty() && t.open == 0)
+            {
                 return PlanOutcome::Found;
-            };
-            // Progress-to-finish, one step.
-            let ok = match top.resume(&self.state) {
-                Step::Assign(fact) => D::apply(&mut self.state, &fact).is_ok(),
-                Step::Command(command) => match self.predict(&command) {
-                    Ok(()) => {
-                        if self.plan.push(command).is_err() {
-                            return PlanOutcome::Bound(Bound::Length);
-                        }
-                        true
-                    }
-                    Err(ModelError::NoModel) => return PlanOutcome::NoModel(command),
-                    Err(_) => false,
-                },
-                Step::Task(sub) if D::holds(&sub, &self.state) => true,
-                Step::Task(sub) => {
-                    self.nodes += 1;
-                    if self.stack.is_full() {
-                        self.depth_hit = true;
-                        false
-                    } else {
-                        match self.branch(&sub, &[]) {
-                            Ok(found) => found,
-                            Err(b) => return PlanOutcome::Bound(b),
-                        }
-                    }
+            }
+            let Some(t) = self.pick_thread() else {
+                // Nothing can move: a thread waits for branches that cannot run.
+                if !self.backtrack(tried) {
+                    return self.exhausted();
                 }
-                Step::Concurrent(_) => return PlanOutcome::Concurrent,
-                Step::Fail(_) => false,
-                Step::Done => {
-                    // A goal's body that ends without the goal fails.
-                    let done = self.stack.pop().map(|m| m.task());
-                    !done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, &self.state))
-                }
+                continue;
             };
-            if !ok && !self.backtrack(tried) {
-                return if self.depth_hit {
-                    PlanOutcome::Bound(Bound::Depth)
-                } else {
-                    PlanOutcome::NoPlan
-                };
+            let next = match self.step(t) {
+                Ok(n) => n,
+                Err(outcome) => return outcome,
+            };
+            if matches!(next, Next::Fail) && !self.backtrack(tried) {
+                return self.exhausted();
             }
         }
+    }
+
+    fn exhausted(&self) -> PlanOutcome<D> {
+        if self.depth_hit {
+            PlanOutcome::Bound(Bound::Depth)
+        } else {
+            PlanOutcome::NoPlan
+        }
+    }
+
+    /// Progress-to-finish of a goal returns as soon as s ⊨ τ: in each thread, the lowest goal
+    /// frame that holds ends, with every frame above it.
+    fn monitor_goals(&mut self) {
+        let state = &self.state;
+        for th in self.threads.iter_mut() {
+            let reached = th.frames.iter().position(|m| {
+                let t = m.task();
+                D::kind(&t) == Kind::Goal && D::holds(&t, state)
+            });
+            if let Some(k) = reached {
+                th.frames.truncate(k);
+                th.open = 0;
+            }
+        }
+    }
+
+    fn runnable(&self, t: usize) -> bool {
+        let th = &self.threads[t];
+        !th.done && th.open == 0 && (!th.frames.is_empty() || th.branch.is_some())
+    }
+
+    /// The thread to take the next step. Interleaving, with several runnable threads, this is a
+    /// choice point: the active thread first, the others on backtracking.
+    fn pick_thread(&mut self) -> Option<usize> {
+        let runnable: Vec<usize, THREADS, u8> = (0..self.threads.len())
+            .filter(|t| self.runnable(*t))
+            .collect();
+        let first = if runnable.contains(&(self.active as usize)) {
+            self.active as usize
+        } else {
+            *runnable.first()?
+        };
+        if self.interleave == Some(true) && runnable.len() > 1 {
+            self.nodes += 1;
+            let choice = Choice {
+                state: self.state.clone(),
+                threads: self.threads.clone(),
+                plan_len: self.plan.len() as u16,
+                tree_len: self.tree.len() as u16,
+                pick: Pick::Thread { tried: 1 << first },
+            };
+            if self.choices.push(choice).is_err() {
+                return None;
+            }
+        }
+        self.active = first as u8;
+        Some(first)
+    }
+
+    /// One step of thread `t`: its top frame, or for a branch thread its branch of the parent.
+    fn step(&mut self, t: usize) -> Result<Next, PlanOutcome<D>> {
+        let step = if let Some(top) = self.threads[t].frames.last_mut() {
+            top.resume(&self.state)
+        } else {
+            let Some((parent, k)) = self.threads[t].branch else {
+                return Ok(Next::Fail);
+            };
+            match self.threads[parent as usize].frames.last_mut() {
+                Some(frame) => frame.resume_branch(k, &self.state),
+                None => return Ok(Next::Fail),
+            }
+        };
+        let virtual_level = self.threads[t].frames.is_empty();
+        Ok(match step {
+            Step::Assign(fact) => {
+                if D::apply(&mut self.state, &fact).is_ok() {
+                    Next::Go
+                } else {
+                    Next::Fail
+                }
+            }
+            Step::Command(command) => match self.predict(&command) {
+                Ok(()) => {
+                    if self.plan.push(command).is_err() {
+                        return Err(PlanOutcome::Bound(Bound::Length));
+                    }
+                    Next::Go
+                }
+                Err(ModelError::NoModel) => return Err(PlanOutcome::NoModel(command)),
+                Err(_) => Next::Fail,
+            },
+            Step::Task(sub) if D::holds(&sub, &self.state) => Next::Go,
+            Step::Task(sub) => {
+                self.nodes += 1;
+                if self.threads[t].frames.is_full() {
+                    self.depth_hit = true;
+                    Next::Fail
+                } else {
+                    match self.branch(t, &sub, &[]) {
+                        Ok(true) => Next::Go,
+                        Ok(false) => Next::Fail,
+                        Err(b) => return Err(PlanOutcome::Bound(b)),
+                    }
+                }
+            }
+            Step::Concurrent(n) => {
+                if self.interleave.is_none() || virtual_level {
+                    return Err(PlanOutcome::Concurrent);
+                }
+                if self.threads.len() + n as usize > THREADS {
+                    return Err(PlanOutcome::Bound(Bound::Length));
+                }
+                self.threads[t].open = n;
+                for k in 1..=n {
+                    let _ = self.threads.push(Thread {
+                        frames: Vec::new(),
+                        branch: Some((t as u8, k)),
+                        open: 0,
+                        done: false,
+                    });
+                }
+                // Branches run in order unless the search interleaves them.
+                self.active = (self.threads.len() - n as usize) as u8;
+                Next::Go
+            }
+            Step::Fail(_) => Next::Fail,
+            Step::Done if virtual_level => {
+                // A branch ended: its parent waits for one branch fewer.
+                self.threads[t].done = true;
+                if let Some((parent, _)) = self.threads[t].branch {
+                    let p = &mut self.threads[parent as usize];
+                    p.open = p.open.saturating_sub(1);
+                    if p.open == 0 {
+                        self.threads.retain(|th| {
+                            !(th.done && th.branch.is_some_and(|(of, _)| of == parent))
+                        });
+                        self.active = parent;
+                    }
+                }
+                Next::Go
+            }
+            Step::Done => {
+                // A goal's body that ends without the goal fails.
+                let done = self.threads[t].frames.pop().map(|m| m.task());
+                if done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, &self.state)) {
+                    Next::Fail
+                } else {
+                    Next::Go
+                }
+            }
+        })
     }
 
     /// γ(s, a): the command's model applied to the simulated state, all effects evaluated in the
@@ -222,8 +428,8 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         Ok(())
     }
 
-    /// A choice point for `task`: its first candidate not in `exclude` is pushed.
-    fn branch(&mut self, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
+    /// A choice point for `task` in thread `t`: its first candidate not in `exclude` is pushed.
+    fn branch(&mut self, t: usize, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
         let first =
             Instances::<D>::new(task, &self.state).find(|m| !exclude.contains(&m.instance()));
         let Some(method) = first else {
@@ -231,20 +437,23 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         };
         let choice = Choice {
             state: self.state.clone(),
-            stack: self.stack.clone(),
+            threads: self.threads.clone(),
             plan_len: self.plan.len() as u16,
             tree_len: self.tree.len() as u16,
-            task: task.clone(),
-            next: method.instance().0.saturating_add(1),
+            pick: Pick::Method {
+                task: task.clone(),
+                next: method.instance().0.saturating_add(1),
+                thread: t as u8,
+            },
         };
         if self.choices.push(choice).is_err() {
             return Err(Bound::Length);
         }
-        self.enter(method)
+        self.enter(t, method)
     }
 
-    fn enter(&mut self, method: D::Method) -> Result<bool, Bound> {
-        let depth = self.stack.len() as u8;
+    fn enter(&mut self, t: usize, method: D::Method) -> Result<bool, Bound> {
+        let depth = self.threads[t].frames.len() as u8;
         if self
             .tree
             .push(Refinement {
@@ -255,24 +464,50 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
         {
             return Err(Bound::Length);
         }
+        self.active = t as u8;
         // The caller checked that the stack has room.
-        Ok(self.stack.push(method).is_ok())
+        Ok(self.threads[t].frames.push(method).is_ok())
     }
 
-    /// Resumes the most recent choice point that has a candidate left; `false` if none has.
+    /// Resumes the most recent choice point that has an alternative left; `false` if none has.
     fn backtrack(&mut self, tried: &[InstanceId]) -> bool {
         while let Some(c) = self.choices.last_mut() {
-            let exclude = if c.stack.is_empty() { tried } else { &[] };
-            let next = Instances::<D>::starting_at(&c.task, &c.state, c.next)
-                .find(|m| !exclude.contains(&m.instance()));
-            if let Some(method) = next {
-                c.next = method.instance().0.saturating_add(1);
+            let alternative = match &mut c.pick {
+                Pick::Method { task, next, thread } => {
+                    let root =
+                        *thread == 0 && c.threads.first().is_some_and(|t| t.frames.is_empty());
+                    let exclude = if root { tried } else { &[] };
+                    Instances::<D>::starting_at(task, &c.state, *next)
+                        .find(|m| !exclude.contains(&m.instance()))
+                        .map(|m| {
+                            *next = m.instance().0.saturating_add(1);
+                            (Some(m), *thread)
+                        })
+                }
+                Pick::Thread { tried: mask } => {
+                    let th = &c.threads;
+                    let runnable = |t: usize| {
+                        let x = &th[t];
+                        !x.done && x.open == 0 && (!x.frames.is_empty() || x.branch.is_some())
+                    };
+                    let next = (0..th.len()).find(|t| *mask & (1 << t) == 0 && runnable(*t));
+                    next.map(|t| {
+                        *mask |= 1 << t;
+                        (None, t as u8)
+                    })
+                }
+            };
+            if let Some((method, thread)) = alternative {
                 self.state = c.state.clone();
-                self.stack = c.stack.clone();
+                self.threads = c.threads.clone();
                 self.plan.truncate(c.plan_len as usize);
                 self.tree.truncate(c.tree_len as usize);
                 self.nodes += 1;
-                return self.enter(method).unwrap_or(false);
+                self.active = thread;
+                return match method {
+                    Some(m) => self.enter(thread as usize, m).unwrap_or(false),
+                    None => true,
+                };
             }
             self.choices.pop();
         }

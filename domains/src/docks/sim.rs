@@ -33,6 +33,39 @@ pub fn slides_s0() -> slides::State {
     s
 }
 
+/// The IRT example: c1 alone in p1 at d1, c2 alone in p2 at d2, p3 at d3; r1 at d1 and r2 at
+/// d2. Moving c1 to p2 and c2 to p1 needs each robot at the other's dock: one after the other it
+/// cannot be done, interleaved it can.
+pub fn swap_s0() -> slides::State {
+    use slides::*;
+    let mut s = State::default();
+    let facts = [
+        Fact::Loc { r: R1, value: D1 },
+        Fact::Loc { r: R2, value: D2 },
+        Fact::Occupied { d: D1, value: true },
+        Fact::Occupied { d: D2, value: true },
+        Fact::Pile { c: C1, value: P1 },
+        Fact::Pile { c: C2, value: P2 },
+        Fact::Pile { c: C3, value: P3 },
+        Fact::Top { p: P1, value: C1 },
+        Fact::Top { p: P2, value: C2 },
+        Fact::Top { p: P3, value: C3 },
+        Fact::At { p: P1, value: D1 },
+        Fact::At { p: P2, value: D2 },
+        Fact::At { p: P3, value: D3 },
+    ];
+    for f in facts {
+        s.apply(&f).expect("in range");
+    }
+    for d in Dock::iter() {
+        for e in Dock::iter().filter(|e| *e != d) {
+            s.apply(&Fact::Adjacent { d, e, value: true })
+                .expect("in range");
+        }
+    }
+    s
+}
+
 /// The size of a generated problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Size {
