@@ -54,10 +54,6 @@ pub struct Refinement<D: Domain> {
     pub method: D::Method,
 }
 
-/// The most threads a plan follows at once: the body and the branches of one `concurrent!`
-/// (three of them), or of nested ones in subtasks.
-pub const THREADS: usize = 4;
-
 /// A line of refinement: the main one, or a branch of a `concurrent!`. A branch thread whose
 /// frames are done runs its branch of the parent thread's top frame.
 struct Thread<D: Domain, const DEPTH: usize> {
@@ -104,7 +100,7 @@ enum Pick<D: Domain> {
     Thread { tried: u8 },
 }
 
-struct Choice<D: Domain, const DEPTH: usize> {
+struct Choice<D: Domain, const DEPTH: usize, const THREADS: usize> {
     state: D::State,
     threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
     plan_len: u16,
@@ -112,22 +108,26 @@ struct Choice<D: Domain, const DEPTH: usize> {
     pick: Pick<D>,
 }
 
-/// The planner, with room for refinement stacks of `DEPTH` frames and a plan (and tree, and
-/// choice points) of `LEN` entries. [`Serpe::run`] is SeRPE: a `concurrent!` met there is
-/// refused; [`Serpe::run_interleaved`] is IRT, which may interleave the branches' steps.
-pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize> {
+/// The planner, with room for refinement stacks of `DEPTH` frames, a plan (and tree, and
+/// choice points) of `LEN` entries, and `THREADS` lines of refinement at once: the body and the
+/// branches of its `concurrent!` (1 for SeRPE alone). [`Serpe::run`] is SeRPE: a `concurrent!`
+/// met there is refused; [`Serpe::run_interleaved`] is IRT, which may interleave the branches'
+/// steps.
+pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize = 1> {
     state: D::State,
     threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
     active: u8,
     interleave: Option<bool>,
-    choices: Vec<Choice<D, DEPTH>, LEN, u16>,
+    choices: Vec<Choice<D, DEPTH, THREADS>, LEN, u16>,
     plan: Vec<D::Command, LEN, u16>,
     tree: Vec<Refinement<D>, LEN, u16>,
     nodes: u32,
     depth_hit: bool,
 }
 
-impl<D: Domain, const DEPTH: usize, const LEN: usize> Default for Serpe<D, DEPTH, LEN> {
+impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize> Default
+    for Serpe<D, DEPTH, LEN, THREADS>
+{
     fn default() -> Self {
         Self::new()
     }
@@ -139,12 +139,15 @@ enum Next {
     Fail,
 }
 
-impl<D: Domain, const DEPTH: usize, const LEN: usize> Serpe<D, DEPTH, LEN> {
+impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
+    Serpe<D, DEPTH, LEN, THREADS>
+{
     /// An idle planner.
     pub fn new() -> Self {
         const {
             assert!(DEPTH >= 1 && DEPTH <= 255, "DEPTH must be in 1..=255");
             assert!(LEN >= 1 && LEN <= 65535, "LEN must be in 1..=65535");
+            assert!(THREADS >= 1 && THREADS <= 8, "THREADS must be in 1..=8");
         };
         Serpe {
             state: D::State::default(),

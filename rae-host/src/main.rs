@@ -276,6 +276,19 @@ fn sizes() {
         std::mem::size_of::<Method>()
     );
     println!("domain hash: {:#010x}", <Domain as rae_core::Domain>::HASH);
+    use domains::docks::{large, slides};
+    use rae_core::plan::Serpe;
+    println!(
+        "planner Serpe<docks slides, depth 16, len 32>: {} bytes; Serpe<docks large, depth 16, len 256>: {} bytes",
+        std::mem::size_of::<Serpe<slides::Domain, 16, 32>>(),
+        std::mem::size_of::<Serpe<large::Domain, 16, 256>>()
+    );
+    println!(
+        "docks state: slides {} bytes, large {} bytes; frame: slides {} bytes",
+        std::mem::size_of::<slides::State>(),
+        std::mem::size_of::<large::State>(),
+        std::mem::size_of::<slides::Method>()
+    );
     println!(
         "least stack depth (task hierarchy): {}",
         <Domain as rae_core::Domain>::MIN_DEPTH

@@ -23,7 +23,7 @@ fn serpe_refuses_concurrent_branches() {
 
 #[test]
 fn one_branch_after_the_other_finds_no_plan() {
-    let mut serpe: Serpe<slides::Domain, 8, 64> = Serpe::new();
+    let mut serpe: Serpe<slides::Domain, 8, 64, 3> = Serpe::new();
     let outcome = serpe.run_interleaved(&SWAP, &swap_s0(), false, 200_000);
     assert!(!matches!(outcome, PlanOutcome::Found), "{outcome:?}");
 }
@@ -31,7 +31,7 @@ fn one_branch_after_the_other_finds_no_plan() {
 #[test]
 fn interleaving_the_branches_finds_a_plan_that_replays() {
     let s0 = swap_s0();
-    let mut irt: Box<Serpe<slides::Domain, 8, 128>> = Box::default();
+    let mut irt: Box<Serpe<slides::Domain, 8, 128, 3>> = Box::default();
     let outcome = irt.run_interleaved(&SWAP, &s0, true, 200_000);
     assert_eq!(outcome, PlanOutcome::Found, "{} nodes", irt.nodes());
     let plan: Vec<String> = irt.plan().iter().map(|c| c.to_string()).collect();
@@ -43,5 +43,4 @@ fn interleaving_the_branches_finds_a_plan_that_replays() {
     let last_r1 = plan.iter().rposition(|c| c.contains("(r1")).unwrap();
     let first_r2 = plan.iter().position(|c| c.contains("(r2")).unwrap();
     assert!(first_r2 < last_r1, "interleaved: {plan:?}");
-    println!("{} nodes: {plan:?}", irt.nodes());
 }
