@@ -85,6 +85,8 @@ pub enum Failure {
     GoalNotReached,
     /// A branch of its `concurrent!` failed.
     Branch,
+    /// Its `stop:` condition became true.
+    Stopped,
 }
 
 impl fmt::Display for Failure {
@@ -95,6 +97,7 @@ impl fmt::Display for Failure {
             Failure::Overflow => f.write_str("integer overflow"),
             Failure::GoalNotReached => f.write_str("the body ended and the goal does not hold"),
             Failure::Branch => f.write_str("a concurrent branch failed"),
+            Failure::Stopped => f.write_str("its stop condition holds"),
         }
     }
 }
@@ -112,6 +115,9 @@ pub enum Step<D: Domain> {
     Command(D::Command),
     /// A subtask to refine.
     Task(D::Task),
+    /// `wait_until(test)` whose test does not hold: nothing this time; resume at the next
+    /// `Progress` to test again.
+    Wait,
     /// `concurrent!` with this many branches: run branches 1..=n with
     /// [`Coroutine::resume_branch`], side by side; resume the body when all have ended.
     Concurrent(u8),
@@ -128,6 +134,10 @@ pub trait Coroutine<D: Domain>: Clone {
     /// Runs branch `branch` (1-based) of the body's open `concurrent!` to its next step; branch
     /// 0 is the body itself.
     fn resume_branch(&mut self, branch: u8, state: &D::State) -> Step<D>;
+    /// Whether the method's `stop:` condition holds in `state` (never, without one).
+    fn stopped(&self, state: &D::State) -> bool;
+    /// Whether the method has a `stop:` condition, which `Progress` then tests.
+    fn has_stop(&self) -> bool;
     /// The task (or event) this instance serves, rebuilt from its parameters.
     fn task(&self) -> D::Task;
     /// This instance's number.

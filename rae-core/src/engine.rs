@@ -53,6 +53,8 @@ struct Entry<D: Domain, const TRIED: usize> {
     goal: bool,
     /// Branches of its `concurrent!` still running; the entry waits while there are any.
     branches: u8,
+    /// Whether the method has a `stop:` condition, which `Progress` monitors.
+    stop: bool,
 }
 
 /// A refinement stack: the bottom entry serves the external task or event; a sub-stack's bottom
@@ -458,6 +460,35 @@ impl<
             return;
         }
 
+        // Stop conditions are monitored: the lowest entry whose `stop:` holds fails, once the
+        // entries above it are dropped.
+        let stopped = self.agenda[i]
+            .entries
+            .iter()
+            .position(|e| e.stop && e.method.stopped(state));
+        if let Some(k) = stopped {
+            let split = self.agenda[i].entries[k..].iter().any(|e| e.branches > 0);
+            while self.agenda[i].entries.len() > k + 1 {
+                if let Some(id) = self.agenda[i].entries.pop().and_then(|e| e.waiting) {
+                    Self::cancel(&mut self.in_flight, sid, id, p, t);
+                }
+            }
+            if let Some(id) = self.agenda[i]
+                .entries
+                .last_mut()
+                .and_then(|e| e.waiting.take())
+            {
+                Self::cancel(&mut self.in_flight, sid, id, p, t);
+            }
+            if split {
+                self.kill_children(sid, p, t);
+            }
+            if let Some(top) = self.agenda[i].entries.last_mut() {
+                top.branches = 0;
+            }
+            return self.failed(i, false, Failure::Stopped, p, t, chooser);
+        }
+
         // A sub-stack whose entries are done runs its branch of the parent's frame.
         let Some(top) = self.agenda[i].entries.last_mut() else {
             if let Some((parent, k)) = self.agenda[i].branch {
@@ -638,6 +669,8 @@ impl<
                 self.failed(i, branch, Failure::Fail, p, t, chooser)
             }
             Step::Concurrent(n) => self.split(i, n, p, t, chooser),
+            // wait_until: nothing this Progress; the frame tests again at the next one.
+            Step::Wait => {}
             Step::Fail(failure) => self.failed(i, branch, failure, p, t, chooser),
             Step::Done if branch => {
                 self.agenda[i].dead = true;
@@ -918,12 +951,14 @@ impl<D: Domain> Choose<D> for FirstApplicable {
 impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
     fn fresh(method: D::Method, tried: Vec<InstanceId, TRIED, u8>) -> Self {
         let goal = D::kind(&method.task()) == Kind::Goal;
+        let stop = method.has_stop();
         Entry {
             method,
             tried,
             waiting: None,
             goal,
             branches: 0,
+            stop,
         }
     }
 }

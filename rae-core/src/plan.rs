@@ -240,7 +240,12 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
             if self.nodes > max_nodes {
                 return PlanOutcome::Bound(Bound::Nodes);
             }
-            self.monitor_goals();
+            if self.monitor() {
+                if !self.backtrack(tried) {
+                    return self.exhausted();
+                }
+                continue;
+            }
             if self
                 .threads
                 .first()
@@ -274,9 +279,17 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     }
 
     /// Progress-to-finish of a goal returns as soon as s ⊨ τ: in each thread, the lowest goal
-    /// frame that holds ends, with every frame above it.
-    fn monitor_goals(&mut self) {
+    /// frame that holds ends, with every frame above it. Returns whether a method's `stop:`
+    /// condition holds, which fails it.
+    fn monitor(&mut self) -> bool {
         let state = &self.state;
+        if self
+            .threads
+            .iter()
+            .any(|th| th.frames.iter().any(|m| m.has_stop() && m.stopped(state)))
+        {
+            return true;
+        }
         for th in self.threads.iter_mut() {
             let reached = th.frames.iter().position(|m| {
                 let t = m.task();
@@ -287,6 +300,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
                 th.open = 0;
             }
         }
+        false
     }
 
     fn runnable(&self, t: usize) -> bool {
@@ -388,6 +402,8 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
                 self.active = (self.threads.len() - n as usize) as u8;
                 Next::Go
             }
+            // Nothing else changes a simulated state: a wait that does not hold now never will.
+            Step::Wait => Next::Fail,
             Step::Fail(_) => Next::Fail,
             Step::Done if virtual_level => {
                 // A branch ended: its parent waits for one branch fewer.

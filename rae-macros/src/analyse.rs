@@ -114,6 +114,7 @@ pub struct MethodInfo {
     pub offset: u32,
     pub count: u32,
     pub pre: Option<Expr>,
+    pub stop: Option<Expr>,
     pub body: Vec<Stmt>,
 }
 
@@ -844,6 +845,7 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
             offset,
             count: count as u32,
             pre: md.pre.clone(),
+            stop: md.stop.clone(),
             body: md.body.clone(),
         });
         offset += count as u32;

@@ -861,6 +861,12 @@ impl Gen<'_> {
             Some(e) => self.expr(e, pre_ctx),
             None => quote!(true),
         };
+        let has_stop = l.stop.is_some();
+        let stop = match &l.stop {
+            // A stop condition that cannot be evaluated does not stop the method.
+            Some(e) => self.expr(e, pre_ctx),
+            None => quote!(false),
+        };
 
         // The coroutine: one match arm per block, each ending in its terminator. Concurrent
         // branches keep their own program counters, `branch_pcs`; `done_pc` is past every block.
@@ -973,6 +979,11 @@ impl Gen<'_> {
                         return ::rae_core::Step::Concurrent(#n);
                     }
                 }
+                Term::WaitUntil { cond, next } => {
+                    let c = self.expr(cond, body_ctx);
+                    let g = goto(*next);
+                    quote!(if #c { #g } else { return ::rae_core::Step::Wait; })
+                }
                 Term::Fail => quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Fail);),
                 Term::Done => quote!(return ::rae_core::Step::Done;),
             };
@@ -1016,6 +1027,12 @@ impl Gen<'_> {
                 fn pre(&self, s: &State) -> bool {
                     #pre
                 }
+
+                fn stopped(&self, s: &State) -> bool {
+                    #stop
+                }
+
+                const HAS_STOP: bool = #has_stop;
 
                 fn scan(s: &State, from: u16, #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
                     let mut k = from.saturating_sub(Self::OFFSET);
@@ -1192,6 +1209,12 @@ pub fn generate(
     };
     let resume = method_match(quote!(resume(s)));
     let resume_branch = method_match(quote!(resume_branch(branch, s)));
+    let stopped = method_match(quote!(stopped(s)));
+    let has_stop = if names.is_empty() {
+        quote!(match *self {})
+    } else {
+        quote!(match self { #(Method::#names(_) => #names::HAS_STOP,)* })
+    };
     let task_of = method_match(quote!(task()));
     let instance = method_match(quote!(instance()));
     let fmt = if names.is_empty() {
@@ -1274,6 +1297,8 @@ pub fn generate(
             impl ::rae_core::Coroutine<Domain> for Method {
                 fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
                 fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
+                fn stopped(&self, s: &State) -> bool { #stopped }
+                fn has_stop(&self) -> bool { #has_stop }
                 fn task(&self) -> Task { #task_of }
                 fn instance(&self) -> ::rae_core::InstanceId { #instance }
             }

@@ -107,6 +107,12 @@ pub enum Term {
         args: Vec<TExpr>,
         next: usize,
     },
+    /// `wait_until(test)`: go on to `next` if the test holds, else wait (re-tested at each
+    /// `Progress`).
+    WaitUntil {
+        cond: TExpr,
+        next: usize,
+    },
     /// `concurrent!`: each branch starts at its block; the method continues at `next` when all
     /// of them have ended (each ends with `Done`).
     Concurrent {
@@ -132,6 +138,7 @@ pub struct Local {
 /// A method, lowered.
 pub struct Lowered {
     pub pre: Option<TExpr>,
+    pub stop: Option<TExpr>,
     pub locals: Vec<Local>,
     pub blocks: Vec<Block>,
 }
@@ -973,6 +980,20 @@ impl<'m> Lower<'m> {
                         self.end(cur, Term::Command { cmd: c, args, next });
                         Some(next)
                     }
+                    None if name == "wait_until" => {
+                        let Some(test) = call.args.first().filter(|_| call.args.len() == 1) else {
+                            self.err(call.span(), "write `wait_until(test)`");
+                            return Some(cur);
+                        };
+                        let Ok(cond) = self.bool_expr(test) else {
+                            return Some(cur);
+                        };
+                        let next = self.new_block();
+                        let wait = self.new_block();
+                        self.end(cur, Term::Goto(wait));
+                        self.end(wait, Term::WaitUntil { cond, next });
+                        Some(next)
+                    }
                     None if name == "achieve" => {
                         let goal = match (call.args.len(), call.args.first()) {
                             (1, Some(Expr::Call(g))) => g,
@@ -1383,6 +1404,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
     let method = &m.methods[index];
     let mut l = Lower::new(m, &method.params);
     let pre = method.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
+    let stop = method.stop.as_ref().and_then(|p| l.bool_expr(p).ok());
     l.in_pre = false;
     let entry = l.new_block();
     if let Some(end) = l.stmts(&method.body, entry) {
@@ -1401,6 +1423,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         .collect();
     Lowered {
         pre,
+        stop,
         locals: l.locals,
         blocks,
     }
@@ -1442,6 +1465,7 @@ mod tests {
                 Term::Command { .. } => "command",
                 Term::Task { .. } => "task",
                 Term::Concurrent { .. } => "concurrent",
+                Term::WaitUntil { .. } => "wait",
                 Term::Fail => "fail",
                 Term::Done => "done",
             })

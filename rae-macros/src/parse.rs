@@ -112,6 +112,8 @@ pub struct MethodDecl {
     pub target: Ident,
     pub target_args: Vec<Ident>,
     pub pre: Option<Expr>,
+    /// A condition that, once true while the method runs, fails it: `stop: test`.
+    pub stop: Option<Expr>,
     pub body: Vec<Stmt>,
 }
 
@@ -473,6 +475,12 @@ fn method(input: ParseStream) -> syn::Result<MethodDecl> {
             ));
         }
     }
+    let mut stop = None;
+    if peek_word(input, "stop") {
+        input.parse::<Ident>()?;
+        input.parse::<Token![:]>()?;
+        stop = Some(Expr::parse_without_eager_brace(input)?);
+    }
     if !input.peek(token::Brace) {
         let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
         if input.is_empty() {
@@ -490,6 +498,7 @@ fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         target,
         target_args,
         pre,
+        stop,
         body,
     })
 }

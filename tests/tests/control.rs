@@ -177,3 +177,115 @@ fn a_declared_priority_comes_before_events_and_age() {
         ]
     );
 }
+
+#[rae_macros::domain]
+mod rover {
+    state! {
+        /// Rovers.
+        type Rover = { v1 };
+        /// Places.
+        type Spot = { a, b, base };
+        /// Where `v` is.
+        at(v: Rover) -> Spot = base;
+        /// Battery of `v`, in percent.
+        battery(v: Rover) -> u8 in 0..=100 = 100;
+        /// Whether `v` is charged.
+        charged(v: Rover) -> bool = false;
+    }
+    action! {
+        /// Drive `v` to `s`.
+        drive(v: Rover, s: Spot);
+        /// Plug `v` in.
+        plug(v: Rover);
+    }
+    task! {
+        /// Keep watch.
+        patrol(v: Rover);
+    }
+    method! {
+        /// Drive between a and b for as long as the battery lasts.
+        m_patrol(v: Rover) for patrol(v)
+        pre: battery(v) >= 20
+        stop: battery(v) < 20
+        {
+            loop {
+                drive(v, a);
+                drive(v, b)
+            }
+        }
+        /// Go home, plug in, and wait until charged.
+        m_recharge(v: Rover) for patrol(v)
+        pre: battery(v) < 20
+        {
+            drive(v, base);
+            plug(v);
+            wait_until(charged(v) == true)
+        }
+    }
+}
+
+#[test]
+fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
+    use rover::*;
+    struct Roads;
+    impl rae_core::sim::World<rover::Domain> for Roads {
+        fn duration(&self, c: &Command) -> u32 {
+            if matches!(c, Command::Drive { .. }) {
+                2
+            } else {
+                1
+            }
+        }
+        fn finish(&mut self, c: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+            if let Command::Drive { v, s } = *c {
+                observe(Fact::At { v, value: s });
+            }
+            Ok(())
+        }
+    }
+    let tasks = [(0, Task::Patrol { v: V1 })];
+    let facts = [
+        (5, Fact::Battery { v: V1, value: 15 }),
+        (12, Fact::Charged { v: V1, value: true }),
+    ];
+    let script = Script {
+        facts: &facts,
+        ..Script::tasks(&tasks)
+    };
+    let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
+    let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
+    let mut rec = Recorder::new();
+    for _ in 0..40 {
+        rec.tick = sim.now();
+        rae.step(&mut sim, &mut rec);
+        if rae.is_idle() && sim.is_finished() {
+            break;
+        }
+        sim.tick();
+    }
+    let log = rec.stamped();
+    let at = |t: u32| -> Vec<&str> {
+        log.iter()
+            .filter(|(k, _)| *k == t)
+            .map(|(_, l)| l.as_str())
+            .collect()
+    };
+    assert_eq!(
+        at(5),
+        [
+            "s0 cancel #2",
+            "s0 m_patrol(v1) failed: its stop condition holds",
+            "s0 Retry: pop m_patrol(v1) of patrol(v1), tried 1",
+            "s0 Retry chose m_recharge(v1) for patrol(v1); push at depth 0",
+        ]
+    );
+    // Plugged in by tick 9, it waits for the charge, which comes at tick 12.
+    assert!(
+        !log.iter().any(|(t, _)| (10..12).contains(t)),
+        "nothing happens while waiting: {log:?}"
+    );
+    assert_eq!(
+        log.last(),
+        Some(&(12, "s0 accomplished patrol(v1)".to_string()))
+    );
+}
