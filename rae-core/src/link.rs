@@ -12,7 +12,7 @@ use crate::domain::Domain;
 use crate::engine::Rae;
 use crate::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
 use crate::trace::Trace;
-use crate::wire::Message;
+use crate::wire::{Control, Message};
 use heapless::{Deque, Vec};
 
 /// The reason code of a command that timed out.
@@ -222,6 +222,12 @@ impl<
             Message::Task(t) => self.push(Input::Task(t)),
             Message::OutcomeAck { seq } => self.outcomes.retain(|(s, _, _)| *s != seq),
             Message::Sync { step } => self.sync = Some(step),
+            Message::Control { control, task } => self.push(match control {
+                Control::Cancel => Input::Cancel(task),
+                Control::Suspend => Input::Suspend(task),
+                Control::Resume => Input::Resume(task),
+                Control::Deadline(at) => Input::Deadline(task, at),
+            }),
             Message::Heartbeat { .. } => {}
             _ => self.counters.refused += 1,
         }
@@ -254,6 +260,11 @@ impl<
     fn poll(&mut self) -> Option<Input<D>> {
         self.pump();
         self.inbox.pop_front()
+    }
+
+    /// The link's clock: its ticks, which deadlines are read against.
+    fn now(&self) -> Option<u32> {
+        Some(self.now)
     }
 
     fn cancel(&mut self, id: CommandId) {

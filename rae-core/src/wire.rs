@@ -172,6 +172,26 @@ pub enum Message<D: Domain> {
         /// The step.
         step: u32,
     },
+    /// Platform → engine: control of an external task's progress.
+    Control {
+        /// What to do.
+        control: Control,
+        /// The external task or event.
+        task: D::Task,
+    },
+}
+
+/// What a [`Message::Control`] asks of an external task's stack.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// Drop it, cancelling its commands.
+    Cancel,
+    /// Stop progressing it.
+    Suspend,
+    /// Progress it again.
+    Resume,
+    /// Drop it if it is not accomplished at this tick of the platform's clock.
+    Deadline(u32),
 }
 
 mod kind {
@@ -185,6 +205,7 @@ mod kind {
     pub const CANCEL: u8 = 8;
     pub const HEARTBEAT: u8 = 9;
     pub const SYNC: u8 = 10;
+    pub const CONTROL: u8 = 11;
 }
 
 /// Why bytes were not a message.
@@ -210,7 +231,7 @@ impl<D: Domain> Message<D> {
     /// The most bytes a message of this domain takes.
     pub const MAX_SIZE: usize = 1 + max(
         max(2 + D::Command::MAX_SIZE, 2 + 2 + D::Task::MAX_SIZE),
-        max(D::Fact::MAX_SIZE, max(D::Task::MAX_SIZE, 4)),
+        max(D::Fact::MAX_SIZE, 5 + D::Task::MAX_SIZE),
     );
 
     /// The message's kind byte.
@@ -226,6 +247,7 @@ impl<D: Domain> Message<D> {
             Message::Cancel { .. } => kind::CANCEL,
             Message::Heartbeat { .. } => kind::HEARTBEAT,
             Message::Sync { .. } => kind::SYNC,
+            Message::Control { .. } => kind::CONTROL,
         }
     }
 
@@ -266,6 +288,18 @@ impl<D: Domain> Message<D> {
             Message::OutcomeAck { seq } | Message::Heartbeat { seq } => w.u16(*seq)?,
             Message::Cancel { id } => w.u16(id.0)?,
             Message::Sync { step } => w.u32(*step)?,
+            Message::Control { control, task } => {
+                match control {
+                    Control::Cancel => w.u8(0)?,
+                    Control::Suspend => w.u8(1)?,
+                    Control::Resume => w.u8(2)?,
+                    Control::Deadline(at) => {
+                        w.u8(3)?;
+                        w.u32(*at)?;
+                    }
+                }
+                task.encode(&mut w)?;
+            }
         }
         Ok(w.len())
     }
@@ -323,6 +357,19 @@ impl<D: Domain> Message<D> {
             kind::SYNC => Message::Sync {
                 step: r.u32().ok_or(bad)?,
             },
+            kind::CONTROL => {
+                let control = match r.u8().ok_or(bad)? {
+                    0 => Control::Cancel,
+                    1 => Control::Suspend,
+                    2 => Control::Resume,
+                    3 => Control::Deadline(r.u32().ok_or(bad)?),
+                    _ => return Err(bad),
+                };
+                Message::Control {
+                    control,
+                    task: D::Task::decode(&mut r).ok_or(bad)?,
+                }
+            }
             other => return Err(DecodeError::UnknownKind(other)),
         };
         if r.remaining() != 0 {

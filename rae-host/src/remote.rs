@@ -10,7 +10,7 @@ use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
 use rae_core::link::{Transport, END};
 use rae_core::sim::Sim;
-use rae_core::wire::Message;
+use rae_core::wire::{Control, Message};
 use rae_core::{Domain, Input, Platform};
 use std::io::{self, Read, Write};
 use std::time::{Duration, Instant};
@@ -163,10 +163,22 @@ pub fn serve<T: Transport<Fetch>>(
                 Input::Task(t) => Message::Task(t),
                 Input::Status(id, status) => Message::Status { id, status },
                 Input::Fact(f) => Message::Fact(f),
-                // Cancelling, suspending and deadlines have no message on the wire yet.
-                Input::Cancel(_) | Input::Suspend(_) | Input::Resume(_) | Input::Deadline(..) => {
-                    continue
-                }
+                Input::Cancel(task) => Message::Control {
+                    control: Control::Cancel,
+                    task,
+                },
+                Input::Suspend(task) => Message::Control {
+                    control: Control::Suspend,
+                    task,
+                },
+                Input::Resume(task) => Message::Control {
+                    control: Control::Resume,
+                    task,
+                },
+                Input::Deadline(task, at) => Message::Control {
+                    control: Control::Deadline(at),
+                    task,
+                },
             };
             host.send(&m)?;
         }
@@ -219,6 +231,8 @@ pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {
             let keep = l.starts_with("trigger ")
                 || l.starts_with("cancel ")
                 || l.starts_with("accomplished ")
+                || l.starts_with("cancelled ")
+                || l.starts_with("deadline missed ")
                 || l.starts_with("failed to ");
             keep.then(|| (*t, l.to_string()))
         })

@@ -331,3 +331,50 @@ fn a_lockstep_run_over_a_socket_matches_the_in_process_run() {
         assert_eq!(remote.lines, local, "scenario {}", scenario.name);
     }
 }
+
+#[test]
+fn control_messages_round_trip_and_become_inputs() {
+    use rae_core::wire::Control;
+    let task = Task::Fetch { r: R1, c: C2 };
+    for control in [
+        Control::Cancel,
+        Control::Suspend,
+        Control::Resume,
+        Control::Deadline(70_000),
+    ] {
+        let m = Message::<Fetch>::Control { control, task };
+        let mut buf = [0u8; 64];
+        let n = m.encode(&mut buf).unwrap();
+        assert!(n <= Message::<Fetch>::MAX_SIZE);
+        assert_eq!(Message::<Fetch>::decode(&buf[..n]), Ok(m.clone()));
+        let mut link = accepted_link();
+        link.transport().io().rx.extend(framed(&m));
+        let expected = match control {
+            Control::Cancel => Input::Cancel(task),
+            Control::Suspend => Input::Suspend(task),
+            Control::Resume => Input::Resume(task),
+            Control::Deadline(at) => Input::Deadline(task, at),
+        };
+        assert_eq!(link.poll(), Some(expected));
+    }
+}
+
+#[test]
+fn a_task_cancelled_over_the_wire_is_cancelled_on_the_engine() {
+    use domains::fetch::sim::FOUND_LATER;
+    // The same cancel as the in-process control test, played over a socket.
+    let mut s = FOUND_LATER;
+    const CONTROLS: [(u32, Input<Fetch>); 1] = [(6, Input::Cancel(Task::Fetch { r: R1, c: C2 }))];
+    s.controls = &CONTROLS;
+    let (engine_end, host_end) = UnixStream::pair().unwrap();
+    engine_end.set_nonblocking(true).unwrap();
+    host_end.set_nonblocking(true).unwrap();
+    let engine: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(engine_end));
+    let host: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(host_end));
+    let (remote, local) = remote_and_local(engine, host, &s);
+    assert_eq!(remote.lines, local);
+    assert_eq!(
+        remote.lines.last().map(|(t, l)| (*t, l.as_str())),
+        Some((6, "cancelled fetch(r1, c2)"))
+    );
+}

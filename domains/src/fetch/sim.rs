@@ -100,6 +100,8 @@ pub struct Scenario {
     pub faults: &'static [Fault<Domain>],
     /// Exogenous facts the actor is told, with their tick.
     pub told: &'static [(u32, Fact)],
+    /// The platform's controls (cancel, suspend, resume, deadlines), with their tick.
+    pub controls: &'static [(u32, rae_core::Input<Domain>)],
 }
 
 impl Scenario {
@@ -123,7 +125,7 @@ impl Scenario {
             tasks: self.tasks,
             faults: self.faults,
             facts: self.told,
-            controls: &[],
+            controls: self.controls,
         }
     }
 }
@@ -141,6 +143,7 @@ pub const SENSOR_FAILURE: Scenario = Scenario {
         reason: reason::FAULT,
     }],
     told: &[],
+    controls: &[],
 };
 
 /// c2 is found at the third location searched and taken.
@@ -152,6 +155,7 @@ pub const FOUND_LATER: Scenario = Scenario {
     tasks: &[(0, Task::Fetch { r: R1, c: C2 })],
     faults: &[],
     told: &[],
+    controls: &[],
 };
 
 /// The position is known: move there and take.
@@ -163,6 +167,7 @@ pub const KNOWN_POSITION: Scenario = Scenario {
     tasks: &[(0, Task::Fetch { r: R1, c: C1 })],
     faults: &[],
     told: &[],
+    controls: &[],
 };
 
 /// An emergency arrives while the robot searches: two stacks progress on the agenda.
@@ -177,6 +182,7 @@ pub const EMERGENCY: Scenario = Scenario {
     ],
     faults: &[],
     told: &[],
+    controls: &[],
 };
 
 /// A task no method instance applies to.
@@ -188,6 +194,7 @@ pub const UNADDRESSED: Scenario = Scenario {
     tasks: &[(0, Task::Search { r: R1, c: C1 })],
     faults: &[],
     told: &[],
+    controls: &[],
 };
 
 /// The goal version: achieve(known(c2)) searches until perceive(loc2) reveals c2, which ends
@@ -200,6 +207,7 @@ pub const GOAL_SEARCH: Scenario = Scenario {
     tasks: &[(0, Task::FetchByGoal { r: R1, c: C2 })],
     faults: &[],
     told: &[],
+    controls: &[],
 };
 
 /// The goal version, told: while the robot drives to loc1, someone reports c2 at loc4. The goal
@@ -212,6 +220,7 @@ pub const GOAL_TOLD: Scenario = Scenario {
     tasks: &[(0, Task::FetchByGoal { r: R1, c: C2 })],
     faults: &[],
     told: &[(2, Fact::Pos { c: C2, value: LOC4 })],
+    controls: &[],
 };
 
 /// The goal version where c2 is nowhere: m-find-where ends without the goal, which fails it.
@@ -223,6 +232,7 @@ pub const GOAL_UNREACHED: Scenario = Scenario {
     tasks: &[(0, Task::FetchByGoal { r: R1, c: C2 })],
     faults: &[],
     told: &[],
+    controls: &[],
 };
 
 /// Every scenario, in the order the host runs them.
