@@ -7,10 +7,12 @@
 //! - [`domain`]: the vocabulary shared by generated code and the engine ([`Domain`],
 //!   [`Coroutine`], [`Step`], [`InstanceId`], [`Instances`]).
 //! - [`engine`]: [`Rae`], the agenda of refinement stacks with `Progress` and `Retry` as in the
-//!   slides.
+//!   slides, goals, stop conditions, concurrent sub-stacks, priorities and the platform's
+//!   controls.
 //! - [`platform`]: the execution platform the engine acts through ([`Platform`], [`Input`]).
 //! - [`trace`]: every push, pop, command, status, retry and outcome, reported through [`Trace`].
-//! - [`plan`]: SeRPE, planning with the same methods against the commands' descriptive models.
+//! - [`plan`]: SeRPE and IRT, planning with the same methods against the commands' descriptive
+//!   models, and acting with lookahead.
 //! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
 //! - [`wire`]: the messages between engine and platform and their validated encoding.
 //! - [`frame`]: serial framing (COBS, CRC-16) with a fixed-size accumulator.
