@@ -7,10 +7,11 @@
 #![no_std]
 #![no_main]
 
+mod stack;
 mod uart;
 
 use cortex_m_rt::entry;
-use cortex_m_semihosting::debug;
+use cortex_m_semihosting::{debug, hprintln};
 use domains::fetch::{Domain as Fetch, State};
 use rae_core::link::{lockstep, Link};
 use rae_core::serial::Serial;
@@ -21,13 +22,21 @@ type Engine = Rae<Fetch, 4, 16>;
 
 #[entry]
 fn main() -> ! {
+    stack::paint();
+    run();
+    hprintln!("firmware: stack high-water {} bytes", stack::high_water());
+    debug::exit(debug::EXIT_SUCCESS);
+    #[allow(clippy::empty_loop)]
+    loop {}
+}
+
+/// The engine acting, in lockstep with the host, until the host ends the run.
+#[inline(never)]
+fn run() {
     let mut rae: Engine = Rae::new(State::default());
     let mut link: Link<Fetch, Serial<uart::Uart0>, 32> =
         Link::new(Serial::new(uart::Uart0::new()), 50);
     lockstep(&mut rae, &mut link, &mut ());
-    debug::exit(debug::EXIT_SUCCESS);
-    #[allow(clippy::empty_loop)]
-    loop {}
 }
 
 #[panic_handler]
