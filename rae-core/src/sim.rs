@@ -290,7 +290,8 @@ pub fn run<
 /// A true world that behaves as the commands' descriptive models say: a command whose
 /// precondition does not hold fails (reason [`ModelWorld::PRECONDITION`]) and changes nothing;
 /// otherwise its effects happen and are observed. For domains whose models are the truth, such
-/// as the docks.
+/// as the docks. A model with more than 16 effects makes its command fail here
+/// ([`ModelWorld::UNPREDICTABLE`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelWorld<D: Domain> {
     /// The true state.
