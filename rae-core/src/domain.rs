@@ -115,6 +115,9 @@ pub enum Step<D: Domain> {
     Command(D::Command),
     /// A subtask to refine.
     Task(D::Task),
+    /// `suspend`: the body stops its own stack until the platform resumes it
+    /// ([`crate::Input::Resume`]).
+    Suspend,
     /// `wait_until(test)` whose test does not hold: nothing this time; resume at the next
     /// `Progress` to test again.
     Wait,

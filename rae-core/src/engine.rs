@@ -671,6 +671,10 @@ impl<
             Step::Concurrent(n) => self.split(i, n, p, t, chooser),
             // wait_until: nothing this Progress; the frame tests again at the next one.
             Step::Wait => {}
+            Step::Suspend => {
+                let root = self.agenda[i].root.clone();
+                self.suspend(&root, true, t);
+            }
             Step::Fail(failure) => self.failed(i, branch, failure, p, t, chooser),
             Step::Done if branch => {
                 self.agenda[i].dead = true;

@@ -404,6 +404,8 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
             }
             // Nothing else changes a simulated state: a wait that does not hold now never will.
             Step::Wait => Next::Fail,
+            // A plan does not wait for the platform to resume it.
+            Step::Suspend => Next::Go,
             Step::Fail(_) => Next::Fail,
             Step::Done if virtual_level => {
                 // A branch ended: its parent waits for one branch fewer.

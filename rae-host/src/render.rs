@@ -439,6 +439,20 @@ impl Recorder {
                 }
             }
             Event::Joined { stack } => self.end_top(*stack, "done".into()),
+            Event::Suspended { stack, suspended } => {
+                let label = if *suspended {
+                    "(suspended)"
+                } else {
+                    "(resumed)"
+                };
+                let leaf = self.add(Node::Leaf {
+                    label: label.into(),
+                    status: None,
+                });
+                if let Some(m) = self.top_method(*stack) {
+                    self.child(m, leaf);
+                }
+            }
             Event::Cancel { stack, id } => {
                 if let Some(&leaf) = self.commands.get(&(*stack, id.0)) {
                     if let Node::Leaf { status, .. } = &mut self.nodes[leaf] {

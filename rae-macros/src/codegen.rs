@@ -979,6 +979,10 @@ impl Gen<'_> {
                         return ::rae_core::Step::Concurrent(#n);
                     }
                 }
+                Term::Suspend { next } => {
+                    let g = goto(*next);
+                    quote!(#g return ::rae_core::Step::Suspend;)
+                }
                 Term::WaitUntil { cond, next } => {
                     let c = self.expr(cond, body_ctx);
                     let g = goto(*next);

@@ -107,6 +107,10 @@ pub enum Term {
         args: Vec<TExpr>,
         next: usize,
     },
+    /// `suspend`: the stack stops until the platform resumes it, then goes on at `next`.
+    Suspend {
+        next: usize,
+    },
     /// `wait_until(test)`: go on to `next` if the test holds, else wait (re-tested at each
     /// `Progress`).
     WaitUntil {
@@ -954,6 +958,11 @@ impl<'m> Lower<'m> {
                 self.end(cur, Term::Fail);
                 None
             }
+            Expr::Path(p) if p.path.is_ident("suspend") => {
+                let next = self.new_block();
+                self.end(cur, Term::Suspend { next });
+                Some(next)
+            }
             Expr::Block(b) => {
                 let inner = self.new_block();
                 self.end(cur, Term::Goto(inner));
@@ -1466,6 +1475,7 @@ mod tests {
                 Term::Task { .. } => "task",
                 Term::Concurrent { .. } => "concurrent",
                 Term::WaitUntil { .. } => "wait",
+                Term::Suspend { .. } => "suspend",
                 Term::Fail => "fail",
                 Term::Done => "done",
             })

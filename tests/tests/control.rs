@@ -201,6 +201,8 @@ mod rover {
     task! {
         /// Keep watch.
         patrol(v: Rover);
+        /// Drive out and wait there for a go-ahead.
+        scout(v: Rover);
     }
     method! {
         /// Drive between a and b for as long as the battery lasts.
@@ -212,6 +214,12 @@ mod rover {
                 drive(v, a);
                 drive(v, b)
             }
+        }
+        /// Drive to a, stop the stack until the platform resumes it, come home.
+        m_scout(v: Rover) for scout(v) {
+            drive(v, a);
+            suspend;
+            drive(v, base)
         }
         /// Go home, plug in, and wait until charged.
         m_recharge(v: Rover) for patrol(v)
@@ -288,4 +296,51 @@ fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
         log.last(),
         Some(&(12, "s0 accomplished patrol(v1)".to_string()))
     );
+}
+
+#[test]
+fn a_method_can_suspend_its_stack_until_the_platform_resumes_it() {
+    use rover::*;
+    struct Roads;
+    impl rae_core::sim::World<rover::Domain> for Roads {
+        fn finish(&mut self, c: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+            if let Command::Drive { v, s } = *c {
+                observe(Fact::At { v, value: s });
+            }
+            Ok(())
+        }
+    }
+    let tasks = [(0, Task::Scout { v: V1 })];
+    let controls = [(6, Input::Resume(Task::Scout { v: V1 }))];
+    let script = Script {
+        controls: &controls,
+        ..Script::tasks(&tasks)
+    };
+    let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
+    let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
+    let mut rec = Recorder::new();
+    for _ in 0..20 {
+        rec.tick = sim.now();
+        rae.step(&mut sim, &mut rec);
+        if rae.is_idle() && sim.is_finished() {
+            break;
+        }
+        sim.tick();
+    }
+    let log = rec.stamped();
+    assert!(log.contains(&(1, "s0 suspended".to_string())), "{log:?}");
+    assert!(
+        !log.iter().any(|(t, _)| (2..6).contains(t)),
+        "nothing while suspended: {log:?}"
+    );
+    assert!(log.contains(&(6, "s0 resumed".to_string())));
+    assert!(
+        log.contains(&(6, "s0 trigger drive(v1, base) #1".to_string())),
+        "{log:?}"
+    );
+    assert_eq!(
+        log.last().map(|(_, l)| l.as_str()),
+        Some("s0 accomplished scout(v1)")
+    );
+    assert!(rec.tree().contains("(suspended)"), "{}", rec.tree());
 }
