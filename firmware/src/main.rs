@@ -11,7 +11,7 @@ mod stack;
 mod uart;
 
 use cortex_m_rt::entry;
-use cortex_m_semihosting::{debug, hprintln};
+use cortex_m_semihosting::{debug, hio};
 use domains::fetch::{Domain as Fetch, State};
 use rae_core::link::{lockstep, Link};
 use rae_core::serial::Serial;
@@ -24,10 +24,31 @@ type Engine = Rae<Fetch, 4, 16>;
 fn main() -> ! {
     stack::paint();
     run();
-    hprintln!("firmware: stack high-water {} bytes", stack::high_water());
+    report_stack(stack::high_water());
     debug::exit(debug::EXIT_SUCCESS);
     #[allow(clippy::empty_loop)]
     loop {}
+}
+
+/// Prints the stack's high-water mark to the host, in decimal by hand: `core::fmt` would cost
+/// more flash than the engine's Progress.
+fn report_stack(bytes: usize) {
+    let mut digits = [0u8; 10];
+    let mut k = digits.len();
+    let mut n = bytes;
+    loop {
+        k -= 1;
+        digits[k] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 || k == 0 {
+            break;
+        }
+    }
+    if let Ok(mut out) = hio::hstdout() {
+        let _ = out.write_all(b"firmware: stack high-water ");
+        let _ = out.write_all(&digits[k..]);
+        let _ = out.write_all(b" bytes\n");
+    }
 }
 
 /// The engine acting, in lockstep with the host, until the host ends the run.

@@ -104,14 +104,18 @@ pub enum Feed<'a> {
 /// Collects a byte stream into frames, `N` payload bytes at most per frame.
 pub struct Accumulator<const N: usize> {
     buf: [u8; N],
+    /// Bytes stored; [`OVERFULL`] while a frame too long for `buf` is being skipped.
     len: usize,
     /// Bytes left in the current COBS block; 0 means the next byte is a code byte.
     left: u8,
     /// The current block's code byte (0 before the first).
     code: u8,
-    overfull: bool,
+    /// CRC of the bytes stored so far.
     crc: u16,
 }
+
+/// `len` of an accumulator skipping an oversize frame up to its delimiter.
+const OVERFULL: usize = usize::MAX;
 
 impl<const N: usize> Default for Accumulator<N> {
     fn default() -> Self {
@@ -127,69 +131,58 @@ impl<const N: usize> Accumulator<N> {
             len: 0,
             left: 0,
             code: 0,
-            overfull: false,
             crc: crc16::INIT,
-        }
-    }
-
-    fn reset(&mut self) -> usize {
-        self.left = 0;
-        self.code = 0;
-        self.crc = crc16::INIT;
-        core::mem::take(&mut self.len)
-    }
-
-    #[inline(always)]
-    fn push(&mut self, byte: u8) -> bool {
-        if self.len < N {
-            self.buf[self.len] = byte;
-            self.len += 1;
-            self.crc = crc16::update(self.crc, byte);
-            true
-        } else {
-            false
         }
     }
 
     /// Feeds one byte of the stream.
     #[inline]
     pub fn feed(&mut self, byte: u8) -> Feed<'_> {
-        if byte == 0 {
-            let (left, overfull) = (self.left, core::mem::take(&mut self.overfull));
-            let crc = self.crc;
-            let n = self.reset();
-            return if overfull || (n == 0 && self.code == 0 && left == 0) {
-                Feed::Consumed
-            } else if left != 0 {
-                Feed::Dropped(FrameError::Cobs)
-            } else if n < 3 {
-                Feed::Dropped(FrameError::Truncated)
-            } else if crc != 0 {
-                Feed::Dropped(FrameError::Crc)
+        if byte != 0 {
+            let value = if self.left != 0 {
+                // The common case: a data byte inside a block.
+                self.left -= 1;
+                byte
             } else {
-                Feed::Frame(&self.buf[..n - 2])
+                // A code byte: the block before it ended with a zero unless it was a full block.
+                let zero = self.code != 0 && self.code != 0xFF;
+                self.code = byte;
+                self.left = byte - 1;
+                if !zero {
+                    return Feed::Consumed;
+                }
+                0
             };
-        }
-        if self.overfull {
+            // One test covers both a full buffer and a frame already being skipped.
+            if self.len >= N {
+                let first = self.len != OVERFULL;
+                self.len = OVERFULL;
+                return if first {
+                    Feed::Dropped(FrameError::Oversize)
+                } else {
+                    Feed::Consumed
+                };
+            }
+            self.buf[self.len] = value;
+            self.len += 1;
+            self.crc = crc16::update(self.crc, value);
             return Feed::Consumed;
         }
-        let stored = if self.left != 0 {
-            // The common case: a data byte inside a block.
-            self.left -= 1;
-            self.push(byte)
-        } else {
-            // A code byte: the block before it ended with a zero unless it was a full block.
-            let zero = self.code != 0 && self.code != 0xFF;
-            self.code = byte;
-            self.left = byte - 1;
-            !zero || self.push(0)
-        };
-        if stored {
+        let (n, left, crc) = (core::mem::take(&mut self.len), self.left, self.crc);
+        self.left = 0;
+        self.code = 0;
+        self.crc = crc16::INIT;
+        if n == OVERFULL || (n == 0 && left == 0) {
             Feed::Consumed
+        } else if left != 0 {
+            Feed::Dropped(FrameError::Cobs)
+        } else if n < 3 {
+            Feed::Dropped(FrameError::Truncated)
+        } else if crc != 0 {
+            // A payload followed by its own CRC checks to 0.
+            Feed::Dropped(FrameError::Crc)
         } else {
-            self.reset();
-            self.overfull = true;
-            Feed::Dropped(FrameError::Oversize)
+            Feed::Frame(&self.buf[..n - 2])
         }
     }
 }
