@@ -432,23 +432,29 @@ impl<
     ) {
         let sid = self.agenda[i].id;
 
-        // Goals are monitored: the lowest goal entry that holds ends, with all above it.
+        // Goals and stop conditions are monitored, in one pass: the lowest entry whose goal
+        // holds ends with all above it; the lowest whose `stop:` holds fails.
         let state = &self.state;
-        let reached = self.agenda[i]
+        let monitored = self.agenda[i]
             .entries
             .iter()
-            .position(|e| e.goal && D::holds(&e.method.task(), state));
-        if let Some(k) = reached {
-            let goal = self.agenda[i].entries[k].method.task();
-            let split = self.agenda[i].entries[k..].iter().any(|e| e.branches > 0);
-            while self.agenda[i].entries.len() > k {
-                if let Some(id) = self.agenda[i].entries.pop().and_then(|e| e.waiting) {
-                    Self::cancel(&mut self.in_flight, sid, id, p, t);
+            .enumerate()
+            .find_map(|(k, e)| {
+                if e.goal && D::holds(&e.method.task(), state) {
+                    Some((k, true))
+                } else if e.stop && e.method.stopped(state) {
+                    Some((k, false))
+                } else {
+                    None
                 }
+            });
+        if let Some((k, reached)) = monitored {
+            if !reached {
+                self.cut(i, k + 1, p, t);
+                return self.failed(i, false, Failure::Stopped, p, t, chooser);
             }
-            if split {
-                self.kill_children(sid, p, t);
-            }
+            let goal = self.agenda[i].entries[k].method.task();
+            self.cut(i, k, p, t);
             t.record(&Event::GoalReached {
                 stack: sid,
                 task: &goal,
@@ -458,35 +464,6 @@ impl<
                 Self::output(Some(sid), &goal, Outcome::Accomplished, p, t);
             }
             return;
-        }
-
-        // Stop conditions are monitored: the lowest entry whose `stop:` holds fails, once the
-        // entries above it are dropped.
-        let stopped = self.agenda[i]
-            .entries
-            .iter()
-            .position(|e| e.stop && e.method.stopped(state));
-        if let Some(k) = stopped {
-            let split = self.agenda[i].entries[k..].iter().any(|e| e.branches > 0);
-            while self.agenda[i].entries.len() > k + 1 {
-                if let Some(id) = self.agenda[i].entries.pop().and_then(|e| e.waiting) {
-                    Self::cancel(&mut self.in_flight, sid, id, p, t);
-                }
-            }
-            if let Some(id) = self.agenda[i]
-                .entries
-                .last_mut()
-                .and_then(|e| e.waiting.take())
-            {
-                Self::cancel(&mut self.in_flight, sid, id, p, t);
-            }
-            if split {
-                self.kill_children(sid, p, t);
-            }
-            if let Some(top) = self.agenda[i].entries.last_mut() {
-                top.branches = 0;
-            }
-            return self.failed(i, false, Failure::Stopped, p, t, chooser);
         }
 
         // A sub-stack whose entries are done runs its branch of the parent's frame.
@@ -513,6 +490,30 @@ impl<
         // i ← nextstep(m, i); case type(m[i])
         let step = top.method.resume(&self.state);
         self.handle(i, false, step, p, t, chooser);
+    }
+
+    /// Drops the entries of stack `i` from position `keep` up, and stops what the one left on
+    /// top was doing: its command is cancelled and its branches dropped.
+    fn cut<P: Platform<D>, T: Trace<D>>(&mut self, i: usize, keep: usize, p: &mut P, t: &mut T) {
+        let sid = self.agenda[i].id;
+        let mut split = false;
+        while self.agenda[i].entries.len() > keep {
+            if let Some(e) = self.agenda[i].entries.pop() {
+                split |= e.branches > 0;
+                if let Some(id) = e.waiting {
+                    Self::cancel(&mut self.in_flight, sid, id, p, t);
+                }
+            }
+        }
+        if let Some(top) = self.agenda[i].entries.last_mut() {
+            split |= core::mem::take(&mut top.branches) > 0;
+            if let Some(id) = top.waiting.take() {
+                Self::cancel(&mut self.in_flight, sid, id, p, t);
+            }
+        }
+        if split {
+            self.kill_children(sid, p, t);
+        }
     }
 
     /// One step of branch `k` of the top entry of stack `parent`, run by sub-stack `i`.
@@ -736,9 +737,10 @@ impl<
         if let Some(top) = self.agenda[i].entries.last_mut() {
             top.branches = n;
         }
-        let first = StackId(self.next_stack);
+        let mut first = None;
         for k in 1..=n {
             let id = self.fresh_stack_id();
+            first.get_or_insert(id);
             let sub = Stack {
                 id,
                 root: root.clone(),
@@ -755,7 +757,7 @@ impl<
         }
         t.record(&Event::Split {
             stack: sid,
-            first,
+            first: first.unwrap_or(sid),
             count: n,
         });
     }

@@ -3,10 +3,10 @@
 //! [`Sim`] keeps the *true* world (a [`World`], written per domain) apart from the actor's ξ:
 //! the engine only learns what the world's sensors report, as facts. A [`Script`] says when each
 //! external task or event arrives, which command fails on which occurrence, and which exogenous
-//! facts happen when. Time is counted in ticks: [`run`] calls [`Rae::step`] once a tick.
+//! facts happen when. Time is counted in ticks: [`run`] takes one engine step a tick.
 
 use crate::domain::Domain;
-use crate::engine::Rae;
+use crate::engine::{Choose, FirstApplicable, Rae};
 use crate::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
 use crate::trace::Trace;
 use heapless::{Deque, Vec};
@@ -277,9 +277,32 @@ pub fn run<
     trace: &mut T,
     max_ticks: u32,
 ) -> u32 {
+    run_with(rae, sim, trace, &mut FirstApplicable, max_ticks)
+}
+
+/// [`run`], choosing method instances with `chooser`. The trace is told each tick.
+pub fn run_with<
+    D: Domain,
+    W: World<D>,
+    T: Trace<D>,
+    C: Choose<D>,
+    const STACKS: usize,
+    const DEPTH: usize,
+    const TRIED: usize,
+    const COMMANDS: usize,
+    const INBOX: usize,
+    const RUNNING: usize,
+>(
+    rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
+    sim: &mut Sim<'_, D, W, INBOX, RUNNING>,
+    trace: &mut T,
+    chooser: &mut C,
+    max_ticks: u32,
+) -> u32 {
     let start = sim.now();
     loop {
-        rae.step(sim, trace);
+        trace.tick(sim.now());
+        rae.step_with(sim, trace, chooser);
         if (rae.is_idle() && sim.is_finished()) || sim.now() - start >= max_ticks {
             return sim.now() - start;
         }

@@ -196,6 +196,12 @@ pub trait Trace<D: Domain> {
     fn record(&mut self, event: &Event<'_, D>) {
         let _ = event;
     }
+
+    /// The platform's clock reads `now` before the next step: for traces that stamp events.
+    /// The default ignores it.
+    fn tick(&mut self, now: u32) {
+        let _ = now;
+    }
 }
 
 /// The no-op trace.

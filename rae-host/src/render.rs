@@ -493,6 +493,10 @@ impl Recorder {
 }
 
 impl<D: Domain> Trace<D> for Recorder {
+    fn tick(&mut self, now: u32) {
+        self.tick = now;
+    }
+
     fn record(&mut self, event: &Event<'_, D>) {
         self.grow(event);
         match event {

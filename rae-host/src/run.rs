@@ -39,16 +39,9 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     let mut rae = HostRae::<D>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
     let mut recorder = Recorder::new();
-    loop {
-        recorder.tick = sim.now();
-        rae.step_with(&mut sim, &mut recorder, chooser);
-        if (rae.is_idle() && sim.is_finished()) || sim.now() >= max_ticks {
-            break;
-        }
-        sim.tick();
-    }
+    let ticks = rae_core::sim::run_with(&mut rae, &mut sim, &mut recorder, chooser, max_ticks);
     Report {
-        ticks: sim.now(),
+        ticks,
         outcomes: sim.outcomes(),
         world: sim.world().clone(),
         recorder,

@@ -888,6 +888,31 @@ impl<'m> Lower<'m> {
         }
     }
 
+    /// A subtask (or goal) step: `call` refines task `t`; control goes on in a new block.
+    fn task_step(
+        &mut self,
+        cur: usize,
+        t: usize,
+        name: &Ident,
+        call: &syn::ExprCall,
+        kind: &str,
+    ) -> Option<usize> {
+        let params = &self.m.tasks[t].params;
+        let Ok(args) = self.args(name, params, &call.args, call.span(), kind, true) else {
+            return Some(cur);
+        };
+        let next = self.new_block();
+        self.end(
+            cur,
+            Term::Task {
+                task: t,
+                args,
+                next,
+            },
+        );
+        Some(next)
+    }
+
     /// `concurrent! { { ... } { ... } ... }`: branches of the body progressed side by side.
     fn macro_step(&mut self, mac: &syn::Macro, cur: usize) -> Option<usize> {
         let name = mac
@@ -1024,27 +1049,7 @@ impl<'m> Lower<'m> {
                         };
                         match self.m.callables.get(&gname.to_string()).copied() {
                             Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
-                                let sig = &self.m.tasks[t];
-                                let Ok(args) = self.args(
-                                    &gname,
-                                    &sig.params,
-                                    &goal.args,
-                                    goal.span(),
-                                    "goal",
-                                    true,
-                                ) else {
-                                    return Some(cur);
-                                };
-                                let next = self.new_block();
-                                self.end(
-                                    cur,
-                                    Term::Task {
-                                        task: t,
-                                        args,
-                                        next,
-                                    },
-                                );
-                                Some(next)
+                                self.task_step(cur, t, &gname, goal, "goal")
                             }
                             _ => {
                                 self.err(gname.span(), format!("`{gname}` is not a goal; `achieve` takes a goal declared in `goal!`"));
@@ -1065,21 +1070,7 @@ impl<'m> Lower<'m> {
                             self.err(name.span(), format!("`{name}` is an event: events come from the platform, a body cannot raise one"));
                             return Some(cur);
                         }
-                        let Ok(args) =
-                            self.args(&name, &sig.params, &call.args, call.span(), "task", true)
-                        else {
-                            return Some(cur);
-                        };
-                        let next = self.new_block();
-                        self.end(
-                            cur,
-                            Term::Task {
-                                task: t,
-                                args,
-                                next,
-                            },
-                        );
-                        Some(next)
+                        self.task_step(cur, t, &name, call, "task")
                     }
                     Some(Callable::Var(_)) | Some(Callable::Rigid(_)) => {
                         self.err(name.span(), format!("reading `{name}(...)` on its own does nothing; use it in a test or an assignment"));

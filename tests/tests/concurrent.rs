@@ -74,14 +74,7 @@ fn run(faults: &[Fault<Cell>]) -> (Recorder, Rae<Cell, 4, 4>, (u32, u32)) {
     .unwrap();
     let mut rae: Rae<Cell, 4, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    for _ in 0..30 {
-        rec.tick = sim.now();
-        rae.step(&mut sim, &mut rec);
-        if rae.is_idle() && sim.is_finished() {
-            break;
-        }
-        sim.tick();
-    }
+    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 30);
     let outcomes = sim.outcomes();
     (rec, rae, outcomes)
 }

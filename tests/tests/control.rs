@@ -18,14 +18,7 @@ fn run(controls: &[(u32, Input<Fetch>)]) -> (Vec<(u32, String)>, Rae<Fetch, 4, 1
     };
     let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), script).unwrap();
     let mut rec = Recorder::new();
-    for _ in 0..100 {
-        rec.tick = sim.now();
-        rae.step(&mut sim, &mut rec);
-        if rae.is_idle() && sim.is_finished() {
-            break;
-        }
-        sim.tick();
-    }
+    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 100);
     let ticks = sim.now();
     (rec.stamped().to_vec(), rae, ticks)
 }
@@ -263,14 +256,7 @@ fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
     let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
     let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    for _ in 0..40 {
-        rec.tick = sim.now();
-        rae.step(&mut sim, &mut rec);
-        if rae.is_idle() && sim.is_finished() {
-            break;
-        }
-        sim.tick();
-    }
+    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 40);
     let log = rec.stamped();
     let at = |t: u32| -> Vec<&str> {
         log.iter()
@@ -319,14 +305,7 @@ fn a_method_can_suspend_its_stack_until_the_platform_resumes_it() {
     let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
     let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    for _ in 0..20 {
-        rec.tick = sim.now();
-        rae.step(&mut sim, &mut rec);
-        if rae.is_idle() && sim.is_finished() {
-            break;
-        }
-        sim.tick();
-    }
+    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 20);
     let log = rec.stamped();
     assert!(log.contains(&(1, "s0 suspended".to_string())), "{log:?}");
     assert!(
