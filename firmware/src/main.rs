@@ -13,8 +13,8 @@ mod uart;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use domains::fetch::{Domain as Fetch, State};
-use rae_core::link::{lockstep, Link};
-use rae_core::serial::Serial;
+use rae_core::wire::link::{lockstep, Link};
+use rae_core::wire::serial::Serial;
 use rae_core::Rae;
 
 /// The engine: 4 stacks of depth 16, as on the host.

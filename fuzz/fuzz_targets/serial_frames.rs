@@ -6,8 +6,8 @@ mod common;
 
 use domains::fetch::Domain as Fetch;
 use libfuzzer_sys::fuzz_target;
-use rae_core::link::{Link, Transport};
-use rae_core::serial::Serial;
+use rae_core::wire::link::{Link, Transport};
+use rae_core::wire::serial::Serial;
 use rae_core::wire::Message;
 use rae_core::Platform;
 

@@ -5,9 +5,9 @@ mod common;
 
 use domains::fetch::Domain as Fetch;
 use libfuzzer_sys::fuzz_target;
-use rae_core::can::CanBus;
-use rae_core::link::Transport;
-use rae_core::slcan::Slcan;
+use rae_core::wire::can::CanBus;
+use rae_core::wire::link::Transport;
+use rae_core::wire::slcan::Slcan;
 
 fuzz_target!(|data: &[u8]| {
     let mut bus = CanBus::new(Slcan::new(common::Bytes(data)), 1);

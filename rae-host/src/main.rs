@@ -254,13 +254,13 @@ fn wire_sizes() {
     for (name, m) in examples {
         let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
         let payload = m.encode(&mut raw).unwrap_or(0);
-        let framed = rae_core::frame::encode(&m, &mut raw, &mut out).unwrap_or(0);
+        let framed = rae_core::wire::frame::encode(&m, &mut raw, &mut out).unwrap_or(0);
         println!("{name:<20} {payload:>8} {framed:>13}");
     }
     println!(
         "largest message: {} bytes; largest frame: {} bytes",
         Message::<Domain>::MAX_SIZE,
-        rae_core::frame::max_frame::<Domain>()
+        rae_core::wire::frame::max_frame::<Domain>()
     );
 }
 

@@ -3,7 +3,7 @@
 
 use crate::remote::{serve, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
-use rae_core::serial::Serial;
+use rae_core::wire::serial::Serial;
 use std::io;
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};

@@ -8,8 +8,8 @@
 
 use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
-use rae_core::link::{Transport, END};
-use rae_core::sim::Sim;
+use rae_core::acting::sim::Sim;
+use rae_core::wire::link::{Transport, END};
 use rae_core::wire::{Control, Message};
 use rae_core::{Domain, Input, Platform};
 use std::io::{self, Read, Write};
@@ -248,8 +248,9 @@ where
 {
     let thread = std::thread::spawn(move || {
         let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
-        let mut link: rae_core::link::Link<Fetch, E, 32> = rae_core::link::Link::new(engine, 50);
-        rae_core::link::lockstep(&mut rae, &mut link, &mut ())
+        let mut link: rae_core::wire::link::Link<Fetch, E, 32> =
+            rae_core::wire::link::Link::new(engine, 50);
+        rae_core::wire::link::lockstep(&mut rae, &mut link, &mut ())
     });
     let report = serve(host, scenario, 200).expect("the host plays the scenario to its end");
     let steps = thread.join().expect("the engine thread ends");

@@ -4,7 +4,7 @@
 use crate::render::Recorder;
 use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
-use rae_core::sim::{Script, Sim, World};
+use rae_core::acting::sim::{Script, Sim, World};
 use rae_core::{Choose, Domain, FirstApplicable, Rae};
 
 /// The engine the host runs domains with: 4 stacks of depth 16.
@@ -39,7 +39,8 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     let mut rae = HostRae::<D>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
     let mut recorder = Recorder::new();
-    let ticks = rae_core::sim::run_with(&mut rae, &mut sim, &mut recorder, chooser, max_ticks);
+    let ticks =
+        rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut recorder, chooser, max_ticks);
     Report {
         ticks,
         outcomes: sim.outcomes(),
@@ -77,11 +78,13 @@ pub fn door(
 pub fn blocked_dock(
     lookahead: bool,
     max_ticks: u32,
-) -> Report<domains::docks::large::Domain, rae_core::sim::ModelWorld<domains::docks::large::Domain>>
-{
+) -> Report<
+    domains::docks::large::Domain,
+    rae_core::acting::sim::ModelWorld<domains::docks::large::Domain>,
+> {
     use domains::docks::large;
+    use rae_core::acting::sim::ModelWorld;
     use rae_core::plan::Lookahead;
-    use rae_core::sim::ModelWorld;
     let (s, task) = domains::docks::sim::blocked_dock();
     let tasks = [(0, task)];
     let world = ModelWorld::new(s.clone());

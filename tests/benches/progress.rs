@@ -9,7 +9,7 @@
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use domains::fetch::sim::{FetchWorld, FOUND_LATER};
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};
-use rae_core::sim::Sim;
+use rae_core::acting::sim::Sim;
 use rae_core::{CommandId, Input, Instances, Platform, Rae};
 use std::convert::Infallible;
 use std::hint::black_box;
@@ -56,7 +56,7 @@ fn progress(c: &mut Criterion) {
         let mut rae: Rae<Fetch, 4, 16> = Rae::new(FOUND_LATER.initial_state());
         let mut sim: Sim<'_, Fetch, FetchWorld> =
             Sim::new(FOUND_LATER.world(), FOUND_LATER.script()).unwrap();
-        rae_core::sim::run(&mut rae, &mut sim, &mut (), 200) + 1
+        rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200) + 1
     };
     g.throughput(Throughput::Elements(steps as u64));
     g.bench_function("found-later", |b| {
@@ -64,7 +64,7 @@ fn progress(c: &mut Criterion) {
             let mut rae: Rae<Fetch, 4, 16> = Rae::new(FOUND_LATER.initial_state());
             let mut sim: Sim<'_, Fetch, FetchWorld> =
                 Sim::new(FOUND_LATER.world(), FOUND_LATER.script()).unwrap();
-            rae_core::sim::run(&mut rae, &mut sim, &mut (), 200)
+            rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200)
         })
     });
     g.finish();

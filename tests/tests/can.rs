@@ -4,9 +4,9 @@
 use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC3, R1};
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
-use rae_core::can::{identifier, split, CanBus, CanFrame};
-use rae_core::link::Transport;
-use rae_core::slcan::{self, Slcan, SlcanError};
+use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
+use rae_core::wire::link::Transport;
+use rae_core::wire::slcan::{self, Slcan, SlcanError};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Status};
 use rae_host::remote::{remote_and_local, StdIo};

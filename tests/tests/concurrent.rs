@@ -2,7 +2,7 @@
 //! the body goes on when all have ended, and a failing branch cancels its siblings and fails
 //! the method.
 
-use rae_core::sim::{Fault, Script, Sim, World};
+use rae_core::acting::sim::{Fault, Script, Sim, World};
 use rae_core::Rae;
 use rae_host::render::Recorder;
 
@@ -74,7 +74,7 @@ fn run(faults: &[Fault<Cell>]) -> (Recorder, Rae<Cell, 4, 4>, (u32, u32)) {
     .unwrap();
     let mut rae: Rae<Cell, 4, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 30);
+    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 30);
     let outcomes = sim.outcomes();
     (rec, rae, outcomes)
 }

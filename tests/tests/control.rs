@@ -3,7 +3,7 @@
 
 use domains::fetch::sim::{FetchWorld, EMERGENCY, FOUND_LATER};
 use domains::fetch::{Domain as Fetch, Task, C2, R1};
-use rae_core::sim::{Script, Sim};
+use rae_core::acting::sim::{Script, Sim};
 use rae_core::{Input, Rae};
 use rae_host::render::Recorder;
 
@@ -18,7 +18,7 @@ fn run(controls: &[(u32, Input<Fetch>)]) -> (Vec<(u32, String)>, Rae<Fetch, 4, 1
     };
     let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), script).unwrap();
     let mut rec = Recorder::new();
-    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 100);
+    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 100);
     let ticks = sim.now();
     (rec.stamped().to_vec(), rae, ticks)
 }
@@ -141,7 +141,7 @@ mod ranked {
 fn a_declared_priority_comes_before_events_and_age() {
     use ranked::*;
     struct Nothing;
-    impl rae_core::sim::World<ranked::Domain> for Nothing {
+    impl rae_core::acting::sim::World<ranked::Domain> for Nothing {
         fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), u8> {
             Ok(())
         }
@@ -229,7 +229,7 @@ mod rover {
 fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
     use rover::*;
     struct Roads;
-    impl rae_core::sim::World<rover::Domain> for Roads {
+    impl rae_core::acting::sim::World<rover::Domain> for Roads {
         fn duration(&self, c: &Command) -> u32 {
             if matches!(c, Command::Drive { .. }) {
                 2
@@ -256,7 +256,7 @@ fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
     let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
     let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 40);
+    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 40);
     let log = rec.stamped();
     let at = |t: u32| -> Vec<&str> {
         log.iter()
@@ -288,7 +288,7 @@ fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
 fn a_method_can_suspend_its_stack_until_the_platform_resumes_it() {
     use rover::*;
     struct Roads;
-    impl rae_core::sim::World<rover::Domain> for Roads {
+    impl rae_core::acting::sim::World<rover::Domain> for Roads {
         fn finish(&mut self, c: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
             if let Command::Drive { v, s } = *c {
                 observe(Fact::At { v, value: s });
@@ -305,7 +305,7 @@ fn a_method_can_suspend_its_stack_until_the_platform_resumes_it() {
     let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
     let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 20);
+    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 20);
     let log = rec.stamped();
     assert!(log.contains(&(1, "s0 suspended".to_string())), "{log:?}");
     assert!(

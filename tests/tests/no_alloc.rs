@@ -5,7 +5,7 @@
 
 use domains::fetch::sim::{FetchWorld, SCENARIOS};
 use domains::fetch::Domain as Fetch;
-use rae_core::sim::Sim;
+use rae_core::acting::sim::Sim;
 use rae_core::Rae;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -52,7 +52,8 @@ fn acting_on_every_fetch_scenario_allocates_nothing() {
         let mut rae: Rae<Fetch, 4, 16> = Rae::new(s.initial_state());
         let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
         let mut ticks = 0;
-        let n = allocations(|| ticks = rae_core::sim::run(&mut rae, &mut sim, &mut (), 200));
+        let n =
+            allocations(|| ticks = rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200));
         assert!(ticks > 0 || s.name == "unaddressed", "{} ran", s.name);
         assert!(rae.is_idle(), "{} finished", s.name);
         assert_eq!(n, 0, "scenario {} allocated {n} times while acting", s.name);
@@ -67,7 +68,7 @@ fn acting_on_every_door_scenario_allocates_nothing() {
         let mut rae: Rae<Door, 4, 16> = Rae::new(Default::default());
         let mut sim: Sim<'_, Door, DoorWorld> = Sim::new(s.world(), s.script()).unwrap();
         let n = allocations(|| {
-            rae_core::sim::run(&mut rae, &mut sim, &mut (), 200);
+            rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200);
         });
         assert!(rae.is_idle(), "{} finished", s.name);
         assert_eq!(n, 0, "scenario {} allocated {n} times while acting", s.name);

@@ -1,7 +1,7 @@
 //! Retry over several candidates, capacities running out, and values out of range, on a small
 //! domain written for these rules.
 
-use rae_core::sim::{Script, Sim, World};
+use rae_core::acting::sim::{Script, Sim, World};
 use rae_core::{Capacity, Event, Input, Outcome, Platform, Rae, Trace};
 use rae_host::render::Recorder;
 
@@ -88,7 +88,7 @@ fn run<const S: usize, const D: usize, const C: usize>(
     let script = Script::tasks(tasks);
     let mut sim: Sim<'_, Shop, Doors> = Sim::new(Doors, script).unwrap();
     let mut rec = Recorder::new();
-    rae_core::sim::run(&mut rae, &mut sim, &mut rec, 100);
+    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 100);
     (rae, rec)
 }
 
@@ -229,7 +229,7 @@ fn no_room_for_another_command_in_flight_fails_that_method() {
     let tasks = [(0, Task::OpenDoor { d: D1 }), (0, Task::OpenDoor { d: D1 })];
     let mut sim: Sim<'_, Shop, Doors> = Sim::new(Doors, Script::tasks(&tasks)).unwrap();
     let mut seen = Seen::default();
-    rae_core::sim::run(&mut rae, &mut sim, &mut seen, 100);
+    rae_core::acting::sim::run(&mut rae, &mut sim, &mut seen, 100);
     assert!(seen.0.contains(&Capacity::Commands));
     assert_eq!(seen.1.len(), 2, "both tasks got an outcome");
 }

@@ -228,8 +228,8 @@ fn lookahead_needs_no_retry_where_plain_rae_retries_and_fails() {
 /// Runs put_in_pile(c1, p2) from the slides' s0 with a lookahead actor; at tick 1 the robot is
 /// pushed from d1 to d3 while it loads, so the load fails.
 fn lookahead_actor(mode: rae_core::plan::LookaheadMode) -> (u32, (u32, u32), slides::State) {
+    use rae_core::acting::sim::{ModelWorld, Script, Sim};
     use rae_core::plan::LookaheadActor;
-    use rae_core::sim::{ModelWorld, Script, Sim};
     use slides::*;
     let s0 = slides_s0();
     let tasks = [(0, Task::PutInPile { c: C1, p: P2 })];

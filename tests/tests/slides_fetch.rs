@@ -4,7 +4,7 @@ use domains::fetch::sim::{
     FetchWorld, EMERGENCY, FOUND_LATER, KNOWN_POSITION, SENSOR_FAILURE, UNADDRESSED,
 };
 use domains::fetch::{Domain as Fetch, *};
-use rae_core::sim::Sim;
+use rae_core::acting::sim::Sim;
 use rae_core::{Rae, StackId};
 use rae_host::render::Recorder;
 

@@ -3,9 +3,9 @@
 
 use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
-use rae_core::frame::{self, Accumulator, Feed, FrameError};
-use rae_core::link::{Link, Peer, TIMEOUT};
-use rae_core::serial::Serial;
+use rae_core::wire::frame::{self, Accumulator, Feed, FrameError};
+use rae_core::wire::link::{Link, Peer, TIMEOUT};
+use rae_core::wire::serial::Serial;
 use rae_core::wire::{DecodeError, Message};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Status};
 use rae_host::remote::{remote_and_local, StdIo};

@@ -1,5 +1,5 @@
 //! A command whose message does not fit a classic CAN frame cannot go over `CanBus`.
-use rae_core::link::Transport;
+use rae_core::wire::link::Transport;
 
 #[rae_macros::domain]
 mod d {
@@ -15,7 +15,7 @@ mod d {
 
 struct Nothing;
 impl embedded_can::nb::Can for Nothing {
-    type Frame = rae_core::can::CanFrame;
+    type Frame = rae_core::wire::can::CanFrame;
     type Error = embedded_can::ErrorKind;
     fn transmit(&mut self, _: &Self::Frame) -> nb::Result<Option<Self::Frame>, Self::Error> {
         Ok(None)
@@ -26,6 +26,6 @@ impl embedded_can::nb::Can for Nothing {
 }
 
 fn main() {
-    let mut bus = rae_core::can::CanBus::new(Nothing, 1);
+    let mut bus = rae_core::wire::can::CanBus::new(Nothing, 1);
     let _ = Transport::<d::Domain>::send(&mut bus, &rae_core::wire::Message::Heartbeat { seq: 0 });
 }

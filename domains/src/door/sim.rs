@@ -3,7 +3,7 @@
 //! door's status only while it monitors that door.
 
 use super::model::*;
-use rae_core::sim::{Script, World};
+use rae_core::acting::sim::{Script, World};
 
 /// Command failures the world gives: why a command failed.
 pub mod reason {

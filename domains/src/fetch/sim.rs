@@ -4,7 +4,7 @@
 //! containers are, and learns it only from what `perceive` reports.
 
 use super::model::*;
-use rae_core::sim::{Fault, Script, World};
+use rae_core::acting::sim::{Fault, Script, World};
 
 /// Command results the world can give: why a command failed.
 pub mod reason {

@@ -9,7 +9,7 @@ use core::hint::black_box;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};
-use rae_core::frame::{self, Accumulator, Feed};
+use rae_core::wire::frame::{self, Accumulator, Feed};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Input, Platform, Rae, Status};
 
@@ -103,7 +103,7 @@ fn main() -> ! {
     );
     hprintln!(
         "size_of Link<fetch, Serial<uart, 32>, 32> {}",
-        core::mem::size_of::<rae_core::link::Link<Fetch, rae_core::serial::Serial<Silent2, 32>, 32>>(
+        core::mem::size_of::<rae_core::wire::link::Link<Fetch, rae_core::wire::serial::Serial<Silent2, 32>, 32>>(
         )
     );
     debug::exit(debug::EXIT_SUCCESS);

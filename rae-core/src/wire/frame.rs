@@ -6,7 +6,7 @@
 //! frame is never read twice: the CRC of a payload followed by its own CRC is 0. Nothing here
 //! panics on any input.
 
-use crate::domain::Domain;
+use crate::acting::domain::Domain;
 use crate::wire::{Full, Message};
 
 /// CRC-16/IBM-3740 (CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection), one table

@@ -4,9 +4,9 @@
 //! default does nothing: the firmware passes `()` and pays nothing, the host renders the events
 //! as a log or a refinement tree.
 
-use crate::domain::{Domain, Failure, RangeError};
-use crate::engine::StackId;
-use crate::platform::{CommandId, ErrorKind, Outcome, Status};
+use crate::acting::domain::{Domain, Failure, RangeError};
+use crate::acting::engine::StackId;
+use crate::acting::platform::{CommandId, ErrorKind, Outcome, Status};
 
 /// A capacity of the engine that ran out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

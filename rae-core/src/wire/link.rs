@@ -2,16 +2,16 @@
 //!
 //! [`Link`] turns triggers and outcomes into [`Message`]s, and the peer's messages into the
 //! engine's [`Input`]s. It keeps the promises a wire needs, whatever carries the messages (a
-//! serial line, [`crate::serial::Serial`]; a CAN bus, [`crate::can::CanBus`]): a command whose
+//! serial line, [`crate::wire::serial::Serial`]; a CAN bus, [`crate::wire::can::CanBus`]): a command whose
 //! status does not come back within `timeout` ticks fails; an outcome is repeated until the peer
 //! acknowledges it, so a link that drops and comes back loses none; a peer built from another
 //! domain (its `Hello` hash differs) is refused; everything received damaged, oversize or not a
 //! message of the domain is counted and dropped.
 
-use crate::domain::Domain;
-use crate::engine::Rae;
-use crate::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
-use crate::trace::Trace;
+use crate::acting::domain::Domain;
+use crate::acting::engine::Rae;
+use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
+use crate::acting::trace::Trace;
 use crate::wire::{Control, Message};
 use heapless::{Deque, Vec};
 

@@ -16,9 +16,9 @@
 //! it, so it is not stored. Every capacity is a const generic; running out of one is reported
 //! through the trace and handled the way the slides handle a missing candidate, by `Retry`.
 
-use crate::domain::{Coroutine, Domain, Failure, InstanceId, Instances, Kind, Step};
-use crate::platform::{CommandId, Input, Outcome, Platform, PlatformError, Status};
-use crate::trace::{Capacity, Event, Trace};
+use crate::acting::domain::{Coroutine, Domain, Failure, InstanceId, Instances, Kind, Step};
+use crate::acting::platform::{CommandId, Input, Outcome, Platform, PlatformError, Status};
+use crate::acting::trace::{Capacity, Event, Trace};
 use heapless::Vec;
 
 /// The number of a refinement stack, given when its external task or event is read.

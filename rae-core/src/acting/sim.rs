@@ -5,10 +5,10 @@
 //! external task or event arrives, which command fails on which occurrence, and which exogenous
 //! facts happen when. Time is counted in ticks: [`run`] takes one engine step a tick.
 
-use crate::domain::Domain;
-use crate::engine::{Choose, FirstApplicable, Rae};
-use crate::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
-use crate::trace::Trace;
+use crate::acting::domain::Domain;
+use crate::acting::engine::{Choose, FirstApplicable, Rae};
+use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
+use crate::acting::trace::Trace;
 use heapless::{Deque, Vec};
 
 /// The true world of a simulated platform.
@@ -348,7 +348,7 @@ impl<D: Domain> World<D> for ModelWorld<D> {
             range |= D::apply(&mut next, &f).is_err() || effects.push(f).is_err();
         })
         .map_err(|e| match e {
-            crate::domain::ModelError::Precondition => Self::PRECONDITION,
+            crate::acting::domain::ModelError::Precondition => Self::PRECONDITION,
             _ => Self::UNPREDICTABLE,
         })?;
         if range {

@@ -6,9 +6,20 @@
 //! order, so stable across builds of the same domain) and the fields at their stored width.
 //! Decoding validates everything it reads: an unknown kind or variant, an object of the wrong
 //! type, or a short or over-long message is an error, never a misread value.
+//!
+//! - [`frame`]: serial framing (COBS, CRC-16) with a fixed-size accumulator.
+//! - [`link`]: the engine's [`Platform`](crate::Platform) over a [`link::Transport`]:
+//!   [`serial`] frames over a byte stream, [`can`] classic CAN frames, [`slcan`] CAN over a
+//!   serial line.
 
-use crate::domain::Domain;
-use crate::platform::{CommandId, Outcome, Status};
+pub mod can;
+pub mod frame;
+pub mod link;
+pub mod serial;
+pub mod slcan;
+
+use crate::acting::domain::Domain;
+use crate::acting::platform::{CommandId, Outcome, Status};
 
 /// Writes bytes into a fixed buffer.
 pub struct Writer<'a> {

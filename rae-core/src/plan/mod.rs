@@ -13,9 +13,9 @@
 //! expanded node; at most `LEN` choice points. So the planner's memory is fixed by `DEPTH` and
 //! `LEN`, whatever the problem, and the time per node grows only with the size of the state.
 
-use crate::domain::{Coroutine, Domain, InstanceId, Instances, Kind, ModelError, Step};
-use crate::engine::{Choose, FirstApplicable};
-use crate::platform::{CommandId, Input, Outcome, Platform, Status};
+use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, ModelError, Step};
+use crate::acting::engine::{Choose, FirstApplicable};
+use crate::acting::platform::{CommandId, Input, Outcome, Platform, Status};
 use heapless::Vec;
 
 /// What a planning call found.

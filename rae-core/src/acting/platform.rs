@@ -1,11 +1,11 @@
 //! The execution platform: what the engine acts through.
 //!
-//! The in-process simulator ([`crate::sim`]), a serial link and a CAN link are all
+//! The in-process simulator ([`crate::acting::sim`]), a serial link and a CAN link are all
 //! implementations of [`Platform`]. The engine triggers commands with an id and learns, through
 //! [`Platform::poll`], their status, the facts that keep ξ up to date, and the input stream of
 //! external tasks and events.
 
-use crate::domain::Domain;
+use crate::acting::domain::Domain;
 use core::convert::Infallible;
 use core::fmt;
 

@@ -6,9 +6,9 @@
 //! message does not fit cannot be used with [`CanBus`] (a compile error where it is built).
 //! Multi-frame transfers are not implemented.
 
-use crate::domain::Domain;
-use crate::link::{Dropped, Transport};
-use crate::platform::ErrorKind;
+use crate::acting::domain::Domain;
+use crate::acting::platform::ErrorKind;
+use crate::wire::link::{Dropped, Transport};
 use crate::wire::Message;
 use embedded_can::{Frame, Id, StandardId};
 

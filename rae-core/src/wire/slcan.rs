@@ -6,9 +6,9 @@
 //! byte + `\r`; an extended one starts with `T` and has 8 identifier digits. Other lines
 //! (adapter acknowledgements such as `z`) are skipped; malformed ones are reported.
 //!
-//! [`CanBus`]: crate::can::CanBus
+//! [`CanBus`]: crate::wire::can::CanBus
 
-use crate::can::CanFrame;
+use crate::wire::can::CanFrame;
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 use embedded_io::{Read, ReadReady, Write};
 

@@ -1,9 +1,9 @@
-//! The serial transport: framed messages ([`crate::frame`]) over a byte stream (`embedded-io`).
+//! The serial transport: framed messages ([`crate::wire::frame`]) over a byte stream (`embedded-io`).
 
-use crate::domain::Domain;
-use crate::frame::{self, Accumulator, Feed, FrameError};
-use crate::link::{Dropped, Transport};
-use crate::platform::ErrorKind;
+use crate::acting::domain::Domain;
+use crate::acting::platform::ErrorKind;
+use crate::wire::frame::{self, Accumulator, Feed, FrameError};
+use crate::wire::link::{Dropped, Transport};
 use crate::wire::Message;
 use embedded_io::{Read, ReadReady, Write};
 

@@ -1,0 +1,13 @@
+//! The vocabulary and the acting engine: what runs on the controller while it acts.
+//!
+//! - [`domain`]: the vocabulary shared by generated code and the engine.
+//! - [`engine`]: [`Rae`](engine::Rae), the agenda of refinement stacks with `Progress` and `Retry`.
+//! - [`platform`]: the execution platform the engine acts through.
+//! - [`trace`]: every push, pop, command, status, retry and outcome, reported as it happens.
+//! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
+
+pub mod domain;
+pub mod engine;
+pub mod platform;
+pub mod sim;
+pub mod trace;
