@@ -26,7 +26,9 @@ pub use acting::domain::{
     Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, RangeError, Step,
 };
 pub use acting::engine::{Choose, Counters, FirstApplicable, Rae, StackId};
-pub use acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, PlatformError, Status};
+pub use acting::platform::{
+    CommandId, ErrorKind, Input, Outcome, Platform, PlatformError, Reason, Status,
+};
 pub use acting::trace::{Capacity, Event, Trace};
 
 /// Re-exported so generated code can name heapless without the domain crate depending on it.

@@ -226,7 +226,7 @@ fn wire_sizes() {
             "command status",
             Message::Status {
                 id: CommandId(1),
-                status: Status::Failed(9),
+                status: Status::Failed(rae_core::Reason::Platform(9)),
             },
         ),
         (

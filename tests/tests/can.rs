@@ -74,7 +74,7 @@ fn every_message_fits_one_classic_frame_and_comes_back() {
         },
         Message::Status {
             id: CommandId(300),
-            status: Status::Failed(7),
+            status: Status::Failed(rae_core::Reason::Platform(7)),
         },
         Message::Fact(Fact::Pos { c: C2, value: LOC3 }),
         Message::Task(Task::Fetch { r: R1, c: C2 }),

@@ -57,7 +57,7 @@ impl World<Cell> for Bench {
             _ => 1,
         }
     }
-    fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+    fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), rae_core::Reason> {
         Ok(())
     }
 }
@@ -134,13 +134,13 @@ fn a_failing_branch_cancels_its_siblings_and_fails_the_method() {
     let fault = [Fault {
         command: Command::Pick { a: RIGHT, p: NUT },
         occurrence: 1,
-        reason: 4,
+        reason: rae_core::Reason::Platform(4),
     }];
     let (rec, rae, outcomes) = run(&fault);
     let lines = rec.lines();
     let failed = lines
         .iter()
-        .position(|l| *l == "s2 status #0 failure (reason 4)")
+        .position(|l| *l == "s2 status #0 failure (platform code 4)")
         .unwrap();
     assert_eq!(
         lines[failed + 1..],

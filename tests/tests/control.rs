@@ -142,7 +142,7 @@ fn a_declared_priority_comes_before_events_and_age() {
     use ranked::*;
     struct Nothing;
     impl rae_core::acting::sim::World<ranked::Domain> for Nothing {
-        fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+        fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), rae_core::Reason> {
             Ok(())
         }
     }
@@ -237,7 +237,11 @@ fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
                 1
             }
         }
-        fn finish(&mut self, c: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+        fn finish(
+            &mut self,
+            c: &Command,
+            observe: &mut dyn FnMut(Fact),
+        ) -> Result<(), rae_core::Reason> {
             if let Command::Drive { v, s } = *c {
                 observe(Fact::At { v, value: s });
             }
@@ -289,7 +293,11 @@ fn a_method_can_suspend_its_stack_until_the_platform_resumes_it() {
     use rover::*;
     struct Roads;
     impl rae_core::acting::sim::World<rover::Domain> for Roads {
-        fn finish(&mut self, c: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+        fn finish(
+            &mut self,
+            c: &Command,
+            observe: &mut dyn FnMut(Fact),
+        ) -> Result<(), rae_core::Reason> {
             if let Command::Drive { v, s } = *c {
                 observe(Fact::At { v, value: s });
             }

@@ -70,9 +70,13 @@ use shop::{Domain as Shop, *};
 struct Doors;
 
 impl World<Shop> for Doors {
-    fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+    fn finish(
+        &mut self,
+        command: &Command,
+        observe: &mut dyn FnMut(Fact),
+    ) -> Result<(), rae_core::Reason> {
         match *command {
-            Command::Push { .. } => Err(1),
+            Command::Push { .. } => Err(rae_core::Reason::Platform(1)),
             Command::Pull { d, .. } => {
                 observe(Fact::Open { d, value: true });
                 Ok(())

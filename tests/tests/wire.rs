@@ -4,7 +4,7 @@
 use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
 use rae_core::wire::frame::{self, Accumulator, Feed, FrameError};
-use rae_core::wire::link::{Link, Peer, TIMEOUT};
+use rae_core::wire::link::{Link, Peer};
 use rae_core::wire::serial::Serial;
 use rae_core::wire::{DecodeError, Message};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Status};
@@ -39,7 +39,7 @@ fn all_messages() -> Vec<Message<Fetch>> {
         },
         Message::Status {
             id: CommandId(7),
-            status: Status::Failed(3),
+            status: Status::Failed(rae_core::Reason::Platform(3)),
         },
         Message::Fact(Fact::Pos { c: C2, value: LOC3 }),
         Message::Fact(Fact::View {
@@ -265,7 +265,10 @@ fn a_command_without_an_answer_fails_after_its_timeout() {
     link.tick();
     assert_eq!(
         link.poll(),
-        Some(Input::Status(CommandId(4), Status::Failed(TIMEOUT)))
+        Some(Input::Status(
+            CommandId(4),
+            Status::Failed(rae_core::Reason::Timeout)
+        ))
     );
     assert_eq!(link.counters().timeouts, 1);
 }

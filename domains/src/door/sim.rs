@@ -4,11 +4,13 @@
 
 use super::model::*;
 use rae_core::acting::sim::{Script, World};
+use rae_core::Reason;
 
 /// Command failures the world gives: why a command failed.
 pub mod reason {
+    use rae_core::Reason;
     /// The door would not move.
-    pub const STUCK: u8 = 1;
+    pub const STUCK: Reason = Reason::Platform(1);
 }
 
 /// What can go wrong with a door.
@@ -71,7 +73,7 @@ impl DoorWorld {
 }
 
 impl World<Domain> for DoorWorld {
-    fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+    fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
         let engaged = self.engaged;
         let status = |w: &Self, d: Obj| w.truth.door_status(d).unwrap_or(UNKNOWN);
         let quirks = |d: Obj| Door::index(d).map(|i| self.quirks[i]).unwrap_or_default();

@@ -5,15 +5,17 @@
 
 use super::model::*;
 use rae_core::acting::sim::{Fault, Script, World};
+use rae_core::Reason;
 
 /// Command results the world can give: why a command failed.
 pub mod reason {
+    use rae_core::Reason;
     /// The object was not where the command expected it.
-    pub const NOT_THERE: u8 = 1;
+    pub const NOT_THERE: Reason = Reason::Platform(1);
     /// The robot's hand was not in the state the command needs.
-    pub const HAND: u8 = 2;
+    pub const HAND: Reason = Reason::Platform(2);
     /// A scripted fault (a sensor or actuator failure).
-    pub const FAULT: u8 = 9;
+    pub const FAULT: Reason = Reason::Platform(9);
 }
 
 /// The true world of the fetch domain.
@@ -49,7 +51,7 @@ impl World<Domain> for FetchWorld {
         }
     }
 
-    fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), u8> {
+    fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
         let t = &self.truth;
         match *command {
             Command::MoveTo { r, l } => self.set(Fact::Loc { r, value: l }, observe),

@@ -17,7 +17,7 @@
 //! through the trace and handled the way the slides handle a missing candidate, by `Retry`.
 
 use crate::acting::domain::{Coroutine, Domain, Failure, InstanceId, Instances, Kind, Step};
-use crate::acting::platform::{CommandId, Input, Outcome, Platform, PlatformError, Status};
+use crate::acting::platform::{CommandId, Input, Outcome, Platform, PlatformError, Reason, Status};
 use crate::acting::trace::{Capacity, Event, Trace};
 use heapless::Vec;
 
@@ -563,7 +563,7 @@ impl<
                 status
             }
             // Unreachable while the engine alone removes commands from the table.
-            None => Status::Failed(u8::MAX),
+            None => Status::Failed(Reason::Untracked),
         };
         t.record(&Event::Status { stack, id, status });
         status

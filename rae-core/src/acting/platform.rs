@@ -26,8 +26,46 @@ pub enum Status {
     Running,
     /// Finished successfully.
     Done,
-    /// Finished with a failure; the code is the platform's reason.
-    Failed(u8),
+    /// Finished with a failure, and why.
+    Failed(Reason),
+}
+
+/// Why a command failed: the platform's own code, or a cause the engine, the link or a
+/// simulated world names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Reason {
+    /// The platform's own failure code; what it means is the domain's platform's to say.
+    Platform(u8),
+    /// The command's precondition did not hold in the world's model.
+    Precondition,
+    /// The world has no model for the command, or its effects fall out of range.
+    NoModel,
+    /// No final status came within the command's timeout.
+    Timeout,
+    /// The link to the platform was lost while the command was in flight.
+    LinkLost,
+    /// The command was cancelled before it finished.
+    Cancelled,
+    /// The engine holds no record of the command (a status it cannot place).
+    Untracked,
+    /// The platform refused to trigger it.
+    Refused,
+}
+
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Reason::Platform(code) => write!(f, "platform code {code}"),
+            Reason::Precondition => f.write_str("precondition false"),
+            Reason::NoModel => f.write_str("no model"),
+            Reason::Timeout => f.write_str("timeout"),
+            Reason::LinkLost => f.write_str("link lost"),
+            Reason::Cancelled => f.write_str("cancelled"),
+            Reason::Untracked => f.write_str("untracked command"),
+            Reason::Refused => f.write_str("trigger refused"),
+        }
+    }
 }
 
 impl fmt::Display for Status {
@@ -35,7 +73,7 @@ impl fmt::Display for Status {
         match self {
             Status::Running => f.write_str("running"),
             Status::Done => f.write_str("done"),
-            Status::Failed(code) => write!(f, "failure (reason {code})"),
+            Status::Failed(reason) => write!(f, "failure ({reason})"),
         }
     }
 }

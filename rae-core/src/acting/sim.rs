@@ -7,7 +7,7 @@
 
 use crate::acting::domain::Domain;
 use crate::acting::engine::{Choose, FirstApplicable, Rae};
-use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
+use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason, Status};
 use crate::acting::trace::Trace;
 use heapless::{Deque, Vec};
 
@@ -21,7 +21,11 @@ pub trait World<D: Domain> {
 
     /// Carries `command` out in the true world at its end, calling `observe` with each fact the
     /// platform's sensors report. `Err(reason)` makes the command fail.
-    fn finish(&mut self, command: &D::Command, observe: &mut dyn FnMut(D::Fact)) -> Result<(), u8>;
+    fn finish(
+        &mut self,
+        command: &D::Command,
+        observe: &mut dyn FnMut(D::Fact),
+    ) -> Result<(), Reason>;
 
     /// A scripted exogenous change happens in the true world (it is observed by the engine
     /// too). By default the world does not model it.
@@ -38,8 +42,8 @@ pub struct Fault<D: Domain> {
     pub command: D::Command,
     /// Which trigger of it fails, counting from 1.
     pub occurrence: u16,
-    /// The platform's reason code.
-    pub reason: u8,
+    /// Why it fails.
+    pub reason: Reason,
 }
 
 /// What happens when, in a simulated run. Each list is in tick order.
@@ -88,7 +92,7 @@ pub struct Sim<'a, D: Domain, W, const INBOX: usize = 32, const RUNNING: usize =
     next_fact: usize,
     next_control: usize,
     hits: Vec<u16, MAX_FAULTS, u8>,
-    running: Vec<(CommandId, D::Command, u32, Option<u8>), RUNNING, u8>,
+    running: Vec<(CommandId, D::Command, u32, Option<Reason>), RUNNING, u8>,
     inbox: Deque<Input<D>, INBOX>,
     dropped: u32,
     accomplished: u32,
@@ -311,10 +315,10 @@ pub fn run_with<
 }
 
 /// A true world that behaves as the commands' descriptive models say: a command whose
-/// precondition does not hold fails (reason [`ModelWorld::PRECONDITION`]) and changes nothing;
+/// precondition does not hold fails ([`Reason::Precondition`]) and changes nothing;
 /// otherwise its effects happen and are observed. For domains whose models are the truth, such
 /// as the docks. A model with more than 16 effects makes its command fail here
-/// ([`ModelWorld::UNPREDICTABLE`]).
+/// ([`Reason::NoModel`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelWorld<D: Domain> {
     /// The true state.
@@ -324,11 +328,6 @@ pub struct ModelWorld<D: Domain> {
 }
 
 impl<D: Domain> ModelWorld<D> {
-    /// The reason code of a command whose precondition does not hold.
-    pub const PRECONDITION: u8 = 1;
-    /// The reason code of a command without a model, or whose effects are out of range.
-    pub const UNPREDICTABLE: u8 = 2;
-
     /// A world in `truth`.
     pub fn new(truth: D::State) -> Self {
         ModelWorld { truth, commands: 0 }
@@ -340,7 +339,11 @@ impl<D: Domain> World<D> for ModelWorld<D> {
         let _ = D::apply(&mut self.truth, fact);
     }
 
-    fn finish(&mut self, command: &D::Command, observe: &mut dyn FnMut(D::Fact)) -> Result<(), u8> {
+    fn finish(
+        &mut self,
+        command: &D::Command,
+        observe: &mut dyn FnMut(D::Fact),
+    ) -> Result<(), Reason> {
         let mut next = self.truth.clone();
         let mut range = false;
         let mut effects: Vec<D::Fact, 16, u8> = Vec::new();
@@ -348,11 +351,11 @@ impl<D: Domain> World<D> for ModelWorld<D> {
             range |= D::apply(&mut next, &f).is_err() || effects.push(f).is_err();
         })
         .map_err(|e| match e {
-            crate::acting::domain::ModelError::Precondition => Self::PRECONDITION,
-            _ => Self::UNPREDICTABLE,
+            crate::acting::domain::ModelError::Precondition => Reason::Precondition,
+            _ => Reason::NoModel,
         })?;
         if range {
-            return Err(Self::UNPREDICTABLE);
+            return Err(Reason::NoModel);
         }
         self.truth = next;
         self.commands += 1;

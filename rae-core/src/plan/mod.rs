@@ -15,7 +15,7 @@
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, ModelError, Step};
 use crate::acting::engine::{Choose, FirstApplicable};
-use crate::acting::platform::{CommandId, Input, Outcome, Platform, Status};
+use crate::acting::platform::{CommandId, Input, Outcome, Platform, Reason, Status};
 use heapless::Vec;
 
 /// What a planning call found.
@@ -744,7 +744,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> LookaheadActor<D, DEPTH, L
         self.next_id = self.next_id.wrapping_add(1);
         match p.trigger(id, &command) {
             Ok(()) => self.waiting = Some((id, Status::Running)),
-            Err(_) => self.waiting = Some((id, Status::Failed(0))),
+            Err(_) => self.waiting = Some((id, Status::Failed(Reason::Refused))),
         }
     }
 

@@ -10,13 +10,10 @@
 
 use crate::acting::domain::Domain;
 use crate::acting::engine::Rae;
-use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Status};
+use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason, Status};
 use crate::acting::trace::Trace;
 use crate::wire::{Control, Message};
 use heapless::{Deque, Vec};
-
-/// The reason code of a command that timed out.
-pub const TIMEOUT: u8 = 0xFE;
 
 /// Why a transport dropped what it received.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -152,7 +149,7 @@ impl<
             if deadline <= self.now {
                 self.flight.swap_remove(k);
                 self.counters.timeouts += 1;
-                self.push(Input::Status(id, Status::Failed(TIMEOUT)));
+                self.push(Input::Status(id, Status::Failed(Reason::Timeout)));
             } else {
                 k += 1;
             }

@@ -19,7 +19,7 @@ pub mod serial;
 pub mod slcan;
 
 use crate::acting::domain::Domain;
-use crate::acting::platform::{CommandId, Outcome, Status};
+use crate::acting::platform::{CommandId, Outcome, Reason, Status};
 
 /// Writes bytes into a fixed buffer.
 pub struct Writer<'a> {
@@ -277,10 +277,17 @@ impl<D: Domain> Message<D> {
                 match status {
                     Status::Running => w.u8(0)?,
                     Status::Done => w.u8(1)?,
-                    Status::Failed(reason) => {
+                    Status::Failed(Reason::Platform(code)) => {
                         w.u8(2)?;
-                        w.u8(*reason)?;
+                        w.u8(*code)?;
                     }
+                    Status::Failed(Reason::Precondition) => w.u8(3)?,
+                    Status::Failed(Reason::NoModel) => w.u8(4)?,
+                    Status::Failed(Reason::Timeout) => w.u8(5)?,
+                    Status::Failed(Reason::LinkLost) => w.u8(6)?,
+                    Status::Failed(Reason::Cancelled) => w.u8(7)?,
+                    Status::Failed(Reason::Untracked) => w.u8(8)?,
+                    Status::Failed(Reason::Refused) => w.u8(9)?,
                 }
             }
             Message::Fact(f) => f.encode(&mut w)?,
@@ -333,7 +340,14 @@ impl<D: Domain> Message<D> {
                 let status = match r.u8().ok_or(bad)? {
                     0 => Status::Running,
                     1 => Status::Done,
-                    2 => Status::Failed(r.u8().ok_or(bad)?),
+                    2 => Status::Failed(Reason::Platform(r.u8().ok_or(bad)?)),
+                    3 => Status::Failed(Reason::Precondition),
+                    4 => Status::Failed(Reason::NoModel),
+                    5 => Status::Failed(Reason::Timeout),
+                    6 => Status::Failed(Reason::LinkLost),
+                    7 => Status::Failed(Reason::Cancelled),
+                    8 => Status::Failed(Reason::Untracked),
+                    9 => Status::Failed(Reason::Refused),
                     _ => return Err(bad),
                 };
                 Message::Status { id, status }
