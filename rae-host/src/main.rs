@@ -1,23 +1,19 @@
 //! `rae-host`: act in a domain against its simulated platform and show what happened.
 //!
-//! ```text
-//! rae-host                         the fetch scenarios, then the docks (the main job)
-//! rae-host fetch [SCENARIO...]     run the fetch scenarios (all by default), log and trees
-//! rae-host docks                   SeRPE on the slides' put-in-pile, then acting with and
-//!                                  without lookahead
-//! rae-host door                    opening the four kinds of door, and doors that misbehave
-//! rae-host qemu [SCENARIO...]      boot the firmware under QEMU and play the scenarios for it
-//! rae-host sizes                   print the engine's memory figures
-//! rae-host wire-sizes              print the bytes each kind of message takes on the wire
-//! rae-host list                    list the scenarios
-//! ```
+//! `rae-host --help` lists the commands; with none, it runs the main job: the fetch scenarios,
+//! then the docks, then the doors. The command line's shape is in [`cli`].
 
+mod cli;
+
+use clap::Parser as _;
+use cli::{Cli, Command};
 use domains::fetch::sim::SCENARIOS;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
+    // A usage error exits 2 with clap's message (and the nearest name on a typo); `--help` 0.
+    let cli = Cli::parse();
+    match cli.command {
         None => {
             let mut code = fetch(&[]);
             if code == ExitCode::SUCCESS {
@@ -28,29 +24,23 @@ fn main() -> ExitCode {
             }
             code
         }
-        Some("fetch") => fetch(args.get(1..).unwrap_or(&[])),
-        Some("docks") => docks(),
-        Some("door") => door(),
-        Some("qemu") => qemu(args.get(1..).unwrap_or(&[])),
-        Some("wire-sizes") => {
+        Some(Command::Fetch { scenarios }) => fetch(&scenarios),
+        Some(Command::Docks) => docks(),
+        Some(Command::Door) => door(),
+        Some(Command::Qemu { scenarios }) => qemu(&scenarios),
+        Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS
         }
-        Some("sizes") => {
+        Some(Command::Sizes) => {
             sizes();
             ExitCode::SUCCESS
         }
-        Some("list") => {
+        Some(Command::List) => {
             for s in SCENARIOS {
                 println!("{:<16} {}", s.name, s.about);
             }
             ExitCode::SUCCESS
-        }
-        Some(other) => {
-            eprintln!(
-                "rae-host: unknown command `{other}`; use `fetch [SCENARIO...]`, `sizes` or `list`"
-            );
-            ExitCode::from(2)
         }
     }
 }

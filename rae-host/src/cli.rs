@@ -1,0 +1,66 @@
+//! The command line's shape: its subcommands and options, parsed by `clap`. What each command
+//! does is in `main.rs`.
+
+use clap::builder::PossibleValuesParser;
+use clap::{Parser, Subcommand};
+
+/// Acts in the chapter's domains against their simulators and shows what the engine did: its
+/// log, refinement trees and metrics. With no command, runs the main job: the fetch scenarios,
+/// then the docks, then the doors.
+#[derive(Debug, Parser)]
+#[command(
+    name = "rae-host",
+    version,
+    after_help = "Exit status: 0 when every run passed its check, 1 when one failed it \
+                  (e.g. the firmware's wire differs from the in-process run), 2 on a usage \
+                  error or when a tool it needs is missing."
+)]
+pub struct Cli {
+    /// What to run; the main job when left out.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run fetch scenarios (all by default): log, refinement trees and metrics.
+    Fetch {
+        /// The scenarios to run, by name (`rae-host list` names them).
+        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
+        scenarios: Vec<String>,
+    },
+    /// SeRPE's plan for the slides' put-in-pile, then acting with and without lookahead.
+    Docks,
+    /// Opening the four kinds of door, and doors that misbehave.
+    Door,
+    /// Build the firmware, boot it under QEMU and play the fetch scenarios for it over its
+    /// UART; fails when the wire differs from the in-process run.
+    Qemu {
+        /// The scenarios to play (all by default).
+        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
+        scenarios: Vec<String>,
+    },
+    /// The engine's and the planner's memory figures.
+    Sizes,
+    /// The bytes each kind of message takes on the wire.
+    WireSizes,
+    /// Name the fetch scenarios.
+    List,
+}
+
+/// The fetch scenarios' names, so a typo is answered with the nearest one.
+fn scenario_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(domains::fetch::sim::SCENARIOS.iter().map(|s| s.name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+}
