@@ -2,7 +2,8 @@
 //! does is in `main.rs`.
 
 use clap::builder::PossibleValuesParser;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
 
 /// Acts in the chapter's domains against their simulators and shows what the engine did: its
 /// log, refinement trees and metrics. With no command, runs the main job: the fetch scenarios,
@@ -29,11 +30,22 @@ pub enum Command {
         /// The scenarios to run, by name (`rae-host list` names them).
         #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
         scenarios: Vec<String>,
+        /// Where to draw the runs.
+        #[command(flatten)]
+        pictures: Pictures,
     },
     /// SeRPE's plan for the slides' put-in-pile, then acting with and without lookahead.
-    Docks,
+    Docks {
+        /// Where to draw the two acting runs.
+        #[command(flatten)]
+        pictures: Pictures,
+    },
     /// Opening the four kinds of door, and doors that misbehave.
-    Door,
+    Door {
+        /// Where to draw the runs.
+        #[command(flatten)]
+        pictures: Pictures,
+    },
     /// Build the firmware, boot it under QEMU and play the fetch scenarios for it over its
     /// UART; fails when the wire differs from the in-process run.
     Qemu {
@@ -47,6 +59,28 @@ pub enum Command {
     WireSizes,
     /// Name the fetch scenarios.
     List,
+}
+
+/// The pictures a run command can also write.
+#[derive(Debug, Default, Args)]
+pub struct Pictures {
+    /// Write one self-contained HTML page: a timeline to step through the ticks, each stack,
+    /// the refinement trees as they grow, the log.
+    #[arg(long, value_name = "PATH")]
+    pub html: Option<PathBuf>,
+    /// Write the final refinement trees as SVG.
+    #[arg(long, value_name = "PATH")]
+    pub svg: Option<PathBuf>,
+    /// Write the agenda over time (each stack's entries, tick by tick) as SVG.
+    #[arg(long, value_name = "PATH")]
+    pub agenda_svg: Option<PathBuf>,
+}
+
+impl Pictures {
+    /// Whether any picture was asked for, so runs are kept for drawing.
+    pub fn wanted(&self) -> bool {
+        self.html.is_some() || self.svg.is_some() || self.agenda_svg.is_some()
+    }
 }
 
 /// The fetch scenarios' names, so a typo is answered with the nearest one.

@@ -1,8 +1,11 @@
 //! The host side: runs domains against their simulated platforms and renders what the engine
 //! did, as a log in the slides' words ([`render::Recorder::log`]) and as refinement trees
-//! ([`render::Recorder::tree`]); plays a scenario for an engine at the other end of a wire
+//! ([`render::Recorder::tree`]), and as pictures: SVG and one HTML page with a timeline
+//! ([`picture`], from a run's [`history`]); plays a scenario for an engine at the other end of a wire
 //! ([`remote`]), such as the firmware booted under QEMU ([`qemu`]).
 
+pub mod history;
+pub mod picture;
 pub mod qemu;
 pub mod remote;
 pub mod render;

@@ -6,8 +6,9 @@
 mod cli;
 
 use clap::Parser as _;
-use cli::{Cli, Command};
+use cli::{Cli, Command, Pictures};
 use domains::fetch::sim::SCENARIOS;
+use rae_host::picture::Run;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -15,18 +16,22 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         None => {
-            let mut code = fetch(&[]);
+            let none = Pictures::default();
+            let mut code = fetch(&[], &none);
             if code == ExitCode::SUCCESS {
-                code = docks();
+                code = docks(&none);
             }
             if code == ExitCode::SUCCESS {
-                code = door();
+                code = door(&none);
             }
             code
         }
-        Some(Command::Fetch { scenarios }) => fetch(&scenarios),
-        Some(Command::Docks) => docks(),
-        Some(Command::Door) => door(),
+        Some(Command::Fetch {
+            scenarios,
+            pictures,
+        }) => fetch(&scenarios, &pictures),
+        Some(Command::Docks { pictures }) => docks(&pictures),
+        Some(Command::Door { pictures }) => door(&pictures),
         Some(Command::Qemu { scenarios }) => qemu(&scenarios),
         Some(Command::WireSizes) => {
             wire_sizes();
@@ -45,23 +50,58 @@ fn main() -> ExitCode {
     }
 }
 
-fn fetch(names: &[String]) -> ExitCode {
+fn fetch(names: &[String], pictures: &Pictures) -> ExitCode {
     for n in names {
         if !SCENARIOS.iter().any(|s| s.name == n) {
             eprintln!("rae-host: unknown scenario `{n}`; `rae-host list` shows them");
             return ExitCode::from(2);
         }
     }
+    let mut runs = Vec::new();
     for s in SCENARIOS
         .iter()
         .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
     {
         let report = rae_host::run::fetch(s, 200);
-        show(
-            &format!("fetch / {}: {}", s.name, s.about),
-            &report.recorder,
-            report.ticks,
-        );
+        let title = format!("fetch / {}: {}", s.name, s.about);
+        show(&title, &report.recorder, report.ticks);
+        keep(&mut runs, pictures, title, report.ticks, report);
+    }
+    draw(pictures, "rae · fetch", &runs)
+}
+
+/// Keeps a run for its pictures, when some are wanted.
+fn keep<D: rae_core::Domain, W>(
+    runs: &mut Vec<Run>,
+    pictures: &Pictures,
+    title: String,
+    ticks: u32,
+    report: rae_host::run::Report<D, W>,
+) {
+    if pictures.wanted() {
+        runs.push(Run {
+            title,
+            metrics: format!("{ticks} ticks; {}", report.recorder.metrics),
+            history: report.history,
+        });
+    }
+}
+
+/// Writes the pictures asked for; failing to write one is a failed run.
+fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
+    use rae_host::picture;
+    let files = [
+        (&pictures.html, picture::page::html(heading, runs)),
+        (&pictures.svg, picture::trees_file(runs)),
+        (&pictures.agenda_svg, picture::agenda_file(runs)),
+    ];
+    for (path, text) in files {
+        let Some(path) = path else { continue };
+        if let Err(e) = std::fs::write(path, text) {
+            eprintln!("rae-host: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+        eprintln!("rae-host: wrote {}", path.display());
     }
     ExitCode::SUCCESS
 }
@@ -75,7 +115,7 @@ fn show(title: &str, recorder: &rae_host::render::Recorder, ticks: u32) {
     println!("-- {ticks} ticks; {}\n", recorder.metrics);
 }
 
-fn docks() -> ExitCode {
+fn docks(pictures: &Pictures) -> ExitCode {
     use domains::docks::{sim, slides};
     use rae_core::plan::{PlanOutcome, Serpe};
     println!("== docks / SeRPE(put_in_pile(c1, p2)) from the slides' s0");
@@ -101,6 +141,7 @@ fn docks() -> ExitCode {
     if outcome != PlanOutcome::Found {
         return ExitCode::FAILURE;
     }
+    let mut runs = Vec::new();
     for lookahead in [false, true] {
         let report = rae_host::run::blocked_dock(lookahead, 400);
         let how = if lookahead {
@@ -121,21 +162,22 @@ fn docks() -> ExitCode {
             println!("   ... {} more lines", shown.len() - 30);
         }
         println!("-- {} ticks; {}", report.ticks, report.recorder.metrics);
+        let title = format!("docks / blocked dock, {how}");
+        keep(&mut runs, pictures, title, report.ticks, report);
     }
     println!();
-    ExitCode::SUCCESS
+    draw(pictures, "rae · docks", &runs)
 }
 
-fn door() -> ExitCode {
+fn door(pictures: &Pictures) -> ExitCode {
+    let mut runs = Vec::new();
     for s in domains::door::sim::SCENARIOS {
         let report = rae_host::run::door(s);
-        show(
-            &format!("door / {}: {}", s.name, s.about),
-            &report.recorder,
-            report.ticks,
-        );
+        let title = format!("door / {}: {}", s.name, s.about);
+        show(&title, &report.recorder, report.ticks);
+        keep(&mut runs, pictures, title, report.ticks, report);
     }
-    ExitCode::SUCCESS
+    draw(pictures, "rae · door", &runs)
 }
 
 fn qemu(names: &[String]) -> ExitCode {

@@ -5,6 +5,9 @@ use rae_core::{Domain, Event, Outcome, StackId, Status, Trace};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
+mod view;
+pub use view::{NodeKind, TreeNode};
+
 /// One line of the log, in the slides' words.
 pub fn describe<D: Domain>(event: &Event<'_, D>) -> String {
     match event {

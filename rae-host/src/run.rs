@@ -1,6 +1,7 @@
-//! Running a domain's scenario against its simulator, with a [`Recorder`] watching: one engine
+//! Running a domain's scenario against its simulator, with a [`Recorder`] (and a [`History`]) watching: one engine
 //! step a tick, until the agenda is empty and the script played out, or time is up.
 
+use crate::history::{History, Recording};
 use crate::render::Recorder;
 use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
@@ -17,6 +18,8 @@ pub type FetchRae = HostRae<Fetch>;
 pub struct Report<D: Domain, W> {
     /// Everything the engine did.
     pub recorder: Recorder,
+    /// The same, tick by tick, for pictures.
+    pub history: History,
     /// The engine after the run.
     pub rae: HostRae<D>,
     /// Ticks used.
@@ -38,10 +41,12 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
 ) -> Report<D, W> {
     let mut rae = HostRae::<D>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
-    let mut recorder = Recorder::new();
+    let mut recording = Recording::new();
     let ticks =
-        rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut recorder, chooser, max_ticks);
+        rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut recording, chooser, max_ticks);
+    let (recorder, history) = recording.finish();
     Report {
+        history,
         ticks,
         outcomes: sim.outcomes(),
         world: sim.world().clone(),
