@@ -53,6 +53,27 @@ pub enum Command {
         #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
         scenarios: Vec<String>,
     },
+    /// Play a fetch scenario as the platform of an engine reached over TCP, such as the
+    /// firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`; fails when
+    /// the wire differs from the in-process run.
+    Platform {
+        /// Where the engine is.
+        #[command(flatten)]
+        peer: Peer,
+        /// The scenario to play.
+        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
+        scenario: String,
+    },
+    /// Print every message an engine reached over TCP sends, in the fetch domain's words,
+    /// until it closes the connection or time is up. Sends nothing.
+    Monitor {
+        /// Where the engine is.
+        #[command(flatten)]
+        peer: Peer,
+        /// How long to watch.
+        #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+        seconds: f64,
+    },
     /// The engine's and the planner's memory figures.
     Sizes,
     /// The bytes each kind of message takes on the wire.
@@ -80,6 +101,24 @@ impl Pictures {
     /// Whether any picture was asked for, so runs are kept for drawing.
     pub fn wanted(&self) -> bool {
         self.html.is_some() || self.svg.is_some() || self.agenda_svg.is_some()
+    }
+}
+
+/// How to reach an engine that runs elsewhere.
+#[derive(Debug, Args)]
+pub struct Peer {
+    /// Its TCP address, HOST:PORT.
+    #[arg(long, value_name = "HOST:PORT")]
+    pub tcp: String,
+    /// How long to keep trying to connect, for a peer that is still starting.
+    #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
+    pub wait: f64,
+}
+
+impl Peer {
+    /// How long to keep trying to connect.
+    pub fn patience(&self) -> std::time::Duration {
+        std::time::Duration::from_secs_f64(self.wait.max(0.0))
     }
 }
 

@@ -2,8 +2,10 @@
 //! did, as a log in the slides' words ([`render::Recorder::log`]) and as refinement trees
 //! ([`render::Recorder::tree`]), and as pictures: SVG and one HTML page with a timeline
 //! ([`picture`], from a run's [`history`]); plays a scenario for an engine at the other end of a wire
-//! ([`remote`]), such as the firmware booted under QEMU ([`qemu`]).
+//! ([`remote`]), such as the firmware booted under QEMU ([`qemu`]) or an engine
+//! reached over TCP ([`connect`]).
 
+pub mod connect;
 pub mod history;
 pub mod picture;
 pub mod qemu;

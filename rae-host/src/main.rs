@@ -6,7 +6,7 @@
 mod cli;
 
 use clap::Parser as _;
-use cli::{Cli, Command, Pictures};
+use cli::{Cli, Command, Peer, Pictures};
 use domains::fetch::sim::SCENARIOS;
 use rae_host::picture::Run;
 use std::process::ExitCode;
@@ -33,6 +33,8 @@ fn main() -> ExitCode {
         Some(Command::Docks { pictures }) => docks(&pictures),
         Some(Command::Door { pictures }) => door(&pictures),
         Some(Command::Qemu { scenarios }) => qemu(&scenarios),
+        Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
+        Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
         Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS
@@ -325,4 +327,55 @@ fn sizes() {
         "least stack depth (task hierarchy): {}",
         <Domain as rae_core::Domain>::MIN_DEPTH
     );
+}
+
+/// Plays one scenario for an engine over TCP, and compares the wire with the in-process run.
+fn platform(peer: &Peer, name: &str) -> ExitCode {
+    let Some(s) = SCENARIOS.iter().find(|s| s.name == name) else {
+        return ExitCode::from(2);
+    };
+    println!("== platform for {} / {}: {}", peer.tcp, s.name, s.about);
+    match rae_host::connect::platform(&peer.tcp, s, peer.patience()) {
+        Ok(report) => {
+            for (t, l) in &report.lines {
+                println!("[t={t:>2}] {l}");
+            }
+            let local = rae_host::run::fetch(s, 200);
+            let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
+            println!(
+                "-- {} steps; {}",
+                report.steps,
+                if same {
+                    "same as the in-process run"
+                } else {
+                    "DIFFERS from the in-process run"
+                }
+            );
+            if same {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Prints what an engine over TCP sends.
+fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
+    let duration = std::time::Duration::from_secs_f64(seconds.max(0.0));
+    let mut out = std::io::stdout().lock();
+    match rae_host::connect::monitor(&peer.tcp, duration, peer.patience(), &mut out) {
+        Ok(w) => {
+            println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -27,6 +27,8 @@ fn help_lists_every_command_and_the_exit_statuses() {
         "docks",
         "door",
         "qemu",
+        "platform",
+        "monitor",
         "sizes",
         "wire-sizes",
         "list",
