@@ -269,8 +269,32 @@ impl History {
                 self.tags[n] = node.tag;
             }
         }
+        if let Event::GoalReached { stack, task } = event {
+            self.goal_reached(*stack, &task.to_string(), at);
+        }
         self.follow(event);
         self.snapshot(recorder);
+    }
+
+    /// Colours a goal that holds: the recorder ends the methods under it, the goal's own node
+    /// is found on its stack as it stood before.
+    fn goal_reached(&mut self, stack: StackId, goal: &str, at: usize) {
+        let Some(before) = self.moments.last() else {
+            return;
+        };
+        let Some(s) = before.stacks.iter().find(|s| s.id == stack) else {
+            return;
+        };
+        if let Some(&(task, _, _)) = s
+            .entries
+            .iter()
+            .rev()
+            .find(|(t, _, _)| self.nodes[*t].label == goal)
+        {
+            self.nodes[task]
+                .changes
+                .push((at, "goal reached".into(), Tone::Goal));
+        }
     }
 
     /// Keeps what the recorder does not: the command each stack waits for, suspensions.
@@ -292,7 +316,10 @@ impl History {
                     }
                 }
             }
-            Event::Cancel { stack, .. } | Event::Retry { stack, .. } => {
+            // A command whose result is no longer wanted is waited for no more.
+            Event::Cancel { stack, .. }
+            | Event::Retry { stack, .. }
+            | Event::GoalReached { stack, .. } => {
                 self.waiting.remove(stack);
             }
             Event::Suspended { stack, suspended } => {

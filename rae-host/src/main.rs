@@ -53,12 +53,7 @@ fn main() -> ExitCode {
 }
 
 fn fetch(names: &[String], pictures: &Pictures) -> ExitCode {
-    for n in names {
-        if !SCENARIOS.iter().any(|s| s.name == n) {
-            eprintln!("rae-host: unknown scenario `{n}`; `rae-host list` shows them");
-            return ExitCode::from(2);
-        }
-    }
+    // The names were checked against the scenarios when the command line was parsed.
     let mut runs = Vec::new();
     for s in SCENARIOS
         .iter()

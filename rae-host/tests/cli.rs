@@ -101,3 +101,44 @@ fn one_scenario_prints_the_slides_trace() {
     assert!(out.contains("└─ perceive(loc1)  [failure"), "{out}");
     assert_eq!(out.matches("\n== ").count(), 0, "one run only");
 }
+
+#[test]
+fn pictures_are_written_beside_an_unchanged_log() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-pictures");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (html, svg, agenda) = (
+        dir.join("run.html"),
+        dir.join("trees.svg"),
+        dir.join("agenda.svg"),
+    );
+    for f in [&html, &svg, &agenda] {
+        let _ = std::fs::remove_file(f);
+    }
+    let plain = rae_host(&["fetch", "sensor-failure"]);
+    let drawn = rae_host(&[
+        "fetch",
+        "sensor-failure",
+        "--html",
+        html.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--agenda-svg",
+        agenda.to_str().unwrap(),
+    ]);
+    assert_eq!(drawn.status.code(), Some(0), "{}", stderr(&drawn));
+    assert_eq!(stdout(&drawn), stdout(&plain), "the log is the same");
+    let page = std::fs::read_to_string(&html).expect("the page is written");
+    assert!(page.starts_with("<!DOCTYPE html>"));
+    assert!(page.contains("data-label=\"perceive(loc1)\""));
+    let trees = std::fs::read_to_string(&svg).expect("the trees are written");
+    assert!(trees.contains(">m_search(r1, c2)</text>"));
+    let chart = std::fs::read_to_string(&agenda).expect("the agenda is written");
+    assert!(chart.contains("class=\"agenda\""));
+}
+
+#[test]
+fn a_picture_that_cannot_be_written_is_a_failed_run() {
+    let o = rae_host(&["door", "--html", "/nonexistent-directory/run.html"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("cannot write /nonexistent-directory/run.html"));
+}

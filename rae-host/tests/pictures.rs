@@ -1,6 +1,6 @@
 //! The pictures' data and files for the slides' fetch trace, without a browser.
 
-use domains::fetch::sim::SENSOR_FAILURE;
+use domains::fetch::sim::{GOAL_SEARCH, SENSOR_FAILURE};
 use rae_core::StackId;
 use rae_host::history::Tone;
 use rae_host::picture::{self, page, Run};
@@ -93,4 +93,26 @@ fn the_svg_files_hold_every_node_and_every_instance() {
     let agenda = picture::agenda_file(&runs);
     assert_eq!(agenda.matches("<g class=\"span failed\">").count(), 2);
     assert!(agenda.contains(">m_search(r1, c2)</text>"));
+}
+
+#[test]
+fn a_goal_that_holds_is_coloured_as_a_goal_and_no_longer_waited_on() {
+    let h = rae_host::run::fetch(&GOAL_SEARCH, 200).history;
+    let goal = h
+        .nodes
+        .iter()
+        .find(|n| n.label == "known(c2)")
+        .expect("the goal's node");
+    assert_eq!(goal.last(), ("goal reached", Tone::Goal));
+    let reached = h
+        .events
+        .iter()
+        .position(|e| e.text.contains("goal known(c2) holds"))
+        .expect("the goal is reached");
+    let moment = h
+        .moments
+        .iter()
+        .find(|m| m.lines > reached)
+        .expect("a moment after the goal");
+    assert!(moment.stacks.iter().all(|s| s.waiting.is_none()));
 }
