@@ -128,8 +128,8 @@ fn kind_class(kind: NodeKind) -> &'static str {
     }
 }
 
-/// The refinement trees at the end of `run` as an SVG element; `standalone` adds the XML
-/// namespace's styles so the file shows on its own.
+/// The refinement trees at the end of a run as an SVG element; `standalone` puts the styles
+/// inside it, for an element shown on its own.
 pub fn trees_svg(h: &History, standalone: bool) -> String {
     let lay = layout(h);
     let mut out = String::new();

@@ -65,7 +65,7 @@ fn assert_rendered(output: &Output) -> String {
     let log = String::from_utf8_lossy(&output.stderr);
     assert!(output.status.success(), "the browser failed: {log}");
     assert!(
-        dom.contains("<title>rae: ok</title>"),
+        dom.contains("data-status=\"ok\"") && dom.contains("<title>rae · fetch</title>"),
         "the page did not finish rendering: {}",
         dom.split("<pre id=\"errors\"").nth(1).unwrap_or(&dom)
     );
@@ -179,4 +179,7 @@ fn the_slides_trace_renders_in_chromium_and_steps_through_its_ticks() {
         shot.display()
     );
     eprintln!("screenshot: {}", shot.display());
+    for profile in ["profile-end", "profile-t1", "profile-shot"] {
+        let _ = std::fs::remove_dir_all(dir.join(profile));
+    }
 }

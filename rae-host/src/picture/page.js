@@ -168,5 +168,9 @@
     if (wanted.t >= 0) { runs[k].frame = frameAt(runs[k], wanted.t); }
     select(k);
   }
-  if (document.title !== "rae: error") { document.title = "rae: ok"; }
+  // The page says it rendered, for readers and for tests.
+  if (document.body.dataset.status !== "error") {
+    document.body.dataset.status = "ok";
+    document.title = document.querySelector("h1").textContent;
+  }
 })();

@@ -88,7 +88,7 @@ pub fn html(heading: &str, runs: &[Run]) -> String {
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
-<title>rae: loading</title>
+<title>{}</title>
 <style>{STYLE}
 {PAGE_STYLE}</style>
 <script>
@@ -96,11 +96,13 @@ pub fn html(heading: &str, runs: &[Run]) -> String {
 window.onerror = function (message, source, line) {{
   var e = document.getElementById("errors");
   if (e) {{ e.hidden = false; e.textContent += message + " (line " + line + ")\n"; }}
+  if (document.body) {{ document.body.dataset.status = "error"; }}
   document.title = "rae: error";
 }};
 </script>
 </head><body>
 <header><h1>{}</h1>"#,
+        escape(heading),
         escape(heading)
     );
     if runs.len() > 1 {
