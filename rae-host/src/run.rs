@@ -1,5 +1,6 @@
-//! Running a domain's scenario against its simulator, with a [`Recorder`] (and a [`History`]) watching: one engine
-//! step a tick, until the agenda is empty and the script played out, or time is up.
+//! Running a domain's scenario against its simulator, with a [`Recorder`] and a [`History`]
+//! watching: one engine step a tick, until the agenda is empty and the script played out, or
+//! time is up.
 
 use crate::history::{History, Recording};
 use crate::render::Recorder;
