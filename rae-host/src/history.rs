@@ -427,6 +427,14 @@ impl Recording {
         Recording::default()
     }
 
+    /// A recording that logs with `recorder`, as it was set up.
+    pub fn with(recorder: Recorder) -> Self {
+        Recording {
+            recorder,
+            history: History::default(),
+        }
+    }
+
     /// Ends the run and hands back its two records.
     pub fn finish(mut self) -> (Recorder, History) {
         self.history.finish(&self.recorder);

@@ -42,7 +42,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
 ) -> Report<D, W> {
     let mut rae = HostRae::<D>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
-    let mut recording = Recording::new();
+    let mut recording = Recording::with(Recorder::new());
     let ticks =
         rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut recording, chooser, max_ticks);
     let (recorder, history) = recording.finish();
