@@ -17,6 +17,7 @@
 //!   framing, the transports (serial, classic CAN, SLCAN) and the link, a [`Platform`] over them.
 #![cfg_attr(not(test), no_std)]
 #![deny(missing_docs)]
+#![warn(clippy::too_many_lines)]
 
 pub mod acting;
 pub mod plan;

@@ -337,6 +337,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     }
 
     /// One step of thread `t`: its top frame, or for a branch thread its branch of the parent.
+    #[allow(clippy::too_many_lines)] // 89 lines: the planners are split on their own
     fn step(&mut self, t: usize) -> Result<Next, PlanOutcome<D>> {
         let step = if let Some(top) = self.threads[t].frames.last_mut() {
             top.resume(&self.state)
