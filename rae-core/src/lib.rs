@@ -28,7 +28,7 @@ pub use acting::domain::{
 };
 pub use acting::engine::{Choose, Counters, FirstApplicable, Rae, StackId};
 pub use acting::platform::{
-    CommandId, ErrorKind, Input, Outcome, Platform, PlatformError, Reason, Status,
+    CodeNames, CommandId, ErrorKind, Input, Named, Outcome, Platform, PlatformError, Reason, Status,
 };
 pub use acting::trace::{Capacity, Event, Trace};
 

@@ -1,12 +1,18 @@
 //! Rendering a run: a [`Recorder`] is a [`Trace`] that keeps one line per event and builds the
 //! refinement tree of every stack as the events arrive.
 
-use rae_core::{Domain, Event, Outcome, StackId, Status, Trace};
+use rae_core::acting::platform::no_names;
+use rae_core::{CodeNames, Domain, Event, Outcome, StackId, Status, Trace};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 /// One line of the log, in the slides' words.
 pub fn describe<D: Domain>(event: &Event<'_, D>) -> String {
+    describe_named(event, no_names)
+}
+
+/// [`describe`], printing the platform's failure codes with `names`.
+pub fn describe_named<D: Domain>(event: &Event<'_, D>, names: CodeNames) -> String {
     match event {
         Event::Read { task } => format!("read {task}"),
         Event::Push {
@@ -21,7 +27,9 @@ pub fn describe<D: Domain>(event: &Event<'_, D>) -> String {
         }
         Event::Assign { stack, fact } => format!("{stack} assign {fact}"),
         Event::Trigger { stack, id, command } => format!("{stack} trigger {command} {id}"),
-        Event::Status { stack, id, status } => format!("{stack} status {id} {status}"),
+        Event::Status { stack, id, status } => {
+            format!("{stack} status {id} {}", status.named(names))
+        }
         Event::TriggerFailed {
             stack,
             command,
@@ -123,6 +131,8 @@ pub struct Recorder {
     pub facts_in_log: bool,
     /// The run's figures so far.
     pub metrics: Metrics,
+    /// The platform's names for its failure codes, if it gave any.
+    names: Option<CodeNames>,
 }
 
 /// The figures of a run, as the RAE+UPOM evaluations report them.
@@ -183,6 +193,17 @@ impl Recorder {
     /// A recorder that leaves platform facts out of the log.
     pub fn new() -> Self {
         Recorder::default()
+    }
+
+    /// This recorder, printing the platform's failure codes with `names` (a domain simulator's
+    /// `reason::name`).
+    pub fn with_code_names(mut self, names: CodeNames) -> Self {
+        self.names = Some(names);
+        self
+    }
+
+    fn names(&self) -> CodeNames {
+        self.names.unwrap_or(no_names)
     }
 
     /// The log lines, without ticks.
@@ -281,6 +302,7 @@ impl Recorder {
     }
 
     fn grow<D: Domain>(&mut self, event: &Event<'_, D>) {
+        let names = self.names();
         match event {
             Event::Push {
                 stack,
@@ -344,7 +366,7 @@ impl Recorder {
                     if let Node::Leaf { status: s, .. } = &mut self.nodes[leaf] {
                         *s = Some(match status {
                             Status::Running => "running".to_string(),
-                            other => other.to_string(),
+                            other => other.named(names).to_string(),
                         });
                     }
                 }
@@ -512,6 +534,7 @@ impl<D: Domain> Trace<D> for Recorder {
         if matches!(event, Event::Fact { result: Ok(()), .. }) && !self.facts_in_log {
             return;
         }
-        self.lines.push((self.tick, describe(event)));
+        self.lines
+            .push((self.tick, describe_named(event, self.names())));
     }
 }

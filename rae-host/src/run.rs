@@ -38,7 +38,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
 ) -> Report<D, W> {
     let mut rae = HostRae::<D>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
-    let mut recorder = Recorder::new();
+    let mut recorder = Recorder::new().with_code_names(W::code_name);
     let ticks =
         rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut recorder, chooser, max_ticks);
     Report {

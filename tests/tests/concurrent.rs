@@ -60,6 +60,10 @@ impl World<Cell> for Bench {
     fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), rae_core::Reason> {
         Ok(())
     }
+
+    fn code_name(code: u8) -> Option<&'static str> {
+        (code == 4).then_some("gripper jammed")
+    }
 }
 
 fn run(faults: &[Fault<Cell>]) -> (Recorder, Rae<Cell, 4, 4>, (u32, u32)) {
@@ -73,7 +77,7 @@ fn run(faults: &[Fault<Cell>]) -> (Recorder, Rae<Cell, 4, 4>, (u32, u32)) {
     )
     .unwrap();
     let mut rae: Rae<Cell, 4, 4> = Rae::new(State::default());
-    let mut rec = Recorder::new();
+    let mut rec = Recorder::new().with_code_names(<Bench as World<Cell>>::code_name);
     rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 30);
     let outcomes = sim.outcomes();
     (rec, rae, outcomes)
@@ -140,7 +144,7 @@ fn a_failing_branch_cancels_its_siblings_and_fails_the_method() {
     let lines = rec.lines();
     let failed = lines
         .iter()
-        .position(|l| *l == "s2 status #0 failure (platform code 4)")
+        .position(|l| *l == "s2 status #0 failure (gripper jammed)")
         .unwrap();
     assert_eq!(
         lines[failed + 1..],

@@ -86,7 +86,7 @@ fn a_door_that_sticks_fails_when_thrown_wide() {
     assert!(
         lines
             .iter()
-            .any(|l| l.contains("status #8 failure (platform code 1)")),
+            .any(|l| l.contains("status #8 failure (door stuck)")),
         "{lines:?}"
     );
     assert_eq!(

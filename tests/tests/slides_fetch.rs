@@ -24,7 +24,7 @@ fn sensor_failure_reproduces_the_slides_step_by_step() {
     let s = &SENSOR_FAILURE;
     let mut rae: Rae<Fetch, 4, 16> = Rae::new(s.initial_state());
     let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
-    let mut rec = Recorder::new();
+    let mut rec = Recorder::new().with_code_names(domains::fetch::sim::reason::name);
 
     // RAE reads fetch(r1,c2), Candidates = {m-fetch(r1,c2)}; Progress¹: i1 = search(r1,c2),
     // Candidates = {m-search(r1,c2)}, pushed.
@@ -84,7 +84,7 @@ fn sensor_failure_reproduces_the_slides_step_by_step() {
     assert_eq!(
         rec.lines()[n - 4..],
         [
-            "s0 status #1 failure (platform code 9)",
+            "s0 status #1 failure (sensor fault)",
             "s0 Retry: pop m_search(r1, c2) of search(r1, c2), tried 1",
             "s0 Retry: pop m_fetch(r1, c2) of fetch(r1, c2), tried 1",
             "s0 failed to accomplish fetch(r1, c2)",
@@ -218,6 +218,6 @@ fn the_refinement_tree_shows_the_failed_search() {
             └─ search(r1, c2)\n      \
                └─ m_search(r1, c2)  [failed]\n         \
                   ├─ move_to(r1, loc1)  [done]\n         \
-                  └─ perceive(loc1)  [failure (platform code 9)]\n"
+                  └─ perceive(loc1)  [failure (sensor fault)]\n"
     );
 }

@@ -11,6 +11,14 @@ pub mod reason {
     use rae_core::Reason;
     /// The door would not move.
     pub const STUCK: Reason = Reason::Platform(1);
+
+    /// The name of the world's failure code `code`, for logs and trees.
+    pub fn name(code: u8) -> Option<&'static str> {
+        match Reason::Platform(code) {
+            STUCK => Some("door stuck"),
+            _ => None,
+        }
+    }
 }
 
 /// What can go wrong with a door.
@@ -73,6 +81,10 @@ impl DoorWorld {
 }
 
 impl World<Domain> for DoorWorld {
+    fn code_name(code: u8) -> Option<&'static str> {
+        reason::name(code)
+    }
+
     fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
         let engaged = self.engaged;
         let status = |w: &Self, d: Obj| w.truth.door_status(d).unwrap_or(UNKNOWN);

@@ -14,8 +14,18 @@ pub mod reason {
     pub const NOT_THERE: Reason = Reason::Platform(1);
     /// The robot's hand was not in the state the command needs.
     pub const HAND: Reason = Reason::Platform(2);
-    /// A scripted fault (a sensor or actuator failure).
+    /// A scripted fault: a sensor that fails (the slides' `perceive(loc1)`).
     pub const FAULT: Reason = Reason::Platform(9);
+
+    /// The name of the world's failure code `code`, for logs and trees.
+    pub fn name(code: u8) -> Option<&'static str> {
+        match Reason::Platform(code) {
+            NOT_THERE => Some("object not there"),
+            HAND => Some("hand not ready"),
+            FAULT => Some("sensor fault"),
+            _ => None,
+        }
+    }
 }
 
 /// The true world of the fetch domain.
@@ -44,6 +54,10 @@ impl FetchWorld {
 }
 
 impl World<Domain> for FetchWorld {
+    fn code_name(code: u8) -> Option<&'static str> {
+        reason::name(code)
+    }
+
     fn duration(&self, command: &Command) -> u32 {
         match command {
             Command::MoveTo { .. } | Command::AddressEmergency { .. } => 2,

@@ -68,6 +68,60 @@ impl fmt::Display for Reason {
     }
 }
 
+/// A platform's names for its own failure codes ([`Reason::Platform`]): the name of `code`, if
+/// it has one. The platform defines its codes, so it names them (a domain's simulator does, in
+/// its `reason` module); whoever prints a reason uses the names with [`Reason::named`].
+pub type CodeNames = fn(code: u8) -> Option<&'static str>;
+
+/// The [`CodeNames`] of a platform that names none of its codes.
+pub fn no_names(code: u8) -> Option<&'static str> {
+    let _ = code;
+    None
+}
+
+/// A reason or a status printed with a platform's names for its codes: a named code prints its
+/// name, any other as [`Display`](fmt::Display) prints it.
+#[derive(Clone, Copy, Debug)]
+pub struct Named<T> {
+    value: T,
+    names: CodeNames,
+}
+
+impl Reason {
+    /// This reason, printed with `names` for the platform's codes.
+    pub fn named(self, names: CodeNames) -> Named<Reason> {
+        Named { value: self, names }
+    }
+}
+
+impl Status {
+    /// This status, printed with `names` for the platform's failure codes.
+    pub fn named(self, names: CodeNames) -> Named<Status> {
+        Named { value: self, names }
+    }
+}
+
+impl fmt::Display for Named<Reason> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.value {
+            Reason::Platform(code) => match (self.names)(code) {
+                Some(name) => f.write_str(name),
+                None => fmt::Display::fmt(&self.value, f),
+            },
+            other => fmt::Display::fmt(&other, f),
+        }
+    }
+}
+
+impl fmt::Display for Named<Status> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.value {
+            Status::Failed(reason) => write!(f, "failure ({})", reason.named(self.names)),
+            other => fmt::Display::fmt(&other, f),
+        }
+    }
+}
+
 impl fmt::Display for Status {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -206,5 +260,27 @@ pub trait Platform<D: Domain> {
     /// The outcome of an external task or event. Ignored unless the platform cares.
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
         let _ = (task, outcome);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(code: u8) -> Option<&'static str> {
+        (code == 9).then_some("sensor fault")
+    }
+
+    #[test]
+    fn a_named_code_prints_its_name_and_others_print_as_before() {
+        let failed = |r| Status::Failed(r).named(names).to_string();
+        assert_eq!(failed(Reason::Platform(9)), "failure (sensor fault)");
+        assert_eq!(failed(Reason::Platform(3)), "failure (platform code 3)");
+        assert_eq!(failed(Reason::Timeout), "failure (timeout)");
+        assert_eq!(Status::Done.named(names).to_string(), "done");
+        assert_eq!(
+            Reason::Platform(9).named(no_names).to_string(),
+            "platform code 9"
+        );
     }
 }

@@ -27,6 +27,16 @@ pub trait World<D: Domain> {
         observe: &mut dyn FnMut(D::Fact),
     ) -> Result<(), Reason>;
 
+    /// The names of the world's own failure codes ([`Reason::Platform`]), for printing. By
+    /// default it names none.
+    fn code_name(code: u8) -> Option<&'static str>
+    where
+        Self: Sized,
+    {
+        let _ = code;
+        None
+    }
+
     /// A scripted exogenous change happens in the true world (it is observed by the engine
     /// too). By default the world does not model it.
     fn exogenous(&mut self, fact: &D::Fact) {
