@@ -198,6 +198,14 @@ pub trait Domain: Sized + 'static {
     /// Applies `fact` to `state` if its value is in the variable's range; else leaves `state`
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;
+
+    /// How many ticks of the platform's clock ([`crate::Platform::now`]) `command` may run
+    /// before the engine cancels it and fails it with [`crate::Reason::Timeout`]; `None`: the
+    /// engine's default timeout applies (by default, none).
+    fn timeout(command: &Self::Command) -> Option<u32> {
+        let _ = command;
+        None
+    }
 }
 
 /// Instances(M, τ, ξ): the applicable method instances for a task, without allocating.

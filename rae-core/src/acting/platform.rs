@@ -246,7 +246,8 @@ pub trait Platform<D: Domain> {
     /// The next input, if any is waiting. The engine drains it at the start of every step.
     fn poll(&mut self) -> Option<Input<D>>;
 
-    /// The platform's clock, in ticks, if it has one: deadlines are read against it.
+    /// The platform's clock, in ticks, if it has one: deadlines and command timeouts are read
+    /// against it. It may wrap; the engine compares ticks less than 2^31 apart.
     fn now(&self) -> Option<u32> {
         None
     }

@@ -104,10 +104,10 @@ impl<
         id: CommandId,
         cx: &mut Context<'_, P, T, C>,
     ) {
-        let Some(&(_, status)) = in_flight.iter().find(|(c, _)| *c == id) else {
+        let Some(status) = in_flight.iter().find(|c| c.id == id).map(|c| c.status) else {
             return;
         };
-        in_flight.retain(|(c, _)| *c != id);
+        in_flight.retain(|c| c.id != id);
         if status == Status::Running {
             cx.platform.cancel(id);
             cx.trace.record(&Event::Cancel { stack, id });

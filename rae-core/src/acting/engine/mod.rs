@@ -151,6 +151,8 @@ struct Context<'a, P, T, C> {
     platform: &'a mut P,
     trace: &'a mut T,
     chooser: &'a mut C,
+    /// The platform's clock at this step, read once its inputs are drained.
+    now: Option<u32>,
 }
 
 /// A read-only view of one entry of a stack, top first when listed by [`Rae::entries`].
@@ -164,8 +166,23 @@ pub struct EntryView<'a, D: Domain> {
     pub waiting: Option<CommandId>,
 }
 
-/// The commands in flight, with the status last heard for each.
-type InFlight<const COMMANDS: usize> = Vec<(CommandId, Status), COMMANDS, u8>;
+/// A command in flight: the status last heard for it, and the tick by which it must end.
+#[derive(Clone, Copy, Debug)]
+struct Flight {
+    id: CommandId,
+    status: Status,
+    /// Past this tick of the platform's clock, a command still running times out.
+    due: Option<u32>,
+}
+
+/// The commands in flight.
+type InFlight<const COMMANDS: usize> = Vec<Flight, COMMANDS, u8>;
+
+/// Whether tick `now` is at or past tick `at` on a clock that wraps: the two are taken to be
+/// less than half the clock's range (2^31 ticks) apart.
+fn reached(now: u32, at: u32) -> bool {
+    now.wrapping_sub(at) < 1 << 31
+}
 
 /// The refinement acting engine.
 ///
@@ -191,6 +208,7 @@ pub struct Rae<
     next_command: u16,
     next_stack: u16,
     counters: Counters,
+    default_timeout: Option<u32>,
 }
 
 impl<
@@ -230,7 +248,23 @@ impl<
                 unknown_statuses: 0,
                 capacity: 0,
             },
+            default_timeout: None,
         }
+    }
+
+    /// An engine acting from `xi` whose commands time out after `ticks` when their domain
+    /// declares no timeout of their own ([`Domain::timeout`]): for platforms that may never
+    /// answer. `const`, so an engine can be a `static`'s initial value.
+    pub const fn with_default_timeout(xi: D::State, ticks: u32) -> Self {
+        let mut rae = Self::new(xi);
+        rae.default_timeout = Some(ticks);
+        rae
+    }
+
+    /// Sets the engine-wide timeout of commands whose domain declares none (`None`: such a
+    /// command may run for ever). It applies to the commands triggered from now on.
+    pub fn set_default_timeout(&mut self, ticks: Option<u32>) {
+        self.default_timeout = ticks;
     }
 
     /// The actor's current state ξ.
@@ -296,19 +330,21 @@ impl<
             platform,
             trace,
             chooser,
+            now: None,
         };
         // until the input stream of external tasks and events is empty do
         while let Some(input) = cx.platform.poll() {
             self.read(input, cx);
         }
         let now = cx.platform.now();
+        cx.now = now;
         // for each stack ∈ Agenda do Progress(stack). Splits insert sub-stacks right after
         // their parent; they progress in this step too.
         let mut i = 0;
         while let Some(stack) = self.agenda.get(i) {
             if !stack.dead && !stack.suspended {
                 match (stack.deadline, now) {
-                    (Some(at), Some(now)) if now >= at => {
+                    (Some(at), Some(now)) if reached(now, at) => {
                         let root = stack.root.clone();
                         self.stop(&root, Outcome::DeadlineMissed, cx);
                     }
@@ -329,8 +365,8 @@ impl<
     ) {
         match input {
             Input::Task(task) => self.address(task, cx),
-            Input::Status(id, status) => match self.in_flight.iter_mut().find(|(i, _)| *i == id) {
-                Some(entry) => entry.1 = status,
+            Input::Status(id, status) => match self.in_flight.iter_mut().find(|c| c.id == id) {
+                Some(flight) => flight.status = status,
                 None => {
                     self.counters.unknown_statuses += 1;
                     cx.trace.record(&Event::UnknownStatus { id });
@@ -452,11 +488,11 @@ impl<
     }
 
     /// A command id not in flight (ids wrap after 65536 commands).
-    fn fresh_command_id(next: &mut u16, in_flight: &[(CommandId, Status)]) -> CommandId {
+    fn fresh_command_id(next: &mut u16, in_flight: &[Flight]) -> CommandId {
         loop {
             let id = CommandId(*next);
             *next = next.wrapping_add(1);
-            if !in_flight.iter().any(|(i, _)| *i == id) {
+            if !in_flight.iter().any(|c| c.id == id) {
                 return id;
             }
         }

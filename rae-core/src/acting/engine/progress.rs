@@ -15,7 +15,7 @@
 //! Before that, goals and stop conditions are monitored; a sub-stack whose own entries are done
 //! runs its branch of the parent's frame.
 
-use super::{Choose, Context, InFlight, Origin, Rae, StackId};
+use super::{reached, Choose, Context, InFlight, Origin, Rae, StackId};
 use crate::acting::domain::{Coroutine, Domain, Failure};
 use crate::acting::platform::{CommandId, Outcome, Platform, Reason, Status};
 use crate::acting::trace::{Event, Trace};
@@ -190,17 +190,31 @@ impl<
         self.handle(i, Origin::Branch, step, cx);
     }
 
-    /// The status of command `id` as `Progress` sees it (traced), forgotten once final.
-    fn status<P, T: Trace<D>, C>(
+    /// The status of command `id` as `Progress` sees it (traced), forgotten once final. A
+    /// command still running past its due tick is cancelled and fails with
+    /// [`Reason::Timeout`].
+    fn status<P: Platform<D>, T: Trace<D>, C>(
         in_flight: &mut InFlight<COMMANDS>,
         stack: StackId,
         id: CommandId,
         cx: &mut Context<'_, P, T, C>,
     ) -> Status {
-        let status = match in_flight.iter().find(|(c, _)| *c == id) {
-            Some(&(_, status)) => {
+        let status = match in_flight.iter().find(|c| c.id == id) {
+            Some(&flight) => {
+                let late = match (flight.due, cx.now) {
+                    (Some(due), Some(now)) => reached(now, due),
+                    _ => false,
+                };
+                let status = match flight.status {
+                    Status::Running if late => {
+                        cx.platform.cancel(id);
+                        cx.trace.record(&Event::Cancel { stack, id });
+                        Status::Failed(Reason::Timeout)
+                    }
+                    status => status,
+                };
                 if status != Status::Running {
-                    in_flight.retain(|(c, _)| *c != id);
+                    in_flight.retain(|c| c.id != id);
                 }
                 status
             }

@@ -11,7 +11,7 @@
 //! Beside the slides' kinds: `concurrent!` splits the stack and its branches join it;
 //! `wait_until` and `suspend` wait; `fail` fails the method; the body's end pops its entry.
 
-use super::{insert, Choose, Context, Entry, Origin, Rae, Stack};
+use super::{insert, Choose, Context, Entry, Flight, Origin, Rae, Stack};
 use crate::acting::domain::{Coroutine, Domain, Failure, Step};
 use crate::acting::platform::{Outcome, Platform, PlatformError, Status};
 use crate::acting::trace::{Capacity, Event, Trace};
@@ -89,7 +89,17 @@ impl<
             return;
         };
         let id = Self::fresh_command_id(&mut self.next_command, &self.in_flight);
-        if self.in_flight.push((id, Status::Running)).is_err() {
+        let ticks = D::timeout(command).or(self.default_timeout);
+        let due = cx
+            .now
+            .zip(ticks)
+            .map(|(now, ticks)| now.wrapping_add(ticks));
+        let flight = Flight {
+            id,
+            status: Status::Running,
+            due,
+        };
+        if self.in_flight.push(flight).is_err() {
             self.out_of(Some(sid), Capacity::Commands, cx);
             return self.step_failed(i, from, cx);
         }
