@@ -28,7 +28,7 @@
 //! - `choose`: "arbitrarily choose m ∈ Candidates".
 //!
 //! What `Progress` needs from outside the engine (the platform, the trace and the chooser)
-//! travels as one [`Context`] value.
+//! travels as one `Context` value.
 
 mod choose;
 mod control;
@@ -194,6 +194,21 @@ fn reached(now: u32, at: u32) -> bool {
 ///
 /// Each is at least 1 and at most 255, and `DEPTH` at least [`Domain::MIN_DEPTH`], checked at
 /// compile time.
+///
+/// # Where an engine lives
+///
+/// [`Rae::new`] (and [`Rae::with_default_timeout`]) is a `const fn`: given a state built in a
+/// const context, an engine is a `static`'s initial value, evaluated at compile time and placed
+/// in the image's data, so a large state never passes through the stack, and a state too large
+/// for the memory fails at link time rather than at run time:
+///
+/// ```ignore
+/// static ENGINE: Mutex<RefCell<Rae<MyDomain, 4, 16>>> =
+///     Mutex::new(RefCell::new(Rae::new(MY_INITIAL_STATE)));
+/// ```
+///
+/// Built at run time (`Rae::new(State::default())` in a function), the state is a value moved
+/// into the engine, which the compiler may build on the stack first.
 #[derive(Clone)]
 pub struct Rae<
     D: Domain,
