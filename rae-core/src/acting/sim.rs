@@ -199,13 +199,11 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
             self.next_control += 1;
             self.send(input.clone());
         }
-        let mut k = 0;
-        while k < self.running.len() {
-            if self.running[k].2 > self.now {
-                k += 1;
-                continue;
-            }
-            let (id, command, _, fault) = self.running.remove(k);
+        // The commands whose end is due, in trigger order.
+        while let Some(k) = self.running.iter().position(|r| r.2 <= self.now) {
+            let Some((id, command, _, fault)) = remove(&mut self.running, k) else {
+                break;
+            };
             let status = match fault {
                 Some(reason) => Status::Failed(reason),
                 None => {
@@ -238,10 +236,10 @@ impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize> Platform<
 
     fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), ErrorKind> {
         let mut fault = None;
-        for (k, f) in self.script.faults.iter().enumerate() {
+        for (hits, f) in self.hits.iter_mut().zip(self.script.faults) {
             if f.command == *command {
-                self.hits[k] += 1;
-                if self.hits[k] == f.occurrence {
+                *hits = hits.saturating_add(1);
+                if *hits == f.occurrence {
                     fault = Some(f.reason);
                 }
             }
@@ -271,6 +269,15 @@ impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize> Platform<
             _ => self.failed += 1,
         }
     }
+}
+
+/// Removes the element at `k` of `vec`, keeping the order of the others; `None` past its end.
+/// Unlike `Vec::remove`, it cannot panic.
+fn remove<T, const N: usize>(vec: &mut Vec<T, N, u8>, k: usize) -> Option<T> {
+    vec.get_mut(k..)
+        .filter(|tail| !tail.is_empty())?
+        .rotate_left(1);
+    vec.pop()
 }
 
 /// Runs `rae` against `sim` one step a tick until the agenda is empty and the script is played
