@@ -344,17 +344,14 @@ impl<D: Domain> World<D> for ModelWorld<D> {
         command: &D::Command,
         observe: &mut dyn FnMut(D::Fact),
     ) -> Result<(), Reason> {
+        let effects =
+            crate::plan::model::effects::<D>(command, &self.truth).map_err(|e| match e {
+                crate::acting::domain::ModelError::Precondition => Reason::Precondition,
+                _ => Reason::NoModel,
+            })?;
+        // The true world changes all at once or not at all.
         let mut next = self.truth.clone();
-        let mut range = false;
-        let mut effects: Vec<D::Fact, 16, u8> = Vec::new();
-        D::model(command, &self.truth, &mut |f| {
-            range |= D::apply(&mut next, &f).is_err() || effects.push(f).is_err();
-        })
-        .map_err(|e| match e {
-            crate::acting::domain::ModelError::Precondition => Reason::Precondition,
-            _ => Reason::NoModel,
-        })?;
-        if range {
+        if effects.iter().any(|f| D::apply(&mut next, f).is_err()) {
             return Err(Reason::NoModel);
         }
         self.truth = next;

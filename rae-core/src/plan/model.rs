@@ -1,0 +1,49 @@
+//! γ(s, a): a command's descriptive model applied to a state, written once for the planners,
+//! [`super::replay`] and [`crate::acting::sim::ModelWorld`].
+//!
+//! The model's effects are all evaluated in the state before the command, so they are collected
+//! first and applied after: the state is changed in place and never copied.
+
+use crate::acting::domain::{Domain, ModelError};
+use heapless::Vec;
+
+/// Room for one command's effects. Every domain's [`Domain::MAX_EFFECTS`] is checked against it
+/// when a planner or the model world is built for that domain.
+pub const EFFECTS: usize = 32;
+
+/// The effects of one command, in the order its model emits them.
+pub type Effects<D> = Vec<<D as Domain>::Fact, EFFECTS, u8>;
+
+/// The effects of `command` in `state`, or why its model does not apply there.
+pub fn effects<D: Domain>(
+    command: &D::Command,
+    state: &D::State,
+) -> Result<Effects<D>, ModelError> {
+    const {
+        assert!(
+            D::MAX_EFFECTS <= EFFECTS,
+            "a command's model has more effects than plan::model::EFFECTS"
+        );
+    };
+    let mut out = Effects::<D>::new();
+    let mut room = true;
+    D::model(command, state, &mut |fact| room &= out.push(fact).is_ok())?;
+    // MAX_EFFECTS bounds every model, so the buffer has room; a model that emitted more than
+    // it declares could not be predicted.
+    if room {
+        Ok(out)
+    } else {
+        Err(ModelError::NoModel)
+    }
+}
+
+/// Applies `command`'s model to `state` in place. On a range error the effects before the
+/// failing one stay applied: callers that keep the state afterwards apply to a copy (the model
+/// world) or go back to a saved state (the planners).
+pub fn apply<D: Domain>(command: &D::Command, state: &mut D::State) -> Result<(), ModelError> {
+    let effects = effects::<D>(command, state)?;
+    for fact in &effects {
+        D::apply(state, fact).map_err(ModelError::Range)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,409 @@
+//! SeRPE, the Sequential Refinement Planning Engine of the slides, without allocation.
+//!
+//! It runs the *same* method coroutines as RAE, but where RAE triggers a command, SeRPE applies
+//! the command's descriptive model (`pre:` / `eff`) to a simulated state `s` and appends the
+//! command to the plan π. The slides' "nondeterministically choose m ∈ Candidates" is a
+//! depth-first search with backtracking: every refinement of a task is a choice point, and a
+//! failure (a body's `fail`, a command whose precondition does not hold, a task without a
+//! candidate) resumes the most recent choice point with its next candidate.
+//!
+//! A choice point is a copy of what the search needs to go back: `s`, the frames of the
+//! refinement stack, and the lengths of π and of the refinement tree. Its cost, written down:
+//! `size_of::<D::State>() + DEPTH * size_of::<D::Method>()` bytes and a copy of that much per
+//! expanded node; at most `LEN` choice points. So the planner's memory is fixed by `DEPTH` and
+//! `LEN`, whatever the problem, and the time per node grows only with the size of the state.
+
+use super::irt::Thread;
+use super::model;
+use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, ModelError, Step};
+use heapless::Vec;
+
+/// What a planning call found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanOutcome<D: Domain> {
+    /// A plan: read it with [`Serpe::plan`] and [`Serpe::tree`].
+    Found,
+    /// Every choice was tried: no plan exists (within the depth bound, if it was never hit).
+    NoPlan,
+    /// A bound stopped the search.
+    Bound(Bound),
+    /// A command without a descriptive model was met; the planner cannot predict it.
+    NoModel(D::Command),
+    /// A body with `concurrent!` branches was met by [`Serpe::run`], which plans sequential
+    /// bodies only; [`Serpe::run_interleaved`] (IRT) plans them.
+    Concurrent,
+}
+
+/// Which bound stopped a search.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// More nodes than allowed were expanded.
+    Nodes,
+    /// The refinement stack reached `DEPTH` and no plan was found without going deeper.
+    Depth,
+    /// The plan or the refinement tree reached `LEN`.
+    Length,
+}
+
+/// One refinement in the tree: its depth (0 is the task planned for) and the instance chosen.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refinement<D: Domain> {
+    /// Depth in the refinement tree.
+    pub depth: u8,
+    /// The method instance, with the parameters it was chosen with.
+    pub method: D::Method,
+}
+
+/// What a choice point chooses among.
+pub(super) enum Pick<D: Domain> {
+    /// The instances of `task`, from instance number `next`, for thread `thread`.
+    Method {
+        task: D::Task,
+        next: u16,
+        thread: u8,
+    },
+    /// Which runnable thread takes the next step (IRT): those not yet tried, as a bit set.
+    Thread { tried: u8 },
+}
+
+/// What the search needs to go back to a choice point.
+pub(super) struct Choice<D: Domain, const DEPTH: usize, const THREADS: usize> {
+    pub(super) state: D::State,
+    pub(super) threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
+    pub(super) plan_len: u16,
+    pub(super) tree_len: u16,
+    pub(super) pick: Pick<D>,
+}
+
+/// The planner, with room for refinement stacks of `DEPTH` frames, a plan (and tree, and
+/// choice points) of `LEN` entries, and `THREADS` lines of refinement at once: the body and the
+/// branches of its `concurrent!` (1 for SeRPE alone). [`Serpe::run`] is SeRPE: a `concurrent!`
+/// met there is refused; [`Serpe::run_interleaved`] is IRT, which may interleave the branches'
+/// steps.
+pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize = 1> {
+    pub(super) state: D::State,
+    pub(super) threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
+    pub(super) active: u8,
+    /// `None` for SeRPE; for IRT, whether the branches' steps interleave.
+    pub(super) interleave: Option<bool>,
+    pub(super) choices: Vec<Choice<D, DEPTH, THREADS>, LEN, u16>,
+    pub(super) plan: Vec<D::Command, LEN, u16>,
+    pub(super) tree: Vec<Refinement<D>, LEN, u16>,
+    pub(super) nodes: u32,
+    depth_hit: bool,
+}
+
+impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize> Default
+    for Serpe<D, DEPTH, LEN, THREADS>
+{
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// How planning goes on after a step.
+pub(super) enum Next {
+    Go,
+    Fail,
+}
+
+impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
+    Serpe<D, DEPTH, LEN, THREADS>
+{
+    /// An idle planner.
+    pub fn new() -> Self {
+        const {
+            assert!(DEPTH >= 1 && DEPTH <= 255, "DEPTH must be in 1..=255");
+            assert!(LEN >= 1 && LEN <= 65535, "LEN must be in 1..=65535");
+            assert!(THREADS >= 1 && THREADS <= 8, "THREADS must be in 1..=8");
+            assert!(
+                D::MAX_EFFECTS <= model::EFFECTS,
+                "a command's model has more effects than plan::model::EFFECTS"
+            );
+        };
+        Serpe {
+            state: D::State::default(),
+            threads: Vec::new(),
+            active: 0,
+            interleave: None,
+            choices: Vec::new(),
+            plan: Vec::new(),
+            tree: Vec::new(),
+            nodes: 0,
+            depth_hit: false,
+        }
+    }
+
+    /// The plan π of the last successful call.
+    pub fn plan(&self) -> &[D::Command] {
+        &self.plan
+    }
+
+    /// The refinement tree of the last successful call, in the order the refinements were
+    /// made: the method instance chosen for each task.
+    pub fn tree(&self) -> &[Refinement<D>] {
+        &self.tree
+    }
+
+    /// The state the plan leads to.
+    pub fn final_state(&self) -> &D::State {
+        &self.state
+    }
+
+    /// Nodes (refinements and interleaving choices) expanded by the last call.
+    pub fn nodes(&self) -> u32 {
+        self.nodes
+    }
+
+    /// SeRPE(M, A, s, τ): plans for `task` from `state`, never choosing an instance of `tried`
+    /// for `task` itself, expanding at most `max_nodes` nodes. A body with `concurrent!`
+    /// branches is refused ([`PlanOutcome::Concurrent`]), as in the slides.
+    pub fn run(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        max_nodes: u32,
+    ) -> PlanOutcome<D> {
+        self.interleave = None;
+        self.search(task, state, tried, max_nodes)
+    }
+
+    /// The search loop shared by SeRPE and IRT.
+    pub(super) fn search(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        max_nodes: u32,
+    ) -> PlanOutcome<D> {
+        self.reset(state);
+        // A goal that holds already needs no plan.
+        if D::holds(task, state) {
+            return PlanOutcome::Found;
+        }
+        match self.branch(0, task, tried) {
+            Ok(true) => {}
+            Ok(false) => return PlanOutcome::NoPlan,
+            Err(b) => return PlanOutcome::Bound(b),
+        }
+        loop {
+            if self.nodes > max_nodes {
+                return PlanOutcome::Bound(Bound::Nodes);
+            }
+            let next = if self.monitor() {
+                Next::Fail
+            } else if self
+                .threads
+                .first()
+                .is_none_or(|t| t.frames.is_empty() && t.open == 0)
+            {
+                return PlanOutcome::Found;
+            } else if let Some(t) = self.pick_thread() {
+                match self.step(t) {
+                    Ok(n) => n,
+                    Err(outcome) => return outcome,
+                }
+            } else {
+                // Nothing can move: a thread waits for branches that cannot run.
+                Next::Fail
+            };
+            if matches!(next, Next::Fail) && !self.backtrack(tried) {
+                return self.exhausted();
+            }
+        }
+    }
+
+    fn reset(&mut self, state: &D::State) {
+        self.state = state.clone();
+        self.threads.clear();
+        let _ = self.threads.push(Thread::main());
+        self.active = 0;
+        self.choices.clear();
+        self.plan.clear();
+        self.tree.clear();
+        self.nodes = 0;
+        self.depth_hit = false;
+    }
+
+    fn exhausted(&self) -> PlanOutcome<D> {
+        if self.depth_hit {
+            PlanOutcome::Bound(Bound::Depth)
+        } else {
+            PlanOutcome::NoPlan
+        }
+    }
+
+    /// Progress-to-finish of a goal returns as soon as s ⊨ τ: in each thread, the lowest goal
+    /// frame that holds ends, with every frame above it. Returns whether a method's `stop:`
+    /// condition holds, which fails it.
+    fn monitor(&mut self) -> bool {
+        let state = &self.state;
+        if self
+            .threads
+            .iter()
+            .any(|th| th.frames.iter().any(|m| m.has_stop() && m.stopped(state)))
+        {
+            return true;
+        }
+        for th in self.threads.iter_mut() {
+            let reached = th.frames.iter().position(|m| {
+                let t = m.task();
+                D::kind(&t) == Kind::Goal && D::holds(&t, state)
+            });
+            if let Some(k) = reached {
+                th.frames.truncate(k);
+                th.open = 0;
+            }
+        }
+        false
+    }
+
+    /// One step of thread `t`: its top frame, or for a branch thread its branch of the parent.
+    fn step(&mut self, t: usize) -> Result<Next, PlanOutcome<D>> {
+        let step = if let Some(top) = self.threads[t].frames.last_mut() {
+            top.resume(&self.state)
+        } else {
+            let Some((parent, k)) = self.threads[t].branch else {
+                return Ok(Next::Fail);
+            };
+            match self.threads[parent as usize].frames.last_mut() {
+                Some(frame) => frame.resume_branch(k, &self.state),
+                None => return Ok(Next::Fail),
+            }
+        };
+        // A branch thread without frames of its own runs at its parent's level.
+        let virtual_level = self.threads[t].frames.is_empty();
+        match step {
+            Step::Assign(fact) => Ok(if D::apply(&mut self.state, &fact).is_ok() {
+                Next::Go
+            } else {
+                Next::Fail
+            }),
+            Step::Command(command) => self.command(command),
+            Step::Task(sub) => self.subtask(t, &sub),
+            Step::Concurrent(n) => self.open_branches(t, n, virtual_level),
+            // Nothing else changes a simulated state: a wait that does not hold now never will.
+            Step::Wait | Step::Fail(_) => Ok(Next::Fail),
+            // A plan does not wait for the platform to resume it.
+            Step::Suspend => Ok(Next::Go),
+            Step::Done if virtual_level => Ok(self.branch_done(t)),
+            Step::Done => {
+                // A goal's body that ends without the goal fails.
+                let done = self.threads[t].frames.pop().map(|m| m.task());
+                let missed =
+                    done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, &self.state));
+                Ok(if missed { Next::Fail } else { Next::Go })
+            }
+        }
+    }
+
+    /// γ(s, a) applied to the simulated state, and the command appended to π.
+    fn command(&mut self, command: D::Command) -> Result<Next, PlanOutcome<D>> {
+        // On a failure the search goes back to a saved state, so the model may apply in place.
+        match model::apply::<D>(&command, &mut self.state) {
+            Ok(()) => {
+                if self.plan.push(command).is_err() {
+                    return Err(PlanOutcome::Bound(Bound::Length));
+                }
+                Ok(Next::Go)
+            }
+            Err(ModelError::NoModel) => Err(PlanOutcome::NoModel(command)),
+            Err(_) => Ok(Next::Fail),
+        }
+    }
+
+    /// A subtask of thread `t`: nothing if it is a goal that holds, else a choice point.
+    fn subtask(&mut self, t: usize, sub: &D::Task) -> Result<Next, PlanOutcome<D>> {
+        if D::holds(sub, &self.state) {
+            return Ok(Next::Go);
+        }
+        self.nodes += 1;
+        if self.threads[t].frames.is_full() {
+            self.depth_hit = true;
+            return Ok(Next::Fail);
+        }
+        match self.branch(t, sub, &[]) {
+            Ok(true) => Ok(Next::Go),
+            Ok(false) => Ok(Next::Fail),
+            Err(b) => Err(PlanOutcome::Bound(b)),
+        }
+    }
+
+    /// A choice point for `task` in thread `t`: its first candidate not in `exclude` is pushed.
+    fn branch(&mut self, t: usize, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
+        let first =
+            Instances::<D>::new(task, &self.state).find(|m| !exclude.contains(&m.instance()));
+        let Some(method) = first else {
+            return Ok(false);
+        };
+        let choice = Choice {
+            state: self.state.clone(),
+            threads: self.threads.clone(),
+            plan_len: self.plan.len() as u16,
+            tree_len: self.tree.len() as u16,
+            pick: Pick::Method {
+                task: task.clone(),
+                next: method.instance().0.saturating_add(1),
+                thread: t as u8,
+            },
+        };
+        if self.choices.push(choice).is_err() {
+            return Err(Bound::Length);
+        }
+        self.enter(t, method)
+    }
+
+    fn enter(&mut self, t: usize, method: D::Method) -> Result<bool, Bound> {
+        let depth = self.threads[t].frames.len() as u8;
+        if self
+            .tree
+            .push(Refinement {
+                depth,
+                method: method.clone(),
+            })
+            .is_err()
+        {
+            return Err(Bound::Length);
+        }
+        self.active = t as u8;
+        // The caller checked that the stack has room.
+        Ok(self.threads[t].frames.push(method).is_ok())
+    }
+
+    /// Resumes the most recent choice point that has an alternative left; `false` if none has.
+    fn backtrack(&mut self, tried: &[InstanceId]) -> bool {
+        while let Some(c) = self.choices.last_mut() {
+            let alternative = match &mut c.pick {
+                Pick::Method { task, next, thread } => {
+                    let root =
+                        *thread == 0 && c.threads.first().is_some_and(|t| t.frames.is_empty());
+                    let exclude = if root { tried } else { &[] };
+                    Instances::<D>::starting_at(task, &c.state, *next)
+                        .find(|m| !exclude.contains(&m.instance()))
+                        .map(|m| {
+                            *next = m.instance().0.saturating_add(1);
+                            (Some(m), *thread)
+                        })
+                }
+                Pick::Thread { tried: mask } => {
+                    Self::next_thread(&c.threads, mask).map(|t| (None, t))
+                }
+            };
+            if let Some((method, thread)) = alternative {
+                self.state = c.state.clone();
+                self.threads = c.threads.clone();
+                self.plan.truncate(c.plan_len as usize);
+                self.tree.truncate(c.tree_len as usize);
+                self.nodes += 1;
+                self.active = thread;
+                return match method {
+                    Some(m) => self.enter(thread as usize, m).unwrap_or(false),
+                    None => true,
+                };
+            }
+            self.choices.pop();
+        }
+        false
+    }
+}
