@@ -4,6 +4,8 @@
 //!   emergencies (the slides' running example of RAE).
 //! - [`door`]: a robot opening doors of four kinds, with a process command that keeps the
 //!   door's status up to date.
+//! - [`blocks`]: the blocks world, planned hierarchically in the manner of Gupta and Nau, with
+//!   a seeded generator of random problems (10, 100 and 400 blocks).
 //! - [`docks`]: robots moving containers between piles at docks (the slides' SeRPE example),
 //!   with descriptive models of its commands.
 //!
@@ -12,6 +14,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 
+pub mod blocks;
 pub mod docks;
 pub mod door;
 pub mod fetch;

@@ -1,5 +1,5 @@
 //! γ(s, a): a command's descriptive model applied to a state, written once for the planners,
-//! [`super::replay`] and [`crate::acting::sim::ModelWorld`].
+//! [`super::replay()`] and [`crate::acting::sim::ModelWorld`].
 //!
 //! The model's effects are all evaluated in the state before the command, so they are collected
 //! first and applied after: the state is changed in place and never copied.

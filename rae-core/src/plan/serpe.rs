@@ -9,9 +9,11 @@
 //!
 //! A choice point is a copy of what the search needs to go back: `s`, the frames of the
 //! refinement stack, and the lengths of π and of the refinement tree. Its cost, written down:
-//! `size_of::<D::State>() + DEPTH * size_of::<D::Method>()` bytes and a copy of that much per
-//! expanded node; at most `LEN` choice points. So the planner's memory is fixed by `DEPTH` and
-//! `LEN`, whatever the problem, and the time per node grows only with the size of the state.
+//! `size_of::<D::State>() + DEPTH * size_of::<D::Method>()` bytes, and a copy of that much per
+//! expanded node that has an alternative; at most `LEN` choice points. A task with a single
+//! candidate is no choice and is not saved, and a command's model changes the state in place,
+//! so a search that seldom chooses seldom copies. The planner's memory is fixed by `DEPTH` and
+//! `LEN`, whatever the problem.
 
 use super::irt::Thread;
 use super::model;
@@ -331,25 +333,29 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     }
 
     /// A choice point for `task` in thread `t`: its first candidate not in `exclude` is pushed.
+    /// The point is saved only if a second candidate exists: one without an alternative would
+    /// be popped untouched by [`Self::backtrack`], so copying the state for it is wasted.
     fn branch(&mut self, t: usize, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
-        let first =
-            Instances::<D>::new(task, &self.state).find(|m| !exclude.contains(&m.instance()));
-        let Some(method) = first else {
+        let mut candidates =
+            Instances::<D>::new(task, &self.state).filter(|m| !exclude.contains(&m.instance()));
+        let Some(method) = candidates.next() else {
             return Ok(false);
         };
-        let choice = Choice {
-            state: self.state.clone(),
-            threads: self.threads.clone(),
-            plan_len: self.plan.len() as u16,
-            tree_len: self.tree.len() as u16,
-            pick: Pick::Method {
-                task: task.clone(),
-                next: method.instance().0.saturating_add(1),
-                thread: t as u8,
-            },
-        };
-        if self.choices.push(choice).is_err() {
-            return Err(Bound::Length);
+        if let Some(second) = candidates.next() {
+            let choice = Choice {
+                state: self.state.clone(),
+                threads: self.threads.clone(),
+                plan_len: self.plan.len() as u16,
+                tree_len: self.tree.len() as u16,
+                pick: Pick::Method {
+                    task: task.clone(),
+                    next: second.instance().0,
+                    thread: t as u8,
+                },
+            };
+            if self.choices.push(choice).is_err() {
+                return Err(Bound::Length);
+            }
         }
         self.enter(t, method)
     }
