@@ -74,14 +74,14 @@ macro_rules! blocks {
                 /// waits goes to the table.
                 m_move_blocks() for move_blocks() {
                     loop {
-                        if exists(|b: Block| clear(b) == true && done(b) == false
+                        if exists(|b: Block| done(b) == false && clear(b) == true
                             && (goal(b) == table
                                 || (goal(b) != table && done(goal(b)) == true
                                     && clear(goal(b)) == true)))
                         {
                             move_one(b, goal(b));
                             done(b) = true;
-                        } else if exists(|b: Block| clear(b) == true && done(b) == false
+                        } else if exists(|b: Block| done(b) == false && clear(b) == true
                             && pos(b) != table)
                         {
                             move_one(b, table);
