@@ -183,6 +183,48 @@ fn a_task_without_any_plan_is_no_plan() {
     );
 }
 
+#[test]
+fn no_plan_says_where_the_search_came_closest() {
+    use rae_core::plan::Why;
+    use slides::*;
+    let mut s = slides_s0();
+    for d in Dock::iter() {
+        for e in Dock::iter() {
+            s.apply(&Fact::Adjacent { d, e, value: false }).unwrap();
+        }
+    }
+    let mut serpe: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    assert_eq!(
+        serpe.run(&Task::PutInPile { c: C3, p: P1 }, &s, &[], 10_000),
+        PlanOutcome::NoPlan
+    );
+    // r1 would fetch c3 from p2 at d2, but no method drives it there from d1.
+    let dead = serpe.dead_end().expect("a failure was recorded");
+    assert_eq!(dead.depth, 1);
+    assert_eq!(dead.why, Why::NoCandidate(Task::Navigate { r: R1, d: D2 }));
+    let method = dead.method.as_ref().expect("inside a method");
+    assert!(
+        method.to_string().starts_with("m2_put_in_pile(r1, c3"),
+        "{method}"
+    );
+
+    // A task with no candidate at all fails at the root.
+    let mut empty = slides_s0();
+    empty
+        .apply(&Fact::Pile {
+            c: C3,
+            value: Obj::NIL,
+        })
+        .unwrap();
+    assert_eq!(
+        serpe.run(&Task::PutInPile { c: C3, p: P1 }, &empty, &[], 10_000),
+        PlanOutcome::NoPlan
+    );
+    let dead = serpe.dead_end().expect("a failure was recorded");
+    assert_eq!((dead.depth, &dead.method), (0, &None));
+    assert_eq!(dead.why, Why::NoCandidate(Task::PutInPile { c: C3, p: P1 }));
+}
+
 fn act(lookahead: bool) -> (Recorder, ()) {
     (rae_host::run::blocked_dock(lookahead, 400).recorder, ())
 }

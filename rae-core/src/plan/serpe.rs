@@ -17,7 +17,9 @@
 
 use super::irt::Thread;
 use super::model;
-use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, ModelError, Step};
+use crate::acting::domain::{
+    Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, Step,
+};
 use heapless::Vec;
 
 /// What a planning call found.
@@ -54,6 +56,38 @@ pub struct Refinement<D: Domain> {
     pub depth: u8,
     /// The method instance, with the parameters it was chosen with.
     pub method: D::Method,
+}
+
+/// Why a line of refinement failed in the search.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Why<D: Domain> {
+    /// The body failed on its own: `fail`, a value out of range, a goal not reached, a `stop:`
+    /// condition that holds.
+    Body(Failure),
+    /// An assignment of the body was out of its variable's range.
+    Assign(D::Fact),
+    /// A command's model does not apply: its precondition does not hold, or an effect is out of
+    /// range.
+    Command(D::Command, ModelError),
+    /// A subtask had no applicable method instance left.
+    NoCandidate(D::Task),
+    /// A subtask would have gone deeper than `DEPTH`.
+    Depth(D::Task),
+    /// `wait_until` whose test does not hold: nothing else changes a simulated state.
+    Wait,
+}
+
+/// The deepest failure of a search: where a [`PlanOutcome::NoPlan`] came closest. Read it with
+/// [`Serpe::dead_end`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeadEnd<D: Domain> {
+    /// The method instance whose step failed (its frame as it was then), or `None` when the
+    /// task planned for itself had no candidate.
+    pub method: Option<D::Method>,
+    /// How many frames were on the refinement stack, the failing one included.
+    pub depth: u8,
+    /// The failing step.
+    pub why: Why<D>,
 }
 
 /// What a choice point chooses among.
@@ -93,6 +127,7 @@ pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS:
     pub(super) tree: Vec<Refinement<D>, LEN, u16>,
     pub(super) nodes: u32,
     depth_hit: bool,
+    dead_end: Option<DeadEnd<D>>,
 }
 
 impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize> Default
@@ -133,6 +168,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
             tree: Vec::new(),
             nodes: 0,
             depth_hit: false,
+            dead_end: None,
         }
     }
 
@@ -150,6 +186,12 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     /// The state the plan leads to.
     pub fn final_state(&self) -> &D::State {
         &self.state
+    }
+
+    /// Why the last call found no plan: its deepest failure (the first met at that depth).
+    /// Also kept when a plan was found after failures; `None` when nothing failed.
+    pub fn dead_end(&self) -> Option<&DeadEnd<D>> {
+        self.dead_end.as_ref()
     }
 
     /// Nodes (refinements and interleaving choices) expanded by the last call.
@@ -186,7 +228,10 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
         }
         match self.branch(0, task, tried) {
             Ok(true) => {}
-            Ok(false) => return PlanOutcome::NoPlan,
+            Ok(false) => {
+                self.note(0, Why::NoCandidate(task.clone()));
+                return PlanOutcome::NoPlan;
+            }
             Err(b) => return PlanOutcome::Bound(b),
         }
         loop {
@@ -226,6 +271,23 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
         self.tree.clear();
         self.nodes = 0;
         self.depth_hit = false;
+        self.dead_end = None;
+    }
+
+    /// Keeps `why` as the failure of thread `t`'s top frame if it is deeper than any so far.
+    fn note(&mut self, t: usize, why: Why<D>) {
+        let frames = &self.threads[t].frames;
+        let depth = frames.len() as u8;
+        if self.dead_end.as_ref().is_none_or(|d| depth > d.depth) {
+            self.note_at(depth, frames.last().cloned(), why);
+        }
+    }
+
+    /// Keeps `why` as the failure of `method` at `depth` if it is deeper than any so far.
+    fn note_at(&mut self, depth: u8, method: Option<D::Method>, why: Why<D>) {
+        if self.dead_end.as_ref().is_none_or(|d| depth > d.depth) {
+            self.dead_end = Some(DeadEnd { method, depth, why });
+        }
     }
 
     fn exhausted(&self) -> PlanOutcome<D> {
@@ -241,11 +303,15 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     /// condition holds, which fails it.
     fn monitor(&mut self) -> bool {
         let state = &self.state;
-        if self
-            .threads
-            .iter()
-            .any(|th| th.frames.iter().any(|m| m.has_stop() && m.stopped(state)))
-        {
+        let stopped = self.threads.iter().find_map(|th| {
+            let k = th
+                .frames
+                .iter()
+                .position(|m| m.has_stop() && m.stopped(state))?;
+            Some((k, th.frames[k].clone()))
+        });
+        if let Some((k, method)) = stopped {
+            self.note_at(k as u8 + 1, Some(method), Why::Body(Failure::Stopped));
             return true;
         }
         for th in self.threads.iter_mut() {
@@ -280,28 +346,40 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
             Step::Assign(fact) => Ok(if D::apply(&mut self.state, &fact).is_ok() {
                 Next::Go
             } else {
+                self.note(t, Why::Assign(fact));
                 Next::Fail
             }),
-            Step::Command(command) => self.command(command),
+            Step::Command(command) => self.command(t, command),
             Step::Task(sub) => self.subtask(t, &sub),
             Step::Concurrent(n) => self.open_branches(t, n, virtual_level),
             // Nothing else changes a simulated state: a wait that does not hold now never will.
-            Step::Wait | Step::Fail(_) => Ok(Next::Fail),
+            Step::Wait => {
+                self.note(t, Why::Wait);
+                Ok(Next::Fail)
+            }
+            Step::Fail(f) => {
+                self.note(t, Why::Body(f));
+                Ok(Next::Fail)
+            }
             // A plan does not wait for the platform to resume it.
             Step::Suspend => Ok(Next::Go),
             Step::Done if virtual_level => Ok(self.branch_done(t)),
             Step::Done => {
                 // A goal's body that ends without the goal fails.
-                let done = self.threads[t].frames.pop().map(|m| m.task());
+                let done = self.threads[t].frames.last().map(|m| m.task());
                 let missed =
                     done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, &self.state));
+                if missed {
+                    self.note(t, Why::Body(Failure::GoalNotReached));
+                }
+                self.threads[t].frames.pop();
                 Ok(if missed { Next::Fail } else { Next::Go })
             }
         }
     }
 
     /// γ(s, a) applied to the simulated state, and the command appended to π.
-    fn command(&mut self, command: D::Command) -> Result<Next, PlanOutcome<D>> {
+    fn command(&mut self, t: usize, command: D::Command) -> Result<Next, PlanOutcome<D>> {
         // On a failure the search goes back to a saved state, so the model may apply in place.
         match model::apply::<D>(&command, &mut self.state) {
             Ok(()) => {
@@ -311,7 +389,10 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
                 Ok(Next::Go)
             }
             Err(ModelError::NoModel) => Err(PlanOutcome::NoModel(command)),
-            Err(_) => Ok(Next::Fail),
+            Err(e) => {
+                self.note(t, Why::Command(command, e));
+                Ok(Next::Fail)
+            }
         }
     }
 
@@ -323,11 +404,15 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
         self.nodes += 1;
         if self.threads[t].frames.is_full() {
             self.depth_hit = true;
+            self.note(t, Why::Depth(sub.clone()));
             return Ok(Next::Fail);
         }
         match self.branch(t, sub, &[]) {
             Ok(true) => Ok(Next::Go),
-            Ok(false) => Ok(Next::Fail),
+            Ok(false) => {
+                self.note(t, Why::NoCandidate(sub.clone()));
+                Ok(Next::Fail)
+            }
             Err(b) => Err(PlanOutcome::Bound(b)),
         }
     }
