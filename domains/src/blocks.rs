@@ -8,8 +8,9 @@
 //! everything under it are in their goal places is a recursion over the tower. The DSL has no
 //! derived functions, so `done(b)` is a state variable: the problem sets it for the start state
 //! ([`problem`](b10::problem)), and `m_move_blocks` sets it when it puts a block in its final
-//! place. No block that is done ever moves again, so it stays true. The goal is a state
-//! variable too, `goal(b)`, that no command changes.
+//! place. No block that is done ever moves again, so it stays true. `todo(b)`, clear and not
+//! done, is kept the same way, so that the scan for a block to move reads one variable per
+//! block. The goal is a state variable too, `goal(b)`, that no command changes.
 //!
 //! A counted type's size is a constant of the domain, so the declarations are compiled once
 //! per size: [`b10`], [`b100`], [`b400`].
@@ -33,6 +34,8 @@ macro_rules! blocks {
                 goal(b: Block) -> Block | table = table;
                 /// Whether `b` and every block under it are in their goal places.
                 done(b: Block) -> bool = false;
+                /// Whether `b` is clear and not done: a block the methods may move.
+                todo(b: Block) -> bool = false;
             }
 
             action! {
@@ -71,20 +74,24 @@ macro_rules! blocks {
             method! {
                 /// While some block is not done: a clear block whose goal place is ready (the
                 /// table, or a clear block that is done) goes there; else a clear block that
-                /// waits goes to the table.
+                /// waits goes to the table. After a move, the block under the one moved is
+                /// clear: it is to do unless it is done.
                 m_move_blocks() for move_blocks() {
                     loop {
-                        if exists(|b: Block| done(b) == false && clear(b) == true
+                        if exists(|b: Block| todo(b) == true
                             && (goal(b) == table
                                 || (goal(b) != table && done(goal(b)) == true
                                     && clear(goal(b)) == true)))
                         {
+                            let under = pos(b);
                             move_one(b, goal(b));
                             done(b) = true;
-                        } else if exists(|b: Block| done(b) == false && clear(b) == true
-                            && pos(b) != table)
-                        {
+                            todo(b) = false;
+                            if under != table { if done(under) == false { todo(under) = true; } }
+                        } else if exists(|b: Block| todo(b) == true && pos(b) != table) {
+                            let under = pos(b);
                             move_one(b, table);
+                            if under != table { if done(under) == false { todo(under) = true; } }
                         } else {
                             break
                         }
@@ -133,12 +140,14 @@ macro_rules! blocks {
                     };
                     let _ = s.apply(&Fact::Pos { b, value: on(&start) });
                     let _ = s.apply(&Fact::Goal { b, value: on(&goal) });
-                    let covered = start.contains(&(i as u16));
-                    let _ = s.apply(&Fact::Clear { b, value: !covered });
+                    let clear = !start.contains(&(i as u16));
+                    let _ = s.apply(&Fact::Clear { b, value: clear });
                 }
                 for i in 0..$n {
-                    let value = super::done(&start, &goal, i);
-                    let _ = s.apply(&Fact::Done { b: at(i), value });
+                    let done = super::done(&start, &goal, i);
+                    let clear = !start.contains(&(i as u16));
+                    let _ = s.apply(&Fact::Done { b: at(i), value: done });
+                    let _ = s.apply(&Fact::Todo { b: at(i), value: clear && !done });
                 }
                 s
             }
