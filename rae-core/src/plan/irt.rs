@@ -70,6 +70,10 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     /// The thread to take the next step. Interleaving, with several runnable threads, this is a
     /// choice point: the active thread first, the others on backtracking.
     pub(super) fn pick_thread(&mut self) -> Option<usize> {
+        // SeRPE's one thread: no choice to make.
+        if let [only] = self.threads.as_slice() {
+            return only.runnable().then_some(0);
+        }
         let runnable: Vec<usize, THREADS, u8> = (0..self.threads.len())
             .filter(|t| self.threads[*t].runnable())
             .collect();

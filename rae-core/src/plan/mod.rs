@@ -20,4 +20,4 @@ pub mod serpe;
 
 pub use lookahead::{Lookahead, LookaheadActor, LookaheadMode, MAX_PLANS_PER_TASK};
 pub use replay::replay;
-pub use serpe::{Bound, DeadEnd, PlanOutcome, Refinement, Serpe, Why};
+pub use serpe::{Bound, DeadEnd, PlanOutcome, Refinement, Serpe, Why, PROBE_ABOVE};

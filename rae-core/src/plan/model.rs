@@ -19,31 +19,42 @@ pub fn effects<D: Domain>(
     command: &D::Command,
     state: &D::State,
 ) -> Result<Effects<D>, ModelError> {
-    const {
-        assert!(
-            D::MAX_EFFECTS <= EFFECTS,
-            "a command's model has more effects than plan::model::EFFECTS"
-        );
-    };
     let mut out = Effects::<D>::new();
-    let mut room = true;
-    D::model(command, state, &mut |fact| room &= out.push(fact).is_ok())?;
-    // MAX_EFFECTS bounds every model, so the buffer has room; a model that emitted more than
-    // it declares could not be predicted.
-    if room {
-        Ok(out)
-    } else {
-        Err(ModelError::NoModel)
-    }
+    collect::<D>(command, state, &mut out)?;
+    Ok(out)
 }
 
 /// Applies `command`'s model to `state` in place. On a range error the effects before the
 /// failing one stay applied: callers that keep the state afterwards apply to a copy (the model
 /// world) or go back to a saved state (the planners).
 pub fn apply<D: Domain>(command: &D::Command, state: &mut D::State) -> Result<(), ModelError> {
-    let effects = effects::<D>(command, state)?;
+    // Filled here rather than returned: the buffer is not moved for every command planned.
+    let mut effects = Effects::<D>::new();
+    collect::<D>(command, state, &mut effects)?;
     for fact in &effects {
         D::apply(state, fact).map_err(ModelError::Range)?;
     }
     Ok(())
+}
+
+fn collect<D: Domain>(
+    command: &D::Command,
+    state: &D::State,
+    out: &mut Effects<D>,
+) -> Result<(), ModelError> {
+    const {
+        assert!(
+            D::MAX_EFFECTS <= EFFECTS,
+            "a command's model has more effects than plan::model::EFFECTS"
+        );
+    };
+    let mut room = true;
+    D::model(command, state, &mut |fact| room &= out.push(fact).is_ok())?;
+    // MAX_EFFECTS bounds every model, so the buffer has room; a model that emitted more than
+    // it declares could not be predicted.
+    if room {
+        Ok(())
+    } else {
+        Err(ModelError::NoModel)
+    }
 }

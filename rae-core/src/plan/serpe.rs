@@ -10,10 +10,10 @@
 //! A choice point is a copy of what the search needs to go back: `s`, the frames of the
 //! refinement stack, and the lengths of π and of the refinement tree. Its cost, written down:
 //! `size_of::<D::State>() + DEPTH * size_of::<D::Method>()` bytes, and a copy of that much per
-//! expanded node that has an alternative; at most `LEN` choice points. A task with a single
-//! candidate is no choice and is not saved, and a command's model changes the state in place,
-//! so a search that seldom chooses seldom copies. The planner's memory is fixed by `DEPTH` and
-//! `LEN`, whatever the problem.
+//! expanded node; at most `LEN` choice points. With a state of [`PROBE_ABOVE`] bytes or more, a
+//! task with a single candidate is no choice and is not saved; a command's model changes the
+//! state in place. So a search over a large state that seldom chooses seldom copies it. The
+//! planner's memory is fixed by `DEPTH` and `LEN`, whatever the problem.
 
 use super::irt::Thread;
 use super::model;
@@ -89,6 +89,10 @@ pub struct DeadEnd<D: Domain> {
     /// The failing step.
     pub why: Why<D>,
 }
+
+/// From this size of state (in bytes) on, a choice point is saved only where a task has a
+/// second candidate: below it, a copy is cheaper than looking for one.
+pub const PROBE_ABOVE: usize = 256;
 
 /// What a choice point chooses among.
 pub(super) enum Pick<D: Domain> {
@@ -418,15 +422,22 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     }
 
     /// A choice point for `task` in thread `t`: its first candidate not in `exclude` is pushed.
-    /// The point is saved only if a second candidate exists: one without an alternative would
-    /// be popped untouched by [`Self::backtrack`], so copying the state for it is wasted.
+    /// With a large state, the point is saved only if a second candidate exists: one without an
+    /// alternative would be popped untouched by [`Self::backtrack`], so copying the state for it
+    /// is wasted. With a small state, looking for the second candidate (a scan of the remaining
+    /// instances) costs more than the copy, and the point is always saved.
     fn branch(&mut self, t: usize, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
         let mut candidates =
             Instances::<D>::new(task, &self.state).filter(|m| !exclude.contains(&m.instance()));
         let Some(method) = candidates.next() else {
             return Ok(false);
         };
-        if let Some(second) = candidates.next() {
+        let next = if size_of::<D::State>() < PROBE_ABOVE {
+            Some(method.instance().0.saturating_add(1))
+        } else {
+            candidates.next().map(|second| second.instance().0)
+        };
+        if let Some(next) = next {
             let choice = Choice {
                 state: self.state.clone(),
                 threads: self.threads.clone(),
@@ -434,7 +445,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
                 tree_len: self.tree.len() as u16,
                 pick: Pick::Method {
                     task: task.clone(),
-                    next: second.instance().0,
+                    next,
                     thread: t as u8,
                 },
             };
