@@ -13,9 +13,13 @@ mod uart;
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use domains::fetch::{Domain as Fetch, State};
-use rae_core::wire::link::{lockstep, Link};
+use rae_core::wire::link::Link;
+use rae_core::wire::lockstep::lockstep;
 use rae_core::wire::serial::Serial;
 use rae_core::Rae;
+
+/// Ticks a command may run before the link fails it, as on the host.
+const COMMAND_TIMEOUT: u32 = 50;
 
 /// The engine: 4 stacks of depth 16, as on the host.
 type Engine = Rae<Fetch, 4, 16>;
@@ -56,7 +60,7 @@ fn report_stack(bytes: usize) {
 fn run() {
     let mut rae: Engine = Rae::new(State::default());
     let mut link: Link<Fetch, Serial<uart::Uart0>, 32> =
-        Link::new(Serial::new(uart::Uart0::new()), 50);
+        Link::new(Serial::new(uart::Uart0::new()), COMMAND_TIMEOUT);
     lockstep(&mut rae, &mut link, &mut ());
 }
 

@@ -254,7 +254,7 @@ fn wire_sizes() {
     for (name, m) in examples {
         let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
         let payload = m.encode(&mut raw).unwrap_or(0);
-        let framed = rae_core::wire::frame::encode(&m, &mut raw, &mut out).unwrap_or(0);
+        let framed = rae_core::wire::frame::encode(&raw[..payload], &mut out).unwrap_or(0);
         println!("{name:<20} {payload:>8} {framed:>13}");
     }
     println!(

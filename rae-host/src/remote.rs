@@ -1,5 +1,6 @@
-//! The platform's end of a wire: the host plays a domain's simulated world for an engine that
-//! runs elsewhere (the firmware under QEMU, or a thread in a test), in lockstep.
+//! The host plays a domain's simulated world for an engine that runs elsewhere (the firmware
+//! under QEMU, or a thread in a test), in lockstep, through the core's platform-side
+//! [`Endpoint`].
 //!
 //! Each step: the host sends the inputs due at this tick (new tasks, command statuses, facts) and
 //! a `Sync`; the engine takes one step and answers with its triggers, its outcomes and a `Sync`.
@@ -9,9 +10,10 @@
 use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::Sim;
-use rae_core::wire::link::{Transport, END};
-use rae_core::wire::{Control, Message};
-use rae_core::{Domain, Input, Platform};
+use rae_core::wire::endpoint::{Endpoint, Event};
+use rae_core::wire::lockstep::END;
+use rae_core::wire::{Message, Transport};
+use rae_core::{Domain, Platform};
 use std::io::{self, Read, Write};
 use std::time::{Duration, Instant};
 
@@ -87,37 +89,32 @@ impl<S: Write> embedded_io::Write for StdIo<S> {
     }
 }
 
-/// The host's side of a lockstep run, over any transport.
-struct Host<T> {
-    transport: T,
+/// The next event from the engine, waiting for it at most `timeout`.
+fn next<T: Transport, P: Platform<Fetch>>(
+    end: &mut Endpoint<Fetch, T, P>,
     timeout: Duration,
-}
-
-impl<T: Transport<Fetch>> Host<T> {
-    fn send(&mut self, m: &Message<Fetch>) -> io::Result<()> {
-        self.transport
-            .send(m)
-            .map_err(|e| io::Error::other(format!("send: {e}")))
-    }
-
-    /// The next message, waiting for it; damaged or foreign frames are skipped.
-    fn receive(&mut self) -> io::Result<Message<Fetch>> {
-        let start = Instant::now();
-        loop {
-            match self.transport.receive() {
-                Some(Ok(m)) => return Ok(m),
-                Some(Err(_)) => continue,
-                None if start.elapsed() > self.timeout => {
-                    return Err(io::Error::new(
-                        io::ErrorKind::TimedOut,
-                        "the engine went quiet",
-                    ))
-                }
-                None => std::thread::yield_now(),
+) -> io::Result<Event<Fetch>> {
+    let start = Instant::now();
+    loop {
+        match end.receive() {
+            Some(event) => return Ok(event),
+            None if start.elapsed() > timeout => {
+                return Err(io::Error::new(
+                    io::ErrorKind::TimedOut,
+                    "the engine went quiet",
+                ))
             }
+            None => std::thread::yield_now(),
         }
     }
 }
+
+fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
+    r.map_err(|e| io::Error::other(format!("send: {e}")))
+}
+
+/// Ticks a command may run before the engine's link fails it, as in the firmware.
+pub const COMMAND_TIMEOUT: u32 = 50;
 
 /// What a remote run showed on the wire.
 #[derive(Debug, Default)]
@@ -129,85 +126,50 @@ pub struct WireReport {
 }
 
 /// Plays `scenario` for the engine at the other end of `transport`, for at most `max_ticks`.
-pub fn serve<T: Transport<Fetch>>(
+pub fn serve<T: Transport>(
     transport: T,
     scenario: &Scenario,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
-    let mut host = Host {
-        transport,
-        timeout: Duration::from_secs(20),
-    };
+    let timeout = Duration::from_secs(20);
+    let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
+        .map_err(|e| io::Error::other(format!("{e:?}")))?;
+    let mut end: Endpoint<Fetch, T, _> = Endpoint::new(transport, sim);
     let mut report = WireReport::default();
-    match host.receive()? {
-        Message::Hello { hash } if hash == <Fetch as Domain>::HASH => {}
-        Message::Hello { hash } => {
+    match next(&mut end, timeout)? {
+        Event::Hello(hash) if hash == <Fetch as Domain>::HASH => {}
+        Event::Hello(hash) => {
             return Err(io::Error::other(format!(
                 "engine runs another domain (hash {hash:#x})"
             )))
         }
         other => return Err(io::Error::other(format!("expected hello, got {other:?}"))),
     }
-    host.send(&Message::Hello {
-        hash: <Fetch as Domain>::HASH,
-    })?;
+    sent(end.hello())?;
     for f in scenario.known {
-        host.send(&Message::Fact(*f))?;
+        sent(end.send(&Message::Fact(*f)))?;
     }
-    let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
-        .map_err(|e| io::Error::other(format!("{e:?}")))?;
-    let mut seen = std::collections::BTreeSet::new();
     for tick in 0..=max_ticks {
-        while let Some(input) = sim.poll() {
-            let m = match input {
-                Input::Task(t) => Message::Task(t),
-                Input::Status(id, status) => Message::Status { id, status },
-                Input::Fact(f) => Message::Fact(f),
-                Input::Cancel(task) => Message::Control {
-                    control: Control::Cancel,
-                    task,
-                },
-                Input::Suspend(task) => Message::Control {
-                    control: Control::Suspend,
-                    task,
-                },
-                Input::Resume(task) => Message::Control {
-                    control: Control::Resume,
-                    task,
-                },
-                Input::Deadline(task, at) => Message::Control {
-                    control: Control::Deadline(at),
-                    task,
-                },
-            };
-            host.send(&m)?;
-        }
-        host.send(&Message::Sync { step: tick })?;
+        sent(end.forward())?;
+        sent(end.send(&Message::Sync { step: tick }))?;
         loop {
-            match host.receive()? {
-                Message::Sync { step } if step == tick => break,
-                Message::Cancel { id } => {
-                    report.lines.push((tick, format!("cancel {id}")));
-                    sim.cancel(id);
+            match next(&mut end, timeout)? {
+                Event::Sync { step } if step == tick => break,
+                Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
+                Event::Trigger { id, command } => {
+                    report.lines.push((tick, format!("trigger {command} {id}")))
                 }
-                Message::Trigger { id, command } => {
-                    report.lines.push((tick, format!("trigger {command} {id}")));
-                    let _ = sim.trigger(id, &command);
-                }
-                Message::Outcome { seq, task, outcome } => {
-                    if seen.insert(seq) {
-                        report.lines.push((tick, format!("{outcome} {task}")));
-                        sim.report(&task, outcome);
-                    }
-                    host.send(&Message::OutcomeAck { seq })?;
+                Event::Outcome { task, outcome } => {
+                    report.lines.push((tick, format!("{outcome} {task}")))
                 }
                 _ => {}
             }
         }
         report.steps += 1;
+        let sim = end.platform();
         let (ok, failed) = sim.outcomes();
         if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
-            host.send(&Message::Sync { step: END })?;
+            sent(end.send(&Message::Sync { step: END }))?;
             return Ok(report);
         }
         sim.tick();
@@ -243,14 +205,14 @@ pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {
 /// `host`: the two ends of one wire. Returns the engine's steps and what the host saw.
 pub fn lockstep_pair<E, H>(engine: E, host: H, scenario: &Scenario) -> (u32, WireReport)
 where
-    E: Transport<Fetch> + Send + 'static,
-    H: Transport<Fetch>,
+    E: Transport + Send + 'static,
+    H: Transport,
 {
     let thread = std::thread::spawn(move || {
         let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
         let mut link: rae_core::wire::link::Link<Fetch, E, 32> =
-            rae_core::wire::link::Link::new(engine, 50);
-        rae_core::wire::link::lockstep(&mut rae, &mut link, &mut ())
+            rae_core::wire::link::Link::new(engine, COMMAND_TIMEOUT);
+        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
     });
     let report = serve(host, scenario, 200).expect("the host plays the scenario to its end");
     let steps = thread.join().expect("the engine thread ends");
@@ -265,8 +227,8 @@ pub fn remote_and_local<E, H>(
     scenario: &Scenario,
 ) -> (WireReport, Vec<(u32, String)>)
 where
-    E: Transport<Fetch> + Send + 'static,
-    H: Transport<Fetch>,
+    E: Transport + Send + 'static,
+    H: Transport,
 {
     let (steps, remote) = lockstep_pair(engine, host, scenario);
     assert_eq!(steps, remote.steps, "both ends count the same steps");

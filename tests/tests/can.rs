@@ -5,7 +5,7 @@ use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC3, R1};
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
-use rae_core::wire::link::Transport;
+use rae_core::wire::link;
 use rae_core::wire::slcan::{self, Slcan, SlcanError};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Status};
@@ -88,13 +88,13 @@ fn every_message_fits_one_classic_frame_and_comes_back() {
     let (a, b) = bus();
     let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));
     for m in messages {
-        Transport::<Fetch>::send(&mut tx, &m).unwrap();
+        link::send(&mut tx, &m).unwrap();
         let frame = *tx.controller().tx.lock().unwrap().back().unwrap();
         assert!(frame.dlc() <= 8);
         assert_eq!(split(frame.id()), Some((m.kind(), 1)));
-        assert_eq!(Transport::<Fetch>::receive(&mut rx), Some(Ok(m)));
+        assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(m)));
     }
-    assert_eq!(Transport::<Fetch>::receive(&mut rx), None);
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), None);
 }
 
 #[test]

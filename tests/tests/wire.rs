@@ -113,7 +113,8 @@ fn decoding_refuses_what_is_not_a_message_of_the_domain() {
 
 fn framed(m: &Message<Fetch>) -> Vec<u8> {
     let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
-    let n = frame::encode(m, &mut raw, &mut out).unwrap();
+    let len = m.encode(&mut raw).unwrap();
+    let n = frame::encode(&raw[..len], &mut out).unwrap();
     out[..n].to_vec()
 }
 

@@ -1,5 +1,5 @@
 //! A command whose message does not fit a classic CAN frame cannot go over `CanBus`.
-use rae_core::wire::link::Transport;
+use rae_core::wire::link::Link;
 
 #[rae_macros::domain]
 mod d {
@@ -26,6 +26,6 @@ impl embedded_can::nb::Can for Nothing {
 }
 
 fn main() {
-    let mut bus = rae_core::wire::can::CanBus::new(Nothing, 1);
-    let _ = Transport::<d::Domain>::send(&mut bus, &rae_core::wire::Message::Heartbeat { seq: 0 });
+    let bus = rae_core::wire::can::CanBus::new(Nothing, 1);
+    let _: Link<d::Domain, _> = Link::new(bus, 50);
 }

@@ -74,7 +74,8 @@ fn main() -> ! {
         id: CommandId(3),
         status: Status::Done,
     };
-    let n = frame::encode(&status, &mut raw, &mut out).unwrap_or(0);
+    let len = status.encode(&mut raw).unwrap_or(0);
+    let n = frame::encode(raw.get(..len).unwrap_or(&[]), &mut out).unwrap_or(0);
     let mut acc: Accumulator<32> = Accumulator::new();
     let mut decoded = 0u32;
     rae_measure_mark(6);
@@ -103,8 +104,9 @@ fn main() -> ! {
     );
     hprintln!(
         "size_of Link<fetch, Serial<uart, 32>, 32> {}",
-        core::mem::size_of::<rae_core::wire::link::Link<Fetch, rae_core::wire::serial::Serial<Silent2, 32>, 32>>(
-        )
+        core::mem::size_of::<
+            rae_core::wire::link::Link<Fetch, rae_core::wire::serial::Serial<Silent2, 32>, 32>,
+        >()
     );
     debug::exit(debug::EXIT_SUCCESS);
     #[allow(clippy::empty_loop)]

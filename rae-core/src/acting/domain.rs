@@ -7,7 +7,6 @@
 //! acting engine and the planners apply it to ξ or to a simulated s by the same checked
 //! [`Domain::apply`].
 
-use crate::wire::Codec;
 use core::fmt;
 
 /// Whether a [`Domain::Task`] is a task or an event (the slides' "task:" and "event:" methods).
@@ -161,11 +160,11 @@ pub trait Domain: Sized + 'static {
     /// The state ξ: every state variable's value.
     type State: Clone + Default + PartialEq + fmt::Debug;
     /// External tasks, subtasks and events.
-    type Task: Clone + PartialEq + fmt::Debug + fmt::Display + Codec;
+    type Task: Clone + PartialEq + fmt::Debug + fmt::Display;
     /// The execution platform's commands.
-    type Command: Clone + PartialEq + fmt::Debug + fmt::Display + Codec;
+    type Command: Clone + PartialEq + fmt::Debug + fmt::Display;
     /// One ground assignment `x(args) = value`.
-    type Fact: Clone + PartialEq + fmt::Debug + fmt::Display + Codec;
+    type Fact: Clone + PartialEq + fmt::Debug + fmt::Display;
     /// A method instance with its coroutine frame.
     type Method: Coroutine<Self> + PartialEq + fmt::Debug + fmt::Display;
 

@@ -3,29 +3,57 @@
 //! Identifier scheme (11-bit standard identifiers): the message kind in the top 4 bits, the
 //! sender's node number in the low 7, so lower kinds (hello, trigger, status) win arbitration.
 //! The payload is the message without its kind byte, at most 8 bytes: a domain whose largest
-//! message does not fit cannot be used with [`CanBus`] (a compile error where it is built).
+//! message does not fit cannot be used with [`CanBus`] (a compile error where its link is built),
+//! and a message kind that does not fit the identifier's kind field is a compile error here.
 //! Multi-frame transfers are not implemented.
 
-use crate::acting::domain::Domain;
 use crate::acting::platform::ErrorKind;
+use crate::wire::codec::TAG_SIZE;
 use crate::wire::link::{Dropped, Transport};
-use crate::wire::Message;
+use crate::wire::message::kind;
 use embedded_can::{Frame, Id, StandardId};
+
+/// The data bytes of a classic CAN frame.
+pub const DATA_SIZE: usize = 8;
+
+/// The bits of an identifier that hold the sender's node number.
+pub const NODE_BITS: u32 = 7;
+
+/// The bits of an 11-bit identifier above the node number, which hold the message kind.
+pub const KIND_BITS: u32 = 11 - NODE_BITS;
+
+/// The largest node number.
+pub const MAX_NODE: u8 = (1 << NODE_BITS) - 1;
+
+/// The largest message kind the identifier holds.
+pub const MAX_KIND: u8 = (1 << KIND_BITS) - 1;
+
+// Every message kind must fit the identifier's kind field: a kind past it fails to compile.
+const _: () = {
+    let mut k = 0;
+    while k < kind::ALL.len() {
+        assert!(
+            kind::ALL[k] <= MAX_KIND,
+            "a message kind does not fit the CAN identifier's kind field"
+        );
+        k += 1;
+    }
+};
 
 /// A classic CAN data frame (standard or extended identifier, up to 8 bytes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CanFrame {
     id: Id,
     len: u8,
-    data: [u8; 8],
+    data: [u8; DATA_SIZE],
 }
 
 impl Frame for CanFrame {
     fn new(id: impl Into<Id>, data: &[u8]) -> Option<Self> {
-        if data.len() > 8 {
+        if data.len() > DATA_SIZE {
             return None;
         }
-        let mut d = [0u8; 8];
+        let mut d = [0u8; DATA_SIZE];
         d[..data.len()].copy_from_slice(data);
         Some(CanFrame {
             id: id.into(),
@@ -60,33 +88,45 @@ impl Frame for CanFrame {
     }
 }
 
-/// The identifier of a message of `kind` sent by `node` (0..=127).
+/// The identifier of a message of `kind` sent by `node` (0..=[`MAX_NODE`]).
 pub fn identifier(kind: u8, node: u8) -> Option<StandardId> {
-    if kind > 0x0F || node > 0x7F {
+    if kind > MAX_KIND || node > MAX_NODE {
         return None;
     }
-    StandardId::new(((kind as u16) << 7) | node as u16)
+    StandardId::new(((kind as u16) << NODE_BITS) | node as u16)
 }
 
 /// The kind and sender of an identifier of the scheme.
 pub fn split(id: Id) -> Option<(u8, u8)> {
     match id {
-        Id::Standard(s) => Some(((s.as_raw() >> 7) as u8, (s.as_raw() & 0x7F) as u8)),
+        Id::Standard(s) => Some((
+            (s.as_raw() >> NODE_BITS) as u8,
+            (s.as_raw() & MAX_NODE as u16) as u8,
+        )),
         Id::Extended(_) => None,
     }
 }
+
+/// The bytes of a whole message: its kind, then a frame's data.
+const MESSAGE_SIZE: usize = TAG_SIZE + DATA_SIZE;
 
 /// Messages over the CAN controller `can`, sent as node `node`; frames from `node` itself (an
 /// echo) are skipped.
 pub struct CanBus<C> {
     can: C,
     node: u8,
+    /// The last message received, its kind byte restored from the identifier.
+    rx: [u8; MESSAGE_SIZE],
 }
 
 impl<C> CanBus<C> {
     /// The transport of node `node` (0..=127) on `can`.
     pub const fn new(can: C, node: u8) -> Self {
-        CanBus { can, node }
+        CanBus {
+            can,
+            node,
+            rx: [0; MESSAGE_SIZE],
+        }
     }
 
     /// The controller.
@@ -98,18 +138,13 @@ impl<C> CanBus<C> {
 /// How many times a send retries a controller whose mailboxes are full.
 const SEND_TRIES: u32 = 10_000;
 
-impl<D: Domain, C: embedded_can::nb::Can> Transport<D> for CanBus<C> {
-    fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        const {
-            assert!(
-                Message::<D>::MAX_SIZE <= 9,
-                "a message of this domain does not fit a classic CAN frame (8 bytes after the kind)"
-            )
-        };
-        let mut buf = [0u8; 9];
-        let n = message.encode(&mut buf).map_err(|_| ErrorKind::Other)?;
-        let id = identifier(buf[0], self.node).ok_or(ErrorKind::Other)?;
-        let frame = C::Frame::new(id, &buf[1..n]).ok_or(ErrorKind::Other)?;
+impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
+    const MAX_MESSAGE: usize = MESSAGE_SIZE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        let (&kind, data) = message.split_first().ok_or(ErrorKind::Other)?;
+        let id = identifier(kind, self.node).ok_or(ErrorKind::Other)?;
+        let frame = C::Frame::new(id, data).ok_or(ErrorKind::Other)?;
         for _ in 0..SEND_TRIES {
             match self.can.transmit(&frame) {
                 Ok(_) => return Ok(()),
@@ -120,7 +155,7 @@ impl<D: Domain, C: embedded_can::nb::Can> Transport<D> for CanBus<C> {
         Err(ErrorKind::Busy)
     }
 
-    fn receive(&mut self) -> Option<Result<Message<D>, Dropped>> {
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
         loop {
             let frame = match self.can.receive() {
                 Err(nb::Error::WouldBlock) => return None,
@@ -133,14 +168,14 @@ impl<D: Domain, C: embedded_can::nb::Can> Transport<D> for CanBus<C> {
             if node == self.node {
                 continue;
             }
-            let mut buf = [0u8; 9];
             let data = frame.data();
-            let Some(body) = buf.get_mut(1..1 + data.len()) else {
+            let len = TAG_SIZE + data.len();
+            let Some(body) = self.rx.get_mut(TAG_SIZE..len) else {
                 return Some(Err(Dropped::Oversize));
             };
             body.copy_from_slice(data);
-            buf[0] = kind;
-            return Some(Message::decode(&buf[..1 + data.len()]).map_err(|_| Dropped::Unknown));
+            self.rx[0] = kind;
+            return Some(Ok(&self.rx[..len]));
         }
     }
 }

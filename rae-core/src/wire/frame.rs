@@ -6,8 +6,8 @@
 //! frame is never read twice: the CRC of a payload followed by its own CRC is 0. Nothing here
 //! panics on any input.
 
-use crate::acting::domain::Domain;
-use crate::wire::{Full, Message};
+use crate::wire::codec::Full;
+use crate::wire::message::{Message, WireDomain};
 
 /// CRC-16/IBM-3740 (CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection), one table
 /// lookup a byte. Written here rather than taken from a crate because the accumulator feeds it
@@ -50,31 +50,40 @@ mod crc16 {
     }
 }
 
+/// The bytes of the frame check.
+pub const CHECK_SIZE: usize = core::mem::size_of::<u16>();
+
+/// The bytes of the delimiter that ends a frame.
+pub const DELIMITER_SIZE: usize = 1;
+
 /// The most bytes a frame of `payload` bytes takes on the wire, delimiter included.
 pub const fn frame_size(payload: usize) -> usize {
-    cobs::max_encoding_length(payload + 2) + 1
+    cobs::max_encoding_length(payload + CHECK_SIZE) + DELIMITER_SIZE
+}
+
+/// The longest payload whose frame fits `frame` bytes.
+pub const fn payload_room(frame: usize) -> usize {
+    let mut p = frame;
+    while p > 0 && frame_size(p) > frame {
+        p -= 1;
+    }
+    p
 }
 
 /// The most bytes a frame of a message of domain `D` takes.
-pub const fn max_frame<D: Domain>() -> usize {
+pub const fn max_frame<D: WireDomain>() -> usize {
     frame_size(Message::<D>::MAX_SIZE)
 }
 
-/// Encodes `message` as a frame into `out`, using `raw` for the unframed bytes; returns the
-/// frame's length.
-pub fn encode<D: Domain>(
-    message: &Message<D>,
-    raw: &mut [u8],
-    out: &mut [u8],
-) -> Result<usize, Full> {
-    let n = message.encode(raw)?;
-    let crc = crc16::checksum(&raw[..n]).to_be_bytes();
-    raw.get_mut(n..n + 2).ok_or(Full)?.copy_from_slice(&crc);
+/// Encodes `payload` (an encoded message) as a frame into `out`; returns the frame's length.
+pub fn encode(payload: &[u8], out: &mut [u8]) -> Result<usize, Full> {
+    let crc = crc16::checksum(payload).to_be_bytes();
     let mut enc = cobs::CobsEncoder::new(out);
-    enc.push(&raw[..n + 2]).map_err(|_| Full)?;
+    enc.push(payload).map_err(|_| Full)?;
+    enc.push(&crc).map_err(|_| Full)?;
     let len = enc.finalize();
     *out.get_mut(len).ok_or(Full)? = 0;
-    Ok(len + 1)
+    Ok(len + DELIMITER_SIZE)
 }
 
 /// Why a frame was dropped.
@@ -176,14 +185,19 @@ impl<const N: usize> Accumulator<N> {
             Feed::Consumed
         } else if left != 0 {
             Feed::Dropped(FrameError::Cobs)
-        } else if n < 3 {
+        } else if n <= CHECK_SIZE {
             Feed::Dropped(FrameError::Truncated)
         } else if crc != 0 {
             // A payload followed by its own CRC checks to 0.
             Feed::Dropped(FrameError::Crc)
         } else {
-            Feed::Frame(&self.buf[..n - 2])
+            Feed::Frame(&self.buf[..n - CHECK_SIZE])
         }
+    }
+
+    /// The first `len` bytes of the last frame, for a caller that kept only its length.
+    pub fn payload(&self, len: usize) -> &[u8] {
+        self.buf.get(..len).unwrap_or(&[])
     }
 }
 

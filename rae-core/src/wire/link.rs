@@ -1,7 +1,8 @@
 //! The engine's end of a wire: a [`Platform`] over any [`Transport`].
 //!
-//! [`Link`] turns triggers and outcomes into [`Message`]s, and the peer's messages into the
-//! engine's [`Input`]s. It keeps the promises a wire needs, whatever carries the messages (a
+//! [`Link`] turns triggers and outcomes into [`Message`]s, encodes them once and hands the bytes
+//! to the transport, which frames them; and it decodes the peer's messages into the engine's
+//! [`Input`]s. It keeps the promises a wire needs, whatever carries the messages (a
 //! serial line, [`crate::wire::serial::Serial`]; a CAN bus, [`crate::wire::can::CanBus`]): a command whose
 //! status does not come back within `timeout` ticks fails; an outcome is repeated until the peer
 //! acknowledges it, so a link that drops and comes back loses none; a peer built from another
@@ -9,11 +10,13 @@
 //! message of the domain is counted and dropped.
 
 use crate::acting::domain::Domain;
-use crate::acting::engine::Rae;
 use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason, Status};
-use crate::acting::trace::Trace;
-use crate::wire::{Control, Message};
+use crate::wire::message::{Message, WireDomain};
 use heapless::{Deque, Vec};
+
+/// The most bytes of one encoded message a link sends; a domain's largest message is checked
+/// against it when a link is built. Twice the largest of the shipped domains.
+pub const MAX_MESSAGE: usize = 32;
 
 /// Why a transport dropped what it received.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,13 +29,48 @@ pub enum Dropped {
     Unknown,
 }
 
-/// What carries messages between the engine and its platform.
-pub trait Transport<D: Domain> {
-    /// Sends one message.
-    fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind>;
-    /// The next message received, if one is complete; `Err` says what was dropped instead.
-    /// `None` when nothing more is waiting.
-    fn receive(&mut self) -> Option<Result<Message<D>, Dropped>>;
+/// What carries encoded messages between the two ends of a wire: it frames the bytes it is
+/// given and hands back the bytes of each whole frame it receives; it knows no domain.
+pub trait Transport {
+    /// The longest encoded message one frame carries.
+    const MAX_MESSAGE: usize;
+    /// Sends one encoded message.
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind>;
+    /// The bytes of the next message received, if one is complete; `Err` says what was dropped
+    /// instead. `None` when nothing more is waiting.
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>>;
+}
+
+/// Encodes `message` once and sends it over `transport`.
+pub fn send<D: WireDomain, T: Transport>(
+    transport: &mut T,
+    message: &Message<D>,
+) -> Result<(), ErrorKind> {
+    let mut buf = [0u8; MAX_MESSAGE];
+    let n = message.encode(&mut buf).map_err(|_| ErrorKind::Other)?;
+    transport.send(buf.get(..n).ok_or(ErrorKind::Other)?)
+}
+
+/// The next message `transport` received, decoded; `None` when nothing more is waiting.
+pub fn receive<D: WireDomain, T: Transport>(
+    transport: &mut T,
+) -> Option<Result<Message<D>, Dropped>> {
+    Some(match transport.receive()? {
+        Ok(bytes) => Message::decode(bytes).map_err(|_| Dropped::Unknown),
+        Err(e) => Err(e),
+    })
+}
+
+/// Fails to compile unless every message of `D` fits both a link's buffer and one frame of `T`.
+pub const fn check_fits<D: WireDomain, T: Transport>() {
+    assert!(
+        Message::<D>::MAX_SIZE <= MAX_MESSAGE,
+        "a message of this domain is longer than a link's buffer"
+    );
+    assert!(
+        Message::<D>::MAX_SIZE <= T::MAX_MESSAGE,
+        "a message of this domain does not fit one frame of this transport"
+    );
 }
 
 /// What the link has seen go wrong, for health monitoring.
@@ -84,13 +122,12 @@ pub struct Link<
     now: u32,
     timeout: u32,
     peer: Peer,
-    sync: Option<u32>,
     counters: LinkCounters,
 }
 
 impl<
-        D: Domain,
-        T: Transport<D>,
+        D: WireDomain,
+        T: Transport,
         const INBOX: usize,
         const FLIGHT: usize,
         const OUTCOMES: usize,
@@ -98,6 +135,7 @@ impl<
 {
     /// A link over `transport`; a command not finished `timeout` ticks after its trigger fails.
     pub fn new(transport: T, timeout: u32) -> Self {
+        const { check_fits::<D, T>() };
         Link {
             transport,
             inbox: Deque::new(),
@@ -107,7 +145,6 @@ impl<
             now: 0,
             timeout,
             peer: Peer::Unknown,
-            sync: None,
             counters: LinkCounters::default(),
         }
     }
@@ -129,9 +166,7 @@ impl<
 
     /// Sends one message.
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        self.transport
-            .send(message)
-            .inspect_err(|_| self.counters.write_errors += 1)
+        send(&mut self.transport, message).inspect_err(|_| self.counters.write_errors += 1)
     }
 
     /// Says hello with the domain's hash.
@@ -163,19 +198,24 @@ impl<
         });
     }
 
-    /// The step number of the last `Sync` the peer sent, taken.
-    pub fn take_sync(&mut self) -> Option<u32> {
-        self.sync.take()
-    }
-
     /// Takes every message waiting on the transport, while the inbox has room.
     pub fn pump(&mut self) {
+        self.pump_with(|_| false);
+    }
+
+    /// As [`pump`](Self::pump), offering each message from an accepted peer that is not for the
+    /// engine (a `Sync`) to `other`, which says whether it took it; one not taken is refused.
+    pub fn pump_with(&mut self, mut other: impl FnMut(&Message<D>) -> bool) {
         while !self.inbox.is_full() {
-            match self.transport.receive() {
+            match receive(&mut self.transport) {
                 None => break,
                 Some(Ok(m)) => {
                     self.counters.frames += 1;
-                    self.receive(m);
+                    if let Some(m) = self.receive(m) {
+                        if !other(&m) {
+                            self.counters.refused += 1;
+                        }
+                    }
                 }
                 Some(Err(Dropped::Oversize)) => self.counters.oversize += 1,
                 Some(Err(Dropped::Corrupt)) => self.counters.corrupt += 1,
@@ -190,7 +230,8 @@ impl<
         }
     }
 
-    fn receive(&mut self, m: Message<D>) {
+    /// Handles one message; hands back one from an accepted peer that is not for the engine.
+    fn receive(&mut self, m: Message<D>) -> Option<Message<D>> {
         if let Message::Hello { hash } = m {
             self.peer = if hash == D::HASH {
                 Peer::Accepted
@@ -200,40 +241,34 @@ impl<
             if self.peer == Peer::Accepted {
                 let _ = self.hello();
             }
-            return;
+            return None;
         }
         if self.peer != Peer::Accepted {
             self.counters.refused += 1;
-            return;
+            return None;
         }
         match m {
-            Message::Status { id, status } => {
-                if status != Status::Running {
-                    if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
-                        self.flight.swap_remove(k);
-                    }
+            Message::Status { id, status } if status != Status::Running => {
+                if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
+                    self.flight.swap_remove(k);
                 }
                 self.push(Input::Status(id, status));
             }
-            Message::Fact(f) => self.push(Input::Fact(f)),
-            Message::Task(t) => self.push(Input::Task(t)),
             Message::OutcomeAck { seq } => self.outcomes.retain(|(s, _, _)| *s != seq),
-            Message::Sync { step } => self.sync = Some(step),
-            Message::Control { control, task } => self.push(match control {
-                Control::Cancel => Input::Cancel(task),
-                Control::Suspend => Input::Suspend(task),
-                Control::Resume => Input::Resume(task),
-                Control::Deadline(at) => Input::Deadline(task, at),
-            }),
             Message::Heartbeat { .. } => {}
-            _ => self.counters.refused += 1,
+            Message::Sync { .. } => return Some(m),
+            m => match m.into_input() {
+                Some(input) => self.push(input),
+                None => self.counters.refused += 1,
+            },
         }
+        None
     }
 }
 
 impl<
-        D: Domain,
-        T: Transport<D>,
+        D: WireDomain,
+        T: Transport,
         const INBOX: usize,
         const FLIGHT: usize,
         const OUTCOMES: usize,
@@ -285,46 +320,5 @@ impl<
             task: task.clone(),
             outcome,
         });
-    }
-}
-
-/// The `Sync` step that tells the engine the run is over.
-pub const END: u32 = u32::MAX;
-
-/// Runs `rae` in lockstep with a simulating peer: wait for the peer's `Sync { step }`, take one
-/// engine step, tick the link, answer `Sync { step }`; until the peer sends [`END`]. Returns the
-/// steps taken. The firmware and the host's tests run the engine through this one loop.
-pub fn lockstep<
-    D: Domain,
-    X: Transport<D>,
-    T: Trace<D>,
-    const STACKS: usize,
-    const DEPTH: usize,
-    const TRIED: usize,
-    const COMMANDS: usize,
-    const INBOX: usize,
-    const FLIGHT: usize,
-    const OUTCOMES: usize,
->(
-    rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
-    link: &mut Link<D, X, INBOX, FLIGHT, OUTCOMES>,
-    trace: &mut T,
-) -> u32 {
-    let _ = link.hello();
-    let mut steps = 0;
-    loop {
-        let step = loop {
-            link.pump();
-            if let Some(step) = link.take_sync() {
-                break step;
-            }
-        };
-        if step == END {
-            return steps;
-        }
-        rae.step(link, trace);
-        link.tick();
-        steps += 1;
-        let _ = link.send(&Message::Sync { step });
     }
 }

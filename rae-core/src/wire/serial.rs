@@ -1,14 +1,12 @@
 //! The serial transport: framed messages ([`crate::wire::frame`]) over a byte stream (`embedded-io`).
 
-use crate::acting::domain::Domain;
 use crate::acting::platform::ErrorKind;
 use crate::wire::frame::{self, Accumulator, Feed, FrameError};
 use crate::wire::link::{Dropped, Transport};
-use crate::wire::Message;
 use embedded_io::{Read, ReadReady, Write};
 
-/// Messages over the byte stream `io`, `N` bytes at most a frame (at least
-/// [`frame::max_frame`] of the domain, checked at compile time).
+/// Frames over the byte stream `io`, `N` bytes at most a frame (at least [`frame::max_frame`] of
+/// the domain, checked at compile time where a link is built).
 pub struct Serial<IO, const N: usize = 32> {
     io: IO,
     acc: Accumulator<N>,
@@ -29,21 +27,19 @@ impl<IO, const N: usize> Serial<IO, N> {
     }
 }
 
-impl<D: Domain, IO: Read + ReadReady + Write, const N: usize> Transport<D> for Serial<IO, N> {
-    fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        const {
-            assert!(
-                N >= frame::max_frame::<D>(),
-                "N is smaller than the domain's largest frame"
-            )
-        };
-        let (mut raw, mut out) = ([0u8; N], [0u8; N]);
-        let n = frame::encode(message, &mut raw, &mut out).map_err(|_| ErrorKind::Other)?;
-        self.io.write_all(&out[..n]).map_err(|_| ErrorKind::Link)?;
+impl<IO: Read + ReadReady + Write, const N: usize> Transport for Serial<IO, N> {
+    const MAX_MESSAGE: usize = frame::payload_room(N);
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        let mut out = [0u8; N];
+        let n = frame::encode(message, &mut out).map_err(|_| ErrorKind::Other)?;
+        self.io
+            .write_all(out.get(..n).ok_or(ErrorKind::Other)?)
+            .map_err(|_| ErrorKind::Link)?;
         self.io.flush().map_err(|_| ErrorKind::Link)
     }
 
-    fn receive(&mut self) -> Option<Result<Message<D>, Dropped>> {
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
         let mut byte = [0u8; 1];
         while self.io.read_ready().unwrap_or(false) {
             if !matches!(self.io.read(&mut byte), Ok(1)) {
@@ -51,8 +47,10 @@ impl<D: Domain, IO: Read + ReadReady + Write, const N: usize> Transport<D> for S
             }
             match self.acc.feed(byte[0]) {
                 Feed::Consumed => {}
+                // Only the length leaves the loop: the payload is borrowed again below.
                 Feed::Frame(payload) => {
-                    return Some(Message::decode(payload).map_err(|_| Dropped::Unknown));
+                    let len = payload.len();
+                    return Some(Ok(self.acc.payload(len)));
                 }
                 Feed::Dropped(FrameError::Oversize) => return Some(Err(Dropped::Oversize)),
                 Feed::Dropped(_) => return Some(Err(Dropped::Corrupt)),

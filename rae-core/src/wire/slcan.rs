@@ -8,7 +8,7 @@
 //!
 //! [`CanBus`]: crate::wire::can::CanBus
 
-use crate::wire::can::CanFrame;
+use crate::wire::can::{CanFrame, DATA_SIZE};
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 use embedded_io::{Read, ReadReady, Write};
 
@@ -27,10 +27,19 @@ impl embedded_can::Error for SlcanError {
     }
 }
 
-/// A CAN controller speaking SLCAN over `io`. The longest line is 27 bytes (`T`, 8, 1, 16, CR).
+/// Hex digits of a standard identifier.
+const STANDARD_DIGITS: usize = 3;
+/// Hex digits of an extended identifier.
+const EXTENDED_DIGITS: usize = 8;
+
+/// The longest line: the tag, an extended identifier, the length digit, two digits a data byte
+/// and the CR.
+pub const MAX_LINE: usize = 1 + EXTENDED_DIGITS + 1 + 2 * DATA_SIZE + 1;
+
+/// A CAN controller speaking SLCAN over `io`; lines are at most [`MAX_LINE`] bytes.
 pub struct Slcan<IO> {
     io: IO,
-    line: [u8; 27],
+    line: [u8; MAX_LINE],
     len: usize,
     overlong: bool,
 }
@@ -40,7 +49,7 @@ impl<IO> Slcan<IO> {
     pub const fn new(io: IO) -> Self {
         Slcan {
             io,
-            line: [0; 27],
+            line: [0; MAX_LINE],
             len: 0,
             overlong: false,
         }
@@ -58,15 +67,15 @@ fn number(digits: &[u8]) -> Option<u32> {
 }
 
 /// Writes `frame` as an SLCAN line into `out`; returns its length.
-pub fn encode(frame: &CanFrame, out: &mut [u8; 27]) -> usize {
+pub fn encode(frame: &CanFrame, out: &mut [u8; MAX_LINE]) -> usize {
     let mut n = 0;
     let mut put = |b: u8| {
         out[n] = b;
         n += 1;
     };
     let (tag, raw, digits) = match frame.id() {
-        Id::Standard(s) => (b't', s.as_raw() as u32, 3),
-        Id::Extended(e) => (b'T', e.as_raw(), 8),
+        Id::Standard(s) => (b't', s.as_raw() as u32, STANDARD_DIGITS),
+        Id::Extended(e) => (b'T', e.as_raw(), EXTENDED_DIGITS),
     };
     put(tag);
     for k in (0..digits).rev() {
@@ -120,7 +129,7 @@ impl<IO: Read + ReadReady + Write> embedded_can::nb::Can for Slcan<IO> {
     type Error = SlcanError;
 
     fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, SlcanError> {
-        let mut out = [0u8; 27];
+        let mut out = [0u8; MAX_LINE];
         let n = encode(frame, &mut out);
         self.io
             .write_all(&out[..n])

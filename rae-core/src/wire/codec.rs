@@ -1,0 +1,200 @@
+//! The byte codec: a writer and a reader over fixed buffers, the [`Codec`] trait every field of a
+//! message implements, and [`tagged!`], which derives a tag byte's encode, decode and size from
+//! one table.
+
+use crate::acting::platform::CommandId;
+
+/// Writes bytes into a fixed buffer.
+pub struct Writer<'a> {
+    buf: &'a mut [u8],
+    len: usize,
+}
+
+/// The buffer was too small for the message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Full;
+
+impl<'a> Writer<'a> {
+    /// A writer at the start of `buf`.
+    pub fn new(buf: &'a mut [u8]) -> Self {
+        Writer { buf, len: 0 }
+    }
+
+    /// Bytes written so far.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether nothing was written.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Appends `bytes`.
+    pub fn put(&mut self, bytes: &[u8]) -> Result<(), Full> {
+        let end = self.len.checked_add(bytes.len()).ok_or(Full)?;
+        self.buf
+            .get_mut(self.len..end)
+            .ok_or(Full)?
+            .copy_from_slice(bytes);
+        self.len = end;
+        Ok(())
+    }
+
+    /// Appends one byte.
+    pub fn u8(&mut self, v: u8) -> Result<(), Full> {
+        self.put(&[v])
+    }
+
+    /// Appends a little-endian `u16`.
+    pub fn u16(&mut self, v: u16) -> Result<(), Full> {
+        self.put(&v.to_le_bytes())
+    }
+
+    /// Appends a little-endian `u32`.
+    pub fn u32(&mut self, v: u32) -> Result<(), Full> {
+        self.put(&v.to_le_bytes())
+    }
+}
+
+/// Reads bytes from a slice; every read past the end is `None`.
+pub struct Reader<'a> {
+    buf: &'a [u8],
+}
+
+impl<'a> Reader<'a> {
+    /// A reader of `buf`.
+    pub fn new(buf: &'a [u8]) -> Self {
+        Reader { buf }
+    }
+
+    /// Bytes left.
+    pub fn remaining(&self) -> usize {
+        self.buf.len()
+    }
+
+    /// The next `n` bytes.
+    pub fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+        if n > self.buf.len() {
+            return None;
+        }
+        let (head, tail) = self.buf.split_at(n);
+        self.buf = tail;
+        Some(head)
+    }
+
+    /// The next byte, left unread.
+    pub fn peek(&self) -> Option<u8> {
+        self.buf.first().copied()
+    }
+
+    /// The next byte.
+    pub fn u8(&mut self) -> Option<u8> {
+        self.take(1).map(|b| b[0])
+    }
+
+    /// The next little-endian `u16`.
+    pub fn u16(&mut self) -> Option<u16> {
+        self.take(2).map(|b| u16::from_le_bytes([b[0], b[1]]))
+    }
+
+    /// The next little-endian `u32`.
+    pub fn u32(&mut self) -> Option<u32> {
+        self.take(4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+}
+
+/// A value with a compact, validated encoding. Implemented here for the message fields, and by
+/// the macros for a domain's `Task`, `Command` and `Fact`.
+pub trait Codec: Sized {
+    /// The most bytes `encode` writes.
+    const MAX_SIZE: usize;
+    /// Writes the value.
+    fn encode(&self, w: &mut Writer<'_>) -> Result<(), Full>;
+    /// Reads a value, or `None` if the bytes are not one.
+    fn decode(r: &mut Reader<'_>) -> Option<Self>;
+}
+
+macro_rules! primitive {
+    ($($t:ident),*) => {$(
+        impl Codec for $t {
+            const MAX_SIZE: usize = core::mem::size_of::<$t>();
+            fn encode(&self, w: &mut Writer<'_>) -> Result<(), Full> {
+                w.$t(*self)
+            }
+            fn decode(r: &mut Reader<'_>) -> Option<Self> {
+                r.$t()
+            }
+        }
+    )*};
+}
+primitive!(u8, u16, u32);
+
+impl Codec for CommandId {
+    const MAX_SIZE: usize = u16::MAX_SIZE;
+    fn encode(&self, w: &mut Writer<'_>) -> Result<(), Full> {
+        self.0.encode(w)
+    }
+    fn decode(r: &mut Reader<'_>) -> Option<Self> {
+        u16::decode(r).map(CommandId)
+    }
+}
+
+/// The larger of two sizes, for sizes composed at compile time.
+pub const fn max(a: usize, b: usize) -> usize {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The largest of `sizes` (0 for none).
+pub const fn max_of(sizes: &[usize]) -> usize {
+    let mut m = 0;
+    let mut k = 0;
+    while k < sizes.len() {
+        m = max(m, sizes[k]);
+        k += 1;
+    }
+    m
+}
+
+/// The bytes of a tag.
+pub const TAG_SIZE: usize = 1;
+
+/// Implements [`Codec`] for an enum from one table: each line is a tag byte, the variant, and
+/// the variant's fields with their types; the encoding is the tag then the fields, and the size
+/// the tag plus the largest variant's fields.
+macro_rules! tagged {
+    ($ty:ident { $( $tag:literal => $variant:ident $( ( $($f:ident : $ft:ty),* ) )? ),* $(,)? }) => {
+        impl $crate::wire::codec::Codec for $ty {
+            const MAX_SIZE: usize = $crate::wire::codec::TAG_SIZE
+                + $crate::wire::codec::max_of(&[
+                    $( 0 $($( + <$ft as $crate::wire::codec::Codec>::MAX_SIZE )*)? ),*
+                ]);
+
+            fn encode(
+                &self,
+                w: &mut $crate::wire::codec::Writer<'_>,
+            ) -> Result<(), $crate::wire::codec::Full> {
+                match self {
+                    $( $ty::$variant $( ( $($f),* ) )? => {
+                        w.u8($tag)?;
+                        $($( $crate::wire::codec::Codec::encode($f, w)?; )*)?
+                    } )*
+                }
+                Ok(())
+            }
+
+            fn decode(r: &mut $crate::wire::codec::Reader<'_>) -> Option<Self> {
+                Some(match r.u8()? {
+                    $( $tag => $ty::$variant $( ( $( <$ft as $crate::wire::codec::Codec>::decode(r)? ),* ) )?, )*
+                    _ => return None,
+                })
+            }
+        }
+    };
+}
+pub(crate) use tagged;
