@@ -137,6 +137,52 @@ fn slcan_lines_encode_and_decode() {
 }
 
 #[test]
+fn checked_slcan_lines_catch_every_single_character_edit() {
+    let frames = [
+        CanFrame::new(StandardId::new(0x123).unwrap(), &[0x11, 0x22, 0x33]).unwrap(),
+        CanFrame::new(StandardId::new(0x7FF).unwrap(), &[0; 8]).unwrap(),
+        CanFrame::new(ExtendedId::new(0x1ABCDEF0).unwrap(), &[]).unwrap(),
+    ];
+    let (mut edits, mut undetected) = (0u32, 0u32);
+    for f in frames {
+        let mut out = [0u8; slcan::MAX_LINE];
+        let n = slcan::encode_checked(&f, &mut out);
+        let line = &out[..n - 1];
+        assert_eq!(slcan::decode_checked(line), Ok(Some(f)));
+        let mut check = |edited: Vec<u8>| {
+            edits += 1;
+            // A CR inside the line ends it early: each piece is a line of its own.
+            for piece in edited.split(|c| *c == b'\r' || *c == b'\n') {
+                if let Ok(Some(got)) = slcan::decode_checked(piece) {
+                    undetected += (got != f) as u32;
+                }
+            }
+        };
+        for k in 0..line.len() {
+            let mut v = line.to_vec();
+            v.remove(k);
+            check(v);
+            for c in 0..=255u8 {
+                if c != line[k] {
+                    let mut v = line.to_vec();
+                    v[k] = c;
+                    check(v);
+                }
+            }
+        }
+        for k in 0..=line.len() {
+            for c in 0..=255u8 {
+                let mut v = line.to_vec();
+                v.insert(k, c);
+                check(v);
+            }
+        }
+    }
+    println!("single-character edits of checked SLCAN lines: {edits}, undetected {undetected}");
+    assert_eq!(undetected, 0);
+}
+
+#[test]
 fn a_lockstep_run_over_slcan_on_a_socket_matches_the_in_process_run() {
     for scenario in SCENARIOS {
         let (engine_end, host_end) = UnixStream::pair().unwrap();

@@ -382,3 +382,148 @@ fn a_task_cancelled_over_the_wire_is_cancelled_on_the_engine() {
         Some((6, "cancelled fetch(r1, c2)"))
     );
 }
+
+/// Every frame the accumulator delivers from `bytes`.
+fn delivered(bytes: &[u8]) -> Vec<Vec<u8>> {
+    let mut acc: Accumulator<64> = Accumulator::new();
+    feed_all(&mut acc, bytes)
+        .into_iter()
+        .filter_map(|f| f.ok())
+        .collect()
+}
+
+/// Whether an edited stream delivered a frame that is not the original payload.
+fn misread(edited: &[u8], payload: &[u8]) -> bool {
+    delivered(edited).iter().any(|p| p != payload)
+}
+
+/// Every stream one byte away from `frame`: each byte dropped, each byte replaced by every
+/// other value, every value inserted at every place.
+fn single_byte_edits(frame: &[u8]) -> Vec<Vec<u8>> {
+    let mut out = Vec::new();
+    for k in 0..frame.len() {
+        let mut v = frame.to_vec();
+        v.remove(k);
+        out.push(v);
+        for b in 0..=255u8 {
+            if b != frame[k] {
+                let mut v = frame.to_vec();
+                v[k] = b;
+                out.push(v);
+            }
+        }
+    }
+    for k in 0..=frame.len() {
+        for b in 0..=255u8 {
+            let mut v = frame.to_vec();
+            v.insert(k, b);
+            out.push(v);
+        }
+    }
+    out
+}
+
+#[test]
+fn the_frame_check_catches_every_single_byte_drop_insertion_and_flip() {
+    let (mut edits, mut undetected) = (0u64, 0u64);
+    for m in all_messages() {
+        let frame = framed(&m);
+        let mut raw = [0u8; 64];
+        let n = m.encode(&mut raw).unwrap();
+        for edited in single_byte_edits(&frame) {
+            edits += 1;
+            undetected += misread(&edited, &raw[..n]) as u64;
+        }
+    }
+    println!("single-byte edits: {edits}, undetected {undetected}");
+    assert!(edits > 50_000);
+    assert_eq!(undetected, 0, "a single-byte edit passed the frame check");
+}
+
+#[test]
+fn the_undetected_rate_of_random_multi_byte_edits_is_that_of_a_16_bit_check() {
+    // A seeded xorshift: the same sample on every run.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move |below: usize| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % below as u64) as usize
+    };
+    let messages = all_messages();
+    let (trials, mut undetected) = (200_000u64, 0u64);
+    for _ in 0..trials {
+        let m = &messages[next(messages.len())];
+        let mut raw = [0u8; 64];
+        let n = m.encode(&mut raw).unwrap();
+        let mut v = framed(m);
+        for _ in 0..2 + next(3) {
+            let k = next(v.len());
+            match next(3) {
+                0 if v.len() > 1 => {
+                    v.remove(k);
+                }
+                1 => v.insert(k, next(256) as u8),
+                _ => v[k] ^= 1 + next(255) as u8,
+            }
+        }
+        undetected += misread(&v, &raw[..n]) as u64;
+    }
+    let rate = undetected as f64 / trials as f64;
+    println!("random 2-4 byte edits: {trials}, undetected {undetected} (rate {rate:.2e})");
+    // 2^-16 is 1.5e-5; four times that leaves room for the sample's spread.
+    assert!(rate < 4.0 / 65536.0, "undetected rate {rate:.2e}");
+}
+
+#[test]
+fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
+    let mut link: Link<Fetch, Serial<Pipe>, 4> = Link::new(Serial::new(Pipe::default()), 3);
+    let rx = &mut link.transport().io().rx;
+    rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    for _ in 0..32 {
+        rx.extend(framed(&Message::Fact(Fact::Pos { c: C2, value: LOC3 })));
+    }
+    rx.extend(framed(&Message::Sync { step: 0 }));
+    rx.extend(framed(&Message::Sync {
+        step: rae_core::wire::lockstep::END,
+    }));
+    let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+    let steps = rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ());
+    assert_eq!(steps, 1, "the step's Sync got through");
+    assert_eq!(
+        link.counters().dropped,
+        28,
+        "what the inbox could not hold is counted"
+    );
+}
+
+#[test]
+fn command_timeouts_fire_across_the_clock_wrap() {
+    // The clock two ticks before its wrap, a timeout of 3: the command fails on the third tick.
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3).at(u32::MAX - 1);
+    link.transport().io().rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    assert_eq!(link.poll(), None);
+    link.trigger(CommandId(7), &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    for _ in 0..2 {
+        link.tick();
+        assert_eq!(
+            link.poll(),
+            None,
+            "not yet timed out at tick {:?}",
+            link.now()
+        );
+    }
+    link.tick();
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            CommandId(7),
+            Status::Failed(rae_core::Reason::Timeout)
+        ))
+    );
+}

@@ -116,12 +116,16 @@ pub struct Link<
 > {
     transport: T,
     inbox: Deque<Input<D>, INBOX>,
+    /// Commands awaiting their final status, with the tick they were triggered at.
     flight: Vec<(CommandId, u32), FLIGHT, u8>,
     outcomes: Vec<(u16, D::Task, Outcome), OUTCOMES, u8>,
     next_seq: u16,
     now: u32,
     timeout: u32,
     peer: Peer,
+    /// A message not for the engine that came before anyone took it (a `Sync` read while the
+    /// engine polls), kept for the next [`Link::pump_with`].
+    aside: Option<Message<D>>,
     counters: LinkCounters,
 }
 
@@ -133,6 +137,10 @@ impl<
         const OUTCOMES: usize,
     > Link<D, T, INBOX, FLIGHT, OUTCOMES>
 {
+    /// The most frames one pump takes: enough to fill the inbox from empty and reach the
+    /// message behind it, so a flood of frames cannot keep the engine from its step.
+    pub const PUMP_FRAMES: usize = INBOX + 1;
+
     /// A link over `transport`; a command not finished `timeout` ticks after its trigger fails.
     pub fn new(transport: T, timeout: u32) -> Self {
         const { check_fits::<D, T>() };
@@ -145,8 +153,15 @@ impl<
             now: 0,
             timeout,
             peer: Peer::Unknown,
+            aside: None,
             counters: LinkCounters::default(),
         }
+    }
+
+    /// The link with its clock at `now`: a board's timer that has run a while.
+    pub fn at(mut self, now: u32) -> Self {
+        self.now = now;
+        self
     }
 
     /// What went wrong so far.
@@ -180,8 +195,9 @@ impl<
         self.now = self.now.wrapping_add(1);
         let mut k = 0;
         while k < self.flight.len() {
-            let (id, deadline) = self.flight[k];
-            if deadline <= self.now {
+            let (id, sent) = self.flight[k];
+            // The age, not the deadline, is compared: it stays right when the clock wraps.
+            if self.now.wrapping_sub(sent) >= self.timeout {
                 self.flight.swap_remove(k);
                 self.counters.timeouts += 1;
                 self.push(Input::Status(id, Status::Failed(Reason::Timeout)));
@@ -198,21 +214,35 @@ impl<
         });
     }
 
-    /// Takes every message waiting on the transport, while the inbox has room.
+    /// Takes the messages waiting on the transport, at most [`Self::PUMP_FRAMES`] a call. An
+    /// input that finds the inbox full is dropped and counted, so the link never stops reading
+    /// (a `Sync` or an acknowledgement behind a flood of inputs still arrives).
     pub fn pump(&mut self) {
         self.pump_with(|_| false);
     }
 
     /// As [`pump`](Self::pump), offering each message from an accepted peer that is not for the
-    /// engine (a `Sync`) to `other`, which says whether it took it; one not taken is refused.
+    /// engine (a `Sync`) to `other`, which says whether it took it; the pump ends at one taken, and
+    /// the latest one not taken is kept for the next call.
     pub fn pump_with(&mut self, mut other: impl FnMut(&Message<D>) -> bool) {
-        while !self.inbox.is_full() {
+        if let Some(m) = self.aside.take() {
+            if other(&m) {
+                return;
+            }
+            self.aside = Some(m);
+        }
+        for _ in 0..Self::PUMP_FRAMES {
             match receive(&mut self.transport) {
                 None => break,
                 Some(Ok(m)) => {
                     self.counters.frames += 1;
                     if let Some(m) = self.receive(m) {
-                        if !other(&m) {
+                        if other(&m) {
+                            // The taker sees one at a time: a later one waits for the next pump.
+                            return;
+                        }
+                        // Kept for a later taker; only the latest is, an older one is refused.
+                        if self.aside.replace(m).is_some() {
                             self.counters.refused += 1;
                         }
                     }
@@ -281,7 +311,7 @@ impl<
             return Err(ErrorKind::Link);
         }
         self.flight
-            .push((id, self.now.wrapping_add(self.timeout)))
+            .push((id, self.now))
             .map_err(|_| ErrorKind::Busy)?;
         self.send(&Message::Trigger {
             id,

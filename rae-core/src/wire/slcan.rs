@@ -6,9 +6,15 @@
 //! byte + `\r`; an extended one starts with `T` and has 8 identifier digits. Other lines
 //! (adapter acknowledgements such as `z`) are skipped; malformed ones are reported.
 //!
+//! Between two ends of this crate a frame line also carries the serial frames' check
+//! ([`crate::wire::frame`]'s CRC-16 over the line's characters) as 4 hex digits before the CR,
+//! so a damaged line is dropped rather than read as another frame; [`Slcan::plain`] speaks the
+//! bare protocol of an adapter.
+//!
 //! [`CanBus`]: crate::wire::can::CanBus
 
 use crate::wire::can::{CanFrame, DATA_SIZE};
+use crate::wire::frame::check;
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 use embedded_io::{Read, ReadReady, Write};
 
@@ -32,9 +38,15 @@ const STANDARD_DIGITS: usize = 3;
 /// Hex digits of an extended identifier.
 const EXTENDED_DIGITS: usize = 8;
 
-/// The longest line: the tag, an extended identifier, the length digit, two digits a data byte
-/// and the CR.
-pub const MAX_LINE: usize = 1 + EXTENDED_DIGITS + 1 + 2 * DATA_SIZE + 1;
+/// Hex digits of a line's check.
+pub const CHECK_DIGITS: usize = 2 * check::SIZE;
+
+/// The longest bare line: the tag, an extended identifier, the length digit, two digits a data
+/// byte and the CR.
+pub const BARE_LINE: usize = 1 + EXTENDED_DIGITS + 1 + 2 * DATA_SIZE + 1;
+
+/// The longest line, its check included.
+pub const MAX_LINE: usize = BARE_LINE + CHECK_DIGITS;
 
 /// A CAN controller speaking SLCAN over `io`; lines are at most [`MAX_LINE`] bytes.
 pub struct Slcan<IO> {
@@ -42,17 +54,62 @@ pub struct Slcan<IO> {
     line: [u8; MAX_LINE],
     len: usize,
     overlong: bool,
+    checked: bool,
 }
 
 impl<IO> Slcan<IO> {
-    /// SLCAN over `io`.
+    /// SLCAN over `io`, each frame line checked, to a peer that is this crate's.
     pub const fn new(io: IO) -> Self {
         Slcan {
             io,
             line: [0; MAX_LINE],
             len: 0,
             overlong: false,
+            checked: true,
         }
+    }
+
+    /// Bare SLCAN over `io`, as an adapter speaks it: no check on the lines.
+    pub const fn plain(io: IO) -> Self {
+        Slcan {
+            io,
+            line: [0; MAX_LINE],
+            len: 0,
+            overlong: false,
+            checked: false,
+        }
+    }
+}
+
+/// Writes `frame` as a checked SLCAN line into `out`; returns its length.
+pub fn encode_checked(frame: &CanFrame, out: &mut [u8; MAX_LINE]) -> usize {
+    // The bare line, then its check in place of the CR, then the CR.
+    let Ok(bare) = <&mut [u8; BARE_LINE]>::try_from(&mut out[..BARE_LINE]) else {
+        return 0;
+    };
+    let n = encode(frame, bare) - 1;
+    let c = check::checksum(&out[..n]);
+    for k in 0..CHECK_DIGITS {
+        out[n + k] = HEX[((c >> (4 * (CHECK_DIGITS - 1 - k))) & 0xF) as usize];
+    }
+    out[n + CHECK_DIGITS] = b'\r';
+    n + CHECK_DIGITS + 1
+}
+
+/// Reads a checked SLCAN line (without its CR): a frame line whose check fails is
+/// [`SlcanError::Malformed`]; `Ok(None)` for a line that is not a frame.
+pub fn decode_checked(line: &[u8]) -> Result<Option<CanFrame>, SlcanError> {
+    if !matches!(line.first(), Some(b't' | b'T')) {
+        return Ok(None);
+    }
+    let split = line
+        .len()
+        .checked_sub(CHECK_DIGITS)
+        .ok_or(SlcanError::Malformed)?;
+    let (bare, digits) = line.split_at(split);
+    match number(digits) {
+        Some(c) if c == check::checksum(bare) as u32 => decode(bare),
+        _ => Err(SlcanError::Malformed),
     }
 }
 
@@ -67,7 +124,7 @@ fn number(digits: &[u8]) -> Option<u32> {
 }
 
 /// Writes `frame` as an SLCAN line into `out`; returns its length.
-pub fn encode(frame: &CanFrame, out: &mut [u8; MAX_LINE]) -> usize {
+pub fn encode(frame: &CanFrame, out: &mut [u8; BARE_LINE]) -> usize {
     let mut n = 0;
     let mut put = |b: u8| {
         out[n] = b;
@@ -130,7 +187,10 @@ impl<IO: Read + ReadReady + Write> embedded_can::nb::Can for Slcan<IO> {
 
     fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, SlcanError> {
         let mut out = [0u8; MAX_LINE];
-        let n = encode(frame, &mut out);
+        let n = match <&mut [u8; BARE_LINE]>::try_from(&mut out[..BARE_LINE]) {
+            Ok(bare) if !self.checked => encode(frame, bare),
+            _ => encode_checked(frame, &mut out),
+        };
         self.io
             .write_all(&out[..n])
             .map_err(|_| nb::Error::Other(SlcanError::Io))?;
@@ -152,7 +212,13 @@ impl<IO: Read + ReadReady + Write> embedded_can::nb::Can for Slcan<IO> {
                     if core::mem::take(&mut self.overlong) {
                         return Err(nb::Error::Other(SlcanError::Malformed));
                     }
-                    match decode(&self.line[..n]) {
+                    let line = &self.line[..n];
+                    let got = if self.checked {
+                        decode_checked(line)
+                    } else {
+                        decode(line)
+                    };
+                    match got {
                         Ok(Some(frame)) => return Ok(frame),
                         Ok(None) => {}
                         Err(e) => return Err(nb::Error::Other(e)),
