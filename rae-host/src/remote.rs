@@ -89,12 +89,18 @@ impl<S: Write> embedded_io::Write for StdIo<S> {
     }
 }
 
-/// The next event from the engine, waiting for it at most `timeout`.
+/// How long the host waits for the engine's answer before it says its `Sync` again.
+const RESEND: Duration = Duration::from_millis(250);
+
+/// The next event from the engine, waiting for it at most `timeout`; `again`, if given, is
+/// sent again every [`RESEND`] without one (a lost `Sync` or its lost answer).
 fn next<T: Transport, P: Platform<Fetch>>(
     end: &mut Endpoint<Fetch, T, P>,
     timeout: Duration,
+    again: Option<&Message<Fetch>>,
 ) -> io::Result<Event<Fetch>> {
     let start = Instant::now();
+    let mut said = Instant::now();
     loop {
         match end.receive() {
             Some(event) => return Ok(event),
@@ -104,7 +110,13 @@ fn next<T: Transport, P: Platform<Fetch>>(
                     "the engine went quiet",
                 ))
             }
-            None => std::thread::yield_now(),
+            None => {
+                if let Some(m) = again.filter(|_| said.elapsed() > RESEND) {
+                    sent(end.send(m))?;
+                    said = Instant::now();
+                }
+                std::thread::yield_now()
+            }
         }
     }
 }
@@ -136,7 +148,7 @@ pub fn serve<T: Transport>(
         .map_err(|e| io::Error::other(format!("{e:?}")))?;
     let mut end: Endpoint<Fetch, T, _> = Endpoint::new(transport, sim);
     let mut report = WireReport::default();
-    match next(&mut end, timeout)? {
+    match next(&mut end, timeout, None)? {
         Event::Hello(hash) if hash == <Fetch as Domain>::HASH => {}
         Event::Hello(hash) => {
             return Err(io::Error::other(format!(
@@ -151,9 +163,10 @@ pub fn serve<T: Transport>(
     }
     for tick in 0..=max_ticks {
         sent(end.forward())?;
-        sent(end.send(&Message::Sync { step: tick }))?;
+        let sync = Message::Sync { step: tick };
+        sent(end.send(&sync))?;
         loop {
-            match next(&mut end, timeout)? {
+            match next(&mut end, timeout, Some(&sync))? {
                 Event::Sync { step } if step == tick => break,
                 Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
                 Event::Trigger { id, command } => {
@@ -169,7 +182,15 @@ pub fn serve<T: Transport>(
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
         if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
-            sent(end.send(&Message::Sync { step: END }))?;
+            // The end is said until the engine answers it, or a few times for an engine that
+            // has already gone.
+            let end_of_run = Message::Sync { step: END };
+            sent(end.send(&end_of_run))?;
+            while let Ok(event) = next(&mut end, RESEND * 8, Some(&end_of_run)) {
+                if matches!(event, Event::Sync { step: END }) {
+                    break;
+                }
+            }
             return Ok(report);
         }
         sim.tick();

@@ -527,3 +527,51 @@ fn command_timeouts_fire_across_the_clock_wrap() {
         ))
     );
 }
+
+/// A transport that loses some of the `Sync`s it is given to send: the `k`-th, for each `k`
+/// in `lose`, counted from 0.
+struct LosesSyncs<T> {
+    inner: T,
+    lose: &'static [u32],
+    syncs: u32,
+}
+
+impl<T: rae_core::wire::Transport> rae_core::wire::Transport for LosesSyncs<T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
+        if message.first() == Some(&rae_core::wire::kind::SYNC) {
+            self.syncs += 1;
+            if self.lose.contains(&(self.syncs - 1)) {
+                return Ok(());
+            }
+        }
+        self.inner.send(message)
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], rae_core::wire::Dropped>> {
+        self.inner.receive()
+    }
+}
+
+#[test]
+fn a_lost_sync_or_its_lost_answer_is_said_again_and_no_step_is_taken_twice() {
+    for scenario in SCENARIOS {
+        let (engine_end, host_end) = UnixStream::pair().unwrap();
+        engine_end.set_nonblocking(true).unwrap();
+        host_end.set_nonblocking(true).unwrap();
+        // The engine loses its answers to steps 1 and 4; the host loses its Sync for step 2.
+        let engine = LosesSyncs {
+            inner: Serial::<_>::new(StdIo::new(engine_end)),
+            lose: &[1, 4],
+            syncs: 0,
+        };
+        let host = LosesSyncs {
+            inner: Serial::<_>::new(StdIo::new(host_end)),
+            lose: &[2],
+            syncs: 0,
+        };
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}

@@ -10,8 +10,10 @@ use crate::wire::message::{Message, WireDomain};
 pub const END: u32 = u32::MAX;
 
 /// Runs `rae` in lockstep with a simulating peer: wait for the peer's `Sync { step }`, take one
-/// engine step, tick the link, answer `Sync { step }`; until the peer sends [`END`]. Returns the
-/// steps taken. The firmware and the host's tests run the engine through this one loop.
+/// engine step, tick the link, answer `Sync { step }`; until the peer sends [`END`], which is
+/// answered too. Returns the steps taken. A `Sync` for the step just taken means the answer was
+/// lost: it is answered again, and no step is taken twice. The firmware and the host's tests
+/// run the engine through this one loop.
 pub fn lockstep<
     D: WireDomain,
     X: Transport,
@@ -30,6 +32,7 @@ pub fn lockstep<
 ) -> u32 {
     let _ = link.hello();
     let mut steps = 0;
+    let mut last = None;
     loop {
         let mut mark = None;
         while mark.is_none() {
@@ -43,11 +46,15 @@ pub fn lockstep<
         }
         let step = mark.unwrap_or(END);
         if step == END {
+            let _ = link.send(&Message::Sync { step });
             return steps;
         }
-        rae.step(link, trace);
-        link.tick();
-        steps += 1;
+        if last != Some(step) {
+            rae.step(link, trace);
+            link.tick();
+            steps += 1;
+            last = Some(step);
+        }
         let _ = link.send(&Message::Sync { step });
     }
 }
