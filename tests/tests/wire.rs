@@ -575,3 +575,39 @@ fn a_lost_sync_or_its_lost_answer_is_said_again_and_no_step_is_taken_twice() {
         assert_eq!(remote.lines, local, "scenario {}", scenario.name);
     }
 }
+
+#[test]
+fn a_status_after_done_cannot_overwrite_it() {
+    let mut link = accepted_link();
+    let id = CommandId(7);
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    for status in [
+        Status::Done,
+        Status::Failed(rae_core::Reason::Platform(1)),
+        Status::Running,
+        Status::Done,
+    ] {
+        link.transport()
+            .io()
+            .rx
+            .extend(framed(&Message::Status { id, status }));
+    }
+    assert_eq!(link.poll(), Some(Input::Status(id, Status::Done)));
+    assert_eq!(link.poll(), None, "the later statuses are dropped");
+    assert_eq!(link.counters().stale, 3);
+    // The same id triggered again is a new command, whose statuses arrive.
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    link.transport().io().rx.extend(framed(&Message::Status {
+        id,
+        status: Status::Failed(rae_core::Reason::Platform(1)),
+    }));
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            id,
+            Status::Failed(rae_core::Reason::Platform(1))
+        ))
+    );
+}

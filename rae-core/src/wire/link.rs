@@ -92,6 +92,9 @@ pub struct LinkCounters {
     pub timeouts: u32,
     /// Sends that failed.
     pub write_errors: u32,
+    /// Statuses dropped because their command had already finished (a repeat, or a `failed`
+    /// after `done`).
+    pub stale: u32,
 }
 
 /// Whether the peer said hello with our domain's hash.
@@ -118,6 +121,11 @@ pub struct Link<
     inbox: Deque<Input<D>, INBOX>,
     /// Commands awaiting their final status, with the tick they were triggered at.
     flight: Vec<(CommandId, u32), FLIGHT, u8>,
+    /// The latest commands whose final status reached the engine: a later status for one of
+    /// them cannot overwrite it.
+    finished: [Option<CommandId>; FLIGHT],
+    /// Where the next finished command is written in `finished`, round.
+    next_finished: usize,
     outcomes: Vec<(u16, D::Task, Outcome), OUTCOMES, u8>,
     next_seq: u16,
     now: u32,
@@ -148,6 +156,8 @@ impl<
             transport,
             inbox: Deque::new(),
             flight: Vec::new(),
+            finished: [None; FLIGHT],
+            next_finished: 0,
             outcomes: Vec::new(),
             next_seq: 0,
             now: 0,
@@ -278,9 +288,17 @@ impl<
             return None;
         }
         match m {
+            Message::Status { id, .. } if self.finished.contains(&Some(id)) => {
+                self.counters.stale += 1;
+            }
             Message::Status { id, status } if status != Status::Running => {
                 if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
                     self.flight.swap_remove(k);
+                    let k = self.next_finished;
+                    if let Some(slot) = self.finished.get_mut(k) {
+                        *slot = Some(id);
+                    }
+                    self.next_finished = if k + 1 >= FLIGHT { 0 } else { k + 1 };
                 }
                 self.push(Input::Status(id, status));
             }
@@ -313,6 +331,10 @@ impl<
         self.flight
             .push((id, self.now))
             .map_err(|_| ErrorKind::Busy)?;
+        // An id used again is a new command: its statuses count again.
+        for f in self.finished.iter_mut().filter(|f| **f == Some(id)) {
+            *f = None;
+        }
         self.send(&Message::Trigger {
             id,
             command: command.clone(),
