@@ -611,3 +611,74 @@ fn a_status_after_done_cannot_overwrite_it() {
         ))
     );
 }
+
+#[test]
+fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    link.transport().io().rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    assert_eq!(link.poll(), None);
+    let id = CommandId(4);
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    // A heartbeat from the peer at the second tick puts the limit off.
+    link.tick();
+    link.tick();
+    link.transport()
+        .io()
+        .rx
+        .extend(framed(&Message::Heartbeat { seq: 0 }));
+    assert_eq!(link.poll(), None);
+    link.tick();
+    link.tick();
+    assert_eq!(link.poll(), None, "heard two ticks ago");
+    assert_eq!(link.peer(), Peer::Accepted);
+    link.tick();
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            id,
+            Status::Failed(rae_core::Reason::LinkLost)
+        ))
+    );
+    assert_eq!(link.peer(), Peer::Unknown);
+    assert_eq!(link.counters().silences, 1);
+    assert_eq!(
+        link.trigger(CommandId(5), &Command::MoveTo { r: R1, l: LOC1 }),
+        Err(rae_core::ErrorKind::Link),
+        "no trigger goes out to a lost peer"
+    );
+}
+
+#[test]
+fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    let rx = &mut link.transport().io().rx;
+    rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    rx.extend(framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
+    let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+    let mut out = Vec::new();
+    for _ in 0..20 {
+        rae.step(&mut link, &mut ());
+        link.tick();
+        out.extend(sent(link.transport().io()));
+    }
+    assert!(
+        out.iter().any(|m| matches!(m, Message::Trigger { .. })),
+        "the engine acted before the peer fell silent"
+    );
+    let outcome = out.iter().find_map(|m| match m {
+        Message::Outcome { task, outcome, .. } if *task == (Task::Fetch { r: R1, c: C2 }) => {
+            Some(*outcome)
+        }
+        _ => None,
+    });
+    assert!(
+        matches!(outcome, Some(o) if o != Outcome::Accomplished),
+        "the task ended in a failure, reported: {outcome:?}"
+    );
+    assert_eq!(link.counters().silences, 1);
+}

@@ -93,6 +93,11 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
         self.send(&Message::Hello { hash: D::HASH })
     }
 
+    /// Tells the engine this end is alive (a link with a silence limit needs one in time).
+    pub fn heartbeat(&mut self, seq: u16) -> Result<(), ErrorKind> {
+        self.send(&Message::Heartbeat { seq })
+    }
+
     /// Sends the engine every input the platform has ready.
     pub fn forward(&mut self) -> Result<(), ErrorKind> {
         while let Some(input) = self.platform.poll() {

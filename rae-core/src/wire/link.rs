@@ -95,6 +95,8 @@ pub struct LinkCounters {
     /// Statuses dropped because their command had already finished (a repeat, or a `failed`
     /// after `done`).
     pub stale: u32,
+    /// Times the peer fell silent for longer than allowed and was taken as lost.
+    pub silences: u32,
 }
 
 /// Whether the peer said hello with our domain's hash.
@@ -130,6 +132,10 @@ pub struct Link<
     next_seq: u16,
     now: u32,
     timeout: u32,
+    /// Ticks without a valid frame after which the peer is taken as lost; `None`: never.
+    silence: Option<u32>,
+    /// The tick of the last valid frame.
+    heard: u32,
     peer: Peer,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
     /// engine polls), kept for the next [`Link::pump_with`].
@@ -162,6 +168,8 @@ impl<
             next_seq: 0,
             now: 0,
             timeout,
+            silence: None,
+            heard: 0,
             peer: Peer::Unknown,
             aside: None,
             counters: LinkCounters::default(),
@@ -171,6 +179,15 @@ impl<
     /// The link with its clock at `now`: a board's timer that has run a while.
     pub fn at(mut self, now: u32) -> Self {
         self.now = now;
+        self.heard = now;
+        self
+    }
+
+    /// The link taking its peer as lost after `ticks` without a valid frame (its heartbeats
+    /// count): every command in flight then fails with [`Reason::LinkLost`], and the peer must
+    /// say hello again before new triggers go out.
+    pub fn with_silence(mut self, ticks: u32) -> Self {
+        self.silence = Some(ticks);
         self
     }
 
@@ -199,10 +216,20 @@ impl<
         self.send(&Message::Hello { hash: D::HASH })
     }
 
-    /// Moves time on by one tick: commands past their deadline fail, unacknowledged outcomes
-    /// are sent again, and a heartbeat goes out.
+    /// Moves time on by one tick: a peer silent too long is lost, commands past their deadline
+    /// fail, unacknowledged outcomes are sent again, and a heartbeat goes out.
     pub fn tick(&mut self) {
         self.now = self.now.wrapping_add(1);
+        let quiet = self.now.wrapping_sub(self.heard);
+        if self.peer == Peer::Accepted && self.silence.is_some_and(|s| quiet >= s) {
+            self.counters.silences += 1;
+            self.peer = Peer::Unknown;
+            for k in 0..self.flight.len() {
+                let (id, _) = self.flight[k];
+                self.push(Input::Status(id, Status::Failed(Reason::LinkLost)));
+            }
+            self.flight.clear();
+        }
         let mut k = 0;
         while k < self.flight.len() {
             let (id, sent) = self.flight[k];
@@ -246,6 +273,7 @@ impl<
                 None => break,
                 Some(Ok(m)) => {
                     self.counters.frames += 1;
+                    self.heard = self.now;
                     if let Some(m) = self.receive(m) {
                         if other(&m) {
                             // The taker sees one at a time: a later one waits for the next pump.
