@@ -682,3 +682,61 @@ fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
     );
     assert_eq!(link.counters().silences, 1);
 }
+
+/// A platform that records the commands it is asked to start.
+#[derive(Default)]
+struct Recorder(Vec<CommandId>);
+
+impl Platform<Fetch> for Recorder {
+    type Error = rae_core::ErrorKind;
+    fn trigger(&mut self, id: CommandId, _: &Command) -> Result<(), Self::Error> {
+        self.0.push(id);
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        None
+    }
+}
+
+#[test]
+fn a_duplicated_trigger_reaches_the_platform_once() {
+    use rae_core::wire::endpoint::{Endpoint, Event};
+    let mut pipe = Pipe::default();
+    let take = Command::MoveTo { r: R1, l: LOC1 };
+    for m in [
+        Message::Trigger {
+            id: CommandId(1),
+            command: take,
+        },
+        Message::Trigger {
+            id: CommandId(1),
+            command: take,
+        },
+        Message::Trigger {
+            id: CommandId(2),
+            command: take,
+        },
+    ] {
+        pipe.rx.extend(framed(&m));
+    }
+    let mut end: Endpoint<Fetch, Serial<Pipe>, Recorder> =
+        Endpoint::new(Serial::new(pipe), Recorder::default());
+    let mut events = Vec::new();
+    while let Some(e) = end.receive() {
+        events.push(e);
+    }
+    assert_eq!(
+        events,
+        [
+            Event::Trigger {
+                id: CommandId(1),
+                command: take
+            },
+            Event::Trigger {
+                id: CommandId(2),
+                command: take
+            }
+        ]
+    );
+    assert_eq!(end.platform().0, [CommandId(1), CommandId(2)]);
+}

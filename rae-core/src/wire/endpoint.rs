@@ -44,12 +44,14 @@ pub enum Event<D: Domain> {
 }
 
 /// The platform's end of a wire: platform `P` served over transport `T`. `SEEN`: how many of
-/// the latest outcome numbers are remembered, so a repeated outcome reaches the platform once.
+/// the latest outcome numbers and command ids are remembered, so a repeated outcome or a
+/// duplicated trigger reaches the platform once (the engine never reuses an id that recently).
 pub struct Endpoint<D: Domain, T, P, const SEEN: usize = 16> {
     transport: T,
     platform: P,
     peer: Peer,
     seen: Deque<u16, SEEN>,
+    triggered: Deque<CommandId, SEEN>,
     dropped: u32,
     _domain: core::marker::PhantomData<D>,
 }
@@ -63,6 +65,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
             platform,
             peer: Peer::Unknown,
             seen: Deque::new(),
+            triggered: Deque::new(),
             dropped: 0,
             _domain: core::marker::PhantomData,
         }
@@ -134,6 +137,13 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
                 Event::Hello(hash)
             }
             Message::Trigger { id, command } => {
+                if self.triggered.iter().any(|t| *t == id) {
+                    return None;
+                }
+                if self.triggered.is_full() {
+                    self.triggered.pop_front();
+                }
+                let _ = self.triggered.push_back(id);
                 let _ = self.platform.trigger(id, &command);
                 Event::Trigger { id, command }
             }
