@@ -148,7 +148,12 @@ pub fn serve<T: Transport>(
         .map_err(|e| io::Error::other(format!("{e:?}")))?;
     let mut end: Endpoint<Fetch, T, _> = Endpoint::new(transport, sim);
     let mut report = WireReport::default();
-    match next(&mut end, timeout, None)? {
+    // The host says hello too, again until the engine's hello comes: a lost one is repeated.
+    let hello = Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    };
+    sent(end.send(&hello))?;
+    match next(&mut end, timeout, Some(&hello))? {
         Event::Hello(hash) if hash == <Fetch as Domain>::HASH => {}
         Event::Hello(hash) => {
             return Err(io::Error::other(format!(

@@ -528,10 +528,11 @@ fn command_timeouts_fire_across_the_clock_wrap() {
     );
 }
 
-/// A transport that loses some of the `Sync`s it is given to send: the `k`-th, for each `k`
-/// in `lose`, counted from 0.
+/// A transport that loses some of the messages of one kind it is given to send: the `k`-th,
+/// for each `k` in `lose`, counted from 0.
 struct LosesSyncs<T> {
     inner: T,
+    kind: u8,
     lose: &'static [u32],
     syncs: u32,
 }
@@ -540,7 +541,7 @@ impl<T: rae_core::wire::Transport> rae_core::wire::Transport for LosesSyncs<T> {
     const MAX_MESSAGE: usize = T::MAX_MESSAGE;
 
     fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
-        if message.first() == Some(&rae_core::wire::kind::SYNC) {
+        if message.first() == Some(&self.kind) {
             self.syncs += 1;
             if self.lose.contains(&(self.syncs - 1)) {
                 return Ok(());
@@ -563,11 +564,13 @@ fn a_lost_sync_or_its_lost_answer_is_said_again_and_no_step_is_taken_twice() {
         // The engine loses its answers to steps 1 and 4; the host loses its Sync for step 2.
         let engine = LosesSyncs {
             inner: Serial::<_>::new(StdIo::new(engine_end)),
+            kind: rae_core::wire::kind::SYNC,
             lose: &[1, 4],
             syncs: 0,
         };
         let host = LosesSyncs {
             inner: Serial::<_>::new(StdIo::new(host_end)),
+            kind: rae_core::wire::kind::SYNC,
             lose: &[2],
             syncs: 0,
         };
@@ -739,4 +742,27 @@ fn a_duplicated_trigger_reaches_the_platform_once() {
         ]
     );
     assert_eq!(end.platform().0, [CommandId(1), CommandId(2)]);
+}
+
+#[test]
+fn a_lost_hello_is_said_again() {
+    let scenario = &SCENARIOS[0];
+    let (engine_end, host_end) = UnixStream::pair().unwrap();
+    engine_end.set_nonblocking(true).unwrap();
+    host_end.set_nonblocking(true).unwrap();
+    // The engine's first two hellos are lost, and the host's first.
+    let engine = LosesSyncs {
+        inner: Serial::<_>::new(StdIo::new(engine_end)),
+        kind: rae_core::wire::kind::HELLO,
+        lose: &[0, 1],
+        syncs: 0,
+    };
+    let host = LosesSyncs {
+        inner: Serial::<_>::new(StdIo::new(host_end)),
+        kind: rae_core::wire::kind::HELLO,
+        lose: &[0],
+        syncs: 0,
+    };
+    let (remote, local) = remote_and_local(engine, host, scenario);
+    assert_eq!(remote.lines, local, "scenario {}", scenario.name);
 }
