@@ -5,7 +5,7 @@ use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC3, R1};
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
-use rae_core::wire::link::Transport;
+use rae_core::wire::link;
 use rae_core::wire::slcan::{self, Slcan, SlcanError};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Status};
@@ -88,13 +88,13 @@ fn every_message_fits_one_classic_frame_and_comes_back() {
     let (a, b) = bus();
     let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));
     for m in messages {
-        Transport::<Fetch>::send(&mut tx, &m).unwrap();
+        link::send(&mut tx, &m).unwrap();
         let frame = *tx.controller().tx.lock().unwrap().back().unwrap();
         assert!(frame.dlc() <= 8);
         assert_eq!(split(frame.id()), Some((m.kind(), 1)));
-        assert_eq!(Transport::<Fetch>::receive(&mut rx), Some(Ok(m)));
+        assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(m)));
     }
-    assert_eq!(Transport::<Fetch>::receive(&mut rx), None);
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), None);
 }
 
 #[test]
@@ -134,6 +134,52 @@ fn slcan_lines_encode_and_decode() {
         "data shorter than its length"
     );
     assert_eq!(slcan::decode(b"tXYZ0"), Err(SlcanError::Malformed));
+}
+
+#[test]
+fn checked_slcan_lines_catch_every_single_character_edit() {
+    let frames = [
+        CanFrame::new(StandardId::new(0x123).unwrap(), &[0x11, 0x22, 0x33]).unwrap(),
+        CanFrame::new(StandardId::new(0x7FF).unwrap(), &[0; 8]).unwrap(),
+        CanFrame::new(ExtendedId::new(0x1ABCDEF0).unwrap(), &[]).unwrap(),
+    ];
+    let (mut edits, mut undetected) = (0u32, 0u32);
+    for f in frames {
+        let mut out = [0u8; slcan::MAX_LINE];
+        let n = slcan::encode_checked(&f, &mut out);
+        let line = &out[..n - 1];
+        assert_eq!(slcan::decode_checked(line), Ok(Some(f)));
+        let mut check = |edited: Vec<u8>| {
+            edits += 1;
+            // A CR inside the line ends it early: each piece is a line of its own.
+            for piece in edited.split(|c| *c == b'\r' || *c == b'\n') {
+                if let Ok(Some(got)) = slcan::decode_checked(piece) {
+                    undetected += (got != f) as u32;
+                }
+            }
+        };
+        for k in 0..line.len() {
+            let mut v = line.to_vec();
+            v.remove(k);
+            check(v);
+            for c in 0..=255u8 {
+                if c != line[k] {
+                    let mut v = line.to_vec();
+                    v[k] = c;
+                    check(v);
+                }
+            }
+        }
+        for k in 0..=line.len() {
+            for c in 0..=255u8 {
+                let mut v = line.to_vec();
+                v.insert(k, c);
+                check(v);
+            }
+        }
+    }
+    println!("single-character edits of checked SLCAN lines: {edits}, undetected {undetected}");
+    assert_eq!(undetected, 0);
 }
 
 #[test]

@@ -113,7 +113,8 @@ fn decoding_refuses_what_is_not_a_message_of_the_domain() {
 
 fn framed(m: &Message<Fetch>) -> Vec<u8> {
     let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
-    let n = frame::encode(m, &mut raw, &mut out).unwrap();
+    let len = m.encode(&mut raw).unwrap();
+    let n = frame::encode(&raw[..len], &mut out).unwrap();
     out[..n].to_vec()
 }
 
@@ -380,4 +381,388 @@ fn a_task_cancelled_over_the_wire_is_cancelled_on_the_engine() {
         remote.lines.last().map(|(t, l)| (*t, l.as_str())),
         Some((6, "cancelled fetch(r1, c2)"))
     );
+}
+
+/// Every frame the accumulator delivers from `bytes`.
+fn delivered(bytes: &[u8]) -> Vec<Vec<u8>> {
+    let mut acc: Accumulator<64> = Accumulator::new();
+    feed_all(&mut acc, bytes)
+        .into_iter()
+        .filter_map(|f| f.ok())
+        .collect()
+}
+
+/// Whether an edited stream delivered a frame that is not the original payload.
+fn misread(edited: &[u8], payload: &[u8]) -> bool {
+    delivered(edited).iter().any(|p| p != payload)
+}
+
+/// Every stream one byte away from `frame`: each byte dropped, each byte replaced by every
+/// other value, every value inserted at every place.
+fn single_byte_edits(frame: &[u8]) -> Vec<Vec<u8>> {
+    let mut out = Vec::new();
+    for k in 0..frame.len() {
+        let mut v = frame.to_vec();
+        v.remove(k);
+        out.push(v);
+        for b in 0..=255u8 {
+            if b != frame[k] {
+                let mut v = frame.to_vec();
+                v[k] = b;
+                out.push(v);
+            }
+        }
+    }
+    for k in 0..=frame.len() {
+        for b in 0..=255u8 {
+            let mut v = frame.to_vec();
+            v.insert(k, b);
+            out.push(v);
+        }
+    }
+    out
+}
+
+#[test]
+fn the_frame_check_catches_every_single_byte_drop_insertion_and_flip() {
+    let (mut edits, mut undetected) = (0u64, 0u64);
+    for m in all_messages() {
+        let frame = framed(&m);
+        let mut raw = [0u8; 64];
+        let n = m.encode(&mut raw).unwrap();
+        for edited in single_byte_edits(&frame) {
+            edits += 1;
+            undetected += misread(&edited, &raw[..n]) as u64;
+        }
+    }
+    println!("single-byte edits: {edits}, undetected {undetected}");
+    assert!(edits > 50_000);
+    assert_eq!(undetected, 0, "a single-byte edit passed the frame check");
+}
+
+#[test]
+fn the_undetected_rate_of_random_multi_byte_edits_is_that_of_a_16_bit_check() {
+    // A seeded xorshift: the same sample on every run.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move |below: usize| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % below as u64) as usize
+    };
+    let messages = all_messages();
+    let (trials, mut undetected) = (200_000u64, 0u64);
+    for _ in 0..trials {
+        let m = &messages[next(messages.len())];
+        let mut raw = [0u8; 64];
+        let n = m.encode(&mut raw).unwrap();
+        let mut v = framed(m);
+        for _ in 0..2 + next(3) {
+            let k = next(v.len());
+            match next(3) {
+                0 if v.len() > 1 => {
+                    v.remove(k);
+                }
+                1 => v.insert(k, next(256) as u8),
+                _ => v[k] ^= 1 + next(255) as u8,
+            }
+        }
+        undetected += misread(&v, &raw[..n]) as u64;
+    }
+    let rate = undetected as f64 / trials as f64;
+    println!("random 2-4 byte edits: {trials}, undetected {undetected} (rate {rate:.2e})");
+    // 2^-16 is 1.5e-5; four times that leaves room for the sample's spread.
+    assert!(rate < 4.0 / 65536.0, "undetected rate {rate:.2e}");
+}
+
+#[test]
+fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
+    let mut link: Link<Fetch, Serial<Pipe>, 4> = Link::new(Serial::new(Pipe::default()), 3);
+    let rx = &mut link.transport().io().rx;
+    rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    for _ in 0..32 {
+        rx.extend(framed(&Message::Fact(Fact::Pos { c: C2, value: LOC3 })));
+    }
+    rx.extend(framed(&Message::Sync { step: 0 }));
+    rx.extend(framed(&Message::Sync {
+        step: rae_core::wire::lockstep::END,
+    }));
+    let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+    let steps = rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ());
+    assert_eq!(steps, 1, "the step's Sync got through");
+    assert_eq!(
+        link.counters().dropped,
+        28,
+        "what the inbox could not hold is counted"
+    );
+}
+
+#[test]
+fn command_timeouts_fire_across_the_clock_wrap() {
+    // The clock two ticks before its wrap, a timeout of 3: the command fails on the third tick.
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3).at(u32::MAX - 1);
+    link.transport().io().rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    assert_eq!(link.poll(), None);
+    link.trigger(CommandId(7), &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    for _ in 0..2 {
+        link.tick();
+        assert_eq!(
+            link.poll(),
+            None,
+            "not yet timed out at tick {:?}",
+            link.now()
+        );
+    }
+    link.tick();
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            CommandId(7),
+            Status::Failed(rae_core::Reason::Timeout)
+        ))
+    );
+}
+
+/// A transport that loses some of the messages of one kind it is given to send: the `k`-th,
+/// for each `k` in `lose`, counted from 0.
+struct LosesSyncs<T> {
+    inner: T,
+    kind: u8,
+    lose: &'static [u32],
+    syncs: u32,
+}
+
+impl<T: rae_core::wire::Transport> rae_core::wire::Transport for LosesSyncs<T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
+        if message.first() == Some(&self.kind) {
+            self.syncs += 1;
+            if self.lose.contains(&(self.syncs - 1)) {
+                return Ok(());
+            }
+        }
+        self.inner.send(message)
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], rae_core::wire::Dropped>> {
+        self.inner.receive()
+    }
+}
+
+#[test]
+fn a_lost_sync_or_its_lost_answer_is_said_again_and_no_step_is_taken_twice() {
+    for scenario in SCENARIOS {
+        let (engine_end, host_end) = UnixStream::pair().unwrap();
+        engine_end.set_nonblocking(true).unwrap();
+        host_end.set_nonblocking(true).unwrap();
+        // The engine loses its answers to steps 1 and 4; the host loses its Sync for step 2.
+        let engine = LosesSyncs {
+            inner: Serial::<_>::new(StdIo::new(engine_end)),
+            kind: rae_core::wire::kind::SYNC,
+            lose: &[1, 4],
+            syncs: 0,
+        };
+        let host = LosesSyncs {
+            inner: Serial::<_>::new(StdIo::new(host_end)),
+            kind: rae_core::wire::kind::SYNC,
+            lose: &[2],
+            syncs: 0,
+        };
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn a_status_after_done_cannot_overwrite_it() {
+    let mut link = accepted_link();
+    let id = CommandId(7);
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    for status in [
+        Status::Done,
+        Status::Failed(rae_core::Reason::Platform(1)),
+        Status::Running,
+        Status::Done,
+    ] {
+        link.transport()
+            .io()
+            .rx
+            .extend(framed(&Message::Status { id, status }));
+    }
+    assert_eq!(link.poll(), Some(Input::Status(id, Status::Done)));
+    assert_eq!(link.poll(), None, "the later statuses are dropped");
+    assert_eq!(link.counters().stale, 3);
+    // The same id triggered again is a new command, whose statuses arrive.
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    link.transport().io().rx.extend(framed(&Message::Status {
+        id,
+        status: Status::Failed(rae_core::Reason::Platform(1)),
+    }));
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            id,
+            Status::Failed(rae_core::Reason::Platform(1))
+        ))
+    );
+}
+
+#[test]
+fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    link.transport().io().rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    assert_eq!(link.poll(), None);
+    let id = CommandId(4);
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    // A heartbeat from the peer at the second tick puts the limit off.
+    link.tick();
+    link.tick();
+    link.transport()
+        .io()
+        .rx
+        .extend(framed(&Message::Heartbeat { seq: 0 }));
+    assert_eq!(link.poll(), None);
+    link.tick();
+    link.tick();
+    assert_eq!(link.poll(), None, "heard two ticks ago");
+    assert_eq!(link.peer(), Peer::Accepted);
+    link.tick();
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            id,
+            Status::Failed(rae_core::Reason::LinkLost)
+        ))
+    );
+    assert_eq!(link.peer(), Peer::Unknown);
+    assert_eq!(link.counters().silences, 1);
+    assert_eq!(
+        link.trigger(CommandId(5), &Command::MoveTo { r: R1, l: LOC1 }),
+        Err(rae_core::ErrorKind::Link),
+        "no trigger goes out to a lost peer"
+    );
+}
+
+#[test]
+fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    let rx = &mut link.transport().io().rx;
+    rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    rx.extend(framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
+    let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+    let mut out = Vec::new();
+    for _ in 0..20 {
+        rae.step(&mut link, &mut ());
+        link.tick();
+        out.extend(sent(link.transport().io()));
+    }
+    assert!(
+        out.iter().any(|m| matches!(m, Message::Trigger { .. })),
+        "the engine acted before the peer fell silent"
+    );
+    let outcome = out.iter().find_map(|m| match m {
+        Message::Outcome { task, outcome, .. } if *task == (Task::Fetch { r: R1, c: C2 }) => {
+            Some(*outcome)
+        }
+        _ => None,
+    });
+    assert!(
+        matches!(outcome, Some(o) if o != Outcome::Accomplished),
+        "the task ended in a failure, reported: {outcome:?}"
+    );
+    assert_eq!(link.counters().silences, 1);
+}
+
+/// A platform that records the commands it is asked to start.
+#[derive(Default)]
+struct Recorder(Vec<CommandId>);
+
+impl Platform<Fetch> for Recorder {
+    type Error = rae_core::ErrorKind;
+    fn trigger(&mut self, id: CommandId, _: &Command) -> Result<(), Self::Error> {
+        self.0.push(id);
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        None
+    }
+}
+
+#[test]
+fn a_duplicated_trigger_reaches_the_platform_once() {
+    use rae_core::wire::endpoint::{Endpoint, Event};
+    let mut pipe = Pipe::default();
+    let take = Command::MoveTo { r: R1, l: LOC1 };
+    for m in [
+        Message::Trigger {
+            id: CommandId(1),
+            command: take,
+        },
+        Message::Trigger {
+            id: CommandId(1),
+            command: take,
+        },
+        Message::Trigger {
+            id: CommandId(2),
+            command: take,
+        },
+    ] {
+        pipe.rx.extend(framed(&m));
+    }
+    let mut end: Endpoint<Fetch, Serial<Pipe>, Recorder> =
+        Endpoint::new(Serial::new(pipe), Recorder::default());
+    let mut events = Vec::new();
+    while let Some(e) = end.receive() {
+        events.push(e);
+    }
+    assert_eq!(
+        events,
+        [
+            Event::Trigger {
+                id: CommandId(1),
+                command: take
+            },
+            Event::Trigger {
+                id: CommandId(2),
+                command: take
+            }
+        ]
+    );
+    assert_eq!(end.platform().0, [CommandId(1), CommandId(2)]);
+}
+
+#[test]
+fn a_lost_hello_is_said_again() {
+    let scenario = &SCENARIOS[0];
+    let (engine_end, host_end) = UnixStream::pair().unwrap();
+    engine_end.set_nonblocking(true).unwrap();
+    host_end.set_nonblocking(true).unwrap();
+    // The engine's first two hellos are lost, and the host's first.
+    let engine = LosesSyncs {
+        inner: Serial::<_>::new(StdIo::new(engine_end)),
+        kind: rae_core::wire::kind::HELLO,
+        lose: &[0, 1],
+        syncs: 0,
+    };
+    let host = LosesSyncs {
+        inner: Serial::<_>::new(StdIo::new(host_end)),
+        kind: rae_core::wire::kind::HELLO,
+        lose: &[0],
+        syncs: 0,
+    };
+    let (remote, local) = remote_and_local(engine, host, scenario);
+    assert_eq!(remote.lines, local, "scenario {}", scenario.name);
 }
