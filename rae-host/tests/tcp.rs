@@ -3,7 +3,7 @@
 
 use domains::fetch::Domain as Fetch;
 use domains::fetch::*;
-use rae_core::wire::link::{Link, Transport};
+use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Reason, Status};
@@ -31,7 +31,7 @@ fn the_binary_plays_the_slides_scenario_for_an_engine_over_tcp() {
         let (stream, _) = listener.accept().expect("the host connects");
         let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
         let mut link: Link<Fetch, _, 32> = Link::new(serial(stream), 50);
-        rae_core::wire::link::lockstep(&mut rae, &mut link, &mut ())
+        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
     });
     let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))
         .args(["platform", "--tcp", &addr, "sensor-failure"])
@@ -72,7 +72,7 @@ fn the_monitor_prints_what_the_engine_sends_and_counts_damaged_frames() {
             },
         ];
         for (k, m) in messages.iter().enumerate() {
-            Transport::<Fetch>::send(&mut wire, m).expect("sent");
+            rae_core::wire::link::send(&mut wire, m).expect("sent");
             if k == 0 {
                 // A frame whose check fails.
                 use std::io::Write;
