@@ -26,11 +26,72 @@ pub enum Ty {
 }
 
 /// How a value is stored in the generated structs.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Storage {
     Obj,
     Bool,
-    Int(Ident),
+    Int(IntKind),
+}
+
+/// The integer types a range may be stored in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IntKind {
+    U8,
+    I8,
+    U16,
+    I16,
+    I32,
+}
+
+impl IntKind {
+    /// The kind a Rust type name stands for, if it is one of ours.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "u8" => Self::U8,
+            "i8" => Self::I8,
+            "u16" => Self::U16,
+            "i16" => Self::I16,
+            "i32" => Self::I32,
+            _ => return None,
+        })
+    }
+
+    /// The Rust type's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::U8 => "u8",
+            Self::I8 => "i8",
+            Self::U16 => "u16",
+            Self::I16 => "i16",
+            Self::I32 => "i32",
+        }
+    }
+
+    /// The range of integers the type holds.
+    pub fn bounds(self) -> (i64, i64) {
+        match self {
+            Self::U8 => (0, u8::MAX as i64),
+            Self::I8 => (i8::MIN as i64, i8::MAX as i64),
+            Self::U16 => (0, u16::MAX as i64),
+            Self::I16 => (i16::MIN as i64, i16::MAX as i64),
+            Self::I32 => (i32::MIN as i64, i32::MAX as i64),
+        }
+    }
+
+    /// Bytes on the wire (little-endian, as the type is laid out).
+    pub fn bytes(self) -> usize {
+        match self {
+            Self::U8 | Self::I8 => 1,
+            Self::U16 | Self::I16 => 2,
+            Self::I32 => 4,
+        }
+    }
+}
+
+impl quote::ToTokens for IntKind {
+    fn to_tokens(&self, tokens: &mut proc_macro2::TokenStream) {
+        Ident::new(self.name(), Span::call_site()).to_tokens(tokens);
+    }
 }
 
 /// A value known at compile time.
@@ -253,18 +314,6 @@ impl Model {
     }
 }
 
-/// The range of integers a storage type holds.
-pub fn storage_bounds(storage: &str) -> Option<(i64, i64)> {
-    Some(match storage {
-        "u8" => (0, u8::MAX as i64),
-        "i8" => (i8::MIN as i64, i8::MAX as i64),
-        "u16" => (0, u16::MAX as i64),
-        "i16" => (i16::MIN as i64, i16::MAX as i64),
-        "i32" => (i32::MIN as i64, i32::MAX as i64),
-        _ => return None,
-    })
-}
-
 fn is_upper(i: &Ident) -> bool {
     i.to_string()
         .chars()
@@ -331,7 +380,8 @@ impl Analyser {
                     hi,
                     span,
                 } => {
-                    let (min, max) = storage_bounds(&storage.to_string()).unwrap_or((0, 0));
+                    let kind = IntKind::from_name(&storage.to_string()).unwrap_or(IntKind::I32);
+                    let (min, max) = kind.bounds();
                     if lo > hi {
                         self.err(
                             *span,
@@ -345,11 +395,7 @@ impl Analyser {
                         self.err(*span, format!("range {lo}..={hi} does not fit in `{storage}` ({min}..={max}); use a wider storage type"));
                         return None;
                     }
-                    scalar = Some((
-                        *span,
-                        Ty::Int { lo: *lo, hi: *hi },
-                        Storage::Int(storage.clone()),
-                    ));
+                    scalar = Some((*span, Ty::Int { lo: *lo, hi: *hi }, Storage::Int(kind)));
                 }
             }
         }
@@ -851,40 +897,9 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
         offset += count as u32;
     }
 
-    a.m.hash = hash(&a.m);
+    a.m.hash = crate::hash::domain_hash(&a.m);
     errors.append(&mut a.errors);
     a.m
-}
-
-/// FNV-1a over a canonical description of what crosses the wire: types, objects, variables,
-/// commands, tasks and events, with their parameters and ranges.
-fn hash(m: &Model) -> u32 {
-    let mut text = String::new();
-    for t in &m.types {
-        text += &format!("type {} {} {};", t.name, t.first, t.count);
-    }
-    for o in &m.objects {
-        text += &format!("obj {};", o.name);
-    }
-    let sig = |name: &Ident, ps: &[ParamInfo]| {
-        let ps: Vec<String> = ps
-            .iter()
-            .map(|p| format!("{}:{}", p.name, m.describe(&p.ty)))
-            .collect();
-        format!("{name}({})", ps.join(","))
-    };
-    for v in &m.vars {
-        text += &format!("var {}->{};", sig(&v.name, &v.params), m.describe(&v.ty));
-    }
-    for s in m.commands.iter().chain(&m.tasks) {
-        text += &format!("{:?} {};", s.kind, sig(&s.name, &s.params));
-    }
-    let mut h: u32 = 0x811c_9dc5;
-    for b in text.bytes() {
-        h ^= b as u32;
-        h = h.wrapping_mul(0x0100_0193);
-    }
-    h
 }
 
 #[cfg(test)]

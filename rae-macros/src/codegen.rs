@@ -4,7 +4,7 @@
 //! Items the author declared carry the author's doc comments and are spanned on the author's
 //! names, so `missing_docs` and type errors point at the declaration.
 
-use crate::analyse::{Const, Model, ParamInfo, SigKind, Storage, Ty};
+use crate::analyse::{Const, IntKind, Model, ParamInfo, SigKind, Storage, Ty};
 use crate::lower::{ArithOp, CmpOp, EKind, Lowered, LoweredModel, TExpr, Term};
 use crate::parse::Domain;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -33,7 +33,8 @@ fn doc(text: &str) -> TokenStream {
 
 struct Gen<'m> {
     m: &'m Model,
-    repr: Ident,
+    /// How an object number is stored.
+    repr: IntKind,
 }
 
 /// How an expression reacts to a value it cannot use: in a body the method fails, in a
@@ -449,7 +450,7 @@ impl Gen<'_> {
         wide: bool,
     ) -> (TokenStream, TokenStream, usize) {
         let repr = &self.repr;
-        let repr_size = if repr == "u8" { 1 } else { 2 };
+        let repr_size = repr.bytes();
         match storage {
             Storage::Obj => {
                 let test = self.member(ty, &quote!(#name));
@@ -472,20 +473,13 @@ impl Gen<'_> {
                 quote!(let #name = match __r.u8()? { 0 => false, 1 => true, _ => return ::core::option::Option::None };),
                 1,
             ),
-            Storage::Int(i) if wide => {
-                let _ = i;
-                (
-                    quote!(__w.put(&#name.to_le_bytes())?;),
-                    quote!(let #name = i32::from_le_bytes(__r.take(4)?.try_into().ok()?);),
-                    4,
-                )
-            }
+            Storage::Int(_) if wide => (
+                quote!(__w.put(&#name.to_le_bytes())?;),
+                quote!(let #name = i32::from_le_bytes(__r.take(4)?.try_into().ok()?);),
+                4,
+            ),
             Storage::Int(i) => {
-                let size = match i.to_string().as_str() {
-                    "u8" | "i8" => 1,
-                    "u16" | "i16" => 2,
-                    _ => 4,
-                };
+                let size = i.bytes();
                 let test = self.member(ty, &quote!((#name as i32)));
                 (
                     quote!(__w.put(&#name.to_le_bytes())?;),
@@ -650,11 +644,11 @@ impl Gen<'_> {
                 let mut fields: Vec<(Ident, Storage, Ty, bool)> = v
                     .params
                     .iter()
-                    .map(|p| (p.name.clone(), p.storage.clone(), p.ty.clone(), false))
+                    .map(|p| (p.name.clone(), p.storage, p.ty.clone(), false))
                     .collect();
                 fields.push((
                     Ident::new("value", Span::call_site()),
-                    v.storage.clone(),
+                    v.storage,
                     v.ty.clone(),
                     true,
                 ));
@@ -739,7 +733,7 @@ impl Gen<'_> {
                     camel(&s.name),
                     s.params
                         .iter()
-                        .map(|p| (p.name.clone(), p.storage.clone(), p.ty.clone(), false))
+                        .map(|p| (p.name.clone(), p.storage, p.ty.clone(), false))
                         .collect(),
                 )
             })
@@ -1161,10 +1155,11 @@ pub fn generate(
     goals: &[Option<TExpr>],
     min_depth: usize,
 ) -> TokenStream {
-    let repr = Ident::new(
-        if m.max_object() < 255 { "u8" } else { "u16" },
-        Span::call_site(),
-    );
+    let repr = if m.max_object() < 255 {
+        IntKind::U8
+    } else {
+        IntKind::U16
+    };
     let g = Gen { m, repr };
     let attrs = &d.attrs;
     let vis = &d.vis;

@@ -8,6 +8,8 @@
 
 mod analyse;
 mod codegen;
+mod error;
+mod hash;
 mod lower;
 mod parse;
 

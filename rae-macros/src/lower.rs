@@ -4,10 +4,13 @@
 //! terminator. Terminators that are steps of the slides' Progress (an assignment, a command, a
 //! subtask) suspend the coroutine; the block they continue in is the next program counter.
 
-use crate::analyse::{Callable, Const, Model, ParamInfo, SigKind, Storage, Ty};
+use crate::analyse::{Callable, Const, IntKind, Model, ParamInfo, SigKind, Storage, Ty};
+use crate::error::Reported;
 use proc_macro2::Span;
 use syn::spanned::Spanned;
 use syn::{BinOp, Expr, Ident, Pat, Stmt, UnOp};
+
+mod spin;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CmpOp {
@@ -166,9 +169,11 @@ struct Lower<'m> {
     errors: Vec<syn::Error>,
     in_pre: bool,
     in_branch: bool,
+    /// The text of the test each `If`, `IfExists` and `WaitUntil` block ends with, by block.
+    tests: std::collections::BTreeMap<usize, String>,
 }
 
-type R<T> = Result<T, ()>;
+type R<T> = Result<T, Reported>;
 
 impl<'m> Lower<'m> {
     /// A checker for code whose parameters are `params`, starting in a test (`in_pre`).
@@ -185,6 +190,7 @@ impl<'m> Lower<'m> {
             errors: Vec::new(),
             in_pre: true,
             in_branch: false,
+            tests: std::collections::BTreeMap::new(),
         }
     }
 
@@ -211,7 +217,7 @@ impl<'m> Lower<'m> {
                 e.span(),
                 format!("expected a test (bool), found {}", self.m.describe(&t.ty)),
             );
-            return Err(());
+            return Err(Reported);
         }
         Ok(t)
     }
@@ -235,7 +241,7 @@ impl<'m> Lower<'m> {
                 ),
             };
             self.err(span, shown);
-            return Err(());
+            return Err(Reported);
         }
         Ok(TExpr {
             ty: to.clone(),
@@ -266,7 +272,7 @@ impl<'m> Lower<'m> {
                     args.len()
                 ),
             );
-            return Err(());
+            return Err(Reported);
         }
         let mut out = Vec::new();
         let mut failed = false;
@@ -279,7 +285,7 @@ impl<'m> Lower<'m> {
             if narrow {
                 match self.coerce(v, &p.ty, a.span(), &what) {
                     Ok(v) => out.push(v),
-                    Err(()) => failed = true,
+                    Err(Reported) => failed = true,
                 }
             } else if self.m.overlap(&v.ty, &p.ty) {
                 out.push(v);
@@ -296,7 +302,7 @@ impl<'m> Lower<'m> {
             }
         }
         if failed {
-            Err(())
+            Err(Reported)
         } else {
             Ok(out)
         }
@@ -311,7 +317,7 @@ impl<'m> Lower<'m> {
                     call.span(),
                     format!("write a quantifier as `{word}(|x: Type| test)`"),
                 );
-                return Err(());
+                return Err(Reported);
             }
         };
         let Pat::Type(pt) = &closure.inputs[0] else {
@@ -319,11 +325,11 @@ impl<'m> Lower<'m> {
                 closure.inputs[0].span(),
                 format!("the variable of `{word}` needs its type: `|x: Type|`"),
             );
-            return Err(());
+            return Err(Reported);
         };
         let Pat::Ident(pi) = &*pt.pat else {
             self.err(pt.pat.span(), "expected a variable name");
-            return Err(());
+            return Err(Reported);
         };
         let ty = match &*pt.ty {
             syn::Type::Path(p) => p
@@ -337,7 +343,7 @@ impl<'m> Lower<'m> {
                 pt.ty.span(),
                 format!("`{word}` ranges over an object type declared in `state!`"),
             );
-            return Err(());
+            return Err(Reported);
         };
         if self
             .lookup(&pi.ident.to_string())
@@ -347,7 +353,7 @@ impl<'m> Lower<'m> {
                 pi.ident.span(),
                 format!("`{}` shadows a parameter; rename it", pi.ident),
             );
-            return Err(());
+            return Err(Reported);
         }
         Ok((pi.ident.clone(), ty, closure.body.clone()))
     }
@@ -368,10 +374,13 @@ impl<'m> Lower<'m> {
                     ty: Ty::Bool,
                 }),
                 syn::Lit::Int(i) => {
-                    let v: i64 = i.base10_parse().map_err(|e| self.errors.push(e))?;
+                    let v: i64 = i.base10_parse().map_err(|e| {
+                        self.errors.push(e);
+                        Reported
+                    })?;
                     if v > i32::MAX as i64 {
                         self.err(i.span(), "integer literal does not fit in i32");
-                        return Err(());
+                        return Err(Reported);
                     }
                     Ok(TExpr {
                         kind: EKind::Const(Const::Int(v)),
@@ -383,13 +392,13 @@ impl<'m> Lower<'m> {
                         other.span(),
                         "only integers and `true`/`false` are literals in a domain",
                     );
-                    Err(())
+                    Err(Reported)
                 }
             },
             Expr::Path(p) => {
                 let Some(ident) = p.path.get_ident() else {
                     self.err(p.span(), "expected a name");
-                    return Err(());
+                    return Err(Reported);
                 };
                 let name = ident.to_string();
                 if let Some((b, ty)) = self.lookup(&name) {
@@ -444,7 +453,7 @@ impl<'m> Lower<'m> {
                         format!("unknown name `{name}`: not a parameter, local or object"),
                     );
                 }
-                Err(())
+                Err(Reported)
             }
             Expr::Call(call) => {
                 let Expr::Path(fp) = &*call.func else {
@@ -452,14 +461,14 @@ impl<'m> Lower<'m> {
                         call.func.span(),
                         "expected the name of a state variable or relation",
                     );
-                    return Err(());
+                    return Err(Reported);
                 };
                 let Some(fname) = fp.path.get_ident() else {
                     self.err(
                         call.func.span(),
                         "expected the name of a state variable or relation",
                     );
-                    return Err(());
+                    return Err(Reported);
                 };
                 let name = fname.to_string();
                 if name == "exists" || name == "forall" {
@@ -522,7 +531,7 @@ impl<'m> Lower<'m> {
                             )
                         };
                         self.err(fname.span(), msg);
-                        Err(())
+                        Err(Reported)
                     }
                     Some(Callable::Task(_)) => {
                         let msg = if self.in_pre {
@@ -531,14 +540,14 @@ impl<'m> Lower<'m> {
                             format!("task `{name}` is a step, not a value; call it on its own line")
                         };
                         self.err(fname.span(), msg);
-                        Err(())
+                        Err(Reported)
                     }
                     None => {
                         self.err(
                             fname.span(),
                             format!("unknown state variable or relation `{name}`"),
                         );
-                        Err(())
+                        Err(Reported)
                     }
                 }
             }
@@ -554,7 +563,7 @@ impl<'m> Lower<'m> {
                     let a = self.expr(&u.expr)?;
                     let Ty::Int { lo, hi } = a.ty else {
                         self.err(u.span(), "only integers can be negated");
-                        return Err(());
+                        return Err(Reported);
                     };
                     let zero = TExpr {
                         kind: EKind::Const(Const::Int(0)),
@@ -577,7 +586,7 @@ impl<'m> Lower<'m> {
                 }
                 _ => {
                     self.err(u.span(), "this operator is not part of the domain language");
-                    Err(())
+                    Err(Reported)
                 }
             },
             Expr::Binary(b) => self.binary(b),
@@ -588,18 +597,18 @@ impl<'m> Lower<'m> {
                     "an assignment is a step: write it on its own line"
                 };
                 self.err(a.eq_token.span(), msg);
-                Err(())
+                Err(Reported)
             }
             Expr::Macro(m) => {
                 self.err(m.span(), "macros are not part of a test");
-                Err(())
+                Err(Reported)
             }
             other => {
                 self.err(
                     other.span(),
                     "this expression is not part of the domain language",
                 );
-                Err(())
+                Err(Reported)
             }
         }
     }
@@ -641,7 +650,7 @@ impl<'m> Lower<'m> {
                             self.m.describe(&r.ty)
                         ),
                     );
-                    return Err(());
+                    return Err(Reported);
                 };
                 let (op, ty) = if matches!(b.op, BinOp::Add(_)) {
                     (
@@ -697,7 +706,7 @@ impl<'m> Lower<'m> {
                         )
                     };
                     self.err(op_span, msg);
-                    return Err(());
+                    return Err(Reported);
                 }
                 if matches!((&l.ty, &r.ty), (Ty::Obj(_), Ty::Obj(_)))
                     && !self.m.overlap(&l.ty, &r.ty)
@@ -710,7 +719,7 @@ impl<'m> Lower<'m> {
                             self.m.describe(&r.ty)
                         ),
                     );
-                    return Err(());
+                    return Err(Reported);
                 }
                 Ok(TExpr {
                     kind: EKind::Cmp {
@@ -723,7 +732,7 @@ impl<'m> Lower<'m> {
             }
             _ => {
                 self.err(op_span, "this operator is not part of the domain language");
-                Err(())
+                Err(Reported)
             }
         }
     }
@@ -745,7 +754,7 @@ impl<'m> Lower<'m> {
         let storage = match &ty {
             Ty::Obj(_) => Storage::Obj,
             Ty::Bool => Storage::Bool,
-            Ty::Int { .. } => Storage::Int(Ident::new("i32", name.span())),
+            Ty::Int { .. } => Storage::Int(IntKind::I32),
         };
         self.locals.push(Local {
             name: name.clone(),
@@ -790,7 +799,7 @@ impl<'m> Lower<'m> {
         };
         let seg = p.path.segments.last()?;
         let name = seg.ident.to_string();
-        if let Some((lo, hi)) = crate::analyse::storage_bounds(&name) {
+        if let Some((lo, hi)) = IntKind::from_name(&name).map(IntKind::bounds) {
             return Some(Ty::Int { lo, hi });
         }
         if name == "bool" {
@@ -1024,6 +1033,7 @@ impl<'m> Lower<'m> {
                         };
                         let next = self.new_block();
                         let wait = self.new_block();
+                        self.tests.insert(wait, spin::text(quote::quote!(#test)));
                         self.end(cur, Term::Goto(wait));
                         self.end(wait, Term::WaitUntil { cond, next });
                         Some(next)
@@ -1109,6 +1119,7 @@ impl<'m> Lower<'m> {
                 self.join(&[t_end, e_end])
             }
             Expr::While(w) => {
+                let before = self.errors.len();
                 let head = self.new_block();
                 self.end(cur, Term::Goto(head));
                 let body = self.new_block();
@@ -1125,9 +1136,11 @@ impl<'m> Lower<'m> {
                 if bound.is_some() {
                     self.scopes.pop();
                 }
+                self.check_rounds(head, w.while_token.span, before);
                 Some(exit)
             }
             Expr::Loop(l) => {
+                let before = self.errors.len();
                 let head = self.new_block();
                 self.end(cur, Term::Goto(head));
                 let exit = self.new_block();
@@ -1136,6 +1149,7 @@ impl<'m> Lower<'m> {
                     self.end(end, Term::Goto(head));
                 }
                 let (_, broke) = self.loops.pop().unwrap_or((exit, false));
+                self.check_rounds(head, l.loop_token.span, before);
                 if broke {
                     Some(exit)
                 } else {
@@ -1177,6 +1191,7 @@ impl<'m> Lower<'m> {
         then: usize,
         els: usize,
     ) -> Option<(String, usize, Ty)> {
+        self.tests.insert(cur, spin::text(quote::quote!(#cond)));
         if let Expr::Call(call) = cond {
             if matches!(&*call.func, Expr::Path(p) if p.path.is_ident("exists")) {
                 let Ok((var, ty, body)) = self.quantifier(true, call) else {
@@ -1200,16 +1215,28 @@ impl<'m> Lower<'m> {
                             els,
                         },
                     ),
-                    Err(()) => self.end(cur, Term::Goto(els)),
+                    Err(Reported) => self.end(cur, Term::Goto(els)),
                 }
                 return Some((var.to_string(), k, vty));
             }
         }
         match self.bool_expr(cond) {
             Ok(c) => self.end(cur, Term::If { cond: c, then, els }),
-            Err(()) => self.end(cur, Term::Goto(els)),
+            Err(Reported) => self.end(cur, Term::Goto(els)),
         }
         None
+    }
+
+    /// Rejects the loop starting at `head` (keyword at `keyword`) if a round can pass no
+    /// step. Skipped when its body already has errors (`errors_before`): a test that did not
+    /// check is lowered as a jump, and the loop would look empty.
+    fn check_rounds(&mut self, head: usize, keyword: Span, errors_before: usize) {
+        if self.errors.len() != errors_before {
+            return;
+        }
+        if let Some(path) = spin::round_without_step(&self.blocks, &self.tests, head) {
+            self.err(keyword, spin::message(&path));
+        }
     }
 
     fn join(&mut self, ends: &[Option<usize>]) -> Option<usize> {
@@ -1534,5 +1561,44 @@ mod tests {
             break;
         }));
         assert_eq!(errors, ["`break` outside of a loop"]);
+    }
+
+    #[test]
+    fn a_loop_round_without_step_is_named() {
+        let (_, errors) = lowered(quote!({
+            loop {
+                if battery(r) > 50 {
+                    break;
+                }
+            }
+        }));
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        assert!(
+            errors[0].starts_with(
+                "this loop can go round without a step when `battery(r) > 50` is false,"
+            ),
+            "{errors:?}"
+        );
+    }
+
+    #[test]
+    fn a_loop_with_a_step_on_every_round_is_accepted() {
+        let (_, errors) = lowered(quote!({
+            while view(l1) == false {
+                if battery(r) > 50 {
+                    move_to(r, l1)
+                } else {
+                    view(l1) = true
+                }
+            }
+            loop {
+                wait_until(view(l2));
+                move_to(r, l2);
+                if loc(r) == l2 {
+                    break;
+                }
+            }
+        }));
+        assert!(errors.is_empty(), "{errors:?}");
     }
 }

@@ -1,0 +1,174 @@
+//! `Domain::HASH`: a fingerprint of what crosses the wire, so a host and a controller built
+//! from different domains refuse each other at `Hello`.
+//!
+//! The hash is FNV-1a over a canonical byte encoding of the declarations (names, ranges,
+//! storage, arities, declaration order), never over messages or `Debug` text: rewording an
+//! error leaves it as it is, while any change to a type, a variable or a signature changes it.
+//! [`VERSION`] is part of the encoding; raise it whenever the encoding itself changes.
+
+use crate::analyse::{IntKind, Model, ParamInfo, SigKind, Storage, Ty};
+
+/// Version of the encoding below.
+const VERSION: u8 = 1;
+
+/// The canonical encoding, written into a byte vector.
+#[derive(Default)]
+struct Encoder(Vec<u8>);
+
+impl Encoder {
+    fn byte(&mut self, b: u8) {
+        self.0.push(b);
+    }
+
+    fn u32(&mut self, n: u32) {
+        self.0.extend_from_slice(&n.to_le_bytes());
+    }
+
+    fn i64(&mut self, n: i64) {
+        self.0.extend_from_slice(&n.to_le_bytes());
+    }
+
+    fn len(&mut self, n: usize) {
+        self.u32(u32::try_from(n).unwrap_or(u32::MAX));
+    }
+
+    fn name(&mut self, text: &str) {
+        self.len(text.len());
+        self.0.extend_from_slice(text.as_bytes());
+    }
+
+    fn ty(&mut self, ty: &Ty) {
+        match ty {
+            Ty::Bool => self.byte(1),
+            Ty::Int { lo, hi } => {
+                self.byte(2);
+                self.i64(*lo);
+                self.i64(*hi);
+            }
+            Ty::Obj(set) => {
+                self.byte(3);
+                self.len(set.types.len());
+                for t in &set.types {
+                    self.len(*t);
+                }
+                self.len(set.syms.len());
+                for s in &set.syms {
+                    self.u32(*s);
+                }
+                self.byte(u8::from(set.nil));
+            }
+        }
+    }
+
+    fn storage(&mut self, storage: &Storage) {
+        self.byte(match storage {
+            Storage::Obj => 1,
+            Storage::Bool => 2,
+            Storage::Int(IntKind::U8) => 3,
+            Storage::Int(IntKind::I8) => 4,
+            Storage::Int(IntKind::U16) => 5,
+            Storage::Int(IntKind::I16) => 6,
+            Storage::Int(IntKind::I32) => 7,
+        });
+    }
+
+    fn params(&mut self, params: &[ParamInfo]) {
+        self.len(params.len());
+        for p in params {
+            self.name(&p.name.to_string());
+            self.ty(&p.ty);
+            self.storage(&p.storage);
+        }
+    }
+}
+
+/// The canonical encoding of `m`'s wire-visible declarations.
+fn encode(m: &Model) -> Vec<u8> {
+    let mut e = Encoder::default();
+    e.byte(VERSION);
+    e.len(m.types.len());
+    for t in &m.types {
+        e.name(&t.name.to_string());
+        e.u32(t.first);
+        e.u32(t.count);
+        e.byte(u8::from(t.named));
+    }
+    e.len(m.objects.len());
+    for o in &m.objects {
+        e.name(&o.name);
+    }
+    e.len(m.vars.len());
+    for v in &m.vars {
+        e.name(&v.name.to_string());
+        e.params(&v.params);
+        e.ty(&v.ty);
+        e.storage(&v.storage);
+    }
+    e.len(m.commands.len() + m.tasks.len());
+    for s in m.commands.iter().chain(&m.tasks) {
+        e.byte(match s.kind {
+            SigKind::Command => 1,
+            SigKind::Task => 2,
+            SigKind::Event => 3,
+            SigKind::Goal => 4,
+        });
+        e.name(&s.name.to_string());
+        e.params(&s.params);
+    }
+    e.0
+}
+
+/// FNV-1a (32 bits) of the canonical encoding.
+pub fn domain_hash(m: &Model) -> u32 {
+    encode(m).iter().fold(0x811c_9dc5, |h: u32, b| {
+        (h ^ u32::from(*b)).wrapping_mul(0x0100_0193)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    fn hash_of(state: proc_macro2::TokenStream) -> u32 {
+        let tokens = quote! { mod d {
+            state! { #state }
+            action! { move_to(r: Robot, l: Location); }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        assert!(errors.is_empty());
+        domain_hash(&m)
+    }
+
+    #[test]
+    fn docs_do_not_change_the_hash_but_ranges_and_storage_do() {
+        let base = hash_of(quote! {
+            type Robot = { r1 };
+            type Location = { l1, l2 };
+            battery(r: Robot) -> u8 in 0..=100 = 100;
+        });
+        let documented = hash_of(quote! {
+            /// Robots, reworded.
+            type Robot = { r1 };
+            /// Places.
+            type Location = { l1, l2 };
+            /// Charge.
+            battery(r: Robot) -> u8 in 0..=100 = 100;
+        });
+        let narrower = hash_of(quote! {
+            type Robot = { r1 };
+            type Location = { l1, l2 };
+            battery(r: Robot) -> u8 in 0..=99 = 99;
+        });
+        let wider_storage = hash_of(quote! {
+            type Robot = { r1 };
+            type Location = { l1, l2 };
+            battery(r: Robot) -> u16 in 0..=100 = 100;
+        });
+        assert_eq!(base, documented);
+        assert_ne!(base, narrower);
+        assert_ne!(base, wider_storage);
+    }
+}

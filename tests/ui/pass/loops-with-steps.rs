@@ -1,0 +1,73 @@
+//! Loops whose every round passes a step are accepted.
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1 };
+        /// Containers.
+        type Container = { c1, c2 };
+        /// Locations.
+        type Location = { loc1, loc2 };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Location = loc1;
+        /// Where container `c` is.
+        pos(c: Container) -> Location | Robot | unknown = unknown;
+        /// Whether location `l` was seen.
+        view(l: Location) -> bool = false;
+        /// Battery of `r`.
+        battery(r: Robot) -> u8 in 0..=100 = 100;
+        /// Which locations are next to each other.
+        rigid adjacent(a: Location, b: Location) = { (loc1, loc2) };
+    }
+    action! {
+        /// Move `r` to `l`.
+        move_to(r: Robot, l: Location);
+        /// `r` takes `c` at `l`.
+        take(r: Robot, c: Container, l: Location);
+    }
+    task! {
+        /// Fetch `c`.
+        fetch(r: Robot, c: Container);
+    }
+    event! {
+        /// An alarm at `l`.
+        alarm(l: Location);
+    }
+    method! {
+        /// Fetch it.
+        m_fetch(r: Robot, c: Container) for fetch(r, c) {
+            while view(loc1) == false {
+                move_to(r, loc1);
+            }
+            let n = 0;
+            loop {
+                if battery(r) > 50 {
+                    move_to(r, loc1)
+                } else {
+                    n = n + 1;
+                    take(r, c, loc1)
+                }
+                if n > 3 { break }
+            }
+            loop {
+                wait_until(view(loc2));
+                view(loc2) = false;
+                if battery(r) < 10 { break }
+            }
+            while battery(r) > 0 {
+                loop {
+                    suspend;
+                    if view(loc1) { break }
+                }
+                battery(r) = battery(r) - 1;
+            }
+            loop {
+                fetch(r, c);
+                break;
+            }
+        }
+    }
+}
+
+fn main() {}
