@@ -160,6 +160,8 @@ pub struct Signature {
     pub eff: Option<Vec<Stmt>>,
     /// Priority on the agenda (tasks and events), 0 by default.
     pub priority: u8,
+    /// Ticks a command may run before it fails (commands only).
+    pub timeout: Option<u32>,
 }
 
 pub struct MethodInfo {
@@ -783,6 +785,28 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
                         0
                     }
                 },
+                timeout: s.timeout.as_ref().and_then(|t| {
+                    if kind != SigKind::Command {
+                        a.err(
+                            t.span(),
+                            format!(
+                                "only commands have a timeout; {what} `{}` is refined by methods",
+                                s.name
+                            ),
+                        );
+                        return None;
+                    }
+                    match t.base10_parse::<u32>() {
+                        Ok(v) if v > 0 => Some(v),
+                        _ => {
+                            a.err(
+                                t.span(),
+                                "a timeout is a number of ticks from 1 to 4294967295",
+                            );
+                            None
+                        }
+                    }
+                }),
             };
             if kind == SigKind::Command {
                 a.declare_callable(&s.name, Callable::Command(a.m.commands.len()));

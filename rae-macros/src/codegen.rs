@@ -1266,6 +1266,18 @@ pub fn generate(
         let priority = sig.priority;
         priority_arms.push(quote!(Task::#variant { .. } => #priority));
     }
+    // A command's declared time limit, if any.
+    let timeout_arms: Vec<TokenStream> = m
+        .commands
+        .iter()
+        .map(|sig| {
+            let variant = camel(&sig.name);
+            match sig.timeout {
+                Some(t) => quote!(Command::#variant { .. } => ::core::option::Option::Some(#t)),
+                None => quote!(Command::#variant { .. } => ::core::option::Option::None),
+            }
+        })
+        .collect();
     let instance_body = if instance_arms.is_empty() {
         quote!(match *task {})
     } else {
@@ -1342,6 +1354,13 @@ pub fn generate(
                 #[allow(unused_variables)]
                 fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
                     #instance_body
+                }
+
+                #[allow(unreachable_code)]
+                fn timeout(command: &Command) -> ::core::option::Option<u32> {
+                    match *command {
+                        #(#timeout_arms,)*
+                    }
                 }
 
                 fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {

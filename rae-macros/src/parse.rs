@@ -102,6 +102,8 @@ pub struct Sig {
     pub eff: Option<(Ident, Vec<Stmt>)>,
     /// A task's or event's priority on the agenda: `priority 3`.
     pub priority: Option<LitInt>,
+    /// A command's time limit in ticks: `timeout 20`.
+    pub timeout: Option<LitInt>,
 }
 
 /// `m_fetch(r: Robot, c: Container) for fetch(r, c) pre: test { body }`
@@ -375,9 +377,24 @@ fn sig(input: ParseStream) -> syn::Result<Sig> {
     let name: Ident = input.parse()?;
     let params = params(input)?;
     let mut priority = None;
-    if peek_word(input, "priority") {
-        input.parse::<Ident>()?;
-        priority = Some(input.parse::<LitInt>()?);
+    let mut timeout = None;
+    // `priority N` and `timeout N`, in either order, each at most once.
+    loop {
+        let slot = if peek_word(input, "priority") && priority.is_none() {
+            &mut priority
+        } else if peek_word(input, "timeout") && timeout.is_none() {
+            &mut timeout
+        } else {
+            break;
+        };
+        let word: Ident = input.parse()?;
+        *slot = Some(input.parse::<LitInt>().map_err(|e| {
+            if word == "timeout" {
+                syn::Error::new(e.span(), "a timeout is written `timeout N`, N in ticks")
+            } else {
+                e
+            }
+        })?);
     }
     let mut pre = None;
     if peek_word(input, "pre") {
@@ -410,6 +427,7 @@ fn sig(input: ParseStream) -> syn::Result<Sig> {
         pre,
         eff,
         priority,
+        timeout,
     })
 }
 
@@ -433,6 +451,7 @@ fn goal(input: ParseStream) -> syn::Result<Sig> {
         pre: Some(cond),
         eff: None,
         priority: None,
+        timeout: None,
     })
 }
 

@@ -198,6 +198,13 @@ pub trait Domain: Sized + 'static {
     /// Applies `fact` to `state` if its value is in the variable's range; else leaves `state`
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;
+
+    /// How many ticks `command` may run before it fails as timed out (declared
+    /// `timeout N` in `action!`); `None` waits for its status for ever.
+    #[allow(unused_variables)]
+    fn timeout(command: &Self::Command) -> Option<u32> {
+        None
+    }
 }
 
 /// Instances(M, τ, ξ): the applicable method instances for a task, without allocating.

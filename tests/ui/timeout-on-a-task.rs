@@ -1,0 +1,21 @@
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Locations.
+        type Location = { loc1 };
+    }
+    task! {
+        /// Patrol.
+        patrol(l: Location) timeout 5;
+    }
+    action! {
+        /// Go to `l`; gives up after 20 ticks.
+        move_to(l: Location) timeout 20;
+        /// Sound the siren: no limit.
+        siren();
+        /// A model after the limit.
+        halt() timeout 3 pre: true;
+    }
+}
+
+fn main() {}
