@@ -5,6 +5,7 @@
 //! names, so `missing_docs` and type errors point at the declaration.
 
 use crate::analyse::{Const, IntKind, Model, ParamInfo, SigKind, Storage, Ty};
+use crate::bounds::{Bounds, Budget};
 use crate::lower::{ArithOp, CmpOp, EKind, Lowered, LoweredModel, TExpr, Term};
 use crate::parse::Domain;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -1153,7 +1154,8 @@ pub fn generate(
     lowered: &[Lowered],
     models: &[Option<LoweredModel>],
     goals: &[Option<TExpr>],
-    min_depth: usize,
+    figures: &Bounds,
+    budget: &Budget,
 ) -> TokenStream {
     let repr = if m.max_object() < 255 {
         IntKind::U8
@@ -1161,6 +1163,10 @@ pub fn generate(
         IntKind::U16
     };
     let g = Gen { m, repr };
+    let min_depth = figures.min_depth;
+    let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
+    let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
+    let state_budget = state_budget(m, budget);
     let attrs = &d.attrs;
     let vis = &d.vis;
     let ident = &d.ident;
@@ -1298,6 +1304,7 @@ pub fn generate(
             #state
             #command_enum
             #model_fn
+            #state_budget
             #task_enum
             #(#frames)*
 
@@ -1327,6 +1334,8 @@ pub fn generate(
                 const HASH: u32 = #hash;
                 const MIN_DEPTH: usize = #min_depth;
                 const MAX_EFFECTS: usize = #max_effects;
+                const MAX_RESUME_OPS: u32 = #max_resume_ops;
+                const MAX_INSTANCES: u32 = #max_instances;
                 type State = State;
                 type Task = Task;
                 type Command = Command;
@@ -1372,5 +1381,50 @@ pub fn generate(
                 }
             }
         }
+    }
+}
+
+/// With `max_state_bytes = N`: a compile-time check of the state's size, at the state variable
+/// that takes the most room (counted as the macro lays it out), where shrinking helps most.
+fn state_budget(m: &Model, budget: &Budget) -> TokenStream {
+    let Some(limit) = budget.state_bytes else {
+        return quote!();
+    };
+    let span = m
+        .vars
+        .iter()
+        .max_by_key(|v| {
+            let cells: u64 = v.params.iter().map(|p| param_size(m, &p.ty)).product();
+            cells * storage_bytes(m, &v.storage)
+        })
+        .map_or(limit.span, |v| v.name.span());
+    let n = Literal::u64_unsuffixed(limit.value);
+    let text = format!(
+        "the state is larger than `max_state_bytes = {}`: shrink the widest state variable (fewer objects in its parameters' types, a narrower range) or raise the budget",
+        limit.value
+    );
+    quote_spanned! {span=>
+        const _: () = ::core::assert!(::core::mem::size_of::<State>() as u64 <= #n, #text);
+    }
+}
+
+/// How many values a parameter of range `ty` indexes (as the state's arrays are laid out).
+fn param_size(m: &Model, ty: &Ty) -> u64 {
+    match ty {
+        Ty::Bool => 2,
+        Ty::Int { lo, hi } => u64::try_from(hi - lo + 1).unwrap_or(0),
+        Ty::Obj(set) => {
+            let objects: u64 = set.types.iter().map(|t| u64::from(m.types[*t].count)).sum();
+            objects + set.syms.len() as u64 + u64::from(set.nil)
+        }
+    }
+}
+
+fn storage_bytes(m: &Model, s: &Storage) -> u64 {
+    match s {
+        Storage::Bool => 1,
+        Storage::Int(i) => i.bytes() as u64,
+        Storage::Obj if m.max_object() < 255 => 1,
+        Storage::Obj => 2,
     }
 }

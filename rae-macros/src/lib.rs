@@ -7,6 +7,7 @@
 //! of every stage are collected and reported together.
 
 mod analyse;
+mod bounds;
 mod codegen;
 mod error;
 mod hash;
@@ -19,16 +20,7 @@ use proc_macro::TokenStream;
 #[proc_macro_attribute]
 pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Vec::new();
-    if !attr.is_empty() {
-        errors.push(syn::Error::new(
-            proc_macro2::TokenStream::from(attr)
-                .into_iter()
-                .next()
-                .map(|t| t.span())
-                .unwrap_or_else(proc_macro2::Span::call_site),
-            "`#[domain]` takes no arguments",
-        ));
-    }
+    let budget = bounds::budget(attr.into(), &mut errors);
     let d = match parse::domain(item.into(), &mut errors) {
         Ok(d) => d,
         Err(e) => return e.to_compile_error().into(),
@@ -51,8 +43,12 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
-    let min_depth = lower::min_depth(&model, &lowered);
-    let out = codegen::generate(&d, &model, &lowered, &models, &goals, min_depth);
+    let figures = bounds::bounds(&model, &lowered);
+    bounds::check(&model, &figures, &budget, &mut errors);
+    if !errors.is_empty() {
+        return combine(errors).to_compile_error().into();
+    }
+    let out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(
             std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),

@@ -158,6 +158,15 @@ pub trait Domain: Sized + 'static {
     const MIN_DEPTH: usize;
     /// The most effects one command's descriptive model has.
     const MAX_EFFECTS: usize;
+    /// The most basic operations (reads, tests, arithmetic, constants, one per jump or step)
+    /// one `resume` of any method can run between two steps; a quantifier counts its body once
+    /// per object. Every loop passes a step, so this bound is finite.
+    const MAX_RESUME_OPS: u32;
+    /// The most ground method instances one [`Instances`] call can test for one task: over all
+    /// tasks, the sum over its methods of the product of their free parameters' type sizes.
+    const MAX_INSTANCES: u32;
+    /// The size of the state ξ in bytes.
+    const STATE_BYTES: usize = core::mem::size_of::<Self::State>();
     /// The state ξ: every state variable's value.
     type State: Clone + Default + PartialEq + fmt::Debug;
     /// External tasks, subtasks and events.

@@ -1,0 +1,224 @@
+//! Work and memory per step: what one `resume` and one `Instances` call can cost, checked
+//! against the optional budget in the attribute (`#[domain(max_resume_ops = 200)]`).
+//!
+//! A `resume` runs from one program counter to the next step; the loop check in
+//! [`crate::lower`] has made the graph of non-suspending edges acyclic, so the costliest run is
+//! a longest path. Operations are counted as the nodes of the expressions evaluated (reads,
+//! tests, arithmetic, constants), a quantifier as its body once per object of its type, and one
+//! per terminator.
+
+use crate::analyse::Model;
+use crate::lower::{Block, EKind, Lowered, TExpr, Term};
+use proc_macro2::{Span, TokenStream};
+use syn::parse::Parser;
+use syn::punctuated::Punctuated;
+use syn::spanned::Spanned;
+
+/// A limit from the attribute, with where it was written.
+#[derive(Clone, Copy, Debug)]
+pub struct Limit {
+    pub value: u64,
+    pub span: Span,
+}
+
+/// The optional budget: `max_resume_ops`, `max_instances`, `max_state_bytes`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Budget {
+    pub resume_ops: Option<Limit>,
+    pub instances: Option<Limit>,
+    pub state_bytes: Option<Limit>,
+}
+
+/// Reads the attribute's arguments: `name = integer`, separated by commas.
+pub fn budget(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Budget {
+    let mut b = Budget::default();
+    let parsed = Punctuated::<syn::MetaNameValue, syn::Token![,]>::parse_terminated.parse2(attr);
+    let pairs = match parsed {
+        Ok(p) => p,
+        Err(e) => {
+            errors.push(syn::Error::new(
+                e.span(),
+                "the attribute takes a budget: `#[domain(max_resume_ops = 200, max_instances = 64, max_state_bytes = 4096)]`",
+            ));
+            return b;
+        }
+    };
+    for pair in pairs {
+        let slot = match pair.path.get_ident().map(ToString::to_string).as_deref() {
+            Some("max_resume_ops") => &mut b.resume_ops,
+            Some("max_instances") => &mut b.instances,
+            Some("max_state_bytes") => &mut b.state_bytes,
+            _ => {
+                errors.push(syn::Error::new(
+                    pair.path.span(),
+                    "unknown budget: write `max_resume_ops`, `max_instances` or `max_state_bytes`",
+                ));
+                continue;
+            }
+        };
+        let value = match &pair.value {
+            syn::Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Int(i),
+                ..
+            }) => i.base10_parse::<u64>().ok(),
+            _ => None,
+        };
+        match value {
+            Some(value) => {
+                *slot = Some(Limit {
+                    value,
+                    span: pair.value.span(),
+                })
+            }
+            None => errors.push(syn::Error::new(
+                pair.value.span(),
+                "a budget is a whole number, e.g. `max_resume_ops = 200`",
+            )),
+        }
+    }
+    b
+}
+
+/// The figures the domain's constants report.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Bounds {
+    /// Most operations one `resume`, per method.
+    pub resume_ops: Vec<u64>,
+    /// Most ground instances one `Instances` call tests, per task.
+    pub instances: Vec<u64>,
+    /// The longest chain of tasks the methods nest without repeating one.
+    pub min_depth: usize,
+}
+
+impl Bounds {
+    /// The most operations one `resume` of any method can run.
+    pub fn max_resume_ops(&self) -> u64 {
+        self.resume_ops.iter().copied().max().unwrap_or(0)
+    }
+
+    /// The most ground instances one `Instances` call can test, over all tasks.
+    pub fn max_instances(&self) -> u64 {
+        self.instances.iter().copied().max().unwrap_or(0)
+    }
+}
+
+/// Computes the figures of every method and task.
+pub fn bounds(m: &Model, lowered: &[Lowered]) -> Bounds {
+    Bounds {
+        min_depth: crate::lower::min_depth(m, lowered),
+        resume_ops: lowered.iter().map(|l| resume_ops(m, l)).collect(),
+        instances: (0..m.tasks.len())
+            .map(|t| {
+                m.methods
+                    .iter()
+                    .filter(|mi| mi.target == t)
+                    .map(|mi| u64::from(mi.count))
+                    .sum()
+            })
+            .collect(),
+    }
+}
+
+/// Rejects every figure past its budget, at the method that causes it.
+pub fn check(m: &Model, b: &Bounds, budget: &Budget, errors: &mut Vec<syn::Error>) {
+    if let Some(limit) = budget.resume_ops {
+        for (mi, ops) in m.methods.iter().zip(&b.resume_ops) {
+            if *ops > limit.value {
+                errors.push(syn::Error::new(
+                    mi.name.span(),
+                    format!(
+                        "method `{}` can run {ops} operations in one resume, past `max_resume_ops = {}`; end the work with a step (an assignment or a command) sooner, test fewer objects in a quantifier, or raise the budget",
+                        mi.name, limit.value
+                    ),
+                ));
+            }
+        }
+    }
+    if let Some(limit) = budget.instances {
+        for (t, n) in b.instances.iter().enumerate() {
+            if *n <= limit.value {
+                continue;
+            }
+            // The method with the most instances is the one to change.
+            let Some(worst) = m
+                .methods
+                .iter()
+                .filter(|mi| mi.target == t)
+                .max_by_key(|mi| mi.count)
+            else {
+                continue;
+            };
+            errors.push(syn::Error::new(
+                worst.name.span(),
+                format!(
+                    "task `{}` has {n} ground instances for one `Instances` call to test, past `max_instances = {}`; method `{}` has {} of them: bind more of its parameters through the task, or raise the budget",
+                    m.tasks[t].name, limit.value, worst.name, worst.count
+                ),
+            ));
+        }
+    }
+}
+
+/// Most operations from any program counter to the next step (or the end).
+fn resume_ops(m: &Model, l: &Lowered) -> u64 {
+    let mut memo: Vec<Option<u64>> = vec![None; l.blocks.len()];
+    (0..l.blocks.len())
+        .map(|b| longest(m, &l.blocks, b, &mut memo))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Most operations from the start of block `b` to the next step. A cycle cannot occur (the
+/// loop check rejected it); if one did, its back edge would count as 0 rather than recurse.
+fn longest(m: &Model, blocks: &[Block], b: usize, memo: &mut Vec<Option<u64>>) -> u64 {
+    if let Some(Some(done)) = memo.get(b) {
+        return *done;
+    }
+    let Some(block) = blocks.get(b) else {
+        return 0;
+    };
+    if let Some(slot) = memo.get_mut(b) {
+        *slot = Some(0);
+    }
+    let ops: u64 = block.ops.iter().map(|(_, e)| 1 + expr(m, e)).sum();
+    let args = |a: &[TExpr]| a.iter().map(|e| expr(m, e)).sum::<u64>();
+    let mut go = |next: usize| longest(m, blocks, next, memo);
+    let term = 1 + match &block.term {
+        Term::Goto(next) => go(*next),
+        Term::If { cond, then, els } => expr(m, cond) + go(*then).max(go(*els)),
+        Term::IfExists {
+            ty,
+            cond,
+            then,
+            els,
+            ..
+        } => objects(m, *ty) * (1 + expr(m, cond)) + go(*then).max(go(*els)),
+        Term::WaitUntil { cond, next } => expr(m, cond) + go(*next),
+        Term::Assign { args: a, value, .. } => args(a) + expr(m, value),
+        Term::Command { args: a, .. } | Term::Task { args: a, .. } => args(a),
+        Term::Suspend { .. } | Term::Concurrent { .. } | Term::Fail | Term::Done => 0,
+    };
+    let total = ops + term;
+    if let Some(slot) = memo.get_mut(b) {
+        *slot = Some(total);
+    }
+    total
+}
+
+fn objects(m: &Model, ty: usize) -> u64 {
+    m.types.get(ty).map_or(0, |t| u64::from(t.count))
+}
+
+/// Operations to evaluate `e`: one per node, a quantifier's body once per object.
+fn expr(m: &Model, e: &TExpr) -> u64 {
+    1 + match &e.kind {
+        EKind::Const(_) | EKind::Param(_) | EKind::Local(_) | EKind::Bound(_) => 0,
+        EKind::Read { args, .. } | EKind::Rigid { args, .. } => {
+            args.iter().map(|a| expr(m, a)).sum()
+        }
+        EKind::Cmp { a, b, .. } | EKind::Arith { a, b, .. } => expr(m, a) + expr(m, b),
+        EKind::And(a, b) | EKind::Or(a, b) => expr(m, a) + expr(m, b),
+        EKind::Not(a) | EKind::Narrow { inner: a, .. } => expr(m, a),
+        EKind::Quant { ty, body, .. } => objects(m, *ty) * (1 + expr(m, body)),
+    }
+}

@@ -1,0 +1,35 @@
+#[rae_macros::domain(max_state_bytes = 1)]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1, r2 };
+        /// Locations.
+        type Location = { l1, l2, l3 };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Location = l1;
+    }
+    action! {
+        /// Move `r` to `l`.
+        move_to(r: Robot, l: Location);
+    }
+    task! {
+        /// Get `r` going.
+        go(r: Robot);
+    }
+    method! {
+        /// Anywhere else: three instances (`l` is free), three operations (a command, `r`, `l`).
+        m_go(r: Robot, l: Location) for go(r)
+        pre: loc(r) != l
+        {
+            move_to(r, l)
+        }
+        /// One instance; the test and the longer branch make 8 operations.
+        m_stay(r: Robot) for go(r) {
+            if loc(r) == l1 {
+                move_to(r, l2)
+            }
+        }
+    }
+}
+
+fn main() {}
