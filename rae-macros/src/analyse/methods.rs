@@ -1,0 +1,113 @@
+//! Pass 4: method headers against the task they serve, and their instance numbers.
+
+use super::*;
+use crate::parse::{self};
+use std::collections::BTreeSet;
+use syn::Ident;
+
+impl Analyser {
+    pub(super) fn method_headers(&mut self, d: &parse::Decls) {
+        let a = self;
+        let mut offset: u32 = 0;
+        let mut method_names = BTreeSet::new();
+        for md in &d.methods {
+            if !method_names.insert(md.name.to_string()) {
+                a.err(
+                    md.name.span(),
+                    format!("method `{}` is declared twice", md.name),
+                );
+            }
+            let params = a.params(&md.params, &format!("method `{}`", md.name));
+            let target = match a.m.callables.get(&md.target.to_string()).copied() {
+                Some(Callable::Task(t)) => t,
+                Some(_) => {
+                    a.err(md.target.span(), format!("`{}` is not a task or event; a method serves a task declared in `task!` or an event declared in `event!`", md.target));
+                    continue;
+                }
+                None => {
+                    a.err(
+                        md.target.span(),
+                        format!(
+                            "unknown task `{}`; declare it in `task!` or `event!`",
+                            md.target
+                        ),
+                    );
+                    continue;
+                }
+            };
+            let task_params: Vec<(Ident, Ty)> = a.m.tasks[target]
+                .params
+                .iter()
+                .map(|p| (p.name.clone(), p.ty.clone()))
+                .collect();
+            if md.target_args.len() != task_params.len() {
+                let span = md
+                    .target_args
+                    .first()
+                    .map(|i| i.span())
+                    .unwrap_or(md.target.span());
+                a.err(
+                    span,
+                    format!(
+                        "task `{}` takes {} argument{}, found {}",
+                        md.target,
+                        task_params.len(),
+                        if task_params.len() == 1 { "" } else { "s" },
+                        md.target_args.len()
+                    ),
+                );
+                continue;
+            }
+            let mut bound = Vec::new();
+            for (arg, (_, tty)) in md.target_args.iter().zip(&task_params) {
+                match params.iter().position(|p| p.name == *arg) {
+                    Some(j) => {
+                        if bound.contains(&j) {
+                            a.err(arg.span(), format!("parameter `{arg}` is bound twice by the task"));
+                        }
+                        if !a.m.subset(tty, &params[j].ty) {
+                            a.err(arg.span(), format!("parameter `{arg}` is {} but task `{}` gives it {}", a.m.describe(&params[j].ty), md.target, a.m.describe(tty)));
+                        }
+                        bound.push(j);
+                    }
+                    None => a.err(arg.span(), format!("`{arg}` is not a parameter of method `{}`; the task's arguments name the method's parameters", md.name)),
+                }
+            }
+            let mut free = Vec::new();
+            let mut count: u64 = 1;
+            for (j, p) in params.iter().enumerate() {
+                if bound.contains(&j) {
+                    continue;
+                }
+                let n = match (&p.ty, a.m.single_type(&p.ty)) {
+                    (_, Some(t)) => a.m.types[t].count as u64,
+                    (Ty::Bool, _) => 2,
+                    _ => {
+                        a.err(p.name.span(), format!("parameter `{}` is not bound by the task, so Instances enumerates it: give it one object type or `bool`", p.name));
+                        1
+                    }
+                };
+                count *= n;
+                free.push(j);
+            }
+            if offset as u64 + count > u16::MAX as u64 {
+                a.err(md.name.span(), format!("method `{}` has {count} instances, which brings the domain past 65535 method instances; bind more parameters through the task", md.name));
+                count = 0;
+            }
+            a.m.methods.push(MethodInfo {
+                docs: md.docs.clone(),
+                name: md.name.clone(),
+                params,
+                target,
+                bound,
+                free,
+                offset,
+                count: count as u32,
+                pre: md.pre.clone(),
+                stop: md.stop.clone(),
+                body: md.body.clone(),
+            });
+            offset += count as u32;
+        }
+    }
+}

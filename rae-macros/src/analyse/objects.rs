@@ -1,0 +1,71 @@
+//! Pass 1: object types and their objects, numbered in declaration order from 1.
+
+use super::*;
+use crate::parse::{self, Objects};
+use proc_macro2::Span;
+
+impl Analyser {
+    pub(super) fn objects(&mut self, d: &parse::Decls) {
+        let a = self;
+        for t in &d.types {
+            if !is_upper(&t.name) {
+                a.err(
+                    t.name.span(),
+                    format!(
+                        "object type `{}` must start with an upper-case letter",
+                        t.name
+                    ),
+                );
+            }
+            let index = a.m.types.len();
+            if a.m.type_names.insert(t.name.to_string(), index).is_some() {
+                a.err(
+                    t.name.span(),
+                    format!("object type `{}` is declared twice", t.name),
+                );
+            }
+            let first = a.m.objects.len() as u32 + 1;
+            let (count, named) = match &t.objects {
+                Objects::Named(names) => {
+                    if names.is_empty() {
+                        a.err(
+                            t.name.span(),
+                            format!("object type `{}` has no objects", t.name),
+                        );
+                    }
+                    for n in names {
+                        if is_upper(n) {
+                            a.err(
+                                n.span(),
+                                format!("object `{n}` must start with a lower-case letter"),
+                            );
+                        }
+                        a.declare_object(Some(n.clone()), n.to_string(), Some(index));
+                    }
+                    (names.len() as u32, true)
+                }
+                Objects::Counted(lit) => {
+                    let n: u32 = lit.base10_parse().unwrap_or(0);
+                    if n == 0 || n > 4096 {
+                        a.err(lit.span(), "a counted object type holds 1 to 4096 objects");
+                    }
+                    let lower = t.name.to_string().to_lowercase();
+                    for k in 0..n {
+                        a.declare_object(None, format!("{lower}{k}"), Some(index));
+                    }
+                    (n, false)
+                }
+            };
+            a.m.types.push(ObjType {
+                docs: t.docs.clone(),
+                name: t.name.clone(),
+                first,
+                count,
+                named,
+            });
+        }
+        if a.m.objects.len() >= u16::MAX as usize {
+            a.err(Span::call_site(), "a domain holds at most 65534 objects");
+        }
+    }
+}

@@ -1,0 +1,247 @@
+//! The module's items assembled, and the `Domain` impl: kinds, priorities, goals, instances, timeouts and figures.
+
+use super::*;
+use crate::analyse::{IntKind, Model, SigKind};
+use crate::bounds::{Bounds, Budget};
+use crate::lower::{Lowered, LoweredModel, TExpr};
+use crate::parse::Domain;
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+use state::state_budget;
+
+/// Generates the module.
+pub fn generate(
+    d: &Domain,
+    m: &Model,
+    lowered: &[Lowered],
+    models: &[Option<LoweredModel>],
+    goals: &[Option<TExpr>],
+    figures: &Bounds,
+    budget: &Budget,
+) -> TokenStream {
+    let repr = if m.max_object() < 255 {
+        IntKind::U8
+    } else {
+        IntKind::U16
+    };
+    let g = Gen { m, repr };
+    let min_depth = figures.min_depth;
+    let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
+    let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
+    let state_budget = state_budget(m, budget);
+    let attrs = &d.attrs;
+    let vis = &d.vis;
+    let ident = &d.ident;
+    let items = &d.items;
+    let name = ident.to_string();
+    let hash = m.hash;
+
+    let types = g.type_items();
+    let state = g.state_items();
+    let commands: Vec<_> = m.commands.iter().collect();
+    let tasks: Vec<_> = m.tasks.iter().collect();
+    let model_fn = g.models(models);
+    let max_effects = models
+        .iter()
+        .flatten()
+        .map(|m| m.effects.len())
+        .max()
+        .unwrap_or(0);
+    let command_enum = g.sig_enum(
+        &Ident::new("Command", Span::call_site()),
+        &commands,
+        "A command to the execution platform.",
+    );
+    let task_enum = g.sig_enum(
+        &Ident::new("Task", Span::call_site()),
+        &tasks,
+        "A task or an event.",
+    );
+
+    let mut frames = Vec::new();
+    let mut variants = Vec::new();
+    let mut names = Vec::new();
+    for (k, l) in lowered.iter().enumerate() {
+        let (item, variant) = g.method_items(k, l);
+        frames.push(item);
+        variants.push(variant);
+        names.push(camel(&m.methods[k].name));
+    }
+    let method_match = |call: TokenStream| {
+        if names.is_empty() {
+            quote!(match *self {})
+        } else {
+            quote!(match self { #(Method::#names(f) => f.#call,)* })
+        }
+    };
+    let resume = method_match(quote!(resume(s)));
+    let resume_branch = method_match(quote!(resume_branch(branch, s)));
+    let stopped = method_match(quote!(stopped(s)));
+    let has_stop = if names.is_empty() {
+        quote!(match *self {})
+    } else {
+        quote!(match self { #(Method::#names(_) => #names::HAS_STOP,)* })
+    };
+    let task_of = method_match(quote!(task()));
+    let instance = method_match(quote!(instance()));
+    let fmt = if names.is_empty() {
+        quote!(match *self {})
+    } else {
+        quote!(match self { #(Method::#names(x) => ::core::fmt::Display::fmt(x, f),)* })
+    };
+
+    // Instances: per task, its methods in declaration order.
+    let mut instance_arms = Vec::new();
+    let mut kind_arms = Vec::new();
+    let mut holds_arms = Vec::new();
+    let mut priority_arms = Vec::new();
+    for (t, sig) in m.tasks.iter().enumerate() {
+        let variant = camel(&sig.name);
+        let fields: Vec<&Ident> = sig.params.iter().map(|p| &p.name).collect();
+        let scans: Vec<TokenStream> = m
+            .methods
+            .iter()
+            .filter(|mi| mi.target == t)
+            .map(|mi| {
+                let frame = camel(&mi.name);
+                quote! {
+                    if let ::core::option::Option::Some(found) = #frame::scan(state, from, #(#fields),*) {
+                        return ::core::option::Option::Some(found);
+                    }
+                }
+            })
+            .collect();
+        instance_arms.push(
+            quote!(Task::#variant { #(#fields),* } => { #(#scans)* ::core::option::Option::None }),
+        );
+        let kind = match sig.kind {
+            SigKind::Event => quote!(Event),
+            SigKind::Goal => quote!(Goal),
+            _ => quote!(Task),
+        };
+        if let Some(cond) = &goals[t] {
+            let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
+            let ctx = Ctx {
+                mode: Mode::Pre,
+                params: &names,
+                locals: &[],
+                in_self: false,
+            };
+            let c = g.expr(cond, ctx);
+            holds_arms.push(quote!(Task::#variant { #(#fields),* } => #c));
+        }
+        kind_arms.push(quote!(Task::#variant { .. } => ::rae_core::Kind::#kind));
+        let priority = sig.priority;
+        priority_arms.push(quote!(Task::#variant { .. } => #priority));
+    }
+    // A command's declared time limit, if any.
+    let timeout_arms: Vec<TokenStream> = m
+        .commands
+        .iter()
+        .map(|sig| {
+            let variant = camel(&sig.name);
+            match sig.timeout {
+                Some(t) => quote!(Command::#variant { .. } => ::core::option::Option::Some(#t)),
+                None => quote!(Command::#variant { .. } => ::core::option::Option::None),
+            }
+        })
+        .collect();
+    let instance_body = if instance_arms.is_empty() {
+        quote!(match *task {})
+    } else {
+        quote!(match *task { #(#instance_arms)* })
+    };
+    let kind_body = if kind_arms.is_empty() {
+        quote!(match *task {})
+    } else {
+        quote!(match task { #(#kind_arms,)* })
+    };
+
+    quote! {
+        #(#attrs)*
+        #vis mod #ident {
+            #(#items)*
+
+            #types
+            #state
+            #command_enum
+            #model_fn
+            #state_budget
+            #task_enum
+            #(#frames)*
+
+            /// A method instance, with its coroutine frame.
+            #[derive(Clone, Debug, PartialEq)]
+            pub enum Method { #(#variants,)* }
+
+            impl ::rae_core::Coroutine<Domain> for Method {
+                fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
+                fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
+                fn stopped(&self, s: &State) -> bool { #stopped }
+                fn has_stop(&self) -> bool { #has_stop }
+                fn task(&self) -> Task { #task_of }
+                fn instance(&self) -> ::rae_core::InstanceId { #instance }
+            }
+
+            impl ::core::fmt::Display for Method {
+                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result { #fmt }
+            }
+
+            /// The domain, as the engine sees it.
+            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+            pub struct Domain;
+
+            impl ::rae_core::Domain for Domain {
+                const NAME: &'static str = #name;
+                const HASH: u32 = #hash;
+                const MIN_DEPTH: usize = #min_depth;
+                const MAX_EFFECTS: usize = #max_effects;
+                const MAX_RESUME_OPS: u32 = #max_resume_ops;
+                const MAX_INSTANCES: u32 = #max_instances;
+                type State = State;
+                type Task = Task;
+                type Command = Command;
+                type Fact = Fact;
+                type Method = Method;
+
+                fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+
+                #[allow(unreachable_code)]
+                fn priority(task: &Task) -> u8 {
+                    match *task {
+                        #(#priority_arms,)*
+                    }
+                }
+
+                #[allow(unused_variables, unreachable_code, clippy::all)]
+                fn holds(task: &Task, s: &State) -> bool {
+                    match *task {
+                        #(#holds_arms,)*
+                        #[allow(unreachable_patterns)]
+                        _ => false,
+                    }
+                }
+
+                #[allow(unused_variables)]
+                fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+                    #instance_body
+                }
+
+                #[allow(unreachable_code)]
+                fn timeout(command: &Command) -> ::core::option::Option<u32> {
+                    match *command {
+                        #(#timeout_arms,)*
+                    }
+                }
+
+                fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+                    __model(command, state, emit)
+                }
+
+                fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
+                    __apply(state, fact)
+                }
+            }
+        }
+    }
+}

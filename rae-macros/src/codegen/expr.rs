@@ -1,0 +1,144 @@
+//! Expressions: typed expressions to Rust, with range checks where a value narrows.
+
+use super::*;
+use crate::analyse::{Storage, Ty};
+use crate::lower::{ArithOp, CmpOp, EKind, TExpr};
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+
+impl Gen<'_> {
+    pub(super) fn expr(&self, e: &TExpr, ctx: Ctx) -> TokenStream {
+        match &e.kind {
+            EKind::Const(c) => self.constant(*c),
+            EKind::Param(j) => {
+                let name = &ctx.params[*j];
+                let v = if ctx.in_self {
+                    quote!(self.#name)
+                } else {
+                    quote!(#name)
+                };
+                match &e.ty {
+                    Ty::Int { .. } => quote!((#v as i32)),
+                    _ => v,
+                }
+            }
+            EKind::Local(k) => {
+                let name = &ctx.locals[*k];
+                quote!(self.#name)
+            }
+            EKind::Bound(q) => {
+                let name = format_ident!("__q{}", q);
+                quote!(#name)
+            }
+            EKind::Read { var, args } => {
+                let v = &self.m.vars[*var];
+                let getter = &v.name;
+                let what = v.name.to_string();
+                let args: Vec<_> = args.iter().map(|a| self.expr(a, ctx)).collect();
+                let fail = self.fail_range(ctx, &what, quote!(-1));
+                let got = match v.ty {
+                    Ty::Int { .. } => quote!(__v as i32),
+                    _ => quote!(__v),
+                };
+                quote!(match s.#getter(#(#args),*) { ::core::option::Option::Some(__v) => #got, ::core::option::Option::None => { #fail } })
+            }
+            EKind::Rigid { rel, args } => {
+                let name = &self.m.rigids[*rel].name;
+                let args: Vec<_> = args.iter().map(|a| self.expr(a, ctx)).collect();
+                quote!(#name(#(#args),*))
+            }
+            EKind::Cmp { op, a, b } => {
+                let (a, b) = (self.expr(a, ctx), self.expr(b, ctx));
+                let op = match op {
+                    CmpOp::Eq => quote!(==),
+                    CmpOp::Ne => quote!(!=),
+                    CmpOp::Lt => quote!(<),
+                    CmpOp::Le => quote!(<=),
+                    CmpOp::Gt => quote!(>),
+                    CmpOp::Ge => quote!(>=),
+                };
+                quote!((#a #op #b))
+            }
+            EKind::And(a, b) => {
+                let (a, b) = (self.expr(a, ctx), self.expr(b, ctx));
+                quote!((#a && #b))
+            }
+            EKind::Or(a, b) => {
+                let (a, b) = (self.expr(a, ctx), self.expr(b, ctx));
+                quote!((#a || #b))
+            }
+            EKind::Not(a) => {
+                let a = self.expr(a, ctx);
+                quote!((!#a))
+            }
+            EKind::Arith { op, a, b } => {
+                let (a, b) = (self.expr(a, ctx), self.expr(b, ctx));
+                let f = match op {
+                    ArithOp::Add => quote!(checked_add),
+                    ArithOp::Sub => quote!(checked_sub),
+                };
+                let overflow = match ctx.mode {
+                    Mode::Pre => quote!(return false),
+                    Mode::ModelPre => quote!(
+                        return ::core::result::Result::Err(::rae_core::ModelError::Precondition)
+                    ),
+                    Mode::ModelEff => {
+                        quote!(return ::core::result::Result::Err(::rae_core::ModelError::Overflow))
+                    }
+                    Mode::Body => {
+                        quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Overflow))
+                    }
+                };
+                quote!(match i32::#f(#a, #b) { ::core::option::Option::Some(__v) => __v, ::core::option::Option::None => { #overflow } })
+            }
+            EKind::Quant {
+                exists,
+                bound,
+                ty,
+                body,
+            } => {
+                let q = format_ident!("__q{}", bound);
+                let t = &self.m.types[*ty].name;
+                let body = self.expr(body, ctx);
+                if *exists {
+                    quote!({ let mut __r = false; for #q in #t::iter() { if #body { __r = true; break; } } __r })
+                } else {
+                    quote!({ let mut __r = true; for #q in #t::iter() { if !#body { __r = false; break; } } __r })
+                }
+            }
+            EKind::Narrow { inner, to, what } => {
+                let v = self.expr(inner, ctx);
+                let test = self.member(to, &quote!(__v));
+                let fail = self.fail_range(ctx, what, self.as_i32(to, quote!(__v)));
+                quote!({ let __v = #v; if !#test { #fail } __v })
+            }
+        }
+    }
+
+    /// `Enum::Variant { param: arg, ... }` for a call of `sig` with `args`.
+    pub(super) fn build(
+        &self,
+        ename: TokenStream,
+        sig: &crate::analyse::Signature,
+        args: &[TExpr],
+        ctx: Ctx,
+    ) -> TokenStream {
+        let variant = camel(&sig.name);
+        let pn: Vec<&Ident> = sig.params.iter().map(|p| &p.name).collect();
+        let av: Vec<TokenStream> = args
+            .iter()
+            .zip(&sig.params)
+            .map(|(a, p)| self.stored(a, &p.storage, ctx))
+            .collect();
+        quote!(#ename::#variant { #(#pn: #av,)* })
+    }
+
+    /// An expression converted to how `storage` holds it.
+    pub(super) fn stored(&self, e: &TExpr, storage: &Storage, ctx: Ctx) -> TokenStream {
+        let v = self.expr(e, ctx);
+        match storage {
+            Storage::Int(i) => quote!((#v) as #i),
+            _ => v,
+        }
+    }
+}

@@ -1,0 +1,340 @@
+//! Method frames: one coroutine struct per method, its `scan`, `resume` and `Display`.
+
+use super::*;
+use crate::analyse::Storage;
+use crate::lower::{Lowered, Term};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote, quote_spanned};
+
+impl Gen<'_> {
+    pub(super) fn method_items(&self, index: usize, l: &Lowered) -> (TokenStream, TokenStream) {
+        let mi = &self.m.methods[index];
+        let frame = camel(&mi.name);
+        let repr = &self.repr;
+        let docs = &mi.docs;
+        let pfields: Vec<Ident> = mi.params.iter().map(|p| p.name.clone()).collect();
+        let pstore: Vec<TokenStream> = mi.params.iter().map(|p| self.storage(&p.storage)).collect();
+        let pdocs: Vec<TokenStream> = mi
+            .params
+            .iter()
+            .map(|p| doc(&format!("Parameter `{}`.", p.name)))
+            .collect();
+        let lfields: Vec<Ident> = l
+            .locals
+            .iter()
+            .enumerate()
+            .map(|(k, x)| format_ident!("{}_l{}", x.name, k))
+            .collect();
+        let lstore: Vec<TokenStream> = l.locals.iter().map(|x| self.storage(&x.storage)).collect();
+        let linit: Vec<TokenStream> = l
+            .locals
+            .iter()
+            .map(|x| match x.storage {
+                Storage::Obj => quote!(Obj::NIL),
+                Storage::Bool => quote!(false),
+                Storage::Int(_) => quote!(0),
+            })
+            .collect();
+        let pc_ty = if l.blocks.len() <= 256 {
+            quote!(u8)
+        } else {
+            quote!(u16)
+        };
+
+        // Instances: bound parameters come from the task, free ones from the instance number.
+        let task = &self.m.tasks[mi.target];
+        let targs: Vec<Ident> = (0..task.params.len())
+            .map(|k| format_ident!("t{}", k))
+            .collect();
+        let tstore: Vec<TokenStream> = task
+            .params
+            .iter()
+            .map(|p| self.storage(&p.storage))
+            .collect();
+        let mut inits = Vec::new();
+        let mut id_terms = Vec::new();
+        let sizes: Vec<u32> = mi
+            .free
+            .iter()
+            .map(|j| match self.m.single_type(&mi.params[*j].ty) {
+                Some(t) => self.m.types[t].count,
+                None => 2,
+            })
+            .collect();
+        for (j, p) in mi.params.iter().enumerate() {
+            let f = &pfields[j];
+            if let Some(k) = mi.bound.iter().position(|b| *b == j) {
+                let t = &targs[k];
+                let v = match &p.storage {
+                    Storage::Int(i) => quote!(#t as #i),
+                    _ => quote!(#t),
+                };
+                inits.push(quote!(#f: #v));
+            } else {
+                let pos = mi.free.iter().position(|x| *x == j).unwrap_or(0);
+                let stride: u32 = sizes[pos + 1..].iter().product();
+                let size = Literal::u16_unsuffixed(sizes[pos] as u16);
+                let stride = Literal::u16_unsuffixed(stride as u16);
+                match self.m.single_type(&p.ty) {
+                    Some(t) => {
+                        let tn = &self.m.types[t].name;
+                        inits.push(quote!(#f: Obj(#tn::FIRST + ((k / #stride) % #size) as #repr)));
+                        id_terms
+                            .push(quote!(+ (#tn::index(self.#f).unwrap_or(0) as u16) * #stride));
+                    }
+                    None => {
+                        inits.push(quote!(#f: (k / #stride) % #size == 1));
+                        id_terms.push(quote!(+ (self.#f as u16) * #stride));
+                    }
+                }
+            }
+        }
+        let offset = Literal::u16_unsuffixed(mi.offset as u16);
+        let count = Literal::u16_unsuffixed(mi.count as u16);
+        let body_ctx = Ctx {
+            mode: Mode::Body,
+            params: &pfields,
+            locals: &lfields,
+            in_self: true,
+        };
+        let pre_ctx = Ctx {
+            mode: Mode::Pre,
+            ..body_ctx
+        };
+        let pre = match &l.pre {
+            Some(e) => self.expr(e, pre_ctx),
+            None => quote!(true),
+        };
+        let has_stop = l.stop.is_some();
+        let stop = match &l.stop {
+            // A stop condition that cannot be evaluated does not stop the method.
+            Some(e) => self.expr(e, pre_ctx),
+            None => quote!(false),
+        };
+
+        // The coroutine: one match arm per block, each ending in its terminator. Concurrent
+        // branches keep their own program counters, `branch_pcs`; `done_pc` is past every block.
+        let branch_count = l
+            .blocks
+            .iter()
+            .filter_map(|b| match &b.term {
+                Term::Concurrent { branches, .. } => Some(branches.len()),
+                _ => None,
+            })
+            .max()
+            .unwrap_or(0);
+        let done_pc = l.blocks.len();
+        let done_lit = Literal::usize_unsuffixed(done_pc);
+        let mut arms = Vec::new();
+        for (b, block) in l.blocks.iter().enumerate() {
+            let pc = Literal::usize_unsuffixed(b);
+            let ops: Vec<TokenStream> = block
+                .ops
+                .iter()
+                .map(|(k, e)| {
+                    let f = &lfields[*k];
+                    let v = self.expr(e, body_ctx);
+                    quote!(self.#f = #v;)
+                })
+                .collect();
+            let goto = |n: usize| {
+                let n = Literal::usize_unsuffixed(n);
+                quote!(self.pc = #n;)
+            };
+            let term = match &block.term {
+                Term::Goto(n) => goto(*n),
+                Term::If { cond, then, els } => {
+                    let c = self.expr(cond, body_ctx);
+                    let (t, e) = (
+                        Literal::usize_unsuffixed(*then),
+                        Literal::usize_unsuffixed(*els),
+                    );
+                    quote!(self.pc = if #c { #t } else { #e };)
+                }
+                Term::IfExists {
+                    local,
+                    ty,
+                    cond,
+                    then,
+                    els,
+                } => {
+                    let f = &lfields[*local];
+                    let tn = &self.m.types[*ty].name;
+                    let c = self.expr(cond, body_ctx);
+                    let (t, e) = (
+                        Literal::usize_unsuffixed(*then),
+                        Literal::usize_unsuffixed(*els),
+                    );
+                    quote! {
+                        let mut __found = false;
+                        for __o in #tn::iter() {
+                            self.#f = __o;
+                            if #c { __found = true; break; }
+                        }
+                        self.pc = if __found { #t } else { #e };
+                    }
+                }
+                Term::Assign {
+                    var,
+                    args,
+                    value,
+                    next,
+                } => {
+                    let v = &self.m.vars[*var];
+                    let variant = camel(&v.name);
+                    let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+                    let av: Vec<TokenStream> =
+                        args.iter().map(|a| self.expr(a, body_ctx)).collect();
+                    let val = self.expr(value, body_ctx);
+                    let g = goto(*next);
+                    quote! {
+                        let __fact = Fact::#variant { #(#pn: #av,)* value: #val };
+                        #g
+                        return ::rae_core::Step::Assign(__fact);
+                    }
+                }
+                Term::Command { cmd, args, next } => {
+                    let built = self.build(quote!(Command), &self.m.commands[*cmd], args, body_ctx);
+                    let g = goto(*next);
+                    quote! {
+                        let __command = #built;
+                        #g
+                        return ::rae_core::Step::Command(__command);
+                    }
+                }
+                Term::Task { task, args, next } => {
+                    let built = self.build(quote!(Task), &self.m.tasks[*task], args, body_ctx);
+                    let g = goto(*next);
+                    quote! {
+                        let __task = #built;
+                        #g
+                        return ::rae_core::Step::Task(__task);
+                    }
+                }
+                Term::Concurrent { branches, next } => {
+                    let n = branches.len() as u8;
+                    let starts = branches.iter().map(|b| Literal::usize_unsuffixed(*b));
+                    let rest =
+                        (branches.len()..branch_count).map(|_| Literal::usize_unsuffixed(done_pc));
+                    let g = goto(*next);
+                    quote! {
+                        self.branch_pcs = [#(#starts,)* #(#rest,)*];
+                        #g
+                        return ::rae_core::Step::Concurrent(#n);
+                    }
+                }
+                Term::Suspend { next } => {
+                    let g = goto(*next);
+                    quote!(#g return ::rae_core::Step::Suspend;)
+                }
+                Term::WaitUntil { cond, next } => {
+                    let c = self.expr(cond, body_ctx);
+                    let g = goto(*next);
+                    quote!(if #c { #g } else { return ::rae_core::Step::Wait; })
+                }
+                Term::Fail => quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Fail);),
+                Term::Done => quote!(return ::rae_core::Step::Done;),
+            };
+            arms.push(quote!(#pc => { #(#ops)* #term }));
+        }
+
+        let task_variant = camel(&task.name);
+        let task_fields: Vec<&Ident> = task.params.iter().map(|p| &p.name).collect();
+        let task_values: Vec<TokenStream> = mi
+            .bound
+            .iter()
+            .zip(&task.params)
+            .map(|(j, tp)| {
+                let f = &pfields[*j];
+                match &tp.storage {
+                    Storage::Int(i) => quote!(self.#f as #i),
+                    _ => quote!(self.#f),
+                }
+            })
+            .collect();
+        let shown: Vec<TokenStream> = pfields.iter().map(|f| quote!(&self.#f)).collect();
+        let fmt = self.fmt_call(&mi.name.to_string(), &shown);
+
+        let header = quote_spanned! {mi.name.span()=>
+            #(#docs)*
+            #[derive(Clone, Debug, PartialEq)]
+            pub struct
+        };
+        let item = quote! {
+            #header #frame {
+                #(#pdocs pub #pfields: #pstore,)*
+                #(#lfields: #lstore,)*
+                pc: #pc_ty,
+                branch_pcs: [#pc_ty; #branch_count],
+            }
+            #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
+            impl #frame {
+                const OFFSET: u16 = #offset;
+                const COUNT: u16 = #count;
+
+                fn pre(&self, s: &State) -> bool {
+                    #pre
+                }
+
+                fn stopped(&self, s: &State) -> bool {
+                    #stop
+                }
+
+                const HAS_STOP: bool = #has_stop;
+
+                fn scan(s: &State, from: u16, #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+                    let mut k = from.saturating_sub(Self::OFFSET);
+                    while k < Self::COUNT {
+                        let frame = #frame { #(#inits,)* #(#lfields: #linit,)* pc: 0, branch_pcs: [#done_lit; #branch_count] };
+                        if frame.pre(s) {
+                            return ::core::option::Option::Some((::rae_core::InstanceId(Self::OFFSET + k), Method::#frame(frame)));
+                        }
+                        k += 1;
+                    }
+                    ::core::option::Option::None
+                }
+
+                fn instance(&self) -> ::rae_core::InstanceId {
+                    ::rae_core::InstanceId(Self::OFFSET #(#id_terms)*)
+                }
+
+                fn task(&self) -> Task {
+                    Task::#task_variant { #(#task_fields: #task_values,)* }
+                }
+
+                fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> {
+                    loop {
+                        match self.pc {
+                            #(#arms)*
+                            _ => return ::rae_core::Step::Done,
+                        }
+                    }
+                }
+
+                /// Runs branch `branch` (1-based) of the open `concurrent!`, or the body for 0.
+                fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> {
+                    let Some(k) = (branch as usize).checked_sub(1) else {
+                        return self.resume(s);
+                    };
+                    let ::core::option::Option::Some(&pc) = self.branch_pcs.get(k) else {
+                        return ::rae_core::Step::Done;
+                    };
+                    let main = ::core::mem::replace(&mut self.pc, pc);
+                    let step = self.resume(s);
+                    if let ::core::option::Option::Some(slot) = self.branch_pcs.get_mut(k) {
+                        *slot = self.pc;
+                    }
+                    self.pc = main;
+                    step
+                }
+            }
+            impl ::core::fmt::Display for #frame {
+                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                    #fmt
+                }
+            }
+        };
+        let variant = quote!(#(#docs)* #frame(#frame));
+        (item, variant)
+    }
+}

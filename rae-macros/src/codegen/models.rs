@@ -1,0 +1,63 @@
+//! Descriptive models of commands, for the planners.
+
+use super::*;
+use crate::lower::LoweredModel;
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+
+impl Gen<'_> {
+    /// `__model(command, s, emit)`: the descriptive models of the commands.
+    pub(super) fn models(&self, models: &[Option<LoweredModel>]) -> TokenStream {
+        let mut arms = Vec::new();
+        for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
+            let _ = c;
+            let variant = camel(&sig.name);
+            let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
+            let Some(model) = model else {
+                arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(::rae_core::ModelError::NoModel)));
+                continue;
+            };
+            let pre_ctx = Ctx {
+                mode: Mode::ModelPre,
+                params: &names,
+                locals: &[],
+                in_self: false,
+            };
+            let eff_ctx = Ctx {
+                mode: Mode::ModelEff,
+                ..pre_ctx
+            };
+            let pre = match &model.pre {
+                Some(e) => {
+                    let t = self.expr(e, pre_ctx);
+                    quote!(if !#t { return ::core::result::Result::Err(::rae_core::ModelError::Precondition); })
+                }
+                None => quote!(),
+            };
+            let mut lets = Vec::new();
+            let mut emits = Vec::new();
+            for (k, (var, args, value)) in model.effects.iter().enumerate() {
+                let v = &self.m.vars[*var];
+                let fv = camel(&v.name);
+                let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+                let av: Vec<TokenStream> = args.iter().map(|a| self.expr(a, eff_ctx)).collect();
+                let val = self.expr(value, eff_ctx);
+                let e = format_ident!("__e{}", k);
+                lets.push(quote!(let #e = Fact::#fv { #(#pn: #av,)* value: #val };));
+                emits.push(quote!(emit(#e);));
+            }
+            arms.push(quote!(Command::#variant { #(#names),* } => { #pre #(#lets)* #(#emits)* ::core::result::Result::Ok(()) }));
+        }
+        let body = if arms.is_empty() {
+            quote!(match *command {})
+        } else {
+            quote!(match *command { #(#arms,)* })
+        };
+        quote! {
+            #[allow(unused_variables, unreachable_code, clippy::all)]
+            fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+                #body
+            }
+        }
+    }
+}

@@ -1,0 +1,101 @@
+//! Object types: `Obj`, one type per object type with its constants and iterator.
+
+use super::*;
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{quote, quote_spanned};
+
+impl Gen<'_> {
+    pub(super) fn type_items(&self) -> TokenStream {
+        let repr = &self.repr;
+        let mut out = TokenStream::new();
+        let mut name_arms = Vec::new();
+        for t in &self.m.types {
+            let name = &t.name;
+            let docs = &t.docs;
+            let first = Literal::u32_unsuffixed(t.first);
+            let count = Literal::usize_unsuffixed(t.count as usize);
+            let last = Literal::u32_unsuffixed(t.first + t.count - 1);
+            out.extend(quote_spanned! {name.span()=>
+                #(#docs)*
+                #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+                pub struct #name;
+                #[allow(dead_code)]
+                impl #name {
+                    /// How many objects the type has.
+                    pub const COUNT: usize = #count;
+                    const FIRST: #repr = #first;
+                    /// The `i`-th object of the type, counting from 0.
+                    pub const fn nth(i: usize) -> ::core::option::Option<Obj> {
+                        if i < Self::COUNT { ::core::option::Option::Some(Obj(Self::FIRST + i as #repr)) } else { ::core::option::Option::None }
+                    }
+                    /// Where `o` stands among the type's objects, if it is one of them.
+                    pub const fn index(o: Obj) -> ::core::option::Option<usize> {
+                        if o.0 >= Self::FIRST && ((o.0 - Self::FIRST) as usize) < Self::COUNT {
+                            ::core::option::Option::Some((o.0 - Self::FIRST) as usize)
+                        } else {
+                            ::core::option::Option::None
+                        }
+                    }
+                    /// Whether `o` is an object of the type.
+                    pub const fn contains(o: Obj) -> bool {
+                        Self::index(o).is_some()
+                    }
+                    /// The type's objects, in declaration order.
+                    pub fn iter() -> impl ::core::iter::Iterator<Item = Obj> {
+                        (0..Self::COUNT).map(|i| Obj(Self::FIRST + i as #repr))
+                    }
+                }
+            });
+            if t.named {
+                let names: Vec<String> = (t.first..t.first + t.count)
+                    .map(|id| self.m.obj_name(id))
+                    .collect();
+                name_arms.push(
+                    quote!(n @ #first..=#last => f.write_str([#(#names),*][(n - #first) as usize])),
+                );
+            } else {
+                let lower = t.name.to_string().to_lowercase();
+                name_arms.push(
+                    quote!(n @ #first..=#last => ::core::write!(f, "{}{}", #lower, n - #first)),
+                );
+            }
+        }
+        for (k, o) in self.m.objects.iter().enumerate() {
+            let id = k as u32 + 1;
+            let Some(ident) = &o.ident else { continue };
+            let cname = Ident::new(&ident.to_string().to_uppercase(), ident.span());
+            let value = self.obj(id);
+            let text = match o.ty {
+                Some(t) => format!("Object `{}` of type `{}`.", o.name, self.m.types[t].name),
+                None => {
+                    let lit = Literal::u32_unsuffixed(id);
+                    let name = &o.name;
+                    name_arms.push(quote!(#lit => f.write_str(#name)));
+                    format!("The symbol `{}`.", o.name)
+                }
+            };
+            let d = doc(&text);
+            out.extend(quote!(#d pub const #cname: Obj = #value;));
+        }
+        quote! {
+            /// An object of the domain, a symbol, or `nil` (number 0), by its global number.
+            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
+            pub struct Obj(pub #repr);
+            impl Obj {
+                /// `nil`: no object.
+                pub const NIL: Obj = Obj(0);
+            }
+            impl ::core::fmt::Display for Obj {
+                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                    #[allow(clippy::match_overlapping_arm, unreachable_patterns)]
+                    match self.0 {
+                        0 => f.write_str("nil"),
+                        #(#name_arms,)*
+                        n => ::core::write!(f, "?{}", n),
+                    }
+                }
+            }
+            #out
+        }
+    }
+}

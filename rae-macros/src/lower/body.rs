@@ -1,0 +1,623 @@
+//! Lowering: statements of a body to blocks ending in terminators (steps, tests, jumps).
+
+use super::*;
+use crate::analyse::{Callable, IntKind, SigKind, Storage, Ty};
+use proc_macro2::Span;
+use syn::spanned::Spanned;
+use syn::{Expr, Ident, Pat, Stmt};
+
+impl Lower<'_> {
+    pub(super) fn new_block(&mut self) -> usize {
+        self.blocks.push(None);
+        self.open.push(Vec::new());
+        self.blocks.len() - 1
+    }
+
+    pub(super) fn end(&mut self, b: usize, term: Term) {
+        let ops = std::mem::take(&mut self.open[b]);
+        self.blocks[b] = Some(Block { ops, term });
+    }
+
+    pub(super) fn new_local(&mut self, name: &Ident, ty: Ty) -> usize {
+        let storage = match &ty {
+            Ty::Obj(_) => Storage::Obj,
+            Ty::Bool => Storage::Bool,
+            Ty::Int { .. } => Storage::Int(IntKind::I32),
+        };
+        self.locals.push(Local {
+            name: name.clone(),
+            storage,
+        });
+        self.locals.len() - 1
+    }
+
+    /// Lowers `stmts` from block `cur`; returns the block control continues in, or `None` if
+    /// every path ended (`fail`, `break`).
+    pub(super) fn stmts(&mut self, stmts: &[Stmt], cur: usize) -> Option<usize> {
+        let mut cur = Some(cur);
+        self.scopes.push(Vec::new());
+        for (k, s) in stmts.iter().enumerate() {
+            let Some(c) = cur else {
+                let after = if let Some(Stmt::Expr(Expr::Break(_), _)) =
+                    k.checked_sub(1).map(|p| &stmts[p])
+                {
+                    "`break`"
+                } else {
+                    "`fail`"
+                };
+                self.err(
+                    s.span(),
+                    format!("unreachable: this comes after {after}; remove it"),
+                );
+                break;
+            };
+            cur = self.stmt(s, c);
+        }
+        self.scopes.pop();
+        cur
+    }
+
+    pub(super) fn local_ty(&mut self, t: &syn::Type) -> Option<Ty> {
+        let syn::Type::Path(p) = t else {
+            self.err(
+                t.span(),
+                "a local's type is an object type, `bool`, `Option<Type>` or an integer type",
+            );
+            return None;
+        };
+        let seg = p.path.segments.last()?;
+        let name = seg.ident.to_string();
+        if let Some((lo, hi)) = IntKind::from_name(&name).map(IntKind::bounds) {
+            return Some(Ty::Int { lo, hi });
+        }
+        if name == "bool" {
+            return Some(Ty::Bool);
+        }
+        if name == "Option" {
+            if let syn::PathArguments::AngleBracketed(a) = &seg.arguments {
+                if let Some(syn::GenericArgument::Type(inner)) = a.args.first() {
+                    let mut ty = self.local_ty(inner)?;
+                    if let Ty::Obj(s) = &mut ty {
+                        s.nil = true;
+                        return Some(ty);
+                    }
+                }
+            }
+            self.err(t.span(), "`Option` takes an object type: `Option<Type>`");
+            return None;
+        }
+        match self.m.type_names.get(&name) {
+            Some(&ty) => Some(self.obj_ty(ty)),
+            None => {
+                self.err(seg.ident.span(), format!("unknown object type `{name}`"));
+                None
+            }
+        }
+    }
+
+    pub(super) fn stmt(&mut self, s: &Stmt, cur: usize) -> Option<usize> {
+        match s {
+            Stmt::Local(l) => {
+                let (ident, annot) = match &l.pat {
+                    Pat::Ident(pi) => (pi.ident.clone(), None),
+                    Pat::Type(pt) => match &*pt.pat {
+                        Pat::Ident(pi) => (pi.ident.clone(), Some(&*pt.ty)),
+                        other => {
+                            self.err(other.span(), "expected a local's name");
+                            return Some(cur);
+                        }
+                    },
+                    other => {
+                        self.err(other.span(), "expected a local's name");
+                        return Some(cur);
+                    }
+                };
+                if matches!(
+                    self.lookup(&ident.to_string()),
+                    Some((Binding::Param(_), _))
+                ) {
+                    self.err(
+                        ident.span(),
+                        format!("local `{ident}` shadows a parameter; rename it"),
+                    );
+                    return Some(cur);
+                }
+                let Some(init) = &l.init else {
+                    self.err(
+                        ident.span(),
+                        format!("local `{ident}` needs a value: `let {ident} = ...;`"),
+                    );
+                    return Some(cur);
+                };
+                let Ok(value) = self.expr(&init.expr) else {
+                    return Some(cur);
+                };
+                let ty = match annot {
+                    Some(t) => match self.local_ty(t) {
+                        Some(ty) => ty,
+                        None => return Some(cur),
+                    },
+                    None => match value.ty {
+                        Ty::Int { .. } => Ty::Int {
+                            lo: i32::MIN as i64,
+                            hi: i32::MAX as i64,
+                        },
+                        ref t => t.clone(),
+                    },
+                };
+                let what = format!("local `{ident}`");
+                let Ok(value) = self.coerce(value, &ty, init.expr.span(), &what) else {
+                    return Some(cur);
+                };
+                let k = self.new_local(&ident, ty.clone());
+                self.open[cur].push((k, value));
+                if let Some(scope) = self.scopes.last_mut() {
+                    scope.push((ident.to_string(), Binding::Local(k), ty));
+                }
+                Some(cur)
+            }
+            Stmt::Expr(e, _) => self.step(e, cur),
+            Stmt::Item(i) => {
+                self.err(i.span(), "items cannot be declared inside a method body");
+                Some(cur)
+            }
+            Stmt::Macro(m) => self.macro_step(&m.mac, cur),
+        }
+    }
+
+    /// A subtask (or goal) step: `call` refines task `t`; control goes on in a new block.
+    pub(super) fn task_step(
+        &mut self,
+        cur: usize,
+        t: usize,
+        name: &Ident,
+        call: &syn::ExprCall,
+        kind: &str,
+    ) -> Option<usize> {
+        let params = &self.m.tasks[t].params;
+        let Ok(args) = self.args(name, params, &call.args, call.span(), kind, true) else {
+            return Some(cur);
+        };
+        let next = self.new_block();
+        self.end(
+            cur,
+            Term::Task {
+                task: t,
+                args,
+                next,
+            },
+        );
+        Some(next)
+    }
+
+    /// `concurrent! { { ... } { ... } ... }`: branches of the body progressed side by side.
+    pub(super) fn macro_step(&mut self, mac: &syn::Macro, cur: usize) -> Option<usize> {
+        let name = mac
+            .path
+            .get_ident()
+            .map(|i| i.to_string())
+            .unwrap_or_default();
+        if name != "concurrent" {
+            self.err(mac.span(), format!("`{name}!` is not a step; the body's one macro is `concurrent! {{ {{...}} {{...}} }}`"));
+            return Some(cur);
+        }
+        if self.in_branch {
+            self.err(
+                mac.span(),
+                "concurrent branches cannot nest; put the inner branches in a method of their own",
+            );
+            return Some(cur);
+        }
+        let parsed = mac.parse_body_with(|input: syn::parse::ParseStream| {
+            let mut blocks = Vec::new();
+            while !input.is_empty() {
+                blocks.push(input.parse::<syn::Block>()?);
+            }
+            Ok(blocks)
+        });
+        let blocks = match parsed {
+            Ok(b) if b.len() >= 2 => b,
+            Ok(_) => {
+                self.err(
+                    mac.span(),
+                    "`concurrent!` takes two or more branches: `concurrent! { { ... } { ... } }`",
+                );
+                return Some(cur);
+            }
+            Err(e) => {
+                self.errors.push(e);
+                return Some(cur);
+            }
+        };
+        if blocks.len() > 8 {
+            self.err(mac.span(), "`concurrent!` takes at most 8 branches");
+            return Some(cur);
+        }
+        let entries: Vec<usize> = blocks.iter().map(|_| self.new_block()).collect();
+        let next = self.new_block();
+        self.end(
+            cur,
+            Term::Concurrent {
+                branches: entries.clone(),
+                next,
+            },
+        );
+        let loops = std::mem::take(&mut self.loops);
+        self.in_branch = true;
+        for (b, entry) in blocks.iter().zip(entries) {
+            if let Some(end) = self.stmts(&b.stmts, entry) {
+                self.end(end, Term::Done);
+            }
+        }
+        self.in_branch = false;
+        self.loops = loops;
+        Some(next)
+    }
+
+    pub(super) fn step(&mut self, e: &Expr, cur: usize) -> Option<usize> {
+        match e {
+            Expr::Path(p) if p.path.is_ident("fail") => {
+                self.end(cur, Term::Fail);
+                None
+            }
+            Expr::Path(p) if p.path.is_ident("suspend") => {
+                let next = self.new_block();
+                self.end(cur, Term::Suspend { next });
+                Some(next)
+            }
+            Expr::Block(b) => {
+                let inner = self.new_block();
+                self.end(cur, Term::Goto(inner));
+                self.stmts(&b.block.stmts, inner)
+            }
+            Expr::Call(call) => {
+                let name = match &*call.func {
+                    Expr::Path(p) => p.path.get_ident().cloned(),
+                    _ => None,
+                };
+                let Some(name) = name else {
+                    self.err(call.func.span(), "expected a command or task name");
+                    return Some(cur);
+                };
+                match self.m.callables.get(&name.to_string()).copied() {
+                    Some(Callable::Command(c)) => {
+                        let sig = &self.m.commands[c];
+                        let Ok(args) =
+                            self.args(&name, &sig.params, &call.args, call.span(), "command", true)
+                        else {
+                            return Some(cur);
+                        };
+                        let next = self.new_block();
+                        self.end(cur, Term::Command { cmd: c, args, next });
+                        Some(next)
+                    }
+                    None if name == "wait_until" => {
+                        let Some(test) = call.args.first().filter(|_| call.args.len() == 1) else {
+                            self.err(call.span(), "write `wait_until(test)`");
+                            return Some(cur);
+                        };
+                        let Ok(cond) = self.bool_expr(test) else {
+                            return Some(cur);
+                        };
+                        let next = self.new_block();
+                        let wait = self.new_block();
+                        self.tests.insert(wait, spin::text(quote::quote!(#test)));
+                        self.end(cur, Term::Goto(wait));
+                        self.end(wait, Term::WaitUntil { cond, next });
+                        Some(next)
+                    }
+                    None if name == "achieve" => {
+                        let goal = match (call.args.len(), call.args.first()) {
+                            (1, Some(Expr::Call(g))) => g,
+                            _ => {
+                                self.err(
+                                    call.span(),
+                                    "write `achieve(goal(args))` with a goal declared in `goal!`",
+                                );
+                                return Some(cur);
+                            }
+                        };
+                        let gname = match &*goal.func {
+                            Expr::Path(p) => p.path.get_ident().cloned(),
+                            _ => None,
+                        };
+                        let Some(gname) = gname else {
+                            self.err(goal.func.span(), "expected the name of a goal");
+                            return Some(cur);
+                        };
+                        match self.m.callables.get(&gname.to_string()).copied() {
+                            Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
+                                self.task_step(cur, t, &gname, goal, "goal")
+                            }
+                            _ => {
+                                self.err(gname.span(), format!("`{gname}` is not a goal; `achieve` takes a goal declared in `goal!`"));
+                                Some(cur)
+                            }
+                        }
+                    }
+                    Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
+                        self.err(
+                            name.span(),
+                            format!("`{name}` is a goal: write `achieve({name}(...))`"),
+                        );
+                        Some(cur)
+                    }
+                    Some(Callable::Task(t)) => {
+                        let sig = &self.m.tasks[t];
+                        if sig.kind == SigKind::Event {
+                            self.err(name.span(), format!("`{name}` is an event: events come from the platform, a body cannot raise one"));
+                            return Some(cur);
+                        }
+                        self.task_step(cur, t, &name, call, "task")
+                    }
+                    Some(Callable::Var(_)) | Some(Callable::Rigid(_)) => {
+                        self.err(name.span(), format!("reading `{name}(...)` on its own does nothing; use it in a test or an assignment"));
+                        Some(cur)
+                    }
+                    None if name == "exists" || name == "forall" => {
+                        self.err(
+                            name.span(),
+                            format!("`{name}` is a test; use it in `if` or `while`"),
+                        );
+                        Some(cur)
+                    }
+                    None => {
+                        self.err(name.span(), format!("unknown command or task `{name}`"));
+                        Some(cur)
+                    }
+                }
+            }
+            Expr::Assign(a) => self.assign(a, cur),
+            Expr::If(i) => {
+                let then = self.new_block();
+                let els = self.new_block();
+                let bound = self.condition(&i.cond, cur, then, els);
+                if let Some((name, k, ty)) = bound.clone() {
+                    self.scopes.push(vec![(name, Binding::Local(k), ty)]);
+                }
+                let t_end = self.stmts(&i.then_branch.stmts, then);
+                if bound.is_some() {
+                    self.scopes.pop();
+                }
+                let e_end = match i.else_branch.as_ref().map(|(_, e)| &**e) {
+                    Some(Expr::Block(b)) => self.stmts(&b.block.stmts, els),
+                    Some(e) => self.step(e, els),
+                    None => Some(els),
+                };
+                self.join(&[t_end, e_end])
+            }
+            Expr::While(w) => {
+                let before = self.errors.len();
+                let head = self.new_block();
+                self.end(cur, Term::Goto(head));
+                let body = self.new_block();
+                let exit = self.new_block();
+                let bound = self.condition(&w.cond, head, body, exit);
+                if let Some((name, k, ty)) = bound.clone() {
+                    self.scopes.push(vec![(name, Binding::Local(k), ty)]);
+                }
+                self.loops.push((exit, true));
+                if let Some(end) = self.stmts(&w.body.stmts, body) {
+                    self.end(end, Term::Goto(head));
+                }
+                self.loops.pop();
+                if bound.is_some() {
+                    self.scopes.pop();
+                }
+                self.check_rounds(head, w.while_token.span, before);
+                Some(exit)
+            }
+            Expr::Loop(l) => {
+                let before = self.errors.len();
+                let head = self.new_block();
+                self.end(cur, Term::Goto(head));
+                let exit = self.new_block();
+                self.loops.push((exit, false));
+                if let Some(end) = self.stmts(&l.body.stmts, head) {
+                    self.end(end, Term::Goto(head));
+                }
+                let (_, broke) = self.loops.pop().unwrap_or((exit, false));
+                self.check_rounds(head, l.loop_token.span, before);
+                if broke {
+                    Some(exit)
+                } else {
+                    self.end(exit, Term::Done);
+                    None
+                }
+            }
+            Expr::Break(b) => {
+                if b.expr.is_some() || b.label.is_some() {
+                    self.err(b.span(), "`break` takes no label or value here");
+                }
+                match self.loops.last_mut() {
+                    Some((exit, broke)) => {
+                        *broke = true;
+                        let exit = *exit;
+                        self.end(cur, Term::Goto(exit));
+                        None
+                    }
+                    None => {
+                        self.err(b.span(), "`break` outside of a loop");
+                        Some(cur)
+                    }
+                }
+            }
+            Expr::Macro(m) => self.macro_step(&m.mac, cur),
+            other => {
+                self.err(other.span(), "not a step of a method body: expected an assignment, a command, a task, `let`, `if`, `while`, `loop`, `break` or `fail`");
+                Some(cur)
+            }
+        }
+    }
+
+    /// Ends `cur` with the test of `cond`; an `exists(|x: T| ...)` condition binds `x` as a
+    /// local of the then-branch, which is returned.
+    pub(super) fn condition(
+        &mut self,
+        cond: &Expr,
+        cur: usize,
+        then: usize,
+        els: usize,
+    ) -> Option<(String, usize, Ty)> {
+        self.tests.insert(cur, spin::text(quote::quote!(#cond)));
+        if let Expr::Call(call) = cond {
+            if matches!(&*call.func, Expr::Path(p) if p.path.is_ident("exists")) {
+                let Ok((var, ty, body)) = self.quantifier(true, call) else {
+                    self.end(cur, Term::Goto(els));
+                    return None;
+                };
+                let vty = self.obj_ty(ty);
+                let k = self.new_local(&var, vty.clone());
+                self.scopes
+                    .push(vec![(var.to_string(), Binding::Local(k), vty.clone())]);
+                let c = self.bool_expr(&body);
+                self.scopes.pop();
+                match c {
+                    Ok(c) => self.end(
+                        cur,
+                        Term::IfExists {
+                            local: k,
+                            ty,
+                            cond: c,
+                            then,
+                            els,
+                        },
+                    ),
+                    Err(Reported) => self.end(cur, Term::Goto(els)),
+                }
+                return Some((var.to_string(), k, vty));
+            }
+        }
+        match self.bool_expr(cond) {
+            Ok(c) => self.end(cur, Term::If { cond: c, then, els }),
+            Err(Reported) => self.end(cur, Term::Goto(els)),
+        }
+        None
+    }
+
+    /// Rejects the loop starting at `head` (keyword at `keyword`) if a round can pass no
+    /// step. Skipped when its body already has errors (`errors_before`): a test that did not
+    /// check is lowered as a jump, and the loop would look empty.
+    pub(super) fn check_rounds(&mut self, head: usize, keyword: Span, errors_before: usize) {
+        if self.errors.len() != errors_before {
+            return;
+        }
+        if let Some(path) = spin::round_without_step(&self.blocks, &self.tests, head) {
+            self.err(keyword, spin::message(&path));
+        }
+    }
+
+    pub(super) fn join(&mut self, ends: &[Option<usize>]) -> Option<usize> {
+        if ends.iter().all(Option::is_none) {
+            return None;
+        }
+        let join = self.new_block();
+        for e in ends.iter().flatten() {
+            self.end(*e, Term::Goto(join));
+        }
+        Some(join)
+    }
+
+    /// `x(args) = value` with `x` a state variable: checked, and its parts typed.
+    pub(super) fn var_assignment(
+        &mut self,
+        call: &syn::ExprCall,
+        right: &Expr,
+    ) -> Option<(usize, Vec<TExpr>, TExpr)> {
+        let name = match &*call.func {
+            Expr::Path(p) => p.path.get_ident().cloned(),
+            _ => None,
+        };
+        let Some(name) = name else {
+            self.err(call.func.span(), "expected a state variable");
+            return None;
+        };
+        match self.m.callables.get(&name.to_string()).copied() {
+            Some(Callable::Var(v)) => {
+                let var = &self.m.vars[v];
+                let args = self
+                    .args(
+                        &name,
+                        &var.params,
+                        &call.args,
+                        call.span(),
+                        "state variable",
+                        true,
+                    )
+                    .ok()?;
+                let value = self.expr(right).ok()?;
+                let ty = var.ty.clone();
+                if !self.m.overlap(&value.ty, &ty) {
+                    let _ = self.coerce(
+                        value,
+                        &ty,
+                        right.span(),
+                        &format!("state variable `{name}`"),
+                    );
+                    return None;
+                }
+                Some((v, args, value))
+            }
+            Some(Callable::Rigid(_)) => {
+                self.err(
+                    name.span(),
+                    format!("`{name}` is a rigid relation; it cannot be assigned"),
+                );
+                None
+            }
+            Some(_) => {
+                self.err(name.span(), format!("`{name}` is not a state variable; only state variables and locals can be assigned"));
+                None
+            }
+            None => {
+                self.err(name.span(), format!("unknown state variable `{name}`"));
+                None
+            }
+        }
+    }
+
+    pub(super) fn assign(&mut self, a: &syn::ExprAssign, cur: usize) -> Option<usize> {
+        match &*a.left {
+            Expr::Path(p) => {
+                let Some(ident) = p.path.get_ident() else {
+                    self.err(p.span(), "expected a local or a state variable");
+                    return Some(cur);
+                };
+                match self.lookup(&ident.to_string()) {
+                    Some((Binding::Local(k), ty)) => {
+                        let Ok(v) = self.expr(&a.right) else { return Some(cur) };
+                        let Ok(v) = self.coerce(v, &ty, a.right.span(), &format!("local `{ident}`")) else { return Some(cur) };
+                        self.open[cur].push((k, v));
+                    }
+                    Some((Binding::Param(_), _)) => self.err(ident.span(), format!("cannot assign to parameter `{ident}`; parameters are fixed when the method instance is chosen")),
+                    Some((Binding::Bound(_), _)) => self.err(ident.span(), format!("cannot assign to `{ident}`, the variable of a quantifier")),
+                    None => self.err(ident.span(), format!("unknown local `{ident}`; declare it with `let {ident} = ...;`")),
+                }
+                Some(cur)
+            }
+            Expr::Call(call) => {
+                let Some((var, args, value)) = self.var_assignment(call, &a.right) else {
+                    return Some(cur);
+                };
+                let next = self.new_block();
+                self.end(
+                    cur,
+                    Term::Assign {
+                        var,
+                        args,
+                        value,
+                        next,
+                    },
+                );
+                Some(next)
+            }
+            other => {
+                self.err(
+                    other.span(),
+                    "expected a local or a state variable `x(args)` on the left of `=`",
+                );
+                Some(cur)
+            }
+        }
+    }
+}
