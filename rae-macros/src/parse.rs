@@ -4,9 +4,20 @@
 //! them as statements and expressions and the later stages give them their meaning.
 
 use proc_macro2::{Span, TokenStream};
-use syn::parse::{Parse, ParseStream, Parser};
+use syn::parse::{ParseStream, Parser};
 use syn::punctuated::Punctuated;
-use syn::{braced, parenthesized, token, Attribute, Expr, Ident, Item, LitInt, Stmt, Token};
+use syn::{parenthesized, Attribute, Expr, Ident, Item, LitInt, Stmt, Token};
+
+mod action;
+mod goal;
+mod method;
+mod state;
+
+use action::sig;
+use goal::goal;
+use method::method;
+use state::state_items;
+pub use state::type_expr;
 
 /// A whole domain module.
 pub struct Domain {
@@ -192,98 +203,6 @@ fn many<T>(one: fn(ParseStream) -> syn::Result<T>) -> impl Fn(ParseStream) -> sy
 
 type StateItems = (Vec<TypeDecl>, Vec<VarDecl>, Vec<RigidDecl>);
 
-fn state_items(input: ParseStream) -> syn::Result<StateItems> {
-    let (mut types, mut vars, mut rigids) = (Vec::new(), Vec::new(), Vec::new());
-    while !input.is_empty() {
-        let docs = input.call(Attribute::parse_outer)?;
-        if input.peek(Token![type]) {
-            input.parse::<Token![type]>()?;
-            let name: Ident = input.parse()?;
-            input.parse::<Token![=]>()?;
-            let objects = if input.peek(token::Brace) {
-                let inner;
-                braced!(inner in input);
-                let names = Punctuated::<Ident, Token![,]>::parse_terminated(&inner)?;
-                Objects::Named(names.into_iter().collect())
-            } else if input.peek(LitInt) {
-                Objects::Counted(input.parse()?)
-            } else {
-                return Err(input.error(
-                    "expected the type's objects: `{ a, b, c }`, or a count such as `100`",
-                ));
-            };
-            input.parse::<Token![;]>()?;
-            types.push(TypeDecl {
-                docs,
-                name,
-                objects,
-            });
-        } else if input.peek(Ident)
-            && input.peek2(Ident)
-            && input.fork().parse::<Ident>()? == "rigid"
-        {
-            input.parse::<Ident>()?;
-            let name: Ident = input.parse()?;
-            let params = params(input)?;
-            input.parse::<Token![=]>()?;
-            let inner;
-            braced!(inner in input);
-            let mut tuples = Vec::new();
-            while !inner.is_empty() {
-                if inner.peek(token::Paren) {
-                    let t;
-                    parenthesized!(t in inner);
-                    tuples.push(Punctuated::parse_terminated(&t)?);
-                } else {
-                    let mut one = Punctuated::new();
-                    one.push(inner.parse::<Ident>()?);
-                    tuples.push(one);
-                }
-                if inner.is_empty() {
-                    break;
-                }
-                inner.parse::<Token![,]>()?;
-            }
-            input.parse::<Token![;]>()?;
-            rigids.push(RigidDecl {
-                docs,
-                name,
-                params,
-                tuples,
-            });
-        } else if input.peek(Ident) {
-            let name: Ident = input.parse()?;
-            let params = params(input)?;
-            input.parse::<Token![->]>().map_err(|e| {
-                syn::Error::new(
-                    e.span(),
-                    format!("expected `->` and the range of state variable `{name}`"),
-                )
-            })?;
-            let range = type_expr(input)?;
-            let default = if input.peek(Token![=]) {
-                input.parse::<Token![=]>()?;
-                Some(input.parse()?)
-            } else {
-                None
-            };
-            input.parse::<Token![;]>()?;
-            vars.push(VarDecl {
-                docs,
-                name,
-                params,
-                range,
-                default,
-            });
-        } else {
-            return Err(input.error(
-                "expected `type Name = ...;`, `rigid name(...) = {...};` or a state variable `name(...) -> range;`",
-            ));
-        }
-    }
-    Ok((types, vars, rigids))
-}
-
 /// `(name: type, ...)`
 fn params(input: ParseStream) -> syn::Result<Vec<Param>> {
     let inner;
@@ -307,225 +226,8 @@ fn params(input: ParseStream) -> syn::Result<Vec<Param>> {
     Ok(out)
 }
 
-/// `A | B | sym`, `Option<T>`, `bool`, `u8 in 0..=100`.
-pub fn type_expr(input: ParseStream) -> syn::Result<TypeExpr> {
-    let span = input.span();
-    let mut alts = Vec::new();
-    loop {
-        alt(input, &mut alts)?;
-        if input.peek(Token![|]) && !input.peek(Token![||]) {
-            input.parse::<Token![|]>()?;
-        } else {
-            break;
-        }
-    }
-    Ok(TypeExpr { span, alts })
-}
-
-fn alt(input: ParseStream, alts: &mut Vec<Alt>) -> syn::Result<()> {
-    let name: Ident = input.call(syn::ext::IdentExt::parse_any).map_err(|e| {
-        syn::Error::new(
-            e.span(),
-            "expected a type, `bool`, `nil` or `u8 in lo..=hi`",
-        )
-    })?;
-    match name.to_string().as_str() {
-        "bool" => alts.push(Alt::Bool(name.span())),
-        "nil" => alts.push(Alt::Nil),
-        "Option" => {
-            input.parse::<Token![<]>()?;
-            let inner = type_expr(input)?;
-            input.parse::<Token![>]>()?;
-            alts.extend(inner.alts);
-            alts.push(Alt::Nil);
-        }
-        "u8" | "i8" | "u16" | "i16" | "i32" => {
-            input.parse::<Token![in]>().map_err(|e| {
-                syn::Error::new(
-                    e.span(),
-                    format!("an integer range is written `{name} in lo..=hi`"),
-                )
-            })?;
-            let lo = signed(input)?;
-            input.parse::<Token![..=]>()?;
-            let hi = signed(input)?;
-            alts.push(Alt::Int {
-                span: name.span(),
-                storage: name,
-                lo,
-                hi,
-            });
-        }
-        _ => alts.push(Alt::Name(name)),
-    }
-    Ok(())
-}
-
-fn signed(input: ParseStream) -> syn::Result<i64> {
-    let negative = input.peek(Token![-]);
-    if negative {
-        input.parse::<Token![-]>()?;
-    }
-    let lit: LitInt = input.parse()?;
-    let v: i64 = lit.base10_parse()?;
-    Ok(if negative { -v } else { v })
-}
-
-/// `name(params) [pre: test] [eff { assignments }];`
-fn sig(input: ParseStream) -> syn::Result<Sig> {
-    let docs = input.call(Attribute::parse_outer)?;
-    let name: Ident = input.parse()?;
-    let params = params(input)?;
-    let mut priority = None;
-    let mut timeout = None;
-    // `priority N` and `timeout N`, in either order, each at most once.
-    loop {
-        let slot = if peek_word(input, "priority") && priority.is_none() {
-            &mut priority
-        } else if peek_word(input, "timeout") && timeout.is_none() {
-            &mut timeout
-        } else {
-            break;
-        };
-        let word: Ident = input.parse()?;
-        *slot = Some(input.parse::<LitInt>().map_err(|e| {
-            if word == "timeout" {
-                syn::Error::new(e.span(), "a timeout is written `timeout N`, N in ticks")
-            } else {
-                e
-            }
-        })?);
-    }
-    let mut pre = None;
-    if peek_word(input, "pre") {
-        input.parse::<Ident>()?;
-        input.parse::<Token![:]>()?;
-        pre = Some(Expr::parse_without_eager_brace(input)?);
-    }
-    let mut eff = None;
-    if peek_word(input, "eff") {
-        let kw: Ident = input.parse()?;
-        if !input.peek(token::Brace) {
-            return Err(input.error("effects are written `eff { x(args) = value; ... }`"));
-        }
-        let inner;
-        braced!(inner in input);
-        eff = Some((kw, inner.call(syn::Block::parse_within)?));
-    }
-    if input.peek(token::Brace) {
-        return Err(
-            input.error("a descriptive model is written `pre: test eff { x(args) = value; ... }`")
-        );
-    }
-    if eff.is_none() || input.peek(Token![;]) {
-        input.parse::<Token![;]>()?;
-    }
-    Ok(Sig {
-        docs,
-        name,
-        params,
-        pre,
-        eff,
-        priority,
-        timeout,
-    })
-}
-
-/// `name(params) = condition;`: a goal, kept in `pre`.
-fn goal(input: ParseStream) -> syn::Result<Sig> {
-    let docs = input.call(Attribute::parse_outer)?;
-    let name: Ident = input.parse()?;
-    let params = params(input)?;
-    input.parse::<Token![=]>().map_err(|e| {
-        syn::Error::new(
-            e.span(),
-            format!("a goal is written `{name}(...) = condition;`"),
-        )
-    })?;
-    let cond: Expr = input.parse()?;
-    input.parse::<Token![;]>()?;
-    Ok(Sig {
-        docs,
-        name,
-        params,
-        pre: Some(cond),
-        eff: None,
-        priority: None,
-        timeout: None,
-    })
-}
-
 fn peek_word(input: ParseStream, word: &str) -> bool {
     input.peek(Ident) && input.fork().parse::<Ident>().is_ok_and(|i| i == word)
-}
-
-/// `name(params) for task(args) [pre: test] { body }`
-fn method(input: ParseStream) -> syn::Result<MethodDecl> {
-    let docs = input.call(Attribute::parse_outer)?;
-    let name: Ident = input.parse()?;
-    let params = params(input)?;
-    input.parse::<Token![for]>().map_err(|e| {
-        syn::Error::new(
-            e.span(),
-            format!(
-                "expected `for` and the task method `{name}` serves: `{name}(...) for task(...)`"
-            ),
-        )
-    })?;
-    let target: Ident = input.parse()?;
-    let args;
-    parenthesized!(args in input);
-    let target_args = Punctuated::<Ident, Token![,]>::parse_terminated(&args)?
-        .into_iter()
-        .collect();
-    let mut pre = None;
-    if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
-        let kw: Ident = input.parse()?;
-        if pre.is_some() {
-            return Err(syn::Error::new_spanned(kw, "a method has one `pre:`"));
-        }
-        input.parse::<Token![:]>()?;
-        pre = Some(Expr::parse_without_eager_brace(input)?);
-        if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
-            let again: Ident = input.parse()?;
-            return Err(syn::Error::new_spanned(
-                again,
-                "a method has one `pre:`; join the tests with `&&`",
-            ));
-        }
-    }
-    let mut stop = None;
-    if peek_word(input, "stop") {
-        input.parse::<Ident>()?;
-        input.parse::<Token![:]>()?;
-        stop = Some(Expr::parse_without_eager_brace(input)?);
-    }
-    if !input.peek(token::Brace) {
-        let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
-        if input.is_empty() {
-            return Err(syn::Error::new(name.span(), msg));
-        }
-        return Err(input.error(msg));
-    }
-    let inner;
-    braced!(inner in input);
-    let body = inner.call(syn::Block::parse_within)?;
-    Ok(MethodDecl {
-        docs,
-        name,
-        params,
-        target,
-        target_args,
-        pre,
-        stop,
-        body,
-    })
-}
-
-impl Parse for TypeExpr {
-    fn parse(input: ParseStream) -> syn::Result<Self> {
-        type_expr(input)
-    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,69 @@
+//! `method!`: a method's header, precondition, stop condition and body.
+
+use super::*;
+use syn::parse::ParseStream;
+use syn::punctuated::Punctuated;
+use syn::{braced, parenthesized, token, Attribute, Expr, Ident, Token};
+
+/// `name(params) for task(args) [pre: test] { body }`
+pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
+    let docs = input.call(Attribute::parse_outer)?;
+    let name: Ident = input.parse()?;
+    let params = params(input)?;
+    input.parse::<Token![for]>().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            format!(
+                "expected `for` and the task method `{name}` serves: `{name}(...) for task(...)`"
+            ),
+        )
+    })?;
+    let target: Ident = input.parse()?;
+    let args;
+    parenthesized!(args in input);
+    let target_args = Punctuated::<Ident, Token![,]>::parse_terminated(&args)?
+        .into_iter()
+        .collect();
+    let mut pre = None;
+    if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
+        let kw: Ident = input.parse()?;
+        if pre.is_some() {
+            return Err(syn::Error::new_spanned(kw, "a method has one `pre:`"));
+        }
+        input.parse::<Token![:]>()?;
+        pre = Some(Expr::parse_without_eager_brace(input)?);
+        if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
+            let again: Ident = input.parse()?;
+            return Err(syn::Error::new_spanned(
+                again,
+                "a method has one `pre:`; join the tests with `&&`",
+            ));
+        }
+    }
+    let mut stop = None;
+    if peek_word(input, "stop") {
+        input.parse::<Ident>()?;
+        input.parse::<Token![:]>()?;
+        stop = Some(Expr::parse_without_eager_brace(input)?);
+    }
+    if !input.peek(token::Brace) {
+        let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
+        if input.is_empty() {
+            return Err(syn::Error::new(name.span(), msg));
+        }
+        return Err(input.error(msg));
+    }
+    let inner;
+    braced!(inner in input);
+    let body = inner.call(syn::Block::parse_within)?;
+    Ok(MethodDecl {
+        docs,
+        name,
+        params,
+        target,
+        target_args,
+        pre,
+        stop,
+        body,
+    })
+}

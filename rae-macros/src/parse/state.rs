@@ -1,0 +1,168 @@
+//! `state!`: object types, ranges, state variables and rigid relations.
+
+use super::*;
+use syn::parse::{Parse, ParseStream};
+use syn::punctuated::Punctuated;
+use syn::{braced, parenthesized, token, Attribute, Ident, LitInt, Token};
+
+pub(super) fn state_items(input: ParseStream) -> syn::Result<StateItems> {
+    let (mut types, mut vars, mut rigids) = (Vec::new(), Vec::new(), Vec::new());
+    while !input.is_empty() {
+        let docs = input.call(Attribute::parse_outer)?;
+        if input.peek(Token![type]) {
+            input.parse::<Token![type]>()?;
+            let name: Ident = input.parse()?;
+            input.parse::<Token![=]>()?;
+            let objects = if input.peek(token::Brace) {
+                let inner;
+                braced!(inner in input);
+                let names = Punctuated::<Ident, Token![,]>::parse_terminated(&inner)?;
+                Objects::Named(names.into_iter().collect())
+            } else if input.peek(LitInt) {
+                Objects::Counted(input.parse()?)
+            } else {
+                return Err(input.error(
+                    "expected the type's objects: `{ a, b, c }`, or a count such as `100`",
+                ));
+            };
+            input.parse::<Token![;]>()?;
+            types.push(TypeDecl {
+                docs,
+                name,
+                objects,
+            });
+        } else if input.peek(Ident)
+            && input.peek2(Ident)
+            && input.fork().parse::<Ident>()? == "rigid"
+        {
+            input.parse::<Ident>()?;
+            let name: Ident = input.parse()?;
+            let params = params(input)?;
+            input.parse::<Token![=]>()?;
+            let inner;
+            braced!(inner in input);
+            let mut tuples = Vec::new();
+            while !inner.is_empty() {
+                if inner.peek(token::Paren) {
+                    let t;
+                    parenthesized!(t in inner);
+                    tuples.push(Punctuated::parse_terminated(&t)?);
+                } else {
+                    let mut one = Punctuated::new();
+                    one.push(inner.parse::<Ident>()?);
+                    tuples.push(one);
+                }
+                if inner.is_empty() {
+                    break;
+                }
+                inner.parse::<Token![,]>()?;
+            }
+            input.parse::<Token![;]>()?;
+            rigids.push(RigidDecl {
+                docs,
+                name,
+                params,
+                tuples,
+            });
+        } else if input.peek(Ident) {
+            let name: Ident = input.parse()?;
+            let params = params(input)?;
+            input.parse::<Token![->]>().map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    format!("expected `->` and the range of state variable `{name}`"),
+                )
+            })?;
+            let range = type_expr(input)?;
+            let default = if input.peek(Token![=]) {
+                input.parse::<Token![=]>()?;
+                Some(input.parse()?)
+            } else {
+                None
+            };
+            input.parse::<Token![;]>()?;
+            vars.push(VarDecl {
+                docs,
+                name,
+                params,
+                range,
+                default,
+            });
+        } else {
+            return Err(input.error(
+                "expected `type Name = ...;`, `rigid name(...) = {...};` or a state variable `name(...) -> range;`",
+            ));
+        }
+    }
+    Ok((types, vars, rigids))
+}
+
+/// `A | B | sym`, `Option<T>`, `bool`, `u8 in 0..=100`.
+pub fn type_expr(input: ParseStream) -> syn::Result<TypeExpr> {
+    let span = input.span();
+    let mut alts = Vec::new();
+    loop {
+        alt(input, &mut alts)?;
+        if input.peek(Token![|]) && !input.peek(Token![||]) {
+            input.parse::<Token![|]>()?;
+        } else {
+            break;
+        }
+    }
+    Ok(TypeExpr { span, alts })
+}
+
+pub(super) fn alt(input: ParseStream, alts: &mut Vec<Alt>) -> syn::Result<()> {
+    let name: Ident = input.call(syn::ext::IdentExt::parse_any).map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected a type, `bool`, `nil` or `u8 in lo..=hi`",
+        )
+    })?;
+    match name.to_string().as_str() {
+        "bool" => alts.push(Alt::Bool(name.span())),
+        "nil" => alts.push(Alt::Nil),
+        "Option" => {
+            input.parse::<Token![<]>()?;
+            let inner = type_expr(input)?;
+            input.parse::<Token![>]>()?;
+            alts.extend(inner.alts);
+            alts.push(Alt::Nil);
+        }
+        "u8" | "i8" | "u16" | "i16" | "i32" => {
+            input.parse::<Token![in]>().map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    format!("an integer range is written `{name} in lo..=hi`"),
+                )
+            })?;
+            let lo = signed(input)?;
+            input.parse::<Token![..=]>()?;
+            let hi = signed(input)?;
+            alts.push(Alt::Int {
+                span: name.span(),
+                storage: name,
+                lo,
+                hi,
+            });
+        }
+        _ => alts.push(Alt::Name(name)),
+    }
+    Ok(())
+}
+
+pub(super) fn signed(input: ParseStream) -> syn::Result<i64> {
+    let negative = input.peek(Token![-]);
+    if negative {
+        input.parse::<Token![-]>()?;
+    }
+    let lit: LitInt = input.parse()?;
+    let v: i64 = lit.base10_parse()?;
+    Ok(if negative { -v } else { v })
+}
+
+impl Parse for TypeExpr {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        type_expr(input)
+    }
+}
