@@ -270,181 +270,205 @@ impl Lower<'_> {
                 self.end(cur, Term::Goto(inner));
                 self.stmts(&b.block.stmts, inner)
             }
-            Expr::Call(call) => {
-                let name = match &*call.func {
-                    Expr::Path(p) => p.path.get_ident().cloned(),
-                    _ => None,
-                };
-                let Some(name) = name else {
-                    self.err(call.func.span(), "expected a command or task name");
-                    return Some(cur);
-                };
-                match self.m.callables.get(&name.to_string()).copied() {
-                    Some(Callable::Command(c)) => {
-                        let sig = &self.m.commands[c];
-                        let Ok(args) =
-                            self.args(&name, &sig.params, &call.args, call.span(), "command", true)
-                        else {
-                            return Some(cur);
-                        };
-                        let next = self.new_block();
-                        self.end(cur, Term::Command { cmd: c, args, next });
-                        Some(next)
-                    }
-                    None if name == "wait_until" => {
-                        let Some(test) = call.args.first().filter(|_| call.args.len() == 1) else {
-                            self.err(call.span(), "write `wait_until(test)`");
-                            return Some(cur);
-                        };
-                        let Ok(cond) = self.bool_expr(test) else {
-                            return Some(cur);
-                        };
-                        let next = self.new_block();
-                        let wait = self.new_block();
-                        self.tests.insert(wait, spin::text(quote::quote!(#test)));
-                        self.end(cur, Term::Goto(wait));
-                        self.end(wait, Term::WaitUntil { cond, next });
-                        Some(next)
-                    }
-                    None if name == "achieve" => {
-                        let goal = match (call.args.len(), call.args.first()) {
-                            (1, Some(Expr::Call(g))) => g,
-                            _ => {
-                                self.err(
-                                    call.span(),
-                                    "write `achieve(goal(args))` with a goal declared in `goal!`",
-                                );
-                                return Some(cur);
-                            }
-                        };
-                        let gname = match &*goal.func {
-                            Expr::Path(p) => p.path.get_ident().cloned(),
-                            _ => None,
-                        };
-                        let Some(gname) = gname else {
-                            self.err(goal.func.span(), "expected the name of a goal");
-                            return Some(cur);
-                        };
-                        match self.m.callables.get(&gname.to_string()).copied() {
-                            Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
-                                self.task_step(cur, t, &gname, goal, "goal")
-                            }
-                            _ => {
-                                self.err(gname.span(), format!("`{gname}` is not a goal; `achieve` takes a goal declared in `goal!`"));
-                                Some(cur)
-                            }
-                        }
-                    }
-                    Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
-                        self.err(
-                            name.span(),
-                            format!("`{name}` is a goal: write `achieve({name}(...))`"),
-                        );
-                        Some(cur)
-                    }
-                    Some(Callable::Task(t)) => {
-                        let sig = &self.m.tasks[t];
-                        if sig.kind == SigKind::Event {
-                            self.err(name.span(), format!("`{name}` is an event: events come from the platform, a body cannot raise one"));
-                            return Some(cur);
-                        }
-                        self.task_step(cur, t, &name, call, "task")
-                    }
-                    Some(Callable::Var(_)) | Some(Callable::Rigid(_)) => {
-                        self.err(name.span(), format!("reading `{name}(...)` on its own does nothing; use it in a test or an assignment"));
-                        Some(cur)
-                    }
-                    None if name == "exists" || name == "forall" => {
-                        self.err(
-                            name.span(),
-                            format!("`{name}` is a test; use it in `if` or `while`"),
-                        );
-                        Some(cur)
-                    }
-                    None => {
-                        self.err(name.span(), format!("unknown command or task `{name}`"));
-                        Some(cur)
-                    }
-                }
-            }
+            Expr::Call(call) => self.call_step(call, cur),
             Expr::Assign(a) => self.assign(a, cur),
-            Expr::If(i) => {
-                let then = self.new_block();
-                let els = self.new_block();
-                let bound = self.condition(&i.cond, cur, then, els);
-                if let Some((name, k, ty)) = bound.clone() {
-                    self.scopes.push(vec![(name, Binding::Local(k), ty)]);
-                }
-                let t_end = self.stmts(&i.then_branch.stmts, then);
-                if bound.is_some() {
-                    self.scopes.pop();
-                }
-                let e_end = match i.else_branch.as_ref().map(|(_, e)| &**e) {
-                    Some(Expr::Block(b)) => self.stmts(&b.block.stmts, els),
-                    Some(e) => self.step(e, els),
-                    None => Some(els),
-                };
-                self.join(&[t_end, e_end])
-            }
-            Expr::While(w) => {
-                let before = self.errors.len();
-                let head = self.new_block();
-                self.end(cur, Term::Goto(head));
-                let body = self.new_block();
-                let exit = self.new_block();
-                let bound = self.condition(&w.cond, head, body, exit);
-                if let Some((name, k, ty)) = bound.clone() {
-                    self.scopes.push(vec![(name, Binding::Local(k), ty)]);
-                }
-                self.loops.push((exit, true));
-                if let Some(end) = self.stmts(&w.body.stmts, body) {
-                    self.end(end, Term::Goto(head));
-                }
-                self.loops.pop();
-                if bound.is_some() {
-                    self.scopes.pop();
-                }
-                self.check_rounds(head, w.while_token.span, before);
-                Some(exit)
-            }
-            Expr::Loop(l) => {
-                let before = self.errors.len();
-                let head = self.new_block();
-                self.end(cur, Term::Goto(head));
-                let exit = self.new_block();
-                self.loops.push((exit, false));
-                if let Some(end) = self.stmts(&l.body.stmts, head) {
-                    self.end(end, Term::Goto(head));
-                }
-                let (_, broke) = self.loops.pop().unwrap_or((exit, false));
-                self.check_rounds(head, l.loop_token.span, before);
-                if broke {
-                    Some(exit)
-                } else {
-                    self.end(exit, Term::Done);
-                    None
-                }
-            }
-            Expr::Break(b) => {
-                if b.expr.is_some() || b.label.is_some() {
-                    self.err(b.span(), "`break` takes no label or value here");
-                }
-                match self.loops.last_mut() {
-                    Some((exit, broke)) => {
-                        *broke = true;
-                        let exit = *exit;
-                        self.end(cur, Term::Goto(exit));
-                        None
-                    }
-                    None => {
-                        self.err(b.span(), "`break` outside of a loop");
-                        Some(cur)
-                    }
-                }
-            }
+            Expr::If(i) => self.if_step(i, cur),
+            Expr::While(w) => self.while_step(w, cur),
+            Expr::Loop(l) => self.loop_step(l, cur),
+            Expr::Break(b) => self.break_step(b, cur),
             Expr::Macro(m) => self.macro_step(&m.mac, cur),
             other => {
                 self.err(other.span(), "not a step of a method body: expected an assignment, a command, a task, `let`, `if`, `while`, `loop`, `break` or `fail`");
+                Some(cur)
+            }
+        }
+    }
+
+    /// A call as a step: a command, a task, `achieve` or `wait_until`.
+    fn call_step(&mut self, call: &syn::ExprCall, cur: usize) -> Option<usize> {
+        let name = match &*call.func {
+            Expr::Path(p) => p.path.get_ident().cloned(),
+            _ => None,
+        };
+        let Some(name) = name else {
+            self.err(call.func.span(), "expected a command or task name");
+            return Some(cur);
+        };
+        match self.m.callables.get(&name.to_string()).copied() {
+            Some(Callable::Command(c)) => {
+                let sig = &self.m.commands[c];
+                let Ok(args) =
+                    self.args(&name, &sig.params, &call.args, call.span(), "command", true)
+                else {
+                    return Some(cur);
+                };
+                let next = self.new_block();
+                self.end(cur, Term::Command { cmd: c, args, next });
+                Some(next)
+            }
+            None if name == "wait_until" => self.wait_until_step(call, cur),
+            None if name == "achieve" => self.achieve_step(call, cur),
+            Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
+                self.err(
+                    name.span(),
+                    format!("`{name}` is a goal: write `achieve({name}(...))`"),
+                );
+                Some(cur)
+            }
+            Some(Callable::Task(t)) => {
+                let sig = &self.m.tasks[t];
+                if sig.kind == SigKind::Event {
+                    self.err(name.span(), format!("`{name}` is an event: events come from the platform, a body cannot raise one"));
+                    return Some(cur);
+                }
+                self.task_step(cur, t, &name, call, "task")
+            }
+            Some(Callable::Var(_)) | Some(Callable::Rigid(_)) => {
+                self.err(name.span(), format!("reading `{name}(...)` on its own does nothing; use it in a test or an assignment"));
+                Some(cur)
+            }
+            None if name == "exists" || name == "forall" => {
+                self.err(
+                    name.span(),
+                    format!("`{name}` is a test; use it in `if` or `while`"),
+                );
+                Some(cur)
+            }
+            None => {
+                self.err(name.span(), format!("unknown command or task `{name}`"));
+                Some(cur)
+            }
+        }
+    }
+
+    /// `wait_until(test)`: a block of its own, tested again at each `Progress`.
+    fn wait_until_step(&mut self, call: &syn::ExprCall, cur: usize) -> Option<usize> {
+        let Some(test) = call.args.first().filter(|_| call.args.len() == 1) else {
+            self.err(call.span(), "write `wait_until(test)`");
+            return Some(cur);
+        };
+        let Ok(cond) = self.bool_expr(test) else {
+            return Some(cur);
+        };
+        let next = self.new_block();
+        let wait = self.new_block();
+        self.tests.insert(wait, spin::text(quote::quote!(#test)));
+        self.end(cur, Term::Goto(wait));
+        self.end(wait, Term::WaitUntil { cond, next });
+        Some(next)
+    }
+
+    /// `achieve(goal(args))`: the goal refined as a subtask.
+    fn achieve_step(&mut self, call: &syn::ExprCall, cur: usize) -> Option<usize> {
+        let goal = match (call.args.len(), call.args.first()) {
+            (1, Some(Expr::Call(g))) => g,
+            _ => {
+                self.err(
+                    call.span(),
+                    "write `achieve(goal(args))` with a goal declared in `goal!`",
+                );
+                return Some(cur);
+            }
+        };
+        let gname = match &*goal.func {
+            Expr::Path(p) => p.path.get_ident().cloned(),
+            _ => None,
+        };
+        let Some(gname) = gname else {
+            self.err(goal.func.span(), "expected the name of a goal");
+            return Some(cur);
+        };
+        match self.m.callables.get(&gname.to_string()).copied() {
+            Some(Callable::Task(t)) if self.m.tasks[t].kind == SigKind::Goal => {
+                self.task_step(cur, t, &gname, goal, "goal")
+            }
+            _ => {
+                self.err(
+                    gname.span(),
+                    format!("`{gname}` is not a goal; `achieve` takes a goal declared in `goal!`"),
+                );
+                Some(cur)
+            }
+        }
+    }
+
+    /// `if / else if / else`, the branches joining after.
+    fn if_step(&mut self, i: &syn::ExprIf, cur: usize) -> Option<usize> {
+        let then = self.new_block();
+        let els = self.new_block();
+        let bound = self.condition(&i.cond, cur, then, els);
+        if let Some((name, k, ty)) = bound.clone() {
+            self.scopes.push(vec![(name, Binding::Local(k), ty)]);
+        }
+        let t_end = self.stmts(&i.then_branch.stmts, then);
+        if bound.is_some() {
+            self.scopes.pop();
+        }
+        let e_end = match i.else_branch.as_ref().map(|(_, e)| &**e) {
+            Some(Expr::Block(b)) => self.stmts(&b.block.stmts, els),
+            Some(e) => self.step(e, els),
+            None => Some(els),
+        };
+        self.join(&[t_end, e_end])
+    }
+
+    /// `while test { ... }`, the test binding its `exists` variable in the body.
+    fn while_step(&mut self, w: &syn::ExprWhile, cur: usize) -> Option<usize> {
+        let before = self.errors.len();
+        let head = self.new_block();
+        self.end(cur, Term::Goto(head));
+        let body = self.new_block();
+        let exit = self.new_block();
+        let bound = self.condition(&w.cond, head, body, exit);
+        if let Some((name, k, ty)) = bound.clone() {
+            self.scopes.push(vec![(name, Binding::Local(k), ty)]);
+        }
+        self.loops.push((exit, true));
+        if let Some(end) = self.stmts(&w.body.stmts, body) {
+            self.end(end, Term::Goto(head));
+        }
+        self.loops.pop();
+        if bound.is_some() {
+            self.scopes.pop();
+        }
+        self.check_rounds(head, w.while_token.span, before);
+        Some(exit)
+    }
+
+    /// `loop { ... }`: its exit is reachable only through a `break`.
+    fn loop_step(&mut self, l: &syn::ExprLoop, cur: usize) -> Option<usize> {
+        let before = self.errors.len();
+        let head = self.new_block();
+        self.end(cur, Term::Goto(head));
+        let exit = self.new_block();
+        self.loops.push((exit, false));
+        if let Some(end) = self.stmts(&l.body.stmts, head) {
+            self.end(end, Term::Goto(head));
+        }
+        let (_, broke) = self.loops.pop().unwrap_or((exit, false));
+        self.check_rounds(head, l.loop_token.span, before);
+        if broke {
+            Some(exit)
+        } else {
+            self.end(exit, Term::Done);
+            None
+        }
+    }
+
+    /// `break`: a jump to the innermost loop's exit.
+    fn break_step(&mut self, b: &syn::ExprBreak, cur: usize) -> Option<usize> {
+        if b.expr.is_some() || b.label.is_some() {
+            self.err(b.span(), "`break` takes no label or value here");
+        }
+        match self.loops.last_mut() {
+            Some((exit, broke)) => {
+                *broke = true;
+                let exit = *exit;
+                self.end(cur, Term::Goto(exit));
+                None
+            }
+            None => {
+                self.err(b.span(), "`break` outside of a loop");
                 Some(cur)
             }
         }

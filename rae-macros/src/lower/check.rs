@@ -181,227 +181,10 @@ impl Lower<'_> {
         match e {
             Expr::Paren(p) => self.expr(&p.expr),
             Expr::Group(g) => self.expr(&g.expr),
-            Expr::Lit(l) => match &l.lit {
-                syn::Lit::Bool(b) => Ok(TExpr {
-                    kind: EKind::Const(Const::Bool(b.value)),
-                    ty: Ty::Bool,
-                }),
-                syn::Lit::Int(i) => {
-                    let v: i64 = i.base10_parse().map_err(|e| {
-                        self.errors.push(e);
-                        Reported
-                    })?;
-                    if v > i32::MAX as i64 {
-                        self.err(i.span(), "integer literal does not fit in i32");
-                        return Err(Reported);
-                    }
-                    Ok(TExpr {
-                        kind: EKind::Const(Const::Int(v)),
-                        ty: Ty::Int { lo: v, hi: v },
-                    })
-                }
-                other => {
-                    self.err(
-                        other.span(),
-                        "only integers and `true`/`false` are literals in a domain",
-                    );
-                    Err(Reported)
-                }
-            },
-            Expr::Path(p) => {
-                let Some(ident) = p.path.get_ident() else {
-                    self.err(p.span(), "expected a name");
-                    return Err(Reported);
-                };
-                let name = ident.to_string();
-                if let Some((b, ty)) = self.lookup(&name) {
-                    let kind = match b {
-                        Binding::Param(j) => EKind::Param(j),
-                        Binding::Local(k) => EKind::Local(k),
-                        Binding::Bound(q) => EKind::Bound(q),
-                    };
-                    return Ok(TExpr { kind, ty });
-                }
-                if name == "nil" {
-                    let set = crate::analyse::ObjSet {
-                        nil: true,
-                        ..Default::default()
-                    };
-                    return Ok(TExpr {
-                        kind: EKind::Const(Const::Obj(0)),
-                        ty: Ty::Obj(set),
-                    });
-                }
-                if let Some(&id) = self.m.object_names.get(&name) {
-                    let obj = &self.m.objects[id as usize - 1];
-                    let ty = match obj.ty {
-                        Some(t) => self.obj_ty(t),
-                        None => {
-                            let mut set = crate::analyse::ObjSet::default();
-                            set.syms.insert(id);
-                            Ty::Obj(set)
-                        }
-                    };
-                    return Ok(TExpr {
-                        kind: EKind::Const(Const::Obj(id)),
-                        ty,
-                    });
-                }
-                if name == "fail" {
-                    self.err(ident.span(), "`fail` is a step of a body, not a value");
-                } else if let Some(c) = self.m.callables.get(&name) {
-                    let what = match c {
-                        Callable::Var(_) => "state variable",
-                        Callable::Rigid(_) => "relation",
-                        Callable::Command(_) => "command",
-                        Callable::Task(_) => "task",
-                    };
-                    self.err(
-                        ident.span(),
-                        format!("{what} `{name}` needs its arguments: `{name}(...)`"),
-                    );
-                } else {
-                    self.err(
-                        ident.span(),
-                        format!("unknown name `{name}`: not a parameter, local or object"),
-                    );
-                }
-                Err(Reported)
-            }
-            Expr::Call(call) => {
-                let Expr::Path(fp) = &*call.func else {
-                    self.err(
-                        call.func.span(),
-                        "expected the name of a state variable or relation",
-                    );
-                    return Err(Reported);
-                };
-                let Some(fname) = fp.path.get_ident() else {
-                    self.err(
-                        call.func.span(),
-                        "expected the name of a state variable or relation",
-                    );
-                    return Err(Reported);
-                };
-                let name = fname.to_string();
-                if name == "exists" || name == "forall" {
-                    let exists = name == "exists";
-                    let (var, ty, body) = self.quantifier(exists, call)?;
-                    let q = self.quants;
-                    self.quants += 1;
-                    let vty = self.obj_ty(ty);
-                    self.scopes
-                        .push(vec![(var.to_string(), Binding::Bound(q), vty)]);
-                    let body = self.bool_expr(&body);
-                    self.scopes.pop();
-                    return Ok(TExpr {
-                        kind: EKind::Quant {
-                            exists,
-                            bound: q,
-                            ty,
-                            body: Box::new(body?),
-                        },
-                        ty: Ty::Bool,
-                    });
-                }
-                match self.m.callables.get(&name).copied() {
-                    Some(Callable::Var(v)) => {
-                        let var = &self.m.vars[v];
-                        let args = self.args(
-                            fname,
-                            &var.params,
-                            &call.args,
-                            call.span(),
-                            "state variable",
-                            false,
-                        )?;
-                        Ok(TExpr {
-                            kind: EKind::Read { var: v, args },
-                            ty: var.ty.clone(),
-                        })
-                    }
-                    Some(Callable::Rigid(r)) => {
-                        let rel = &self.m.rigids[r];
-                        let args = self.args(
-                            fname,
-                            &rel.params,
-                            &call.args,
-                            call.span(),
-                            "relation",
-                            false,
-                        )?;
-                        Ok(TExpr {
-                            kind: EKind::Rigid { rel: r, args },
-                            ty: Ty::Bool,
-                        })
-                    }
-                    Some(Callable::Command(_)) => {
-                        let msg = if self.in_pre {
-                            format!("a precondition cannot trigger command `{name}`; a test only reads the state")
-                        } else {
-                            format!(
-                                "command `{name}` is a step, not a value; call it on its own line"
-                            )
-                        };
-                        self.err(fname.span(), msg);
-                        Err(Reported)
-                    }
-                    Some(Callable::Task(_)) => {
-                        let msg = if self.in_pre {
-                            format!("a precondition cannot refine task `{name}`; a test only reads the state")
-                        } else {
-                            format!("task `{name}` is a step, not a value; call it on its own line")
-                        };
-                        self.err(fname.span(), msg);
-                        Err(Reported)
-                    }
-                    None => {
-                        self.err(
-                            fname.span(),
-                            format!("unknown state variable or relation `{name}`"),
-                        );
-                        Err(Reported)
-                    }
-                }
-            }
-            Expr::Unary(u) => match u.op {
-                UnOp::Not(_) => {
-                    let a = self.bool_expr(&u.expr)?;
-                    Ok(TExpr {
-                        kind: EKind::Not(Box::new(a)),
-                        ty: Ty::Bool,
-                    })
-                }
-                UnOp::Neg(_) => {
-                    let a = self.expr(&u.expr)?;
-                    let Ty::Int { lo, hi } = a.ty else {
-                        self.err(u.span(), "only integers can be negated");
-                        return Err(Reported);
-                    };
-                    let zero = TExpr {
-                        kind: EKind::Const(Const::Int(0)),
-                        ty: Ty::Int { lo: 0, hi: 0 },
-                    };
-                    if let EKind::Const(Const::Int(v)) = a.kind {
-                        return Ok(TExpr {
-                            kind: EKind::Const(Const::Int(-v)),
-                            ty: Ty::Int { lo: -v, hi: -v },
-                        });
-                    }
-                    Ok(TExpr {
-                        kind: EKind::Arith {
-                            op: ArithOp::Sub,
-                            a: Box::new(zero),
-                            b: Box::new(a),
-                        },
-                        ty: Ty::Int { lo: -hi, hi: -lo },
-                    })
-                }
-                _ => {
-                    self.err(u.span(), "this operator is not part of the domain language");
-                    Err(Reported)
-                }
-            },
+            Expr::Lit(l) => self.literal(l),
+            Expr::Path(p) => self.path_expr(p),
+            Expr::Call(call) => self.call_expr(call),
+            Expr::Unary(u) => self.unary(u),
             Expr::Binary(b) => self.binary(b),
             Expr::Assign(a) => {
                 let msg = if self.in_pre {
@@ -421,6 +204,242 @@ impl Lower<'_> {
                     other.span(),
                     "this expression is not part of the domain language",
                 );
+                Err(Reported)
+            }
+        }
+    }
+
+    /// A literal: `true`, `false` or an integer.
+    fn literal(&mut self, l: &syn::ExprLit) -> R<TExpr> {
+        match &l.lit {
+            syn::Lit::Bool(b) => Ok(TExpr {
+                kind: EKind::Const(Const::Bool(b.value)),
+                ty: Ty::Bool,
+            }),
+            syn::Lit::Int(i) => {
+                let v: i64 = i.base10_parse().map_err(|e| {
+                    self.errors.push(e);
+                    Reported
+                })?;
+                if v > i32::MAX as i64 {
+                    self.err(i.span(), "integer literal does not fit in i32");
+                    return Err(Reported);
+                }
+                Ok(TExpr {
+                    kind: EKind::Const(Const::Int(v)),
+                    ty: Ty::Int { lo: v, hi: v },
+                })
+            }
+            other => {
+                self.err(
+                    other.span(),
+                    "only integers and `true`/`false` are literals in a domain",
+                );
+                Err(Reported)
+            }
+        }
+    }
+
+    /// A name: a parameter, a local, a bound variable, an object or `nil`.
+    fn path_expr(&mut self, p: &syn::ExprPath) -> R<TExpr> {
+        let Some(ident) = p.path.get_ident() else {
+            self.err(p.span(), "expected a name");
+            return Err(Reported);
+        };
+        let name = ident.to_string();
+        if let Some((b, ty)) = self.lookup(&name) {
+            let kind = match b {
+                Binding::Param(j) => EKind::Param(j),
+                Binding::Local(k) => EKind::Local(k),
+                Binding::Bound(q) => EKind::Bound(q),
+            };
+            return Ok(TExpr { kind, ty });
+        }
+        if name == "nil" {
+            let set = crate::analyse::ObjSet {
+                nil: true,
+                ..Default::default()
+            };
+            return Ok(TExpr {
+                kind: EKind::Const(Const::Obj(0)),
+                ty: Ty::Obj(set),
+            });
+        }
+        if let Some(&id) = self.m.object_names.get(&name) {
+            let obj = &self.m.objects[id as usize - 1];
+            let ty = match obj.ty {
+                Some(t) => self.obj_ty(t),
+                None => {
+                    let mut set = crate::analyse::ObjSet::default();
+                    set.syms.insert(id);
+                    Ty::Obj(set)
+                }
+            };
+            return Ok(TExpr {
+                kind: EKind::Const(Const::Obj(id)),
+                ty,
+            });
+        }
+        if name == "fail" {
+            self.err(ident.span(), "`fail` is a step of a body, not a value");
+        } else if let Some(c) = self.m.callables.get(&name) {
+            let what = match c {
+                Callable::Var(_) => "state variable",
+                Callable::Rigid(_) => "relation",
+                Callable::Command(_) => "command",
+                Callable::Task(_) => "task",
+            };
+            self.err(
+                ident.span(),
+                format!("{what} `{name}` needs its arguments: `{name}(...)`"),
+            );
+        } else {
+            self.err(
+                ident.span(),
+                format!("unknown name `{name}`: not a parameter, local or object"),
+            );
+        }
+        Err(Reported)
+    }
+
+    /// A call in an expression: a state variable, a rigid relation or a quantifier.
+    fn call_expr(&mut self, call: &syn::ExprCall) -> R<TExpr> {
+        let Expr::Path(fp) = &*call.func else {
+            self.err(
+                call.func.span(),
+                "expected the name of a state variable or relation",
+            );
+            return Err(Reported);
+        };
+        let Some(fname) = fp.path.get_ident() else {
+            self.err(
+                call.func.span(),
+                "expected the name of a state variable or relation",
+            );
+            return Err(Reported);
+        };
+        let name = fname.to_string();
+        if name == "exists" || name == "forall" {
+            let exists = name == "exists";
+            let (var, ty, body) = self.quantifier(exists, call)?;
+            let q = self.quants;
+            self.quants += 1;
+            let vty = self.obj_ty(ty);
+            self.scopes
+                .push(vec![(var.to_string(), Binding::Bound(q), vty)]);
+            let body = self.bool_expr(&body);
+            self.scopes.pop();
+            return Ok(TExpr {
+                kind: EKind::Quant {
+                    exists,
+                    bound: q,
+                    ty,
+                    body: Box::new(body?),
+                },
+                ty: Ty::Bool,
+            });
+        }
+        match self.m.callables.get(&name).copied() {
+            Some(Callable::Var(v)) => self.read_var(call, fname, v),
+            Some(Callable::Rigid(r)) => {
+                let rel = &self.m.rigids[r];
+                let args = self.args(
+                    fname,
+                    &rel.params,
+                    &call.args,
+                    call.span(),
+                    "relation",
+                    false,
+                )?;
+                Ok(TExpr {
+                    kind: EKind::Rigid { rel: r, args },
+                    ty: Ty::Bool,
+                })
+            }
+            Some(Callable::Command(_)) => {
+                let msg = if self.in_pre {
+                    format!("a precondition cannot trigger command `{name}`; a test only reads the state")
+                } else {
+                    format!("command `{name}` is a step, not a value; call it on its own line")
+                };
+                self.err(fname.span(), msg);
+                Err(Reported)
+            }
+            Some(Callable::Task(_)) => {
+                let msg = if self.in_pre {
+                    format!(
+                        "a precondition cannot refine task `{name}`; a test only reads the state"
+                    )
+                } else {
+                    format!("task `{name}` is a step, not a value; call it on its own line")
+                };
+                self.err(fname.span(), msg);
+                Err(Reported)
+            }
+            None => {
+                self.err(
+                    fname.span(),
+                    format!("unknown state variable or relation `{name}`"),
+                );
+                Err(Reported)
+            }
+        }
+    }
+
+    /// A read of state variable `v`, its arguments checked.
+    fn read_var(&mut self, call: &syn::ExprCall, fname: &Ident, v: usize) -> R<TExpr> {
+        let var = &self.m.vars[v];
+        let args = self.args(
+            fname,
+            &var.params,
+            &call.args,
+            call.span(),
+            "state variable",
+            false,
+        )?;
+        Ok(TExpr {
+            kind: EKind::Read { var: v, args },
+            ty: var.ty.clone(),
+        })
+    }
+
+    /// `!test` and `-value`.
+    fn unary(&mut self, u: &syn::ExprUnary) -> R<TExpr> {
+        match u.op {
+            UnOp::Not(_) => {
+                let a = self.bool_expr(&u.expr)?;
+                Ok(TExpr {
+                    kind: EKind::Not(Box::new(a)),
+                    ty: Ty::Bool,
+                })
+            }
+            UnOp::Neg(_) => {
+                let a = self.expr(&u.expr)?;
+                let Ty::Int { lo, hi } = a.ty else {
+                    self.err(u.span(), "only integers can be negated");
+                    return Err(Reported);
+                };
+                let zero = TExpr {
+                    kind: EKind::Const(Const::Int(0)),
+                    ty: Ty::Int { lo: 0, hi: 0 },
+                };
+                if let EKind::Const(Const::Int(v)) = a.kind {
+                    return Ok(TExpr {
+                        kind: EKind::Const(Const::Int(-v)),
+                        ty: Ty::Int { lo: -v, hi: -v },
+                    });
+                }
+                Ok(TExpr {
+                    kind: EKind::Arith {
+                        op: ArithOp::Sub,
+                        a: Box::new(zero),
+                        b: Box::new(a),
+                    },
+                    ty: Ty::Int { lo: -hi, hi: -lo },
+                })
+            }
+            _ => {
+                self.err(u.span(), "this operator is not part of the domain language");
                 Err(Reported)
             }
         }
@@ -449,104 +468,107 @@ impl Lower<'_> {
                 };
                 Ok(TExpr { kind, ty: Ty::Bool })
             }
-            BinOp::Add(_) | BinOp::Sub(_) => {
-                let l = self.expr(&b.left);
-                let r = self.expr(&b.right);
-                let (l, r) = (l?, r?);
-                let (Ty::Int { lo: a0, hi: a1 }, Ty::Int { lo: b0, hi: b1 }) = (&l.ty, &r.ty)
-                else {
-                    self.err(
-                        op_span,
-                        format!(
-                            "arithmetic takes integers, found {} and {}",
-                            self.m.describe(&l.ty),
-                            self.m.describe(&r.ty)
-                        ),
-                    );
-                    return Err(Reported);
-                };
-                let (op, ty) = if matches!(b.op, BinOp::Add(_)) {
-                    (
-                        ArithOp::Add,
-                        Ty::Int {
-                            lo: a0 + b0,
-                            hi: a1 + b1,
-                        },
-                    )
-                } else {
-                    (
-                        ArithOp::Sub,
-                        Ty::Int {
-                            lo: a0 - b1,
-                            hi: a1 - b0,
-                        },
-                    )
-                };
-                Ok(TExpr {
-                    kind: EKind::Arith {
-                        op,
-                        a: Box::new(l),
-                        b: Box::new(r),
-                    },
-                    ty,
-                })
-            }
-            _ if cmp.is_some() => {
-                let op = cmp.unwrap_or(CmpOp::Eq);
-                let l = self.expr(&b.left);
-                let r = self.expr(&b.right);
-                let (l, r) = (l?, r?);
-                let ordered = !matches!(op, CmpOp::Eq | CmpOp::Ne);
-                let ok = match (&l.ty, &r.ty) {
-                    (Ty::Int { .. }, Ty::Int { .. }) => true,
-                    (Ty::Bool, Ty::Bool) | (Ty::Obj(_), Ty::Obj(_)) if !ordered => true,
-                    _ => false,
-                };
-                if !ok {
-                    let msg = if !ordered
-                        || matches!((&l.ty, &r.ty), (Ty::Int { .. }, _) | (_, Ty::Int { .. }))
-                    {
-                        format!(
-                            "cannot compare {} with {}",
-                            self.m.describe(&l.ty),
-                            self.m.describe(&r.ty)
-                        )
-                    } else {
-                        format!(
-                            "`<`, `>`, `<=` and `>=` compare integers, found {} and {}",
-                            self.m.describe(&l.ty),
-                            self.m.describe(&r.ty)
-                        )
-                    };
-                    self.err(op_span, msg);
-                    return Err(Reported);
-                }
-                if matches!((&l.ty, &r.ty), (Ty::Obj(_), Ty::Obj(_)))
-                    && !self.m.overlap(&l.ty, &r.ty)
-                {
-                    self.err(
-                        op_span,
-                        format!(
-                            "cannot compare {} with {}: no value is both",
-                            self.m.describe(&l.ty),
-                            self.m.describe(&r.ty)
-                        ),
-                    );
-                    return Err(Reported);
-                }
-                Ok(TExpr {
-                    kind: EKind::Cmp {
-                        op,
-                        a: Box::new(l),
-                        b: Box::new(r),
-                    },
-                    ty: Ty::Bool,
-                })
-            }
+            BinOp::Add(_) | BinOp::Sub(_) => self.arith(b, op_span),
+            _ if cmp.is_some() => self.comparison(b, op_span, cmp),
             _ => {
                 self.err(op_span, "this operator is not part of the domain language");
                 Err(Reported)
             }
         }
+    }
+
+    /// `+` and `-`: the result's range from the operands' ranges.
+    fn arith(&mut self, b: &syn::ExprBinary, op_span: Span) -> R<TExpr> {
+        let l = self.expr(&b.left);
+        let r = self.expr(&b.right);
+        let (l, r) = (l?, r?);
+        let (Ty::Int { lo: a0, hi: a1 }, Ty::Int { lo: b0, hi: b1 }) = (&l.ty, &r.ty) else {
+            self.err(
+                op_span,
+                format!(
+                    "arithmetic takes integers, found {} and {}",
+                    self.m.describe(&l.ty),
+                    self.m.describe(&r.ty)
+                ),
+            );
+            return Err(Reported);
+        };
+        let (op, ty) = if matches!(b.op, BinOp::Add(_)) {
+            (
+                ArithOp::Add,
+                Ty::Int {
+                    lo: a0 + b0,
+                    hi: a1 + b1,
+                },
+            )
+        } else {
+            (
+                ArithOp::Sub,
+                Ty::Int {
+                    lo: a0 - b1,
+                    hi: a1 - b0,
+                },
+            )
+        };
+        Ok(TExpr {
+            kind: EKind::Arith {
+                op,
+                a: Box::new(l),
+                b: Box::new(r),
+            },
+            ty,
+        })
+    }
+
+    /// A comparison; `<` and the like only between integers, `==` between values that can meet.
+    fn comparison(&mut self, b: &syn::ExprBinary, op_span: Span, cmp: Option<CmpOp>) -> R<TExpr> {
+        let op = cmp.unwrap_or(CmpOp::Eq);
+        let l = self.expr(&b.left);
+        let r = self.expr(&b.right);
+        let (l, r) = (l?, r?);
+        let ordered = !matches!(op, CmpOp::Eq | CmpOp::Ne);
+        let ok = match (&l.ty, &r.ty) {
+            (Ty::Int { .. }, Ty::Int { .. }) => true,
+            (Ty::Bool, Ty::Bool) | (Ty::Obj(_), Ty::Obj(_)) if !ordered => true,
+            _ => false,
+        };
+        if !ok {
+            let msg = if !ordered
+                || matches!((&l.ty, &r.ty), (Ty::Int { .. }, _) | (_, Ty::Int { .. }))
+            {
+                format!(
+                    "cannot compare {} with {}",
+                    self.m.describe(&l.ty),
+                    self.m.describe(&r.ty)
+                )
+            } else {
+                format!(
+                    "`<`, `>`, `<=` and `>=` compare integers, found {} and {}",
+                    self.m.describe(&l.ty),
+                    self.m.describe(&r.ty)
+                )
+            };
+            self.err(op_span, msg);
+            return Err(Reported);
+        }
+        if matches!((&l.ty, &r.ty), (Ty::Obj(_), Ty::Obj(_))) && !self.m.overlap(&l.ty, &r.ty) {
+            self.err(
+                op_span,
+                format!(
+                    "cannot compare {} with {}: no value is both",
+                    self.m.describe(&l.ty),
+                    self.m.describe(&r.ty)
+                ),
+            );
+            return Err(Reported);
+        }
+        Ok(TExpr {
+            kind: EKind::Cmp {
+                op,
+                a: Box::new(l),
+                b: Box::new(r),
+            },
+            ty: Ty::Bool,
+        })
     }
 }
