@@ -58,38 +58,8 @@ impl Analyser {
                 );
                 continue;
             }
-            let mut bound = Vec::new();
-            for (arg, (_, tty)) in md.target_args.iter().zip(&task_params) {
-                match params.iter().position(|p| p.name == *arg) {
-                    Some(j) => {
-                        if bound.contains(&j) {
-                            a.err(arg.span(), format!("parameter `{arg}` is bound twice by the task"));
-                        }
-                        if !a.m.subset(tty, &params[j].ty) {
-                            a.err(arg.span(), format!("parameter `{arg}` is {} but task `{}` gives it {}", a.m.describe(&params[j].ty), md.target, a.m.describe(tty)));
-                        }
-                        bound.push(j);
-                    }
-                    None => a.err(arg.span(), format!("`{arg}` is not a parameter of method `{}`; the task's arguments name the method's parameters", md.name)),
-                }
-            }
-            let mut free = Vec::new();
-            let mut count: u64 = 1;
-            for (j, p) in params.iter().enumerate() {
-                if bound.contains(&j) {
-                    continue;
-                }
-                let n = match (&p.ty, a.m.single_type(&p.ty)) {
-                    (_, Some(t)) => a.m.types[t].count as u64,
-                    (Ty::Bool, _) => 2,
-                    _ => {
-                        a.err(p.name.span(), format!("parameter `{}` is not bound by the task, so Instances enumerates it: give it one object type or `bool`", p.name));
-                        1
-                    }
-                };
-                count *= n;
-                free.push(j);
-            }
+            let bound = a.bind(md, &params, &task_params);
+            let (free, mut count) = a.free_params(&params, &bound);
             if offset as u64 + count > u16::MAX as u64 {
                 a.err(md.name.span(), format!("method `{}` has {count} instances, which brings the domain past 65535 method instances; bind more parameters through the task", md.name));
                 count = 0;
@@ -109,5 +79,54 @@ impl Analyser {
             });
             offset += count as u32;
         }
+    }
+
+    /// For each task argument, the method parameter it names, checked against the task's range.
+    fn bind(
+        &mut self,
+        md: &parse::MethodDecl,
+        params: &[ParamInfo],
+        task_params: &[(Ident, Ty)],
+    ) -> Vec<usize> {
+        let a = self;
+        let mut bound = Vec::new();
+        for (arg, (_, tty)) in md.target_args.iter().zip(task_params) {
+            match params.iter().position(|p| p.name == *arg) {
+                Some(j) => {
+                    if bound.contains(&j) {
+                        a.err(arg.span(), format!("parameter `{arg}` is bound twice by the task"));
+                    }
+                    if !a.m.subset(tty, &params[j].ty) {
+                        a.err(arg.span(), format!("parameter `{arg}` is {} but task `{}` gives it {}", a.m.describe(&params[j].ty), md.target, a.m.describe(tty)));
+                    }
+                    bound.push(j);
+                }
+                None => a.err(arg.span(), format!("`{arg}` is not a parameter of method `{}`; the task's arguments name the method's parameters", md.name)),
+            }
+        }
+        bound
+    }
+
+    /// The parameters the task does not bind, and how many ground instances they make.
+    fn free_params(&mut self, params: &[ParamInfo], bound: &[usize]) -> (Vec<usize>, u64) {
+        let a = self;
+        let mut free = Vec::new();
+        let mut count: u64 = 1;
+        for (j, p) in params.iter().enumerate() {
+            if bound.contains(&j) {
+                continue;
+            }
+            let n = match (&p.ty, a.m.single_type(&p.ty)) {
+                (_, Some(t)) => a.m.types[t].count as u64,
+                (Ty::Bool, _) => 2,
+                _ => {
+                    a.err(p.name.span(), format!("parameter `{}` is not bound by the task, so Instances enumerates it: give it one object type or `bool`", p.name));
+                    1
+                }
+            };
+            count *= n;
+            free.push(j);
+        }
+        (free, count)
     }
 }

@@ -5,6 +5,12 @@ use crate::parse::{self};
 
 impl Analyser {
     pub(super) fn state(&mut self, d: &parse::Decls) {
+        self.vars(d);
+        self.rigids(d);
+    }
+
+    /// State variables: parameters, range and default value.
+    fn vars(&mut self, d: &parse::Decls) {
         let a = self;
         for v in &d.vars {
             let params = a.params(&v.params, &format!("state variable `{}`", v.name));
@@ -44,8 +50,11 @@ impl Analyser {
                 default,
             });
         }
+    }
 
-        // Rigid relations: truth tables.
+    /// Rigid relations: parameters checked, listed tuples into a truth table.
+    fn rigids(&mut self, d: &parse::Decls) {
+        let a = self;
         for r in &d.rigids {
             let params = a.params(&r.params, &format!("relation `{}`", r.name));
             let mut dims = Vec::new();

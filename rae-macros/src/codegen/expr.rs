@@ -10,18 +10,7 @@ impl Gen<'_> {
     pub(super) fn expr(&self, e: &TExpr, ctx: Ctx) -> TokenStream {
         match &e.kind {
             EKind::Const(c) => self.constant(*c),
-            EKind::Param(j) => {
-                let name = &ctx.params[*j];
-                let v = if ctx.in_self {
-                    quote!(self.#name)
-                } else {
-                    quote!(#name)
-                };
-                match &e.ty {
-                    Ty::Int { .. } => quote!((#v as i32)),
-                    _ => v,
-                }
-            }
+            EKind::Param(j) => self.param(*j, &e.ty, ctx),
             EKind::Local(k) => {
                 let name = &ctx.locals[*k];
                 quote!(self.#name)
@@ -71,26 +60,7 @@ impl Gen<'_> {
                 let a = self.expr(a, ctx);
                 quote!((!#a))
             }
-            EKind::Arith { op, a, b } => {
-                let (a, b) = (self.expr(a, ctx), self.expr(b, ctx));
-                let f = match op {
-                    ArithOp::Add => quote!(checked_add),
-                    ArithOp::Sub => quote!(checked_sub),
-                };
-                let overflow = match ctx.mode {
-                    Mode::Pre => quote!(return false),
-                    Mode::ModelPre => quote!(
-                        return ::core::result::Result::Err(::rae_core::ModelError::Precondition)
-                    ),
-                    Mode::ModelEff => {
-                        quote!(return ::core::result::Result::Err(::rae_core::ModelError::Overflow))
-                    }
-                    Mode::Body => {
-                        quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Overflow))
-                    }
-                };
-                quote!(match i32::#f(#a, #b) { ::core::option::Option::Some(__v) => __v, ::core::option::Option::None => { #overflow } })
-            }
+            EKind::Arith { op, a, b } => self.arith(*op, a, b, ctx),
             EKind::Quant {
                 exists,
                 bound,
@@ -106,13 +76,52 @@ impl Gen<'_> {
                     quote!({ let mut __r = true; for #q in #t::iter() { if !#body { __r = false; break; } } __r })
                 }
             }
-            EKind::Narrow { inner, to, what } => {
-                let v = self.expr(inner, ctx);
-                let test = self.member(to, &quote!(__v));
-                let fail = self.fail_range(ctx, what, self.as_i32(to, quote!(__v)));
-                quote!({ let __v = #v; if !#test { #fail } __v })
-            }
+            EKind::Narrow { inner, to, what } => self.narrow(inner, to, what, ctx),
         }
+    }
+
+    /// A parameter: a field of the frame in a body, an argument elsewhere.
+    fn param(&self, j: usize, ty: &Ty, ctx: Ctx) -> TokenStream {
+        let name = &ctx.params[j];
+        let v = if ctx.in_self {
+            quote!(self.#name)
+        } else {
+            quote!(#name)
+        };
+        match ty {
+            Ty::Int { .. } => quote!((#v as i32)),
+            _ => v,
+        }
+    }
+
+    /// Checked `+` or `-`: overflow leaves the way the context says.
+    fn arith(&self, op: ArithOp, a: &TExpr, b: &TExpr, ctx: Ctx) -> TokenStream {
+        let (a, b) = (self.expr(a, ctx), self.expr(b, ctx));
+        let f = match op {
+            ArithOp::Add => quote!(checked_add),
+            ArithOp::Sub => quote!(checked_sub),
+        };
+        let overflow = match ctx.mode {
+            Mode::Pre => quote!(return false),
+            Mode::ModelPre => {
+                quote!(return ::core::result::Result::Err(::rae_core::ModelError::Precondition))
+            }
+            Mode::ModelEff => {
+                quote!(return ::core::result::Result::Err(::rae_core::ModelError::Overflow))
+            }
+            Mode::Body => {
+                quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Overflow))
+            }
+        };
+        quote!(match i32::#f(#a, #b) { ::core::option::Option::Some(__v) => __v, ::core::option::Option::None => { #overflow } })
+    }
+
+    /// A value checked against the receiver's range at run time.
+    fn narrow(&self, inner: &TExpr, to: &Ty, what: &str, ctx: Ctx) -> TokenStream {
+        let v = self.expr(inner, ctx);
+        let test = self.member(to, &quote!(__v));
+        let fail = self.fail_range(ctx, what, self.as_i32(to, quote!(__v)));
+        quote!({ let __v = #v; if !#test { #fail } __v })
     }
 
     /// `Enum::Variant { param: arg, ... }` for a call of `sig` with `args`.
