@@ -1,8 +1,8 @@
 //! Method frames: one coroutine struct per method, its `scan`, `resume` and `Display`.
 
 use super::*;
-use crate::analyse::Storage;
-use crate::lower::{Lowered, Term};
+use crate::analyse::{MethodInfo, Storage};
+use crate::lower::{Lowered, TExpr, Term};
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 
@@ -10,7 +10,6 @@ impl Gen<'_> {
     pub(super) fn method_items(&self, index: usize, l: &Lowered) -> (TokenStream, TokenStream) {
         let mi = &self.m.methods[index];
         let frame = camel(&mi.name);
-        let repr = &self.repr;
         let docs = &mi.docs;
         let pfields: Vec<Ident> = mi.params.iter().map(|p| p.name.clone()).collect();
         let pstore: Vec<TokenStream> = mi.params.iter().map(|p| self.storage(&p.storage)).collect();
@@ -51,44 +50,7 @@ impl Gen<'_> {
             .iter()
             .map(|p| self.storage(&p.storage))
             .collect();
-        let mut inits = Vec::new();
-        let mut id_terms = Vec::new();
-        let sizes: Vec<u32> = mi
-            .free
-            .iter()
-            .map(|j| match self.m.single_type(&mi.params[*j].ty) {
-                Some(t) => self.m.types[t].count,
-                None => 2,
-            })
-            .collect();
-        for (j, p) in mi.params.iter().enumerate() {
-            let f = &pfields[j];
-            if let Some(k) = mi.bound.iter().position(|b| *b == j) {
-                let t = &targs[k];
-                let v = match &p.storage {
-                    Storage::Int(i) => quote!(#t as #i),
-                    _ => quote!(#t),
-                };
-                inits.push(quote!(#f: #v));
-            } else {
-                let pos = mi.free.iter().position(|x| *x == j).unwrap_or(0);
-                let stride: u32 = sizes[pos + 1..].iter().product();
-                let size = Literal::u16_unsuffixed(sizes[pos] as u16);
-                let stride = Literal::u16_unsuffixed(stride as u16);
-                match self.m.single_type(&p.ty) {
-                    Some(t) => {
-                        let tn = &self.m.types[t].name;
-                        inits.push(quote!(#f: Obj(#tn::FIRST + ((k / #stride) % #size) as #repr)));
-                        id_terms
-                            .push(quote!(+ (#tn::index(self.#f).unwrap_or(0) as u16) * #stride));
-                    }
-                    None => {
-                        inits.push(quote!(#f: (k / #stride) % #size == 1));
-                        id_terms.push(quote!(+ (self.#f as u16) * #stride));
-                    }
-                }
-            }
-        }
+        let (inits, id_terms) = self.instance_fields(mi, &pfields, &targs);
         let offset = Literal::u16_unsuffixed(mi.offset as u16);
         let count = Literal::u16_unsuffixed(mi.count as u16);
         let body_ctx = Ctx {
@@ -125,118 +87,7 @@ impl Gen<'_> {
             .unwrap_or(0);
         let done_pc = l.blocks.len();
         let done_lit = Literal::usize_unsuffixed(done_pc);
-        let mut arms = Vec::new();
-        for (b, block) in l.blocks.iter().enumerate() {
-            let pc = Literal::usize_unsuffixed(b);
-            let ops: Vec<TokenStream> = block
-                .ops
-                .iter()
-                .map(|(k, e)| {
-                    let f = &lfields[*k];
-                    let v = self.expr(e, body_ctx);
-                    quote!(self.#f = #v;)
-                })
-                .collect();
-            let goto = |n: usize| {
-                let n = Literal::usize_unsuffixed(n);
-                quote!(self.pc = #n;)
-            };
-            let term = match &block.term {
-                Term::Goto(n) => goto(*n),
-                Term::If { cond, then, els } => {
-                    let c = self.expr(cond, body_ctx);
-                    let (t, e) = (
-                        Literal::usize_unsuffixed(*then),
-                        Literal::usize_unsuffixed(*els),
-                    );
-                    quote!(self.pc = if #c { #t } else { #e };)
-                }
-                Term::IfExists {
-                    local,
-                    ty,
-                    cond,
-                    then,
-                    els,
-                } => {
-                    let f = &lfields[*local];
-                    let tn = &self.m.types[*ty].name;
-                    let c = self.expr(cond, body_ctx);
-                    let (t, e) = (
-                        Literal::usize_unsuffixed(*then),
-                        Literal::usize_unsuffixed(*els),
-                    );
-                    quote! {
-                        let mut __found = false;
-                        for __o in #tn::iter() {
-                            self.#f = __o;
-                            if #c { __found = true; break; }
-                        }
-                        self.pc = if __found { #t } else { #e };
-                    }
-                }
-                Term::Assign {
-                    var,
-                    args,
-                    value,
-                    next,
-                } => {
-                    let v = &self.m.vars[*var];
-                    let variant = camel(&v.name);
-                    let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
-                    let av: Vec<TokenStream> =
-                        args.iter().map(|a| self.expr(a, body_ctx)).collect();
-                    let val = self.expr(value, body_ctx);
-                    let g = goto(*next);
-                    quote! {
-                        let __fact = Fact::#variant { #(#pn: #av,)* value: #val };
-                        #g
-                        return ::rae_core::Step::Assign(__fact);
-                    }
-                }
-                Term::Command { cmd, args, next } => {
-                    let built = self.build(quote!(Command), &self.m.commands[*cmd], args, body_ctx);
-                    let g = goto(*next);
-                    quote! {
-                        let __command = #built;
-                        #g
-                        return ::rae_core::Step::Command(__command);
-                    }
-                }
-                Term::Task { task, args, next } => {
-                    let built = self.build(quote!(Task), &self.m.tasks[*task], args, body_ctx);
-                    let g = goto(*next);
-                    quote! {
-                        let __task = #built;
-                        #g
-                        return ::rae_core::Step::Task(__task);
-                    }
-                }
-                Term::Concurrent { branches, next } => {
-                    let n = branches.len() as u8;
-                    let starts = branches.iter().map(|b| Literal::usize_unsuffixed(*b));
-                    let rest =
-                        (branches.len()..branch_count).map(|_| Literal::usize_unsuffixed(done_pc));
-                    let g = goto(*next);
-                    quote! {
-                        self.branch_pcs = [#(#starts,)* #(#rest,)*];
-                        #g
-                        return ::rae_core::Step::Concurrent(#n);
-                    }
-                }
-                Term::Suspend { next } => {
-                    let g = goto(*next);
-                    quote!(#g return ::rae_core::Step::Suspend;)
-                }
-                Term::WaitUntil { cond, next } => {
-                    let c = self.expr(cond, body_ctx);
-                    let g = goto(*next);
-                    quote!(if #c { #g } else { return ::rae_core::Step::Wait; })
-                }
-                Term::Fail => quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Fail);),
-                Term::Done => quote!(return ::rae_core::Step::Done;),
-            };
-            arms.push(quote!(#pc => { #(#ops)* #term }));
-        }
+        let arms = self.arms(l, &lfields, body_ctx, branch_count);
 
         let task_variant = camel(&task.name);
         let task_fields: Vec<&Ident> = task.params.iter().map(|p| &p.name).collect();
@@ -260,6 +111,7 @@ impl Gen<'_> {
             #[derive(Clone, Debug, PartialEq)]
             pub struct
         };
+        let resume = resume_items(&frame, &arms);
         let item = quote! {
             #header #frame {
                 #(#pdocs pub #pfields: #pstore,)*
@@ -301,33 +153,8 @@ impl Gen<'_> {
                 fn task(&self) -> Task {
                     Task::#task_variant { #(#task_fields: #task_values,)* }
                 }
-
-                fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> {
-                    loop {
-                        match self.pc {
-                            #(#arms)*
-                            _ => return ::rae_core::Step::Done,
-                        }
-                    }
-                }
-
-                /// Runs branch `branch` (1-based) of the open `concurrent!`, or the body for 0.
-                fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> {
-                    let Some(k) = (branch as usize).checked_sub(1) else {
-                        return self.resume(s);
-                    };
-                    let ::core::option::Option::Some(&pc) = self.branch_pcs.get(k) else {
-                        return ::rae_core::Step::Done;
-                    };
-                    let main = ::core::mem::replace(&mut self.pc, pc);
-                    let step = self.resume(s);
-                    if let ::core::option::Option::Some(slot) = self.branch_pcs.get_mut(k) {
-                        *slot = self.pc;
-                    }
-                    self.pc = main;
-                    step
-                }
             }
+            #resume
             impl ::core::fmt::Display for #frame {
                 fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
                     #fmt
@@ -337,4 +164,241 @@ impl Gen<'_> {
         let variant = quote!(#(#docs)* #frame(#frame));
         (item, variant)
     }
+
+    /// One match arm per block: its local assignments, then its terminator.
+    fn arms(
+        &self,
+        l: &Lowered,
+        lfields: &[Ident],
+        body_ctx: Ctx,
+        branch_count: usize,
+    ) -> Vec<TokenStream> {
+        let done_pc = l.blocks.len();
+        let mut arms = Vec::new();
+        for (b, block) in l.blocks.iter().enumerate() {
+            let pc = Literal::usize_unsuffixed(b);
+            let ops: Vec<TokenStream> = block
+                .ops
+                .iter()
+                .map(|(k, e)| {
+                    let f = &lfields[*k];
+                    let v = self.expr(e, body_ctx);
+                    quote!(self.#f = #v;)
+                })
+                .collect();
+            let term = self.terminator(&block.term, lfields, body_ctx, branch_count, done_pc);
+            arms.push(quote!(#pc => { #(#ops)* #term }));
+        }
+        arms
+    }
+    /// The code of a block's terminator: a jump, a test, or a step that returns to the engine.
+    fn terminator(
+        &self,
+        term: &Term,
+        lfields: &[Ident],
+        body_ctx: Ctx,
+        branch_count: usize,
+        done_pc: usize,
+    ) -> TokenStream {
+        match term {
+            Term::Goto(n) => goto(*n),
+            Term::If { cond, then, els } => {
+                let c = self.expr(cond, body_ctx);
+                let (t, e) = (
+                    Literal::usize_unsuffixed(*then),
+                    Literal::usize_unsuffixed(*els),
+                );
+                quote!(self.pc = if #c { #t } else { #e };)
+            }
+            Term::IfExists {
+                local,
+                ty,
+                cond,
+                then,
+                els,
+            } => {
+                let f = &lfields[*local];
+                let tn = &self.m.types[*ty].name;
+                let c = self.expr(cond, body_ctx);
+                let (t, e) = (
+                    Literal::usize_unsuffixed(*then),
+                    Literal::usize_unsuffixed(*els),
+                );
+                quote! {
+                    let mut __found = false;
+                    for __o in #tn::iter() {
+                        self.#f = __o;
+                        if #c { __found = true; break; }
+                    }
+                    self.pc = if __found { #t } else { #e };
+                }
+            }
+            Term::Assign {
+                var,
+                args,
+                value,
+                next,
+            } => {
+                let v = &self.m.vars[*var];
+                let variant = camel(&v.name);
+                let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+                let av: Vec<TokenStream> = args.iter().map(|a| self.expr(a, body_ctx)).collect();
+                let val = self.expr(value, body_ctx);
+                let g = goto(*next);
+                quote! {
+                    let __fact = Fact::#variant { #(#pn: #av,)* value: #val };
+                    #g
+                    return ::rae_core::Step::Assign(__fact);
+                }
+            }
+            Term::Command { cmd, args, next } => self.command_step(*cmd, args, *next, body_ctx),
+            Term::Task { task, args, next } => self.task_step(*task, args, *next, body_ctx),
+            Term::Concurrent { branches, next } => {
+                self.concurrent(branches, *next, branch_count, done_pc)
+            }
+            Term::Suspend { next } => {
+                let g = goto(*next);
+                quote!(#g return ::rae_core::Step::Suspend;)
+            }
+            Term::WaitUntil { cond, next } => {
+                let c = self.expr(cond, body_ctx);
+                let g = goto(*next);
+                quote!(if #c { #g } else { return ::rae_core::Step::Wait; })
+            }
+            Term::Fail => quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Fail);),
+            Term::Done => quote!(return ::rae_core::Step::Done;),
+        }
+    }
+
+    /// A command: built from its arguments, returned to the engine to trigger.
+    fn command_step(&self, cmd: usize, args: &[TExpr], next: usize, body_ctx: Ctx) -> TokenStream {
+        let built = self.build(quote!(Command), &self.m.commands[cmd], args, body_ctx);
+        let g = goto(next);
+        quote! {
+            let __command = #built;
+            #g
+            return ::rae_core::Step::Command(__command);
+        }
+    }
+
+    /// A subtask: built from its arguments, returned to the engine to refine.
+    fn task_step(&self, task: usize, args: &[TExpr], next: usize, body_ctx: Ctx) -> TokenStream {
+        let built = self.build(quote!(Task), &self.m.tasks[task], args, body_ctx);
+        let g = goto(next);
+        quote! {
+            let __task = #built;
+            #g
+            return ::rae_core::Step::Task(__task);
+        }
+    }
+
+    /// `concurrent!`: each branch's first block into `branch_pcs` (unused ones past the end), then the split.
+    fn concurrent(
+        &self,
+        branches: &[usize],
+        next: usize,
+        branch_count: usize,
+        done_pc: usize,
+    ) -> TokenStream {
+        let n = branches.len() as u8;
+        let starts = branches.iter().map(|b| Literal::usize_unsuffixed(*b));
+        let rest = (branches.len()..branch_count).map(|_| Literal::usize_unsuffixed(done_pc));
+        let g = goto(next);
+        quote! {
+            self.branch_pcs = [#(#starts,)* #(#rest,)*];
+            #g
+            return ::rae_core::Step::Concurrent(#n);
+        }
+    }
+
+    /// How `scan` builds instance `k` (bound parameters from the task's `t0, t1, ...`, free
+    /// ones from `k`), and the terms `instance()` sums to number it back.
+    fn instance_fields(
+        &self,
+        mi: &MethodInfo,
+        pfields: &[Ident],
+        targs: &[Ident],
+    ) -> (Vec<TokenStream>, Vec<TokenStream>) {
+        let repr = &self.repr;
+        let mut inits = Vec::new();
+        let mut id_terms = Vec::new();
+        let sizes: Vec<u32> = mi
+            .free
+            .iter()
+            .map(|j| match self.m.single_type(&mi.params[*j].ty) {
+                Some(t) => self.m.types[t].count,
+                None => 2,
+            })
+            .collect();
+        for (j, p) in mi.params.iter().enumerate() {
+            let f = &pfields[j];
+            if let Some(k) = mi.bound.iter().position(|b| *b == j) {
+                let t = &targs[k];
+                let v = match &p.storage {
+                    Storage::Int(i) => quote!(#t as #i),
+                    _ => quote!(#t),
+                };
+                inits.push(quote!(#f: #v));
+            } else {
+                let pos = mi.free.iter().position(|x| *x == j).unwrap_or(0);
+                let stride: u32 = sizes[pos + 1..].iter().product();
+                let size = Literal::u16_unsuffixed(sizes[pos] as u16);
+                let stride = Literal::u16_unsuffixed(stride as u16);
+                match self.m.single_type(&p.ty) {
+                    Some(t) => {
+                        let tn = &self.m.types[t].name;
+                        inits.push(quote!(#f: Obj(#tn::FIRST + ((k / #stride) % #size) as #repr)));
+                        id_terms
+                            .push(quote!(+ (#tn::index(self.#f).unwrap_or(0) as u16) * #stride));
+                    }
+                    None => {
+                        inits.push(quote!(#f: (k / #stride) % #size == 1));
+                        id_terms.push(quote!(+ (self.#f as u16) * #stride));
+                    }
+                }
+            }
+        }
+        (inits, id_terms)
+    }
+}
+
+/// `resume` (one step of the body from `pc`) and `resume_branch` (the same arms run with a
+/// branch's own program counter).
+fn resume_items(frame: &Ident, arms: &[TokenStream]) -> TokenStream {
+    quote! {
+        #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
+        impl #frame {
+        fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> {
+            loop {
+                match self.pc {
+                    #(#arms)*
+                    _ => return ::rae_core::Step::Done,
+                }
+            }
+        }
+
+        /// Runs branch `branch` (1-based) of the open `concurrent!`, or the body for 0.
+        fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> {
+            let Some(k) = (branch as usize).checked_sub(1) else {
+                return self.resume(s);
+            };
+            let ::core::option::Option::Some(&pc) = self.branch_pcs.get(k) else {
+                return ::rae_core::Step::Done;
+            };
+            let main = ::core::mem::replace(&mut self.pc, pc);
+            let step = self.resume(s);
+            if let ::core::option::Option::Some(slot) = self.branch_pcs.get_mut(k) {
+                *slot = self.pc;
+            }
+            self.pc = main;
+            step
+        }
+        }
+    }
+}
+
+/// `self.pc = n;`
+fn goto(n: usize) -> TokenStream {
+    let n = Literal::usize_unsuffixed(n);
+    quote!(self.pc = #n;)
 }
