@@ -12,19 +12,12 @@ impl Gen<'_> {
         let frame = camel(&mi.name);
         let docs = &mi.docs;
         let pfields: Vec<Ident> = mi.params.iter().map(|p| p.name.clone()).collect();
-        let pstore: Vec<TokenStream> = mi.params.iter().map(|p| self.storage(&p.storage)).collect();
-        let pdocs: Vec<TokenStream> = mi
-            .params
-            .iter()
-            .map(|p| doc(&format!("Parameter `{}`.", p.name)))
-            .collect();
         let lfields: Vec<Ident> = l
             .locals
             .iter()
             .enumerate()
             .map(|(k, x)| format_ident!("{}_l{}", x.name, k))
             .collect();
-        let lstore: Vec<TokenStream> = l.locals.iter().map(|x| self.storage(&x.storage)).collect();
         let linit: Vec<TokenStream> = l
             .locals
             .iter()
@@ -34,22 +27,9 @@ impl Gen<'_> {
                 Storage::Int(_) => quote!(0),
             })
             .collect();
-        let pc_ty = if l.blocks.len() <= 256 {
-            quote!(u8)
-        } else {
-            quote!(u16)
-        };
 
         // Instances: bound parameters come from the task, free ones from the instance number.
-        let task = &self.m.tasks[mi.target];
-        let targs: Vec<Ident> = (0..task.params.len())
-            .map(|k| format_ident!("t{}", k))
-            .collect();
-        let tstore: Vec<TokenStream> = task
-            .params
-            .iter()
-            .map(|p| self.storage(&p.storage))
-            .collect();
+        let (targs, tstore) = self.task_args(mi);
         let (inits, id_terms) = self.instance_fields(mi, &pfields, &targs);
         let offset = Literal::u16_unsuffixed(mi.offset as u16);
         let count = Literal::u16_unsuffixed(mi.count as u16);
@@ -63,62 +43,21 @@ impl Gen<'_> {
             mode: Mode::Pre,
             ..body_ctx
         };
-        let pre = match &l.pre {
-            Some(e) => self.expr(e, pre_ctx),
-            None => quote!(true),
-        };
+        let (pre, stop) = self.pre_and_stop(l, pre_ctx);
         let has_stop = l.stop.is_some();
-        let stop = match &l.stop {
-            // A stop condition that cannot be evaluated does not stop the method.
-            Some(e) => self.expr(e, pre_ctx),
-            None => quote!(false),
-        };
 
         // The coroutine: one match arm per block, each ending in its terminator. Concurrent
         // branches keep their own program counters, `branch_pcs`; `done_pc` is past every block.
-        let branch_count = l
-            .blocks
-            .iter()
-            .filter_map(|b| match &b.term {
-                Term::Concurrent { branches, .. } => Some(branches.len()),
-                _ => None,
-            })
-            .max()
-            .unwrap_or(0);
+        let branch_count = branch_count(l);
         let done_pc = l.blocks.len();
         let done_lit = Literal::usize_unsuffixed(done_pc);
         let arms = self.arms(l, &lfields, body_ctx, branch_count);
 
-        let task_variant = camel(&task.name);
-        let task_fields: Vec<&Ident> = task.params.iter().map(|p| &p.name).collect();
-        let task_values: Vec<TokenStream> = mi
-            .bound
-            .iter()
-            .zip(&task.params)
-            .map(|(j, tp)| {
-                let f = &pfields[*j];
-                match &tp.storage {
-                    Storage::Int(i) => quote!(self.#f as #i),
-                    _ => quote!(self.#f),
-                }
-            })
-            .collect();
-        let shown: Vec<TokenStream> = pfields.iter().map(|f| quote!(&self.#f)).collect();
-        let fmt = self.fmt_call(&mi.name.to_string(), &shown);
-
-        let header = quote_spanned! {mi.name.span()=>
-            #(#docs)*
-            #[derive(Clone, Debug, PartialEq)]
-            pub struct
-        };
         let resume = resume_items(&frame, &arms);
+        let frame_struct = self.frame_struct(mi, l, &lfields, branch_count);
+        let task_and_display = self.task_and_display(mi, &frame, &pfields);
         let item = quote! {
-            #header #frame {
-                #(#pdocs pub #pfields: #pstore,)*
-                #(#lfields: #lstore,)*
-                pc: #pc_ty,
-                branch_pcs: [#pc_ty; #branch_count],
-            }
+            #frame_struct
             #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
             impl #frame {
                 const OFFSET: u16 = #offset;
@@ -149,22 +88,114 @@ impl Gen<'_> {
                 fn instance(&self) -> ::rae_core::InstanceId {
                     ::rae_core::InstanceId(Self::OFFSET #(#id_terms)*)
                 }
-
-                fn task(&self) -> Task {
-                    Task::#task_variant { #(#task_fields: #task_values,)* }
-                }
             }
             #resume
-            impl ::core::fmt::Display for #frame {
-                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
-                    #fmt
-                }
-            }
+            #task_and_display
         };
         let variant = quote!(#(#docs)* #frame(#frame));
         (item, variant)
     }
 
+    /// The frame: the method's parameters (public, documented), its locals, the program
+    /// counter and one per `concurrent!` branch; spanned on the method's name.
+    fn frame_struct(
+        &self,
+        mi: &MethodInfo,
+        l: &Lowered,
+        lfields: &[Ident],
+        branch_count: usize,
+    ) -> TokenStream {
+        let frame = camel(&mi.name);
+        let docs = &mi.docs;
+        let pfields: Vec<&Ident> = mi.params.iter().map(|p| &p.name).collect();
+        let pstore: Vec<TokenStream> = mi.params.iter().map(|p| self.storage(&p.storage)).collect();
+        let pdocs: Vec<TokenStream> = mi
+            .params
+            .iter()
+            .map(|p| doc(&format!("Parameter `{}`.", p.name)))
+            .collect();
+        let lstore: Vec<TokenStream> = l.locals.iter().map(|x| self.storage(&x.storage)).collect();
+        let pc_ty = if l.blocks.len() <= 256 {
+            quote!(u8)
+        } else {
+            quote!(u16)
+        };
+        let header = quote_spanned! {mi.name.span()=>
+            #(#docs)*
+            #[derive(Clone, Debug, PartialEq)]
+            pub struct
+        };
+        quote! {
+            #header #frame {
+                #(#pdocs pub #pfields: #pstore,)*
+                #(#lfields: #lstore,)*
+                pc: #pc_ty,
+                branch_pcs: [#pc_ty; #branch_count],
+            }
+        }
+    }
+
+    /// `task()` (the task instance the frame serves, from its bound parameters) and `Display`.
+    fn task_and_display(&self, mi: &MethodInfo, frame: &Ident, pfields: &[Ident]) -> TokenStream {
+        let task = &self.m.tasks[mi.target];
+        let task_variant = camel(&task.name);
+        let task_fields: Vec<&Ident> = task.params.iter().map(|p| &p.name).collect();
+        let task_values: Vec<TokenStream> = mi
+            .bound
+            .iter()
+            .zip(&task.params)
+            .map(|(j, tp)| {
+                let f = &pfields[*j];
+                match &tp.storage {
+                    Storage::Int(i) => quote!(self.#f as #i),
+                    _ => quote!(self.#f),
+                }
+            })
+            .collect();
+        let shown: Vec<TokenStream> = pfields.iter().map(|f| quote!(&self.#f)).collect();
+        let fmt = self.fmt_call(&mi.name.to_string(), &shown);
+        quote! {
+            #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
+            impl #frame {
+                fn task(&self) -> Task {
+                    Task::#task_variant { #(#task_fields: #task_values,)* }
+                }
+            }
+            impl ::core::fmt::Display for #frame {
+                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                    #fmt
+                }
+            }
+        }
+    }
+
+    /// The precondition and the stop condition, as tests on `self` and the state `s`.
+    fn pre_and_stop(&self, l: &Lowered, pre_ctx: Ctx) -> (TokenStream, TokenStream) {
+        let pre = match &l.pre {
+            Some(e) => self.expr(e, pre_ctx),
+            None => quote!(true),
+        };
+        let stop = match &l.stop {
+            // A stop condition that cannot be evaluated does not stop the method.
+            Some(e) => self.expr(e, pre_ctx),
+            None => quote!(false),
+        };
+        (pre, stop)
+    }
+
+    /// `scan`'s parameters: the task's arguments `t0, t1, ...` with their storage types.
+    fn task_args(&self, mi: &MethodInfo) -> (Vec<Ident>, Vec<TokenStream>) {
+        let task = &self.m.tasks[mi.target];
+        let targs: Vec<Ident> = (0..task.params.len())
+            .map(|k| format_ident!("t{}", k))
+            .collect();
+        let tstore: Vec<TokenStream> = task
+            .params
+            .iter()
+            .map(|p| self.storage(&p.storage))
+            .collect();
+        (targs, tstore)
+    }
     /// One match arm per block: its local assignments, then its terminator.
     fn arms(
         &self,
@@ -401,4 +432,16 @@ fn resume_items(frame: &Ident, arms: &[TokenStream]) -> TokenStream {
 fn goto(n: usize) -> TokenStream {
     let n = Literal::usize_unsuffixed(n);
     quote!(self.pc = #n;)
+}
+
+/// The most branches any `concurrent!` of the method has: the length of `branch_pcs`.
+fn branch_count(l: &Lowered) -> usize {
+    l.blocks
+        .iter()
+        .filter_map(|b| match &b.term {
+            Term::Concurrent { branches, .. } => Some(branches.len()),
+            _ => None,
+        })
+        .max()
+        .unwrap_or(0)
 }
