@@ -25,9 +25,6 @@ pub fn generate(
         IntKind::U16
     };
     let g = Gen { m, repr };
-    let min_depth = figures.min_depth;
-    let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
-    let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
     let state_budget = state_budget(m, budget);
     let attrs = &d.attrs;
     let vis = &d.vis;
@@ -58,6 +55,37 @@ pub fn generate(
         "A task or an event.",
     );
 
+    let (frames, method_enum) = method_enum(&g, lowered);
+
+    let domain_impl = domain_impl(&g, goals, max_effects, figures, &name, hash);
+    quote! {
+        #(#attrs)*
+        #vis mod #ident {
+            #(#items)*
+
+            #types
+            #state
+            #command_enum
+            #model_fn
+            #state_budget
+            #task_enum
+            #(#frames)*
+
+            #method_enum
+
+            /// The domain, as the engine sees it.
+            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+            pub struct Domain;
+
+            #domain_impl
+        }
+    }
+}
+
+/// The method frames, and `Method`: one variant per method, dispatching `Coroutine` and
+/// `Display` to its frame.
+fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<TokenStream>, TokenStream) {
+    let m = g.m;
     let mut frames = Vec::new();
     let mut variants = Vec::new();
     let mut names = Vec::new();
@@ -89,7 +117,39 @@ pub fn generate(
     } else {
         quote!(match self { #(Method::#names(x) => ::core::fmt::Display::fmt(x, f),)* })
     };
+    let items = quote! {
+    /// A method instance, with its coroutine frame.
+    #[derive(Clone, Debug, PartialEq)]
+    pub enum Method { #(#variants,)* }
 
+    impl ::rae_core::Coroutine<Domain> for Method {
+        fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
+        fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
+        fn stopped(&self, s: &State) -> bool { #stopped }
+        fn has_stop(&self) -> bool { #has_stop }
+        fn task(&self) -> Task { #task_of }
+        fn instance(&self) -> ::rae_core::InstanceId { #instance }
+    }
+
+    impl ::core::fmt::Display for Method {
+        fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result { #fmt }
+    }
+    };
+    (frames, items)
+}
+
+/// Per task: `next_instance`'s scans, `kind`, `holds` (goals) and `priority` arms.
+struct TaskArms {
+    instance_body: TokenStream,
+    kind_body: TokenStream,
+    holds_arms: Vec<TokenStream>,
+    priority_arms: Vec<TokenStream>,
+    timeout_arms: Vec<TokenStream>,
+}
+
+/// The arms, task by task, with the commands' timeouts.
+fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
+    let m = g.m;
     // Instances: per task, its methods in declaration order.
     let mut instance_arms = Vec::new();
     let mut kind_arms = Vec::new();
@@ -156,92 +216,86 @@ pub fn generate(
     } else {
         quote!(match task { #(#kind_arms,)* })
     };
+    TaskArms {
+        instance_body,
+        kind_body,
+        holds_arms,
+        priority_arms,
+        timeout_arms,
+    }
+}
 
+/// `impl Domain for Domain`: the figures as constants, and the task, command and state
+/// functions the engine calls.
+fn domain_impl(
+    g: &Gen<'_>,
+    goals: &[Option<TExpr>],
+    max_effects: usize,
+    figures: &Bounds,
+    name: &str,
+    hash: u32,
+) -> TokenStream {
+    let min_depth = figures.min_depth;
+    let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
+    let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
+    let TaskArms {
+        instance_body,
+        kind_body,
+        holds_arms,
+        priority_arms,
+        timeout_arms,
+    } = task_arms(g, goals);
     quote! {
-        #(#attrs)*
-        #vis mod #ident {
-            #(#items)*
+    impl ::rae_core::Domain for Domain {
+        const NAME: &'static str = #name;
+        const HASH: u32 = #hash;
+        const MIN_DEPTH: usize = #min_depth;
+        const MAX_EFFECTS: usize = #max_effects;
+        const MAX_RESUME_OPS: u32 = #max_resume_ops;
+        const MAX_INSTANCES: u32 = #max_instances;
+        type State = State;
+        type Task = Task;
+        type Command = Command;
+        type Fact = Fact;
+        type Method = Method;
 
-            #types
-            #state
-            #command_enum
-            #model_fn
-            #state_budget
-            #task_enum
-            #(#frames)*
+        fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
 
-            /// A method instance, with its coroutine frame.
-            #[derive(Clone, Debug, PartialEq)]
-            pub enum Method { #(#variants,)* }
-
-            impl ::rae_core::Coroutine<Domain> for Method {
-                fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
-                fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
-                fn stopped(&self, s: &State) -> bool { #stopped }
-                fn has_stop(&self) -> bool { #has_stop }
-                fn task(&self) -> Task { #task_of }
-                fn instance(&self) -> ::rae_core::InstanceId { #instance }
-            }
-
-            impl ::core::fmt::Display for Method {
-                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result { #fmt }
-            }
-
-            /// The domain, as the engine sees it.
-            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-            pub struct Domain;
-
-            impl ::rae_core::Domain for Domain {
-                const NAME: &'static str = #name;
-                const HASH: u32 = #hash;
-                const MIN_DEPTH: usize = #min_depth;
-                const MAX_EFFECTS: usize = #max_effects;
-                const MAX_RESUME_OPS: u32 = #max_resume_ops;
-                const MAX_INSTANCES: u32 = #max_instances;
-                type State = State;
-                type Task = Task;
-                type Command = Command;
-                type Fact = Fact;
-                type Method = Method;
-
-                fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
-
-                #[allow(unreachable_code)]
-                fn priority(task: &Task) -> u8 {
-                    match *task {
-                        #(#priority_arms,)*
-                    }
-                }
-
-                #[allow(unused_variables, unreachable_code, clippy::all)]
-                fn holds(task: &Task, s: &State) -> bool {
-                    match *task {
-                        #(#holds_arms,)*
-                        #[allow(unreachable_patterns)]
-                        _ => false,
-                    }
-                }
-
-                #[allow(unused_variables)]
-                fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
-                    #instance_body
-                }
-
-                #[allow(unreachable_code)]
-                fn timeout(command: &Command) -> ::core::option::Option<u32> {
-                    match *command {
-                        #(#timeout_arms,)*
-                    }
-                }
-
-                fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
-                    __model(command, state, emit)
-                }
-
-                fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
-                    __apply(state, fact)
-                }
+        #[allow(unreachable_code)]
+        fn priority(task: &Task) -> u8 {
+            match *task {
+                #(#priority_arms,)*
             }
         }
+
+        #[allow(unused_variables, unreachable_code, clippy::all)]
+        fn holds(task: &Task, s: &State) -> bool {
+            match *task {
+                #(#holds_arms,)*
+                #[allow(unreachable_patterns)]
+                _ => false,
+            }
+        }
+
+        #[allow(unused_variables)]
+        fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+            #instance_body
+        }
+
+        #[allow(unreachable_code)]
+        fn timeout(command: &Command) -> ::core::option::Option<u32> {
+            match *command {
+                #(#timeout_arms,)*
+            }
+        }
+
+        fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+            __model(command, state, emit)
+        }
+
+        fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
+            __apply(state, fact)
+        }
+    }
     }
 }
