@@ -33,98 +33,13 @@ impl Gen<'_> {
                 }
                 #index_fn
             });
-            let variant = camel(name);
-            let wide = self.wide(&v.ty);
-            let vdoc = doc(&format!(
-                "`{}({}) = value`.",
-                name,
-                pnames
-                    .iter()
-                    .map(|p| p.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-            let pdocs: Vec<TokenStream> = pnames
-                .iter()
-                .map(|p| doc(&format!("Parameter `{p}`.")))
-                .collect();
-            fact_variants.push(quote! {
-                #vdoc
-                #variant { #(#pdocs #pnames: Obj,)* /// The value assigned.
-                    value: #wide }
-            });
-            let shown: Vec<TokenStream> = pnames.iter().map(|p| quote!(#p)).collect();
-            let call = self.fmt_call(&name.to_string(), &shown);
-            fact_fmt.push(quote!(Fact::#variant { #(#pnames,)* value } => { #call?; f.write_str(" = ")?; ::core::fmt::Display::fmt(value, f) }));
-            let what = name.to_string();
-            let test = self.member(&v.ty, &quote!(value));
-            let value_i32 = self.as_i32(&v.ty, quote!(value));
-            let first_arg = pnames
-                .first()
-                .map(|p| quote!(#p.0 as i32))
-                .unwrap_or(quote!(-1));
-            let store_value = match &v.storage {
-                Storage::Int(i) => quote!(value as #i),
-                _ => quote!(value),
-            };
-            apply.push(quote! {
-                Fact::#variant { #(#pnames,)* value } => {
-                    let ::core::option::Option::Some(i) = State::#index(#(#pnames),*) else {
-                        return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #first_arg });
-                    };
-                    if !#test {
-                        return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #value_i32 });
-                    }
-                    if let ::core::option::Option::Some(slot) = s.#name.get_mut(i) {
-                        *slot = #store_value;
-                    }
-                    ::core::result::Result::Ok(())
-                }
-            });
+            let (variant, fmt) = self.fact_variant(v);
+            fact_variants.push(variant);
+            fact_fmt.push(fmt);
+            apply.push(self.apply_arm(v, &index));
         }
-        let mut rigids = Vec::new();
-        for r in &self.m.rigids {
-            let name = &r.name;
-            let table_name = format_ident!("__RIGID_{}", name.to_string().to_uppercase());
-            let n = Literal::usize_unsuffixed(r.table.len());
-            let cells = &r.table;
-            let index = format_ident!("__{}_index", name);
-            let index_fn = self.index_fn(&index, &r.params);
-            let pnames: Vec<&Ident> = r.params.iter().map(|p| &p.name).collect();
-            let docs = &r.docs;
-            rigids.push(quote_spanned! {name.span()=>
-                const #table_name: [bool; #n] = [#(#cells),*];
-                #index_fn
-                #(#docs)*
-                pub fn #name(#(#pnames: Obj),*) -> bool {
-                    match #index(#(#pnames),*) {
-                        ::core::option::Option::Some(i) => #table_name.get(i).copied().unwrap_or(false),
-                        ::core::option::Option::None => false,
-                    }
-                }
-            });
-        }
-        let fact_variants_codec: Vec<WireVariant> = self
-            .m
-            .vars
-            .iter()
-            .map(|v| {
-                let mut fields: Vec<(Ident, Storage, Ty, bool)> = v
-                    .params
-                    .iter()
-                    .map(|p| (p.name.clone(), p.storage, p.ty.clone(), false))
-                    .collect();
-                fields.push((
-                    Ident::new("value", Span::call_site()),
-                    v.storage,
-                    v.ty.clone(),
-                    true,
-                ));
-                (camel(&v.name), fields)
-            })
-            .collect();
-        let fact_codec =
-            self.codec_impl(&Ident::new("Fact", Span::call_site()), &fact_variants_codec);
+        let rigids = self.rigid_items();
+        let fact_codec = self.fact_codec();
         let apply_body = if apply.is_empty() {
             quote!(match *f {})
         } else {
@@ -166,6 +81,120 @@ impl Gen<'_> {
                 #apply_body
             }
             #(#rigids)*
+        }
+    }
+
+    /// `Fact`'s variant for variable `v` (documented), and its `Display` arm.
+    fn fact_variant(&self, v: &crate::analyse::Var) -> (TokenStream, TokenStream) {
+        let name = &v.name;
+        let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let variant = camel(name);
+        let wide = self.wide(&v.ty);
+        let vdoc = doc(&format!(
+            "`{}({}) = value`.",
+            name,
+            pnames
+                .iter()
+                .map(|p| p.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        let pdocs: Vec<TokenStream> = pnames
+            .iter()
+            .map(|p| doc(&format!("Parameter `{p}`.")))
+            .collect();
+        let variant_item = quote! {
+            #vdoc
+            #variant { #(#pdocs #pnames: Obj,)* /// The value assigned.
+                value: #wide }
+        };
+        let shown: Vec<TokenStream> = pnames.iter().map(|p| quote!(#p)).collect();
+        let call = self.fmt_call(&name.to_string(), &shown);
+        let fmt_arm = quote!(Fact::#variant { #(#pnames,)* value } => { #call?; f.write_str(" = ")?; ::core::fmt::Display::fmt(value, f) });
+        (variant_item, fmt_arm)
+    }
+
+    /// Each rigid relation: its truth table as a constant, and a test function.
+    fn rigid_items(&self) -> Vec<TokenStream> {
+        let mut rigids = Vec::new();
+        for r in &self.m.rigids {
+            let name = &r.name;
+            let table_name = format_ident!("__RIGID_{}", name.to_string().to_uppercase());
+            let n = Literal::usize_unsuffixed(r.table.len());
+            let cells = &r.table;
+            let index = format_ident!("__{}_index", name);
+            let index_fn = self.index_fn(&index, &r.params);
+            let pnames: Vec<&Ident> = r.params.iter().map(|p| &p.name).collect();
+            let docs = &r.docs;
+            rigids.push(quote_spanned! {name.span()=>
+                const #table_name: [bool; #n] = [#(#cells),*];
+                #index_fn
+                #(#docs)*
+                pub fn #name(#(#pnames: Obj),*) -> bool {
+                    match #index(#(#pnames),*) {
+                        ::core::option::Option::Some(i) => #table_name.get(i).copied().unwrap_or(false),
+                        ::core::option::Option::None => false,
+                    }
+                }
+            });
+        }
+        rigids
+    }
+
+    /// The wire encoding of `Fact`: the parameters, then the value (sent as is, checked when
+    /// applied).
+    fn fact_codec(&self) -> TokenStream {
+        let fact_variants_codec: Vec<WireVariant> = self
+            .m
+            .vars
+            .iter()
+            .map(|v| {
+                let mut fields: Vec<(Ident, Storage, Ty, bool)> = v
+                    .params
+                    .iter()
+                    .map(|p| (p.name.clone(), p.storage, p.ty.clone(), false))
+                    .collect();
+                fields.push((
+                    Ident::new("value", Span::call_site()),
+                    v.storage,
+                    v.ty.clone(),
+                    true,
+                ));
+                (camel(&v.name), fields)
+            })
+            .collect();
+        self.codec_impl(&Ident::new("Fact", Span::call_site()), &fact_variants_codec)
+    }
+
+    /// `__apply`'s arm for variable `v`: the slot found, the value checked, then stored.
+    fn apply_arm(&self, v: &crate::analyse::Var, index: &Ident) -> TokenStream {
+        let name = &v.name;
+        let variant = camel(name);
+        let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let what = name.to_string();
+        let test = self.member(&v.ty, &quote!(value));
+        let value_i32 = self.as_i32(&v.ty, quote!(value));
+        let first_arg = pnames
+            .first()
+            .map(|p| quote!(#p.0 as i32))
+            .unwrap_or(quote!(-1));
+        let store_value = match &v.storage {
+            Storage::Int(i) => quote!(value as #i),
+            _ => quote!(value),
+        };
+        quote! {
+            Fact::#variant { #(#pnames,)* value } => {
+                let ::core::option::Option::Some(i) = State::#index(#(#pnames),*) else {
+                    return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #first_arg });
+                };
+                if !#test {
+                    return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #value_i32 });
+                }
+                if let ::core::option::Option::Some(slot) = s.#name.get_mut(i) {
+                    *slot = #store_value;
+                }
+                ::core::result::Result::Ok(())
+            }
         }
     }
 }
