@@ -1,10 +1,16 @@
+#![warn(clippy::too_many_lines)]
 #![doc = include_str!("../../docs/dsl.md")]
 //!
 //! ## Inside the macro
 //!
-//! Four stages, one module each: `parse` (tokens to declarations), `analyse` (names, objects,
-//! ranges), `lower` (bodies to a checked control-flow graph) and `codegen` (Rust items). Errors
-//! of every stage are collected and reported together.
+//! Four stages, one module each, with one file per construct inside: `parse` (tokens to
+//! declarations; a file per declaration macro), `analyse` (names, objects, ranges; a file per
+//! pass), `lower` (bodies checked in `lower/check.rs`, lowered to a control-flow graph in
+//! `lower/body.rs`, loops proven to pass a step in `lower/spin.rs`, the task depth in
+//! `lower/depth.rs`) and `codegen` (Rust items; a file per generated family). Beside them,
+//! `bounds` computes the work per step and checks the attribute's budget, and `hash` the
+//! domain's fingerprint. Errors of every stage are collected and reported together; a check
+//! that failed returns `error::Reported` once its error is pushed.
 
 mod analyse;
 mod bounds;

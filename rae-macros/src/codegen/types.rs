@@ -10,42 +10,9 @@ impl Gen<'_> {
         let mut out = TokenStream::new();
         let mut name_arms = Vec::new();
         for t in &self.m.types {
-            let name = &t.name;
-            let docs = &t.docs;
             let first = Literal::u32_unsuffixed(t.first);
-            let count = Literal::usize_unsuffixed(t.count as usize);
             let last = Literal::u32_unsuffixed(t.first + t.count - 1);
-            out.extend(quote_spanned! {name.span()=>
-                #(#docs)*
-                #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-                pub struct #name;
-                #[allow(dead_code)]
-                impl #name {
-                    /// How many objects the type has.
-                    pub const COUNT: usize = #count;
-                    const FIRST: #repr = #first;
-                    /// The `i`-th object of the type, counting from 0.
-                    pub const fn nth(i: usize) -> ::core::option::Option<Obj> {
-                        if i < Self::COUNT { ::core::option::Option::Some(Obj(Self::FIRST + i as #repr)) } else { ::core::option::Option::None }
-                    }
-                    /// Where `o` stands among the type's objects, if it is one of them.
-                    pub const fn index(o: Obj) -> ::core::option::Option<usize> {
-                        if o.0 >= Self::FIRST && ((o.0 - Self::FIRST) as usize) < Self::COUNT {
-                            ::core::option::Option::Some((o.0 - Self::FIRST) as usize)
-                        } else {
-                            ::core::option::Option::None
-                        }
-                    }
-                    /// Whether `o` is an object of the type.
-                    pub const fn contains(o: Obj) -> bool {
-                        Self::index(o).is_some()
-                    }
-                    /// The type's objects, in declaration order.
-                    pub fn iter() -> impl ::core::iter::Iterator<Item = Obj> {
-                        (0..Self::COUNT).map(|i| Obj(Self::FIRST + i as #repr))
-                    }
-                }
-            });
+            out.extend(self.object_type(t));
             if t.named {
                 let names: Vec<String> = (t.first..t.first + t.count)
                     .map(|id| self.m.obj_name(id))
@@ -96,6 +63,47 @@ impl Gen<'_> {
                 }
             }
             #out
+        }
+    }
+
+    /// An object type: a unit struct with its count, first number, `nth`, `index`,
+    /// `contains` and `iter`; spanned on the declared name.
+    fn object_type(&self, t: &crate::analyse::ObjType) -> TokenStream {
+        let repr = &self.repr;
+        let name = &t.name;
+        let docs = &t.docs;
+        let first = Literal::u32_unsuffixed(t.first);
+        let count = Literal::usize_unsuffixed(t.count as usize);
+        quote_spanned! {name.span()=>
+            #(#docs)*
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            pub struct #name;
+            #[allow(dead_code)]
+            impl #name {
+                /// How many objects the type has.
+                pub const COUNT: usize = #count;
+                const FIRST: #repr = #first;
+                /// The `i`-th object of the type, counting from 0.
+                pub const fn nth(i: usize) -> ::core::option::Option<Obj> {
+                    if i < Self::COUNT { ::core::option::Option::Some(Obj(Self::FIRST + i as #repr)) } else { ::core::option::Option::None }
+                }
+                /// Where `o` stands among the type's objects, if it is one of them.
+                pub const fn index(o: Obj) -> ::core::option::Option<usize> {
+                    if o.0 >= Self::FIRST && ((o.0 - Self::FIRST) as usize) < Self::COUNT {
+                        ::core::option::Option::Some((o.0 - Self::FIRST) as usize)
+                    } else {
+                        ::core::option::Option::None
+                    }
+                }
+                /// Whether `o` is an object of the type.
+                pub const fn contains(o: Obj) -> bool {
+                    Self::index(o).is_some()
+                }
+                /// The type's objects, in declaration order.
+                pub fn iter() -> impl ::core::iter::Iterator<Item = Obj> {
+                    (0..Self::COUNT).map(|i| Obj(Self::FIRST + i as #repr))
+                }
+            }
         }
     }
 }

@@ -10,84 +10,14 @@ pub(super) fn state_items(input: ParseStream) -> syn::Result<StateItems> {
     while !input.is_empty() {
         let docs = input.call(Attribute::parse_outer)?;
         if input.peek(Token![type]) {
-            input.parse::<Token![type]>()?;
-            let name: Ident = input.parse()?;
-            input.parse::<Token![=]>()?;
-            let objects = if input.peek(token::Brace) {
-                let inner;
-                braced!(inner in input);
-                let names = Punctuated::<Ident, Token![,]>::parse_terminated(&inner)?;
-                Objects::Named(names.into_iter().collect())
-            } else if input.peek(LitInt) {
-                Objects::Counted(input.parse()?)
-            } else {
-                return Err(input.error(
-                    "expected the type's objects: `{ a, b, c }`, or a count such as `100`",
-                ));
-            };
-            input.parse::<Token![;]>()?;
-            types.push(TypeDecl {
-                docs,
-                name,
-                objects,
-            });
+            types.push(type_decl(input, docs)?);
         } else if input.peek(Ident)
             && input.peek2(Ident)
             && input.fork().parse::<Ident>()? == "rigid"
         {
-            input.parse::<Ident>()?;
-            let name: Ident = input.parse()?;
-            let params = params(input)?;
-            input.parse::<Token![=]>()?;
-            let inner;
-            braced!(inner in input);
-            let mut tuples = Vec::new();
-            while !inner.is_empty() {
-                if inner.peek(token::Paren) {
-                    let t;
-                    parenthesized!(t in inner);
-                    tuples.push(Punctuated::parse_terminated(&t)?);
-                } else {
-                    let mut one = Punctuated::new();
-                    one.push(inner.parse::<Ident>()?);
-                    tuples.push(one);
-                }
-                if inner.is_empty() {
-                    break;
-                }
-                inner.parse::<Token![,]>()?;
-            }
-            input.parse::<Token![;]>()?;
-            rigids.push(RigidDecl {
-                docs,
-                name,
-                params,
-                tuples,
-            });
+            rigids.push(rigid_decl(input, docs)?);
         } else if input.peek(Ident) {
-            let name: Ident = input.parse()?;
-            let params = params(input)?;
-            input.parse::<Token![->]>().map_err(|e| {
-                syn::Error::new(
-                    e.span(),
-                    format!("expected `->` and the range of state variable `{name}`"),
-                )
-            })?;
-            let range = type_expr(input)?;
-            let default = if input.peek(Token![=]) {
-                input.parse::<Token![=]>()?;
-                Some(input.parse()?)
-            } else {
-                None
-            };
-            input.parse::<Token![;]>()?;
-            vars.push(VarDecl {
-                docs,
-                name,
-                params,
-                range,
-                default,
-            });
+            vars.push(var_decl(input, docs)?);
         } else {
             return Err(input.error(
                 "expected `type Name = ...;`, `rigid name(...) = {...};` or a state variable `name(...) -> range;`",
@@ -95,6 +25,91 @@ pub(super) fn state_items(input: ParseStream) -> syn::Result<StateItems> {
         }
     }
     Ok((types, vars, rigids))
+}
+
+/// `type Name = { a, b };` or `type Name = 100;`, after its docs.
+fn type_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<TypeDecl> {
+    input.parse::<Token![type]>()?;
+    let name: Ident = input.parse()?;
+    input.parse::<Token![=]>()?;
+    let objects = if input.peek(token::Brace) {
+        let inner;
+        braced!(inner in input);
+        let names = Punctuated::<Ident, Token![,]>::parse_terminated(&inner)?;
+        Objects::Named(names.into_iter().collect())
+    } else if input.peek(LitInt) {
+        Objects::Counted(input.parse()?)
+    } else {
+        return Err(
+            input.error("expected the type's objects: `{ a, b, c }`, or a count such as `100`")
+        );
+    };
+    input.parse::<Token![;]>()?;
+    Ok(TypeDecl {
+        docs,
+        name,
+        objects,
+    })
+}
+
+/// `rigid name(params) = { (a, b), ... };`, after its docs.
+fn rigid_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<RigidDecl> {
+    input.parse::<Ident>()?;
+    let name: Ident = input.parse()?;
+    let params = params(input)?;
+    input.parse::<Token![=]>()?;
+    let inner;
+    braced!(inner in input);
+    let mut tuples = Vec::new();
+    while !inner.is_empty() {
+        if inner.peek(token::Paren) {
+            let t;
+            parenthesized!(t in inner);
+            tuples.push(Punctuated::parse_terminated(&t)?);
+        } else {
+            let mut one = Punctuated::new();
+            one.push(inner.parse::<Ident>()?);
+            tuples.push(one);
+        }
+        if inner.is_empty() {
+            break;
+        }
+        inner.parse::<Token![,]>()?;
+    }
+    input.parse::<Token![;]>()?;
+    Ok(RigidDecl {
+        docs,
+        name,
+        params,
+        tuples,
+    })
+}
+
+/// `name(params) -> range [= default];`, after its docs.
+fn var_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<VarDecl> {
+    let name: Ident = input.parse()?;
+    let params = params(input)?;
+    input.parse::<Token![->]>().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            format!("expected `->` and the range of state variable `{name}`"),
+        )
+    })?;
+    let range = type_expr(input)?;
+    let default = if input.peek(Token![=]) {
+        input.parse::<Token![=]>()?;
+        Some(input.parse()?)
+    } else {
+        None
+    };
+    input.parse::<Token![;]>()?;
+    Ok(VarDecl {
+        docs,
+        name,
+        params,
+        range,
+        default,
+    })
 }
 
 /// `A | B | sym`, `Option<T>`, `bool`, `u8 in 0..=100`.
