@@ -36,6 +36,13 @@ fn camel(name: &Ident) -> Ident {
 /// (a fact's value) is sent as is and checked when applied, not when decoded.
 type WireVariant = (Ident, Vec<(Ident, Storage, Ty, bool)>);
 
+/// Generated items in syn's types: each family hands back the items it made, not loose tokens.
+/// The tokens are our own, so they always parse; should one not, the error is the macro's.
+fn items(tokens: TokenStream) -> Vec<syn::Item> {
+    let file: syn::File = syn::parse_quote!(#tokens);
+    file.items
+}
+
 fn doc(text: &str) -> TokenStream {
     quote!(#[doc = #text])
 }

@@ -6,7 +6,7 @@ use crate::bounds::{Bounds, Budget};
 use crate::lower::{Lowered, LoweredModel, TExpr};
 use crate::parse::Domain;
 use proc_macro2::{Ident, Span, TokenStream};
-use quote::quote;
+use quote::{quote, ToTokens};
 use state::state_budget;
 
 /// Generates the module.
@@ -58,20 +58,20 @@ pub fn generate(
     let (frames, method_enum) = method_enum(&g, lowered);
 
     let domain_impl = domain_impl(&g, goals, max_effects, figures, &name, hash);
-    quote! {
+    let module: syn::ItemMod = syn::parse_quote! {
         #(#attrs)*
         #vis mod #ident {
             #(#items)*
 
-            #types
-            #state
-            #command_enum
-            #model_fn
+            #(#types)*
+            #(#state)*
+            #(#command_enum)*
+            #(#model_fn)*
             #state_budget
-            #task_enum
+            #(#task_enum)*
             #(#frames)*
 
-            #method_enum
+            #(#method_enum)*
 
             /// The domain, as the engine sees it.
             #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -79,19 +79,20 @@ pub fn generate(
 
             #domain_impl
         }
-    }
+    };
+    module.into_token_stream()
 }
 
 /// The method frames, and `Method`: one variant per method, dispatching `Coroutine` and
 /// `Display` to its frame.
-fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<TokenStream>, TokenStream) {
+fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::Item>) {
     let m = g.m;
     let mut frames = Vec::new();
     let mut variants = Vec::new();
     let mut names = Vec::new();
     for (k, l) in lowered.iter().enumerate() {
         let (item, variant) = g.method_items(k, l);
-        frames.push(item);
+        frames.extend(item);
         variants.push(variant);
         names.push(camel(&m.methods[k].name));
     }
@@ -117,24 +118,24 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<TokenStream>, TokenStre
     } else {
         quote!(match self { #(Method::#names(x) => ::core::fmt::Display::fmt(x, f),)* })
     };
-    let items = quote! {
-    /// A method instance, with its coroutine frame.
-    #[derive(Clone, Debug, PartialEq)]
-    pub enum Method { #(#variants,)* }
+    let items = items(quote! {
+        /// A method instance, with its coroutine frame.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum Method { #(#variants,)* }
 
-    impl ::rae_core::Coroutine<Domain> for Method {
-        fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
-        fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
-        fn stopped(&self, s: &State) -> bool { #stopped }
-        fn has_stop(&self) -> bool { #has_stop }
-        fn task(&self) -> Task { #task_of }
-        fn instance(&self) -> ::rae_core::InstanceId { #instance }
-    }
+        impl ::rae_core::Coroutine<Domain> for Method {
+            fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
+            fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
+            fn stopped(&self, s: &State) -> bool { #stopped }
+            fn has_stop(&self) -> bool { #has_stop }
+            fn task(&self) -> Task { #task_of }
+            fn instance(&self) -> ::rae_core::InstanceId { #instance }
+        }
 
-    impl ::core::fmt::Display for Method {
-        fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result { #fmt }
-    }
-    };
+        impl ::core::fmt::Display for Method {
+            fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result { #fmt }
+        }
+    });
     (frames, items)
 }
 
@@ -234,7 +235,7 @@ fn domain_impl(
     figures: &Bounds,
     name: &str,
     hash: u32,
-) -> TokenStream {
+) -> syn::ItemImpl {
     let min_depth = figures.min_depth;
     let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
     let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
@@ -245,57 +246,57 @@ fn domain_impl(
         priority_arms,
         timeout_arms,
     } = task_arms(g, goals);
-    quote! {
-    impl ::rae_core::Domain for Domain {
-        const NAME: &'static str = #name;
-        const HASH: u32 = #hash;
-        const MIN_DEPTH: usize = #min_depth;
-        const MAX_EFFECTS: usize = #max_effects;
-        const MAX_RESUME_OPS: u32 = #max_resume_ops;
-        const MAX_INSTANCES: u32 = #max_instances;
-        type State = State;
-        type Task = Task;
-        type Command = Command;
-        type Fact = Fact;
-        type Method = Method;
+    syn::parse_quote! {
+        impl ::rae_core::Domain for Domain {
+            const NAME: &'static str = #name;
+            const HASH: u32 = #hash;
+            const MIN_DEPTH: usize = #min_depth;
+            const MAX_EFFECTS: usize = #max_effects;
+            const MAX_RESUME_OPS: u32 = #max_resume_ops;
+            const MAX_INSTANCES: u32 = #max_instances;
+            type State = State;
+            type Task = Task;
+            type Command = Command;
+            type Fact = Fact;
+            type Method = Method;
 
-        fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+            fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
 
-        #[allow(unreachable_code)]
-        fn priority(task: &Task) -> u8 {
-            match *task {
-                #(#priority_arms,)*
+            #[allow(unreachable_code)]
+            fn priority(task: &Task) -> u8 {
+                match *task {
+                    #(#priority_arms,)*
+                }
+            }
+
+            #[allow(unused_variables, unreachable_code, clippy::all)]
+            fn holds(task: &Task, s: &State) -> bool {
+                match *task {
+                    #(#holds_arms,)*
+                    #[allow(unreachable_patterns)]
+                    _ => false,
+                }
+            }
+
+            #[allow(unused_variables)]
+            fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+                #instance_body
+            }
+
+            #[allow(unreachable_code)]
+            fn timeout(command: &Command) -> ::core::option::Option<u32> {
+                match *command {
+                    #(#timeout_arms,)*
+                }
+            }
+
+            fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+                __model(command, state, emit)
+            }
+
+            fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
+                __apply(state, fact)
             }
         }
-
-        #[allow(unused_variables, unreachable_code, clippy::all)]
-        fn holds(task: &Task, s: &State) -> bool {
-            match *task {
-                #(#holds_arms,)*
-                #[allow(unreachable_patterns)]
-                _ => false,
-            }
-        }
-
-        #[allow(unused_variables)]
-        fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
-            #instance_body
-        }
-
-        #[allow(unreachable_code)]
-        fn timeout(command: &Command) -> ::core::option::Option<u32> {
-            match *command {
-                #(#timeout_arms,)*
-            }
-        }
-
-        fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
-            __model(command, state, emit)
-        }
-
-        fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
-            __apply(state, fact)
-        }
-    }
     }
 }

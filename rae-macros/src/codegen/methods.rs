@@ -7,7 +7,7 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 
 impl Gen<'_> {
-    pub(super) fn method_items(&self, index: usize, l: &Lowered) -> (TokenStream, TokenStream) {
+    pub(super) fn method_items(&self, index: usize, l: &Lowered) -> (Vec<syn::Item>, syn::Variant) {
         let mi = &self.m.methods[index];
         let frame = camel(&mi.name);
         let docs = &mi.docs;
@@ -92,8 +92,8 @@ impl Gen<'_> {
             #resume
             #task_and_display
         };
-        let variant = quote!(#(#docs)* #frame(#frame));
-        (item, variant)
+        let variant: syn::Variant = syn::parse_quote!(#(#docs)* #frame(#frame));
+        (items(item), variant)
     }
 
     /// The frame: the method's parameters (public, documented), its locals, the program

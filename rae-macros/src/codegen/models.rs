@@ -7,7 +7,7 @@ use quote::{format_ident, quote};
 
 impl Gen<'_> {
     /// `__model(command, s, emit)`: the descriptive models of the commands.
-    pub(super) fn models(&self, models: &[Option<LoweredModel>]) -> TokenStream {
+    pub(super) fn models(&self, models: &[Option<LoweredModel>]) -> Vec<syn::Item> {
         let mut arms = Vec::new();
         for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
             let _ = c;
@@ -53,11 +53,11 @@ impl Gen<'_> {
         } else {
             quote!(match *command { #(#arms,)* })
         };
-        quote! {
+        items(quote! {
             #[allow(unused_variables, unreachable_code, clippy::all)]
             fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
                 #body
             }
-        }
+        })
     }
 }

@@ -11,7 +11,7 @@ impl Gen<'_> {
         ename: &Ident,
         sigs: &[&crate::analyse::Signature],
         what: &str,
-    ) -> TokenStream {
+    ) -> Vec<syn::Item> {
         let mut variants = Vec::new();
         let mut fmts = Vec::new();
         for s in sigs {
@@ -48,7 +48,7 @@ impl Gen<'_> {
         } else {
             quote!(match self { #(#fmts)* })
         };
-        quote! {
+        items(quote! {
             #d
             #[derive(Clone, Copy, Debug, PartialEq)]
             pub enum #ename { #(#variants,)* }
@@ -58,6 +58,6 @@ impl Gen<'_> {
                 }
             }
             #codec
-        }
+        })
     }
 }

@@ -7,7 +7,7 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 
 impl Gen<'_> {
-    pub(super) fn state_items(&self) -> TokenStream {
+    pub(super) fn state_items(&self) -> Vec<syn::Item> {
         let mut fields = Vec::new();
         let mut defaults = Vec::new();
         let mut getters = Vec::new();
@@ -50,7 +50,7 @@ impl Gen<'_> {
         } else {
             quote!(match self { #(#fact_fmt)* })
         };
-        quote! {
+        items(quote! {
             /// The state ξ: the value of every state variable.
             #[derive(Clone, Debug, PartialEq)]
             pub struct State { #(#fields,)* }
@@ -81,7 +81,7 @@ impl Gen<'_> {
                 #apply_body
             }
             #(#rigids)*
-        }
+        })
     }
 
     /// `Fact`'s variant for variable `v` (documented), and its `Display` arm.
@@ -200,10 +200,8 @@ impl Gen<'_> {
 }
 /// With `max_state_bytes = N`: a compile-time check of the state's size, at the state variable
 /// that takes the most room (counted as the macro lays it out), where shrinking helps most.
-pub(super) fn state_budget(m: &Model, budget: &Budget) -> TokenStream {
-    let Some(limit) = budget.state_bytes else {
-        return quote!();
-    };
+pub(super) fn state_budget(m: &Model, budget: &Budget) -> Option<syn::ItemConst> {
+    let limit = budget.state_bytes?;
     let span = m
         .vars
         .iter()
@@ -217,9 +215,9 @@ pub(super) fn state_budget(m: &Model, budget: &Budget) -> TokenStream {
         "the state is larger than `max_state_bytes = {}`: shrink the widest state variable (fewer objects in its parameters' types, a narrower range) or raise the budget",
         limit.value
     );
-    quote_spanned! {span=>
+    Some(syn::parse_quote_spanned! {span=>
         const _: () = ::core::assert!(::core::mem::size_of::<State>() as u64 <= #n, #text);
-    }
+    })
 }
 
 /// How many values a parameter of range `ty` indexes (as the state's arrays are laid out).

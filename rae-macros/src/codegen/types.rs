@@ -5,7 +5,7 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{quote, quote_spanned};
 
 impl Gen<'_> {
-    pub(super) fn type_items(&self) -> TokenStream {
+    pub(super) fn type_items(&self) -> Vec<syn::Item> {
         let repr = &self.repr;
         let mut out = TokenStream::new();
         let mut name_arms = Vec::new();
@@ -44,7 +44,7 @@ impl Gen<'_> {
             let d = doc(&text);
             out.extend(quote!(#d pub const #cname: Obj = #value;));
         }
-        quote! {
+        items(quote! {
             /// An object of the domain, a symbol, or `nil` (number 0), by its global number.
             #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
             pub struct Obj(pub #repr);
@@ -63,7 +63,7 @@ impl Gen<'_> {
                 }
             }
             #out
-        }
+        })
     }
 
     /// An object type: a unit struct with its count, first number, `nth`, `index`,
