@@ -222,3 +222,75 @@ fn expr(m: &Model, e: &TExpr) -> u64 {
         EKind::Quant { ty, body, .. } => objects(m, *ty) * (1 + expr(m, body)),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    /// The figures of a domain, and the budget errors for `attr`.
+    fn figures(attr: TokenStream, methods: TokenStream) -> (Bounds, Vec<String>) {
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1, r2 };
+                type Location = { l1, l2, l3 };
+                loc(r: Robot) -> Location = l1;
+            }
+            action! { move_to(r: Robot, l: Location); }
+            task! { go(r: Robot); }
+            method! { #methods }
+        } };
+        let mut errors = Vec::new();
+        let budget = budget(attr, &mut errors);
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<Lowered> = (0..m.methods.len())
+            .map(|k| crate::lower::lower(&m, k, &mut errors))
+            .collect();
+        let b = bounds(&m, &lowered);
+        check(&m, &b, &budget, &mut errors);
+        (b, errors.into_iter().map(|e| e.to_string()).collect())
+    }
+
+    #[test]
+    fn a_quantifier_counts_its_body_once_per_object() {
+        // `exists` over 3 locations: 3 * (1 + `loc(r) == l`: 4) + the quantifier 1, the test's
+        // terminator 1, then the longer branch: the command 1 + its arguments 2.
+        let (b, errors) = figures(
+            quote!(),
+            quote! {
+                m(r: Robot) for go(r) {
+                    if exists(|l: Location| loc(r) == l) { move_to(r, l1) }
+                }
+            },
+        );
+        assert!(errors.is_empty(), "{errors:?}");
+        assert_eq!(b.resume_ops, [3 * (1 + 4) + 1 + 3]);
+        assert_eq!(b.instances, [1]);
+    }
+
+    #[test]
+    fn free_parameters_count_as_instances_and_a_budget_rejects_them() {
+        let (b, errors) = figures(
+            quote!(max_instances = 2),
+            quote! {
+                m(r: Robot, l: Location) for go(r) { move_to(r, l) }
+            },
+        );
+        assert_eq!(b.instances, [3]);
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        assert!(
+            errors[0].starts_with("task `go` has 3 ground instances"),
+            "{errors:?}"
+        );
+    }
+
+    #[test]
+    fn an_unknown_budget_is_an_error() {
+        let (_, errors) = figures(quote!(max_steps = 3), quote!());
+        assert_eq!(
+            errors,
+            ["unknown budget: write `max_resume_ops`, `max_instances` or `max_state_bytes`"]
+        );
+    }
+}

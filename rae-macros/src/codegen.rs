@@ -227,3 +227,60 @@ impl Gen<'_> {
         quote!(#(#parts)*)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use quote::{quote, ToTokens};
+
+    /// The generated module of a small domain, parsed back.
+    fn module() -> syn::ItemMod {
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1 };
+                type Location = { l1, l2 };
+                loc(r: Robot) -> Location = l1;
+            }
+            action! { move_to(r: Robot, l: Location) timeout 7; }
+            task! { go(r: Robot); }
+            method! { m(r: Robot, l: Location) for go(r) { move_to(r, l) } }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered = vec![crate::lower::lower(&m, 0, &mut errors)];
+        let models = vec![crate::lower::lower_model(&m, 0, &mut errors)];
+        let goals = vec![crate::lower::lower_goal(&m, 0, &mut errors)];
+        assert!(errors.is_empty());
+        let figures = crate::bounds::bounds(&m, &lowered);
+        let budget = crate::bounds::Budget::default();
+        let out = super::generate(&d, &m, &lowered, &models, &goals, &figures, &budget);
+        syn::parse2(out).unwrap()
+    }
+
+    #[test]
+    fn the_domain_impl_carries_the_figures_and_the_timeout() {
+        let module = module();
+        let items = module.content.map(|(_, items)| items).unwrap_or_default();
+        let domain_impl = items
+            .iter()
+            .find_map(|item| match item {
+                syn::Item::Impl(i) if i.trait_.is_some() => {
+                    let text = i.to_token_stream().to_string();
+                    text.contains(":: rae_core :: Domain for Domain")
+                        .then_some(text)
+                }
+                _ => None,
+            })
+            .unwrap();
+        assert!(
+            domain_impl.contains("const MAX_INSTANCES : u32 = 2u32"),
+            "{domain_impl}"
+        );
+        assert!(domain_impl.contains("fn timeout"), "{domain_impl}");
+        assert!(domain_impl.contains("Some (7u32)"), "{domain_impl}");
+        // One frame per method, named after it.
+        assert!(items
+            .iter()
+            .any(|item| matches!(item, syn::Item::Struct(s) if s.ident == "M")));
+    }
+}
