@@ -17,6 +17,7 @@ impl Analyser {
                     format!("method `{}` is declared twice", md.name),
                 );
             }
+            a.method_name(md);
             let params = a.params(&md.params, &format!("method `{}`", md.name));
             let target = match a.m.callables.get(&md.target.to_string()).copied() {
                 Some(Callable::Task(t)) => t,
@@ -128,5 +129,40 @@ impl Analyser {
             free.push(j);
         }
         (free, count)
+    }
+
+    /// A method's name must not be a command's, task's or event's (the log could not tell them
+    /// apart) nor make a frame named like a generated item.
+    fn method_name(&mut self, md: &parse::MethodDecl) {
+        let name = md.name.to_string();
+        if let Some(c) = self.m.callables.get(&name).copied() {
+            let what = match c {
+                Callable::Command(_) => "a command",
+                Callable::Task(_) => "a task or event",
+                Callable::Var(_) => "a state variable",
+                Callable::Rigid(_) => "a rigid relation",
+            };
+            self.err(
+                md.name.span(),
+                format!("method `{name}` has the name of {what}, and the log could not tell them apart; rename the method (e.g. `m_{name}`)"),
+            );
+        }
+        let frame: String = name
+            .split('_')
+            .map(|part| {
+                let mut chars = part.chars();
+                chars
+                    .next()
+                    .map_or(String::new(), |c| c.to_uppercase().chain(chars).collect())
+            })
+            .collect();
+        if super::objects::GENERATED.contains(&frame.as_str())
+            || self.m.type_names.contains_key(&frame)
+        {
+            self.err(
+                md.name.span(),
+                format!("method `{name}` would generate a frame named `{frame}`, which is already an item of the domain; rename the method"),
+            );
+        }
     }
 }

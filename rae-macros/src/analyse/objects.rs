@@ -4,6 +4,11 @@ use super::*;
 use crate::parse::{self, Objects};
 use proc_macro2::Span;
 
+/// Names of the items generated beside the author's: a declaration may not take them.
+pub(super) const GENERATED: [&str; 7] = [
+    "Obj", "State", "Fact", "Command", "Task", "Method", "Domain",
+];
+
 impl Analyser {
     pub(super) fn objects(&mut self, d: &parse::Decls) {
         let a = self;
@@ -13,6 +18,15 @@ impl Analyser {
                     t.name.span(),
                     format!(
                         "object type `{}` must start with an upper-case letter",
+                        t.name
+                    ),
+                );
+            }
+            if GENERATED.contains(&t.name.to_string().as_str()) {
+                a.err(
+                    t.name.span(),
+                    format!(
+                        "`{}` is the name of an item the domain generates; rename the object type",
                         t.name
                     ),
                 );

@@ -122,6 +122,15 @@ impl Lower<'_> {
                     );
                     return Some(cur);
                 }
+                if self.m.object_names.contains_key(&ident.to_string()) {
+                    self.err(
+                        ident.span(),
+                        format!(
+                            "local `{ident}` would hide the object `{ident}`; rename the local"
+                        ),
+                    );
+                    return Some(cur);
+                }
                 let Some(init) = &l.init else {
                     self.err(
                         ident.span(),

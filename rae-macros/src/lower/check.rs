@@ -168,6 +168,16 @@ impl Lower<'_> {
             );
             return Err(Reported);
         }
+        if self.m.object_names.contains_key(&pi.ident.to_string()) {
+            self.err(
+                pi.ident.span(),
+                format!(
+                    "`{}` would hide the object `{}`; rename the bound variable",
+                    pi.ident, pi.ident
+                ),
+            );
+            return Err(Reported);
+        }
         Ok((pi.ident.clone(), ty, closure.body.clone()))
     }
 
@@ -551,6 +561,10 @@ impl Lower<'_> {
             self.err(op_span, msg);
             return Err(Reported);
         }
+        if let Some(msg) = self.constant_comparison(op, &l, &r) {
+            self.err(op_span, msg);
+            return Err(Reported);
+        }
         if matches!((&l.ty, &r.ty), (Ty::Obj(_), Ty::Obj(_))) && !self.m.overlap(&l.ty, &r.ty) {
             self.err(
                 op_span,
@@ -570,5 +584,49 @@ impl Lower<'_> {
             },
             ty: Ty::Bool,
         })
+    }
+
+    /// Why an integer comparison always has the same outcome, if it does: ranges that cannot
+    /// meet under `==` and `!=`, or an ordering against a constant outside the other side's
+    /// range.
+    fn constant_comparison(&self, op: CmpOp, l: &TExpr, r: &TExpr) -> Option<String> {
+        let (Ty::Int { lo: a0, hi: a1 }, Ty::Int { lo: b0, hi: b1 }) = (&l.ty, &r.ty) else {
+            return None;
+        };
+        let (a0, a1, b0, b1) = (*a0, *a1, *b0, *b1);
+        if matches!(op, CmpOp::Eq | CmpOp::Ne) {
+            if a1 >= b0 && b1 >= a0 {
+                return None;
+            }
+            let outcome = if op == CmpOp::Eq { "false" } else { "true" };
+            return Some(format!(
+                "cannot compare {} with {}: no value is both, so the test is always {outcome}",
+                self.m.describe(&l.ty),
+                self.m.describe(&r.ty)
+            ));
+        }
+        let constant = |e: &TExpr| match e.kind {
+            EKind::Const(Const::Int(v)) => Some(v),
+            _ => None,
+        };
+        let (value, other, range) = match (constant(l), constant(r)) {
+            (None, Some(v)) => (v, &l.ty, (a0, a1)),
+            (Some(v), None) => (v, &r.ty, (b0, b1)),
+            _ => return None,
+        };
+        if value >= range.0 && value <= range.1 {
+            return None;
+        }
+        let holds = match op {
+            CmpOp::Lt => a1 < b0,
+            CmpOp::Le => a1 <= b0,
+            CmpOp::Gt => a0 > b1,
+            CmpOp::Ge => a0 >= b1,
+            CmpOp::Eq | CmpOp::Ne => false,
+        };
+        Some(format!(
+            "`{value}` is outside {}, so this test is always {holds}; compare with a value in the range",
+            self.m.describe(other)
+        ))
     }
 }
