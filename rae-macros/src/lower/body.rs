@@ -287,7 +287,7 @@ impl Lower<'_> {
             Expr::Break(b) => self.break_step(b, cur),
             Expr::Macro(m) => self.macro_step(&m.mac, cur),
             other => {
-                self.err(other.span(), "not a step of a method body: expected an assignment, a command, a task, `let`, `if`, `while`, `loop`, `break` or `fail`");
+                self.err(other.span(), "not a step of a method body: expected an assignment, a command, a task, `achieve`, `wait_until`, `suspend`, `concurrent!`, `let`, `if`, `while`, `loop`, `break` or `fail`");
                 Some(cur)
             }
         }
@@ -475,6 +475,13 @@ impl Lower<'_> {
                 let exit = *exit;
                 self.end(cur, Term::Goto(exit));
                 None
+            }
+            None if self.in_branch => {
+                self.err(
+                    b.span(),
+                    "`break` cannot leave a `concurrent!` branch: a branch is a boundary; put the loop inside the branch, or let the branch end",
+                );
+                Some(cur)
             }
             None => {
                 self.err(b.span(), "`break` outside of a loop");

@@ -303,6 +303,11 @@ impl Lower<'_> {
                 ident.span(),
                 format!("{what} `{name}` needs its arguments: `{name}(...)`"),
             );
+        } else if self.locals.iter().any(|l| l.name == name) {
+            self.err(
+                ident.span(),
+                format!("local `{name}` is out of scope here: it was declared in a block that has ended; declare it before that block"),
+            );
         } else {
             self.err(
                 ident.span(),

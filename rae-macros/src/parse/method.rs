@@ -46,6 +46,13 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         input.parse::<Token![:]>()?;
         stop = Some(Expr::parse_without_eager_brace(input)?);
     }
+    if input.peek(Ident) && input.peek2(Token![:]) {
+        let word: Ident = input.parse()?;
+        return Err(syn::Error::new(
+            word.span(),
+            format!("unknown clause `{word}:`; a method takes `pre: test` and `stop: test` before its body"),
+        ));
+    }
     if !input.peek(token::Brace) {
         let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
         if input.is_empty() {
