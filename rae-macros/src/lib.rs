@@ -5,8 +5,9 @@
 //!
 //! Four stages, one module each, with one file per construct inside: `parse` (tokens to
 //! declarations; a file per declaration macro), `analyse` (names, objects, ranges; a file per
-//! pass), `lower` (bodies checked in `lower/check.rs`, lowered to a control-flow graph in
-//! `lower/body.rs`, loops proven to pass a step in `lower/spin.rs`, the task depth in
+//! pass), `lower` (bodies checked in `lower/check.rs` and `lower/operators.rs`, lowered to a
+//! control-flow graph in `lower/body.rs` and `lower/control.rs`, loops proven to pass a step
+//! in `lower/spin.rs`, the task depth in
 //! `lower/depth.rs`) and `codegen` (Rust items; a file per generated family). Beside them,
 //! `bounds` computes the work per step and checks the attribute's budget, and `hash` the
 //! domain's fingerprint. Errors of every stage are collected and reported together; a check

@@ -12,8 +12,10 @@ use syn::{Expr, Stmt};
 
 mod body;
 mod check;
+mod control;
 mod depth;
 mod ir;
+mod operators;
 mod spin;
 
 pub use ir::*;
