@@ -1,13 +1,23 @@
+#![warn(clippy::too_many_lines)]
 #![doc = include_str!("../../docs/dsl.md")]
 //!
 //! ## Inside the macro
 //!
-//! Four stages, one module each: `parse` (tokens to declarations), `analyse` (names, objects,
-//! ranges), `lower` (bodies to a checked control-flow graph) and `codegen` (Rust items). Errors
-//! of every stage are collected and reported together.
+//! Four stages, one module each, with one file per construct inside: `parse` (tokens to
+//! declarations; a file per declaration macro), `analyse` (names, objects, ranges; a file per
+//! pass), `lower` (bodies checked in `lower/check.rs` and `lower/operators.rs`, lowered to a
+//! control-flow graph in `lower/body.rs` and `lower/control.rs`, loops proven to pass a step
+//! in `lower/spin.rs`, the task depth in
+//! `lower/depth.rs`) and `codegen` (Rust items; a file per generated family). Beside them,
+//! `bounds` computes the work per step and checks the attribute's budget, and `hash` the
+//! domain's fingerprint. Errors of every stage are collected and reported together; a check
+//! that failed returns `error::Reported` once its error is pushed.
 
 mod analyse;
+mod bounds;
 mod codegen;
+mod error;
+mod hash;
 mod lower;
 mod parse;
 
@@ -17,16 +27,7 @@ use proc_macro::TokenStream;
 #[proc_macro_attribute]
 pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Vec::new();
-    if !attr.is_empty() {
-        errors.push(syn::Error::new(
-            proc_macro2::TokenStream::from(attr)
-                .into_iter()
-                .next()
-                .map(|t| t.span())
-                .unwrap_or_else(proc_macro2::Span::call_site),
-            "`#[domain]` takes no arguments",
-        ));
-    }
+    let budget = bounds::budget(attr.into(), &mut errors);
     let d = match parse::domain(item.into(), &mut errors) {
         Ok(d) => d,
         Err(e) => return e.to_compile_error().into(),
@@ -49,8 +50,12 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
-    let min_depth = lower::min_depth(&model, &lowered);
-    let out = codegen::generate(&d, &model, &lowered, &models, &goals, min_depth);
+    let figures = bounds::bounds(&model, &lowered);
+    bounds::check(&model, &figures, &budget, &mut errors);
+    if !errors.is_empty() {
+        return combine(errors).to_compile_error().into();
+    }
+    let out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(
             std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),

@@ -72,6 +72,8 @@ impl Domain for Tiny {
     const HASH: u32 = 0;
     const MIN_DEPTH: usize = 1;
     const MAX_EFFECTS: usize = 0;
+    const MAX_RESUME_OPS: u32 = 1;
+    const MAX_INSTANCES: u32 = 1;
     type State = Big;
     type Task = Unit;
     type Command = Unit;
