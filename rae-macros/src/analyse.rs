@@ -99,6 +99,8 @@ pub struct Signature {
     pub eff: Option<Vec<Stmt>>,
     /// Priority on the agenda (tasks and events), 0 by default.
     pub priority: u8,
+    /// Declared `#[external]`: accepted from the wire.
+    pub external: bool,
 }
 
 pub struct MethodInfo {
@@ -716,7 +718,11 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
                     a.err(span, format!("only commands have descriptive models; {what} `{}` is refined by methods", s.name));
                 }
             }
+            if let (Some(mark), SigKind::Command) = (&s.external, kind) {
+                a.err(mark.span(), format!("only tasks, events and goals come from the wire; command `{}` cannot be external", s.name));
+            }
             let sig = Signature {
+                external: s.external.is_some(),
                 docs: s.docs.clone(),
                 name: s.name.clone(),
                 params,

@@ -1232,6 +1232,7 @@ pub fn generate(
     let mut kind_arms = Vec::new();
     let mut holds_arms = Vec::new();
     let mut priority_arms = Vec::new();
+    let mut external_arms = Vec::new();
     for (t, sig) in m.tasks.iter().enumerate() {
         let variant = camel(&sig.name);
         let fields: Vec<&Ident> = sig.params.iter().map(|p| &p.name).collect();
@@ -1270,7 +1271,17 @@ pub fn generate(
         kind_arms.push(quote!(Task::#variant { .. } => ::rae_core::Kind::#kind));
         let priority = sig.priority;
         priority_arms.push(quote!(Task::#variant { .. } => #priority));
+        let external = sig.external;
+        external_arms.push(quote!(Task::#variant { .. } => #external));
     }
+    // A domain that marks nothing external keeps the trait's answer: everything is accepted.
+    let external_fn = m.tasks.iter().any(|t| t.external).then(|| {
+        quote! {
+            fn external(task: &Task) -> bool {
+                match *task { #(#external_arms,)* }
+            }
+        }
+    });
     let instance_body = if instance_arms.is_empty() {
         quote!(match *task {})
     } else {
@@ -1327,6 +1338,8 @@ pub fn generate(
                 type Method = Method;
 
                 fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+
+                #external_fn
 
                 #[allow(unreachable_code)]
                 fn priority(task: &Task) -> u8 {

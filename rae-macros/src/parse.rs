@@ -102,6 +102,8 @@ pub struct Sig {
     pub eff: Option<(Ident, Vec<Stmt>)>,
     /// A task's or event's priority on the agenda: `priority 3`.
     pub priority: Option<LitInt>,
+    /// `#[external]`: the wire may start it.
+    pub external: Option<Ident>,
 }
 
 /// `m_fetch(r: Robot, c: Container) for fetch(r, c) pre: test { body }`
@@ -371,7 +373,7 @@ fn signed(input: ParseStream) -> syn::Result<i64> {
 
 /// `name(params) [pre: test] [eff { assignments }];`
 fn sig(input: ParseStream) -> syn::Result<Sig> {
-    let docs = input.call(Attribute::parse_outer)?;
+    let (docs, external) = external(input.call(Attribute::parse_outer)?);
     let name: Ident = input.parse()?;
     let params = params(input)?;
     let mut priority = None;
@@ -410,12 +412,13 @@ fn sig(input: ParseStream) -> syn::Result<Sig> {
         pre,
         eff,
         priority,
+        external,
     })
 }
 
 /// `name(params) = condition;`: a goal, kept in `pre`.
 fn goal(input: ParseStream) -> syn::Result<Sig> {
-    let docs = input.call(Attribute::parse_outer)?;
+    let (docs, external) = external(input.call(Attribute::parse_outer)?);
     let name: Ident = input.parse()?;
     let params = params(input)?;
     input.parse::<Token![=]>().map_err(|e| {
@@ -433,7 +436,24 @@ fn goal(input: ParseStream) -> syn::Result<Sig> {
         pre: Some(cond),
         eff: None,
         priority: None,
+        external,
     })
+}
+
+/// Takes `#[external]` out of a declaration's attributes: the rest flow to the generated item.
+fn external(attrs: Vec<Attribute>) -> (Vec<Attribute>, Option<Ident>) {
+    let mut mark = None;
+    let rest = attrs
+        .into_iter()
+        .filter(|a| match (&a.meta, a.path().get_ident()) {
+            (syn::Meta::Path(_), Some(i)) if i == "external" => {
+                mark = Some(i.clone());
+                false
+            }
+            _ => true,
+        })
+        .collect();
+    (rest, mark)
 }
 
 fn peek_word(input: ParseStream, word: &str) -> bool {

@@ -171,6 +171,13 @@ pub trait Domain: Sized + 'static {
     /// Whether `task` is a task, an event or a goal.
     fn kind(task: &Self::Task) -> Kind;
 
+    /// Whether `task` may come from the wire: a task, event or goal declared `#[external]`. A
+    /// domain that declares none external accepts every one (this default).
+    fn external(task: &Self::Task) -> bool {
+        let _ = task;
+        true
+    }
+
     /// The priority of an external task or event on the agenda (declared `priority N`, else 0):
     /// higher first.
     fn priority(task: &Self::Task) -> u8;

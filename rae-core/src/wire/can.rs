@@ -111,22 +111,48 @@ pub fn split(id: Id) -> Option<(u8, u8)> {
 const MESSAGE_SIZE: usize = TAG_SIZE + DATA_SIZE;
 
 /// Messages over the CAN controller `can`, sent as node `node`; frames from `node` itself (an
-/// echo) are skipped.
+/// echo) are skipped, and frames from a node not configured as a peer are dropped.
 pub struct CanBus<C> {
     can: C,
     node: u8,
+    /// The nodes whose frames are taken, one bit a node number.
+    peers: u128,
+    /// Frames dropped for coming from a node that is not a peer.
+    strangers: u32,
     /// The last message received, its kind byte restored from the identifier.
     rx: [u8; MESSAGE_SIZE],
 }
 
 impl<C> CanBus<C> {
-    /// The transport of node `node` (0..=127) on `can`.
+    /// The transport of node `node` (0..=127) on `can`, taking frames from every other node;
+    /// [`only_from`](Self::only_from) names the peers.
     pub const fn new(can: C, node: u8) -> Self {
         CanBus {
             can,
             node,
+            peers: u128::MAX,
+            strangers: 0,
             rx: [0; MESSAGE_SIZE],
         }
+    }
+
+    /// The transport taking frames from `nodes` only; a frame from any other node is dropped
+    /// and counted. A node number past [`MAX_NODE`] names no node.
+    pub const fn only_from(mut self, nodes: &[u8]) -> Self {
+        self.peers = 0;
+        let mut k = 0;
+        while k < nodes.len() {
+            if nodes[k] <= MAX_NODE {
+                self.peers |= 1 << nodes[k];
+            }
+            k += 1;
+        }
+        self
+    }
+
+    /// Frames dropped so far for coming from a node that is not a peer.
+    pub fn strangers(&self) -> u32 {
+        self.strangers
     }
 
     /// The controller.
@@ -167,6 +193,11 @@ impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
             };
             if node == self.node {
                 continue;
+            }
+            // The node number is at most MAX_NODE (7 bits), so the shift stays in range.
+            if self.peers & (1 << node) == 0 {
+                self.strangers = self.strangers.saturating_add(1);
+                return Some(Err(Dropped::Unknown));
             }
             let data = frame.data();
             let len = TAG_SIZE + data.len();

@@ -287,6 +287,10 @@ impl<
             Message::OutcomeAck { seq } => self.outcomes.retain(|(s, _, _)| *s != seq),
             Message::Heartbeat { .. } => {}
             Message::Sync { .. } => return Some(m),
+            // Only what the domain declares external may be started or controlled from the wire.
+            Message::Task(ref t) | Message::Control { task: ref t, .. } if !D::external(t) => {
+                self.counters.refused += 1
+            }
             m => match m.into_input() {
                 Some(input) => self.push(input),
                 None => self.counters.refused += 1,

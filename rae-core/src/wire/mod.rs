@@ -13,10 +13,14 @@
 //! - [`link`]: the engine's [`Platform`](crate::Platform) over a [`link::Transport`], a carrier
 //!   of encoded messages that knows no domain: [`serial`] frames over a byte stream, [`can`]
 //!   classic CAN frames, [`slcan`] CAN over a serial line.
+//! - `auth` (feature `secoc`): a transport that authenticates every message it carries, with a
+//!   MAC and a freshness counter, around any other.
 //! - [`endpoint`]: the platform's end of the same protocol, for any domain and any platform.
 //! - [`lockstep`]: the deterministic harness that steps the engine in time with a simulating
 //!   peer.
 
+#[cfg(feature = "secoc")]
+pub mod auth;
 pub mod can;
 pub mod codec;
 pub mod endpoint;

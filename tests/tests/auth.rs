@@ -1,0 +1,662 @@
+//! The authenticated wire (feature `secoc`): forged, replayed and foreign frames are dropped and
+//! the engine acts as if they were never sent; whole runs over authenticated serial, CAN and
+//! SLCAN match the in-process run; CAN takes configured nodes only; a domain that declares its
+//! external tasks refuses the others from the wire.
+
+use domains::fetch::sim::SCENARIOS;
+use domains::fetch::{Command, Domain as Fetch, Fact, Task, C1, C2, LOC1, LOC3, R1};
+use embedded_can::{Frame, StandardId};
+use rae_core::wire::auth::{Authenticated, Freshness, Key, SPLIT, TRAILER};
+use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
+use rae_core::wire::frame::{self, Accumulator, Feed};
+use rae_core::wire::link::{self, Link, Peer};
+use rae_core::wire::serial::Serial;
+use rae_core::wire::slcan::Slcan;
+use rae_core::wire::{Control, Dropped, Message, Transport};
+use rae_core::{CommandId, Domain, Input, Outcome, Platform, Reason, Status};
+use rae_host::remote::{remote_and_local, StdIo};
+use std::collections::VecDeque;
+use std::os::unix::net::UnixStream;
+use std::sync::{Arc, Mutex};
+
+const KEY: Key = *b"rae test key 128";
+const WRONG: Key = *b"not the real key";
+/// The engine's id and the platform's, in the MAC.
+const ENGINE: u8 = 0;
+const PLATFORM: u8 = 1;
+
+/// An in-memory byte stream: what the test pushes into `rx` the link reads; what it writes
+/// lands in `tx`.
+#[derive(Default)]
+struct Pipe {
+    rx: VecDeque<u8>,
+    tx: Vec<u8>,
+}
+
+impl embedded_io::ErrorType for Pipe {
+    type Error = core::convert::Infallible;
+}
+impl embedded_io::Read for Pipe {
+    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
+        let mut n = 0;
+        while n < buf.len() {
+            let Some(b) = self.rx.pop_front() else { break };
+            buf[n] = b;
+            n += 1;
+        }
+        Ok(n)
+    }
+}
+impl embedded_io::ReadReady for Pipe {
+    fn read_ready(&mut self) -> Result<bool, Self::Error> {
+        Ok(!self.rx.is_empty())
+    }
+}
+impl embedded_io::Write for Pipe {
+    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
+        self.tx.extend_from_slice(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+type Secure = Authenticated<Serial<Pipe>>;
+type SecureLink = Link<Fetch, Secure>;
+type PlainLink = Link<Fetch, Serial<Pipe>>;
+
+/// The platform's end: it signs what it sends with `key`.
+fn platform(key: Key) -> Secure {
+    Authenticated::new(
+        Serial::new(Pipe::default()),
+        key,
+        PLATFORM,
+        ENGINE,
+        Freshness::default(),
+    )
+}
+
+/// The serial bytes `end` sends for `m`.
+fn signed(end: &mut Secure, m: &Message<Fetch>) -> Vec<u8> {
+    link::send(end, m).unwrap();
+    std::mem::take(&mut end.inner().io().tx)
+}
+
+/// The serial bytes of `m` with no trailer, as a peer without authentication sends it.
+fn bare(m: &Message<Fetch>) -> Vec<u8> {
+    let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
+    let len = m.encode(&mut raw).unwrap();
+    let n = frame::encode(&raw[..len], &mut out).unwrap();
+    out[..n].to_vec()
+}
+
+fn hello() -> Message<Fetch> {
+    Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }
+}
+
+/// An engine's authenticated link that took the real platform's hello, and that platform.
+fn secure_pair() -> (SecureLink, Secure) {
+    let mut peer = platform(KEY);
+    let mut link: SecureLink = Link::new(
+        Authenticated::new(
+            Serial::new(Pipe::default()),
+            KEY,
+            ENGINE,
+            PLATFORM,
+            Freshness::default(),
+        ),
+        3,
+    );
+    let bytes = signed(&mut peer, &hello());
+    link.transport().inner().io().rx.extend(bytes);
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.peer(), Peer::Accepted);
+    link.transport().inner().io().tx.clear();
+    (link, peer)
+}
+
+fn plain_link() -> PlainLink {
+    let mut link: PlainLink = Link::new(Serial::new(Pipe::default()), 3);
+    link.transport().io().rx.extend(bare(&hello()));
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.peer(), Peer::Accepted);
+    link.transport().io().tx.clear();
+    link
+}
+
+/// A forgery: what it attempts, the message, and the input it would give the engine.
+type Forgery = (&'static str, Message<Fetch>, Option<Input<Fetch>>);
+
+/// The messages an attacker would forge.
+fn forgeries() -> Vec<Forgery> {
+    let task = Task::Fetch { r: R1, c: C2 };
+    let fact = Fact::Pos { c: C2, value: LOC3 };
+    let failed = Status::Failed(Reason::Platform(1));
+    vec![
+        (
+            "inject a task",
+            Message::Task(task),
+            Some(Input::Task(task)),
+        ),
+        ("set a fact", Message::Fact(fact), Some(Input::Fact(fact))),
+        (
+            "forge done",
+            Message::Status {
+                id: CommandId(0),
+                status: Status::Done,
+            },
+            Some(Input::Status(CommandId(0), Status::Done)),
+        ),
+        (
+            "forge failed",
+            Message::Status {
+                id: CommandId(0),
+                status: failed,
+            },
+            Some(Input::Status(CommandId(0), failed)),
+        ),
+        (
+            "cancel a task",
+            Message::Control {
+                control: Control::Cancel,
+                task,
+            },
+            Some(Input::Cancel(task)),
+        ),
+    ]
+}
+
+#[test]
+fn without_the_mac_a_forged_frame_drives_the_engine() {
+    // The control: what the attacker achieves on a plain link, so the tests below can fail.
+    for (what, m, input) in forgeries() {
+        let mut link = plain_link();
+        link.transport().io().rx.extend(bare(&m));
+        assert_eq!(link.poll(), input, "{what}");
+    }
+    let mut link = plain_link();
+    link.transport()
+        .io()
+        .rx
+        .extend(bare(&Message::Hello { hash: 0xdead_beef }));
+    assert_eq!(link.poll(), None);
+    assert_eq!(
+        link.peer(),
+        Peer::Foreign(0xdead_beef),
+        "the real peer is cut off"
+    );
+    assert!(link
+        .trigger(CommandId(0), &Command::Perceive { l: LOC1 })
+        .is_err());
+}
+
+#[test]
+fn with_the_mac_a_forged_frame_is_dropped_and_counted() {
+    for (what, m, _) in forgeries() {
+        let (mut link, _) = secure_pair();
+        // Signed with another key, and bare as an unauthenticated peer sends it.
+        let mut attacker = platform(WRONG);
+        let forged = signed(&mut attacker, &m);
+        link.transport().inner().io().rx.extend(forged);
+        link.transport().inner().io().rx.extend(bare(&m));
+        assert_eq!(link.poll(), None, "{what}");
+        assert_eq!(link.transport().counters().forged, 2, "{what}");
+        assert_eq!(link.counters().corrupt, 2, "{what}");
+    }
+}
+
+#[test]
+fn a_forged_hello_for_another_hash_does_not_cut_off_the_real_peer() {
+    let (mut link, mut peer) = secure_pair();
+    let mut attacker = platform(WRONG);
+    let forged = signed(&mut attacker, &Message::Hello { hash: 0xdead_beef });
+    link.transport().inner().io().rx.extend(forged);
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.peer(), Peer::Accepted);
+    // The real peer still drives the engine.
+    link.trigger(CommandId(0), &Command::Perceive { l: LOC1 })
+        .unwrap();
+    let done = signed(
+        &mut peer,
+        &Message::Status {
+            id: CommandId(0),
+            status: Status::Done,
+        },
+    );
+    link.transport().inner().io().rx.extend(done);
+    assert_eq!(link.poll(), Some(Input::Status(CommandId(0), Status::Done)));
+}
+
+/// The outcomes a link sends in its next tick.
+fn outcomes_sent(bytes: &[u8]) -> usize {
+    let mut acc: Accumulator<64> = Accumulator::new();
+    let mut n = 0;
+    for &b in bytes {
+        if let Feed::Frame(p) = acc.feed(b) {
+            // The message is the payload without its trailer.
+            let m = Message::<Fetch>::decode(&p[..p.len() - TRAILER]).unwrap();
+            n += matches!(m, Message::Outcome { .. }) as usize;
+        }
+    }
+    n
+}
+
+#[test]
+fn a_forged_outcome_ack_does_not_stop_the_outcome_being_repeated() {
+    let task = Task::Fetch { r: R1, c: C2 };
+    let ack = Message::OutcomeAck { seq: 0 };
+    // Without the MAC, the forged ack stops the repeats: the outcome is lost if its first copy
+    // was.
+    let mut plain = plain_link();
+    plain.report(&task, Outcome::Accomplished);
+    plain.transport().io().rx.extend(bare(&ack));
+    assert_eq!(plain.poll(), None);
+    plain.transport().io().tx.clear();
+    plain.tick();
+    let mut acc: Accumulator<64> = Accumulator::new();
+    let repeats = plain
+        .transport()
+        .io()
+        .tx
+        .iter()
+        .filter(
+            |b| matches!(acc.feed(**b), Feed::Frame(p) if p[0] == rae_core::wire::kind::OUTCOME),
+        )
+        .count();
+    assert_eq!(repeats, 0);
+
+    let (mut link, mut peer) = secure_pair();
+    link.report(&task, Outcome::Accomplished);
+    let mut attacker = platform(WRONG);
+    let forged = signed(&mut attacker, &ack);
+    link.transport().inner().io().rx.extend(forged);
+    assert_eq!(link.poll(), None);
+    link.transport().inner().io().tx.clear();
+    link.tick();
+    assert_eq!(outcomes_sent(&link.transport().inner().io().tx), 1);
+    // The real ack stops them.
+    let real = signed(&mut peer, &ack);
+    link.transport().inner().io().rx.extend(real);
+    assert_eq!(link.poll(), None);
+    link.transport().inner().io().tx.clear();
+    link.tick();
+    assert_eq!(outcomes_sent(&link.transport().inner().io().tx), 0);
+}
+
+#[test]
+fn a_replayed_frame_is_dropped() {
+    let (mut link, mut peer) = secure_pair();
+    let fact = Fact::View {
+        l: LOC1,
+        value: true,
+    };
+    let recorded = signed(&mut peer, &Message::Fact(fact));
+    link.transport().inner().io().rx.extend(recorded.clone());
+    assert_eq!(link.poll(), Some(Input::Fact(fact)));
+    link.transport().inner().io().rx.extend(recorded.clone());
+    assert_eq!(link.poll(), None, "played again");
+    assert_eq!(link.transport().counters().replayed, 1);
+    // An older frame than the last taken is a replay too.
+    let older = signed(&mut peer, &Message::Task(Task::Fetch { r: R1, c: C1 }));
+    let newer = signed(&mut peer, &Message::Fact(fact));
+    link.transport().inner().io().rx.extend(newer);
+    link.transport().inner().io().rx.extend(older);
+    assert_eq!(link.poll(), Some(Input::Fact(fact)));
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.transport().counters().replayed, 2);
+    assert_eq!(link.transport().counters().forged, 0);
+}
+
+#[test]
+fn a_frame_reflected_to_its_sender_is_dropped() {
+    // The engine's own signed frame, sent back to it: bound to the engine as its sender.
+    let (mut link, _) = secure_pair();
+    link.trigger(CommandId(0), &Command::Perceive { l: LOC1 })
+        .unwrap();
+    let own = std::mem::take(&mut link.transport().inner().io().tx);
+    link.transport().inner().io().rx.extend(own);
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.transport().counters().forged, 1);
+}
+
+#[test]
+fn freshness_resumes_where_the_board_kept_it() {
+    // A platform that restarted with its counters kept (and stepped on) is taken at once.
+    let (mut link, peer) = secure_pair();
+    let kept = peer.freshness();
+    let mut restarted = Authenticated::new(
+        Serial::new(Pipe::default()),
+        KEY,
+        PLATFORM,
+        ENGINE,
+        Freshness {
+            sent: kept.sent + 4096,
+            ..kept
+        },
+    );
+    let fact = Fact::Pos { c: C1, value: LOC1 };
+    let bytes = signed(&mut restarted, &Message::Fact(fact));
+    link.transport().inner().io().rx.extend(bytes);
+    assert_eq!(link.poll(), Some(Input::Fact(fact)));
+    // One that lost them starts again at zero: its frames are replays until it passes the
+    // values taken, never misread.
+    let mut forgetful = platform(KEY);
+    let bytes = signed(&mut forgetful, &Message::Fact(fact));
+    link.transport().inner().io().rx.extend(bytes);
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.transport().counters().replayed, 1);
+}
+
+/// One end of an in-process bus: what it transmits the other end receives.
+struct Loopback {
+    tx: Arc<Mutex<VecDeque<CanFrame>>>,
+    rx: Arc<Mutex<VecDeque<CanFrame>>>,
+}
+
+fn bus() -> (Loopback, Loopback) {
+    let (a, b) = (Arc::default(), Arc::default());
+    (
+        Loopback {
+            tx: Arc::clone(&a),
+            rx: Arc::clone(&b),
+        },
+        Loopback { tx: b, rx: a },
+    )
+}
+
+impl embedded_can::nb::Can for Loopback {
+    type Frame = CanFrame;
+    type Error = embedded_can::ErrorKind;
+    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, Self::Error> {
+        self.tx.lock().unwrap().push_back(*frame);
+        Ok(None)
+    }
+    fn receive(&mut self) -> nb::Result<CanFrame, Self::Error> {
+        self.rx
+            .lock()
+            .unwrap()
+            .pop_front()
+            .ok_or(nb::Error::WouldBlock)
+    }
+}
+
+#[test]
+fn can_takes_frames_from_configured_nodes_only() {
+    let (a, b) = bus();
+    let inject = Arc::clone(&a.tx);
+    let mut rx = CanBus::new(b, 2).only_from(&[1]);
+    let fact = Message::<Fetch>::Fact(Fact::Pos { c: C2, value: LOC3 });
+    let mut raw = [0u8; 16];
+    let n = fact.encode(&mut raw).unwrap();
+    for node in [3, 1, 127] {
+        let id = identifier(raw[0], node).unwrap();
+        inject
+            .lock()
+            .unwrap()
+            .push_back(CanFrame::new(id, &raw[1..n]).unwrap());
+    }
+    assert_eq!(
+        link::receive::<Fetch, _>(&mut rx),
+        Some(Err(Dropped::Unknown))
+    );
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(fact)));
+    assert_eq!(
+        link::receive::<Fetch, _>(&mut rx),
+        Some(Err(Dropped::Unknown))
+    );
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), None);
+    assert_eq!(rx.strangers(), 2);
+    // Without the list every node is taken, as before.
+    let (a, b) = bus();
+    let mut open = CanBus::new(b, 2);
+    let id = StandardId::new(((raw[0] as u16) << 7) | 3).unwrap();
+    a.tx.lock()
+        .unwrap()
+        .push_back(CanFrame::new(id, &raw[1..n]).unwrap());
+    assert!(matches!(link::receive::<Fetch, _>(&mut open), Some(Ok(_))));
+}
+
+#[test]
+fn on_can_a_message_too_long_for_its_trailer_is_split_and_checked_whole() {
+    let (a, b) = bus();
+    let mut tx = Authenticated::new(CanBus::new(a, 1), KEY, 1, 2, Freshness::default());
+    let mut rx = Authenticated::new(
+        CanBus::new(b, 2).only_from(&[1]),
+        KEY,
+        2,
+        1,
+        Freshness::default(),
+    );
+    let long = Message::<Fetch>::Trigger {
+        id: CommandId(300),
+        command: Command::Take {
+            r: R1,
+            o: C2,
+            l: LOC3,
+        },
+    };
+    let short = Message::<Fetch>::Cancel { id: CommandId(2) };
+    link::send(&mut tx, &long).unwrap();
+    assert_eq!(tx.inner().controller().tx.lock().unwrap().len(), 2, "split");
+    link::send(&mut tx, &short).unwrap();
+    assert_eq!(tx.inner().controller().tx.lock().unwrap().len(), 3, "whole");
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(long.clone())));
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(short)));
+    // A lost first half leaves the message unverifiable: dropped, and the next one taken.
+    link::send(&mut tx, &long).unwrap();
+    link::send(&mut tx, &long).unwrap();
+    let queue = Arc::clone(&tx.inner().controller().tx);
+    queue.lock().unwrap().pop_front();
+    assert_eq!(
+        link::receive::<Fetch, _>(&mut rx),
+        Some(Err(Dropped::Corrupt))
+    );
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(long.clone())));
+    assert_eq!(rx.counters().forged, 1);
+    // A forged half between a real half and its message: the message is dropped, not misread.
+    link::send(&mut tx, &long).unwrap();
+    let mut forger = Authenticated::new(CanBus::new(bus().0, 1), WRONG, 1, 2, Freshness::default());
+    link::send(&mut forger, &long).unwrap();
+    let fake = forger
+        .inner()
+        .controller()
+        .tx
+        .lock()
+        .unwrap()
+        .pop_front()
+        .unwrap();
+    assert_eq!(
+        split(fake.id()),
+        Some((SPLIT, 1)),
+        "the forger's first half"
+    );
+    queue.lock().unwrap().insert(1, fake);
+    // The forged half displaces the real one, and the message is then unverifiable.
+    for _ in 0..2 {
+        assert_eq!(
+            link::receive::<Fetch, _>(&mut rx),
+            Some(Err(Dropped::Corrupt))
+        );
+    }
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), None);
+    assert_eq!(rx.counters().authentic, 3);
+}
+
+#[test]
+fn bytes_per_message_with_and_without_the_mac() {
+    let messages = [
+        ("hello", hello()),
+        (
+            "trigger",
+            Message::Trigger {
+                id: CommandId(7),
+                command: Command::Take {
+                    r: R1,
+                    o: C2,
+                    l: LOC3,
+                },
+            },
+        ),
+        (
+            "status",
+            Message::Status {
+                id: CommandId(7),
+                status: Status::Done,
+            },
+        ),
+        (
+            "outcome",
+            Message::Outcome {
+                seq: 3,
+                task: Task::Fetch { r: R1, c: C2 },
+                outcome: Outcome::Accomplished,
+            },
+        ),
+        ("heartbeat", Message::Heartbeat { seq: 5 }),
+    ];
+    println!("message      serial  serial+MAC  CAN frames  CAN+MAC frames");
+    for (name, m) in messages {
+        let plain = bare(&m).len();
+        let mut end = platform(KEY);
+        let secured = signed(&mut end, &m).len();
+        assert!(secured > plain && secured <= plain + TRAILER + 1, "{name}");
+        let (a, _b) = bus();
+        let mut can = Authenticated::new(CanBus::new(a, 1), KEY, 1, 2, Freshness::default());
+        link::send(&mut can, &m).unwrap();
+        let frames = can.inner().controller().tx.lock().unwrap().len();
+        println!(
+            "{name:<12} {plain:>6}  {secured:>10}  {:>10}  {frames:>14}",
+            1
+        );
+    }
+}
+
+#[test]
+fn a_lockstep_run_over_authenticated_serial_under_attack_matches_the_in_process_run() {
+    for scenario in SCENARIOS {
+        let (engine_end, host_end) = UnixStream::pair().unwrap();
+        engine_end.set_nonblocking(true).unwrap();
+        host_end.set_nonblocking(true).unwrap();
+        let engine: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(engine_end));
+        let host: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(host_end));
+        let engine = Authenticated::new(engine, KEY, ENGINE, PLATFORM, Freshness::default());
+        let host = Forger::new(host, attack::<28>(PLATFORM, ENGINE));
+        let host = Authenticated::new(host, KEY, PLATFORM, ENGINE, Freshness::default());
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn a_lockstep_run_over_authenticated_slcan_under_attack_and_can_matches_the_in_process_run() {
+    for scenario in SCENARIOS {
+        let (engine_end, host_end) = UnixStream::pair().unwrap();
+        engine_end.set_nonblocking(true).unwrap();
+        host_end.set_nonblocking(true).unwrap();
+        let engine = CanBus::new(Slcan::new(StdIo::new(engine_end)), 1).only_from(&[2]);
+        let host = CanBus::new(Slcan::new(StdIo::new(host_end)), 2).only_from(&[1]);
+        let engine = Authenticated::new(engine, KEY, 1, 2, Freshness::default());
+        // A half of the attacker's own slipped between a real half and its message makes the
+        // message be dropped (jamming, which a run without retransmission does not survive):
+        // the attacker here sends only whole frames.
+        let mut forged = attack::<9>(2, 1);
+        forged.retain(|f| f[0] != SPLIT);
+        let host = Forger::new(host, forged);
+        let host = Authenticated::new(host, KEY, 2, 1, Freshness::default());
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "SLCAN, scenario {}", scenario.name);
+
+        let (a, b) = bus();
+        let engine = Authenticated::new(CanBus::new(a, 1), KEY, 1, 2, Freshness::default());
+        let host = Authenticated::new(CanBus::new(b, 2), KEY, 2, 1, Freshness::default());
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "CAN, scenario {}", scenario.name);
+    }
+}
+
+/// A transport that keeps what it is given, as an attacker's signer writes it.
+#[derive(Default)]
+struct Capture<const N: usize>(Vec<Vec<u8>>);
+
+impl<const N: usize> Transport for Capture<N> {
+    const MAX_MESSAGE: usize = N;
+    fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
+        self.0.push(message.to_vec());
+        Ok(())
+    }
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        None
+    }
+}
+
+/// What an attacker without the key puts on the line, as frames for a transport of `N` bytes:
+/// every forgery and a `Hello` for another hash, an outcome ack and the end of the run, each
+/// signed with the wrong key, with a made-up trailer, and bare.
+fn attack<const N: usize>(sender: u8, receiver: u8) -> Vec<Vec<u8>> {
+    let mut messages: Vec<Message<Fetch>> = forgeries().into_iter().map(|f| f.1).collect();
+    messages.push(Message::OutcomeAck { seq: 0 });
+    messages.push(Message::Hello { hash: 0xdead_beef });
+    messages.push(Message::Sync {
+        step: rae_core::wire::lockstep::END,
+    });
+    let mut signer = Authenticated::new(
+        Capture::<N>::default(),
+        WRONG,
+        sender,
+        receiver,
+        Freshness::default(),
+    );
+    let mut out = Vec::new();
+    for m in messages {
+        link::send(&mut signer, &m).unwrap();
+        let mut raw = [0u8; 64];
+        let n = m.encode(&mut raw).unwrap();
+        out.push(raw[..n].to_vec());
+        let mut made_up = raw[..n].to_vec();
+        made_up.extend([0x5a; TRAILER]);
+        out.push(made_up);
+    }
+    out.append(&mut signer.inner().0);
+    out
+}
+
+/// The host's line with an attacker on it: after each frame the host sends, the attacker plays
+/// the host's previous frame again (a replay) and sends its forgeries.
+struct Forger<T> {
+    line: T,
+    forged: Vec<Vec<u8>>,
+    last: Option<Vec<u8>>,
+}
+
+impl<T: Transport> Forger<T> {
+    fn new(line: T, forged: Vec<Vec<u8>>) -> Self {
+        Forger {
+            line,
+            forged,
+            last: None,
+        }
+    }
+}
+
+impl<T: Transport> Transport for Forger<T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
+        self.line.send(message)?;
+        if let Some(last) = self.last.replace(message.to_vec()) {
+            self.line.send(&last)?;
+        }
+        for f in &self.forged {
+            // A forgery too long for one frame of this line is not sent.
+            let _ = self.line.send(f);
+        }
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.line.receive()
+    }
+}
