@@ -660,3 +660,63 @@ impl<T: Transport> Transport for Forger<T> {
         self.line.receive()
     }
 }
+
+/// A platform that records the commands it is given.
+#[derive(Default)]
+struct Recorder(Vec<CommandId>);
+
+impl Platform<Fetch> for Recorder {
+    type Error = core::convert::Infallible;
+    fn trigger(&mut self, id: CommandId, _: &Command) -> Result<(), Self::Error> {
+        self.0.push(id);
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        None
+    }
+}
+
+#[test]
+fn the_platform_takes_no_forged_trigger_either() {
+    use rae_core::wire::endpoint::{Endpoint, Event};
+    let engine = |key| {
+        Authenticated::new(
+            Serial::new(Pipe::default()),
+            key,
+            ENGINE,
+            PLATFORM,
+            Freshness::default(),
+        )
+    };
+    let trigger = Message::Trigger {
+        id: CommandId(5),
+        command: Command::Perceive { l: LOC1 },
+    };
+    // On the platform's line: a trigger signed with the wrong key, one bare, then the real one.
+    let mut line = Pipe::default();
+    line.rx.extend(signed(&mut engine(WRONG), &trigger));
+    line.rx.extend(bare(&trigger));
+    line.rx.extend(signed(&mut engine(KEY), &trigger));
+    let secure = Authenticated::new(
+        Serial::new(line),
+        KEY,
+        PLATFORM,
+        ENGINE,
+        Freshness::default(),
+    );
+    let mut end: Endpoint<Fetch, Secure, Recorder> = Endpoint::new(secure, Recorder::default());
+    assert!(matches!(
+        end.receive(),
+        Some(Event::Trigger {
+            id: CommandId(5),
+            ..
+        })
+    ));
+    assert_eq!(end.dropped(), 2, "the forged and the bare one");
+    assert_eq!(
+        end.platform().0,
+        [CommandId(5)],
+        "the platform was given one"
+    );
+    assert_eq!(end.receive(), None);
+}

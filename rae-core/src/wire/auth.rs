@@ -22,8 +22,9 @@
 //! hash; anything before an accepted `Hello`; and, when the domain declares tasks `#[external]`
 //! ([`Domain::external`](crate::Domain::external)), every task, event or goal, and every control
 //! of one, that is not declared so: an internal subtask cannot be started from the wire.
-//! Statuses for commands it did not trigger reach the engine, which ignores an id it does not
-//! track; facts are applied if in range. Key handling (provisioning, rotation) is the board's.
+//! A status for a command not in flight is counted and traced by the engine as unknown and
+//! changes nothing; a fact out of its variable's range is rejected and counted; any other fact
+//! is applied: with the key, a peer can mislead the methods as a faulty sensor would. Key handling (provisioning, rotation) is the board's.
 //!
 //! # Freshness across restarts
 //! Each end keeps two 64-bit counters, [`Freshness`]: the last value it sent and the last it
@@ -45,13 +46,16 @@
 //! reported failure, never a wrong message.
 //!
 //! # Sizes, and CAN
-//! A message grows by [`TRAILER`] = 6 bytes. On serial that fits every message (the fetch
-//! domain's largest, 8 bytes, frames in 17 bytes instead of 11). A classic CAN frame carries 8
+//! A message grows by [`TRAILER`] = 6 bytes. On serial (32-byte frames) every message of up to
+//! 22 bytes keeps one frame, every message of the shipped domains among them (the fetch
+//! domain's trigger frames in 17 bytes instead of 11). A classic CAN frame carries 8
 //! data bytes beside the kind in its identifier, so only messages of at most 3 bytes (heartbeat,
 //! outcome acknowledgement, cancel) fit with their trailer; a longer one is sent as two frames,
 //! as SecOC's secured PDU collection does: first a frame of kind [`SPLIT`] carrying only the
-//! trailer, then the message unchanged. The receiver keeps the trailer and checks the next
-//! message against it; a lost half leaves the other unverifiable, so it is dropped. Splitting
+//! trailer, then the message unchanged. The receiver keeps the trailer until a message checks
+//! against it, so a frame slipped between the halves does not lose it; a lost half, or a forged
+//! one that displaces the real (jamming, as garbling a frame is), leaves the message
+//! unverifiable, so it is dropped. Splitting
 //! relies on the bus delivering the two halves in order: one transmit at a time, as
 //! [`CanBus`](crate::wire::can::CanBus) does, or a FIFO mailbox. CAN FD (64-byte frames) would
 //! carry every message whole; it is not implemented.
@@ -122,20 +126,28 @@ pub struct Authenticated<T> {
     counters: AuthCounters,
 }
 
-/// The truncated MAC of `message` sent by `sender` with freshness `fresh`.
-fn mac(key: &Key, sender: u8, fresh: Fresh, message: &[u8]) -> [u8; MAC_SIZE] {
-    let mut h = SipHasher24::new_with_key(key);
+/// The truncated MAC of `message` sent by `sender` with freshness `fresh`; `None` for a message
+/// longer than any of the protocol.
+fn mac(key: &Key, sender: u8, fresh: Fresh, message: &[u8]) -> Option<[u8; MAC_SIZE]> {
     // Sender and freshness have fixed sizes, so the message's bytes cannot be shifted into them.
-    h.write(&[sender]);
-    h.write(&fresh.to_le_bytes());
-    h.write(message);
+    // One buffer, one write: the hasher's tail handling is inlined once.
+    let mut input = [0u8; MAC_INPUT];
+    input[0] = sender;
+    input[1..9].copy_from_slice(&fresh.to_le_bytes());
+    let n = 9 + message.len();
+    input.get_mut(9..n)?.copy_from_slice(message);
+    let mut h = SipHasher24::new_with_key(key);
+    h.write(&input[..n]);
     let tag = h.finish().to_le_bytes();
-    [tag[0], tag[1], tag[2], tag[3]]
+    Some([tag[0], tag[1], tag[2], tag[3]])
 }
 
-/// Whether two tags are equal, in time independent of where they differ.
-fn same(a: &[u8], b: &[u8]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).fold(0u8, |d, (x, y)| d | (x ^ y)) == 0
+/// The most bytes a MAC is computed over: sender, freshness, the longest message.
+const MAC_INPUT: usize = 1 + 8 + MAX_MESSAGE + TRAILER;
+
+/// Whether a computed tag is `b`, in time independent of where they differ.
+fn same(a: Option<[u8; MAC_SIZE]>, b: &[u8]) -> bool {
+    a.is_some_and(|a| a.len() == b.len() && a.iter().zip(b).fold(0u8, |d, (x, y)| d | (x ^ y)) == 0)
 }
 
 /// What checking a message against a trailer found.
@@ -202,11 +214,11 @@ impl<T: Transport> Authenticated<T> {
                 None => return Verdict::Forged,
             };
         }
-        if same(&mac(&self.key, self.peer, fresh, message), tag) {
+        if same(mac(&self.key, self.peer, fresh, message), tag) {
             return Verdict::Fresh(fresh);
         }
         match fresh.checked_sub(0x1_0000) {
-            Some(old) if same(&mac(&self.key, self.peer, old, message), tag) => Verdict::Replay,
+            Some(old) if same(mac(&self.key, self.peer, old, message), tag) => Verdict::Replay,
             _ => Verdict::Forged,
         }
     }
@@ -261,7 +273,8 @@ impl<T: Transport> Transport for Authenticated<T> {
         self.fresh.sent = fresh;
         let mut trailer = [0u8; TRAILER];
         trailer[..FRESHNESS_SIZE].copy_from_slice(&(fresh as u16).to_le_bytes());
-        trailer[FRESHNESS_SIZE..].copy_from_slice(&mac(&self.key, self.me, fresh, message));
+        let tag = mac(&self.key, self.me, fresh, message).ok_or(ErrorKind::Other)?;
+        trailer[FRESHNESS_SIZE..].copy_from_slice(&tag);
         let n = message.len() + TRAILER;
         if n <= T::MAX_MESSAGE {
             let mut out = [0u8; MAX_MESSAGE + TRAILER];
