@@ -55,12 +55,39 @@ fn report_stack(bytes: usize) {
     }
 }
 
+/// What carries the messages over UART0.
+#[cfg(not(feature = "secoc"))]
+type Wire = Serial<uart::Uart0>;
+
+/// What carries the messages over UART0: authenticated, for measuring.
+#[cfg(feature = "secoc")]
+type Wire = rae_core::wire::auth::Authenticated<Serial<uart::Uart0>>;
+
+#[cfg(not(feature = "secoc"))]
+fn wire() -> Wire {
+    Serial::new(uart::Uart0::new())
+}
+
+/// A fixed key and counters from zero: a build to measure, not one to deploy, which would take
+/// its key and counters from the board's non-volatile memory.
+#[cfg(feature = "secoc")]
+fn wire() -> Wire {
+    use rae_core::wire::auth::{Authenticated, Freshness};
+    const MEASURING_KEY: [u8; 16] = *b"measurement only";
+    Authenticated::new(
+        Serial::new(uart::Uart0::new()),
+        MEASURING_KEY,
+        0,
+        1,
+        Freshness::default(),
+    )
+}
+
 /// The engine acting, in lockstep with the host, until the host ends the run.
 #[inline(never)]
 fn run() {
     let mut rae: Engine = Rae::new(State::default());
-    let mut link: Link<Fetch, Serial<uart::Uart0>, 32> =
-        Link::new(Serial::new(uart::Uart0::new()), COMMAND_TIMEOUT);
+    let mut link: Link<Fetch, Wire, 32> = Link::new(wire(), COMMAND_TIMEOUT);
     lockstep(&mut rae, &mut link, &mut ());
 }
 
