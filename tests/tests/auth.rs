@@ -720,3 +720,66 @@ fn the_platform_takes_no_forged_trigger_either() {
     );
     assert_eq!(end.receive(), None);
 }
+
+/// Whole frames handed over as they are, for feeding made-up bytes under the authentication.
+#[derive(Default)]
+struct Frames {
+    rx: VecDeque<Vec<u8>>,
+    last: Vec<u8>,
+}
+
+impl Transport for Frames {
+    const MAX_MESSAGE: usize = 28;
+    fn send(&mut self, _: &[u8]) -> Result<(), rae_core::ErrorKind> {
+        Ok(())
+    }
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.last = self.rx.pop_front()?;
+        Some(Ok(&self.last))
+    }
+}
+
+#[test]
+fn no_random_frame_passes_the_mac() {
+    // A seeded xorshift: the same 200,000 frames on every run, some of them split halves.
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let mut end = Authenticated::new(
+        Frames::default(),
+        KEY,
+        ENGINE,
+        PLATFORM,
+        Freshness::default(),
+    );
+    let trials = 200_000;
+    for _ in 0..trials {
+        let len = (next() % 36) as usize;
+        let mut frame: Vec<u8> = (0..len).map(|_| next() as u8).collect();
+        if len == 1 + TRAILER && next() % 2 == 0 {
+            frame[0] = SPLIT;
+        }
+        end.inner().rx.push_back(frame);
+        while let Some(got) = end.receive() {
+            assert!(got.is_err(), "a made-up frame was taken: {got:?}");
+        }
+    }
+    assert_eq!(end.counters().authentic, 0);
+    assert!(end.counters().forged > trials / 2);
+    // The real peer is still heard after all of them.
+    let mut peer = Authenticated::new(
+        Capture::<28>::default(),
+        KEY,
+        PLATFORM,
+        ENGINE,
+        Freshness::default(),
+    );
+    link::send(&mut peer, &hello()).unwrap();
+    let real = peer.inner().0.pop().unwrap();
+    end.inner().rx.push_back(real);
+    assert_eq!(link::receive::<Fetch, _>(&mut end), Some(Ok(hello())));
+}
