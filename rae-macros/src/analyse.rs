@@ -956,6 +956,20 @@ mod tests {
     }
 
     #[test]
+    fn external_marks_are_kept_apart_from_the_docs() {
+        let (m, errors) = model(quote! { mod d {
+            state! { type L = { l1 }; }
+            task! { /// Go.
+                    #[external] go(l: L); step(l: L); }
+            event! { #[external] alarm(l: L); }
+        } });
+        assert!(errors.is_empty(), "{errors:?}");
+        let marks: Vec<bool> = m.tasks.iter().map(|t| t.external).collect();
+        assert_eq!(marks, [true, false, true]);
+        assert_eq!(m.tasks[0].docs.len(), 1, "the doc stays, the mark does not");
+    }
+
+    #[test]
     fn free_parameters_multiply_instances() {
         let (m, errors) = model(quote! { mod d {
             state! { type R = { r1, r2, r3 }; type L = { l1, l2 }; }
