@@ -115,6 +115,8 @@ pub struct Sig {
     pub priority: Option<LitInt>,
     /// A command's time limit in ticks: `timeout 20`.
     pub timeout: Option<LitInt>,
+    /// `#[external]`: the wire may start it.
+    pub external: Option<Ident>,
 }
 
 /// `m_fetch(r: Robot, c: Container) for fetch(r, c) pre: test { body }`
@@ -224,6 +226,22 @@ fn params(input: ParseStream) -> syn::Result<Vec<Param>> {
         inner.parse::<Token![,]>()?;
     }
     Ok(out)
+}
+
+/// Takes `#[external]` out of a declaration's attributes: the rest flow to the generated item.
+fn external(attrs: Vec<Attribute>) -> (Vec<Attribute>, Option<Ident>) {
+    let mut mark = None;
+    let rest = attrs
+        .into_iter()
+        .filter(|a| match (&a.meta, a.path().get_ident()) {
+            (syn::Meta::Path(_), Some(i)) if i == "external" => {
+                mark = Some(i.clone());
+                false
+            }
+            _ => true,
+        })
+        .collect();
+    (rest, mark)
 }
 
 fn peek_word(input: ParseStream, word: &str) -> bool {

@@ -157,6 +157,8 @@ pub struct Signature {
     pub priority: u8,
     /// Ticks a command may run before it fails (commands only).
     pub timeout: Option<u32>,
+    /// Declared `#[external]`: accepted from the wire.
+    pub external: bool,
 }
 
 pub struct MethodInfo {

@@ -20,17 +20,9 @@ impl Analyser {
                     SigKind::Goal => "goal",
                 };
                 let params = a.params(&s.params, &format!("{what} `{}`", s.name));
-                if kind == SigKind::Task || kind == SigKind::Event {
-                    let model = s
-                        .pre
-                        .as_ref()
-                        .map(syn::spanned::Spanned::span)
-                        .or(s.eff.as_ref().map(|(kw, _)| kw.span()));
-                    if let Some(span) = model {
-                        a.err(span, format!("only commands have descriptive models; {what} `{}` is refined by methods", s.name));
-                    }
-                }
+                a.clauses_of_kind(s, kind, what);
                 let sig = Signature {
+                    external: s.external.is_some(),
                     docs: s.docs.clone(),
                     name: s.name.clone(),
                     params,
@@ -82,6 +74,29 @@ impl Analyser {
                     a.m.tasks.push(sig);
                 }
             }
+        }
+    }
+
+    /// Clauses that only some kinds take: a model (commands), `#[external]` (not commands).
+    fn clauses_of_kind(&mut self, s: &parse::Sig, kind: SigKind, what: &str) {
+        if kind == SigKind::Task || kind == SigKind::Event {
+            let model = s
+                .pre
+                .as_ref()
+                .map(syn::spanned::Spanned::span)
+                .or(s.eff.as_ref().map(|(kw, _)| kw.span()));
+            if let Some(span) = model {
+                self.err(
+                    span,
+                    format!(
+                        "only commands have descriptive models; {what} `{}` is refined by methods",
+                        s.name
+                    ),
+                );
+            }
+        }
+        if let (Some(mark), SigKind::Command) = (&s.external, kind) {
+            self.err(mark.span(), format!("only tasks, events and goals come from the wire; command `{}` cannot be external", s.name));
         }
     }
 }

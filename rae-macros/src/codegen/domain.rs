@@ -226,6 +226,25 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     }
 }
 
+/// `Domain::external`, only for a domain that marks a task, event or goal `#[external]`; one
+/// that marks nothing keeps the trait's answer: everything is accepted from the wire.
+fn external_fn(g: &Gen<'_>) -> Option<TokenStream> {
+    let m = g.m;
+    if !m.tasks.iter().any(|t| t.external) {
+        return None;
+    }
+    let arms = m.tasks.iter().map(|sig| {
+        let variant = camel(&sig.name);
+        let external = sig.external;
+        quote!(Task::#variant { .. } => #external)
+    });
+    Some(quote! {
+        fn external(task: &Task) -> bool {
+            match *task { #(#arms,)* }
+        }
+    })
+}
+
 /// `impl Domain for Domain`: the figures as constants, and the task, command and state
 /// functions the engine calls.
 fn domain_impl(
@@ -246,6 +265,7 @@ fn domain_impl(
         priority_arms,
         timeout_arms,
     } = task_arms(g, goals);
+    let external_fn = external_fn(g);
     syn::parse_quote! {
         impl ::rae_core::Domain for Domain {
             const NAME: &'static str = #name;
@@ -261,6 +281,8 @@ fn domain_impl(
             type Method = Method;
 
             fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+
+            #external_fn
 
             #[allow(unreachable_code)]
             fn priority(task: &Task) -> u8 {

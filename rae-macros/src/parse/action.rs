@@ -6,7 +6,7 @@ use syn::{braced, token, Attribute, Expr, Ident, LitInt, Token};
 
 /// `name(params) [pre: test] [eff { assignments }];`
 pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
-    let docs = input.call(Attribute::parse_outer)?;
+    let (docs, external) = external(input.call(Attribute::parse_outer)?);
     let name: Ident = input.parse()?;
     let params = params(input)?;
     let mut priority = None;
@@ -61,5 +61,6 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
         eff,
         priority,
         timeout,
+        external,
     })
 }
