@@ -17,6 +17,7 @@
 //!   framing, the transports (serial, classic CAN, SLCAN) and the link, a [`Platform`] over them.
 #![cfg_attr(not(test), no_std)]
 #![deny(missing_docs)]
+#![warn(clippy::too_many_lines)]
 
 pub mod acting;
 pub mod plan;
@@ -27,7 +28,7 @@ pub use acting::domain::{
 };
 pub use acting::engine::{Choose, Counters, FirstApplicable, Rae, StackId};
 pub use acting::platform::{
-    CommandId, ErrorKind, Input, Outcome, Platform, PlatformError, Reason, Status,
+    CodeNames, CommandId, ErrorKind, Input, Named, Outcome, Platform, PlatformError, Reason, Status,
 };
 pub use acting::trace::{Capacity, Event, Trace};
 

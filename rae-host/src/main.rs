@@ -1,77 +1,104 @@
 //! `rae-host`: act in a domain against its simulated platform and show what happened.
 //!
-//! ```text
-//! rae-host                         the fetch scenarios, then the docks (the main job)
-//! rae-host fetch [SCENARIO...]     run the fetch scenarios (all by default), log and trees
-//! rae-host docks                   SeRPE on the slides' put-in-pile, then acting with and
-//!                                  without lookahead
-//! rae-host door                    opening the four kinds of door, and doors that misbehave
-//! rae-host qemu [SCENARIO...]      boot the firmware under QEMU and play the scenarios for it
-//! rae-host sizes                   print the engine's memory figures
-//! rae-host wire-sizes              print the bytes each kind of message takes on the wire
-//! rae-host list                    list the scenarios
-//! ```
+//! `rae-host --help` lists the commands; with none, it runs the main job: the fetch scenarios,
+//! then the docks, then the doors. The command line's shape is in [`cli`].
 
+mod cli;
+
+use clap::Parser as _;
+use cli::{Cli, Command, Peer, Pictures};
 use domains::fetch::sim::SCENARIOS;
+use rae_host::picture::Run;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.first().map(String::as_str) {
+    // A usage error exits 2 with clap's message (and the nearest name on a typo); `--help` 0.
+    let cli = Cli::parse();
+    match cli.command {
         None => {
-            let mut code = fetch(&[]);
+            let none = Pictures::default();
+            let mut code = fetch(&[], &none);
             if code == ExitCode::SUCCESS {
-                code = docks();
+                code = docks(&none);
             }
             if code == ExitCode::SUCCESS {
-                code = door();
+                code = door(&none);
             }
             code
         }
-        Some("fetch") => fetch(args.get(1..).unwrap_or(&[])),
-        Some("docks") => docks(),
-        Some("door") => door(),
-        Some("qemu") => qemu(args.get(1..).unwrap_or(&[])),
-        Some("wire-sizes") => {
+        Some(Command::Fetch {
+            scenarios,
+            pictures,
+        }) => fetch(&scenarios, &pictures),
+        Some(Command::Docks { pictures }) => docks(&pictures),
+        Some(Command::Door { pictures }) => door(&pictures),
+        Some(Command::Qemu { scenarios }) => qemu(&scenarios),
+        Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
+        Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
+        Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS
         }
-        Some("sizes") => {
+        Some(Command::Sizes) => {
             sizes();
             ExitCode::SUCCESS
         }
-        Some("list") => {
+        Some(Command::List) => {
             for s in SCENARIOS {
                 println!("{:<16} {}", s.name, s.about);
             }
             ExitCode::SUCCESS
         }
-        Some(other) => {
-            eprintln!(
-                "rae-host: unknown command `{other}`; use `fetch [SCENARIO...]`, `sizes` or `list`"
-            );
-            ExitCode::from(2)
-        }
     }
 }
 
-fn fetch(names: &[String]) -> ExitCode {
-    for n in names {
-        if !SCENARIOS.iter().any(|s| s.name == n) {
-            eprintln!("rae-host: unknown scenario `{n}`; `rae-host list` shows them");
-            return ExitCode::from(2);
-        }
-    }
+fn fetch(names: &[String], pictures: &Pictures) -> ExitCode {
+    // The names were checked against the scenarios when the command line was parsed.
+    let mut runs = Vec::new();
     for s in SCENARIOS
         .iter()
         .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
     {
         let report = rae_host::run::fetch(s, 200);
-        show(
-            &format!("fetch / {}: {}", s.name, s.about),
-            &report.recorder,
-            report.ticks,
-        );
+        let title = format!("fetch / {}: {}", s.name, s.about);
+        show(&title, &report.recorder, report.ticks);
+        keep(&mut runs, pictures, title, report.ticks, report);
+    }
+    draw(pictures, "rae · fetch", &runs)
+}
+
+/// Keeps a run for its pictures, when some are wanted.
+fn keep<D: rae_core::Domain, W>(
+    runs: &mut Vec<Run>,
+    pictures: &Pictures,
+    title: String,
+    ticks: u32,
+    report: rae_host::run::Report<D, W>,
+) {
+    if pictures.wanted() {
+        runs.push(Run {
+            title,
+            metrics: format!("{ticks} ticks; {}", report.recorder.metrics),
+            history: report.history,
+        });
+    }
+}
+
+/// Writes the pictures asked for; failing to write one is a failed run.
+fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
+    use rae_host::picture;
+    let files = [
+        (&pictures.html, picture::page::html(heading, runs)),
+        (&pictures.svg, picture::trees_file(runs)),
+        (&pictures.agenda_svg, picture::agenda_file(runs)),
+    ];
+    for (path, text) in files {
+        let Some(path) = path else { continue };
+        if let Err(e) = std::fs::write(path, text) {
+            eprintln!("rae-host: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+        eprintln!("rae-host: wrote {}", path.display());
     }
     ExitCode::SUCCESS
 }
@@ -85,7 +112,7 @@ fn show(title: &str, recorder: &rae_host::render::Recorder, ticks: u32) {
     println!("-- {ticks} ticks; {}\n", recorder.metrics);
 }
 
-fn docks() -> ExitCode {
+fn docks(pictures: &Pictures) -> ExitCode {
     use domains::docks::{sim, slides};
     use rae_core::plan::{PlanOutcome, Serpe};
     println!("== docks / SeRPE(put_in_pile(c1, p2)) from the slides' s0");
@@ -111,6 +138,7 @@ fn docks() -> ExitCode {
     if outcome != PlanOutcome::Found {
         return ExitCode::FAILURE;
     }
+    let mut runs = Vec::new();
     for lookahead in [false, true] {
         let report = rae_host::run::blocked_dock(lookahead, 400);
         let how = if lookahead {
@@ -131,21 +159,22 @@ fn docks() -> ExitCode {
             println!("   ... {} more lines", shown.len() - 30);
         }
         println!("-- {} ticks; {}", report.ticks, report.recorder.metrics);
+        let title = format!("docks / blocked dock, {how}");
+        keep(&mut runs, pictures, title, report.ticks, report);
     }
     println!();
-    ExitCode::SUCCESS
+    draw(pictures, "rae · docks", &runs)
 }
 
-fn door() -> ExitCode {
+fn door(pictures: &Pictures) -> ExitCode {
+    let mut runs = Vec::new();
     for s in domains::door::sim::SCENARIOS {
         let report = rae_host::run::door(s);
-        show(
-            &format!("door / {}: {}", s.name, s.about),
-            &report.recorder,
-            report.ticks,
-        );
+        let title = format!("door / {}: {}", s.name, s.about);
+        show(&title, &report.recorder, report.ticks);
+        keep(&mut runs, pictures, title, report.ticks, report);
     }
-    ExitCode::SUCCESS
+    draw(pictures, "rae · door", &runs)
 }
 
 fn qemu(names: &[String]) -> ExitCode {
@@ -293,4 +322,55 @@ fn sizes() {
         "least stack depth (task hierarchy): {}",
         <Domain as rae_core::Domain>::MIN_DEPTH
     );
+}
+
+/// Plays one scenario for an engine over TCP, and compares the wire with the in-process run.
+fn platform(peer: &Peer, name: &str) -> ExitCode {
+    let Some(s) = SCENARIOS.iter().find(|s| s.name == name) else {
+        return ExitCode::from(2);
+    };
+    println!("== platform for {} / {}: {}", peer.tcp, s.name, s.about);
+    match rae_host::connect::platform(&peer.tcp, s, peer.patience()) {
+        Ok(report) => {
+            for (t, l) in &report.lines {
+                println!("[t={t:>2}] {l}");
+            }
+            let local = rae_host::run::fetch(s, 200);
+            let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
+            println!(
+                "-- {} steps; {}",
+                report.steps,
+                if same {
+                    "same as the in-process run"
+                } else {
+                    "DIFFERS from the in-process run"
+                }
+            );
+            if same {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Prints what an engine over TCP sends.
+fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
+    let duration = std::time::Duration::from_secs_f64(seconds.max(0.0));
+    let mut out = std::io::stdout().lock();
+    match rae_host::connect::monitor(&peer.tcp, duration, peer.patience(), &mut out) {
+        Ok(w) => {
+            println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }
