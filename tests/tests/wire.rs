@@ -527,3 +527,242 @@ fn command_timeouts_fire_across_the_clock_wrap() {
         ))
     );
 }
+
+/// A transport that loses some of the messages of one kind it is given to send: the `k`-th,
+/// for each `k` in `lose`, counted from 0.
+struct LosesSyncs<T> {
+    inner: T,
+    kind: u8,
+    lose: &'static [u32],
+    syncs: u32,
+}
+
+impl<T: rae_core::wire::Transport> rae_core::wire::Transport for LosesSyncs<T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
+        if message.first() == Some(&self.kind) {
+            self.syncs += 1;
+            if self.lose.contains(&(self.syncs - 1)) {
+                return Ok(());
+            }
+        }
+        self.inner.send(message)
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], rae_core::wire::Dropped>> {
+        self.inner.receive()
+    }
+}
+
+#[test]
+fn a_lost_sync_or_its_lost_answer_is_said_again_and_no_step_is_taken_twice() {
+    for scenario in SCENARIOS {
+        let (engine_end, host_end) = UnixStream::pair().unwrap();
+        engine_end.set_nonblocking(true).unwrap();
+        host_end.set_nonblocking(true).unwrap();
+        // The engine loses its answers to steps 1 and 4; the host loses its Sync for step 2.
+        let engine = LosesSyncs {
+            inner: Serial::<_>::new(StdIo::new(engine_end)),
+            kind: rae_core::wire::kind::SYNC,
+            lose: &[1, 4],
+            syncs: 0,
+        };
+        let host = LosesSyncs {
+            inner: Serial::<_>::new(StdIo::new(host_end)),
+            kind: rae_core::wire::kind::SYNC,
+            lose: &[2],
+            syncs: 0,
+        };
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn a_status_after_done_cannot_overwrite_it() {
+    let mut link = accepted_link();
+    let id = CommandId(7);
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    for status in [
+        Status::Done,
+        Status::Failed(rae_core::Reason::Platform(1)),
+        Status::Running,
+        Status::Done,
+    ] {
+        link.transport()
+            .io()
+            .rx
+            .extend(framed(&Message::Status { id, status }));
+    }
+    assert_eq!(link.poll(), Some(Input::Status(id, Status::Done)));
+    assert_eq!(link.poll(), None, "the later statuses are dropped");
+    assert_eq!(link.counters().stale, 3);
+    // The same id triggered again is a new command, whose statuses arrive.
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    link.transport().io().rx.extend(framed(&Message::Status {
+        id,
+        status: Status::Failed(rae_core::Reason::Platform(1)),
+    }));
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            id,
+            Status::Failed(rae_core::Reason::Platform(1))
+        ))
+    );
+}
+
+#[test]
+fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    link.transport().io().rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    assert_eq!(link.poll(), None);
+    let id = CommandId(4);
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    // A heartbeat from the peer at the second tick puts the limit off.
+    link.tick();
+    link.tick();
+    link.transport()
+        .io()
+        .rx
+        .extend(framed(&Message::Heartbeat { seq: 0 }));
+    assert_eq!(link.poll(), None);
+    link.tick();
+    link.tick();
+    assert_eq!(link.poll(), None, "heard two ticks ago");
+    assert_eq!(link.peer(), Peer::Accepted);
+    link.tick();
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            id,
+            Status::Failed(rae_core::Reason::LinkLost)
+        ))
+    );
+    assert_eq!(link.peer(), Peer::Unknown);
+    assert_eq!(link.counters().silences, 1);
+    assert_eq!(
+        link.trigger(CommandId(5), &Command::MoveTo { r: R1, l: LOC1 }),
+        Err(rae_core::ErrorKind::Link),
+        "no trigger goes out to a lost peer"
+    );
+}
+
+#[test]
+fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    let rx = &mut link.transport().io().rx;
+    rx.extend(framed(&Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+    }));
+    rx.extend(framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
+    let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+    let mut out = Vec::new();
+    for _ in 0..20 {
+        rae.step(&mut link, &mut ());
+        link.tick();
+        out.extend(sent(link.transport().io()));
+    }
+    assert!(
+        out.iter().any(|m| matches!(m, Message::Trigger { .. })),
+        "the engine acted before the peer fell silent"
+    );
+    let outcome = out.iter().find_map(|m| match m {
+        Message::Outcome { task, outcome, .. } if *task == (Task::Fetch { r: R1, c: C2 }) => {
+            Some(*outcome)
+        }
+        _ => None,
+    });
+    assert!(
+        matches!(outcome, Some(o) if o != Outcome::Accomplished),
+        "the task ended in a failure, reported: {outcome:?}"
+    );
+    assert_eq!(link.counters().silences, 1);
+}
+
+/// A platform that records the commands it is asked to start.
+#[derive(Default)]
+struct Recorder(Vec<CommandId>);
+
+impl Platform<Fetch> for Recorder {
+    type Error = rae_core::ErrorKind;
+    fn trigger(&mut self, id: CommandId, _: &Command) -> Result<(), Self::Error> {
+        self.0.push(id);
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        None
+    }
+}
+
+#[test]
+fn a_duplicated_trigger_reaches_the_platform_once() {
+    use rae_core::wire::endpoint::{Endpoint, Event};
+    let mut pipe = Pipe::default();
+    let take = Command::MoveTo { r: R1, l: LOC1 };
+    for m in [
+        Message::Trigger {
+            id: CommandId(1),
+            command: take,
+        },
+        Message::Trigger {
+            id: CommandId(1),
+            command: take,
+        },
+        Message::Trigger {
+            id: CommandId(2),
+            command: take,
+        },
+    ] {
+        pipe.rx.extend(framed(&m));
+    }
+    let mut end: Endpoint<Fetch, Serial<Pipe>, Recorder> =
+        Endpoint::new(Serial::new(pipe), Recorder::default());
+    let mut events = Vec::new();
+    while let Some(e) = end.receive() {
+        events.push(e);
+    }
+    assert_eq!(
+        events,
+        [
+            Event::Trigger {
+                id: CommandId(1),
+                command: take
+            },
+            Event::Trigger {
+                id: CommandId(2),
+                command: take
+            }
+        ]
+    );
+    assert_eq!(end.platform().0, [CommandId(1), CommandId(2)]);
+}
+
+#[test]
+fn a_lost_hello_is_said_again() {
+    let scenario = &SCENARIOS[0];
+    let (engine_end, host_end) = UnixStream::pair().unwrap();
+    engine_end.set_nonblocking(true).unwrap();
+    host_end.set_nonblocking(true).unwrap();
+    // The engine's first two hellos are lost, and the host's first.
+    let engine = LosesSyncs {
+        inner: Serial::<_>::new(StdIo::new(engine_end)),
+        kind: rae_core::wire::kind::HELLO,
+        lose: &[0, 1],
+        syncs: 0,
+    };
+    let host = LosesSyncs {
+        inner: Serial::<_>::new(StdIo::new(host_end)),
+        kind: rae_core::wire::kind::HELLO,
+        lose: &[0],
+        syncs: 0,
+    };
+    let (remote, local) = remote_and_local(engine, host, scenario);
+    assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+}

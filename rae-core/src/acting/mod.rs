@@ -2,12 +2,14 @@
 //!
 //! - [`domain`]: the vocabulary shared by generated code and the engine.
 //! - [`engine`]: [`Rae`](engine::Rae), the agenda of refinement stacks with `Progress` and `Retry`.
+//! - [`model`]: γ(s, a), a command's descriptive model applied to a state.
 //! - [`platform`]: the execution platform the engine acts through.
 //! - [`trace`]: every push, pop, command, status, retry and outcome, reported as it happens.
 //! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
 
 pub mod domain;
 pub mod engine;
+pub mod model;
 pub mod platform;
 pub mod sim;
 pub mod trace;

@@ -92,6 +92,11 @@ pub struct LinkCounters {
     pub timeouts: u32,
     /// Sends that failed.
     pub write_errors: u32,
+    /// Statuses dropped because their command had already finished (a repeat, or a `failed`
+    /// after `done`).
+    pub stale: u32,
+    /// Times the peer fell silent for longer than allowed and was taken as lost.
+    pub silences: u32,
 }
 
 /// Whether the peer said hello with our domain's hash.
@@ -118,10 +123,19 @@ pub struct Link<
     inbox: Deque<Input<D>, INBOX>,
     /// Commands awaiting their final status, with the tick they were triggered at.
     flight: Vec<(CommandId, u32), FLIGHT, u8>,
+    /// The latest commands whose final status reached the engine: a later status for one of
+    /// them cannot overwrite it.
+    finished: [Option<CommandId>; FLIGHT],
+    /// Where the next finished command is written in `finished`, round.
+    next_finished: usize,
     outcomes: Vec<(u16, D::Task, Outcome), OUTCOMES, u8>,
     next_seq: u16,
     now: u32,
     timeout: u32,
+    /// Ticks without a valid frame after which the peer is taken as lost; `None`: never.
+    silence: Option<u32>,
+    /// The tick of the last valid frame.
+    heard: u32,
     peer: Peer,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
     /// engine polls), kept for the next [`Link::pump_with`].
@@ -148,10 +162,14 @@ impl<
             transport,
             inbox: Deque::new(),
             flight: Vec::new(),
+            finished: [None; FLIGHT],
+            next_finished: 0,
             outcomes: Vec::new(),
             next_seq: 0,
             now: 0,
             timeout,
+            silence: None,
+            heard: 0,
             peer: Peer::Unknown,
             aside: None,
             counters: LinkCounters::default(),
@@ -161,6 +179,15 @@ impl<
     /// The link with its clock at `now`: a board's timer that has run a while.
     pub fn at(mut self, now: u32) -> Self {
         self.now = now;
+        self.heard = now;
+        self
+    }
+
+    /// The link taking its peer as lost after `ticks` without a valid frame (its heartbeats
+    /// count): every command in flight then fails with [`Reason::LinkLost`], and the peer must
+    /// say hello again before new triggers go out.
+    pub fn with_silence(mut self, ticks: u32) -> Self {
+        self.silence = Some(ticks);
         self
     }
 
@@ -189,10 +216,20 @@ impl<
         self.send(&Message::Hello { hash: D::HASH })
     }
 
-    /// Moves time on by one tick: commands past their deadline fail, unacknowledged outcomes
-    /// are sent again, and a heartbeat goes out.
+    /// Moves time on by one tick: a peer silent too long is lost, commands past their deadline
+    /// fail, unacknowledged outcomes are sent again, and a heartbeat goes out.
     pub fn tick(&mut self) {
         self.now = self.now.wrapping_add(1);
+        let quiet = self.now.wrapping_sub(self.heard);
+        if self.peer == Peer::Accepted && self.silence.is_some_and(|s| quiet >= s) {
+            self.counters.silences += 1;
+            self.peer = Peer::Unknown;
+            for k in 0..self.flight.len() {
+                let (id, _) = self.flight[k];
+                self.push(Input::Status(id, Status::Failed(Reason::LinkLost)));
+            }
+            self.flight.clear();
+        }
         let mut k = 0;
         while k < self.flight.len() {
             let (id, sent) = self.flight[k];
@@ -236,6 +273,7 @@ impl<
                 None => break,
                 Some(Ok(m)) => {
                     self.counters.frames += 1;
+                    self.heard = self.now;
                     if let Some(m) = self.receive(m) {
                         if other(&m) {
                             // The taker sees one at a time: a later one waits for the next pump.
@@ -278,9 +316,17 @@ impl<
             return None;
         }
         match m {
+            Message::Status { id, .. } if self.finished.contains(&Some(id)) => {
+                self.counters.stale += 1;
+            }
             Message::Status { id, status } if status != Status::Running => {
                 if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
                     self.flight.swap_remove(k);
+                    let k = self.next_finished;
+                    if let Some(slot) = self.finished.get_mut(k) {
+                        *slot = Some(id);
+                    }
+                    self.next_finished = if k + 1 >= FLIGHT { 0 } else { k + 1 };
                 }
                 self.push(Input::Status(id, status));
             }
@@ -313,6 +359,10 @@ impl<
         self.flight
             .push((id, self.now))
             .map_err(|_| ErrorKind::Busy)?;
+        // An id used again is a new command: its statuses count again.
+        for f in self.finished.iter_mut().filter(|f| **f == Some(id)) {
+            *f = None;
+        }
         self.send(&Message::Trigger {
             id,
             command: command.clone(),
