@@ -74,6 +74,11 @@ pub enum Command {
         #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
         seconds: f64,
     },
+    /// The fault campaign: seeded free-running runs of the fetch and door scenarios over a
+    /// wire that drops, flips, duplicates, delays or cuts, or restarts the platform's end;
+    /// a row per transport × fault × probability, each run classified against the in-process
+    /// run.
+    Faults(Faults),
     /// The engine's and the planner's memory figures.
     Sizes,
     /// The bytes each kind of message takes on the wire.
@@ -120,6 +125,34 @@ impl Peer {
     pub fn patience(&self) -> std::time::Duration {
         std::time::Duration::from_secs_f64(self.wait.max(0.0))
     }
+}
+
+/// What slice of the fault campaign to run; every transport, fault and probability when
+/// left out.
+#[derive(Debug, Args)]
+pub struct Faults {
+    /// Runs per row.
+    #[arg(long, default_value_t = 1000)]
+    pub runs: u32,
+    /// The campaign's seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Only these transports.
+    #[arg(long, value_name = "WIRE", value_delimiter = ',', value_parser = ["serial", "can", "slcan"])]
+    pub transport: Vec<String>,
+    /// Only these faults.
+    #[arg(long, value_name = "FAULT", value_delimiter = ',',
+          value_parser = ["drop", "flip", "duplicate", "delay", "cut", "restart"])]
+    pub fault: Vec<String>,
+    /// Only these probabilities (0.01 is 1%).
+    #[arg(long, value_name = "P", value_delimiter = ',')]
+    pub p: Vec<f64>,
+    /// Ticks a run may take before it counts as a hang.
+    #[arg(long, value_name = "TICKS", default_value_t = 1000)]
+    pub budget: u32,
+    /// Worker threads.
+    #[arg(long, default_value_t = 2)]
+    pub threads: usize,
 }
 
 /// The fetch scenarios' names, so a typo is answered with the nearest one.

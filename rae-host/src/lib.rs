@@ -6,6 +6,7 @@
 //! reached over TCP ([`connect`]).
 
 pub mod connect;
+pub mod faults;
 pub mod history;
 pub mod picture;
 pub mod qemu;

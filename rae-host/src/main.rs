@@ -35,6 +35,7 @@ fn main() -> ExitCode {
         Some(Command::Qemu { scenarios }) => qemu(&scenarios),
         Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
         Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
+        Some(Command::Faults(slice)) => faults(&slice),
         Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS
@@ -360,6 +361,60 @@ fn platform(peer: &Peer, name: &str) -> ExitCode {
 }
 
 /// Prints what an engine over TCP sends.
+/// The fault campaign, or the slice of it asked for: a row per transport × fault × p, then the
+/// totals and the wall time.
+fn faults(slice: &cli::Faults) -> ExitCode {
+    use rae_host::faults::{campaign, Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
+    let named = |all: &[&'static str], chosen: &[String]| -> Vec<usize> {
+        (0..all.len())
+            .filter(|k| chosen.is_empty() || chosen.iter().any(|c| c == all[*k]))
+            .collect()
+    };
+    let wires: Vec<Wire> = named(&Wire::ALL.map(Wire::name), &slice.transport)
+        .into_iter()
+        .map(|k| Wire::ALL[k])
+        .collect();
+    let kinds: Vec<Fault> = named(&Fault::ALL.map(Fault::name), &slice.fault)
+        .into_iter()
+        .map(|k| Fault::ALL[k])
+        .collect();
+    let ps = if slice.p.is_empty() {
+        PROBABILITIES.to_vec()
+    } else {
+        slice.p.clone()
+    };
+    let plan = Plan {
+        rows: Plan::rows(&wires, &kinds, &ps),
+        runs: slice.runs,
+        seed: slice.seed,
+        budget: slice.budget,
+        threads: slice.threads,
+    };
+    let start = std::time::Instant::now();
+    let cases = Cases::all();
+    let tallies = campaign(&cases, &plan);
+    println!("{}", rae_host::faults::campaign::heading());
+    let mut total = Tally::default();
+    for (row, t) in plan.rows.iter().zip(&tallies) {
+        println!("{}", rae_host::faults::campaign::line(row, t));
+        total.merge(t);
+    }
+    println!(
+        "{} scenarios, seed {}, budget {} ticks, {} threads: {:.1} s",
+        cases.len(),
+        plan.seed,
+        plan.budget,
+        plan.threads,
+        start.elapsed().as_secs_f64()
+    );
+    println!(
+        "hangs stuck: link without a peer {}, engine busy {}, an outcome never told {}",
+        total.stuck[0], total.stuck[1], total.stuck[2]
+    );
+    println!("faults: {total}");
+    ExitCode::SUCCESS
+}
+
 fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
     let duration = std::time::Duration::from_secs_f64(seconds.max(0.0));
     let mut out = std::io::stdout().lock();

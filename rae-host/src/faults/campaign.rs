@@ -1,0 +1,333 @@
+//! The campaign: many seeded runs per transport × fault × probability, each classified against
+//! the in-process run of its scenario, counted in a table.
+
+use super::channel::{Fault, Rng};
+use super::harness::{self, CanWire, Case, Run, SerialWire, SlcanWire, Stuck, Verdict};
+use domains::door::sim::DoorWorld;
+use domains::fetch::sim::FetchWorld;
+use std::cell::Cell;
+use std::fmt;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// What carries the messages in a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Wire {
+    /// COBS + CRC frames over a byte stream.
+    Serial,
+    /// Classic CAN frames on the in-process loopback bus.
+    Can,
+    /// Checked SLCAN lines over a byte stream.
+    Slcan,
+}
+
+impl Wire {
+    /// Every transport, in the order the campaign prints them.
+    pub const ALL: [Wire; 3] = [Wire::Serial, Wire::Can, Wire::Slcan];
+
+    /// Its name on the command line and in the table.
+    pub fn name(self) -> &'static str {
+        match self {
+            Wire::Serial => "serial",
+            Wire::Can => "can",
+            Wire::Slcan => "slcan",
+        }
+    }
+}
+
+/// The probabilities the campaign tries.
+pub const PROBABILITIES: [f64; 4] = [0.001, 0.01, 0.05, 0.2];
+
+/// The scenarios played: the fetch scenarios, then the doors.
+pub struct Cases {
+    fetch: Vec<Case<domains::fetch::Domain, FetchWorld>>,
+    door: Vec<Case<domains::door::Domain, DoorWorld>>,
+}
+
+impl Cases {
+    /// Every fetch scenario and every door, each with its in-process run.
+    pub fn all() -> Self {
+        let fetch = domains::fetch::sim::SCENARIOS
+            .iter()
+            .map(|s| Case::new(s.name, s.initial_state(), s.world(), s.script()))
+            .collect();
+        let door = domains::door::sim::SCENARIOS
+            .iter()
+            .map(|s| Case::new(s.name, Default::default(), s.world(), s.script()))
+            .collect();
+        Cases { fetch, door }
+    }
+
+    /// How many scenarios there are.
+    pub fn len(&self) -> usize {
+        self.fetch.len() + self.door.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Fetch scenario `k`, in the order of [`domains::fetch::sim::SCENARIOS`].
+    pub fn fetch(&self, k: usize) -> &Case<domains::fetch::Domain, FetchWorld> {
+        &self.fetch[k]
+    }
+
+    /// The ticks of scenario `k`'s in-process run.
+    pub fn ticks(&self, k: usize) -> u32 {
+        let k = k % self.len();
+        match self.fetch.get(k) {
+            Some(c) => c.ticks,
+            None => self.door[k - self.fetch.len()].ticks,
+        }
+    }
+
+    /// Plays scenario `k` (modulo their number) over `wire`.
+    pub fn run(&self, k: usize, wire: Wire, fault: Fault, p: f64, seed: u64, budget: u32) -> Run {
+        let k = k % self.len();
+        match self.fetch.get(k) {
+            Some(c) => play(c, wire, fault, p, seed, budget),
+            None => play(
+                &self.door[k - self.fetch.len()],
+                wire,
+                fault,
+                p,
+                seed,
+                budget,
+            ),
+        }
+    }
+}
+
+fn play<D: rae_core::wire::WireDomain, W: rae_core::acting::sim::World<D> + Clone>(
+    case: &Case<D, W>,
+    wire: Wire,
+    fault: Fault,
+    p: f64,
+    seed: u64,
+    budget: u32,
+) -> Run {
+    match wire {
+        Wire::Serial => harness::run::<D, W, SerialWire>(case, fault, p, seed, budget),
+        Wire::Can => harness::run::<D, W, CanWire>(case, fault, p, seed, budget),
+        Wire::Slcan => harness::run::<D, W, SlcanWire>(case, fault, p, seed, budget),
+    }
+}
+
+/// The counts of one row, or of the whole campaign.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// Runs.
+    pub runs: u32,
+    /// Runs with the in-process outcomes.
+    pub same: u32,
+    /// Runs with other outcomes and a link failure reported.
+    pub reported: u32,
+    /// Runs with other outcomes and nothing reported.
+    pub silent_wrong: u32,
+    /// Runs not over within the budget.
+    pub hangs: u32,
+    /// Runs that panicked.
+    pub panics: u32,
+    /// Runs in which an end accepted a message the other never sent (counted beside the
+    /// verdicts above, which share the runs out).
+    pub forged: u32,
+    /// The hangs by where they were stuck: no peer, engine busy, outcome untold.
+    pub stuck: [u32; 3],
+}
+
+impl Tally {
+    /// Counts one run.
+    pub fn add(&mut self, run: Run) {
+        self.runs += 1;
+        match run.verdict {
+            Verdict::Same => self.same += 1,
+            Verdict::Reported => self.reported += 1,
+            Verdict::SilentWrong => self.silent_wrong += 1,
+            Verdict::Hang => self.hangs += 1,
+            Verdict::Panic => self.panics += 1,
+        }
+        self.forged += (run.forged > 0) as u32;
+        match run.stuck {
+            Some(Stuck::Peerless) => self.stuck[0] += 1,
+            Some(Stuck::Busy) => self.stuck[1] += 1,
+            Some(Stuck::Untold) => self.stuck[2] += 1,
+            None => {}
+        }
+    }
+
+    /// Adds another tally's counts.
+    pub fn merge(&mut self, other: &Tally) {
+        self.runs += other.runs;
+        self.same += other.same;
+        self.reported += other.reported;
+        self.silent_wrong += other.silent_wrong;
+        self.hangs += other.hangs;
+        self.panics += other.panics;
+        self.forged += other.forged;
+        for (s, o) in self.stuck.iter_mut().zip(other.stuck) {
+            *s += o;
+        }
+    }
+}
+
+impl fmt::Display for Tally {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "runs {}, same {}, reported {}, silent-wrong {}, hangs {}, panics {}, forged {}",
+            self.runs,
+            self.same,
+            self.reported,
+            self.silent_wrong,
+            self.hangs,
+            self.panics,
+            self.forged
+        )
+    }
+}
+
+/// One row of the campaign: a transport, a fault and its probability.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Row {
+    /// The transport.
+    pub wire: Wire,
+    /// The fault.
+    pub fault: Fault,
+    /// Its probability.
+    pub p: f64,
+}
+
+/// What to run.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// The rows.
+    pub rows: Vec<Row>,
+    /// Runs per row; run `k` plays scenario `k` modulo their number.
+    pub runs: u32,
+    /// The campaign's seed; each run's is drawn from it, its row and its number.
+    pub seed: u64,
+    /// Ticks a run may take before it counts as a hang.
+    pub budget: u32,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+impl Plan {
+    /// Every transport × fault × probability, or those named.
+    pub fn rows(wires: &[Wire], faults: &[Fault], ps: &[f64]) -> Vec<Row> {
+        let mut rows = Vec::new();
+        for &wire in wires {
+            for &fault in faults {
+                for &p in ps {
+                    rows.push(Row { wire, fault, p });
+                }
+            }
+        }
+        rows
+    }
+}
+
+/// The seed of run `k` of row `row`.
+pub fn run_seed(seed: u64, row: usize, k: u32) -> u64 {
+    let mut r = Rng::new(seed ^ ((row as u64) << 32) ^ k as u64);
+    r.next_u64()
+}
+
+thread_local! {
+    /// Set while a run is under way on this thread: its panics are counted, not printed.
+    static QUIET: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Installs, once, a panic hook that keeps quiet about the panics of runs and passes the
+/// others on.
+fn quiet_runs() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// One run, a panic caught and counted as its verdict.
+pub fn guarded(cases: &Cases, row: Row, k: u32, seed: u64, budget: u32) -> Run {
+    quiet_runs();
+    QUIET.with(|q| q.set(true));
+    let got = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        cases.run(k as usize, row.wire, row.fault, row.p, seed, budget)
+    }));
+    QUIET.with(|q| q.set(false));
+    got.unwrap_or(Run {
+        verdict: Verdict::Panic,
+        stuck: None,
+        forged: 0,
+        ticks: 0,
+    })
+}
+
+/// Runs in a job: rows are cut into chunks so the threads share the slow rows out.
+const CHUNK: u32 = 50;
+
+/// Runs the plan; returns each row's tally, in the plan's order.
+pub fn campaign(cases: &Cases, plan: &Plan) -> Vec<Tally> {
+    let chunks = plan.runs.div_ceil(CHUNK).max(1);
+    let jobs = plan.rows.len() * chunks as usize;
+    let next = AtomicUsize::new(0);
+    let tallies = Mutex::new(vec![Tally::default(); plan.rows.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..plan.threads.max(1) {
+            scope.spawn(|| loop {
+                let job = next.fetch_add(1, Ordering::Relaxed);
+                if job >= jobs {
+                    break;
+                }
+                let (r, c) = (job / chunks as usize, job as u32 % chunks);
+                let mut t = Tally::default();
+                for k in c * CHUNK..((c + 1) * CHUNK).min(plan.runs) {
+                    let seed = run_seed(plan.seed, r, k);
+                    t.add(guarded(cases, plan.rows[r], k, seed, plan.budget));
+                }
+                tallies.lock().expect("no worker panics holding it")[r].merge(&t);
+            });
+        }
+    });
+    tallies.into_inner().expect("the workers are done")
+}
+
+/// The table's heading.
+pub fn heading() -> String {
+    format!(
+        "{:<7} {:<9} {:>6} {:>6} {:>6} {:>9} {:>12} {:>6} {:>7} {:>7}",
+        "wire",
+        "fault",
+        "p",
+        "runs",
+        "same",
+        "reported",
+        "silent-wrong",
+        "hangs",
+        "panics",
+        "forged"
+    )
+}
+
+/// One row of the table.
+pub fn line(row: &Row, t: &Tally) -> String {
+    format!(
+        "{:<7} {:<9} {:>5}% {:>6} {:>6} {:>9} {:>12} {:>6} {:>7} {:>7}",
+        row.wire.name(),
+        row.fault.name(),
+        row.p * 100.0,
+        t.runs,
+        t.same,
+        t.reported,
+        t.silent_wrong,
+        t.hangs,
+        t.panics,
+        t.forged
+    )
+}

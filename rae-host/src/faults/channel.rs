@@ -1,0 +1,444 @@
+//! A wire that misbehaves on purpose: the two directions between the engine's end and the
+//! platform's end, each a queue of what was sent, with one kind of fault injected at a seeded
+//! probability. The ends are a byte stream ([`ByteEnd`], for serial frames and SLCAN lines) or
+//! a CAN controller ([`CanEnd`], for the loopback bus).
+//!
+//! What one send hands the channel is a *unit*: a whole serial frame or SLCAN line (the
+//! transports write one frame per `write_all`), or one CAN frame. Byte faults are drawn per
+//! byte, frame faults per unit, cuts and restarts per tick. On CAN a damaged frame never
+//! arrives: the bus's own CRC catches the flip or the missing bit, and the channel does not
+//! retransmit it, so the link's own recovery is what is tried.
+
+use rae_core::wire::can::CanFrame;
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::rc::Rc;
+
+/// A small seeded generator (SplitMix64): the same seed, the same faults.
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from `seed`.
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A number in `0..n` (`n` > 0).
+    pub fn below(&mut self, n: u32) -> u32 {
+        (((self.next_u64() >> 32) * n as u64) >> 32) as u32
+    }
+
+    /// Whether an event of probability `p` happens.
+    pub fn chance(&mut self, p: f64) -> bool {
+        // 53 bits, as a float in [0, 1).
+        ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64) < p
+    }
+}
+
+/// The kinds of fault a channel injects.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Fault {
+    /// Each byte is lost with probability p.
+    Drop,
+    /// Each byte has one of its bits flipped with probability p.
+    Flip,
+    /// Each frame arrives twice with probability p.
+    Duplicate,
+    /// Each frame is held back 1 to [`MAX_DELAY`] ticks with probability p, so later ones
+    /// overtake it.
+    Delay,
+    /// Each tick, with probability p, both directions go dead for 1 to [`MAX_CUT`] ticks:
+    /// whatever is sent meanwhile is lost.
+    Cut,
+    /// Each tick, with probability p, the platform's end restarts: its commands in flight,
+    /// its half-read frames and what it knew of the engine are lost, and for 1 to
+    /// [`MAX_BOOT`] ticks, while it boots, what is sent to it is lost too.
+    Restart,
+}
+
+impl Fault {
+    /// Every kind, in the order the campaign prints them.
+    pub const ALL: [Fault; 6] = [
+        Fault::Drop,
+        Fault::Flip,
+        Fault::Duplicate,
+        Fault::Delay,
+        Fault::Cut,
+        Fault::Restart,
+    ];
+
+    /// Its name on the command line and in the table.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fault::Drop => "drop",
+            Fault::Flip => "flip",
+            Fault::Duplicate => "duplicate",
+            Fault::Delay => "delay",
+            Fault::Cut => "cut",
+            Fault::Restart => "restart",
+        }
+    }
+}
+
+/// The longest a delayed frame is held back, in ticks.
+pub const MAX_DELAY: u32 = 4;
+
+/// The longest a cut lasts, in ticks.
+pub const MAX_CUT: u32 = 10;
+
+/// The longest a restarting platform takes to boot, in ticks.
+pub const MAX_BOOT: u32 = 3;
+
+/// What one send puts on the wire.
+pub trait Unit: Clone {
+    /// What the receiving end reads: a byte, or a whole CAN frame.
+    type Piece;
+    /// Per-byte faults on the unit; `None` when it is lost on the way.
+    fn damage(self, fault: Fault, p: f64, rng: &mut Rng) -> Option<Self>;
+    /// Hands the unit to the receiving end.
+    fn deliver(self, rx: &mut VecDeque<Self::Piece>);
+}
+
+impl Unit for Vec<u8> {
+    type Piece = u8;
+
+    fn damage(mut self, fault: Fault, p: f64, rng: &mut Rng) -> Option<Self> {
+        match fault {
+            Fault::Drop => self.retain(|_| !rng.chance(p)),
+            Fault::Flip => {
+                for b in &mut self {
+                    if rng.chance(p) {
+                        *b ^= 1 << rng.below(8);
+                    }
+                }
+            }
+            _ => {}
+        }
+        Some(self)
+    }
+
+    fn deliver(self, rx: &mut VecDeque<u8>) {
+        rx.extend(self);
+    }
+}
+
+/// The bytes of a classic CAN frame besides its data, roughly: identifier, control, CRC.
+const CAN_OVERHEAD: usize = 5;
+
+impl Unit for CanFrame {
+    type Piece = CanFrame;
+
+    fn damage(self, fault: Fault, p: f64, rng: &mut Rng) -> Option<Self> {
+        use embedded_can::Frame;
+        if matches!(fault, Fault::Drop | Fault::Flip) {
+            // Any damaged byte costs the whole frame: the bus's CRC rejects it.
+            for _ in 0..self.dlc() + CAN_OVERHEAD {
+                if rng.chance(p) {
+                    return None;
+                }
+            }
+        }
+        Some(self)
+    }
+
+    fn deliver(self, rx: &mut VecDeque<CanFrame>) {
+        rx.push_back(self);
+    }
+}
+
+/// Which end of the wire.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    /// The engine's end, the `Link`.
+    Engine,
+    /// The platform's end, the `Endpoint` and its simulated world.
+    Platform,
+}
+
+impl Side {
+    fn index(self) -> usize {
+        match self {
+            Side::Engine => 0,
+            Side::Platform => 1,
+        }
+    }
+}
+
+/// One direction: what the receiver can read now, and what is held back until a tick.
+struct Direction<U: Unit> {
+    rx: VecDeque<U::Piece>,
+    later: Vec<(u32, U)>,
+}
+
+/// What a channel did to the traffic.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Injected {
+    /// Units sent.
+    pub units: u64,
+    /// Units damaged or lost by byte faults (or lost whole, on CAN).
+    pub damaged: u64,
+    /// Units sent twice.
+    pub duplicated: u64,
+    /// Units held back.
+    pub delayed: u64,
+    /// Units lost to a cut, or sent to a platform's end while it booted.
+    pub cut: u64,
+}
+
+/// Both directions of a wire with one kind of fault at probability `p`.
+pub struct Channel<U: Unit> {
+    fault: Fault,
+    p: f64,
+    rng: Rng,
+    now: u32,
+    /// The first tick the wire is alive again after a cut.
+    cut_until: u32,
+    /// The first tick the platform's end reads again after a restart.
+    boot_until: u32,
+    dirs: [Direction<U>; 2],
+    injected: Injected,
+}
+
+impl<U: Unit> Channel<U> {
+    /// A channel injecting `fault` with probability `p`, its draws seeded by `seed`.
+    pub fn new(fault: Fault, p: f64, seed: u64) -> Self {
+        let dir = || Direction {
+            rx: VecDeque::new(),
+            later: Vec::new(),
+        };
+        Channel {
+            fault,
+            p,
+            rng: Rng::new(seed),
+            now: 0,
+            cut_until: 0,
+            boot_until: 0,
+            dirs: [dir(), dir()],
+            injected: Injected::default(),
+        }
+    }
+
+    /// Moves the wire to tick `now`: held-back units that are due arrive, and a cut or a
+    /// restart may begin. Returns whether the platform's end restarts at this tick.
+    pub fn advance(&mut self, now: u32) -> bool {
+        self.now = now;
+        for dir in &mut self.dirs {
+            // In the order they were held back: a stable pass keeps the rest in order.
+            let mut k = 0;
+            while k < dir.later.len() {
+                if dir.later[k].0 <= now {
+                    dir.later.remove(k).1.deliver(&mut dir.rx);
+                } else {
+                    k += 1;
+                }
+            }
+        }
+        let hit = matches!(self.fault, Fault::Cut | Fault::Restart) && self.rng.chance(self.p);
+        if hit && self.fault == Fault::Cut && now >= self.cut_until {
+            self.cut_until = now + 1 + self.rng.below(MAX_CUT);
+        }
+        let restart = hit && self.fault == Fault::Restart && !self.booting();
+        if restart {
+            self.boot_until = now + 1 + self.rng.below(MAX_BOOT);
+            // What waited unread in its receive buffer is gone with it.
+            self.dirs[Side::Platform.index()].rx.clear();
+        }
+        restart
+    }
+
+    /// Whether the platform's end is still booting after a restart: it neither reads nor sends.
+    pub fn booting(&self) -> bool {
+        self.now < self.boot_until
+    }
+
+    /// Whether units are still held back in either direction.
+    pub fn holding(&self) -> bool {
+        self.dirs.iter().any(|d| !d.later.is_empty())
+    }
+
+    /// What was done to the traffic so far.
+    pub fn injected(&self) -> Injected {
+        self.injected
+    }
+
+    /// `from` sends `unit`; what arrives, and when, is the fault's to say.
+    pub fn send(&mut self, from: Side, unit: U) {
+        self.injected.units += 1;
+        let booting = from == Side::Engine && self.booting();
+        if self.now < self.cut_until || booting {
+            self.injected.cut += 1;
+            return;
+        }
+        let (fault, p) = (self.fault, self.p);
+        let to = 1 - from.index();
+        let Some(unit) = unit.damage(fault, p, &mut self.rng) else {
+            self.injected.damaged += 1;
+            return;
+        };
+        match fault {
+            Fault::Duplicate if self.rng.chance(p) => {
+                self.injected.duplicated += 1;
+                unit.clone().deliver(&mut self.dirs[to].rx);
+                unit.deliver(&mut self.dirs[to].rx);
+            }
+            Fault::Delay if self.rng.chance(p) => {
+                self.injected.delayed += 1;
+                let due = self.now + 1 + self.rng.below(MAX_DELAY);
+                self.dirs[to].later.push((due, unit));
+            }
+            _ => unit.deliver(&mut self.dirs[to].rx),
+        }
+    }
+
+    /// The next piece waiting for `side`.
+    pub fn take(&mut self, side: Side) -> Option<U::Piece> {
+        self.dirs[side.index()].rx.pop_front()
+    }
+
+    /// Whether a piece waits for `side`.
+    pub fn ready(&self, side: Side) -> bool {
+        !self.dirs[side.index()].rx.is_empty()
+    }
+}
+
+/// A channel shared by its two ends.
+pub type Shared<U> = Rc<RefCell<Channel<U>>>;
+
+/// One end of a byte channel, as an `embedded-io` stream.
+pub struct ByteEnd {
+    channel: Shared<Vec<u8>>,
+    side: Side,
+}
+
+impl ByteEnd {
+    /// The `side` end of `channel`.
+    pub fn new(channel: &Shared<Vec<u8>>, side: Side) -> Self {
+        ByteEnd {
+            channel: Rc::clone(channel),
+            side,
+        }
+    }
+}
+
+impl embedded_io::ErrorType for ByteEnd {
+    type Error = core::convert::Infallible;
+}
+
+impl embedded_io::Read for ByteEnd {
+    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
+        let mut channel = self.channel.borrow_mut();
+        let mut n = 0;
+        while n < buf.len() {
+            let Some(b) = channel.take(self.side) else {
+                break;
+            };
+            buf[n] = b;
+            n += 1;
+        }
+        Ok(n)
+    }
+}
+
+impl embedded_io::ReadReady for ByteEnd {
+    fn read_ready(&mut self) -> Result<bool, Self::Error> {
+        Ok(self.channel.borrow().ready(self.side))
+    }
+}
+
+impl embedded_io::Write for ByteEnd {
+    /// Takes all of `buf` as one unit: the transports write a whole frame at once.
+    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
+        self.channel.borrow_mut().send(self.side, buf.to_vec());
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+/// One end of a CAN channel, as an `embedded-can` controller on the loopback bus.
+pub struct CanEnd {
+    channel: Shared<CanFrame>,
+    side: Side,
+}
+
+impl CanEnd {
+    /// The `side` end of `channel`.
+    pub fn new(channel: &Shared<CanFrame>, side: Side) -> Self {
+        CanEnd {
+            channel: Rc::clone(channel),
+            side,
+        }
+    }
+}
+
+impl embedded_can::nb::Can for CanEnd {
+    type Frame = CanFrame;
+    type Error = embedded_can::ErrorKind;
+
+    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, Self::Error> {
+        self.channel.borrow_mut().send(self.side, *frame);
+        Ok(None)
+    }
+
+    fn receive(&mut self) -> nb::Result<CanFrame, Self::Error> {
+        self.channel
+            .borrow_mut()
+            .take(self.side)
+            .ok_or(nb::Error::WouldBlock)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_generator_is_seeded_and_spread() {
+        let (mut a, mut b) = (Rng::new(7), Rng::new(7));
+        assert_eq!(a.next_u64(), b.next_u64());
+        let hits = (0..100_000).filter(|_| a.chance(0.05)).count();
+        assert!((4_500..5_500).contains(&hits), "{hits}");
+        assert!((0..1000).all(|_| a.below(3) < 3));
+    }
+
+    #[test]
+    fn a_clean_channel_delivers_everything_in_order() {
+        let mut c: Channel<Vec<u8>> = Channel::new(Fault::Drop, 0.0, 1);
+        c.send(Side::Engine, vec![1, 2]);
+        c.send(Side::Engine, vec![3]);
+        let got: Vec<u8> = std::iter::from_fn(|| c.take(Side::Platform)).collect();
+        assert_eq!(got, [1, 2, 3]);
+        assert_eq!(c.take(Side::Engine), None);
+    }
+
+    #[test]
+    fn a_delayed_frame_is_overtaken_and_arrives_later() {
+        let mut c: Channel<Vec<u8>> = Channel::new(Fault::Delay, 1.0, 1);
+        c.send(Side::Platform, vec![1]);
+        assert!(c.holding() && !c.ready(Side::Engine));
+        c.advance(MAX_DELAY);
+        assert_eq!(c.take(Side::Engine), Some(1));
+        assert!(!c.holding());
+    }
+
+    #[test]
+    fn a_cut_loses_what_is_sent_during_it() {
+        let mut c: Channel<Vec<u8>> = Channel::new(Fault::Cut, 1.0, 1);
+        assert!(!c.advance(0));
+        c.send(Side::Engine, vec![1]);
+        assert!(!c.ready(Side::Platform));
+        assert_eq!(c.injected().cut, 1);
+    }
+}

@@ -1,0 +1,459 @@
+//! One free-running run over a faulty wire: the engine steps each tick with a [`Link`] as its
+//! platform; at the other end of the channel an [`Endpoint`] serves the scenario's simulated
+//! world and answers when its messages arrive. Both ends share the simulated clock, nothing
+//! else: no `Sync`, no lockstep.
+//!
+//! Each tick: the wire moves on (held-back frames arrive, a cut or a restart may begin); the
+//! platform's end, unless it is booting, reads what came and sends what its world has ready; the engine steps and its
+//! link ticks; the platform's end reads again (so a trigger starts in the tick it was sent, as
+//! in-process). Over a clean wire the run is the in-process run, tick for tick.
+
+use super::channel::{ByteEnd, CanEnd, Channel, Fault, Shared, Side, Unit};
+use rae_core::acting::sim::{Script, Sim, World};
+use rae_core::acting::trace::{Event as TraceEvent, Trace};
+use rae_core::wire::can::{CanBus, CanFrame};
+use rae_core::wire::endpoint::{Endpoint, Event};
+use rae_core::wire::link::{Link, Peer};
+use rae_core::wire::serial::Serial;
+use rae_core::wire::slcan::Slcan;
+use rae_core::wire::{Dropped, Message, Transport, WireDomain};
+use rae_core::{CommandId, Domain, ErrorKind, Input, Outcome, Platform, Rae, Reason, Status};
+use std::cell::{Cell, RefCell};
+use std::collections::HashSet;
+use std::rc::Rc;
+
+/// Ticks a command may run before the engine's link fails it.
+pub const COMMAND_TIMEOUT: u32 = crate::remote::COMMAND_TIMEOUT;
+
+/// Ticks without a valid frame after which the engine's link takes the platform as lost: two
+/// of the longest cuts.
+pub const SILENCE: u32 = 2 * super::channel::MAX_CUT;
+
+/// What carries the messages, built over one end of a channel.
+pub trait Medium {
+    /// What one send puts on the wire.
+    type Unit: Unit;
+    /// The transport of one end.
+    type Transport: Transport;
+    /// The transport of `side` over `channel`.
+    fn end(channel: &Shared<Self::Unit>, side: Side) -> Self::Transport;
+}
+
+/// The CAN node of each end.
+fn node(side: Side) -> u8 {
+    match side {
+        Side::Engine => 1,
+        Side::Platform => 2,
+    }
+}
+
+/// COBS + CRC frames over a byte stream.
+pub struct SerialWire;
+
+impl Medium for SerialWire {
+    type Unit = Vec<u8>;
+    type Transport = Serial<ByteEnd, 32>;
+    fn end(channel: &Shared<Vec<u8>>, side: Side) -> Self::Transport {
+        Serial::new(ByteEnd::new(channel, side))
+    }
+}
+
+/// Classic CAN frames on an in-process loopback bus.
+pub struct CanWire;
+
+impl Medium for CanWire {
+    type Unit = CanFrame;
+    type Transport = CanBus<CanEnd>;
+    fn end(channel: &Shared<CanFrame>, side: Side) -> Self::Transport {
+        CanBus::new(CanEnd::new(channel, side), node(side))
+    }
+}
+
+/// CAN frames as checked SLCAN lines over a byte stream.
+pub struct SlcanWire;
+
+impl Medium for SlcanWire {
+    type Unit = Vec<u8>;
+    type Transport = CanBus<Slcan<ByteEnd>>;
+    fn end(channel: &Shared<Vec<u8>>, side: Side) -> Self::Transport {
+        CanBus::new(Slcan::new(ByteEnd::new(channel, side)), node(side))
+    }
+}
+
+/// Every message each end sent, and how many messages an end accepted that the other never
+/// sent.
+#[derive(Default)]
+struct Taps {
+    sent: [RefCell<HashSet<Vec<u8>>>; 2],
+    forged: Cell<u32>,
+}
+
+/// A transport that records what its end sends and checks what it receives against what the
+/// other end sent: a message that decodes but was never sent got through damaged or forged.
+struct Tapped<D, T> {
+    inner: T,
+    side: Side,
+    taps: Rc<Taps>,
+    _domain: core::marker::PhantomData<D>,
+}
+
+impl<D, T> Tapped<D, T> {
+    fn new(inner: T, side: Side, taps: &Rc<Taps>) -> Self {
+        Tapped {
+            inner,
+            side,
+            taps: Rc::clone(taps),
+            _domain: core::marker::PhantomData,
+        }
+    }
+
+    fn index(side: Side) -> usize {
+        match side {
+            Side::Engine => 0,
+            Side::Platform => 1,
+        }
+    }
+}
+
+impl<D: WireDomain, T: Transport> Transport for Tapped<D, T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.taps.sent[Self::index(self.side)]
+            .borrow_mut()
+            .insert(message.to_vec());
+        self.inner.send(message)
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        let got = self.inner.receive();
+        if let Some(Ok(bytes)) = &got {
+            let other = 1 - Self::index(self.side);
+            let never_sent = !self.taps.sent[other].borrow().contains(*bytes);
+            if never_sent && Message::<D>::decode(bytes).is_ok() {
+                self.taps.forged.set(self.taps.forged.get() + 1);
+            }
+        }
+        got
+    }
+}
+
+/// The platform's simulated world, with what the harness needs to know of it: the commands it
+/// runs (lost when it restarts) and the outcomes it was told.
+struct Served<D: Domain, W> {
+    sim: Sim<'static, D, W>,
+    running: Vec<CommandId>,
+    outcomes: Vec<(D::Task, Outcome)>,
+}
+
+/// A handle on the served world, so the platform's end can be rebuilt around it.
+struct Handle<D: Domain, W>(Rc<RefCell<Served<D, W>>>);
+
+impl<D: Domain, W: World<D>> Platform<D> for Handle<D, W> {
+    type Error = ErrorKind;
+
+    fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), ErrorKind> {
+        let mut s = self.0.borrow_mut();
+        s.running.push(id);
+        s.sim.trigger(id, command)
+    }
+
+    fn poll(&mut self) -> Option<Input<D>> {
+        let mut s = self.0.borrow_mut();
+        let input = s.sim.poll();
+        if let Some(Input::Status(id, status)) = &input {
+            if *status != Status::Running {
+                s.running.retain(|i| i != id);
+            }
+        }
+        input
+    }
+
+    fn now(&self) -> Option<u32> {
+        Some(self.0.borrow().sim.now())
+    }
+
+    fn cancel(&mut self, id: CommandId) {
+        let mut s = self.0.borrow_mut();
+        s.running.retain(|i| *i != id);
+        s.sim.cancel(id);
+    }
+
+    fn report(&mut self, task: &D::Task, outcome: Outcome) {
+        let mut s = self.0.borrow_mut();
+        s.outcomes.push((task.clone(), outcome));
+        s.sim.report(task, outcome);
+    }
+}
+
+/// What the engine's trace showed: the outcomes it reached, and whether the link told it of a
+/// failure (a command failed by timeout or a lost link, or could not be sent for a link down).
+pub struct Watch<D: Domain> {
+    /// External tasks and their outcomes, in order.
+    pub outcomes: Vec<(D::Task, Outcome)>,
+    /// Whether a link failure was reported.
+    pub link_failure: bool,
+}
+
+impl<D: Domain> Default for Watch<D> {
+    fn default() -> Self {
+        Watch {
+            outcomes: Vec::new(),
+            link_failure: false,
+        }
+    }
+}
+
+impl<D: Domain> Trace<D> for Watch<D> {
+    fn record(&mut self, event: &TraceEvent<'_, D>) {
+        match event {
+            TraceEvent::Outcome { task, outcome, .. } => {
+                self.outcomes.push(((*task).clone(), *outcome))
+            }
+            TraceEvent::Status {
+                status: Status::Failed(Reason::Timeout | Reason::LinkLost),
+                ..
+            }
+            | TraceEvent::TriggerFailed {
+                error: ErrorKind::Link,
+                ..
+            } => self.link_failure = true,
+            _ => {}
+        }
+    }
+}
+
+/// A scenario to play over the wire, with what the same scenario gives in-process.
+pub struct Case<D: Domain, W> {
+    /// Its name.
+    pub name: &'static str,
+    /// The engine's ξ at the start.
+    pub initial: D::State,
+    /// The true world at the start.
+    pub world: W,
+    /// What happens when.
+    pub script: Script<'static, D>,
+    /// The outcomes of the in-process run, in order.
+    pub reference: Vec<(D::Task, Outcome)>,
+    /// The ticks of the in-process run.
+    pub ticks: u32,
+}
+
+impl<D: Domain, W: World<D> + Clone> Case<D, W> {
+    /// The case, its reference taken from an in-process run of at most 200 ticks.
+    pub fn new(
+        name: &'static str,
+        initial: D::State,
+        world: W,
+        script: Script<'static, D>,
+    ) -> Self {
+        let mut rae: Rae<D, 4, 16> = Rae::new(initial.clone());
+        let mut sim: Sim<'static, D, W> =
+            Sim::new(world.clone(), copy(&script)).expect("scenario scripts hold few faults");
+        let mut watch = Watch::default();
+        let ticks = rae_core::acting::sim::run(&mut rae, &mut sim, &mut watch, 200);
+        Case {
+            name,
+            initial,
+            world,
+            script,
+            reference: watch.outcomes,
+            ticks,
+        }
+    }
+}
+
+/// The script again: its lists are borrowed, so this is a copy of four references (a derived
+/// `Clone` would ask it of the domain marker).
+fn copy<D: Domain>(script: &Script<'static, D>) -> Script<'static, D> {
+    Script {
+        tasks: script.tasks,
+        faults: script.faults,
+        facts: script.facts,
+        controls: script.controls,
+    }
+}
+
+/// How a run ended, against the in-process run of its scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// The platform was told the in-process outcomes, no more, no fewer.
+    Same,
+    /// Other outcomes, and the engine was told of a link failure.
+    Reported,
+    /// Other outcomes, and nothing reported.
+    SilentWrong,
+    /// Not over within the tick budget: the engine still busy, or an outcome never told.
+    Hang,
+    /// Something panicked.
+    Panic,
+}
+
+/// Where a run that hung was stuck at the end of its budget.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stuck {
+    /// The engine's link had no peer: it lost it (silence) or never accepted its hello.
+    Peerless,
+    /// The engine still had stacks on its agenda.
+    Busy,
+    /// The engine was idle, but the platform was never told some outcome (a task never read,
+    /// or its outcome never acknowledged).
+    Untold,
+}
+
+/// One run's result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Run {
+    /// How it ended.
+    pub verdict: Verdict,
+    /// For a hang, where it was stuck.
+    pub stuck: Option<Stuck>,
+    /// Messages accepted by either end that the other end never sent.
+    pub forged: u32,
+    /// Ticks it took.
+    pub ticks: u32,
+}
+
+/// Whether `got` holds the same outcomes as `want`, in any order.
+fn same_outcomes<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)]) -> bool {
+    let mut left: Vec<&(T, Outcome)> = got.iter().collect();
+    want.len() == got.len()
+        && want
+            .iter()
+            .all(|w| match left.iter().position(|g| *g == w) {
+                Some(k) => {
+                    left.swap_remove(k);
+                    true
+                }
+                None => false,
+            })
+}
+
+/// The platform's end of the wire: its endpoint, and whether it has heard the engine's hello
+/// since it (re)started.
+struct PlatformEnd<D: WireDomain, T, W> {
+    end: Endpoint<D, Tapped<D, T>, Handle<D, W>>,
+    heard: bool,
+}
+
+impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
+    /// A platform's end that has just booted.
+    fn boot(transport: Tapped<D, T>, served: &Rc<RefCell<Served<D, W>>>) -> Self {
+        PlatformEnd {
+            end: Endpoint::new(transport, Handle(Rc::clone(served))),
+            heard: false,
+        }
+    }
+
+    /// Reads everything that came. The first hello from the engine is answered, later ones
+    /// not, so two ends that answer hellos do not echo for ever.
+    fn read(&mut self) {
+        while let Some(event) = self.end.receive() {
+            if matches!(event, Event::Hello(h) if h == D::HASH) && !self.heard {
+                self.heard = true;
+                let _ = self.end.hello();
+            }
+        }
+    }
+
+    /// What it says each tick, as the host's platform does: hello until the engine's hello
+    /// comes, and a heartbeat for the link's liveness.
+    fn say(&mut self, tick: u32) {
+        if !self.heard {
+            let _ = self.end.hello();
+        }
+        let _ = self.end.heartbeat(tick as u16);
+    }
+}
+
+/// Plays `case` over `M` with `fault` at probability `p`, seeded by `seed`, for at most
+/// `budget` ticks.
+pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
+    case: &Case<D, W>,
+    fault: Fault,
+    p: f64,
+    seed: u64,
+    budget: u32,
+) -> Run {
+    let channel: Shared<M::Unit> = Rc::new(RefCell::new(Channel::new(fault, p, seed)));
+    let taps = Rc::new(Taps::default());
+    let sim = Sim::new(case.world.clone(), copy(&case.script)).expect("few faults");
+    let served = Rc::new(RefCell::new(Served {
+        sim,
+        running: Vec::new(),
+        outcomes: Vec::new(),
+    }));
+    let mut rae: Rae<D, 4, 16> = Rae::new(case.initial.clone());
+    let engine_end = Tapped::<D, _>::new(M::end(&channel, Side::Engine), Side::Engine, &taps);
+    let mut link: Link<D, _, 32> = Link::new(engine_end, COMMAND_TIMEOUT).with_silence(SILENCE);
+    let mut watch = Watch::default();
+    let _ = link.hello();
+    let platform_end =
+        |taps: &Rc<Taps>| Tapped::new(M::end(&channel, Side::Platform), Side::Platform, taps);
+    let mut platform = PlatformEnd::boot(platform_end(&taps), &served);
+    let tasks = case.script.tasks.len();
+    let mut booted = true;
+    for tick in 0..budget {
+        if channel.borrow_mut().advance(tick) {
+            restart(&served);
+            booted = false;
+        }
+        // A restarted platform's end comes back as new once it has booted.
+        let up = !channel.borrow().booting();
+        if up && !booted {
+            platform = PlatformEnd::boot(platform_end(&taps), &served);
+            booted = true;
+        }
+        if up {
+            platform.read();
+            platform.say(tick);
+            let _ = platform.end.forward();
+        }
+        watch.tick(tick);
+        rae.step(&mut link, &mut watch);
+        link.tick();
+        if up {
+            platform.read();
+        }
+        let s = served.borrow();
+        let over = rae.is_idle() && s.sim.is_finished() && s.outcomes.len() >= tasks;
+        if over && !channel.borrow().holding() {
+            let reported = watch.link_failure || link.counters().timeouts > 0;
+            let verdict = match (same_outcomes(&case.reference, &s.outcomes), reported) {
+                (true, _) => Verdict::Same,
+                (false, true) => Verdict::Reported,
+                (false, false) => Verdict::SilentWrong,
+            };
+            return Run {
+                verdict,
+                stuck: None,
+                forged: taps.forged.get(),
+                ticks: tick,
+            };
+        }
+        drop(s);
+        served.borrow_mut().sim.tick();
+    }
+    let stuck = if link.peer() != Peer::Accepted {
+        Stuck::Peerless
+    } else if !rae.is_idle() {
+        Stuck::Busy
+    } else {
+        Stuck::Untold
+    };
+    Run {
+        verdict: Verdict::Hang,
+        stuck: Some(stuck),
+        forged: taps.forged.get(),
+        ticks: budget,
+    }
+}
+
+/// The platform restarts: the commands it ran are gone, and no status will come for them.
+fn restart<D: Domain, W: World<D>>(served: &Rc<RefCell<Served<D, W>>>) {
+    let mut s = served.borrow_mut();
+    let running = std::mem::take(&mut s.running);
+    for id in running {
+        s.sim.cancel(id);
+    }
+}

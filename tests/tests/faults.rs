@@ -1,0 +1,170 @@
+//! The fault campaign in small: seeded free-running runs of every fetch and door scenario over
+//! serial, the CAN loopback bus and SLCAN, with each fault at every probability, held to the
+//! targets a real wire asks for (issue 10): no panic, nothing forged accepted, no hang, nothing
+//! silently wrong, and at 1% byte loss at least 95% of runs ending as in-process.
+//!
+//! The targets the link cannot meet before it has sequence numbers, acknowledgements and
+//! retransmission are `#[ignore]`d with the reason; `cargo run --release -- faults` prints the
+//! whole table.
+
+use rae_core::wire::slcan::Slcan;
+use rae_host::faults::channel::{ByteEnd, Shared, Side};
+use rae_host::faults::harness::{self, Medium, Verdict};
+use rae_host::faults::{campaign, Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
+
+/// Runs per row: two per scenario, so every scenario meets every fault.
+fn runs(cases: &Cases) -> u32 {
+    2 * cases.len() as u32
+}
+
+/// Each row of `fault`, over every transport at every probability.
+fn rows_of(fault: Fault, runs: u32) -> Vec<(String, Tally)> {
+    let cases = Cases::all();
+    let plan = Plan {
+        rows: Plan::rows(&Wire::ALL, &[fault], &PROBABILITIES),
+        runs,
+        seed: 10,
+        budget: 1000,
+        threads: 1,
+    };
+    let tallies = campaign(&cases, &plan);
+    plan.rows
+        .iter()
+        .zip(tallies)
+        .map(|(row, t)| (rae_host::faults::campaign::line(row, &t), t))
+        .collect()
+}
+
+/// Asserts that no row of `fault` hangs, is silently wrong, panics or accepts a forgery.
+fn survives(fault: Fault) {
+    let cases = Cases::all();
+    let rows = rows_of(fault, runs(&cases));
+    for (line, _) in &rows {
+        println!("{line}");
+    }
+    for (line, t) in rows {
+        assert_eq!(t.runs, runs(&cases));
+        assert_eq!(
+            (t.hangs, t.silent_wrong, t.panics, t.forged),
+            (0, 0, 0, 0),
+            "{line}"
+        );
+    }
+}
+
+#[test]
+fn over_a_clean_wire_every_run_is_the_in_process_run_tick_for_tick() {
+    let cases = Cases::all();
+    assert!(cases.len() >= 12, "the fetch scenarios and the doors");
+    for wire in Wire::ALL {
+        for fault in Fault::ALL {
+            for k in 0..cases.len() {
+                let run = cases.run(k, wire, fault, 0.0, 1, 1000);
+                assert_eq!(run.verdict, Verdict::Same, "{wire:?} {fault:?} case {k}");
+                assert_eq!(run.ticks, cases.ticks(k), "{wire:?} {fault:?} case {k}");
+                assert_eq!(run.forged, 0);
+            }
+        }
+    }
+}
+
+#[test]
+fn no_fault_makes_a_run_panic_or_accept_a_forged_message() {
+    let cases = Cases::all();
+    for fault in Fault::ALL {
+        for (line, t) in rows_of(fault, runs(&cases)) {
+            assert_eq!((t.panics, t.forged), (0, 0), "{line}");
+        }
+    }
+}
+
+#[test]
+fn the_campaign_is_seeded_and_sees_faults() {
+    let a = rows_of(Fault::Drop, 15);
+    assert_eq!(a, rows_of(Fault::Drop, 15), "the same seed, the same table");
+    let worst = a.last().map(|(_, t)| *t).unwrap_or_default();
+    assert!(worst.same < worst.runs, "20% byte loss changes some runs");
+}
+
+/// Bare SLCAN lines, without their check: a flipped hex digit can read as another frame.
+struct BareSlcan;
+
+impl Medium for BareSlcan {
+    type Unit = Vec<u8>;
+    type Transport = rae_core::wire::can::CanBus<Slcan<ByteEnd>>;
+    fn end(channel: &Shared<Vec<u8>>, side: Side) -> Self::Transport {
+        let node = if side == Side::Engine { 1 } else { 2 };
+        rae_core::wire::can::CanBus::new(Slcan::plain(ByteEnd::new(channel, side)), node)
+    }
+}
+
+#[test]
+fn a_message_damaged_past_the_check_is_counted_as_forged() {
+    // The tap must see what an unchecked line lets through, or its zero above means nothing.
+    let cases = Cases::all();
+    let forged: u32 = (0..60)
+        .map(|k| {
+            let case = cases.fetch(k % 8);
+            harness::run::<_, _, BareSlcan>(case, Fault::Flip, 0.01, k as u64, 1000).forged
+        })
+        .sum();
+    assert!(forged > 0, "flipped bare SLCAN lines were all refused");
+}
+
+#[test]
+#[ignore = "needs sessions and retransmission: the platform's one answer to the engine's hello \
+            can be lost, a link that fell silent waits for a hello nobody sends, and a lost \
+            task, trigger, status or fact is never sent again"]
+fn the_link_survives_byte_drops() {
+    survives(Fault::Drop);
+}
+
+#[test]
+#[ignore = "needs sessions and retransmission: a damaged frame is dropped and, as for byte \
+            drops, never sent again"]
+fn the_link_survives_bit_flips() {
+    survives(Fault::Flip);
+}
+
+#[test]
+#[ignore = "needs sequence numbers: a duplicated task frame runs the task twice"]
+fn the_link_survives_duplicated_frames() {
+    survives(Fault::Duplicate);
+}
+
+#[test]
+#[ignore = "needs sessions and ordered delivery: a task that overtakes the platform's hello \
+            is refused for good, and a fact overtaken by its command's status misleads the \
+            method"]
+fn the_link_survives_delays_and_reordering() {
+    survives(Fault::Delay);
+}
+
+#[test]
+#[ignore = "needs sessions and retransmission: what a cut loses is never sent again, and a \
+            link that fell silent waits for a hello nobody sends"]
+fn the_link_survives_link_cuts() {
+    survives(Fault::Cut);
+}
+
+#[test]
+fn the_link_survives_platform_restarts() {
+    survives(Fault::Restart);
+}
+
+#[test]
+#[ignore = "needs retransmission: today about half the runs end as in-process at 1% byte loss"]
+fn at_one_percent_byte_loss_at_least_95_percent_of_runs_end_as_in_process() {
+    let cases = Cases::all();
+    let plan = Plan {
+        rows: Plan::rows(&Wire::ALL, &[Fault::Drop], &[0.01]),
+        runs: 4 * runs(&cases),
+        seed: 11,
+        budget: 1000,
+        threads: 1,
+    };
+    for (row, t) in plan.rows.iter().zip(campaign(&cases, &plan)) {
+        let line = rae_host::faults::campaign::line(row, &t);
+        assert!(t.same * 100 >= t.runs * 95, "{line}");
+    }
+}
