@@ -86,6 +86,23 @@ fn the_campaign_is_seeded_and_sees_faults() {
     assert!(worst.same < worst.runs, "20% byte loss changes some runs");
 }
 
+#[test]
+fn a_slice_of_the_campaign_replays_the_same_runs_as_the_whole() {
+    let cases = Cases::all();
+    let plan = |rows| Plan {
+        rows,
+        runs: 30,
+        seed: 5,
+        budget: 1000,
+        threads: 2,
+    };
+    let whole = plan(Plan::rows(&Wire::ALL, &[Fault::Flip], &[0.01, 0.05]));
+    let slice = plan(Plan::rows(&[Wire::Slcan], &[Fault::Flip], &[0.05]));
+    let all = campaign(&cases, &whole);
+    assert_eq!(all.len(), 6);
+    assert_eq!(campaign(&cases, &slice), [all[5]]);
+}
+
 /// Bare SLCAN lines, without their check: a flipped hex digit can read as another frame.
 struct BareSlcan;
 

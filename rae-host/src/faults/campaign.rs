@@ -228,9 +228,13 @@ impl Plan {
     }
 }
 
-/// The seed of run `k` of row `row`.
-pub fn run_seed(seed: u64, row: usize, k: u32) -> u64 {
-    let mut r = Rng::new(seed ^ ((row as u64) << 32) ^ k as u64);
+/// The seed of run `k` of `row`: drawn from the row itself, not its place in the plan, so a
+/// slice of the campaign replays the same runs as the whole.
+pub fn run_seed(seed: u64, row: &Row, k: u32) -> u64 {
+    let mut r = Rng::new(seed);
+    for part in [row.wire as u64, row.fault as u64, row.p.to_bits(), k as u64] {
+        r = Rng::new(r.next_u64() ^ part);
+    }
     r.next_u64()
 }
 
@@ -288,7 +292,7 @@ pub fn campaign(cases: &Cases, plan: &Plan) -> Vec<Tally> {
                 let (r, c) = (job / chunks as usize, job as u32 % chunks);
                 let mut t = Tally::default();
                 for k in c * CHUNK..((c + 1) * CHUNK).min(plan.runs) {
-                    let seed = run_seed(plan.seed, r, k);
+                    let seed = run_seed(plan.seed, &plan.rows[r], k);
                     t.add(guarded(cases, plan.rows[r], k, seed, plan.budget));
                 }
                 tallies.lock().expect("no worker panics holding it")[r].merge(&t);
