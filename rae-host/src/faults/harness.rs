@@ -329,6 +329,16 @@ fn same_outcomes<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)]) -> b
             })
 }
 
+/// The verdict of a run that ended: the outcomes the platform was told against the in-process
+/// ones, and whether the engine was told of a link failure.
+fn verdict<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)], reported: bool) -> Verdict {
+    match (same_outcomes(want, got), reported) {
+        (true, _) => Verdict::Same,
+        (false, true) => Verdict::Reported,
+        (false, false) => Verdict::SilentWrong,
+    }
+}
+
 /// The platform's end of the wire: its endpoint, and whether it has heard the engine's hello
 /// since it (re)started.
 struct PlatformEnd<D: WireDomain, T, W> {
@@ -419,13 +429,8 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         let over = rae.is_idle() && s.sim.is_finished() && s.outcomes.len() >= tasks;
         if over && !channel.borrow().holding() {
             let reported = watch.link_failure || link.counters().timeouts > 0;
-            let verdict = match (same_outcomes(&case.reference, &s.outcomes), reported) {
-                (true, _) => Verdict::Same,
-                (false, true) => Verdict::Reported,
-                (false, false) => Verdict::SilentWrong,
-            };
             return Run {
-                verdict,
+                verdict: verdict(&case.reference, &s.outcomes, reported),
                 stuck: None,
                 forged: taps.forged.get(),
                 ticks: tick,
@@ -455,5 +460,21 @@ fn restart<D: Domain, W: World<D>>(served: &Rc<RefCell<Served<D, W>>>) {
     let running = std::mem::take(&mut s.running);
     for id in running {
         s.sim.cancel(id);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outcomes_compare_in_any_order_and_a_repeat_differs() {
+        let (a, f) = (Outcome::Accomplished, Outcome::FailedToAccomplish);
+        let want = [(1, a), (2, f)];
+        assert_eq!(verdict(&want, &[(2, f), (1, a)], false), Verdict::Same);
+        assert_eq!(verdict(&want, &[(1, a)], true), Verdict::Reported);
+        let twice = [(1, a), (2, f), (2, f)];
+        assert_eq!(verdict(&want, &twice, false), Verdict::SilentWrong);
+        assert_eq!(verdict(&want, &[(1, a), (2, a)], false), Verdict::SilentWrong);
     }
 }
