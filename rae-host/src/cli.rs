@@ -74,6 +74,9 @@ pub enum Command {
         #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
         seconds: f64,
     },
+    /// Per domain: the work per resume, per Instances call and per Progress and step, and the
+    /// bytes of its state, frames, engine and planners.
+    Bounds,
     /// The engine's and the planner's memory figures.
     Sizes,
     /// The bytes each kind of message takes on the wire.

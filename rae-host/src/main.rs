@@ -3,6 +3,7 @@
 //! `rae-host --help` lists the commands; with none, it runs the main job: the fetch scenarios,
 //! then the docks, then the doors. The command line's shape is in [`cli`].
 
+mod bounds;
 mod cli;
 
 use clap::Parser as _;
@@ -35,6 +36,7 @@ fn main() -> ExitCode {
         Some(Command::Qemu { scenarios }) => qemu(&scenarios),
         Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
         Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
+        Some(Command::Bounds) => bounds::print(),
         Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS

@@ -88,6 +88,8 @@ pub struct Bounds {
     pub instances: Vec<u64>,
     /// The longest chain of tasks the methods nest without repeating one.
     pub min_depth: usize,
+    /// Most operations one precondition or `stop:` test runs, over all methods.
+    pub test_ops: u64,
 }
 
 impl Bounds {
@@ -106,6 +108,12 @@ impl Bounds {
 pub fn bounds(m: &Model, lowered: &[Lowered]) -> Bounds {
     Bounds {
         min_depth: crate::lower::min_depth(m, lowered),
+        test_ops: lowered
+            .iter()
+            .flat_map(|l| l.pre.iter().chain(&l.stop))
+            .map(|e| expr(m, e))
+            .max()
+            .unwrap_or(0),
         resume_ops: lowered.iter().map(|l| resume_ops(m, l)).collect(),
         instances: (0..m.tasks.len())
             .map(|t| {
@@ -210,7 +218,7 @@ fn objects(m: &Model, ty: usize) -> u64 {
 }
 
 /// Operations to evaluate `e`: one per node, a quantifier's body once per object.
-fn expr(m: &Model, e: &TExpr) -> u64 {
+pub fn expr(m: &Model, e: &TExpr) -> u64 {
     1 + match &e.kind {
         EKind::Const(_) | EKind::Param(_) | EKind::Local(_) | EKind::Bound(_) => 0,
         EKind::Read { args, .. } | EKind::Rigid { args, .. } => {

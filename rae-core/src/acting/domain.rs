@@ -164,6 +164,10 @@ pub trait Domain: Sized + 'static {
     /// The most ground method instances one [`Instances`] call can test for one task: over all
     /// tasks, the sum over its methods of the product of their free parameters' type sizes.
     const MAX_INSTANCES: u32;
+    /// The most basic operations (counted as for [`Domain::MAX_RESUME_OPS`]) one test of a
+    /// method's precondition, of its `stop:` condition or of a goal's condition can run.
+    /// Left out (a hand-written domain), it is `u32::MAX`: the engine's bound is then unknown.
+    const MAX_TEST_OPS: u32 = u32::MAX;
     /// The size of the state ξ in bytes.
     const STATE_BYTES: usize = core::mem::size_of::<Self::State>();
     /// The state ξ: every state variable's value.

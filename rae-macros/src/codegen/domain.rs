@@ -239,6 +239,10 @@ fn domain_impl(
     let min_depth = figures.min_depth;
     let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
     let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
+    // A goal's condition is tested like a precondition: by holds(), when monitored.
+    let goal_ops = goals.iter().flatten().map(|e| crate::bounds::expr(g.m, e));
+    let test_ops = goal_ops.fold(figures.test_ops, u64::max);
+    let max_test_ops = u32::try_from(test_ops).unwrap_or(u32::MAX);
     let TaskArms {
         instance_body,
         kind_body,
@@ -254,6 +258,7 @@ fn domain_impl(
             const MAX_EFFECTS: usize = #max_effects;
             const MAX_RESUME_OPS: u32 = #max_resume_ops;
             const MAX_INSTANCES: u32 = #max_instances;
+            const MAX_TEST_OPS: u32 = #max_test_ops;
             type State = State;
             type Task = Task;
             type Command = Command;

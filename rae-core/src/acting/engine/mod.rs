@@ -30,6 +30,7 @@
 //! What `Progress` needs from outside the engine (the platform, the trace and the chooser)
 //! travels as one `Context` value.
 
+pub mod bounds;
 mod choose;
 mod control;
 mod progress;

@@ -1,0 +1,255 @@
+//! The engine's worst case, in basic operations: what one `Progress` of one stack and one
+//! [`Rae::step`] can cost, computed at compile time from the domain's figures
+//! ([`Domain::MAX_RESUME_OPS`], [`Domain::MAX_INSTANCES`], [`Domain::MAX_TEST_OPS`]) and the
+//! engine's capacities.
+//!
+//! The unit is the macro's: one read, test, constant or arithmetic node of a method's code, one
+//! step handed back. The engine's own work is counted in the same unit: one per element a scan
+//! visits (an entry, a stack, a command in flight, a `tried` number), one per push, pop or call.
+//! The platform's and the trace's work is theirs and is not counted. Every sum saturates: a
+//! figure that does not fit is `u32::MAX`, which reads as "no bound".
+//!
+//! The paths of one `Progress` exclude one another (a stack either waits, resumes or fails),
+//! and the bound adds them all, so it holds for every path, and exceeds the worst path by
+//! the cheaper ones.
+
+use super::Rae;
+use crate::acting::domain::Domain;
+
+/// The figures and capacities the worst case is computed from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Figures {
+    /// [`Domain::MAX_RESUME_OPS`].
+    pub resume_ops: u32,
+    /// [`Domain::MAX_INSTANCES`].
+    pub instances: u32,
+    /// [`Domain::MAX_TEST_OPS`].
+    pub test_ops: u32,
+    /// The engine's `STACKS`.
+    pub stacks: u32,
+    /// The engine's `DEPTH`.
+    pub depth: u32,
+    /// The engine's `TRIED`.
+    pub tried: u32,
+    /// The engine's `COMMANDS`.
+    pub commands: u32,
+}
+
+const fn add(a: u32, b: u32) -> u32 {
+    a.saturating_add(b)
+}
+
+const fn mul(a: u32, b: u32) -> u32 {
+    a.saturating_mul(b)
+}
+
+impl Figures {
+    /// One test (a precondition, a `stop:` or a goal's condition): its operations and the call.
+    pub const fn test(&self) -> u32 {
+        add(self.test_ops, 1)
+    }
+
+    /// One `Instances(M, τ, ξ) \ tried` scan to the first untried candidate: every ground
+    /// instance tested, each tested one looked up in `tried`, and the call.
+    pub const fn scan(&self) -> u32 {
+        add(mul(self.instances, add(self.test(), self.tried)), 1)
+    }
+
+    /// Forgetting (and cancelling) one command: finding it and retaining the others.
+    pub const fn cancel(&self) -> u32 {
+        add(mul(2, self.commands), 1)
+    }
+
+    /// A fresh command id: at most `COMMANDS + 1` candidates, each checked against the table.
+    pub const fn fresh_command(&self) -> u32 {
+        mul(add(self.commands, 1), add(self.commands, 1))
+    }
+
+    /// A fresh stack id, and a stack put in its place on the agenda (found and rotated in).
+    pub const fn new_stack(&self) -> u32 {
+        add(
+            mul(add(self.stacks, 1), add(self.stacks, 1)),
+            mul(2, self.stacks),
+        )
+    }
+
+    /// Dropping every stack on the agenda: each entry's command cancelled, each stack scanned
+    /// once for its children.
+    pub const fn kill_all(&self) -> u32 {
+        let per_stack = add(mul(add(self.depth, 1), self.cancel()), add(self.stacks, 1));
+        mul(self.stacks, per_stack)
+    }
+
+    /// `Retry` of one stack: at most `DEPTH` entries popped, each with one scan for a candidate
+    /// and a push.
+    pub const fn retry(&self) -> u32 {
+        mul(self.depth, add(self.scan(), 3))
+    }
+
+    /// The monitoring of goals and `stop:` conditions: both tests on each of `DEPTH` entries.
+    pub const fn monitor(&self) -> u32 {
+        mul(self.depth, add(mul(2, self.test()), 1))
+    }
+
+    /// The most one step a body reached can cost to carry out, apart from a failure's
+    /// `Retry`: a command triggered, a subtask refined (its goal tested, a scan, a push), an
+    /// assignment, a split into at most `STACKS` sub-stacks, a body's end (its goal tested).
+    pub const fn handle(&self) -> u32 {
+        let trigger = add(self.fresh_command(), 3);
+        let refine = add(add(self.test(), self.scan()), 2);
+        let split = mul(self.stacks, self.new_stack());
+        let done = add(self.test(), 2);
+        add(add(trigger, refine), add(split, add(done, 1)))
+    }
+
+    /// One `Progress` of one stack, the worst path bounded by the sum of them all: monitoring;
+    /// the entries above a goal reached or a stop cut, their commands cancelled, their
+    /// sub-stacks dropped; the status of the command waited for; one `resume`; its step carried
+    /// out; and a failure, which may climb from a branch to the stack that split, at most
+    /// `STACKS` stacks, each retried and its siblings dropped.
+    pub const fn progress(&self) -> u32 {
+        let cut = add(mul(self.depth, self.cancel()), self.kill_all());
+        let status = add(self.cancel(), 1);
+        let resume = add(self.resume_ops, 1);
+        let failure = mul(self.stacks, add(self.retry(), self.kill_all()));
+        let body = add(add(status, resume), add(self.handle(), failure));
+        add(add(self.monitor(), cut), body)
+    }
+
+    /// One input read: a new task addressed (its goal tested, a scan, a stack put in place), a
+    /// status recorded, a cancel (a stack and its sub-stacks dropped), a suspend, resume or
+    /// deadline (the agenda scanned), a fact applied. The costliest of them.
+    pub const fn read(&self) -> u32 {
+        let task = add(add(self.test(), self.scan()), add(self.new_stack(), 3));
+        let status = add(self.commands, 1);
+        let cancel = add(add(self.stacks, 1), self.kill_all());
+        let control = add(self.stacks, 1);
+        max(max(task, status), max(cancel, control))
+    }
+
+    /// One [`Rae::step`] that drains `inputs` inputs: each read, then `Progress` (or a missed
+    /// deadline's drop) on each of at most `STACKS` stacks, then the dead ones swept.
+    pub const fn step(&self, inputs: u32) -> u32 {
+        let reads = mul(inputs, self.read());
+        let visit = add(max(self.progress(), self.read()), 2);
+        add(
+            add(reads, mul(self.stacks, visit)),
+            add(mul(2, self.stacks), 1),
+        )
+    }
+}
+
+const fn max(a: u32, b: u32) -> u32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+impl<
+        D: Domain,
+        const STACKS: usize,
+        const DEPTH: usize,
+        const TRIED: usize,
+        const COMMANDS: usize,
+    > Rae<D, STACKS, DEPTH, TRIED, COMMANDS>
+{
+    /// The figures of this engine's worst case: its domain's and its capacities.
+    pub const FIGURES: Figures = Figures {
+        resume_ops: D::MAX_RESUME_OPS,
+        instances: D::MAX_INSTANCES,
+        test_ops: D::MAX_TEST_OPS,
+        // The capacities are at most 255, checked when an engine is built.
+        stacks: STACKS as u32,
+        depth: DEPTH as u32,
+        tried: TRIED as u32,
+        commands: COMMANDS as u32,
+    };
+
+    /// The most basic operations one `Progress` of one stack can run ([`Figures::progress`]).
+    pub const PROGRESS_OPS: u32 = Self::FIGURES.progress();
+
+    /// The most basic operations one [`Rae::step`] can run when the platform hands it at most
+    /// `inputs` inputs ([`Figures::step`]).
+    pub const fn step_ops(inputs: u32) -> u32 {
+        Self::FIGURES.step(inputs)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn figures() -> Figures {
+        Figures {
+            resume_ops: 10,
+            instances: 3,
+            test_ops: 4,
+            stacks: 2,
+            depth: 3,
+            tried: 2,
+            commands: 2,
+        }
+    }
+
+    #[test]
+    fn a_scan_tests_every_instance_and_looks_each_up_in_tried() {
+        // 3 instances × (4 + 1 test, 2 tried) + 1.
+        assert_eq!(figures().scan(), 3 * (5 + 2) + 1);
+    }
+
+    #[test]
+    fn progress_grows_with_every_figure() {
+        let base = figures().progress();
+        let grown = [
+            Figures {
+                resume_ops: 11,
+                ..figures()
+            },
+            Figures {
+                instances: 4,
+                ..figures()
+            },
+            Figures {
+                test_ops: 5,
+                ..figures()
+            },
+            Figures {
+                depth: 4,
+                ..figures()
+            },
+            Figures {
+                stacks: 3,
+                ..figures()
+            },
+        ];
+        for g in grown {
+            assert!(g.progress() > base, "{g:?}");
+        }
+        assert_eq!(
+            Figures {
+                resume_ops: 11,
+                ..figures()
+            }
+            .progress(),
+            base + 1
+        );
+    }
+
+    #[test]
+    fn an_unknown_figure_gives_no_bound() {
+        let f = Figures {
+            test_ops: u32::MAX,
+            ..figures()
+        };
+        assert_eq!(f.progress(), u32::MAX);
+        assert_eq!(f.step(1), u32::MAX);
+    }
+
+    #[test]
+    fn a_step_counts_each_input_read() {
+        let f = figures();
+        assert_eq!(f.step(3) - f.step(2), f.read());
+    }
+}

@@ -1,0 +1,224 @@
+//! `rae-host bounds`: each domain's work and memory figures, as its generated constants and
+//! `size_of` give them, and the engine's worst case computed from them
+//! (`rae_core::acting::engine::bounds`).
+
+use rae_core::plan::Serpe;
+use rae_core::{Domain, Rae};
+use std::fmt::Write as _;
+
+/// Stacks and depth of the engines the host and the firmware build (`HostRae`, the firmware's
+/// `Engine`); `TRIED` and `COMMANDS` at their defaults (4 each).
+pub const STACKS: usize = 4;
+/// See [`STACKS`].
+pub const DEPTH: usize = 16;
+/// The inputs one step of the firmware may drain: its link's inbox.
+pub const FIRMWARE_INPUTS: u32 = 32;
+
+/// The engine the figures are for.
+type Engine<D> = Rae<D, STACKS, DEPTH>;
+
+/// One domain's figures.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Row {
+    /// The domain, as the command names it.
+    pub name: &'static str,
+    /// `Domain::MAX_RESUME_OPS`.
+    pub resume_ops: u32,
+    /// `Domain::MAX_INSTANCES` (the most over its tasks).
+    pub instances: u32,
+    /// `Domain::MAX_TEST_OPS`.
+    pub test_ops: u32,
+    /// `Domain::STATE_BYTES`.
+    pub state_bytes: usize,
+    /// `size_of` the `Method` enum: one method frame.
+    pub frame_bytes: usize,
+    /// `Domain::MIN_DEPTH`.
+    pub min_depth: usize,
+    /// `size_of::<Rae<D, 4, 16>>()`.
+    pub engine_bytes: usize,
+    /// The most basic operations of one `Progress` of one stack.
+    pub progress_ops: u32,
+    /// The most basic operations of one `Rae::step` that drains no input.
+    pub step_ops: u32,
+    /// What each input drained adds to a step, at most.
+    pub input_ops: u32,
+}
+
+/// The row of domain `D`, named `name`.
+pub fn row<D: Domain>(name: &'static str) -> Row {
+    let figures = Engine::<D>::FIGURES;
+    Row {
+        name,
+        resume_ops: D::MAX_RESUME_OPS,
+        instances: D::MAX_INSTANCES,
+        test_ops: D::MAX_TEST_OPS,
+        state_bytes: D::STATE_BYTES,
+        frame_bytes: std::mem::size_of::<D::Method>(),
+        min_depth: D::MIN_DEPTH,
+        engine_bytes: std::mem::size_of::<Engine<D>>(),
+        progress_ops: Engine::<D>::PROGRESS_OPS,
+        step_ops: Engine::<D>::step_ops(0),
+        input_ops: figures.read(),
+    }
+}
+
+/// Every domain of the `domains` crate.
+pub fn rows() -> Vec<Row> {
+    use domains::{blocks, docks, door, fetch};
+    vec![
+        row::<fetch::Domain>("fetch"),
+        row::<docks::slides::Domain>("docks slides"),
+        row::<docks::large::Domain>("docks large"),
+        row::<door::Domain>("door"),
+        row::<blocks::b10::Domain>("blocks b10"),
+        row::<blocks::b100::Domain>("blocks b100"),
+        row::<blocks::b400::Domain>("blocks b400"),
+    ]
+}
+
+/// The planners at the sizes the host and the benchmarks build them, and their bytes.
+pub fn planners() -> Vec<(&'static str, usize)> {
+    use domains::{blocks, docks};
+    use std::mem::size_of;
+    vec![
+        (
+            "Serpe<docks slides, depth 16, len 32>",
+            size_of::<Serpe<docks::slides::Domain, 16, 32>>(),
+        ),
+        (
+            "Serpe<docks large, depth 16, len 256>",
+            size_of::<Serpe<docks::large::Domain, 16, 256>>(),
+        ),
+        (
+            "Serpe<blocks b10, depth 4, len 256>",
+            size_of::<Serpe<blocks::b10::Domain, 4, 256>>(),
+        ),
+        (
+            "Serpe<blocks b100, depth 4, len 1024>",
+            size_of::<Serpe<blocks::b100::Domain, 4, 1024>>(),
+        ),
+        (
+            "Serpe<blocks b400, depth 4, len 4096>",
+            size_of::<Serpe<blocks::b400::Domain, 4, 4096>>(),
+        ),
+    ]
+}
+
+/// The column headings of [`table`], in order.
+pub const COLUMNS: [&str; 11] = [
+    "domain",
+    "resume ops",
+    "instances",
+    "test ops",
+    "state B",
+    "frame B",
+    "min depth",
+    "engine B",
+    "Progress ops",
+    "step ops",
+    "+ per input",
+];
+
+/// The figures as a table, one line per domain, columns separated by ` | `.
+pub fn table(rows: &[Row]) -> String {
+    let mut out = COLUMNS.join(" | ");
+    out.push('\n');
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}",
+            r.name,
+            r.resume_ops,
+            r.instances,
+            r.test_ops,
+            r.state_bytes,
+            r.frame_bytes,
+            r.min_depth,
+            r.engine_bytes,
+            r.progress_ops,
+            r.step_ops,
+            r.input_ops
+        );
+    }
+    out
+}
+
+/// Prints the whole report; it cannot fail.
+pub fn print() -> std::process::ExitCode {
+    println!(
+        "== work and memory per domain: engine Rae<D, {STACKS} stacks, depth {DEPTH}, tried 4, \
+         4 commands> (the host's and the firmware's)"
+    );
+    print!("{}", table(&rows()));
+    println!(
+        "-- resume ops: the most basic operations one resume runs (Domain::MAX_RESUME_OPS); \
+         instances: the most ground instances one Instances call tests, over the tasks \
+         (MAX_INSTANCES); test ops: the costliest precondition, stop or goal test \
+         (MAX_TEST_OPS); Progress ops and step ops: the engine's worst case in the same \
+         operations (rae_core::acting::engine::bounds); a step that drains n inputs: \
+         step ops + n × per input (the firmware's link hands at most {FIRMWARE_INPUTS})"
+    );
+    println!("\n== planners");
+    for (name, bytes) in planners() {
+        println!("{name}: {bytes} bytes");
+    }
+    std::process::ExitCode::SUCCESS
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The printed table read back: one list of cells per domain.
+    fn cells(text: &str) -> Vec<Vec<String>> {
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(" | ").map(str::to_owned).collect())
+            .collect()
+    }
+
+    /// What the table must say of domain `D`, straight from its constants and the engine.
+    fn expected<D: Domain>(name: &str) -> Vec<String> {
+        type E<D> = Rae<D, 4, 16>;
+        let f = E::<D>::FIGURES;
+        [
+            name.to_owned(),
+            D::MAX_RESUME_OPS.to_string(),
+            D::MAX_INSTANCES.to_string(),
+            D::MAX_TEST_OPS.to_string(),
+            std::mem::size_of::<D::State>().to_string(),
+            std::mem::size_of::<D::Method>().to_string(),
+            D::MIN_DEPTH.to_string(),
+            std::mem::size_of::<E<D>>().to_string(),
+            f.progress().to_string(),
+            f.step(0).to_string(),
+            (f.step(1) - f.step(0)).to_string(),
+        ]
+        .into()
+    }
+
+    #[test]
+    fn the_printed_figures_are_the_constants() {
+        use domains::{blocks, docks, door, fetch};
+        let printed = cells(&table(&rows()));
+        let want = vec![
+            expected::<fetch::Domain>("fetch"),
+            expected::<docks::slides::Domain>("docks slides"),
+            expected::<docks::large::Domain>("docks large"),
+            expected::<door::Domain>("door"),
+            expected::<blocks::b10::Domain>("blocks b10"),
+            expected::<blocks::b100::Domain>("blocks b100"),
+            expected::<blocks::b400::Domain>("blocks b400"),
+        ];
+        assert_eq!(printed, want);
+        assert!(printed.iter().all(|r| r.len() == COLUMNS.len()));
+    }
+
+    #[test]
+    fn every_generated_domain_has_a_bound() {
+        for r in rows() {
+            assert!(r.progress_ops < u32::MAX, "{} has no bound", r.name);
+            assert!(r.test_ops > 0 && r.resume_ops > 0, "{r:?}");
+        }
+    }
+}
