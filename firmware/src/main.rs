@@ -9,6 +9,7 @@
 
 mod stack;
 mod uart;
+mod watchdog;
 
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
@@ -21,11 +22,16 @@ use rae_core::Rae;
 /// Ticks a command may run before the link fails it, as on the host.
 const COMMAND_TIMEOUT: u32 = 50;
 
+/// The watchdog's period: 4 s of its clock (the reset after 8), past any wait of a healthy loop.
+const WATCHDOG_TICKS: u32 = 4 * watchdog::CLOCK_HZ;
+
 /// The engine: 4 stacks of depth 16, as on the host.
 type Engine = Rae<Fetch, 4, 16>;
 
 #[entry]
 fn main() -> ! {
+    watchdog::boot_report();
+    watchdog::start(WATCHDOG_TICKS);
     stack::paint();
     run();
     report_stack(stack::high_water());

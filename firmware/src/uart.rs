@@ -29,6 +29,8 @@ impl Uart0 {
     }
 
     fn state() -> u32 {
+        // Every wait of the loop polls here: a loop that stops polling starves the watchdog.
+        crate::watchdog::feed();
         // SAFETY: reading the STATE register has no side effect.
         unsafe { read_volatile(STATE) }
     }
