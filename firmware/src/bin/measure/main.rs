@@ -13,6 +13,8 @@ use rae_core::wire::frame::{self, Accumulator, Feed};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Input, Platform, Rae, Status};
 
+mod worst;
+
 /// How many times each measured operation runs.
 const RUNS: u32 = 64;
 
@@ -96,6 +98,8 @@ fn main() -> ! {
         black_box(&r);
     }
     rae_measure_mark(9);
+
+    worst::all(10);
 
     hprintln!("runs {}", RUNS);
     hprintln!(
