@@ -1,6 +1,6 @@
 //! "Arbitrarily choose m ∈ Instances(M, τ, ξ) \ tried": how the engine picks a method instance.
 
-use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances};
+use crate::acting::domain::{Domain, InstanceId};
 
 /// How the engine picks a method instance for a task: the slides' "arbitrarily choose
 /// m ∈ Instances(M, τ, ξ) \ tried".
@@ -25,6 +25,15 @@ impl<D: Domain> Choose<D> for FirstApplicable {
         state: &D::State,
         tried: &[InstanceId],
     ) -> Option<D::Method> {
-        Instances::<D>::new(task, state).find(|m| !tried.contains(&m.instance()))
+        // Instances(M, τ, ξ) by hand: next_instance hands each instance's number with it,
+        // which `tried` is checked against without recomputing it from the frame.
+        let mut from = 0;
+        while let Some((id, method)) = D::next_instance(task, state, from) {
+            if !tried.contains(&id) {
+                return Some(method);
+            }
+            from = id.0.checked_add(1)?;
+        }
+        None
     }
 }

@@ -137,21 +137,23 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
         counters: &mut Counters,
         cx: &mut Context<'_, P, T, C>,
     ) -> Option<D::Task> {
-        // (τ, m, i, tried) ← pop(stack)
-        while let Some(failed) = self.entries.pop() {
+        // (τ, m, i, tried) ← pop(stack). The failed entry is worked on in place and replaced
+        // by its successor, or dropped: moving entries out costs a copy each.
+        loop {
+            let depth = self.entries.len().saturating_sub(1);
+            let failed = self.entries.last_mut()?;
             let task = failed.method.task();
             // tried ← tried ∪ {m}
-            let mut tried = failed.tried;
-            let room = tried.push(failed.method.instance()).is_ok();
+            let room = failed.tried.push(failed.method.instance()).is_ok();
             cx.trace.record(&Event::Retry {
                 stack: self.id,
                 task: &task,
                 failed: &failed.method,
-                tried: tried.len(),
+                tried: failed.tried.len(),
             });
             // Candidates ← Instances(M, τ, ξ) \ tried
             let next = if room {
-                cx.chooser.choose(&task, xi, &tried)
+                cx.chooser.choose(&task, xi, &failed.tried)
             } else {
                 counters.capacity += 1;
                 cx.trace.record(&Event::Capacity {
@@ -164,20 +166,20 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
             if let Some(method) = next {
                 cx.trace.record(&Event::Push {
                     stack: self.id,
-                    depth: self.entries.len(),
+                    depth,
                     task: &task,
                     method: &method,
                     retry: true,
                 });
-                // Room is certain: an entry was just popped.
-                let _ = self.entries.push(Entry::fresh(method, tried));
+                let tried = core::mem::take(&mut failed.tried);
+                *failed = Entry::fresh(method, tried);
                 return None;
             }
+            self.entries.truncate(depth);
             // else if stack ≠ ∅ then Retry(stack)
             if self.entries.is_empty() {
                 return Some(task);
             }
         }
-        None
     }
 }
