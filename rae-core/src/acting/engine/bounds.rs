@@ -6,7 +6,8 @@
 //! The unit is the macro's: one read, test, constant or arithmetic node of a method's code, one
 //! step handed back. The engine's own work is counted in the same unit: one per element a scan
 //! visits (an entry, a stack, a command in flight, a `tried` number), one per push, pop or call.
-//! The platform's and the trace's work is theirs and is not counted. Every sum saturates: a
+//! The platform's and the trace's work is theirs and is not counted, and so is a chooser's
+//! other than [`super::FirstApplicable`] (a planner choosing with lookahead costs its own). Every sum saturates: a
 //! figure that does not fit is `u32::MAX`, which reads as "no bound".
 //!
 //! The paths of one `Progress` exclude one another (a stack either waits, resumes or fails),
