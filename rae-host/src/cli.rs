@@ -79,6 +79,9 @@ pub enum Command {
     /// a row per transport × fault × probability, each run classified against the in-process
     /// run.
     Faults(Faults),
+    /// Per domain: the work per resume, per Instances call and per Progress and step, and the
+    /// bytes of its state, frames, engine and planners.
+    Bounds,
     /// The engine's and the planner's memory figures.
     Sizes,
     /// The bytes each kind of message takes on the wire.

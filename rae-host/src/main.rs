@@ -3,6 +3,7 @@
 //! `rae-host --help` lists the commands; with none, it runs the main job: the fetch scenarios,
 //! then the docks, then the doors. The command line's shape is in [`cli`].
 
+mod bounds;
 mod cli;
 
 use clap::Parser as _;
@@ -36,6 +37,7 @@ fn main() -> ExitCode {
         Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
         Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
+        Some(Command::Bounds) => bounds::print(),
         Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS

@@ -475,6 +475,9 @@ mod tests {
         assert_eq!(verdict(&want, &[(1, a)], true), Verdict::Reported);
         let twice = [(1, a), (2, f), (2, f)];
         assert_eq!(verdict(&want, &twice, false), Verdict::SilentWrong);
-        assert_eq!(verdict(&want, &[(1, a), (2, a)], false), Verdict::SilentWrong);
+        assert_eq!(
+            verdict(&want, &[(1, a), (2, a)], false),
+            Verdict::SilentWrong
+        );
     }
 }
