@@ -19,6 +19,8 @@ fuzz_target!(|data: &[u8]| {
     let mut hello = [0u8; 8];
     let n = Message::<Fetch>::Hello {
         hash: <Fetch as rae_core::Domain>::HASH,
+        session: 2,
+        peer: 1,
     }
     .encode(&mut hello)
     .unwrap();

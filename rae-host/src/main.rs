@@ -238,6 +238,8 @@ fn wire_sizes() {
             "hello",
             Message::Hello {
                 hash: <Domain as rae_core::Domain>::HASH,
+                session: 1,
+                peer: 2,
             },
         ),
         (
@@ -269,15 +271,14 @@ fn wire_sizes() {
         (
             "task outcome",
             Message::Outcome {
-                seq: 1,
                 task: Task::Fetch { r: R1, c: C2 },
                 outcome: Outcome::Accomplished,
             },
         ),
-        ("outcome ack", Message::OutcomeAck { seq: 1 }),
+        ("ack", Message::Ack { tag: 3, next: 1 }),
         ("cancel", Message::Cancel { id: CommandId(1) }),
         ("heartbeat", Message::Heartbeat { seq: 1 }),
-        ("sync", Message::Sync { step: 1 }),
+        ("sync", Message::Sync { step: 1, next: 0 }),
     ];
     println!("{:<20} {:>8} {:>13}", "message", "payload", "serial frame");
     for (name, m) in examples {

@@ -89,18 +89,29 @@ impl<S: Write> embedded_io::Write for StdIo<S> {
     }
 }
 
-/// How long the host waits for the engine's answer before it says its `Sync` again.
+/// How long the host waits for the engine's answer before it says its hello or `Sync` again.
 const RESEND: Duration = Duration::from_millis(250);
 
-/// The next event from the engine, waiting for it at most `timeout`; `again`, if given, is
-/// sent again every [`RESEND`] without one (a lost `Sync` or its lost answer).
+/// The host's tick while it waits: its window is sent again after one unanswered tick, and
+/// it acknowledges what it has (asking for what is missing).
+const TICK: Duration = Duration::from_millis(50);
+
+/// What the host says again while it waits for the engine.
+#[derive(Clone, Copy)]
+enum Again {
+    Hello,
+    Sync(u32),
+}
+
+/// The next event from the engine, waiting for it at most `timeout`; `again` is said again
+/// every [`RESEND`] without one (a lost hello or `Sync`, or their lost answer).
 fn next<T: Transport, P: Platform<Fetch>>(
     end: &mut Endpoint<Fetch, T, P>,
     timeout: Duration,
-    again: Option<&Message<Fetch>>,
+    again: Again,
 ) -> io::Result<Event<Fetch>> {
     let start = Instant::now();
-    let mut said = Instant::now();
+    let (mut said, mut ticked) = (Instant::now(), Instant::now());
     loop {
         match end.receive() {
             Some(event) => return Ok(event),
@@ -111,8 +122,15 @@ fn next<T: Transport, P: Platform<Fetch>>(
                 ))
             }
             None => {
-                if let Some(m) = again.filter(|_| said.elapsed() > RESEND) {
-                    sent(end.send(m))?;
+                if ticked.elapsed() > TICK {
+                    sent(end.tick(1))?;
+                    ticked = Instant::now();
+                }
+                if said.elapsed() > RESEND {
+                    sent(match again {
+                        Again::Hello => end.hello(),
+                        Again::Sync(step) => end.sync(step),
+                    })?;
                     said = Instant::now();
                 }
                 std::thread::yield_now()
@@ -128,6 +146,15 @@ fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
 /// Ticks a command may run before the engine's link fails it, as in the firmware.
 pub const COMMAND_TIMEOUT: u32 = 50;
 
+/// A session number for this run of the host: the clock's low bits, so a host started again
+/// is seen as a new session.
+pub fn fresh_session() -> u8 {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(1, |d| d.subsec_nanos() ^ d.as_secs() as u32);
+    (nanos % 255) as u8 + 1
+}
+
 /// What a remote run showed on the wire.
 #[derive(Debug, Default)]
 pub struct WireReport {
@@ -135,6 +162,21 @@ pub struct WireReport {
     pub lines: Vec<(u32, String)>,
     /// Steps the engine took.
     pub steps: u32,
+}
+
+/// Opens the session with the engine: hello, again until the engine's hello comes.
+fn open<T: Transport, P: Platform<Fetch>>(
+    end: &mut Endpoint<Fetch, T, P>,
+    timeout: Duration,
+) -> io::Result<()> {
+    sent(end.hello())?;
+    match next(end, timeout, Again::Hello)? {
+        Event::Hello(hash) if hash == <Fetch as Domain>::HASH => Ok(()),
+        Event::Hello(hash) => Err(io::Error::other(format!(
+            "engine runs another domain (hash {hash:#x})"
+        ))),
+        other => Err(io::Error::other(format!("expected hello, got {other:?}"))),
+    }
 }
 
 /// Plays `scenario` for the engine at the other end of `transport`, for at most `max_ticks`.
@@ -146,32 +188,19 @@ pub fn serve<T: Transport>(
     let timeout = Duration::from_secs(20);
     let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
         .map_err(|e| io::Error::other(format!("{e:?}")))?;
-    let mut end: Endpoint<Fetch, T, _> = Endpoint::new(transport, sim);
+    let mut end: Endpoint<Fetch, T, _> =
+        Endpoint::new(transport, sim).with_session(fresh_session());
     let mut report = WireReport::default();
-    // The host says hello too, again until the engine's hello comes: a lost one is repeated.
-    let hello = Message::Hello {
-        hash: <Fetch as Domain>::HASH,
-    };
-    sent(end.send(&hello))?;
-    match next(&mut end, timeout, Some(&hello))? {
-        Event::Hello(hash) if hash == <Fetch as Domain>::HASH => {}
-        Event::Hello(hash) => {
-            return Err(io::Error::other(format!(
-                "engine runs another domain (hash {hash:#x})"
-            )))
-        }
-        other => return Err(io::Error::other(format!("expected hello, got {other:?}"))),
-    }
+    open(&mut end, timeout)?;
     sent(end.hello())?;
     for f in scenario.known {
         sent(end.send(&Message::Fact(*f)))?;
     }
     for tick in 0..=max_ticks {
         sent(end.forward())?;
-        let sync = Message::Sync { step: tick };
-        sent(end.send(&sync))?;
+        sent(end.sync(tick))?;
         loop {
-            match next(&mut end, timeout, Some(&sync))? {
+            match next(&mut end, timeout, Again::Sync(tick))? {
                 Event::Sync { step } if step == tick => break,
                 Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
                 Event::Trigger { id, command } => {
@@ -189,9 +218,8 @@ pub fn serve<T: Transport>(
         if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
             // The end is said until the engine answers it, or a few times for an engine that
             // has already gone.
-            let end_of_run = Message::Sync { step: END };
-            sent(end.send(&end_of_run))?;
-            while let Ok(event) = next(&mut end, RESEND * 8, Some(&end_of_run)) {
+            sent(end.sync(END))?;
+            while let Ok(event) = next(&mut end, RESEND * 8, Again::Sync(END)) {
                 if matches!(event, Event::Sync { step: END }) {
                     break;
                 }

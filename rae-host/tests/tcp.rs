@@ -66,7 +66,6 @@ fn the_monitor_prints_what_the_engine_sends_and_counts_damaged_frames() {
                 status: Status::Failed(Reason::Platform(9)),
             },
             Message::Outcome {
-                seq: 0,
                 task: Task::Fetch { r: R1, c: C2 },
                 outcome: Outcome::FailedToAccomplish,
             },

@@ -79,11 +79,13 @@ fn every_message_fits_one_classic_frame_and_comes_back() {
         Message::Fact(Fact::Pos { c: C2, value: LOC3 }),
         Message::Task(Task::Fetch { r: R1, c: C2 }),
         Message::Outcome {
-            seq: 9,
             task: Task::Fetch { r: R1, c: C2 },
             outcome: Outcome::Accomplished,
         },
-        Message::Sync { step: 70_000 },
+        Message::Sync {
+            step: 70_000,
+            next: 3,
+        },
     ];
     let (a, b) = bus();
     let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));

@@ -6,7 +6,8 @@ use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
 use rae_core::wire::frame::{self, Accumulator, Feed, FrameError};
 use rae_core::wire::link::{Link, Peer};
 use rae_core::wire::serial::Serial;
-use rae_core::wire::{DecodeError, Message};
+use rae_core::wire::session;
+use rae_core::wire::{DecodeError, Header, Message};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Status};
 use rae_host::remote::{remote_and_local, StdIo};
 use std::collections::VecDeque;
@@ -16,6 +17,8 @@ fn all_messages() -> Vec<Message<Fetch>> {
     vec![
         Message::Hello {
             hash: <Fetch as Domain>::HASH,
+            session: 9,
+            peer: 4,
         },
         Message::Trigger {
             id: CommandId(7),
@@ -49,14 +52,17 @@ fn all_messages() -> Vec<Message<Fetch>> {
         Message::Task(Task::Fetch { r: R1, c: C2 }),
         Message::Task(Task::Emergency { l: LOC1, i: 9 }),
         Message::Outcome {
-            seq: 3,
             task: Task::Fetch { r: R1, c: C2 },
             outcome: Outcome::FailedToAccomplish,
         },
-        Message::OutcomeAck { seq: 3 },
+        Message::Ack { tag: 3, next: 17 },
         Message::Cancel { id: CommandId(1) },
         Message::Heartbeat { seq: 5 },
-        Message::Sync { step: 99 },
+        Message::Sync { step: 99, next: 4 },
+        Message::Deadline {
+            at: 70_000,
+            task: Task::Fetch { r: R1, c: C2 },
+        },
     ]
 }
 
@@ -81,14 +87,14 @@ fn decoding_refuses_what_is_not_a_message_of_the_domain() {
     .unwrap();
     // An object of the wrong type where a robot must be.
     let mut wrong = buf;
-    wrong[4] = LOC1.0;
+    wrong[5] = LOC1.0;
     assert_eq!(
         Message::<Fetch>::decode(&wrong[..n]),
         Err(DecodeError::BadFields(2))
     );
     // An unknown command number.
     let mut unknown = buf;
-    unknown[3] = 200;
+    unknown[4] = 200;
     assert_eq!(
         Message::<Fetch>::decode(&unknown[..n]),
         Err(DecodeError::BadFields(2))
@@ -218,24 +224,61 @@ fn sent(pipe: &mut Pipe) -> Vec<Message<Fetch>> {
 
 type PipeLink = Link<Fetch, Serial<Pipe>>;
 
-fn accepted_link() -> PipeLink {
+/// The test's end of a session with a link of session 1: its own number, and its sequenced
+/// messages numbered in turn.
+struct Remote {
+    session: u8,
+    seq: u8,
+}
+
+impl Remote {
+    fn new(session: u8) -> Self {
+        Remote { session, seq: 0 }
+    }
+
+    /// Its hello to a link of session 1, which it knows.
+    fn hello(&self) -> Vec<u8> {
+        framed(&Message::Hello {
+            hash: <Fetch as Domain>::HASH,
+            session: self.session,
+            peer: 1,
+        })
+    }
+
+    /// `m` framed, numbered if it is sequenced.
+    fn framed(&mut self, m: &Message<Fetch>) -> Vec<u8> {
+        let header = Header {
+            tag: session::tag(1, self.session),
+            seq: self.seq,
+        };
+        if m.is_sequenced() {
+            self.seq = (self.seq + 1) % 32;
+        }
+        let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
+        let len = m.encode_with(header, &mut raw).unwrap();
+        let n = frame::encode(&raw[..len], &mut out).unwrap();
+        out[..n].to_vec()
+    }
+}
+
+fn accepted_link() -> (PipeLink, Remote) {
     let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3);
-    link.transport().io().rx.extend(framed(&Message::Hello {
-        hash: <Fetch as Domain>::HASH,
-    }));
+    let remote = Remote::new(0x40);
+    link.transport().io().rx.extend(remote.hello());
     assert_eq!(link.poll(), None);
     assert_eq!(link.peer(), Peer::Accepted);
     sent(link.transport().io());
-    link
+    (link, remote)
 }
 
 #[test]
 fn a_peer_of_another_domain_is_refused() {
     let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3);
-    link.transport()
-        .io()
-        .rx
-        .extend(framed(&Message::Hello { hash: 0xdead_beef }));
+    link.transport().io().rx.extend(framed(&Message::Hello {
+        hash: 0xdead_beef,
+        session: 7,
+        peer: 0,
+    }));
     link.transport()
         .io()
         .rx
@@ -250,7 +293,7 @@ fn a_peer_of_another_domain_is_refused() {
 
 #[test]
 fn a_command_without_an_answer_fails_after_its_timeout() {
-    let mut link = accepted_link();
+    let (mut link, _) = accepted_link();
     link.trigger(CommandId(4), &Command::Perceive { l: LOC1 })
         .unwrap();
     assert!(matches!(
@@ -276,7 +319,7 @@ fn a_command_without_an_answer_fails_after_its_timeout() {
 
 #[test]
 fn an_outcome_is_repeated_until_acknowledged() {
-    let mut link = accepted_link();
+    let (mut link, _) = accepted_link();
     let task = Task::Fetch { r: R1, c: C2 };
     link.report(&task, Outcome::Accomplished);
     // The link is down: the first copy is lost.
@@ -285,16 +328,15 @@ fn an_outcome_is_repeated_until_acknowledged() {
     let again = sent(link.transport().io());
     assert!(
         again.contains(&Message::Outcome {
-            seq: 0,
             task,
             outcome: Outcome::Accomplished
         }),
         "{again:?}"
     );
-    link.transport()
-        .io()
-        .rx
-        .extend(framed(&Message::OutcomeAck { seq: 0 }));
+    link.transport().io().rx.extend(framed(&Message::Ack {
+        tag: session::tag(1, 0x40),
+        next: 1,
+    }));
     assert_eq!(link.poll(), None);
     link.tick();
     assert!(!sent(link.transport().io())
@@ -304,12 +346,12 @@ fn an_outcome_is_repeated_until_acknowledged() {
 
 #[test]
 fn garbage_on_the_line_is_counted_and_skipped() {
-    let mut link = accepted_link();
+    let (mut link, mut remote) = accepted_link();
     link.transport().io().rx.extend([1, 2, 3, 0, 0xff, 0xff, 0]);
     link.transport()
         .io()
         .rx
-        .extend(framed(&Message::Fact(Fact::View {
+        .extend(remote.framed(&Message::Fact(Fact::View {
             l: LOC1,
             value: true,
         })));
@@ -341,23 +383,27 @@ fn control_messages_round_trip_and_become_inputs() {
     use rae_core::wire::Control;
     let task = Task::Fetch { r: R1, c: C2 };
     for control in [
-        Control::Cancel,
-        Control::Suspend,
-        Control::Resume,
-        Control::Deadline(70_000),
+        Some(Control::Cancel),
+        Some(Control::Suspend),
+        Some(Control::Resume),
+        None,
     ] {
-        let m = Message::<Fetch>::Control { control, task };
+        // A deadline is a message of its own.
+        let m = match control {
+            Some(control) => Message::<Fetch>::Control { control, task },
+            None => Message::Deadline { at: 70_000, task },
+        };
         let mut buf = [0u8; 64];
         let n = m.encode(&mut buf).unwrap();
         assert!(n <= Message::<Fetch>::MAX_SIZE);
         assert_eq!(Message::<Fetch>::decode(&buf[..n]), Ok(m.clone()));
-        let mut link = accepted_link();
-        link.transport().io().rx.extend(framed(&m));
+        let (mut link, mut remote) = accepted_link();
+        link.transport().io().rx.extend(remote.framed(&m));
         let expected = match control {
-            Control::Cancel => Input::Cancel(task),
-            Control::Suspend => Input::Suspend(task),
-            Control::Resume => Input::Resume(task),
-            Control::Deadline(at) => Input::Deadline(task, at),
+            Some(Control::Cancel) => Input::Cancel(task),
+            Some(Control::Suspend) => Input::Suspend(task),
+            Some(Control::Resume) => Input::Resume(task),
+            None => Input::Deadline(task, 70_000),
         };
         assert_eq!(link.poll(), Some(expected));
     }
@@ -478,16 +524,18 @@ fn the_undetected_rate_of_random_multi_byte_edits_is_that_of_a_16_bit_check() {
 #[test]
 fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
     let mut link: Link<Fetch, Serial<Pipe>, 4> = Link::new(Serial::new(Pipe::default()), 3);
+    let mut remote = Remote::new(0x40);
     let rx = &mut link.transport().io().rx;
-    rx.extend(framed(&Message::Hello {
-        hash: <Fetch as Domain>::HASH,
-    }));
+    rx.extend(remote.hello());
     for _ in 0..32 {
-        rx.extend(framed(&Message::Fact(Fact::Pos { c: C2, value: LOC3 })));
+        rx.extend(remote.framed(&Message::Fact(Fact::Pos { c: C2, value: LOC3 })));
     }
-    rx.extend(framed(&Message::Sync { step: 0 }));
+    // The Sync comes after all 32: the engine steps on it though only 4 were taken, since
+    // its inbox can take no more (the other 28 are not acknowledged, so they would come again).
+    rx.extend(framed(&Message::Sync { step: 0, next: 0 }));
     rx.extend(framed(&Message::Sync {
         step: rae_core::wire::lockstep::END,
+        next: 0,
     }));
     let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
     let steps = rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ());
@@ -503,9 +551,7 @@ fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
 fn command_timeouts_fire_across_the_clock_wrap() {
     // The clock two ticks before its wrap, a timeout of 3: the command fails on the third tick.
     let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3).at(u32::MAX - 1);
-    link.transport().io().rx.extend(framed(&Message::Hello {
-        hash: <Fetch as Domain>::HASH,
-    }));
+    link.transport().io().rx.extend(Remote::new(0x40).hello());
     assert_eq!(link.poll(), None);
     link.trigger(CommandId(7), &Command::MoveTo { r: R1, l: LOC1 })
         .unwrap();
@@ -581,7 +627,7 @@ fn a_lost_sync_or_its_lost_answer_is_said_again_and_no_step_is_taken_twice() {
 
 #[test]
 fn a_status_after_done_cannot_overwrite_it() {
-    let mut link = accepted_link();
+    let (mut link, mut remote) = accepted_link();
     let id = CommandId(7);
     link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
         .unwrap();
@@ -594,7 +640,7 @@ fn a_status_after_done_cannot_overwrite_it() {
         link.transport()
             .io()
             .rx
-            .extend(framed(&Message::Status { id, status }));
+            .extend(remote.framed(&Message::Status { id, status }));
     }
     assert_eq!(link.poll(), Some(Input::Status(id, Status::Done)));
     assert_eq!(link.poll(), None, "the later statuses are dropped");
@@ -602,10 +648,13 @@ fn a_status_after_done_cannot_overwrite_it() {
     // The same id triggered again is a new command, whose statuses arrive.
     link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
         .unwrap();
-    link.transport().io().rx.extend(framed(&Message::Status {
-        id,
-        status: Status::Failed(rae_core::Reason::Platform(1)),
-    }));
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.framed(&Message::Status {
+            id,
+            status: Status::Failed(rae_core::Reason::Platform(1)),
+        }));
     assert_eq!(
         link.poll(),
         Some(Input::Status(
@@ -618,9 +667,7 @@ fn a_status_after_done_cannot_overwrite_it() {
 #[test]
 fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
     let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
-    link.transport().io().rx.extend(framed(&Message::Hello {
-        hash: <Fetch as Domain>::HASH,
-    }));
+    link.transport().io().rx.extend(Remote::new(0x40).hello());
     assert_eq!(link.poll(), None);
     let id = CommandId(4);
     link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
@@ -657,11 +704,10 @@ fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
 #[test]
 fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
     let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    let mut remote = Remote::new(0x40);
     let rx = &mut link.transport().io().rx;
-    rx.extend(framed(&Message::Hello {
-        hash: <Fetch as Domain>::HASH,
-    }));
-    rx.extend(framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
+    rx.extend(remote.hello());
+    rx.extend(remote.framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
     let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
     let mut out = Vec::new();
     for _ in 0..20 {
@@ -706,27 +752,26 @@ fn a_duplicated_trigger_reaches_the_platform_once() {
     use rae_core::wire::endpoint::{Endpoint, Event};
     let mut pipe = Pipe::default();
     let take = Command::MoveTo { r: R1, l: LOC1 };
-    for m in [
-        Message::Trigger {
-            id: CommandId(1),
-            command: take,
-        },
-        Message::Trigger {
-            id: CommandId(1),
-            command: take,
-        },
-        Message::Trigger {
-            id: CommandId(2),
-            command: take,
-        },
-    ] {
-        pipe.rx.extend(framed(&m));
-    }
+    let mut engine = Remote::new(0x40);
+    pipe.rx.extend(engine.hello());
+    let first = engine.framed(&Message::Trigger {
+        id: CommandId(1),
+        command: take,
+    });
+    // The same frame twice: a duplicate on the way.
+    pipe.rx.extend(&first);
+    pipe.rx.extend(&first);
+    pipe.rx.extend(engine.framed(&Message::Trigger {
+        id: CommandId(2),
+        command: take,
+    }));
     let mut end: Endpoint<Fetch, Serial<Pipe>, Recorder> =
         Endpoint::new(Serial::new(pipe), Recorder::default());
     let mut events = Vec::new();
     while let Some(e) = end.receive() {
-        events.push(e);
+        if !matches!(e, Event::Hello(_)) {
+            events.push(e);
+        }
     }
     assert_eq!(
         events,

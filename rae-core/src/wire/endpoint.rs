@@ -1,13 +1,14 @@
 //! The platform's end of a wire, for any domain: [`Endpoint`] wraps any [`Platform`] (a real
 //! execution platform, or a simulated world) and serves the engine at the other end of a
 //! [`Transport`]. Triggers and cancellations go to the platform, the platform's inputs go to the
-//! engine, outcomes are handed to the platform once each and always acknowledged.
+//! engine, outcomes are handed to the platform; each sequenced message once, in the engine's
+//! order ([`crate::wire::session`]), and acknowledged.
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, ErrorKind, Outcome, Platform};
 use crate::wire::link::{self, Dropped, Peer, Transport};
-use crate::wire::message::{Message, WireDomain};
-use heapless::Deque;
+use crate::wire::message::{Header, Message, WireDomain};
+use crate::wire::session::{Arrival, Session};
 
 /// What the engine's end did, as the endpoint saw it.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,8 +27,7 @@ pub enum Event<D: Domain> {
         /// The command's id.
         id: CommandId,
     },
-    /// It reported an outcome for the first time; the platform was told and the outcome
-    /// acknowledged.
+    /// It reported an outcome; the platform was told and the outcome acknowledged.
     Outcome {
         /// The external task or event.
         task: D::Task,
@@ -43,32 +43,40 @@ pub enum Event<D: Domain> {
     Other(Message<D>),
 }
 
-/// The platform's end of a wire: platform `P` served over transport `T`. `SEEN`: how many of
-/// the latest outcome numbers and command ids are remembered, so a repeated outcome or a
-/// duplicated trigger reaches the platform once (the engine never reuses an id that recently).
-pub struct Endpoint<D: Domain, T, P, const SEEN: usize = 16> {
+/// The platform's end of a wire: platform `P` served over transport `T`, with at most `WINDOW`
+/// sequenced messages (statuses, facts, tasks, controls) awaiting the engine's acknowledgement;
+/// what the platform has beyond them waits in the platform.
+pub struct Endpoint<D: Domain, T, P, const WINDOW: usize = 16> {
     transport: T,
     platform: P,
-    peer: Peer,
-    seen: Deque<u16, SEEN>,
-    triggered: Deque<CommandId, SEEN>,
+    session: Session<D, WINDOW>,
+    /// This end's ticks, moved on by [`Endpoint::tick`].
+    now: u32,
+    /// A `Sync` whose sequenced messages before it have not all arrived yet: step and number.
+    aside: Option<(u32, u8)>,
     dropped: u32,
-    _domain: core::marker::PhantomData<D>,
+    restarts: u32,
 }
 
-impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D, T, P, SEEN> {
-    /// Serves `platform` over `transport`.
+impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<D, T, P, WINDOW> {
+    /// Serves `platform` over `transport`, as session 1 until [`Endpoint::with_session`].
     pub fn new(transport: T, platform: P) -> Self {
         const { link::check_fits::<D, T>() };
         Endpoint {
             transport,
             platform,
-            peer: Peer::Unknown,
-            seen: Deque::new(),
-            triggered: Deque::new(),
+            session: Session::new(1),
+            now: 0,
+            aside: None,
             dropped: 0,
-            _domain: core::marker::PhantomData,
+            restarts: 0,
         }
+    }
+
+    /// The endpoint with session number `session` (fresh at each start; 0 is taken as 1).
+    pub fn with_session(mut self, session: u8) -> Self {
+        self.session = Session::new(session);
+        self
     }
 
     /// The platform.
@@ -78,7 +86,12 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
 
     /// The engine's state, as its hello said.
     pub fn peer(&self) -> Peer {
-        self.peer
+        self.session.peer()
+    }
+
+    /// The session: numbers, and what awaits acknowledgement.
+    pub fn session(&self) -> &Session<D, WINDOW> {
+        &self.session
     }
 
     /// Frames dropped as damaged, oversize or not a message of the domain.
@@ -86,14 +99,34 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
         self.dropped
     }
 
-    /// Sends one message.
-    pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        link::send(&mut self.transport, message)
+    /// Times the engine started a new session (restarted).
+    pub fn restarts(&self) -> u32 {
+        self.restarts
     }
 
-    /// Says hello with the domain's hash.
+    /// Sends one message; a sequenced one is numbered and kept until acknowledged
+    /// ([`ErrorKind::Busy`] if the window is full).
+    pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
+        let header = if message.is_sequenced() {
+            self.session
+                .queue(message.clone(), self.now)
+                .map_err(|_| ErrorKind::Busy)?
+        } else {
+            Header::default()
+        };
+        link::send_with(&mut self.transport, header, message)
+    }
+
+    /// Says hello: the domain's hash and the session numbers.
     pub fn hello(&mut self) -> Result<(), ErrorKind> {
-        self.send(&Message::Hello { hash: D::HASH })
+        let m = self.session.hello();
+        self.send(&m)
+    }
+
+    /// Says step `step` is over (lockstep), after the sequenced messages sent so far.
+    pub fn sync(&mut self, step: u32) -> Result<(), ErrorKind> {
+        let next = self.session.next_tx();
+        self.send(&Message::Sync { step, next })
     }
 
     /// Tells the engine this end is alive (a link with a silence limit needs one in time).
@@ -101,21 +134,65 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
         self.send(&Message::Heartbeat { seq })
     }
 
-    /// Sends the engine every input the platform has ready.
+    /// Moves this end's time on by one tick: the window is sent again if it waited
+    /// `retransmit` ticks, a hello goes out while the session is not open, and an
+    /// acknowledgement of what arrived so far (it doubles as a heartbeat, and asks the engine
+    /// for what is missing).
+    pub fn tick(&mut self, retransmit: u32) -> Result<(), ErrorKind> {
+        self.now = self.now.wrapping_add(1);
+        if self.session.resend_due(self.now, retransmit) {
+            self.resend()?;
+        }
+        if self.session.hello_due(self.now) {
+            self.hello()?;
+        }
+        if self.session.peer() == Peer::Accepted {
+            let ack = self.session.nudge();
+            self.send(&ack)?;
+        }
+        Ok(())
+    }
+
+    fn resend(&mut self) -> Result<(), ErrorKind> {
+        for (header, m) in self.session.window() {
+            link::send_with(&mut self.transport, header, m)?;
+        }
+        Ok(())
+    }
+
+    /// Sends the engine the inputs the platform has ready, as many as the window has room for.
     pub fn forward(&mut self) -> Result<(), ErrorKind> {
-        while let Some(input) = self.platform.poll() {
+        while !self.session.is_full() {
+            let Some(input) = self.platform.poll() else {
+                break;
+            };
             self.send(&Message::from_input(input))?;
         }
         Ok(())
     }
 
-    /// Handles the next message waiting on the transport; `None` when nothing is waiting.
-    /// Damaged frames and repeated outcomes are skipped.
+    /// Handles the messages waiting on the transport up to the next event for the caller;
+    /// `None` when nothing more is waiting. Damaged frames, repeats and messages of another
+    /// session are skipped; every sequenced message taken is acknowledged.
     pub fn receive(&mut self) -> Option<Event<D>> {
+        let event = self.next_event();
+        if let Some(ack) = self.session.ack() {
+            let _ = self.send(&ack);
+        }
+        event
+    }
+
+    fn next_event(&mut self) -> Option<Event<D>> {
+        if let Some((step, next)) = self.aside {
+            if next == self.session.next_rx() {
+                self.aside = None;
+                return Some(Event::Sync { step });
+            }
+        }
         loop {
-            match link::receive::<D, T>(&mut self.transport)? {
-                Ok(m) => {
-                    if let Some(event) = self.handle(m) {
+            match link::receive_with::<D, T>(&mut self.transport)? {
+                Ok((header, m)) => {
+                    if let Some(event) = self.handle(header, m) {
                         return Some(event);
                     }
                 }
@@ -126,24 +203,30 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
         }
     }
 
-    fn handle(&mut self, m: Message<D>) -> Option<Event<D>> {
+    fn handle(&mut self, header: Option<Header>, m: Message<D>) -> Option<Event<D>> {
+        if let Some(h) = header {
+            if self.session.arrival(h) != Arrival::Next {
+                return None;
+            }
+            self.session.took();
+        }
         Some(match m {
-            Message::Hello { hash } => {
-                self.peer = if hash == D::HASH {
-                    Peer::Accepted
-                } else {
-                    Peer::Foreign(hash)
-                };
+            Message::Hello {
+                hash,
+                session,
+                peer,
+            } => {
+                let greeting = self.session.on_hello(hash, session, peer);
+                if greeting.restarted {
+                    self.restarts += 1;
+                    self.aside = None;
+                }
+                if greeting.answer {
+                    let _ = self.hello();
+                }
                 Event::Hello(hash)
             }
             Message::Trigger { id, command } => {
-                if self.triggered.iter().any(|t| *t == id) {
-                    return None;
-                }
-                if self.triggered.is_full() {
-                    self.triggered.pop_front();
-                }
-                let _ = self.triggered.push_back(id);
                 let _ = self.platform.trigger(id, &command);
                 Event::Trigger { id, command }
             }
@@ -151,19 +234,24 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const SEEN: usize> Endpoint<D,
                 self.platform.cancel(id);
                 Event::Cancel { id }
             }
-            Message::Outcome { seq, outcome, task } => {
-                let _ = self.send(&Message::OutcomeAck { seq });
-                if self.seen.iter().any(|s| *s == seq) {
-                    return None;
-                }
-                if self.seen.is_full() {
-                    self.seen.pop_front();
-                }
-                let _ = self.seen.push_back(seq);
+            Message::Outcome { outcome, task } => {
                 self.platform.report(&task, outcome);
                 Event::Outcome { task, outcome }
             }
-            Message::Sync { step } => Event::Sync { step },
+            Message::Ack { tag, next } => {
+                if self.session.on_ack(tag, next, self.now) {
+                    let _ = self.resend();
+                }
+                return None;
+            }
+            Message::Sync { step, next } if next != self.session.next_rx() => {
+                // Something sent before it is missing: it comes again, then this Sync counts.
+                self.aside = Some((step, next));
+                let ack = self.session.nudge();
+                let _ = self.send(&ack);
+                return None;
+            }
+            Message::Sync { step, .. } => Event::Sync { step },
             other => Event::Other(other),
         })
     }

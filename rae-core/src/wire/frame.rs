@@ -215,7 +215,9 @@ impl<const N: usize> Accumulator<N> {
                     Feed::Consumed
                 };
             }
-            self.buf[self.len] = value;
+            if let Some(slot) = self.buf.get_mut(self.len) {
+                *slot = value;
+            }
             self.len += 1;
             self.crc.update(value);
             return Feed::Consumed;
@@ -233,7 +235,10 @@ impl<const N: usize> Accumulator<N> {
         } else if crc != check::GOOD {
             Feed::Dropped(FrameError::Crc)
         } else {
-            Feed::Frame(&self.buf[..n - CHECK_SIZE])
+            // `n` is at most `N`: `get` only keeps a panic path out of the firmware.
+            self.buf
+                .get(..n - CHECK_SIZE)
+                .map_or(Feed::Dropped(FrameError::Oversize), Feed::Frame)
         }
     }
 

@@ -3,15 +3,18 @@
 //! [`Link`] turns triggers and outcomes into [`Message`]s, encodes them once and hands the bytes
 //! to the transport, which frames them; and it decodes the peer's messages into the engine's
 //! [`Input`]s. It keeps the promises a wire needs, whatever carries the messages (a
-//! serial line, [`crate::wire::serial::Serial`]; a CAN bus, [`crate::wire::can::CanBus`]): a command whose
-//! status does not come back within `timeout` ticks fails; an outcome is repeated until the peer
-//! acknowledges it, so a link that drops and comes back loses none; a peer built from another
-//! domain (its `Hello` hash differs) is refused; everything received damaged, oversize or not a
-//! message of the domain is counted and dropped.
+//! serial line, [`crate::wire::serial::Serial`]; a CAN bus, [`crate::wire::can::CanBus`]): a
+//! session with the peer, and every message that matters delivered once and in order
+//! ([`crate::wire::session`]); a command whose status does not come back within `timeout` ticks
+//! fails, and so do the commands in flight when the peer restarts or falls silent
+//! ([`Reason::LinkLost`]); a peer built from another domain (its `Hello` hash differs) is refused;
+//! everything received damaged, oversize or not a message of the domain is counted and dropped.
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason, Status};
-use crate::wire::message::{Message, WireDomain};
+use crate::wire::lockstep::END;
+use crate::wire::message::{Header, Message, WireDomain};
+use crate::wire::session::{Arrival, Session};
 use heapless::{Deque, Vec};
 
 /// The most bytes of one encoded message a link sends; a domain's largest message is checked
@@ -41,13 +44,24 @@ pub trait Transport {
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>>;
 }
 
-/// Encodes `message` once and sends it over `transport`.
+/// Encodes `message` once and sends it over `transport` (a sequenced one with a zero header).
 pub fn send<D: WireDomain, T: Transport>(
     transport: &mut T,
     message: &Message<D>,
 ) -> Result<(), ErrorKind> {
+    send_with(transport, Header::default(), message)
+}
+
+/// Encodes `message` once, a sequenced one with `header`, and sends it over `transport`.
+pub fn send_with<D: WireDomain, T: Transport>(
+    transport: &mut T,
+    header: Header,
+    message: &Message<D>,
+) -> Result<(), ErrorKind> {
     let mut buf = [0u8; MAX_MESSAGE];
-    let n = message.encode(&mut buf).map_err(|_| ErrorKind::Other)?;
+    let n = message
+        .encode_with(header, &mut buf)
+        .map_err(|_| ErrorKind::Other)?;
     transport.send(buf.get(..n).ok_or(ErrorKind::Other)?)
 }
 
@@ -55,8 +69,16 @@ pub fn send<D: WireDomain, T: Transport>(
 pub fn receive<D: WireDomain, T: Transport>(
     transport: &mut T,
 ) -> Option<Result<Message<D>, Dropped>> {
+    Some(receive_with(transport)?.map(|(_, m)| m))
+}
+
+/// A message received with its header (if sequenced), or what was dropped instead.
+pub type Received<D> = Result<(Option<Header>, Message<D>), Dropped>;
+
+/// The next message `transport` received, decoded, with its header if it is sequenced.
+pub fn receive_with<D: WireDomain, T: Transport>(transport: &mut T) -> Option<Received<D>> {
     Some(match transport.receive()? {
-        Ok(bytes) => Message::decode(bytes).map_err(|_| Dropped::Unknown),
+        Ok(bytes) => Message::decode_with(bytes).map_err(|_| Dropped::Unknown),
         Err(e) => Err(e),
     })
 }
@@ -86,17 +108,22 @@ pub struct LinkCounters {
     pub unknown: u32,
     /// Messages refused because the peer's domain hash differs, or that it should not send.
     pub refused: u32,
-    /// Inputs dropped because the inbox was full.
+    /// Sequenced inputs not taken while the inbox was full (not acknowledged either, so the
+    /// peer sends them again), and outcomes dropped for a full window.
     pub dropped: u32,
     /// Commands failed by timeout.
     pub timeouts: u32,
     /// Sends that failed.
     pub write_errors: u32,
     /// Statuses dropped because their command had already finished (a repeat, or a `failed`
-    /// after `done`).
+    /// after `done`), and sequenced messages of another session.
     pub stale: u32,
     /// Times the peer fell silent for longer than allowed and was taken as lost.
     pub silences: u32,
+    /// Sequenced messages received again (or after a gap), dropped.
+    pub repeats: u32,
+    /// Times the peer started a new session (restarted).
+    pub restarts: u32,
 }
 
 /// Whether the peer said hello with our domain's hash.
@@ -111,13 +138,14 @@ pub enum Peer {
 }
 
 /// The engine's platform over the transport `T`. `INBOX`: inputs waiting for the engine;
-/// `FLIGHT`: commands awaiting their final status; `OUTCOMES`: outcomes awaiting acknowledgement.
+/// `FLIGHT`: commands awaiting their final status; `WINDOW`: sequenced messages (triggers,
+/// cancellations, outcomes) awaiting the peer's acknowledgement.
 pub struct Link<
     D: Domain,
     T,
     const INBOX: usize = 16,
     const FLIGHT: usize = 8,
-    const OUTCOMES: usize = 4,
+    const WINDOW: usize = 8,
 > {
     transport: T,
     inbox: Deque<Input<D>, INBOX>,
@@ -128,34 +156,31 @@ pub struct Link<
     finished: [Option<CommandId>; FLIGHT],
     /// Where the next finished command is written in `finished`, round.
     next_finished: usize,
-    outcomes: Vec<(u16, D::Task, Outcome), OUTCOMES, u8>,
-    next_seq: u16,
+    session: Session<D, WINDOW>,
     now: u32,
     timeout: u32,
+    /// Ticks a sequenced message waits for its acknowledgement before the window is sent again.
+    retransmit: u32,
     /// Ticks without a valid frame after which the peer is taken as lost; `None`: never.
     silence: Option<u32>,
     /// The tick of the last valid frame.
     heard: u32,
-    peer: Peer,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
-    /// engine polls), kept for the next [`Link::pump_with`].
+    /// engine polls, or one whose messages before it have not all arrived), kept for the next
+    /// [`Link::pump_with`].
     aside: Option<Message<D>>,
     counters: LinkCounters,
 }
 
-impl<
-        D: WireDomain,
-        T: Transport,
-        const INBOX: usize,
-        const FLIGHT: usize,
-        const OUTCOMES: usize,
-    > Link<D, T, INBOX, FLIGHT, OUTCOMES>
+impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const WINDOW: usize>
+    Link<D, T, INBOX, FLIGHT, WINDOW>
 {
     /// The most frames one pump takes: enough to fill the inbox from empty and reach the
     /// message behind it, so a flood of frames cannot keep the engine from its step.
     pub const PUMP_FRAMES: usize = INBOX + 1;
 
     /// A link over `transport`; a command not finished `timeout` ticks after its trigger fails.
+    /// Its session number is 1 until [`Link::with_session`] gives a fresh one.
     pub fn new(transport: T, timeout: u32) -> Self {
         const { check_fits::<D, T>() };
         Link {
@@ -164,13 +189,12 @@ impl<
             flight: Vec::new(),
             finished: [None; FLIGHT],
             next_finished: 0,
-            outcomes: Vec::new(),
-            next_seq: 0,
+            session: Session::new(1),
             now: 0,
             timeout,
+            retransmit: 1,
             silence: None,
             heard: 0,
-            peer: Peer::Unknown,
             aside: None,
             counters: LinkCounters::default(),
         }
@@ -180,6 +204,20 @@ impl<
     pub fn at(mut self, now: u32) -> Self {
         self.now = now;
         self.heard = now;
+        self
+    }
+
+    /// The link with session number `session`, which must differ from the one before the
+    /// last restart (a boot counter, a timer's value); 0 is taken as 1.
+    pub fn with_session(mut self, session: u8) -> Self {
+        self.session = Session::new(session);
+        self
+    }
+
+    /// The link sending its unacknowledged window again after `ticks` (at least 1) without
+    /// an acknowledgement; 1 unless set.
+    pub fn with_retransmit(mut self, ticks: u32) -> Self {
+        self.retransmit = ticks.max(1);
         self
     }
 
@@ -198,7 +236,12 @@ impl<
 
     /// The peer's state.
     pub fn peer(&self) -> Peer {
-        self.peer
+        self.session.peer()
+    }
+
+    /// The session: numbers, and what awaits acknowledgement.
+    pub fn session(&self) -> &Session<D, WINDOW> {
+        &self.session
     }
 
     /// The transport.
@@ -206,45 +249,84 @@ impl<
         &mut self.transport
     }
 
-    /// Sends one message.
+    /// Sends one message; a sequenced one is numbered and kept until acknowledged
+    /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        send(&mut self.transport, message).inspect_err(|_| self.counters.write_errors += 1)
+        let header = if message.is_sequenced() {
+            self.session
+                .queue(message.clone(), self.now)
+                .map_err(|_| ErrorKind::Busy)?
+        } else {
+            Header::default()
+        };
+        send_with(&mut self.transport, header, message)
+            .inspect_err(|_| self.counters.write_errors += 1)
     }
 
-    /// Says hello with the domain's hash.
+    /// Says hello: the domain's hash and the session numbers.
     pub fn hello(&mut self) -> Result<(), ErrorKind> {
-        self.send(&Message::Hello { hash: D::HASH })
+        let m = self.session.hello();
+        self.send(&m)
+    }
+
+    /// Says step `step` is over (lockstep), after the sequenced messages sent so far.
+    pub fn sync(&mut self, step: u32) -> Result<(), ErrorKind> {
+        let next = self.session.next_tx();
+        self.send(&Message::Sync { step, next })
+    }
+
+    /// Sends every unacknowledged message again, oldest first.
+    fn resend(&mut self) {
+        for (header, m) in self.session.window() {
+            if send_with(&mut self.transport, header, m).is_err() {
+                self.counters.write_errors += 1;
+            }
+        }
+    }
+
+    /// Fails every command in flight with `reason`, as far as the inbox has room; one that
+    /// finds it full stays in flight and meets its timeout.
+    fn fail_flight(&mut self, reason: Reason) {
+        while let Some(&(id, _)) = self.flight.last() {
+            if self
+                .inbox
+                .push_back(Input::Status(id, Status::Failed(reason)))
+                .is_err()
+            {
+                break;
+            }
+            self.flight.pop();
+        }
     }
 
     /// Moves time on by one tick: a peer silent too long is lost, commands past their deadline
-    /// fail, unacknowledged outcomes are sent again, and a heartbeat goes out.
+    /// fail, unacknowledged messages are sent again when their wait is over, a hello goes out
+    /// while the session is not open, and a heartbeat.
     pub fn tick(&mut self) {
         self.now = self.now.wrapping_add(1);
         let quiet = self.now.wrapping_sub(self.heard);
-        if self.peer == Peer::Accepted && self.silence.is_some_and(|s| quiet >= s) {
+        if self.peer() == Peer::Accepted && self.silence.is_some_and(|s| quiet >= s) {
             self.counters.silences += 1;
-            self.peer = Peer::Unknown;
-            for k in 0..self.flight.len() {
-                let (id, _) = self.flight[k];
-                self.push(Input::Status(id, Status::Failed(Reason::LinkLost)));
-            }
-            self.flight.clear();
+            self.session.lose();
+            self.fail_flight(Reason::LinkLost);
         }
-        let mut k = 0;
-        while k < self.flight.len() {
-            let (id, sent) = self.flight[k];
+        let (now, timeout, inbox) = (self.now, self.timeout, &mut self.inbox);
+        let mut timeouts = 0;
+        self.flight.retain(|&(id, sent)| {
             // The age, not the deadline, is compared: it stays right when the clock wraps.
-            if self.now.wrapping_sub(sent) >= self.timeout {
-                self.flight.swap_remove(k);
-                self.counters.timeouts += 1;
-                self.push(Input::Status(id, Status::Failed(Reason::Timeout)));
-            } else {
-                k += 1;
-            }
+            let late = now.wrapping_sub(sent) >= timeout
+                && inbox
+                    .push_back(Input::Status(id, Status::Failed(Reason::Timeout)))
+                    .is_ok();
+            timeouts += late as u32;
+            !late
+        });
+        self.counters.timeouts += timeouts;
+        if self.session.resend_due(self.now, self.retransmit) {
+            self.resend();
         }
-        for k in 0..self.outcomes.len() {
-            let (seq, task, outcome) = self.outcomes[k].clone();
-            let _ = self.send(&Message::Outcome { seq, task, outcome });
+        if self.session.hello_due(self.now) {
+            let _ = self.hello();
         }
         let _ = self.send(&Message::Heartbeat {
             seq: self.now as u16,
@@ -252,30 +334,50 @@ impl<
     }
 
     /// Takes the messages waiting on the transport, at most [`Self::PUMP_FRAMES`] a call. An
-    /// input that finds the inbox full is dropped and counted, so the link never stops reading
-    /// (a `Sync` or an acknowledgement behind a flood of inputs still arrives).
+    /// input that finds the inbox full is not taken nor acknowledged: the peer sends it again
+    /// later, and the link never stops reading (a `Sync` or an acknowledgement behind a flood
+    /// of inputs still arrives).
     pub fn pump(&mut self) {
         self.pump_with(|_| false);
     }
 
     /// As [`pump`](Self::pump), offering each message from an accepted peer that is not for the
-    /// engine (a `Sync`) to `other`, which says whether it took it; the pump ends at one taken, and
-    /// the latest one not taken is kept for the next call.
+    /// engine (a `Sync`, once every sequenced message before it was taken or the inbox is full)
+    /// to `other`, which says whether it took it; the pump ends at one taken, and the latest
+    /// one not taken is kept for the next call.
     pub fn pump_with(&mut self, mut other: impl FnMut(&Message<D>) -> bool) {
+        self.pump_frames(&mut other);
+        if let Some(ack) = self.session.ack() {
+            let _ = self.send(&ack);
+        }
+    }
+
+    /// Whether `m`, a message for someone other than the engine, may be offered now: a `Sync`
+    /// waits for the sequenced messages sent before it, unless the inbox cannot take more.
+    fn ready(&self, m: &Message<D>) -> bool {
+        match m {
+            Message::Sync { step, next } => {
+                *step == END || *next == self.session.next_rx() || self.inbox.is_full()
+            }
+            _ => true,
+        }
+    }
+
+    fn pump_frames(&mut self, other: &mut impl FnMut(&Message<D>) -> bool) {
         if let Some(m) = self.aside.take() {
-            if other(&m) {
+            if self.ready(&m) && other(&m) {
                 return;
             }
             self.aside = Some(m);
         }
         for _ in 0..Self::PUMP_FRAMES {
-            match receive(&mut self.transport) {
+            match receive_with(&mut self.transport) {
                 None => break,
-                Some(Ok(m)) => {
+                Some(Ok((header, m))) => {
                     self.counters.frames += 1;
                     self.heard = self.now;
-                    if let Some(m) = self.receive(m) {
-                        if other(&m) {
+                    if let Some(m) = self.receive(header, m) {
+                        if self.ready(&m) && other(&m) {
                             // The taker sees one at a time: a later one waits for the next pump.
                             return;
                         }
@@ -292,36 +394,77 @@ impl<
         }
     }
 
-    fn push(&mut self, input: Input<D>) {
-        if self.inbox.push_back(input).is_err() {
-            self.counters.dropped += 1;
-        }
-    }
-
     /// Handles one message; hands back one from an accepted peer that is not for the engine.
-    fn receive(&mut self, m: Message<D>) -> Option<Message<D>> {
-        if let Message::Hello { hash } = m {
-            self.peer = if hash == D::HASH {
-                Peer::Accepted
-            } else {
-                Peer::Foreign(hash)
-            };
-            if self.peer == Peer::Accepted {
+    fn receive(&mut self, header: Option<Header>, m: Message<D>) -> Option<Message<D>> {
+        if let Message::Hello {
+            hash,
+            session,
+            peer,
+        } = m
+        {
+            let greeting = self.session.on_hello(hash, session, peer);
+            if greeting.restarted {
+                self.counters.restarts += 1;
+                self.fail_flight(Reason::LinkLost);
+            }
+            if greeting.answer {
                 let _ = self.hello();
             }
             return None;
         }
-        if self.peer != Peer::Accepted {
+        if self.peer() != Peer::Accepted {
             self.counters.refused += 1;
             return None;
         }
+        match header.map(|h| self.session.arrival(h)) {
+            None => {}
+            Some(Arrival::Next) => {
+                if self.inbox.is_full() {
+                    // Not taken, so not acknowledged: it comes again.
+                    self.counters.dropped += 1;
+                } else {
+                    self.session.took();
+                    self.take(m);
+                }
+                return None;
+            }
+            Some(Arrival::Repeat) if self.inbox.is_full() => {
+                // Most likely behind one the inbox could not take: not taken either.
+                self.counters.dropped += 1;
+                return None;
+            }
+            Some(Arrival::Repeat) => {
+                self.counters.repeats += 1;
+                return None;
+            }
+            Some(Arrival::Stale) => {
+                self.counters.stale += 1;
+                return None;
+            }
+        }
+        match m {
+            Message::Ack { tag, next } => {
+                if self.session.on_ack(tag, next, self.now) {
+                    self.resend();
+                }
+            }
+            Message::Heartbeat { .. } => {}
+            Message::Sync { .. } => return Some(m),
+            _ => self.counters.refused += 1,
+        }
+        None
+    }
+
+    /// Takes a sequenced message the inbox has room for.
+    fn take(&mut self, m: Message<D>) {
         match m {
             Message::Status { id, .. } if self.finished.contains(&Some(id)) => {
                 self.counters.stale += 1;
             }
             Message::Status { id, status } if status != Status::Running => {
-                if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
-                    self.flight.swap_remove(k);
+                let before = self.flight.len();
+                self.flight.retain(|(i, _)| *i != id);
+                if self.flight.len() != before {
                     let k = self.next_finished;
                     if let Some(slot) = self.finished.get_mut(k) {
                         *slot = Some(id);
@@ -330,43 +473,42 @@ impl<
                 }
                 self.push(Input::Status(id, status));
             }
-            Message::OutcomeAck { seq } => self.outcomes.retain(|(s, _, _)| *s != seq),
-            Message::Heartbeat { .. } => {}
-            Message::Sync { .. } => return Some(m),
             m => match m.into_input() {
                 Some(input) => self.push(input),
                 None => self.counters.refused += 1,
             },
         }
-        None
+    }
+
+    fn push(&mut self, input: Input<D>) {
+        if self.inbox.push_back(input).is_err() {
+            self.counters.dropped += 1;
+        }
     }
 }
 
-impl<
-        D: WireDomain,
-        T: Transport,
-        const INBOX: usize,
-        const FLIGHT: usize,
-        const OUTCOMES: usize,
-    > Platform<D> for Link<D, T, INBOX, FLIGHT, OUTCOMES>
+impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const WINDOW: usize>
+    Platform<D> for Link<D, T, INBOX, FLIGHT, WINDOW>
 {
     type Error = ErrorKind;
 
     fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), ErrorKind> {
-        if self.peer != Peer::Accepted {
+        if self.peer() != Peer::Accepted {
             return Err(ErrorKind::Link);
         }
-        self.flight
-            .push((id, self.now))
-            .map_err(|_| ErrorKind::Busy)?;
-        // An id used again is a new command: its statuses count again.
-        for f in self.finished.iter_mut().filter(|f| **f == Some(id)) {
-            *f = None;
+        if self.flight.is_full() || self.session.is_full() {
+            return Err(ErrorKind::Busy);
         }
         self.send(&Message::Trigger {
             id,
             command: command.clone(),
-        })
+        })?;
+        let _ = self.flight.push((id, self.now));
+        // An id used again is a new command: its statuses count again.
+        for f in self.finished.iter_mut().filter(|f| **f == Some(id)) {
+            *f = None;
+        }
+        Ok(())
     }
 
     fn poll(&mut self) -> Option<Input<D>> {
@@ -380,25 +522,18 @@ impl<
     }
 
     fn cancel(&mut self, id: CommandId) {
-        if let Some(k) = self.flight.iter().position(|(i, _)| *i == id) {
-            self.flight.swap_remove(k);
-        }
+        self.flight.retain(|(i, _)| *i != id);
         let _ = self.send(&Message::Cancel { id });
     }
 
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
-        let seq = self.next_seq;
-        self.next_seq = self.next_seq.wrapping_add(1);
-        if self.outcomes.is_full() {
-            // The oldest unacknowledged outcome gives way; it was sent at least once.
-            self.outcomes.remove(0);
-            self.counters.dropped += 1;
-        }
-        let _ = self.outcomes.push((seq, task.clone(), outcome));
-        let _ = self.send(&Message::Outcome {
-            seq,
+        let m = Message::Outcome {
             task: task.clone(),
             outcome,
-        });
+        };
+        if self.send(&m) == Err(ErrorKind::Busy) {
+            // A window full of unacknowledged messages: the peer has been gone a while.
+            self.counters.dropped += 1;
+        }
     }
 }

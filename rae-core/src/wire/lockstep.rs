@@ -37,7 +37,7 @@ pub fn lockstep<
         let mut mark = None;
         while mark.is_none() {
             link.pump_with(|m| match m {
-                Message::Sync { step } => {
+                Message::Sync { step, .. } => {
                     mark = Some(*step);
                     true
                 }
@@ -46,7 +46,7 @@ pub fn lockstep<
         }
         let step = mark.unwrap_or(END);
         if step == END {
-            let _ = link.send(&Message::Sync { step });
+            let _ = link.sync(step);
             return steps;
         }
         if last != Some(step) {
@@ -55,6 +55,6 @@ pub fn lockstep<
             steps += 1;
             last = Some(step);
         }
-        let _ = link.send(&Message::Sync { step });
+        let _ = link.sync(step);
     }
 }

@@ -21,15 +21,14 @@ pub enum Control {
     Suspend,
     /// Progress it again.
     Resume,
-    /// Drop it if it is not accomplished at this tick of the platform's clock.
-    Deadline(u32),
 }
 
+// A deadline is a message of its own ([`Message::Deadline`]): with its tag inside a control it
+// would not fit a classic CAN frame beside the sequence header.
 tagged!(Control {
     0 => Cancel,
     1 => Suspend,
     2 => Resume,
-    3 => Deadline(at: u32),
 });
 
 tagged!(Outcome {
@@ -91,18 +90,75 @@ pub enum DecodeError {
     TrailingBytes(u8),
 }
 
+/// What a sequenced message carries between its kind byte and its fields, in one byte: the
+/// session's tag (so nothing of an old session is taken in a new one) in the top
+/// [`TAG_BITS`], the sender's sequence number in the low [`SEQ_BITS`]. One byte, not two: a
+/// classic CAN frame has room for no more beside the largest message (a deadline).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Header {
+    /// The session's tag (below `1 << TAG_BITS`).
+    pub tag: u8,
+    /// The sender's sequence number (below `1 << SEQ_BITS`), one a message, per direction.
+    pub seq: u8,
+}
+
+/// The bits of a header's sequence number.
+pub const SEQ_BITS: u32 = 5;
+/// The bits of a header's session tag.
+pub const TAG_BITS: u32 = 8 - SEQ_BITS;
+/// The mask of a sequence number.
+pub const SEQ_MASK: u8 = (1 << SEQ_BITS) - 1;
+
+impl Header {
+    /// The header's byte.
+    pub fn byte(self) -> u8 {
+        (self.tag << SEQ_BITS) | (self.seq & SEQ_MASK)
+    }
+
+    /// The header a byte carries.
+    pub fn from_byte(b: u8) -> Self {
+        Header {
+            tag: b >> SEQ_BITS,
+            seq: b & SEQ_MASK,
+        }
+    }
+}
+
+/// The bytes of a [`Header`].
+pub const HEADER_SIZE: usize = 1;
+
+/// `true` for a table line marked `[sequenced]`.
+macro_rules! sequenced {
+    () => {
+        false
+    };
+    (sequenced) => {
+        true
+    };
+}
+
 /// Writes the message enum, its kind constants and its codec from the table of messages.
 macro_rules! messages {
     ($(
         $(#[$doc:meta])*
-        $kind:ident = $tag:literal => $name:ident
+        $kind:ident = $tag:literal $([$seq:ident])? => $name:ident
         $( { $( $(#[$fdoc:meta])* $f:ident : $ft:ty ),* $(,)? } )?
         $( ( $tf:ident : $tt:ty ) )?
     ),* $(,)?) => {
         /// One message of the protocol.
-        #[derive(Clone, Debug, PartialEq)]
+        #[derive(Debug, PartialEq)]
         pub enum Message<D: Domain> {
             $( $(#[$doc])* $name $( { $( $(#[$fdoc])* $f : $ft ),* } )? $( ($tt) )?, )*
+        }
+
+        // By hand: a derive would ask `D` itself to be `Clone`, not only its types.
+        impl<D: Domain> Clone for Message<D> {
+            fn clone(&self) -> Self {
+                match self {
+                    $( Message::$name $( { $($f),* } )? $( ($tf) )? =>
+                        Message::$name $( { $( $f: $f.clone() ),* } )? $( ($tf.clone()) )?, )*
+                }
+            }
         }
 
         /// The kind byte of each message, the first byte of its encoding.
@@ -116,9 +172,11 @@ macro_rules! messages {
         }
 
         impl<D: WireDomain> Message<D> {
-            /// The most bytes a message of this domain takes: its kind and its largest fields.
+            /// The most bytes a message of this domain takes: its kind, its header if it is
+            /// sequenced, and its largest fields.
             pub const MAX_SIZE: usize = TAG_SIZE + max_of(&[
-                $( 0 $($( + <$ft as Codec>::MAX_SIZE )*)? $( + <$tt as Codec>::MAX_SIZE )? ),*
+                $( HEADER_SIZE * (sequenced!($($seq)?) as usize)
+                    $($( + <$ft as Codec>::MAX_SIZE )*)? $( + <$tt as Codec>::MAX_SIZE )? ),*
             ]);
 
             /// The message's kind byte.
@@ -128,12 +186,20 @@ macro_rules! messages {
                 }
             }
 
-            /// Writes the message; returns its length.
+            /// Writes the message, a sequenced one with a zero header; returns its length.
             pub fn encode(&self, buf: &mut [u8]) -> Result<usize, Full> {
+                self.encode_with(Header::default(), buf)
+            }
+
+            /// Writes the message, a sequenced one with `header`; returns its length.
+            pub fn encode_with(&self, header: Header, buf: &mut [u8]) -> Result<usize, Full> {
                 let mut w = Writer::new(buf);
                 match self {
                     $( Message::$name $( { $($f),* } )? $( ($tf) )? => {
                         w.u8(kind::$kind)?;
+                        if sequenced!($($seq)?) {
+                            w.u8(header.byte())?;
+                        }
                         $($( Codec::encode($f, &mut w)?; )*)?
                         $( Codec::encode($tf, &mut w)?; )?
                     } )*
@@ -141,66 +207,89 @@ macro_rules! messages {
                 Ok(w.len())
             }
 
-            /// Reads one whole message from `bytes`.
+            /// Reads one whole message from `bytes`, its header dropped.
             pub fn decode(bytes: &[u8]) -> Result<Self, DecodeError> {
+                Self::decode_with(bytes).map(|(_, m)| m)
+            }
+
+            /// Reads one whole message from `bytes`, and its header if it is sequenced.
+            pub fn decode_with(bytes: &[u8]) -> Result<(Option<Header>, Self), DecodeError> {
                 let mut r = Reader::new(bytes);
                 let k = r.u8().ok_or(DecodeError::BadFields(0))?;
                 let bad = DecodeError::BadFields(k);
+                let mut header = None;
                 let m = match k {
-                    $( kind::$kind => Message::$name
+                    $( kind::$kind => {
+                        if sequenced!($($seq)?) {
+                            header = Some(Header::from_byte(r.u8().ok_or(bad)?));
+                        }
+                        Message::$name
                         $( { $( $f: <$ft as Codec>::decode(&mut r).ok_or(bad)? ),* } )?
-                        $( ( <$tt as Codec>::decode(&mut r).ok_or(bad)? ) )?, )*
+                        $( ( <$tt as Codec>::decode(&mut r).ok_or(bad)? ) )?
+                    } )*
                     other => return Err(DecodeError::UnknownKind(other)),
                 };
                 if r.remaining() != 0 {
                     return Err(DecodeError::TrailingBytes(k));
                 }
-                Ok(m)
+                Ok((header, m))
+            }
+
+            /// Whether the message is sequenced: numbered, acknowledged and resent until it is.
+            pub fn is_sequenced(&self) -> bool {
+                match self {
+                    $( Message::$name { .. } => sequenced!($($seq)?), )*
+                }
             }
         }
     };
 }
 
 messages! {
-    /// Sent first by both ends: the domain's hash; a peer with another hash is refused.
+    /// Sent by both ends until the session is open: the domain's hash (a peer with another is
+    /// refused), the sender's session number and the peer's as the sender knows it (0: none yet).
     HELLO = 1 => Hello {
         /// [`Domain::HASH`].
         hash: u32,
+        /// The sender's session number, fresh at each start (never 0).
+        session: u8,
+        /// The receiver's session number as the sender knows it; 0 if it knows none.
+        peer: u8,
     },
     /// Engine → platform: start a command.
-    TRIGGER = 2 => Trigger {
+    TRIGGER = 2 [sequenced] => Trigger {
         /// The command's id.
         id: CommandId,
         /// The command.
         command: D::Command,
     },
     /// Platform → engine: a command's status.
-    STATUS = 3 => Status {
+    STATUS = 3 [sequenced] => Status {
         /// The command's id.
         id: CommandId,
         /// Its status.
         status: Status,
     },
     /// Platform → engine: a state update.
-    FACT = 4 => Fact(fact: D::Fact),
+    FACT = 4 [sequenced] => Fact(fact: D::Fact),
     /// Platform → engine: a new external task or event.
-    TASK = 5 => Task(task: D::Task),
-    /// Engine → platform: what became of an external task; repeated until acknowledged.
-    OUTCOME = 6 => Outcome {
-        /// The outcome's sequence number.
-        seq: u16,
+    TASK = 5 [sequenced] => Task(task: D::Task),
+    /// Engine → platform: what became of an external task.
+    OUTCOME = 6 [sequenced] => Outcome {
         /// What became of it.
         outcome: Outcome,
         /// The external task or event.
         task: D::Task,
     },
-    /// Platform → engine: outcome `seq` arrived.
-    OUTCOME_ACK = 7 => OutcomeAck {
-        /// The acknowledged sequence number.
-        seq: u16,
+    /// Either way: every sequenced message before `next` arrived (cumulative).
+    ACK = 7 => Ack {
+        /// The session's tag.
+        tag: u8,
+        /// The sequence number the receiver expects next.
+        next: u8,
     },
     /// Engine → platform: stop a running command.
-    CANCEL = 8 => Cancel {
+    CANCEL = 8 [sequenced] => Cancel {
         /// The command's id.
         id: CommandId,
     },
@@ -209,15 +298,26 @@ messages! {
         /// A counter.
         seq: u16,
     },
-    /// Either way, in lockstep simulation: the sender finished step `step`.
+    /// Either way, in lockstep simulation: the sender finished step `step`, after the
+    /// sequenced messages before `next`; the receiver takes it once it has all of them.
     SYNC = 10 => Sync {
         /// The step.
         step: u32,
+        /// The sender's next sequence number when it said it.
+        next: u8,
     },
     /// Platform → engine: control of an external task's progress.
-    CONTROL = 11 => Control {
+    CONTROL = 11 [sequenced] => Control {
         /// What to do.
         control: Control,
+        /// The external task or event.
+        task: D::Task,
+    },
+    /// Platform → engine: drop an external task not accomplished at tick `at` of the
+    /// platform's clock.
+    DEADLINE = 12 [sequenced] => Deadline {
+        /// The tick.
+        at: u32,
         /// The external task or event.
         task: D::Task,
     },
@@ -242,10 +342,7 @@ impl<D: Domain> Message<D> {
                 control: Control::Resume,
                 task,
             },
-            Input::Deadline(task, at) => Message::Control {
-                control: Control::Deadline(at),
-                task,
-            },
+            Input::Deadline(task, at) => Message::Deadline { at, task },
         }
     }
 
@@ -259,8 +356,8 @@ impl<D: Domain> Message<D> {
                 Control::Cancel => Input::Cancel(task),
                 Control::Suspend => Input::Suspend(task),
                 Control::Resume => Input::Resume(task),
-                Control::Deadline(at) => Input::Deadline(task, at),
             },
+            Message::Deadline { at, task } => Input::Deadline(task, at),
             _ => return None,
         })
     }

@@ -25,8 +25,9 @@ pub mod link;
 pub mod lockstep;
 pub mod message;
 pub mod serial;
+pub mod session;
 pub mod slcan;
 
 pub use codec::{Codec, Full, Reader, Writer};
 pub use link::{Dropped, Transport};
-pub use message::{kind, Control, DecodeError, Message, WireDomain};
+pub use message::{kind, Control, DecodeError, Header, Message, WireDomain};

@@ -1,0 +1,299 @@
+//! Sessions and reliable delivery, the same at both ends of a wire.
+//!
+//! **Session.** Each end has a session number, fresh at every start (a boot counter, a timer's
+//! value). Its `Hello` says the domain's hash, its own number and the peer's as it knows it; an
+//! end answers every hello that does not know its number yet, and says hello again, with a
+//! backoff, until the peer's hello (or a sequenced message of the session) shows it knows both.
+//! A hello with another number than the peer's known one is a restart: what was in flight is
+//! lost ([`Greeting::restarted`]), numbering starts again, and of what this end had not yet seen
+//! acknowledged only what survives a restart (outcomes) is sent again in the new session.
+//!
+//! **Delivery.** Every sequenced message carries the session's tag (both numbers XORed: any
+//! restart changes it, so a late frame of an old session is dropped) and a sequence number per
+//! direction. The receiver takes only the number it expects next (go-back-N): duplicates and
+//! anything after a gap are dropped and acknowledged with the number still expected, which the
+//! sender reads as a request to send its window again; it also does so when the oldest message
+//! waits longer than its timeout. Go-back-N rather than a reorder buffer: the receiver keeps no
+//! out-of-order messages at all, which is what the firmware's RAM prefers, and over a serial
+//! line or one CAN sender frames come in order anyway, so a gap means a loss.
+//! A receiver that cannot take a message (its inbox is full) does not advance: the message is
+//! not acknowledged, and comes again.
+
+use crate::acting::domain::Domain;
+use crate::wire::link::Peer;
+use crate::wire::message::{Header, Message, WireDomain, SEQ_MASK, TAG_BITS};
+use heapless::Deque;
+
+/// The longest gap between two hellos of an end waiting for its peer, in ticks.
+pub const MAX_HELLO_GAP: u32 = 16;
+
+/// The tag of the session between ends numbered `a` and `b`: both XORed, folded into
+/// [`TAG_BITS`].
+pub fn tag(a: u8, b: u8) -> u8 {
+    let x = a ^ b;
+    (x ^ (x >> TAG_BITS) ^ (x >> (2 * TAG_BITS))) & ((1 << TAG_BITS) - 1)
+}
+
+/// What a hello changed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Greeting {
+    /// The peer started again: what was in flight in the old session is lost.
+    pub restarted: bool,
+    /// The peer does not know this end's session yet: say hello to it.
+    pub answer: bool,
+}
+
+/// What a sequenced message received is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Arrival {
+    /// The next one expected: take it, and [`Session::took`] it if it was taken.
+    Next,
+    /// A repeat, or one after a gap (one before it was lost or not taken): dropped, and
+    /// acknowledged with what is expected, so what is missing comes again.
+    Repeat,
+    /// Of another session, or from a peer with no session: dropped.
+    Stale,
+}
+
+/// One end's session and its sequenced messages awaiting acknowledgement (at most `WINDOW`,
+/// at most 31 so numbers of 5 bits stay comparable).
+pub struct Session<D: Domain, const WINDOW: usize> {
+    mine: u8,
+    /// The peer's session number; 0 while none is known.
+    theirs: u8,
+    peer: Peer,
+    /// Whether the peer has shown it knows this end's session.
+    confirmed: bool,
+    next_tx: u8,
+    window: Deque<(u8, Message<D>), WINDOW>,
+    /// The tick the window was last sent at.
+    sent: u32,
+    next_rx: u8,
+    ack_due: bool,
+    hello_at: u32,
+    hello_gap: u32,
+}
+
+impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
+    /// A session numbered `mine` (0 is taken as 1: it means "none").
+    pub fn new(mine: u8) -> Self {
+        const {
+            assert!(
+                WINDOW > 0 && WINDOW <= SEQ_MASK as usize,
+                "a window holds 1 to 31 messages"
+            )
+        };
+        Session {
+            mine: if mine == 0 { 1 } else { mine },
+            theirs: 0,
+            peer: Peer::Unknown,
+            confirmed: false,
+            next_tx: 0,
+            window: Deque::new(),
+            sent: 0,
+            next_rx: 0,
+            ack_due: false,
+            hello_at: 0,
+            hello_gap: 0,
+        }
+    }
+
+    /// This end's session number.
+    pub fn number(&self) -> u8 {
+        self.mine
+    }
+
+    /// The peer's state.
+    pub fn peer(&self) -> Peer {
+        self.peer
+    }
+
+    /// Takes the peer as gone (silent): it must say hello again; the session itself is kept, so
+    /// a peer that comes back without restarting carries on where it was.
+    pub fn lose(&mut self) {
+        self.peer = Peer::Unknown;
+        self.confirmed = false;
+        self.hello_gap = 0;
+    }
+
+    /// Whether both ends know each other's session.
+    pub fn is_open(&self) -> bool {
+        self.peer == Peer::Accepted && self.confirmed
+    }
+
+    /// The tag sequenced messages of this session carry: both numbers XORed, folded into
+    /// [`TAG_BITS`]. Successive session numbers of one end (a boot counter) give different
+    /// tags for 7 restarts in a row.
+    pub fn tag(&self) -> u8 {
+        tag(self.mine, self.theirs)
+    }
+
+    /// This end's hello.
+    pub fn hello(&self) -> Message<D> {
+        Message::Hello {
+            hash: D::HASH,
+            session: self.mine,
+            peer: self.theirs,
+        }
+    }
+
+    /// Whether a hello is due at `now` (none yet confirmed), spacing them 1, 2, 4 … up to
+    /// [`MAX_HELLO_GAP`] ticks apart.
+    pub fn hello_due(&mut self, now: u32) -> bool {
+        if self.confirmed || now.wrapping_sub(self.hello_at) < self.hello_gap {
+            return false;
+        }
+        self.hello_at = now;
+        self.hello_gap = (self.hello_gap * 2).clamp(1, MAX_HELLO_GAP);
+        true
+    }
+
+    /// Handles the peer's hello.
+    pub fn on_hello(&mut self, hash: u32, session: u8, peer: u8) -> Greeting {
+        if hash != D::HASH || session == 0 {
+            self.peer = Peer::Foreign(hash);
+            self.confirmed = false;
+            return Greeting::default();
+        }
+        let restarted = self.theirs != 0 && session != self.theirs;
+        if session != self.theirs {
+            self.begin(session, restarted);
+        }
+        self.peer = Peer::Accepted;
+        if peer == self.mine {
+            self.confirmed = true;
+        }
+        Greeting {
+            restarted,
+            answer: peer != self.mine,
+        }
+    }
+
+    /// A new session with the peer numbered `theirs`: numbering starts again, and after a
+    /// restart only what survives one is kept to be sent again.
+    fn begin(&mut self, theirs: u8, restarted: bool) {
+        self.theirs = theirs;
+        self.confirmed = false;
+        self.next_rx = 0;
+        self.next_tx = 0;
+        for _ in 0..self.window.len() {
+            if let Some((_, m)) = self.window.pop_front() {
+                if !restarted || matches!(m, Message::Outcome { .. }) {
+                    let _ = self.window.push_back((self.next_tx, m));
+                    self.next_tx = (self.next_tx + 1) & SEQ_MASK;
+                }
+            }
+        }
+    }
+
+    /// Whether the window has no room for another message.
+    pub fn is_full(&self) -> bool {
+        self.window.is_full()
+    }
+
+    /// Whether every message sent was acknowledged.
+    pub fn is_settled(&self) -> bool {
+        self.window.is_empty()
+    }
+
+    /// The number the next message sent will carry.
+    pub fn next_tx(&self) -> u8 {
+        self.next_tx
+    }
+
+    /// The number expected next from the peer.
+    pub fn next_rx(&self) -> u8 {
+        self.next_rx
+    }
+
+    /// Queues `message` to be sent at `now`; its header, or the message back if the window is
+    /// full.
+    pub fn queue(&mut self, message: Message<D>, now: u32) -> Result<Header, Message<D>> {
+        let seq = self.next_tx;
+        if self.window.is_empty() {
+            self.sent = now;
+        }
+        self.window.push_back((seq, message)).map_err(|(_, m)| m)?;
+        self.next_tx = (seq + 1) & SEQ_MASK;
+        Ok(Header {
+            tag: self.tag(),
+            seq,
+        })
+    }
+
+    /// Sorts a sequenced message received with `header`.
+    pub fn arrival(&mut self, header: Header) -> Arrival {
+        if self.peer != Peer::Accepted || self.theirs == 0 || header.tag != self.tag() {
+            return Arrival::Stale;
+        }
+        // Only a peer that knows both numbers computes this tag.
+        self.confirmed = true;
+        self.ack_due = true;
+        if header.seq == self.next_rx {
+            Arrival::Next
+        } else {
+            Arrival::Repeat
+        }
+    }
+
+    /// The message expected next was taken.
+    pub fn took(&mut self) {
+        self.next_rx = (self.next_rx + 1) & SEQ_MASK;
+    }
+
+    /// The acknowledgement to send, if one is due.
+    pub fn ack(&mut self) -> Option<Message<D>> {
+        core::mem::take(&mut self.ack_due).then(|| self.nudge())
+    }
+
+    /// An acknowledgement of what arrived so far, due or not (it asks the peer for what is
+    /// missing).
+    pub fn nudge(&self) -> Message<D> {
+        Message::Ack {
+            tag: self.tag(),
+            next: self.next_rx,
+        }
+    }
+
+    /// Handles the peer's acknowledgement; `true` if the window should be sent again (the
+    /// peer still expects its oldest message).
+    pub fn on_ack(&mut self, tag: u8, next: u8, now: u32) -> bool {
+        if tag != self.tag() || self.theirs == 0 {
+            return false;
+        }
+        let Some(&(oldest, _)) = self.window.front() else {
+            return false;
+        };
+        let acked = (next.wrapping_sub(oldest) & SEQ_MASK) as usize;
+        if acked == 0 {
+            self.sent = now;
+            return true;
+        }
+        // An acknowledgement past what was sent is not one of ours.
+        if acked <= self.window.len() {
+            for _ in 0..acked {
+                self.window.pop_front();
+            }
+            self.sent = now;
+        }
+        false
+    }
+
+    /// Whether the window waited `timeout` ticks or more unacknowledged at `now`, so it should
+    /// be sent again; the wait starts over.
+    pub fn resend_due(&mut self, now: u32, timeout: u32) -> bool {
+        if self.window.is_empty() || now.wrapping_sub(self.sent) < timeout {
+            return false;
+        }
+        self.sent = now;
+        true
+    }
+
+    /// The messages awaiting acknowledgement, oldest first, each with its header.
+    pub fn window(&self) -> impl Iterator<Item = (Header, &Message<D>)> {
+        let tag = self.tag();
+        self.window
+            .iter()
+            .map(move |(seq, m)| (Header { tag, seq: *seq }, m))
+    }
+}
