@@ -1,0 +1,376 @@
+//! Sessions and reliable delivery: duplicates act once, losses are sent again, the sender's
+//! order is kept, a restarted peer is noticed, and whole runs over a faulty wire still match
+//! the in-process runs.
+
+use domains::fetch::sim::SCENARIOS;
+use domains::fetch::{Command, Domain as Fetch, Task, C2, LOC1, R1};
+use rae_core::wire::frame::{self, Accumulator, Feed};
+use rae_core::wire::link::{Link, Peer};
+use rae_core::wire::serial::Serial;
+use rae_core::wire::{kind, session, Dropped, Header, Message, Transport};
+use rae_core::{CommandId, Domain, ErrorKind, Input, Outcome, Platform, Reason, Status};
+use rae_host::remote::{remote_and_local, StdIo};
+use std::collections::VecDeque;
+use std::os::unix::net::UnixStream;
+
+/// An in-memory byte stream: the test pushes into `rx`, the link's writes land in `tx`.
+#[derive(Default)]
+struct Pipe {
+    rx: VecDeque<u8>,
+    tx: Vec<u8>,
+}
+
+impl embedded_io::ErrorType for Pipe {
+    type Error = core::convert::Infallible;
+}
+impl embedded_io::Read for Pipe {
+    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
+        let mut n = 0;
+        while n < buf.len() {
+            let Some(b) = self.rx.pop_front() else { break };
+            buf[n] = b;
+            n += 1;
+        }
+        Ok(n)
+    }
+}
+impl embedded_io::ReadReady for Pipe {
+    fn read_ready(&mut self) -> Result<bool, Self::Error> {
+        Ok(!self.rx.is_empty())
+    }
+}
+impl embedded_io::Write for Pipe {
+    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
+        self.tx.extend_from_slice(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+/// The test's end of a session with a link of session 1.
+struct Remote {
+    session: u8,
+    seq: u8,
+}
+
+impl Remote {
+    fn new(session: u8) -> Self {
+        Remote { session, seq: 0 }
+    }
+
+    fn hello(&self, peer: u8) -> Vec<u8> {
+        self.framed(&Message::Hello {
+            hash: <Fetch as Domain>::HASH,
+            session: self.session,
+            peer,
+        })
+    }
+
+    fn header(&self) -> Header {
+        Header {
+            tag: session::tag(1, self.session),
+            seq: self.seq,
+        }
+    }
+
+    fn framed(&self, m: &Message<Fetch>) -> Vec<u8> {
+        let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
+        let len = m.encode_with(self.header(), &mut raw).unwrap();
+        let n = frame::encode(&raw[..len], &mut out).unwrap();
+        out[..n].to_vec()
+    }
+
+    /// `m` framed and numbered: the next sequenced message of this end.
+    fn next(&mut self, m: &Message<Fetch>) -> Vec<u8> {
+        let f = self.framed(m);
+        self.seq = (self.seq + 1) % 32;
+        f
+    }
+}
+
+/// Every message the link wrote since the last call, with its header.
+fn sent(pipe: &mut Pipe) -> Vec<(Option<Header>, Message<Fetch>)> {
+    let bytes = std::mem::take(&mut pipe.tx);
+    let mut acc: Accumulator<64> = Accumulator::new();
+    let mut out = Vec::new();
+    for b in bytes {
+        if let Feed::Frame(p) = acc.feed(b) {
+            out.push(Message::decode_with(p).unwrap());
+        }
+    }
+    out
+}
+
+type PipeLink = Link<Fetch, Serial<Pipe>>;
+
+fn link_with(remote: &Remote, timeout: u32) -> PipeLink {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), timeout);
+    link.transport().io().rx.extend(remote.hello(1));
+    assert_eq!(link.poll(), None);
+    assert!(link.session().is_open());
+    sent(link.transport().io());
+    link
+}
+
+#[test]
+fn a_duplicated_task_frame_runs_once() {
+    let mut remote = Remote::new(0x40);
+    let mut link = link_with(&remote, 5);
+    let task = Task::Fetch { r: R1, c: C2 };
+    let frame = remote.next(&Message::Task(task));
+    link.transport().io().rx.extend(&frame);
+    link.transport().io().rx.extend(&frame);
+    assert_eq!(link.poll(), Some(Input::Task(task)));
+    assert_eq!(link.poll(), None, "the copy is dropped");
+    assert_eq!(link.counters().repeats, 1);
+    // Both were acknowledged with the number expected next, so the sender stops sending.
+    let acks: Vec<_> = sent(link.transport().io())
+        .into_iter()
+        .filter_map(|(_, m)| match m {
+            Message::Ack { next, .. } => Some(next),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(acks, [1]);
+}
+
+#[test]
+fn an_engine_restart_mid_run_fails_its_commands_and_its_outcome_comes_in_the_new_session() {
+    let old = Remote::new(0x40);
+    let mut link = link_with(&old, 50);
+    let task = Task::Fetch { r: R1, c: C2 };
+    link.trigger(CommandId(3), &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    link.report(&task, Outcome::Accomplished);
+    sent(link.transport().io());
+    // The peer starts again as session 0x41: it knows no number of ours yet.
+    let new = Remote::new(0x41);
+    link.transport().io().rx.extend(new.hello(0));
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            CommandId(3),
+            Status::Failed(Reason::LinkLost)
+        ))
+    );
+    assert_eq!(link.counters().restarts, 1);
+    let answer = sent(link.transport().io());
+    assert!(
+        answer.iter().any(|(_, m)| matches!(
+            m,
+            Message::Hello {
+                session: 1,
+                peer: 0x41,
+                ..
+            }
+        )),
+        "the link answers the new session: {answer:?}"
+    );
+    // A status of the old session, late on the wire, is not taken in the new one.
+    let late = old.framed(&Message::Status {
+        id: CommandId(3),
+        status: Status::Done,
+    });
+    link.transport().io().rx.extend(late);
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.counters().stale, 1);
+    // The outcome was never acknowledged: it is sent again, numbered in the new session; the
+    // trigger of the old session is not.
+    link.tick();
+    let again = sent(link.transport().io());
+    let sequenced: Vec<_> = again.iter().filter(|(h, _)| h.is_some()).collect();
+    assert_eq!(
+        sequenced,
+        [&(
+            Some(Header {
+                tag: session::tag(1, 0x41),
+                seq: 0
+            }),
+            Message::Outcome {
+                outcome: Outcome::Accomplished,
+                task
+            }
+        )]
+    );
+}
+
+#[test]
+fn a_peer_restart_mid_run_ends_the_task_with_its_outcome_reported() {
+    let mut old = Remote::new(0x40);
+    let mut link = link_with(&old, 4);
+    let task = Task::Fetch { r: R1, c: C2 };
+    link.transport()
+        .io()
+        .rx
+        .extend(old.next(&Message::Task(task)));
+    let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+    let mut out = Vec::new();
+    for k in 0..60 {
+        if k == 3 {
+            link.transport().io().rx.extend(Remote::new(0x41).hello(1));
+        }
+        rae.step(&mut link, &mut ());
+        link.tick();
+        out.extend(sent(link.transport().io()));
+    }
+    assert_eq!(link.counters().restarts, 1);
+    let outcome = out.iter().find_map(|(h, m)| match m {
+        Message::Outcome { task: t, outcome } if *t == task => Some((*h, *outcome)),
+        _ => None,
+    });
+    let Some((Some(header), outcome)) = outcome else {
+        panic!("no outcome reported: {out:?}")
+    };
+    assert_eq!(header.tag, session::tag(1, 0x41), "in the new session");
+    assert_ne!(
+        outcome,
+        Outcome::Accomplished,
+        "its commands never finished"
+    );
+}
+
+/// A transport that changes what it is given to send, by kind: loses the `k`-th message of
+/// `kind` for each `k` in `lose`, sends each one twice if `twice`, or holds it back until the
+/// next message has gone if `late`.
+struct Faulty<T> {
+    inner: T,
+    kind: u8,
+    lose: &'static [u32],
+    twice: bool,
+    late: bool,
+    count: u32,
+    held: Option<Vec<u8>>,
+}
+
+impl<T> Faulty<T> {
+    fn new(inner: T, kind: u8) -> Self {
+        Faulty {
+            inner,
+            kind,
+            lose: &[],
+            twice: false,
+            late: false,
+            count: 0,
+            held: None,
+        }
+    }
+}
+
+impl<T: Transport> Transport for Faulty<T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        if message.first() != Some(&self.kind) {
+            self.inner.send(message)?;
+            return match self.held.take() {
+                Some(h) => self.inner.send(&h),
+                None => Ok(()),
+            };
+        }
+        self.count += 1;
+        if self.lose.contains(&(self.count - 1)) {
+            return Ok(());
+        }
+        if self.late && self.held.is_none() {
+            self.held = Some(message.to_vec());
+            return Ok(());
+        }
+        self.inner.send(message)?;
+        if self.twice {
+            self.inner.send(message)?;
+        }
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.inner.receive()
+    }
+}
+
+fn pair() -> (Serial<StdIo<UnixStream>>, Serial<StdIo<UnixStream>>) {
+    let (a, b) = UnixStream::pair().unwrap();
+    a.set_nonblocking(true).unwrap();
+    b.set_nonblocking(true).unwrap();
+    (Serial::new(StdIo::new(a)), Serial::new(StdIo::new(b)))
+}
+
+#[test]
+fn a_duplicated_trigger_runs_its_command_once() {
+    for scenario in SCENARIOS {
+        let (engine, host) = pair();
+        let mut engine = Faulty::new(engine, kind::TRIGGER);
+        engine.twice = true;
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn a_lost_trigger_is_sent_again_and_the_run_matches_the_in_process_run() {
+    for scenario in SCENARIOS {
+        let (engine, host) = pair();
+        let mut engine = Faulty::new(engine, kind::TRIGGER);
+        engine.lose = &[0, 2];
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn a_fact_delayed_behind_the_done_after_it_is_still_applied_before_it() {
+    for scenario in SCENARIOS {
+        let (engine, host) = pair();
+        let mut host = Faulty::new(host, kind::FACT);
+        host.late = true;
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn lost_statuses_and_facts_are_sent_again_and_the_run_matches() {
+    for scenario in SCENARIOS {
+        let (engine, host) = pair();
+        let mut host = Faulty::new(host, kind::STATUS);
+        host.lose = &[0, 1, 3];
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn a_lost_outcome_is_sent_again() {
+    for scenario in SCENARIOS {
+        let (engine, host) = pair();
+        let mut engine = Faulty::new(engine, kind::OUTCOME);
+        engine.lose = &[0];
+        let (remote, local) = remote_and_local(engine, host, scenario);
+        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
+    }
+}
+
+#[test]
+fn the_engine_says_hello_again_with_a_backoff_until_answered() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 5);
+    let mut at = Vec::new();
+    for tick in 1..=40u32 {
+        link.tick();
+        if sent(link.transport().io())
+            .iter()
+            .any(|(_, m)| matches!(m, Message::Hello { .. }))
+        {
+            at.push(tick);
+        }
+    }
+    assert_eq!(at, [1, 2, 4, 8, 16, 32], "1, 2, 4 … 16 ticks apart");
+    let remote = Remote::new(0x40);
+    link.transport().io().rx.extend(remote.hello(1));
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.peer(), Peer::Accepted);
+    link.tick();
+    assert!(!sent(link.transport().io())
+        .iter()
+        .any(|(_, m)| matches!(m, Message::Hello { .. })));
+}
