@@ -1,25 +1,61 @@
 //! The fetch domain acting on the no_std engine, on a Cortex-M4, talking to its execution
 //! platform over UART0.
 //!
-//! The host (`rae-host qemu`) plays the platform in lockstep: it sends tasks, statuses and facts,
-//! and a `Sync` per step; the firmware answers with its triggers and outcomes. When the host says
-//! the run is over, the firmware exits QEMU through semihosting with status 0.
+//! The engine runs free on SysTick: a step every [`TICK_CYCLES`] core cycles (10 ms at the
+//! board's 25 MHz), the UART pumped in between. The host (`rae-host qemu`) plays the platform:
+//! it sends tasks, statuses and facts as its simulator produces them and answers triggers when
+//! they come. When the host says the run is over, the firmware exits QEMU through semihosting
+//! with status 0.
 #![no_std]
 #![no_main]
 
 mod stack;
 mod uart;
 
+use cortex_m::peripheral::{syst::SystClkSource, SYST};
 use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hio};
 use domains::fetch::{Domain as Fetch, State};
+use embedded_io::ReadReady;
+use rae_core::wire::free::{free_run, Clock};
 use rae_core::wire::link::Link;
-use rae_core::wire::lockstep::lockstep;
 use rae_core::wire::serial::Serial;
 use rae_core::Rae;
 
 /// Ticks a command may run before the link fails it, as on the host.
 const COMMAND_TIMEOUT: u32 = 50;
+
+/// Core cycles a tick: 10 ms at mps2-an386's 25 MHz (SysTick counts 24 bits).
+const TICK_CYCLES: u32 = 250_000;
+
+/// Ticks without a frame from the host after which it is taken as lost (the host acknowledges
+/// every tick of its own, so this is a second of silence).
+const SILENCE: u32 = 100;
+
+/// Ticks an unacknowledged message waits before it is sent again.
+const RETRANSMIT: u32 = 2;
+
+/// The most polls of the UART spent waiting for the host's first byte.
+const FIRST_BYTE_POLLS: u32 = 1 << 22;
+
+/// SysTick as the engine's clock: a tick each time the counter wrapped.
+struct SysTick(SYST);
+
+impl SysTick {
+    fn start(mut syst: SYST) -> Self {
+        syst.set_clock_source(SystClkSource::Core);
+        syst.set_reload(TICK_CYCLES - 1);
+        syst.clear_current();
+        syst.enable_counter();
+        SysTick(syst)
+    }
+}
+
+impl Clock for SysTick {
+    fn tick(&mut self) -> bool {
+        self.0.has_wrapped()
+    }
+}
 
 /// The engine: 4 stacks of depth 16, as on the host.
 type Engine = Rae<Fetch, 4, 16>;
@@ -55,13 +91,25 @@ fn report_stack(bytes: usize) {
     }
 }
 
-/// The engine acting, in lockstep with the host, until the host ends the run.
+/// The engine acting, free-running, until the host ends the run.
 #[inline(never)]
 fn run() {
+    // SAFETY: taken once, here, before anything else touches SysTick.
+    let syst = unsafe { cortex_m::Peripherals::steal() }.SYST;
+    let mut uart = uart::Uart0::new();
+    // A fresh session number: how long the host took to say its first byte, counted in polls,
+    // which differs from start to start.
+    let mut polls = 0u32;
+    while !uart.read_ready().unwrap_or(true) && polls < FIRST_BYTE_POLLS {
+        polls += 1;
+    }
     let mut rae: Engine = Rae::new(State::default());
     let mut link: Link<Fetch, Serial<uart::Uart0>, 32> =
-        Link::new(Serial::new(uart::Uart0::new()), COMMAND_TIMEOUT);
-    lockstep(&mut rae, &mut link, &mut ());
+        Link::new(Serial::new(uart), COMMAND_TIMEOUT)
+            .with_session((polls ^ (polls >> 8)) as u8)
+            .with_retransmit(RETRANSMIT)
+            .with_silence(SILENCE);
+    free_run(&mut rae, &mut link, &mut (), &mut SysTick::start(syst));
 }
 
 #[panic_handler]

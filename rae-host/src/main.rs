@@ -204,12 +204,16 @@ fn qemu(names: &[String]) -> ExitCode {
                     println!("[t={t:>2}] {l}");
                 }
                 let local = rae_host::run::fetch(s, 200);
-                let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
+                let same = rae_host::remote::same_commands_and_outcomes(
+                    &report.lines,
+                    &rae_host::remote::wire_lines(local.recorder.stamped()),
+                    s,
+                );
                 println!(
-                    "-- {} steps, QEMU exit {code}; {}\n",
+                    "-- {} host ticks, QEMU exit {code}; {}\n",
                     report.steps,
                     if same {
-                        "same as the in-process run"
+                        "same commands and outcomes as the in-process run"
                     } else {
                         "DIFFERS from the in-process run"
                     }

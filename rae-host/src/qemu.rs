@@ -1,7 +1,7 @@
-//! Booting the firmware under QEMU (`mps2-an386`, a Cortex-M4) and playing a scenario for it
-//! over its UART0, which QEMU serves on a local TCP port.
+//! Booting the firmware under QEMU (`mps2-an386`, a Cortex-M4) and playing a scenario for its
+//! free-running engine over its UART0, which QEMU serves on a local TCP port.
 
-use crate::remote::{serve, StdIo, WireReport};
+use crate::remote::{serve_free, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use rae_core::wire::serial::Serial;
 use std::io;
@@ -74,7 +74,7 @@ pub fn run(image: &Path, scenario: &Scenario) -> io::Result<(WireReport, i32)> {
     stream.set_nodelay(true)?;
     stream.set_nonblocking(true)?;
     let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
-    let report = serve(transport, scenario, 500);
+    let report = serve_free(transport, scenario, 1000);
     let deadline = Instant::now() + Duration::from_secs(20);
     let code = loop {
         if let Some(status) = child.try_wait()? {

@@ -231,6 +231,149 @@ pub fn serve<T: Transport>(
     Err(io::Error::other("the scenario did not finish in time"))
 }
 
+/// The host's tick in a free-running run.
+pub const FREE_TICK: Duration = Duration::from_millis(10);
+
+/// Plays `scenario` for a free-running engine at the other end of `transport`, one simulator
+/// tick every [`FREE_TICK`], for at most `max_ticks`: the inputs due go out as they come, and
+/// the engine's triggers and outcomes are answered when they arrive. Lines carry the host's
+/// ticks, which are not the engine's: compare them with [`same_commands_and_outcomes`].
+pub fn serve_free<T: Transport>(
+    transport: T,
+    scenario: &Scenario,
+    max_ticks: u32,
+) -> io::Result<WireReport> {
+    let timeout = Duration::from_secs(20);
+    let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
+        .map_err(|e| io::Error::other(format!("{e:?}")))?;
+    let mut end: Endpoint<Fetch, T, _> =
+        Endpoint::new(transport, sim).with_session(fresh_session());
+    let mut report = WireReport::default();
+    open(&mut end, timeout)?;
+    sent(end.hello())?;
+    for f in scenario.known {
+        sent(end.send(&Message::Fact(*f)))?;
+    }
+    for tick in 0..=max_ticks {
+        let due = Instant::now() + FREE_TICK;
+        sent(end.forward())?;
+        while Instant::now() < due {
+            match end.receive() {
+                Some(event) => record(&mut report, tick, event),
+                None => std::thread::sleep(Duration::from_micros(200)),
+            }
+        }
+        sent(end.tick(2))?;
+        report.steps += 1;
+        let settled = end.session().is_settled();
+        let sim = end.platform();
+        let (ok, failed) = sim.outcomes();
+        if settled && sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
+            sent(end.sync(END))?;
+            while let Ok(event) = next(&mut end, RESEND * 8, Again::Sync(END)) {
+                if matches!(event, Event::Sync { step: END }) {
+                    break;
+                }
+            }
+            return Ok(report);
+        }
+        sim.tick();
+    }
+    Err(io::Error::other("the scenario did not finish in time"))
+}
+
+fn record(report: &mut WireReport, tick: u32, event: Event<Fetch>) {
+    match event {
+        Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
+        Event::Trigger { id, command } => {
+            report.lines.push((tick, format!("trigger {command} {id}")))
+        }
+        Event::Outcome { task, outcome } => report.lines.push((tick, format!("{outcome} {task}"))),
+        _ => {}
+    }
+}
+
+/// Whether a free-running run did what the in-process run did, timing aside: the same
+/// outcomes, and the same commands in the same order. Where time decides what the engine sees
+/// the commands are compared less: with several tasks on the agenda their commands interleave
+/// as time falls (the same commands, ids aside, in any order); with facts or controls told at
+/// a tick, what the engine had done by then differs (the outcomes alone).
+pub fn same_commands_and_outcomes(
+    remote: &[(u32, String)],
+    local: &[(u32, String)],
+    scenario: &Scenario,
+) -> bool {
+    let is_command = |l: &str| l.starts_with("trigger ") || l.starts_with("cancel ");
+    let part = |l: &[(u32, String)], commands: bool| {
+        l.iter()
+            .filter(|(_, s)| is_command(s) == commands)
+            .map(|(_, s)| s.clone())
+            .collect::<Vec<_>>()
+    };
+    let sorted = |mut v: Vec<String>| {
+        v.sort();
+        v
+    };
+    if sorted(part(remote, false)) != sorted(part(local, false)) {
+        return false;
+    }
+    if !scenario.told.is_empty() || !scenario.controls.is_empty() {
+        return true;
+    }
+    let (a, b) = (part(remote, true), part(local, true));
+    if scenario.tasks.len() == 1 {
+        return a == b;
+    }
+    let unnumbered = |v: Vec<String>| {
+        sorted(
+            v.into_iter()
+                .map(|s| {
+                    s.rsplit_once(" #")
+                        .map_or(s.clone(), |(c, _)| c.to_string())
+                })
+                .collect(),
+        )
+    };
+    unnumbered(a) == unnumbered(b)
+}
+
+/// Runs the fetch engine free-running on its own thread over `engine` (a tick every
+/// [`FREE_TICK`] of its own clock) while the host plays `scenario` over `host`; what the host
+/// saw, and the in-process run's lines.
+pub fn free_and_local<E, H>(
+    engine: E,
+    host: H,
+    scenario: &Scenario,
+) -> (WireReport, Vec<(u32, String)>)
+where
+    E: Transport + Send + 'static,
+    H: Transport,
+{
+    struct Wall(Instant);
+    impl rae_core::wire::free::Clock for Wall {
+        fn tick(&mut self) -> bool {
+            let due = self.0.elapsed() >= FREE_TICK;
+            if due {
+                self.0 += FREE_TICK;
+            }
+            due
+        }
+    }
+    let thread = std::thread::spawn(move || {
+        let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+        let mut link: rae_core::wire::link::Link<Fetch, E, 32> =
+            rae_core::wire::link::Link::new(engine, COMMAND_TIMEOUT)
+                .with_retransmit(2)
+                .with_silence(200);
+        let mut clock = Wall(Instant::now());
+        rae_core::wire::free::free_run(&mut rae, &mut link, &mut (), &mut clock)
+    });
+    let report = serve_free(host, scenario, 500).expect("the host plays the scenario to its end");
+    thread.join().expect("the engine thread ends");
+    let local = crate::run::fetch(scenario, 200);
+    (report, wire_lines(local.recorder.stamped()))
+}
+
 /// The lines of an in-process log that cross the wire, with their ticks and without stack
 /// names: triggers, cancellations and outcomes.
 pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {

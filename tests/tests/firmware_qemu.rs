@@ -1,6 +1,9 @@
-//! End to end: the firmware boots under QEMU (Cortex-M4, mps2-an386), the host plays each fetch
-//! scenario for it over UART0, and what crosses the wire must be, tick for tick, what the
-//! in-process run does; QEMU's exit code (the firmware's semihosting exit) must be 0.
+//! End to end: the firmware boots under QEMU (Cortex-M4, mps2-an386) and runs free on SysTick,
+//! the host plays each fetch scenario for it over UART0 in real time, and what crosses the wire
+//! must be what the in-process run does, timing aside (the same commands in the same order and
+//! the same outcomes: [`remote::same_commands_and_outcomes`]); QEMU's exit code (the firmware's
+//! semihosting exit) must be 0. The lockstep runs, tick for tick, are over sockets, the CAN
+//! loopback and SLCAN (tests/wire.rs, tests/can.rs).
 //!
 //! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
 
@@ -23,12 +26,12 @@ fn the_firmware_acts_every_scenario_as_the_host_does() {
         let (report, code) =
             qemu::run(&image, s).unwrap_or_else(|e| panic!("scenario {}: {e}", s.name));
         assert_eq!(code, 0, "scenario {}: QEMU exit code", s.name);
-        let local = run::fetch(s, 200);
-        assert_eq!(
-            report.lines,
-            remote::wire_lines(local.recorder.stamped()),
-            "scenario {}",
-            s.name
+        let local = remote::wire_lines(run::fetch(s, 200).recorder.stamped());
+        assert!(
+            remote::same_commands_and_outcomes(&report.lines, &local, s),
+            "scenario {}: {:?} against {local:?}",
+            s.name,
+            report.lines
         );
         assert!(!report.lines.is_empty());
     }

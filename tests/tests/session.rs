@@ -374,3 +374,38 @@ fn the_engine_says_hello_again_with_a_backoff_until_answered() {
         .iter()
         .any(|(_, m)| matches!(m, Message::Hello { .. })));
 }
+
+#[test]
+fn a_free_running_engine_acts_every_scenario_as_the_in_process_run_does() {
+    use rae_host::remote::{free_and_local, same_commands_and_outcomes};
+    for scenario in SCENARIOS {
+        let (engine, host) = pair();
+        let (remote, local) = free_and_local(engine, host, scenario);
+        assert!(
+            same_commands_and_outcomes(&remote.lines, &local, scenario),
+            "scenario {}: {:?} against {local:?}",
+            scenario.name,
+            remote.lines
+        );
+        assert!(!remote.lines.is_empty());
+    }
+}
+
+#[test]
+fn a_free_running_engine_recovers_lost_triggers_and_statuses() {
+    use rae_host::remote::{free_and_local, same_commands_and_outcomes};
+    for scenario in SCENARIOS {
+        let (engine, host) = pair();
+        let mut engine = Faulty::new(engine, kind::TRIGGER);
+        engine.lose = &[1];
+        let mut host = Faulty::new(host, kind::STATUS);
+        host.lose = &[0, 2];
+        let (remote, local) = free_and_local(engine, host, scenario);
+        assert!(
+            same_commands_and_outcomes(&remote.lines, &local, scenario),
+            "scenario {}: {:?} against {local:?}",
+            scenario.name,
+            remote.lines
+        );
+    }
+}

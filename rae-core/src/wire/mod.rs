@@ -14,6 +14,9 @@
 //!   of encoded messages that knows no domain: [`serial`] frames over a byte stream, [`can`]
 //!   classic CAN frames, [`slcan`] CAN over a serial line.
 //! - [`endpoint`]: the platform's end of the same protocol, for any domain and any platform.
+//! - [`session`]: sessions (hello, restarts) and reliable delivery (numbering,
+//!   acknowledgement, retransmission), the same at both ends.
+//! - [`free`]: the engine free-running on a board's clock.
 //! - [`lockstep`]: the deterministic harness that steps the engine in time with a simulating
 //!   peer.
 
@@ -21,6 +24,7 @@ pub mod can;
 pub mod codec;
 pub mod endpoint;
 pub mod frame;
+pub mod free;
 pub mod link;
 pub mod lockstep;
 pub mod message;

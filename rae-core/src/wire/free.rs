@@ -1,0 +1,57 @@
+//! Free-running: the engine steps on its own clock, and the platform answers when it answers.
+//! Between two ticks the link is pumped, so statuses and facts are taken as they come; at each
+//! tick the engine takes one step and the link moves on (timeouts, retransmission, hellos,
+//! a heartbeat). This is how a board runs the engine; [`crate::wire::lockstep`] is the
+//! deterministic harness for tests.
+
+use crate::acting::engine::Rae;
+use crate::acting::trace::Trace;
+use crate::wire::link::{Link, Transport};
+use crate::wire::lockstep::END;
+use crate::wire::message::{Message, WireDomain};
+
+/// A board's clock, as the engine needs it.
+pub trait Clock {
+    /// Whether a tick has passed since the last call (a timer that wrapped).
+    fn tick(&mut self) -> bool;
+}
+
+/// Runs `rae` over `link` on `clock`: one step a tick, the link pumped in between, until the
+/// peer says the run is over (a `Sync` for [`END`], answered). Returns the steps taken.
+pub fn free_run<
+    D: WireDomain,
+    X: Transport,
+    T: Trace<D>,
+    C: Clock,
+    const STACKS: usize,
+    const DEPTH: usize,
+    const TRIED: usize,
+    const COMMANDS: usize,
+    const INBOX: usize,
+    const FLIGHT: usize,
+    const WINDOW: usize,
+>(
+    rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
+    link: &mut Link<D, X, INBOX, FLIGHT, WINDOW>,
+    trace: &mut T,
+    clock: &mut C,
+) -> u32 {
+    let _ = link.hello();
+    let mut steps = 0u32;
+    loop {
+        let mut over = false;
+        link.pump_with(|m| {
+            over = matches!(m, Message::Sync { step: END, .. });
+            over
+        });
+        if over {
+            let _ = link.sync(END);
+            return steps;
+        }
+        if clock.tick() {
+            rae.step(link, trace);
+            link.tick();
+            steps = steps.wrapping_add(1);
+        }
+    }
+}
