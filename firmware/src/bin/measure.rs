@@ -74,7 +74,9 @@ fn main() -> ! {
         id: CommandId(3),
         status: Status::Done,
     };
-    let len = status.encode(&mut raw).unwrap_or(0);
+    // As the link sends it: with a session tag and a sequence number.
+    let header = rae_core::wire::Header { tag: 2, seq: 5 };
+    let len = status.encode_with(header, &mut raw).unwrap_or(0);
     let n = frame::encode(raw.get(..len).unwrap_or(&[]), &mut out).unwrap_or(0);
     let mut acc: Accumulator<32> = Accumulator::new();
     let mut decoded = 0u32;
@@ -82,7 +84,7 @@ fn main() -> ! {
     for _ in 0..RUNS {
         for &b in black_box(&out[..n]) {
             if let Feed::Frame(p) = acc.feed(b) {
-                decoded += Message::<Fetch>::decode(p).is_ok() as u32;
+                decoded += Message::<Fetch>::decode_with(p).is_ok() as u32;
             }
         }
     }

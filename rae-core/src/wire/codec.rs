@@ -88,20 +88,28 @@ impl<'a> Reader<'a> {
         self.buf.first().copied()
     }
 
+    /// The next `N` bytes, as an array: one length test, no index checks after it.
+    pub fn array<const N: usize>(&mut self) -> Option<[u8; N]> {
+        let (head, tail) = self.buf.split_first_chunk::<N>()?;
+        self.buf = tail;
+        Some(*head)
+    }
+
     /// The next byte.
     pub fn u8(&mut self) -> Option<u8> {
-        self.take(1).map(|b| b[0])
+        let (&b, tail) = self.buf.split_first()?;
+        self.buf = tail;
+        Some(b)
     }
 
     /// The next little-endian `u16`.
     pub fn u16(&mut self) -> Option<u16> {
-        self.take(2).map(|b| u16::from_le_bytes([b[0], b[1]]))
+        self.array().map(u16::from_le_bytes)
     }
 
     /// The next little-endian `u32`.
     pub fn u32(&mut self) -> Option<u32> {
-        self.take(4)
-            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        self.array().map(u32::from_le_bytes)
     }
 }
 

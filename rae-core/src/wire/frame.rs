@@ -235,10 +235,10 @@ impl<const N: usize> Accumulator<N> {
         } else if crc != check::GOOD {
             Feed::Dropped(FrameError::Crc)
         } else {
-            // `n` is at most `N`: `get` only keeps a panic path out of the firmware.
-            self.buf
-                .get(..n - CHECK_SIZE)
-                .map_or(Feed::Dropped(FrameError::Oversize), Feed::Frame)
+            // `n` is at most `N` (a longer frame is `OVERFULL`): the minimum only tells the
+            // compiler so, which keeps a panic path out of the firmware.
+            let (payload, _) = self.buf.split_at(n.min(N) - CHECK_SIZE);
+            Feed::Frame(payload)
         }
     }
 

@@ -9,11 +9,18 @@ use crate::wire::message::{Message, WireDomain};
 /// The `Sync` step that tells the engine the run is over.
 pub const END: u32 = u32::MAX;
 
+/// Pumps in a row with no frame after which the harness takes the peer as gone and returns:
+/// the wait for a `Sync` has a bound (tens of seconds on a host, seconds under QEMU).
+pub const IDLE_PUMPS: u32 = 1 << 24;
+
 /// Runs `rae` in lockstep with a simulating peer: wait for the peer's `Sync { step }`, take one
 /// engine step, tick the link, answer `Sync { step }`; until the peer sends [`END`], which is
-/// answered too. Returns the steps taken. A `Sync` for the step just taken means the answer was
-/// lost: it is answered again, and no step is taken twice. The firmware and the host's tests
-/// run the engine through this one loop.
+/// answered too, or until [`IDLE_PUMPS`] pumps in a row bring nothing. Returns the steps taken.
+/// A `Sync` is taken once every sequenced message its sender sent before it has arrived, so a
+/// step sees all the inputs of its tick even when some were lost and sent again. A `Sync` for
+/// the step just taken means the answer was lost: it is answered again, and no step is taken
+/// twice. The host's lockstep runs (sockets, the CAN loopback, SLCAN) go through this one loop;
+/// a board runs [`crate::wire::free::free_run`].
 pub fn lockstep<
     D: WireDomain,
     X: Transport,
@@ -35,7 +42,9 @@ pub fn lockstep<
     let mut last = None;
     loop {
         let mut mark = None;
+        let mut idle = 0;
         while mark.is_none() {
+            let frames = link.counters().frames;
             link.pump_with(|m| match m {
                 Message::Sync { step, .. } => {
                     mark = Some(*step);
@@ -43,6 +52,14 @@ pub fn lockstep<
                 }
                 _ => false,
             });
+            idle = if link.counters().frames == frames {
+                idle + 1
+            } else {
+                0
+            };
+            if idle >= IDLE_PUMPS {
+                return steps;
+            }
         }
         let step = mark.unwrap_or(END);
         if step == END {

@@ -68,14 +68,13 @@ impl Codec for Status {
     }
 
     fn decode(r: &mut Reader<'_>) -> Option<Self> {
-        match r.peek()? {
-            RUNNING | DONE => Some(if r.u8()? == DONE {
-                Status::Done
-            } else {
-                Status::Running
-            }),
-            _ => Reason::decode(r).map(Status::Failed),
-        }
+        // Running and done are the status byte alone; anything else is a reason's tag.
+        let status = match r.peek()? {
+            RUNNING => Status::Running,
+            DONE => Status::Done,
+            _ => return Reason::decode(r).map(Status::Failed),
+        };
+        r.u8().map(|_| status)
     }
 }
 
