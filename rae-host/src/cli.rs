@@ -53,13 +53,18 @@ pub enum Command {
         #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
         scenarios: Vec<String>,
     },
-    /// Play a fetch scenario as the platform of an engine reached over TCP, such as the
-    /// firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`; fails when
-    /// the wire differs from the in-process run.
+    /// Play a fetch scenario as the platform of an engine reached over TCP, in lockstep, or in
+    /// real time with `--free` for a free-running engine such as the firmware under a QEMU
+    /// started with `-serial tcp:127.0.0.1:4444,server=on`; fails when the wire differs from
+    /// the in-process run.
     Platform {
         /// Where the engine is.
         #[command(flatten)]
         peer: Peer,
+        /// The engine runs free on its own clock: play in real time, and compare the commands
+        /// and outcomes, not their ticks.
+        #[arg(long)]
+        free: bool,
         /// The scenario to play.
         #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
         scenario: String,

@@ -2,7 +2,7 @@
 //! socket, or any bridge from a serial line to TCP. The host either plays a fetch scenario as
 //! the engine's platform ([`platform`]), or only watches what the engine sends ([`monitor`]).
 
-use crate::remote::{serve, StdIo, WireReport};
+use crate::remote::{serve, serve_free, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::frame::{Accumulator, Feed};
@@ -28,13 +28,22 @@ pub fn connect(addr: &str, patience: Duration) -> io::Result<TcpStream> {
     }
 }
 
-/// Plays `scenario` as the platform of the engine at `addr`, in lockstep, and returns what
-/// crossed the wire.
-pub fn platform(addr: &str, scenario: &Scenario, patience: Duration) -> io::Result<WireReport> {
+/// Plays `scenario` as the platform of the engine at `addr`, in lockstep (or in real time for
+/// a `free`-running one), and returns what crossed the wire.
+pub fn platform(
+    addr: &str,
+    scenario: &Scenario,
+    patience: Duration,
+    free: bool,
+) -> io::Result<WireReport> {
     let stream = connect(addr, patience)?;
     stream.set_nonblocking(true)?;
     let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
-    serve(transport, scenario, 500)
+    if free {
+        serve_free(transport, scenario, 1000)
+    } else {
+        serve(transport, scenario, 500)
+    }
 }
 
 /// What a watch of the wire counted.

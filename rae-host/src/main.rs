@@ -33,7 +33,11 @@ fn main() -> ExitCode {
         Some(Command::Docks { pictures }) => docks(&pictures),
         Some(Command::Door { pictures }) => door(&pictures),
         Some(Command::Qemu { scenarios }) => qemu(&scenarios),
-        Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
+        Some(Command::Platform {
+            peer,
+            free,
+            scenario,
+        }) => platform(&peer, &scenario, free),
         Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
         Some(Command::WireSizes) => {
             wire_sizes();
@@ -330,18 +334,23 @@ fn sizes() {
 }
 
 /// Plays one scenario for an engine over TCP, and compares the wire with the in-process run.
-fn platform(peer: &Peer, name: &str) -> ExitCode {
+fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
     let Some(s) = SCENARIOS.iter().find(|s| s.name == name) else {
         return ExitCode::from(2);
     };
     println!("== platform for {} / {}: {}", peer.tcp, s.name, s.about);
-    match rae_host::connect::platform(&peer.tcp, s, peer.patience()) {
+    match rae_host::connect::platform(&peer.tcp, s, peer.patience(), free) {
         Ok(report) => {
             for (t, l) in &report.lines {
                 println!("[t={t:>2}] {l}");
             }
-            let local = rae_host::run::fetch(s, 200);
-            let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
+            let local =
+                rae_host::remote::wire_lines(rae_host::run::fetch(s, 200).recorder.stamped());
+            let same = if free {
+                rae_host::remote::same_commands_and_outcomes(&report.lines, &local, s)
+            } else {
+                report.lines == local
+            };
             println!(
                 "-- {} steps; {}",
                 report.steps,

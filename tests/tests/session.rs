@@ -409,3 +409,53 @@ fn a_free_running_engine_recovers_lost_triggers_and_statuses() {
         );
     }
 }
+
+/// A platform that records the commands it is asked to start.
+#[derive(Default)]
+struct Recorder(Vec<CommandId>);
+
+impl Platform<Fetch> for Recorder {
+    type Error = ErrorKind;
+    fn trigger(&mut self, id: CommandId, _: &Command) -> Result<(), Self::Error> {
+        self.0.push(id);
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        None
+    }
+}
+
+#[test]
+fn the_platforms_end_notices_an_engine_restart_and_takes_nothing_of_the_old_session() {
+    use rae_core::wire::endpoint::Endpoint;
+    let mut pipe = Pipe::default();
+    let move_to = Command::MoveTo { r: R1, l: LOC1 };
+    let mut old = Remote::new(0x40);
+    pipe.rx.extend(old.hello(1));
+    pipe.rx.extend(old.next(&Message::Trigger {
+        id: CommandId(1),
+        command: move_to,
+    }));
+    // Numbered 0 as the new session's first is: only its tag tells it from one of the new.
+    let late = Remote::new(0x40).next(&Message::Trigger {
+        id: CommandId(2),
+        command: move_to,
+    });
+    // The engine starts again as 0x41, and a trigger of its old life comes late.
+    let mut new = Remote::new(0x41);
+    pipe.rx.extend(new.hello(1));
+    pipe.rx.extend(&late);
+    pipe.rx.extend(new.next(&Message::Trigger {
+        id: CommandId(1),
+        command: move_to,
+    }));
+    let mut end: Endpoint<Fetch, Serial<Pipe>, Recorder> =
+        Endpoint::new(Serial::new(pipe), Recorder::default());
+    while end.receive().is_some() {}
+    assert_eq!(end.restarts(), 1);
+    assert_eq!(
+        end.platform().0,
+        [CommandId(1), CommandId(1)],
+        "the first trigger of each session, not the late one"
+    );
+}
