@@ -241,7 +241,7 @@ fn wire_sizes() {
     use domains::fetch::*;
     use rae_core::wire::Message;
     use rae_core::{CommandId, Outcome, Status};
-    let examples: [(&str, Message<Domain>); 10] = [
+    let examples: [(&str, Message<Domain>); 12] = [
         (
             "hello",
             Message::Hello {
@@ -287,6 +287,20 @@ fn wire_sizes() {
         ("cancel", Message::Cancel { id: CommandId(1) }),
         ("heartbeat", Message::Heartbeat { seq: 1 }),
         ("sync", Message::Sync { step: 1, next: 0 }),
+        (
+            "control",
+            Message::Control {
+                control: rae_core::wire::Control::Suspend,
+                task: Task::Emergency { l: LOC4, i: 7 },
+            },
+        ),
+        (
+            "deadline",
+            Message::Deadline {
+                at: 70_000,
+                task: Task::Emergency { l: LOC4, i: 7 },
+            },
+        ),
     ];
     println!("{:<20} {:>8} {:>13}", "message", "payload", "serial frame");
     for (name, m) in examples {
