@@ -34,7 +34,11 @@ fn main() -> ExitCode {
         Some(Command::Docks { pictures }) => docks(&pictures),
         Some(Command::Door { pictures }) => door(&pictures),
         Some(Command::Qemu { scenarios }) => qemu(&scenarios),
-        Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
+        Some(Command::Platform {
+            peer,
+            free,
+            scenario,
+        }) => platform(&peer, &scenario, free),
         Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
         Some(Command::Bounds) => bounds::print(),
@@ -207,12 +211,16 @@ fn qemu(names: &[String]) -> ExitCode {
                     println!("[t={t:>2}] {l}");
                 }
                 let local = rae_host::run::fetch(s, 200);
-                let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
+                let same = rae_host::remote::same_commands_and_outcomes(
+                    &report.lines,
+                    &rae_host::remote::wire_lines(local.recorder.stamped()),
+                    s,
+                );
                 println!(
-                    "-- {} steps, QEMU exit {code}; {}\n",
+                    "-- {} host ticks, QEMU exit {code}; {}\n",
                     report.steps,
                     if same {
-                        "same as the in-process run"
+                        "same commands and outcomes as the in-process run"
                     } else {
                         "DIFFERS from the in-process run"
                     }
@@ -236,11 +244,13 @@ fn wire_sizes() {
     use domains::fetch::*;
     use rae_core::wire::Message;
     use rae_core::{CommandId, Outcome, Status};
-    let examples: [(&str, Message<Domain>); 10] = [
+    let examples: [(&str, Message<Domain>); 12] = [
         (
             "hello",
             Message::Hello {
                 hash: <Domain as rae_core::Domain>::HASH,
+                session: 1,
+                peer: 2,
             },
         ),
         (
@@ -272,15 +282,28 @@ fn wire_sizes() {
         (
             "task outcome",
             Message::Outcome {
-                seq: 1,
                 task: Task::Fetch { r: R1, c: C2 },
                 outcome: Outcome::Accomplished,
             },
         ),
-        ("outcome ack", Message::OutcomeAck { seq: 1 }),
+        ("ack", Message::Ack { tag: 3, next: 1 }),
         ("cancel", Message::Cancel { id: CommandId(1) }),
         ("heartbeat", Message::Heartbeat { seq: 1 }),
-        ("sync", Message::Sync { step: 1 }),
+        ("sync", Message::Sync { step: 1, next: 0 }),
+        (
+            "control",
+            Message::Control {
+                control: rae_core::wire::Control::Suspend,
+                task: Task::Emergency { l: LOC4, i: 7 },
+            },
+        ),
+        (
+            "deadline",
+            Message::Deadline {
+                at: 70_000,
+                task: Task::Emergency { l: LOC4, i: 7 },
+            },
+        ),
     ];
     println!("{:<20} {:>8} {:>13}", "message", "payload", "serial frame");
     for (name, m) in examples {
@@ -328,18 +351,23 @@ fn sizes() {
 }
 
 /// Plays one scenario for an engine over TCP, and compares the wire with the in-process run.
-fn platform(peer: &Peer, name: &str) -> ExitCode {
+fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
     let Some(s) = SCENARIOS.iter().find(|s| s.name == name) else {
         return ExitCode::from(2);
     };
     println!("== platform for {} / {}: {}", peer.tcp, s.name, s.about);
-    match rae_host::connect::platform(&peer.tcp, s, peer.patience()) {
+    match rae_host::connect::platform(&peer.tcp, s, peer.patience(), free) {
         Ok(report) => {
             for (t, l) in &report.lines {
                 println!("[t={t:>2}] {l}");
             }
-            let local = rae_host::run::fetch(s, 200);
-            let same = report.lines == rae_host::remote::wire_lines(local.recorder.stamped());
+            let local =
+                rae_host::remote::wire_lines(rae_host::run::fetch(s, 200).recorder.stamped());
+            let same = if free {
+                rae_host::remote::same_commands_and_outcomes(&report.lines, &local, s)
+            } else {
+                report.lines == local
+            };
             println!(
                 "-- {} steps; {}",
                 report.steps,

@@ -16,6 +16,9 @@
 //! - `auth` (feature `secoc`): a transport that authenticates every message it carries, with a
 //!   MAC and a freshness counter, around any other.
 //! - [`endpoint`]: the platform's end of the same protocol, for any domain and any platform.
+//! - [`session`]: sessions (hello, restarts) and reliable delivery (numbering,
+//!   acknowledgement, retransmission), the same at both ends.
+//! - [`free`]: the engine free-running on a board's clock.
 //! - [`lockstep`]: the deterministic harness that steps the engine in time with a simulating
 //!   peer.
 
@@ -25,12 +28,14 @@ pub mod can;
 pub mod codec;
 pub mod endpoint;
 pub mod frame;
+pub mod free;
 pub mod link;
 pub mod lockstep;
 pub mod message;
 pub mod serial;
+pub mod session;
 pub mod slcan;
 
 pub use codec::{Codec, Full, Reader, Writer};
 pub use link::{Dropped, Transport};
-pub use message::{kind, Control, DecodeError, Message, WireDomain};
+pub use message::{kind, Control, DecodeError, Header, Message, WireDomain};
