@@ -3,6 +3,8 @@
 
 use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand};
+use rae_host::connect::place::{self, Stream, Where};
+use rae_host::connect::port::{Options, BITRATES};
 use std::path::PathBuf;
 
 /// Acts in the chapter's domains against their simulators and shows what the engine did: its
@@ -53,9 +55,9 @@ pub enum Command {
         #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
         scenarios: Vec<String>,
     },
-    /// Play a fetch scenario as the platform of an engine reached over TCP, such as the
-    /// firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`; fails when
-    /// the wire differs from the in-process run.
+    /// Play a fetch scenario as the platform of an engine reached over a serial device, TCP
+    /// (such as the firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`)
+    /// or CAN, in lockstep; fails when the wire differs from the in-process run.
     Platform {
         /// Where the engine is.
         #[command(flatten)]
@@ -64,8 +66,8 @@ pub enum Command {
         #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
         scenario: String,
     },
-    /// Print every message an engine reached over TCP sends, in the fetch domain's words,
-    /// until it closes the connection or time is up. Sends nothing.
+    /// Print every message an engine reached over a serial device, TCP or CAN sends, in the
+    /// fetch domain's words, until it closes the connection or time is up. Sends nothing.
     Monitor {
         /// Where the engine is.
         #[command(flatten)]
@@ -112,18 +114,71 @@ impl Pictures {
 /// How to reach an engine that runs elsewhere.
 #[derive(Debug, Args)]
 pub struct Peer {
-    /// Its TCP address, HOST:PORT.
-    #[arg(long, value_name = "HOST:PORT")]
-    pub tcp: String,
+    /// Where it is: one of `--serial`, `--tcp`, `--can`.
+    #[command(flatten)]
+    pub place: Place,
+    /// The serial device's baud rate (`--serial`, and `--can slcan:DEVICE`).
+    #[arg(long, value_name = "BAUD", default_value_t = 115_200)]
+    pub baud: u32,
+    /// The CAN bit rate an SLCAN adapter is opened at (`--can slcan:...`; a SocketCAN
+    /// interface has its own, from `ip link`).
+    #[arg(long, value_name = "BITS", default_value_t = 500_000, value_parser = bitrate)]
+    pub bitrate: u32,
     /// How long to keep trying to connect, for a peer that is still starting.
     #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
     pub wait: f64,
 }
 
+/// Where the engine is: exactly one of a serial device, a TCP address, a CAN bus.
+#[derive(Debug, Args)]
+#[group(required = true, multiple = false)]
+pub struct Place {
+    /// A serial device, e.g. /dev/ttyUSB0, opened at `--baud`: the engine's serial frames.
+    #[arg(long, value_name = "DEVICE")]
+    pub serial: Option<String>,
+    /// A TCP address with the engine's serial frames, e.g. QEMU's `-serial tcp:...` socket.
+    #[arg(long, value_name = "HOST:PORT", value_parser = place::tcp)]
+    pub tcp: Option<String>,
+    /// A CAN bus: `slcan:/dev/ttyACM0` (an SLCAN adapter on a serial device, opened at
+    /// `--bitrate`), `slcan:tcp:HOST:PORT` (SLCAN lines over TCP), or `socketcan:can0` (Linux,
+    /// a rae-host built with `--features socketcan`). This host is node 2 and takes only node
+    /// 1's frames.
+    #[arg(long, value_name = "SPEC", value_parser = place::can)]
+    pub can: Option<Where>,
+}
+
 impl Peer {
-    /// How long to keep trying to connect.
-    pub fn patience(&self) -> std::time::Duration {
-        std::time::Duration::from_secs_f64(self.wait.max(0.0))
+    /// Where the engine is.
+    pub fn place(&self) -> Where {
+        let p = &self.place;
+        match (&p.serial, &p.tcp, &p.can) {
+            (Some(path), _, _) => Where::Frames(Stream::Serial(path.clone())),
+            (_, Some(addr), _) => Where::Frames(Stream::Tcp(addr.clone())),
+            (_, _, Some(can)) => can.clone(),
+            // clap requires one of the three.
+            (None, None, None) => unreachable!("a place is required"),
+        }
+    }
+
+    /// What opening the place needs.
+    pub fn options(&self) -> Options {
+        Options {
+            baud: self.baud,
+            bitrate: self.bitrate,
+            patience: std::time::Duration::from_secs_f64(self.wait.max(0.0)),
+        }
+    }
+}
+
+/// An SLCAN bit rate: one of those the protocol has a code for.
+fn bitrate(text: &str) -> Result<u32, String> {
+    let accepted = || {
+        let all: Vec<String> = BITRATES.iter().map(u32::to_string).collect();
+        all.join(", ")
+    };
+    match text.parse::<u32>() {
+        Ok(b) if BITRATES.contains(&b) => Ok(b),
+        _ => Err(format!("SLCAN's bit rates are {}", accepted())),
     }
 }
 

@@ -1,14 +1,21 @@
-//! Reaching an engine that runs elsewhere through a TCP address: QEMU's `-serial tcp:...`
-//! socket, or any bridge from a serial line to TCP. The host either plays a fetch scenario as
-//! the engine's platform ([`platform`]), or only watches what the engine sends ([`monitor`]).
+//! Reaching an engine that runs elsewhere: over a serial device, a TCP address (QEMU's
+//! `-serial tcp:...` socket, or a bridge from a serial line), or a CAN bus (an SLCAN adapter,
+//! or a Linux SocketCAN interface with the feature `socketcan`). [`place`] reads where the
+//! engine is, [`port`] opens it as a transport. The host either plays a fetch scenario as the
+//! engine's platform ([`platform`]), or only watches what the engine sends ([`monitor`]).
 
-use crate::remote::{serve, StdIo, WireReport};
+pub mod place;
+pub mod port;
+#[cfg(all(feature = "socketcan", target_os = "linux"))]
+pub mod socketcan;
+
+use crate::remote::{serve, WireReport};
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
-use rae_core::wire::frame::{Accumulator, Feed};
-use rae_core::wire::serial::Serial;
-use rae_core::wire::Message;
-use std::io::{self, Read, Write};
+use place::Where;
+use port::{Carry, Closed, Options};
+use rae_core::wire::{Message, Transport};
+use std::io::{self, Write};
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
@@ -28,13 +35,17 @@ pub fn connect(addr: &str, patience: Duration) -> io::Result<TcpStream> {
     }
 }
 
-/// Plays `scenario` as the platform of the engine at `addr`, in lockstep, and returns what
+/// Plays `scenario` as the platform of the engine at `place`, in lockstep, and returns what
 /// crossed the wire.
-pub fn platform(addr: &str, scenario: &Scenario, patience: Duration) -> io::Result<WireReport> {
-    let stream = connect(addr, patience)?;
-    stream.set_nonblocking(true)?;
-    let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
-    serve(transport, scenario, 500)
+pub fn platform(place: &Where, scenario: &Scenario, options: &Options) -> io::Result<WireReport> {
+    struct Play<'a>(&'a Scenario);
+    impl Carry for Play<'_> {
+        type Output = io::Result<WireReport>;
+        fn carry<T: Transport>(self, transport: T) -> Self::Output {
+            serve(transport, self.0, 500)
+        }
+    }
+    port::open(place, options)?.0.carry(Play(scenario))
 }
 
 /// What a watch of the wire counted.
@@ -58,42 +69,43 @@ pub fn describe(message: &Message<Fetch>) -> String {
     }
 }
 
-/// Prints to `out` every message the engine at `addr` sends, each with the seconds since the
+/// Prints to `out` every message the engine at `place` sends, each with the seconds since the
 /// watch began, until the engine closes the connection or `duration` has passed. Sends
-/// nothing: an engine in lockstep waits for its platform, so this is for free-running ones.
+/// nothing (but an SLCAN adapter's opening lines): an engine in lockstep waits for its
+/// platform, so this is for free-running ones.
 pub fn monitor(
-    addr: &str,
+    place: &Where,
     duration: Duration,
-    patience: Duration,
+    options: &Options,
     out: &mut impl Write,
 ) -> io::Result<Watched> {
-    let mut stream = connect(addr, patience)?;
-    let start = Instant::now();
-    let mut acc: Accumulator<64> = Accumulator::new();
-    let mut watched = Watched::default();
-    let mut buf = [0u8; 256];
-    while start.elapsed() < duration {
-        let left = duration.saturating_sub(start.elapsed());
-        stream.set_read_timeout(Some(
-            left.clamp(Duration::from_millis(1), Duration::from_millis(100)),
-        ))?;
-        let n = match stream.read(&mut buf) {
-            Ok(0) => break,
-            Ok(n) => n,
-            Err(e)
-                if matches!(
-                    e.kind(),
-                    io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut
-                ) =>
-            {
-                continue
-            }
-            Err(e) => return Err(e),
-        };
-        for &byte in &buf[..n] {
-            let line = match acc.feed(byte) {
-                Feed::Consumed => continue,
-                Feed::Frame(payload) => match Message::<Fetch>::decode(payload) {
+    let (opened, closed) = port::open(place, options)?;
+    opened.carry(Watch {
+        duration,
+        closed,
+        out,
+    })
+}
+
+/// A watch of the wire, over whichever transport.
+struct Watch<'a, W> {
+    duration: Duration,
+    closed: Closed,
+    out: &'a mut W,
+}
+
+impl<W: Write> Carry for Watch<'_, W> {
+    type Output = io::Result<Watched>;
+
+    fn carry<T: Transport>(self, mut transport: T) -> Self::Output {
+        let start = Instant::now();
+        let mut watched = Watched::default();
+        while start.elapsed() < self.duration {
+            let line = match transport.receive() {
+                // The port's reads wait a little for a byte, so this loop does not spin.
+                None if self.closed.get() => break,
+                None => continue,
+                Some(Ok(bytes)) => match Message::<Fetch>::decode(bytes) {
                     Ok(m) => {
                         watched.messages += 1;
                         describe(&m)
@@ -103,13 +115,13 @@ pub fn monitor(
                         format!("dropped a frame: {e:?}")
                     }
                 },
-                Feed::Dropped(e) => {
+                Some(Err(e)) => {
                     watched.dropped += 1;
                     format!("dropped a frame: {e:?}")
                 }
             };
-            writeln!(out, "[{:>8.3}s] {line}", start.elapsed().as_secs_f64())?;
+            writeln!(self.out, "[{:>8.3}s] {line}", start.elapsed().as_secs_f64())?;
         }
+        Ok(watched)
     }
-    Ok(watched)
 }

@@ -3,7 +3,7 @@
 //! ([`render::Recorder::tree`]), and as pictures: SVG and one HTML page with a timeline
 //! ([`picture`], from a run's [`history`]); plays a scenario for an engine at the other end of a wire
 //! ([`remote`]), such as the firmware booted under QEMU ([`qemu`]) or an engine
-//! reached over TCP ([`connect`]).
+//! reached over a serial device, TCP or CAN ([`connect`]).
 
 pub mod connect;
 pub mod faults;

@@ -325,13 +325,14 @@ fn sizes() {
     );
 }
 
-/// Plays one scenario for an engine over TCP, and compares the wire with the in-process run.
+/// Plays one scenario for an engine elsewhere, and compares the wire with the in-process run.
 fn platform(peer: &Peer, name: &str) -> ExitCode {
     let Some(s) = SCENARIOS.iter().find(|s| s.name == name) else {
         return ExitCode::from(2);
     };
-    println!("== platform for {} / {}: {}", peer.tcp, s.name, s.about);
-    match rae_host::connect::platform(&peer.tcp, s, peer.patience()) {
+    let place = peer.place();
+    println!("== platform for {place} / {}: {}", s.name, s.about);
+    match rae_host::connect::platform(&place, s, &peer.options()) {
         Ok(report) => {
             for (t, l) in &report.lines {
                 println!("[t={t:>2}] {l}");
@@ -360,7 +361,6 @@ fn platform(peer: &Peer, name: &str) -> ExitCode {
     }
 }
 
-/// Prints what an engine over TCP sends.
 /// The fault campaign, or the slice of it asked for: a row per transport × fault × p, then the
 /// totals and the wall time.
 fn faults(slice: &cli::Faults) -> ExitCode {
@@ -415,10 +415,11 @@ fn faults(slice: &cli::Faults) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// Prints what an engine elsewhere sends.
 fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
     let duration = std::time::Duration::from_secs_f64(seconds.max(0.0));
     let mut out = std::io::stdout().lock();
-    match rae_host::connect::monitor(&peer.tcp, duration, peer.patience(), &mut out) {
+    match rae_host::connect::monitor(&peer.place(), duration, &peer.options(), &mut out) {
         Ok(w) => {
             println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
             ExitCode::SUCCESS
