@@ -156,9 +156,9 @@ fn the_monitor_opens_an_slcan_adapter_over_tcp_and_reads_its_lines() {
         socket.read_exact(&mut opening).unwrap();
         // An adapter that refuses each command answers BELL, with no CR.
         socket.write_all(&[7, 7, 7]).unwrap();
-        socket.set_nonblocking(true).unwrap();
+        socket.set_read_timeout(Some(READ_WAIT)).unwrap();
         let mut bus = CanBus::new(
-            Slcan::plain(rae_host::remote::StdIo::new(socket.try_clone().unwrap())),
+            Slcan::plain(Port::new(socket.try_clone().unwrap())),
             ENGINE_NODE,
         );
         send_three(&mut bus, || {
