@@ -115,6 +115,10 @@ pub struct Sig {
     pub priority: Option<LitInt>,
     /// A command's time limit in ticks: `timeout 20`.
     pub timeout: Option<LitInt>,
+    /// A command's declared cost, for the planners' efficiency: `cost 3`.
+    pub cost: Option<LitInt>,
+    /// A command's weighted outcomes: the weights of `eff w { .. }` and of `| w fail`.
+    pub odds: Option<(syn::LitFloat, syn::LitFloat)>,
 }
 
 /// `m_fetch(r: Robot, c: Container) for fetch(r, c) pre: test { body }`

@@ -207,6 +207,21 @@ pub trait Domain: Sized + 'static {
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;
 
+    /// The declared cost of `command` (`cost N` in `action!`), which the planners' and the
+    /// metrics' efficiency add up: 1 by default.
+    fn cost(command: &Self::Command) -> u16 {
+        let _ = command;
+        1
+    }
+
+    /// The chance, in 65536ths, that `command` fails in its model of outcomes
+    /// (`eff 0.8 { .. } | 0.2 fail` in `action!`): 0, a deterministic model, by default. The
+    /// other outcome is [`Domain::model`]'s.
+    fn failure(command: &Self::Command) -> u16 {
+        let _ = command;
+        0
+    }
+
     /// How many ticks of the platform's clock ([`crate::Platform::now`]) `command` may run
     /// before the engine cancels it and fails it with [`crate::Reason::Timeout`] (declared
     /// `timeout N` in `action!`); `None`: the engine's default timeout applies (by default,

@@ -157,6 +157,10 @@ pub struct Signature {
     pub priority: u8,
     /// Ticks a command may run before it fails (commands only).
     pub timeout: Option<u32>,
+    /// A command's declared cost (1 by default).
+    pub cost: u16,
+    /// The chance, in 65536ths, that a command's weighted model fails (0: deterministic).
+    pub failure: u16,
 }
 
 pub struct MethodInfo {

@@ -1,4 +1,5 @@
-//! Pass 3: commands, tasks, events and goals: parameters, models, priorities, timeouts.
+//! Pass 3: commands, tasks, events and goals: parameters, models, priorities, timeouts, costs
+//! and weighted outcomes.
 
 use super::*;
 use crate::parse::{self};
@@ -73,6 +74,8 @@ impl Analyser {
                             }
                         }
                     }),
+                    cost: a.cost(s, what),
+                    failure: a.odds(s),
                 };
                 if kind == SigKind::Command {
                     a.declare_callable(&s.name, Callable::Command(a.m.commands.len()));
@@ -83,5 +86,57 @@ impl Analyser {
                 }
             }
         }
+    }
+}
+
+impl Analyser {
+    /// A command's declared cost (1 without `cost N`); only commands have one.
+    fn cost(&mut self, s: &parse::Sig, what: &str) -> u16 {
+        let Some(c) = &s.cost else { return 1 };
+        if what != "command" {
+            let msg = format!(
+                "only commands have a cost; {what} `{}` is refined by methods",
+                s.name
+            );
+            self.err(c.span(), msg);
+            return 1;
+        }
+        match c.base10_parse::<u16>() {
+            Ok(v) if v > 0 => v,
+            _ => {
+                self.err(c.span(), "a cost is a whole number from 1 to 65535");
+                1
+            }
+        }
+    }
+
+    /// The chance of the `fail` outcome in 65536ths (0 for a deterministic model). The weights
+    /// must be positive and sum to 1: they are not normalised, so a typo is not silently
+    /// rescaled.
+    fn odds(&mut self, s: &parse::Sig) -> u16 {
+        let Some((win, lose)) = &s.odds else { return 0 };
+        let (Ok(w), Ok(l)) = (win.base10_parse::<f64>(), lose.base10_parse::<f64>()) else {
+            self.err(win.span(), "an outcome's weight is a number such as 0.8");
+            return 0;
+        };
+        for (lit, v) in [(win, w), (lose, l)] {
+            if !(v > 0.0 && v < 1.0) {
+                self.err(
+                    lit.span(),
+                    "an outcome's weight is a number between 0 and 1, both excluded",
+                );
+                return 0;
+            }
+        }
+        if (w + l - 1.0).abs() > 1e-9 {
+            let msg = format!(
+                "the weights of a command's outcomes sum to {}, not 1",
+                ((w + l) * 1e6).round() / 1e6
+            );
+            self.err(lose.span(), msg);
+            return 0;
+        }
+        // At least 1: a declared failure is never rounded away.
+        ((l * 65536.0).round() as u32).clamp(1, 65535) as u16
     }
 }

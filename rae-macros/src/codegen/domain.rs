@@ -290,6 +290,10 @@ fn domain_impl(
                 }
             }
 
+            fn cost(command: &Command) -> u16 { __cost(command) }
+
+            fn failure(command: &Command) -> u16 { __failure(command) }
+
             fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
                 __model(command, state, emit)
             }

@@ -6,6 +6,26 @@ use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 impl Gen<'_> {
+    /// The bodies of `__cost` and `__failure`: each command's declared cost and the chance, in
+    /// 65536ths, that its weighted model fails.
+    fn odds(&self) -> (TokenStream, TokenStream) {
+        let mut costs = Vec::new();
+        let mut failures = Vec::new();
+        for sig in &self.m.commands {
+            let variant = camel(&sig.name);
+            let (c, f) = (sig.cost, sig.failure);
+            costs.push(quote!(Command::#variant { .. } => #c));
+            failures.push(quote!(Command::#variant { .. } => #f));
+        }
+        if costs.is_empty() {
+            return (quote!(match *command {}), quote!(match *command {}));
+        }
+        (
+            quote!(match *command { #(#costs,)* }),
+            quote!(match *command { #(#failures,)* }),
+        )
+    }
+
     /// `__model(command, s, emit)`: the descriptive models of the commands.
     pub(super) fn models(&self, models: &[Option<LoweredModel>]) -> Vec<syn::Item> {
         let mut arms = Vec::new();
@@ -53,7 +73,12 @@ impl Gen<'_> {
         } else {
             quote!(match *command { #(#arms,)* })
         };
+        let (costs, failures) = self.odds();
         items(quote! {
+            #[allow(unreachable_code, clippy::all)]
+            fn __cost(command: &Command) -> u16 { #costs }
+            #[allow(unreachable_code, clippy::all)]
+            fn __failure(command: &Command) -> u16 { #failures }
             #[allow(unused_variables, unreachable_code, clippy::all)]
             fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
                 #body

@@ -25,5 +25,7 @@ pub(super) fn goal(input: ParseStream) -> syn::Result<Sig> {
         eff: None,
         priority: None,
         timeout: None,
+        cost: None,
+        odds: None,
     })
 }

@@ -1,0 +1,29 @@
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1 };
+        /// Locations.
+        type Location = { l1, l2 };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Location = l1;
+    }
+    action! {
+        /// Move `r` to `l`.
+        move_to(r: Robot, l: Location)
+        pre: loc(r) != l
+        eff 0.8 { loc(r) = l; }
+    }
+    task! {
+        /// Go to `l`.
+        go(r: Robot, l: Location);
+    }
+    method! {
+        /// Move there.
+        m_go(r: Robot, l: Location) for go(r, l) {
+            move_to(r, l)
+        }
+    }
+}
+
+fn main() {}
