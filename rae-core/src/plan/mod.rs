@@ -7,14 +7,16 @@
 //! - [`lookahead`]: acting with the planner: RAE choosing methods with SeRPE, and the
 //!   Refine-Lookahead / Refine-Lazy-Lookahead actor.
 //!
-//! A Monte-Carlo planner (UPOM) would sit beside them as one more file, using the same
-//! γ(s, a) ([`crate::acting::model`]) and choosing among the same `Instances`.
+//! - [`upom`]: UPOM, choosing instances by Monte-Carlo rollouts through the same methods, with
+//!   the commands' weighted models sampled.
 
 pub mod irt;
 pub mod lookahead;
 pub mod replay;
 pub mod serpe;
+pub mod upom;
 
 pub use lookahead::{Lookahead, LookaheadActor, LookaheadMode, MAX_PLANS_PER_TASK};
 pub use replay::replay;
 pub use serpe::{Bound, DeadEnd, PlanOutcome, Refinement, Serpe, Why, PROBE_ABOVE};
+pub use upom::{Rng, Upom, Utility};

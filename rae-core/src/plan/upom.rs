@@ -1,0 +1,367 @@
+//! UPOM: choosing method instances by Monte-Carlo rollouts through the methods themselves
+//! (Patra, Ghallab, Nau, Traverso), without allocation.
+//!
+//! A rollout copies the state and runs the chosen instance's body forward, as SeRPE does, but
+//! where SeRPE applies a command's deterministic model, a rollout *samples* the command's
+//! weighted model ([`Domain::failure`]): the `fail` outcome ends the rollout with utility 0,
+//! the other applies [`Domain::model`]'s effects and adds [`Domain::cost`]. Every subtask is a
+//! choice point; its instances are picked by UCB, `Q(m) + C·sqrt(ln N / N(m))`, untried first,
+//! with statistics kept in a fixed pool of `NODES` nodes that grows one node per rollout. Out of
+//! the tree, or with the pool full, the rollout goes on with a uniform random choice and adds no
+//! node. After the budget of rollouts, the root instance with the best `Q` is taken.
+//!
+//! Like [`super::Lookahead`], it plans for the task it is asked about, from the current ξ: the
+//! frames below it on the refinement stack are not simulated.
+
+use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
+use crate::acting::engine::{Choose, FirstApplicable};
+use crate::acting::model;
+use heapless::Vec;
+
+/// What a rollout scores.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Utility {
+    /// 1 / the sum of the commands' declared costs of a successful rollout; 0 for a failure.
+    /// Composing `u1·u2/(u1+u2)` step by step, as the authors do, is the same reciprocal of the
+    /// summed costs, so the sum is kept instead.
+    Efficiency,
+    /// 1 for a successful rollout, 0 for a failure.
+    Success,
+}
+
+/// The small seeded generator of the rollouts: xorshift64* (Vigna). A dozen lines of our own
+/// rather than a `rand_core` dependency: the planner needs one uniform draw at a time and no
+/// other generator's API.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from `seed` (0 is replaced by a fixed odd constant: xorshift cannot leave 0).
+    pub fn new(seed: u64) -> Self {
+        Rng(if seed == 0 {
+            0x9E37_79B9_7F4A_7C15
+        } else {
+            seed
+        })
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// A uniform draw in `0..65536`, as [`Domain::failure`] is counted.
+    pub fn next_u16(&mut self) -> u16 {
+        (self.next_u64() >> 48) as u16
+    }
+
+    /// A uniform draw in `0..n` (`n` > 0).
+    pub fn below(&mut self, n: u32) -> u32 {
+        (((self.next_u64() >> 32) * u64::from(n)) >> 32) as u32
+    }
+}
+
+/// No node: the parent of the root's children, and "out of the tree".
+const NONE: u16 = u16::MAX;
+
+/// Statistics of one choice of one instance, after the choice its parent node stands for.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    instance: InstanceId,
+    first_child: u16,
+    next_sibling: u16,
+    visits: u32,
+    /// The mean utility of the rollouts through this choice.
+    q: f32,
+}
+
+/// The most choices one rollout records for backing up its utility: choices deeper than this
+/// are made out of the tree.
+pub const PATH: usize = 32;
+
+/// UPOM as a [`Choose`]: `DEPTH` frames per rollout stack, `NODES` nodes of statistics.
+pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
+    nodes: Vec<Node, NODES, u16>,
+    /// The first child of the root (the instances for the task asked about).
+    roots: u16,
+    rng: Rng,
+    /// Rollouts per decision.
+    pub rollouts: u32,
+    /// Steps (assignments, commands, subtasks) a rollout may take before it ends with utility 0.
+    pub max_steps: u32,
+    /// What a rollout scores.
+    pub utility: Utility,
+    /// The exploration constant `C` of UCB.
+    pub exploration: f32,
+    /// Decisions made so far.
+    pub decisions: u32,
+    /// Rollouts run so far, over all decisions.
+    pub total_rollouts: u32,
+    _domain: core::marker::PhantomData<D>,
+}
+
+impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
+    /// UPOM with `rollouts` per decision, scoring `utility`, drawing from `seed`.
+    pub fn new(rollouts: u32, utility: Utility, seed: u64) -> Self {
+        const {
+            assert!(
+                DEPTH >= 1 && NODES >= 1 && NODES < 65535,
+                "DEPTH, NODES out of range"
+            );
+        };
+        Upom {
+            nodes: Vec::new(),
+            roots: NONE,
+            rng: Rng::new(seed),
+            rollouts,
+            max_steps: 512,
+            utility,
+            exploration: core::f32::consts::SQRT_2,
+            decisions: 0,
+            total_rollouts: 0,
+            _domain: core::marker::PhantomData,
+        }
+    }
+
+    /// The nodes the last decision grew.
+    pub fn nodes_used(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// The root's statistics after the last decision: each tried instance, its visits and `Q`.
+    pub fn root_stats(&self) -> impl Iterator<Item = (InstanceId, u32, f32)> + '_ {
+        self.children(NONE).map(|k| {
+            let n = &self.nodes[k as usize];
+            (n.instance, n.visits, n.q)
+        })
+    }
+
+    fn first_child(&self, parent: u16) -> u16 {
+        if parent == NONE {
+            self.roots
+        } else {
+            self.nodes[parent as usize].first_child
+        }
+    }
+
+    fn children(&self, parent: u16) -> impl Iterator<Item = u16> + '_ {
+        let mut k = self.first_child(parent);
+        core::iter::from_fn(move || {
+            let here = k;
+            (here != NONE).then(|| {
+                k = self.nodes[here as usize].next_sibling;
+                here
+            })
+        })
+    }
+
+    fn child(&self, parent: u16, instance: InstanceId) -> Option<u16> {
+        self.children(parent)
+            .find(|&k| self.nodes[k as usize].instance == instance)
+    }
+
+    /// A new child of `parent` for `instance`, or `None` with the pool full.
+    fn grow(&mut self, parent: u16, instance: InstanceId) -> Option<u16> {
+        let k = self.nodes.len() as u16;
+        let node = Node {
+            instance,
+            first_child: NONE,
+            next_sibling: self.first_child(parent),
+            visits: 0,
+            q: 0.0,
+        };
+        self.nodes.push(node).ok()?;
+        if parent == NONE {
+            self.roots = k;
+        } else {
+            self.nodes[parent as usize].first_child = k;
+        }
+        Some(k)
+    }
+
+    /// Picks an instance for `task` in `state` at the choice after node `at` (`in_tree`), not
+    /// in `tried`: untried first, then UCB; out of the tree, uniformly. Returns it with its node
+    /// (or `NONE`); `grown` says whether this rollout has added its node yet.
+    fn pick(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        at: (u16, bool),
+        grown: &mut bool,
+    ) -> Option<(D::Method, u16)> {
+        let (parent, in_tree) = at;
+        let candidates =
+            || Instances::<D>::new(task, state).filter(|m| !tried.contains(&m.instance()));
+        if !in_tree {
+            let n = candidates().count() as u32;
+            if n == 0 {
+                return None;
+            }
+            let k = self.rng.below(n) as usize;
+            return candidates().nth(k).map(|m| (m, NONE));
+        }
+        if let Some(m) = candidates().find(|m| self.child(parent, m.instance()).is_none()) {
+            if *grown {
+                return Some((m, NONE));
+            }
+            *grown = true;
+            let node = self.grow(parent, m.instance()).unwrap_or(NONE);
+            return Some((m, node));
+        }
+        // Every candidate has a node: UCB over them.
+        let total: u32 = candidates()
+            .filter_map(|m| self.child(parent, m.instance()))
+            .map(|k| self.nodes[k as usize].visits)
+            .sum();
+        let ln_n = libm::logf(total.max(1) as f32);
+        let mut best: Option<(D::Method, u16, f32)> = None;
+        for m in candidates() {
+            let Some(k) = self.child(parent, m.instance()) else {
+                continue;
+            };
+            let n = &self.nodes[k as usize];
+            let score = n.q + self.exploration * libm::sqrtf(ln_n / n.visits.max(1) as f32);
+            if best.as_ref().is_none_or(|b| score > b.2) {
+                best = Some((m, k, score));
+            }
+        }
+        best.map(|(m, k, _)| (m, k))
+    }
+
+    /// One rollout for `task` from `state`: its utility, backed up along the nodes it chose.
+    fn rollout(&mut self, task: &D::Task, state: &D::State, tried: &[InstanceId]) {
+        let mut s = state.clone();
+        let mut stack: Vec<D::Method, DEPTH, u8> = Vec::new();
+        let mut path: Vec<u16, PATH, u8> = Vec::new();
+        let mut grown = false;
+        let utility = match self.first(task, &s, tried, &mut stack, &mut path, &mut grown) {
+            true => self.simulate(&mut s, &mut stack, &mut path, &mut grown),
+            false => return,
+        };
+        for &k in &path {
+            let n = &mut self.nodes[k as usize];
+            n.visits += 1;
+            n.q += (utility - n.q) / n.visits as f32;
+        }
+    }
+
+    /// The rollout's choice for the task asked about, pushed on its stack.
+    fn first(
+        &mut self,
+        task: &D::Task,
+        s: &D::State,
+        tried: &[InstanceId],
+        stack: &mut Vec<D::Method, DEPTH, u8>,
+        path: &mut Vec<u16, PATH, u8>,
+        grown: &mut bool,
+    ) -> bool {
+        let Some((m, k)) = self.pick(task, s, tried, (NONE, true), grown) else {
+            return false;
+        };
+        if k != NONE {
+            let _ = path.push(k);
+        }
+        stack.push(m).is_ok()
+    }
+
+    /// Runs the rollout's stack to its end: the utility of success, or 0.
+    fn simulate(
+        &mut self,
+        s: &mut D::State,
+        stack: &mut Vec<D::Method, DEPTH, u8>,
+        path: &mut Vec<u16, PATH, u8>,
+        grown: &mut bool,
+    ) -> f32 {
+        let mut cost: u32 = 0;
+        for _ in 0..self.max_steps {
+            let Some(top) = stack.last_mut() else {
+                return match self.utility {
+                    Utility::Efficiency => 1.0 / cost.max(1) as f32,
+                    Utility::Success => 1.0,
+                };
+            };
+            match top.resume(s) {
+                Step::Assign(fact) => {
+                    if D::apply(s, &fact).is_err() {
+                        return 0.0;
+                    }
+                }
+                Step::Command(c) => {
+                    cost = cost.saturating_add(u32::from(D::cost(&c)));
+                    if self.rng.next_u16() < D::failure(&c) || !sample::<D>(&c, s) {
+                        return 0.0;
+                    }
+                }
+                Step::Task(sub) => {
+                    let at = path.last().copied().unwrap_or(NONE);
+                    let in_tree = at != NONE && path.len() < PATH;
+                    let Some((m, k)) = self.pick(&sub, s, &[], (at, in_tree), grown) else {
+                        return 0.0;
+                    };
+                    if k != NONE {
+                        let _ = path.push(k);
+                    }
+                    // The depth bound: the heuristic value of a cut-off rollout is 0.
+                    if stack.push(m).is_err() {
+                        return 0.0;
+                    }
+                }
+                Step::Done => {
+                    let done = stack.pop().map(|m| m.task());
+                    if done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, s)) {
+                        return 0.0;
+                    }
+                }
+                Step::Suspend => {}
+                // Nothing else changes a simulated state; branches are not simulated.
+                _ => return 0.0,
+            }
+        }
+        0.0
+    }
+}
+
+/// The success outcome of `command` applied to `s`: its model's effects, none without a model
+/// (the rollout cannot predict what it senses), `false` where its precondition does not hold.
+fn sample<D: Domain>(command: &D::Command, s: &mut D::State) -> bool {
+    match model::apply::<D>(command, s) {
+        Ok(()) | Err(crate::acting::domain::ModelError::NoModel) => true,
+        Err(_) => false,
+    }
+}
+
+impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DEPTH, NODES> {
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+    ) -> Option<D::Method> {
+        self.decisions += 1;
+        self.nodes.clear();
+        self.roots = NONE;
+        for _ in 0..self.rollouts {
+            self.rollout(task, state, tried);
+        }
+        self.total_rollouts = self.total_rollouts.saturating_add(self.rollouts);
+        let mut best: Option<(InstanceId, f32)> = None;
+        for (id, _, q) in self.root_stats() {
+            // Siblings are pushed in front: `>=` keeps the earliest instance on a tie.
+            if best.is_none_or(|b| q >= b.1) {
+                best = Some((id, q));
+            }
+        }
+        match best {
+            Some((id, _)) => Instances::<D>::new(task, state).find(|m| m.instance() == id),
+            None => {
+                <FirstApplicable as Choose<D>>::choose(&mut FirstApplicable, task, state, tried)
+            }
+        }
+    }
+}
