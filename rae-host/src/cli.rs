@@ -74,6 +74,16 @@ pub enum Command {
         #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
         seconds: f64,
     },
+    /// The authors' metrics (success ratio, retry ratio, efficiency) and the time per decision
+    /// of first-applicable, SeRPE lookahead and UPOM on seeded random problems.
+    Upom {
+        /// Problems per domain.
+        #[arg(long, default_value_t = 50)]
+        problems: u32,
+        /// The seed of the problems, the worlds and UPOM.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// The engine's and the planner's memory figures.
     Sizes,
     /// The bytes each kind of message takes on the wire.

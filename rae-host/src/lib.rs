@@ -12,3 +12,4 @@ pub mod qemu;
 pub mod remote;
 pub mod render;
 pub mod run;
+pub mod upom;

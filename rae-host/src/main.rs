@@ -35,6 +35,10 @@ fn main() -> ExitCode {
         Some(Command::Qemu { scenarios }) => qemu(&scenarios),
         Some(Command::Platform { peer, scenario }) => platform(&peer, &scenario),
         Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
+        Some(Command::Upom { problems, seed }) => {
+            print!("{}", rae_host::upom::table(problems, seed));
+            ExitCode::SUCCESS
+        }
         Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS

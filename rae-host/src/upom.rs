@@ -1,0 +1,215 @@
+//! The authors' metrics and the evaluation of `rae-host upom`: seeded random problems of the
+//! slippery docks acted on with first-applicable, SeRPE lookahead and UPOM.
+//!
+//! The metrics, as Patra et al. define them:
+//! - success ratio: tasks accomplished / tasks;
+//! - retry ratio: retries / tasks, a retry counted only when a method failed and `Retry` found
+//!   another candidate (a [`Event::Push`] by `Retry`); every pop of a failure cascading up the
+//!   stack is counted apart, as [`Metrics::pops`];
+//! - efficiency: per task, 1 / the sum of the declared costs of its commands, a failed command
+//!   costing [`FAILED_COMMAND_COST`], and 0 for a task that failed; averaged over tasks.
+
+use rae_core::acting::sim::{run_with, Script, Sim};
+use rae_core::plan::{Lookahead, Upom, Utility};
+use rae_core::{Choose, CommandId, Domain, Event, InstanceId, Rae, Status, Trace};
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
+
+/// What a failed command costs in the efficiency (the authors' constant).
+pub const FAILED_COMMAND_COST: u32 = 20;
+
+/// A trace that counts what the authors' metrics need, for one task at a time.
+pub struct Metrics<D: Domain> {
+    running: HashMap<CommandId, u16>,
+    /// Retries: a failed method replaced by another candidate.
+    pub retries: u32,
+    /// Every `Retry` pop, cascades included (what the project counted before).
+    pub pops: u32,
+    /// The summed cost of the commands, failed ones at [`FAILED_COMMAND_COST`].
+    pub cost: u32,
+    _d: core::marker::PhantomData<D>,
+}
+
+impl<D: Domain> Default for Metrics<D> {
+    fn default() -> Self {
+        Metrics {
+            running: HashMap::new(),
+            retries: 0,
+            pops: 0,
+            cost: 0,
+            _d: core::marker::PhantomData,
+        }
+    }
+}
+
+impl<D: Domain> Trace<D> for Metrics<D> {
+    fn record(&mut self, event: &Event<'_, D>) {
+        match event {
+            Event::Push { retry: true, .. } => self.retries += 1,
+            Event::Retry { .. } => self.pops += 1,
+            Event::Trigger { id, command, .. } => {
+                self.running.insert(*id, D::cost(command));
+            }
+            Event::TriggerFailed { .. } => self.cost += FAILED_COMMAND_COST,
+            Event::Status { id, status, .. } => match status {
+                Status::Done => self.cost += u32::from(self.running.remove(id).unwrap_or(1)),
+                Status::Failed(_) => {
+                    self.running.remove(id);
+                    self.cost += FAILED_COMMAND_COST;
+                }
+                Status::Running => {}
+            },
+            _ => {}
+        }
+    }
+}
+
+/// A chooser that times every decision of the one it wraps.
+pub struct Timed<D: Domain> {
+    /// The chooser.
+    pub inner: Box<dyn Choose<D>>,
+    /// How long each decision took.
+    pub times: Vec<Duration>,
+}
+
+impl<D: Domain> Choose<D> for Timed<D> {
+    fn choose(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+    ) -> Option<D::Method> {
+        let t = Instant::now();
+        let m = self.inner.choose(task, state, tried);
+        self.times.push(t.elapsed());
+        m
+    }
+}
+
+/// One row of the table: the metrics of one chooser over the problems.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The chooser's name.
+    pub name: String,
+    /// Tasks acted on.
+    pub tasks: u32,
+    /// Tasks accomplished.
+    pub accomplished: u32,
+    /// Retries as the authors count them.
+    pub retries: u32,
+    /// Every `Retry` pop.
+    pub pops: u32,
+    /// The sum over tasks of each task's efficiency.
+    pub efficiency_sum: f64,
+    /// The median time of a decision.
+    pub median: Duration,
+}
+
+impl Row {
+    /// Tasks accomplished / tasks.
+    pub fn success_ratio(&self) -> f64 {
+        f64::from(self.accomplished) / f64::from(self.tasks.max(1))
+    }
+    /// Retries / tasks.
+    pub fn retry_ratio(&self) -> f64 {
+        f64::from(self.retries) / f64::from(self.tasks.max(1))
+    }
+    /// Mean efficiency per task.
+    pub fn efficiency(&self) -> f64 {
+        self.efficiency_sum / f64::from(self.tasks.max(1))
+    }
+}
+
+/// What one task's run gives the metrics: whether it was accomplished, and its trace.
+pub fn act_one<D: Domain, W: rae_core::acting::sim::World<D>, C: Choose<D>>(
+    xi: D::State,
+    world: W,
+    task: D::Task,
+    chooser: &mut C,
+) -> (bool, Metrics<D>) {
+    let tasks = [(0, task)];
+    let mut rae = Rae::<D, 1, 16>::new(xi);
+    let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(&tasks)).expect("no faults");
+    let mut metrics = Metrics::default();
+    run_with(&mut rae, &mut sim, &mut metrics, chooser, 400);
+    (sim.outcomes().0 == 1, metrics)
+}
+
+/// The choosers of the table, by name.
+pub const CHOOSERS: [&str; 8] = [
+    "first-applicable",
+    "SeRPE lookahead",
+    "UPOM eff 5",
+    "UPOM eff 25",
+    "UPOM eff 100",
+    "UPOM succ 5",
+    "UPOM succ 25",
+    "UPOM succ 100",
+];
+
+/// The slippery docks' row for chooser `k` of [`CHOOSERS`], over `problems` problems from
+/// `seed`.
+pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
+    use domains::slippery::{sim, Domain as S};
+    let upom = |n: u32, u: Utility| Box::new(Upom::<S, 16, 512>::new(n, u, seed));
+    let chooser: Box<dyn Choose<S>> = match k {
+        0 => Box::new(rae_core::FirstApplicable),
+        1 => Box::new(Lookahead::<S, 16, 64>::new(20_000)),
+        2..=4 => upom([5, 25, 100][k - 2], Utility::Efficiency),
+        _ => upom([5, 25, 100][k - 5], Utility::Success),
+    };
+    let mut timed = Timed {
+        inner: chooser,
+        times: Vec::new(),
+    };
+    let mut row = Row {
+        name: CHOOSERS[k].to_string(),
+        tasks: 0,
+        accomplished: 0,
+        retries: 0,
+        pops: 0,
+        efficiency_sum: 0.0,
+        median: Duration::ZERO,
+    };
+    for p in 0..u64::from(problems) {
+        let (s, task) = sim::generate(seed.wrapping_add(p));
+        // The world's slips are the same for every chooser on a problem.
+        let world = sim::SlipperyWorld::new(s.clone(), seed ^ (p << 20) ^ 0x5EED);
+        let (ok, m) = act_one(s, world, task, &mut timed);
+        row.tasks += 1;
+        row.accomplished += u32::from(ok);
+        row.retries += m.retries;
+        row.pops += m.pops;
+        if ok {
+            row.efficiency_sum += 1.0 / f64::from(m.cost.max(1));
+        }
+    }
+    timed.times.sort();
+    row.median = timed
+        .times
+        .get(timed.times.len() / 2)
+        .copied()
+        .unwrap_or_default();
+    row
+}
+
+/// The table of every chooser on the slippery docks, as printed by `rae-host upom`.
+pub fn table(problems: u32, seed: u64) -> String {
+    let mut out = format!(
+        "slippery docks, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
+        "chooser", "success", "retry", "efficiency", "pops", "median µs"
+    );
+    for k in 0..CHOOSERS.len() {
+        let r = slippery_row(k, problems, seed);
+        out += &format!(
+            "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
+            r.name,
+            r.success_ratio(),
+            r.retry_ratio(),
+            r.efficiency(),
+            r.pops,
+            r.median.as_secs_f64() * 1e6
+        );
+    }
+    out
+}

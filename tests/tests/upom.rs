@@ -1,0 +1,119 @@
+//! UPOM and the authors' metrics: a hand-checked run of the slippery docks, UPOM's choices on
+//! a tiny domain where the answer is known, and a small seeded slice of the evaluation.
+
+use domains::slippery::{self as sl, Domain as S};
+use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
+use rae_core::plan::{Rng, Upom, Utility};
+use rae_core::{Choose, Domain as _, FirstApplicable, Rae, Reason};
+use rae_host::upom::{slippery_row, Metrics, FAILED_COMMAND_COST};
+
+fn start() -> sl::State {
+    let mut s = sl::State::default();
+    s.apply(&sl::Fact::Loc {
+        r: sl::R1,
+        value: sl::D1,
+    })
+    .unwrap();
+    s.apply(&sl::Fact::Pos {
+        c: sl::C1,
+        value: sl::D1,
+    })
+    .unwrap();
+    s
+}
+
+/// deliver(c1, d2) from d1 in a world that never slips, but with the first fast move failing:
+/// load (1), move_to fails (20), Retry picks the crawl (3), unload (1).
+#[test]
+fn metrics_as_the_authors_count_them() {
+    let tasks = [(
+        0,
+        sl::Task::Deliver {
+            c: sl::C1,
+            d: sl::D2,
+        },
+    )];
+    let faults = [Fault {
+        command: sl::Command::MoveTo {
+            r: sl::R1,
+            from: sl::D1,
+            to: sl::D2,
+        },
+        occurrence: 1,
+        reason: Reason::Platform(1),
+    }];
+    let script = Script {
+        faults: &faults,
+        ..Script::tasks(&tasks)
+    };
+    let mut rae = Rae::<S, 1, 16>::new(start());
+    let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script).unwrap();
+    let mut m = Metrics::<S>::default();
+    run_with(&mut rae, &mut sim, &mut m, &mut FirstApplicable, 100);
+    assert_eq!(sim.outcomes(), (1, 0));
+    assert_eq!(m.cost, 1 + FAILED_COMMAND_COST + 3 + 1);
+    // One failed method replaced by another candidate: one retry, one pop.
+    assert_eq!((m.retries, m.pops), (1, 1));
+}
+
+/// The declared costs and weights reach the generated domain.
+#[test]
+fn declared_costs_and_weights() {
+    let mv = sl::Command::MoveTo {
+        r: sl::R1,
+        from: sl::D1,
+        to: sl::D2,
+    };
+    let crawl = sl::Command::Crawl {
+        r: sl::R1,
+        from: sl::D1,
+        to: sl::D2,
+    };
+    assert_eq!((S::cost(&mv), S::cost(&crawl)), (1, 3));
+    assert_eq!(S::failure(&mv), (0.34f64 * 65536.0).round() as u16);
+    assert_eq!(S::failure(&crawl), 0);
+}
+
+/// For navigate(r1, d2): by success, the sure crawl; by efficiency, the fast lane
+/// (0.66 × 1/1 against 1/3), which first-applicable takes too.
+#[test]
+fn upom_chooses_by_its_utility() {
+    let task = sl::Task::Navigate {
+        r: sl::R1,
+        d: sl::D2,
+    };
+    let s = start();
+    let name = |m: Option<sl::Method>| m.map(|m| m.to_string()).unwrap_or_default();
+    let mut succ = Upom::<S, 16, 256>::new(100, Utility::Success, 7);
+    assert!(name(succ.choose(&task, &s, &[])).starts_with("m_slow"));
+    let mut eff = Upom::<S, 16, 256>::new(100, Utility::Efficiency, 7);
+    assert!(name(eff.choose(&task, &s, &[])).starts_with("m_fast"));
+    let first = <FirstApplicable as Choose<S>>::choose(&mut FirstApplicable, &task, &s, &[]);
+    assert!(name(first).starts_with("m_fast"));
+    // Both candidates were tried at the root, and the visits add up to the rollouts.
+    let visits: u32 = succ.root_stats().map(|(_, n, _)| n).sum();
+    assert_eq!((succ.root_stats().count(), visits), (2, 100));
+}
+
+#[test]
+fn the_generator_is_seeded() {
+    let (mut a, mut b) = (Rng::new(3), Rng::new(3));
+    assert!((0..100).all(|_| a.next_u64() == b.next_u64()));
+    assert_eq!(sl::sim::generate(9), sl::sim::generate(9));
+    assert!((0..1000).all(|_| a.below(7) < 7));
+}
+
+/// A small slice of the evaluation: UPOM at 100 rollouts by success is at least as successful
+/// as first-applicable on the slippery docks, and the ratios are ratios.
+#[test]
+fn a_small_slice_of_the_evaluation() {
+    let first = slippery_row(0, 20, 3);
+    let upom = slippery_row(7, 20, 3);
+    assert_eq!((first.tasks, upom.tasks), (20, 20));
+    assert!(upom.success_ratio() >= first.success_ratio());
+    for r in [&first, &upom] {
+        assert!((0.0..=1.0).contains(&r.success_ratio()));
+        assert!(r.efficiency() <= r.success_ratio());
+        assert!(r.retries <= r.pops);
+    }
+}
