@@ -136,19 +136,27 @@ pub struct Recorder {
     pub metrics: Metrics,
     /// The platform's names for its failure codes, if it gave any.
     names: Option<CodeNames>,
+    /// The declared cost of each command in flight, for [`Metrics::cost`].
+    costs: BTreeMap<(StackId, u16), u16>,
 }
 
-/// The figures of a run, as the RAE+UPOM evaluations report them.
+/// The figures of a run: the authors' (Patra et al.) success ratio, retry ratio and efficiency,
+/// and the project's earlier counts beside them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Metrics {
     /// External tasks and events read.
     pub tasks: u32,
     /// Of those, accomplished.
     pub accomplished: u32,
-    /// `Retry` calls.
+    /// `Retry` pops, every pop of a failure cascading up a stack counted (the earlier count).
     pub retries: u32,
-    /// Commands triggered: the run's total command cost, each command costing 1.
+    /// Retries as the authors count them: a failed method replaced by another candidate.
+    pub retried: u32,
+    /// Commands triggered (each costing 1: the earlier efficiency's cost).
     pub commands: u32,
+    /// The commands' declared costs, a failed command costing
+    /// [`crate::upom::FAILED_COMMAND_COST`].
+    pub cost: u32,
 }
 
 impl Metrics {
@@ -166,6 +174,18 @@ impl Metrics {
     pub fn efficiency(&self) -> f64 {
         ratio(1, self.commands)
     }
+
+    /// The authors' retries per external task: only retries with another candidate.
+    pub fn authors_retry_ratio(&self) -> f64 {
+        ratio(self.retried, self.tasks)
+    }
+
+    /// The authors' efficiency: 1 / the declared cost for an accomplished task, 0 for a failed
+    /// one. Over several tasks, whose costs the run does not split, it is the accomplished share
+    /// times 1 / the run's cost, which is their mean when there is one task.
+    pub fn authors_efficiency(&self) -> f64 {
+        self.success_ratio() * ratio(1, self.cost)
+    }
 }
 
 fn ratio(a: u32, b: u32) -> f64 {
@@ -180,13 +200,15 @@ impl std::fmt::Display for Metrics {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "success ratio {:.2} ({}/{}), retry ratio {:.2} ({} retries), efficiency {:.3} (1/{} commands)",
+            "success ratio {:.2} ({}/{}), retry ratio {:.2} ({} retries; {} pops), efficiency {:.3} (cost {}; 1/{} commands)",
             self.success_ratio(),
             self.accomplished,
             self.tasks,
-            self.retry_ratio(),
+            self.authors_retry_ratio(),
+            self.retried,
             self.retries,
-            self.efficiency(),
+            self.authors_efficiency(),
+            self.cost,
             self.commands
         )
     }
@@ -527,7 +549,17 @@ impl<D: Domain> Trace<D> for Recorder {
         match event {
             Event::Read { .. } => self.metrics.tasks += 1,
             Event::Retry { .. } => self.metrics.retries += 1,
-            Event::Trigger { .. } => self.metrics.commands += 1,
+            Event::Push { retry: true, .. } => self.metrics.retried += 1,
+            Event::Trigger {
+                stack, id, command, ..
+            } => {
+                self.metrics.commands += 1;
+                self.costs.insert((*stack, id.0), D::cost(command));
+            }
+            Event::TriggerFailed { .. } => self.metrics.cost += crate::upom::FAILED_COMMAND_COST,
+            Event::Status {
+                stack, id, status, ..
+            } => self.metrics.cost += command_cost(&mut self.costs, (*stack, id.0), status),
             Event::Outcome {
                 outcome: Outcome::Accomplished,
                 ..
@@ -539,5 +571,22 @@ impl<D: Domain> Trace<D> for Recorder {
         }
         self.lines
             .push((self.tick, describe_named(event, self.names())));
+    }
+}
+
+/// What a command's status adds to the run's cost: its declared cost when done,
+/// [`crate::upom::FAILED_COMMAND_COST`] when failed, nothing while it runs.
+fn command_cost(
+    costs: &mut BTreeMap<(StackId, u16), u16>,
+    key: (StackId, u16),
+    status: &Status,
+) -> u32 {
+    match status {
+        Status::Running => 0,
+        Status::Done => u32::from(costs.remove(&key).unwrap_or(1)),
+        Status::Failed(_) => {
+            costs.remove(&key);
+            crate::upom::FAILED_COMMAND_COST
+        }
     }
 }

@@ -47,13 +47,22 @@ fn metrics_as_the_authors_count_them() {
         ..Script::tasks(&tasks)
     };
     let mut rae = Rae::<S, 1, 16>::new(start());
-    let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script).unwrap();
+    let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script.clone()).unwrap();
     let mut m = Metrics::<S>::default();
     run_with(&mut rae, &mut sim, &mut m, &mut FirstApplicable, 100);
     assert_eq!(sim.outcomes(), (1, 0));
     assert_eq!(m.cost, 1 + FAILED_COMMAND_COST + 3 + 1);
     // One failed method replaced by another candidate: one retry, one pop.
     assert_eq!((m.retries, m.pops), (1, 1));
+
+    // The log's metrics count the same.
+    let mut rae = Rae::<S, 1, 16>::new(start());
+    let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script).unwrap();
+    let mut rec = rae_host::render::Recorder::new();
+    run_with(&mut rae, &mut sim, &mut rec, &mut FirstApplicable, 100);
+    let r = rec.metrics;
+    assert_eq!((r.retried, r.retries, r.cost, r.commands), (1, 1, 25, 4));
+    assert_eq!(r.authors_efficiency(), 1.0 / 25.0);
 }
 
 /// The declared costs and weights reach the generated domain.
