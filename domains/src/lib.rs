@@ -8,6 +8,7 @@
 //!   a seeded generator of random problems (10, 100 and 400 blocks).
 //! - [`docks`]: robots moving containers between piles at docks (the slides' SeRPE example),
 //!   with descriptive models of its commands.
+//! - [`charger`]: a chargeable robot (battery, charger), after the UPOM authors' benchmark.
 //! - [`slippery`]: docks with a fast lane that slips, for UPOM: weighted models and costs.
 //!
 //! The domains are `no_std` like the engine; their simulated worlds and scripted scenarios are
@@ -16,6 +17,7 @@
 #![deny(missing_docs)]
 
 pub mod blocks;
+pub mod charger;
 pub mod docks;
 pub mod door;
 pub mod fetch;

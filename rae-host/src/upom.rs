@@ -1,5 +1,6 @@
 //! The authors' metrics and the evaluation of `rae-host upom`: seeded random problems of the
-//! slippery docks acted on with first-applicable, SeRPE lookahead and UPOM.
+//! slippery docks and of the chargeable robot acted on with first-applicable, SeRPE lookahead
+//! and UPOM.
 //!
 //! The metrics, as Patra et al. define them:
 //! - success ratio: tasks accomplished / tasks;
@@ -150,11 +151,34 @@ pub const CHOOSERS: [&str; 8] = [
 /// The slippery docks' row for chooser `k` of [`CHOOSERS`], over `problems` problems from
 /// `seed`.
 pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::slippery::{sim, Domain as S};
-    let upom = |n: u32, u: Utility| Box::new(Upom::<S, 16, 512>::new(n, u, seed));
-    let chooser: Box<dyn Choose<S>> = match k {
+    use domains::slippery::sim;
+    row(k, problems, seed, |p, w| {
+        let (s, task) = sim::generate(p);
+        (s.clone(), sim::SlipperyWorld::new(s, w), task)
+    })
+}
+
+/// The chargeable robot's row for chooser `k` of [`CHOOSERS`], over `problems` problems from
+/// `seed`.
+pub fn charger_row(k: usize, problems: u32, seed: u64) -> Row {
+    use domains::charger::sim;
+    row(k, problems, seed, |p, w| {
+        let (s, task) = sim::generate(p);
+        (s.clone(), sim::ChargerWorld::new(s, w), task)
+    })
+}
+
+/// Chooser `k` over `problems` problems of `problem(seed of the problem, seed of its world)`.
+fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
+    k: usize,
+    problems: u32,
+    seed: u64,
+    problem: impl Fn(u64, u64) -> (D::State, W, D::Task),
+) -> Row {
+    let upom = |n: u32, u: Utility| Box::new(Upom::<D, 16, 512>::new(n, u, seed));
+    let chooser: Box<dyn Choose<D>> = match k {
         0 => Box::new(rae_core::FirstApplicable),
-        1 => Box::new(Lookahead::<S, 16, 64>::new(20_000)),
+        1 => Box::new(Lookahead::<D, 16, 64>::new(20_000)),
         2..=4 => upom([5, 25, 100][k - 2], Utility::Efficiency),
         _ => upom([5, 25, 100][k - 5], Utility::Success),
     };
@@ -172,9 +196,8 @@ pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
         median: Duration::ZERO,
     };
     for p in 0..u64::from(problems) {
-        let (s, task) = sim::generate(seed.wrapping_add(p));
-        // The world's slips are the same for every chooser on a problem.
-        let world = sim::SlipperyWorld::new(s.clone(), seed ^ (p << 20) ^ 0x5EED);
+        // The world's draws are the same for every chooser on a problem.
+        let (s, world, task) = problem(seed.wrapping_add(p), seed ^ (p << 20) ^ 0x5EED);
         let (ok, m) = act_one(s, world, task, &mut timed);
         row.tasks += 1;
         row.accomplished += u32::from(ok);
@@ -193,23 +216,34 @@ pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
     row
 }
 
-/// The table of every chooser on the slippery docks, as printed by `rae-host upom`.
+/// A domain's row for chooser `k`, over `problems` problems from `seed`.
+type RowOf = fn(usize, u32, u64) -> Row;
+
+/// The table of every chooser on each domain, as printed by `rae-host upom`.
 pub fn table(problems: u32, seed: u64) -> String {
-    let mut out = format!(
-        "slippery docks, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
-        "chooser", "success", "retry", "efficiency", "pops", "median µs"
-    );
-    for k in 0..CHOOSERS.len() {
-        let r = slippery_row(k, problems, seed);
+    let mut out = String::new();
+    let domains: [(&str, RowOf); 2] = [
+        ("slippery docks", slippery_row),
+        ("chargeable robot", charger_row),
+    ];
+    for (name, f) in domains {
         out += &format!(
-            "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
-            r.name,
-            r.success_ratio(),
-            r.retry_ratio(),
-            r.efficiency(),
-            r.pops,
-            r.median.as_secs_f64() * 1e6
+            "{name}, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
+            "chooser", "success", "retry", "efficiency", "pops", "median µs"
         );
+        for k in 0..CHOOSERS.len() {
+            let r = f(k, problems, seed);
+            out += &format!(
+                "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
+                r.name,
+                r.success_ratio(),
+                r.retry_ratio(),
+                r.efficiency(),
+                r.pops,
+                r.median.as_secs_f64() * 1e6
+            );
+        }
+        out += "\n";
     }
     out
 }

@@ -5,7 +5,7 @@ use domains::slippery::{self as sl, Domain as S};
 use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
 use rae_core::plan::{Rng, Upom, Utility};
 use rae_core::{Choose, Domain as _, FirstApplicable, Rae, Reason};
-use rae_host::upom::{slippery_row, Metrics, FAILED_COMMAND_COST};
+use rae_host::upom::{charger_row, slippery_row, Metrics, FAILED_COMMAND_COST};
 
 fn start() -> sl::State {
     let mut s = sl::State::default();
@@ -125,4 +125,18 @@ fn a_small_slice_of_the_evaluation() {
         assert!(r.efficiency() <= r.success_ratio());
         assert!(r.retries <= r.pops);
     }
+}
+
+/// The chargeable robot's rows are computed as defined, whatever their values.
+#[test]
+fn the_chargeable_robot_slice() {
+    for k in [0, 4] {
+        let r = charger_row(k, 10, 5);
+        assert_eq!(r.tasks, 10);
+        assert!(r.efficiency() <= r.success_ratio() && r.retries <= r.pops);
+    }
+    // The battery decides: a move longer than the charge cannot be made.
+    let (s, _) = domains::charger::sim::generate(5);
+    let b = s.battery(domains::charger::R1);
+    assert!(b.is_some_and(|b| (1..=4).contains(&b)));
 }
