@@ -13,3 +13,4 @@ pub mod qemu;
 pub mod remote;
 pub mod render;
 pub mod run;
+pub mod upom;

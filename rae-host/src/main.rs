@@ -42,6 +42,10 @@ fn main() -> ExitCode {
         Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
         Some(Command::Bounds) => bounds::print(),
+        Some(Command::Upom { problems, seed }) => {
+            print!("{}", rae_host::upom::table(problems, seed));
+            ExitCode::SUCCESS
+        }
         Some(Command::WireSizes) => {
             wire_sizes();
             ExitCode::SUCCESS

@@ -159,6 +159,10 @@ pub struct Signature {
     pub timeout: Option<u32>,
     /// Declared `#[external]`: accepted from the wire.
     pub external: bool,
+    /// A command's declared cost (1 by default).
+    pub cost: u16,
+    /// The chance, in 65536ths, that a command's weighted model fails (0: deterministic).
+    pub failure: u16,
 }
 
 pub struct MethodInfo {

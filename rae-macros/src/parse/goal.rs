@@ -26,5 +26,7 @@ pub(super) fn goal(input: ParseStream) -> syn::Result<Sig> {
         priority: None,
         timeout: None,
         external,
+        cost: None,
+        odds: None,
     })
 }
