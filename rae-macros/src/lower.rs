@@ -15,6 +15,7 @@ mod check;
 mod control;
 mod depth;
 mod ir;
+mod local_ty;
 mod operators;
 mod spin;
 

@@ -10,11 +10,13 @@ use syn::{parenthesized, Attribute, Expr, Ident, Item, LitInt, Stmt, Token};
 
 mod action;
 mod goal;
+mod locals;
 mod method;
 mod state;
 
 use action::sig;
 use goal::goal;
+pub use locals::RANGE_MACRO;
 use method::method;
 use state::state_items;
 pub use state::type_expr;

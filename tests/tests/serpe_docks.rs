@@ -134,9 +134,27 @@ fn bounds_and_unknown_models_are_reported() {
         serpe.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 2),
         PlanOutcome::Bound(Bound::Nodes)
     );
-    let mut shallow: Serpe<slides::Domain, 1, 32> = Serpe::new();
+    // A DEPTH below MIN_DEPTH does not compile; at MIN_DEPTH (3), uncovering container3 of a
+    // generated problem recurses past it; a deeper planner is not stopped by its depth.
+    let s = generate(Size {
+        containers: 48,
+        piles: 12,
+        docks: 6,
+        robots: 3,
+    })
+    .unwrap();
+    let deep_task = large::Task::PutInPile {
+        c: large::Container::nth(3).unwrap(),
+        p: large::Pile::nth(11).unwrap(),
+    };
+    let mut shallow: Serpe<large::Domain, 3, 256> = Serpe::new();
     assert_eq!(
-        shallow.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 10_000),
+        shallow.run(&deep_task, &s, &[], 100_000),
+        PlanOutcome::Bound(Bound::Depth)
+    );
+    let mut deep: Serpe<large::Domain, 16, 256> = Serpe::new();
+    assert_ne!(
+        deep.run(&deep_task, &s, &[], 100_000),
         PlanOutcome::Bound(Bound::Depth)
     );
     let mut short: Serpe<slides::Domain, 16, 2> = Serpe::new();

@@ -155,6 +155,10 @@ pub trait Domain: Sized + 'static {
     /// The longest chain of tasks the methods can nest without repeating one: a stack needs at
     /// least this `DEPTH` before any recursion. Checked when an engine is built.
     const MIN_DEPTH: usize;
+    /// What a compile-time check says when an engine's or planner's `DEPTH` is below
+    /// [`Domain::MIN_DEPTH`]; the macro writes the domain's name and the value needed.
+    const DEPTH_TOO_SMALL: &'static str =
+        "DEPTH is below the domain's task hierarchy (Domain::MIN_DEPTH)";
     /// The most effects one command's descriptive model has.
     const MAX_EFFECTS: usize;
     /// The most basic operations (reads, tests, arithmetic, constants, one per jump or step)

@@ -157,6 +157,9 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
             assert!(DEPTH >= 1 && DEPTH <= 255, "DEPTH must be in 1..=255");
             assert!(LEN >= 1 && LEN <= 65535, "LEN must be in 1..=65535");
             assert!(THREADS >= 1 && THREADS <= 8, "THREADS must be in 1..=8");
+            if DEPTH < D::MIN_DEPTH {
+                panic!("{}", D::DEPTH_TOO_SMALL);
+            }
             assert!(
                 D::MAX_EFFECTS <= model::EFFECTS,
                 "a command's model has more effects than acting::model::EFFECTS"

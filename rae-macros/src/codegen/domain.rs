@@ -237,6 +237,9 @@ fn domain_impl(
     hash: u32,
 ) -> syn::ItemImpl {
     let min_depth = figures.min_depth;
+    let depth_too_small = format!(
+        "DEPTH is below MIN_DEPTH = {min_depth} of domain `{name}`, the longest chain of tasks its methods nest: give the engine or planner a DEPTH of {min_depth} or more"
+    );
     let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
     let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
     let TaskArms {
@@ -251,6 +254,7 @@ fn domain_impl(
             const NAME: &'static str = #name;
             const HASH: u32 = #hash;
             const MIN_DEPTH: usize = #min_depth;
+            const DEPTH_TOO_SMALL: &'static str = #depth_too_small;
             const MAX_EFFECTS: usize = #max_effects;
             const MAX_RESUME_OPS: u32 = #max_resume_ops;
             const MAX_INSTANCES: u32 = #max_instances;

@@ -37,61 +37,14 @@ impl Lower<'_> {
         self.scopes.push(Vec::new());
         for (k, s) in stmts.iter().enumerate() {
             let Some(c) = cur else {
-                let after = if let Some(Stmt::Expr(Expr::Break(_), _)) =
-                    k.checked_sub(1).map(|p| &stmts[p])
-                {
-                    "`break`"
-                } else {
-                    "`fail`"
-                };
-                self.err(
-                    s.span(),
-                    format!("unreachable: this comes after {after}; remove it"),
-                );
+                let before = k.checked_sub(1).map(|p| &stmts[p]);
+                self.err(s.span(), unreachable_message(before));
                 break;
             };
             cur = self.stmt(s, c);
         }
         self.scopes.pop();
         cur
-    }
-
-    pub(super) fn local_ty(&mut self, t: &syn::Type) -> Option<Ty> {
-        let syn::Type::Path(p) = t else {
-            self.err(
-                t.span(),
-                "a local's type is an object type, `bool`, `Option<Type>` or an integer type",
-            );
-            return None;
-        };
-        let seg = p.path.segments.last()?;
-        let name = seg.ident.to_string();
-        if let Some((lo, hi)) = IntKind::from_name(&name).map(IntKind::bounds) {
-            return Some(Ty::Int { lo, hi });
-        }
-        if name == "bool" {
-            return Some(Ty::Bool);
-        }
-        if name == "Option" {
-            if let syn::PathArguments::AngleBracketed(a) = &seg.arguments {
-                if let Some(syn::GenericArgument::Type(inner)) = a.args.first() {
-                    let mut ty = self.local_ty(inner)?;
-                    if let Ty::Obj(s) = &mut ty {
-                        s.nil = true;
-                        return Some(ty);
-                    }
-                }
-            }
-            self.err(t.span(), "`Option` takes an object type: `Option<Type>`");
-            return None;
-        }
-        match self.m.type_names.get(&name) {
-            Some(&ty) => Some(self.obj_ty(ty)),
-            None => {
-                self.err(seg.ident.span(), format!("unknown object type `{name}`"));
-                None
-            }
-        }
     }
 
     pub(super) fn stmt(&mut self, s: &Stmt, cur: usize) -> Option<usize> {
@@ -140,11 +93,10 @@ impl Lower<'_> {
                 let Ok(value) = self.expr(&init.expr) else {
                     return Some(cur);
                 };
-                let ty = match annot {
-                    Some(t) => match self.local_ty(t) {
-                        Some(ty) => ty,
-                        None => return Some(cur),
-                    },
+                // An annotation that did not check is reported; the local is still declared,
+                // with its value's range, so later uses give no second error.
+                let ty = match annot.and_then(|t| self.local_ty(t)) {
+                    Some(ty) => ty,
                     None => match value.ty {
                         Ty::Int { .. } => Ty::Int {
                             lo: i32::MIN as i64,
@@ -501,5 +453,17 @@ impl Lower<'_> {
                 Some(cur)
             }
         }
+    }
+}
+
+/// Why a statement after `before` can never run: what ended every path.
+fn unreachable_message(before: Option<&Stmt>) -> String {
+    match before {
+        Some(Stmt::Expr(Expr::Break(_), _)) => {
+            "unreachable: this comes after `break`; remove it".into()
+        }
+        Some(Stmt::Expr(Expr::Loop(_), _)) => "unreachable: the `loop` before this never ends, since no `break` leaves it; add a `break` where the loop is done, or remove this".into(),
+        Some(Stmt::Expr(Expr::If(_), _)) => "unreachable: every branch of the `if` before this ends the method (`fail`, or a `loop` with no `break`); remove this, or let a branch go on".into(),
+        _ => "unreachable: this comes after `fail`; remove it".into(),
     }
 }

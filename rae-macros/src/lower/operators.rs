@@ -211,7 +211,8 @@ impl Lower<'_> {
         let (value, other, range) = match (constant(l), constant(r)) {
             (None, Some(v)) => (v, &l.ty, (a0, a1)),
             (Some(v), None) => (v, &r.ty, (b0, b1)),
-            _ => return None,
+            (None, None) => return self.ordered_ranges(op, &l.ty, &r.ty),
+            (Some(_), Some(_)) => return None,
         };
         if value >= range.0 && value <= range.1 {
             return None;
@@ -226,6 +227,34 @@ impl Lower<'_> {
         Some(format!(
             "`{value}` is outside {}, so this test is always {holds}; compare with a value in the range",
             self.m.describe(other)
+        ))
+    }
+
+    /// An ordering between two integer ranges whose outcome the ranges fix: one lies wholly
+    /// below (or at) the other.
+    fn ordered_ranges(&self, op: CmpOp, l: &Ty, r: &Ty) -> Option<String> {
+        let (Ty::Int { lo: a0, hi: a1 }, Ty::Int { lo: b0, hi: b1 }) = (l, r) else {
+            return None;
+        };
+        let (always_true, always_false) = match op {
+            CmpOp::Lt => (a1 < b0, a0 >= b1),
+            CmpOp::Le => (a1 <= b0, a0 > b1),
+            CmpOp::Gt => (a0 > b1, a1 <= b0),
+            CmpOp::Ge => (a0 >= b1, a1 < b0),
+            CmpOp::Eq | CmpOp::Ne => (false, false),
+        };
+        if !always_true && !always_false {
+            return None;
+        }
+        let side = if a1 <= b0 {
+            "at or below"
+        } else {
+            "at or above"
+        };
+        Some(format!(
+            "{} lies wholly {side} {}, so this test is always {always_true}; compare values whose ranges overlap",
+            self.m.describe(l),
+            self.m.describe(r),
         ))
     }
 }

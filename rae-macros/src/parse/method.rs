@@ -3,7 +3,7 @@
 use super::*;
 use syn::parse::ParseStream;
 use syn::punctuated::Punctuated;
-use syn::{braced, parenthesized, token, Attribute, Expr, Ident, Token};
+use syn::{parenthesized, token, Attribute, Expr, Ident, Token};
 
 /// `name(params) for task(args) [pre: test] { body }`
 pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
@@ -60,9 +60,13 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         }
         return Err(input.error(msg));
     }
-    let inner;
-    braced!(inner in input);
-    let body = inner.call(syn::Block::parse_within)?;
+    let group: proc_macro2::Group = input.parse()?;
+    let mut rewritten = proc_macro2::Group::new(
+        group.delimiter(),
+        super::locals::wrap_range_annotations(group.stream()),
+    );
+    rewritten.set_span(group.span());
+    let body = syn::parse2::<syn::Block>(proc_macro2::TokenTree::Group(rewritten).into())?.stmts;
     Ok(MethodDecl {
         docs,
         name,

@@ -242,10 +242,9 @@ impl<
             COMMANDS >= 1 && COMMANDS <= 255,
             "COMMANDS must be in 1..=255"
         );
-        assert!(
-            DEPTH >= D::MIN_DEPTH,
-            "DEPTH is below the domain's task hierarchy (Domain::MIN_DEPTH)"
-        );
+        if DEPTH < D::MIN_DEPTH {
+            panic!("{}", D::DEPTH_TOO_SMALL);
+        }
     };
 
     /// An engine with an empty agenda, acting from the state `xi`.
