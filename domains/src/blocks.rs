@@ -87,11 +87,11 @@ macro_rules! blocks {
                             move_one(b, goal(b));
                             done(b) = true;
                             todo(b) = false;
-                            if under != table { if done(under) == false { todo(under) = true; } }
+                            if under != table && under != hand { if done(under) == false { todo(under) = true; } }
                         } else if exists(|b: Block| todo(b) == true && pos(b) != table) {
                             let under = pos(b);
                             move_one(b, table);
-                            if under != table { if done(under) == false { todo(under) = true; } }
+                            if under != table && under != hand { if done(under) == false { todo(under) = true; } }
                         } else {
                             break
                         }

@@ -98,7 +98,7 @@ macro_rules! docks {
 
                 /// Nothing is on `c`.
                 m1_uncover(c: Container) for uncover(c)
-                pre: top(pile(c)) == c
+                pre: pile(c) != nil && top(pile(c)) == c
                 { }
 
                 /// Move what is on `c` to another pile at the same dock.
@@ -108,6 +108,7 @@ macro_rules! docks {
                 {
                     while top(p) != c {
                         let above = top(p);
+                        if above == nil { fail }
                         load(r, above, pos(above), p, d);
                         unload(r, above, top(other), other, d)
                     }
@@ -128,14 +129,14 @@ macro_rules! docks {
 
                 /// `d` is next to where `r` is.
                 m2_navigate(r: Robot, d: Dock) for navigate(r, d)
-                pre: loc(r) != d && adjacent(loc(r), d)
+                pre: loc(r) != d && loc(r) != nil && adjacent(loc(r), d)
                 {
                     move_to(r, loc(r), d)
                 }
 
                 /// Go through `via`, then on.
                 m3_navigate(r: Robot, via: Dock, d: Dock) for navigate(r, d)
-                pre: loc(r) != d && via != d && adjacent(loc(r), via)
+                pre: loc(r) != d && via != d && loc(r) != nil && adjacent(loc(r), via)
                 {
                     move_to(r, loc(r), via);
                     navigate(r, d)

@@ -16,6 +16,7 @@ mod control;
 mod depth;
 mod ir;
 mod local_ty;
+mod narrow;
 mod operators;
 mod spin;
 
@@ -42,6 +43,14 @@ struct Lower<'m> {
     in_branch: bool,
     /// The text of the test each `If`, `IfExists` and `WaitUntil` block ends with, by block.
     tests: std::collections::BTreeMap<usize, String>,
+    /// Ranges tests have narrowed expressions to, by the expression's text (see `narrow`).
+    facts: Vec<(String, Ty)>,
+    /// What each `==`/`!=` lowered says, by the comparison's node.
+    cmp_facts: std::collections::BTreeMap<usize, narrow::CmpFact>,
+    /// How many times `facts` were forgotten: a branch that had a step changes it.
+    forgets: usize,
+    /// The expressions a step made the checker forget a test about, for the message.
+    forgotten: std::collections::BTreeSet<String>,
 }
 
 type R<T> = Result<T, Reported>;
@@ -62,6 +71,10 @@ impl<'m> Lower<'m> {
             in_pre: true,
             in_branch: false,
             tests: std::collections::BTreeMap::new(),
+            facts: Vec::new(),
+            cmp_facts: std::collections::BTreeMap::new(),
+            forgets: 0,
+            forgotten: std::collections::BTreeSet::new(),
         }
     }
 
@@ -233,6 +246,25 @@ mod tests {
             move_to(r, l1);
         }));
         assert_eq!(errors, ["unreachable: this comes after `fail`; remove it"]);
+    }
+
+    #[test]
+    fn a_test_narrows_a_local_until_the_next_step() {
+        let (_, errors) = lowered(quote!({
+            let at: Location | nil = loc(r);
+            if at != nil && view(at) {
+                move_to(r, at);
+            }
+            if at == nil { fail }
+            if view(at) { move_to(r, l2) }
+            if view(at) { move_to(r, l1) }
+        }));
+        assert_eq!(errors.len(), 1, "{errors:?}");
+        assert!(errors[0].starts_with("`at` may be `nil`"), "{errors:?}");
+        assert!(
+            errors[0].ends_with("test again after the step)"),
+            "{errors:?}"
+        );
     }
 
     #[test]

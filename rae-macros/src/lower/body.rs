@@ -13,6 +13,13 @@ impl Lower<'_> {
     }
 
     pub(super) fn end(&mut self, b: usize, term: Term) {
+        if !matches!(
+            term,
+            Term::Goto(_) | Term::If { .. } | Term::IfExists { .. } | Term::Fail | Term::Done
+        ) {
+            // A step may change what any expression reads.
+            self.forget();
+        }
         let ops = std::mem::take(&mut self.open[b]);
         self.blocks[b] = Some(Block { ops, term });
     }
@@ -109,6 +116,8 @@ impl Lower<'_> {
                 let Ok(value) = self.coerce(value, &ty, init.expr.span(), &what) else {
                     return Some(cur);
                 };
+                // A new local may take the name an assumed expression used.
+                self.forget();
                 let k = self.new_local(&ident, ty.clone());
                 self.open[cur].push((k, value));
                 if let Some(scope) = self.scopes.last_mut() {
@@ -157,6 +166,7 @@ impl Lower<'_> {
             .get_ident()
             .map(|i| i.to_string())
             .unwrap_or_default();
+        self.forget();
         if name != "concurrent" {
             self.err(mac.span(), format!("`{name}!` is not a step; the body's one macro is `concurrent! {{ {{...}} {{...}} }}`"));
             return Some(cur);
@@ -420,6 +430,7 @@ impl Lower<'_> {
                 match self.lookup(&ident.to_string()) {
                     Some((Binding::Local(k), ty)) => {
                         let Ok(v) = self.expr(&a.right) else { return Some(cur) };
+                        self.forget();
                         let Ok(v) = self.coerce(v, &ty, a.right.span(), &format!("local `{ident}`")) else { return Some(cur) };
                         self.open[cur].push((k, v));
                     }

@@ -86,11 +86,36 @@ impl Lower<'_> {
         let mut out = Vec::new();
         let mut failed = false;
         for (a, p) in args.iter().zip(params) {
-            let Ok(v) = self.expr(a) else {
+            let Ok(mut v) = self.expr(a) else {
                 failed = true;
                 continue;
             };
             let what = format!("parameter `{}` of {kind} `{name}`", p.name);
+            if !narrow {
+                if let Some(t) = self.assumed(a) {
+                    v.ty = t;
+                }
+                if let Some((extra, value)) = self
+                    .outside(&v.ty, &p.ty)
+                    .filter(|_| self.m.overlap(&v.ty, &p.ty))
+                {
+                    let text = spin::text(quote::quote!(#a));
+                    let test = match value {
+                        Some(value) => format!(
+                            "`if {text} != {value} {{ ... }}` or `{text} != {value} && ...`"
+                        ),
+                        None => format!("`if {text} == ... {{ ... }}` with a value it must be"),
+                    };
+                    let again = if self.forgotten.contains(&text) {
+                        " (a test made before a step no longer holds after it: the step may have changed it; test again after the step)"
+                    } else {
+                        ""
+                    };
+                    self.err(a.span(), format!("`{text}` may be {extra}, which {what} does not take ({}): a read with it would fail; test it first, e.g. {test}{again}", self.m.describe(&p.ty)));
+                    failed = true;
+                    continue;
+                }
+            }
             if narrow {
                 match self.coerce(v, &p.ty, a.span(), &what) {
                     Ok(v) => out.push(v),

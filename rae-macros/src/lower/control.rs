@@ -16,14 +16,38 @@ impl Lower<'_> {
         if let Some((name, k, ty)) = bound.clone() {
             self.scopes.push(vec![(name, Binding::Local(k), ty)]);
         }
+        let (then_facts, else_facts) =
+            (self.facts_of(&i.cond, true), self.facts_of(&i.cond, false));
+        let outer = self.facts.clone();
+        let forgets = self.forgets;
+        self.assume(then_facts.clone());
         let t_end = self.stmts(&i.then_branch.stmts, then);
+        let then_kept = self.forgets == forgets;
         if bound.is_some() {
             self.scopes.pop();
         }
+        // The else-branch starts where the test was made, whatever the then-branch did.
+        self.facts = outer.clone();
+        let forgets = self.forgets;
+        self.assume(else_facts.clone());
         let e_end = match i.else_branch.as_ref().map(|(_, e)| &**e) {
             Some(Expr::Block(b)) => self.stmts(&b.block.stmts, els),
             Some(e) => self.step(e, els),
             None => Some(els),
+        };
+        let else_kept = self.forgets == forgets;
+        // After the `if`, what the branches that go on kept: a branch that ends the method
+        // (`if x == nil { fail }`) leaves the other's test behind it.
+        let kept = |facts: Vec<(String, Ty)>| {
+            let mut all = outer.clone();
+            all.extend(facts);
+            all
+        };
+        self.facts = match (t_end.is_some(), e_end.is_some()) {
+            (false, true) if else_kept => kept(else_facts),
+            (true, false) if then_kept => kept(then_facts),
+            (true, true) if then_kept && else_kept => outer,
+            _ => Vec::new(),
         };
         self.join(&[t_end, e_end])
     }
@@ -31,6 +55,8 @@ impl Lower<'_> {
     /// `while test { ... }`, the test binding its `exists` variable in the body.
     pub(super) fn while_step(&mut self, w: &syn::ExprWhile, cur: usize) -> Option<usize> {
         let before = self.errors.len();
+        // A later round starts after the body's steps: nothing from before the loop holds.
+        self.forget();
         let head = self.new_block();
         self.end(cur, Term::Goto(head));
         let body = self.new_block();
@@ -40,9 +66,11 @@ impl Lower<'_> {
             self.scopes.push(vec![(name, Binding::Local(k), ty)]);
         }
         self.loops.push((exit, true));
+        self.assume(self.facts_of(&w.cond, true));
         if let Some(end) = self.stmts(&w.body.stmts, body) {
             self.end(end, Term::Goto(head));
         }
+        self.forget();
         self.loops.pop();
         if bound.is_some() {
             self.scopes.pop();
@@ -54,6 +82,7 @@ impl Lower<'_> {
     /// `loop { ... }`: its exit is reachable only through a `break`.
     pub(super) fn loop_step(&mut self, l: &syn::ExprLoop, cur: usize) -> Option<usize> {
         let before = self.errors.len();
+        self.forget();
         let head = self.new_block();
         self.end(cur, Term::Goto(head));
         let exit = self.new_block();

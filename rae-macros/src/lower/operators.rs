@@ -63,7 +63,10 @@ impl Lower<'_> {
         match b.op {
             BinOp::And(_) | BinOp::Or(_) => {
                 let l = self.bool_expr(&b.left);
+                // The right side is tested only when the left is true (`&&`) or false (`||`).
+                let mark = self.assume(self.facts_of(&b.left, matches!(b.op, BinOp::And(_))));
                 let r = self.bool_expr(&b.right);
+                self.restore(mark);
                 let (l, r) = (Box::new(l?), Box::new(r?));
                 let kind = if matches!(b.op, BinOp::And(_)) {
                     EKind::And(l, r)
@@ -132,6 +135,7 @@ impl Lower<'_> {
         cmp: Option<CmpOp>,
     ) -> R<TExpr> {
         let op = cmp.unwrap_or(CmpOp::Eq);
+        self.cmp_facts.remove(&narrow::node_id(b));
         let l = self.expr(&b.left);
         let r = self.expr(&b.right);
         let (l, r) = (l?, r?);
@@ -175,6 +179,7 @@ impl Lower<'_> {
             );
             return Err(Reported);
         }
+        self.record_comparison(b, op, &l, &r);
         Ok(TExpr {
             kind: EKind::Cmp {
                 op,

@@ -1,0 +1,177 @@
+//! Narrowing: what a test that held (or failed) says about a value, so that a read whose
+//! argument may be `nil` or a symbol is accepted once a test rules those out.
+//!
+//! A comparison `e != table` (or `e == v`, `e != nil`) records, under `e`'s text, the range `e`
+//! has when the test is true and when it is false. The right side of `&&` (and of `||`, for a
+//! false left side), the then-branch of `if`/`while` and the else-branch see those ranges. A
+//! step or a local's assignment may change what `e` reads, so it forgets them all.
+
+use super::*;
+use crate::analyse::{Const, ObjSet, Ty};
+use syn::Expr;
+
+/// What a comparison says about the expression `key`: its range if the test holds, if not.
+#[derive(Clone)]
+pub(super) struct CmpFact {
+    key: String,
+    if_true: Option<Ty>,
+    if_false: Option<Ty>,
+}
+
+/// The identity of a syntax node for the length of one lowering: its address.
+pub(super) fn node_id<T>(node: &T) -> usize {
+    node as *const T as usize
+}
+
+impl Lower<'_> {
+    /// Records what comparison `b` (lowered to `op` between `l` and `r`) says about its side
+    /// that is not a constant.
+    pub(super) fn record_comparison(
+        &mut self,
+        b: &syn::ExprBinary,
+        op: CmpOp,
+        l: &TExpr,
+        r: &TExpr,
+    ) {
+        if !matches!(op, CmpOp::Eq | CmpOp::Ne) {
+            return;
+        }
+        let (e, e_syn, other) = match (&l.kind, &r.kind) {
+            (EKind::Const(_), _) => (r, &*b.right, l),
+            _ => (l, &*b.left, r),
+        };
+        let Ty::Obj(set) = &e.ty else { return };
+        let equal = self.intersect(set, &other.ty).map(Ty::Obj);
+        let unequal = match other.kind {
+            EKind::Const(Const::Obj(id)) => Some(Ty::Obj(without(set, id))),
+            _ => None,
+        };
+        let (if_true, if_false) = match op {
+            CmpOp::Eq => (equal, unequal),
+            _ => (unequal, equal),
+        };
+        let fact = CmpFact {
+            key: spin::text(quote::quote!(#e_syn)),
+            if_true,
+            if_false,
+        };
+        self.cmp_facts.insert(node_id(b), fact);
+    }
+
+    /// The narrowings `cond` gives when it is `holds`.
+    pub(super) fn facts_of(&self, cond: &Expr, holds: bool) -> Vec<(String, Ty)> {
+        match cond {
+            Expr::Paren(p) => self.facts_of(&p.expr, holds),
+            Expr::Group(g) => self.facts_of(&g.expr, holds),
+            Expr::Unary(u) if matches!(u.op, syn::UnOp::Not(_)) => self.facts_of(&u.expr, !holds),
+            Expr::Binary(b) => match b.op {
+                syn::BinOp::And(_) if holds => {
+                    let mut f = self.facts_of(&b.left, true);
+                    f.extend(self.facts_of(&b.right, true));
+                    f
+                }
+                syn::BinOp::Or(_) if !holds => {
+                    let mut f = self.facts_of(&b.left, false);
+                    f.extend(self.facts_of(&b.right, false));
+                    f
+                }
+                _ => self
+                    .cmp_facts
+                    .get(&node_id(b))
+                    .and_then(|f| {
+                        let ty = if holds { &f.if_true } else { &f.if_false };
+                        ty.clone().map(|t| (f.key.clone(), t))
+                    })
+                    .into_iter()
+                    .collect(),
+            },
+            _ => Vec::new(),
+        }
+    }
+
+    /// Makes `facts` hold until [`Lower::forget`] or until the returned mark is restored.
+    pub(super) fn assume(&mut self, facts: Vec<(String, Ty)>) -> usize {
+        let mark = self.facts.len();
+        self.facts.extend(facts);
+        mark
+    }
+
+    /// Drops the facts assumed since `mark` (those a step already forgot stay forgotten).
+    pub(super) fn restore(&mut self, mark: usize) {
+        self.facts.truncate(mark);
+    }
+
+    /// A step or an assignment may change any value read: nothing assumed holds after it.
+    pub(super) fn forget(&mut self) {
+        let gone = self.facts.drain(..).map(|(k, _)| k);
+        self.forgotten.extend(gone);
+        self.forgets += 1;
+    }
+
+    /// The range assumed for the expression `e`: what every fact about it allows.
+    pub(super) fn assumed(&self, e: &Expr) -> Option<Ty> {
+        let key = spin::text(quote::quote!(#e));
+        let mut found: Option<Ty> = None;
+        for (_, t) in self.facts.iter().filter(|(k, _)| *k == key) {
+            found = Some(match (&found, t) {
+                (Some(Ty::Obj(a)), b) => self.intersect(a, b).map_or_else(|| t.clone(), Ty::Obj),
+                _ => t.clone(),
+            });
+        }
+        found
+    }
+
+    /// The values of `set` that are also in `other`.
+    fn intersect(&self, set: &ObjSet, other: &Ty) -> Option<ObjSet> {
+        let Ty::Obj(o) = other else { return None };
+        let mut out = ObjSet {
+            types: set.types.intersection(&o.types).copied().collect(),
+            syms: set
+                .syms
+                .iter()
+                .copied()
+                .filter(|s| self.m.obj_in(*s, o))
+                .collect(),
+            nil: set.nil && o.nil,
+        };
+        out.syms
+            .extend(o.syms.iter().copied().filter(|s| self.m.obj_in(*s, set)));
+        Some(out)
+    }
+
+    /// Why `v` cannot be a read's argument of range `p`: the values it may take outside it,
+    /// and one of them to test against, if it is `nil` or a symbol.
+    pub(super) fn outside(&self, v: &Ty, p: &Ty) -> Option<(String, Option<String>)> {
+        let (Ty::Obj(x), Ty::Obj(y)) = (v, p) else {
+            return None;
+        };
+        let mut extra: Vec<String> = Vec::new();
+        if x.nil && !y.nil {
+            extra.push("`nil`".into());
+        }
+        for s in &x.syms {
+            if !self.m.obj_in(*s, y) {
+                extra.push(format!("`{}`", self.m.obj_name(*s)));
+            }
+        }
+        for t in x.types.difference(&y.types) {
+            extra.push(format!("a {}", self.m.types[*t].name));
+        }
+        let first = extra
+            .first()
+            .filter(|e| e.starts_with('`'))
+            .map(|e| e.trim_matches('`').to_string());
+        (!extra.is_empty()).then(|| (extra.join(" or "), first))
+    }
+}
+
+/// `set` without the single value `id` (a type keeps its objects: only `nil` and symbols go).
+fn without(set: &ObjSet, id: u32) -> ObjSet {
+    let mut out = set.clone();
+    if id == 0 {
+        out.nil = false;
+    } else {
+        out.syms.remove(&id);
+    }
+    out
+}
