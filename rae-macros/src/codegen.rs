@@ -16,8 +16,10 @@ mod models;
 mod signatures;
 mod state;
 mod types;
+mod warnings;
 
 pub use domain::generate;
+pub use warnings::warnings;
 
 /// `move_to` → `MoveTo`.
 fn camel(name: &Ident) -> Ident {

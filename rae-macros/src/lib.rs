@@ -47,6 +47,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let goals: Vec<_> = (0..model.tasks.len())
         .map(|k| lower::lower_goal(&model, k, &mut errors))
         .collect();
+    let warnings = lower::dead(&model, &lowered, &mut errors);
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
@@ -55,7 +56,8 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
-    let out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
+    let mut out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
+    out.extend(codegen::warnings(&warnings));
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(
             std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),

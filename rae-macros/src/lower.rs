@@ -13,6 +13,7 @@ use syn::{Expr, Stmt};
 mod body;
 mod check;
 mod control;
+mod dead;
 mod depth;
 mod ir;
 mod local_ty;
@@ -20,6 +21,7 @@ mod narrow;
 mod operators;
 mod spin;
 
+pub use dead::{dead, Warning};
 pub use ir::*;
 
 #[derive(Clone)]
