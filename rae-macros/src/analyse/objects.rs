@@ -2,7 +2,6 @@
 
 use super::*;
 use crate::parse::{self, Objects};
-use proc_macro2::Span;
 
 /// Names of the items generated beside the author's: a declaration may not take them.
 pub(super) const GENERATED: [&str; 7] = [
@@ -70,6 +69,15 @@ impl Analyser {
                     (n, false)
                 }
             };
+            if a.m.objects.len() >= u16::MAX as usize && first <= u32::from(u16::MAX) {
+                a.err(
+                    t.name.span(),
+                    format!(
+                        "object type `{}` brings the domain past 65534 objects; declare fewer objects",
+                        t.name
+                    ),
+                );
+            }
             a.m.types.push(ObjType {
                 docs: t.docs.clone(),
                 name: t.name.clone(),
@@ -77,9 +85,6 @@ impl Analyser {
                 count,
                 named,
             });
-        }
-        if a.m.objects.len() >= u16::MAX as usize {
-            a.err(Span::call_site(), "a domain holds at most 65534 objects");
         }
     }
 }
