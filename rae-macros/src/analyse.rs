@@ -159,8 +159,27 @@ impl Analyser {
                 Callable::Rigid(_) => "a rigid relation",
                 Callable::Command(_) => "a command",
                 Callable::Task(_) => "a task or event",
+                Callable::Function(_) => "a derived function",
             };
             self.err(name.span(), format!("`{name}` is declared twice (it is already {}); names of state variables, relations, commands, tasks and events are unique", what(prev)));
+        }
+    }
+
+    /// Derived functions: their names, parameters and ranges (bodies are checked where they
+    /// are lowered).
+    fn functions(&mut self, d: &parse::Decls) {
+        for f in &d.functions {
+            let params = self.params(&f.params, &format!("derived function `{}`", f.name));
+            let Some((ty, _)) = self.ty(&f.range) else {
+                continue;
+            };
+            self.declare_callable(&f.name, Callable::Function(self.m.functions.len()));
+            self.m.functions.push(Function {
+                name: f.name.clone(),
+                params,
+                ty,
+                body: f.body.clone(),
+            });
         }
     }
 
@@ -263,6 +282,7 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
             commands: Vec::new(),
             tasks: Vec::new(),
             methods: Vec::new(),
+            functions: Vec::new(),
             callables: BTreeMap::new(),
             type_names: BTreeMap::new(),
             object_names: BTreeMap::new(),
@@ -273,6 +293,7 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
     a.objects(d);
     a.state(d);
     a.signatures(d);
+    a.functions(d);
     a.method_headers(d);
     a.m.hash = crate::hash::domain_hash(&a.m);
     errors.append(&mut a.errors);

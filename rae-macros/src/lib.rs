@@ -38,6 +38,9 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         return combine(errors).to_compile_error().into();
     }
     let model = analyse::analyse(&d.decls, &mut errors);
+    for k in 0..model.functions.len() {
+        lower::check_function(&model, k, &mut errors);
+    }
     let lowered: Vec<_> = (0..model.methods.len())
         .map(|k| lower::lower(&model, k, &mut errors))
         .collect();

@@ -15,6 +15,7 @@ mod check;
 mod control;
 mod dead;
 mod depth;
+mod function;
 mod ir;
 mod local_ty;
 mod narrow;
@@ -22,6 +23,7 @@ mod operators;
 mod spin;
 
 pub use dead::{dead, Warning};
+pub use function::check_function;
 pub use ir::*;
 
 #[derive(Clone)]
@@ -29,6 +31,8 @@ enum Binding {
     Param(usize),
     Local(usize),
     Bound(usize),
+    /// A derived function's parameter, bound to the argument of the call being inlined.
+    Value(Box<TExpr>),
 }
 
 struct Lower<'m> {
@@ -53,6 +57,11 @@ struct Lower<'m> {
     forgets: usize,
     /// The expressions a step made the checker forget a test about, for the message.
     forgotten: std::collections::BTreeSet<String>,
+    /// The derived functions being inlined, outermost first.
+    expanding: Vec<usize>,
+    /// Recursions among derived functions, kept apart from `errors` (an inlined body's errors
+    /// are dropped, having been reported where the function was checked).
+    recursion: Vec<(Vec<usize>, syn::Error)>,
 }
 
 type R<T> = Result<T, Reported>;
@@ -77,6 +86,8 @@ impl<'m> Lower<'m> {
             cmp_facts: std::collections::BTreeMap::new(),
             forgets: 0,
             forgotten: std::collections::BTreeSet::new(),
+            expanding: Vec::new(),
+            recursion: Vec::new(),
         }
     }
 

@@ -9,12 +9,14 @@ use syn::punctuated::Punctuated;
 use syn::{parenthesized, Attribute, Expr, Ident, Item, LitInt, Stmt, Token};
 
 mod action;
+mod function;
 mod goal;
 mod locals;
 mod method;
 mod state;
 
 use action::sig;
+use function::function;
 use goal::goal;
 pub use locals::RANGE_MACRO;
 use method::method;
@@ -41,7 +43,16 @@ pub struct Decls {
     pub tasks: Vec<Sig>,
     pub events: Vec<Sig>,
     pub goals: Vec<Sig>,
+    pub functions: Vec<FunctionDecl>,
     pub methods: Vec<MethodDecl>,
+}
+
+/// `name(params) -> range = expression;`: a derived function.
+pub struct FunctionDecl {
+    pub name: Ident,
+    pub params: Vec<Param>,
+    pub range: TypeExpr,
+    pub body: Expr,
 }
 
 /// `type Robot = { r1, r2 };` or `type Block = 100;`
@@ -133,7 +144,8 @@ pub struct MethodDecl {
 }
 
 /// The declaration macros the domain understands.
-const DECLARATION_MACROS: &str = "`state!`, `action!`, `task!`, `event!`, `goal!` or `method!`";
+const DECLARATION_MACROS: &str =
+    "`state!`, `action!`, `task!`, `event!`, `goal!`, `function!` or `method!`";
 
 /// Parses the module that `#[domain]` is attached to. Errors are collected, not stopped at.
 pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Domain> {
@@ -166,6 +178,9 @@ pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Do
             "task" => many(sig).parse2(tokens).map(|s| decls.tasks.extend(s)),
             "event" => many(sig).parse2(tokens).map(|s| decls.events.extend(s)),
             "goal" => many(goal).parse2(tokens).map(|s| decls.goals.extend(s)),
+            "function" => many(function)
+                .parse2(tokens)
+                .map(|s| decls.functions.extend(s)),
             "method" => many(method).parse2(tokens).map(|s| decls.methods.extend(s)),
             _ => {
                 if m.mac.path.is_ident("methods") || m.mac.path.is_ident("actions") {

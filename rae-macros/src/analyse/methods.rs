@@ -141,6 +141,7 @@ impl Analyser {
                 Callable::Task(_) => "a task or event",
                 Callable::Var(_) => "a state variable",
                 Callable::Rigid(_) => "a rigid relation",
+                Callable::Function(_) => "a derived function",
             };
             self.err(
                 md.name.span(),

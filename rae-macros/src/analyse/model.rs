@@ -183,6 +183,16 @@ pub enum Callable {
     Rigid(usize),
     Command(usize),
     Task(usize),
+    /// A derived function: an index into `Model::functions`.
+    Function(usize),
+}
+
+/// A derived function: checked and inlined where it is called.
+pub struct Function {
+    pub name: Ident,
+    pub params: Vec<ParamInfo>,
+    pub ty: Ty,
+    pub body: Expr,
 }
 
 pub struct Model {
@@ -195,6 +205,7 @@ pub struct Model {
     /// Tasks, then events.
     pub tasks: Vec<Signature>,
     pub methods: Vec<MethodInfo>,
+    pub functions: Vec<Function>,
     pub callables: BTreeMap<String, Callable>,
     pub type_names: BTreeMap<String, usize>,
     pub object_names: BTreeMap<String, u32>,

@@ -293,7 +293,7 @@ impl Lower<'_> {
                 }
                 self.task_step(cur, t, &name, call, "task")
             }
-            Some(Callable::Var(_)) | Some(Callable::Rigid(_)) => {
+            Some(Callable::Var(_)) | Some(Callable::Rigid(_)) | Some(Callable::Function(_)) => {
                 self.err(name.span(), format!("reading `{name}(...)` on its own does nothing; use it in a test or an assignment"));
                 Some(cur)
             }
@@ -435,6 +435,7 @@ impl Lower<'_> {
                         self.open[cur].push((k, v));
                     }
                     Some((Binding::Param(_), _)) => self.err(ident.span(), format!("cannot assign to parameter `{ident}`; parameters are fixed when the method instance is chosen")),
+                    Some((Binding::Value(_), _)) => self.err(ident.span(), format!("cannot assign to `{ident}`, a derived function's parameter")),
                     Some((Binding::Bound(_), _)) => self.err(ident.span(), format!("cannot assign to `{ident}`, the variable of a quantifier")),
                     None => self.err(ident.span(), format!("unknown local `{ident}`; declare it with `let {ident} = ...;`")),
                 }

@@ -287,6 +287,7 @@ impl Lower<'_> {
                 Binding::Param(j) => EKind::Param(j),
                 Binding::Local(k) => EKind::Local(k),
                 Binding::Bound(q) => EKind::Bound(q),
+                Binding::Value(v) => v.kind,
             };
             return Ok(TExpr { kind, ty });
         }
@@ -323,6 +324,7 @@ impl Lower<'_> {
                 Callable::Rigid(_) => "relation",
                 Callable::Command(_) => "command",
                 Callable::Task(_) => "task",
+                Callable::Function(_) => "derived function",
             };
             self.err(
                 ident.span(),
@@ -396,26 +398,9 @@ impl Lower<'_> {
                     ty: Ty::Bool,
                 })
             }
-            Some(Callable::Command(_)) => {
-                let msg = if self.in_pre {
-                    format!("a precondition cannot trigger command `{name}`; a test only reads the state")
-                } else {
-                    format!("command `{name}` is a step, not a value; call it on its own line")
-                };
-                self.err(fname.span(), msg);
-                Err(Reported)
-            }
-            Some(Callable::Task(_)) => {
-                let msg = if self.in_pre {
-                    format!(
-                        "a precondition cannot refine task `{name}`; a test only reads the state"
-                    )
-                } else {
-                    format!("task `{name}` is a step, not a value; call it on its own line")
-                };
-                self.err(fname.span(), msg);
-                Err(Reported)
-            }
+            Some(Callable::Function(f)) => self.call_function(call, fname, f),
+            Some(Callable::Command(_)) => self.step_as_value(fname, "trigger command"),
+            Some(Callable::Task(_)) => self.step_as_value(fname, "refine task"),
             None => {
                 self.err(
                     fname.span(),
@@ -441,5 +426,25 @@ impl Lower<'_> {
             kind: EKind::Read { var: v, args },
             ty: var.ty.clone(),
         })
+    }
+
+    /// A command or task called where a value is expected.
+    fn step_as_value(&mut self, fname: &Ident, does: &str) -> R<TExpr> {
+        let what = if !self.expanding.is_empty() {
+            Some("a derived function")
+        } else if self.in_pre {
+            Some("a precondition")
+        } else {
+            None
+        };
+        let msg = match what {
+            Some(what) => format!("{what} cannot {does} `{fname}`; a test only reads the state"),
+            None => {
+                let kind = does.split(' ').nth(1).unwrap_or("step");
+                format!("{kind} `{fname}` is a step, not a value; call it on its own line")
+            }
+        };
+        self.err(fname.span(), msg);
+        Err(Reported)
     }
 }
