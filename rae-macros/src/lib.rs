@@ -8,7 +8,10 @@
 //! pass), `lower` (bodies checked in `lower/check.rs` and `lower/operators.rs`, lowered to a
 //! control-flow graph in `lower/body.rs` and `lower/control.rs`, loops proven to pass a step
 //! in `lower/spin.rs`, the task depth in
-//! `lower/depth.rs`) and `codegen` (Rust items; a file per generated family). Beside them,
+//! `lower/depth.rs`, narrowing by tests in `lower/narrow.rs`, locals' ranges in
+//! `lower/local_ty.rs`, derived functions inlined in `lower/function.rs`, dead declarations
+//! in `lower/dead.rs`) and `codegen` (Rust items; a file per generated family, warnings as
+//! deprecated constants in `codegen/warnings.rs`). Beside them,
 //! `bounds` computes the work per step and checks the attribute's budget, and `hash` the
 //! domain's fingerprint. Errors of every stage are collected and reported together; a check
 //! that failed returns `error::Reported` once its error is pushed.
