@@ -8,7 +8,10 @@
 //! pass), `lower` (bodies checked in `lower/check.rs` and `lower/operators.rs`, lowered to a
 //! control-flow graph in `lower/body.rs` and `lower/control.rs`, loops proven to pass a step
 //! in `lower/spin.rs`, the task depth in
-//! `lower/depth.rs`) and `codegen` (Rust items; a file per generated family). Beside them,
+//! `lower/depth.rs`, narrowing by tests in `lower/narrow.rs`, locals' ranges in
+//! `lower/local_ty.rs`, derived functions inlined in `lower/function.rs`, dead declarations
+//! in `lower/dead.rs`) and `codegen` (Rust items; a file per generated family, warnings as
+//! deprecated constants in `codegen/warnings.rs`). Beside them,
 //! `bounds` computes the work per step and checks the attribute's budget, and `hash` the
 //! domain's fingerprint. Errors of every stage are collected and reported together; a check
 //! that failed returns `error::Reported` once its error is pushed.
@@ -38,6 +41,9 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         return combine(errors).to_compile_error().into();
     }
     let model = analyse::analyse(&d.decls, &mut errors);
+    for k in 0..model.functions.len() {
+        lower::check_function(&model, k, &mut errors);
+    }
     let lowered: Vec<_> = (0..model.methods.len())
         .map(|k| lower::lower(&model, k, &mut errors))
         .collect();
@@ -47,6 +53,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let goals: Vec<_> = (0..model.tasks.len())
         .map(|k| lower::lower_goal(&model, k, &mut errors))
         .collect();
+    let warnings = lower::dead(&model, &lowered, &mut errors);
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
@@ -55,7 +62,8 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
-    let out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
+    let mut out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
+    out.extend(codegen::warnings(&warnings));
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(
             std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),

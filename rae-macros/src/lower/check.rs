@@ -86,11 +86,36 @@ impl Lower<'_> {
         let mut out = Vec::new();
         let mut failed = false;
         for (a, p) in args.iter().zip(params) {
-            let Ok(v) = self.expr(a) else {
+            let Ok(mut v) = self.expr(a) else {
                 failed = true;
                 continue;
             };
             let what = format!("parameter `{}` of {kind} `{name}`", p.name);
+            if !narrow {
+                if let Some(t) = self.assumed(a) {
+                    v.ty = t;
+                }
+                if let Some((extra, value)) = self
+                    .outside(&v.ty, &p.ty)
+                    .filter(|_| self.m.overlap(&v.ty, &p.ty))
+                {
+                    let text = spin::text(quote::quote!(#a));
+                    let test = match value {
+                        Some(value) => format!(
+                            "`if {text} != {value} {{ ... }}` or `{text} != {value} && ...`"
+                        ),
+                        None => format!("`if {text} == ... {{ ... }}` with a value it must be"),
+                    };
+                    let again = if self.forgotten.contains(&text) {
+                        " (a test made before a step no longer holds after it: the step may have changed it; test again after the step)"
+                    } else {
+                        ""
+                    };
+                    self.err(a.span(), format!("`{text}` may be {extra}, which {what} does not take ({}): a read with it would fail; test it first, e.g. {test}{again}", self.m.describe(&p.ty)));
+                    failed = true;
+                    continue;
+                }
+            }
             if narrow {
                 match self.coerce(v, &p.ty, a.span(), &what) {
                     Ok(v) => out.push(v),
@@ -262,6 +287,7 @@ impl Lower<'_> {
                 Binding::Param(j) => EKind::Param(j),
                 Binding::Local(k) => EKind::Local(k),
                 Binding::Bound(q) => EKind::Bound(q),
+                Binding::Value(v) => v.kind,
             };
             return Ok(TExpr { kind, ty });
         }
@@ -298,6 +324,7 @@ impl Lower<'_> {
                 Callable::Rigid(_) => "relation",
                 Callable::Command(_) => "command",
                 Callable::Task(_) => "task",
+                Callable::Function(_) => "derived function",
             };
             self.err(
                 ident.span(),
@@ -371,26 +398,9 @@ impl Lower<'_> {
                     ty: Ty::Bool,
                 })
             }
-            Some(Callable::Command(_)) => {
-                let msg = if self.in_pre {
-                    format!("a precondition cannot trigger command `{name}`; a test only reads the state")
-                } else {
-                    format!("command `{name}` is a step, not a value; call it on its own line")
-                };
-                self.err(fname.span(), msg);
-                Err(Reported)
-            }
-            Some(Callable::Task(_)) => {
-                let msg = if self.in_pre {
-                    format!(
-                        "a precondition cannot refine task `{name}`; a test only reads the state"
-                    )
-                } else {
-                    format!("task `{name}` is a step, not a value; call it on its own line")
-                };
-                self.err(fname.span(), msg);
-                Err(Reported)
-            }
+            Some(Callable::Function(f)) => self.call_function(call, fname, f),
+            Some(Callable::Command(_)) => self.step_as_value(fname, "trigger command"),
+            Some(Callable::Task(_)) => self.step_as_value(fname, "refine task"),
             None => {
                 self.err(
                     fname.span(),
@@ -416,5 +426,25 @@ impl Lower<'_> {
             kind: EKind::Read { var: v, args },
             ty: var.ty.clone(),
         })
+    }
+
+    /// A command or task called where a value is expected.
+    fn step_as_value(&mut self, fname: &Ident, does: &str) -> R<TExpr> {
+        let what = if !self.expanding.is_empty() {
+            Some("a derived function")
+        } else if self.in_pre {
+            Some("a precondition")
+        } else {
+            None
+        };
+        let msg = match what {
+            Some(what) => format!("{what} cannot {does} `{fname}`; a test only reads the state"),
+            None => {
+                let kind = does.split(' ').nth(1).unwrap_or("step");
+                format!("{kind} `{fname}` is a step, not a value; call it on its own line")
+            }
+        };
+        self.err(fname.span(), msg);
+        Err(Reported)
     }
 }

@@ -63,7 +63,10 @@ impl Lower<'_> {
         match b.op {
             BinOp::And(_) | BinOp::Or(_) => {
                 let l = self.bool_expr(&b.left);
+                // The right side is tested only when the left is true (`&&`) or false (`||`).
+                let mark = self.assume(self.facts_of(&b.left, matches!(b.op, BinOp::And(_))));
                 let r = self.bool_expr(&b.right);
+                self.restore(mark);
                 let (l, r) = (Box::new(l?), Box::new(r?));
                 let kind = if matches!(b.op, BinOp::And(_)) {
                     EKind::And(l, r)
@@ -132,6 +135,7 @@ impl Lower<'_> {
         cmp: Option<CmpOp>,
     ) -> R<TExpr> {
         let op = cmp.unwrap_or(CmpOp::Eq);
+        self.cmp_facts.remove(&narrow::node_id(b));
         let l = self.expr(&b.left);
         let r = self.expr(&b.right);
         let (l, r) = (l?, r?);
@@ -175,6 +179,7 @@ impl Lower<'_> {
             );
             return Err(Reported);
         }
+        self.record_comparison(b, op, &l, &r);
         Ok(TExpr {
             kind: EKind::Cmp {
                 op,
@@ -211,7 +216,8 @@ impl Lower<'_> {
         let (value, other, range) = match (constant(l), constant(r)) {
             (None, Some(v)) => (v, &l.ty, (a0, a1)),
             (Some(v), None) => (v, &r.ty, (b0, b1)),
-            _ => return None,
+            (None, None) => return self.ordered_ranges(op, &l.ty, &r.ty),
+            (Some(_), Some(_)) => return None,
         };
         if value >= range.0 && value <= range.1 {
             return None;
@@ -226,6 +232,34 @@ impl Lower<'_> {
         Some(format!(
             "`{value}` is outside {}, so this test is always {holds}; compare with a value in the range",
             self.m.describe(other)
+        ))
+    }
+
+    /// An ordering between two integer ranges whose outcome the ranges fix: one lies wholly
+    /// below (or at) the other.
+    fn ordered_ranges(&self, op: CmpOp, l: &Ty, r: &Ty) -> Option<String> {
+        let (Ty::Int { lo: a0, hi: a1 }, Ty::Int { lo: b0, hi: b1 }) = (l, r) else {
+            return None;
+        };
+        let (always_true, always_false) = match op {
+            CmpOp::Lt => (a1 < b0, a0 >= b1),
+            CmpOp::Le => (a1 <= b0, a0 > b1),
+            CmpOp::Gt => (a0 > b1, a1 <= b0),
+            CmpOp::Ge => (a0 >= b1, a1 < b0),
+            CmpOp::Eq | CmpOp::Ne => (false, false),
+        };
+        if !always_true && !always_false {
+            return None;
+        }
+        let side = if a1 <= b0 {
+            "at or below"
+        } else {
+            "at or above"
+        };
+        Some(format!(
+            "{} lies wholly {side} {}, so this test is always {always_true}; compare values whose ranges overlap",
+            self.m.describe(l),
+            self.m.describe(r),
         ))
     }
 }
