@@ -11,13 +11,21 @@ use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
 use rae_core::wire::frame::{self, Accumulator, Feed};
 use rae_core::wire::link::{self, Link, Peer};
 use rae_core::wire::serial::Serial;
+use rae_core::wire::session;
 use rae_core::wire::slcan::Slcan;
-use rae_core::wire::{Control, Dropped, Message, Transport};
+use rae_core::wire::{Control, Dropped, Header, Message, Transport};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Reason, Status};
 use rae_host::remote::{remote_and_local, StdIo};
 use std::collections::VecDeque;
 use std::os::unix::net::UnixStream;
 use std::sync::{Arc, Mutex};
+
+// Every message, its session header included, fits one CAN frame (kind and 8 bytes), so a split
+// message's second half is the message unchanged.
+const _: () = assert!(
+    Message::<Fetch>::MAX_SIZE <= 9,
+    "a message longer than a CAN frame"
+);
 
 const KEY: Key = *b"rae test key 128";
 const WRONG: Key = *b"not the real key";
@@ -77,23 +85,59 @@ fn platform(key: Key) -> Secure {
     )
 }
 
-/// The serial bytes `end` sends for `m`.
-fn signed(end: &mut Secure, m: &Message<Fetch>) -> Vec<u8> {
-    link::send(end, m).unwrap();
+/// The serial bytes `end` sends for `m`, a sequenced one with `header`.
+fn signed_with(end: &mut Secure, header: Header, m: &Message<Fetch>) -> Vec<u8> {
+    link::send_with(end, header, m).unwrap();
     std::mem::take(&mut end.inner().io().tx)
 }
 
-/// The serial bytes of `m` with no trailer, as a peer without authentication sends it.
-fn bare(m: &Message<Fetch>) -> Vec<u8> {
+/// The serial bytes `end` sends for `m` (a sequenced one with a zero header).
+fn signed(end: &mut Secure, m: &Message<Fetch>) -> Vec<u8> {
+    signed_with(end, Header::default(), m)
+}
+
+/// The serial bytes of `m` with `header` and no trailer, as a peer without authentication
+/// sends it.
+fn bare_with(header: Header, m: &Message<Fetch>) -> Vec<u8> {
     let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
-    let len = m.encode(&mut raw).unwrap();
+    let len = m.encode_with(header, &mut raw).unwrap();
     let n = frame::encode(&raw[..len], &mut out).unwrap();
     out[..n].to_vec()
 }
 
+/// The serial bytes of `m` with no trailer (a sequenced one with a zero header).
+fn bare(m: &Message<Fetch>) -> Vec<u8> {
+    bare_with(Header::default(), m)
+}
+
+/// The engine link's session number (a new link's) and the platform's.
+const ENGINE_SESSION: u8 = 1;
+const PLATFORM_SESSION: u8 = 2;
+
+/// The platform's hello to an engine whose session it knows.
 fn hello() -> Message<Fetch> {
     Message::Hello {
         hash: <Fetch as Domain>::HASH,
+        session: PLATFORM_SESSION,
+        peer: ENGINE_SESSION,
+    }
+}
+
+/// A hello for another domain's hash, as an attacker sends it to cut the real peer off.
+fn foreign_hello() -> Message<Fetch> {
+    Message::Hello {
+        hash: 0xdead_beef,
+        session: PLATFORM_SESSION,
+        peer: ENGINE_SESSION,
+    }
+}
+
+/// The header the link takes next: its session's tag and the sequence number it expects, as
+/// a forger who watched the line computes it.
+fn expected<T: Transport>(link: &Link<Fetch, T>) -> Header {
+    Header {
+        tag: link.session().tag(),
+        seq: link.session().next_rx(),
     }
 }
 
@@ -173,15 +217,14 @@ fn forgeries() -> Vec<Forgery> {
 fn without_the_mac_a_forged_frame_drives_the_engine() {
     // The control: what the attacker achieves on a plain link, so the tests below can fail.
     for (what, m, input) in forgeries() {
+        // With the session's header, as a forger who watched the line writes it.
         let mut link = plain_link();
-        link.transport().io().rx.extend(bare(&m));
+        let header = expected(&link);
+        link.transport().io().rx.extend(bare_with(header, &m));
         assert_eq!(link.poll(), input, "{what}");
     }
     let mut link = plain_link();
-    link.transport()
-        .io()
-        .rx
-        .extend(bare(&Message::Hello { hash: 0xdead_beef }));
+    link.transport().io().rx.extend(bare(&foreign_hello()));
     assert_eq!(link.poll(), None);
     assert_eq!(
         link.peer(),
@@ -195,16 +238,28 @@ fn without_the_mac_a_forged_frame_drives_the_engine() {
 
 #[test]
 fn with_the_mac_a_forged_frame_is_dropped_and_counted() {
-    for (what, m, _) in forgeries() {
-        let (mut link, _) = secure_pair();
-        // Signed with another key, and bare as an unauthenticated peer sends it.
+    for (what, m, input) in forgeries() {
+        let (mut link, mut peer) = secure_pair();
+        // Signed with another key, and bare as an unauthenticated peer sends it, both with the
+        // session's right header.
+        let header = expected(&link);
         let mut attacker = platform(WRONG);
-        let forged = signed(&mut attacker, &m);
+        let forged = signed_with(&mut attacker, header, &m);
         link.transport().inner().io().rx.extend(forged);
-        link.transport().inner().io().rx.extend(bare(&m));
+        link.transport()
+            .inner()
+            .io()
+            .rx
+            .extend(bare_with(header, &m));
         assert_eq!(link.poll(), None, "{what}");
         assert_eq!(link.transport().counters().forged, 2, "{what}");
         assert_eq!(link.counters().corrupt, 2, "{what}");
+        // The run is unchanged: the session still expects the same number, and the real
+        // peer's message with it is taken.
+        assert_eq!(expected(&link), header, "{what}");
+        let real = signed_with(&mut peer, header, &m);
+        link.transport().inner().io().rx.extend(real);
+        assert_eq!(link.poll(), input, "{what}");
     }
 }
 
@@ -212,15 +267,16 @@ fn with_the_mac_a_forged_frame_is_dropped_and_counted() {
 fn a_forged_hello_for_another_hash_does_not_cut_off_the_real_peer() {
     let (mut link, mut peer) = secure_pair();
     let mut attacker = platform(WRONG);
-    let forged = signed(&mut attacker, &Message::Hello { hash: 0xdead_beef });
+    let forged = signed(&mut attacker, &foreign_hello());
     link.transport().inner().io().rx.extend(forged);
     assert_eq!(link.poll(), None);
     assert_eq!(link.peer(), Peer::Accepted);
     // The real peer still drives the engine.
     link.trigger(CommandId(0), &Command::Perceive { l: LOC1 })
         .unwrap();
-    let done = signed(
+    let done = signed_with(
         &mut peer,
+        expected(&link),
         &Message::Status {
             id: CommandId(0),
             status: Status::Done,
@@ -245,13 +301,19 @@ fn outcomes_sent(bytes: &[u8]) -> usize {
 }
 
 #[test]
-fn a_forged_outcome_ack_does_not_stop_the_outcome_being_repeated() {
+fn a_forged_ack_does_not_stop_the_outcome_being_repeated() {
     let task = Task::Fetch { r: R1, c: C2 };
-    let ack = Message::OutcomeAck { seq: 0 };
+    // The cumulative acknowledgement of the outcome (the link's first sequenced message), in
+    // the session's tag: what the real platform sends, and what a forger who watched the line
+    // computes.
     // Without the MAC, the forged ack stops the repeats: the outcome is lost if its first copy
     // was.
     let mut plain = plain_link();
     plain.report(&task, Outcome::Accomplished);
+    let ack = Message::<Fetch>::Ack {
+        tag: plain.session().tag(),
+        next: plain.session().next_tx(),
+    };
     plain.transport().io().rx.extend(bare(&ack));
     assert_eq!(plain.poll(), None);
     plain.transport().io().tx.clear();
@@ -270,6 +332,18 @@ fn a_forged_outcome_ack_does_not_stop_the_outcome_being_repeated() {
 
     let (mut link, mut peer) = secure_pair();
     link.report(&task, Outcome::Accomplished);
+    assert_eq!(
+        link.session().tag(),
+        session::tag(ENGINE_SESSION, PLATFORM_SESSION)
+    );
+    assert_eq!(
+        Message::Ack {
+            tag: link.session().tag(),
+            next: link.session().next_tx(),
+        },
+        ack,
+        "the same sessions on both links"
+    );
     let mut attacker = platform(WRONG);
     let forged = signed(&mut attacker, &ack);
     link.transport().inner().io().rx.extend(forged);
@@ -293,15 +367,33 @@ fn a_replayed_frame_is_dropped() {
         l: LOC1,
         value: true,
     };
-    let recorded = signed(&mut peer, &Message::Fact(fact));
+    let recorded = signed_with(&mut peer, expected(&link), &Message::Fact(fact));
     link.transport().inner().io().rx.extend(recorded.clone());
     assert_eq!(link.poll(), Some(Input::Fact(fact)));
     link.transport().inner().io().rx.extend(recorded.clone());
     assert_eq!(link.poll(), None, "played again");
     assert_eq!(link.transport().counters().replayed, 1);
-    // An older frame than the last taken is a replay too.
-    let older = signed(&mut peer, &Message::Task(Task::Fetch { r: R1, c: C1 }));
-    let newer = signed(&mut peer, &Message::Fact(fact));
+    // Dropped by the MAC's freshness, before the session sees it as a repeat.
+    assert_eq!(link.counters().repeats, 0);
+    // On a plain link the same frame played again is now dropped by the session alone, as a
+    // repeat of a number already taken (before sessions, it was taken again): the MAC is what
+    // keeps a replay from being given a fresh header, as the next check shows.
+    let mut plain = plain_link();
+    let frame = bare_with(expected(&plain), &Message::Fact(fact));
+    plain.transport().io().rx.extend(frame.clone());
+    assert_eq!(plain.poll(), Some(Input::Fact(fact)));
+    plain.transport().io().rx.extend(frame);
+    assert_eq!(plain.poll(), None);
+    assert_eq!(plain.counters().repeats, 1);
+    // An older frame than the last taken is a replay too, though its header is the one the
+    // session expects next.
+    let header = expected(&link);
+    let older = signed_with(
+        &mut peer,
+        header,
+        &Message::Task(Task::Fetch { r: R1, c: C1 }),
+    );
+    let newer = signed_with(&mut peer, header, &Message::Fact(fact));
     link.transport().inner().io().rx.extend(newer);
     link.transport().inner().io().rx.extend(older);
     assert_eq!(link.poll(), Some(Input::Fact(fact)));
@@ -337,17 +429,42 @@ fn freshness_resumes_where_the_board_kept_it() {
             ..kept
         },
     );
+    // It restarts with a new session number: its hello opens the new session, and its first
+    // sequenced message is number 0 of it.
     let fact = Fact::Pos { c: C1, value: LOC1 };
-    let bytes = signed(&mut restarted, &Message::Fact(fact));
+    let again = |session| Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+        session,
+        peer: ENGINE_SESSION,
+    };
+    let first = Header {
+        tag: session::tag(ENGINE_SESSION, PLATFORM_SESSION + 1),
+        seq: 0,
+    };
+    let mut bytes = signed(&mut restarted, &again(PLATFORM_SESSION + 1));
+    bytes.extend(signed_with(&mut restarted, first, &Message::Fact(fact)));
     link.transport().inner().io().rx.extend(bytes);
     assert_eq!(link.poll(), Some(Input::Fact(fact)));
+    assert_eq!(link.counters().restarts, 1);
+    assert_eq!(expected(&link), Header { seq: 1, ..first });
     // One that lost them starts again at zero: its frames are replays until it passes the
-    // values taken, never misread.
+    // values taken, never misread; not even its hello for a new session is taken.
     let mut forgetful = platform(KEY);
-    let bytes = signed(&mut forgetful, &Message::Fact(fact));
+    let mut bytes = signed(&mut forgetful, &again(PLATFORM_SESSION + 2));
+    let header = Header {
+        tag: session::tag(ENGINE_SESSION, PLATFORM_SESSION + 2),
+        seq: 0,
+    };
+    bytes.extend(signed_with(&mut forgetful, header, &Message::Fact(fact)));
     link.transport().inner().io().rx.extend(bytes);
     assert_eq!(link.poll(), None);
-    assert_eq!(link.transport().counters().replayed, 1);
+    assert_eq!(link.transport().counters().replayed, 2);
+    assert_eq!(
+        link.counters().restarts,
+        1,
+        "still the restarted platform's session"
+    );
+    assert_eq!(expected(&link), Header { seq: 1, ..first });
 }
 
 /// One end of an in-process bus: what it transmits the other end receives.
@@ -438,7 +555,11 @@ fn on_can_a_message_too_long_for_its_trailer_is_split_and_checked_whole() {
             l: LOC3,
         },
     };
-    let short = Message::<Fetch>::Cancel { id: CommandId(2) };
+    // A cancel now carries the session header too (4 bytes), so it is split as well: the
+    // acknowledgement (3 bytes) is the message that still fits whole with its trailer.
+    let short = Message::<Fetch>::Ack { tag: 3, next: 7 };
+    let cancel = Message::<Fetch>::Cancel { id: CommandId(2) };
+    assert_eq!(cancel.encode(&mut [0u8; 16]).unwrap() + TRAILER, 10);
     link::send(&mut tx, &long).unwrap();
     assert_eq!(tx.inner().controller().tx.lock().unwrap().len(), 2, "split");
     link::send(&mut tx, &short).unwrap();
@@ -510,12 +631,19 @@ fn bytes_per_message_with_and_without_the_mac() {
         (
             "outcome",
             Message::Outcome {
-                seq: 3,
                 task: Task::Fetch { r: R1, c: C2 },
                 outcome: Outcome::Accomplished,
             },
         ),
         ("heartbeat", Message::Heartbeat { seq: 5 }),
+        ("ack", Message::Ack { tag: 3, next: 7 }),
+        (
+            "deadline",
+            Message::Deadline {
+                at: 1000,
+                task: Task::Fetch { r: R1, c: C2 },
+            },
+        ),
     ];
     println!("message      serial  serial+MAC  CAN frames  CAN+MAC frames");
     for (name, m) in messages {
@@ -531,6 +659,8 @@ fn bytes_per_message_with_and_without_the_mac() {
             "{name:<12} {plain:>6}  {secured:>10}  {:>10}  {frames:>14}",
             1
         );
+        let raw = m.encode(&mut [0u8; 64]).unwrap();
+        assert_eq!(frames, 1 + (raw + TRAILER > 9) as usize, "{name}");
     }
 }
 
@@ -543,7 +673,7 @@ fn a_lockstep_run_over_authenticated_serial_under_attack_matches_the_in_process_
         let engine: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(engine_end));
         let host: Serial<StdIo<UnixStream>> = Serial::new(StdIo::new(host_end));
         let engine = Authenticated::new(engine, KEY, ENGINE, PLATFORM, Freshness::default());
-        let host = Forger::new(host, attack::<28>(PLATFORM, ENGINE));
+        let host = Forger::new(host, |h| attack::<28>(PLATFORM, ENGINE, h));
         let host = Authenticated::new(host, KEY, PLATFORM, ENGINE, Freshness::default());
         let (remote, local) = remote_and_local(engine, host, scenario);
         assert_eq!(remote.lines, local, "scenario {}", scenario.name);
@@ -562,9 +692,11 @@ fn a_lockstep_run_over_authenticated_slcan_under_attack_and_can_matches_the_in_p
         // A half of the attacker's own slipped between a real half and its message makes the
         // message be dropped (jamming, which a run without retransmission does not survive):
         // the attacker here sends only whole frames.
-        let mut forged = attack::<9>(2, 1);
-        forged.retain(|f| f[0] != SPLIT);
-        let host = Forger::new(host, forged);
+        let host = Forger::new(host, |h| {
+            let mut forged = attack::<9>(2, 1, h);
+            forged.retain(|f| f[0] != SPLIT);
+            forged
+        });
         let host = Authenticated::new(host, KEY, 2, 1, Freshness::default());
         let (remote, local) = remote_and_local(engine, host, scenario);
         assert_eq!(remote.lines, local, "SLCAN, scenario {}", scenario.name);
@@ -593,14 +725,19 @@ impl<const N: usize> Transport for Capture<N> {
 }
 
 /// What an attacker without the key puts on the line, as frames for a transport of `N` bytes:
-/// every forgery and a `Hello` for another hash, an outcome ack and the end of the run, each
-/// signed with the wrong key, with a made-up trailer, and bare.
-fn attack<const N: usize>(sender: u8, receiver: u8) -> Vec<Vec<u8>> {
+/// every forgery and a `Hello` for another hash, an ack and the end of the run, each signed
+/// with the wrong key, with a made-up trailer, and bare; the sequenced ones with `header`,
+/// the one the engine expects next as far as the attacker can tell from the line.
+fn attack<const N: usize>(sender: u8, receiver: u8, header: Header) -> Vec<Vec<u8>> {
     let mut messages: Vec<Message<Fetch>> = forgeries().into_iter().map(|f| f.1).collect();
-    messages.push(Message::OutcomeAck { seq: 0 });
-    messages.push(Message::Hello { hash: 0xdead_beef });
+    messages.push(Message::Ack {
+        tag: header.tag,
+        next: 0,
+    });
+    messages.push(foreign_hello());
     messages.push(Message::Sync {
         step: rae_core::wire::lockstep::END,
+        next: 0,
     });
     let mut signer = Authenticated::new(
         Capture::<N>::default(),
@@ -611,9 +748,9 @@ fn attack<const N: usize>(sender: u8, receiver: u8) -> Vec<Vec<u8>> {
     );
     let mut out = Vec::new();
     for m in messages {
-        link::send(&mut signer, &m).unwrap();
+        link::send_with(&mut signer, header, &m).unwrap();
         let mut raw = [0u8; 64];
-        let n = m.encode(&mut raw).unwrap();
+        let n = m.encode_with(header, &mut raw).unwrap();
         out.push(raw[..n].to_vec());
         let mut made_up = raw[..n].to_vec();
         made_up.extend([0x5a; TRAILER]);
@@ -624,34 +761,55 @@ fn attack<const N: usize>(sender: u8, receiver: u8) -> Vec<Vec<u8>> {
 }
 
 /// The host's line with an attacker on it: after each frame the host sends, the attacker plays
-/// the host's previous frame again (a replay) and sends its forgeries.
-struct Forger<T> {
+/// the host's previous frame again (a replay) and sends its forgeries, their header the one
+/// the engine expects after the host's latest sequenced frame (its header is in the clear).
+struct Forger<T, F> {
     line: T,
-    forged: Vec<Vec<u8>>,
+    forge: F,
+    header: Header,
     last: Option<Vec<u8>>,
 }
 
-impl<T: Transport> Forger<T> {
-    fn new(line: T, forged: Vec<Vec<u8>>) -> Self {
+impl<T: Transport, F: Fn(Header) -> Vec<Vec<u8>>> Forger<T, F> {
+    fn new(line: T, forge: F) -> Self {
         Forger {
             line,
-            forged,
+            forge,
+            header: Header::default(),
             last: None,
         }
     }
 }
 
-impl<T: Transport> Transport for Forger<T> {
+/// Whether frames of `kind` carry a session header.
+fn sequenced(kind: u8) -> bool {
+    use rae_core::wire::kind::*;
+    [
+        TRIGGER, STATUS, FACT, TASK, OUTCOME, CANCEL, CONTROL, DEADLINE,
+    ]
+    .contains(&kind)
+}
+
+impl<T: Transport, F: Fn(Header) -> Vec<Vec<u8>>> Transport for Forger<T, F> {
     const MAX_MESSAGE: usize = T::MAX_MESSAGE;
 
     fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
         self.line.send(message)?;
+        if let [kind, byte, ..] = *message {
+            if sequenced(kind) {
+                let h = Header::from_byte(byte);
+                self.header = Header {
+                    tag: h.tag,
+                    seq: (h.seq + 1) & rae_core::wire::message::SEQ_MASK,
+                };
+            }
+        }
         if let Some(last) = self.last.replace(message.to_vec()) {
             self.line.send(&last)?;
         }
-        for f in &self.forged {
+        for f in (self.forge)(self.header) {
             // A forgery too long for one frame of this line is not sent.
-            let _ = self.line.send(f);
+            let _ = self.line.send(&f);
         }
         Ok(())
     }
@@ -692,11 +850,24 @@ fn the_platform_takes_no_forged_trigger_either() {
         id: CommandId(5),
         command: Command::Perceive { l: LOC1 },
     };
-    // On the platform's line: a trigger signed with the wrong key, one bare, then the real one.
+    // On the platform's line: the engine's hello, then a trigger signed with the wrong key, one
+    // bare, then the real one, all three with the header the platform's session expects first.
+    let engine_hello = Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+        session: ENGINE_SESSION,
+        peer: PLATFORM_SESSION,
+    };
+    let first = Header {
+        tag: session::tag(PLATFORM_SESSION, ENGINE_SESSION),
+        seq: 0,
+    };
+    let mut real = engine(KEY);
     let mut line = Pipe::default();
-    line.rx.extend(signed(&mut engine(WRONG), &trigger));
-    line.rx.extend(bare(&trigger));
-    line.rx.extend(signed(&mut engine(KEY), &trigger));
+    line.rx.extend(signed(&mut real, &engine_hello));
+    line.rx
+        .extend(signed_with(&mut engine(WRONG), first, &trigger));
+    line.rx.extend(bare_with(first, &trigger));
+    line.rx.extend(signed_with(&mut real, first, &trigger));
     let secure = Authenticated::new(
         Serial::new(line),
         KEY,
@@ -704,7 +875,10 @@ fn the_platform_takes_no_forged_trigger_either() {
         ENGINE,
         Freshness::default(),
     );
-    let mut end: Endpoint<Fetch, Secure, Recorder> = Endpoint::new(secure, Recorder::default());
+    let mut end: Endpoint<Fetch, Secure, Recorder> =
+        Endpoint::new(secure, Recorder::default()).with_session(PLATFORM_SESSION);
+    assert_eq!(end.receive(), Some(Event::Hello(<Fetch as Domain>::HASH)));
+    assert_eq!(end.peer(), Peer::Accepted);
     assert!(matches!(
         end.receive(),
         Some(Event::Trigger {

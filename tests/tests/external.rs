@@ -2,7 +2,7 @@
 //! a domain that declares none takes every one, as before.
 
 use rae_core::wire::link::{Link, Peer};
-use rae_core::wire::{Control, Dropped, Message, Transport};
+use rae_core::wire::{Control, Dropped, Header, Message, Transport};
 use rae_core::{Domain, ErrorKind, Input, Platform};
 use std::collections::VecDeque;
 
@@ -57,15 +57,27 @@ impl Transport for Queue {
     }
 }
 
-fn push<D: rae_core::wire::WireDomain>(q: &mut Queue, m: Message<D>) {
+/// Queues `m` for `link`, a sequenced one with the header the link's session expects next
+/// (the messages pushed before it all taken).
+fn push<D: rae_core::wire::WireDomain>(link: &mut Link<D, Queue>, m: Message<D>) {
+    let pending = link.transport().rx.iter().filter(|f| f[0] != 1).count() as u8;
+    let header = Header {
+        tag: link.session().tag(),
+        seq: link.session().next_rx().wrapping_add(pending) & rae_core::wire::message::SEQ_MASK,
+    };
     let mut buf = [0u8; 32];
-    let n = m.encode(&mut buf).unwrap();
-    q.rx.push_back(buf[..n].to_vec());
+    let n = m.encode_with(header, &mut buf).unwrap();
+    link.transport().rx.push_back(buf[..n].to_vec());
 }
 
 fn accepted<D: rae_core::wire::WireDomain>() -> Link<D, Queue> {
     let mut link: Link<D, Queue> = Link::new(Queue::default(), 5);
-    push(link.transport(), Message::<D>::Hello { hash: D::HASH });
+    let hello = Message::<D>::Hello {
+        hash: D::HASH,
+        session: 2,
+        peer: link.session().number(),
+    };
+    push(&mut link, hello);
     assert!(link.poll().is_none());
     assert_eq!(link.peer(), Peer::Accepted);
     link
@@ -76,9 +88,9 @@ fn an_internal_task_from_the_wire_is_refused() {
     use guarded::{Domain as G, Task, LOC2, R1};
     let (go, leg) = (Task::Go { r: R1, l: LOC2 }, Task::Leg { r: R1, l: LOC2 });
     let mut link = accepted::<G>();
-    push(link.transport(), Message::<G>::Task(leg));
+    push(&mut link, Message::<G>::Task(leg));
     push(
-        link.transport(),
+        &mut link,
         Message::<G>::Control {
             control: Control::Suspend,
             task: leg,
@@ -86,9 +98,9 @@ fn an_internal_task_from_the_wire_is_refused() {
     );
     assert_eq!(link.poll(), None);
     assert_eq!(link.counters().refused, 2);
-    push(link.transport(), Message::<G>::Task(go));
+    push(&mut link, Message::<G>::Task(go));
     push(
-        link.transport(),
+        &mut link,
         Message::<G>::Control {
             control: Control::Cancel,
             task: go,
@@ -105,6 +117,6 @@ fn a_domain_that_declares_nothing_external_takes_every_task() {
     let search = Task::Search { r: R1, c: C2 };
     assert!(<Fetch as Domain>::external(&search));
     let mut link = accepted::<Fetch>();
-    push(link.transport(), Message::<Fetch>::Task(search));
+    push(&mut link, Message::<Fetch>::Task(search));
     assert_eq!(link.poll(), Some(Input::Task(search)));
 }

@@ -10,11 +10,15 @@
 //!
 //! # What a peer without the key can do
 //! Nothing but be dropped: it cannot inject a task, set a fact, forge `done` or `failed`, forge
-//! an outcome acknowledgement, cancel or suspend a task, end a lockstep run, nor cut off the
-//! real peer with a `Hello` for another hash; a recorded frame played again is older than the
-//! last one taken and is dropped as a replay. The sender's id in the MAC keeps a frame from
-//! being reflected back to the end that sent it. It can still jam the line (drop or garble
-//! frames): that is a lost frame, for the link's retries and liveness to handle.
+//! an acknowledgement (which would stop the repeats of what it acknowledges), cancel or suspend
+//! a task, end a lockstep run, nor cut off the real peer with a `Hello` for another hash, even
+//! with the session header the receiver expects (it travels in the clear, and is under the
+//! MAC); a recorded frame played again is older than the last one taken and is dropped as a
+//! replay, before the session sees it. The freshness is independent of the sessions
+//! ([`crate::wire::session`]): a restart opens a new session, but the counters go on. The
+//! sender's id in the MAC keeps a frame from being reflected back to the end that sent it. It
+//! can still jam the line (drop or garble frames): that is a lost frame, for the link's retries
+//! and liveness to handle.
 //!
 //! # What a peer with the key can still send
 //! Every message of the protocol: it *is* the platform, as far as the controller can tell. The
@@ -48,11 +52,12 @@
 //! # Sizes, and CAN
 //! A message grows by [`TRAILER`] = 6 bytes. On serial (32-byte frames) every message of up to
 //! 22 bytes keeps one frame, every message of the shipped domains among them (the fetch
-//! domain's trigger frames in 17 bytes instead of 11). A classic CAN frame carries 8
-//! data bytes beside the kind in its identifier, so only messages of at most 3 bytes (heartbeat,
-//! outcome acknowledgement, cancel) fit with their trailer; a longer one is sent as two frames,
-//! as SecOC's secured PDU collection does: first a frame of kind [`SPLIT`] carrying only the
-//! trailer, then the message unchanged. The receiver keeps the trailer until a message checks
+//! domain's trigger frames in 18 bytes instead of 12, its session header included). A classic
+//! CAN frame carries 8 data bytes beside the kind in its identifier, so only messages of at most
+//! 3 bytes (heartbeat, acknowledgement; a cancel, with its session header, is 4) fit with their
+//! trailer; a longer one (at most 9 bytes, as every message fits one CAN frame) is sent as two
+//! frames, as SecOC's secured PDU collection does: first a frame of kind [`SPLIT`] carrying only
+//! the trailer, then the message unchanged. The receiver keeps the trailer until a message checks
 //! against it, so a frame slipped between the halves does not lose it; a lost half, or a forged
 //! one that displaces the real (jamming, as garbling a frame is), leaves the message
 //! unverifiable, so it is dropped. Splitting
