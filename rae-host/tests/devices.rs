@@ -15,12 +15,24 @@ use rae_host::connect::port::{Port, ENGINE_NODE, HOST_NODE, READ_WAIT};
 use serialport::{SerialPort, TTYPort};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::TcpListener;
-use std::process::{Command as Process, Output, Stdio};
+use std::process::{Child, Command as Process, Output, Stdio};
+use std::sync::{Mutex, MutexGuard};
 use std::time::{Duration, Instant};
+
+/// Held while a pseudo-terminal pair is made and while a binary is started. The pair's ends
+/// are opened without close-on-exec and only marked so after, so a binary that another test
+/// started in between would inherit them: a copy of an engine's end in another process keeps
+/// the device from hanging up when the engine lets go of it.
+static SPAWN: Mutex<()> = Mutex::new(());
+
+fn spawning() -> MutexGuard<'static, ()> {
+    SPAWN.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 /// A pseudo-terminal pair: the engine's end, the device's end (kept open so the pair lives
 /// until the binary opens it too) and the device's path.
 fn pty() -> (TTYPort, TTYPort, String) {
+    let _spawning = spawning();
     let (mut engine, device) = TTYPort::pair().expect("a pseudo-terminal pair");
     for end in [&engine, &device] {
         use nix::fcntl::{fcntl, FcntlArg, FdFlag};
@@ -32,11 +44,21 @@ fn pty() -> (TTYPort, TTYPort, String) {
     (engine, device, path)
 }
 
+/// Starts `command` where no pseudo-terminal is half made ([`SPAWN`]).
+fn spawn(command: &mut Process) -> Child {
+    let _spawning = spawning();
+    command.spawn().expect("the binary runs")
+}
+
 fn rae_host(args: &[&str]) -> Output {
-    Process::new(env!("CARGO_BIN_EXE_rae-host"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    let child = spawn(
+        Process::new(env!("CARGO_BIN_EXE_rae-host"))
+            .args(args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped()),
+    );
+    child.wait_with_output().expect("the binary ends")
 }
 
 /// Runs the fetch engine in lockstep over `wire` on a thread; gives its steps.
@@ -95,7 +117,6 @@ fn send_three<T: Transport>(wire: &mut T, mut damage: impl FnMut()) {
             status: Status::Failed(Reason::Platform(9)),
         },
         Message::Outcome {
-            seq: 0,
             task: Task::Fetch { r: R1, c: C2 },
             outcome: Outcome::FailedToAccomplish,
         },
@@ -112,11 +133,11 @@ fn send_three<T: Transport>(wire: &mut T, mut damage: impl FnMut()) {
 fn the_monitor_watches_a_serial_device_until_it_hangs_up() {
     let (end, _device, path) = pty();
     let mut wire: Serial<_, 64> = Serial::new(Port::new(end));
-    let mut watch = Process::new(env!("CARGO_BIN_EXE_rae-host"))
-        .args(["monitor", "--serial", &path, "--seconds", "30"])
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
+    let mut watch = spawn(
+        Process::new(env!("CARGO_BIN_EXE_rae-host"))
+            .args(["monitor", "--serial", &path, "--seconds", "30"])
+            .stdout(Stdio::piped()),
+    );
     let start = Instant::now();
     send_three(&mut wire, || {});
     // A frame whose check fails, written on the device as the engine's bytes.

@@ -178,10 +178,15 @@ impl embedded_io::Write for Port {
         }
     }
 
+    /// Each write has already handed its bytes to the kernel, so a flush has nothing of ours
+    /// to push out: on a serial device it only waits for the line to drain (`tcdrain`), and
+    /// its failure does not mean the bytes were lost. A pseudo-terminal whose far end has just
+    /// closed fails it with `EIO` although the far end read everything (an engine that
+    /// answered the host's end and went, while the host was still in its flush), so that is
+    /// not taken as the link down: a far end that has gone is found by the next read or write.
     fn flush(&mut self) -> Result<(), Self::Error> {
-        self.io
-            .flush()
-            .map_err(|_| embedded_io::ErrorKind::BrokenPipe)
+        let _ = self.io.flush();
+        Ok(())
     }
 }
 
