@@ -3,9 +3,9 @@
 //! targets a real wire asks for (issue 10): no panic, nothing forged accepted, no hang, nothing
 //! silently wrong, and at 1% byte loss at least 95% of runs ending as in-process.
 //!
-//! The targets the link cannot meet before it has sequence numbers, acknowledgements and
-//! retransmission are `#[ignore]`d with the reason; `cargo run --release -- faults` prints the
-//! whole table.
+//! The targets the link still misses (hangs at 20% byte loss and bit flips, where few frames
+//! survive) are `#[ignore]`d with the measured figure; `cargo run --release -- faults` prints
+//! the whole table.
 
 use rae_core::wire::slcan::Slcan;
 use rae_host::faults::channel::{ByteEnd, Shared, Side};
@@ -129,37 +129,31 @@ fn a_message_damaged_past_the_check_is_counted_as_forged() {
 }
 
 #[test]
-#[ignore = "needs sessions and retransmission: the platform's one answer to the engine's hello \
-            can be lost, a link that fell silent waits for a hello nobody sends, and a lost \
-            task, trigger, status or fact is never sent again"]
+#[ignore = "at 20% byte loss few frames survive (SLCAN lines about 0.3%): the full campaign \
+            measures hangs at 20% of 17 (serial), 4 (CAN) and 953 (SLCAN) in 1000 runs, each \
+            a link that never regained its peer or a run not over in 1000 ticks; 0 below 20%"]
 fn the_link_survives_byte_drops() {
     survives(Fault::Drop);
 }
 
 #[test]
-#[ignore = "needs sessions and retransmission: a damaged frame is dropped and, as for byte \
-            drops, never sent again"]
+#[ignore = "at 20% bit flips few frames survive their check: the full campaign measures hangs \
+            at 20% of 16 (serial), 9 (CAN) and 967 (SLCAN) in 1000 runs; 0 below 20%"]
 fn the_link_survives_bit_flips() {
     survives(Fault::Flip);
 }
 
 #[test]
-#[ignore = "needs sequence numbers: a duplicated task frame runs the task twice"]
 fn the_link_survives_duplicated_frames() {
     survives(Fault::Duplicate);
 }
 
 #[test]
-#[ignore = "needs sessions and ordered delivery: a task that overtakes the platform's hello \
-            is refused for good, and a fact overtaken by its command's status misleads the \
-            method"]
 fn the_link_survives_delays_and_reordering() {
     survives(Fault::Delay);
 }
 
 #[test]
-#[ignore = "needs sessions and retransmission: what a cut loses is never sent again, and a \
-            link that fell silent waits for a hello nobody sends"]
 fn the_link_survives_link_cuts() {
     survives(Fault::Cut);
 }
@@ -170,7 +164,6 @@ fn the_link_survives_platform_restarts() {
 }
 
 #[test]
-#[ignore = "needs retransmission: today about half the runs end as in-process at 1% byte loss"]
 fn at_one_percent_byte_loss_at_least_95_percent_of_runs_end_as_in_process() {
     let cases = Cases::all();
     let plan = Plan {

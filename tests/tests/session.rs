@@ -459,3 +459,72 @@ fn the_platforms_end_notices_an_engine_restart_and_takes_nothing_of_the_old_sess
         "the first trigger of each session, not the late one"
     );
 }
+
+#[test]
+fn a_peer_lost_to_silence_that_comes_back_without_restarting_is_accepted_again() {
+    use rae_core::wire::endpoint::Endpoint;
+    let (engine, platform) = pair();
+    let mut link: Link<Fetch, _> = Link::new(engine, 50)
+        .with_session(1)
+        .with_retransmit(2)
+        .with_silence(5);
+    let mut end: Endpoint<Fetch, _, Recorder> =
+        Endpoint::new(platform, Recorder::default()).with_session(2);
+    let _ = link.hello();
+    let _ = end.hello();
+    // Both ends step; the platform's end falls silent from tick 10 to 30.
+    let mut accepted_at = Vec::new();
+    for tick in 0..80 {
+        link.tick();
+        while link.poll().is_some() {}
+        let awake = !(10..30).contains(&tick);
+        if awake {
+            while end.receive().is_some() {}
+            let _ = end.tick(2);
+        }
+        accepted_at.push(link.peer() == Peer::Accepted);
+    }
+    assert_eq!(link.counters().silences, 1, "the silence was noticed");
+    assert_eq!(
+        link.counters().restarts,
+        0,
+        "and no restart was taken for it"
+    );
+    assert!(!accepted_at[25], "lost while silent");
+    assert!(
+        accepted_at[60..].iter().all(|a| *a),
+        "the engine's hello after the silence names no peer, so the platform answers it"
+    );
+}
+
+#[test]
+fn a_lost_peer_is_taken_back_by_a_frame_of_its_session_and_not_by_another_sessions() {
+    let remote = Remote::new(0x40);
+    let mut link = link_with(&remote, 50).with_silence(5);
+    for _ in 0..6 {
+        link.tick();
+    }
+    assert_eq!(link.peer(), Peer::Unknown, "lost to silence");
+    let stranger = Remote::new(0x41);
+    let ack = |r: &Remote| {
+        r.framed(&Message::Ack {
+            tag: r.header().tag,
+            next: 0,
+        })
+    };
+    link.transport().io().rx.extend(ack(&stranger));
+    assert_eq!(link.poll(), None);
+    assert_eq!(
+        link.peer(),
+        Peer::Unknown,
+        "another session's tag is refused"
+    );
+    link.transport().io().rx.extend(ack(&remote));
+    assert_eq!(link.poll(), None);
+    assert_eq!(
+        link.peer(),
+        Peer::Accepted,
+        "its acknowledgement shows it is back"
+    );
+    assert_eq!(link.counters().restarts, 0);
+}

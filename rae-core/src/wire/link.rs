@@ -412,6 +412,14 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             }
             return None;
         }
+        let tag = match (&header, &m) {
+            (Some(h), _) => Some(h.tag),
+            (None, Message::Ack { tag, .. }) => Some(*tag),
+            _ => None,
+        };
+        if self.peer() == Peer::Unknown {
+            let _ = tag.is_some_and(|t| self.session.regain(t));
+        }
         if self.peer() != Peer::Accepted {
             self.counters.refused += 1;
             return None;

@@ -116,6 +116,18 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.hello_gap = 0;
     }
 
+    /// Takes back a peer lost to silence when a frame of the session comes from it (tagged
+    /// `tag`, which only a peer that knows both numbers computes): it came back without
+    /// restarting. Whether it was taken back.
+    pub fn regain(&mut self, tag: u8) -> bool {
+        let back = self.peer == Peer::Unknown && self.theirs != 0 && tag == self.tag();
+        if back {
+            self.peer = Peer::Accepted;
+            self.confirmed = true;
+        }
+        back
+    }
+
     /// Whether both ends know each other's session.
     pub fn is_open(&self) -> bool {
         self.peer == Peer::Accepted && self.confirmed
@@ -128,12 +140,17 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         tag(self.mine, self.theirs)
     }
 
-    /// This end's hello.
+    /// This end's hello. While the peer is not accepted (never heard, or lost to silence) it
+    /// names no peer session, so the peer answers even if it still takes this end as known.
     pub fn hello(&self) -> Message<D> {
         Message::Hello {
             hash: D::HASH,
             session: self.mine,
-            peer: self.theirs,
+            peer: if self.peer == Peer::Accepted {
+                self.theirs
+            } else {
+                0
+            },
         }
     }
 
@@ -162,6 +179,11 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.peer = Peer::Accepted;
         if peer == self.mine {
             self.confirmed = true;
+        } else if self.confirmed {
+            // The peer no longer knows this end (it lost it to silence): hello again, from
+            // the shortest gap, until it shows it does.
+            self.confirmed = false;
+            self.hello_gap = 0;
         }
         Greeting {
             restarted,

@@ -12,7 +12,7 @@ use super::channel::{ByteEnd, CanEnd, Channel, Fault, Shared, Side, Unit};
 use rae_core::acting::sim::{Script, Sim, World};
 use rae_core::acting::trace::{Event as TraceEvent, Trace};
 use rae_core::wire::can::{CanBus, CanFrame};
-use rae_core::wire::endpoint::{Endpoint, Event};
+use rae_core::wire::endpoint::Endpoint;
 use rae_core::wire::link::{Link, Peer};
 use rae_core::wire::serial::Serial;
 use rae_core::wire::slcan::Slcan;
@@ -339,40 +339,63 @@ fn verdict<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)], reported: 
     }
 }
 
-/// The platform's end of the wire: its endpoint, and whether it has heard the engine's hello
-/// since it (re)started.
+/// Ticks a sequenced message waits for its acknowledgement before it is sent again, at both
+/// ends (as the firmware and the host are configured).
+pub const RETRANSMIT: u32 = 2;
+
+/// The engine's session number; the platform's are [`platform_session`].
+const ENGINE_SESSION: u8 = 1;
+
+/// The session number of the platform's end after `boots` restarts: a boot counter, never the
+/// engine's, never 0, never the one before.
+fn platform_session(boots: u32) -> u8 {
+    (2 + boots % 254) as u8
+}
+
+/// The platform's end of the wire: its endpoint, configured as a host's platform is (a session
+/// number fresh at each boot; the session answers hellos, retransmits and acknowledges).
 struct PlatformEnd<D: WireDomain, T, W> {
     end: Endpoint<D, Tapped<D, T>, Handle<D, W>>,
-    heard: bool,
 }
 
 impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
-    /// A platform's end that has just booted.
-    fn boot(transport: Tapped<D, T>, served: &Rc<RefCell<Served<D, W>>>) -> Self {
-        PlatformEnd {
-            end: Endpoint::new(transport, Handle(Rc::clone(served))),
-            heard: false,
-        }
+    /// A platform's end that has just booted for the `boots`-th time after the first, and
+    /// says hello.
+    fn boot(transport: Tapped<D, T>, served: &Rc<RefCell<Served<D, W>>>, boots: u32) -> Self {
+        let mut end = Endpoint::new(transport, Handle(Rc::clone(served)))
+            .with_session(platform_session(boots));
+        let _ = end.hello();
+        PlatformEnd { end }
     }
 
-    /// Reads everything that came. The first hello from the engine is answered, later ones
-    /// not, so two ends that answer hellos do not echo for ever.
-    fn read(&mut self) {
-        while let Some(event) = self.end.receive() {
-            if matches!(event, Event::Hello(h) if h == D::HASH) && !self.heard {
-                self.heard = true;
-                let _ = self.end.hello();
+    /// The platform's end booted again after a restart: the tasks the old one had sent that
+    /// the engine never acknowledged are asked again (a platform keeps the tasks it asks for
+    /// until their outcome comes, as a host keeps its work list; what its world ran is lost).
+    fn reboot(mut self, transport: Tapped<D, T>, boots: u32) -> Self {
+        let served = self.end_served();
+        let mut new = Self::boot(transport, &served, boots);
+        for (_, m) in self.end.session().window() {
+            if matches!(m, Message::Task(_)) {
+                let _ = new.end.send(m);
             }
         }
+        new
     }
 
-    /// What it says each tick, as the host's platform does: hello until the engine's hello
-    /// comes, and a heartbeat for the link's liveness.
-    fn say(&mut self, tick: u32) {
-        if !self.heard {
-            let _ = self.end.hello();
-        }
-        let _ = self.end.heartbeat(tick as u16);
+    fn end_served(&mut self) -> Rc<RefCell<Served<D, W>>> {
+        Rc::clone(&self.end.platform().0)
+    }
+
+    /// Reads everything that came.
+    fn read(&mut self) {
+        while self.end.receive().is_some() {}
+    }
+
+    /// What it does each tick, as the host's free-running platform does: sends what its world
+    /// has ready, then moves its session's time on (retransmission, hello, acknowledgement).
+    fn say(&mut self) {
+        let _ = self.end.forward();
+        let _ = self.end.tick(RETRANSMIT);
     }
 }
 
@@ -395,12 +418,16 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
     }));
     let mut rae: Rae<D, 4, 16> = Rae::new(case.initial.clone());
     let engine_end = Tapped::<D, _>::new(M::end(&channel, Side::Engine), Side::Engine, &taps);
-    let mut link: Link<D, _, 32> = Link::new(engine_end, COMMAND_TIMEOUT).with_silence(SILENCE);
+    let mut link: Link<D, _, 32> = Link::new(engine_end, COMMAND_TIMEOUT)
+        .with_session(ENGINE_SESSION)
+        .with_retransmit(RETRANSMIT)
+        .with_silence(SILENCE);
     let mut watch = Watch::default();
     let _ = link.hello();
     let platform_end =
         |taps: &Rc<Taps>| Tapped::new(M::end(&channel, Side::Platform), Side::Platform, taps);
-    let mut platform = PlatformEnd::boot(platform_end(&taps), &served);
+    let mut boots = 0;
+    let mut platform = PlatformEnd::boot(platform_end(&taps), &served, boots);
     let tasks = case.script.tasks.len();
     let mut booted = true;
     for tick in 0..budget {
@@ -411,13 +438,13 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         // A restarted platform's end comes back as new once it has booted.
         let up = !channel.borrow().booting();
         if up && !booted {
-            platform = PlatformEnd::boot(platform_end(&taps), &served);
+            boots += 1;
+            platform = platform.reboot(platform_end(&taps), boots);
             booted = true;
         }
         if up {
             platform.read();
-            platform.say(tick);
-            let _ = platform.end.forward();
+            platform.say();
         }
         watch.tick(tick);
         rae.step(&mut link, &mut watch);
