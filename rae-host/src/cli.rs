@@ -54,6 +54,14 @@ pub enum Command {
         /// The scenarios to play (all by default).
         #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
         scenarios: Vec<String>,
+        /// Drop and flip each byte between the host and QEMU with this probability (such as
+        /// 0.01), play each scenario `--runs` times, and print a verdict per run and a last
+        /// line `firmware faults: runs N, same S, reported R, silent-wrong W, hangs H`.
+        #[arg(long, value_name = "P")]
+        faults: Option<f64>,
+        /// Runs per scenario with `--faults`, each with its own seed.
+        #[arg(long, default_value_t = 2)]
+        runs: u32,
     },
     /// Play a fetch scenario as the platform of an engine reached over a serial device, TCP
     /// (such as the firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`)

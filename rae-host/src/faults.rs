@@ -6,6 +6,7 @@
 //! - [`channel`]: the faulty wire, seeded, over bytes (serial frames, SLCAN lines) or CAN frames.
 //! - [`harness`]: one run; both ends' messages tapped, so a message accepted by one end that
 //!   the other never sent is counted as forged.
+//! - [`stream`]: a faulty byte stream before a real engine (`qemu --faults`).
 //! - [`campaign`]: many runs per transport × fault × probability, on two threads, as a table.
 //!
 //! A run's verdict: *same* (the platform was told the in-process outcomes), *reported* (other
@@ -16,6 +17,7 @@
 pub mod campaign;
 pub mod channel;
 pub mod harness;
+pub mod stream;
 
 pub use campaign::{campaign, Cases, Plan, Row, Tally, Wire, PROBABILITIES};
 pub use channel::Fault;

@@ -1,6 +1,7 @@
 //! Booting the firmware under QEMU (`mps2-an386`, a Cortex-M4) and playing a scenario for its
 //! free-running engine over its UART0, which QEMU serves on a local TCP port.
 
+use crate::faults::stream::FaultyStream;
 use crate::remote::{serve_free, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use rae_core::wire::serial::Serial;
@@ -46,6 +47,16 @@ pub fn build_firmware() -> io::Result<PathBuf> {
 /// Boots `image`, plays `scenario` for it, and waits for QEMU to exit. Returns what crossed the
 /// wire and QEMU's exit code (the firmware's semihosting exit status).
 pub fn run(image: &Path, scenario: &Scenario) -> io::Result<(WireReport, i32)> {
+    run_with(image, scenario, None)
+}
+
+/// As [`run`], the wire between the host and QEMU dropping and flipping each byte with
+/// probability `p` when `faults` is `Some((p, seed))`.
+pub fn run_with(
+    image: &Path,
+    scenario: &Scenario,
+    faults: Option<(f64, u64)>,
+) -> io::Result<(WireReport, i32)> {
     let port = TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
     let mut child = Command::new(QEMU)
         .args(["-M", "mps2-an386", "-display", "none", "-monitor", "none"])
@@ -73,8 +84,18 @@ pub fn run(image: &Path, scenario: &Scenario) -> io::Result<(WireReport, i32)> {
     };
     stream.set_nodelay(true)?;
     stream.set_nonblocking(true)?;
-    let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
-    let report = serve_free(transport, scenario, 1000);
+    let report = match faults {
+        None => {
+            let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
+            serve_free(transport, scenario, 1000)
+        }
+        Some((p, seed)) => {
+            let faulty = FaultyStream::new(stream, p, seed);
+            let transport: Serial<StdIo<FaultyStream<TcpStream>>, 64> =
+                Serial::new(StdIo::new(faulty));
+            serve_free(transport, scenario, 1000)
+        }
+    };
     let deadline = Instant::now() + Duration::from_secs(20);
     let code = loop {
         if let Some(status) = child.try_wait()? {
