@@ -116,13 +116,7 @@ fn wire(uart: uart::Uart0) -> Wire {
 fn wire(uart: uart::Uart0) -> Wire {
     use rae_core::wire::auth::{Authenticated, Freshness};
     const MEASURING_KEY: [u8; 16] = *b"measurement only";
-    Authenticated::new(
-        Serial::new(uart),
-        MEASURING_KEY,
-        0,
-        1,
-        Freshness::default(),
-    )
+    Authenticated::new(Serial::new(uart), MEASURING_KEY, 0, 1, Freshness::default())
 }
 
 /// The engine acting, free-running, until the host ends the run.

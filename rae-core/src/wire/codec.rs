@@ -1,5 +1,5 @@
 //! The byte codec: a writer and a reader over fixed buffers, the [`Codec`] trait every field of a
-//! message implements, and [`tagged!`], which derives a tag byte's encode, decode and size from
+//! message implements, and `tagged!`, which derives a tag byte's encode, decode and size from
 //! one table.
 
 use crate::acting::platform::CommandId;

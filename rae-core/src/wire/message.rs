@@ -1,4 +1,4 @@
-//! The messages of the protocol, each described once in the [`messages!`] table below: its kind
+//! The messages of the protocol, each described once in the `messages!` table below: its kind
 //! byte, its fields and their types. The enum, the kind constants, the encoder, the decoder and
 //! the largest size all come from that one table.
 
