@@ -16,6 +16,7 @@ use rae_core::wire::slcan::Slcan;
 use rae_core::wire::{Control, Dropped, Header, Message, Transport};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Reason, Status};
 use rae_host::remote::{remote_and_local, StdIo};
+use rae_tests::Pipe;
 use std::collections::VecDeque;
 use std::os::unix::net::UnixStream;
 use std::sync::{Arc, Mutex};
@@ -32,43 +33,6 @@ const WRONG: Key = *b"not the real key";
 /// The engine's id and the platform's, in the MAC.
 const ENGINE: u8 = 0;
 const PLATFORM: u8 = 1;
-
-/// An in-memory byte stream: what the test pushes into `rx` the link reads; what it writes
-/// lands in `tx`.
-#[derive(Default)]
-struct Pipe {
-    rx: VecDeque<u8>,
-    tx: Vec<u8>,
-}
-
-impl embedded_io::ErrorType for Pipe {
-    type Error = core::convert::Infallible;
-}
-impl embedded_io::Read for Pipe {
-    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
-        let mut n = 0;
-        while n < buf.len() {
-            let Some(b) = self.rx.pop_front() else { break };
-            buf[n] = b;
-            n += 1;
-        }
-        Ok(n)
-    }
-}
-impl embedded_io::ReadReady for Pipe {
-    fn read_ready(&mut self) -> Result<bool, Self::Error> {
-        Ok(!self.rx.is_empty())
-    }
-}
-impl embedded_io::Write for Pipe {
-    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
-        self.tx.extend_from_slice(buf);
-        Ok(buf.len())
-    }
-    fn flush(&mut self) -> Result<(), Self::Error> {
-        Ok(())
-    }
-}
 
 type Secure = Authenticated<Serial<Pipe>>;
 type SecureLink = Link<Fetch, Secure>;

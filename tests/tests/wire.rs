@@ -10,7 +10,7 @@ use rae_core::wire::session;
 use rae_core::wire::{DecodeError, Header, Message};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Status};
 use rae_host::remote::{remote_and_local, StdIo};
-use std::collections::VecDeque;
+use rae_tests::Pipe;
 use std::os::unix::net::UnixStream;
 
 fn all_messages() -> Vec<Message<Fetch>> {
@@ -174,43 +174,6 @@ fn frames_survive_noise_and_bad_frames_are_dropped() {
         panic!("{got:?}")
     };
     assert_eq!(Message::<Fetch>::decode(payload), Ok(m));
-}
-
-/// An in-memory byte stream: what the test pushes into `rx` the link reads; what it writes
-/// lands in `tx`.
-#[derive(Default)]
-struct Pipe {
-    rx: VecDeque<u8>,
-    tx: Vec<u8>,
-}
-
-impl embedded_io::ErrorType for Pipe {
-    type Error = core::convert::Infallible;
-}
-impl embedded_io::Read for Pipe {
-    fn read(&mut self, buf: &mut [u8]) -> Result<usize, Self::Error> {
-        let mut n = 0;
-        while n < buf.len() {
-            let Some(b) = self.rx.pop_front() else { break };
-            buf[n] = b;
-            n += 1;
-        }
-        Ok(n)
-    }
-}
-impl embedded_io::ReadReady for Pipe {
-    fn read_ready(&mut self) -> Result<bool, Self::Error> {
-        Ok(!self.rx.is_empty())
-    }
-}
-impl embedded_io::Write for Pipe {
-    fn write(&mut self, buf: &[u8]) -> Result<usize, Self::Error> {
-        self.tx.extend_from_slice(buf);
-        Ok(buf.len())
-    }
-    fn flush(&mut self) -> Result<(), Self::Error> {
-        Ok(())
-    }
 }
 
 fn sent(pipe: &mut Pipe) -> Vec<Message<Fetch>> {
