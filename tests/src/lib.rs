@@ -1,6 +1,8 @@
 //! Integration tests live in `tests/`; this library holds what several of them share.
 
+use rae_core::wire::can::CanFrame;
 use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
 
 /// An in-memory byte stream: what a test pushes into `rx` the link reads; what the link writes
 /// lands in `tx`.
@@ -42,5 +44,47 @@ impl embedded_io::Write for Pipe {
 
     fn flush(&mut self) -> Result<(), Self::Error> {
         Ok(())
+    }
+}
+
+/// One end of an in-process CAN bus: what it transmits the other end receives.
+pub struct Loopback {
+    /// Frames this end has transmitted, for the other end.
+    pub tx: Arc<Mutex<VecDeque<CanFrame>>>,
+    /// Frames the other end has transmitted, for this one.
+    pub rx: Arc<Mutex<VecDeque<CanFrame>>>,
+}
+
+/// The two ends of a fresh bus.
+pub fn bus() -> (Loopback, Loopback) {
+    let (a, b) = (Arc::default(), Arc::default());
+    (
+        Loopback {
+            tx: Arc::clone(&a),
+            rx: Arc::clone(&b),
+        },
+        Loopback { tx: b, rx: a },
+    )
+}
+
+impl embedded_can::nb::Can for Loopback {
+    type Frame = CanFrame;
+    type Error = embedded_can::ErrorKind;
+
+    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, Self::Error> {
+        // A poisoned lock only follows another test thread's panic.
+        self.tx
+            .lock()
+            .map_err(|_| nb::Error::Other(embedded_can::ErrorKind::Other))?
+            .push_back(*frame);
+        Ok(None)
+    }
+
+    fn receive(&mut self) -> nb::Result<CanFrame, Self::Error> {
+        self.rx
+            .lock()
+            .map_err(|_| nb::Error::Other(embedded_can::ErrorKind::Other))?
+            .pop_front()
+            .ok_or(nb::Error::WouldBlock)
     }
 }

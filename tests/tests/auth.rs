@@ -16,10 +16,11 @@ use rae_core::wire::slcan::Slcan;
 use rae_core::wire::{Control, Dropped, Header, Message, Transport};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Reason, Status};
 use rae_host::remote::{remote_and_local, StdIo};
+use rae_tests::bus;
 use rae_tests::Pipe;
 use std::collections::VecDeque;
 use std::os::unix::net::UnixStream;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 // Every message, its session header included, fits one CAN frame (kind and 8 bytes), so a split
 // message's second half is the message unchanged.
@@ -429,39 +430,6 @@ fn freshness_resumes_where_the_board_kept_it() {
         "still the restarted platform's session"
     );
     assert_eq!(expected(&link), Header { seq: 1, ..first });
-}
-
-/// One end of an in-process bus: what it transmits the other end receives.
-struct Loopback {
-    tx: Arc<Mutex<VecDeque<CanFrame>>>,
-    rx: Arc<Mutex<VecDeque<CanFrame>>>,
-}
-
-fn bus() -> (Loopback, Loopback) {
-    let (a, b) = (Arc::default(), Arc::default());
-    (
-        Loopback {
-            tx: Arc::clone(&a),
-            rx: Arc::clone(&b),
-        },
-        Loopback { tx: b, rx: a },
-    )
-}
-
-impl embedded_can::nb::Can for Loopback {
-    type Frame = CanFrame;
-    type Error = embedded_can::ErrorKind;
-    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, Self::Error> {
-        self.tx.lock().unwrap().push_back(*frame);
-        Ok(None)
-    }
-    fn receive(&mut self) -> nb::Result<CanFrame, Self::Error> {
-        self.rx
-            .lock()
-            .unwrap()
-            .pop_front()
-            .ok_or(nb::Error::WouldBlock)
-    }
 }
 
 #[test]

@@ -10,42 +10,8 @@ use rae_core::wire::slcan::{self, Slcan, SlcanError};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Status};
 use rae_host::remote::{remote_and_local, StdIo};
-use std::collections::VecDeque;
+use rae_tests::bus;
 use std::os::unix::net::UnixStream;
-use std::sync::{Arc, Mutex};
-
-/// One end of an in-process bus: what it transmits the other end receives.
-struct Loopback {
-    tx: Arc<Mutex<VecDeque<CanFrame>>>,
-    rx: Arc<Mutex<VecDeque<CanFrame>>>,
-}
-
-fn bus() -> (Loopback, Loopback) {
-    let (a, b) = (Arc::default(), Arc::default());
-    (
-        Loopback {
-            tx: Arc::clone(&a),
-            rx: Arc::clone(&b),
-        },
-        Loopback { tx: b, rx: a },
-    )
-}
-
-impl embedded_can::nb::Can for Loopback {
-    type Frame = CanFrame;
-    type Error = embedded_can::ErrorKind;
-    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, Self::Error> {
-        self.tx.lock().unwrap().push_back(*frame);
-        Ok(None)
-    }
-    fn receive(&mut self) -> nb::Result<CanFrame, Self::Error> {
-        self.rx
-            .lock()
-            .unwrap()
-            .pop_front()
-            .ok_or(nb::Error::WouldBlock)
-    }
-}
 
 #[test]
 fn identifiers_carry_kind_and_node() {
