@@ -170,13 +170,39 @@ fn open<T: Transport, P: Platform<Fetch>>(
     timeout: Duration,
 ) -> io::Result<()> {
     sent(end.hello())?;
-    match next(end, timeout, Again::Hello)? {
-        Event::Hello(hash) if hash == <Fetch as Domain>::HASH => Ok(()),
-        Event::Hello(hash) => Err(io::Error::other(format!(
-            "engine runs another domain (hash {hash:#x})"
-        ))),
-        other => Err(io::Error::other(format!("expected hello, got {other:?}"))),
+    // What comes before the engine's hello (a heartbeat of a session it still remembers, a
+    // message resent after a loss) is not an answer: wait on, within the timeout.
+    let start = Instant::now();
+    loop {
+        let left = timeout.saturating_sub(start.elapsed());
+        match next(end, left, Again::Hello)? {
+            Event::Hello(hash) if hash == <Fetch as Domain>::HASH => return Ok(()),
+            Event::Hello(hash) => {
+                return Err(io::Error::other(format!(
+                    "engine runs another domain (hash {hash:#x})"
+                )))
+            }
+            _ => {}
+        }
     }
+}
+
+/// The platform's end for `scenario` over `transport`, its session open and the facts known
+/// at the start sent.
+fn start<'a, T: Transport>(
+    transport: T,
+    scenario: &'a Scenario,
+    timeout: Duration,
+) -> io::Result<Endpoint<Fetch, T, Sim<'a, Fetch, FetchWorld>>> {
+    let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
+        .map_err(|e| io::Error::other(format!("{e:?}")))?;
+    let mut end = Endpoint::new(transport, sim).with_session(fresh_session());
+    open(&mut end, timeout)?;
+    sent(end.hello())?;
+    for f in scenario.known {
+        sent(end.send(&Message::Fact(*f)))?;
+    }
+    Ok(end)
 }
 
 /// Plays `scenario` for the engine at the other end of `transport`, for at most `max_ticks`.
@@ -186,16 +212,8 @@ pub fn serve<T: Transport>(
     max_ticks: u32,
 ) -> io::Result<WireReport> {
     let timeout = Duration::from_secs(20);
-    let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
-        .map_err(|e| io::Error::other(format!("{e:?}")))?;
-    let mut end: Endpoint<Fetch, T, _> =
-        Endpoint::new(transport, sim).with_session(fresh_session());
+    let mut end = start(transport, scenario, timeout)?;
     let mut report = WireReport::default();
-    open(&mut end, timeout)?;
-    sent(end.hello())?;
-    for f in scenario.known {
-        sent(end.send(&Message::Fact(*f)))?;
-    }
     for tick in 0..=max_ticks {
         sent(end.forward())?;
         sent(end.sync(tick))?;
@@ -244,16 +262,8 @@ pub fn serve_free<T: Transport>(
     max_ticks: u32,
 ) -> io::Result<WireReport> {
     let timeout = Duration::from_secs(20);
-    let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
-        .map_err(|e| io::Error::other(format!("{e:?}")))?;
-    let mut end: Endpoint<Fetch, T, _> =
-        Endpoint::new(transport, sim).with_session(fresh_session());
+    let mut end = start(transport, scenario, timeout)?;
     let mut report = WireReport::default();
-    open(&mut end, timeout)?;
-    sent(end.hello())?;
-    for f in scenario.known {
-        sent(end.send(&Message::Fact(*f)))?;
-    }
     for tick in 0..=max_ticks {
         let due = Instant::now() + FREE_TICK;
         sent(end.forward())?;
