@@ -253,66 +253,61 @@ impl<T: Transport> Transport for Faulty<T> {
     }
 }
 
-fn pair() -> (Serial<StdIo<UnixStream>>, Serial<StdIo<UnixStream>>) {
+/// One end of a socket pair, as a serial transport.
+type Wire = Serial<StdIo<UnixStream>>;
+
+fn pair() -> (Wire, Wire) {
     let (a, b) = UnixStream::pair().unwrap();
     a.set_nonblocking(true).unwrap();
     b.set_nonblocking(true).unwrap();
     (Serial::new(StdIo::new(a)), Serial::new(StdIo::new(b)))
 }
 
-#[test]
-fn a_duplicated_trigger_runs_its_command_once() {
+/// Which end's messages a fault touches.
+#[derive(Clone, Copy)]
+enum End {
+    Engine,
+    Host,
+}
+
+/// Every fetch scenario, run over a socket pair whose `end` sends its messages of `kind`
+/// through `fault`, gives the in-process run's triggers and outcomes.
+fn every_scenario_matches(end: End, kind: u8, fault: fn(&mut Faulty<Wire>)) {
     for scenario in SCENARIOS {
         let (engine, host) = pair();
-        let mut engine = Faulty::new(engine, kind::TRIGGER);
-        engine.twice = true;
+        let (mut engine, mut host) = (Faulty::new(engine, kind), Faulty::new(host, kind));
+        match end {
+            End::Engine => fault(&mut engine),
+            End::Host => fault(&mut host),
+        }
         let (remote, local) = remote_and_local(engine, host, scenario);
         assert_eq!(remote.lines, local, "scenario {}", scenario.name);
     }
+}
+
+#[test]
+fn a_duplicated_trigger_runs_its_command_once() {
+    every_scenario_matches(End::Engine, kind::TRIGGER, |f| f.twice = true);
 }
 
 #[test]
 fn a_lost_trigger_is_sent_again_and_the_run_matches_the_in_process_run() {
-    for scenario in SCENARIOS {
-        let (engine, host) = pair();
-        let mut engine = Faulty::new(engine, kind::TRIGGER);
-        engine.lose = &[0, 2];
-        let (remote, local) = remote_and_local(engine, host, scenario);
-        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
-    }
+    every_scenario_matches(End::Engine, kind::TRIGGER, |f| f.lose = &[0, 2]);
 }
 
 #[test]
 fn a_fact_delayed_behind_the_done_after_it_is_still_applied_before_it() {
-    for scenario in SCENARIOS {
-        let (engine, host) = pair();
-        let mut host = Faulty::new(host, kind::FACT);
-        host.late = true;
-        let (remote, local) = remote_and_local(engine, host, scenario);
-        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
-    }
+    every_scenario_matches(End::Host, kind::FACT, |f| f.late = true);
 }
 
 #[test]
 fn lost_statuses_and_facts_are_sent_again_and_the_run_matches() {
-    for scenario in SCENARIOS {
-        let (engine, host) = pair();
-        let mut host = Faulty::new(host, kind::STATUS);
-        host.lose = &[0, 1, 3];
-        let (remote, local) = remote_and_local(engine, host, scenario);
-        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
-    }
+    every_scenario_matches(End::Host, kind::STATUS, |f| f.lose = &[0, 1, 3]);
 }
 
 #[test]
 fn a_lost_outcome_is_sent_again() {
-    for scenario in SCENARIOS {
-        let (engine, host) = pair();
-        let mut engine = Faulty::new(engine, kind::OUTCOME);
-        engine.lose = &[0];
-        let (remote, local) = remote_and_local(engine, host, scenario);
-        assert_eq!(remote.lines, local, "scenario {}", scenario.name);
-    }
+    every_scenario_matches(End::Engine, kind::OUTCOME, |f| f.lose = &[0]);
 }
 
 #[test]
