@@ -27,6 +27,8 @@ pub enum Kind {
     Goal,
     /// Anything else: facts, splits, cancels, suspensions.
     Other,
+    /// Events that did not reach a live view: dropped by the engine or damaged on the way.
+    Gap,
 }
 
 impl Kind {
@@ -68,6 +70,7 @@ impl Kind {
             Kind::Success => "ok",
             Kind::Goal => "goal",
             Kind::Other => "other",
+            Kind::Gap => "gap",
         }
     }
 }
@@ -206,6 +209,32 @@ pub struct Span {
     pub to: u32,
 }
 
+/// Where a live view missed events: between the ticks of the events either side of the hole.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Gap {
+    /// The tick of the last event before it.
+    pub from: u32,
+    /// The tick of the first event after it.
+    pub to: u32,
+    /// Events the engine said it dropped.
+    pub events: u32,
+    /// Frames damaged on the way (each may have been an event).
+    pub frames: u32,
+}
+
+impl Gap {
+    /// The gap in words, as its log line says it.
+    pub fn describe(&self) -> String {
+        match (self.events, self.frames) {
+            (e, 0) => format!("{e} trace events dropped by the engine"),
+            (0, f) => format!("{f} trace frames damaged on the way"),
+            (e, f) => {
+                format!("{e} trace events dropped by the engine, {f} frames damaged on the way")
+            }
+        }
+    }
+}
+
 /// What a run left for pictures.
 #[derive(Clone, Debug, Default)]
 pub struct History {
@@ -221,6 +250,8 @@ pub struct History {
     pub spans: Vec<Span>,
     /// The last tick seen.
     pub last_tick: u32,
+    /// Where a live view missed events; none for a run the host saw whole.
+    pub gaps: Vec<Gap>,
     tick: u32,
     tags: Vec<Option<String>>,
     open: BTreeMap<usize, usize>,
@@ -403,6 +434,16 @@ impl History {
         for (n, seen) in self.nodes.iter_mut().enumerate() {
             seen.children = recorder.node(n).children.to_vec();
         }
+    }
+
+    /// Notes that events were missed: a log line, and the gap for the pictures.
+    pub fn gap(&mut self, gap: Gap) {
+        self.events.push(Logged {
+            tick: gap.to,
+            kind: Kind::Gap,
+            text: gap.describe(),
+        });
+        self.gaps.push(gap);
     }
 
     /// The tick the next events happen at.

@@ -3,11 +3,13 @@
 //! ([`render::Recorder::tree`]), and as pictures: SVG and one HTML page with a timeline
 //! ([`picture`], from a run's [`history`]); plays a scenario for an engine at the other end of a wire
 //! ([`remote`]), such as the firmware booted under QEMU ([`qemu`]) or an engine
-//! reached over a serial device, TCP or CAN ([`connect`]).
+//! reached over a serial device, TCP or CAN ([`connect`]); and draws a controller's trees live
+//! from the trace events it sends ([`live`]).
 
 pub mod connect;
 pub mod faults;
 pub mod history;
+pub mod live;
 pub mod picture;
 pub mod qemu;
 pub mod remote;

@@ -319,6 +319,21 @@ pub fn agenda_svg(h: &History, standalone: bool) -> String {
         }
         out.push_str("</g>");
     }
+    // Where a live view missed events: a hatched band over the ticks of the hole, under its
+    // count.
+    for g in &h.gaps {
+        let x = LANE_LABEL + g.from as f64 * tw;
+        let w = (g.to.saturating_sub(g.from) + 1) as f64 * tw;
+        let _ = write!(
+            out,
+            r#"<g class="gap"><title>t={}..{}: {}</title><rect x="{x:.1}" y="{:.1}" width="{w:.1}" height="{:.1}"/></g>"#,
+            g.from,
+            g.to,
+            escape(&g.describe()),
+            AXIS - 4.0,
+            height - AXIS + 4.0
+        );
+    }
     // The cursor, and a veil over the ticks after it; the page moves both.
     let x = LANE_LABEL + h.last_tick as f64 * tw + tw / 2.0;
     let _ = write!(

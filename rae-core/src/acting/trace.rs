@@ -206,3 +206,28 @@ pub trait Trace<D: Domain> {
 
 /// The no-op trace.
 impl<D: Domain> Trace<D> for () {}
+
+/// A trace passed on by reference.
+impl<D: Domain, T: Trace<D> + ?Sized> Trace<D> for &mut T {
+    fn record(&mut self, event: &Event<'_, D>) {
+        (**self).record(event);
+    }
+
+    fn tick(&mut self, now: u32) {
+        (**self).tick(now);
+    }
+}
+
+/// Two traces told the same events, the first first: a log on the host beside a live trace
+/// over the link.
+impl<D: Domain, A: Trace<D>, B: Trace<D>> Trace<D> for (A, B) {
+    fn record(&mut self, event: &Event<'_, D>) {
+        self.0.record(event);
+        self.1.record(event);
+    }
+
+    fn tick(&mut self, now: u32) {
+        self.0.tick(now);
+        self.1.tick(now);
+    }
+}

@@ -320,6 +320,9 @@ messages! {
         /// The external task or event.
         task: D::Task,
     },
+    /// Engine → host: one trace event for a live view ([`crate::wire::live`]); never
+    /// sequenced, acknowledged nor sent again. Written and read with the feature `live` only.
+    TRACE = 13 => Trace(event: crate::wire::live::Live<D>),
 }
 
 impl<D: Domain> Message<D> {

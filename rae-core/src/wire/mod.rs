@@ -19,6 +19,8 @@
 //! - [`session`]: sessions (hello, restarts) and reliable delivery (numbering,
 //!   acknowledgement, retransmission), the same at both ends.
 //! - [`free`]: the engine free-running on a board's clock.
+//! - [`live`]: the engine's trace events sent over the link as they happen, unreliably and
+//!   within a budget, for a live view on the host (feature `live`).
 //! - [`lockstep`]: the deterministic harness that steps the engine in time with a simulating
 //!   peer.
 
@@ -30,6 +32,7 @@ pub mod endpoint;
 pub mod frame;
 pub mod free;
 pub mod link;
+pub mod live;
 pub mod lockstep;
 pub mod message;
 pub mod serial;

@@ -1,0 +1,506 @@
+//! The live view: the controller's refinement trees rebuilt on the host from the trace events
+//! its [`LiveTrace`](rae_core::wire::live::LiveTrace) sends over the link, as they arrive, and
+//! drawn in the terminal or into the HTML page.
+//!
+//! [`LiveView`] turns each [`Live`] event back into the engine's [`Event`] and hands it to the
+//! same [`Recording`] (log, trees and history) the host's own runs use, so the trees are the
+//! ones the engine's own trace would have drawn. What the wire leaves out it rebuilds: the method
+//! instance from its task and number in a copy of ξ that the `Assign` and `Fact` events keep,
+//! the instance on top of a stack from its copy of the stacks, full stack and command ids from
+//! their low bytes. Where events were dropped (the engine's count, or frames damaged on the way)
+//! the history keeps a [`Gap`]; after one, what no longer fits what the view knows is skipped and
+//! counted, never guessed.
+
+use crate::connect::place::Where;
+use crate::connect::port::{self, Carry, Closed, Options};
+use crate::history::{History, Recording};
+use crate::picture::{page, Run};
+use crate::render::Recorder;
+use domains::fetch::{Domain as Fetch, State as FetchState};
+use rae_core::wire::live::{Live, LiveEvent};
+use rae_core::wire::{Message, Transport, WireDomain};
+use rae_core::{CommandId, Coroutine, Event, InstanceId, StackId, Trace};
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+pub use crate::history::Gap;
+
+/// What the view counted.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Events taken.
+    pub events: u32,
+    /// Events the engine said it dropped.
+    pub lost: u32,
+    /// Trace frames damaged on the way.
+    pub damaged: u32,
+    /// Events skipped after a gap: they named a stack entry or method instance the view did not
+    /// know.
+    pub unplaced: u32,
+}
+
+/// The controller's trees, rebuilt from its live trace events.
+pub struct LiveView<D: WireDomain> {
+    recording: Recording,
+    /// The view's copy of ξ.
+    xi: D::State,
+    /// Each stack's entries, bottom first: the task and the instance chosen for it.
+    stacks: BTreeMap<StackId, Vec<(D::Task, D::Method)>>,
+    /// Each sub-stack's parent: the stack whose `concurrent!` it runs a branch of.
+    parents: BTreeMap<StackId, StackId>,
+    /// The stacks alive, by their low byte.
+    ids: BTreeMap<u8, StackId>,
+    next_stack: u16,
+    next_command: u16,
+    now: u32,
+    /// Events dropped by the engine, and frames damaged, not yet placed in the history.
+    pending: (u32, u32),
+    counts: Counts,
+}
+
+impl<D: WireDomain> LiveView<D> {
+    /// A view of an engine that started from the state `xi` (a board's is its default).
+    pub fn new(xi: D::State) -> Self {
+        Self::with(Recorder::new(), xi)
+    }
+
+    /// A view that logs with `recorder`, as it was set up (code names, facts in the log).
+    pub fn with(recorder: Recorder, xi: D::State) -> Self {
+        LiveView {
+            recording: Recording::with(recorder),
+            xi,
+            stacks: BTreeMap::new(),
+            parents: BTreeMap::new(),
+            ids: BTreeMap::new(),
+            next_stack: 0,
+            next_command: 0,
+            now: 0,
+            pending: (0, 0),
+            counts: Counts::default(),
+        }
+    }
+
+    /// The log and trees so far.
+    pub fn recorder(&self) -> &Recorder {
+        &self.recording.recorder
+    }
+
+    /// The run tick by tick so far, with its gaps.
+    pub fn history(&self) -> &History {
+        &self.recording.history
+    }
+
+    /// What the view counted.
+    pub fn counts(&self) -> Counts {
+        self.counts
+    }
+
+    /// The tick of the latest event.
+    pub fn now(&self) -> u32 {
+        self.now
+    }
+
+    /// Takes one message off the link: a trace event is drawn, anything else ignored. Says
+    /// whether it was a trace event.
+    pub fn message(&mut self, message: &Message<D>) -> bool {
+        match message {
+            Message::Trace(live) => {
+                self.take(live);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// A frame was damaged on the way: it may have been a trace event.
+    pub fn damaged(&mut self) {
+        self.counts.damaged += 1;
+        self.pending.1 += 1;
+    }
+
+    /// Ends the view and hands back its records.
+    pub fn finish(self) -> (Recorder, History) {
+        self.recording.finish()
+    }
+
+    /// The full id of the stack numbered `low` on the wire: the one alive, or the next new one.
+    fn stack(&mut self, low: u8) -> StackId {
+        if let Some(id) = self.ids.get(&low) {
+            return *id;
+        }
+        let base = self.next_stack;
+        let id = StackId(base.wrapping_add(u16::from(low.wrapping_sub(base as u8))));
+        self.ids.insert(low, id);
+        self.next_stack = id.0.wrapping_add(1);
+        id
+    }
+
+    fn gone(&mut self, id: StackId) {
+        self.stacks.remove(&id);
+        self.parents.remove(&id);
+        self.ids.retain(|_, s| *s != id);
+    }
+
+    /// The instance of `task` numbered `instance`, rebuilt in the view's ξ.
+    fn instance(&self, task: &D::Task, instance: InstanceId) -> Option<D::Method> {
+        match D::next_instance(task, &self.xi, instance.0) {
+            Some((id, m)) if id == instance => Some(m),
+            _ => None,
+        }
+    }
+
+    /// The instance whose step a `Fail` on `stack` names: its top entry's, or, on a sub-stack
+    /// with none, its parent's (whose branch it runs).
+    fn failing(&self, stack: StackId) -> Option<&D::Method> {
+        match self.stacks.get(&stack).and_then(|s| s.last()) {
+            Some((_, m)) => Some(m),
+            None => {
+                let parent = self.parents.get(&stack)?;
+                self.stacks.get(parent)?.last().map(|(_, m)| m)
+            }
+        }
+    }
+
+    fn record(&mut self, event: &Event<'_, D>) {
+        Trace::<D>::record(&mut self.recording, event);
+    }
+
+    /// Takes one trace event.
+    pub fn take(&mut self, live: &Live<D>) {
+        let before = self.now;
+        self.now = match live.event {
+            LiveEvent::Tick { now } => now,
+            _ => self.now.wrapping_add(u32::from(live.after)),
+        };
+        Trace::<D>::tick(&mut self.recording, self.now);
+        self.counts.events += 1;
+        if let LiveEvent::Lost { count } = live.event {
+            self.counts.lost += u32::from(count);
+            self.pending.0 += u32::from(count);
+        }
+        if self.pending != (0, 0) {
+            let (events, frames) = std::mem::take(&mut self.pending);
+            self.recording.history.gap(Gap {
+                from: before,
+                to: self.now,
+                events,
+                frames,
+            });
+        }
+        if !self.replay(&live.event) {
+            self.counts.unplaced += 1;
+        }
+    }
+
+    /// Hands the engine's event that `event` stands for to the recording; `false` if it names
+    /// what the view does not know.
+    fn replay(&mut self, event: &LiveEvent<D>) -> bool {
+        use LiveEvent as L;
+        match event {
+            L::Tick { .. } | L::Lost { .. } => {}
+            L::Read { task } => self.record(&Event::Read { task }),
+            L::Push {
+                stack,
+                depth,
+                instance,
+                task,
+                retry,
+            } => {
+                let stack = self.stack(*stack);
+                let Some(method) = self.instance(task, *instance) else {
+                    return false;
+                };
+                let depth = usize::from(*depth);
+                let entries = self.stacks.entry(stack).or_default();
+                entries.truncate(depth);
+                entries.push((task.clone(), method.clone()));
+                self.record(&Event::Push {
+                    stack,
+                    depth,
+                    task,
+                    method: &method,
+                    retry: *retry,
+                });
+            }
+            L::Assign { stack, fact } => {
+                let stack = self.stack(*stack);
+                // The engine traces an assignment once it is applied.
+                let _ = D::apply(&mut self.xi, fact);
+                self.record(&Event::Assign { stack, fact });
+            }
+            L::Trigger { stack, id, command } => {
+                let stack = self.stack(*stack);
+                let base = self.next_command;
+                let id = CommandId(base.wrapping_add(u16::from(id.wrapping_sub(base as u8))));
+                self.next_command = id.0.wrapping_add(1);
+                self.record(&Event::Trigger { stack, id, command });
+            }
+            L::Status { stack, id, status } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::Status {
+                    stack,
+                    id: *id,
+                    status: *status,
+                });
+            }
+            L::TriggerFailed {
+                stack,
+                command,
+                error,
+            } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::TriggerFailed {
+                    stack,
+                    command,
+                    error: *error,
+                });
+            }
+            L::Fail { stack, failure } => {
+                let stack = self.stack(*stack);
+                let Some(method) = self.failing(stack).cloned() else {
+                    return false;
+                };
+                self.record(&Event::Fail {
+                    stack,
+                    method: &method,
+                    failure: *failure,
+                });
+            }
+            L::NoCandidate { stack, task } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::NoCandidate { stack, task });
+            }
+            L::Retry { stack, tried } => {
+                let stack = self.stack(*stack);
+                let Some((_, failed)) = self.stacks.get_mut(&stack).and_then(|s| s.pop()) else {
+                    return false;
+                };
+                self.record(&Event::Retry {
+                    stack,
+                    task: &failed.task(),
+                    failed: &failed,
+                    tried: usize::from(*tried),
+                });
+            }
+            L::GoalReached { stack, task } => {
+                let stack = self.stack(*stack);
+                // The goal's entry and those above it are popped, as the recorder ends them.
+                if let Some(entries) = self.stacks.get_mut(&stack) {
+                    if let Some(k) = entries.iter().position(|(t, _)| t == task) {
+                        entries.truncate(k);
+                    }
+                }
+                self.record(&Event::GoalReached { stack, task });
+            }
+            L::Cancel { stack, id } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::Cancel { stack, id: *id });
+            }
+            L::Split {
+                stack,
+                first,
+                count,
+            } => {
+                let stack = self.stack(*stack);
+                let first_id = self.stack(*first);
+                for k in 0..u16::from(*count) {
+                    let sub = StackId(first_id.0.wrapping_add(k));
+                    self.ids.insert(sub.0 as u8, sub);
+                    self.parents.insert(sub, stack);
+                    self.stacks.insert(sub, Vec::new());
+                    self.next_stack = self.next_stack.max(sub.0.wrapping_add(1));
+                }
+                self.record(&Event::Split {
+                    stack,
+                    first: first_id,
+                    count: *count,
+                });
+            }
+            L::Joined { stack } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::Joined { stack });
+                self.gone(stack);
+            }
+            L::Suspended { stack, suspended } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::Suspended {
+                    stack,
+                    suspended: *suspended,
+                });
+            }
+            L::Pop { stack } => {
+                let stack = self.stack(*stack);
+                let Some((_, method)) = self.stacks.get_mut(&stack).and_then(|s| s.pop()) else {
+                    return false;
+                };
+                self.record(&Event::Pop {
+                    stack,
+                    method: &method,
+                });
+            }
+            L::Outcome {
+                stack,
+                outcome,
+                task,
+            } => {
+                let stack = stack.map(|s| self.stack(s));
+                self.record(&Event::Outcome {
+                    stack,
+                    task,
+                    outcome: *outcome,
+                });
+                if let Some(s) = stack {
+                    self.gone(s);
+                }
+            }
+            L::Capacity { stack, capacity } => {
+                let stack = stack.map(|s| self.stack(s));
+                self.record(&Event::Capacity {
+                    stack,
+                    capacity: *capacity,
+                });
+            }
+            L::Fact { fact, .. } => {
+                // Applied to the view's ξ, which says again whether it fits.
+                let result = D::apply(&mut self.xi, fact);
+                self.record(&Event::Fact { fact, result });
+            }
+            L::UnknownStatus { id } => self.record(&Event::UnknownStatus { id: *id }),
+            _ => return false,
+        }
+        true
+    }
+
+    /// The terminal's picture: the screen cleared, the trees, the latest log lines, the counts.
+    pub fn screen(&self, heading: &str, lines: usize) -> String {
+        let mut out = String::from("\x1b[H\x1b[2J");
+        out.push_str(&self.text(heading, lines));
+        out
+    }
+
+    /// The view as text: a heading, the trees, the latest `lines` log lines, the counts.
+    pub fn text(&self, heading: &str, lines: usize) -> String {
+        use std::fmt::Write as _;
+        let mut out = String::new();
+        let c = self.counts;
+        let _ = writeln!(out, "== {heading} · t={}", self.now);
+        out.push_str(&self.recorder().tree());
+        let events = &self.history().events;
+        let _ = writeln!(out, "--");
+        for e in &events[events.len().saturating_sub(lines)..] {
+            let _ = writeln!(out, "[t={:>3}] {}", e.tick, e.text);
+        }
+        let _ = writeln!(
+            out,
+            "-- {} events; dropped: {} by the engine, {} frames damaged; {} skipped after a gap",
+            c.events, c.lost, c.damaged, c.unplaced
+        );
+        out
+    }
+}
+
+/// What a live watch saw.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Watched {
+    /// Messages decoded (trace events and the rest).
+    pub messages: u32,
+    /// The view's counts.
+    pub counts: Counts,
+}
+
+/// How often the terminal is redrawn at most.
+const REDRAW: Duration = Duration::from_millis(100);
+
+/// Watches the fetch engine at `place` for `duration` or until it closes the connection,
+/// drawing its trees as they grow: redrawn on `out` (a terminal) when `redraw`, else the final
+/// trees only; the HTML page written to `html` when the watch ends. Sends nothing.
+pub fn monitor(
+    place: &Where,
+    duration: Duration,
+    options: &Options,
+    out: &mut impl Write,
+    redraw: bool,
+    html: Option<&Path>,
+) -> io::Result<Watched> {
+    let (opened, closed) = port::open(place, options)?;
+    let heading = format!("live: fetch engine at {place}");
+    let (watched, view) = opened.carry(Watch {
+        duration,
+        closed,
+        out: &mut *out,
+        redraw,
+        heading: &heading,
+    })?;
+    if !redraw {
+        out.write_all(view.text(&heading, 0).as_bytes())?;
+    }
+    if let Some(path) = html {
+        std::fs::write(path, page_of(&heading, view))?;
+    }
+    Ok(watched)
+}
+
+/// The HTML page of a view, with its gaps marked.
+pub fn page_of<D: WireDomain>(heading: &str, view: LiveView<D>) -> String {
+    let c = view.counts();
+    let (recorder, history) = view.finish();
+    let run = Run {
+        title: heading.to_string(),
+        metrics: format!(
+            "{}; {} events, {} dropped by the engine, {} frames damaged",
+            recorder.metrics, c.events, c.lost, c.damaged
+        ),
+        history,
+    };
+    page::html(heading, &[run])
+}
+
+struct Watch<'a, W> {
+    duration: Duration,
+    closed: Closed,
+    out: &'a mut W,
+    redraw: bool,
+    heading: &'a str,
+}
+
+impl<W: Write> Carry for Watch<'_, W> {
+    type Output = io::Result<(Watched, LiveView<Fetch>)>;
+
+    fn carry<T: Transport>(self, mut transport: T) -> Self::Output {
+        let start = Instant::now();
+        let mut view = LiveView::<Fetch>::new(FetchState::default());
+        let mut watched = Watched::default();
+        let mut drawn = Instant::now() - REDRAW;
+        let mut dirty = false;
+        while start.elapsed() < self.duration {
+            match transport.receive() {
+                // The port's reads wait a little for a byte, so this loop does not spin.
+                None if self.closed.get() => break,
+                None => {}
+                Some(Ok(bytes)) => match Message::<Fetch>::decode(bytes) {
+                    Ok(m) => {
+                        watched.messages += 1;
+                        dirty |= view.message(&m);
+                    }
+                    Err(_) => view.damaged(),
+                },
+                Some(Err(_)) => view.damaged(),
+            }
+            if self.redraw && dirty && drawn.elapsed() >= REDRAW {
+                self.out
+                    .write_all(view.screen(self.heading, 8).as_bytes())?;
+                self.out.flush()?;
+                drawn = Instant::now();
+                dirty = false;
+            }
+        }
+        if self.redraw {
+            self.out
+                .write_all(view.screen(self.heading, 8).as_bytes())?;
+        }
+        watched.counts = view.counts();
+        Ok((watched, view))
+    }
+}

@@ -1,0 +1,250 @@
+//! The live view: the engine's trace events sent over a serial wire (the in-memory `Pipe`) by a
+//! `LiveTrace`, and the host's `LiveView` rebuilding the refinement trees from them as they
+//! arrive.
+
+use domains::fetch::sim::{FetchWorld, SCENARIOS};
+use domains::fetch::Domain as Fetch;
+use rae_core::acting::sim::{Sim, World};
+use rae_core::wire::live::{Budget, Flushed, Live, LiveTrace};
+use rae_core::wire::serial::Serial;
+use rae_core::wire::{Message, Transport};
+use rae_core::{ErrorKind, Trace};
+use rae_host::history::Recording;
+use rae_host::live::LiveView;
+use rae_host::render::Recorder;
+use rae_host::run::FetchRae;
+use rae_tests::Pipe;
+
+const MAX_TICKS: u32 = 200;
+
+/// What one run with a live trace left: the engine's own records, the host's view, the trace.
+struct LiveRun<const RING: usize> {
+    own: Recorder,
+    view: LiveView<Fetch>,
+    live: LiveTrace<Fetch, RING>,
+    outcomes: (u32, u32),
+    state: domains::fetch::State,
+    /// Every flush, and whether the wire was untouched by the step before it.
+    flushes: Vec<(Flushed, bool)>,
+    /// Every trace event the host decoded, with its encoded size.
+    seen: Vec<(Live<Fetch>, usize)>,
+}
+
+/// Moves what the engine wrote to the host's end, and hands the host every message there.
+fn deliver(
+    engine: &mut Serial<Pipe>,
+    host: &mut Serial<Pipe>,
+    run: &mut Vec<(Live<Fetch>, usize)>,
+    view: &mut LiveView<Fetch>,
+) {
+    let bytes: Vec<u8> = engine.io().tx.drain(..).collect();
+    host.io().rx.extend(bytes);
+    while let Some(frame) = host.receive() {
+        match frame.map(|b| (b.len(), Message::<Fetch>::decode(b))) {
+            Ok((n, Ok(m))) => {
+                if let Message::Trace(live) = &m {
+                    run.push((live.clone(), n));
+                }
+                view.message(&m);
+            }
+            _ => view.damaged(),
+        }
+    }
+}
+
+/// Runs `scenario` in process with a live trace of `budget` over a pipe, the host's view fed
+/// as the bytes arrive; after the run, the ring is flushed tick by tick until empty.
+fn run_live<const RING: usize>(name: &str, budget: Budget) -> LiveRun<RING> {
+    let s = SCENARIOS.iter().find(|s| s.name == name).unwrap();
+    let mut rae = FetchRae::new(s.initial_state());
+    let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
+    let mut own =
+        Recording::with(Recorder::new().with_code_names(<FetchWorld as World<Fetch>>::code_name));
+    let mut live = LiveTrace::<Fetch, RING>::new(budget);
+    let mut view = LiveView::with(
+        Recorder::new().with_code_names(<FetchWorld as World<Fetch>>::code_name),
+        s.initial_state(),
+    );
+    let (mut engine, mut host) = (Serial::new(Pipe::default()), Serial::new(Pipe::default()));
+    let (mut flushes, mut seen) = (Vec::new(), Vec::new());
+    let start = sim.now();
+    loop {
+        let mut both = (&mut own, &mut live);
+        both.tick(sim.now());
+        rae.step(&mut sim, &mut both);
+        let untouched = engine.io().tx.is_empty();
+        flushes.push((live.flush(&mut engine), untouched));
+        deliver(&mut engine, &mut host, &mut seen, &mut view);
+        if (rae.is_idle() && sim.is_finished()) || sim.now() - start >= MAX_TICKS {
+            break;
+        }
+        sim.tick();
+    }
+    let mut now = sim.now();
+    while live.waiting() > 0 {
+        now += 1;
+        Trace::<Fetch>::tick(&mut live, now);
+        flushes.push((live.flush(&mut engine), true));
+        deliver(&mut engine, &mut host, &mut seen, &mut view);
+    }
+    let (own, _) = own.finish();
+    LiveRun {
+        own,
+        view,
+        live,
+        outcomes: sim.outcomes(),
+        state: rae.state().clone(),
+        flushes,
+        seen,
+    }
+}
+
+#[test]
+fn the_trees_rebuilt_from_live_events_are_the_engines_own_for_every_fetch_scenario() {
+    for s in SCENARIOS {
+        let run = run_live::<1024>(s.name, Budget::UNLIMITED);
+        assert_eq!(run.live.dropped(), 0, "{}", s.name);
+        assert_eq!(run.view.counts().lost, 0, "{}", s.name);
+        assert_eq!(run.view.counts().unplaced, 0, "{}", s.name);
+        assert!(!run.own.tree().is_empty(), "{}", s.name);
+        assert_eq!(run.view.recorder().tree(), run.own.tree(), "{}", s.name);
+        assert_eq!(run.view.recorder().log(), run.own.log(), "{}", s.name);
+        assert!(run.view.history().gaps.is_empty(), "{}", s.name);
+    }
+}
+
+#[test]
+fn every_trace_event_round_trips_and_fits_a_classic_can_frame() {
+    let mut kinds = std::collections::BTreeSet::new();
+    for s in SCENARIOS {
+        for (live, n) in run_live::<1024>(s.name, Budget::UNLIMITED).seen {
+            let m = Message::<Fetch>::Trace(live);
+            let mut buf = [0u8; 64];
+            let len = m.encode(&mut buf).unwrap();
+            assert_eq!(len, n);
+            assert_eq!(Message::<Fetch>::decode(&buf[..len]), Ok(m.clone()));
+            // The kind byte, then at most a CAN frame's 8 data bytes.
+            assert!(
+                len <= 1 + rae_core::wire::can::DATA_SIZE,
+                "{m:?}: {len} bytes"
+            );
+            kinds.insert(buf[1] & 0x1f);
+        }
+    }
+    // The slides' scenarios push, retry, trigger, see statuses, fail, pop and report outcomes.
+    assert!(kinds.len() >= 10, "{kinds:?}");
+}
+
+#[test]
+fn a_tiny_budget_drops_events_counts_and_marks_them_and_the_engine_acts_the_same() {
+    let mut dropped = 0;
+    for s in SCENARIOS {
+        let plain = rae_host::run::fetch(s, MAX_TICKS);
+        let budget = Budget {
+            events: 1,
+            bytes: 16,
+        };
+        let run = run_live::<24>(s.name, budget);
+        // The trace never changes what the engine does.
+        assert_eq!(run.own.log(), plain.recorder.log(), "{}", s.name);
+        assert_eq!(run.outcomes, plain.outcomes, "{}", s.name);
+        assert_eq!(&run.state, plain.rae.state(), "{}", s.name);
+        // Each tick sends within the budget.
+        for (f, _) in &run.flushes {
+            assert!(
+                f.events <= budget.events && f.bytes <= budget.bytes,
+                "{f:?}"
+            );
+        }
+        // The host learns how many were dropped, and where.
+        dropped += run.live.dropped();
+        assert_eq!(run.view.counts().lost, run.live.dropped(), "{}", s.name);
+        let gaps = &run.view.history().gaps;
+        assert_eq!(gaps.is_empty(), run.live.dropped() == 0, "{}", s.name);
+        assert_eq!(
+            gaps.iter().map(|g| g.events).sum::<u32>(),
+            run.live.dropped(),
+            "{}",
+            s.name
+        );
+        let logged = run
+            .view
+            .history()
+            .events
+            .iter()
+            .filter(|e| e.kind == rae_host::history::Kind::Gap)
+            .count();
+        assert_eq!(logged, gaps.len(), "{}", s.name);
+    }
+    assert!(dropped > 0);
+}
+
+/// A wire that refuses every send.
+struct Refusing(u32);
+
+impl Transport for Refusing {
+    const MAX_MESSAGE: usize = 64;
+    fn send(&mut self, _: &[u8]) -> Result<(), ErrorKind> {
+        self.0 += 1;
+        Err(ErrorKind::Busy)
+    }
+    fn receive(&mut self) -> Option<Result<&[u8], rae_core::wire::Dropped>> {
+        None
+    }
+}
+
+#[test]
+fn the_engines_step_never_waits_for_the_wire() {
+    // The step only writes the ring: the wire is written by the flush after it.
+    let run = run_live::<24>(
+        "sensor-failure",
+        Budget {
+            events: 1,
+            bytes: 16,
+        },
+    );
+    assert!(run.flushes.iter().all(|(_, untouched)| *untouched));
+    // A wire that refuses everything: every event is dropped and counted, nothing waits.
+    let s = &SCENARIOS[0];
+    let plain = rae_host::run::fetch(s, MAX_TICKS);
+    let mut rae = FetchRae::new(s.initial_state());
+    let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
+    let mut own =
+        Recording::with(Recorder::new().with_code_names(<FetchWorld as World<Fetch>>::code_name));
+    let mut live = LiveTrace::<Fetch, 32>::new(Budget::UNLIMITED);
+    let mut wire = Refusing(0);
+    let start = sim.now();
+    loop {
+        let mut both = (&mut own, &mut live);
+        both.tick(sim.now());
+        rae.step(&mut sim, &mut both);
+        let f = live.flush(&mut wire);
+        // Nothing sent, nothing kept but the count of what was dropped, told next tick.
+        assert_eq!(f.events, 0);
+        assert!(f.waiting <= 1, "{f:?}");
+        if (rae.is_idle() && sim.is_finished()) || sim.now() - start >= MAX_TICKS {
+            break;
+        }
+        sim.tick();
+    }
+    assert_eq!(own.finish().0.log(), plain.recorder.log());
+    // Every message put in the ring was offered to the wire once, and every one refused counted.
+    assert_eq!(live.recorded(), wire.0 + u32::from(live.waiting()));
+    assert!(live.dropped() >= wire.0);
+    assert!(wire.0 > 0);
+}
+
+#[test]
+fn the_html_page_of_a_live_view_marks_its_gaps() {
+    let run = run_live::<24>(
+        "sensor-failure",
+        Budget {
+            events: 1,
+            bytes: 16,
+        },
+    );
+    let gaps = run.view.history().gaps.len();
+    let page = rae_host::live::page_of("live: slides", run.view);
+    assert_eq!(page.matches(r#"<g class="gap">"#).count(), gaps);
+    assert!(page.contains(r#"<li class="gap""#));
+}
