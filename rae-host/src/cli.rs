@@ -88,6 +88,14 @@ pub enum Command {
         /// How long to watch.
         #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
         seconds: f64,
+        /// Draw the engine's refinement trees as they grow, from the trace events of its live
+        /// trace, redrawing the terminal; the messages themselves are not printed.
+        #[arg(long)]
+        live: bool,
+        /// Write the trees rebuilt from the live trace as an HTML page when the watch ends,
+        /// with the spans where events were dropped marked.
+        #[arg(long, value_name = "PATH")]
+        html: Option<PathBuf>,
     },
     /// The fault campaign: seeded free-running runs of the fetch and door scenarios over a
     /// wire that drops, flips, duplicates, delays or cuts, or restarts the platform's end;

@@ -44,7 +44,13 @@ fn main() -> ExitCode {
             free,
             scenario,
         }) => platform(&peer, &scenario, free),
-        Some(Command::Monitor { peer, seconds }) => monitor(&peer, seconds),
+        Some(Command::Monitor {
+            peer,
+            seconds,
+            live,
+            html,
+        }) if live || html.is_some() => monitor_live(&peer, seconds, live, html.as_deref()),
+        Some(Command::Monitor { peer, seconds, .. }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
         Some(Command::Bounds) => bounds::print(),
         Some(Command::Upom { problems, seed }) => {
@@ -563,6 +569,39 @@ fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
     match rae_host::connect::monitor(&peer.place(), duration, &peer.options(), &mut out) {
         Ok(w) => {
             println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Draws the trees of an engine elsewhere from its live trace: redrawn in the terminal with
+/// `--live`, written as a page with `--html`.
+fn monitor_live(
+    peer: &Peer,
+    seconds: f64,
+    redraw: bool,
+    html: Option<&std::path::Path>,
+) -> ExitCode {
+    let duration = std::time::Duration::from_secs_f64(seconds.max(0.0));
+    let mut out = std::io::stdout().lock();
+    match rae_host::live::monitor(
+        &peer.place(),
+        duration,
+        &peer.options(),
+        &mut out,
+        redraw,
+        html,
+    ) {
+        Ok(w) => {
+            let c = w.counts;
+            println!(
+                "-- {} messages, {} trace events; dropped: {} by the engine, {} frames damaged",
+                w.messages, c.events, c.lost, c.damaged
+            );
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -248,3 +248,63 @@ fn the_html_page_of_a_live_view_marks_its_gaps() {
     assert_eq!(page.matches(r#"<g class="gap">"#).count(), gaps);
     assert!(page.contains(r#"<li class="gap""#));
 }
+
+#[test]
+fn the_live_monitor_draws_the_trees_an_engine_sends_over_tcp_and_writes_the_page() {
+    use rae_host::connect::place::{Stream, Where};
+    use std::io::Write as _;
+    // The engine's end: the trace events of a run, framed as they left the engine, then a
+    // hang-up.
+    let s = SCENARIOS
+        .iter()
+        .find(|s| s.name == "sensor-failure")
+        .unwrap();
+    let mut rae = FetchRae::new(s.initial_state());
+    let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
+    let mut own = Recording::with(Recorder::new());
+    let mut live = LiveTrace::<Fetch, 512>::new(Budget::UNLIMITED);
+    let mut engine: Serial<Pipe> = Serial::new(Pipe::default());
+    loop {
+        let mut both = (&mut own, &mut live);
+        both.tick(sim.now());
+        rae.step(&mut sim, &mut both);
+        live.flush(&mut engine);
+        if rae.is_idle() && sim.is_finished() {
+            break;
+        }
+        sim.tick();
+    }
+    let bytes = std::mem::take(&mut engine.io().tx);
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap().to_string();
+    let sender = std::thread::spawn(move || {
+        let (mut socket, _) = listener.accept().unwrap();
+        socket.write_all(&bytes).unwrap();
+    });
+    let page = std::env::temp_dir().join(format!("rae-live-{}.html", std::process::id()));
+    let mut screen = Vec::new();
+    let watched = rae_host::live::monitor(
+        &Where::Frames(Stream::Tcp(addr)),
+        std::time::Duration::from_secs(20),
+        &Default::default(),
+        &mut screen,
+        true,
+        Some(&page),
+    )
+    .unwrap();
+    sender.join().unwrap();
+    let own = own.finish().0;
+    let screen = String::from_utf8(screen).unwrap();
+    let html = std::fs::read_to_string(&page).unwrap();
+    let _ = std::fs::remove_file(&page);
+    assert_eq!(watched.counts.events, live.recorded());
+    assert_eq!((watched.counts.lost, watched.counts.damaged), (0, 0));
+    // The last redraw is the engine's own trees.
+    let last = screen.rsplit("\x1b[H\x1b[2J").next().unwrap();
+    assert!(last.contains(&own.tree()), "{last}");
+    for line in own.tree().lines().take(3) {
+        let label = line.trim_start_matches(['│', '├', '└', '─', ' ']);
+        let label = label.split("  [").next().unwrap();
+        assert!(html.contains(&rae_host::picture::escape(label)), "{label}");
+    }
+}

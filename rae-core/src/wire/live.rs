@@ -1005,3 +1005,46 @@ pub fn step<
     rae.step(link, &mut (&mut *also, &mut *live));
     live.flush(link.transport())
 }
+
+/// [`free_run`](crate::wire::free::free_run) with a live trace: one [`step`] a tick, the link
+/// pumped in between, until the peer says the run is over. Returns the steps taken.
+pub fn free_run<
+    D: WireDomain,
+    X: Transport,
+    T: Trace<D>,
+    C: crate::wire::free::Clock,
+    const RING: usize,
+    const STACKS: usize,
+    const DEPTH: usize,
+    const TRIED: usize,
+    const COMMANDS: usize,
+    const INBOX: usize,
+    const FLIGHT: usize,
+    const WINDOW: usize,
+>(
+    rae: &mut crate::Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
+    link: &mut crate::wire::link::Link<D, X, INBOX, FLIGHT, WINDOW>,
+    live: &mut LiveTrace<D, RING>,
+    also: &mut T,
+    clock: &mut C,
+) -> u32 {
+    use crate::wire::lockstep::END;
+    let _ = link.hello();
+    let mut steps = 0u32;
+    loop {
+        let mut over = false;
+        link.pump_with(|m| {
+            over = matches!(m, Message::Sync { step: END, .. });
+            over
+        });
+        if over {
+            let _ = link.sync(END);
+            return steps;
+        }
+        if clock.tick() {
+            step(rae, link, live, also);
+            link.tick();
+            steps = steps.wrapping_add(1);
+        }
+    }
+}
