@@ -17,9 +17,9 @@ use crate::history::{History, Recording};
 use crate::picture::{page, Run};
 use crate::render::Recorder;
 use domains::fetch::{Domain as Fetch, State as FetchState};
-use rae_core::wire::live::{Live, LiveEvent};
+use rae_core::wire::live::{Live, LiveEvent, LiveEventOf};
 use rae_core::wire::{Message, Transport, WireDomain};
-use rae_core::{CommandId, Coroutine, Event, InstanceId, StackId, Trace};
+use rae_core::{CommandId, Coroutine, Domain, Event, InstanceId, StackId, Trace};
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::path::Path;
@@ -41,13 +41,16 @@ pub struct Counts {
     pub unplaced: u32,
 }
 
+/// A stack's entries, bottom first: the task and the instance chosen for it.
+type Entries<D> = Vec<(<D as Domain>::Task, <D as Domain>::Method)>;
+
 /// The controller's trees, rebuilt from its live trace events.
 pub struct LiveView<D: WireDomain> {
     recording: Recording,
     /// The view's copy of ξ.
     xi: D::State,
     /// Each stack's entries, bottom first: the task and the instance chosen for it.
-    stacks: BTreeMap<StackId, Vec<(D::Task, D::Method)>>,
+    stacks: BTreeMap<StackId, Entries<D>>,
     /// Each sub-stack's parent: the stack whose `concurrent!` it runs a branch of.
     parents: BTreeMap<StackId, StackId>,
     /// The stacks alive, by their low byte.
@@ -196,7 +199,7 @@ impl<D: WireDomain> LiveView<D> {
 
     /// Hands the engine's event that `event` stands for to the recording; `false` if it names
     /// what the view does not know.
-    fn replay(&mut self, event: &LiveEvent<D>) -> bool {
+    fn replay(&mut self, event: &LiveEventOf<D>) -> bool {
         use LiveEvent as L;
         match event {
             L::Tick { .. } | L::Lost { .. } => {}

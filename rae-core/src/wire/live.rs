@@ -48,7 +48,7 @@ pub struct Live<D: Domain> {
     /// Ticks since the previous event of the stream (at most [`MAX_AFTER`]).
     pub after: u8,
     /// What happened.
-    pub event: LiveEvent<D>,
+    pub event: LiveEventOf<D>,
 }
 
 impl<D: Domain> Clone for Live<D> {
@@ -61,10 +61,11 @@ impl<D: Domain> Clone for Live<D> {
 }
 
 /// What a [`Live`] event says: the engine's [`Event`]s with what the host can rebuild left out
-/// (the method instance on top of a stack), and two of the stream's own.
-#[derive(Debug, PartialEq)]
+/// (the method instance on top of a stack), and two of the stream's own. `T`, `C`, `F`: the
+/// domain's task, command and fact ([`LiveEventOf`]).
+#[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
-pub enum LiveEvent<D: Domain> {
+pub enum LiveEvent<T, C, F> {
     /// The clock reads `now` (a wait longer than [`MAX_AFTER`] ticks).
     Tick {
         /// The tick.
@@ -78,7 +79,7 @@ pub enum LiveEvent<D: Domain> {
     /// [`Event::Read`].
     Read {
         /// The task or event read.
-        task: D::Task,
+        task: T,
     },
     /// [`Event::Push`]; the instance is rebuilt from `task` and `instance`.
     Push {
@@ -89,7 +90,7 @@ pub enum LiveEvent<D: Domain> {
         /// The instance's number.
         instance: InstanceId,
         /// The task being refined.
-        task: D::Task,
+        task: T,
         /// Whether `Retry` chose it.
         retry: bool,
     },
@@ -98,7 +99,7 @@ pub enum LiveEvent<D: Domain> {
         /// The stack's low byte.
         stack: u8,
         /// The assignment.
-        fact: D::Fact,
+        fact: F,
     },
     /// [`Event::Trigger`]; command ids grow by one a trigger, so the low byte is enough.
     Trigger {
@@ -107,7 +108,7 @@ pub enum LiveEvent<D: Domain> {
         /// The command id's low byte.
         id: u8,
         /// The command.
-        command: D::Command,
+        command: C,
     },
     /// [`Event::Status`].
     Status {
@@ -123,7 +124,7 @@ pub enum LiveEvent<D: Domain> {
         /// The stack's low byte.
         stack: u8,
         /// The command.
-        command: D::Command,
+        command: C,
         /// Why.
         error: ErrorKind,
     },
@@ -141,7 +142,7 @@ pub enum LiveEvent<D: Domain> {
         /// The stack's low byte.
         stack: u8,
         /// The subtask.
-        task: D::Task,
+        task: T,
     },
     /// [`Event::Retry`] of the stack's top entry.
     Retry {
@@ -155,7 +156,7 @@ pub enum LiveEvent<D: Domain> {
         /// The stack's low byte.
         stack: u8,
         /// The goal.
-        task: D::Task,
+        task: T,
     },
     /// [`Event::Cancel`].
     Cancel {
@@ -197,7 +198,7 @@ pub enum LiveEvent<D: Domain> {
         /// What became of it.
         outcome: Outcome,
         /// The external task or event.
-        task: D::Task,
+        task: T,
     },
     /// [`Event::Capacity`].
     Capacity {
@@ -209,7 +210,7 @@ pub enum LiveEvent<D: Domain> {
     /// [`Event::Fact`]; the host applies it to its ξ, which says again whether it fits.
     Fact {
         /// The fact.
-        fact: D::Fact,
+        fact: F,
         /// Whether the engine applied it.
         applied: bool,
     },
@@ -220,115 +221,18 @@ pub enum LiveEvent<D: Domain> {
     },
 }
 
-// By hand: a derive would ask `D` itself to be `Clone`.
-impl<D: Domain> Clone for LiveEvent<D> {
-    fn clone(&self) -> Self {
-        use LiveEvent as L;
-        match self {
-            L::Tick { now } => L::Tick { now: *now },
-            L::Lost { count } => L::Lost { count: *count },
-            L::Read { task } => L::Read { task: task.clone() },
-            L::Push {
-                stack,
-                depth,
-                instance,
-                task,
-                retry,
-            } => L::Push {
-                stack: *stack,
-                depth: *depth,
-                instance: *instance,
-                task: task.clone(),
-                retry: *retry,
-            },
-            L::Assign { stack, fact } => L::Assign {
-                stack: *stack,
-                fact: fact.clone(),
-            },
-            L::Trigger { stack, id, command } => L::Trigger {
-                stack: *stack,
-                id: *id,
-                command: command.clone(),
-            },
-            L::Status { stack, id, status } => L::Status {
-                stack: *stack,
-                id: *id,
-                status: *status,
-            },
-            L::TriggerFailed {
-                stack,
-                command,
-                error,
-            } => L::TriggerFailed {
-                stack: *stack,
-                command: command.clone(),
-                error: *error,
-            },
-            L::Fail { stack, failure } => L::Fail {
-                stack: *stack,
-                failure: *failure,
-            },
-            L::NoCandidate { stack, task } => L::NoCandidate {
-                stack: *stack,
-                task: task.clone(),
-            },
-            L::Retry { stack, tried } => L::Retry {
-                stack: *stack,
-                tried: *tried,
-            },
-            L::GoalReached { stack, task } => L::GoalReached {
-                stack: *stack,
-                task: task.clone(),
-            },
-            L::Cancel { stack, id } => L::Cancel {
-                stack: *stack,
-                id: *id,
-            },
-            L::Split {
-                stack,
-                first,
-                count,
-            } => L::Split {
-                stack: *stack,
-                first: *first,
-                count: *count,
-            },
-            L::Joined { stack } => L::Joined { stack: *stack },
-            L::Suspended { stack, suspended } => L::Suspended {
-                stack: *stack,
-                suspended: *suspended,
-            },
-            L::Pop { stack } => L::Pop { stack: *stack },
-            L::Outcome {
-                stack,
-                outcome,
-                task,
-            } => L::Outcome {
-                stack: *stack,
-                outcome: *outcome,
-                task: task.clone(),
-            },
-            L::Capacity { stack, capacity } => L::Capacity {
-                stack: *stack,
-                capacity: *capacity,
-            },
-            L::Fact { fact, applied } => L::Fact {
-                fact: fact.clone(),
-                applied: *applied,
-            },
-            L::UnknownStatus { id } => L::UnknownStatus { id: *id },
-        }
-    }
-}
+/// The [`LiveEvent`] of domain `D`.
+pub type LiveEventOf<D> =
+    LiveEvent<<D as Domain>::Task, <D as Domain>::Command, <D as Domain>::Fact>;
 
 /// A stack's number on the wire: its id's low byte.
 fn low(stack: StackId) -> u8 {
     stack.0 as u8
 }
 
-impl<D: Domain> LiveEvent<D> {
-    /// The wire's form of `event`, or `None` for one the host does not need.
-    pub fn of(event: &Event<'_, D>) -> Option<Self> {
+/// The wire's form of `event`, or `None` for one the host does not need.
+pub fn live_event<D: Domain>(event: &Event<'_, D>) -> Option<LiveEventOf<D>> {
+    {
         use LiveEvent as L;
         Some(match event {
             Event::Read { task } => L::Read {
@@ -383,6 +287,16 @@ impl<D: Domain> LiveEvent<D> {
                 stack: low(*stack),
                 tried: (*tried).min(255) as u8,
             },
+            _ => return live_event_more(event),
+        })
+    }
+}
+
+/// [`live_event`] of the events that end or change stacks.
+fn live_event_more<D: Domain>(event: &Event<'_, D>) -> Option<LiveEventOf<D>> {
+    {
+        use LiveEvent as L;
+        Some(match event {
             Event::GoalReached { stack, task } => L::GoalReached {
                 stack: low(*stack),
                 task: (*task).clone(),
@@ -514,9 +428,10 @@ mod form {
     const FAILURE_BRANCH: u8 = 4;
     const FAILURE_STOPPED: u8 = 5;
 
-    pub(super) fn encode<D: WireDomain>(live: &Live<D>, w: &mut Writer<'_>) -> Result<(), Full> {
+    /// The kind code of `event`.
+    fn code_of<T, C, F>(event: &LiveEvent<T, C, F>) -> u8 {
         use LiveEvent as L;
-        let kind = match &live.event {
+        match event {
             L::Tick { .. } => code::TICK,
             L::Lost { .. } => code::LOST,
             L::Read { .. } => code::READ,
@@ -545,7 +460,12 @@ mod form {
             L::Fact { applied: true, .. } => code::FACT,
             L::Fact { .. } => code::FACT_REJECTED,
             L::UnknownStatus { .. } => code::UNKNOWN_STATUS,
-        };
+        }
+    }
+
+    pub(super) fn encode<D: WireDomain>(live: &Live<D>, w: &mut Writer<'_>) -> Result<(), Full> {
+        use LiveEvent as L;
+        let kind = code_of(&live.event);
         w.u8(kind | (live.after.min(MAX_AFTER) << KIND_BITS))?;
         match &live.event {
             L::Tick { now } => w.u32(*now),
@@ -606,6 +526,14 @@ mod form {
                 w.u8(*stack)?;
                 task.encode(w)
             }
+            other => encode_more::<D>(other, w),
+        }
+    }
+
+    /// [`encode`]'s fields of the events that end or change stacks.
+    fn encode_more<D: WireDomain>(event: &LiveEventOf<D>, w: &mut Writer<'_>) -> Result<(), Full> {
+        use LiveEvent as L;
+        match event {
             L::Retry { stack, tried } => w.put(&[*stack, *tried]),
             L::Cancel { stack, id } => {
                 w.u8(*stack)?;
@@ -636,6 +564,8 @@ mod form {
             }
             L::Fact { fact, .. } => fact.encode(w),
             L::UnknownStatus { id } => id.encode(w),
+            // The others are written by `encode`.
+            _ => Ok(()),
         }
     }
 
@@ -699,6 +629,15 @@ mod form {
                 stack: r.u8()?,
                 task: Codec::decode(r)?,
             },
+            k => decode_more::<D>(k, r)?,
+        };
+        Some(Live { after, event })
+    }
+
+    /// [`decode`]'s fields of the events that end or change stacks, by kind code `k`.
+    fn decode_more<D: WireDomain>(k: u8, r: &mut Reader<'_>) -> Option<LiveEventOf<D>> {
+        use LiveEvent as L;
+        Some(match k {
             code::RETRY => L::Retry {
                 stack: r.u8()?,
                 tried: r.u8()?,
@@ -753,8 +692,7 @@ mod form {
                 id: Codec::decode(r)?,
             },
             _ => return None,
-        };
-        Some(Live { after, event })
+        })
     }
 }
 
@@ -860,8 +798,8 @@ impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
     }
 
     /// Encodes `event` into `buf`, returning its length.
-    fn encode(after: u8, event: LiveEvent<D>, buf: &mut [u8]) -> Option<usize> {
-        Message::Trace(Live { after, event }).encode(buf).ok()
+    fn encode(after: u8, event: LiveEventOf<D>, buf: &mut [u8]) -> Option<usize> {
+        Message::<D>::Trace(Live { after, event }).encode(buf).ok()
     }
 
     /// Puts one encoded message in the ring (the caller made sure it has room).
@@ -877,7 +815,7 @@ impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
     /// Puts `event` in the ring with what must come before it (a long wait's `Tick`, the count
     /// of events dropped), or drops and counts it if they do not all fit. With no event, puts
     /// the count alone, if there is one and room for it.
-    fn put(&mut self, event: Option<LiveEvent<D>>) {
+    fn put(&mut self, event: Option<LiveEventOf<D>>) {
         let mut bufs = [[0u8; MAX_MESSAGE]; 3];
         let mut lens = [0usize; 3];
         let mut n = 0;
@@ -968,7 +906,7 @@ impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
 
 impl<D: WireDomain, const RING: usize> Trace<D> for LiveTrace<D, RING> {
     fn record(&mut self, event: &Event<'_, D>) {
-        if let Some(e) = LiveEvent::of(event) {
+        if let Some(e) = live_event(event) {
             self.put(Some(e));
         }
     }
