@@ -18,8 +18,9 @@
 //! frame: a push takes what a deadline takes (a task and four bytes), a trigger what a trigger
 //! takes.
 //!
-//! The codec is built with the feature `live`; without it this build neither sends nor reads
-//! trace messages (one is refused as not a message of the domain), and pays no flash for them.
+//! The encoder is built with the feature `live`, the decoder with `live-read` (the host's): an
+//! engine built without them sends no trace message, and one that reaches it is refused as not a
+//! message of the domain, so it pays no flash for reading them.
 
 use crate::acting::domain::{Domain, Failure, InstanceId};
 use crate::acting::engine::StackId;
@@ -369,13 +370,13 @@ impl<D: WireDomain> Codec for Live<D> {
         Err(Full)
     }
 
-    #[cfg(feature = "live")]
+    #[cfg(feature = "live-read")]
     fn decode(r: &mut Reader<'_>) -> Option<Self> {
         form::decode(r)
     }
 
-    /// Without the feature `live` no trace message is read.
-    #[cfg(not(feature = "live"))]
+    /// Without the feature `live-read` no trace message is read: an engine has no use for one.
+    #[cfg(not(feature = "live-read"))]
     fn decode(_: &mut Reader<'_>) -> Option<Self> {
         None
     }
@@ -385,7 +386,6 @@ impl<D: WireDomain> Codec for Live<D> {
 #[cfg(feature = "live")]
 mod form {
     use super::*;
-    use crate::acting::domain::RangeError;
 
     /// The kind codes, the low [`KIND_BITS`] of an event's code byte.
     mod code {
@@ -569,6 +569,7 @@ mod form {
         }
     }
 
+    #[cfg(feature = "live-read")]
     pub(super) fn decode<D: WireDomain>(r: &mut Reader<'_>) -> Option<Live<D>> {
         use LiveEvent as L;
         let byte = r.u8()?;
@@ -614,7 +615,7 @@ mod form {
                 stack: r.u8()?,
                 failure: match r.u8()? {
                     FAILURE_FAIL => Failure::Fail,
-                    FAILURE_RANGE => Failure::Range(RangeError {
+                    FAILURE_RANGE => Failure::Range(crate::acting::domain::RangeError {
                         what: UNNAMED,
                         value: r.u32()? as i32,
                     }),
@@ -635,6 +636,7 @@ mod form {
     }
 
     /// [`decode`]'s fields of the events that end or change stacks, by kind code `k`.
+    #[cfg(feature = "live-read")]
     fn decode_more<D: WireDomain>(k: u8, r: &mut Reader<'_>) -> Option<LiveEventOf<D>> {
         use LiveEvent as L;
         Some(match k {
