@@ -4,46 +4,46 @@
 
 use domains::fetch::sim::{FetchWorld, SCENARIOS};
 use domains::fetch::Domain as Fetch;
-use rae_core::acting::sim::{Sim, World};
+use rae_core::acting::sim::{ModelWorld, Script, Sim, World};
 use rae_core::wire::live::{Budget, Flushed, Live, LiveTrace};
 use rae_core::wire::serial::Serial;
-use rae_core::wire::{Message, Transport};
-use rae_core::{ErrorKind, Trace};
+use rae_core::wire::{Message, Transport, WireDomain};
+use rae_core::{Choose, ErrorKind, FirstApplicable, Trace};
 use rae_host::history::Recording;
 use rae_host::live::LiveView;
 use rae_host::render::Recorder;
-use rae_host::run::FetchRae;
+use rae_host::run::{FetchRae, HostRae};
 use rae_tests::Pipe;
 
 const MAX_TICKS: u32 = 200;
 
 /// What one run with a live trace left: the engine's own records, the host's view, the trace.
-struct LiveRun<const RING: usize> {
+struct LiveRun<D: WireDomain, const RING: usize> {
     own: Recorder,
-    view: LiveView<Fetch>,
-    live: LiveTrace<Fetch, RING>,
+    view: LiveView<D>,
+    live: LiveTrace<D, RING>,
     outcomes: (u32, u32),
-    state: domains::fetch::State,
+    state: D::State,
     /// Every flush, and whether the wire was untouched by the step before it.
     flushes: Vec<(Flushed, bool)>,
     /// Every trace event the host decoded, with its encoded size.
-    seen: Vec<(Live<Fetch>, usize)>,
+    seen: Vec<(Live<D>, usize)>,
 }
 
 /// Moves what the engine wrote to the host's end, and hands the host every message there.
-fn deliver(
+fn deliver<D: WireDomain>(
     engine: &mut Serial<Pipe>,
     host: &mut Serial<Pipe>,
-    run: &mut Vec<(Live<Fetch>, usize)>,
-    view: &mut LiveView<Fetch>,
+    seen: &mut Vec<(Live<D>, usize)>,
+    view: &mut LiveView<D>,
 ) {
     let bytes: Vec<u8> = engine.io().tx.drain(..).collect();
     host.io().rx.extend(bytes);
     while let Some(frame) = host.receive() {
-        match frame.map(|b| (b.len(), Message::<Fetch>::decode(b))) {
+        match frame.map(|b| (b.len(), Message::<D>::decode(b))) {
             Ok((n, Ok(m))) => {
                 if let Message::Trace(live) = &m {
-                    run.push((live.clone(), n));
+                    seen.push((live.clone(), n));
                 }
                 view.message(&m);
             }
@@ -52,26 +52,28 @@ fn deliver(
     }
 }
 
-/// Runs `scenario` in process with a live trace of `budget` over a pipe, the host's view fed
-/// as the bytes arrive; after the run, the ring is flushed tick by tick until empty.
-fn run_live<const RING: usize>(name: &str, budget: Budget) -> LiveRun<RING> {
-    let s = SCENARIOS.iter().find(|s| s.name == name).unwrap();
-    let mut rae = FetchRae::new(s.initial_state());
-    let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
-    let mut own =
-        Recording::with(Recorder::new().with_code_names(<FetchWorld as World<Fetch>>::code_name));
-    let mut live = LiveTrace::<Fetch, RING>::new(budget);
-    let mut view = LiveView::with(
-        Recorder::new().with_code_names(<FetchWorld as World<Fetch>>::code_name),
-        s.initial_state(),
-    );
+/// Runs `script` in `world` from `xi`, in process, with a live trace of `budget` over a pipe,
+/// the host's view fed as the bytes arrive; after the run, the ring is flushed tick by tick
+/// until empty.
+fn run_in<D: WireDomain, W: World<D>, C: Choose<D>, const RING: usize>(
+    xi: D::State,
+    world: W,
+    script: Script<'_, D>,
+    chooser: &mut C,
+    budget: Budget,
+) -> LiveRun<D, RING> {
+    let mut rae = HostRae::<D>::new(xi.clone());
+    let mut sim: Sim<'_, D, W> = Sim::new(world, script).unwrap();
+    let mut own = Recording::with(Recorder::new().with_code_names(W::code_name));
+    let mut live = LiveTrace::<D, RING>::new(budget);
+    let mut view = LiveView::with(Recorder::new().with_code_names(W::code_name), xi);
     let (mut engine, mut host) = (Serial::new(Pipe::default()), Serial::new(Pipe::default()));
     let (mut flushes, mut seen) = (Vec::new(), Vec::new());
     let start = sim.now();
     loop {
         let mut both = (&mut own, &mut live);
         both.tick(sim.now());
-        rae.step(&mut sim, &mut both);
+        rae.step_with(&mut sim, &mut both, chooser);
         let untouched = engine.io().tx.is_empty();
         flushes.push((live.flush(&mut engine), untouched));
         deliver(&mut engine, &mut host, &mut seen, &mut view);
@@ -83,7 +85,7 @@ fn run_live<const RING: usize>(name: &str, budget: Budget) -> LiveRun<RING> {
     let mut now = sim.now();
     while live.waiting() > 0 {
         now += 1;
-        Trace::<Fetch>::tick(&mut live, now);
+        Trace::<D>::tick(&mut live, now);
         flushes.push((live.flush(&mut engine), true));
         deliver(&mut engine, &mut host, &mut seen, &mut view);
     }
@@ -99,18 +101,62 @@ fn run_live<const RING: usize>(name: &str, budget: Budget) -> LiveRun<RING> {
     }
 }
 
+/// [`run_in`] for the fetch scenario `name`.
+fn run_live<const RING: usize>(name: &str, budget: Budget) -> LiveRun<Fetch, RING> {
+    let s = SCENARIOS.iter().find(|s| s.name == name).unwrap();
+    run_in(
+        s.initial_state(),
+        s.world(),
+        s.script(),
+        &mut FirstApplicable,
+        budget,
+    )
+}
+
+/// The view rebuilt the engine's own trees and log, and missed nothing.
+fn assert_same<D: WireDomain, const RING: usize>(run: &LiveRun<D, RING>, what: &str) {
+    assert_eq!(run.live.dropped(), 0, "{what}");
+    assert_eq!(run.view.counts().lost, 0, "{what}");
+    assert_eq!(run.view.counts().unplaced, 0, "{what}");
+    assert!(!run.own.tree().is_empty(), "{what}");
+    assert_eq!(run.view.recorder().tree(), run.own.tree(), "{what}");
+    assert_eq!(run.view.recorder().log(), run.own.log(), "{what}");
+    assert!(run.view.history().gaps.is_empty(), "{what}");
+}
+
 #[test]
 fn the_trees_rebuilt_from_live_events_are_the_engines_own_for_every_fetch_scenario() {
     for s in SCENARIOS {
-        let run = run_live::<1024>(s.name, Budget::UNLIMITED);
-        assert_eq!(run.live.dropped(), 0, "{}", s.name);
-        assert_eq!(run.view.counts().lost, 0, "{}", s.name);
-        assert_eq!(run.view.counts().unplaced, 0, "{}", s.name);
-        assert!(!run.own.tree().is_empty(), "{}", s.name);
-        assert_eq!(run.view.recorder().tree(), run.own.tree(), "{}", s.name);
-        assert_eq!(run.view.recorder().log(), run.own.log(), "{}", s.name);
-        assert!(run.view.history().gaps.is_empty(), "{}", s.name);
+        assert_same(&run_live::<1024>(s.name, Budget::UNLIMITED), s.name);
     }
+}
+
+#[test]
+fn the_trees_are_the_engines_own_for_the_door_and_the_docks_with_lookahead() {
+    for s in domains::door::sim::SCENARIOS {
+        let run: LiveRun<_, 1024> = run_in(
+            Default::default(),
+            s.world(),
+            s.script(),
+            &mut FirstApplicable,
+            Budget::UNLIMITED,
+        );
+        assert_same(&run, s.name);
+    }
+    // A planner chooses the instances: the view still rebuilds each from its number.
+    use domains::docks::large;
+    use rae_core::plan::Lookahead;
+    let (xi, task) = domains::docks::sim::blocked_dock();
+    let tasks = [(0, task)];
+    let mut planner: Lookahead<large::Domain, 16, 64> = Lookahead::new(20_000);
+    let run: LiveRun<_, 1024> = run_in(
+        xi.clone(),
+        ModelWorld::new(xi),
+        Script::tasks(&tasks),
+        &mut planner,
+        Budget::UNLIMITED,
+    );
+    assert_same(&run, "blocked dock with lookahead");
 }
 
 #[test]
@@ -306,5 +352,84 @@ fn the_live_monitor_draws_the_trees_an_engine_sends_over_tcp_and_writes_the_page
         let label = line.trim_start_matches(['│', '├', '└', '─', ' ']);
         let label = label.split("  [").next().unwrap();
         assert!(html.contains(&rae_host::picture::escape(label)), "{label}");
+    }
+}
+
+/// Two arms, one `concurrent!`: the branches on sub-stacks, one of them with a subtask.
+#[rae_macros::domain]
+mod cell {
+    state! {
+        type Arm = { left, right };
+        type Part = { bolt, nut };
+        holding(a: Arm) -> Option<Part> = nil;
+    }
+    action! {
+        pick(a: Arm, p: Part);
+        weld();
+    }
+    task! {
+        assemble();
+        get(a: Arm, p: Part);
+    }
+    method! {
+        m_assemble() for assemble() {
+            concurrent! {
+                { get(left, bolt) }
+                { pick(right, nut); holding(right) = nut }
+            }
+            weld()
+        }
+        m_get(a: Arm, p: Part) for get(a, p) {
+            pick(a, p);
+            holding(a) = p
+        }
+    }
+}
+
+/// The left arm picks in 3 ticks, the right one in 1.
+struct Bench;
+
+impl World<cell::Domain> for Bench {
+    fn duration(&self, c: &cell::Command) -> u32 {
+        match c {
+            cell::Command::Pick { a, .. } if *a == cell::LEFT => 3,
+            _ => 1,
+        }
+    }
+    fn finish(
+        &mut self,
+        _: &cell::Command,
+        _: &mut dyn FnMut(cell::Fact),
+    ) -> Result<(), rae_core::Reason> {
+        Ok(())
+    }
+}
+
+#[test]
+fn the_trees_of_concurrent_branches_are_the_engines_own_whether_they_succeed_or_fail() {
+    use rae_core::acting::sim::Fault;
+    let tasks = [(0, cell::Task::Assemble {})];
+    let jam = [Fault {
+        command: cell::Command::Pick {
+            a: cell::RIGHT,
+            p: cell::NUT,
+        },
+        occurrence: 1,
+        reason: rae_core::Reason::Platform(4),
+    }];
+    for faults in [&[][..], &jam[..]] {
+        let script = Script {
+            faults,
+            ..Script::tasks(&tasks)
+        };
+        let run: LiveRun<cell::Domain, 512> = run_in(
+            Default::default(),
+            Bench,
+            script,
+            &mut FirstApplicable,
+            Budget::UNLIMITED,
+        );
+        assert!(run.own.log().contains("split into"));
+        assert_same(&run, &format!("{} faults", faults.len()));
     }
 }
