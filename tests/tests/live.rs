@@ -433,3 +433,39 @@ fn the_trees_of_concurrent_branches_are_the_engines_own_whether_they_succeed_or_
         assert_same(&run, &format!("{} faults", faults.len()));
     }
 }
+
+#[test]
+fn a_long_quiet_spell_is_crossed_by_a_tick_event_and_the_ticks_stay_the_engines() {
+    use domains::fetch::{Task, C2, C3, R1};
+    let s = SCENARIOS
+        .iter()
+        .find(|s| s.name == "known-position")
+        .unwrap();
+    // A second task long after the first is done: more ticks than the code byte says.
+    let tasks = [
+        (0, Task::Fetch { r: R1, c: C2 }),
+        (90, Task::Fetch { r: R1, c: C3 }),
+    ];
+    let run: LiveRun<Fetch, 1024> = run_in(
+        s.initial_state(),
+        s.world(),
+        Script::tasks(&tasks),
+        &mut FirstApplicable,
+        Budget::UNLIMITED,
+    );
+    let ticks: Vec<u32> = run
+        .seen
+        .iter()
+        .filter_map(|(l, _)| match l.event {
+            rae_core::wire::live::LiveEvent::Tick { now } => Some(now),
+            _ => None,
+        })
+        .collect();
+    assert!(ticks.contains(&90), "{ticks:?}");
+    assert!(
+        run.own.log().contains("[t=90] read fetch(r1, c3)"),
+        "{}",
+        run.own.log()
+    );
+    assert_same(&run, "two tasks 90 ticks apart");
+}

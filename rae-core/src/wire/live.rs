@@ -818,44 +818,47 @@ impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
     /// of events dropped), or drops and counts it if they do not all fit. With no event, puts
     /// the count alone, if there is one and room for it.
     fn put(&mut self, event: Option<LiveEventOf<D>>) {
-        let mut bufs = [[0u8; MAX_MESSAGE]; 3];
-        let mut lens = [0usize; 3];
-        let mut n = 0;
         let delta = self.now.wrapping_sub(self.last);
-        let mut after = if delta > u32::from(MAX_AFTER) {
-            let tick = LiveEvent::Tick { now: self.now };
-            if let Some(l) = Self::encode(0, tick, &mut bufs[n]) {
-                lens[n] = l;
-                n += 1;
-            }
-            0
-        } else {
-            delta as u8
-        };
-        let mut parts = [
-            (self.pending_lost > 0).then_some(LiveEvent::Lost {
-                count: self.pending_lost,
-            }),
-            event,
-        ];
-        let has_event = parts[1].is_some();
-        let wanted = parts.iter().filter(|p| p.is_some()).count();
-        for part in parts.iter_mut().filter_map(Option::take) {
-            if let Some(l) = bufs.get_mut(n).and_then(|b| Self::encode(after, part, b)) {
-                lens[n] = l;
-                n += 1;
+        let tick = (delta > u32::from(MAX_AFTER)).then_some(LiveEvent::Tick { now: self.now });
+        let lost = (self.pending_lost > 0).then_some(LiveEvent::Lost {
+            count: self.pending_lost,
+        });
+        let mut after = if tick.is_some() { 0 } else { delta as u8 };
+        // The tick and the count are small: their own little buffers; the event gets one of the
+        // largest message's size, and the ring takes all three or none.
+        let (mut small, mut big) = ([[0u8; 8]; 2], [0u8; MAX_MESSAGE]);
+        let mut lens = [0usize; 3];
+        for (k, part) in [tick, lost].into_iter().enumerate() {
+            if let (Some(part), Some(buf)) = (part, small.get_mut(k)) {
+                match Self::encode(after, part, buf) {
+                    Some(n) => lens[k] = n,
+                    None => return self.lose(u16::from(event.is_some())),
+                }
                 after = 0;
             }
         }
-        let need: usize = lens.iter().take(n).map(|l| l + 1).sum();
-        if wanted == 0 || RING - self.ring.len() < need || n < wanted {
-            if has_event {
-                self.lose(1);
+        let has_event = event.is_some();
+        if let Some(event) = event {
+            match Self::encode(after, event, &mut big) {
+                Some(n) => lens[2] = n,
+                None => return self.lose(1),
             }
-            return;
         }
-        for (buf, len) in bufs.iter().zip(lens).take(n) {
-            self.push(buf.get(..len).unwrap_or(&[]));
+        let need: usize = lens.iter().filter(|n| **n > 0).map(|n| n + 1).sum();
+        if (!has_event && self.pending_lost == 0) || RING - self.ring.len() < need {
+            return self.lose(u16::from(has_event));
+        }
+        for (k, buf) in [&small[0][..], &small[1][..], &big[..]]
+            .into_iter()
+            .enumerate()
+        {
+            if let Some(bytes) = lens
+                .get(k)
+                .and_then(|n| buf.get(..*n))
+                .filter(|b| !b.is_empty())
+            {
+                self.push(bytes);
+            }
         }
         self.pending_lost = 0;
         self.last = self.now;
