@@ -434,6 +434,7 @@ fn wire_sizes() {
         Message::<Domain>::MAX_SIZE,
         rae_core::wire::frame::max_frame::<Domain>()
     );
+    print!("\n{}", rae_host::live::wire_sizes());
 }
 
 fn sizes() {
