@@ -418,7 +418,8 @@ const REDRAW: Duration = Duration::from_millis(100);
 
 /// Watches the fetch engine at `place` for `duration` or until it closes the connection,
 /// drawing its trees as they grow: redrawn on `out` (a terminal) when `redraw`, else the final
-/// trees only; the HTML page written to `html` when the watch ends. Sends nothing.
+/// trees only; the HTML page written to `html` every second while new events come, and when
+/// the watch ends. Sends nothing.
 pub fn monitor(
     place: &Where,
     duration: Duration,
@@ -435,29 +436,39 @@ pub fn monitor(
         out: &mut *out,
         redraw,
         heading: &heading,
+        html,
     })?;
     if !redraw {
         out.write_all(view.text(&heading, 0).as_bytes())?;
     }
     if let Some(path) = html {
-        std::fs::write(path, page_of(&heading, view))?;
+        std::fs::write(path, view.page(&heading))?;
     }
     Ok(watched)
 }
 
 /// The HTML page of a view, with its gaps marked.
 pub fn page_of<D: WireDomain>(heading: &str, view: LiveView<D>) -> String {
-    let c = view.counts();
-    let (recorder, history) = view.finish();
-    let run = Run {
-        title: heading.to_string(),
-        metrics: format!(
-            "{}; {} events, {} dropped by the engine, {} frames damaged",
-            recorder.metrics, c.events, c.lost, c.damaged
-        ),
-        history,
-    };
-    page::html(heading, &[run])
+    view.page(heading)
+}
+
+impl<D: WireDomain> LiveView<D> {
+    /// The HTML page of the view as it stands, with its gaps marked; the view goes on.
+    pub fn page(&self, heading: &str) -> String {
+        let c = self.counts;
+        let recorder = self.recorder();
+        let mut history = self.history().clone();
+        history.finish(recorder);
+        let run = Run {
+            title: heading.to_string(),
+            metrics: format!(
+                "{}; {} events, {} dropped by the engine, {} frames damaged",
+                recorder.metrics, c.events, c.lost, c.damaged
+            ),
+            history,
+        };
+        page::html(heading, &[run])
+    }
 }
 
 struct Watch<'a, W> {
@@ -466,7 +477,11 @@ struct Watch<'a, W> {
     out: &'a mut W,
     redraw: bool,
     heading: &'a str,
+    html: Option<&'a Path>,
 }
+
+/// How often the HTML page is written again while the watch goes on.
+const REWRITE: Duration = Duration::from_secs(1);
 
 impl<W: Write> Carry for Watch<'_, W> {
     type Output = io::Result<(Watched, LiveView<Fetch>)>;
@@ -476,7 +491,8 @@ impl<W: Write> Carry for Watch<'_, W> {
         let mut view = LiveView::<Fetch>::new(FetchState::default());
         let mut watched = Watched::default();
         let mut drawn = Instant::now() - REDRAW;
-        let mut dirty = false;
+        let mut written = Instant::now();
+        let (mut dirty, mut unwritten) = (false, false);
         while start.elapsed() < self.duration {
             match transport.receive() {
                 // The port's reads wait a little for a byte, so this loop does not spin.
@@ -485,7 +501,9 @@ impl<W: Write> Carry for Watch<'_, W> {
                 Some(Ok(bytes)) => match Message::<Fetch>::decode(bytes) {
                     Ok(m) => {
                         watched.messages += 1;
-                        dirty |= view.message(&m);
+                        let traced = view.message(&m);
+                        dirty |= traced;
+                        unwritten |= traced;
                     }
                     Err(_) => view.damaged(),
                 },
@@ -497,6 +515,14 @@ impl<W: Write> Carry for Watch<'_, W> {
                 self.out.flush()?;
                 drawn = Instant::now();
                 dirty = false;
+            }
+            if let Some(path) = self
+                .html
+                .filter(|_| unwritten && written.elapsed() >= REWRITE)
+            {
+                std::fs::write(path, view.page(self.heading))?;
+                written = Instant::now();
+                unwritten = false;
             }
         }
         if self.redraw {
