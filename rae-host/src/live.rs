@@ -260,7 +260,7 @@ impl<D: WireDomain> LiveView<D> {
                     error: *error,
                 });
             }
-            L::Fail { stack, failure } => {
+            L::Fail { stack, why, value } => {
                 let stack = self.stack(*stack);
                 let Some(method) = self.failing(stack).cloned() else {
                     return false;
@@ -268,7 +268,7 @@ impl<D: WireDomain> LiveView<D> {
                 self.record(&Event::Fail {
                     stack,
                     method: &method,
-                    failure: *failure,
+                    failure: why.failure(*value),
                 });
             }
             L::NoCandidate { stack, task } => {

@@ -135,8 +135,11 @@ pub enum LiveEvent<T, C, F> {
     Fail {
         /// The stack's low byte.
         stack: u8,
-        /// Why (a range error's variable named [`UNNAMED`]).
-        failure: Failure,
+        /// Why.
+        why: Why,
+        /// A range error's refused value (its variable's name does not cross the wire); 0 for
+        /// the other failures.
+        value: i32,
     },
     /// [`Event::NoCandidate`].
     NoCandidate {
@@ -222,6 +225,53 @@ pub enum LiveEvent<T, C, F> {
     },
 }
 
+/// Why a body failed, as it crosses the wire: a [`Failure`] without its range error's value,
+/// which [`LiveEvent::Fail`] carries beside it. Kept apart so an event stays a few bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Why {
+    /// [`Failure::Fail`].
+    Fail,
+    /// [`Failure::Range`].
+    Range,
+    /// [`Failure::Overflow`].
+    Overflow,
+    /// [`Failure::GoalNotReached`].
+    GoalNotReached,
+    /// [`Failure::Branch`].
+    Branch,
+    /// [`Failure::Stopped`].
+    Stopped,
+}
+
+impl Why {
+    /// The wire's form of `failure`, and its range error's value (else 0).
+    pub fn of(failure: &Failure) -> (Why, i32) {
+        match failure {
+            Failure::Range(e) => (Why::Range, e.value),
+            Failure::Overflow => (Why::Overflow, 0),
+            Failure::GoalNotReached => (Why::GoalNotReached, 0),
+            Failure::Branch => (Why::Branch, 0),
+            Failure::Stopped => (Why::Stopped, 0),
+            _ => (Why::Fail, 0),
+        }
+    }
+
+    /// The failure it stands for, a range error's variable named [`UNNAMED`].
+    pub fn failure(self, value: i32) -> Failure {
+        match self {
+            Why::Fail => Failure::Fail,
+            Why::Range => Failure::Range(crate::acting::domain::RangeError {
+                what: UNNAMED,
+                value,
+            }),
+            Why::Overflow => Failure::Overflow,
+            Why::GoalNotReached => Failure::GoalNotReached,
+            Why::Branch => Failure::Branch,
+            Why::Stopped => Failure::Stopped,
+        }
+    }
+}
+
 /// The [`LiveEvent`] of domain `D`.
 pub type LiveEventOf<D> =
     LiveEvent<<D as Domain>::Task, <D as Domain>::Command, <D as Domain>::Fact>;
@@ -276,10 +326,14 @@ pub fn live_event<D: Domain>(event: &Event<'_, D>) -> Option<LiveEventOf<D>> {
                 command: (*command).clone(),
                 error: *error,
             },
-            Event::Fail { stack, failure, .. } => L::Fail {
-                stack: low(*stack),
-                failure: *failure,
-            },
+            Event::Fail { stack, failure, .. } => {
+                let (why, value) = Why::of(failure);
+                L::Fail {
+                    stack: low(*stack),
+                    why,
+                    value,
+                }
+            }
             Event::NoCandidate { stack, task } => L::NoCandidate {
                 stack: low(*stack),
                 task: (*task).clone(),
@@ -508,18 +562,18 @@ mod form {
                     _ => ERROR_OTHER,
                 })
             }
-            L::Fail { stack, failure } => {
+            L::Fail { stack, why, value } => {
                 w.u8(*stack)?;
-                match failure {
-                    Failure::Range(e) => {
+                match why {
+                    Why::Range => {
                         w.u8(FAILURE_RANGE)?;
-                        w.u32(e.value as u32)
+                        w.u32(*value as u32)
                     }
-                    Failure::Overflow => w.u8(FAILURE_OVERFLOW),
-                    Failure::GoalNotReached => w.u8(FAILURE_GOAL),
-                    Failure::Branch => w.u8(FAILURE_BRANCH),
-                    Failure::Stopped => w.u8(FAILURE_STOPPED),
-                    _ => w.u8(FAILURE_FAIL),
+                    Why::Overflow => w.u8(FAILURE_OVERFLOW),
+                    Why::GoalNotReached => w.u8(FAILURE_GOAL),
+                    Why::Branch => w.u8(FAILURE_BRANCH),
+                    Why::Stopped => w.u8(FAILURE_STOPPED),
+                    Why::Fail => w.u8(FAILURE_FAIL),
                 }
             }
             L::NoCandidate { stack, task } | L::GoalReached { stack, task } => {
@@ -611,21 +665,24 @@ mod form {
                     _ => return None,
                 },
             },
-            code::FAIL => L::Fail {
-                stack: r.u8()?,
-                failure: match r.u8()? {
-                    FAILURE_FAIL => Failure::Fail,
-                    FAILURE_RANGE => Failure::Range(crate::acting::domain::RangeError {
-                        what: UNNAMED,
-                        value: r.u32()? as i32,
-                    }),
-                    FAILURE_OVERFLOW => Failure::Overflow,
-                    FAILURE_GOAL => Failure::GoalNotReached,
-                    FAILURE_BRANCH => Failure::Branch,
-                    FAILURE_STOPPED => Failure::Stopped,
+            code::FAIL => {
+                let stack = r.u8()?;
+                let why = match r.u8()? {
+                    FAILURE_FAIL => Why::Fail,
+                    FAILURE_RANGE => Why::Range,
+                    FAILURE_OVERFLOW => Why::Overflow,
+                    FAILURE_GOAL => Why::GoalNotReached,
+                    FAILURE_BRANCH => Why::Branch,
+                    FAILURE_STOPPED => Why::Stopped,
                     _ => return None,
-                },
-            },
+                };
+                let value = if why == Why::Range {
+                    r.u32()? as i32
+                } else {
+                    0
+                };
+                L::Fail { stack, why, value }
+            }
             code::NO_CANDIDATE => L::NoCandidate {
                 stack: r.u8()?,
                 task: Codec::decode(r)?,
