@@ -18,17 +18,24 @@
 //! frame: a push takes what a deadline takes (a task and four bytes), a trigger what a trigger
 //! takes.
 //!
-//! The encoder is built with the feature `live`, the decoder with `live-read` (the host's): an
-//! engine built without them sends no trace message, and one that reaches it is refused as not a
-//! message of the domain, so it pays no flash for reading them.
+//! The trace and its encoder are built with the feature `live`, the decoder with `live-read`
+//! (the host's): an engine built without `live-read` refuses a trace message as not one of the
+//! domain and pays no flash for reading one; without `live` a trace event cannot even be built
+//! ([`Live`] is empty), so the message kind costs nothing.
 
 use crate::acting::domain::{Domain, Failure, InstanceId};
 use crate::acting::engine::StackId;
 use crate::acting::platform::{CommandId, ErrorKind, Outcome, Status};
-use crate::acting::trace::{Capacity, Event, Trace};
+#[cfg(feature = "live")]
+use crate::acting::trace::Trace;
+use crate::acting::trace::{Capacity, Event};
 use crate::wire::codec::{max_of, Codec, Full, Reader, Writer, TAG_SIZE};
+#[cfg(feature = "live")]
 use crate::wire::link::{Transport, MAX_MESSAGE};
-use crate::wire::message::{Message, WireDomain};
+#[cfg(feature = "live")]
+use crate::wire::message::Message;
+use crate::wire::message::WireDomain;
+#[cfg(feature = "live")]
 use heapless::Deque;
 
 /// The bits of an event's code byte that hold its kind.
@@ -44,6 +51,7 @@ pub const UNNAMED: &str = "a variable";
 
 /// One trace event as it crosses the wire: the ticks since the previous event, and what
 /// happened. Stacks are numbered by their id's low byte; the host unwraps them.
+#[cfg(feature = "live")]
 #[derive(Debug, PartialEq)]
 pub struct Live<D: Domain> {
     /// Ticks since the previous event of the stream (at most [`MAX_AFTER`]).
@@ -52,12 +60,27 @@ pub struct Live<D: Domain> {
     pub event: LiveEventOf<D>,
 }
 
+/// Without the feature `live` a trace event cannot exist: the message kind is in the table, and
+/// every match on a message drops its arm.
+#[cfg(not(feature = "live"))]
+#[derive(Debug, PartialEq)]
+pub struct Live<D: Domain> {
+    never: core::convert::Infallible,
+    _domain: core::marker::PhantomData<fn() -> D>,
+}
+
 impl<D: Domain> Clone for Live<D> {
+    #[cfg(feature = "live")]
     fn clone(&self) -> Self {
         Live {
             after: self.after,
             event: self.event.clone(),
         }
+    }
+
+    #[cfg(not(feature = "live"))]
+    fn clone(&self) -> Self {
+        match self.never {}
     }
 }
 
@@ -418,10 +441,9 @@ impl<D: WireDomain> Codec for Live<D> {
         form::encode(self, w)
     }
 
-    /// Without the feature `live` no trace message is written.
     #[cfg(not(feature = "live"))]
     fn encode(&self, _: &mut Writer<'_>) -> Result<(), Full> {
-        Err(Full)
+        match self.never {}
     }
 
     #[cfg(feature = "live-read")]
@@ -755,6 +777,7 @@ mod form {
     }
 }
 
+#[cfg(feature = "live")]
 /// How much of the link a live trace may take a tick.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Budget {
@@ -764,6 +787,7 @@ pub struct Budget {
     pub bytes: u16,
 }
 
+#[cfg(feature = "live")]
 impl Budget {
     /// No limit beyond the ring's size.
     pub const UNLIMITED: Budget = Budget {
@@ -772,6 +796,7 @@ impl Budget {
     };
 }
 
+#[cfg(feature = "live")]
 /// What one [`LiveTrace::flush`] did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Flushed {
@@ -783,6 +808,7 @@ pub struct Flushed {
     pub waiting: u16,
 }
 
+#[cfg(feature = "live")]
 /// A [`Trace`] that sends the engine's events over a link (see the [module](self)): `RING`
 /// bytes of encoded messages wait to be sent, each behind its length byte.
 pub struct LiveTrace<D: Domain, const RING: usize = 64> {
@@ -805,12 +831,14 @@ pub struct LiveTrace<D: Domain, const RING: usize = 64> {
     _domain: core::marker::PhantomData<fn() -> D>,
 }
 
+#[cfg(feature = "live")]
 impl<D: WireDomain, const RING: usize> Default for LiveTrace<D, RING> {
     fn default() -> Self {
         Self::new(Budget::UNLIMITED)
     }
 }
 
+#[cfg(feature = "live")]
 impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
     /// An empty trace that sends at most `budget` a tick.
     pub const fn new(budget: Budget) -> Self {
@@ -966,6 +994,7 @@ impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
     }
 }
 
+#[cfg(feature = "live")]
 impl<D: WireDomain, const RING: usize> Trace<D> for LiveTrace<D, RING> {
     fn record(&mut self, event: &Event<'_, D>) {
         if let Some(e) = live_event(event) {
@@ -978,6 +1007,7 @@ impl<D: WireDomain, const RING: usize> Trace<D> for LiveTrace<D, RING> {
     }
 }
 
+#[cfg(feature = "live")]
 /// One engine step with a live trace over `link`: the trace told the link's clock, the step,
 /// then the events sent within the budget. What a board's loop calls instead of
 /// [`Rae::step`](crate::Rae::step).
@@ -1006,6 +1036,7 @@ pub fn step<
     live.flush(link.transport())
 }
 
+#[cfg(feature = "live")]
 /// [`free_run`](crate::wire::free::free_run) with a live trace: one [`step`] a tick, the link
 /// pumped in between, until the peer says the run is over. Returns the steps taken.
 pub fn free_run<
