@@ -92,8 +92,9 @@ pub enum Command {
         /// trace, redrawing the terminal; the messages themselves are not printed.
         #[arg(long)]
         live: bool,
-        /// Write the trees rebuilt from the live trace as an HTML page when the watch ends,
-        /// with the spans where events were dropped marked.
+        /// Write the trees rebuilt from the live trace as an HTML page, again every second
+        /// while events come and when the watch ends, with the spans where events were
+        /// dropped marked.
         #[arg(long, value_name = "PATH")]
         html: Option<PathBuf>,
     },

@@ -225,13 +225,21 @@ pub struct Gap {
 impl Gap {
     /// The gap in words, as its log line says it.
     pub fn describe(&self) -> String {
+        let events = |n: u32| format!("{n} trace event{} dropped by the engine", plural(n));
+        let frames = |n: u32| format!("{n} trace frame{} damaged on the way", plural(n));
         match (self.events, self.frames) {
-            (e, 0) => format!("{e} trace events dropped by the engine"),
-            (0, f) => format!("{f} trace frames damaged on the way"),
-            (e, f) => {
-                format!("{e} trace events dropped by the engine, {f} frames damaged on the way")
-            }
+            (e, 0) => events(e),
+            (0, f) => frames(f),
+            (e, f) => format!("{}, {}", events(e), frames(f)),
         }
+    }
+}
+
+fn plural(n: u32) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
     }
 }
 

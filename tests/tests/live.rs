@@ -290,9 +290,13 @@ fn the_html_page_of_a_live_view_marks_its_gaps() {
         },
     );
     let gaps = run.view.history().gaps.len();
-    let page = rae_host::live::page_of("live: slides", run.view);
+    let page = rae_host::live::page_of("live: sensor-failure", run.view);
     assert_eq!(page.matches(r#"<g class="gap">"#).count(), gaps);
     assert!(page.contains(r#"<li class="gap""#));
+    // Kept for a look in a browser.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("pictures");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("live-gaps.html"), page).unwrap();
 }
 
 #[test]
