@@ -473,3 +473,19 @@ fn a_long_quiet_spell_is_crossed_by_a_tick_event_and_the_ticks_stay_the_engines(
     );
     assert_same(&run, "two tasks 90 ticks apart");
 }
+
+#[test]
+fn events_larger_than_a_ticks_byte_budget_are_dropped_and_the_rest_still_flows() {
+    // 6 bytes a tick: a push (9 bytes) never fits, a status (6) does.
+    let run = run_live::<256>(
+        "sensor-failure",
+        Budget {
+            events: 8,
+            bytes: 6,
+        },
+    );
+    assert!(run.live.dropped() > 0);
+    assert_eq!(run.view.counts().lost, run.live.dropped());
+    assert!(run.seen.iter().all(|(_, n)| *n <= 6));
+    assert!(run.seen.len() > 1);
+}

@@ -778,7 +778,9 @@ mod form {
 }
 
 #[cfg(feature = "live")]
-/// How much of the link a live trace may take a tick.
+/// How much of the link a live trace may take a tick. A message larger than `bytes` is dropped
+/// (and counted) rather than sent, so `bytes` should be at least the domain's largest message
+/// ([`Message::MAX_SIZE`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Budget {
     /// The most events sent a tick.
@@ -966,9 +968,8 @@ impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
         while let Some(&len) = self.ring.front() {
             let len = usize::from(len);
             let bytes = u16::try_from(len).unwrap_or(u16::MAX);
-            if spent.events >= self.budget.events
-                || spent.bytes.saturating_add(bytes) > self.budget.bytes
-            {
+            let over = spent.bytes.saturating_add(bytes) > self.budget.bytes;
+            if spent.events >= self.budget.events || (over && bytes <= self.budget.bytes) {
                 break;
             }
             let _ = self.ring.pop_front();
@@ -976,7 +977,13 @@ impl<D: WireDomain, const RING: usize> LiveTrace<D, RING> {
                 *slot = self.ring.pop_front().unwrap_or(0);
             }
             self.queued = self.queued.saturating_sub(1);
-            match transport.send(buf.get(..len).unwrap_or(&[])) {
+            // What no tick's budget could ever send is dropped, so the stream goes on.
+            let sent = if bytes > self.budget.bytes {
+                Err(ErrorKind::Busy)
+            } else {
+                transport.send(buf.get(..len).unwrap_or(&[]))
+            };
+            match sent {
                 Ok(()) => {
                     spent.events += 1;
                     spent.bytes = spent.bytes.saturating_add(bytes);
