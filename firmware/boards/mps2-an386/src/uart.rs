@@ -17,6 +17,12 @@ const RX_FULL: u32 = 1 << 1;
 /// UART0, transmitter and receiver enabled.
 pub struct Uart0(());
 
+impl Default for Uart0 {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Uart0 {
     /// Enables UART0. There is one; calling this twice gives two handles to it.
     pub fn new() -> Self {
@@ -29,8 +35,6 @@ impl Uart0 {
     }
 
     fn state() -> u32 {
-        // Every wait of the loop polls here: a loop that stops polling starves the watchdog.
-        crate::watchdog::feed();
         // SAFETY: reading the STATE register has no side effect.
         unsafe { read_volatile(STATE) }
     }

@@ -6,13 +6,11 @@
 #![no_std]
 #![no_main]
 
-#[path = "../watchdog.rs"]
-mod watchdog;
-
 use core::hint::black_box;
 use cortex_m_rt::entry;
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};
 use rae_core::{CommandId, Input, Platform, Rae};
+use rae_firmware::watchdog;
 
 /// Steps fed before the stall.
 const STALL_AFTER: u32 = 40;
@@ -56,9 +54,4 @@ fn main() -> ! {
     loop {
         black_box(&rae);
     }
-}
-
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    watchdog::exit(1)
 }

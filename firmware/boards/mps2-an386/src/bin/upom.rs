@@ -7,6 +7,8 @@
 
 use core::hint::black_box;
 use cortex_m_rt::entry;
+// The board's crate brings the panic handler.
+use rae_firmware as _;
 use cortex_m_semihosting::{debug, hprintln};
 use domains::slippery::{Domain as S, Fact, State, Task, C1, D1, D2, R1};
 use rae_core::plan::{Upom, Utility};
@@ -17,6 +19,7 @@ const ROLLOUTS: u32 = 100;
 
 /// The instructions between two marks are counted by this function's symbol.
 #[inline(never)]
+#[allow(unsafe_code)] // `no_mangle`: the script finds the function by its name.
 #[no_mangle]
 pub extern "C" fn rae_measure_mark(n: u32) {
     black_box(n);
@@ -42,13 +45,6 @@ fn main() -> ! {
         core::mem::size_of::<Upom<S, 16, 64>>()
     );
     debug::exit(debug::EXIT_SUCCESS);
-    #[allow(clippy::empty_loop)]
-    loop {}
-}
-
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    debug::exit(debug::EXIT_FAILURE);
     #[allow(clippy::empty_loop)]
     loop {}
 }

@@ -13,7 +13,7 @@
 
 use core::mem::MaybeUninit;
 use core::ptr::{addr_of_mut, read_volatile, write_volatile};
-use cortex_m_semihosting::hio;
+pub use rae_board::host::{decimal, exit, say};
 
 const BASE: usize = 0x4000_8000;
 const LOAD: *mut u32 = BASE as *mut u32;
@@ -101,39 +101,6 @@ pub fn boot_report() -> Option<u32> {
         b" feeds before it)\n",
     ]);
     Some(feeds)
-}
-
-/// Writes `parts` to the host's standard output, if there is one.
-pub fn say(parts: &[&[u8]]) {
-    if let Ok(mut out) = hio::hstdout() {
-        for p in parts {
-            let _ = out.write_all(p);
-        }
-    }
-}
-
-/// `n` in decimal, in `buf`: `core::fmt` would cost more flash than it is worth here.
-pub fn decimal(mut n: u32, buf: &mut [u8; 10]) -> &[u8] {
-    let mut k = buf.len();
-    for slot in buf.iter_mut().rev() {
-        *slot = b'0' + (n % 10) as u8;
-        n /= 10;
-        k -= 1;
-        if n == 0 {
-            break;
-        }
-    }
-    buf.get(k..).unwrap_or(&[])
-}
-
-/// Exits QEMU with status `code` (semihosting's SYS_EXIT_EXTENDED, an application exit).
-pub fn exit(code: u32) -> ! {
-    const SYS_EXIT_EXTENDED: usize = 0x20;
-    const APPLICATION_EXIT: usize = 0x2_0026;
-    // SAFETY: a semihosting call with a parameter block of two words; QEMU ends here.
-    unsafe { cortex_m_semihosting::syscall(SYS_EXIT_EXTENDED, &[APPLICATION_EXIT, code as usize]) };
-    #[allow(clippy::empty_loop)]
-    loop {}
 }
 
 /// The watchdog ran out: mark the stall for the next boot, then wait for the reset.

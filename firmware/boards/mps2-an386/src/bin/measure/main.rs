@@ -7,6 +7,8 @@
 
 use core::hint::black_box;
 use cortex_m_rt::entry;
+// The board's crate brings the panic handler.
+use rae_firmware as _;
 use cortex_m_semihosting::{debug, hprintln};
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};
 use rae_core::wire::frame::{self, Accumulator, Feed};
@@ -33,6 +35,7 @@ impl Platform<Fetch> for Silent {
 
 /// The script finds the instructions between marks by this function's symbol.
 #[inline(never)]
+#[allow(unsafe_code)] // `no_mangle`: the script finds the function by its name.
 #[no_mangle]
 pub extern "C" fn rae_measure_mark(n: u32) {
     black_box(n);
@@ -141,11 +144,4 @@ impl embedded_io::Write for Silent2 {
     fn flush(&mut self) -> Result<(), Self::Error> {
         Ok(())
     }
-}
-
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    debug::exit(debug::EXIT_FAILURE);
-    #[allow(clippy::empty_loop)]
-    loop {}
 }
