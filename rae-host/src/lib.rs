@@ -2,9 +2,10 @@
 //! did, as a log in the slides' words ([`render::Recorder::log`]) and as refinement trees
 //! ([`render::Recorder::tree`]), and as pictures: SVG and one HTML page with a timeline
 //! ([`picture`], from a run's [`history`]); plays a scenario for an engine at the other end of a wire
-//! ([`remote`]), such as the firmware booted under QEMU ([`qemu`]) or an engine
+//! ([`remote`]), such as the firmware booted under QEMU ([`qemu`], and each board: [`board`]) or an engine
 //! reached over a serial device, TCP or CAN ([`connect`]).
 
+pub mod board;
 pub mod connect;
 pub mod faults;
 pub mod history;

@@ -1,0 +1,331 @@
+//! The firmware's boards under QEMU: which machine emulates each, where its crate and images
+//! are, and playing a fetch or door scenario for the image's free-running engine over its UART,
+//! which QEMU serves on a local TCP port. [`crate::qemu`] is the mps2-an386 fetch image alone,
+//! as before there were boards; this module adds the others beside it.
+
+use crate::qemu::QEMU;
+use crate::remote::{fresh_session, serve_free, StdIo, WireReport, FREE_TICK};
+use domains::door::sim::{DoorWorld, Scenario as DoorScenario};
+use domains::door::Domain as Door;
+use domains::fetch::sim::Scenario as FetchScenario;
+use rae_core::acting::sim::Sim;
+use rae_core::wire::endpoint::{Endpoint, Event};
+use rae_core::wire::lockstep::END;
+use rae_core::wire::serial::Serial;
+use rae_core::wire::Transport;
+use rae_core::Domain;
+use std::io;
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// A board the firmware is built for, as QEMU emulates it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Board {
+    /// Arm's MPS2 FPGA image with a Cortex-M4 (`firmware/boards/mps2-an386`).
+    Mps2An386,
+    /// The BBC micro:bit, an nRF51822 with a Cortex-M0 (`firmware/boards/microbit`).
+    Microbit,
+}
+
+/// A domain a board's image acts in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Acting {
+    /// The fetch domain.
+    Fetch,
+    /// The door domain.
+    Door,
+}
+
+impl Board {
+    /// Every board, in the order the host plays them.
+    pub const ALL: [Board; 2] = [Board::Mps2An386, Board::Microbit];
+
+    /// The board's name: its crate's folder and QEMU's machine.
+    pub fn name(self) -> &'static str {
+        match self {
+            Board::Mps2An386 => "mps2-an386",
+            Board::Microbit => "microbit",
+        }
+    }
+
+    /// The board named `name`, if there is one.
+    pub fn named(name: &str) -> Option<Board> {
+        Board::ALL.into_iter().find(|b| b.name() == name)
+    }
+
+    /// The board's crate, in the firmware workspace.
+    pub fn crate_dir(self) -> PathBuf {
+        crate::qemu::firmware_dir().join("boards").join(self.name())
+    }
+
+    /// The board's Rust target.
+    pub fn target(self) -> &'static str {
+        match self {
+            Board::Mps2An386 => "thumbv7em-none-eabihf",
+            Board::Microbit => "thumbv6m-none-eabi",
+        }
+    }
+
+    /// The domains the board's images act in.
+    pub fn domains(self) -> &'static [Acting] {
+        match self {
+            Board::Mps2An386 => &[Acting::Fetch],
+            Board::Microbit => &[Acting::Fetch, Acting::Door],
+        }
+    }
+
+    /// The path of the board's release image named `bin`.
+    pub fn binary(self, bin: &str) -> PathBuf {
+        crate::qemu::firmware_dir()
+            .join("target")
+            .join(self.target())
+            .join("release")
+            .join(bin)
+    }
+
+    /// The path of the release image acting in `domain`.
+    pub fn image(self, domain: Acting) -> PathBuf {
+        self.binary(match (self, domain) {
+            (Board::Mps2An386, _) => "rae-firmware",
+            (Board::Microbit, Acting::Fetch) => "microbit-fetch",
+            (Board::Microbit, Acting::Door) => "microbit-door",
+        })
+    }
+
+    /// Builds the board's images (release, in its crate, for its target).
+    pub fn build(self) -> io::Result<()> {
+        let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .args(["build", "--release", "--quiet"])
+            .current_dir(self.crate_dir())
+            .env_remove("RUSTFLAGS")
+            .env_remove("CARGO_TARGET_DIR")
+            .status()?;
+        if !status.success() {
+            return Err(io::Error::other(format!(
+                "building the {} firmware failed",
+                self.name()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Boots `image` under QEMU, its UART on a local TCP port; returns QEMU and the socket,
+    /// connected, non-blocking.
+    pub fn boot(self, image: &Path) -> io::Result<(Child, TcpStream)> {
+        let port = TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
+        let mut child = Command::new(QEMU)
+            .args(["-M", self.name(), "-display", "none", "-monitor", "none"])
+            .args(["-semihosting-config", "enable=on,target=native"])
+            .args([
+                "-serial",
+                &format!("tcp:127.0.0.1:{port},server=on,wait=on,nodelay=on"),
+            ])
+            .arg("-kernel")
+            .arg(image)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .spawn()?;
+        let start = Instant::now();
+        let stream = loop {
+            match TcpStream::connect(("127.0.0.1", port)) {
+                Ok(s) => break s,
+                Err(_) if start.elapsed() < Duration::from_secs(20) => {
+                    std::thread::sleep(Duration::from_millis(20))
+                }
+                Err(e) => {
+                    let _ = child.kill();
+                    return Err(e);
+                }
+            }
+        };
+        stream.set_nodelay(true)?;
+        stream.set_nonblocking(true)?;
+        Ok((child, stream))
+    }
+}
+
+/// What a run under QEMU left: the wire, QEMU's exit code (the firmware's semihosting exit
+/// status) and what the firmware printed (its stack's high-water mark).
+#[derive(Debug)]
+pub struct BoardRun {
+    /// What crossed the wire.
+    pub report: WireReport,
+    /// QEMU's exit code, -1 if it had to be killed.
+    pub code: i32,
+    /// The firmware's lines on semihosting's standard output.
+    pub said: String,
+}
+
+impl BoardRun {
+    /// The stack's high-water mark the firmware reported, in bytes.
+    pub fn stack_high_water(&self) -> Option<u32> {
+        let rest = self.said.split("stack high-water ").nth(1)?;
+        rest.split(' ').next()?.parse().ok()
+    }
+}
+
+/// Waits for QEMU to exit, killing it past 20 s; its code and what it printed.
+fn finish(mut child: Child) -> io::Result<(i32, String)> {
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let code = loop {
+        if let Some(status) = child.try_wait()? {
+            break status.code().unwrap_or(-1);
+        }
+        if Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            break -1;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let said = match child.stdout.take() {
+        Some(out) => io::read_to_string(out)?,
+        None => String::new(),
+    };
+    Ok((code, said))
+}
+
+/// Boots `image` on `board` and plays the fetch `scenario` for it.
+pub fn run_fetch(board: Board, image: &Path, scenario: &FetchScenario) -> io::Result<BoardRun> {
+    let (child, stream) = board.boot(image)?;
+    let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
+    let report = serve_free(transport, scenario, 1000);
+    let (code, said) = finish(child)?;
+    Ok(BoardRun {
+        report: report?,
+        code,
+        said,
+    })
+}
+
+/// Boots `image` on `board` and plays the door `scenario` for it.
+pub fn run_door(board: Board, image: &Path, scenario: &DoorScenario) -> io::Result<BoardRun> {
+    let (child, stream) = board.boot(image)?;
+    let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
+    let report = serve_free_door(transport, scenario, 1000);
+    let (code, said) = finish(child)?;
+    Ok(BoardRun {
+        report: report?,
+        code,
+        said,
+    })
+}
+
+fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
+    r.map_err(|e| io::Error::other(format!("send: {e}")))
+}
+
+fn record(report: &mut WireReport, tick: u32, event: Event<Door>) {
+    match event {
+        Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
+        Event::Trigger { id, command } => {
+            report.lines.push((tick, format!("trigger {command} {id}")))
+        }
+        Event::Outcome { task, outcome } => report.lines.push((tick, format!("{outcome} {task}"))),
+        _ => {}
+    }
+}
+
+/// How often the host says its hello or the end again while it waits for the engine's answer.
+const RESEND: Duration = Duration::from_millis(250);
+
+/// Plays the door `scenario` for a free-running engine at the other end of `transport`, one
+/// simulator tick every [`FREE_TICK`], for at most `max_ticks`, as [`serve_free`] does for fetch:
+/// the session opened (hellos until the engine's comes), the inputs due sent as they come, the
+/// engine's triggers answered when they arrive, and the end said until the engine answers it.
+pub fn serve_free_door<T: Transport>(
+    transport: T,
+    scenario: &DoorScenario,
+    max_ticks: u32,
+) -> io::Result<WireReport> {
+    let timeout = Duration::from_secs(20);
+    let sim: Sim<'_, Door, DoorWorld> = Sim::new(scenario.world(), scenario.script())
+        .map_err(|e| io::Error::other(format!("{e:?}")))?;
+    let mut end: Endpoint<Door, T, _> = Endpoint::new(transport, sim).with_session(fresh_session());
+    // What comes before the engine's hello (a heartbeat, a message resent) is not an answer.
+    let start = Instant::now();
+    let mut said = Instant::now();
+    sent(end.hello())?;
+    loop {
+        match end.receive() {
+            Some(Event::Hello(hash)) if hash == <Door as Domain>::HASH => break,
+            Some(Event::Hello(hash)) => {
+                return Err(io::Error::other(format!(
+                    "engine runs another domain (hash {hash:#x})"
+                )))
+            }
+            Some(_) => {}
+            None if start.elapsed() > timeout => {
+                return Err(io::Error::new(
+                    io::ErrorKind::TimedOut,
+                    "the engine went quiet",
+                ))
+            }
+            None => {
+                if said.elapsed() > RESEND {
+                    sent(end.hello())?;
+                    said = Instant::now();
+                }
+                std::thread::sleep(Duration::from_micros(200));
+            }
+        }
+    }
+    sent(end.hello())?;
+    let mut report = WireReport::default();
+    let tasks = 1;
+    for tick in 0..=max_ticks {
+        let due = Instant::now() + FREE_TICK;
+        sent(end.forward())?;
+        while Instant::now() < due {
+            match end.receive() {
+                Some(event) => record(&mut report, tick, event),
+                None => std::thread::sleep(Duration::from_micros(200)),
+            }
+        }
+        sent(end.tick(2))?;
+        report.steps += 1;
+        let settled = end.session().is_settled();
+        let sim = end.platform();
+        let (ok, failed) = sim.outcomes();
+        if settled && sim.is_finished() && ok + failed == tasks {
+            let start = Instant::now();
+            let mut said = Instant::now();
+            sent(end.sync(END))?;
+            while start.elapsed() < RESEND * 8 {
+                match end.receive() {
+                    Some(Event::Sync { step: END }) => break,
+                    Some(_) => {}
+                    None if said.elapsed() > RESEND => {
+                        sent(end.sync(END))?;
+                        said = Instant::now();
+                    }
+                    None => std::thread::sleep(Duration::from_micros(200)),
+                }
+            }
+            return Ok(report);
+        }
+        sim.tick();
+    }
+    Err(io::Error::other("the scenario did not finish in time"))
+}
+
+/// Whether a free-running door run did what the in-process run did, timing aside: the same
+/// outcome, and the same commands in the same order unless a fact was told at a tick (then
+/// what the engine had done by that tick differs, and the outcome alone is compared).
+pub fn same_door_commands_and_outcomes(
+    remote: &[(u32, String)],
+    local: &[(u32, String)],
+    scenario: &DoorScenario,
+) -> bool {
+    let is_command = |l: &str| l.starts_with("trigger ") || l.starts_with("cancel ");
+    let part = |l: &[(u32, String)], commands: bool| {
+        l.iter()
+            .filter(|(_, s)| is_command(s) == commands)
+            .map(|(_, s)| s.clone())
+            .collect::<Vec<_>>()
+    };
+    part(remote, false) == part(local, false)
+        && (!scenario.told.is_empty() || part(remote, true) == part(local, true))
+}

@@ -1,0 +1,92 @@
+//! End to end on the Cortex-M0: the micro:bit firmware (nRF51822, `thumbv6m-none-eabi`) boots
+//! under QEMU `-M microbit` and runs free on TIMER0, the host plays every fetch and every door
+//! scenario for it over its UART in real time, and what crosses the wire must be what the
+//! in-process run does, timing aside; QEMU's exit code (the firmware's semihosting exit) must be
+//! 0, and the stack's high-water mark the firmware reports must leave room in its 16 KiB of RAM
+//! for the 6 KiB budget (static RAM and stack together).
+//!
+//! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
+
+use rae_host::board::{self, Acting, Board};
+use rae_host::{qemu, remote, run};
+use std::process::Command;
+
+/// The RAM budget of the micro:bit firmware with the link: static data and stack.
+const RAM_BUDGET: u32 = 6 * 1024;
+
+/// `.data` plus `.bss` (and `.uninit`) of `image`, from arm-none-eabi-size's Berkeley line.
+fn static_ram(image: &std::path::Path) -> Option<u32> {
+    let out = Command::new("arm-none-eabi-size").arg(image).output().ok()?;
+    let text = String::from_utf8(out.stdout).ok()?;
+    let row: Vec<u32> = text
+        .lines()
+        .nth(1)?
+        .split_whitespace()
+        .take(3)
+        .map(|n| n.parse().ok())
+        .collect::<Option<_>>()?;
+    Some(row[1] + row[2])
+}
+
+fn qemu_here() -> bool {
+    if !qemu::available() {
+        assert!(
+            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
+            "RAE_REQUIRE_QEMU is set but {} is missing",
+            qemu::QEMU
+        );
+        eprintln!("skipped: {} is not installed", qemu::QEMU);
+        return false;
+    }
+    true
+}
+
+#[test]
+fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
+    if !qemu_here() {
+        return;
+    }
+    let b = Board::Microbit;
+    b.build().expect("the micro:bit firmware builds");
+    let mut worst_stack = 0;
+
+    let image = b.image(Acting::Fetch);
+    for s in domains::fetch::sim::SCENARIOS {
+        let r = board::run_fetch(b, &image, s).unwrap_or_else(|e| panic!("fetch {}: {e}", s.name));
+        assert_eq!(r.code, 0, "fetch {}: QEMU exit code; said {}", s.name, r.said);
+        let local = remote::wire_lines(run::fetch(s, 200).recorder.stamped());
+        assert!(!r.report.lines.is_empty());
+        assert!(
+            remote::same_commands_and_outcomes(&r.report.lines, &local, s),
+            "fetch {}: {:?} against {local:?}",
+            s.name,
+            r.report.lines
+        );
+        eprintln!("{}: {} lines, {}", s.name, r.report.lines.len(), r.said.trim());
+        worst_stack = worst_stack.max(r.stack_high_water().expect("the stack is reported"));
+    }
+    let fetch_ram = static_ram(&image);
+
+    let image = b.image(Acting::Door);
+    for s in domains::door::sim::SCENARIOS {
+        let r = board::run_door(b, &image, s).unwrap_or_else(|e| panic!("door {}: {e}", s.name));
+        assert_eq!(r.code, 0, "door {}: QEMU exit code; said {}", s.name, r.said);
+        let local = remote::wire_lines(run::door(s).recorder.stamped());
+        assert!(!r.report.lines.is_empty());
+        assert!(
+            board::same_door_commands_and_outcomes(&r.report.lines, &local, s),
+            "door {}: {:?} against {local:?}",
+            s.name,
+            r.report.lines
+        );
+        eprintln!("{}: {} lines, {}", s.name, r.report.lines.len(), r.said.trim());
+        worst_stack = worst_stack.max(r.stack_high_water().expect("the stack is reported"));
+    }
+
+    // arm-none-eabi-size comes with QEMU in CI; without it only the stack is checked.
+    let statics = fetch_ram.max(static_ram(&image)).unwrap_or(0);
+    assert!(
+        statics + worst_stack <= RAM_BUDGET,
+        "RAM: {statics} B static + {worst_stack} B stack over {RAM_BUDGET}"
+    );
+}
