@@ -13,18 +13,38 @@ pub fn say(parts: &[&[u8]]) {
     }
 }
 
-/// `n` in decimal, in `buf`: `core::fmt` would cost more flash than the engine's Progress.
+/// `n` in decimal, in `buf`, by subtracting powers of ten: `core::fmt` would cost more flash
+/// than the engine's Progress, and a division is a library call on a Cortex-M0 (no divide
+/// instruction), 400 bytes of it.
 pub fn decimal(mut n: u32, buf: &mut [u8; 10]) -> &[u8] {
-    let mut k = buf.len();
-    for slot in buf.iter_mut().rev() {
-        *slot = b'0' + (n % 10) as u8;
-        n /= 10;
-        k -= 1;
-        if n == 0 {
-            break;
+    const POWERS: [u32; 10] = [
+        1_000_000_000,
+        100_000_000,
+        10_000_000,
+        1_000_000,
+        100_000,
+        10_000,
+        1_000,
+        100,
+        10,
+        1,
+    ];
+    let mut len = 0;
+    for (k, &p) in POWERS.iter().enumerate() {
+        let mut digit = b'0';
+        while n >= p {
+            n -= p;
+            digit += 1;
+        }
+        // Leading zeros are skipped, but not the last digit.
+        if len > 0 || digit != b'0' || k == POWERS.len() - 1 {
+            if let Some(slot) = buf.get_mut(len) {
+                *slot = digit;
+            }
+            len += 1;
         }
     }
-    buf.get(k..).unwrap_or(&[])
+    buf.get(..len).unwrap_or(&[])
 }
 
 /// Exits QEMU with status `code` (semihosting's SYS_EXIT_EXTENDED, an application exit).

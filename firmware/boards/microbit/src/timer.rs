@@ -24,7 +24,9 @@ impl Timer0 {
         timer.bitmode.write(|w| w.bitmode()._32bit());
         // SAFETY: 4 is a valid prescaler (0..=9); any 32-bit value is a valid compare value.
         unsafe {
-            timer.prescaler.write(|w| w.prescaler().bits(PRESCALER as u8));
+            timer
+                .prescaler
+                .write(|w| w.prescaler().bits(PRESCALER as u8));
             timer.cc[0].write(|w| w.bits(TICK_COUNTS));
         }
         timer.shorts.write(|w| w.compare0_clear().enabled());

@@ -8,11 +8,11 @@
 use core::hint::black_box;
 use cortex_m_rt::entry;
 // The board's crate brings the panic handler.
-use rae_firmware as _;
 use cortex_m_semihosting::{debug, hprintln};
 use domains::slippery::{Domain as S, Fact, State, Task, C1, D1, D2, R1};
 use rae_core::plan::{Upom, Utility};
 use rae_core::{Choose, Domain as _};
+use rae_firmware as _;
 
 /// Rollouts of the measured decision.
 const ROLLOUTS: u32 = 100;

@@ -8,12 +8,12 @@
 use core::hint::black_box;
 use cortex_m_rt::entry;
 // The board's crate brings the panic handler.
-use rae_firmware as _;
 use cortex_m_semihosting::{debug, hprintln};
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};
 use rae_core::wire::frame::{self, Accumulator, Feed};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Input, Platform, Rae, Status};
+use rae_firmware as _;
 
 mod worst;
 
