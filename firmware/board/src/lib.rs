@@ -111,7 +111,13 @@ fn wire<S: Read + Write + ReadReady>(serial: S) -> Wire<S> {
 fn wire<S: Read + Write + ReadReady>(serial: S) -> Wire<S> {
     use rae_core::wire::auth::{Authenticated, Freshness};
     const MEASURING_KEY: [u8; 16] = *b"measurement only";
-    Authenticated::new(Serial::new(serial), MEASURING_KEY, 0, 1, Freshness::default())
+    Authenticated::new(
+        Serial::new(serial),
+        MEASURING_KEY,
+        0,
+        1,
+        Freshness::default(),
+    )
 }
 
 /// The engine acting in domain `D` from `state`, free-running over the board's serial port,

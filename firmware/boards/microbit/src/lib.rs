@@ -8,6 +8,9 @@ pub mod timer;
 pub mod uart;
 
 use rae_board::{Board, NoWatchdog, Parts};
+// The defmt frames go out over RTT.
+#[cfg(feature = "defmt")]
+use defmt_rtt as _;
 
 /// The micro:bit.
 pub struct Microbit;

@@ -1,0 +1,6 @@
+/* STM32F407VG (as on the STM32F4-Discovery): 1 MiB of flash at 0x08000000, 128 KiB of SRAM1/2. */
+MEMORY
+{
+  FLASH : ORIGIN = 0x08000000, LENGTH = 1024K
+  RAM   : ORIGIN = 0x20000000, LENGTH = 128K
+}
