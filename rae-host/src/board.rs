@@ -213,6 +213,64 @@ pub fn run_door(board: Board, image: &Path, scenario: &DoorScenario) -> io::Resu
     })
 }
 
+/// Builds `board`'s images, plays the fetch scenarios named in `names` (all when it is empty)
+/// and, when it is empty, every door scenario the board acts in, printing each run's wire, its
+/// verdict against the in-process run and the stack's high-water mark. Whether every run was
+/// the same as in process and exited 0.
+pub fn play(board: Board, names: &[String]) -> io::Result<bool> {
+    board.build()?;
+    let mut ok = true;
+    let mut verdict = |run: &BoardRun, same: bool| {
+        for (t, l) in &run.report.lines {
+            println!("[t={t:>2}] {l}");
+        }
+        print!("{}", run.said);
+        println!(
+            "-- {} host ticks, QEMU exit {}; {}\n",
+            run.report.steps,
+            run.code,
+            if same {
+                "same commands and outcomes as the in-process run"
+            } else {
+                "DIFFERS from the in-process run"
+            }
+        );
+        ok &= same && run.code == 0;
+    };
+    let image = board.image(Acting::Fetch);
+    for s in domains::fetch::sim::SCENARIOS
+        .iter()
+        .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
+    {
+        println!(
+            "== {} under QEMU / fetch / {}: {}",
+            board.name(),
+            s.name,
+            s.about
+        );
+        let run = run_fetch(board, &image, s)?;
+        let local = crate::remote::wire_lines(crate::run::fetch(s, 200).recorder.stamped());
+        let same = crate::remote::same_commands_and_outcomes(&run.report.lines, &local, s);
+        verdict(&run, same);
+    }
+    if names.is_empty() && board.domains().contains(&Acting::Door) {
+        let image = board.image(Acting::Door);
+        for s in domains::door::sim::SCENARIOS {
+            println!(
+                "== {} under QEMU / door / {}: {}",
+                board.name(),
+                s.name,
+                s.about
+            );
+            let run = run_door(board, &image, s)?;
+            let local = crate::remote::wire_lines(crate::run::door(s).recorder.stamped());
+            let same = same_door_commands_and_outcomes(&run.report.lines, &local, s);
+            verdict(&run, same);
+        }
+    }
+    Ok(ok)
+}
+
 fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
     r.map_err(|e| io::Error::other(format!("send: {e}")))
 }

@@ -62,6 +62,10 @@ pub enum Command {
         /// Runs per scenario with `--faults`, each with its own seed.
         #[arg(long, default_value_t = 2)]
         runs: u32,
+        /// The board to boot: `microbit` (Cortex-M0) plays the fetch scenarios and, when none
+        /// is named, the door scenarios too; `--faults` runs on mps2-an386 only.
+        #[arg(long, default_value = "mps2-an386", value_parser = board_names())]
+        board: String,
     },
     /// Play a fetch scenario as the platform of an engine reached over a serial device, TCP
     /// (such as the firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`)
@@ -237,6 +241,10 @@ pub struct Faults {
 }
 
 /// The fetch scenarios' names, so a typo is answered with the nearest one.
+fn board_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(rae_host::board::Board::ALL.map(|b| b.name()))
+}
+
 fn scenario_names() -> PossibleValuesParser {
     PossibleValuesParser::new(domains::fetch::sim::SCENARIOS.iter().map(|s| s.name))
 }

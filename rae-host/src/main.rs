@@ -35,8 +35,15 @@ fn main() -> ExitCode {
         Some(Command::Door { pictures }) => door(&pictures),
         Some(Command::Qemu {
             scenarios,
+            faults,
+            board,
+            ..
+        }) if board != "mps2-an386" => qemu_board(&board, &scenarios, faults.is_some()),
+        Some(Command::Qemu {
+            scenarios,
             faults: Some(p),
             runs,
+            ..
         }) => qemu_faults(&scenarios, p, runs),
         Some(Command::Qemu { scenarios, .. }) => qemu(&scenarios),
         Some(Command::Platform {
@@ -246,6 +253,33 @@ fn qemu(names: &[String]) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
+    }
+}
+
+/// `rae-host qemu --board NAME` for a board other than mps2-an386.
+fn qemu_board(name: &str, names: &[String], faults: bool) -> ExitCode {
+    let Some(board) = rae_host::board::Board::named(name) else {
+        eprintln!("rae-host: no board {name}");
+        return ExitCode::from(2);
+    };
+    if faults {
+        eprintln!("rae-host: --faults runs on mps2-an386 only");
+        return ExitCode::from(2);
+    }
+    if !rae_host::qemu::available() {
+        eprintln!(
+            "rae-host: `{}` is not installed (Debian: apt-get install qemu-system-arm)",
+            rae_host::qemu::QEMU
+        );
+        return ExitCode::from(2);
+    }
+    match rae_host::board::play(board, names) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            ExitCode::FAILURE
+        }
     }
 }
 

@@ -16,7 +16,10 @@ const RAM_BUDGET: u32 = 6 * 1024;
 
 /// `.data` plus `.bss` (and `.uninit`) of `image`, from arm-none-eabi-size's Berkeley line.
 fn static_ram(image: &std::path::Path) -> Option<u32> {
-    let out = Command::new("arm-none-eabi-size").arg(image).output().ok()?;
+    let out = Command::new("arm-none-eabi-size")
+        .arg(image)
+        .output()
+        .ok()?;
     let text = String::from_utf8(out.stdout).ok()?;
     let row: Vec<u32> = text
         .lines()
@@ -53,7 +56,11 @@ fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
     let image = b.image(Acting::Fetch);
     for s in domains::fetch::sim::SCENARIOS {
         let r = board::run_fetch(b, &image, s).unwrap_or_else(|e| panic!("fetch {}: {e}", s.name));
-        assert_eq!(r.code, 0, "fetch {}: QEMU exit code; said {}", s.name, r.said);
+        assert_eq!(
+            r.code, 0,
+            "fetch {}: QEMU exit code; said {}",
+            s.name, r.said
+        );
         let local = remote::wire_lines(run::fetch(s, 200).recorder.stamped());
         assert!(!r.report.lines.is_empty());
         assert!(
@@ -62,7 +69,12 @@ fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
             s.name,
             r.report.lines
         );
-        eprintln!("{}: {} lines, {}", s.name, r.report.lines.len(), r.said.trim());
+        eprintln!(
+            "{}: {} lines, {}",
+            s.name,
+            r.report.lines.len(),
+            r.said.trim()
+        );
         worst_stack = worst_stack.max(r.stack_high_water().expect("the stack is reported"));
     }
     let fetch_ram = static_ram(&image);
@@ -70,7 +82,11 @@ fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
     let image = b.image(Acting::Door);
     for s in domains::door::sim::SCENARIOS {
         let r = board::run_door(b, &image, s).unwrap_or_else(|e| panic!("door {}: {e}", s.name));
-        assert_eq!(r.code, 0, "door {}: QEMU exit code; said {}", s.name, r.said);
+        assert_eq!(
+            r.code, 0,
+            "door {}: QEMU exit code; said {}",
+            s.name, r.said
+        );
         let local = remote::wire_lines(run::door(s).recorder.stamped());
         assert!(!r.report.lines.is_empty());
         assert!(
@@ -79,7 +95,12 @@ fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
             s.name,
             r.report.lines
         );
-        eprintln!("{}: {} lines, {}", s.name, r.report.lines.len(), r.said.trim());
+        eprintln!(
+            "{}: {} lines, {}",
+            s.name,
+            r.report.lines.len(),
+            r.said.trim()
+        );
         worst_stack = worst_stack.max(r.stack_high_water().expect("the stack is reported"));
     }
 

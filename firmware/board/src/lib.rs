@@ -10,6 +10,7 @@
 #[cfg(feature = "defmt")]
 pub mod defmt;
 pub mod host;
+pub mod measure;
 pub mod stack;
 
 use embedded_io::{Read, ReadReady, Write};

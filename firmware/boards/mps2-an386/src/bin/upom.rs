@@ -10,20 +10,13 @@ use cortex_m_rt::entry;
 // The board's crate brings the panic handler.
 use cortex_m_semihosting::{debug, hprintln};
 use domains::slippery::{Domain as S, Fact, State, Task, C1, D1, D2, R1};
+use rae_board::measure::rae_measure_mark;
 use rae_core::plan::{Upom, Utility};
 use rae_core::{Choose, Domain as _};
 use rae_firmware as _;
 
 /// Rollouts of the measured decision.
 const ROLLOUTS: u32 = 100;
-
-/// The instructions between two marks are counted by this function's symbol.
-#[inline(never)]
-#[allow(unsafe_code)] // `no_mangle`: the script finds the function by its name.
-#[no_mangle]
-pub extern "C" fn rae_measure_mark(n: u32) {
-    black_box(n);
-}
 
 #[entry]
 fn main() -> ! {

@@ -15,11 +15,11 @@
 //! Each run has one stack and at most one input per step, so a step is one `Progress` and at
 //! most one input read: its bound is `PROGRESS_OPS + read()`.
 
-use super::rae_measure_mark;
 use core::convert::Infallible;
 use cortex_m_semihosting::hprintln;
 use domains::docks::slides;
 use domains::fetch;
+use rae_board::measure::rae_measure_mark;
 use rae_core::{CommandId, Domain, Input, Platform, Rae, Reason, Status};
 
 /// The engine measured: the host's and the firmware's capacities.
