@@ -1,7 +1,10 @@
 //! Instruction counts of the engine's `Progress` and the link's frame decoding, the same on
 //! every board: each operation runs [`RUNS`] times between two calls of [`rae_measure_mark`].
 //! `scripts/measure` runs a board's measuring image under QEMU with one instruction per
-//! translation block and counts the instructions executed between the marks.
+//! translation block and counts the instructions executed between the marks. One routine, out
+//! of line, for every board: the counts of two boards differ by their cores, not by how each
+//! image inlined its harness (moving this routine out of the M4's measuring image moved its
+//! counts by up to 40 instructions, a measure of how much inlining alone changes them).
 
 use core::hint::black_box;
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};

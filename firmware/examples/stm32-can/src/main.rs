@@ -2,7 +2,7 @@
 //! ([`rae_core::wire::can::CanBus`], one message per classic frame) on the chip's bxCAN1,
 //! driven by the `bxcan` crate as an `embedded-can` controller; SysTick on the 16 MHz internal
 //! oscillator as the clock. The host plays the platform from a CAN adapter:
-//! `rae-host platform --free --can slcan:/dev/ttyACM0` (or `socketcan:can0`).
+//! `rae-host platform --free --can slcan:/dev/ttyACM0 sensor-failure` (or `socketcan:can0`).
 //!
 //! Built in CI for `thumbv7em-none-eabihf`, not run: no emulator models the bxCAN. On a board,
 //! CAN1 is on PD0 (RX) and PD1 (TX), alternate function 9, to a transceiver; 500 kbit/s.
