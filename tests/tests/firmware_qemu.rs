@@ -36,3 +36,32 @@ fn the_firmware_acts_every_scenario_as_the_host_does() {
         assert!(!report.lines.is_empty());
     }
 }
+
+/// The stack's high-water mark the firmware prints when the run ends comes from the painted
+/// RAM (`rae_board::stack`): a real figure of a few KiB, as scripts/measure reports it, not the whole 4 MiB of RAM (which is what a painting overwritten
+/// from below, as by the watchdog's marker, would read as).
+#[test]
+fn the_firmware_reports_its_stack_high_water_mark() {
+    use rae_host::board::{self, Acting, Board};
+    if !qemu::available() {
+        assert!(
+            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
+            "RAE_REQUIRE_QEMU is set but {} is missing",
+            qemu::QEMU
+        );
+        eprintln!("skipped: {} is not installed", qemu::QEMU);
+        return;
+    }
+    let b = Board::Mps2An386;
+    b.build().expect("the firmware builds");
+    let s = &SCENARIOS[0];
+    let r = board::run_fetch(b, &b.image(Acting::Fetch), s).expect("the scenario runs");
+    assert_eq!(r.code, 0, "QEMU exit code; said {}", r.said);
+    let stack = r.stack_high_water().expect("the stack is reported");
+    // The engine and the link live on the stack: more than a KiB, far less than the RAM.
+    assert!(
+        (1024..16 * 1024).contains(&stack),
+        "stack high-water {stack} B; said {}",
+        r.said
+    );
+}

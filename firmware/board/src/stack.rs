@@ -6,8 +6,10 @@
 use core::ptr::{addr_of, read_volatile, write_volatile};
 
 extern "C" {
-    // From cortex-m-rt's link.x: the end of .bss and the initial stack pointer.
-    static __ebss: u32;
+    // From cortex-m-rt's link.x: the start of the free RAM (past .bss and .uninit, whose words
+    // a board may write after the painting, as mps2's watchdog marker) and the initial stack
+    // pointer.
+    static __sheap: u32;
     static _stack_start: u32;
 }
 
@@ -15,10 +17,10 @@ const PATTERN: u32 = 0xA5A5_A5A5;
 
 fn bounds() -> (usize, usize) {
     // Only the symbols' addresses are taken.
-    (addr_of!(__ebss) as usize, addr_of!(_stack_start) as usize)
+    (addr_of!(__sheap) as usize, addr_of!(_stack_start) as usize)
 }
 
-/// Paints the RAM between the end of `.bss` and a little below the current stack pointer.
+/// Paints the free RAM, from the end of the statics to a little below the current stack pointer.
 #[inline(never)]
 pub fn paint() {
     let here = 0u32;
@@ -26,7 +28,7 @@ pub fn paint() {
     let (bottom, _) = bounds();
     let mut p = (bottom + 3) & !3;
     while p + 256 < sp {
-        // SAFETY: the words between the end of .bss and the live stack belong to no object.
+        // SAFETY: the words between the end of the statics and the live stack belong to no object.
         unsafe { write_volatile(p as *mut u32, PATTERN) };
         p += 4;
     }
@@ -36,7 +38,7 @@ pub fn paint() {
 pub fn high_water() -> usize {
     let (bottom, top) = bounds();
     let mut p = (bottom + 3) & !3;
-    // SAFETY: reads of words in RAM between the end of .bss and the stack's top.
+    // SAFETY: reads of words in RAM between the end of the statics and the stack's top.
     while p < top && unsafe { read_volatile(p as *const u32) } == PATTERN {
         p += 4;
     }
