@@ -4,6 +4,8 @@
 //! the nRF51's (its docs list it among the missing devices), so this board feeds nothing.
 #![no_std]
 
+// The run-time ABI's copy and clear routines, small: the flash budget.
+mod mem;
 pub mod timer;
 pub mod uart;
 
