@@ -111,3 +111,65 @@ fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
         "RAM: {statics} B static + {worst_stack} B stack over {RAM_BUDGET}"
     );
 }
+
+/// The micro:bit's copy and clear routines (`firmware/boards/microbit/src/mem.rs`), compiled for
+/// the host: every length up to 40 bytes at every alignment, overlapping both ways for the move,
+/// against the standard library's copies.
+#[path = "../../firmware/boards/microbit/src/mem.rs"]
+mod routines;
+
+#[allow(unsafe_code)]
+mod mem {
+    use super::routines;
+
+    /// A buffer of distinct bytes, aligned to a word.
+    #[repr(align(4))]
+    struct Buffer([u8; 96]);
+
+    fn pattern() -> Buffer {
+        let mut b = Buffer([0; 96]);
+        for (i, x) in b.0.iter_mut().enumerate() {
+            *x = i as u8 ^ 0xA5;
+        }
+        b
+    }
+
+    #[test]
+    fn copies_and_clears_match_the_standard_library() {
+        for n in 0..40 {
+            for d in 0..4 {
+                for s in 0..4 {
+                    let src = pattern();
+                    let mut got = Buffer([0; 96]);
+                    let mut want = Buffer([0; 96]);
+                    want.0[d..d + n].copy_from_slice(&src.0[48 + s..48 + s + n]);
+                    // SAFETY: both ranges lie inside their buffers and do not overlap.
+                    unsafe {
+                        routines::__aeabi_memcpy(
+                            got.0.as_mut_ptr().add(d),
+                            src.0.as_ptr().add(48 + s),
+                            n,
+                        )
+                    };
+                    assert_eq!(got.0, want.0, "memcpy n {n} dest +{d} src +{s}");
+                }
+                let mut got = pattern();
+                let mut want = pattern();
+                want.0[d..d + n].fill(0);
+                // SAFETY: the range lies inside the buffer.
+                unsafe { routines::__aeabi_memclr(got.0.as_mut_ptr().add(d), n) };
+                assert_eq!(got.0, want.0, "memclr n {n} at +{d}");
+            }
+            // Word-aligned moves, the destination below, equal to and above the source.
+            for (d, s) in [(8, 12), (8, 16), (12, 8), (16, 8), (8, 8), (40, 0), (0, 40)] {
+                let mut got = pattern();
+                let mut want = pattern();
+                want.0.copy_within(s..s + n, d);
+                let p = got.0.as_mut_ptr();
+                // SAFETY: both ranges lie inside the buffer, word-aligned.
+                unsafe { routines::__aeabi_memmove4(p.add(d), p.add(s), n) };
+                assert_eq!(got.0, want.0, "memmove4 n {n} dest {d} src {s}");
+            }
+        }
+    }
+}
