@@ -1,25 +1,22 @@
-//! Instruction counts on the Cortex-M4: the engine's `Progress` and the link's frame decoding,
-//! each run `RUNS` times between two calls of `mark`. `scripts/measure` runs this image under
-//! QEMU with one instruction per translation block and counts the instructions executed between
-//! the marks.
-#![no_std]
-#![no_main]
+//! Instruction counts of the engine's `Progress` and the link's frame decoding, the same on
+//! every board: each operation runs [`RUNS`] times between two calls of [`rae_measure_mark`].
+//! `scripts/measure` runs a board's measuring image under QEMU with one instruction per
+//! translation block and counts the instructions executed between the marks. One routine, out
+//! of line, for every board: the counts of two boards differ by their cores, not by how each
+//! image inlined its harness (moving this routine out of the M4's measuring image moved its
+//! counts by up to 40 instructions, a measure of how much inlining alone changes them).
 
 use core::hint::black_box;
-use cortex_m_rt::entry;
-use cortex_m_semihosting::{debug, hprintln};
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};
 use rae_core::wire::frame::{self, Accumulator, Feed};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Input, Platform, Rae, Status};
 
-mod worst;
-
 /// How many times each measured operation runs.
-const RUNS: u32 = 64;
+pub const RUNS: u32 = 64;
 
 /// A platform that takes every command and never answers, with a task to hand over first.
-struct Silent(Option<Task>);
+pub struct Silent(Option<Task>);
 
 impl Platform<Fetch> for Silent {
     type Error = core::convert::Infallible;
@@ -33,13 +30,16 @@ impl Platform<Fetch> for Silent {
 
 /// The script finds the instructions between marks by this function's symbol.
 #[inline(never)]
+#[allow(unsafe_code)] // `no_mangle`: the script finds the function by its name.
 #[no_mangle]
 pub extern "C" fn rae_measure_mark(n: u32) {
     black_box(n);
 }
 
-#[entry]
-fn main() -> ! {
+/// Marks 0 to 9: the calibration (0, 1), a Progress step whose command is still running
+/// (2, 3), a step that resumes a frame to its next command, clone included (4, 5), a status
+/// frame decoded (6, 7), and the clone alone (8, 9).
+pub fn progress_and_decode() {
     // Calibration: two marks back to back.
     rae_measure_mark(0);
     rae_measure_mark(1);
@@ -100,52 +100,4 @@ fn main() -> ! {
         black_box(&r);
     }
     rae_measure_mark(9);
-
-    worst::all(10);
-
-    hprintln!("runs {}", RUNS);
-    hprintln!(
-        "size_of Rae<fetch, 4, 16> {}",
-        core::mem::size_of::<Rae<Fetch, 4, 16>>()
-    );
-    hprintln!(
-        "size_of Link<fetch, Serial<uart, 32>, 32> {}",
-        core::mem::size_of::<
-            rae_core::wire::link::Link<Fetch, rae_core::wire::serial::Serial<Silent2, 32>, 32>,
-        >()
-    );
-    debug::exit(debug::EXIT_SUCCESS);
-    #[allow(clippy::empty_loop)]
-    loop {}
-}
-
-/// A stand-in byte stream of the UART's size (zero), to size the link as the firmware has it.
-struct Silent2;
-impl embedded_io::ErrorType for Silent2 {
-    type Error = core::convert::Infallible;
-}
-impl embedded_io::Read for Silent2 {
-    fn read(&mut self, _: &mut [u8]) -> Result<usize, Self::Error> {
-        Ok(0)
-    }
-}
-impl embedded_io::ReadReady for Silent2 {
-    fn read_ready(&mut self) -> Result<bool, Self::Error> {
-        Ok(false)
-    }
-}
-impl embedded_io::Write for Silent2 {
-    fn write(&mut self, b: &[u8]) -> Result<usize, Self::Error> {
-        Ok(b.len())
-    }
-    fn flush(&mut self) -> Result<(), Self::Error> {
-        Ok(())
-    }
-}
-
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    debug::exit(debug::EXIT_FAILURE);
-    #[allow(clippy::empty_loop)]
-    loop {}
 }

@@ -7,20 +7,16 @@
 
 use core::hint::black_box;
 use cortex_m_rt::entry;
+// The board's crate brings the panic handler.
 use cortex_m_semihosting::{debug, hprintln};
 use domains::slippery::{Domain as S, Fact, State, Task, C1, D1, D2, R1};
+use rae_board::measure::rae_measure_mark;
 use rae_core::plan::{Upom, Utility};
 use rae_core::{Choose, Domain as _};
+use rae_firmware as _;
 
 /// Rollouts of the measured decision.
 const ROLLOUTS: u32 = 100;
-
-/// The instructions between two marks are counted by this function's symbol.
-#[inline(never)]
-#[no_mangle]
-pub extern "C" fn rae_measure_mark(n: u32) {
-    black_box(n);
-}
 
 #[entry]
 fn main() -> ! {
@@ -42,13 +38,6 @@ fn main() -> ! {
         core::mem::size_of::<Upom<S, 16, 64>>()
     );
     debug::exit(debug::EXIT_SUCCESS);
-    #[allow(clippy::empty_loop)]
-    loop {}
-}
-
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    debug::exit(debug::EXIT_FAILURE);
     #[allow(clippy::empty_loop)]
     loop {}
 }
