@@ -115,7 +115,34 @@ fn encode(m: &Model) -> Vec<u8> {
         e.name(&s.name.to_string());
         e.params(&s.params);
     }
+    capacities_and_given(m, &mut e);
     e.0
+}
+
+/// Capacity types and rigid declarations given per problem, as a section of their own that a
+/// domain without them leaves out (its hash is what it was before they existed). The section
+/// changes the hash whenever a type becomes a capacity or a variable becomes rigid: both
+/// change the wire (a `Fact` variant fewer, objects refused past an active count).
+fn capacities_and_given(m: &Model, e: &mut Encoder) {
+    let capacities: Vec<usize> = (0..m.types.len())
+        .filter(|t| m.types[*t].capacity)
+        .collect();
+    let given: Vec<(usize, bool)> = (0..m.vars.len())
+        .filter_map(|v| m.vars[v].rigid.map(|r| (v, r.relation)))
+        .collect();
+    if capacities.is_empty() && given.is_empty() {
+        return;
+    }
+    e.byte(0xC0);
+    e.len(capacities.len());
+    for t in capacities {
+        e.len(t);
+    }
+    e.len(given.len());
+    for (v, relation) in given {
+        e.len(v);
+        e.byte(u8::from(relation));
+    }
 }
 
 /// FNV-1a (32 bits) of the canonical encoding.
@@ -170,5 +197,33 @@ mod tests {
         assert_eq!(base, documented);
         assert_ne!(base, narrower);
         assert_ne!(base, wider_storage);
+    }
+
+    #[test]
+    fn a_capacity_and_a_rigid_given_per_problem_change_the_hash() {
+        let counted = hash_of(quote! {
+            type Robot = 4;
+            type Location = { l1, l2 };
+            dist(a: Location, b: Location) -> u8 in 0..=9;
+        });
+        let capacity = hash_of(quote! {
+            type Robot = ..=4;
+            type Location = { l1, l2 };
+            dist(a: Location, b: Location) -> u8 in 0..=9;
+        });
+        let given = hash_of(quote! {
+            type Robot = 4;
+            type Location = { l1, l2 };
+            rigid dist(a: Location, b: Location) -> u8 in 0..=9;
+        });
+        let relation = hash_of(quote! {
+            type Robot = 4;
+            type Location = { l1, l2 };
+            rigid dist(a: Location, b: Location);
+        });
+        assert_ne!(counted, capacity);
+        assert_ne!(counted, given);
+        assert_ne!(given, relation);
+        assert_ne!(capacity, given);
     }
 }

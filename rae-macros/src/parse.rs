@@ -62,10 +62,12 @@ pub struct TypeDecl {
     pub objects: Objects,
 }
 
-/// The objects of a type: named, or counted.
+/// The objects of a type: named, counted, or up to a capacity with the active count set when
+/// the state is built (`..=64`).
 pub enum Objects {
     Named(Vec<Ident>),
     Counted(LitInt),
+    Capacity(LitInt),
 }
 
 /// `name: type`
@@ -99,16 +101,20 @@ pub enum Alt {
     },
 }
 
-/// `loc(r: Robot) -> Location = loc1;`
+/// `loc(r: Robot) -> Location = loc1;`, or a rigid function or relation given when the state
+/// is built: `rigid dist(a: Location, b: Location) -> u8 in 0..=9;`, `rigid adjacent(a: L, b: L);`.
 pub struct VarDecl {
     pub docs: Vec<Attribute>,
     pub name: Ident,
     pub params: Vec<Param>,
     pub range: TypeExpr,
     pub default: Option<Expr>,
+    /// `rigid`, for a relation or function given per problem (no fact changes it), and whether
+    /// it was written as a relation (without `->`).
+    pub rigid: Option<(Ident, bool)>,
 }
 
-/// `rigid adjacent(a: Dock, b: Dock) = { (d1, d2), (d2, d1) };`
+/// `rigid adjacent(a: Dock, b: Dock) = { (d1, d2), (d2, d1) };`: fixed for the domain.
 pub struct RigidDecl {
     pub docs: Vec<Attribute>,
     pub name: Ident,

@@ -102,8 +102,12 @@ pub struct ObjType {
     pub name: Ident,
     /// Number of the type's first object.
     pub first: u32,
+    /// How many objects the type has; for a capacity type, the most a problem may have.
     pub count: u32,
     pub named: bool,
+    /// `type T = ..=N;`: a problem sets how many of the `count` objects are active when it
+    /// builds the state.
+    pub capacity: bool,
 }
 
 pub struct Object {
@@ -126,6 +130,15 @@ pub struct Var {
     pub ty: Ty,
     pub storage: Storage,
     pub default: Const,
+    /// Declared `rigid`: given when the state is built, never assigned, no fact for it.
+    pub rigid: Option<Rigidity>,
+}
+
+/// A rigid declaration given when the state is built.
+#[derive(Clone, Copy)]
+pub struct Rigidity {
+    /// Written `rigid name(params);`: a relation, given as the tuples that hold.
+    pub relation: bool,
 }
 
 pub struct Rigid {
@@ -223,6 +236,11 @@ impl Model {
     pub fn type_range(&self, t: usize) -> (u32, u32) {
         let ty = &self.types[t];
         (ty.first, ty.first + ty.count)
+    }
+
+    /// The object types whose active count a problem sets, with their position among them.
+    pub fn capacity_types(&self) -> impl Iterator<Item = (usize, &ObjType)> {
+        self.types.iter().filter(|t| t.capacity).enumerate()
     }
 
     /// The largest object number.

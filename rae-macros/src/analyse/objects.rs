@@ -4,8 +4,17 @@ use super::*;
 use crate::parse::{self, Objects};
 
 /// Names of the items generated beside the author's: a declaration may not take them.
-pub(super) const GENERATED: [&str; 7] = [
-    "Obj", "State", "Fact", "Command", "Task", "Method", "Domain",
+pub(super) const GENERATED: [&str; 10] = [
+    "Obj",
+    "State",
+    "Fact",
+    "Command",
+    "Task",
+    "Method",
+    "Domain",
+    "Counts",
+    "Given",
+    "BuildError",
 ];
 
 impl Analyser {
@@ -38,7 +47,7 @@ impl Analyser {
                 );
             }
             let first = a.m.objects.len() as u32 + 1;
-            let (count, named) = match &t.objects {
+            let (count, named, capacity) = match &t.objects {
                 Objects::Named(names) => {
                     if names.is_empty() {
                         a.err(
@@ -55,18 +64,24 @@ impl Analyser {
                         }
                         a.declare_object(Some(n.clone()), n.to_string(), Some(index));
                     }
-                    (names.len() as u32, true)
+                    (names.len() as u32, true, false)
                 }
-                Objects::Counted(lit) => {
+                Objects::Counted(lit) | Objects::Capacity(lit) => {
+                    let capacity = matches!(t.objects, Objects::Capacity(_));
                     let n: u32 = lit.base10_parse().unwrap_or(0);
                     if n == 0 || n > 4096 {
-                        a.err(lit.span(), "a counted object type holds 1 to 4096 objects");
+                        let what = if capacity {
+                            "a capacity is 1 to 4096 objects: write `..=N` with N in 1..=4096"
+                        } else {
+                            "a counted object type holds 1 to 4096 objects"
+                        };
+                        a.err(lit.span(), what);
                     }
                     let lower = t.name.to_string().to_lowercase();
                     for k in 0..n {
                         a.declare_object(None, format!("{lower}{k}"), Some(index));
                     }
-                    (n, false)
+                    (n, false, capacity)
                 }
             };
             if a.m.objects.len() >= u16::MAX as usize && first <= u32::from(u16::MAX) {
@@ -84,6 +99,7 @@ impl Analyser {
                 first,
                 count,
                 named,
+                capacity,
             });
         }
     }

@@ -48,6 +48,9 @@ impl Analyser {
                 ty,
                 storage,
                 default,
+                rigid: v.rigid.as_ref().map(|(_, relation)| Rigidity {
+                    relation: *relation,
+                }),
             });
         }
     }

@@ -5,7 +5,7 @@ use crate::analyse::{IntKind, Model, SigKind};
 use crate::bounds::{Bounds, Budget};
 use crate::lower::{Lowered, LoweredModel, TExpr};
 use crate::parse::Domain;
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{quote, ToTokens};
 use state::state_budget;
 
@@ -93,6 +93,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
     for (k, l) in lowered.iter().enumerate() {
         let (item, variant) = g.method_items(k, l);
         frames.extend(item);
+        frames.push(instance_bounds(g, k));
         variants.push(variant);
         names.push(camel(&m.methods[k].name));
     }
@@ -137,6 +138,56 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
         }
     });
     (frames, items)
+}
+
+/// A method's scan bounds with capacity types: `__end(s)`, past the last instance whose
+/// outermost free parameter is active (instances are numbered by capacity, so the numbers stay
+/// those of the declaration), and `__live(s)`, whether every parameter is `nil`, a symbol, a
+/// value or an active object. Without capacity types they are `COUNT` and `true`.
+fn instance_bounds(g: &Gen<'_>, k: usize) -> syn::Item {
+    let m = g.m;
+    let mi = &m.methods[k];
+    let frame = camel(&mi.name);
+    let sizes: Vec<u32> = mi
+        .free
+        .iter()
+        .map(|j| match m.single_type(&mi.params[*j].ty) {
+            Some(t) => m.types[t].count,
+            None => 2,
+        })
+        .collect();
+    let outer = mi
+        .free
+        .first()
+        .and_then(|j| m.single_type(&mi.params[*j].ty))
+        .filter(|t| m.types[*t].capacity);
+    let end = match outer {
+        Some(t) => {
+            let tn = &m.types[t].name;
+            let stride = Literal::u32_unsuffixed(sizes[1..].iter().product());
+            quote!((#tn::count(s) as u32 * #stride) as u16)
+        }
+        None => quote!(Self::COUNT),
+    };
+    let live: Vec<&Ident> = mi
+        .params
+        .iter()
+        .filter(|p| g.has_capacity(&p.ty))
+        .map(|p| &p.name)
+        .collect();
+    syn::parse_quote! {
+        #[allow(unused_variables, clippy::all)]
+        impl #frame {
+            #[inline]
+            fn __end(s: &State) -> u16 {
+                #end
+            }
+            #[inline]
+            fn __live(&self, s: &State) -> bool {
+                true #(&& s.__live(self.#live))*
+            }
+        }
+    }
 }
 
 /// Per task: `next_instance`'s scans, `kind`, `holds` (goals) and `priority` arms.

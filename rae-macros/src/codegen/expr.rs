@@ -71,9 +71,9 @@ impl Gen<'_> {
                 let t = &self.m.types[*ty].name;
                 let body = self.expr(body, ctx);
                 if *exists {
-                    quote!({ let mut __r = false; for #q in #t::iter() { if #body { __r = true; break; } } __r })
+                    quote!({ let mut __r = false; for #q in #t::active(s) { if #body { __r = true; break; } } __r })
                 } else {
-                    quote!({ let mut __r = true; for #q in #t::iter() { if !#body { __r = false; break; } } __r })
+                    quote!({ let mut __r = true; for #q in #t::active(s) { if !#body { __r = false; break; } } __r })
                 }
             }
             EKind::Narrow { inner, to, what } => self.narrow(inner, to, what, ctx),

@@ -75,9 +75,10 @@ impl Gen<'_> {
 
                 fn scan(s: &State, from: u16, #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
                     let mut k = from.saturating_sub(Self::OFFSET);
-                    while k < Self::COUNT {
+                    let __end = Self::__end(s);
+                    while k < __end {
                         let frame = #frame { #(#inits,)* #(#lfields: #linit,)* pc: 0, branch_pcs: [#done_lit; #branch_count] };
-                        if frame.pre(s) {
+                        if frame.__live(s) && frame.pre(s) {
                             return ::core::option::Option::Some((::rae_core::InstanceId(Self::OFFSET + k), Method::#frame(frame)));
                         }
                         k += 1;
@@ -257,7 +258,7 @@ impl Gen<'_> {
                 );
                 quote! {
                     let mut __found = false;
-                    for __o in #tn::iter() {
+                    for __o in #tn::active(s) {
                         self.#f = __o;
                         if #c { __found = true; break; }
                     }

@@ -22,6 +22,21 @@ impl Gen<'_> {
             fields.push(quote!(#name: [#store; #nl]));
             let d = self.const_stored(v.default, &v.storage);
             defaults.push(quote!(#name: [#d; #nl]));
+            if v.rigid.is_some() {
+                // Given when the state is built: read like a variable, never a fact.
+                let index = format_ident!("{}_index", name);
+                let index_fn = self.index_fn(&index, &v.params);
+                let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+                let docs = &v.docs;
+                getters.push(quote_spanned! {name.span()=>
+                    #(#docs)*
+                    pub fn #name(&self, #(#pnames: Obj),*) -> ::core::option::Option<#store> {
+                        Self::#index(#(#pnames),*).and_then(|i| self.#name.get(i).copied())
+                    }
+                    #index_fn
+                });
+                continue;
+            }
             let index = format_ident!("{}_index", name);
             let index_fn = self.index_fn(&index, &v.params);
             let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
@@ -40,6 +55,13 @@ impl Gen<'_> {
         }
         let rigids = self.rigid_items();
         let fact_codec = self.fact_codec();
+        let build = self.build_items();
+        let caps: Vec<Literal> = self
+            .m
+            .capacity_types()
+            .map(|(_, t)| Literal::u16_unsuffixed(t.count as u16))
+            .collect();
+        let nk = Literal::usize_unsuffixed(caps.len());
         let apply_body = if apply.is_empty() {
             quote!(match *f {})
         } else {
@@ -53,13 +75,19 @@ impl Gen<'_> {
         items(quote! {
             /// The state ξ: the value of every state variable.
             #[derive(Clone, Debug, PartialEq)]
-            pub struct State { #(#fields,)* }
+            pub struct State {
+                #(#fields,)*
+                /// The active count of each capacity type, in declaration order.
+                __active: [u16; #nk],
+            }
             impl ::core::default::Default for State {
-                /// Every variable at its declared default.
+                /// Every variable at its declared default, every object of a capacity type
+                /// active, every relation given per problem empty.
                 fn default() -> Self {
-                    State { #(#defaults,)* }
+                    State { #(#defaults,)* __active: [#(#caps),*] }
                 }
             }
+            #build
             impl State {
                 #(#getters)*
                 /// Applies `fact` if its value is in range (see [`::rae_core::Domain::apply`]).
@@ -148,6 +176,7 @@ impl Gen<'_> {
             .m
             .vars
             .iter()
+            .filter(|v| v.rigid.is_none())
             .map(|v| {
                 let mut fields: Vec<(Ident, Storage, Ty, bool)> = v
                     .params
@@ -182,12 +211,27 @@ impl Gen<'_> {
             Storage::Int(i) => quote!(value as #i),
             _ => quote!(value),
         };
+        // An object past its type's active count is no object of this problem.
+        let live_params: Vec<&Ident> = v
+            .params
+            .iter()
+            .filter(|p| self.has_capacity(&p.ty))
+            .map(|p| &p.name)
+            .collect();
+        let live_value = if self.has_capacity(&v.ty) {
+            quote!(&&s.__live(value))
+        } else {
+            quote!()
+        };
         quote! {
             Fact::#variant { #(#pnames,)* value } => {
                 let ::core::option::Option::Some(i) = State::#index(#(#pnames),*) else {
                     return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #first_arg });
                 };
-                if !#test {
+                #(if !s.__live(#live_params) {
+                    return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #live_params.0 as i32 });
+                })*
+                if !(#test #live_value) {
                     return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #value_i32 });
                 }
                 if let ::core::option::Option::Some(slot) = s.#name.get_mut(i) {
@@ -197,6 +241,210 @@ impl Gen<'_> {
             }
         }
     }
+
+    /// Whether a range holds objects of a capacity type, whose activity is checked at run time.
+    pub(super) fn has_capacity(&self, ty: &Ty) -> bool {
+        matches!(ty, Ty::Obj(set) if set.types.iter().any(|t| self.m.types[*t].capacity))
+    }
+
+    /// `Counts`, `Given`, `BuildError` and `State::build`: how a problem sets the active
+    /// counts and the rigid declarations given per problem, checked.
+    fn build_items(&self) -> TokenStream {
+        let mut count_fields = Vec::new();
+        let mut count_checks = Vec::new();
+        let mut lives = Vec::new();
+        for (k, t) in self.m.capacity_types() {
+            let tn = &t.name;
+            let field = Ident::new(&snake(&tn.to_string()), tn.span());
+            let cap = Literal::usize_unsuffixed(t.count as usize);
+            let what = tn.to_string();
+            let k = Literal::usize_unsuffixed(k);
+            let d = doc(&format!(
+                "How many objects of `{tn}` the problem has: `{tn}::nth(0)` to `nth(n - 1)`, at most {}.",
+                t.count
+            ));
+            count_fields.push(quote!(#d pub #field: usize));
+            count_checks.push(quote! {
+                if counts.#field > #cap {
+                    return ::core::result::Result::Err(BuildError::Count { ty: #what, count: counts.#field, capacity: #cap });
+                }
+                s.__active[#k] = counts.#field as u16;
+            });
+            lives.push(quote!(if #tn::contains(o) { return #tn::live(self, o); }));
+        }
+        let mut variants = Vec::new();
+        let mut arms = Vec::new();
+        for v in self.m.vars.iter().filter(|v| v.rigid.is_some()) {
+            let (variant, arm) = self.given_variant(v);
+            variants.push(variant);
+            arms.push(arm);
+        }
+        let given_body = if arms.is_empty() {
+            quote!(match *g {})
+        } else {
+            quote!(match *g { #(#arms)* })
+        };
+        quote! {
+            /// How many objects of each capacity type a problem has (see [`State::build`]).
+            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+            pub struct Counts { #(#count_fields,)* }
+
+            /// One entry of a rigid declaration given when the state is built: a tuple of a
+            /// relation, or an argument tuple of a function with its value.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub enum Given { #(#variants,)* }
+
+            /// Why [`State::build`] refused a problem.
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            #[non_exhaustive]
+            pub enum BuildError {
+                /// A count past the type's capacity.
+                Count {
+                    /// The object type.
+                    ty: &'static str,
+                    /// The count asked for.
+                    count: usize,
+                    /// The type's capacity.
+                    capacity: usize,
+                },
+                /// An entry names an object that is not an active object of its parameter's type.
+                Object {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// The object.
+                    object: Obj,
+                },
+                /// An entry's value is outside the declared range, or an object not active.
+                Value {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// The value, as an integer (an object by its number).
+                    value: i32,
+                },
+            }
+
+            impl ::core::fmt::Display for BuildError {
+                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                    match *self {
+                        BuildError::Count { ty, count, capacity } => ::core::write!(f, "{} objects of `{}`, past its capacity of {}", count, ty, capacity),
+                        BuildError::Object { rigid, object } => ::core::write!(f, "`{}` is given for `{}`, which is no active object of its parameter's type", rigid, object),
+                        BuildError::Value { rigid, value } => ::core::write!(f, "`{}` is given the value {}, outside its range", rigid, value),
+                    }
+                }
+            }
+
+            impl State {
+                /// The state of a problem: `counts` objects of each capacity type active, the
+                /// rigid declarations given per problem set from `given`, every variable at its
+                /// default. Refused, with the first mistake, if a count is past its capacity or
+                /// an entry names an object that is not active or a value out of range. No
+                /// fact changes what is given here.
+                #[allow(unused_mut, unused_variables, clippy::absurd_extreme_comparisons)]
+                pub fn build(counts: Counts, given: &[Given]) -> ::core::result::Result<State, BuildError> {
+                    let mut s = State::default();
+                    #(#count_checks)*
+                    for g in given {
+                        #given_body
+                    }
+                    ::core::result::Result::Ok(s)
+                }
+
+                /// Whether `o` is `nil`, a symbol, or an active object (see [`State::build`]).
+                #[allow(unused_variables)]
+                fn __live(&self, o: Obj) -> bool {
+                    #(#lives)*
+                    true
+                }
+            }
+        }
+    }
+
+    /// `Given`'s variant for rigid `v`, and `build`'s arm that checks and stores an entry.
+    fn given_variant(&self, v: &crate::analyse::Var) -> (TokenStream, TokenStream) {
+        let name = &v.name;
+        let what = name.to_string();
+        let variant = camel(name);
+        let relation = v.rigid.is_some_and(|r| r.relation);
+        let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let pdocs: Vec<TokenStream> = pnames
+            .iter()
+            .map(|p| doc(&format!("Parameter `{p}`.")))
+            .collect();
+        let ptypes: Vec<&Ident> = v
+            .params
+            .iter()
+            .map(|p| &self.m.types[self.m.single_type(&p.ty).unwrap_or(0)].name)
+            .collect();
+        let index = format_ident!("{}_index", name);
+        let wide = self.wide(&v.ty);
+        let vdoc = if relation {
+            doc(&format!("`{name}({})` holds.", join(&pnames)))
+        } else {
+            doc(&format!("`{name}({})` is `value`.", join(&pnames)))
+        };
+        let value_field = if relation {
+            quote!()
+        } else {
+            quote!(/// The value.
+                value: #wide,)
+        };
+        let variant_item = quote!(#vdoc #variant { #(#pdocs #pnames: Obj,)* #value_field });
+        let (bind, value) = if relation {
+            (quote!(), quote!(true))
+        } else {
+            (quote!(value), quote!(value))
+        };
+        let test = self.member(&v.ty, &value);
+        let live = if self.has_capacity(&v.ty) {
+            quote!(&& s.__live(#value))
+        } else {
+            quote!()
+        };
+        let as_int = self.as_i32(&v.ty, value.clone());
+        let stored = match &v.storage {
+            Storage::Int(i) => quote!(#value as #i),
+            _ => value.clone(),
+        };
+        let arm = quote! {
+            Given::#variant { #(#pnames,)* #bind } => {
+                #(if !(#ptypes::live(&s, #pnames)) {
+                    return ::core::result::Result::Err(BuildError::Object { rigid: #what, object: #pnames });
+                })*
+                if !(#test #live) {
+                    return ::core::result::Result::Err(BuildError::Value { rigid: #what, value: #as_int });
+                }
+                if let ::core::option::Option::Some(slot) = State::#index(#(#pnames),*).and_then(|i| s.#name.get_mut(i)) {
+                    *slot = #stored;
+                }
+            }
+        };
+        (variant_item, arm)
+    }
+}
+
+/// `Location` → `location`, `DockArea` → `dock_area`: a field named after a type.
+fn snake(name: &str) -> String {
+    let mut out = String::new();
+    for (k, c) in name.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if k > 0 {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `a, b, c`.
+fn join(names: &[&Ident]) -> String {
+    names
+        .iter()
+        .map(|p| p.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 /// With `max_state_bytes = N`: a compile-time check of the state's size, at the state variable
 /// that takes the most room (counted as the macro lays it out), where shrinking helps most.

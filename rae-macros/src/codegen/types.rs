@@ -67,20 +67,33 @@ impl Gen<'_> {
     }
 
     /// An object type: a unit struct with its count, first number, `nth`, `index`,
-    /// `contains` and `iter`; spanned on the declared name.
+    /// `contains`, `iter`, and the state-aware `count`, `active` and `live`; spanned on the
+    /// declared name. A capacity type's `COUNT` is its capacity: a problem activates a prefix.
     fn object_type(&self, t: &crate::analyse::ObjType) -> TokenStream {
         let repr = &self.repr;
         let name = &t.name;
         let docs = &t.docs;
         let first = Literal::u32_unsuffixed(t.first);
         let count = Literal::usize_unsuffixed(t.count as usize);
+        let slot = self
+            .m
+            .capacity_types()
+            .find(|(_, c)| c.name == t.name)
+            .map(|(k, _)| Literal::usize_unsuffixed(k));
+        let (count_doc, active_count) = match &slot {
+            Some(k) => (
+                "The most objects the type may have: its capacity. A problem activates the first `count(s)` of them.",
+                quote!(s.__active[#k] as usize),
+            ),
+            None => ("How many objects the type has.", quote!(Self::COUNT)),
+        };
         quote_spanned! {name.span()=>
             #(#docs)*
             #[derive(Clone, Copy, Debug, PartialEq, Eq)]
             pub struct #name;
             #[allow(dead_code)]
             impl #name {
-                /// How many objects the type has.
+                #[doc = #count_doc]
                 pub const COUNT: usize = #count;
                 const FIRST: #repr = #first;
                 /// The `i`-th object of the type, counting from 0.
@@ -99,9 +112,26 @@ impl Gen<'_> {
                 pub const fn contains(o: Obj) -> bool {
                     Self::index(o).is_some()
                 }
-                /// The type's objects, in declaration order.
+                /// All `COUNT` objects of the type, in declaration order, active or not.
                 pub fn iter() -> impl ::core::iter::Iterator<Item = Obj> {
                     (0..Self::COUNT).map(|i| Obj(Self::FIRST + i as #repr))
+                }
+                /// How many of the type's objects are active in `s` (set by [`State::build`]).
+                #[inline]
+                #[allow(unused_variables)]
+                pub fn count(s: &State) -> usize {
+                    #active_count
+                }
+                /// The objects active in `s`, in declaration order: what quantifiers and
+                /// instances range over.
+                #[inline]
+                pub fn active(s: &State) -> impl ::core::iter::Iterator<Item = Obj> {
+                    (0..Self::count(s)).map(|i| Obj(Self::FIRST + i as #repr))
+                }
+                /// Whether `o` is an active object of the type in `s`.
+                #[inline]
+                pub fn live(s: &State, o: Obj) -> bool {
+                    matches!(Self::index(o), ::core::option::Option::Some(i) if i < Self::count(s))
                 }
             }
         }

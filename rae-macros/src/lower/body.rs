@@ -377,6 +377,13 @@ impl Lower<'_> {
             return None;
         };
         match self.m.callables.get(&name.to_string()).copied() {
+            Some(Callable::Var(v)) if self.m.vars[v].rigid.is_some() => {
+                self.err(
+                    name.span(),
+                    format!("`{name}` is rigid: it is given when the state is built (`State::build`) and cannot be assigned; declare it without `rigid` to change it"),
+                );
+                None
+            }
             Some(Callable::Var(v)) => {
                 let var = &self.m.vars[v];
                 let args = self

@@ -15,9 +15,12 @@ pub(super) fn state_items(input: ParseStream) -> syn::Result<StateItems> {
             && input.peek2(Ident)
             && input.fork().parse::<Ident>()? == "rigid"
         {
-            rigids.push(rigid_decl(input, docs)?);
+            match rigid_decl(input, docs)? {
+                Rigid::Fixed(r) => rigids.push(r),
+                Rigid::Given(v) => vars.push(v),
+            }
         } else if input.peek(Ident) {
-            vars.push(var_decl(input, docs)?);
+            vars.push(var_decl(input, docs, None)?);
         } else {
             return Err(input.error(
                 "expected `type Name = ...;`, `rigid name(...) = {...};` or a state variable `name(...) -> range;`",
@@ -39,10 +42,23 @@ fn type_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<TypeDecl> 
         Objects::Named(names.into_iter().collect())
     } else if input.peek(LitInt) {
         Objects::Counted(input.parse()?)
+    } else if input.peek(Token![..=]) {
+        input.parse::<Token![..=]>()?;
+        let lit: LitInt = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "a capacity is written `..=64`: the most objects a problem may have",
+            )
+        })?;
+        Objects::Capacity(lit)
+    } else if input.peek(Token![..]) {
+        return Err(input.error(
+            "a capacity is written `..=64`, with `..=`: the most objects a problem may have",
+        ));
     } else {
-        return Err(
-            input.error("expected the type's objects: `{ a, b, c }`, or a count such as `100`")
-        );
+        return Err(input.error(
+            "expected the type's objects: `{ a, b, c }`, a count such as `100`, or a capacity such as `..=100`",
+        ));
     };
     input.parse::<Token![;]>()?;
     Ok(TypeDecl {
@@ -52,12 +68,51 @@ fn type_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<TypeDecl> 
     })
 }
 
-/// `rigid name(params) = { (a, b), ... };`, after its docs.
-fn rigid_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<RigidDecl> {
-    input.parse::<Ident>()?;
+/// A rigid declaration: fixed for the domain, or given when the state is built.
+enum Rigid {
+    Fixed(RigidDecl),
+    Given(VarDecl),
+}
+
+/// After its docs: `rigid name(params) = { (a, b), ... };` (fixed for the domain),
+/// `rigid name(params);` (a relation given per problem) or `rigid name(params) -> range [= d];`
+/// (a function given per problem).
+fn rigid_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<Rigid> {
+    let rigid: Ident = input.parse()?;
+    if input.peek(Ident) && input.peek2(token::Paren) {
+        let ahead = input.fork();
+        ahead.parse::<Ident>()?;
+        let _ = params(&ahead)?;
+        if ahead.peek(Token![->]) {
+            return var_decl(input, docs, Some((rigid, false))).map(Rigid::Given);
+        }
+        if ahead.peek(Token![;]) {
+            let name: Ident = input.parse()?;
+            let params = params(input)?;
+            input.parse::<Token![;]>()?;
+            let range = TypeExpr {
+                span: name.span(),
+                alts: vec![Alt::Bool(name.span())],
+            };
+            let default = Some(syn::parse_quote!(false));
+            return Ok(Rigid::Given(VarDecl {
+                docs,
+                name,
+                params,
+                range,
+                default,
+                rigid: Some((rigid, true)),
+            }));
+        }
+    }
     let name: Ident = input.parse()?;
     let params = params(input)?;
-    input.parse::<Token![=]>()?;
+    input.parse::<Token![=]>().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            format!("expected `= {{ ... }}` (the tuples, fixed for the domain), `;` (a relation given when the state is built) or `-> range` after rigid `{name}`"),
+        )
+    })?;
     let inner;
     braced!(inner in input);
     let mut tuples = Vec::new();
@@ -77,16 +132,21 @@ fn rigid_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<RigidDecl
         inner.parse::<Token![,]>()?;
     }
     input.parse::<Token![;]>()?;
-    Ok(RigidDecl {
+    Ok(Rigid::Fixed(RigidDecl {
         docs,
         name,
         params,
         tuples,
-    })
+    }))
 }
 
-/// `name(params) -> range [= default];`, after its docs.
-fn var_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<VarDecl> {
+/// `name(params) -> range [= default];`, after its docs (and `rigid`, for a function given
+/// when the state is built).
+fn var_decl(
+    input: ParseStream,
+    docs: Vec<Attribute>,
+    rigid: Option<(Ident, bool)>,
+) -> syn::Result<VarDecl> {
     let name: Ident = input.parse()?;
     let params = params(input)?;
     input.parse::<Token![->]>().map_err(|e| {
@@ -109,6 +169,7 @@ fn var_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<VarDecl> {
         params,
         range,
         default,
+        rigid,
     })
 }
 
