@@ -13,17 +13,43 @@
 //! block. The goal is a state variable too, `goal(b)`, that no command changes.
 //!
 //! A counted type's size is a constant of the domain, so the declarations are compiled once
-//! per size: [`b10`], [`b100`], [`b400`].
+//! per size: [`b10`], [`b100`], [`b400`]. [`upto400`] is compiled once for every size up to 400:
+//! its `Block` is a capacity type (`type Block = ..=400;`) and each problem sets how many blocks
+//! it has when it builds the state.
 
-/// The blocks world over `$n` counted blocks, with its problem generator.
+/// The blocks world over `$n` counted blocks, or up to `..= $n` blocks, with its problem
+/// generator.
 macro_rules! blocks {
     ($(#[$attr:meta])* $name:ident = $n:literal) => {
+        blocks! { @domain $(#[$attr])* $name, [$n],
+            /// A random problem of `$n` blocks from `seed`: the start and goal states (the
+            /// goal is in `goal(b)`). Deterministic for a seed.
+            pub fn problem(seed: u64) -> State {
+                let mut s = State::default();
+                fill::<$n>(&mut s, seed);
+                s
+            }
+        }
+    };
+    ($(#[$attr:meta])* $name:ident = ..= $n:literal) => {
+        blocks! { @domain $(#[$attr])* $name, [..= $n],
+            /// A random problem of `N` blocks from `seed`, the first `N` of the capacity:
+            /// the same problem as the exactly-sized domain's `problem(seed)` for `N` blocks.
+            /// Refused if `N` is past the capacity.
+            pub fn problem<const N: usize>(seed: u64) -> Result<State, BuildError> {
+                let mut s = State::build(Counts { block: N }, &[])?;
+                fill::<N>(&mut s, seed);
+                Ok(s)
+            }
+        }
+    };
+    (@domain $(#[$attr:meta])* $name:ident, [$($objects:tt)+], $problem:item) => {
         $(#[$attr])*
         #[rae_macros::domain]
         pub mod $name {
             state! {
                 /// The blocks.
-                type Block = $n;
+                type Block = $($objects)+;
                 /// What block `b` sits on: another block, the table, or the hand.
                 pos(b: Block) -> Block | table | hand = table;
                 /// Whether nothing is on block `b` (and it is not held).
@@ -125,17 +151,18 @@ macro_rules! blocks {
                 { stack(b, dest) }
             }
 
-            /// A random problem of `$n` blocks from `seed`: the start and goal states (the goal
-            /// is in `goal(b)`). Deterministic for a seed.
-            pub fn problem(seed: u64) -> State {
+            $problem
+
+            /// Sets the first `N` blocks of `s` to a random problem from `seed`: positions,
+            /// goals, clear, done and to-do.
+            fn fill<const N: usize>(s: &mut State, seed: u64) {
                 let mut rng = super::Xorshift::new(seed);
-                let start = super::towers::<$n>(&mut rng);
-                let goal = super::towers::<$n>(&mut rng);
+                let start = super::towers::<N>(&mut rng);
+                let goal = super::towers::<N>(&mut rng);
                 let at = |i: usize| Block::nth(i).expect("in the type");
-                let mut s = State::default();
-                for i in 0..$n {
+                for i in 0..N {
                     let b = at(i);
-                    let on = |t: &[u16; $n]| {
+                    let on = |t: &[u16; N]| {
                         if t[i] == super::TABLE { TABLE } else { at(t[i] as usize) }
                     };
                     let _ = s.apply(&Fact::Pos { b, value: on(&start) });
@@ -143,18 +170,17 @@ macro_rules! blocks {
                     let clear = !start.contains(&(i as u16));
                     let _ = s.apply(&Fact::Clear { b, value: clear });
                 }
-                for i in 0..$n {
+                for i in 0..N {
                     let done = super::done(&start, &goal, i);
                     let clear = !start.contains(&(i as u16));
                     let _ = s.apply(&Fact::Done { b: at(i), value: done });
                     let _ = s.apply(&Fact::Todo { b: at(i), value: clear && !done });
                 }
-                s
             }
 
             /// Whether every block is in its goal place in `s`.
             pub fn solved(s: &State) -> bool {
-                Block::iter().all(|b| s.pos(b) == s.goal(b))
+                Block::active(s).all(|b| s.pos(b) == s.goal(b))
             }
         }
     };
@@ -236,4 +262,11 @@ blocks! {
 blocks! {
     /// Four hundred blocks.
     b400 = 400
+}
+
+blocks! {
+    /// Up to four hundred blocks: a capacity type, whose problems set how many are active
+    /// (`problem::<10>(seed)` is `b10::problem(seed)`). Scans, quantifiers and instances cost
+    /// the active count, not the capacity.
+    upto400 = ..= 400
 }

@@ -2,7 +2,9 @@
 //! UPOM): a robot whose battery holds 4 units brings an object to a location; a move costs its
 //! distance in battery, and a robot short of charge cannot move. The charger stands somewhere;
 //! going there first and charging is the choice first-applicable does not weigh. Positions are
-//! known here (no sensing), and moves fail one time in ten.
+//! known here (no sensing), and moves fail one time in ten. Each problem brings its own map:
+//! the distances are a rigid function given when the state is built ([`map`]), fixed once
+//! acting starts.
 
 #[cfg(feature = "std")]
 pub mod sim;
@@ -25,8 +27,10 @@ pub mod model {
         pos(i: Item) -> Location | Robot | nil = nil;
         /// What robot `r` holds.
         load(r: Robot) -> Option<Item> = nil;
-        /// The battery a move from `a` to `b` uses (no command changes it).
-        dist(a: Location, b: Location) -> u8 in 0..=4 = 0;
+        /// The battery a move from `a` to `b` uses: each problem brings its own map and
+        /// gives the distances on it when it builds the state (see [`sim::generate`]); no
+        /// command or fact changes them.
+        rigid dist(a: Location, b: Location) -> u8 in 0..=4 = 0;
     }
 
     action! {
@@ -94,3 +98,34 @@ pub mod model {
 }
 
 pub use model::*;
+
+/// The distances of a map of locations (`edges`: pairs of location indexes, each a move of one
+/// unit either way) as the entries [`State::build`] takes: the fewest moves between two
+/// locations, capped at the battery's 4 units (so locations not connected are 4 apart).
+pub fn map(edges: &[(usize, usize)]) -> [Given; 25] {
+    const N: usize = Location::COUNT;
+    let mut d = [[4u8; N]; N];
+    for (k, row) in d.iter_mut().enumerate() {
+        row[k] = 0;
+    }
+    for &(a, b) in edges {
+        if a < N && b < N && a != b {
+            d[a][b] = 1;
+            d[b][a] = 1;
+        }
+    }
+    // Floyd-Warshall over five locations.
+    for k in 0..N {
+        for a in 0..N {
+            for b in 0..N {
+                d[a][b] = d[a][b].min(d[a][k].saturating_add(d[k][b]));
+            }
+        }
+    }
+    let at = |k: usize| Location::nth(k).unwrap_or(Obj::NIL);
+    core::array::from_fn(|i| Given::Dist {
+        a: at(i / N),
+        b: at(i % N),
+        value: i32::from(d[i / N][i % N]),
+    })
+}

@@ -40,24 +40,18 @@ impl World<Domain> for ChargerWorld {
     }
 }
 
-/// A seeded random problem: five locations on a line (a move uses its distance, at most 4),
+/// A seeded random problem: five locations on a line, its map (a move uses its distance, at
+/// most 4),
 /// the robot, the object, the charger and the destination at random places, the battery at a
 /// random charge from 1 to 4.
 pub fn generate(seed: u64) -> (State, Task) {
     let mut rng = Rng::new(seed.wrapping_mul(0xD134_2543_DE82_EF95).wrapping_add(7));
     let n = Location::COUNT;
     let at = |k: usize| Location::nth(k).unwrap_or(L1);
-    let mut s = State::default();
-    for a in 0..n {
-        for b in 0..n {
-            let d = a.abs_diff(b) as i32;
-            let _ = s.apply(&Fact::Dist {
-                a: at(a),
-                b: at(b),
-                value: d,
-            });
-        }
-    }
+    // The problem's map: the locations on a line, a move costing the steps along it.
+    let line = [(0, 1), (1, 2), (2, 3), (3, 4)];
+    let mut s = State::build(Counts {}, &super::map(&line))
+        .expect("the line map gives distances between the five locations, within 0..=4");
     let place = |rng: &mut Rng| at(rng.below(n as u32) as usize);
     let _ = s.apply(&Fact::Loc {
         r: R1,

@@ -1,0 +1,69 @@
+//! A capacity domain against exactly-sized ones: SeRPE on the same random blocks-world problem
+//! (seed 1) of 10 and 100 blocks, planned in `blocks::b10` / `b100` (the type holds exactly that
+//! many blocks) and in `blocks::upto400` (`type Block = ..=400;`, the problem activating the
+//! first 10 or 100). The plans are the same; what differs is the price of the capacity: wider
+//! objects (`Obj(u16)` past 254), a state laid out for 400 blocks, scans bounded at run time.
+//! Medians are what to report (the ratio of the two at each size); nothing here asserts a time.
+
+use criterion::{BenchmarkId, Criterion, Throughput};
+use domains::blocks::{b10, b100, upto400};
+use rae_core::plan::{PlanOutcome, Serpe};
+use std::hint::black_box;
+
+macro_rules! bench {
+    ($g:expr, $m:ident, $label:literal, $n:literal, $len:literal, $state:expr) => {{
+        let mut planner: Box<Serpe<$m::Domain, 4, $len>> = Box::default();
+        let task = $m::Task::MoveBlocks {};
+        let s = $state;
+        assert_eq!(planner.run(&task, &s, &[], 1_000_000), PlanOutcome::Found);
+        let nodes = planner.nodes() as u64;
+        eprintln!(
+            "{} at {} blocks: {nodes} nodes, plan of {} commands, state {} bytes",
+            $label,
+            $n,
+            planner.plan().len(),
+            std::mem::size_of::<$m::State>()
+        );
+        $g.throughput(Throughput::Elements(nodes));
+        $g.bench_with_input(BenchmarkId::new($label, $n), &s, |b, s| {
+            b.iter(|| planner.run(black_box(&task), black_box(s), &[], 1_000_000))
+        });
+    }};
+}
+
+fn capacity(c: &mut Criterion) {
+    let mut g = c.benchmark_group("capacity");
+    bench!(g, b10, "exact", 10, 256, b10::problem(1));
+    bench!(
+        g,
+        upto400,
+        "upto400",
+        10,
+        256,
+        upto400::problem::<10>(1).expect("10 blocks fit in 400")
+    );
+    bench!(g, b100, "exact", 100, 1024, b100::problem(1));
+    bench!(
+        g,
+        upto400,
+        "upto400",
+        100,
+        1024,
+        upto400::problem::<100>(1).expect("100 blocks fit in 400")
+    );
+    g.finish();
+}
+
+fn main() {
+    // The planners' choice points hold whole states: build them on a roomy stack.
+    std::thread::Builder::new()
+        .stack_size(256 << 20)
+        .spawn(|| {
+            let mut c = Criterion::default().configure_from_args();
+            capacity(&mut c);
+            c.final_summary();
+        })
+        .expect("a thread")
+        .join()
+        .expect("the benchmarks ran");
+}
