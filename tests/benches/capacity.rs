@@ -10,6 +10,16 @@ use domains::blocks::{b10, b100, upto400};
 use rae_core::plan::{PlanOutcome, Serpe};
 use std::hint::black_box;
 
+/// The four cases: the domain, a label, the blocks, the plan bound and the problem.
+macro_rules! cases {
+    ($each:ident, $($arg:expr),*) => {
+        $each!($($arg,)* b10, "exact", 10, 256, b10::problem(1));
+        $each!($($arg,)* upto400, "upto400", 10, 256, upto400::problem::<10>(1).expect("10 blocks fit in 400"));
+        $each!($($arg,)* b100, "exact", 100, 1024, b100::problem(1));
+        $each!($($arg,)* upto400, "upto400", 100, 1024, upto400::problem::<100>(1).expect("100 blocks fit in 400"));
+    };
+}
+
 macro_rules! bench {
     ($g:expr, $m:ident, $label:literal, $n:literal, $len:literal, $state:expr) => {{
         let mut planner: Box<Serpe<$m::Domain, 4, $len>> = Box::default();
@@ -31,26 +41,29 @@ macro_rules! bench {
     }};
 }
 
+/// `CAPACITY_PLANS=k CAPACITY_CASE=upto400/10`: plans that case `k` times and nothing else,
+/// for an instruction count that the machine's load does not move (run under
+/// `valgrind --tool=cachegrind --cache-sim=no` with two values of `k`; the difference over
+/// the difference of `k` is one plan).
+macro_rules! count {
+    ($case:expr, $plans:expr, $m:ident, $label:literal, $n:literal, $len:literal, $state:expr) => {{
+        if $case == concat!($label, "/", $n) {
+            let mut planner: Box<Serpe<$m::Domain, 4, $len>> = Box::default();
+            let task = $m::Task::MoveBlocks {};
+            let s = $state;
+            for _ in 0..$plans {
+                assert_eq!(
+                    planner.run(black_box(&task), black_box(&s), &[], 1_000_000),
+                    PlanOutcome::Found
+                );
+            }
+        }
+    }};
+}
+
 fn capacity(c: &mut Criterion) {
     let mut g = c.benchmark_group("capacity");
-    bench!(g, b10, "exact", 10, 256, b10::problem(1));
-    bench!(
-        g,
-        upto400,
-        "upto400",
-        10,
-        256,
-        upto400::problem::<10>(1).expect("10 blocks fit in 400")
-    );
-    bench!(g, b100, "exact", 100, 1024, b100::problem(1));
-    bench!(
-        g,
-        upto400,
-        "upto400",
-        100,
-        1024,
-        upto400::problem::<100>(1).expect("100 blocks fit in 400")
-    );
+    cases!(bench, g);
     g.finish();
 }
 
@@ -59,6 +72,12 @@ fn main() {
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(|| {
+            if let Ok(plans) = std::env::var("CAPACITY_PLANS") {
+                let plans: u32 = plans.parse().expect("CAPACITY_PLANS is a number");
+                let case = std::env::var("CAPACITY_CASE").unwrap_or_default();
+                cases!(count, case, plans);
+                return;
+            }
             let mut c = Criterion::default().configure_from_args();
             capacity(&mut c);
             c.final_summary();

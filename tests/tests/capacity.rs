@@ -56,15 +56,26 @@ fn blocks_past_the_active_count_are_no_blocks_of_the_problem() {
     let b10 = Block::nth(10).unwrap();
     // A fact naming block 10, or putting a block on it, is refused; the state is unchanged.
     let mut t = s.clone();
-    assert!(t.apply(&Fact::Todo { b: b10, value: true }).is_err());
+    assert!(t
+        .apply(&Fact::Todo {
+            b: b10,
+            value: true
+        })
+        .is_err());
     assert!(t.apply(&Fact::Pos { b: b9, value: b10 }).is_err());
     assert_eq!(t, s);
     // Block 10 is clear and on the table by default: `get(b10)` would be applicable, were it
     // a block of the problem.
     assert_eq!(s.pos(b10), Some(TABLE));
-    assert_eq!(Instances::<Domain>::new(&Task::Get { b: b10 }, &s).count(), 0);
+    assert_eq!(
+        Instances::<Domain>::new(&Task::Get { b: b10 }, &s).count(),
+        0
+    );
     let full = State::default();
-    assert_eq!(Instances::<Domain>::new(&Task::Get { b: b10 }, &full).count(), 1);
+    assert_eq!(
+        Instances::<Domain>::new(&Task::Get { b: b10 }, &full).count(),
+        1
+    );
     // A capacity is a bound the problem is checked against.
     assert_eq!(
         problem::<401>(1).unwrap_err(),
@@ -74,6 +85,23 @@ fn blocks_past_the_active_count_are_no_blocks_of_the_problem() {
             capacity: 400
         }
     );
+}
+
+#[test]
+fn copying_a_state_into_another_copies_the_active_objects_of_either() {
+    use upto400::*;
+    let small = problem::<10>(1).unwrap();
+    let large = problem::<100>(2).unwrap();
+    let mut t = large.clone();
+    t.clone_from(&small);
+    assert_eq!(
+        t, small,
+        "the blocks 10..100 of `large` are back at their defaults"
+    );
+    let mut u = small.clone();
+    u.clone_from(&large);
+    assert_eq!(u, large);
+    assert_eq!(Block::count(&u), 100);
 }
 
 #[test]
@@ -92,7 +120,7 @@ fn a_fact_past_the_active_count_is_decoded_and_then_refused() {
     let mut r = rae_core::wire::Reader::new(&buf[..n]);
     let decoded = Fact::decode(&mut r).expect("block 10 is within the capacity");
     let mut t = s.clone();
-    assert!(rae_core::Domain::apply(&mut t, &decoded).is_err());
+    assert!(<Domain as rae_core::Domain>::apply(&mut t, &decoded).is_err());
     assert_eq!(t, s);
 }
 

@@ -62,6 +62,7 @@ impl Gen<'_> {
             .map(|(_, t)| Literal::u16_unsuffixed(t.count as u16))
             .collect();
         let nk = Literal::usize_unsuffixed(caps.len());
+        let (derive_clone, clone_impl) = self.clone_items();
         let apply_body = if apply.is_empty() {
             quote!(match *f {})
         } else {
@@ -74,7 +75,8 @@ impl Gen<'_> {
         };
         items(quote! {
             /// The state ξ: the value of every state variable.
-            #[derive(Clone, Debug, PartialEq)]
+            #derive_clone
+            #[derive(Debug, PartialEq)]
             pub struct State {
                 #(#fields,)*
                 /// The active count of each capacity type, in declaration order.
@@ -88,6 +90,7 @@ impl Gen<'_> {
                 }
             }
             #build
+            #clone_impl
             impl State {
                 #(#getters)*
                 /// Applies `fact` if its value is in range (see [`::rae_core::Domain::apply`]).
@@ -239,6 +242,78 @@ impl Gen<'_> {
                 }
                 ::core::result::Result::Ok(())
             }
+        }
+    }
+
+    /// `Clone` for the state: derived without capacity types; with them, `clone_from` copies
+    /// only the slots of active objects (of either state), so restoring a choice point costs
+    /// the active count. Slots past a state's active count always hold their defaults (no fact
+    /// or entry reaches them), so the copy equals the whole one.
+    fn clone_items(&self) -> (TokenStream, TokenStream) {
+        if self.m.capacity_types().next().is_none() {
+            return (quote!(#[derive(Clone)]), quote!());
+        }
+        let names: Vec<&Ident> = self.m.vars.iter().map(|v| &v.name).collect();
+        let copies: Vec<TokenStream> = self.m.vars.iter().map(|v| self.copy_active(v)).collect();
+        let clone_impl = quote! {
+            impl ::core::clone::Clone for State {
+                fn clone(&self) -> Self {
+                    State { #(#names: self.#names,)* __active: self.__active }
+                }
+                /// Copies the slots of objects active in `source` or in `self`: the cost of
+                /// the active count, not of the capacity.
+                fn clone_from(&mut self, source: &Self) {
+                    #(#copies)*
+                    self.__active = source.__active;
+                }
+            }
+        };
+        (quote!(), clone_impl)
+    }
+
+    /// `clone_from`'s copy of variable `v`: the active prefix with one capacity parameter (or a
+    /// first one before fixed types), the active rows with two, the whole array otherwise.
+    fn copy_active(&self, v: &crate::analyse::Var) -> TokenStream {
+        let name = &v.name;
+        let dims: Vec<&crate::analyse::ObjType> = v
+            .params
+            .iter()
+            .filter_map(|p| self.m.single_type(&p.ty).map(|t| &self.m.types[t]))
+            .collect();
+        let extent = |t: &crate::analyse::ObjType| {
+            let tn = &t.name;
+            if t.capacity {
+                quote!(#tn::count(self).max(#tn::count(source)))
+            } else {
+                quote!(#tn::COUNT)
+            }
+        };
+        let copy = |len: TokenStream, at: TokenStream| {
+            quote! {
+                let (__at, __len) = (#at, #len);
+                for (d, s) in self.#name.iter_mut().skip(__at).zip(source.#name.iter().skip(__at)).take(__len) {
+                    *d = *s;
+                }
+            }
+        };
+        let whole = quote!(self.#name = source.#name;);
+        match dims.as_slice() {
+            [first, rest @ ..] if first.capacity && rest.iter().all(|t| !t.capacity) => {
+                let n = extent(first);
+                let inner: usize = rest.iter().map(|t| t.count as usize).product();
+                let inner = Literal::usize_unsuffixed(inner);
+                copy(quote!(#n * #inner), quote!(0))
+            }
+            [a, b] if b.capacity => {
+                let (na, nb) = (extent(a), extent(b));
+                let cb = Literal::usize_unsuffixed(b.count as usize);
+                let row = copy(quote!(__nb), quote!(__i * #cb));
+                quote! {
+                    let (__na, __nb) = (#na, #nb);
+                    for __i in 0..__na { #row }
+                }
+            }
+            _ => whole,
         }
     }
 

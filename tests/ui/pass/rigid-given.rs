@@ -61,6 +61,16 @@ fn main() {
     Domain::model(&Command::Drive { r: R1, a: p(0), b: p(2) }, &s2, &mut |f| facts.push(f)).unwrap();
     assert_eq!(facts, [Fact::At { r: R1, value: p(2) }]);
 
+    // Copying a state into one with more places active leaves no road of the other behind.
+    let more = State::build(
+        Counts { place: 5 },
+        &[Given::Road { a: p(3), b: p(4) }, Given::Road { a: p(0), b: p(4) }],
+    )
+    .unwrap();
+    let mut t = more.clone();
+    t.clone_from(&s);
+    assert_eq!(t, s);
+
     // Entries are checked: objects within the active count, values within the range.
     assert_eq!(
         State::build(Counts { place: 3 }, &[Given::Road { a: p(0), b: p(3) }]),
