@@ -327,6 +327,43 @@ mod tests {
     }
 
     #[test]
+    fn a_capacity_type_numbers_its_whole_capacity_and_rigid_variables_are_marked() {
+        let (m, errors) = model(quote! { mod d { state! {
+            type Robot = { r1 };
+            type Place = ..=8;
+            type Tool = { t1 };
+            rigid road(a: Place, b: Place);
+            rigid dist(a: Place, b: Place) -> u8 in 0..=9;
+            at(r: Robot) -> Option<Place> = nil;
+        } } });
+        assert!(errors.is_empty(), "{errors:?}");
+        assert!(m.types[1].capacity && !m.types[0].capacity);
+        assert_eq!((m.types[1].first, m.types[1].count), (2, 8));
+        assert_eq!(
+            m.object_names["t1"], 10,
+            "objects after a capacity follow all of it"
+        );
+        let kinds: Vec<Option<bool>> = m.vars.iter().map(|v| v.rigid.map(|r| r.relation)).collect();
+        assert_eq!(kinds, [Some(true), Some(false), None]);
+        assert_eq!(m.vars[0].ty, Ty::Bool);
+        assert_eq!(
+            m.capacity_types()
+                .map(|(k, t)| (k, t.name.to_string()))
+                .collect::<Vec<_>>(),
+            [(0, "Place".to_string())]
+        );
+    }
+
+    #[test]
+    fn a_capacity_past_4096_is_an_error() {
+        let (_, errors) = model(quote! { mod d { state! { type Place = ..=4097; } } });
+        assert_eq!(
+            errors,
+            ["a capacity is 1 to 4096 objects: write `..=N` with N in 1..=4096"]
+        );
+    }
+
+    #[test]
     fn subset_and_overlap_of_ranges() {
         let (m, _) = model(quote! { mod d { state! {
             type A = { a1 };

@@ -333,6 +333,44 @@ mod tests {
     }
 
     #[test]
+    fn capacity_type_and_rigid_declarations_given_per_problem() {
+        let (types, vars, rigids) = state_items
+            .parse2(quote! {
+                type Place = ..=64;
+                rigid road(a: Place, b: Place);
+                rigid dist(a: Place, b: Place) -> u8 in 0..=9 = 0;
+                rigid fixed(a: Place) = {};
+                at() -> Option<Place> = nil;
+            })
+            .unwrap();
+        assert!(matches!(&types[0].objects, Objects::Capacity(n) if n.base10_digits() == "64"));
+        let rigid: Vec<(String, Option<bool>)> = vars
+            .iter()
+            .map(|v| (v.name.to_string(), v.rigid.as_ref().map(|r| r.1)))
+            .collect();
+        assert_eq!(
+            rigid,
+            [
+                ("road".into(), Some(true)),
+                ("dist".into(), Some(false)),
+                ("at".into(), None)
+            ]
+        );
+        // A relation given per problem is a `bool` starting `false`.
+        assert!(matches!(vars[0].range.alts[..], [Alt::Bool(_)]));
+        assert_eq!(rigids.len(), 1, "`= {{}}` is fixed for the domain");
+    }
+
+    #[test]
+    fn half_open_capacity_is_an_error() {
+        let e = state_items
+            .parse2(quote!(type Place = ..64;))
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("with `..=`"), "{e}");
+    }
+
+    #[test]
     fn method_without_for_is_an_error() {
         let e = method.parse2(quote!(m(r: Robot) { })).err().unwrap();
         assert!(e.to_string().contains("expected `for`"), "{e}");

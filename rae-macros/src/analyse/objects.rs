@@ -68,20 +68,7 @@ impl Analyser {
                 }
                 Objects::Counted(lit) | Objects::Capacity(lit) => {
                     let capacity = matches!(t.objects, Objects::Capacity(_));
-                    let n: u32 = lit.base10_parse().unwrap_or(0);
-                    if n == 0 || n > 4096 {
-                        let what = if capacity {
-                            "a capacity is 1 to 4096 objects: write `..=N` with N in 1..=4096"
-                        } else {
-                            "a counted object type holds 1 to 4096 objects"
-                        };
-                        a.err(lit.span(), what);
-                    }
-                    let lower = t.name.to_string().to_lowercase();
-                    for k in 0..n {
-                        a.declare_object(None, format!("{lower}{k}"), Some(index));
-                    }
-                    (n, false, capacity)
+                    (a.counted(&t.name, lit, capacity, index), false, capacity)
                 }
             };
             if a.m.objects.len() >= u16::MAX as usize && first <= u32::from(u16::MAX) {
@@ -102,5 +89,24 @@ impl Analyser {
                 capacity,
             });
         }
+    }
+
+    /// A counted or capacity type's objects (`block0`, `block1`, ...): declared, and their
+    /// number checked.
+    fn counted(&mut self, name: &Ident, lit: &syn::LitInt, capacity: bool, index: usize) -> u32 {
+        let n: u32 = lit.base10_parse().unwrap_or(0);
+        if n == 0 || n > 4096 {
+            let what = if capacity {
+                "a capacity is 1 to 4096 objects: write `..=N` with N in 1..=4096"
+            } else {
+                "a counted object type holds 1 to 4096 objects"
+            };
+            self.err(lit.span(), what);
+        }
+        let lower = name.to_string().to_lowercase();
+        for k in 0..n {
+            self.declare_object(None, format!("{lower}{k}"), Some(index));
+        }
+        n
     }
 }

@@ -22,21 +22,6 @@ impl Gen<'_> {
             fields.push(quote!(#name: [#store; #nl]));
             let d = self.const_stored(v.default, &v.storage);
             defaults.push(quote!(#name: [#d; #nl]));
-            if v.rigid.is_some() {
-                // Given when the state is built: read like a variable, never a fact.
-                let index = format_ident!("{}_index", name);
-                let index_fn = self.index_fn(&index, &v.params);
-                let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
-                let docs = &v.docs;
-                getters.push(quote_spanned! {name.span()=>
-                    #(#docs)*
-                    pub fn #name(&self, #(#pnames: Obj),*) -> ::core::option::Option<#store> {
-                        Self::#index(#(#pnames),*).and_then(|i| self.#name.get(i).copied())
-                    }
-                    #index_fn
-                });
-                continue;
-            }
             let index = format_ident!("{}_index", name);
             let index_fn = self.index_fn(&index, &v.params);
             let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
@@ -48,6 +33,10 @@ impl Gen<'_> {
                 }
                 #index_fn
             });
+            if v.rigid.is_some() {
+                // Given when the state is built: read like a variable, never a fact.
+                continue;
+            }
             let (variant, fmt) = self.fact_variant(v);
             fact_variants.push(variant);
             fact_fmt.push(fmt);
@@ -56,12 +45,9 @@ impl Gen<'_> {
         let rigids = self.rigid_items();
         let fact_codec = self.fact_codec();
         let build = self.build_items();
-        let caps: Vec<Literal> = self
-            .m
-            .capacity_types()
-            .map(|(_, t)| Literal::u16_unsuffixed(t.count as u16))
-            .collect();
-        let nk = Literal::usize_unsuffixed(caps.len());
+        let (active_field, active_default) = self.active_field();
+        fields.push(active_field);
+        defaults.push(active_default);
         let (derive_clone, clone_impl) = self.clone_items();
         let apply_body = if apply.is_empty() {
             quote!(match *f {})
@@ -77,16 +63,12 @@ impl Gen<'_> {
             /// The state ξ: the value of every state variable.
             #derive_clone
             #[derive(Debug, PartialEq)]
-            pub struct State {
-                #(#fields,)*
-                /// The active count of each capacity type, in declaration order.
-                __active: [u16; #nk],
-            }
+            pub struct State { #(#fields,)* }
             impl ::core::default::Default for State {
                 /// Every variable at its declared default, every object of a capacity type
                 /// active, every relation given per problem empty.
                 fn default() -> Self {
-                    State { #(#defaults,)* __active: [#(#caps),*] }
+                    State { #(#defaults,)* }
                 }
             }
             #build
@@ -245,6 +227,22 @@ impl Gen<'_> {
         }
     }
 
+    /// The state's field of active counts, one per capacity type, and its default: every
+    /// object of the capacity.
+    fn active_field(&self) -> (TokenStream, TokenStream) {
+        let caps: Vec<Literal> = self
+            .m
+            .capacity_types()
+            .map(|(_, t)| Literal::u16_unsuffixed(t.count as u16))
+            .collect();
+        let nk = Literal::usize_unsuffixed(caps.len());
+        (
+            quote!(/// The active count of each capacity type, in declaration order.
+                __active: [u16; #nk]),
+            quote!(__active: [#(#caps),*]),
+        )
+    }
+
     /// `Clone` for the state: derived without capacity types; with them, `clone_from` copies
     /// only the slots of active objects (of either state), so restoring a choice point costs
     /// the active count. Slots past a state's active count always hold their defaults (no fact
@@ -354,6 +352,7 @@ impl Gen<'_> {
             variants.push(variant);
             arms.push(arm);
         }
+        let build_error = build_error();
         let given_body = if arms.is_empty() {
             quote!(match *g {})
         } else {
@@ -369,44 +368,7 @@ impl Gen<'_> {
             #[derive(Clone, Copy, Debug, PartialEq)]
             pub enum Given { #(#variants,)* }
 
-            /// Why [`State::build`] refused a problem.
-            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-            #[non_exhaustive]
-            pub enum BuildError {
-                /// A count past the type's capacity.
-                Count {
-                    /// The object type.
-                    ty: &'static str,
-                    /// The count asked for.
-                    count: usize,
-                    /// The type's capacity.
-                    capacity: usize,
-                },
-                /// An entry names an object that is not an active object of its parameter's type.
-                Object {
-                    /// The rigid declaration.
-                    rigid: &'static str,
-                    /// The object.
-                    object: Obj,
-                },
-                /// An entry's value is outside the declared range, or an object not active.
-                Value {
-                    /// The rigid declaration.
-                    rigid: &'static str,
-                    /// The value, as an integer (an object by its number).
-                    value: i32,
-                },
-            }
-
-            impl ::core::fmt::Display for BuildError {
-                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
-                    match *self {
-                        BuildError::Count { ty, count, capacity } => ::core::write!(f, "{} objects of `{}`, past its capacity of {}", count, ty, capacity),
-                        BuildError::Object { rigid, object } => ::core::write!(f, "`{}` is given for `{}`, which is no active object of its parameter's type", rigid, object),
-                        BuildError::Value { rigid, value } => ::core::write!(f, "`{}` is given the value {}, outside its range", rigid, value),
-                    }
-                }
-            }
+            #build_error
 
             impl State {
                 /// The state of a problem: `counts` objects of each capacity type active, the
@@ -494,6 +456,50 @@ impl Gen<'_> {
             }
         };
         (variant_item, arm)
+    }
+}
+
+/// `BuildError` and its `Display`: why `State::build` refused a problem.
+fn build_error() -> TokenStream {
+    quote! {
+            /// Why [`State::build`] refused a problem.
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            #[non_exhaustive]
+            pub enum BuildError {
+                /// A count past the type's capacity.
+                Count {
+                    /// The object type.
+                    ty: &'static str,
+                    /// The count asked for.
+                    count: usize,
+                    /// The type's capacity.
+                    capacity: usize,
+                },
+                /// An entry names an object that is not an active object of its parameter's type.
+                Object {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// The object.
+                    object: Obj,
+                },
+                /// An entry's value is outside the declared range, or an object not active.
+                Value {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// The value, as an integer (an object by its number).
+                    value: i32,
+                },
+            }
+
+            impl ::core::fmt::Display for BuildError {
+                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                    match *self {
+                        BuildError::Count { ty, count, capacity } => ::core::write!(f, "{} objects of `{}`, past its capacity of {}", count, ty, capacity),
+                        BuildError::Object { rigid, object } => ::core::write!(f, "`{}` is given for `{}`, which is no active object of its parameter's type", rigid, object),
+                        BuildError::Value { rigid, value } => ::core::write!(f, "`{}` is given the value {}, outside its range", rigid, value),
+                    }
+                }
+            }
     }
 }
 

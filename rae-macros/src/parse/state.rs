@@ -17,7 +17,7 @@ pub(super) fn state_items(input: ParseStream) -> syn::Result<StateItems> {
         {
             match rigid_decl(input, docs)? {
                 Rigid::Fixed(r) => rigids.push(r),
-                Rigid::Given(v) => vars.push(v),
+                Rigid::Given(v) => vars.push(*v),
             }
         } else if input.peek(Ident) {
             vars.push(var_decl(input, docs, None)?);
@@ -71,7 +71,7 @@ fn type_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<TypeDecl> 
 /// A rigid declaration: fixed for the domain, or given when the state is built.
 enum Rigid {
     Fixed(RigidDecl),
-    Given(VarDecl),
+    Given(Box<VarDecl>),
 }
 
 /// After its docs: `rigid name(params) = { (a, b), ... };` (fixed for the domain),
@@ -84,7 +84,7 @@ fn rigid_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<Rigid> {
         ahead.parse::<Ident>()?;
         let _ = params(&ahead)?;
         if ahead.peek(Token![->]) {
-            return var_decl(input, docs, Some((rigid, false))).map(Rigid::Given);
+            return var_decl(input, docs, Some((rigid, false))).map(|v| Rigid::Given(Box::new(v)));
         }
         if ahead.peek(Token![;]) {
             let name: Ident = input.parse()?;
@@ -95,14 +95,14 @@ fn rigid_decl(input: ParseStream, docs: Vec<Attribute>) -> syn::Result<Rigid> {
                 alts: vec![Alt::Bool(name.span())],
             };
             let default = Some(syn::parse_quote!(false));
-            return Ok(Rigid::Given(VarDecl {
+            return Ok(Rigid::Given(Box::new(VarDecl {
                 docs,
                 name,
                 params,
                 range,
                 default,
                 rigid: Some((rigid, true)),
-            }));
+            })));
         }
     }
     let name: Ident = input.parse()?;
