@@ -569,3 +569,69 @@ fn storage_bytes(m: &Model, s: &Storage) -> u64 {
         Storage::Obj => 2,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use quote::{quote, ToTokens};
+
+    /// The generated module of `tokens`, as text.
+    fn generated(tokens: proc_macro2::TokenStream) -> String {
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| crate::lower::lower(&m, k, &mut errors))
+            .collect();
+        let models: Vec<_> = (0..m.commands.len())
+            .map(|k| crate::lower::lower_model(&m, k, &mut errors))
+            .collect();
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| crate::lower::lower_goal(&m, k, &mut errors))
+            .collect();
+        assert!(errors.is_empty());
+        let figures = crate::bounds::bounds(&m, &lowered);
+        let budget = crate::bounds::Budget::default();
+        super::super::generate(&d, &m, &lowered, &models, &goals, &figures, &budget)
+            .into_token_stream()
+            .to_string()
+    }
+
+    #[test]
+    fn a_capacity_bounds_the_scan_and_the_copy_and_a_given_function_has_no_fact() {
+        let text = generated(quote! { mod d {
+            state! {
+                type Robot = { r1 };
+                type Place = ..=8;
+                at(r: Robot) -> Option<Place> = nil;
+                rigid dist(a: Place, b: Place) -> u8 in 0..=9;
+            }
+            action! { go(r: Robot, p: Place) eff { at(r) = p; } }
+            task! { visit(r: Robot); }
+            method! { m(r: Robot, p: Place) for visit(r) pre: dist(p, p) == 0 { go(r, p) } }
+        } });
+        // The scan of `m` ends at the active places (stride 1).
+        assert!(
+            text.contains("(Place :: count (s) as u32 * 1) as u16"),
+            "{text}"
+        );
+        // A custom `Clone` whose `clone_from` copies the active rows of `dist`.
+        assert!(
+            text.contains("fn clone_from (& mut self , source : & Self)"),
+            "{text}"
+        );
+        assert!(text.contains("Place :: count (self) . max (Place :: count (source))"));
+        // `dist` is given, not a fact: `Given::Dist` exists, `Fact::Dist` does not.
+        assert!(text.contains("Dist { # [doc = \"Parameter `a`.\"] a : Obj"));
+        assert!(!text.contains("Fact :: Dist"));
+        assert!(text.contains("pub fn build (counts : Counts , given : & [Given])"));
+    }
+
+    #[test]
+    fn without_capacity_types_the_state_keeps_the_derived_clone() {
+        let text = generated(quote! { mod d {
+            state! { type Robot = { r1 }; on(r: Robot) -> bool = false; }
+        } });
+        assert!(text.contains("# [derive (Clone)]"), "{text}");
+        assert!(!text.contains("fn clone_from"));
+    }
+}
