@@ -62,10 +62,12 @@ pub struct TypeDecl {
     pub objects: Objects,
 }
 
-/// The objects of a type: named, or counted.
+/// The objects of a type: named, counted, or up to a capacity with the active count set when
+/// the state is built (`..=64`).
 pub enum Objects {
     Named(Vec<Ident>),
     Counted(LitInt),
+    Capacity(LitInt),
 }
 
 /// `name: type`
@@ -99,16 +101,20 @@ pub enum Alt {
     },
 }
 
-/// `loc(r: Robot) -> Location = loc1;`
+/// `loc(r: Robot) -> Location = loc1;`, or a rigid function or relation given when the state
+/// is built: `rigid dist(a: Location, b: Location) -> u8 in 0..=9;`, `rigid adjacent(a: L, b: L);`.
 pub struct VarDecl {
     pub docs: Vec<Attribute>,
     pub name: Ident,
     pub params: Vec<Param>,
     pub range: TypeExpr,
     pub default: Option<Expr>,
+    /// `rigid`, for a relation or function given per problem (no fact changes it), and whether
+    /// it was written as a relation (without `->`).
+    pub rigid: Option<(Ident, bool)>,
 }
 
-/// `rigid adjacent(a: Dock, b: Dock) = { (d1, d2), (d2, d1) };`
+/// `rigid adjacent(a: Dock, b: Dock) = { (d1, d2), (d2, d1) };`: fixed for the domain.
 pub struct RigidDecl {
     pub docs: Vec<Attribute>,
     pub name: Ident,
@@ -324,6 +330,44 @@ mod tests {
         assert!(m.pre.is_some());
         assert_eq!(m.body.len(), 2);
         assert_eq!(m.docs.len(), 1);
+    }
+
+    #[test]
+    fn capacity_type_and_rigid_declarations_given_per_problem() {
+        let (types, vars, rigids) = state_items
+            .parse2(quote! {
+                type Place = ..=64;
+                rigid road(a: Place, b: Place);
+                rigid dist(a: Place, b: Place) -> u8 in 0..=9 = 0;
+                rigid fixed(a: Place) = {};
+                at() -> Option<Place> = nil;
+            })
+            .unwrap();
+        assert!(matches!(&types[0].objects, Objects::Capacity(n) if n.base10_digits() == "64"));
+        let rigid: Vec<(String, Option<bool>)> = vars
+            .iter()
+            .map(|v| (v.name.to_string(), v.rigid.as_ref().map(|r| r.1)))
+            .collect();
+        assert_eq!(
+            rigid,
+            [
+                ("road".into(), Some(true)),
+                ("dist".into(), Some(false)),
+                ("at".into(), None)
+            ]
+        );
+        // A relation given per problem is a `bool` starting `false`.
+        assert!(matches!(vars[0].range.alts[..], [Alt::Bool(_)]));
+        assert_eq!(rigids.len(), 1, "`= {{}}` is fixed for the domain");
+    }
+
+    #[test]
+    fn half_open_capacity_is_an_error() {
+        let e = state_items
+            .parse2(quote!(type Place = ..64;))
+            .err()
+            .unwrap();
+        assert!(e.to_string().contains("with `..=`"), "{e}");
     }
 
     #[test]

@@ -33,6 +33,10 @@ impl Gen<'_> {
                 }
                 #index_fn
             });
+            if v.rigid.is_some() {
+                // Given when the state is built: read like a variable, never a fact.
+                continue;
+            }
             let (variant, fmt) = self.fact_variant(v);
             fact_variants.push(variant);
             fact_fmt.push(fmt);
@@ -40,6 +44,11 @@ impl Gen<'_> {
         }
         let rigids = self.rigid_items();
         let fact_codec = self.fact_codec();
+        let build = self.build_items();
+        let (active_field, active_default) = self.active_field();
+        fields.push(active_field);
+        defaults.push(active_default);
+        let (derive_clone, clone_impl) = self.clone_items();
         let apply_body = if apply.is_empty() {
             quote!(match *f {})
         } else {
@@ -52,14 +61,18 @@ impl Gen<'_> {
         };
         items(quote! {
             /// The state ξ: the value of every state variable.
-            #[derive(Clone, Debug, PartialEq)]
+            #derive_clone
+            #[derive(Debug, PartialEq)]
             pub struct State { #(#fields,)* }
             impl ::core::default::Default for State {
-                /// Every variable at its declared default.
+                /// Every variable at its declared default, every object of a capacity type
+                /// active, every relation given per problem empty.
                 fn default() -> Self {
                     State { #(#defaults,)* }
                 }
             }
+            #build
+            #clone_impl
             impl State {
                 #(#getters)*
                 /// Applies `fact` if its value is in range (see [`::rae_core::Domain::apply`]).
@@ -148,6 +161,7 @@ impl Gen<'_> {
             .m
             .vars
             .iter()
+            .filter(|v| v.rigid.is_none())
             .map(|v| {
                 let mut fields: Vec<(Ident, Storage, Ty, bool)> = v
                     .params
@@ -182,12 +196,27 @@ impl Gen<'_> {
             Storage::Int(i) => quote!(value as #i),
             _ => quote!(value),
         };
+        // An object past its type's active count is no object of this problem.
+        let live_params: Vec<&Ident> = v
+            .params
+            .iter()
+            .filter(|p| self.has_capacity(&p.ty))
+            .map(|p| &p.name)
+            .collect();
+        let live_value = if self.has_capacity(&v.ty) {
+            quote!(&&s.__live(value))
+        } else {
+            quote!()
+        };
         quote! {
             Fact::#variant { #(#pnames,)* value } => {
                 let ::core::option::Option::Some(i) = State::#index(#(#pnames),*) else {
                     return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #first_arg });
                 };
-                if !#test {
+                #(if !s.__live(#live_params) {
+                    return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #live_params.0 as i32 });
+                })*
+                if !(#test #live_value) {
                     return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #value_i32 });
                 }
                 if let ::core::option::Option::Some(slot) = s.#name.get_mut(i) {
@@ -197,6 +226,306 @@ impl Gen<'_> {
             }
         }
     }
+
+    /// The state's field of active counts, one per capacity type, and its default: every
+    /// object of the capacity.
+    fn active_field(&self) -> (TokenStream, TokenStream) {
+        let caps: Vec<Literal> = self
+            .m
+            .capacity_types()
+            .map(|(_, t)| Literal::u16_unsuffixed(t.count as u16))
+            .collect();
+        let nk = Literal::usize_unsuffixed(caps.len());
+        (
+            quote!(/// The active count of each capacity type, in declaration order.
+                __active: [u16; #nk]),
+            quote!(__active: [#(#caps),*]),
+        )
+    }
+
+    /// `Clone` for the state: derived without capacity types; with them, `clone_from` copies
+    /// only the slots of active objects (of either state), so restoring a choice point costs
+    /// the active count. Slots past a state's active count always hold their defaults (no fact
+    /// or entry reaches them), so the copy equals the whole one.
+    fn clone_items(&self) -> (TokenStream, TokenStream) {
+        if self.m.capacity_types().next().is_none() {
+            return (quote!(#[derive(Clone)]), quote!());
+        }
+        let names: Vec<&Ident> = self.m.vars.iter().map(|v| &v.name).collect();
+        let copies: Vec<TokenStream> = self.m.vars.iter().map(|v| self.copy_active(v)).collect();
+        let clone_impl = quote! {
+            impl ::core::clone::Clone for State {
+                fn clone(&self) -> Self {
+                    State { #(#names: self.#names,)* __active: self.__active }
+                }
+                /// Copies the slots of objects active in `source` or in `self`: the cost of
+                /// the active count, not of the capacity.
+                fn clone_from(&mut self, source: &Self) {
+                    #(#copies)*
+                    self.__active = source.__active;
+                }
+            }
+        };
+        (quote!(), clone_impl)
+    }
+
+    /// `clone_from`'s copy of variable `v`: the active prefix with one capacity parameter (or a
+    /// first one before fixed types), the active rows with two, the whole array otherwise.
+    fn copy_active(&self, v: &crate::analyse::Var) -> TokenStream {
+        let name = &v.name;
+        let dims: Vec<&crate::analyse::ObjType> = v
+            .params
+            .iter()
+            .filter_map(|p| self.m.single_type(&p.ty).map(|t| &self.m.types[t]))
+            .collect();
+        let extent = |t: &crate::analyse::ObjType| {
+            let tn = &t.name;
+            if t.capacity {
+                quote!(#tn::count(self).max(#tn::count(source)))
+            } else {
+                quote!(#tn::COUNT)
+            }
+        };
+        let copy = |len: TokenStream, at: TokenStream| {
+            quote! {
+                let (__at, __len) = (#at, #len);
+                for (d, s) in self.#name.iter_mut().skip(__at).zip(source.#name.iter().skip(__at)).take(__len) {
+                    *d = *s;
+                }
+            }
+        };
+        let whole = quote!(self.#name = source.#name;);
+        match dims.as_slice() {
+            [first, rest @ ..] if first.capacity && rest.iter().all(|t| !t.capacity) => {
+                let n = extent(first);
+                let inner: usize = rest.iter().map(|t| t.count as usize).product();
+                let inner = Literal::usize_unsuffixed(inner);
+                copy(quote!(#n * #inner), quote!(0))
+            }
+            [a, b] if b.capacity => {
+                let (na, nb) = (extent(a), extent(b));
+                let cb = Literal::usize_unsuffixed(b.count as usize);
+                let row = copy(quote!(__nb), quote!(__i * #cb));
+                quote! {
+                    let (__na, __nb) = (#na, #nb);
+                    for __i in 0..__na { #row }
+                }
+            }
+            _ => whole,
+        }
+    }
+
+    /// Whether a range holds objects of a capacity type, whose activity is checked at run time.
+    pub(super) fn has_capacity(&self, ty: &Ty) -> bool {
+        matches!(ty, Ty::Obj(set) if set.types.iter().any(|t| self.m.types[*t].capacity))
+    }
+
+    /// `Counts`, `Given`, `BuildError` and `State::build`: how a problem sets the active
+    /// counts and the rigid declarations given per problem, checked.
+    fn build_items(&self) -> TokenStream {
+        let mut count_fields = Vec::new();
+        let mut count_checks = Vec::new();
+        let mut lives = Vec::new();
+        for (k, t) in self.m.capacity_types() {
+            let tn = &t.name;
+            let field = Ident::new(&snake(&tn.to_string()), tn.span());
+            let cap = Literal::usize_unsuffixed(t.count as usize);
+            let what = tn.to_string();
+            let k = Literal::usize_unsuffixed(k);
+            let d = doc(&format!(
+                "How many objects of `{tn}` the problem has: `{tn}::nth(0)` to `nth(n - 1)`, at most {}.",
+                t.count
+            ));
+            count_fields.push(quote!(#d pub #field: usize));
+            count_checks.push(quote! {
+                if counts.#field > #cap {
+                    return ::core::result::Result::Err(BuildError::Count { ty: #what, count: counts.#field, capacity: #cap });
+                }
+                s.__active[#k] = counts.#field as u16;
+            });
+            lives.push(quote!(if #tn::contains(o) { return #tn::live(self, o); }));
+        }
+        let mut variants = Vec::new();
+        let mut arms = Vec::new();
+        for v in self.m.vars.iter().filter(|v| v.rigid.is_some()) {
+            let (variant, arm) = self.given_variant(v);
+            variants.push(variant);
+            arms.push(arm);
+        }
+        let build_error = build_error();
+        let given_body = if arms.is_empty() {
+            quote!(match *g {})
+        } else {
+            quote!(match *g { #(#arms)* })
+        };
+        quote! {
+            /// How many objects of each capacity type a problem has (see [`State::build`]).
+            #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+            pub struct Counts { #(#count_fields,)* }
+
+            /// One entry of a rigid declaration given when the state is built: a tuple of a
+            /// relation, or an argument tuple of a function with its value.
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub enum Given { #(#variants,)* }
+
+            #build_error
+
+            impl State {
+                /// The state of a problem: `counts` objects of each capacity type active, the
+                /// rigid declarations given per problem set from `given`, every variable at its
+                /// default. Refused, with the first mistake, if a count is past its capacity or
+                /// an entry names an object that is not active or a value out of range. No
+                /// fact changes what is given here.
+                #[allow(unused_mut, unused_variables, clippy::absurd_extreme_comparisons)]
+                pub fn build(counts: Counts, given: &[Given]) -> ::core::result::Result<State, BuildError> {
+                    let mut s = State::default();
+                    #(#count_checks)*
+                    for g in given {
+                        #given_body
+                    }
+                    ::core::result::Result::Ok(s)
+                }
+
+                /// Whether `o` is `nil`, a symbol, or an active object (see [`State::build`]).
+                #[allow(unused_variables)]
+                fn __live(&self, o: Obj) -> bool {
+                    #(#lives)*
+                    true
+                }
+            }
+        }
+    }
+
+    /// `Given`'s variant for rigid `v`, and `build`'s arm that checks and stores an entry.
+    fn given_variant(&self, v: &crate::analyse::Var) -> (TokenStream, TokenStream) {
+        let name = &v.name;
+        let what = name.to_string();
+        let variant = camel(name);
+        let relation = v.rigid.is_some_and(|r| r.relation);
+        let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let pdocs: Vec<TokenStream> = pnames
+            .iter()
+            .map(|p| doc(&format!("Parameter `{p}`.")))
+            .collect();
+        let ptypes: Vec<&Ident> = v
+            .params
+            .iter()
+            .map(|p| &self.m.types[self.m.single_type(&p.ty).unwrap_or(0)].name)
+            .collect();
+        let index = format_ident!("{}_index", name);
+        let wide = self.wide(&v.ty);
+        let vdoc = if relation {
+            doc(&format!("`{name}({})` holds.", join(&pnames)))
+        } else {
+            doc(&format!("`{name}({})` is `value`.", join(&pnames)))
+        };
+        let value_field = if relation {
+            quote!()
+        } else {
+            quote!(/// The value.
+                value: #wide,)
+        };
+        let variant_item = quote!(#vdoc #variant { #(#pdocs #pnames: Obj,)* #value_field });
+        let (bind, value) = if relation {
+            (quote!(), quote!(true))
+        } else {
+            (quote!(value), quote!(value))
+        };
+        let test = self.member(&v.ty, &value);
+        let live = if self.has_capacity(&v.ty) {
+            quote!(&& s.__live(#value))
+        } else {
+            quote!()
+        };
+        let as_int = self.as_i32(&v.ty, value.clone());
+        let stored = match &v.storage {
+            Storage::Int(i) => quote!(#value as #i),
+            _ => value.clone(),
+        };
+        let arm = quote! {
+            Given::#variant { #(#pnames,)* #bind } => {
+                #(if !(#ptypes::live(&s, #pnames)) {
+                    return ::core::result::Result::Err(BuildError::Object { rigid: #what, object: #pnames });
+                })*
+                if !(#test #live) {
+                    return ::core::result::Result::Err(BuildError::Value { rigid: #what, value: #as_int });
+                }
+                if let ::core::option::Option::Some(slot) = State::#index(#(#pnames),*).and_then(|i| s.#name.get_mut(i)) {
+                    *slot = #stored;
+                }
+            }
+        };
+        (variant_item, arm)
+    }
+}
+
+/// `BuildError` and its `Display`: why `State::build` refused a problem.
+fn build_error() -> TokenStream {
+    quote! {
+            /// Why [`State::build`] refused a problem.
+            #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+            #[non_exhaustive]
+            pub enum BuildError {
+                /// A count past the type's capacity.
+                Count {
+                    /// The object type.
+                    ty: &'static str,
+                    /// The count asked for.
+                    count: usize,
+                    /// The type's capacity.
+                    capacity: usize,
+                },
+                /// An entry names an object that is not an active object of its parameter's type.
+                Object {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// The object.
+                    object: Obj,
+                },
+                /// An entry's value is outside the declared range, or an object not active.
+                Value {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// The value, as an integer (an object by its number).
+                    value: i32,
+                },
+            }
+
+            impl ::core::fmt::Display for BuildError {
+                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                    match *self {
+                        BuildError::Count { ty, count, capacity } => ::core::write!(f, "{} objects of `{}`, past its capacity of {}", count, ty, capacity),
+                        BuildError::Object { rigid, object } => ::core::write!(f, "`{}` is given for `{}`, which is no active object of its parameter's type", rigid, object),
+                        BuildError::Value { rigid, value } => ::core::write!(f, "`{}` is given the value {}, outside its range", rigid, value),
+                    }
+                }
+            }
+    }
+}
+
+/// `Location` → `location`, `DockArea` → `dock_area`: a field named after a type.
+fn snake(name: &str) -> String {
+    let mut out = String::new();
+    for (k, c) in name.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if k > 0 {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `a, b, c`.
+fn join(names: &[&Ident]) -> String {
+    names
+        .iter()
+        .map(|p| p.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 /// With `max_state_bytes = N`: a compile-time check of the state's size, at the state variable
 /// that takes the most room (counted as the macro lays it out), where shrinking helps most.
@@ -238,5 +567,71 @@ fn storage_bytes(m: &Model, s: &Storage) -> u64 {
         Storage::Int(i) => i.bytes() as u64,
         Storage::Obj if m.max_object() < 255 => 1,
         Storage::Obj => 2,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use quote::{quote, ToTokens};
+
+    /// The generated module of `tokens`, as text.
+    fn generated(tokens: proc_macro2::TokenStream) -> String {
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| crate::lower::lower(&m, k, &mut errors))
+            .collect();
+        let models: Vec<_> = (0..m.commands.len())
+            .map(|k| crate::lower::lower_model(&m, k, &mut errors))
+            .collect();
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| crate::lower::lower_goal(&m, k, &mut errors))
+            .collect();
+        assert!(errors.is_empty());
+        let figures = crate::bounds::bounds(&m, &lowered);
+        let budget = crate::bounds::Budget::default();
+        super::super::generate(&d, &m, &lowered, &models, &goals, &figures, &budget)
+            .into_token_stream()
+            .to_string()
+    }
+
+    #[test]
+    fn a_capacity_bounds_the_scan_and_the_copy_and_a_given_function_has_no_fact() {
+        let text = generated(quote! { mod d {
+            state! {
+                type Robot = { r1 };
+                type Place = ..=8;
+                at(r: Robot) -> Option<Place> = nil;
+                rigid dist(a: Place, b: Place) -> u8 in 0..=9;
+            }
+            action! { go(r: Robot, p: Place) eff { at(r) = p; } }
+            task! { visit(r: Robot); }
+            method! { m(r: Robot, p: Place) for visit(r) pre: dist(p, p) == 0 { go(r, p) } }
+        } });
+        // The scan of `m` ends at the active places (stride 1).
+        assert!(
+            text.contains("(Place :: count (s) as u32 * 1) as u16"),
+            "{text}"
+        );
+        // A custom `Clone` whose `clone_from` copies the active rows of `dist`.
+        assert!(
+            text.contains("fn clone_from (& mut self , source : & Self)"),
+            "{text}"
+        );
+        assert!(text.contains("Place :: count (self) . max (Place :: count (source))"));
+        // `dist` is given, not a fact: `Given::Dist` exists, `Fact::Dist` does not.
+        assert!(text.contains("Dist { # [doc = \"Parameter `a`.\"] a : Obj"));
+        assert!(!text.contains("Fact :: Dist"));
+        assert!(text.contains("pub fn build (counts : Counts , given : & [Given])"));
+    }
+
+    #[test]
+    fn without_capacity_types_the_state_keeps_the_derived_clone() {
+        let text = generated(quote! { mod d {
+            state! { type Robot = { r1 }; on(r: Robot) -> bool = false; }
+        } });
+        assert!(text.contains("# [derive (Clone)]"), "{text}");
+        assert!(!text.contains("fn clone_from"));
     }
 }
