@@ -12,7 +12,7 @@
 
 use rae_core::acting::sim::{run_with, Script, Sim};
 use rae_core::plan::{Lookahead, Upom, Utility};
-use rae_core::{Choose, CommandId, Domain, Event, InstanceId, Rae, Status, Trace};
+use rae_core::{Choose, CommandId, Domain, Event, InstanceId, Parents, Rae, Status, Trace};
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
@@ -80,8 +80,18 @@ impl<D: Domain> Choose<D> for Timed<D> {
         state: &D::State,
         tried: &[InstanceId],
     ) -> Option<D::Method> {
+        self.choose_within(task, state, tried, Parents::none())
+    }
+
+    fn choose_within(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) -> Option<D::Method> {
         let t = Instant::now();
-        let m = self.inner.choose(task, state, tried);
+        let m = self.inner.choose_within(task, state, tried, parents);
         self.times.push(t.elapsed());
         m
     }

@@ -4,12 +4,14 @@
 //! The hash is FNV-1a over a canonical byte encoding of the declarations (names, ranges,
 //! storage, arities, declaration order), never over messages or `Debug` text: rewording an
 //! error leaves it as it is, while any change to a type, a variable or a signature changes it.
+//! A command's declared cost and the weight of its failing outcome are part of it too: the
+//! planners on the two ends (UPOM's rollouts, the metrics' efficiency) must agree on them.
 //! [`VERSION`] is part of the encoding; raise it whenever the encoding itself changes.
 
 use crate::analyse::{IntKind, Model, ParamInfo, SigKind, Storage, Ty};
 
 /// Version of the encoding below.
-const VERSION: u8 = 1;
+const VERSION: u8 = 2;
 
 /// The canonical encoding, written into a byte vector.
 #[derive(Default)]
@@ -114,6 +116,10 @@ fn encode(m: &Model) -> Vec<u8> {
         });
         e.name(&s.name.to_string());
         e.params(&s.params);
+        if s.kind == SigKind::Command {
+            e.u32(u32::from(s.cost));
+            e.u32(u32::from(s.failure));
+        }
     }
     e.0
 }
@@ -131,9 +137,13 @@ mod tests {
     use quote::quote;
 
     fn hash_of(state: proc_macro2::TokenStream) -> u32 {
+        hash_with(state, quote! { move_to(r: Robot, l: Location); })
+    }
+
+    fn hash_with(state: proc_macro2::TokenStream, actions: proc_macro2::TokenStream) -> u32 {
         let tokens = quote! { mod d {
             state! { #state }
-            action! { move_to(r: Robot, l: Location); }
+            action! { #actions }
         } };
         let mut errors = Vec::new();
         let d = crate::parse::domain(tokens, &mut errors).unwrap();
@@ -170,5 +180,45 @@ mod tests {
         assert_eq!(base, documented);
         assert_ne!(base, narrower);
         assert_ne!(base, wider_storage);
+    }
+
+    #[test]
+    fn costs_and_outcome_weights_change_the_hash() {
+        let state = quote! {
+            type Robot = { r1 };
+            type Location = { l1, l2 };
+            loc(r: Robot) -> Option<Location> = nil;
+        };
+        let hash = |actions| hash_with(state.clone(), actions);
+        let base = hash(quote! {
+            move_to(r: Robot, l: Location) cost 2
+            pre: loc(r) != l
+            eff 0.9 { loc(r) = l; } | 0.1 fail
+        });
+        let same = hash(quote! {
+            /// Documented.
+            move_to(r: Robot, l: Location) cost 2
+            pre: loc(r) != l
+            eff 0.9 { loc(r) = l; } | 0.1 fail
+        });
+        let dearer = hash(quote! {
+            move_to(r: Robot, l: Location) cost 3
+            pre: loc(r) != l
+            eff 0.9 { loc(r) = l; } | 0.1 fail
+        });
+        let surer = hash(quote! {
+            move_to(r: Robot, l: Location) cost 2
+            pre: loc(r) != l
+            eff 0.95 { loc(r) = l; } | 0.05 fail
+        });
+        let deterministic = hash(quote! {
+            move_to(r: Robot, l: Location) cost 2
+            pre: loc(r) != l
+            eff { loc(r) = l; }
+        });
+        assert_eq!(base, same);
+        assert_ne!(base, dearer);
+        assert_ne!(base, surer);
+        assert_ne!(base, deterministic);
     }
 }

@@ -10,11 +10,13 @@
 //! the tree, or with the pool full, the rollout goes on with a uniform random choice and adds no
 //! node. After the budget of rollouts, the root instance with the best `Q` is taken.
 //!
-//! Like [`super::Lookahead`], it plans for the task it is asked about, from the current ξ: the
-//! frames below it on the refinement stack are not simulated.
+//! A rollout goes on up the refinement stack: the engine hands the frames below the task asked
+//! about ([`Choose::choose_within`]), copies of which resume once the task is done, so a choice
+//! is valued by its effect on the whole external task, and efficiency counts what those frames
+//! have spent already, as the authors' rollouts (replaying the task from its root) do.
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
-use crate::acting::engine::{Choose, FirstApplicable};
+use crate::acting::engine::{Choose, FirstApplicable, Parents};
 use crate::acting::model;
 use heapless::Vec;
 
@@ -215,18 +217,22 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             return Some((m, node));
         }
         // Every candidate has a node: UCB over them.
-        let total: u32 = candidates()
+        let (total, q_max) = candidates()
             .filter_map(|m| self.child(parent, m.instance()))
-            .map(|k| self.nodes[k as usize].visits)
-            .sum();
+            .map(|k| &self.nodes[k as usize])
+            .fold((0u32, 0.0f32), |(t, q), n| (t + n.visits, q.max(n.q)));
         let ln_n = libm::logf(total.max(1) as f32);
+        // Exploration in the units of the utility: efficiencies are small fractions, beside
+        // which a bare C would make every choice uniform and every Q an average over random
+        // continuations rather than the value of the best one.
+        let c = self.exploration * if q_max > 0.0 { q_max } else { 1.0 };
         let mut best: Option<(D::Method, u16, f32)> = None;
         for m in candidates() {
             let Some(k) = self.child(parent, m.instance()) else {
                 continue;
             };
             let n = &self.nodes[k as usize];
-            let score = n.q + self.exploration * libm::sqrtf(ln_n / n.visits.max(1) as f32);
+            let score = n.q + c * libm::sqrtf(ln_n / n.visits.max(1) as f32);
             if best.as_ref().is_none_or(|b| score > b.2) {
                 best = Some((m, k, score));
             }
@@ -234,16 +240,30 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         best.map(|(m, k, _)| (m, k))
     }
 
-    /// One rollout for `task` from `state`: its utility, backed up along the nodes it chose.
-    fn rollout(&mut self, task: &D::Task, state: &D::State, tried: &[InstanceId]) {
+    /// One rollout for `task` from `state` under `parents`: its utility, backed up along the
+    /// nodes it chose.
+    fn rollout(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) {
         let mut s = state.clone();
         let mut stack: Vec<D::Method, DEPTH, u8> = Vec::new();
+        // The rest of the task: the parents go on once the task asked about is done. Where
+        // they would not leave half the stack to the rollout, the lowest are left out and the
+        // rollout ends with the highest kept.
+        let keep = parents.len().min(DEPTH / 2);
+        for m in parents.iter().skip(parents.len() - keep) {
+            let _ = stack.push(m.clone());
+        }
         let mut path: Vec<u16, PATH, u8> = Vec::new();
         let mut grown = false;
-        let utility = match self.first(task, &s, tried, &mut stack, &mut path, &mut grown) {
-            true => self.simulate(&mut s, &mut stack, &mut path, &mut grown),
-            false => return,
-        };
+        if !self.first(task, &s, tried, &mut stack, &mut path, &mut grown) {
+            return;
+        }
+        let utility = self.simulate(&mut s, &mut stack, &mut path, &mut grown, parents.spent());
         for &k in &path {
             let n = &mut self.nodes[k as usize];
             n.visits += 1;
@@ -270,15 +290,18 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         stack.push(m).is_ok()
     }
 
-    /// Runs the rollout's stack to its end: the utility of success, or 0.
+    /// Runs the rollout's stack to its end: the utility of success, or 0. `spent` is what the
+    /// frames below have run already, which efficiency counts as the authors' rollouts do
+    /// (they replay the task's refinement from its root).
     fn simulate(
         &mut self,
         s: &mut D::State,
         stack: &mut Vec<D::Method, DEPTH, u8>,
         path: &mut Vec<u16, PATH, u8>,
         grown: &mut bool,
+        spent: u32,
     ) -> f32 {
-        let mut cost: u32 = 0;
+        let mut cost = spent;
         for _ in 0..self.max_steps {
             let Some(top) = stack.last_mut() else {
                 return match self.utility {
@@ -298,6 +321,8 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                         return 0.0;
                     }
                 }
+                // A goal that holds needs nothing, as in the engine.
+                Step::Task(sub) if D::kind(&sub) == Kind::Goal && D::holds(&sub, s) => {}
                 Step::Task(sub) => {
                     let at = path.last().copied().unwrap_or(NONE);
                     let in_tree = at != NONE && path.len() < PATH;
@@ -337,17 +362,30 @@ fn sample<D: Domain>(command: &D::Command, s: &mut D::State) -> bool {
 }
 
 impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DEPTH, NODES> {
+    /// The choice for `task` as if it were the whole task (no frames below it).
     fn choose(
         &mut self,
         task: &D::Task,
         state: &D::State,
         tried: &[InstanceId],
     ) -> Option<D::Method> {
+        self.choose_within(task, state, tried, Parents::none())
+    }
+
+    /// Rollouts from `task` on through the rest of `parents`: each choice is valued by its
+    /// effect on the whole task.
+    fn choose_within(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) -> Option<D::Method> {
         self.decisions += 1;
         self.nodes.clear();
         self.roots = NONE;
         for _ in 0..self.rollouts {
-            self.rollout(task, state, tried);
+            self.rollout(task, state, tried, parents);
         }
         self.total_rollouts = self.total_rollouts.saturating_add(self.rollouts);
         let mut best: Option<(InstanceId, f32)> = None;

@@ -37,7 +37,7 @@ mod progress;
 mod retry;
 mod step;
 
-pub use choose::{Choose, FirstApplicable};
+pub use choose::{Choose, FirstApplicable, Frames, Parents};
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Kind};
 use crate::acting::platform::{CommandId, Input, Outcome, Platform, Status};
@@ -78,6 +78,10 @@ struct Entry<D: Domain, const TRIED: usize> {
     branches: u8,
     /// Whether the method has a `stop:` condition, which `Progress` monitors.
     stop: bool,
+    /// The declared cost of the commands this entry's body triggered and of its subtasks
+    /// accomplished: what a chooser sees as spent on the current refinement ([`Parents`]);
+    /// a retry, which replaces the entry, discards it.
+    cost: u32,
 }
 
 impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
@@ -92,6 +96,7 @@ impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
             goal,
             branches: 0,
             stop,
+            cost: 0,
         }
     }
 }

@@ -23,7 +23,8 @@
 //! - [`Rae::branch_failed`]: a branch failed: its siblings are dropped and the method that
 //!   split fails in the parent stack.
 
-use super::{Choose, Context, Counters, Entry, Origin, Rae, Stack};
+use super::choose::Stacked;
+use super::{Choose, Context, Counters, Entry, Origin, Parents, Rae, Stack};
 use crate::acting::domain::{Coroutine, Domain, Failure};
 use crate::acting::platform::{Outcome, Platform};
 use crate::acting::trace::{Capacity, Event, Trace};
@@ -141,7 +142,7 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
         // by its successor, or dropped: moving entries out costs a copy each.
         loop {
             let depth = self.entries.len().saturating_sub(1);
-            let failed = self.entries.last_mut()?;
+            let (failed, below) = self.entries.split_last_mut()?;
             let task = failed.method.task();
             // tried ← tried ∪ {m}
             let room = failed.tried.push(failed.method.instance()).is_ok();
@@ -153,7 +154,9 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
             });
             // Candidates ← Instances(M, τ, ξ) \ tried
             let next = if room {
-                cx.chooser.choose(&task, xi, &failed.tried)
+                let parents = Stacked(below);
+                cx.chooser
+                    .choose_within(&task, xi, &failed.tried, Parents::new(&parents))
             } else {
                 counters.capacity += 1;
                 cx.trace.record(&Event::Capacity {

@@ -11,7 +11,8 @@
 //! Beside the slides' kinds: `concurrent!` splits the stack and its branches join it;
 //! `wait_until` and `suspend` wait; `fail` fails the method; the body's end pops its entry.
 
-use super::{insert, Choose, Context, Entry, Flight, Origin, Rae, Stack};
+use super::choose::Stacked;
+use super::{insert, Choose, Context, Entry, Flight, Origin, Parents, Rae, Stack};
 use crate::acting::domain::{Coroutine, Domain, Failure, Step};
 use crate::acting::platform::{Outcome, Platform, PlatformError, Status};
 use crate::acting::trace::{Capacity, Event, Trace};
@@ -107,6 +108,10 @@ impl<
             Ok(()) => {
                 if let Some(stack) = self.agenda.get_mut(i) {
                     stack.wait_for(id, from);
+                    // A failed command fails its entry, whose retry discards this.
+                    if let Some(top) = stack.entries.last_mut().filter(|_| from == Origin::Top) {
+                        top.cost = top.cost.saturating_add(u32::from(D::cost(command)));
+                    }
                 }
                 cx.trace.record(&Event::Trigger {
                     stack: sid,
@@ -145,7 +150,12 @@ impl<
             });
         }
         // Candidates ← Instances(M, τ', ξ); if Candidates = ∅ then Retry(stack)
-        let Some(method) = cx.chooser.choose(sub, &self.state, &[]) else {
+        let entries = self.agenda.get(i).map_or(&[][..], |s| &s.entries[..]);
+        let parents = Stacked(entries);
+        let chosen = cx
+            .chooser
+            .choose_within(sub, &self.state, &[], Parents::new(&parents));
+        let Some(method) = chosen else {
             cx.trace.record(&Event::NoCandidate {
                 stack: sid,
                 task: sub,
@@ -253,6 +263,9 @@ impl<
             return self.method_failed(i, Origin::Top, Failure::GoalNotReached, cx);
         }
         if let Some(done) = stack.entries.pop() {
+            if let Some(parent) = stack.entries.last_mut() {
+                parent.cost = parent.cost.saturating_add(done.cost);
+            }
             cx.trace.record(&Event::Pop {
                 stack: sid,
                 method: &done.method,
