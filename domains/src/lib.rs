@@ -10,6 +10,7 @@
 //!   with descriptive models of its commands.
 //! - [`charger`]: a chargeable robot (battery, charger), after the UPOM authors' benchmark.
 //! - [`slippery`]: docks with a fast lane that slips, for UPOM: weighted models and costs.
+//! - [`sensing`]: fetch with unreliable sensing (a camera that fails, a sure laser), for UPOM.
 //!
 //! The domains are `no_std` like the engine; their simulated worlds and scripted scenarios are
 //! behind the `std` feature because only the host runs them.
@@ -21,4 +22,5 @@ pub mod charger;
 pub mod docks;
 pub mod door;
 pub mod fetch;
+pub mod sensing;
 pub mod slippery;

@@ -1,18 +1,30 @@
 //! The authors' metrics and the evaluation of `rae-host upom`: seeded random problems of the
-//! slippery docks and of the chargeable robot acted on with first-applicable, SeRPE lookahead
-//! and UPOM.
+//! slippery docks, the chargeable robot and fetch with unreliable sensing, acted on with
+//! first-applicable, SeRPE lookahead and UPOM.
 //!
-//! The metrics, as Patra et al. define them:
-//! - success ratio: tasks accomplished / tasks;
-//! - retry ratio: retries / tasks, a retry counted only when a method failed and `Retry` found
-//!   another candidate (a [`Event::Push`] by `Retry`); every pop of a failure cascading up the
-//!   stack is counted apart, as [`Metrics::pops`];
-//! - efficiency: per task, 1 / the sum of the declared costs of its commands, a failed command
-//!   costing [`FAILED_COMMAND_COST`], and 0 for a task that failed; averaged over tasks.
+//! The metrics, as Patra et al. define them in their code (`patras91/rae_release`, commit
+//! 0e5faff), checked against it:
+//! - success ratio: tasks accomplished / tasks (`actors/RAE/RAE.py`,
+//!   `PrintResultSummaryVersion1`: `succ` over `succ + fail`);
+//! - retry ratio: retries / tasks, a retry counted when a method failed and another candidate
+//!   for its task remains (`actors/RAE/RAE1Stack.py`, `DoTask_Acting`: the loop breaks when
+//!   `candidates == []`, else a `Failure` adds 1 to `RetryCount`): here a [`Event::Push`] by
+//!   `Retry`. Every pop of a failure cascading up the stack is counted apart, as
+//!   [`Metrics::pops`];
+//! - efficiency: per task, 1 / the sum of the declared costs of its commands, failed attempts
+//!   included (`DoCommand_Acting` composes `AddEfficiency(e1, e2) = e1·e2/(e1+e2)`, the
+//!   reciprocal of summed costs, with `GetEfficiency` = 1 / `DURATION.COUNTER[cmd]`), a failed
+//!   command costing [`FAILED_COMMAND_COST`] (`GetFailureEfficiency` returns 1/20, for a
+//!   command that failed and for their `fail` command, which a body's `fail` is here), and 0
+//!   for a task that failed (`RAE1Main`: `SetEfficiency(0)` on `Failure`); summed over tasks
+//!   (`effTotal`) and divided by the tasks. Their methods may carry a cost of their own
+//!   (`m.cost`); none of their benchmark methods does, and ours have none.
 
 use rae_core::acting::sim::{run_with, Script, Sim};
-use rae_core::plan::{Lookahead, Upom, Utility};
-use rae_core::{Choose, CommandId, Domain, Event, InstanceId, Parents, Rae, Status, Trace};
+use rae_core::plan::{no_sensing, Lookahead, Rng, Upom, Utility};
+use rae_core::{
+    Choose, CommandId, Domain, Event, Failure, InstanceId, Parents, Rae, Status, Trace,
+};
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
@@ -52,6 +64,11 @@ impl<D: Domain> Trace<D> for Metrics<D> {
                 self.running.insert(*id, D::cost(command));
             }
             Event::TriggerFailed { .. } => self.cost += FAILED_COMMAND_COST,
+            // A body's `fail` is the authors' `fail` command, which costs as a failed one.
+            Event::Fail {
+                failure: Failure::Fail,
+                ..
+            } => self.cost += FAILED_COMMAND_COST,
             Event::Status { id, status, .. } => match status {
                 Status::Done => self.cost += u32::from(self.running.remove(id).unwrap_or(1)),
                 Status::Failed(_) => {
@@ -161,8 +178,8 @@ pub const CHOOSERS: [&str; 8] = [
 /// The slippery docks' row for chooser `k` of [`CHOOSERS`], over `problems` problems from
 /// `seed`.
 pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::slippery::sim;
-    row(k, problems, seed, |p, w| {
+    use domains::slippery::{sim, Domain as S};
+    row(k, problems, seed, no_sensing::<S>, |p, w| {
         let (s, task) = sim::generate(p);
         (s.clone(), sim::SlipperyWorld::new(s, w), task)
     })
@@ -171,21 +188,40 @@ pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
 /// The chargeable robot's row for chooser `k` of [`CHOOSERS`], over `problems` problems from
 /// `seed`.
 pub fn charger_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::charger::sim;
-    row(k, problems, seed, |p, w| {
+    use domains::charger::{sim, Domain as C};
+    row(k, problems, seed, no_sensing::<C>, |p, w| {
         let (s, task) = sim::generate(p);
         (s.clone(), sim::ChargerWorld::new(s, w), task)
     })
 }
+
+/// Fetch with unreliable sensing's row for chooser `k` of [`CHOOSERS`], over `problems`
+/// problems from `seed`; UPOM's rollouts imagine what a look shows with
+/// [`domains::sensing::sense`].
+pub fn sensing_row(k: usize, problems: u32, seed: u64) -> Row {
+    use domains::sensing::{self, sim};
+    row(k, problems, seed, sensing::sense, |p, w| {
+        let (known, truth, task) = sim::generate(p);
+        (known, sim::SensingWorld::new(truth, w), task)
+    })
+}
+
+/// What UPOM's rollouts imagine a command senses.
+type Sense<D> = fn(&<D as Domain>::Command, &mut <D as Domain>::State, &mut Rng);
 
 /// Chooser `k` over `problems` problems of `problem(seed of the problem, seed of its world)`.
 fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     k: usize,
     problems: u32,
     seed: u64,
+    sense: Sense<D>,
     problem: impl Fn(u64, u64) -> (D::State, W, D::Task),
 ) -> Row {
-    let upom = |n: u32, u: Utility| Box::new(Upom::<D, 16, 512>::new(n, u, seed));
+    let upom = |n: u32, u: Utility| {
+        let mut upom = Box::new(Upom::<D, 16, 512>::new(n, u, seed));
+        upom.sense = sense;
+        upom
+    };
     let chooser: Box<dyn Choose<D>> = match k {
         0 => Box::new(rae_core::FirstApplicable),
         1 => Box::new(Lookahead::<D, 16, 64>::new(20_000)),
@@ -232,9 +268,10 @@ type RowOf = fn(usize, u32, u64) -> Row;
 /// The table of every chooser on each domain, as printed by `rae-host upom`.
 pub fn table(problems: u32, seed: u64) -> String {
     let mut out = String::new();
-    let domains: [(&str, RowOf); 2] = [
+    let domains: [(&str, RowOf); 3] = [
         ("slippery docks", slippery_row),
         ("chargeable robot", charger_row),
+        ("fetch, unreliable sensing", sensing_row),
     ];
     for (name, f) in domains {
         out += &format!(

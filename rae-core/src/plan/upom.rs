@@ -100,6 +100,11 @@ pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
     pub utility: Utility,
     /// The exploration constant `C` of UCB.
     pub exploration: f32,
+    /// What a rollout imagines a successful command senses beyond its model's effects
+    /// ([`no_sensing`] by default). A domain whose commands reveal what the actor does not
+    /// know (where an object is) gives its own, drawing from the rollout's generator, as the
+    /// authors' simulator samples what `perceive` shows when it plans (`SenseObjects`).
+    pub sense: fn(&D::Command, &mut D::State, &mut Rng),
     /// Decisions made so far.
     pub decisions: u32,
     /// Rollouts run so far, over all decisions.
@@ -124,6 +129,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             max_steps: 512,
             utility,
             exploration: core::f32::consts::SQRT_2,
+            sense: no_sensing::<D>,
             decisions: 0,
             total_rollouts: 0,
             _domain: core::marker::PhantomData,
@@ -320,6 +326,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                     if self.rng.next_u16() < D::failure(&c) || !sample::<D>(&c, s) {
                         return 0.0;
                     }
+                    (self.sense)(&c, s, &mut self.rng);
                 }
                 // A goal that holds needs nothing, as in the engine.
                 Step::Task(sub) if D::kind(&sub) == Kind::Goal && D::holds(&sub, s) => {}
@@ -350,6 +357,11 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         }
         0.0
     }
+}
+
+/// A command senses nothing beyond its model: the default of [`Upom::sense`].
+pub fn no_sensing<D: Domain>(command: &D::Command, state: &mut D::State, rng: &mut Rng) {
+    let _ = (command, state, rng);
 }
 
 /// The success outcome of `command` applied to `s`: its model's effects, none without a model
