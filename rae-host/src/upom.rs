@@ -23,7 +23,8 @@
 use rae_core::acting::sim::{run_with, Script, Sim};
 use rae_core::plan::{no_sensing, Lookahead, Rng, Upom, Utility};
 use rae_core::{
-    Choose, CommandId, Domain, Event, Failure, InstanceId, Parents, Rae, Status, Trace,
+    Choose, CommandId, Domain, Event, Failure, InstanceId, Outcome, Parents, Rae, StackId, Status,
+    Trace,
 };
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
@@ -31,15 +32,20 @@ use std::time::{Duration, Instant};
 /// What a failed command costs in the efficiency (the authors' constant).
 pub const FAILED_COMMAND_COST: u32 = 20;
 
-/// A trace that counts what the authors' metrics need, for one task at a time.
+/// A trace that counts what the authors' metrics need, per stack (each external task or
+/// event is one of the authors' stacks).
 pub struct Metrics<D: Domain> {
-    running: HashMap<CommandId, u16>,
+    running: HashMap<CommandId, (StackId, u16)>,
     /// Retries: a failed method replaced by another candidate.
     pub retries: u32,
     /// Every `Retry` pop, cascades included (what the project counted before).
     pub pops: u32,
     /// The summed cost of the commands, failed ones at [`FAILED_COMMAND_COST`].
     pub cost: u32,
+    /// The same, per stack.
+    pub costs: HashMap<StackId, u32>,
+    /// The outcome of each external task or event, with its stack.
+    pub outcomes: Vec<(Option<StackId>, Outcome)>,
     _d: core::marker::PhantomData<D>,
 }
 
@@ -50,8 +56,31 @@ impl<D: Domain> Default for Metrics<D> {
             retries: 0,
             pops: 0,
             cost: 0,
+            costs: HashMap::new(),
+            outcomes: Vec::new(),
             _d: core::marker::PhantomData,
         }
+    }
+}
+
+impl<D: Domain> Metrics<D> {
+    fn add(&mut self, stack: StackId, cost: u32) {
+        self.cost += cost;
+        *self.costs.entry(stack).or_default() += cost;
+    }
+
+    /// Tasks accomplished, and the sum of their efficiencies: 1 / each one's summed cost.
+    pub fn accomplished(&self) -> (u32, f64) {
+        let mut n = 0;
+        let mut efficiency = 0.0;
+        for (stack, outcome) in &self.outcomes {
+            if *outcome == Outcome::Accomplished {
+                n += 1;
+                let cost = stack.and_then(|s| self.costs.get(&s)).copied().unwrap_or(0);
+                efficiency += 1.0 / f64::from(cost.max(1));
+            }
+        }
+        (n, efficiency)
     }
 }
 
@@ -60,23 +89,30 @@ impl<D: Domain> Trace<D> for Metrics<D> {
         match event {
             Event::Push { retry: true, .. } => self.retries += 1,
             Event::Retry { .. } => self.pops += 1,
-            Event::Trigger { id, command, .. } => {
-                self.running.insert(*id, D::cost(command));
+            Event::Trigger { stack, id, command } => {
+                self.running.insert(*id, (*stack, D::cost(command)));
             }
-            Event::TriggerFailed { .. } => self.cost += FAILED_COMMAND_COST,
+            Event::TriggerFailed { stack, .. } => self.add(*stack, FAILED_COMMAND_COST),
             // A body's `fail` is the authors' `fail` command, which costs as a failed one.
             Event::Fail {
+                stack,
                 failure: Failure::Fail,
                 ..
-            } => self.cost += FAILED_COMMAND_COST,
+            } => self.add(*stack, FAILED_COMMAND_COST),
             Event::Status { id, status, .. } => match status {
-                Status::Done => self.cost += u32::from(self.running.remove(id).unwrap_or(1)),
+                Status::Done => {
+                    if let Some((stack, cost)) = self.running.remove(id) {
+                        self.add(stack, u32::from(cost));
+                    }
+                }
                 Status::Failed(_) => {
-                    self.running.remove(id);
-                    self.cost += FAILED_COMMAND_COST;
+                    if let Some((stack, _)) = self.running.remove(id) {
+                        self.add(stack, FAILED_COMMAND_COST);
+                    }
                 }
                 Status::Running => {}
             },
+            Event::Outcome { stack, outcome, .. } => self.outcomes.push((*stack, *outcome)),
             _ => {}
         }
     }
@@ -148,19 +184,19 @@ impl Row {
     }
 }
 
-/// What one task's run gives the metrics: whether it was accomplished, and its trace.
+/// Acts on one problem, `tasks` (external tasks and events with their ticks) from `xi` in
+/// `world`: the trace of its metrics.
 pub fn act_one<D: Domain, W: rae_core::acting::sim::World<D>, C: Choose<D>>(
     xi: D::State,
     world: W,
-    task: D::Task,
+    tasks: &[(u32, D::Task)],
     chooser: &mut C,
-) -> (bool, Metrics<D>) {
-    let tasks = [(0, task)];
-    let mut rae = Rae::<D, 1, 16>::new(xi);
-    let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(&tasks)).expect("no faults");
+) -> Metrics<D> {
+    let mut rae = Rae::<D, 2, 16>::new(xi);
+    let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(tasks)).expect("no faults");
     let mut metrics = Metrics::default();
     run_with(&mut rae, &mut sim, &mut metrics, chooser, 400);
-    (sim.outcomes().0 == 1, metrics)
+    metrics
 }
 
 /// The choosers of the table, by name.
@@ -181,17 +217,18 @@ pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
     use domains::slippery::{sim, Domain as S};
     row(k, problems, seed, no_sensing::<S>, |p, w| {
         let (s, task) = sim::generate(p);
-        (s.clone(), sim::SlipperyWorld::new(s, w), task)
+        (s.clone(), sim::SlipperyWorld::new(s, w), vec![(0, task)])
     })
 }
 
 /// The chargeable robot's row for chooser `k` of [`CHOOSERS`], over `problems` problems from
-/// `seed`.
+/// `seed` (a problem with an emergency counts its event as a task, as the authors count their
+/// stacks); UPOM's rollouts imagine what `perceive` shows with [`domains::charger::sense`].
 pub fn charger_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::charger::{sim, Domain as C};
-    row(k, problems, seed, no_sensing::<C>, |p, w| {
-        let (s, task) = sim::generate(p);
-        (s.clone(), sim::ChargerWorld::new(s, w), task)
+    use domains::charger::{self, sim};
+    row(k, problems, seed, charger::sense, |p, w| {
+        let (known, truth, tasks) = sim::generate(p);
+        (known, sim::ChargerWorld::new(truth, w), tasks)
     })
 }
 
@@ -202,7 +239,7 @@ pub fn sensing_row(k: usize, problems: u32, seed: u64) -> Row {
     use domains::sensing::{self, sim};
     row(k, problems, seed, sensing::sense, |p, w| {
         let (known, truth, task) = sim::generate(p);
-        (known, sim::SensingWorld::new(truth, w), task)
+        (known, sim::SensingWorld::new(truth, w), vec![(0, task)])
     })
 }
 
@@ -215,7 +252,7 @@ fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     problems: u32,
     seed: u64,
     sense: Sense<D>,
-    problem: impl Fn(u64, u64) -> (D::State, W, D::Task),
+    problem: impl Fn(u64, u64) -> (D::State, W, Vec<(u32, D::Task)>),
 ) -> Row {
     let upom = |n: u32, u: Utility| {
         let mut upom = Box::new(Upom::<D, 16, 512>::new(n, u, seed));
@@ -243,15 +280,15 @@ fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     };
     for p in 0..u64::from(problems) {
         // The world's draws are the same for every chooser on a problem.
-        let (s, world, task) = problem(seed.wrapping_add(p), seed ^ (p << 20) ^ 0x5EED);
-        let (ok, m) = act_one(s, world, task, &mut timed);
-        row.tasks += 1;
-        row.accomplished += u32::from(ok);
+        let (s, world, tasks) = problem(seed.wrapping_add(p), seed ^ (p << 20) ^ 0x5EED);
+        let m = act_one(s, world, &tasks, &mut timed);
+        let (accomplished, efficiency) = m.accomplished();
+        // A task the run left without an outcome counts as failed.
+        row.tasks += tasks.len() as u32;
+        row.accomplished += accomplished;
         row.retries += m.retries;
         row.pops += m.pops;
-        if ok {
-            row.efficiency_sum += 1.0 / f64::from(m.cost.max(1));
-        }
+        row.efficiency_sum += efficiency;
     }
     timed.times.sort();
     row.median = timed
