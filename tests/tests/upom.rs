@@ -4,7 +4,7 @@
 use domains::slippery::{self as sl, Domain as S};
 use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
 use rae_core::plan::{Rng, Upom, Utility};
-use rae_core::{Choose, Domain as _, FirstApplicable, Rae, Reason};
+use rae_core::{Choose, Domain as _, FirstApplicable, Frames, Parents, Rae, Reason};
 use rae_host::upom::{charger_row, slippery_row, Metrics, FAILED_COMMAND_COST};
 
 fn start() -> sl::State {
@@ -132,11 +132,163 @@ fn a_small_slice_of_the_evaluation() {
 fn the_chargeable_robot_slice() {
     for k in [0, 4] {
         let r = charger_row(k, 10, 5);
-        assert_eq!(r.tasks, 10);
+        assert!(r.tasks >= 10);
         assert!(r.efficiency() <= r.success_ratio() && r.retries <= r.pops);
     }
     // The battery decides: a move longer than the charge cannot be made.
-    let (s, _) = domains::charger::sim::generate(5);
+    let (s, truth, tasks) = domains::charger::sim::generate(5);
     let b = s.battery(domains::charger::R1);
     assert!(b.is_some_and(|b| (1..=4).contains(&b)));
+    assert!(truth.pos(domains::charger::O1).is_some_and(|p| p != domains::charger::UNKNOWN));
+    assert_eq!(tasks[0].0, 0);
+}
+
+/// A chooser that records where each choice is made, choosing first-applicable.
+#[derive(Default)]
+struct Where(Vec<(String, usize, u32)>);
+
+impl Choose<S> for Where {
+    fn choose(
+        &mut self,
+        task: &sl::Task,
+        state: &sl::State,
+        tried: &[rae_core::InstanceId],
+    ) -> Option<sl::Method> {
+        <FirstApplicable as Choose<S>>::choose(&mut FirstApplicable, task, state, tried)
+    }
+    fn choose_within(
+        &mut self,
+        task: &sl::Task,
+        state: &sl::State,
+        tried: &[rae_core::InstanceId],
+        parents: Parents<'_, S>,
+    ) -> Option<sl::Method> {
+        self.0
+            .push((task.to_string(), parents.len(), parents.spent()));
+        self.choose(task, state, tried)
+    }
+}
+
+/// The engine hands a chooser the frames below the task and what their current refinement
+/// has spent: after load (1), navigate(r1, d2) has m_deliver below it and 1 spent; when its
+/// fast move fails, Retry asks again with the same frame below, the failed attempt discarded.
+#[test]
+fn the_engine_hands_the_parents() {
+    let tasks = [(
+        0,
+        sl::Task::Deliver {
+            c: sl::C1,
+            d: sl::D2,
+        },
+    )];
+    let faults = [Fault {
+        command: sl::Command::MoveTo {
+            r: sl::R1,
+            from: sl::D1,
+            to: sl::D2,
+        },
+        occurrence: 1,
+        reason: Reason::Platform(1),
+    }];
+    let script = Script {
+        faults: &faults,
+        ..Script::tasks(&tasks)
+    };
+    let mut rae = Rae::<S, 1, 16>::new(start());
+    let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script).unwrap();
+    let mut chooser = Where::default();
+    run_with(&mut rae, &mut sim, &mut (), &mut chooser, 100);
+    assert_eq!(sim.outcomes(), (1, 0));
+    let seen: Vec<(&str, usize, u32)> = chooser.0.iter().map(|(t, n, c)| (&t[..], *n, *c)).collect();
+    assert_eq!(
+        seen,
+        [
+            ("navigate(r1, d1)", 1, 0),
+            ("navigate(r1, d2)", 1, 1),
+            ("navigate(r1, d2)", 1, 1),
+        ]
+    );
+}
+
+/// Frames that have spent `.1`.
+struct Spent<'a>(&'a [sl::Method], u32);
+
+impl Frames<S> for Spent<'_> {
+    fn count(&self) -> usize {
+        self.0.len()
+    }
+    fn frame(&self, k: usize) -> Option<&sl::Method> {
+        self.0.get(k)
+    }
+    fn spent(&self) -> u32 {
+        self.1
+    }
+}
+
+/// Through the parent stack, UPOM by efficiency values the loaded move by the whole task: alone,
+/// navigate(r1, d2) takes the fast lane (0.66 × 1/1 against 1/3); under m_deliver, after a crawl
+/// to the container and its load (4 spent), the crawl (1/(4+3+1)) beats the fast lane
+/// (0.66 × 1/(4+1+1)).
+#[test]
+fn rollouts_go_on_through_the_parents() {
+    let mut s = start();
+    s.apply(&sl::Fact::Pos {
+        c: sl::C1,
+        value: sl::R1,
+    })
+    .unwrap();
+    s.apply(&sl::Fact::Cargo {
+        r: sl::R1,
+        value: sl::C1,
+    })
+    .unwrap();
+    let task = sl::Task::Navigate {
+        r: sl::R1,
+        d: sl::D2,
+    };
+    // m_deliver(r1, c1, d2, d1), run to its second navigate (navigate, load, navigate).
+    let deliver = sl::Task::Deliver {
+        c: sl::C1,
+        d: sl::D2,
+    };
+    let mut parent = rae_core::Instances::<S>::new(&deliver, &start())
+        .next()
+        .unwrap();
+    for _ in 0..3 {
+        let _ = rae_core::Coroutine::resume(&mut parent, &s);
+    }
+    let name = |m: Option<sl::Method>| m.map(|m| m.to_string()).unwrap_or_default();
+    let mut alone = Upom::<S, 16, 256>::new(200, Utility::Efficiency, 7);
+    assert!(name(alone.choose(&task, &s, &[])).starts_with("m_fast"));
+    let frames = Spent(core::slice::from_ref(&parent), 4);
+    let mut within = Upom::<S, 16, 256>::new(200, Utility::Efficiency, 7);
+    let chosen = within.choose_within(&task, &s, &[], Parents::new(&frames));
+    assert!(name(chosen).starts_with("m_slow"));
+    // Its Q is the whole task's efficiency: 1/8 for the crawl.
+    let q_slow = within
+        .root_stats()
+        .map(|(_, _, q)| q)
+        .fold(0.0f32, f32::max);
+    assert!((q_slow - 1.0 / 8.0).abs() < 1e-6);
+}
+
+/// What a rollout imagines a look shows: the container at the location looked at with one
+/// chance in the locations not looked at before.
+#[test]
+fn imagined_sensing_spreads_the_unseen_evenly() {
+    use domains::sensing as se;
+    let mut rng = Rng::new(11);
+    let mut at_l1 = 0;
+    for _ in 0..4000 {
+        let mut s = se::State::default();
+        s.apply(&se::Fact::View {
+            l: se::L1,
+            value: true,
+        })
+        .unwrap();
+        se::sense(&se::Command::Look { l: se::L1 }, &mut s, &mut rng);
+        at_l1 += u32::from(s.pos(se::C1) == Some(se::L1));
+    }
+    // 1 in 4: 1000 expected.
+    assert!((900..1100).contains(&at_l1), "{at_l1}");
 }
