@@ -139,7 +139,9 @@ fn the_chargeable_robot_slice() {
     let (s, truth, tasks) = domains::charger::sim::generate(5);
     let b = s.battery(domains::charger::R1);
     assert!(b.is_some_and(|b| (1..=4).contains(&b)));
-    assert!(truth.pos(domains::charger::O1).is_some_and(|p| p != domains::charger::UNKNOWN));
+    assert!(truth
+        .pos(domains::charger::O1)
+        .is_some_and(|p| p != domains::charger::UNKNOWN));
     assert_eq!(tasks[0].0, 0);
 }
 
@@ -199,7 +201,8 @@ fn the_engine_hands_the_parents() {
     let mut chooser = Where::default();
     run_with(&mut rae, &mut sim, &mut (), &mut chooser, 100);
     assert_eq!(sim.outcomes(), (1, 0));
-    let seen: Vec<(&str, usize, u32)> = chooser.0.iter().map(|(t, n, c)| (&t[..], *n, *c)).collect();
+    let seen: Vec<(&str, usize, u32)> =
+        chooser.0.iter().map(|(t, n, c)| (&t[..], *n, *c)).collect();
     assert_eq!(
         seen,
         [

@@ -80,23 +80,66 @@ pub fn generate(seed: u64) -> (State, State, Vec<(u32, Task)>) {
     for a in 0..n {
         for b in 0..n {
             let value = a.abs_diff(b) as i32;
-            set(&mut s, Fact::Dist { a: at(a), b: at(b), value });
+            set(
+                &mut s,
+                Fact::Dist {
+                    a: at(a),
+                    b: at(b),
+                    value,
+                },
+            );
         }
     }
     let place = |rng: &mut Rng| at(rng.below(n as u32) as usize);
-    set(&mut s, Fact::Loc { r: R1, value: place(&mut rng) });
-    set(&mut s, Fact::Battery { r: R1, value: 1 + rng.below(4) as i32 });
+    set(
+        &mut s,
+        Fact::Loc {
+            r: R1,
+            value: place(&mut rng),
+        },
+    );
+    set(
+        &mut s,
+        Fact::Battery {
+            r: R1,
+            value: 1 + rng.below(4) as i32,
+        },
+    );
     if rng.below(3) == 0 {
         let l = place(&mut rng);
         set(&mut s, Fact::Loc { r: R2, value: l });
-        set(&mut s, Fact::Pos { i: CHARGER, value: R2 });
-        set(&mut s, Fact::Load { r: R2, value: CHARGER });
+        set(
+            &mut s,
+            Fact::Pos {
+                i: CHARGER,
+                value: R2,
+            },
+        );
+        set(
+            &mut s,
+            Fact::Load {
+                r: R2,
+                value: CHARGER,
+            },
+        );
     } else {
-        set(&mut s, Fact::Pos { i: CHARGER, value: place(&mut rng) });
+        set(
+            &mut s,
+            Fact::Pos {
+                i: CHARGER,
+                value: place(&mut rng),
+            },
+        );
     }
     let object = place(&mut rng);
     let mut truth = s.clone();
-    set(&mut truth, Fact::Pos { i: O1, value: object });
+    set(
+        &mut truth,
+        Fact::Pos {
+            i: O1,
+            value: object,
+        },
+    );
     let known = if rng.below(2) == 0 { truth.clone() } else { s };
     let mut tasks = vec![(0, Task::Fetch { r: R1, o: O1 })];
     if rng.below(3) == 0 {
