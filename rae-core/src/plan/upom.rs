@@ -143,17 +143,22 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
 
     /// The root's statistics after the last decision: each tried instance, its visits and `Q`.
     pub fn root_stats(&self) -> impl Iterator<Item = (InstanceId, u32, f32)> + '_ {
-        self.children(NONE).map(|k| {
-            let n = &self.nodes[k as usize];
-            (n.instance, n.visits, n.q)
-        })
+        self.children(NONE)
+            .filter_map(|k| self.node(k))
+            .map(|n| (n.instance, n.visits, n.q))
+    }
+
+    /// Node `k`: every number the pool hands out is one of its nodes, and a missing one reads
+    /// as no node (never a panic).
+    fn node(&self, k: u16) -> Option<&Node> {
+        self.nodes.get(usize::from(k))
     }
 
     fn first_child(&self, parent: u16) -> u16 {
         if parent == NONE {
             self.roots
         } else {
-            self.nodes[parent as usize].first_child
+            self.node(parent).map_or(NONE, |n| n.first_child)
         }
     }
 
@@ -162,7 +167,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         core::iter::from_fn(move || {
             let here = k;
             (here != NONE).then(|| {
-                k = self.nodes[here as usize].next_sibling;
+                k = self.node(here).map_or(NONE, |n| n.next_sibling);
                 here
             })
         })
@@ -170,7 +175,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
 
     fn child(&self, parent: u16, instance: InstanceId) -> Option<u16> {
         self.children(parent)
-            .find(|&k| self.nodes[k as usize].instance == instance)
+            .find(|&k| self.node(k).is_some_and(|n| n.instance == instance))
     }
 
     /// A new child of `parent` for `instance`, or `None` with the pool full.
@@ -186,8 +191,8 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         self.nodes.push(node).ok()?;
         if parent == NONE {
             self.roots = k;
-        } else {
-            self.nodes[parent as usize].first_child = k;
+        } else if let Some(p) = self.nodes.get_mut(usize::from(parent)) {
+            p.first_child = k;
         }
         Some(k)
     }
@@ -225,8 +230,10 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         // Every candidate has a node: UCB over them.
         let (total, q_max) = candidates()
             .filter_map(|m| self.child(parent, m.instance()))
-            .map(|k| &self.nodes[k as usize])
-            .fold((0u32, 0.0f32), |(t, q), n| (t + n.visits, q.max(n.q)));
+            .filter_map(|k| self.node(k))
+            .fold((0u32, 0.0f32), |(t, q), n| {
+                (t.saturating_add(n.visits), q.max(n.q))
+            });
         let ln_n = libm::logf(total.max(1) as f32);
         // Exploration in the units of the utility: efficiencies are small fractions, beside
         // which a bare C would make every choice uniform and every Q an average over random
@@ -234,10 +241,12 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         let c = self.exploration * if q_max > 0.0 { q_max } else { 1.0 };
         let mut best: Option<(D::Method, u16, f32)> = None;
         for m in candidates() {
-            let Some(k) = self.child(parent, m.instance()) else {
+            let Some((k, n)) = self
+                .child(parent, m.instance())
+                .and_then(|k| Some((k, self.node(k)?)))
+            else {
                 continue;
             };
-            let n = &self.nodes[k as usize];
             let score = n.q + c * libm::sqrtf(ln_n / n.visits.max(1) as f32);
             if best.as_ref().is_none_or(|b| score > b.2) {
                 best = Some((m, k, score));
@@ -271,9 +280,10 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         }
         let utility = self.simulate(&mut s, &mut stack, &mut path, &mut grown, parents.spent());
         for &k in &path {
-            let n = &mut self.nodes[k as usize];
-            n.visits += 1;
-            n.q += (utility - n.q) / n.visits as f32;
+            if let Some(n) = self.nodes.get_mut(usize::from(k)) {
+                n.visits = n.visits.saturating_add(1);
+                n.q += (utility - n.q) / n.visits as f32;
+            }
         }
     }
 
