@@ -5,7 +5,8 @@
 //! where SeRPE applies a command's deterministic model, a rollout *samples* the command's
 //! weighted model ([`Domain::failure`]): the `fail` outcome ends the rollout with utility 0,
 //! the other applies [`Domain::model`]'s effects and adds [`Domain::cost`]. Every subtask is a
-//! choice point; its instances are picked by UCB, `Q(m) + C·sqrt(ln N / N(m))`, untried first,
+//! choice point; its instances are picked by UCB, `Q(m) + C·Q*·sqrt(ln N / N(m))` (`Q*` the
+//! best `Q` among them, so that exploration is in the units of the utility), untried first,
 //! with statistics kept in a fixed pool of `NODES` nodes that grows one node per rollout. Out of
 //! the tree, or with the pool full, the rollout goes on with a uniform random choice and adds no
 //! node. After the budget of rollouts, the root instance with the best `Q` is taken.
@@ -14,6 +15,11 @@
 //! about ([`Choose::choose_within`]), copies of which resume once the task is done, so a choice
 //! is valued by its effect on the whole external task, and efficiency counts what those frames
 //! have spent already, as the authors' rollouts (replaying the task from its root) do.
+//!
+//! What a command senses (where an unseen object is) is in no model; [`Upom::sense`] lets a
+//! domain say what a rollout imagines it shows. A rollout that reaches a `wait_until` whose test
+//! does not hold ends with utility 0: the other stacks that would make it hold are not
+//! simulated.
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
 use crate::acting::engine::{Choose, FirstApplicable, Parents};
