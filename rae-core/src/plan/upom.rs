@@ -5,8 +5,7 @@
 //! where SeRPE applies a command's deterministic model, a rollout *samples* the command's
 //! weighted model ([`Domain::failure`]): the `fail` outcome ends the rollout with utility 0,
 //! the other applies [`Domain::model`]'s effects and adds [`Domain::cost`]. Every subtask is a
-//! choice point; its instances are picked by UCB, `Q(m) + C·Q*·sqrt(ln N / N(m))` (`Q*` the
-//! best `Q` among them, so that exploration is in the units of the utility), untried first,
+//! choice point; its instances are picked by UCB, `Q(m) + C·sqrt(ln N / N(m))`, untried first,
 //! with statistics kept in a fixed pool of `NODES` nodes that grows one node per rollout. Out of
 //! the tree, or with the pool full, the rollout goes on with a uniform random choice and adds no
 //! node. After the budget of rollouts, the root instance with the best `Q` is taken.
@@ -234,17 +233,15 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             return Some((m, node));
         }
         // Every candidate has a node: UCB over them.
-        let (total, q_max) = candidates()
+        let total = candidates()
             .filter_map(|m| self.child(parent, m.instance()))
             .filter_map(|k| self.node(k))
-            .fold((0u32, 0.0f32), |(t, q), n| {
-                (t.saturating_add(n.visits), q.max(n.q))
-            });
+            .fold(0u32, |t, n| t.saturating_add(n.visits));
         let ln_n = libm::logf(total.max(1) as f32);
-        // Exploration in the units of the utility: efficiencies are small fractions, beside
-        // which a bare C would make every choice uniform and every Q an average over random
-        // continuations rather than the value of the best one.
-        let c = self.exploration * if q_max > 0.0 { q_max } else { 1.0 };
+        // A bare C, as the authors' UCB: scaling it by the best Q (exploration in the units of
+        // a small efficiency) changed no row of `rae-host upom --problems 10000` beyond its
+        // noise.
+        let c = self.exploration;
         let mut best: Option<(D::Method, u16, f32)> = None;
         for m in candidates() {
             let Some((k, n)) = self
