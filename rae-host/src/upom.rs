@@ -254,17 +254,7 @@ fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     sense: Sense<D>,
     problem: impl Fn(u64, u64) -> (D::State, W, Vec<(u32, D::Task)>),
 ) -> Row {
-    let upom = |n: u32, u: Utility| {
-        let mut upom = Box::new(Upom::<D, 16, 512>::new(n, u, seed));
-        upom.sense = sense;
-        upom
-    };
-    let chooser: Box<dyn Choose<D>> = match k {
-        0 => Box::new(rae_core::FirstApplicable),
-        1 => Box::new(Lookahead::<D, 16, 64>::new(20_000)),
-        2..=4 => upom([5, 25, 100][k - 2], Utility::Efficiency),
-        _ => upom([5, 25, 100][k - 5], Utility::Success),
-    };
+    let chooser = chooser::<D>(k, seed, sense);
     let mut timed = Timed {
         inner: chooser,
         times: Vec::new(),
@@ -299,6 +289,102 @@ fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     row
 }
 
+/// Chooser `k` of [`CHOOSERS`], UPOM's drawing from `seed` and imagining with `sense`.
+fn chooser<D: Domain>(k: usize, seed: u64, sense: Sense<D>) -> Box<dyn Choose<D>> {
+    let upom = |n: u32, u: Utility| {
+        let mut upom = Box::new(Upom::<D, 16, 512>::new(n, u, seed));
+        upom.sense = sense;
+        upom
+    };
+    match k {
+        0 => Box::new(rae_core::FirstApplicable),
+        1 => Box::new(Lookahead::<D, 16, 64>::new(20_000)),
+        2..=4 => upom([5, 25, 100][k - 2], Utility::Efficiency),
+        _ => upom([5, 25, 100][k - 5], Utility::Success),
+    }
+}
+
+/// The expected metrics of one chooser over problems: each problem's, over every sequence of
+/// the world's draws, weighted by its chance, then summed over the problems.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expected {
+    /// The chooser's name.
+    pub name: String,
+    /// Tasks.
+    pub tasks: u32,
+    /// The expected number of tasks accomplished.
+    pub accomplished: f64,
+    /// The expected number of retries.
+    pub retries: f64,
+    /// The expected sum of the tasks' efficiencies.
+    pub efficiency_sum: f64,
+}
+
+impl Expected {
+    /// Expected success ratio.
+    pub fn success_ratio(&self) -> f64 {
+        self.accomplished / f64::from(self.tasks.max(1))
+    }
+    /// Expected retry ratio.
+    pub fn retry_ratio(&self) -> f64 {
+        self.retries / f64::from(self.tasks.max(1))
+    }
+    /// Expected efficiency.
+    pub fn efficiency(&self) -> f64 {
+        self.efficiency_sum / f64::from(self.tasks.max(1))
+    }
+}
+
+/// The slippery docks' expected metrics for chooser `k` of [`CHOOSERS`] over `problems`
+/// problems from `seed`: on each problem, every sequence of slips is acted on (a branch at each
+/// move that may slip, weighted by its chance), a fresh chooser drawing from the same seed on
+/// each, so that UPOM's choices along a shared prefix are the same. Free of the world's noise,
+/// which at 50 problems is larger than the gaps between choosers.
+pub fn slippery_expected(k: usize, problems: u32, seed: u64) -> Expected {
+    use domains::slippery::{sim, Domain as S};
+    let mut e = Expected {
+        name: CHOOSERS[k].to_string(),
+        tasks: 0,
+        accomplished: 0.0,
+        retries: 0.0,
+        efficiency_sum: 0.0,
+    };
+    for p in 0..u64::from(problems) {
+        let (s, task) = sim::generate(seed.wrapping_add(p));
+        let tasks = [(0, task)];
+        e.tasks += 1;
+        let mut todo = vec![(Vec::<bool>::new(), 1.0f64)];
+        while let Some((slips, chance)) = todo.pop() {
+            let world = sim::SlipperyWorld::given(s.clone(), slips.clone());
+            let mut rae = Rae::<S, 2, 16>::new(s.clone());
+            let mut sim: Sim<'_, S, _> = Sim::new(world, Script::tasks(&tasks)).expect("no faults");
+            let mut m = Metrics::default();
+            let mut c = Timed {
+                inner: chooser::<S>(k, seed ^ p, no_sensing::<S>),
+                times: Vec::new(),
+            };
+            run_with(&mut rae, &mut sim, &mut m, &mut c, 400);
+            let asked = sim.world().asked();
+            // A draw past those given: branch on it (both outcomes), else this is a leaf.
+            if let Some(&q) = asked.get(slips.len()) {
+                let q = f64::from(q) / 65536.0;
+                let mut slipped = slips.clone();
+                slipped.push(true);
+                let mut held = slips;
+                held.push(false);
+                todo.push((slipped, chance * q));
+                todo.push((held, chance * (1.0 - q)));
+            } else {
+                let (accomplished, efficiency) = m.accomplished();
+                e.accomplished += chance * f64::from(accomplished);
+                e.retries += chance * f64::from(m.retries);
+                e.efficiency_sum += chance * efficiency;
+            }
+        }
+    }
+    e
+}
+
 /// A domain's row for chooser `k`, over `problems` problems from `seed`.
 type RowOf = fn(usize, u32, u64) -> Row;
 
@@ -328,6 +414,20 @@ pub fn table(problems: u32, seed: u64) -> String {
             );
         }
         out += "\n";
+    }
+    out += &format!(
+        "slippery docks, expected over every sequence of slips, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10}\n",
+        "chooser", "success", "retry", "efficiency"
+    );
+    for k in 0..CHOOSERS.len() {
+        let e = slippery_expected(k, problems, seed);
+        out += &format!(
+            "{:<18} {:>8.3} {:>8.3} {:>10.4}\n",
+            e.name,
+            e.success_ratio(),
+            e.retry_ratio(),
+            e.efficiency()
+        );
     }
     out
 }

@@ -5,7 +5,7 @@ use domains::slippery::{self as sl, Domain as S};
 use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
 use rae_core::plan::{Rng, Upom, Utility};
 use rae_core::{Choose, Domain as _, FirstApplicable, Frames, Parents, Rae, Reason};
-use rae_host::upom::{charger_row, slippery_row, Metrics, FAILED_COMMAND_COST};
+use rae_host::upom::{charger_row, slippery_expected, slippery_row, Metrics, FAILED_COMMAND_COST};
 
 fn start() -> sl::State {
     let mut s = sl::State::default();
@@ -294,4 +294,31 @@ fn imagined_sensing_spreads_the_unseen_evenly() {
     }
     // 1 in 4: 1000 expected.
     assert!((900..1100).contains(&at_l1), "{at_l1}");
+}
+
+/// The expected metrics over every sequence of slips: first-applicable's success is exactly the
+/// chance that the one loaded fast move holds (an empty-handed slip is retried by crawling).
+#[test]
+fn expected_metrics_enumerate_the_slips() {
+    let first = slippery_expected(0, 20, 1);
+    let mv = sl::Command::MoveTo {
+        r: sl::R1,
+        from: sl::D1,
+        to: sl::D2,
+    };
+    let hold = 1.0 - f64::from(S::failure(&mv)) / 65536.0;
+    assert_eq!(first.tasks, 20);
+    assert!((first.success_ratio() - hold).abs() < 1e-9);
+    assert!(first.efficiency() <= first.success_ratio());
+}
+
+/// The target on the slippery docks, free of the world's noise: on the 50 problems of seed 1,
+/// UPOM by efficiency at 100 rollouts expects at least SeRPE lookahead's success ratio and
+/// efficiency.
+#[test]
+fn upom_meets_serpe_on_the_slippery_docks_in_expectation() {
+    let serpe = slippery_expected(1, 50, 1);
+    let upom = slippery_expected(4, 50, 1);
+    assert!(upom.success_ratio() >= serpe.success_ratio());
+    assert!(upom.efficiency() >= serpe.efficiency());
 }

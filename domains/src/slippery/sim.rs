@@ -6,12 +6,22 @@ use rae_core::acting::sim::World;
 use rae_core::plan::Rng;
 use rae_core::{Domain as _, Reason};
 
-/// The true world: the state, and the generator its slips are drawn from.
+/// The true world: the state, and where its slips come from.
 #[derive(Clone, Debug)]
 pub struct SlipperyWorld {
     /// The true state.
     pub truth: State,
-    rng: Rng,
+    draws: Draws,
+}
+
+/// Where a world's slips come from.
+#[derive(Clone, Debug)]
+enum Draws {
+    /// Drawn from a seeded generator.
+    Seeded(Rng),
+    /// Given in order (`true`: it slips), for enumerating every sequence of slips; past the
+    /// end, nothing slips. `asked` holds the chance of each draw asked for, in 65536ths.
+    Given { slips: Vec<bool>, asked: Vec<u16> },
 }
 
 /// The failure code of a slip.
@@ -22,7 +32,40 @@ impl SlipperyWorld {
     pub fn new(truth: State, seed: u64) -> Self {
         SlipperyWorld {
             truth,
-            rng: Rng::new(seed),
+            draws: Draws::Seeded(Rng::new(seed)),
+        }
+    }
+
+    /// A world in `truth` whose commands that may slip slip as `slips` says, in order; past
+    /// its end, none slips.
+    pub fn given(truth: State, slips: Vec<bool>) -> Self {
+        SlipperyWorld {
+            truth,
+            draws: Draws::Given {
+                slips,
+                asked: Vec::new(),
+            },
+        }
+    }
+
+    /// For a world made by [`SlipperyWorld::given`]: the chance (in 65536ths) of each slip
+    /// that its commands asked for, given or not.
+    pub fn asked(&self) -> &[u16] {
+        match &self.draws {
+            Draws::Given { asked, .. } => asked,
+            Draws::Seeded(_) => &[],
+        }
+    }
+
+    fn slips(&mut self, command: &Command) -> bool {
+        let chance = Domain::failure(command);
+        match &mut self.draws {
+            Draws::Seeded(rng) => rng.next_u16() < chance,
+            Draws::Given { .. } if chance == 0 => false,
+            Draws::Given { slips, asked } => {
+                asked.push(chance);
+                slips.get(asked.len() - 1).copied().unwrap_or(false)
+            }
         }
     }
 }
@@ -35,7 +78,7 @@ impl World<Domain> for SlipperyWorld {
     fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
         let effects = rae_core::acting::model::effects::<Domain>(command, &self.truth)
             .map_err(|_| Reason::Precondition)?;
-        if self.rng.next_u16() < Domain::failure(command) {
+        if self.slips(command) {
             // A slip loses what the robot carries.
             if let Command::MoveTo { r, .. } = *command {
                 if let Some(c) = self.truth.cargo(r).filter(|c| *c != Obj::NIL) {
