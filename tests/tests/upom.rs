@@ -322,3 +322,94 @@ fn upom_meets_serpe_on_the_slippery_docks_in_expectation() {
     assert!(upom.success_ratio() >= serpe.success_ratio());
     assert!(upom.efficiency() >= serpe.efficiency());
 }
+
+/// The chargeable robot carries the charger: with an empty battery it hauls to the object on
+/// the charger's power, puts the charger down and takes the object.
+#[test]
+fn the_charger_carried_powers_the_move() {
+    use domains::charger::{self as ch, Domain as C};
+    let mut s = ch::State::default();
+    for f in [
+        ch::Fact::Battery {
+            r: ch::R1,
+            value: 0,
+        },
+        ch::Fact::Dist {
+            a: ch::L1,
+            b: ch::L3,
+            value: 2,
+        },
+        ch::Fact::Pos {
+            i: ch::CHARGER,
+            value: ch::R1,
+        },
+        ch::Fact::Load {
+            r: ch::R1,
+            value: ch::CHARGER,
+        },
+        ch::Fact::Pos {
+            i: ch::O1,
+            value: ch::L3,
+        },
+    ] {
+        s.apply(&f).unwrap();
+    }
+    let tasks = [(
+        0,
+        ch::Task::Fetch {
+            r: ch::R1,
+            o: ch::O1,
+        },
+    )];
+    let mut rae = Rae::<C, 2, 16>::new(s.clone());
+    let mut sim: Sim<'_, C, _> = Sim::new(ModelWorld::new(s), Script::tasks(&tasks)).unwrap();
+    run_with(&mut rae, &mut sim, &mut (), &mut FirstApplicable, 100);
+    assert_eq!(sim.outcomes(), (1, 0));
+    let xi = rae.state();
+    assert_eq!(xi.loc(ch::R1), Some(ch::L3));
+    assert_eq!(xi.battery(ch::R1), Some(0));
+    assert_eq!(xi.pos(ch::CHARGER), Some(ch::L3));
+    assert_eq!(xi.pos(ch::O1), Some(ch::R1));
+}
+
+/// An emergency: the robot drops what it holds, hurries there on its battery and addresses
+/// it, which ends the emergency.
+#[test]
+fn an_emergency_drops_the_load() {
+    use domains::charger::{self as ch, Domain as C};
+    let mut s = ch::State::default();
+    for f in [
+        ch::Fact::Dist {
+            a: ch::L1,
+            b: ch::L2,
+            value: 1,
+        },
+        ch::Fact::Pos {
+            i: ch::O1,
+            value: ch::R1,
+        },
+        ch::Fact::Load {
+            r: ch::R1,
+            value: ch::O1,
+        },
+    ] {
+        s.apply(&f).unwrap();
+    }
+    let tasks = [(
+        0,
+        ch::Task::Emergency {
+            r: ch::R1,
+            l: ch::L2,
+            i: 1,
+        },
+    )];
+    let mut rae = Rae::<C, 2, 16>::new(s.clone());
+    let mut sim: Sim<'_, C, _> = Sim::new(ModelWorld::new(s), Script::tasks(&tasks)).unwrap();
+    run_with(&mut rae, &mut sim, &mut (), &mut FirstApplicable, 100);
+    assert_eq!(sim.outcomes(), (1, 0));
+    let xi = rae.state();
+    assert_eq!(xi.pos(ch::O1), Some(ch::L1));
+    assert_eq!(xi.loc(ch::R1), Some(ch::L2));
+    assert_eq!(xi.battery(ch::R1), Some(3));
+    assert_eq!(xi.emergency_handling(ch::R1), Some(false));
+}
