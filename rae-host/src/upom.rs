@@ -1,33 +1,51 @@
 //! The authors' metrics and the evaluation of `rae-host upom`: seeded random problems of the
-//! slippery docks and of the chargeable robot acted on with first-applicable, SeRPE lookahead
-//! and UPOM.
+//! slippery docks, the chargeable robot and fetch with unreliable sensing, acted on with
+//! first-applicable, SeRPE lookahead and UPOM.
 //!
-//! The metrics, as Patra et al. define them:
-//! - success ratio: tasks accomplished / tasks;
-//! - retry ratio: retries / tasks, a retry counted only when a method failed and `Retry` found
-//!   another candidate (a [`Event::Push`] by `Retry`); every pop of a failure cascading up the
-//!   stack is counted apart, as [`Metrics::pops`];
-//! - efficiency: per task, 1 / the sum of the declared costs of its commands, a failed command
-//!   costing [`FAILED_COMMAND_COST`], and 0 for a task that failed; averaged over tasks.
+//! The metrics, as Patra et al. define them in their code (`patras91/rae_release`, commit
+//! 0e5faff), checked against it:
+//! - success ratio: tasks accomplished / tasks (`actors/RAE/RAE.py`,
+//!   `PrintResultSummaryVersion1`: `succ` over `succ + fail`);
+//! - retry ratio: retries / tasks, a retry counted when a method failed and another candidate
+//!   for its task remains (`actors/RAE/RAE1Stack.py`, `DoTask_Acting`: the loop breaks when
+//!   `candidates == []`, else a `Failure` adds 1 to `RetryCount`): here a [`Event::Push`] by
+//!   `Retry`. Every pop of a failure cascading up the stack is counted apart, as
+//!   [`Metrics::pops`];
+//! - efficiency: per task, 1 / the sum of the declared costs of its commands, failed attempts
+//!   included (`DoCommand_Acting` composes `AddEfficiency(e1, e2) = e1·e2/(e1+e2)`, the
+//!   reciprocal of summed costs, with `GetEfficiency` = 1 / `DURATION.COUNTER[cmd]`), a failed
+//!   command costing [`FAILED_COMMAND_COST`] (`GetFailureEfficiency` returns 1/20, for a
+//!   command that failed and for their `fail` command, which a body's `fail` is here), and 0
+//!   for a task that failed (`RAE1Main`: `SetEfficiency(0)` on `Failure`); summed over tasks
+//!   (`effTotal`) and divided by the tasks. Their methods may carry a cost of their own
+//!   (`m.cost`); none of their benchmark methods does, and ours have none.
 
 use rae_core::acting::sim::{run_with, Script, Sim};
-use rae_core::plan::{Lookahead, Upom, Utility};
-use rae_core::{Choose, CommandId, Domain, Event, InstanceId, Rae, Status, Trace};
+use rae_core::plan::{no_sensing, Lookahead, Rng, Upom, Utility};
+use rae_core::{
+    Choose, CommandId, Domain, Event, Failure, InstanceId, Outcome, Parents, Rae, StackId, Status,
+    Trace,
+};
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 /// What a failed command costs in the efficiency (the authors' constant).
 pub const FAILED_COMMAND_COST: u32 = 20;
 
-/// A trace that counts what the authors' metrics need, for one task at a time.
+/// A trace that counts what the authors' metrics need, per stack (each external task or
+/// event is one of the authors' stacks).
 pub struct Metrics<D: Domain> {
-    running: HashMap<CommandId, u16>,
+    running: HashMap<CommandId, (StackId, u16)>,
     /// Retries: a failed method replaced by another candidate.
     pub retries: u32,
     /// Every `Retry` pop, cascades included (what the project counted before).
     pub pops: u32,
     /// The summed cost of the commands, failed ones at [`FAILED_COMMAND_COST`].
     pub cost: u32,
+    /// The same, per stack.
+    pub costs: HashMap<StackId, u32>,
+    /// The outcome of each external task or event, with its stack.
+    pub outcomes: Vec<(Option<StackId>, Outcome)>,
     _d: core::marker::PhantomData<D>,
 }
 
@@ -38,8 +56,31 @@ impl<D: Domain> Default for Metrics<D> {
             retries: 0,
             pops: 0,
             cost: 0,
+            costs: HashMap::new(),
+            outcomes: Vec::new(),
             _d: core::marker::PhantomData,
         }
+    }
+}
+
+impl<D: Domain> Metrics<D> {
+    fn add(&mut self, stack: StackId, cost: u32) {
+        self.cost += cost;
+        *self.costs.entry(stack).or_default() += cost;
+    }
+
+    /// Tasks accomplished, and the sum of their efficiencies: 1 / each one's summed cost.
+    pub fn accomplished(&self) -> (u32, f64) {
+        let mut n = 0;
+        let mut efficiency = 0.0;
+        for (stack, outcome) in &self.outcomes {
+            if *outcome == Outcome::Accomplished {
+                n += 1;
+                let cost = stack.and_then(|s| self.costs.get(&s)).copied().unwrap_or(0);
+                efficiency += 1.0 / f64::from(cost.max(1));
+            }
+        }
+        (n, efficiency)
     }
 }
 
@@ -48,18 +89,30 @@ impl<D: Domain> Trace<D> for Metrics<D> {
         match event {
             Event::Push { retry: true, .. } => self.retries += 1,
             Event::Retry { .. } => self.pops += 1,
-            Event::Trigger { id, command, .. } => {
-                self.running.insert(*id, D::cost(command));
+            Event::Trigger { stack, id, command } => {
+                self.running.insert(*id, (*stack, D::cost(command)));
             }
-            Event::TriggerFailed { .. } => self.cost += FAILED_COMMAND_COST,
+            Event::TriggerFailed { stack, .. } => self.add(*stack, FAILED_COMMAND_COST),
+            // A body's `fail` is the authors' `fail` command, which costs as a failed one.
+            Event::Fail {
+                stack,
+                failure: Failure::Fail,
+                ..
+            } => self.add(*stack, FAILED_COMMAND_COST),
             Event::Status { id, status, .. } => match status {
-                Status::Done => self.cost += u32::from(self.running.remove(id).unwrap_or(1)),
+                Status::Done => {
+                    if let Some((stack, cost)) = self.running.remove(id) {
+                        self.add(stack, u32::from(cost));
+                    }
+                }
                 Status::Failed(_) => {
-                    self.running.remove(id);
-                    self.cost += FAILED_COMMAND_COST;
+                    if let Some((stack, _)) = self.running.remove(id) {
+                        self.add(stack, FAILED_COMMAND_COST);
+                    }
                 }
                 Status::Running => {}
             },
+            Event::Outcome { stack, outcome, .. } => self.outcomes.push((*stack, *outcome)),
             _ => {}
         }
     }
@@ -80,8 +133,18 @@ impl<D: Domain> Choose<D> for Timed<D> {
         state: &D::State,
         tried: &[InstanceId],
     ) -> Option<D::Method> {
+        self.choose_within(task, state, tried, Parents::none())
+    }
+
+    fn choose_within(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) -> Option<D::Method> {
         let t = Instant::now();
-        let m = self.inner.choose(task, state, tried);
+        let m = self.inner.choose_within(task, state, tried, parents);
         self.times.push(t.elapsed());
         m
     }
@@ -121,19 +184,19 @@ impl Row {
     }
 }
 
-/// What one task's run gives the metrics: whether it was accomplished, and its trace.
+/// Acts on one problem, `tasks` (external tasks and events with their ticks) from `xi` in
+/// `world`: the trace of its metrics.
 pub fn act_one<D: Domain, W: rae_core::acting::sim::World<D>, C: Choose<D>>(
     xi: D::State,
     world: W,
-    task: D::Task,
+    tasks: &[(u32, D::Task)],
     chooser: &mut C,
-) -> (bool, Metrics<D>) {
-    let tasks = [(0, task)];
-    let mut rae = Rae::<D, 1, 16>::new(xi);
-    let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(&tasks)).expect("no faults");
+) -> Metrics<D> {
+    let mut rae = Rae::<D, 2, 16>::new(xi);
+    let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(tasks)).expect("no faults");
     let mut metrics = Metrics::default();
     run_with(&mut rae, &mut sim, &mut metrics, chooser, 400);
-    (sim.outcomes().0 == 1, metrics)
+    metrics
 }
 
 /// The choosers of the table, by name.
@@ -151,37 +214,47 @@ pub const CHOOSERS: [&str; 8] = [
 /// The slippery docks' row for chooser `k` of [`CHOOSERS`], over `problems` problems from
 /// `seed`.
 pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::slippery::sim;
-    row(k, problems, seed, |p, w| {
+    use domains::slippery::{sim, Domain as S};
+    row(k, problems, seed, no_sensing::<S>, |p, w| {
         let (s, task) = sim::generate(p);
-        (s.clone(), sim::SlipperyWorld::new(s, w), task)
+        (s.clone(), sim::SlipperyWorld::new(s, w), vec![(0, task)])
     })
 }
 
 /// The chargeable robot's row for chooser `k` of [`CHOOSERS`], over `problems` problems from
-/// `seed`.
+/// `seed` (a problem with an emergency counts its event as a task, as the authors count their
+/// stacks); UPOM's rollouts imagine what `perceive` shows with [`domains::charger::sense`].
 pub fn charger_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::charger::sim;
-    row(k, problems, seed, |p, w| {
-        let (s, task) = sim::generate(p);
-        (s.clone(), sim::ChargerWorld::new(s, w), task)
+    use domains::charger::{self, sim};
+    row(k, problems, seed, charger::sense, |p, w| {
+        let (known, truth, tasks) = sim::generate(p);
+        (known, sim::ChargerWorld::new(truth, w), tasks)
     })
 }
+
+/// Fetch with unreliable sensing's row for chooser `k` of [`CHOOSERS`], over `problems`
+/// problems from `seed`; UPOM's rollouts imagine what a look shows with
+/// [`domains::sensing::sense`].
+pub fn sensing_row(k: usize, problems: u32, seed: u64) -> Row {
+    use domains::sensing::{self, sim};
+    row(k, problems, seed, sensing::sense, |p, w| {
+        let (known, truth, task) = sim::generate(p);
+        (known, sim::SensingWorld::new(truth, w), vec![(0, task)])
+    })
+}
+
+/// What UPOM's rollouts imagine a command senses.
+type Sense<D> = fn(&<D as Domain>::Command, &mut <D as Domain>::State, &mut Rng);
 
 /// Chooser `k` over `problems` problems of `problem(seed of the problem, seed of its world)`.
 fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     k: usize,
     problems: u32,
     seed: u64,
-    problem: impl Fn(u64, u64) -> (D::State, W, D::Task),
+    sense: Sense<D>,
+    problem: impl Fn(u64, u64) -> (D::State, W, Vec<(u32, D::Task)>),
 ) -> Row {
-    let upom = |n: u32, u: Utility| Box::new(Upom::<D, 16, 512>::new(n, u, seed));
-    let chooser: Box<dyn Choose<D>> = match k {
-        0 => Box::new(rae_core::FirstApplicable),
-        1 => Box::new(Lookahead::<D, 16, 64>::new(20_000)),
-        2..=4 => upom([5, 25, 100][k - 2], Utility::Efficiency),
-        _ => upom([5, 25, 100][k - 5], Utility::Success),
-    };
+    let chooser = chooser::<D>(k, seed, sense);
     let mut timed = Timed {
         inner: chooser,
         times: Vec::new(),
@@ -197,15 +270,15 @@ fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     };
     for p in 0..u64::from(problems) {
         // The world's draws are the same for every chooser on a problem.
-        let (s, world, task) = problem(seed.wrapping_add(p), seed ^ (p << 20) ^ 0x5EED);
-        let (ok, m) = act_one(s, world, task, &mut timed);
-        row.tasks += 1;
-        row.accomplished += u32::from(ok);
+        let (s, world, tasks) = problem(seed.wrapping_add(p), seed ^ (p << 20) ^ 0x5EED);
+        let m = act_one(s, world, &tasks, &mut timed);
+        let (accomplished, efficiency) = m.accomplished();
+        // A task the run left without an outcome counts as failed.
+        row.tasks += tasks.len() as u32;
+        row.accomplished += accomplished;
         row.retries += m.retries;
         row.pops += m.pops;
-        if ok {
-            row.efficiency_sum += 1.0 / f64::from(m.cost.max(1));
-        }
+        row.efficiency_sum += efficiency;
     }
     timed.times.sort();
     row.median = timed
@@ -216,15 +289,112 @@ fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     row
 }
 
+/// Chooser `k` of [`CHOOSERS`], UPOM's drawing from `seed` and imagining with `sense`.
+fn chooser<D: Domain>(k: usize, seed: u64, sense: Sense<D>) -> Box<dyn Choose<D>> {
+    let upom = |n: u32, u: Utility| {
+        let mut upom = Box::new(Upom::<D, 16, 512>::new(n, u, seed));
+        upom.sense = sense;
+        upom
+    };
+    match k {
+        0 => Box::new(rae_core::FirstApplicable),
+        1 => Box::new(Lookahead::<D, 16, 64>::new(20_000)),
+        2..=4 => upom([5, 25, 100][k - 2], Utility::Efficiency),
+        _ => upom([5, 25, 100][k - 5], Utility::Success),
+    }
+}
+
+/// The expected metrics of one chooser over problems: each problem's, over every sequence of
+/// the world's draws, weighted by its chance, then summed over the problems.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expected {
+    /// The chooser's name.
+    pub name: String,
+    /// Tasks.
+    pub tasks: u32,
+    /// The expected number of tasks accomplished.
+    pub accomplished: f64,
+    /// The expected number of retries.
+    pub retries: f64,
+    /// The expected sum of the tasks' efficiencies.
+    pub efficiency_sum: f64,
+}
+
+impl Expected {
+    /// Expected success ratio.
+    pub fn success_ratio(&self) -> f64 {
+        self.accomplished / f64::from(self.tasks.max(1))
+    }
+    /// Expected retry ratio.
+    pub fn retry_ratio(&self) -> f64 {
+        self.retries / f64::from(self.tasks.max(1))
+    }
+    /// Expected efficiency.
+    pub fn efficiency(&self) -> f64 {
+        self.efficiency_sum / f64::from(self.tasks.max(1))
+    }
+}
+
+/// The slippery docks' expected metrics for chooser `k` of [`CHOOSERS`] over `problems`
+/// problems from `seed`: on each problem, every sequence of slips is acted on (a branch at each
+/// move that may slip, weighted by its chance), a fresh chooser drawing from the same seed on
+/// each, so that UPOM's choices along a shared prefix are the same. Free of the world's noise,
+/// which at 50 problems is larger than the gaps between choosers.
+pub fn slippery_expected(k: usize, problems: u32, seed: u64) -> Expected {
+    use domains::slippery::{sim, Domain as S};
+    let mut e = Expected {
+        name: CHOOSERS[k].to_string(),
+        tasks: 0,
+        accomplished: 0.0,
+        retries: 0.0,
+        efficiency_sum: 0.0,
+    };
+    for p in 0..u64::from(problems) {
+        let (s, task) = sim::generate(seed.wrapping_add(p));
+        let tasks = [(0, task)];
+        e.tasks += 1;
+        let mut todo = vec![(Vec::<bool>::new(), 1.0f64)];
+        while let Some((slips, chance)) = todo.pop() {
+            let world = sim::SlipperyWorld::given(s.clone(), slips.clone());
+            let mut rae = Rae::<S, 2, 16>::new(s.clone());
+            let mut sim: Sim<'_, S, _> = Sim::new(world, Script::tasks(&tasks)).expect("no faults");
+            let mut m = Metrics::default();
+            let mut c = Timed {
+                inner: chooser::<S>(k, seed ^ p, no_sensing::<S>),
+                times: Vec::new(),
+            };
+            run_with(&mut rae, &mut sim, &mut m, &mut c, 400);
+            let asked = sim.world().asked();
+            // A draw past those given: branch on it (both outcomes), else this is a leaf.
+            if let Some(&q) = asked.get(slips.len()) {
+                let q = f64::from(q) / 65536.0;
+                let mut slipped = slips.clone();
+                slipped.push(true);
+                let mut held = slips;
+                held.push(false);
+                todo.push((slipped, chance * q));
+                todo.push((held, chance * (1.0 - q)));
+            } else {
+                let (accomplished, efficiency) = m.accomplished();
+                e.accomplished += chance * f64::from(accomplished);
+                e.retries += chance * f64::from(m.retries);
+                e.efficiency_sum += chance * efficiency;
+            }
+        }
+    }
+    e
+}
+
 /// A domain's row for chooser `k`, over `problems` problems from `seed`.
 type RowOf = fn(usize, u32, u64) -> Row;
 
 /// The table of every chooser on each domain, as printed by `rae-host upom`.
 pub fn table(problems: u32, seed: u64) -> String {
     let mut out = String::new();
-    let domains: [(&str, RowOf); 2] = [
+    let domains: [(&str, RowOf); 3] = [
         ("slippery docks", slippery_row),
         ("chargeable robot", charger_row),
+        ("fetch, unreliable sensing", sensing_row),
     ];
     for (name, f) in domains {
         out += &format!(
@@ -244,6 +414,20 @@ pub fn table(problems: u32, seed: u64) -> String {
             );
         }
         out += "\n";
+    }
+    out += &format!(
+        "slippery docks, expected over every sequence of slips, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10}\n",
+        "chooser", "success", "retry", "efficiency"
+    );
+    for k in 0..CHOOSERS.len() {
+        let e = slippery_expected(k, problems, seed);
+        out += &format!(
+            "{:<18} {:>8.3} {:>8.3} {:>10.4}\n",
+            e.name,
+            e.success_ratio(),
+            e.retry_ratio(),
+            e.efficiency()
+        );
     }
     out
 }

@@ -134,7 +134,7 @@ fn the_charger_map_is_given_when_the_state_is_built() {
     assert_eq!(s.dist(L1, L3), Some(2));
     assert_eq!(s.dist(L2, L2), Some(0));
     // The line map of the seeded problems.
-    let (line, _) = sim::generate(1);
+    let (line, _, _) = sim::generate(1);
     assert_eq!(line.dist(L1, L5), Some(4));
     assert_eq!(line.dist(L4, L2), Some(2));
     // Unconnected places are 4 apart.

@@ -10,11 +10,18 @@
 //! the tree, or with the pool full, the rollout goes on with a uniform random choice and adds no
 //! node. After the budget of rollouts, the root instance with the best `Q` is taken.
 //!
-//! Like [`super::Lookahead`], it plans for the task it is asked about, from the current ξ: the
-//! frames below it on the refinement stack are not simulated.
+//! A rollout goes on up the refinement stack: the engine hands the frames below the task asked
+//! about ([`Choose::choose_within`]), copies of which resume once the task is done, so a choice
+//! is valued by its effect on the whole external task, and efficiency counts what those frames
+//! have spent already, as the authors' rollouts (replaying the task from its root) do.
+//!
+//! What a command senses (where an unseen object is) is in no model; [`Upom::sense`] lets a
+//! domain say what a rollout imagines it shows. A rollout that reaches a `wait_until` whose test
+//! does not hold ends with utility 0: the other stacks that would make it hold are not
+//! simulated.
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
-use crate::acting::engine::{Choose, FirstApplicable};
+use crate::acting::engine::{Choose, FirstApplicable, Parents};
 use crate::acting::model;
 use heapless::Vec;
 
@@ -98,6 +105,11 @@ pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
     pub utility: Utility,
     /// The exploration constant `C` of UCB.
     pub exploration: f32,
+    /// What a rollout imagines a successful command senses beyond its model's effects
+    /// ([`no_sensing`] by default). A domain whose commands reveal what the actor does not
+    /// know (where an object is) gives its own, drawing from the rollout's generator, as the
+    /// authors' simulator samples what `perceive` shows when it plans (`SenseObjects`).
+    pub sense: fn(&D::Command, &mut D::State, &mut Rng),
     /// Decisions made so far.
     pub decisions: u32,
     /// Rollouts run so far, over all decisions.
@@ -122,6 +134,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             max_steps: 512,
             utility,
             exploration: core::f32::consts::SQRT_2,
+            sense: no_sensing::<D>,
             decisions: 0,
             total_rollouts: 0,
             _domain: core::marker::PhantomData,
@@ -135,17 +148,22 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
 
     /// The root's statistics after the last decision: each tried instance, its visits and `Q`.
     pub fn root_stats(&self) -> impl Iterator<Item = (InstanceId, u32, f32)> + '_ {
-        self.children(NONE).map(|k| {
-            let n = &self.nodes[k as usize];
-            (n.instance, n.visits, n.q)
-        })
+        self.children(NONE)
+            .filter_map(|k| self.node(k))
+            .map(|n| (n.instance, n.visits, n.q))
+    }
+
+    /// Node `k`: every number the pool hands out is one of its nodes, and a missing one reads
+    /// as no node (never a panic).
+    fn node(&self, k: u16) -> Option<&Node> {
+        self.nodes.get(usize::from(k))
     }
 
     fn first_child(&self, parent: u16) -> u16 {
         if parent == NONE {
             self.roots
         } else {
-            self.nodes[parent as usize].first_child
+            self.node(parent).map_or(NONE, |n| n.first_child)
         }
     }
 
@@ -154,7 +172,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         core::iter::from_fn(move || {
             let here = k;
             (here != NONE).then(|| {
-                k = self.nodes[here as usize].next_sibling;
+                k = self.node(here).map_or(NONE, |n| n.next_sibling);
                 here
             })
         })
@@ -162,7 +180,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
 
     fn child(&self, parent: u16, instance: InstanceId) -> Option<u16> {
         self.children(parent)
-            .find(|&k| self.nodes[k as usize].instance == instance)
+            .find(|&k| self.node(k).is_some_and(|n| n.instance == instance))
     }
 
     /// A new child of `parent` for `instance`, or `None` with the pool full.
@@ -178,8 +196,8 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         self.nodes.push(node).ok()?;
         if parent == NONE {
             self.roots = k;
-        } else {
-            self.nodes[parent as usize].first_child = k;
+        } else if let Some(p) = self.nodes.get_mut(usize::from(parent)) {
+            p.first_child = k;
         }
         Some(k)
     }
@@ -215,18 +233,24 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             return Some((m, node));
         }
         // Every candidate has a node: UCB over them.
-        let total: u32 = candidates()
+        let total = candidates()
             .filter_map(|m| self.child(parent, m.instance()))
-            .map(|k| self.nodes[k as usize].visits)
-            .sum();
+            .filter_map(|k| self.node(k))
+            .fold(0u32, |t, n| t.saturating_add(n.visits));
         let ln_n = libm::logf(total.max(1) as f32);
+        // A bare C, as the authors' UCB: scaling it by the best Q (exploration in the units of
+        // a small efficiency) changed no row of `rae-host upom --problems 10000` beyond its
+        // noise.
+        let c = self.exploration;
         let mut best: Option<(D::Method, u16, f32)> = None;
         for m in candidates() {
-            let Some(k) = self.child(parent, m.instance()) else {
+            let Some((k, n)) = self
+                .child(parent, m.instance())
+                .and_then(|k| Some((k, self.node(k)?)))
+            else {
                 continue;
             };
-            let n = &self.nodes[k as usize];
-            let score = n.q + self.exploration * libm::sqrtf(ln_n / n.visits.max(1) as f32);
+            let score = n.q + c * libm::sqrtf(ln_n / n.visits.max(1) as f32);
             if best.as_ref().is_none_or(|b| score > b.2) {
                 best = Some((m, k, score));
             }
@@ -234,20 +258,35 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         best.map(|(m, k, _)| (m, k))
     }
 
-    /// One rollout for `task` from `state`: its utility, backed up along the nodes it chose.
-    fn rollout(&mut self, task: &D::Task, state: &D::State, tried: &[InstanceId]) {
+    /// One rollout for `task` from `state` under `parents`: its utility, backed up along the
+    /// nodes it chose.
+    fn rollout(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) {
         let mut s = state.clone();
         let mut stack: Vec<D::Method, DEPTH, u8> = Vec::new();
+        // The rest of the task: the parents go on once the task asked about is done. Where
+        // they would not leave half the stack to the rollout, the lowest are left out and the
+        // rollout ends with the highest kept.
+        let keep = parents.len().min(DEPTH / 2);
+        for m in parents.iter().skip(parents.len() - keep) {
+            let _ = stack.push(m.clone());
+        }
         let mut path: Vec<u16, PATH, u8> = Vec::new();
         let mut grown = false;
-        let utility = match self.first(task, &s, tried, &mut stack, &mut path, &mut grown) {
-            true => self.simulate(&mut s, &mut stack, &mut path, &mut grown),
-            false => return,
-        };
+        if !self.first(task, &s, tried, &mut stack, &mut path, &mut grown) {
+            return;
+        }
+        let utility = self.simulate(&mut s, &mut stack, &mut path, &mut grown, parents.spent());
         for &k in &path {
-            let n = &mut self.nodes[k as usize];
-            n.visits += 1;
-            n.q += (utility - n.q) / n.visits as f32;
+            if let Some(n) = self.nodes.get_mut(usize::from(k)) {
+                n.visits = n.visits.saturating_add(1);
+                n.q += (utility - n.q) / n.visits as f32;
+            }
         }
     }
 
@@ -270,15 +309,18 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         stack.push(m).is_ok()
     }
 
-    /// Runs the rollout's stack to its end: the utility of success, or 0.
+    /// Runs the rollout's stack to its end: the utility of success, or 0. `spent` is what the
+    /// frames below have run already, which efficiency counts as the authors' rollouts do
+    /// (they replay the task's refinement from its root).
     fn simulate(
         &mut self,
         s: &mut D::State,
         stack: &mut Vec<D::Method, DEPTH, u8>,
         path: &mut Vec<u16, PATH, u8>,
         grown: &mut bool,
+        spent: u32,
     ) -> f32 {
-        let mut cost: u32 = 0;
+        let mut cost = spent;
         for _ in 0..self.max_steps {
             let Some(top) = stack.last_mut() else {
                 return match self.utility {
@@ -297,7 +339,10 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                     if self.rng.next_u16() < D::failure(&c) || !sample::<D>(&c, s) {
                         return 0.0;
                     }
+                    (self.sense)(&c, s, &mut self.rng);
                 }
+                // A goal that holds needs nothing, as in the engine.
+                Step::Task(sub) if D::kind(&sub) == Kind::Goal && D::holds(&sub, s) => {}
                 Step::Task(sub) => {
                     let at = path.last().copied().unwrap_or(NONE);
                     let in_tree = at != NONE && path.len() < PATH;
@@ -327,6 +372,11 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
     }
 }
 
+/// A command senses nothing beyond its model: the default of [`Upom::sense`].
+pub fn no_sensing<D: Domain>(command: &D::Command, state: &mut D::State, rng: &mut Rng) {
+    let _ = (command, state, rng);
+}
+
 /// The success outcome of `command` applied to `s`: its model's effects, none without a model
 /// (the rollout cannot predict what it senses), `false` where its precondition does not hold.
 fn sample<D: Domain>(command: &D::Command, s: &mut D::State) -> bool {
@@ -337,17 +387,30 @@ fn sample<D: Domain>(command: &D::Command, s: &mut D::State) -> bool {
 }
 
 impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DEPTH, NODES> {
+    /// The choice for `task` as if it were the whole task (no frames below it).
     fn choose(
         &mut self,
         task: &D::Task,
         state: &D::State,
         tried: &[InstanceId],
     ) -> Option<D::Method> {
+        self.choose_within(task, state, tried, Parents::none())
+    }
+
+    /// Rollouts from `task` on through the rest of `parents`: each choice is valued by its
+    /// effect on the whole task.
+    fn choose_within(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) -> Option<D::Method> {
         self.decisions += 1;
         self.nodes.clear();
         self.roots = NONE;
         for _ in 0..self.rollouts {
-            self.rollout(task, state, tried);
+            self.rollout(task, state, tried, parents);
         }
         self.total_rollouts = self.total_rollouts.saturating_add(self.rollouts);
         let mut best: Option<(InstanceId, f32)> = None;
