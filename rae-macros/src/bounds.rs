@@ -84,8 +84,16 @@ pub fn budget(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Budget {
 pub struct Bounds {
     /// Most operations one `resume`, per method.
     pub resume_ops: Vec<u64>,
-    /// Most ground instances one `Instances` call tests, per task.
+    /// Most ground instances one `Instances` call tests, per task: the sum over its methods of
+    /// the values of the parameters their scans loop over ([`crate::scan`]).
     pub instances: Vec<u64>,
+    /// Most operations one scan of all of a task's methods runs, per task.
+    pub scan_ops: Vec<u64>,
+    /// Most operations a scan started past an instance number runs to get back to it, per
+    /// task.
+    pub restart_ops: Vec<u64>,
+    /// Most ground instances one scan of the method tests, per method.
+    pub method_instances: Vec<u64>,
     /// The longest chain of tasks the methods nest without repeating one.
     pub min_depth: usize,
     /// Most operations one precondition or `stop:` test runs, over all methods.
@@ -102,10 +110,45 @@ impl Bounds {
     pub fn max_instances(&self) -> u64 {
         self.instances.iter().copied().max().unwrap_or(0)
     }
+
+    /// The most operations one full scan of a task's methods can run, over all tasks.
+    pub fn max_scan_ops(&self) -> u64 {
+        self.scan_ops.iter().copied().max().unwrap_or(0)
+    }
+
+    /// The most operations a scan started past a number runs again, over all tasks.
+    pub fn max_restart_ops(&self) -> u64 {
+        self.restart_ops.iter().copied().max().unwrap_or(0)
+    }
 }
 
 /// Computes the figures of every method and task.
 pub fn bounds(m: &Model, lowered: &[Lowered]) -> Bounds {
+    // Per method, what its scan costs: (full, restart, leaves).
+    let costs: Vec<(u64, u64, u64)> = m
+        .methods
+        .iter()
+        .zip(lowered)
+        .map(|(mi, l)| crate::scan::cost(m, mi, &crate::scan::plan(m, mi, l.pre.as_ref())))
+        .collect();
+    let per_task = |t: usize| {
+        m.methods
+            .iter()
+            .zip(&costs)
+            .filter(move |(mi, _)| mi.target == t)
+            .map(|(_, c)| *c)
+    };
+    // `next_instance`: the call, then the task's methods in turn.
+    let (mut scan_ops, mut restart_ops, mut instances) = (Vec::new(), Vec::new(), Vec::new());
+    for t in 0..m.tasks.len() {
+        let full: u64 = per_task(t).map(|c| c.0).fold(1, u64::saturating_add);
+        // Restarted, every method's entry runs; the one the start falls in walks back down.
+        let entries = 2 * per_task(t).count() as u64;
+        let walk = per_task(t).map(|c| c.1).max().unwrap_or(0);
+        scan_ops.push(full);
+        restart_ops.push(entries.saturating_add(walk).saturating_add(1));
+        instances.push(per_task(t).map(|c| c.2).fold(0, u64::saturating_add));
+    }
     Bounds {
         min_depth: crate::lower::min_depth(m, lowered),
         test_ops: lowered
@@ -115,15 +158,10 @@ pub fn bounds(m: &Model, lowered: &[Lowered]) -> Bounds {
             .max()
             .unwrap_or(0),
         resume_ops: lowered.iter().map(|l| resume_ops(m, l)).collect(),
-        instances: (0..m.tasks.len())
-            .map(|t| {
-                m.methods
-                    .iter()
-                    .filter(|mi| mi.target == t)
-                    .map(|mi| u64::from(mi.count))
-                    .sum()
-            })
-            .collect(),
+        instances,
+        scan_ops,
+        restart_ops,
+        method_instances: costs.iter().map(|c| c.2).collect(),
     }
 }
 
@@ -147,12 +185,13 @@ pub fn check(m: &Model, b: &Bounds, budget: &Budget, errors: &mut Vec<syn::Error
             if *n <= limit.value {
                 continue;
             }
-            // The method with the most instances is the one to change.
-            let Some(worst) = m
+            // The method with the most instances to test is the one to change.
+            let Some((worst, count)) = m
                 .methods
                 .iter()
-                .filter(|mi| mi.target == t)
-                .max_by_key(|mi| mi.count)
+                .zip(&b.method_instances)
+                .filter(|(mi, _)| mi.target == t)
+                .max_by_key(|(_, n)| **n)
             else {
                 continue;
             };
@@ -160,7 +199,7 @@ pub fn check(m: &Model, b: &Bounds, budget: &Budget, errors: &mut Vec<syn::Error
                 worst.name.span(),
                 format!(
                     "task `{}` has {n} ground instances for one `Instances` call to test, past `max_instances = {}`; method `{}` has {} of them: bind more of its parameters through the task, or raise the budget",
-                    m.tasks[t].name, limit.value, worst.name, worst.count
+                    m.tasks[t].name, limit.value, worst.name, count
                 ),
             ));
         }

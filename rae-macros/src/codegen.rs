@@ -13,6 +13,7 @@ mod domain;
 mod expr;
 mod methods;
 mod models;
+mod scan;
 mod signatures;
 mod state;
 mod types;

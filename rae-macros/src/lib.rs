@@ -23,6 +23,7 @@ mod error;
 mod hash;
 mod lower;
 mod parse;
+mod scan;
 
 use proc_macro::TokenStream;
 

@@ -1,6 +1,7 @@
 //! An engine built at compile time: `Rae::new` is a `const fn`, so an engine whose domain has a
 //! const initial state is a `static`'s initial value, and its state never passes through the
-//! stack. The domain here is written by hand, with a 64 KiB state, to show it.
+//! stack. The first domain here is written by hand, with a 64 KiB state, to show it; the
+//! macro's domains have `State::INITIAL`, the state at its declared defaults, as that constant.
 
 use rae_core::wire::{Codec, Full, Reader, Writer};
 use rae_core::{CommandId, Input, Outcome, Platform, Rae};
@@ -127,4 +128,58 @@ fn an_engine_in_a_static_acts_in_place() {
     assert_eq!(platform.1, Some(Outcome::Accomplished));
     assert!(rae.is_idle());
     assert_eq!(rae.state(), &Big::INITIAL);
+}
+
+/// The slides' fetch domain at its declared defaults, evaluated at compile time.
+static FETCH: Mutex<Rae<domains::fetch::Domain, 4, 16>> =
+    Mutex::new(Rae::new(domains::fetch::State::INITIAL));
+
+/// The large docks domain: a state of many arrays, as a constant too.
+static DOCKS: Mutex<Rae<domains::docks::large::Domain, 4, 16>> =
+    Mutex::new(Rae::new(domains::docks::large::State::INITIAL));
+
+#[test]
+fn a_generated_domains_initial_state_is_a_constant_at_its_defaults() {
+    use domains::fetch::{State, LOC1, R1, UNKNOWN};
+    assert_eq!(State::INITIAL, State::default());
+    assert_eq!(State::INITIAL.loc(R1), Some(LOC1));
+    assert_eq!(State::INITIAL.pos(domains::fetch::C2), Some(UNKNOWN));
+    assert_eq!(
+        DOCKS.lock().unwrap().state(),
+        &domains::docks::large::State::default()
+    );
+}
+
+#[test]
+fn a_static_engine_of_a_generated_domain_acts_as_one_built_at_run_time() {
+    use domains::fetch::sim::{FetchWorld, FOUND_LATER};
+    use domains::fetch::Domain as Fetch;
+    use rae_core::acting::sim::Sim;
+    use rae_host::render::Recorder;
+    let s = &FOUND_LATER;
+    // The scenario starts from the declared defaults, as the static does.
+    assert_eq!(s.initial_state(), domains::fetch::State::INITIAL);
+    let mut in_static = FETCH.lock().unwrap();
+    let mut on_stack: Rae<Fetch, 4, 16> = Rae::new(s.initial_state());
+    let (mut a, mut b): (Sim<'_, Fetch, FetchWorld>, Sim<'_, Fetch, FetchWorld>) = (
+        Sim::new(s.world(), s.script()).unwrap(),
+        Sim::new(s.world(), s.script()).unwrap(),
+    );
+    let (mut ra, mut rb) = (Recorder::new(), Recorder::new());
+    for _ in 0..100 {
+        in_static.step(&mut a, &mut ra);
+        on_stack.step(&mut b, &mut rb);
+        if in_static.is_idle() && a.is_finished() {
+            break;
+        }
+        a.tick();
+        b.tick();
+    }
+    // c2 found at loc3 and taken, the same trace line for line.
+    assert!(in_static.is_idle() && on_stack.is_idle());
+    assert_eq!(a.outcomes(), (1, 0));
+    assert_eq!(a.outcomes(), b.outcomes());
+    assert!(!ra.lines().is_empty());
+    assert_eq!(ra.lines(), rb.lines());
+    assert_eq!(in_static.state(), on_stack.state());
 }

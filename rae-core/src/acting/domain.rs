@@ -166,8 +166,23 @@ pub trait Domain: Sized + 'static {
     /// per object. Every loop passes a step, so this bound is finite.
     const MAX_RESUME_OPS: u32;
     /// The most ground method instances one [`Instances`] call can test for one task: over all
-    /// tasks, the sum over its methods of the product of their free parameters' type sizes.
+    /// tasks, the sum over its methods of the product of the sizes of the free parameters its
+    /// scan loops over (a parameter its precondition fixes, `p == expression`, is read from
+    /// the state instead).
     const MAX_INSTANCES: u32;
+    /// The most basic operations one walk of [`Domain::next_instance`] over all of one task's
+    /// instances runs (every test passing but the last of each instance). Left out (a
+    /// hand-written domain), each of [`Domain::MAX_INSTANCES`] instances costs a test.
+    const MAX_SCAN_OPS: u32 = Self::MAX_INSTANCES
+        .saturating_mul(Self::MAX_TEST_OPS.saturating_add(1))
+        .saturating_add(1);
+    /// The most basic operations a call of [`Domain::next_instance`] from a number past 0 runs
+    /// to get back to that number (the work past it counts in [`Domain::MAX_SCAN_OPS`]). Left
+    /// out, a whole walk.
+    const MAX_RESTART_OPS: u32 = Self::MAX_SCAN_OPS;
+    /// Per task, in declaration order: its name and the most ground instances one
+    /// [`Instances`] call tests for it. Empty for a hand-written domain.
+    const TASK_INSTANCES: &'static [(&'static str, u32)] = &[];
     /// The most basic operations (counted as for [`Domain::MAX_RESUME_OPS`]) one test of a
     /// method's precondition, of its `stop:` condition or of a goal's condition can run.
     /// Left out (a hand-written domain), it is `u32::MAX`: the engine's bound is then unknown.

@@ -261,6 +261,13 @@ fn domain_impl(
     );
     let max_resume_ops = u32::try_from(figures.max_resume_ops()).unwrap_or(u32::MAX);
     let max_instances = u32::try_from(figures.max_instances()).unwrap_or(u32::MAX);
+    let max_scan_ops = u32::try_from(figures.max_scan_ops()).unwrap_or(u32::MAX);
+    let max_restart_ops = u32::try_from(figures.max_restart_ops()).unwrap_or(u32::MAX);
+    let task_instances = g.m.tasks.iter().zip(&figures.instances).map(|(t, n)| {
+        let name = t.name.to_string();
+        let n = u32::try_from(*n).unwrap_or(u32::MAX);
+        quote!((#name, #n))
+    });
     // A goal's condition is tested like a precondition: by holds(), when monitored.
     let goal_ops = goals.iter().flatten().map(|e| crate::bounds::expr(g.m, e));
     let test_ops = goal_ops.fold(figures.test_ops, u64::max);
@@ -282,6 +289,9 @@ fn domain_impl(
             const MAX_EFFECTS: usize = #max_effects;
             const MAX_RESUME_OPS: u32 = #max_resume_ops;
             const MAX_INSTANCES: u32 = #max_instances;
+            const MAX_SCAN_OPS: u32 = #max_scan_ops;
+            const MAX_RESTART_OPS: u32 = #max_restart_ops;
+            const TASK_INSTANCES: &'static [(&'static str, u32)] = &[#(#task_instances),*];
             const MAX_TEST_OPS: u32 = #max_test_ops;
             type State = State;
             type Task = Task;

@@ -1,5 +1,6 @@
 //! Method frames: one coroutine struct per method, its `scan`, `resume` and `Display`.
 
+use super::scan::param_local;
 use super::*;
 use crate::analyse::{MethodInfo, Storage};
 use crate::lower::{Lowered, TExpr, Term};
@@ -28,9 +29,10 @@ impl Gen<'_> {
             })
             .collect();
 
-        // Instances: bound parameters come from the task, free ones from the instance number.
+        // Instances: bound parameters come from the task, free ones from the scan's loops or
+        // the state (`crate::scan`).
         let (targs, tstore) = self.task_args(mi);
-        let (inits, id_terms) = self.instance_fields(mi, &pfields, &targs);
+        let id_terms = self.instance_terms(mi, &pfields);
         let offset = Literal::u16_unsuffixed(mi.offset as u16);
         let count = Literal::u16_unsuffixed(mi.count as u16);
         let body_ctx = Ctx {
@@ -43,7 +45,7 @@ impl Gen<'_> {
             mode: Mode::Pre,
             ..body_ctx
         };
-        let (pre, stop) = self.pre_and_stop(l, pre_ctx);
+        let stop = self.stop(l, pre_ctx);
         let has_stop = l.stop.is_some();
 
         // The coroutine: one match arm per block, each ending in its terminator. Concurrent
@@ -52,6 +54,10 @@ impl Gen<'_> {
         let done_pc = l.blocks.len();
         let done_lit = Literal::usize_unsuffixed(done_pc);
         let arms = self.arms(l, &lfields, body_ctx, branch_count);
+        let plocals: Vec<Ident> = mi.params.iter().map(|p| param_local(&p.name)).collect();
+        let build = quote!(#frame { #(#pfields: #plocals,)* #(#lfields: #linit,)* pc: 0, branch_pcs: [#done_lit; #branch_count] });
+        let plan = crate::scan::plan(self.m, mi, l.pre.as_ref());
+        let scan = self.scan_fn(mi, &plan, &targs, &tstore, &frame, &build);
 
         let resume = resume_items(&frame, &arms);
         let frame_struct = self.frame_struct(mi, l, &lfields, branch_count);
@@ -63,27 +69,13 @@ impl Gen<'_> {
                 const OFFSET: u16 = #offset;
                 const COUNT: u16 = #count;
 
-                fn pre(&self, s: &State) -> bool {
-                    #pre
-                }
-
                 fn stopped(&self, s: &State) -> bool {
                     #stop
                 }
 
                 const HAS_STOP: bool = #has_stop;
 
-                fn scan(s: &State, from: u16, #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
-                    let mut k = from.saturating_sub(Self::OFFSET);
-                    while k < Self::COUNT {
-                        let frame = #frame { #(#inits,)* #(#lfields: #linit,)* pc: 0, branch_pcs: [#done_lit; #branch_count] };
-                        if frame.pre(s) {
-                            return ::core::option::Option::Some((::rae_core::InstanceId(Self::OFFSET + k), Method::#frame(frame)));
-                        }
-                        k += 1;
-                    }
-                    ::core::option::Option::None
-                }
+                #scan
 
                 fn instance(&self) -> ::rae_core::InstanceId {
                     ::rae_core::InstanceId(Self::OFFSET #(#id_terms)*)
@@ -169,18 +161,13 @@ impl Gen<'_> {
         }
     }
 
-    /// The precondition and the stop condition, as tests on `self` and the state `s`.
-    fn pre_and_stop(&self, l: &Lowered, pre_ctx: Ctx) -> (TokenStream, TokenStream) {
-        let pre = match &l.pre {
-            Some(e) => self.expr(e, pre_ctx),
-            None => quote!(true),
-        };
-        let stop = match &l.stop {
+    /// The stop condition, as a test on `self` and the state `s`.
+    fn stop(&self, l: &Lowered, pre_ctx: Ctx) -> TokenStream {
+        match &l.stop {
             // A stop condition that cannot be evaluated does not stop the method.
             Some(e) => self.expr(e, pre_ctx),
             None => quote!(false),
-        };
-        (pre, stop)
+        }
     }
 
     /// `scan`'s parameters: the task's arguments `t0, t1, ...` with their storage types.
@@ -342,54 +329,23 @@ impl Gen<'_> {
         }
     }
 
-    /// How `scan` builds instance `k` (bound parameters from the task's `t0, t1, ...`, free
-    /// ones from `k`), and the terms `instance()` sums to number it back.
-    fn instance_fields(
-        &self,
-        mi: &MethodInfo,
-        pfields: &[Ident],
-        targs: &[Ident],
-    ) -> (Vec<TokenStream>, Vec<TokenStream>) {
-        let repr = &self.repr;
-        let mut inits = Vec::new();
-        let mut id_terms = Vec::new();
-        let sizes: Vec<u32> = mi
-            .free
-            .iter()
-            .map(|j| match self.m.single_type(&mi.params[*j].ty) {
-                Some(t) => self.m.types[t].count,
-                None => 2,
-            })
-            .collect();
-        for (j, p) in mi.params.iter().enumerate() {
-            let f = &pfields[j];
-            if let Some(k) = mi.bound.iter().position(|b| *b == j) {
-                let t = &targs[k];
-                let v = match &p.storage {
-                    Storage::Int(i) => quote!(#t as #i),
-                    _ => quote!(#t),
-                };
-                inits.push(quote!(#f: #v));
-            } else {
-                let pos = mi.free.iter().position(|x| *x == j).unwrap_or(0);
-                let stride: u32 = sizes[pos + 1..].iter().product();
-                let size = Literal::u16_unsuffixed(sizes[pos] as u16);
+    /// The terms `instance()` sums to number the frame's instance: each free parameter's
+    /// position in its type times its stride.
+    fn instance_terms(&self, mi: &MethodInfo, pfields: &[Ident]) -> Vec<TokenStream> {
+        crate::scan::digits(self.m, mi)
+            .into_iter()
+            .map(|(j, _, stride)| {
+                let f = &pfields[j];
                 let stride = Literal::u16_unsuffixed(stride as u16);
-                match self.m.single_type(&p.ty) {
+                match self.m.single_type(&mi.params[j].ty) {
                     Some(t) => {
                         let tn = &self.m.types[t].name;
-                        inits.push(quote!(#f: Obj(#tn::FIRST + ((k / #stride) % #size) as #repr)));
-                        id_terms
-                            .push(quote!(+ (#tn::index(self.#f).unwrap_or(0) as u16) * #stride));
+                        quote!(+ (#tn::index(self.#f).unwrap_or(0) as u16) * #stride)
                     }
-                    None => {
-                        inits.push(quote!(#f: (k / #stride) % #size == 1));
-                        id_terms.push(quote!(+ (self.#f as u16) * #stride));
-                    }
+                    None => quote!(+ (self.#f as u16) * #stride),
                 }
-            }
-        }
-        (inits, id_terms)
+            })
+            .collect()
     }
 }
 

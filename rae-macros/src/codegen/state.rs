@@ -55,12 +55,16 @@ impl Gen<'_> {
             #[derive(Clone, Debug, PartialEq)]
             pub struct State { #(#fields,)* }
             impl ::core::default::Default for State {
-                /// Every variable at its declared default.
+                /// Every variable at its declared default: [`State::INITIAL`].
                 fn default() -> Self {
-                    State { #(#defaults,)* }
+                    Self::INITIAL
                 }
             }
             impl State {
+                /// Every variable at its declared default, as a constant: an engine built from
+                /// it, `Rae::new(State::INITIAL)`, can be a `static`'s initial value, placed in
+                /// the image's data rather than built on the stack.
+                pub const INITIAL: State = State { #(#defaults,)* };
                 #(#getters)*
                 /// Applies `fact` if its value is in range (see [`::rae_core::Domain::apply`]).
                 pub fn apply(&mut self, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {

@@ -1,7 +1,7 @@
 //! The engine's worst case, in basic operations: what one `Progress` of one stack and one
 //! [`Rae::step`] can cost, computed at compile time from the domain's figures
-//! ([`Domain::MAX_RESUME_OPS`], [`Domain::MAX_INSTANCES`], [`Domain::MAX_TEST_OPS`]) and the
-//! engine's capacities.
+//! ([`Domain::MAX_RESUME_OPS`], [`Domain::MAX_SCAN_OPS`], [`Domain::MAX_RESTART_OPS`],
+//! [`Domain::MAX_TEST_OPS`]) and the engine's capacities.
 //!
 //! The unit is the macro's: one read, test, constant or arithmetic node of a method's code, one
 //! step handed back. The engine's own work is counted in the same unit: one per element a scan
@@ -22,8 +22,10 @@ use crate::acting::domain::Domain;
 pub struct Figures {
     /// [`Domain::MAX_RESUME_OPS`].
     pub resume_ops: u32,
-    /// [`Domain::MAX_INSTANCES`].
-    pub instances: u32,
+    /// [`Domain::MAX_SCAN_OPS`].
+    pub scan_ops: u32,
+    /// [`Domain::MAX_RESTART_OPS`].
+    pub restart_ops: u32,
     /// [`Domain::MAX_TEST_OPS`].
     pub test_ops: u32,
     /// The engine's `STACKS`.
@@ -50,10 +52,15 @@ impl Figures {
         add(self.test_ops, 1)
     }
 
-    /// One `Instances(M, τ, ξ) \ tried` scan to the first untried candidate: every ground
-    /// instance tested, each tested one looked up in `tried`, and the call.
+    /// One `Instances(M, τ, ξ) \ tried` scan to the first untried candidate, as
+    /// [`super::FirstApplicable`] runs it: the instances handed back in order, each looked up
+    /// in `tried`; each of at most `TRIED` found there costs a call started past it, which
+    /// walks back to where the last one stopped, and the walks past that point together cover
+    /// the task's instances once.
     pub const fn scan(&self) -> u32 {
-        add(mul(self.instances, add(self.test(), self.tried)), 1)
+        let lookups = mul(add(self.tried, 1), add(self.tried, 1));
+        let restarts = mul(self.tried, self.restart_ops);
+        add(add(self.scan_ops, restarts), add(lookups, 1))
     }
 
     /// Forgetting (and cancelling) one command: finding it and retaining the others.
@@ -159,7 +166,8 @@ impl<
     /// The figures of this engine's worst case: its domain's and its capacities.
     pub const FIGURES: Figures = Figures {
         resume_ops: D::MAX_RESUME_OPS,
-        instances: D::MAX_INSTANCES,
+        scan_ops: D::MAX_SCAN_OPS,
+        restart_ops: D::MAX_RESTART_OPS,
         test_ops: D::MAX_TEST_OPS,
         // The capacities are at most 255, checked when an engine is built.
         stacks: STACKS as u32,
@@ -185,7 +193,8 @@ mod tests {
     fn figures() -> Figures {
         Figures {
             resume_ops: 10,
-            instances: 3,
+            scan_ops: 20,
+            restart_ops: 6,
             test_ops: 4,
             stacks: 2,
             depth: 3,
@@ -195,9 +204,10 @@ mod tests {
     }
 
     #[test]
-    fn a_scan_tests_every_instance_and_looks_each_up_in_tried() {
-        // 3 instances × (4 + 1 test, 2 tried) + 1.
-        assert_eq!(figures().scan(), 3 * (5 + 2) + 1);
+    fn a_scan_walks_the_instances_once_and_restarts_past_each_tried_one() {
+        // The walk 20; 2 tried instances, each a restart 6; 3 instances handed back, each
+        // looked up among 2 tried and the loop's step; the call.
+        assert_eq!(figures().scan(), 20 + 2 * 6 + 3 * (2 + 1) + 1);
     }
 
     #[test]
@@ -209,7 +219,11 @@ mod tests {
                 ..figures()
             },
             Figures {
-                instances: 4,
+                scan_ops: 21,
+                ..figures()
+            },
+            Figures {
+                restart_ops: 7,
                 ..figures()
             },
             Figures {

@@ -1,0 +1,202 @@
+//! A method's `scan`: its instance enumeration as nested loops, from the plan of
+//! [`crate::scan`].
+//!
+//! The scan keeps `__k`, the number of the instance its parameters make so far (the free
+//! parameters set, each times its stride), and skips a value as soon as even the largest
+//! number below it is under `__start`, where the search begins. Parameters are plain locals
+//! `__p_<name>`, so a parameter named `s` or `from` cannot shadow the scan's own names; the
+//! frame is built only for the instance handed out.
+
+use super::*;
+use crate::analyse::{MethodInfo, Storage};
+use crate::scan::{Plan, ScanStep};
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+/// The local holding parameter `name` in a scan.
+pub(super) fn param_local(name: &Ident) -> Ident {
+    format_ident!("__p_{}", name)
+}
+
+/// What the steps of a scan are written with.
+struct Writer<'a> {
+    mi: &'a MethodInfo,
+    ctx: Ctx<'a>,
+    locals: &'a [Ident],
+    /// Per free parameter: `(param, size, stride)`.
+    digits: Vec<(usize, u32, u32)>,
+    /// The frame's type and how the frame is built from the locals.
+    frame: &'a Ident,
+    build: &'a TokenStream,
+}
+
+impl Gen<'_> {
+    /// `scan(s, from, t0, t1, ...)`: the first applicable instance numbered `from` or more.
+    pub(super) fn scan_fn(
+        &self,
+        mi: &MethodInfo,
+        plan: &Plan,
+        targs: &[Ident],
+        tstore: &[TokenStream],
+        frame: &Ident,
+        build: &TokenStream,
+    ) -> TokenStream {
+        let locals: Vec<Ident> = mi.params.iter().map(|p| param_local(&p.name)).collect();
+        let ctx = Ctx {
+            mode: Mode::Pre,
+            params: &locals,
+            locals: &[],
+            in_self: false,
+        };
+        // The parameters the task binds, from its arguments.
+        let head: Vec<TokenStream> = mi
+            .bound
+            .iter()
+            .zip(targs)
+            .map(|(j, t)| {
+                let f = &locals[*j];
+                let store = self.storage(&mi.params[*j].storage);
+                match &mi.params[*j].storage {
+                    Storage::Int(i) => quote!(let #f: #store = #t as #i;),
+                    _ => quote!(let #f: #store = #t;),
+                }
+            })
+            .collect();
+        let w = Writer {
+            mi,
+            ctx,
+            locals: &locals,
+            digits: crate::scan::digits(self.m, mi),
+            frame,
+            build,
+        };
+        let body = self.steps(&w, &plan.steps, &mut Vec::new(), 0);
+        quote! {
+            fn scan(s: &State, __from: u16, #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+                let __start = __from.saturating_sub(Self::OFFSET) as u32;
+                if __start >= Self::COUNT as u32 {
+                    return ::core::option::Option::None;
+                }
+                let __k0: u32 = 0;
+                #(#head)*
+                #body
+                ::core::option::Option::None
+            }
+        }
+    }
+
+    /// The steps from `steps` on, with the free parameters in `set` already set inside `depth`
+    /// loops; the number so far is `__k{set.len()}`.
+    fn steps(
+        &self,
+        w: &Writer<'_>,
+        steps: &[ScanStep],
+        set: &mut Vec<usize>,
+        depth: usize,
+    ) -> TokenStream {
+        let acc = format_ident!("__k{}", set.len());
+        // A failed test ends this value of the innermost loop, or the scan outside every loop.
+        let fail = if depth == 0 {
+            quote!(return ::core::option::Option::None;)
+        } else {
+            quote!(continue;)
+        };
+        let Some((step, rest)) = steps.split_first() else {
+            let (frame, build) = (w.frame, w.build);
+            return quote! {
+                return ::core::option::Option::Some((
+                    ::rae_core::InstanceId(Self::OFFSET + #acc as u16),
+                    Method::#frame(#build),
+                ));
+            };
+        };
+        match step {
+            ScanStep::Test(e) => {
+                let c = self.expr(e, w.ctx);
+                let rest = self.steps(w, rest, set, depth);
+                quote! {
+                    if !(|| -> bool { #c })() { #fail }
+                    #rest
+                }
+            }
+            ScanStep::Bind { param, value } => {
+                let (stride, rem, next) = self.digit(w, set, *param);
+                let f = &w.locals[*param];
+                let v = self.expr(value, w.ctx);
+                let tn = self.param_type(w.mi, *param);
+                let rest = self.steps(w, rest, set, depth);
+                quote! {
+                    let mut __b = Obj::NIL;
+                    if !(|| -> bool { __b = #v; true })() { #fail }
+                    let ::core::option::Option::Some(__i) = #tn::index(__b) else { #fail };
+                    let #f: Obj = __b;
+                    let #next: u32 = #acc + __i as u32 * #stride;
+                    if #next + #rem < __start { #fail }
+                    #rest
+                }
+            }
+            ScanStep::Loop { param } => {
+                let (stride, rem, next) = self.digit(w, set, *param);
+                let f = &w.locals[*param];
+                let repr = &self.repr;
+                let (size, value) = match self.m.single_type(&w.mi.params[*param].ty) {
+                    Some(t) => {
+                        let tn = &self.m.types[t].name;
+                        let n = Literal::u32_unsuffixed(self.m.types[t].count);
+                        (n, quote!(Obj(#tn::FIRST + __i as #repr)))
+                    }
+                    None => (Literal::u32_unsuffixed(2), quote!(__i == 1)),
+                };
+                let rest = self.steps(w, rest, set, depth + 1);
+                quote! {
+                    for __i in 0..#size {
+                        let #f = #value;
+                        let #next: u32 = #acc + __i * #stride;
+                        if #next + #rem < __start { continue; }
+                        #rest
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sets free parameter `param`: its stride, the largest number the parameters still unset
+    /// can add, and the name of the number with it.
+    fn digit(
+        &self,
+        w: &Writer<'_>,
+        set: &mut Vec<usize>,
+        param: usize,
+    ) -> (Literal, Literal, Ident) {
+        set.push(param);
+        let stride = w
+            .digits
+            .iter()
+            .find(|(j, ..)| *j == param)
+            .map_or(0, |(_, _, stride)| *stride);
+        let rem: u32 = w
+            .digits
+            .iter()
+            .filter(|(j, ..)| !set.contains(j))
+            .map(|(_, size, stride)| size.saturating_sub(1).saturating_mul(*stride))
+            .fold(0, u32::saturating_add);
+        (
+            Literal::u32_unsuffixed(stride),
+            Literal::u32_unsuffixed(rem),
+            format_ident!("__k{}", set.len()),
+        )
+    }
+
+    /// The object type of parameter `j`, which a bound parameter always has.
+    fn param_type(&self, mi: &MethodInfo, j: usize) -> TokenStream {
+        match self.m.single_type(&mi.params[j].ty) {
+            Some(t) => {
+                let tn = &self.m.types[t].name;
+                quote!(#tn)
+            }
+            None => quote!(::core::compile_error!(
+                "a bound parameter has an object type"
+            )),
+        }
+    }
+}
