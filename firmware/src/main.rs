@@ -66,10 +66,13 @@ type Engine = Rae<Fetch, 4, 16>;
 
 #[entry]
 fn main() -> ! {
+    // The engine, evaluated at compile time into the image's data: `#[entry]` hands it over
+    // as `&'static mut`, safely since `main` runs once, and it never passes through the stack.
+    static mut ENGINE: Engine = Rae::new(State::INITIAL);
     watchdog::boot_report();
     watchdog::start(WATCHDOG_TICKS);
     stack::paint();
-    run();
+    run(ENGINE);
     report_stack(stack::high_water());
     debug::exit(debug::EXIT_SUCCESS);
     #[allow(clippy::empty_loop)]
@@ -121,7 +124,7 @@ fn wire(uart: uart::Uart0) -> Wire {
 
 /// The engine acting, free-running, until the host ends the run.
 #[inline(never)]
-fn run() {
+fn run(rae: &mut Engine) {
     // SAFETY: taken once, here, before anything else touches SysTick.
     let syst = unsafe { cortex_m::Peripherals::steal() }.SYST;
     let mut uart = uart::Uart0::new();
@@ -131,12 +134,11 @@ fn run() {
     while !uart.read_ready().unwrap_or(true) && polls < FIRST_BYTE_POLLS {
         polls += 1;
     }
-    let mut rae: Engine = Rae::new(State::default());
     let mut link: Link<Fetch, Wire, 32> = Link::new(wire(uart), COMMAND_TIMEOUT)
         .with_session((polls ^ (polls >> 8)) as u8)
         .with_retransmit(RETRANSMIT)
         .with_silence(SILENCE);
-    free_run(&mut rae, &mut link, &mut (), &mut SysTick::start(syst));
+    free_run(rae, &mut link, &mut (), &mut SysTick::start(syst));
 }
 
 #[panic_handler]

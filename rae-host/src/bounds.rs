@@ -28,6 +28,10 @@ pub struct Row {
     pub instances: u32,
     /// `Domain::MAX_TEST_OPS`.
     pub test_ops: u32,
+    /// `Domain::MAX_SCAN_OPS`.
+    pub scan_ops: u32,
+    /// `Domain::MAX_RESTART_OPS`.
+    pub restart_ops: u32,
     /// `Domain::STATE_BYTES`.
     pub state_bytes: usize,
     /// `size_of` the `Method` enum: one method frame.
@@ -52,6 +56,8 @@ pub fn row<D: Domain>(name: &'static str) -> Row {
         resume_ops: D::MAX_RESUME_OPS,
         instances: D::MAX_INSTANCES,
         test_ops: D::MAX_TEST_OPS,
+        scan_ops: D::MAX_SCAN_OPS,
+        restart_ops: D::MAX_RESTART_OPS,
         state_bytes: D::STATE_BYTES,
         frame_bytes: std::mem::size_of::<D::Method>(),
         min_depth: D::MIN_DEPTH,
@@ -60,6 +66,26 @@ pub fn row<D: Domain>(name: &'static str) -> Row {
         step_ops: Engine::<D>::step_ops(0),
         input_ops: figures.read(),
     }
+}
+
+/// Per task of domain `D`: its name and the most ground instances one `Instances` call tests
+/// (`Domain::TASK_INSTANCES`).
+pub fn task_instances<D: Domain>() -> &'static [(&'static str, u32)] {
+    D::TASK_INSTANCES
+}
+
+/// Per domain of [`rows`], its tasks' instance figures.
+pub fn tasks() -> Vec<(&'static str, &'static [(&'static str, u32)])> {
+    use domains::{blocks, docks, door, fetch};
+    vec![
+        ("fetch", task_instances::<fetch::Domain>()),
+        ("docks slides", task_instances::<docks::slides::Domain>()),
+        ("docks large", task_instances::<docks::large::Domain>()),
+        ("door", task_instances::<door::Domain>()),
+        ("blocks b10", task_instances::<blocks::b10::Domain>()),
+        ("blocks b100", task_instances::<blocks::b100::Domain>()),
+        ("blocks b400", task_instances::<blocks::b400::Domain>()),
+    ]
 }
 
 /// Every domain of the `domains` crate.
@@ -105,11 +131,13 @@ pub fn planners() -> Vec<(&'static str, usize)> {
 }
 
 /// The column headings of [`table`], in order.
-pub const COLUMNS: [&str; 11] = [
+pub const COLUMNS: [&str; 13] = [
     "domain",
     "resume ops",
     "instances",
     "test ops",
+    "scan ops",
+    "restart ops",
     "state B",
     "frame B",
     "min depth",
@@ -126,11 +154,13 @@ pub fn table(rows: &[Row]) -> String {
     for r in rows {
         let _ = writeln!(
             out,
-            "{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}",
+            "{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {}",
             r.name,
             r.resume_ops,
             r.instances,
             r.test_ops,
+            r.scan_ops,
+            r.restart_ops,
             r.state_bytes,
             r.frame_bytes,
             r.min_depth,
@@ -153,11 +183,19 @@ pub fn print() -> std::process::ExitCode {
     println!(
         "-- resume ops: the most basic operations one resume runs (Domain::MAX_RESUME_OPS); \
          instances: the most ground instances one Instances call tests, over the tasks \
-         (MAX_INSTANCES); test ops: the costliest precondition, stop or goal test \
-         (MAX_TEST_OPS); Progress ops and step ops: the engine's worst case in the same \
+         (MAX_INSTANCES: the values of the parameters its scans loop over; one a precondition \
+         fixes, `p == e`, is read from the state); test ops: the costliest precondition, stop \
+         or goal test (MAX_TEST_OPS); scan ops: the most one walk over a task's instances \
+         runs (MAX_SCAN_OPS); restart ops: the most a walk started past an instance runs to \
+         get back to it (MAX_RESTART_OPS); Progress ops and step ops: the engine's worst case in the same \
          operations (rae_core::acting::engine::bounds); a step that drains n inputs: \
          step ops + n × per input (the firmware's link hands at most {FIRMWARE_INPUTS})"
     );
+    println!("\n== ground instances one Instances call tests, per task (Domain::TASK_INSTANCES)");
+    for (domain, tasks) in tasks() {
+        let shown: Vec<String> = tasks.iter().map(|(t, n)| format!("{t} {n}")).collect();
+        println!("{domain}: {}", shown.join(", "));
+    }
     println!("\n== planners");
     for (name, bytes) in planners() {
         println!("{name}: {bytes} bytes");
@@ -186,6 +224,8 @@ mod tests {
             D::MAX_RESUME_OPS.to_string(),
             D::MAX_INSTANCES.to_string(),
             D::MAX_TEST_OPS.to_string(),
+            D::MAX_SCAN_OPS.to_string(),
+            D::MAX_RESTART_OPS.to_string(),
             std::mem::size_of::<D::State>().to_string(),
             std::mem::size_of::<D::Method>().to_string(),
             D::MIN_DEPTH.to_string(),
@@ -212,6 +252,25 @@ mod tests {
         ];
         assert_eq!(printed, want);
         assert!(printed.iter().all(|r| r.len() == COLUMNS.len()));
+    }
+
+    #[test]
+    fn every_task_has_its_instance_figure_and_the_largest_is_the_domains() {
+        use domains::{docks, fetch};
+        let fetch_tasks = task_instances::<fetch::Domain>();
+        // fetch, search, fetch_by_goal, emergency, known: every method binds all it needs.
+        assert_eq!(fetch_tasks.len(), 5);
+        assert!(fetch_tasks.iter().all(|(_, n)| *n == 1), "{fetch_tasks:?}");
+        // docks: put_in_pile loops only over the robot of m2 (2) and nothing else, besides
+        // m1 and m3 (1 each); navigate over m3's `via` (3 docks), besides m1 and m2.
+        let docks_tasks = task_instances::<docks::slides::Domain>();
+        assert_eq!(docks_tasks.first(), Some(&("put_in_pile", 4)));
+        assert!(docks_tasks.contains(&("navigate", 5)), "{docks_tasks:?}");
+        for (domain, tasks) in tasks() {
+            let row = rows().into_iter().find(|r| r.name == domain).unwrap();
+            let most = tasks.iter().map(|(_, n)| *n).max().unwrap_or(0);
+            assert_eq!(most, row.instances, "{domain}");
+        }
     }
 
     #[test]

@@ -136,18 +136,22 @@ pub fn bounds(m: &Model, lowered: &[Lowered]) -> Bounds {
             .iter()
             .zip(&costs)
             .filter(move |(mi, _)| mi.target == t)
-            .map(|(_, c)| *c)
     };
     // `next_instance`: the call, then the task's methods in turn.
     let (mut scan_ops, mut restart_ops, mut instances) = (Vec::new(), Vec::new(), Vec::new());
     for t in 0..m.tasks.len() {
-        let full: u64 = per_task(t).map(|c| c.0).fold(1, u64::saturating_add);
-        // Restarted, every method's entry runs; the one the start falls in walks back down.
+        let full: u64 = per_task(t).map(|(_, c)| c.0).fold(1, u64::saturating_add);
+        // Restarted, every method's entry runs; only a start inside a method's numbers (one
+        // of several) walks back down.
         let entries = 2 * per_task(t).count() as u64;
-        let walk = per_task(t).map(|c| c.1).max().unwrap_or(0);
+        let walk = per_task(t)
+            .filter(|(mi, _)| mi.count > 1)
+            .map(|(_, c)| c.1)
+            .max()
+            .unwrap_or(0);
         scan_ops.push(full);
         restart_ops.push(entries.saturating_add(walk).saturating_add(1));
-        instances.push(per_task(t).map(|c| c.2).fold(0, u64::saturating_add));
+        instances.push(per_task(t).map(|(_, c)| c.2).fold(0, u64::saturating_add));
     }
     Bounds {
         min_depth: crate::lower::min_depth(m, lowered),

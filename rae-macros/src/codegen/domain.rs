@@ -166,8 +166,10 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
             .map(|mi| {
                 let frame = camel(&mi.name);
                 quote! {
-                    if let ::core::option::Option::Some(found) = #frame::scan(state, from, #(#fields),*) {
-                        return ::core::option::Option::Some(found);
+                    if from < #frame::OFFSET + #frame::COUNT {
+                        if let ::core::option::Option::Some(found) = #frame::scan(state, from, #(#fields),*) {
+                            return ::core::option::Option::Some(found);
+                        }
                     }
                 }
             })

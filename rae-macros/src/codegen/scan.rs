@@ -2,8 +2,8 @@
 //! [`crate::scan`].
 //!
 //! The scan keeps `__k`, the number of the instance its parameters make so far (the free
-//! parameters set, each times its stride), and skips a value as soon as even the largest
-//! number below it is under `__start`, where the search begins. Parameters are plain locals
+//! parameters set, each times its stride), and skips every value whose largest number is
+//! still under `__start`, where the search begins: a loop starts at the first value past it. Parameters are plain locals
 //! `__p_<name>`, so a parameter named `s` or `from` cannot shadow the scan's own names; the
 //! frame is built only for the instance handed out.
 
@@ -148,11 +148,11 @@ impl Gen<'_> {
                     None => (Literal::u32_unsuffixed(2), quote!(__i == 1)),
                 };
                 let rest = self.steps(w, rest, set, depth + 1);
+                // The first value whose instances can reach the start.
                 quote! {
-                    for __i in 0..#size {
+                    for __i in __start.saturating_sub(#acc + #rem).div_ceil(#stride)..#size {
                         let #f = #value;
                         let #next: u32 = #acc + __i * #stride;
-                        if #next + #rem < __start { continue; }
                         #rest
                     }
                 }
@@ -169,11 +169,12 @@ impl Gen<'_> {
         param: usize,
     ) -> (Literal, Literal, Ident) {
         set.push(param);
+        // At least 1, so no scan divides by zero.
         let stride = w
             .digits
             .iter()
             .find(|(j, ..)| *j == param)
-            .map_or(0, |(_, _, stride)| *stride);
+            .map_or(1, |(_, _, stride)| (*stride).max(1));
         let rem: u32 = w
             .digits
             .iter()

@@ -22,6 +22,8 @@ use crate::acting::domain::Domain;
 pub struct Figures {
     /// [`Domain::MAX_RESUME_OPS`].
     pub resume_ops: u32,
+    /// [`Domain::MAX_INSTANCES`].
+    pub instances: u32,
     /// [`Domain::MAX_SCAN_OPS`].
     pub scan_ops: u32,
     /// [`Domain::MAX_RESTART_OPS`].
@@ -53,13 +55,14 @@ impl Figures {
     }
 
     /// One `Instances(M, τ, ξ) \ tried` scan to the first untried candidate, as
-    /// [`super::FirstApplicable`] runs it: the instances handed back in order, each looked up
-    /// in `tried`; each of at most `TRIED` found there costs a call started past it, which
-    /// walks back to where the last one stopped, and the walks past that point together cover
-    /// the task's instances once.
+    /// [`super::FirstApplicable`] runs it: the applicable instances handed back in order (at
+    /// most `TRIED + 1` and at most the instances tested), each looked up in `tried`; each
+    /// one found there costs a call started past it, which walks back to where the last one
+    /// stopped, and the walks past those points together cover the task's instances once.
     pub const fn scan(&self) -> u32 {
-        let lookups = mul(add(self.tried, 1), add(self.tried, 1));
-        let restarts = mul(self.tried, self.restart_ops);
+        let handed = min(add(self.tried, 1), self.instances);
+        let lookups = mul(handed, add(self.tried, 1));
+        let restarts = mul(min(self.tried, self.instances), self.restart_ops);
         add(add(self.scan_ops, restarts), add(lookups, 1))
     }
 
@@ -147,6 +150,14 @@ impl Figures {
     }
 }
 
+const fn min(a: u32, b: u32) -> u32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 const fn max(a: u32, b: u32) -> u32 {
     if a > b {
         a
@@ -166,6 +177,7 @@ impl<
     /// The figures of this engine's worst case: its domain's and its capacities.
     pub const FIGURES: Figures = Figures {
         resume_ops: D::MAX_RESUME_OPS,
+        instances: D::MAX_INSTANCES,
         scan_ops: D::MAX_SCAN_OPS,
         restart_ops: D::MAX_RESTART_OPS,
         test_ops: D::MAX_TEST_OPS,
@@ -193,6 +205,7 @@ mod tests {
     fn figures() -> Figures {
         Figures {
             resume_ops: 10,
+            instances: 3,
             scan_ops: 20,
             restart_ops: 6,
             test_ops: 4,
@@ -208,6 +221,12 @@ mod tests {
         // The walk 20; 2 tried instances, each a restart 6; 3 instances handed back, each
         // looked up among 2 tried and the loop's step; the call.
         assert_eq!(figures().scan(), 20 + 2 * 6 + 3 * (2 + 1) + 1);
+        // One instance: handed back once, restarted past once.
+        let one = Figures {
+            instances: 1,
+            ..figures()
+        };
+        assert_eq!(one.scan(), 20 + 6 + (2 + 1) + 1);
     }
 
     #[test]
@@ -216,6 +235,10 @@ mod tests {
         let grown = [
             Figures {
                 resume_ops: 11,
+                ..figures()
+            },
+            Figures {
+                tried: 3,
                 ..figures()
             },
             Figures {
