@@ -143,7 +143,7 @@ pub fn bounds(m: &Model, lowered: &[Lowered]) -> Bounds {
         let full: u64 = per_task(t).map(|(_, c)| c.0).fold(1, u64::saturating_add);
         // Restarted, every method's entry runs; only a start inside a method's numbers (one
         // of several) walks back down.
-        let entries = 2 * per_task(t).count() as u64;
+        let entries = per_task(t).count() as u64;
         let walk = per_task(t)
             .filter(|(mi, _)| mi.count > 1)
             .map(|(_, c)| c.1)

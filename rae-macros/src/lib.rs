@@ -11,9 +11,10 @@
 //! `lower/depth.rs`, narrowing by tests in `lower/narrow.rs`, locals' ranges in
 //! `lower/local_ty.rs`, derived functions inlined in `lower/function.rs`, dead declarations
 //! in `lower/dead.rs`) and `codegen` (Rust items; a file per generated family, warnings as
-//! deprecated constants in `codegen/warnings.rs`). Beside them,
-//! `bounds` computes the work per step and checks the attribute's budget, and `hash` the
-//! domain's fingerprint. Errors of every stage are collected and reported together; a check
+//! deprecated constants in `codegen/warnings.rs`). Beside them, `scan` plans each method's
+//! instance enumeration (which free parameters a precondition fixes, where each conjunct is
+//! tested; written out by `codegen/scan.rs`), `bounds` computes the work per step and checks
+//! the attribute's budget, and `hash` the domain's fingerprint. Errors of every stage are collected and reported together; a check
 //! that failed returns `error::Reported` once its error is pushed.
 
 mod analyse;

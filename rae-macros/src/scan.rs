@@ -200,8 +200,8 @@ fn params(e: &TExpr, out: &mut Vec<usize>) {
 
 /// What one scan of a method costs, in the unit of [`crate::bounds`]: `(full, restart,
 /// leaves)`. `full`: every step at every value, as if every test passed but none of the
-/// instances; `restart`: a scan started past a number, down to it again (each loop's values
-/// below it looked at once, each step on the way run once); `leaves`: the ground instances
+/// instances; `restart`: a scan started past a number, down to it again (each loop's first
+/// value computed, each step on the way run once); `leaves`: the ground instances
 /// reached, the product of the looped parameters' values.
 pub fn cost(m: &Model, mi: &MethodInfo, plan: &Plan) -> (u64, u64, u64) {
     let values = |j: usize| u64::from(param_values(m, mi, j));
@@ -215,23 +215,23 @@ pub fn cost(m: &Model, mi: &MethodInfo, plan: &Plan) -> (u64, u64, u64) {
                 full = full.saturating_add(own);
                 restart = restart.saturating_add(own);
             }
-            // The value, its membership, the number, the check against the start.
+            // The value, its membership and the check against the start.
             ScanStep::Bind { value, .. } => {
-                let own = 3 + crate::bounds::expr(m, value);
+                let own = 2 + crate::bounds::expr(m, value);
                 full = full.saturating_add(own);
                 restart = restart.saturating_add(own);
             }
-            // Per value: the value, the number, the check against the start.
+            // Per value: the element visited (the first one from the start, no check).
             ScanStep::Loop { param } => {
                 let n = values(*param);
-                full = n.saturating_mul(full.saturating_add(2));
-                restart = restart.saturating_add(n.saturating_mul(2));
+                full = n.saturating_mul(full.saturating_add(1));
+                restart = restart.saturating_add(1);
                 leaves = leaves.saturating_mul(n);
             }
         }
     }
     // The scan's entry: the start past the method's instances, checked.
-    (full.saturating_add(2), restart.saturating_add(2), leaves)
+    (full.saturating_add(1), restart.saturating_add(1), leaves)
 }
 
 #[cfg(test)]
@@ -348,9 +348,10 @@ mod tests {
             })
             .collect();
         assert!(errors.is_empty());
-        // `loc(r)`: 2 operations (the read, `r`); the bind 3 more, the leaf 1, the entry 2.
-        assert_eq!(costs[0], (2 + 3 + 1 + 2, 2 + 3 + 1 + 2, 1));
-        // `loc(r) != d`: 4 and its branch 1, the leaf 1, per value 2 more, for 3 docks.
-        assert_eq!(costs[1], (3 * (5 + 1 + 2) + 2, 5 + 1 + 3 * 2 + 2, 3));
+        // `loc(r)`: 2 operations (the read, `r`); the bind 2 more, the leaf 1, the entry 1.
+        assert_eq!(costs[0], (2 + 2 + 1 + 1, 2 + 2 + 1 + 1, 1));
+        // `loc(r) != d`: 4 and its branch 1, the leaf 1, per value 1 more, for 3 docks;
+        // restarted, the loop's first value 1, then one value's way down.
+        assert_eq!(costs[1], (3 * (5 + 1 + 1) + 1, 5 + 1 + 1 + 1, 3));
     }
 }

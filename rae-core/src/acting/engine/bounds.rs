@@ -61,7 +61,7 @@ impl Figures {
     /// stopped, and the walks past those points together cover the task's instances once.
     pub const fn scan(&self) -> u32 {
         let handed = min(add(self.tried, 1), self.instances);
-        let lookups = mul(handed, add(self.tried, 1));
+        let lookups = mul(handed, self.tried);
         let restarts = mul(min(self.tried, self.instances), self.restart_ops);
         add(add(self.scan_ops, restarts), add(lookups, 1))
     }
@@ -219,14 +219,14 @@ mod tests {
     #[test]
     fn a_scan_walks_the_instances_once_and_restarts_past_each_tried_one() {
         // The walk 20; 2 tried instances, each a restart 6; 3 instances handed back, each
-        // looked up among 2 tried and the loop's step; the call.
-        assert_eq!(figures().scan(), 20 + 2 * 6 + 3 * (2 + 1) + 1);
+        // looked up among 2 tried; the call.
+        assert_eq!(figures().scan(), 20 + 2 * 6 + 3 * 2 + 1);
         // One instance: handed back once, restarted past once.
         let one = Figures {
             instances: 1,
             ..figures()
         };
-        assert_eq!(one.scan(), 20 + 6 + (2 + 1) + 1);
+        assert_eq!(one.scan(), 20 + 6 + 2 + 1);
     }
 
     #[test]

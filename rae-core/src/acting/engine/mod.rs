@@ -518,8 +518,10 @@ impl<
 /// `vec` is full. Unlike `Vec::insert`, it cannot panic.
 fn insert<T, const N: usize>(vec: &mut Vec<T, N, u8>, at: usize, value: T) -> Result<(), T> {
     vec.push(value)?;
-    if let Some(tail) = vec.get_mut(at..).filter(|tail| !tail.is_empty()) {
-        tail.rotate_right(1);
+    if let Some(tail) = vec.get_mut(at..) {
+        // By at most the tail's length, so `rotate_right` has no panic to keep whatever the
+        // optimiser proves about where the engine lives.
+        tail.rotate_right(tail.len().min(1));
     }
     Ok(())
 }
