@@ -121,11 +121,11 @@ fn wire<S: Read + Write + ReadReady>(serial: S) -> Wire<S> {
     )
 }
 
-/// The engine acting in domain `D` from `state`, free-running over the board's serial port,
-/// until the host ends the run; returns the steps taken.
+/// The engine `rae` acting in domain `D`, free-running over the board's serial port, until the
+/// host ends the run; returns the steps taken.
 pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
     parts: Parts<B>,
-    state: D::State,
+    rae: &mut Engine<D>,
     trace: &mut T,
 ) -> u32 {
     let Parts {
@@ -140,20 +140,24 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
         watchdog.feed();
         polls += 1;
     }
-    let mut rae: Engine<D> = Rae::new(state);
     let mut link: Link<D, Wire<B::Serial>, INBOX> = Link::new(wire(serial), COMMAND_TIMEOUT)
         .with_session((polls ^ (polls >> 8)) as u8)
         .with_retransmit(RETRANSMIT)
         .with_silence(SILENCE);
-    free_run(&mut rae, &mut link, trace, &mut Fed { clock, watchdog })
+    free_run(rae, &mut link, trace, &mut Fed { clock, watchdog })
 }
 
 /// A board's whole firmware under QEMU: paints the stack, starts the board, acts in `D` until
 /// the host ends the run, prints the stack's high-water mark and exits QEMU with status 0.
 /// With the `defmt` feature the engine's events go out as defmt frames.
-pub fn run<B: Board, D: WireDomain>(state: D::State) -> ! {
+///
+/// The engine is the caller's: a `static mut` of its `#[entry]` function initialised with
+/// `Rae::new(State::INITIAL)`, which `cortex-m-rt` hands over as `&'static mut` (safely: the
+/// entry runs once). It is evaluated at compile time into the image's data and never passes
+/// through the stack; a generic function cannot own it, since a static cannot name `D`.
+pub fn run<B: Board, D: WireDomain>(rae: &'static mut Engine<D>) -> ! {
     stack::paint();
-    acting::<B, D>(state);
+    acting::<B, D>(rae);
     host::say(&[
         b"firmware: stack high-water ",
         host::decimal(stack::high_water() as u32, &mut [0; 10]),
@@ -164,10 +168,10 @@ pub fn run<B: Board, D: WireDomain>(state: D::State) -> ! {
 
 /// The acting, out of line so that its frame is below the one [`stack::paint`] left alone.
 #[inline(never)]
-fn acting<B: Board, D: WireDomain>(state: D::State) -> u32 {
+fn acting<B: Board, D: WireDomain>(rae: &mut Engine<D>) -> u32 {
     #[cfg(feature = "defmt")]
     let mut trace = defmt::Defmt;
     #[cfg(not(feature = "defmt"))]
     let mut trace = ();
-    act::<B, D, _>(B::start(), state, &mut trace)
+    act::<B, D, _>(B::start(), rae, &mut trace)
 }

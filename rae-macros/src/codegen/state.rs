@@ -66,14 +66,18 @@ impl Gen<'_> {
             pub struct State { #(#fields,)* }
             impl ::core::default::Default for State {
                 /// Every variable at its declared default, every object of a capacity type
-                /// active, every relation given per problem empty.
+                /// active, every relation given per problem empty: [`State::INITIAL`].
                 fn default() -> Self {
-                    State { #(#defaults,)* }
+                    Self::INITIAL
                 }
             }
             #build
             #clone_impl
             impl State {
+                /// Every variable at its declared default, as a constant: an engine built from
+                /// it, `Rae::new(State::INITIAL)`, can be a `static`'s initial value, placed in
+                /// the image's data rather than built on the stack.
+                pub const INITIAL: State = State { #(#defaults,)* };
                 #(#getters)*
                 /// Applies `fact` if its value is in range (see [`::rae_core::Domain::apply`]).
                 pub fn apply(&mut self, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {

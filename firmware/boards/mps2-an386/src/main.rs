@@ -10,9 +10,13 @@
 
 use cortex_m_rt::entry;
 use domains::fetch::{Domain as Fetch, State};
+use rae_board::Engine;
+use rae_core::Rae;
 use rae_firmware::Mps2An386;
 
 #[entry]
 fn main() -> ! {
-    rae_board::run::<Mps2An386, Fetch>(State::default())
+    // The engine, built at compile time into the image's data (see `rae_board::run`).
+    static mut ENGINE: Engine<Fetch> = Rae::new(State::INITIAL);
+    rae_board::run::<Mps2An386, Fetch>(ENGINE)
 }

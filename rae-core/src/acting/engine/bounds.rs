@@ -1,7 +1,7 @@
 //! The engine's worst case, in basic operations: what one `Progress` of one stack and one
 //! [`Rae::step`] can cost, computed at compile time from the domain's figures
-//! ([`Domain::MAX_RESUME_OPS`], [`Domain::MAX_INSTANCES`], [`Domain::MAX_TEST_OPS`]) and the
-//! engine's capacities.
+//! ([`Domain::MAX_RESUME_OPS`], [`Domain::MAX_SCAN_OPS`], [`Domain::MAX_RESTART_OPS`],
+//! [`Domain::MAX_TEST_OPS`]) and the engine's capacities.
 //!
 //! The unit is the macro's: one read, test, constant or arithmetic node of a method's code, one
 //! step handed back. The engine's own work is counted in the same unit: one per element a scan
@@ -24,6 +24,10 @@ pub struct Figures {
     pub resume_ops: u32,
     /// [`Domain::MAX_INSTANCES`].
     pub instances: u32,
+    /// [`Domain::MAX_SCAN_OPS`].
+    pub scan_ops: u32,
+    /// [`Domain::MAX_RESTART_OPS`].
+    pub restart_ops: u32,
     /// [`Domain::MAX_TEST_OPS`].
     pub test_ops: u32,
     /// The engine's `STACKS`.
@@ -50,10 +54,16 @@ impl Figures {
         add(self.test_ops, 1)
     }
 
-    /// One `Instances(M, τ, ξ) \ tried` scan to the first untried candidate: every ground
-    /// instance tested, each tested one looked up in `tried`, and the call.
+    /// One `Instances(M, τ, ξ) \ tried` scan to the first untried candidate, as
+    /// [`super::FirstApplicable`] runs it: the applicable instances handed back in order (at
+    /// most `TRIED + 1` and at most the instances tested), each looked up in `tried`; each
+    /// one found there costs a call started past it, which walks back to where the last one
+    /// stopped, and the walks past those points together cover the task's instances once.
     pub const fn scan(&self) -> u32 {
-        add(mul(self.instances, add(self.test(), self.tried)), 1)
+        let handed = min(add(self.tried, 1), self.instances);
+        let lookups = mul(handed, self.tried);
+        let restarts = mul(min(self.tried, self.instances), self.restart_ops);
+        add(add(self.scan_ops, restarts), add(lookups, 1))
     }
 
     /// Forgetting (and cancelling) one command: finding it and retaining the others.
@@ -140,6 +150,14 @@ impl Figures {
     }
 }
 
+const fn min(a: u32, b: u32) -> u32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
 const fn max(a: u32, b: u32) -> u32 {
     if a > b {
         a
@@ -160,6 +178,8 @@ impl<
     pub const FIGURES: Figures = Figures {
         resume_ops: D::MAX_RESUME_OPS,
         instances: D::MAX_INSTANCES,
+        scan_ops: D::MAX_SCAN_OPS,
+        restart_ops: D::MAX_RESTART_OPS,
         test_ops: D::MAX_TEST_OPS,
         // The capacities are at most 255, checked when an engine is built.
         stacks: STACKS as u32,
@@ -186,6 +206,8 @@ mod tests {
         Figures {
             resume_ops: 10,
             instances: 3,
+            scan_ops: 20,
+            restart_ops: 6,
             test_ops: 4,
             stacks: 2,
             depth: 3,
@@ -195,9 +217,16 @@ mod tests {
     }
 
     #[test]
-    fn a_scan_tests_every_instance_and_looks_each_up_in_tried() {
-        // 3 instances × (4 + 1 test, 2 tried) + 1.
-        assert_eq!(figures().scan(), 3 * (5 + 2) + 1);
+    fn a_scan_walks_the_instances_once_and_restarts_past_each_tried_one() {
+        // The walk 20; 2 tried instances, each a restart 6; 3 instances handed back, each
+        // looked up among 2 tried; the call.
+        assert_eq!(figures().scan(), 20 + 2 * 6 + 3 * 2 + 1);
+        // One instance: handed back once, restarted past once.
+        let one = Figures {
+            instances: 1,
+            ..figures()
+        };
+        assert_eq!(one.scan(), 20 + 6 + 2 + 1);
     }
 
     #[test]
@@ -209,7 +238,15 @@ mod tests {
                 ..figures()
             },
             Figures {
-                instances: 4,
+                tried: 3,
+                ..figures()
+            },
+            Figures {
+                scan_ops: 21,
+                ..figures()
+            },
+            Figures {
+                restart_ops: 7,
                 ..figures()
             },
             Figures {

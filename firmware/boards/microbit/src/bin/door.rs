@@ -5,9 +5,13 @@
 
 use cortex_m_rt::entry;
 use domains::door::{Domain as Door, State};
+use rae_board::Engine;
+use rae_core::Rae;
 use rae_microbit::Microbit;
 
 #[entry]
 fn main() -> ! {
-    rae_board::run::<Microbit, Door>(State::default())
+    // The engine, built at compile time into the image's data (see `rae_board::run`).
+    static mut ENGINE: Engine<Door> = Rae::new(State::INITIAL);
+    rae_board::run::<Microbit, Door>(ENGINE)
 }

@@ -5,9 +5,13 @@
 
 use cortex_m_rt::entry;
 use domains::fetch::{Domain as Fetch, State};
+use rae_board::Engine;
+use rae_core::Rae;
 use rae_microbit::Microbit;
 
 #[entry]
 fn main() -> ! {
-    rae_board::run::<Microbit, Fetch>(State::default())
+    // The engine, built at compile time into the image's data (see `rae_board::run`).
+    static mut ENGINE: Engine<Fetch> = Rae::new(State::INITIAL);
+    rae_board::run::<Microbit, Fetch>(ENGINE)
 }
