@@ -38,7 +38,7 @@ fuzz_target!(|data: &[u8]| {
         stream.extend_from_slice(&out[..len]);
     }
     let mut link: Link<Fetch, Serial<common::Bytes<'_>, 32>> =
-        Link::new(Serial::new(common::Bytes(&stream)), 4);
+        Link::new(Serial::new(common::Bytes(&stream)));
     while link.poll().is_some() {}
     link.tick();
 });

@@ -24,7 +24,7 @@ fuzz_target!(|data: &[u8]| {
     }
     // The same bytes through a whole link, which also acts on what it decodes.
     let mut link: Link<Fetch, Serial<common::Bytes<'_>, 32>> =
-        Link::new(Serial::new(common::Bytes(data)), 4);
+        Link::new(Serial::new(common::Bytes(data)));
     while link.poll().is_some() {}
     link.tick();
 });

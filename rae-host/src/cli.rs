@@ -229,7 +229,7 @@ pub struct Faults {
     #[arg(long, value_name = "P", value_delimiter = ',')]
     pub p: Vec<f64>,
     /// Ticks a run may take before it counts as a hang.
-    #[arg(long, value_name = "TICKS", default_value_t = 1000)]
+    #[arg(long, value_name = "TICKS", default_value_t = rae_host::faults::harness::HANG_LIMIT)]
     pub budget: u32,
     /// Worker threads.
     #[arg(long, default_value_t = 2)]

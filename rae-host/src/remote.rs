@@ -143,7 +143,8 @@ fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
     r.map_err(|e| io::Error::other(format!("send: {e}")))
 }
 
-/// Ticks a command may run before the engine's link fails it, as in the firmware.
+/// Ticks a command whose domain declares no timeout may run before the engine fails it, as in
+/// the firmware.
 pub const COMMAND_TIMEOUT: u32 = 50;
 
 /// A session number for this run of the host: the clock's low bits, so a host started again
@@ -370,9 +371,10 @@ where
         }
     }
     let thread = std::thread::spawn(move || {
-        let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+        let mut rae: rae_core::Rae<Fetch, 4, 16> =
+            rae_core::Rae::with_default_timeout(Default::default(), COMMAND_TIMEOUT);
         let mut link: rae_core::wire::link::Link<Fetch, E, 32> =
-            rae_core::wire::link::Link::new(engine, COMMAND_TIMEOUT)
+            rae_core::wire::link::Link::new(engine)
                 .with_retransmit(2)
                 .with_silence(200);
         let mut clock = Wall(Instant::now());
@@ -416,9 +418,10 @@ where
     H: Transport,
 {
     let thread = std::thread::spawn(move || {
-        let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+        let mut rae: rae_core::Rae<Fetch, 4, 16> =
+            rae_core::Rae::with_default_timeout(Default::default(), COMMAND_TIMEOUT);
         let mut link: rae_core::wire::link::Link<Fetch, E, 32> =
-            rae_core::wire::link::Link::new(engine, COMMAND_TIMEOUT);
+            rae_core::wire::link::Link::new(engine);
         rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
     });
     let report = serve(host, scenario, 200).expect("the host plays the scenario to its end");

@@ -64,8 +64,9 @@ fn rae_host(args: &[&str]) -> Output {
 /// Runs the fetch engine in lockstep over `wire` on a thread; gives its steps.
 fn engine<T: Transport + Send + 'static>(wire: T) -> std::thread::JoinHandle<u32> {
     std::thread::spawn(move || {
-        let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
-        let mut link: Link<Fetch, T, 32> = Link::new(wire, 50);
+        let mut rae: rae_core::Rae<Fetch, 4, 16> =
+            rae_core::Rae::with_default_timeout(Default::default(), 50);
+        let mut link: Link<Fetch, T, 32> = Link::new(wire);
         rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
     })
 }

@@ -29,8 +29,9 @@ fn the_binary_plays_the_slides_scenario_for_an_engine_over_tcp() {
     let (listener, addr) = listen();
     let engine = std::thread::spawn(move || {
         let (stream, _) = listener.accept().expect("the host connects");
-        let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
-        let mut link: Link<Fetch, _, 32> = Link::new(serial(stream), 50);
+        let mut rae: rae_core::Rae<Fetch, 4, 16> =
+            rae_core::Rae::with_default_timeout(Default::default(), 50);
+        let mut link: Link<Fetch, _, 32> = Link::new(serial(stream));
         rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
     });
     let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))

@@ -109,16 +109,13 @@ fn expected<T: Transport>(link: &Link<Fetch, T>) -> Header {
 /// An engine's authenticated link that took the real platform's hello, and that platform.
 fn secure_pair() -> (SecureLink, Secure) {
     let mut peer = platform(KEY);
-    let mut link: SecureLink = Link::new(
-        Authenticated::new(
-            Serial::new(Pipe::default()),
-            KEY,
-            ENGINE,
-            PLATFORM,
-            Freshness::default(),
-        ),
-        3,
-    );
+    let mut link: SecureLink = Link::new(Authenticated::new(
+        Serial::new(Pipe::default()),
+        KEY,
+        ENGINE,
+        PLATFORM,
+        Freshness::default(),
+    ));
     let bytes = signed(&mut peer, &hello());
     link.transport().inner().io().rx.extend(bytes);
     assert_eq!(link.poll(), None);
@@ -128,7 +125,7 @@ fn secure_pair() -> (SecureLink, Secure) {
 }
 
 fn plain_link() -> PlainLink {
-    let mut link: PlainLink = Link::new(Serial::new(Pipe::default()), 3);
+    let mut link: PlainLink = Link::new(Serial::new(Pipe::default()));
     link.transport().io().rx.extend(bare(&hello()));
     assert_eq!(link.poll(), None);
     assert_eq!(link.peer(), Peer::Accepted);

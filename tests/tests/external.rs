@@ -71,7 +71,7 @@ fn push<D: rae_core::wire::WireDomain>(link: &mut Link<D, Queue>, m: Message<D>)
 }
 
 fn accepted<D: rae_core::wire::WireDomain>() -> Link<D, Queue> {
-    let mut link: Link<D, Queue> = Link::new(Queue::default(), 5);
+    let mut link: Link<D, Queue> = Link::new(Queue::default());
     let hello = Message::<D>::Hello {
         hash: D::HASH,
         session: 2,

@@ -3,13 +3,13 @@
 //! targets a real wire asks for (issue 10): no panic, nothing forged accepted, no hang, nothing
 //! silently wrong, and at 1% byte loss at least 95% of runs ending as in-process.
 //!
-//! The targets the link still misses (hangs at 20% byte loss and bit flips, where few frames
-//! survive) are `#[ignore]`d with the measured figure; `cargo run --release -- faults` prints
-//! the whole table.
+//! A hang is a run not over within [`HANG_LIMIT`] ticks, ten times the liveness bound: every
+//! run ends before, as in-process or with a link failure reported, so a hang is a defect.
+//! `cargo run --release -- faults` prints the whole table.
 
 use rae_core::wire::slcan::Slcan;
 use rae_host::faults::channel::{ByteEnd, Shared, Side};
-use rae_host::faults::harness::{self, Medium, Verdict};
+use rae_host::faults::harness::{self, Medium, Verdict, HANG_LIMIT};
 use rae_host::faults::{campaign, Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
 
 /// Runs per row: two per scenario, so every scenario meets every fault.
@@ -24,7 +24,7 @@ fn rows_of(fault: Fault, runs: u32) -> Vec<(String, Tally)> {
         rows: Plan::rows(&Wire::ALL, &[fault], &PROBABILITIES),
         runs,
         seed: 10,
-        budget: 1000,
+        budget: HANG_LIMIT,
         threads: 1,
     };
     let tallies = campaign(&cases, &plan);
@@ -59,7 +59,7 @@ fn over_a_clean_wire_every_run_is_the_in_process_run_tick_for_tick() {
     for wire in Wire::ALL {
         for fault in Fault::ALL {
             for k in 0..cases.len() {
-                let run = cases.run(k, wire, fault, 0.0, 1, 1000);
+                let run = cases.run(k, wire, fault, 0.0, 1, HANG_LIMIT);
                 assert_eq!(run.verdict, Verdict::Same, "{wire:?} {fault:?} case {k}");
                 assert_eq!(run.ticks, cases.ticks(k), "{wire:?} {fault:?} case {k}");
                 assert_eq!(run.forged, 0);
@@ -93,7 +93,7 @@ fn a_slice_of_the_campaign_replays_the_same_runs_as_the_whole() {
         rows,
         runs: 30,
         seed: 5,
-        budget: 1000,
+        budget: HANG_LIMIT,
         threads: 2,
     };
     let whole = plan(Plan::rows(&Wire::ALL, &[Fault::Flip], &[0.01, 0.05]));
@@ -122,23 +122,20 @@ fn a_message_damaged_past_the_check_is_counted_as_forged() {
     let forged: u32 = (0..60)
         .map(|k| {
             let case = cases.fetch(k % 8);
-            harness::run::<_, _, BareSlcan>(case, Fault::Flip, 0.01, k as u64, 1000).forged
+            harness::run::<_, _, BareSlcan>(case, Fault::Flip, 0.01, k as u64, HANG_LIMIT).forged
         })
         .sum();
     assert!(forged > 0, "flipped bare SLCAN lines were all refused");
 }
 
 #[test]
-#[ignore = "at 20% byte loss few frames survive (SLCAN lines about 0.3%): the full campaign \
-            measures hangs at 20% of 17 (serial), 4 (CAN) and 953 (SLCAN) in 1000 runs, each \
-            a link that never regained its peer or a run not over in 1000 ticks; 0 below 20%"]
 fn the_link_survives_byte_drops() {
+    // At 20% few frames survive (an SLCAN line of a hello about 1%): most runs end with the
+    // link lost and reported, none hangs.
     survives(Fault::Drop);
 }
 
 #[test]
-#[ignore = "at 20% bit flips few frames survive their check: the full campaign measures hangs \
-            at 20% of 16 (serial), 9 (CAN) and 967 (SLCAN) in 1000 runs; 0 below 20%"]
 fn the_link_survives_bit_flips() {
     survives(Fault::Flip);
 }
@@ -170,7 +167,7 @@ fn at_one_percent_byte_loss_at_least_95_percent_of_runs_end_as_in_process() {
         rows: Plan::rows(&Wire::ALL, &[Fault::Drop], &[0.01]),
         runs: 4 * runs(&cases),
         seed: 11,
-        budget: 1000,
+        budget: HANG_LIMIT,
         threads: 1,
     };
     for (row, t) in plan.rows.iter().zip(campaign(&cases, &plan)) {

@@ -69,8 +69,8 @@ fn sent(pipe: &mut Pipe) -> Vec<(Option<Header>, Message<Fetch>)> {
 
 type PipeLink = Link<Fetch, Serial<Pipe>>;
 
-fn link_with(remote: &Remote, timeout: u32) -> PipeLink {
-    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), timeout);
+fn link_with(remote: &Remote) -> PipeLink {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()));
     link.transport().io().rx.extend(remote.hello(1));
     assert_eq!(link.poll(), None);
     assert!(link.session().is_open());
@@ -81,7 +81,7 @@ fn link_with(remote: &Remote, timeout: u32) -> PipeLink {
 #[test]
 fn a_duplicated_task_frame_runs_once() {
     let mut remote = Remote::new(0x40);
-    let mut link = link_with(&remote, 5);
+    let mut link = link_with(&remote);
     let task = Task::Fetch { r: R1, c: C2 };
     let frame = remote.next(&Message::Task(task));
     link.transport().io().rx.extend(&frame);
@@ -103,7 +103,7 @@ fn a_duplicated_task_frame_runs_once() {
 #[test]
 fn an_engine_restart_mid_run_fails_its_commands_and_its_outcome_comes_in_the_new_session() {
     let old = Remote::new(0x40);
-    let mut link = link_with(&old, 50);
+    let mut link = link_with(&old);
     let task = Task::Fetch { r: R1, c: C2 };
     link.trigger(CommandId(3), &Command::MoveTo { r: R1, l: LOC1 })
         .unwrap();
@@ -163,7 +163,7 @@ fn an_engine_restart_mid_run_fails_its_commands_and_its_outcome_comes_in_the_new
 #[test]
 fn a_peer_restart_mid_run_ends_the_task_with_its_outcome_reported() {
     let mut old = Remote::new(0x40);
-    let mut link = link_with(&old, 4);
+    let mut link = link_with(&old);
     let task = Task::Fetch { r: R1, c: C2 };
     link.transport()
         .io()
@@ -312,7 +312,7 @@ fn a_lost_outcome_is_sent_again() {
 
 #[test]
 fn the_engine_says_hello_again_with_a_backoff_until_answered() {
-    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 5);
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()));
     let mut at = Vec::new();
     for tick in 1..=40u32 {
         link.tick();
@@ -423,7 +423,7 @@ fn the_platforms_end_notices_an_engine_restart_and_takes_nothing_of_the_old_sess
 fn a_peer_lost_to_silence_that_comes_back_without_restarting_is_accepted_again() {
     use rae_core::wire::endpoint::Endpoint;
     let (engine, platform) = pair();
-    let mut link: Link<Fetch, _> = Link::new(engine, 50)
+    let mut link: Link<Fetch, _> = Link::new(engine)
         .with_session(1)
         .with_retransmit(2)
         .with_silence(5);
@@ -459,7 +459,7 @@ fn a_peer_lost_to_silence_that_comes_back_without_restarting_is_accepted_again()
 #[test]
 fn a_lost_peer_is_taken_back_by_a_frame_of_its_session_and_not_by_another_sessions() {
     let remote = Remote::new(0x40);
-    let mut link = link_with(&remote, 50).with_silence(5);
+    let mut link = link_with(&remote).with_silence(5);
     for _ in 0..6 {
         link.tick();
     }

@@ -225,7 +225,7 @@ impl Remote {
 }
 
 fn accepted_link() -> (PipeLink, Remote) {
-    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3);
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()));
     let remote = Remote::new(0x40);
     link.transport().io().rx.extend(remote.hello());
     assert_eq!(link.poll(), None);
@@ -236,7 +236,7 @@ fn accepted_link() -> (PipeLink, Remote) {
 
 #[test]
 fn a_peer_of_another_domain_is_refused() {
-    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3);
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()));
     link.transport().io().rx.extend(framed(&Message::Hello {
         hash: 0xdead_beef,
         session: 7,
@@ -254,30 +254,56 @@ fn a_peer_of_another_domain_is_refused() {
         .is_err());
 }
 
+/// Ticks from the trigger of the engine's first command to its cancellation by timeout, the
+/// engine running over `link` (accepted by `remote`) with a default timeout of `timeout` ticks,
+/// for `ticks` ticks, and a peer that acknowledges everything every tick but never finishes a
+/// command. Also how many commands the link failed on its own (none, it has no timeout).
+fn engine_timeout_over(mut link: PipeLink, mut remote: Remote, timeout: u32) -> (u32, u32) {
+    let task = Task::Fetch { r: R1, c: C2 };
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.framed(&Message::Task(task)));
+    let mut rae: rae_core::Rae<Fetch, 4, 16> =
+        rae_core::Rae::with_default_timeout(Default::default(), timeout);
+    let (mut triggered, mut cancelled) = (None, None);
+    for tick in 0..4 * timeout {
+        rae.step(&mut link, &mut ());
+        link.tick();
+        for m in sent(link.transport().io()) {
+            match m {
+                Message::Trigger { id, .. } if triggered.is_none() => triggered = Some((tick, id)),
+                Message::Cancel { id }
+                    if cancelled.is_none() && Some(id) == triggered.map(|t| t.1) =>
+                {
+                    cancelled = Some(tick)
+                }
+                _ => {}
+            }
+        }
+        // The peer is alive: it acknowledges all the link sent, every tick.
+        let next = link.session().next_tx();
+        link.transport()
+            .io()
+            .rx
+            .extend(remote.framed(&Message::Ack {
+                tag: session::tag(1, 0x40),
+                next,
+            }));
+    }
+    let (at, _) = triggered.expect("the task triggered a command");
+    let end = cancelled.expect("the engine timed the command out");
+    (end - at, link.counters().silences)
+}
+
 #[test]
-fn a_command_without_an_answer_fails_after_its_timeout() {
-    let (mut link, _) = accepted_link();
-    link.trigger(CommandId(4), &Command::Perceive { l: LOC1 })
-        .unwrap();
-    assert!(matches!(
-        sent(link.transport().io())[..],
-        [Message::Trigger {
-            id: CommandId(4),
-            ..
-        }]
-    ));
-    link.tick();
-    link.tick();
-    assert_eq!(link.poll(), None);
-    link.tick();
+fn a_command_without_an_answer_fails_by_the_engines_timeout_the_link_has_none() {
+    let (link, remote) = accepted_link();
     assert_eq!(
-        link.poll(),
-        Some(Input::Status(
-            CommandId(4),
-            Status::Failed(rae_core::Reason::Timeout)
-        ))
+        engine_timeout_over(link, remote, 5),
+        (5, 0),
+        "cancelled 5 ticks after its trigger, the link alive throughout"
     );
-    assert_eq!(link.counters().timeouts, 1);
 }
 
 #[test]
@@ -486,7 +512,7 @@ fn the_undetected_rate_of_random_multi_byte_edits_is_that_of_a_16_bit_check() {
 
 #[test]
 fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
-    let mut link: Link<Fetch, Serial<Pipe>, 4> = Link::new(Serial::new(Pipe::default()), 3);
+    let mut link: Link<Fetch, Serial<Pipe>, 4> = Link::new(Serial::new(Pipe::default()));
     let mut remote = Remote::new(0x40);
     let rx = &mut link.transport().io().rx;
     rx.extend(remote.hello());
@@ -512,28 +538,33 @@ fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
 
 #[test]
 fn command_timeouts_fire_across_the_clock_wrap() {
-    // The clock two ticks before its wrap, a timeout of 3: the command fails on the third tick.
-    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 3).at(u32::MAX - 1);
+    // The link's clock, which the engine reads, two ticks before its wrap.
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default())).at(u32::MAX - 1);
+    let remote = Remote::new(0x40);
+    link.transport().io().rx.extend(remote.hello());
+    assert_eq!(link.poll(), None);
+    sent(link.transport().io());
+    assert_eq!(engine_timeout_over(link, remote, 5), (5, 0));
+}
+
+#[test]
+fn a_silent_peer_is_lost_in_time_across_the_clock_wrap() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()))
+        .at(u32::MAX - 1)
+        .with_silence(3);
     link.transport().io().rx.extend(Remote::new(0x40).hello());
     assert_eq!(link.poll(), None);
-    link.trigger(CommandId(7), &Command::MoveTo { r: R1, l: LOC1 })
-        .unwrap();
-    for _ in 0..2 {
+    let mut lost_at = None;
+    for tick in 1..=6 {
         link.tick();
-        assert_eq!(
-            link.poll(),
-            None,
-            "not yet timed out at tick {:?}",
-            link.now()
-        );
+        if lost_at.is_none() && link.peer() == Peer::Unknown {
+            lost_at = Some(tick);
+        }
     }
-    link.tick();
     assert_eq!(
-        link.poll(),
-        Some(Input::Status(
-            CommandId(7),
-            Status::Failed(rae_core::Reason::Timeout)
-        ))
+        lost_at,
+        Some(3),
+        "three ticks of silence, the clock wrapping at the second"
     );
 }
 
@@ -629,19 +660,19 @@ fn a_status_after_done_cannot_overwrite_it() {
 
 #[test]
 fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
-    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default())).with_silence(3);
     link.transport().io().rx.extend(Remote::new(0x40).hello());
     assert_eq!(link.poll(), None);
     let id = CommandId(4);
     link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
         .unwrap();
-    // A heartbeat from the peer at the second tick puts the limit off.
+    // The peer's acknowledgement of the trigger at the second tick puts the limit off.
     link.tick();
     link.tick();
-    link.transport()
-        .io()
-        .rx
-        .extend(framed(&Message::Heartbeat { seq: 0 }));
+    link.transport().io().rx.extend(framed(&Message::Ack {
+        tag: session::tag(1, 0x40),
+        next: 1,
+    }));
     assert_eq!(link.poll(), None);
     link.tick();
     link.tick();
@@ -665,8 +696,41 @@ fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
 }
 
 #[test]
+fn a_peer_that_talks_but_never_acknowledges_is_lost_in_time_too() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default())).with_silence(3);
+    link.transport().io().rx.extend(Remote::new(0x40).hello());
+    assert_eq!(link.poll(), None);
+    let id = CommandId(4);
+    link.trigger(id, &Command::MoveTo { r: R1, l: LOC1 })
+        .unwrap();
+    let mut lost_at = None;
+    for tick in 1..=5 {
+        // Heard every tick, but the trigger is never acknowledged: it restarted, say, and
+        // its hello was lost.
+        link.transport()
+            .io()
+            .rx
+            .extend(framed(&Message::Heartbeat { seq: 0 }));
+        link.pump();
+        assert_eq!(link.counters().frames, 1 + tick, "the heartbeat was read");
+        link.tick();
+        if lost_at.is_none() && link.peer() == Peer::Unknown {
+            lost_at = Some(tick);
+        }
+    }
+    assert_eq!(lost_at, Some(3), "the trigger waited the whole bound");
+    assert_eq!(
+        link.poll(),
+        Some(Input::Status(
+            id,
+            Status::Failed(rae_core::Reason::LinkLost)
+        ))
+    );
+}
+
+#[test]
 fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
-    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()), 100).with_silence(3);
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default())).with_silence(3);
     let mut remote = Remote::new(0x40);
     let rx = &mut link.transport().io().rx;
     rx.extend(remote.hello());

@@ -27,5 +27,5 @@ impl embedded_can::nb::Can for Nothing {
 
 fn main() {
     let bus = rae_core::wire::can::CanBus::new(Nothing, 1);
-    let _: Link<d::Domain, _> = Link::new(bus, 50);
+    let _: Link<d::Domain, _> = Link::new(bus);
 }

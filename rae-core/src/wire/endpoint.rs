@@ -2,13 +2,17 @@
 //! execution platform, or a simulated world) and serves the engine at the other end of a
 //! [`Transport`]. Triggers and cancellations go to the platform, the platform's inputs go to the
 //! engine, outcomes are handed to the platform; each sequenced message once, in the engine's
-//! order ([`crate::wire::session`]), and acknowledged.
+//! order ([`crate::wire::session`]), and acknowledged. It waits for the engine within the same
+//! liveness bound as the engine's end ([`Endpoint::with_silence`]): an engine silent that long,
+//! one that leaves this end's messages unacknowledged that long, or a session that cannot be
+//! opened in that time, is a loss, counted in [`Endpoint::losses`] for the host to end its run
+//! on and report.
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, ErrorKind, Outcome, Platform};
 use crate::wire::link::{self, Dropped, Peer, Transport};
 use crate::wire::message::{Header, Message, WireDomain};
-use crate::wire::session::{Arrival, Session};
+use crate::wire::session::{Arrival, Session, LIVENESS};
 
 /// What the engine's end did, as the endpoint saw it.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,8 +58,11 @@ pub struct Endpoint<D: Domain, T, P, const WINDOW: usize = 16> {
     now: u32,
     /// A `Sync` whose sequenced messages before it have not all arrived yet: step and number.
     aside: Option<(u32, u8)>,
+    /// The liveness bound, in ticks.
+    silence: u32,
     dropped: u32,
     restarts: u32,
+    losses: u32,
 }
 
 impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<D, T, P, WINDOW> {
@@ -68,9 +75,22 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             session: Session::new(1),
             now: 0,
             aside: None,
+            silence: LIVENESS,
             dropped: 0,
             restarts: 0,
+            losses: 0,
         }
+    }
+
+    /// The endpoint with liveness bound `ticks` (at least 1; [`LIVENESS`] unless set): the
+    /// engine is taken as lost after `ticks` without a valid frame from it, or with this end's
+    /// oldest sequenced message unacknowledged that long, counting from the start while the
+    /// session is not open. Each loss is counted ([`Endpoint::losses`]) and the engine must say
+    /// hello again. Configure the engine's end with the same bound
+    /// ([`crate::wire::link::Link::with_silence`]).
+    pub fn with_silence(mut self, ticks: u32) -> Self {
+        self.silence = ticks.max(1);
+        self
     }
 
     /// The endpoint with session number `session` (fresh at each start; 0 is taken as 1).
@@ -104,6 +124,12 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         self.restarts
     }
 
+    /// Times the engine was taken as lost under the liveness bound: a host ends its run at the
+    /// first, reporting a link failure.
+    pub fn losses(&self) -> u32 {
+        self.losses
+    }
+
     /// Sends one message; a sequenced one is numbered and kept until acknowledged
     /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
@@ -134,12 +160,16 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         self.send(&Message::Heartbeat { seq })
     }
 
-    /// Moves this end's time on by one tick: the window is sent again if it waited
-    /// `retransmit` ticks, a hello goes out while the session is not open, and an
-    /// acknowledgement of what arrived so far (it doubles as a heartbeat, and asks the engine
-    /// for what is missing).
+    /// Moves this end's time on by one tick: an engine past the liveness bound is lost, the
+    /// window is sent again if it waited `retransmit` ticks, a hello goes out while the session
+    /// is not open, and an acknowledgement of what arrived so far (it doubles as a heartbeat,
+    /// and asks the engine for what is missing).
     pub fn tick(&mut self, retransmit: u32) -> Result<(), ErrorKind> {
         self.now = self.now.wrapping_add(1);
+        if self.session.lapsed(self.now, self.silence) {
+            self.losses = self.losses.saturating_add(1);
+            self.session.lose(self.now);
+        }
         if self.session.resend_due(self.now, retransmit) {
             self.resend()?;
         }
@@ -192,6 +222,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         loop {
             match link::receive_with::<D, T>(&mut self.transport)? {
                 Ok((header, m)) => {
+                    self.session.hear(self.now);
                     if let Some(event) = self.handle(header, m) {
                         return Some(event);
                     }
@@ -216,7 +247,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 session,
                 peer,
             } => {
-                let greeting = self.session.on_hello(hash, session, peer);
+                let greeting = self.session.on_hello(hash, session, peer, self.now);
                 if greeting.restarted {
                     self.restarts += 1;
                     self.aside = None;

@@ -5,16 +5,20 @@
 //! [`Input`]s. It keeps the promises a wire needs, whatever carries the messages (a
 //! serial line, [`crate::wire::serial::Serial`]; a CAN bus, [`crate::wire::can::CanBus`]): a
 //! session with the peer, and every message that matters delivered once and in order
-//! ([`crate::wire::session`]); a command whose status does not come back within `timeout` ticks
-//! fails, and so do the commands in flight when the peer restarts or falls silent
-//! ([`Reason::LinkLost`]); a peer built from another domain (its `Hello` hash differs) is refused;
-//! everything received damaged, oversize or not a message of the domain is counted and dropped.
+//! ([`crate::wire::session`]); the commands in flight fail when the peer restarts, falls silent
+//! or stops acknowledging for the liveness bound ([`Reason::LinkLost`]); a peer built from
+//! another domain (its `Hello` hash differs) is refused; everything received damaged, oversize
+//! or not a message of the domain is counted and dropped.
+//!
+//! The link has no command timeout of its own: a command the platform never finishes is the
+//! engine's to time out (the domain's `timeout N`, or [`crate::Rae::with_default_timeout`]),
+//! with any platform, wired or not; what the wire itself can lose is the liveness bound's.
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason, Status};
 use crate::wire::lockstep::END;
 use crate::wire::message::{Header, Message, WireDomain};
-use crate::wire::session::{Arrival, Session};
+use crate::wire::session::{Arrival, Session, LIVENESS};
 use heapless::{Deque, Vec};
 
 /// The most bytes of one encoded message a link sends; a domain's largest message is checked
@@ -111,14 +115,12 @@ pub struct LinkCounters {
     /// Sequenced inputs not taken while the inbox was full (not acknowledged either, so the
     /// peer sends them again), and outcomes dropped for a full window.
     pub dropped: u32,
-    /// Commands failed by timeout.
-    pub timeouts: u32,
     /// Sends that failed.
     pub write_errors: u32,
     /// Statuses dropped because their command had already finished (a repeat, or a `failed`
     /// after `done`), and sequenced messages of another session.
     pub stale: u32,
-    /// Times the peer fell silent for longer than allowed and was taken as lost.
+    /// Times the peer was taken as lost: silent, or not acknowledging, for the liveness bound.
     pub silences: u32,
     /// Sequenced messages received again (or after a gap), dropped.
     pub repeats: u32,
@@ -149,8 +151,8 @@ pub struct Link<
 > {
     transport: T,
     inbox: Deque<Input<D>, INBOX>,
-    /// Commands awaiting their final status, with the tick they were triggered at.
-    flight: Vec<(CommandId, u32), FLIGHT, u8>,
+    /// Commands awaiting their final status: they fail if the link is lost.
+    flight: Vec<CommandId, FLIGHT, u8>,
     /// The latest commands whose final status reached the engine: a later status for one of
     /// them cannot overwrite it.
     finished: [Option<CommandId>; FLIGHT],
@@ -158,13 +160,11 @@ pub struct Link<
     next_finished: usize,
     session: Session<D, WINDOW>,
     now: u32,
-    timeout: u32,
     /// Ticks a sequenced message waits for its acknowledgement before the window is sent again.
     retransmit: u32,
-    /// Ticks without a valid frame after which the peer is taken as lost; `None`: never.
-    silence: Option<u32>,
-    /// The tick of the last valid frame.
-    heard: u32,
+    /// The liveness bound: ticks without a valid frame, or with the window not moving on,
+    /// after which the peer is taken as lost.
+    silence: u32,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
     /// engine polls, or one whose messages before it have not all arrived), kept for the next
     /// [`Link::pump_with`].
@@ -179,9 +179,10 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// message behind it, so a flood of frames cannot keep the engine from its step.
     pub const PUMP_FRAMES: usize = INBOX + 1;
 
-    /// A link over `transport`; a command not finished `timeout` ticks after its trigger fails.
-    /// Its session number is 1 until [`Link::with_session`] gives a fresh one.
-    pub fn new(transport: T, timeout: u32) -> Self {
+    /// A link over `transport`, its liveness bound [`LIVENESS`] ticks until
+    /// [`Link::with_silence`]. Its session number is 1 until [`Link::with_session`] gives a fresh
+    /// one.
+    pub fn new(transport: T) -> Self {
         const { check_fits::<D, T>() };
         Link {
             transport,
@@ -191,10 +192,8 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             next_finished: 0,
             session: Session::new(1),
             now: 0,
-            timeout,
             retransmit: 1,
-            silence: None,
-            heard: 0,
+            silence: LIVENESS,
             aside: None,
             counters: LinkCounters::default(),
         }
@@ -203,7 +202,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// The link with its clock at `now`: a board's timer that has run a while.
     pub fn at(mut self, now: u32) -> Self {
         self.now = now;
-        self.heard = now;
+        self.session.wait_from(now);
         self
     }
 
@@ -211,6 +210,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// last restart (a boot counter, a timer's value); 0 is taken as 1.
     pub fn with_session(mut self, session: u8) -> Self {
         self.session = Session::new(session);
+        self.session.wait_from(self.now);
         self
     }
 
@@ -221,12 +221,20 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         self
     }
 
-    /// The link taking its peer as lost after `ticks` without a valid frame (its heartbeats
-    /// count): every command in flight then fails with [`Reason::LinkLost`], and the peer must
-    /// say hello again before new triggers go out.
+    /// The link with liveness bound `ticks` (at least 1; [`LIVENESS`] unless set): it takes its
+    /// peer as lost after `ticks` without a valid frame from it (its heartbeats count), or with
+    /// its oldest sequenced message unacknowledged that long. Every command in flight then
+    /// fails with [`Reason::LinkLost`], and the peer must say hello again before new triggers
+    /// go out (until then they fail with [`ErrorKind::Link`]). Configure the platform's end with
+    /// the same bound ([`crate::wire::endpoint::Endpoint::with_silence`]).
     pub fn with_silence(mut self, ticks: u32) -> Self {
-        self.silence = Some(ticks);
+        self.silence = ticks.max(1);
         self
+    }
+
+    /// The liveness bound, in ticks.
+    pub fn silence(&self) -> u32 {
+        self.silence
     }
 
     /// What went wrong so far.
@@ -285,9 +293,9 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     }
 
     /// Fails every command in flight with `reason`, as far as the inbox has room; one that
-    /// finds it full stays in flight and meets its timeout.
+    /// finds it full stays in flight, and fails at the next loss or the engine's timeout.
     fn fail_flight(&mut self, reason: Reason) {
-        while let Some(&(id, _)) = self.flight.last() {
+        while let Some(&id) = self.flight.last() {
             if self
                 .inbox
                 .push_back(Input::Status(id, Status::Failed(reason)))
@@ -296,41 +304,41 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 break;
             }
             self.flight.pop();
+            // A status the lost peer still sends for it comes too late to count.
+            self.finish(id);
         }
     }
 
-    /// Moves time on by one tick: a peer silent too long is lost, commands past their deadline
-    /// fail, unacknowledged messages are sent again when their wait is over, a hello goes out
-    /// while the session is not open, and a heartbeat.
+    /// Moves time on by one tick: a peer past the liveness bound is lost (its commands in
+    /// flight fail), unacknowledged messages are sent again when their wait is over, a hello
+    /// goes out while the session is not open, and a heartbeat (an acknowledgement, once the
+    /// peer is accepted).
     pub fn tick(&mut self) {
         self.now = self.now.wrapping_add(1);
-        let quiet = self.now.wrapping_sub(self.heard);
-        if self.peer() == Peer::Accepted && self.silence.is_some_and(|s| quiet >= s) {
+        if self.peer() == Peer::Accepted && self.session.lapsed(self.now, self.silence) {
             self.counters.silences += 1;
-            self.session.lose();
+            self.session.lose(self.now);
+        }
+        if self.peer() != Peer::Accepted {
+            // Also those the inbox had no room for at the loss itself.
             self.fail_flight(Reason::LinkLost);
         }
-        let (now, timeout, inbox) = (self.now, self.timeout, &mut self.inbox);
-        let mut timeouts = 0;
-        self.flight.retain(|&(id, sent)| {
-            // The age, not the deadline, is compared: it stays right when the clock wraps.
-            let late = now.wrapping_sub(sent) >= timeout
-                && inbox
-                    .push_back(Input::Status(id, Status::Failed(Reason::Timeout)))
-                    .is_ok();
-            timeouts += late as u32;
-            !late
-        });
-        self.counters.timeouts += timeouts;
         if self.session.resend_due(self.now, self.retransmit) {
             self.resend();
         }
         if self.session.hello_due(self.now) {
             let _ = self.hello();
         }
-        let _ = self.send(&Message::Heartbeat {
-            seq: self.now as u16,
-        });
+        // The heartbeat: an acknowledgement of what arrived so far while the peer is accepted
+        // (the same three bytes, and a lost acknowledgement is repeated within a tick).
+        let beat = if self.peer() == Peer::Accepted {
+            self.session.nudge()
+        } else {
+            Message::Heartbeat {
+                seq: self.now as u16,
+            }
+        };
+        let _ = self.send(&beat);
     }
 
     /// Takes the messages waiting on the transport, at most [`Self::PUMP_FRAMES`] a call. An
@@ -375,7 +383,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 None => break,
                 Some(Ok((header, m))) => {
                     self.counters.frames += 1;
-                    self.heard = self.now;
+                    self.session.hear(self.now);
                     if let Some(m) = self.receive(header, m) {
                         if self.ready(&m) && other(&m) {
                             // The taker sees one at a time: a later one waits for the next pump.
@@ -402,7 +410,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             peer,
         } = m
         {
-            let greeting = self.session.on_hello(hash, session, peer);
+            let greeting = self.session.on_hello(hash, session, peer, self.now);
             if greeting.restarted {
                 self.counters.restarts += 1;
                 self.fail_flight(Reason::LinkLost);
@@ -418,7 +426,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             _ => None,
         };
         if self.peer() == Peer::Unknown {
-            let _ = tag.is_some_and(|t| self.session.regain(t));
+            let _ = tag.is_some_and(|t| self.session.regain(t, self.now));
         }
         if self.peer() != Peer::Accepted {
             self.counters.refused += 1;
@@ -471,13 +479,9 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             }
             Message::Status { id, status } if status != Status::Running => {
                 let before = self.flight.len();
-                self.flight.retain(|(i, _)| *i != id);
+                self.flight.retain(|i| *i != id);
                 if self.flight.len() != before {
-                    let k = self.next_finished;
-                    if let Some(slot) = self.finished.get_mut(k) {
-                        *slot = Some(id);
-                    }
-                    self.next_finished = if k + 1 >= FLIGHT { 0 } else { k + 1 };
+                    self.finish(id);
                 }
                 self.push(Input::Status(id, status));
             }
@@ -490,6 +494,15 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 None => self.counters.refused += 1,
             },
         }
+    }
+
+    /// Remembers `id` as finished: a later status for it cannot overwrite the final one.
+    fn finish(&mut self, id: CommandId) {
+        let k = self.next_finished;
+        if let Some(slot) = self.finished.get_mut(k) {
+            *slot = Some(id);
+        }
+        self.next_finished = if k + 1 >= FLIGHT { 0 } else { k + 1 };
     }
 
     fn push(&mut self, input: Input<D>) {
@@ -515,7 +528,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             id,
             command: command.clone(),
         })?;
-        let _ = self.flight.push((id, self.now));
+        let _ = self.flight.push(id);
         // An id used again is a new command: its statuses count again.
         for f in self.finished.iter_mut().filter(|f| **f == Some(id)) {
             *f = None;
@@ -534,7 +547,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     }
 
     fn cancel(&mut self, id: CommandId) {
-        self.flight.retain(|(i, _)| *i != id);
+        self.flight.retain(|i| *i != id);
         let _ = self.send(&Message::Cancel { id });
     }
 

@@ -18,6 +18,17 @@
 //! line or one CAN sender frames come in order anyway, so a gap means a loss.
 //! A receiver that cannot take a message (its inbox is full) does not advance: the message is
 //! not acknowledged, and comes again.
+//!
+//! **Liveness.** Each end bounds how long it waits for its peer, in ticks of its own clock (the
+//! same bound at both ends, [`LIVENESS`] unless configured): it takes the peer as lost when no
+//! valid frame came from it for that long, or when its oldest unacknowledged message waited that
+//! long with no acknowledgement moving the window on ([`Session::lapsed`]). The second bound
+//! catches a peer that keeps talking but no longer takes this end's messages (it restarted and
+//! its hello was lost). The engine's end then fails the commands in flight with a named failure
+//! ([`crate::Reason::LinkLost`]) and says hello again; the platform's end counts the loss
+//! ([`crate::wire::endpoint::Endpoint::losses`]), and a host ends its run on it, reporting it. A
+//! session that cannot be opened is lost the same way at the platform's end: what it has to
+//! send waits unacknowledged. Nothing waits for ever.
 
 use crate::acting::domain::Domain;
 use crate::wire::link::Peer;
@@ -26,6 +37,12 @@ use heapless::Deque;
 
 /// The longest gap between two hellos of an end waiting for its peer, in ticks.
 pub const MAX_HELLO_GAP: u32 = 16;
+
+/// The default liveness bound, in ticks: an end takes its peer as lost after this long without
+/// a valid frame from it, or with its oldest message unacknowledged this long. Above
+/// the longest hello gap several times over, so a handshake over a lossy line has a few hellos
+/// to get through before it counts as failed.
+pub const LIVENESS: u32 = 100;
 
 /// The tag of the session between ends numbered `a` and `b`: both XORed, folded into
 /// [`TAG_BITS`].
@@ -72,6 +89,10 @@ pub struct Session<D: Domain, const WINDOW: usize> {
     ack_due: bool,
     hello_at: u32,
     hello_gap: u32,
+    /// The tick the peer was last heard within the session, or the wait for it began.
+    heard: u32,
+    /// The tick the window last moved on (or had nothing waiting), or the wait began.
+    progress: u32,
 }
 
 impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
@@ -95,7 +116,35 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             ack_due: false,
             hello_at: 0,
             hello_gap: 0,
+            heard: 0,
+            progress: 0,
         }
+    }
+
+    /// Starts the liveness clocks at `now`: the peer has [`Session::lapsed`]'s bound from here to
+    /// be heard, and the window to move on.
+    pub fn wait_from(&mut self, now: u32) {
+        self.heard = now;
+        self.progress = now;
+    }
+
+    /// A valid frame came from the peer at `now`. While the session is not open this also
+    /// makes the next hello due at once: the backoff spares a line nobody answers on, not a
+    /// peer that is talking (over a lossy line, each hello is one more chance to get through).
+    pub fn hear(&mut self, now: u32) {
+        self.heard = now;
+        if !self.confirmed {
+            self.hello_gap = 0;
+        }
+    }
+
+    /// Whether the peer is overdue at `now` under the liveness bound `bound`: nothing heard
+    /// from it for `bound` ticks, or messages waiting unacknowledged that long
+    /// with the window not moving on. Ages, not deadlines, are compared: right when the clock
+    /// wraps.
+    pub fn lapsed(&self, now: u32, bound: u32) -> bool {
+        now.wrapping_sub(self.heard) >= bound
+            || (!self.window.is_empty() && now.wrapping_sub(self.progress) >= bound)
     }
 
     /// This end's session number.
@@ -108,22 +157,25 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.peer
     }
 
-    /// Takes the peer as gone (silent): it must say hello again; the session itself is kept, so
-    /// a peer that comes back without restarting carries on where it was.
-    pub fn lose(&mut self) {
+    /// Takes the peer as gone at `now` (silent, or not acknowledging): it must say hello
+    /// again; the session itself is kept, so a peer that comes back without restarting carries
+    /// on where it was. The liveness clocks start again.
+    pub fn lose(&mut self, now: u32) {
         self.peer = Peer::Unknown;
         self.confirmed = false;
         self.hello_gap = 0;
+        self.wait_from(now);
     }
 
     /// Takes back a peer lost to silence when a frame of the session comes from it (tagged
     /// `tag`, which only a peer that knows both numbers computes): it came back without
-    /// restarting. Whether it was taken back.
-    pub fn regain(&mut self, tag: u8) -> bool {
+    /// restarting. Whether it was taken back; its liveness clocks start again at `now`.
+    pub fn regain(&mut self, tag: u8, now: u32) -> bool {
         let back = self.peer == Peer::Unknown && self.theirs != 0 && tag == self.tag();
         if back {
             self.peer = Peer::Accepted;
             self.confirmed = true;
+            self.wait_from(now);
         }
         back
     }
@@ -155,7 +207,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     }
 
     /// Whether a hello is due at `now` (none yet confirmed), spacing them 1, 2, 4 … up to
-    /// [`MAX_HELLO_GAP`] ticks apart.
+    /// [`MAX_HELLO_GAP`] ticks apart while nothing is heard from the peer.
     pub fn hello_due(&mut self, now: u32) -> bool {
         if self.confirmed || now.wrapping_sub(self.hello_at) < self.hello_gap {
             return false;
@@ -165,8 +217,8 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         true
     }
 
-    /// Handles the peer's hello.
-    pub fn on_hello(&mut self, hash: u32, session: u8, peer: u8) -> Greeting {
+    /// Handles the peer's hello, received at `now`.
+    pub fn on_hello(&mut self, hash: u32, session: u8, peer: u8, now: u32) -> Greeting {
         if hash != D::HASH || session == 0 {
             self.peer = Peer::Foreign(hash);
             self.confirmed = false;
@@ -175,6 +227,10 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         let restarted = self.theirs != 0 && session != self.theirs;
         if session != self.theirs {
             self.begin(session, restarted);
+        }
+        if self.peer != Peer::Accepted {
+            // Found (again): the window has the whole bound from here to move on.
+            self.wait_from(now);
         }
         self.peer = Peer::Accepted;
         if peer == self.mine {
@@ -234,6 +290,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         let seq = self.next_tx;
         if self.window.is_empty() {
             self.sent = now;
+            self.progress = now;
         }
         self.window.push_back((seq, message)).map_err(|(_, m)| m)?;
         self.next_tx = (seq + 1) & SEQ_MASK;
@@ -277,11 +334,15 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         }
     }
 
-    /// Handles the peer's acknowledgement; `true` if the window should be sent again (the
-    /// peer still expects its oldest message).
+    /// Handles the peer's acknowledgement, received at `now`; `true` if the window should be
+    /// sent again (the peer still expects its oldest message).
     pub fn on_ack(&mut self, tag: u8, next: u8, now: u32) -> bool {
         if tag != self.tag() || self.theirs == 0 {
             return false;
+        }
+        // Only a peer that knows both numbers computes this tag.
+        if self.peer == Peer::Accepted {
+            self.confirmed = true;
         }
         let Some(&(oldest, _)) = self.window.front() else {
             return false;
@@ -297,6 +358,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
                 self.window.pop_front();
             }
             self.sent = now;
+            self.progress = now;
         }
         false
     }

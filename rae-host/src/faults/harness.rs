@@ -22,12 +22,19 @@ use std::cell::{Cell, RefCell};
 use std::collections::HashSet;
 use std::rc::Rc;
 
-/// Ticks a command may run before the engine's link fails it.
+/// Ticks a command whose domain declares no timeout may run before the engine fails it (the
+/// engine's own timeout, [`Rae::with_default_timeout`], as the host configures it).
 pub const COMMAND_TIMEOUT: u32 = crate::remote::COMMAND_TIMEOUT;
 
-/// Ticks without a valid frame after which the engine's link takes the platform as lost: two
-/// of the longest cuts.
-pub const SILENCE: u32 = 2 * super::channel::MAX_CUT;
+/// The liveness bound of both ends, in ticks: a peer silent this long, or one that leaves the
+/// other's oldest message unacknowledged this long, is lost (the engine's commands in flight
+/// fail with `LinkLost`; the platform's end ends the run, reporting it). Ten of the longest
+/// cuts, so a cut alone never costs the session.
+pub const SILENCE: u32 = 10 * super::channel::MAX_CUT;
+
+/// Ticks a run may take before it counts as a hang: every run ends well before it, by its own
+/// end or by a loss under the liveness bound, so a hang is a defect, not a slow line.
+pub const HANG_LIMIT: u32 = 10 * SILENCE;
 
 /// What carries the messages, built over one end of a channel.
 pub trait Medium {
@@ -279,7 +286,11 @@ fn copy<D: Domain>(script: &Script<'static, D>) -> Script<'static, D> {
 pub enum Verdict {
     /// The platform was told the in-process outcomes, no more, no fewer.
     Same,
-    /// Other outcomes, and the engine was told of a link failure.
+    /// Ended by a reported link failure: the platform's end lost the engine under the liveness
+    /// bound and gave the run up (whatever outcomes it had by then); or other outcomes than
+    /// in-process, and the engine was told of a link failure (a command failed by timeout or a
+    /// lost link, or a trigger found the link down) or the platform asked a task again after
+    /// its restart (it may have run twice).
     Reported,
     /// Other outcomes, and nothing reported.
     SilentWrong,
@@ -340,8 +351,10 @@ fn verdict<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)], reported: 
 }
 
 /// Ticks a sequenced message waits for its acknowledgement before it is sent again, at both
-/// ends (as the firmware and the host are configured).
-pub const RETRANSMIT: u32 = 2;
+/// ends: the link's default. Every tick, because on a lossy line each send is one more chance
+/// (the campaign at 20% byte loss over serial: 71% of runs end as in-process at 1 tick, 38% at
+/// 2), and a tick's window is a few short frames.
+pub const RETRANSMIT: u32 = 1;
 
 /// The engine's session number; the platform's are [`platform_session`].
 const ENGINE_SESSION: u8 = 1;
@@ -353,7 +366,8 @@ fn platform_session(boots: u32) -> u8 {
 }
 
 /// The platform's end of the wire: its endpoint, configured as a host's platform is (a session
-/// number fresh at each boot; the session answers hellos, retransmits and acknowledges).
+/// number fresh at each boot, the liveness bound [`SILENCE`]; the session answers hellos,
+/// retransmits and acknowledges).
 struct PlatformEnd<D: WireDomain, T, W> {
     end: Endpoint<D, Tapped<D, T>, Handle<D, W>>,
 }
@@ -363,7 +377,8 @@ impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
     /// says hello.
     fn boot(transport: Tapped<D, T>, served: &Rc<RefCell<Served<D, W>>>, boots: u32) -> Self {
         let mut end = Endpoint::new(transport, Handle(Rc::clone(served)))
-            .with_session(platform_session(boots));
+            .with_session(platform_session(boots))
+            .with_silence(SILENCE);
         let _ = end.hello();
         PlatformEnd { end }
     }
@@ -371,15 +386,19 @@ impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
     /// The platform's end booted again after a restart: the tasks the old one had sent that
     /// the engine never acknowledged are asked again (a platform keeps the tasks it asks for
     /// until their outcome comes, as a host keeps its work list; what its world ran is lost).
-    fn reboot(mut self, transport: Tapped<D, T>, boots: u32) -> Self {
+    /// Also how many were: the engine may have taken one whose acknowledgement the restart
+    /// lost, so a task asked again may run twice, and the host knows it (at least once, not
+    /// exactly once, across its own restart).
+    fn reboot(mut self, transport: Tapped<D, T>, boots: u32) -> (Self, usize) {
         let served = self.end_served();
         let mut new = Self::boot(transport, &served, boots);
+        let mut asked = 0;
         for (_, m) in self.end.session().window() {
             if matches!(m, Message::Task(_)) {
-                let _ = new.end.send(m);
+                asked += new.end.send(m).is_ok() as usize;
             }
         }
-        new
+        (new, asked)
     }
 
     fn end_served(&mut self) -> Rc<RefCell<Served<D, W>>> {
@@ -416,9 +435,9 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         running: Vec::new(),
         outcomes: Vec::new(),
     }));
-    let mut rae: Rae<D, 4, 16> = Rae::new(case.initial.clone());
+    let mut rae: Rae<D, 4, 16> = Rae::with_default_timeout(case.initial.clone(), COMMAND_TIMEOUT);
     let engine_end = Tapped::<D, _>::new(M::end(&channel, Side::Engine), Side::Engine, &taps);
-    let mut link: Link<D, _, 32> = Link::new(engine_end, COMMAND_TIMEOUT)
+    let mut link: Link<D, _, 32> = Link::new(engine_end)
         .with_session(ENGINE_SESSION)
         .with_retransmit(RETRANSMIT)
         .with_silence(SILENCE);
@@ -430,6 +449,8 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
     let mut platform = PlatformEnd::boot(platform_end(&taps), &served, boots);
     let tasks = case.script.tasks.len();
     let mut booted = true;
+    // Whether the platform asked a task again after a restart, not knowing if it was taken.
+    let mut asked_again = false;
     for tick in 0..budget {
         if channel.borrow_mut().advance(tick) {
             restart(&served);
@@ -439,12 +460,23 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         let up = !channel.borrow().booting();
         if up && !booted {
             boots += 1;
-            platform = platform.reboot(platform_end(&taps), boots);
+            let asked;
+            (platform, asked) = platform.reboot(platform_end(&taps), boots);
+            asked_again |= asked > 0;
             booted = true;
         }
         if up {
             platform.read();
             platform.say();
+            if platform.end.losses() > 0 {
+                // The host gives the run up, reporting the link lost.
+                return Run {
+                    verdict: Verdict::Reported,
+                    stuck: None,
+                    forged: taps.forged.get(),
+                    ticks: tick,
+                };
+            }
         }
         watch.tick(tick);
         rae.step(&mut link, &mut watch);
@@ -455,7 +487,7 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         let s = served.borrow();
         let over = rae.is_idle() && s.sim.is_finished() && s.outcomes.len() >= tasks;
         if over && !channel.borrow().holding() {
-            let reported = watch.link_failure || link.counters().timeouts > 0;
+            let reported = watch.link_failure || link.counters().silences > 0 || asked_again;
             return Run {
                 verdict: verdict(&case.reference, &s.outcomes, reported),
                 stuck: None,
