@@ -487,3 +487,79 @@ fn a_lost_peer_is_taken_back_by_a_frame_of_its_session_and_not_by_another_sessio
     );
     assert_eq!(link.counters().restarts, 0);
 }
+
+/// A platform with one task to ask, and nothing else to say.
+struct Asker(Option<Task>);
+
+impl Platform<Fetch> for Asker {
+    type Error = ErrorKind;
+    fn trigger(&mut self, _: CommandId, _: &Command) -> Result<(), Self::Error> {
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        self.0.take().map(Input::Task)
+    }
+}
+
+/// The tick at which the platform's end, with liveness bound 5, first counts the engine lost;
+/// `engine` says what reaches it at each tick.
+fn platform_lost_at(mut engine: impl FnMut(u32, &mut Pipe)) -> Option<u32> {
+    use rae_core::wire::endpoint::Endpoint;
+    let task = Task::Fetch { r: R1, c: C2 };
+    let mut end: Endpoint<Fetch, Serial<Pipe>, Asker> =
+        Endpoint::new(Serial::new(Pipe::default()), Asker(Some(task)))
+            .with_session(0x40)
+            .with_silence(5);
+    let _ = end.hello();
+    for tick in 1..=12 {
+        engine(tick, end.transport().io());
+        while end.receive().is_some() {}
+        let _ = end.forward();
+        let _ = end.tick(1);
+        if end.losses() > 0 {
+            return Some(tick);
+        }
+    }
+    None
+}
+
+#[test]
+fn the_platforms_end_reports_an_engine_that_never_answers_within_the_bound() {
+    assert_eq!(
+        platform_lost_at(|_, _| {}),
+        Some(5),
+        "nothing heard for 5 ticks"
+    );
+}
+
+#[test]
+fn the_platforms_end_reports_a_session_that_cannot_be_opened_though_the_engine_talks() {
+    // The engine's heartbeats arrive, its hello never does: the task waits unacknowledged.
+    let beat = Remote::new(1).framed(&Message::Heartbeat { seq: 0 });
+    assert_eq!(
+        platform_lost_at(|_, io| io.rx.extend(&beat)),
+        Some(5),
+        "the task asked at the first tick waited the whole bound"
+    );
+}
+
+#[test]
+fn the_platforms_end_keeps_an_engine_that_opens_the_session_and_acknowledges() {
+    // Session 1's hello naming the platform's 0x40, then an acknowledgement of all every tick.
+    let lost = platform_lost_at(|tick, io| {
+        let engine = Remote { session: 1, seq: 0 };
+        let hello = engine.framed(&Message::Hello {
+            hash: <Fetch as Domain>::HASH,
+            session: 1,
+            peer: 0x40,
+        });
+        if tick == 1 {
+            io.rx.extend(hello);
+        }
+        io.rx.extend(engine.framed(&Message::Ack {
+            tag: session::tag(1, 0x40),
+            next: 1,
+        }));
+    });
+    assert_eq!(lost, None);
+}

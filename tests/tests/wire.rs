@@ -838,3 +838,95 @@ fn a_lost_hello_is_said_again() {
     let (remote, local) = remote_and_local(engine, host, scenario);
     assert_eq!(remote.lines, local, "scenario {}", scenario.name);
 }
+
+#[test]
+fn a_full_inbox_takes_and_acknowledges_only_what_it_holds_and_the_rest_comes_again_in_order() {
+    let mut link: Link<Fetch, Serial<Pipe>, 4> = Link::new(Serial::new(Pipe::default()));
+    let mut remote = Remote::new(0x40);
+    link.transport().io().rx.extend(remote.hello());
+    assert_eq!(link.poll(), None);
+    sent(link.transport().io());
+    let facts: Vec<Message<Fetch>> = [LOC1, LOC3]
+        .iter()
+        .cycle()
+        .take(8)
+        .map(|&value| Message::Fact(Fact::Pos { c: C2, value }))
+        .collect();
+    let frames: Vec<Vec<u8>> = facts.iter().map(|m| remote.framed(m)).collect();
+    for f in &frames {
+        link.transport().io().rx.extend(f);
+    }
+    link.pump();
+    let acks = |link: &mut Link<Fetch, Serial<Pipe>, 4>| -> Vec<u8> {
+        sent(link.transport().io())
+            .into_iter()
+            .filter_map(|m| match m {
+                Message::Ack { next, .. } => Some(next),
+                _ => None,
+            })
+            .collect()
+    };
+    assert_eq!(
+        acks(&mut link),
+        [4],
+        "four taken, the inbox full: the rest is not acknowledged"
+    );
+    assert_eq!(
+        link.counters().dropped,
+        1,
+        "the pump stopped reading at the one it could not take"
+    );
+    // The engine drains the inbox; the peer sends what was not acknowledged again.
+    let mut got = Vec::new();
+    while let Some(input) = link.poll() {
+        got.push(input);
+    }
+    for f in &frames[4..] {
+        link.transport().io().rx.extend(f);
+    }
+    while let Some(input) = link.poll() {
+        got.push(input);
+    }
+    let want: Vec<Input<Fetch>> = facts.into_iter().filter_map(Message::into_input).collect();
+    assert_eq!(got, want, "every fact once, in the sender's order");
+    assert_eq!(acks(&mut link).last(), Some(&8));
+}
+
+#[test]
+fn a_flood_of_frames_cannot_keep_the_engine_from_its_step() {
+    let mut link: PipeLink = Link::new(Serial::new(Pipe::default()));
+    let mut remote = Remote::new(0x40);
+    let rx = &mut link.transport().io().rx;
+    rx.extend(remote.hello());
+    rx.extend(remote.framed(&Message::Task(Task::Fetch { r: R1, c: C2 })));
+    // Far more frames than one pump reads: heartbeats, and damaged frames between them.
+    let beat = framed(&Message::Heartbeat { seq: 1 });
+    let mut damaged = beat.clone();
+    damaged[1] ^= 0x40;
+    for _ in 0..5_000 {
+        rx.extend(&beat);
+        rx.extend(&damaged);
+    }
+    let flood = rx.len();
+    let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
+    let mut out = Vec::new();
+    for _ in 0..2 {
+        rae.step(&mut link, &mut ());
+        out.extend(sent(link.transport().io()));
+    }
+    let c = link.counters();
+    let read = c.frames + c.corrupt;
+    assert!(
+        read <= 2 * 4 * PipeLink::PUMP_FRAMES as u32,
+        "a step reads a bounded number of frames, not the flood: {read}"
+    );
+    assert!(
+        out.iter().any(|m| matches!(m, Message::Trigger { .. })),
+        "the engine took the task before the flood and acted on it in its second step, as \
+         in-process: {out:?}"
+    );
+    assert!(
+        link.transport().io().rx.len() > flood * 9 / 10,
+        "the flood waits for later steps"
+    );
+}

@@ -104,6 +104,11 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         &mut self.platform
     }
 
+    /// The transport.
+    pub fn transport(&mut self) -> &mut T {
+        &mut self.transport
+    }
+
     /// The engine's state, as its hello said.
     pub fn peer(&self) -> Peer {
         self.session.peer()
