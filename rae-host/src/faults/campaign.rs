@@ -108,11 +108,18 @@ fn play<D: rae_core::wire::WireDomain, W: rae_core::acting::sim::World<D> + Clon
     budget: u32,
 ) -> Run {
     match wire {
-        Wire::Serial => harness::run::<D, W, SerialWire>(case, fault, p, seed, budget),
-        Wire::Can => harness::run::<D, W, CanWire>(case, fault, p, seed, budget),
-        Wire::Slcan => harness::run::<D, W, SlcanWire>(case, fault, p, seed, budget),
+        Wire::Serial => harness::run::<D, W, Secure<SerialWire>>(case, fault, p, seed, budget),
+        Wire::Can => harness::run::<D, W, Secure<CanWire>>(case, fault, p, seed, budget),
+        Wire::Slcan => harness::run::<D, W, Secure<SlcanWire>>(case, fault, p, seed, budget),
     }
 }
+
+/// Each transport as the campaign runs it: authenticated with feature `secoc`.
+#[cfg(feature = "secoc")]
+type Secure<M> = harness::Secured<M>;
+/// Each transport as the campaign runs it: authenticated with feature `secoc`.
+#[cfg(not(feature = "secoc"))]
+type Secure<M> = M;
 
 /// The counts of one row, or of the whole campaign.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

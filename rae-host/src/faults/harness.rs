@@ -44,6 +44,61 @@ pub trait Medium {
     type Transport: Transport;
     /// The transport of `side` over `channel`.
     fn end(channel: &Shared<Self::Unit>, side: Side) -> Self::Transport;
+    /// The transport of `side` over `channel` after a restart of its end, whose transport was
+    /// `old`: what a board keeps across a restart carries over (the freshness counters of an
+    /// authenticated one); nothing else does.
+    fn reboot(
+        channel: &Shared<Self::Unit>,
+        side: Side,
+        old: &mut Self::Transport,
+    ) -> Self::Transport {
+        let _ = old;
+        Self::end(channel, side)
+    }
+}
+
+/// The key both ends of an authenticated campaign share.
+#[cfg(feature = "secoc")]
+const KEY: rae_core::wire::auth::Key = *b"rae fault key 16";
+
+/// `M` with every message authenticated (MAC and freshness), as with feature `secoc` the
+/// campaign runs every transport: a damaged frame that slipped past a transport's check must
+/// also forge a MAC to be taken.
+#[cfg(feature = "secoc")]
+pub struct Secured<M>(core::marker::PhantomData<M>);
+
+#[cfg(feature = "secoc")]
+impl<M: Medium> Secured<M> {
+    fn secured(
+        channel: &Shared<M::Unit>,
+        side: Side,
+        fresh: rae_core::wire::auth::Freshness,
+    ) -> rae_core::wire::auth::Authenticated<M::Transport> {
+        let peer = match side {
+            Side::Engine => Side::Platform,
+            Side::Platform => Side::Engine,
+        };
+        rae_core::wire::auth::Authenticated::new(
+            M::end(channel, side),
+            KEY,
+            node(side),
+            node(peer),
+            fresh,
+        )
+    }
+}
+
+#[cfg(feature = "secoc")]
+impl<M: Medium> Medium for Secured<M> {
+    type Unit = M::Unit;
+    type Transport = rae_core::wire::auth::Authenticated<M::Transport>;
+    fn end(channel: &Shared<M::Unit>, side: Side) -> Self::Transport {
+        Self::secured(channel, side, Default::default())
+    }
+    /// The platform's end keeps its counters across its restart, as a board stores them.
+    fn reboot(channel: &Shared<M::Unit>, side: Side, old: &mut Self::Transport) -> Self::Transport {
+        Self::secured(channel, side, old.freshness())
+    }
 }
 
 /// The CAN node of each end.
@@ -461,7 +516,12 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         if up && !booted {
             boots += 1;
             let asked;
-            (platform, asked) = platform.reboot(platform_end(&taps), boots);
+            let kept = M::reboot(
+                &channel,
+                Side::Platform,
+                &mut platform.end.transport().inner,
+            );
+            (platform, asked) = platform.reboot(Tapped::new(kept, Side::Platform, &taps), boots);
             asked_again |= asked > 0;
             booted = true;
         }
