@@ -1,6 +1,6 @@
 //! Free-running: the engine steps on its own clock, and the platform answers when it answers.
 //! Between two ticks the link is pumped, so statuses and facts are taken as they come; at each
-//! tick the engine takes one step and the link moves on (timeouts, retransmission, hellos,
+//! tick the engine takes one step and the link moves on (liveness, retransmission, hellos,
 //! a heartbeat). This is how a board runs the engine; [`crate::wire::lockstep`] is the
 //! deterministic harness for tests.
 

@@ -4,9 +4,16 @@
 //! else: no `Sync`, no lockstep.
 //!
 //! Each tick: the wire moves on (held-back frames arrive, a cut or a restart may begin); the
-//! platform's end, unless it is booting, reads what came and sends what its world has ready; the engine steps and its
-//! link ticks; the platform's end reads again (so a trigger starts in the tick it was sent, as
-//! in-process). Over a clean wire the run is the in-process run, tick for tick.
+//! platform's end, unless it is booting, reads what came and sends what its world has ready; the
+//! engine steps and its link ticks; the platform's end reads again (so a trigger starts in the
+//! tick it was sent, as in-process). Over a clean wire the run is the in-process run, tick for
+//! tick.
+//!
+//! Both ends wait for each other within the same liveness bound, [`SILENCE`]: when the
+//! platform's end loses the engine (silent, not acknowledging, or no session opened in time),
+//! the host gives the run up and reports the link lost, so every run ends, as in-process or
+//! with a reported failure, long before [`HANG_LIMIT`]. With feature `secoc` every transport is
+//! authenticated ([`Secured`]).
 
 use super::channel::{ByteEnd, CanEnd, Channel, Fault, Shared, Side, Unit};
 use rae_core::acting::sim::{Script, Sim, World};
