@@ -13,7 +13,7 @@
 //! platform's end loses the engine (silent, not acknowledging, or no session opened in time),
 //! the host gives the run up and reports the link lost, so every run ends, as in-process or
 //! with a reported failure, long before [`HANG_LIMIT`]. With feature `secoc` every transport is
-//! authenticated ([`Secured`]).
+//! authenticated (`Secured`).
 
 use super::channel::{ByteEnd, CanEnd, Channel, Fault, Shared, Side, Unit};
 use rae_core::acting::sim::{Script, Sim, World};
