@@ -414,8 +414,8 @@ fn verdict<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)], reported: 
 
 /// Ticks a sequenced message waits for its acknowledgement before it is sent again, at both
 /// ends: the link's default. Every tick, because on a lossy line each send is one more chance
-/// (the campaign at 20% byte loss over serial: 71% of runs end as in-process at 1 tick, 38% at
-/// 2), and a tick's window is a few short frames.
+/// (at 20% byte loss over serial, 300 seeded runs: 214 end as in-process at 1 tick, 115 at 2),
+/// and a tick's window is a few short frames.
 pub const RETRANSMIT: u32 = 1;
 
 /// The engine's session number; the platform's are [`platform_session`].
