@@ -9,7 +9,7 @@
 
 use rae_core::wire::slcan::Slcan;
 use rae_host::faults::channel::{ByteEnd, Shared, Side};
-use rae_host::faults::harness::{self, Medium, Verdict, HANG_LIMIT};
+use rae_host::faults::harness::{self, Medium, Verdict, HANG_LIMIT, SILENCE};
 use rae_host::faults::{campaign, Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
 
 /// Runs per row: two per scenario, so every scenario meets every fault.
@@ -64,6 +64,24 @@ fn over_a_clean_wire_every_run_is_the_in_process_run_tick_for_tick() {
                 assert_eq!(run.ticks, cases.ticks(k), "{wire:?} {fault:?} case {k}");
                 assert_eq!(run.forged, 0);
             }
+        }
+    }
+}
+
+#[test]
+fn a_wire_that_carries_nothing_ends_every_run_reported_within_the_liveness_bound() {
+    // The session can never be opened: the platform's end gives each run up, reporting the
+    // link lost, once the bound has passed, never waiting for ever.
+    let cases = Cases::all();
+    for wire in Wire::ALL {
+        for k in 0..cases.len() {
+            let run = cases.run(k, wire, Fault::Drop, 1.0, k as u64, HANG_LIMIT);
+            assert_eq!(run.verdict, Verdict::Reported, "{wire:?} case {k}");
+            assert!(
+                run.ticks <= SILENCE,
+                "{wire:?} case {k}: {} ticks",
+                run.ticks
+            );
         }
     }
 }
