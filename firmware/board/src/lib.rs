@@ -13,6 +13,7 @@ pub mod host;
 pub mod measure;
 pub mod stack;
 
+use core::mem::MaybeUninit;
 use embedded_io::{Read, ReadReady, Write};
 use rae_core::wire::free::{free_run, Clock};
 use rae_core::wire::link::Link;
@@ -30,11 +31,14 @@ pub const COMMAND_TIMEOUT: u32 = 50;
 /// every tick of its own, so this is a second of silence).
 pub const SILENCE: u32 = 100;
 
-/// Ticks an unacknowledged message waits before it is sent again.
-pub const RETRANSMIT: u32 = 2;
+/// Ticks an unacknowledged message waits before it is sent again: every tick, as in the fault
+/// campaign (`rae-host faults`), where it is what lets a session open at 20% byte loss.
+pub const RETRANSMIT: u32 = 1;
 
-/// Messages the link keeps for the engine between two steps.
-pub const INBOX: usize = 32;
+/// Messages the link keeps for the engine between two steps: a platform says a few per 10 ms
+/// tick; past 16 the link stops acknowledging (backpressure) and the host sends them again.
+/// 16 rather than 32 keeps the micro:bit within its 6 KiB of RAM.
+pub const INBOX: usize = 16;
 
 /// The most polls of the serial port spent waiting for the host's first byte.
 const FIRST_BYTE_POLLS: u32 = 1 << 22;
@@ -140,7 +144,10 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
         watchdog.feed();
         polls += 1;
     }
-    let mut link: Link<D, Wire<B::Serial>, INBOX> = Link::new(wire(serial), COMMAND_TIMEOUT)
+    // A command the platform never answers fails after COMMAND_TIMEOUT ticks, unless its
+    // `action!` declares its own timeout: the engine enforces it, over any link.
+    rae.set_default_timeout(Some(COMMAND_TIMEOUT));
+    let mut link: Link<D, Wire<B::Serial>, INBOX> = Link::new(wire(serial))
         .with_session((polls ^ (polls >> 8)) as u8)
         .with_retransmit(RETRANSMIT)
         .with_silence(SILENCE);
@@ -151,12 +158,15 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
 /// the host ends the run, prints the stack's high-water mark and exits QEMU with status 0.
 /// With the `defmt` feature the engine's events go out as defmt frames.
 ///
-/// The engine is the caller's: a `static mut` of its `#[entry]` function initialised with
-/// `Rae::new(State::INITIAL)`, which `cortex-m-rt` hands over as `&'static mut` (safely: the
-/// entry runs once). It is evaluated at compile time into the image's data and never passes
-/// through the stack; a generic function cannot own it, since a static cannot name `D`.
-pub fn run<B: Board, D: WireDomain>(rae: &'static mut Engine<D>) -> ! {
+/// The engine's place is the caller's: a `static mut ENGINE: MaybeUninit<Engine<D>>` of its
+/// `#[entry]` function, which `cortex-m-rt` hands over as `&'static mut` (safely: the entry runs
+/// once). Left uninitialised it lies in `.bss`, costing no flash (a `static` built by a `const fn`
+/// would store the engine's 2 KB initial image in `.data`), and the engine is built into it in
+/// place, after the stack is painted so that a copy through the stack would show in the
+/// high-water mark. A generic function cannot own the static: a static cannot name `D`.
+pub fn run<B: Board, D: WireDomain>(place: &'static mut MaybeUninit<Engine<D>>) -> ! {
     stack::paint();
+    let rae = place.write(Rae::new(D::State::default()));
     acting::<B, D>(rae);
     host::say(&[
         b"firmware: stack high-water ",

@@ -613,11 +613,8 @@ mod tests {
             task! { visit(r: Robot); }
             method! { m(r: Robot, p: Place) for visit(r) pre: dist(p, p) == 0 { go(r, p) } }
         } });
-        // The scan of `m` ends at the active places (stride 1).
-        assert!(
-            text.contains("(Place :: count (s) as u32 * 1) as u16"),
-            "{text}"
-        );
+        // The scan of `m` loops over the active places only.
+        assert!(text.contains(".. Place :: count (s) as u32"), "{text}");
         // A custom `Clone` whose `clone_from` copies the active rows of `dist`.
         assert!(
             text.contains("fn clone_from (& mut self , source : & Self)"),

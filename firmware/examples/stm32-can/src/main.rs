@@ -108,10 +108,8 @@ fn main() -> ! {
     syst.enable_counter();
 
     let bus = CanBus::new(can, ENGINE_NODE).only_from(&[HOST_NODE]);
-    let mut rae: Rae<Fetch, 4, 16> = Rae::new(State::default());
-    let mut link: Link<Fetch, _, 32> = Link::new(bus, COMMAND_TIMEOUT)
-        .with_retransmit(2)
-        .with_silence(100);
+    let mut rae: Rae<Fetch, 4, 16> = Rae::with_default_timeout(State::default(), COMMAND_TIMEOUT);
+    let mut link: Link<Fetch, _, 32> = Link::new(bus).with_retransmit(2).with_silence(100);
     free_run(&mut rae, &mut link, &mut (), &mut SysTick(syst));
     // The host ended the run; a reset starts the next one.
     loop {

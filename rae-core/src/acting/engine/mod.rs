@@ -524,9 +524,16 @@ impl<
 fn insert<T, const N: usize>(vec: &mut Vec<T, N, u8>, at: usize, value: T) -> Result<(), T> {
     vec.push(value)?;
     if let Some(tail) = vec.get_mut(at..) {
-        // By at most the tail's length, so `rotate_right` has no panic to keep whatever the
-        // optimiser proves about where the engine lives.
-        tail.rotate_right(tail.len().min(1));
+        // The pushed value bubbles from the end to `at` by swaps of neighbours: unlike
+        // `rotate_right`, whose bound assertion the optimiser keeps in some builds, this has no
+        // panic path whatever it proves about where the engine lives.
+        let mut from_end = tail.iter_mut().rev();
+        if let Some(mut moving) = from_end.next() {
+            for slot in from_end {
+                core::mem::swap(slot, moving);
+                moving = slot;
+            }
+        }
     }
     Ok(())
 }

@@ -3,15 +3,15 @@
 #![no_std]
 #![no_main]
 
+use core::mem::MaybeUninit;
 use cortex_m_rt::entry;
-use domains::door::{Domain as Door, State};
+use domains::door::Domain as Door;
 use rae_board::Engine;
-use rae_core::Rae;
 use rae_microbit::Microbit;
 
 #[entry]
 fn main() -> ! {
-    // The engine, built at compile time into the image's data (see `rae_board::run`).
-    static mut ENGINE: Engine<Door> = Rae::new(State::INITIAL);
+    // Where the engine is built, in .bss (see `rae_board::run`).
+    static mut ENGINE: MaybeUninit<Engine<Door>> = MaybeUninit::uninit();
     rae_board::run::<Microbit, Door>(ENGINE)
 }

@@ -3,15 +3,15 @@
 #![no_std]
 #![no_main]
 
+use core::mem::MaybeUninit;
 use cortex_m_rt::entry;
-use domains::fetch::{Domain as Fetch, State};
+use domains::fetch::Domain as Fetch;
 use rae_board::Engine;
-use rae_core::Rae;
 use rae_microbit::Microbit;
 
 #[entry]
 fn main() -> ! {
-    // The engine, built at compile time into the image's data (see `rae_board::run`).
-    static mut ENGINE: Engine<Fetch> = Rae::new(State::INITIAL);
+    // Where the engine is built, in .bss (see `rae_board::run`).
+    static mut ENGINE: MaybeUninit<Engine<Fetch>> = MaybeUninit::uninit();
     rae_board::run::<Microbit, Fetch>(ENGINE)
 }
