@@ -49,16 +49,8 @@ impl Gen<'_> {
         fields.push(active_field);
         defaults.push(active_default);
         let (derive_clone, clone_impl) = self.clone_items();
-        let apply_body = if apply.is_empty() {
-            quote!(match *f {})
-        } else {
-            quote!(match *f { #(#apply)* })
-        };
-        let fact_fmt_body = if fact_fmt.is_empty() {
-            quote!(match *self {})
-        } else {
-            quote!(match self { #(#fact_fmt)* })
-        };
+        let apply_body = match_arms(quote!(*f), quote!(*f), &apply);
+        let fact_fmt_body = match_arms(quote!(self), quote!(*self), &fact_fmt);
         items(quote! {
             /// The state ξ: the value of every state variable.
             #derive_clone
@@ -571,6 +563,16 @@ fn storage_bytes(m: &Model, s: &Storage) -> u64 {
         Storage::Int(i) => i.bytes() as u64,
         Storage::Obj if m.max_object() < 255 => 1,
         Storage::Obj => 2,
+    }
+}
+
+/// `match x { arms }`, or `match empty {}` when a domain has no arms (no variable to assign):
+/// the uninhabited `Fact`, dereferenced, needs no arm.
+fn match_arms(x: TokenStream, empty: TokenStream, arms: &[TokenStream]) -> TokenStream {
+    if arms.is_empty() {
+        quote!(match #empty {})
+    } else {
+        quote!(match #x { #(#arms)* })
     }
 }
 
