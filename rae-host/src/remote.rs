@@ -103,40 +103,90 @@ enum Again {
     Sync(u32),
 }
 
-/// The next event from the engine, waiting for it at most `timeout`; `again` is said again
-/// every [`RESEND`] without one (a lost hello or `Sync`, or their lost answer).
-fn next<T: Transport, P: Platform<Fetch>>(
-    end: &mut Endpoint<Fetch, T, P>,
-    timeout: Duration,
+/// How long the host waits for the engine's answer to the end of a run; it also stops
+/// waiting after [`GONE`] without a frame (an engine that answered and exited, its answer lost).
+const END_WAIT: Duration = Duration::from_secs(5);
+
+/// Silence after which an engine that was told the run is over is taken as gone: a live
+/// engine sends a heartbeat every tick.
+const GONE: Duration = Duration::from_secs(1);
+
+/// One wait for the engine, with a deadline. What is said again and the host's ticks keep
+/// their own time across the events that come meanwhile: a heartbeat is an event, and a wait
+/// that started its timers over at each one would never say anything again (a lost end of
+/// the run was waited for by the minute).
+struct Wait {
+    deadline: Instant,
     again: Again,
-) -> io::Result<Event<Fetch>> {
-    let start = Instant::now();
-    let (mut said, mut ticked) = (Instant::now(), Instant::now());
-    loop {
-        match end.receive() {
-            Some(event) => return Ok(event),
-            None if start.elapsed() > timeout => {
+    said: Instant,
+    ticked: Instant,
+    /// With [`Wait::or_gone`]: the longest silence waited through.
+    gone: Option<Duration>,
+}
+
+impl Wait {
+    /// A wait of at most `timeout`, saying `again` every [`RESEND`] without its answer.
+    fn new(timeout: Duration, again: Again) -> Self {
+        let now = Instant::now();
+        Wait {
+            deadline: now + timeout,
+            again,
+            said: now,
+            ticked: now,
+            gone: None,
+        }
+    }
+
+    /// The wait, ending early after `silence` without a frame.
+    fn or_gone(mut self, silence: Duration) -> Self {
+        self.gone = Some(silence);
+        self
+    }
+
+    /// The next event from the engine.
+    fn next<T: Transport, P: Platform<Fetch>>(
+        &mut self,
+        end: &mut Endpoint<Fetch, T, P>,
+    ) -> io::Result<Event<Fetch>> {
+        let heard = Instant::now();
+        loop {
+            if let Some(event) = end.receive() {
+                return Ok(event);
+            }
+            let now = Instant::now();
+            if now > self.deadline || self.gone.is_some_and(|g| now - heard > g) {
                 return Err(io::Error::new(
                     io::ErrorKind::TimedOut,
                     "the engine went quiet",
-                ))
+                ));
             }
-            None => {
-                if ticked.elapsed() > TICK {
-                    sent(end.tick(1))?;
-                    ticked = Instant::now();
-                }
-                if said.elapsed() > RESEND {
-                    sent(match again {
-                        Again::Hello => end.hello(),
-                        Again::Sync(step) => end.sync(step),
-                    })?;
-                    said = Instant::now();
-                }
-                std::thread::yield_now()
+            if now - self.ticked > TICK {
+                sent(end.tick(1))?;
+                self.ticked = now;
             }
+            if now - self.said > RESEND {
+                sent(match self.again {
+                    Again::Hello => end.hello(),
+                    Again::Sync(step) => end.sync(step),
+                })?;
+                self.said = now;
+            }
+            std::thread::sleep(Duration::from_micros(100));
         }
     }
+}
+
+/// Tells the engine the run is over, again until it answers, it is gone or [`END_WAIT`] has
+/// passed: the outcomes are all in by then, so a lost answer does not change the run.
+fn say_end<T: Transport, P: Platform<Fetch>>(end: &mut Endpoint<Fetch, T, P>) -> io::Result<()> {
+    sent(end.sync(END))?;
+    let mut wait = Wait::new(END_WAIT, Again::Sync(END)).or_gone(GONE);
+    while let Ok(event) = wait.next(end) {
+        if matches!(event, Event::Sync { step: END }) {
+            break;
+        }
+    }
+    Ok(())
 }
 
 fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
@@ -172,10 +222,9 @@ fn open<T: Transport, P: Platform<Fetch>>(
     sent(end.hello())?;
     // What comes before the engine's hello (a heartbeat of a session it still remembers, a
     // message resent after a loss) is not an answer: wait on, within the timeout.
-    let start = Instant::now();
+    let mut wait = Wait::new(timeout, Again::Hello);
     loop {
-        let left = timeout.saturating_sub(start.elapsed());
-        match next(end, left, Again::Hello)? {
+        match wait.next(end)? {
             Event::Hello(hash) if hash == <Fetch as Domain>::HASH => return Ok(()),
             Event::Hello(hash) => {
                 return Err(io::Error::other(format!(
@@ -217,8 +266,9 @@ pub fn serve<T: Transport>(
     for tick in 0..=max_ticks {
         sent(end.forward())?;
         sent(end.sync(tick))?;
+        let mut wait = Wait::new(timeout, Again::Sync(tick));
         loop {
-            match next(&mut end, timeout, Again::Sync(tick))? {
+            match wait.next(&mut end)? {
                 Event::Sync { step } if step == tick => break,
                 Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
                 Event::Trigger { id, command } => {
@@ -234,14 +284,7 @@ pub fn serve<T: Transport>(
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
         if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
-            // The end is said until the engine answers it, or a few times for an engine that
-            // has already gone.
-            sent(end.sync(END))?;
-            while let Ok(event) = next(&mut end, RESEND * 8, Again::Sync(END)) {
-                if matches!(event, Event::Sync { step: END }) {
-                    break;
-                }
-            }
+            say_end(&mut end)?;
             return Ok(report);
         }
         sim.tick();
@@ -279,12 +322,7 @@ pub fn serve_free<T: Transport>(
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
         if settled && sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
-            sent(end.sync(END))?;
-            while let Ok(event) = next(&mut end, RESEND * 8, Again::Sync(END)) {
-                if matches!(event, Event::Sync { step: END }) {
-                    break;
-                }
-            }
+            say_end(&mut end)?;
             return Ok(report);
         }
         sim.tick();
