@@ -264,87 +264,28 @@ fn firmware_image() -> Result<std::path::PathBuf, ExitCode> {
     })
 }
 
-/// The outcome lines of a wire log, sorted: what the platform was told, timing aside.
-fn outcome_lines(lines: &[(u32, String)]) -> Vec<&str> {
-    let mut v: Vec<&str> = lines
-        .iter()
-        .map(|(_, l)| l.as_str())
-        .filter(|l| !l.starts_with("trigger ") && !l.starts_with("cancel "))
-        .collect();
-    v.sort_unstable();
-    v
-}
-
-/// Outcome lines with every failure read as accomplished, sorted: equal for two logs that
-/// differ only by which tasks failed.
-fn as_accomplished(lines: &[&str]) -> Vec<String> {
-    let mut v: Vec<String> = lines
-        .iter()
-        .map(|l| match l.strip_prefix("failed to ") {
-            Some(task) => format!("accomplished {task}"),
-            None => l.to_string(),
-        })
-        .collect();
-    v.sort_unstable();
-    v
-}
-
 /// Every fetch scenario `runs` times for the firmware under QEMU through a wire that drops and
-/// flips each byte with probability `p`. A run is *same* when the platform was told the
-/// in-process outcomes; *reported* when it differs only by tasks failed where the in-process
-/// run accomplished them (the firmware fails a task whose command failed by timeout or a lost
-/// link: the host cannot tell that failure's reason from the wire, so this is an upper bound);
-/// *silent-wrong* otherwise; a *hang* when the scenario did not finish in time.
+/// flips each byte with probability `p`, a verdict per run ([`rae_host::qemu::verdict`]: a run
+/// is *reported* only when every outcome that differs is a failure the firmware put down to
+/// the wire, with its reason) and the tally as the last line.
 fn qemu_faults(names: &[String], p: f64, runs: u32) -> ExitCode {
     let image = match firmware_image() {
         Ok(i) => i,
         Err(code) => return code,
     };
-    let (mut n, mut same, mut reported, mut wrong, mut hangs) = (0, 0, 0, 0, 0);
+    let mut tally = rae_host::qemu::Tally::default();
     for s in SCENARIOS
         .iter()
         .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
     {
-        let local = rae_host::remote::wire_lines(rae_host::run::fetch(s, 200).recorder.stamped());
-        let want = outcome_lines(&local);
-        for seed in 0..runs as u64 {
-            n += 1;
-            let verdict = match rae_host::qemu::run_with(&image, s, Some((p, seed + 1))) {
-                Err(e) => {
-                    hangs += 1;
-                    format!("hang ({e})")
-                }
-                Ok((report, _)) => {
-                    let got = outcome_lines(&report.lines);
-                    let failed_only = as_accomplished(&got) == as_accomplished(&want)
-                        && got
-                            .iter()
-                            .filter(|l| l.starts_with("accomplished "))
-                            .count()
-                            <= want
-                                .iter()
-                                .filter(|l| l.starts_with("accomplished "))
-                                .count();
-                    if got == want {
-                        same += 1;
-                        "same".to_string()
-                    } else if failed_only {
-                        reported += 1;
-                        format!("reported: {got:?}")
-                    } else {
-                        wrong += 1;
-                        format!("SILENT-WRONG: {got:?}, in-process {want:?}")
-                    }
-                }
-            };
-            println!("{} seed {}: {verdict}", s.name, seed + 1);
+        for seed in 1..=runs as u64 {
+            let verdict = rae_host::qemu::fault_run(&image, s, p, seed);
+            println!("{} seed {seed}: {verdict}", s.name);
+            tally.add(&verdict);
         }
     }
-    println!(
-        "firmware faults: runs {n}, same {same}, reported {reported}, silent-wrong {wrong}, \
-         hangs {hangs}"
-    );
-    if wrong == 0 && hangs == 0 {
+    println!("{tally}");
+    if tally.silent_wrong == 0 && tally.hangs == 0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
@@ -355,7 +296,7 @@ fn wire_sizes() {
     use domains::fetch::*;
     use rae_core::wire::Message;
     use rae_core::{CommandId, Outcome, Status};
-    let examples: [(&str, Message<Domain>); 12] = [
+    let examples: [(&str, Message<Domain>); 13] = [
         (
             "hello",
             Message::Hello {
@@ -395,6 +336,15 @@ fn wire_sizes() {
             Message::Outcome {
                 task: Task::Fetch { r: R1, c: C2 },
                 outcome: Outcome::Accomplished,
+                why: None,
+            },
+        ),
+        (
+            "task failed, why",
+            Message::Outcome {
+                task: Task::Fetch { r: R1, c: C2 },
+                outcome: Outcome::FailedToAccomplish,
+                why: Some(rae_core::Reason::Platform(9)),
             },
         ),
         ("ack", Message::Ack { tag: 3, next: 1 }),

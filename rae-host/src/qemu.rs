@@ -2,9 +2,11 @@
 //! free-running engine over its UART0, which QEMU serves on a local TCP port.
 
 use crate::faults::stream::FaultyStream;
-use crate::remote::{serve_free, StdIo, WireReport};
+use crate::remote::{serve_free, wire_lines, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use rae_core::wire::serial::Serial;
+use rae_core::{Outcome, Reason};
+use std::fmt;
 use std::io;
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
@@ -108,4 +110,253 @@ pub fn run_with(
         std::thread::sleep(Duration::from_millis(10));
     };
     Ok((report?, code))
+}
+
+/// What became of one run through a faulty wire, against the in-process run.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// The platform was told the in-process outcomes.
+    Same,
+    /// Told other outcomes, each a failure of a task that the engine put down to the wire
+    /// ([`is_wire_failure`]) where the in-process run had another outcome: those lines.
+    Reported(Vec<String>),
+    /// Told other outcomes, not all of them failures put down to the wire.
+    SilentWrong {
+        /// The outcome lines told, sorted.
+        got: Vec<String>,
+        /// The in-process run's, sorted.
+        want: Vec<String>,
+    },
+    /// The run did not end (the scenario unfinished in time, the engine gone quiet): why.
+    Hang(String),
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Verdict::Same => f.write_str("same"),
+            Verdict::Reported(lines) => write!(f, "reported: {lines:?}"),
+            Verdict::SilentWrong { got, want } => {
+                write!(f, "SILENT-WRONG: {got:?}, in-process {want:?}")
+            }
+            Verdict::Hang(why) => write!(f, "hang ({why})"),
+        }
+    }
+}
+
+/// Whether a command failure's reason is the wire's: the link lost (silence, a restart, a
+/// trigger with no peer), or a status that did not come back in time.
+pub fn is_wire_failure(why: Reason) -> bool {
+    matches!(why, Reason::LinkLost | Reason::Timeout)
+}
+
+/// The outcome lines of a wire log, sorted: what the platform was told, timing aside.
+pub fn outcome_lines(lines: &[(u32, String)]) -> Vec<String> {
+    let mut v: Vec<String> = lines
+        .iter()
+        .map(|(_, l)| l.clone())
+        .filter(|l| !l.starts_with("trigger ") && !l.starts_with("cancel "))
+        .collect();
+    v.sort_unstable();
+    v
+}
+
+/// The task an outcome line is about.
+fn task_of(line: &str) -> &str {
+    [
+        Outcome::Accomplished,
+        Outcome::FailedToAddress,
+        Outcome::FailedToAccomplish,
+        Outcome::Cancelled,
+        Outcome::DeadlineMissed,
+    ]
+    .iter()
+    .find_map(|o| line.strip_prefix(&format!("{o} ")))
+    .unwrap_or(line)
+}
+
+/// The verdict on a run that ended with `report`, against the in-process run's wire lines
+/// `local`: *same* when the outcomes are; *reported* when every outcome that differs is a
+/// failure the engine said the wire caused, of a task the in-process run ended otherwise;
+/// *silent-wrong* else.
+pub fn verdict(report: &WireReport, local: &[(u32, String)]) -> Verdict {
+    let (got, want) = (outcome_lines(&report.lines), outcome_lines(local));
+    if got == want {
+        return Verdict::Same;
+    }
+    let mut missing = want.clone();
+    let mut extra = Vec::new();
+    for line in &got {
+        match missing.iter().position(|m| m == line) {
+            Some(k) => {
+                missing.remove(k);
+            }
+            None => extra.push(line.clone()),
+        }
+    }
+    let mut why = report.why.clone();
+    let explained = extra.len() == missing.len()
+        && extra.iter().all(|e| {
+            let wire = why
+                .iter()
+                .position(|(l, r)| l == e && is_wire_failure(*r))
+                .map(|k| why.remove(k));
+            wire.is_some()
+                && missing
+                    .iter()
+                    .position(|m| task_of(m) == task_of(e))
+                    .map(|k| missing.remove(k))
+                    .is_some()
+        });
+    if explained {
+        Verdict::Reported(
+            extra
+                .iter()
+                .map(|e| {
+                    let r = report.why.iter().find(|(l, _)| l == e).map(|(_, r)| *r);
+                    format!("{e} ({})", r.map_or("?".into(), |r| r.to_string()))
+                })
+                .collect(),
+        )
+    } else {
+        Verdict::SilentWrong { got, want }
+    }
+}
+
+/// Boots `image` and plays `scenario` for it through a wire that drops and flips each byte
+/// with probability `p` (seeded with `seed`), and judges the run against the in-process one.
+pub fn fault_run(image: &Path, scenario: &Scenario, p: f64, seed: u64) -> Verdict {
+    match run_with(image, scenario, Some((p, seed))) {
+        Err(e) => Verdict::Hang(e.to_string()),
+        Ok((report, _)) => {
+            let local = wire_lines(crate::run::fetch(scenario, 200).recorder.stamped());
+            verdict(&report, &local)
+        }
+    }
+}
+
+/// Verdicts counted, written as the last line of `rae-host qemu --faults`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// Runs.
+    pub runs: u32,
+    /// [`Verdict::Same`].
+    pub same: u32,
+    /// [`Verdict::Reported`].
+    pub reported: u32,
+    /// [`Verdict::SilentWrong`].
+    pub silent_wrong: u32,
+    /// [`Verdict::Hang`].
+    pub hangs: u32,
+}
+
+impl Tally {
+    /// Counts one more run.
+    pub fn add(&mut self, v: &Verdict) {
+        self.runs += 1;
+        match v {
+            Verdict::Same => self.same += 1,
+            Verdict::Reported(_) => self.reported += 1,
+            Verdict::SilentWrong { .. } => self.silent_wrong += 1,
+            Verdict::Hang(_) => self.hangs += 1,
+        }
+    }
+}
+
+impl fmt::Display for Tally {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "firmware faults: runs {}, same {}, reported {}, silent-wrong {}, hangs {}",
+            self.runs, self.same, self.reported, self.silent_wrong, self.hangs
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lines(v: &[&str]) -> Vec<(u32, String)> {
+        v.iter().map(|l| (0, l.to_string())).collect()
+    }
+
+    fn report(v: &[&str], why: &[(&str, Reason)]) -> WireReport {
+        WireReport {
+            lines: lines(v),
+            steps: 0,
+            why: why.iter().map(|(l, r)| (l.to_string(), *r)).collect(),
+        }
+    }
+
+    const OK: &str = "accomplished fetch(r1, c2)";
+    const FAILED: &str = "failed to accomplish fetch(r1, c2)";
+
+    #[test]
+    fn the_same_outcomes_in_another_order_and_with_other_commands_are_same() {
+        let local = lines(&["trigger a #0", OK, "accomplished emergency(loc1, 9)"]);
+        let r = report(
+            &["accomplished emergency(loc1, 9)", "trigger b #4", OK],
+            &[],
+        );
+        assert_eq!(verdict(&r, &local), Verdict::Same);
+    }
+
+    #[test]
+    fn a_failure_the_engine_put_down_to_the_wire_is_reported_and_any_other_is_silent_wrong() {
+        let local = lines(&[OK]);
+        for why in [Reason::LinkLost, Reason::Timeout] {
+            assert_eq!(
+                verdict(&report(&[FAILED], &[(FAILED, why)]), &local),
+                Verdict::Reported(vec![format!("{FAILED} ({why})")])
+            );
+        }
+        for why in [
+            &[][..],
+            &[(FAILED, Reason::Platform(1))],
+            &[(FAILED, Reason::Refused)],
+        ] {
+            assert!(matches!(
+                verdict(&report(&[FAILED], why), &local),
+                Verdict::SilentWrong { .. }
+            ));
+        }
+    }
+
+    #[test]
+    fn an_outcome_missing_or_added_or_of_another_task_is_silent_wrong() {
+        let local = lines(&[OK]);
+        let other = "failed to accomplish fetch(r1, c3)";
+        let lost = [(other, Reason::LinkLost)];
+        assert!(matches!(
+            verdict(&report(&[other], &lost), &local),
+            Verdict::SilentWrong { .. }
+        ));
+        assert!(matches!(
+            verdict(&report(&[], &[]), &local),
+            Verdict::SilentWrong { .. }
+        ));
+        let twice = [(FAILED, Reason::LinkLost)];
+        assert!(matches!(
+            verdict(&report(&[OK, FAILED], &twice), &local),
+            Verdict::SilentWrong { .. }
+        ));
+    }
+
+    #[test]
+    fn the_tally_counts_each_verdict_and_writes_the_last_line() {
+        let mut t = Tally::default();
+        for v in [
+            Verdict::Same,
+            Verdict::Same,
+            Verdict::Reported(vec![]),
+            Verdict::Hang("quiet".into()),
+        ] {
+            t.add(&v);
+        }
+        assert_eq!(
+            t.to_string(),
+            "firmware faults: runs 4, same 2, reported 1, silent-wrong 0, hangs 1"
+        );
+    }
 }

@@ -13,7 +13,7 @@ use rae_core::acting::sim::Sim;
 use rae_core::wire::endpoint::{Endpoint, Event};
 use rae_core::wire::lockstep::END;
 use rae_core::wire::{Message, Transport};
-use rae_core::{Domain, Platform};
+use rae_core::{Domain, Platform, Reason};
 use std::io::{self, Read, Write};
 use std::time::{Duration, Instant};
 
@@ -212,6 +212,9 @@ pub struct WireReport {
     pub lines: Vec<(u32, String)>,
     /// Steps the engine took.
     pub steps: u32,
+    /// For each outcome line of a task whose command failed, why the latest one did, as the
+    /// engine said.
+    pub why: Vec<(String, Reason)>,
 }
 
 /// Opens the session with the engine: hello, again until the engine's hello comes.
@@ -270,14 +273,7 @@ pub fn serve<T: Transport>(
         loop {
             match wait.next(&mut end)? {
                 Event::Sync { step } if step == tick => break,
-                Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
-                Event::Trigger { id, command } => {
-                    report.lines.push((tick, format!("trigger {command} {id}")))
-                }
-                Event::Outcome { task, outcome } => {
-                    report.lines.push((tick, format!("{outcome} {task}")))
-                }
-                _ => {}
+                event => record(&mut report, tick, event),
             }
         }
         report.steps += 1;
@@ -336,7 +332,13 @@ fn record(report: &mut WireReport, tick: u32, event: Event<Fetch>) {
         Event::Trigger { id, command } => {
             report.lines.push((tick, format!("trigger {command} {id}")))
         }
-        Event::Outcome { task, outcome } => report.lines.push((tick, format!("{outcome} {task}"))),
+        Event::Outcome { task, outcome, why } => {
+            let line = format!("{outcome} {task}");
+            if let Some(why) = why {
+                report.why.push((line.clone(), why));
+            }
+            report.lines.push((tick, line))
+        }
         _ => {}
     }
 }

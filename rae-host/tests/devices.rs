@@ -119,6 +119,7 @@ fn send_three<T: Transport>(wire: &mut T, mut damage: impl FnMut()) {
         Message::Outcome {
             task: Task::Fetch { r: R1, c: C2 },
             outcome: Outcome::FailedToAccomplish,
+            why: Some(rae_core::Reason::Timeout),
         },
     ];
     for (k, m) in messages.iter().enumerate() {

@@ -68,6 +68,7 @@ fn the_monitor_prints_what_the_engine_sends_and_counts_damaged_frames() {
             Message::Outcome {
                 task: Task::Fetch { r: R1, c: C2 },
                 outcome: Outcome::FailedToAccomplish,
+                why: Some(rae_core::Reason::Timeout),
             },
         ];
         for (k, m) in messages.iter().enumerate() {

@@ -565,6 +565,7 @@ fn bytes_per_message_with_and_without_the_mac() {
             Message::Outcome {
                 task: Task::Fetch { r: R1, c: C2 },
                 outcome: Outcome::Accomplished,
+                why: None,
             },
         ),
         ("heartbeat", Message::Heartbeat { seq: 5 }),

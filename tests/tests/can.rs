@@ -2,7 +2,7 @@
 //! over an in-process loopback bus, and the same over SLCAN on a socket.
 
 use domains::fetch::sim::SCENARIOS;
-use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC3, R1};
+use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
 use rae_core::wire::link;
@@ -47,6 +47,13 @@ fn every_message_fits_one_classic_frame_and_comes_back() {
         Message::Outcome {
             task: Task::Fetch { r: R1, c: C2 },
             outcome: Outcome::Accomplished,
+            why: None,
+        },
+        // The longest outcome: a task with two fields, a reason with a code.
+        Message::Outcome {
+            task: Task::Emergency { l: LOC1, i: 9 },
+            outcome: Outcome::FailedToAccomplish,
+            why: Some(rae_core::Reason::Platform(7)),
         },
         Message::Sync {
             step: 70_000,

@@ -154,7 +154,8 @@ fn an_engine_restart_mid_run_fails_its_commands_and_its_outcome_comes_in_the_new
             }),
             Message::Outcome {
                 outcome: Outcome::Accomplished,
-                task
+                task,
+                why: None
             }
         )]
     );
@@ -181,7 +182,9 @@ fn a_peer_restart_mid_run_ends_the_task_with_its_outcome_reported() {
     }
     assert_eq!(link.counters().restarts, 1);
     let outcome = out.iter().find_map(|(h, m)| match m {
-        Message::Outcome { task: t, outcome } if *t == task => Some((*h, *outcome)),
+        Message::Outcome {
+            task: t, outcome, ..
+        } if *t == task => Some((*h, *outcome)),
         _ => None,
     });
     let Some((Some(header), outcome)) = outcome else {

@@ -53,7 +53,18 @@ fn all_messages() -> Vec<Message<Fetch>> {
         Message::Task(Task::Emergency { l: LOC1, i: 9 }),
         Message::Outcome {
             task: Task::Fetch { r: R1, c: C2 },
+            outcome: Outcome::Accomplished,
+            why: None,
+        },
+        Message::Outcome {
+            task: Task::Fetch { r: R1, c: C2 },
             outcome: Outcome::FailedToAccomplish,
+            why: Some(rae_core::Reason::LinkLost),
+        },
+        Message::Outcome {
+            task: Task::Emergency { l: LOC1, i: 9 },
+            outcome: Outcome::FailedToAccomplish,
+            why: Some(rae_core::Reason::Platform(3)),
         },
         Message::Ack { tag: 3, next: 17 },
         Message::Cancel { id: CommandId(1) },
@@ -292,7 +303,8 @@ fn an_outcome_is_repeated_until_acknowledged() {
     assert!(
         again.contains(&Message::Outcome {
             task,
-            outcome: Outcome::Accomplished
+            outcome: Outcome::Accomplished,
+            why: None
         }),
         "{again:?}"
     );

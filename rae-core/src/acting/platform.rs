@@ -262,6 +262,15 @@ pub trait Platform<D: Domain> {
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
         let _ = (task, outcome);
     }
+
+    /// The outcome of an external task or event and, for one that failed after a command of
+    /// its own failed or was refused, why the latest such command did (a timeout, a lost link,
+    /// the platform's code). The engine reports through this; by default it is
+    /// [`Platform::report`], and a platform that passes outcomes on (a link) says why too.
+    fn report_why(&mut self, task: &D::Task, outcome: Outcome, why: Option<Reason>) {
+        let _ = why;
+        self.report(task, outcome);
+    }
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! order ([`crate::wire::session`]), and acknowledged.
 
 use crate::acting::domain::Domain;
-use crate::acting::platform::{CommandId, ErrorKind, Outcome, Platform};
+use crate::acting::platform::{CommandId, ErrorKind, Outcome, Platform, Reason};
 use crate::wire::link::{self, Dropped, Peer, Transport};
 use crate::wire::message::{Header, Message, WireDomain};
 use crate::wire::session::{Arrival, Session};
@@ -33,6 +33,8 @@ pub enum Event<D: Domain> {
         task: D::Task,
         /// What became of it.
         outcome: Outcome,
+        /// Why its latest command failed, if one did.
+        why: Option<Reason>,
     },
     /// It finished step `step` (lockstep).
     Sync {
@@ -234,9 +236,9 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 self.platform.cancel(id);
                 Event::Cancel { id }
             }
-            Message::Outcome { outcome, task } => {
-                self.platform.report(&task, outcome);
-                Event::Outcome { task, outcome }
+            Message::Outcome { outcome, task, why } => {
+                self.platform.report_why(&task, outcome, why);
+                Event::Outcome { task, outcome, why }
             }
             Message::Ack { tag, next } => {
                 if self.session.on_ack(tag, next, self.now) {

@@ -539,9 +539,15 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     }
 
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
+        self.report_why(task, outcome, None);
+    }
+
+    /// The outcome goes to the peer with why the task's latest command failed.
+    fn report_why(&mut self, task: &D::Task, outcome: Outcome, why: Option<Reason>) {
         let m = Message::Outcome {
             task: task.clone(),
             outcome,
+            why,
         };
         if self.send(&m) == Err(ErrorKind::Busy) {
             // A window full of unacknowledged messages: the peer has been gone a while.

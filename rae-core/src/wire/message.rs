@@ -78,6 +78,29 @@ impl Codec for Status {
     }
 }
 
+/// The byte of no reason: the status byte of a running command, which no reason's tag takes.
+const NO_REASON: u8 = RUNNING;
+
+/// Why an outcome came about, when a command's failure says: one byte for none, else the
+/// reason as a failed status carries it.
+impl Codec for Option<Reason> {
+    const MAX_SIZE: usize = max(TAG_SIZE, Reason::MAX_SIZE);
+
+    fn encode(&self, w: &mut Writer<'_>) -> Result<(), Full> {
+        match self {
+            None => w.u8(NO_REASON),
+            Some(reason) => reason.encode(w),
+        }
+    }
+
+    fn decode(r: &mut Reader<'_>) -> Option<Self> {
+        if r.peek()? == NO_REASON {
+            return r.u8().map(|_| None);
+        }
+        Reason::decode(r).map(Some)
+    }
+}
+
 /// Why bytes were not a message.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DecodeError {
@@ -279,6 +302,10 @@ messages! {
         outcome: Outcome,
         /// The external task or event.
         task: D::Task,
+        /// For a failure after a command of the task's failed or was refused, why the latest
+        /// one did ([`Platform::report_why`](crate::Platform::report_why)): a platform can tell
+        /// a lost link or a timeout from its own failure codes.
+        why: Option<Reason>,
     },
     /// Either way: every sequenced message before `next` arrived (cumulative).
     ACK = 7 => Ack {

@@ -40,7 +40,7 @@ mod step;
 pub use choose::{Choose, FirstApplicable};
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Kind};
-use crate::acting::platform::{CommandId, Input, Outcome, Platform, Status};
+use crate::acting::platform::{CommandId, Input, Outcome, Platform, Reason, Status};
 use crate::acting::trace::{Capacity, Event, Trace};
 use heapless::Vec;
 
@@ -114,6 +114,9 @@ struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
     /// For a sub-stack: the command its branch itself waits for.
     branch_waiting: Option<CommandId>,
     entries: Vec<Entry<D, TRIED>, DEPTH, u8>,
+    /// Why the latest command of this stack or its branches failed or was refused: what its
+    /// failure is reported with ([`Platform::report_why`]).
+    failure: Option<Reason>,
 }
 
 impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
@@ -451,6 +454,7 @@ impl<
             branch: None,
             branch_waiting: None,
             entries,
+            failure: None,
         };
         let pushed = pushed && insert(&mut self.agenda, at, stack).is_ok();
         debug_assert!(pushed);
@@ -463,12 +467,37 @@ impl<
         outcome: Outcome,
         cx: &mut Context<'_, P, T, C>,
     ) {
+        Self::output_why(stack, task, outcome, None, cx);
+    }
+
+    /// `output(...)`, reported with why the task's latest command failed, if one did.
+    fn output_why<P: Platform<D>, T: Trace<D>, C>(
+        stack: Option<StackId>,
+        task: &D::Task,
+        outcome: Outcome,
+        why: Option<Reason>,
+        cx: &mut Context<'_, P, T, C>,
+    ) {
         cx.trace.record(&Event::Outcome {
             stack,
             task,
             outcome,
         });
-        cx.platform.report(task, outcome);
+        cx.platform.report_why(task, outcome, why);
+    }
+
+    /// Notes `reason` as why a command of stack `i` failed, there and up the stacks it runs a
+    /// branch of, so the external task's failure is reported with it.
+    fn note_failure(&mut self, i: usize, reason: Reason) {
+        let mut at = self.id_at(i);
+        // Each live stack at most once: a branch's parent is another stack.
+        for _ in 0..self.agenda.len() {
+            let Some(stack) = at.and_then(|id| self.agenda.iter_mut().find(|s| s.is(id))) else {
+                break;
+            };
+            stack.failure = Some(reason);
+            at = stack.branch.map(|(parent, _)| parent);
+        }
     }
 
     /// A capacity ran out: counted and traced; the caller fails what needed it.

@@ -65,7 +65,10 @@ impl<
         if let Some(id) = top.waiting {
             match Self::status(&mut self.in_flight, sid, id, cx) {
                 Status::Running => return,
-                Status::Failed(_) => return self.retry(i, cx),
+                Status::Failed(reason) => {
+                    self.note_failure(i, reason);
+                    return self.retry(i, cx);
+                }
                 Status::Done => top.waiting = None,
             }
         }
@@ -170,7 +173,10 @@ impl<
         if let Some(id) = stack.branch_waiting {
             match Self::status(&mut self.in_flight, stack.id, id, cx) {
                 Status::Running => return,
-                Status::Failed(_) => return self.branch_failed(i, cx),
+                Status::Failed(reason) => {
+                    self.note_failure(i, reason);
+                    return self.branch_failed(i, cx);
+                }
                 Status::Done => stack.branch_waiting = None,
             }
         }

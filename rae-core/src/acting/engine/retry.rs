@@ -86,8 +86,8 @@ impl<
             self.branch_failed(i, cx);
         } else {
             stack.dead = true;
-            let id = stack.id;
-            Self::output(Some(id), &task, Outcome::FailedToAccomplish, cx);
+            let (id, why) = (stack.id, stack.failure);
+            Self::output_why(Some(id), &task, Outcome::FailedToAccomplish, why, cx);
         }
     }
 

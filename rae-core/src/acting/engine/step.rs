@@ -13,7 +13,7 @@
 
 use super::{insert, Choose, Context, Entry, Flight, Origin, Rae, Stack};
 use crate::acting::domain::{Coroutine, Domain, Failure, Step};
-use crate::acting::platform::{Outcome, Platform, PlatformError, Status};
+use crate::acting::platform::{ErrorKind, Outcome, Platform, PlatformError, Reason, Status};
 use crate::acting::trace::{Capacity, Event, Trace};
 use heapless::Vec;
 
@@ -121,6 +121,11 @@ impl<
                     command,
                     error: e.kind(),
                 });
+                let why = match e.kind() {
+                    ErrorKind::Link => Reason::LinkLost,
+                    _ => Reason::Refused,
+                };
+                self.note_failure(i, why);
                 self.step_failed(i, from, cx);
             }
         }
@@ -203,6 +208,7 @@ impl<
                 branch: Some((sid, k)),
                 branch_waiting: None,
                 entries: Vec::new(),
+                failure: None,
             };
             // Room was checked above.
             let _ = insert(&mut self.agenda, i + k as usize, sub);
