@@ -134,3 +134,87 @@ fn the_reason_crosses_the_wire_with_the_outcome_and_an_accomplished_task_has_non
         }
     }
 }
+
+#[rae_macros::domain]
+mod cell {
+    state! {
+        /// The robot's arms.
+        type Arm = { left, right };
+        /// Whether arm `a` holds its part.
+        holding(a: Arm) -> bool = false;
+    }
+    action! {
+        /// Arm `a` picks its part.
+        pick(a: Arm);
+        /// Weld what both arms hold.
+        weld();
+    }
+    task! {
+        /// Both arms pick, then weld.
+        assemble();
+        /// Arm `a` gets its part.
+        get(a: Arm);
+    }
+    method! {
+        /// A branch that refines a task, and one that runs a command itself.
+        m_assemble() for assemble() {
+            concurrent! {
+                { get(left) }
+                { pick(right); holding(right) = true }
+            }
+            weld()
+        }
+        /// Pick it.
+        m_get(a: Arm) for get(a) {
+            pick(a);
+            holding(a) = true
+        }
+    }
+}
+
+/// The cell's platform: arm `fails` fails to pick with the platform's code 4.
+struct Cell {
+    fails: cell::Obj,
+    inbox: VecDeque<Input<cell::Domain>>,
+    outcomes: Vec<(Outcome, Option<Reason>)>,
+}
+
+impl Platform<cell::Domain> for Cell {
+    type Error = ErrorKind;
+    fn trigger(&mut self, id: CommandId, c: &cell::Command) -> Result<(), ErrorKind> {
+        let status = match c {
+            cell::Command::Pick { a } if *a == self.fails => Status::Failed(Reason::Platform(4)),
+            _ => Status::Done,
+        };
+        self.inbox.push_back(Input::Status(id, status));
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<cell::Domain>> {
+        self.inbox.pop_front()
+    }
+    fn report_why(&mut self, _: &cell::Task, outcome: Outcome, why: Option<Reason>) {
+        self.outcomes.push((outcome, why));
+    }
+}
+
+#[test]
+fn a_failed_branch_passes_its_reason_to_the_task_it_splits() {
+    // The left arm fails inside a refined task of its branch, the right arm in the branch's
+    // own command: either way the task's failure says why.
+    for fails in [cell::LEFT, cell::RIGHT] {
+        let mut p = Cell {
+            fails,
+            inbox: VecDeque::from([Input::Task(cell::Task::Assemble {})]),
+            outcomes: Vec::new(),
+        };
+        let mut rae: Rae<cell::Domain, 4, 4> = Rae::new(cell::State::default());
+        for _ in 0..20 {
+            rae.step(&mut p, &mut ());
+        }
+        assert_eq!(
+            p.outcomes,
+            [(Outcome::FailedToAccomplish, Some(Reason::Platform(4)))],
+            "{fails:?} fails"
+        );
+    }
+}

@@ -486,17 +486,11 @@ impl<
         cx.platform.report_why(task, outcome, why);
     }
 
-    /// Notes `reason` as why a command of stack `i` failed, there and up the stacks it runs a
-    /// branch of, so the external task's failure is reported with it.
+    /// Notes `reason` as why a command of stack `i` failed, for the report of its failure (a
+    /// branch's passes to its parent when the branch fails).
     fn note_failure(&mut self, i: usize, reason: Reason) {
-        let mut at = self.id_at(i);
-        // Each live stack at most once: a branch's parent is another stack.
-        for _ in 0..self.agenda.len() {
-            let Some(stack) = at.and_then(|id| self.agenda.iter_mut().find(|s| s.is(id))) else {
-                break;
-            };
+        if let Some(stack) = self.agenda.get_mut(i) {
             stack.failure = Some(reason);
-            at = stack.branch.map(|(parent, _)| parent);
         }
     }
 

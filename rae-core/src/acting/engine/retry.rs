@@ -98,7 +98,11 @@ impl<
         i: usize,
         cx: &mut Context<'_, P, T, C>,
     ) {
-        let Some((parent, _)) = self.agenda.get(i).and_then(|s| s.branch) else {
+        let Some(((parent, _), why)) = self
+            .agenda
+            .get(i)
+            .and_then(|s| Some((s.branch?, s.failure)))
+        else {
             return;
         };
         self.kill(i, cx);
@@ -106,8 +110,11 @@ impl<
         let Some(pi) = self.position_of(parent) else {
             return;
         };
-        if let Some(top) = self.agenda.get_mut(pi).and_then(|s| s.entries.last_mut()) {
-            top.branches = 0;
+        if let Some(stack) = self.agenda.get_mut(pi) {
+            stack.failure = why.or(stack.failure);
+            if let Some(top) = stack.entries.last_mut() {
+                top.branches = 0;
+            }
         }
         self.method_failed(pi, Origin::Top, Failure::Branch, cx);
     }
