@@ -120,7 +120,8 @@ struct Wait {
     again: Again,
     said: Instant,
     ticked: Instant,
-    /// With [`Wait::or_gone`]: the longest silence waited through.
+    /// With [`Wait::or_gone`]: the longest wait for one event (a live engine's heartbeat is
+    /// one).
     gone: Option<Duration>,
 }
 
@@ -137,7 +138,7 @@ impl Wait {
         }
     }
 
-    /// The wait, ending early after `silence` without a frame.
+    /// The wait, ending early after `silence` without an event.
     fn or_gone(mut self, silence: Duration) -> Self {
         self.gone = Some(silence);
         self
@@ -481,4 +482,65 @@ where
     assert_eq!(steps, remote.steps, "both ends count the same steps");
     let local = crate::run::fetch(scenario, 200);
     (remote, wire_lines(local.recorder.stamped()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domains::fetch::sim::SENSOR_FAILURE;
+    use rae_core::wire::Dropped;
+    use std::cell::Cell;
+    use std::rc::Rc;
+
+    /// An engine that beats every [`FREE_TICK`] and answers the end of the run only when told
+    /// it a second time (the first was lost); how often it was told.
+    struct Beating {
+        ends: Rc<Cell<u32>>,
+        answered: bool,
+        beat: Instant,
+        buf: [u8; 32],
+    }
+
+    impl Transport for Beating {
+        const MAX_MESSAGE: usize = 32;
+
+        fn send(&mut self, bytes: &[u8]) -> Result<(), rae_core::ErrorKind> {
+            if let Ok(Message::<Fetch>::Sync { step: END, .. }) = Message::decode(bytes) {
+                self.ends.set(self.ends.get() + 1);
+            }
+            Ok(())
+        }
+
+        fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+            let m: Message<Fetch> = if self.ends.get() >= 2 && !self.answered {
+                self.answered = true;
+                Message::Sync { step: END, next: 0 }
+            } else if self.beat.elapsed() >= FREE_TICK {
+                self.beat = Instant::now();
+                Message::Heartbeat { seq: 0 }
+            } else {
+                return None;
+            };
+            let n = m.encode(&mut self.buf).ok()?;
+            Some(Ok(&self.buf[..n]))
+        }
+    }
+
+    #[test]
+    fn a_lost_end_of_the_run_is_said_again_while_the_engine_beats() {
+        let ends = Rc::new(Cell::new(0));
+        let engine = Beating {
+            ends: ends.clone(),
+            answered: false,
+            beat: Instant::now(),
+            buf: [0; 32],
+        };
+        let s = &SENSOR_FAILURE;
+        let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
+        let mut end = Endpoint::new(engine, sim);
+        say_end(&mut end).unwrap();
+        // Said again while heartbeats came, and no more once answered (a wait that went on
+        // to its end would have said it every resend).
+        assert_eq!(ends.get(), 2);
+    }
 }
