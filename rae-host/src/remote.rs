@@ -13,7 +13,7 @@ use rae_core::acting::sim::Sim;
 use rae_core::wire::endpoint::{Endpoint, Event};
 use rae_core::wire::lockstep::END;
 use rae_core::wire::{Message, Transport};
-use rae_core::{Domain, Platform};
+use rae_core::{Domain, Platform, Reason};
 use std::io::{self, Read, Write};
 use std::time::{Duration, Instant};
 
@@ -103,40 +103,91 @@ enum Again {
     Sync(u32),
 }
 
-/// The next event from the engine, waiting for it at most `timeout`; `again` is said again
-/// every [`RESEND`] without one (a lost hello or `Sync`, or their lost answer).
-fn next<T: Transport, P: Platform<Fetch>>(
-    end: &mut Endpoint<Fetch, T, P>,
-    timeout: Duration,
+/// How long the host waits for the engine's answer to the end of a run; it also stops
+/// waiting after [`GONE`] without a frame (an engine that answered and exited, its answer lost).
+const END_WAIT: Duration = Duration::from_secs(5);
+
+/// Silence after which an engine that was told the run is over is taken as gone: a live
+/// engine sends a heartbeat every tick.
+const GONE: Duration = Duration::from_secs(1);
+
+/// One wait for the engine, with a deadline. What is said again and the host's ticks keep
+/// their own time across the events that come meanwhile: a heartbeat is an event, and a wait
+/// that started its timers over at each one would never say anything again (a lost end of
+/// the run was waited for by the minute).
+struct Wait {
+    deadline: Instant,
     again: Again,
-) -> io::Result<Event<Fetch>> {
-    let start = Instant::now();
-    let (mut said, mut ticked) = (Instant::now(), Instant::now());
-    loop {
-        match end.receive() {
-            Some(event) => return Ok(event),
-            None if start.elapsed() > timeout => {
+    said: Instant,
+    ticked: Instant,
+    /// With [`Wait::or_gone`]: the longest wait for one event (a live engine's heartbeat is
+    /// one).
+    gone: Option<Duration>,
+}
+
+impl Wait {
+    /// A wait of at most `timeout`, saying `again` every [`RESEND`] without its answer.
+    fn new(timeout: Duration, again: Again) -> Self {
+        let now = Instant::now();
+        Wait {
+            deadline: now + timeout,
+            again,
+            said: now,
+            ticked: now,
+            gone: None,
+        }
+    }
+
+    /// The wait, ending early after `silence` without an event.
+    fn or_gone(mut self, silence: Duration) -> Self {
+        self.gone = Some(silence);
+        self
+    }
+
+    /// The next event from the engine.
+    fn next<T: Transport, P: Platform<Fetch>>(
+        &mut self,
+        end: &mut Endpoint<Fetch, T, P>,
+    ) -> io::Result<Event<Fetch>> {
+        let heard = Instant::now();
+        loop {
+            if let Some(event) = end.receive() {
+                return Ok(event);
+            }
+            let now = Instant::now();
+            if now > self.deadline || self.gone.is_some_and(|g| now - heard > g) {
                 return Err(io::Error::new(
                     io::ErrorKind::TimedOut,
                     "the engine went quiet",
-                ))
+                ));
             }
-            None => {
-                if ticked.elapsed() > TICK {
-                    sent(end.tick(1))?;
-                    ticked = Instant::now();
-                }
-                if said.elapsed() > RESEND {
-                    sent(match again {
-                        Again::Hello => end.hello(),
-                        Again::Sync(step) => end.sync(step),
-                    })?;
-                    said = Instant::now();
-                }
-                std::thread::yield_now()
+            if now - self.ticked > TICK {
+                sent(end.tick(1))?;
+                self.ticked = now;
             }
+            if now - self.said > RESEND {
+                sent(match self.again {
+                    Again::Hello => end.hello(),
+                    Again::Sync(step) => end.sync(step),
+                })?;
+                self.said = now;
+            }
+            std::thread::sleep(Duration::from_micros(100));
         }
     }
+}
+
+/// Tells the engine the run is over, again until it answers, it is gone or [`END_WAIT`] has
+/// passed: the outcomes are all in by then, so a lost answer does not change the run.
+fn say_end<T: Transport, P: Platform<Fetch>>(end: &mut Endpoint<Fetch, T, P>) -> io::Result<()> {
+    sent(end.sync(END))?;
+    let mut wait = Wait::new(END_WAIT, Again::Sync(END)).or_gone(GONE);
+    while let Ok(event) = wait.next(end) {
+        if matches!(event, Event::Sync { step: END }) {
+            break;
+        }
+    }
+    Ok(())
 }
 
 fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
@@ -163,6 +214,9 @@ pub struct WireReport {
     pub lines: Vec<(u32, String)>,
     /// Steps the engine took.
     pub steps: u32,
+    /// For each outcome line of a task whose command failed, why the latest one did, as the
+    /// engine said.
+    pub why: Vec<(String, Reason)>,
 }
 
 /// Opens the session with the engine: hello, again until the engine's hello comes.
@@ -173,10 +227,9 @@ fn open<T: Transport, P: Platform<Fetch>>(
     sent(end.hello())?;
     // What comes before the engine's hello (a heartbeat of a session it still remembers, a
     // message resent after a loss) is not an answer: wait on, within the timeout.
-    let start = Instant::now();
+    let mut wait = Wait::new(timeout, Again::Hello);
     loop {
-        let left = timeout.saturating_sub(start.elapsed());
-        match next(end, left, Again::Hello)? {
+        match wait.next(end)? {
             Event::Hello(hash) if hash == <Fetch as Domain>::HASH => return Ok(()),
             Event::Hello(hash) => {
                 return Err(io::Error::other(format!(
@@ -218,31 +271,18 @@ pub fn serve<T: Transport>(
     for tick in 0..=max_ticks {
         sent(end.forward())?;
         sent(end.sync(tick))?;
+        let mut wait = Wait::new(timeout, Again::Sync(tick));
         loop {
-            match next(&mut end, timeout, Again::Sync(tick))? {
+            match wait.next(&mut end)? {
                 Event::Sync { step } if step == tick => break,
-                Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
-                Event::Trigger { id, command } => {
-                    report.lines.push((tick, format!("trigger {command} {id}")))
-                }
-                Event::Outcome { task, outcome } => {
-                    report.lines.push((tick, format!("{outcome} {task}")))
-                }
-                _ => {}
+                event => record(&mut report, tick, event),
             }
         }
         report.steps += 1;
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
         if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
-            // The end is said until the engine answers it, or a few times for an engine that
-            // has already gone.
-            sent(end.sync(END))?;
-            while let Ok(event) = next(&mut end, RESEND * 8, Again::Sync(END)) {
-                if matches!(event, Event::Sync { step: END }) {
-                    break;
-                }
-            }
+            say_end(&mut end)?;
             return Ok(report);
         }
         sim.tick();
@@ -280,12 +320,7 @@ pub fn serve_free<T: Transport>(
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
         if settled && sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
-            sent(end.sync(END))?;
-            while let Ok(event) = next(&mut end, RESEND * 8, Again::Sync(END)) {
-                if matches!(event, Event::Sync { step: END }) {
-                    break;
-                }
-            }
+            say_end(&mut end)?;
             return Ok(report);
         }
         sim.tick();
@@ -299,7 +334,13 @@ fn record(report: &mut WireReport, tick: u32, event: Event<Fetch>) {
         Event::Trigger { id, command } => {
             report.lines.push((tick, format!("trigger {command} {id}")))
         }
-        Event::Outcome { task, outcome } => report.lines.push((tick, format!("{outcome} {task}"))),
+        Event::Outcome { task, outcome, why } => {
+            let line = format!("{outcome} {task}");
+            if let Some(why) = why {
+                report.why.push((line.clone(), why));
+            }
+            report.lines.push((tick, line))
+        }
         _ => {}
     }
 }
@@ -444,4 +485,65 @@ where
     assert_eq!(steps, remote.steps, "both ends count the same steps");
     let local = crate::run::fetch(scenario, 200);
     (remote, wire_lines(local.recorder.stamped()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domains::fetch::sim::SENSOR_FAILURE;
+    use rae_core::wire::Dropped;
+    use std::cell::Cell;
+    use std::rc::Rc;
+
+    /// An engine that beats every [`FREE_TICK`] and answers the end of the run only when told
+    /// it a second time (the first was lost); how often it was told.
+    struct Beating {
+        ends: Rc<Cell<u32>>,
+        answered: bool,
+        beat: Instant,
+        buf: [u8; 32],
+    }
+
+    impl Transport for Beating {
+        const MAX_MESSAGE: usize = 32;
+
+        fn send(&mut self, bytes: &[u8]) -> Result<(), rae_core::ErrorKind> {
+            if let Ok(Message::<Fetch>::Sync { step: END, .. }) = Message::decode(bytes) {
+                self.ends.set(self.ends.get() + 1);
+            }
+            Ok(())
+        }
+
+        fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+            let m: Message<Fetch> = if self.ends.get() >= 2 && !self.answered {
+                self.answered = true;
+                Message::Sync { step: END, next: 0 }
+            } else if self.beat.elapsed() >= FREE_TICK {
+                self.beat = Instant::now();
+                Message::Heartbeat { seq: 0 }
+            } else {
+                return None;
+            };
+            let n = m.encode(&mut self.buf).ok()?;
+            Some(Ok(&self.buf[..n]))
+        }
+    }
+
+    #[test]
+    fn a_lost_end_of_the_run_is_said_again_while_the_engine_beats() {
+        let ends = Rc::new(Cell::new(0));
+        let engine = Beating {
+            ends: ends.clone(),
+            answered: false,
+            beat: Instant::now(),
+            buf: [0; 32],
+        };
+        let s = &SENSOR_FAILURE;
+        let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
+        let mut end = Endpoint::new(engine, sim);
+        say_end(&mut end).unwrap();
+        // Said again while heartbeats came, and no more once answered (a wait that went on
+        // to its end would have said it every resend).
+        assert_eq!(ends.get(), 2);
+    }
 }

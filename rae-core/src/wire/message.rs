@@ -78,6 +78,29 @@ impl Codec for Status {
     }
 }
 
+/// Why an outcome came about, when a command's failure says: written as a status is, no
+/// reason as running's byte and a reason as a failure's, so one codec serves both (a second
+/// one measured 350 bytes more firmware flash).
+impl Codec for Option<Reason> {
+    const MAX_SIZE: usize = Status::MAX_SIZE;
+
+    fn encode(&self, w: &mut Writer<'_>) -> Result<(), Full> {
+        match *self {
+            None => Status::Running,
+            Some(reason) => Status::Failed(reason),
+        }
+        .encode(w)
+    }
+
+    fn decode(r: &mut Reader<'_>) -> Option<Self> {
+        match Status::decode(r)? {
+            Status::Running => Some(None),
+            Status::Failed(reason) => Some(Some(reason)),
+            Status::Done => None,
+        }
+    }
+}
+
 /// Why bytes were not a message.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DecodeError {
@@ -279,6 +302,10 @@ messages! {
         outcome: Outcome,
         /// The external task or event.
         task: D::Task,
+        /// For a failure after a command of the task's failed or was refused, why the latest
+        /// one did ([`Platform::report_why`](crate::Platform::report_why)): a platform can tell
+        /// a lost link or a timeout from its own failure codes.
+        why: Option<Reason>,
     },
     /// Either way: every sequenced message before `next` arrived (cumulative).
     ACK = 7 => Ack {

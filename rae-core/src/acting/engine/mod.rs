@@ -40,7 +40,7 @@ mod step;
 pub use choose::{Choose, FirstApplicable, Frames, Parents};
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Kind};
-use crate::acting::platform::{CommandId, Input, Outcome, Platform, Status};
+use crate::acting::platform::{CommandId, Input, Outcome, Platform, Reason, Status};
 use crate::acting::trace::{Capacity, Event, Trace};
 use heapless::Vec;
 
@@ -119,6 +119,9 @@ struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
     /// For a sub-stack: the command its branch itself waits for.
     branch_waiting: Option<CommandId>,
     entries: Vec<Entry<D, TRIED>, DEPTH, u8>,
+    /// Why the latest command of this stack or its branches failed or was refused: what its
+    /// failure is reported with ([`Platform::report_why`]).
+    failure: Option<Reason>,
 }
 
 impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
@@ -456,6 +459,7 @@ impl<
             branch: None,
             branch_waiting: None,
             entries,
+            failure: None,
         };
         let pushed = pushed && insert(&mut self.agenda, at, stack).is_ok();
         debug_assert!(pushed);
@@ -468,12 +472,31 @@ impl<
         outcome: Outcome,
         cx: &mut Context<'_, P, T, C>,
     ) {
+        Self::output_why(stack, task, outcome, None, cx);
+    }
+
+    /// `output(...)`, reported with why the task's latest command failed, if one did.
+    fn output_why<P: Platform<D>, T: Trace<D>, C>(
+        stack: Option<StackId>,
+        task: &D::Task,
+        outcome: Outcome,
+        why: Option<Reason>,
+        cx: &mut Context<'_, P, T, C>,
+    ) {
         cx.trace.record(&Event::Outcome {
             stack,
             task,
             outcome,
         });
-        cx.platform.report(task, outcome);
+        cx.platform.report_why(task, outcome, why);
+    }
+
+    /// Notes `reason` as why a command of stack `i` failed, for the report of its failure (a
+    /// branch's passes to its parent when the branch fails).
+    fn note_failure(&mut self, i: usize, reason: Reason) {
+        if let Some(stack) = self.agenda.get_mut(i) {
+            stack.failure = Some(reason);
+        }
     }
 
     /// A capacity ran out: counted and traced; the caller fails what needed it.

@@ -87,8 +87,8 @@ impl<
             self.branch_failed(i, cx);
         } else {
             stack.dead = true;
-            let id = stack.id;
-            Self::output(Some(id), &task, Outcome::FailedToAccomplish, cx);
+            let (id, why) = (stack.id, stack.failure);
+            Self::output_why(Some(id), &task, Outcome::FailedToAccomplish, why, cx);
         }
     }
 
@@ -99,7 +99,11 @@ impl<
         i: usize,
         cx: &mut Context<'_, P, T, C>,
     ) {
-        let Some((parent, _)) = self.agenda.get(i).and_then(|s| s.branch) else {
+        let Some(((parent, _), why)) = self
+            .agenda
+            .get(i)
+            .and_then(|s| Some((s.branch?, s.failure)))
+        else {
             return;
         };
         self.kill(i, cx);
@@ -107,8 +111,11 @@ impl<
         let Some(pi) = self.position_of(parent) else {
             return;
         };
-        if let Some(top) = self.agenda.get_mut(pi).and_then(|s| s.entries.last_mut()) {
-            top.branches = 0;
+        if let Some(stack) = self.agenda.get_mut(pi) {
+            stack.failure = why.or(stack.failure);
+            if let Some(top) = stack.entries.last_mut() {
+                top.branches = 0;
+            }
         }
         self.method_failed(pi, Origin::Top, Failure::Branch, cx);
     }
