@@ -281,7 +281,9 @@ fn record(report: &mut WireReport, tick: u32, event: Event<Door>) {
         Event::Trigger { id, command } => {
             report.lines.push((tick, format!("trigger {command} {id}")))
         }
-        Event::Outcome { task, outcome, .. } => report.lines.push((tick, format!("{outcome} {task}"))),
+        Event::Outcome { task, outcome, .. } => {
+            report.lines.push((tick, format!("{outcome} {task}")))
+        }
         _ => {}
     }
 }

@@ -13,9 +13,12 @@ use std::process::Command;
 
 /// The RAM budget of the micro:bit firmware with the link: static data and stack.
 const RAM_BUDGET: u32 = 6 * 1024;
+/// The flash target for the micro:bit images, the link included.
+const FLASH_BUDGET: u32 = 16 * 1024;
 
 /// `.data` plus `.bss` (and `.uninit`) of `image`, from arm-none-eabi-size's Berkeley line.
-fn static_ram(image: &std::path::Path) -> Option<u32> {
+/// `arm-none-eabi-size`'s text, data and bss of `image`.
+fn sections(image: &std::path::Path) -> Option<[u32; 3]> {
     let out = Command::new("arm-none-eabi-size")
         .arg(image)
         .output()
@@ -28,7 +31,17 @@ fn static_ram(image: &std::path::Path) -> Option<u32> {
         .take(3)
         .map(|n| n.parse().ok())
         .collect::<Option<_>>()?;
-    Some(row[1] + row[2])
+    Some([row[0], row[1], row[2]])
+}
+
+/// RAM the image takes before its stack: data and bss.
+fn static_ram(image: &std::path::Path) -> Option<u32> {
+    sections(image).map(|[_, data, bss]| data + bss)
+}
+
+/// Flash the image takes: text and data (its initial values).
+fn flash(image: &std::path::Path) -> Option<u32> {
+    sections(image).map(|[text, data, _]| text + data)
 }
 
 fn qemu_here() -> bool {
@@ -78,6 +91,7 @@ fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
         worst_stack = worst_stack.max(r.stack_high_water().expect("the stack is reported"));
     }
     let fetch_ram = static_ram(&image);
+    let fetch_flash = flash(&image);
 
     let image = b.image(Acting::Door);
     for s in domains::door::sim::SCENARIOS {
@@ -105,6 +119,13 @@ fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
     }
 
     // arm-none-eabi-size comes with QEMU in CI; without it only the stack is checked.
+    for (name, bytes) in [("fetch", fetch_flash), ("door", flash(&image))] {
+        let bytes = bytes.unwrap_or(0);
+        assert!(
+            bytes <= FLASH_BUDGET,
+            "flash: the {name} image is {bytes} B, over {FLASH_BUDGET}"
+        );
+    }
     let statics = fetch_ram.max(static_ram(&image)).unwrap_or(0);
     assert!(
         statics + worst_stack <= RAM_BUDGET,
@@ -169,6 +190,24 @@ mod mem {
                 // SAFETY: both ranges lie inside the buffer, word-aligned.
                 unsafe { routines::__aeabi_memmove4(p.add(d), p.add(s), n) };
                 assert_eq!(got.0, want.0, "memmove4 n {n} dest {d} src {s}");
+            }
+            // Moves at any alignment, overlapping both ways.
+            for (d, s) in [
+                (9, 12),
+                (8, 15),
+                (13, 10),
+                (17, 9),
+                (11, 11),
+                (41, 2),
+                (3, 42),
+            ] {
+                let mut got = pattern();
+                let mut want = pattern();
+                want.0.copy_within(s..s + n, d);
+                let p = got.0.as_mut_ptr();
+                // SAFETY: both ranges lie inside the buffer.
+                unsafe { routines::__aeabi_memmove(p.add(d), p.add(s), n) };
+                assert_eq!(got.0, want.0, "memmove n {n} dest {d} src {s}");
             }
         }
     }

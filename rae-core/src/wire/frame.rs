@@ -24,6 +24,7 @@ pub(crate) mod check {
     /// The bytes of a check.
     pub const SIZE: usize = core::mem::size_of::<u16>();
 
+    #[cfg_attr(all(feature = "small-crc", not(test)), allow(dead_code))]
     const fn table() -> [u16; 256] {
         let mut t = [0u16; 256];
         let mut i = 0;
@@ -44,7 +45,52 @@ pub(crate) mod check {
         t
     }
 
+    /// The check of every byte value, a lookup per byte (512 bytes of flash).
+    #[cfg(not(feature = "small-crc"))]
     static TABLE: [u16; 256] = table();
+
+    /// The check of every nibble, two lookups per byte (32 bytes of flash), with the feature
+    /// `small-crc`: the same check, for chips whose flash is tighter than their time.
+    #[cfg(feature = "small-crc")]
+    static NIBBLES: [u16; 16] = nibbles();
+
+    /// The register after shifting nibble `n` through it, for each `n`.
+    #[cfg_attr(not(any(test, feature = "small-crc")), allow(dead_code))]
+    const fn nibbles() -> [u16; 16] {
+        let mut t = [0u16; 16];
+        let mut i = 0;
+        while i < 16 {
+            let mut c = (i as u16) << 12;
+            let mut k = 0;
+            while k < 4 {
+                c = if c & 0x8000 != 0 {
+                    (c << 1) ^ POLY
+                } else {
+                    c << 1
+                };
+                k += 1;
+            }
+            t[i] = c;
+            i += 1;
+        }
+        t
+    }
+
+    /// The register after one more byte, by the byte table.
+    #[cfg_attr(any(feature = "small-crc", not(test)), allow(dead_code))]
+    #[inline(always)]
+    fn by_byte(c: u16, byte: u8, table: &[u16; 256]) -> u16 {
+        (c << 8) ^ table[((c >> 8) as u8 ^ byte) as usize]
+    }
+
+    /// The register after one more byte, by the nibble table: the high nibble, then the low.
+    #[cfg_attr(not(any(test, feature = "small-crc")), allow(dead_code))]
+    #[inline(always)]
+    fn by_nibble(c: u16, byte: u8, nibbles: &[u16; 16]) -> u16 {
+        let c = c ^ (u16::from(byte) << 8);
+        let c = (c << 4) ^ nibbles[usize::from(c >> 12)];
+        (c << 4) ^ nibbles[usize::from(c >> 12)]
+    }
 
     /// A check being computed: the register, before the final XOR.
     #[derive(Clone, Copy)]
@@ -59,7 +105,14 @@ pub(crate) mod check {
         /// After one more byte.
         #[inline(always)]
         pub fn update(&mut self, byte: u8) {
-            self.0 = (self.0 << 8) ^ TABLE[((self.0 >> 8) as u8 ^ byte) as usize];
+            #[cfg(not(feature = "small-crc"))]
+            {
+                self.0 = by_byte(self.0, byte, &TABLE);
+            }
+            #[cfg(feature = "small-crc")]
+            {
+                self.0 = by_nibble(self.0, byte, &NIBBLES);
+            }
         }
 
         /// The check, final XOR applied.
@@ -90,6 +143,29 @@ pub(crate) mod check {
             c.update(*b);
         }
         c.finish()
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        /// The nibble table (feature `small-crc`) computes the byte table's check: every byte
+        /// from a spread of registers.
+        #[test]
+        fn nibbles_and_bytes_give_the_same_check() {
+            let (bytes, nibs) = (table(), nibbles());
+            let mut c: u16 = INIT;
+            for round in 0..64u16 {
+                for b in 0..=255u8 {
+                    assert_eq!(
+                        by_byte(c, b, &bytes),
+                        by_nibble(c, b, &nibs),
+                        "{c:#x} {b:#x}"
+                    );
+                }
+                c = c.wrapping_mul(40503).wrapping_add(round);
+            }
+        }
     }
 }
 

@@ -39,13 +39,15 @@ unsafe fn forward(d: usize, s: usize, n: usize) {
     }
 }
 
-/// Copies `n` bytes from `s` to `d`, back to front: for `d` above an overlapping `s`.
+/// Copies `n` bytes from `s` to `d`, back to front: for `d` above an overlapping `s`; a word at
+/// a time while both are aligned.
 ///
 /// # Safety
-/// `s` is valid for reads and `d` for writes of `n` bytes, both word-aligned.
+/// `s` is valid for reads and `d` for writes of `n` bytes.
 unsafe fn backward(d: usize, s: usize, n: usize) {
     let mut k = n;
-    while k & 3 != 0 {
+    let words = aligned(d, s);
+    while k > 0 && (!words || k & 3 != 0) {
         k -= 1;
         // SAFETY: k < n.
         unsafe { write_volatile((d + k) as *mut u8, read_volatile((s + k) as *const u8)) };
@@ -97,14 +99,33 @@ pub unsafe extern "C" fn __aeabi_memcpy4(dest: *mut u8, src: *const u8, n: usize
     unsafe { forward(dest as usize, src as usize, n) }
 }
 
+/// `memmove`, any alignment (ARM run-time ABI).
+///
+/// # Safety
+/// As C's `memmove`.
+#[no_mangle]
+pub unsafe extern "C" fn __aeabi_memmove(dest: *mut u8, src: *const u8, n: usize) {
+    // SAFETY: the caller's contract.
+    unsafe { moving(dest as usize, src as usize, n) }
+}
+
 /// `memmove` with both pointers word-aligned (ARM run-time ABI).
 ///
 /// # Safety
 /// As C's `memmove`, both pointers aligned to 4.
 #[no_mangle]
 pub unsafe extern "C" fn __aeabi_memmove4(dest: *mut u8, src: *const u8, n: usize) {
-    let (d, s) = (dest as usize, src as usize);
-    // SAFETY: the caller's contract; front to back is right when dest is below src.
+    // SAFETY: the caller's contract.
+    unsafe { moving(dest as usize, src as usize, n) }
+}
+
+/// Copies `n` bytes from `s` to `d`, which may overlap: front to back when `d` is below `s`,
+/// back to front otherwise.
+///
+/// # Safety
+/// As C's `memmove`.
+unsafe fn moving(d: usize, s: usize, n: usize) {
+    // SAFETY: the caller's contract; each direction is right for its side of the overlap.
     unsafe {
         if d <= s {
             forward(d, s, n)
