@@ -1,4 +1,4 @@
-//! The watchdog under QEMU: the firmware built to stall (`firmware/src/bin/stall.rs`) feeds it
+//! The watchdog under QEMU: the firmware built to stall (`firmware/boards/mps2-an386/src/bin/stall.rs`) feeds it
 //! once per engine step, then stops stepping; the watchdog's NMI marks the stall in RAM that
 //! survives a reset, its second expiry resets the board, and the next boot reports it.
 //!
