@@ -66,6 +66,14 @@ pub enum Command {
         /// is named, the door scenarios too; `--faults` runs on mps2-an386 only.
         #[arg(long, default_value = "mps2-an386", value_parser = board_names())]
         board: String,
+        /// Boot the image built with the firmware's `live` feature, and draw the engine's
+        /// refinement trees in the terminal as its trace events arrive (mps2-an386 only).
+        #[arg(long, conflicts_with = "faults")]
+        live: bool,
+        /// With `--live`: write the trees rebuilt from the firmware's events as an HTML page,
+        /// a run per scenario, when the scenarios are played.
+        #[arg(long, value_name = "PATH", requires = "live")]
+        html: Option<PathBuf>,
     },
     /// Play a fetch scenario as the platform of an engine reached over a serial device, TCP
     /// (such as the firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`)

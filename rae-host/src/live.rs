@@ -455,19 +455,24 @@ pub fn page_of<D: WireDomain>(heading: &str, view: LiveView<D>) -> String {
 impl<D: WireDomain> LiveView<D> {
     /// The HTML page of the view as it stands, with its gaps marked; the view goes on.
     pub fn page(&self, heading: &str) -> String {
+        page::html(heading, &[self.run(heading)])
+    }
+
+    /// The view as it stands as one run of a page titled `title`, with its gaps marked (a
+    /// page of several runs, such as `rae-host qemu --live --html`'s, one per scenario).
+    pub fn run(&self, title: &str) -> Run {
         let c = self.counts;
         let recorder = self.recorder();
         let mut history = self.history().clone();
         history.finish(recorder);
-        let run = Run {
-            title: heading.to_string(),
+        Run {
+            title: title.to_string(),
             metrics: format!(
                 "{}; {} events, {} dropped by the engine, {} frames damaged",
                 recorder.metrics, c.events, c.lost, c.damaged
             ),
             history,
-        };
-        page::html(heading, &[run])
+        }
     }
 }
 

@@ -37,8 +37,15 @@ fn main() -> ExitCode {
             scenarios,
             faults,
             board,
+            live,
             ..
-        }) if board != "mps2-an386" => qemu_board(&board, &scenarios, faults.is_some()),
+        }) if board != "mps2-an386" => qemu_board(&board, &scenarios, faults.is_some() || live),
+        Some(Command::Qemu {
+            scenarios,
+            live: true,
+            html,
+            ..
+        }) => qemu_live(&scenarios, html.as_deref()),
         Some(Command::Qemu {
             scenarios,
             faults: Some(p),
@@ -260,6 +267,100 @@ fn qemu(names: &[String]) -> ExitCode {
     } else {
         ExitCode::FAILURE
     }
+}
+
+/// `rae-host qemu --live`: the fetch scenarios played for the image built with the `live`
+/// feature, the trees rebuilt from its trace events drawn as they arrive, checked against the
+/// in-process run's, and written as a page to `html` at the end.
+fn qemu_live(names: &[String], html: Option<&std::path::Path>) -> ExitCode {
+    if !rae_host::qemu::available() {
+        eprintln!(
+            "rae-host: `{}` is not installed (Debian: apt-get install qemu-system-arm)",
+            rae_host::qemu::QEMU
+        );
+        return ExitCode::from(2);
+    }
+    let image = match rae_host::qemu::build_live_firmware() {
+        Ok(i) => i,
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let (mut ok, mut runs) = (true, Vec::new());
+    for s in SCENARIOS
+        .iter()
+        .filter(|s| names.is_empty() || names.iter().any(|n| n == s.name))
+    {
+        let (same, run) = qemu_live_scenario(&image, s);
+        ok &= same;
+        runs.push(run);
+    }
+    if let Some(path) = html {
+        let page = rae_host::picture::page::html("rae · the firmware, live", &runs);
+        if let Err(e) = std::fs::write(path, page) {
+            eprintln!("rae-host: {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+        println!("wrote {}", path.display());
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+/// One scenario of `rae-host qemu --live`: whether the commands, outcomes and trees were the
+/// in-process run's and QEMU exited 0, and the run for the page.
+fn qemu_live_scenario(image: &std::path::Path, s: &domains::fetch::sim::Scenario) -> (bool, Run) {
+    use domains::fetch::sim::FetchWorld;
+    use rae_host::live::LiveView;
+    use rae_host::render::Recorder;
+    use std::io::Write as _;
+    let heading = format!("live: firmware under QEMU / {}: {}", s.name, s.about);
+    let mut view = LiveView::with(
+        Recorder::new().with_code_names(<FetchWorld as rae_core::acting::sim::World<_>>::code_name),
+        // The firmware's engine starts from the default state and is told the facts known.
+        domains::fetch::State::default(),
+    );
+    let mut draw = |v: &LiveView<_>| {
+        let mut out = std::io::stdout().lock();
+        let _ = out.write_all(v.screen(&heading, 8).as_bytes());
+        let _ = out.flush();
+    };
+    let every = std::time::Duration::from_millis(100);
+    let ok = match rae_host::qemu::run_live(image, s, &mut view, every, &mut draw) {
+        Ok((report, code)) => {
+            let local = rae_host::run::fetch(s, 200);
+            let same = rae_host::remote::same_commands_and_outcomes(
+                &report.lines,
+                &rae_host::remote::wire_lines(local.recorder.stamped()),
+                s,
+            );
+            let trees = view.recorder().tree() == local.recorder.tree();
+            println!(
+                "-- {} host ticks, QEMU exit {code}; {}; trees {}\n",
+                report.steps,
+                if same {
+                    "same commands and outcomes as the in-process run"
+                } else {
+                    "DIFFERS from the in-process run"
+                },
+                if trees {
+                    "the in-process run's"
+                } else {
+                    "DIFFER from the in-process run's"
+                }
+            );
+            same && trees && code == 0
+        }
+        Err(e) => {
+            println!("-- failed: {e}\n");
+            false
+        }
+    };
+    (ok, view.run(&heading))
 }
 
 /// `rae-host qemu --board NAME` for a board other than mps2-an386.

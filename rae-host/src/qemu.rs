@@ -2,10 +2,14 @@
 //! free-running engine over its UART0, which QEMU serves on a local TCP port.
 
 use crate::faults::stream::FaultyStream;
+use crate::live::LiveView;
 use crate::remote::{serve_free, wire_lines, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
+use domains::fetch::Domain as Fetch;
+use rae_core::wire::link::{Dropped, Transport};
 use rae_core::wire::serial::Serial;
-use rae_core::{Outcome, Reason};
+use rae_core::wire::Message;
+use rae_core::{ErrorKind, Outcome, Reason};
 use std::fmt;
 use std::io;
 use std::net::{TcpListener, TcpStream};
@@ -33,9 +37,25 @@ pub fn firmware_dir() -> PathBuf {
 
 /// Builds the firmware (release) and returns the image's path.
 pub fn build_firmware() -> io::Result<PathBuf> {
+    build(&[], "target")
+}
+
+/// Builds the firmware with its `live` feature (the engine's events sent as trace messages)
+/// and returns the image's path. It has its own target directory, `firmware/target/live`, so
+/// that it and the default image do not rebuild each other.
+pub fn build_live_firmware() -> io::Result<PathBuf> {
+    build(
+        &["--features", "live", "--target-dir", "target/live"],
+        "target/live",
+    )
+}
+
+/// `cargo build --release` in the firmware's directory with `args`; the image under `target`.
+fn build(args: &[&str], target: &str) -> io::Result<PathBuf> {
     let dir = firmware_dir();
     let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
         .args(["build", "--release", "--quiet"])
+        .args(args)
         .current_dir(&dir)
         .env_remove("RUSTFLAGS")
         .env_remove("CARGO_TARGET_DIR")
@@ -43,7 +63,9 @@ pub fn build_firmware() -> io::Result<PathBuf> {
     if !status.success() {
         return Err(io::Error::other("building the firmware failed"));
     }
-    Ok(dir.join("target/thumbv7em-none-eabihf/release/rae-firmware"))
+    Ok(dir
+        .join(target)
+        .join("thumbv7em-none-eabihf/release/rae-firmware"))
 }
 
 /// Boots `image`, plays `scenario` for it, and waits for QEMU to exit. Returns what crossed the
@@ -58,6 +80,119 @@ pub fn run_with(
     image: &Path,
     scenario: &Scenario,
     faults: Option<(f64, u64)>,
+) -> io::Result<(WireReport, i32)> {
+    boot(image, |stream| match faults {
+        None => {
+            let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
+            serve_free(transport, scenario, 1000)
+        }
+        Some((p, seed)) => {
+            let faulty = FaultyStream::new(stream, p, seed);
+            let transport: Serial<StdIo<FaultyStream<TcpStream>>, 64> =
+                Serial::new(StdIo::new(faulty));
+            serve_free(transport, scenario, 1000)
+        }
+    })
+}
+
+/// As [`run`], for an image built with the `live` feature ([`build_live_firmware`]): every
+/// trace message the firmware sends is handed to `view` as it arrives (a damaged frame is
+/// told it too), and `draw` is called with the view at most every `every` while new events
+/// come, and once at the end.
+pub fn run_live(
+    image: &Path,
+    scenario: &Scenario,
+    view: &mut LiveView<Fetch>,
+    every: Duration,
+    draw: &mut dyn FnMut(&LiveView<Fetch>),
+) -> io::Result<(WireReport, i32)> {
+    let result = boot(image, |stream| {
+        let mut serial: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
+        let tap = Tap::new(&mut serial, &mut *view, &mut *draw, every);
+        let report = serve_free(tap, scenario, 1000);
+        let mut tap = Tap::new(&mut serial, &mut *view, &mut *draw, every);
+        // The firmware sends the events still in its ring after the run's end is agreed: read
+        // them until the wire has been quiet a while.
+        let (mut quiet, end) = (Instant::now(), Instant::now() + DRAIN_MAX);
+        while quiet.elapsed() < DRAIN_QUIET && Instant::now() < end {
+            match tap.receive() {
+                Some(_) => quiet = Instant::now(),
+                None => std::thread::sleep(Duration::from_millis(1)),
+            }
+        }
+        report
+    });
+    draw(view);
+    result
+}
+
+/// How long the wire must be quiet after a live run's end before the last events are taken as
+/// all in, and how long they are waited for at most.
+const DRAIN_QUIET: Duration = Duration::from_millis(200);
+const DRAIN_MAX: Duration = Duration::from_secs(2);
+
+/// A transport that hands the trace messages it receives to a live view on their way to the
+/// platform's end (which takes them for messages not its own, and passes them by).
+struct Tap<'a, T> {
+    inner: &'a mut T,
+    view: &'a mut LiveView<Fetch>,
+    draw: &'a mut dyn FnMut(&LiveView<Fetch>),
+    every: Duration,
+    drawn: Instant,
+    /// Events taken since the view was last drawn.
+    dirty: bool,
+}
+
+impl<'a, T> Tap<'a, T> {
+    fn new(
+        inner: &'a mut T,
+        view: &'a mut LiveView<Fetch>,
+        draw: &'a mut dyn FnMut(&LiveView<Fetch>),
+        every: Duration,
+    ) -> Self {
+        Tap {
+            inner,
+            view,
+            draw,
+            every,
+            drawn: Instant::now() - every,
+            dirty: false,
+        }
+    }
+}
+
+impl<T: Transport> Transport for Tap<'_, T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.inner.send(message)
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        let got = self.inner.receive()?;
+        match &got {
+            Ok(bytes) => {
+                if let Ok((None, m @ Message::Trace(_))) = Message::<Fetch>::decode_with(bytes) {
+                    self.dirty |= self.view.message(&m);
+                }
+            }
+            Err(Dropped::Corrupt) => self.view.damaged(),
+            Err(_) => {}
+        }
+        if self.dirty && self.drawn.elapsed() >= self.every {
+            (self.draw)(self.view);
+            self.drawn = Instant::now();
+            self.dirty = false;
+        }
+        Some(got)
+    }
+}
+
+/// Boots `image` with its UART0 on a local TCP port, hands the connection to `serve`, and
+/// waits for QEMU to exit. Returns what `serve` reported and QEMU's exit code.
+fn boot(
+    image: &Path,
+    serve: impl FnOnce(TcpStream) -> io::Result<WireReport>,
 ) -> io::Result<(WireReport, i32)> {
     let port = TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
     let mut child = Command::new(QEMU)
@@ -86,18 +221,7 @@ pub fn run_with(
     };
     stream.set_nodelay(true)?;
     stream.set_nonblocking(true)?;
-    let report = match faults {
-        None => {
-            let transport: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
-            serve_free(transport, scenario, 1000)
-        }
-        Some((p, seed)) => {
-            let faulty = FaultyStream::new(stream, p, seed);
-            let transport: Serial<StdIo<FaultyStream<TcpStream>>, 64> =
-                Serial::new(StdIo::new(faulty));
-            serve_free(transport, scenario, 1000)
-        }
-    };
+    let report = serve(stream);
     let deadline = Instant::now() + Duration::from_secs(20);
     let code = loop {
         if let Some(status) = child.try_wait()? {

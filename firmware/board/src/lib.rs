@@ -15,7 +15,9 @@ pub mod stack;
 
 use core::mem::MaybeUninit;
 use embedded_io::{Read, ReadReady, Write};
-use rae_core::wire::free::{free_run, Clock};
+#[cfg(not(feature = "live"))]
+use rae_core::wire::free::free_run;
+use rae_core::wire::free::Clock;
 use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::WireDomain;
@@ -39,6 +41,18 @@ pub const RETRANSMIT: u32 = 1;
 /// tick; past 16 the link stops acknowledging (backpressure) and the host sends them again.
 /// 16 rather than 32 keeps the micro:bit within its 6 KiB of RAM.
 pub const INBOX: usize = 16;
+
+/// What the live trace (feature `live`) may send a tick: 4 events, 40 bytes of messages, so
+/// the trace takes at most a third of the UART's 115,200 baud and the link keeps the rest.
+#[cfg(feature = "live")]
+pub const LIVE_BUDGET: rae_core::wire::live::Budget = rae_core::wire::live::Budget {
+    events: 4,
+    bytes: 40,
+};
+
+/// The bytes of encoded trace events waiting to be sent (feature `live`).
+#[cfg(feature = "live")]
+pub const LIVE_RING: usize = 64;
 
 /// The most polls of the serial port spent waiting for the host's first byte.
 const FIRST_BYTE_POLLS: u32 = 1 << 22;
@@ -126,7 +140,9 @@ fn wire<S: Read + Write + ReadReady>(serial: S) -> Wire<S> {
 }
 
 /// The engine `rae` acting in domain `D`, free-running over the board's serial port, until the
-/// host ends the run; returns the steps taken.
+/// host ends the run; returns the steps taken. With the feature `live`, the engine's events
+/// also go to the host as trace messages ([`LIVE_BUDGET`] a tick, through a ring of
+/// [`LIVE_RING`] bytes), beside `trace`.
 pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
     parts: Parts<B>,
     rae: &mut Engine<D>,
@@ -151,12 +167,34 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
         .with_session((polls ^ (polls >> 8)) as u8)
         .with_retransmit(RETRANSMIT)
         .with_silence(SILENCE);
-    free_run(rae, &mut link, trace, &mut Fed { clock, watchdog })
+    let mut clock = Fed { clock, watchdog };
+    #[cfg(feature = "live")]
+    {
+        use rae_core::wire::live::{self, LiveTrace};
+        let mut events = LiveTrace::<D, LIVE_RING>::new(LIVE_BUDGET);
+        let steps = live::free_run(rae, &mut link, &mut events, trace, &mut clock);
+        // The last steps' events still in the ring go out before the run ends, a tick's
+        // budget at a time: at most one flush per event the ring can hold.
+        let mut now = rae_core::Platform::<D>::now(&link).unwrap_or(0);
+        for _ in 0..LIVE_RING {
+            if events.waiting() == 0 {
+                break;
+            }
+            clock.watchdog.feed();
+            now = now.wrapping_add(1);
+            Trace::<D>::tick(&mut events, now);
+            events.flush(link.transport());
+        }
+        steps
+    }
+    #[cfg(not(feature = "live"))]
+    free_run(rae, &mut link, trace, &mut clock)
 }
 
 /// A board's whole firmware under QEMU: paints the stack, starts the board, acts in `D` until
 /// the host ends the run, prints the stack's high-water mark and exits QEMU with status 0.
-/// With the `defmt` feature the engine's events go out as defmt frames.
+/// With the `defmt` feature the engine's events go out as defmt frames; with `live`, as trace
+/// messages over the link.
 ///
 /// The engine's place is the caller's: a `static mut ENGINE: MaybeUninit<Engine<D>>` of its
 /// `#[entry]` function, which `cortex-m-rt` hands over as `&'static mut` (safely: the entry runs
