@@ -34,12 +34,17 @@ fn main() -> ExitCode {
         Some(Command::Docks { pictures }) => docks(&pictures),
         Some(Command::Door { pictures }) => door(&pictures),
         Some(Command::Qemu {
+            board, live: true, ..
+        }) if board != "mps2-an386" => {
+            eprintln!("rae-host: --live runs on mps2-an386 only");
+            ExitCode::from(2)
+        }
+        Some(Command::Qemu {
             scenarios,
             faults,
             board,
-            live,
             ..
-        }) if board != "mps2-an386" => qemu_board(&board, &scenarios, faults.is_some() || live),
+        }) if board != "mps2-an386" => qemu_board(&board, &scenarios, faults.is_some()),
         Some(Command::Qemu {
             scenarios,
             live: true,
