@@ -2,7 +2,8 @@
 //! methods have free parameters that preconditions fix by equalities, `pile(c) == from`), in
 //! many random states, `Instances` hands out exactly the ground instances whose precondition
 //! holds, in instance-number order; a walk started past an instance (how a planner resumes and
-//! how `FirstApplicable` skips a tried one) hands out the rest.
+//! how a planner skips a tried one) hands out the rest, and `first_untried` (how
+//! `FirstApplicable` chooses) hands out the first not in a given `tried`.
 //!
 //! The oracle enumerates every ground instance in mixed radix over the free parameters (the
 //! first the most significant), as the numbering is defined, and tests the preconditions as
@@ -225,6 +226,21 @@ macro_rules! check_module {
                             .map(|(n, m)| (n, m.to_string()));
                         assert_eq!(again, Some((id, want[k].clone())));
                     }
+                    // `first_untried` (how `FirstApplicable` chooses in one walk) hands out the
+                    // first instance not in `tried`: tried, a random choice of those handed out
+                    // and a number no instance of the task has.
+                    let ids: Vec<rae_core::InstanceId> = got.iter().map(|m| m.instance()).collect();
+                    let mut tried: Vec<rae_core::InstanceId> =
+                        ids.iter().copied().filter(|_| rng.below(2) == 0).collect();
+                    tried.push(rae_core::InstanceId(u16::MAX));
+                    let first = <d::Domain as Domain>::first_untried(task, &s, 0, &tried)
+                        .map(|(n, m)| (n, m.to_string()));
+                    let expected = ids
+                        .iter()
+                        .zip(&want)
+                        .find(|(id, _)| !tried.contains(id))
+                        .map(|(id, m)| (*id, m.clone()));
+                    assert_eq!(first, expected, "{task} in {s:?}, tried {tried:?}");
                 }
             }
             // The states must reach applicable instances for the comparison to say much.

@@ -180,6 +180,12 @@ pub trait Domain: Sized + 'static {
     /// to get back to that number (the work past it counts in [`Domain::MAX_SCAN_OPS`]). Left
     /// out, a whole walk.
     const MAX_RESTART_OPS: u32 = Self::MAX_SCAN_OPS;
+    /// The most basic operations [`Domain::first_untried`] runs, per instance of `tried` it
+    /// passes over, to get back past it (the walk itself counts in [`Domain::MAX_SCAN_OPS`]).
+    /// Left out, [`Domain::MAX_RESTART_OPS`]: the default `first_untried` restarts
+    /// [`Domain::next_instance`] past each; the generated one checks `tried` at the instance
+    /// itself and sets 0.
+    const MAX_UNTRIED_RESTART_OPS: u32 = Self::MAX_RESTART_OPS;
     /// Per task, in declaration order: its name and the most ground instances one
     /// [`Instances`] call tests for it. Empty for a hand-written domain.
     const TASK_INSTANCES: &'static [(&'static str, u32)] = &[];
@@ -224,6 +230,26 @@ pub trait Domain: Sized + 'static {
         state: &Self::State,
         from: u16,
     ) -> Option<(InstanceId, Self::Method)>;
+
+    /// The first applicable instance for `task` in `state` whose number is at least `from` and
+    /// is not in `tried`, in the order of [`Domain::next_instance`]: `Instances(M, τ, ξ) \
+    /// tried`'s first. By default, [`Domain::next_instance`] started again past each tried one;
+    /// the generated domain passes over a tried instance where its scan finds it.
+    fn first_untried(
+        task: &Self::Task,
+        state: &Self::State,
+        from: u16,
+        tried: &[InstanceId],
+    ) -> Option<(InstanceId, Self::Method)> {
+        let mut from = from;
+        while let Some((id, method)) = Self::next_instance(task, state, from) {
+            if !tried.contains(&id) {
+                return Some((id, method));
+            }
+            from = id.0.checked_add(1)?;
+        }
+        None
+    }
 
     /// The descriptive model of `command` in `state`: checks its precondition, then calls `emit`
     /// with each of its effects, all evaluated in `state` (which is not changed).

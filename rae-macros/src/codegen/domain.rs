@@ -167,7 +167,7 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
                 let frame = camel(&mi.name);
                 quote! {
                     if from < #frame::OFFSET + #frame::COUNT {
-                        if let ::core::option::Option::Some(found) = #frame::scan(state, from, #(#fields),*) {
+                        if let ::core::option::Option::Some(found) = #frame::scan(state, from, tried, #(#fields),*) {
                             return ::core::option::Option::Some(found);
                         }
                     }
@@ -228,6 +228,22 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     }
 }
 
+/// `next_instance` and `first_untried`: one walk of the task's scans, which pass over the
+/// instances in `tried` where they find them (none for `next_instance`).
+fn instance_fns(instance_body: &TokenStream) -> TokenStream {
+    quote! {
+        #[allow(unused_variables)]
+        fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+            <Self as ::rae_core::Domain>::first_untried(task, state, from, &[])
+        }
+
+        #[allow(unused_variables)]
+        fn first_untried(task: &Task, state: &State, from: u16, tried: &[::rae_core::InstanceId]) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+            #instance_body
+        }
+    }
+}
+
 /// `Domain::external`, only for a domain that marks a task, event or goal `#[external]`; one
 /// that marks nothing keeps the trait's answer: everything is accepted from the wire.
 fn external_fn(g: &Gen<'_>) -> Option<TokenStream> {
@@ -282,6 +298,7 @@ fn domain_impl(
         timeout_arms,
     } = task_arms(g, goals);
     let external_fn = external_fn(g);
+    let instance_fns = instance_fns(&instance_body);
     syn::parse_quote! {
         impl ::rae_core::Domain for Domain {
             const NAME: &'static str = #name;
@@ -293,6 +310,7 @@ fn domain_impl(
             const MAX_INSTANCES: u32 = #max_instances;
             const MAX_SCAN_OPS: u32 = #max_scan_ops;
             const MAX_RESTART_OPS: u32 = #max_restart_ops;
+            const MAX_UNTRIED_RESTART_OPS: u32 = 0;
             const TASK_INSTANCES: &'static [(&'static str, u32)] = &[#(#task_instances),*];
             const MAX_TEST_OPS: u32 = #max_test_ops;
             type State = State;
@@ -321,10 +339,7 @@ fn domain_impl(
                 }
             }
 
-            #[allow(unused_variables)]
-            fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
-                #instance_body
-            }
+            #instance_fns
 
             #[allow(unreachable_code)]
             fn timeout(command: &Command) -> ::core::option::Option<u32> {

@@ -31,7 +31,8 @@ struct Writer<'a> {
 }
 
 impl Gen<'_> {
-    /// `scan(s, from, t0, t1, ...)`: the first applicable instance numbered `from` or more.
+    /// `scan(s, from, tried, t0, t1, ...)`: the first applicable instance numbered `from` or
+    /// more and not in `tried`.
     pub(super) fn scan_fn(
         &self,
         mi: &MethodInfo,
@@ -79,7 +80,7 @@ impl Gen<'_> {
         };
         let body = self.steps(&w, &plan.steps, &mut Vec::new(), 0);
         quote! {
-            fn scan(s: &State, __from: u16, #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+            fn scan(s: &State, __from: u16, __tried: &[::rae_core::InstanceId], #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
                 let __start = __from.saturating_sub(Self::OFFSET) as u32;
                 if __start >= Self::COUNT as u32 {
                     return ::core::option::Option::None;
@@ -111,11 +112,11 @@ impl Gen<'_> {
         };
         let Some((step, rest)) = steps.split_first() else {
             let (frame, build) = (w.frame, w.build);
+            // An instance in `tried` is passed over where it is found, before its frame is built.
             return quote! {
-                return ::core::option::Option::Some((
-                    ::rae_core::InstanceId(Self::OFFSET + #acc as u16),
-                    Method::#frame(#build),
-                ));
+                let __id = ::rae_core::InstanceId(Self::OFFSET + #acc as u16);
+                if __tried.contains(&__id) { #fail }
+                return ::core::option::Option::Some((__id, Method::#frame(#build)));
             };
         };
         match step {

@@ -1,6 +1,6 @@
 //! The engine's worst case, in basic operations: what one `Progress` of one stack and one
 //! [`Rae::step`] can cost, computed at compile time from the domain's figures
-//! ([`Domain::MAX_RESUME_OPS`], [`Domain::MAX_SCAN_OPS`], [`Domain::MAX_RESTART_OPS`],
+//! ([`Domain::MAX_RESUME_OPS`], [`Domain::MAX_SCAN_OPS`], [`Domain::MAX_UNTRIED_RESTART_OPS`],
 //! [`Domain::MAX_TEST_OPS`]) and the engine's capacities.
 //!
 //! The unit is the macro's: one read, test, constant or arithmetic node of a method's code, one
@@ -26,7 +26,8 @@ pub struct Figures {
     pub instances: u32,
     /// [`Domain::MAX_SCAN_OPS`].
     pub scan_ops: u32,
-    /// [`Domain::MAX_RESTART_OPS`].
+    /// [`Domain::MAX_UNTRIED_RESTART_OPS`]: what the choice runs to get back past each tried
+    /// instance (0 for a generated domain, which checks `tried` at the instance itself).
     pub restart_ops: u32,
     /// [`Domain::MAX_TEST_OPS`].
     pub test_ops: u32,
@@ -55,10 +56,10 @@ impl Figures {
     }
 
     /// One `Instances(M, τ, ξ) \ tried` scan to the first untried candidate, as
-    /// [`super::FirstApplicable`] runs it: the applicable instances handed back in order (at
-    /// most `TRIED + 1` and at most the instances tested), each looked up in `tried`; each
-    /// one found there costs a call started past it, which walks back to where the last one
-    /// stopped, and the walks past those points together cover the task's instances once.
+    /// [`super::FirstApplicable`] runs it with [`Domain::first_untried`]: one walk over the
+    /// task's instances, the applicable ones (at most `TRIED + 1` and at most the instances
+    /// tested) each looked up in `tried`; each one found there costs `restart_ops` to get
+    /// back past it (0 for a generated domain; a call started past it by default).
     pub const fn scan(&self) -> u32 {
         let handed = min(add(self.tried, 1), self.instances);
         let lookups = mul(handed, self.tried);
@@ -179,7 +180,7 @@ impl<
         resume_ops: D::MAX_RESUME_OPS,
         instances: D::MAX_INSTANCES,
         scan_ops: D::MAX_SCAN_OPS,
-        restart_ops: D::MAX_RESTART_OPS,
+        restart_ops: D::MAX_UNTRIED_RESTART_OPS,
         test_ops: D::MAX_TEST_OPS,
         // The capacities are at most 255, checked when an engine is built.
         stacks: STACKS as u32,

@@ -144,15 +144,8 @@ impl<D: Domain> Choose<D> for FirstApplicable {
         state: &D::State,
         tried: &[InstanceId],
     ) -> Option<D::Method> {
-        // Instances(M, τ, ξ) by hand: next_instance hands each instance's number with it,
-        // which `tried` is checked against without recomputing it from the frame.
-        let mut from = 0;
-        while let Some((id, method)) = D::next_instance(task, state, from) {
-            if !tried.contains(&id) {
-                return Some(method);
-            }
-            from = id.0.checked_add(1)?;
-        }
-        None
+        // Instances(M, τ, ξ) \ tried in one walk: the domain passes over a tried instance where
+        // it finds it, without a call started again past it.
+        D::first_untried(task, state, 0, tried).map(|(_, method)| method)
     }
 }
