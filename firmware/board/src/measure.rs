@@ -71,6 +71,24 @@ pub fn progress_and_decode() {
     black_box(copies);
 
     // Decoding a status frame: every byte through the accumulator, then the message.
+    decode_status();
+
+    // The clone alone, to subtract from the second measure.
+    rae_measure_mark(8);
+    for _ in 0..RUNS {
+        let r = black_box(&ready).clone();
+        black_box(&r);
+    }
+    rae_measure_mark(9);
+}
+
+/// Marks 6 and 7: a status frame decoded, as the link decodes one. Out of line, so what is
+/// counted is the decode alone: inlined into the caller's frame, beside the engines' 6 KB, every
+/// access to the accumulator needed an extra instruction for its offset from the stack pointer
+/// (above 4,095), some 40 instructions a frame that the link, whose accumulator is near, does
+/// not spend.
+#[inline(never)]
+fn decode_status() {
     let (mut raw, mut out) = ([0u8; 32], [0u8; 32]);
     let status = Message::<Fetch>::Status {
         id: CommandId(3),
@@ -92,12 +110,4 @@ pub fn progress_and_decode() {
     }
     rae_measure_mark(7);
     black_box(decoded);
-
-    // The clone alone, to subtract from the second measure.
-    rae_measure_mark(8);
-    for _ in 0..RUNS {
-        let r = black_box(&ready).clone();
-        black_box(&r);
-    }
-    rae_measure_mark(9);
 }

@@ -197,7 +197,20 @@ macro_rules! tagged {
             }
 
             fn decode(r: &mut $crate::wire::codec::Reader<'_>) -> Option<Self> {
-                Some(match r.u8()? {
+                Self::decode_tagged(r.u8()?, r)
+            }
+        }
+
+        impl $ty {
+            /// Reads the value whose tag, already read, is `tag`: for a codec that reads the
+            /// byte itself first (a status byte that is a reason's tag unless it is running's
+            /// or done's).
+            #[allow(dead_code, unused_variables)]
+            pub(crate) fn decode_tagged(
+                tag: u8,
+                r: &mut $crate::wire::codec::Reader<'_>,
+            ) -> Option<Self> {
+                Some(match tag {
                     $( $tag => $ty::$variant $( ( $( <$ft as $crate::wire::codec::Codec>::decode(r)? ),* ) )?, )*
                     _ => return None,
                 })

@@ -67,14 +67,17 @@ impl Codec for Status {
         }
     }
 
+    /// Inline: a status frame is the message the link decodes most, and running and done, the
+    /// statuses it carries most, are one byte read and compared; a reason's fields are read out
+    /// of line, by the code that [`Option<Reason>`] shares.
+    #[inline]
     fn decode(r: &mut Reader<'_>) -> Option<Self> {
         // Running and done are the status byte alone; anything else is a reason's tag.
-        let status = match r.peek()? {
+        Some(match r.u8()? {
             RUNNING => Status::Running,
             DONE => Status::Done,
-            _ => return Reason::decode(r).map(Status::Failed),
-        };
-        r.u8().map(|_| status)
+            tag => Status::Failed(Reason::decode_tagged(tag, r)?),
+        })
     }
 }
 
@@ -93,10 +96,10 @@ impl Codec for Option<Reason> {
     }
 
     fn decode(r: &mut Reader<'_>) -> Option<Self> {
-        match Status::decode(r)? {
-            Status::Running => Some(None),
-            Status::Failed(reason) => Some(Some(reason)),
-            Status::Done => None,
+        // Running's byte is no reason; done's is no reason's tag, so it is refused.
+        match r.u8()? {
+            RUNNING => Some(None),
+            tag => Reason::decode_tagged(tag, r).map(Some),
         }
     }
 }
@@ -389,5 +392,37 @@ impl<D: Domain> Message<D> {
             Message::Deadline { at, task } => Input::Deadline(task, at),
             _ => return None,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A status and a reason decode from the status byte read once: running and done alone, a
+    /// failure's byte as its reason's tag; as a reason, running's byte is none and done's none
+    /// of them.
+    #[test]
+    fn a_status_byte_decodes_as_a_status_and_as_a_reason() {
+        let decode = |bytes: &[u8]| {
+            let mut r = Reader::new(bytes);
+            (Status::decode(&mut r), r.remaining())
+        };
+        assert_eq!(decode(&[RUNNING]), (Some(Status::Running), 0));
+        assert_eq!(decode(&[DONE, 7]), (Some(Status::Done), 1));
+        assert_eq!(
+            decode(&[2, 9]),
+            (Some(Status::Failed(Reason::Platform(9))), 0)
+        );
+        assert_eq!(decode(&[5]), (Some(Status::Failed(Reason::Timeout)), 0));
+        assert_eq!(decode(&[2]).0, None);
+        assert_eq!(decode(&[10]).0, None);
+        assert_eq!(decode(&[]).0, None);
+
+        let why = |bytes: &[u8]| Option::<Reason>::decode(&mut Reader::new(bytes));
+        assert_eq!(why(&[RUNNING]), Some(None));
+        assert_eq!(why(&[DONE]), None);
+        assert_eq!(why(&[6]), Some(Some(Reason::LinkLost)));
+        assert_eq!(why(&[2, 1]), Some(Some(Reason::Platform(1))));
     }
 }
