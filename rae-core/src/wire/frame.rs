@@ -232,18 +232,17 @@ pub enum Feed<'a> {
 /// Collects a byte stream into frames, `N` payload bytes at most per frame.
 pub struct Accumulator<const N: usize> {
     buf: [u8; N],
-    /// Bytes stored; [`OVERFULL`] while a frame too long for `buf` is being skipped.
+    /// Bytes stored; `N + 1` while a frame too long for `buf` is being skipped.
     len: usize,
-    /// Bytes left in the current COBS block; 0 means the next byte is a code byte.
-    left: u8,
-    /// The current block's code byte (0 before the first).
-    code: u8,
+    /// Where the current COBS block ends: the byte that comes when `len` is there is a code
+    /// byte. One comparison with `len` tells a data byte, with nothing to count down.
+    end: usize,
+    /// Whether the current block, if another follows it, ends with a zero (its code byte was
+    /// not `0xFF`); `false` before the first block.
+    zero: bool,
     /// Check of the bytes stored so far.
     crc: check::Running,
 }
-
-/// `len` of an accumulator skipping an oversize frame up to its delimiter.
-const OVERFULL: usize = usize::MAX;
 
 impl<const N: usize> Default for Accumulator<N> {
     fn default() -> Self {
@@ -257,8 +256,8 @@ impl<const N: usize> Accumulator<N> {
         Accumulator {
             buf: [0; N],
             len: 0,
-            left: 0,
-            code: 0,
+            end: 0,
+            zero: false,
             crc: check::Running::new(),
         }
     }
@@ -266,52 +265,57 @@ impl<const N: usize> Accumulator<N> {
     /// Feeds one byte of the stream.
     #[inline]
     pub fn feed(&mut self, byte: u8) -> Feed<'_> {
-        if byte != 0 {
-            let value = if self.left != 0 {
-                // The common case: a data byte inside a block.
-                self.left -= 1;
-                byte
-            } else {
-                // A code byte: the block before it ended with a zero unless it was a full block.
-                let zero = self.code != 0 && self.code != 0xFF;
-                self.code = byte;
-                self.left = byte - 1;
-                if !zero {
-                    return Feed::Consumed;
-                }
-                0
-            };
-            // One test covers both a full buffer and a frame already being skipped.
-            if self.len >= N {
-                let first = self.len != OVERFULL;
-                self.len = OVERFULL;
-                return if first {
-                    Feed::Dropped(FrameError::Oversize)
-                } else {
-                    Feed::Consumed
-                };
-            }
-            if let Some(slot) = self.buf.get_mut(self.len) {
-                *slot = value;
-            }
-            self.len += 1;
-            self.crc.update(value);
-            return Feed::Consumed;
+        if byte == 0 {
+            return self.delimiter();
         }
+        let len = self.len;
+        let value = if len < self.end {
+            // The common case: a data byte inside a block.
+            byte
+        } else {
+            // A code byte: the block before it ended with a zero unless it was a full block.
+            let zero = core::mem::replace(&mut self.zero, byte != 0xFF);
+            self.end = len + usize::from(zero) + usize::from(byte - 1);
+            if !zero {
+                return Feed::Consumed;
+            }
+            0
+        };
+        // One test covers both a full buffer and the index.
+        let Some(slot) = self.buf.get_mut(len) else {
+            // Past the buffer: the frame is skipped up to its delimiter, and said once.
+            self.len = N + 1;
+            return if len == N {
+                Feed::Dropped(FrameError::Oversize)
+            } else {
+                Feed::Consumed
+            };
+        };
+        *slot = value;
+        self.len = len + 1;
+        self.crc.update(value);
+        Feed::Consumed
+    }
+
+    /// The delimiter: the frame so far, checked, and the accumulator emptied for the next.
+    #[inline]
+    fn delimiter(&mut self) -> Feed<'_> {
         let crc = core::mem::replace(&mut self.crc, check::Running::new()).finish();
-        let (n, left) = (core::mem::take(&mut self.len), self.left);
-        self.left = 0;
-        self.code = 0;
-        if n == OVERFULL || (n == 0 && left == 0) {
+        let (n, end) = (
+            core::mem::take(&mut self.len),
+            core::mem::take(&mut self.end),
+        );
+        self.zero = false;
+        if n > N || (n == 0 && end == 0) {
             Feed::Consumed
-        } else if left != 0 {
+        } else if n < end {
             Feed::Dropped(FrameError::Cobs)
         } else if n <= CHECK_SIZE {
             Feed::Dropped(FrameError::Truncated)
         } else if crc != check::GOOD {
             Feed::Dropped(FrameError::Crc)
         } else {
-            // `n` is at most `N` (a longer frame is `OVERFULL`): the minimum only tells the
+            // `n` is at most `N` (a longer frame is skipped): the minimum only tells the
             // compiler so, which keeps a panic path out of the firmware.
             let (payload, _) = self.buf.split_at(n.min(N) - CHECK_SIZE);
             Feed::Frame(payload)
@@ -340,5 +344,159 @@ mod tests {
             c.update(*b);
         }
         assert_eq!(c.finish(), super::check::GOOD);
+    }
+
+    /// The accumulator as it was before it compared its length with the block's end (a
+    /// countdown of the block's bytes, stored at each one): the model the test below holds the
+    /// accumulator to.
+    struct Reference<const N: usize> {
+        buf: [u8; N],
+        /// Bytes stored; [`OVERFULL`] while a frame too long for `buf` is being skipped.
+        len: usize,
+        /// Bytes left in the current COBS block; 0 means the next byte is a code byte.
+        left: u8,
+        /// The current block's code byte (0 before the first).
+        code: u8,
+        /// Check of the bytes stored so far.
+        crc: super::check::Running,
+    }
+
+    /// `len` of an accumulator skipping an oversize frame up to its delimiter.
+    const OVERFULL: usize = usize::MAX;
+
+    impl<const N: usize> Reference<N> {
+        /// An empty accumulator.
+        const fn new() -> Self {
+            Reference {
+                buf: [0; N],
+                len: 0,
+                left: 0,
+                code: 0,
+                crc: super::check::Running::new(),
+            }
+        }
+
+        /// Feeds one byte of the stream.
+        #[inline]
+        fn feed(&mut self, byte: u8) -> super::Feed<'_> {
+            if byte != 0 {
+                let value = if self.left != 0 {
+                    // The common case: a data byte inside a block.
+                    self.left -= 1;
+                    byte
+                } else {
+                    // A code byte: the block before it ended with a zero unless it was a full block.
+                    let zero = self.code != 0 && self.code != 0xFF;
+                    self.code = byte;
+                    self.left = byte - 1;
+                    if !zero {
+                        return super::Feed::Consumed;
+                    }
+                    0
+                };
+                // One test covers both a full buffer and a frame already being skipped.
+                if self.len >= N {
+                    let first = self.len != OVERFULL;
+                    self.len = OVERFULL;
+                    return if first {
+                        super::Feed::Dropped(super::FrameError::Oversize)
+                    } else {
+                        super::Feed::Consumed
+                    };
+                }
+                if let Some(slot) = self.buf.get_mut(self.len) {
+                    *slot = value;
+                }
+                self.len += 1;
+                self.crc.update(value);
+                return super::Feed::Consumed;
+            }
+            let crc = core::mem::replace(&mut self.crc, super::check::Running::new()).finish();
+            let (n, left) = (core::mem::take(&mut self.len), self.left);
+            self.left = 0;
+            self.code = 0;
+            if n == OVERFULL || (n == 0 && left == 0) {
+                super::Feed::Consumed
+            } else if left != 0 {
+                super::Feed::Dropped(super::FrameError::Cobs)
+            } else if n <= super::CHECK_SIZE {
+                super::Feed::Dropped(super::FrameError::Truncated)
+            } else if crc != super::check::GOOD {
+                super::Feed::Dropped(super::FrameError::Crc)
+            } else {
+                // `n` is at most `N` (a longer frame is `OVERFULL`): the minimum only tells the
+                // compiler so, which keeps a panic path out of the firmware.
+                let (payload, _) = self.buf.split_at(n.min(N) - super::CHECK_SIZE);
+                super::Feed::Frame(payload)
+            }
+        }
+    }
+
+    /// The accumulator reports what the countdown model reports, byte for byte, on streams of
+    /// valid frames edited at random (bytes dropped, flipped, zeroed, repeated, runs of full
+    /// blocks, frames longer than the buffer).
+    #[test]
+    fn the_accumulator_reports_what_the_countdown_model_does() {
+        let mut seed: u32 = 0x2545_F491;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        let (mut acc, mut model) = (super::Accumulator::<16>::new(), Reference::<16>::new());
+        let mut out = [0u8; 600];
+        let mut frames = 0;
+        for _ in 0..20_000 {
+            // A payload of 0 to 300 bytes, most within the buffer, often zeros, often long runs
+            // without one.
+            let len = if next() % 4 == 0 {
+                next() % 301
+            } else {
+                next() % 16
+            } as usize;
+            let mut payload = [0u8; 300];
+            let dense = next() % 2 == 0;
+            for b in payload.iter_mut().take(len) {
+                let r = next();
+                *b = if dense {
+                    r as u8 | 1
+                } else if r % 4 == 0 {
+                    0
+                } else {
+                    r as u8
+                };
+            }
+            let Ok(n) = super::encode(&payload[..len], &mut out) else {
+                continue;
+            };
+            let mut stream = out[..n].to_vec();
+            match next() % 6 {
+                0 => {
+                    let i = next() as usize % n;
+                    stream.remove(i);
+                }
+                1 => {
+                    let i = next() as usize % n;
+                    stream[i] ^= 1 << (next() % 8);
+                }
+                2 => {
+                    let i = next() as usize % n;
+                    stream[i] = 0;
+                }
+                3 => {
+                    let i = next() as usize % n;
+                    let b = stream[i];
+                    stream.insert(i, b);
+                }
+                _ => {}
+            }
+            for b in stream {
+                let (a, m) = (acc.feed(b), model.feed(b));
+                assert_eq!(a, m, "byte {b:#x}");
+                frames += usize::from(matches!(a, super::Feed::Frame(_)));
+            }
+        }
+        assert!(frames > 1_000, "{frames} frames");
     }
 }
