@@ -247,6 +247,12 @@ pub struct Faults {
     /// Worker threads.
     #[arg(long, default_value_t = 2)]
     pub threads: usize,
+    /// Only run `K` of each row (its seed as in the whole campaign), its verdict printed.
+    #[arg(long, value_name = "K")]
+    pub run: Option<u32>,
+    /// Prints each run that hung: its row, its number and its scenario (runs on one thread).
+    #[arg(long)]
+    pub hangs: bool,
 }
 
 /// The fetch scenarios' names, so a typo is answered with the nearest one.

@@ -524,6 +524,9 @@ fn faults(slice: &cli::Faults) -> ExitCode {
     };
     let start = std::time::Instant::now();
     let cases = Cases::all();
+    if slice.run.is_some() || slice.hangs {
+        return faults_one_by_one(&cases, &plan, slice.run);
+    }
     let tallies = campaign(&cases, &plan);
     println!("{}", rae_host::faults::campaign::heading());
     let mut total = Tally::default();
@@ -543,6 +546,47 @@ fn faults(slice: &cli::Faults) -> ExitCode {
         "hangs stuck: link without a peer {}, engine busy {}, an outcome never told {}",
         total.stuck[0], total.stuck[1], total.stuck[2]
     );
+    println!("faults: {total}");
+    ExitCode::SUCCESS
+}
+
+/// The runs of `plan` one by one: run `only` of each row, its verdict printed, or every run,
+/// the hung ones printed.
+fn faults_one_by_one(
+    cases: &rae_host::faults::Cases,
+    plan: &rae_host::faults::Plan,
+    only: Option<u32>,
+) -> ExitCode {
+    use rae_host::faults::campaign::{guarded, line, run_seed};
+    use rae_host::faults::harness::Verdict;
+    use rae_host::faults::Tally;
+    let mut total = Tally::default();
+    for row in &plan.rows {
+        let mut t = Tally::default();
+        let ks = match only {
+            Some(k) => k..k + 1,
+            None => 0..plan.runs,
+        };
+        for k in ks {
+            let seed = run_seed(plan.seed, row, k);
+            let run = guarded(cases, *row, k, seed, plan.budget);
+            if only.is_some() || run.verdict == Verdict::Hang {
+                println!(
+                    "{} {} {}%: run {k}, scenario {}, seed {seed:#x}: {:?}, stuck {:?}, {} ticks",
+                    row.wire.name(),
+                    row.fault.name(),
+                    row.p * 100.0,
+                    cases.name(k as usize),
+                    run.verdict,
+                    run.stuck,
+                    run.ticks
+                );
+            }
+            t.add(run);
+        }
+        println!("{}", line(row, &t));
+        total.merge(&t);
+    }
     println!("faults: {total}");
     ExitCode::SUCCESS
 }

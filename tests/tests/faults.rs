@@ -193,3 +193,28 @@ fn at_one_percent_byte_loss_at_least_95_percent_of_runs_end_as_in_process() {
         assert!(t.same * 100 >= t.runs * 95, "{line}");
     }
 }
+
+/// Issue 10's hang after the outcome gained its reason: SLCAN, 20% bit flips, run 445 of the
+/// campaign's seed 1 (door scenario `away`). The short frames (acknowledgements, hellos) got
+/// through, the outcome's longer lines never did: the engine lost the platform for leaving
+/// the outcome unacknowledged, took it back at its next tagged acknowledgement, and so on for
+/// ever, while the platform, hearing the engine all along, never lost it. Now a peer lost for
+/// not acknowledging is taken back only by its hello, the engine's hello naming no peer tells
+/// the platform it was lost, and the run ends reported well within the budget.
+#[test]
+fn an_outcome_that_never_gets_through_ends_the_run_reported_not_hung() {
+    let cases = Cases::all();
+    let row = campaign::Row {
+        wire: Wire::Slcan,
+        fault: Fault::Flip,
+        p: 0.2,
+    };
+    let k = 445;
+    assert_eq!(cases.name(k as usize), "away");
+    let run = campaign::guarded(&cases, row, k, campaign::run_seed(1, &row, k), HANG_LIMIT);
+    assert_eq!(run.verdict, Verdict::Reported, "{run:?}");
+    assert!(
+        run.ticks <= 5 * SILENCE,
+        "ended within a few liveness bounds: {run:?}"
+    );
+}

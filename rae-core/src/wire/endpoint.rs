@@ -131,8 +131,9 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         self.restarts
     }
 
-    /// Times the engine was taken as lost under the liveness bound: a host ends its run at the
-    /// first, reporting a link failure.
+    /// Times the engine was taken as lost under the liveness bound, or said it lost this end
+    /// ([`crate::wire::session::Greeting::lost`]): a host ends its run at the first, reporting
+    /// a link failure.
     pub fn losses(&self) -> u32 {
         self.losses
     }
@@ -229,7 +230,11 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         loop {
             match link::receive_with::<D, T>(&mut self.transport)? {
                 Ok((header, m)) => {
-                    self.session.hear(self.now);
+                    // A bare heartbeat is what an engine says that has no session with this
+                    // end (it lost it): it does not keep an open session alive.
+                    if !(self.session.is_open() && matches!(m, Message::Heartbeat { .. })) {
+                        self.session.hear(self.now);
+                    }
                     if let Some(event) = self.handle(header, m) {
                         return Some(event);
                     }
@@ -258,6 +263,10 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 if greeting.restarted {
                     self.restarts += 1;
                     self.aside = None;
+                }
+                if greeting.lost.is_some_and(|open| open >= self.silence) {
+                    // The engine lost this end: what it had to say may never have come.
+                    self.losses = self.losses.saturating_add(1);
                 }
                 if greeting.answer {
                     let _ = self.hello();

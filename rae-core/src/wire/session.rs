@@ -24,7 +24,11 @@
 //! valid frame came from it for that long, or when its oldest unacknowledged message waited that
 //! long with no acknowledgement moving the window on ([`Session::lapsed`]). The second bound
 //! catches a peer that keeps talking but no longer takes this end's messages (it restarted and
-//! its hello was lost). The engine's end then fails the commands in flight with a named failure
+//! its hello was lost, or only this end's longer frames fail to reach it). Such a peer is taken
+//! back only by its hello, answering this end's, which names no peer: the peer learns of the
+//! loss ([`Greeting::lost`]) and counts it too, so a message that never gets through ends
+//! both sides' wait, not only one's. An open session is kept alive only by frames of the session
+//! (tagged ones, hellos), not by a peer's bare heartbeats. The engine's end then fails the commands in flight with a named failure
 //! ([`crate::Reason::LinkLost`]) and says hello again; the platform's end counts the loss
 //! ([`crate::wire::endpoint::Endpoint::losses`]), and a host ends its run on it, reporting it. A
 //! session that cannot be opened is lost the same way at the platform's end: what it has to
@@ -58,6 +62,13 @@ pub struct Greeting {
     pub restarted: bool,
     /// The peer does not know this end's session yet: say hello to it.
     pub answer: bool,
+    /// The peer, in the same session and confirmed, says it no longer knows this end (its
+    /// hello names none), after the session was open this many ticks. Under the liveness
+    /// bound, it lost this end (this end silent to it, or its messages unacknowledged): a
+    /// loss at this end too, what the peer had to send may never come. Sooner, it is most
+    /// likely a hello of the handshake that came late; a peer loses this end only a whole
+    /// bound after it found it.
+    pub lost: Option<u32>,
 }
 
 /// What a sequenced message received is.
@@ -93,6 +104,11 @@ pub struct Session<D: Domain, const WINDOW: usize> {
     heard: u32,
     /// The tick the window last moved on (or had nothing waiting), or the wait began.
     progress: u32,
+    /// The peer was lost though it talked: it did not take this end's messages. Only its
+    /// hello takes it back, not its tagged frames, so it learns it was lost.
+    unheeded: bool,
+    /// The tick the peer last showed it knows this end's session (became confirmed).
+    opened: u32,
 }
 
 impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
@@ -118,6 +134,8 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             hello_gap: 0,
             heard: 0,
             progress: 0,
+            unheeded: false,
+            opened: 0,
         }
     }
 
@@ -159,8 +177,15 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
 
     /// Takes the peer as gone at `now` (silent, or not acknowledging): it must say hello
     /// again; the session itself is kept, so a peer that comes back without restarting carries
-    /// on where it was. The liveness clocks start again.
+    /// on where it was. The liveness clocks start again. A peer lost for leaving the window
+    /// unacknowledged while it talked is taken back only by its hello
+    /// ([`Session::regain`] refuses it): its hello answers this end's, which names no peer and
+    /// so tells it of the loss ([`Greeting::lost`]); otherwise a peer that hears this end's
+    /// short frames but never gets its long one would be lost and taken back for ever, and
+    /// the message never arrive.
     pub fn lose(&mut self, now: u32) {
+        self.unheeded = !self.window.is_empty()
+            && now.wrapping_sub(self.progress) >= now.wrapping_sub(self.heard);
         self.peer = Peer::Unknown;
         self.confirmed = false;
         self.hello_gap = 0;
@@ -169,15 +194,26 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
 
     /// Takes back a peer lost to silence when a frame of the session comes from it (tagged
     /// `tag`, which only a peer that knows both numbers computes): it came back without
-    /// restarting. Whether it was taken back; its liveness clocks start again at `now`.
+    /// restarting. Whether it was taken back; its liveness clocks start again at `now`. Not a
+    /// peer lost for leaving the window unacknowledged ([`Session::lose`]): only its hello
+    /// takes that one back.
     pub fn regain(&mut self, tag: u8, now: u32) -> bool {
-        let back = self.peer == Peer::Unknown && self.theirs != 0 && tag == self.tag();
+        let back =
+            self.peer == Peer::Unknown && !self.unheeded && self.theirs != 0 && tag == self.tag();
         if back {
             self.peer = Peer::Accepted;
-            self.confirmed = true;
+            self.confirm(now);
             self.wait_from(now);
         }
         back
+    }
+
+    /// The peer showed at `now` that it knows this end's session.
+    fn confirm(&mut self, now: u32) {
+        if !self.confirmed {
+            self.confirmed = true;
+            self.opened = now;
+        }
     }
 
     /// Whether both ends know each other's session.
@@ -225,6 +261,9 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             return Greeting::default();
         }
         let restarted = self.theirs != 0 && session != self.theirs;
+        // The same peer, which knew this end, now names none: it lost this end.
+        let lost = (!restarted && self.theirs != 0 && self.confirmed && peer == 0)
+            .then(|| now.wrapping_sub(self.opened));
         if session != self.theirs {
             self.begin(session, restarted);
         }
@@ -233,8 +272,9 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             self.wait_from(now);
         }
         self.peer = Peer::Accepted;
+        self.unheeded = false;
         if peer == self.mine {
-            self.confirmed = true;
+            self.confirm(now);
         } else if self.confirmed {
             // The peer no longer knows this end (it lost it to silence): hello again, from
             // the shortest gap, until it shows it does.
@@ -244,6 +284,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         Greeting {
             restarted,
             answer: peer != self.mine,
+            lost,
         }
     }
 
@@ -305,8 +346,8 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         if self.peer != Peer::Accepted || self.theirs == 0 || header.tag != self.tag() {
             return Arrival::Stale;
         }
-        // Only a peer that knows both numbers computes this tag.
-        self.confirmed = true;
+        // Only a peer that knows both numbers computes this tag (heard just now).
+        self.confirm(self.heard);
         self.ack_due = true;
         if header.seq == self.next_rx {
             Arrival::Next
@@ -342,7 +383,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         }
         // Only a peer that knows both numbers computes this tag.
         if self.peer == Peer::Accepted {
-            self.confirmed = true;
+            self.confirm(now);
         }
         let Some(&(oldest, _)) = self.window.front() else {
             return false;

@@ -73,6 +73,15 @@ impl Cases {
         &self.fetch[k]
     }
 
+    /// The name of scenario `k` (modulo their number).
+    pub fn name(&self, k: usize) -> &'static str {
+        let k = k % self.len();
+        match self.fetch.get(k) {
+            Some(c) => c.name,
+            None => self.door[k - self.fetch.len()].name,
+        }
+    }
+
     /// The ticks of scenario `k`'s in-process run.
     pub fn ticks(&self, k: usize) -> u32 {
         let k = k % self.len();
