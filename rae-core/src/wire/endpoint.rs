@@ -62,6 +62,8 @@ pub struct Endpoint<D: Domain, T, P, const WINDOW: usize = 16> {
     aside: Option<(u32, u8)>,
     /// The liveness bound, in ticks.
     silence: u32,
+    /// The tick the session last opened (both ends knowing each other's).
+    opened: u32,
     dropped: u32,
     restarts: u32,
     losses: u32,
@@ -78,6 +80,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             now: 0,
             aside: None,
             silence: LIVENESS,
+            opened: 0,
             dropped: 0,
             restarts: 0,
             losses: 0,
@@ -232,11 +235,16 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 Ok((header, m)) => {
                     // A bare heartbeat is what an engine says that has no session with this
                     // end (it lost it): it does not keep an open session alive.
-                    if !(self.session.is_open() && matches!(m, Message::Heartbeat { .. })) {
+                    let open = self.session.is_open();
+                    if !(open && matches!(m, Message::Heartbeat { .. })) {
                         self.session.hear(self.now);
                     }
-                    if let Some(event) = self.handle(header, m) {
-                        return Some(event);
+                    let event = self.handle(header, m);
+                    if !open && self.session.is_open() {
+                        self.opened = self.now;
+                    }
+                    if event.is_some() {
+                        return event;
                     }
                 }
                 Err(Dropped::Corrupt | Dropped::Oversize | Dropped::Unknown) => {
@@ -264,8 +272,9 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                     self.restarts += 1;
                     self.aside = None;
                 }
-                if greeting.lost.is_some_and(|open| open >= self.silence) {
-                    // The engine lost this end: what it had to say may never have come.
+                if greeting.lost && self.now.wrapping_sub(self.opened) >= self.silence {
+                    // The engine lost this end: what it had to say may never have come (a
+                    // late hello of the handshake comes well within the bound of it).
                     self.losses = self.losses.saturating_add(1);
                 }
                 if greeting.answer {

@@ -63,12 +63,12 @@ pub struct Greeting {
     /// The peer does not know this end's session yet: say hello to it.
     pub answer: bool,
     /// The peer, in the same session and confirmed, says it no longer knows this end (its
-    /// hello names none), after the session was open this many ticks. Under the liveness
-    /// bound, it lost this end (this end silent to it, or its messages unacknowledged): a
-    /// loss at this end too, what the peer had to send may never come. Sooner, it is most
-    /// likely a hello of the handshake that came late; a peer loses this end only a whole
-    /// bound after it found it.
-    pub lost: Option<u32>,
+    /// hello names none): it lost this end under its liveness bound (this end silent to it,
+    /// or its messages unacknowledged), and what it had to send may never come. Or a hello of
+    /// the handshake came late: a peer loses this end only a whole bound after the session
+    /// opened, so sooner it is not a loss ([`crate::wire::endpoint::Endpoint`] tells them
+    /// apart so).
+    pub lost: bool,
 }
 
 /// What a sequenced message received is.
@@ -104,11 +104,6 @@ pub struct Session<D: Domain, const WINDOW: usize> {
     heard: u32,
     /// The tick the window last moved on (or had nothing waiting), or the wait began.
     progress: u32,
-    /// The peer was lost though it talked: it did not take this end's messages. Only its
-    /// hello takes it back, not its tagged frames, so it learns it was lost.
-    unheeded: bool,
-    /// The tick the peer last showed it knows this end's session (became confirmed).
-    opened: u32,
 }
 
 impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
@@ -134,8 +129,6 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             hello_gap: 0,
             heard: 0,
             progress: 0,
-            unheeded: false,
-            opened: 0,
         }
     }
 
@@ -177,15 +170,13 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
 
     /// Takes the peer as gone at `now` (silent, or not acknowledging): it must say hello
     /// again; the session itself is kept, so a peer that comes back without restarting carries
-    /// on where it was. The liveness clocks start again. A peer lost for leaving the window
-    /// unacknowledged while it talked is taken back only by its hello
-    /// ([`Session::regain`] refuses it): its hello answers this end's, which names no peer and
-    /// so tells it of the loss ([`Greeting::lost`]); otherwise a peer that hears this end's
-    /// short frames but never gets its long one would be lost and taken back for ever, and
-    /// the message never arrive.
+    /// on where it was. The liveness clocks start again. A peer lost with messages waiting
+    /// for it (it left the window unacknowledged, though it may have talked) is taken back only
+    /// by its hello ([`Session::regain`] refuses it): its hello answers this end's, which
+    /// names no peer and so tells it of the loss ([`Greeting::lost`]); otherwise a peer that
+    /// hears this end's short frames but never gets its long one would be lost and taken back
+    /// for ever, and the message never arrive.
     pub fn lose(&mut self, now: u32) {
-        self.unheeded = !self.window.is_empty()
-            && now.wrapping_sub(self.progress) >= now.wrapping_sub(self.heard);
         self.peer = Peer::Unknown;
         self.confirmed = false;
         self.hello_gap = 0;
@@ -194,26 +185,20 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
 
     /// Takes back a peer lost to silence when a frame of the session comes from it (tagged
     /// `tag`, which only a peer that knows both numbers computes): it came back without
-    /// restarting. Whether it was taken back; its liveness clocks start again at `now`. Not a
-    /// peer lost for leaving the window unacknowledged ([`Session::lose`]): only its hello
-    /// takes that one back.
+    /// restarting. Whether it was taken back; its liveness clocks start again at `now`. Not
+    /// while messages wait for it unacknowledged ([`Session::lose`]): only its hello takes it
+    /// back then.
     pub fn regain(&mut self, tag: u8, now: u32) -> bool {
-        let back =
-            self.peer == Peer::Unknown && !self.unheeded && self.theirs != 0 && tag == self.tag();
+        let back = self.peer == Peer::Unknown
+            && self.window.is_empty()
+            && self.theirs != 0
+            && tag == self.tag();
         if back {
             self.peer = Peer::Accepted;
-            self.confirm(now);
+            self.confirmed = true;
             self.wait_from(now);
         }
         back
-    }
-
-    /// The peer showed at `now` that it knows this end's session.
-    fn confirm(&mut self, now: u32) {
-        if !self.confirmed {
-            self.confirmed = true;
-            self.opened = now;
-        }
     }
 
     /// Whether both ends know each other's session.
@@ -262,8 +247,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         }
         let restarted = self.theirs != 0 && session != self.theirs;
         // The same peer, which knew this end, now names none: it lost this end.
-        let lost = (!restarted && self.theirs != 0 && self.confirmed && peer == 0)
-            .then(|| now.wrapping_sub(self.opened));
+        let lost = !restarted && self.theirs != 0 && self.confirmed && peer == 0;
         if session != self.theirs {
             self.begin(session, restarted);
         }
@@ -272,9 +256,8 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             self.wait_from(now);
         }
         self.peer = Peer::Accepted;
-        self.unheeded = false;
         if peer == self.mine {
-            self.confirm(now);
+            self.confirmed = true;
         } else if self.confirmed {
             // The peer no longer knows this end (it lost it to silence): hello again, from
             // the shortest gap, until it shows it does.
@@ -346,8 +329,8 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         if self.peer != Peer::Accepted || self.theirs == 0 || header.tag != self.tag() {
             return Arrival::Stale;
         }
-        // Only a peer that knows both numbers computes this tag (heard just now).
-        self.confirm(self.heard);
+        // Only a peer that knows both numbers computes this tag.
+        self.confirmed = true;
         self.ack_due = true;
         if header.seq == self.next_rx {
             Arrival::Next
@@ -383,7 +366,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         }
         // Only a peer that knows both numbers computes this tag.
         if self.peer == Peer::Accepted {
-            self.confirm(now);
+            self.confirmed = true;
         }
         let Some(&(oldest, _)) = self.window.front() else {
             return false;
