@@ -24,7 +24,11 @@
 //! valid frame came from it for that long, or when its oldest unacknowledged message waited that
 //! long with no acknowledgement moving the window on ([`Session::lapsed`]). The second bound
 //! catches a peer that keeps talking but no longer takes this end's messages (it restarted and
-//! its hello was lost). The engine's end then fails the commands in flight with a named failure
+//! its hello was lost, or only this end's longer frames fail to reach it). Such a peer is taken
+//! back only by its hello, answering this end's, which names no peer: the peer learns of the
+//! loss ([`Greeting::lost`]) and counts it too, so a message that never gets through ends
+//! both sides' wait, not only one's. An open session is kept alive only by frames of the session
+//! (tagged ones, hellos), not by a peer's bare heartbeats. The engine's end then fails the commands in flight with a named failure
 //! ([`crate::Reason::LinkLost`]) and says hello again; the platform's end counts the loss
 //! ([`crate::wire::endpoint::Endpoint::losses`]), and a host ends its run on it, reporting it. A
 //! session that cannot be opened is lost the same way at the platform's end: what it has to
@@ -58,6 +62,13 @@ pub struct Greeting {
     pub restarted: bool,
     /// The peer does not know this end's session yet: say hello to it.
     pub answer: bool,
+    /// The peer, in the same session and confirmed, says it no longer knows this end (its
+    /// hello names none): it lost this end under its liveness bound (this end silent to it,
+    /// or its messages unacknowledged), and what it had to send may never come. Or a hello of
+    /// the handshake came late: a peer loses this end only a whole bound after the session
+    /// opened, so sooner it is not a loss ([`crate::wire::endpoint::Endpoint`] tells them
+    /// apart so).
+    pub lost: bool,
 }
 
 /// What a sequenced message received is.
@@ -159,7 +170,12 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
 
     /// Takes the peer as gone at `now` (silent, or not acknowledging): it must say hello
     /// again; the session itself is kept, so a peer that comes back without restarting carries
-    /// on where it was. The liveness clocks start again.
+    /// on where it was. The liveness clocks start again. A peer lost with messages waiting
+    /// for it (it left the window unacknowledged, though it may have talked) is taken back only
+    /// by its hello ([`Session::regain`] refuses it): its hello answers this end's, which
+    /// names no peer and so tells it of the loss ([`Greeting::lost`]); otherwise a peer that
+    /// hears this end's short frames but never gets its long one would be lost and taken back
+    /// for ever, and the message never arrive.
     pub fn lose(&mut self, now: u32) {
         self.peer = Peer::Unknown;
         self.confirmed = false;
@@ -169,9 +185,14 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
 
     /// Takes back a peer lost to silence when a frame of the session comes from it (tagged
     /// `tag`, which only a peer that knows both numbers computes): it came back without
-    /// restarting. Whether it was taken back; its liveness clocks start again at `now`.
+    /// restarting. Whether it was taken back; its liveness clocks start again at `now`. Not
+    /// while messages wait for it unacknowledged ([`Session::lose`]): only its hello takes it
+    /// back then.
     pub fn regain(&mut self, tag: u8, now: u32) -> bool {
-        let back = self.peer == Peer::Unknown && self.theirs != 0 && tag == self.tag();
+        let back = self.peer == Peer::Unknown
+            && self.window.is_empty()
+            && self.theirs != 0
+            && tag == self.tag();
         if back {
             self.peer = Peer::Accepted;
             self.confirmed = true;
@@ -225,6 +246,8 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             return Greeting::default();
         }
         let restarted = self.theirs != 0 && session != self.theirs;
+        // The same peer, which knew this end, now names none: it lost this end.
+        let lost = !restarted && self.theirs != 0 && self.confirmed && peer == 0;
         if session != self.theirs {
             self.begin(session, restarted);
         }
@@ -244,6 +267,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         Greeting {
             restarted,
             answer: peer != self.mine,
+            lost,
         }
     }
 
