@@ -24,22 +24,27 @@ pub(crate) mod check {
     /// The bytes of a check.
     pub const SIZE: usize = core::mem::size_of::<u16>();
 
+    /// The register after `bits` shifts of `c` through the polynomial, one bit at a time.
+    const fn shifted(mut c: u16, bits: u32) -> u16 {
+        let mut k = 0;
+        while k < bits {
+            c = if c & 0x8000 != 0 {
+                (c << 1) ^ POLY
+            } else {
+                c << 1
+            };
+            k += 1;
+        }
+        c
+    }
+
+    /// The register after shifting byte `n` through it, for each `n`.
     #[cfg_attr(all(feature = "small-crc", not(test)), allow(dead_code))]
     const fn table() -> [u16; 256] {
         let mut t = [0u16; 256];
         let mut i = 0;
         while i < 256 {
-            let mut c = (i as u16) << 8;
-            let mut k = 0;
-            while k < 8 {
-                c = if c & 0x8000 != 0 {
-                    (c << 1) ^ POLY
-                } else {
-                    c << 1
-                };
-                k += 1;
-            }
-            t[i] = c;
+            t[i] = shifted((i as u16) << 8, 8);
             i += 1;
         }
         t
@@ -60,17 +65,7 @@ pub(crate) mod check {
         let mut t = [0u16; 16];
         let mut i = 0;
         while i < 16 {
-            let mut c = (i as u16) << 12;
-            let mut k = 0;
-            while k < 4 {
-                c = if c & 0x8000 != 0 {
-                    (c << 1) ^ POLY
-                } else {
-                    c << 1
-                };
-                k += 1;
-            }
-            t[i] = c;
+            t[i] = shifted((i as u16) << 12, 4);
             i += 1;
         }
         t
