@@ -4,16 +4,14 @@
 //! as before there were boards; this module adds the others beside it.
 
 use crate::qemu::QEMU;
-use crate::remote::{fresh_session, serve_free, StdIo, WireReport, FREE_TICK};
+use crate::remote::{self, fresh_session, serve_free, StdIo, WireReport};
 use domains::door::sim::{DoorWorld, Scenario as DoorScenario};
 use domains::door::Domain as Door;
 use domains::fetch::sim::Scenario as FetchScenario;
 use rae_core::acting::sim::Sim;
-use rae_core::wire::endpoint::{Endpoint, Event};
-use rae_core::wire::lockstep::END;
+use rae_core::wire::endpoint::Endpoint;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::Transport;
-use rae_core::Domain;
 use std::io;
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
@@ -271,28 +269,8 @@ pub fn play(board: Board, names: &[String]) -> io::Result<bool> {
     Ok(ok)
 }
 
-fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
-    r.map_err(|e| io::Error::other(format!("send: {e}")))
-}
-
-fn record(report: &mut WireReport, tick: u32, event: Event<Door>) {
-    match event {
-        Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
-        Event::Trigger { id, command } => {
-            report.lines.push((tick, format!("trigger {command} {id}")))
-        }
-        Event::Outcome { task, outcome, .. } => {
-            report.lines.push((tick, format!("{outcome} {task}")))
-        }
-        _ => {}
-    }
-}
-
-/// How often the host says its hello or the end again while it waits for the engine's answer.
-const RESEND: Duration = Duration::from_millis(250);
-
 /// Plays the door `scenario` for a free-running engine at the other end of `transport`, one
-/// simulator tick every [`FREE_TICK`], for at most `max_ticks`, as [`serve_free`] does for fetch:
+/// simulator tick every [`remote::FREE_TICK`], for at most `max_ticks`, as [`serve_free`] does for fetch:
 /// the session opened (hellos until the engine's comes), the inputs due sent as they come, the
 /// engine's triggers answered when they arrive, and the end said until the engine answers it.
 pub fn serve_free_door<T: Transport>(
@@ -300,75 +278,13 @@ pub fn serve_free_door<T: Transport>(
     scenario: &DoorScenario,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
-    let timeout = Duration::from_secs(20);
     let sim: Sim<'_, Door, DoorWorld> = Sim::new(scenario.world(), scenario.script())
         .map_err(|e| io::Error::other(format!("{e:?}")))?;
     let mut end: Endpoint<Door, T, _> = Endpoint::new(transport, sim).with_session(fresh_session());
-    // What comes before the engine's hello (a heartbeat, a message resent) is not an answer.
-    let start = Instant::now();
-    let mut said = Instant::now();
-    sent(end.hello())?;
-    loop {
-        match end.receive() {
-            Some(Event::Hello(hash)) if hash == <Door as Domain>::HASH => break,
-            Some(Event::Hello(hash)) => {
-                return Err(io::Error::other(format!(
-                    "engine runs another domain (hash {hash:#x})"
-                )))
-            }
-            Some(_) => {}
-            None if start.elapsed() > timeout => {
-                return Err(io::Error::new(
-                    io::ErrorKind::TimedOut,
-                    "the engine went quiet",
-                ))
-            }
-            None => {
-                if said.elapsed() > RESEND {
-                    sent(end.hello())?;
-                    said = Instant::now();
-                }
-                std::thread::sleep(Duration::from_micros(200));
-            }
-        }
-    }
-    sent(end.hello())?;
-    let mut report = WireReport::default();
-    let tasks = 1;
-    for tick in 0..=max_ticks {
-        let due = Instant::now() + FREE_TICK;
-        sent(end.forward())?;
-        while Instant::now() < due {
-            match end.receive() {
-                Some(event) => record(&mut report, tick, event),
-                None => std::thread::sleep(Duration::from_micros(200)),
-            }
-        }
-        sent(end.tick(2))?;
-        report.steps += 1;
-        let settled = end.session().is_settled();
-        let sim = end.platform();
-        let (ok, failed) = sim.outcomes();
-        if settled && sim.is_finished() && ok + failed == tasks {
-            let start = Instant::now();
-            let mut said = Instant::now();
-            sent(end.sync(END))?;
-            while start.elapsed() < RESEND * 8 {
-                match end.receive() {
-                    Some(Event::Sync { step: END }) => break,
-                    Some(_) => {}
-                    None if said.elapsed() > RESEND => {
-                        sent(end.sync(END))?;
-                        said = Instant::now();
-                    }
-                    None => std::thread::sleep(Duration::from_micros(200)),
-                }
-            }
-            return Ok(report);
-        }
-        sim.tick();
-    }
-    Err(io::Error::other("the scenario did not finish in time"))
+    remote::open(&mut end, Duration::from_secs(20))?;
+    remote::sent(end.hello())?;
+    // A door scenario is one task.
+    remote::play_free(end, 1, max_ticks)
 }
 
 /// Whether a free-running door run did what the in-process run did, timing aside: the same

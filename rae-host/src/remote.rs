@@ -10,9 +10,10 @@
 use domains::fetch::sim::{FetchWorld, Scenario};
 use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::Sim;
+use rae_core::acting::sim::World;
 use rae_core::wire::endpoint::{Endpoint, Event};
 use rae_core::wire::lockstep::END;
-use rae_core::wire::{Message, Transport};
+use rae_core::wire::{Message, Transport, WireDomain};
 use rae_core::{Domain, Platform, Reason};
 use std::io::{self, Read, Write};
 use std::time::{Duration, Instant};
@@ -145,10 +146,10 @@ impl Wait {
     }
 
     /// The next event from the engine.
-    fn next<T: Transport, P: Platform<Fetch>>(
+    fn next<D: WireDomain, T: Transport, P: Platform<D>>(
         &mut self,
-        end: &mut Endpoint<Fetch, T, P>,
-    ) -> io::Result<Event<Fetch>> {
+        end: &mut Endpoint<D, T, P>,
+    ) -> io::Result<Event<D>> {
         let heard = Instant::now();
         loop {
             if let Some(event) = end.receive() {
@@ -179,7 +180,9 @@ impl Wait {
 
 /// Tells the engine the run is over, again until it answers, it is gone or [`END_WAIT`] has
 /// passed: the outcomes are all in by then, so a lost answer does not change the run.
-fn say_end<T: Transport, P: Platform<Fetch>>(end: &mut Endpoint<Fetch, T, P>) -> io::Result<()> {
+fn say_end<D: WireDomain, T: Transport, P: Platform<D>>(
+    end: &mut Endpoint<D, T, P>,
+) -> io::Result<()> {
     sent(end.sync(END))?;
     let mut wait = Wait::new(END_WAIT, Again::Sync(END)).or_gone(GONE);
     while let Ok(event) = wait.next(end) {
@@ -190,7 +193,7 @@ fn say_end<T: Transport, P: Platform<Fetch>>(end: &mut Endpoint<Fetch, T, P>) ->
     Ok(())
 }
 
-fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
+pub(crate) fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
     r.map_err(|e| io::Error::other(format!("send: {e}")))
 }
 
@@ -220,8 +223,8 @@ pub struct WireReport {
 }
 
 /// Opens the session with the engine: hello, again until the engine's hello comes.
-fn open<T: Transport, P: Platform<Fetch>>(
-    end: &mut Endpoint<Fetch, T, P>,
+pub(crate) fn open<D: WireDomain, T: Transport, P: Platform<D>>(
+    end: &mut Endpoint<D, T, P>,
     timeout: Duration,
 ) -> io::Result<()> {
     sent(end.hello())?;
@@ -230,7 +233,7 @@ fn open<T: Transport, P: Platform<Fetch>>(
     let mut wait = Wait::new(timeout, Again::Hello);
     loop {
         match wait.next(end)? {
-            Event::Hello(hash) if hash == <Fetch as Domain>::HASH => return Ok(()),
+            Event::Hello(hash) if hash == <D as Domain>::HASH => return Ok(()),
             Event::Hello(hash) => {
                 return Err(io::Error::other(format!(
                     "engine runs another domain (hash {hash:#x})"
@@ -302,8 +305,19 @@ pub fn serve_free<T: Transport>(
     scenario: &Scenario,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
-    let timeout = Duration::from_secs(20);
-    let mut end = start(transport, scenario, timeout)?;
+    let end = start(transport, scenario, Duration::from_secs(20))?;
+    play_free(end, scenario.tasks.len(), max_ticks)
+}
+
+/// The free-running play for any domain, its session open: one simulator tick every
+/// [`FREE_TICK`], the inputs due sent, the engine's events recorded as they arrive, until the
+/// simulator has finished and heard the outcomes of its `tasks` tasks (then the end is said until
+/// answered) or `max_ticks` pass.
+pub(crate) fn play_free<D: WireDomain, T: Transport, W: World<D>>(
+    mut end: Endpoint<D, T, Sim<'_, D, W>>,
+    tasks: usize,
+    max_ticks: u32,
+) -> io::Result<WireReport> {
     let mut report = WireReport::default();
     for tick in 0..=max_ticks {
         let due = Instant::now() + FREE_TICK;
@@ -319,7 +333,7 @@ pub fn serve_free<T: Transport>(
         let settled = end.session().is_settled();
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
-        if settled && sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
+        if settled && sim.is_finished() && (ok + failed) as usize == tasks {
             say_end(&mut end)?;
             return Ok(report);
         }
@@ -328,7 +342,7 @@ pub fn serve_free<T: Transport>(
     Err(io::Error::other("the scenario did not finish in time"))
 }
 
-fn record(report: &mut WireReport, tick: u32, event: Event<Fetch>) {
+fn record<D: WireDomain>(report: &mut WireReport, tick: u32, event: Event<D>) {
     match event {
         Event::Cancel { id } => report.lines.push((tick, format!("cancel {id}"))),
         Event::Trigger { id, command } => {
