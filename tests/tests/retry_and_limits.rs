@@ -237,3 +237,85 @@ fn no_room_for_another_command_in_flight_fails_that_method() {
     assert!(seen.0.contains(&Capacity::Commands));
     assert_eq!(seen.1.len(), 2, "both tasks got an outcome");
 }
+
+/// Steps `rae` once on a platform that hands it `task` (if any) and answers nothing; returns the
+/// lines traced.
+fn step_once<const S: usize, const D: usize>(
+    rae: &mut Rae<Shop, S, D>,
+    task: Option<Task>,
+) -> Vec<String> {
+    struct Hands(Option<Task>);
+    impl Platform<Shop> for Hands {
+        type Error = core::convert::Infallible;
+        fn trigger(&mut self, _: rae_core::CommandId, _: &Command) -> Result<(), Self::Error> {
+            Ok(())
+        }
+        fn poll(&mut self) -> Option<Input<Shop>> {
+            self.0.take().map(Input::Task)
+        }
+    }
+    let mut rec = Recorder::new();
+    rae.step(&mut Hands(task), &mut rec);
+    rec.lines().into_iter().map(String::from).collect()
+}
+
+#[test]
+fn a_deep_failure_unwinds_at_most_retry_pops_entries_per_step() {
+    // deep(20) nests one entry per level: the 17th finds the stack full, and Retry pops all 16.
+    let mut rae: Rae<Shop, 4, 16> = Rae::new(State::default());
+    let mut lines = step_once(&mut rae, Some(Task::Deep { n: 20 }));
+    while !lines.iter().any(|l| l.contains("refinement stack full")) {
+        lines = step_once(&mut rae, None);
+        assert!(rae.entries(rae_core::StackId(0)).count() <= 16);
+    }
+    let mut popped = Vec::new();
+    let mut steps = 0;
+    loop {
+        let pops: Vec<&String> = lines.iter().filter(|l| l.contains("Retry: pop")).collect();
+        assert!(
+            pops.len() <= rae_core::RETRY_POPS,
+            "step {steps} popped {}: {lines:?}",
+            pops.len()
+        );
+        popped.extend(pops.into_iter().cloned());
+        steps += 1;
+        if rae.is_idle() {
+            break;
+        }
+        // The stack unwinding stays on the agenda, its top entry the next to pop.
+        let left = rae.entries(rae_core::StackId(0)).count();
+        assert_eq!(left, 16 - popped.len(), "{lines:?}");
+        lines = step_once(&mut rae, None);
+    }
+    assert_eq!(steps, 16usize.div_ceil(rae_core::RETRY_POPS));
+    // Top first, as the slides' recursive Retry pops them: deep(5) on top, deep(20) last.
+    let expected: Vec<String> = (5..=20)
+        .map(|n| format!("s0 Retry: pop m_deep({n}) of deep({n}), tried 1"))
+        .collect();
+    assert_eq!(popped, expected);
+    assert_eq!(
+        lines.last().map(String::as_str),
+        Some("s0 failed to accomplish deep(20)")
+    );
+}
+
+#[test]
+fn other_stacks_progress_while_one_unwinds() {
+    // Two stacks fill at the same step; each Progress pops RETRY_POPS entries of one, then
+    // the other has its turn, until both have failed.
+    let deep = Task::Deep { n: 20 };
+    let (_, rec) = run::<4, 16, 4>(&[(0, deep), (0, deep)]);
+    let turns: Vec<&str> = rec
+        .lines()
+        .into_iter()
+        .filter(|l| l.contains("Retry: pop"))
+        .map(|l| &l[..2])
+        .collect();
+    let chunk = rae_core::RETRY_POPS;
+    let expected: Vec<&str> = (0..32)
+        .map(|k| if (k / chunk) % 2 == 0 { "s0" } else { "s1" })
+        .collect();
+    assert_eq!(turns, expected, "{:?}", rec.lines());
+    assert!(rec.lines().contains(&"s0 failed to accomplish deep(20)"));
+    assert!(rec.lines().contains(&"s1 failed to accomplish deep(20)"));
+}

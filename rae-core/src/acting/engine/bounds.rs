@@ -14,7 +14,7 @@
 //! and the bound adds them all, so it holds for every path, and exceeds the worst path by
 //! the cheaper ones.
 
-use super::Rae;
+use super::{Rae, RETRY_POPS};
 use crate::acting::domain::Domain;
 
 /// The figures and capacities the worst case is computed from.
@@ -92,10 +92,11 @@ impl Figures {
         mul(self.stacks, per_stack)
     }
 
-    /// `Retry` of one stack: at most `DEPTH` entries popped, each with one scan for a candidate
-    /// and a push.
+    /// `Retry` of one stack in one `Progress`: at most [`RETRY_POPS`] entries (and at most
+    /// `DEPTH`) popped, each with one scan for a candidate and a push.
     pub const fn retry(&self) -> u32 {
-        mul(self.depth, add(self.scan(), 3))
+        let pops = min(self.depth, RETRY_POPS as u32);
+        add(mul(pops, add(self.scan(), 3)), 1)
     }
 
     /// The monitoring of goals and `stop:` conditions: both tests on each of `DEPTH` entries.
@@ -274,6 +275,16 @@ mod tests {
             .progress(),
             base + 1
         );
+    }
+
+    #[test]
+    fn a_retry_pops_at_most_retry_pops_entries_whatever_the_depth() {
+        let at = |depth| Figures { depth, ..figures() };
+        let pops = RETRY_POPS as u32;
+        assert_eq!(at(pops).retry(), pops * (figures().scan() + 3) + 1);
+        assert_eq!(at(pops + 1).retry(), at(pops).retry());
+        assert_eq!(at(255).retry(), at(pops).retry());
+        assert!(at(pops - 1).retry() < at(pops).retry());
     }
 
     #[test]

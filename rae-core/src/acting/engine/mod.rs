@@ -39,6 +39,12 @@ mod step;
 
 pub use choose::{Choose, FirstApplicable, Frames, Parents};
 
+/// The most entries `Retry` pops in one `Progress` of a stack. A failure that unwinds deeper
+/// goes on at the stack's next `Progress`, in the state then current (as the slides' `Retry`
+/// chooses in the current ξ), so one `Progress` costs at most this many scans for a candidate
+/// whatever the stack's `DEPTH`, and the controller answers on time.
+pub const RETRY_POPS: usize = 4;
+
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Kind};
 use crate::acting::platform::{CommandId, Input, Outcome, Platform, Reason, Status};
 use crate::acting::trace::{Capacity, Event, Trace};
@@ -82,6 +88,9 @@ struct Entry<D: Domain, const TRIED: usize> {
     /// accomplished: what a chooser sees as spent on the current refinement ([`Parents`]);
     /// a retry, which replaces the entry, discards it.
     cost: u32,
+    /// Its subtask failed after `Retry` had popped its share ([`RETRY_POPS`]) in one
+    /// `Progress`: the next `Progress` goes on with `Retry`, from this entry.
+    failed: bool,
 }
 
 impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
@@ -97,6 +106,7 @@ impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
             branches: 0,
             stop,
             cost: 0,
+            failed: false,
         }
     }
 }

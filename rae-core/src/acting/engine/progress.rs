@@ -61,6 +61,10 @@ impl<
         if top.branches > 0 {
             return;
         }
+        // A Retry that popped its share goes on (unless monitoring cut this entry off).
+        if top.failed {
+            return self.retry(i, cx);
+        }
         // if i ≠ nil and m[i] is a command: case status(m[i])
         if let Some(id) = top.waiting {
             match Self::status(&mut self.in_flight, sid, id, cx) {

@@ -15,6 +15,11 @@
 //!       Agenda ← Agenda \ stack
 //! ```
 //!
+//! The recursion `Retry(stack)` is a loop, cut after [`RETRY_POPS`] pops: a deeper failure
+//! goes on at the stack's next `Progress` (the entry left on top marked `failed`), so one
+//! `Progress` scans for candidates a bounded number of times whatever `DEPTH` is; meanwhile the
+//! other stacks progress and inputs are read, and each pop chooses in the state then current.
+//!
 //! A failure enters here by one of three doors:
 //! - [`Rae::method_failed`]: a body failed (`fail`, a value out of range, a goal not reached,
 //!   a stop condition, a failed branch): traced with its cause, then as a failed step;
@@ -24,7 +29,7 @@
 //!   split fails in the parent stack.
 
 use super::choose::Stacked;
-use super::{Choose, Context, Counters, Entry, Origin, Parents, Rae, Stack};
+use super::{Choose, Context, Counters, Entry, Origin, Parents, Rae, Stack, RETRY_POPS};
 use crate::acting::domain::{Coroutine, Domain, Failure};
 use crate::acting::platform::{Outcome, Platform};
 use crate::acting::trace::{Capacity, Event, Trace};
@@ -70,8 +75,9 @@ impl<
         }
     }
 
-    /// `Retry(stack)` for stack `i`. With nothing left to retry, an external task's stack
-    /// outputs "failed to accomplish" and leaves the agenda; a sub-stack fails its branch.
+    /// `Retry(stack)` for stack `i`, [`RETRY_POPS`] entries at most in this `Progress`. With
+    /// nothing left to retry, an external task's stack outputs "failed to accomplish" and
+    /// leaves the agenda; a sub-stack fails its branch.
     pub(super) fn retry<P: Platform<D>, T: Trace<D>, C: Choose<D>>(
         &mut self,
         i: usize,
@@ -137,8 +143,9 @@ impl<
 impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
     /// The popping and choosing of `Retry`: pop the failed entry, add its instance to `tried`,
     /// and push an untried instance of the same task chosen in the *current* state `xi`; with
-    /// none left, retry the entry below. Returns the task of the last entry popped when the
-    /// stack ran out of entries.
+    /// none left, retry the entry below, up to [`RETRY_POPS`] entries in one call (then the
+    /// top entry left is marked `failed`, and the stack's next `Progress` calls again). Returns the task of the
+    /// last entry popped when the stack ran out of entries.
     fn retry<P, T: Trace<D>, C: Choose<D>>(
         &mut self,
         xi: &D::State,
@@ -147,6 +154,7 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
     ) -> Option<D::Task> {
         // (τ, m, i, tried) ← pop(stack). The failed entry is worked on in place and replaced
         // by its successor, or dropped: moving entries out costs a copy each.
+        let mut pops = RETRY_POPS;
         loop {
             let depth = self.entries.len().saturating_sub(1);
             let (failed, below) = self.entries.split_last_mut()?;
@@ -185,10 +193,19 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
                 *failed = Entry::fresh(method, tried);
                 return None;
             }
+            // else if stack ≠ ∅ then Retry(stack): the entry below is popped next, in this
+            // Progress while it has popped fewer than RETRY_POPS, else at the stack's next one
+            // (marked `failed` until then).
+            pops -= 1;
+            let paused = below.last_mut().map(|next| {
+                next.failed = pops == 0;
+                next.failed
+            });
             self.entries.truncate(depth);
-            // else if stack ≠ ∅ then Retry(stack)
-            if self.entries.is_empty() {
-                return Some(task);
+            match paused {
+                None => return Some(task),
+                Some(true) => return None,
+                Some(false) => {}
             }
         }
     }

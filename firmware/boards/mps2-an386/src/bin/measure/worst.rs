@@ -8,9 +8,14 @@
 //! - fetch, every command failing: a `Retry` at each failure.
 //! - docks (the slides' objects, docks in a line d1–d2–d3): `navigate(r1, d3)` from d1 goes
 //!   through d2, but without facts `r1` never leaves d1: `m3_navigate` nests until the stack is
-//!   full, then `Retry` pops all of it, scanning `navigate`'s instances each time.
+//!   full, then `Retry` pops all of it, scanning `navigate`'s instances each time,
+//!   [`rae_core::RETRY_POPS`] entries per `Progress`.
 //! - docks, every command failing, `put_in_pile(c1, p2)` from the same state: each failure
 //!   scans `put_in_pile`'s many ground instances (robots, piles and docks left free).
+//! - docks, both at once: `put_in_pile(c1, p3)` with `p3` at d3 loads `c1` at d1, then
+//!   navigates to d3 as above until the stack is full; the last `Progress` of the unwinding
+//!   pops three `navigate` entries and then `put_in_pile`'s, whose scan, finding no other
+//!   candidate, is the costliest.
 //!
 //! Each run has one stack and at most one input per step, so a step is one `Progress` and at
 //! most one input read: its bound is `PROGRESS_OPS + read()`.
@@ -122,6 +127,16 @@ fn docks_line() -> slides::State {
     s
 }
 
+/// [`docks_line`], with pile `p3` at d3, a pile the robot must drive to, and `r2` (nowhere)
+/// holding `c3`, so that no other robot can be sent: the last scan finds no candidate.
+fn docks_far() -> slides::State {
+    use slides::*;
+    let mut s = docks_line();
+    let _ = s.apply(&Fact::At { p: P3, value: D3 });
+    let _ = s.apply(&Fact::Cargo { r: R2, value: C3 });
+    s
+}
+
 /// Every run, its marks numbered from `first`.
 pub fn all(first: u32) {
     use fetch::{C2, R1};
@@ -150,5 +165,10 @@ pub fn all(first: u32) {
         c: slides::C1,
         p: slides::P2,
     };
-    run::<slides::Domain>("docks-failing", Rae::new(docks_line()), put, true, m);
+    m = run::<slides::Domain>("docks-failing", Rae::new(docks_line()), put, true, m);
+    let far = slides::Task::PutInPile {
+        c: slides::C1,
+        p: slides::P3,
+    };
+    run::<slides::Domain>("docks-deep", Rae::new(docks_far()), far, false, m);
 }
