@@ -35,6 +35,10 @@ mod shop {
         /// Refine `deep(n - 1)`, without looking.
         down(n: u8 in 0..=20);
     }
+    goal! {
+        /// Door `d` is open.
+        opened(d: Door) = open(d) == true;
+    }
     method! {
         /// Push, any robot (r is enumerated by Instances).
         m_push(r: Robot, d: Door) for open_door(d) {
@@ -54,6 +58,10 @@ mod shop {
         /// Computes an argument that may leave deep's range.
         m_down(n: u8 in 0..=20) for down(n) {
             deep(n - 1)
+        }
+        /// Nests as deep as `deep(20)` goes.
+        m_opened(d: Door) for opened(d) {
+            deep(20)
         }
         /// One entry per level.
         m_deep(n: u8 in 0..=20) for deep(n) {
@@ -244,18 +252,27 @@ fn step_once<const S: usize, const D: usize>(
     rae: &mut Rae<Shop, S, D>,
     task: Option<Task>,
 ) -> Vec<String> {
-    struct Hands(Option<Task>);
+    step_on(rae, task.map(Input::Task))
+}
+
+/// Steps `rae` once on a platform that hands it `input` (if any) and answers nothing; returns
+/// the lines traced.
+fn step_on<const S: usize, const D: usize>(
+    rae: &mut Rae<Shop, S, D>,
+    input: Option<Input<Shop>>,
+) -> Vec<String> {
+    struct Hands(Option<Input<Shop>>);
     impl Platform<Shop> for Hands {
         type Error = core::convert::Infallible;
         fn trigger(&mut self, _: rae_core::CommandId, _: &Command) -> Result<(), Self::Error> {
             Ok(())
         }
         fn poll(&mut self) -> Option<Input<Shop>> {
-            self.0.take().map(Input::Task)
+            self.0.take()
         }
     }
     let mut rec = Recorder::new();
-    rae.step(&mut Hands(task), &mut rec);
+    rae.step(&mut Hands(input), &mut rec);
     rec.lines().into_iter().map(String::from).collect()
 }
 
@@ -318,4 +335,29 @@ fn other_stacks_progress_while_one_unwinds() {
     assert_eq!(turns, expected, "{:?}", rec.lines());
     assert!(rec.lines().contains(&"s0 failed to accomplish deep(20)"));
     assert!(rec.lines().contains(&"s1 failed to accomplish deep(20)"));
+}
+
+#[test]
+fn a_goal_reached_while_its_stack_unwinds_ends_the_unwinding() {
+    // opened(d1) refines deep(20), which fills the stack: Retry starts popping, four a step.
+    let mut rae: Rae<Shop, 4, 16> = Rae::new(State::default());
+    let mut lines = step_once(&mut rae, Some(Task::Opened { d: D1 }));
+    while !lines.iter().any(|l| l.contains("refinement stack full")) {
+        lines = step_once(&mut rae, None);
+    }
+    let pops = |lines: &[String]| lines.iter().filter(|l| l.contains("Retry: pop")).count();
+    assert_eq!(pops(&lines), rae_core::RETRY_POPS, "{lines:?}");
+    // The door is seen open: at the next step the goal at the bottom holds, the entries still
+    // to pop go with the ones above it, and nothing more is retried.
+    let lines = step_on(
+        &mut rae,
+        Some(Input::Fact(Fact::Open { d: D1, value: true })),
+    );
+    assert_eq!(pops(&lines), 0, "{lines:?}");
+    assert_eq!(
+        lines.last().map(String::as_str),
+        Some("s0 accomplished opened(d1)"),
+        "{lines:?}"
+    );
+    assert!(rae.is_idle());
 }
