@@ -2,7 +2,7 @@
 //! refinement tree of every stack as the events arrive.
 
 use rae_core::acting::platform::no_names;
-use rae_core::{CodeNames, Domain, Event, Outcome, StackId, Status, Trace};
+use rae_core::{CodeNames, Domain, Event, Failure, Outcome, StackId, Status, Trace};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -154,7 +154,7 @@ pub struct Metrics {
     pub retried: u32,
     /// Commands triggered (each costing 1: the earlier efficiency's cost).
     pub commands: u32,
-    /// The commands' declared costs, a failed command costing
+    /// The commands' declared costs, a failed command and a body's `fail` costing
     /// [`crate::upom::FAILED_COMMAND_COST`].
     pub cost: u32,
 }
@@ -557,6 +557,12 @@ impl<D: Domain> Trace<D> for Recorder {
                 self.costs.insert((*stack, id.0), D::cost(command));
             }
             Event::TriggerFailed { .. } => self.metrics.cost += crate::upom::FAILED_COMMAND_COST,
+            // A body's `fail` is the authors' `fail` command, which costs as a failed one (as in
+            // `upom::Metrics`).
+            Event::Fail {
+                failure: Failure::Fail,
+                ..
+            } => self.metrics.cost += crate::upom::FAILED_COMMAND_COST,
             Event::Status {
                 stack, id, status, ..
             } => self.metrics.cost += command_cost(&mut self.costs, (*stack, id.0), status),

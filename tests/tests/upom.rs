@@ -415,3 +415,58 @@ fn an_emergency_drops_the_load() {
     assert_eq!(xi.battery(ch::R1), Some(3));
     assert_eq!(xi.emergency_handling(ch::R1), Some(false));
 }
+
+/// A task whose first method's body says `fail` and whose second does one command.
+#[rae_macros::domain]
+mod refusing {
+    state! {
+        /// Doors.
+        type Door = { d1 };
+        /// Whether door `d` is shut.
+        shut(d: Door) -> bool = true;
+    }
+    action! {
+        /// Open door `d`, at cost 2.
+        open(d: Door) cost 2 eff { shut(d) = false; }
+    }
+    task! {
+        /// Get door `d` open.
+        get_open(d: Door);
+    }
+    method! {
+        /// Gives up at once.
+        m_refuse(d: Door) for get_open(d) {
+            fail
+        }
+        /// Opens it.
+        m_open(d: Door) for get_open(d) {
+            open(d)
+        }
+    }
+}
+
+/// A body's `fail` is the authors' `fail` command: it costs as a failed command, in UPOM's
+/// metrics and in the log's alike.
+#[test]
+fn a_body_fail_costs_as_a_failed_command() {
+    use refusing::{Domain as R, State, Task, D1};
+    let tasks = [(0, Task::GetOpen { d: D1 })];
+    let script = Script::tasks(&tasks);
+    let mut rae = Rae::<R, 1, 4>::new(State::default());
+    let mut sim: Sim<'_, R, _> =
+        Sim::new(ModelWorld::new(State::default()), script.clone()).unwrap();
+    let mut m = Metrics::<R>::default();
+    run_with(&mut rae, &mut sim, &mut m, &mut FirstApplicable, 20);
+    assert_eq!(sim.outcomes(), (1, 0));
+    assert_eq!(m.cost, FAILED_COMMAND_COST + 2);
+
+    let mut rae = Rae::<R, 1, 4>::new(State::default());
+    let mut sim: Sim<'_, R, _> = Sim::new(ModelWorld::new(State::default()), script).unwrap();
+    let mut rec = rae_host::render::Recorder::new();
+    run_with(&mut rae, &mut sim, &mut rec, &mut FirstApplicable, 20);
+    assert_eq!(rec.metrics.cost, FAILED_COMMAND_COST + 2);
+    assert_eq!(
+        rec.metrics.authors_efficiency(),
+        1.0 / f64::from(FAILED_COMMAND_COST + 2)
+    );
+}
