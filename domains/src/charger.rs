@@ -39,7 +39,7 @@ pub mod model {
         /// Whether robot `r` is handling an emergency (its other moves wait).
         emergency_handling(r: Robot) -> bool = false;
         /// The battery a move from `a` to `b` uses: each problem brings its own map and
-        /// gives the distances on it when it builds the state (see [`sim::generate`]); no
+        /// gives the distances on it when it builds the state (see `charger::sim::generate`); no
         /// command or fact changes them.
         rigid dist(a: Location, b: Location) -> u8 in 0..=4 = 0;
     }

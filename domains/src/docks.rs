@@ -1,7 +1,7 @@
 //! The docks domain of the slides (example 2.12 and chapter 3's put-in-pile): robots carry
 //! containers between piles at loading docks.
 //!
-//! The declarations are written once, in [`docks!`], and compiled twice: [`slides`] with the
+//! The declarations are written once, in `docks!`, and compiled twice: [`slides`] with the
 //! slides' named objects, for the worked example; [`large`] with counted objects, for problems
 //! generated at scale ([`sim::generate`]). Which pile is at which dock and which docks are
 //! adjacent are state variables that no command changes (the slides' rigid relations), so a

@@ -23,6 +23,9 @@
 //! domain and pays no flash for reading one; without `live` a trace event cannot even be built
 //! ([`Live`] is empty), so the message kind costs nothing.
 
+// The trace's items are built with `live` only: without it, the links above name nothing.
+#![cfg_attr(not(feature = "live"), allow(rustdoc::broken_intra_doc_links))]
+
 use crate::acting::domain::{Domain, Failure, InstanceId};
 use crate::acting::engine::StackId;
 use crate::acting::platform::{CommandId, ErrorKind, Outcome, Status};
