@@ -115,6 +115,13 @@ pub enum Command {
     /// a row per transport × fault × probability, each run classified against the in-process
     /// run.
     Faults(Faults),
+    /// The hostile-platform campaign: seeded runs of the engine in process against a platform
+    /// that sends random tasks, statuses (for commands it got and ids it never got, twice),
+    /// facts in and out of range, cancels, suspends, resumes and deadlines, refuses triggers
+    /// and jumps its clock, then turns quiet; a row per domain of the violations found
+    /// (panics, doubled commands, capacities exceeded, second outcomes, triggers after an
+    /// outcome, hangs, lost outcomes, leaked commands). Exits 1 on any.
+    Hostile(Hostile),
     /// Per domain: the work per resume, per Instances call and per Progress and step, and the
     /// bytes of its state, frames, engine and planners.
     Bounds,
@@ -261,6 +268,27 @@ pub struct Faults {
     /// Prints each run that hung: its row, its number and its scenario (runs on one thread).
     #[arg(long)]
     pub hangs: bool,
+}
+
+/// What slice of the hostile-platform campaign to run.
+#[derive(Debug, Args)]
+pub struct Hostile {
+    /// Runs per domain.
+    #[arg(long, default_value_t = 1000)]
+    pub runs: u32,
+    /// The campaign's seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Only these domains.
+    #[arg(long, value_name = "NAME", value_delimiter = ',',
+          value_parser = PossibleValuesParser::new(rae_host::hostile::DOMAINS))]
+    pub domain: Vec<String>,
+    /// The most steps of a run's hostile phase.
+    #[arg(long, value_name = "STEPS", default_value_t = rae_host::hostile::Config::default().hostile)]
+    pub steps: u32,
+    /// The most inputs the platform sends in one step of the hostile phase.
+    #[arg(long, value_name = "N", default_value_t = rae_host::hostile::Config::default().inputs)]
+    pub inputs: u32,
 }
 
 /// The fetch scenarios' names, so a typo is answered with the nearest one.

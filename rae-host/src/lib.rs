@@ -4,12 +4,14 @@
 //! ([`picture`], from a run's [`history`]); plays a scenario for an engine at the other end of a wire
 //! ([`remote`]), such as the firmware booted under QEMU ([`qemu`], and each board: [`board`]) or an
 //! engine reached over a serial device, TCP or CAN ([`connect`]); and draws a controller's trees
-//! live from the trace events it sends ([`live`]).
+//! live from the trace events it sends ([`live`]). Two campaigns test the promises: faults on the
+//! wire ([`faults`]) and a hostile platform driving the engine in process ([`hostile`]).
 
 pub mod board;
 pub mod connect;
 pub mod faults;
 pub mod history;
+pub mod hostile;
 pub mod live;
 pub mod picture;
 pub mod qemu;

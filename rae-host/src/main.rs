@@ -71,6 +71,7 @@ fn main() -> ExitCode {
         }) if live || html.is_some() => monitor_live(&peer, seconds, live, html.as_deref()),
         Some(Command::Monitor { peer, seconds, .. }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
+        Some(Command::Hostile(slice)) => hostile(&slice),
         Some(Command::Bounds) => bounds::print(),
         Some(Command::Upom { problems, seed }) => {
             print!("{}", rae_host::upom::table(problems, seed));
@@ -695,6 +696,47 @@ fn faults_one_by_one(
     }
     println!("faults: {total}");
     ExitCode::SUCCESS
+}
+
+/// The hostile-platform campaign, or the domains asked for: a row per domain, the first
+/// violating run of each, then the totals and the wall time. Exits 1 on any violation.
+fn hostile(slice: &cli::Hostile) -> ExitCode {
+    use rae_host::hostile::{campaign, heading, line, Config, Violations, DOMAINS};
+    let config = Config {
+        hostile: slice.steps,
+        inputs: slice.inputs,
+        ..Config::default()
+    };
+    let start = std::time::Instant::now();
+    println!("{}", heading());
+    let (mut total, mut runs, mut firsts) = (Violations::default(), 0, Vec::new());
+    for name in DOMAINS {
+        if !slice.domain.is_empty() && !slice.domain.iter().any(|d| d == name) {
+            continue;
+        }
+        let Some(t) = campaign(name, &config, slice.seed, slice.runs) else {
+            continue;
+        };
+        println!("{}", line(name, &t));
+        total.merge(&t.violations);
+        runs += t.runs;
+        if let Some((k, seed)) = t.first {
+            firsts.push(format!("{name}: run {k}, seed {seed:#x}"));
+        }
+    }
+    for f in &firsts {
+        println!("first violation: {f}");
+    }
+    println!(
+        "hostile: runs {runs}, seed {}, violations: {total} ({:.1} s)",
+        slice.seed,
+        start.elapsed().as_secs_f64()
+    );
+    if total.total() == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
 }
 
 /// Prints what an engine elsewhere sends.
