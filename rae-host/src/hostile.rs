@@ -27,8 +27,8 @@
 //!   platform sees it (triggered, and neither answered with a final status nor cancelled);
 //! - **capacity**: after a step, more than `STACKS` stacks on the agenda, more than
 //!   `COMMANDS` commands in flight, or more than `COMMANDS` running as the platform sees them;
-//! - **twice**: an external task got a second outcome, or an outcome named a task that was
-//!   never read;
+//! - **twice**: an external task got a second outcome, an outcome named a task that was
+//!   never read, or the platform was told of more or fewer outcomes than the trace;
 //! - **after**: a command was triggered for a stack (or one of its branches) after the
 //!   stack's outcome;
 //! - **hang**: the agenda was not empty at the end of the quiet phase ([`Config::quiet`]
@@ -228,7 +228,6 @@ impl<D: WireDomain> Pool<D> {
         }
         Pool { tasks, facts, wild }
     }
-
 }
 
 impl<D: Domain> Pool<D> {
@@ -465,8 +464,9 @@ impl<D: Domain, W: World<D>> Platform<D> for Hostile<'_, D, W> {
             self.doubled += 1;
         }
         if self.world.is_none() && self.rng.below(8) == 0 {
-            return Err([ErrorKind::Busy, ErrorKind::Link, ErrorKind::Other]
-                [self.rng.below(3) as usize]);
+            return Err(
+                [ErrorKind::Busy, ErrorKind::Link, ErrorKind::Other][self.rng.below(3) as usize]
+            );
         }
         self.running.insert(id, command.clone());
         self.triggered.push(id);
@@ -656,7 +656,10 @@ impl Watch {
                 self.parent.remove(&stack);
             }
             Event::Split {
-                stack, first, count, ..
+                stack,
+                first,
+                count,
+                ..
             } => {
                 // Sub-stack ids are the next fresh ones: consecutive while fewer than 65536
                 // stacks have been made, as in any run of the campaign.
@@ -724,6 +727,39 @@ pub struct Case<D: Domain, W> {
     pub world: fn(&D::State) -> W,
     /// What the platform draws from.
     pub pool: Pool<D>,
+}
+
+/// How a run ended: what its engine still held, and for how many steps it had not acted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct End {
+    /// Stacks on the agenda.
+    pub agenda: usize,
+    /// Commands in flight.
+    pub in_flight: usize,
+    /// Steps since the engine last acted ([`Watch::acts`]).
+    pub still: u32,
+}
+
+impl End {
+    /// Whether the engine was still acting: not a violation.
+    pub fn busy(&self) -> bool {
+        self.agenda > 0 && self.still < STUCK
+    }
+
+    /// The violations of a run that ended so, whose events `watch` saw: a hang, or with the
+    /// agenda empty, tasks without an outcome and commands left in flight; and what the
+    /// events themselves broke.
+    pub fn check(&self, watch: &Watch) -> Violations {
+        let idle = self.agenda == 0;
+        Violations {
+            hang: u32::from(!idle && !self.busy()),
+            lost: watch.lost + if idle { watch.unanswered() } else { 0 },
+            leaked: u32::from(idle && self.in_flight > 0),
+            twice: watch.twice,
+            after: watch.after,
+            ..Violations::default()
+        }
+    }
 }
 
 /// What one run did, and its violations.
@@ -796,17 +832,16 @@ pub fn run_traced<D: WireDomain, W: World<D>, T: Trace<D>>(
         }
         step(&mut rae, &mut platform, &mut v);
     }
-    let busy = !rae.is_idle() && still < STUCK;
-    if !rae.is_idle() && !busy {
-        v.hang += 1;
-    } else if rae.is_idle() {
-        v.lost += watch.unanswered();
-        v.leaked += u32::from(rae.commands_in_flight() > 0);
-    }
+    let end = End {
+        agenda: rae.agenda_len(),
+        in_flight: rae.commands_in_flight(),
+        still,
+    };
+    let busy = end.busy();
+    v.merge(&end.check(&watch));
     v.doubled += platform.doubled;
-    v.twice += watch.twice;
-    v.after += watch.after;
-    v.lost += watch.lost;
+    // Each outcome is traced and reported to the platform: the two counts agree.
+    v.twice += u32::from(platform.reported != watch.outcomes);
     let run = Run {
         steps,
         inputs: platform.sent_inputs,
@@ -897,9 +932,9 @@ pub const DOMAINS: [&str; 3] = ["fetch", "docks", "door"];
 /// The seed of run `k` of domain `d`, drawn from the campaign's seed: a slice of the campaign
 /// (one domain) replays the same runs as the whole.
 pub fn run_seed(seed: u64, domain: &str, k: u32) -> u64 {
-    let name = domain
-        .bytes()
-        .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3));
+    let name = domain.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
+    });
     let mut r = Rng::new(seed ^ name);
     let mut r = Rng::new(r.next_u64() ^ u64::from(k));
     r.next_u64()
@@ -940,7 +975,12 @@ pub fn door() -> Case<domains::door::Domain, DoorWorld> {
 }
 
 /// Runs `0..runs` of `case`, with the campaign's `seed`.
-pub fn tally<D: WireDomain, W: World<D>>(case: &Case<D, W>, config: &Config, seed: u64, runs: u32) -> Tally {
+pub fn tally<D: WireDomain, W: World<D>>(
+    case: &Case<D, W>,
+    config: &Config,
+    seed: u64,
+    runs: u32,
+) -> Tally {
     let mut t = Tally::default();
     for k in 0..runs {
         let s = run_seed(seed, case.name, k);

@@ -1,0 +1,237 @@
+//! The hostile-platform campaign's slice: seeded runs of the engine against a platform that
+//! sends it anything (`rae-host hostile` runs the whole), and the checks shown to fail on
+//! what they are meant to catch, so that their zero means something.
+
+use domains::fetch::sim::FetchWorld;
+use domains::fetch::{Command, Domain as Fetch, State, Task, C2, LOC1, R1};
+use rae_core::{CommandId, Domain, ErrorKind, Event, Input, Outcome, Platform, StackId, Trace};
+use rae_host::hostile::{self, Config, End, Engine, Hostile, Pool, Watch, STUCK};
+
+/// Runs per domain: a few hundred, well under a second each in a debug build.
+const RUNS: u32 = 500;
+
+#[test]
+fn a_slice_of_the_campaign_finds_no_violation() {
+    let config = Config::default();
+    for name in hostile::DOMAINS {
+        let t = hostile::campaign(name, &config, 7, RUNS).expect("a campaign domain");
+        assert_eq!(t.runs, RUNS, "{name}");
+        assert_eq!(
+            t.violations.total(),
+            0,
+            "{name}: {} (first: {:?})",
+            t.violations,
+            t.first
+        );
+        // The runs did drive the engine: tasks read, commands triggered, some accomplished.
+        assert!(t.reads > u64::from(RUNS), "{name}: {} reads", t.reads);
+        assert!(
+            t.triggers > u64::from(RUNS),
+            "{name}: {} triggers",
+            t.triggers
+        );
+        assert!(t.accomplished > 0, "{name}: none accomplished");
+    }
+}
+
+#[test]
+fn a_run_replays_the_same_from_its_seed() {
+    let case = hostile::docks();
+    let config = Config::default();
+    for k in 0..20 {
+        let seed = hostile::run_seed(3, case.name, k);
+        assert_eq!(
+            hostile::run(&case, &config, seed),
+            hostile::run(&case, &config, seed)
+        );
+    }
+}
+
+#[test]
+fn the_pools_hold_every_ground_task_of_the_domains() {
+    // fetch: fetch, search, fetch_by_goal and known over r1 × c1..c3, and emergency(l, i)
+    // over 4 locations × the byte values drawn (0..=39 and four edges).
+    let fetch = hostile::fetch();
+    let sizes: Vec<usize> = fetch.pool.tasks.iter().map(Vec::len).collect();
+    assert_eq!(sizes.iter().sum::<usize>(), 4 * 3 + 4 * 44, "{sizes:?}");
+    // docks: put_in_pile 3 × 3, uncover 3, navigate 2 × 3, both 3^4.
+    let docks = hostile::docks();
+    let sizes: Vec<usize> = docks.pool.tasks.iter().map(Vec::len).collect();
+    assert_eq!(sizes, [9, 3, 6, 81]);
+    // Facts out of range are there too (a location's value that is a container, say).
+    assert!(!docks.pool.wild.is_empty() && !fetch.pool.wild.is_empty());
+}
+
+/// Tells `w` of a fetch event.
+fn tell(w: &mut Watch, e: &Event<'_, Fetch>) {
+    Trace::<Fetch>::record(w, e);
+}
+
+/// A fetch task's method instance, for hand-made events.
+fn method(task: &Task) -> <Fetch as Domain>::Method {
+    Fetch::next_instance(task, &State::default(), 0)
+        .expect("fetch(r1, c2) has an instance")
+        .1
+}
+
+#[test]
+fn the_platform_flags_a_command_triggered_twice_while_it_runs() {
+    let pool = Pool::<Fetch>::new();
+    let mut p = Hostile::<Fetch, FetchWorld>::new(&pool, 1, 4, 0);
+    // Quiet: the platform takes every trigger, so the counts below do not depend on its draws.
+    p.quiet(FetchWorld::new(&[]));
+    let command = Command::Perceive { l: LOC1 };
+    assert_eq!(p.trigger(CommandId(5), &command), Ok::<(), ErrorKind>(()));
+    assert_eq!(p.doubled, 0);
+    p.trigger(CommandId(5), &command).expect("taken");
+    assert_eq!(p.doubled, 1, "#5 triggered while it runs");
+    // Once cancelled, or answered with a final status, the id is free again.
+    p.cancel(CommandId(5));
+    p.trigger(CommandId(5), &command).expect("taken");
+    assert_eq!(p.doubled, 1);
+    p.next_step();
+    while let Some(input) = p.poll() {
+        let _ = input;
+    }
+    p.trigger(CommandId(5), &command).expect("taken");
+    assert_eq!(p.doubled, 1, "#5 was answered on the poll");
+    assert_eq!(p.running(), 1);
+}
+
+#[test]
+fn the_watch_flags_a_second_outcome_and_a_trigger_after_the_first() {
+    let task = Task::Fetch { r: R1, c: C2 };
+    let m = method(&task);
+    let command = Command::Perceive { l: LOC1 };
+    let (s0, s1, s2) = (StackId(0), StackId(1), StackId(2));
+    let mut w = Watch::default();
+    let events: [Event<'_, Fetch>; 4] = [
+        Event::Read { task: &task },
+        Event::Push {
+            stack: s0,
+            depth: 0,
+            task: &task,
+            method: &m,
+            retry: false,
+        },
+        Event::Split {
+            stack: s0,
+            first: s1,
+            count: 2,
+        },
+        Event::Trigger {
+            stack: s2,
+            id: CommandId(0),
+            command: &command,
+        },
+    ];
+    for e in &events {
+        tell(&mut w, e);
+    }
+    assert_eq!((w.twice, w.after, w.unanswered()), (0, 0, 1));
+    let outcome = Event::Outcome {
+        stack: Some(s0),
+        task: &task,
+        outcome: Outcome::Accomplished,
+    };
+    tell(&mut w, &outcome);
+    assert_eq!((w.twice, w.after, w.unanswered()), (0, 0, 0));
+    // A branch of the stack triggers after the stack's outcome; then a second outcome.
+    tell(&mut w, &events[3]);
+    assert_eq!(w.after, 1);
+    tell(&mut w, &outcome);
+    assert_eq!(w.twice, 1);
+    // An outcome for a task that was never read.
+    tell(
+        &mut w,
+        &Event::Outcome {
+            stack: None,
+            task: &task,
+            outcome: Outcome::FailedToAddress,
+        },
+    );
+    assert_eq!(w.twice, 2);
+    let v = End {
+        agenda: 0,
+        in_flight: 0,
+        still: 0,
+    }
+    .check(&w);
+    assert_eq!((v.twice, v.after), (2, 1));
+}
+
+#[test]
+fn the_end_of_a_run_flags_a_task_without_outcome_and_a_command_left_in_flight() {
+    let task = Task::Fetch { r: R1, c: C2 };
+    let m = method(&task);
+    let mut w = Watch::default();
+    tell(&mut w, &Event::Read { task: &task });
+    tell(
+        &mut w,
+        &Event::Push {
+            stack: StackId(0),
+            depth: 0,
+            task: &task,
+            method: &m,
+            retry: false,
+        },
+    );
+    let idle = End {
+        agenda: 0,
+        in_flight: 1,
+        still: 0,
+    };
+    let v = idle.check(&w);
+    assert_eq!((v.lost, v.leaked, v.hang), (1, 1, 0));
+    // The same with the stack still there: busy while the engine acts, a hang once it has
+    // not for STUCK steps.
+    let acting = End {
+        agenda: 1,
+        in_flight: 1,
+        still: STUCK - 1,
+    };
+    assert!(acting.busy());
+    assert_eq!(acting.check(&w).total(), 0);
+    let stuck = End {
+        still: STUCK,
+        ..acting
+    };
+    assert_eq!(stuck.check(&w).hang, 1);
+}
+
+/// A platform without a clock that sends one task and never answers a command: the engine has
+/// nothing to time its command out against, so it waits for ever.
+struct Mute {
+    sent: bool,
+}
+
+impl Platform<Fetch> for Mute {
+    type Error = ErrorKind;
+    fn trigger(&mut self, _: CommandId, _: &Command) -> Result<(), ErrorKind> {
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        (!std::mem::replace(&mut self.sent, true))
+            .then_some(Input::Task(Task::Fetch { r: R1, c: C2 }))
+    }
+}
+
+#[test]
+fn an_engine_left_waiting_is_flagged_as_a_hang() {
+    let mut rae = Engine::<Fetch>::with_default_timeout(State::default(), 32);
+    let mut platform = Mute { sent: false };
+    let mut watch = Watch::default();
+    let mut still = 0;
+    for _ in 0..2 * STUCK {
+        let before = watch.acts;
+        rae.step(&mut platform, &mut watch);
+        still = if watch.acts == before { still + 1 } else { 0 };
+    }
+    let end = End {
+        agenda: rae.agenda_len(),
+        in_flight: rae.commands_in_flight(),
+        still,
+    };
+    assert_eq!((end.agenda, end.in_flight), (1, 1));
+    assert_eq!(end.check(&watch).hang, 1);
+}
