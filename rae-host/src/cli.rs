@@ -283,6 +283,10 @@ pub struct Hostile {
     #[arg(long, value_name = "NAME", value_delimiter = ',',
           value_parser = PossibleValuesParser::new(rae_host::hostile::DOMAINS))]
     pub domain: Vec<String>,
+    /// Only these engines: `small` (STACKS 4, DEPTH 8, TRIED 4, COMMANDS 3) or `tight`
+    /// (2, 8, 1, 1).
+    #[arg(long, value_name = "SHAPE", value_delimiter = ',', value_parser = ["small", "tight"])]
+    pub engine: Vec<String>,
     /// The most steps of a run's hostile phase.
     #[arg(long, value_name = "STEPS", default_value_t = rae_host::hostile::Config::default().hostile)]
     pub steps: u32,

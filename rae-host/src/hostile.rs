@@ -72,6 +72,32 @@ pub const COMMANDS: usize = 3;
 /// The engine the campaign drives.
 pub type Engine<D> = Rae<D, STACKS, DEPTH, TRIED, COMMANDS>;
 
+/// The tight engine the campaign drives too: two stacks (a `concurrent!` of two branches
+/// never fits), one tried instance, one command in flight.
+pub type Tight<D> = Rae<D, 2, DEPTH, 1, 1>;
+
+/// Which engine a run drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shape {
+    /// [`Engine`]: `STACKS` 4, `DEPTH` 8, `TRIED` 4, `COMMANDS` 3.
+    Small,
+    /// [`Tight`]: 2, 8, 1, 1.
+    Tight,
+}
+
+impl Shape {
+    /// Both, in the order the table prints them.
+    pub const ALL: [Shape; 2] = [Shape::Small, Shape::Tight];
+
+    /// Its name on the command line and in the table.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Small => "small",
+            Shape::Tight => "tight",
+        }
+    }
+}
+
 /// How a run is played.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Config {
@@ -783,19 +809,37 @@ pub struct Run {
     pub violations: Violations,
 }
 
-/// One run of `case` with `seed`.
-pub fn run<D: WireDomain, W: World<D>>(case: &Case<D, W>, config: &Config, seed: u64) -> Run {
-    run_traced(case, config, seed, &mut ()).0
+/// One run of `case` with `seed`, on the engine of shape `shape`.
+pub fn run<D: WireDomain, W: World<D>>(
+    case: &Case<D, W>,
+    config: &Config,
+    shape: Shape,
+    seed: u64,
+) -> Run {
+    match shape {
+        Shape::Small => {
+            run_traced::<D, W, (), STACKS, DEPTH, TRIED, COMMANDS>(case, config, seed, &mut ()).0
+        }
+        Shape::Tight => run_traced::<D, W, (), 2, DEPTH, 1, 1>(case, config, seed, &mut ()).0,
+    }
 }
 
-/// [`run`], its events told to `trace` too; the engine is handed back as the run left it,
-/// to look at a violation.
-pub fn run_traced<D: WireDomain, W: World<D>, T: Trace<D>>(
+/// [`run`] on an engine of the capacities given, its events told to `trace` too; the engine
+/// is handed back as the run left it, to look at a violation.
+pub fn run_traced<
+    D: WireDomain,
+    W: World<D>,
+    T: Trace<D>,
+    const S: usize,
+    const DP: usize,
+    const TR: usize,
+    const C: usize,
+>(
     case: &Case<D, W>,
     config: &Config,
     seed: u64,
     trace: &mut T,
-) -> (Run, Engine<D>) {
+) -> (Run, Rae<D, S, DP, TR, C>) {
     let mut rng = Rng::new(seed);
     // One run in four starts just before the clock wraps.
     let now = if rng.below(4) == 0 {
@@ -804,24 +848,22 @@ pub fn run_traced<D: WireDomain, W: World<D>, T: Trace<D>>(
         rng.below(1 << 20)
     };
     let mut platform = Hostile::<D, W>::new(&case.pool, rng.next_u64(), config.inputs, now);
-    let mut rae = Engine::<D>::with_default_timeout(case.xi.clone(), config.timeout);
+    let mut rae = Rae::<D, S, DP, TR, C>::with_default_timeout(case.xi.clone(), config.timeout);
     let mut watch = Watch::default();
     let mut v = Violations::default();
     let (mut steps, mut still) = (0, 0);
-    let mut step = |rae: &mut Engine<D>, platform: &mut Hostile<'_, D, W>, v: &mut Violations| {
-        platform.next_step();
-        let before = watch.acts;
-        trace.tick(platform.now);
-        rae.step(platform, &mut (&mut watch, &mut *trace));
-        steps += 1;
-        still = if watch.acts == before { still + 1 } else { 0 };
-        if rae.agenda_len() > STACKS
-            || rae.commands_in_flight() > COMMANDS
-            || platform.running() > COMMANDS
-        {
-            v.capacity += 1;
-        }
-    };
+    let mut step =
+        |rae: &mut Rae<D, S, DP, TR, C>, platform: &mut Hostile<'_, D, W>, v: &mut Violations| {
+            platform.next_step();
+            let before = watch.acts;
+            trace.tick(platform.now);
+            rae.step(platform, &mut (&mut watch, &mut *trace));
+            steps += 1;
+            still = if watch.acts == before { still + 1 } else { 0 };
+            if rae.agenda_len() > S || rae.commands_in_flight() > C || platform.running() > C {
+                v.capacity += 1;
+            }
+        };
     for _ in 0..1 + rng.below(config.hostile.max(1)) {
         step(&mut rae, &mut platform, &mut v);
     }
@@ -861,7 +903,12 @@ thread_local! {
 }
 
 /// One run, a panic caught and counted.
-pub fn guarded<D: WireDomain, W: World<D>>(case: &Case<D, W>, config: &Config, seed: u64) -> Run {
+pub fn guarded<D: WireDomain, W: World<D>>(
+    case: &Case<D, W>,
+    config: &Config,
+    shape: Shape,
+    seed: u64,
+) -> Run {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let previous = std::panic::take_hook();
@@ -872,7 +919,9 @@ pub fn guarded<D: WireDomain, W: World<D>>(case: &Case<D, W>, config: &Config, s
         }));
     });
     QUIET.with(|q| q.set(true));
-    let got = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(case, config, seed)));
+    let got = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        run(case, config, shape, seed)
+    }));
     QUIET.with(|q| q.set(false));
     got.unwrap_or(Run {
         violations: Violations {
@@ -931,11 +980,12 @@ pub const DOMAINS: [&str; 3] = ["fetch", "docks", "door"];
 
 /// The seed of run `k` of domain `d`, drawn from the campaign's seed: a slice of the campaign
 /// (one domain) replays the same runs as the whole.
-pub fn run_seed(seed: u64, domain: &str, k: u32) -> u64 {
+pub fn run_seed(seed: u64, domain: &str, shape: Shape, k: u32) -> u64 {
     let name = domain.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
         (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
     });
     let mut r = Rng::new(seed ^ name);
+    let mut r = Rng::new(r.next_u64() ^ shape as u64);
     let mut r = Rng::new(r.next_u64() ^ u64::from(k));
     r.next_u64()
 }
@@ -978,23 +1028,43 @@ pub fn door() -> Case<domains::door::Domain, DoorWorld> {
 pub fn tally<D: WireDomain, W: World<D>>(
     case: &Case<D, W>,
     config: &Config,
+    shape: Shape,
     seed: u64,
     runs: u32,
 ) -> Tally {
     let mut t = Tally::default();
     for k in 0..runs {
-        let s = run_seed(seed, case.name, k);
-        t.add(k, s, &guarded(case, config, s));
+        let s = run_seed(seed, case.name, shape, k);
+        t.add(k, s, &guarded(case, config, shape, s));
     }
     t
 }
 
-/// Runs `runs` of domain `name` (one of [`DOMAINS`]); `None` for another name.
-pub fn campaign(name: &str, config: &Config, seed: u64, runs: u32) -> Option<Tally> {
+/// Runs `runs` of domain `name` (one of [`DOMAINS`]) on each engine of `shapes`: a tally per
+/// shape; `None` for another name.
+pub fn campaign(
+    name: &str,
+    config: &Config,
+    shapes: &[Shape],
+    seed: u64,
+    runs: u32,
+) -> Option<Vec<Tally>> {
+    fn each<D: WireDomain, W: World<D>>(
+        case: &Case<D, W>,
+        config: &Config,
+        shapes: &[Shape],
+        seed: u64,
+        runs: u32,
+    ) -> Vec<Tally> {
+        shapes
+            .iter()
+            .map(|&shape| tally(case, config, shape, seed, runs))
+            .collect()
+    }
     Some(match name {
-        "fetch" => tally(&fetch(), config, seed, runs),
-        "docks" => tally(&docks(), config, seed, runs),
-        "door" => tally(&door(), config, seed, runs),
+        "fetch" => each(&fetch(), config, shapes, seed, runs),
+        "docks" => each(&docks(), config, shapes, seed, runs),
+        "door" => each(&door(), config, shapes, seed, runs),
         _ => return None,
     })
 }
@@ -1002,8 +1072,8 @@ pub fn campaign(name: &str, config: &Config, seed: u64, runs: u32) -> Option<Tal
 /// The table's heading.
 pub fn heading() -> String {
     let mut h = format!(
-        "{:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
-        "domain", "runs", "steps", "inputs", "read", "done", "trig", "busy"
+        "{:<6} {:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
+        "domain", "engine", "runs", "steps", "inputs", "read", "done", "trig", "busy"
     );
     for (name, _) in Violations::default().named() {
         h.push_str(&format!(" {name:>8}"));
@@ -1012,10 +1082,18 @@ pub fn heading() -> String {
 }
 
 /// One row of the table.
-pub fn line(name: &str, t: &Tally) -> String {
+pub fn line(name: &str, shape: Shape, t: &Tally) -> String {
     let mut l = format!(
-        "{:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
-        name, t.runs, t.steps, t.inputs, t.reads, t.accomplished, t.triggers, t.busy
+        "{:<6} {:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
+        name,
+        shape.name(),
+        t.runs,
+        t.steps,
+        t.inputs,
+        t.reads,
+        t.accomplished,
+        t.triggers,
+        t.busy
     );
     for (_, n) in t.violations.named() {
         l.push_str(&format!(" {n:>8}"));

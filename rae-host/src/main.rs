@@ -701,7 +701,7 @@ fn faults_one_by_one(
 /// The hostile-platform campaign, or the domains asked for: a row per domain, the first
 /// violating run of each, then the totals and the wall time. Exits 1 on any violation.
 fn hostile(slice: &cli::Hostile) -> ExitCode {
-    use rae_host::hostile::{campaign, heading, line, Config, Violations, DOMAINS};
+    use rae_host::hostile::{campaign, heading, line, Config, Shape, Violations, DOMAINS};
     let config = Config {
         hostile: slice.steps,
         inputs: slice.inputs,
@@ -714,14 +714,20 @@ fn hostile(slice: &cli::Hostile) -> ExitCode {
         if !slice.domain.is_empty() && !slice.domain.iter().any(|d| d == name) {
             continue;
         }
-        let Some(t) = campaign(name, &config, slice.seed, slice.runs) else {
+        let shapes: Vec<Shape> = Shape::ALL
+            .into_iter()
+            .filter(|s| slice.engine.is_empty() || slice.engine.iter().any(|e| e == s.name()))
+            .collect();
+        let Some(tallies) = campaign(name, &config, &shapes, slice.seed, slice.runs) else {
             continue;
         };
-        println!("{}", line(name, &t));
-        total.merge(&t.violations);
-        runs += t.runs;
-        if let Some((k, seed)) = t.first {
-            firsts.push(format!("{name}: run {k}, seed {seed:#x}"));
+        for (&shape, t) in shapes.iter().zip(&tallies) {
+            println!("{}", line(name, shape, t));
+            total.merge(&t.violations);
+            runs += t.runs;
+            if let Some((k, seed)) = t.first {
+                firsts.push(format!("{name} {}: run {k}, seed {seed:#x}", shape.name()));
+            }
         }
     }
     for f in &firsts {

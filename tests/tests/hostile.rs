@@ -5,7 +5,7 @@
 use domains::fetch::sim::FetchWorld;
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, LOC1, R1};
 use rae_core::{CommandId, Domain, ErrorKind, Event, Input, Outcome, Platform, StackId, Trace};
-use rae_host::hostile::{self, Config, End, Engine, Hostile, Pool, Watch, STUCK};
+use rae_host::hostile::{self, Config, End, Engine, Hostile, Pool, Shape, Watch, STUCK};
 
 /// Runs per domain: a few hundred, well under a second each in a debug build.
 const RUNS: u32 = 500;
@@ -14,23 +14,26 @@ const RUNS: u32 = 500;
 fn a_slice_of_the_campaign_finds_no_violation() {
     let config = Config::default();
     for name in hostile::DOMAINS {
-        let t = hostile::campaign(name, &config, 7, RUNS).expect("a campaign domain");
-        assert_eq!(t.runs, RUNS, "{name}");
-        assert_eq!(
-            t.violations.total(),
-            0,
-            "{name}: {} (first: {:?})",
-            t.violations,
-            t.first
-        );
-        // The runs did drive the engine: tasks read, commands triggered, some accomplished.
-        assert!(t.reads > u64::from(RUNS), "{name}: {} reads", t.reads);
-        assert!(
-            t.triggers > u64::from(RUNS),
-            "{name}: {} triggers",
-            t.triggers
-        );
-        assert!(t.accomplished > 0, "{name}: none accomplished");
+        let tallies = hostile::campaign(name, &config, &Shape::ALL, 7, RUNS).expect("a domain");
+        for (shape, t) in Shape::ALL.iter().zip(tallies) {
+            let name = format!("{name} {}", shape.name());
+            assert_eq!(t.runs, RUNS, "{name}");
+            assert_eq!(
+                t.violations.total(),
+                0,
+                "{name}: {} (first: {:?})",
+                t.violations,
+                t.first
+            );
+            // The runs did drive the engine: tasks read, commands triggered, some accomplished.
+            assert!(t.reads > u64::from(RUNS), "{name}: {} reads", t.reads);
+            assert!(
+                t.triggers > u64::from(RUNS),
+                "{name}: {} triggers",
+                t.triggers
+            );
+            assert!(t.accomplished > 0, "{name}: none accomplished");
+        }
     }
 }
 
@@ -39,10 +42,10 @@ fn a_run_replays_the_same_from_its_seed() {
     let case = hostile::docks();
     let config = Config::default();
     for k in 0..20 {
-        let seed = hostile::run_seed(3, case.name, k);
+        let seed = hostile::run_seed(3, case.name, Shape::Small, k);
         assert_eq!(
-            hostile::run(&case, &config, seed),
-            hostile::run(&case, &config, seed)
+            hostile::run(&case, &config, Shape::Small, seed),
+            hostile::run(&case, &config, Shape::Small, seed)
         );
     }
 }
