@@ -30,7 +30,12 @@
 //! - **twice**: an external task got a second outcome, an outcome named a task that was
 //!   never read, or the platform was told of more or fewer outcomes than the trace;
 //! - **after**: a command was triggered for a stack (or one of its branches) after the
-//!   stack's outcome;
+//!   stack's outcome, or anything else was done for it (a push, a retry, a status looked at,
+//!   a command cancelled...);
+//! - **crossed**: a stack looked at the status of a command triggered for another stack (as
+//!   an entry still waiting for an id the engine has since given to another command would),
+//!   or of a command the engine had no record of (the engine's "untracked", which the
+//!   platform never sent for it);
 //! - **hang**: the agenda was not empty at the end of the quiet phase ([`Config::quiet`]
 //!   steps) and the engine had not acted (pushed, popped, retried, triggered, output) in its
 //!   last [`STUCK`] steps, with a default command timeout ([`Config::timeout`]) so that a
@@ -323,6 +328,8 @@ pub struct Hostile<'a, D: Domain, W> {
     outbox: VecDeque<Input<D>>,
     /// Triggers of an id still running: doubled actions.
     pub doubled: u32,
+    /// The ids it said were untracked ([`Reason::Untracked`]).
+    pub untracked: HashSet<CommandId>,
     /// Inputs sent.
     pub sent_inputs: u32,
     /// Outcomes the engine reported.
@@ -348,6 +355,7 @@ impl<'a, D: Domain, W: World<D>> Hostile<'a, D, W> {
             last_final: None,
             outbox: VecDeque::new(),
             doubled: 0,
+            untracked: HashSet::new(),
             sent_inputs: 0,
             reported: 0,
         }
@@ -421,6 +429,9 @@ impl<'a, D: Domain, W: World<D>> Hostile<'a, D, W> {
 
     /// Sends `status` for `id`: a final one ends the command as the platform sees it.
     fn answer(&mut self, id: CommandId, status: Status) -> Input<D> {
+        if status == Status::Failed(Reason::Untracked) {
+            self.untracked.insert(id);
+        }
         if status != Status::Running {
             self.running.remove(&id);
             self.last_final = Some((id, status));
@@ -539,8 +550,10 @@ pub struct Violations {
     pub capacity: u32,
     /// A second outcome for a task, or an outcome for a task never read.
     pub twice: u32,
-    /// A command triggered for a stack after its outcome.
+    /// Something done for a stack after its outcome.
     pub after: u32,
+    /// A stack read the status of a command triggered for another.
+    pub crossed: u32,
     /// The agenda not empty at the end of the quiet phase.
     pub hang: u32,
     /// A task read that never got an outcome, the agenda empty.
@@ -551,13 +564,14 @@ pub struct Violations {
 
 impl Violations {
     /// Each violation's name and count.
-    pub fn named(&self) -> [(&'static str, u32); 8] {
+    pub fn named(&self) -> [(&'static str, u32); 9] {
         [
             ("panic", self.panic),
             ("doubled", self.doubled),
             ("capacity", self.capacity),
             ("twice", self.twice),
             ("after", self.after),
+            ("crossed", self.crossed),
             ("hang", self.hang),
             ("lost", self.lost),
             ("leaked", self.leaked),
@@ -576,6 +590,7 @@ impl Violations {
         self.capacity += other.capacity;
         self.twice += other.twice;
         self.after += other.after;
+        self.crossed += other.crossed;
         self.hang += other.hang;
         self.lost += other.lost;
         self.leaked += other.leaked;
@@ -589,6 +604,7 @@ impl Violations {
         self.capacity += one(run.capacity);
         self.twice += one(run.twice);
         self.after += one(run.after);
+        self.crossed += one(run.crossed);
         self.hang += one(run.hang);
         self.lost += one(run.lost);
         self.leaked += one(run.leaked);
@@ -611,8 +627,9 @@ impl fmt::Display for Violations {
     }
 }
 
-/// What a run's events are checked for: each external task read gets at most one outcome, and
-/// no command is triggered for a stack after its outcome.
+/// What a run's events are checked for: each external task read gets at most one outcome,
+/// nothing is done for a stack after its outcome, and a stack reads the statuses of its own
+/// commands alone.
 #[derive(Debug, Default)]
 pub struct Watch {
     /// A task was read and neither put on the agenda nor given an outcome yet.
@@ -621,6 +638,8 @@ pub struct Watch {
     roots: HashMap<StackId, u32>,
     /// The stack each sub-stack branched from.
     parent: HashMap<StackId, StackId>,
+    /// The stack each command id was last triggered for.
+    owner: HashMap<CommandId, StackId>,
     /// Tasks read.
     pub reads: u32,
     /// Outcomes output.
@@ -633,8 +652,14 @@ pub struct Watch {
     pub acts: u32,
     /// A second outcome, or one for no task read.
     pub twice: u32,
-    /// Triggers after the stack's outcome.
+    /// Events where the engine acted on a stack (pushed, triggered, retried, looked at a
+    /// status, cancelled...) after the stack's outcome.
     pub after: u32,
+    /// Statuses a stack looked at of a command triggered for another stack.
+    pub crossed: u32,
+    /// The ids whose status a stack saw as "untracked": the engine's word for a command it
+    /// holds no record of, unless the platform said so itself.
+    pub untracked: Vec<CommandId>,
     /// Tasks read without an outcome when the reading ended (a defect only once the agenda is
     /// empty).
     pub lost: u32,
@@ -661,6 +686,16 @@ impl Watch {
 
     /// One event of the engine.
     pub fn see<D: Domain>(&mut self, event: &Event<'_, D>) {
+        // The engine does nothing more for a stack once it has output the stack's outcome:
+        // no push, trigger, retry, status, cancel... (a new external task's first push names
+        // a fresh stack).
+        let new_root = self.reading && matches!(event, Event::Push { depth: 0, .. });
+        if let Some(stack) = acting(event).filter(|_| !new_root) {
+            let root = self.root(stack);
+            if self.roots.get(&root).is_some_and(|n| *n > 0) {
+                self.after += 1;
+            }
+        }
         match *event {
             Event::Read { .. } => {
                 // A read always ends in the same call: an outcome or a stack.
@@ -716,12 +751,20 @@ impl Watch {
                     }
                 }
             }
-            Event::Trigger { stack, .. } => {
+            Event::Trigger { stack, id, .. } => {
                 self.triggers += 1;
-                let root = self.root(stack);
-                if self.roots.get(&root).is_some_and(|n| *n > 0) {
-                    self.after += 1;
+                self.owner.insert(id, stack);
+            }
+            // A stack waits for the commands it triggered: a status it looks at is of one of
+            // them (an entry left waiting for an id since given to another stack would not).
+            Event::Status { stack, id, status } => {
+                if self.owner.get(&id).is_some_and(|s| *s != stack) {
+                    self.crossed += 1;
                 }
+                if status == Status::Failed(Reason::Untracked) {
+                    self.untracked.push(id);
+                }
+                return;
             }
             Event::Push { .. }
             | Event::Pop { .. }
@@ -735,6 +778,27 @@ impl Watch {
         }
         self.acts += 1;
     }
+}
+
+/// The stack an event says the engine acted on, if it names one.
+fn acting<D: Domain>(event: &Event<'_, D>) -> Option<StackId> {
+    Some(match *event {
+        Event::Push { stack, .. }
+        | Event::Assign { stack, .. }
+        | Event::Trigger { stack, .. }
+        | Event::Status { stack, .. }
+        | Event::TriggerFailed { stack, .. }
+        | Event::Fail { stack, .. }
+        | Event::NoCandidate { stack, .. }
+        | Event::Retry { stack, .. }
+        | Event::GoalReached { stack, .. }
+        | Event::Cancel { stack, .. }
+        | Event::Split { stack, .. }
+        | Event::Joined { stack }
+        | Event::Suspended { stack, .. }
+        | Event::Pop { stack, .. } => stack,
+        _ => return None,
+    })
 }
 
 impl<D: Domain> Trace<D> for Watch {
@@ -783,6 +847,7 @@ impl End {
             leaked: u32::from(idle && self.in_flight > 0),
             twice: watch.twice,
             after: watch.after,
+            crossed: watch.crossed,
             ..Violations::default()
         }
     }
@@ -882,6 +947,13 @@ pub fn run_traced<
     let busy = end.busy();
     v.merge(&end.check(&watch));
     v.doubled += platform.doubled;
+    // A stack that saw a command untracked which the platform never said was waited for a
+    // command the engine no longer had: it should have been told of its end.
+    v.crossed += watch
+        .untracked
+        .iter()
+        .filter(|id| !platform.untracked.contains(id))
+        .count() as u32;
     // Each outcome is traced and reported to the platform: the two counts agree.
     v.twice += u32::from(platform.reported != watch.outcomes);
     let run = Run {

@@ -1,6 +1,9 @@
 //! The hostile-platform campaign's slice: seeded runs of the engine against a platform that
 //! sends it anything (`rae-host hostile` runs the whole), and the checks shown to fail on
 //! what they are meant to catch, so that their zero means something.
+//!
+//! `rae-host hostile --domain NAME --engine SHAPE --runs N --seed S` prints the first run with a
+//! violation and its seed; `hostile::run_traced` replays it with a trace of one's own.
 
 use domains::fetch::sim::FetchWorld;
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, LOC1, R1};
@@ -144,6 +147,16 @@ fn the_watch_flags_a_second_outcome_and_a_trigger_after_the_first() {
     assert_eq!(w.after, 1);
     tell(&mut w, &outcome);
     assert_eq!(w.twice, 1);
+    // Another stack looks at the status of s2's command.
+    tell(
+        &mut w,
+        &Event::Status {
+            stack: StackId(9),
+            id: CommandId(0),
+            status: rae_core::Status::Done,
+        },
+    );
+    assert_eq!(w.crossed, 1);
     // An outcome for a task that was never read.
     tell(
         &mut w,
@@ -160,7 +173,7 @@ fn the_watch_flags_a_second_outcome_and_a_trigger_after_the_first() {
         still: 0,
     }
     .check(&w);
-    assert_eq!((v.twice, v.after), (2, 1));
+    assert_eq!((v.twice, v.after, v.crossed), (2, 1, 1));
 }
 
 #[test]
