@@ -53,6 +53,8 @@
 
 use domains::door::sim::DoorWorld;
 use domains::fetch::sim::FetchWorld;
+use domains::sensing::sim::SensingWorld;
+use domains::slippery::sim::SlipperyWorld;
 use rae_core::acting::sim::{ModelWorld, World};
 use rae_core::plan::Rng;
 use rae_core::wire::{Reader, WireDomain};
@@ -1047,8 +1049,11 @@ impl Tally {
     }
 }
 
-/// The domains the campaign plays.
-pub const DOMAINS: [&str; 3] = ["fetch", "docks", "door"];
+/// The domains the campaign plays. Not the chargeable robot: its `wait_until` waits for a
+/// fact only another stack (or the platform) makes true, so a hostile fact can leave it
+/// waiting for ever without the engine at fault; nor the blocks, whose objects are counted
+/// per problem.
+pub const DOMAINS: [&str; 5] = ["fetch", "docks", "door", "slippery", "sensing"];
 
 /// The seed of run `k` of domain `d`, drawn from the campaign's seed: a slice of the campaign
 /// (one domain) replays the same runs as the whole.
@@ -1096,6 +1101,28 @@ pub fn door() -> Case<domains::door::Domain, DoorWorld> {
     }
 }
 
+/// The slippery docks, from one of its generated problems, its commands slipping as its world
+/// draws.
+pub fn slippery() -> Case<domains::slippery::Domain, SlipperyWorld> {
+    Case {
+        name: "slippery",
+        xi: domains::slippery::sim::generate(1).0,
+        world: |xi| SlipperyWorld::new(xi.clone(), 1),
+        pool: Pool::new(),
+    }
+}
+
+/// Fetch with unreliable sensing, from one of its generated problems (the actor not knowing
+/// where the container is), its looks failing as its world draws.
+pub fn sensing() -> Case<domains::sensing::Domain, SensingWorld> {
+    Case {
+        name: "sensing",
+        xi: domains::sensing::sim::generate(1).0,
+        world: |xi| SensingWorld::new(xi.clone(), 1),
+        pool: Pool::new(),
+    }
+}
+
 /// Runs `0..runs` of `case`, with the campaign's `seed`.
 pub fn tally<D: WireDomain, W: World<D>>(
     case: &Case<D, W>,
@@ -1137,6 +1164,8 @@ pub fn campaign(
         "fetch" => each(&fetch(), config, shapes, seed, runs),
         "docks" => each(&docks(), config, shapes, seed, runs),
         "door" => each(&door(), config, shapes, seed, runs),
+        "slippery" => each(&slippery(), config, shapes, seed, runs),
+        "sensing" => each(&sensing(), config, shapes, seed, runs),
         _ => return None,
     })
 }
@@ -1144,7 +1173,7 @@ pub fn campaign(
 /// The table's heading.
 pub fn heading() -> String {
     let mut h = format!(
-        "{:<6} {:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
+        "{:<8} {:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
         "domain", "engine", "runs", "steps", "inputs", "read", "done", "trig", "busy"
     );
     for (name, _) in Violations::default().named() {
@@ -1156,7 +1185,7 @@ pub fn heading() -> String {
 /// One row of the table.
 pub fn line(name: &str, shape: Shape, t: &Tally) -> String {
     let mut l = format!(
-        "{:<6} {:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
+        "{:<8} {:<6} {:>6} {:>9} {:>9} {:>7} {:>7} {:>8} {:>5} |",
         name,
         shape.name(),
         t.runs,
