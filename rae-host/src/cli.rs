@@ -118,9 +118,10 @@ pub enum Command {
     /// The hostile-platform campaign: seeded runs of the engine in process against a platform
     /// that sends random tasks, statuses (for commands it got and ids it never got, twice),
     /// facts in and out of range, cancels, suspends, resumes and deadlines, refuses triggers
-    /// and jumps its clock, then turns quiet; a row per domain of the violations found
-    /// (panics, doubled commands, capacities exceeded, second outcomes, triggers after an
-    /// outcome, hangs, lost outcomes, leaked commands). Exits 1 on any.
+    /// and jumps its clock, then turns quiet; a row per domain and engine of the violations
+    /// found (panics, doubled commands, capacities exceeded, second outcomes, actions after an
+    /// outcome, statuses crossed between stacks, hangs, lost outcomes, leaked commands).
+    /// Exits 1 on any.
     Hostile(Hostile),
     /// Per domain: the work per resume, per Instances call and per Progress and step, and the
     /// bytes of its state, frames, engine and planners.

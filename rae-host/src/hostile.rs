@@ -10,7 +10,7 @@
 //!   never got, a final status sent again, facts (in range, and out of range where the fact's
 //!   type lets a value be out of range), and cancels, suspends, resumes and deadlines for tasks
 //!   it sent or never sent. Its `trigger` sometimes refuses, and its clock jumps forward by
-//!   random amounts, across the wrap of `u32` in some runs (less than 2^31 ticks in all: the
+//!   random amounts, across the wrap of `u32` in some runs (less than 2^30 ticks in all: the
 //!   engine compares ticks less than 2^31 apart, as [`Platform::now`] says).
 //! - **quiet**: the platform resumes what it suspended and becomes a well-behaved one: each
 //!   command triggered is carried out on the next poll by the domain's simulated world, set to
@@ -314,6 +314,8 @@ pub struct Hostile<'a, D: Domain, W> {
     budget: u32,
     /// Whether the clock's one long jump is still to come.
     leap: bool,
+    /// How far the clock has moved in the hostile phase.
+    moved: u32,
     /// The quiet phase's world, once it has begun.
     world: Option<W>,
     /// The commands running as the platform sees them: triggered, neither answered with a
@@ -349,6 +351,7 @@ impl<'a, D: Domain, W: World<D>> Hostile<'a, D, W> {
             now,
             budget: 0,
             leap: true,
+            moved: 0,
             world: None,
             running: BTreeMap::new(),
             triggered: Vec::new(),
@@ -374,8 +377,9 @@ impl<'a, D: Domain, W: World<D>> Hostile<'a, D, W> {
         let Some(world) = self.world.as_mut() else {
             self.budget = self.rng.below(self.inputs + 1);
             // The engine compares ticks less than 2^31 apart (a command may not run, nor a
-            // deadline lie ahead, for longer): a run's clock moves less than that in all, by
-            // jumps of up to 2^24 ticks and one of up to 2^30.
+            // deadline lie ahead, for longer): the hostile phase's clock moves less than
+            // 2^30 in all (the quiet phase's a few ticks a step), by jumps of up to 2^24
+            // ticks and one long one.
             let jump = match self.rng.below(10) {
                 0..=2 => 0,
                 3..=6 => 1 + self.rng.below(4),
@@ -383,10 +387,12 @@ impl<'a, D: Domain, W: World<D>> Hostile<'a, D, W> {
                 8 => self.rng.below(1 << 24),
                 _ if self.leap => {
                     self.leap = false;
-                    self.rng.below(1 << 30)
+                    self.rng.below(1 << 29)
                 }
                 _ => 0,
-            };
+            }
+            .min(((1 << 30) - 1) - self.moved);
+            self.moved += jump;
             self.now = self.now.wrapping_add(jump);
             return;
         };
