@@ -472,9 +472,11 @@ impl<'a, D: Domain, W: World<D>> Hostile<'a, D, W> {
                 let status = self.status();
                 self.answer(id, status)
             }
+            // The latest final status again: if its id has since been triggered again, this
+            // ends that command too, as the platform sees it.
             9 => {
                 let (id, status) = self.last_final?;
-                Input::Status(id, status)
+                self.answer(id, status)
             }
             10 | 11 => Input::Fact(pick2(rng, &self.pool.facts)?.clone()),
             12 => Input::Fact(pick2(rng, &self.pool.wild)?.clone()),
