@@ -20,7 +20,10 @@
 //!   top(p) != c`) end only on the facts a command reports, so a platform that reports none
 //!   keeps them acting for ever, which is the domain's right and not a hang.
 //!
-//! Each run is checked for these violations, counted per domain:
+//! The domains are fetch, the slides' docks, the door, the slippery docks and fetch with
+//! unreliable sensing ([`DOMAINS`]), each on two engines ([`Shape`]): a small one and a tight
+//! one whose capacities run out all the time. Each run is checked for these violations,
+//! counted per domain and engine (the runs that had each):
 //!
 //! - **panic**: the engine panicked (caught per run);
 //! - **doubled**: a command id was triggered while a command with that id still ran, as the
@@ -157,7 +160,7 @@ pub struct Pool<D: Domain> {
 
 /// The byte values a pool's values are built from: small numbers (tags, object numbers,
 /// small integers) and the edges of a byte's range, so a field's range edges come up.
-const BYTES: [u8; 44] = {
+pub const BYTES: [u8; 44] = {
     let mut b = [0u8; 44];
     let mut k = 0;
     while k < 40 {
