@@ -4,7 +4,7 @@
 //! as before there were boards; this module adds the others beside it.
 
 use crate::qemu::QEMU;
-use crate::remote::{self, fresh_session, serve_free, StdIo, WireReport};
+use crate::remote::{self, fresh_session, serve_free, Paced, StdIo, WireReport};
 use domains::door::sim::{DoorWorld, Scenario as DoorScenario};
 use domains::door::Domain as Door;
 use domains::fetch::sim::Scenario as FetchScenario;
@@ -272,7 +272,8 @@ pub fn play(board: Board, names: &[String]) -> io::Result<bool> {
 /// Plays the door `scenario` for a free-running engine at the other end of `transport`, one
 /// simulator tick every [`remote::FREE_TICK`], for at most `max_ticks`, as [`serve_free`] does for fetch:
 /// the session opened (hellos until the engine's comes), the inputs due sent as they come, the
-/// engine's triggers answered when they arrive, and the end said until the engine answers it.
+/// engine's triggers answered when they arrive, nothing said again within [`remote::PACE`],
+/// and the end said until the engine answers it.
 pub fn serve_free_door<T: Transport>(
     transport: T,
     scenario: &DoorScenario,
@@ -280,7 +281,8 @@ pub fn serve_free_door<T: Transport>(
 ) -> io::Result<WireReport> {
     let sim: Sim<'_, Door, DoorWorld> = Sim::new(scenario.world(), scenario.script())
         .map_err(|e| io::Error::other(format!("{e:?}")))?;
-    let mut end: Endpoint<Door, T, _> = Endpoint::new(transport, sim).with_session(fresh_session());
+    let mut end: Endpoint<Door, Paced<T>, _> =
+        Endpoint::new(Paced::new(transport), sim).with_session(fresh_session());
     remote::open(&mut end, Duration::from_secs(20))?;
     remote::sent(end.hello())?;
     // A door scenario is one task.

@@ -13,8 +13,8 @@ use rae_core::acting::sim::Sim;
 use rae_core::acting::sim::World;
 use rae_core::wire::endpoint::{Endpoint, Event};
 use rae_core::wire::lockstep::END;
-use rae_core::wire::{Message, Transport, WireDomain};
-use rae_core::{Domain, Platform, Reason};
+use rae_core::wire::{Dropped, Message, Transport, WireDomain};
+use rae_core::{Domain, ErrorKind, Platform, Reason};
 use std::io::{self, Read, Write};
 use std::time::{Duration, Instant};
 
@@ -87,6 +87,55 @@ impl<S: Write> embedded_io::Write for StdIo<S> {
         self.stream
             .flush()
             .map_err(|_| embedded_io::ErrorKind::Other)
+    }
+}
+
+/// The shortest time between two sendings of the same frame by the host's end of a
+/// free-running run ([`Paced`]): five of the engine's ticks, so a frame lost on the way still
+/// goes again ten times within the firmware's command timeout (50 ticks) and twenty within its
+/// silence (100).
+pub const PACE: Duration = Duration::from_millis(50);
+
+/// A transport that says no frame again within [`PACE`] of saying it, so that what the host
+/// says again cannot outrun a slow line. The platform's end says its window again at every
+/// acknowledgement that does not move it on, and the engine acknowledges every repeat it
+/// reads: on a line slower than that (QEMU's UART takes a byte per turn of its main loop, a few
+/// bytes a millisecond on a loaded machine, and its socket holds whatever it has not taken),
+/// each repeat read brought the window again behind it, the queue grew by the second, and a
+/// command's status waited in it past the firmware's command timeout. A frame said again is the
+/// same bytes (a sequenced one has its number), so one still on its way says all it would.
+pub struct Paced<T> {
+    inner: T,
+    /// The frames said within the last [`PACE`], and when.
+    said: Vec<(Vec<u8>, Instant)>,
+}
+
+impl<T> Paced<T> {
+    /// Paces what is said over `inner`.
+    pub fn new(inner: T) -> Self {
+        Paced {
+            inner,
+            said: Vec::new(),
+        }
+    }
+}
+
+impl<T: Transport> Transport for Paced<T> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        let now = Instant::now();
+        self.said.retain(|(_, at)| now.duration_since(*at) < PACE);
+        if self.said.iter().any(|(m, _)| m == message) {
+            return Ok(());
+        }
+        self.inner.send(message)?;
+        self.said.push((message.to_vec(), now));
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.inner.receive()
     }
 }
 
@@ -298,14 +347,15 @@ pub const FREE_TICK: Duration = Duration::from_millis(10);
 
 /// Plays `scenario` for a free-running engine at the other end of `transport`, one simulator
 /// tick every [`FREE_TICK`], for at most `max_ticks`: the inputs due go out as they come, and
-/// the engine's triggers and outcomes are answered when they arrive. Lines carry the host's
-/// ticks, which are not the engine's: compare them with [`same_commands_and_outcomes`].
+/// the engine's triggers and outcomes are answered when they arrive; nothing is said again
+/// within [`PACE`] ([`Paced`]). Lines carry the host's ticks, which are not the engine's:
+/// compare them with [`same_commands_and_outcomes`].
 pub fn serve_free<T: Transport>(
     transport: T,
     scenario: &Scenario,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
-    let end = start(transport, scenario, Duration::from_secs(20))?;
+    let end = start(Paced::new(transport), scenario, Duration::from_secs(20))?;
     play_free(end, scenario.tasks.len(), max_ticks)
 }
 
@@ -505,7 +555,6 @@ where
 mod tests {
     use super::*;
     use domains::fetch::sim::SENSOR_FAILURE;
-    use rae_core::wire::Dropped;
     use std::cell::Cell;
     use std::rc::Rc;
 
@@ -559,5 +608,36 @@ mod tests {
         // Said again while heartbeats came, and no more once answered (a wait that went on
         // to its end would have said it every resend).
         assert_eq!(ends.get(), 2);
+    }
+
+    /// A transport that keeps what it is asked to send.
+    #[derive(Default)]
+    struct Kept(Vec<Vec<u8>>);
+
+    impl Transport for Kept {
+        const MAX_MESSAGE: usize = 32;
+
+        fn send(&mut self, bytes: &[u8]) -> Result<(), rae_core::ErrorKind> {
+            self.0.push(bytes.to_vec());
+            Ok(())
+        }
+
+        fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+            None
+        }
+    }
+
+    #[test]
+    fn a_frame_is_said_again_only_after_the_pace() {
+        let mut paced = Paced::new(Kept::default());
+        for _ in 0..5 {
+            paced.send(b"window").unwrap();
+            paced.send(b"ack 3").unwrap();
+        }
+        paced.send(b"ack 4").unwrap();
+        assert_eq!(paced.inner.0, [&b"window"[..], b"ack 3", b"ack 4"]);
+        std::thread::sleep(PACE);
+        paced.send(b"window").unwrap();
+        assert_eq!(paced.inner.0.len(), 4);
     }
 }
