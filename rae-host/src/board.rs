@@ -291,19 +291,21 @@ pub fn serve_free_door<T: Transport>(
 
 /// Whether a free-running door run did what the in-process run did, timing aside: the same
 /// outcome, and the same commands in the same order unless a fact was told at a tick (then
-/// what the engine had done by that tick differs, and the outcome alone is compared).
+/// what the engine had done by that tick differs, and the outcome alone is compared); a
+/// cancellation that crossed its command's end on the wire ([`remote::CROSSED`]) may stand for
+/// one the in-process run gave or for none ([`remote::same_commands_in_order`]).
 pub fn same_door_commands_and_outcomes(
     remote: &[(u32, String)],
     local: &[(u32, String)],
     scenario: &DoorScenario,
 ) -> bool {
-    let is_command = |l: &str| l.starts_with("trigger ") || l.starts_with("cancel ");
     let part = |l: &[(u32, String)], commands: bool| {
         l.iter()
-            .filter(|(_, s)| is_command(s) == commands)
+            .filter(|(_, s)| remote::is_command(s) == commands)
             .map(|(_, s)| s.clone())
             .collect::<Vec<_>>()
     };
     part(remote, false) == part(local, false)
-        && (!scenario.told.is_empty() || part(remote, true) == part(local, true))
+        && (!scenario.told.is_empty()
+            || remote::same_commands_in_order(&part(remote, true), &part(local, true)))
 }

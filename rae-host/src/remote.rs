@@ -14,7 +14,7 @@ use rae_core::acting::sim::World;
 use rae_core::wire::endpoint::{Endpoint, Event};
 use rae_core::wire::lockstep::END;
 use rae_core::wire::{Dropped, Message, Transport, WireDomain};
-use rae_core::{Domain, ErrorKind, Platform, Reason};
+use rae_core::{CommandId, Domain, ErrorKind, Input, Platform, Reason, Status};
 use std::io::{self, Read, Write};
 use std::time::{Duration, Instant};
 
@@ -369,12 +369,24 @@ pub(crate) fn play_free<D: WireDomain, T: Transport, W: World<D>>(
     max_ticks: u32,
 ) -> io::Result<WireReport> {
     let mut report = WireReport::default();
+    // The commands whose end (a final status) has been sent: a cancellation of one of them
+    // crossed it on the wire.
+    let mut ended: Vec<CommandId> = Vec::new();
     for tick in 0..=max_ticks {
         let due = Instant::now() + FREE_TICK;
-        sent(end.forward())?;
+        forward(&mut end, &mut ended)?;
         while Instant::now() < due {
             match end.receive() {
-                Some(event) => record(&mut report, tick, event),
+                Some(Event::Cancel { id }) if ended.contains(&id) => {
+                    report.lines.push((tick, format!("cancel {id}{CROSSED}")))
+                }
+                Some(event) => {
+                    if let Event::Trigger { id, .. } = &event {
+                        // An id used again is a new command.
+                        ended.retain(|e| e != id);
+                    }
+                    record(&mut report, tick, event)
+                }
                 None => std::thread::sleep(Duration::from_micros(200)),
             }
         }
@@ -390,6 +402,54 @@ pub(crate) fn play_free<D: WireDomain, T: Transport, W: World<D>>(
         sim.tick();
     }
     Err(io::Error::other("the scenario did not finish in time"))
+}
+
+/// What a cancellation's line ends with when the engine cancelled a command whose end the host
+/// had already sent: the two crossed on the wire. The engine decided on what it had heard so
+/// far, which a free-running engine may hear a step apart (a command's facts in one step, its
+/// status the next: a goal that then holds cancels the command that made it hold), where the
+/// in-process run hears them at once and has nothing left to cancel.
+pub const CROSSED: &str = " (after its end)";
+
+/// Whether a wire line is one of the engine's commands: a trigger or a cancellation.
+pub fn is_command(line: &str) -> bool {
+    line.starts_with("trigger ") || line.starts_with("cancel ")
+}
+
+/// Whether the commands a free-running run gave, `remote`, are the in-process run's, `local`,
+/// in the same order. A cancellation that crossed its command's end ([`CROSSED`]) stands for
+/// the same cancellation in `local` if that comes next (the in-process run cancelled the command
+/// too, before its end), or for none (it heard the end with the rest and had nothing to cancel).
+pub fn same_commands_in_order(remote: &[String], local: &[String]) -> bool {
+    let mut local = local.iter().peekable();
+    for r in remote {
+        if let Some(cancel) = r.strip_suffix(CROSSED) {
+            local.next_if(|l| *l == cancel);
+        } else if local.next() != Some(r) {
+            return false;
+        }
+    }
+    local.next().is_none()
+}
+
+/// Sends the engine the inputs the platform has ready, as [`Endpoint::forward`] does, noting in
+/// `ended` the commands whose final status went out.
+fn forward<D: WireDomain, T: Transport, W: World<D>>(
+    end: &mut Endpoint<D, T, Sim<'_, D, W>>,
+    ended: &mut Vec<CommandId>,
+) -> io::Result<()> {
+    while !end.session().is_full() {
+        let Some(input) = end.platform().poll() else {
+            break;
+        };
+        if let Input::Status(id, status) = &input {
+            if *status != Status::Running && !ended.contains(id) {
+                ended.push(*id);
+            }
+        }
+        sent(end.send(&Message::from_input(input)))?;
+    }
+    Ok(())
 }
 
 fn record<D: WireDomain>(report: &mut WireReport, tick: u32, event: Event<D>) {
@@ -413,13 +473,14 @@ fn record<D: WireDomain>(report: &mut WireReport, tick: u32, event: Event<D>) {
 /// outcomes, and the same commands in the same order. Where time decides what the engine sees
 /// the commands are compared less: with several tasks on the agenda their commands interleave
 /// as time falls (the same commands, ids aside, in any order); with facts or controls told at
-/// a tick, what the engine had done by then differs (the outcomes alone).
+/// a tick, what the engine had done by then differs (the outcomes alone); a cancellation that
+/// crossed its command's end on the wire ([`CROSSED`]) may stand for one the in-process run
+/// gave or for none ([`same_commands_in_order`]).
 pub fn same_commands_and_outcomes(
     remote: &[(u32, String)],
     local: &[(u32, String)],
     scenario: &Scenario,
 ) -> bool {
-    let is_command = |l: &str| l.starts_with("trigger ") || l.starts_with("cancel ");
     let part = |l: &[(u32, String)], commands: bool| {
         l.iter()
             .filter(|(_, s)| is_command(s) == commands)
@@ -438,7 +499,7 @@ pub fn same_commands_and_outcomes(
     }
     let (a, b) = (part(remote, true), part(local, true));
     if scenario.tasks.len() == 1 {
-        return a == b;
+        return same_commands_in_order(&a, &b);
     }
     let unnumbered = |v: Vec<String>| {
         sorted(
@@ -450,7 +511,18 @@ pub fn same_commands_and_outcomes(
                 .collect(),
         )
     };
-    unnumbered(a) == unnumbered(b)
+    let (crossed, given): (Vec<_>, Vec<_>) = a.into_iter().partition(|s| s.ends_with(CROSSED));
+    // The same commands, ids aside, but for cancellations the crossed ones may stand for.
+    let mut left = unnumbered(b);
+    for c in unnumbered(given) {
+        match left.iter().position(|l| *l == c) {
+            Some(k) => {
+                left.remove(k);
+            }
+            None => return false,
+        }
+    }
+    left.len() <= crossed.len() && left.iter().all(|l| l == "cancel")
 }
 
 /// Runs the fetch engine free-running on its own thread over `engine` (a tick every
@@ -554,7 +626,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use domains::fetch::sim::SENSOR_FAILURE;
+    use domains::fetch::sim::{EMERGENCY, GOAL_SEARCH, SENSOR_FAILURE};
     use std::cell::Cell;
     use std::rc::Rc;
 
@@ -608,6 +680,81 @@ mod tests {
         // Said again while heartbeats came, and no more once answered (a wait that went on
         // to its end would have said it every resend).
         assert_eq!(ends.get(), 2);
+    }
+
+    fn lines(v: &[&str]) -> Vec<(u32, String)> {
+        v.iter().map(|l| (0, l.to_string())).collect()
+    }
+
+    /// goal-search as the firmware ran it on a loaded machine: pos(c2) heard a step before
+    /// perceive(loc2)'s end, so the goal held and the perceive was cancelled after its end had
+    /// been sent.
+    const GOAL_SEARCH_CROSSED: &[&str] = &[
+        "trigger move_to(r1, loc1) #0",
+        "trigger perceive(loc1) #1",
+        "trigger move_to(r1, loc2) #2",
+        "trigger perceive(loc2) #3",
+        "cancel #3 (after its end)",
+        "trigger take(r1, c2, loc2) #4",
+        "accomplished fetch_by_goal(r1, c2)",
+    ];
+
+    #[test]
+    fn a_cancellation_that_crossed_its_commands_end_is_not_a_different_command() {
+        let local = wire_lines(crate::run::fetch(&GOAL_SEARCH, 200).recorder.stamped());
+        assert!(!local.iter().any(|(_, l)| l.starts_with("cancel ")));
+        let crossed = lines(GOAL_SEARCH_CROSSED);
+        assert!(same_commands_and_outcomes(&crossed, &local, &GOAL_SEARCH));
+        // The same cancellation of a command the host had not ended is one the in-process
+        // run did not give.
+        let given: Vec<_> = crossed
+            .iter()
+            .map(|(t, l)| (*t, l.replace(CROSSED, "")))
+            .collect();
+        assert!(!same_commands_and_outcomes(&given, &local, &GOAL_SEARCH));
+        // Nor does a crossed one excuse any other command.
+        let mut other = crossed.clone();
+        other[5].1 = "trigger take(r1, c2, loc3) #4".into();
+        assert!(!same_commands_and_outcomes(&other, &local, &GOAL_SEARCH));
+    }
+
+    #[test]
+    fn a_crossed_cancellation_stands_for_the_same_one_or_for_none() {
+        let v = |l: &[&str]| l.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let remote = v(&["trigger a #0", "cancel #0 (after its end)", "trigger b #1"]);
+        assert!(same_commands_in_order(
+            &remote,
+            &v(&["trigger a #0", "trigger b #1"])
+        ));
+        assert!(same_commands_in_order(
+            &remote,
+            &v(&["trigger a #0", "cancel #0", "trigger b #1"])
+        ));
+        // Not for another command's cancellation, nor does it take one's place.
+        assert!(!same_commands_in_order(
+            &remote,
+            &v(&["trigger a #0", "cancel #1", "trigger b #1"])
+        ));
+        assert!(!same_commands_in_order(
+            &v(&["trigger a #0", "trigger b #1"]),
+            &v(&["trigger a #0", "cancel #0", "trigger b #1"])
+        ));
+        assert!(!same_commands_in_order(&remote, &v(&["trigger a #0"])));
+    }
+
+    #[test]
+    fn with_several_tasks_a_crossed_cancellation_may_stand_for_one_and_no_more() {
+        let local = wire_lines(crate::run::fetch(&EMERGENCY, 200).recorder.stamped());
+        assert!(same_commands_and_outcomes(&local, &local, &EMERGENCY));
+        let mut crossed = local.clone();
+        crossed.insert(1, (0, "cancel #0 (after its end)".into()));
+        assert!(same_commands_and_outcomes(&crossed, &local, &EMERGENCY));
+        let mut given = local.clone();
+        given.insert(1, (0, "cancel #0".into()));
+        assert!(!same_commands_and_outcomes(&given, &local, &EMERGENCY));
+        let mut missing = crossed.clone();
+        missing.retain(|(_, l)| !l.starts_with("trigger take"));
+        assert!(!same_commands_and_outcomes(&missing, &local, &EMERGENCY));
     }
 
     /// A transport that keeps what it is asked to send.
