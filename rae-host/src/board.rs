@@ -1,9 +1,9 @@
 //! The firmware's boards under QEMU: which machine emulates each, where its crate and images
 //! are, and playing a fetch or door scenario for the image's free-running engine over its UART,
-//! which QEMU serves on a local TCP port. [`crate::qemu`] is the mps2-an386 fetch image alone,
+//! which QEMU connects to a local TCP port. [`crate::qemu`] is the mps2-an386 fetch image alone,
 //! as before there were boards; this module adds the others beside it.
 
-use crate::qemu::QEMU;
+use crate::qemu::{UartPort, QEMU};
 use crate::remote::{self, fresh_session, serve_free, Paced, StdIo, WireReport};
 use domains::door::sim::{DoorWorld, Scenario as DoorScenario};
 use domains::door::Domain as Door;
@@ -13,7 +13,7 @@ use rae_core::wire::endpoint::Endpoint;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::Transport;
 use std::io;
-use std::net::{TcpListener, TcpStream};
+use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -109,37 +109,21 @@ impl Board {
         Ok(())
     }
 
-    /// Boots `image` under QEMU, its UART on a local TCP port; returns QEMU and the socket,
-    /// connected, non-blocking.
+    /// Boots `image` under QEMU, its UART connected to a local TCP port that the host holds
+    /// from before QEMU starts (so that no other QEMU can be given it); returns QEMU and the
+    /// socket, connected, non-blocking.
     pub fn boot(self, image: &Path) -> io::Result<(Child, TcpStream)> {
-        let port = TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
+        let port = UartPort::new()?;
         let mut child = Command::new(QEMU)
             .args(["-M", self.name(), "-display", "none", "-monitor", "none"])
             .args(["-semihosting-config", "enable=on,target=native"])
-            .args([
-                "-serial",
-                &format!("tcp:127.0.0.1:{port},server=on,wait=on,nodelay=on"),
-            ])
+            .args(["-serial", &port.serial_arg()?])
             .arg("-kernel")
             .arg(image)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .spawn()?;
-        let start = Instant::now();
-        let stream = loop {
-            match TcpStream::connect(("127.0.0.1", port)) {
-                Ok(s) => break s,
-                Err(_) if start.elapsed() < Duration::from_secs(20) => {
-                    std::thread::sleep(Duration::from_millis(20))
-                }
-                Err(e) => {
-                    let _ = child.kill();
-                    return Err(e);
-                }
-            }
-        };
-        stream.set_nodelay(true)?;
-        stream.set_nonblocking(true)?;
+        let stream = port.accept(&mut child)?;
         Ok((child, stream))
     }
 }

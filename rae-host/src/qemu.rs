@@ -1,5 +1,5 @@
 //! Booting the firmware under QEMU (`mps2-an386`, a Cortex-M4) and playing a scenario for its
-//! free-running engine over its UART0, which QEMU serves on a local TCP port.
+//! free-running engine over its UART0, which QEMU connects to a local TCP port.
 
 use crate::faults::stream::FaultyStream;
 use crate::live::LiveView;
@@ -14,7 +14,7 @@ use std::fmt;
 use std::io;
 use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The QEMU binary.
@@ -188,39 +188,80 @@ impl<T: Transport> Transport for Tap<'_, T> {
     }
 }
 
-/// Boots `image` with its UART0 on a local TCP port, hands the connection to `serve`, and
-/// waits for QEMU to exit. Returns what `serve` reported and QEMU's exit code.
+/// A local port for QEMU's UART to connect to, bound and listening before QEMU starts and for
+/// as long as it takes QEMU to connect. A port found free by binding one and letting it go, for
+/// QEMU to listen on, could be found again meanwhile by another test booting another QEMU: that
+/// one then failed to listen ("Address already in use") and its host connected to the first
+/// QEMU, whose UART had its own host already ("send: link down").
+pub(crate) struct UartPort(TcpListener);
+
+impl UartPort {
+    /// A port on the loopback interface, listening.
+    pub(crate) fn new() -> io::Result<Self> {
+        let listener = TcpListener::bind("127.0.0.1:0")?;
+        listener.set_nonblocking(true)?;
+        Ok(UartPort(listener))
+    }
+
+    /// QEMU's `-serial` argument: its UART connects to this port (QEMU waits for that before
+    /// the guest starts, and fails to start if nothing listens).
+    pub(crate) fn serial_arg(&self) -> io::Result<String> {
+        Ok(format!(
+            "tcp:127.0.0.1:{},nodelay=on",
+            self.0.local_addr()?.port()
+        ))
+    }
+
+    /// The connection from `child`'s UART, non-blocking and without Nagle's delay; `child` is
+    /// killed if it does not connect within 20 s, and an error returned if it exits first.
+    pub(crate) fn accept(&self, child: &mut Child) -> io::Result<TcpStream> {
+        let start = Instant::now();
+        loop {
+            match self.0.accept() {
+                Ok((stream, _)) => {
+                    stream.set_nonblocking(true)?;
+                    stream.set_nodelay(true)?;
+                    return Ok(stream);
+                }
+                Err(e) if e.kind() == io::ErrorKind::WouldBlock => {}
+                Err(e) => {
+                    let _ = child.kill();
+                    return Err(e);
+                }
+            }
+            if let Some(status) = child.try_wait()? {
+                return Err(io::Error::other(format!(
+                    "QEMU exited ({status}) before its UART connected"
+                )));
+            }
+            if start.elapsed() > Duration::from_secs(20) {
+                let _ = child.kill();
+                return Err(io::Error::new(
+                    io::ErrorKind::TimedOut,
+                    "QEMU's UART did not connect",
+                ));
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
+
+/// Boots `image` with its UART0 connected to a local TCP port, hands the connection to
+/// `serve`, and waits for QEMU to exit. Returns what `serve` reported and QEMU's exit code.
 fn boot(
     image: &Path,
     serve: impl FnOnce(TcpStream) -> io::Result<WireReport>,
 ) -> io::Result<(WireReport, i32)> {
-    let port = TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
+    let port = UartPort::new()?;
     let mut child = Command::new(QEMU)
         .args(["-M", "mps2-an386", "-display", "none", "-monitor", "none"])
         .args(["-semihosting-config", "enable=on,target=native"])
-        .args([
-            "-serial",
-            &format!("tcp:127.0.0.1:{port},server=on,wait=on,nodelay=on"),
-        ])
+        .args(["-serial", &port.serial_arg()?])
         .arg("-kernel")
         .arg(image)
         .stdin(Stdio::null())
         .spawn()?;
-    let start = Instant::now();
-    let stream = loop {
-        match TcpStream::connect(("127.0.0.1", port)) {
-            Ok(s) => break s,
-            Err(_) if start.elapsed() < Duration::from_secs(20) => {
-                std::thread::sleep(Duration::from_millis(20))
-            }
-            Err(e) => {
-                let _ = child.kill();
-                return Err(e);
-            }
-        }
-    };
-    stream.set_nodelay(true)?;
-    stream.set_nonblocking(true)?;
+    let stream = port.accept(&mut child)?;
     let report = serve(stream);
     let deadline = Instant::now() + Duration::from_secs(20);
     let code = loop {
