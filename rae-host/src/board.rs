@@ -1,10 +1,10 @@
 //! The firmware's boards under QEMU: which machine emulates each, where its crate and images
 //! are, and playing a fetch or door scenario for the image's free-running engine over its UART,
-//! which QEMU serves on a local TCP port. [`crate::qemu`] is the mps2-an386 fetch image alone,
+//! which QEMU connects to a local TCP port. [`crate::qemu`] is the mps2-an386 fetch image alone,
 //! as before there were boards; this module adds the others beside it.
 
-use crate::qemu::QEMU;
-use crate::remote::{self, fresh_session, serve_free, StdIo, WireReport};
+use crate::qemu::{UartPort, QEMU};
+use crate::remote::{self, fresh_session, serve_free, Paced, StdIo, WireReport};
 use domains::door::sim::{DoorWorld, Scenario as DoorScenario};
 use domains::door::Domain as Door;
 use domains::fetch::sim::Scenario as FetchScenario;
@@ -13,7 +13,7 @@ use rae_core::wire::endpoint::Endpoint;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::Transport;
 use std::io;
-use std::net::{TcpListener, TcpStream};
+use std::net::TcpStream;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -109,37 +109,21 @@ impl Board {
         Ok(())
     }
 
-    /// Boots `image` under QEMU, its UART on a local TCP port; returns QEMU and the socket,
-    /// connected, non-blocking.
+    /// Boots `image` under QEMU, its UART connected to a local TCP port that the host holds
+    /// from before QEMU starts (so that no other QEMU can be given it); returns QEMU and the
+    /// socket, connected, non-blocking.
     pub fn boot(self, image: &Path) -> io::Result<(Child, TcpStream)> {
-        let port = TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
+        let port = UartPort::new()?;
         let mut child = Command::new(QEMU)
             .args(["-M", self.name(), "-display", "none", "-monitor", "none"])
             .args(["-semihosting-config", "enable=on,target=native"])
-            .args([
-                "-serial",
-                &format!("tcp:127.0.0.1:{port},server=on,wait=on,nodelay=on"),
-            ])
+            .args(["-serial", &port.serial_arg()?])
             .arg("-kernel")
             .arg(image)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
             .spawn()?;
-        let start = Instant::now();
-        let stream = loop {
-            match TcpStream::connect(("127.0.0.1", port)) {
-                Ok(s) => break s,
-                Err(_) if start.elapsed() < Duration::from_secs(20) => {
-                    std::thread::sleep(Duration::from_millis(20))
-                }
-                Err(e) => {
-                    let _ = child.kill();
-                    return Err(e);
-                }
-            }
-        };
-        stream.set_nodelay(true)?;
-        stream.set_nonblocking(true)?;
+        let stream = port.accept(&mut child)?;
         Ok((child, stream))
     }
 }
@@ -272,7 +256,8 @@ pub fn play(board: Board, names: &[String]) -> io::Result<bool> {
 /// Plays the door `scenario` for a free-running engine at the other end of `transport`, one
 /// simulator tick every [`remote::FREE_TICK`], for at most `max_ticks`, as [`serve_free`] does for fetch:
 /// the session opened (hellos until the engine's comes), the inputs due sent as they come, the
-/// engine's triggers answered when they arrive, and the end said until the engine answers it.
+/// engine's triggers answered when they arrive, nothing said again within [`remote::PACE`],
+/// and the end said until the engine answers it.
 pub fn serve_free_door<T: Transport>(
     transport: T,
     scenario: &DoorScenario,
@@ -280,7 +265,8 @@ pub fn serve_free_door<T: Transport>(
 ) -> io::Result<WireReport> {
     let sim: Sim<'_, Door, DoorWorld> = Sim::new(scenario.world(), scenario.script())
         .map_err(|e| io::Error::other(format!("{e:?}")))?;
-    let mut end: Endpoint<Door, T, _> = Endpoint::new(transport, sim).with_session(fresh_session());
+    let mut end: Endpoint<Door, Paced<T>, _> =
+        Endpoint::new(Paced::new(transport), sim).with_session(fresh_session());
     remote::open(&mut end, Duration::from_secs(20))?;
     remote::sent(end.hello())?;
     // A door scenario is one task.
@@ -289,19 +275,21 @@ pub fn serve_free_door<T: Transport>(
 
 /// Whether a free-running door run did what the in-process run did, timing aside: the same
 /// outcome, and the same commands in the same order unless a fact was told at a tick (then
-/// what the engine had done by that tick differs, and the outcome alone is compared).
+/// what the engine had done by that tick differs, and the outcome alone is compared); a
+/// cancellation that crossed its command's end on the wire ([`remote::CROSSED`]) may stand for
+/// one the in-process run gave or for none ([`remote::same_commands_in_order`]).
 pub fn same_door_commands_and_outcomes(
     remote: &[(u32, String)],
     local: &[(u32, String)],
     scenario: &DoorScenario,
 ) -> bool {
-    let is_command = |l: &str| l.starts_with("trigger ") || l.starts_with("cancel ");
     let part = |l: &[(u32, String)], commands: bool| {
         l.iter()
-            .filter(|(_, s)| is_command(s) == commands)
+            .filter(|(_, s)| remote::is_command(s) == commands)
             .map(|(_, s)| s.clone())
             .collect::<Vec<_>>()
     };
     part(remote, false) == part(local, false)
-        && (!scenario.told.is_empty() || part(remote, true) == part(local, true))
+        && (!scenario.told.is_empty()
+            || remote::same_commands_in_order(&part(remote, true), &part(local, true)))
 }
