@@ -330,7 +330,13 @@ fn other_stacks_progress_while_one_unwinds() {
         .collect();
     let chunk = rae_core::RETRY_POPS;
     let expected: Vec<&str> = (0..32)
-        .map(|k| if (k / chunk) % 2 == 0 { "s0" } else { "s1" })
+        .map(|k| {
+            if (k / chunk).is_multiple_of(2) {
+                "s0"
+            } else {
+                "s1"
+            }
+        })
         .collect();
     assert_eq!(turns, expected, "{:?}", rec.lines());
     assert!(rec.lines().contains(&"s0 failed to accomplish deep(20)"));
