@@ -80,6 +80,7 @@ pub fn receive<D: WireDomain, T: Transport>(
 pub type Received<D> = Result<(Option<Header>, Message<D>), Dropped>;
 
 /// The next message `transport` received, decoded, with its header if it is sequenced.
+#[inline(never)]
 pub fn receive_with<D: WireDomain, T: Transport>(transport: &mut T) -> Option<Received<D>> {
     Some(match transport.receive()? {
         Ok(bytes) => Message::decode_with(bytes).map_err(|_| Dropped::Unknown),
@@ -354,7 +355,15 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// to `other`, which says whether it took it; the pump ends at one taken, and the latest
     /// one not taken is kept for the next call.
     pub fn pump_with(&mut self, mut other: impl FnMut(&Message<D>) -> bool) {
-        self.pump_frames(&mut other);
+        self.pump_dyn(&mut other);
+    }
+
+    /// The pump, one copy for every taker: `pump` (the engine's `poll`) and a free-running
+    /// board's `pump_with` would each instantiate their own, some 270 bytes of the
+    /// micro:bit's flash apiece.
+    #[inline(never)]
+    fn pump_dyn(&mut self, other: &mut dyn FnMut(&Message<D>) -> bool) {
+        self.pump_frames(other);
         if let Some(ack) = self.session.ack() {
             let _ = self.send(&ack);
         }
@@ -371,7 +380,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         }
     }
 
-    fn pump_frames(&mut self, other: &mut impl FnMut(&Message<D>) -> bool) {
+    fn pump_frames(&mut self, other: &mut dyn FnMut(&Message<D>) -> bool) {
         if let Some(m) = self.aside.take() {
             if self.ready(&m) && other(&m) {
                 return;
