@@ -80,6 +80,8 @@ pub fn receive<D: WireDomain, T: Transport>(
 pub type Received<D> = Result<(Option<Header>, Message<D>), Dropped>;
 
 /// The next message `transport` received, decoded, with its header if it is sequenced.
+// Out of line: inlined into the link's one pump, its decoding took some 500 bytes more of the
+// micro:bit's flash than called.
 #[inline(never)]
 pub fn receive_with<D: WireDomain, T: Transport>(transport: &mut T) -> Option<Received<D>> {
     Some(match transport.receive()? {
