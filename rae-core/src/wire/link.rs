@@ -263,27 +263,35 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// Sends one message; a sequenced one is numbered and kept until acknowledged
     /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        let header = if message.is_sequenced() {
-            self.session
-                .queue(message.clone(), self.now)
-                .map_err(|_| ErrorKind::Busy)?
+        self.post(message.clone())
+    }
+
+    /// [`Link::send`] of a message the link built itself: a sequenced one moves into the
+    /// window and is encoded from there, so no copy of it is made (a message's clone, every
+    /// variant's, took some 250 bytes of the micro:bit's flash).
+    fn post(&mut self, message: Message<D>) -> Result<(), ErrorKind> {
+        let sent = if message.is_sequenced() {
+            let (header, queued) = self
+                .session
+                .queue_latest(message, self.now)
+                .ok_or(ErrorKind::Busy)?;
+            send_with(&mut self.transport, header, queued)
         } else {
-            Header::default()
+            send_with(&mut self.transport, Header::default(), &message)
         };
-        send_with(&mut self.transport, header, message)
-            .inspect_err(|_| self.counters.write_errors += 1)
+        sent.inspect_err(|_| self.counters.write_errors += 1)
     }
 
     /// Says hello: the domain's hash and the session numbers.
     pub fn hello(&mut self) -> Result<(), ErrorKind> {
         let m = self.session.hello();
-        self.send(&m)
+        self.post(m)
     }
 
     /// Says step `step` is over (lockstep), after the sequenced messages sent so far.
     pub fn sync(&mut self, step: u32) -> Result<(), ErrorKind> {
         let next = self.session.next_tx();
-        self.send(&Message::Sync { step, next })
+        self.post(Message::Sync { step, next })
     }
 
     /// Sends every unacknowledged message again, oldest first.
@@ -341,7 +349,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 seq: self.now as u16,
             }
         };
-        let _ = self.send(&beat);
+        let _ = self.post(beat);
     }
 
     /// Takes the messages waiting on the transport, at most [`Self::PUMP_FRAMES`] a call. An
@@ -367,7 +375,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     fn pump_dyn(&mut self, other: &mut dyn FnMut(&Message<D>) -> bool) {
         self.pump_frames(other);
         if let Some(ack) = self.session.ack() {
-            let _ = self.send(&ack);
+            let _ = self.post(ack);
         }
     }
 
@@ -535,7 +543,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         if self.flight.is_full() || self.session.is_full() {
             return Err(ErrorKind::Busy);
         }
-        self.send(&Message::Trigger {
+        self.post(Message::Trigger {
             id,
             command: command.clone(),
         })?;
@@ -559,7 +567,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     fn cancel(&mut self, id: CommandId) {
         self.flight.retain(|i| *i != id);
-        let _ = self.send(&Message::Cancel { id });
+        let _ = self.post(Message::Cancel { id });
     }
 
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
@@ -573,7 +581,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             outcome,
             why,
         };
-        if self.send(&m) == Err(ErrorKind::Busy) {
+        if self.post(m) == Err(ErrorKind::Busy) {
             // A window full of unacknowledged messages: the peer has been gone a while.
             self.counters.dropped += 1;
         }

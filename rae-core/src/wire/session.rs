@@ -324,6 +324,13 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         })
     }
 
+    /// [`Session::queue`], handing back the message as queued, to be encoded from the window:
+    /// `None` (the message dropped) if the window is full.
+    pub fn queue_latest(&mut self, message: Message<D>, now: u32) -> Option<(Header, &Message<D>)> {
+        let header = self.queue(message, now).ok()?;
+        self.window.back().map(|(_, m)| (header, m))
+    }
+
     /// Sorts a sequenced message received with `header`.
     pub fn arrival(&mut self, header: Header) -> Arrival {
         if self.peer != Peer::Accepted || self.theirs == 0 || header.tag != self.tag() {
