@@ -113,25 +113,33 @@ impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
 
 /// A refinement stack: the bottom entry serves the external task or event; a sub-stack's bottom
 /// is a branch of its parent's top entry.
+///
+/// Laid out in this order (`repr(C)`): the fields every scan of the agenda reads come first,
+/// then the entries, whose length byte lands within the first 32 bytes, and the root task,
+/// whose size is the domain's, last. The Cortex-M0 loads and stores a byte only at an offset
+/// below 32 from a register (a half-word below 64, a word below 128) in one instruction;
+/// where the compiler ordered them, every field but the deadline lay past the 448 bytes of
+/// entries, each access an instruction more.
 #[derive(Clone, Debug)]
+#[repr(C)]
 struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
+    deadline: Option<u32>,
     id: StackId,
-    /// The external task or event.
-    root: D::Task,
     /// Where it stands on the agenda: higher first.
     rank: (u8, u8),
     suspended: bool,
-    deadline: Option<u32>,
     /// Done with: swept from the agenda at the end of the step.
     dead: bool,
+    /// Why the latest command of this stack or its branches failed or was refused: what its
+    /// failure is reported with ([`Platform::report_why`]).
+    failure: Option<Reason>,
     /// For a sub-stack: the stack that split, and the branch (from 1) this one runs.
     branch: Option<(StackId, u8)>,
     /// For a sub-stack: the command its branch itself waits for.
     branch_waiting: Option<CommandId>,
     entries: Vec<Entry<D, TRIED>, DEPTH, u8>,
-    /// Why the latest command of this stack or its branches failed or was refused: what its
-    /// failure is reported with ([`Platform::report_why`]).
-    failure: Option<Reason>,
+    /// The external task or event.
+    root: D::Task,
 }
 
 impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
