@@ -236,7 +236,12 @@ fn reached(now: u32, at: u32) -> bool {
 ///
 /// Built at run time (`Rae::new(State::default())` in a function), the state is a value moved
 /// into the engine, which the compiler may build on the stack first.
+// In this order (`repr(C)`), for the Cortex-M0's short load and store offsets (see `Stack`):
+// the state, whose address every body and scan is handed, at the engine's own; the commands in
+// flight and the counters next; the agenda, 2 KB, last. Where the compiler ordered them, all
+// but the timeout lay past the agenda, each reached by an offset loaded first.
 #[derive(Clone)]
+#[repr(C)]
 pub struct Rae<
     D: Domain,
     const STACKS: usize,
@@ -245,12 +250,12 @@ pub struct Rae<
     const COMMANDS: usize = 4,
 > {
     state: D::State,
-    agenda: Vec<Stack<D, DEPTH, TRIED>, STACKS, u8>,
     in_flight: InFlight<COMMANDS>,
     next_command: u16,
     next_stack: u16,
-    counters: Counters,
     default_timeout: Option<u32>,
+    counters: Counters,
+    agenda: Vec<Stack<D, DEPTH, TRIED>, STACKS, u8>,
 }
 
 impl<
