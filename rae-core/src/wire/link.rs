@@ -145,6 +145,11 @@ pub enum Peer {
 /// The engine's platform over the transport `T`. `INBOX`: inputs waiting for the engine;
 /// `FLIGHT`: commands awaiting their final status; `WINDOW`: sequenced messages (triggers,
 /// cancellations, outcomes) awaiting the peer's acknowledgement.
+// In this order (`repr(C)`): what the pump and the platform's calls read most (the commands in
+// flight, the clock, the counters, the session's bytes) nearest the start, where a Cortex-M0
+// reaches them at the short offsets of its loads and stores; the inbox and the transport, large,
+// last.
+#[repr(C)]
 pub struct Link<
     D: Domain,
     T,
@@ -152,27 +157,27 @@ pub struct Link<
     const FLIGHT: usize = 8,
     const WINDOW: usize = 8,
 > {
-    transport: T,
-    inbox: Deque<Input<D>, INBOX>,
     /// Commands awaiting their final status: they fail if the link is lost.
     flight: Vec<CommandId, FLIGHT, u8>,
     /// The latest commands whose final status reached the engine: a later status for one of
     /// them cannot overwrite it.
     finished: [Option<CommandId>; FLIGHT],
-    /// Where the next finished command is written in `finished`, round.
-    next_finished: usize,
-    session: Session<D, WINDOW>,
     now: u32,
     /// Ticks a sequenced message waits for its acknowledgement before the window is sent again.
     retransmit: u32,
     /// The liveness bound: ticks without a valid frame, or with the window not moving on,
     /// after which the peer is taken as lost.
     silence: u32,
+    /// Where the next finished command is written in `finished`, round.
+    next_finished: usize,
+    counters: LinkCounters,
+    session: Session<D, WINDOW>,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
     /// engine polls, or one whose messages before it have not all arrived), kept for the next
     /// [`Link::pump_with`].
     aside: Option<Message<D>>,
-    counters: LinkCounters,
+    inbox: Deque<Input<D>, INBOX>,
+    transport: T,
 }
 
 impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const WINDOW: usize>

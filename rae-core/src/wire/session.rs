@@ -85,25 +85,28 @@ pub enum Arrival {
 
 /// One end's session and its sequenced messages awaiting acknowledgement (at most `WINDOW`,
 /// at most 31 so numbers of 5 bits stay comparable).
+// In this order (`repr(C)`): the bytes within the 32 a Cortex-M0 loads or stores a byte at in
+// one instruction, the ticks within its 128 for a word, the window last.
+#[repr(C)]
 pub struct Session<D: Domain, const WINDOW: usize> {
     mine: u8,
     /// The peer's session number; 0 while none is known.
     theirs: u8,
-    peer: Peer,
     /// Whether the peer has shown it knows this end's session.
     confirmed: bool,
     next_tx: u8,
-    window: Deque<(u8, Message<D>), WINDOW>,
-    /// The tick the window was last sent at.
-    sent: u32,
     next_rx: u8,
     ack_due: bool,
+    peer: Peer,
+    /// The tick the window was last sent at.
+    sent: u32,
     hello_at: u32,
     hello_gap: u32,
     /// The tick the peer was last heard within the session, or the wait for it began.
     heard: u32,
     /// The tick the window last moved on (or had nothing waiting), or the wait began.
     progress: u32,
+    window: Deque<(u8, Message<D>), WINDOW>,
 }
 
 impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
