@@ -187,9 +187,10 @@ macro_rules! tagged {
                 &self,
                 w: &mut $crate::wire::codec::Writer<'_>,
             ) -> Result<(), $crate::wire::codec::Full> {
+                w.u8(self.tag())?;
+                #[allow(unused_variables)]
                 match self {
                     $( $ty::$variant $( ( $($f),* ) )? => {
-                        w.u8($tag)?;
                         $($( $crate::wire::codec::Codec::encode($f, w)?; )*)?
                     } )*
                 }
@@ -202,6 +203,15 @@ macro_rules! tagged {
         }
 
         impl $ty {
+            /// The value's tag. Out of line: inlined, the compiler wrote the tag in each arm
+            /// of the encoder, a test of the writer's room per variant.
+            #[inline(never)]
+            pub(crate) fn tag(&self) -> u8 {
+                match self {
+                    $( $ty::$variant { .. } => $tag, )*
+                }
+            }
+
             /// Reads the value whose tag, already read, is `tag`: for a codec that reads the
             /// byte itself first (a status byte that is a reason's tag unless it is running's
             /// or done's).

@@ -219,12 +219,14 @@ macro_rules! messages {
             /// Writes the message, a sequenced one with `header`; returns its length.
             pub fn encode_with(&self, header: Header, buf: &mut [u8]) -> Result<usize, Full> {
                 let mut w = Writer::new(buf);
+                // The kind and the header written once, before the fields: written in each
+                // arm, they took a test of the writer's room per message kind.
+                w.u8(self.kind())?;
+                if self.is_sequenced() {
+                    w.u8(header.byte())?;
+                }
                 match self {
                     $( Message::$name $( { $($f),* } )? $( ($tf) )? => {
-                        w.u8(kind::$kind)?;
-                        if sequenced!($($seq)?) {
-                            w.u8(header.byte())?;
-                        }
                         $($( Codec::encode($f, &mut w)?; )*)?
                         $( Codec::encode($tf, &mut w)?; )?
                     } )*
@@ -261,6 +263,9 @@ macro_rules! messages {
             }
 
             /// Whether the message is sequenced: numbered, acknowledged and resent until it is.
+            // Out of line: inlined into the encoder, the compiler split the header's write
+            // into the arms again.
+            #[inline(never)]
             pub fn is_sequenced(&self) -> bool {
                 match self {
                     $( Message::$name { .. } => sequenced!($($seq)?), )*
