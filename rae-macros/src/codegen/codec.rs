@@ -62,6 +62,7 @@ impl Gen<'_> {
     /// `Codec` for an enum whose variant `k` has the given fields.
     pub(super) fn codec_impl(&self, ename: &Ident, variants: &[WireVariant]) -> TokenStream {
         let mut enc = Vec::new();
+        let mut tags = Vec::new();
         let mut dec = Vec::new();
         let mut max = 1usize;
         for (k, (v, fields)) in variants.iter().enumerate() {
@@ -77,14 +78,25 @@ impl Gen<'_> {
                 size += n;
             }
             max = max.max(size);
-            enc.push(quote!(#ename::#v { #(#names),* } => { __w.u8(#tag)?; #(#e)* }));
+            tags.push(quote!(#ename::#v { .. } => #tag,));
+            enc.push(quote!(#ename::#v { #(#names),* } => { #(#e)* }));
             dec.push(quote!(#tag => { #(#d)* #ename::#v { #(#names),* } }));
         }
         let max = Literal::usize_unsuffixed(max);
+        // The tag written once, then the fields: written in each arm, it took a test of the
+        // writer's room per variant. The tag's match is out of line, or the compiler splits the
+        // write into the arms again.
         let enc_body = if enc.is_empty() {
             quote!(match *self {})
         } else {
-            quote!(match self { #(#enc)* })
+            quote! {
+                #[inline(never)]
+                fn __tag(v: &#ename) -> u8 {
+                    match v { #(#tags)* }
+                }
+                __w.u8(__tag(self))?;
+                match self { #(#enc)* }
+            }
         };
         quote! {
             impl ::rae_core::wire::Codec for #ename {
