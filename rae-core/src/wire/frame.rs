@@ -190,12 +190,40 @@ pub const fn max_frame<D: WireDomain>() -> usize {
 }
 
 /// Encodes `payload` (an encoded message) as a frame into `out`; returns the frame's length.
+///
+/// The COBS encoding is written here, byte for byte the `cobs` crate's (a block of 254 bytes
+/// that ends the frame has no empty block after it): its encoder, with its states and its
+/// deferred skip, took 140 bytes more of the micro:bit's flash (door 15,136 B against 14,996).
 pub fn encode(payload: &[u8], out: &mut [u8]) -> Result<usize, Full> {
     let crc = check::checksum(payload).to_be_bytes();
-    let mut enc = cobs::CobsEncoder::new(out);
-    enc.push(payload).map_err(|_| Full)?;
-    enc.push(&crc).map_err(|_| Full)?;
-    let len = enc.finalize();
+    // The current block's code byte goes at `code_at`, once the block ends; `n` is where the
+    // next byte goes; `code` is one more than the block's bytes so far.
+    let (mut code_at, mut n, mut code) = (0, 1, 1u8);
+    // Whether the last block ended full (254 bytes), with no byte after it yet.
+    let mut full = false;
+    for &b in payload.iter().chain(&crc) {
+        full = false;
+        if b != 0 {
+            *out.get_mut(n).ok_or(Full)? = b;
+            n += 1;
+            code += 1;
+            if code != 0xFF {
+                continue;
+            }
+            full = true;
+        }
+        *out.get_mut(code_at).ok_or(Full)? = code;
+        code_at = n;
+        n += 1;
+        code = 1;
+    }
+    // A full last block needs no code byte after it: its place takes the delimiter.
+    let len = if full {
+        code_at
+    } else {
+        *out.get_mut(code_at).ok_or(Full)? = code;
+        n
+    };
     *out.get_mut(len).ok_or(Full)? = 0;
     Ok(len + DELIMITER_SIZE)
 }
@@ -325,6 +353,43 @@ impl<const N: usize> Accumulator<N> {
 
 #[cfg(test)]
 mod tests {
+    /// The frame's COBS is the `cobs` crate's, byte for byte: payloads of every length up to
+    /// 600 bytes, dense (no zero, so blocks of 254 end inside and at the end of the frame),
+    /// sparse and all zeros, into buffers just large enough and one byte short.
+    #[test]
+    fn frames_are_the_cobs_crates_encoding() {
+        let mut seed: u32 = 0x9E37_79B9;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            seed
+        };
+        for len in 0..600usize {
+            for kind in 0..3 {
+                let payload: std::vec::Vec<u8> = (0..len)
+                    .map(|_| match kind {
+                        0 => next() as u8 | 1,
+                        1 if next() % 3 == 0 => 0,
+                        1 => next() as u8,
+                        _ => 0,
+                    })
+                    .collect();
+                let mut with_crc = payload.clone();
+                with_crc.extend_from_slice(&super::check::checksum(&payload).to_be_bytes());
+                let mut expected = std::vec![0u8; cobs::max_encoding_length(with_crc.len())];
+                let n = cobs::encode(&with_crc, &mut expected);
+                expected.truncate(n);
+                expected.push(0);
+                let mut out = std::vec![0xAAu8; expected.len()];
+                assert_eq!(super::encode(&payload, &mut out), Ok(expected.len()));
+                assert_eq!(out, expected, "{len} bytes, kind {kind}");
+                let mut short = std::vec![0u8; expected.len() - 1];
+                assert!(super::encode(&payload, &mut short).is_err());
+            }
+        }
+    }
+
     #[test]
     fn crc_matches_the_catalogue_check_value() {
         assert_eq!(super::check::checksum(b"123456789"), 0xD64E);
