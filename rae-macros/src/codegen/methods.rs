@@ -330,7 +330,10 @@ impl Gen<'_> {
     }
 
     /// The terms `instance()` sums to number the frame's instance: each free parameter's
-    /// position in its type times its stride.
+    /// position in its type times its stride. A free parameter holds an object of its type
+    /// (the scan that built the frame took it from the type's objects, or checked it), so its
+    /// position is its distance from the type's first object, with no test of the range (the
+    /// tests took 116 bytes of the door firmware's flash on the micro:bit).
     fn instance_terms(&self, mi: &MethodInfo, pfields: &[Ident]) -> Vec<TokenStream> {
         crate::scan::digits(self.m, mi)
             .into_iter()
@@ -340,7 +343,7 @@ impl Gen<'_> {
                 match self.m.single_type(&mi.params[j].ty) {
                     Some(t) => {
                         let tn = &self.m.types[t].name;
-                        quote!(+ (#tn::index(self.#f).unwrap_or(0) as u16) * #stride)
+                        quote!(+ (self.#f.0.wrapping_sub(#tn::FIRST) as u16) * #stride)
                     }
                     None => quote!(+ (self.#f as u16) * #stride),
                 }
