@@ -80,6 +80,9 @@ pub fn receive<D: WireDomain, T: Transport>(
 pub type Received<D> = Result<(Option<Header>, Message<D>), Dropped>;
 
 /// The next message `transport` received, decoded, with its header if it is sequenced.
+// Out of line: inlined into the link's one pump, its decoding took some 500 bytes more of the
+// micro:bit's flash than called.
+#[inline(never)]
 pub fn receive_with<D: WireDomain, T: Transport>(transport: &mut T) -> Option<Received<D>> {
     Some(match transport.receive()? {
         Ok(bytes) => Message::decode_with(bytes).map_err(|_| Dropped::Unknown),
@@ -142,6 +145,11 @@ pub enum Peer {
 /// The engine's platform over the transport `T`. `INBOX`: inputs waiting for the engine;
 /// `FLIGHT`: commands awaiting their final status; `WINDOW`: sequenced messages (triggers,
 /// cancellations, outcomes) awaiting the peer's acknowledgement.
+// In this order (`repr(C)`): what the pump and the platform's calls read most (the commands in
+// flight, the clock, the counters, the session's bytes) nearest the start, where a Cortex-M0
+// reaches them at the short offsets of its loads and stores; the inbox and the transport, large,
+// last.
+#[repr(C)]
 pub struct Link<
     D: Domain,
     T,
@@ -149,27 +157,27 @@ pub struct Link<
     const FLIGHT: usize = 8,
     const WINDOW: usize = 8,
 > {
-    transport: T,
-    inbox: Deque<Input<D>, INBOX>,
     /// Commands awaiting their final status: they fail if the link is lost.
     flight: Vec<CommandId, FLIGHT, u8>,
     /// The latest commands whose final status reached the engine: a later status for one of
     /// them cannot overwrite it.
     finished: [Option<CommandId>; FLIGHT],
-    /// Where the next finished command is written in `finished`, round.
-    next_finished: usize,
-    session: Session<D, WINDOW>,
     now: u32,
     /// Ticks a sequenced message waits for its acknowledgement before the window is sent again.
     retransmit: u32,
     /// The liveness bound: ticks without a valid frame, or with the window not moving on,
     /// after which the peer is taken as lost.
     silence: u32,
+    /// Where the next finished command is written in `finished`, round.
+    next_finished: usize,
+    counters: LinkCounters,
+    session: Session<D, WINDOW>,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
     /// engine polls, or one whose messages before it have not all arrived), kept for the next
     /// [`Link::pump_with`].
     aside: Option<Message<D>>,
-    counters: LinkCounters,
+    inbox: Deque<Input<D>, INBOX>,
+    transport: T,
 }
 
 impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const WINDOW: usize>
@@ -260,27 +268,35 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// Sends one message; a sequenced one is numbered and kept until acknowledged
     /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
-        let header = if message.is_sequenced() {
-            self.session
-                .queue(message.clone(), self.now)
-                .map_err(|_| ErrorKind::Busy)?
+        self.post(message.clone())
+    }
+
+    /// [`Link::send`] of a message the link built itself: a sequenced one moves into the
+    /// window and is encoded from there, so no copy of it is made (a message's clone, every
+    /// variant's, took some 250 bytes of the micro:bit's flash).
+    fn post(&mut self, message: Message<D>) -> Result<(), ErrorKind> {
+        let sent = if message.is_sequenced() {
+            let (header, queued) = self
+                .session
+                .queue_latest(message, self.now)
+                .ok_or(ErrorKind::Busy)?;
+            send_with(&mut self.transport, header, queued)
         } else {
-            Header::default()
+            send_with(&mut self.transport, Header::default(), &message)
         };
-        send_with(&mut self.transport, header, message)
-            .inspect_err(|_| self.counters.write_errors += 1)
+        sent.inspect_err(|_| self.counters.write_errors += 1)
     }
 
     /// Says hello: the domain's hash and the session numbers.
     pub fn hello(&mut self) -> Result<(), ErrorKind> {
         let m = self.session.hello();
-        self.send(&m)
+        self.post(m)
     }
 
     /// Says step `step` is over (lockstep), after the sequenced messages sent so far.
     pub fn sync(&mut self, step: u32) -> Result<(), ErrorKind> {
         let next = self.session.next_tx();
-        self.send(&Message::Sync { step, next })
+        self.post(Message::Sync { step, next })
     }
 
     /// Sends every unacknowledged message again, oldest first.
@@ -338,7 +354,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 seq: self.now as u16,
             }
         };
-        let _ = self.send(&beat);
+        let _ = self.post(beat);
     }
 
     /// Takes the messages waiting on the transport, at most [`Self::PUMP_FRAMES`] a call. An
@@ -354,9 +370,17 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// to `other`, which says whether it took it; the pump ends at one taken, and the latest
     /// one not taken is kept for the next call.
     pub fn pump_with(&mut self, mut other: impl FnMut(&Message<D>) -> bool) {
-        self.pump_frames(&mut other);
+        self.pump_dyn(&mut other);
+    }
+
+    /// The pump, one copy for every taker: `pump` (the engine's `poll`) and a free-running
+    /// board's `pump_with` would each instantiate their own, some 270 bytes of the
+    /// micro:bit's flash apiece.
+    #[inline(never)]
+    fn pump_dyn(&mut self, other: &mut dyn FnMut(&Message<D>) -> bool) {
+        self.pump_frames(other);
         if let Some(ack) = self.session.ack() {
-            let _ = self.send(&ack);
+            let _ = self.post(ack);
         }
     }
 
@@ -371,7 +395,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         }
     }
 
-    fn pump_frames(&mut self, other: &mut impl FnMut(&Message<D>) -> bool) {
+    fn pump_frames(&mut self, other: &mut dyn FnMut(&Message<D>) -> bool) {
         if let Some(m) = self.aside.take() {
             if self.ready(&m) && other(&m) {
                 return;
@@ -524,7 +548,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         if self.flight.is_full() || self.session.is_full() {
             return Err(ErrorKind::Busy);
         }
-        self.send(&Message::Trigger {
+        self.post(Message::Trigger {
             id,
             command: command.clone(),
         })?;
@@ -548,7 +572,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     fn cancel(&mut self, id: CommandId) {
         self.flight.retain(|i| *i != id);
-        let _ = self.send(&Message::Cancel { id });
+        let _ = self.post(Message::Cancel { id });
     }
 
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
@@ -562,7 +586,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             outcome,
             why,
         };
-        if self.send(&m) == Err(ErrorKind::Busy) {
+        if self.post(m) == Err(ErrorKind::Busy) {
             // A window full of unacknowledged messages: the peer has been gone a while.
             self.counters.dropped += 1;
         }

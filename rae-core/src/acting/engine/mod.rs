@@ -113,25 +113,33 @@ impl<D: Domain, const TRIED: usize> Entry<D, TRIED> {
 
 /// A refinement stack: the bottom entry serves the external task or event; a sub-stack's bottom
 /// is a branch of its parent's top entry.
+///
+/// Laid out in this order (`repr(C)`): the fields every scan of the agenda reads come first,
+/// then the entries, whose length byte lands within the first 32 bytes, and the root task,
+/// whose size is the domain's, last. The Cortex-M0 loads and stores a byte only at an offset
+/// below 32 from a register (a half-word below 64, a word below 128) in one instruction;
+/// where the compiler ordered them, every field but the deadline lay past the 448 bytes of
+/// entries, each access an instruction more.
 #[derive(Clone, Debug)]
+#[repr(C)]
 struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
+    deadline: Option<u32>,
     id: StackId,
-    /// The external task or event.
-    root: D::Task,
     /// Where it stands on the agenda: higher first.
     rank: (u8, u8),
     suspended: bool,
-    deadline: Option<u32>,
     /// Done with: swept from the agenda at the end of the step.
     dead: bool,
+    /// Why the latest command of this stack or its branches failed or was refused: what its
+    /// failure is reported with ([`Platform::report_why`]).
+    failure: Option<Reason>,
     /// For a sub-stack: the stack that split, and the branch (from 1) this one runs.
     branch: Option<(StackId, u8)>,
     /// For a sub-stack: the command its branch itself waits for.
     branch_waiting: Option<CommandId>,
     entries: Vec<Entry<D, TRIED>, DEPTH, u8>,
-    /// Why the latest command of this stack or its branches failed or was refused: what its
-    /// failure is reported with ([`Platform::report_why`]).
-    failure: Option<Reason>,
+    /// The external task or event.
+    root: D::Task,
 }
 
 impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
@@ -228,7 +236,12 @@ fn reached(now: u32, at: u32) -> bool {
 ///
 /// Built at run time (`Rae::new(State::default())` in a function), the state is a value moved
 /// into the engine, which the compiler may build on the stack first.
+// In this order (`repr(C)`), for the Cortex-M0's short load and store offsets (see `Stack`):
+// the state, whose address every body and scan is handed, at the engine's own; the commands in
+// flight and the counters next; the agenda, 2 KB, last. Where the compiler ordered them, all
+// but the timeout lay past the agenda, each reached by an offset loaded first.
 #[derive(Clone)]
+#[repr(C)]
 pub struct Rae<
     D: Domain,
     const STACKS: usize,
@@ -237,12 +250,12 @@ pub struct Rae<
     const COMMANDS: usize = 4,
 > {
     state: D::State,
-    agenda: Vec<Stack<D, DEPTH, TRIED>, STACKS, u8>,
     in_flight: InFlight<COMMANDS>,
     next_command: u16,
     next_stack: u16,
-    counters: Counters,
     default_timeout: Option<u32>,
+    counters: Counters,
+    agenda: Vec<Stack<D, DEPTH, TRIED>, STACKS, u8>,
 }
 
 impl<
