@@ -36,6 +36,24 @@ pub fn free_run<
     trace: &mut T,
     clock: &mut C,
 ) -> u32 {
+    run_ticks(link, clock, |link| rae.step(link, trace))
+}
+
+/// The loop of [`free_run`], with `step` as each tick's work on the link (the engine's step,
+/// traced as the caller likes): hello, then the link pumped between ticks, one `step` and one
+/// link tick a tick, until the peer says the run is over. Returns the steps taken.
+pub fn run_ticks<
+    D: WireDomain,
+    X: Transport,
+    C: Clock,
+    const INBOX: usize,
+    const FLIGHT: usize,
+    const WINDOW: usize,
+>(
+    link: &mut Link<D, X, INBOX, FLIGHT, WINDOW>,
+    clock: &mut C,
+    mut step: impl FnMut(&mut Link<D, X, INBOX, FLIGHT, WINDOW>),
+) -> u32 {
     let _ = link.hello();
     let mut steps = 0u32;
     loop {
@@ -49,7 +67,7 @@ pub fn free_run<
             return steps;
         }
         if clock.tick() {
-            rae.step(link, trace);
+            step(link);
             link.tick();
             steps = steps.wrapping_add(1);
         }

@@ -1047,8 +1047,8 @@ pub fn step<
 }
 
 #[cfg(feature = "live")]
-/// [`free_run`](crate::wire::free::free_run) with a live trace: one [`step`] a tick, the link
-/// pumped in between, until the peer says the run is over. Returns the steps taken.
+/// [`free_run`](crate::wire::free::free_run) with a live trace: its loop
+/// ([`run_ticks`](crate::wire::free::run_ticks)), one [`step`] a tick. Returns the steps taken.
 pub fn free_run<
     D: WireDomain,
     X: Transport,
@@ -1069,23 +1069,7 @@ pub fn free_run<
     also: &mut T,
     clock: &mut C,
 ) -> u32 {
-    use crate::wire::lockstep::END;
-    let _ = link.hello();
-    let mut steps = 0u32;
-    loop {
-        let mut over = false;
-        link.pump_with(|m| {
-            over = matches!(m, Message::Sync { step: END, .. });
-            over
-        });
-        if over {
-            let _ = link.sync(END);
-            return steps;
-        }
-        if clock.tick() {
-            step(rae, link, live, also);
-            link.tick();
-            steps = steps.wrapping_add(1);
-        }
-    }
+    crate::wire::free::run_ticks(link, clock, |link| {
+        step(rae, link, live, also);
+    })
 }
