@@ -432,24 +432,19 @@ pub fn same_commands_in_order(remote: &[String], local: &[String]) -> bool {
     local.next().is_none()
 }
 
-/// Sends the engine the inputs the platform has ready, as [`Endpoint::forward`] does, noting in
+/// Sends the engine the inputs the platform has ready ([`Endpoint::forward_with`]), noting in
 /// `ended` the commands whose final status went out.
 fn forward<D: WireDomain, T: Transport, W: World<D>>(
     end: &mut Endpoint<D, T, Sim<'_, D, W>>,
     ended: &mut Vec<CommandId>,
 ) -> io::Result<()> {
-    while !end.session().is_full() {
-        let Some(input) = end.platform().poll() else {
-            break;
-        };
-        if let Input::Status(id, status) = &input {
+    sent(end.forward_with(|input| {
+        if let Input::Status(id, status) = input {
             if *status != Status::Running && !ended.contains(id) {
                 ended.push(*id);
             }
         }
-        sent(end.send(&Message::from_input(input)))?;
-    }
-    Ok(())
+    }))
 }
 
 fn record<D: WireDomain>(report: &mut WireReport, tick: u32, event: Event<D>) {

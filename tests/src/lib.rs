@@ -88,3 +88,19 @@ impl embedded_can::nb::Can for Loopback {
             .ok_or(nb::Error::WouldBlock)
     }
 }
+
+/// Whether QEMU is here to run the firmware. Without it a test says so and passes, unless
+/// `RAE_REQUIRE_QEMU` is set (CI sets it), where a missing QEMU fails the test.
+pub fn qemu_here() -> bool {
+    use rae_host::qemu;
+    if qemu::available() {
+        return true;
+    }
+    assert!(
+        std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
+        "RAE_REQUIRE_QEMU is set but {} is missing",
+        qemu::QEMU
+    );
+    eprintln!("skipped: {} is not installed", qemu::QEMU);
+    false
+}

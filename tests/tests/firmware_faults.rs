@@ -17,13 +17,7 @@ const SEED: u64 = 1;
 
 #[test]
 fn no_firmware_run_hangs_or_ends_silently_wrong_at_one_percent_byte_faults() {
-    if !qemu::available() {
-        assert!(
-            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
-            "RAE_REQUIRE_QEMU is set but {} is missing",
-            qemu::QEMU
-        );
-        eprintln!("skipped: {} is not installed", qemu::QEMU);
+    if !rae_tests::qemu_here() {
         return;
     }
     let image = qemu::build_firmware().expect("the firmware builds");

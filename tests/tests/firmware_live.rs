@@ -22,13 +22,7 @@ const LIVE_SCENARIOS: [&str; 2] = ["sensor-failure", "known-position"];
 
 #[test]
 fn the_trees_rebuilt_from_the_firmwares_live_events_are_the_in_process_runs() {
-    if !qemu::available() {
-        assert!(
-            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
-            "RAE_REQUIRE_QEMU is set but {} is missing",
-            qemu::QEMU
-        );
-        eprintln!("skipped: {} is not installed", qemu::QEMU);
+    if !rae_tests::qemu_here() {
         return;
     }
     let image = qemu::build_live_firmware().expect("the live firmware builds");

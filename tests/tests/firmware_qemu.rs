@@ -12,13 +12,7 @@ use rae_host::{qemu, remote, run};
 
 #[test]
 fn the_firmware_acts_every_scenario_as_the_host_does() {
-    if !qemu::available() {
-        assert!(
-            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
-            "RAE_REQUIRE_QEMU is set but {} is missing",
-            qemu::QEMU
-        );
-        eprintln!("skipped: {} is not installed", qemu::QEMU);
+    if !rae_tests::qemu_here() {
         return;
     }
     let image = qemu::build_firmware().expect("the firmware builds");
@@ -43,13 +37,7 @@ fn the_firmware_acts_every_scenario_as_the_host_does() {
 #[test]
 fn the_firmware_reports_its_stack_high_water_mark() {
     use rae_host::board::{self, Acting, Board};
-    if !qemu::available() {
-        assert!(
-            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
-            "RAE_REQUIRE_QEMU is set but {} is missing",
-            qemu::QEMU
-        );
-        eprintln!("skipped: {} is not installed", qemu::QEMU);
+    if !rae_tests::qemu_here() {
         return;
     }
     let b = Board::Mps2An386;

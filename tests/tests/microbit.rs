@@ -8,7 +8,7 @@
 //! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
 
 use rae_host::board::{self, Acting, Board};
-use rae_host::{qemu, remote, run};
+use rae_host::{remote, run};
 use std::process::Command;
 
 /// The RAM budget of the micro:bit firmware with the link: static data and stack.
@@ -44,22 +44,9 @@ fn flash(image: &std::path::Path) -> Option<u32> {
     sections(image).map(|[text, data, _]| text + data)
 }
 
-fn qemu_here() -> bool {
-    if !qemu::available() {
-        assert!(
-            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
-            "RAE_REQUIRE_QEMU is set but {} is missing",
-            qemu::QEMU
-        );
-        eprintln!("skipped: {} is not installed", qemu::QEMU);
-        return false;
-    }
-    true
-}
-
 #[test]
 fn the_microbit_acts_every_fetch_and_door_scenario_as_the_host_does() {
-    if !qemu_here() {
+    if !rae_tests::qemu_here() {
         return;
     }
     let b = Board::Microbit;

@@ -16,13 +16,7 @@ fn number_after(line: &str, before: &str) -> Option<u32> {
 
 #[test]
 fn a_stalled_firmware_is_reset_by_the_watchdog_and_says_so() {
-    if !qemu::available() {
-        assert!(
-            std::env::var_os("RAE_REQUIRE_QEMU").is_none(),
-            "RAE_REQUIRE_QEMU is set but {} is missing",
-            qemu::QEMU
-        );
-        eprintln!("skipped: {} is not installed", qemu::QEMU);
+    if !rae_tests::qemu_here() {
         return;
     }
     let image = qemu::build_firmware()

@@ -9,7 +9,7 @@
 //! on and report.
 
 use crate::acting::domain::Domain;
-use crate::acting::platform::{CommandId, ErrorKind, Outcome, Platform, Reason};
+use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason};
 use crate::wire::link::{self, Dropped, Peer, Transport};
 use crate::wire::message::{Header, Message, WireDomain};
 use crate::wire::session::{Arrival, Session, LIVENESS};
@@ -203,10 +203,17 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
 
     /// Sends the engine the inputs the platform has ready, as many as the window has room for.
     pub fn forward(&mut self) -> Result<(), ErrorKind> {
+        self.forward_with(|_| {})
+    }
+
+    /// [`Endpoint::forward`], showing `seen` each input before it is sent (a host that keeps
+    /// track of which commands it has told the end of).
+    pub fn forward_with(&mut self, mut seen: impl FnMut(&Input<D>)) -> Result<(), ErrorKind> {
         while !self.session.is_full() {
             let Some(input) = self.platform.poll() else {
                 break;
             };
+            seen(&input);
             self.send(&Message::from_input(input))?;
         }
         Ok(())

@@ -144,8 +144,8 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
     /// The popping and choosing of `Retry`: pop the failed entry, add its instance to `tried`,
     /// and push an untried instance of the same task chosen in the *current* state `xi`; with
     /// none left, retry the entry below, up to [`RETRY_POPS`] entries in one call (then the
-    /// top entry left is marked `failed`, and the stack's next `Progress` calls again). Returns the task of the
-    /// last entry popped when the stack ran out of entries.
+    /// top entry left is marked `failed`, and the stack's next `Progress` calls again).
+    /// Returns the task of the last entry popped when the stack ran out of entries.
     fn retry<P, T: Trace<D>, C: Choose<D>>(
         &mut self,
         xi: &D::State,
