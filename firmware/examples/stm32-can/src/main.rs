@@ -1,6 +1,6 @@
 //! The fetch domain acting on an STM32F407 over CAN: rae-core's CAN transport
 //! ([`rae_core::wire::can::CanBus`], one message per classic frame) on the chip's bxCAN1,
-//! driven by the `bxcan` crate as an `embedded-can` controller; SysTick on the 16 MHz internal
+//! an `embedded-can` controller of our own ([`bxcan`]); SysTick on the 16 MHz internal
 //! oscillator as the clock. The host plays the platform from a CAN adapter:
 //! `rae-host platform --free --can slcan:/dev/ttyACM0 sensor-failure` (or `socketcan:can0`).
 //!
@@ -9,9 +9,10 @@
 //! The engine is node [`ENGINE_NODE`] and takes frames from [`HOST_NODE`] only.
 #![no_std]
 #![no_main]
-// The RCC and GPIO set-up is a few raw register writes, and bxcan's `Instance` is an unsafe
-// trait (the implementer vouches for the register block's address).
+// The RCC, GPIO and CAN1 set-up and the CAN1 mailboxes are raw register reads and writes.
 #![allow(unsafe_code)]
+
+mod bxcan;
 
 use core::ptr::{read_volatile, write_volatile};
 use cortex_m::peripheral::syst::SystClkSource;
@@ -52,20 +53,6 @@ const GPIOD: usize = 0x4002_0C00;
 const GPIOD_MODER: *mut u32 = GPIOD as *mut u32;
 const GPIOD_AFRL: *mut u32 = (GPIOD + 0x20) as *mut u32;
 
-/// CAN1 of the STM32F407.
-struct Can1;
-
-// SAFETY: 0x4000_6400 is CAN1's register block on the STM32F4 (RM0090 §2.3), and this type is
-// made once, in `main`.
-unsafe impl bxcan::Instance for Can1 {
-    const REGISTERS: *mut bxcan::RegisterBlock = 0x4000_6400 as *mut _;
-}
-
-// SAFETY: CAN1 is the master instance and owns the 28 filter banks (RM0090 §32.7.4).
-unsafe impl bxcan::FilterOwner for Can1 {
-    const NUM_FILTER_BANKS: u8 = 28;
-}
-
 /// Clocks GPIOD and CAN1, and hands PD0 and PD1 to CAN1 (alternate function 9).
 fn clocks_and_pins() {
     // SAFETY: read-modify-writes of RCC and GPIOD registers at their reset-time addresses; no
@@ -92,13 +79,8 @@ impl Clock for SysTick {
 #[entry]
 fn main() -> ! {
     clocks_and_pins();
-    let mut can = bxcan::Can::builder(Can1)
-        .set_bit_timing(BIT_TIMING)
-        .leave_disabled();
-    can.modify_filters()
-        .enable_bank(0, bxcan::Fifo::Fifo0, bxcan::filter::Mask32::accept_all());
     // Waits for the bus to be idle (11 recessive bits) before the engine starts.
-    let _ = nb::block!(can.enable_non_blocking());
+    let can = bxcan::Can1::enable(BIT_TIMING);
 
     // SAFETY: taken once, here, before anything else touches SysTick.
     let mut syst = unsafe { cortex_m::Peripherals::steal() }.SYST;
