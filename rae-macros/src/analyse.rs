@@ -5,6 +5,7 @@
 //! in [`crate::lower`], which needs this model.
 
 use crate::parse::{self, Alt, TypeExpr};
+use crate::suggest;
 use proc_macro2::Span;
 use std::collections::BTreeMap;
 use syn::{Expr, Ident};
@@ -37,11 +38,16 @@ impl Analyser {
     fn declare_object(&mut self, ident: Option<Ident>, name: String, ty: Option<usize>) -> u32 {
         let id = self.m.objects.len() as u32 + 1;
         if let Some(i) = &ident {
-            if self.m.object_names.insert(name.clone(), id).is_some() {
+            if let Some(prev) = self.m.object_names.insert(name.clone(), id) {
+                let first = self.m.objects[prev as usize - 1]
+                    .ident
+                    .as_ref()
+                    .map_or(i.span(), Ident::span);
                 self.err(
                     i.span(),
                     format!(
-                        "object `{name}` is declared twice; object names are unique across types"
+                        "object `{name}` is declared twice; object names are unique across types; {}",
+                        suggest::first_at(first)
                     ),
                 );
             }
@@ -66,11 +72,19 @@ impl Analyser {
                     if let Some(t) = self.m.type_names.get(&name) {
                         set.types.insert(*t);
                     } else if is_upper(i) {
-                        self.err(i.span(), format!("unknown object type `{name}`; declare it in `state!` with `type {name} = {{ ... }};`"));
+                        let declare =
+                            format!("; declare it in `state!` with `type {name} = {{ ... }};`");
+                        let hint = suggest::hint_or(
+                            &name,
+                            self.m.type_names.keys().map(String::as_str),
+                            &declare,
+                        );
+                        self.err(i.span(), format!("unknown object type `{name}`{hint}"));
                         return None;
                     } else if let Some(id) = self.m.object_names.get(&name) {
                         set.syms.insert(*id);
                     } else {
+                        self.new_symbol(i);
                         let id = self.declare_object(Some(i.clone()), name, None);
                         set.syms.insert(id);
                     }
@@ -117,6 +131,35 @@ impl Analyser {
         }
     }
 
+    /// A symbol a range names for the first time: if it is near a symbol or object already
+    /// declared, it is likely a misspelling of it that would silently make a new value, so it is
+    /// warned about (two near names may both be meant: `open`, `opened`).
+    fn new_symbol(&mut self, i: &Ident) {
+        let name = i.to_string();
+        let known = self
+            .m
+            .objects
+            .iter()
+            .filter(|o| o.ident.is_some())
+            .map(|o| o.name.as_str());
+        if let Some(near) = suggest::closest(&name, known) {
+            let what = match self
+                .m
+                .object_names
+                .get(near)
+                .map(|id| self.m.objects[*id as usize - 1].ty)
+            {
+                Some(Some(t)) => format!("object of `{}`", self.m.types[t].name),
+                _ => "symbol".to_string(),
+            };
+            self.m.warnings.push(crate::error::Warning {
+                span: i.span(),
+                item: "new_symbol_near_a_known_one",
+                note: format!("`{name}` is a new symbol (a range declares a lower-case name it is the first to use), and it is near the {what} `{near}`; did you mean `{near}`? If both are meant, rename one further apart"),
+            });
+        }
+    }
+
     fn params(&mut self, ps: &[parse::Param], what: &str) -> Vec<ParamInfo> {
         let mut out: Vec<ParamInfo> = Vec::new();
         for p in ps {
@@ -153,7 +196,14 @@ impl Analyser {
     }
 
     fn declare_callable(&mut self, name: &Ident, c: Callable) {
-        if let Some(prev) = self.m.callables.insert(name.to_string(), c) {
+        if let Some(prev) = self.m.callables.get(&name.to_string()).copied() {
+            let first = match prev {
+                Callable::Var(k) => self.m.vars[k].name.span(),
+                Callable::Rigid(k) => self.m.rigids[k].name.span(),
+                Callable::Command(k) => self.m.commands[k].name.span(),
+                Callable::Task(k) => self.m.tasks[k].name.span(),
+                Callable::Function(k) => self.m.functions[k].name.span(),
+            };
             let what = |c: Callable| match c {
                 Callable::Var(_) => "a state variable",
                 Callable::Rigid(_) => "a rigid relation",
@@ -161,8 +211,10 @@ impl Analyser {
                 Callable::Task(_) => "a task or event",
                 Callable::Function(_) => "a derived function",
             };
-            self.err(name.span(), format!("`{name}` is declared twice (it is already {}); names of state variables, relations, commands, tasks and events are unique", what(prev)));
+            self.err(name.span(), format!("`{name}` is declared twice (it is already {}); names of state variables, relations, commands, tasks and events are unique; {}", what(prev), suggest::first_at(first)));
+            return;
         }
+        self.m.callables.insert(name.to_string(), c);
     }
 
     /// Derived functions: their names, parameters and ranges (bodies are checked where they
@@ -222,9 +274,10 @@ impl Analyser {
                 } else if let Some(id) = self.m.object_names.get(&name) {
                     Const::Obj(*id)
                 } else {
+                    let hint = self.object_hint(&name);
                     self.err(
                         syn::spanned::Spanned::span(e),
-                        format!("unknown object `{name}`"),
+                        format!("unknown object `{name}`{hint}"),
                     );
                     return None;
                 }
@@ -250,6 +303,12 @@ impl Analyser {
             return None;
         }
         Some(c)
+    }
+
+    /// "Did you mean" among the objects and symbols, and `nil`.
+    fn object_hint(&self, name: &str) -> String {
+        let names = self.m.object_names.keys().map(String::as_str);
+        suggest::hint(name, names.chain(["nil"]))
     }
 
     fn first_value(&self, ty: &Ty) -> Const {
@@ -287,6 +346,7 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
             type_names: BTreeMap::new(),
             object_names: BTreeMap::new(),
             hash: 0,
+            warnings: Vec::new(),
         },
     };
 

@@ -43,19 +43,45 @@ pub fn budget(attr: TokenStream, errors: &mut Vec<syn::Error>) -> Budget {
             return b;
         }
     };
+    const KEYS: [&str; 3] = ["max_resume_ops", "max_instances", "max_state_bytes"];
+    let mut seen: Vec<(String, Span)> = Vec::new();
     for pair in pairs {
-        let slot = match pair.path.get_ident().map(ToString::to_string).as_deref() {
+        let key = pair.path.get_ident().map(ToString::to_string);
+        let slot = match key.as_deref() {
             Some("max_resume_ops") => &mut b.resume_ops,
             Some("max_instances") => &mut b.instances,
             Some("max_state_bytes") => &mut b.state_bytes,
-            _ => {
+            other => {
+                let name = other.unwrap_or("");
+                let hint = crate::suggest::hint_or(
+                    name,
+                    KEYS,
+                    ": write `max_resume_ops`, `max_instances` or `max_state_bytes`",
+                );
+                let shown = if name.is_empty() {
+                    String::new()
+                } else {
+                    format!(" `{name}`")
+                };
                 errors.push(syn::Error::new(
                     pair.path.span(),
-                    "unknown budget: write `max_resume_ops`, `max_instances` or `max_state_bytes`",
+                    format!("unknown budget{shown}{hint}"),
                 ));
                 continue;
             }
         };
+        let key = key.unwrap_or_default();
+        if let Some((_, first)) = seen.iter().find(|(k, _)| *k == key) {
+            errors.push(syn::Error::new(
+                pair.path.span(),
+                format!(
+                    "budget `{key}` is given twice; {}",
+                    crate::suggest::first_at(*first)
+                ),
+            ));
+            continue;
+        }
+        seen.push((key, pair.path.span()));
         let value = match &pair.value {
             syn::Expr::Lit(syn::ExprLit {
                 lit: syn::Lit::Int(i),
@@ -341,7 +367,24 @@ mod tests {
         let (_, errors) = figures(quote!(max_steps = 3), quote!());
         assert_eq!(
             errors,
-            ["unknown budget: write `max_resume_ops`, `max_instances` or `max_state_bytes`"]
+            ["unknown budget `max_steps`: write `max_resume_ops`, `max_instances` or `max_state_bytes`"]
+        );
+    }
+
+    #[test]
+    fn a_misspelled_or_repeated_budget_is_named() {
+        let (_, errors) = figures(
+            quote!(max_instance = 3, max_resume_ops = 9, max_resume_ops = 8),
+            quote!(),
+        );
+        assert_eq!(errors.len(), 2, "{errors:?}");
+        assert_eq!(
+            errors[0],
+            "unknown budget `max_instance`; did you mean `max_instances`?"
+        );
+        assert!(
+            errors[1].starts_with("budget `max_resume_ops` is given twice"),
+            "{errors:?}"
         );
     }
 }

@@ -14,7 +14,8 @@
 //! deprecated constants in `codegen/warnings.rs`). Beside them, `scan` plans each method's
 //! instance enumeration (which free parameters a precondition fixes, where each conjunct is
 //! tested; written out by `codegen/scan.rs`), `bounds` computes the work per step and checks
-//! the attribute's budget, and `hash` the domain's fingerprint. Errors of every stage are collected and reported together; a check
+//! the attribute's budget, and `hash` the domain's fingerprint, and `suggest` the one "did you mean" every name resolved
+//! anywhere is answered with. Errors of every stage are collected and reported together; a check
 //! that failed returns `error::Reported` once its error is pushed.
 
 mod analyse;
@@ -25,6 +26,7 @@ mod hash;
 mod lower;
 mod parse;
 mod scan;
+mod suggest;
 
 use proc_macro::TokenStream;
 
@@ -65,6 +67,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         return combine(errors).to_compile_error().into();
     }
     let mut out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
+    out.extend(codegen::warnings(&model.warnings));
     out.extend(codegen::warnings(&warnings));
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(

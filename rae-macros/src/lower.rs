@@ -117,10 +117,26 @@ pub fn lower_model(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opt
     let mut l = Lower::new(m, &cmd.params);
     let pre = cmd.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
     let mut effects = Vec::new();
+    // The targets assigned so far, as text: effects are simultaneous, so a second assignment
+    // to the same `x(args)` would silently win over the first.
+    let mut targets: Vec<(String, Span)> = Vec::new();
     for stmt in cmd.eff.iter().flatten() {
         match stmt {
             Stmt::Expr(Expr::Assign(a), _) => match &*a.left {
-                Expr::Call(call) => effects.extend(l.var_assignment(call, &a.right)),
+                Expr::Call(call) => {
+                    let text = quote::quote!(#call).to_string();
+                    if let Some((_, first)) = targets.iter().find(|(t, _)| *t == text) {
+                        let msg = format!(
+                            "`{}` is assigned twice in the effects of `{}`; {}: only one value can hold after the command",
+                            spin::text(quote::quote!(#call)),
+                            cmd.name,
+                            crate::suggest::first_at(*first)
+                        );
+                        l.err(call.span(), msg);
+                    }
+                    targets.push((text, call.span()));
+                    effects.extend(l.var_assignment(call, &a.right));
+                }
                 other => l.err(other.span(), "an effect assigns a state variable: `x(args) = value`"),
             },
             other => l.err(other.span(), "an effect is an assignment `x(args) = value;`; commands, tasks and control do not belong in a model"),

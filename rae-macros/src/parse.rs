@@ -83,6 +83,25 @@ pub struct TypeExpr {
     pub alts: Vec<Alt>,
 }
 
+impl TypeExpr {
+    /// The range as text, for comparing two declarations.
+    pub fn text(&self) -> String {
+        let alts: Vec<String> = self
+            .alts
+            .iter()
+            .map(|a| match a {
+                Alt::Name(i) => i.to_string(),
+                Alt::Nil => "nil".into(),
+                Alt::Bool(_) => "bool".into(),
+                Alt::Int {
+                    storage, lo, hi, ..
+                } => format!("{storage} in {lo}..={hi}"),
+            })
+            .collect();
+        alts.join(" | ")
+    }
+}
+
 /// One alternative of a range.
 #[cfg_attr(test, derive(Debug))]
 pub enum Alt {
@@ -159,6 +178,11 @@ pub struct MethodDecl {
 const DECLARATION_MACROS: &str =
     "`state!`, `action!`, `task!`, `event!`, `goal!`, `function!` or `method!`";
 
+/// Their names, for "did you mean".
+const DECLARATION_NAMES: [&str; 7] = [
+    "state", "action", "task", "event", "goal", "function", "method",
+];
+
 /// Parses the module that `#[domain]` is attached to. Errors are collected, not stopped at.
 pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Domain> {
     let module: syn::ItemMod = syn::parse2(item)?;
@@ -194,11 +218,13 @@ pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Do
                 .parse2(tokens)
                 .map(|s| decls.functions.extend(s)),
             "method" => many(method).parse2(tokens).map(|s| decls.methods.extend(s)),
-            _ => {
-                if m.mac.path.is_ident("methods") || m.mac.path.is_ident("actions") {
+            other => {
+                // A macro named like a declaration macro is taken for a misspelled one, not
+                // passed on to rustc as the author's own.
+                if let Some(near) = crate::suggest::closest(other, DECLARATION_NAMES) {
                     Err(syn::Error::new_spanned(
                         &m.mac.path,
-                        format!("unknown declaration macro; use {DECLARATION_MACROS}"),
+                        format!("unknown declaration macro `{other}!`; did you mean `{near}!`? The declaration macros are {DECLARATION_MACROS}"),
                     ))
                 } else {
                     items.push(item);
@@ -256,19 +282,31 @@ fn params(input: ParseStream) -> syn::Result<Vec<Param>> {
 }
 
 /// Takes `#[external]` out of a declaration's attributes: the rest flow to the generated item.
-fn external(attrs: Vec<Attribute>) -> (Vec<Attribute>, Option<Ident>) {
-    let mut mark = None;
-    let rest = attrs
-        .into_iter()
-        .filter(|a| match (&a.meta, a.path().get_ident()) {
+/// A mark near `external` is a misspelling of it (rustc would only say it cannot find it), and
+/// a second one is given twice.
+fn external(attrs: Vec<Attribute>) -> syn::Result<(Vec<Attribute>, Option<Ident>)> {
+    let mut mark: Option<Ident> = None;
+    let mut rest = Vec::new();
+    for a in attrs {
+        match (&a.meta, a.path().get_ident()) {
             (syn::Meta::Path(_), Some(i)) if i == "external" => {
+                if let Some(first) = &mark {
+                    let msg = format!(
+                        "`#[external]` is given twice; {}",
+                        crate::suggest::first_at(first.span())
+                    );
+                    return Err(syn::Error::new(i.span(), msg));
+                }
                 mark = Some(i.clone());
-                false
             }
-            _ => true,
-        })
-        .collect();
-    (rest, mark)
+            (_, Some(i)) if crate::suggest::closest(&i.to_string(), ["external"]).is_some() => {
+                let msg = format!("unknown attribute `#[{i}]`; did you mean `#[external]`?");
+                return Err(syn::Error::new(i.span(), msg));
+            }
+            _ => rest.push(a),
+        }
+    }
+    Ok((rest, mark))
 }
 
 fn peek_word(input: ParseStream, word: &str) -> bool {

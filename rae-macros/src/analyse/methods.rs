@@ -2,21 +2,19 @@
 
 use super::*;
 use crate::parse::{self};
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 use syn::Ident;
 
 impl Analyser {
     pub(super) fn method_headers(&mut self, d: &parse::Decls) {
         let a = self;
         let mut offset: u32 = 0;
-        let mut method_names = BTreeSet::new();
+        let mut method_names = BTreeMap::new();
+        // Each method's header and body as text, without its name and docs: a second method
+        // with the same text is a copy.
+        let mut shapes: BTreeMap<String, &Ident> = BTreeMap::new();
         for md in &d.methods {
-            if !method_names.insert(md.name.to_string()) {
-                a.err(
-                    md.name.span(),
-                    format!("method `{}` is declared twice", md.name),
-                );
-            }
+            a.method_twice(md, &mut method_names, &mut shapes);
             a.method_name(md);
             let params = a.params(&md.params, &format!("method `{}`", md.name));
             let target = match a.m.callables.get(&md.target.to_string()).copied() {
@@ -26,12 +24,15 @@ impl Analyser {
                     continue;
                 }
                 None => {
+                    let tasks = a.m.names(|c| matches!(c, Callable::Task(_)));
+                    let hint = crate::suggest::hint_or(
+                        &md.target.to_string(),
+                        tasks,
+                        "; declare it in `task!` or `event!`",
+                    );
                     a.err(
                         md.target.span(),
-                        format!(
-                            "unknown task `{}`; declare it in `task!` or `event!`",
-                            md.target
-                        ),
+                        format!("unknown task `{}`{hint}", md.target),
                     );
                     continue;
                 }
@@ -82,6 +83,29 @@ impl Analyser {
         }
     }
 
+    /// A method declared twice (an error) or a copy of another under a new name (a warning).
+    fn method_twice<'d>(
+        &mut self,
+        md: &'d parse::MethodDecl,
+        names: &mut BTreeMap<String, proc_macro2::Span>,
+        shapes: &mut BTreeMap<String, &'d Ident>,
+    ) {
+        if let Some(first) = names.insert(md.name.to_string(), md.name.span()) {
+            let first = crate::suggest::first_at(first);
+            self.err(
+                md.name.span(),
+                format!("method `{}` is declared twice; {first}", md.name),
+            );
+        }
+        if let Some(first) = shapes.insert(shape(md), &md.name) {
+            self.m.warnings.push(crate::error::Warning {
+                span: md.name.span(),
+                item: "method_copies_another",
+                note: format!("method `{}` has the parameters, task, tests and body of method `{first}` ({}): it only runs the same steps again after `{first}` fails; remove the copy, or write the retry in one body", md.name, crate::suggest::first_at(first.span())),
+            });
+        }
+    }
+
     /// For each task argument, the method parameter it names, checked against the task's range.
     fn bind(
         &mut self,
@@ -95,14 +119,36 @@ impl Analyser {
             match params.iter().position(|p| p.name == *arg) {
                 Some(j) => {
                     if bound.contains(&j) {
-                        a.err(arg.span(), format!("parameter `{arg}` is bound twice by the task"));
+                        a.err(
+                            arg.span(),
+                            format!("parameter `{arg}` is bound twice by the task"),
+                        );
                     }
                     if !a.m.subset(tty, &params[j].ty) {
-                        a.err(arg.span(), format!("parameter `{arg}` is {} but task `{}` gives it {}", a.m.describe(&params[j].ty), md.target, a.m.describe(tty)));
+                        a.err(
+                            arg.span(),
+                            format!(
+                                "parameter `{arg}` is {} but task `{}` gives it {}",
+                                a.m.describe(&params[j].ty),
+                                md.target,
+                                a.m.describe(tty)
+                            ),
+                        );
                     }
                     bound.push(j);
                 }
-                None => a.err(arg.span(), format!("`{arg}` is not a parameter of method `{}`; the task's arguments name the method's parameters", md.name)),
+                None => {
+                    let names: Vec<String> = params.iter().map(|p| p.name.to_string()).collect();
+                    let hint = crate::suggest::hint_or(
+                        &arg.to_string(),
+                        names.iter().map(String::as_str),
+                        "; the task's arguments name the method's parameters",
+                    );
+                    a.err(
+                        arg.span(),
+                        format!("`{arg}` is not a parameter of method `{}`{hint}", md.name),
+                    )
+                }
             }
         }
         bound
@@ -166,4 +212,26 @@ impl Analyser {
             );
         }
     }
+}
+
+/// A method's parameters, task, tests and body as text: what two copies share.
+fn shape(md: &parse::MethodDecl) -> String {
+    use quote::ToTokens;
+    let mut out = String::new();
+    for p in &md.params {
+        out += &format!("{}:{}", p.name, p.ty.text());
+    }
+    out += &format!(" for {}(", md.target);
+    for a in &md.target_args {
+        out += &format!("{a},");
+    }
+    for (word, e) in [("pre", &md.pre), ("stop", &md.stop)] {
+        if let Some(e) = e {
+            out += &format!(") {word}: {}", e.to_token_stream());
+        }
+    }
+    for s in &md.body {
+        out += &s.to_token_stream().to_string();
+    }
+    out
 }

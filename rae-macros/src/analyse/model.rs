@@ -139,6 +139,8 @@ pub struct Var {
 pub struct Rigidity {
     /// Written `rigid name(params);`: a relation, given as the tuples that hold.
     pub relation: bool,
+    /// A function written without `= default`: every active argument tuple must be given.
+    pub complete: bool,
 }
 
 pub struct Rigid {
@@ -229,9 +231,21 @@ pub struct Model {
     pub type_names: BTreeMap<String, usize>,
     pub object_names: BTreeMap<String, u32>,
     pub hash: u32,
+    /// What the analysis found that may be meant: given to rustc as warnings.
+    pub warnings: Vec<crate::error::Warning>,
 }
 
 impl Model {
+    /// The names of the callables `keep` accepts, alphabetically: what a misspelled call is
+    /// compared with.
+    pub fn names(&self, keep: impl Fn(Callable) -> bool) -> Vec<&str> {
+        self.callables
+            .iter()
+            .filter(|(_, c)| keep(**c))
+            .map(|(n, _)| n.as_str())
+            .collect()
+    }
+
     /// The objects of a type, by number.
     pub fn type_range(&self, t: usize) -> (u32, u32) {
         let ty = &self.types[t];

@@ -40,10 +40,11 @@ impl Analyser {
                 );
             }
             let index = a.m.types.len();
-            if a.m.type_names.insert(t.name.to_string(), index).is_some() {
+            if let Some(prev) = a.m.type_names.insert(t.name.to_string(), index) {
+                let first = crate::suggest::first_at(a.m.types[prev].name.span());
                 a.err(
                     t.name.span(),
-                    format!("object type `{}` is declared twice", t.name),
+                    format!("object type `{}` is declared twice; {first}", t.name),
                 );
             }
             let first = a.m.objects.len() as u32 + 1;

@@ -2,6 +2,8 @@
 
 use super::*;
 use crate::parse::{self};
+use syn::punctuated::Punctuated;
+use syn::Token;
 
 impl Analyser {
     pub(super) fn state(&mut self, d: &parse::Decls) {
@@ -50,9 +52,30 @@ impl Analyser {
                 default,
                 rigid: v.rigid.as_ref().map(|(_, relation)| Rigidity {
                     relation: *relation,
+                    complete: !*relation && v.default.is_none(),
                 }),
             });
         }
+    }
+
+    /// A tuple of relation `r` given again: the error names the first.
+    fn tuple_twice(&mut self, r: &parse::RigidDecl, tuple: &Punctuated<Ident, Token![,]>) {
+        let text = |t: &Punctuated<Ident, Token![,]>| -> Vec<String> {
+            t.iter().map(ToString::to_string).collect()
+        };
+        let first = r.tuples.iter().find(|t| text(t) == text(tuple));
+        let first = first
+            .and_then(|t| t.first())
+            .map_or(r.name.span(), Ident::span);
+        self.err(
+            tuple.first().map_or(r.name.span(), Ident::span),
+            format!(
+                "tuple `({})` of relation `{}` is given twice; {}",
+                text(tuple).join(", "),
+                r.name,
+                crate::suggest::first_at(first)
+            ),
+        );
     }
 
     /// Rigid relations: parameters checked, listed tuples into a truth table.
@@ -107,13 +130,14 @@ impl Analyser {
                                 ok = false;
                             }
                             None => {
-                                a.err(obj.span(), format!("unknown object `{obj}`"));
+                                let hint = a.object_hint(&obj.to_string());
+                                a.err(obj.span(), format!("unknown object `{obj}`{hint}"));
                                 ok = false;
                             }
                         }
                     }
-                    if ok {
-                        table[index] = true;
+                    if ok && std::mem::replace(&mut table[index], true) {
+                        a.tuple_twice(r, tuple);
                     }
                 }
             }

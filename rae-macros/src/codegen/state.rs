@@ -343,10 +343,14 @@ impl Gen<'_> {
         }
         let mut variants = Vec::new();
         let mut arms = Vec::new();
+        let mut complete = Vec::new();
         for v in self.m.vars.iter().filter(|v| v.rigid.is_some()) {
             let (variant, arm) = self.given_variant(v);
             variants.push(variant);
             arms.push(arm);
+            if v.rigid.is_some_and(|r| r.complete) {
+                complete.push(self.given_complete(v));
+            }
         }
         let build_error = build_error();
         let given_body = if arms.is_empty() {
@@ -369,16 +373,18 @@ impl Gen<'_> {
             impl State {
                 /// The state of a problem: `counts` objects of each capacity type active, the
                 /// rigid declarations given per problem set from `given`, every variable at its
-                /// default. Refused, with the first mistake, if a count is past its capacity or
-                /// an entry names an object that is not active or a value out of range. No
-                /// fact changes what is given here.
+                /// default. Refused, with the first mistake, if a count is past its capacity,
+                /// an entry names an object that is not active or a value out of range, an
+                /// entry is given twice, or a function declared without a default misses an
+                /// argument tuple. No fact changes what is given here.
                 #[allow(unused_mut, unused_variables, clippy::absurd_extreme_comparisons)]
                 pub fn build(counts: Counts, given: &[Given]) -> ::core::result::Result<State, BuildError> {
                     let mut s = State::default();
                     #(#count_checks)*
-                    for g in given {
+                    for (__k, g) in given.iter().enumerate() {
                         #given_body
                     }
+                    #(#complete)*
                     ::core::result::Result::Ok(s)
                 }
 
@@ -438,8 +444,22 @@ impl Gen<'_> {
             Storage::Int(i) => quote!(#value as #i),
             _ => value.clone(),
         };
+        // An entry given before with the same arguments (for a relation, only looked for
+        // when the tuple already holds, so a list without repeats is read once).
+        let hnames: Vec<Ident> = pnames.iter().map(|p| format_ident!("__h_{}", p)).collect();
+        let earlier = quote! {
+            if let ::core::option::Option::Some(first) = given[..__k].iter().position(|h| ::core::matches!(*h, Given::#variant { #(#pnames: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
+                return ::core::result::Result::Err(BuildError::Twice { rigid: #what, first, again: __k });
+            }
+        };
+        let (before, taken) = if relation {
+            (quote!(), quote!(if *slot { #earlier }))
+        } else {
+            (earlier, quote!())
+        };
         let arm = quote! {
             Given::#variant { #(#pnames,)* #bind } => {
+                #before
                 #(if !(#ptypes::live(&s, #pnames)) {
                     return ::core::result::Result::Err(BuildError::Object { rigid: #what, object: #pnames });
                 })*
@@ -447,11 +467,49 @@ impl Gen<'_> {
                     return ::core::result::Result::Err(BuildError::Value { rigid: #what, value: #as_int });
                 }
                 if let ::core::option::Option::Some(slot) = State::#index(#(#pnames),*).and_then(|i| s.#name.get_mut(i)) {
+                    #taken
                     *slot = #stored;
                 }
             }
         };
         (variant_item, arm)
+    }
+}
+
+impl Gen<'_> {
+    /// `build`'s check that a rigid function without a default is given for every active
+    /// argument tuple: the first one missing is named.
+    fn given_complete(&self, v: &crate::analyse::Var) -> TokenStream {
+        let what = v.name.to_string();
+        let variant = camel(&v.name);
+        // Generated names: a parameter could be named like `s` or `given`.
+        let pnames: Vec<Ident> = v
+            .params
+            .iter()
+            .map(|p| format_ident!("__x_{}", p.name))
+            .collect();
+        let fields: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let hnames: Vec<Ident> = fields.iter().map(|p| format_ident!("__h_{}", p)).collect();
+        let ptypes: Vec<&Ident> = v
+            .params
+            .iter()
+            .map(|p| &self.m.types[self.m.single_type(&p.ty).unwrap_or(0)].name)
+            .collect();
+        let shown: Vec<TokenStream> = (0..4)
+            .map(|k| match pnames.get(k) {
+                Some(p) => quote!(#p),
+                None => quote!(Obj::NIL),
+            })
+            .collect();
+        let mut check = quote! {
+            if true #(&& #ptypes::live(&s, #pnames))* && !given.iter().any(|h| ::core::matches!(*h, Given::#variant { #(#fields: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
+                return ::core::result::Result::Err(BuildError::Missing { rigid: #what, args: [#(#shown),*] });
+            }
+        };
+        for (p, t) in pnames.iter().zip(&ptypes).rev() {
+            check = quote!(for #p in #t::iter() { #check });
+        }
+        check
     }
 }
 
@@ -478,6 +536,23 @@ fn build_error() -> TokenStream {
                     /// The object.
                     object: Obj,
                 },
+                /// An entry is given twice (for a function, with the same arguments).
+                Twice {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// Where the first entry is in `given`.
+                    first: usize,
+                    /// Where it is given again.
+                    again: usize,
+                },
+                /// A function declared without a default is not given for these arguments.
+                Missing {
+                    /// The rigid declaration.
+                    rigid: &'static str,
+                    /// The first arguments missing, `Obj::NIL` past the declaration's arity
+                    /// (and past the fourth).
+                    args: [Obj; 4],
+                },
                 /// An entry's value is outside the declared range, or an object not active.
                 Value {
                     /// The rigid declaration.
@@ -493,6 +568,16 @@ fn build_error() -> TokenStream {
                         BuildError::Count { ty, count, capacity } => ::core::write!(f, "{} objects of `{}`, past its capacity of {}", count, ty, capacity),
                         BuildError::Object { rigid, object } => ::core::write!(f, "`{}` is given for `{}`, which is no active object of its parameter's type", rigid, object),
                         BuildError::Value { rigid, value } => ::core::write!(f, "`{}` is given the value {}, outside its range", rigid, value),
+                        BuildError::Twice { rigid, first, again } => ::core::write!(f, "`{}` is given the same entry twice: entries {} and {}", rigid, first, again),
+                        BuildError::Missing { rigid, args } => {
+                            ::core::write!(f, "`{}` has no default and is not given for (", rigid)?;
+                            let mut sep = "";
+                            for a in args.iter().filter(|a| **a != Obj::NIL) {
+                                ::core::write!(f, "{}{}", sep, a)?;
+                                sep = ", ";
+                            }
+                            ::core::write!(f, ")")
+                        }
                     }
                 }
             }

@@ -305,7 +305,19 @@ impl Lower<'_> {
                 Some(cur)
             }
             None => {
-                self.err(name.span(), format!("unknown command or task `{name}`"));
+                let steps = self.m.names(|c| match c {
+                    Callable::Command(_) => true,
+                    Callable::Task(t) => self.m.tasks[t].kind == SigKind::Task,
+                    _ => false,
+                });
+                let hint = crate::suggest::hint(
+                    &name.to_string(),
+                    steps.into_iter().chain(["wait_until", "achieve"]),
+                );
+                self.err(
+                    name.span(),
+                    format!("unknown command or task `{name}`{hint}"),
+                );
                 Some(cur)
             }
         }
@@ -353,10 +365,15 @@ impl Lower<'_> {
                 self.task_step(cur, t, &gname, goal, "goal")
             }
             _ => {
-                self.err(
-                    gname.span(),
-                    format!("`{gname}` is not a goal; `achieve` takes a goal declared in `goal!`"),
+                let goals = self.m.names(
+                    |c| matches!(c, Callable::Task(t) if self.m.tasks[t].kind == SigKind::Goal),
                 );
+                let hint = crate::suggest::hint_or(
+                    &gname.to_string(),
+                    goals,
+                    "; `achieve` takes a goal declared in `goal!`",
+                );
+                self.err(gname.span(), format!("`{gname}` is not a goal{hint}"));
                 Some(cur)
             }
         }
@@ -421,7 +438,14 @@ impl Lower<'_> {
                 None
             }
             None => {
-                self.err(name.span(), format!("unknown state variable `{name}`"));
+                let vars = self
+                    .m
+                    .names(|c| matches!(c, Callable::Var(v) if self.m.vars[v].rigid.is_none()));
+                let hint = crate::suggest::hint(&name.to_string(), vars);
+                self.err(
+                    name.span(),
+                    format!("unknown state variable `{name}`{hint}"),
+                );
                 None
             }
         }
@@ -444,7 +468,11 @@ impl Lower<'_> {
                     Some((Binding::Param(_), _)) => self.err(ident.span(), format!("cannot assign to parameter `{ident}`; parameters are fixed when the method instance is chosen")),
                     Some((Binding::Value(_), _)) => self.err(ident.span(), format!("cannot assign to `{ident}`, a derived function's parameter")),
                     Some((Binding::Bound(_), _)) => self.err(ident.span(), format!("cannot assign to `{ident}`, the variable of a quantifier")),
-                    None => self.err(ident.span(), format!("unknown local `{ident}`; declare it with `let {ident} = ...;`")),
+                    None => {
+                        let scope = self.names_in_scope();
+                        let hint = crate::suggest::hint_or(&ident.to_string(), scope.iter().map(String::as_str), &format!("; declare it with `let {ident} = ...;`"));
+                        self.err(ident.span(), format!("unknown local `{ident}`{hint}"))
+                    }
                 }
                 Some(cur)
             }

@@ -19,6 +19,30 @@ impl Lower<'_> {
             .map(|j| (Binding::Param(j), self.params[j].ty.clone()))
     }
 
+    /// The names in scope: locals, quantified variables and parameters, innermost first.
+    pub(super) fn names_in_scope(&self) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .scopes
+            .iter()
+            .rev()
+            .flat_map(|s| s.iter().rev().map(|(n, _, _)| n.clone()))
+            .collect();
+        out.extend(self.params.iter().map(|p| p.name.to_string()));
+        out
+    }
+
+    /// "Did you mean" for a name used as a value: what is in scope, the objects and `nil`.
+    fn value_hint(&self, name: &str) -> String {
+        let scope = self.names_in_scope();
+        let objects = self.m.object_names.keys().map(String::as_str);
+        let all = scope
+            .iter()
+            .map(String::as_str)
+            .chain(objects)
+            .chain(["nil"]);
+        crate::suggest::hint(name, all)
+    }
+
     pub(super) fn bool_expr(&mut self, e: &Expr) -> R<TExpr> {
         let t = self.expr(e)?;
         if t.ty != Ty::Bool {
@@ -338,7 +362,10 @@ impl Lower<'_> {
         } else {
             self.err(
                 ident.span(),
-                format!("unknown name `{name}`: not a parameter, local or object"),
+                format!(
+                    "unknown name `{name}`: not a parameter, local or object{}",
+                    self.value_hint(&name)
+                ),
             );
         }
         Err(Reported)
@@ -402,9 +429,17 @@ impl Lower<'_> {
             Some(Callable::Command(_)) => self.step_as_value(fname, "trigger command"),
             Some(Callable::Task(_)) => self.step_as_value(fname, "refine task"),
             None => {
+                let readable = self.m.names(|c| {
+                    matches!(
+                        c,
+                        Callable::Var(_) | Callable::Rigid(_) | Callable::Function(_)
+                    )
+                });
+                let hint =
+                    crate::suggest::hint(&name, readable.into_iter().chain(["exists", "forall"]));
                 self.err(
                     fname.span(),
-                    format!("unknown state variable or relation `{name}`"),
+                    format!("unknown state variable or relation `{name}`{hint}"),
                 );
                 Err(Reported)
             }

@@ -5,13 +5,7 @@
 use super::*;
 use crate::analyse::SigKind;
 
-/// A warning the generated code makes rustc give at `span`.
-pub struct Warning {
-    pub span: Span,
-    /// The name of the deprecated item that carries it: what the warning is about.
-    pub item: &'static str,
-    pub note: String,
-}
+pub use crate::error::Warning;
 
 /// Finds dead declarations: errors into `errors`, warnings returned.
 pub fn dead(m: &Model, lowered: &[Lowered], errors: &mut Vec<syn::Error>) -> Vec<Warning> {

@@ -44,7 +44,12 @@ impl Lower<'_> {
         match self.m.type_names.get(&name) {
             Some(&ty) => Some(self.obj_ty(ty)),
             None => {
-                self.err(seg.ident.span(), format!("unknown object type `{name}`"));
+                let types = self.m.type_names.keys().map(String::as_str);
+                let hint = crate::suggest::hint(&name, types.chain(["bool", "Option"]));
+                self.err(
+                    seg.ident.span(),
+                    format!("unknown object type `{name}`{hint}"),
+                );
                 None
             }
         }
@@ -86,7 +91,13 @@ impl Lower<'_> {
                     } else if let Some(&id) = self.m.object_names.get(&name) {
                         set.syms.insert(id);
                     } else {
-                        self.err(i.span(), format!("`{name}` is not an object type, object or symbol of the domain; a local's range is made of names declared in `state!`, and `nil`"));
+                        let names = self.m.type_names.keys().chain(self.m.object_names.keys());
+                        let hint = crate::suggest::hint_or(
+                            &name,
+                            names.map(String::as_str).chain(["nil"]),
+                            "; a local's range is made of names declared in `state!`, and `nil`",
+                        );
+                        self.err(i.span(), format!("`{name}` is not an object type, object or symbol of the domain{hint}"));
                         return None;
                     }
                 }

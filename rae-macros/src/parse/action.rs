@@ -2,50 +2,127 @@
 //! task's priority.
 
 use super::*;
+use proc_macro2::Span;
 use syn::parse::ParseStream;
 use syn::{braced, token, Attribute, Expr, Ident, LitFloat, LitInt, Token};
 
+/// The clauses of a signature, in their order (the first three in any order among them).
+const CLAUSES: [&str; 5] = ["priority", "timeout", "cost", "pre", "eff"];
+
+/// The order, for messages.
+const CLAUSE_ORDER: &str = "a declaration's clauses come in the order `priority N`, `timeout N`, `cost N` (these three in any order), `pre: test`, `eff { .. }`, then `;`";
+
+/// A clause's keyword as it is written: `pre:`, `eff`, `cost`.
+fn shown(word: &str) -> String {
+    if word == "pre" {
+        "pre:".into()
+    } else {
+        word.into()
+    }
+}
+
+/// The next clause's keyword, if the input holds one. After `eff { .. }` (where `;` is
+/// optional) a word is a clause only when followed by what the clause takes: otherwise it is
+/// the next declaration's name.
+fn clause_word(input: ParseStream, after_eff: bool) -> Option<Ident> {
+    let word: Ident = input.fork().parse().ok()?;
+    let text = word.to_string();
+    if !CLAUSES.contains(&text.as_str()) {
+        return None;
+    }
+    let ahead = input.fork();
+    ahead.parse::<Ident>().ok()?;
+    let fits = match text.as_str() {
+        "pre" => ahead.peek(Token![:]),
+        "eff" => ahead.peek(token::Brace) || ahead.peek(LitFloat),
+        _ => ahead.peek(LitInt),
+    };
+    (fits || !after_eff).then_some(word)
+}
+
+/// A clause `word` after those `given`: an error if it was given already or goes before one
+/// of them.
+fn in_order(given: &[(String, Span)], word: &Ident, name: &Ident) -> syn::Result<()> {
+    let text = word.to_string();
+    if let Some((_, first)) = given.iter().find(|(w, _)| *w == text) {
+        let first = crate::suggest::first_at(*first);
+        let msg = format!("`{text}` is given twice to `{name}`; {first}");
+        return Err(syn::Error::new(word.span(), msg));
+    }
+    // The three numbers share the first place.
+    let rank = |w: &str| CLAUSES.iter().position(|c| *c == w).map(|k| k.max(2) - 2);
+    if let Some((later, _)) = given.iter().find(|(w, _)| rank(w) > rank(&text)) {
+        let msg = format!(
+            "`{}` goes before `{}`; {CLAUSE_ORDER}",
+            shown(&text),
+            shown(later)
+        );
+        return Err(syn::Error::new(word.span(), msg));
+    }
+    Ok(())
+}
+
+/// The number of `priority N`, `timeout N` or `cost N`.
+fn number(input: ParseStream, word: &Ident) -> syn::Result<LitInt> {
+    input.parse::<LitInt>().map_err(|e| {
+        if word == "timeout" {
+            syn::Error::new(e.span(), "a timeout is written `timeout N`, N in ticks")
+        } else if word == "cost" {
+            syn::Error::new(e.span(), "a cost is written `cost N`, N a whole number")
+        } else {
+            e
+        }
+    })
+}
+
 /// `name(params) [priority N] [timeout N] [cost N] [pre: test] [eff [w] { assignments } [| w fail]];`
 pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
-    let (docs, external) = external(input.call(Attribute::parse_outer)?);
+    let (docs, external) = external(input.call(Attribute::parse_outer)?)?;
     let name: Ident = input.parse()?;
     let params = params(input)?;
     let mut priority = None;
     let mut timeout = None;
     let mut cost = None;
-    // `priority N`, `timeout N` and `cost N`, in any order, each at most once.
-    loop {
-        let slot = if peek_word(input, "priority") && priority.is_none() {
-            &mut priority
-        } else if peek_word(input, "timeout") && timeout.is_none() {
-            &mut timeout
-        } else if peek_word(input, "cost") && cost.is_none() {
-            &mut cost
-        } else {
-            break;
-        };
-        let word: Ident = input.parse()?;
-        *slot = Some(input.parse::<LitInt>().map_err(|e| {
-            if word == "timeout" {
-                syn::Error::new(e.span(), "a timeout is written `timeout N`, N in ticks")
-            } else if word == "cost" {
-                syn::Error::new(e.span(), "a cost is written `cost N`, N a whole number")
-            } else {
-                e
-            }
-        })?);
-    }
     let mut pre = None;
-    if peek_word(input, "pre") {
-        input.parse::<Ident>()?;
-        input.parse::<Token![:]>()?;
-        pre = Some(Expr::parse_without_eager_brace(input)?);
+    let (mut eff, mut odds) = (None, None);
+    // Where each clause was given: `priority N`, `timeout N` and `cost N` in any order, then
+    // `pre: test`, then `eff { .. }`, each at most once.
+    let mut given: Vec<(String, Span)> = Vec::new();
+    while let Some(word) = clause_word(input, eff.is_some()) {
+        let text = word.to_string();
+        in_order(&given, &word, &name)?;
+        given.push((text.clone(), word.span()));
+        match text.as_str() {
+            "pre" => {
+                input.parse::<Ident>()?;
+                input.parse::<Token![:]>()?;
+                pre = Some(Expr::parse_without_eager_brace(input)?);
+            }
+            "eff" => (eff, odds) = effects(input)?,
+            _ => {
+                let slot = match text.as_str() {
+                    "priority" => &mut priority,
+                    "timeout" => &mut timeout,
+                    _ => &mut cost,
+                };
+                input.parse::<Ident>()?;
+                *slot = Some(number(input, &word)?);
+            }
+        }
     }
-    let (eff, odds) = effects(input)?;
     if input.peek(token::Brace) {
         return Err(
             input.error("a descriptive model is written `pre: test eff { x(args) = value; ... }`")
         );
+    }
+    if eff.is_none() && input.peek(Ident) {
+        let word: Ident = input.fork().parse()?;
+        let order = format!("; {CLAUSE_ORDER}");
+        let hint = crate::suggest::hint_or(&word.to_string(), CLAUSES, &order);
+        return Err(syn::Error::new(
+            word.span(),
+            format!("unknown clause `{word}` of `{name}`{hint}"),
+        ));
     }
     if eff.is_none() || input.peek(Token![;]) {
         input.parse::<Token![;]>()?;

@@ -6,7 +6,7 @@ use syn::{Attribute, Expr, Ident, Token};
 
 /// `name(params) = condition;`: a goal, kept in `pre`.
 pub(super) fn goal(input: ParseStream) -> syn::Result<Sig> {
-    let (docs, external) = external(input.call(Attribute::parse_outer)?);
+    let (docs, external) = external(input.call(Attribute::parse_outer)?)?;
     let name: Ident = input.parse()?;
     let params = params(input)?;
     input.parse::<Token![=]>().map_err(|e| {

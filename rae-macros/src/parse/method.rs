@@ -25,33 +25,43 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         .into_iter()
         .collect();
     let mut pre = None;
-    if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
-        let kw: Ident = input.parse()?;
-        if pre.is_some() {
-            return Err(syn::Error::new_spanned(kw, "a method has one `pre:`"));
-        }
-        input.parse::<Token![:]>()?;
-        pre = Some(Expr::parse_without_eager_brace(input)?);
-        if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
-            let again: Ident = input.parse()?;
-            return Err(syn::Error::new_spanned(
-                again,
-                "a method has one `pre:`; join the tests with `&&`",
-            ));
-        }
-    }
     let mut stop = None;
-    if peek_word(input, "stop") {
-        input.parse::<Ident>()?;
-        input.parse::<Token![:]>()?;
-        stop = Some(Expr::parse_without_eager_brace(input)?);
-    }
-    if input.peek(Ident) && input.peek2(Token![:]) {
+    // `pre: test`, then `stop: test`, each at most once.
+    while input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
         let word: Ident = input.parse()?;
-        return Err(syn::Error::new(
-            word.span(),
-            format!("unknown clause `{word}:`; a method takes `pre: test` and `stop: test` before its body"),
-        ));
+        let order = "a method's clauses come in the order `pre: test`, `stop: test`, then its body";
+        let slot = match word.to_string().as_str() {
+            "pre" if pre.is_some() => {
+                return Err(syn::Error::new_spanned(
+                    word,
+                    "a method has one `pre:`; join the tests with `&&`",
+                ))
+            }
+            "pre" if stop.is_some() => {
+                return Err(syn::Error::new_spanned(
+                    word,
+                    format!("`pre:` goes before `stop:`; {order}"),
+                ))
+            }
+            "stop" if stop.is_some() => {
+                return Err(syn::Error::new_spanned(
+                    word,
+                    "a method has one `stop:`; join the tests with `||`",
+                ))
+            }
+            "pre" => &mut pre,
+            "stop" => &mut stop,
+            _ => {
+                let order = format!("; {order}");
+                let hint = crate::suggest::hint_or(&word.to_string(), ["pre", "stop"], &order);
+                return Err(syn::Error::new(
+                    word.span(),
+                    format!("unknown clause `{word}:`{hint}"),
+                ));
+            }
+        };
+        input.parse::<Token![:]>()?;
+        *slot = Some(Expr::parse_without_eager_brace(input)?);
     }
     if !input.peek(token::Brace) {
         let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
