@@ -57,7 +57,8 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let goals: Vec<_> = (0..model.tasks.len())
         .map(|k| lower::lower_goal(&model, k, &mut errors))
         .collect();
-    let warnings = lower::dead(&model, &lowered, &mut errors);
+    let mut warnings = lower::dead(&model, &lowered, &mut errors);
+    warnings.extend(lower::fixed_tests(&model, &lowered, &goals));
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }

@@ -21,10 +21,12 @@ mod local_ty;
 mod narrow;
 mod operators;
 mod spin;
+mod writers;
 
 pub use dead::{dead, Warning};
 pub use function::check_function;
 pub use ir::*;
+pub use writers::fixed_tests;
 
 #[derive(Clone)]
 enum Binding {

@@ -332,6 +332,11 @@ impl Lower<'_> {
         let Ok(cond) = self.bool_expr(test) else {
             return Some(cur);
         };
+        let reads = super::writers::Reads::of(self.m, &cond);
+        if reads.fixed_only() {
+            let what = reads.describe(self.m, "the method's parameters");
+            self.err(call.span(), format!("this `wait_until` reads only {what}, so its test never changes while it waits: it goes on at once or waits for ever; test it with `if` instead"));
+        }
         let next = self.new_block();
         let wait = self.new_block();
         self.tests.insert(wait, spin::text(quote::quote!(#test)));

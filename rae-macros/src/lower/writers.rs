@@ -1,0 +1,202 @@
+//! What can change what: a test whose value nothing can change where it is evaluated is a
+//! wait that never ends, a stop that never fires, a goal no method can make hold.
+//!
+//! A state variable declared without `rigid` has writers: the platform's facts (every such
+//! variable has a `Fact` variant), the effects of commands' models and the assignments of
+//! bodies. A rigid relation or function has none: it is fixed for the domain or given when the
+//! state is built. A method's parameters are fixed once its instance is chosen; constants and
+//! quantified variables do not change either. Locals are taken as changing (a concurrent branch
+//! may assign one), so a test that reads one is never reported.
+
+use super::*;
+use crate::analyse::Callable;
+use std::collections::BTreeSet;
+
+/// What a test reads, sorted by whether anything can write it.
+#[derive(Default)]
+pub(super) struct Reads {
+    /// A state variable with writers, or a local.
+    changing: bool,
+    /// The rigid declarations read, by name: nothing writes them.
+    fixed: BTreeSet<String>,
+    /// Whether the test reads a parameter.
+    params: bool,
+}
+
+impl Reads {
+    pub(super) fn of(m: &Model, e: &TExpr) -> Self {
+        let mut r = Reads::default();
+        r.walk(m, e);
+        r
+    }
+
+    fn walk(&mut self, m: &Model, e: &TExpr) {
+        match &e.kind {
+            EKind::Const(_) | EKind::Bound(_) => {}
+            EKind::Param(_) => self.params = true,
+            EKind::Local(_) => self.changing = true,
+            EKind::Read { var, args } => {
+                let v = &m.vars[*var];
+                if v.rigid.is_some() {
+                    self.fixed.insert(v.name.to_string());
+                } else {
+                    self.changing = true;
+                }
+                args.iter().for_each(|a| self.walk(m, a));
+            }
+            EKind::Rigid { rel, args } => {
+                self.fixed.insert(m.rigids[*rel].name.to_string());
+                args.iter().for_each(|a| self.walk(m, a));
+            }
+            EKind::Cmp { a, b, .. } | EKind::Arith { a, b, .. } => {
+                self.walk(m, a);
+                self.walk(m, b);
+            }
+            EKind::And(a, b) | EKind::Or(a, b) => {
+                self.walk(m, a);
+                self.walk(m, b);
+            }
+            EKind::Not(a) => self.walk(m, a),
+            EKind::Quant { body, .. } => self.walk(m, body),
+            EKind::Narrow { inner, .. } => self.walk(m, inner),
+        }
+    }
+
+    /// Whether nothing the test reads can change, and it reads something declared (a test of
+    /// constants alone is left to the checks of fixed outcomes).
+    pub(super) fn fixed_only(&self) -> bool {
+        !self.changing && (!self.fixed.is_empty() || self.params)
+    }
+
+    /// What the test reads and why nothing writes it, for the message.
+    pub(super) fn describe(&self, m: &Model, params: &str) -> String {
+        let mut parts: Vec<String> = self
+            .fixed
+            .iter()
+            .map(|name| {
+                let why = match m.callables.get(name) {
+                    Some(Callable::Var(_)) => "given when the state is built",
+                    _ => "fixed for the domain",
+                };
+                format!("`{name}` (rigid, {why}: no command, fact or assignment writes it)")
+            })
+            .collect();
+        if self.params {
+            parts.push(params.to_string());
+        }
+        parts.join(" and ")
+    }
+}
+
+/// Warnings for `stop:` tests and goal conditions that read only what nothing writes.
+pub fn fixed_tests(m: &Model, lowered: &[Lowered], goals: &[Option<TExpr>]) -> Vec<Warning> {
+    let mut out = Vec::new();
+    for (mi, l) in m.methods.iter().zip(lowered) {
+        let (Some(stop), Some(expr)) = (&l.stop, &mi.stop) else {
+            continue;
+        };
+        let reads = Reads::of(m, stop);
+        if reads.fixed_only() {
+            out.push(Warning {
+                span: expr.span(),
+                item: "stop_that_nothing_can_change",
+                note: format!(
+                    "the `stop:` test of `{}` reads only {}, so it never changes while the method runs: it fails the method at once or never; test it in `pre:` instead",
+                    mi.name,
+                    reads.describe(m, "the method's parameters")
+                ),
+            });
+        }
+    }
+    for (task, cond) in m.tasks.iter().zip(goals) {
+        let Some(cond) = cond else { continue };
+        let reads = Reads::of(m, cond);
+        if task.kind == SigKind::Goal && reads.fixed_only() {
+            out.push(Warning {
+                span: task.name.span(),
+                item: "goal_that_nothing_can_make_hold",
+                note: format!(
+                    "goal `{}` reads only {}, so no method can make it hold: `achieve` succeeds at once or fails; test it with `if` instead",
+                    task.name,
+                    reads.describe(m, "the goal's parameters")
+                ),
+            });
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    /// The errors and warnings of a domain whose method `m` has `stop` and `body`.
+    fn report(stop: proc_macro2::TokenStream, body: proc_macro2::TokenStream) -> Vec<String> {
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1 };
+                type Location = { l1, l2 };
+                loc(r: Robot) -> Location = l1;
+                rigid near(a: Location, b: Location) = { (l1, l2) };
+            }
+            task! { go(r: Robot); }
+            goal! { linked(a: Location) = near(a, l2); there(r: Robot) = loc(r) == l2; }
+            method! { m(r: Robot) for go(r) stop: #stop #body }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        let mut out: Vec<String> = errors.iter().map(ToString::to_string).collect();
+        out.extend(
+            fixed_tests(&m, &lowered, &goals)
+                .into_iter()
+                .map(|w| w.item.to_string()),
+        );
+        out
+    }
+
+    #[test]
+    fn tests_that_read_only_rigids_and_parameters_are_reported() {
+        let out = report(
+            quote!(near(l1, l1)),
+            quote!({ wait_until(near(l1, l2) || r == r1) }),
+        );
+        assert_eq!(out.len(), 3, "{out:?}");
+        assert!(
+            out[0].starts_with("this `wait_until` reads only `near`"),
+            "{out:?}"
+        );
+        assert!(out[0].contains("and the method's parameters"), "{out:?}");
+        assert_eq!(
+            out[1..],
+            [
+                "stop_that_nothing_can_change",
+                "goal_that_nothing_can_make_hold"
+            ]
+        );
+    }
+
+    #[test]
+    fn a_test_that_also_reads_a_variable_or_a_local_is_not() {
+        let out = report(
+            quote!(near(loc(r), l1)),
+            quote!({
+                let k: bool = true;
+                wait_until(near(loc(r), l2));
+                wait_until(k && near(l1, l2))
+            }),
+        );
+        assert_eq!(
+            out,
+            ["goal_that_nothing_can_make_hold"],
+            "only `linked` reads rigids alone"
+        );
+    }
+}
