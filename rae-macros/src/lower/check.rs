@@ -201,9 +201,15 @@ impl Lower<'_> {
             _ => None,
         };
         let Some(ty) = ty else {
+            let written = match &*pt.ty {
+                syn::Type::Path(p) => p.path.get_ident().map(ToString::to_string),
+                _ => None,
+            };
+            let types = self.m.type_names.keys().map(String::as_str);
+            let hint = crate::suggest::hint(written.as_deref().unwrap_or(""), types);
             self.err(
                 pt.ty.span(),
-                format!("`{word}` ranges over an object type declared in `state!`"),
+                format!("`{word}` ranges over an object type declared in `state!`{hint}"),
             );
             return Err(Reported);
         };

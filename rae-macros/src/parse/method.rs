@@ -10,6 +10,13 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
     let docs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
     let params = params(input)?;
+    if input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
+        let word: Ident = input.parse()?;
+        return Err(syn::Error::new(
+            word.span(),
+            format!("`for` and the task go before `{word}:`; a method is written `{name}(params) for task(args) pre: test stop: test {{ body }}`"),
+        ));
+    }
     input.parse::<Token![for]>().map_err(|e| {
         syn::Error::new(
             e.span(),
