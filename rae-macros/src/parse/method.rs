@@ -31,9 +31,37 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
     let target_args = Punctuated::<Ident, Token![,]>::parse_terminated(&args)?
         .into_iter()
         .collect();
+    let (pre, stop) = clauses(input)?;
+    if !input.peek(token::Brace) {
+        let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
+        if input.is_empty() {
+            return Err(syn::Error::new(name.span(), msg));
+        }
+        return Err(input.error(msg));
+    }
+    let group: proc_macro2::Group = input.parse()?;
+    let mut rewritten = proc_macro2::Group::new(
+        group.delimiter(),
+        super::locals::wrap_range_annotations(group.stream()),
+    );
+    rewritten.set_span(group.span());
+    let body = syn::parse2::<syn::Block>(proc_macro2::TokenTree::Group(rewritten).into())?.stmts;
+    Ok(MethodDecl {
+        docs,
+        name,
+        params,
+        target,
+        target_args,
+        pre,
+        stop,
+        body,
+    })
+}
+
+/// `pre: test`, then `stop: test`, each at most once.
+fn clauses(input: ParseStream) -> syn::Result<(Option<Expr>, Option<Expr>)> {
     let mut pre = None;
     let mut stop = None;
-    // `pre: test`, then `stop: test`, each at most once.
     while input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
         let word: Ident = input.parse()?;
         let order = "a method's clauses come in the order `pre: test`, `stop: test`, then its body";
@@ -70,28 +98,5 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         input.parse::<Token![:]>()?;
         *slot = Some(Expr::parse_without_eager_brace(input)?);
     }
-    if !input.peek(token::Brace) {
-        let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
-        if input.is_empty() {
-            return Err(syn::Error::new(name.span(), msg));
-        }
-        return Err(input.error(msg));
-    }
-    let group: proc_macro2::Group = input.parse()?;
-    let mut rewritten = proc_macro2::Group::new(
-        group.delimiter(),
-        super::locals::wrap_range_annotations(group.stream()),
-    );
-    rewritten.set_span(group.span());
-    let body = syn::parse2::<syn::Block>(proc_macro2::TokenTree::Group(rewritten).into())?.stmts;
-    Ok(MethodDecl {
-        docs,
-        name,
-        params,
-        target,
-        target_args,
-        pre,
-        stop,
-        body,
-    })
+    Ok((pre, stop))
 }
