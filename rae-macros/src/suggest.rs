@@ -43,7 +43,7 @@ fn reach(name: &str) -> usize {
     }
 }
 
-/// The candidate nearest to `name` within reach, the first declared on a tie; never `name`
+/// The candidate nearest to `name` within reach, the first in `candidates` on a tie; never `name`
 /// itself. Names that differ only in case are nearest of all.
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let lower = name.to_lowercase();
