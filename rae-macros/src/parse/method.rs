@@ -10,6 +10,13 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
     let docs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
     let params = params(input)?;
+    if input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
+        let word: Ident = input.parse()?;
+        return Err(syn::Error::new(
+            word.span(),
+            format!("`for` and the task go before `{word}:`; a method is written `{name}(params) for task(args) pre: test stop: test {{ body }}`"),
+        ));
+    }
     input.parse::<Token![for]>().map_err(|e| {
         syn::Error::new(
             e.span(),
@@ -24,35 +31,7 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
     let target_args = Punctuated::<Ident, Token![,]>::parse_terminated(&args)?
         .into_iter()
         .collect();
-    let mut pre = None;
-    if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
-        let kw: Ident = input.parse()?;
-        if pre.is_some() {
-            return Err(syn::Error::new_spanned(kw, "a method has one `pre:`"));
-        }
-        input.parse::<Token![:]>()?;
-        pre = Some(Expr::parse_without_eager_brace(input)?);
-        if input.peek(Ident) && input.fork().parse::<Ident>()? == "pre" {
-            let again: Ident = input.parse()?;
-            return Err(syn::Error::new_spanned(
-                again,
-                "a method has one `pre:`; join the tests with `&&`",
-            ));
-        }
-    }
-    let mut stop = None;
-    if peek_word(input, "stop") {
-        input.parse::<Ident>()?;
-        input.parse::<Token![:]>()?;
-        stop = Some(Expr::parse_without_eager_brace(input)?);
-    }
-    if input.peek(Ident) && input.peek2(Token![:]) {
-        let word: Ident = input.parse()?;
-        return Err(syn::Error::new(
-            word.span(),
-            format!("unknown clause `{word}:`; a method takes `pre: test` and `stop: test` before its body"),
-        ));
-    }
+    let (pre, stop) = clauses(input)?;
     if !input.peek(token::Brace) {
         let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
         if input.is_empty() {
@@ -77,4 +56,47 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         stop,
         body,
     })
+}
+
+/// `pre: test`, then `stop: test`, each at most once.
+fn clauses(input: ParseStream) -> syn::Result<(Option<Expr>, Option<Expr>)> {
+    let mut pre = None;
+    let mut stop = None;
+    while input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
+        let word: Ident = input.parse()?;
+        let order = "a method's clauses come in the order `pre: test`, `stop: test`, then its body";
+        let slot = match word.to_string().as_str() {
+            "pre" if pre.is_some() => {
+                return Err(syn::Error::new_spanned(
+                    word,
+                    "a method has one `pre:`; join the tests with `&&`",
+                ))
+            }
+            "pre" if stop.is_some() => {
+                return Err(syn::Error::new_spanned(
+                    word,
+                    format!("`pre:` goes before `stop:`; {order}"),
+                ))
+            }
+            "stop" if stop.is_some() => {
+                return Err(syn::Error::new_spanned(
+                    word,
+                    "a method has one `stop:`; join the tests with `||`",
+                ))
+            }
+            "pre" => &mut pre,
+            "stop" => &mut stop,
+            _ => {
+                let order = format!("; {order}");
+                let hint = crate::suggest::hint_or(&word.to_string(), ["pre", "stop"], &order);
+                return Err(syn::Error::new(
+                    word.span(),
+                    format!("unknown clause `{word}:`{hint}"),
+                ));
+            }
+        };
+        input.parse::<Token![:]>()?;
+        *slot = Some(Expr::parse_without_eager_brace(input)?);
+    }
+    Ok((pre, stop))
 }
