@@ -9,6 +9,7 @@
 //! - [`docks`]: robots moving containers between piles at docks (the slides' SeRPE example),
 //!   with descriptive models of its commands.
 //! - [`charger`]: a chargeable robot (battery, charger), after the UPOM authors' benchmark.
+//! - [`cr`]: the chargeable robot as the UPOM authors wrote it, with their 123 problems.
 //! - [`slippery`]: docks with a fast lane that slips, for UPOM: weighted models and costs.
 //! - [`sensing`]: fetch with unreliable sensing (a camera that fails, a sure laser), for UPOM.
 //!
@@ -19,6 +20,7 @@
 
 pub mod blocks;
 pub mod charger;
+pub mod cr;
 pub mod docks;
 pub mod door;
 pub mod fetch;

@@ -19,7 +19,7 @@ mod state;
 mod types;
 mod warnings;
 
-pub use domain::generate;
+pub use domain::{generate, Commands};
 pub use warnings::warnings;
 
 /// `move_to` → `MoveTo`.
@@ -68,6 +68,8 @@ enum Mode {
     ModelPre,
     /// A command model's effects: the model fails with the range error.
     ModelEff,
+    /// A command's cost expression: the least cost, 1.
+    Cost,
 }
 
 /// Where an expression is generated: its mode and the names of its parameters and locals
@@ -162,6 +164,7 @@ impl Gen<'_> {
     fn fail_range(&self, ctx: Ctx, what: &str, value: TokenStream) -> TokenStream {
         match ctx.mode {
             Mode::Pre => quote!(return false),
+            Mode::Cost => quote!(return 1),
             Mode::ModelPre => {
                 quote!(return ::core::result::Result::Err(::rae_core::ModelError::Precondition))
             }
@@ -252,11 +255,23 @@ mod tests {
         let m = crate::analyse::analyse(&d.decls, &mut errors);
         let lowered = vec![crate::lower::lower(&m, 0, &mut errors)];
         let models = vec![crate::lower::lower_model(&m, 0, &mut errors)];
+        let costs = vec![crate::lower::lower_cost(&m, 0, &mut errors)];
         let goals = vec![crate::lower::lower_goal(&m, 0, &mut errors)];
         assert!(errors.is_empty());
         let figures = crate::bounds::bounds(&m, &lowered);
         let budget = crate::bounds::Budget::default();
-        let out = super::generate(&d, &m, &lowered, &models, &goals, &figures, &budget);
+        let out = super::generate(
+            &d,
+            &m,
+            &lowered,
+            super::Commands {
+                models: &models,
+                costs: &costs,
+            },
+            &goals,
+            &figures,
+            &budget,
+        );
         syn::parse2(out).unwrap()
     }
 

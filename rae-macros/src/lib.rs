@@ -52,6 +52,9 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let models: Vec<_> = (0..model.commands.len())
         .map(|k| lower::lower_model(&model, k, &mut errors))
         .collect();
+    let costs: Vec<_> = (0..model.commands.len())
+        .map(|k| lower::lower_cost(&model, k, &mut errors))
+        .collect();
     let goals: Vec<_> = (0..model.tasks.len())
         .map(|k| lower::lower_goal(&model, k, &mut errors))
         .collect();
@@ -64,7 +67,18 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
-    let mut out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
+    let mut out = codegen::generate(
+        &d,
+        &model,
+        &lowered,
+        codegen::Commands {
+            models: &models,
+            costs: &costs,
+        },
+        &goals,
+        &figures,
+        &budget,
+    );
     out.extend(codegen::warnings(&warnings));
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(

@@ -130,6 +130,73 @@ pub fn lower_model(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opt
     Some(LoweredModel { pre, effects })
 }
 
+/// Checks and lowers the cost expression of command `index`, if it has one: a whole number
+/// read from the command's parameters and rigid functions only, so that a cost is fixed once
+/// the problem is given (the platform, the planners and the metrics agree on it).
+pub fn lower_cost(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Option<TExpr> {
+    let cmd = &m.commands[index];
+    let e = cmd.cost_expr.as_ref()?;
+    let mut l = Lower::new(m, &cmd.params);
+    let t = l.expr(e).ok();
+    errors.append(&mut l.errors);
+    let t = t?;
+    if !matches!(t.ty, Ty::Int { .. }) {
+        let found = m.describe(&t.ty);
+        errors.push(syn::Error::new(
+            e.span(),
+            format!("a cost is a whole number, found {found}"),
+        ));
+        return None;
+    }
+    if let Some(var) = fluent_read(m, &t) {
+        // At the variable's name in the expression.
+        let name = &m.vars[var].name;
+        let span = quote::ToTokens::to_token_stream(e)
+            .into_iter()
+            .flat_map(flatten)
+            .find(|t| matches!(t, proc_macro2::TokenTree::Ident(i) if i == name))
+            .map_or(e.span(), |t| t.span());
+        errors.push(syn::Error::new(
+            span,
+            format!(
+                "a cost reads only parameters and rigid functions; `{}` is a state variable",
+                m.vars[var].name
+            ),
+        ));
+        return None;
+    }
+    Some(t)
+}
+
+/// A token tree's tokens, groups opened.
+fn flatten(t: proc_macro2::TokenTree) -> Vec<proc_macro2::TokenTree> {
+    match t {
+        proc_macro2::TokenTree::Group(g) => g.stream().into_iter().flat_map(flatten).collect(),
+        t => vec![t],
+    }
+}
+
+/// The first state variable that is not rigid read in `e`.
+fn fluent_read(m: &Model, e: &TExpr) -> Option<usize> {
+    match &e.kind {
+        EKind::Read { var, args } => {
+            if m.vars[*var].rigid.is_none() {
+                return Some(*var);
+            }
+            args.iter().find_map(|a| fluent_read(m, a))
+        }
+        EKind::Rigid { args, .. } => args.iter().find_map(|a| fluent_read(m, a)),
+        EKind::Cmp { a, b, .. }
+        | EKind::Arith { a, b, .. }
+        | EKind::And(a, b)
+        | EKind::Or(a, b) => fluent_read(m, a).or_else(|| fluent_read(m, b)),
+        EKind::Not(a) | EKind::Narrow { inner: a, .. } | EKind::Quant { body: a, .. } => {
+            fluent_read(m, a)
+        }
+        EKind::Const(_) | EKind::Param(_) | EKind::Local(_) | EKind::Bound(_) => None,
+    }
+}
+
 pub use depth::min_depth;
 
 /// Checks and lowers method `index` of the model.

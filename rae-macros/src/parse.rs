@@ -136,8 +136,9 @@ pub struct Sig {
     pub timeout: Option<LitInt>,
     /// `#[external]`: the wire may start it.
     pub external: Option<Ident>,
-    /// A command's declared cost, for the planners' efficiency: `cost 3`.
-    pub cost: Option<LitInt>,
+    /// A command's declared cost, for the planners' efficiency: `cost 3`, or an expression
+    /// over its parameters and rigid functions, `cost dist(from, to)`.
+    pub cost: Option<Expr>,
     /// A command's weighted outcomes: the weights of `eff w { .. }` and of `| w fail`.
     pub odds: Option<(syn::LitFloat, syn::LitFloat)>,
 }

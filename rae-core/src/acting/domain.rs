@@ -263,11 +263,21 @@ pub trait Domain: Sized + 'static {
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;
 
-    /// The declared cost of `command` (`cost N` in `action!`), which the planners' and the
-    /// metrics' efficiency add up: 1 by default.
+    /// The declared cost of `command` where it is a number (`cost N` in `action!`): 1 by
+    /// default, and 1 for a command whose cost is an expression, which only
+    /// [`Domain::cost_in`] evaluates.
     fn cost(command: &Self::Command) -> u16 {
         let _ = command;
         1
+    }
+
+    /// What `command` costs in `state`, which the engine's, the planners' and the metrics'
+    /// efficiency add up: its `cost` expression (over its parameters and rigid functions, so
+    /// fixed once the problem is given: `cost dist(from, to)`) evaluated in `state`, between 1
+    /// and 65535; else [`Domain::cost`].
+    fn cost_in(command: &Self::Command, state: &Self::State) -> u16 {
+        let _ = state;
+        Self::cost(command)
     }
 
     /// The chance, in 65536ths, that `command` fails in its model of outcomes

@@ -174,6 +174,8 @@ pub struct Signature {
     pub external: bool,
     /// A command's declared cost (1 by default).
     pub cost: u16,
+    /// A command's cost where it is an expression, not a number (`cost dist(from, to)`).
+    pub cost_expr: Option<Expr>,
     /// The chance, in 65536ths, that a command's weighted model fails (0: deterministic).
     pub failure: u16,
 }

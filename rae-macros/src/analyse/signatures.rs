@@ -22,6 +22,7 @@ impl Analyser {
                 };
                 let params = a.params(&s.params, &format!("{what} `{}`", s.name));
                 a.clauses_of_kind(s, kind, what);
+                let cost = a.cost(s, what);
                 let sig = Signature {
                     external: s.external.is_some(),
                     docs: s.docs.clone(),
@@ -66,7 +67,8 @@ impl Analyser {
                             }
                         }
                     }),
-                    cost: a.cost(s, what),
+                    cost: cost.0,
+                    cost_expr: cost.1,
                     failure: a.odds(s),
                 };
                 if kind == SigKind::Command {
@@ -105,22 +107,30 @@ impl Analyser {
 }
 
 impl Analyser {
-    /// A command's declared cost (1 without `cost N`); only commands have one.
-    fn cost(&mut self, s: &parse::Sig, what: &str) -> u16 {
-        let Some(c) = &s.cost else { return 1 };
+    /// A command's declared cost (1 without `cost N`), and its expression where it is not a
+    /// number (checked when the model is lowered); only commands have one.
+    fn cost(&mut self, s: &parse::Sig, what: &str) -> (u16, Option<syn::Expr>) {
+        let Some(c) = &s.cost else { return (1, None) };
         if what != "command" {
             let msg = format!(
                 "only commands have a cost; {what} `{}` is refined by methods",
                 s.name
             );
-            self.err(c.span(), msg);
-            return 1;
+            self.err(syn::spanned::Spanned::span(c), msg);
+            return (1, None);
         }
-        match c.base10_parse::<u16>() {
-            Ok(v) if v > 0 => v,
+        let syn::Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(n),
+            ..
+        }) = c
+        else {
+            return (1, Some(c.clone()));
+        };
+        match n.base10_parse::<u16>() {
+            Ok(v) if v > 0 => (v, None),
             _ => {
-                self.err(c.span(), "a cost is a whole number from 1 to 65535");
-                1
+                self.err(n.span(), "a cost is a whole number from 1 to 65535");
+                (1, None)
             }
         }
     }

@@ -9,12 +9,18 @@ use proc_macro2::{Ident, Span, TokenStream};
 use quote::{quote, ToTokens};
 use state::state_budget;
 
+/// The commands, lowered: each one's descriptive model and cost expression, if it has them.
+pub struct Commands<'a> {
+    pub models: &'a [Option<LoweredModel>],
+    pub costs: &'a [Option<TExpr>],
+}
+
 /// Generates the module.
 pub fn generate(
     d: &Domain,
     m: &Model,
     lowered: &[Lowered],
-    models: &[Option<LoweredModel>],
+    lowered_commands: Commands<'_>,
     goals: &[Option<TExpr>],
     figures: &Bounds,
     budget: &Budget,
@@ -37,7 +43,8 @@ pub fn generate(
     let state = g.state_items();
     let commands: Vec<_> = m.commands.iter().collect();
     let tasks: Vec<_> = m.tasks.iter().collect();
-    let model_fn = g.models(models);
+    let Commands { models, costs } = lowered_commands;
+    let model_fn = g.models(models, costs);
     let max_effects = models
         .iter()
         .flatten()
@@ -348,7 +355,9 @@ fn domain_impl(
                 }
             }
 
-            fn cost(command: &Command) -> u16 { __cost(command) }
+            fn cost(command: &Command) -> u16 { __cost(command, ::core::option::Option::None) }
+
+            fn cost_in(command: &Command, state: &State) -> u16 { __cost(command, ::core::option::Option::Some(state)) }
 
             fn failure(command: &Command) -> u16 { __failure(command) }
 

@@ -103,6 +103,7 @@ impl Gen<'_> {
         };
         let overflow = match ctx.mode {
             Mode::Pre => quote!(return false),
+            Mode::Cost => quote!(return 1),
             Mode::ModelPre => {
                 quote!(return ::core::result::Result::Err(::rae_core::ModelError::Precondition))
             }

@@ -1,20 +1,39 @@
 //! Descriptive models of commands, for the planners.
 
 use super::*;
-use crate::lower::LoweredModel;
+use crate::lower::{LoweredModel, TExpr};
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 impl Gen<'_> {
-    /// The bodies of `__cost` and `__failure`: each command's declared cost and the chance, in
-    /// 65536ths, that its weighted model fails.
-    fn odds(&self) -> (TokenStream, TokenStream) {
+    /// The bodies of `__cost` and `__failure`: each command's declared cost (its expression
+    /// evaluated in `s`, between 1 and 65535; 1 without `s`) and the chance, in 65536ths, that its weighted
+    /// model fails.
+    fn odds(&self, exprs: &[Option<TExpr>]) -> (TokenStream, TokenStream) {
         let mut costs = Vec::new();
         let mut failures = Vec::new();
-        for sig in &self.m.commands {
+        for (sig, e) in self.m.commands.iter().zip(exprs) {
             let variant = camel(&sig.name);
             let (c, f) = (sig.cost, sig.failure);
-            costs.push(quote!(Command::#variant { .. } => #c));
+            match e {
+                Some(e) => {
+                    let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
+                    let ctx = Ctx {
+                        mode: Mode::Cost,
+                        params: &names,
+                        locals: &[],
+                        in_self: false,
+                    };
+                    let v = self.expr(e, ctx);
+                    // Without a state to read the rigid functions in, the least cost.
+                    costs.push(quote!(Command::#variant { #(#names),* } => {
+                        let ::core::option::Option::Some(s) = s else { return 1 };
+                        let __c: i32 = #v;
+                        __c.clamp(1, 65535) as u16
+                    }));
+                }
+                None => costs.push(quote!(Command::#variant { .. } => #c)),
+            }
             failures.push(quote!(Command::#variant { .. } => #f));
         }
         if costs.is_empty() {
@@ -27,7 +46,11 @@ impl Gen<'_> {
     }
 
     /// `__model(command, s, emit)`: the descriptive models of the commands.
-    pub(super) fn models(&self, models: &[Option<LoweredModel>]) -> Vec<syn::Item> {
+    pub(super) fn models(
+        &self,
+        models: &[Option<LoweredModel>],
+        costs: &[Option<TExpr>],
+    ) -> Vec<syn::Item> {
         let mut arms = Vec::new();
         for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
             let _ = c;
@@ -73,10 +96,10 @@ impl Gen<'_> {
         } else {
             quote!(match *command { #(#arms,)* })
         };
-        let (costs, failures) = self.odds();
+        let (costs, failures) = self.odds(costs);
         items(quote! {
-            #[allow(unreachable_code, clippy::all)]
-            fn __cost(command: &Command) -> u16 { #costs }
+            #[allow(unused_variables, unreachable_code, clippy::all)]
+            fn __cost(command: &Command, s: ::core::option::Option<&State>) -> u16 { #costs }
             #[allow(unreachable_code, clippy::all)]
             fn __failure(command: &Command) -> u16 { #failures }
             #[allow(unused_variables, unreachable_code, clippy::all)]

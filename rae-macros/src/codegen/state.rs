@@ -591,15 +591,29 @@ mod tests {
         let models: Vec<_> = (0..m.commands.len())
             .map(|k| crate::lower::lower_model(&m, k, &mut errors))
             .collect();
+        let costs: Vec<_> = (0..m.commands.len())
+            .map(|k| crate::lower::lower_cost(&m, k, &mut errors))
+            .collect();
         let goals: Vec<_> = (0..m.tasks.len())
             .map(|k| crate::lower::lower_goal(&m, k, &mut errors))
             .collect();
         assert!(errors.is_empty());
         let figures = crate::bounds::bounds(&m, &lowered);
         let budget = crate::bounds::Budget::default();
-        super::super::generate(&d, &m, &lowered, &models, &goals, &figures, &budget)
-            .into_token_stream()
-            .to_string()
+        super::super::generate(
+            &d,
+            &m,
+            &lowered,
+            super::super::Commands {
+                models: &models,
+                costs: &costs,
+            },
+            &goals,
+            &figures,
+            &budget,
+        )
+        .into_token_stream()
+        .to_string()
     }
 
     #[test]

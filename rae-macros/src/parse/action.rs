@@ -5,7 +5,7 @@ use super::*;
 use syn::parse::ParseStream;
 use syn::{braced, token, Attribute, Expr, Ident, LitFloat, LitInt, Token};
 
-/// `name(params) [priority N] [timeout N] [cost N] [pre: test] [eff [w] { assignments } [| w fail]];`
+/// `name(params) [priority N] [timeout N] [cost N | cost expr] [pre: test] [eff [w] { assignments } [| w fail]];`
 pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
     let (docs, external) = external(input.call(Attribute::parse_outer)?);
     let name: Ident = input.parse()?;
@@ -15,12 +15,18 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
     let mut cost = None;
     // `priority N`, `timeout N` and `cost N`, in any order, each at most once.
     loop {
+        // A cost is a number or an expression over the parameters and rigid functions.
+        if peek_word(input, "cost") && cost.is_none() {
+            input.parse::<Ident>()?;
+            cost = Some(Expr::parse_without_eager_brace(input).map_err(|e| {
+                syn::Error::new(e.span(), "a cost is written `cost N`, N a whole number")
+            })?);
+            continue;
+        }
         let slot = if peek_word(input, "priority") && priority.is_none() {
             &mut priority
         } else if peek_word(input, "timeout") && timeout.is_none() {
             &mut timeout
-        } else if peek_word(input, "cost") && cost.is_none() {
-            &mut cost
         } else {
             break;
         };
@@ -28,8 +34,6 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
         *slot = Some(input.parse::<LitInt>().map_err(|e| {
             if word == "timeout" {
                 syn::Error::new(e.span(), "a timeout is written `timeout N`, N in ticks")
-            } else if word == "cost" {
-                syn::Error::new(e.span(), "a cost is written `cost N`, N a whole number")
             } else {
                 e
             }

@@ -110,7 +110,9 @@ impl<
                     stack.wait_for(id, from);
                     // A failed command fails its entry, whose retry discards this.
                     if let Some(top) = stack.entries.last_mut().filter(|_| from == Origin::Top) {
-                        top.cost = top.cost.saturating_add(u32::from(D::cost(command)));
+                        top.cost = top
+                            .cost
+                            .saturating_add(u32::from(D::cost_in(command, &self.state)));
                     }
                 }
                 cx.trace.record(&Event::Trigger {
