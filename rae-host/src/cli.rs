@@ -127,7 +127,8 @@ pub enum Command {
     /// bytes of its state, frames, engine and planners.
     Bounds,
     /// The authors' metrics (success ratio, retry ratio, efficiency) and the time per decision
-    /// of first-applicable, SeRPE lookahead and UPOM on seeded random problems.
+    /// of first-applicable, SeRPE lookahead and UPOM on seeded random problems; with
+    /// `--authors`, of plain RAE and UPOM (their semantics) on their chargeable-robot problems.
     Upom {
         /// Problems per domain.
         #[arg(long, default_value_t = 50)]
@@ -135,6 +136,16 @@ pub enum Command {
         /// The seed of the problems, the worlds and UPOM.
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// The authors' chargeable-robot problems as they are (`domains::cr`).
+        #[arg(long)]
+        authors: bool,
+        /// With `--authors`: seeds (runs) per problem and chooser.
+        #[arg(long, default_value_t = 50)]
+        seeds: u32,
+        /// With `--authors`: their problems by number (3,35,50,100,110,120 by default;
+        /// `all` for their 123).
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
     },
     /// The engine's and the planner's memory figures.
     Sizes,

@@ -73,7 +73,36 @@ fn main() -> ExitCode {
         Some(Command::Faults(slice)) => faults(&slice),
         Some(Command::Hostile(slice)) => hostile(&slice),
         Some(Command::Bounds) => bounds::print(),
-        Some(Command::Upom { problems, seed }) => {
+        Some(Command::Upom {
+            authors: true,
+            seeds,
+            seed,
+            only,
+            ..
+        }) => {
+            use rae_host::upom::authors;
+            let problems: Vec<u32> = if only.is_empty() {
+                authors::PROBLEMS.to_vec()
+            } else if only.iter().any(|w| w == "all") {
+                domains::cr::problems::all()
+                    .iter()
+                    .map(|p| p.number)
+                    .collect()
+            } else {
+                let Ok(ns) = only
+                    .iter()
+                    .map(|w| w.parse())
+                    .collect::<Result<Vec<u32>, _>>()
+                else {
+                    eprintln!("--only takes problem numbers, such as 3,35, or `all`");
+                    return ExitCode::from(2);
+                };
+                ns
+            };
+            print!("{}", authors::table(&problems, seeds, seed));
+            ExitCode::SUCCESS
+        }
+        Some(Command::Upom { problems, seed, .. }) => {
             print!("{}", rae_host::upom::table(problems, seed));
             ExitCode::SUCCESS
         }

@@ -29,6 +29,8 @@ use rae_core::{
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
+pub mod authors;
+
 /// What a failed command costs in the efficiency (the authors' constant).
 pub const FAILED_COMMAND_COST: u32 = 20;
 
@@ -46,7 +48,10 @@ pub struct Metrics<D: Domain> {
     pub costs: HashMap<StackId, u32>,
     /// The outcome of each external task or event, with its stack.
     pub outcomes: Vec<(Option<StackId>, Outcome)>,
-    _d: core::marker::PhantomData<D>,
+    /// The state a command's cost is read in ([`Domain::cost_in`]): a cost reads only rigid
+    /// functions, so the state the problem starts in serves for every command. Without it,
+    /// [`Domain::cost`].
+    pub rigid: Option<D::State>,
 }
 
 impl<D: Domain> Default for Metrics<D> {
@@ -58,7 +63,7 @@ impl<D: Domain> Default for Metrics<D> {
             cost: 0,
             costs: HashMap::new(),
             outcomes: Vec::new(),
-            _d: core::marker::PhantomData,
+            rigid: None,
         }
     }
 }
@@ -90,7 +95,11 @@ impl<D: Domain> Trace<D> for Metrics<D> {
             Event::Push { retry: true, .. } => self.retries += 1,
             Event::Retry { .. } => self.pops += 1,
             Event::Trigger { stack, id, command } => {
-                self.running.insert(*id, (*stack, D::cost(command)));
+                let cost = match &self.rigid {
+                    Some(s) => D::cost_in(command, s),
+                    None => D::cost(command),
+                };
+                self.running.insert(*id, (*stack, cost));
             }
             Event::TriggerFailed { stack, .. } => self.add(*stack, FAILED_COMMAND_COST),
             // A body's `fail` is the authors' `fail` command, which costs as a failed one.
@@ -192,9 +201,12 @@ pub fn act_one<D: Domain, W: rae_core::acting::sim::World<D>, C: Choose<D>>(
     tasks: &[(u32, D::Task)],
     chooser: &mut C,
 ) -> Metrics<D> {
+    let mut metrics = Metrics {
+        rigid: Some(xi.clone()),
+        ..Metrics::default()
+    };
     let mut rae = Rae::<D, 2, 16>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(tasks)).expect("no faults");
-    let mut metrics = Metrics::default();
     run_with(&mut rae, &mut sim, &mut metrics, chooser, 400);
     metrics
 }

@@ -19,6 +19,31 @@
 //! domain say what a rollout imagines it shows. A rollout that reaches a `wait_until` whose test
 //! does not hold ends with utility 0: the other stacks that would make it hold are not
 //! simulated.
+//!
+//! ## Against the authors' UPOM
+//!
+//! [`Upom::semantics`] chooses between ours ([`Semantics::OURS`], the default) and theirs
+//! ([`Semantics::AUTHORS`]: `planners/UPOM/UPOM.py` and `actors/RAE/RAE1Stack.py` of
+//! `patras91/rae_release` at 0e5faff) where the two differ for no reason of ours: the
+//! exploration constant (√2 / 2), planning a choice with one candidate (yes / no), which
+//! untried instance a node takes (the first / a random one), which instance a UCB tie takes
+//! (the first / the last), and how the tree grows (one node per rollout / the rollout's whole
+//! path). What still differs, and why:
+//! - **The tree.** Theirs keys a node by the state a command's outcome leads to as well (a
+//!   command node's children are states); ours by the choices alone, so a choice's statistics
+//!   mix the outcomes before it. Keeping states in nodes would cost a state per node in a
+//!   fixed pool.
+//! - **The cut-off.** Theirs stops a rollout 50 tasks and commands past the choice (`--depth`)
+//!   and values it with a heuristic; ours runs [`Upom::max_steps`] steps (512) or `DEPTH` frames
+//!   and values a cut-off rollout 0 (no heuristic is declared for their `fetch` domain under
+//!   their default `--heuristic h2`).
+//! - **Waiting.** Their `wait` command ends the emergency in a rollout (their simulator's
+//!   `Sense('wait')`); here a domain says so in the waiting command's model (as
+//!   `domains::cr`'s `wait` does), and a `wait_until` that does not hold still ends the rollout.
+//! - **One stack.** Both simulate only the stack being refined; an emergency that will arrive
+//!   on another stack is in neither's rollouts.
+//! - **The generator.** Theirs is numpy's and Python's; ours is [`Rng`], so seeds do not carry
+//!   over.
 
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
 use crate::acting::engine::{Choose, FirstApplicable, Parents};
@@ -34,6 +59,52 @@ pub enum Utility {
     Efficiency,
     /// 1 for a successful rollout, 0 for a failure.
     Success,
+}
+
+/// How UPOM runs where the authors' code and ours may differ: [`Semantics::OURS`] is the
+/// default, [`Semantics::AUTHORS`] their `planners/UPOM/UPOM.py` and `actors/RAE/RAE1Stack.py`
+/// (`rae_release` at 0e5faff), for comparing with their figures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Semantics {
+    /// The exploration constant `C` of UCB: √2 (ours), 2 (theirs, `self._C = 2`).
+    pub exploration: f32,
+    /// Plan a choice with one candidate too (ours), or take it without rollouts (theirs:
+    /// `choose_candidate` plans only when `len(candidates) > 1`).
+    pub plan_single: bool,
+    /// Among the instances not tried yet at a node, take a random one (theirs,
+    /// `random.choice(untried)`) rather than the first (ours).
+    pub random_untried: bool,
+    /// On a tie of UCB scores, take the last instance (theirs: `v >= vmax`) rather than the
+    /// first (ours).
+    pub last_on_tie: bool,
+    /// Grow a node at every choice a rollout makes in the tree (theirs: each rollout adds its
+    /// whole path of task and method nodes) rather than one node per rollout (ours).
+    pub grow_path: bool,
+}
+
+impl Semantics {
+    /// Ours.
+    pub const OURS: Semantics = Semantics {
+        exploration: core::f32::consts::SQRT_2,
+        plan_single: true,
+        random_untried: false,
+        last_on_tie: false,
+        grow_path: false,
+    };
+    /// The authors'.
+    pub const AUTHORS: Semantics = Semantics {
+        exploration: 2.0,
+        plan_single: false,
+        random_untried: true,
+        last_on_tie: true,
+        grow_path: true,
+    };
+}
+
+impl Default for Semantics {
+    fn default() -> Self {
+        Semantics::OURS
+    }
 }
 
 /// The small seeded generator of the rollouts: xorshift64* (Vigna). A dozen lines of our own
@@ -103,8 +174,8 @@ pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
     pub max_steps: u32,
     /// What a rollout scores.
     pub utility: Utility,
-    /// The exploration constant `C` of UCB.
-    pub exploration: f32,
+    /// The exploration constant `C` of UCB and the other choices where UPOMs differ.
+    pub semantics: Semantics,
     /// What a rollout imagines a successful command senses beyond its model's effects
     /// ([`no_sensing`] by default). A domain whose commands reveal what the actor does not
     /// know (where an object is) gives its own, drawing from the rollout's generator, as the
@@ -133,7 +204,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             rollouts,
             max_steps: 512,
             utility,
-            exploration: core::f32::consts::SQRT_2,
+            semantics: Semantics::OURS,
             sense: no_sensing::<D>,
             decisions: 0,
             total_rollouts: 0,
@@ -224,8 +295,19 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             let k = self.rng.below(n) as usize;
             return candidates().nth(k).map(|m| (m, NONE));
         }
-        if let Some(m) = candidates().find(|m| self.child(parent, m.instance()).is_none()) {
-            if *grown {
+        let n = candidates()
+            .filter(|m| self.child(parent, m.instance()).is_none())
+            .count() as u32;
+        if n > 0 {
+            let k = if self.semantics.random_untried {
+                self.rng.below(n) as usize
+            } else {
+                0
+            };
+            let m = candidates()
+                .filter(|m| self.child(parent, m.instance()).is_none())
+                .nth(k)?;
+            if *grown && !self.semantics.grow_path {
                 return Some((m, NONE));
             }
             *grown = true;
@@ -241,7 +323,8 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         // A bare C, as the authors' UCB: scaling it by the best Q (exploration in the units of
         // a small efficiency) changed no row of `rae-host upom --problems 10000` beyond its
         // noise.
-        let c = self.exploration;
+        let c = self.semantics.exploration;
+        let last = self.semantics.last_on_tie;
         let mut best: Option<(D::Method, u16, f32)> = None;
         for m in candidates() {
             let Some((k, n)) = self
@@ -251,7 +334,10 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                 continue;
             };
             let score = n.q + c * libm::sqrtf(ln_n / n.visits.max(1) as f32);
-            if best.as_ref().is_none_or(|b| score > b.2) {
+            if best
+                .as_ref()
+                .is_none_or(|b| score > b.2 || (last && score == b.2))
+            {
                 best = Some((m, k, score));
             }
         }
@@ -321,6 +407,9 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         spent: u32,
     ) -> f32 {
         let mut cost = spent;
+        // A choice made without a node leaves the tree: the choices after it are not the
+        // children of the last node.
+        let mut in_tree = true;
         for _ in 0..self.max_steps {
             let Some(top) = stack.last_mut() else {
                 return match self.utility {
@@ -335,7 +424,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                     }
                 }
                 Step::Command(c) => {
-                    cost = cost.saturating_add(u32::from(D::cost(&c)));
+                    cost = cost.saturating_add(u32::from(D::cost_in(&c, s)));
                     if self.rng.next_u16() < D::failure(&c) || !sample::<D>(&c, s) {
                         return 0.0;
                     }
@@ -345,12 +434,12 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                 Step::Task(sub) if D::kind(&sub) == Kind::Goal && D::holds(&sub, s) => {}
                 Step::Task(sub) => {
                     let at = path.last().copied().unwrap_or(NONE);
-                    let in_tree = at != NONE && path.len() < PATH;
+                    in_tree = in_tree && at != NONE && path.len() < PATH;
                     let Some((m, k)) = self.pick(&sub, s, &[], (at, in_tree), grown) else {
                         return 0.0;
                     };
-                    if k != NONE {
-                        let _ = path.push(k);
+                    if k == NONE || path.push(k).is_err() {
+                        in_tree = false;
                     }
                     // The depth bound: the heuristic value of a cut-off rollout is 0.
                     if stack.push(m).is_err() {
@@ -409,6 +498,13 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DE
         self.decisions += 1;
         self.nodes.clear();
         self.roots = NONE;
+        if !self.semantics.plan_single {
+            let mut candidates =
+                Instances::<D>::new(task, state).filter(|m| !tried.contains(&m.instance()));
+            if let (Some(only), None) = (candidates.next(), candidates.next()) {
+                return Some(only);
+            }
+        }
         for _ in 0..self.rollouts {
             self.rollout(task, state, tried, parents);
         }

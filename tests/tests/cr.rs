@@ -1,0 +1,222 @@
+//! The UPOM authors' chargeable robot with their problems as they are (`domains::cr`): the
+//! converted problems read back, the costs each problem gives, their commands' semantics in the
+//! world, UPOM with their semantics, and a seeded slice of `rae-host upom --authors`.
+
+use domains::cr::{self, problems, Command, Domain as Cr, Fact, Location, State, Task};
+use rae_core::acting::sim::World;
+use rae_core::plan::{Semantics, Upom, Utility};
+use rae_core::{Choose, Domain as _, Reason};
+use rae_host::upom::authors;
+
+fn at(k: usize) -> cr::Obj {
+    Location::nth(k).unwrap()
+}
+
+#[test]
+fn their_problems_read_as_they_are() {
+    let all = problems::all();
+    assert_eq!(all.len(), 123);
+    // Their problem3_fetch.py: locations 1-4, edges 1-3, 2-3, 3-4; r1 at 2 with 4 units; c1 at
+    // 1; o1 unknown, really in 4; move 10, perceive 3; fetch at tick 5.
+    let p = problems::get(3).unwrap();
+    assert_eq!(p.locations, 4);
+    assert_eq!(p.edges, vec![(0, 2), (1, 2), (2, 3)]);
+    assert_eq!(p.containers, vec![(3, cr::O1)]);
+    assert_eq!(
+        p.tasks,
+        vec![(
+            5,
+            Task::Fetch {
+                r: cr::R1,
+                o: cr::O1
+            }
+        )]
+    );
+    let s = p.state();
+    assert_eq!(Location::count(&s), 4);
+    assert_eq!(s.loc(cr::R1), Some(at(1)));
+    assert_eq!(s.battery(cr::R1), Some(4));
+    assert_eq!(s.pos(cr::C1), Some(at(0)));
+    assert_eq!(s.pos(cr::O1), Some(cr::UNKNOWN));
+    // 1 -> 3 -> 4, and 1 -> 3 -> 2.
+    assert_eq!(s.dist(at(0), at(3)), Some(2));
+    assert_eq!(s.dist(at(0), at(1)), Some(2));
+    // Problem 100: the charger is r2's, which holds it.
+    let s = problems::get(100).unwrap().state();
+    assert_eq!(s.pos(cr::C1), Some(cr::R2));
+    assert_eq!(s.load(cr::R2), Some(cr::C1));
+    // Problem 35: an emergency at location 2 two ticks after the task.
+    let p = problems::get(35).unwrap();
+    assert_eq!(
+        p.tasks,
+        vec![
+            (
+                8,
+                Task::Fetch {
+                    r: cr::R1,
+                    o: cr::O1
+                }
+            ),
+            (
+                10,
+                Task::Emergency {
+                    r: cr::R1,
+                    l: at(1),
+                    i: 1
+                }
+            )
+        ]
+    );
+}
+
+#[test]
+fn each_problem_gives_its_costs() {
+    let mv = Command::MoveOn {
+        r: cr::R1,
+        from: at(0),
+        to: at(2),
+    };
+    let look = Command::Perceive { l: at(0) };
+    let s3 = problems::get(3).unwrap().state();
+    let s35 = problems::get(35).unwrap().state();
+    let s100 = problems::get(100).unwrap().state();
+    assert_eq!((Cr::cost_in(&mv, &s3), Cr::cost_in(&look, &s3)), (10, 3));
+    assert_eq!((Cr::cost_in(&mv, &s35), Cr::cost_in(&look, &s35)), (2, 2));
+    let take = Command::Take {
+        r: cr::R1,
+        o: cr::O1,
+    };
+    assert_eq!(Cr::cost_in(&take, &s100), 5);
+}
+
+/// Carries `command` out in the world: its result and the facts observed.
+fn finish(w: &mut problems::CrWorld, c: &Command) -> (Result<(), Reason>, Vec<Fact>) {
+    let mut facts = Vec::new();
+    let r = w.finish(c, &mut |f| facts.push(f));
+    (r, facts)
+}
+
+#[test]
+fn the_world_does_what_their_commands_do() {
+    let p = problems::get(3).unwrap();
+    let mut w = p.world(7);
+    // r1 at 2; looking at 4 (which it need not stand at, as in their perceive) shows o1.
+    let (r, facts) = finish(&mut w, &Command::Perceive { l: at(3) });
+    assert_eq!(r, Ok(()));
+    assert!(facts.contains(&Fact::Pos {
+        i: cr::O1,
+        value: at(3)
+    }));
+    // During an emergency their move fails, whatever the draw.
+    let _ = w.truth.apply(&Fact::EmergencyHandling {
+        r: cr::R1,
+        value: true,
+    });
+    let mv = Command::MoveOn {
+        r: cr::R1,
+        from: at(1),
+        to: at(2),
+    };
+    for _ in 0..20 {
+        assert_eq!(finish(&mut w, &mv).0, Err(Reason::Precondition));
+    }
+    // A failed emergency move ends the emergency; short of charge, it empties the battery.
+    let _ = w.truth.apply(&Fact::Battery {
+        r: cr::R1,
+        value: 1,
+    });
+    let hurry = Command::MoveToEmergency {
+        r: cr::R1,
+        from: at(1),
+        to: at(3),
+    };
+    let (r, facts) = finish(&mut w, &hurry);
+    assert_eq!(r, Err(Reason::Precondition));
+    assert!(facts.contains(&Fact::Battery {
+        r: cr::R1,
+        value: 0
+    }));
+    assert_eq!(w.truth.emergency_handling(cr::R1), Some(false));
+    // Their wait changes nothing in the world (the emergency's end is another stack's).
+    let _ = w.truth.apply(&Fact::EmergencyHandling {
+        r: cr::R1,
+        value: true,
+    });
+    let (r, facts) = finish(&mut w, &Command::Wait { r: cr::R1 });
+    assert_eq!((r, facts.len()), (Ok(()), 0));
+    assert_eq!(w.truth.emergency_handling(cr::R1), Some(true));
+}
+
+#[test]
+fn their_semantics_plan_only_between_two_candidates() {
+    let s: State = problems::get(3).unwrap().state();
+    // move_to has one method; fetch has two.
+    let one = Task::MoveTo {
+        r: cr::R1,
+        l: at(0),
+    };
+    let two = Task::Fetch {
+        r: cr::R1,
+        o: cr::O1,
+    };
+    let mut theirs = Upom::<Cr, 32, 4096>::new(10, Utility::Efficiency, 1);
+    theirs.semantics = Semantics::AUTHORS;
+    theirs.sense = cr::sense;
+    assert!(theirs.choose(&one, &s, &[]).is_some());
+    assert_eq!(theirs.total_rollouts, 0);
+    assert!(theirs.choose(&two, &s, &[]).is_some());
+    assert_eq!(theirs.total_rollouts, 10);
+    let mut ours = Upom::<Cr, 32, 4096>::new(10, Utility::Efficiency, 1);
+    ours.sense = cr::sense;
+    assert!(ours.choose(&one, &s, &[]).is_some());
+    assert_eq!(ours.total_rollouts, 10);
+}
+
+#[test]
+fn every_run_ends_with_an_outcome_per_task() {
+    for n in [3, 35, 110] {
+        let p = problems::get(n).unwrap();
+        for seed in 0..3 {
+            let mut plain = rae_core::FirstApplicable;
+            let m = authors::run(&p, &mut plain, seed);
+            assert_eq!(m.outcomes.len(), p.tasks.len(), "problem {n}, seed {seed}");
+            let mut upom = Upom::<Cr, 32, 4096>::new(25, Utility::Efficiency, seed);
+            upom.semantics = Semantics::AUTHORS;
+            upom.sense = cr::sense;
+            let m = authors::run(&p, &mut upom, seed);
+            assert_eq!(m.outcomes.len(), p.tasks.len(), "problem {n}, seed {seed}");
+            assert!(m.outcomes.iter().all(|(s, _)| s.is_some()));
+        }
+    }
+}
+
+/// The authors' figures (the table): on problem 3 plain RAE succeeds one time in ten
+/// and UPOM three times in four or more; on problem 100 plain RAE never does.
+#[test]
+fn upom_beats_plain_rae_where_their_figures_say() {
+    let seeds = 20;
+    for (n, plain_at_most, upom_at_least) in [(3, 0.35, 0.7), (100, 0.0, 0.8)] {
+        let p = problems::get(n).unwrap();
+        let plain = authors::row(&p, 0, seeds, 1);
+        let upom = authors::row(&p, 2, seeds, 1);
+        for r in [&plain, &upom] {
+            assert!((0.0..=1.0).contains(&r.success_ratio()));
+            // A task's efficiency is at most 1 / its cheapest command.
+            assert!((0.0..=0.5).contains(&r.efficiency()));
+            assert!(r.retry_ratio() >= 0.0);
+        }
+        assert!(
+            plain.success_ratio() <= plain_at_most,
+            "problem {n}: plain {}",
+            plain.success_ratio()
+        );
+        assert!(
+            upom.success_ratio() >= upom_at_least,
+            "problem {n}: UPOM {}",
+            upom.success_ratio()
+        );
+        assert!(upom.efficiency() > plain.efficiency());
+    }
+    let table = authors::table(&[35], 2, 1);
+    assert_eq!(table.lines().count(), 2 + authors::CHOOSERS.len());
+}
