@@ -35,6 +35,8 @@ fn clause_word(input: ParseStream, after_eff: bool) -> Option<Ident> {
     let fits = match text.as_str() {
         "pre" => ahead.peek(Token![:]),
         "eff" => ahead.peek(token::Brace) || ahead.peek(LitFloat),
+        // A cost is a number or an expression over the parameters and rigid functions.
+        "cost" => ahead.peek(LitInt) || ahead.peek(Ident) || ahead.peek(token::Paren),
         _ => ahead.peek(LitInt),
     };
     (fits || !after_eff).then_some(word)
@@ -67,15 +69,13 @@ fn number(input: ParseStream, word: &Ident) -> syn::Result<LitInt> {
     input.parse::<LitInt>().map_err(|e| {
         if word == "timeout" {
             syn::Error::new(e.span(), "a timeout is written `timeout N`, N in ticks")
-        } else if word == "cost" {
-            syn::Error::new(e.span(), "a cost is written `cost N`, N a whole number")
         } else {
             e
         }
     })
 }
 
-/// `name(params) [priority N] [timeout N] [cost N] [pre: test] [eff [w] { assignments } [| w fail]];`
+/// `name(params) [priority N] [timeout N] [cost N | cost expr] [pre: test] [eff [w] { assignments } [| w fail]];`
 pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
     let (docs, external) = external(input.call(Attribute::parse_outer)?)?;
     let name: Ident = input.parse()?;
@@ -99,11 +99,16 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
                 pre = Some(Expr::parse_without_eager_brace(input)?);
             }
             "eff" => (eff, odds) = effects(input)?,
+            "cost" => {
+                input.parse::<Ident>()?;
+                cost = Some(Expr::parse_without_eager_brace(input).map_err(|e| {
+                    syn::Error::new(e.span(), "a cost is written `cost N`, N a whole number")
+                })?);
+            }
             _ => {
                 let slot = match text.as_str() {
                     "priority" => &mut priority,
-                    "timeout" => &mut timeout,
-                    _ => &mut cost,
+                    _ => &mut timeout,
                 };
                 input.parse::<Ident>()?;
                 *slot = Some(number(input, &word)?);
