@@ -1,6 +1,9 @@
 //! Stage 4: the model and the lowered bodies into Rust items.
 //!
-//! Everything generated names its dependencies by full path (`::rae_core::...`, `::core::...`).
+//! Everything generated names its dependencies by full path: `::core::...`, and the engine's
+//! core through `__rae_core::...`, one alias at the top of the module for the path the user's
+//! crate knows the core by ([`core_path`]): `::rae_core` where it depends on `rae-core`, `::rae`
+//! where it depends on the facade alone.
 //! Items the author declared carry the author's doc comments and are spanned on the author's
 //! names, so `missing_docs` and type errors point at the declaration.
 
@@ -21,6 +24,25 @@ mod warnings;
 
 pub use domain::generate;
 pub use warnings::warnings;
+
+/// The path to the engine's core from the crate being compiled, read from its Cargo.toml:
+/// `rae-core` itself where it is a dependency (the project's own domains), else the `rae`
+/// facade, which re-exports the core at its root; each under the name the crate gave it.
+/// Where neither is found (no manifest to read), `::rae_core`, so rustc's error names the crate
+/// that is missing.
+pub fn core_path() -> TokenStream {
+    use proc_macro_crate::{crate_name, FoundCrate};
+    let found = crate_name("rae-core").or_else(|_| crate_name("rae"));
+    match found {
+        Ok(FoundCrate::Name(name)) => {
+            let name = Ident::new(&name, proc_macro2::Span::call_site());
+            quote!(::#name)
+        }
+        // Only the core and the facade name themselves, and neither declares a domain.
+        Ok(FoundCrate::Itself) => quote!(crate),
+        Err(_) => quote!(::rae_core),
+    }
+}
 
 /// `move_to` → `MoveTo`.
 fn camel(name: &Ident) -> Ident {
@@ -163,16 +185,16 @@ impl Gen<'_> {
         match ctx.mode {
             Mode::Pre => quote!(return false),
             Mode::ModelPre => {
-                quote!(return ::core::result::Result::Err(::rae_core::ModelError::Precondition))
+                quote!(return ::core::result::Result::Err(__rae_core::ModelError::Precondition))
             }
             Mode::ModelEff => quote! {
-                return ::core::result::Result::Err(::rae_core::ModelError::Range(::rae_core::RangeError {
+                return ::core::result::Result::Err(__rae_core::ModelError::Range(__rae_core::RangeError {
                     what: #what,
                     value: #value,
                 }))
             },
             Mode::Body => quote! {
-                return ::rae_core::Step::Fail(::rae_core::Failure::Range(::rae_core::RangeError {
+                return __rae_core::Step::Fail(__rae_core::Failure::Range(__rae_core::RangeError {
                     what: #what,
                     value: #value,
                 }))
@@ -269,7 +291,7 @@ mod tests {
             .find_map(|item| match item {
                 syn::Item::Impl(i) if i.trait_.is_some() => {
                     let text = i.to_token_stream().to_string();
-                    text.contains(":: rae_core :: Domain for Domain")
+                    text.contains("__rae_core :: Domain for Domain")
                         .then_some(text)
                 }
                 _ => None,

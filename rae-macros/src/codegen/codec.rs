@@ -99,15 +99,15 @@ impl Gen<'_> {
             }
         };
         quote! {
-            impl ::rae_core::wire::Codec for #ename {
+            impl __rae_core::wire::Codec for #ename {
                 const MAX_SIZE: usize = #max;
                 #[allow(unused_variables, unreachable_code)]
-                fn encode(&self, __w: &mut ::rae_core::wire::Writer<'_>) -> ::core::result::Result<(), ::rae_core::wire::Full> {
+                fn encode(&self, __w: &mut __rae_core::wire::Writer<'_>) -> ::core::result::Result<(), __rae_core::wire::Full> {
                     #enc_body
                     ::core::result::Result::Ok(())
                 }
                 #[allow(unused_variables, unreachable_code)]
-                fn decode(__r: &mut ::rae_core::wire::Reader<'_>) -> ::core::option::Option<Self> {
+                fn decode(__r: &mut __rae_core::wire::Reader<'_>) -> ::core::option::Option<Self> {
                     ::core::option::Option::Some(match __r.u8()? {
                         #(#dec)*
                         _ => return ::core::option::Option::None,

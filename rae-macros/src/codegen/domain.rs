@@ -58,9 +58,12 @@ pub fn generate(
     let (frames, method_enum) = method_enum(&g, lowered);
 
     let domain_impl = domain_impl(&g, goals, max_effects, figures, &name, hash);
+    let core = core_path();
     let module: syn::ItemMod = syn::parse_quote! {
         #(#attrs)*
         #vis mod #ident {
+            use #core as __rae_core;
+
             #(#items)*
 
             #(#types)*
@@ -123,13 +126,13 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
         #[derive(Clone, Debug, PartialEq)]
         pub enum Method { #(#variants,)* }
 
-        impl ::rae_core::Coroutine<Domain> for Method {
-            fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
-            fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
+        impl __rae_core::Coroutine<Domain> for Method {
+            fn resume(&mut self, s: &State) -> __rae_core::Step<Domain> { #resume }
+            fn resume_branch(&mut self, branch: u8, s: &State) -> __rae_core::Step<Domain> { #resume_branch }
             fn stopped(&self, s: &State) -> bool { #stopped }
             fn has_stop(&self) -> bool { #has_stop }
             fn task(&self) -> Task { #task_of }
-            fn instance(&self) -> ::rae_core::InstanceId { #instance }
+            fn instance(&self) -> __rae_core::InstanceId { #instance }
         }
 
         impl ::core::fmt::Display for Method {
@@ -193,7 +196,7 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
             let c = g.expr(cond, ctx);
             holds_arms.push(quote!(Task::#variant { #(#fields),* } => #c));
         }
-        kind_arms.push(quote!(Task::#variant { .. } => ::rae_core::Kind::#kind));
+        kind_arms.push(quote!(Task::#variant { .. } => __rae_core::Kind::#kind));
         let priority = sig.priority;
         priority_arms.push(quote!(Task::#variant { .. } => #priority));
     }
@@ -233,12 +236,12 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
 fn instance_fns(instance_body: &TokenStream) -> TokenStream {
     quote! {
         #[allow(unused_variables)]
-        fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
-            <Self as ::rae_core::Domain>::first_untried(task, state, from, &[])
+        fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
+            <Self as __rae_core::Domain>::first_untried(task, state, from, &[])
         }
 
         #[allow(unused_variables)]
-        fn first_untried(task: &Task, state: &State, from: u16, tried: &[::rae_core::InstanceId]) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+        fn first_untried(task: &Task, state: &State, from: u16, tried: &[__rae_core::InstanceId]) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
             #instance_body
         }
     }
@@ -300,7 +303,7 @@ fn domain_impl(
     let external_fn = external_fn(g);
     let instance_fns = instance_fns(&instance_body);
     syn::parse_quote! {
-        impl ::rae_core::Domain for Domain {
+        impl __rae_core::Domain for Domain {
             const NAME: &'static str = #name;
             const HASH: u32 = #hash;
             const MIN_DEPTH: usize = #min_depth;
@@ -319,7 +322,7 @@ fn domain_impl(
             type Fact = Fact;
             type Method = Method;
 
-            fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+            fn kind(task: &Task) -> __rae_core::Kind { #kind_body }
 
             #external_fn
 
@@ -352,11 +355,11 @@ fn domain_impl(
 
             fn failure(command: &Command) -> u16 { __failure(command) }
 
-            fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+            fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
                 __model(command, state, emit)
             }
 
-            fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
+            fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
                 __apply(state, fact)
             }
         }

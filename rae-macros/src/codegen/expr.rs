@@ -104,13 +104,13 @@ impl Gen<'_> {
         let overflow = match ctx.mode {
             Mode::Pre => quote!(return false),
             Mode::ModelPre => {
-                quote!(return ::core::result::Result::Err(::rae_core::ModelError::Precondition))
+                quote!(return ::core::result::Result::Err(__rae_core::ModelError::Precondition))
             }
             Mode::ModelEff => {
-                quote!(return ::core::result::Result::Err(::rae_core::ModelError::Overflow))
+                quote!(return ::core::result::Result::Err(__rae_core::ModelError::Overflow))
             }
             Mode::Body => {
-                quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Overflow))
+                quote!(return __rae_core::Step::Fail(__rae_core::Failure::Overflow))
             }
         };
         quote!(match i32::#f(#a, #b) { ::core::option::Option::Some(__v) => __v, ::core::option::Option::None => { #overflow } })

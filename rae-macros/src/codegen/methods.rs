@@ -77,8 +77,8 @@ impl Gen<'_> {
 
                 #scan
 
-                fn instance(&self) -> ::rae_core::InstanceId {
-                    ::rae_core::InstanceId(Self::OFFSET #(#id_terms)*)
+                fn instance(&self) -> __rae_core::InstanceId {
+                    __rae_core::InstanceId(Self::OFFSET #(#id_terms)*)
                 }
             }
             #resume
@@ -266,7 +266,7 @@ impl Gen<'_> {
                 quote! {
                     let __fact = Fact::#variant { #(#pn: #av,)* value: #val };
                     #g
-                    return ::rae_core::Step::Assign(__fact);
+                    return __rae_core::Step::Assign(__fact);
                 }
             }
             Term::Command { cmd, args, next } => self.command_step(*cmd, args, *next, body_ctx),
@@ -276,15 +276,15 @@ impl Gen<'_> {
             }
             Term::Suspend { next } => {
                 let g = goto(*next);
-                quote!(#g return ::rae_core::Step::Suspend;)
+                quote!(#g return __rae_core::Step::Suspend;)
             }
             Term::WaitUntil { cond, next } => {
                 let c = self.expr(cond, body_ctx);
                 let g = goto(*next);
-                quote!(if #c { #g } else { return ::rae_core::Step::Wait; })
+                quote!(if #c { #g } else { return __rae_core::Step::Wait; })
             }
-            Term::Fail => quote!(return ::rae_core::Step::Fail(::rae_core::Failure::Fail);),
-            Term::Done => quote!(return ::rae_core::Step::Done;),
+            Term::Fail => quote!(return __rae_core::Step::Fail(__rae_core::Failure::Fail);),
+            Term::Done => quote!(return __rae_core::Step::Done;),
         }
     }
 
@@ -295,7 +295,7 @@ impl Gen<'_> {
         quote! {
             let __command = #built;
             #g
-            return ::rae_core::Step::Command(__command);
+            return __rae_core::Step::Command(__command);
         }
     }
 
@@ -306,7 +306,7 @@ impl Gen<'_> {
         quote! {
             let __task = #built;
             #g
-            return ::rae_core::Step::Task(__task);
+            return __rae_core::Step::Task(__task);
         }
     }
 
@@ -325,7 +325,7 @@ impl Gen<'_> {
         quote! {
             self.branch_pcs = [#(#starts,)* #(#rest,)*];
             #g
-            return ::rae_core::Step::Concurrent(#n);
+            return __rae_core::Step::Concurrent(#n);
         }
     }
 
@@ -358,22 +358,22 @@ fn resume_items(frame: &Ident, arms: &[TokenStream]) -> TokenStream {
     quote! {
         #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
         impl #frame {
-        fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> {
+        fn resume(&mut self, s: &State) -> __rae_core::Step<Domain> {
             loop {
                 match self.pc {
                     #(#arms)*
-                    _ => return ::rae_core::Step::Done,
+                    _ => return __rae_core::Step::Done,
                 }
             }
         }
 
         /// Runs branch `branch` (1-based) of the open `concurrent!`, or the body for 0.
-        fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> {
+        fn resume_branch(&mut self, branch: u8, s: &State) -> __rae_core::Step<Domain> {
             let Some(k) = (branch as usize).checked_sub(1) else {
                 return self.resume(s);
             };
             let ::core::option::Option::Some(&pc) = self.branch_pcs.get(k) else {
-                return ::rae_core::Step::Done;
+                return __rae_core::Step::Done;
             };
             let main = ::core::mem::replace(&mut self.pc, pc);
             let step = self.resume(s);

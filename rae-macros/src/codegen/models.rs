@@ -34,7 +34,7 @@ impl Gen<'_> {
             let variant = camel(&sig.name);
             let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
             let Some(model) = model else {
-                arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(::rae_core::ModelError::NoModel)));
+                arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
                 continue;
             };
             let pre_ctx = Ctx {
@@ -50,7 +50,7 @@ impl Gen<'_> {
             let pre = match &model.pre {
                 Some(e) => {
                     let t = self.expr(e, pre_ctx);
-                    quote!(if !#t { return ::core::result::Result::Err(::rae_core::ModelError::Precondition); })
+                    quote!(if !#t { return ::core::result::Result::Err(__rae_core::ModelError::Precondition); })
                 }
                 None => quote!(),
             };
@@ -80,7 +80,7 @@ impl Gen<'_> {
             #[allow(unreachable_code, clippy::all)]
             fn __failure(command: &Command) -> u16 { #failures }
             #[allow(unused_variables, unreachable_code, clippy::all)]
-            fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+            fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
                 #body
             }
         })

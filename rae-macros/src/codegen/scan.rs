@@ -80,7 +80,7 @@ impl Gen<'_> {
         };
         let body = self.steps(&w, &plan.steps, &mut Vec::new(), 0);
         quote! {
-            fn scan(s: &State, __from: u16, __tried: &[::rae_core::InstanceId], #(#targs: #tstore),*) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+            fn scan(s: &State, __from: u16, __tried: &[__rae_core::InstanceId], #(#targs: #tstore),*) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
                 let __start = __from.saturating_sub(Self::OFFSET) as u32;
                 if __start >= Self::COUNT as u32 {
                     return ::core::option::Option::None;
@@ -114,7 +114,7 @@ impl Gen<'_> {
             let (frame, build) = (w.frame, w.build);
             // An instance in `tried` is passed over where it is found, before its frame is built.
             return quote! {
-                let __id = ::rae_core::InstanceId(Self::OFFSET + #acc as u16);
+                let __id = __rae_core::InstanceId(Self::OFFSET + #acc as u16);
                 if __tried.contains(&__id) { #fail }
                 return ::core::option::Option::Some((__id, Method::#frame(#build)));
             };

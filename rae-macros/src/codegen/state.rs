@@ -71,9 +71,9 @@ impl Gen<'_> {
                 /// the image's data rather than built on the stack.
                 pub const INITIAL: State = State { #(#defaults,)* };
                 #(#getters)*
-                /// Applies `fact` if its value is in range (see [`::rae_core::Domain::apply`]).
-                pub fn apply(&mut self, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
-                    <Domain as ::rae_core::Domain>::apply(self, fact)
+                /// Applies `fact` if its value is in range (see [`__rae_core::Domain::apply`]).
+                pub fn apply(&mut self, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
+                    <Domain as __rae_core::Domain>::apply(self, fact)
                 }
             }
             /// One ground assignment `x(args) = value`: a step of a body, or an observation of the
@@ -86,7 +86,7 @@ impl Gen<'_> {
                 }
             }
             #fact_codec
-            fn __apply(s: &mut State, f: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
+            fn __apply(s: &mut State, f: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
                 #apply_body
             }
             #(#rigids)*
@@ -207,13 +207,13 @@ impl Gen<'_> {
         quote! {
             Fact::#variant { #(#pnames,)* value } => {
                 let ::core::option::Option::Some(i) = State::#index(#(#pnames),*) else {
-                    return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #first_arg });
+                    return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #first_arg });
                 };
                 #(if !s.__live(#live_params) {
-                    return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #live_params.0 as i32 });
+                    return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #live_params.0 as i32 });
                 })*
                 if !(#test #live_value) {
-                    return ::core::result::Result::Err(::rae_core::RangeError { what: #what, value: #value_i32 });
+                    return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
                 }
                 if let ::core::option::Option::Some(slot) = s.#name.get_mut(i) {
                     *slot = #store_value;
