@@ -103,8 +103,8 @@ fn fetch(names: &[String], pictures: &Pictures) -> ExitCode {
     {
         let report = rae_host::run::fetch(s, 200);
         let title = format!("fetch / {}: {}", s.name, s.about);
-        show(&title, &report.recorder, report.ticks);
-        keep(&mut runs, pictures, title, report.ticks, report);
+        println!("{}", report.text(&title));
+        keep(&mut runs, pictures, title, report);
     }
     draw(pictures, "rae · fetch", &runs)
 }
@@ -114,15 +114,10 @@ fn keep<D: rae_core::Domain, W>(
     runs: &mut Vec<Run>,
     pictures: &Pictures,
     title: String,
-    ticks: u32,
     report: rae_host::run::Report<D, W>,
 ) {
     if pictures.wanted() {
-        runs.push(Run {
-            title,
-            metrics: format!("{ticks} ticks; {}", report.recorder.metrics),
-            history: report.history,
-        });
+        runs.push(report.picture(title));
     }
 }
 
@@ -143,15 +138,6 @@ fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
         eprintln!("rae-host: wrote {}", path.display());
     }
     ExitCode::SUCCESS
-}
-
-/// A run's log, its refinement trees and its metrics.
-fn show(title: &str, recorder: &rae_host::render::Recorder, ticks: u32) {
-    println!("== {title}");
-    print!("{}", recorder.log());
-    println!("-- refinement trees");
-    print!("{}", recorder.tree());
-    println!("-- {ticks} ticks; {}\n", recorder.metrics);
 }
 
 fn docks(pictures: &Pictures) -> ExitCode {
@@ -202,7 +188,7 @@ fn docks(pictures: &Pictures) -> ExitCode {
         }
         println!("-- {} ticks; {}", report.ticks, report.recorder.metrics);
         let title = format!("docks / blocked dock, {how}");
-        keep(&mut runs, pictures, title, report.ticks, report);
+        keep(&mut runs, pictures, title, report);
     }
     println!();
     draw(pictures, "rae · docks", &runs)
@@ -213,8 +199,8 @@ fn door(pictures: &Pictures) -> ExitCode {
     for s in domains::door::sim::SCENARIOS {
         let report = rae_host::run::door(s);
         let title = format!("door / {}: {}", s.name, s.about);
-        show(&title, &report.recorder, report.ticks);
-        keep(&mut runs, pictures, title, report.ticks, report);
+        println!("{}", report.text(&title));
+        keep(&mut runs, pictures, title, report);
     }
     draw(pictures, "rae · door", &runs)
 }

@@ -31,6 +31,29 @@ pub struct Report<D: Domain, W> {
     pub world: W,
 }
 
+impl<D: Domain, W> Report<D, W> {
+    /// The run as a reader sees it: `== title`, the log in the slides' words, the refinement
+    /// trees, and the ticks with the metrics.
+    pub fn text(&self, title: &str) -> String {
+        format!(
+            "== {title}\n{}-- refinement trees\n{}-- {} ticks; {}\n",
+            self.recorder.log(),
+            self.recorder.tree(),
+            self.ticks,
+            self.recorder.metrics
+        )
+    }
+
+    /// The run kept for a picture ([`crate::picture`]), titled `title`.
+    pub fn picture(self, title: String) -> crate::picture::Run {
+        crate::picture::Run {
+            title,
+            metrics: format!("{} ticks; {}", self.ticks, self.recorder.metrics),
+            history: self.history,
+        }
+    }
+}
+
 /// Acts from `xi` in `world` as `script` says, choosing methods with `chooser`, for at most
 /// `max_ticks`.
 pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
