@@ -1,8 +1,7 @@
-//! `rae-host bounds`: each domain's work and memory figures, as its generated constants and
-//! `size_of` give them, and the engine's worst case computed from them
-//! (`rae_core::acting::engine::bounds`).
+//! A domain's work and memory figures, as its generated constants and `size_of` give them, and
+//! the engine's worst case computed from them (`rae_core::acting::engine::bounds`): [`row`] for
+//! any domain, [`table`] to print rows. `rae-host bounds` prints the project's domains.
 
-use rae_core::plan::Serpe;
 use rae_core::{Domain, Rae};
 use std::fmt::Write as _;
 
@@ -74,62 +73,6 @@ pub fn task_instances<D: Domain>() -> &'static [(&'static str, u32)] {
     D::TASK_INSTANCES
 }
 
-/// Per domain of [`rows`], its tasks' instance figures.
-pub fn tasks() -> Vec<(&'static str, &'static [(&'static str, u32)])> {
-    use domains::{blocks, docks, door, fetch};
-    vec![
-        ("fetch", task_instances::<fetch::Domain>()),
-        ("docks slides", task_instances::<docks::slides::Domain>()),
-        ("docks large", task_instances::<docks::large::Domain>()),
-        ("door", task_instances::<door::Domain>()),
-        ("blocks b10", task_instances::<blocks::b10::Domain>()),
-        ("blocks b100", task_instances::<blocks::b100::Domain>()),
-        ("blocks b400", task_instances::<blocks::b400::Domain>()),
-    ]
-}
-
-/// Every domain of the `domains` crate.
-pub fn rows() -> Vec<Row> {
-    use domains::{blocks, docks, door, fetch};
-    vec![
-        row::<fetch::Domain>("fetch"),
-        row::<docks::slides::Domain>("docks slides"),
-        row::<docks::large::Domain>("docks large"),
-        row::<door::Domain>("door"),
-        row::<blocks::b10::Domain>("blocks b10"),
-        row::<blocks::b100::Domain>("blocks b100"),
-        row::<blocks::b400::Domain>("blocks b400"),
-    ]
-}
-
-/// The planners at the sizes the host and the benchmarks build them, and their bytes.
-pub fn planners() -> Vec<(&'static str, usize)> {
-    use domains::{blocks, docks};
-    use std::mem::size_of;
-    vec![
-        (
-            "Serpe<docks slides, depth 16, len 32>",
-            size_of::<Serpe<docks::slides::Domain, 16, 32>>(),
-        ),
-        (
-            "Serpe<docks large, depth 16, len 256>",
-            size_of::<Serpe<docks::large::Domain, 16, 256>>(),
-        ),
-        (
-            "Serpe<blocks b10, depth 4, len 256>",
-            size_of::<Serpe<blocks::b10::Domain, 4, 256>>(),
-        ),
-        (
-            "Serpe<blocks b100, depth 4, len 1024>",
-            size_of::<Serpe<blocks::b100::Domain, 4, 1024>>(),
-        ),
-        (
-            "Serpe<blocks b400, depth 4, len 4096>",
-            size_of::<Serpe<blocks::b400::Domain, 4, 4096>>(),
-        ),
-    ]
-}
-
 /// The column headings of [`table`], in order.
 pub const COLUMNS: [&str; 13] = [
     "domain",
@@ -171,113 +114,4 @@ pub fn table(rows: &[Row]) -> String {
         );
     }
     out
-}
-
-/// Prints the whole report; it cannot fail.
-pub fn print() -> std::process::ExitCode {
-    println!(
-        "== work and memory per domain: engine Rae<D, {STACKS} stacks, depth {DEPTH}, tried 4, \
-         4 commands> (the host's and the firmware's)"
-    );
-    print!("{}", table(&rows()));
-    println!(
-        "-- resume ops: the most basic operations one resume runs (Domain::MAX_RESUME_OPS); \
-         instances: the most ground instances one Instances call tests, over the tasks \
-         (MAX_INSTANCES: the values of the parameters its scans loop over; one a precondition \
-         fixes, `p == e`, is read from the state); test ops: the costliest precondition, stop \
-         or goal test (MAX_TEST_OPS); scan ops: the most one walk over a task's instances \
-         runs (MAX_SCAN_OPS); restart ops: the most a walk started past an instance runs to \
-         get back to it (MAX_RESTART_OPS); Progress ops and step ops: the engine's worst case in the same \
-         operations (rae_core::acting::engine::bounds); a step that drains n inputs: \
-         step ops + n × per input (the firmware's link hands at most {FIRMWARE_INPUTS})"
-    );
-    println!("\n== ground instances one Instances call tests, per task (Domain::TASK_INSTANCES)");
-    for (domain, tasks) in tasks() {
-        let shown: Vec<String> = tasks.iter().map(|(t, n)| format!("{t} {n}")).collect();
-        println!("{domain}: {}", shown.join(", "));
-    }
-    println!("\n== planners");
-    for (name, bytes) in planners() {
-        println!("{name}: {bytes} bytes");
-    }
-    std::process::ExitCode::SUCCESS
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The printed table read back: one list of cells per domain.
-    fn cells(text: &str) -> Vec<Vec<String>> {
-        text.lines()
-            .skip(1)
-            .map(|l| l.split(" | ").map(str::to_owned).collect())
-            .collect()
-    }
-
-    /// What the table must say of domain `D`, straight from its constants and the engine.
-    fn expected<D: Domain>(name: &str) -> Vec<String> {
-        type E<D> = Rae<D, 4, 16>;
-        let f = E::<D>::FIGURES;
-        [
-            name.to_owned(),
-            D::MAX_RESUME_OPS.to_string(),
-            D::MAX_INSTANCES.to_string(),
-            D::MAX_TEST_OPS.to_string(),
-            D::MAX_SCAN_OPS.to_string(),
-            D::MAX_RESTART_OPS.to_string(),
-            std::mem::size_of::<D::State>().to_string(),
-            std::mem::size_of::<D::Method>().to_string(),
-            D::MIN_DEPTH.to_string(),
-            std::mem::size_of::<E<D>>().to_string(),
-            f.progress().to_string(),
-            f.step(0).to_string(),
-            (f.step(1) - f.step(0)).to_string(),
-        ]
-        .into()
-    }
-
-    #[test]
-    fn the_printed_figures_are_the_constants() {
-        use domains::{blocks, docks, door, fetch};
-        let printed = cells(&table(&rows()));
-        let want = vec![
-            expected::<fetch::Domain>("fetch"),
-            expected::<docks::slides::Domain>("docks slides"),
-            expected::<docks::large::Domain>("docks large"),
-            expected::<door::Domain>("door"),
-            expected::<blocks::b10::Domain>("blocks b10"),
-            expected::<blocks::b100::Domain>("blocks b100"),
-            expected::<blocks::b400::Domain>("blocks b400"),
-        ];
-        assert_eq!(printed, want);
-        assert!(printed.iter().all(|r| r.len() == COLUMNS.len()));
-    }
-
-    #[test]
-    fn every_task_has_its_instance_figure_and_the_largest_is_the_domains() {
-        use domains::{docks, fetch};
-        let fetch_tasks = task_instances::<fetch::Domain>();
-        // fetch, search, fetch_by_goal, emergency, known: every method binds all it needs.
-        assert_eq!(fetch_tasks.len(), 5);
-        assert!(fetch_tasks.iter().all(|(_, n)| *n == 1), "{fetch_tasks:?}");
-        // docks: put_in_pile loops only over the robot of m2 (2) and nothing else, besides
-        // m1 and m3 (1 each); navigate over m3's `via` (3 docks), besides m1 and m2.
-        let docks_tasks = task_instances::<docks::slides::Domain>();
-        assert_eq!(docks_tasks.first(), Some(&("put_in_pile", 4)));
-        assert!(docks_tasks.contains(&("navigate", 5)), "{docks_tasks:?}");
-        for (domain, tasks) in tasks() {
-            let row = rows().into_iter().find(|r| r.name == domain).unwrap();
-            let most = tasks.iter().map(|(_, n)| *n).max().unwrap_or(0);
-            assert_eq!(most, row.instances, "{domain}");
-        }
-    }
-
-    #[test]
-    fn every_generated_domain_has_a_bound() {
-        for r in rows() {
-            assert!(r.progress_ops < u32::MAX, "{} has no bound", r.name);
-            assert!(r.test_ops > 0 && r.resume_ops > 0, "{r:?}");
-        }
-    }
 }

@@ -5,9 +5,16 @@
 //! ([`remote`]), such as the firmware booted under QEMU ([`qemu`], and each board: [`board`]) or an
 //! engine reached over a serial device, TCP or CAN ([`connect`]); and draws a controller's trees
 //! live from the trace events it sends ([`live`]). Two campaigns test the promises: faults on the
-//! wire ([`faults`]) and a hostile platform driving the engine in process ([`hostile`]).
+//! wire ([`faults`]) and a hostile platform driving the engine in process ([`hostile`]). Any
+//! domain's work and memory figures: [`bounds`].
+//!
+//! Generic over the domain, for a user's crate too (through `rae::host`): [`run::act`] and its
+//! [`run::Report`] (log, trees, metrics: [`run::Report::text`]), [`picture`], [`bounds`], and
+//! the platform's end of the wire for any simulated world ([`remote::open`],
+//! [`remote::play_free`]). The CLI's commands still name the project's own domains.
 
 pub mod board;
+pub mod bounds;
 pub mod connect;
 pub mod faults;
 pub mod history;

@@ -3,8 +3,8 @@
 //! `rae-host --help` lists the commands; with none, it runs the main job: the fetch scenarios,
 //! then the docks, then the doors. The command line's shape is in [`cli`].
 
-mod bounds;
 mod cli;
+mod tables;
 
 use clap::Parser as _;
 use cli::{Cli, Command, Peer, Pictures};
@@ -72,7 +72,7 @@ fn main() -> ExitCode {
         Some(Command::Monitor { peer, seconds, .. }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
         Some(Command::Hostile(slice)) => hostile(&slice),
-        Some(Command::Bounds) => bounds::print(),
+        Some(Command::Bounds) => tables::print(),
         Some(Command::Upom { problems, seed }) => {
             print!("{}", rae_host::upom::table(problems, seed));
             ExitCode::SUCCESS

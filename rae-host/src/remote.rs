@@ -242,7 +242,8 @@ fn say_end<D: WireDomain, T: Transport, P: Platform<D>>(
     Ok(())
 }
 
-pub(crate) fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
+/// A send's failure (the link's window full, the transport broken) as an `io::Error`.
+pub fn sent(r: Result<(), rae_core::ErrorKind>) -> io::Result<()> {
     r.map_err(|e| io::Error::other(format!("send: {e}")))
 }
 
@@ -271,8 +272,9 @@ pub struct WireReport {
     pub why: Vec<(String, Reason)>,
 }
 
-/// Opens the session with the engine: hello, again until the engine's hello comes.
-pub(crate) fn open<D: WireDomain, T: Transport, P: Platform<D>>(
+/// Opens the session with the engine: hello, again until the engine's hello comes, for at most
+/// `timeout`. An engine whose hello names another domain's hash is an error that says so.
+pub fn open<D: WireDomain, T: Transport, P: Platform<D>>(
     end: &mut Endpoint<D, T, P>,
     timeout: Duration,
 ) -> io::Result<()> {
@@ -363,7 +365,7 @@ pub fn serve_free<T: Transport>(
 /// [`FREE_TICK`], the inputs due sent, the engine's events recorded as they arrive, until the
 /// simulator has finished and heard the outcomes of its `tasks` tasks (then the end is said until
 /// answered) or `max_ticks` pass.
-pub(crate) fn play_free<D: WireDomain, T: Transport, W: World<D>>(
+pub fn play_free<D: WireDomain, T: Transport, W: World<D>>(
     mut end: Endpoint<D, T, Sim<'_, D, W>>,
     tasks: usize,
     max_ticks: u32,

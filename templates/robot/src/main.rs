@@ -1,8 +1,9 @@
 //! The garden on the PC: the morning round acted in process against the simulated garden,
-//! printed as the log and the refinement trees; then one bed planned by SeRPE. With a path
+//! printed as the log and the refinement trees; then one bed planned by SeRPE, and the domain's
+//! work and memory per step (what a controller must budget for). With a path
 //! argument (`cargo run -- garden.html`), the run is drawn as a page too.
 
-use rae::host::{picture, run};
+use rae::host::{bounds, picture, run};
 use rae::plan::Serpe;
 use rae::FirstApplicable;
 use robot::world::{self, Garden};
@@ -30,6 +31,10 @@ fn main() -> ExitCode {
     for (k, command) in serpe.plan().iter().enumerate() {
         println!("{:>2}. {command}", k + 1);
     }
+
+    // Work and memory: the generated constants, and the engine's worst case from them.
+    println!("\n== work and memory per step");
+    print!("{}", bounds::table(&[bounds::row::<Domain>("garden")]));
 
     if let Some(path) = std::env::args().nth(1) {
         let runs = [report.picture("garden / morning".into())];
