@@ -17,7 +17,7 @@
 //!
 //! `docs/guide.md` goes from `cargo new` to a domain acting, planned and on the wire;
 //! `templates/robot/` is a crate written that way.
-#![no_std]
+#![cfg_attr(not(test), no_std)]
 
 pub use rae_core::*;
 pub use rae_macros::domain;
@@ -26,3 +26,67 @@ pub use rae_macros::domain;
 /// slides' words and its refinement trees, pictures, and a platform over serial, TCP or CAN.
 #[cfg(feature = "host")]
 pub use rae_host as host;
+
+#[cfg(test)]
+mod tests {
+    use std::path::{Path, PathBuf};
+
+    fn repo() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    }
+
+    fn read(path: &str) -> String {
+        std::fs::read_to_string(repo().join(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
+    }
+
+    /// The blocks of `markdown` fenced as `lang`, each without its fences.
+    fn blocks(markdown: &str, lang: &str) -> Vec<String> {
+        let open = format!("```{lang}");
+        let mut out = Vec::new();
+        let mut block: Option<String> = None;
+        for line in markdown.lines() {
+            match &mut block {
+                None if line.trim_end() == open => block = Some(String::new()),
+                Some(b) if line.trim_end() == "```" => {
+                    out.push(std::mem::take(b));
+                    block = None;
+                }
+                Some(b) => {
+                    b.push_str(line);
+                    b.push('\n');
+                }
+                None => {}
+            }
+        }
+        out
+    }
+
+    /// docs/guide.md shows the template's files, not text of its own: every Rust block is a
+    /// piece of one of them, word for word, so the guide's code is the code CI builds; every
+    /// output block a piece of the run CI diffs; the manifest the template's, but the path.
+    #[test]
+    fn the_guide_shows_the_templates_files() {
+        let guide = read("docs/guide.md");
+        let sources: Vec<String> = ["lib.rs", "world.rs", "main.rs"]
+            .iter()
+            .map(|f| read(&format!("templates/robot/src/{f}")))
+            .collect();
+        let rust = blocks(&guide, "rust");
+        assert!(rust.len() >= 8, "{} Rust blocks", rust.len());
+        for b in &rust {
+            assert!(
+                sources.iter().any(|s| s.contains(b.as_str())),
+                "not in templates/robot/src:\n{b}"
+            );
+        }
+        let run = read("templates/robot/expected.run");
+        for b in blocks(&guide, "text") {
+            assert!(run.contains(&b), "not in expected.run:\n{b}");
+        }
+        let manifest = read("templates/robot/Cargo.toml");
+        for b in blocks(&guide, "toml") {
+            let b = b.replace("../rae/rae", "../../rae");
+            assert!(manifest.contains(&b), "not in the template's Cargo.toml:\n{b}");
+        }
+    }
+}

@@ -1,8 +1,10 @@
 //! The garden on the PC: the morning round acted in process against the simulated garden,
 //! printed as the log and the refinement trees; then one bed planned by SeRPE, and the domain's
-//! work and memory per step (what a controller must budget for). With a path
+//! work and memory per step (what a controller must budget for), and the hostile-platform
+//! campaign: a platform that sends the engine anything the wire can carry. With a path
 //! argument (`cargo run -- garden.html`), the run is drawn as a page too.
 
+use rae::host::hostile::{self, Case, Config, Pool, Shape};
 use rae::host::{bounds, picture, run};
 use rae::plan::Serpe;
 use rae::FirstApplicable;
@@ -36,6 +38,21 @@ fn main() -> ExitCode {
     println!("\n== work and memory per step");
     print!("{}", bounds::table(&[bounds::row::<Domain>("garden")]));
 
+    // The hostile campaign: seeded runs against a platform that lies, repeats and floods, then
+    // turns quiet and lets the garden answer; any broken promise of the engine is counted.
+    let case = Case {
+        name: "garden",
+        xi: State::default(),
+        world: |xi: &State| Garden {
+            truth: xi.clone(),
+            jammed: None,
+        },
+        pool: Pool::new(),
+    };
+    let tally = hostile::tally(&case, &Config::default(), Shape::Small, 1, 200);
+    println!("\n== the hostile platform\n{}", hostile::heading());
+    println!("{}", hostile::line(case.name, Shape::Small, &tally));
+
     if let Some(path) = std::env::args().nth(1) {
         let runs = [report.picture("garden / morning".into())];
         if let Err(e) = std::fs::write(&path, picture::page::html("garden", &runs)) {
@@ -44,7 +61,8 @@ fn main() -> ExitCode {
         }
         eprintln!("robot: wrote {path}");
     }
-    if accomplished == 2 && failed == 0 && serpe.plan().len() == 4 {
+    let violations = tally.violations.total();
+    if accomplished == 2 && failed == 0 && serpe.plan().len() == 4 && violations == 0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
