@@ -16,7 +16,9 @@ use std::path::PathBuf;
     version,
     after_help = "Exit status: 0 when every run passed its check, 1 when one failed it \
                   (e.g. the firmware's wire differs from the in-process run), 2 on a usage \
-                  error or when a tool it needs is missing."
+                  error or when a tool it needs is missing, 3 when the engine could not be \
+                  reached (`platform`, `monitor`: a refused port, an unreachable host or a \
+                  missing device, tried for `--wait` seconds, 1.5 by default)."
 )]
 pub struct Cli {
     /// What to run; the main job when left out.
@@ -179,8 +181,9 @@ pub struct Peer {
     /// interface has its own, from `ip link`).
     #[arg(long, value_name = "BITS", default_value_t = 500_000, value_parser = bitrate)]
     pub bitrate: u32,
-    /// How long to keep trying to connect, for a peer that is still starting.
-    #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
+    /// How long to keep trying to connect, for a peer that is still starting; past it, a
+    /// refused port, an unreachable host or a missing device exits 3.
+    #[arg(long, value_name = "SECONDS", default_value_t = 1.5)]
     pub wait: f64,
 }
 

@@ -19,20 +19,124 @@ use std::io::{self, Write};
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
 
-/// Connects to `addr`, trying again for up to `patience`: QEMU opens its socket some time
-/// after it starts.
-pub fn connect(addr: &str, patience: Duration) -> io::Result<TcpStream> {
+/// A place that did not answer: nothing listened at the address, the host could not be
+/// reached, or the device is not there, at every attempt for as long as the caller was
+/// patient. The CLI exits with its own status for it (3, see `rae-host --help`).
+#[derive(Debug)]
+pub struct Unreached {
+    /// The place, as the command line names it (`tcp:127.0.0.1:4444`, `/dev/ttyUSB0`).
+    pub place: String,
+    /// What was tried: the addresses a host name resolved to, or the device's path.
+    pub tried: Vec<String>,
+    /// How many times.
+    pub attempts: u32,
+    /// For how long.
+    pub waited: Duration,
+    /// What the last attempt met.
+    pub cause: io::Error,
+}
+
+impl std::fmt::Display for Unreached {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "cannot reach {}: {} (tried {}, {} time{} in {:.1} s)",
+            self.place,
+            self.cause,
+            self.tried.join(", "),
+            self.attempts,
+            if self.attempts == 1 { "" } else { "s" },
+            self.waited.as_secs_f64()
+        )
+    }
+}
+
+impl std::error::Error for Unreached {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.cause)
+    }
+}
+
+impl Unreached {
+    /// The [`Unreached`] inside `e`, if that is what `e` is.
+    pub fn of(e: &io::Error) -> Option<&Unreached> {
+        e.get_ref().and_then(|inner| inner.downcast_ref())
+    }
+}
+
+/// Attempts `open` until it succeeds or `patience` has passed (at least once), a short pause
+/// between attempts; `open` is given the time left, for a connect that could block. Each
+/// failure is taken as the place not there yet (a peer still starting, a device not plugged
+/// in); the last one is reported as [`Unreached`], naming `place` and what was `tried`.
+pub fn keep_trying<T>(
+    place: String,
+    tried: Vec<String>,
+    patience: Duration,
+    mut open: impl FnMut(Duration) -> io::Result<T>,
+) -> io::Result<T> {
     let start = Instant::now();
+    let mut attempts = 0;
     loop {
-        match TcpStream::connect(addr) {
-            Ok(s) => {
-                s.set_nodelay(true)?;
-                return Ok(s);
+        let left = patience.saturating_sub(start.elapsed());
+        attempts += 1;
+        match open(left) {
+            Ok(t) => return Ok(t),
+            Err(_) if start.elapsed() + RETRY_PAUSE < patience => std::thread::sleep(RETRY_PAUSE),
+            Err(cause) => {
+                let kind = cause.kind();
+                let unreached = Unreached {
+                    place,
+                    tried,
+                    attempts,
+                    waited: start.elapsed(),
+                    cause,
+                };
+                return Err(io::Error::new(kind, unreached));
             }
-            Err(_) if start.elapsed() < patience => std::thread::sleep(Duration::from_millis(50)),
-            Err(e) => return Err(io::Error::new(e.kind(), format!("{addr}: {e}"))),
         }
     }
+}
+
+/// The pause between two attempts to open a place.
+const RETRY_PAUSE: Duration = Duration::from_millis(50);
+
+/// The least time one TCP connect is given, however little patience is left: a peer on a
+/// network answers a connect in a few round trips.
+const CONNECT_AT_LEAST: Duration = Duration::from_millis(500);
+
+/// Connects to `addr` (HOST:PORT), trying again for up to `patience`: QEMU opens its socket
+/// some time after it starts. Each connect is bounded too, so a host that never answers (a
+/// dropped SYN) is reported within the patience instead of the system's minutes. A name that
+/// does not resolve is reported at once, as [`Unreached`] too.
+pub fn connect(addr: &str, patience: Duration) -> io::Result<TcpStream> {
+    use std::net::ToSocketAddrs;
+    let addrs: Vec<_> = match addr.to_socket_addrs() {
+        Ok(addrs) => addrs.collect(),
+        Err(cause) => {
+            let kind = cause.kind();
+            let unreached = Unreached {
+                place: format!("tcp:{addr}"),
+                tried: vec![format!("resolving {addr}")],
+                attempts: 1,
+                waited: Duration::ZERO,
+                cause,
+            };
+            return Err(io::Error::new(kind, unreached));
+        }
+    };
+    let tried = addrs.iter().map(ToString::to_string).collect();
+    let socket = keep_trying(format!("tcp:{addr}"), tried, patience, |left| {
+        let mut last = io::Error::new(io::ErrorKind::NotFound, "no address");
+        for a in &addrs {
+            match TcpStream::connect_timeout(a, left.max(CONNECT_AT_LEAST)) {
+                Ok(s) => return Ok(s),
+                Err(e) => last = e,
+            }
+        }
+        Err(last)
+    })?;
+    socket.set_nodelay(true)?;
+    Ok(socket)
 }
 
 /// Plays `scenario` as the platform of the engine at `place`, in lockstep (or in real time for
@@ -132,5 +236,35 @@ impl<W: Write> Carry for Watch<'_, W> {
             writeln!(self.out, "[{:>8.3}s] {line}", start.elapsed().as_secs_f64())?;
         }
         Ok(watched)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_refused_port_is_unreached_naming_the_address_and_the_attempts() {
+        let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+        let addr = listener.local_addr().unwrap().to_string();
+        drop(listener);
+        let e = connect(&addr, Duration::from_millis(200)).unwrap_err();
+        assert_eq!(e.kind(), io::ErrorKind::ConnectionRefused, "{e}");
+        let u = Unreached::of(&e).expect("an Unreached");
+        assert_eq!(u.place, format!("tcp:{addr}"));
+        assert_eq!(u.tried, std::slice::from_ref(&addr));
+        // Tried again within the patience, not once and not for ever.
+        assert!(u.attempts > 1, "{u}");
+        assert!(u.waited < Duration::from_secs(5), "{u}");
+        assert!(
+            e.to_string()
+                .starts_with(&format!("cannot reach tcp:{addr}: ")),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn another_error_is_not_unreached() {
+        assert!(Unreached::of(&io::Error::other("send: full")).is_none());
     }
 }

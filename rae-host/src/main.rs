@@ -545,6 +545,18 @@ fn sizes() {
     );
 }
 
+/// A run with an engine elsewhere that ended in `e`: said on stderr, and exit status 3 when
+/// the engine could not be reached (with how to wait longer), else 1.
+fn unreachable_or_failed(e: &std::io::Error) -> ExitCode {
+    if let Some(u) = rae_host::connect::Unreached::of(e) {
+        eprintln!("rae-host: {u}; `--wait SECONDS` tries longer, for a peer still starting");
+        ExitCode::from(3)
+    } else {
+        eprintln!("rae-host: {e}");
+        ExitCode::FAILURE
+    }
+}
+
 /// Plays one scenario for an engine elsewhere, and compares the wire with the in-process run.
 fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
     let Some(s) = SCENARIOS.iter().find(|s| s.name == name) else {
@@ -579,10 +591,7 @@ fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
                 ExitCode::FAILURE
             }
         }
-        Err(e) => {
-            eprintln!("rae-host: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => unreachable_or_failed(&e),
     }
 }
 
@@ -740,10 +749,7 @@ fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
             println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
             ExitCode::SUCCESS
         }
-        Err(e) => {
-            eprintln!("rae-host: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => unreachable_or_failed(&e),
     }
 }
 
@@ -773,9 +779,6 @@ fn monitor_live(
             );
             ExitCode::SUCCESS
         }
-        Err(e) => {
-            eprintln!("rae-host: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => unreachable_or_failed(&e),
     }
 }

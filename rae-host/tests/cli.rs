@@ -40,6 +40,10 @@ fn help_lists_every_command_and_the_exit_statuses() {
         );
     }
     assert!(out.contains("Exit status"), "{out}");
+    assert!(
+        out.contains("3 when the engine could not be reached"),
+        "{out}"
+    );
 }
 
 #[test]

@@ -246,18 +246,15 @@ fn one_place_is_needed_and_one_only() {
 }
 
 #[test]
-fn a_device_that_is_not_there_is_a_failed_run() {
+fn a_device_that_is_not_there_is_reported_soon_with_its_own_status() {
     let path = "/dev/rae-no-such-device";
-    let o = rae_host(&[
-        "platform",
-        "--serial",
-        path,
-        "--wait",
-        "0",
-        "sensor-failure",
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains(path));
+    let start = std::time::Instant::now();
+    let o = rae_host(&["platform", "--serial", path, "sensor-failure"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains(&format!("cannot reach {path}")), "{err}");
+    // The default patience is 1.5 s; the bound here is loose, for a loaded machine.
+    assert!(start.elapsed() < std::time::Duration::from_secs(10));
 }
 
 #[test]

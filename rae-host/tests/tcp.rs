@@ -105,13 +105,22 @@ fn the_monitor_prints_what_the_engine_sends_and_counts_damaged_frames() {
 }
 
 #[test]
-fn an_engine_that_is_not_there_is_a_failed_run() {
+fn a_refused_port_is_reported_soon_with_its_own_status() {
     let (listener, addr) = listen();
     drop(listener);
+    let start = Instant::now();
     let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))
-        .args(["platform", "--tcp", &addr, "--wait", "0", "sensor-failure"])
+        .args(["platform", "--tcp", &addr, "sensor-failure"])
         .output()
         .expect("the binary runs");
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains(&addr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains(&format!("cannot reach tcp:{addr}")), "{err}");
+    assert!(err.contains("refused") && err.contains("--wait"), "{err}");
+    // The default patience is 1.5 s; the bound here is loose, for a loaded machine.
+    assert!(
+        start.elapsed() < Duration::from_secs(10),
+        "{:?}",
+        start.elapsed()
+    );
 }

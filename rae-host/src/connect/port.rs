@@ -19,6 +19,11 @@ pub const READ_WAIT: Duration = Duration::from_millis(1);
 /// How long a write may wait for room (a device whose buffer stays full has gone).
 const WRITE_PATIENCE: Duration = Duration::from_secs(5);
 
+/// How long opening a place is tried by default: long enough for a peer whose socket opens a
+/// moment after it starts, short enough that a refused port, an unreachable host or a missing
+/// device is reported within 2 s.
+pub const PATIENCE: Duration = Duration::from_millis(1500);
+
 /// This host's node number on a CAN bus.
 pub const HOST_NODE: u8 = 2;
 
@@ -41,7 +46,7 @@ impl Default for Options {
         Options {
             baud: 115_200,
             bitrate: 500_000,
-            patience: Duration::from_secs(20),
+            patience: PATIENCE,
         }
     }
 }
@@ -199,19 +204,14 @@ pub fn open_stream(stream: &Stream, options: &Options) -> io::Result<Port> {
             Ok(Port::new(socket))
         }
         Stream::Serial(path) => {
-            let start = Instant::now();
-            loop {
-                let opened = serialport::new(path, options.baud)
+            let tried = vec![format!("{path} at {} baud", options.baud)];
+            let device = super::keep_trying(path.clone(), tried, options.patience, |_| {
+                serialport::new(path, options.baud)
                     .timeout(READ_WAIT)
-                    .open();
-                match opened {
-                    Ok(device) => return Ok(Port::new(device)),
-                    Err(_) if start.elapsed() < options.patience => {
-                        std::thread::sleep(Duration::from_millis(50))
-                    }
-                    Err(e) => return Err(io::Error::other(format!("{path}: {e}"))),
-                }
-            }
+                    .open()
+                    .map_err(io::Error::from)
+            })?;
+            Ok(Port::new(device))
         }
     }
 }
