@@ -241,14 +241,14 @@ impl Gen<'_> {
     }
 
     fn fmt_call(&self, name: &str, fields: &[TokenStream]) -> TokenStream {
-        let mut parts = vec![quote!(f.write_str(#name)?; f.write_str("(")?;)];
+        let mut parts = vec![quote!(__rae_f.write_str(#name)?; __rae_f.write_str("(")?;)];
         for (k, field) in fields.iter().enumerate() {
             if k > 0 {
-                parts.push(quote!(f.write_str(", ")?;));
+                parts.push(quote!(__rae_f.write_str(", ")?;));
             }
-            parts.push(quote!(::core::fmt::Display::fmt(#field, f)?;));
+            parts.push(quote!(::core::fmt::Display::fmt(#field, __rae_f)?;));
         }
-        parts.push(quote!(f.write_str(")")));
+        parts.push(quote!(__rae_f.write_str(")")));
         quote!(#(#parts)*)
     }
 }

@@ -67,12 +67,24 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut out = codegen::generate(&d, &model, &lowered, &models, &goals, &figures, &budget);
     out.extend(codegen::warnings(&warnings));
     if std::env::var_os("RAE_EXPAND").is_some() {
-        let _ = std::fs::write(
-            std::env::temp_dir().join(format!("rae-expansion-{}.rs", d.ident)),
-            out.to_string(),
-        );
+        let _ = std::fs::write(expansion_path(&d.ident), out.to_string());
     }
     out.into()
+}
+
+/// Where `RAE_EXPAND` writes a module's expansion: named by the crate, the file and line of the
+/// attribute, and the module, so two modules of one name (a crate's several `mod model`) or of
+/// two crates do not overwrite each other: `$TMPDIR/rae-expansion-domains-src_door_rs-14-model.rs`.
+fn expansion_path(module: &proc_macro2::Ident) -> std::path::PathBuf {
+    let at = proc_macro::Span::call_site();
+    let krate = std::env::var("CARGO_CRATE_NAME").unwrap_or_default();
+    let file: String = at
+        .file()
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    let name = format!("rae-expansion-{krate}-{file}-{}-{module}.rs", at.line());
+    std::env::temp_dir().join(name)
 }
 
 /// All errors as one, in the order they were found.

@@ -86,7 +86,10 @@ mod tests {
         let manifest = read("templates/robot/Cargo.toml");
         for b in blocks(&guide, "toml") {
             let b = b.replace("../rae/rae", "../../rae");
-            assert!(manifest.contains(&b), "not in the template's Cargo.toml:\n{b}");
+            assert!(
+                manifest.contains(&b),
+                "not in the template's Cargo.toml:\n{b}"
+            );
         }
     }
 }

@@ -26,31 +26,31 @@ impl Gen<'_> {
                     quote!(if !#test { return ::core::option::Option::None; })
                 };
                 (
-                    quote!(__w.put(&#name.0.to_le_bytes())?;),
+                    quote!(__rae_w.put(&#name.0.to_le_bytes())?;),
                     quote! {
-                        let #name = Obj(#repr::from_le_bytes(__r.take(#repr_size)?.try_into().ok()?));
+                        let #name = Obj(#repr::from_le_bytes(__rae_r.take(#repr_size)?.try_into().ok()?));
                         #check
                     },
                     repr_size,
                 )
             }
             Storage::Bool => (
-                quote!(__w.u8(*#name as u8)?;),
-                quote!(let #name = match __r.u8()? { 0 => false, 1 => true, _ => return ::core::option::Option::None };),
+                quote!(__rae_w.u8(*#name as u8)?;),
+                quote!(let #name = match __rae_r.u8()? { 0 => false, 1 => true, _ => return ::core::option::Option::None };),
                 1,
             ),
             Storage::Int(_) if wide => (
-                quote!(__w.put(&#name.to_le_bytes())?;),
-                quote!(let #name = i32::from_le_bytes(__r.take(4)?.try_into().ok()?);),
+                quote!(__rae_w.put(&#name.to_le_bytes())?;),
+                quote!(let #name = i32::from_le_bytes(__rae_r.take(4)?.try_into().ok()?);),
                 4,
             ),
             Storage::Int(i) => {
                 let size = i.bytes();
                 let test = self.member(ty, &quote!((#name as i32)));
                 (
-                    quote!(__w.put(&#name.to_le_bytes())?;),
+                    quote!(__rae_w.put(&#name.to_le_bytes())?;),
                     quote! {
-                        let #name = #i::from_le_bytes(__r.take(#size)?.try_into().ok()?);
+                        let #name = #i::from_le_bytes(__rae_r.take(#size)?.try_into().ok()?);
                         if !#test { return ::core::option::Option::None; }
                     },
                     size,
@@ -91,10 +91,10 @@ impl Gen<'_> {
         } else {
             quote! {
                 #[inline(never)]
-                fn __tag(v: &#ename) -> u8 {
+                fn __rae_tag(v: &#ename) -> u8 {
                     match v { #(#tags)* }
                 }
-                __w.u8(__tag(self))?;
+                __rae_w.u8(__rae_tag(self))?;
                 match self { #(#enc)* }
             }
         };
@@ -102,13 +102,13 @@ impl Gen<'_> {
             impl __rae_core::wire::Codec for #ename {
                 const MAX_SIZE: usize = #max;
                 #[allow(unused_variables, unreachable_code)]
-                fn encode(&self, __w: &mut __rae_core::wire::Writer<'_>) -> ::core::result::Result<(), __rae_core::wire::Full> {
+                fn encode(&self, __rae_w: &mut __rae_core::wire::Writer<'_>) -> ::core::result::Result<(), __rae_core::wire::Full> {
                     #enc_body
                     ::core::result::Result::Ok(())
                 }
                 #[allow(unused_variables, unreachable_code)]
-                fn decode(__r: &mut __rae_core::wire::Reader<'_>) -> ::core::option::Option<Self> {
-                    ::core::option::Option::Some(match __r.u8()? {
+                fn decode(__rae_r: &mut __rae_core::wire::Reader<'_>) -> ::core::option::Option<Self> {
+                    ::core::option::Option::Some(match __rae_r.u8()? {
                         #(#dec)*
                         _ => return ::core::option::Option::None,
                     })

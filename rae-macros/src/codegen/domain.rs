@@ -106,9 +106,9 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
             quote!(match self { #(Method::#names(f) => f.#call,)* })
         }
     };
-    let resume = method_match(quote!(resume(s)));
-    let resume_branch = method_match(quote!(resume_branch(branch, s)));
-    let stopped = method_match(quote!(stopped(s)));
+    let resume = method_match(quote!(resume(__rae_s)));
+    let resume_branch = method_match(quote!(resume_branch(branch, __rae_s)));
+    let stopped = method_match(quote!(stopped(__rae_s)));
     let has_stop = if names.is_empty() {
         quote!(match *self {})
     } else {
@@ -127,9 +127,9 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
         pub enum Method { #(#variants,)* }
 
         impl __rae_core::Coroutine<Domain> for Method {
-            fn resume(&mut self, s: &State) -> __rae_core::Step<Domain> { #resume }
-            fn resume_branch(&mut self, branch: u8, s: &State) -> __rae_core::Step<Domain> { #resume_branch }
-            fn stopped(&self, s: &State) -> bool { #stopped }
+            fn resume(&mut self, __rae_s: &State) -> __rae_core::Step<Domain> { #resume }
+            fn resume_branch(&mut self, branch: u8, __rae_s: &State) -> __rae_core::Step<Domain> { #resume_branch }
+            fn stopped(&self, __rae_s: &State) -> bool { #stopped }
             fn has_stop(&self) -> bool { #has_stop }
             fn task(&self) -> Task { #task_of }
             fn instance(&self) -> __rae_core::InstanceId { #instance }
@@ -169,9 +169,9 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
             .map(|mi| {
                 let frame = camel(&mi.name);
                 quote! {
-                    if from < #frame::OFFSET + #frame::COUNT {
-                        if let ::core::option::Option::Some(found) = #frame::scan(state, from, tried, #(#fields),*) {
-                            return ::core::option::Option::Some(found);
+                    if __rae_from < #frame::OFFSET + #frame::COUNT {
+                        if let ::core::option::Option::Some(__rae_found) = #frame::scan(__rae_state, __rae_from, __rae_tried, #(#fields),*) {
+                            return ::core::option::Option::Some(__rae_found);
                         }
                     }
                 }
@@ -241,7 +241,7 @@ fn instance_fns(instance_body: &TokenStream) -> TokenStream {
         }
 
         #[allow(unused_variables)]
-        fn first_untried(task: &Task, state: &State, from: u16, tried: &[__rae_core::InstanceId]) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
+        fn first_untried(task: &Task, __rae_state: &State, __rae_from: u16, __rae_tried: &[__rae_core::InstanceId]) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
             #instance_body
         }
     }
@@ -334,7 +334,7 @@ fn domain_impl(
             }
 
             #[allow(unused_variables, unreachable_code, clippy::all)]
-            fn holds(task: &Task, s: &State) -> bool {
+            fn holds(task: &Task, __rae_s: &State) -> bool {
                 match *task {
                     #(#holds_arms,)*
                     #[allow(unreachable_patterns)]
@@ -351,16 +351,16 @@ fn domain_impl(
                 }
             }
 
-            fn cost(command: &Command) -> u16 { __cost(command) }
+            fn cost(command: &Command) -> u16 { __rae_cost(command) }
 
-            fn failure(command: &Command) -> u16 { __failure(command) }
+            fn failure(command: &Command) -> u16 { __rae_failure(command) }
 
             fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
-                __model(command, state, emit)
+                __rae_model(command, state, emit)
             }
 
             fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
-                __apply(state, fact)
+                __rae_apply(state, fact)
             }
         }
     }

@@ -16,7 +16,7 @@ impl Gen<'_> {
                 quote!(self.#name)
             }
             EKind::Bound(q) => {
-                let name = format_ident!("__q{}", q);
+                let name = format_ident!("__rae_q{}", q);
                 quote!(#name)
             }
             EKind::Read { var, args } => {
@@ -26,10 +26,10 @@ impl Gen<'_> {
                 let args: Vec<_> = args.iter().map(|a| self.expr(a, ctx)).collect();
                 let fail = self.fail_range(ctx, &what, quote!(-1));
                 let got = match v.ty {
-                    Ty::Int { .. } => quote!(__v as i32),
-                    _ => quote!(__v),
+                    Ty::Int { .. } => quote!(__rae_v as i32),
+                    _ => quote!(__rae_v),
                 };
-                quote!(match s.#getter(#(#args),*) { ::core::option::Option::Some(__v) => #got, ::core::option::Option::None => { #fail } })
+                quote!(match __rae_s.#getter(#(#args),*) { ::core::option::Option::Some(__rae_v) => #got, ::core::option::Option::None => { #fail } })
             }
             EKind::Rigid { rel, args } => {
                 let name = &self.m.rigids[*rel].name;
@@ -67,13 +67,13 @@ impl Gen<'_> {
                 ty,
                 body,
             } => {
-                let q = format_ident!("__q{}", bound);
+                let q = format_ident!("__rae_q{}", bound);
                 let t = &self.m.types[*ty].name;
                 let body = self.expr(body, ctx);
                 if *exists {
-                    quote!({ let mut __r = false; for #q in #t::active(s) { if #body { __r = true; break; } } __r })
+                    quote!({ let mut __rae_r = false; for #q in #t::active(__rae_s) { if #body { __rae_r = true; break; } } __rae_r })
                 } else {
-                    quote!({ let mut __r = true; for #q in #t::active(s) { if !#body { __r = false; break; } } __r })
+                    quote!({ let mut __rae_r = true; for #q in #t::active(__rae_s) { if !#body { __rae_r = false; break; } } __rae_r })
                 }
             }
             EKind::Narrow { inner, to, what } => self.narrow(inner, to, what, ctx),
@@ -113,15 +113,15 @@ impl Gen<'_> {
                 quote!(return __rae_core::Step::Fail(__rae_core::Failure::Overflow))
             }
         };
-        quote!(match i32::#f(#a, #b) { ::core::option::Option::Some(__v) => __v, ::core::option::Option::None => { #overflow } })
+        quote!(match i32::#f(#a, #b) { ::core::option::Option::Some(__rae_v) => __rae_v, ::core::option::Option::None => { #overflow } })
     }
 
     /// A value checked against the receiver's range at run time.
     fn narrow(&self, inner: &TExpr, to: &Ty, what: &str, ctx: Ctx) -> TokenStream {
         let v = self.expr(inner, ctx);
-        let test = self.member(to, &quote!(__v));
-        let fail = self.fail_range(ctx, what, self.as_i32(to, quote!(__v)));
-        quote!({ let __v = #v; if !#test { #fail } __v })
+        let test = self.member(to, &quote!(__rae_v));
+        let fail = self.fail_range(ctx, what, self.as_i32(to, quote!(__rae_v)));
+        quote!({ let __rae_v = #v; if !#test { #fail } __rae_v })
     }
 
     /// `Enum::Variant { param: arg, ... }` for a call of `sig` with `args`.

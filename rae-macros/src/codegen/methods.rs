@@ -17,7 +17,7 @@ impl Gen<'_> {
             .locals
             .iter()
             .enumerate()
-            .map(|(k, x)| format_ident!("{}_l{}", x.name, k))
+            .map(|(k, x)| format_ident!("__rae_{}_l{}", x.name, k))
             .collect();
         let linit: Vec<TokenStream> = l
             .locals
@@ -55,7 +55,7 @@ impl Gen<'_> {
         let done_lit = Literal::usize_unsuffixed(done_pc);
         let arms = self.arms(l, &lfields, body_ctx, branch_count);
         let plocals: Vec<Ident> = mi.params.iter().map(|p| param_local(&p.name)).collect();
-        let build = quote!(#frame { #(#pfields: #plocals,)* #(#lfields: #linit,)* pc: 0, branch_pcs: [#done_lit; #branch_count] });
+        let build = quote!(#frame { #(#pfields: #plocals,)* #(#lfields: #linit,)* __rae_pc: 0, __rae_branch_pcs: [#done_lit; #branch_count] });
         let plan = crate::scan::plan(self.m, mi, l.pre.as_ref());
         let scan = self.scan_fn(mi, &plan, &targs, &tstore, &frame, &build);
 
@@ -69,7 +69,7 @@ impl Gen<'_> {
                 const OFFSET: u16 = #offset;
                 const COUNT: u16 = #count;
 
-                fn stopped(&self, s: &State) -> bool {
+                fn stopped(&self, __rae_s: &State) -> bool {
                     #stop
                 }
 
@@ -121,8 +121,8 @@ impl Gen<'_> {
             #header #frame {
                 #(#pdocs pub #pfields: #pstore,)*
                 #(#lfields: #lstore,)*
-                pc: #pc_ty,
-                branch_pcs: [#pc_ty; #branch_count],
+                __rae_pc: #pc_ty,
+                __rae_branch_pcs: [#pc_ty; #branch_count],
             }
         }
     }
@@ -154,7 +154,7 @@ impl Gen<'_> {
                 }
             }
             impl ::core::fmt::Display for #frame {
-                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                fn fmt(&self, __rae_f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
                     #fmt
                 }
             }
@@ -174,7 +174,7 @@ impl Gen<'_> {
     fn task_args(&self, mi: &MethodInfo) -> (Vec<Ident>, Vec<TokenStream>) {
         let task = &self.m.tasks[mi.target];
         let targs: Vec<Ident> = (0..task.params.len())
-            .map(|k| format_ident!("t{}", k))
+            .map(|k| format_ident!("__rae_t{}", k))
             .collect();
         let tstore: Vec<TokenStream> = task
             .params
@@ -226,7 +226,7 @@ impl Gen<'_> {
                     Literal::usize_unsuffixed(*then),
                     Literal::usize_unsuffixed(*els),
                 );
-                quote!(self.pc = if #c { #t } else { #e };)
+                quote!(self.__rae_pc = if #c { #t } else { #e };)
             }
             Term::IfExists {
                 local,
@@ -243,12 +243,12 @@ impl Gen<'_> {
                     Literal::usize_unsuffixed(*els),
                 );
                 quote! {
-                    let mut __found = false;
-                    for __o in #tn::active(s) {
-                        self.#f = __o;
-                        if #c { __found = true; break; }
+                    let mut __rae_found = false;
+                    for __rae_o in #tn::active(__rae_s) {
+                        self.#f = __rae_o;
+                        if #c { __rae_found = true; break; }
                     }
-                    self.pc = if __found { #t } else { #e };
+                    self.__rae_pc = if __rae_found { #t } else { #e };
                 }
             }
             Term::Assign {
@@ -264,9 +264,9 @@ impl Gen<'_> {
                 let val = self.expr(value, body_ctx);
                 let g = goto(*next);
                 quote! {
-                    let __fact = Fact::#variant { #(#pn: #av,)* value: #val };
+                    let __rae_fact = Fact::#variant { #(#pn: #av,)* value: #val };
                     #g
-                    return __rae_core::Step::Assign(__fact);
+                    return __rae_core::Step::Assign(__rae_fact);
                 }
             }
             Term::Command { cmd, args, next } => self.command_step(*cmd, args, *next, body_ctx),
@@ -293,9 +293,9 @@ impl Gen<'_> {
         let built = self.build(quote!(Command), &self.m.commands[cmd], args, body_ctx);
         let g = goto(next);
         quote! {
-            let __command = #built;
+            let __rae_command = #built;
             #g
-            return __rae_core::Step::Command(__command);
+            return __rae_core::Step::Command(__rae_command);
         }
     }
 
@@ -304,9 +304,9 @@ impl Gen<'_> {
         let built = self.build(quote!(Task), &self.m.tasks[task], args, body_ctx);
         let g = goto(next);
         quote! {
-            let __task = #built;
+            let __rae_task = #built;
             #g
-            return __rae_core::Step::Task(__task);
+            return __rae_core::Step::Task(__rae_task);
         }
     }
 
@@ -323,7 +323,7 @@ impl Gen<'_> {
         let rest = (branches.len()..branch_count).map(|_| Literal::usize_unsuffixed(done_pc));
         let g = goto(next);
         quote! {
-            self.branch_pcs = [#(#starts,)* #(#rest,)*];
+            self.__rae_branch_pcs = [#(#starts,)* #(#rest,)*];
             #g
             return __rae_core::Step::Concurrent(#n);
         }
@@ -358,9 +358,9 @@ fn resume_items(frame: &Ident, arms: &[TokenStream]) -> TokenStream {
     quote! {
         #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
         impl #frame {
-        fn resume(&mut self, s: &State) -> __rae_core::Step<Domain> {
+        fn resume(&mut self, __rae_s: &State) -> __rae_core::Step<Domain> {
             loop {
-                match self.pc {
+                match self.__rae_pc {
                     #(#arms)*
                     _ => return __rae_core::Step::Done,
                 }
@@ -368,29 +368,29 @@ fn resume_items(frame: &Ident, arms: &[TokenStream]) -> TokenStream {
         }
 
         /// Runs branch `branch` (1-based) of the open `concurrent!`, or the body for 0.
-        fn resume_branch(&mut self, branch: u8, s: &State) -> __rae_core::Step<Domain> {
-            let Some(k) = (branch as usize).checked_sub(1) else {
-                return self.resume(s);
+        fn resume_branch(&mut self, branch: u8, __rae_s: &State) -> __rae_core::Step<Domain> {
+            let ::core::option::Option::Some(k) = (branch as usize).checked_sub(1) else {
+                return self.resume(__rae_s);
             };
-            let ::core::option::Option::Some(&pc) = self.branch_pcs.get(k) else {
+            let ::core::option::Option::Some(&pc) = self.__rae_branch_pcs.get(k) else {
                 return __rae_core::Step::Done;
             };
-            let main = ::core::mem::replace(&mut self.pc, pc);
-            let step = self.resume(s);
-            if let ::core::option::Option::Some(slot) = self.branch_pcs.get_mut(k) {
-                *slot = self.pc;
+            let main = ::core::mem::replace(&mut self.__rae_pc, pc);
+            let step = self.resume(__rae_s);
+            if let ::core::option::Option::Some(slot) = self.__rae_branch_pcs.get_mut(k) {
+                *slot = self.__rae_pc;
             }
-            self.pc = main;
+            self.__rae_pc = main;
             step
         }
         }
     }
 }
 
-/// `self.pc = n;`
+/// `self.__rae_pc = n;`
 fn goto(n: usize) -> TokenStream {
     let n = Literal::usize_unsuffixed(n);
-    quote!(self.pc = #n;)
+    quote!(self.__rae_pc = #n;)
 }
 
 /// The most branches any `concurrent!` of the method has: the length of `branch_pcs`.

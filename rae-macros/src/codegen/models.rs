@@ -6,7 +6,7 @@ use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 impl Gen<'_> {
-    /// The bodies of `__cost` and `__failure`: each command's declared cost and the chance, in
+    /// The bodies of `__rae_cost` and `__rae_failure`: each command's declared cost and the chance, in
     /// 65536ths, that its weighted model fails.
     fn odds(&self) -> (TokenStream, TokenStream) {
         let mut costs = Vec::new();
@@ -26,7 +26,7 @@ impl Gen<'_> {
         )
     }
 
-    /// `__model(command, s, emit)`: the descriptive models of the commands.
+    /// `__rae_model(command, s, emit)`: the descriptive models of the commands.
     pub(super) fn models(&self, models: &[Option<LoweredModel>]) -> Vec<syn::Item> {
         let mut arms = Vec::new();
         for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
@@ -62,9 +62,9 @@ impl Gen<'_> {
                 let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
                 let av: Vec<TokenStream> = args.iter().map(|a| self.expr(a, eff_ctx)).collect();
                 let val = self.expr(value, eff_ctx);
-                let e = format_ident!("__e{}", k);
+                let e = format_ident!("__rae_e{}", k);
                 lets.push(quote!(let #e = Fact::#fv { #(#pn: #av,)* value: #val };));
-                emits.push(quote!(emit(#e);));
+                emits.push(quote!(__rae_emit(#e);));
             }
             arms.push(quote!(Command::#variant { #(#names),* } => { #pre #(#lets)* #(#emits)* ::core::result::Result::Ok(()) }));
         }
@@ -76,11 +76,11 @@ impl Gen<'_> {
         let (costs, failures) = self.odds();
         items(quote! {
             #[allow(unreachable_code, clippy::all)]
-            fn __cost(command: &Command) -> u16 { #costs }
+            fn __rae_cost(command: &Command) -> u16 { #costs }
             #[allow(unreachable_code, clippy::all)]
-            fn __failure(command: &Command) -> u16 { #failures }
+            fn __rae_failure(command: &Command) -> u16 { #failures }
             #[allow(unused_variables, unreachable_code, clippy::all)]
-            fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
+            fn __rae_model(command: &Command, __rae_s: &State, __rae_emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
                 #body
             }
         })

@@ -1,10 +1,10 @@
 //! A method's `scan`: its instance enumeration as nested loops, from the plan of
 //! [`crate::scan`].
 //!
-//! The scan keeps `__k`, the number of the instance its parameters make so far (the free
+//! The scan keeps `__rae_k`, the number of the instance its parameters make so far (the free
 //! parameters set, each times its stride), and skips every value whose largest number is
-//! still under `__start`, where the search begins: a loop starts at the first value past it. Parameters are plain locals
-//! `__p_<name>`, so a parameter named `s` or `from` cannot shadow the scan's own names; the
+//! still under `__rae_start`, where the search begins: a loop starts at the first value past it. Parameters are plain locals
+//! `__rae_p_<name>`, so a parameter named `s` or `from` cannot shadow the scan's own names; the
 //! frame is built only for the instance handed out.
 
 use super::*;
@@ -15,7 +15,7 @@ use quote::{format_ident, quote};
 
 /// The local holding parameter `name` in a scan.
 pub(super) fn param_local(name: &Ident) -> Ident {
-    format_ident!("__p_{}", name)
+    format_ident!("__rae_p_{}", name)
 }
 
 /// What the steps of a scan are written with.
@@ -80,14 +80,14 @@ impl Gen<'_> {
         };
         let body = self.steps(&w, &plan.steps, &mut Vec::new(), 0);
         quote! {
-            fn scan(s: &State, __from: u16, __tried: &[__rae_core::InstanceId], #(#targs: #tstore),*) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
-                let __start = __from.saturating_sub(Self::OFFSET) as u32;
-                if __start >= Self::COUNT as u32 {
+            fn scan(__rae_s: &State, __rae_from: u16, __rae_tried: &[__rae_core::InstanceId], #(#targs: #tstore),*) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
+                let __rae_start = __rae_from.saturating_sub(Self::OFFSET) as u32;
+                if __rae_start >= Self::COUNT as u32 {
                     return ::core::option::Option::None;
                 }
-                let __k0: u32 = 0;
+                let __rae_k0: u32 = 0;
                 #(#head)*
-                #(if !s.__live(#bound_live) { return ::core::option::Option::None; })*
+                #(if !__rae_s.__rae_live(#bound_live) { return ::core::option::Option::None; })*
                 #body
                 ::core::option::Option::None
             }
@@ -95,7 +95,7 @@ impl Gen<'_> {
     }
 
     /// The steps from `steps` on, with the free parameters in `set` already set inside `depth`
-    /// loops; the number so far is `__k{set.len()}`.
+    /// loops; the number so far is `__rae_k{set.len()}`.
     fn steps(
         &self,
         w: &Writer<'_>,
@@ -103,7 +103,7 @@ impl Gen<'_> {
         set: &mut Vec<usize>,
         depth: usize,
     ) -> TokenStream {
-        let acc = format_ident!("__k{}", set.len());
+        let acc = format_ident!("__rae_k{}", set.len());
         // A failed test ends this value of the innermost loop, or the scan outside every loop.
         let fail = if depth == 0 {
             quote!(return ::core::option::Option::None;)
@@ -114,9 +114,9 @@ impl Gen<'_> {
             let (frame, build) = (w.frame, w.build);
             // An instance in `tried` is passed over where it is found, before its frame is built.
             return quote! {
-                let __id = __rae_core::InstanceId(Self::OFFSET + #acc as u16);
-                if __tried.contains(&__id) { #fail }
-                return ::core::option::Option::Some((__id, Method::#frame(#build)));
+                let __rae_id = __rae_core::InstanceId(Self::OFFSET + #acc as u16);
+                if __rae_tried.contains(&__rae_id) { #fail }
+                return ::core::option::Option::Some((__rae_id, Method::#frame(#build)));
             };
         };
         match step {
@@ -135,13 +135,13 @@ impl Gen<'_> {
                 let tn = self.param_type(w.mi, *param);
                 let rest = self.steps(w, rest, set, depth);
                 quote! {
-                    let mut __b = Obj::NIL;
-                    if !(|| -> bool { __b = #v; true })() { #fail }
-                    let ::core::option::Option::Some(__i) = #tn::index(__b) else { #fail };
-                    if !s.__live(__b) { #fail }
-                    let #f: Obj = __b;
-                    let #next: u32 = #acc + __i as u32 * #stride;
-                    if #next + #rem < __start { #fail }
+                    let mut __rae_b = Obj::NIL;
+                    if !(|| -> bool { __rae_b = #v; true })() { #fail }
+                    let ::core::option::Option::Some(__rae_i) = #tn::index(__rae_b) else { #fail };
+                    if !__rae_s.__rae_live(__rae_b) { #fail }
+                    let #f: Obj = __rae_b;
+                    let #next: u32 = #acc + __rae_i as u32 * #stride;
+                    if #next + #rem < __rae_start { #fail }
                     #rest
                 }
             }
@@ -155,23 +155,23 @@ impl Gen<'_> {
                     Some(t) if self.m.types[t].capacity => {
                         let tn = &self.m.types[t].name;
                         (
-                            quote!(#tn::count(s) as u32),
-                            quote!(Obj(#tn::FIRST + __i as #repr)),
+                            quote!(#tn::count(__rae_s) as u32),
+                            quote!(Obj(#tn::FIRST + __rae_i as #repr)),
                         )
                     }
                     Some(t) => {
                         let tn = &self.m.types[t].name;
                         let n = Literal::u32_unsuffixed(self.m.types[t].count);
-                        (quote!(#n), quote!(Obj(#tn::FIRST + __i as #repr)))
+                        (quote!(#n), quote!(Obj(#tn::FIRST + __rae_i as #repr)))
                     }
-                    None => (quote!(2), quote!(__i == 1)),
+                    None => (quote!(2), quote!(__rae_i == 1)),
                 };
                 let rest = self.steps(w, rest, set, depth + 1);
                 // The first value whose instances can reach the start.
                 quote! {
-                    for __i in __start.saturating_sub(#acc + #rem).div_ceil(#stride)..#size {
+                    for __rae_i in __rae_start.saturating_sub(#acc + #rem).div_ceil(#stride)..#size {
                         let #f = #value;
-                        let #next: u32 = #acc + __i * #stride;
+                        let #next: u32 = #acc + __rae_i * #stride;
                         #rest
                     }
                 }
@@ -203,7 +203,7 @@ impl Gen<'_> {
         (
             Literal::u32_unsuffixed(stride),
             Literal::u32_unsuffixed(rem),
-            format_ident!("__k{}", set.len()),
+            format_ident!("__rae_k{}", set.len()),
         )
     }
 

@@ -53,7 +53,7 @@ impl Gen<'_> {
             #[derive(Clone, Copy, Debug, PartialEq)]
             pub enum #ename { #(#variants,)* }
             impl ::core::fmt::Display for #ename {
-                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                fn fmt(&self, __rae_f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
                     #body
                 }
             }

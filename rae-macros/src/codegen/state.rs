@@ -49,7 +49,7 @@ impl Gen<'_> {
         fields.push(active_field);
         defaults.push(active_default);
         let (derive_clone, clone_impl) = self.clone_items();
-        let apply_body = match_arms(quote!(*f), quote!(*f), &apply);
+        let apply_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &apply);
         let fact_fmt_body = match_arms(quote!(self), quote!(*self), &fact_fmt);
         items(quote! {
             /// The state ξ: the value of every state variable.
@@ -81,12 +81,12 @@ impl Gen<'_> {
             #[derive(Clone, Copy, Debug, PartialEq)]
             pub enum Fact { #(#fact_variants,)* }
             impl ::core::fmt::Display for Fact {
-                fn fmt(&self, f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
+                fn fmt(&self, __rae_f: &mut ::core::fmt::Formatter<'_>) -> ::core::fmt::Result {
                     #fact_fmt_body
                 }
             }
             #fact_codec
-            fn __apply(s: &mut State, f: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
+            fn __rae_apply(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
                 #apply_body
             }
             #(#rigids)*
@@ -119,7 +119,7 @@ impl Gen<'_> {
         };
         let shown: Vec<TokenStream> = pnames.iter().map(|p| quote!(#p)).collect();
         let call = self.fmt_call(&name.to_string(), &shown);
-        let fmt_arm = quote!(Fact::#variant { #(#pnames,)* value } => { #call?; f.write_str(" = ")?; ::core::fmt::Display::fmt(value, f) });
+        let fmt_arm = quote!(Fact::#variant { #(#pnames,)* value } => { #call?; __rae_f.write_str(" = ")?; ::core::fmt::Display::fmt(value, __rae_f) });
         (variant_item, fmt_arm)
     }
 
@@ -128,10 +128,10 @@ impl Gen<'_> {
         let mut rigids = Vec::new();
         for r in &self.m.rigids {
             let name = &r.name;
-            let table_name = format_ident!("__RIGID_{}", name.to_string().to_uppercase());
+            let table_name = format_ident!("__RAE_RIGID_{}", name.to_string().to_uppercase());
             let n = Literal::usize_unsuffixed(r.table.len());
             let cells = &r.table;
-            let index = format_ident!("__{}_index", name);
+            let index = format_ident!("__rae_{}_index", name);
             let index_fn = self.index_fn(&index, &r.params);
             let pnames: Vec<&Ident> = r.params.iter().map(|p| &p.name).collect();
             let docs = &r.docs;
@@ -176,7 +176,7 @@ impl Gen<'_> {
         self.codec_impl(&Ident::new("Fact", Span::call_site()), &fact_variants_codec)
     }
 
-    /// `__apply`'s arm for variable `v`: the slot found, the value checked, then stored.
+    /// `__rae_apply`'s arm for variable `v`: the slot found, the value checked, then stored.
     fn apply_arm(&self, v: &crate::analyse::Var, index: &Ident) -> TokenStream {
         let name = &v.name;
         let variant = camel(name);
@@ -200,7 +200,7 @@ impl Gen<'_> {
             .map(|p| &p.name)
             .collect();
         let live_value = if self.has_capacity(&v.ty) {
-            quote!(&&s.__live(value))
+            quote!(&&__rae_s.__rae_live(value))
         } else {
             quote!()
         };
@@ -209,13 +209,13 @@ impl Gen<'_> {
                 let ::core::option::Option::Some(i) = State::#index(#(#pnames),*) else {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #first_arg });
                 };
-                #(if !s.__live(#live_params) {
+                #(if !__rae_s.__rae_live(#live_params) {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #live_params.0 as i32 });
                 })*
                 if !(#test #live_value) {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
                 }
-                if let ::core::option::Option::Some(slot) = s.#name.get_mut(i) {
+                if let ::core::option::Option::Some(slot) = __rae_s.#name.get_mut(i) {
                     *slot = #store_value;
                 }
                 ::core::result::Result::Ok(())
@@ -234,8 +234,8 @@ impl Gen<'_> {
         let nk = Literal::usize_unsuffixed(caps.len());
         (
             quote!(/// The active count of each capacity type, in declaration order.
-                __active: [u16; #nk]),
-            quote!(__active: [#(#caps),*]),
+                __rae_active: [u16; #nk]),
+            quote!(__rae_active: [#(#caps),*]),
         )
     }
 
@@ -252,13 +252,13 @@ impl Gen<'_> {
         let clone_impl = quote! {
             impl ::core::clone::Clone for State {
                 fn clone(&self) -> Self {
-                    State { #(#names: self.#names,)* __active: self.__active }
+                    State { #(#names: self.#names,)* __rae_active: self.__rae_active }
                 }
                 /// Copies the slots of objects active in `source` or in `self`: the cost of
                 /// the active count, not of the capacity.
                 fn clone_from(&mut self, source: &Self) {
                     #(#copies)*
-                    self.__active = source.__active;
+                    self.__rae_active = source.__rae_active;
                 }
             }
         };
@@ -284,8 +284,8 @@ impl Gen<'_> {
         };
         let copy = |len: TokenStream, at: TokenStream| {
             quote! {
-                let (__at, __len) = (#at, #len);
-                for (d, s) in self.#name.iter_mut().skip(__at).zip(source.#name.iter().skip(__at)).take(__len) {
+                let (__rae_at, __rae_len) = (#at, #len);
+                for (d, s) in self.#name.iter_mut().skip(__rae_at).zip(source.#name.iter().skip(__rae_at)).take(__rae_len) {
                     *d = *s;
                 }
             }
@@ -301,10 +301,10 @@ impl Gen<'_> {
             [a, b] if b.capacity => {
                 let (na, nb) = (extent(a), extent(b));
                 let cb = Literal::usize_unsuffixed(b.count as usize);
-                let row = copy(quote!(__nb), quote!(__i * #cb));
+                let row = copy(quote!(__rae_nb), quote!(__rae_i * #cb));
                 quote! {
-                    let (__na, __nb) = (#na, #nb);
-                    for __i in 0..__na { #row }
+                    let (__rae_na, __rae_nb) = (#na, #nb);
+                    for __rae_i in 0..__rae_na { #row }
                 }
             }
             _ => whole,
@@ -337,7 +337,7 @@ impl Gen<'_> {
                 if counts.#field > #cap {
                     return ::core::result::Result::Err(BuildError::Count { ty: #what, count: counts.#field, capacity: #cap });
                 }
-                s.__active[#k] = counts.#field as u16;
+                __rae_s.__rae_active[#k] = counts.#field as u16;
             });
             lives.push(quote!(if #tn::contains(o) { return #tn::live(self, o); }));
         }
@@ -374,17 +374,17 @@ impl Gen<'_> {
                 /// fact changes what is given here.
                 #[allow(unused_mut, unused_variables, clippy::absurd_extreme_comparisons)]
                 pub fn build(counts: Counts, given: &[Given]) -> ::core::result::Result<State, BuildError> {
-                    let mut s = State::default();
+                    let mut __rae_s = State::default();
                     #(#count_checks)*
                     for g in given {
                         #given_body
                     }
-                    ::core::result::Result::Ok(s)
+                    ::core::result::Result::Ok(__rae_s)
                 }
 
                 /// Whether `o` is `nil`, a symbol, or an active object (see [`State::build`]).
                 #[allow(unused_variables)]
-                fn __live(&self, o: Obj) -> bool {
+                fn __rae_live(&self, o: Obj) -> bool {
                     #(#lives)*
                     true
                 }
@@ -429,7 +429,7 @@ impl Gen<'_> {
         };
         let test = self.member(&v.ty, &value);
         let live = if self.has_capacity(&v.ty) {
-            quote!(&& s.__live(#value))
+            quote!(&& __rae_s.__rae_live(#value))
         } else {
             quote!()
         };
@@ -440,13 +440,13 @@ impl Gen<'_> {
         };
         let arm = quote! {
             Given::#variant { #(#pnames,)* #bind } => {
-                #(if !(#ptypes::live(&s, #pnames)) {
+                #(if !(#ptypes::live(&__rae_s, #pnames)) {
                     return ::core::result::Result::Err(BuildError::Object { rigid: #what, object: #pnames });
                 })*
                 if !(#test #live) {
                     return ::core::result::Result::Err(BuildError::Value { rigid: #what, value: #as_int });
                 }
-                if let ::core::option::Option::Some(slot) = State::#index(#(#pnames),*).and_then(|i| s.#name.get_mut(i)) {
+                if let ::core::option::Option::Some(slot) = State::#index(#(#pnames),*).and_then(|i| __rae_s.#name.get_mut(i)) {
                     *slot = #stored;
                 }
             }
@@ -616,7 +616,10 @@ mod tests {
             method! { m(r: Robot, p: Place) for visit(r) pre: dist(p, p) == 0 { go(r, p) } }
         } });
         // The scan of `m` loops over the active places only.
-        assert!(text.contains(".. Place :: count (s) as u32"), "{text}");
+        assert!(
+            text.contains(".. Place :: count (__rae_s) as u32"),
+            "{text}"
+        );
         // A custom `Clone` whose `clone_from` copies the active rows of `dist`.
         assert!(
             text.contains("fn clone_from (& mut self , source : & Self)"),

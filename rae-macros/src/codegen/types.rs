@@ -83,7 +83,7 @@ impl Gen<'_> {
         let (count_doc, active_count) = match &slot {
             Some(k) => (
                 "The most objects the type may have: its capacity. A problem activates the first `count(s)` of them.",
-                quote!(s.__active[#k] as usize),
+                quote!(s.__rae_active[#k] as usize),
             ),
             None => ("How many objects the type has.", quote!(Self::COUNT)),
         };
