@@ -23,6 +23,26 @@ use method::method;
 use state::state_items;
 pub use state::type_expr;
 
+/// The prefix of every name the generated code gives its own bindings, fields and helpers.
+pub const RESERVED: &str = "__rae_";
+
+/// Every identifier of the module that starts with [`RESERVED`] is an error at it: so no name
+/// of the author's can meet one of the generated code's, whatever the scope.
+fn reserved(tokens: TokenStream, errors: &mut Vec<syn::Error>) {
+    for tree in tokens {
+        match tree {
+            proc_macro2::TokenTree::Ident(i) if i.to_string().starts_with(RESERVED) => {
+                errors.push(syn::Error::new(
+                    i.span(),
+                    format!("`{i}`: names starting with `{RESERVED}` are the generated code's; rename it"),
+                ));
+            }
+            proc_macro2::TokenTree::Group(g) => reserved(g.stream(), errors),
+            _ => {}
+        }
+    }
+}
+
 /// A whole domain module.
 pub struct Domain {
     pub attrs: Vec<Attribute>,
@@ -161,6 +181,7 @@ const DECLARATION_MACROS: &str =
 
 /// Parses the module that `#[domain]` is attached to. Errors are collected, not stopped at.
 pub fn domain(item: TokenStream, errors: &mut Vec<syn::Error>) -> syn::Result<Domain> {
+    reserved(item.clone(), errors);
     let module: syn::ItemMod = syn::parse2(item)?;
     let Some((_, content)) = module.content else {
         return Err(syn::Error::new_spanned(
