@@ -170,9 +170,16 @@ pub struct Watched {
     pub dropped: u32,
 }
 
-/// One message in the log's words.
+/// One message in the log's words. A hello whose hash is not the fetch domain's says so: the
+/// messages after it are another domain's, read in fetch's words or dropped.
 pub fn describe(message: &Message<Fetch>) -> String {
+    use rae_core::Domain as _;
     match message {
+        Message::Hello { hash, .. } if *hash != Fetch::HASH => format!(
+            "{message:?}: NOT the fetch domain (hash {hash:#010x}, fetch's {:#010x}); what \
+             follows is another domain's, this monitor reads fetch only",
+            Fetch::HASH
+        ),
         Message::Trigger { id, command } => format!("trigger {command} {id}"),
         Message::Status { id, status } => format!("status {id} {status}"),
         Message::Outcome { task, outcome, .. } => format!("{outcome} {task}"),
@@ -261,6 +268,24 @@ mod tests {
                 .starts_with(&format!("cannot reach tcp:{addr}: ")),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_hello_of_another_domain_says_so_and_fetchs_does_not() {
+        use rae_core::Domain as _;
+        let hello = |hash| Message::<Fetch>::Hello {
+            hash,
+            session: 1,
+            peer: 0,
+        };
+        let other = describe(&hello(Fetch::HASH ^ 1));
+        assert!(other.contains("NOT the fetch domain"), "{other}");
+        assert!(
+            other.contains(&format!("{:#010x}", Fetch::HASH ^ 1)),
+            "{other}"
+        );
+        let ours = describe(&hello(Fetch::HASH));
+        assert!(!ours.contains("NOT"), "{ours}");
     }
 
     #[test]
