@@ -3,8 +3,8 @@
 //! `rae-host --help` lists the commands; with none, it runs the main job: the fetch scenarios,
 //! then the docks, then the doors. The command line's shape is in [`cli`].
 
-mod bounds;
 mod cli;
+mod tables;
 
 use clap::Parser as _;
 use cli::{Cli, Command, Peer, Pictures};
@@ -72,7 +72,7 @@ fn main() -> ExitCode {
         Some(Command::Monitor { peer, seconds, .. }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
         Some(Command::Hostile(slice)) => hostile(&slice),
-        Some(Command::Bounds) => bounds::print(),
+        Some(Command::Bounds) => tables::print(),
         Some(Command::Upom {
             authors: true,
             seeds,
@@ -132,8 +132,8 @@ fn fetch(names: &[String], pictures: &Pictures) -> ExitCode {
     {
         let report = rae_host::run::fetch(s, 200);
         let title = format!("fetch / {}: {}", s.name, s.about);
-        show(&title, &report.recorder, report.ticks);
-        keep(&mut runs, pictures, title, report.ticks, report);
+        println!("{}", report.text(&title));
+        keep(&mut runs, pictures, title, report);
     }
     draw(pictures, "rae · fetch", &runs)
 }
@@ -143,15 +143,10 @@ fn keep<D: rae_core::Domain, W>(
     runs: &mut Vec<Run>,
     pictures: &Pictures,
     title: String,
-    ticks: u32,
     report: rae_host::run::Report<D, W>,
 ) {
     if pictures.wanted() {
-        runs.push(Run {
-            title,
-            metrics: format!("{ticks} ticks; {}", report.recorder.metrics),
-            history: report.history,
-        });
+        runs.push(report.picture(title));
     }
 }
 
@@ -172,15 +167,6 @@ fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
         eprintln!("rae-host: wrote {}", path.display());
     }
     ExitCode::SUCCESS
-}
-
-/// A run's log, its refinement trees and its metrics.
-fn show(title: &str, recorder: &rae_host::render::Recorder, ticks: u32) {
-    println!("== {title}");
-    print!("{}", recorder.log());
-    println!("-- refinement trees");
-    print!("{}", recorder.tree());
-    println!("-- {ticks} ticks; {}\n", recorder.metrics);
 }
 
 fn docks(pictures: &Pictures) -> ExitCode {
@@ -231,7 +217,7 @@ fn docks(pictures: &Pictures) -> ExitCode {
         }
         println!("-- {} ticks; {}", report.ticks, report.recorder.metrics);
         let title = format!("docks / blocked dock, {how}");
-        keep(&mut runs, pictures, title, report.ticks, report);
+        keep(&mut runs, pictures, title, report);
     }
     println!();
     draw(pictures, "rae · docks", &runs)
@@ -242,8 +228,8 @@ fn door(pictures: &Pictures) -> ExitCode {
     for s in domains::door::sim::SCENARIOS {
         let report = rae_host::run::door(s);
         let title = format!("door / {}: {}", s.name, s.about);
-        show(&title, &report.recorder, report.ticks);
-        keep(&mut runs, pictures, title, report.ticks, report);
+        println!("{}", report.text(&title));
+        keep(&mut runs, pictures, title, report);
     }
     draw(pictures, "rae · door", &runs)
 }
@@ -588,6 +574,18 @@ fn sizes() {
     );
 }
 
+/// A run with an engine elsewhere that ended in `e`: said on stderr, and exit status 3 when
+/// the engine could not be reached (with how to wait longer), else 1.
+fn unreachable_or_failed(e: &std::io::Error) -> ExitCode {
+    if let Some(u) = rae_host::connect::Unreached::of(e) {
+        eprintln!("rae-host: {u}; `--wait SECONDS` tries longer, for a peer still starting");
+        ExitCode::from(3)
+    } else {
+        eprintln!("rae-host: {e}");
+        ExitCode::FAILURE
+    }
+}
+
 /// Plays one scenario for an engine elsewhere, and compares the wire with the in-process run.
 fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
     let Some(s) = SCENARIOS.iter().find(|s| s.name == name) else {
@@ -622,10 +620,7 @@ fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
                 ExitCode::FAILURE
             }
         }
-        Err(e) => {
-            eprintln!("rae-host: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => unreachable_or_failed(&e),
     }
 }
 
@@ -783,10 +778,7 @@ fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
             println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
             ExitCode::SUCCESS
         }
-        Err(e) => {
-            eprintln!("rae-host: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => unreachable_or_failed(&e),
     }
 }
 
@@ -816,9 +808,6 @@ fn monitor_live(
             );
             ExitCode::SUCCESS
         }
-        Err(e) => {
-            eprintln!("rae-host: {e}");
-            ExitCode::FAILURE
-        }
+        Err(e) => unreachable_or_failed(&e),
     }
 }

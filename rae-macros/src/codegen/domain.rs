@@ -65,9 +65,12 @@ pub fn generate(
     let (frames, method_enum) = method_enum(&g, lowered);
 
     let domain_impl = domain_impl(&g, goals, max_effects, figures, &name, hash);
+    let core = core_path();
     let module: syn::ItemMod = syn::parse_quote! {
         #(#attrs)*
         #vis mod #ident {
+            use #core as __rae_core;
+
             #(#items)*
 
             #(#types)*
@@ -110,9 +113,9 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
             quote!(match self { #(Method::#names(f) => f.#call,)* })
         }
     };
-    let resume = method_match(quote!(resume(s)));
-    let resume_branch = method_match(quote!(resume_branch(branch, s)));
-    let stopped = method_match(quote!(stopped(s)));
+    let resume = method_match(quote!(resume(__rae_s)));
+    let resume_branch = method_match(quote!(resume_branch(branch, __rae_s)));
+    let stopped = method_match(quote!(stopped(__rae_s)));
     let has_stop = if names.is_empty() {
         quote!(match *self {})
     } else {
@@ -130,13 +133,13 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
         #[derive(Clone, Debug, PartialEq)]
         pub enum Method { #(#variants,)* }
 
-        impl ::rae_core::Coroutine<Domain> for Method {
-            fn resume(&mut self, s: &State) -> ::rae_core::Step<Domain> { #resume }
-            fn resume_branch(&mut self, branch: u8, s: &State) -> ::rae_core::Step<Domain> { #resume_branch }
-            fn stopped(&self, s: &State) -> bool { #stopped }
+        impl __rae_core::Coroutine<Domain> for Method {
+            fn resume(&mut self, __rae_s: &State) -> __rae_core::Step<Domain> { #resume }
+            fn resume_branch(&mut self, branch: u8, __rae_s: &State) -> __rae_core::Step<Domain> { #resume_branch }
+            fn stopped(&self, __rae_s: &State) -> bool { #stopped }
             fn has_stop(&self) -> bool { #has_stop }
             fn task(&self) -> Task { #task_of }
-            fn instance(&self) -> ::rae_core::InstanceId { #instance }
+            fn instance(&self) -> __rae_core::InstanceId { #instance }
         }
 
         impl ::core::fmt::Display for Method {
@@ -173,9 +176,9 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
             .map(|mi| {
                 let frame = camel(&mi.name);
                 quote! {
-                    if from < #frame::OFFSET + #frame::COUNT {
-                        if let ::core::option::Option::Some(found) = #frame::scan(state, from, tried, #(#fields),*) {
-                            return ::core::option::Option::Some(found);
+                    if __rae_from < #frame::OFFSET + #frame::COUNT {
+                        if let ::core::option::Option::Some(__rae_found) = #frame::scan(__rae_state, __rae_from, __rae_tried, #(#fields),*) {
+                            return ::core::option::Option::Some(__rae_found);
                         }
                     }
                 }
@@ -200,7 +203,7 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
             let c = g.expr(cond, ctx);
             holds_arms.push(quote!(Task::#variant { #(#fields),* } => #c));
         }
-        kind_arms.push(quote!(Task::#variant { .. } => ::rae_core::Kind::#kind));
+        kind_arms.push(quote!(Task::#variant { .. } => __rae_core::Kind::#kind));
         let priority = sig.priority;
         priority_arms.push(quote!(Task::#variant { .. } => #priority));
     }
@@ -240,12 +243,12 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
 fn instance_fns(instance_body: &TokenStream) -> TokenStream {
     quote! {
         #[allow(unused_variables)]
-        fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
-            <Self as ::rae_core::Domain>::first_untried(task, state, from, &[])
+        fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
+            <Self as __rae_core::Domain>::first_untried(task, state, from, &[])
         }
 
         #[allow(unused_variables)]
-        fn first_untried(task: &Task, state: &State, from: u16, tried: &[::rae_core::InstanceId]) -> ::core::option::Option<(::rae_core::InstanceId, Method)> {
+        fn first_untried(task: &Task, __rae_state: &State, __rae_from: u16, __rae_tried: &[__rae_core::InstanceId]) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
             #instance_body
         }
     }
@@ -307,7 +310,7 @@ fn domain_impl(
     let external_fn = external_fn(g);
     let instance_fns = instance_fns(&instance_body);
     syn::parse_quote! {
-        impl ::rae_core::Domain for Domain {
+        impl __rae_core::Domain for Domain {
             const NAME: &'static str = #name;
             const HASH: u32 = #hash;
             const MIN_DEPTH: usize = #min_depth;
@@ -326,7 +329,7 @@ fn domain_impl(
             type Fact = Fact;
             type Method = Method;
 
-            fn kind(task: &Task) -> ::rae_core::Kind { #kind_body }
+            fn kind(task: &Task) -> __rae_core::Kind { #kind_body }
 
             #external_fn
 
@@ -338,7 +341,7 @@ fn domain_impl(
             }
 
             #[allow(unused_variables, unreachable_code, clippy::all)]
-            fn holds(task: &Task, s: &State) -> bool {
+            fn holds(task: &Task, __rae_s: &State) -> bool {
                 match *task {
                     #(#holds_arms,)*
                     #[allow(unreachable_patterns)]
@@ -355,18 +358,18 @@ fn domain_impl(
                 }
             }
 
-            fn cost(command: &Command) -> u16 { __cost(command, ::core::option::Option::None) }
+            fn cost(command: &Command) -> u16 { __rae_cost(command, ::core::option::Option::None) }
 
-            fn cost_in(command: &Command, state: &State) -> u16 { __cost(command, ::core::option::Option::Some(state)) }
+            fn cost_in(command: &Command, state: &State) -> u16 { __rae_cost(command, ::core::option::Option::Some(state)) }
 
-            fn failure(command: &Command) -> u16 { __failure(command) }
+            fn failure(command: &Command) -> u16 { __rae_failure(command) }
 
-            fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
-                __model(command, state, emit)
+            fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
+                __rae_model(command, state, emit)
             }
 
-            fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), ::rae_core::RangeError> {
-                __apply(state, fact)
+            fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
+                __rae_apply(state, fact)
             }
         }
     }

@@ -6,9 +6,9 @@ use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 impl Gen<'_> {
-    /// The bodies of `__cost` and `__failure`: each command's declared cost (its expression
-    /// evaluated in `s`, between 1 and 65535; 1 without `s`) and the chance, in 65536ths, that its weighted
-    /// model fails.
+    /// The bodies of `__rae_cost` and `__rae_failure`: each command's declared cost (its
+    /// expression evaluated in the state, between 1 and 65535; 1 without one) and the chance,
+    /// in 65536ths, that its weighted model fails.
     fn odds(&self, exprs: &[Option<TExpr>]) -> (TokenStream, TokenStream) {
         let mut costs = Vec::new();
         let mut failures = Vec::new();
@@ -27,9 +27,9 @@ impl Gen<'_> {
                     let v = self.expr(e, ctx);
                     // Without a state to read the rigid functions in, the least cost.
                     costs.push(quote!(Command::#variant { #(#names),* } => {
-                        let ::core::option::Option::Some(s) = s else { return 1 };
-                        let __c: i32 = #v;
-                        __c.clamp(1, 65535) as u16
+                        let ::core::option::Option::Some(__rae_s) = __rae_s else { return 1 };
+                        let __rae_c: i32 = #v;
+                        __rae_c.clamp(1, 65535) as u16
                     }));
                 }
                 None => costs.push(quote!(Command::#variant { .. } => #c)),
@@ -45,7 +45,7 @@ impl Gen<'_> {
         )
     }
 
-    /// `__model(command, s, emit)`: the descriptive models of the commands.
+    /// `__rae_model(command, s, emit)`: the descriptive models of the commands.
     pub(super) fn models(
         &self,
         models: &[Option<LoweredModel>],
@@ -57,7 +57,7 @@ impl Gen<'_> {
             let variant = camel(&sig.name);
             let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
             let Some(model) = model else {
-                arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(::rae_core::ModelError::NoModel)));
+                arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
                 continue;
             };
             let pre_ctx = Ctx {
@@ -73,7 +73,7 @@ impl Gen<'_> {
             let pre = match &model.pre {
                 Some(e) => {
                     let t = self.expr(e, pre_ctx);
-                    quote!(if !#t { return ::core::result::Result::Err(::rae_core::ModelError::Precondition); })
+                    quote!(if !#t { return ::core::result::Result::Err(__rae_core::ModelError::Precondition); })
                 }
                 None => quote!(),
             };
@@ -85,9 +85,9 @@ impl Gen<'_> {
                 let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
                 let av: Vec<TokenStream> = args.iter().map(|a| self.expr(a, eff_ctx)).collect();
                 let val = self.expr(value, eff_ctx);
-                let e = format_ident!("__e{}", k);
+                let e = format_ident!("__rae_e{}", k);
                 lets.push(quote!(let #e = Fact::#fv { #(#pn: #av,)* value: #val };));
-                emits.push(quote!(emit(#e);));
+                emits.push(quote!(__rae_emit(#e);));
             }
             arms.push(quote!(Command::#variant { #(#names),* } => { #pre #(#lets)* #(#emits)* ::core::result::Result::Ok(()) }));
         }
@@ -99,11 +99,11 @@ impl Gen<'_> {
         let (costs, failures) = self.odds(costs);
         items(quote! {
             #[allow(unused_variables, unreachable_code, clippy::all)]
-            fn __cost(command: &Command, s: ::core::option::Option<&State>) -> u16 { #costs }
+            fn __rae_cost(command: &Command, __rae_s: ::core::option::Option<&State>) -> u16 { #costs }
             #[allow(unreachable_code, clippy::all)]
-            fn __failure(command: &Command) -> u16 { #failures }
+            fn __rae_failure(command: &Command) -> u16 { #failures }
             #[allow(unused_variables, unreachable_code, clippy::all)]
-            fn __model(command: &Command, s: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), ::rae_core::ModelError> {
+            fn __rae_model(command: &Command, __rae_s: &State, __rae_emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
                 #body
             }
         })
