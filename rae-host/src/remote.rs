@@ -252,11 +252,13 @@ pub const COMMAND_TIMEOUT: u32 = 50;
 
 /// A session number for this run of the host: the clock's low bits, so a host started again
 /// is seen as a new session.
-pub fn fresh_session() -> u8 {
-    let nanos = std::time::SystemTime::now()
+pub fn fresh_session() -> rae_core::wire::session::Incarnation {
+    // Quarter seconds: a host started again later has a later number (for 2 hours at least;
+    // past that the engine takes it once it has lost the old host, within its liveness bound).
+    let quarters = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
-        .map_or(1, |d| d.subsec_nanos() ^ d.as_secs() as u32);
-    (nanos % 255) as u8 + 1
+        .map_or(1, |d| d.as_millis() / 250);
+    (quarters as u16).max(1)
 }
 
 /// What a remote run showed on the wire.

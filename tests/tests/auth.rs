@@ -76,8 +76,8 @@ fn bare(m: &Message<Fetch>) -> Vec<u8> {
 }
 
 /// The engine link's session number (a new link's) and the platform's.
-const ENGINE_SESSION: u8 = 1;
-const PLATFORM_SESSION: u8 = 2;
+const ENGINE_SESSION: u16 = 1;
+const PLATFORM_SESSION: u16 = 2;
 
 /// The platform's hello to an engine whose session it knows.
 fn hello() -> Message<Fetch> {

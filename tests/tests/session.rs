@@ -15,16 +15,16 @@ use std::os::unix::net::UnixStream;
 
 /// The test's end of a session with a link of session 1.
 struct Remote {
-    session: u8,
+    session: u16,
     seq: u8,
 }
 
 impl Remote {
-    fn new(session: u8) -> Self {
+    fn new(session: u16) -> Self {
         Remote { session, seq: 0 }
     }
 
-    fn hello(&self, peer: u8) -> Vec<u8> {
+    fn hello(&self, peer: u16) -> Vec<u8> {
         self.framed(&Message::Hello {
             hash: <Fetch as Domain>::HASH,
             session: self.session,
@@ -460,35 +460,50 @@ fn a_peer_lost_to_silence_that_comes_back_without_restarting_is_accepted_again()
 }
 
 #[test]
-fn a_lost_peer_is_taken_back_by_a_frame_of_its_session_and_not_by_another_sessions() {
+fn a_lost_peer_is_taken_back_only_by_its_hello_in_a_new_session() {
     let remote = Remote::new(0x40);
     let mut link = link_with(&remote).with_silence(5);
     for _ in 0..6 {
         link.tick();
     }
     assert_eq!(link.peer(), Peer::Unknown, "lost to silence");
-    let stranger = Remote::new(0x41);
-    let ack = |r: &Remote| {
-        r.framed(&Message::Ack {
-            tag: r.header().tag,
+    assert_eq!(
+        link.session().number(),
+        2,
+        "a loss opens a new session under the engine's next number"
+    );
+    // The old session's acknowledgement (tagged with the old numbers) no longer counts.
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.framed(&Message::Ack {
+            tag: remote.header().tag,
             next: 0,
-        })
-    };
-    link.transport().io().rx.extend(ack(&stranger));
+        }));
     assert_eq!(link.poll(), None);
     assert_eq!(
         link.peer(),
         Peer::Unknown,
-        "another session's tag is refused"
+        "a frame of the old session is refused"
     );
-    link.transport().io().rx.extend(ack(&remote));
+    sent(link.transport().io());
+    // The peer's hello, which still names the old number, takes it back, and is answered
+    // with the new one.
+    link.transport().io().rx.extend(remote.hello(1));
     assert_eq!(link.poll(), None);
-    assert_eq!(
-        link.peer(),
-        Peer::Accepted,
-        "its acknowledgement shows it is back"
+    assert_eq!(link.peer(), Peer::Accepted);
+    let answer = sent(link.transport().io());
+    assert!(
+        answer.iter().any(|(_, m)| matches!(
+            m,
+            Message::Hello {
+                session: 2,
+                peer: 0x40,
+                ..
+            }
+        )),
+        "{answer:?}"
     );
-    assert_eq!(link.counters().restarts, 0);
 }
 
 /// A platform with one task to ask, and nothing else to say.

@@ -201,12 +201,12 @@ type PipeLink = Link<Fetch, Serial<Pipe>>;
 /// The test's end of a session with a link of session 1: its own number, and its sequenced
 /// messages numbered in turn.
 struct Remote {
-    session: u8,
+    session: u16,
     seq: u8,
 }
 
 impl Remote {
-    fn new(session: u8) -> Self {
+    fn new(session: u16) -> Self {
         Remote { session, seq: 0 }
     }
 

@@ -7,12 +7,32 @@
 //! one that leaves this end's messages unacknowledged that long, or a session that cannot be
 //! opened in that time, is a loss, counted in [`Endpoint::losses`] for the host to end its run
 //! on and report.
+//!
+//! **What survives a restart.** The platform's end is the durable side. It keeps a ledger of
+//! the external tasks it handed the engine until each one's outcome comes, and the commands the
+//! engine triggered in the current session. When the session is renumbered (the engine
+//! restarted, with a new number or its old one, or either end lost the other), it cancels those
+//! commands on the platform and drops their later statuses, and asks every open task again
+//! ([`Message::TaskAgain`]), which an engine that still has the task does not take twice. An
+//! outcome closes its task; a second one for a task no longer open is dropped. So, across
+//! restarts of either end: **at most once per command trigger** (a trigger is never sent again
+//! in a new session, and a command's id is known only in the session that triggered it) and
+//! **exactly one outcome per task** reaching the platform.
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason};
 use crate::wire::link::{self, Dropped, Peer, Transport};
 use crate::wire::message::{Header, Message, WireDomain};
-use crate::wire::session::{Arrival, Session, LIVENESS};
+use crate::wire::session::{Arrival, Incarnation, Session, LIVENESS};
+use heapless::Vec;
+
+/// The most open tasks the platform's end keeps in its ledger: while it is full, the platform's
+/// further inputs wait in the platform.
+pub const LEDGER: usize = 16;
+
+/// The most commands of the current session the platform's end tracks at once; a trigger past
+/// them is refused ([`Reason::Refused`]).
+pub const TRACKED: usize = 16;
 
 /// What the engine's end did, as the endpoint saw it.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,9 +84,14 @@ pub struct Endpoint<D: Domain, T, P, const WINDOW: usize = 16> {
     silence: u32,
     /// The tick the session last opened (both ends knowing each other's).
     opened: u32,
+    /// Tasks handed to the engine with no outcome yet, and whether each is to be asked again.
+    open: Vec<(D::Task, bool), LEDGER, u8>,
+    /// Commands the engine triggered in this session that have not finished.
+    running: Vec<CommandId, TRACKED, u8>,
     dropped: u32,
     restarts: u32,
     losses: u32,
+    repeats: u32,
 }
 
 impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<D, T, P, WINDOW> {
@@ -81,9 +106,12 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             aside: None,
             silence: LIVENESS,
             opened: 0,
+            open: Vec::new(),
+            running: Vec::new(),
             dropped: 0,
             restarts: 0,
             losses: 0,
+            repeats: 0,
         }
     }
 
@@ -99,7 +127,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     }
 
     /// The endpoint with session number `session` (fresh at each start; 0 is taken as 1).
-    pub fn with_session(mut self, session: u8) -> Self {
+    pub fn with_session(mut self, session: Incarnation) -> Self {
         self.session = Session::new(session);
         self
     }
@@ -141,6 +169,41 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         self.losses
     }
 
+    /// Outcomes dropped because their task was no longer open (sent again after a loss, when
+    /// the first had come), and statuses of commands not of this session.
+    pub fn repeats(&self) -> u32 {
+        self.repeats
+    }
+
+    /// The tasks handed to the engine whose outcome has not come yet.
+    pub fn open_tasks(&self) -> impl Iterator<Item = &D::Task> {
+        self.open.iter().map(|(t, _)| t)
+    }
+
+    /// Takes over the open tasks of this end's previous run (a platform restarted, its ledger
+    /// read back from where it kept it): each is asked again once the engine is heard, and an
+    /// engine that still has it does not take it twice. Those past [`LEDGER`] are handed back.
+    pub fn reopen<I: IntoIterator<Item = D::Task>>(&mut self, tasks: I) -> Option<D::Task> {
+        for task in tasks {
+            if let Err((t, _)) = self.open.push((task, true)) {
+                return Some(t);
+            }
+        }
+        None
+    }
+
+    /// The session was renumbered: the commands of the old one are cancelled on the platform
+    /// (the engine failed or forgot them) and every open task is to be asked again.
+    fn resync(&mut self) {
+        for id in core::mem::take(&mut self.running) {
+            self.platform.cancel(id);
+        }
+        for (_, again) in self.open.iter_mut() {
+            *again = true;
+        }
+        self.aside = None;
+    }
+
     /// Sends one message; a sequenced one is numbered and kept until acknowledged
     /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
@@ -180,6 +243,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         if self.session.lapsed(self.now, self.silence) {
             self.losses = self.losses.saturating_add(1);
             self.session.lose(self.now);
+            self.resync();
         }
         if self.session.resend_due(self.now, retransmit) {
             self.resend()?;
@@ -209,10 +273,38 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// [`Endpoint::forward`], showing `seen` each input before it is sent (a host that keeps
     /// track of which commands it has told the end of).
     pub fn forward_with(&mut self, mut seen: impl FnMut(&Input<D>)) -> Result<(), ErrorKind> {
-        while !self.session.is_full() {
+        // The open tasks to ask again, first: once the engine can take them.
+        if self.session.peer() == Peer::Accepted {
+            while let Some(k) = self.open.iter().position(|(_, again)| *again) {
+                if self.session.is_full() {
+                    return Ok(());
+                }
+                let again = Message::TaskAgain(self.open[k].0.clone());
+                self.open[k].1 = false;
+                self.send(&again)?;
+            }
+        }
+        // A task polled must find room in the ledger, so polling waits while it is full.
+        while !self.session.is_full() && !self.open.is_full() {
             let Some(input) = self.platform.poll() else {
                 break;
             };
+            match &input {
+                Input::Task(t) => {
+                    let _ = self.open.push((t.clone(), false));
+                }
+                Input::Status(id, status) => {
+                    let Some(k) = self.running.iter().position(|r| r == id) else {
+                        // A command of an earlier session, or none the engine triggered.
+                        self.repeats = self.repeats.saturating_add(1);
+                        continue;
+                    };
+                    if *status != crate::acting::platform::Status::Running {
+                        self.running.swap_remove(k);
+                    }
+                }
+                _ => {}
+            }
             seen(&input);
             self.send(&Message::from_input(input))?;
         }
@@ -277,7 +369,9 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 let greeting = self.session.on_hello(hash, session, peer, self.now);
                 if greeting.restarted {
                     self.restarts += 1;
-                    self.aside = None;
+                }
+                if greeting.restarted || greeting.lost {
+                    self.resync();
                 }
                 if greeting.lost && self.now.wrapping_sub(self.opened) >= self.silence {
                     // The engine lost this end: what it had to say may never have come (a
@@ -290,14 +384,30 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 Event::Hello(hash)
             }
             Message::Trigger { id, command } => {
-                let _ = self.platform.trigger(id, &command);
+                if self.running.contains(&id) || self.running.push(id).is_err() {
+                    // Past what this end tracks (or an id still running): not carried out.
+                    let refused = Message::Status {
+                        id,
+                        status: crate::acting::platform::Status::Failed(Reason::Refused),
+                    };
+                    let _ = self.send(&refused);
+                } else {
+                    let _ = self.platform.trigger(id, &command);
+                }
                 Event::Trigger { id, command }
             }
             Message::Cancel { id } => {
+                self.running.retain(|r| *r != id);
                 self.platform.cancel(id);
                 Event::Cancel { id }
             }
             Message::Outcome { outcome, task, why } => {
+                let Some(k) = self.open.iter().position(|(t, _)| *t == task) else {
+                    // Its task had its outcome already: sent again across a loss.
+                    self.repeats = self.repeats.saturating_add(1);
+                    return None;
+                };
+                self.open.remove(k);
                 self.platform.report_why(&task, outcome, why);
                 Event::Outcome { task, outcome, why }
             }

@@ -172,6 +172,9 @@ pub struct Link<
     next_finished: usize,
     counters: LinkCounters,
     session: Session<D, WINDOW>,
+    /// The external tasks handed to the engine whose outcome it has not reported yet: a task
+    /// asked again ([`Message::TaskAgain`]) that is still open is not taken twice.
+    open: Vec<D::Task, INBOX, u8>,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
     /// engine polls, or one whose messages before it have not all arrived), kept for the next
     /// [`Link::pump_with`].
@@ -195,6 +198,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         Link {
             transport,
             inbox: Deque::new(),
+            open: Vec::new(),
             flight: Vec::new(),
             finished: [None; FLIGHT],
             next_finished: 0,
@@ -216,7 +220,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     /// The link with session number `session`, which must differ from the one before the
     /// last restart (a boot counter, a timer's value); 0 is taken as 1.
-    pub fn with_session(mut self, session: u8) -> Self {
+    pub fn with_session(mut self, session: crate::wire::session::Incarnation) -> Self {
         self.session = Session::new(session);
         self.session.wait_from(self.now);
         self
@@ -437,20 +441,18 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             let greeting = self.session.on_hello(hash, session, peer, self.now);
             if greeting.restarted {
                 self.counters.restarts += 1;
+            }
+            if greeting.stale {
+                self.counters.stale += 1;
+            }
+            if greeting.restarted || greeting.lost {
+                // Renumbered: the platform's end cancels what this end had in flight.
                 self.fail_flight(Reason::LinkLost);
             }
             if greeting.answer {
                 let _ = self.hello();
             }
             return None;
-        }
-        let tag = match (&header, &m) {
-            (Some(h), _) => Some(h.tag),
-            (None, Message::Ack { tag, .. }) => Some(*tag),
-            _ => None,
-        };
-        if self.peer() == Peer::Unknown {
-            let _ = tag.is_some_and(|t| self.session.regain(t, self.now));
         }
         if self.peer() != Peer::Accepted {
             self.counters.refused += 1;
@@ -510,14 +512,37 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 self.push(Input::Status(id, status));
             }
             // Only what the domain declares external may be started or controlled from the wire.
-            Message::Task(ref t) | Message::Control { task: ref t, .. } if !D::external(t) => {
+            Message::Task(ref t)
+            | Message::TaskAgain(ref t)
+            | Message::Control { task: ref t, .. }
+                if !D::external(t) =>
+            {
                 self.counters.refused += 1
+            }
+            // Asked again after a loss: taken only if this end no longer has it (it restarted,
+            // or the task was never read).
+            Message::TaskAgain(ref t) if self.has(t) => self.counters.repeats += 1,
+            Message::Task(t) | Message::TaskAgain(t) => {
+                if self.open.push(t.clone()).is_err() {
+                    // More open than the inbox holds: it runs, but is not guarded.
+                    self.counters.dropped += 1;
+                }
+                self.push(Input::Task(t));
             }
             m => match m.into_input() {
                 Some(input) => self.push(input),
                 None => self.counters.refused += 1,
             },
         }
+    }
+
+    /// Whether the engine has task `t` open, or its outcome still waits to be acknowledged.
+    fn has(&self, t: &D::Task) -> bool {
+        self.open.contains(t)
+            || self
+                .session
+                .pending()
+                .any(|m| matches!(m, Message::Outcome { task, .. } if task == t))
     }
 
     /// Remembers `id` as finished: a later status for it cannot overwrite the final one.
@@ -581,6 +606,9 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     /// The outcome goes to the peer with why the task's latest command failed.
     fn report_why(&mut self, task: &D::Task, outcome: Outcome, why: Option<Reason>) {
+        if let Some(k) = self.open.iter().position(|t| t == task) {
+            self.open.swap_remove(k);
+        }
         let m = Message::Outcome {
             task: task.clone(),
             outcome,

@@ -282,9 +282,9 @@ messages! {
         /// [`Domain::HASH`].
         hash: u32,
         /// The sender's session number, fresh at each start (never 0).
-        session: u8,
+        session: crate::wire::session::Incarnation,
         /// The receiver's session number as the sender knows it; 0 if it knows none.
-        peer: u8,
+        peer: crate::wire::session::Incarnation,
     },
     /// Engine → platform: start a command.
     TRIGGER = 2 [sequenced] => Trigger {
@@ -355,12 +355,31 @@ messages! {
         /// The external task or event.
         task: D::Task,
     },
+    /// Platform → engine: an external task asked again after the session was renumbered (the
+    /// engine restarted, or one end lost the other): taken as [`Message::Task`] unless the
+    /// engine still has it open, so a task is never run twice for a loss.
+    TASK_AGAIN = 14 [sequenced] => TaskAgain(task: D::Task),
     /// Engine → host: one trace event for a live view ([`crate::wire::live`]); never
     /// sequenced, acknowledged nor sent again. Written and read with the feature `live` only.
     TRACE = 13 => Trace(event: crate::wire::live::Live<D>),
 }
 
 impl<D: Domain> Message<D> {
+    /// Whether the message is still true after the session is renumbered, so it is sent again
+    /// under new numbers: an outcome, a fact, a control or a deadline (about a task, not a
+    /// command). Triggers, cancellations and statuses belong to commands, which a loss fails
+    /// at the engine and cancels at the platform; tasks are asked again from the platform's
+    /// ledger ([`Message::TaskAgain`]).
+    pub fn survives(&self) -> bool {
+        matches!(
+            self,
+            Message::Outcome { .. }
+                | Message::Fact(_)
+                | Message::Control { .. }
+                | Message::Deadline { .. }
+        )
+    }
+
     /// The message that carries a platform's input to the engine.
     pub fn from_input(input: Input<D>) -> Self {
         match input {
@@ -388,7 +407,7 @@ impl<D: Domain> Message<D> {
         Some(match self {
             Message::Status { id, status } => Input::Status(id, status),
             Message::Fact(fact) => Input::Fact(fact),
-            Message::Task(task) => Input::Task(task),
+            Message::Task(task) | Message::TaskAgain(task) => Input::Task(task),
             Message::Control { control, task } => match control {
                 Control::Cancel => Input::Cancel(task),
                 Control::Suspend => Input::Suspend(task),

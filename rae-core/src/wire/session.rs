@@ -1,12 +1,18 @@
 //! Sessions and reliable delivery, the same at both ends of a wire.
 //!
-//! **Session.** Each end has a session number, fresh at every start (a boot counter, a timer's
-//! value). Its `Hello` says the domain's hash, its own number and the peer's as it knows it; an
-//! end answers every hello that does not know its number yet, and says hello again, with a
-//! backoff, until the peer's hello (or a sequenced message of the session) shows it knows both.
-//! A hello with another number than the peer's known one is a restart: what was in flight is
-//! lost ([`Greeting::restarted`]), numbering starts again, and of what this end had not yet seen
-//! acknowledged only what survives a restart (outcomes) is sent again in the new session.
+//! **Session.** Each end has a session number, its [`Incarnation`]: fresh at every start (a
+//! boot counter, a hardware RNG, a timer's value). Its `Hello` says the domain's hash, its own
+//! number and the peer's as it knows it; an end answers every hello that does not know its
+//! number yet, and says hello again, with a backoff, until the peer's hello (or a sequenced
+//! message of the session) shows it knows both. A hello with another number than the peer's
+//! known one is a restart ([`Greeting::restarted`]); a hello of the known number naming no peer,
+//! from a peer that knew this end, is a loss or a restart that kept its number
+//! ([`Greeting::lost`]). Either way the session is **renumbered** ([`Session::renumber`]):
+//! numbering starts again from 0 at both ends (an end that loses its peer renumbers at once,
+//! and its hello, naming none, makes the peer renumber too), and of what was unacknowledged
+//! only what stays true ([`Message::survives`]) is sent again. Commands do not survive: the
+//! engine fails those in flight ([`crate::Reason::LinkLost`]) and the platform's end cancels
+//! them; tasks do, through the platform's ledger ([`crate::wire::endpoint`]).
 //!
 //! **Delivery.** Every sequenced message carries the session's tag (both numbers XORed: any
 //! restart changes it, so a late frame of an old session is dropped) and a sequence number per
@@ -26,10 +32,10 @@
 //! catches a peer that keeps talking but no longer takes this end's messages (it restarted and
 //! its hello was lost, or only this end's longer frames fail to reach it). Such a peer is taken
 //! back only by its hello, answering this end's, which names no peer: the peer learns of the
-//! loss ([`Greeting::lost`]) and counts it too, so a message that never gets through ends
-//! both sides' wait, not only one's. An open session is kept alive only by frames of the session
-//! (tagged ones, hellos), not by a peer's bare heartbeats. The engine's end then fails the commands in flight with a named failure
-//! ([`crate::Reason::LinkLost`]) and says hello again; the platform's end counts the loss
+//! loss ([`Greeting::lost`]) and renumbers too. An open session is kept alive only by frames
+//! of the session (tagged ones, hellos), not by a peer's bare heartbeats. The engine's end then
+//! fails the commands in flight with a named failure ([`crate::Reason::LinkLost`]) and says
+//! hello again; the platform's end counts the loss
 //! ([`crate::wire::endpoint::Endpoint::losses`]), and a host ends its run on it, reporting it. A
 //! session that cannot be opened is lost the same way at the platform's end: what it has to
 //! send waits unacknowledged. Nothing waits for ever.
@@ -50,9 +56,31 @@ pub const LIVENESS: u32 = 100;
 
 /// The tag of the session between ends numbered `a` and `b`: both XORed, folded into
 /// [`TAG_BITS`].
-pub fn tag(a: u8, b: u8) -> u8 {
+pub fn tag(a: Incarnation, b: Incarnation) -> u8 {
     let x = a ^ b;
+    let x = (x ^ (x >> 8)) as u8;
     (x ^ (x >> TAG_BITS) ^ (x >> (2 * TAG_BITS))) & ((1 << TAG_BITS) - 1)
+}
+
+/// An end's identity for one boot (its session number on the wire): fresh at every start, from
+/// what the board has (a boot counter kept across resets, a hardware RNG, a timer's value),
+/// never 0, which means "none". Sixteen bits, so a random one repeats once in 65,536 boots and a
+/// counter not for 65,535; a restart that does come back with the same number is still noticed
+/// (its hello names no peer, which renumbers the session: [`Greeting::lost`]).
+pub type Incarnation = u16;
+
+/// The number after `n`, never 0: the session an end opens after losing its peer.
+fn next(n: Incarnation) -> Incarnation {
+    n.wrapping_add(1).max(1)
+}
+
+/// Whether number `a` comes after `b` (serial-number arithmetic: within half the numbers
+/// ahead). An end's numbers only grow: a boot counter, [`Session::lose`]'s next number, a
+/// host's clock. A hello whose number is behind the peer's known one is of an earlier session,
+/// so it is ignored while the peer is accepted; once the peer is lost, any number is taken
+/// (a board whose fresh number came out behind waits at most the liveness bound).
+pub fn newer(a: Incarnation, b: Incarnation) -> bool {
+    (a.wrapping_sub(b) as i16) > 0
 }
 
 /// What a hello changed.
@@ -64,11 +92,11 @@ pub struct Greeting {
     pub answer: bool,
     /// The peer, in the same session and confirmed, says it no longer knows this end (its
     /// hello names none): it lost this end under its liveness bound (this end silent to it,
-    /// or its messages unacknowledged), and what it had to send may never come. Or a hello of
-    /// the handshake came late: a peer loses this end only a whole bound after the session
-    /// opened, so sooner it is not a loss ([`crate::wire::endpoint::Endpoint`] tells them
-    /// apart so).
+    /// or its messages unacknowledged), or it restarted and came back with the same number.
+    /// The session was renumbered.
     pub lost: bool,
+    /// A hello of an earlier session (its number behind the peer's), ignored.
+    pub stale: bool,
 }
 
 /// What a sequenced message received is.
@@ -89,9 +117,9 @@ pub enum Arrival {
 // one instruction, the ticks within its 128 for a word, the window last.
 #[repr(C)]
 pub struct Session<D: Domain, const WINDOW: usize> {
-    mine: u8,
+    mine: Incarnation,
     /// The peer's session number; 0 while none is known.
-    theirs: u8,
+    theirs: Incarnation,
     /// Whether the peer has shown it knows this end's session.
     confirmed: bool,
     next_tx: u8,
@@ -111,7 +139,7 @@ pub struct Session<D: Domain, const WINDOW: usize> {
 
 impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     /// A session numbered `mine` (0 is taken as 1: it means "none").
-    pub fn new(mine: u8) -> Self {
+    pub fn new(mine: Incarnation) -> Self {
         const {
             assert!(
                 WINDOW > 0 && WINDOW <= SEQ_MASK as usize,
@@ -162,7 +190,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     }
 
     /// This end's session number.
-    pub fn number(&self) -> u8 {
+    pub fn number(&self) -> Incarnation {
         self.mine
     }
 
@@ -172,36 +200,18 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     }
 
     /// Takes the peer as gone at `now` (silent, or not acknowledging): it must say hello
-    /// again; the session itself is kept, so a peer that comes back without restarting carries
-    /// on where it was. The liveness clocks start again. A peer lost with messages waiting
-    /// for it (it left the window unacknowledged, though it may have talked) is taken back only
-    /// by its hello ([`Session::regain`] refuses it): its hello answers this end's, which
-    /// names no peer and so tells it of the loss ([`Greeting::lost`]); otherwise a peer that
-    /// hears this end's short frames but never gets its long one would be lost and taken back
-    /// for ever, and the message never arrive.
+    /// again, and the session is renumbered ([`Session::renumber`]): this end's hello, naming
+    /// no peer, tells the peer of the loss ([`Greeting::lost`]), and it renumbers too, so both
+    /// start again from 0 whatever each had taken before. The liveness clocks start again.
     pub fn lose(&mut self, now: u32) {
         self.peer = Peer::Unknown;
-        self.confirmed = false;
         self.hello_gap = 0;
+        self.renumber();
+        // A new session, under a new number of this end's: the tag changes, so no frame of the
+        // old one passes for the new (an acknowledgement of old numbers least of all), and the
+        // peer takes the new number as a restart and renumbers too.
+        self.mine = next(self.mine);
         self.wait_from(now);
-    }
-
-    /// Takes back a peer lost to silence when a frame of the session comes from it (tagged
-    /// `tag`, which only a peer that knows both numbers computes): it came back without
-    /// restarting. Whether it was taken back; its liveness clocks start again at `now`. Not
-    /// while messages wait for it unacknowledged ([`Session::lose`]): only its hello takes it
-    /// back then.
-    pub fn regain(&mut self, tag: u8, now: u32) -> bool {
-        let back = self.peer == Peer::Unknown
-            && self.window.is_empty()
-            && self.theirs != 0
-            && tag == self.tag();
-        if back {
-            self.peer = Peer::Accepted;
-            self.confirmed = true;
-            self.wait_from(now);
-        }
-        back
     }
 
     /// Whether both ends know each other's session.
@@ -242,17 +252,45 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     }
 
     /// Handles the peer's hello, received at `now`.
-    pub fn on_hello(&mut self, hash: u32, session: u8, peer: u8, now: u32) -> Greeting {
+    pub fn on_hello(
+        &mut self,
+        hash: u32,
+        session: Incarnation,
+        peer: Incarnation,
+        now: u32,
+    ) -> Greeting {
         if hash != D::HASH || session == 0 {
             self.peer = Peer::Foreign(hash);
             self.confirmed = false;
             return Greeting::default();
         }
+        if self.peer == Peer::Accepted
+            && self.theirs != 0
+            && !newer(session, self.theirs)
+            && session != self.theirs
+        {
+            // A hello of an earlier session of the peer's (numbers only grow), come late.
+            return Greeting {
+                stale: true,
+                ..Greeting::default()
+            };
+        }
         let restarted = self.theirs != 0 && session != self.theirs;
-        // The same peer, which knew this end, now names none: it lost this end.
+        // The same peer, which knew this end, now names none: it lost this end, or it
+        // restarted with the same number. Either way it numbers from 0 again.
         let lost = !restarted && self.theirs != 0 && self.confirmed && peer == 0;
-        if session != self.theirs {
-            self.begin(session, restarted);
+        if self.theirs == 0 {
+            // The first peer: what this end queued before it is for it, all of it.
+            self.theirs = session;
+            self.confirmed = false;
+            self.next_rx = 0;
+        } else if restarted {
+            self.theirs = session;
+            self.renumber();
+        } else if lost {
+            // A new number of this end's too, so the tag changes and nothing of before passes.
+            self.renumber();
+            self.mine = next(self.mine);
         }
         if self.peer != Peer::Accepted {
             // Found (again): the window has the whole bound from here to move on.
@@ -271,19 +309,22 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             restarted,
             answer: peer != self.mine,
             lost,
+            stale: false,
         }
     }
 
-    /// A new session with the peer numbered `theirs`: numbering starts again, and after a
-    /// restart only what survives one is kept to be sent again.
-    fn begin(&mut self, theirs: u8, restarted: bool) {
-        self.theirs = theirs;
+    /// Numbering starts again at both ends (a new session, or the same one after a loss):
+    /// nothing sent before is taken any more, and of the window only what survives a loss or
+    /// a restart ([`Message::survives`]) is kept, to be sent again under new numbers. What does
+    /// not survive is the other end's to recover: the commands in flight failed
+    /// ([`crate::Reason::LinkLost`]) or cancelled, the open tasks asked again.
+    pub fn renumber(&mut self) {
         self.confirmed = false;
         self.next_rx = 0;
         self.next_tx = 0;
         for _ in 0..self.window.len() {
             if let Some((_, m)) = self.window.pop_front() {
-                if !restarted || matches!(m, Message::Outcome { .. }) {
+                if m.survives() {
                     let _ = self.window.push_back((self.next_tx, m));
                     self.next_tx = (self.next_tx + 1) & SEQ_MASK;
                 }
@@ -413,5 +454,10 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.window
             .iter()
             .map(move |(seq, m)| (Header { tag, seq: *seq }, m))
+    }
+
+    /// The messages awaiting acknowledgement, oldest first.
+    pub fn pending(&self) -> impl Iterator<Item = &Message<D>> {
+        self.window.iter().map(|(_, m)| m)
     }
 }

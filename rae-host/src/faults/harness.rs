@@ -419,12 +419,12 @@ fn verdict<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)], reported: 
 pub const RETRANSMIT: u32 = 1;
 
 /// The engine's session number; the platform's are [`platform_session`].
-const ENGINE_SESSION: u8 = 1;
+const ENGINE_SESSION: u16 = 1;
 
 /// The session number of the platform's end after `boots` restarts: a boot counter, never the
 /// engine's, never 0, never the one before.
-fn platform_session(boots: u32) -> u8 {
-    (2 + boots % 254) as u8
+fn platform_session(boots: u32) -> u16 {
+    (2 + boots % 65_534) as u16
 }
 
 /// The platform's end of the wire: its endpoint, configured as a host's platform is (a session
@@ -445,22 +445,19 @@ impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
         PlatformEnd { end }
     }
 
-    /// The platform's end booted again after a restart: the tasks the old one had sent that
-    /// the engine never acknowledged are asked again (a platform keeps the tasks it asks for
-    /// until their outcome comes, as a host keeps its work list; what its world ran is lost).
-    /// Also how many were: the engine may have taken one whose acknowledgement the restart
-    /// lost, so a task asked again may run twice, and the host knows it (at least once, not
-    /// exactly once, across its own restart).
-    fn reboot(mut self, transport: Tapped<D, T>, boots: u32) -> (Self, usize) {
+    /// The platform's end booted again after a restart: it takes over the ledger of tasks
+    /// the old one had open (a platform keeps the tasks it asks for until their outcome comes,
+    /// as a host keeps its work list; what its world ran is lost) and asks each again, which
+    /// the engine takes only if it no longer has it.
+    fn reboot(mut self, transport: Tapped<D, T>, boots: u32) -> Self {
         let served = self.end_served();
         let mut new = Self::boot(transport, &served, boots);
-        let mut asked = 0;
-        for (_, m) in self.end.session().window() {
-            if matches!(m, Message::Task(_)) {
-                asked += new.end.send(m).is_ok() as usize;
-            }
-        }
-        (new, asked)
+        let left = new.end.reopen(self.end.open_tasks().cloned());
+        assert!(
+            left.is_none(),
+            "a scenario has fewer open tasks than the ledger holds"
+        );
+        new
     }
 
     fn end_served(&mut self) -> Rc<RefCell<Served<D, W>>> {
@@ -511,8 +508,6 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
     let mut platform = PlatformEnd::boot(platform_end(&taps), &served, boots);
     let tasks = case.script.tasks.len();
     let mut booted = true;
-    // Whether the platform asked a task again after a restart, not knowing if it was taken.
-    let mut asked_again = false;
     for tick in 0..budget {
         if channel.borrow_mut().advance(tick) {
             restart(&served);
@@ -522,14 +517,12 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         let up = !channel.borrow().booting();
         if up && !booted {
             boots += 1;
-            let asked;
             let kept = M::reboot(
                 &channel,
                 Side::Platform,
                 &mut platform.end.transport().inner,
             );
-            (platform, asked) = platform.reboot(Tapped::new(kept, Side::Platform, &taps), boots);
-            asked_again |= asked > 0;
+            platform = platform.reboot(Tapped::new(kept, Side::Platform, &taps), boots);
             booted = true;
         }
         if up {
@@ -554,7 +547,7 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         let s = served.borrow();
         let over = rae.is_idle() && s.sim.is_finished() && s.outcomes.len() >= tasks;
         if over && !channel.borrow().holding() {
-            let reported = watch.link_failure || link.counters().silences > 0 || asked_again;
+            let reported = watch.link_failure || link.counters().silences > 0;
             return Run {
                 verdict: verdict(&case.reference, &s.outcomes, reported),
                 stuck: None,
