@@ -252,7 +252,7 @@ pub struct Faults {
     pub transport: Vec<String>,
     /// Only these faults.
     #[arg(long, value_name = "FAULT", value_delimiter = ',',
-          value_parser = ["drop", "flip", "duplicate", "delay", "cut", "restart"])]
+          value_parser = PossibleValuesParser::new(rae_host::faults::Fault::ALL.map(|f| f.name())))]
     pub fault: Vec<String>,
     /// Only these probabilities (0.01 is 1%).
     #[arg(long, value_name = "P", value_delimiter = ',')]

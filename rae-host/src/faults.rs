@@ -9,12 +9,15 @@
 //! - [`stream`]: a faulty byte stream before a real engine (`qemu --faults`).
 //! - [`campaign`](mod@campaign): many runs per transport × fault × probability, on two threads, as a table.
 //!
-//! A run's verdict: *same* (the platform was told the in-process outcomes), *reported* (the
-//! host gave the run up on a link lost under the liveness bound; or other outcomes, and the
-//! engine was told of a link failure: a command failed by timeout or a lost link, or a trigger
-//! found the link down; or the platform asked a task again after its restart), *silent-wrong*
-//! (other outcomes, nothing reported), *hang* (not over within the tick budget, ten liveness
-//! bounds: a defect), *panic*. Forged runs are counted beside these.
+//! A run's verdict: *same* (the platform was told the in-process outcomes), *reported* (other
+//! outcomes, and a failure was told: the engine had a command fail by timeout or a lost link,
+//! or a trigger found the link down; an end lost the other under the liveness bound; the
+//! platform's end noticed the engine restart), *silent-wrong* (other outcomes, nothing
+//! reported), *hang* (not over within the tick budget, ten liveness bounds and the ticks the
+//! wire was partitioned: a defect), *panic*. Counted beside these, on the platform's side (the
+//! world served, not the engine's counters): runs with a *lost* task (asked, never an
+//! outcome), runs *doubled* (a task with two outcomes, a command carried out while it was
+//! still running), and *forged* runs (a message accepted that the other end never sent).
 
 pub mod campaign;
 pub mod channel;

@@ -53,14 +53,17 @@ fn a_slice_of_the_campaign_prints_its_rows_and_the_totals_last() {
             "same",
             "reported",
             "silent-wrong",
+            "lost",
+            "doubled",
             "hangs",
             "panics",
             "forged"
         ]
     );
     assert_eq!(numbers[0], 30);
+    // same, reported, silent-wrong, hangs, panics: lost and doubled are counted beside them.
     assert_eq!(
-        numbers[1..6].iter().sum::<u32>(),
+        [1, 2, 3, 6, 7].map(|k| numbers[k]).iter().sum::<u32>(),
         30,
         "the verdicts share the runs out"
     );

@@ -185,17 +185,14 @@ fn without_the_mac_a_forged_frame_drives_the_engine() {
         link.transport().io().rx.extend(bare_with(header, &m));
         assert_eq!(link.poll(), input, "{what}");
     }
+    // A hello of another domain no longer cuts the real peer off, MAC or not.
     let mut link = plain_link();
     link.transport().io().rx.extend(bare(&foreign_hello()));
     assert_eq!(link.poll(), None);
-    assert_eq!(
-        link.peer(),
-        Peer::Foreign(0xdead_beef),
-        "the real peer is cut off"
-    );
+    assert_eq!(link.peer(), Peer::Accepted, "the real peer stays");
     assert!(link
         .trigger(CommandId(0), &Command::Perceive { l: LOC1 })
-        .is_err());
+        .is_ok());
 }
 
 #[test]

@@ -9,7 +9,7 @@
 
 use rae_core::wire::slcan::Slcan;
 use rae_host::faults::channel::{ByteEnd, Shared, Side};
-use rae_host::faults::harness::{self, Medium, Verdict, HANG_LIMIT, SILENCE};
+use rae_host::faults::harness::{self, Medium, Verdict, GIVE_UP, HANG_LIMIT, SILENCE};
 use rae_host::faults::{campaign, Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
 
 /// Runs per row: two per scenario, so every scenario meets every fault.
@@ -35,7 +35,8 @@ fn rows_of(fault: Fault, runs: u32) -> Vec<(String, Tally)> {
         .collect()
 }
 
-/// Asserts that no row of `fault` hangs, is silently wrong, panics or accepts a forgery.
+/// Asserts that no row of `fault` hangs, is silently wrong, loses or doubles a task or a
+/// command (as the platform counts them), panics or accepts a forgery.
 fn survives(fault: Fault) {
     let cases = Cases::all();
     let rows = rows_of(fault, runs(&cases));
@@ -45,8 +46,15 @@ fn survives(fault: Fault) {
     for (line, t) in rows {
         assert_eq!(t.runs, runs(&cases));
         assert_eq!(
-            (t.hangs, t.silent_wrong, t.panics, t.forged),
-            (0, 0, 0, 0),
+            (
+                t.hangs,
+                t.silent_wrong,
+                t.lost,
+                t.doubled,
+                t.panics,
+                t.forged
+            ),
+            (0, 0, 0, 0, 0, 0),
             "{line}"
         );
     }
@@ -69,16 +77,17 @@ fn over_a_clean_wire_every_run_is_the_in_process_run_tick_for_tick() {
 }
 
 #[test]
-fn a_wire_that_carries_nothing_ends_every_run_reported_within_the_liveness_bound() {
-    // The session can never be opened: the platform's end gives each run up, reporting the
-    // link lost, once the bound has passed, never waiting for ever.
+fn a_wire_that_carries_nothing_ends_every_run_reported_when_the_host_gives_up() {
+    // The session can never be opened: the host gives each run up, reporting the link lost
+    // and its tasks still open, once the platform's end has had no session for `GIVE_UP`
+    // ticks, never waiting for ever.
     let cases = Cases::all();
     for wire in Wire::ALL {
         for k in 0..cases.len() {
             let run = cases.run(k, wire, Fault::Drop, 1.0, k as u64, HANG_LIMIT);
             assert_eq!(run.verdict, Verdict::Reported, "{wire:?} case {k}");
             assert!(
-                run.ticks <= SILENCE,
+                run.ticks <= GIVE_UP + 1,
                 "{wire:?} case {k}: {} ticks",
                 run.ticks
             );
@@ -176,6 +185,50 @@ fn the_link_survives_link_cuts() {
 #[test]
 fn the_link_survives_platform_restarts() {
     survives(Fault::Restart);
+}
+
+#[test]
+fn no_task_is_lost_or_doubled_across_engine_restarts() {
+    survives(Fault::EngineRestart);
+}
+
+#[test]
+fn an_engine_restart_under_its_old_number_is_noticed_and_loses_nothing() {
+    survives(Fault::EngineRestartSame);
+}
+
+#[test]
+fn the_link_survives_partitions_past_the_liveness_bound() {
+    survives(Fault::Partition);
+}
+
+#[test]
+fn frames_of_an_earlier_session_change_nothing() {
+    survives(Fault::Stale);
+}
+
+#[test]
+fn strangers_hellos_and_floods_neither_cut_nor_stall_the_link() {
+    survives(Fault::ForeignHello);
+    survives(Fault::Flood);
+}
+
+#[test]
+fn a_partition_shorter_than_the_liveness_bound_changes_no_outcome() {
+    // Each run has about one partition at 1% a tick; its commands' timeouts stand still
+    // while the wire is silent, so none times out behind the cut.
+    let cases = Cases::all();
+    let plan = Plan {
+        rows: Plan::rows(&Wire::ALL, &[Fault::ShortPartition], &[0.01]),
+        runs: 4 * runs(&cases),
+        seed: 5,
+        budget: HANG_LIMIT,
+        threads: 1,
+    };
+    for (row, t) in plan.rows.iter().zip(campaign(&cases, &plan)) {
+        let line = rae_host::faults::campaign::line(row, &t);
+        assert_eq!(t.same, t.runs, "{line}");
+    }
 }
 
 #[test]

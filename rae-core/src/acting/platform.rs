@@ -51,6 +51,10 @@ pub enum Reason {
     Untracked,
     /// The platform refused to trigger it.
     Refused,
+    /// The engine restarted (or the link was lost) with the task open more times than the
+    /// platform's end asks a task again: it gave the task up
+    /// ([`crate::wire::endpoint::Endpoint::with_asks`]).
+    Restarted,
 }
 
 impl fmt::Display for Reason {
@@ -64,6 +68,7 @@ impl fmt::Display for Reason {
             Reason::Cancelled => f.write_str("cancelled"),
             Reason::Untracked => f.write_str("untracked command"),
             Reason::Refused => f.write_str("trigger refused"),
+            Reason::Restarted => f.write_str("engine restarted"),
         }
     }
 }

@@ -34,6 +34,22 @@ pub const LEDGER: usize = 16;
 /// them is refused ([`Reason::Refused`]).
 pub const TRACKED: usize = 16;
 
+/// How often a task is asked again after a renumbered session, unless
+/// [`Endpoint::with_asks`] says otherwise: past it, the task is given up
+/// ([`Reason::Restarted`]), so an engine that keeps restarting before it is done cannot keep
+/// a task for ever.
+pub const ASKS: u8 = 3;
+
+/// A task of the ledger.
+#[derive(Clone, Debug)]
+struct Open<D: Domain> {
+    task: D::Task,
+    /// To be asked again.
+    again: bool,
+    /// Times asked again so far.
+    asked: u8,
+}
+
 /// What the engine's end did, as the endpoint saw it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Event<D: Domain> {
@@ -82,10 +98,11 @@ pub struct Endpoint<D: Domain, T, P, const WINDOW: usize = 16> {
     aside: Option<(u32, u8)>,
     /// The liveness bound, in ticks.
     silence: u32,
-    /// The tick the session last opened (both ends knowing each other's).
-    opened: u32,
-    /// Tasks handed to the engine with no outcome yet, and whether each is to be asked again.
-    open: Vec<(D::Task, bool), LEDGER, u8>,
+    /// Tasks handed to the engine with no outcome yet, each with whether it is to be asked
+    /// again and how often it was.
+    open: Vec<Open<D>, LEDGER, u8>,
+    /// How often a task is asked again before it is given up.
+    asks: u8,
     /// Commands the engine triggered in this session that have not finished.
     running: Vec<CommandId, TRACKED, u8>,
     dropped: u32,
@@ -105,8 +122,8 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             now: 0,
             aside: None,
             silence: LIVENESS,
-            opened: 0,
             open: Vec::new(),
+            asks: ASKS,
             running: Vec::new(),
             dropped: 0,
             restarts: 0,
@@ -123,6 +140,14 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// ([`crate::wire::link::Link::with_silence`]).
     pub fn with_silence(mut self, ticks: u32) -> Self {
         self.silence = ticks.max(1);
+        self
+    }
+
+    /// The endpoint asking an open task again at most `asks` times after the session was
+    /// renumbered ([`ASKS`] unless set); the next time, it gives the task up: the platform is
+    /// told it failed, with [`Reason::Restarted`].
+    pub fn with_asks(mut self, asks: u8) -> Self {
+        self.asks = asks;
         self
     }
 
@@ -177,7 +202,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
 
     /// The tasks handed to the engine whose outcome has not come yet.
     pub fn open_tasks(&self) -> impl Iterator<Item = &D::Task> {
-        self.open.iter().map(|(t, _)| t)
+        self.open.iter().map(|o| &o.task)
     }
 
     /// Takes over the open tasks of this end's previous run (a platform restarted, its ledger
@@ -185,8 +210,13 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// engine that still has it does not take it twice. Those past [`LEDGER`] are handed back.
     pub fn reopen<I: IntoIterator<Item = D::Task>>(&mut self, tasks: I) -> Option<D::Task> {
         for task in tasks {
-            if let Err((t, _)) = self.open.push((task, true)) {
-                return Some(t);
+            let open = Open {
+                task,
+                again: true,
+                asked: 0,
+            };
+            if let Err(o) = self.open.push(open) {
+                return Some(o.task);
             }
         }
         None
@@ -198,8 +228,18 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         for id in core::mem::take(&mut self.running) {
             self.platform.cancel(id);
         }
-        for (_, again) in self.open.iter_mut() {
-            *again = true;
+        let mut k = 0;
+        while let Some(o) = self.open.get_mut(k) {
+            if o.asked >= self.asks {
+                let o = self.open.remove(k);
+                let why = Some(Reason::Restarted);
+                self.platform
+                    .report_why(&o.task, Outcome::FailedToAccomplish, why);
+                continue;
+            }
+            o.again = true;
+            o.asked += 1;
+            k += 1;
         }
         self.aside = None;
     }
@@ -275,12 +315,12 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     pub fn forward_with(&mut self, mut seen: impl FnMut(&Input<D>)) -> Result<(), ErrorKind> {
         // The open tasks to ask again, first: once the engine can take them.
         if self.session.peer() == Peer::Accepted {
-            while let Some(k) = self.open.iter().position(|(_, again)| *again) {
+            while let Some(o) = self.open.iter_mut().find(|o| o.again) {
                 if self.session.is_full() {
                     return Ok(());
                 }
-                let again = Message::TaskAgain(self.open[k].0.clone());
-                self.open[k].1 = false;
+                o.again = false;
+                let again = Message::TaskAgain(o.task.clone());
                 self.send(&again)?;
             }
         }
@@ -291,7 +331,11 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             };
             match &input {
                 Input::Task(t) => {
-                    let _ = self.open.push((t.clone(), false));
+                    let _ = self.open.push(Open {
+                        task: t.clone(),
+                        again: false,
+                        asked: 0,
+                    });
                 }
                 Input::Status(id, status) => {
                     let Some(k) = self.running.iter().position(|r| r == id) else {
@@ -339,9 +383,6 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                         self.session.hear(self.now);
                     }
                     let event = self.handle(header, m);
-                    if !open && self.session.is_open() {
-                        self.opened = self.now;
-                    }
                     if event.is_some() {
                         return event;
                     }
@@ -373,9 +414,9 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 if greeting.restarted || greeting.lost {
                     self.resync();
                 }
-                if greeting.lost && self.now.wrapping_sub(self.opened) >= self.silence {
-                    // The engine lost this end: what it had to say may never have come (a
-                    // late hello of the handshake comes well within the bound of it).
+                if greeting.lost {
+                    // The engine lost this end, or restarted under its old number: what it
+                    // had in flight is gone either way.
                     self.losses = self.losses.saturating_add(1);
                 }
                 if greeting.answer {
@@ -402,7 +443,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 Event::Cancel { id }
             }
             Message::Outcome { outcome, task, why } => {
-                let Some(k) = self.open.iter().position(|(t, _)| *t == task) else {
+                let Some(k) = self.open.iter().position(|o| o.task == task) else {
                     // Its task had its outcome already: sent again across a loss.
                     self.repeats = self.repeats.saturating_add(1);
                     return None;

@@ -102,6 +102,12 @@ pub const fn check_fits<D: WireDomain, T: Transport>() {
     );
 }
 
+/// Ticks without a frame from the peer after which the link counts the wire as silent: the
+/// engine's clock stops until it hears the peer again, so a command's timeout is not charged
+/// for a partition the command's statuses wait behind (the peer acknowledges every tick, so
+/// a line that only loses a frame now and then stops the clock for no tick).
+pub const QUIET: u32 = 2;
+
 /// What the link has seen go wrong, for health monitoring.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LinkCounters {
@@ -163,6 +169,9 @@ pub struct Link<
     /// them cannot overwrite it.
     finished: [Option<CommandId>; FLIGHT],
     now: u32,
+    /// Ticks the peer was silent past [`QUIET`]: the engine's clock ([`Platform::now`]) stands
+    /// still for them.
+    quiet: u32,
     /// Ticks a sequenced message waits for its acknowledgement before the window is sent again.
     retransmit: u32,
     /// The liveness bound: ticks without a valid frame, or with the window not moving on,
@@ -204,6 +213,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             next_finished: 0,
             session: Session::new(1),
             now: 0,
+            quiet: 0,
             retransmit: 1,
             silence: LIVENESS,
             aside: None,
@@ -335,6 +345,9 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// peer is accepted).
     pub fn tick(&mut self) {
         self.now = self.now.wrapping_add(1);
+        if self.session.silent_for(self.now) > QUIET {
+            self.quiet = self.quiet.wrapping_add(1);
+        }
         if self.peer() == Peer::Accepted && self.session.lapsed(self.now, self.silence) {
             self.counters.silences += 1;
             self.session.lose(self.now);
@@ -444,6 +457,9 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             }
             if greeting.stale {
                 self.counters.stale += 1;
+            }
+            if greeting.foreign {
+                self.counters.refused += 1;
             }
             if greeting.restarted || greeting.lost {
                 // Renumbered: the platform's end cancels what this end had in flight.
@@ -590,9 +606,12 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         self.inbox.pop_front()
     }
 
-    /// The link's clock: its ticks, which deadlines are read against.
+    /// The engine's clock, which timeouts and deadlines are read against: the link's ticks
+    /// but those the peer was silent for ([`QUIET`]). A partition shorter than the liveness
+    /// bound so costs a command no time; a longer one loses the peer, and its commands fail
+    /// ([`Reason::LinkLost`]).
     fn now(&self) -> Option<u32> {
-        Some(self.now)
+        Some(self.now.wrapping_sub(self.quiet))
     }
 
     fn cancel(&mut self, id: CommandId) {

@@ -49,6 +49,7 @@ tagged!(Reason {
     7 => Cancelled,
     8 => Untracked,
     9 => Refused,
+    10 => Restarted,
 });
 
 /// The status byte of a running command.
@@ -440,7 +441,7 @@ mod tests {
         );
         assert_eq!(decode(&[5]), (Some(Status::Failed(Reason::Timeout)), 0));
         assert_eq!(decode(&[2]).0, None);
-        assert_eq!(decode(&[10]).0, None);
+        assert_eq!(decode(&[11]).0, None);
         assert_eq!(decode(&[]).0, None);
 
         let why = |bytes: &[u8]| Option::<Reason>::decode(&mut Reader::new(bytes));

@@ -97,6 +97,8 @@ pub struct Greeting {
     pub lost: bool,
     /// A hello of an earlier session (its number behind the peer's), ignored.
     pub stale: bool,
+    /// A hello of another domain while the peer is accepted, ignored.
+    pub foreign: bool,
 }
 
 /// What a sequenced message received is.
@@ -189,6 +191,11 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             || (!self.window.is_empty() && now.wrapping_sub(self.progress) >= bound)
     }
 
+    /// Ticks since the peer was last heard within the session, at `now`.
+    pub fn silent_for(&self, now: u32) -> u32 {
+        now.wrapping_sub(self.heard)
+    }
+
     /// This end's session number.
     pub fn number(&self) -> Incarnation {
         self.mine
@@ -259,6 +266,13 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         peer: Incarnation,
         now: u32,
     ) -> Greeting {
+        if (hash != D::HASH || session == 0) && self.peer == Peer::Accepted {
+            // Another controller's or program's, while the peer is here: it cuts nothing.
+            return Greeting {
+                foreign: true,
+                ..Greeting::default()
+            };
+        }
         if hash != D::HASH || session == 0 {
             self.peer = Peer::Foreign(hash);
             self.confirmed = false;
@@ -310,6 +324,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             answer: peer != self.mine,
             lost,
             stale: false,
+            foreign: false,
         }
     }
 

@@ -145,6 +145,12 @@ pub struct Tally {
     pub hangs: u32,
     /// Runs that panicked.
     pub panics: u32,
+    /// Runs in which a task the platform asked never got an outcome (counted at the
+    /// platform, beside the verdicts).
+    pub lost: u32,
+    /// Runs in which a task got more than one outcome, or a command was carried out twice
+    /// (counted at the platform, beside the verdicts).
+    pub doubled: u32,
     /// Runs in which an end accepted a message the other never sent (counted beside the
     /// verdicts above, which share the runs out).
     pub forged: u32,
@@ -164,6 +170,8 @@ impl Tally {
             Verdict::Panic => self.panics += 1,
         }
         self.forged += (run.forged > 0) as u32;
+        self.lost += (run.lost > 0) as u32;
+        self.doubled += (run.doubled > 0) as u32;
         match run.stuck {
             Some(Stuck::Peerless) => self.stuck[0] += 1,
             Some(Stuck::Busy) => self.stuck[1] += 1,
@@ -181,6 +189,8 @@ impl Tally {
         self.hangs += other.hangs;
         self.panics += other.panics;
         self.forged += other.forged;
+        self.lost += other.lost;
+        self.doubled += other.doubled;
         for (s, o) in self.stuck.iter_mut().zip(other.stuck) {
             *s += o;
         }
@@ -191,11 +201,14 @@ impl fmt::Display for Tally {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "runs {}, same {}, reported {}, silent-wrong {}, hangs {}, panics {}, forged {}",
+            "runs {}, same {}, reported {}, silent-wrong {}, lost {}, doubled {}, hangs {}, \
+             panics {}, forged {}",
             self.runs,
             self.same,
             self.reported,
             self.silent_wrong,
+            self.lost,
+            self.doubled,
             self.hangs,
             self.panics,
             self.forged
@@ -286,6 +299,8 @@ pub fn guarded(cases: &Cases, row: Row, k: u32, seed: u64, budget: u32) -> Run {
         stuck: None,
         forged: 0,
         ticks: 0,
+        lost: 0,
+        doubled: 0,
     })
 }
 
@@ -321,7 +336,7 @@ pub fn campaign(cases: &Cases, plan: &Plan) -> Vec<Tally> {
 /// The table's heading.
 pub fn heading() -> String {
     format!(
-        "{:<7} {:<9} {:>6} {:>6} {:>6} {:>9} {:>12} {:>6} {:>7} {:>7}",
+        "{:<7} {:<19} {:>6} {:>6} {:>6} {:>9} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
         "wire",
         "fault",
         "p",
@@ -329,6 +344,8 @@ pub fn heading() -> String {
         "same",
         "reported",
         "silent-wrong",
+        "lost",
+        "doubled",
         "hangs",
         "panics",
         "forged"
@@ -338,7 +355,7 @@ pub fn heading() -> String {
 /// One row of the table.
 pub fn line(row: &Row, t: &Tally) -> String {
     format!(
-        "{:<7} {:<9} {:>5}% {:>6} {:>6} {:>9} {:>12} {:>6} {:>7} {:>7}",
+        "{:<7} {:<19} {:>5}% {:>6} {:>6} {:>9} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
         row.wire.name(),
         row.fault.name(),
         row.p * 100.0,
@@ -346,6 +363,8 @@ pub fn line(row: &Row, t: &Tally) -> String {
         t.same,
         t.reported,
         t.silent_wrong,
+        t.lost,
+        t.doubled,
         t.hangs,
         t.panics,
         t.forged

@@ -62,19 +62,52 @@ pub enum Fault {
     Cut,
     /// Each tick, with probability p, the platform's end restarts: its commands in flight,
     /// its half-read frames and what it knew of the engine are lost, and for 1 to
-    /// [`MAX_BOOT`] ticks, while it boots, what is sent to it is lost too.
+    /// [`MAX_BOOT`] ticks, while it boots, what is sent to it is lost too. It keeps its ledger
+    /// of open tasks, as a host keeps its work list.
     Restart,
+    /// Each tick, with probability p, the engine's end restarts (a reset: brown-out,
+    /// watchdog, flash update): its agenda, its link and its half-read frames are lost, it
+    /// boots for 1 to [`MAX_BOOT`] ticks, and comes back with its initial state under its
+    /// next session number (a boot counter).
+    EngineRestart,
+    /// [`Fault::EngineRestart`], the engine coming back under the same session number (a
+    /// board with no counter nor RNG).
+    EngineRestartSame,
+    /// Each tick, with probability p, both directions go dead for a while drawn between
+    /// [`MIN_PARTITION`] and [`MAX_PARTITION`] ticks (log-uniform): half the liveness bound
+    /// to fifty times it.
+    Partition,
+    /// [`Fault::Partition`] shorter than the liveness bound: [`MIN_PARTITION`] up to
+    /// [`SHORT_PARTITION`] ticks (uniform), which should change no outcome.
+    ShortPartition,
+    /// The engine restarts once, early in the run; afterwards, each tick with probability p,
+    /// a frame recorded before the restart (either way) arrives again, as from a buffer that
+    /// held it, or a replay.
+    Stale,
+    /// Each tick, with probability p, a hello of another domain reaches each end (another
+    /// controller on the bus, another program on the port).
+    ForeignHello,
+    /// Each tick, with probability p, a burst of [`FLOOD`] frames reaches the engine:
+    /// heartbeats, acknowledgements of no session and damaged frames.
+    Flood,
 }
 
 impl Fault {
     /// Every kind, in the order the campaign prints them.
-    pub const ALL: [Fault; 6] = [
+    pub const ALL: [Fault; 13] = [
         Fault::Drop,
         Fault::Flip,
         Fault::Duplicate,
         Fault::Delay,
         Fault::Cut,
         Fault::Restart,
+        Fault::EngineRestart,
+        Fault::EngineRestartSame,
+        Fault::Partition,
+        Fault::ShortPartition,
+        Fault::Stale,
+        Fault::ForeignHello,
+        Fault::Flood,
     ];
 
     /// Its name on the command line and in the table.
@@ -86,6 +119,13 @@ impl Fault {
             Fault::Delay => "delay",
             Fault::Cut => "cut",
             Fault::Restart => "restart",
+            Fault::EngineRestart => "engine-restart",
+            Fault::EngineRestartSame => "engine-restart-same",
+            Fault::Partition => "partition",
+            Fault::ShortPartition => "short-partition",
+            Fault::Stale => "stale",
+            Fault::ForeignHello => "foreign-hello",
+            Fault::Flood => "flood",
         }
     }
 }
@@ -96,8 +136,25 @@ pub const MAX_DELAY: u32 = 4;
 /// The longest a cut lasts, in ticks.
 pub const MAX_CUT: u32 = 10;
 
-/// The longest a restarting platform takes to boot, in ticks.
+/// The longest a restarting end takes to boot, in ticks.
 pub const MAX_BOOT: u32 = 3;
+
+/// The shortest partition, in ticks: half the campaign's liveness bound.
+pub const MIN_PARTITION: u32 = 50;
+
+/// The longest partition, in ticks.
+pub const MAX_PARTITION: u32 = 5_000;
+
+/// The longest short partition: the liveness bound less the few ticks the ends take, after it,
+/// to hear each other again (each answers on its next tick), and a few more for the peer's
+/// window to move on.
+pub const SHORT_PARTITION: u32 = super::harness::SILENCE - 10;
+
+/// The frames of one flood.
+pub const FLOOD: usize = 40;
+
+/// The frames of each direction kept for [`Fault::Stale`] to replay.
+const HISTORY: usize = 64;
 
 /// What one send puts on the wire.
 pub trait Unit: Clone {
@@ -107,6 +164,8 @@ pub trait Unit: Clone {
     fn damage(self, fault: Fault, p: f64, rng: &mut Rng) -> Option<Self>;
     /// Hands the unit to the receiving end.
     fn deliver(self, rx: &mut VecDeque<Self::Piece>);
+    /// A unit that is no frame of ours: random bytes, a frame of no known kind.
+    fn junk(rng: &mut Rng) -> Self;
 }
 
 impl Unit for Vec<u8> {
@@ -129,6 +188,14 @@ impl Unit for Vec<u8> {
 
     fn deliver(self, rx: &mut VecDeque<u8>) {
         rx.extend(self);
+    }
+
+    fn junk(rng: &mut Rng) -> Self {
+        let mut bytes: Vec<u8> = (0..1 + rng.below(12))
+            .map(|_| 1 + rng.below(255) as u8)
+            .collect();
+        bytes.push(0);
+        bytes
     }
 }
 
@@ -153,6 +220,14 @@ impl Unit for CanFrame {
 
     fn deliver(self, rx: &mut VecDeque<CanFrame>) {
         rx.push_back(self);
+    }
+
+    fn junk(rng: &mut Rng) -> Self {
+        use embedded_can::{Frame, StandardId};
+        // Kind 0, which names no message, from any node: a stranger's traffic on the bus.
+        let id = StandardId::new(rng.below(0x80) as u16).unwrap_or(StandardId::ZERO);
+        let data: Vec<u8> = (0..rng.below(9)).map(|_| rng.below(256) as u8).collect();
+        CanFrame::new(id, &data).expect("at most 8 bytes")
     }
 }
 
@@ -191,8 +266,12 @@ pub struct Injected {
     pub duplicated: u64,
     /// Units held back.
     pub delayed: u64,
-    /// Units lost to a cut, or sent to a platform's end while it booted.
+    /// Units lost to a cut or a partition, or sent to an end while it booted.
     pub cut: u64,
+    /// Units of before [`Fault::Stale`]'s restart delivered again.
+    pub replayed: u64,
+    /// Strangers' units delivered ([`Channel::inject`]).
+    pub injected: u64,
 }
 
 /// Both directions of a wire with one kind of fault at probability `p`.
@@ -203,8 +282,14 @@ pub struct Channel<U: Unit> {
     now: u32,
     /// The first tick the wire is alive again after a cut.
     cut_until: u32,
-    /// The first tick the platform's end reads again after a restart.
-    boot_until: u32,
+    /// The first tick each end reads again after a restart.
+    boot_until: [u32; 2],
+    /// The tick [`Fault::Stale`]'s restart comes at.
+    stale_at: u32,
+    /// What each direction carried before that restart.
+    history: [Vec<U>; 2],
+    /// The ticks of partitions so far (a run's budget grows by them).
+    parted: u32,
     dirs: [Direction<U>; 2],
     injected: Injected,
 }
@@ -216,21 +301,27 @@ impl<U: Unit> Channel<U> {
             rx: VecDeque::new(),
             later: Vec::new(),
         };
+        let mut rng = Rng::new(seed);
+        let stale_at = 10 + rng.below(30);
         Channel {
             fault,
             p,
-            rng: Rng::new(seed),
+            rng,
             now: 0,
             cut_until: 0,
-            boot_until: 0,
+            boot_until: [0; 2],
+            stale_at,
+            history: [Vec::new(), Vec::new()],
+            parted: 0,
             dirs: [dir(), dir()],
             injected: Injected::default(),
         }
     }
 
-    /// Moves the wire to tick `now`: held-back units that are due arrive, and a cut or a
-    /// restart may begin. Returns whether the platform's end restarts at this tick.
-    pub fn advance(&mut self, now: u32) -> bool {
+    /// Moves the wire to tick `now`: held-back units that are due arrive, and a cut, a
+    /// partition or a restart may begin. Returns the end that restarts at this tick, if one
+    /// does.
+    pub fn advance(&mut self, now: u32) -> Option<Side> {
         self.now = now;
         for dir in &mut self.dirs {
             // In the order they were held back: a stable pass keeps the rest in order.
@@ -243,27 +334,109 @@ impl<U: Unit> Channel<U> {
                 }
             }
         }
-        let hit = matches!(self.fault, Fault::Cut | Fault::Restart) && self.rng.chance(self.p);
-        if hit && self.fault == Fault::Cut && now >= self.cut_until {
-            self.cut_until = now + 1 + self.rng.below(MAX_CUT);
+        let restarting = match self.fault {
+            Fault::Cut | Fault::Partition | Fault::ShortPartition
+                if now >= self.cut_until && self.rng.chance(self.p) =>
+            {
+                let ticks = match self.fault {
+                    Fault::Cut => 1 + self.rng.below(MAX_CUT),
+                    Fault::ShortPartition => {
+                        MIN_PARTITION + self.rng.below(SHORT_PARTITION - MIN_PARTITION + 1)
+                    }
+                    _ => {
+                        // Log-uniform: as many short partitions as long ones.
+                        let spread = (MAX_PARTITION as f64 / MIN_PARTITION as f64).ln();
+                        let u = self.rng.below(1 << 20) as f64 / (1 << 20) as f64;
+                        (MIN_PARTITION as f64 * (u * spread).exp()) as u32
+                    }
+                };
+                self.cut_until = now + ticks;
+                if self.fault != Fault::Cut {
+                    self.parted += ticks;
+                }
+                None
+            }
+            Fault::Restart => Some(Side::Platform),
+            Fault::EngineRestart | Fault::EngineRestartSame => Some(Side::Engine),
+            Fault::Stale if now == self.stale_at => {
+                self.replay();
+                return self.restart(Side::Engine);
+            }
+            Fault::Stale if now > self.stale_at && self.rng.chance(self.p) => {
+                self.replay();
+                None
+            }
+            _ => None,
+        };
+        match restarting {
+            Some(side) if self.fault != Fault::Stale && self.rng.chance(self.p) => {
+                self.restart(side)
+            }
+            _ => None,
         }
-        let restart = hit && self.fault == Fault::Restart && !self.booting();
-        if restart {
-            self.boot_until = now + 1 + self.rng.below(MAX_BOOT);
-            // What waited unread in its receive buffer is gone with it.
-            self.dirs[Side::Platform.index()].rx.clear();
-        }
-        restart
     }
 
-    /// Whether the platform's end is still booting after a restart: it neither reads nor sends.
-    pub fn booting(&self) -> bool {
-        self.now < self.boot_until
+    /// `side` restarts, unless it is booting already: what waited unread for it is gone.
+    fn restart(&mut self, side: Side) -> Option<Side> {
+        if self.booting(side) {
+            return None;
+        }
+        self.boot_until[side.index()] = self.now + 1 + self.rng.below(MAX_BOOT);
+        self.dirs[side.index()].rx.clear();
+        Some(side)
+    }
+
+    /// One unit recorded before [`Fault::Stale`]'s restart arrives again where it went.
+    fn replay(&mut self) {
+        let to = self.rng.below(2) as usize;
+        let old = &self.history[1 - to];
+        if !old.is_empty() {
+            let unit = old[self.rng.below(old.len() as u32) as usize].clone();
+            self.injected.replayed += 1;
+            unit.deliver(&mut self.dirs[to].rx);
+        }
+    }
+
+    /// Whether `side` is still booting after a restart: it neither reads nor sends.
+    pub fn booting(&self, side: Side) -> bool {
+        self.now < self.boot_until[side.index()]
+    }
+
+    /// The ticks the wire spent partitioned so far.
+    pub fn parted(&self) -> u32 {
+        self.parted
     }
 
     /// Whether units are still held back in either direction.
     pub fn holding(&self) -> bool {
         self.dirs.iter().any(|d| !d.later.is_empty())
+    }
+
+    /// Hands `unit` to `to` as it is, past every fault: a stranger's frame.
+    pub fn inject(&mut self, to: Side, unit: U) {
+        self.injected.injected += 1;
+        unit.deliver(&mut self.dirs[to.index()].rx);
+    }
+
+    /// A unit of junk for `to`, past every fault.
+    pub fn junk(&mut self, to: Side) {
+        let unit = U::junk(&mut self.rng);
+        self.inject(to, unit);
+    }
+
+    /// The fault it injects.
+    pub fn fault(&self) -> Fault {
+        self.fault
+    }
+
+    /// Whether this tick brings [`Fault::ForeignHello`]'s or [`Fault::Flood`]'s strangers.
+    pub fn strangers(&mut self) -> bool {
+        matches!(self.fault, Fault::ForeignHello | Fault::Flood) && self.rng.chance(self.p)
+    }
+
+    /// A random number from the channel's generator, for what the strangers say.
+    pub fn draw(&mut self, n: u32) -> u32 {
+        self.rng.below(n)
     }
 
     /// What was done to the traffic so far.
@@ -274,8 +447,17 @@ impl<U: Unit> Channel<U> {
     /// `from` sends `unit`; what arrives, and when, is the fault's to say.
     pub fn send(&mut self, from: Side, unit: U) {
         self.injected.units += 1;
-        let booting = from == Side::Engine && self.booting();
-        if self.now < self.cut_until || booting {
+        if self.fault == Fault::Stale && self.now < self.stale_at {
+            let h = &mut self.history[from.index()];
+            if h.len() < HISTORY {
+                h.push(unit.clone());
+            }
+        }
+        let to_side = match from {
+            Side::Engine => Side::Platform,
+            Side::Platform => Side::Engine,
+        };
+        if self.now < self.cut_until || self.booting(to_side) {
             self.injected.cut += 1;
             return;
         }
@@ -436,7 +618,7 @@ mod tests {
     #[test]
     fn a_cut_loses_what_is_sent_during_it() {
         let mut c: Channel<Vec<u8>> = Channel::new(Fault::Cut, 1.0, 1);
-        assert!(!c.advance(0));
+        assert_eq!(c.advance(0), None);
         c.send(Side::Engine, vec![1]);
         assert!(!c.ready(Side::Platform));
         assert_eq!(c.injected().cut, 1);

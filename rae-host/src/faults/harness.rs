@@ -39,6 +39,11 @@ pub const COMMAND_TIMEOUT: u32 = crate::remote::COMMAND_TIMEOUT;
 /// cuts, so a cut alone never costs the session.
 pub const SILENCE: u32 = 10 * super::channel::MAX_CUT;
 
+/// Ticks the platform's end may go without a session open before the host gives the run up,
+/// reporting the link lost (and the tasks still open: asked, not lost): three liveness bounds,
+/// so a loss renumbered and recovered from never reaches it.
+pub const GIVE_UP: u32 = 3 * SILENCE;
+
 /// Ticks a run may take before it counts as a hang: every run ends well before it, by its own
 /// end or by a loss under the liveness bound, so a hang is a defect, not a slow line.
 pub const HANG_LIMIT: u32 = 10 * SILENCE;
@@ -213,6 +218,8 @@ struct Served<D: Domain, W> {
     sim: Sim<'static, D, W>,
     running: Vec<CommandId>,
     outcomes: Vec<(D::Task, Outcome)>,
+    /// Triggers of a command it was still running.
+    doubled: u32,
 }
 
 /// A handle on the served world, so the platform's end can be rebuilt around it.
@@ -223,6 +230,9 @@ impl<D: Domain, W: World<D>> Platform<D> for Handle<D, W> {
 
     fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), ErrorKind> {
         let mut s = self.0.borrow_mut();
+        if s.running.contains(&id) {
+            s.doubled += 1;
+        }
         s.running.push(id);
         s.sim.trigger(id, command)
     }
@@ -385,6 +395,11 @@ pub struct Run {
     pub forged: u32,
     /// Ticks it took.
     pub ticks: u32,
+    /// Tasks the platform asked that never got an outcome (counted at the platform).
+    pub lost: u32,
+    /// Outcomes beyond one a task, and triggers the platform carried out for a command it
+    /// was still running (counted at the platform).
+    pub doubled: u32,
 }
 
 /// Whether `got` holds the same outcomes as `want`, in any order.
@@ -478,7 +493,7 @@ impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
 }
 
 /// Plays `case` over `M` with `fault` at probability `p`, seeded by `seed`, for at most
-/// `budget` ticks.
+/// `budget` ticks (and the ticks the wire spent partitioned).
 pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
     case: &Case<D, W>,
     fault: Fault,
@@ -493,29 +508,51 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         sim,
         running: Vec::new(),
         outcomes: Vec::new(),
+        doubled: 0,
     }));
-    let mut rae: Rae<D, 4, 16> = Rae::with_default_timeout(case.initial.clone(), COMMAND_TIMEOUT);
-    let engine_end = Tapped::<D, _>::new(M::end(&channel, Side::Engine), Side::Engine, &taps);
-    let mut link: Link<D, _, 32> = Link::new(engine_end)
-        .with_session(ENGINE_SESSION)
-        .with_retransmit(RETRANSMIT)
-        .with_silence(SILENCE);
+    let mut engine = EngineEnd::<D, M>::boot(case, &channel, &taps, ENGINE_SESSION);
     let mut watch = Watch::default();
-    let _ = link.hello();
     let platform_end =
         |taps: &Rc<Taps>| Tapped::new(M::end(&channel, Side::Platform), Side::Platform, taps);
     let mut boots = 0;
     let mut platform = PlatformEnd::boot(platform_end(&taps), &served, boots);
-    let tasks = case.script.tasks.len();
-    let mut booted = true;
-    for tick in 0..budget {
-        if channel.borrow_mut().advance(tick) {
-            restart(&served);
-            booted = false;
+    let mut down = [false; 2];
+    let mut tick = 0;
+    // The last tick the platform's end had a session open with the engine.
+    let mut opened = 0;
+    let end = loop {
+        if tick >= budget + channel.borrow().parted() {
+            break None;
         }
-        // A restarted platform's end comes back as new once it has booted.
-        let up = !channel.borrow().booting();
-        if up && !booted {
+        if platform.end.session().is_open() {
+            opened = tick;
+        }
+        if tick - opened > GIVE_UP {
+            // The host gives the run up, reporting the link lost and the tasks still open.
+            return Run {
+                verdict: Verdict::Reported,
+                stuck: None,
+                forged: taps.forged.get(),
+                ticks: tick,
+                lost: 0,
+                doubled: served.borrow().doubled,
+            };
+        }
+        match channel.borrow_mut().advance(tick) {
+            Some(Side::Platform) => {
+                restart(&served);
+                down[1] = true;
+            }
+            Some(Side::Engine) => down[0] = true,
+            None => {}
+        }
+        strangers::<D, M>(&channel, &taps);
+        // A restarted end comes back as new once it has booted.
+        let up = [
+            !channel.borrow().booting(Side::Engine),
+            !channel.borrow().booting(Side::Platform),
+        ];
+        if up[1] && down[1] {
             boots += 1;
             let kept = M::reboot(
                 &channel,
@@ -523,54 +560,173 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
                 &mut platform.end.transport().inner,
             );
             platform = platform.reboot(Tapped::new(kept, Side::Platform, &taps), boots);
-            booted = true;
+            down[1] = false;
         }
-        if up {
+        if up[0] && down[0] {
+            let number = engine.link.session().number();
+            let number = match fault {
+                Fault::EngineRestartSame => number,
+                _ => number.wrapping_add(1).max(1),
+            };
+            engine = EngineEnd::boot(case, &channel, &taps, number);
+            down[0] = false;
+        }
+        if up[1] {
             platform.read();
             platform.say();
-            if platform.end.losses() > 0 {
-                // The host gives the run up, reporting the link lost.
-                return Run {
-                    verdict: Verdict::Reported,
-                    stuck: None,
-                    forged: taps.forged.get(),
-                    ticks: tick,
-                };
-            }
         }
         watch.tick(tick);
-        rae.step(&mut link, &mut watch);
-        link.tick();
-        if up {
+        if up[0] {
+            engine.rae.step(&mut engine.link, &mut watch);
+            engine.link.tick();
+        }
+        if up[1] {
             platform.read();
         }
         let s = served.borrow();
-        let over = rae.is_idle() && s.sim.is_finished() && s.outcomes.len() >= tasks;
-        if over && !channel.borrow().holding() {
-            let reported = watch.link_failure || link.counters().silences > 0;
-            return Run {
-                verdict: verdict(&case.reference, &s.outcomes, reported),
-                stuck: None,
-                forged: taps.forged.get(),
-                ticks: tick,
-            };
+        let open = platform.end.open_tasks().count();
+        let over = engine.rae.is_idle() && s.sim.is_finished() && open == 0;
+        if over && !channel.borrow().holding() && !down.contains(&true) {
+            break Some(tick);
         }
         drop(s);
         served.borrow_mut().sim.tick();
-    }
-    let stuck = if link.peer() != Peer::Accepted {
-        Stuck::Peerless
-    } else if !rae.is_idle() {
-        Stuck::Busy
-    } else {
-        Stuck::Untold
+        tick += 1;
     };
+    let s = served.borrow();
+    let (lost, doubled) = tally_outcomes(
+        &case.script.tasks.iter().map(|t| &t.1).collect::<Vec<_>>(),
+        &s.outcomes,
+    );
+    let doubled = doubled + s.doubled;
+    let forged = taps.forged.get();
+    let Some(ticks) = end else {
+        let stuck = if engine.link.peer() != Peer::Accepted {
+            Stuck::Peerless
+        } else if !engine.rae.is_idle() {
+            Stuck::Busy
+        } else {
+            Stuck::Untold
+        };
+        return Run {
+            verdict: Verdict::Hang,
+            stuck: Some(stuck),
+            forged,
+            ticks: tick,
+            lost,
+            doubled,
+        };
+    };
+    // Told of: a command failed for the link or a timeout, a loss at either end, a restart of
+    // the engine that the platform's end noticed.
+    let reported = watch.link_failure
+        || engine.link.counters().silences > 0
+        || platform.end.losses() > 0
+        || platform.end.restarts() > 0;
     Run {
-        verdict: Verdict::Hang,
-        stuck: Some(stuck),
-        forged: taps.forged.get(),
-        ticks: budget,
+        verdict: verdict(&case.reference, &s.outcomes, reported),
+        stuck: None,
+        forged,
+        ticks,
+        lost,
+        doubled,
     }
+}
+
+/// The engine's end: its engine and its link, as a board holds them; a restart builds both
+/// anew.
+struct EngineEnd<D: WireDomain, M: Medium> {
+    rae: Rae<D, 4, 16>,
+    link: Link<D, Tapped<D, M::Transport>, 32>,
+}
+
+impl<D: WireDomain, M: Medium> EngineEnd<D, M> {
+    /// The engine booted with session number `number`, its initial state, saying hello.
+    fn boot<W>(case: &Case<D, W>, channel: &Shared<M::Unit>, taps: &Rc<Taps>, number: u16) -> Self {
+        let rae = Rae::with_default_timeout(case.initial.clone(), COMMAND_TIMEOUT);
+        let end = Tapped::<D, _>::new(M::end(channel, Side::Engine), Side::Engine, taps);
+        let mut link = Link::new(end)
+            .with_session(number)
+            .with_retransmit(RETRANSMIT)
+            .with_silence(SILENCE);
+        let _ = link.hello();
+        EngineEnd { rae, link }
+    }
+}
+
+/// The strangers of [`Fault::ForeignHello`] and [`Fault::Flood`], when they come this tick.
+fn strangers<D: WireDomain, M: Medium>(channel: &Shared<M::Unit>, taps: &Taps) {
+    let fault = channel.borrow().fault();
+    if !channel.borrow_mut().strangers() {
+        return;
+    }
+    let draw = |n| channel.borrow_mut().draw(n);
+    // Each written by a transport of its own at the other end (these faults damage nothing).
+    let say = |to: Side, m: &Message<D>| {
+        let from = match to {
+            Side::Engine => Side::Platform,
+            Side::Platform => Side::Engine,
+        };
+        let mut buf = [0u8; rae_core::wire::link::MAX_MESSAGE];
+        if let Ok(n) = m.encode(&mut buf) {
+            // Sent by a stranger, not forged on the way.
+            taps.sent[Tapped::<D, M::Transport>::index(from)]
+                .borrow_mut()
+                .insert(buf[..n].to_vec());
+        }
+        let _ = rae_core::wire::link::send(&mut M::end(channel, from), m);
+    };
+    match fault {
+        Fault::ForeignHello => {
+            for to in [Side::Engine, Side::Platform] {
+                let hello = Message::<D>::Hello {
+                    hash: D::HASH ^ (1 + draw(u32::MAX)),
+                    session: 1 + draw(65_535) as u16,
+                    peer: 0,
+                };
+                say(to, &hello);
+            }
+        }
+        _ => {
+            for k in 0..super::channel::FLOOD {
+                match k % 3 {
+                    0 => say(
+                        Side::Engine,
+                        &Message::Heartbeat {
+                            seq: draw(65_536) as u16,
+                        },
+                    ),
+                    1 => say(
+                        Side::Engine,
+                        &Message::Ack {
+                            tag: draw(8) as u8,
+                            next: draw(32) as u8,
+                        },
+                    ),
+                    _ => channel.borrow_mut().junk(Side::Engine),
+                }
+            }
+        }
+    }
+}
+
+/// Counts, against the tasks the platform asked (`asked`), those with no outcome and the
+/// outcomes beyond one a task.
+fn tally_outcomes<T: PartialEq>(asked: &[&T], got: &[(T, Outcome)]) -> (u32, u32) {
+    let mut lost = 0;
+    let mut doubled = 0;
+    let mut seen: Vec<&T> = Vec::new();
+    for t in asked {
+        if seen.contains(t) {
+            continue;
+        }
+        seen.push(t);
+        let want = asked.iter().filter(|a| *a == t).count();
+        let have = got.iter().filter(|(g, _)| g == *t).count();
+        lost += want.saturating_sub(have) as u32;
+        doubled += have.saturating_sub(want) as u32;
+    }
+    (lost, doubled)
 }
 
 /// The platform restarts: the commands it ran are gone, and no status will come for them.
