@@ -101,6 +101,44 @@ fn a_duplicated_task_frame_runs_once() {
 }
 
 #[test]
+fn a_task_asked_again_is_taken_only_if_the_engine_no_longer_has_it() {
+    let mut remote = Remote::new(0x40);
+    let mut link = link_with(&remote);
+    let task = Task::Fetch { r: R1, c: C2 };
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.next(&Message::Task(task)));
+    assert_eq!(link.poll(), Some(Input::Task(task)));
+    // Open: asked again (after a loss), it is not taken twice.
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.next(&Message::TaskAgain(task)));
+    assert_eq!(link.poll(), None, "still open, not taken again");
+    assert_eq!(link.counters().repeats, 1);
+    // Its outcome waits unacknowledged: asked again, still not taken.
+    link.report(&task, Outcome::Accomplished);
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.next(&Message::TaskAgain(task)));
+    assert_eq!(link.poll(), None, "its outcome is on its way");
+    // Once that outcome is acknowledged the task is the platform's again: a new ask is new.
+    link.transport().io().rx.extend(remote.framed(&Message::Ack {
+        tag: remote.header().tag,
+        next: 1,
+    }));
+    assert_eq!(link.poll(), None);
+    assert!(link.session().is_settled());
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.next(&Message::TaskAgain(task)));
+    assert_eq!(link.poll(), Some(Input::Task(task)));
+}
+
+#[test]
 fn an_engine_restart_mid_run_fails_its_commands_and_its_outcome_comes_in_the_new_session() {
     let old = Remote::new(0x40);
     let mut link = link_with(&old);
@@ -580,4 +618,114 @@ fn the_platforms_end_keeps_an_engine_that_opens_the_session_and_acknowledges() {
         }));
     });
     assert_eq!(lost, None);
+}
+
+/// A platform with one task to ask, which records what it is told.
+#[derive(Default)]
+struct Ledgered {
+    task: Option<Task>,
+    cancelled: Vec<CommandId>,
+    outcomes: Vec<(Task, Outcome, Option<Reason>)>,
+}
+
+impl Platform<Fetch> for Ledgered {
+    type Error = ErrorKind;
+    fn trigger(&mut self, _: CommandId, _: &Command) -> Result<(), Self::Error> {
+        Ok(())
+    }
+    fn poll(&mut self) -> Option<Input<Fetch>> {
+        self.task.take().map(Input::Task)
+    }
+    fn cancel(&mut self, id: CommandId) {
+        self.cancelled.push(id);
+    }
+    fn report(&mut self, task: &Task, outcome: Outcome) {
+        self.outcomes.push((*task, outcome, None));
+    }
+    fn report_why(&mut self, task: &Task, outcome: Outcome, why: Option<Reason>) {
+        self.outcomes.push((*task, outcome, why));
+    }
+}
+
+type LedgerEnd = rae_core::wire::endpoint::Endpoint<Fetch, Serial<Pipe>, Ledgered>;
+
+/// An endpoint (session 1) that asked `task` of an engine numbered 0x40, which triggered
+/// command 1 for it.
+fn asked(task: Task) -> (LedgerEnd, Remote) {
+    let platform = Ledgered {
+        task: Some(task),
+        ..Ledgered::default()
+    };
+    let mut end = LedgerEnd::new(Serial::new(Pipe::default()), platform);
+    let mut engine = Remote::new(0x40);
+    end.transport().io().rx.extend(engine.hello(1));
+    while end.receive().is_some() {}
+    end.forward().unwrap();
+    assert!(sent(end.transport().io())
+        .iter()
+        .any(|(_, m)| *m == Message::Task(task)));
+    end.transport().io().rx.extend(engine.next(&Message::Trigger {
+        id: CommandId(1),
+        command: Command::MoveTo { r: R1, l: LOC1 },
+    }));
+    while end.receive().is_some() {}
+    (end, engine)
+}
+
+#[test]
+fn after_an_engine_restart_the_platforms_end_cancels_the_old_commands_and_asks_the_task_again()
+{
+    let task = Task::Fetch { r: R1, c: C2 };
+    let (mut end, _) = asked(task);
+    let mut new = Remote::new(0x41);
+    end.transport().io().rx.extend(new.hello(0));
+    while end.receive().is_some() {}
+    assert_eq!(end.restarts(), 1);
+    assert_eq!(end.platform().cancelled, [CommandId(1)]);
+    end.forward().unwrap();
+    assert!(
+        sent(end.transport().io())
+            .iter()
+            .any(|(_, m)| *m == Message::TaskAgain(task)),
+        "the open task is asked again"
+    );
+    // The new engine's outcome closes it; the same outcome again (its copy sent across a
+    // loss) is dropped: one outcome a task.
+    let outcome = Message::Outcome {
+        outcome: Outcome::Accomplished,
+        task,
+        why: None,
+    };
+    end.transport().io().rx.extend(new.next(&outcome));
+    end.transport().io().rx.extend(new.next(&outcome));
+    while end.receive().is_some() {}
+    assert_eq!(
+        end.platform().outcomes,
+        [(task, Outcome::Accomplished, None)]
+    );
+    assert_eq!(end.repeats(), 1);
+    assert_eq!(end.open_tasks().count(), 0);
+}
+
+#[test]
+fn a_task_whose_engine_keeps_restarting_is_given_up_with_a_named_reason() {
+    let task = Task::Fetch { r: R1, c: C2 };
+    let (end, _) = asked(task);
+    let mut end = end.with_asks(1);
+    for number in [0x41, 0x42] {
+        end.transport().io().rx.extend(Remote::new(number).hello(0));
+        while end.receive().is_some() {}
+        end.forward().unwrap();
+    }
+    assert_eq!(end.restarts(), 2);
+    assert_eq!(
+        end.platform().outcomes,
+        [(
+            task,
+            Outcome::FailedToAccomplish,
+            Some(Reason::Restarted)
+        )],
+        "asked again once, then given up"
+    );
+    assert_eq!(end.open_tasks().count(), 0);
 }
