@@ -125,10 +125,13 @@ fn a_task_asked_again_is_taken_only_if_the_engine_no_longer_has_it() {
         .extend(remote.next(&Message::TaskAgain(task)));
     assert_eq!(link.poll(), None, "its outcome is on its way");
     // Once that outcome is acknowledged the task is the platform's again: a new ask is new.
-    link.transport().io().rx.extend(remote.framed(&Message::Ack {
-        tag: remote.header().tag,
-        next: 1,
-    }));
+    link.transport()
+        .io()
+        .rx
+        .extend(remote.framed(&Message::Ack {
+            tag: remote.header().tag,
+            next: 1,
+        }));
     assert_eq!(link.poll(), None);
     assert!(link.session().is_settled());
     link.transport()
@@ -664,17 +667,19 @@ fn asked(task: Task) -> (LedgerEnd, Remote) {
     assert!(sent(end.transport().io())
         .iter()
         .any(|(_, m)| *m == Message::Task(task)));
-    end.transport().io().rx.extend(engine.next(&Message::Trigger {
-        id: CommandId(1),
-        command: Command::MoveTo { r: R1, l: LOC1 },
-    }));
+    end.transport()
+        .io()
+        .rx
+        .extend(engine.next(&Message::Trigger {
+            id: CommandId(1),
+            command: Command::MoveTo { r: R1, l: LOC1 },
+        }));
     while end.receive().is_some() {}
     (end, engine)
 }
 
 #[test]
-fn after_an_engine_restart_the_platforms_end_cancels_the_old_commands_and_asks_the_task_again()
-{
+fn after_an_engine_restart_the_platforms_end_cancels_the_old_commands_and_asks_the_task_again() {
     let task = Task::Fetch { r: R1, c: C2 };
     let (mut end, _) = asked(task);
     let mut new = Remote::new(0x41);
@@ -720,11 +725,7 @@ fn a_task_whose_engine_keeps_restarting_is_given_up_with_a_named_reason() {
     assert_eq!(end.restarts(), 2);
     assert_eq!(
         end.platform().outcomes,
-        [(
-            task,
-            Outcome::FailedToAccomplish,
-            Some(Reason::Restarted)
-        )],
+        [(task, Outcome::FailedToAccomplish, Some(Reason::Restarted))],
         "asked again once, then given up"
     );
     assert_eq!(end.open_tasks().count(), 0);

@@ -7,6 +7,7 @@
 //! `boards/microbit` as the examples.
 #![no_std]
 
+pub mod boots;
 #[cfg(feature = "defmt")]
 pub mod defmt;
 pub mod host;
@@ -38,9 +39,10 @@ pub const SILENCE: u32 = 100;
 pub const RETRANSMIT: u32 = 1;
 
 /// Messages the link keeps for the engine between two steps: a platform says a few per 10 ms
-/// tick; past 16 the link stops acknowledging (backpressure) and the host sends them again.
-/// 16 rather than 32 keeps the micro:bit within its 6 KiB of RAM.
-pub const INBOX: usize = 16;
+/// tick; past them the link stops acknowledging (backpressure) and the host sends them again.
+/// 14 rather than 32 keeps the micro:bit within its 6 KiB of RAM (14, not 16, since a hello
+/// carries 16-bit incarnations, which grew every message the link holds by 4 bytes).
+pub const INBOX: usize = 14;
 
 /// What the live trace (feature `live`) may send a tick: 4 events, 40 bytes of messages, so
 /// the trace takes at most a third of the UART's 115,200 baud and the link keeps the rest.
@@ -96,6 +98,10 @@ pub struct Parts<B: Board + ?Sized> {
     pub clock: B::Clock,
     /// The watchdog, fed by the acting loop.
     pub watchdog: B::Watchdog,
+    /// This boot's number, where the board has a source of its own that cannot repeat (a
+    /// counter in flash, a hardware RNG); `None`: the boot counter every board keeps in RAM
+    /// across resets ([`boots`]).
+    pub incarnation: Option<u16>,
 }
 
 /// The clock as the acting loop polls it, feeding the watchdog at each poll.
@@ -152,19 +158,21 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
         mut serial,
         clock,
         mut watchdog,
+        incarnation,
     } = parts;
-    // A fresh session number: how long the host took to say its first byte, counted in polls,
-    // which differs from start to start.
+    // Wait for the host's first byte; how long it took, in polls, differs from start to start:
+    // the boot counter's start after a power cycle.
     let mut polls = 0u32;
     while !serial.read_ready().unwrap_or(true) && polls < FIRST_BYTE_POLLS {
         watchdog.feed();
         polls += 1;
     }
+    let incarnation = incarnation.unwrap_or_else(|| boots::next((polls ^ (polls >> 16)) as u16));
     // A command the platform never answers fails after COMMAND_TIMEOUT ticks, unless its
     // `action!` declares its own timeout: the engine enforces it, over any link.
     rae.set_default_timeout(Some(COMMAND_TIMEOUT));
     let mut link: Link<D, Wire<B::Serial>, INBOX> = Link::new(wire(serial))
-        .with_session((polls ^ (polls >> 8)) as u8)
+        .with_session(incarnation)
         .with_retransmit(RETRANSMIT)
         .with_silence(SILENCE);
     let mut clock = Fed { clock, watchdog };

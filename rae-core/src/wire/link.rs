@@ -108,6 +108,11 @@ pub const fn check_fits<D: WireDomain, T: Transport>() {
 /// a line that only loses a frame now and then stops the clock for no tick).
 pub const QUIET: u32 = 2;
 
+/// The most external tasks the link remembers as open (handed to the engine, no outcome yet):
+/// the stacks of the firmware's engine. One past them still runs, unguarded: asked again
+/// after a loss, it could run twice (counted in [`LinkCounters::dropped`]).
+pub const OPEN: usize = 4;
+
 /// What the link has seen go wrong, for health monitoring.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LinkCounters {
@@ -183,7 +188,7 @@ pub struct Link<
     session: Session<D, WINDOW>,
     /// The external tasks handed to the engine whose outcome it has not reported yet: a task
     /// asked again ([`Message::TaskAgain`]) that is still open is not taken twice.
-    open: Vec<D::Task, INBOX, u8>,
+    open: Vec<D::Task, OPEN, u8>,
     /// A message not for the engine that came before anyone took it (a `Sync` read while the
     /// engine polls, or one whose messages before it have not all arrived), kept for the next
     /// [`Link::pump_with`].

@@ -31,6 +31,7 @@ impl Board for Microbit {
             serial: uart::Uart::new(p.UART0),
             clock: timer::Timer0::start(p.TIMER0),
             watchdog: NoWatchdog,
+            incarnation: None,
         }
     }
 }

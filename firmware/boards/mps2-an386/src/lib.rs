@@ -65,6 +65,7 @@ impl Board for Mps2An386 {
             serial: uart::Uart0::new(),
             clock: SysTick::start(syst),
             watchdog: Cmsdk,
+            incarnation: None,
         }
     }
 }
