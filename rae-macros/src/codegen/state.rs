@@ -381,7 +381,9 @@ impl Gen<'_> {
                 pub fn build(counts: Counts, given: &[Given]) -> ::core::result::Result<State, BuildError> {
                     let mut __rae_s = State::default();
                     #(#count_checks)*
-                    for (__rae_k, g) in given.iter().enumerate() {
+                    // Under a name of its own: a parameter of the domain's may be named `given`.
+                    let __rae_given = given;
+                    for (__rae_k, g) in __rae_given.iter().enumerate() {
                         #given_body
                     }
                     #(#complete)*
@@ -446,10 +448,13 @@ impl Gen<'_> {
         };
         // An entry given before with the same arguments (for a relation, only looked for
         // when the tuple already holds, so a list without repeats is read once).
-        let hnames: Vec<Ident> = pnames.iter().map(|p| format_ident!("__rae_h_{}", p)).collect();
+        let hnames: Vec<Ident> = pnames
+            .iter()
+            .map(|p| format_ident!("__rae_h_{}", p))
+            .collect();
         let earlier = quote! {
-            if let ::core::option::Option::Some(first) = given[..__rae_k].iter().position(|h| ::core::matches!(*h, Given::#variant { #(#pnames: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
-                return ::core::result::Result::Err(BuildError::Twice { rigid: #what, first, again: __rae_k });
+            if let ::core::option::Option::Some(__rae_first) = __rae_given[..__rae_k].iter().position(|__rae_h| ::core::matches!(*__rae_h, Given::#variant { #(#pnames: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
+                return ::core::result::Result::Err(BuildError::Twice { rigid: #what, first: __rae_first, again: __rae_k });
             }
         };
         let (before, taken) = if relation {
@@ -489,7 +494,10 @@ impl Gen<'_> {
             .map(|p| format_ident!("__rae_x_{}", p.name))
             .collect();
         let fields: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
-        let hnames: Vec<Ident> = fields.iter().map(|p| format_ident!("__rae_h_{}", p)).collect();
+        let hnames: Vec<Ident> = fields
+            .iter()
+            .map(|p| format_ident!("__rae_h_{}", p))
+            .collect();
         let ptypes: Vec<&Ident> = v
             .params
             .iter()
@@ -502,7 +510,7 @@ impl Gen<'_> {
             })
             .collect();
         let mut check = quote! {
-            if true #(&& #ptypes::live(&__rae_s, #pnames))* && !given.iter().any(|h| ::core::matches!(*h, Given::#variant { #(#fields: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
+            if true #(&& #ptypes::live(&__rae_s, #pnames))* && !__rae_given.iter().any(|__rae_h| ::core::matches!(*__rae_h, Given::#variant { #(#fields: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
                 return ::core::result::Result::Err(BuildError::Missing { rigid: #what, args: [#(#shown),*] });
             }
         };
