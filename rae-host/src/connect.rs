@@ -228,6 +228,13 @@ impl<W: Write> Carry for Watch<'_, W> {
                 Some(Ok(bytes)) => match Message::<Fetch>::decode(bytes) {
                     Ok(m) => {
                         watched.messages += 1;
+                        // A hello naming its peer gives the session's key, which the frames
+                        // of the session are bound to: read them too.
+                        if let Message::Hello { session, peer, .. } = m {
+                            if peer != 0 {
+                                transport.bind(rae_core::wire::session::key(session, peer));
+                            }
+                        }
                         describe(&m)
                     }
                     Err(e) => {

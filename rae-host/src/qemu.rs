@@ -168,6 +168,18 @@ impl<T: Transport> Transport for Tap<'_, T> {
         self.inner.send(message)
     }
 
+    fn bind(&mut self, key: u16) {
+        self.inner.bind(key);
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.inner.send_bound(message)
+    }
+
+    fn bound(&self) -> bool {
+        self.inner.bound()
+    }
+
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
         let got = self.inner.receive()?;
         match &got {

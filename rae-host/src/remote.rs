@@ -124,18 +124,41 @@ impl<T: Transport> Transport for Paced<T> {
     const MAX_MESSAGE: usize = T::MAX_MESSAGE;
 
     fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.paced(message, |t, m| t.send(m))
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.inner.receive()
+    }
+
+    fn bind(&mut self, key: u16) {
+        self.inner.bind(key);
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.paced(message, |t, m| t.send_bound(m))
+    }
+
+    fn bound(&self) -> bool {
+        self.inner.bound()
+    }
+}
+
+impl<T: Transport> Paced<T> {
+    /// Sends `message` through `send` unless the same bytes went out within [`PACE`].
+    fn paced(
+        &mut self,
+        message: &[u8],
+        send: impl FnOnce(&mut T, &[u8]) -> Result<(), ErrorKind>,
+    ) -> Result<(), ErrorKind> {
         let now = Instant::now();
         self.said.retain(|(_, at)| now.duration_since(*at) < PACE);
         if self.said.iter().any(|(m, _)| m == message) {
             return Ok(());
         }
-        self.inner.send(message)?;
+        send(&mut self.inner, message)?;
         self.said.push((message.to_vec(), now));
         Ok(())
-    }
-
-    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
-        self.inner.receive()
     }
 }
 

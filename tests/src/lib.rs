@@ -104,3 +104,33 @@ pub fn qemu_here() -> bool {
     eprintln!("skipped: {} is not installed", qemu::QEMU);
     false
 }
+
+/// The payloads of the serial frames in `bytes`, each checked unbound or bound to the key of
+/// a session between an end numbered 1 or 2 and one numbered up to 0x200 (the tests' numbers):
+/// what a test reads of what an end sent, whichever session it was in.
+pub fn payloads(bytes: &[u8]) -> Vec<Vec<u8>> {
+    use rae_core::wire::frame::{Accumulator, Feed};
+    use rae_core::wire::session::key;
+    let keys = core::iter::once(0).chain(
+        [1u16, 2]
+            .into_iter()
+            .flat_map(|a| (1..=0x200u16).map(move |b| key(a, b))),
+    );
+    let keys: Vec<u16> = keys.collect();
+    let mut out = Vec::new();
+    for frame in bytes.split_inclusive(|b| *b == 0) {
+        for &k in &keys {
+            let mut acc: Accumulator<64> = Accumulator::new();
+            acc.bind(k);
+            let got = frame.iter().find_map(|&b| match acc.feed(b) {
+                Feed::Frame(p) => Some(p.to_vec()),
+                _ => None,
+            });
+            if let Some(p) = got {
+                out.push(p);
+                break;
+            }
+        }
+    }
+    out
+}

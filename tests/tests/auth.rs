@@ -66,6 +66,21 @@ fn signed(end: &mut Secure, m: &Message<Fetch>) -> Vec<u8> {
 fn bare_with(header: Header, m: &Message<Fetch>) -> Vec<u8> {
     let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
     let len = m.encode_with(header, &mut raw).unwrap();
+    // Bound to the session's key, as a forger who saw both hellos computes it.
+    let key = if m.is_session() {
+        session::key(ENGINE_SESSION, PLATFORM_SESSION)
+    } else {
+        0
+    };
+    let n = frame::encode_bound(&raw[..len], key, &mut out).unwrap();
+    out[..n].to_vec()
+}
+
+/// [`bare_with`], the frame bound to no key: as it reaches an authenticated end, whose frames
+/// the MAC binds, not the frame check.
+fn unkeyed_with(header: Header, m: &Message<Fetch>) -> Vec<u8> {
+    let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
+    let len = m.encode_with(header, &mut raw).unwrap();
     let n = frame::encode(&raw[..len], &mut out).unwrap();
     out[..n].to_vec()
 }
@@ -209,7 +224,7 @@ fn with_the_mac_a_forged_frame_is_dropped_and_counted() {
             .inner()
             .io()
             .rx
-            .extend(bare_with(header, &m));
+            .extend(unkeyed_with(header, &m));
         assert_eq!(link.poll(), None, "{what}");
         assert_eq!(link.transport().counters().forged, 2, "{what}");
         assert_eq!(link.counters().corrupt, 2, "{what}");
@@ -793,7 +808,7 @@ fn the_platform_takes_no_forged_trigger_either() {
     line.rx.extend(signed(&mut real, &engine_hello));
     line.rx
         .extend(signed_with(&mut engine(WRONG), first, &trigger));
-    line.rx.extend(bare_with(first, &trigger));
+    line.rx.extend(unkeyed_with(first, &trigger));
     line.rx.extend(signed_with(&mut real, first, &trigger));
     let secure = Authenticated::new(
         Serial::new(line),

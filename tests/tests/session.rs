@@ -4,7 +4,7 @@
 
 use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Task, C2, LOC1, R1};
-use rae_core::wire::frame::{self, Accumulator, Feed};
+use rae_core::wire::frame;
 use rae_core::wire::link::{Link, Peer};
 use rae_core::wire::serial::Serial;
 use rae_core::wire::{kind, session, Dropped, Header, Message, Transport};
@@ -42,7 +42,12 @@ impl Remote {
     fn framed(&self, m: &Message<Fetch>) -> Vec<u8> {
         let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
         let len = m.encode_with(self.header(), &mut raw).unwrap();
-        let n = frame::encode(&raw[..len], &mut out).unwrap();
+        let key = if m.is_session() {
+            session::key(1, self.session)
+        } else {
+            0
+        };
+        let n = frame::encode_bound(&raw[..len], key, &mut out).unwrap();
         out[..n].to_vec()
     }
 
@@ -57,14 +62,10 @@ impl Remote {
 /// Every message the link wrote since the last call, with its header.
 fn sent(pipe: &mut Pipe) -> Vec<(Option<Header>, Message<Fetch>)> {
     let bytes = std::mem::take(&mut pipe.tx);
-    let mut acc: Accumulator<64> = Accumulator::new();
-    let mut out = Vec::new();
-    for b in bytes {
-        if let Feed::Frame(p) = acc.feed(b) {
-            out.push(Message::decode_with(p).unwrap());
-        }
-    }
-    out
+    rae_tests::payloads(&bytes)
+        .iter()
+        .map(|p| Message::decode_with(p).unwrap())
+        .collect()
 }
 
 type PipeLink = Link<Fetch, Serial<Pipe>>;
@@ -180,7 +181,11 @@ fn an_engine_restart_mid_run_fails_its_commands_and_its_outcome_comes_in_the_new
     });
     link.transport().io().rx.extend(late);
     assert_eq!(link.poll(), None);
-    assert_eq!(link.counters().stale, 1);
+    assert_eq!(
+        link.counters().corrupt,
+        1,
+        "bound to the old session's key, it fails the new one's check"
+    );
     // The outcome was never acknowledged: it is sent again, numbered in the new session; the
     // trigger of the old session is not.
     link.tick();
@@ -606,7 +611,11 @@ fn the_platforms_end_reports_a_session_that_cannot_be_opened_though_the_engine_t
 fn the_platforms_end_keeps_an_engine_that_opens_the_session_and_acknowledges() {
     // Session 1's hello naming the platform's 0x40, then an acknowledgement of all every tick.
     let lost = platform_lost_at(|tick, io| {
-        let engine = Remote { session: 1, seq: 0 };
+        // Framed in the session of 1 and 0x40 (a key is the same from either end).
+        let engine = Remote {
+            session: 0x40,
+            seq: 0,
+        };
         let hello = engine.framed(&Message::Hello {
             hash: <Fetch as Domain>::HASH,
             session: 1,
@@ -729,4 +738,48 @@ fn a_task_whose_engine_keeps_restarting_is_given_up_with_a_named_reason() {
         "asked again once, then given up"
     );
     assert_eq!(end.open_tasks().count(), 0);
+}
+
+/// Frames of an earlier session, replayed or come late, against a link in a later one: each
+/// try takes a session between the link's number 1 and a random earlier number of the peer's,
+/// frames a task numbered as the link expects next (the worst case: only the session tells it
+/// apart), and feeds it to a link now in session with another number. Over serial the frame's
+/// check is bound to the session's key, so none is taken. `RAE_STALE_TRIES` sets the tries
+/// (10^6 unless set). Beside the count, how many carried the link's own session tag, which is
+/// all that guards a transport with no check of its own (CAN).
+#[test]
+fn stale_frames_of_an_earlier_session_are_never_taken() {
+    let tries: u32 = std::env::var("RAE_STALE_TRIES")
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(1_000_000);
+    let now = Remote::new(0x4242);
+    let mut link = link_with(&now);
+    let task = Task::Fetch { r: R1, c: C2 };
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    let (mut taken, mut same_tag) = (0, 0);
+    for _ in 0..tries {
+        // xorshift64: a spread of earlier numbers, the one before included.
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let earlier = match x % 4 {
+            0 => 0x4241,
+            _ => (x >> 16) as u16 | 1,
+        };
+        if earlier == 0x4242 {
+            continue;
+        }
+        let mut old = Remote::new(earlier);
+        old.seq = link.session().next_rx();
+        same_tag += u32::from(old.header().tag == link.session().tag());
+        link.transport()
+            .io()
+            .rx
+            .extend(old.framed(&Message::Task(task)));
+        taken += u32::from(link.poll().is_some());
+    }
+    println!("stale frames taken: {taken} of {tries} ({same_tag} with the session's tag)");
+    assert_eq!(taken, 0);
+    assert_eq!(link.peer(), Peer::Accepted, "nor did they cut the session");
 }

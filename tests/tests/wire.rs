@@ -189,10 +189,9 @@ fn frames_survive_noise_and_bad_frames_are_dropped() {
 
 fn sent(pipe: &mut Pipe) -> Vec<Message<Fetch>> {
     let bytes = std::mem::take(&mut pipe.tx);
-    let mut acc: Accumulator<64> = Accumulator::new();
-    feed_all(&mut acc, &bytes)
-        .into_iter()
-        .map(|f| Message::decode(&f.unwrap()).unwrap())
+    rae_tests::payloads(&bytes)
+        .iter()
+        .map(|p| Message::decode(p).unwrap())
         .collect()
 }
 
@@ -230,7 +229,12 @@ impl Remote {
         }
         let (mut raw, mut out) = ([0u8; 64], [0u8; 64]);
         let len = m.encode_with(header, &mut raw).unwrap();
-        let n = frame::encode(&raw[..len], &mut out).unwrap();
+        let key = if m.is_session() {
+            session::key(1, self.session)
+        } else {
+            0
+        };
+        let n = frame::encode_bound(&raw[..len], key, &mut out).unwrap();
         out[..n].to_vec()
     }
 }
@@ -334,10 +338,13 @@ fn an_outcome_is_repeated_until_acknowledged() {
         }),
         "{again:?}"
     );
-    link.transport().io().rx.extend(framed(&Message::Ack {
-        tag: session::tag(1, 0x40),
-        next: 1,
-    }));
+    link.transport()
+        .io()
+        .rx
+        .extend(Remote::new(0x40).framed(&Message::Ack {
+            tag: session::tag(1, 0x40),
+            next: 1,
+        }));
     assert_eq!(link.poll(), None);
     link.tick();
     assert!(!sent(link.transport().io())
@@ -681,10 +688,13 @@ fn a_silent_peer_is_lost_in_time_and_its_commands_fail_with_a_named_reason() {
     // The peer's acknowledgement of the trigger at the second tick puts the limit off.
     link.tick();
     link.tick();
-    link.transport().io().rx.extend(framed(&Message::Ack {
-        tag: session::tag(1, 0x40),
-        next: 1,
-    }));
+    link.transport()
+        .io()
+        .rx
+        .extend(Remote::new(0x40).framed(&Message::Ack {
+            tag: session::tag(1, 0x40),
+            next: 1,
+        }));
     assert_eq!(link.poll(), None);
     link.tick();
     link.tick();

@@ -40,9 +40,10 @@ pub const RETRANSMIT: u32 = 1;
 
 /// Messages the link keeps for the engine between two steps: a platform says a few per 10 ms
 /// tick; past them the link stops acknowledging (backpressure) and the host sends them again.
-/// 14 rather than 32 keeps the micro:bit within its 6 KiB of RAM (14, not 16, since a hello
-/// carries 16-bit incarnations, which grew every message the link holds by 4 bytes).
-pub const INBOX: usize = 14;
+/// 12 rather than 32 keeps the micro:bit within its 6 KiB of RAM (12, not 16, since a hello
+/// carries 16-bit incarnations, which grew every message the link holds by 4 bytes, and the
+/// session key the frames are bound to took a little more stack).
+pub const INBOX: usize = 12;
 
 /// What the live trace (feature `live`) may send a tick: 4 events, 40 bytes of messages, so
 /// the trace takes at most a third of the UART's 115,200 baud and the link keeps the rest.

@@ -154,6 +154,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// The endpoint with session number `session` (fresh at each start; 0 is taken as 1).
     pub fn with_session(mut self, session: Incarnation) -> Self {
         self.session = Session::new(session);
+        self.transport.bind(self.session.key());
         self
     }
 
@@ -283,6 +284,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         if self.session.lapsed(self.now, self.silence) {
             self.losses = self.losses.saturating_add(1);
             self.session.lose(self.now);
+            self.transport.bind(self.session.key());
             self.resync();
         }
         if self.session.resend_due(self.now, retransmit) {
@@ -395,6 +397,11 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     }
 
     fn handle(&mut self, header: Option<Header>, m: Message<D>) -> Option<Event<D>> {
+        if m.is_session() && !self.transport.bound() {
+            // Checked under no key or another: of another session, or of none.
+            self.repeats = self.repeats.saturating_add(1);
+            return None;
+        }
         if let Some(h) = header {
             if self.session.arrival(h) != Arrival::Next {
                 return None;
@@ -408,6 +415,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 peer,
             } => {
                 let greeting = self.session.on_hello(hash, session, peer, self.now);
+                self.transport.bind(self.session.key());
                 if greeting.restarted {
                     self.restarts += 1;
                 }

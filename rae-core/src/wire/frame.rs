@@ -131,6 +131,23 @@ pub(crate) mod check {
         c ^ XOROUT
     };
 
+    /// What the check of a payload followed by its own check XORed with `key` finishes to:
+    /// [`GOOD`] XORed with the register after the bits of `key` from zero (CRCs are linear).
+    /// A frame bound to a session ([`super::encode_bound`]) checks to this, not to [`GOOD`],
+    /// so a frame bound to another key fails the check: the key costs no byte on the wire.
+    pub const fn residue(key: u16) -> u16 {
+        let (mut c, mut k) = (0u16, 0);
+        while k < 16 {
+            c = if (c ^ (key << k)) & 0x8000 != 0 {
+                (c << 1) ^ POLY
+            } else {
+                c << 1
+            };
+            k += 1;
+        }
+        GOOD ^ c
+    }
+
     /// The check of `bytes`.
     pub fn checksum(bytes: &[u8]) -> u16 {
         let mut c = Running::new();
@@ -143,6 +160,19 @@ pub(crate) mod check {
     #[cfg(test)]
     mod tests {
         use super::*;
+
+        /// Every key has its own residue (exhaustively): a frame bound to one key never checks
+        /// under another, whatever the payload.
+        #[test]
+        fn every_key_checks_to_its_own_residue() {
+            let mut seen = std::vec![false; 1 << 16];
+            for key in 0..=u16::MAX {
+                let r = residue(key) as usize;
+                assert!(!seen[r], "key {key:#x} shares its residue");
+                seen[r] = true;
+            }
+            assert_eq!(residue(0), GOOD);
+        }
 
         /// The nibble table (feature `small-crc`) computes the byte table's check: every byte
         /// from a spread of registers.
@@ -195,7 +225,11 @@ pub const fn max_frame<D: WireDomain>() -> usize {
 /// that ends the frame has no empty block after it): its encoder, with its states and its
 /// deferred skip, took 140 bytes more of the micro:bit's flash (door 15,136 B against 14,996).
 pub fn encode(payload: &[u8], out: &mut [u8]) -> Result<usize, Full> {
-    let crc = check::checksum(payload).to_be_bytes();
+    encode_with(payload, 0, out)
+}
+
+fn encode_with(payload: &[u8], key: u16, out: &mut [u8]) -> Result<usize, Full> {
+    let crc = (check::checksum(payload) ^ key).to_be_bytes();
     // The current block's code byte goes at `code_at`, once the block ends; `n` is where the
     // next byte goes; `code` is one more than the block's bytes so far.
     let (mut code_at, mut n, mut code) = (0, 1, 1u8);
@@ -226,6 +260,13 @@ pub fn encode(payload: &[u8], out: &mut [u8]) -> Result<usize, Full> {
     };
     *out.get_mut(len).ok_or(Full)? = 0;
     Ok(len + DELIMITER_SIZE)
+}
+
+/// [`encode`], the frame bound to the session key `key`: its check XORed with the key, so only
+/// a receiver bound to the same key ([`Accumulator::bind`]) takes it as bound. Key 0 is no
+/// binding.
+pub fn encode_bound(payload: &[u8], key: u16, out: &mut [u8]) -> Result<usize, Full> {
+    encode_with(payload, key, out)
 }
 
 /// Why a frame was dropped.
@@ -265,6 +306,10 @@ pub struct Accumulator<const N: usize> {
     zero: bool,
     /// Check of the bytes stored so far.
     crc: check::Running,
+    /// What a frame bound to this end's session key checks to ([`check::residue`]).
+    bound: u16,
+    /// Whether the last frame checked under the session key (and not only unbound).
+    last_bound: bool,
 }
 
 impl<const N: usize> Default for Accumulator<N> {
@@ -282,7 +327,22 @@ impl<const N: usize> Accumulator<N> {
             end: 0,
             zero: false,
             crc: check::Running::new(),
+            bound: check::GOOD,
+            last_bound: true,
         }
+    }
+
+    /// Checks frames against the session key `key` too (0: none): a frame then checks as
+    /// unbound (a hello, a heartbeat) or bound to this key ([`Accumulator::bound`]); a frame
+    /// bound to another key fails the check.
+    pub fn bind(&mut self, key: u16) {
+        self.bound = check::residue(key);
+    }
+
+    /// Whether the last frame handed back was bound to the session key (with no key, every
+    /// frame is).
+    pub fn bound(&self) -> bool {
+        self.last_bound
     }
 
     /// Feeds one byte of the stream.
@@ -335,9 +395,10 @@ impl<const N: usize> Accumulator<N> {
             Feed::Dropped(FrameError::Cobs)
         } else if n <= CHECK_SIZE {
             Feed::Dropped(FrameError::Truncated)
-        } else if crc != check::GOOD {
+        } else if crc != check::GOOD && crc != self.bound {
             Feed::Dropped(FrameError::Crc)
         } else {
+            self.last_bound = crc == self.bound;
             // `n` is at most `N` (a longer frame is skipped): the minimum only tells the
             // compiler so, which keeps a panic path out of the firmware.
             let (payload, _) = self.buf.split_at(n.min(N) - CHECK_SIZE);
@@ -356,6 +417,35 @@ mod tests {
     /// The frame's COBS is the `cobs` crate's, byte for byte: payloads of every length up to
     /// 600 bytes, dense (no zero, so blocks of 254 end inside and at the end of the frame),
     /// sparse and all zeros, into buffers just large enough and one byte short.
+    #[test]
+    fn a_bound_frame_checks_only_under_its_key() {
+        let payload = [5u8, 0xA1, 3, 0, 9];
+        for (sent, bound) in [(0u16, 0u16), (0x1234, 0x1234), (0x1234, 0x1235), (7, 0)] {
+            let mut out = [0u8; 16];
+            let n = super::encode_bound(&payload, sent, &mut out).unwrap();
+            let mut acc: super::Accumulator<16> = super::Accumulator::new();
+            acc.bind(bound);
+            let mut got = None;
+            for &b in &out[..n] {
+                if let super::Feed::Frame(p) = acc.feed(b) {
+                    got = Some(p.to_vec());
+                }
+            }
+            match (sent, bound) {
+                // Unbound frames check under any key, as unbound.
+                (0, _) => {
+                    assert_eq!(got.as_deref(), Some(&payload[..]));
+                    assert_eq!(acc.bound(), bound == 0);
+                }
+                (s, b) if s == b => {
+                    assert_eq!(got.as_deref(), Some(&payload[..]));
+                    assert!(acc.bound());
+                }
+                _ => assert_eq!(got, None, "a frame bound to {sent:#x} under {bound:#x}"),
+            }
+        }
+    }
+
     #[test]
     fn frames_are_the_cobs_crates_encoding() {
         let mut seed: u32 = 0x9E37_79B9;

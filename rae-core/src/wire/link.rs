@@ -46,6 +46,25 @@ pub trait Transport {
     /// The bytes of the next message received, if one is complete; `Err` says what was dropped
     /// instead. `None` when nothing more is waiting.
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>>;
+
+    /// Binds what is sent with [`Transport::send_bound`] and checked on receipt to the session
+    /// key `key` (0: none), where the transport has a check to fold it into (serial frames: no
+    /// byte more). A transport without one (CAN, whose check is the bus's) ignores it and
+    /// relies on the message's session tag alone.
+    fn bind(&mut self, key: u16) {
+        let _ = key;
+    }
+
+    /// Sends one encoded message bound to the session key ([`Transport::bind`]).
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.send(message)
+    }
+
+    /// Whether the message last received was bound to the session key; `true` where the
+    /// transport binds nothing.
+    fn bound(&self) -> bool {
+        true
+    }
 }
 
 /// Encodes `message` once and sends it over `transport` (a sequenced one with a zero header).
@@ -66,7 +85,12 @@ pub fn send_with<D: WireDomain, T: Transport>(
     let n = message
         .encode_with(header, &mut buf)
         .map_err(|_| ErrorKind::Other)?;
-    transport.send(buf.get(..n).ok_or(ErrorKind::Other)?)
+    let bytes = buf.get(..n).ok_or(ErrorKind::Other)?;
+    if message.is_session() {
+        transport.send_bound(bytes)
+    } else {
+        transport.send(bytes)
+    }
 }
 
 /// The next message `transport` received, decoded; `None` when nothing more is waiting.
@@ -238,6 +262,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     pub fn with_session(mut self, session: crate::wire::session::Incarnation) -> Self {
         self.session = Session::new(session);
         self.session.wait_from(self.now);
+        self.transport.bind(self.session.key());
         self
     }
 
@@ -356,6 +381,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         if self.peer() == Peer::Accepted && self.session.lapsed(self.now, self.silence) {
             self.counters.silences += 1;
             self.session.lose(self.now);
+            self.transport.bind(self.session.key());
         }
         if self.peer() != Peer::Accepted {
             // Also those the inbox had no room for at the loss itself.
@@ -470,9 +496,15 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 // Renumbered: the platform's end cancels what this end had in flight.
                 self.fail_flight(Reason::LinkLost);
             }
+            self.transport.bind(self.session.key());
             if greeting.answer {
                 let _ = self.hello();
             }
+            return None;
+        }
+        if m.is_session() && !self.transport.bound() {
+            // Checked under no key or another: of another session, or of none.
+            self.counters.stale += 1;
             return None;
         }
         if self.peer() != Peer::Accepted {

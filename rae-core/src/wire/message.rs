@@ -365,6 +365,15 @@ messages! {
     TRACE = 13 => Trace(event: crate::wire::live::Live<D>),
 }
 
+impl<D: WireDomain> Message<D> {
+    /// Whether the message belongs to a session, so it is bound to the session's key on the
+    /// wire ([`crate::wire::Transport::bind`]) and refused when it is not: a sequenced one or
+    /// an acknowledgement. Hellos, heartbeats, syncs and trace events are not.
+    pub fn is_session(&self) -> bool {
+        matches!(self, Message::Ack { .. }) || self.is_sequenced()
+    }
+}
+
 impl<D: Domain> Message<D> {
     /// Whether the message is still true after the session is renumbered, so it is sent again
     /// under new numbers: an outcome, a fact, a control or a deadline (about a task, not a

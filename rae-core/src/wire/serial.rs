@@ -10,6 +10,8 @@ use embedded_io::{Read, ReadReady, Write};
 pub struct Serial<IO, const N: usize = 32> {
     io: IO,
     acc: Accumulator<N>,
+    /// The session key frames are bound to ([`Transport::bind`]).
+    key: u16,
 }
 
 impl<IO, const N: usize> Serial<IO, N> {
@@ -18,6 +20,7 @@ impl<IO, const N: usize> Serial<IO, N> {
         Serial {
             io,
             acc: Accumulator::new(),
+            key: 0,
         }
     }
 
@@ -27,16 +30,36 @@ impl<IO, const N: usize> Serial<IO, N> {
     }
 }
 
-impl<IO: Read + ReadReady + Write, const N: usize> Transport for Serial<IO, N> {
-    const MAX_MESSAGE: usize = frame::payload_room(N);
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+impl<IO: Write, const N: usize> Serial<IO, N> {
+    /// Frames `message` bound to `key` (0: none) and writes it.
+    fn write(&mut self, message: &[u8], key: u16) -> Result<(), ErrorKind> {
         let mut out = [0u8; N];
-        let n = frame::encode(message, &mut out).map_err(|_| ErrorKind::Other)?;
+        let n = frame::encode_bound(message, key, &mut out).map_err(|_| ErrorKind::Other)?;
         self.io
             .write_all(out.get(..n).ok_or(ErrorKind::Other)?)
             .map_err(|_| ErrorKind::Link)?;
         self.io.flush().map_err(|_| ErrorKind::Link)
+    }
+}
+
+impl<IO: Read + ReadReady + Write, const N: usize> Transport for Serial<IO, N> {
+    const MAX_MESSAGE: usize = frame::payload_room(N);
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.write(message, 0)
+    }
+
+    fn bind(&mut self, key: u16) {
+        self.key = key;
+        self.acc.bind(key);
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.write(message, self.key)
+    }
+
+    fn bound(&self) -> bool {
+        self.acc.bound()
     }
 
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {

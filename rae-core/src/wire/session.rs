@@ -69,6 +69,21 @@ pub fn tag(a: Incarnation, b: Incarnation) -> u8 {
 /// (its hello names no peer, which renumbers the session: [`Greeting::lost`]).
 pub type Incarnation = u16;
 
+/// The key of the session between ends numbered `a` and `b` (in either order; see
+/// [`Session::key`]).
+pub fn key(a: Incarnation, b: Incarnation) -> u16 {
+    // Two ends of the same number would XOR to 0, which means "none".
+    (mix(a) ^ mix(b)).max(1)
+}
+
+/// A bijection of the 16-bit numbers that spreads neighbours apart: an odd multiplier and a
+/// shift, each invertible.
+fn mix(n: Incarnation) -> u16 {
+    let n = n.wrapping_mul(0x9E37);
+    let n = n ^ (n >> 7);
+    n.wrapping_mul(0x2C1B)
+}
+
 /// The number after `n`, never 0: the session an end opens after losing its peer.
 fn next(n: Incarnation) -> Incarnation {
     n.wrapping_add(1).max(1)
@@ -231,6 +246,18 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     /// tags for 7 restarts in a row.
     pub fn tag(&self) -> u8 {
         tag(self.mine, self.theirs)
+    }
+
+    /// The session's key, which frames of the session are bound to where the transport has a
+    /// check to fold it into ([`crate::wire::Transport::bind`]): both numbers, each mixed by
+    /// a bijection, XORed, so both ends compute the same key and a change of either number
+    /// always changes it (a frame of an earlier session then fails the check); 0 while no peer
+    /// is known.
+    pub fn key(&self) -> u16 {
+        if self.theirs == 0 {
+            return 0;
+        }
+        key(self.mine, self.theirs)
     }
 
     /// This end's hello. While the peer is not accepted (never heard, or lost to silence) it
@@ -474,5 +501,30 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     /// The messages awaiting acknowledgement, oldest first.
     pub fn pending(&self) -> impl Iterator<Item = &Message<D>> {
         self.window.iter().map(|(_, m)| m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The mixer is a bijection (exhaustively), so a change of either end's number always
+    /// changes the session's key.
+    #[test]
+    fn the_key_changes_with_either_number() {
+        let mut seen = std::vec![false; 1 << 16];
+        for n in 0..=u16::MAX {
+            let m = mix(n) as usize;
+            assert!(!seen[m], "{n:#x}");
+            seen[m] = true;
+        }
+    }
+
+    #[test]
+    fn numbers_compare_as_serial_numbers() {
+        assert!(newer(2, 1));
+        assert!(!newer(1, 2));
+        assert!(newer(1, u16::MAX), "past the wrap");
+        assert!(!newer(5, 5));
     }
 }

@@ -181,6 +181,13 @@ impl<D, T> Tapped<D, T> {
         }
     }
 
+    /// Records `message` as sent by this end.
+    fn tap(&self, message: &[u8]) {
+        self.taps.sent[Self::index(self.side)]
+            .borrow_mut()
+            .insert(message.to_vec());
+    }
+
     fn index(side: Side) -> usize {
         match side {
             Side::Engine => 0,
@@ -193,10 +200,21 @@ impl<D: WireDomain, T: Transport> Transport for Tapped<D, T> {
     const MAX_MESSAGE: usize = T::MAX_MESSAGE;
 
     fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.taps.sent[Self::index(self.side)]
-            .borrow_mut()
-            .insert(message.to_vec());
+        self.tap(message);
         self.inner.send(message)
+    }
+
+    fn bind(&mut self, key: u16) {
+        self.inner.bind(key);
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.tap(message);
+        self.inner.send_bound(message)
+    }
+
+    fn bound(&self) -> bool {
+        self.inner.bound()
     }
 
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
