@@ -44,6 +44,15 @@ pub const SILENCE: u32 = 10 * super::channel::MAX_CUT;
 /// so a loss renumbered and recovered from never reaches it.
 pub const GIVE_UP: u32 = 3 * SILENCE;
 
+/// Losses of the engine (the platform's end heard nothing of the session for the liveness
+/// bound) after which the host gives the run up, reporting the link lost and the tasks still
+/// open (asked, not lost): past the bound, a reported failure. The session itself recovers
+/// (both ends renumber), which is what an engine's restart, with a new number or its old one,
+/// needs; but a line that went quiet that long is the host's to report, and one that loses
+/// the session again and again (at 20% byte loss with the MAC's longer frames) would keep a
+/// run waiting past any budget.
+pub const GIVE_UP_LOSSES: u32 = 1;
+
 /// Ticks a run may take before it counts as a hang: every run ends well before it, by its own
 /// end or by a loss under the liveness bound, so a hang is a defect, not a slow line.
 pub const HANG_LIMIT: u32 = 10 * SILENCE;
@@ -545,7 +554,7 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         if platform.end.session().is_open() {
             opened = tick;
         }
-        if tick - opened > GIVE_UP {
+        if tick - opened > GIVE_UP || platform.end.losses() >= GIVE_UP_LOSSES {
             // The host gives the run up, reporting the link lost and the tasks still open.
             return Run {
                 verdict: Verdict::Reported,
