@@ -9,12 +9,12 @@ pub mod port;
 #[cfg(all(feature = "socketcan", target_os = "linux"))]
 pub mod socketcan;
 
-use crate::remote::{serve, serve_free, WireReport};
+use crate::remote::{serve_free_scenario, serve_scenario, WireReport};
 use domains::fetch::sim::Scenario;
-use domains::fetch::Domain as Fetch;
 use place::Where;
 use port::{Carry, Closed, Options};
-use rae_core::wire::{Message, Transport};
+use rae_core::acting::sim::World;
+use rae_core::wire::{Message, Transport, WireDomain};
 use std::io::{self, Write};
 use std::net::TcpStream;
 use std::time::{Duration, Instant};
@@ -139,22 +139,32 @@ pub fn connect(addr: &str, patience: Duration) -> io::Result<TcpStream> {
     Ok(socket)
 }
 
-/// Plays `scenario` as the platform of the engine at `place`, in lockstep (or in real time for
-/// a `free`-running one), and returns what crossed the wire.
+/// Plays the fetch `scenario` as the platform of the engine at `place` ([`platform_for`]).
 pub fn platform(
     place: &Where,
     scenario: &Scenario,
     options: &Options,
     free: bool,
 ) -> io::Result<WireReport> {
-    struct Play<'a>(&'a Scenario, bool);
-    impl Carry for Play<'_> {
+    platform_for(place, &crate::scenario::fetch(scenario), options, free)
+}
+
+/// Plays `scenario` of any domain as the platform of the engine at `place`, in lockstep (or in
+/// real time for a `free`-running one), and returns what crossed the wire.
+pub fn platform_for<D: WireDomain, W: World<D> + Clone>(
+    place: &Where,
+    scenario: &crate::scenario::Scenario<D, W>,
+    options: &Options,
+    free: bool,
+) -> io::Result<WireReport> {
+    struct Play<'a, D: WireDomain, W>(&'a crate::scenario::Scenario<D, W>, bool);
+    impl<D: WireDomain, W: World<D> + Clone> Carry for Play<'_, D, W> {
         type Output = io::Result<WireReport>;
         fn carry<T: Transport>(self, transport: T) -> Self::Output {
             if self.1 {
-                serve_free(transport, self.0, 1000)
+                serve_free_scenario(transport, self.0, 1000)
             } else {
-                serve(transport, self.0, 500)
+                serve_scenario(transport, self.0, 500)
             }
         }
     }
@@ -166,20 +176,32 @@ pub fn platform(
 pub struct Watched {
     /// Messages decoded.
     pub messages: u32,
-    /// Frames dropped: damaged, too long, or not of the fetch domain.
+    /// Frames dropped: damaged, too long, or not of the domain watched.
     pub dropped: u32,
 }
 
-/// One message in the log's words. A hello whose hash is not the fetch domain's says so: the
-/// messages after it are another domain's, read in fetch's words or dropped.
-pub fn describe(message: &Message<Fetch>) -> String {
-    use rae_core::Domain as _;
+/// One message of domain `D` in the log's words. A hello whose hash is not `D`'s says so
+/// (naming the domain of `known`, `(name, hash)` pairs, that it is, if any): the messages
+/// after it are another domain's, read in `D`'s words or dropped.
+pub fn describe<D: WireDomain + std::fmt::Debug>(
+    message: &Message<D>,
+    known: &[(&str, u32)],
+) -> String {
     match message {
-        Message::Hello { hash, .. } if *hash != Fetch::HASH => format!(
-            "{message:?}: NOT the fetch domain (hash {hash:#010x}, fetch's {:#010x}); what \
-             follows is another domain's, this monitor reads fetch only",
-            Fetch::HASH
-        ),
+        Message::Hello { hash, .. } if *hash != D::HASH => {
+            let whose = match known.iter().find(|(_, h)| h == hash) {
+                Some((name, _)) => format!("it is the {name} domain's"),
+                None => "a domain this monitor does not know".to_string(),
+            };
+            format!(
+                "{message:?}: NOT the {} domain (hash {hash:#010x}, {}'s {:#010x}; {whose}); \
+                 what follows is another domain's, read here in {}'s words",
+                D::NAME,
+                D::NAME,
+                D::HASH,
+                D::NAME
+            )
+        }
         Message::Trigger { id, command } => format!("trigger {command} {id}"),
         Message::Status { id, status } => format!("status {id} {status}"),
         Message::Outcome { task, outcome, .. } => format!("{outcome} {task}"),
@@ -189,32 +211,38 @@ pub fn describe(message: &Message<Fetch>) -> String {
     }
 }
 
-/// Prints to `out` every message the engine at `place` sends, each with the seconds since the
-/// watch began, until the engine closes the connection or `duration` has passed. Sends
-/// nothing (but an SLCAN adapter's opening lines): an engine in lockstep waits for its
-/// platform, so this is for free-running ones.
-pub fn monitor(
+/// Prints to `out` every message the engine of domain `D` at `place` sends, each with the
+/// seconds since the watch began, until the engine closes the connection or `duration` has
+/// passed; a hello of another domain says so, naming it when it is one of `known`
+/// ([`describe`]). Sends nothing (but an SLCAN adapter's opening lines): an engine in lockstep
+/// waits for its platform, so this is for free-running ones.
+pub fn monitor<D: WireDomain + std::fmt::Debug>(
     place: &Where,
     duration: Duration,
     options: &Options,
     out: &mut impl Write,
+    known: &[(&str, u32)],
 ) -> io::Result<Watched> {
     let (opened, closed) = port::open(place, options)?;
-    opened.carry(Watch {
+    opened.carry(Watch::<_, D> {
         duration,
         closed,
         out,
+        known,
+        domain: core::marker::PhantomData,
     })
 }
 
 /// A watch of the wire, over whichever transport.
-struct Watch<'a, W> {
+struct Watch<'a, W, D> {
     duration: Duration,
     closed: Closed,
     out: &'a mut W,
+    known: &'a [(&'a str, u32)],
+    domain: core::marker::PhantomData<D>,
 }
 
-impl<W: Write> Carry for Watch<'_, W> {
+impl<W: Write, D: WireDomain + std::fmt::Debug> Carry for Watch<'_, W, D> {
     type Output = io::Result<Watched>;
 
     fn carry<T: Transport>(self, mut transport: T) -> Self::Output {
@@ -225,10 +253,10 @@ impl<W: Write> Carry for Watch<'_, W> {
                 // The port's reads wait a little for a byte, so this loop does not spin.
                 None if self.closed.get() => break,
                 None => continue,
-                Some(Ok(bytes)) => match Message::<Fetch>::decode(bytes) {
+                Some(Ok(bytes)) => match Message::<D>::decode(bytes) {
                     Ok(m) => {
                         watched.messages += 1;
-                        describe(&m)
+                        describe(&m, self.known)
                     }
                     Err(e) => {
                         watched.dropped += 1;
@@ -272,20 +300,26 @@ mod tests {
 
     #[test]
     fn a_hello_of_another_domain_says_so_and_fetchs_does_not() {
+        use domains::fetch::Domain as Fetch;
         use rae_core::Domain as _;
         let hello = |hash| Message::<Fetch>::Hello {
             hash,
             session: 1,
             peer: 0,
         };
-        let other = describe(&hello(Fetch::HASH ^ 1));
+        let other = describe(&hello(Fetch::HASH ^ 1), &[]);
         assert!(other.contains("NOT the fetch domain"), "{other}");
         assert!(
             other.contains(&format!("{:#010x}", Fetch::HASH ^ 1)),
             "{other}"
         );
-        let ours = describe(&hello(Fetch::HASH));
+        let ours = describe(&hello(Fetch::HASH), &[]);
         assert!(!ours.contains("NOT"), "{ours}");
+        // A hello of a domain the monitor knows names it.
+        let door = <domains::door::Domain as rae_core::Domain>::HASH;
+        let named = describe(&hello(door), &[("fetch", Fetch::HASH), ("door", door)]);
+        assert!(named.contains("NOT the fetch domain"), "{named}");
+        assert!(named.contains("it is the door domain's"), "{named}");
     }
 
     #[test]

@@ -24,5 +24,5 @@ pub mod channel;
 pub mod harness;
 pub mod stream;
 
-pub use campaign::{campaign, Cases, Plan, Row, Tally, Wire, PROBABILITIES};
+pub use campaign::{campaign, Cases, Plan, Play, Row, Tally, Wire, PROBABILITIES};
 pub use channel::Fault;

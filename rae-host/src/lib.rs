@@ -25,4 +25,8 @@ pub mod qemu;
 pub mod remote;
 pub mod render;
 pub mod run;
+pub mod scenario;
+pub mod tools;
+
+pub use tools::{main, Cli};
 pub mod upom;

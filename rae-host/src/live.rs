@@ -16,7 +16,7 @@ use crate::connect::port::{self, Carry, Closed, Options};
 use crate::history::{History, Recording};
 use crate::picture::{page, Run};
 use crate::render::Recorder;
-use domains::fetch::{Domain as Fetch, State as FetchState};
+use domains::fetch::Domain as Fetch;
 use rae_core::wire::live::{Live, LiveEvent, LiveEventOf};
 use rae_core::wire::{Message, Transport, WireDomain};
 use rae_core::{CommandId, Coroutine, Domain, Event, InstanceId, StackId, Trace};
@@ -416,10 +416,7 @@ pub struct Watched {
 /// How often the terminal is redrawn at most.
 const REDRAW: Duration = Duration::from_millis(100);
 
-/// Watches the fetch engine at `place` for `duration` or until it closes the connection,
-/// drawing its trees as they grow: redrawn on `out` (a terminal) when `redraw`, else the final
-/// trees only; the HTML page written to `html` every second while new events come, and when
-/// the watch ends. Sends nothing.
+/// Watches the fetch engine at `place` ([`monitor_for`]).
 pub fn monitor(
     place: &Where,
     duration: Duration,
@@ -428,9 +425,25 @@ pub fn monitor(
     redraw: bool,
     html: Option<&Path>,
 ) -> io::Result<Watched> {
+    monitor_for::<Fetch>(place, duration, options, out, redraw, html)
+}
+
+/// Watches the engine of domain `D` at `place` for `duration` or until it closes the
+/// connection, drawing its trees as they grow: redrawn on `out` (a terminal) when `redraw`,
+/// else the final trees only; the HTML page written to `html` every second while new events
+/// come, and when the watch ends. Sends nothing.
+pub fn monitor_for<D: WireDomain>(
+    place: &Where,
+    duration: Duration,
+    options: &Options,
+    out: &mut impl Write,
+    redraw: bool,
+    html: Option<&Path>,
+) -> io::Result<Watched> {
     let (opened, closed) = port::open(place, options)?;
-    let heading = format!("live: fetch engine at {place}");
-    let (watched, view) = opened.carry(Watch {
+    let heading = format!("live: {} engine at {place}", D::NAME);
+    let (watched, view) = opened.carry(Watch::<_, D> {
+        domain: core::marker::PhantomData,
         duration,
         closed,
         out: &mut *out,
@@ -476,7 +489,8 @@ impl<D: WireDomain> LiveView<D> {
     }
 }
 
-struct Watch<'a, W> {
+struct Watch<'a, W, D> {
+    domain: core::marker::PhantomData<D>,
     duration: Duration,
     closed: Closed,
     out: &'a mut W,
@@ -488,12 +502,12 @@ struct Watch<'a, W> {
 /// How often the HTML page is written again while the watch goes on.
 const REWRITE: Duration = Duration::from_secs(1);
 
-impl<W: Write> Carry for Watch<'_, W> {
-    type Output = io::Result<(Watched, LiveView<Fetch>)>;
+impl<W: Write, D: WireDomain> Carry for Watch<'_, W, D> {
+    type Output = io::Result<(Watched, LiveView<D>)>;
 
     fn carry<T: Transport>(self, mut transport: T) -> Self::Output {
         let start = Instant::now();
-        let mut view = LiveView::<Fetch>::new(FetchState::default());
+        let mut view = LiveView::<D>::new(D::State::default());
         let mut watched = Watched::default();
         let mut drawn = Instant::now() - REDRAW;
         let mut written = Instant::now();
@@ -503,7 +517,7 @@ impl<W: Write> Carry for Watch<'_, W> {
                 // The port's reads wait a little for a byte, so this loop does not spin.
                 None if self.closed.get() => break,
                 None => {}
-                Some(Ok(bytes)) => match Message::<Fetch>::decode(bytes) {
+                Some(Ok(bytes)) => match Message::<D>::decode(bytes) {
                     Ok(m) => {
                         watched.messages += 1;
                         let traced = view.message(&m);

@@ -624,102 +624,9 @@ fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
     }
 }
 
-/// The fault campaign, or the slice of it asked for: a row per transport × fault × p, then the
-/// totals and the wall time.
+/// The fault campaign over the fetch and door scenarios, or the slice of it asked for.
 fn faults(slice: &cli::Faults) -> ExitCode {
-    use rae_host::faults::{campaign, Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
-    let named = |all: &[&'static str], chosen: &[String]| -> Vec<usize> {
-        (0..all.len())
-            .filter(|k| chosen.is_empty() || chosen.iter().any(|c| c == all[*k]))
-            .collect()
-    };
-    let wires: Vec<Wire> = named(&Wire::ALL.map(Wire::name), &slice.transport)
-        .into_iter()
-        .map(|k| Wire::ALL[k])
-        .collect();
-    let kinds: Vec<Fault> = named(&Fault::ALL.map(Fault::name), &slice.fault)
-        .into_iter()
-        .map(|k| Fault::ALL[k])
-        .collect();
-    let ps = if slice.p.is_empty() {
-        PROBABILITIES.to_vec()
-    } else {
-        slice.p.clone()
-    };
-    let plan = Plan {
-        rows: Plan::rows(&wires, &kinds, &ps),
-        runs: slice.runs,
-        seed: slice.seed,
-        budget: slice.budget,
-        threads: slice.threads,
-    };
-    let start = std::time::Instant::now();
-    let cases = Cases::all();
-    if slice.run.is_some() || slice.hangs {
-        return faults_one_by_one(&cases, &plan, slice.run);
-    }
-    let tallies = campaign(&cases, &plan);
-    println!("{}", rae_host::faults::campaign::heading());
-    let mut total = Tally::default();
-    for (row, t) in plan.rows.iter().zip(&tallies) {
-        println!("{}", rae_host::faults::campaign::line(row, t));
-        total.merge(t);
-    }
-    println!(
-        "{} scenarios, seed {}, budget {} ticks, {} threads: {:.1} s",
-        cases.len(),
-        plan.seed,
-        plan.budget,
-        plan.threads,
-        start.elapsed().as_secs_f64()
-    );
-    println!(
-        "hangs stuck: link without a peer {}, engine busy {}, an outcome never told {}",
-        total.stuck[0], total.stuck[1], total.stuck[2]
-    );
-    println!("faults: {total}");
-    ExitCode::SUCCESS
-}
-
-/// The runs of `plan` one by one: run `only` of each row, its verdict printed, or every run,
-/// the hung ones printed.
-fn faults_one_by_one(
-    cases: &rae_host::faults::Cases,
-    plan: &rae_host::faults::Plan,
-    only: Option<u32>,
-) -> ExitCode {
-    use rae_host::faults::campaign::{guarded, line, run_seed};
-    use rae_host::faults::harness::Verdict;
-    use rae_host::faults::Tally;
-    let mut total = Tally::default();
-    for row in &plan.rows {
-        let mut t = Tally::default();
-        let ks = match only {
-            Some(k) => k..k + 1,
-            None => 0..plan.runs,
-        };
-        for k in ks {
-            let seed = run_seed(plan.seed, row, k);
-            let run = guarded(cases, *row, k, seed, plan.budget);
-            if only.is_some() || run.verdict == Verdict::Hang {
-                println!(
-                    "{} {} {}%: run {k}, scenario {}, seed {seed:#x}: {:?}, stuck {:?}, {} ticks",
-                    row.wire.name(),
-                    row.fault.name(),
-                    row.p * 100.0,
-                    cases.name(k as usize),
-                    run.verdict,
-                    run.stuck,
-                    run.ticks
-                );
-            }
-            t.add(run);
-        }
-        println!("{}", line(row, &t));
-        total.merge(&t);
-    }
-    println!("faults: {total}");
-    ExitCode::SUCCESS
+    rae_host::tools::faults(&rae_host::faults::Cases::all(), slice)
 }
 
 /// The hostile-platform campaign, or the domains asked for: a row per domain, the first
@@ -773,7 +680,20 @@ fn hostile(slice: &cli::Hostile) -> ExitCode {
 fn monitor(peer: &Peer, seconds: f64) -> ExitCode {
     let duration = std::time::Duration::from_secs_f64(seconds.max(0.0));
     let mut out = std::io::stdout().lock();
-    match rae_host::connect::monitor(&peer.place(), duration, &peer.options(), &mut out) {
+    // The project's domains that talk on the wire, so a hello of one of them is named.
+    use rae_core::Domain as _;
+    let known = [
+        ("fetch", domains::fetch::Domain::HASH),
+        ("door", domains::door::Domain::HASH),
+    ];
+    let watched = rae_host::connect::monitor::<domains::fetch::Domain>(
+        &peer.place(),
+        duration,
+        &peer.options(),
+        &mut out,
+        &known,
+    );
+    match watched {
         Ok(w) => {
             println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
             ExitCode::SUCCESS

@@ -7,10 +7,10 @@
 //! So the run is the same, tick for tick, as the in-process one, and [`wire_lines`] of both can
 //! be compared.
 
-use domains::fetch::sim::{FetchWorld, Scenario};
+use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
-use rae_core::acting::sim::Sim;
 use rae_core::acting::sim::World;
+use rae_core::acting::sim::{Script, Sim};
 use rae_core::wire::endpoint::{Endpoint, Event};
 use rae_core::wire::lockstep::END;
 use rae_core::wire::{Dropped, Message, Transport, WireDomain};
@@ -299,26 +299,37 @@ pub fn open<D: WireDomain, T: Transport, P: Platform<D>>(
 
 /// The platform's end for `scenario` over `transport`, its session open and the facts known
 /// at the start sent.
-fn start<'a, T: Transport>(
+fn start<'a, D: WireDomain, W: World<D> + Clone, T: Transport>(
     transport: T,
-    scenario: &'a Scenario,
+    scenario: &'a crate::scenario::Scenario<D, W>,
     timeout: Duration,
-) -> io::Result<Endpoint<Fetch, T, Sim<'a, Fetch, FetchWorld>>> {
-    let sim: Sim<'_, Fetch, FetchWorld> = Sim::new(scenario.world(), scenario.script())
+) -> io::Result<Endpoint<D, T, Sim<'a, D, W>>> {
+    let sim: Sim<'_, D, W> = Sim::new(scenario.world.clone(), scenario.script())
         .map_err(|e| io::Error::other(format!("{e:?}")))?;
     let mut end = Endpoint::new(transport, sim).with_session(fresh_session());
     open(&mut end, timeout)?;
     sent(end.hello())?;
     for f in scenario.known {
-        sent(end.send(&Message::Fact(*f)))?;
+        sent(end.send(&Message::Fact(f.clone())))?;
     }
     Ok(end)
 }
 
-/// Plays `scenario` for the engine at the other end of `transport`, for at most `max_ticks`.
+/// Plays the fetch `scenario` for the engine at the other end of `transport`, in lockstep,
+/// for at most `max_ticks` ([`serve_scenario`]).
 pub fn serve<T: Transport>(
     transport: T,
     scenario: &Scenario,
+    max_ticks: u32,
+) -> io::Result<WireReport> {
+    serve_scenario(transport, &crate::scenario::fetch(scenario), max_ticks)
+}
+
+/// Plays `scenario` of any domain for the engine at the other end of `transport`, in
+/// lockstep: the host says each tick and waits for the engine's step, for at most `max_ticks`.
+pub fn serve_scenario<D: WireDomain, W: World<D> + Clone, T: Transport>(
+    transport: T,
+    scenario: &crate::scenario::Scenario<D, W>,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
     let timeout = Duration::from_secs(20);
@@ -337,7 +348,7 @@ pub fn serve<T: Transport>(
         report.steps += 1;
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
-        if sim.is_finished() && (ok + failed) as usize == scenario.tasks.len() {
+        if sim.is_finished() && (ok + failed) as usize == scenario.script.tasks.len() {
             say_end(&mut end)?;
             return Ok(report);
         }
@@ -349,18 +360,28 @@ pub fn serve<T: Transport>(
 /// The host's tick in a free-running run.
 pub const FREE_TICK: Duration = Duration::from_millis(10);
 
-/// Plays `scenario` for a free-running engine at the other end of `transport`, one simulator
-/// tick every [`FREE_TICK`], for at most `max_ticks`: the inputs due go out as they come, and
-/// the engine's triggers and outcomes are answered when they arrive; nothing is said again
-/// within [`PACE`] ([`Paced`]). Lines carry the host's ticks, which are not the engine's:
-/// compare them with [`same_commands_and_outcomes`].
+/// Plays the fetch `scenario` for a free-running engine at the other end of `transport`
+/// ([`serve_free_scenario`]).
 pub fn serve_free<T: Transport>(
     transport: T,
     scenario: &Scenario,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
+    serve_free_scenario(transport, &crate::scenario::fetch(scenario), max_ticks)
+}
+
+/// Plays `scenario` of any domain for a free-running engine at the other end of `transport`,
+/// one simulator tick every [`FREE_TICK`], for at most `max_ticks`: the inputs due go out as
+/// they come, and the engine's triggers and outcomes are answered when they arrive; nothing is
+/// said again within [`PACE`] ([`Paced`]). Lines carry the host's ticks, which are not the
+/// engine's: compare them with [`same_actions`].
+pub fn serve_free_scenario<D: WireDomain, W: World<D> + Clone, T: Transport>(
+    transport: T,
+    scenario: &crate::scenario::Scenario<D, W>,
+    max_ticks: u32,
+) -> io::Result<WireReport> {
     let end = start(Paced::new(transport), scenario, Duration::from_secs(20))?;
-    play_free(end, scenario.tasks.len(), max_ticks)
+    play_free(end, scenario.script.tasks.len(), max_ticks)
 }
 
 /// The free-running play for any domain, its session open: one simulator tick every
@@ -480,6 +501,15 @@ pub fn same_commands_and_outcomes(
     local: &[(u32, String)],
     scenario: &Scenario,
 ) -> bool {
+    same_actions(remote, local, &scenario.script())
+}
+
+/// [`same_commands_and_outcomes`] for a scenario of any domain, given its script.
+pub fn same_actions<D: Domain>(
+    remote: &[(u32, String)],
+    local: &[(u32, String)],
+    script: &Script<'_, D>,
+) -> bool {
     let part = |l: &[(u32, String)], commands: bool| {
         l.iter()
             .filter(|(_, s)| is_command(s) == commands)
@@ -493,11 +523,11 @@ pub fn same_commands_and_outcomes(
     if sorted(part(remote, false)) != sorted(part(local, false)) {
         return false;
     }
-    if !scenario.told.is_empty() || !scenario.controls.is_empty() {
+    if !script.facts.is_empty() || !script.controls.is_empty() {
         return true;
     }
     let (a, b) = (part(remote, true), part(local, true));
-    if scenario.tasks.len() == 1 {
+    if script.tasks.len() == 1 {
         return same_commands_in_order(&a, &b);
     }
     let unnumbered = |v: Vec<String>| {

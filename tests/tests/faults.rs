@@ -145,10 +145,13 @@ impl Medium for BareSlcan {
 #[test]
 fn a_message_damaged_past_the_check_is_counted_as_forged() {
     // The tap must see what an unchecked line lets through, or its zero above means nothing.
-    let cases = Cases::all();
+    let cases: Vec<_> = domains::fetch::sim::SCENARIOS
+        .iter()
+        .map(|s| harness::Case::new(s.name, s.initial_state(), s.world(), s.script()))
+        .collect();
     let forged: u32 = (0..60)
         .map(|k| {
-            let case = cases.fetch(k % 8);
+            let case = &cases[k % 8];
             harness::run::<_, _, BareSlcan>(case, Fault::Flip, 0.01, k as u64, HANG_LIMIT).forged
         })
         .sum();

@@ -3,8 +3,6 @@
 
 use super::channel::{Fault, Rng};
 use super::harness::{self, CanWire, Case, Run, SerialWire, SlcanWire, Stuck, Verdict};
-use domains::door::sim::DoorWorld;
-use domains::fetch::sim::FetchWorld;
 use std::cell::Cell;
 use std::fmt;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -38,88 +36,113 @@ impl Wire {
 /// The probabilities the campaign tries.
 pub const PROBABILITIES: [f64; 4] = [0.001, 0.01, 0.05, 0.2];
 
-/// The scenarios played: the fetch scenarios, then the doors.
+/// One scenario as the campaign plays it, its domain and world hidden: a [`Case`] of any
+/// domain is one.
+pub trait Play: Sync {
+    /// Its name.
+    fn name(&self) -> &'static str;
+    /// The ticks of its in-process run.
+    fn ticks(&self) -> u32;
+    /// Plays it once over `wire`.
+    fn play(&self, wire: Wire, fault: Fault, p: f64, seed: u64, budget: u32) -> Run;
+}
+
+impl<D, W> Play for Case<D, W>
+where
+    D: rae_core::wire::WireDomain,
+    W: rae_core::acting::sim::World<D> + Clone,
+    Case<D, W>: Sync,
+{
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn ticks(&self) -> u32 {
+        self.ticks
+    }
+
+    fn play(&self, wire: Wire, fault: Fault, p: f64, seed: u64, budget: u32) -> Run {
+        match wire {
+            Wire::Serial => harness::run::<D, W, Secure<SerialWire>>(self, fault, p, seed, budget),
+            Wire::Can => harness::run::<D, W, Secure<CanWire>>(self, fault, p, seed, budget),
+            Wire::Slcan => harness::run::<D, W, Secure<SlcanWire>>(self, fault, p, seed, budget),
+        }
+    }
+}
+
+/// The scenarios played, of one domain or several, in the order they were added; run `k`
+/// plays scenario `k` modulo their number.
+#[derive(Default)]
 pub struct Cases {
-    fetch: Vec<Case<domains::fetch::Domain, FetchWorld>>,
-    door: Vec<Case<domains::door::Domain, DoorWorld>>,
+    cases: Vec<Box<dyn Play>>,
 }
 
 impl Cases {
-    /// Every fetch scenario and every door, each with its in-process run.
+    /// No scenarios yet.
+    pub fn new() -> Self {
+        Cases::default()
+    }
+
+    /// The project's own: every fetch scenario, then every door, each with its in-process run.
     pub fn all() -> Self {
-        let fetch = domains::fetch::sim::SCENARIOS
-            .iter()
-            .map(|s| Case::new(s.name, s.initial_state(), s.world(), s.script()))
-            .collect();
-        let door = domains::door::sim::SCENARIOS
-            .iter()
-            .map(|s| Case::new(s.name, Default::default(), s.world(), s.script()))
-            .collect();
-        Cases { fetch, door }
+        let mut cases = Cases::new();
+        for s in domains::fetch::sim::SCENARIOS {
+            cases.push(Case::new(s.name, s.initial_state(), s.world(), s.script()));
+        }
+        for s in domains::door::sim::SCENARIOS {
+            cases.push(Case::new(s.name, Default::default(), s.world(), s.script()));
+        }
+        cases
+    }
+
+    /// Adds `case`, of any domain.
+    pub fn push(&mut self, case: impl Play + 'static) {
+        self.cases.push(Box::new(case));
+    }
+
+    /// Adds a scenario of any domain, its in-process run taken as the reference.
+    pub fn add<D, W>(&mut self, s: &crate::scenario::Scenario<D, W>)
+    where
+        D: rae_core::wire::WireDomain + 'static,
+        W: rae_core::acting::sim::World<D> + Clone + 'static,
+        Case<D, W>: Sync,
+    {
+        self.push(Case::new(
+            s.name,
+            s.initial_state(),
+            s.world.clone(),
+            s.script(),
+        ));
     }
 
     /// How many scenarios there are.
     pub fn len(&self) -> usize {
-        self.fetch.len() + self.door.len()
+        self.cases.len()
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.len() == 0
+        self.cases.is_empty()
     }
 
-    /// Fetch scenario `k`, in the order of [`domains::fetch::sim::SCENARIOS`].
-    pub fn fetch(&self, k: usize) -> &Case<domains::fetch::Domain, FetchWorld> {
-        &self.fetch[k]
+    /// Scenario `k` (modulo their number).
+    pub fn get(&self, k: usize) -> &dyn Play {
+        &*self.cases[k % self.len()]
     }
 
     /// The name of scenario `k` (modulo their number).
     pub fn name(&self, k: usize) -> &'static str {
-        let k = k % self.len();
-        match self.fetch.get(k) {
-            Some(c) => c.name,
-            None => self.door[k - self.fetch.len()].name,
-        }
+        self.get(k).name()
     }
 
     /// The ticks of scenario `k`'s in-process run.
     pub fn ticks(&self, k: usize) -> u32 {
-        let k = k % self.len();
-        match self.fetch.get(k) {
-            Some(c) => c.ticks,
-            None => self.door[k - self.fetch.len()].ticks,
-        }
+        self.get(k).ticks()
     }
 
     /// Plays scenario `k` (modulo their number) over `wire`.
     pub fn run(&self, k: usize, wire: Wire, fault: Fault, p: f64, seed: u64, budget: u32) -> Run {
-        let k = k % self.len();
-        match self.fetch.get(k) {
-            Some(c) => play(c, wire, fault, p, seed, budget),
-            None => play(
-                &self.door[k - self.fetch.len()],
-                wire,
-                fault,
-                p,
-                seed,
-                budget,
-            ),
-        }
-    }
-}
-
-fn play<D: rae_core::wire::WireDomain, W: rae_core::acting::sim::World<D> + Clone>(
-    case: &Case<D, W>,
-    wire: Wire,
-    fault: Fault,
-    p: f64,
-    seed: u64,
-    budget: u32,
-) -> Run {
-    match wire {
-        Wire::Serial => harness::run::<D, W, Secure<SerialWire>>(case, fault, p, seed, budget),
-        Wire::Can => harness::run::<D, W, Secure<CanWire>>(case, fault, p, seed, budget),
-        Wire::Slcan => harness::run::<D, W, Secure<SlcanWire>>(case, fault, p, seed, budget),
+        self.get(k).play(wire, fault, p, seed, budget)
     }
 }
 

@@ -1,0 +1,94 @@
+//! A scenario of any domain: what the actor knows at the start, the true world, and what
+//! happens when (tasks at their ticks, command failures, facts told, controls). The generic
+//! tools ([`crate::tools`]) take a list of them per domain; the fetch scenarios of
+//! `domains::fetch::sim` become ones with [`fetch`].
+//!
+//! Scenarios are Rust values (a `Script` of `'static` lists), not yet files a user writes
+//! without Rust.
+
+use rae_core::acting::sim::{Script, World};
+use rae_core::{Choose, Domain};
+
+/// One scenario of domain `D` in world `W`.
+pub struct Scenario<D: Domain, W> {
+    /// A short name, for the command line.
+    pub name: &'static str,
+    /// What it shows, one line.
+    pub about: &'static str,
+    /// What the actor knows at the start, on top of the declared defaults; a remote engine is
+    /// told them after the handshake.
+    pub known: &'static [D::Fact],
+    /// The true world at the start.
+    pub world: W,
+    /// What happens when.
+    pub script: Script<'static, D>,
+}
+
+impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
+    /// A scenario of `script`'s tasks and faults in `world`, the actor knowing the defaults.
+    pub fn new(
+        name: &'static str,
+        about: &'static str,
+        world: W,
+        script: Script<'static, D>,
+    ) -> Self {
+        Scenario {
+            name,
+            about,
+            known: &[],
+            world,
+            script,
+        }
+    }
+
+    /// The actor's ξ at the start: the declared defaults with [`Scenario::known`] applied.
+    pub fn initial_state(&self) -> D::State {
+        let mut xi = D::State::default();
+        for f in self.known {
+            // A known fact out of range is the scenario's mistake; the default stays.
+            let _ = D::apply(&mut xi, f);
+        }
+        xi
+    }
+
+    /// The script, again (its lists are borrowed: a copy of four references).
+    pub fn script(&self) -> Script<'static, D> {
+        Script {
+            tasks: self.script.tasks,
+            faults: self.script.faults,
+            facts: self.script.facts,
+            controls: self.script.controls,
+        }
+    }
+
+    /// Acts the scenario in process, choosing with `chooser`, for at most `max_ticks`.
+    pub fn act<C: Choose<D>>(&self, chooser: &mut C, max_ticks: u32) -> crate::run::Report<D, W> {
+        crate::run::act(
+            self.initial_state(),
+            self.world.clone(),
+            self.script(),
+            chooser,
+            max_ticks,
+        )
+    }
+}
+
+/// A fetch scenario of `domains::fetch::sim` as a generic one.
+pub fn fetch(
+    s: &domains::fetch::sim::Scenario,
+) -> Scenario<domains::fetch::Domain, domains::fetch::sim::FetchWorld> {
+    Scenario {
+        name: s.name,
+        about: s.about,
+        known: s.known,
+        world: s.world(),
+        script: s.script(),
+    }
+}
+
+/// A door scenario of `domains::door::sim` as a generic one.
+pub fn door(
+    s: &domains::door::sim::Scenario,
+) -> Scenario<domains::door::Domain, domains::door::sim::DoorWorld> {
+    Scenario::new(s.name, s.about, s.world(), s.script())
+}

@@ -1,0 +1,717 @@
+//! Every host tool for a user's domain, in one call: [`main`] for one domain, or [`Cli`] for
+//! several. A user's `main.rs` is
+//!
+//! ```ignore
+//! fn main() -> std::process::ExitCode {
+//!     rae::host::main::<Domain, Garden>("garden", scenarios(), Garden::believing)
+//! }
+//! ```
+//!
+//! and `cargo run -- --help` lists the commands: `run` (the scenarios acted in process: log,
+//! refinement trees, metrics; `--html`, `--svg`, `--agenda-svg`), `plan` (SeRPE), `list`,
+//! `bounds`, `hostile`, `faults`, `platform` (over `--serial`, `--tcp` or `--can`, lockstep or
+//! `--free`) and `monitor` (`--live`, `--html`: the trees from a live trace). With no command it
+//! runs every scenario, as `run` does. The exit statuses are the project CLI's: 0 passed, 1 a
+//! run failed its check, 2 a usage error, 3 the engine could not be reached.
+//!
+//! Each domain comes with its scenarios ([`Scenario`], Rust values) and a function that makes
+//! its world from the state the engine believes (the hostile campaign's quiet phase hands the
+//! engine's world over to it).
+
+pub mod args;
+
+use crate::faults::harness::Case;
+use crate::faults::{Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
+use crate::hostile::{self, Config, Pool, Shape};
+use crate::picture::Run;
+use crate::scenario::Scenario;
+use args::{Peer, Pictures};
+use clap::builder::PossibleValuesParser;
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use rae_core::acting::sim::World;
+use rae_core::wire::WireDomain;
+use rae_core::{Domain, FirstApplicable};
+use std::fmt::Debug;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The whole CLI for one domain named `name`, with its `scenarios` and the world made from
+/// the engine's belief (`believed`, for the hostile campaign); parses the process's arguments
+/// and runs the command. What [`Cli`] does with one domain.
+pub fn main<D, W>(
+    name: &'static str,
+    scenarios: Vec<Scenario<D, W>>,
+    believed: fn(&D::State) -> W,
+) -> ExitCode
+where
+    D: WireDomain + Debug + 'static,
+    W: World<D> + Clone + 'static,
+    Case<D, W>: Sync,
+{
+    Cli::new(name).domain(name, scenarios, believed).run()
+}
+
+/// A user's CLI: a program name and the domains it knows, each with its scenarios.
+pub struct Cli {
+    name: &'static str,
+    domains: Vec<Box<dyn Tools>>,
+}
+
+impl Cli {
+    /// A CLI called `name` (in `--help` and its messages), with no domain yet.
+    pub fn new(name: &'static str) -> Self {
+        Cli {
+            name,
+            domains: Vec::new(),
+        }
+    }
+
+    /// Adds domain `D` as `name`, with its `scenarios` and the world made from the engine's
+    /// belief (`believed`, for the hostile campaign's quiet phase). A command with no
+    /// `--domain` takes every domain (`run`, `plan`, `bounds`, `hostile`, `faults`) or the
+    /// first (`monitor`; `platform` finds its scenario by name).
+    pub fn domain<D, W>(
+        mut self,
+        name: &'static str,
+        scenarios: Vec<Scenario<D, W>>,
+        believed: fn(&D::State) -> W,
+    ) -> Self
+    where
+        D: WireDomain + Debug + 'static,
+        W: World<D> + Clone + 'static,
+        Case<D, W>: Sync,
+    {
+        self.domains.push(Box::new(Registered {
+            name,
+            scenarios,
+            believed,
+        }));
+        self
+    }
+
+    /// Parses the process's arguments and runs the command.
+    pub fn run(self) -> ExitCode {
+        self.run_from(std::env::args_os())
+    }
+
+    /// Parses `args` (the program's name first) and runs the command; a usage error prints
+    /// clap's message and exits 2, `--help` prints the commands and exits 0.
+    pub fn run_from<I, T>(self, args: I) -> ExitCode
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let matches = match self.command().try_get_matches_from(args) {
+            Ok(m) => m,
+            Err(e) => e.exit(),
+        };
+        match Args::from_arg_matches(&matches) {
+            Ok(args) => self.dispatch(args.command),
+            Err(e) => e.exit(),
+        }
+    }
+
+    /// The command line, its scenario and domain names the registered ones, so a typo is
+    /// answered with the nearest.
+    fn command(&self) -> clap::Command {
+        let scenarios: Vec<&'static str> = self
+            .domains
+            .iter()
+            .flat_map(|d| d.scenarios())
+            .map(|(n, _)| n)
+            .collect();
+        let domains: Vec<&'static str> = self.domains.iter().map(|d| d.name()).collect();
+        let names = || PossibleValuesParser::new(scenarios.clone());
+        let domain = |c: clap::Command| {
+            c.mut_arg("domain", |a| {
+                a.value_parser(PossibleValuesParser::new(domains.clone()))
+            })
+        };
+        Args::command()
+            .name(self.name)
+            .bin_name(self.name)
+            .about(format!(
+                "Acts in the {} domain{} against {} simulated world and shows what the engine \
+                 did; plans; talks to an engine elsewhere; campaigns. With no command, acts \
+                 every scenario.",
+                domains.join(", "),
+                if domains.len() == 1 { "" } else { "s" },
+                if domains.len() == 1 { "its" } else { "their" },
+            ))
+            .mut_subcommand("run", |c| {
+                c.mut_arg("scenarios", |a| a.value_parser(names()))
+            })
+            .mut_subcommand("plan", |c| {
+                c.mut_arg("scenarios", |a| a.value_parser(names()))
+            })
+            .mut_subcommand("platform", |c| {
+                c.mut_arg("scenario", |a| a.value_parser(names()))
+            })
+            .mut_subcommand("monitor", domain)
+            .mut_subcommand("bounds", domain)
+            .mut_subcommand("hostile", domain)
+            .mut_subcommand("faults", domain)
+    }
+
+    /// The domains `chosen` names, or every one when it is empty.
+    fn chosen<'a>(&'a self, chosen: &'a [String]) -> impl Iterator<Item = &'a dyn Tools> + 'a {
+        let all = chosen.is_empty();
+        self.domains
+            .iter()
+            .map(|d| &**d)
+            .filter(move |d| all || chosen.iter().any(|c| c == d.name()))
+    }
+
+    fn dispatch(&self, tool: Option<Tool>) -> ExitCode {
+        match tool {
+            None => self.act(&[], &Pictures::default()),
+            Some(Tool::Run {
+                scenarios,
+                pictures,
+            }) => self.act(&scenarios, &pictures),
+            Some(Tool::Plan { scenarios }) => ok(self.domains.iter().all(|d| d.plan(&scenarios))),
+            Some(Tool::List) => {
+                for d in &self.domains {
+                    for (name, about) in d.scenarios() {
+                        println!("{:<8} {name:<16} {about}", d.name());
+                    }
+                }
+                ExitCode::SUCCESS
+            }
+            Some(Tool::Bounds { domain }) => {
+                let rows: Vec<_> = self.chosen(&domain).map(|d| d.bounds()).collect();
+                print!("{}", crate::bounds::table(&rows));
+                ExitCode::SUCCESS
+            }
+            Some(Tool::Hostile(slice)) => self.hostile(&slice),
+            Some(Tool::Faults { slice, domain }) => {
+                let mut cases = Cases::new();
+                for d in self.chosen(&domain) {
+                    d.cases(&mut cases);
+                }
+                faults(&cases, &slice)
+            }
+            Some(Tool::Platform {
+                peer,
+                free,
+                scenario,
+            }) => self
+                .domains
+                .iter()
+                .find_map(|d| d.platform(&peer, &scenario, free))
+                .unwrap_or(ExitCode::from(2)),
+            Some(Tool::Monitor {
+                peer,
+                seconds,
+                live,
+                html,
+                domain,
+            }) => {
+                let known: Vec<(&str, u32)> =
+                    self.domains.iter().map(|d| (d.name(), d.hash())).collect();
+                let Some(d) = self.chosen(domain.as_slice()).next() else {
+                    return ExitCode::from(2);
+                };
+                let watch = Watch {
+                    peer: &peer,
+                    seconds,
+                    live,
+                    html: html.as_deref(),
+                    known: &known,
+                };
+                d.monitor(&watch)
+            }
+        }
+    }
+
+    /// The scenarios named (every one when none is), acted in process and printed; the
+    /// pictures asked for drawn.
+    fn act(&self, names: &[String], pictures: &Pictures) -> ExitCode {
+        let mut runs = Vec::new();
+        let mut passed = true;
+        for d in &self.domains {
+            passed &= d.act(names, pictures.wanted().then_some(&mut runs));
+        }
+        let drawn = draw(pictures, self.name, &runs);
+        if passed {
+            drawn
+        } else {
+            ExitCode::FAILURE
+        }
+    }
+
+    fn hostile(&self, slice: &args::Hostile) -> ExitCode {
+        let config = Config {
+            hostile: slice.steps,
+            inputs: slice.inputs,
+            ..Config::default()
+        };
+        let shapes: Vec<Shape> = Shape::ALL
+            .into_iter()
+            .filter(|s| slice.engine.is_empty() || slice.engine.iter().any(|e| e == s.name()))
+            .collect();
+        let start = std::time::Instant::now();
+        println!("{}", hostile::heading());
+        let mut total = hostile::Violations::default();
+        let mut runs = 0;
+        for d in self.chosen(&slice.domain) {
+            let tallies = d.hostile(&config, &shapes, slice.seed, slice.runs);
+            for (&shape, t) in shapes.iter().zip(&tallies) {
+                println!("{}", hostile::line(d.name(), shape, t));
+                if let Some((k, seed)) = t.first {
+                    println!(
+                        "first violation: {} {}: run {k}, seed {seed:#x}",
+                        d.name(),
+                        shape.name()
+                    );
+                }
+                total.merge(&t.violations);
+                runs += t.runs;
+            }
+        }
+        println!(
+            "hostile: runs {runs}, seed {}, violations: {total} ({:.1} s)",
+            slice.seed,
+            start.elapsed().as_secs_f64()
+        );
+        ok(total.total() == 0)
+    }
+}
+
+/// 0 when `passed`, else 1.
+fn ok(passed: bool) -> ExitCode {
+    if passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
+}
+
+/// The command line of a user's CLI; its name, about and the names it accepts are set from
+/// the domains ([`Cli::command`]).
+#[derive(Debug, Parser)]
+#[command(
+    after_help = "Exit status: 0 when every run passed its check, 1 when one failed it \
+                        (a platform run whose wire differs from the in-process run, a violation \
+                        of the hostile campaign, a plan not found), 2 on a usage error, 3 when \
+                        the engine could not be reached (`platform`, `monitor`: a refused port, \
+                        an unreachable host or a missing device, tried for `--wait` seconds)."
+)]
+struct Args {
+    /// What to run; every scenario acted when left out.
+    #[command(subcommand)]
+    command: Option<Tool>,
+}
+
+/// The commands of a user's CLI.
+#[derive(Debug, Subcommand)]
+enum Tool {
+    /// Act scenarios in process (all by default): log, refinement trees and metrics.
+    Run {
+        /// The scenarios, by name (`list` names them).
+        #[arg(value_name = "SCENARIO")]
+        scenarios: Vec<String>,
+        /// Where to draw the runs.
+        #[command(flatten)]
+        pictures: Pictures,
+    },
+    /// SeRPE's plan for each task of the scenarios (all by default), each alone from the
+    /// scenario's initial state; exits 1 when one is not found.
+    Plan {
+        /// The scenarios, by name.
+        #[arg(value_name = "SCENARIO")]
+        scenarios: Vec<String>,
+    },
+    /// Name the scenarios, with their domain.
+    List,
+    /// Per domain: the work per resume, per Instances call, per Progress and step, and the
+    /// bytes of its state, frames and engine.
+    Bounds {
+        /// Only these domains.
+        #[arg(long, value_name = "NAME", value_delimiter = ',')]
+        domain: Vec<String>,
+    },
+    /// The hostile-platform campaign: seeded runs of the engine in process against a platform
+    /// that sends anything the wire can carry, then turns quiet; a row per domain and engine of
+    /// the violations found. Exits 1 on any.
+    Hostile(args::Hostile),
+    /// The fault campaign: seeded free-running runs of the scenarios over a wire that drops,
+    /// flips, duplicates, delays or cuts, or restarts the platform's end; a row per transport
+    /// × fault × probability, each run classified against the in-process run.
+    Faults {
+        /// The slice to run.
+        #[command(flatten)]
+        slice: args::Faults,
+        /// Only these domains' scenarios.
+        #[arg(long, value_name = "NAME", value_delimiter = ',')]
+        domain: Vec<String>,
+    },
+    /// Play a scenario as the platform of an engine reached over a serial device, TCP or CAN,
+    /// in lockstep, or in real time with `--free` for a free-running engine such as a board's
+    /// firmware; fails when the wire differs from the in-process run.
+    Platform {
+        /// Where the engine is.
+        #[command(flatten)]
+        peer: Peer,
+        /// The engine runs free on its own clock: play in real time, and compare the commands
+        /// and outcomes, not their ticks.
+        #[arg(long)]
+        free: bool,
+        /// The scenario to play.
+        #[arg(value_name = "SCENARIO")]
+        scenario: String,
+    },
+    /// Print every message an engine reached over a serial device, TCP or CAN sends, in the
+    /// domain's words (a hello of another domain says so), until it closes the connection or
+    /// time is up. Sends nothing.
+    Monitor {
+        /// Where the engine is.
+        #[command(flatten)]
+        peer: Peer,
+        /// How long to watch.
+        #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+        seconds: f64,
+        /// Draw the engine's refinement trees as they grow, from its live trace, redrawing the
+        /// terminal; the messages themselves are not printed.
+        #[arg(long)]
+        live: bool,
+        /// Write the trees rebuilt from the live trace as an HTML page, again every second
+        /// while events come and when the watch ends.
+        #[arg(long, value_name = "PATH")]
+        html: Option<PathBuf>,
+        /// The domain the engine runs (the first one when left out).
+        #[arg(long, value_name = "NAME")]
+        domain: Option<String>,
+    },
+}
+
+/// What a monitor is asked.
+struct Watch<'a> {
+    peer: &'a Peer,
+    seconds: f64,
+    live: bool,
+    html: Option<&'a Path>,
+    /// Every domain the CLI knows, by hash, to name the one a hello is of.
+    known: &'a [(&'a str, u32)],
+}
+
+/// One domain's tools, its types hidden, so a CLI holds domains of any type.
+trait Tools {
+    /// The domain's name on the command line.
+    fn name(&self) -> &'static str;
+    /// Its hash, as its hello says it.
+    fn hash(&self) -> u32;
+    /// Its scenarios: name and what each shows.
+    fn scenarios(&self) -> Vec<(&'static str, &'static str)>;
+    /// Acts the scenarios named (all when none is) and prints each; keeps their runs for
+    /// pictures when asked. Whether every one ended with its tasks accomplished.
+    fn act(&self, names: &[String], runs: Option<&mut Vec<Run>>) -> bool;
+    /// Plans each task of the scenarios named; whether every plan was found.
+    fn plan(&self, names: &[String]) -> bool;
+    /// The domain's work and memory figures.
+    fn bounds(&self) -> crate::bounds::Row;
+    /// The hostile campaign, a tally per shape.
+    fn hostile(
+        &self,
+        config: &Config,
+        shapes: &[Shape],
+        seed: u64,
+        runs: u32,
+    ) -> Vec<hostile::Tally>;
+    /// Adds the scenarios to the fault campaign's.
+    fn cases(&self, cases: &mut Cases);
+    /// Plays scenario `name` for the engine at `peer`, if it is one of this domain's.
+    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<ExitCode>;
+    /// Watches an engine of this domain.
+    fn monitor(&self, watch: &Watch<'_>) -> ExitCode;
+}
+
+/// A domain as a CLI holds it.
+struct Registered<D: Domain, W> {
+    name: &'static str,
+    scenarios: Vec<Scenario<D, W>>,
+    believed: fn(&D::State) -> W,
+}
+
+impl<D: Domain, W> Registered<D, W> {
+    /// The scenarios `names` names, or every one.
+    fn named<'a>(&'a self, names: &'a [String]) -> impl Iterator<Item = &'a Scenario<D, W>> {
+        self.scenarios
+            .iter()
+            .filter(move |s| names.is_empty() || names.iter().any(|n| n == s.name))
+    }
+}
+
+/// Ticks an in-process run may take.
+const MAX_TICKS: u32 = 200;
+
+impl<D, W> Tools for Registered<D, W>
+where
+    D: WireDomain + Debug + 'static,
+    W: World<D> + Clone + 'static,
+    Case<D, W>: Sync,
+{
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn hash(&self) -> u32 {
+        D::HASH
+    }
+
+    fn scenarios(&self) -> Vec<(&'static str, &'static str)> {
+        self.scenarios.iter().map(|s| (s.name, s.about)).collect()
+    }
+
+    fn act(&self, names: &[String], mut runs: Option<&mut Vec<Run>>) -> bool {
+        let mut passed = true;
+        for s in self.named(names) {
+            let report = s.act(&mut FirstApplicable, MAX_TICKS);
+            let title = format!("{} / {}: {}", self.name, s.name, s.about);
+            println!("{}", report.text(&title));
+            passed &= report.outcomes.1 == 0;
+            if let Some(runs) = runs.as_deref_mut() {
+                runs.push(report.picture(title));
+            }
+        }
+        passed
+    }
+
+    fn plan(&self, names: &[String]) -> bool {
+        use rae_core::plan::{PlanOutcome, Serpe};
+        let mut found = true;
+        for s in self.named(names) {
+            for (_, task) in s.script.tasks {
+                let mut serpe: Box<Serpe<D, 16, 64>> = Box::new(Serpe::new());
+                let outcome = serpe.run(task, &s.initial_state(), &[], 10_000);
+                println!(
+                    "== {} / {}: SeRPE({task}): {outcome:?}, {} nodes",
+                    self.name,
+                    s.name,
+                    serpe.nodes()
+                );
+                for (k, command) in serpe.plan().iter().enumerate() {
+                    println!("{:>2}. {command}", k + 1);
+                }
+                found &= matches!(outcome, PlanOutcome::Found);
+            }
+        }
+        found
+    }
+
+    fn bounds(&self) -> crate::bounds::Row {
+        crate::bounds::row::<D>(self.name)
+    }
+
+    fn hostile(
+        &self,
+        config: &Config,
+        shapes: &[Shape],
+        seed: u64,
+        runs: u32,
+    ) -> Vec<hostile::Tally> {
+        let case = hostile::Case {
+            name: self.name,
+            xi: D::State::default(),
+            world: self.believed,
+            pool: Pool::new(),
+        };
+        shapes
+            .iter()
+            .map(|&shape| hostile::tally(&case, config, shape, seed, runs))
+            .collect()
+    }
+
+    fn cases(&self, cases: &mut Cases) {
+        for s in &self.scenarios {
+            cases.add(s);
+        }
+    }
+
+    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<ExitCode> {
+        let s = self.scenarios.iter().find(|s| s.name == name)?;
+        let place = peer.place();
+        println!("== platform for {place} / {}: {}", s.name, s.about);
+        let report = match crate::connect::platform_for(&place, s, &peer.options(), free) {
+            Ok(r) => r,
+            Err(e) => return Some(unreachable_or_failed(&e)),
+        };
+        for (t, l) in &report.lines {
+            println!("[t={t:>2}] {l}");
+        }
+        let local = s.act(&mut FirstApplicable, MAX_TICKS);
+        let local = crate::remote::wire_lines(local.recorder.stamped());
+        let same = if free {
+            crate::remote::same_actions(&report.lines, &local, &s.script)
+        } else {
+            report.lines == local
+        };
+        println!(
+            "-- {} steps; {}",
+            report.steps,
+            if same {
+                "same as the in-process run"
+            } else {
+                "DIFFERS from the in-process run"
+            }
+        );
+        Some(ok(same))
+    }
+
+    fn monitor(&self, watch: &Watch<'_>) -> ExitCode {
+        let duration = std::time::Duration::from_secs_f64(watch.seconds.max(0.0));
+        let (place, options) = (watch.peer.place(), watch.peer.options());
+        let mut out = std::io::stdout().lock();
+        if watch.live || watch.html.is_some() {
+            let watched = crate::live::monitor_for::<D>(
+                &place, duration, &options, &mut out, watch.live, watch.html,
+            );
+            match watched {
+                Ok(w) => {
+                    let c = w.counts;
+                    println!(
+                        "-- {} messages, {} trace events; dropped: {} by the engine, {} frames \
+                         damaged",
+                        w.messages, c.events, c.lost, c.damaged
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => unreachable_or_failed(&e),
+            }
+        } else {
+            match crate::connect::monitor::<D>(&place, duration, &options, &mut out, watch.known) {
+                Ok(w) => {
+                    println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
+                    ExitCode::SUCCESS
+                }
+                Err(e) => unreachable_or_failed(&e),
+            }
+        }
+    }
+}
+
+/// Writes the pictures asked for; failing to write one is a failed run.
+pub fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
+    use crate::picture;
+    let files = [
+        (&pictures.html, picture::page::html(heading, runs)),
+        (&pictures.svg, picture::trees_file(runs)),
+        (&pictures.agenda_svg, picture::agenda_file(runs)),
+    ];
+    for (path, text) in files {
+        let Some(path) = path else { continue };
+        if let Err(e) = std::fs::write(path, text) {
+            eprintln!("cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+        eprintln!("wrote {}", path.display());
+    }
+    ExitCode::SUCCESS
+}
+
+/// A run with an engine elsewhere that ended in `e`: said on stderr, and exit status 3 when
+/// the engine could not be reached (with how to wait longer), else 1.
+pub fn unreachable_or_failed(e: &std::io::Error) -> ExitCode {
+    if let Some(u) = crate::connect::Unreached::of(e) {
+        eprintln!("{u}; `--wait SECONDS` tries longer, for a peer still starting");
+        ExitCode::from(3)
+    } else {
+        eprintln!("{e}");
+        ExitCode::FAILURE
+    }
+}
+
+/// The fault campaign over `cases`, or the slice of it asked for: a row per transport × fault
+/// × p, then the totals and the wall time.
+pub fn faults(cases: &Cases, slice: &args::Faults) -> ExitCode {
+    let named = |all: &[&'static str], chosen: &[String]| -> Vec<usize> {
+        (0..all.len())
+            .filter(|k| chosen.is_empty() || chosen.iter().any(|c| c == all[*k]))
+            .collect()
+    };
+    let wires: Vec<Wire> = named(&Wire::ALL.map(Wire::name), &slice.transport)
+        .into_iter()
+        .map(|k| Wire::ALL[k])
+        .collect();
+    let kinds: Vec<Fault> = named(&Fault::ALL.map(Fault::name), &slice.fault)
+        .into_iter()
+        .map(|k| Fault::ALL[k])
+        .collect();
+    let ps = if slice.p.is_empty() {
+        PROBABILITIES.to_vec()
+    } else {
+        slice.p.clone()
+    };
+    let plan = Plan {
+        rows: Plan::rows(&wires, &kinds, &ps),
+        runs: slice.runs,
+        seed: slice.seed,
+        budget: slice.budget,
+        threads: slice.threads,
+    };
+    if cases.is_empty() {
+        eprintln!("no scenarios to play");
+        return ExitCode::from(2);
+    }
+    if slice.run.is_some() || slice.hangs {
+        return faults_one_by_one(cases, &plan, slice.run);
+    }
+    let start = std::time::Instant::now();
+    let tallies = crate::faults::campaign(cases, &plan);
+    println!("{}", crate::faults::campaign::heading());
+    let mut total = Tally::default();
+    for (row, t) in plan.rows.iter().zip(&tallies) {
+        println!("{}", crate::faults::campaign::line(row, t));
+        total.merge(t);
+    }
+    println!(
+        "{} scenarios, seed {}, budget {} ticks, {} threads: {:.1} s",
+        cases.len(),
+        plan.seed,
+        plan.budget,
+        plan.threads,
+        start.elapsed().as_secs_f64()
+    );
+    println!(
+        "hangs stuck: link without a peer {}, engine busy {}, an outcome never told {}",
+        total.stuck[0], total.stuck[1], total.stuck[2]
+    );
+    println!("faults: {total}");
+    ExitCode::SUCCESS
+}
+
+/// The runs of `plan` one by one: run `only` of each row, its verdict printed, or every run,
+/// the hung ones printed.
+fn faults_one_by_one(cases: &Cases, plan: &Plan, only: Option<u32>) -> ExitCode {
+    use crate::faults::campaign::{guarded, line, run_seed};
+    use crate::faults::harness::Verdict;
+    let mut total = Tally::default();
+    for row in &plan.rows {
+        let mut t = Tally::default();
+        let ks = match only {
+            Some(k) => k..k + 1,
+            None => 0..plan.runs,
+        };
+        for k in ks {
+            let seed = run_seed(plan.seed, row, k);
+            let run = guarded(cases, *row, k, seed, plan.budget);
+            if only.is_some() || run.verdict == Verdict::Hang {
+                println!(
+                    "{} {} {}%: run {k}, scenario {}, seed {seed:#x}: {:?}, stuck {:?}, {} ticks",
+                    row.wire.name(),
+                    row.fault.name(),
+                    row.p * 100.0,
+                    cases.name(k as usize),
+                    run.verdict,
+                    run.stuck,
+                    run.ticks
+                );
+            }
+            t.add(run);
+        }
+        println!("{}", line(row, &t));
+        total.merge(&t);
+    }
+    println!("faults: {total}");
+    ExitCode::SUCCESS
+}
