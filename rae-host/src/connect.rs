@@ -180,26 +180,26 @@ pub struct Watched {
     pub dropped: u32,
 }
 
-/// One message of domain `D` in the log's words. A hello whose hash is not `D`'s says so
-/// (naming the domain of `known`, `(name, hash)` pairs, that it is, if any): the messages
-/// after it are another domain's, read in `D`'s words or dropped.
+/// One message of domain `D` in the log's words. A hello whose hash is not `D`'s says so,
+/// naming the domain of `known` (`(name, hash)` pairs) that it is, if any: the messages after
+/// it are another domain's, read in `D`'s words or dropped. `D` is named as `known` names it
+/// (its module's name otherwise).
 pub fn describe<D: WireDomain + std::fmt::Debug>(
     message: &Message<D>,
     known: &[(&str, u32)],
 ) -> String {
+    let name_of = |hash: u32| known.iter().find(|(_, h)| *h == hash).map(|(n, _)| *n);
     match message {
         Message::Hello { hash, .. } if *hash != D::HASH => {
-            let whose = match known.iter().find(|(_, h)| h == hash) {
-                Some((name, _)) => format!("it is the {name} domain's"),
+            let ours = name_of(D::HASH).unwrap_or(D::NAME);
+            let whose = match name_of(*hash) {
+                Some(name) => format!("it is the {name} domain's"),
                 None => "a domain this monitor does not know".to_string(),
             };
             format!(
-                "{message:?}: NOT the {} domain (hash {hash:#010x}, {}'s {:#010x}; {whose}); \
-                 what follows is another domain's, read here in {}'s words",
-                D::NAME,
-                D::NAME,
-                D::HASH,
-                D::NAME
+                "{message:?}: NOT the {ours} domain (hash {hash:#010x}, {ours}'s {:#010x}; \
+                 {whose}); what follows is another domain's, read here in {ours}'s words",
+                D::HASH
             )
         }
         Message::Trigger { id, command } => format!("trigger {command} {id}"),
@@ -307,8 +307,9 @@ mod tests {
             session: 1,
             peer: 0,
         };
-        let other = describe(&hello(Fetch::HASH ^ 1), &[]);
+        let other = describe(&hello(Fetch::HASH ^ 1), &[("fetch", Fetch::HASH)]);
         assert!(other.contains("NOT the fetch domain"), "{other}");
+        assert!(other.contains("a domain this monitor does not know"), "{other}");
         assert!(
             other.contains(&format!("{:#010x}", Fetch::HASH ^ 1)),
             "{other}"

@@ -10,7 +10,7 @@
 //! and `cargo run -- --help` lists the commands: `run` (the scenarios acted in process: log,
 //! refinement trees, metrics; `--html`, `--svg`, `--agenda-svg`), `plan` (SeRPE), `list`,
 //! `bounds`, `hostile`, `faults`, `platform` (over `--serial`, `--tcp` or `--can`, lockstep or
-//! `--free`) and `monitor` (`--live`, `--html`: the trees from a live trace). With no command it
+//! `--free`), `monitor` and `live` (`monitor --live`: the trees from a live trace). With no command it
 //! runs every scenario, as `run` does. The exit statuses are the project CLI's: 0 passed, 1 a
 //! run failed its check, 2 a usage error, 3 the engine could not be reached.
 //!
@@ -101,19 +101,31 @@ impl Cli {
         I: IntoIterator<Item = T>,
         T: Into<std::ffi::OsString> + Clone,
     {
-        let matches = match self.command().try_get_matches_from(args) {
-            Ok(m) => m,
-            Err(e) => e.exit(),
-        };
-        match Args::from_arg_matches(&matches) {
+        ExitCode::from(self.status_from(args))
+    }
+
+    /// [`Cli::run_from`], the exit status as a number (for a test to look at).
+    pub fn status_from<I, T>(&self, args: I) -> u8
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let parsed = self
+            .command()
+            .try_get_matches_from(args)
+            .and_then(|m| Args::from_arg_matches(&m));
+        match parsed {
             Ok(args) => self.dispatch(args.command),
-            Err(e) => e.exit(),
+            Err(e) => {
+                let _ = e.print();
+                e.exit_code() as u8
+            }
         }
     }
 
     /// The command line, its scenario and domain names the registered ones, so a typo is
     /// answered with the nearest.
-    fn command(&self) -> clap::Command {
+    pub fn command(&self) -> clap::Command {
         let scenarios: Vec<&'static str> = self
             .domains
             .iter()
@@ -148,6 +160,7 @@ impl Cli {
                 c.mut_arg("scenario", |a| a.value_parser(names()))
             })
             .mut_subcommand("monitor", domain)
+            .mut_subcommand("live", domain)
             .mut_subcommand("bounds", domain)
             .mut_subcommand("hostile", domain)
             .mut_subcommand("faults", domain)
@@ -162,7 +175,7 @@ impl Cli {
             .filter(move |d| all || chosen.iter().any(|c| c == d.name()))
     }
 
-    fn dispatch(&self, tool: Option<Tool>) -> ExitCode {
+    fn dispatch(&self, tool: Option<Tool>) -> u8 {
         match tool {
             None => self.act(&[], &Pictures::default()),
             Some(Tool::Run {
@@ -176,12 +189,12 @@ impl Cli {
                         println!("{:<8} {name:<16} {about}", d.name());
                     }
                 }
-                ExitCode::SUCCESS
+                0
             }
             Some(Tool::Bounds { domain }) => {
                 let rows: Vec<_> = self.chosen(&domain).map(|d| d.bounds()).collect();
                 print!("{}", crate::bounds::table(&rows));
-                ExitCode::SUCCESS
+                0
             }
             Some(Tool::Hostile(slice)) => self.hostile(&slice),
             Some(Tool::Faults { slice, domain }) => {
@@ -199,7 +212,19 @@ impl Cli {
                 .domains
                 .iter()
                 .find_map(|d| d.platform(&peer, &scenario, free))
-                .unwrap_or(ExitCode::from(2)),
+                .unwrap_or(2),
+            Some(Tool::Live {
+                peer,
+                seconds,
+                html,
+                domain,
+            }) => self.dispatch(Some(Tool::Monitor {
+                peer,
+                seconds,
+                live: true,
+                html,
+                domain,
+            })),
             Some(Tool::Monitor {
                 peer,
                 seconds,
@@ -210,7 +235,7 @@ impl Cli {
                 let known: Vec<(&str, u32)> =
                     self.domains.iter().map(|d| (d.name(), d.hash())).collect();
                 let Some(d) = self.chosen(domain.as_slice()).next() else {
-                    return ExitCode::from(2);
+                    return 2;
                 };
                 let watch = Watch {
                     peer: &peer,
@@ -226,21 +251,15 @@ impl Cli {
 
     /// The scenarios named (every one when none is), acted in process and printed; the
     /// pictures asked for drawn.
-    fn act(&self, names: &[String], pictures: &Pictures) -> ExitCode {
+    fn act(&self, names: &[String], pictures: &Pictures) -> u8 {
         let mut runs = Vec::new();
-        let mut passed = true;
         for d in &self.domains {
-            passed &= d.act(names, pictures.wanted().then_some(&mut runs));
+            d.act(names, pictures.wanted().then_some(&mut runs));
         }
-        let drawn = draw(pictures, self.name, &runs);
-        if passed {
-            drawn
-        } else {
-            ExitCode::FAILURE
-        }
+        draw(pictures, self.name, &runs)
     }
 
-    fn hostile(&self, slice: &args::Hostile) -> ExitCode {
+    fn hostile(&self, slice: &args::Hostile) -> u8 {
         let config = Config {
             hostile: slice.steps,
             inputs: slice.inputs,
@@ -279,12 +298,8 @@ impl Cli {
 }
 
 /// 0 when `passed`, else 1.
-fn ok(passed: bool) -> ExitCode {
-    if passed {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::FAILURE
-    }
+fn ok(passed: bool) -> u8 {
+    u8::from(!passed)
 }
 
 /// The command line of a user's CLI; its name, about and the names it accepts are set from
@@ -383,6 +398,23 @@ enum Tool {
         #[arg(long, value_name = "NAME")]
         domain: Option<String>,
     },
+    /// `monitor --live`: draw the trees of an engine reached over a serial device, TCP or CAN
+    /// as they grow, from its live trace (a firmware built with rae's `live` feature),
+    /// redrawing the terminal.
+    Live {
+        /// Where the engine is.
+        #[command(flatten)]
+        peer: Peer,
+        /// How long to watch.
+        #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+        seconds: f64,
+        /// Write the trees as an HTML page too, again every second while events come.
+        #[arg(long, value_name = "PATH")]
+        html: Option<PathBuf>,
+        /// The domain the engine runs (the first one when left out).
+        #[arg(long, value_name = "NAME")]
+        domain: Option<String>,
+    },
 }
 
 /// What a monitor is asked.
@@ -404,8 +436,8 @@ trait Tools {
     /// Its scenarios: name and what each shows.
     fn scenarios(&self) -> Vec<(&'static str, &'static str)>;
     /// Acts the scenarios named (all when none is) and prints each; keeps their runs for
-    /// pictures when asked. Whether every one ended with its tasks accomplished.
-    fn act(&self, names: &[String], runs: Option<&mut Vec<Run>>) -> bool;
+    /// pictures when asked.
+    fn act(&self, names: &[String], runs: Option<&mut Vec<Run>>);
     /// Plans each task of the scenarios named; whether every plan was found.
     fn plan(&self, names: &[String]) -> bool;
     /// The domain's work and memory figures.
@@ -421,9 +453,9 @@ trait Tools {
     /// Adds the scenarios to the fault campaign's.
     fn cases(&self, cases: &mut Cases);
     /// Plays scenario `name` for the engine at `peer`, if it is one of this domain's.
-    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<ExitCode>;
+    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<u8>;
     /// Watches an engine of this domain.
-    fn monitor(&self, watch: &Watch<'_>) -> ExitCode;
+    fn monitor(&self, watch: &Watch<'_>) -> u8;
 }
 
 /// A domain as a CLI holds it.
@@ -463,18 +495,15 @@ where
         self.scenarios.iter().map(|s| (s.name, s.about)).collect()
     }
 
-    fn act(&self, names: &[String], mut runs: Option<&mut Vec<Run>>) -> bool {
-        let mut passed = true;
+    fn act(&self, names: &[String], mut runs: Option<&mut Vec<Run>>) {
         for s in self.named(names) {
             let report = s.act(&mut FirstApplicable, MAX_TICKS);
             let title = format!("{} / {}: {}", self.name, s.name, s.about);
             println!("{}", report.text(&title));
-            passed &= report.outcomes.1 == 0;
             if let Some(runs) = runs.as_deref_mut() {
                 runs.push(report.picture(title));
             }
         }
-        passed
     }
 
     fn plan(&self, names: &[String]) -> bool {
@@ -528,7 +557,7 @@ where
         }
     }
 
-    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<ExitCode> {
+    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<u8> {
         let s = self.scenarios.iter().find(|s| s.name == name)?;
         let place = peer.place();
         println!("== platform for {place} / {}: {}", s.name, s.about);
@@ -558,7 +587,7 @@ where
         Some(ok(same))
     }
 
-    fn monitor(&self, watch: &Watch<'_>) -> ExitCode {
+    fn monitor(&self, watch: &Watch<'_>) -> u8 {
         let duration = std::time::Duration::from_secs_f64(watch.seconds.max(0.0));
         let (place, options) = (watch.peer.place(), watch.peer.options());
         let mut out = std::io::stdout().lock();
@@ -574,7 +603,7 @@ where
                          damaged",
                         w.messages, c.events, c.lost, c.damaged
                     );
-                    ExitCode::SUCCESS
+                    0
                 }
                 Err(e) => unreachable_or_failed(&e),
             }
@@ -582,7 +611,7 @@ where
             match crate::connect::monitor::<D>(&place, duration, &options, &mut out, watch.known) {
                 Ok(w) => {
                     println!("-- {} messages, {} frames dropped", w.messages, w.dropped);
-                    ExitCode::SUCCESS
+                    0
                 }
                 Err(e) => unreachable_or_failed(&e),
             }
@@ -591,7 +620,7 @@ where
 }
 
 /// Writes the pictures asked for; failing to write one is a failed run.
-pub fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
+pub fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> u8 {
     use crate::picture;
     let files = [
         (&pictures.html, picture::page::html(heading, runs)),
@@ -602,28 +631,28 @@ pub fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
         let Some(path) = path else { continue };
         if let Err(e) = std::fs::write(path, text) {
             eprintln!("cannot write {}: {e}", path.display());
-            return ExitCode::FAILURE;
+            return 1;
         }
         eprintln!("wrote {}", path.display());
     }
-    ExitCode::SUCCESS
+    0
 }
 
 /// A run with an engine elsewhere that ended in `e`: said on stderr, and exit status 3 when
 /// the engine could not be reached (with how to wait longer), else 1.
-pub fn unreachable_or_failed(e: &std::io::Error) -> ExitCode {
+pub fn unreachable_or_failed(e: &std::io::Error) -> u8 {
     if let Some(u) = crate::connect::Unreached::of(e) {
         eprintln!("{u}; `--wait SECONDS` tries longer, for a peer still starting");
-        ExitCode::from(3)
+        3
     } else {
         eprintln!("{e}");
-        ExitCode::FAILURE
+        1
     }
 }
 
 /// The fault campaign over `cases`, or the slice of it asked for: a row per transport × fault
 /// × p, then the totals and the wall time.
-pub fn faults(cases: &Cases, slice: &args::Faults) -> ExitCode {
+pub fn faults(cases: &Cases, slice: &args::Faults) -> u8 {
     let named = |all: &[&'static str], chosen: &[String]| -> Vec<usize> {
         (0..all.len())
             .filter(|k| chosen.is_empty() || chosen.iter().any(|c| c == all[*k]))
@@ -651,7 +680,7 @@ pub fn faults(cases: &Cases, slice: &args::Faults) -> ExitCode {
     };
     if cases.is_empty() {
         eprintln!("no scenarios to play");
-        return ExitCode::from(2);
+        return 2;
     }
     if slice.run.is_some() || slice.hangs {
         return faults_one_by_one(cases, &plan, slice.run);
@@ -677,12 +706,12 @@ pub fn faults(cases: &Cases, slice: &args::Faults) -> ExitCode {
         total.stuck[0], total.stuck[1], total.stuck[2]
     );
     println!("faults: {total}");
-    ExitCode::SUCCESS
+    0
 }
 
 /// The runs of `plan` one by one: run `only` of each row, its verdict printed, or every run,
 /// the hung ones printed.
-fn faults_one_by_one(cases: &Cases, plan: &Plan, only: Option<u32>) -> ExitCode {
+fn faults_one_by_one(cases: &Cases, plan: &Plan, only: Option<u32>) -> u8 {
     use crate::faults::campaign::{guarded, line, run_seed};
     use crate::faults::harness::Verdict;
     let mut total = Tally::default();
@@ -713,5 +742,5 @@ fn faults_one_by_one(cases: &Cases, plan: &Plan, only: Option<u32>) -> ExitCode 
         total.merge(&t);
     }
     println!("faults: {total}");
-    ExitCode::SUCCESS
+    0
 }

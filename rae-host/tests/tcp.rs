@@ -105,6 +105,31 @@ fn the_monitor_prints_what_the_engine_sends_and_counts_damaged_frames() {
 }
 
 #[test]
+fn the_monitor_says_a_hello_is_another_domains_and_names_it() {
+    use rae_core::Domain as _;
+    let (listener, addr) = listen();
+    let engine = std::thread::spawn(move || {
+        let (stream, _) = listener.accept().expect("the monitor connects");
+        let mut wire = serial(stream);
+        let hello: Message<domains::door::Domain> = Message::Hello {
+            hash: domains::door::Domain::HASH,
+            session: 1,
+            peer: 0,
+        };
+        rae_core::wire::link::send(&mut wire, &hello).expect("sent");
+    });
+    let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))
+        .args(["monitor", "--tcp", &addr, "--seconds", "20"])
+        .output()
+        .expect("the binary runs");
+    engine.join().unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    assert!(out.contains("NOT the fetch domain"), "{out}");
+    assert!(out.contains("it is the door domain's"), "{out}");
+}
+
+#[test]
 fn a_refused_port_is_reported_soon_with_its_own_status() {
     let (listener, addr) = listen();
     drop(listener);

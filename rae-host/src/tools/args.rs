@@ -104,6 +104,7 @@ fn bitrate(text: &str) -> Result<u32, String> {
 /// What slice of the fault campaign to run; every transport, fault and probability when
 /// left out.
 #[derive(Debug, Args)]
+#[group(id = "fault-slice")]
 pub struct Faults {
     /// Runs per row.
     #[arg(long, default_value_t = 1000)]

@@ -1,6 +1,6 @@
 //! The simulated world: the platform's side of the garden. It keeps the true state, carries
 //! each command out when it ends, reports what the robot's sensors see, and fails a fill at a
-//! jammed tap. And a scenario: the tasks a run is given, at their ticks.
+//! jammed tap. And the scenarios' scripts: the tasks a run is given, at their ticks.
 
 use crate::garden::*;
 use rae::acting::sim::{Script, World};
@@ -40,6 +40,15 @@ impl Garden {
         Garden {
             truth: State::default(),
             jammed,
+        }
+    }
+
+    /// A garden in the state the engine believes, no tap jammed: where the hostile campaign
+    /// hands the engine over to the simulated garden.
+    pub fn believing(xi: &State) -> Self {
+        Garden {
+            truth: xi.clone(),
+            jammed: None,
         }
     }
 
@@ -91,4 +100,12 @@ pub const MORNING: [(u32, Task); 2] = [
 /// The script of the morning round.
 pub fn morning() -> Script<'static, Domain> {
     Script::tasks(&MORNING)
+}
+
+/// The evening round: the beans, every tap working.
+pub const EVENING: [(u32, Task); 1] = [(0, Task::Water { r: ROVER, b: BEANS })];
+
+/// The script of the evening round.
+pub fn evening() -> Script<'static, Domain> {
+    Script::tasks(&EVENING)
 }

@@ -1,0 +1,138 @@
+//! The CLI a user's crate gets in one call ([`rae_host::Cli`]), here with the door domain as
+//! the user's (and fetch beside it): every command parses, the scenarios act, the campaigns
+//! run over the registered domain, and `platform` plays a door scenario for a door engine
+//! over TCP, while a fetch engine's hello fails the run.
+
+use domains::door::sim::DoorWorld;
+use domains::door::Domain as Door;
+use domains::fetch::Domain as Fetch;
+use rae_core::wire::link::Link;
+use rae_core::wire::serial::Serial;
+use rae_core::wire::WireDomain;
+use rae_host::remote::StdIo;
+use rae_host::scenario::{self, Scenario};
+use rae_host::Cli;
+use std::net::{TcpListener, TcpStream};
+
+fn doors() -> Vec<Scenario<Door, DoorWorld>> {
+    domains::door::sim::SCENARIOS
+        .iter()
+        .map(scenario::door)
+        .collect()
+}
+
+fn believed(xi: &domains::door::State) -> DoorWorld {
+    let mut world = DoorWorld::new(None);
+    world.truth = xi.clone();
+    world
+}
+
+/// A CLI of the door domain alone, as a user's would be.
+fn cli() -> Cli {
+    Cli::new("doors").domain("door", doors(), believed)
+}
+
+/// One with fetch too.
+fn two() -> Cli {
+    let fetch = domains::fetch::sim::SCENARIOS
+        .iter()
+        .map(|s| scenario::fetch(s))
+        .collect();
+    cli().domain("fetch", fetch, |xi| {
+        let mut w = domains::fetch::sim::FetchWorld::new(&[]);
+        w.truth = xi.clone();
+        w
+    })
+}
+
+#[test]
+fn the_command_line_is_consistent_and_lists_every_command() {
+    let mut command = two().command();
+    command.clone().debug_assert();
+    let help = command.render_long_help().to_string();
+    for c in [
+        "run", "plan", "list", "bounds", "hostile", "faults", "platform", "monitor", "live",
+    ] {
+        assert!(help.contains(&format!("\n  {c} ")), "{c} missing:\n{help}");
+    }
+}
+
+#[test]
+fn a_typo_in_a_scenario_is_a_usage_error() {
+    assert_eq!(cli().status_from(["doors", "run", "toward-lef"]), 2);
+    assert_eq!(cli().status_from(["doors", "run", "toward-left"]), 0);
+    assert_eq!(cli().status_from(["doors", "bounds", "--domain", "fetch"]), 2);
+}
+
+#[test]
+fn the_campaigns_run_over_the_users_domain() {
+    let cli = two();
+    assert_eq!(
+        cli.status_from(["doors", "hostile", "--runs", "20", "--domain", "door"]),
+        0
+    );
+    let faults = [
+        "doors", "faults", "--runs", "8", "--p", "0.01", "--fault", "drop", "--domain", "door",
+    ];
+    assert_eq!(cli.status_from(faults), 0);
+}
+
+#[test]
+fn pictures_are_written_for_the_runs() {
+    let dir = std::env::temp_dir().join(format!("rae-tools-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (html, svg) = (dir.join("d.html"), dir.join("d.svg"));
+    let args = [
+        "doors".into(),
+        "run".into(),
+        "toward-left".into(),
+        "--html".into(),
+        html.clone().into_os_string(),
+        "--svg".into(),
+        svg.clone().into_os_string(),
+    ];
+    assert_eq!(cli().status_from(args), 0);
+    let page = std::fs::read_to_string(&html).unwrap();
+    assert!(page.contains("door / toward-left"), "the run's title");
+    let trees = std::fs::read_to_string(&svg).unwrap();
+    assert!(trees.contains("<svg") && trees.contains("toward_left"), "the run's trees");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An engine of domain `D` in lockstep on a thread, listening on a loopback port.
+fn engine<D: WireDomain + Send + 'static>() -> (String, std::thread::JoinHandle<u32>)
+where
+    D::State: Default,
+{
+    let listener = TcpListener::bind("127.0.0.1:0").expect("a loopback port");
+    let addr = listener.local_addr().unwrap().to_string();
+    let thread = std::thread::spawn(move || {
+        let (stream, _) = listener.accept().expect("the host connects");
+        let mut rae: rae_core::Rae<D, 4, 16> =
+            rae_core::Rae::with_default_timeout(Default::default(), 50);
+        let mut link: Link<D, _, 32> = Link::new(serial(stream));
+        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+    });
+    (addr, thread)
+}
+
+fn serial(stream: TcpStream) -> Serial<StdIo<TcpStream>, 64> {
+    stream.set_nodelay(true).unwrap();
+    stream.set_nonblocking(true).unwrap();
+    Serial::new(StdIo::new(stream))
+}
+
+#[test]
+fn platform_plays_a_door_scenario_for_a_door_engine_over_tcp() {
+    let (addr, thread) = engine::<Door>();
+    let status = two().status_from(["doors", "platform", "--tcp", &addr, "toward-left"]);
+    assert_eq!(status, 0, "the wire was the in-process run's");
+    assert!(thread.join().expect("the engine ends") > 0);
+}
+
+#[test]
+fn platform_fails_for_an_engine_of_another_domain() {
+    let (addr, _thread) = engine::<Fetch>();
+    let status = cli().status_from(["doors", "platform", "--tcp", &addr, "toward-left"]);
+    assert_eq!(status, 1, "a fetch engine's hello is refused");
+}
