@@ -309,7 +309,10 @@ mod tests {
         };
         let other = describe(&hello(Fetch::HASH ^ 1), &[("fetch", Fetch::HASH)]);
         assert!(other.contains("NOT the fetch domain"), "{other}");
-        assert!(other.contains("a domain this monitor does not know"), "{other}");
+        assert!(
+            other.contains("a domain this monitor does not know"),
+            "{other}"
+        );
         assert!(
             other.contains(&format!("{:#010x}", Fetch::HASH ^ 1)),
             "{other}"

@@ -11,7 +11,9 @@
 //! Generic over the domain, for a user's crate too (through `rae::host`): [`run::act`] and its
 //! [`run::Report`] (log, trees, metrics: [`run::Report::text`]), [`picture`], [`bounds`], and
 //! the platform's end of the wire for any simulated world ([`remote::open`],
-//! [`remote::play_free`]). The CLI's commands still name the project's own domains.
+//! [`remote::play_free`], [`connect::platform_for`]), the monitors ([`connect::monitor`],
+//! [`live::monitor_for`]), both campaigns, and all of them as one command line for a user's
+//! domains and [`scenario::Scenario`]s: [`main`] and [`Cli`] ([`tools`]).
 
 pub mod board;
 pub mod bounds;

@@ -626,7 +626,10 @@ fn platform(peer: &Peer, name: &str, free: bool) -> ExitCode {
 
 /// The fault campaign over the fetch and door scenarios, or the slice of it asked for.
 fn faults(slice: &cli::Faults) -> ExitCode {
-    ExitCode::from(rae_host::tools::faults(&rae_host::faults::Cases::all(), slice))
+    ExitCode::from(rae_host::tools::faults(
+        &rae_host::faults::Cases::all(),
+        slice,
+    ))
 }
 
 /// The hostile-platform campaign, or the domains asked for: a row per domain, the first

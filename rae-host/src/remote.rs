@@ -703,7 +703,8 @@ mod tests {
             buf: [0; 32],
         };
         let s = &SENSOR_FAILURE;
-        let sim: Sim<'_, Fetch, domains::fetch::sim::FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
+        let sim: Sim<'_, Fetch, domains::fetch::sim::FetchWorld> =
+            Sim::new(s.world(), s.script()).unwrap();
         let mut end = Endpoint::new(engine, sim);
         say_end(&mut end).unwrap();
         // Said again while heartbeats came, and no more once answered (a wait that went on

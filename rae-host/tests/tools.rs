@@ -61,7 +61,10 @@ fn the_command_line_is_consistent_and_lists_every_command() {
 fn a_typo_in_a_scenario_is_a_usage_error() {
     assert_eq!(cli().status_from(["doors", "run", "toward-lef"]), 2);
     assert_eq!(cli().status_from(["doors", "run", "toward-left"]), 0);
-    assert_eq!(cli().status_from(["doors", "bounds", "--domain", "fetch"]), 2);
+    assert_eq!(
+        cli().status_from(["doors", "bounds", "--domain", "fetch"]),
+        2
+    );
 }
 
 #[test]
@@ -95,7 +98,10 @@ fn pictures_are_written_for_the_runs() {
     let page = std::fs::read_to_string(&html).unwrap();
     assert!(page.contains("door / toward-left"), "the run's title");
     let trees = std::fs::read_to_string(&svg).unwrap();
-    assert!(trees.contains("<svg") && trees.contains("toward_left"), "the run's trees");
+    assert!(
+        trees.contains("<svg") && trees.contains("toward_left"),
+        "the run's trees"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
