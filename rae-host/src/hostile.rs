@@ -182,7 +182,7 @@ const WIDTH: usize = 12;
 /// refused (it stops right after a field out of range, so the bytes it read say which one),
 /// then every value one byte away from one found, breadth first. A variant's values are a
 /// product of its fields' ranges, so one byte at a time reaches them all.
-fn enumerate<T>(cap: usize, decode: fn(&mut Reader<'_>) -> Option<T>) -> Vec<Vec<T>> {
+pub(crate) fn enumerate<T>(cap: usize, decode: fn(&mut Reader<'_>) -> Option<T>) -> Vec<Vec<T>> {
     let read = |bytes: &[u8; WIDTH]| {
         let mut r = Reader::new(bytes);
         let got = decode(&mut r);

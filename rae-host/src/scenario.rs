@@ -3,8 +3,10 @@
 //! tools ([`crate::tools`]) take a list of them per domain; the fetch scenarios of
 //! `domains::fetch::sim` become ones with [`fetch`].
 //!
-//! Scenarios are Rust values (a `Script` of `'static` lists), not yet files a user writes
-//! without Rust.
+//! A scenario is a Rust value (a `Script` of `'static` lists), or read from a TOML file a
+//! user writes without Rust ([`file`]).
+
+pub mod file;
 
 use rae_core::acting::sim::{Script, World};
 use rae_core::{Choose, Domain};

@@ -63,7 +63,8 @@ mod tests {
 
     /// docs/guide.md shows the template's files, not text of its own: every Rust block is a
     /// piece of one of them, word for word, so the guide's code is the code CI builds; every
-    /// output block a piece of the run CI diffs; the manifest the template's, but the path.
+    /// output block a piece of the run CI diffs; TOML the template's manifest (but the path)
+    /// or its scenario file.
     #[test]
     fn the_guide_shows_the_templates_files() {
         let guide = read("docs/guide.md");
@@ -83,12 +84,14 @@ mod tests {
         for b in blocks(&guide, "text") {
             assert!(run.contains(&b), "not in expected.run:\n{b}");
         }
+        // TOML is the manifest's (but the path) or the scenario file's.
         let manifest = read("templates/robot/Cargo.toml");
+        let scenarios = read("templates/robot/scenarios.toml");
         for b in blocks(&guide, "toml") {
-            let b = b.replace("../rae/rae", "../../rae");
+            let path = b.replace("../rae/rae", "../../rae");
             assert!(
-                manifest.contains(&b),
-                "not in the template's Cargo.toml:\n{b}"
+                manifest.contains(&path) || scenarios.contains(&b),
+                "not in the template's Cargo.toml nor its scenarios.toml:\n{b}"
             );
         }
     }

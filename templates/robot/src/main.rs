@@ -4,30 +4,33 @@
 //! `plan` (SeRPE), `bounds`, `hostile`, `faults`, `platform` and `monitor` (an engine over
 //! `--serial`, `--tcp` or `--can`: the garden on a board).
 
-use rae::host::scenario::Scenario;
+use rae::host::scenario::{file, Scenario};
 use robot::world::{self, Garden};
 use robot::{Domain, NORTH_TAP};
 use std::process::ExitCode;
 
-/// The scenarios: the world each starts in and what happens when. Rust values, for now.
+/// A scenario written in Rust: the world it starts in (here one whose north tap is jammed
+/// for good) and what happens when.
 fn scenarios() -> Vec<Scenario<Domain, Garden>> {
-    vec![
-        Scenario::new(
-            "morning",
-            "the north tap is jammed",
-            Garden::new(Some(NORTH_TAP)),
-            world::morning(),
-        ),
-        Scenario::new(
-            "evening",
-            "the beans, every tap working",
-            Garden::new(None),
-            world::evening(),
-        ),
-    ]
+    vec![Scenario::new(
+        "morning",
+        "the north tap is jammed",
+        Garden::new(Some(NORTH_TAP)),
+        world::morning(),
+    )]
 }
 
 fn main() -> ExitCode {
+    // The scenarios written as data; each world is made from the file's truth.
+    let text = include_str!("../scenarios.toml");
+    let written = match file::parse(text, "scenarios.toml", Garden::believing) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(2);
+        }
+    };
+    let all = scenarios().into_iter().chain(written).collect();
     // The hostile campaign hands the engine over to a garden in the state it believes.
-    rae::host::main("garden", scenarios(), Garden::believing)
+    rae::host::main("garden", all, Garden::believing)
 }

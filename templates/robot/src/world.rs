@@ -101,11 +101,3 @@ pub const MORNING: [(u32, Task); 2] = [
 pub fn morning() -> Script<'static, Domain> {
     Script::tasks(&MORNING)
 }
-
-/// The evening round: the beans, every tap working.
-pub const EVENING: [(u32, Task); 1] = [(0, Task::Water { r: ROVER, b: BEANS })];
-
-/// The script of the evening round.
-pub fn evening() -> Script<'static, Domain> {
-    Script::tasks(&EVENING)
-}

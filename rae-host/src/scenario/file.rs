@@ -1,0 +1,379 @@
+//! Scenarios as a file a user writes without Rust: TOML, one `[[scenario]]` table each.
+//!
+//! ```toml
+//! [[scenario]]
+//! name = "evening"
+//! about = "the beans; the first fill fails"
+//! truth = ["can(rover) = 0"]        # the true world's facts, on top of the declared defaults
+//! known = []                        # what the actor knows at the start, the same way
+//! tasks = [{ at = 0, task = "water(rover, beans)" }]
+//! facts = [{ at = 30, fact = "watered(roses) = true" }]   # told at a tick
+//! failures = [{ command = "fill(rover, north_tap)", occurrence = 1, code = 1 }]
+//! ```
+//!
+//! Tasks, facts and commands are written as the log writes them (`water(rover, beans)`,
+//! `at(rover) = shed`; spaces do not matter) and found among the values the domain's own wire
+//! codec decodes (as the hostile campaign's pool draws them: every object, small integers and a
+//! byte's edges). A failure makes the `occurrence`-th trigger of the command fail with the
+//! world's code `code` (`Reason::Platform`). The true world is made from the truth by the
+//! function the CLI is given for the hostile campaign (`believed`). An error names the file,
+//! the line and the column.
+
+use super::Scenario;
+use crate::hostile::enumerate;
+use rae_core::acting::sim::{Fault, Script, World};
+use rae_core::wire::{Codec, WireDomain};
+use rae_core::{Domain, Reason};
+use serde::Deserialize;
+use std::collections::HashMap;
+use std::fmt;
+use toml::Spanned;
+
+/// A scenario file that could not be read: where, and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Error {
+    /// The file, as it was named.
+    pub path: String,
+    /// The line, from 1 (0 when the file could not be read at all).
+    pub line: usize,
+    /// The column, from 1.
+    pub column: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}:{}:{}: {}",
+            self.path, self.line, self.column, self.message
+        )
+    }
+}
+
+impl std::error::Error for Error {}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Entries {
+    scenario: Vec<Entry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Entry {
+    name: Spanned<String>,
+    #[serde(default)]
+    about: String,
+    #[serde(default)]
+    truth: Vec<Spanned<String>>,
+    #[serde(default)]
+    known: Vec<Spanned<String>>,
+    #[serde(default)]
+    tasks: Vec<TaskAt>,
+    #[serde(default)]
+    facts: Vec<FactAt>,
+    #[serde(default)]
+    failures: Vec<Failure>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TaskAt {
+    at: u32,
+    task: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FactAt {
+    at: u32,
+    fact: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Failure {
+    command: Spanned<String>,
+    #[serde(default = "first")]
+    occurrence: u16,
+    code: u8,
+}
+
+fn first() -> u16 {
+    1
+}
+
+/// Reads the scenario file at `path` ([`parse`]).
+pub fn read<D: WireDomain, W: World<D> + Clone>(
+    path: &str,
+    believed: fn(&D::State) -> W,
+) -> Result<Vec<Scenario<D, W>>, Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error {
+        path: path.to_string(),
+        line: 0,
+        column: 0,
+        message: e.to_string(),
+    })?;
+    parse(&text, path, believed)
+}
+
+/// The scenarios of `text`, the file `path` (named in errors), each world made from its
+/// truth by `believed`. The lists live as long as the program (a scenario's script borrows
+/// them for `'static`): read a file once.
+pub fn parse<D: WireDomain, W: World<D> + Clone>(
+    text: &str,
+    path: &str,
+    believed: fn(&D::State) -> W,
+) -> Result<Vec<Scenario<D, W>>, Error> {
+    let at = |span: std::ops::Range<usize>, message: String| {
+        let before = &text[..span.start.min(text.len())];
+        Error {
+            path: path.to_string(),
+            line: before.matches('\n').count() + 1,
+            column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
+            message,
+        }
+    };
+    let entries: Entries = toml::from_str(text)
+        .map_err(|e| at(e.span().unwrap_or(0..0), e.message().trim_end().to_string()))?;
+    let words = Words::<D>::new();
+    let mut scenarios = Vec::new();
+    for e in entries.scenario {
+        let find = |kind: &str, s: &Spanned<String>| {
+            words.find(kind, s.get_ref()).map_err(|m| at(s.span(), m))
+        };
+        let facts = |list: &[Spanned<String>]| -> Result<Vec<D::Fact>, Error> {
+            list.iter()
+                .map(|s| find("fact", s).and_then(|w| w.fact(s, &at)))
+                .collect()
+        };
+        let mut truth = D::State::default();
+        for (f, s) in facts(&e.truth)?.iter().zip(&e.truth) {
+            D::apply(&mut truth, f).map_err(|r| at(s.span(), format!("{r:?}")))?;
+        }
+        let known = facts(&e.known)?;
+        let mut tasks = Vec::new();
+        for t in &e.tasks {
+            tasks.push((t.at, find("task", &t.task)?.task(&t.task, &at)?));
+        }
+        let mut told = Vec::new();
+        for f in &e.facts {
+            told.push((f.at, find("fact", &f.fact)?.fact(&f.fact, &at)?));
+        }
+        // The simulator plays each list in tick order.
+        tasks.sort_by_key(|(t, _)| *t);
+        told.sort_by_key(|(t, _)| *t);
+        let mut faults = Vec::new();
+        for f in &e.failures {
+            faults.push(Fault {
+                command: find("command", &f.command)?.command(&f.command, &at)?,
+                occurrence: f.occurrence,
+                reason: Reason::Platform(f.code),
+            });
+        }
+        let name: &'static str = Box::leak(e.name.into_inner().into_boxed_str());
+        let about: &'static str = Box::leak(e.about.into_boxed_str());
+        scenarios.push(Scenario {
+            name,
+            about,
+            known: Box::leak(known.into_boxed_slice()),
+            world: believed(&truth),
+            script: Script {
+                tasks: Box::leak(tasks.into_boxed_slice()),
+                faults: Box::leak(faults.into_boxed_slice()),
+                facts: Box::leak(told.into_boxed_slice()),
+                controls: &[],
+            },
+        });
+    }
+    Ok(scenarios)
+}
+
+/// One value found by its text.
+enum Word<D: Domain> {
+    Task(D::Task),
+    Fact(D::Fact),
+    Command(D::Command),
+}
+
+type At<'a> = dyn Fn(std::ops::Range<usize>, String) -> Error + 'a;
+
+impl<D: Domain> Word<D> {
+    fn task(&self, s: &Spanned<String>, at: &At<'_>) -> Result<D::Task, Error> {
+        match self {
+            Word::Task(t) => Ok(t.clone()),
+            _ => Err(at(s.span(), format!("`{}` is not a task", s.get_ref()))),
+        }
+    }
+
+    fn fact(&self, s: &Spanned<String>, at: &At<'_>) -> Result<D::Fact, Error> {
+        match self {
+            Word::Fact(f) => Ok(f.clone()),
+            _ => Err(at(s.span(), format!("`{}` is not a fact", s.get_ref()))),
+        }
+    }
+
+    fn command(&self, s: &Spanned<String>, at: &At<'_>) -> Result<D::Command, Error> {
+        match self {
+            Word::Command(c) => Ok(c.clone()),
+            _ => Err(at(s.span(), format!("`{}` is not a command", s.get_ref()))),
+        }
+    }
+}
+
+/// Every task, fact and command of the domain the wire codec decodes, by its text without
+/// spaces.
+struct Words<D: Domain> {
+    by_text: HashMap<String, Word<D>>,
+}
+
+/// Values of one variant enumerated at most: enough for every object of a few parameters.
+const CAP: usize = 1 << 14;
+
+fn key(text: &str) -> String {
+    text.chars().filter(|c| !c.is_whitespace()).collect()
+}
+
+impl<D: WireDomain> Words<D> {
+    fn new() -> Self {
+        let mut by_text = HashMap::new();
+        for t in enumerate(CAP, <D::Task as Codec>::decode)
+            .into_iter()
+            .flatten()
+        {
+            by_text.insert(key(&t.to_string()), Word::Task(t));
+        }
+        for f in enumerate(CAP, <D::Fact as Codec>::decode)
+            .into_iter()
+            .flatten()
+        {
+            by_text.insert(key(&f.to_string()), Word::Fact(f));
+        }
+        for c in enumerate(CAP, <D::Command as Codec>::decode)
+            .into_iter()
+            .flatten()
+        {
+            by_text.insert(key(&c.to_string()), Word::Command(c));
+        }
+        Words { by_text }
+    }
+
+    /// The value written `text`, or why not: the values of the same name it could be.
+    fn find(&self, kind: &str, text: &str) -> Result<&Word<D>, String> {
+        let k = key(text);
+        if let Some(w) = self.by_text.get(&k) {
+            return Ok(w);
+        }
+        let name = k.split(['(', '=']).next().unwrap_or("");
+        let mut like: Vec<&String> = self
+            .by_text
+            .keys()
+            .filter(|t| t.split(['(', '=']).next() == Some(name))
+            .collect();
+        like.sort();
+        let hint = match like.len() {
+            0 => format!("the {} domain has no {kind} named `{name}`", D::NAME),
+            n => format!(
+                "no such {kind} of the {} domain; {} like it, such as {}",
+                D::NAME,
+                n,
+                like.iter()
+                    .take(3)
+                    .map(|s| format!("`{s}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        };
+        Err(format!("`{text}`: {hint}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domains::fetch::sim::FetchWorld;
+    use domains::fetch::{Domain as Fetch, State};
+
+    fn believed(xi: &State) -> FetchWorld {
+        let mut w = FetchWorld::new(&[]);
+        w.truth = xi.clone();
+        w
+    }
+
+    fn parsed(text: &str) -> Result<Vec<Scenario<Fetch, FetchWorld>>, Error> {
+        parse(text, "s.toml", believed)
+    }
+
+    /// The error reading `text` gives.
+    fn error(text: &str) -> Error {
+        match parsed(text) {
+            Ok(_) => panic!("read without an error:\n{text}"),
+            Err(e) => e,
+        }
+    }
+
+    #[test]
+    fn a_file_is_the_scenario_it_says() {
+        let text = r#"
+[[scenario]]
+name = "found"
+about = "c2 at loc3"
+truth = ["pos(c2) = loc3"]
+tasks = [{ at = 0, task = "fetch(r1,c2)" }]
+failures = [{ command = "perceive(loc1)", code = 9 }]
+"#;
+        let s = &parsed(text).unwrap()[0];
+        assert_eq!((s.name, s.about), ("found", "c2 at loc3"));
+        let fetch = domains::fetch::Task::Fetch {
+            r: domains::fetch::R1,
+            c: domains::fetch::C2,
+        };
+        assert_eq!(s.script.tasks, &[(0, fetch)]);
+        assert_eq!(s.script.faults.len(), 1);
+        assert_eq!(s.script.faults[0].occurrence, 1);
+        assert_eq!(s.script.faults[0].reason, Reason::Platform(9));
+        assert_eq!(
+            format!("{:?}", s.world.truth.pos(domains::fetch::C2)),
+            format!("{:?}", Some(domains::fetch::LOC3))
+        );
+        // And it acts: the scripted failure of perceive(loc1) fails the fetch, as the slides'.
+        let report = s.act(&mut rae_core::FirstApplicable, 200);
+        assert_eq!(report.outcomes, (0, 1), "{}", report.recorder.log());
+        assert!(report.recorder.log().contains("failure"));
+    }
+
+    #[test]
+    fn an_unknown_task_is_an_error_at_its_line_and_column() {
+        let text =
+            "[[scenario]]\nname = \"x\"\ntasks = [\n  { at = 0, task = \"fetch(r1, c9)\" },\n]\n";
+        let e = error(text);
+        assert_eq!((e.line, e.column), (4, 20), "{e}");
+        assert!(
+            e.to_string().starts_with("s.toml:4:20: `fetch(r1, c9)`"),
+            "{e}"
+        );
+        assert!(e.message.contains("such as `fetch(r1,c1)`"), "{e}");
+        let e =
+            error("[[scenario]]\nname = \"x\"\ntasks = [{ at = 0, task = \"fetc(r1, c1)\" }]\n");
+        assert!(e.message.contains("no task named `fetc`"), "{e}");
+        assert_eq!(e.line, 3, "{e}");
+    }
+
+    #[test]
+    fn a_fact_where_a_task_is_asked_is_an_error() {
+        let e =
+            error("[[scenario]]\nname = \"x\"\ntasks = [{ at = 0, task = \"pos(c2) = loc3\" }]\n");
+        assert!(e.message.contains("is not a task"), "{e}");
+    }
+
+    #[test]
+    fn a_syntax_error_or_an_unknown_key_names_the_line() {
+        let e = error("[[scenario]]\nname = \"x\"\ntasks = [{ at = 0, task = }]\n");
+        assert_eq!(e.line, 3, "{e}");
+        let e = error("[[scenario]]\nname = \"x\"\nwhen = 3\n");
+        assert_eq!(e.line, 3, "{e}");
+        assert!(e.message.contains("unknown field `when`"), "{e}");
+    }
+}
