@@ -152,21 +152,7 @@ fn keep<D: rae_core::Domain, W>(
 
 /// Writes the pictures asked for; failing to write one is a failed run.
 fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> ExitCode {
-    use rae_host::picture;
-    let files = [
-        (&pictures.html, picture::page::html(heading, runs)),
-        (&pictures.svg, picture::trees_file(runs)),
-        (&pictures.agenda_svg, picture::agenda_file(runs)),
-    ];
-    for (path, text) in files {
-        let Some(path) = path else { continue };
-        if let Err(e) = std::fs::write(path, text) {
-            eprintln!("rae-host: cannot write {}: {e}", path.display());
-            return ExitCode::FAILURE;
-        }
-        eprintln!("rae-host: wrote {}", path.display());
-    }
-    ExitCode::SUCCESS
+    ExitCode::from(rae_host::tools::draw(pictures, heading, runs))
 }
 
 fn docks(pictures: &Pictures) -> ExitCode {
@@ -575,15 +561,9 @@ fn sizes() {
 }
 
 /// A run with an engine elsewhere that ended in `e`: said on stderr, and exit status 3 when
-/// the engine could not be reached (with how to wait longer), else 1.
+/// the engine could not be reached, else 1.
 fn unreachable_or_failed(e: &std::io::Error) -> ExitCode {
-    if let Some(u) = rae_host::connect::Unreached::of(e) {
-        eprintln!("rae-host: {u}; `--wait SECONDS` tries longer, for a peer still starting");
-        ExitCode::from(3)
-    } else {
-        eprintln!("rae-host: {e}");
-        ExitCode::FAILURE
-    }
+    ExitCode::from(rae_host::tools::unreachable_or_failed(e))
 }
 
 /// Plays one scenario for an engine elsewhere, and compares the wire with the in-process run.
