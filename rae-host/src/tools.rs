@@ -619,7 +619,7 @@ where
     }
 }
 
-/// Writes the pictures asked for; failing to write one is a failed run.
+/// Writes the pictures asked for; the exit status: 1 when one could not be written, else 0.
 pub fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> u8 {
     use crate::picture;
     let files = [
@@ -638,7 +638,7 @@ pub fn draw(pictures: &Pictures, heading: &str, runs: &[Run]) -> u8 {
     0
 }
 
-/// A run with an engine elsewhere that ended in `e`: said on stderr, and exit status 3 when
+/// A run with an engine elsewhere that ended in `e`: said on stderr; the exit status, 3 when
 /// the engine could not be reached (with how to wait longer), else 1.
 pub fn unreachable_or_failed(e: &std::io::Error) -> u8 {
     if let Some(u) = crate::connect::Unreached::of(e) {
@@ -651,7 +651,8 @@ pub fn unreachable_or_failed(e: &std::io::Error) -> u8 {
 }
 
 /// The fault campaign over `cases`, or the slice of it asked for: a row per transport × fault
-/// × p, then the totals and the wall time.
+/// × p, then the totals and the wall time; the exit status (2 when there are no cases, else 0:
+/// the table is the verdict).
 pub fn faults(cases: &Cases, slice: &args::Faults) -> u8 {
     let named = |all: &[&'static str], chosen: &[String]| -> Vec<usize> {
         (0..all.len())
