@@ -7,6 +7,7 @@ pub struct Reported;
 
 /// A warning the generated code makes rustc give at `span`: what may be meant, unlike an
 /// error, which is certain to be wrong.
+#[derive(Clone)]
 pub struct Warning {
     pub span: proc_macro2::Span,
     /// The name of the deprecated item that carries it: what the warning is about.

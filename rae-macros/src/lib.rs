@@ -62,6 +62,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         .collect();
     let mut warnings = lower::dead(&model, &lowered, &mut errors);
     warnings.extend(lower::fixed_tests(&model, &lowered, &goals));
+    warnings.extend(lower::degenerate(&model, &lowered));
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }

@@ -14,6 +14,7 @@ mod body;
 mod check;
 mod control;
 mod dead;
+mod degenerate;
 mod depth;
 mod function;
 mod ir;
@@ -24,6 +25,7 @@ mod spin;
 mod writers;
 
 pub use dead::{dead, Warning};
+pub use degenerate::degenerate;
 pub use function::check_function;
 pub use ir::*;
 pub use writers::fixed_tests;
@@ -64,6 +66,8 @@ struct Lower<'m> {
     /// Recursions among derived functions, kept apart from `errors` (an inlined body's errors
     /// are dropped, having been reported where the function was checked).
     recursion: Vec<(Vec<usize>, syn::Error)>,
+    /// Tests whose value is fixed (see `degenerate`): warnings, kept with the method.
+    warnings: Vec<Warning>,
 }
 
 type R<T> = Result<T, Reported>;
@@ -90,6 +94,7 @@ impl<'m> Lower<'m> {
             forgotten: std::collections::BTreeSet::new(),
             expanding: Vec::new(),
             recursion: Vec::new(),
+            warnings: Vec::new(),
         }
     }
 
@@ -221,8 +226,14 @@ pub use depth::min_depth;
 pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
     let method = &m.methods[index];
     let mut l = Lower::new(m, &method.params);
-    let pre = method.pre.as_ref().and_then(|p| l.bool_expr(p).ok());
-    let stop = method.stop.as_ref().and_then(|p| l.bool_expr(p).ok());
+    let pre = method
+        .pre
+        .as_ref()
+        .and_then(|p| l.test(p, "`pre:` test").ok());
+    let stop = method
+        .stop
+        .as_ref()
+        .and_then(|p| l.test(p, "`stop:` test").ok());
     l.in_pre = false;
     let entry = l.new_block();
     if let Some(end) = l.stmts(&method.body, entry) {
@@ -244,6 +255,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         stop,
         locals: l.locals,
         blocks,
+        warnings: l.warnings,
     }
 }
 

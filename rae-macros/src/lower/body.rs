@@ -329,7 +329,7 @@ impl Lower<'_> {
             self.err(call.span(), "write `wait_until(test)`");
             return Some(cur);
         };
-        let Ok(cond) = self.bool_expr(test) else {
+        let Ok(cond) = self.test(test, "`wait_until` test") else {
             return Some(cur);
         };
         let reads = super::writers::Reads::of(self.m, &cond);

@@ -164,7 +164,7 @@ impl Lower<'_> {
                 return Some((var.to_string(), k, vty));
             }
         }
-        match self.bool_expr(cond) {
+        match self.test(cond, "test") {
             Ok(c) => self.end(cur, Term::If { cond: c, then, els }),
             Err(Reported) => self.end(cur, Term::Goto(els)),
         }

@@ -139,6 +139,8 @@ pub struct Lowered {
     pub stop: Option<TExpr>,
     pub locals: Vec<Local>,
     pub blocks: Vec<Block>,
+    /// What lowering found that may be meant: tests whose value is fixed.
+    pub warnings: Vec<crate::error::Warning>,
 }
 
 /// A command's descriptive model, checked: its precondition and its effects (assignments to

@@ -68,6 +68,12 @@ impl Reads {
         !self.changing && (!self.fixed.is_empty() || self.params)
     }
 
+    /// Whether the test reads nothing declared: no state variable, relation, local or
+    /// parameter (only constants and quantified variables).
+    pub(super) fn nothing(&self) -> bool {
+        !self.changing && self.fixed.is_empty() && !self.params
+    }
+
     /// What the test reads and why nothing writes it, for the message.
     pub(super) fn describe(&self, m: &Model, params: &str) -> String {
         let mut parts: Vec<String> = self

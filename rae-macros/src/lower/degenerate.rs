@@ -1,0 +1,245 @@
+//! Degenerate declarations: what is written as if it could vary or matter, and cannot. A range
+//! with one value, a method that does nothing before others, a test of constants, a priority
+//! of a task that never heads a stack, a timeout of a command nothing triggers. Each may be
+//! meant (a placeholder, a domain still growing), so each is a warning at the declaration.
+
+use super::*;
+use crate::analyse::{Const, Signature};
+
+impl Lower<'_> {
+    /// A test (`what`: "`pre:` test", "test", ...) checked as `bool_expr` does; one that reads
+    /// no state, local or parameter has a value fixed when the domain is compiled.
+    pub(super) fn test(&mut self, e: &Expr, what: &str) -> R<TExpr> {
+        let t = self.bool_expr(e)?;
+        if writers::Reads::of(self.m, &t).nothing() {
+            let text = spin::text(quote::quote!(#e));
+            let fixed = value(&t);
+            let shown = match fixed {
+                Some(v) => format!("always {v}"),
+                None => "fixed".to_string(),
+            };
+            let advice = match (what, fixed) {
+                ("test", Some(true)) if matches!(e, Expr::Lit(_)) => {
+                    "; for a loop that runs until a `break`, write `loop`"
+                }
+                ("`wait_until` test", Some(false)) => {
+                    ": it waits for ever; to stop until the platform resumes the stack, write `suspend`"
+                }
+                _ => ": remove it, or test what was meant",
+            };
+            self.warnings.push(Warning {
+                span: e.span(),
+                item: "test_whose_value_is_fixed",
+                note: format!(
+                    "this {what} `{text}` reads no state variable, relation, local or parameter, so its value is {shown}{advice}"
+                ),
+            });
+        }
+        Ok(t)
+    }
+}
+
+/// The value of a test of constants, where it can be worked out without a state.
+fn value(e: &TExpr) -> Option<bool> {
+    match &e.kind {
+        EKind::Const(Const::Bool(b)) => Some(*b),
+        EKind::Not(a) => value(a).map(|v| !v),
+        EKind::And(a, b) => match (value(a), value(b)) {
+            (Some(false), _) | (_, Some(false)) => Some(false),
+            (Some(true), Some(true)) => Some(true),
+            _ => None,
+        },
+        EKind::Or(a, b) => match (value(a), value(b)) {
+            (Some(true), _) | (_, Some(true)) => Some(true),
+            (Some(false), Some(false)) => Some(false),
+            _ => None,
+        },
+        EKind::Cmp { op, a, b } => {
+            let (EKind::Const(x), EKind::Const(y)) = (&a.kind, &b.kind) else {
+                return None;
+            };
+            let order = match (x, y) {
+                (Const::Int(x), Const::Int(y)) => x.cmp(y),
+                (Const::Obj(x), Const::Obj(y)) => x.cmp(y),
+                (Const::Bool(x), Const::Bool(y)) => x.cmp(y),
+                _ => return None,
+            };
+            Some(match op {
+                CmpOp::Eq => order.is_eq(),
+                CmpOp::Ne => order.is_ne(),
+                CmpOp::Lt => order.is_lt(),
+                CmpOp::Le => order.is_le(),
+                CmpOp::Gt => order.is_gt(),
+                CmpOp::Ge => order.is_ge(),
+            })
+        }
+        _ => None,
+    }
+}
+
+/// How many values a range has (a capacity type counted at its most).
+fn values(m: &Model, ty: &Ty) -> u64 {
+    match ty {
+        Ty::Bool => 2,
+        Ty::Int { lo, hi } => u64::try_from(hi - lo + 1).unwrap_or(0),
+        Ty::Obj(set) => {
+            let objects: u64 = set.types.iter().map(|t| u64::from(m.types[*t].count)).sum();
+            objects + set.syms.len() as u64 + u64::from(set.nil)
+        }
+    }
+}
+
+/// The warnings about degenerate declarations (tests of constants are found while lowering).
+pub fn degenerate(m: &Model, lowered: &[Lowered]) -> Vec<Warning> {
+    let mut out = Vec::new();
+    one_value(m, &mut out);
+    for l in lowered {
+        out.extend(l.warnings.iter().cloned());
+    }
+    doing_nothing(m, &mut out);
+    priorities(m, &mut out);
+    timeouts(m, lowered, &mut out);
+    out
+}
+
+/// A state variable whose range has one value never changes; an integer parameter with one
+/// value is a constant. (A parameter of an object type with one object is the usual "one
+/// robot for now", and not reported.)
+fn one_value(m: &Model, out: &mut Vec<Warning>) {
+    for v in &m.vars {
+        if v.rigid.is_none() && values(m, &v.ty) == 1 {
+            out.push(Warning {
+                span: v.name.span(),
+                item: "range_with_one_value",
+                note: format!(
+                    "state variable `{}` ranges over {} alone, so it always holds its default and no assignment, effect or fact can change it; widen its range, or test the value it stands for directly",
+                    v.name,
+                    m.describe(&v.ty)
+                ),
+            });
+        }
+    }
+    let params = m
+        .vars
+        .iter()
+        .flat_map(|v| &v.params)
+        .chain(m.commands.iter().chain(&m.tasks).flat_map(|s| &s.params))
+        .chain(m.methods.iter().flat_map(|mi| &mi.params));
+    for p in params {
+        if matches!(p.ty, Ty::Int { lo, hi } if lo == hi) {
+            out.push(Warning {
+                span: p.name.span(),
+                item: "range_with_one_value",
+                note: format!(
+                    "parameter `{}` takes {} alone, so it is a constant; remove it, or widen its range",
+                    p.name,
+                    m.describe(&p.ty)
+                ),
+            });
+        }
+    }
+}
+
+/// A method of a task or event with no tests and an empty body accomplishes it at once; the
+/// methods after it are never taken by RAE, which tries them in declaration order. The last of
+/// several is the usual "give up quietly" fallback, and not reported.
+fn doing_nothing(m: &Model, out: &mut Vec<Warning>) {
+    for (k, mi) in m.methods.iter().enumerate() {
+        let target = &m.tasks[mi.target];
+        if target.kind == SigKind::Goal
+            || !mi.body.is_empty()
+            || mi.pre.is_some()
+            || mi.stop.is_some()
+        {
+            continue;
+        }
+        let after: Vec<String> = m.methods[k + 1..]
+            .iter()
+            .filter(|o| o.target == mi.target)
+            .map(|o| format!("`{}`", o.name))
+            .collect();
+        let before = m.methods[..k].iter().any(|o| o.target == mi.target);
+        let why = if !after.is_empty() {
+            format!(
+                ", so {} after it {} never taken by RAE (it tries methods in declaration order); give it a `pre:`, or move it last",
+                after.join(", "),
+                if after.len() == 1 { "is" } else { "are" }
+            )
+        } else if !before {
+            format!(": `{}` does nothing; give the method steps, or a `pre:` for when there is nothing to do", target.name)
+        } else {
+            continue;
+        };
+        out.push(Warning {
+            span: mi.name.span(),
+            item: "method_that_does_nothing",
+            note: format!(
+                "method `{}` has no `pre:` and an empty body: it accomplishes `{}` at once, in every state{why}",
+                mi.name, target.name
+            ),
+        });
+    }
+}
+
+/// A priority ranks a stack by the task or event at its root: a task that cannot start a
+/// stack (the domain marks others `#[external]`, not it) is only ever a subtask, whose
+/// priority is never read; and one priority given to every root changes no order.
+fn priorities(m: &Model, out: &mut Vec<Warning>) {
+    let marks = m.tasks.iter().any(|t| t.external);
+    let roots: Vec<&Signature> = m
+        .tasks
+        .iter()
+        .filter(|t| t.kind == SigKind::Event || !marks || t.external)
+        .collect();
+    for t in &m.tasks {
+        if t.priority == 0 {
+            continue;
+        }
+        let note = if t.kind != SigKind::Event && marks && !t.external {
+            format!(
+                "`{}` is not `#[external]` while others are, so it is only ever a subtask, and a subtask's stack is ranked by its root: `priority {}` cannot matter; mark it `#[external]`, or remove the priority",
+                t.name, t.priority
+            )
+        } else if roots.len() > 1 && roots.iter().all(|r| r.priority == t.priority) {
+            if !std::ptr::eq(roots[0], t) {
+                continue;
+            }
+            format!(
+                "every task and event that can start a stack has `priority {}`, so the priorities order nothing; remove them, or give the urgent ones a higher one",
+                t.priority
+            )
+        } else {
+            continue;
+        };
+        out.push(Warning {
+            span: t.name.span(),
+            item: "priority_that_cannot_matter",
+            note,
+        });
+    }
+}
+
+/// A timeout is read when a body triggers the command; a command no body triggers never has
+/// one running.
+fn timeouts(m: &Model, lowered: &[Lowered], out: &mut Vec<Warning>) {
+    let triggered: std::collections::BTreeSet<usize> = lowered
+        .iter()
+        .flat_map(|l| &l.blocks)
+        .filter_map(|b| match b.term {
+            Term::Command { cmd, .. } => Some(cmd),
+            _ => None,
+        })
+        .collect();
+    for (k, c) in m.commands.iter().enumerate() {
+        if let (Some(ticks), false) = (c.timeout, triggered.contains(&k)) {
+            out.push(Warning {
+                span: c.name.span(),
+                item: "timeout_that_cannot_matter",
+                note: format!(
+                    "no method triggers command `{}`, so its `timeout {ticks}` is never counted; call it from a method, or remove the timeout",
+                    c.name
+                ),
+            });
+        }
+    }
+}
