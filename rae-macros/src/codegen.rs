@@ -23,6 +23,7 @@ mod types;
 mod warnings;
 
 pub use domain::{generate, Commands};
+pub use state::size_warnings;
 pub use warnings::warnings;
 
 /// The path to the engine's core from the crate being compiled, read from its Cargo.toml:

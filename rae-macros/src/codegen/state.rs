@@ -636,6 +636,48 @@ pub(super) fn state_budget(m: &Model, budget: &Budget) -> Option<syn::ItemConst>
     })
 }
 
+/// A state above this many bytes is a cost the author should see: a test thread's stack is
+/// 2 MiB, the main thread's 8 MiB, and an engine built at run time (`Rae::new(State::default())`)
+/// may pass its state through the stack more than once; a microcontroller has far less RAM.
+const LARGE_STATE: u64 = 256 * 1024;
+
+/// A note at the state variable that takes the most room, when the state is large: its size in
+/// bytes, which nothing else shows before the program dies of a stack overflow.
+pub fn size_warnings(m: &Model) -> Vec<crate::error::Warning> {
+    let sizes: Vec<(u64, u64)> = m
+        .vars
+        .iter()
+        .map(|v| {
+            let cells: u64 = v.params.iter().map(|p| param_size(m, &p.ty)).product();
+            (cells, cells.saturating_mul(storage_bytes(m, &v.storage)))
+        })
+        .collect();
+    let total: u64 = sizes
+        .iter()
+        .map(|(_, b)| b)
+        .fold(0, |a, b| a.saturating_add(*b));
+    let widest = sizes.iter().enumerate().max_by_key(|(_, (_, b))| *b);
+    let Some((k, (cells, bytes))) = widest.filter(|_| total > LARGE_STATE) else {
+        return Vec::new();
+    };
+    let v = &m.vars[k];
+    let shape: Vec<String> = v
+        .params
+        .iter()
+        .map(|p| param_size(m, &p.ty).to_string())
+        .collect();
+    vec![crate::error::Warning {
+        span: v.name.span(),
+        item: "state_that_is_large",
+        note: format!(
+            "the state takes about {total} bytes, `{}` alone {bytes} ({} = {cells} cells of {} byte(s)): an engine or planner built at run time holds it on the stack (a test thread has 2 MiB, the main thread 8 MiB) and a microcontroller cannot hold it; build the engine in a `static` (`Rae::new` is `const`), shrink the parameters' types, or set `max_state_bytes` in the attribute to make the size a checked budget",
+            v.name,
+            shape.join(" × "),
+            storage_bytes(m, &v.storage)
+        ),
+    }]
+}
+
 /// How many values a parameter of range `ty` indexes (as the state's arrays are laid out).
 fn param_size(m: &Model, ty: &Ty) -> u64 {
     match ty {
