@@ -14,3 +14,19 @@ pub struct Warning {
     pub item: &'static str,
     pub note: String,
 }
+
+/// Every warning's item name: what `#[allow(..)]` on a declaration may name (see `allow`).
+pub const WARNINGS: &[&str] = &[
+    "goal_that_nothing_can_make_hold",
+    "method_copies_another",
+    "method_that_does_nothing",
+    "new_symbol_near_a_known_one",
+    "no_method_refines_this",
+    "priority_that_cannot_matter",
+    "range_with_one_value",
+    "recursion_without_a_way_out",
+    "state_that_is_large",
+    "stop_that_nothing_can_change",
+    "test_whose_value_is_fixed",
+    "timeout_that_cannot_matter",
+];

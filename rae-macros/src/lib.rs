@@ -18,6 +18,7 @@
 //! anywhere is answered with. Errors of every stage are collected and reported together; a check
 //! that failed returns `error::Reported` once its error is pushed.
 
+mod allow;
 mod analyse;
 mod bounds;
 mod codegen;
@@ -35,7 +36,7 @@ use proc_macro::TokenStream;
 pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Vec::new();
     let budget = bounds::budget(attr.into(), &mut errors);
-    let d = match parse::domain(item.into(), &mut errors) {
+    let mut d = match parse::domain(item.into(), &mut errors) {
         Ok(d) => d,
         Err(e) => return e.to_compile_error().into(),
     };
@@ -44,6 +45,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
+    let allows = allow::Allows::take(&mut d.decls);
     let model = analyse::analyse(&d.decls, &mut errors);
     for k in 0..model.functions.len() {
         lower::check_function(&model, k, &mut errors);
@@ -84,7 +86,8 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         &figures,
         &budget,
     );
-    out.extend(codegen::warnings(&model.warnings));
+    warnings.extend(model.warnings.iter().cloned());
+    warnings.retain(|w| allows.keep(w));
     out.extend(codegen::warnings(&warnings));
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(expansion_path(&d.ident), out.to_string());

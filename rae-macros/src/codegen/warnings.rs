@@ -10,6 +10,11 @@ pub fn warnings(warnings: &[Warning]) -> TokenStream {
     warnings
         .iter()
         .map(|w| {
+            debug_assert!(
+                crate::error::WARNINGS.contains(&w.item),
+                "warning `{}` is missing from error::WARNINGS",
+                w.item
+            );
             let item = format_ident!("{}", w.item, span = w.span);
             let note = &w.note;
             let used = quote_spanned! {w.span=> #item };

@@ -1,0 +1,34 @@
+#![deny(warnings)]
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1, r2 };
+        /// Locations.
+        type Location = { l1, l2 };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Location = l1;
+        /// One gear for now: allowed here.
+        #[allow(range_with_one_value)]
+        gear(r: Robot) -> u8 in 1..=1 = 1;
+        /// One mode: the `allow` above is not about it.
+        mode(r: Robot) -> u8 in 0..=0 = 0;
+    }
+    action! {
+        /// Move `r` to `l`.
+        move_to(r: Robot, l: Location);
+    }
+    task! {
+        /// Get `r` to `l`.
+        go(r: Robot, l: Location);
+    }
+    method! {
+        /// Move when elsewhere.
+        m_go(r: Robot, l: Location) for go(r, l)
+        pre: loc(r) != l
+        { move_to(r, l) }
+    }
+}
+
+fn main() {}
