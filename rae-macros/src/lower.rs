@@ -12,6 +12,7 @@ use syn::{Expr, Stmt};
 
 mod body;
 mod check;
+mod contradictions;
 mod control;
 mod dead;
 mod degenerate;
@@ -24,6 +25,7 @@ mod operators;
 mod spin;
 mod writers;
 
+pub use contradictions::contradictions;
 pub use dead::{dead, Warning};
 pub use degenerate::degenerate;
 pub use function::check_function;

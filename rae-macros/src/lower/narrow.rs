@@ -41,7 +41,19 @@ impl Lower<'_> {
             _ => (l, &*b.left, r),
         };
         let Ty::Obj(set) = &e.ty else { return };
-        let equal = self.intersect(set, &other.ty).map(Ty::Obj);
+        // Equal to one object, `e` is that object alone.
+        let equal = match other.kind {
+            EKind::Const(Const::Obj(id)) if self.m.obj_in(id, set) => {
+                let mut one = ObjSet::default();
+                if id == 0 {
+                    one.nil = true;
+                } else {
+                    one.syms.insert(id);
+                }
+                Some(Ty::Obj(one))
+            }
+            _ => self.intersect(set, &other.ty).map(Ty::Obj),
+        };
         let unequal = match other.kind {
             EKind::Const(Const::Obj(id)) => Some(Ty::Obj(without(set, id))),
             _ => None,
@@ -106,6 +118,48 @@ impl Lower<'_> {
         let gone = self.facts.drain(..).map(|(k, _)| k);
         self.forgotten.extend(gone);
         self.forgets += 1;
+    }
+
+    /// A warning for `e == v` that a test before it settled: where `e` is assumed to lie in a
+    /// range `v` cannot meet (`loc(r) == l1 && loc(r) == l2`, or the same in nested `if`s with
+    /// no step between), it can never hold, and what it guards never runs. A `!=` settled true
+    /// is only redundant (`e == table || (e != table && ..)` spells the case out), and is not
+    /// reported.
+    pub(super) fn settled_comparison(
+        &mut self,
+        b: &syn::ExprBinary,
+        op: CmpOp,
+        l: &TExpr,
+        r: &TExpr,
+    ) {
+        if op != CmpOp::Eq {
+            return;
+        }
+        let (e_syn, other) = match (&l.kind, &r.kind) {
+            (EKind::Const(_), _) => (&*b.right, l),
+            _ => (&*b.left, r),
+        };
+        let Some(Ty::Obj(set)) = self.assumed(e_syn) else {
+            return;
+        };
+        let meets = match other.kind {
+            EKind::Const(Const::Obj(id)) => self.m.obj_in(id, &set),
+            _ => self.m.overlap(&Ty::Obj(set.clone()), &other.ty),
+        };
+        if meets {
+            return;
+        }
+        let assumed = Ty::Obj(set);
+        let test = spin::text(quote::quote!(#b));
+        let e = spin::text(quote::quote!(#e_syn));
+        self.warnings.push(Warning {
+            span: b.op.span(),
+            item: "test_whose_value_is_fixed",
+            note: format!(
+                "a test before this one leaves `{e}` only {}, with no step between, so `{test}` is always false and what it guards never runs; test what was meant",
+                self.m.describe(&assumed)
+            ),
+        });
     }
 
     /// The range assumed for the expression `e`: what every fact about it allows.

@@ -179,6 +179,7 @@ impl Lower<'_> {
             );
             return Err(Reported);
         }
+        self.settled_comparison(b, op, &l, &r);
         self.record_comparison(b, op, &l, &r);
         Ok(TExpr {
             kind: EKind::Cmp {

@@ -1,0 +1,33 @@
+#![deny(warnings)]
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1, r2 };
+        /// Locations.
+        type Location = { l1, l2, l3 };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Location = l1;
+        /// Where robot `r` is to be, if anywhere.
+        target(r: Robot) -> Location | nowhere = nowhere;
+    }
+    action! {
+        /// Move `r` to `l`.
+        move_to(r: Robot, l: Location);
+    }
+    task! {
+        /// Get `r` to `l`.
+        go(r: Robot, l: Location);
+    }
+    method! {
+        /// The inner test can never hold: nothing moves `r` between the two.
+        m_go(r: Robot, l: Location) for go(r, l) {
+            if loc(r) == l1 {
+                if loc(r) == l3 { move_to(r, l) }
+            }
+        }
+    }
+}
+
+fn main() {}

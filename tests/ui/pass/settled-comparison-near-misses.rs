@@ -1,0 +1,48 @@
+//! Near-misses of the settled-comparison warning: either of two, a step between two tests, a
+//! `!=` that only spells a case out, a test of another expression.
+#![deny(warnings)]
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1, r2 };
+        /// Locations.
+        type Location = { l1, l2, l3 };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Location = l1;
+        /// Where robot `r` is to be, if anywhere.
+        target(r: Robot) -> Location | nowhere = nowhere;
+    }
+    action! {
+        /// Move `r` to `l`.
+        move_to(r: Robot, l: Location);
+    }
+    task! {
+        /// Get `r` to `l`.
+        go(r: Robot, l: Location);
+    }
+    method! {
+        /// At `l1` or at `l2`.
+        m_either(r: Robot, l: Location) for go(r, l)
+        pre: loc(r) == l1 || loc(r) == l2
+        { move_to(r, l) }
+        /// A move between the two tests.
+        m_step(r: Robot, l: Location) for go(r, l) {
+            if loc(r) == l1 {
+                move_to(r, l2);
+                if loc(r) == l2 { move_to(r, l) }
+            }
+        }
+        /// Spelled out: `target(r) != nowhere` is redundant after the `||`, not reported.
+        m_target(r: Robot, l: Location) for go(r, l)
+        pre: target(r) == nowhere || (target(r) != nowhere && target(r) == l)
+        { move_to(r, l) }
+        /// Two robots' places.
+        m_two(r: Robot, l: Location) for go(r, l)
+        pre: loc(r) == l1 && loc(r2) == l2
+        { move_to(r, l) }
+    }
+}
+
+fn main() {}
