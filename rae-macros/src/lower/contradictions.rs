@@ -30,3 +30,30 @@ pub fn contradictions(m: &Model) -> Vec<Warning> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    fn report(marks: proc_macro2::TokenStream) -> Vec<&'static str> {
+        let tokens = quote! { mod d {
+            state! { type Robot = { r1 }; }
+            action! { beep(r: Robot); }
+            task! { #marks go(r: Robot); }
+            event! { alarm(r: Robot); }
+            method! { m(r: Robot) for go(r) { beep(r) } a(r: Robot) for alarm(r) { beep(r) } }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        assert!(errors.is_empty());
+        contradictions(&m).iter().map(|w| w.item).collect()
+    }
+
+    #[test]
+    fn an_unmarked_event_among_marked_tasks_is_refused_by_a_link() {
+        assert_eq!(report(quote!(#[external])), ["event_the_wire_refuses"]);
+        assert!(report(quote!()).is_empty(), "nothing marked: all taken");
+    }
+}

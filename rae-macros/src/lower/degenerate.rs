@@ -243,3 +243,98 @@ fn timeouts(m: &Model, lowered: &[Lowered], out: &mut Vec<Warning>) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    /// The items of the warnings `degenerate` gives for a domain of `decls` (and the errors).
+    fn report(decls: proc_macro2::TokenStream) -> Vec<String> {
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1 };
+                type Location = { l1, l2 };
+                loc(r: Robot) -> Location = l1;
+            }
+            action! { move_to(r: Robot, l: Location); }
+            #decls
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let mut out: Vec<String> = errors.iter().map(ToString::to_string).collect();
+        out.extend(degenerate(&m, &lowered).iter().map(|w| w.item.to_string()));
+        out
+    }
+
+    #[test]
+    fn tests_of_constants_are_reported_with_their_value() {
+        let out = report(quote! {
+            task! { go(r: Robot); }
+            method! { m(r: Robot) for go(r) pre: !(true && false) {
+                if 1 < 2 || loc(r) == l1 { move_to(r, l2) }
+            } }
+        });
+        // `pre:` reads nothing; the `if` reads `loc`.
+        assert_eq!(out, ["test_whose_value_is_fixed"]);
+        let e = |tokens| {
+            let tokens: proc_macro2::TokenStream = tokens;
+            let tokens = quote! { mod d { state! { type R = { r1 }; } task! { go(); }
+            method! { m() for go() pre: #tokens {} } } };
+            let mut errors = Vec::new();
+            let d = crate::parse::domain(tokens, &mut errors).unwrap();
+            let m = crate::analyse::analyse(&d.decls, &mut errors);
+            value(&lower(&m, 0, &mut errors).pre.unwrap())
+        };
+        assert_eq!(e(quote!(!(true && false))), Some(true));
+        assert_eq!(e(quote!(false || !true)), Some(false));
+        assert_eq!(e(quote!(r1 != r1)), Some(false));
+        assert_eq!(
+            e(quote!(forall(|x: R| x == r1))),
+            None,
+            "a quantifier is not worked out"
+        );
+    }
+
+    #[test]
+    fn an_empty_method_is_reported_before_others_and_alone_not_last() {
+        let first = report(quote! {
+            task! { go(r: Robot); }
+            method! { m0(r: Robot) for go(r) {} m1(r: Robot) for go(r) { move_to(r, l2) } }
+        });
+        assert_eq!(first, ["method_that_does_nothing"]);
+        let last = report(quote! {
+            task! { go(r: Robot); }
+            method! { m1(r: Robot) for go(r) { move_to(r, l2) } m0(r: Robot) for go(r) {} }
+        });
+        assert!(last.is_empty(), "{last:?}");
+        let guarded = report(quote! {
+            task! { go(r: Robot); }
+            method! { m0(r: Robot) for go(r) pre: loc(r) == l2 {} m1(r: Robot) for go(r) { move_to(r, l2) } }
+        });
+        assert!(guarded.is_empty(), "{guarded:?}");
+    }
+
+    #[test]
+    fn priorities_that_cannot_matter() {
+        let subtask = report(quote! {
+            task! { #[external] go(r: Robot); back(r: Robot) priority 2; }
+            method! { m(r: Robot) for go(r) { back(r) } b(r: Robot) for back(r) { move_to(r, l1) } }
+        });
+        assert_eq!(subtask, ["priority_that_cannot_matter"]);
+        let same = report(quote! {
+            task! { go(r: Robot) priority 2; back(r: Robot) priority 2; }
+            method! { m(r: Robot) for go(r) { move_to(r, l2) } b(r: Robot) for back(r) { move_to(r, l1) } }
+        });
+        assert_eq!(same, ["priority_that_cannot_matter"], "reported once");
+        let differ = report(quote! {
+            task! { go(r: Robot) priority 2; back(r: Robot); }
+            method! { m(r: Robot) for go(r) { move_to(r, l2) } b(r: Robot) for back(r) { move_to(r, l1) } }
+        });
+        assert!(differ.is_empty(), "{differ:?}");
+    }
+}
