@@ -10,12 +10,13 @@
 //! in `lower/spin.rs`, the task depth in
 //! `lower/depth.rs`, narrowing by tests in `lower/narrow.rs`, locals' ranges in
 //! `lower/local_ty.rs`, derived functions inlined in `lower/function.rs`, dead declarations
-//! in `lower/dead.rs`) and `codegen` (Rust items; a file per generated family, warnings as
+//! in `lower/dead.rs`, degenerate declarations in `lower/degenerate.rs`, declarations that
+//! contradict each other in `lower/contradictions.rs`) and `codegen` (Rust items; a file per generated family, warnings as
 //! deprecated constants in `codegen/warnings.rs`). Beside them, `scan` plans each method's
 //! instance enumeration (which free parameters a precondition fixes, where each conjunct is
 //! tested; written out by `codegen/scan.rs`), `bounds` computes the work per step and checks
 //! the attribute's budget, and `hash` the domain's fingerprint, and `suggest` the one "did you mean" every name resolved
-//! anywhere is answered with. Errors of every stage are collected and reported together; a check
+//! anywhere is answered with, and `allow` the warnings a declaration's `#[allow(..)]` silences. Errors of every stage are collected and reported together; a check
 //! that failed returns `error::Reported` once its error is pushed.
 
 mod allow;
