@@ -94,7 +94,8 @@ impl Reads {
     }
 }
 
-/// Warnings for `stop:` tests and goal conditions that read only what nothing writes.
+/// Warnings for `stop:` tests and goal conditions that read only what nothing writes, and for
+/// goals no method serves.
 pub fn fixed_tests(m: &Model, lowered: &[Lowered], goals: &[Option<TExpr>]) -> Vec<Warning> {
     let mut out = Vec::new();
     for (mi, l) in m.methods.iter().zip(lowered) {
@@ -114,10 +115,13 @@ pub fn fixed_tests(m: &Model, lowered: &[Lowered], goals: &[Option<TExpr>]) -> V
             });
         }
     }
-    for (task, cond) in m.tasks.iter().zip(goals) {
+    for (t, (task, cond)) in m.tasks.iter().zip(goals).enumerate() {
         let Some(cond) = cond else { continue };
+        if task.kind != SigKind::Goal {
+            continue;
+        }
         let reads = Reads::of(m, cond);
-        if task.kind == SigKind::Goal && reads.fixed_only() {
+        if reads.fixed_only() {
             out.push(Warning {
                 span: task.name.span(),
                 item: "goal_that_nothing_can_make_hold",
@@ -125,6 +129,17 @@ pub fn fixed_tests(m: &Model, lowered: &[Lowered], goals: &[Option<TExpr>]) -> V
                     "goal `{}` reads only {}, so no method can make it hold: `achieve` succeeds at once or fails; test it with `if` instead",
                     task.name,
                     reads.describe(m, "the goal's parameters")
+                ),
+            });
+            continue;
+        }
+        if !m.methods.iter().any(|mi| mi.target == t) {
+            out.push(Warning {
+                span: task.name.span(),
+                item: "goal_that_nothing_can_make_hold",
+                note: format!(
+                    "goal `{}` has no method, so nothing can make it hold: `achieve` succeeds when it holds already and fails otherwise; write a method `... for {}(...)`, or test it with `if`",
+                    task.name, task.name
                 ),
             });
         }
@@ -148,7 +163,11 @@ mod tests {
             }
             task! { go(r: Robot); }
             goal! { linked(a: Location) = near(a, l2); there(r: Robot) = loc(r) == l2; }
-            method! { m(r: Robot) for go(r) stop: #stop #body }
+            method! {
+                m(r: Robot) for go(r) stop: #stop #body
+                ml(a: Location) for linked(a) { go(r1) }
+                mt(r: Robot) for there(r) { go(r) }
+            }
         } };
         let mut errors = Vec::new();
         let d = crate::parse::domain(tokens, &mut errors).unwrap();
@@ -203,6 +222,28 @@ mod tests {
             out,
             ["goal_that_nothing_can_make_hold"],
             "only `linked` reads rigids alone"
+        );
+    }
+
+    #[test]
+    fn a_goal_without_a_method_is_reported() {
+        let tokens = quote! { mod d {
+            state! { type Robot = { r1 }; ready(r: Robot) -> bool = false; }
+            goal! { set(r: Robot) = ready(r); }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        let out = fixed_tests(&m, &[], &goals);
+        assert!(errors.is_empty());
+        assert_eq!(out.len(), 1);
+        assert!(
+            out[0].note.starts_with("goal `set` has no method"),
+            "{}",
+            out[0].note
         );
     }
 }
