@@ -33,6 +33,15 @@ impl Lower<'_> {
         l: &TExpr,
         r: &TExpr,
     ) {
+        if let Some((key, lo, hi, op, c)) = int_test(b, op, l, r) {
+            let fact = CmpFact {
+                key,
+                if_true: holding(lo, hi, op, c),
+                if_false: holding(lo, hi, negate(op), c),
+            };
+            self.cmp_facts.insert(node_id(b), fact);
+            return;
+        }
         if !matches!(op, CmpOp::Eq | CmpOp::Ne) {
             return;
         }
@@ -132,6 +141,26 @@ impl Lower<'_> {
         l: &TExpr,
         r: &TExpr,
     ) {
+        if let Some((key, _, _, op, c)) = int_test(b, op, l, r) {
+            let e_syn = if matches!(l.kind, EKind::Const(_)) {
+                &*b.right
+            } else {
+                &*b.left
+            };
+            if let Some(Ty::Int { lo, hi }) = self.assumed(e_syn) {
+                if holding(lo, hi, op, c).is_none() {
+                    let test = spin::text(quote::quote!(#b));
+                    self.warnings.push(Warning {
+                        span: b.op.span(),
+                        item: "test_whose_value_is_fixed",
+                        note: format!(
+                            "a test before this one leaves `{key}` only in {lo}..={hi}, with no step between, so `{test}` is always false and what it guards never runs; test what was meant"
+                        ),
+                    });
+                }
+            }
+            return;
+        }
         if op != CmpOp::Eq {
             return;
         }
@@ -169,6 +198,14 @@ impl Lower<'_> {
         for (_, t) in self.facts.iter().filter(|(k, _)| *k == key) {
             found = Some(match (&found, t) {
                 (Some(Ty::Obj(a)), b) => self.intersect(a, b).map_or_else(|| t.clone(), Ty::Obj),
+                (Some(Ty::Int { lo, hi }), Ty::Int { lo: l2, hi: h2 })
+                    if lo.max(l2) <= hi.min(h2) =>
+                {
+                    Ty::Int {
+                        lo: *lo.max(l2),
+                        hi: *hi.min(h2),
+                    }
+                }
                 _ => t.clone(),
             });
         }
@@ -228,4 +265,80 @@ fn without(set: &ObjSet, id: u32) -> ObjSet {
         out.syms.remove(&id);
     }
     out
+}
+
+/// An integer test of an expression against a constant, as (the expression's text, its range,
+/// the operator with the expression on the left, the constant).
+fn int_test(
+    b: &syn::ExprBinary,
+    op: CmpOp,
+    l: &TExpr,
+    r: &TExpr,
+) -> Option<(String, i64, i64, CmpOp, i64)> {
+    let (e, e_syn, c, op) = match (&l.kind, &r.kind) {
+        (_, EKind::Const(Const::Int(c))) => (l, &*b.left, *c, op),
+        (EKind::Const(Const::Int(c)), _) => (r, &*b.right, *c, flip(op)),
+        _ => return None,
+    };
+    let Ty::Int { lo, hi } = e.ty else {
+        return None;
+    };
+    Some((spin::text(quote::quote!(#e_syn)), lo, hi, op, c))
+}
+
+/// `c op e` as `e op' c`.
+fn flip(op: CmpOp) -> CmpOp {
+    match op {
+        CmpOp::Lt => CmpOp::Gt,
+        CmpOp::Le => CmpOp::Ge,
+        CmpOp::Gt => CmpOp::Lt,
+        CmpOp::Ge => CmpOp::Le,
+        other => other,
+    }
+}
+
+/// The test that holds exactly when `op` does not.
+fn negate(op: CmpOp) -> CmpOp {
+    match op {
+        CmpOp::Eq => CmpOp::Ne,
+        CmpOp::Ne => CmpOp::Eq,
+        CmpOp::Lt => CmpOp::Ge,
+        CmpOp::Le => CmpOp::Gt,
+        CmpOp::Gt => CmpOp::Le,
+        CmpOp::Ge => CmpOp::Lt,
+    }
+}
+
+/// The values of `lo..=hi` for which `e op c` holds, as one range: `None` when none does. A
+/// `!=` of a value inside the range, not at its ends, leaves the whole range (one range cannot
+/// hold the hole).
+fn holding(lo: i64, hi: i64, op: CmpOp, c: i64) -> Option<Ty> {
+    let (a, b) = match op {
+        CmpOp::Eq => (lo.max(c), hi.min(c)),
+        CmpOp::Lt => (lo, hi.min(c - 1)),
+        CmpOp::Le => (lo, hi.min(c)),
+        CmpOp::Gt => (lo.max(c + 1), hi),
+        CmpOp::Ge => (lo.max(c), hi),
+        CmpOp::Ne if c == lo => (lo + 1, hi),
+        CmpOp::Ne if c == hi => (lo, hi - 1),
+        CmpOp::Ne => (lo, hi),
+    };
+    (a <= b).then_some(Ty::Int { lo: a, hi: b })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_integer_test_keeps_the_values_that_pass() {
+        let r = |lo, hi| Some(Ty::Int { lo, hi });
+        assert_eq!(holding(0, 100, CmpOp::Lt, 10), r(0, 9));
+        assert_eq!(holding(0, 100, negate(CmpOp::Lt), 10), r(10, 100));
+        assert_eq!(holding(0, 9, CmpOp::Gt, 20), None, "nothing passes");
+        assert_eq!(holding(0, 100, CmpOp::Ne, 0), r(1, 100), "an end is cut");
+        assert_eq!(holding(0, 100, CmpOp::Ne, 15), r(0, 100), "a hole is not");
+        assert_eq!(holding(0, 100, CmpOp::Eq, 3), r(3, 3));
+        assert_eq!(flip(CmpOp::Le), CmpOp::Ge, "`50 <= b` is `b >= 50`");
+    }
 }

@@ -1,5 +1,5 @@
 //! Near-misses of the settled-comparison warning: either of two, a step between two tests, a
-//! `!=` that only spells a case out, a test of another expression.
+//! `!=` that only spells a case out, a test of another expression, integer windows and ends.
 #![deny(warnings)]
 
 #[rae_macros::domain]
@@ -13,6 +13,8 @@ mod d {
         loc(r: Robot) -> Location = l1;
         /// Where robot `r` is to be, if anywhere.
         target(r: Robot) -> Location | nowhere = nowhere;
+        /// Battery of `r`.
+        battery(r: Robot) -> u8 in 0..=100 = 100;
     }
     action! {
         /// Move `r` to `l`.
@@ -37,6 +39,14 @@ mod d {
         /// Spelled out: `target(r) != nowhere` is redundant after the `||`, not reported.
         m_target(r: Robot, l: Location) for go(r, l)
         pre: target(r) == nowhere || (target(r) != nowhere && target(r) == l)
+        { move_to(r, l) }
+        /// A window of charge, with a hole in it.
+        m_window(r: Robot, l: Location) for go(r, l)
+        pre: battery(r) > 10 && battery(r) < 20 && battery(r) != 15
+        { move_to(r, l) }
+        /// Either end of the charge.
+        m_ends(r: Robot, l: Location) for go(r, l)
+        pre: battery(r) < 10 || battery(r) > 90
         { move_to(r, l) }
         /// Two robots' places.
         m_two(r: Robot, l: Location) for go(r, l)
