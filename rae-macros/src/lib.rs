@@ -10,14 +10,16 @@
 //! in `lower/spin.rs`, the task depth in
 //! `lower/depth.rs`, narrowing by tests in `lower/narrow.rs`, locals' ranges in
 //! `lower/local_ty.rs`, derived functions inlined in `lower/function.rs`, dead declarations
-//! in `lower/dead.rs`) and `codegen` (Rust items; a file per generated family, warnings as
+//! in `lower/dead.rs`, degenerate declarations in `lower/degenerate.rs`, declarations that
+//! contradict each other in `lower/contradictions.rs`) and `codegen` (Rust items; a file per generated family, warnings as
 //! deprecated constants in `codegen/warnings.rs`). Beside them, `scan` plans each method's
 //! instance enumeration (which free parameters a precondition fixes, where each conjunct is
 //! tested; written out by `codegen/scan.rs`), `bounds` computes the work per step and checks
 //! the attribute's budget, and `hash` the domain's fingerprint, and `suggest` the one "did you mean" every name resolved
-//! anywhere is answered with. Errors of every stage are collected and reported together; a check
+//! anywhere is answered with, and `allow` the warnings a declaration's `#[allow(..)]` silences. Errors of every stage are collected and reported together; a check
 //! that failed returns `error::Reported` once its error is pushed.
 
+mod allow;
 mod analyse;
 mod bounds;
 mod codegen;
@@ -35,7 +37,7 @@ use proc_macro::TokenStream;
 pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Vec::new();
     let budget = bounds::budget(attr.into(), &mut errors);
-    let d = match parse::domain(item.into(), &mut errors) {
+    let mut d = match parse::domain(item.into(), &mut errors) {
         Ok(d) => d,
         Err(e) => return e.to_compile_error().into(),
     };
@@ -44,6 +46,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
+    let allows = allow::Allows::take(&mut d.decls);
     let model = analyse::analyse(&d.decls, &mut errors);
     for k in 0..model.functions.len() {
         lower::check_function(&model, k, &mut errors);
@@ -62,6 +65,9 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         .collect();
     let mut warnings = lower::dead(&model, &lowered, &mut errors);
     warnings.extend(lower::fixed_tests(&model, &lowered, &goals));
+    warnings.extend(lower::degenerate(&model, &lowered));
+    warnings.extend(lower::contradictions(&model));
+    warnings.extend(codegen::size_warnings(&model));
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }
@@ -82,7 +88,8 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         &figures,
         &budget,
     );
-    out.extend(codegen::warnings(&model.warnings));
+    warnings.extend(model.warnings.iter().cloned());
+    warnings.retain(|w| allows.keep(w));
     out.extend(codegen::warnings(&warnings));
     if std::env::var_os("RAE_EXPAND").is_some() {
         let _ = std::fs::write(expansion_path(&d.ident), out.to_string());
