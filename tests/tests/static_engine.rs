@@ -98,6 +98,9 @@ impl Domain for Tiny {
     fn apply(_: &mut Big, _: &Unit) -> Result<(), RangeError> {
         Ok(())
     }
+    fn swap(_: &mut Big, _: &Unit) -> Result<Unit, RangeError> {
+        Ok(Unit)
+    }
 }
 
 /// Evaluated at compile time: the engine and its 64 KiB state are the static's initial bytes.

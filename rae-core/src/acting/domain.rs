@@ -263,6 +263,12 @@ pub trait Domain: Sized + 'static {
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;
 
+    /// Applies `fact` as [`Domain::apply`] does and returns the fact that undoes it: the same
+    /// variable and arguments with the value they held before. Applying that one restores
+    /// `state` (it cannot fail: the value was in range), so a planner can go back by undoing
+    /// the changes it recorded instead of copying the state.
+    fn swap(state: &mut Self::State, fact: &Self::Fact) -> Result<Self::Fact, RangeError>;
+
     /// The declared cost of `command` where it is a number (`cost N` in `action!`): 1 by
     /// default, and 1 for a command whose cost is an expression, which only
     /// [`Domain::cost_in`] evaluates.

@@ -1,4 +1,5 @@
-//! The state: `State` with one array per variable, its getters, `Fact` and `apply`; the state budget.
+//! The state: `State` with one array per variable, its getters, `Fact` and `apply` (a swap that
+//! hands back the fact it replaced, for the planners' undo trail); the state budget.
 
 use super::*;
 use crate::analyse::{Model, Storage, Ty};
@@ -86,7 +87,9 @@ impl Gen<'_> {
                 }
             }
             #fact_codec
-            fn __rae_apply(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
+            /// Applies a fact and returns the one that undoes it: the same slot, its old value.
+            #[inline]
+            fn __rae_swap(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> {
                 #apply_body
             }
             #(#rigids)*
@@ -176,7 +179,9 @@ impl Gen<'_> {
         self.codec_impl(&Ident::new("Fact", Span::call_site()), &fact_variants_codec)
     }
 
-    /// `__rae_apply`'s arm for variable `v`: the slot found, the value checked, then stored.
+    /// `__rae_swap`'s arm for variable `v`: the slot found, the value checked, then stored; the
+    /// fact with the slot's old value is returned (a value once stored is in range, so
+    /// applying it cannot fail).
     fn apply_arm(&self, v: &crate::analyse::Var, index: &Ident) -> TokenStream {
         let name = &v.name;
         let variant = camel(name);
@@ -188,9 +193,9 @@ impl Gen<'_> {
             .first()
             .map(|p| quote!(#p.0 as i32))
             .unwrap_or(quote!(-1));
-        let store_value = match &v.storage {
-            Storage::Int(i) => quote!(value as #i),
-            _ => quote!(value),
+        let (store_value, old_value) = match &v.storage {
+            Storage::Int(i) => (quote!(value as #i), quote!(__rae_old as i32)),
+            _ => (quote!(value), quote!(__rae_old)),
         };
         // An object past its type's active count is no object of this problem.
         let live_params: Vec<&Ident> = v
@@ -206,7 +211,7 @@ impl Gen<'_> {
         };
         quote! {
             Fact::#variant { #(#pnames,)* value } => {
-                let ::core::option::Option::Some(i) = State::#index(#(#pnames),*) else {
+                let ::core::option::Option::Some(__rae_i) = State::#index(#(#pnames),*) else {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #first_arg });
                 };
                 #(if !__rae_s.__rae_live(#live_params) {
@@ -215,10 +220,15 @@ impl Gen<'_> {
                 if !(#test #live_value) {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
                 }
-                if let ::core::option::Option::Some(slot) = __rae_s.#name.get_mut(i) {
-                    *slot = #store_value;
+                match __rae_s.#name.get_mut(__rae_i) {
+                    ::core::option::Option::Some(__rae_slot) => {
+                        let __rae_old = ::core::mem::replace(__rae_slot, #store_value);
+                        ::core::result::Result::Ok(Fact::#variant { #(#pnames,)* value: #old_value })
+                    }
+                    // Not reached (the index is in the array); applying the fact again changes
+                    // nothing either.
+                    ::core::option::Option::None => ::core::result::Result::Ok(*__rae_fact),
                 }
-                ::core::result::Result::Ok(())
             }
         }
     }
@@ -446,7 +456,10 @@ impl Gen<'_> {
         };
         // An entry given before with the same arguments (for a relation, only looked for
         // when the tuple already holds, so a list without repeats is read once).
-        let hnames: Vec<Ident> = pnames.iter().map(|p| format_ident!("__rae_h_{}", p)).collect();
+        let hnames: Vec<Ident> = pnames
+            .iter()
+            .map(|p| format_ident!("__rae_h_{}", p))
+            .collect();
         let earlier = quote! {
             if let ::core::option::Option::Some(first) = given[..__rae_k].iter().position(|h| ::core::matches!(*h, Given::#variant { #(#pnames: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
                 return ::core::result::Result::Err(BuildError::Twice { rigid: #what, first, again: __rae_k });
@@ -489,7 +502,10 @@ impl Gen<'_> {
             .map(|p| format_ident!("__rae_x_{}", p.name))
             .collect();
         let fields: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
-        let hnames: Vec<Ident> = fields.iter().map(|p| format_ident!("__rae_h_{}", p)).collect();
+        let hnames: Vec<Ident> = fields
+            .iter()
+            .map(|p| format_ident!("__rae_h_{}", p))
+            .collect();
         let ptypes: Vec<&Ident> = v
             .params
             .iter()
