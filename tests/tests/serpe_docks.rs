@@ -157,10 +157,23 @@ fn bounds_and_unknown_models_are_reported() {
         deep.run(&deep_task, &s, &[], 100_000),
         PlanOutcome::Bound(Bound::Depth)
     );
-    let mut short: Serpe<slides::Domain, 16, 2> = Serpe::new();
+    // A plan of 2 steps at most, with room on the trail: the length stops it.
+    let mut short: Serpe<slides::Domain, 16, 2, 1, 64> = Serpe::new();
     assert_eq!(
         short.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 10_000),
         PlanOutcome::Bound(Bound::Length)
+    );
+    // Room for the plan but for 2 changes after a choice point: the undo trail stops it.
+    let mut forgetful: Serpe<slides::Domain, 16, 32, 1, 2> = Serpe::new();
+    assert_eq!(
+        forgetful.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 10_000),
+        PlanOutcome::Bound(Bound::Trail)
+    );
+    // With a trail of 32 the same search finds a plan.
+    let mut roomy: Serpe<slides::Domain, 16, 32> = Serpe::new();
+    assert_eq!(
+        roomy.run(&Task::PutInPile { c: C3, p: P1 }, &slides_s0(), &[], 10_000),
+        PlanOutcome::Found
     );
 
     // The fetch domain's commands have no models: the planner says which one it met.
@@ -339,4 +352,66 @@ fn refine_lazy_lookahead_replans_only_when_the_plan_breaks() {
     assert_eq!(truth.pile(slides::C1), Some(slides::P2));
     assert_eq!(truth.loc(slides::R1), Some(slides::D2));
     assert_eq!(plans, 2, "the first plan, and one after the push broke it");
+}
+
+#[test]
+fn swap_hands_back_the_fact_that_undoes_it() {
+    use rae_core::{acting::model, Domain};
+    let s = generate(Size {
+        containers: 12,
+        piles: 6,
+        docks: 3,
+        robots: 2,
+    })
+    .unwrap();
+    let task = large::Task::PutInPile {
+        c: large::Container::nth(0).unwrap(),
+        p: large::Pile::nth(1).unwrap(),
+    };
+    let mut serpe: Serpe<large::Domain, 16, 256> = Serpe::new();
+    assert_eq!(serpe.run(&task, &s, &[], 200_000), PlanOutcome::Found);
+    // Every effect of every command of the plan, in the state it meets: the fact handed back
+    // restores the state, and differs from the one applied wherever the value changed.
+    let mut state = s.clone();
+    let mut changed = 0;
+    for command in serpe.plan() {
+        let effects = model::effects::<large::Domain>(command, &state).unwrap();
+        for fact in &effects {
+            let before = state.clone();
+            let undo = large::Domain::swap(&mut state, fact).unwrap();
+            if state != before {
+                changed += 1;
+                assert_ne!(&undo, fact);
+            }
+            let mut back = state.clone();
+            large::Domain::apply(&mut back, &undo).unwrap();
+            assert_eq!(back, before, "{command}: {fact} undone by {undo}");
+        }
+    }
+    assert!(changed > 0);
+    assert_eq!(&state, serpe.final_state());
+}
+
+#[test]
+fn an_exhausted_search_undoes_every_change() {
+    // Too shallow for the task: every line of refinement fails, each after changing the state,
+    // and the search goes back through all of its choice points.
+    let s = generate(Size {
+        containers: 48,
+        piles: 12,
+        docks: 6,
+        robots: 3,
+    })
+    .unwrap();
+    let task = large::Task::PutInPile {
+        c: large::Container::nth(3).unwrap(),
+        p: large::Pile::nth(11).unwrap(),
+    };
+    let mut shallow: Serpe<large::Domain, 3, 256> = Serpe::new();
+    assert_eq!(
+        shallow.run(&task, &s, &[], 100_000),
+        PlanOutcome::Bound(Bound::Depth)
+    );
+    assert!(shallow.nodes() > 1);
+    assert_eq!(shallow.final_state(), &s);
 }

@@ -29,11 +29,22 @@ pub fn effects<D: Domain>(
 /// failing one stay applied: callers that keep the state afterwards apply to a copy (the model
 /// world) or go back to a saved state (the planners).
 pub fn apply<D: Domain>(command: &D::Command, state: &mut D::State) -> Result<(), ModelError> {
+    apply_with::<D>(command, state, |s, fact| D::apply(s, fact))
+}
+
+/// Applies `command`'s model to `state` in place, each effect through `put` (which applies it,
+/// and may record what it replaced, as the planners' undo trail does); the first error of
+/// `put` stops there, as in [`apply`].
+pub fn apply_with<D: Domain>(
+    command: &D::Command,
+    state: &mut D::State,
+    mut put: impl FnMut(&mut D::State, &D::Fact) -> Result<(), crate::acting::domain::RangeError>,
+) -> Result<(), ModelError> {
     // Filled here rather than returned: the buffer is not moved for every command planned.
     let mut effects = Effects::<D>::new();
     collect::<D>(command, state, &mut effects)?;
     for fact in &effects {
-        D::apply(state, fact).map_err(ModelError::Range)?;
+        put(state, fact).map_err(ModelError::Range)?;
     }
     Ok(())
 }

@@ -50,8 +50,8 @@ impl<D: Domain, const DEPTH: usize> Thread<D, DEPTH> {
     }
 }
 
-impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
-    Serpe<D, DEPTH, LEN, THREADS>
+impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, const TRAIL: usize>
+    Serpe<D, DEPTH, LEN, THREADS, TRAIL>
 {
     /// IRT: SeRPE that follows `concurrent!` branches, each keeping its own order. With
     /// `interleave`, the search also chooses which branch takes each step; without, the branches
@@ -85,10 +85,10 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
         if self.interleave == Some(true) && runnable.len() > 1 {
             self.nodes += 1;
             let choice = Choice {
-                state: self.state.clone(),
                 threads: self.threads.clone(),
                 plan_len: self.plan.len() as u16,
                 tree_len: self.tree.len() as u16,
+                trail_len: self.trail.len() as u16,
                 pick: Pick::Thread { tried: 1 << first },
             };
             if self.choices.push(choice).is_err() {

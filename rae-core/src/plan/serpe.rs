@@ -7,13 +7,17 @@
 //! failure (a body's `fail`, a command whose precondition does not hold, a task without a
 //! candidate) resumes the most recent choice point with its next candidate.
 //!
-//! A choice point is a copy of what the search needs to go back: `s`, the frames of the
-//! refinement stack, and the lengths of π and of the refinement tree. Its cost, written down:
-//! `size_of::<D::State>() + DEPTH * size_of::<D::Method>()` bytes, and a copy of that much per
-//! expanded node; at most `LEN` choice points. With a state of [`PROBE_ABOVE`] bytes or more, a
-//! task with a single candidate is no choice and is not saved; a command's model changes the
-//! state in place. So a search over a large state that seldom chooses seldom copies it. The
-//! planner's memory is fixed by `DEPTH` and `LEN`, whatever the problem.
+//! The state `s` is never copied: every change to it (an assignment, a command's effects) is
+//! applied in place with [`Domain::swap`], which hands back the fact that undoes it, and that
+//! fact goes on an undo trail. A choice point holds the frames of the refinement stack (a copy:
+//! they are small, and each resume changes them), the lengths of π, of the refinement tree and
+//! of the trail, and what it chooses among; going back to it undoes the trail down to its
+//! length, newest first. Its cost, written down: `DEPTH * size_of::<D::Method>()` bytes and a
+//! few more, whatever the size of the state; at most `LEN` choice points. A task with a single
+//! candidate is no choice and is not saved, and while no choice point is open nothing is
+//! recorded (there is nowhere to go back to), so the trail holds the changes made since the
+//! oldest open choice, at most `TRAIL` of them ([`Bound::Trail`] past that). The planner's
+//! memory is one state and `LEN` choice points, plan steps and refinements and `TRAIL` facts.
 
 use super::irt::Thread;
 use crate::acting::domain::{
@@ -45,8 +49,12 @@ pub enum Bound {
     Nodes,
     /// The refinement stack reached `DEPTH` and no plan was found without going deeper.
     Depth,
-    /// The plan or the refinement tree reached `LEN`.
+    /// The plan, the refinement tree, the choice points or the branches reached their bound
+    /// (`LEN`, or `THREADS` for the branches).
     Length,
+    /// The undo trail reached `TRAIL`: more changes since the oldest open choice point than it
+    /// holds.
+    Trail,
 }
 
 /// One refinement in the tree: its depth (0 is the task planned for) and the instance chosen.
@@ -90,10 +98,6 @@ pub struct DeadEnd<D: Domain> {
     pub why: Why<D>,
 }
 
-/// From this size of state (in bytes) on, a choice point is saved only where a task has a
-/// second candidate: below it, a copy is cheaper than looking for one.
-pub const PROBE_ABOVE: usize = 256;
-
 /// What a choice point chooses among.
 pub(super) enum Pick<D: Domain> {
     /// The instances of `task`, from instance number `next`, for thread `thread`.
@@ -108,20 +112,28 @@ pub(super) enum Pick<D: Domain> {
 
 /// What the search needs to go back to a choice point.
 pub(super) struct Choice<D: Domain, const DEPTH: usize, const THREADS: usize> {
-    pub(super) state: D::State,
     pub(super) threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
     pub(super) plan_len: u16,
     pub(super) tree_len: u16,
+    pub(super) trail_len: u16,
     pub(super) pick: Pick<D>,
 }
 
 /// The planner, with room for refinement stacks of `DEPTH` frames, a plan (and tree, and
-/// choice points) of `LEN` entries, and `THREADS` lines of refinement at once: the body and the
-/// branches of its `concurrent!` (1 for SeRPE alone). [`Serpe::run`] is SeRPE: a `concurrent!`
-/// met there is refused; [`Serpe::run_interleaved`] is IRT, which may interleave the branches'
-/// steps.
-pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize = 1> {
+/// choice points) of `LEN` entries, `THREADS` lines of refinement at once (the body and the
+/// branches of its `concurrent!`; 1 for SeRPE alone) and an undo trail of `TRAIL` changes
+/// (`LEN` unless given). [`Serpe::run`] is SeRPE: a `concurrent!` met there is refused;
+/// [`Serpe::run_interleaved`] is IRT, which may interleave the branches' steps.
+pub struct Serpe<
+    D: Domain,
+    const DEPTH: usize,
+    const LEN: usize,
+    const THREADS: usize = 1,
+    const TRAIL: usize = LEN,
+> {
     pub(super) state: D::State,
+    /// For each change to `state` since the oldest open choice point, the fact that undoes it.
+    pub(super) trail: Vec<D::Fact, TRAIL, u16>,
     pub(super) threads: Vec<Thread<D, DEPTH>, THREADS, u8>,
     pub(super) active: u8,
     /// `None` for SeRPE; for IRT, whether the branches' steps interleave.
@@ -134,8 +146,8 @@ pub struct Serpe<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS:
     dead_end: Option<DeadEnd<D>>,
 }
 
-impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize> Default
-    for Serpe<D, DEPTH, LEN, THREADS>
+impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, const TRAIL: usize>
+    Default for Serpe<D, DEPTH, LEN, THREADS, TRAIL>
 {
     fn default() -> Self {
         Self::new()
@@ -148,8 +160,8 @@ pub(super) enum Next {
     Fail,
 }
 
-impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
-    Serpe<D, DEPTH, LEN, THREADS>
+impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, const TRAIL: usize>
+    Serpe<D, DEPTH, LEN, THREADS, TRAIL>
 {
     /// An idle planner.
     pub fn new() -> Self {
@@ -157,6 +169,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
             assert!(DEPTH >= 1 && DEPTH <= 255, "DEPTH must be in 1..=255");
             assert!(LEN >= 1 && LEN <= 65535, "LEN must be in 1..=65535");
             assert!(THREADS >= 1 && THREADS <= 8, "THREADS must be in 1..=8");
+            assert!(TRAIL <= 65535, "TRAIL must be in 0..=65535");
             if DEPTH < D::MIN_DEPTH {
                 panic!("{}", D::DEPTH_TOO_SMALL);
             }
@@ -167,6 +180,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
         };
         Serpe {
             state: D::State::default(),
+            trail: Vec::new(),
             threads: Vec::new(),
             active: 0,
             interleave: None,
@@ -269,7 +283,8 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     }
 
     fn reset(&mut self, state: &D::State) {
-        self.state = state.clone();
+        self.state.clone_from(state);
+        self.trail.clear();
         self.threads.clear();
         let _ = self.threads.push(Thread::main());
         self.active = 0;
@@ -350,12 +365,14 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
         // A branch thread without frames of its own runs at its parent's level.
         let virtual_level = self.threads[t].frames.is_empty();
         match step {
-            Step::Assign(fact) => Ok(if D::apply(&mut self.state, &fact).is_ok() {
-                Next::Go
-            } else {
-                self.note(t, Why::Assign(fact));
-                Next::Fail
-            }),
+            Step::Assign(fact) => match self.change(&fact) {
+                Ok(Ok(())) => Ok(Next::Go),
+                Ok(Err(_)) => {
+                    self.note(t, Why::Assign(fact));
+                    Ok(Next::Fail)
+                }
+                Err(b) => Err(PlanOutcome::Bound(b)),
+            },
             Step::Command(command) => self.command(t, command),
             Step::Task(sub) => self.subtask(t, &sub),
             Step::Concurrent(n) => self.open_branches(t, n, virtual_level),
@@ -385,10 +402,50 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
         }
     }
 
+    /// Applies `fact` to the simulated state, recording what undoes it while a choice point is
+    /// open; `Err` when the trail is full.
+    fn change(&mut self, fact: &D::Fact) -> Result<Result<(), crate::RangeError>, Bound> {
+        if self.choices.is_empty() {
+            return Ok(D::apply(&mut self.state, fact));
+        }
+        match D::swap(&mut self.state, fact) {
+            Ok(undo) => match self.trail.push(undo) {
+                Ok(()) => Ok(Ok(())),
+                Err(_) => Err(Bound::Trail),
+            },
+            Err(e) => Ok(Err(e)),
+        }
+    }
+
+    /// Undoes the changes recorded after the first `len`, newest first.
+    fn undo_to(&mut self, len: u16) {
+        while self.trail.len() > len as usize {
+            if let Some(fact) = self.trail.pop() {
+                // The old value was in range: restoring it cannot fail.
+                let _ = D::apply(&mut self.state, &fact);
+            }
+        }
+    }
+
     /// γ(s, a) applied to the simulated state, and the command appended to π.
     fn command(&mut self, t: usize, command: D::Command) -> Result<Next, PlanOutcome<D>> {
-        // On a failure the search goes back to a saved state, so the model may apply in place.
-        match model::apply::<D>(&command, &mut self.state) {
+        // On a failure the search undoes the trail, so the model may apply in place; effects
+        // applied before a failing one are recorded too.
+        let record = !self.choices.is_empty();
+        let trail = &mut self.trail;
+        let mut full = false;
+        let applied = model::apply_with::<D>(&command, &mut self.state, |s, fact| {
+            if !record {
+                return D::apply(s, fact);
+            }
+            let undo = D::swap(s, fact)?;
+            full |= trail.push(undo).is_err();
+            Ok(())
+        });
+        if full {
+            return Err(PlanOutcome::Bound(Bound::Trail));
+        }
+        match applied {
             Ok(()) => {
                 if self.plan.push(command).is_err() {
                     return Err(PlanOutcome::Bound(Bound::Length));
@@ -425,27 +482,21 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
     }
 
     /// A choice point for `task` in thread `t`: its first candidate not in `exclude` is pushed.
-    /// With a large state, the point is saved only if a second candidate exists: one without an
-    /// alternative would be popped untouched by [`Self::backtrack`], so copying the state for it
-    /// is wasted. With a small state, looking for the second candidate (a scan of the remaining
-    /// instances) costs more than the copy, and the point is always saved.
+    /// The point is saved only if a second candidate exists: one without an alternative would
+    /// be popped untouched by [`Self::backtrack`], and while it stood every change would be
+    /// recorded on the trail for nothing.
     fn branch(&mut self, t: usize, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
         let mut candidates =
             Instances::<D>::new(task, &self.state).filter(|m| !exclude.contains(&m.instance()));
         let Some(method) = candidates.next() else {
             return Ok(false);
         };
-        let next = if size_of::<D::State>() < PROBE_ABOVE {
-            Some(method.instance().0.saturating_add(1))
-        } else {
-            candidates.next().map(|second| second.instance().0)
-        };
-        if let Some(next) = next {
+        if let Some(next) = candidates.next().map(|second| second.instance().0) {
             let choice = Choice {
-                state: self.state.clone(),
                 threads: self.threads.clone(),
                 plan_len: self.plan.len() as u16,
                 tree_len: self.tree.len() as u16,
+                trail_len: self.trail.len() as u16,
                 pick: Pick::Method {
                     task: task.clone(),
                     next,
@@ -478,13 +529,18 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
 
     /// Resumes the most recent choice point that has an alternative left; `false` if none has.
     fn backtrack(&mut self, tried: &[InstanceId]) -> bool {
-        while let Some(c) = self.choices.last_mut() {
+        while let Some(mark) = self.choices.last().map(|c| c.trail_len) {
+            // The state as it was at the choice point: its candidates are read there.
+            self.undo_to(mark);
+            let Some(c) = self.choices.last_mut() else {
+                return false;
+            };
             let alternative = match &mut c.pick {
                 Pick::Method { task, next, thread } => {
                     let root =
                         *thread == 0 && c.threads.first().is_some_and(|t| t.frames.is_empty());
                     let exclude = if root { tried } else { &[] };
-                    Instances::<D>::starting_at(task, &c.state, *next)
+                    Instances::<D>::starting_at(task, &self.state, *next)
                         .find(|m| !exclude.contains(&m.instance()))
                         .map(|m| {
                             *next = m.instance().0.saturating_add(1);
@@ -496,8 +552,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize>
                 }
             };
             if let Some((method, thread)) = alternative {
-                self.state = c.state.clone();
-                self.threads = c.threads.clone();
+                self.threads.clone_from(&c.threads);
                 self.plan.truncate(c.plan_len as usize);
                 self.tree.truncate(c.tree_len as usize);
                 self.nodes += 1;
