@@ -369,7 +369,7 @@ fn domain_impl(
             }
 
             fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
-                __rae_swap(state, fact).map(|_| ())
+                __rae_apply(state, fact)
             }
 
             fn swap(state: &mut State, fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> {

@@ -15,6 +15,7 @@ impl Gen<'_> {
         let mut fact_variants = Vec::new();
         let mut fact_fmt = Vec::new();
         let mut apply = Vec::new();
+        let mut swap = Vec::new();
         for v in &self.m.vars {
             let name = &v.name;
             let store = self.storage(&v.storage);
@@ -41,7 +42,8 @@ impl Gen<'_> {
             let (variant, fmt) = self.fact_variant(v);
             fact_variants.push(variant);
             fact_fmt.push(fmt);
-            apply.push(self.apply_arm(v, &index));
+            apply.push(self.apply_arm(v, &index, false));
+            swap.push(self.apply_arm(v, &index, true));
         }
         let rigids = self.rigid_items();
         let fact_codec = self.fact_codec();
@@ -51,6 +53,7 @@ impl Gen<'_> {
         defaults.push(active_default);
         let (derive_clone, clone_impl) = self.clone_items();
         let apply_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &apply);
+        let swap_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &swap);
         let fact_fmt_body = match_arms(quote!(self), quote!(*self), &fact_fmt);
         items(quote! {
             /// The state ξ: the value of every state variable.
@@ -87,10 +90,14 @@ impl Gen<'_> {
                 }
             }
             #fact_codec
-            /// Applies a fact and returns the one that undoes it: the same slot, its old value.
-            #[inline]
-            fn __rae_swap(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> {
+            fn __rae_apply(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
                 #apply_body
+            }
+            // Apart from `__rae_apply`, which acting calls at every fact: that one reads no old
+            // value, and an image that never plans links no `__rae_swap`.
+            /// Applies a fact and returns the one that undoes it: the same slot, its old value.
+            fn __rae_swap(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> {
+                #swap_body
             }
             #(#rigids)*
         })
@@ -179,10 +186,10 @@ impl Gen<'_> {
         self.codec_impl(&Ident::new("Fact", Span::call_site()), &fact_variants_codec)
     }
 
-    /// `__rae_swap`'s arm for variable `v`: the slot found, the value checked, then stored; the
-    /// fact with the slot's old value is returned (a value once stored is in range, so
-    /// applying it cannot fail).
-    fn apply_arm(&self, v: &crate::analyse::Var, index: &Ident) -> TokenStream {
+    /// `__rae_apply`'s arm for variable `v`: the slot found, the value checked, then stored.
+    /// With `swap`, `__rae_swap`'s: the fact with the slot's old value is returned too (a value
+    /// once stored is in range, so applying it cannot fail).
+    fn apply_arm(&self, v: &crate::analyse::Var, index: &Ident, swap: bool) -> TokenStream {
         let name = &v.name;
         let variant = camel(name);
         let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
@@ -209,6 +216,26 @@ impl Gen<'_> {
         } else {
             quote!()
         };
+        let store = if swap {
+            quote! {
+                match __rae_s.#name.get_mut(__rae_i) {
+                    ::core::option::Option::Some(__rae_slot) => {
+                        let __rae_old = ::core::mem::replace(__rae_slot, #store_value);
+                        ::core::result::Result::Ok(Fact::#variant { #(#pnames,)* value: #old_value })
+                    }
+                    // Not reached (the index is in the array); applying the fact again changes
+                    // nothing either.
+                    ::core::option::Option::None => ::core::result::Result::Ok(*__rae_fact),
+                }
+            }
+        } else {
+            quote! {
+                if let ::core::option::Option::Some(__rae_slot) = __rae_s.#name.get_mut(__rae_i) {
+                    *__rae_slot = #store_value;
+                }
+                ::core::result::Result::Ok(())
+            }
+        };
         quote! {
             Fact::#variant { #(#pnames,)* value } => {
                 let ::core::option::Option::Some(__rae_i) = State::#index(#(#pnames),*) else {
@@ -220,15 +247,7 @@ impl Gen<'_> {
                 if !(#test #live_value) {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
                 }
-                match __rae_s.#name.get_mut(__rae_i) {
-                    ::core::option::Option::Some(__rae_slot) => {
-                        let __rae_old = ::core::mem::replace(__rae_slot, #store_value);
-                        ::core::result::Result::Ok(Fact::#variant { #(#pnames,)* value: #old_value })
-                    }
-                    // Not reached (the index is in the array); applying the fact again changes
-                    // nothing either.
-                    ::core::option::Option::None => ::core::result::Result::Ok(*__rae_fact),
-                }
+                #store
             }
         }
     }
