@@ -27,7 +27,7 @@ pub fn effects<D: Domain>(
 
 /// Applies `command`'s model to `state` in place. On a range error the effects before the
 /// failing one stay applied: callers that keep the state afterwards apply to a copy (the model
-/// world) or go back to a saved state (the planners).
+/// world) or undo what they recorded (the planners).
 pub fn apply<D: Domain>(command: &D::Command, state: &mut D::State) -> Result<(), ModelError> {
     apply_with::<D>(command, state, |s, fact| D::apply(s, fact))
 }
@@ -35,6 +35,7 @@ pub fn apply<D: Domain>(command: &D::Command, state: &mut D::State) -> Result<()
 /// Applies `command`'s model to `state` in place, each effect through `put` (which applies it,
 /// and may record what it replaced, as the planners' undo trail does); the first error of
 /// `put` stops there, as in [`apply`].
+#[inline]
 pub fn apply_with<D: Domain>(
     command: &D::Command,
     state: &mut D::State,

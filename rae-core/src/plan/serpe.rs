@@ -431,17 +431,17 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
     fn command(&mut self, t: usize, command: D::Command) -> Result<Next, PlanOutcome<D>> {
         // On a failure the search undoes the trail, so the model may apply in place; effects
         // applied before a failing one are recorded too.
-        let record = !self.choices.is_empty();
         let trail = &mut self.trail;
         let mut full = false;
-        let applied = model::apply_with::<D>(&command, &mut self.state, |s, fact| {
-            if !record {
-                return D::apply(s, fact);
-            }
-            let undo = D::swap(s, fact)?;
-            full |= trail.push(undo).is_err();
-            Ok(())
-        });
+        let applied = if self.choices.is_empty() {
+            model::apply::<D>(&command, &mut self.state)
+        } else {
+            model::apply_with::<D>(&command, &mut self.state, |s, fact| {
+                let undo = D::swap(s, fact)?;
+                full |= trail.push(undo).is_err();
+                Ok(())
+            })
+        };
         if full {
             return Err(PlanOutcome::Bound(Bound::Trail));
         }
