@@ -372,9 +372,7 @@ fn domain_impl(
                 __rae_apply(state, fact)
             }
 
-            fn swap(state: &mut State, fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> {
-                __rae_swap(state, fact)
-            }
+            fn swap(state: &mut State, fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> { __rae_swap(state, fact) }
         }
     }
 }

@@ -269,8 +269,8 @@ impl Gen<'_> {
     }
 
     /// `Clone` for the state: derived without capacity types; with them, `clone_from` copies
-    /// only the slots of active objects (of either state), so restoring a choice point costs
-    /// the active count. Slots past a state's active count always hold their defaults (no fact
+    /// only the slots of active objects (of either state), so copying a problem's state into a
+    /// planner costs the active count. Slots past a state's active count always hold their defaults (no fact
     /// or entry reaches them), so the copy equals the whole one.
     fn clone_items(&self) -> (TokenStream, TokenStream) {
         if self.m.capacity_types().next().is_none() {
