@@ -57,6 +57,14 @@ pub fn planners() -> Vec<(&'static str, usize)> {
             "Serpe<blocks b400, depth 4, len 4096>",
             size_of::<Serpe<blocks::b400::Domain, 4, 4096>>(),
         ),
+        (
+            "Serpe<blocks upto400, depth 4, len 256>",
+            size_of::<Serpe<blocks::upto400::Domain, 4, 256>>(),
+        ),
+        (
+            "Serpe<blocks upto400, depth 4, len 4096>",
+            size_of::<Serpe<blocks::upto400::Domain, 4, 4096>>(),
+        ),
     ]
 }
 

@@ -36,7 +36,7 @@ fn blocks(c: &mut Criterion) {
 }
 
 fn main() {
-    // The planners' choice points hold whole states: build them on a roomy stack.
+    // A planner of 4096 steps is some 400 KB: build it on a roomy stack.
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(|| {

@@ -28,11 +28,12 @@ macro_rules! bench {
         assert_eq!(planner.run(&task, &s, &[], 1_000_000), PlanOutcome::Found);
         let nodes = planner.nodes() as u64;
         eprintln!(
-            "{} at {} blocks: {nodes} nodes, plan of {} commands, state {} bytes",
+            "{} at {} blocks: {nodes} nodes, plan of {} commands, state {} bytes, planner {} bytes",
             $label,
             $n,
             planner.plan().len(),
-            std::mem::size_of::<$m::State>()
+            std::mem::size_of::<$m::State>(),
+            std::mem::size_of_val(&*planner)
         );
         $g.throughput(Throughput::Elements(nodes));
         $g.bench_with_input(BenchmarkId::new($label, $n), &s, |b, s| {
@@ -68,7 +69,7 @@ fn capacity(c: &mut Criterion) {
 }
 
 fn main() {
-    // The planners' choice points hold whole states: build them on a roomy stack.
+    // A planner of 4096 steps is some 400 KB: build it on a roomy stack.
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(|| {

@@ -8,7 +8,7 @@ use rae_core::plan::{replay, PlanOutcome, Serpe};
 use rae_core::Instances;
 
 fn big_stack(f: impl FnOnce() + Send + 'static) {
-    // The planner's choice points hold whole states: keep them off a test thread's stack.
+    // A planner of 4096 steps is some 400 KB: keep it off a test thread's stack.
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(f)

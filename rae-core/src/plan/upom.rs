@@ -15,6 +15,11 @@
 //! is valued by its effect on the whole external task, and efficiency counts what those frames
 //! have spent already, as the authors' rollouts (replaying the task from its root) do.
 //!
+//! A rollout's state is one copy per rollout, not one per choice: UPOM keeps no state in its
+//! nodes, so its memory is `NODES` nodes and one state on the stack. SeRPE's undo trail
+//! ([`Domain::swap`]) would spare that copy only if every change were a fact, and
+//! [`Upom::sense`] writes the state directly.
+//!
 //! What a command senses (where an unseen object is) is in no model; [`Upom::sense`] lets a
 //! domain say what a rollout imagines it shows. A rollout that reaches a `wait_until` whose test
 //! does not hold ends with utility 0: the other stacks that would make it hold are not
