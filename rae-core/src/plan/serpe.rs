@@ -12,12 +12,13 @@
 //! fact goes on an undo trail. A choice point holds the frames of the refinement stack (a copy:
 //! they are small, and each resume changes them), the lengths of π, of the refinement tree and
 //! of the trail, and what it chooses among; going back to it undoes the trail down to its
-//! length, newest first. Its cost, written down: `DEPTH * size_of::<D::Method>()` bytes and a
-//! few more, whatever the size of the state; at most `LEN` choice points. A task with a single
-//! candidate is no choice and is not saved, and while no choice point is open nothing is
-//! recorded (there is nowhere to go back to), so the trail holds the changes made since the
-//! oldest open choice, at most `TRAIL` of them ([`Bound::Trail`] past that). The planner's
-//! memory is one state and `LEN` choice points, plan steps and refinements and `TRAIL` facts.
+//! length, newest first. Its cost, written down: `THREADS * DEPTH * size_of::<D::Method>()`
+//! bytes and a few more, whatever the size of the state; at most `LEN` choice points. A task
+//! with a single candidate is no choice and is not saved, and while no choice point is open
+//! nothing is recorded (there is nowhere to go back to), so the trail holds the changes made
+//! since the oldest open choice, at most `TRAIL` of them ([`Bound::Trail`] past that). The
+//! planner's memory is one state, `LEN` choice points, plan steps and refinements, and `TRAIL`
+//! facts.
 
 use super::irt::Thread;
 use crate::acting::domain::{
