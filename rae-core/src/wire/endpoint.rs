@@ -378,7 +378,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         loop {
             match link::receive_with::<D, T>(&mut self.transport)? {
                 Ok((header, m)) => {
-                    if self.of_session(header, &m) {
+                    if self.session.is_life(header, &m, self.transport.bound()) {
                         self.session.hear(self.now);
                     }
                     let event = self.handle(header, m);
@@ -391,24 +391,6 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 }
             }
         }
-    }
-
-    /// Whether `m` is a sign of the engine's life in this session: its hello, or a message
-    /// of the session (bound to its key and tagged with its tag). Frames of an earlier
-    /// session, another domain's hellos and bare heartbeats do not keep an open session alive
-    /// (a heartbeat is what an engine says that has no session with this end); before the
-    /// session opens, anything valid does.
-    fn of_session(&self, header: Option<Header>, m: &Message<D>) -> bool {
-        if !self.session.is_open() {
-            return true;
-        }
-        let tag = match (header, m) {
-            (_, Message::Hello { hash, .. }) => return *hash == D::HASH,
-            (Some(h), _) => h.tag,
-            (None, Message::Ack { tag, .. }) => *tag,
-            _ => return false,
-        };
-        tag == self.session.tag() && self.transport.bound()
     }
 
     fn handle(&mut self, header: Option<Header>, m: Message<D>) -> Option<Event<D>> {

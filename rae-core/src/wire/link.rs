@@ -455,7 +455,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 None => break,
                 Some(Ok((header, m))) => {
                     self.counters.frames += 1;
-                    if self.of_session(header, &m) {
+                    if self.session.is_life(header, &m, self.transport.bound()) {
                         self.session.hear(self.now);
                     }
                     if let Some(m) = self.receive(header, m) {
@@ -474,22 +474,6 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 Some(Err(Dropped::Unknown)) => self.counters.unknown += 1,
             }
         }
-    }
-
-    /// Whether `m` is a sign of the peer's life: its hello, a message of the session (bound
-    /// to its key and tagged with its tag), or, while no session is open, anything valid.
-    /// Frames of an earlier session and another domain's hellos do not keep a session alive.
-    fn of_session(&self, header: Option<Header>, m: &Message<D>) -> bool {
-        if !self.session.is_open() {
-            return true;
-        }
-        let tag = match (header, m) {
-            (_, Message::Hello { hash, .. }) => return *hash == D::HASH,
-            (Some(h), _) => h.tag,
-            (None, Message::Ack { tag, .. }) => *tag,
-            _ => return false,
-        };
-        tag == self.session.tag() && self.transport.bound()
     }
 
     /// Handles one message; hands back one from an accepted peer that is not for the engine.

@@ -211,6 +211,24 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         now.wrapping_sub(self.heard)
     }
 
+    /// Whether `m`, received with `header` and checked `bound` to the session's key or not,
+    /// is a sign of the peer's life: its hello, or a message of the session (bound to its key
+    /// and tagged with its tag); while no session is open, anything valid. Frames of an earlier
+    /// session, another domain's hellos and bare heartbeats (what an end says that has no
+    /// session) do not keep an open session alive.
+    pub fn is_life(&self, header: Option<Header>, m: &Message<D>, bound: bool) -> bool {
+        if !self.is_open() {
+            return true;
+        }
+        let tag = match (header, m) {
+            (_, Message::Hello { hash, .. }) => return *hash == D::HASH,
+            (Some(h), _) => h.tag,
+            (None, Message::Ack { tag, .. }) => *tag,
+            _ => return false,
+        };
+        tag == self.tag() && bound
+    }
+
     /// This end's session number.
     pub fn number(&self) -> Incarnation {
         self.mine
