@@ -117,6 +117,12 @@ pub enum Command {
     /// a row per transport × fault × probability, each run classified against the in-process
     /// run.
     Faults(Faults),
+    /// The bounded exhaustive search: every placement of up to K faults (a frame lost,
+    /// duplicated or delayed past its retransmission, a stale frame of an earlier session, a
+    /// restart of either end) on each fetch and door scenario's run of the real link, endpoint
+    /// and session code; a line per scenario, the violating schedules, and a last line
+    /// `explored: scenarios N, faults up to K, states S, violations V`. Exits 1 on any.
+    Explore(Explore),
     /// The hostile-platform campaign: seeded runs of the engine in process against a platform
     /// that sends random tasks, statuses (for commands it got and ids it never got, twice),
     /// facts in and out of range, cancels, suspends, resumes and deadlines, refuses triggers
@@ -285,6 +291,24 @@ pub struct Faults {
     pub hangs: bool,
 }
 
+/// What the exhaustive search explores.
+#[derive(Debug, Args)]
+pub struct Explore {
+    /// The most faults in a schedule.
+    #[arg(long, default_value_t = 2)]
+    pub k: usize,
+    /// Only these scenarios (fetch and door, by name; all by default).
+    #[arg(long, value_name = "SCENARIO", value_delimiter = ',', num_args = 1..,
+          value_parser = all_scenario_names())]
+    pub scenarios: Vec<String>,
+    /// The transport.
+    #[arg(long, default_value = "serial", value_parser = ["serial", "can", "slcan"])]
+    pub transport: String,
+    /// Worker threads (the scenarios are shared out).
+    #[arg(long, default_value_t = 2)]
+    pub threads: usize,
+}
+
 /// What slice of the hostile-platform campaign to run.
 #[derive(Debug, Args)]
 pub struct Hostile {
@@ -313,6 +337,12 @@ pub struct Hostile {
 /// The fetch scenarios' names, so a typo is answered with the nearest one.
 fn board_names() -> PossibleValuesParser {
     PossibleValuesParser::new(rae_host::board::Board::ALL.map(|b| b.name()))
+}
+
+/// The fetch and the door scenarios' names.
+fn all_scenario_names() -> PossibleValuesParser {
+    let fetch = domains::fetch::sim::SCENARIOS.iter().map(|s| s.name);
+    PossibleValuesParser::new(fetch.chain(domains::door::sim::SCENARIOS.iter().map(|s| s.name)))
 }
 
 fn scenario_names() -> PossibleValuesParser {

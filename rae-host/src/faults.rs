@@ -21,6 +21,7 @@
 
 pub mod campaign;
 pub mod channel;
+pub mod explore;
 pub mod harness;
 pub mod stream;
 

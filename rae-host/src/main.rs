@@ -71,6 +71,7 @@ fn main() -> ExitCode {
         }) if live || html.is_some() => monitor_live(&peer, seconds, live, html.as_deref()),
         Some(Command::Monitor { peer, seconds, .. }) => monitor(&peer, seconds),
         Some(Command::Faults(slice)) => faults(&slice),
+        Some(Command::Explore(what)) => explore(&what),
         Some(Command::Hostile(slice)) => hostile(&slice),
         Some(Command::Bounds) => tables::print(),
         Some(Command::Upom {
@@ -720,6 +721,48 @@ fn faults_one_by_one(
     }
     println!("faults: {total}");
     ExitCode::SUCCESS
+}
+
+/// The exhaustive search: a line per scenario, the violating schedules, the time, and the
+/// summary as the last line. Exits 1 on any violation.
+fn explore(what: &cli::Explore) -> ExitCode {
+    use rae_host::faults::explore::{describe, explore, line, summary, Options};
+    use rae_host::faults::{Cases, Wire};
+    let cases = Cases::all();
+    let scenarios = (0..cases.len())
+        .filter(|k| what.scenarios.is_empty() || what.scenarios.iter().any(|n| n == cases.name(*k)))
+        .collect();
+    let wire = Wire::ALL
+        .into_iter()
+        .find(|w| w.name() == what.transport)
+        .unwrap_or(Wire::Serial);
+    let options = Options {
+        k: what.k,
+        wire,
+        scenarios,
+        ledger: true,
+        threads: what.threads,
+    };
+    let start = std::time::Instant::now();
+    let searched = explore(&cases, &options);
+    for s in &searched {
+        println!("{}", line(s));
+    }
+    for v in searched.iter().flat_map(|s| &s.first) {
+        println!("{}", describe(v));
+    }
+    println!(
+        "{} schedules over {}, {:.1} s",
+        searched.iter().map(|s| s.schedules).sum::<u64>(),
+        wire.name(),
+        start.elapsed().as_secs_f64()
+    );
+    println!("{}", summary(what.k, &searched));
+    if searched.iter().all(|s| s.violations == 0) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
 }
 
 /// The hostile-platform campaign, or the domains asked for: a row per domain, the first

@@ -758,6 +758,20 @@ fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
         out.iter().any(|m| matches!(m, Message::Trigger { .. })),
         "the engine acted before the peer fell silent"
     );
+    assert_eq!(link.counters().silences, 1);
+    let is_outcome = |m: &Message<Fetch>| matches!(m, Message::Outcome { .. });
+    // The outcome waits for the peer: sent to no session, it would be a frame any session
+    // with the same tag could take.
+    assert!(
+        !out.iter().any(is_outcome),
+        "nothing sequenced goes to a lost peer"
+    );
+    assert!(link.session().pending().any(is_outcome));
+    // The peer comes back: the outcome is told.
+    link.transport().io().rx.extend(remote.hello());
+    link.pump();
+    link.tick();
+    out.extend(sent(link.transport().io()));
     let outcome = out.iter().find_map(|m| match m {
         Message::Outcome { task, outcome, .. } if *task == (Task::Fetch { r: R1, c: C2 }) => {
             Some(*outcome)
@@ -768,7 +782,6 @@ fn a_silent_peer_ends_the_engines_task_with_a_reported_failure() {
         matches!(outcome, Some(o) if o != Outcome::Accomplished),
         "the task ended in a failure, reported: {outcome:?}"
     );
-    assert_eq!(link.counters().silences, 1);
 }
 
 /// A platform that records the commands it is asked to start.

@@ -248,9 +248,16 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
         let header = if message.is_sequenced() {
-            self.session
+            let bound = self.session.bound();
+            let header = self
+                .session
                 .queue(message.clone(), self.now)
-                .map_err(|_| ErrorKind::Busy)?
+                .map_err(|_| ErrorKind::Busy)?;
+            if !bound {
+                // It waits in the window for the engine's number ([`Session::bound`]).
+                return Ok(());
+            }
+            header
         } else {
             Header::default()
         };
@@ -299,6 +306,9 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     }
 
     fn resend(&mut self) -> Result<(), ErrorKind> {
+        if !self.session.bound() {
+            return Ok(());
+        }
         for (header, m) in self.session.window() {
             link::send_with(&mut self.transport, header, m)?;
         }

@@ -295,10 +295,15 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// variant's, took some 250 bytes of the micro:bit's flash).
     fn post(&mut self, message: Message<D>) -> Result<(), ErrorKind> {
         let sent = if message.is_sequenced() {
+            let bound = self.session.bound();
             let (header, queued) = self
                 .session
                 .queue_latest(message, self.now)
                 .ok_or(ErrorKind::Busy)?;
+            if !bound {
+                // It waits in the window for the peer's number ([`Session::bound`]).
+                return Ok(());
+            }
             send_with(&mut self.transport, header, queued)
         } else {
             send_with(&mut self.transport, Header::default(), &message)
@@ -320,6 +325,9 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     /// Sends every unacknowledged message again, oldest first.
     fn resend(&mut self) {
+        if !self.session.bound() {
+            return;
+        }
         for (header, m) in self.session.window() {
             if send_with(&mut self.transport, header, m).is_err() {
                 self.counters.write_errors += 1;

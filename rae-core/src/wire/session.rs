@@ -221,6 +221,17 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.wait_from(now);
     }
 
+    /// Whether what this end sends is bound to both ends' numbers: the peer is accepted and
+    /// its number known. Until then sequenced messages wait in the window, unsent: under a tag
+    /// of this end's number alone (or of a peer since lost), one would pass for a message of
+    /// any session whose two numbers fold to the same tag, one in eight, such as the peer's
+    /// session with this end's previous incarnation (found by `rae-host explore`: a platform
+    /// restarted as 3 sent a task under tag(3, 0), which an engine still in session (1, 2) took,
+    /// and ran again when the session was renumbered).
+    pub fn bound(&self) -> bool {
+        self.peer == Peer::Accepted && self.theirs != 0
+    }
+
     /// Whether both ends know each other's session.
     pub fn is_open(&self) -> bool {
         self.peer == Peer::Accepted && self.confirmed

@@ -73,6 +73,16 @@ impl Cases {
         &self.fetch[k]
     }
 
+    /// The fetch scenarios' number: scenario `k` is a fetch scenario below it, a door from it.
+    pub fn fetch_count(&self) -> usize {
+        self.fetch.len()
+    }
+
+    /// Door scenario `k`, in the order of [`domains::door::sim::SCENARIOS`].
+    pub fn door(&self, k: usize) -> &Case<domains::door::Domain, DoorWorld> {
+        &self.door[k]
+    }
+
     /// The name of scenario `k` (modulo their number).
     pub fn name(&self, k: usize) -> &'static str {
         let k = k % self.len();
@@ -269,12 +279,12 @@ pub fn run_seed(seed: u64, row: &Row, k: u32) -> u64 {
 
 thread_local! {
     /// Set while a run is under way on this thread: its panics are counted, not printed.
-    static QUIET: Cell<bool> = const { Cell::new(false) };
+    pub(crate) static QUIET: Cell<bool> = const { Cell::new(false) };
 }
 
 /// Installs, once, a panic hook that keeps quiet about the panics of runs and passes the
 /// others on.
-fn quiet_runs() {
+pub(crate) fn quiet_runs() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let previous = std::panic::take_hook();
@@ -301,6 +311,7 @@ pub fn guarded(cases: &Cases, row: Row, k: u32, seed: u64, budget: u32) -> Run {
         ticks: 0,
         lost: 0,
         doubled: 0,
+        gave_up: false,
     })
 }
 

@@ -12,6 +12,7 @@
 use rae_core::wire::can::CanFrame;
 use std::cell::RefCell;
 use std::collections::VecDeque;
+use std::hash::Hasher;
 use std::rc::Rc;
 
 /// A small seeded generator (SplitMix64): the same seed, the same faults.
@@ -166,6 +167,10 @@ pub trait Unit: Clone {
     fn deliver(self, rx: &mut VecDeque<Self::Piece>);
     /// A unit that is no frame of ours: random bytes, a frame of no known kind.
     fn junk(rng: &mut Rng) -> Self;
+    /// Feeds what `piece` carries to `h`, for the explorer's fingerprint of a state.
+    fn hash_piece(piece: &Self::Piece, h: &mut dyn Hasher);
+    /// Feeds what the unit carries to `h`.
+    fn hash_unit(&self, h: &mut dyn Hasher);
 }
 
 impl Unit for Vec<u8> {
@@ -196,6 +201,14 @@ impl Unit for Vec<u8> {
             .collect();
         bytes.push(0);
         bytes
+    }
+
+    fn hash_piece(piece: &u8, h: &mut dyn Hasher) {
+        h.write_u8(*piece);
+    }
+
+    fn hash_unit(&self, h: &mut dyn Hasher) {
+        h.write(self);
     }
 }
 
@@ -229,10 +242,23 @@ impl Unit for CanFrame {
         let data: Vec<u8> = (0..rng.below(9)).map(|_| rng.below(256) as u8).collect();
         CanFrame::new(id, &data).expect("at most 8 bytes")
     }
+
+    fn hash_piece(piece: &CanFrame, h: &mut dyn Hasher) {
+        use embedded_can::{Frame, Id};
+        match piece.id() {
+            Id::Standard(s) => h.write_u32(s.as_raw() as u32),
+            Id::Extended(e) => h.write_u32(e.as_raw() | 1 << 31),
+        }
+        h.write(piece.data());
+    }
+
+    fn hash_unit(&self, h: &mut dyn Hasher) {
+        Self::hash_piece(self, h);
+    }
 }
 
 /// Which end of the wire.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Side {
     /// The engine's end, the `Link`.
     Engine,
@@ -245,6 +271,131 @@ impl Side {
         match self {
             Side::Engine => 0,
             Side::Platform => 1,
+        }
+    }
+
+    /// The other end.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Engine => Side::Platform,
+            Side::Platform => Side::Engine,
+        }
+    }
+}
+
+/// A fault the explorer places at one decision point of a run ([`Channel::scripted`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Placed {
+    /// The unit sent at this point is lost.
+    Lose,
+    /// It arrives twice.
+    Duplicate,
+    /// It is held back [`SCRIPTED_DELAY`] ticks, so what is sent after it overtakes it.
+    Delay,
+    /// At the start of this tick this end restarts, and boots for one tick (the engine's comes
+    /// back under its next session number; the platform's keeps its ledger of open tasks).
+    Restart(Side),
+    /// At the start of this tick a frame of an earlier session reaches end `to`: of the frames
+    /// that came its way between the two latest restarts (or the start and the latest), the
+    /// first (`first`, the old session's hello as a rule) or the last.
+    Stale {
+        /// Where it arrives.
+        to: Side,
+        /// The first of those frames, or the last.
+        first: bool,
+    },
+}
+
+impl Placed {
+    /// Its name in a printed schedule.
+    pub fn name(self) -> String {
+        let end = |s: Side| match s {
+            Side::Engine => "engine",
+            Side::Platform => "platform",
+        };
+        match self {
+            Placed::Lose => "lose".into(),
+            Placed::Duplicate => "duplicate".into(),
+            Placed::Delay => format!("delay {SCRIPTED_DELAY}"),
+            Placed::Restart(s) => format!("restart {}", end(s)),
+            Placed::Stale { to, first } => format!(
+                "stale {} to {}",
+                if first { "first" } else { "last" },
+                end(to)
+            ),
+        }
+    }
+}
+
+/// The ticks a [`Placed::Delay`] holds a unit back: past the next retransmission (every tick),
+/// so the copy sent again overtakes it.
+pub const SCRIPTED_DELAY: u32 = 3;
+
+/// A point of a scripted run where the explorer could place a fault.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Point {
+    /// The start of a tick: which ends could restart (those not booting), and which could be
+    /// reached by a stale frame (once a restart has made some).
+    Tick {
+        /// By end: whether it could restart.
+        restart: [bool; 2],
+        /// By end: whether a frame of an earlier session exists to reach it.
+        stale: [bool; 2],
+    },
+    /// A unit sent by this end that the wire would carry (not cut, its receiver not booting).
+    Send(Side),
+}
+
+impl Point {
+    /// The faults that can be placed here.
+    pub fn choices(self) -> Vec<Placed> {
+        match self {
+            Point::Send(_) => vec![Placed::Lose, Placed::Duplicate, Placed::Delay],
+            Point::Tick { restart, stale } => {
+                let mut c = Vec::new();
+                for side in [Side::Engine, Side::Platform] {
+                    if restart[side.index()] {
+                        c.push(Placed::Restart(side));
+                    }
+                }
+                for to in [Side::Engine, Side::Platform] {
+                    if stale[to.index()] {
+                        c.push(Placed::Stale { to, first: true });
+                        c.push(Placed::Stale { to, first: false });
+                    }
+                }
+                c
+            }
+        }
+    }
+}
+
+/// A scripted run's faults, and the points it met.
+struct Script<U> {
+    /// The faults by point number, in order.
+    placed: Vec<(u32, Placed)>,
+    /// The points met so far, each with its tick.
+    points: Vec<(u32, Point)>,
+    /// By receiving end: the first and last unit sent its way since the latest restart.
+    era: [Option<(U, U)>; 2],
+    /// By receiving end: the same, of the era before the latest restart.
+    old: [Option<(U, U)>; 2],
+}
+
+impl<U: Unit> Script<U> {
+    /// Meets a point: the fault placed at it, if any.
+    fn meet(&mut self, now: u32, point: Point) -> Option<Placed> {
+        let n = self.points.len() as u32;
+        self.points.push((now, point));
+        self.placed.iter().find(|(at, _)| *at == n).map(|(_, p)| *p)
+    }
+
+    /// A restart ends an era: what was sent in it becomes stale.
+    fn new_era(&mut self) {
+        for k in 0..2 {
+            if let Some(e) = self.era[k].take() {
+                self.old[k] = Some(e);
+            }
         }
     }
 }
@@ -292,6 +443,8 @@ pub struct Channel<U: Unit> {
     parted: u32,
     dirs: [Direction<U>; 2],
     injected: Injected,
+    /// The explorer's faults, in place of the seeded ones.
+    script: Option<Script<U>>,
 }
 
 impl<U: Unit> Channel<U> {
@@ -315,6 +468,102 @@ impl<U: Unit> Channel<U> {
             parted: 0,
             dirs: [dir(), dir()],
             injected: Injected::default(),
+            script: None,
+        }
+    }
+
+    /// A channel with no seeded faults, only those `placed`: each a point number (the points
+    /// are numbered as a run meets them, see [`Channel::points`]) and the fault placed there.
+    /// Over the points before the first fault, the run is the fault-free run, so a schedule
+    /// extended past its own last fault replays it up to there.
+    pub fn scripted(placed: &[(u32, Placed)]) -> Self {
+        let mut c = Self::new(Fault::Drop, 0.0, 0);
+        c.script = Some(Script {
+            placed: placed.to_vec(),
+            points: Vec::new(),
+            era: [None, None],
+            old: [None, None],
+        });
+        c
+    }
+
+    /// The points a scripted run met, in order, each with its tick.
+    pub fn points(&self) -> &[(u32, Point)] {
+        self.script.as_ref().map_or(&[], |s| &s.points)
+    }
+
+    /// Feeds everything in flight to `h`: what waits unread at each end, what is held back
+    /// and until when.
+    pub fn fingerprint(&self, h: &mut dyn Hasher) {
+        for dir in &self.dirs {
+            h.write_usize(dir.rx.len());
+            for piece in &dir.rx {
+                U::hash_piece(piece, h);
+            }
+            h.write_usize(dir.later.len());
+            for (due, unit) in &dir.later {
+                h.write_u32(due.saturating_sub(self.now));
+                unit.hash_unit(h);
+            }
+        }
+        h.write_u32(self.boot_until[0].saturating_sub(self.now));
+        h.write_u32(self.boot_until[1].saturating_sub(self.now));
+    }
+
+    /// The start of tick `now` of a scripted run: a restart or a stale frame, if one is placed.
+    fn scripted_tick(&mut self) -> Option<Side> {
+        let point = {
+            let script = self.script.as_ref()?;
+            let ends = [Side::Engine, Side::Platform];
+            Point::Tick {
+                restart: ends.map(|s| !self.booting(s)),
+                stale: ends.map(|s| script.old[s.index()].is_some()),
+            }
+        };
+        let script = self.script.as_mut()?;
+        match script.meet(self.now, point)? {
+            Placed::Restart(side) => {
+                script.new_era();
+                self.boot_until[side.index()] = self.now + 1;
+                self.dirs[side.index()].rx.clear();
+                Some(side)
+            }
+            Placed::Stale { to, first } => {
+                let (a, b) = script.old[to.index()].clone()?;
+                self.injected.replayed += 1;
+                let unit = if first { a } else { b };
+                unit.deliver(&mut self.dirs[to.index()].rx);
+                None
+            }
+            _ => None,
+        }
+    }
+
+    /// `from` sends `unit` in a scripted run, which the wire carries: the fault placed here,
+    /// if any.
+    fn scripted_send(&mut self, from: Side, unit: U) {
+        let to = from.other().index();
+        let Some(script) = self.script.as_mut() else {
+            return;
+        };
+        let era = &mut script.era[to];
+        match era {
+            Some((_, last)) => *last = unit.clone(),
+            None => *era = Some((unit.clone(), unit.clone())),
+        }
+        match script.meet(self.now, Point::Send(from)) {
+            Some(Placed::Lose) => self.injected.damaged += 1,
+            Some(Placed::Duplicate) => {
+                self.injected.duplicated += 1;
+                unit.clone().deliver(&mut self.dirs[to].rx);
+                unit.deliver(&mut self.dirs[to].rx);
+            }
+            Some(Placed::Delay) => {
+                self.injected.delayed += 1;
+                let due = self.now + SCRIPTED_DELAY;
+                self.dirs[to].later.push((due, unit));
+            }
+            _ => unit.deliver(&mut self.dirs[to].rx),
         }
     }
 
@@ -333,6 +582,9 @@ impl<U: Unit> Channel<U> {
                     k += 1;
                 }
             }
+        }
+        if self.script.is_some() {
+            return self.scripted_tick();
         }
         let restarting = match self.fault {
             Fault::Cut | Fault::Partition | Fault::ShortPartition
@@ -460,6 +712,9 @@ impl<U: Unit> Channel<U> {
         if self.now < self.cut_until || self.booting(to_side) {
             self.injected.cut += 1;
             return;
+        }
+        if self.script.is_some() {
+            return self.scripted_send(from, unit);
         }
         let (fault, p) = (self.fault, self.p);
         let to = 1 - from.index();

@@ -400,6 +400,9 @@ pub struct Run {
     /// Outcomes beyond one a task, and triggers the platform carried out for a command it
     /// was still running (counted at the platform).
     pub doubled: u32,
+    /// Whether the host gave the run up, the platform's end without a session for
+    /// [`GIVE_UP`] ticks (its verdict is then `Reported`).
+    pub gave_up: bool,
 }
 
 /// Whether `got` holds the same outcomes as `want`, in any order.
@@ -463,11 +466,13 @@ impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
     /// The platform's end booted again after a restart: it takes over the ledger of tasks
     /// the old one had open (a platform keeps the tasks it asks for until their outcome comes,
     /// as a host keeps its work list; what its world ran is lost) and asks each again, which
-    /// the engine takes only if it no longer has it.
-    fn reboot(mut self, transport: Tapped<D, T>, boots: u32) -> Self {
+    /// the engine takes only if it no longer has it. With `ledger` false it forgets them (a
+    /// broken platform, for the explorer to catch).
+    fn reboot(mut self, transport: Tapped<D, T>, boots: u32, ledger: bool) -> Self {
         let served = self.end_served();
         let mut new = Self::boot(transport, &served, boots);
-        let left = new.end.reopen(self.end.open_tasks().cloned());
+        let kept = self.end.open_tasks().cloned().filter(|_| ledger);
+        let left = new.end.reopen(kept);
         assert!(
             left.is_none(),
             "a scenario has fewer open tasks than the ledger holds"
@@ -502,6 +507,37 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
     budget: u32,
 ) -> Run {
     let channel: Shared<M::Unit> = Rc::new(RefCell::new(Channel::new(fault, p, seed)));
+    run_over::<D, W, M>(case, &channel, budget, &mut Rig::default())
+}
+
+/// What a caller of [`run_over`] asks of the run beside it: a look at each tick's state, and
+/// a broken platform to try the checks on.
+pub struct Rig<'a> {
+    /// Called at the end of each tick with a fingerprint of the state of the whole run.
+    pub states: Option<&'a mut dyn FnMut(u64)>,
+    /// Whether the platform's end keeps its ledger of open tasks across its restart (true
+    /// but to show the explorer catches a platform that forgets them).
+    pub ledger: bool,
+}
+
+impl Default for Rig<'_> {
+    fn default() -> Self {
+        Rig {
+            states: None,
+            ledger: true,
+        }
+    }
+}
+
+/// Plays `case` over `M` through `channel` (seeded or scripted), for at most `budget` ticks
+/// (and the ticks the wire spent partitioned), as `rig` asks.
+pub fn run_over<D: WireDomain, W: World<D> + Clone, M: Medium>(
+    case: &Case<D, W>,
+    channel: &Shared<M::Unit>,
+    budget: u32,
+    rig: &mut Rig<'_>,
+) -> Run {
+    let fault = channel.borrow().fault();
     let taps = Rc::new(Taps::default());
     let sim = Sim::new(case.world.clone(), copy(&case.script)).expect("few faults");
     let served = Rc::new(RefCell::new(Served {
@@ -516,7 +552,10 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         |taps: &Rc<Taps>| Tapped::new(M::end(&channel, Side::Platform), Side::Platform, taps);
     let mut boots = 0;
     let mut platform = PlatformEnd::boot(platform_end(&taps), &served, boots);
+    let channel = Rc::clone(channel);
     let mut down = [false; 2];
+    // Whether an end that has restarted since had noticed a failure.
+    let mut noticed = false;
     let mut tick = 0;
     // The last tick the platform's end had a session open with the engine.
     let mut opened = 0;
@@ -536,6 +575,7 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
                 ticks: tick,
                 lost: 0,
                 doubled: served.borrow().doubled,
+                gave_up: true,
             };
         }
         match channel.borrow_mut().advance(tick) {
@@ -553,16 +593,23 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
             !channel.borrow().booting(Side::Platform),
         ];
         if up[1] && down[1] {
+            // What the old end noticed, or that it hands tasks to ask again, is not forgotten
+            // with it: the host keeps it as it keeps its ledger.
+            noticed |= platform.end.losses() > 0
+                || platform.end.restarts() > 0
+                || platform.end.open_tasks().next().is_some();
             boots += 1;
             let kept = M::reboot(
                 &channel,
                 Side::Platform,
                 &mut platform.end.transport().inner,
             );
-            platform = platform.reboot(Tapped::new(kept, Side::Platform, &taps), boots);
+            let transport = Tapped::new(kept, Side::Platform, &taps);
+            platform = platform.reboot(transport, boots, rig.ledger);
             down[1] = false;
         }
         if up[0] && down[0] {
+            noticed |= engine.link.counters().silences > 0;
             let number = engine.link.session().number();
             let number = match fault {
                 Fault::EngineRestartSame => number,
@@ -586,6 +633,9 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         let s = served.borrow();
         let open = platform.end.open_tasks().count();
         let over = engine.rae.is_idle() && s.sim.is_finished() && open == 0;
+        if let Some(states) = rig.states.as_mut() {
+            states(fingerprint(tick, &channel, &engine, &platform, &s));
+        }
         if over && !channel.borrow().holding() && !down.contains(&true) {
             break Some(tick);
         }
@@ -615,11 +665,14 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
             ticks: tick,
             lost,
             doubled,
+            gave_up: false,
         };
     };
     // Told of: a command failed for the link or a timeout, a loss at either end, a restart of
-    // the engine that the platform's end noticed.
-    let reported = watch.link_failure
+    // the engine that the platform's end noticed, a task the platform asked again after its
+    // own restart; by the ends of now or by those before a restart.
+    let reported = noticed
+        || watch.link_failure
         || engine.link.counters().silences > 0
         || platform.end.losses() > 0
         || platform.end.restarts() > 0;
@@ -630,7 +683,78 @@ pub fn run<D: WireDomain, W: World<D> + Clone, M: Medium>(
         ticks,
         lost,
         doubled,
+        gave_up: false,
     }
+}
+
+/// A fingerprint of a run's state at the end of `tick`: the tick; every byte in flight and
+/// held back; each end's session (its number, the peer's, its next sequence numbers both
+/// ways, its window's length, its peer's standing); the engine's agenda and commands in
+/// flight; the platform's open tasks, the commands its world runs and the outcomes it was
+/// told. Not all of the state (not the engine's stacks nor the sessions' clocks): two states
+/// with one fingerprint may still differ, so the explorer counts fingerprints, and prunes
+/// nothing by them.
+fn fingerprint<D: WireDomain, M: Medium, T: Transport, W: World<D>>(
+    tick: u32,
+    channel: &Shared<M::Unit>,
+    engine: &EngineEnd<D, M>,
+    platform: &PlatformEnd<D, T, W>,
+    served: &Served<D, W>,
+) -> u64 {
+    use std::hash::Hasher;
+    // A task by its bytes on the wire: the domain's tasks need not be `Hash`.
+    let task = |h: &mut dyn Hasher, t: &D::Task| {
+        let mut buf = [0u8; rae_core::wire::link::MAX_MESSAGE];
+        if let Ok(n) = Message::<D>::Task(t.clone()).encode(&mut buf) {
+            h.write(&buf[..n]);
+        }
+    };
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    h.write_u32(tick);
+    channel.borrow().fingerprint(&mut h);
+    let session =
+        |h: &mut dyn Hasher, number: u16, next_tx: u8, next_rx: u8, window: usize, peer: Peer| {
+            h.write_u16(number);
+            h.write_u8(next_tx);
+            h.write_u8(next_rx);
+            h.write_usize(window);
+            match peer {
+                Peer::Unknown => h.write_u8(0),
+                Peer::Accepted => h.write_u8(1),
+                Peer::Foreign(x) => h.write_u32(x),
+            }
+        };
+    let e = engine.link.session();
+    session(
+        &mut h,
+        e.number(),
+        e.next_tx(),
+        e.next_rx(),
+        e.window().count(),
+        e.peer(),
+    );
+    let p = platform.end.session();
+    session(
+        &mut h,
+        p.number(),
+        p.next_tx(),
+        p.next_rx(),
+        p.window().count(),
+        p.peer(),
+    );
+    h.write_usize(engine.rae.agenda_len());
+    h.write_usize(engine.rae.commands_in_flight());
+    for t in platform.end.open_tasks() {
+        task(&mut h, t);
+    }
+    for id in &served.running {
+        h.write_u32(id.0 as u32);
+    }
+    for (t, o) in &served.outcomes {
+        task(&mut h, t);
+        h.write_u8(*o as u8);
+    }
+    h.finish()
 }
 
 /// The engine's end: its engine and its link, as a board holds them; a restart builds both

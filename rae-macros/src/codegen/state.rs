@@ -446,7 +446,10 @@ impl Gen<'_> {
         };
         // An entry given before with the same arguments (for a relation, only looked for
         // when the tuple already holds, so a list without repeats is read once).
-        let hnames: Vec<Ident> = pnames.iter().map(|p| format_ident!("__rae_h_{}", p)).collect();
+        let hnames: Vec<Ident> = pnames
+            .iter()
+            .map(|p| format_ident!("__rae_h_{}", p))
+            .collect();
         let earlier = quote! {
             if let ::core::option::Option::Some(first) = given[..__rae_k].iter().position(|h| ::core::matches!(*h, Given::#variant { #(#pnames: #hnames,)* .. } if true #(&& #hnames == #pnames)*)) {
                 return ::core::result::Result::Err(BuildError::Twice { rigid: #what, first, again: __rae_k });
@@ -489,7 +492,10 @@ impl Gen<'_> {
             .map(|p| format_ident!("__rae_x_{}", p.name))
             .collect();
         let fields: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
-        let hnames: Vec<Ident> = fields.iter().map(|p| format_ident!("__rae_h_{}", p)).collect();
+        let hnames: Vec<Ident> = fields
+            .iter()
+            .map(|p| format_ident!("__rae_h_{}", p))
+            .collect();
         let ptypes: Vec<&Ident> = v
             .params
             .iter()
