@@ -464,6 +464,47 @@ fn the_platforms_end_notices_an_engine_restart_and_takes_nothing_of_the_old_sess
 }
 
 #[test]
+fn a_task_sent_before_the_engine_is_known_waits_for_its_number() {
+    use rae_core::wire::endpoint::Endpoint;
+    // An engine still in session with the platform's previous incarnation (1 and 2), and the
+    // platform restarted as 3 with a task to send before it hears the engine: under a tag of
+    // its own number alone the engine would take the task as its old session's, and again
+    // once the session is renumbered (found by `rae-host explore`).
+    assert_eq!(
+        session::tag(3, 0),
+        session::tag(1, 2),
+        "the collision this is about"
+    );
+    let mut end: Endpoint<Fetch, Serial<Pipe>, Recorder> =
+        Endpoint::new(Serial::new(Pipe::default()), Recorder::default()).with_session(3);
+    let task = Message::Task(Task::Fetch { r: R1, c: C2 });
+    end.send(&task).unwrap();
+    end.tick(1).unwrap();
+    end.tick(1).unwrap();
+    let before = sent(end.transport().io());
+    assert!(
+        before.iter().all(|(_, m)| !m.is_sequenced()),
+        "nothing sequenced goes out before the engine's number is known: {:?}",
+        before.iter().map(|(_, m)| m.kind()).collect::<Vec<_>>()
+    );
+    // The engine's hello: the task goes out, bound to both numbers.
+    end.transport().io().rx.extend(Remote::new(1).hello(0));
+    while end.receive().is_some() {}
+    end.tick(1).unwrap();
+    let after = sent(end.transport().io());
+    let tags: Vec<u8> = after
+        .iter()
+        .filter(|(_, m)| *m == task)
+        .filter_map(|(h, _)| h.map(|h| h.tag))
+        .collect();
+    assert!(
+        !tags.is_empty(),
+        "the task is sent once the engine is heard"
+    );
+    assert!(tags.iter().all(|t| *t == session::tag(3, 1)), "{tags:?}");
+}
+
+#[test]
 fn a_peer_lost_to_silence_that_comes_back_without_restarting_is_accepted_again() {
     use rae_core::wire::endpoint::Endpoint;
     let (engine, platform) = pair();

@@ -471,7 +471,7 @@ impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
     fn reboot(mut self, transport: Tapped<D, T>, boots: u32, ledger: bool) -> Self {
         let served = self.end_served();
         let mut new = Self::boot(transport, &served, boots);
-        let kept = self.end.open_tasks().cloned().filter(|_| ledger);
+        let kept = self.end.open_tasks().filter(|_| ledger).cloned();
         let left = new.end.reopen(kept);
         assert!(
             left.is_none(),
@@ -537,6 +537,7 @@ pub fn run_over<D: WireDomain, W: World<D> + Clone, M: Medium>(
     budget: u32,
     rig: &mut Rig<'_>,
 ) -> Run {
+    let channel = Rc::clone(channel);
     let fault = channel.borrow().fault();
     let taps = Rc::new(Taps::default());
     let sim = Sim::new(case.world.clone(), copy(&case.script)).expect("few faults");
@@ -552,7 +553,6 @@ pub fn run_over<D: WireDomain, W: World<D> + Clone, M: Medium>(
         |taps: &Rc<Taps>| Tapped::new(M::end(&channel, Side::Platform), Side::Platform, taps);
     let mut boots = 0;
     let mut platform = PlatformEnd::boot(platform_end(&taps), &served, boots);
-    let channel = Rc::clone(channel);
     let mut down = [false; 2];
     // Whether an end that has restarted since had noticed a failure.
     let mut noticed = false;

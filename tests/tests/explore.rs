@@ -1,0 +1,76 @@
+//! The exhaustive search in small (`cargo run --release -- explore` runs it whole): every
+//! placement of one fault (a frame lost, duplicated or delayed, a restart of either end) on
+//! every fetch and door scenario, and of two on the smallest, over the real link, endpoint and
+//! sessions, keeps the guarantees (exactly one outcome per task, no command carried out twice,
+//! no hang); and a platform that forgets its ledger of open tasks when it restarts is caught.
+
+use rae_host::faults::explore::{explore, summary, Options, Searched};
+use rae_host::faults::{Cases, Wire};
+
+fn search(cases: &Cases, k: usize, names: &[&str], ledger: bool) -> Vec<Searched> {
+    let scenarios = (0..cases.len())
+        .filter(|j| names.is_empty() || names.contains(&cases.name(*j)))
+        .collect();
+    let options = Options {
+        k,
+        wire: Wire::Serial,
+        scenarios,
+        ledger,
+        threads: 2,
+    };
+    explore(cases, &options)
+}
+
+#[test]
+fn every_placement_of_one_fault_on_every_scenario_keeps_the_guarantees() {
+    let cases = Cases::all();
+    let searched = search(&cases, 1, &[], true);
+    println!("{}", summary(1, &searched));
+    assert_eq!(searched.len(), cases.len());
+    for s in &searched {
+        assert!(
+            s.schedules > 20,
+            "{}: {} schedules",
+            s.scenario,
+            s.schedules
+        );
+        assert!(
+            s.states >= s.schedules / 2,
+            "{}: {} states",
+            s.scenario,
+            s.states
+        );
+        assert_eq!(s.violations, 0, "{}: {:?}", s.scenario, s.first);
+    }
+}
+
+#[test]
+fn every_placement_of_two_faults_on_the_smallest_scenario_keeps_the_guarantees() {
+    let cases = Cases::all();
+    let one = search(&cases, 1, &["unaddressed"], true);
+    let two = search(&cases, 2, &["unaddressed"], true);
+    assert!(
+        two[0].schedules > 10 * one[0].schedules,
+        "{} {}",
+        two[0].schedules,
+        one[0].schedules
+    );
+    assert_eq!(two[0].violations, 0, "{:?}", two[0].first);
+}
+
+#[test]
+fn a_platform_that_forgets_its_open_tasks_when_it_restarts_is_caught() {
+    let cases = Cases::all();
+    let searched = search(&cases, 1, &["found-later"], false);
+    let s = &searched[0];
+    assert!(s.violations > 0, "the broken platform went unnoticed");
+    let v = &s.first[0];
+    assert_eq!(v.why, "lost");
+    assert!(
+        v.schedule
+            .iter()
+            .any(|p| p.fault.name() == "restart platform"),
+        "{:?}",
+        v.schedule
+    );
+}
