@@ -23,7 +23,9 @@
 //! out-of-order messages at all, which is what the firmware's RAM prefers, and over a serial
 //! line or one CAN sender frames come in order anyway, so a gap means a loss.
 //! A receiver that cannot take a message (its inbox is full) does not advance: the message is
-//! not acknowledged, and comes again.
+//! not acknowledged, and comes again. A sequenced message goes out only once the session is
+//! bound ([`Session::bound`]: the peer accepted, its number known); before, it waits in the
+//! window, since a tag of one number alone could be the tag of another session.
 //!
 //! **Liveness.** Each end bounds how long it waits for its peer, in ticks of its own clock (the
 //! same bound at both ends, [`LIVENESS`] unless configured): it takes the peer as lost when no

@@ -871,6 +871,59 @@ mod tests {
     }
 
     #[test]
+    fn a_scripted_channel_places_each_fault_at_its_point_and_numbers_the_points() {
+        let placed = [
+            (1, Placed::Lose),
+            (2, Placed::Duplicate),
+            (3, Placed::Restart(Side::Platform)),
+            (
+                6,
+                Placed::Stale {
+                    to: Side::Platform,
+                    first: true,
+                },
+            ),
+        ];
+        let mut c: Channel<Vec<u8>> = Channel::scripted(&placed);
+        for unit in [1, 2, 3] {
+            c.send(Side::Engine, vec![unit]);
+        }
+        let got: Vec<u8> = std::iter::from_fn(|| c.take(Side::Platform)).collect();
+        assert_eq!(got, [1, 3, 3], "the second lost, the third twice");
+        assert_eq!(c.advance(0), Some(Side::Platform));
+        // Sent to an end that boots: lost anyway, so no point.
+        c.send(Side::Engine, vec![4]);
+        assert_eq!(c.advance(1), None);
+        assert_eq!(c.take(Side::Platform), None);
+        c.send(Side::Engine, vec![5]);
+        assert_eq!(c.advance(2), None);
+        let got: Vec<u8> = std::iter::from_fn(|| c.take(Side::Platform)).collect();
+        assert_eq!(
+            got,
+            [5, 1],
+            "the first frame of the era before the restart, again"
+        );
+        let kinds: Vec<Point> = c.points().iter().map(|p| p.1).collect();
+        let tick = |stale| Point::Tick {
+            restart: [true, true],
+            stale,
+        };
+        assert_eq!(
+            kinds,
+            [
+                Point::Send(Side::Engine),
+                Point::Send(Side::Engine),
+                Point::Send(Side::Engine),
+                tick([false, false]),
+                tick([false, true]),
+                Point::Send(Side::Engine),
+                tick([false, true]),
+            ]
+        );
+        assert_eq!(tick([false, true]).choices().len(), 4);
+    }
+
+    #[test]
     fn a_cut_loses_what_is_sent_during_it() {
         let mut c: Channel<Vec<u8>> = Channel::new(Fault::Cut, 1.0, 1);
         assert_eq!(c.advance(0), None);
