@@ -119,7 +119,7 @@ pub enum Command {
     Faults(Faults),
     /// The bounded exhaustive search: every placement of up to K faults (a frame lost,
     /// duplicated or delayed past its retransmission, a stale frame of an earlier session, a
-    /// restart of either end) on each fetch and door scenario's run of the real link, endpoint
+    /// restart of either end, the engine's under the same number too) on each fetch and door scenario's run of the real link, endpoint
     /// and session code; a line per scenario, the violating schedules, and a last line
     /// `explored: scenarios N, faults up to K, states S, violations V`. Exits 1 on any.
     Explore(Explore),

@@ -295,6 +295,9 @@ pub enum Placed {
     /// At the start of this tick this end restarts, and boots for one tick (the engine's comes
     /// back under its next session number; the platform's keeps its ledger of open tasks).
     Restart(Side),
+    /// At the start of this tick the engine's end restarts and comes back under the same
+    /// session number (a board with neither a boot counter nor an RNG).
+    RestartSame,
     /// At the start of this tick a frame of an earlier session reaches end `to`: of the frames
     /// that came its way between the two latest restarts (or the start and the latest), the
     /// first (`first`, the old session's hello as a rule) or the last.
@@ -318,6 +321,7 @@ impl Placed {
             Placed::Duplicate => "duplicate".into(),
             Placed::Delay => format!("delay {SCRIPTED_DELAY}"),
             Placed::Restart(s) => format!("restart {}", end(s)),
+            Placed::RestartSame => "restart engine, same number".into(),
             Placed::Stale { to, first } => format!(
                 "stale {} to {}",
                 if first { "first" } else { "last" },
@@ -358,6 +362,9 @@ impl Point {
                         c.push(Placed::Restart(side));
                     }
                 }
+                if restart[Side::Engine.index()] {
+                    c.push(Placed::RestartSame);
+                }
                 for to in [Side::Engine, Side::Platform] {
                     if stale[to.index()] {
                         c.push(Placed::Stale { to, first: true });
@@ -380,6 +387,8 @@ struct Script<U> {
     era: [Option<(U, U)>; 2],
     /// By receiving end: the same, of the era before the latest restart.
     old: [Option<(U, U)>; 2],
+    /// Whether the engine's latest restart kept its session number.
+    same: bool,
 }
 
 impl<U: Unit> Script<U> {
@@ -483,8 +492,18 @@ impl<U: Unit> Channel<U> {
             points: Vec::new(),
             era: [None, None],
             old: [None, None],
+            same: false,
         });
         c
+    }
+
+    /// Whether the engine, restarting now, comes back under the same session number: with
+    /// [`Fault::EngineRestartSame`], or a scripted [`Placed::RestartSame`].
+    pub fn keeps_number(&self) -> bool {
+        match &self.script {
+            Some(s) => s.same,
+            None => self.fault == Fault::EngineRestartSame,
+        }
     }
 
     /// The points a scripted run met, in order, each with its tick.
@@ -524,9 +543,17 @@ impl<U: Unit> Channel<U> {
         match script.meet(self.now, point)? {
             Placed::Restart(side) => {
                 script.new_era();
+                script.same = false;
                 self.boot_until[side.index()] = self.now + 1;
                 self.dirs[side.index()].rx.clear();
                 Some(side)
+            }
+            Placed::RestartSame => {
+                script.new_era();
+                script.same = true;
+                self.boot_until[0] = self.now + 1;
+                self.dirs[0].rx.clear();
+                Some(Side::Engine)
             }
             Placed::Stale { to, first } => {
                 let (a, b) = script.old[to.index()].clone()?;
@@ -920,7 +947,7 @@ mod tests {
                 tick([false, true]),
             ]
         );
-        assert_eq!(tick([false, true]).choices().len(), 4);
+        assert_eq!(tick([false, true]).choices().len(), 5);
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! [scripted](Channel::scripted) channel.
 //!
 //! A run meets *points* where a fault can go, numbered in the order it meets them: the start of
-//! each tick (either end restarts; once a restart has made an earlier session, a frame of it
+//! each tick (either end restarts, the engine under its next session number or its same one; once a restart has made an earlier session, a frame of it
 //! reaches either end, the first or the last that went that way) and each unit sent that the
 //! wire carries (lost, duplicated, or delayed [`SCRIPTED_DELAY`](super::channel::SCRIPTED_DELAY) ticks so that the frames sent
 //! after it overtake it). The runs are deterministic, so a schedule's run is its prefix's run

@@ -538,7 +538,6 @@ pub fn run_over<D: WireDomain, W: World<D> + Clone, M: Medium>(
     rig: &mut Rig<'_>,
 ) -> Run {
     let channel = Rc::clone(channel);
-    let fault = channel.borrow().fault();
     let taps = Rc::new(Taps::default());
     let sim = Sim::new(case.world.clone(), copy(&case.script)).expect("few faults");
     let served = Rc::new(RefCell::new(Served {
@@ -611,9 +610,9 @@ pub fn run_over<D: WireDomain, W: World<D> + Clone, M: Medium>(
         if up[0] && down[0] {
             noticed |= engine.link.counters().silences > 0;
             let number = engine.link.session().number();
-            let number = match fault {
-                Fault::EngineRestartSame => number,
-                _ => number.wrapping_add(1).max(1),
+            let number = match channel.borrow().keeps_number() {
+                true => number,
+                false => number.wrapping_add(1).max(1),
             };
             engine = EngineEnd::boot(case, &channel, &taps, number);
             down[0] = false;
