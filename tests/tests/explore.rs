@@ -4,7 +4,9 @@
 //! sessions, keeps the guarantees (exactly one outcome per task, no command carried out twice,
 //! no hang); and a platform that forgets its ledger of open tasks when it restarts is caught.
 
-use rae_host::faults::explore::{explore, summary, Options, Searched};
+use rae_host::faults::channel::{Placed, Point, Side};
+use rae_host::faults::explore::{broken, explore, play, summary, Options, Searched};
+use rae_host::faults::harness::CanWire;
 use rae_host::faults::{Cases, Wire};
 
 fn search(cases: &Cases, k: usize, names: &[&str], ledger: bool) -> Vec<Searched> {
@@ -73,4 +75,30 @@ fn a_platform_that_forgets_its_open_tasks_when_it_restarts_is_caught() {
         "{:?}",
         v.schedule
     );
+}
+
+#[test]
+fn a_task_sent_by_a_restarted_platform_before_it_knows_the_engine_runs_once_over_can() {
+    // What `explore --k 2 --transport can` found: the platform restarts at once (3 after 2),
+    // its first hello is lost, and the task it sends next, before it knows the engine's
+    // number, carried tag(3, 0), which is tag(1, 2), the engine's session with the platform
+    // before; on CAN no frame check binds the session, so the engine took it, and again once
+    // renumbered: run twice, its outcome other than in-process, nothing reported.
+    let cases = Cases::all();
+    let k = (0..cases.len())
+        .find(|k| cases.name(*k) == "found-later")
+        .unwrap();
+    let schedule = [(2, Placed::Restart(Side::Platform)), (4, Placed::Lose)];
+    let (run, points) = play::<_, _, CanWire>(cases.fetch(k), &schedule);
+    assert!(
+        matches!(points[2], (0, Point::Tick { .. })),
+        "{:?}",
+        points[2]
+    );
+    assert_eq!(
+        points[4],
+        (1, Point::Send(Side::Platform)),
+        "the new platform's hello"
+    );
+    assert_eq!(broken(&run), None, "{run:?}");
 }

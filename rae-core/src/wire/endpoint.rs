@@ -249,13 +249,13 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
         let header = if message.is_sequenced() {
-            let bound = self.session.bound();
+            let paired = self.session.paired();
             let header = self
                 .session
                 .queue(message.clone(), self.now)
                 .map_err(|_| ErrorKind::Busy)?;
-            if !bound {
-                // It waits in the window for the engine's number ([`Session::bound`]).
+            if !paired {
+                // It waits in the window for the engine's number ([`Session::paired`]).
                 return Ok(());
             }
             header
@@ -308,7 +308,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     }
 
     fn resend(&mut self) -> Result<(), ErrorKind> {
-        if !self.session.bound() {
+        if !self.session.paired() {
             return Ok(());
         }
         for (header, m) in self.session.window() {

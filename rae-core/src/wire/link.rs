@@ -320,13 +320,13 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// variant's, took some 250 bytes of the micro:bit's flash).
     fn post(&mut self, message: Message<D>) -> Result<(), ErrorKind> {
         let sent = if message.is_sequenced() {
-            let bound = self.session.bound();
+            let paired = self.session.paired();
             let (header, queued) = self
                 .session
                 .queue_latest(message, self.now)
                 .ok_or(ErrorKind::Busy)?;
-            if !bound {
-                // It waits in the window for the peer's number ([`Session::bound`]).
+            if !paired {
+                // It waits in the window for the peer's number ([`Session::paired`]).
                 return Ok(());
             }
             send_with(&mut self.transport, header, queued)
@@ -350,7 +350,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     /// Sends every unacknowledged message again, oldest first.
     fn resend(&mut self) {
-        if !self.session.bound() {
+        if !self.session.paired() {
             return;
         }
         for (header, m) in self.session.window() {

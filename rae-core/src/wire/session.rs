@@ -23,8 +23,8 @@
 //! out-of-order messages at all, which is what the firmware's RAM prefers, and over a serial
 //! line or one CAN sender frames come in order anyway, so a gap means a loss.
 //! A receiver that cannot take a message (its inbox is full) does not advance: the message is
-//! not acknowledged, and comes again. A sequenced message goes out only once the session is
-//! bound ([`Session::bound`]: the peer accepted, its number known); before, it waits in the
+//! not acknowledged, and comes again. A sequenced message goes out only once the ends are
+//! paired ([`Session::paired`]: the peer accepted, its number known); before, it waits in the
 //! window, since a tag of one number alone could be the tag of another session.
 //!
 //! **Liveness.** Each end bounds how long it waits for its peer, in ticks of its own clock (the
@@ -238,14 +238,15 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.wait_from(now);
     }
 
-    /// Whether what this end sends is bound to both ends' numbers: the peer is accepted and
-    /// its number known. Until then sequenced messages wait in the window, unsent: under a tag
-    /// of this end's number alone (or of a peer since lost), one would pass for a message of
-    /// any session whose two numbers fold to the same tag, one in eight, such as the peer's
-    /// session with this end's previous incarnation (found by `rae-host explore`: a platform
-    /// restarted as 3 sent a task under tag(3, 0), which an engine still in session (1, 2) took,
-    /// and ran again when the session was renumbered).
-    pub fn bound(&self) -> bool {
+    /// Whether this end is paired with its peer: the peer accepted and its number known, so
+    /// what it sends carries the tag (and, where the transport binds, the key) of both numbers.
+    /// Until then sequenced messages wait in the window, unsent: under a tag of this end's
+    /// number alone (or of a peer since lost), one would pass for a message of any session
+    /// whose two numbers fold to the same tag, one in eight, where no frame check binds the
+    /// key (CAN, SLCAN). Found by `rae-host explore`: a platform restarted as 3 sent a task
+    /// under tag(3, 0), which an engine still in session (1, 2) with its previous incarnation
+    /// took, and took again when the session was renumbered.
+    pub fn paired(&self) -> bool {
         self.peer == Peer::Accepted && self.theirs != 0
     }
 

@@ -131,6 +131,18 @@ pub fn broken(run: &Run) -> Option<&'static str> {
     })
 }
 
+/// One schedule played on `case` over `M`: the run, and the points it met (each with its
+/// tick), to replay a violation or check what a schedule hit.
+pub fn play<D: WireDomain, W: World<D> + Clone, M: Medium>(
+    case: &Case<D, W>,
+    placed: &[(u32, Placed)],
+) -> (Run, Vec<(u32, Point)>) {
+    let channel: Shared<M::Unit> = Rc::new(RefCell::new(Channel::scripted(placed)));
+    let run = run_over::<D, W, M>(case, &channel, HANG_LIMIT, &mut Rig::default());
+    let points = channel.borrow().points().to_vec();
+    (run, points)
+}
+
 /// Every schedule of up to `options.k` faults on `case` over `M`.
 pub fn search<D: WireDomain, W: World<D> + Clone, M: Medium>(
     case: &Case<D, W>,
