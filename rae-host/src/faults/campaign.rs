@@ -45,6 +45,9 @@ pub trait Play: Sync {
     fn ticks(&self) -> u32;
     /// Plays it once over `wire`.
     fn play(&self, wire: Wire, fault: Fault, p: f64, seed: u64, budget: u32) -> Run;
+    /// Every placement of faults `options` asks for, over its transport
+    /// ([`super::explore`]).
+    fn explore(&self, options: &super::explore::Options) -> super::explore::Searched;
 }
 
 impl<D, W> Play for Case<D, W>
@@ -66,6 +69,15 @@ where
             Wire::Serial => harness::run::<D, W, Secure<SerialWire>>(self, fault, p, seed, budget),
             Wire::Can => harness::run::<D, W, Secure<CanWire>>(self, fault, p, seed, budget),
             Wire::Slcan => harness::run::<D, W, Secure<SlcanWire>>(self, fault, p, seed, budget),
+        }
+    }
+
+    fn explore(&self, options: &super::explore::Options) -> super::explore::Searched {
+        use super::explore::search;
+        match options.wire {
+            Wire::Serial => search::<D, W, SerialWire>(self, options),
+            Wire::Can => search::<D, W, CanWire>(self, options),
+            Wire::Slcan => search::<D, W, SlcanWire>(self, options),
         }
     }
 }
@@ -292,12 +304,12 @@ pub fn run_seed(seed: u64, row: &Row, k: u32) -> u64 {
 
 thread_local! {
     /// Set while a run is under way on this thread: its panics are counted, not printed.
-    static QUIET: Cell<bool> = const { Cell::new(false) };
+    pub(crate) static QUIET: Cell<bool> = const { Cell::new(false) };
 }
 
 /// Installs, once, a panic hook that keeps quiet about the panics of runs and passes the
 /// others on.
-fn quiet_runs() {
+pub(crate) fn quiet_runs() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let previous = std::panic::take_hook();
@@ -324,6 +336,7 @@ pub fn guarded(cases: &Cases, row: Row, k: u32, seed: u64, budget: u32) -> Run {
         ticks: 0,
         lost: 0,
         doubled: 0,
+        gave_up: false,
     })
 }
 
