@@ -136,6 +136,8 @@ fn secure_pair() -> (SecureLink, Secure) {
     assert_eq!(link.poll(), None);
     assert_eq!(link.peer(), Peer::Accepted);
     link.transport().inner().io().tx.clear();
+    // The session's messages are MACed over its key, as the platform's link binds them.
+    peer.bind(session::key(ENGINE_SESSION, PLATFORM_SESSION));
     (link, peer)
 }
 
@@ -416,6 +418,7 @@ fn freshness_resumes_where_the_board_kept_it() {
         seq: 0,
     };
     let mut bytes = signed(&mut restarted, &again(PLATFORM_SESSION + 1));
+    restarted.bind(session::key(ENGINE_SESSION, PLATFORM_SESSION + 1));
     bytes.extend(signed_with(&mut restarted, first, &Message::Fact(fact)));
     link.transport().inner().io().rx.extend(bytes);
     assert_eq!(link.poll(), Some(Input::Fact(fact)));
@@ -425,14 +428,18 @@ fn freshness_resumes_where_the_board_kept_it() {
     // values taken, never misread; not even its hello for a new session is taken.
     let mut forgetful = platform(KEY);
     let mut bytes = signed(&mut forgetful, &again(PLATFORM_SESSION + 2));
+    forgetful.bind(session::key(ENGINE_SESSION, PLATFORM_SESSION + 2));
     let header = Header {
         tag: session::tag(ENGINE_SESSION, PLATFORM_SESSION + 2),
         seq: 0,
     };
     bytes.extend(signed_with(&mut forgetful, header, &Message::Fact(fact)));
+    let forged = link.transport().counters().forged;
     link.transport().inner().io().rx.extend(bytes);
     assert_eq!(link.poll(), None);
-    assert_eq!(link.transport().counters().replayed, 2);
+    // Its hello is a replay; its fact's MAC covers a session this end never opened.
+    assert_eq!(link.transport().counters().replayed, 1);
+    assert_eq!(link.transport().counters().forged, forged + 1);
     assert_eq!(
         link.counters().restarts,
         1,
@@ -806,6 +813,7 @@ fn the_platform_takes_no_forged_trigger_either() {
     let mut real = engine(KEY);
     let mut line = Pipe::default();
     line.rx.extend(signed(&mut real, &engine_hello));
+    real.bind(session::key(ENGINE_SESSION, PLATFORM_SESSION));
     line.rx
         .extend(signed_with(&mut engine(WRONG), first, &trigger));
     line.rx.extend(unkeyed_with(first, &trigger));
@@ -898,4 +906,69 @@ fn no_random_frame_passes_the_mac() {
     let real = peer.inner().0.pop().unwrap();
     end.inner().rx.push_back(real);
     assert_eq!(link::receive::<Fetch, _>(&mut end), Some(Ok(hello())));
+}
+
+/// Issue 19's item 5: a board that resets loses its freshness counters (it has no flash to keep
+/// them in), so frames recorded before its reset are fresh to it again. The MAC of a session's
+/// messages covers the session's key, so those of the earlier session fail it. The worst case:
+/// the rebooted engine's new number gives the same session tag as the old one, and each frame
+/// carries the number the new session expects.
+#[test]
+fn a_rebooted_end_takes_no_frame_recorded_before_its_reset() {
+    let (_old, mut platform) = secure_pair();
+    let reborn = (ENGINE_SESSION + 1..)
+        .find(|n| {
+            session::tag(*n, PLATFORM_SESSION) == session::tag(ENGINE_SESSION, PLATFORM_SESSION)
+        })
+        .unwrap();
+    let fact = Fact::Pos { c: C1, value: LOC1 };
+    let task = Task::Fetch { r: R1, c: C2 };
+    let first = Header {
+        tag: session::tag(reborn, PLATFORM_SESSION),
+        seq: 0,
+    };
+    // Recorded off the wire in the old session.
+    let recorded = [
+        signed_with(&mut platform, first, &Message::Fact(fact)),
+        signed_with(&mut platform, first, &Message::Task(task)),
+    ];
+    // The engine boots again, counters from zero, under its next number; the platform, which
+    // did not restart, answers its hello.
+    let mut link: SecureLink = Link::new(Authenticated::new(
+        Serial::new(Pipe::default()),
+        KEY,
+        ENGINE,
+        PLATFORM,
+        Freshness::default(),
+    ))
+    .with_session(reborn);
+    let hello = Message::Hello {
+        hash: <Fetch as Domain>::HASH,
+        session: PLATFORM_SESSION,
+        peer: reborn,
+    };
+    platform.bind(0);
+    let bytes = signed(&mut platform, &hello);
+    link.transport().inner().io().rx.extend(bytes);
+    assert_eq!(link.poll(), None);
+    assert!(link.session().is_open());
+    for frame in &recorded {
+        link.transport().inner().io().rx.extend(frame);
+        assert_eq!(
+            link.poll(),
+            None,
+            "a frame of the earlier session is not taken"
+        );
+    }
+    assert_eq!(link.transport().counters().forged, 2);
+    assert_eq!(
+        expected(&link),
+        first,
+        "the session still expects its first"
+    );
+    // The control: the same message MACed in the new session is taken.
+    platform.bind(session::key(reborn, PLATFORM_SESSION));
+    let now = signed_with(&mut platform, first, &Message::Fact(fact));
+    link.transport().inner().io().rx.extend(now);
+    assert_eq!(link.poll(), Some(Input::Fact(fact)));
 }

@@ -124,6 +124,12 @@ pub struct Authenticated<T> {
     me: u8,
     peer: u8,
     fresh: Freshness,
+    /// The session key the MAC of the session's messages covers ([`Transport::bind`]): a
+    /// message recorded in an earlier session, before a reset that lost the freshness
+    /// counters, fails it in the next.
+    session: u16,
+    /// Whether the message last taken was MACed under the session key.
+    bound: bool,
     /// The trailer of a split message, waiting for its message.
     half: Option<[u8; TRAILER]>,
     /// The last message taken, its trailer stripped.
@@ -133,22 +139,29 @@ pub struct Authenticated<T> {
 
 /// The truncated MAC of `message` sent by `sender` with freshness `fresh`; `None` for a message
 /// longer than any of the protocol.
-fn mac(key: &Key, sender: u8, fresh: Fresh, message: &[u8]) -> Option<[u8; MAC_SIZE]> {
-    // Sender and freshness have fixed sizes, so the message's bytes cannot be shifted into them.
-    // One buffer, one write: the hasher's tail handling is inlined once.
+fn mac(
+    key: &Key,
+    sender: u8,
+    fresh: Fresh,
+    session: u16,
+    message: &[u8],
+) -> Option<[u8; MAC_SIZE]> {
+    // Sender, freshness and session have fixed sizes, so the message's bytes cannot be shifted
+    // into them. One buffer, one write: the hasher's tail handling is inlined once.
     let mut input = [0u8; MAC_INPUT];
     input[0] = sender;
     input[1..9].copy_from_slice(&fresh.to_le_bytes());
-    let n = 9 + message.len();
-    input.get_mut(9..n)?.copy_from_slice(message);
+    input[9..11].copy_from_slice(&session.to_le_bytes());
+    let n = 11 + message.len();
+    input.get_mut(11..n)?.copy_from_slice(message);
     let mut h = SipHasher24::new_with_key(key);
     h.write(&input[..n]);
     let tag = h.finish().to_le_bytes();
     Some([tag[0], tag[1], tag[2], tag[3]])
 }
 
-/// The most bytes a MAC is computed over: sender, freshness, the longest message.
-const MAC_INPUT: usize = 1 + 8 + MAX_MESSAGE + TRAILER;
+/// The most bytes a MAC is computed over: sender, freshness, session key, the longest message.
+const MAC_INPUT: usize = 1 + 8 + 2 + MAX_MESSAGE + TRAILER;
 
 /// Whether a computed tag is `b`, in time independent of where they differ.
 fn same(a: Option<[u8; MAC_SIZE]>, b: &[u8]) -> bool {
@@ -181,6 +194,8 @@ impl<T: Transport> Authenticated<T> {
             me,
             peer,
             fresh,
+            session: 0,
+            bound: true,
             half: None,
             rx: [0; MAX_MESSAGE + TRAILER],
             counters: AuthCounters::default(),
@@ -202,8 +217,18 @@ impl<T: Transport> Authenticated<T> {
         &mut self.inner
     }
 
-    /// Checks `message` against `trailer`, sent by the peer.
-    fn verify(&self, message: &[u8], trailer: &[u8]) -> Verdict {
+    /// Checks `message` against `trailer`, sent by the peer, under the session key and, that
+    /// failing, under none (a hello, a heartbeat); also whether the session key took.
+    fn verify(&self, message: &[u8], trailer: &[u8]) -> (Verdict, bool) {
+        let bound = self.verify_under(self.session, message, trailer);
+        if self.session == 0 || !matches!(bound, Verdict::Forged) {
+            return (bound, true);
+        }
+        (self.verify_under(0, message, trailer), false)
+    }
+
+    /// Checks `message` against `trailer` with the MAC over `session`.
+    fn verify_under(&self, session: u16, message: &[u8], trailer: &[u8]) -> Verdict {
         let (low, tag) = trailer.split_at(FRESHNESS_SIZE.min(trailer.len()));
         let (Ok(low), true) = (<[u8; FRESHNESS_SIZE]>::try_from(low), tag.len() == MAC_SIZE) else {
             return Verdict::Forged;
@@ -219,11 +244,13 @@ impl<T: Transport> Authenticated<T> {
                 None => return Verdict::Forged,
             };
         }
-        if same(mac(&self.key, self.peer, fresh, message), tag) {
+        if same(mac(&self.key, self.peer, fresh, session, message), tag) {
             return Verdict::Fresh(fresh);
         }
         match fresh.checked_sub(0x1_0000) {
-            Some(old) if same(mac(&self.key, self.peer, old, message), tag) => Verdict::Replay,
+            Some(old) if same(mac(&self.key, self.peer, old, session, message), tag) => {
+                Verdict::Replay
+            }
             _ => Verdict::Forged,
         }
     }
@@ -234,9 +261,10 @@ impl<T: Transport> Authenticated<T> {
     fn take(&mut self, n: usize) -> Result<usize, Dropped> {
         let frame = self.rx.get(..n).ok_or(Dropped::Oversize)?;
         let mut verdict = Verdict::Forged;
+        let mut bound = true;
         let mut len = n;
         if let Some(trailer) = self.half {
-            verdict = self.verify(frame, &trailer);
+            (verdict, bound) = self.verify(frame, &trailer);
             // Kept until its own message comes: a frame slipped in between does not lose it.
             if let Verdict::Fresh(_) = verdict {
                 self.half = None;
@@ -245,11 +273,12 @@ impl<T: Transport> Authenticated<T> {
         if matches!(verdict, Verdict::Forged) && n > TRAILER {
             len = n - TRAILER;
             let (message, trailer) = frame.split_at(len);
-            verdict = self.verify(message, trailer);
+            (verdict, bound) = self.verify(message, trailer);
         }
         match verdict {
             Verdict::Fresh(fresh) => {
                 self.fresh.accepted = fresh;
+                self.bound = bound;
                 self.counters.authentic = self.counters.authentic.saturating_add(1);
                 Ok(len)
             }
@@ -273,12 +302,35 @@ impl<T: Transport> Transport for Authenticated<T> {
     };
 
     fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.seal(message, 0)
+    }
+
+    fn bind(&mut self, key: u16) {
+        self.session = key;
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.seal(message, self.session)
+    }
+
+    fn bound(&self) -> bool {
+        self.bound
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.open()
+    }
+}
+
+impl<T: Transport> Authenticated<T> {
+    /// Sends `message` with its freshness and its MAC over `session`.
+    fn seal(&mut self, message: &[u8], session: u16) -> Result<(), ErrorKind> {
         // A value is spent even if the send fails: none is ever used twice.
         let fresh = self.fresh.sent.checked_add(1).ok_or(ErrorKind::Other)?;
         self.fresh.sent = fresh;
         let mut trailer = [0u8; TRAILER];
         trailer[..FRESHNESS_SIZE].copy_from_slice(&(fresh as u16).to_le_bytes());
-        let tag = mac(&self.key, self.me, fresh, message).ok_or(ErrorKind::Other)?;
+        let tag = mac(&self.key, self.me, fresh, session, message).ok_or(ErrorKind::Other)?;
         trailer[FRESHNESS_SIZE..].copy_from_slice(&tag);
         let n = message.len() + TRAILER;
         if n <= T::MAX_MESSAGE {
@@ -298,7 +350,8 @@ impl<T: Transport> Transport for Authenticated<T> {
         }
     }
 
-    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+    /// The next message received whose MAC and freshness are right.
+    fn open(&mut self) -> Option<Result<&[u8], Dropped>> {
         let mut halves = 0;
         let n = loop {
             let frame = match self.inner.receive()? {
