@@ -26,6 +26,45 @@ fn the_search_for_a_goal_stops_as_soon_as_the_goal_holds() {
 }
 
 #[test]
+fn the_command_that_reached_a_goal_shows_its_end() {
+    // perceive(loc2)'s end comes with the fact that makes the goal hold: the engine reads both
+    // in one step, and the command's end is traced before the goal's (not dropped with it).
+    let report = rae_host::run::fetch(&GOAL_SEARCH, 100);
+    let lines = report.recorder.lines();
+    let reached = lines
+        .iter()
+        .position(|l| *l == "s0 goal known(c2) holds: accomplished")
+        .expect("the goal is reached");
+    assert_eq!(lines[reached - 1], "s0 status #3 done");
+    assert!(report.recorder.tree().contains("perceive(loc2)  [done]"));
+}
+
+#[test]
+fn every_command_triggered_ends_in_the_trace() {
+    for scenario in domains::fetch::sim::SCENARIOS {
+        let report = rae_host::run::fetch(scenario, 200);
+        let lines = report.recorder.lines();
+        for line in &lines {
+            // A trigger that the platform refused ("trigger c failed: ...") has no id.
+            let id = line
+                .split_once(" trigger ")
+                .and_then(|(_, c)| c.rsplit_once(' '))
+                .map(|(_, id)| id)
+                .filter(|id| id.starts_with('#'));
+            let Some(id) = id else {
+                continue;
+            };
+            let status = format!(" status {id} ");
+            let ended = lines.iter().any(|l| {
+                l.ends_with(&format!(" cancel {id}"))
+                    || (l.contains(&status) && !l.ends_with(" running"))
+            });
+            assert!(ended, "{}: {id} has no end in {lines:#?}", scenario.name);
+        }
+    }
+}
+
+#[test]
 fn an_exogenous_fact_ends_the_search_and_cancels_its_move() {
     let report = rae_host::run::fetch(&GOAL_TOLD, 100);
     let lines = report.recorder.lines();

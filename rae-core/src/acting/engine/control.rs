@@ -97,7 +97,10 @@ impl<
         }
     }
 
-    /// Forgets command `id`; cancels it on the platform if it still runs.
+    /// Forgets command `id`; cancels it on the platform if it still runs. One whose end was
+    /// heard but not yet read by `Progress` (its status came with the facts that made a goal
+    /// hold, or with a cancel of its task) has that end traced instead, so that every command
+    /// triggered ends in the trace, done, failed or cancelled.
     pub(super) fn cancel<P: Platform<D>, T: Trace<D>, C>(
         in_flight: &mut InFlight<COMMANDS>,
         stack: StackId,
@@ -111,6 +114,8 @@ impl<
         if status == Status::Running {
             cx.platform.cancel(id);
             cx.trace.record(&Event::Cancel { stack, id });
+        } else {
+            cx.trace.record(&Event::Status { stack, id, status });
         }
     }
 }
