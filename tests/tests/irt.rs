@@ -44,3 +44,20 @@ fn interleaving_the_branches_finds_a_plan_that_replays() {
     let first_r2 = plan.iter().position(|c| c.contains("(r2")).unwrap();
     assert!(first_r2 < last_r1, "interleaved: {plan:?}");
 }
+
+#[test]
+fn too_few_threads_for_the_branches_is_the_threads_bound() {
+    use rae_core::plan::Bound;
+    // The body's own line counts as one of THREADS: two branches need three.
+    let mut irt: Box<Serpe<slides::Domain, 8, 128, 2>> = Box::default();
+    assert_eq!(
+        irt.run_interleaved(&SWAP, &swap_s0(), true, 200_000),
+        PlanOutcome::Bound(Bound::Threads)
+    );
+    // With room for the branches, the same plan and LEN find it (above).
+    let mut irt: Box<Serpe<slides::Domain, 8, 128, 3>> = Box::default();
+    assert_eq!(
+        irt.run_interleaved(&SWAP, &swap_s0(), true, 200_000),
+        PlanOutcome::Found
+    );
+}

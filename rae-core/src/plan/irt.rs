@@ -117,7 +117,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
             return Err(PlanOutcome::Concurrent);
         }
         if self.threads.len() + n as usize > THREADS {
-            return Err(PlanOutcome::Bound(super::Bound::Length));
+            return Err(PlanOutcome::Bound(super::Bound::Threads));
         }
         self.threads[t].open = n;
         for k in 1..=n {

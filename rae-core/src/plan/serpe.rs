@@ -50,9 +50,12 @@ pub enum Bound {
     Nodes,
     /// The refinement stack reached `DEPTH` and no plan was found without going deeper.
     Depth,
-    /// The plan, the refinement tree, the choice points or the branches reached their bound
-    /// (`LEN`, or `THREADS` for the branches).
+    /// The plan, the refinement tree or the choice points reached `LEN`.
     Length,
+    /// A `concurrent!` opened more branches than `THREADS` lines of refinement hold. The body's
+    /// own line counts as one and waits while its branches run, so a `concurrent!` of `n`
+    /// branches needs `THREADS >= n + 1`, and one nested in a branch `m` more.
+    Threads,
     /// The undo trail reached `TRAIL`: more changes since the oldest open choice point than it
     /// holds.
     Trail,
@@ -122,9 +125,9 @@ pub(super) struct Choice<D: Domain, const DEPTH: usize, const THREADS: usize> {
 
 /// The planner, with room for refinement stacks of `DEPTH` frames, a plan (and tree, and
 /// choice points) of `LEN` entries, `THREADS` lines of refinement at once (the body and the
-/// branches of its `concurrent!`; 1 for SeRPE alone) and an undo trail of `TRAIL` changes
-/// (`LEN` unless given). [`Serpe::run`] is SeRPE: a `concurrent!` met there is refused;
-/// [`Serpe::run_interleaved`] is IRT, which may interleave the branches' steps.
+/// branches of its `concurrent!`; 1 for SeRPE alone; [`Bound::Threads`] past that) and an undo
+/// trail of `TRAIL` changes (`LEN` unless given). [`Serpe::run`] is SeRPE: a `concurrent!` met
+/// there is refused; [`Serpe::run_interleaved`] is IRT, which may interleave the branches' steps.
 pub struct Serpe<
     D: Domain,
     const DEPTH: usize,
