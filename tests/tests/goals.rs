@@ -78,6 +78,11 @@ fn an_exogenous_fact_ends_the_search_and_cancels_its_move() {
         ]
     );
     assert!(!lines.iter().any(|l| l.contains("perceive")));
+    // A command still running when its goal holds is stopped, and the tree says so.
+    assert!(report
+        .recorder
+        .tree()
+        .contains("move_to(r1, loc1)  [cancelled]"));
     assert_eq!(
         lines.last().copied(),
         Some("s0 accomplished fetch_by_goal(r1, c2)")
