@@ -60,7 +60,13 @@ pub enum Command {
         /// line `firmware faults: runs N, same S, reported R, silent-wrong W, hangs H`.
         #[arg(long, value_name = "P")]
         faults: Option<f64>,
-        /// Runs per scenario with `--faults`, each with its own seed.
+        /// Reset the board through QEMU's monitor at a random (seeded) tick of each run, play
+        /// each scenario `--runs` times on `--board`, and print a verdict per run and a last
+        /// line `firmware resets: runs N, same S, reported R, silent-wrong W, lost L, doubled D,
+        /// hangs H`.
+        #[arg(long, conflicts_with_all = ["faults", "live"])]
+        resets: bool,
+        /// Runs per scenario with `--faults` or `--resets`, each with its own seed.
         #[arg(long, default_value_t = 2)]
         runs: u32,
         /// The board to boot: `microbit` (Cortex-M0) plays the fetch scenarios and, when none

@@ -26,6 +26,7 @@ pub mod picture;
 pub mod qemu;
 pub mod remote;
 pub mod render;
+pub mod resets;
 pub mod run;
 pub mod scenario;
 pub mod tools;

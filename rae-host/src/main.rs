@@ -34,6 +34,13 @@ fn main() -> ExitCode {
         Some(Command::Docks { pictures }) => docks(&pictures),
         Some(Command::Door { pictures }) => door(&pictures),
         Some(Command::Qemu {
+            scenarios,
+            resets: true,
+            runs,
+            board,
+            ..
+        }) => qemu_resets(&board, &scenarios, runs),
+        Some(Command::Qemu {
             board, live: true, ..
         }) if board != "mps2-an386" => {
             eprintln!("rae-host: --live runs on mps2-an386 only");
@@ -437,6 +444,36 @@ fn qemu_faults(names: &[String], p: f64, runs: u32) -> ExitCode {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
+    }
+}
+
+/// Every fetch scenario `runs` times for the firmware on `board` under QEMU, the board reset
+/// at a seeded tick of each run ([`rae_host::resets`]), a line per run and the tally last.
+fn qemu_resets(board: &str, names: &[String], runs: u32) -> ExitCode {
+    let Some(board) = rae_host::board::Board::named(board) else {
+        eprintln!("rae-host: no board {board}");
+        return ExitCode::from(2);
+    };
+    if !rae_host::qemu::available() {
+        eprintln!(
+            "rae-host: `{}` is not installed (Debian: apt-get install qemu-system-arm)",
+            rae_host::qemu::QEMU
+        );
+        return ExitCode::from(2);
+    }
+    match rae_host::resets::campaign(board, names, runs) {
+        Ok(tally) => {
+            println!("{tally}");
+            if tally.clean() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::FAILURE
+            }
+        }
+        Err(e) => {
+            eprintln!("rae-host: {e}");
+            ExitCode::FAILURE
+        }
     }
 }
 

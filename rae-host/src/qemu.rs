@@ -322,9 +322,10 @@ impl fmt::Display for Verdict {
 }
 
 /// Whether a command failure's reason is the wire's: the link lost (silence, a restart, a
-/// trigger with no peer), or a status that did not come back in time.
+/// trigger with no peer), a status that did not come back in time, or a task the platform's end
+/// gave up after asking a restarted engine for it too often.
 pub fn is_wire_failure(why: Reason) -> bool {
-    matches!(why, Reason::LinkLost | Reason::Timeout)
+    matches!(why, Reason::LinkLost | Reason::Timeout | Reason::Restarted)
 }
 
 /// The outcome lines of a wire log, sorted: what the platform was told, timing aside.
@@ -339,7 +340,7 @@ pub fn outcome_lines(lines: &[(u32, String)]) -> Vec<String> {
 }
 
 /// The task an outcome line is about.
-fn task_of(line: &str) -> &str {
+pub(crate) fn task_of(line: &str) -> &str {
     [
         Outcome::Accomplished,
         Outcome::FailedToAddress,
@@ -463,6 +464,7 @@ mod tests {
             lines: lines(v),
             steps: 0,
             why: why.iter().map(|(l, r)| (l.to_string(), *r)).collect(),
+            restarts: Vec::new(),
         }
     }
 
@@ -482,7 +484,7 @@ mod tests {
     #[test]
     fn a_failure_the_engine_put_down_to_the_wire_is_reported_and_any_other_is_silent_wrong() {
         let local = lines(&[OK]);
-        for why in [Reason::LinkLost, Reason::Timeout] {
+        for why in [Reason::LinkLost, Reason::Timeout, Reason::Restarted] {
             assert_eq!(
                 verdict(&report(&[FAILED], &[(FAILED, why)]), &local),
                 Verdict::Reported(vec![format!("{FAILED} ({why})")])

@@ -295,6 +295,10 @@ pub struct WireReport {
     /// For each outcome line of a task whose command failed, why the latest one did, as the
     /// engine said.
     pub why: Vec<(String, Reason)>,
+    /// For each time the engine was seen to start a new session (it restarted, or the ends lost
+    /// each other), how many of [`WireReport::lines`] came before: the lines from one to the
+    /// next are one engine session's.
+    pub restarts: Vec<usize>,
 }
 
 /// Opens the session with the engine: hello, again until the engine's hello comes, for at most
@@ -322,7 +326,7 @@ pub fn open<D: WireDomain, T: Transport, P: Platform<D>>(
 
 /// The platform's end for `scenario` over `transport`, its session open and the facts known
 /// at the start sent.
-fn start<'a, D: WireDomain, W: World<D> + Clone, T: Transport>(
+pub(crate) fn start<'a, D: WireDomain, W: World<D> + Clone, T: Transport>(
     transport: T,
     scenario: &'a crate::scenario::Scenario<D, W>,
     timeout: Duration,
@@ -404,7 +408,13 @@ pub fn serve_free_scenario<D: WireDomain, W: World<D> + Clone, T: Transport>(
     max_ticks: u32,
 ) -> io::Result<WireReport> {
     let end = start(Paced::new(transport), scenario, Duration::from_secs(20))?;
-    play_free(end, scenario.script.tasks.len(), max_ticks)
+    play_free_with(
+        end,
+        scenario.script.tasks.len(),
+        scenario.known,
+        max_ticks,
+        |_| Ok(()),
+    )
 }
 
 /// The free-running play for any domain, its session open: one simulator tick every
@@ -412,19 +422,52 @@ pub fn serve_free_scenario<D: WireDomain, W: World<D> + Clone, T: Transport>(
 /// simulator has finished and heard the outcomes of its `tasks` tasks (then the end is said until
 /// answered) or `max_ticks` pass.
 pub fn play_free<D: WireDomain, T: Transport, W: World<D>>(
-    mut end: Endpoint<D, T, Sim<'_, D, W>>,
+    end: Endpoint<D, T, Sim<'_, D, W>>,
     tasks: usize,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
+    play_free_with(end, tasks, &[], max_ticks, |_| Ok(()))
+}
+
+/// [`play_free`], calling `each` with the host's tick at the start of every tick (a run that
+/// resets the engine at a tick of its choosing), the session opened with the facts `known`
+/// told. A restart of the engine does not end the run: the endpoint recovers by itself (the old
+/// session's commands cancelled, the open tasks asked again), and the host tells the new
+/// incarnation, which starts from its initial state, every fact it has told so far (the latest
+/// of each state variable), before the tasks are asked again. The run goes on until the
+/// outcomes are in or `max_ticks` pass.
+pub fn play_free_with<D: WireDomain, T: Transport, W: World<D>>(
+    mut end: Endpoint<D, T, Sim<'_, D, W>>,
+    tasks: usize,
+    known: &[D::Fact],
+    max_ticks: u32,
+    mut each: impl FnMut(u32) -> io::Result<()>,
+) -> io::Result<WireReport> {
     let mut report = WireReport::default();
+    let mut restarts = end.restarts();
+    // The facts told, the latest of each variable, and those to tell again.
+    let mut told: Vec<D::Fact> = Vec::new();
+    for f in known {
+        tell::<D>(&mut told, f);
+    }
+    let mut again: Vec<D::Fact> = Vec::new();
     // The commands whose end (a final status) has been sent: a cancellation of one of them
     // crossed it on the wire.
     let mut ended: Vec<CommandId> = Vec::new();
     for tick in 0..=max_ticks {
+        each(tick)?;
         let due = Instant::now() + FREE_TICK;
-        forward(&mut end, &mut ended)?;
+        retell(&mut end, &mut again)?;
+        forward(&mut end, &mut ended, &mut told)?;
         while Instant::now() < due {
-            match end.receive() {
+            let event = end.receive();
+            if end.restarts() != restarts {
+                restarts = end.restarts();
+                report.restarts.push(report.lines.len());
+                again.clone_from(&told);
+                retell(&mut end, &mut again)?;
+            }
+            match event {
                 Some(Event::Cancel { id }) if ended.contains(&id) => {
                     report.lines.push((tick, format!("cancel {id}{CROSSED}")))
                 }
@@ -439,17 +482,49 @@ pub fn play_free<D: WireDomain, T: Transport, W: World<D>>(
             }
         }
         sent(end.tick(2))?;
+        if end.restarts() != restarts {
+            restarts = end.restarts();
+            report.restarts.push(report.lines.len());
+            again.clone_from(&told);
+        }
         report.steps += 1;
         let settled = end.session().is_settled();
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
-        if settled && sim.is_finished() && (ok + failed) as usize == tasks {
+        if settled && again.is_empty() && sim.is_finished() && (ok + failed) as usize == tasks {
             say_end(&mut end)?;
             return Ok(report);
         }
         sim.tick();
     }
     Err(io::Error::other("the scenario did not finish in time"))
+}
+
+/// Notes `fact` as told: it takes the place of an earlier fact of the same variable (the one
+/// whose undo from the initial state is the same: the variable and its arguments, the
+/// initial value).
+fn tell<D: Domain>(told: &mut Vec<D::Fact>, fact: &D::Fact) {
+    let var = |f: &D::Fact| D::swap(&mut D::State::default(), f).ok();
+    let v = var(fact);
+    told.retain(|f| v.is_none() || var(f) != v);
+    told.push(fact.clone());
+}
+
+/// Tells the engine the facts in `again`, as many as the window has room for; the rest wait.
+fn retell<D: WireDomain, T: Transport, P: Platform<D>>(
+    end: &mut Endpoint<D, T, P>,
+    again: &mut Vec<D::Fact>,
+) -> io::Result<()> {
+    while let Some(f) = again.first() {
+        match end.send(&Message::Fact(f.clone())) {
+            Ok(()) => {
+                again.remove(0);
+            }
+            Err(ErrorKind::Busy) => break,
+            Err(e) => return sent(Err(e)),
+        }
+    }
+    Ok(())
 }
 
 /// What a cancellation's line ends with when the engine cancelled a command whose end the host
@@ -481,17 +556,18 @@ pub fn same_commands_in_order(remote: &[String], local: &[String]) -> bool {
 }
 
 /// Sends the engine the inputs the platform has ready ([`Endpoint::forward_with`]), noting in
-/// `ended` the commands whose final status went out.
+/// `ended` the commands whose final status went out and in `told` the facts.
 fn forward<D: WireDomain, T: Transport, W: World<D>>(
     end: &mut Endpoint<D, T, Sim<'_, D, W>>,
     ended: &mut Vec<CommandId>,
+    told: &mut Vec<D::Fact>,
 ) -> io::Result<()> {
-    sent(end.forward_with(|input| {
-        if let Input::Status(id, status) = input {
-            if *status != Status::Running && !ended.contains(id) {
-                ended.push(*id);
-            }
+    sent(end.forward_with(|input| match input {
+        Input::Status(id, status) if *status != Status::Running && !ended.contains(id) => {
+            ended.push(*id);
         }
+        Input::Fact(f) => tell::<D>(told, f),
+        _ => {}
     }))
 }
 
@@ -808,6 +884,26 @@ mod tests {
         let mut missing = crossed.clone();
         missing.retain(|(_, l)| !l.starts_with("trigger take"));
         assert!(!same_commands_and_outcomes(&missing, &local, &EMERGENCY));
+    }
+
+    #[test]
+    fn a_fact_told_takes_the_place_of_the_one_before_of_its_variable() {
+        use domains::fetch::{Fact, C1, C2, LOC2, LOC3};
+        let mut told: Vec<Fact> = Vec::new();
+        for f in [
+            Fact::Pos { c: C1, value: LOC2 },
+            Fact::Pos { c: C2, value: LOC2 },
+            Fact::Pos { c: C1, value: LOC3 },
+        ] {
+            tell::<Fetch>(&mut told, &f);
+        }
+        assert_eq!(
+            told,
+            [
+                Fact::Pos { c: C2, value: LOC2 },
+                Fact::Pos { c: C1, value: LOC3 }
+            ]
+        );
     }
 
     /// A transport that keeps what it is asked to send.
