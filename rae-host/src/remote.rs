@@ -432,9 +432,8 @@ pub fn play_free<D: WireDomain, T: Transport, W: World<D>>(
 /// [`play_free`], calling `each` with the host's tick at the start of every tick (a run that
 /// resets the engine at a tick of its choosing), the session opened with the facts `known`
 /// told. A restart of the engine does not end the run: the endpoint recovers by itself (the old
-/// session's commands cancelled, the open tasks asked again), and the host tells the new
-/// incarnation, which starts from its initial state, every fact it has told so far (the latest
-/// of each state variable), before the tasks are asked again. The run goes on until the
+/// session's commands cancelled, every fact told so far told again, the latest of each state
+/// variable, then the open tasks asked again: [`Endpoint`]). The run goes on until the
 /// outcomes are in or `max_ticks` pass.
 pub fn play_free_with<D: WireDomain, T: Transport, W: World<D>>(
     mut end: Endpoint<D, T, Sim<'_, D, W>>,
@@ -445,27 +444,20 @@ pub fn play_free_with<D: WireDomain, T: Transport, W: World<D>>(
 ) -> io::Result<WireReport> {
     let mut report = WireReport::default();
     let mut restarts = end.restarts();
-    // The facts told, the latest of each variable, and those to tell again.
-    let mut told: Vec<D::Fact> = Vec::new();
-    for f in known {
-        tell::<D>(&mut told, f);
-    }
-    let mut again: Vec<D::Fact> = Vec::new();
+    // Told already, before the run: the endpoint tells them again after a restart.
+    let _ = known;
     // The commands whose end (a final status) has been sent: a cancellation of one of them
     // crossed it on the wire.
     let mut ended: Vec<CommandId> = Vec::new();
     for tick in 0..=max_ticks {
         each(tick)?;
         let due = Instant::now() + FREE_TICK;
-        retell(&mut end, &mut again)?;
-        forward(&mut end, &mut ended, &mut told)?;
+        forward(&mut end, &mut ended)?;
         while Instant::now() < due {
             let event = end.receive();
             if end.restarts() != restarts {
                 restarts = end.restarts();
                 report.restarts.push(report.lines.len());
-                again.clone_from(&told);
-                retell(&mut end, &mut again)?;
             }
             match event {
                 Some(Event::Cancel { id }) if ended.contains(&id) => {
@@ -485,46 +477,18 @@ pub fn play_free_with<D: WireDomain, T: Transport, W: World<D>>(
         if end.restarts() != restarts {
             restarts = end.restarts();
             report.restarts.push(report.lines.len());
-            again.clone_from(&told);
         }
         report.steps += 1;
         let settled = end.session().is_settled();
         let sim = end.platform();
         let (ok, failed) = sim.outcomes();
-        if settled && again.is_empty() && sim.is_finished() && (ok + failed) as usize == tasks {
+        if settled && sim.is_finished() && (ok + failed) as usize == tasks {
             say_end(&mut end)?;
             return Ok(report);
         }
         sim.tick();
     }
     Err(io::Error::other("the scenario did not finish in time"))
-}
-
-/// Notes `fact` as told: it takes the place of an earlier fact of the same variable (the one
-/// whose undo from the initial state is the same: the variable and its arguments, the
-/// initial value).
-fn tell<D: Domain>(told: &mut Vec<D::Fact>, fact: &D::Fact) {
-    let var = |f: &D::Fact| D::swap(&mut D::State::default(), f).ok();
-    let v = var(fact);
-    told.retain(|f| v.is_none() || var(f) != v);
-    told.push(fact.clone());
-}
-
-/// Tells the engine the facts in `again`, as many as the window has room for; the rest wait.
-fn retell<D: WireDomain, T: Transport, P: Platform<D>>(
-    end: &mut Endpoint<D, T, P>,
-    again: &mut Vec<D::Fact>,
-) -> io::Result<()> {
-    while let Some(f) = again.first() {
-        match end.send(&Message::Fact(f.clone())) {
-            Ok(()) => {
-                again.remove(0);
-            }
-            Err(ErrorKind::Busy) => break,
-            Err(e) => return sent(Err(e)),
-        }
-    }
-    Ok(())
 }
 
 /// What a cancellation's line ends with when the engine cancelled a command whose end the host
@@ -556,17 +520,15 @@ pub fn same_commands_in_order(remote: &[String], local: &[String]) -> bool {
 }
 
 /// Sends the engine the inputs the platform has ready ([`Endpoint::forward_with`]), noting in
-/// `ended` the commands whose final status went out and in `told` the facts.
+/// `ended` the commands whose final status went out.
 fn forward<D: WireDomain, T: Transport, W: World<D>>(
     end: &mut Endpoint<D, T, Sim<'_, D, W>>,
     ended: &mut Vec<CommandId>,
-    told: &mut Vec<D::Fact>,
 ) -> io::Result<()> {
     sent(end.forward_with(|input| match input {
         Input::Status(id, status) if *status != Status::Running && !ended.contains(id) => {
             ended.push(*id);
         }
-        Input::Fact(f) => tell::<D>(told, f),
         _ => {}
     }))
 }
@@ -884,26 +846,6 @@ mod tests {
         let mut missing = crossed.clone();
         missing.retain(|(_, l)| !l.starts_with("trigger take"));
         assert!(!same_commands_and_outcomes(&missing, &local, &EMERGENCY));
-    }
-
-    #[test]
-    fn a_fact_told_takes_the_place_of_the_one_before_of_its_variable() {
-        use domains::fetch::{Fact, C1, C2, LOC2, LOC3};
-        let mut told: Vec<Fact> = Vec::new();
-        for f in [
-            Fact::Pos { c: C1, value: LOC2 },
-            Fact::Pos { c: C2, value: LOC2 },
-            Fact::Pos { c: C1, value: LOC3 },
-        ] {
-            tell::<Fetch>(&mut told, &f);
-        }
-        assert_eq!(
-            told,
-            [
-                Fact::Pos { c: C2, value: LOC2 },
-                Fact::Pos { c: C1, value: LOC3 }
-            ]
-        );
     }
 
     /// A transport that keeps what it is asked to send.

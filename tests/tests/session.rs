@@ -824,3 +824,36 @@ fn stale_frames_of_an_earlier_session_are_never_taken() {
     assert_eq!(taken, 0);
     assert_eq!(link.peer(), Peer::Accepted, "nor did they cut the session");
 }
+
+#[test]
+fn a_restarted_engine_is_told_again_the_latest_fact_of_each_variable_before_its_tasks() {
+    use domains::fetch::{Fact, C1, LOC2, LOC3};
+    let task = Task::Fetch { r: R1, c: C2 };
+    let (mut end, _) = asked(task);
+    for f in [
+        Fact::Pos { c: C1, value: LOC2 },
+        Fact::Pos { c: C2, value: LOC2 },
+        Fact::Pos { c: C1, value: LOC3 },
+    ] {
+        end.send(&Message::Fact(f)).unwrap();
+    }
+    sent(end.transport().io());
+    let new = Remote::new(0x41);
+    end.transport().io().rx.extend(new.hello(0));
+    while end.receive().is_some() {}
+    end.forward().unwrap();
+    let again: Vec<Message<Fetch>> = sent(end.transport().io())
+        .into_iter()
+        .filter(|(h, _)| h.is_some())
+        .map(|(_, m)| m)
+        .collect();
+    assert_eq!(
+        again,
+        [
+            Message::Fact(Fact::Pos { c: C2, value: LOC2 }),
+            Message::Fact(Fact::Pos { c: C1, value: LOC3 }),
+            Message::TaskAgain(task),
+        ],
+        "the latest of each variable, then the task"
+    );
+}

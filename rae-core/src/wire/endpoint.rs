@@ -40,6 +40,18 @@ pub const TRACKED: usize = 16;
 /// a task for ever.
 pub const ASKS: u8 = 3;
 
+/// The most facts the platform's end remembers having told (the latest of each state variable),
+/// to tell a restarted engine again; past them the oldest is forgotten
+/// ([`Endpoint::forgotten`]).
+pub const TOLD: usize = 32;
+
+/// A fact told, and whether it is to be told again.
+#[derive(Clone, Debug)]
+struct Told<D: Domain> {
+    fact: D::Fact,
+    again: bool,
+}
+
 /// A task of the ledger.
 #[derive(Clone, Debug)]
 struct Open<D: Domain> {
@@ -103,6 +115,9 @@ pub struct Endpoint<D: Domain, T, P, const WINDOW: usize = 16> {
     open: Vec<Open<D>, LEDGER, u8>,
     /// How often a task is asked again before it is given up.
     asks: u8,
+    /// The facts told, the latest of each state variable.
+    told: Vec<Told<D>, TOLD, u8>,
+    forgotten: u32,
     /// Commands the engine triggered in this session that have not finished.
     running: Vec<CommandId, TRACKED, u8>,
     dropped: u32,
@@ -124,6 +139,8 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             silence: LIVENESS,
             open: Vec::new(),
             asks: ASKS,
+            told: Vec::new(),
+            forgotten: 0,
             running: Vec::new(),
             dropped: 0,
             restarts: 0,
@@ -223,6 +240,27 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         None
     }
 
+    /// Facts told that were forgotten, the ledger of facts being full ([`TOLD`]).
+    pub fn forgotten(&self) -> u32 {
+        self.forgotten
+    }
+
+    /// Notes `fact` as told: it takes the place of the fact told before of the same variable
+    /// (the one whose undo from the default state is the same: the variable, its arguments).
+    fn note(&mut self, fact: &D::Fact) {
+        let var = |f: &D::Fact| D::swap(&mut D::State::default(), f).ok();
+        let v = var(fact);
+        self.told.retain(|t| v.is_none() || var(&t.fact) != v);
+        if self.told.is_full() {
+            self.told.remove(0);
+            self.forgotten = self.forgotten.saturating_add(1);
+        }
+        let _ = self.told.push(Told {
+            fact: fact.clone(),
+            again: false,
+        });
+    }
+
     /// The session was renumbered: the commands of the old one are cancelled on the platform
     /// (the engine failed or forgot them) and every open task is to be asked again.
     fn resync(&mut self) {
@@ -242,12 +280,19 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             o.asked += 1;
             k += 1;
         }
+        // A restarted engine starts from its initial state: what it was told, it is told again.
+        for t in self.told.iter_mut() {
+            t.again = true;
+        }
         self.aside = None;
     }
 
     /// Sends one message; a sequenced one is numbered and kept until acknowledged
     /// ([`ErrorKind::Busy`] if the window is full).
     pub fn send(&mut self, message: &Message<D>) -> Result<(), ErrorKind> {
+        if let Message::Fact(f) = message {
+            self.note(f);
+        }
         let header = if message.is_sequenced() {
             let paired = self.session.paired();
             let header = self
@@ -325,8 +370,17 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// [`Endpoint::forward`], showing `seen` each input before it is sent (a host that keeps
     /// track of which commands it has told the end of).
     pub fn forward_with(&mut self, mut seen: impl FnMut(&Input<D>)) -> Result<(), ErrorKind> {
-        // The open tasks to ask again, first: once the engine can take them.
+        // The facts to tell again, then the open tasks to ask again, first: once the engine can
+        // take them.
         if self.session.peer() == Peer::Accepted {
+            while let Some(t) = self.told.iter_mut().find(|t| t.again) {
+                if self.session.is_full() {
+                    return Ok(());
+                }
+                t.again = false;
+                let fact = Message::Fact(t.fact.clone());
+                self.send(&fact)?;
+            }
             while let Some(o) = self.open.iter_mut().find(|o| o.again) {
                 if self.session.is_full() {
                     return Ok(());
