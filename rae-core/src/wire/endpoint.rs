@@ -45,10 +45,12 @@ pub const ASKS: u8 = 3;
 /// ([`Endpoint::forgotten`]).
 pub const TOLD: usize = 32;
 
-/// A fact told, and whether it is to be told again.
+/// A fact told, its variable, and whether it is to be told again.
 #[derive(Clone, Debug)]
 struct Told<D: Domain> {
     fact: D::Fact,
+    /// Its undo from the default state, which names its variable and arguments (computed once).
+    var: Option<D::Fact>,
     again: bool,
 }
 
@@ -248,15 +250,15 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// Notes `fact` as told: it takes the place of the fact told before of the same variable
     /// (the one whose undo from the default state is the same: the variable, its arguments).
     fn note(&mut self, fact: &D::Fact) {
-        let var = |f: &D::Fact| D::swap(&mut D::State::default(), f).ok();
-        let v = var(fact);
-        self.told.retain(|t| v.is_none() || var(&t.fact) != v);
+        let var = D::swap(&mut D::State::default(), fact).ok();
+        self.told.retain(|t| var.is_none() || t.var != var);
         if self.told.is_full() {
             self.told.remove(0);
             self.forgotten = self.forgotten.saturating_add(1);
         }
         let _ = self.told.push(Told {
             fact: fact.clone(),
+            var,
             again: false,
         });
     }
