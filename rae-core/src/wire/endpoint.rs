@@ -215,7 +215,8 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     }
 
     /// Outcomes dropped because their task was no longer open (sent again after a loss, when
-    /// the first had come), and statuses of commands not of this session.
+    /// the first had come), statuses of commands not of this session, and session messages
+    /// not bound to this session's key.
     pub fn repeats(&self) -> u32 {
         self.repeats
     }

@@ -248,11 +248,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     pub fn lose(&mut self, now: u32) {
         self.peer = Peer::Unknown;
         self.hello_gap = 0;
-        self.renumber();
-        // A new session, under a new number of this end's: the tag changes, so no frame of the
-        // old one passes for the new (an acknowledgement of old numbers least of all), and the
-        // peer takes the new number as a restart and renumbers too.
-        self.mine = next(self.mine);
+        self.reopen();
         self.wait_from(now);
     }
 
@@ -361,9 +357,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             self.theirs = session;
             self.renumber();
         } else if lost {
-            // A new number of this end's too, so the tag changes and nothing of before passes.
-            self.renumber();
-            self.mine = next(self.mine);
+            self.reopen();
         }
         if self.peer != Peer::Accepted {
             // Found (again): the window has the whole bound from here to move on.
@@ -385,6 +379,14 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             stale: false,
             foreign: false,
         }
+    }
+
+    /// A new session under this end's next number, renumbered: the tag and the key change, so
+    /// no frame of the old one passes for the new (an acknowledgement of old numbers least of
+    /// all), and the peer takes the new number as a restart and renumbers too.
+    fn reopen(&mut self) {
+        self.renumber();
+        self.mine = next(self.mine);
     }
 
     /// Numbering starts again at both ends (a new session, or the same one after a loss):

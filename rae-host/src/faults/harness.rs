@@ -40,8 +40,9 @@ pub const COMMAND_TIMEOUT: u32 = crate::remote::COMMAND_TIMEOUT;
 pub const SILENCE: u32 = 10 * super::channel::MAX_CUT;
 
 /// Ticks the platform's end may go without a session open before the host gives the run up,
-/// reporting the link lost (and the tasks still open: asked, not lost): three liveness bounds,
-/// so a loss renumbered and recovered from never reaches it.
+/// reporting the link lost (and the tasks still open: asked, not lost): three liveness bounds.
+/// A session lost once open ends the run sooner ([`GIVE_UP_LOSSES`]); this bounds one that
+/// never opens (a line that carries nothing).
 pub const GIVE_UP: u32 = 3 * SILENCE;
 
 /// Losses of the engine (the platform's end heard nothing of the session for the liveness
