@@ -1,5 +1,5 @@
-//! `Domain::HASH`: a fingerprint of what crosses the wire, so a host and a controller built
-//! from different domains refuse each other at `Hello`.
+//! `Domain::HASH`: a fingerprint of the domain, so a host and a controller built from
+//! different domains, or from different versions of one, refuse each other at `Hello`.
 //!
 //! The hash is FNV-1a over a canonical byte encoding of the declarations (names, ranges,
 //! storage, arities, declaration order), never over messages or `Debug` text: rewording an
@@ -7,6 +7,12 @@
 //! A command's declared cost and the weight of its failing outcome are part of it too: the
 //! planners on the two ends (UPOM's rollouts, the metrics' efficiency) must agree on them.
 //! [`VERSION`] is part of the encoding; raise it whenever the encoding itself changes.
+//!
+//! What the declarations' encoding leaves out, methods, models, functions and rigid relations,
+//! still changes what the two ends do: the host's in-process run it compares with, its planner,
+//! the method numbers of the live trace. So [`with_behaviour`] folds in the whole module's
+//! tokens, with doc comments left out: a stale firmware image is refused as another domain
+//! rather than compared with a run of the new one.
 
 use crate::analyse::{IntKind, Model, ParamInfo, SigKind, Storage, Ty};
 
@@ -151,11 +157,74 @@ fn capacities_and_given(m: &Model, e: &mut Encoder) {
     }
 }
 
+/// FNV-1a (32 bits) of `bytes`, from `h`.
+fn fnv(h: u32, bytes: &[u8]) -> u32 {
+    bytes
+        .iter()
+        .fold(h, |h, b| (h ^ u32::from(*b)).wrapping_mul(0x0100_0193))
+}
+
 /// FNV-1a (32 bits) of the canonical encoding.
 pub fn domain_hash(m: &Model) -> u32 {
-    encode(m).iter().fold(0x811c_9dc5, |h: u32, b| {
-        (h ^ u32::from(*b)).wrapping_mul(0x0100_0193)
-    })
+    fnv(0x811c_9dc5, &encode(m))
+}
+
+/// `hash` with the module's tokens folded in: every token but doc comments (`#[doc = ..]`,
+/// which `///` becomes), by kind and text, so spacing and spans do not count.
+pub fn with_behaviour(hash: u32, module: &proc_macro2::TokenStream) -> u32 {
+    let mut e = Encoder(hash.to_le_bytes().to_vec());
+    tokens(&mut e, module.clone());
+    fnv(0x811c_9dc5, &e.0)
+}
+
+fn tokens(e: &mut Encoder, stream: proc_macro2::TokenStream) {
+    use proc_macro2::{Delimiter, TokenTree};
+    let mut iter = stream.into_iter().peekable();
+    while let Some(tree) = iter.next() {
+        match tree {
+            TokenTree::Punct(p) if p.as_char() == '#' => {
+                // `#[doc ..]` or `#![doc ..]`: skipped whole.
+                let bang = matches!(iter.peek(), Some(TokenTree::Punct(q)) if q.as_char() == '!');
+                let mut ahead = iter.clone();
+                if bang {
+                    ahead.next();
+                }
+                if let Some(TokenTree::Group(g)) = ahead.peek() {
+                    let doc = g.delimiter() == Delimiter::Bracket
+                        && matches!(g.stream().into_iter().next(),
+                            Some(TokenTree::Ident(i)) if i == "doc");
+                    if doc {
+                        ahead.next();
+                        iter = ahead;
+                        continue;
+                    }
+                }
+                e.byte(b'#');
+            }
+            TokenTree::Punct(p) => {
+                e.byte(b'p');
+                e.u32(u32::from(p.as_char()));
+            }
+            TokenTree::Ident(i) => {
+                e.byte(b'i');
+                e.name(&i.to_string());
+            }
+            TokenTree::Literal(l) => {
+                e.byte(b'l');
+                e.name(&l.to_string());
+            }
+            TokenTree::Group(g) => {
+                e.byte(match g.delimiter() {
+                    Delimiter::Parenthesis => b'(',
+                    Delimiter::Brace => b'{',
+                    Delimiter::Bracket => b'[',
+                    Delimiter::None => b'_',
+                });
+                tokens(e, g.stream());
+                e.byte(b'}');
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -177,6 +246,46 @@ mod tests {
         let m = crate::analyse::analyse(&d.decls, &mut errors);
         assert!(errors.is_empty());
         domain_hash(&m)
+    }
+
+    fn behaviour(module: proc_macro2::TokenStream) -> u32 {
+        with_behaviour(7, &module)
+    }
+
+    #[test]
+    fn a_method_or_an_effect_changes_the_behaviour_hash_but_docs_and_spacing_do_not() {
+        let base = behaviour(quote! {
+            state! { at(r: Robot) -> Option<Location> = nil; }
+            method! { m_go(r: Robot, l: Location) for go(r, l) { move_to(r, l); } }
+        });
+        let documented = behaviour(quote! {
+            /// Where each robot is.
+            state! { at(r: Robot) -> Option<Location> = nil; }
+            #[doc = "Goes."]
+            method! { m_go(r: Robot, l: Location) for go(r, l) {  move_to(r,l) ; } }
+        });
+        let another_method = behaviour(quote! {
+            state! { at(r: Robot) -> Option<Location> = nil; }
+            method! { m_go(r: Robot, l: Location) for go(r, l) { move_to(r, l); } }
+            method! { m_stay(r: Robot, l: Location) for go(r, l) { } }
+        });
+        let another_step = behaviour(quote! {
+            state! { at(r: Robot) -> Option<Location> = nil; }
+            method! { m_go(r: Robot, l: Location) for go(r, l) { move_to(r, l); move_to(r, l); } }
+        });
+        assert_eq!(base, documented);
+        assert_ne!(base, another_method);
+        assert_ne!(base, another_step);
+        assert_ne!(
+            base,
+            with_behaviour(
+                8,
+                &quote! {
+                    state! { at(r: Robot) -> Option<Location> = nil; }
+                    method! { m_go(r: Robot, l: Location) for go(r, l) { move_to(r, l); } }
+                }
+            )
+        );
     }
 
     #[test]

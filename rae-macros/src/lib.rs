@@ -37,7 +37,9 @@ use proc_macro::TokenStream;
 pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut errors = Vec::new();
     let budget = bounds::budget(attr.into(), &mut errors);
-    let mut d = match parse::domain(item.into(), &mut errors) {
+    let item: proc_macro2::TokenStream = item.into();
+    let module = item.clone();
+    let mut d = match parse::domain(item, &mut errors) {
         Ok(d) => d,
         Err(e) => return e.to_compile_error().into(),
     };
@@ -47,7 +49,8 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         return combine(errors).to_compile_error().into();
     }
     let allows = allow::Allows::take(&mut d.decls);
-    let model = analyse::analyse(&d.decls, &mut errors);
+    let mut model = analyse::analyse(&d.decls, &mut errors);
+    model.hash = hash::with_behaviour(model.hash, &module);
     for k in 0..model.functions.len() {
         lower::check_function(&model, k, &mut errors);
     }
