@@ -32,6 +32,7 @@ pub use acting::engine::{
 pub use acting::platform::{
     CodeNames, CommandId, ErrorKind, Input, Named, Outcome, Platform, PlatformError, Reason, Status,
 };
+pub use acting::reserve::{Held, Reserved};
 pub use acting::trace::{Capacity, Event, Trace};
 
 /// Re-exported so generated code can name heapless without the domain crate depending on it.

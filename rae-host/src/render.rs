@@ -2,6 +2,7 @@
 //! refinement tree of every stack as the events arrive.
 
 use rae_core::acting::platform::no_names;
+use rae_core::acting::reserve::Names;
 use rae_core::{CodeNames, Domain, Event, Failure, Outcome, StackId, Status, Trace};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -93,6 +94,16 @@ pub fn describe_named<D: Domain>(event: &Event<'_, D>, names: CodeNames) -> Stri
             Err(e) => format!("fact {fact} rejected: {e}"),
         },
         Event::UnknownStatus { id } => format!("status for unknown command {id} dropped"),
+        Event::Claim {
+            stack,
+            method,
+            objects,
+        } => format!("{stack} claim {} for {method}", Names::<D>::new(*objects)),
+        Event::Release {
+            stack,
+            method,
+            objects,
+        } => format!("{stack} release {} of {method}", Names::<D>::new(*objects)),
         _ => "(event not rendered)".to_string(),
     }
 }

@@ -13,10 +13,12 @@ use syn::{Expr, Ident};
 mod methods;
 mod model;
 mod objects;
+mod reserves;
 mod signatures;
 mod state;
 
 pub use model::*;
+pub use reserves::RESERVE_MAX;
 
 fn is_upper(i: &Ident) -> bool {
     i.to_string()

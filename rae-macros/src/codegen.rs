@@ -16,6 +16,7 @@ mod domain;
 mod expr;
 mod methods;
 mod models;
+mod reserves;
 mod scan;
 mod signatures;
 mod state;

@@ -192,6 +192,8 @@ pub struct MethodDecl {
     pub pre: Option<Expr>,
     /// A condition that, once true while the method runs, fails it: `stop: test`.
     pub stop: Option<Expr>,
+    /// The objects the instance holds while it runs: `reserves: r, charger`.
+    pub reserves: Vec<Ident>,
     pub body: Vec<Stmt>,
 }
 

@@ -193,6 +193,9 @@ pub trait Domain: Sized + 'static {
     /// method's precondition, of its `stop:` condition or of a goal's condition can run.
     /// Left out (a hand-written domain), it is `u32::MAX`: the engine's bound is then unknown.
     const MAX_TEST_OPS: u32 = u32::MAX;
+    /// Whether any method reserves objects (`reserves:`): the engine and the planners look at
+    /// claims only then, so a domain without reservations pays nothing for them.
+    const RESERVES: bool = false;
     /// The size of the state ξ in bytes.
     const STATE_BYTES: usize = core::mem::size_of::<Self::State>();
     /// The state ξ: every state variable's value.
@@ -249,6 +252,18 @@ pub trait Domain: Sized + 'static {
             from = id.0.checked_add(1)?;
         }
         None
+    }
+
+    /// The objects `method` reserves while it is on a stack (`reserves: r` in `method!`):
+    /// none by default. See [`crate::acting::reserve`].
+    fn reserved(method: &Self::Method) -> crate::acting::reserve::Reserved {
+        let _ = method;
+        crate::acting::reserve::Reserved::NONE
+    }
+
+    /// Writes the name of the object numbered `object` (`r1`); by default its number (`#3`).
+    fn write_object(object: u16, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "#{object}")
     }
 
     /// The descriptive model of `command` in `state`: checks its precondition, then calls `emit`

@@ -7,6 +7,7 @@
 use crate::acting::domain::{Domain, Failure, RangeError};
 use crate::acting::engine::StackId;
 use crate::acting::platform::{CommandId, ErrorKind, Outcome, Status};
+use crate::acting::reserve::Reserved;
 
 /// A capacity of the engine that ran out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -152,6 +153,26 @@ pub enum Event<'a, D: Domain> {
         stack: StackId,
         /// Whether it is now suspended.
         suspended: bool,
+    },
+    /// A method instance that reserves objects (`reserves:`) was pushed: it holds them while
+    /// its entry is on the stack.
+    Claim {
+        /// The stack.
+        stack: StackId,
+        /// The instance.
+        method: &'a D::Method,
+        /// The objects it holds; [`crate::acting::reserve::Names`] writes their names.
+        objects: Reserved,
+    },
+    /// The entry of a method instance that reserved objects left its stack (done, failed and
+    /// retried, cut, or cancelled with its stack): they are free again.
+    Release {
+        /// The stack.
+        stack: StackId,
+        /// The instance.
+        method: &'a D::Method,
+        /// The objects it held.
+        objects: Reserved,
     },
     /// A body ran to its end and its entry was popped.
     Pop {

@@ -3,7 +3,12 @@
 
 use super::serpe::{Choice, Next, Pick, PlanOutcome, Serpe};
 use crate::acting::domain::Domain;
+use crate::acting::reserve::{Held, RESERVE_MAX};
 use heapless::Vec;
+
+/// The most objects a branch thread keeps claimed, after the methods that reserved them have
+/// ended, until its `concurrent!` joins ([`super::Bound::Claims`] past that).
+pub const KEPT: usize = 2 * RESERVE_MAX;
 
 /// A line of refinement: the main one, or a branch of a `concurrent!`. A branch thread whose
 /// frames are done runs its branch of the parent thread's top frame.
@@ -14,6 +19,9 @@ pub(super) struct Thread<D: Domain, const DEPTH: usize> {
     /// Branches of the top frame's `concurrent!` still running.
     pub(super) open: u8,
     pub(super) done: bool,
+    /// For a branch: the objects its ended methods reserved, held until the join, since the
+    /// plan cannot know that the sibling branches start after they ended.
+    pub(super) kept: Vec<u16, KEPT, u8>,
 }
 
 // By hand: a derive would ask `D: Clone` of the domain marker itself.
@@ -24,6 +32,7 @@ impl<D: Domain, const DEPTH: usize> Clone for Thread<D, DEPTH> {
             branch: self.branch,
             open: self.open,
             done: self.done,
+            kept: self.kept.clone(),
         }
     }
 }
@@ -40,6 +49,7 @@ impl<D: Domain, const DEPTH: usize> Thread<D, DEPTH> {
             branch,
             open: 0,
             done: false,
+            kept: Vec::new(),
         }
     }
 
@@ -142,5 +152,45 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
             }
         }
         Next::Go
+    }
+}
+
+/// What the threads of a search other than one line of refinement hold: the thread that
+/// chooses and the threads it is a branch of do not count; every other thread's frames and
+/// kept claims do.
+pub(super) struct Lines<'a, D: Domain, const DEPTH: usize> {
+    pub(super) threads: &'a [Thread<D, DEPTH>],
+    pub(super) own: usize,
+}
+
+impl<D: Domain, const DEPTH: usize> Lines<'_, D, DEPTH> {
+    fn in_line(&self, u: usize) -> bool {
+        let mut at = Some(self.own);
+        // Each branch's parent comes before it: the chain is at most THREADS long.
+        for _ in 0..=self.threads.len() {
+            match at {
+                Some(t) if t == u => return true,
+                Some(t) => {
+                    at = self
+                        .threads
+                        .get(t)
+                        .and_then(|th| th.branch)
+                        .map(|b| b.0 as usize)
+                }
+                None => return false,
+            }
+        }
+        false
+    }
+}
+
+impl<D: Domain, const DEPTH: usize> Held for Lines<'_, D, DEPTH> {
+    fn held(&self, object: u16) -> bool {
+        D::RESERVES
+            && self.threads.iter().enumerate().any(|(u, th)| {
+                !self.in_line(u)
+                    && (th.kept.contains(&object)
+                        || th.frames.iter().any(|m| D::reserved(m).contains(object)))
+            })
     }
 }

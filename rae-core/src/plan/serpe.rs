@@ -20,11 +20,12 @@
 //! planner's memory is one state, `LEN` choice points, plan steps and refinements, and `TRAIL`
 //! facts.
 
-use super::irt::Thread;
+use super::irt::{Lines, Thread};
 use crate::acting::domain::{
     Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, Step,
 };
 use crate::acting::model;
+use crate::acting::reserve;
 use heapless::Vec;
 
 /// What a planning call found.
@@ -59,6 +60,9 @@ pub enum Bound {
     /// The undo trail reached `TRAIL`: more changes since the oldest open choice point than it
     /// holds.
     Trail,
+    /// A branch of a `concurrent!` reserved more objects, in methods that ended before the
+    /// join, than a branch keeps ([`super::irt::KEPT`]).
+    Claims,
 }
 
 /// One refinement in the tree: its depth (0 is the task planned for) and the instance chosen.
@@ -400,7 +404,9 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
                 if missed {
                     self.note(t, Why::Body(Failure::GoalNotReached));
                 }
-                self.threads[t].frames.pop();
+                if let Some(ended) = self.threads[t].frames.pop() {
+                    self.keep(t, &ended).map_err(PlanOutcome::Bound)?;
+                }
                 Ok(if missed { Next::Fail } else { Next::Go })
             }
         }
@@ -485,13 +491,33 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
         }
     }
 
+    /// A method of branch thread `t` ended: the objects it reserved stay held until the join.
+    fn keep(&mut self, t: usize, ended: &D::Method) -> Result<(), Bound> {
+        let thread = &mut self.threads[t];
+        if !D::RESERVES || thread.branch.is_none() {
+            return Ok(());
+        }
+        for o in D::reserved(ended).iter() {
+            if !thread.kept.contains(&o) && thread.kept.push(o).is_err() {
+                return Err(Bound::Claims);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `method`, for thread `t`, reserves nothing another thread holds.
+    fn free_for(threads: &[Thread<D, DEPTH>], t: usize, method: &D::Method) -> bool {
+        reserve::free::<D>(method, &Lines { threads, own: t })
+    }
+
     /// A choice point for `task` in thread `t`: its first candidate not in `exclude` is pushed.
     /// The point is saved only if a second candidate exists: one without an alternative would
     /// be popped untouched by [`Self::backtrack`], and while it stood every change would be
     /// recorded on the trail for nothing.
     fn branch(&mut self, t: usize, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
-        let mut candidates =
-            Instances::<D>::new(task, &self.state).filter(|m| !exclude.contains(&m.instance()));
+        let threads = &self.threads;
+        let mut candidates = Instances::<D>::new(task, &self.state)
+            .filter(|m| !exclude.contains(&m.instance()) && Self::free_for(threads, t, m));
         let Some(method) = candidates.next() else {
             return Ok(false);
         };
@@ -544,8 +570,9 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
                     let root =
                         *thread == 0 && c.threads.first().is_some_and(|t| t.frames.is_empty());
                     let exclude = if root { tried } else { &[] };
+                    let (threads, t) = (&c.threads, *thread as usize);
                     Instances::<D>::starting_at(task, &self.state, *next)
-                        .find(|m| !exclude.contains(&m.instance()))
+                        .find(|m| !exclude.contains(&m.instance()) && Self::free_for(threads, t, m))
                         .map(|m| {
                             *next = m.instance().0.saturating_add(1);
                             (Some(m), *thread)

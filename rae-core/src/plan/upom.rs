@@ -53,6 +53,7 @@
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
 use crate::acting::engine::{Choose, FirstApplicable, Parents};
 use crate::acting::model;
+use crate::acting::reserve::{self, Held};
 use heapless::Vec;
 
 /// What a rollout scores.
@@ -166,6 +167,10 @@ struct Node {
 /// The most choices one rollout records for backing up its utility: choices deeper than this
 /// are made out of the tree.
 pub const PATH: usize = 32;
+
+/// What a rollout carries from choice to choice: its path of nodes, whether it has grown the
+/// tree yet, and what other stacks hold.
+type Run<'a> = (&'a mut Vec<u16, PATH, u8>, &'a mut bool, &'a dyn Held);
 
 /// UPOM as a [`Choose`]: `DEPTH` frames per rollout stack, `NODES` nodes of statistics.
 pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
@@ -288,10 +293,14 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         tried: &[InstanceId],
         at: (u16, bool),
         grown: &mut bool,
+        held: &dyn Held,
     ) -> Option<(D::Method, u16)> {
         let (parent, in_tree) = at;
-        let candidates =
-            || Instances::<D>::new(task, state).filter(|m| !tried.contains(&m.instance()));
+        // What other stacks hold stays held through the rollout, whose one line is the task's.
+        let candidates = || {
+            Instances::<D>::new(task, state)
+                .filter(|m| !tried.contains(&m.instance()) && reserve::free::<D>(m, held))
+        };
         if !in_tree {
             let n = candidates().count() as u32;
             if n == 0 {
@@ -369,10 +378,12 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         }
         let mut path: Vec<u16, PATH, u8> = Vec::new();
         let mut grown = false;
-        if !self.first(task, &s, tried, &mut stack, &mut path, &mut grown) {
+        let held = parents.held();
+        if !self.first(task, &s, tried, &mut stack, &mut path, &mut grown, held) {
             return;
         }
-        let utility = self.simulate(&mut s, &mut stack, &mut path, &mut grown, parents.spent());
+        let run = (&mut path, &mut grown, held);
+        let utility = self.simulate(&mut s, &mut stack, run, parents.spent());
         for &k in &path {
             if let Some(n) = self.nodes.get_mut(usize::from(k)) {
                 n.visits = n.visits.saturating_add(1);
@@ -390,8 +401,9 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         stack: &mut Vec<D::Method, DEPTH, u8>,
         path: &mut Vec<u16, PATH, u8>,
         grown: &mut bool,
+        held: &dyn Held,
     ) -> bool {
-        let Some((m, k)) = self.pick(task, s, tried, (NONE, true), grown) else {
+        let Some((m, k)) = self.pick(task, s, tried, (NONE, true), grown, held) else {
             return false;
         };
         if k != NONE {
@@ -407,10 +419,10 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         &mut self,
         s: &mut D::State,
         stack: &mut Vec<D::Method, DEPTH, u8>,
-        path: &mut Vec<u16, PATH, u8>,
-        grown: &mut bool,
+        run: Run<'_>,
         spent: u32,
     ) -> f32 {
+        let (path, grown, held) = run;
         let mut cost = spent;
         // A choice made without a node leaves the tree: the choices after it are not the
         // children of the last node.
@@ -440,7 +452,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                 Step::Task(sub) => {
                     let at = path.last().copied().unwrap_or(NONE);
                     in_tree = in_tree && at != NONE && path.len() < PATH;
-                    let Some((m, k)) = self.pick(&sub, s, &[], (at, in_tree), grown) else {
+                    let Some((m, k)) = self.pick(&sub, s, &[], (at, in_tree), grown, held) else {
                         return 0.0;
                     };
                     if k == NONE || path.push(k).is_err() {
@@ -504,8 +516,8 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DE
         self.nodes.clear();
         self.roots = NONE;
         if !self.semantics.plan_single {
-            let mut candidates =
-                Instances::<D>::new(task, state).filter(|m| !tried.contains(&m.instance()));
+            let mut candidates = Instances::<D>::new(task, state)
+                .filter(|m| !tried.contains(&m.instance()) && parents.free(m));
             if let (Some(only), None) = (candidates.next(), candidates.next()) {
                 return Some(only);
             }
@@ -523,9 +535,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DE
         }
         match best {
             Some((id, _)) => Instances::<D>::new(task, state).find(|m| m.instance() == id),
-            None => {
-                <FirstApplicable as Choose<D>>::choose(&mut FirstApplicable, task, state, tried)
-            }
+            None => FirstApplicable.choose_within(task, state, tried, parents),
         }
     }
 }

@@ -60,6 +60,7 @@ impl Analyser {
                 );
                 continue;
             }
+            let reserves = a.reserves(md, &params);
             let bound = a.bind(md, &params, &task_params);
             let (free, mut count) = a.free_params(&params, &bound);
             if offset as u64 + count > u16::MAX as u64 {
@@ -77,6 +78,7 @@ impl Analyser {
                 count: count as u32,
                 pre: md.pre.clone(),
                 stop: md.stop.clone(),
+                reserves,
                 body: md.body.clone(),
             });
             offset += count as u32;
@@ -224,6 +226,9 @@ fn shape(md: &parse::MethodDecl) -> String {
     out += &format!(" for {}(", md.target);
     for a in &md.target_args {
         out += &format!("{a},");
+    }
+    for r in &md.reserves {
+        out += &format!(" reserves {r}");
     }
     for (word, e) in [("pre", &md.pre), ("stop", &md.stop)] {
         if let Some(e) = e {

@@ -196,7 +196,18 @@ pub struct MethodInfo {
     pub count: u32,
     pub pre: Option<Expr>,
     pub stop: Option<Expr>,
+    /// What an instance holds while it runs (`reserves:`), in the clause's order.
+    pub reserves: Vec<Reserve>,
     pub body: Vec<Stmt>,
+}
+
+/// One object a method reserves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reserve {
+    /// The method's parameter at this position (an object type).
+    Param(usize),
+    /// A named object, by number.
+    Object(u32),
 }
 
 /// What a called name refers to.

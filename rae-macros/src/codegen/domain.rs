@@ -309,6 +309,7 @@ fn domain_impl(
     } = task_arms(g, goals);
     let external_fn = external_fn(g);
     let instance_fns = instance_fns(&instance_body);
+    let reserves_items = g.reserves_items();
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
             const NAME: &'static str = #name;
@@ -373,6 +374,8 @@ fn domain_impl(
             }
 
             fn swap(state: &mut State, fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> { __rae_swap(state, fact) }
+
+            #reserves_items
         }
     }
 }

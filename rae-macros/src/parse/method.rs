@@ -1,11 +1,11 @@
-//! `method!`: a method's header, precondition, stop condition and body.
+//! `method!`: a method's header, reservations, precondition, stop condition and body.
 
 use super::*;
 use syn::parse::ParseStream;
 use syn::punctuated::Punctuated;
 use syn::{parenthesized, token, Attribute, Expr, Ident, Token};
 
-/// `name(params) for task(args) [pre: test] { body }`
+/// `name(params) for task(args) [reserves: objects] [pre: test] [stop: test] { body }`
 pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
     let docs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
@@ -31,6 +31,7 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
     let target_args = Punctuated::<Ident, Token![,]>::parse_terminated(&args)?
         .into_iter()
         .collect();
+    let reserves = reserves(input)?;
     let (pre, stop) = clauses(input)?;
     if !input.peek(token::Brace) {
         let msg = format!("expected the body of method `{name}`: `{{ ... }}`");
@@ -54,8 +55,36 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         target_args,
         pre,
         stop,
+        reserves,
         body,
     })
+}
+
+/// `reserves: a, b`, the first clause if it is there: the names, checked by the analysis.
+fn reserves(input: ParseStream) -> syn::Result<Vec<Ident>> {
+    let fork = input.fork();
+    let is_reserves = fork.parse::<Ident>().is_ok_and(|w| w == "reserves")
+        && fork.peek(Token![:])
+        && !fork.peek(Token![::]);
+    if !is_reserves {
+        return Ok(Vec::new());
+    }
+    let word: Ident = input.parse()?;
+    input.parse::<Token![:]>()?;
+    let mut names = Vec::new();
+    loop {
+        let name: Ident = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                format!("`{word}:` takes the objects the method holds while it runs: `reserves: r` or `reserves: r, charger`"),
+            )
+        })?;
+        names.push(name);
+        if !input.peek(Token![,]) {
+            return Ok(names);
+        }
+        input.parse::<Token![,]>()?;
+    }
 }
 
 /// `pre: test`, then `stop: test`, each at most once.
@@ -64,8 +93,15 @@ fn clauses(input: ParseStream) -> syn::Result<(Option<Expr>, Option<Expr>)> {
     let mut stop = None;
     while input.peek(Ident) && input.peek2(Token![:]) && !input.peek2(Token![::]) {
         let word: Ident = input.parse()?;
-        let order = "a method's clauses come in the order `pre: test`, `stop: test`, then its body";
+        let order = "a method's clauses come in the order `reserves: objects`, `pre: test`, `stop: test`, then its body";
         let slot = match word.to_string().as_str() {
+            "reserves" => {
+                let after = if stop.is_some() { "stop" } else { "pre" };
+                return Err(syn::Error::new_spanned(
+                    word,
+                    format!("`reserves:` goes before `{after}:`; {order}"),
+                ));
+            }
             "pre" if pre.is_some() => {
                 return Err(syn::Error::new_spanned(
                     word,
@@ -88,7 +124,8 @@ fn clauses(input: ParseStream) -> syn::Result<(Option<Expr>, Option<Expr>)> {
             "stop" => &mut stop,
             _ => {
                 let order = format!("; {order}");
-                let hint = crate::suggest::hint_or(&word.to_string(), ["pre", "stop"], &order);
+                let hint =
+                    crate::suggest::hint_or(&word.to_string(), ["pre", "stop", "reserves"], &order);
                 return Err(syn::Error::new(
                     word.span(),
                     format!("unknown clause `{word}:`{hint}"),

@@ -2,6 +2,7 @@
 
 use super::Entry;
 use crate::acting::domain::{Domain, InstanceId};
+use crate::acting::reserve::{self, Held, NoneHeld};
 
 /// How the engine picks a method instance for a task: the slides' "arbitrarily choose
 /// m ∈ Instances(M, τ, ξ) \ tried".
@@ -86,9 +87,11 @@ impl<D: Domain, const TRIED: usize> Frames<D> for Stacked<'_, D, TRIED> {
 }
 
 /// Where a choice is made: the frames below the task on its refinement stack, bottom first,
-/// and what they have spent. Empty for an external task (its stack is new).
+/// and what they have spent (empty for an external task: its stack is new), and the objects
+/// other lines of refinement hold ([`crate::acting::reserve`]), which a choice must leave.
 pub struct Parents<'a, D: Domain> {
     frames: &'a dyn Frames<D>,
+    held: &'a dyn Held,
 }
 
 // By hand: a derive would ask `D: Copy`.
@@ -103,12 +106,33 @@ impl<D: Domain> Copy for Parents<'_, D> {}
 impl<'a, D: Domain> Parents<'a, D> {
     /// No frames: the choice for an external task.
     pub fn none() -> Self {
-        Parents { frames: &NoFrames }
+        Parents {
+            frames: &NoFrames,
+            held: &NoneHeld,
+        }
     }
 
-    /// The frames `frames`, bottom first.
+    /// The frames `frames`, bottom first; nothing held elsewhere.
     pub fn new(frames: &'a dyn Frames<D>) -> Self {
-        Parents { frames }
+        Parents {
+            frames,
+            held: &NoneHeld,
+        }
+    }
+
+    /// The frames `frames`, with `held` saying what other lines of refinement hold.
+    pub fn holding(frames: &'a dyn Frames<D>, held: &'a dyn Held) -> Self {
+        Parents { frames, held }
+    }
+
+    /// What other lines of refinement hold.
+    pub fn held(&self) -> &'a dyn Held {
+        self.held
+    }
+
+    /// Whether `method` reserves nothing another line holds.
+    pub fn free(&self, method: &D::Method) -> bool {
+        reserve::free::<D>(method, self.held)
     }
 
     /// How many frames there are.
@@ -147,5 +171,20 @@ impl<D: Domain> Choose<D> for FirstApplicable {
         // Instances(M, τ, ξ) \ tried in one walk: the domain passes over a tried instance where
         // it finds it, without a call started again past it.
         D::first_untried(task, state, 0, tried).map(|(_, method)| method)
+    }
+
+    /// The first applicable, untried instance whose reserved objects no other line holds.
+    fn choose_within(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) -> Option<D::Method> {
+        if D::RESERVES {
+            reserve::first_free::<D>(task, state, 0, tried, parents.held).map(|(_, m)| m)
+        } else {
+            D::first_untried(task, state, 0, tried).map(|(_, method)| method)
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! What the platform asks from outside the agenda (cancel, suspend, resume, deadlines), and the
 //! dropping of stacks and cancelling of the commands they run.
 
-use super::{Context, InFlight, Rae, StackId};
+use super::{claims, Context, InFlight, Rae, StackId};
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, Outcome, Platform, Status};
 use crate::acting::trace::{Event, Trace};
@@ -78,6 +78,9 @@ impl<
         let waiting = stack.branch_waiting.take().into_iter();
         for w in waiting.chain(stack.entries.iter().filter_map(|e| e.waiting)) {
             Self::cancel(&mut self.in_flight, id, w, cx);
+        }
+        for e in stack.entries.iter().rev() {
+            claims::released(id, &e.method, cx.trace);
         }
         self.kill_children(id, cx);
     }

@@ -32,6 +32,7 @@
 
 pub mod bounds;
 mod choose;
+mod claims;
 mod control;
 mod progress;
 mod retry;
@@ -446,7 +447,11 @@ impl<
             return Self::output(None, &task, Outcome::Accomplished, cx);
         }
         // Candidates ← Instances(M, τ, ξ); if Candidates = ∅ then output("failed to address" τ)
-        let Some(method) = cx.chooser.choose(&task, &self.state, &[]) else {
+        let others = claims::Others::of(&self.agenda, None);
+        let frames = choose::Stacked::<D, TRIED>(&[]);
+        let parents = Parents::holding(&frames, &others);
+        let chosen = claims::choose_free(cx.chooser, &task, &self.state, &[], parents);
+        let Some(method) = chosen else {
             return Self::output(None, &task, Outcome::FailedToAddress, cx);
         };
         if self.agenda.is_full() {
@@ -461,6 +466,7 @@ impl<
             method: &method,
             retry: false,
         });
+        claims::claimed(id, &method, cx.trace);
         // Agenda ← Agenda ∪ {⟨(τ, m, nil, ∅)⟩}. DEPTH >= 1 and the agenda has room, both
         // checked above.
         let mut entries = Vec::new();

@@ -15,7 +15,7 @@
 //! Before that, goals and stop conditions are monitored; a sub-stack whose own entries are done
 //! runs its branch of the parent's frame.
 
-use super::{reached, Choose, Context, InFlight, Origin, Rae, StackId};
+use super::{claims, reached, Choose, Context, InFlight, Origin, Rae, StackId};
 use crate::acting::domain::{Coroutine, Domain, Failure};
 use crate::acting::platform::{CommandId, Outcome, Platform, Reason, Status};
 use crate::acting::trace::{Event, Trace};
@@ -146,6 +146,7 @@ impl<
         let mut split = false;
         while stack.entries.len() > keep {
             if let Some(e) = stack.entries.pop() {
+                claims::released(sid, &e.method, cx.trace);
                 split |= e.branches > 0;
                 if let Some(id) = e.waiting {
                     Self::cancel(&mut self.in_flight, sid, id, cx);

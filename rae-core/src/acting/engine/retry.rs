@@ -29,9 +29,11 @@
 //!   split fails in the parent stack.
 
 use super::choose::Stacked;
+use super::claims::{self, Others};
 use super::{Choose, Context, Counters, Entry, Origin, Parents, Rae, Stack, RETRY_POPS};
 use crate::acting::domain::{Coroutine, Domain, Failure};
 use crate::acting::platform::{Outcome, Platform};
+use crate::acting::reserve::Held;
 use crate::acting::trace::{Capacity, Event, Trace};
 
 impl<
@@ -83,10 +85,18 @@ impl<
         i: usize,
         cx: &mut Context<'_, P, T, C>,
     ) {
-        let Some(stack) = self.agenda.get_mut(i) else {
+        // The stack retried apart from the others, whose claims its choice must leave.
+        let at = i.min(self.agenda.len());
+        let (before, rest) = self.agenda.split_at_mut(at);
+        let Some((stack, after)) = rest.split_first_mut() else {
             return;
         };
-        let Some(task) = stack.retry(&self.state, &mut self.counters, cx) else {
+        let others = Others {
+            stacks: [before, after],
+            own: Some(stack.id),
+            parent: stack.branch.map(|(p, _)| p),
+        };
+        let Some(task) = stack.retry(&self.state, &mut self.counters, &others, cx) else {
             return;
         };
         if stack.branch.is_some() {
@@ -150,6 +160,7 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
         &mut self,
         xi: &D::State,
         counters: &mut Counters,
+        others: &dyn Held,
         cx: &mut Context<'_, P, T, C>,
     ) -> Option<D::Task> {
         // (τ, m, i, tried) ← pop(stack). The failed entry is worked on in place and replaced
@@ -167,11 +178,12 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
                 failed: &failed.method,
                 tried: failed.tried.len(),
             });
+            claims::released(self.id, &failed.method, cx.trace);
             // Candidates ← Instances(M, τ, ξ) \ tried
             let next = if room {
                 let parents = Stacked(below);
-                cx.chooser
-                    .choose_within(&task, xi, &failed.tried, Parents::new(&parents))
+                let parents = Parents::holding(&parents, others);
+                claims::choose_free(cx.chooser, &task, xi, &failed.tried, parents)
             } else {
                 counters.capacity += 1;
                 cx.trace.record(&Event::Capacity {
@@ -189,6 +201,7 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
                     method: &method,
                     retry: true,
                 });
+                claims::claimed(self.id, &method, cx.trace);
                 let tried = core::mem::take(&mut failed.tried);
                 *failed = Entry::fresh(method, tried);
                 return None;

@@ -12,6 +12,7 @@
 //! `wait_until` and `suspend` wait; `fail` fails the method; the body's end pops its entry.
 
 use super::choose::Stacked;
+use super::claims;
 use super::{insert, Choose, Context, Entry, Flight, Origin, Parents, Rae, Stack};
 use crate::acting::domain::{Coroutine, Domain, Failure, Step};
 use crate::acting::platform::{ErrorKind, Outcome, Platform, PlatformError, Reason, Status};
@@ -157,11 +158,12 @@ impl<
             });
         }
         // Candidates ← Instances(M, τ', ξ); if Candidates = ∅ then Retry(stack)
-        let entries = self.agenda.get(i).map_or(&[][..], |s| &s.entries[..]);
+        let own = self.agenda.get(i);
+        let entries = own.map_or(&[][..], |s| &s.entries[..]);
         let parents = Stacked(entries);
-        let chosen = cx
-            .chooser
-            .choose_within(sub, &self.state, &[], Parents::new(&parents));
+        let others = claims::Others::of(&self.agenda, own);
+        let parents = Parents::holding(&parents, &others);
+        let chosen = claims::choose_free(cx.chooser, sub, &self.state, &[], parents);
         let Some(method) = chosen else {
             cx.trace.record(&Event::NoCandidate {
                 stack: sid,
@@ -182,6 +184,7 @@ impl<
                 method: &method,
                 retry: false,
             });
+            claims::claimed(sid, &method, cx.trace);
             let _ = stack.entries.push(Entry::fresh(method, Vec::new()));
         }
     }
@@ -278,6 +281,7 @@ impl<
                 stack: sid,
                 method: &done.method,
             });
+            claims::released(sid, &done.method, cx.trace);
             if stack.entries.is_empty() && stack.branch.is_none() {
                 stack.dead = true;
                 Self::output(Some(sid), &done.method.task(), Outcome::Accomplished, cx);

@@ -1,0 +1,90 @@
+//! A method's `reserves:` clause: each name is a parameter of an object type or a named
+//! object, none twice, at most `RESERVE_MAX` of them.
+
+use super::*;
+
+/// The most objects one method reserves: `rae_core::acting::reserve::RESERVE_MAX`.
+pub const RESERVE_MAX: usize = 4;
+
+impl Analyser {
+    /// The reservations of method `md`, whose parameters are `params`; a name that is none is
+    /// an error at it, and is left out.
+    pub(super) fn reserves(
+        &mut self,
+        md: &parse::MethodDecl,
+        params: &[ParamInfo],
+    ) -> Vec<Reserve> {
+        let mut out: Vec<(Reserve, &Ident)> = Vec::new();
+        for name in &md.reserves {
+            let Some(r) = self.reserve(md, name, params) else {
+                continue;
+            };
+            if let Some((_, first)) = out.iter().find(|(o, _)| *o == r) {
+                let first = suggest::first_at(first.span());
+                self.err(
+                    name.span(),
+                    format!(
+                        "`{name}` is reserved twice by method `{}`; {first}",
+                        md.name
+                    ),
+                );
+                continue;
+            }
+            if out.len() == RESERVE_MAX {
+                self.err(
+                    name.span(),
+                    format!("method `{}` reserves more than {RESERVE_MAX} objects; an instance holds at most {RESERVE_MAX} (split the work into subtasks that each reserve some)", md.name),
+                );
+                continue;
+            }
+            out.push((r, name));
+        }
+        out.into_iter().map(|(r, _)| r).collect()
+    }
+
+    fn reserve(
+        &mut self,
+        md: &parse::MethodDecl,
+        name: &Ident,
+        params: &[ParamInfo],
+    ) -> Option<Reserve> {
+        let text = name.to_string();
+        if let Some(k) = params.iter().position(|p| p.name == *name) {
+            return match &params[k].ty {
+                Ty::Obj(set) if !set.types.is_empty() => Some(Reserve::Param(k)),
+                ty => {
+                    let ty = self.m.describe(ty);
+                    self.err(name.span(), format!("parameter `{name}` of method `{}` takes {ty}, not objects: only an object can be reserved (a parameter of an object type, or a named object)", md.name));
+                    None
+                }
+            };
+        }
+        if let Some(&n) = self.m.object_names.get(&text) {
+            if self.m.objects[n as usize - 1].ty.is_some() {
+                return Some(Reserve::Object(n));
+            }
+            self.err(name.span(), format!("`{name}` is a symbol, not an object of a type: only an object can be reserved (a parameter of an object type, or a named object)"));
+            return None;
+        }
+        let objects = self
+            .m
+            .object_names
+            .iter()
+            .filter(|(_, &n)| self.m.objects[n as usize - 1].ty.is_some())
+            .map(|(s, _)| s.as_str());
+        let names = params
+            .iter()
+            .map(|p| p.name.to_string())
+            .collect::<Vec<_>>();
+        let hint = suggest::hint_or(
+            &text,
+            names.iter().map(String::as_str).chain(objects),
+            "; a method reserves its parameters of an object type or named objects",
+        );
+        self.err(
+            name.span(),
+            format!("unknown name `{name}` in `reserves:` of method `{}`: not a parameter or object{hint}", md.name),
+        );
+        None
+    }
+}
