@@ -1,0 +1,31 @@
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1, r2 };
+        /// Places.
+        type Place = { dock, yard };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Place | unknown = unknown;
+    }
+    action! {
+        /// `r` goes to `l`.
+        go(r: Robot, l: Place);
+    }
+    task! {
+        /// Get some robot to `l`.
+        send(l: Place);
+        /// Count to `n`.
+        count(n: u8 in 0..=3);
+    }
+    method! {
+        /// A robot goes.
+        m_send(r: Robot, l: Place) for send(l) { go(r, l) }
+        /// Counting holds a number.
+        m_count(r: Robot, n: u8 in 0..=3) for count(n) reserves: n {
+            go(r, dock)
+        }
+    }
+}
+
+fn main() {}
