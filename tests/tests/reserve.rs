@@ -125,7 +125,7 @@ fn act<D: Domain, C: rae_core::Choose<D>>(
     let mut rae: Rae<D, 6, 4> = Rae::new(D::State::default());
     let mut rec = Recorder::new();
     rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut rec, chooser, 60);
-    let log = rec.stamped().into_iter().map(|(_, l)| l.clone()).collect();
+    let log = rec.stamped().iter().map(|(_, l)| l.clone()).collect();
     (log, rae)
 }
 

@@ -172,7 +172,7 @@ impl Choose<S> for Where {
 }
 
 /// The engine hands a chooser the frames below the task and what their current refinement
-/// has spent: after load (1), navigate(r1, d2) has m_deliver below it and 1 spent; when its
+/// has spent (none for the external task, whose stack is new): after load (1), navigate(r1, d2) has m_deliver below it and 1 spent; when its
 /// fast move fails, Retry asks again with the same frame below, the failed attempt discarded.
 #[test]
 fn the_engine_hands_the_parents() {
@@ -206,6 +206,7 @@ fn the_engine_hands_the_parents() {
     assert_eq!(
         seen,
         [
+            ("deliver(c1, d2)", 0, 0),
             ("navigate(r1, d1)", 1, 0),
             ("navigate(r1, d2)", 1, 1),
             ("navigate(r1, d2)", 1, 1),

@@ -22,16 +22,48 @@ pub(super) struct Others<'a, D: Domain, const DEPTH: usize, const TRIED: usize> 
 }
 
 impl<'a, D: Domain, const DEPTH: usize, const TRIED: usize> Others<'a, D, DEPTH, TRIED> {
+    /// No stacks: the view of a domain without reservations, which never reads it.
+    fn none() -> Self {
+        Others {
+            stacks: [&[], &[]],
+            own: None,
+            parent: None,
+        }
+    }
+
     /// Everything on `agenda` but the line of stack `own` (with its `parent`).
     pub(super) fn of(
         agenda: &'a [Stack<D, DEPTH, TRIED>],
         own: Option<&Stack<D, DEPTH, TRIED>>,
     ) -> Self {
+        if !D::RESERVES {
+            return Self::none();
+        }
         Others {
             stacks: [agenda, &[]],
             own: own.map(|s| s.id),
             parent: own.and_then(|s| s.branch).map(|(p, _)| p),
         }
+    }
+
+    /// Stack `i` of `agenda`, borrowed apart from the others, which are its view. A domain
+    /// without reservations needs no view, and its stack is borrowed alone.
+    pub(super) fn apart(
+        agenda: &'a mut [Stack<D, DEPTH, TRIED>],
+        i: usize,
+    ) -> Option<(&'a mut Stack<D, DEPTH, TRIED>, Self)> {
+        if !D::RESERVES {
+            return agenda.get_mut(i).map(|s| (s, Self::none()));
+        }
+        let at = i.min(agenda.len());
+        let (before, rest) = agenda.split_at_mut(at);
+        let (stack, after) = rest.split_first_mut()?;
+        let others = Others {
+            stacks: [before, after],
+            own: Some(stack.id),
+            parent: stack.branch.map(|(p, _)| p),
+        };
+        Some((stack, others))
     }
 
     fn live(&self) -> impl Iterator<Item = &'a Stack<D, DEPTH, TRIED>> + '_ {

@@ -86,15 +86,8 @@ impl<
         cx: &mut Context<'_, P, T, C>,
     ) {
         // The stack retried apart from the others, whose claims its choice must leave.
-        let at = i.min(self.agenda.len());
-        let (before, rest) = self.agenda.split_at_mut(at);
-        let Some((stack, after)) = rest.split_first_mut() else {
+        let Some((stack, others)) = Others::apart(&mut self.agenda, i) else {
             return;
-        };
-        let others = Others {
-            stacks: [before, after],
-            own: Some(stack.id),
-            parent: stack.branch.map(|(p, _)| p),
         };
         let Some(task) = stack.retry(&self.state, &mut self.counters, &others, cx) else {
             return;
