@@ -379,7 +379,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         let mut path: Vec<u16, PATH, u8> = Vec::new();
         let mut grown = false;
         let held = parents.held();
-        if !self.first(task, &s, tried, &mut stack, &mut path, &mut grown, held) {
+        if !self.first(task, &s, tried, &mut stack, (&mut path, &mut grown, held)) {
             return;
         }
         let run = (&mut path, &mut grown, held);
@@ -399,10 +399,9 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         s: &D::State,
         tried: &[InstanceId],
         stack: &mut Vec<D::Method, DEPTH, u8>,
-        path: &mut Vec<u16, PATH, u8>,
-        grown: &mut bool,
-        held: &dyn Held,
+        run: Run<'_>,
     ) -> bool {
+        let (path, grown, held) = run;
         let Some((m, k)) = self.pick(task, s, tried, (NONE, true), grown, held) else {
             return false;
         };

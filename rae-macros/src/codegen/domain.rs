@@ -308,8 +308,8 @@ fn domain_impl(
         timeout_arms,
     } = task_arms(g, goals);
     let external_fn = external_fn(g);
-    let instance_fns = instance_fns(&instance_body);
-    let reserves_items = g.reserves_items();
+    // The instance functions, and what each instance reserves.
+    let instance_fns = [instance_fns(&instance_body), g.reserves_items()];
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
             const NAME: &'static str = #name;
@@ -350,7 +350,7 @@ fn domain_impl(
                 }
             }
 
-            #instance_fns
+            #(#instance_fns)*
 
             #[allow(unreachable_code)]
             fn timeout(command: &Command) -> ::core::option::Option<u32> {
@@ -374,8 +374,6 @@ fn domain_impl(
             }
 
             fn swap(state: &mut State, fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> { __rae_swap(state, fact) }
-
-            #reserves_items
         }
     }
 }
