@@ -58,6 +58,10 @@ mod depot {
         type Place = { shelf, dock };
         /// Where parcel `p` is.
         at(p: Parcel) -> Place = shelf;
+        /// Bins.
+        type Bin = 9;
+        /// Whether bin `b` is full.
+        full(b: Bin) -> bool = true;
     }
     action! {
         /// `r` carries `p` from the shelf to the dock.
@@ -67,6 +71,9 @@ mod depot {
         /// `r` beeps.
         beep(r: Robot)
         eff { }
+        /// Empty bin `b`.
+        empty(b: Bin)
+        eff { full(b) = false; }
     }
     task! {
         /// Two parcels at once.
@@ -77,6 +84,10 @@ mod depot {
         relay(p: Parcel);
         /// `r` beeps.
         signal(r: Robot);
+        /// Empty every bin while delivering p3.
+        sweep();
+        /// Empty `b`.
+        clear(b: Bin);
     }
     method! {
         /// One branch per parcel.
@@ -95,6 +106,17 @@ mod depot {
         /// Beep, holding `r`: its parent's line holds it already.
         m_signal(r: Robot) for signal(r) reserves: r {
             beep(r)
+        }
+        /// Nine bins, one after the other, beside a delivery.
+        m_sweep() for sweep() {
+            concurrent! {
+                { while exists(|b: Bin| full(b)) { clear(b) } }
+                { deliver(p3) }
+            }
+        }
+        /// Holding the bin.
+        m_clear(b: Bin) for clear(b) reserves: b {
+            empty(b)
         }
     }
 }
@@ -117,14 +139,24 @@ fn act<D: Domain, C: rae_core::Choose<D>>(
     faults: &[Fault<D>],
     chooser: &mut C,
 ) -> (Vec<String>, Rae<D, 6, 4>) {
+    act_in(Slow, tasks, faults, chooser)
+}
+
+/// [`act`] in `world`.
+fn act_in<D: Domain, W: World<D>, C: rae_core::Choose<D>>(
+    world: W,
+    tasks: &[(u32, D::Task)],
+    faults: &[Fault<D>],
+    chooser: &mut C,
+) -> (Vec<String>, Rae<D, 6, 4>) {
     let script = Script {
         faults,
         ..Script::tasks(tasks)
     };
-    let mut sim: Sim<'_, D, Slow> = Sim::new(Slow, script).unwrap();
+    let mut sim: Sim<'_, D, W> = Sim::new(world, script).unwrap();
     let mut rae: Rae<D, 6, 4> = Rae::new(D::State::default());
     let mut rec = Recorder::new();
-    rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut rec, chooser, 60);
+    rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut rec, chooser, 100);
     let log = rec.stamped().iter().map(|(_, l)| l.clone()).collect();
     (log, rae)
 }
@@ -280,4 +312,24 @@ fn acting_with_upom_chooses_only_free_robots() {
         let robot = |k: usize| c[k].split(['(', ',']).nth(1).map(str::to_string);
         assert_ne!(robot(0), robot(1), "seed {seed}: {log:#?}");
     }
+}
+
+#[test]
+fn a_branch_that_keeps_more_claims_than_irt_holds_is_a_named_bound() {
+    use depot::*;
+    // Acting, each bin's claim ends with its clear.
+    let world = rae_core::acting::sim::ModelWorld::<Domain>::new(State::default());
+    let tasks = [(0, Task::Sweep {})];
+    let (log, rae) = act_in(world, &tasks, &[], &mut rae_core::FirstApplicable);
+    assert_eq!(log.iter().filter(|l| l.contains(" release bin")).count(), 9);
+    assert!(has(&log, "s0 accomplished sweep()"), "{log:#?}");
+    assert!(rae.is_idle());
+    // Planning, the branch keeps them until the join: the ninth is past irt::KEPT.
+    assert_eq!(rae_core::plan::irt::KEPT, 8);
+    let mut irt: Serpe<Domain, 4, 64, 3> = Serpe::new();
+    let found = irt.run_interleaved(&Task::Sweep {}, &State::default(), false, 1000);
+    assert_eq!(
+        found,
+        PlanOutcome::Bound(rae_core::plan::serpe::Bound::Claims)
+    );
 }

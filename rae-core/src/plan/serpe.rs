@@ -267,7 +267,11 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
             if self.nodes > max_nodes {
                 return PlanOutcome::Bound(Bound::Nodes);
             }
-            let next = if self.monitor() {
+            let stopped = match self.monitor() {
+                Ok(stopped) => stopped,
+                Err(b) => return PlanOutcome::Bound(b),
+            };
+            let next = if stopped {
                 Next::Fail
             } else if self
                 .threads
@@ -330,8 +334,9 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
 
     /// Progress-to-finish of a goal returns as soon as s ⊨ τ: in each thread, the lowest goal
     /// frame that holds ends, with every frame above it. Returns whether a method's `stop:`
-    /// condition holds, which fails it.
-    fn monitor(&mut self) -> bool {
+    /// condition holds, which fails it; `Err` when a branch cannot keep the claims of the frames
+    /// that end.
+    fn monitor(&mut self) -> Result<bool, Bound> {
         let state = &self.state;
         let stopped = self.threads.iter().find_map(|th| {
             let k = th
@@ -342,19 +347,24 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
         });
         if let Some((k, method)) = stopped {
             self.note_at(k as u8 + 1, Some(method), Why::Body(Failure::Stopped));
-            return true;
+            return Ok(true);
         }
-        for th in self.threads.iter_mut() {
+        for t in 0..self.threads.len() {
+            let th = &self.threads[t];
             let reached = th.frames.iter().position(|m| {
                 let t = m.task();
-                D::kind(&t) == Kind::Goal && D::holds(&t, state)
+                D::kind(&t) == Kind::Goal && D::holds(&t, &self.state)
             });
             if let Some(k) = reached {
-                th.frames.truncate(k);
-                th.open = 0;
+                while self.threads[t].frames.len() > k {
+                    if let Some(ended) = self.threads[t].frames.pop() {
+                        self.keep(t, &ended)?;
+                    }
+                }
+                self.threads[t].open = 0;
             }
         }
-        false
+        Ok(false)
     }
 
     /// One step of thread `t`: its top frame, or for a branch thread its branch of the parent.

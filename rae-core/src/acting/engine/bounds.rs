@@ -16,6 +16,7 @@
 
 use super::{Rae, RETRY_POPS};
 use crate::acting::domain::Domain;
+use crate::acting::reserve::RESERVE_MAX;
 
 /// The figures and capacities the worst case is computed from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +32,12 @@ pub struct Figures {
     pub restart_ops: u32,
     /// [`Domain::MAX_TEST_OPS`].
     pub test_ops: u32,
+    /// What the choice runs, per instance it is handed, to see whether another line of
+    /// refinement holds an object the instance reserves and to start again past it
+    /// ([`crate::acting::reserve::first_free`]): every reserved object looked for in every
+    /// entry of the agenda, and a walk back to the instance. 0 for a domain without
+    /// reservations.
+    pub held_ops: u32,
     /// The engine's `STACKS`.
     pub stacks: u32,
     /// The engine's `DEPTH`.
@@ -60,11 +67,14 @@ impl Figures {
     /// task's instances, the applicable ones (at most `TRIED + 1` and at most the instances
     /// tested) each looked up in `tried`; each one found there costs `restart_ops` to get
     /// back past it (0 for a generated domain; a call started past it by default).
+    ///
+    /// With reservations, every instance may be handed and found held: each costs `held_ops`.
     pub const fn scan(&self) -> u32 {
         let handed = min(add(self.tried, 1), self.instances);
         let lookups = mul(handed, self.tried);
         let restarts = mul(min(self.tried, self.instances), self.restart_ops);
-        add(add(self.scan_ops, restarts), add(lookups, 1))
+        let held = mul(self.instances, self.held_ops);
+        add(add(add(self.scan_ops, restarts), add(lookups, 1)), held)
     }
 
     /// Forgetting (and cancelling) one command: finding it and retaining the others.
@@ -183,6 +193,17 @@ impl<
         scan_ops: D::MAX_SCAN_OPS,
         restart_ops: D::MAX_UNTRIED_RESTART_OPS,
         test_ops: D::MAX_TEST_OPS,
+        held_ops: if D::RESERVES {
+            // Each reserved object against each entry's, and the stack's line of parents.
+            let entries = mul(mul(STACKS as u32, DEPTH as u32), RESERVE_MAX as u32);
+            let looks = mul(
+                RESERVE_MAX as u32,
+                add(entries, mul(STACKS as u32, STACKS as u32)),
+            );
+            add(looks, D::MAX_RESTART_OPS)
+        } else {
+            0
+        },
         // The capacities are at most 255, checked when an engine is built.
         stacks: STACKS as u32,
         depth: DEPTH as u32,
@@ -211,6 +232,7 @@ mod tests {
             scan_ops: 20,
             restart_ops: 6,
             test_ops: 4,
+            held_ops: 0,
             stacks: 2,
             depth: 3,
             tried: 2,
@@ -229,6 +251,15 @@ mod tests {
             ..figures()
         };
         assert_eq!(one.scan(), 20 + 6 + 2 + 1);
+    }
+
+    #[test]
+    fn with_reservations_every_instance_may_be_found_held() {
+        let held = Figures {
+            held_ops: 50,
+            ..figures()
+        };
+        assert_eq!(held.scan(), figures().scan() + 3 * 50);
     }
 
     #[test]
@@ -253,6 +284,10 @@ mod tests {
             },
             Figures {
                 test_ops: 5,
+                ..figures()
+            },
+            Figures {
+                held_ops: 1,
                 ..figures()
             },
             Figures {
