@@ -70,8 +70,10 @@ pub mod garden {
             pour(r, b)
         }
 
-        /// Drive to tap `t` and fill there; another tap is tried if this one fails.
+        /// Drive to tap `t` and fill there; another tap is tried if this one fails. A tap
+        /// fills one can at a time: reserved, it is not chosen by another robot meanwhile.
         m_refill(r: Robot, t: Place) for refill(r)
+        reserves: t
         pre: tap(t)
         {
             if at(r) != t {
