@@ -84,6 +84,8 @@ mod depot {
         relay(p: Parcel);
         /// `r` beeps.
         signal(r: Robot);
+        /// Two parcels at once, led by a robot.
+        lead();
         /// Empty every bin while delivering p3.
         sweep();
         /// Empty `b`.
@@ -106,6 +108,10 @@ mod depot {
         /// Beep, holding `r`: its parent's line holds it already.
         m_signal(r: Robot) for signal(r) reserves: r {
             beep(r)
+        }
+        /// The leading robot is the parent's: a branch may take it, the other may not.
+        m_lead(r: Robot) for lead() reserves: r {
+            concurrent! { { deliver(p1) } { deliver(p2) } }
         }
         /// Nine bins, one after the other, beside a delivery.
         m_sweep() for sweep() {
@@ -332,4 +338,54 @@ fn a_branch_that_keeps_more_claims_than_irt_holds_is_a_named_bound() {
         found,
         PlanOutcome::Bound(rae_core::plan::serpe::Bound::Claims)
     );
+}
+
+#[test]
+fn a_parents_claim_is_its_branches_and_a_branchs_claim_excludes_its_sibling() {
+    use depot::*;
+    let (log, _) = act::<Domain, _>(&[(0, Task::Lead {})], &[], &mut rae_core::FirstApplicable);
+    assert!(has(&log, "s0 claim r1 for m_lead(r1)"), "{log:#?}");
+    assert_eq!(
+        carries(&log),
+        ["carry(r1, p1)", "carry(r2, p2)"],
+        "{log:#?}"
+    );
+}
+
+#[test]
+fn a_failed_branch_releases_its_siblings_claims_with_them() {
+    use depot::*;
+    let fail = |r| Fault {
+        command: Command::Carry { r, p: P1 },
+        occurrence: 1,
+        reason: Reason::Platform(1),
+    };
+    /// `r2` carries slowly: its branch still runs when the other fails.
+    struct SlowR2;
+    impl World<Domain> for SlowR2 {
+        fn duration(&self, c: &Command) -> u32 {
+            if matches!(c, Command::Carry { r, .. } if *r == R2) {
+                20
+            } else {
+                3
+            }
+        }
+        fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
+            Ok(())
+        }
+    }
+    // r1 fails, r2 is held by the other branch, r3 fails: the branch has no candidate left.
+    let (log, rae) = act_in(
+        SlowR2,
+        &[(0, Task::Both {})],
+        &[fail(R1), fail(R3)],
+        &mut rae_core::FirstApplicable,
+    );
+    let at = |line: &str| log.iter().position(|l| l == line);
+    let sibling = at("s2 release r2 of m_deliver(r2, p2)");
+    assert!(sibling.is_some(), "{log:#?}");
+    assert!(sibling < at("s0 failed to accomplish both()"), "{log:#?}");
+    let count = |word: &str| log.iter().filter(|l| l.contains(word)).count();
+    assert_eq!(count(" claim "), count(" release "), "{log:#?}");
+    assert!(rae.is_idle());
 }
