@@ -433,6 +433,20 @@ mod tests {
     }
 
     #[test]
+    fn method_reserves_its_objects_before_pre() {
+        let m = method
+            .parse2(quote! {
+                m_charge(r: Robot) for charge(r) reserves: r, charger pre: low(r) { plug(r) }
+            })
+            .unwrap();
+        let names: Vec<String> = m.reserves.iter().map(|i| i.to_string()).collect();
+        assert_eq!(names, ["r", "charger"]);
+        assert!(m.pre.is_some());
+        let none = method.parse2(quote!(m(r: Robot) for go(r) { })).unwrap();
+        assert!(none.reserves.is_empty());
+    }
+
+    #[test]
     fn method_without_for_is_an_error() {
         let e = method.parse2(quote!(m(r: Robot) { })).err().unwrap();
         assert!(e.to_string().contains("expected `for`"), "{e}");

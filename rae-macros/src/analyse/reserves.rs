@@ -88,3 +88,47 @@ impl Analyser {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    fn model(tokens: proc_macro2::TokenStream) -> (Model, Vec<String>) {
+        let mut errors = Vec::new();
+        let d = parse::domain(tokens, &mut errors).unwrap();
+        let m = analyse(&d.decls, &mut errors);
+        (m, errors.into_iter().map(|e| e.to_string()).collect())
+    }
+
+    #[test]
+    fn a_free_parameter_and_a_named_object_are_reserved_in_the_clauses_order() {
+        let (m, errors) = model(quote! { mod d {
+            state! { type Robot = { r1, r2 }; type Charger = { charger }; }
+            action! { plug(r: Robot); }
+            task! { charge(); }
+            method! { m(r: Robot) for charge() reserves: charger, r { plug(r) } }
+        } });
+        assert!(errors.is_empty(), "{errors:?}");
+        let charger = m.object_names["charger"];
+        assert_eq!(
+            m.methods[0].reserves,
+            [Reserve::Object(charger), Reserve::Param(0)]
+        );
+    }
+
+    #[test]
+    fn a_bool_parameter_is_not_reserved() {
+        let (m, errors) = model(quote! { mod d {
+            state! { type Robot = { r1 }; }
+            action! { plug(r: Robot); }
+            task! { charge(fast: bool); }
+            method! { m(r: Robot, fast: bool) for charge(fast) reserves: fast { plug(r) } }
+        } });
+        assert!(m.methods[0].reserves.is_empty());
+        assert!(
+            errors[0].contains("only an object can be reserved"),
+            "{errors:?}"
+        );
+    }
+}
