@@ -115,3 +115,17 @@ impl<D: Domain> fmt::Display for Names<D> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_slots_are_nil_and_hold_nothing() {
+        let r = Reserved([3, 0, 7, 0]);
+        assert_eq!(r.iter().collect::<heapless::Vec<u16, 4>>(), [3, 7]);
+        assert!(r.contains(7) && !r.contains(0) && !r.contains(4));
+        assert!(!r.is_empty() && Reserved::NONE.is_empty());
+        assert!(!NoneHeld.held(3));
+    }
+}
