@@ -306,6 +306,11 @@ fn acting_with_serpe_lookahead_respects_the_claims() {
         ["carry(r1, p1)", "carry(r2, p2)"],
         "{log:#?}"
     );
+    // SeRPE itself planned the second delivery without the held robot.
+    let last = chooser.planner.tree().first().map(|r| r.method.to_string());
+    assert_eq!(last.as_deref(), Some("m_deliver(r2, p2)"));
+    // Only both(), whose concurrent! SeRPE does not plan, was left to the default order.
+    assert_eq!((chooser.planned, chooser.fallbacks), (2, 1));
 }
 
 #[test]

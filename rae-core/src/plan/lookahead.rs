@@ -4,8 +4,8 @@
 
 use super::replay::replay;
 use super::serpe::{PlanOutcome, Serpe};
-use crate::acting::domain::{Domain, InstanceId};
-use crate::acting::engine::{Choose, FirstApplicable};
+use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances};
+use crate::acting::engine::{Choose, FirstApplicable, Parents};
 use crate::acting::platform::{CommandId, Input, Outcome, Platform, Reason, Status};
 use heapless::Vec;
 
@@ -54,7 +54,38 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize> Choose<D> for Lookahead<D,
         self.fallbacks += 1;
         <FirstApplicable as Choose<D>>::choose(&mut FirstApplicable, task, state, tried)
     }
+
+    /// The same, leaving out the instances whose objects other stacks hold: SeRPE plans
+    /// without them, as if they were tried (past [`HELD_EXCLUDED`] of them, the default order
+    /// decides).
+    fn choose_within(
+        &mut self,
+        task: &D::Task,
+        state: &D::State,
+        tried: &[InstanceId],
+        parents: Parents<'_, D>,
+    ) -> Option<D::Method> {
+        if !D::RESERVES {
+            return self.choose(task, state, tried);
+        }
+        let mut exclude: Vec<InstanceId, HELD_EXCLUDED, u8> = Vec::new();
+        let held = Instances::<D>::new(task, state).filter(|m| !parents.free(m));
+        let room = tried
+            .iter()
+            .copied()
+            .chain(held.map(|m| m.instance()))
+            .all(|id| exclude.push(id).is_ok());
+        if room {
+            if let Some(m) = self.choose(task, state, &exclude) {
+                return Some(m);
+            }
+        }
+        FirstApplicable.choose_within(task, state, tried, parents)
+    }
 }
+
+/// The most instances [`Lookahead`] leaves out of one plan, tried and held together.
+pub const HELD_EXCLUDED: usize = 32;
 
 /// Which of the book's lookahead acting loops a [`LookaheadActor`] runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
