@@ -394,3 +394,22 @@ fn a_failed_branch_releases_its_siblings_claims_with_them() {
     assert_eq!(count(" claim "), count(" release "), "{log:#?}");
     assert!(rae.is_idle());
 }
+
+#[test]
+fn a_cancelled_task_releases_its_robot() {
+    use depot::*;
+    let tasks = [(0, Task::Deliver { p: P1 }), (2, Task::Deliver { p: P2 })];
+    let controls = [(1, rae_core::Input::Cancel(Task::Deliver { p: P1 }))];
+    let script = Script {
+        controls: &controls,
+        ..Script::tasks(&tasks)
+    };
+    let mut sim: Sim<'_, Domain, Slow> = Sim::new(Slow, script).unwrap();
+    let mut rae: Rae<Domain, 6, 4> = Rae::new(State::default());
+    let mut rec = Recorder::new();
+    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 30);
+    let log: Vec<String> = rec.stamped().iter().map(|(_, l)| l.clone()).collect();
+    assert!(has(&log, "s0 release r1 of m_deliver(r1, p1)"), "{log:#?}");
+    // The robot of the cancelled task is free for the next.
+    assert!(has(&log, "s1 claim r1 for m_deliver(r1, p2)"), "{log:#?}");
+}
