@@ -110,8 +110,8 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Held for Others<'_, D, D
 }
 
 /// The chooser's instance for `task`, kept if its reserved objects are free; else the first
-/// free one in the domain's order, so a chooser that does not know of reservations (a user's,
-/// SeRPE's lookahead) still never takes a held object.
+/// free one in the domain's order, so a chooser that does not know of reservations (a user's)
+/// still never takes a held object.
 pub(super) fn choose_free<D: Domain, C: Choose<D>>(
     chooser: &mut C,
     task: &D::Task,
