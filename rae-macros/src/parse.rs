@@ -192,6 +192,8 @@ pub struct MethodDecl {
     pub pre: Option<Expr>,
     /// A condition that, once true while the method runs, fails it: `stop: test`.
     pub stop: Option<Expr>,
+    /// The objects the instance holds while it runs: `reserves: r, charger`.
+    pub reserves: Vec<Ident>,
     pub body: Vec<Stmt>,
 }
 
@@ -428,6 +430,20 @@ mod tests {
             .err()
             .unwrap();
         assert!(e.to_string().contains("with `..=`"), "{e}");
+    }
+
+    #[test]
+    fn method_reserves_its_objects_before_pre() {
+        let m = method
+            .parse2(quote! {
+                m_charge(r: Robot) for charge(r) reserves: r, charger pre: low(r) { plug(r) }
+            })
+            .unwrap();
+        let names: Vec<String> = m.reserves.iter().map(|i| i.to_string()).collect();
+        assert_eq!(names, ["r", "charger"]);
+        assert!(m.pre.is_some());
+        let none = method.parse2(quote!(m(r: Robot) for go(r) { })).unwrap();
+        assert!(none.reserves.is_empty());
     }
 
     #[test]
