@@ -23,6 +23,7 @@ pub mod acting;
 pub mod plan;
 pub mod wire;
 
+pub use acting::bits::Bits;
 pub use acting::domain::{
     Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, RangeError, Step,
 };

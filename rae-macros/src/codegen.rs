@@ -23,6 +23,7 @@ mod types;
 mod warnings;
 
 pub use domain::{generate, Commands};
+pub use methods::frame_warnings;
 pub use state::size_warnings;
 pub use warnings::warnings;
 

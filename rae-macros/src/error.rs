@@ -18,6 +18,7 @@ pub struct Warning {
 /// Every warning's item name: what `#[allow(..)]` on a declaration may name (see `allow`).
 pub const WARNINGS: &[&str] = &[
     "event_the_wire_refuses",
+    "frame_that_is_large",
     "goal_that_nothing_can_make_hold",
     "method_copies_another",
     "method_that_does_nothing",

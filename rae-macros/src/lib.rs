@@ -68,6 +68,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     warnings.extend(lower::degenerate(&model, &lowered));
     warnings.extend(lower::contradictions(&model));
     warnings.extend(codegen::size_warnings(&model));
+    warnings.extend(codegen::frame_warnings(&model, &lowered));
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }

@@ -5,7 +5,7 @@ mod d {
     state! {
         /// Up to 2,048 places a problem has.
         type Place = ..=2048;
-        /// Whether a road links `a` to `b`: 2,048 × 2,048 bytes, 4 MiB.
+        /// Whether a road links `a` to `b`: 2,048 × 2,048 bits, 512 KiB.
         link(a: Place, b: Place) -> bool = false;
     }
     action! {

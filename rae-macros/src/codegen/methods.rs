@@ -394,6 +394,59 @@ fn goto(n: usize) -> TokenStream {
 }
 
 /// The most branches any `concurrent!` of the method has: the length of `branch_pcs`.
+/// A frame above this many bytes is a cost the author should see: every entry of every
+/// refinement stack holds one as large as the domain's largest, an engine `Rae<D, 4, 16>` 64 of
+/// them (16 KiB at this size, past a small controller's RAM), a planner `LEN` of them.
+const LARGE_FRAME: u64 = 256;
+
+/// The bytes of method `l`'s frame as `frame_struct` lays it out: its fields, rounded up to the
+/// widest (rustc reorders them, so no padding sits between).
+fn frame_bytes(m: &crate::analyse::Model, mi: &MethodInfo, l: &Lowered) -> u64 {
+    let pc = if l.blocks.len() <= 256 { 1 } else { 2 };
+    let fields: Vec<u64> = mi
+        .params
+        .iter()
+        .map(|p| super::state::storage_bytes(m, &p.storage))
+        .chain(
+            l.locals
+                .iter()
+                .map(|x| super::state::storage_bytes(m, &x.storage)),
+        )
+        .chain(std::iter::repeat_n(pc, 1 + branch_count(l)))
+        .collect();
+    let align = fields.iter().copied().max().unwrap_or(1);
+    fields.iter().sum::<u64>().div_ceil(align) * align
+}
+
+/// A note at the method whose frame is the largest, when it is large: its size, and what the
+/// engine and the planners multiply it by, which nothing else shows.
+pub fn frame_warnings(
+    m: &crate::analyse::Model,
+    lowered: &[Lowered],
+) -> Vec<crate::error::Warning> {
+    let widest = m
+        .methods
+        .iter()
+        .zip(lowered)
+        .map(|(mi, l)| (mi, l, frame_bytes(m, mi, l)))
+        .max_by_key(|(_, _, n)| *n);
+    let Some((mi, l, n)) = widest.filter(|(_, _, n)| *n > LARGE_FRAME) else {
+        return Vec::new();
+    };
+    vec![crate::error::Warning {
+        span: mi.name.span(),
+        item: "frame_that_is_large",
+        note: format!(
+            "the frame of `{}` takes about {n} bytes ({} parameter(s), {} local(s), the program counters): every entry of every refinement stack holds a frame as large as the domain's largest, so an engine `Rae<D, 4, 16>` holds 64 of them ({} bytes) and a planner `Serpe<D, DEPTH, LEN>` `LEN` of them ({} bytes at `LEN` = 256); move part of the body into a subtask (a method of its own, with its own frame) or declare fewer locals",
+            mi.name,
+            mi.params.len(),
+            l.locals.len(),
+            n * 64,
+            n * 256
+        ),
+    }]
+}
+
 fn branch_count(l: &Lowered) -> usize {
     l.blocks
         .iter()

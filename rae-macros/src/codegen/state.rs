@@ -21,9 +21,21 @@ impl Gen<'_> {
             let store = self.storage(&v.storage);
             let n = self.size(&v.params);
             let nl = Literal::usize_unsuffixed(n);
-            fields.push(quote!(#name: [#store; #nl]));
             let d = self.const_stored(v.default, &v.storage);
-            defaults.push(quote!(#name: [#d; #nl]));
+            let bits = packed_bytes(self.m, v);
+            if let Some(bytes) = bits {
+                let bl = Literal::u64_unsuffixed(bytes);
+                fields.push(quote!(#name: __rae_core::Bits<#bl>));
+                defaults.push(quote!(#name: __rae_core::Bits::filled(#d)));
+            } else {
+                fields.push(quote!(#name: [#store; #nl]));
+                defaults.push(quote!(#name: [#d; #nl]));
+            }
+            let read = if bits.is_some() {
+                quote!(self.#name.get(i))
+            } else {
+                quote!(self.#name.get(i).copied())
+            };
             let index = format_ident!("{}_index", name);
             let index_fn = self.index_fn(&index, &v.params);
             let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
@@ -31,7 +43,7 @@ impl Gen<'_> {
             getters.push(quote_spanned! {name.span()=>
                 #(#docs)*
                 pub fn #name(&self, #(#pnames: Obj),*) -> ::core::option::Option<#store> {
-                    Self::#index(#(#pnames),*).and_then(|i| self.#name.get(i).copied())
+                    Self::#index(#(#pnames),*).and_then(|i| #read)
                 }
                 #index_fn
             });
@@ -216,7 +228,22 @@ impl Gen<'_> {
         } else {
             quote!()
         };
-        let store = if swap {
+        let bits = packed_bytes(self.m, v).is_some();
+        let store = if bits && swap {
+            quote! {
+                match __rae_s.#name.replace(__rae_i, value) {
+                    ::core::option::Option::Some(__rae_old) => {
+                        ::core::result::Result::Ok(Fact::#variant { #(#pnames,)* value: __rae_old })
+                    }
+                    ::core::option::Option::None => ::core::result::Result::Ok(*__rae_fact),
+                }
+            }
+        } else if bits {
+            quote! {
+                __rae_s.#name.replace(__rae_i, value);
+                ::core::result::Result::Ok(())
+            }
+        } else if swap {
             quote! {
                 match __rae_s.#name.get_mut(__rae_i) {
                     ::core::option::Option::Some(__rae_slot) => {
@@ -320,6 +347,14 @@ impl Gen<'_> {
             }
         };
         let whole = quote!(self.#name = source.#name;);
+        // A relation stored as bits copies its cells by range.
+        let copy = |len: TokenStream, at: TokenStream| {
+            if packed_bytes(self.m, v).is_some() {
+                quote!(self.#name.copy_range(&source.#name, #at, #len);)
+            } else {
+                copy(len, at)
+            }
+        };
         match dims.as_slice() {
             [first, rest @ ..] if first.capacity && rest.iter().all(|t| !t.capacity) => {
                 let n = extent(first);
@@ -486,10 +521,31 @@ impl Gen<'_> {
                 return ::core::result::Result::Err(BuildError::Twice { rigid: #what, first: __rae_first, again: __rae_k });
             }
         };
+        let bits = packed_bytes(self.m, v).is_some();
+        let held = if bits {
+            quote!(__rae_s.#name.get(__rae_i) == ::core::option::Option::Some(true))
+        } else {
+            quote!(*slot)
+        };
         let (before, taken) = if relation {
-            (quote!(), quote!(if *slot { #earlier }))
+            (quote!(), quote!(if #held { #earlier }))
         } else {
             (earlier, quote!())
+        };
+        let store = if bits {
+            quote! {
+                if let ::core::option::Option::Some(__rae_i) = State::#index(#(#pnames),*) {
+                    #taken
+                    __rae_s.#name.replace(__rae_i, #stored);
+                }
+            }
+        } else {
+            quote! {
+                if let ::core::option::Option::Some(slot) = State::#index(#(#pnames),*).and_then(|i| __rae_s.#name.get_mut(i)) {
+                    #taken
+                    *slot = #stored;
+                }
+            }
         };
         let arm = quote! {
             Given::#variant { #(#pnames,)* #bind } => {
@@ -500,10 +556,7 @@ impl Gen<'_> {
                 if !(#test #live) {
                     return ::core::result::Result::Err(BuildError::Value { rigid: #what, value: #as_int });
                 }
-                if let ::core::option::Option::Some(slot) = State::#index(#(#pnames),*).and_then(|i| __rae_s.#name.get_mut(i)) {
-                    #taken
-                    *slot = #stored;
-                }
+                #store
             }
         };
         (variant_item, arm)
@@ -652,10 +705,7 @@ pub(super) fn state_budget(m: &Model, budget: &Budget) -> Option<syn::ItemConst>
     let span = m
         .vars
         .iter()
-        .max_by_key(|v| {
-            let cells: u64 = v.params.iter().map(|p| param_size(m, &p.ty)).product();
-            cells * storage_bytes(m, &v.storage)
-        })
+        .max_by_key(|v| var_bytes(m, v))
         .map_or(limit.span, |v| v.name.span());
     let n = Literal::u64_unsuffixed(limit.value);
     let text = format!(
@@ -678,10 +728,7 @@ pub fn size_warnings(m: &Model) -> Vec<crate::error::Warning> {
     let sizes: Vec<(u64, u64)> = m
         .vars
         .iter()
-        .map(|v| {
-            let cells: u64 = v.params.iter().map(|p| param_size(m, &p.ty)).product();
-            (cells, cells.saturating_mul(storage_bytes(m, &v.storage)))
-        })
+        .map(|v| (cells(m, v), var_bytes(m, v)))
         .collect();
     let total: u64 = sizes
         .iter()
@@ -692,6 +739,11 @@ pub fn size_warnings(m: &Model) -> Vec<crate::error::Warning> {
         return Vec::new();
     };
     let v = &m.vars[k];
+    let each = if packed_bytes(m, v).is_some() {
+        "1 bit".to_string()
+    } else {
+        format!("{} byte(s)", storage_bytes(m, &v.storage))
+    };
     let shape: Vec<String> = v
         .params
         .iter()
@@ -701,10 +753,9 @@ pub fn size_warnings(m: &Model) -> Vec<crate::error::Warning> {
         span: v.name.span(),
         item: "state_that_is_large",
         note: format!(
-            "the state takes about {total} bytes, `{}` alone {bytes} ({} = {cells} cells of {} byte(s)): an engine or planner built at run time holds it on the stack (a test thread has 2 MiB, the main thread 8 MiB) and a microcontroller cannot hold it; build the engine in a `static` (`Rae::new` is `const`), shrink the parameters' types, or set `max_state_bytes` in the attribute to make the size a checked budget",
+            "the state takes about {total} bytes, `{}` alone {bytes} ({} = {cells} cells of {each}): an engine or planner built at run time holds it on the stack (a test thread has 2 MiB, the main thread 8 MiB) and a microcontroller cannot hold it; build the engine in a `static` (`Rae::new` is `const`), shrink the parameters' types, or set `max_state_bytes` in the attribute to make the size a checked budget",
             v.name,
             shape.join(" × "),
-            storage_bytes(m, &v.storage)
         ),
     }]
 }
@@ -721,7 +772,33 @@ fn param_size(m: &Model, ty: &Ty) -> u64 {
     }
 }
 
-fn storage_bytes(m: &Model, s: &Storage) -> u64 {
+/// A `bool` variable of more cells than this is stored as bits ([`rae_core::Bits`]): below it,
+/// a byte per cell saves code (a read is one load, which a controller's flash pays for at every
+/// read) where bits would save at most 56 bytes.
+const PACKED_ABOVE: u64 = 64;
+
+/// How many cells variable `v` has: the product of its parameters' sizes.
+fn cells(m: &Model, v: &crate::analyse::Var) -> u64 {
+    v.params
+        .iter()
+        .map(|p| param_size(m, &p.ty))
+        .fold(1, u64::saturating_mul)
+}
+
+/// The bytes of `v`'s [`rae_core::Bits`] when it is stored as bits: a `bool` of more than
+/// [`PACKED_ABOVE`] cells.
+pub(super) fn packed_bytes(m: &Model, v: &crate::analyse::Var) -> Option<u64> {
+    let n = cells(m, v);
+    (matches!(v.storage, Storage::Bool) && n > PACKED_ABOVE).then(|| n.div_ceil(8))
+}
+
+/// The bytes variable `v` takes in the state, as laid out.
+fn var_bytes(m: &Model, v: &crate::analyse::Var) -> u64 {
+    packed_bytes(m, v).unwrap_or_else(|| cells(m, v).saturating_mul(storage_bytes(m, &v.storage)))
+}
+
+/// The bytes one stored value takes.
+pub(super) fn storage_bytes(m: &Model, s: &Storage) -> u64 {
     match s {
         Storage::Bool => 1,
         Storage::Int(i) => i.bytes() as u64,

@@ -1,12 +1,13 @@
-//! A state of 64 KiB, a quarter of the size that is noted, compiles without a word.
+//! A state just below the size that is noted (256 KiB) compiles without a word: a relation of
+//! 1,448 × 1,448 cells, stored as bits.
 #![deny(warnings)]
 
 #[rae_macros::domain]
 mod d {
     state! {
-        /// Up to 256 places a problem has.
-        type Place = ..=256;
-        /// Whether a road links `a` to `b`: 256 × 256 bytes, 64 KiB: below the note.
+        /// Up to 1,448 places a problem has.
+        type Place = ..=1448;
+        /// Whether a road links `a` to `b`: 1,448 × 1,448 bits, 262,088 bytes: below the note.
         link(a: Place, b: Place) -> bool = false;
     }
     action! {
@@ -25,4 +26,6 @@ mod d {
     }
 }
 
-fn main() {}
+fn main() {
+    assert_eq!(std::mem::size_of::<d::State>(), 1448 * 1448 / 8 + 2);
+}
