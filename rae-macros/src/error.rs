@@ -21,6 +21,7 @@ pub const WARNINGS: &[&str] = &[
     "frame_that_is_large",
     "goal_that_nothing_can_make_hold",
     "method_copies_another",
+    "method_that_needs_its_goal",
     "method_that_does_nothing",
     "new_symbol_near_a_known_one",
     "no_method_refines_this",

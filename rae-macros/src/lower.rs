@@ -23,6 +23,7 @@ mod local_ty;
 mod narrow;
 mod operators;
 mod spin;
+mod truth;
 mod writers;
 
 pub use contradictions::contradictions;

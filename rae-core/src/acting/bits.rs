@@ -42,7 +42,7 @@ impl<const BYTES: usize> Bits<BYTES> {
         let end = at.saturating_add(len).min(BYTES * 8);
         let mut i = at;
         while i < end {
-            if i % 8 == 0 && end - i >= 8 {
+            if i.is_multiple_of(8) && end - i >= 8 {
                 let (from, to) = (i / 8, end / 8);
                 if let (Some(d), Some(s)) = (self.0.get_mut(from..to), source.0.get(from..to)) {
                     d.copy_from_slice(s);

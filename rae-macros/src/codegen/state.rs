@@ -19,23 +19,9 @@ impl Gen<'_> {
         for v in &self.m.vars {
             let name = &v.name;
             let store = self.storage(&v.storage);
-            let n = self.size(&v.params);
-            let nl = Literal::usize_unsuffixed(n);
-            let d = self.const_stored(v.default, &v.storage);
-            let bits = packed_bytes(self.m, v);
-            if let Some(bytes) = bits {
-                let bl = Literal::u64_unsuffixed(bytes);
-                fields.push(quote!(#name: __rae_core::Bits<#bl>));
-                defaults.push(quote!(#name: __rae_core::Bits::filled(#d)));
-            } else {
-                fields.push(quote!(#name: [#store; #nl]));
-                defaults.push(quote!(#name: [#d; #nl]));
-            }
-            let read = if bits.is_some() {
-                quote!(self.#name.get(i))
-            } else {
-                quote!(self.#name.get(i).copied())
-            };
+            let (field, default, read) = self.var_field(v);
+            fields.push(field);
+            defaults.push(default);
             let index = format_ident!("{}_index", name);
             let index_fn = self.index_fn(&index, &v.params);
             let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
@@ -113,6 +99,30 @@ impl Gen<'_> {
             }
             #(#rigids)*
         })
+    }
+
+    /// Variable `v`'s field of the state, its initial value, and its getter's read of cell `i`:
+    /// an array of its values, or [`rae_core::Bits`] for a large `bool` relation.
+    fn var_field(&self, v: &crate::analyse::Var) -> (TokenStream, TokenStream, TokenStream) {
+        let name = &v.name;
+        let store = self.storage(&v.storage);
+        let nl = Literal::usize_unsuffixed(self.size(&v.params));
+        let d = self.const_stored(v.default, &v.storage);
+        match packed_bytes(self.m, v) {
+            Some(bytes) => {
+                let bl = Literal::u64_unsuffixed(bytes);
+                (
+                    quote!(#name: __rae_core::Bits<#bl>),
+                    quote!(#name: __rae_core::Bits::filled(#d)),
+                    quote!(self.#name.get(i)),
+                )
+            }
+            None => (
+                quote!(#name: [#store; #nl]),
+                quote!(#name: [#d; #nl]),
+                quote!(self.#name.get(i).copied()),
+            ),
+        }
     }
 
     /// `Fact`'s variant for variable `v` (documented), and its `Display` arm.
@@ -510,8 +520,7 @@ impl Gen<'_> {
             Storage::Int(i) => quote!(#value as #i),
             _ => value.clone(),
         };
-        // An entry given before with the same arguments (for a relation, only looked for
-        // when the tuple already holds, so a list without repeats is read once).
+        // An entry given before with the same arguments.
         let hnames: Vec<Ident> = pnames
             .iter()
             .map(|p| format_ident!("__rae_h_{}", p))
@@ -521,6 +530,35 @@ impl Gen<'_> {
                 return ::core::result::Result::Err(BuildError::Twice { rigid: #what, first: __rae_first, again: __rae_k });
             }
         };
+        let (before, store) = self.given_store(v, &index, &stored, earlier, relation);
+        let arm = quote! {
+            Given::#variant { #(#pnames,)* #bind } => {
+                #before
+                #(if !(#ptypes::live(&__rae_s, #pnames)) {
+                    return ::core::result::Result::Err(BuildError::Object { rigid: #what, object: #pnames });
+                })*
+                if !(#test #live) {
+                    return ::core::result::Result::Err(BuildError::Value { rigid: #what, value: #as_int });
+                }
+                #store
+            }
+        };
+        (variant_item, arm)
+    }
+
+    /// `build`'s store of an entry of `v` whose value is `stored`, after the test `earlier` for
+    /// an entry given before (for a relation, only looked for when the tuple already holds, so
+    /// a list without repeats is read once): (what goes before the checks, the store).
+    fn given_store(
+        &self,
+        v: &crate::analyse::Var,
+        index: &Ident,
+        stored: &TokenStream,
+        earlier: TokenStream,
+        relation: bool,
+    ) -> (TokenStream, TokenStream) {
+        let name = &v.name;
+        let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
         let bits = packed_bytes(self.m, v).is_some();
         let held = if bits {
             quote!(__rae_s.#name.get(__rae_i) == ::core::option::Option::Some(true))
@@ -547,19 +585,7 @@ impl Gen<'_> {
                 }
             }
         };
-        let arm = quote! {
-            Given::#variant { #(#pnames,)* #bind } => {
-                #before
-                #(if !(#ptypes::live(&__rae_s, #pnames)) {
-                    return ::core::result::Result::Err(BuildError::Object { rigid: #what, object: #pnames });
-                })*
-                if !(#test #live) {
-                    return ::core::result::Result::Err(BuildError::Value { rigid: #what, value: #as_int });
-                }
-                #store
-            }
-        };
-        (variant_item, arm)
+        (before, store)
     }
 }
 

@@ -10,7 +10,15 @@ impl Lower<'_> {
     /// A test (`what`: "`pre:` test", "test", ...) checked as `bool_expr` does; one that reads
     /// no state, local or parameter has a value fixed when the domain is compiled.
     pub(super) fn test(&mut self, e: &Expr, what: &str) -> R<TExpr> {
+        let before = self.warnings.len();
         let t = self.bool_expr(e)?;
+        // A part that a test before it settled is reported there already.
+        if self.warnings.len() == before && !writers::Reads::of(self.m, &t).nothing() {
+            let params: Vec<String> = self.params.iter().map(|p| p.name.to_string()).collect();
+            let locals: Vec<String> = self.locals.iter().map(|x| x.name.to_string()).collect();
+            let fixed = truth::warning(self.m, &params, &locals, &t, e.span(), what);
+            self.warnings.extend(fixed);
+        }
         if writers::Reads::of(self.m, &t).nothing() {
             let text = spin::text(quote::quote!(#e));
             let fixed = value(&t);
@@ -276,10 +284,10 @@ mod tests {
         let out = report(quote! {
             task! { go(r: Robot); }
             method! { m(r: Robot) for go(r) pre: !(true && false) {
-                if 1 < 2 || loc(r) == l1 { move_to(r, l2) }
+                if 1 < 2 && loc(r) == l1 { move_to(r, l2) }
             } }
         });
-        // `pre:` reads nothing; the `if` reads `loc`.
+        // `pre:` reads nothing; the `if` reads `loc`, and its value depends on it.
         assert_eq!(out, ["test_whose_value_is_fixed"]);
         let e = |tokens| {
             let tokens: proc_macro2::TokenStream = tokens;

@@ -121,6 +121,18 @@ pub fn fixed_tests(m: &Model, lowered: &[Lowered], goals: &[Option<TExpr>]) -> V
             continue;
         }
         let reads = Reads::of(m, cond);
+        if let (Some(written), false) = (&task.pre, reads.nothing()) {
+            let params: Vec<String> = task.params.iter().map(|p| p.name.to_string()).collect();
+            let span = written.span();
+            out.extend(super::truth::warning(
+                m,
+                &params,
+                &[],
+                cond,
+                span,
+                "goal condition",
+            ));
+        }
         if reads.fixed_only() {
             out.push(Warning {
                 span: task.name.span(),
@@ -133,6 +145,7 @@ pub fn fixed_tests(m: &Model, lowered: &[Lowered], goals: &[Option<TExpr>]) -> V
             });
             continue;
         }
+        out.extend(methods_that_need_their_goal(m, lowered, t, cond));
         if !m.methods.iter().any(|mi| mi.target == t) {
             out.push(Warning {
                 span: task.name.span(),
@@ -145,6 +158,53 @@ pub fn fixed_tests(m: &Model, lowered: &[Lowered], goals: &[Option<TExpr>]) -> V
         }
     }
     out
+}
+
+/// Warnings for the methods of goal `t` (condition `cond`) whose `pre:` implies the goal: RAE
+/// and SeRPE refine a goal only when it does not hold, so such a method is never chosen.
+fn methods_that_need_their_goal(
+    m: &Model,
+    lowered: &[Lowered],
+    t: usize,
+    cond: &TExpr,
+) -> Vec<Warning> {
+    let goal = &m.tasks[t];
+    let serving: Vec<usize> = (0..m.methods.len().min(lowered.len()))
+        .filter(|k| m.methods[*k].target == t)
+        .collect();
+    let needing: Vec<usize> = serving
+        .iter()
+        .copied()
+        .filter(|k| {
+            let mi = &m.methods[*k];
+            let as_method = super::truth::rename_params(cond, &mi.bound);
+            lowered[*k]
+                .pre
+                .as_ref()
+                .is_some_and(|pre| super::truth::implies(m, pre, &as_method))
+        })
+        .collect();
+    let all = needing.len() == serving.len();
+    needing
+        .iter()
+        .filter_map(|k| {
+            let mi = &m.methods[*k];
+            let pre = mi.pre.as_ref()?;
+            let tail = if all {
+                format!(", and no method of `{}` can make it hold", goal.name)
+            } else {
+                String::new()
+            };
+            Some(Warning {
+                span: pre.span(),
+                item: "method_that_needs_its_goal",
+                note: format!(
+                    "method `{}` serves goal `{}`, but its `pre:` holds only where the goal already holds; `achieve` refines a goal only while it does not hold, so the method is never chosen{tail}; test in `pre:` what the method needs to start, not the goal it reaches",
+                    mi.name, goal.name
+                ),
+            })
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -223,6 +283,63 @@ mod tests {
             ["goal_that_nothing_can_make_hold"],
             "only `linked` reads rigids alone"
         );
+    }
+
+    /// The warnings about goal `there` whose methods have the tests `pres`.
+    fn needing(pres: &[proc_macro2::TokenStream]) -> Vec<String> {
+        let methods = pres.iter().enumerate().map(|(k, pre)| {
+            let name = quote::format_ident!("m{k}");
+            quote!(#name(r: Robot, l: Location) for there(r, l) pre: #pre { go(r) })
+        });
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1 };
+                type Location = { l1, l2, l3 };
+                loc(r: Robot) -> Location = l1;
+                ready(r: Robot) -> bool = false;
+            }
+            task! { go(r: Robot); }
+            goal! { there(r: Robot, l: Location) = loc(r) == l && ready(r); }
+            method! { #(#methods)* }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        assert!(errors.is_empty(), "{errors:?}");
+        fixed_tests(&m, &lowered, &goals)
+            .into_iter()
+            .map(|w| w.note)
+            .collect()
+    }
+
+    #[test]
+    fn a_goal_method_whose_pre_implies_the_goal_is_reported() {
+        let out = needing(&[quote!(ready(r) && loc(r) == l)]);
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].starts_with("method `m0` serves goal `there`, but its `pre:` holds only where"),
+            "{}",
+            out[0]
+        );
+        assert!(out[0].contains("no method of `there` can make it hold"));
+        // One of two: the other can make it hold.
+        let out = needing(&[quote!(loc(r) == l && ready(r)), quote!(!ready(r))]);
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(!out[0].contains("no method of"), "{}", out[0]);
+        // Near misses: a part of the goal, its negation, another place.
+        let out = needing(&[
+            quote!(loc(r) == l),
+            quote!(!(loc(r) == l && ready(r))),
+            quote!(ready(r) && loc(r) == l1),
+            quote!(ready(r) && loc(r) != l),
+        ]);
+        assert!(out.is_empty(), "{out:?}");
     }
 
     #[test]
