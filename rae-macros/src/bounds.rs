@@ -122,6 +122,8 @@ pub struct Bounds {
     pub method_instances: Vec<u64>,
     /// The longest chain of tasks the methods nest without repeating one.
     pub min_depth: usize,
+    /// The most branches one `concurrent!` opens.
+    pub max_branches: usize,
     /// Most operations one precondition or `stop:` test runs, over all methods.
     pub test_ops: u64,
 }
@@ -181,6 +183,15 @@ pub fn bounds(m: &Model, lowered: &[Lowered]) -> Bounds {
     }
     Bounds {
         min_depth: crate::lower::min_depth(m, lowered),
+        max_branches: lowered
+            .iter()
+            .flat_map(|l| &l.blocks)
+            .filter_map(|b| match &b.term {
+                crate::lower::Term::Concurrent { branches, .. } => Some(branches.len()),
+                _ => None,
+            })
+            .max()
+            .unwrap_or(0),
         test_ops: lowered
             .iter()
             .flat_map(|l| l.pre.iter().chain(&l.stop))

@@ -159,6 +159,15 @@ pub trait Domain: Sized + 'static {
     /// [`Domain::MIN_DEPTH`]; the macro writes the domain's name and the value needed.
     const DEPTH_TOO_SMALL: &'static str =
         "DEPTH is below the domain's task hierarchy (Domain::MIN_DEPTH)";
+    /// The most branches one `concurrent!` of the domain opens (0 without one): a [`Rae`]
+    /// splits a stack only with `STACKS >= MAX_BRANCHES + 1` (the body's stack and one per
+    /// branch), IRT only with `THREADS >= MAX_BRANCHES + 1`. Not checked when an engine is
+    /// built, since an engine too small on purpose tests the refusal at run time
+    /// (`Capacity::Stacks`, `Bound::Threads`); where an engine is declared, assert it:
+    /// `const _: () = assert!(4 > <MyDomain as Domain>::MAX_BRANCHES);` for `STACKS` = 4.
+    ///
+    /// [`Rae`]: crate::Rae
+    const MAX_BRANCHES: usize = 0;
     /// The most effects one command's descriptive model has.
     const MAX_EFFECTS: usize;
     /// The most basic operations (reads, tests, arithmetic, constants, one per jump or step)

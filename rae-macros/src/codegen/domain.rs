@@ -283,7 +283,7 @@ fn domain_impl(
     name: &str,
     hash: u32,
 ) -> syn::ItemImpl {
-    let min_depth = figures.min_depth;
+    let (min_depth, max_branches) = (figures.min_depth, figures.max_branches);
     let depth_too_small = format!(
         "DEPTH is below MIN_DEPTH = {min_depth} of domain `{name}`, the longest chain of tasks its methods nest: give the engine or planner a DEPTH of {min_depth} or more"
     );
@@ -315,6 +315,7 @@ fn domain_impl(
             const HASH: u32 = #hash;
             const MIN_DEPTH: usize = #min_depth;
             const DEPTH_TOO_SMALL: &'static str = #depth_too_small;
+            const MAX_BRANCHES: usize = #max_branches;
             const MAX_EFFECTS: usize = #max_effects;
             const MAX_RESUME_OPS: u32 = #max_resume_ops;
             const MAX_INSTANCES: u32 = #max_instances;
