@@ -23,12 +23,20 @@ mod d {
         /// Get `r` to `l`.
         go(r: Robot, l: Location);
     }
+    goal! {
+        /// Robot `r` is at `l`.
+        at(r: Robot, l: Location) = loc(r) == l;
+    }
     method! {
         /// Move, always for now.
         #[allow(test_whose_value_is_fixed)]
         m_go(r: Robot, l: Location) for go(r, l) {
             if !false { move_to(r, l) }
+            if loc(r) != l1 || loc(r) != l2 { move_to(r, l) }
         }
+        /// A placeholder for the goal, kept while its real method is written.
+        #[allow(method_that_needs_its_goal)]
+        m_at(r: Robot, l: Location) for at(r, l) pre: loc(r) == l { move_to(r, l) }
     }
 }
 
