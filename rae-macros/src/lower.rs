@@ -31,6 +31,7 @@ pub use dead::{dead, Warning};
 pub use degenerate::degenerate;
 pub use function::check_function;
 pub use ir::*;
+pub use truth::fixed_models;
 pub use writers::fixed_tests;
 
 #[derive(Clone)]

@@ -418,6 +418,8 @@ pub(super) fn warning(
         ("goal condition", false) => "no method can make it hold, so `achieve` always fails",
         ("`wait_until` test", true) => "it never waits",
         ("`wait_until` test", false) => "it waits for ever",
+        ("model's `pre:` test", true) => "the model applies in every state",
+        ("model's `pre:` test", false) => "the model never applies, so no plan can use the command",
         ("`stop:` test", true) => "it stops the method at once",
         ("`stop:` test", false) => "it never stops the method",
         (_, true) => "what it guards always runs",
@@ -428,6 +430,23 @@ pub(super) fn warning(
         item: "test_whose_value_is_fixed",
         note: format!("{whole} is always {v}, {whatever}: {consequence}; test what was meant"),
     })
+}
+
+/// Warnings for commands' model preconditions whose value is fixed (a method's tests are
+/// checked as they are lowered; a model's are lowered apart).
+pub fn fixed_models(m: &Model, models: &[Option<LoweredModel>]) -> Vec<Warning> {
+    m.commands
+        .iter()
+        .zip(models)
+        .filter_map(|(cmd, model)| {
+            let (pre, written) = (model.as_ref()?.pre.as_ref()?, cmd.pre.as_ref()?);
+            if super::writers::Reads::of(m, pre).nothing() {
+                return None;
+            }
+            let params: Vec<String> = cmd.params.iter().map(|p| p.name.to_string()).collect();
+            warning(m, &params, &[], pre, written.span(), "model's `pre:` test")
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -19,6 +19,8 @@ mod d {
     action! {
         /// Move `r` to `l`.
         move_to(r: Robot, l: Location);
+        /// Charge `r`, where it is not charged or at the charger in `l1`.
+        charge(r: Robot) pre: !charged(r) || loc(r) == l1 eff { charged(r) = true; }
     }
     task! {
         /// Get `r` to `l`.
@@ -35,6 +37,7 @@ mod d {
         {
             if charged(r) || charged(r2) { move_to(r, l) }
             wait_until(charged(r) || loc(r) == l);
+            charge(r);
             move_to(r, l)
         }
         /// At `l`, not yet charged: the goal does not hold, the method can make it.
