@@ -68,9 +68,11 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         .collect();
     let mut warnings = lower::dead(&model, &lowered, &mut errors);
     warnings.extend(lower::fixed_tests(&model, &lowered, &goals));
+    warnings.extend(lower::fixed_models(&model, &models));
     warnings.extend(lower::degenerate(&model, &lowered));
     warnings.extend(lower::contradictions(&model));
     warnings.extend(codegen::size_warnings(&model));
+    warnings.extend(codegen::frame_warnings(&model, &lowered));
     if !errors.is_empty() {
         return combine(errors).to_compile_error().into();
     }

@@ -23,6 +23,7 @@ mod local_ty;
 mod narrow;
 mod operators;
 mod spin;
+mod truth;
 mod writers;
 
 pub use contradictions::contradictions;
@@ -30,6 +31,7 @@ pub use dead::{dead, Warning};
 pub use degenerate::degenerate;
 pub use function::check_function;
 pub use ir::*;
+pub use truth::fixed_models;
 pub use writers::fixed_tests;
 
 #[derive(Clone)]
