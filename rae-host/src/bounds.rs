@@ -1,6 +1,6 @@
 //! A domain's work and memory figures, as its generated constants and `size_of` give them, and
 //! the engine's worst case computed from them (`rae_core::acting::engine::bounds`): [`row`] for
-//! any domain, [`table`] to print rows. `rae-host bounds` prints the project's domains.
+//! any domain, [`table`] to print rows. `lab bounds` prints the project's domains.
 
 use rae_core::{Domain, Rae};
 use std::fmt::Write as _;

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 /// Acts in the chapter's domains against their simulators and shows what the engine did: its
 /// log, refinement trees and metrics. With no command, runs the main job: the fetch scenarios,
-/// then the docks, then the doors.
+/// then the docks, then the doors. The project's own measurements (its firmware under QEMU,
+/// the figure tables) are the lab's: `cargo run -p lab -- --help`.
 #[derive(Debug, Parser)]
 #[command(
     name = "rae-host",
@@ -48,39 +49,6 @@ pub enum Command {
         /// Where to draw the runs.
         #[command(flatten)]
         pictures: Pictures,
-    },
-    /// Build the firmware, boot it under QEMU and play the fetch scenarios for it over its
-    /// UART; fails when the wire differs from the in-process run.
-    Qemu {
-        /// The scenarios to play (all by default).
-        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
-        scenarios: Vec<String>,
-        /// Drop and flip each byte between the host and QEMU with this probability (such as
-        /// 0.01), play each scenario `--runs` times, and print a verdict per run and a last
-        /// line `firmware faults: runs N, same S, reported R, silent-wrong W, hangs H`.
-        #[arg(long, value_name = "P")]
-        faults: Option<f64>,
-        /// Reset the board through QEMU's monitor at a random (seeded) tick of each run, play
-        /// each scenario `--runs` times on `--board`, and print a verdict per run and a last
-        /// line `firmware resets: runs N, same S, reported R, silent-wrong W, lost L, doubled D,
-        /// hangs H`.
-        #[arg(long, conflicts_with_all = ["faults", "live"])]
-        resets: bool,
-        /// Runs per scenario with `--faults` or `--resets`, each with its own seed.
-        #[arg(long, default_value_t = 2)]
-        runs: u32,
-        /// The board to boot: `microbit` (Cortex-M0) plays the fetch scenarios and, when none
-        /// is named, the door scenarios too; `--faults` runs on mps2-an386 only.
-        #[arg(long, default_value = "mps2-an386", value_parser = board_names())]
-        board: String,
-        /// Boot the image built with the firmware's `live` feature, and draw the engine's
-        /// refinement trees in the terminal as its trace events arrive (mps2-an386 only).
-        #[arg(long, conflicts_with = "faults")]
-        live: bool,
-        /// With `--live`: write the trees rebuilt from the firmware's events as an HTML page,
-        /// a run per scenario, when the scenarios are played.
-        #[arg(long, value_name = "PATH", requires = "live")]
-        html: Option<PathBuf>,
     },
     /// Play a fetch scenario as the platform of an engine reached over a serial device, TCP
     /// (such as the firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`)
@@ -136,34 +104,6 @@ pub enum Command {
     /// outcome, statuses crossed between stacks, hangs, lost outcomes, leaked commands).
     /// Exits 1 on any.
     Hostile(Hostile),
-    /// Per domain: the work per resume, per Instances call and per Progress and step, and the
-    /// bytes of its state, frames, engine and planners.
-    Bounds,
-    /// The authors' metrics (success ratio, retry ratio, efficiency) and the time per decision
-    /// of first-applicable, SeRPE lookahead and UPOM on seeded random problems; with
-    /// `--authors`, of plain RAE and UPOM (their semantics) on their chargeable-robot problems.
-    Upom {
-        /// Problems per domain.
-        #[arg(long, default_value_t = 50)]
-        problems: u32,
-        /// The seed of the problems, the worlds and UPOM.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// The authors' chargeable-robot problems as they are (`domains::cr`).
-        #[arg(long)]
-        authors: bool,
-        /// With `--authors`: seeds (runs) per problem and chooser.
-        #[arg(long, default_value_t = 50)]
-        seeds: u32,
-        /// With `--authors`: their problems by number (3,35,50,100,110,120 by default;
-        /// `all` for their 123).
-        #[arg(long, value_delimiter = ',')]
-        only: Vec<String>,
-    },
-    /// The engine's and the planner's memory figures.
-    Sizes,
-    /// The bytes each kind of message takes on the wire.
-    WireSizes,
     /// Name the fetch scenarios.
     List,
 }
@@ -211,17 +151,13 @@ pub struct Hostile {
     pub inputs: u32,
 }
 
-/// The fetch scenarios' names, so a typo is answered with the nearest one.
-fn board_names() -> PossibleValuesParser {
-    PossibleValuesParser::new(rae_host::board::Board::ALL.map(|b| b.name()))
-}
-
 /// The fetch and the door scenarios' names.
 fn all_scenario_names() -> PossibleValuesParser {
     let fetch = domains::fetch::sim::SCENARIOS.iter().map(|s| s.name);
     PossibleValuesParser::new(fetch.chain(domains::door::sim::SCENARIOS.iter().map(|s| s.name)))
 }
 
+/// The fetch scenarios' names, so a typo is answered with the nearest one.
 fn scenario_names() -> PossibleValuesParser {
     PossibleValuesParser::new(domains::fetch::sim::SCENARIOS.iter().map(|s| s.name))
 }

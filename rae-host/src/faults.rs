@@ -6,7 +6,7 @@
 //! - [`channel`]: the faulty wire, seeded, over bytes (serial frames, SLCAN lines) or CAN frames.
 //! - [`harness`]: one run; both ends' messages tapped, so a message accepted by one end that
 //!   the other never sent is counted as forged.
-//! - [`stream`]: a faulty byte stream before a real engine (`qemu --faults`).
+//! - [`stream`]: a faulty byte stream before a real engine (`lab qemu faults`).
 //! - [`campaign`](mod@campaign): many runs per transport × fault × probability, on two threads, as a table.
 //! - [`explore`](mod@explore): every placement of up to K faults on each scenario's run, over
 //!   a scripted channel (`rae-host explore`).

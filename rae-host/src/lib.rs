@@ -2,8 +2,7 @@
 //! did, as a log in the slides' words ([`render::Recorder::log`]) and as refinement trees
 //! ([`render::Recorder::tree`]), and as pictures: SVG and one HTML page with a timeline
 //! ([`picture`], from a run's [`history`]); plays a scenario for an engine at the other end of a wire
-//! ([`remote`]), such as the firmware booted under QEMU ([`qemu`], and each board: [`board`]) or an
-//! engine reached over a serial device, TCP or CAN ([`connect`]); and draws a controller's trees
+//! ([`remote`]), such as an engine reached over a serial device, TCP or CAN ([`connect`]); and draws a controller's trees
 //! live from the trace events it sends ([`live`]). Two campaigns test the promises: faults on the
 //! wire ([`faults`]) and a hostile platform driving the engine in process ([`hostile`]). Any
 //! domain's work and memory figures: [`bounds`].
@@ -15,7 +14,6 @@
 //! [`live::monitor_for`]), both campaigns, and all of them as one command line for a user's
 //! domains and [`scenario::Scenario`]s: [`main`] and [`Cli`] ([`tools`]).
 
-pub mod board;
 pub mod bounds;
 pub mod connect;
 pub mod faults;
@@ -23,13 +21,15 @@ pub mod history;
 pub mod hostile;
 pub mod live;
 pub mod picture;
-pub mod qemu;
 pub mod remote;
 pub mod render;
-pub mod resets;
 pub mod run;
 pub mod scenario;
 pub mod tools;
 
-pub use tools::{main, Cli};
 pub mod upom;
+
+pub use tools::{main, Cli};
+
+// The project's own measurements (QEMU drivers of its firmware, figure tables, its campaign
+// tables) are in the `lab` crate, beside this one.

@@ -472,7 +472,7 @@ impl<D: WireDomain> LiveView<D> {
     }
 
     /// The view as it stands as one run of a page titled `title`, with its gaps marked (a
-    /// page of several runs, such as `rae-host qemu --live --html`'s, one per scenario).
+    /// page of several runs, such as `lab qemu live --html`'s, one per scenario).
     pub fn run(&self, title: &str) -> Run {
         let c = self.counts;
         let recorder = self.recorder();
@@ -551,74 +551,4 @@ impl<W: Write, D: WireDomain> Carry for Watch<'_, W, D> {
         watched.counts = view.counts();
         Ok((watched, view))
     }
-}
-
-/// A wire that keeps the size of every message sent, and of its serial frame.
-#[derive(Default)]
-struct Sizes {
-    sent: Vec<(usize, usize)>,
-}
-
-impl Transport for Sizes {
-    const MAX_MESSAGE: usize = rae_core::wire::link::MAX_MESSAGE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
-        let mut frame = [0u8; 64];
-        let framed = rae_core::wire::frame::encode(message, &mut frame).unwrap_or(0);
-        self.sent.push((message.len(), framed));
-        Ok(())
-    }
-
-    fn receive(&mut self) -> Option<Result<&[u8], rae_core::wire::Dropped>> {
-        None
-    }
-}
-
-/// The bytes of the live trace per event over every fetch scenario, run in process with an
-/// unlimited budget: per scenario the events, their mean and largest message and serial frame.
-pub fn wire_sizes() -> String {
-    use domains::fetch::sim::{FetchWorld, SCENARIOS};
-    use rae_core::acting::sim::Sim;
-    use rae_core::wire::live::{Budget, LiveTrace};
-    use std::fmt::Write as _;
-    let mut out = format!(
-        "{:<16} {:>6} {:>13} {:>11} {:>12} {:>10}\n",
-        "live trace", "events", "mean message", "largest", "mean frame", "largest"
-    );
-    let mut all = Vec::new();
-    for s in SCENARIOS {
-        let mut rae = crate::run::FetchRae::new(s.initial_state());
-        let Ok(mut sim) = Sim::<'_, Fetch, FetchWorld>::new(s.world(), s.script()) else {
-            continue;
-        };
-        let mut live = LiveTrace::<Fetch, 1024>::new(Budget::UNLIMITED);
-        let mut wire = Sizes::default();
-        for _ in 0..200 {
-            Trace::<Fetch>::tick(&mut live, sim.now());
-            rae.step(&mut sim, &mut live);
-            live.flush(&mut wire);
-            if rae.is_idle() && sim.is_finished() {
-                break;
-            }
-            sim.tick();
-        }
-        let _ = writeln!(out, "{}", size_line(s.name, &wire.sent));
-        all.extend(wire.sent);
-    }
-    let _ = writeln!(out, "{}", size_line("all", &all));
-    out
-}
-
-fn size_line(name: &str, sent: &[(usize, usize)]) -> String {
-    let n = sent.len().max(1) as f64;
-    let mean = |f: fn(&(usize, usize)) -> usize| sent.iter().map(f).sum::<usize>() as f64 / n;
-    let most = |f: fn(&(usize, usize)) -> usize| sent.iter().map(f).max().unwrap_or(0);
-    format!(
-        "{name:<16} {:>6} {:>13.2} {:>11} {:>12.2} {:>10}",
-        sent.len(),
-        mean(|s| s.0),
-        most(|s| s.0),
-        mean(|s| s.1),
-        most(|s| s.1)
-    )
 }

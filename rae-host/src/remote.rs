@@ -324,9 +324,9 @@ pub fn open<D: WireDomain, T: Transport, P: Platform<D>>(
     }
 }
 
-/// The platform's end for `scenario` over `transport`, its session open and the facts known
-/// at the start sent.
-pub(crate) fn start<'a, D: WireDomain, W: World<D> + Clone, T: Transport>(
+/// The platform's end for `scenario` over `transport`, its session open (within `timeout`)
+/// and the facts known at the start sent.
+pub fn start<'a, D: WireDomain, W: World<D> + Clone, T: Transport>(
     transport: T,
     scenario: &'a crate::scenario::Scenario<D, W>,
     timeout: Duration,

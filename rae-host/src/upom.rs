@@ -1,6 +1,7 @@
-//! The authors' metrics and the evaluation of `rae-host upom`: seeded random problems of the
-//! slippery docks, the chargeable robot and fetch with unreliable sensing, acted on with
-//! first-applicable, SeRPE lookahead and UPOM.
+//! The authors' metrics for any domain: a chooser's [`Row`] over seeded problems a function
+//! makes ([`row`]), first-applicable, SeRPE lookahead and UPOM among the [`CHOOSERS`]. The
+//! project's own table of them (the slippery docks, the chargeable robot, fetch with
+//! unreliable sensing, and the authors' problems) is the lab's (`cargo run -p lab -- upom`).
 //!
 //! The metrics, as Patra et al. define them in their code (`patras91/rae_release`, commit
 //! 0e5faff), checked against it:
@@ -21,15 +22,13 @@
 //!   (`m.cost`); none of their benchmark methods does, and ours have none.
 
 use rae_core::acting::sim::{run_with, Script, Sim};
-use rae_core::plan::{no_sensing, Lookahead, Rng, Upom, Utility};
+use rae_core::plan::{Lookahead, Rng, Upom, Utility};
 use rae_core::{
     Choose, CommandId, Domain, Event, Failure, InstanceId, Outcome, Parents, Rae, StackId, Status,
     Trace,
 };
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
-
-pub mod authors;
 
 /// What a failed command costs in the efficiency (the authors' constant).
 pub const FAILED_COMMAND_COST: u32 = 20;
@@ -69,6 +68,14 @@ impl<D: Domain> Default for Metrics<D> {
 }
 
 impl<D: Domain> Metrics<D> {
+    /// The metrics of a run that starts in `xi`, each command's cost read there.
+    pub fn starting_in(xi: D::State) -> Self {
+        Metrics {
+            rigid: Some(xi),
+            ..Metrics::default()
+        }
+    }
+
     fn add(&mut self, stack: StackId, cost: u32) {
         self.cost += cost;
         *self.costs.entry(stack).or_default() += cost;
@@ -201,10 +208,7 @@ pub fn act_one<D: Domain, W: rae_core::acting::sim::World<D>, C: Choose<D>>(
     tasks: &[(u32, D::Task)],
     chooser: &mut C,
 ) -> Metrics<D> {
-    let mut metrics = Metrics {
-        rigid: Some(xi.clone()),
-        ..Metrics::default()
-    };
+    let mut metrics = Metrics::starting_in(xi.clone());
     let mut rae = Rae::<D, 2, 16>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(tasks)).expect("no faults");
     run_with(&mut rae, &mut sim, &mut metrics, chooser, 400);
@@ -223,43 +227,11 @@ pub const CHOOSERS: [&str; 8] = [
     "UPOM succ 100",
 ];
 
-/// The slippery docks' row for chooser `k` of [`CHOOSERS`], over `problems` problems from
-/// `seed`.
-pub fn slippery_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::slippery::{sim, Domain as S};
-    row(k, problems, seed, no_sensing::<S>, |p, w| {
-        let (s, task) = sim::generate(p);
-        (s.clone(), sim::SlipperyWorld::new(s, w), vec![(0, task)])
-    })
-}
-
-/// The chargeable robot's row for chooser `k` of [`CHOOSERS`], over `problems` problems from
-/// `seed` (a problem with an emergency counts its event as a task, as the authors count their
-/// stacks); UPOM's rollouts imagine what `perceive` shows with [`domains::charger::sense`].
-pub fn charger_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::charger::{self, sim};
-    row(k, problems, seed, charger::sense, |p, w| {
-        let (known, truth, tasks) = sim::generate(p);
-        (known, sim::ChargerWorld::new(truth, w), tasks)
-    })
-}
-
-/// Fetch with unreliable sensing's row for chooser `k` of [`CHOOSERS`], over `problems`
-/// problems from `seed`; UPOM's rollouts imagine what a look shows with
-/// [`domains::sensing::sense`].
-pub fn sensing_row(k: usize, problems: u32, seed: u64) -> Row {
-    use domains::sensing::{self, sim};
-    row(k, problems, seed, sensing::sense, |p, w| {
-        let (known, truth, task) = sim::generate(p);
-        (known, sim::SensingWorld::new(truth, w), vec![(0, task)])
-    })
-}
-
 /// What UPOM's rollouts imagine a command senses.
-type Sense<D> = fn(&<D as Domain>::Command, &mut <D as Domain>::State, &mut Rng);
+pub type Sense<D> = fn(&<D as Domain>::Command, &mut <D as Domain>::State, &mut Rng);
 
 /// Chooser `k` over `problems` problems of `problem(seed of the problem, seed of its world)`.
-fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
+pub fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
     k: usize,
     problems: u32,
     seed: u64,
@@ -302,7 +274,7 @@ fn row<D: Domain, W: rae_core::acting::sim::World<D>>(
 }
 
 /// Chooser `k` of [`CHOOSERS`], UPOM's drawing from `seed` and imagining with `sense`.
-fn chooser<D: Domain>(k: usize, seed: u64, sense: Sense<D>) -> Box<dyn Choose<D>> {
+pub fn chooser<D: Domain>(k: usize, seed: u64, sense: Sense<D>) -> Box<dyn Choose<D>> {
     let upom = |n: u32, u: Utility| {
         let mut upom = Box::new(Upom::<D, 16, 512>::new(n, u, seed));
         upom.sense = sense;
@@ -347,99 +319,3 @@ impl Expected {
     }
 }
 
-/// The slippery docks' expected metrics for chooser `k` of [`CHOOSERS`] over `problems`
-/// problems from `seed`: on each problem, every sequence of slips is acted on (a branch at each
-/// move that may slip, weighted by its chance), a fresh chooser drawing from the same seed on
-/// each, so that UPOM's choices along a shared prefix are the same. Free of the world's noise,
-/// which at 50 problems is larger than the gaps between choosers.
-pub fn slippery_expected(k: usize, problems: u32, seed: u64) -> Expected {
-    use domains::slippery::{sim, Domain as S};
-    let mut e = Expected {
-        name: CHOOSERS[k].to_string(),
-        tasks: 0,
-        accomplished: 0.0,
-        retries: 0.0,
-        efficiency_sum: 0.0,
-    };
-    for p in 0..u64::from(problems) {
-        let (s, task) = sim::generate(seed.wrapping_add(p));
-        let tasks = [(0, task)];
-        e.tasks += 1;
-        let mut todo = vec![(Vec::<bool>::new(), 1.0f64)];
-        while let Some((slips, chance)) = todo.pop() {
-            let world = sim::SlipperyWorld::given(s.clone(), slips.clone());
-            let mut rae = Rae::<S, 2, 16>::new(s.clone());
-            let mut sim: Sim<'_, S, _> = Sim::new(world, Script::tasks(&tasks)).expect("no faults");
-            let mut m = Metrics::default();
-            let mut c = Timed {
-                inner: chooser::<S>(k, seed ^ p, no_sensing::<S>),
-                times: Vec::new(),
-            };
-            run_with(&mut rae, &mut sim, &mut m, &mut c, 400);
-            let asked = sim.world().asked();
-            // A draw past those given: branch on it (both outcomes), else this is a leaf.
-            if let Some(&q) = asked.get(slips.len()) {
-                let q = f64::from(q) / 65536.0;
-                let mut slipped = slips.clone();
-                slipped.push(true);
-                let mut held = slips;
-                held.push(false);
-                todo.push((slipped, chance * q));
-                todo.push((held, chance * (1.0 - q)));
-            } else {
-                let (accomplished, efficiency) = m.accomplished();
-                e.accomplished += chance * f64::from(accomplished);
-                e.retries += chance * f64::from(m.retries);
-                e.efficiency_sum += chance * efficiency;
-            }
-        }
-    }
-    e
-}
-
-/// A domain's row for chooser `k`, over `problems` problems from `seed`.
-type RowOf = fn(usize, u32, u64) -> Row;
-
-/// The table of every chooser on each domain, as printed by `rae-host upom`.
-pub fn table(problems: u32, seed: u64) -> String {
-    let mut out = String::new();
-    let domains: [(&str, RowOf); 3] = [
-        ("slippery docks", slippery_row),
-        ("chargeable robot", charger_row),
-        ("fetch, unreliable sensing", sensing_row),
-    ];
-    for (name, f) in domains {
-        out += &format!(
-            "{name}, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
-            "chooser", "success", "retry", "efficiency", "pops", "median µs"
-        );
-        for k in 0..CHOOSERS.len() {
-            let r = f(k, problems, seed);
-            out += &format!(
-                "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
-                r.name,
-                r.success_ratio(),
-                r.retry_ratio(),
-                r.efficiency(),
-                r.pops,
-                r.median.as_secs_f64() * 1e6
-            );
-        }
-        out += "\n";
-    }
-    out += &format!(
-        "slippery docks, expected over every sequence of slips, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10}\n",
-        "chooser", "success", "retry", "efficiency"
-    );
-    for k in 0..CHOOSERS.len() {
-        let e = slippery_expected(k, problems, seed);
-        out += &format!(
-            "{:<18} {:>8.3} {:>8.3} {:>10.4}\n",
-            e.name,
-            e.success_ratio(),
-            e.retry_ratio(),
-            e.efficiency()
-        );
-    }
-    out
-}

@@ -26,11 +26,11 @@ fn help_lists_every_command_and_the_exit_statuses() {
         "fetch",
         "docks",
         "door",
-        "qemu",
         "platform",
         "monitor",
-        "sizes",
-        "wire-sizes",
+        "faults",
+        "explore",
+        "hostile",
         "list",
     ] {
         assert!(

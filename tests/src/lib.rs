@@ -92,7 +92,7 @@ impl embedded_can::nb::Can for Loopback {
 /// Whether QEMU is here to run the firmware. Without it a test says so and passes, unless
 /// `RAE_REQUIRE_QEMU` is set (CI sets it), where a missing QEMU fails the test.
 pub fn qemu_here() -> bool {
-    use rae_host::qemu;
+    use lab::qemu;
     if qemu::available() {
         return true;
     }

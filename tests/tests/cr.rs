@@ -1,12 +1,12 @@
 //! The UPOM authors' chargeable robot with their problems as they are (`domains::cr`): the
 //! converted problems read back, the costs each problem gives, their commands' semantics in the
-//! world, UPOM with their semantics, and a seeded slice of `rae-host upom --authors`.
+//! world, UPOM with their semantics, and a seeded slice of `lab upom --authors`.
 
 use domains::cr::{self, problems, Command, Domain as Cr, Fact, Location, State, Task};
 use rae_core::acting::sim::World;
 use rae_core::plan::{Semantics, Upom, Utility};
 use rae_core::{Choose, Domain as _, Reason};
-use rae_host::upom::authors;
+use lab::upom::authors;
 
 fn at(k: usize) -> cr::Obj {
     Location::nth(k).unwrap()

@@ -1,7 +1,7 @@
 //! Why a task failed reaches the platform: the engine reports a failure with the reason of the
 //! latest command of the task's that failed or was refused (`Platform::report_why`), and the
 //! link carries it in the outcome message, so a platform can tell a lost link or a timeout
-//! from its own failure codes (`rae-host qemu --faults` counts a run as *reported* on it).
+//! from its own failure codes (`lab qemu faults` counts a run as *reported* on it).
 
 use domains::fetch::sim::{reason, SCENARIOS, SENSOR_FAILURE};
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, R1};

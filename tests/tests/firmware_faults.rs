@@ -1,4 +1,4 @@
-//! The firmware under faults, a seeded slice of `rae-host qemu --faults 0.01`: every fetch
+//! The firmware under faults, a seeded slice of `lab qemu faults --p 0.01`: every fetch
 //! scenario once for the free-running firmware under QEMU (mps2-an386), through a wire that
 //! drops and flips 1% of the bytes each way. No run may hang or end silently wrong: each ends
 //! with the in-process outcomes, or with failures the firmware put down to the wire
@@ -7,7 +7,7 @@
 //! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
 
 use domains::fetch::sim::SCENARIOS;
-use rae_host::qemu::{self, Tally, Verdict};
+use lab::qemu::{self, Tally, Verdict};
 
 /// The byte loss and flip rate, as in the command's measured line.
 const P: f64 = 0.01;

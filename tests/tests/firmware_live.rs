@@ -13,7 +13,8 @@ use domains::fetch::State;
 use rae_core::acting::sim::World;
 use rae_host::live::LiveView;
 use rae_host::render::Recorder;
-use rae_host::{qemu, remote, run};
+use lab::qemu;
+use rae_host::{remote, run};
 use std::time::Duration;
 
 /// Scenarios whose commands and trees do not hang on when the host's inputs reach the engine:

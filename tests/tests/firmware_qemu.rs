@@ -8,7 +8,8 @@
 //! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
 
 use domains::fetch::sim::SCENARIOS;
-use rae_host::{qemu, remote, run};
+use lab::qemu;
+use rae_host::{remote, run};
 
 #[test]
 fn the_firmware_acts_every_scenario_as_the_host_does() {
@@ -36,7 +37,7 @@ fn the_firmware_acts_every_scenario_as_the_host_does() {
 /// from below, as by the watchdog's marker, would read as).
 #[test]
 fn the_firmware_reports_its_stack_high_water_mark() {
-    use rae_host::board::{self, Acting, Board};
+    use lab::board::{self, Acting, Board};
     if !rae_tests::qemu_here() {
         return;
     }

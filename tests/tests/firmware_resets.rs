@@ -1,4 +1,4 @@
-//! The board reset for real, a seeded slice of `rae-host qemu --resets`: a few fetch scenarios
+//! The board reset for real, a seeded slice of `lab qemu resets`: a few fetch scenarios
 //! for the free-running firmware under QEMU on both boards (mps2-an386 and micro:bit), each board
 //! reset through QEMU's monitor (`system_reset`) at a seeded tick mid-run. No task may be lost,
 //! no outcome or command doubled, no run hang or end silently wrong; and the boot counter the
@@ -7,9 +7,9 @@
 //! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
 
 use domains::fetch::sim::{EMERGENCY, FOUND_LATER, UNADDRESSED};
-use rae_host::board::{Acting, Board};
-use rae_host::qemu::Verdict;
-use rae_host::resets::{self, Tally};
+use lab::board::{Acting, Board};
+use lab::qemu::Verdict;
+use lab::resets::{self, Tally};
 
 /// The seed of each run: its reset tick ([`resets::reset_tick`]).
 const SEEDS: [u64; 2] = [1, 2];

@@ -7,7 +7,7 @@
 //!
 //! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
 
-use rae_host::board::{self, Acting, Board};
+use lab::board::{self, Acting, Board};
 use rae_host::{remote, run};
 use std::process::Command;
 

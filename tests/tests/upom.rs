@@ -5,7 +5,8 @@ use domains::slippery::{self as sl, Domain as S};
 use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
 use rae_core::plan::{Rng, Upom, Utility};
 use rae_core::{Choose, Domain as _, FirstApplicable, Frames, Parents, Rae, Reason};
-use rae_host::upom::{charger_row, slippery_expected, slippery_row, Metrics, FAILED_COMMAND_COST};
+use lab::upom::{charger_row, slippery_expected, slippery_row};
+use rae_host::upom::{Metrics, FAILED_COMMAND_COST};
 
 fn start() -> sl::State {
     let mut s = sl::State::default();

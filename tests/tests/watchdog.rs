@@ -4,7 +4,7 @@
 //!
 //! Without QEMU the test says so and passes, unless `RAE_REQUIRE_QEMU` is set (CI sets it).
 
-use rae_host::qemu;
+use lab::qemu;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 

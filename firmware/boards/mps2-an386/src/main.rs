@@ -2,7 +2,7 @@
 //! execution platform over UART0.
 //!
 //! The engine runs free on SysTick: a step every 10 ms, the UART pumped in between. The host
-//! (`rae-host qemu`) plays the platform: it sends tasks, statuses and facts as its simulator
+//! (`lab qemu run`) plays the platform: it sends tasks, statuses and facts as its simulator
 //! produces them and answers triggers when they come. When the host says the run is over, the
 //! firmware prints its stack's high-water mark and exits QEMU through semihosting with status 0.
 #![no_std]

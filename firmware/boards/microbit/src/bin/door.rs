@@ -1,5 +1,5 @@
 //! The door domain acting on the micro:bit: free-running on TIMER0, over its UART. The host
-//! (`rae-host qemu --board microbit --domain door`) plays the doors' world.
+//! (`lab qemu run --board microbit --domain door`) plays the doors' world.
 #![no_std]
 #![no_main]
 

@@ -1,5 +1,5 @@
 //! The fetch domain acting on the micro:bit: free-running on TIMER0, over its UART. The host
-//! (`rae-host qemu --board microbit`) plays the platform, as for mps2-an386.
+//! (`lab qemu run --board microbit`) plays the platform, as for mps2-an386.
 #![no_std]
 #![no_main]
 

@@ -4,7 +4,7 @@
 //! as before there were boards; this module adds the others beside it.
 
 use crate::qemu::{UartPort, QEMU};
-use crate::remote::{self, fresh_session, serve_free, Paced, StdIo, WireReport};
+use rae_host::remote::{self, fresh_session, serve_free, Paced, StdIo, WireReport};
 use domains::door::sim::{DoorWorld, Scenario as DoorScenario};
 use domains::door::Domain as Door;
 use domains::fetch::sim::Scenario as FetchScenario;
@@ -231,8 +231,8 @@ pub fn play(board: Board, names: &[String]) -> io::Result<bool> {
             s.about
         );
         let run = run_fetch(board, &image, s)?;
-        let local = crate::remote::wire_lines(crate::run::fetch(s, 200).recorder.stamped());
-        let same = crate::remote::same_commands_and_outcomes(&run.report.lines, &local, s);
+        let local = rae_host::remote::wire_lines(rae_host::run::fetch(s, 200).recorder.stamped());
+        let same = rae_host::remote::same_commands_and_outcomes(&run.report.lines, &local, s);
         verdict(&run, same);
     }
     if names.is_empty() && board.domains().contains(&Acting::Door) {
@@ -245,7 +245,7 @@ pub fn play(board: Board, names: &[String]) -> io::Result<bool> {
                 s.about
             );
             let run = run_door(board, &image, s)?;
-            let local = crate::remote::wire_lines(crate::run::door(s).recorder.stamped());
+            let local = rae_host::remote::wire_lines(rae_host::run::door(s).recorder.stamped());
             let same = same_door_commands_and_outcomes(&run.report.lines, &local, s);
             verdict(&run, same);
         }

@@ -1,4 +1,4 @@
-//! `rae-host bounds`: the figures of [`rae_host::bounds`] for each domain of the `domains`
+//! `lab bounds`: the figures of [`rae_host::bounds`] for each domain of the `domains`
 //! crate, the instances per task, and the planners' sizes.
 
 use rae_core::plan::Serpe;

@@ -1,9 +1,9 @@
 //! Booting the firmware under QEMU (`mps2-an386`, a Cortex-M4) and playing a scenario for its
 //! free-running engine over its UART0, which QEMU connects to a local TCP port.
 
-use crate::faults::stream::FaultyStream;
-use crate::live::LiveView;
-use crate::remote::{serve_free, wire_lines, StdIo, WireReport};
+use rae_host::faults::stream::FaultyStream;
+use rae_host::live::LiveView;
+use rae_host::remote::{serve_free, wire_lines, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::link::{Dropped, Transport};
@@ -407,13 +407,13 @@ pub fn fault_run(image: &Path, scenario: &Scenario, p: f64, seed: u64) -> Verdic
     match run_with(image, scenario, Some((p, seed))) {
         Err(e) => Verdict::Hang(e.to_string()),
         Ok((report, _)) => {
-            let local = wire_lines(crate::run::fetch(scenario, 200).recorder.stamped());
+            let local = wire_lines(rae_host::run::fetch(scenario, 200).recorder.stamped());
             verdict(&report, &local)
         }
     }
 }
 
-/// Verdicts counted, written as the last line of `rae-host qemu --faults`.
+/// Verdicts counted, written as the last line of `lab qemu faults`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Tally {
     /// Runs.

@@ -1,10 +1,10 @@
-//! `rae-host upom --authors`: the UPOM authors' chargeable-robot problems as they are
+//! `lab upom --authors`: the UPOM authors' chargeable-robot problems as they are
 //! ([`domains::cr`]), acted on by plain RAE (first applicable, their RAE without a planner)
 //! and by our UPOM with their semantics ([`Semantics::AUTHORS`]) and their utility
 //! (efficiency), at 5, 25 and 100 rollouts, with our semantics at 100 beside; their metrics
-//! ([`super::Metrics`]) over a number of seeds per problem.
+//! ([`Metrics`]) over a number of seeds per problem.
 
-use super::{Metrics, Row, Timed};
+use rae_host::upom::{Metrics, Row, Timed};
 use domains::cr::{self, problems::Problem};
 use rae_core::acting::sim::{run_with, Script, Sim};
 use rae_core::plan::{Semantics, Upom, Utility};
@@ -54,10 +54,7 @@ pub fn run<C: Choose<cr::Domain>>(
 ) -> Metrics<cr::Domain> {
     let xi = problem.state();
     let tasks = problem.tasks();
-    let mut metrics = Metrics {
-        rigid: Some(xi.clone()),
-        ..Metrics::default()
-    };
+    let mut metrics = Metrics::starting_in(xi.clone());
     let mut rae = Rae::<cr::Domain, 2, 32>::new(xi);
     let mut sim: Sim<'_, cr::Domain, _> =
         Sim::new(problem.world(seed), Script::tasks(&tasks)).expect("no faults");
@@ -131,7 +128,7 @@ pub fn row(problem: &Problem, k: usize, seeds: u32, seed: u64) -> Row {
     row
 }
 
-/// The table `rae-host upom --authors` prints: a row per problem and chooser.
+/// The table `lab upom --authors` prints: a row per problem and chooser.
 pub fn table(problems: &[u32], seeds: u32, seed: u64) -> String {
     let mut out = format!(
         "the UPOM authors' chargeable-robot problems, {seeds} seeds each, seed {seed}\n{:<8} {:<16} {:>8} {:>8} {:>10} {:>12}\n",

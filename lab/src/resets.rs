@@ -1,4 +1,4 @@
-//! The board reset for real (`rae-host qemu --resets`): a fetch scenario played for the
+//! The board reset for real (`lab qemu resets`): a fetch scenario played for the
 //! free-running firmware under QEMU, and the board reset through QEMU's monitor
 //! (`system_reset`) at a seeded host tick mid-run. QEMU keeps the UART's TCP connection across
 //! the reset, so the host serves the same connection on: its [`Endpoint`] sees the engine's
@@ -13,9 +13,9 @@
 //! [`Endpoint`]: rae_core::wire::endpoint::Endpoint
 
 use crate::board::{Acting, Board};
-use crate::faults::channel::Rng;
+use rae_host::faults::channel::Rng;
 use crate::qemu::{verdict, UartPort, Verdict, QEMU};
-use crate::remote::{play_free_with, start, wire_lines, Paced, StdIo, WireReport};
+use rae_host::remote::{play_free_with, start, wire_lines, Paced, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::link::{Dropped, Transport};
@@ -33,7 +33,7 @@ use std::process::{Child, ChildStdin, Command, Stdio};
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-/// The host's tick limit for one run: ten seconds of [`crate::remote::FREE_TICK`]s, ten times
+/// The host's tick limit for one run: ten seconds of [`rae_host::remote::FREE_TICK`]s, ten times
 /// the longest scenario with a reset and the liveness bound in it.
 pub const MAX_TICKS: u32 = 1000;
 
@@ -161,7 +161,7 @@ pub fn reset_tick(seed: u64, last: u32) -> u32 {
 /// Boots `image` on `board`, plays `scenario` for it, resets the board at the tick
 /// [`reset_tick`] gives for `seed`, and judges the run against the in-process one.
 pub fn reset_run(board: Board, image: &Path, scenario: &Scenario, seed: u64) -> ResetRun {
-    let local = wire_lines(crate::run::fetch(scenario, 200).recorder.stamped());
+    let local = wire_lines(rae_host::run::fetch(scenario, 200).recorder.stamped());
     let last = local.iter().map(|(t, _)| *t).max().unwrap_or(1);
     let at = reset_tick(seed, last);
     let tasks: Vec<String> = scenario
@@ -177,7 +177,7 @@ pub fn reset_run(board: Board, image: &Path, scenario: &Scenario, seed: u64) -> 
             inner: Serial::<_, 64>::new(StdIo::new(stream)),
             seen: seen.clone(),
         };
-        let fetch = crate::scenario::fetch(scenario);
+        let fetch = rae_host::scenario::fetch(scenario);
         let report =
             start(Paced::new(transport), &fetch, Duration::from_secs(20)).and_then(|end| {
                 play_free_with(end, tasks.len(), MAX_TICKS, |tick| {
@@ -301,7 +301,7 @@ pub fn lost_and_doubled(report: &WireReport, tasks: &[String]) -> (u32, u32) {
     (lost, doubled)
 }
 
-/// Runs counted, written as the last line of `rae-host qemu --resets`.
+/// Runs counted, written as the last line of `lab qemu resets`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Tally {
     /// Runs.

@@ -1,0 +1,143 @@
+//! The lab's command line: its subcommands and options, parsed by `clap`. What each command
+//! does is in `main.rs` and `firmware.rs`.
+
+use clap::builder::PossibleValuesParser;
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// The project's own measurements: its firmware under QEMU, its figure tables and its
+/// evaluation of the choosers. The tools for a domain (acting, pictures, the campaigns, the
+/// platform over a wire) are `rae-host`'s: `cargo run -- --help`.
+#[derive(Debug, Parser)]
+#[command(
+    name = "lab",
+    version,
+    after_help = "Exit status: 0 when every run passed its check, 1 when one failed it \
+                  (e.g. the firmware's wire differs from the in-process run), 2 on a usage \
+                  error or when a tool it needs (QEMU) is missing."
+)]
+pub struct Cli {
+    /// What to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The firmware under QEMU: build it, boot it and play the fetch scenarios for it over its
+    /// UART (`run`), through a faulty byte stream (`faults`), with the board reset mid-run
+    /// (`resets`), or drawing its trees from its live trace (`live`).
+    #[command(subcommand)]
+    Qemu(Qemu),
+    /// Per domain: the work per resume, per Instances call and per Progress and step, and the
+    /// bytes of its state, frames, engine and planners.
+    Bounds,
+    /// The authors' metrics (success ratio, retry ratio, efficiency) and the time per decision
+    /// of first-applicable, SeRPE lookahead and UPOM on seeded random problems; with
+    /// `--authors`, of plain RAE and UPOM (their semantics) on their chargeable-robot problems.
+    Upom(Upom),
+    /// The engine's and the planner's memory figures.
+    Sizes,
+    /// The bytes each kind of message takes on the wire.
+    WireSizes,
+}
+
+/// The firmware under QEMU, one mode per subcommand.
+#[derive(Debug, Subcommand)]
+pub enum Qemu {
+    /// Build the firmware, boot it under QEMU and play the fetch scenarios for its
+    /// free-running engine over its UART; fails when the commands and outcomes differ from the
+    /// in-process run's.
+    Run {
+        /// The scenarios to play (all by default).
+        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
+        scenarios: Vec<String>,
+        /// The board to boot: `microbit` (Cortex-M0) plays the fetch scenarios and, when none
+        /// is named, the door scenarios too.
+        #[arg(long, default_value = "mps2-an386", value_parser = board_names())]
+        board: String,
+    },
+    /// Play each fetch scenario `--runs` times for the firmware (mps2-an386) through a byte
+    /// stream that drops and flips each byte with probability `--p`; a verdict per run and a
+    /// last line `firmware faults: runs N, same S, reported R, silent-wrong W, hangs H`.
+    Faults {
+        /// The scenarios to play (all by default).
+        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
+        scenarios: Vec<String>,
+        /// The probability each byte is dropped, and each flipped.
+        #[arg(long, value_name = "P", default_value_t = 0.01)]
+        p: f64,
+        /// Runs per scenario, each with its own seed.
+        #[arg(long, default_value_t = 2)]
+        runs: u32,
+    },
+    /// Reset the board through QEMU's monitor at a random (seeded) tick of each run, play each
+    /// scenario `--runs` times on `--board`; a verdict per run and a last line `firmware
+    /// resets: runs N, same S, reported R, silent-wrong W, lost L, doubled D, hangs H`.
+    Resets {
+        /// The scenarios to play (all by default).
+        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
+        scenarios: Vec<String>,
+        /// Runs per scenario, each with its own seed.
+        #[arg(long, default_value_t = 2)]
+        runs: u32,
+        /// The board to boot.
+        #[arg(long, default_value = "mps2-an386", value_parser = board_names())]
+        board: String,
+    },
+    /// Boot the image built with the firmware's `live` feature (mps2-an386) and draw the
+    /// engine's refinement trees in the terminal as its trace events arrive; fails when the
+    /// trees, commands or outcomes differ from the in-process run's.
+    Live {
+        /// The scenarios to play (all by default).
+        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
+        scenarios: Vec<String>,
+        /// Write the trees rebuilt from the firmware's events as an HTML page, a run per
+        /// scenario, when the scenarios are played.
+        #[arg(long, value_name = "PATH")]
+        html: Option<PathBuf>,
+    },
+}
+
+/// What `upom` measures.
+#[derive(Debug, Args)]
+pub struct Upom {
+    /// Problems per domain.
+    #[arg(long, default_value_t = 50)]
+    pub problems: u32,
+    /// The seed of the problems, the worlds and UPOM.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// The authors' chargeable-robot problems as they are (`domains::cr`).
+    #[arg(long)]
+    pub authors: bool,
+    /// With `--authors`: seeds (runs) per problem and chooser.
+    #[arg(long, default_value_t = 50, requires = "authors")]
+    pub seeds: u32,
+    /// With `--authors`: their problems by number (3,35,50,100,110,120 by default; `all` for
+    /// their 123).
+    #[arg(long, value_delimiter = ',', requires = "authors")]
+    pub only: Vec<String>,
+}
+
+/// The boards' names, so a typo is answered with the nearest one.
+fn board_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(lab::board::Board::ALL.map(|b| b.name()))
+}
+
+/// The fetch scenarios' names.
+fn scenario_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(domains::fetch::sim::SCENARIOS.iter().map(|s| s.name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+}
