@@ -4,7 +4,6 @@
 //! as before there were boards; this module adds the others beside it.
 
 use crate::qemu::{UartPort, QEMU};
-use rae_host::remote::{self, fresh_session, serve_free, Paced, StdIo, WireReport};
 use domains::door::sim::{DoorWorld, Scenario as DoorScenario};
 use domains::door::Domain as Door;
 use domains::fetch::sim::Scenario as FetchScenario;
@@ -12,6 +11,7 @@ use rae_core::acting::sim::Sim;
 use rae_core::wire::endpoint::Endpoint;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::Transport;
+use rae_host::remote::{self, fresh_session, serve_free, Paced, StdIo, WireReport};
 use std::io;
 use std::net::TcpStream;
 use std::path::{Path, PathBuf};

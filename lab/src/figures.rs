@@ -83,7 +83,10 @@ fn examples() -> [(&'static str, Message<Domain>); 13] {
 /// The table of `lab wire-sizes`: a row per message kind (payload and serial frame), the
 /// largest of each, then the live trace's figures.
 pub fn wire_sizes() -> String {
-    let mut out = format!("{:<20} {:>8} {:>13}\n", "message", "payload", "serial frame");
+    let mut out = format!(
+        "{:<20} {:>8} {:>13}\n",
+        "message", "payload", "serial frame"
+    );
     for (name, m) in examples() {
         let (mut raw, mut framed) = ([0u8; 64], [0u8; 64]);
         let payload = m.encode(&mut raw).unwrap_or(0);
@@ -112,8 +115,16 @@ pub fn sizes() -> String {
         size_of::<rae_host::run::FetchRae>()
     );
     let _ = writeln!(out, "state ξ: {} bytes", size_of::<State>());
-    let _ = writeln!(out, "method instance (frame): {} bytes", size_of::<Method>());
-    let _ = writeln!(out, "domain hash: {:#010x}", <Domain as rae_core::Domain>::HASH);
+    let _ = writeln!(
+        out,
+        "method instance (frame): {} bytes",
+        size_of::<Method>()
+    );
+    let _ = writeln!(
+        out,
+        "domain hash: {:#010x}",
+        <Domain as rae_core::Domain>::HASH
+    );
     let _ = writeln!(
         out,
         "planner Serpe<docks slides, depth 16, len 32>: {} bytes; Serpe<docks large, depth 16, len 256>: {} bytes",

@@ -8,6 +8,9 @@
 //! UPOM's metrics, the platform over a wire, the monitors) are `rae-host`'s, generic over the
 //! domain; the lab calls them with the project's domains.
 
+// No function over 80 lines (clippy.toml's threshold): a long one is split along its parts.
+#![warn(clippy::too_many_lines)]
+
 pub mod board;
 pub mod figures;
 pub mod qemu;

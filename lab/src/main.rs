@@ -2,6 +2,9 @@
 //! under QEMU (`qemu run`, `qemu faults`, `qemu resets`, `qemu live`), the figure tables
 //! (`bounds`, `sizes`, `wire-sizes`) and the choosers' evaluation (`upom`).
 
+// No function over 80 lines (clippy.toml's threshold): a long one is split along its parts.
+#![warn(clippy::too_many_lines)]
+
 mod cli;
 mod firmware;
 

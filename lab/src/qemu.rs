@@ -1,15 +1,15 @@
 //! Booting the firmware under QEMU (`mps2-an386`, a Cortex-M4) and playing a scenario for its
 //! free-running engine over its UART0, which QEMU connects to a local TCP port.
 
-use rae_host::faults::stream::FaultyStream;
-use rae_host::live::LiveView;
-use rae_host::remote::{serve_free, wire_lines, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::link::{Dropped, Transport};
 use rae_core::wire::serial::Serial;
 use rae_core::wire::Message;
 use rae_core::{ErrorKind, Outcome, Reason};
+use rae_host::faults::stream::FaultyStream;
+use rae_host::live::LiveView;
+use rae_host::remote::{serve_free, wire_lines, StdIo, WireReport};
 use std::fmt;
 use std::io;
 use std::net::{TcpListener, TcpStream};

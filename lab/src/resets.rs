@@ -13,9 +13,7 @@
 //! [`Endpoint`]: rae_core::wire::endpoint::Endpoint
 
 use crate::board::{Acting, Board};
-use rae_host::faults::channel::Rng;
 use crate::qemu::{verdict, UartPort, Verdict, QEMU};
-use rae_host::remote::{play_free_with, start, wire_lines, Paced, StdIo, WireReport};
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::link::{Dropped, Transport};
@@ -23,6 +21,8 @@ use rae_core::wire::serial::Serial;
 use rae_core::wire::session::Incarnation;
 use rae_core::wire::Message;
 use rae_core::ErrorKind;
+use rae_host::faults::channel::Rng;
+use rae_host::remote::{play_free_with, start, wire_lines, Paced, StdIo, WireReport};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::fmt;

@@ -41,9 +41,14 @@ fn help_lists_every_command_and_qemu_every_mode() {
 fn qemu_without_a_mode_or_with_a_mode_s_wrong_option_is_a_usage_error() {
     assert_eq!(lab(&["qemu"]).status.code(), Some(2));
     // `--html` belongs to `qemu live`, `--board` not to `qemu faults` (mps2-an386 only).
-    assert_eq!(lab(&["qemu", "run", "--html", "x.html"]).status.code(), Some(2));
     assert_eq!(
-        lab(&["qemu", "faults", "--board", "microbit"]).status.code(),
+        lab(&["qemu", "run", "--html", "x.html"]).status.code(),
+        Some(2)
+    );
+    assert_eq!(
+        lab(&["qemu", "faults", "--board", "microbit"])
+            .status
+            .code(),
         Some(2)
     );
     let o = lab(&["qemu", "reset"]);

@@ -734,36 +734,8 @@ impl Watch {
                 first,
                 count,
                 ..
-            } => {
-                // Sub-stack ids are the next fresh ones: consecutive while fewer than 65536
-                // stacks have been made, as in any run of the campaign.
-                for k in 0..u16::from(count) {
-                    let sub = StackId(first.0.wrapping_add(k));
-                    self.parent.insert(sub, stack);
-                    self.roots.remove(&sub);
-                }
-            }
-            Event::Outcome { stack, outcome, .. } => {
-                self.outcomes += 1;
-                match stack {
-                    None if self.reading => self.reading = false,
-                    None => self.twice += 1,
-                    Some(s) => {
-                        if outcome == Outcome::Accomplished {
-                            self.accomplished += 1;
-                        }
-                        match self.roots.get_mut(&s) {
-                            Some(n) => {
-                                *n += 1;
-                                if *n > 1 {
-                                    self.twice += 1;
-                                }
-                            }
-                            None => self.twice += 1,
-                        }
-                    }
-                }
-            }
+            } => self.split(stack, first, count),
+            Event::Outcome { stack, outcome, .. } => self.outcome(stack, outcome),
             Event::Trigger { stack, id, .. } => {
                 self.triggers += 1;
                 self.owner.insert(id, stack);
@@ -790,6 +762,41 @@ impl Watch {
             _ => return,
         }
         self.acts += 1;
+    }
+
+    /// `count` sub-stacks of `stack` made, from `first` on.
+    fn split(&mut self, stack: StackId, first: StackId, count: u8) {
+        // Sub-stack ids are the next fresh ones: consecutive while fewer than 65536 stacks
+        // have been made, as in any run of the campaign.
+        for k in 0..u16::from(count) {
+            let sub = StackId(first.0.wrapping_add(k));
+            self.parent.insert(sub, stack);
+            self.roots.remove(&sub);
+        }
+    }
+
+    /// An outcome output, of `stack` (a task read and answered at once when none).
+    fn outcome(&mut self, stack: Option<StackId>, outcome: Outcome) {
+        self.outcomes += 1;
+        let Some(s) = stack else {
+            match self.reading {
+                true => self.reading = false,
+                false => self.twice += 1,
+            }
+            return;
+        };
+        if outcome == Outcome::Accomplished {
+            self.accomplished += 1;
+        }
+        match self.roots.get_mut(&s) {
+            Some(n) => {
+                *n += 1;
+                if *n > 1 {
+                    self.twice += 1;
+                }
+            }
+            None => self.twice += 1,
+        }
     }
 }
 

@@ -14,6 +14,9 @@
 //! [`live::monitor_for`]), both campaigns, and all of them as one command line for a user's
 //! domains and [`scenario::Scenario`]s: [`main`] and [`Cli`] ([`tools`]).
 
+// No function over 80 lines (clippy.toml's threshold): a long one is split along its parts.
+#![warn(clippy::too_many_lines)]
+
 pub mod bounds;
 pub mod connect;
 pub mod faults;

@@ -198,68 +198,20 @@ impl<D: WireDomain> LiveView<D> {
     }
 
     /// Hands the engine's event that `event` stands for to the recording; `false` if it names
-    /// what the view does not know.
+    /// what the view does not know. The events that change the view's stacks here, the others
+    /// in [`Self::replay_on`].
     fn replay(&mut self, event: &LiveEventOf<D>) -> bool {
         use LiveEvent as L;
         match event {
-            L::Tick { .. } | L::Lost { .. } => {}
-            L::Read { task } => self.record(&Event::Read { task }),
             L::Push {
                 stack,
                 depth,
                 instance,
                 task,
                 retry,
-            } => {
-                let stack = self.stack(*stack);
-                let Some(method) = self.instance(task, *instance) else {
-                    return false;
-                };
-                let depth = usize::from(*depth);
-                let entries = self.stacks.entry(stack).or_default();
-                entries.truncate(depth);
-                entries.push((task.clone(), method.clone()));
-                self.record(&Event::Push {
-                    stack,
-                    depth,
-                    task,
-                    method: &method,
-                    retry: *retry,
-                });
-            }
-            L::Assign { stack, fact } => {
-                let stack = self.stack(*stack);
-                // The engine traces an assignment once it is applied.
-                let _ = D::apply(&mut self.xi, fact);
-                self.record(&Event::Assign { stack, fact });
-            }
-            L::Trigger { stack, id, command } => {
-                let stack = self.stack(*stack);
-                let base = self.next_command;
-                let id = CommandId(base.wrapping_add(u16::from(id.wrapping_sub(base as u8))));
-                self.next_command = id.0.wrapping_add(1);
-                self.record(&Event::Trigger { stack, id, command });
-            }
-            L::Status { stack, id, status } => {
-                let stack = self.stack(*stack);
-                self.record(&Event::Status {
-                    stack,
-                    id: *id,
-                    status: *status,
-                });
-            }
-            L::TriggerFailed {
-                stack,
-                command,
-                error,
-            } => {
-                let stack = self.stack(*stack);
-                self.record(&Event::TriggerFailed {
-                    stack,
-                    command,
-                    error: *error,
-                });
-            }
+            } => return self.push(*stack, *depth, *instance, task, *retry),
+            L::Retry { stack, tried } => return self.retry(*stack, *tried),
+            L::Pop { stack } => return self.pop(*stack),
             L::Fail { stack, why, value } => {
                 let stack = self.stack(*stack);
                 let Some(method) = self.failing(stack).cloned() else {
@@ -271,77 +223,16 @@ impl<D: WireDomain> LiveView<D> {
                     failure: why.failure(*value),
                 });
             }
-            L::NoCandidate { stack, task } => {
-                let stack = self.stack(*stack);
-                self.record(&Event::NoCandidate { stack, task });
-            }
-            L::Retry { stack, tried } => {
-                let stack = self.stack(*stack);
-                let Some((_, failed)) = self.stacks.get_mut(&stack).and_then(|s| s.pop()) else {
-                    return false;
-                };
-                self.record(&Event::Retry {
-                    stack,
-                    task: &failed.task(),
-                    failed: &failed,
-                    tried: usize::from(*tried),
-                });
-            }
-            L::GoalReached { stack, task } => {
-                let stack = self.stack(*stack);
-                // The goal's entry and those above it are popped, as the recorder ends them.
-                if let Some(entries) = self.stacks.get_mut(&stack) {
-                    if let Some(k) = entries.iter().position(|(t, _)| t == task) {
-                        entries.truncate(k);
-                    }
-                }
-                self.record(&Event::GoalReached { stack, task });
-            }
-            L::Cancel { stack, id } => {
-                let stack = self.stack(*stack);
-                self.record(&Event::Cancel { stack, id: *id });
-            }
+            L::GoalReached { stack, task } => self.goal_reached(*stack, task),
             L::Split {
                 stack,
                 first,
                 count,
-            } => {
-                let stack = self.stack(*stack);
-                let first_id = self.stack(*first);
-                for k in 0..u16::from(*count) {
-                    let sub = StackId(first_id.0.wrapping_add(k));
-                    self.ids.insert(sub.0 as u8, sub);
-                    self.parents.insert(sub, stack);
-                    self.stacks.insert(sub, Vec::new());
-                    self.next_stack = self.next_stack.max(sub.0.wrapping_add(1));
-                }
-                self.record(&Event::Split {
-                    stack,
-                    first: first_id,
-                    count: *count,
-                });
-            }
+            } => self.split(*stack, *first, *count),
             L::Joined { stack } => {
                 let stack = self.stack(*stack);
                 self.record(&Event::Joined { stack });
                 self.gone(stack);
-            }
-            L::Suspended { stack, suspended } => {
-                let stack = self.stack(*stack);
-                self.record(&Event::Suspended {
-                    stack,
-                    suspended: *suspended,
-                });
-            }
-            L::Pop { stack } => {
-                let stack = self.stack(*stack);
-                let Some((_, method)) = self.stacks.get_mut(&stack).and_then(|s| s.pop()) else {
-                    return false;
-                };
-                self.record(&Event::Pop {
-                    stack,
-                    method: &method,
-                });
             }
             L::Outcome {
                 stack,
@@ -358,12 +249,62 @@ impl<D: WireDomain> LiveView<D> {
                     self.gone(s);
                 }
             }
-            L::Capacity { stack, capacity } => {
-                let stack = stack.map(|s| self.stack(s));
-                self.record(&Event::Capacity {
+            other => return self.replay_on(other),
+        }
+        true
+    }
+
+    /// [`Self::replay`] of an event that leaves the view's stacks as they are: its stack's id
+    /// (and a command's) widened back, the view's ξ kept; `false` for one it does not know.
+    fn replay_on(&mut self, event: &LiveEventOf<D>) -> bool {
+        use LiveEvent as L;
+        match event {
+            L::Tick { .. } | L::Lost { .. } => {}
+            L::Read { task } => self.record(&Event::Read { task }),
+            L::Assign { stack, fact } => {
+                let stack = self.stack(*stack);
+                // The engine traces an assignment once it is applied.
+                let _ = D::apply(&mut self.xi, fact);
+                self.record(&Event::Assign { stack, fact });
+            }
+            L::Trigger { stack, id, command } => {
+                let stack = self.stack(*stack);
+                let base = self.next_command;
+                let id = CommandId(base.wrapping_add(u16::from(id.wrapping_sub(base as u8))));
+                self.next_command = id.0.wrapping_add(1);
+                self.record(&Event::Trigger { stack, id, command });
+            }
+            L::Status { stack, id, status } => {
+                let (stack, id, status) = (self.stack(*stack), *id, *status);
+                self.record(&Event::Status { stack, id, status });
+            }
+            L::TriggerFailed {
+                stack,
+                command,
+                error,
+            } => {
+                let (stack, error) = (self.stack(*stack), *error);
+                self.record(&Event::TriggerFailed {
                     stack,
-                    capacity: *capacity,
+                    command,
+                    error,
                 });
+            }
+            L::NoCandidate { stack, task } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::NoCandidate { stack, task });
+            }
+            L::Cancel { stack, id } => {
+                let stack = self.stack(*stack);
+                self.record(&Event::Cancel { stack, id: *id });
+            }
+            L::Suspended { stack, suspended } => {
+                let (stack, suspended) = (self.stack(*stack), *suspended);
+                self.record(&Event::Suspended { stack, suspended });
+            }
+            L::Capacity { stack, capacity } => {
+                let (stack, capacity) = (stack.map(|s| self.stack(s)), *capacity);
+                self.record(&Event::Capacity { stack, capacity });
             }
             L::Fact { fact, .. } => {
                 // Applied to the view's ξ, which says again whether it fits.
@@ -374,6 +315,92 @@ impl<D: WireDomain> LiveView<D> {
             _ => return false,
         }
         true
+    }
+
+    /// [`LiveEvent::Push`]: the instance rebuilt and put on its stack at `depth`; `false` if
+    /// the task has no such instance.
+    fn push(
+        &mut self,
+        stack: u8,
+        depth: u8,
+        instance: InstanceId,
+        task: &D::Task,
+        retry: bool,
+    ) -> bool {
+        let stack = self.stack(stack);
+        let Some(method) = self.instance(task, instance) else {
+            return false;
+        };
+        let depth = usize::from(depth);
+        let entries = self.stacks.entry(stack).or_default();
+        entries.truncate(depth);
+        entries.push((task.clone(), method.clone()));
+        self.record(&Event::Push {
+            stack,
+            depth,
+            task,
+            method: &method,
+            retry,
+        });
+        true
+    }
+
+    /// [`LiveEvent::Retry`]: the failed instance off its stack; `false` if it had none.
+    fn retry(&mut self, stack: u8, tried: u8) -> bool {
+        let stack = self.stack(stack);
+        let Some((_, failed)) = self.stacks.get_mut(&stack).and_then(|s| s.pop()) else {
+            return false;
+        };
+        self.record(&Event::Retry {
+            stack,
+            task: &failed.task(),
+            failed: &failed,
+            tried: usize::from(tried),
+        });
+        true
+    }
+
+    /// [`LiveEvent::Pop`]: the instance done off its stack; `false` if it had none.
+    fn pop(&mut self, stack: u8) -> bool {
+        let stack = self.stack(stack);
+        let Some((_, method)) = self.stacks.get_mut(&stack).and_then(|s| s.pop()) else {
+            return false;
+        };
+        self.record(&Event::Pop {
+            stack,
+            method: &method,
+        });
+        true
+    }
+
+    /// [`LiveEvent::GoalReached`]: the goal's entry and those above it popped, as the recorder
+    /// ends them.
+    fn goal_reached(&mut self, stack: u8, task: &D::Task) {
+        let stack = self.stack(stack);
+        if let Some(entries) = self.stacks.get_mut(&stack) {
+            if let Some(k) = entries.iter().position(|(t, _)| t == task) {
+                entries.truncate(k);
+            }
+        }
+        self.record(&Event::GoalReached { stack, task });
+    }
+
+    /// [`LiveEvent::Split`]: `count` sub-stacks of `stack`, from `first` on.
+    fn split(&mut self, stack: u8, first: u8, count: u8) {
+        let stack = self.stack(stack);
+        let first_id = self.stack(first);
+        for k in 0..u16::from(count) {
+            let sub = StackId(first_id.0.wrapping_add(k));
+            self.ids.insert(sub.0 as u8, sub);
+            self.parents.insert(sub, stack);
+            self.stacks.insert(sub, Vec::new());
+            self.next_stack = self.next_stack.max(sub.0.wrapping_add(1));
+        }
+        self.record(&Event::Split {
+            stack,
+            first: first_id,
+            count,
+        });
     }
 
     /// The terminal's picture: the screen cleared, the trees, the latest log lines, the counts.

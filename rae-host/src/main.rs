@@ -3,6 +3,9 @@
 //! `rae-host --help` lists the commands; with none, it runs the main job: the fetch scenarios,
 //! then the docks, then the doors. The command line's shape is in [`cli`].
 
+// No function over 80 lines (clippy.toml's threshold): a long one is split along its parts.
+#![warn(clippy::too_many_lines)]
+
 mod cli;
 
 use clap::Parser as _;

@@ -208,22 +208,8 @@ fn tick_width(ticks: u32) -> f64 {
 /// each method instance from its push to its pop, coloured by how it ended; above each lane,
 /// a mark at each tick where something was read, retried, failed or reached.
 pub fn agenda_svg(h: &History, standalone: bool) -> String {
-    let tw = tick_width(h.last_tick);
-    let mut lanes: Vec<(rae_core::StackId, usize)> = Vec::new();
-    for s in &h.spans {
-        match lanes.iter_mut().find(|(id, _)| *id == s.stack) {
-            Some((_, rows)) => *rows = (*rows).max(s.depth + 1),
-            None => lanes.push((s.stack, s.depth + 1)),
-        }
-    }
-    let mut tops = Vec::new();
-    let mut y = AXIS + MARKS + 6.0;
-    for (_, rows) in &lanes {
-        tops.push(y);
-        y += *rows as f64 * ROW + 12.0;
-    }
-    let width = LANE_LABEL + (h.last_tick + 1) as f64 * tw + 12.0;
-    let height = y.max(AXIS + MARKS + 30.0);
+    let chart = Chart::of(h);
+    let (width, height, tw) = (chart.width, chart.height, chart.tw);
     let mut out = String::new();
     let _ = write!(
         out,
@@ -232,108 +218,10 @@ pub fn agenda_svg(h: &History, standalone: bool) -> String {
     if standalone {
         let _ = write!(out, "<style>{STYLE}</style>");
     }
-    // The tick axis, labelled often enough to read and sparsely enough not to overlap.
-    let every = ((34.0 / tw).ceil() as u32).max(1);
-    let every = [1, 2, 5, 10, 20, 50, 100, 200, 500]
-        .into_iter()
-        .find(|k| *k >= every)
-        .unwrap_or(1000);
-    for t in (0..=h.last_tick).step_by(every as usize) {
-        let x = LANE_LABEL + t as f64 * tw;
-        let _ = write!(
-            out,
-            r#"<line class="tickline" x1="{x:.1}" x2="{x:.1}" y1="{:.1}" y2="{height:.1}"/><text class="axis" x="{:.1}" y="14">{t}</text>"#,
-            AXIS - 4.0,
-            x + tw / 2.0
-        );
-    }
-    let mut marked: Vec<(u32, Kind)> = h
-        .events
-        .iter()
-        .filter(|e| {
-            matches!(
-                e.kind,
-                Kind::Read | Kind::Retry | Kind::Failure | Kind::Goal
-            )
-        })
-        .map(|e| (e.tick, e.kind))
-        .collect();
-    marked.dedup();
-    let mut last = (u32::MAX, 0);
-    for (t, kind) in marked {
-        let k = if last.0 == t { last.1 + 1 } else { 0 };
-        last = (t, k);
-        let _ = write!(
-            out,
-            r#"<circle class="mark {}" cx="{:.1}" cy="{:.1}" r="3.5"><title>t={t}: {}</title></circle>"#,
-            kind.class(),
-            LANE_LABEL + t as f64 * tw + tw / 2.0 + k as f64 * 7.0,
-            AXIS + MARKS / 2.0,
-            kind.class()
-        );
-    }
-    for ((id, rows), top) in lanes.iter().zip(&tops) {
-        let _ = write!(
-            out,
-            r#"<text class="lane" x="6" y="{:.1}">{id}</text><rect class="lane" x="{LANE_LABEL}" y="{top:.1}" width="{:.1}" height="{:.1}"/>"#,
-            top + 14.0,
-            (h.last_tick + 1) as f64 * tw,
-            *rows as f64 * ROW
-        );
-    }
-    for s in &h.spans {
-        let Some(k) = lanes.iter().position(|(id, _)| *id == s.stack) else {
-            continue;
-        };
-        let seen = &h.nodes[s.method];
-        let (_, tone) = seen.last();
-        let x = LANE_LABEL + s.from as f64 * tw;
-        let w = (s.to - s.from + 1) as f64 * tw - 1.0;
-        let y = tops[k] + s.depth as f64 * ROW + 1.0;
-        let _ = write!(
-            out,
-            r#"<g class="span {}"><title>{} (t={}..{})</title><rect x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{:.1}" rx="2"/>"#,
-            tone.class(),
-            escape(&seen.label),
-            s.from,
-            s.to,
-            ROW - 2.0
-        );
-        // A label only where it fits.
-        let fits = ((w - 6.0) / 6.6) as usize;
-        if fits >= 4 {
-            let label: String = if seen.label.chars().count() <= fits {
-                seen.label.clone()
-            } else {
-                let mut l: String = seen.label.chars().take(fits - 1).collect();
-                l.push('…');
-                l
-            };
-            let _ = write!(
-                out,
-                r#"<text x="{:.1}" y="{:.1}">{}</text>"#,
-                x + 4.0,
-                y + 13.0,
-                escape(&label)
-            );
-        }
-        out.push_str("</g>");
-    }
-    // Where a live view missed events: a hatched band over the ticks of the hole, under its
-    // count.
-    for g in &h.gaps {
-        let x = LANE_LABEL + g.from as f64 * tw;
-        let w = (g.to.saturating_sub(g.from) + 1) as f64 * tw;
-        let _ = write!(
-            out,
-            r#"<g class="gap"><title>t={}..{}: {}</title><rect x="{x:.1}" y="{:.1}" width="{w:.1}" height="{:.1}"/></g>"#,
-            g.from,
-            g.to,
-            escape(&g.describe()),
-            AXIS - 4.0,
-            height - AXIS + 4.0
-        );
-    }
+    chart.axis(&mut out, h);
+    chart.marks(&mut out, h);
+    chart.lanes(&mut out, h);
+    chart.gaps(&mut out, h);
     // The cursor, and a veil over the ticks after it; the page moves both.
     let x = LANE_LABEL + h.last_tick as f64 * tw + tw / 2.0;
     let _ = write!(
@@ -345,6 +233,161 @@ pub fn agenda_svg(h: &History, standalone: bool) -> String {
         AXIS - 4.0
     );
     out
+}
+
+/// The agenda chart's layout: the pixels per tick, each stack's lane (its rows and top), the
+/// chart's size.
+struct Chart {
+    tw: f64,
+    lanes: Vec<(rae_core::StackId, usize)>,
+    tops: Vec<f64>,
+    width: f64,
+    height: f64,
+}
+
+impl Chart {
+    /// The layout of `h`'s chart: a lane per stack, as deep as its deepest span.
+    fn of(h: &History) -> Self {
+        let tw = tick_width(h.last_tick);
+        let mut lanes: Vec<(rae_core::StackId, usize)> = Vec::new();
+        for s in &h.spans {
+            match lanes.iter_mut().find(|(id, _)| *id == s.stack) {
+                Some((_, rows)) => *rows = (*rows).max(s.depth + 1),
+                None => lanes.push((s.stack, s.depth + 1)),
+            }
+        }
+        let mut tops = Vec::new();
+        let mut y = AXIS + MARKS + 6.0;
+        for (_, rows) in &lanes {
+            tops.push(y);
+            y += *rows as f64 * ROW + 12.0;
+        }
+        Chart {
+            tw,
+            lanes,
+            tops,
+            width: LANE_LABEL + (h.last_tick + 1) as f64 * tw + 12.0,
+            height: y.max(AXIS + MARKS + 30.0),
+        }
+    }
+
+    /// The tick axis, labelled often enough to read and sparsely enough not to overlap.
+    fn axis(&self, out: &mut String, h: &History) {
+        let (tw, height) = (self.tw, self.height);
+        let every = ((34.0 / tw).ceil() as u32).max(1);
+        let every = [1, 2, 5, 10, 20, 50, 100, 200, 500]
+            .into_iter()
+            .find(|k| *k >= every)
+            .unwrap_or(1000);
+        for t in (0..=h.last_tick).step_by(every as usize) {
+            let x = LANE_LABEL + t as f64 * tw;
+            let _ = write!(
+                out,
+                r#"<line class="tickline" x1="{x:.1}" x2="{x:.1}" y1="{:.1}" y2="{height:.1}"/><text class="axis" x="{:.1}" y="14">{t}</text>"#,
+                AXIS - 4.0,
+                x + tw / 2.0
+            );
+        }
+    }
+
+    /// A mark at each tick where something was read, retried, failed or reached, side by side
+    /// when several kinds happened at one tick.
+    fn marks(&self, out: &mut String, h: &History) {
+        let mut marked: Vec<(u32, Kind)> = h
+            .events
+            .iter()
+            .filter(|e| {
+                matches!(
+                    e.kind,
+                    Kind::Read | Kind::Retry | Kind::Failure | Kind::Goal
+                )
+            })
+            .map(|e| (e.tick, e.kind))
+            .collect();
+        marked.dedup();
+        let mut last = (u32::MAX, 0);
+        for (t, kind) in marked {
+            let k = if last.0 == t { last.1 + 1 } else { 0 };
+            last = (t, k);
+            let _ = write!(
+                out,
+                r#"<circle class="mark {}" cx="{:.1}" cy="{:.1}" r="3.5"><title>t={t}: {}</title></circle>"#,
+                kind.class(),
+                LANE_LABEL + t as f64 * self.tw + self.tw / 2.0 + k as f64 * 7.0,
+                AXIS + MARKS / 2.0,
+                kind.class()
+            );
+        }
+    }
+
+    /// Each lane under its stack's name, and a bar in it for each span.
+    fn lanes(&self, out: &mut String, h: &History) {
+        for ((id, rows), top) in self.lanes.iter().zip(&self.tops) {
+            let _ = write!(
+                out,
+                r#"<text class="lane" x="6" y="{:.1}">{id}</text><rect class="lane" x="{LANE_LABEL}" y="{top:.1}" width="{:.1}" height="{:.1}"/>"#,
+                top + 14.0,
+                (h.last_tick + 1) as f64 * self.tw,
+                *rows as f64 * ROW
+            );
+        }
+        for s in &h.spans {
+            let Some(k) = self.lanes.iter().position(|(id, _)| *id == s.stack) else {
+                continue;
+            };
+            let seen = &h.nodes[s.method];
+            let (_, tone) = seen.last();
+            let x = LANE_LABEL + s.from as f64 * self.tw;
+            let w = (s.to - s.from + 1) as f64 * self.tw - 1.0;
+            let y = self.tops[k] + s.depth as f64 * ROW + 1.0;
+            let _ = write!(
+                out,
+                r#"<g class="span {}"><title>{} (t={}..{})</title><rect x="{x:.1}" y="{y:.1}" width="{w:.1}" height="{:.1}" rx="2"/>"#,
+                tone.class(),
+                escape(&seen.label),
+                s.from,
+                s.to,
+                ROW - 2.0
+            );
+            // A label only where it fits.
+            let fits = ((w - 6.0) / 6.6) as usize;
+            if fits >= 4 {
+                let label: String = if seen.label.chars().count() <= fits {
+                    seen.label.clone()
+                } else {
+                    let mut l: String = seen.label.chars().take(fits - 1).collect();
+                    l.push('…');
+                    l
+                };
+                let _ = write!(
+                    out,
+                    r#"<text x="{:.1}" y="{:.1}">{}</text>"#,
+                    x + 4.0,
+                    y + 13.0,
+                    escape(&label)
+                );
+            }
+            out.push_str("</g>");
+        }
+    }
+
+    /// Where a live view missed events: a hatched band over the ticks of the hole, under its
+    /// count.
+    fn gaps(&self, out: &mut String, h: &History) {
+        for g in &h.gaps {
+            let x = LANE_LABEL + g.from as f64 * self.tw;
+            let w = (g.to.saturating_sub(g.from) + 1) as f64 * self.tw;
+            let _ = write!(
+                out,
+                r#"<g class="gap"><title>t={}..{}: {}</title><rect x="{x:.1}" y="{:.1}" width="{w:.1}" height="{:.1}"/></g>"#,
+                g.from,
+                g.to,
+                escape(&g.describe()),
+                AXIS - 4.0,
+                self.height - AXIS + 4.0
+            );
+        }
+    }
 }
 
 /// Several runs' trees in one SVG file, each under its title.

@@ -326,8 +326,26 @@ impl Recorder {
         }
     }
 
+    /// A leaf `label` (with `status`) under the method on top of `stack`, if it has one.
+    fn leaf(&mut self, stack: StackId, label: String, status: Option<String>) -> usize {
+        let leaf = self.add(Node::Leaf { label, status });
+        if let Some(m) = self.top_method(stack) {
+            self.child(m, leaf);
+        }
+        leaf
+    }
+
+    /// The status of command `id` of `stack`, written on its leaf.
+    fn command_status(&mut self, stack: StackId, id: u16, status: String) {
+        if let Some(&leaf) = self.commands.get(&(stack, id)) {
+            if let Node::Leaf { status: s, .. } = &mut self.nodes[leaf] {
+                *s = Some(status);
+            }
+        }
+    }
+
+    /// The tree grown by one event.
     fn grow<D: Domain>(&mut self, event: &Event<'_, D>) {
-        let names = self.names();
         match event {
             Event::Push {
                 stack,
@@ -335,87 +353,27 @@ impl Recorder {
                 task,
                 method,
                 retry,
-            } => {
-                let method_node = self.add(Node::Method {
-                    label: method.to_string(),
-                    end: None,
-                    children: Vec::new(),
-                });
-                let base = self.bases.get(stack).copied().unwrap_or(0);
-                self.paths
-                    .entry(*stack)
-                    .or_default()
-                    .truncate(*depth + base);
-                let task_node = if *retry {
-                    self.retried.remove(stack)
-                } else {
-                    None
-                };
-                let task_node = match task_node {
-                    Some(t) => t,
-                    None => {
-                        let t = self.add(Node::Task {
-                            label: task.to_string(),
-                            outcome: None,
-                            children: Vec::new(),
-                        });
-                        let path = self.paths.entry(*stack).or_default();
-                        match path.last() {
-                            Some((_, parent)) => {
-                                let parent = *parent;
-                                self.child(parent, t);
-                            }
-                            None => self.roots.push((*stack, t)),
-                        }
-                        t
-                    }
-                };
-                self.child(task_node, method_node);
-                self.paths
-                    .entry(*stack)
-                    .or_default()
-                    .push((task_node, method_node));
-            }
+            } => self.push(*stack, *depth, task.to_string(), method.to_string(), *retry),
             Event::Trigger { stack, id, command } => {
-                let leaf = self.add(Node::Leaf {
-                    label: command.to_string(),
-                    status: None,
-                });
-                if let Some(m) = self.top_method(*stack) {
-                    self.child(m, leaf);
-                }
+                let leaf = self.leaf(*stack, command.to_string(), None);
                 self.commands.insert((*stack, id.0), leaf);
             }
             Event::Status { stack, id, status } => {
-                if let Some(&leaf) = self.commands.get(&(*stack, id.0)) {
-                    if let Node::Leaf { status: s, .. } = &mut self.nodes[leaf] {
-                        *s = Some(match status {
-                            Status::Running => "running".to_string(),
-                            other => other.named(names).to_string(),
-                        });
-                    }
-                }
+                let names = self.names();
+                let text = match status {
+                    Status::Running => "running".to_string(),
+                    other => other.named(names).to_string(),
+                };
+                self.command_status(*stack, id.0, text);
             }
             Event::Assign { stack, fact } => {
-                let leaf = self.add(Node::Leaf {
-                    label: format!("{fact}"),
-                    status: Some("assigned".into()),
-                });
-                if let Some(m) = self.top_method(*stack) {
-                    self.child(m, leaf);
-                }
+                self.leaf(*stack, format!("{fact}"), Some("assigned".into()));
             }
             Event::Fail { stack, failure, .. } => {
                 self.end_top(*stack, format!("failed: {failure}"))
             }
             Event::NoCandidate { stack, task } => {
-                let leaf = self.add(Node::Leaf {
-                    label: task.to_string(),
-                    status: Some("no candidate".into()),
-                });
-                if let Some(m) = self.top_method(*stack) {
-                    self.child(m, leaf);
-                }
+                self.leaf(*stack, task.to_string(), Some("no candidate".into()));
                 self.end_top(*stack, "failed".into());
             }
             Event::TriggerFailed {
@@ -423,13 +381,7 @@ impl Recorder {
                 command,
                 error,
             } => {
-                let leaf = self.add(Node::Leaf {
-                    label: command.to_string(),
-                    status: Some(error.to_string()),
-                });
-                if let Some(m) = self.top_method(*stack) {
-                    self.child(m, leaf);
-                }
+                self.leaf(*stack, command.to_string(), Some(error.to_string()));
             }
             Event::Retry { stack, .. } => {
                 self.end_top(*stack, "failed".into());
@@ -438,53 +390,12 @@ impl Recorder {
                     self.retried.insert(*stack, task);
                 }
             }
-            Event::GoalReached { stack, task } => {
-                // The goal's entry and those above it end; a goal that held before it was
-                // refined shows as a leaf.
-                let path = self.paths.get(stack).cloned().unwrap_or_default();
-                let goal = path.iter().position(|(t, _)| matches!(&self.nodes[*t], Node::Task { label, .. } if *label == task.to_string()));
-                match goal {
-                    Some(k) => {
-                        for (_, m) in &path[k..] {
-                            if let Node::Method { end, .. } = &mut self.nodes[*m] {
-                                end.get_or_insert_with(|| "goal reached".into());
-                            }
-                        }
-                        if let Some(p) = self.paths.get_mut(stack) {
-                            p.truncate(k);
-                        }
-                    }
-                    None => {
-                        let leaf = self.add(Node::Leaf {
-                            label: task.to_string(),
-                            status: Some("holds already".into()),
-                        });
-                        if let Some(m) = self.top_method(*stack) {
-                            self.child(m, leaf);
-                        }
-                    }
-                }
-            }
+            Event::GoalReached { stack, task } => self.goal_reached(*stack, &task.to_string()),
             Event::Split {
                 stack,
                 first,
                 count,
-            } => {
-                let parent = self.top_method(*stack);
-                for k in 0..*count as u16 {
-                    let sub = StackId(first.0 + k);
-                    let node = self.add(Node::Method {
-                        label: format!("branch {} ({sub})", k + 1),
-                        end: None,
-                        children: Vec::new(),
-                    });
-                    if let Some(m) = parent {
-                        self.child(m, node);
-                    }
-                    self.paths.insert(sub, vec![(node, node)]);
-                    self.bases.insert(sub, 1);
-                }
-            }
+            } => self.split(*stack, *first, *count),
             Event::Joined { stack } => self.end_top(*stack, "done".into()),
             Event::Suspended { stack, suspended } => {
                 let label = if *suspended {
@@ -492,21 +403,9 @@ impl Recorder {
                 } else {
                     "(resumed)"
                 };
-                let leaf = self.add(Node::Leaf {
-                    label: label.into(),
-                    status: None,
-                });
-                if let Some(m) = self.top_method(*stack) {
-                    self.child(m, leaf);
-                }
+                self.leaf(*stack, label.into(), None);
             }
-            Event::Cancel { stack, id } => {
-                if let Some(&leaf) = self.commands.get(&(*stack, id.0)) {
-                    if let Node::Leaf { status, .. } = &mut self.nodes[leaf] {
-                        *status = Some("cancelled".into());
-                    }
-                }
-            }
+            Event::Cancel { stack, id } => self.command_status(*stack, id.0, "cancelled".into()),
             Event::Pop { stack, .. } => {
                 self.end_top(*stack, "done".into());
                 if let Some(p) = self.paths.get_mut(stack) {
@@ -517,24 +416,106 @@ impl Recorder {
                 stack,
                 task,
                 outcome,
-            } => match stack {
-                Some(s) => {
-                    if let Some((_, root)) = self.roots.iter().find(|(id, _)| id == s) {
-                        if let Node::Task { outcome: o, .. } = &mut self.nodes[*root] {
-                            *o = Some(*outcome);
-                        }
+            } => self.outcome(*stack, task.to_string(), *outcome),
+            _ => {}
+        }
+    }
+
+    /// A method instance pushed on `stack` at `depth`: under its task's node, a new one, or
+    /// the one a `Retry` popped it from.
+    fn push(&mut self, stack: StackId, depth: usize, task: String, method: String, retry: bool) {
+        let method_node = self.add(Node::Method {
+            label: method,
+            end: None,
+            children: Vec::new(),
+        });
+        let base = self.bases.get(&stack).copied().unwrap_or(0);
+        self.paths.entry(stack).or_default().truncate(depth + base);
+        let retried = if retry {
+            self.retried.remove(&stack)
+        } else {
+            None
+        };
+        let task_node = match retried {
+            Some(t) => t,
+            None => {
+                let t = self.add(Node::Task {
+                    label: task,
+                    outcome: None,
+                    children: Vec::new(),
+                });
+                let path = self.paths.entry(stack).or_default();
+                match path.last() {
+                    Some(&(_, parent)) => self.child(parent, t),
+                    None => self.roots.push((stack, t)),
+                }
+                t
+            }
+        };
+        self.child(task_node, method_node);
+        self.paths
+            .entry(stack)
+            .or_default()
+            .push((task_node, method_node));
+    }
+
+    /// The goal `task` reached on `stack`: its entry and those above it end; a goal that held
+    /// before it was refined shows as a leaf.
+    fn goal_reached(&mut self, stack: StackId, task: &str) {
+        let path = self.paths.get(&stack).cloned().unwrap_or_default();
+        let goal = path.iter().position(
+            |(t, _)| matches!(&self.nodes[*t], Node::Task { label, .. } if label == task),
+        );
+        let Some(k) = goal else {
+            self.leaf(stack, task.to_string(), Some("holds already".into()));
+            return;
+        };
+        for (_, m) in &path[k..] {
+            if let Node::Method { end, .. } = &mut self.nodes[*m] {
+                end.get_or_insert_with(|| "goal reached".into());
+            }
+        }
+        if let Some(p) = self.paths.get_mut(&stack) {
+            p.truncate(k);
+        }
+    }
+
+    /// `count` branches of `stack`, sub-stacks from `first` on, each under the method on top.
+    fn split(&mut self, stack: StackId, first: StackId, count: u8) {
+        let parent = self.top_method(stack);
+        for k in 0..u16::from(count) {
+            let sub = StackId(first.0 + k);
+            let node = self.add(Node::Method {
+                label: format!("branch {} ({sub})", k + 1),
+                end: None,
+                children: Vec::new(),
+            });
+            if let Some(m) = parent {
+                self.child(m, node);
+            }
+            self.paths.insert(sub, vec![(node, node)]);
+            self.bases.insert(sub, 1);
+        }
+    }
+
+    /// A task's outcome: on its root, or a root of its own for a task answered at once.
+    fn outcome(&mut self, stack: Option<StackId>, task: String, outcome: Outcome) {
+        match stack {
+            Some(s) => {
+                if let Some((_, root)) = self.roots.iter().find(|(id, _)| *id == s) {
+                    if let Node::Task { outcome: o, .. } = &mut self.nodes[*root] {
+                        *o = Some(outcome);
                     }
                 }
-                None => {
-                    let t = self.add(Node::Task {
-                        label: task.to_string(),
-                        outcome: Some(*outcome),
-                        children: Vec::new(),
-                    });
-                    self.roots.push((StackId(u16::MAX), t));
-                }
-            },
-            _ => {}
+            }
+            None => {
+                let t = self.add(Node::Task {
+                    label: task,
+                    outcome: Some(outcome),
+                    children: Vec::new(),
+                });
+                self.roots.push((StackId(u16::MAX), t));
+            }
         }
     }
 }

@@ -318,4 +318,3 @@ impl Expected {
         self.efficiency_sum / f64::from(self.tasks.max(1))
     }
 }
-

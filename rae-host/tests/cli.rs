@@ -23,15 +23,7 @@ fn help_lists_every_command_and_the_exit_statuses() {
     assert_eq!(o.status.code(), Some(0));
     let out = stdout(&o);
     for command in [
-        "fetch",
-        "docks",
-        "door",
-        "platform",
-        "monitor",
-        "faults",
-        "explore",
-        "hostile",
-        "list",
+        "fetch", "docks", "door", "platform", "monitor", "faults", "explore", "hostile", "list",
     ] {
         assert!(
             out.lines()

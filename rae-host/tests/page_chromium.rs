@@ -104,9 +104,17 @@ fn the_slides_trace_renders_in_chromium_and_steps_through_its_ticks() {
     let file = dir.join("fetch-sensor-failure.html");
     std::fs::write(&file, page::html("rae · fetch", &[run])).expect("the page is written");
     let url = format!("file://{}", file.display());
+    at_the_end(browser, &url);
+    at_tick_1(browser, &url);
+    screenshot(browser, &dir, &url);
+    for profile in ["profile-end", "profile-t1", "profile-shot"] {
+        let _ = std::fs::remove_dir_all(dir.join(profile));
+    }
+}
 
-    // At the end: every node of the slides' tree, in the colour of how it ended.
-    let dom = assert_rendered(&headless(browser, "profile-end", &["--dump-dom"], &url));
+/// At the end: every node of the slides' tree, in the colour of how it ended.
+fn at_the_end(browser: &str, url: &str) {
+    let dom = assert_rendered(&headless(browser, "profile-end", &["--dump-dom"], url));
     for (label, tone) in [
         ("fetch(r1, c2)", "failed"),
         ("m_fetch(r1, c2)", "failed"),
@@ -127,9 +135,11 @@ fn the_slides_trace_renders_in_chromium_and_steps_through_its_ticks() {
     }
     assert!(dom.contains("data-tick=\"4\""), "opens at the last tick");
     assert!(dom.contains("empty: every task's stack is done"));
+}
 
-    // At tick 1: move_to was just triggered, perceive not yet, and the stack holds both
-    // entries, top first.
+/// At tick 1: move_to was just triggered, perceive not yet, and the stack holds both entries,
+/// top first.
+fn at_tick_1(browser: &str, url: &str) {
     let dom = assert_rendered(&headless(
         browser,
         "profile-t1",
@@ -158,8 +168,10 @@ fn the_slides_trace_renders_in_chromium_and_steps_through_its_ticks() {
         "the agenda shows its stack top first: {agenda}"
     );
     assert!(agenda.contains("waits for move_to(r1, loc1) #0 triggered"));
+}
 
-    // The picture, kept as the test's artefact.
+/// The picture, kept as the test's artefact.
+fn screenshot(browser: &str, dir: &Path, url: &str) {
     let shot = dir.join("fetch-sensor-failure.png");
     let _ = std::fs::remove_file(&shot);
     let out = headless(
@@ -169,7 +181,7 @@ fn the_slides_trace_renders_in_chromium_and_steps_through_its_ticks() {
             &format!("--screenshot={}", shot.display()),
             "--window-size=1200,900",
         ],
-        &url,
+        url,
     );
     assert!(out.status.success());
     let size = std::fs::metadata(&shot).map(|m| m.len()).unwrap_or(0);
@@ -179,7 +191,4 @@ fn the_slides_trace_renders_in_chromium_and_steps_through_its_ticks() {
         shot.display()
     );
     eprintln!("screenshot: {}", shot.display());
-    for profile in ["profile-end", "profile-t1", "profile-shot"] {
-        let _ = std::fs::remove_dir_all(dir.join(profile));
-    }
 }

@@ -3,10 +3,10 @@
 //! world, UPOM with their semantics, and a seeded slice of `lab upom --authors`.
 
 use domains::cr::{self, problems, Command, Domain as Cr, Fact, Location, State, Task};
+use lab::upom::authors;
 use rae_core::acting::sim::World;
 use rae_core::plan::{Semantics, Upom, Utility};
 use rae_core::{Choose, Domain as _, Reason};
-use lab::upom::authors;
 
 fn at(k: usize) -> cr::Obj {
     Location::nth(k).unwrap()

@@ -10,10 +10,10 @@
 
 use domains::fetch::sim::{FetchWorld, SCENARIOS};
 use domains::fetch::State;
+use lab::qemu;
 use rae_core::acting::sim::World;
 use rae_host::live::LiveView;
 use rae_host::render::Recorder;
-use lab::qemu;
 use rae_host::{remote, run};
 use std::time::Duration;
 

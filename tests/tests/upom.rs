@@ -2,10 +2,10 @@
 //! a tiny domain where the answer is known, and a small seeded slice of the evaluation.
 
 use domains::slippery::{self as sl, Domain as S};
+use lab::upom::{charger_row, slippery_expected, slippery_row};
 use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
 use rae_core::plan::{Rng, Upom, Utility};
 use rae_core::{Choose, Domain as _, FirstApplicable, Frames, Parents, Rae, Reason};
-use lab::upom::{charger_row, slippery_expected, slippery_row};
 use rae_host::upom::{Metrics, FAILED_COMMAND_COST};
 
 fn start() -> sl::State {

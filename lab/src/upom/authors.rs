@@ -4,11 +4,11 @@
 //! (efficiency), at 5, 25 and 100 rollouts, with our semantics at 100 beside; their metrics
 //! ([`Metrics`]) over a number of seeds per problem.
 
-use rae_host::upom::{Metrics, Row, Timed};
 use domains::cr::{self, problems::Problem};
 use rae_core::acting::sim::{run_with, Script, Sim};
 use rae_core::plan::{Semantics, Upom, Utility};
 use rae_core::{Choose, Coroutine as _, InstanceId, Instances, Parents, Rae};
+use rae_host::upom::{Metrics, Row, Timed};
 use std::time::Duration;
 
 /// The problems the issue compared first: the default of `--authors`.

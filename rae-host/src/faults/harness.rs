@@ -496,16 +496,15 @@ impl<D: WireDomain, T: Transport, W: World<D>> PlatformEnd<D, T, W> {
     /// as a host keeps its work list; what its world ran is lost) and asks each again, which
     /// the engine takes only if it no longer has it. With `ledger` false it forgets them (a
     /// broken platform, for the explorer to catch).
-    fn reboot(mut self, transport: Tapped<D, T>, boots: u32, ledger: bool) -> Self {
+    fn reboot(&mut self, transport: Tapped<D, T>, boots: u32, ledger: bool) {
         let served = self.end_served();
-        let mut new = Self::boot(transport, &served, boots);
-        let kept = self.end.open_tasks().filter(|_| ledger).cloned();
-        let left = new.end.reopen(kept);
+        let old = std::mem::replace(self, Self::boot(transport, &served, boots));
+        let kept = old.end.open_tasks().filter(|_| ledger).cloned();
+        let left = self.end.reopen(kept);
         assert!(
             left.is_none(),
             "a scenario has fewer open tasks than the ledger holds"
         );
-        new
     }
 
     fn end_served(&mut self) -> Rc<RefCell<Served<D, W>>> {
@@ -565,152 +564,210 @@ pub fn run_over<D: WireDomain, W: World<D> + Clone, M: Medium>(
     budget: u32,
     rig: &mut Rig<'_>,
 ) -> Run {
-    let channel = Rc::clone(channel);
-    let taps = Rc::new(Taps::default());
-    let sim = Sim::new(case.world.clone(), copy(&case.script)).expect("few faults");
-    let served = Rc::new(RefCell::new(Served {
-        sim,
-        running: Vec::new(),
-        outcomes: Vec::new(),
-        doubled: 0,
-    }));
-    let mut engine = EngineEnd::<D, M>::boot(case, &channel, &taps, ENGINE_SESSION);
-    let mut watch = Watch::default();
-    let platform_end =
-        |taps: &Rc<Taps>| Tapped::new(M::end(&channel, Side::Platform), Side::Platform, taps);
-    let mut boots = 0;
-    let mut platform = PlatformEnd::boot(platform_end(&taps), &served, boots);
-    let mut down = [false; 2];
-    // Whether an end that has restarted since had noticed a failure.
-    let mut noticed = false;
+    let mut trial = Trial::<D, W, M>::new(case, channel);
     let mut tick = 0;
     // The last tick the platform's end had a session open with the engine.
     let mut opened = 0;
     let end = loop {
-        if tick >= budget + channel.borrow().parted() {
+        if tick >= budget + trial.channel.borrow().parted() {
             break None;
         }
-        if platform.end.session().is_open() {
+        let platform = &trial.platform.end;
+        if platform.session().is_open() {
             opened = tick;
         }
-        if tick - opened > GIVE_UP || platform.end.losses() >= GIVE_UP_LOSSES {
+        if tick - opened > GIVE_UP || platform.losses() >= GIVE_UP_LOSSES {
             // The host gives the run up, reporting the link lost and the tasks still open.
-            return Run {
-                verdict: Verdict::Reported,
-                stuck: None,
-                forged: taps.forged.get(),
-                ticks: tick,
-                lost: 0,
-                doubled: served.borrow().doubled,
-                gave_up: true,
-            };
+            return trial.given_up(tick);
         }
-        match channel.borrow_mut().advance(tick) {
-            Some(Side::Platform) => {
-                restart(&served);
-                down[1] = true;
-            }
-            Some(Side::Engine) => down[0] = true,
-            None => {}
-        }
-        strangers::<D, M>(&channel, &taps);
-        // A restarted end comes back as new once it has booted.
-        let up = [
-            !channel.borrow().booting(Side::Engine),
-            !channel.borrow().booting(Side::Platform),
-        ];
-        if up[1] && down[1] {
-            // What the old end noticed, or that it hands tasks to ask again, is not forgotten
-            // with it: the host keeps it as it keeps its ledger.
-            noticed |= platform.end.losses() > 0
-                || platform.end.restarts() > 0
-                || platform.end.open_tasks().next().is_some();
-            boots += 1;
-            let kept = M::reboot(
-                &channel,
-                Side::Platform,
-                &mut platform.end.transport().inner,
-            );
-            let transport = Tapped::new(kept, Side::Platform, &taps);
-            platform = platform.reboot(transport, boots, rig.ledger);
-            down[1] = false;
-        }
-        if up[0] && down[0] {
-            noticed |= engine.link.counters().silences > 0;
-            let number = engine.link.session().number();
-            let number = match channel.borrow().keeps_number() {
-                true => number,
-                false => number.wrapping_add(1).max(1),
-            };
-            engine = EngineEnd::boot(case, &channel, &taps, number);
-            down[0] = false;
-        }
-        if up[1] {
-            platform.read();
-            platform.say();
-        }
-        watch.tick(tick);
-        if up[0] {
-            engine.rae.step(&mut engine.link, &mut watch);
-            engine.link.tick();
-        }
-        if up[1] {
-            platform.read();
-        }
-        let s = served.borrow();
-        let open = platform.end.open_tasks().count();
-        let over = engine.rae.is_idle() && s.sim.is_finished() && open == 0;
+        let up = trial.restarts(tick, rig.ledger);
+        trial.step(tick, up);
+        let s = trial.served.borrow();
+        let open = trial.platform.end.open_tasks().count();
+        let over = trial.engine.rae.is_idle() && s.sim.is_finished() && open == 0;
         if let Some(states) = rig.states.as_mut() {
-            states(fingerprint(tick, &channel, &engine, &platform, &s));
+            states(fingerprint(
+                tick,
+                &trial.channel,
+                &trial.engine,
+                &trial.platform,
+                &s,
+            ));
         }
-        if over && !channel.borrow().holding() && !down.contains(&true) {
+        if over && !trial.channel.borrow().holding() && !trial.down.contains(&true) {
             break Some(tick);
         }
         drop(s);
-        served.borrow_mut().sim.tick();
+        trial.served.borrow_mut().sim.tick();
         tick += 1;
     };
-    let s = served.borrow();
-    let (lost, doubled) = tally_outcomes(
-        &case.script.tasks.iter().map(|t| &t.1).collect::<Vec<_>>(),
-        &s.outcomes,
-    );
-    let doubled = doubled + s.doubled;
-    let forged = taps.forged.get();
-    let Some(ticks) = end else {
-        let stuck = if engine.link.peer() != Peer::Accepted {
-            Stuck::Peerless
-        } else if !engine.rae.is_idle() {
-            Stuck::Busy
-        } else {
-            Stuck::Untold
-        };
-        return Run {
+    trial.finish(end, tick)
+}
+
+/// One run in progress: both ends, the world the platform's end serves, and the wire
+/// between them with what it has done to them.
+struct Trial<'c, D: WireDomain, W, M: Medium> {
+    case: &'c Case<D, W>,
+    channel: Shared<M::Unit>,
+    taps: Rc<Taps>,
+    served: Rc<RefCell<Served<D, W>>>,
+    engine: EngineEnd<D, M>,
+    platform: PlatformEnd<D, M::Transport, W>,
+    watch: Watch<D>,
+    /// Each end (engine, platform) restarted and not yet booted again.
+    down: [bool; 2],
+    /// Whether an end that has restarted since had noticed a failure.
+    noticed: bool,
+    /// The platform's restarts so far.
+    boots: u32,
+}
+
+impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
+    /// Both ends booted over `channel` for `case`.
+    fn new(case: &'c Case<D, W>, channel: &Shared<M::Unit>) -> Self {
+        let channel = Rc::clone(channel);
+        let taps = Rc::new(Taps::default());
+        let sim = Sim::new(case.world.clone(), copy(&case.script)).expect("few faults");
+        let served = Rc::new(RefCell::new(Served {
+            sim,
+            running: Vec::new(),
+            outcomes: Vec::new(),
+            doubled: 0,
+        }));
+        let engine = EngineEnd::<D, M>::boot(case, &channel, &taps, ENGINE_SESSION);
+        let end = Tapped::new(M::end(&channel, Side::Platform), Side::Platform, &taps);
+        let platform = PlatformEnd::boot(end, &served, 0);
+        Trial {
+            case,
+            channel,
+            taps,
+            served,
+            engine,
+            platform,
+            watch: Watch::default(),
+            down: [false; 2],
+            noticed: false,
+            boots: 0,
+        }
+    }
+
+    /// The wire's faults of `tick` (restarts, strangers), and each end that restarted booted
+    /// again once it is up; which ends are up (engine, platform). With `ledger` false a
+    /// restarted platform forgets its open tasks.
+    fn restarts(&mut self, tick: u32, ledger: bool) -> [bool; 2] {
+        match self.channel.borrow_mut().advance(tick) {
+            Some(Side::Platform) => {
+                restart(&self.served);
+                self.down[1] = true;
+            }
+            Some(Side::Engine) => self.down[0] = true,
+            None => {}
+        }
+        strangers::<D, M>(&self.channel, &self.taps);
+        // A restarted end comes back as new once it has booted.
+        let up = [
+            !self.channel.borrow().booting(Side::Engine),
+            !self.channel.borrow().booting(Side::Platform),
+        ];
+        if up[1] && self.down[1] {
+            let end = &mut self.platform.end;
+            // What the old end noticed, or that it hands tasks to ask again, is not forgotten
+            // with it: the host keeps it as it keeps its ledger.
+            self.noticed |=
+                end.losses() > 0 || end.restarts() > 0 || end.open_tasks().next().is_some();
+            self.boots += 1;
+            let kept = M::reboot(&self.channel, Side::Platform, &mut end.transport().inner);
+            let transport = Tapped::new(kept, Side::Platform, &self.taps);
+            self.platform.reboot(transport, self.boots, ledger);
+            self.down[1] = false;
+        }
+        if up[0] && self.down[0] {
+            self.noticed |= self.engine.link.counters().silences > 0;
+            let number = self.engine.link.session().number();
+            let number = match self.channel.borrow().keeps_number() {
+                true => number,
+                false => number.wrapping_add(1).max(1),
+            };
+            self.engine = EngineEnd::boot(self.case, &self.channel, &self.taps, number);
+            self.down[0] = false;
+        }
+        up
+    }
+
+    /// One tick of the ends that are `up`: the platform's end reads and speaks, the engine
+    /// steps, the platform's end reads what it said.
+    fn step(&mut self, tick: u32, up: [bool; 2]) {
+        if up[1] {
+            self.platform.read();
+            self.platform.say();
+        }
+        self.watch.tick(tick);
+        if up[0] {
+            self.engine.rae.step(&mut self.engine.link, &mut self.watch);
+            self.engine.link.tick();
+        }
+        if up[1] {
+            self.platform.read();
+        }
+    }
+
+    /// The run given up at `tick` by the host.
+    fn given_up(&self, tick: u32) -> Run {
+        Run {
+            verdict: Verdict::Reported,
+            stuck: None,
+            forged: self.taps.forged.get(),
+            ticks: tick,
+            lost: 0,
+            doubled: self.served.borrow().doubled,
+            gave_up: true,
+        }
+    }
+
+    /// The run's result: ended at tick `end`, or hung when it did not end by `tick`.
+    fn finish(&self, end: Option<u32>, tick: u32) -> Run {
+        let s = self.served.borrow();
+        let (lost, doubled) = tally_outcomes(
+            &self
+                .case
+                .script
+                .tasks
+                .iter()
+                .map(|t| &t.1)
+                .collect::<Vec<_>>(),
+            &s.outcomes,
+        );
+        let (engine, platform) = (&self.engine, &self.platform.end);
+        let mut run = Run {
             verdict: Verdict::Hang,
-            stuck: Some(stuck),
-            forged,
+            stuck: None,
+            forged: self.taps.forged.get(),
             ticks: tick,
             lost,
-            doubled,
+            doubled: doubled + s.doubled,
             gave_up: false,
         };
-    };
-    // Told of: a command failed for the link or a timeout, a loss at either end, a restart of
-    // the engine that the platform's end noticed, a task the platform asked again after its
-    // own restart; by the ends of now or by those before a restart.
-    let reported = noticed
-        || watch.link_failure
-        || engine.link.counters().silences > 0
-        || platform.end.losses() > 0
-        || platform.end.restarts() > 0;
-    Run {
-        verdict: verdict(&case.reference, &s.outcomes, reported),
-        stuck: None,
-        forged,
-        ticks,
-        lost,
-        doubled,
-        gave_up: false,
+        let Some(ticks) = end else {
+            run.stuck = Some(if engine.link.peer() != Peer::Accepted {
+                Stuck::Peerless
+            } else if !engine.rae.is_idle() {
+                Stuck::Busy
+            } else {
+                Stuck::Untold
+            });
+            return run;
+        };
+        // Told of: a command failed for the link or a timeout, a loss at either end, a
+        // restart of the engine that the platform's end noticed, a task the platform asked
+        // again after its own restart; by the ends of now or by those before a restart.
+        let reported = self.noticed
+            || self.watch.link_failure
+            || engine.link.counters().silences > 0
+            || platform.losses() > 0
+            || platform.restarts() > 0;
+        run.verdict = verdict(&self.case.reference, &s.outcomes, reported);
+        run.ticks = ticks;
+        run
     }
 }
 
