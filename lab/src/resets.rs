@@ -180,7 +180,7 @@ pub fn reset_run(board: Board, image: &Path, scenario: &Scenario, seed: u64) -> 
         let fetch = rae_host::scenario::fetch(scenario);
         let report =
             start(Paced::new(transport), &fetch, Duration::from_secs(20)).and_then(|end| {
-                play_free_with(end, tasks.len(), MAX_TICKS, |tick| {
+                play_free_with(end, tasks.len(), MAX_TICKS, &mut |tick| {
                     if tick == at {
                         writeln!(monitor, "system_reset")?;
                         monitor.flush()?;

@@ -902,91 +902,132 @@ pub fn run<D: WireDomain, W: World<D>>(
     seed: u64,
 ) -> Run {
     match shape {
-        Shape::Small => {
-            run_traced::<D, W, (), STACKS, DEPTH, TRIED, COMMANDS>(case, config, seed, &mut ()).0
-        }
-        Shape::Tight => run_traced::<D, W, (), 2, DEPTH, 1, 1>(case, config, seed, &mut ()).0,
+        Shape::Small => case.run_traced::<Engine<D>, ()>(config, seed, &mut ()).0,
+        Shape::Tight => case.run_traced::<Tight<D>, ()>(config, seed, &mut ()).0,
     }
 }
 
-/// [`run`] on an engine of the capacities given, its events told to `trace` too; the engine
-/// is handed back as the run left it, to look at a violation.
-pub fn run_traced<
-    D: WireDomain,
-    W: World<D>,
-    T: Trace<D>,
-    const S: usize,
-    const DP: usize,
-    const TR: usize,
-    const C: usize,
->(
-    case: &Case<D, W>,
-    config: &Config,
-    seed: u64,
-    trace: &mut T,
-) -> (Run, Rae<D, S, DP, TR, C>) {
-    let mut rng = Rng::new(seed);
-    // One run in four starts just before the clock wraps.
-    let now = if rng.below(4) == 0 {
-        u32::MAX - rng.below(2000)
-    } else {
-        rng.below(1 << 20)
-    };
-    let mut platform = Hostile::<D, W>::new(&case.pool, rng.next_u64(), config.inputs, now);
-    let mut rae = Rae::<D, S, DP, TR, C>::with_default_timeout(case.xi.clone(), config.timeout);
-    let mut watch = Watch::default();
-    let mut v = Violations::default();
-    let (mut steps, mut still) = (0, 0);
-    let mut step =
-        |rae: &mut Rae<D, S, DP, TR, C>, platform: &mut Hostile<'_, D, W>, v: &mut Violations| {
+/// An engine of any capacities, as the campaign drives it: [`Rae`] of every shape, so that a
+/// run names its engine's type once ([`Case::run_traced`]), not its four capacities.
+pub trait Driven<D: Domain>: Sized {
+    /// The most stacks on its agenda.
+    const STACKS: usize;
+    /// The most commands in flight.
+    const COMMANDS: usize;
+    /// The engine in state `xi`, a command that says nothing failing after `timeout` ticks.
+    fn boot(xi: D::State, timeout: u32) -> Self;
+    /// [`Rae::step`].
+    fn step<P: Platform<D>, T: Trace<D>>(&mut self, platform: &mut P, trace: &mut T);
+    /// [`Rae::state`].
+    fn state(&self) -> &D::State;
+    /// [`Rae::is_idle`].
+    fn is_idle(&self) -> bool;
+    /// [`Rae::agenda_len`].
+    fn agenda_len(&self) -> usize;
+    /// [`Rae::commands_in_flight`].
+    fn commands_in_flight(&self) -> usize;
+}
+
+impl<D: Domain, const S: usize, const DP: usize, const TR: usize, const C: usize> Driven<D>
+    for Rae<D, S, DP, TR, C>
+{
+    const STACKS: usize = S;
+    const COMMANDS: usize = C;
+    fn boot(xi: D::State, timeout: u32) -> Self {
+        Rae::with_default_timeout(xi, timeout)
+    }
+    fn step<P: Platform<D>, T: Trace<D>>(&mut self, platform: &mut P, trace: &mut T) {
+        Rae::step(self, platform, trace);
+    }
+    fn state(&self) -> &D::State {
+        Rae::state(self)
+    }
+    fn is_idle(&self) -> bool {
+        Rae::is_idle(self)
+    }
+    fn agenda_len(&self) -> usize {
+        Rae::agenda_len(self)
+    }
+    fn commands_in_flight(&self) -> usize {
+        Rae::commands_in_flight(self)
+    }
+}
+
+impl<D: WireDomain, W: World<D>> Case<D, W> {
+    /// [`run`] on an engine `E` of any capacities, its events told to `trace` too; the engine
+    /// is handed back as the run left it, to look at a violation.
+    pub fn run_traced<E: Driven<D>, T: Trace<D>>(
+        &self,
+        config: &Config,
+        seed: u64,
+        trace: &mut T,
+    ) -> (Run, E) {
+        let case = self;
+        let mut rng = Rng::new(seed);
+        // One run in four starts just before the clock wraps.
+        let now = if rng.below(4) == 0 {
+            u32::MAX - rng.below(2000)
+        } else {
+            rng.below(1 << 20)
+        };
+        let mut platform = Hostile::<D, W>::new(&case.pool, rng.next_u64(), config.inputs, now);
+        let mut rae = E::boot(case.xi.clone(), config.timeout);
+        let mut watch = Watch::default();
+        let mut v = Violations::default();
+        let (mut steps, mut still) = (0, 0);
+        let mut step = |rae: &mut E, platform: &mut Hostile<'_, D, W>, v: &mut Violations| {
             platform.next_step();
             let before = watch.acts;
             trace.tick(platform.now);
             rae.step(platform, &mut (&mut watch, &mut *trace));
             steps += 1;
             still = if watch.acts == before { still + 1 } else { 0 };
-            if rae.agenda_len() > S || rae.commands_in_flight() > C || platform.running() > C {
+            if rae.agenda_len() > E::STACKS
+                || rae.commands_in_flight() > E::COMMANDS
+                || platform.running() > E::COMMANDS
+            {
                 v.capacity += 1;
             }
         };
-    for _ in 0..1 + rng.below(config.hostile.max(1)) {
-        step(&mut rae, &mut platform, &mut v);
-    }
-    platform.quiet((case.world)(rae.state()));
-    for _ in 0..config.quiet {
-        if rae.is_idle() {
-            break;
+        for _ in 0..1 + rng.below(config.hostile.max(1)) {
+            step(&mut rae, &mut platform, &mut v);
         }
-        step(&mut rae, &mut platform, &mut v);
+        platform.quiet((case.world)(rae.state()));
+        for _ in 0..config.quiet {
+            if rae.is_idle() {
+                break;
+            }
+            step(&mut rae, &mut platform, &mut v);
+        }
+        let end = End {
+            agenda: rae.agenda_len(),
+            in_flight: rae.commands_in_flight(),
+            still,
+        };
+        let busy = end.busy();
+        v.merge(&end.check(&watch));
+        v.doubled += platform.doubled;
+        // A stack that saw a command untracked which the platform never said was waited for a
+        // command the engine no longer had: it should have been told of its end.
+        v.crossed += watch
+            .untracked
+            .iter()
+            .filter(|id| !platform.untracked.contains(id))
+            .count() as u32;
+        // Each outcome is traced and reported to the platform: the two counts agree.
+        v.twice += u32::from(platform.reported != watch.outcomes);
+        let run = Run {
+            steps,
+            inputs: platform.sent_inputs,
+            reads: watch.reads,
+            outcomes: watch.outcomes,
+            accomplished: watch.accomplished,
+            triggers: watch.triggers,
+            busy,
+            violations: v,
+        };
+        (run, rae)
     }
-    let end = End {
-        agenda: rae.agenda_len(),
-        in_flight: rae.commands_in_flight(),
-        still,
-    };
-    let busy = end.busy();
-    v.merge(&end.check(&watch));
-    v.doubled += platform.doubled;
-    // A stack that saw a command untracked which the platform never said was waited for a
-    // command the engine no longer had: it should have been told of its end.
-    v.crossed += watch
-        .untracked
-        .iter()
-        .filter(|id| !platform.untracked.contains(id))
-        .count() as u32;
-    // Each outcome is traced and reported to the platform: the two counts agree.
-    v.twice += u32::from(platform.reported != watch.outcomes);
-    let run = Run {
-        steps,
-        inputs: platform.sent_inputs,
-        reads: watch.reads,
-        outcomes: watch.outcomes,
-        accomplished: watch.accomplished,
-        triggers: watch.triggers,
-        busy,
-        violations: v,
-    };
-    (run, rae)
 }
 
 thread_local! {

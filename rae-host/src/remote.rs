@@ -408,7 +408,7 @@ pub fn serve_free_scenario<D: WireDomain, W: World<D> + Clone, T: Transport>(
     max_ticks: u32,
 ) -> io::Result<WireReport> {
     let end = start(Paced::new(transport), scenario, Duration::from_secs(20))?;
-    play_free_with(end, scenario.script.tasks.len(), max_ticks, |_| Ok(()))
+    play_free_with(end, scenario.script.tasks.len(), max_ticks, &mut |_| Ok(()))
 }
 
 /// The free-running play for any domain, its session open: one simulator tick every
@@ -420,19 +420,19 @@ pub fn play_free<D: WireDomain, T: Transport, W: World<D>>(
     tasks: usize,
     max_ticks: u32,
 ) -> io::Result<WireReport> {
-    play_free_with(end, tasks, max_ticks, |_| Ok(()))
+    play_free_with(end, tasks, max_ticks, &mut |_| Ok(()))
 }
 
 /// [`play_free`], calling `each` with the host's tick at the start of every tick (a run that
-/// resets the engine at a tick of its choosing). A restart of the engine does not end the run: the endpoint recovers by itself (the old
-/// session's commands cancelled, every fact told so far told again, the latest of each state
-/// variable, then the open tasks asked again: [`Endpoint`]). The run goes on until the
-/// outcomes are in or `max_ticks` pass.
+/// resets the engine at a tick of its choosing). A restart of the engine does not end the
+/// run: the endpoint recovers by itself (the old session's commands cancelled, every fact told
+/// so far told again, the latest of each state variable, then the open tasks asked again:
+/// [`Endpoint`]). The run goes on until the outcomes are in or `max_ticks` pass.
 pub fn play_free_with<D: WireDomain, T: Transport, W: World<D>>(
     mut end: Endpoint<D, T, Sim<'_, D, W>>,
     tasks: usize,
     max_ticks: u32,
-    mut each: impl FnMut(u32) -> io::Result<()>,
+    each: &mut dyn FnMut(u32) -> io::Result<()>,
 ) -> io::Result<WireReport> {
     let mut report = WireReport::default();
     let mut restarts = end.restarts();

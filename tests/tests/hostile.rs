@@ -3,7 +3,7 @@
 //! what they are meant to catch, so that their zero means something.
 //!
 //! `rae-host hostile --domain NAME --engine SHAPE --runs N --seed S` prints the first run with a
-//! violation and its seed; `hostile::run_traced` replays it with a trace of one's own.
+//! violation and its seed; `hostile::Case::run_traced` replays it with a trace of one's own.
 
 use domains::fetch::sim::FetchWorld;
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, LOC1, R1};
