@@ -220,3 +220,25 @@ fn upom_beats_plain_rae_where_their_figures_say() {
     let table = authors::table(&[35], 2, 1);
     assert_eq!(table.lines().count(), 2 + authors::CHOOSERS.len());
 }
+
+#[test]
+fn a_line_the_format_does_not_have_is_refused_naming_its_line() {
+    let refused = |text: &str| problems::parse(text).expect_err(text);
+    let e = refused("edge 1 2");
+    assert_eq!(
+        (e.line, e.what.as_str()),
+        (1, "outside a problem: `edge 1 2`")
+    );
+    let e = refused("# a comment\n\nend");
+    assert_eq!((e.line, e.what.as_str()), (3, "outside a problem: `end`"));
+    let e = refused("problem 7\nlocations 1 2\nedge 1 3\nend");
+    assert_eq!((e.line, e.what.as_str()), (3, "an edge: `edge 1 3`"));
+    let e = refused("problem 7\ncost fly 3\nend");
+    assert_eq!(e.what, "a command's duration: `cost fly 3`");
+    let e = refused("problem 7\ncost move 21\nend");
+    assert_eq!(e.what, "a duration: `cost move 21`");
+    // Their `moveCharger` has no command here: read and left out.
+    let p = problems::parse("problem 7\nlocations 1\ncost moveCharger 3\ncost move 4\nend")
+        .expect("a problem");
+    assert_eq!(p[0].durations, vec![(cr::K_MOVE, 4)]);
+}

@@ -96,121 +96,129 @@ pub fn parse(text: &str) -> Result<Vec<Problem>, ParseError> {
             what: format!("{what}: `{line}`"),
         };
         let words: Vec<&str> = line.split_whitespace().collect();
-        if words.is_empty() || words[0].starts_with('#') {
-            continue;
-        }
-        if words[0] == "problem" {
-            let number = words.get(1).and_then(|w| w.parse().ok());
-            current = Some(Problem {
-                number: number.ok_or_else(|| err("a problem's number"))?,
-                locations: 0,
-                edges: Vec::new(),
-                robots: Vec::new(),
-                charger: Place::Unknown,
-                object: Place::Unknown,
-                containers: Vec::new(),
-                durations: Vec::new(),
-                tasks: Vec::new(),
-            });
-            continue;
-        }
-        let p = current.as_mut().ok_or_else(|| err("outside a problem"))?;
-        let n = p.locations;
-        // Their location `k` (1-based), as an index of ours.
-        let location = |w: &str| -> Option<usize> {
-            let k: usize = w.parse().ok()?;
-            (1..=n).contains(&k).then(|| k - 1)
-        };
-        let robot = |w: &str| match w {
-            "r1" => Some(R1),
-            "r2" => Some(R2),
-            _ => None,
-        };
-        let place = |how: &str, w: &str| match (how, w) {
-            (_, "unknown") => Some(Place::Unknown),
-            ("at", w) => location(w).map(Place::At),
-            ("on", w) => robot(w).map(Place::On),
-            _ => None,
-        };
         match words[..] {
-            ["locations", ref ls @ ..] => {
-                // Their locations are 1 to n, listed in order: `exists` takes them so.
-                let ok = ls
-                    .iter()
-                    .enumerate()
-                    .all(|(i, w)| *w == (i + 1).to_string());
-                if !ok || ls.len() > Location::COUNT {
-                    return Err(err("locations 1 to n, n at most 10"));
-                }
-                p.locations = ls.len();
-            }
-            ["edge", a, b] => {
-                let e = location(a).zip(location(b)).ok_or_else(|| err("an edge"))?;
-                p.edges.push(e);
-            }
-            ["robot", r, "at", l, "charge", c, "load", "nil"] => {
-                p.robots.push(RobotAt {
-                    robot: robot(r).ok_or_else(|| err("a robot"))?,
-                    at: location(l).ok_or_else(|| err("a robot's location"))?,
-                    battery: c
-                        .parse()
-                        .ok()
-                        .filter(|c| *c <= 4)
-                        .ok_or_else(|| err("a charge"))?,
+            [] => {}
+            [w, ..] if w.starts_with('#') => {}
+            ["problem", ..] => {
+                let number = words.get(1).and_then(|w| w.parse().ok());
+                current = Some(Problem {
+                    number: number.ok_or_else(|| err("a problem's number"))?,
+                    locations: 0,
+                    edges: Vec::new(),
+                    robots: Vec::new(),
+                    charger: Place::Unknown,
+                    object: Place::Unknown,
+                    containers: Vec::new(),
+                    durations: Vec::new(),
+                    tasks: Vec::new(),
                 });
             }
-            ["charger", how, w] => p.charger = place(how, w).ok_or_else(|| err("a place"))?,
-            ["object", "o1", how, w] => p.object = place(how, w).ok_or_else(|| err("a place"))?,
-            ["container", l, "o1"] => {
-                let l = location(l).ok_or_else(|| err("a container"))?;
-                p.containers.push((l, O1));
+            ["end"] => out.push(current.take().ok_or_else(|| err("outside a problem"))?),
+            _ => {
+                let p = current.as_mut().ok_or_else(|| err("outside a problem"))?;
+                read_line(p, &words).map_err(err)?;
             }
-            ["cost", c, v] => {
-                let kind = match c {
-                    "put" => Some(K_PUT),
-                    "take" => Some(K_TAKE),
-                    "perceive" => Some(K_PERCEIVE),
-                    "charge" => Some(K_CHARGE),
-                    "move" => Some(K_MOVE),
-                    "moveToEmergency" => Some(K_MOVE_TO_EMERGENCY),
-                    "addressEmergency" => Some(K_ADDRESS_EMERGENCY),
-                    "wait" => Some(K_WAIT),
-                    // No command of theirs takes this duration.
-                    "moveCharger" => None,
-                    _ => return Err(err("a command's duration")),
-                };
-                let v: u8 = v
-                    .parse()
-                    .ok()
-                    .filter(|v| (1..=20).contains(v))
-                    .ok_or_else(|| err("a duration"))?;
-                if let Some(kind) = kind {
-                    p.durations.push((kind, v));
-                }
-            }
-            ["task", t, "fetch", r, "o1"] => {
-                let r = robot(r).ok_or_else(|| err("a robot"))?;
-                let t = t.parse().map_err(|_| err("a tick"))?;
-                p.tasks.push((t, Task::Fetch { r, o: O1 }));
-            }
-            ["task", t, "emergency", r, l, i] => {
-                let r = robot(r).ok_or_else(|| err("a robot"))?;
-                let l = location(l).and_then(Location::nth);
-                let l = l.ok_or_else(|| err("a location"))?;
-                let i: u8 = i
-                    .parse()
-                    .ok()
-                    .filter(|i| *i <= 9)
-                    .ok_or_else(|| err("an id"))?;
-                let t = t.parse().map_err(|_| err("a tick"))?;
-                p.tasks.push((t, Task::Emergency { r, l, i }));
-            }
-            ["end"] => out.extend(current.take()),
-            _ => return Err(err("not a line of the format")),
         }
     }
     out.sort_by_key(|p| p.number);
     Ok(out)
+}
+
+/// Their location `w` (1-based) of a problem with `n` locations, as an index of ours.
+fn location(n: usize, w: &str) -> Option<usize> {
+    let k: usize = w.parse().ok()?;
+    (1..=n).contains(&k).then(|| k - 1)
+}
+
+fn robot(w: &str) -> Option<Obj> {
+    match w {
+        "r1" => Some(R1),
+        "r2" => Some(R2),
+        _ => None,
+    }
+}
+
+/// Where an item is: `at` a location, `on` a robot, or `unknown`.
+fn place(n: usize, how: &str, w: &str) -> Option<Place> {
+    match (how, w) {
+        (_, "unknown") => Some(Place::Unknown),
+        ("at", w) => location(n, w).map(Place::At),
+        ("on", w) => robot(w).map(Place::On),
+        _ => None,
+    }
+}
+
+/// One line of a problem's block, read into `p`; what it failed to read.
+fn read_line(p: &mut Problem, words: &[&str]) -> Result<(), &'static str> {
+    let n = p.locations;
+    let location = |w: &str| location(n, w);
+    match words[..] {
+        ["locations", ref ls @ ..] => {
+            // Their locations are 1 to n, listed in order: `exists` takes them so.
+            let ok = ls
+                .iter()
+                .enumerate()
+                .all(|(i, w)| *w == (i + 1).to_string());
+            if !ok || ls.len() > Location::COUNT {
+                return Err("locations 1 to n, n at most 10");
+            }
+            p.locations = ls.len();
+        }
+        ["edge", a, b] => p.edges.push(location(a).zip(location(b)).ok_or("an edge")?),
+        ["robot", r, "at", l, "charge", c, "load", "nil"] => {
+            p.robots.push(RobotAt {
+                robot: robot(r).ok_or("a robot")?,
+                at: location(l).ok_or("a robot's location")?,
+                battery: c.parse().ok().filter(|c| *c <= 4).ok_or("a charge")?,
+            });
+        }
+        ["charger", how, w] => p.charger = place(n, how, w).ok_or("a place")?,
+        ["object", "o1", how, w] => p.object = place(n, how, w).ok_or("a place")?,
+        ["container", l, "o1"] => p.containers.push((location(l).ok_or("a container")?, O1)),
+        ["cost", c, v] => {
+            if let Some(duration) = duration(c, v)? {
+                p.durations.push(duration);
+            }
+        }
+        ["task", t, "fetch", r, "o1"] => {
+            let r = robot(r).ok_or("a robot")?;
+            let t = t.parse().map_err(|_| "a tick")?;
+            p.tasks.push((t, Task::Fetch { r, o: O1 }));
+        }
+        ["task", t, "emergency", r, l, i] => {
+            let r = robot(r).ok_or("a robot")?;
+            let l = location(l).and_then(Location::nth).ok_or("a location")?;
+            let i: u8 = i.parse().ok().filter(|i| *i <= 9).ok_or("an id")?;
+            let t = t.parse().map_err(|_| "a tick")?;
+            p.tasks.push((t, Task::Emergency { r, l, i }));
+        }
+        _ => return Err("not a line of the format"),
+    }
+    Ok(())
+}
+
+/// A `cost` line: command `c`'s kind and its duration `v`, or none for their command that
+/// none of ours is.
+fn duration(c: &str, v: &str) -> Result<Option<(Obj, u8)>, &'static str> {
+    let kind = match c {
+        "put" => K_PUT,
+        "take" => K_TAKE,
+        "perceive" => K_PERCEIVE,
+        "charge" => K_CHARGE,
+        "move" => K_MOVE,
+        "moveToEmergency" => K_MOVE_TO_EMERGENCY,
+        "addressEmergency" => K_ADDRESS_EMERGENCY,
+        "wait" => K_WAIT,
+        // No command of theirs takes this duration.
+        "moveCharger" => return Ok(None),
+        _ => return Err("a command's duration"),
+    };
+    let v: u8 = v
+        .parse()
+        .ok()
+        .filter(|v| (1..=20).contains(v))
+        .ok_or("a duration")?;
+    Ok(Some((kind, v)))
 }
 
 impl Problem {
