@@ -172,9 +172,27 @@ mod tests {
 
     #[test]
     fn every_generated_domain_has_a_bound() {
-        for r in rows() {
+        use domains::{blocks, charger, cr, docks, door, fetch, sensing, slippery};
+        // Every domain the `domains` crate generates: the table's and those it leaves out.
+        let all = [
+            row::<fetch::Domain>("fetch"),
+            row::<docks::slides::Domain>("docks slides"),
+            row::<docks::large::Domain>("docks large"),
+            row::<door::Domain>("door"),
+            row::<blocks::b10::Domain>("blocks b10"),
+            row::<blocks::b100::Domain>("blocks b100"),
+            row::<blocks::b400::Domain>("blocks b400"),
+            row::<blocks::upto400::Domain>("blocks upto400"),
+            row::<slippery::Domain>("slippery"),
+            row::<charger::Domain>("charger"),
+            row::<sensing::Domain>("sensing"),
+            row::<cr::Domain>("cr"),
+        ];
+        for r in all {
             assert!(r.progress_ops < u32::MAX, "{} has no bound", r.name);
-            assert!(r.test_ops > 0 && r.resume_ops > 0, "{r:?}");
+            // Every domain has a method body; a step is a Progress and more. (The test
+            // figure may be 0: `cr`'s methods test no precondition, its actions' models do.)
+            assert!(r.resume_ops > 0 && r.step_ops > r.progress_ops, "{r:?}");
         }
     }
 }
