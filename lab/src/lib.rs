@@ -12,6 +12,7 @@
 #![warn(clippy::too_many_lines)]
 
 pub mod board;
+pub mod campaigns;
 pub mod figures;
 pub mod qemu;
 pub mod resets;

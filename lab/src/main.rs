@@ -1,10 +1,12 @@
 //! `lab`: the project's own measurements. `cargo run -p lab -- --help` lists them: the firmware
 //! under QEMU (`qemu run`, `qemu faults`, `qemu resets`, `qemu live`), the figure tables
-//! (`bounds`, `sizes`, `wire-sizes`) and the choosers' evaluation (`upom`).
+//! (`bounds`, `sizes`, `wire-sizes`), the choosers' evaluation (`upom`) and the campaign
+//! tables over the project's scenarios and domains (`faults`, `explore`, `hostile`).
 
 // No function over 80 lines (clippy.toml's threshold): a long one is split along its parts.
 #![warn(clippy::too_many_lines)]
 
+mod campaign;
 mod cli;
 mod firmware;
 
@@ -26,6 +28,9 @@ fn main() -> ExitCode {
             print!("{}", lab::figures::wire_sizes());
             ExitCode::SUCCESS
         }
+        Command::Faults(slice) => campaign::faults(&slice),
+        Command::Explore(what) => campaign::explore(&what),
+        Command::Hostile(slice) => campaign::hostile(&slice),
     }
 }
 

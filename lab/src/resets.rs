@@ -222,7 +222,7 @@ pub fn reset_run(board: Board, image: &Path, scenario: &Scenario, seed: u64) -> 
 /// `v`, a [`verdict`] on `report`, with a run whose outcomes differ *reported* when each
 /// outcome that differs came after the host saw the engine restart ([`WireReport::restarts`]),
 /// and the in-process run has an outcome of the same task in its place: the platform was told the
-/// engine restarted, which is the campaign's rule too (`rae-host faults`). A restarted engine
+/// engine restarted, which is the campaign's rule too (`lab faults`). A restarted engine
 /// starts from its initial state and learns again only the facts the platform told; what it
 /// did itself before the reset (a box it took) it must find out again, and may not.
 pub fn after_restart(v: Verdict, report: &WireReport) -> Verdict {

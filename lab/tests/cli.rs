@@ -25,7 +25,16 @@ fn help_lists_every_command_and_qemu_every_mode() {
     let o = lab(&["--help"]);
     assert_eq!(o.status.code(), Some(0));
     let out = stdout(&o);
-    for command in ["qemu", "bounds", "upom", "sizes", "wire-sizes"] {
+    for command in [
+        "qemu",
+        "bounds",
+        "upom",
+        "sizes",
+        "wire-sizes",
+        "faults",
+        "explore",
+        "hostile",
+    ] {
         assert!(lists(&out, command), "`{command}` missing:\n{out}");
     }
     assert!(out.contains("Exit status"), "{out}");

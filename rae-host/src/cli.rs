@@ -2,8 +2,8 @@
 //! does is in `main.rs`.
 
 use clap::builder::PossibleValuesParser;
-use clap::{Args, Parser, Subcommand};
-pub use rae_host::tools::args::{Faults, Peer, Pictures};
+use clap::{Parser, Subcommand};
+pub use rae_host::tools::args::{Peer, Pictures};
 use std::path::PathBuf;
 
 /// Acts in the chapter's domains against their simulators and shows what the engine did: its
@@ -85,76 +85,8 @@ pub enum Command {
         #[arg(long, value_name = "PATH")]
         html: Option<PathBuf>,
     },
-    /// The fault campaign: seeded free-running runs of the fetch and door scenarios over a
-    /// wire that drops, flips, duplicates, delays or cuts, or restarts the platform's end;
-    /// a row per transport × fault × probability, each run classified against the in-process
-    /// run.
-    Faults(Faults),
-    /// The bounded exhaustive search: every placement of up to K faults (a frame lost,
-    /// duplicated or delayed past its retransmission, a stale frame of an earlier session, a
-    /// restart of either end, the engine's under the same number too) on each fetch and door scenario's run of the real link, endpoint
-    /// and session code; a line per scenario, the violating schedules, and a last line
-    /// `explored: scenarios N, faults up to K, states S, violations V`. Exits 1 on any.
-    Explore(Explore),
-    /// The hostile-platform campaign: seeded runs of the engine in process against a platform
-    /// that sends random tasks, statuses (for commands it got and ids it never got, twice),
-    /// facts in and out of range, cancels, suspends, resumes and deadlines, refuses triggers
-    /// and jumps its clock, then turns quiet; a row per domain and engine of the violations
-    /// found (panics, doubled commands, capacities exceeded, second outcomes, actions after an
-    /// outcome, statuses crossed between stacks, hangs, lost outcomes, leaked commands).
-    /// Exits 1 on any.
-    Hostile(Hostile),
     /// Name the fetch scenarios.
     List,
-}
-
-/// What the exhaustive search explores.
-#[derive(Debug, Args)]
-pub struct Explore {
-    /// The most faults in a schedule.
-    #[arg(long, default_value_t = 2)]
-    pub k: usize,
-    /// Only these scenarios (fetch and door, by name; all by default).
-    #[arg(long, value_name = "SCENARIO", value_delimiter = ',', num_args = 1..,
-          value_parser = all_scenario_names())]
-    pub scenarios: Vec<String>,
-    /// The transport.
-    #[arg(long, default_value = "serial", value_parser = ["serial", "can", "slcan"])]
-    pub transport: String,
-    /// Worker threads (the scenarios are shared out).
-    #[arg(long, default_value_t = 2)]
-    pub threads: usize,
-}
-
-/// What slice of the hostile-platform campaign to run.
-#[derive(Debug, Args)]
-pub struct Hostile {
-    /// Runs per domain.
-    #[arg(long, default_value_t = 1000)]
-    pub runs: u32,
-    /// The campaign's seed.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Only these domains.
-    #[arg(long, value_name = "NAME", value_delimiter = ',',
-          value_parser = PossibleValuesParser::new(rae_host::hostile::DOMAINS))]
-    pub domain: Vec<String>,
-    /// Only these engines: `small` (STACKS 4, DEPTH 8, TRIED 4, COMMANDS 3) or `tight`
-    /// (2, 8, 1, 1).
-    #[arg(long, value_name = "SHAPE", value_delimiter = ',', value_parser = ["small", "tight"])]
-    pub engine: Vec<String>,
-    /// The most steps of a run's hostile phase.
-    #[arg(long, value_name = "STEPS", default_value_t = rae_host::hostile::Config::default().hostile)]
-    pub steps: u32,
-    /// The most inputs the platform sends in one step of the hostile phase.
-    #[arg(long, value_name = "N", default_value_t = rae_host::hostile::Config::default().inputs)]
-    pub inputs: u32,
-}
-
-/// The fetch and the door scenarios' names.
-fn all_scenario_names() -> PossibleValuesParser {
-    let fetch = domains::fetch::sim::SCENARIOS.iter().map(|s| s.name);
-    PossibleValuesParser::new(fetch.chain(domains::door::sim::SCENARIOS.iter().map(|s| s.name)))
 }
 
 /// The fetch scenarios' names, so a typo is answered with the nearest one.

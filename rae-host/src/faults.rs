@@ -9,7 +9,7 @@
 //! - [`stream`]: a faulty byte stream before a real engine (`lab qemu faults`).
 //! - [`campaign`](mod@campaign): many runs per transport × fault × probability, on two threads, as a table.
 //! - [`explore`](mod@explore): every placement of up to K faults on each scenario's run, over
-//!   a scripted channel (`rae-host explore`).
+//!   a scripted channel (`lab explore`).
 //!
 //! A run's verdict: *same* (the platform was told the in-process outcomes), *reported* (other
 //! outcomes, and a failure was told: the engine had a command fail by timeout or a lost link,

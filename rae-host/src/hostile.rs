@@ -20,9 +20,10 @@
 //!   top(p) != c`) end only on the facts a command reports, so a platform that reports none
 //!   keeps them acting for ever, which is the domain's right and not a hang.
 //!
-//! The domains are fetch, the slides' docks, the door, the slippery docks and fetch with
-//! unreliable sensing ([`DOMAINS`]), each on two engines ([`Shape`]): a small one and a tight
-//! one whose capacities run out all the time. Each run is checked for these violations,
+//! Any domain plays it ([`Case`], [`tally`]); the project's table plays fetch, the slides'
+//! docks, the door, the slippery docks and fetch with unreliable sensing (the lab's
+//! `campaigns::DOMAINS`). Each on two engines ([`Shape`]): a small one and a tight one whose
+//! capacities run out all the time. Each run is checked for these violations,
 //! counted per domain and engine (the runs that had each):
 //!
 //! - **panic**: the engine panicked (caught per run);
@@ -54,11 +55,7 @@
 //! accomplish, stacks that do not progress while suspended, a deep failure unwound over several
 //! steps ([`rae_core::RETRY_POPS`]), statuses and facts dropped, capacities that run out.
 
-use domains::door::sim::DoorWorld;
-use domains::fetch::sim::FetchWorld;
-use domains::sensing::sim::SensingWorld;
-use domains::slippery::sim::SlipperyWorld;
-use rae_core::acting::sim::{ModelWorld, World};
+use rae_core::acting::sim::World;
 use rae_core::plan::Rng;
 use rae_core::wire::{Reader, WireDomain};
 use rae_core::{
@@ -1108,12 +1105,6 @@ impl Tally {
     }
 }
 
-/// The domains the campaign plays. Not the chargeable robot: its `wait_until` waits for a
-/// fact only another stack (or the platform) makes true, so a hostile fact can leave it
-/// waiting for ever without the engine at fault; nor the blocks, whose objects are counted
-/// per problem.
-pub const DOMAINS: [&str; 5] = ["fetch", "docks", "door", "slippery", "sensing"];
-
 /// The seed of run `k` of domain `d`, drawn from the campaign's seed: a slice of the campaign
 /// (one domain) replays the same runs as the whole.
 pub fn run_seed(seed: u64, domain: &str, shape: Shape, k: u32) -> u64 {
@@ -1124,62 +1115,6 @@ pub fn run_seed(seed: u64, domain: &str, shape: Shape, k: u32) -> u64 {
     let mut r = Rng::new(r.next_u64() ^ shape as u64);
     let mut r = Rng::new(r.next_u64() ^ u64::from(k));
     r.next_u64()
-}
-
-/// The fetch domain, from its default state (no container's position known).
-pub fn fetch() -> Case<domains::fetch::Domain, FetchWorld> {
-    Case {
-        name: "fetch",
-        xi: Default::default(),
-        world: |xi| FetchWorld { truth: xi.clone() },
-        pool: Pool::new(),
-    }
-}
-
-/// The slides' docks, from the slides' s0, its commands carried out by their models.
-pub fn docks() -> Case<domains::docks::slides::Domain, ModelWorld<domains::docks::slides::Domain>> {
-    Case {
-        name: "docks",
-        xi: domains::docks::sim::slides_s0(),
-        world: |xi| ModelWorld::new(xi.clone()),
-        pool: Pool::new(),
-    }
-}
-
-/// The door domain, from its default state (no door's status known).
-pub fn door() -> Case<domains::door::Domain, DoorWorld> {
-    Case {
-        name: "door",
-        xi: Default::default(),
-        world: |xi| {
-            let mut world = DoorWorld::new(None);
-            world.truth = xi.clone();
-            world
-        },
-        pool: Pool::new(),
-    }
-}
-
-/// The slippery docks, from one of its generated problems, its commands slipping as its world
-/// draws.
-pub fn slippery() -> Case<domains::slippery::Domain, SlipperyWorld> {
-    Case {
-        name: "slippery",
-        xi: domains::slippery::sim::generate(1).0,
-        world: |xi| SlipperyWorld::new(xi.clone(), 1),
-        pool: Pool::new(),
-    }
-}
-
-/// Fetch with unreliable sensing, from one of its generated problems (the actor not knowing
-/// where the container is), its looks failing as its world draws.
-pub fn sensing() -> Case<domains::sensing::Domain, SensingWorld> {
-    Case {
-        name: "sensing",
-        xi: domains::sensing::sim::generate(1).0,
-        world: |xi| SensingWorld::new(xi.clone(), 1),
-        pool: Pool::new(),
-    }
 }
 
 /// Runs `0..runs` of `case`, with the campaign's `seed`.
@@ -1196,37 +1131,6 @@ pub fn tally<D: WireDomain, W: World<D>>(
         t.add(k, s, &guarded(case, config, shape, s));
     }
     t
-}
-
-/// Runs `runs` of domain `name` (one of [`DOMAINS`]) on each engine of `shapes`: a tally per
-/// shape; `None` for another name.
-pub fn campaign(
-    name: &str,
-    config: &Config,
-    shapes: &[Shape],
-    seed: u64,
-    runs: u32,
-) -> Option<Vec<Tally>> {
-    fn each<D: WireDomain, W: World<D>>(
-        case: &Case<D, W>,
-        config: &Config,
-        shapes: &[Shape],
-        seed: u64,
-        runs: u32,
-    ) -> Vec<Tally> {
-        shapes
-            .iter()
-            .map(|&shape| tally(case, config, shape, seed, runs))
-            .collect()
-    }
-    Some(match name {
-        "fetch" => each(&fetch(), config, shapes, seed, runs),
-        "docks" => each(&docks(), config, shapes, seed, runs),
-        "door" => each(&door(), config, shapes, seed, runs),
-        "slippery" => each(&slippery(), config, shapes, seed, runs),
-        "sensing" => each(&sensing(), config, shapes, seed, runs),
-        _ => return None,
-    })
 }
 
 /// The table's heading.

@@ -22,9 +22,7 @@ fn help_lists_every_command_and_the_exit_statuses() {
     let o = rae_host(&["--help"]);
     assert_eq!(o.status.code(), Some(0));
     let out = stdout(&o);
-    for command in [
-        "fetch", "docks", "door", "platform", "monitor", "faults", "explore", "hostile", "list",
-    ] {
+    for command in ["fetch", "docks", "door", "platform", "monitor", "list"] {
         assert!(
             out.lines()
                 .any(|l| l.trim_start().starts_with(&format!("{command} "))),

@@ -1,4 +1,4 @@
-//! The exhaustive search in small (`cargo run --release -- explore` runs it whole): every
+//! The exhaustive search in small (`cargo run --release -p lab -- explore` runs it whole): every
 //! placement of one fault (a frame lost, duplicated or delayed, a restart of either end) on
 //! every fetch and door scenario, and of two on the smallest, over the real link, endpoint and
 //! sessions, keeps the guarantees (exactly one outcome per task, no command carried out twice,
@@ -25,7 +25,7 @@ fn search(cases: &Cases, k: usize, names: &[&str], ledger: bool) -> Vec<Searched
 
 #[test]
 fn every_placement_of_one_fault_on_every_scenario_keeps_the_guarantees() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let searched = search(&cases, 1, &[], true);
     println!("{}", summary(1, &searched));
     assert_eq!(searched.len(), cases.len());
@@ -48,7 +48,7 @@ fn every_placement_of_one_fault_on_every_scenario_keeps_the_guarantees() {
 
 #[test]
 fn every_placement_of_two_faults_on_the_smallest_scenario_keeps_the_guarantees() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let one = search(&cases, 1, &["unaddressed"], true);
     let two = search(&cases, 2, &["unaddressed"], true);
     assert!(
@@ -62,7 +62,7 @@ fn every_placement_of_two_faults_on_the_smallest_scenario_keeps_the_guarantees()
 
 #[test]
 fn a_platform_that_forgets_its_open_tasks_when_it_restarts_is_caught() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let searched = search(&cases, 1, &["found-later"], false);
     let s = &searched[0];
     assert!(s.violations > 0, "the broken platform went unnoticed");

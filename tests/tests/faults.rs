@@ -5,7 +5,7 @@
 //!
 //! A hang is a run not over within [`HANG_LIMIT`] ticks, ten times the liveness bound: every
 //! run ends before, as in-process or with a link failure reported, so a hang is a defect.
-//! `cargo run --release -- faults` prints the whole table.
+//! `cargo run --release -p lab -- faults` prints the whole table.
 
 use rae_core::wire::slcan::Slcan;
 use rae_host::faults::channel::{ByteEnd, Shared, Side};
@@ -19,7 +19,7 @@ fn runs(cases: &Cases) -> u32 {
 
 /// Each row of `fault`, over every transport at every probability.
 fn rows_of(fault: Fault, runs: u32) -> Vec<(String, Tally)> {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let plan = Plan {
         rows: Plan::rows(&Wire::ALL, &[fault], &PROBABILITIES),
         runs,
@@ -38,7 +38,7 @@ fn rows_of(fault: Fault, runs: u32) -> Vec<(String, Tally)> {
 /// Asserts that no row of `fault` hangs, is silently wrong, loses or doubles a task or a
 /// command (as the platform counts them), panics or accepts a forgery.
 fn survives(fault: Fault) {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let rows = rows_of(fault, runs(&cases));
     for (line, _) in &rows {
         println!("{line}");
@@ -62,7 +62,7 @@ fn survives(fault: Fault) {
 
 #[test]
 fn over_a_clean_wire_every_run_is_the_in_process_run_tick_for_tick() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     assert!(cases.len() >= 12, "the fetch scenarios and the doors");
     for wire in Wire::ALL {
         for fault in Fault::ALL {
@@ -81,7 +81,7 @@ fn a_wire_that_carries_nothing_ends_every_run_reported_when_the_host_gives_up() 
     // The session can never be opened: the host gives each run up, reporting the link lost
     // and its tasks still open, once the platform's end has had no session for `GIVE_UP`
     // ticks, never waiting for ever.
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     for wire in Wire::ALL {
         for k in 0..cases.len() {
             let run = cases.run(k, wire, Fault::Drop, 1.0, k as u64, HANG_LIMIT);
@@ -97,7 +97,7 @@ fn a_wire_that_carries_nothing_ends_every_run_reported_when_the_host_gives_up() 
 
 #[test]
 fn no_fault_makes_a_run_panic_or_accept_a_forged_message() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     for fault in Fault::ALL {
         for (line, t) in rows_of(fault, runs(&cases)) {
             assert_eq!((t.panics, t.forged), (0, 0), "{line}");
@@ -115,7 +115,7 @@ fn the_campaign_is_seeded_and_sees_faults() {
 
 #[test]
 fn a_slice_of_the_campaign_replays_the_same_runs_as_the_whole() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let plan = |rows| Plan {
         rows,
         runs: 30,
@@ -220,7 +220,7 @@ fn strangers_hellos_and_floods_neither_cut_nor_stall_the_link() {
 fn a_partition_shorter_than_the_liveness_bound_changes_no_outcome() {
     // Each run has about one partition at 1% a tick; its commands' timeouts stand still
     // while the wire is silent, so none times out behind the cut.
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let plan = Plan {
         rows: Plan::rows(&Wire::ALL, &[Fault::ShortPartition], &[0.01]),
         runs: 4 * runs(&cases),
@@ -236,7 +236,7 @@ fn a_partition_shorter_than_the_liveness_bound_changes_no_outcome() {
 
 #[test]
 fn at_one_percent_byte_loss_at_least_95_percent_of_runs_end_as_in_process() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let plan = Plan {
         rows: Plan::rows(&Wire::ALL, &[Fault::Drop], &[0.01]),
         runs: 4 * runs(&cases),
@@ -259,7 +259,7 @@ fn at_one_percent_byte_loss_at_least_95_percent_of_runs_end_as_in_process() {
 /// the platform it was lost, and the run ends reported well within the budget.
 #[test]
 fn an_outcome_that_never_gets_through_ends_the_run_reported_not_hung() {
-    let cases = Cases::all();
+    let cases = lab::campaigns::cases();
     let row = campaign::Row {
         wire: Wire::Slcan,
         fault: Fault::Flip,

@@ -1,12 +1,13 @@
 //! The hostile-platform campaign's slice: seeded runs of the engine against a platform that
-//! sends it anything (`rae-host hostile` runs the whole), and the checks shown to fail on
+//! sends it anything (`lab hostile` runs the whole), and the checks shown to fail on
 //! what they are meant to catch, so that their zero means something.
 //!
-//! `rae-host hostile --domain NAME --engine SHAPE --runs N --seed S` prints the first run with a
+//! `lab hostile --domain NAME --engine SHAPE --runs N --seed S` prints the first run with a
 //! violation and its seed; `hostile::Case::run_traced` replays it with a trace of one's own.
 
 use domains::fetch::sim::FetchWorld;
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, LOC1, R1};
+use lab::campaigns;
 use rae_core::{CommandId, Domain, ErrorKind, Event, Input, Outcome, Platform, StackId, Trace};
 use rae_host::hostile::{self, Config, End, Engine, Hostile, Pool, Shape, Watch, STUCK};
 
@@ -16,8 +17,8 @@ const RUNS: u32 = 500;
 #[test]
 fn a_slice_of_the_campaign_finds_no_violation() {
     let config = Config::default();
-    for name in hostile::DOMAINS {
-        let tallies = hostile::campaign(name, &config, &Shape::ALL, 7, RUNS).expect("a domain");
+    for name in campaigns::DOMAINS {
+        let tallies = campaigns::campaign(name, &config, &Shape::ALL, 7, RUNS).expect("a domain");
         for (shape, t) in Shape::ALL.iter().zip(tallies) {
             let name = format!("{name} {}", shape.name());
             assert_eq!(t.runs, RUNS, "{name}");
@@ -42,7 +43,7 @@ fn a_slice_of_the_campaign_finds_no_violation() {
 
 #[test]
 fn a_run_replays_the_same_from_its_seed() {
-    let case = hostile::docks();
+    let case = campaigns::docks();
     let config = Config::default();
     for k in 0..20 {
         let seed = hostile::run_seed(3, case.name, Shape::Small, k);
@@ -57,11 +58,11 @@ fn a_run_replays_the_same_from_its_seed() {
 fn the_pools_hold_every_ground_task_of_the_domains() {
     // fetch: fetch, search, fetch_by_goal and known over r1 × c1..c3, and emergency(l, i)
     // over 4 locations × the byte values drawn (0..=39 and four edges).
-    let fetch = hostile::fetch();
+    let fetch = campaigns::fetch();
     let sizes: Vec<usize> = fetch.pool.tasks.iter().map(Vec::len).collect();
     assert_eq!(sizes.iter().sum::<usize>(), 4 * 3 + 4 * 44, "{sizes:?}");
     // docks: put_in_pile 3 × 3, uncover 3, navigate 2 × 3, both 3^4.
-    let docks = hostile::docks();
+    let docks = campaigns::docks();
     let sizes: Vec<usize> = docks.pool.tasks.iter().map(Vec::len).collect();
     assert_eq!(sizes, [9, 3, 6, 81]);
     // Facts out of range are there too (a location's value that is a container, say).

@@ -474,7 +474,7 @@ fn a_task_sent_before_the_engine_is_known_waits_for_its_number() {
     // An engine still in session with the platform's previous incarnation (1 and 2), and the
     // platform restarted as 3 with a task to send before it hears the engine: under a tag of
     // its own number alone the engine would take the task as its old session's, and again
-    // once the session is renumbered (found by `rae-host explore`).
+    // once the session is renumbered (found by `lab explore`).
     assert_eq!(
         session::tag(3, 0),
         session::tag(1, 2),

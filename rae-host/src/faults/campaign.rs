@@ -95,18 +95,6 @@ impl Cases {
         Cases::default()
     }
 
-    /// The project's own: every fetch scenario, then every door, each with its in-process run.
-    pub fn all() -> Self {
-        let mut cases = Cases::new();
-        for s in domains::fetch::sim::SCENARIOS {
-            cases.push(Case::new(s.name, s.initial_state(), s.world(), s.script()));
-        }
-        for s in domains::door::sim::SCENARIOS {
-            cases.push(Case::new(s.name, Default::default(), s.world(), s.script()));
-        }
-        cases
-    }
-
     /// Adds `case`, of any domain.
     pub fn push(&mut self, case: impl Play + 'static) {
         self.cases.push(Box::new(case));

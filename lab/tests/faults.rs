@@ -4,7 +4,7 @@ use std::process::Command;
 
 #[test]
 fn a_slice_of_the_campaign_prints_its_rows_and_the_totals_last() {
-    let o = Command::new(env!("CARGO_BIN_EXE_rae-host"))
+    let o = Command::new(env!("CARGO_BIN_EXE_lab"))
         .args([
             "faults",
             "--runs",
@@ -71,7 +71,7 @@ fn a_slice_of_the_campaign_prints_its_rows_and_the_totals_last() {
 
 #[test]
 fn an_unknown_fault_is_a_usage_error() {
-    let o = Command::new(env!("CARGO_BIN_EXE_rae-host"))
+    let o = Command::new(env!("CARGO_BIN_EXE_lab"))
         .args(["faults", "--fault", "drip"])
         .output()
         .expect("the binary runs");
