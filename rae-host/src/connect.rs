@@ -1,8 +1,9 @@
 //! Reaching an engine that runs elsewhere: over a serial device, a TCP address (QEMU's
 //! `-serial tcp:...` socket, or a bridge from a serial line), or a CAN bus (an SLCAN adapter,
 //! or a Linux SocketCAN interface with the feature `socketcan`). [`place`] reads where the
-//! engine is, [`port`] opens it as a transport. The host either plays a fetch scenario as the
-//! engine's platform ([`platform`]), or only watches what the engine sends ([`monitor`]).
+//! engine is, [`port`] opens it as a transport. The host either plays a scenario as the
+//! engine's platform ([`platform_for`]; a fetch scenario: `platform`), or only watches what
+//! the engine sends ([`monitor`]).
 
 pub mod place;
 pub mod port;
@@ -10,6 +11,7 @@ pub mod port;
 pub mod socketcan;
 
 use crate::remote::{serve_free_scenario, serve_scenario, WireReport};
+#[cfg(feature = "domains")]
 use domains::fetch::sim::Scenario;
 use place::Where;
 use port::{Carry, Closed, Options};
@@ -139,6 +141,7 @@ pub fn connect(addr: &str, patience: Duration) -> io::Result<TcpStream> {
     Ok(socket)
 }
 
+#[cfg(feature = "domains")]
 /// Plays the fetch `scenario` as the platform of the engine at `place` ([`platform_for`]).
 pub fn platform(
     place: &Where,

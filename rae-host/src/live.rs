@@ -16,6 +16,7 @@ use crate::connect::port::{self, Carry, Closed, Options};
 use crate::history::{History, Recording};
 use crate::picture::{page, Run};
 use crate::render::Recorder;
+#[cfg(feature = "domains")]
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::live::{Live, LiveEvent, LiveEventOf};
 use rae_core::wire::{Message, Transport, WireDomain};
@@ -443,6 +444,7 @@ pub struct Watched {
 /// How often the terminal is redrawn at most.
 const REDRAW: Duration = Duration::from_millis(100);
 
+#[cfg(feature = "domains")]
 /// Watches the fetch engine at `place` ([`monitor_for`]).
 pub fn monitor(
     place: &Where,

@@ -7,7 +7,9 @@
 //! So the run is the same, tick for tick, as the in-process one, and [`wire_lines`] of both can
 //! be compared.
 
+#[cfg(feature = "domains")]
 use domains::fetch::sim::Scenario;
+#[cfg(feature = "domains")]
 use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::World;
 use rae_core::acting::sim::{Script, Sim};
@@ -342,6 +344,7 @@ pub fn start<'a, D: WireDomain, W: World<D> + Clone, T: Transport>(
     Ok(end)
 }
 
+#[cfg(feature = "domains")]
 /// Plays the fetch `scenario` for the engine at the other end of `transport`, in lockstep,
 /// for at most `max_ticks` ([`serve_scenario`]).
 pub fn serve<T: Transport>(
@@ -387,6 +390,7 @@ pub fn serve_scenario<D: WireDomain, W: World<D> + Clone, T: Transport>(
 /// The host's tick in a free-running run.
 pub const FREE_TICK: Duration = Duration::from_millis(10);
 
+#[cfg(feature = "domains")]
 /// Plays the fetch `scenario` for a free-running engine at the other end of `transport`
 /// ([`serve_free_scenario`]).
 pub fn serve_free<T: Transport>(
@@ -540,6 +544,7 @@ fn record<D: WireDomain>(report: &mut WireReport, tick: u32, event: Event<D>) {
     }
 }
 
+#[cfg(feature = "domains")]
 /// Whether a free-running run did what the in-process run did, timing aside: the same
 /// outcomes, and the same commands in the same order. Where time decides what the engine sees
 /// the commands are compared less: with several tasks on the agenda their commands interleave
@@ -555,7 +560,8 @@ pub fn same_commands_and_outcomes(
     same_actions(remote, local, &scenario.script())
 }
 
-/// [`same_commands_and_outcomes`] for a scenario of any domain, given its script.
+/// `same_commands_and_outcomes` (of a fetch scenario) for a scenario of any domain, given its
+/// script.
 pub fn same_actions<D: Domain>(
     remote: &[(u32, String)],
     local: &[(u32, String)],
@@ -605,6 +611,7 @@ pub fn same_actions<D: Domain>(
     left.len() <= crossed.len() && left.iter().all(|l| l == "cancel")
 }
 
+#[cfg(feature = "domains")]
 /// Runs the fetch engine free-running on its own thread over `engine` (a tick every
 /// [`FREE_TICK`] of its own clock) while the host plays `scenario` over `host`; what the host
 /// saw, and the in-process run's lines.
@@ -667,6 +674,7 @@ pub fn wire_lines(log: &[(u32, String)]) -> Vec<(u32, String)> {
         .collect()
 }
 
+#[cfg(feature = "domains")]
 /// Runs the fetch engine on its own thread over `engine` while the host plays `scenario` over
 /// `host`: the two ends of one wire. Returns the engine's steps and what the host saw.
 pub fn lockstep_pair<E, H>(engine: E, host: H, scenario: &Scenario) -> (u32, WireReport)
@@ -686,6 +694,7 @@ where
     (steps, report)
 }
 
+#[cfg(feature = "domains")]
 /// A lockstep run over `engine`/`host` ([`lockstep_pair`]) beside the in-process run of the
 /// same scenario: what crossed the wire, and what the in-process run says should have.
 pub fn remote_and_local<E, H>(

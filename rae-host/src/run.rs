@@ -4,14 +4,19 @@
 
 use crate::history::{History, Recording};
 use crate::render::Recorder;
+#[cfg(feature = "domains")]
 use domains::fetch::sim::{FetchWorld, Scenario};
+#[cfg(feature = "domains")]
 use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::{Script, Sim, World};
-use rae_core::{Choose, Domain, FirstApplicable, Rae};
+#[cfg(feature = "domains")]
+use rae_core::FirstApplicable;
+use rae_core::{Choose, Domain, Rae};
 
 /// The engine the host runs domains with: 4 stacks of depth 16.
 pub type HostRae<D> = Rae<D, 4, 16>;
 
+#[cfg(feature = "domains")]
 /// The engine the host runs the fetch domain with.
 pub type FetchRae = HostRae<Fetch>;
 
@@ -79,6 +84,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     }
 }
 
+#[cfg(feature = "domains")]
 /// Runs a fetch scenario for at most `max_ticks`.
 pub fn fetch(scenario: &Scenario, max_ticks: u32) -> Report<Fetch, FetchWorld> {
     act(
@@ -90,6 +96,7 @@ pub fn fetch(scenario: &Scenario, max_ticks: u32) -> Report<Fetch, FetchWorld> {
     )
 }
 
+#[cfg(feature = "domains")]
 /// Runs a door scenario for at most `max_ticks`.
 pub fn door(
     scenario: &domains::door::sim::Scenario,
@@ -103,6 +110,7 @@ pub fn door(
     )
 }
 
+#[cfg(feature = "domains")]
 /// Runs the blocked-dock scenario for at most `max_ticks`, with plain RAE or with lookahead.
 pub fn blocked_dock(
     lookahead: bool,

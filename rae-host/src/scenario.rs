@@ -1,7 +1,7 @@
 //! A scenario of any domain: what the actor knows at the start, the true world, and what
 //! happens when (tasks at their ticks, command failures, facts told, controls). The generic
 //! tools ([`crate::tools`]) take a list of them per domain; the fetch scenarios of
-//! `domains::fetch::sim` become ones with [`fetch`].
+//! `domains::fetch::sim` become ones with `fetch` (rae-host's feature `domains`).
 //!
 //! A scenario is a Rust value (a `Script` of `'static` lists), or read from a TOML file a
 //! user writes without Rust ([`file`]).
@@ -75,6 +75,7 @@ impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
     }
 }
 
+#[cfg(feature = "domains")]
 /// A fetch scenario of `domains::fetch::sim` as a generic one.
 pub fn fetch(
     s: &domains::fetch::sim::Scenario,
@@ -88,6 +89,7 @@ pub fn fetch(
     }
 }
 
+#[cfg(feature = "domains")]
 /// A door scenario of `domains::door::sim` as a generic one.
 pub fn door(
     s: &domains::door::sim::Scenario,
