@@ -35,7 +35,7 @@ pub const COMMAND_TIMEOUT: u32 = 50;
 pub const SILENCE: u32 = 100;
 
 /// Ticks an unacknowledged message waits before it is sent again: every tick, as in the fault
-/// campaign (`rae-host faults`), where it is what lets a session open at 20% byte loss.
+/// campaign (`lab faults`), where it is what lets a session open at 20% byte loss.
 pub const RETRANSMIT: u32 = 1;
 
 /// Messages the link keeps for the engine between two steps: a platform says a few per 10 ms
