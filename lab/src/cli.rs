@@ -6,9 +6,10 @@ use clap::{Args, Parser, Subcommand};
 pub use rae_host::tools::args::Faults;
 use std::path::PathBuf;
 
-/// The project's own measurements: its firmware under QEMU, its figure tables and its
-/// evaluation of the choosers. The tools for a domain (acting, pictures, the campaigns, the
-/// platform over a wire) are `rae-host`'s: `cargo run -- --help`.
+/// The project's own measurements: its firmware under QEMU, its figure tables, its evaluation
+/// of the choosers and its campaign tables. The tools for a domain (acting, pictures, the
+/// platform over a wire, and the campaigns for any domain: `rae_host::Cli`) are `rae-host`'s:
+/// `cargo run -- --help`.
 #[derive(Debug, Parser)]
 #[command(
     name = "lab",

@@ -9,7 +9,8 @@ use std::path::PathBuf;
 /// Acts in the chapter's domains against their simulators and shows what the engine did: its
 /// log, refinement trees and metrics. With no command, runs the main job: the fetch scenarios,
 /// then the docks, then the doors. The project's own measurements (its firmware under QEMU,
-/// the figure tables) are the lab's: `cargo run -p lab -- --help`.
+/// the figure tables, the fault, exhaustive and hostile campaign tables) are the lab's:
+/// `cargo run -p lab -- --help`.
 #[derive(Debug, Parser)]
 #[command(
     name = "rae-host",
