@@ -2,13 +2,15 @@
 //! does is in `main.rs`.
 
 use clap::builder::PossibleValuesParser;
-use clap::{Args, Parser, Subcommand};
-pub use rae_host::tools::args::{Faults, Peer, Pictures};
+use clap::{Parser, Subcommand};
+pub use rae_host::tools::args::{Peer, Pictures};
 use std::path::PathBuf;
 
 /// Acts in the chapter's domains against their simulators and shows what the engine did: its
 /// log, refinement trees and metrics. With no command, runs the main job: the fetch scenarios,
-/// then the docks, then the doors.
+/// then the docks, then the doors. The project's own measurements (its firmware under QEMU,
+/// the figure tables, the fault, exhaustive and hostile campaign tables) are the lab's:
+/// `cargo run -p lab -- --help`.
 #[derive(Debug, Parser)]
 #[command(
     name = "rae-host",
@@ -49,39 +51,6 @@ pub enum Command {
         #[command(flatten)]
         pictures: Pictures,
     },
-    /// Build the firmware, boot it under QEMU and play the fetch scenarios for it over its
-    /// UART; fails when the wire differs from the in-process run.
-    Qemu {
-        /// The scenarios to play (all by default).
-        #[arg(value_name = "SCENARIO", value_parser = scenario_names())]
-        scenarios: Vec<String>,
-        /// Drop and flip each byte between the host and QEMU with this probability (such as
-        /// 0.01), play each scenario `--runs` times, and print a verdict per run and a last
-        /// line `firmware faults: runs N, same S, reported R, silent-wrong W, hangs H`.
-        #[arg(long, value_name = "P")]
-        faults: Option<f64>,
-        /// Reset the board through QEMU's monitor at a random (seeded) tick of each run, play
-        /// each scenario `--runs` times on `--board`, and print a verdict per run and a last
-        /// line `firmware resets: runs N, same S, reported R, silent-wrong W, lost L, doubled D,
-        /// hangs H`.
-        #[arg(long, conflicts_with_all = ["faults", "live"])]
-        resets: bool,
-        /// Runs per scenario with `--faults` or `--resets`, each with its own seed.
-        #[arg(long, default_value_t = 2)]
-        runs: u32,
-        /// The board to boot: `microbit` (Cortex-M0) plays the fetch scenarios and, when none
-        /// is named, the door scenarios too; `--faults` runs on mps2-an386 only.
-        #[arg(long, default_value = "mps2-an386", value_parser = board_names())]
-        board: String,
-        /// Boot the image built with the firmware's `live` feature, and draw the engine's
-        /// refinement trees in the terminal as its trace events arrive (mps2-an386 only).
-        #[arg(long, conflicts_with = "faults")]
-        live: bool,
-        /// With `--live`: write the trees rebuilt from the firmware's events as an HTML page,
-        /// a run per scenario, when the scenarios are played.
-        #[arg(long, value_name = "PATH", requires = "live")]
-        html: Option<PathBuf>,
-    },
     /// Play a fetch scenario as the platform of an engine reached over a serial device, TCP
     /// (such as the firmware under a QEMU started with `-serial tcp:127.0.0.1:4444,server=on`)
     /// or CAN, in lockstep, or in real time with `--free` for a free-running engine such as the
@@ -117,111 +86,11 @@ pub enum Command {
         #[arg(long, value_name = "PATH")]
         html: Option<PathBuf>,
     },
-    /// The fault campaign: seeded free-running runs of the fetch and door scenarios over a
-    /// wire that drops, flips, duplicates, delays or cuts, or restarts the platform's end;
-    /// a row per transport × fault × probability, each run classified against the in-process
-    /// run.
-    Faults(Faults),
-    /// The bounded exhaustive search: every placement of up to K faults (a frame lost,
-    /// duplicated or delayed past its retransmission, a stale frame of an earlier session, a
-    /// restart of either end, the engine's under the same number too) on each fetch and door scenario's run of the real link, endpoint
-    /// and session code; a line per scenario, the violating schedules, and a last line
-    /// `explored: scenarios N, faults up to K, states S, violations V`. Exits 1 on any.
-    Explore(Explore),
-    /// The hostile-platform campaign: seeded runs of the engine in process against a platform
-    /// that sends random tasks, statuses (for commands it got and ids it never got, twice),
-    /// facts in and out of range, cancels, suspends, resumes and deadlines, refuses triggers
-    /// and jumps its clock, then turns quiet; a row per domain and engine of the violations
-    /// found (panics, doubled commands, capacities exceeded, second outcomes, actions after an
-    /// outcome, statuses crossed between stacks, hangs, lost outcomes, leaked commands).
-    /// Exits 1 on any.
-    Hostile(Hostile),
-    /// Per domain: the work per resume, per Instances call and per Progress and step, and the
-    /// bytes of its state, frames, engine and planners.
-    Bounds,
-    /// The authors' metrics (success ratio, retry ratio, efficiency) and the time per decision
-    /// of first-applicable, SeRPE lookahead and UPOM on seeded random problems; with
-    /// `--authors`, of plain RAE and UPOM (their semantics) on their chargeable-robot problems.
-    Upom {
-        /// Problems per domain.
-        #[arg(long, default_value_t = 50)]
-        problems: u32,
-        /// The seed of the problems, the worlds and UPOM.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// The authors' chargeable-robot problems as they are (`domains::cr`).
-        #[arg(long)]
-        authors: bool,
-        /// With `--authors`: seeds (runs) per problem and chooser.
-        #[arg(long, default_value_t = 50)]
-        seeds: u32,
-        /// With `--authors`: their problems by number (3,35,50,100,110,120 by default;
-        /// `all` for their 123).
-        #[arg(long, value_delimiter = ',')]
-        only: Vec<String>,
-    },
-    /// The engine's and the planner's memory figures.
-    Sizes,
-    /// The bytes each kind of message takes on the wire.
-    WireSizes,
     /// Name the fetch scenarios.
     List,
 }
 
-/// What the exhaustive search explores.
-#[derive(Debug, Args)]
-pub struct Explore {
-    /// The most faults in a schedule.
-    #[arg(long, default_value_t = 2)]
-    pub k: usize,
-    /// Only these scenarios (fetch and door, by name; all by default).
-    #[arg(long, value_name = "SCENARIO", value_delimiter = ',', num_args = 1..,
-          value_parser = all_scenario_names())]
-    pub scenarios: Vec<String>,
-    /// The transport.
-    #[arg(long, default_value = "serial", value_parser = ["serial", "can", "slcan"])]
-    pub transport: String,
-    /// Worker threads (the scenarios are shared out).
-    #[arg(long, default_value_t = 2)]
-    pub threads: usize,
-}
-
-/// What slice of the hostile-platform campaign to run.
-#[derive(Debug, Args)]
-pub struct Hostile {
-    /// Runs per domain.
-    #[arg(long, default_value_t = 1000)]
-    pub runs: u32,
-    /// The campaign's seed.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Only these domains.
-    #[arg(long, value_name = "NAME", value_delimiter = ',',
-          value_parser = PossibleValuesParser::new(rae_host::hostile::DOMAINS))]
-    pub domain: Vec<String>,
-    /// Only these engines: `small` (STACKS 4, DEPTH 8, TRIED 4, COMMANDS 3) or `tight`
-    /// (2, 8, 1, 1).
-    #[arg(long, value_name = "SHAPE", value_delimiter = ',', value_parser = ["small", "tight"])]
-    pub engine: Vec<String>,
-    /// The most steps of a run's hostile phase.
-    #[arg(long, value_name = "STEPS", default_value_t = rae_host::hostile::Config::default().hostile)]
-    pub steps: u32,
-    /// The most inputs the platform sends in one step of the hostile phase.
-    #[arg(long, value_name = "N", default_value_t = rae_host::hostile::Config::default().inputs)]
-    pub inputs: u32,
-}
-
 /// The fetch scenarios' names, so a typo is answered with the nearest one.
-fn board_names() -> PossibleValuesParser {
-    PossibleValuesParser::new(rae_host::board::Board::ALL.map(|b| b.name()))
-}
-
-/// The fetch and the door scenarios' names.
-fn all_scenario_names() -> PossibleValuesParser {
-    let fetch = domains::fetch::sim::SCENARIOS.iter().map(|s| s.name);
-    PossibleValuesParser::new(fetch.chain(domains::door::sim::SCENARIOS.iter().map(|s| s.name)))
-}
-
 fn scenario_names() -> PossibleValuesParser {
     PossibleValuesParser::new(domains::fetch::sim::SCENARIOS.iter().map(|s| s.name))
 }

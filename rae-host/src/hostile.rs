@@ -20,9 +20,10 @@
 //!   top(p) != c`) end only on the facts a command reports, so a platform that reports none
 //!   keeps them acting for ever, which is the domain's right and not a hang.
 //!
-//! The domains are fetch, the slides' docks, the door, the slippery docks and fetch with
-//! unreliable sensing ([`DOMAINS`]), each on two engines ([`Shape`]): a small one and a tight
-//! one whose capacities run out all the time. Each run is checked for these violations,
+//! Any domain plays it ([`Case`], [`tally`]); the project's table plays fetch, the slides'
+//! docks, the door, the slippery docks and fetch with unreliable sensing (the lab's
+//! `campaigns::DOMAINS`). Each on two engines ([`Shape`]): a small one and a tight one whose
+//! capacities run out all the time. Each run is checked for these violations,
 //! counted per domain and engine (the runs that had each):
 //!
 //! - **panic**: the engine panicked (caught per run);
@@ -54,11 +55,7 @@
 //! accomplish, stacks that do not progress while suspended, a deep failure unwound over several
 //! steps ([`rae_core::RETRY_POPS`]), statuses and facts dropped, capacities that run out.
 
-use domains::door::sim::DoorWorld;
-use domains::fetch::sim::FetchWorld;
-use domains::sensing::sim::SensingWorld;
-use domains::slippery::sim::SlipperyWorld;
-use rae_core::acting::sim::{ModelWorld, World};
+use rae_core::acting::sim::World;
 use rae_core::plan::Rng;
 use rae_core::wire::{Reader, WireDomain};
 use rae_core::{
@@ -734,36 +731,8 @@ impl Watch {
                 first,
                 count,
                 ..
-            } => {
-                // Sub-stack ids are the next fresh ones: consecutive while fewer than 65536
-                // stacks have been made, as in any run of the campaign.
-                for k in 0..u16::from(count) {
-                    let sub = StackId(first.0.wrapping_add(k));
-                    self.parent.insert(sub, stack);
-                    self.roots.remove(&sub);
-                }
-            }
-            Event::Outcome { stack, outcome, .. } => {
-                self.outcomes += 1;
-                match stack {
-                    None if self.reading => self.reading = false,
-                    None => self.twice += 1,
-                    Some(s) => {
-                        if outcome == Outcome::Accomplished {
-                            self.accomplished += 1;
-                        }
-                        match self.roots.get_mut(&s) {
-                            Some(n) => {
-                                *n += 1;
-                                if *n > 1 {
-                                    self.twice += 1;
-                                }
-                            }
-                            None => self.twice += 1,
-                        }
-                    }
-                }
-            }
+            } => self.split(stack, first, count),
+            Event::Outcome { stack, outcome, .. } => self.outcome(stack, outcome),
             Event::Trigger { stack, id, .. } => {
                 self.triggers += 1;
                 self.owner.insert(id, stack);
@@ -790,6 +759,41 @@ impl Watch {
             _ => return,
         }
         self.acts += 1;
+    }
+
+    /// `count` sub-stacks of `stack` made, from `first` on.
+    fn split(&mut self, stack: StackId, first: StackId, count: u8) {
+        // Sub-stack ids are the next fresh ones: consecutive while fewer than 65536 stacks
+        // have been made, as in any run of the campaign.
+        for k in 0..u16::from(count) {
+            let sub = StackId(first.0.wrapping_add(k));
+            self.parent.insert(sub, stack);
+            self.roots.remove(&sub);
+        }
+    }
+
+    /// An outcome output, of `stack` (a task read and answered at once when none).
+    fn outcome(&mut self, stack: Option<StackId>, outcome: Outcome) {
+        self.outcomes += 1;
+        let Some(s) = stack else {
+            match self.reading {
+                true => self.reading = false,
+                false => self.twice += 1,
+            }
+            return;
+        };
+        if outcome == Outcome::Accomplished {
+            self.accomplished += 1;
+        }
+        match self.roots.get_mut(&s) {
+            Some(n) => {
+                *n += 1;
+                if *n > 1 {
+                    self.twice += 1;
+                }
+            }
+            None => self.twice += 1,
+        }
     }
 }
 
@@ -895,91 +899,132 @@ pub fn run<D: WireDomain, W: World<D>>(
     seed: u64,
 ) -> Run {
     match shape {
-        Shape::Small => {
-            run_traced::<D, W, (), STACKS, DEPTH, TRIED, COMMANDS>(case, config, seed, &mut ()).0
-        }
-        Shape::Tight => run_traced::<D, W, (), 2, DEPTH, 1, 1>(case, config, seed, &mut ()).0,
+        Shape::Small => case.run_traced::<Engine<D>, ()>(config, seed, &mut ()).0,
+        Shape::Tight => case.run_traced::<Tight<D>, ()>(config, seed, &mut ()).0,
     }
 }
 
-/// [`run`] on an engine of the capacities given, its events told to `trace` too; the engine
-/// is handed back as the run left it, to look at a violation.
-pub fn run_traced<
-    D: WireDomain,
-    W: World<D>,
-    T: Trace<D>,
-    const S: usize,
-    const DP: usize,
-    const TR: usize,
-    const C: usize,
->(
-    case: &Case<D, W>,
-    config: &Config,
-    seed: u64,
-    trace: &mut T,
-) -> (Run, Rae<D, S, DP, TR, C>) {
-    let mut rng = Rng::new(seed);
-    // One run in four starts just before the clock wraps.
-    let now = if rng.below(4) == 0 {
-        u32::MAX - rng.below(2000)
-    } else {
-        rng.below(1 << 20)
-    };
-    let mut platform = Hostile::<D, W>::new(&case.pool, rng.next_u64(), config.inputs, now);
-    let mut rae = Rae::<D, S, DP, TR, C>::with_default_timeout(case.xi.clone(), config.timeout);
-    let mut watch = Watch::default();
-    let mut v = Violations::default();
-    let (mut steps, mut still) = (0, 0);
-    let mut step =
-        |rae: &mut Rae<D, S, DP, TR, C>, platform: &mut Hostile<'_, D, W>, v: &mut Violations| {
+/// An engine of any capacities, as the campaign drives it: [`Rae`] of every shape, so that a
+/// run names its engine's type once ([`Case::run_traced`]), not its four capacities.
+pub trait Driven<D: Domain>: Sized {
+    /// The most stacks on its agenda.
+    const STACKS: usize;
+    /// The most commands in flight.
+    const COMMANDS: usize;
+    /// The engine in state `xi`, a command that says nothing failing after `timeout` ticks.
+    fn boot(xi: D::State, timeout: u32) -> Self;
+    /// [`Rae::step`].
+    fn step<P: Platform<D>, T: Trace<D>>(&mut self, platform: &mut P, trace: &mut T);
+    /// [`Rae::state`].
+    fn state(&self) -> &D::State;
+    /// [`Rae::is_idle`].
+    fn is_idle(&self) -> bool;
+    /// [`Rae::agenda_len`].
+    fn agenda_len(&self) -> usize;
+    /// [`Rae::commands_in_flight`].
+    fn commands_in_flight(&self) -> usize;
+}
+
+impl<D: Domain, const S: usize, const DP: usize, const TR: usize, const C: usize> Driven<D>
+    for Rae<D, S, DP, TR, C>
+{
+    const STACKS: usize = S;
+    const COMMANDS: usize = C;
+    fn boot(xi: D::State, timeout: u32) -> Self {
+        Rae::with_default_timeout(xi, timeout)
+    }
+    fn step<P: Platform<D>, T: Trace<D>>(&mut self, platform: &mut P, trace: &mut T) {
+        Rae::step(self, platform, trace);
+    }
+    fn state(&self) -> &D::State {
+        Rae::state(self)
+    }
+    fn is_idle(&self) -> bool {
+        Rae::is_idle(self)
+    }
+    fn agenda_len(&self) -> usize {
+        Rae::agenda_len(self)
+    }
+    fn commands_in_flight(&self) -> usize {
+        Rae::commands_in_flight(self)
+    }
+}
+
+impl<D: WireDomain, W: World<D>> Case<D, W> {
+    /// [`run`] on an engine `E` of any capacities, its events told to `trace` too; the engine
+    /// is handed back as the run left it, to look at a violation.
+    pub fn run_traced<E: Driven<D>, T: Trace<D>>(
+        &self,
+        config: &Config,
+        seed: u64,
+        trace: &mut T,
+    ) -> (Run, E) {
+        let case = self;
+        let mut rng = Rng::new(seed);
+        // One run in four starts just before the clock wraps.
+        let now = if rng.below(4) == 0 {
+            u32::MAX - rng.below(2000)
+        } else {
+            rng.below(1 << 20)
+        };
+        let mut platform = Hostile::<D, W>::new(&case.pool, rng.next_u64(), config.inputs, now);
+        let mut rae = E::boot(case.xi.clone(), config.timeout);
+        let mut watch = Watch::default();
+        let mut v = Violations::default();
+        let (mut steps, mut still) = (0, 0);
+        let mut step = |rae: &mut E, platform: &mut Hostile<'_, D, W>, v: &mut Violations| {
             platform.next_step();
             let before = watch.acts;
             trace.tick(platform.now);
             rae.step(platform, &mut (&mut watch, &mut *trace));
             steps += 1;
             still = if watch.acts == before { still + 1 } else { 0 };
-            if rae.agenda_len() > S || rae.commands_in_flight() > C || platform.running() > C {
+            if rae.agenda_len() > E::STACKS
+                || rae.commands_in_flight() > E::COMMANDS
+                || platform.running() > E::COMMANDS
+            {
                 v.capacity += 1;
             }
         };
-    for _ in 0..1 + rng.below(config.hostile.max(1)) {
-        step(&mut rae, &mut platform, &mut v);
-    }
-    platform.quiet((case.world)(rae.state()));
-    for _ in 0..config.quiet {
-        if rae.is_idle() {
-            break;
+        for _ in 0..1 + rng.below(config.hostile.max(1)) {
+            step(&mut rae, &mut platform, &mut v);
         }
-        step(&mut rae, &mut platform, &mut v);
+        platform.quiet((case.world)(rae.state()));
+        for _ in 0..config.quiet {
+            if rae.is_idle() {
+                break;
+            }
+            step(&mut rae, &mut platform, &mut v);
+        }
+        let end = End {
+            agenda: rae.agenda_len(),
+            in_flight: rae.commands_in_flight(),
+            still,
+        };
+        let busy = end.busy();
+        v.merge(&end.check(&watch));
+        v.doubled += platform.doubled;
+        // A stack that saw a command untracked which the platform never said was waited for a
+        // command the engine no longer had: it should have been told of its end.
+        v.crossed += watch
+            .untracked
+            .iter()
+            .filter(|id| !platform.untracked.contains(id))
+            .count() as u32;
+        // Each outcome is traced and reported to the platform: the two counts agree.
+        v.twice += u32::from(platform.reported != watch.outcomes);
+        let run = Run {
+            steps,
+            inputs: platform.sent_inputs,
+            reads: watch.reads,
+            outcomes: watch.outcomes,
+            accomplished: watch.accomplished,
+            triggers: watch.triggers,
+            busy,
+            violations: v,
+        };
+        (run, rae)
     }
-    let end = End {
-        agenda: rae.agenda_len(),
-        in_flight: rae.commands_in_flight(),
-        still,
-    };
-    let busy = end.busy();
-    v.merge(&end.check(&watch));
-    v.doubled += platform.doubled;
-    // A stack that saw a command untracked which the platform never said was waited for a
-    // command the engine no longer had: it should have been told of its end.
-    v.crossed += watch
-        .untracked
-        .iter()
-        .filter(|id| !platform.untracked.contains(id))
-        .count() as u32;
-    // Each outcome is traced and reported to the platform: the two counts agree.
-    v.twice += u32::from(platform.reported != watch.outcomes);
-    let run = Run {
-        steps,
-        inputs: platform.sent_inputs,
-        reads: watch.reads,
-        outcomes: watch.outcomes,
-        accomplished: watch.accomplished,
-        triggers: watch.triggers,
-        busy,
-        violations: v,
-    };
-    (run, rae)
 }
 
 thread_local! {
@@ -1060,12 +1105,6 @@ impl Tally {
     }
 }
 
-/// The domains the campaign plays. Not the chargeable robot: its `wait_until` waits for a
-/// fact only another stack (or the platform) makes true, so a hostile fact can leave it
-/// waiting for ever without the engine at fault; nor the blocks, whose objects are counted
-/// per problem.
-pub const DOMAINS: [&str; 5] = ["fetch", "docks", "door", "slippery", "sensing"];
-
 /// The seed of run `k` of domain `d`, drawn from the campaign's seed: a slice of the campaign
 /// (one domain) replays the same runs as the whole.
 pub fn run_seed(seed: u64, domain: &str, shape: Shape, k: u32) -> u64 {
@@ -1076,62 +1115,6 @@ pub fn run_seed(seed: u64, domain: &str, shape: Shape, k: u32) -> u64 {
     let mut r = Rng::new(r.next_u64() ^ shape as u64);
     let mut r = Rng::new(r.next_u64() ^ u64::from(k));
     r.next_u64()
-}
-
-/// The fetch domain, from its default state (no container's position known).
-pub fn fetch() -> Case<domains::fetch::Domain, FetchWorld> {
-    Case {
-        name: "fetch",
-        xi: Default::default(),
-        world: |xi| FetchWorld { truth: xi.clone() },
-        pool: Pool::new(),
-    }
-}
-
-/// The slides' docks, from the slides' s0, its commands carried out by their models.
-pub fn docks() -> Case<domains::docks::slides::Domain, ModelWorld<domains::docks::slides::Domain>> {
-    Case {
-        name: "docks",
-        xi: domains::docks::sim::slides_s0(),
-        world: |xi| ModelWorld::new(xi.clone()),
-        pool: Pool::new(),
-    }
-}
-
-/// The door domain, from its default state (no door's status known).
-pub fn door() -> Case<domains::door::Domain, DoorWorld> {
-    Case {
-        name: "door",
-        xi: Default::default(),
-        world: |xi| {
-            let mut world = DoorWorld::new(None);
-            world.truth = xi.clone();
-            world
-        },
-        pool: Pool::new(),
-    }
-}
-
-/// The slippery docks, from one of its generated problems, its commands slipping as its world
-/// draws.
-pub fn slippery() -> Case<domains::slippery::Domain, SlipperyWorld> {
-    Case {
-        name: "slippery",
-        xi: domains::slippery::sim::generate(1).0,
-        world: |xi| SlipperyWorld::new(xi.clone(), 1),
-        pool: Pool::new(),
-    }
-}
-
-/// Fetch with unreliable sensing, from one of its generated problems (the actor not knowing
-/// where the container is), its looks failing as its world draws.
-pub fn sensing() -> Case<domains::sensing::Domain, SensingWorld> {
-    Case {
-        name: "sensing",
-        xi: domains::sensing::sim::generate(1).0,
-        world: |xi| SensingWorld::new(xi.clone(), 1),
-        pool: Pool::new(),
-    }
 }
 
 /// Runs `0..runs` of `case`, with the campaign's `seed`.
@@ -1148,37 +1131,6 @@ pub fn tally<D: WireDomain, W: World<D>>(
         t.add(k, s, &guarded(case, config, shape, s));
     }
     t
-}
-
-/// Runs `runs` of domain `name` (one of [`DOMAINS`]) on each engine of `shapes`: a tally per
-/// shape; `None` for another name.
-pub fn campaign(
-    name: &str,
-    config: &Config,
-    shapes: &[Shape],
-    seed: u64,
-    runs: u32,
-) -> Option<Vec<Tally>> {
-    fn each<D: WireDomain, W: World<D>>(
-        case: &Case<D, W>,
-        config: &Config,
-        shapes: &[Shape],
-        seed: u64,
-        runs: u32,
-    ) -> Vec<Tally> {
-        shapes
-            .iter()
-            .map(|&shape| tally(case, config, shape, seed, runs))
-            .collect()
-    }
-    Some(match name {
-        "fetch" => each(&fetch(), config, shapes, seed, runs),
-        "docks" => each(&docks(), config, shapes, seed, runs),
-        "door" => each(&door(), config, shapes, seed, runs),
-        "slippery" => each(&slippery(), config, shapes, seed, runs),
-        "sensing" => each(&sensing(), config, shapes, seed, runs),
-        _ => return None,
-    })
 }
 
 /// The table's heading.

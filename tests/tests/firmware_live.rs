@@ -10,10 +10,11 @@
 
 use domains::fetch::sim::{FetchWorld, SCENARIOS};
 use domains::fetch::State;
+use lab::qemu;
 use rae_core::acting::sim::World;
 use rae_host::live::LiveView;
 use rae_host::render::Recorder;
-use rae_host::{qemu, remote, run};
+use rae_host::{remote, run};
 use std::time::Duration;
 
 /// Scenarios whose commands and trees do not hang on when the host's inputs reach the engine:
