@@ -931,7 +931,10 @@ impl<D: Domain, const S: usize, const DP: usize, const TR: usize, const C: usize
     const STACKS: usize = S;
     const COMMANDS: usize = C;
     fn boot(xi: D::State, timeout: u32) -> Self {
-        Rae::with_default_timeout(xi, timeout)
+        // The tight shape is too small on purpose, for the domain's `concurrent!` too.
+        let mut rae = Rae::new_narrow(xi);
+        rae.set_default_timeout(Some(timeout));
+        rae
     }
     fn step<P: Platform<D>, T: Trace<D>>(&mut self, platform: &mut P, trace: &mut T) {
         Rae::step(self, platform, trace);

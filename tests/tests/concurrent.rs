@@ -163,7 +163,7 @@ fn a_failing_branch_cancels_its_siblings_and_fails_the_method() {
 #[test]
 fn branches_need_room_on_the_agenda() {
     // Two branches and the body's stack: an engine of 2 stacks has one too few, which
-    // `Domain::MAX_BRANCHES` says (not asserted when an engine is built: this one is too
+    // `Domain::MAX_BRANCHES` says (`Rae::new` would not compile: `new_narrow` builds it too
     // small on purpose, to see the refusal at run time).
     use rae_core::Domain as _;
     assert_eq!(Cell::MAX_BRANCHES, 2);
@@ -171,7 +171,7 @@ fn branches_need_room_on_the_agenda() {
     assert_eq!(domains::fetch::Domain::MAX_BRANCHES, 0);
     let tasks = [(0, Task::Assemble {})];
     let mut sim: Sim<'_, Cell, Bench> = Sim::new(Bench, Script::tasks(&tasks)).unwrap();
-    let mut rae: Rae<Cell, 2, 4> = Rae::new(State::default());
+    let mut rae: Rae<Cell, 2, 4> = Rae::new_narrow(State::default());
     let mut rec = Recorder::new();
     rae.step(&mut sim, &mut rec);
     assert!(

@@ -161,10 +161,12 @@ pub trait Domain: Sized + 'static {
         "DEPTH is below the domain's task hierarchy (Domain::MIN_DEPTH)";
     /// The most branches one `concurrent!` of the domain opens (0 without one): a [`Rae`]
     /// splits a stack only with `STACKS >= MAX_BRANCHES + 1` (the body's stack and one per
-    /// branch), IRT only with `THREADS >= MAX_BRANCHES + 1`. Not checked when an engine is
-    /// built, since an engine too small on purpose tests the refusal at run time
-    /// (`Capacity::Stacks`, `Bound::Threads`); where an engine is declared, assert it:
-    /// `const _: () = assert!(4 > <MyDomain as Domain>::MAX_BRANCHES);` for `STACKS` = 4.
+    /// branch), IRT only with `THREADS >= MAX_BRANCHES + 1`. [`Rae::new`] fails to compile
+    /// with fewer stacks; [`Rae::new_narrow`] builds an engine too small on purpose, to see
+    /// the refusal at run time (`Capacity::Stacks`). IRT reports `Bound::Threads`.
+    ///
+    /// [`Rae::new`]: crate::Rae::new
+    /// [`Rae::new_narrow`]: crate::Rae::new_narrow
     ///
     /// [`Rae`]: crate::Rae
     const MAX_BRANCHES: usize = 0;

@@ -280,10 +280,35 @@ impl<
         }
     };
 
-    /// An engine with an empty agenda, acting from the state `xi`.
+    /// The agenda holds the domain's widest `concurrent!`: the body's stack and one per branch.
+    const BRANCHES_FIT: () = assert!(
+        D::MAX_BRANCHES == 0 || STACKS > D::MAX_BRANCHES,
+        "STACKS is below the domain's widest concurrent! (Domain::MAX_BRANCHES + 1: the body's stack and one per branch); Rae::new_narrow builds it anyway"
+    );
+
+    /// An engine with an empty agenda, acting from the state `xi`. Fails to compile when
+    /// `STACKS` cannot hold the domain's widest `concurrent!` ([`Domain::MAX_BRANCHES`]).
     pub const fn new(xi: D::State) -> Self {
+        // Both checks here, not through `new_narrow`, so that a failing one names the line
+        // that built the engine.
         #[allow(clippy::let_unit_value)]
         let () = Self::CAPACITIES_OK;
+        #[allow(clippy::let_unit_value)]
+        let () = Self::BRANCHES_FIT;
+        Self::empty(xi)
+    }
+
+    /// An engine whose agenda may be too small for the domain's widest `concurrent!`: such a
+    /// split is refused at run time (`capacity: agenda full (STACKS)`) and the method fails,
+    /// as for any capacity. For engines small on purpose, as in the tests of that refusal.
+    pub const fn new_narrow(xi: D::State) -> Self {
+        #[allow(clippy::let_unit_value)]
+        let () = Self::CAPACITIES_OK;
+        Self::empty(xi)
+    }
+
+    /// The engine of `new` and `new_narrow`, checked by them.
+    const fn empty(xi: D::State) -> Self {
         Rae {
             state: xi,
             agenda: Vec::new(),
