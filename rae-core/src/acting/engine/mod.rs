@@ -130,6 +130,10 @@ struct Stack<D: Domain, const DEPTH: usize, const TRIED: usize> {
     suspended: bool,
     /// Done with: swept from the agenda at the end of the step.
     dead: bool,
+    /// Some entry may have a goal or a `stop:` condition for `Progress` to monitor: set when
+    /// such an entry is pushed, cleared when monitoring finds none, so a stack without one
+    /// pays a test, not a walk of its entries, at each `Progress`.
+    watch: bool,
     /// Why the latest command of this stack or its branches failed or was refused: what its
     /// failure is reported with ([`Platform::report_why`]).
     failure: Option<Reason>,
@@ -151,6 +155,12 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
     /// Whether this is the live stack numbered `id`.
     fn is(&self, id: StackId) -> bool {
         !self.dead && self.id == id
+    }
+
+    /// Pushes `entry` on top, noting whether it is one to monitor. The caller checked room.
+    fn push(&mut self, entry: Entry<D, TRIED>) {
+        self.watch |= entry.goal || entry.stop;
+        let _ = self.entries.push(entry);
     }
 
     /// The step that triggered command `id` came `from` here: the waiting is its.
@@ -464,7 +474,9 @@ impl<
         // Agenda ← Agenda ∪ {⟨(τ, m, nil, ∅)⟩}. DEPTH >= 1 and the agenda has room, both
         // checked above.
         let mut entries = Vec::new();
-        let pushed = entries.push(Entry::fresh(method, Vec::new())).is_ok();
+        let entry = Entry::fresh(method, Vec::new());
+        let watch = entry.goal || entry.stop;
+        let pushed = entries.push(entry).is_ok();
         // The agenda is ordered by priority, then events before tasks, then age.
         let rank = (D::priority(&task), u8::from(D::kind(&task) == Kind::Event));
         let at = self
@@ -479,6 +491,7 @@ impl<
             suspended: false,
             deadline: None,
             dead: false,
+            watch,
             branch: None,
             branch_waiting: None,
             entries,

@@ -42,8 +42,11 @@ impl<
         i: usize,
         cx: &mut Context<'_, P, T, C>,
     ) {
-        if let Some(found) = self.monitor(i) {
-            return self.monitored(i, found, cx);
+        // Tested here, not in `monitor`: a stack with nothing to monitor pays no call.
+        if self.agenda.get(i).is_some_and(|s| s.watch) {
+            if let Some(found) = self.monitor(i) {
+                return self.monitored(i, found, cx);
+            }
         }
         let Some(stack) = self.agenda.get_mut(i) else {
             return;
@@ -81,11 +84,14 @@ impl<
         self.handle(i, Origin::Top, step, cx);
     }
 
-    /// Goals and stop conditions are monitored in one pass, from the bottom of stack `i`.
-    fn monitor(&self, i: usize) -> Option<Monitored<D::Task>> {
+    /// Goals and stop conditions are monitored in one pass, from the bottom of stack `i`; a
+    /// stack none of whose entries has either is not walked (and is marked so once found).
+    fn monitor(&mut self, i: usize) -> Option<Monitored<D::Task>> {
         let state = &self.state;
-        let entries = &self.agenda.get(i)?.entries;
-        entries.iter().enumerate().find_map(|(at, e)| {
+        let stack = self.agenda.get_mut(i)?;
+        let mut watched = false;
+        let found = stack.entries.iter().enumerate().find_map(|(at, e)| {
+            watched |= e.goal || e.stop;
             if e.goal {
                 let task = e.method.task();
                 if D::holds(&task, state) {
@@ -96,7 +102,9 @@ impl<
                 return Some(Monitored::Stopped { at });
             }
             None
-        })
+        });
+        stack.watch = watched;
+        found
     }
 
     /// The lowest entry whose goal holds ends with all above it; the lowest whose `stop:`
@@ -203,29 +211,48 @@ impl<
     /// The status of command `id` as `Progress` sees it (traced), forgotten once final. A
     /// command still running past its due tick is cancelled and fails with
     /// [`Reason::Timeout`].
+    #[inline]
     fn status<P: Platform<D>, T: Trace<D>, C>(
         in_flight: &mut InFlight<COMMANDS>,
         stack: StackId,
         id: CommandId,
         cx: &mut Context<'_, P, T, C>,
     ) -> Status {
-        let status = match in_flight.iter().find(|c| c.id == id) {
-            Some(&flight) => {
-                let late = match (flight.due, cx.now) {
-                    (Some(due), Some(now)) => reached(now, due),
-                    _ => false,
-                };
+        let at = in_flight.iter().position(|c| c.id == id);
+        // The usual answer, a command still running and not yet due, found without a call:
+        // what a waiting stack costs at each `Progress`.
+        if let Some(flight) = at.and_then(|at| in_flight.get(at)) {
+            let late = matches!((flight.due, cx.now), (Some(due), Some(now)) if reached(now, due));
+            if flight.status == Status::Running && !late {
+                let status = Status::Running;
+                cx.trace.record(&Event::Status { stack, id, status });
+                return status;
+            }
+        }
+        Self::status_changed(in_flight, at, stack, id, cx)
+    }
+
+    /// `status` of a command that is no longer running or is late (at position `at` of the
+    /// commands in flight), or that is not in flight.
+    fn status_changed<P: Platform<D>, T: Trace<D>, C>(
+        in_flight: &mut InFlight<COMMANDS>,
+        at: Option<usize>,
+        stack: StackId,
+        id: CommandId,
+        cx: &mut Context<'_, P, T, C>,
+    ) -> Status {
+        let status = match at.and_then(|at| in_flight.get(at)) {
+            Some(flight) => {
                 let status = match flight.status {
-                    Status::Running if late => {
+                    // Still running here means late.
+                    Status::Running => {
                         cx.platform.cancel(id);
                         cx.trace.record(&Event::Cancel { stack, id });
                         Status::Failed(Reason::Timeout)
                     }
                     status => status,
                 };
-                if status != Status::Running {
-                    in_flight.retain(|c| c.id != id);
-                }
+                in_flight.retain(|c| c.id != id);
                 status
             }
             // Unreachable while the engine alone removes commands from the table.

@@ -191,6 +191,7 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
                 });
                 let tried = core::mem::take(&mut failed.tried);
                 *failed = Entry::fresh(method, tried);
+                self.watch |= failed.goal || failed.stop;
                 return None;
             }
             // else if stack ≠ ∅ then Retry(stack): the entry below is popped next, in this

@@ -182,7 +182,7 @@ impl<
                 method: &method,
                 retry: false,
             });
-            let _ = stack.entries.push(Entry::fresh(method, Vec::new()));
+            stack.push(Entry::fresh(method, Vec::new()));
         }
     }
 
@@ -217,6 +217,7 @@ impl<
                 suspended,
                 deadline: None,
                 dead: false,
+                watch: false,
                 branch: Some((sid, k)),
                 branch_waiting: None,
                 entries: Vec::new(),
