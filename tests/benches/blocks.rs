@@ -27,6 +27,26 @@ macro_rules! bench {
     }};
 }
 
+/// `BLOCKS_PLANS=k BLOCKS_N=400`: plans that problem `k` times and nothing else, for an
+/// instruction count that the machine's load does not move (run under
+/// `valgrind --tool=cachegrind --cache-sim=no` with two values of `k`; the difference over the
+/// difference of `k` is one plan).
+macro_rules! count {
+    ($which:expr, $plans:expr, $m:ident, $n:literal, $len:literal) => {{
+        if $which == stringify!($n) {
+            let mut planner: Box<Serpe<$m::Domain, 4, $len>> = Box::default();
+            let task = $m::Task::MoveBlocks {};
+            let s = $m::problem(1);
+            for _ in 0..$plans {
+                assert_eq!(
+                    planner.run(black_box(&task), black_box(&s), &[], 1_000_000),
+                    PlanOutcome::Found
+                );
+            }
+        }
+    }};
+}
+
 fn blocks(c: &mut Criterion) {
     let mut g = c.benchmark_group("blocks");
     bench!(g, b10, 10, 256);
@@ -40,6 +60,14 @@ fn main() {
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(|| {
+            if let Ok(plans) = std::env::var("BLOCKS_PLANS") {
+                let plans: u32 = plans.parse().expect("BLOCKS_PLANS is a number");
+                let n = std::env::var("BLOCKS_N").unwrap_or_default();
+                count!(n, plans, b10, 10, 256);
+                count!(n, plans, b100, 100, 1024);
+                count!(n, plans, b400, 400, 4096);
+                return;
+            }
             let mut c = Criterion::default().configure_from_args();
             blocks(&mut c);
             c.final_summary();
