@@ -193,3 +193,19 @@ fn serpe_returns_early_when_the_goal_holds_and_fails_when_the_body_ends_without_
     );
     assert!(serpe.plan().is_empty());
 }
+
+#[test]
+fn rae_monitors_an_external_goal_while_its_body_runs() {
+    use lamp::*;
+    use rae_core::acting::sim::{self, ModelWorld, Script, Sim};
+    // bright(l1) is read as a stack of its own: its bottom entry is a goal, watched from the
+    // first step, so the body's third brighter(l1) is never triggered.
+    let tasks = [(0, Task::Bright { l: L1 })];
+    let mut world: Sim<'_, lamp::Domain, ModelWorld<lamp::Domain>> =
+        Sim::new(ModelWorld::new(State::default()), Script::tasks(&tasks)).unwrap();
+    let mut rae: rae_core::Rae<lamp::Domain, 2, 4> = rae_core::Rae::new(State::default());
+    sim::run(&mut rae, &mut world, &mut (), 50);
+    assert_eq!(world.outcomes(), (1, 0));
+    assert_eq!(world.world().truth.level(L1), Some(2));
+    assert_eq!(rae.state().level(L1), Some(2));
+}
