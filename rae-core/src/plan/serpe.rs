@@ -355,10 +355,16 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
 
     /// One step of thread `t`: its top frame, or for a branch thread its branch of the parent.
     fn step(&mut self, t: usize) -> Result<Next, PlanOutcome<D>> {
-        let step = if let Some(top) = self.threads[t].frames.last_mut() {
+        let Some(thread) = self.threads.get_mut(t) else {
+            return Ok(Next::Fail);
+        };
+        // A branch thread without frames of its own runs at its parent's level (a resume
+        // changes a frame, not how many there are).
+        let virtual_level = thread.frames.is_empty();
+        let step = if let Some(top) = thread.frames.last_mut() {
             top.resume(&self.state)
         } else {
-            let Some((parent, k)) = self.threads[t].branch else {
+            let Some((parent, k)) = thread.branch else {
                 return Ok(Next::Fail);
             };
             match self.threads[parent as usize].frames.last_mut() {
@@ -366,8 +372,6 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
                 None => return Ok(Next::Fail),
             }
         };
-        // A branch thread without frames of its own runs at its parent's level.
-        let virtual_level = self.threads[t].frames.is_empty();
         match step {
             Step::Assign(fact) => match self.change(&fact) {
                 Ok(Ok(())) => Ok(Next::Go),
@@ -514,6 +518,7 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
         self.enter(t, method)
     }
 
+    #[inline]
     fn enter(&mut self, t: usize, method: D::Method) -> Result<bool, Bound> {
         let depth = self.threads[t].frames.len() as u8;
         if self
