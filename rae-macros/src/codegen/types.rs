@@ -83,7 +83,9 @@ impl Gen<'_> {
         let (count_doc, active_count) = match &slot {
             Some(k) => (
                 "The most objects the type may have: its capacity. A problem activates the first `count(s)` of them.",
-                quote!(s.__rae_active[#k] as usize),
+                // Never above the capacity (`State::build` refuses more); the `min` tells the
+                // compiler so, which drops a bound test per object from the scans.
+                quote!((s.__rae_active[#k] as usize).min(Self::COUNT)),
             ),
             None => ("How many objects the type has.", quote!(Self::COUNT)),
         };
