@@ -197,6 +197,7 @@ impl<D: Domain, const DEPTH: usize, const TRIED: usize> Stack<D, DEPTH, TRIED> {
                 claims::claimed(self.id, &method, cx.trace);
                 let tried = core::mem::take(&mut failed.tried);
                 *failed = Entry::fresh(method, tried);
+                self.watch |= failed.goal || failed.stop;
                 return None;
             }
             // else if stack ≠ ∅ then Retry(stack): the entry below is popped next, in this

@@ -185,7 +185,7 @@ impl<
                 retry: false,
             });
             claims::claimed(sid, &method, cx.trace);
-            let _ = stack.entries.push(Entry::fresh(method, Vec::new()));
+            stack.push(Entry::fresh(method, Vec::new()));
         }
     }
 
@@ -220,6 +220,7 @@ impl<
                 suspended,
                 deadline: None,
                 dead: false,
+                watch: false,
                 branch: Some((sid, k)),
                 branch_waiting: None,
                 entries: Vec::new(),
