@@ -68,30 +68,46 @@ mod tests {
     #[test]
     fn the_guide_shows_the_templates_files() {
         let guide = read("docs/guide.md");
-        let sources: Vec<String> = ["lib.rs", "world.rs", "main.rs"]
-            .iter()
-            .map(|f| read(&format!("templates/robot/src/{f}")))
-            .collect();
+        let sources: Vec<String> = [
+            "src/lib.rs",
+            "src/world.rs",
+            "src/main.rs",
+            "board/src/main.rs",
+        ]
+        .iter()
+        .map(|f| read(&format!("templates/robot/{f}")))
+        .collect();
         let rust = blocks(&guide, "rust");
         assert!(rust.len() >= 8, "{} Rust blocks", rust.len());
         for b in &rust {
             assert!(
                 sources.iter().any(|s| s.contains(b.as_str())),
-                "not in templates/robot/src:\n{b}"
+                "not in the template's sources:\n{b}"
             );
         }
         let run = read("templates/robot/expected.run");
         for b in blocks(&guide, "text") {
             assert!(run.contains(&b), "not in expected.run:\n{b}");
         }
-        // TOML is the manifest's (but the path) or the scenario file's.
-        let manifest = read("templates/robot/Cargo.toml");
-        let scenarios = read("templates/robot/scenarios.toml");
-        for b in blocks(&guide, "toml") {
-            let path = b.replace("../rae/rae", "../../rae");
+        // TOML is a manifest's or the board's cargo configuration (but the paths to the
+        // repository, `../rae/` from beside it, `../../` from the template inside it), or the
+        // scenario file.
+        let toml: Vec<String> = [
+            "Cargo.toml",
+            "scenarios.toml",
+            "board/Cargo.toml",
+            "board/.cargo/config.toml",
+        ]
+        .iter()
+        .map(|f| read(&format!("templates/robot/{f}")))
+        .collect();
+        let toml_blocks = blocks(&guide, "toml");
+        assert!(toml_blocks.len() >= 5, "{} TOML blocks", toml_blocks.len());
+        for b in &toml_blocks {
+            let inside = b.replace("../rae/", "../../");
             assert!(
-                manifest.contains(&path) || scenarios.contains(&b),
-                "not in the template's Cargo.toml nor its scenarios.toml:\n{b}"
+                toml.iter().any(|t| t.contains(&inside)),
+                "not in the template's Cargo.toml, scenarios.toml, board/Cargo.toml nor board/.cargo/config.toml:\n{b}"
             );
         }
     }

@@ -88,6 +88,11 @@ impl World<Domain> for Garden {
     fn code_name(code: u8) -> Option<&'static str> {
         reason::name(code)
     }
+
+    fn exogenous(&mut self, fact: &Fact) {
+        // Rain on the roses: the true garden changes too, not only what the robot is told.
+        let _ = self.truth.apply(fact);
+    }
 }
 
 /// The morning round: the roses at tick 0, the herbs at tick 20, when the can still holds
