@@ -43,6 +43,17 @@ pub enum Command {
     Sizes,
     /// The bytes each kind of message takes on the wire.
     WireSizes,
+    /// Writes `docs/figures.md` (the figures the code determines: bytes, counts, work bounds)
+    /// and the README's figures marked `<!--fig KEY-->`; with `--check`, writes nothing and
+    /// exits 1 naming each that drifted from the code.
+    Figures {
+        /// Compare only.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Takes the README's picture (`docs/fetch-sensor-failure.png`) again from the page as
+    /// the code draws it now, in headless Chromium.
+    Screenshot,
     /// The fault campaign: seeded free-running runs of the fetch and door scenarios over a
     /// wire that drops, flips, duplicates, delays or cuts, or restarts the platform's end;
     /// a row per transport × fault × probability, each run classified against the in-process

@@ -170,14 +170,32 @@ impl Transport for Sizes {
 /// The bytes of the live trace per event over every fetch scenario, run in process with an
 /// unlimited budget: per scenario the events, their mean and largest message and serial frame.
 fn live_sizes() -> String {
-    use domains::fetch::sim::{FetchWorld, SCENARIOS};
-    use rae_core::acting::sim::Sim;
-    use rae_core::wire::live::{Budget, LiveTrace};
     let mut out = format!(
         "{:<16} {:>6} {:>13} {:>11} {:>12} {:>10}\n",
         "live trace", "events", "mean message", "largest", "mean frame", "largest"
     );
     let mut all = Vec::new();
+    for (name, sent) in live_sent() {
+        let _ = writeln!(out, "{}", size_line(name, &sent));
+        all.extend(sent);
+    }
+    let _ = writeln!(out, "{}", size_line("all", &all));
+    out
+}
+
+/// The live trace's events over every fetch scenario, and their mean message bytes.
+pub fn live_totals() -> (usize, f64) {
+    let all: Vec<(usize, usize)> = live_sent().into_iter().flat_map(|(_, s)| s).collect();
+    let mean = all.iter().map(|s| s.0).sum::<usize>() as f64 / all.len().max(1) as f64;
+    (all.len(), mean)
+}
+
+/// Per fetch scenario, the message and serial frame bytes of each live trace event it sent.
+fn live_sent() -> Vec<(&'static str, Vec<(usize, usize)>)> {
+    use domains::fetch::sim::{FetchWorld, SCENARIOS};
+    use rae_core::acting::sim::Sim;
+    use rae_core::wire::live::{Budget, LiveTrace};
+    let mut runs = Vec::new();
     for s in SCENARIOS {
         let mut rae = rae_host::run::FetchRae::new(s.initial_state());
         let Ok(mut sim) = Sim::<'_, Domain, FetchWorld>::new(s.world(), s.script()) else {
@@ -194,11 +212,9 @@ fn live_sizes() -> String {
             }
             sim.tick();
         }
-        let _ = writeln!(out, "{}", size_line(s.name, &wire.sent));
-        all.extend(wire.sent);
+        runs.push((s.name, wire.sent));
     }
-    let _ = writeln!(out, "{}", size_line("all", &all));
-    out
+    runs
 }
 
 fn size_line(name: &str, sent: &[(usize, usize)]) -> String {

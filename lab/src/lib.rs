@@ -1,6 +1,7 @@
 //! The lab: what only measures or tests this project, apart from the product crates a user
 //! depends on. The project's firmware under QEMU ([`qemu`], each board: [`board`], the board
-//! reset mid-run: [`resets`]), the figure tables of its domains ([`tables`], [`figures`]) and
+//! reset mid-run: [`resets`]), the figure tables of its domains ([`tables`], [`figures`]; written to `docs/figures.md` and
+//! checked against the README by [`figures_file`]) and
 //! its own evaluation of the choosers ([`upom`]). The `lab` binary runs them:
 //! `cargo run -p lab -- --help`.
 //!
@@ -14,7 +15,9 @@
 pub mod board;
 pub mod campaigns;
 pub mod figures;
+pub mod figures_file;
 pub mod qemu;
 pub mod resets;
+pub mod screenshot;
 pub mod tables;
 pub mod upom;

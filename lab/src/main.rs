@@ -24,6 +24,20 @@ fn main() -> ExitCode {
             print!("{}", lab::figures::sizes());
             ExitCode::SUCCESS
         }
+        Command::Figures { check } => figures(check),
+        Command::Screenshot => {
+            let png = lab::figures_file::root().join("docs/fetch-sensor-failure.png");
+            match lab::screenshot::take(&png) {
+                Ok(()) => {
+                    println!("wrote {}", png.display());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("lab screenshot: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Command::WireSizes => {
             print!("{}", lab::figures::wire_sizes());
             ExitCode::SUCCESS
@@ -73,4 +87,34 @@ fn upom(upom: &Upom) -> ExitCode {
     };
     print!("{}", authors::table(&problems, upom.seeds, upom.seed));
     ExitCode::SUCCESS
+}
+
+/// `lab figures [--check]`.
+fn figures(check: bool) -> ExitCode {
+    if check {
+        let drift = lab::figures_file::drift();
+        for line in &drift {
+            eprintln!("drift: {line}");
+        }
+        if drift.is_empty() {
+            println!(
+                "figures: docs/figures.md and the README's quoted figures agree with the code"
+            );
+            ExitCode::SUCCESS
+        } else {
+            eprintln!("run `cargo run -p lab -- figures` to write them again");
+            ExitCode::FAILURE
+        }
+    } else {
+        match lab::figures_file::write() {
+            Ok(()) => {
+                println!("wrote docs/figures.md and the README's quoted figures");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("lab figures: {e}");
+                ExitCode::FAILURE
+            }
+        }
+    }
 }

@@ -89,6 +89,13 @@ pub fn describe_named<D: Domain>(event: &Event<'_, D>, names: CodeNames) -> Stri
             Some(s) => format!("{s} capacity: {capacity}"),
             None => format!("capacity: {capacity}"),
         },
+        _ => describe_platform(event),
+    }
+}
+
+/// The lines of the events about the platform's facts and statuses, and the claims.
+fn describe_platform<D: Domain>(event: &Event<'_, D>) -> String {
+    match event {
         Event::Fact { fact, result } => match result {
             Ok(()) => format!("fact {fact}"),
             Err(e) => format!("fact {fact} rejected: {e}"),
