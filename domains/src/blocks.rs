@@ -3,14 +3,11 @@
 //! way on the table, until every block is where the goal wants it.
 //!
 //! Tasks `move_blocks`, `move_one(b, dest)`, `get(b)`, `put(b, dest)`, and the four commands of
-//! the classic domain with their descriptive models. A block's status ("done", "move to table",
-//! "move to block", "waiting") is a derived function in the original: whether a block and
-//! everything under it are in their goal places is a recursion over the tower. The DSL has no
-//! derived functions, so `done(b)` is a state variable: the problem sets it for the start state
-//! ([`problem`](b10::problem)), and `m_move_blocks` sets it when it puts a block in its final
-//! place. No block that is done ever moves again, so it stays true. `todo(b)`, clear and not
-//! done, is kept the same way, so that the scan for a block to move reads one variable per
-//! block. The goal is a state variable too, `goal(b)`, that no command changes.
+//! the classic domain with their descriptive models. A block's status is derived, as in
+//! GTPyhop: `done(b)`, whether `b` and everything under it are in their goal places, is a
+//! recursive derived function down the tower (GTPyhop's `is_done`), and `todo(b)`, clear and
+//! not done, a block the methods may move. A problem gives the start (`pos`, `clear`) and the
+//! goal, `goal(b)`, a state variable that no command changes.
 //!
 //! A counted type's size is a constant of the domain, so the declarations are compiled once
 //! per size: [`b10`], [`b100`], [`b400`]. [`upto400`] is compiled once for every size up to 400:
@@ -58,10 +55,14 @@ macro_rules! blocks {
                 holding() -> Option<Block> = nil;
                 /// Where block `b` must end (no command changes it).
                 goal(b: Block) -> Block | table = table;
-                /// Whether `b` and every block under it are in their goal places.
-                done(b: Block) -> bool = false;
+            }
+
+            function! {
+                /// Whether `b` and every block under it are in their goal places: down the
+                /// tower, a loop of at most as many rounds as there are blocks.
+                done(b: Block) -> bool = pos(b) == goal(b) && (goal(b) == table || done(goal(b)));
                 /// Whether `b` is clear and not done: a block the methods may move.
-                todo(b: Block) -> bool = false;
+                todo(b: Block) -> bool = clear(b) == true && !done(b);
             }
 
             action! {
@@ -100,24 +101,16 @@ macro_rules! blocks {
             method! {
                 /// While some block is not done: a clear block whose goal place is ready (the
                 /// table, or a clear block that is done) goes there; else a clear block that
-                /// waits goes to the table. After a move, the block under the one moved is
-                /// clear: it is to do unless it is done.
+                /// waits goes to the table.
                 m_move_blocks() for move_blocks() {
                     loop {
-                        if exists(|b: Block| todo(b) == true
+                        if exists(|b: Block| todo(b)
                             && (goal(b) == table
-                                || (goal(b) != table && done(goal(b)) == true
-                                    && clear(goal(b)) == true)))
+                                || (goal(b) != table && done(goal(b)) && clear(goal(b)) == true)))
                         {
-                            let under = pos(b);
                             move_one(b, goal(b));
-                            done(b) = true;
-                            todo(b) = false;
-                            if under != table && under != hand { if done(under) == false { todo(under) = true; } }
-                        } else if exists(|b: Block| todo(b) == true && pos(b) != table) {
-                            let under = pos(b);
+                        } else if exists(|b: Block| todo(b) && pos(b) != table) {
                             move_one(b, table);
-                            if under != table && under != hand { if done(under) == false { todo(under) = true; } }
                         } else {
                             break
                         }
@@ -154,7 +147,7 @@ macro_rules! blocks {
             $problem
 
             /// Sets the first `N` blocks of `s` to a random problem from `seed`: positions,
-            /// goals, clear, done and to-do.
+            /// clear and goals.
             fn fill<const N: usize>(s: &mut State, seed: u64) {
                 let mut rng = super::Xorshift::new(seed);
                 let start = super::towers::<N>(&mut rng);
@@ -169,12 +162,6 @@ macro_rules! blocks {
                     let _ = s.apply(&Fact::Goal { b, value: on(&goal) });
                     let clear = !start.contains(&(i as u16));
                     let _ = s.apply(&Fact::Clear { b, value: clear });
-                }
-                for i in 0..N {
-                    let done = super::done(&start, &goal, i);
-                    let clear = !start.contains(&(i as u16));
-                    let _ = s.apply(&Fact::Done { b: at(i), value: done });
-                    let _ = s.apply(&Fact::Todo { b: at(i), value: clear && !done });
                 }
             }
 
@@ -232,21 +219,6 @@ fn towers<const N: usize>(rng: &mut Xorshift) -> [u16; N] {
         }
     }
     on
-}
-
-/// Whether block `i` and every block under it sit where `goal` wants them in `start`.
-fn done<const N: usize>(start: &[u16; N], goal: &[u16; N], mut i: usize) -> bool {
-    // A tower has at most N blocks, so the walk ends.
-    for _ in 0..N {
-        if start[i] != goal[i] {
-            return false;
-        }
-        if start[i] == TABLE {
-            return true;
-        }
-        i = start[i] as usize;
-    }
-    false
 }
 
 blocks! {

@@ -231,7 +231,18 @@ impl Analyser {
                 params,
                 ty,
                 body: f.body.clone(),
+                recursive: false,
+                calls: Vec::new(),
+                lowered: None,
             });
+        }
+        let names: Vec<Ident> = self.m.functions.iter().map(|f| f.name.clone()).collect();
+        for f in &mut self.m.functions {
+            let body = quote::ToTokens::to_token_stream(&f.body);
+            f.calls = (0..names.len())
+                .filter(|&j| calls(body.clone(), &names[j]))
+                .collect();
+            f.recursive = f.calls.iter().any(|&j| names[j] == f.name);
         }
     }
 
@@ -485,4 +496,26 @@ mod tests {
         assert_eq!(m.methods[0].free, [0, 2]);
         assert_eq!(m.methods[0].bound, [1]);
     }
+}
+
+/// Whether `tokens` call `name`: the name followed by a parenthesised group, at any depth.
+fn calls(tokens: proc_macro2::TokenStream, name: &syn::Ident) -> bool {
+    use proc_macro2::{Delimiter, TokenTree};
+    let mut prev_is_name = false;
+    for t in tokens {
+        match &t {
+            TokenTree::Group(g) => {
+                if prev_is_name && g.delimiter() == Delimiter::Parenthesis {
+                    return true;
+                }
+                if calls(g.stream(), name) {
+                    return true;
+                }
+                prev_is_name = false;
+            }
+            TokenTree::Ident(i) => prev_is_name = i == name,
+            _ => prev_is_name = false,
+        }
+    }
+    false
 }

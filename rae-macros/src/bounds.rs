@@ -297,6 +297,16 @@ pub fn expr(m: &Model, e: &TExpr) -> u64 {
         EKind::And(a, b) | EKind::Or(a, b) => expr(m, a) + expr(m, b),
         EKind::Not(a) | EKind::Narrow { inner: a, .. } => expr(m, a),
         EKind::Quant { ty, body, .. } => objects(m, *ty) * (1 + expr(m, body)),
+        // A call runs its loop at most its rounds, each the body once; going round again
+        // costs its arguments, counted in the round.
+        EKind::Call { f, args, again } => {
+            let args: u64 = args.iter().map(|a| expr(m, a)).sum();
+            match (&m.functions[*f].lowered, again) {
+                (Some(body), false) => args
+                    .saturating_add(crate::lower::rounds(m, *f).saturating_mul(1 + expr(m, body))),
+                _ => args,
+            }
+        }
     }
 }
 

@@ -14,6 +14,7 @@ use quote::{format_ident, quote};
 mod codec;
 mod domain;
 mod expr;
+mod functions;
 mod methods;
 mod models;
 mod scan;
@@ -93,6 +94,8 @@ enum Mode {
     ModelEff,
     /// A command's cost expression: the least cost, 1.
     Cost,
+    /// A recursive derived function's loop: the call has no value.
+    Function,
 }
 
 /// Where an expression is generated: its mode and the names of its parameters and locals
@@ -188,6 +191,7 @@ impl Gen<'_> {
         match ctx.mode {
             Mode::Pre => quote!(return false),
             Mode::Cost => quote!(return 1),
+            Mode::Function => quote!(return ::core::option::Option::None),
             Mode::ModelPre => {
                 quote!(return ::core::result::Result::Err(__rae_core::ModelError::Precondition))
             }

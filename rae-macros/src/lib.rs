@@ -9,7 +9,7 @@
 //! control-flow graph in `lower/body.rs` and `lower/control.rs`, loops proven to pass a step
 //! in `lower/spin.rs`, the task depth in
 //! `lower/depth.rs`, narrowing by tests in `lower/narrow.rs`, locals' ranges in
-//! `lower/local_ty.rs`, derived functions inlined in `lower/function.rs`, dead declarations
+//! `lower/local_ty.rs`, derived functions inlined (or, where they call themselves, made loops) in `lower/function.rs`, dead declarations
 //! in `lower/dead.rs`, degenerate declarations in `lower/degenerate.rs`, declarations that
 //! contradict each other in `lower/contradictions.rs`) and `codegen` (Rust items; a file per generated family, warnings as
 //! deprecated constants in `codegen/warnings.rs`). Beside them, `scan` plans each method's
@@ -47,10 +47,12 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         return combine(errors).to_compile_error().into();
     }
     let allows = allow::Allows::take(&mut d.decls);
-    let model = analyse::analyse(&d.decls, &mut errors);
+    let mut model = analyse::analyse(&d.decls, &mut errors);
     for k in 0..model.functions.len() {
-        lower::check_function(&model, k, &mut errors);
+        let body = lower::check_function(&model, k, &mut errors);
+        model.functions[k].lowered = body;
     }
+    let model = model;
     let lowered: Vec<_> = (0..model.methods.len())
         .map(|k| lower::lower(&model, k, &mut errors))
         .collect();

@@ -28,7 +28,7 @@ mod writers;
 pub use contradictions::contradictions;
 pub use dead::{dead, Warning};
 pub use degenerate::degenerate;
-pub use function::check_function;
+pub use function::{check_function, rounds};
 pub use ir::*;
 pub use writers::fixed_tests;
 
@@ -68,6 +68,9 @@ struct Lower<'m> {
     /// Recursions among derived functions, kept apart from `errors` (an inlined body's errors
     /// are dropped, having been reported where the function was checked).
     recursion: Vec<(Vec<usize>, syn::Error)>,
+    /// The calls in tail position of the derived function being checked, by node: where
+    /// it may call itself.
+    tail: Vec<usize>,
     /// Tests whose value is fixed (see `degenerate`): warnings, kept with the method.
     warnings: Vec<Warning>,
 }
@@ -96,6 +99,7 @@ impl<'m> Lower<'m> {
             forgotten: std::collections::BTreeSet::new(),
             expanding: Vec::new(),
             recursion: Vec::new(),
+            tail: Vec::new(),
             warnings: Vec::new(),
         }
     }
@@ -211,6 +215,11 @@ fn fluent_read(m: &Model, e: &TExpr) -> Option<usize> {
             args.iter().find_map(|a| fluent_read(m, a))
         }
         EKind::Rigid { args, .. } => args.iter().find_map(|a| fluent_read(m, a)),
+        // A call reads what its loop's body reads (the loop going round reads nothing new).
+        EKind::Call { f, args, again } => args
+            .iter()
+            .chain(m.functions[*f].lowered.iter().filter(|_| !again))
+            .find_map(|a| fluent_read(m, a)),
         EKind::Cmp { a, b, .. }
         | EKind::Arith { a, b, .. }
         | EKind::And(a, b)

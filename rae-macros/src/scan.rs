@@ -183,7 +183,7 @@ fn params(e: &TExpr, out: &mut Vec<usize>) {
     match &e.kind {
         EKind::Param(j) => add(*j, out),
         EKind::Const(_) | EKind::Local(_) | EKind::Bound(_) => {}
-        EKind::Read { args, .. } | EKind::Rigid { args, .. } => {
+        EKind::Read { args, .. } | EKind::Rigid { args, .. } | EKind::Call { args, .. } => {
             args.iter().for_each(|a| params(a, out))
         }
         EKind::Cmp { a, b, .. }

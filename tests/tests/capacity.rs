@@ -57,7 +57,7 @@ fn blocks_past_the_active_count_are_no_blocks_of_the_problem() {
     // A fact naming block 10, or putting a block on it, is refused; the state is unchanged.
     let mut t = s.clone();
     assert!(t
-        .apply(&Fact::Todo {
+        .apply(&Fact::Clear {
             b: b10,
             value: true
         })
@@ -109,7 +109,7 @@ fn a_fact_past_the_active_count_is_decoded_and_then_refused() {
     use rae_core::wire::Codec;
     use upto400::*;
     let s = problem::<10>(3).unwrap();
-    let fact = Fact::Todo {
+    let fact = Fact::Clear {
         b: Block::nth(10).unwrap(),
         value: true,
     };

@@ -63,7 +63,10 @@ fn problems_are_random_and_seeded() {
 /// GTPyhop's blocks-world methods (`m_moveblocks` with `status` and `is_done`), run directly
 /// on arrays: the plan its depth-first search returns, since each of its methods returns one
 /// decomposition. Entry `i` of `pos`/`goal` is what block `i` sits on, `None` the table.
-fn gtpyhop_plan(mut pos: Vec<Option<usize>>, goal: &[Option<usize>]) -> Vec<(bool, usize, Option<usize>)> {
+fn gtpyhop_plan(
+    mut pos: Vec<Option<usize>>,
+    goal: &[Option<usize>],
+) -> Vec<(bool, usize, Option<usize>)> {
     // is_done: on its goal place, and so is everything under it, down the tower.
     fn is_done(pos: &[Option<usize>], goal: &[Option<usize>], mut b: usize) -> bool {
         loop {
@@ -122,12 +125,18 @@ macro_rules! same_as_gtpyhop {
             let mut now = pos.clone();
             for (from_block, b, dest) in gtpyhop_plan(pos, &goal) {
                 want.push(match (from_block, now[b]) {
-                    (true, Some(c)) => Command::Unstack { b: block(b), c: block(c) },
+                    (true, Some(c)) => Command::Unstack {
+                        b: block(b),
+                        c: block(c),
+                    },
                     _ => Command::Pickup { b: block(b) },
                 });
                 want.push(match dest {
                     None => Command::Putdown { b: block(b) },
-                    Some(c) => Command::Stack { b: block(b), c: block(c) },
+                    Some(c) => Command::Stack {
+                        b: block(b),
+                        c: block(c),
+                    },
                 });
                 now[b] = dest;
             }

@@ -210,12 +210,19 @@ pub enum Callable {
     Function(usize),
 }
 
-/// A derived function: checked and inlined where it is called.
+/// A derived function: checked, then inlined where it is called; one that calls itself is
+/// generated once as a bounded loop and called.
 pub struct Function {
     pub name: Ident,
     pub params: Vec<ParamInfo>,
     pub ty: Ty,
     pub body: Expr,
+    /// Whether the body calls the function itself (by name, anywhere in it).
+    pub recursive: bool,
+    /// The derived functions the body names in a call, itself included.
+    pub calls: Vec<usize>,
+    /// The body, lowered: set once it is checked, for a recursive function's loop.
+    pub lowered: Option<crate::lower::TExpr>,
 }
 
 pub struct Model {
@@ -238,6 +245,23 @@ pub struct Model {
 }
 
 impl Model {
+    /// Whether derived function `from` calls `to`, through any number of calls.
+    pub fn reaches(&self, from: usize, to: usize) -> bool {
+        let mut seen = vec![false; self.functions.len()];
+        let mut todo = vec![from];
+        while let Some(f) = todo.pop() {
+            for &g in &self.functions[f].calls {
+                if g == to {
+                    return true;
+                }
+                if !std::mem::replace(&mut seen[g], true) {
+                    todo.push(g);
+                }
+            }
+        }
+        false
+    }
+
     /// The names of the callables `keep` accepts, alphabetically: what a misspelled call is
     /// compared with.
     pub fn names(&self, keep: impl Fn(Callable) -> bool) -> Vec<&str> {

@@ -45,6 +45,7 @@ pub fn generate(
     let tasks: Vec<_> = m.tasks.iter().collect();
     let Commands { models, costs } = lowered_commands;
     let model_fn = g.models(models, costs);
+    let functions = g.function_items();
     let max_effects = models
         .iter()
         .flatten()
@@ -76,6 +77,7 @@ pub fn generate(
             #(#types)*
             #(#state)*
             #(#command_enum)*
+            #(#functions)*
             #(#model_fn)*
             #state_budget
             #(#task_enum)*

@@ -77,6 +77,7 @@ impl Gen<'_> {
                 }
             }
             EKind::Narrow { inner, to, what } => self.narrow(inner, to, what, ctx),
+            EKind::Call { f, args, .. } => self.call_loop(*f, args, ctx),
         }
     }
 
@@ -104,6 +105,7 @@ impl Gen<'_> {
         let overflow = match ctx.mode {
             Mode::Pre => quote!(return false),
             Mode::Cost => quote!(return 1),
+            Mode::Function => quote!(return ::core::option::Option::None),
             Mode::ModelPre => {
                 quote!(return ::core::result::Result::Err(__rae_core::ModelError::Precondition))
             }

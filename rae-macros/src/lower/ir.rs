@@ -61,6 +61,14 @@ pub enum EKind {
         ty: usize,
         body: Box<TExpr>,
     },
+    /// A call of recursive derived function `f` (an index into `Model::functions`), not
+    /// inlined: `again` when it is the function calling itself (its loop goes round again
+    /// with `args`), else a call of the function's loop from outside.
+    Call {
+        f: usize,
+        args: Vec<TExpr>,
+        again: bool,
+    },
     /// A value checked at run time to lie in `to`; `what` names the receiver.
     Narrow {
         inner: Box<TExpr>,

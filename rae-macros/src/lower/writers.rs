@@ -57,6 +57,11 @@ impl Reads {
                 self.walk(m, b);
             }
             EKind::Not(a) => self.walk(m, a),
+            // The loop reads the state, whatever its body reads.
+            EKind::Call { args, .. } => {
+                self.changing = true;
+                args.iter().for_each(|a| self.walk(m, a));
+            }
             EKind::Quant { body, .. } => self.walk(m, body),
             EKind::Narrow { inner, .. } => self.walk(m, inner),
         }
