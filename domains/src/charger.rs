@@ -270,18 +270,22 @@ pub fn map(edges: &[(usize, usize)]) -> [Given; 25] {
 
 /// What a rollout imagines a `perceive(l)` shows: an object not seen yet is at `l` with one
 /// chance in the number of locations not looked at before (the authors' `SenseObjects`).
-pub fn sense(command: &Command, s: &mut State, rng: &mut rae_core::plan::Rng) {
-    use rae_core::Domain as _;
+pub fn sense(
+    command: &Command,
+    imagined: &mut rae_core::plan::Imagined<'_, Domain>,
+    rng: &mut rae_core::plan::Rng,
+) {
     let Command::Perceive { l } = *command else {
         return;
     };
+    let s = imagined.state();
     // The model has set view(l) already: l counts among the unseen it was drawn from.
     let unseen = 1 + Location::iter()
         .filter(|&k| s.view(k) == Some(false))
         .count() as u32;
     for i in Item::iter() {
-        if s.pos(i) == Some(UNKNOWN) && rng.below(unseen) == 0 {
-            let _ = Domain::apply(s, &Fact::Pos { i, value: l });
+        if imagined.state().pos(i) == Some(UNKNOWN) && rng.below(unseen) == 0 {
+            let _ = imagined.apply(&Fact::Pos { i, value: l });
         }
     }
 }

@@ -306,21 +306,40 @@ pub mod model {
 
 pub use model::*;
 
+/// What the rest of a UPOM rollout cut off before its end is worth ([`rae_core::plan::Upom::heuristic`]),
+/// as the authors' `domainSpecific` heuristic for `fetch` and `search` has it: an efficiency of
+/// five times the robot's charge, so a robot with charge left is nearly done (the rest costs
+/// `1 / (5 · battery)`) and one without has failed. Their default run (`--heuristic h2`)
+/// declares none for this domain; for the other tasks they declare none either, and this
+/// says 0, as no heuristic does.
+pub fn heuristic(task: &Task, s: &State) -> f32 {
+    match *task {
+        Task::Fetch { r, .. } | Task::Search { r, .. } => {
+            5.0 * f32::from(s.battery(r).unwrap_or(0))
+        }
+        _ => 0.0,
+    }
+}
+
 /// What a rollout imagines `perceive(l)` shows, as their planner's `SenseObjects` draws it: each
 /// object not seen yet is at `l` with one chance in the number of locations not looked at
 /// before (`l` among them).
-pub fn sense(command: &Command, s: &mut State, rng: &mut rae_core::plan::Rng) {
-    use rae_core::Domain as _;
+pub fn sense(
+    command: &Command,
+    imagined: &mut rae_core::plan::Imagined<'_, Domain>,
+    rng: &mut rae_core::plan::Rng,
+) {
     let Command::Perceive { l } = *command else {
         return;
     };
+    let s = imagined.state();
     // The model has set view(l) already: l counts among the unseen it was drawn from.
     let unseen = 1 + Location::active(s)
         .filter(|&k| s.view(k) == Some(false))
         .count() as u32;
     for i in Item::iter() {
-        if s.pos(i) == Some(UNKNOWN) && rng.below(unseen) == 0 {
-            let _ = Domain::apply(s, &Fact::Pos { i, value: l });
+        if imagined.state().pos(i) == Some(UNKNOWN) && rng.below(unseen) == 0 {
+            let _ = imagined.apply(&Fact::Pos { i, value: l });
         }
     }
 }

@@ -106,18 +106,22 @@ pub use model::*;
 /// What a rollout imagines a successful look or scan of `l` shows: each container not seen
 /// yet is at `l` with one chance in the number of locations not looked at before it (the
 /// authors' `SenseObjects`, which spreads an unseen object evenly over the unseen locations).
-pub fn sense(command: &Command, s: &mut State, rng: &mut rae_core::plan::Rng) {
-    use rae_core::Domain as _;
+pub fn sense(
+    command: &Command,
+    imagined: &mut rae_core::plan::Imagined<'_, Domain>,
+    rng: &mut rae_core::plan::Rng,
+) {
     let (Command::Look { l } | Command::Scan { l }) = *command else {
         return;
     };
+    let s = imagined.state();
     // The model has set view(l) already: l counts among the unseen it was drawn from.
     let unseen = 1 + Location::iter()
         .filter(|&k| s.view(k) == Some(false))
         .count() as u32;
     for c in Container::iter() {
-        if s.pos(c) == Some(UNKNOWN) && rng.below(unseen) == 0 {
-            let _ = Domain::apply(s, &Fact::Pos { c, value: l });
+        if imagined.state().pos(c) == Some(UNKNOWN) && rng.below(unseen) == 0 {
+            let _ = imagined.apply(&Fact::Pos { c, value: l });
         }
     }
 }

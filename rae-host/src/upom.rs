@@ -256,7 +256,7 @@ pub fn sensing_row(k: usize, problems: u32, seed: u64) -> Row {
 }
 
 /// What UPOM's rollouts imagine a command senses.
-type Sense<D> = fn(&<D as Domain>::Command, &mut <D as Domain>::State, &mut Rng);
+type Sense<D> = fn(&<D as Domain>::Command, &mut rae_core::plan::Imagined<'_, D>, &mut Rng);
 
 /// Chooser `k` over `problems` problems of `problem(seed of the problem, seed of its world)`.
 fn row<D: Domain, W: rae_core::acting::sim::World<D>>(

@@ -371,6 +371,28 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
     a.m
 }
 
+/// Whether `tokens` call `name`: the name followed by a parenthesised group, at any depth.
+fn calls(tokens: proc_macro2::TokenStream, name: &syn::Ident) -> bool {
+    use proc_macro2::{Delimiter, TokenTree};
+    let mut prev_is_name = false;
+    for t in tokens {
+        match &t {
+            TokenTree::Group(g) => {
+                if prev_is_name && g.delimiter() == Delimiter::Parenthesis {
+                    return true;
+                }
+                if calls(g.stream(), name) {
+                    return true;
+                }
+                prev_is_name = false;
+            }
+            TokenTree::Ident(i) => prev_is_name = i == name,
+            _ => prev_is_name = false,
+        }
+    }
+    false
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -496,26 +518,4 @@ mod tests {
         assert_eq!(m.methods[0].free, [0, 2]);
         assert_eq!(m.methods[0].bound, [1]);
     }
-}
-
-/// Whether `tokens` call `name`: the name followed by a parenthesised group, at any depth.
-fn calls(tokens: proc_macro2::TokenStream, name: &syn::Ident) -> bool {
-    use proc_macro2::{Delimiter, TokenTree};
-    let mut prev_is_name = false;
-    for t in tokens {
-        match &t {
-            TokenTree::Group(g) => {
-                if prev_is_name && g.delimiter() == Delimiter::Parenthesis {
-                    return true;
-                }
-                if calls(g.stream(), name) {
-                    return true;
-                }
-                prev_is_name = false;
-            }
-            TokenTree::Ident(i) => prev_is_name = i == name,
-            _ => prev_is_name = false,
-        }
-    }
-    false
 }

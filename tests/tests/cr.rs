@@ -5,7 +5,7 @@
 use domains::cr::{self, problems, Command, Domain as Cr, Fact, Location, State, Task};
 use rae_core::acting::sim::World;
 use rae_core::plan::{Semantics, Upom, Utility};
-use rae_core::{Choose, Domain as _, Reason};
+use rae_core::{Choose, Coroutine as _, Domain as _, Reason};
 use rae_host::upom::authors;
 
 fn at(k: usize) -> cr::Obj {
@@ -219,4 +219,69 @@ fn upom_beats_plain_rae_where_their_figures_say() {
     }
     let table = authors::table(&[35], 2, 1);
     assert_eq!(table.lines().count(), 2 + authors::CHOOSERS.len());
+}
+
+/// A rollout undone by its trail leaves the state as a copy would: with no trail (every
+/// rollout put back by a copy), a trail of one fact (a copy past the first change) and one of
+/// 512 (no copy), the same decisions and the same statistics.
+#[test]
+fn undoing_a_rollout_is_the_same_as_copying_the_state() {
+    let s: State = problems::get(35).unwrap().state();
+    let task = Task::Fetch {
+        r: cr::R1,
+        o: cr::O1,
+    };
+    for semantics in [Semantics::AUTHORS, Semantics::OURS] {
+        let mut copied = Upom::<Cr, 32, 4096>::new(50, Utility::Efficiency, 5);
+        let mut short = Upom::<Cr, 32, 4096, 1>::new(50, Utility::Efficiency, 5);
+        let mut undone = Upom::<Cr, 32, 4096, 512>::new(50, Utility::Efficiency, 5);
+        (copied.sense, short.sense, undone.sense) = (cr::sense, cr::sense, cr::sense);
+        (copied.semantics, short.semantics, undone.semantics) = (semantics, semantics, semantics);
+        for _ in 0..5 {
+            let a = copied.choose(&task, &s, &[]).map(|m| m.instance());
+            assert_eq!(a, short.choose(&task, &s, &[]).map(|m| m.instance()));
+            assert_eq!(a, undone.choose(&task, &s, &[]).map(|m| m.instance()));
+            let stats: Vec<_> = copied.root_stats().collect();
+            assert_eq!(stats, short.root_stats().collect::<Vec<_>>());
+            assert_eq!(stats, undone.root_stats().collect::<Vec<_>>());
+            assert!(stats.iter().any(|&(_, visits, _)| visits > 0));
+        }
+    }
+}
+
+/// Their cut-off: a rollout stopped a few tasks and commands past the choice is worth what
+/// the heuristic says the rest is worth: nothing without one, the efficiency of what it has
+/// spent where the rest is free (an infinite efficiency), and with theirs the cost of the rest
+/// `1 / (5 · battery)` more. One rollout, so that the three take the same path.
+#[test]
+fn a_rollout_cut_off_is_worth_what_the_heuristic_says() {
+    let s: State = problems::get(3).unwrap().state();
+    let task = Task::Fetch {
+        r: cr::R1,
+        o: cr::O1,
+    };
+    let value = |heuristic: fn(&Task, &State) -> f32| {
+        let mut u = Upom::<Cr, 32, 4096>::new(1, Utility::Efficiency, 3);
+        u.sense = cr::sense;
+        u.semantics = Semantics {
+            depth: Some(3),
+            ..Semantics::AUTHORS
+        };
+        u.heuristic = heuristic;
+        let _ = u.choose(&task, &s, &[]);
+        let q: Vec<f32> = u.root_stats().map(|(_, _, q)| q).collect();
+        assert_eq!(q.len(), 1);
+        q[0]
+    };
+    // Three tasks and commands do not fetch anything: the rollout is cut off.
+    assert_eq!(value(rae_core::plan::no_heuristic::<Cr>), 0.0);
+    let free = value(|_, _| f32::INFINITY);
+    let theirs = value(cr::heuristic);
+    assert!(free > 0.0 && theirs > 0.0, "{free} {theirs}");
+    // The difference of the costs is 1 / (5 · b) for a battery b of 1 to 4 units.
+    let rest = 1.0 / theirs - 1.0 / free;
+    assert!(
+        (1..=4).any(|b| (rest - 1.0 / (5.0 * b as f32)).abs() < 1e-3),
+        "{rest}"
+    );
 }

@@ -3,7 +3,7 @@
 
 use domains::slippery::{self as sl, Domain as S};
 use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
-use rae_core::plan::{Rng, Upom, Utility};
+use rae_core::plan::{Imagined, Rng, Upom, Utility};
 use rae_core::{Choose, Domain as _, FirstApplicable, Frames, Parents, Rae, Reason};
 use rae_host::upom::{charger_row, slippery_expected, slippery_row, Metrics, FAILED_COMMAND_COST};
 
@@ -289,7 +289,11 @@ fn imagined_sensing_spreads_the_unseen_evenly() {
             value: true,
         })
         .unwrap();
-        se::sense(&se::Command::Look { l: se::L1 }, &mut s, &mut rng);
+        let mut trail: rae_core::heapless::Vec<se::Fact, 8, u16> = rae_core::heapless::Vec::new();
+        let mut imagined = Imagined::new(&mut s, trail.as_mut_view());
+        se::sense(&se::Command::Look { l: se::L1 }, &mut imagined, &mut rng);
+        // What it imagined is recorded to be undone.
+        assert_eq!(trail.len(), usize::from(s.pos(se::C1) == Some(se::L1)));
         at_l1 += u32::from(s.pos(se::C1) == Some(se::L1));
     }
     // 1 in 4: 1000 expected.

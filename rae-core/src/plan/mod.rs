@@ -19,4 +19,4 @@ pub mod upom;
 pub use lookahead::{Lookahead, LookaheadActor, LookaheadMode, MAX_PLANS_PER_TASK};
 pub use replay::replay;
 pub use serpe::{Bound, DeadEnd, PlanOutcome, Refinement, Serpe, Why};
-pub use upom::{no_sensing, Rng, Semantics, Upom, Utility};
+pub use upom::{no_heuristic, no_sensing, Imagined, Rng, Semantics, Upom, Utility};

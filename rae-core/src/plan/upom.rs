@@ -15,10 +15,17 @@
 //! is valued by its effect on the whole external task, and efficiency counts what those frames
 //! have spent already, as the authors' rollouts (replaying the task from its root) do.
 //!
-//! A rollout's state is one copy per rollout, not one per choice: UPOM keeps no state in its
-//! nodes, so its memory is `NODES` nodes and one state on the stack. SeRPE's undo trail
-//! ([`Domain::swap`]) would spare that copy only if every change were a fact, and
-//! [`Upom::sense`] writes the state directly.
+//! A decision copies the state once and its rollouts change that copy in place; each is then
+//! put back, by default with a copy of the decision's state (`TRAIL` = 0). With `TRAIL` > 0 it
+//! is undone as SeRPE undoes a branch: every change (an assignment, a command's effects, what
+//! [`Upom::sense`] imagines, all facts) is applied with [`Domain::swap`] and the fact that
+//! undoes it goes on a trail of `TRAIL` facts on the stack, undone newest first, so putting
+//! the state back costs the rollout's changes, not the state's size; a rollout that changes
+//! more than `TRAIL` facts is put back by the copy, so `TRAIL` bounds the memory, not what a
+//! rollout may do. Which pays depends on the state: the copy for a small one (the chargeable
+//! robot's 130 bytes, the slippery docks'), the trail for a large one (see the README's UPOM
+//! figures). UPOM keeps no state in its nodes either way, so its memory is `NODES` nodes, and
+//! on the stack one state, `DEPTH` frames and the trail.
 //!
 //! What a command senses (where an unseen object is) is in no model; [`Upom::sense`] lets a
 //! domain say what a rollout imagines it shows. A rollout that reaches a `wait_until` whose test
@@ -38,10 +45,11 @@
 //!   command node's children are states); ours by the choices alone, so a choice's statistics
 //!   mix the outcomes before it. Keeping states in nodes would cost a state per node in a
 //!   fixed pool.
-//! - **The cut-off.** Theirs stops a rollout 50 tasks and commands past the choice (`--depth`)
-//!   and values it with a heuristic; ours runs [`Upom::max_steps`] steps (512) or `DEPTH` frames
-//!   and values a cut-off rollout 0 (no heuristic is declared for their `fetch` domain under
-//!   their default `--heuristic h2`).
+//! - **The cut-off.** Both stop a rollout 50 tasks and commands past the choice under
+//!   their semantics ([`Semantics::depth`]; ours runs [`Upom::max_steps`] steps, 512, or
+//!   `DEPTH` frames), and value it with a heuristic ([`Upom::heuristic`], 0 unless a domain
+//!   gives one). Their `fetch` domain declares one only under `--heuristic domainSpecific`
+//!   (none under their default `h2`), which `domains::cr::heuristic` says in our words.
 //! - **Waiting.** Their `wait` command ends the emergency in a rollout (their simulator's
 //!   `Sense('wait')`); here a domain says so in the waiting command's model (as
 //!   `domains::cr`'s `wait` does), and a `wait_until` that does not hold still ends the rollout.
@@ -50,9 +58,11 @@
 //! - **The generator.** Theirs is numpy's and Python's; ours is [`Rng`], so seeds do not carry
 //!   over.
 
+use crate::acting::domain::RangeError;
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
 use crate::acting::engine::{Choose, FirstApplicable, Parents};
 use crate::acting::model;
+use heapless::vec::VecView;
 use heapless::Vec;
 
 /// What a rollout scores.
@@ -85,6 +95,10 @@ pub struct Semantics {
     /// Grow a node at every choice a rollout makes in the tree (theirs: each rollout adds its
     /// whole path of task and method nodes) rather than one node per rollout (ours).
     pub grow_path: bool,
+    /// Cut a rollout off at a task this many tasks and commands past the choice, valued by
+    /// [`Upom::heuristic`] (theirs: `--depth 50`, at a task only); `None` runs it to its end,
+    /// [`Upom::max_steps`] or `DEPTH` frames (ours).
+    pub depth: Option<u32>,
 }
 
 impl Semantics {
@@ -95,6 +109,7 @@ impl Semantics {
         random_untried: false,
         last_on_tie: false,
         grow_path: false,
+        depth: None,
     };
     /// The authors'.
     pub const AUTHORS: Semantics = Semantics {
@@ -103,6 +118,7 @@ impl Semantics {
         random_untried: true,
         last_on_tie: true,
         grow_path: true,
+        depth: Some(50),
     };
 }
 
@@ -167,8 +183,86 @@ struct Node {
 /// are made out of the tree.
 pub const PATH: usize = 32;
 
-/// UPOM as a [`Choose`]: `DEPTH` frames per rollout stack, `NODES` nodes of statistics.
-pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
+/// A rollout's state as [`Upom::sense`] sees it: read it with [`Imagined::state`], change it
+/// with [`Imagined::apply`], which records what undoes each change.
+pub struct Imagined<'a, D: Domain> {
+    state: &'a mut D::State,
+    trail: &'a mut VecView<D::Fact, u16>,
+    /// A change went unrecorded (the trail was full): the rollout is undone by a copy.
+    lost: bool,
+}
+
+impl<'a, D: Domain> Imagined<'a, D> {
+    /// `state` as a rollout sees it, each change recorded on `trail` (a sensing function
+    /// tried on its own; UPOM makes its own).
+    pub fn new(state: &'a mut D::State, trail: &'a mut VecView<D::Fact, u16>) -> Self {
+        Imagined {
+            state,
+            trail,
+            lost: false,
+        }
+    }
+
+    /// The rollout's state as it is now.
+    pub fn state(&self) -> &D::State {
+        self.state
+    }
+
+    /// Applies `fact` as [`Domain::apply`] does, recording the fact that undoes it.
+    pub fn apply(&mut self, fact: &D::Fact) -> Result<(), RangeError> {
+        if self.trail.capacity() == 0 {
+            // No trail: the rollout is undone by a copy.
+            self.lost = true;
+            return D::apply(self.state, fact);
+        }
+        let undo = D::swap(self.state, fact)?;
+        self.lost |= self.trail.push(undo).is_err();
+        Ok(())
+    }
+
+    /// The success outcome of `command`: its model's effects, each recorded; none without a
+    /// model (the rollout cannot predict what it senses); `false` where its precondition does
+    /// not hold or an effect is out of range (the effects before it stay, to be undone).
+    fn sample(&mut self, command: &D::Command) -> bool {
+        let (trail, lost) = (&mut *self.trail, &mut self.lost);
+        let applied = if trail.capacity() == 0 {
+            *lost = true;
+            model::apply::<D>(command, self.state)
+        } else {
+            model::apply_with::<D>(command, self.state, |s, fact| {
+                let undo = D::swap(s, fact)?;
+                *lost |= trail.push(undo).is_err();
+                Ok(())
+            })
+        };
+        matches!(
+            applied,
+            Ok(()) | Err(crate::acting::domain::ModelError::NoModel)
+        )
+    }
+
+    /// Puts the state back as it was at `from` when the rollout began: the trail undone,
+    /// newest first, or a copy of `from` where a change went unrecorded.
+    fn undo(&mut self, from: &D::State) {
+        if self.lost {
+            // A whole copy: for the small states where no trail pays, one `memcpy` is cheaper
+            // than `clone_from`'s copy of the active objects, variable by variable.
+            *self.state = from.clone();
+            self.trail.clear();
+            self.lost = false;
+            return;
+        }
+        while let Some(fact) = self.trail.pop() {
+            // The old value was in range: restoring it cannot fail.
+            let _ = D::apply(self.state, &fact);
+        }
+    }
+}
+
+/// UPOM as a [`Choose`]: `DEPTH` frames per rollout stack, `NODES` nodes of statistics, an
+/// undo trail of `TRAIL` facts per rollout (none unless given: each rollout is put back by a
+/// copy of the state, as is one that changes more than `TRAIL`).
+pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize, const TRAIL: usize = 0> {
     nodes: Vec<Node, NODES, u16>,
     /// The first child of the root (the instances for the task asked about).
     roots: u16,
@@ -185,7 +279,13 @@ pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
     /// ([`no_sensing`] by default). A domain whose commands reveal what the actor does not
     /// know (where an object is) gives its own, drawing from the rollout's generator, as the
     /// authors' simulator samples what `perceive` shows when it plans (`SenseObjects`).
-    pub sense: fn(&D::Command, &mut D::State, &mut Rng),
+    pub sense: fn(&D::Command, &mut Imagined<'_, D>, &mut Rng),
+    /// What the rest of a rollout cut off before its end is worth, for the task asked about in
+    /// the state the rollout reached, in the authors' units: an efficiency (the reciprocal of
+    /// the cost still to pay), 0 for a rest that fails, infinity for a free one. A cut-off
+    /// rollout scores `1 / (cost so far + 1 / h)` by efficiency, 1 by success where `h > 0`.
+    /// [`no_heuristic`] (0: a cut-off rollout scores 0) by default.
+    pub heuristic: fn(&D::Task, &D::State) -> f32,
     /// Decisions made so far.
     pub decisions: u32,
     /// Rollouts run so far, over all decisions.
@@ -193,7 +293,9 @@ pub struct Upom<D: Domain, const DEPTH: usize, const NODES: usize> {
     _domain: core::marker::PhantomData<D>,
 }
 
-impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
+impl<D: Domain, const DEPTH: usize, const NODES: usize, const TRAIL: usize>
+    Upom<D, DEPTH, NODES, TRAIL>
+{
     /// UPOM with `rollouts` per decision, scoring `utility`, drawing from `seed`.
     pub fn new(rollouts: u32, utility: Utility, seed: u64) -> Self {
         const {
@@ -211,6 +313,7 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
             utility,
             semantics: Semantics::OURS,
             sense: no_sensing::<D>,
+            heuristic: no_heuristic::<D>,
             decisions: 0,
             total_rollouts: 0,
             _domain: core::marker::PhantomData,
@@ -349,16 +452,15 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         best.map(|(m, k, _)| (m, k))
     }
 
-    /// One rollout for `task` from `state` under `parents`: its utility, backed up along the
-    /// nodes it chose.
+    /// One rollout for `task` from the state `s` holds under `parents`: its utility, backed up
+    /// along the nodes it chose. The rollout changes `s`; its caller undoes it.
     fn rollout(
         &mut self,
         task: &D::Task,
-        state: &D::State,
+        s: &mut Imagined<'_, D>,
         tried: &[InstanceId],
         parents: Parents<'_, D>,
     ) {
-        let mut s = state.clone();
         let mut stack: Vec<D::Method, DEPTH, u8> = Vec::new();
         // The rest of the task: the parents go on once the task asked about is done. Where
         // they would not leave half the stack to the rollout, the lowest are left out and the
@@ -369,10 +471,10 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         }
         let mut path: Vec<u16, PATH, u8> = Vec::new();
         let mut grown = false;
-        if !self.first(task, &s, tried, &mut stack, &mut path, &mut grown) {
+        if !self.first(task, s.state(), tried, &mut stack, &mut path, &mut grown) {
             return;
         }
-        let utility = self.simulate(&mut s, &mut stack, &mut path, &mut grown, parents.spent());
+        let utility = self.simulate(task, s, &mut stack, &mut path, &mut grown, parents.spent());
         for &k in &path {
             if let Some(n) = self.nodes.get_mut(usize::from(k)) {
                 n.visits = n.visits.saturating_add(1);
@@ -405,7 +507,8 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
     /// (they replay the task's refinement from its root).
     fn simulate(
         &mut self,
-        s: &mut D::State,
+        task: &D::Task,
+        s: &mut Imagined<'_, D>,
         stack: &mut Vec<D::Method, DEPTH, u8>,
         path: &mut Vec<u16, PATH, u8>,
         grown: &mut bool,
@@ -415,6 +518,8 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
         // A choice made without a node leaves the tree: the choices after it are not the
         // children of the last node.
         let mut in_tree = true;
+        // Tasks and commands past the choice, for the authors' cut-off.
+        let mut past = 0u32;
         for _ in 0..self.max_steps {
             let Some(top) = stack.last_mut() else {
                 return match self.utility {
@@ -422,38 +527,43 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                     Utility::Success => 1.0,
                 };
             };
-            match top.resume(s) {
+            match top.resume(s.state()) {
                 Step::Assign(fact) => {
-                    if D::apply(s, &fact).is_err() {
+                    if s.apply(&fact).is_err() {
                         return 0.0;
                     }
                 }
                 Step::Command(c) => {
-                    cost = cost.saturating_add(u32::from(D::cost_in(&c, s)));
-                    if self.rng.next_u16() < D::failure(&c) || !sample::<D>(&c, s) {
+                    past = past.saturating_add(1);
+                    cost = cost.saturating_add(u32::from(D::cost_in(&c, s.state())));
+                    if self.rng.next_u16() < D::failure(&c) || !s.sample(&c) {
                         return 0.0;
                     }
                     (self.sense)(&c, s, &mut self.rng);
                 }
                 // A goal that holds needs nothing, as in the engine.
-                Step::Task(sub) if D::kind(&sub) == Kind::Goal && D::holds(&sub, s) => {}
+                Step::Task(sub) if D::kind(&sub) == Kind::Goal && D::holds(&sub, s.state()) => {}
                 Step::Task(sub) => {
+                    past = past.saturating_add(1);
+                    if self.semantics.depth.is_some_and(|d| past >= d) {
+                        return self.cut_off(task, s.state(), cost);
+                    }
                     let at = path.last().copied().unwrap_or(NONE);
                     in_tree = in_tree && at != NONE && path.len() < PATH;
-                    let Some((m, k)) = self.pick(&sub, s, &[], (at, in_tree), grown) else {
+                    let Some((m, k)) = self.pick(&sub, s.state(), &[], (at, in_tree), grown) else {
                         return 0.0;
                     };
                     if k == NONE || path.push(k).is_err() {
                         in_tree = false;
                     }
-                    // The depth bound: the heuristic value of a cut-off rollout is 0.
+                    // The depth bound cuts the rollout off.
                     if stack.push(m).is_err() {
-                        return 0.0;
+                        return self.cut_off(task, s.state(), cost);
                     }
                 }
                 Step::Done => {
                     let done = stack.pop().map(|m| m.task());
-                    if done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, s)) {
+                    if done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, s.state())) {
                         return 0.0;
                     }
                 }
@@ -462,25 +572,38 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Upom<D, DEPTH, NODES> {
                 _ => return 0.0,
             }
         }
-        0.0
+        self.cut_off(task, s.state(), cost)
+    }
+
+    /// The utility of a rollout for `task` cut off in `s` having spent `cost`: what it has
+    /// spent, and the rest as [`Upom::heuristic`] estimates it.
+    fn cut_off(&self, task: &D::Task, s: &D::State, cost: u32) -> f32 {
+        let h = (self.heuristic)(task, s);
+        // Not above 0 (NaN included): the rest fails.
+        if h.is_nan() || h <= 0.0 {
+            return 0.0;
+        }
+        match self.utility {
+            Utility::Efficiency => 1.0 / (cost.max(1) as f32 + 1.0 / h),
+            Utility::Success => 1.0,
+        }
     }
 }
 
 /// A command senses nothing beyond its model: the default of [`Upom::sense`].
-pub fn no_sensing<D: Domain>(command: &D::Command, state: &mut D::State, rng: &mut Rng) {
+pub fn no_sensing<D: Domain>(command: &D::Command, state: &mut Imagined<'_, D>, rng: &mut Rng) {
     let _ = (command, state, rng);
 }
 
-/// The success outcome of `command` applied to `s`: its model's effects, none without a model
-/// (the rollout cannot predict what it senses), `false` where its precondition does not hold.
-fn sample<D: Domain>(command: &D::Command, s: &mut D::State) -> bool {
-    match model::apply::<D>(command, s) {
-        Ok(()) | Err(crate::acting::domain::ModelError::NoModel) => true,
-        Err(_) => false,
-    }
+/// A cut-off rollout is worth nothing: the default of [`Upom::heuristic`].
+pub fn no_heuristic<D: Domain>(task: &D::Task, state: &D::State) -> f32 {
+    let _ = (task, state);
+    0.0
 }
 
-impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DEPTH, NODES> {
+impl<D: Domain, const DEPTH: usize, const NODES: usize, const TRAIL: usize> Choose<D>
+    for Upom<D, DEPTH, NODES, TRAIL>
+{
     /// The choice for `task` as if it were the whole task (no frames below it).
     fn choose(
         &mut self,
@@ -510,8 +633,13 @@ impl<D: Domain, const DEPTH: usize, const NODES: usize> Choose<D> for Upom<D, DE
                 return Some(only);
             }
         }
+        // One copy per decision; each rollout is undone on it.
+        let mut copy = state.clone();
+        let mut trail: Vec<D::Fact, TRAIL, u16> = Vec::new();
+        let mut s = Imagined::new(&mut copy, trail.as_mut_view());
         for _ in 0..self.rollouts {
-            self.rollout(task, state, tried, parents);
+            self.rollout(task, &mut s, tried, parents);
+            s.undo(state);
         }
         self.total_rollouts = self.total_rollouts.saturating_add(self.rollouts);
         let mut best: Option<(InstanceId, f32)> = None;

@@ -36,6 +36,10 @@ fn chooser(k: usize, seed: u64) -> Box<dyn Choose<cr::Domain>> {
         ));
         u.sense = cr::sense;
         u.semantics = semantics;
+        // Their heuristic where their semantics cut a rollout off (50 past the choice).
+        if semantics.depth.is_some() {
+            u.heuristic = cr::heuristic;
+        }
         u
     };
     match k {
