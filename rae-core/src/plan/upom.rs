@@ -1,7 +1,7 @@
 //! UPOM: choosing method instances by Monte-Carlo rollouts through the methods themselves
 //! (Patra, Ghallab, Nau, Traverso), without allocation.
 //!
-//! A rollout copies the state and runs the chosen instance's body forward, as SeRPE does, but
+//! A rollout runs the chosen instance's body forward on a copy of the state, as SeRPE does, but
 //! where SeRPE applies a command's deterministic model, a rollout *samples* the command's
 //! weighted model ([`Domain::failure`]): the `fail` outcome ends the rollout with utility 0,
 //! the other applies [`Domain::model`]'s effects and adds [`Domain::cost`]. Every subtask is a
@@ -22,10 +22,11 @@
 //! undoes it goes on a trail of `TRAIL` facts on the stack, undone newest first, so putting
 //! the state back costs the rollout's changes, not the state's size; a rollout that changes
 //! more than `TRAIL` facts is put back by the copy, so `TRAIL` bounds the memory, not what a
-//! rollout may do. Which pays depends on the state: the copy for a small one (the chargeable
-//! robot's 130 bytes, the slippery docks'), the trail for a large one (see the README's UPOM
-//! figures). UPOM keeps no state in its nodes either way, so its memory is `NODES` nodes, and
-//! on the stack one state, `DEPTH` frames and the trail.
+//! rollout may do. Which pays depends on the state and on how much a rollout changes: on the
+//! domains measured (the chargeable robot's 130 bytes, 10 blocks in a 2 KB capacity state; the
+//! README's UPOM figures) the copy does, so it is the default. UPOM keeps no state in its nodes
+//! either way, so its memory is `NODES` nodes, and on the stack one state, `DEPTH` frames and
+//! the trail.
 //!
 //! What a command senses (where an unseen object is) is in no model; [`Upom::sense`] lets a
 //! domain say what a rollout imagines it shows. A rollout that reaches a `wait_until` whose test
