@@ -228,7 +228,7 @@ pub const CHOOSERS: [&str; 8] = [
 ];
 
 /// What UPOM's rollouts imagine a command senses.
-pub type Sense<D> = fn(&<D as Domain>::Command, &mut <D as Domain>::State, &mut Rng);
+pub type Sense<D> = fn(&<D as Domain>::Command, &mut rae_core::plan::Imagined<'_, D>, &mut Rng);
 
 /// Chooser `k` over `problems` problems of `problem(seed of the problem, seed of its world)`.
 pub fn row<D: Domain, W: rae_core::acting::sim::World<D>>(

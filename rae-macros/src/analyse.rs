@@ -233,7 +233,18 @@ impl Analyser {
                 params,
                 ty,
                 body: f.body.clone(),
+                recursive: false,
+                calls: Vec::new(),
+                lowered: None,
             });
+        }
+        let names: Vec<Ident> = self.m.functions.iter().map(|f| f.name.clone()).collect();
+        for f in &mut self.m.functions {
+            let body = quote::ToTokens::to_token_stream(&f.body);
+            f.calls = (0..names.len())
+                .filter(|&j| calls(body.clone(), &names[j]))
+                .collect();
+            f.recursive = f.calls.iter().any(|&j| names[j] == f.name);
         }
     }
 
@@ -360,6 +371,28 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
     a.m.hash = crate::hash::domain_hash(&a.m);
     errors.append(&mut a.errors);
     a.m
+}
+
+/// Whether `tokens` call `name`: the name followed by a parenthesised group, at any depth.
+fn calls(tokens: proc_macro2::TokenStream, name: &syn::Ident) -> bool {
+    use proc_macro2::{Delimiter, TokenTree};
+    let mut prev_is_name = false;
+    for t in tokens {
+        match &t {
+            TokenTree::Group(g) => {
+                if prev_is_name && g.delimiter() == Delimiter::Parenthesis {
+                    return true;
+                }
+                if calls(g.stream(), name) {
+                    return true;
+                }
+                prev_is_name = false;
+            }
+            TokenTree::Ident(i) => prev_is_name = i == name,
+            _ => prev_is_name = false,
+        }
+    }
+    false
 }
 
 #[cfg(test)]

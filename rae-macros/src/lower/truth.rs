@@ -119,6 +119,11 @@ pub(super) fn rename_params(e: &TExpr, to: &[usize]) -> TExpr {
             rel: *rel,
             args: args.iter().map(|x| rename_params(x, to)).collect(),
         },
+        EKind::Call { f, args, again } => EKind::Call {
+            f: *f,
+            args: args.iter().map(|x| rename_params(x, to)).collect(),
+            again: *again,
+        },
         EKind::Cmp { op, a, b } => EKind::Cmp {
             op: *op,
             a: r(a),
@@ -308,7 +313,9 @@ fn contains_narrow(e: &TExpr) -> bool {
     match &e.kind {
         EKind::Narrow { .. } => true,
         EKind::Const(_) | EKind::Param(_) | EKind::Local(_) | EKind::Bound(_) => false,
-        EKind::Read { args, .. } | EKind::Rigid { args, .. } => args.iter().any(contains_narrow),
+        EKind::Read { args, .. } | EKind::Rigid { args, .. } | EKind::Call { args, .. } => {
+            args.iter().any(contains_narrow)
+        }
         EKind::Cmp { a, b, .. } | EKind::Arith { a, b, .. } => {
             contains_narrow(a) || contains_narrow(b)
         }
@@ -335,6 +342,7 @@ pub(super) fn show(m: &Model, params: &[String], locals: &[String], e: &TExpr) -
         EKind::Bound(k) => format!("x{k}"),
         EKind::Read { var, args } => call(&m.vars[*var].name, args),
         EKind::Rigid { rel, args } => call(&m.rigids[*rel].name, args),
+        EKind::Call { f, args, .. } => call(&m.functions[*f].name, args),
         EKind::Cmp { op, a, b } => {
             let op = match op {
                 CmpOp::Eq => "==",
