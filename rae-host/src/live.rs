@@ -560,7 +560,7 @@ struct Sizes {
 }
 
 impl Transport for Sizes {
-    const MAX_MESSAGE: usize = rae_core::wire::link::MAX_MESSAGE;
+    const MAX_MESSAGE: usize = rae_core::wire::transport::MAX_MESSAGE;
 
     fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
         let mut frame = [0u8; 64];

@@ -482,7 +482,7 @@ fn wire_sizes() {
     use domains::fetch::*;
     use rae_core::wire::Message;
     use rae_core::{CommandId, Outcome, Status};
-    let examples: [(&str, Message<Domain>); 13] = [
+    let examples: [(&str, Message<Domain>); 14] = [
         (
             "hello",
             Message::Hello {
@@ -537,6 +537,7 @@ fn wire_sizes() {
         ("cancel", Message::Cancel { id: CommandId(1) }),
         ("heartbeat", Message::Heartbeat { seq: 1 }),
         ("sync", Message::Sync { step: 1, next: 0 }),
+        ("end", Message::End),
         (
             "control",
             Message::Control {

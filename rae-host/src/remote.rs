@@ -12,7 +12,6 @@ use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::World;
 use rae_core::acting::sim::{Script, Sim};
 use rae_core::wire::endpoint::{Endpoint, Event};
-use rae_core::wire::lockstep::END;
 use rae_core::wire::{Dropped, Message, Transport, WireDomain};
 use rae_core::{CommandId, Domain, ErrorKind, Input, Platform, Reason, Status};
 use std::io::{self, Read, Write};
@@ -174,6 +173,7 @@ const TICK: Duration = Duration::from_millis(50);
 enum Again {
     Hello,
     Sync(u32),
+    End,
 }
 
 /// How long the host waits for the engine's answer to the end of a run; it also stops
@@ -242,6 +242,7 @@ impl Wait {
                 sent(match self.again {
                     Again::Hello => end.hello(),
                     Again::Sync(step) => end.sync(step),
+                    Again::End => end.end(),
                 })?;
                 self.said = now;
             }
@@ -255,10 +256,10 @@ impl Wait {
 fn say_end<D: WireDomain, T: Transport, P: Platform<D>>(
     end: &mut Endpoint<D, T, P>,
 ) -> io::Result<()> {
-    sent(end.sync(END))?;
-    let mut wait = Wait::new(END_WAIT, Again::Sync(END)).or_gone(GONE);
+    sent(end.end())?;
+    let mut wait = Wait::new(END_WAIT, Again::End).or_gone(GONE);
     while let Ok(event) = wait.next(end) {
-        if matches!(event, Event::Sync { step: END }) {
+        if matches!(event, Event::End) {
             break;
         }
     }
@@ -723,7 +724,7 @@ mod tests {
         const MAX_MESSAGE: usize = 32;
 
         fn send(&mut self, bytes: &[u8]) -> Result<(), rae_core::ErrorKind> {
-            if let Ok(Message::<Fetch>::Sync { step: END, .. }) = Message::decode(bytes) {
+            if let Ok(Message::<Fetch>::End) = Message::decode(bytes) {
                 self.ends.set(self.ends.get() + 1);
             }
             Ok(())
@@ -732,7 +733,7 @@ mod tests {
         fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
             let m: Message<Fetch> = if self.ends.get() >= 2 && !self.answered {
                 self.answered = true;
-                Message::Sync { step: END, next: 0 }
+                Message::End
             } else if self.beat.elapsed() >= FREE_TICK {
                 self.beat = Instant::now();
                 Message::Heartbeat { seq: 0 }

@@ -6,9 +6,10 @@
 use domains::fetch::Domain as Fetch;
 use domains::fetch::*;
 use rae_core::wire::can::CanBus;
-use rae_core::wire::link::{self, Link, Transport};
+use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::slcan::Slcan;
+use rae_core::wire::transport::{self, Transport};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Reason, Status};
 use rae_host::connect::port::{Port, ENGINE_NODE, HOST_NODE, READ_WAIT};
@@ -124,7 +125,7 @@ fn send_three<T: Transport>(wire: &mut T, mut damage: impl FnMut()) {
         },
     ];
     for (k, m) in messages.iter().enumerate() {
-        link::send(wire, m).expect("sent");
+        transport::send(wire, m).expect("sent");
         if k == 0 {
             damage();
         }

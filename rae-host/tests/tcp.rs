@@ -73,7 +73,7 @@ fn the_monitor_prints_what_the_engine_sends_and_counts_damaged_frames() {
             },
         ];
         for (k, m) in messages.iter().enumerate() {
-            rae_core::wire::link::send(&mut wire, m).expect("sent");
+            rae_core::wire::transport::send(&mut wire, m).expect("sent");
             if k == 0 {
                 // A frame whose check fails.
                 use std::io::Write;
@@ -116,7 +116,7 @@ fn the_monitor_says_a_hello_is_another_domains_and_names_it() {
             session: 1,
             peer: 0,
         };
-        rae_core::wire::link::send(&mut wire, &hello).expect("sent");
+        rae_core::wire::transport::send(&mut wire, &hello).expect("sent");
     });
     let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))
         .args(["monitor", "--tcp", &addr, "--seconds", "20"])

@@ -9,11 +9,12 @@ use embedded_can::{Frame, StandardId};
 use rae_core::wire::auth::{Authenticated, Freshness, Key, SPLIT, TRAILER};
 use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
 use rae_core::wire::frame::{self, Accumulator, Feed};
-use rae_core::wire::link::{self, Link, Peer};
+use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::session;
 use rae_core::wire::slcan::Slcan;
-use rae_core::wire::{Control, Dropped, Header, Message, Transport};
+use rae_core::wire::transport;
+use rae_core::wire::{Control, Dropped, Header, Message, Peer, Transport};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Reason, Status};
 use rae_host::remote::{remote_and_local, StdIo};
 use rae_tests::bus;
@@ -52,7 +53,7 @@ fn platform(key: Key) -> Secure {
 
 /// The serial bytes `end` sends for `m`, a sequenced one with `header`.
 fn signed_with(end: &mut Secure, header: Header, m: &Message<Fetch>) -> Vec<u8> {
-    link::send_with(end, header, m).unwrap();
+    transport::send_with(end, header, m).unwrap();
     std::mem::take(&mut end.inner().io().tx)
 }
 
@@ -464,15 +465,15 @@ fn can_takes_frames_from_configured_nodes_only() {
             .push_back(CanFrame::new(id, &raw[1..n]).unwrap());
     }
     assert_eq!(
-        link::receive::<Fetch, _>(&mut rx),
+        transport::receive::<Fetch, _>(&mut rx),
         Some(Err(Dropped::Unknown))
     );
-    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(fact)));
+    assert_eq!(transport::receive::<Fetch, _>(&mut rx), Some(Ok(fact)));
     assert_eq!(
-        link::receive::<Fetch, _>(&mut rx),
+        transport::receive::<Fetch, _>(&mut rx),
         Some(Err(Dropped::Unknown))
     );
-    assert_eq!(link::receive::<Fetch, _>(&mut rx), None);
+    assert_eq!(transport::receive::<Fetch, _>(&mut rx), None);
     assert_eq!(rx.strangers(), 2);
     // Without the list every node is taken, as before.
     let (a, b) = bus();
@@ -481,7 +482,10 @@ fn can_takes_frames_from_configured_nodes_only() {
     a.tx.lock()
         .unwrap()
         .push_back(CanFrame::new(id, &raw[1..n]).unwrap());
-    assert!(matches!(link::receive::<Fetch, _>(&mut open), Some(Ok(_))));
+    assert!(matches!(
+        transport::receive::<Fetch, _>(&mut open),
+        Some(Ok(_))
+    ));
 }
 
 #[test]
@@ -508,27 +512,33 @@ fn on_can_a_message_too_long_for_its_trailer_is_split_and_checked_whole() {
     let short = Message::<Fetch>::Ack { tag: 3, next: 7 };
     let cancel = Message::<Fetch>::Cancel { id: CommandId(2) };
     assert_eq!(cancel.encode(&mut [0u8; 16]).unwrap() + TRAILER, 10);
-    link::send(&mut tx, &long).unwrap();
+    transport::send(&mut tx, &long).unwrap();
     assert_eq!(tx.inner().controller().tx.lock().unwrap().len(), 2, "split");
-    link::send(&mut tx, &short).unwrap();
+    transport::send(&mut tx, &short).unwrap();
     assert_eq!(tx.inner().controller().tx.lock().unwrap().len(), 3, "whole");
-    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(long.clone())));
-    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(short)));
+    assert_eq!(
+        transport::receive::<Fetch, _>(&mut rx),
+        Some(Ok(long.clone()))
+    );
+    assert_eq!(transport::receive::<Fetch, _>(&mut rx), Some(Ok(short)));
     // A lost first half leaves the message unverifiable: dropped, and the next one taken.
-    link::send(&mut tx, &long).unwrap();
-    link::send(&mut tx, &long).unwrap();
+    transport::send(&mut tx, &long).unwrap();
+    transport::send(&mut tx, &long).unwrap();
     let queue = Arc::clone(&tx.inner().controller().tx);
     queue.lock().unwrap().pop_front();
     assert_eq!(
-        link::receive::<Fetch, _>(&mut rx),
+        transport::receive::<Fetch, _>(&mut rx),
         Some(Err(Dropped::Corrupt))
     );
-    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(long.clone())));
+    assert_eq!(
+        transport::receive::<Fetch, _>(&mut rx),
+        Some(Ok(long.clone()))
+    );
     assert_eq!(rx.counters().forged, 1);
     // A forged half between a real half and its message: the message is dropped, not misread.
-    link::send(&mut tx, &long).unwrap();
+    transport::send(&mut tx, &long).unwrap();
     let mut forger = Authenticated::new(CanBus::new(bus().0, 1), WRONG, 1, 2, Freshness::default());
-    link::send(&mut forger, &long).unwrap();
+    transport::send(&mut forger, &long).unwrap();
     let fake = forger
         .inner()
         .controller()
@@ -546,11 +556,11 @@ fn on_can_a_message_too_long_for_its_trailer_is_split_and_checked_whole() {
     // The forged half displaces the real one, and the message is then unverifiable.
     for _ in 0..2 {
         assert_eq!(
-            link::receive::<Fetch, _>(&mut rx),
+            transport::receive::<Fetch, _>(&mut rx),
             Some(Err(Dropped::Corrupt))
         );
     }
-    assert_eq!(link::receive::<Fetch, _>(&mut rx), None);
+    assert_eq!(transport::receive::<Fetch, _>(&mut rx), None);
     assert_eq!(rx.counters().authentic, 3);
 }
 
@@ -602,7 +612,7 @@ fn bytes_per_message_with_and_without_the_mac() {
         assert!(secured > plain && secured <= plain + TRAILER + 1, "{name}");
         let (a, _b) = bus();
         let mut can = Authenticated::new(CanBus::new(a, 1), KEY, 1, 2, Freshness::default());
-        link::send(&mut can, &m).unwrap();
+        transport::send(&mut can, &m).unwrap();
         let frames = can.inner().controller().tx.lock().unwrap().len();
         println!(
             "{name:<12} {plain:>6}  {secured:>10}  {:>10}  {frames:>14}",
@@ -684,10 +694,7 @@ fn attack<const N: usize>(sender: u8, receiver: u8, header: Header) -> Vec<Vec<u
         next: 0,
     });
     messages.push(foreign_hello());
-    messages.push(Message::Sync {
-        step: rae_core::wire::lockstep::END,
-        next: 0,
-    });
+    messages.push(Message::End);
     let mut signer = Authenticated::new(
         Capture::<N>::default(),
         WRONG,
@@ -697,7 +704,7 @@ fn attack<const N: usize>(sender: u8, receiver: u8, header: Header) -> Vec<Vec<u
     );
     let mut out = Vec::new();
     for m in messages {
-        link::send_with(&mut signer, header, &m).unwrap();
+        transport::send_with(&mut signer, header, &m).unwrap();
         let mut raw = [0u8; 64];
         let n = m.encode_with(header, &mut raw).unwrap();
         out.push(raw[..n].to_vec());
@@ -902,10 +909,10 @@ fn no_random_frame_passes_the_mac() {
         ENGINE,
         Freshness::default(),
     );
-    link::send(&mut peer, &hello()).unwrap();
+    transport::send(&mut peer, &hello()).unwrap();
     let real = peer.inner().0.pop().unwrap();
     end.inner().rx.push_back(real);
-    assert_eq!(link::receive::<Fetch, _>(&mut end), Some(Ok(hello())));
+    assert_eq!(transport::receive::<Fetch, _>(&mut end), Some(Ok(hello())));
 }
 
 /// Issue 19's item 5: a board that resets loses its freshness counters (it has no flash to keep

@@ -5,8 +5,8 @@ use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
 use rae_core::wire::can::{identifier, split, CanBus, CanFrame};
-use rae_core::wire::link;
 use rae_core::wire::slcan::{self, Slcan, SlcanError};
+use rae_core::wire::transport;
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Status};
 use rae_host::remote::{remote_and_local, StdIo};
@@ -63,13 +63,13 @@ fn every_message_fits_one_classic_frame_and_comes_back() {
     let (a, b) = bus();
     let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));
     for m in messages {
-        link::send(&mut tx, &m).unwrap();
+        transport::send(&mut tx, &m).unwrap();
         let frame = *tx.controller().tx.lock().unwrap().back().unwrap();
         assert!(frame.dlc() <= 8);
         assert_eq!(split(frame.id()), Some((m.kind(), 1)));
-        assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(m)));
+        assert_eq!(transport::receive::<Fetch, _>(&mut rx), Some(Ok(m)));
     }
-    assert_eq!(link::receive::<Fetch, _>(&mut rx), None);
+    assert_eq!(transport::receive::<Fetch, _>(&mut rx), None);
 }
 
 #[test]

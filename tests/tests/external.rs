@@ -1,7 +1,7 @@
 //! Tasks declared `#[external]` are the only ones a peer may start or control over the wire;
 //! a domain that declares none takes every one, as before.
 
-use rae_core::wire::link::{Link, Peer};
+use rae_core::wire::{link::Link, Peer};
 use rae_core::wire::{Control, Dropped, Header, Message, Transport};
 use rae_core::{Domain, ErrorKind, Input, Platform};
 use std::collections::VecDeque;

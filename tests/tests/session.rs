@@ -5,9 +5,9 @@
 use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Task, C2, LOC1, R1};
 use rae_core::wire::frame;
-use rae_core::wire::link::{Link, Peer};
 use rae_core::wire::serial::Serial;
 use rae_core::wire::{kind, session, Dropped, Header, Message, Transport};
+use rae_core::wire::{link::Link, Peer};
 use rae_core::{CommandId, Domain, ErrorKind, Input, Outcome, Platform, Reason, Status};
 use rae_host::remote::{remote_and_local, StdIo};
 use rae_tests::Pipe;

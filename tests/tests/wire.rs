@@ -4,10 +4,10 @@
 use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
 use rae_core::wire::frame::{self, Accumulator, Feed, FrameError};
-use rae_core::wire::link::{Link, Peer};
+use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::session;
-use rae_core::wire::{DecodeError, Header, Message};
+use rae_core::wire::{DecodeError, Header, Message, Peer};
 use rae_core::{CommandId, Domain, Input, Outcome, Platform, Status};
 use rae_host::remote::{remote_and_local, StdIo};
 use rae_tests::Pipe;
@@ -70,6 +70,7 @@ fn all_messages() -> Vec<Message<Fetch>> {
         Message::Cancel { id: CommandId(1) },
         Message::Heartbeat { seq: 5 },
         Message::Sync { step: 99, next: 4 },
+        Message::End,
         Message::Deadline {
             at: 70_000,
             task: Task::Fetch { r: R1, c: C2 },
@@ -541,10 +542,7 @@ fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
     // The Sync comes after all 32: the engine steps on it though only 4 were taken, since
     // its inbox can take no more (the other 28 are not acknowledged, so they would come again).
     rx.extend(framed(&Message::Sync { step: 0, next: 0 }));
-    rx.extend(framed(&Message::Sync {
-        step: rae_core::wire::lockstep::END,
-        next: 0,
-    }));
+    rx.extend(framed(&Message::End));
     let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
     let steps = rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ());
     assert_eq!(steps, 1, "the step's Sync got through");
@@ -964,4 +962,144 @@ fn a_flood_of_frames_cannot_keep_the_engine_from_its_step() {
         link.transport().io().rx.len() > flood * 9 / 10,
         "the flood waits for later steps"
     );
+}
+
+/// The modules of `wire/` (a file each; `live/event.rs` is `live/event`, a folder's `mod.rs` the
+/// folder) and, for each, the modules its code names (`crate::wire::...` paths, comments
+/// left out, and the modules a folder declares).
+fn wire_imports() -> std::collections::BTreeMap<String, std::collections::BTreeSet<String>> {
+    use std::collections::{BTreeMap, BTreeSet};
+    use std::path::Path;
+    fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+        for entry in std::fs::read_dir(dir).expect("wire/ is readable") {
+            let path = entry.expect("an entry").path();
+            if path.is_dir() {
+                files(&path, out);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                out.push(path);
+            }
+        }
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../rae-core/src/wire");
+    let mut paths = Vec::new();
+    files(&root, &mut paths);
+    let node = |path: &Path| {
+        let rel = path
+            .strip_prefix(&root)
+            .expect("under wire/")
+            .with_extension("");
+        let name = rel.to_string_lossy().replace('\\', "/");
+        match name.strip_suffix("mod") {
+            Some(folder) => folder.trim_end_matches('/').to_string(),
+            None => name,
+        }
+    };
+    let nodes: BTreeSet<String> = paths.iter().map(|p| node(p)).collect();
+    // The deepest module a path's segments name.
+    let resolve = |segments: &[&str]| {
+        (1..=segments.len())
+            .rev()
+            .map(|n| segments[..n].join("/"))
+            .find(|m| nodes.contains(m))
+            .unwrap_or_default()
+    };
+    let ident = |c: char| c.is_alphanumeric() || c == '_';
+    let mut graph = BTreeMap::new();
+    for path in &paths {
+        let from = node(path);
+        let text = std::fs::read_to_string(path).expect("a source file");
+        let code: String = text
+            .lines()
+            .map(|l| l.split("//").next().unwrap_or(""))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let mut to = BTreeSet::new();
+        for (at, _) in code.match_indices("crate::wire::") {
+            let rest = &code[at + "crate::wire::".len()..];
+            // A group (`crate::wire::{a::b, c}`): each of its items.
+            let items: Vec<&str> = match rest.strip_prefix('{') {
+                Some(group) => group.split('}').next().unwrap_or("").split(',').collect(),
+                None => vec![rest],
+            };
+            for item in items {
+                let path: String = item
+                    .trim()
+                    .chars()
+                    .take_while(|&c| ident(c) || c == ':')
+                    .collect();
+                let segments: Vec<&str> = path.split("::").filter(|s| !s.is_empty()).collect();
+                to.insert(resolve(&segments));
+            }
+        }
+        // A folder's `mod x;` lines: it names its children.
+        if path.file_name().is_some_and(|f| f == "mod.rs") {
+            for line in code.lines() {
+                let line = line.trim().trim_start_matches("pub ");
+                if let Some(child) = line.strip_prefix("mod ").and_then(|l| l.strip_suffix(';')) {
+                    let prefix = if from.is_empty() {
+                        String::new()
+                    } else {
+                        format!("{from}/")
+                    };
+                    to.insert(format!("{prefix}{child}"));
+                }
+            }
+        }
+        to.remove(&from);
+        graph.insert(from, to);
+    }
+    graph
+}
+
+/// The first circle of imports found in `graph`, as the modules along it.
+fn a_circle(
+    graph: &std::collections::BTreeMap<String, std::collections::BTreeSet<String>>,
+) -> Option<Vec<String>> {
+    fn visit(
+        graph: &std::collections::BTreeMap<String, std::collections::BTreeSet<String>>,
+        at: &str,
+        path: &mut Vec<String>,
+        done: &mut std::collections::BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(k) = path.iter().position(|p| p == at) {
+            let mut circle = path[k..].to_vec();
+            circle.push(at.to_string());
+            return Some(circle);
+        }
+        if !done.insert(at.to_string()) {
+            return None;
+        }
+        path.push(at.to_string());
+        for next in graph.get(at).into_iter().flatten() {
+            if let Some(c) = visit(graph, next, path, done) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        None
+    }
+    let mut done = std::collections::BTreeSet::new();
+    graph
+        .keys()
+        .find_map(|m| visit(graph, m, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn the_modules_of_wire_import_no_circle() {
+    let graph = wire_imports();
+    // The check sees the imports it should: a graph it reads wrongly would pass for ever.
+    for (from, to) in [
+        ("link", "session"),
+        ("session", "message"),
+        ("message", "codec"),
+    ] {
+        assert!(graph[from].contains(to), "{from} imports {to}: {graph:?}");
+    }
+    let mut circled = graph.clone();
+    circled
+        .get_mut("message")
+        .expect("message")
+        .insert("link".into());
+    assert!(a_circle(&circled).is_some(), "a circle added is found");
+    assert_eq!(a_circle(&graph), None, "wire/ imports in a circle");
 }

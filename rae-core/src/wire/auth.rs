@@ -67,8 +67,8 @@
 
 use crate::acting::platform::ErrorKind;
 use crate::wire::can::MAX_KIND;
-use crate::wire::link::{Dropped, Transport, MAX_MESSAGE};
 use crate::wire::message::kind;
+use crate::wire::transport::{Dropped, Transport, MAX_MESSAGE};
 use core::hash::Hasher;
 use siphasher::sip::SipHasher24;
 

@@ -9,8 +9,8 @@
 
 use crate::acting::platform::ErrorKind;
 use crate::wire::codec::TAG_SIZE;
-use crate::wire::link::{Dropped, Transport};
 use crate::wire::message::kind;
+use crate::wire::transport::{Dropped, Transport};
 use embedded_can::{Frame, Id, StandardId};
 
 /// The data bytes of a classic CAN frame.

@@ -2,7 +2,14 @@
 //! message implements, and `tagged!`, which derives a tag byte's encode, decode and size from
 //! one table.
 
+use crate::acting::domain::Domain;
 use crate::acting::platform::CommandId;
+
+/// A domain whose tasks, commands and facts have a wire encoding (the macros generate it), so
+/// its messages can cross a link. Every such domain is one.
+pub trait WireDomain: Domain<Task: Codec, Command: Codec, Fact: Codec> {}
+
+impl<D: Domain<Task: Codec, Command: Codec, Fact: Codec>> WireDomain for D {}
 
 /// Writes bytes into a fixed buffer.
 pub struct Writer<'a> {

@@ -21,9 +21,9 @@
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason};
-use crate::wire::link::{self, Dropped, Peer, Transport};
-use crate::wire::message::{Header, Message, WireDomain};
-use crate::wire::session::{Arrival, Incarnation, Session, LIVENESS};
+use crate::wire::message::{Header, Incarnation, Message, WireDomain};
+use crate::wire::session::{Arrival, Peer, Session, LIVENESS};
+use crate::wire::transport::{self, Dropped, Transport};
 use heapless::Vec;
 
 /// The most open tasks the platform's end keeps in its ledger: while it is full, the platform's
@@ -90,6 +90,8 @@ pub enum Event<D: Domain> {
         /// Why its latest command failed, if one did.
         why: Option<Reason>,
     },
+    /// It says the run is over ([`Message::End`]): the answer to this end's.
+    End,
     /// It finished step `step` (lockstep).
     Sync {
         /// The step.
@@ -131,7 +133,7 @@ pub struct Endpoint<D: Domain, T, P, const WINDOW: usize = 16> {
 impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<D, T, P, WINDOW> {
     /// Serves `platform` over `transport`, as session 1 until [`Endpoint::with_session`].
     pub fn new(transport: T, platform: P) -> Self {
-        const { link::check_fits::<D, T>() };
+        const { transport::check_fits::<D, T>() };
         Endpoint {
             transport,
             platform,
@@ -310,7 +312,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         } else {
             Header::default()
         };
-        link::send_with(&mut self.transport, header, message)
+        transport::send_with(&mut self.transport, header, message)
     }
 
     /// Says hello: the domain's hash and the session numbers.
@@ -323,6 +325,11 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     pub fn sync(&mut self, step: u32) -> Result<(), ErrorKind> {
         let next = self.session.next_tx();
         self.send(&Message::Sync { step, next })
+    }
+
+    /// Tells the engine the run is over ([`Message::End`]); it answers with the same.
+    pub fn end(&mut self) -> Result<(), ErrorKind> {
+        self.send(&Message::End)
     }
 
     /// Tells the engine this end is alive (a link with a silence limit needs one in time).
@@ -360,7 +367,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             return Ok(());
         }
         for (header, m) in self.session.window() {
-            link::send_with(&mut self.transport, header, m)?;
+            transport::send_with(&mut self.transport, header, m)?;
         }
         Ok(())
     }
@@ -443,7 +450,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
             }
         }
         loop {
-            match link::receive_with::<D, T>(&mut self.transport)? {
+            match transport::receive_with::<D, T>(&mut self.transport)? {
                 Ok((header, m)) => {
                     if self.session.is_life(header, &m, self.transport.bound()) {
                         self.session.hear(self.now);
@@ -538,6 +545,7 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 return None;
             }
             Message::Sync { step, .. } => Event::Sync { step },
+            Message::End => Event::End,
             other => Event::Other(other),
         })
     }

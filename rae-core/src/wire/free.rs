@@ -6,9 +6,9 @@
 
 use crate::acting::engine::Rae;
 use crate::acting::trace::Trace;
-use crate::wire::link::{Link, Transport};
-use crate::wire::lockstep::END;
+use crate::wire::link::Link;
 use crate::wire::message::{Message, WireDomain};
+use crate::wire::transport::Transport;
 
 /// A board's clock, as the engine needs it.
 pub trait Clock {
@@ -17,7 +17,7 @@ pub trait Clock {
 }
 
 /// Runs `rae` over `link` on `clock`: one step a tick, the link pumped in between, until the
-/// peer says the run is over (a `Sync` for [`END`], answered). Returns the steps taken.
+/// peer says the run is over (a [`Message::End`], answered). Returns the steps taken.
 pub fn free_run<
     D: WireDomain,
     X: Transport,
@@ -59,11 +59,11 @@ pub fn run_ticks<
     loop {
         let mut over = false;
         link.pump_with(|m| {
-            over = matches!(m, Message::Sync { step: END, .. });
+            over = matches!(m, Message::End);
             over
         });
         if over {
-            let _ = link.sync(END);
+            let _ = link.end();
             return steps;
         }
         if clock.tick() {

@@ -16,115 +16,10 @@
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason, Status};
-use crate::wire::lockstep::END;
-use crate::wire::message::{Header, Message, WireDomain};
-use crate::wire::session::{Arrival, Session, LIVENESS};
+use crate::wire::message::{Header, Incarnation, Message, WireDomain};
+use crate::wire::session::{Arrival, Peer, Session, LIVENESS};
+use crate::wire::transport::{check_fits, receive_with, send_with, Dropped, Transport};
 use heapless::{Deque, Vec};
-
-/// The most bytes of one encoded message a link sends; a domain's largest message is checked
-/// against it when a link is built. Twice the largest of the shipped domains.
-pub const MAX_MESSAGE: usize = 32;
-
-/// Why a transport dropped what it received.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Dropped {
-    /// Damaged on the way (bad COBS or CRC, a malformed line).
-    Corrupt,
-    /// Longer than the transport holds.
-    Oversize,
-    /// Intact, but not a message of this domain.
-    Unknown,
-}
-
-/// What carries encoded messages between the two ends of a wire: it frames the bytes it is
-/// given and hands back the bytes of each whole frame it receives; it knows no domain.
-pub trait Transport {
-    /// The longest encoded message one frame carries.
-    const MAX_MESSAGE: usize;
-    /// Sends one encoded message.
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind>;
-    /// The bytes of the next message received, if one is complete; `Err` says what was dropped
-    /// instead. `None` when nothing more is waiting.
-    fn receive(&mut self) -> Option<Result<&[u8], Dropped>>;
-
-    /// Binds what is sent with [`Transport::send_bound`] and checked on receipt to the session
-    /// key `key` (0: none), where the transport has a check to fold it into (serial frames: no
-    /// byte more). A transport without one (CAN, whose check is the bus's) ignores it and
-    /// relies on the message's session tag alone.
-    fn bind(&mut self, key: u16) {
-        let _ = key;
-    }
-
-    /// Sends one encoded message bound to the session key ([`Transport::bind`]).
-    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.send(message)
-    }
-
-    /// Whether the message last received was bound to the session key; `true` where the
-    /// transport binds nothing.
-    fn bound(&self) -> bool {
-        true
-    }
-}
-
-/// Encodes `message` once and sends it over `transport` (a sequenced one with a zero header).
-pub fn send<D: WireDomain, T: Transport>(
-    transport: &mut T,
-    message: &Message<D>,
-) -> Result<(), ErrorKind> {
-    send_with(transport, Header::default(), message)
-}
-
-/// Encodes `message` once, a sequenced one with `header`, and sends it over `transport`.
-pub fn send_with<D: WireDomain, T: Transport>(
-    transport: &mut T,
-    header: Header,
-    message: &Message<D>,
-) -> Result<(), ErrorKind> {
-    let mut buf = [0u8; MAX_MESSAGE];
-    let n = message
-        .encode_with(header, &mut buf)
-        .map_err(|_| ErrorKind::Other)?;
-    let bytes = buf.get(..n).ok_or(ErrorKind::Other)?;
-    if message.is_session() {
-        transport.send_bound(bytes)
-    } else {
-        transport.send(bytes)
-    }
-}
-
-/// The next message `transport` received, decoded; `None` when nothing more is waiting.
-pub fn receive<D: WireDomain, T: Transport>(
-    transport: &mut T,
-) -> Option<Result<Message<D>, Dropped>> {
-    Some(receive_with(transport)?.map(|(_, m)| m))
-}
-
-/// A message received with its header (if sequenced), or what was dropped instead.
-pub type Received<D> = Result<(Option<Header>, Message<D>), Dropped>;
-
-/// The next message `transport` received, decoded, with its header if it is sequenced.
-// Out of line: inlined into the link's one pump, its decoding took some 500 bytes more of the
-// micro:bit's flash than called.
-#[inline(never)]
-pub fn receive_with<D: WireDomain, T: Transport>(transport: &mut T) -> Option<Received<D>> {
-    Some(match transport.receive()? {
-        Ok(bytes) => Message::decode_with(bytes).map_err(|_| Dropped::Unknown),
-        Err(e) => Err(e),
-    })
-}
-
-/// Fails to compile unless every message of `D` fits both a link's buffer and one frame of `T`.
-pub const fn check_fits<D: WireDomain, T: Transport>() {
-    assert!(
-        Message::<D>::MAX_SIZE <= MAX_MESSAGE,
-        "a message of this domain is longer than a link's buffer"
-    );
-    assert!(
-        Message::<D>::MAX_SIZE <= T::MAX_MESSAGE,
-        "a message of this domain does not fit one frame of this transport"
-    );
-}
 
 /// Ticks without a frame from the peer after which the link counts the wire as silent: the
 /// engine's clock stops until it hears the peer again, so a command's timeout is not charged
@@ -164,17 +59,6 @@ pub struct LinkCounters {
     pub repeats: u32,
     /// Times the peer started a new session (restarted).
     pub restarts: u32,
-}
-
-/// Whether the peer said hello with our domain's hash.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Peer {
-    /// No hello yet.
-    Unknown,
-    /// Same domain.
-    Accepted,
-    /// Another domain: everything but a new hello is refused.
-    Foreign(u32),
 }
 
 /// The engine's platform over the transport `T`. `INBOX`: inputs waiting for the engine;
@@ -259,7 +143,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     /// The link with session number `session`, which must differ from the one before the
     /// last restart (a boot counter, a timer's value); 0 is taken as 1.
-    pub fn with_session(mut self, session: crate::wire::session::Incarnation) -> Self {
+    pub fn with_session(mut self, session: Incarnation) -> Self {
         self.session = Session::new(session);
         self.session.wait_from(self.now);
         self.transport.bind(self.session.key());
@@ -348,6 +232,11 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         self.post(Message::Sync { step, next })
     }
 
+    /// Says the run is over ([`Message::End`]): the answer to the peer's.
+    pub fn end(&mut self) -> Result<(), ErrorKind> {
+        self.post(Message::End)
+    }
+
     /// Sends every unacknowledged message again, oldest first.
     fn resend(&mut self) {
         if !self.session.paired() {
@@ -422,7 +311,8 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     }
 
     /// As [`pump`](Self::pump), offering each message from an accepted peer that is not for the
-    /// engine (a `Sync`, once every sequenced message before it was taken or the inbox is full)
+    /// engine (a `Sync`, once every sequenced message before it was taken or the inbox is full;
+    /// an `End`)
     /// to `other`, which says whether it took it; the pump ends at one taken, and the latest
     /// one not taken is kept for the next call.
     pub fn pump_with(&mut self, mut other: impl FnMut(&Message<D>) -> bool) {
@@ -444,9 +334,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// waits for the sequenced messages sent before it, unless the inbox cannot take more.
     fn ready(&self, m: &Message<D>) -> bool {
         match m {
-            Message::Sync { step, next } => {
-                *step == END || *next == self.session.next_rx() || self.inbox.is_full()
-            }
+            Message::Sync { next, .. } => *next == self.session.next_rx() || self.inbox.is_full(),
             _ => true,
         }
     }
@@ -554,7 +442,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 }
             }
             Message::Heartbeat { .. } => {}
-            Message::Sync { .. } => return Some(m),
+            Message::Sync { .. } | Message::End => return Some(m),
             _ => self.counters.refused += 1,
         }
         None

@@ -3,19 +3,18 @@
 
 use crate::acting::engine::Rae;
 use crate::acting::trace::Trace;
-use crate::wire::link::{Link, Transport};
+use crate::wire::link::Link;
 use crate::wire::message::{Message, WireDomain};
-
-/// The `Sync` step that tells the engine the run is over.
-pub const END: u32 = u32::MAX;
+use crate::wire::transport::Transport;
 
 /// Pumps in a row with no frame after which the harness takes the peer as gone and returns:
 /// the wait for a `Sync` has a bound (tens of seconds on a host, seconds under QEMU).
 pub const IDLE_PUMPS: u32 = 1 << 24;
 
 /// Runs `rae` in lockstep with a simulating peer: wait for the peer's `Sync { step }`, take one
-/// engine step, tick the link, answer `Sync { step }`; until the peer sends [`END`], which is
-/// answered too, or until [`IDLE_PUMPS`] pumps in a row bring nothing. Returns the steps taken.
+/// engine step, tick the link, answer `Sync { step }`; until the peer says the run is over
+/// ([`Message::End`], answered too), or until [`IDLE_PUMPS`] pumps in a row bring nothing.
+/// Returns the steps taken.
 /// A `Sync` is taken once every sequenced message its sender sent before it has arrived, so a
 /// step sees all the inputs of its tick even when some were lost and sent again. A `Sync` for
 /// the step just taken means the answer was lost: it is answered again, and no step is taken
@@ -47,7 +46,11 @@ pub fn lockstep<
             let frames = link.counters().frames;
             link.pump_with(|m| match m {
                 Message::Sync { step, .. } => {
-                    mark = Some(*step);
+                    mark = Some(Some(*step));
+                    true
+                }
+                Message::End => {
+                    mark = Some(None);
                     true
                 }
                 _ => false,
@@ -61,11 +64,11 @@ pub fn lockstep<
                 return steps;
             }
         }
-        let step = mark.unwrap_or(END);
-        if step == END {
-            let _ = link.sync(step);
+        // `Some(None)`: the run is over.
+        let Some(Some(step)) = mark else {
+            let _ = link.end();
             return steps;
-        }
+        };
         if last != Some(step) {
             rae.step(link, trace);
             link.tick();

@@ -4,13 +4,8 @@
 
 use crate::acting::domain::Domain;
 use crate::acting::platform::{CommandId, Input, Outcome, Reason, Status};
+pub use crate::wire::codec::WireDomain;
 use crate::wire::codec::{max, max_of, tagged, Codec, Full, Reader, Writer, TAG_SIZE};
-
-/// A domain whose tasks, commands and facts have a wire encoding (the macros generate it), so
-/// its messages can cross a link. Every such domain is one.
-pub trait WireDomain: Domain<Task: Codec, Command: Codec, Fact: Codec> {}
-
-impl<D: Domain<Task: Codec, Command: Codec, Fact: Codec>> WireDomain for D {}
 
 /// What a [`Message::Control`] asks of an external task's stack.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -150,6 +145,14 @@ impl Header {
     }
 }
 
+/// An end's identity for one boot (its session number on the wire): fresh at every start, from
+/// what the board has (a boot counter kept across resets, a hardware RNG, a timer's value),
+/// never 0, which means "none". Sixteen bits, so a random one repeats once in 65,536 boots and a
+/// counter not for 65,535; a restart that does come back with the same number is still noticed
+/// (its hello names no peer, which renumbers the session:
+/// [`Greeting::lost`](crate::wire::session::Greeting::lost)).
+pub type Incarnation = u16;
+
 /// The bytes of a [`Header`].
 pub const HEADER_SIZE: usize = 1;
 
@@ -283,9 +286,9 @@ messages! {
         /// [`Domain::HASH`].
         hash: u32,
         /// The sender's session number, fresh at each start (never 0).
-        session: crate::wire::session::Incarnation,
+        session: Incarnation,
         /// The receiver's session number as the sender knows it; 0 if it knows none.
-        peer: crate::wire::session::Incarnation,
+        peer: Incarnation,
     },
     /// Engine → platform: start a command.
     TRIGGER = 2 [sequenced] => Trigger {
@@ -333,6 +336,10 @@ messages! {
         /// A counter.
         seq: u16,
     },
+    /// Either way: the run is over. The engine answers with its own and stops; the platform's
+    /// end says it again until the answer comes (or the engine is gone).
+    // Kind 0: a CAN identifier's four kind bits hold no other free one (15 is `auth`'s split).
+    END = 0 => End,
     /// Either way, in lockstep simulation: the sender finished step `step`, after the
     /// sequenced messages before `next`; the receiver takes it once it has all of them.
     SYNC = 10 => Sync {
@@ -362,7 +369,7 @@ messages! {
     TASK_AGAIN = 14 [sequenced] => TaskAgain(task: D::Task),
     /// Engine → host: one trace event for a live view ([`crate::wire::live`]); never
     /// sequenced, acknowledged nor sent again. Written and read with the feature `live` only.
-    TRACE = 13 => Trace(event: crate::wire::live::Live<D>),
+    TRACE = 13 => Trace(event: crate::wire::live::event::Live<D>),
 }
 
 impl<D: WireDomain> Message<D> {

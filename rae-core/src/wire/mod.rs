@@ -7,22 +7,25 @@
 //! Decoding validates everything it reads: an unknown kind or variant, an object of the wrong
 //! type, or a short or over-long message is an error, never a misread value.
 //!
-//! - [`codec`]: the byte writer and reader, and the [`Codec`] trait.
-//! - [`message`]: the messages, each described once in a table.
-//! - [`frame`]: serial framing (COBS, CRC-16) with a fixed-size accumulator.
-//! - [`link`]: the engine's [`Platform`](crate::Platform) over a [`link::Transport`], a carrier
-//!   of encoded messages that knows no domain: [`serial`] frames over a byte stream, [`can`]
-//!   classic CAN frames, [`slcan`] CAN over a serial line.
-//! - `auth` (feature `secoc`): a transport that authenticates every message it carries, with a
-//!   MAC and a freshness counter, around any other.
-//! - [`endpoint`]: the platform's end of the same protocol, for any domain and any platform.
-//! - [`session`]: sessions (hello, restarts) and reliable delivery (numbering,
-//!   acknowledgement, retransmission), the same at both ends.
-//! - [`free`]: the engine free-running on a board's clock.
-//! - [`live`]: the engine's trace events sent over the link as they happen, unreliably and
-//!   within a budget, for a live view on the host (feature `live`).
-//! - [`lockstep`]: the deterministic harness that steps the engine in time with a simulating
-//!   peer.
+//! Layered, each module naming only those below it (`tests/tests/wire.rs` fails on a circle):
+//!
+//! 1. [`codec`]: the byte writer and reader, the [`Codec`] trait and [`WireDomain`]; and the
+//!    live trace's events ([`live::event`]), which a message carries.
+//! 2. [`message`]: the messages, each described once in a table.
+//! 3. [`transport`]: what carries encoded messages ([`Transport`]), knowing no domain, and one
+//!    message's trip onto it and back; [`frame`]: serial framing (COBS, CRC-16) with a
+//!    fixed-size accumulator.
+//! 4. [`session`]: sessions (hello, restarts, the [`Peer`]) and reliable delivery (numbering,
+//!    acknowledgement, retransmission), the same at both ends.
+//! 5. [`link`]: the engine's [`Platform`](crate::Platform) over a transport; [`endpoint`]: the
+//!    platform's end of the same protocol, for any domain and any platform.
+//! 6. The transports: [`serial`] frames over a byte stream, [`can`] classic CAN frames,
+//!    [`slcan`] CAN over a serial line, `auth` (feature `secoc`) a transport that authenticates
+//!    every message it carries, with a MAC and a freshness counter, around any other.
+//! 7. The run loops: [`free`], the engine free-running on a board's clock; [`live`], the
+//!    engine's trace events sent over the link as they happen, unreliably and within a budget,
+//!    for a live view on the host (feature `live`); [`lockstep`], the deterministic harness that
+//!    steps the engine in time with a simulating peer.
 
 #[cfg(feature = "secoc")]
 pub mod auth;
@@ -38,7 +41,9 @@ pub mod message;
 pub mod serial;
 pub mod session;
 pub mod slcan;
+pub mod transport;
 
 pub use codec::{Codec, Full, Reader, Writer};
-pub use link::{Dropped, Transport};
 pub use message::{kind, Control, DecodeError, Header, Message, WireDomain};
+pub use session::Peer;
+pub use transport::{Dropped, Transport};

@@ -2,7 +2,7 @@
 
 use crate::acting::platform::ErrorKind;
 use crate::wire::frame::{self, Accumulator, Feed, FrameError};
-use crate::wire::link::{Dropped, Transport};
+use crate::wire::transport::{Dropped, Transport};
 use embedded_io::{Read, ReadReady, Write};
 
 /// Frames over the byte stream `io`, `N` bytes at most a frame (at least [`frame::max_frame`] of

@@ -43,7 +43,7 @@
 //! send waits unacknowledged. Nothing waits for ever.
 
 use crate::acting::domain::Domain;
-use crate::wire::link::Peer;
+pub use crate::wire::message::Incarnation;
 use crate::wire::message::{Header, Message, WireDomain, SEQ_MASK, TAG_BITS};
 use heapless::Deque;
 
@@ -63,13 +63,6 @@ pub fn tag(a: Incarnation, b: Incarnation) -> u8 {
     let x = (x ^ (x >> 8)) as u8;
     (x ^ (x >> TAG_BITS) ^ (x >> (2 * TAG_BITS))) & ((1 << TAG_BITS) - 1)
 }
-
-/// An end's identity for one boot (its session number on the wire): fresh at every start, from
-/// what the board has (a boot counter kept across resets, a hardware RNG, a timer's value),
-/// never 0, which means "none". Sixteen bits, so a random one repeats once in 65,536 boots and a
-/// counter not for 65,535; a restart that does come back with the same number is still noticed
-/// (its hello names no peer, which renumbers the session: [`Greeting::lost`]).
-pub type Incarnation = u16;
 
 /// The key of the session between ends numbered `a` and `b` (in either order; see
 /// [`Session::key`]).
@@ -98,6 +91,17 @@ fn next(n: Incarnation) -> Incarnation {
 /// (a board whose fresh number came out behind waits at most the liveness bound).
 pub fn newer(a: Incarnation, b: Incarnation) -> bool {
     (a.wrapping_sub(b) as i16) > 0
+}
+
+/// Whether the peer said hello with our domain's hash.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Peer {
+    /// No hello yet.
+    Unknown,
+    /// Same domain.
+    Accepted,
+    /// Another domain: everything but a new hello is refused.
+    Foreign(u32),
 }
 
 /// What a hello changed.

@@ -20,9 +20,9 @@ use rae_core::acting::sim::{Script, Sim, World};
 use rae_core::acting::trace::{Event as TraceEvent, Trace};
 use rae_core::wire::can::{CanBus, CanFrame};
 use rae_core::wire::endpoint::Endpoint;
-use rae_core::wire::link::{Link, Peer};
 use rae_core::wire::serial::Serial;
 use rae_core::wire::slcan::Slcan;
+use rae_core::wire::{link::Link, Peer};
 use rae_core::wire::{Dropped, Message, Transport, WireDomain};
 use rae_core::{CommandId, Domain, ErrorKind, Input, Outcome, Platform, Rae, Reason, Status};
 use std::cell::{Cell, RefCell};
@@ -731,7 +731,7 @@ fn fingerprint<D: WireDomain, M: Medium, T: Transport, W: World<D>>(
     use std::hash::Hasher;
     // A task by its bytes on the wire: the domain's tasks need not be `Hash`.
     let task = |h: &mut dyn Hasher, t: &D::Task| {
-        let mut buf = [0u8; rae_core::wire::link::MAX_MESSAGE];
+        let mut buf = [0u8; rae_core::wire::transport::MAX_MESSAGE];
         if let Ok(n) = Message::<D>::Task(t.clone()).encode(&mut buf) {
             h.write(&buf[..n]);
         }
@@ -818,14 +818,14 @@ fn strangers<D: WireDomain, M: Medium>(channel: &Shared<M::Unit>, taps: &Taps) {
             Side::Engine => Side::Platform,
             Side::Platform => Side::Engine,
         };
-        let mut buf = [0u8; rae_core::wire::link::MAX_MESSAGE];
+        let mut buf = [0u8; rae_core::wire::transport::MAX_MESSAGE];
         if let Ok(n) = m.encode(&mut buf) {
             // Sent by a stranger, not forged on the way.
             taps.sent[Tapped::<D, M::Transport>::index(from)]
                 .borrow_mut()
                 .insert(buf[..n].to_vec());
         }
-        let _ = rae_core::wire::link::send(&mut M::end(channel, from), m);
+        let _ = rae_core::wire::transport::send(&mut M::end(channel, from), m);
     };
     match fault {
         Fault::ForeignHello => {

@@ -1,0 +1,111 @@
+//! What carries encoded messages between the two ends of a wire ([`Transport`]), and the
+//! encoding of one message onto it and back: below the session, the link and the endpoint,
+//! which all send through here, and above the messages, which know nothing of what carries them.
+
+use crate::acting::platform::ErrorKind;
+use crate::wire::message::{Header, Message, WireDomain};
+
+/// The most bytes of one encoded message a link sends; a domain's largest message is checked
+/// against it when a link is built. Twice the largest of the shipped domains.
+pub const MAX_MESSAGE: usize = 32;
+
+/// Why a transport dropped what it received.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dropped {
+    /// Damaged on the way (bad COBS or CRC, a malformed line).
+    Corrupt,
+    /// Longer than the transport holds.
+    Oversize,
+    /// Intact, but not a message of this domain.
+    Unknown,
+}
+
+/// What carries encoded messages between the two ends of a wire: it frames the bytes it is
+/// given and hands back the bytes of each whole frame it receives; it knows no domain.
+pub trait Transport {
+    /// The longest encoded message one frame carries.
+    const MAX_MESSAGE: usize;
+    /// Sends one encoded message.
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind>;
+    /// The bytes of the next message received, if one is complete; `Err` says what was dropped
+    /// instead. `None` when nothing more is waiting.
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>>;
+
+    /// Binds what is sent with [`Transport::send_bound`] and checked on receipt to the session
+    /// key `key` (0: none), where the transport has a check to fold it into (serial frames: no
+    /// byte more). A transport without one (CAN, whose check is the bus's) ignores it and
+    /// relies on the message's session tag alone.
+    fn bind(&mut self, key: u16) {
+        let _ = key;
+    }
+
+    /// Sends one encoded message bound to the session key ([`Transport::bind`]).
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.send(message)
+    }
+
+    /// Whether the message last received was bound to the session key; `true` where the
+    /// transport binds nothing.
+    fn bound(&self) -> bool {
+        true
+    }
+}
+
+/// Encodes `message` once and sends it over `transport` (a sequenced one with a zero header).
+pub fn send<D: WireDomain, T: Transport>(
+    transport: &mut T,
+    message: &Message<D>,
+) -> Result<(), ErrorKind> {
+    send_with(transport, Header::default(), message)
+}
+
+/// Encodes `message` once, a sequenced one with `header`, and sends it over `transport`.
+pub fn send_with<D: WireDomain, T: Transport>(
+    transport: &mut T,
+    header: Header,
+    message: &Message<D>,
+) -> Result<(), ErrorKind> {
+    let mut buf = [0u8; MAX_MESSAGE];
+    let n = message
+        .encode_with(header, &mut buf)
+        .map_err(|_| ErrorKind::Other)?;
+    let bytes = buf.get(..n).ok_or(ErrorKind::Other)?;
+    if message.is_session() {
+        transport.send_bound(bytes)
+    } else {
+        transport.send(bytes)
+    }
+}
+
+/// The next message `transport` received, decoded; `None` when nothing more is waiting.
+pub fn receive<D: WireDomain, T: Transport>(
+    transport: &mut T,
+) -> Option<Result<Message<D>, Dropped>> {
+    Some(receive_with(transport)?.map(|(_, m)| m))
+}
+
+/// A message received with its header (if sequenced), or what was dropped instead.
+pub type Received<D> = Result<(Option<Header>, Message<D>), Dropped>;
+
+/// The next message `transport` received, decoded, with its header if it is sequenced.
+// Out of line: inlined into the link's one pump, its decoding took some 500 bytes more of the
+// micro:bit's flash than called.
+#[inline(never)]
+pub fn receive_with<D: WireDomain, T: Transport>(transport: &mut T) -> Option<Received<D>> {
+    Some(match transport.receive()? {
+        Ok(bytes) => Message::decode_with(bytes).map_err(|_| Dropped::Unknown),
+        Err(e) => Err(e),
+    })
+}
+
+/// Fails to compile unless every message of `D` fits both a link's buffer and one frame of `T`.
+pub const fn check_fits<D: WireDomain, T: Transport>() {
+    assert!(
+        Message::<D>::MAX_SIZE <= MAX_MESSAGE,
+        "a message of this domain is longer than a link's buffer"
+    );
+    assert!(
+        Message::<D>::MAX_SIZE <= T::MAX_MESSAGE,
+        "a message of this domain does not fit one frame of this transport"
+    );
+}
