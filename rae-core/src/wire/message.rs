@@ -336,10 +336,6 @@ messages! {
         /// A counter.
         seq: u16,
     },
-    /// Either way: the run is over. The engine answers with its own and stops; the platform's
-    /// end says it again until the answer comes (or the engine is gone).
-    // Kind 0: a CAN identifier's four kind bits hold no other free one (15 is `auth`'s split).
-    END = 0 => End,
     /// Either way, in lockstep simulation: the sender finished step `step`, after the
     /// sequenced messages before `next`; the receiver takes it once it has all of them.
     SYNC = 10 => Sync {
@@ -370,6 +366,10 @@ messages! {
     /// Engine → host: one trace event for a live view ([`crate::wire::live`]); never
     /// sequenced, acknowledged nor sent again. Written and read with the feature `live` only.
     TRACE = 13 => Trace(event: crate::wire::live::event::Live<D>),
+    /// Either way: the run is over. The engine answers with its own and stops; the platform's
+    /// end says it again until the answer comes (or the engine is gone).
+    // Kind 0: a CAN identifier's four kind bits hold no other free one (15 is `auth`'s split).
+    END = 0 => End,
 }
 
 impl<D: WireDomain> Message<D> {
