@@ -10,7 +10,8 @@
 //!   [`Coroutine`], [`Step`], [`InstanceId`], [`Instances`]), the engine [`Rae`] (the agenda of
 //!   refinement stacks with `Progress` and `Retry` as in the slides, goals, stop conditions,
 //!   concurrent sub-stacks, priorities and the platform's controls), the [`Platform`] it acts
-//!   through, the [`Trace`] it reports to, and a scripted simulated platform ([`acting::sim`]).
+//!   through, the [`Trace`] it reports to, and a scripted simulated platform (`acting::sim`,
+//!   feature `harness`).
 //! - [`plan`]: SeRPE and IRT, planning with the same methods against the commands' descriptive
 //!   models, and acting with lookahead.
 //! - [`wire`]: the messages between engine and platform and their validated encoding, serial
@@ -27,7 +28,7 @@ pub use acting::domain::{
     Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, RangeError, Step,
 };
 pub use acting::engine::{
-    Choose, Counters, FirstApplicable, Frames, Parents, Rae, StackId, RETRY_POPS,
+    Choose, Counters, Engine, FirstApplicable, Frames, Parents, Rae, StackId, RETRY_POPS,
 };
 pub use acting::platform::{
     CodeNames, CommandId, ErrorKind, Input, Named, Outcome, Platform, PlatformError, Reason, Status,

@@ -636,7 +636,7 @@ where
                 .with_retransmit(2)
                 .with_silence(200);
         let mut clock = Wall(Instant::now());
-        rae_core::wire::free::free_run(&mut rae, &mut link, &mut (), &mut clock)
+        link.run_free(&mut rae, &mut (), &mut clock)
     });
     let report = serve_free(host, scenario, 500).expect("the host plays the scenario to its end");
     thread.join().expect("the engine thread ends");
@@ -680,7 +680,7 @@ where
             rae_core::Rae::with_default_timeout(Default::default(), COMMAND_TIMEOUT);
         let mut link: rae_core::wire::link::Link<Fetch, E, 32> =
             rae_core::wire::link::Link::new(engine);
-        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+        link.run_lockstep(&mut rae, &mut ())
     });
     let report = serve(host, scenario, 200).expect("the host plays the scenario to its end");
     let steps = thread.join().expect("the engine thread ends");

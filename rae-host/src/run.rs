@@ -66,8 +66,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     let mut rae = HostRae::<D>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
     let mut recording = Recording::with(Recorder::new().with_code_names(W::code_name));
-    let ticks =
-        rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut recording, chooser, max_ticks);
+    let ticks = sim.run_with(&mut rae, &mut recording, chooser, max_ticks);
     let (recorder, history) = recording.finish();
     Report {
         history,

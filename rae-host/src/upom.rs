@@ -20,7 +20,7 @@
 //!   (`effTotal`) and divided by the tasks. Their methods may carry a cost of their own
 //!   (`m.cost`); none of their benchmark methods does, and ours have none.
 
-use rae_core::acting::sim::{run_with, Script, Sim};
+use rae_core::acting::sim::{Script, Sim};
 use rae_core::plan::{no_sensing, Lookahead, Rng, Upom, Utility};
 use rae_core::{
     Choose, CommandId, Domain, Event, Failure, InstanceId, Outcome, Parents, Rae, StackId, Status,
@@ -207,7 +207,7 @@ pub fn act_one<D: Domain, W: rae_core::acting::sim::World<D>, C: Choose<D>>(
     };
     let mut rae = Rae::<D, 2, 16>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(tasks)).expect("no faults");
-    run_with(&mut rae, &mut sim, &mut metrics, chooser, 400);
+    sim.run_with(&mut rae, &mut metrics, chooser, 400);
     metrics
 }
 
@@ -375,7 +375,7 @@ pub fn slippery_expected(k: usize, problems: u32, seed: u64) -> Expected {
                 inner: chooser::<S>(k, seed ^ p, no_sensing::<S>),
                 times: Vec::new(),
             };
-            run_with(&mut rae, &mut sim, &mut m, &mut c, 400);
+            sim.run_with(&mut rae, &mut m, &mut c, 400);
             let asked = sim.world().asked();
             // A draw past those given: branch on it (both outcomes), else this is a leaf.
             if let Some(&q) = asked.get(slips.len()) {

@@ -68,7 +68,7 @@ fn engine<T: Transport + Send + 'static>(wire: T) -> std::thread::JoinHandle<u32
         let mut rae: rae_core::Rae<Fetch, 4, 16> =
             rae_core::Rae::with_default_timeout(Default::default(), 50);
         let mut link: Link<Fetch, T, 32> = Link::new(wire);
-        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+        link.run_lockstep(&mut rae, &mut ())
     })
 }
 

@@ -32,7 +32,7 @@ fn the_binary_plays_the_slides_scenario_for_an_engine_over_tcp() {
         let mut rae: rae_core::Rae<Fetch, 4, 16> =
             rae_core::Rae::with_default_timeout(Default::default(), 50);
         let mut link: Link<Fetch, _, 32> = Link::new(serial(stream));
-        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+        link.run_lockstep(&mut rae, &mut ())
     });
     let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))
         .args(["platform", "--tcp", &addr, "sensor-failure"])

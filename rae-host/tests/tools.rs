@@ -117,7 +117,7 @@ where
         let mut rae: rae_core::Rae<D, 4, 16> =
             rae_core::Rae::with_default_timeout(Default::default(), 50);
         let mut link: Link<D, _, 32> = Link::new(serial(stream));
-        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+        link.run_lockstep(&mut rae, &mut ())
     });
     (addr, thread)
 }

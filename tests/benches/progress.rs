@@ -56,7 +56,7 @@ fn progress(c: &mut Criterion) {
         let mut rae: Rae<Fetch, 4, 16> = Rae::new(FOUND_LATER.initial_state());
         let mut sim: Sim<'_, Fetch, FetchWorld> =
             Sim::new(FOUND_LATER.world(), FOUND_LATER.script()).unwrap();
-        rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200) + 1
+        sim.run(&mut rae, &mut (), 200) + 1
     };
     g.throughput(Throughput::Elements(steps as u64));
     g.bench_function("found-later", |b| {
@@ -64,7 +64,7 @@ fn progress(c: &mut Criterion) {
             let mut rae: Rae<Fetch, 4, 16> = Rae::new(FOUND_LATER.initial_state());
             let mut sim: Sim<'_, Fetch, FetchWorld> =
                 Sim::new(FOUND_LATER.world(), FOUND_LATER.script()).unwrap();
-            rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200)
+            sim.run(&mut rae, &mut (), 200)
         })
     });
     g.finish();

@@ -78,7 +78,7 @@ fn run(faults: &[Fault<Cell>]) -> (Recorder, Rae<Cell, 4, 4>, (u32, u32)) {
     .unwrap();
     let mut rae: Rae<Cell, 4, 4> = Rae::new(State::default());
     let mut rec = Recorder::new().with_code_names(<Bench as World<Cell>>::code_name);
-    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 30);
+    sim.run(&mut rae, &mut rec, 30);
     let outcomes = sim.outcomes();
     (rec, rae, outcomes)
 }

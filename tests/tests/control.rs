@@ -18,7 +18,7 @@ fn run(controls: &[(u32, Input<Fetch>)]) -> (Vec<(u32, String)>, Rae<Fetch, 4, 1
     };
     let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), script).unwrap();
     let mut rec = Recorder::new();
-    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 100);
+    sim.run(&mut rae, &mut rec, 100);
     let ticks = sim.now();
     (rec.stamped().to_vec(), rae, ticks)
 }
@@ -260,7 +260,7 @@ fn a_stop_condition_fails_the_method_and_a_wait_holds_the_stack() {
     let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
     let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 40);
+    sim.run(&mut rae, &mut rec, 40);
     let log = rec.stamped();
     let at = |t: u32| -> Vec<&str> {
         log.iter()
@@ -313,7 +313,7 @@ fn a_method_can_suspend_its_stack_until_the_platform_resumes_it() {
     let mut sim: Sim<'_, rover::Domain, Roads> = Sim::new(Roads, script).unwrap();
     let mut rae: Rae<rover::Domain, 2, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 20);
+    sim.run(&mut rae, &mut rec, 20);
     let log = rec.stamped();
     assert!(log.contains(&(1, "s0 suspended".to_string())), "{log:?}");
     assert!(

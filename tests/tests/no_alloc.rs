@@ -52,8 +52,7 @@ fn acting_on_every_fetch_scenario_allocates_nothing() {
         let mut rae: Rae<Fetch, 4, 16> = Rae::new(s.initial_state());
         let mut sim: Sim<'_, Fetch, FetchWorld> = Sim::new(s.world(), s.script()).unwrap();
         let mut ticks = 0;
-        let n =
-            allocations(|| ticks = rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200));
+        let n = allocations(|| ticks = sim.run(&mut rae, &mut (), 200));
         assert!(ticks > 0 || s.name == "unaddressed", "{} ran", s.name);
         assert!(rae.is_idle(), "{} finished", s.name);
         assert_eq!(n, 0, "scenario {} allocated {n} times while acting", s.name);
@@ -68,7 +67,7 @@ fn acting_on_every_door_scenario_allocates_nothing() {
         let mut rae: Rae<Door, 4, 16> = Rae::new(Default::default());
         let mut sim: Sim<'_, Door, DoorWorld> = Sim::new(s.world(), s.script()).unwrap();
         let n = allocations(|| {
-            rae_core::acting::sim::run(&mut rae, &mut sim, &mut (), 200);
+            sim.run(&mut rae, &mut (), 200);
         });
         assert!(rae.is_idle(), "{} finished", s.name);
         assert_eq!(n, 0, "scenario {} allocated {n} times while acting", s.name);

@@ -100,7 +100,7 @@ fn run<const S: usize, const D: usize, const C: usize>(
     let script = Script::tasks(tasks);
     let mut sim: Sim<'_, Shop, Doors> = Sim::new(Doors, script).unwrap();
     let mut rec = Recorder::new();
-    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 100);
+    sim.run(&mut rae, &mut rec, 100);
     (rae, rec)
 }
 
@@ -241,7 +241,7 @@ fn no_room_for_another_command_in_flight_fails_that_method() {
     let tasks = [(0, Task::OpenDoor { d: D1 }), (0, Task::OpenDoor { d: D1 })];
     let mut sim: Sim<'_, Shop, Doors> = Sim::new(Doors, Script::tasks(&tasks)).unwrap();
     let mut seen = Seen::default();
-    rae_core::acting::sim::run(&mut rae, &mut sim, &mut seen, 100);
+    sim.run(&mut rae, &mut seen, 100);
     assert!(seen.0.contains(&Capacity::Commands));
     assert_eq!(seen.1.len(), 2, "both tasks got an outcome");
 }

@@ -2,7 +2,7 @@
 //! a tiny domain where the answer is known, and a small seeded slice of the evaluation.
 
 use domains::slippery::{self as sl, Domain as S};
-use rae_core::acting::sim::{run_with, Fault, ModelWorld, Script, Sim};
+use rae_core::acting::sim::{Fault, ModelWorld, Script, Sim};
 use rae_core::plan::{Rng, Upom, Utility};
 use rae_core::{Choose, Domain as _, FirstApplicable, Frames, Parents, Rae, Reason};
 use rae_host::upom::{charger_row, slippery_expected, slippery_row, Metrics, FAILED_COMMAND_COST};
@@ -49,7 +49,7 @@ fn metrics_as_the_authors_count_them() {
     let mut rae = Rae::<S, 1, 16>::new(start());
     let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script.clone()).unwrap();
     let mut m = Metrics::<S>::default();
-    run_with(&mut rae, &mut sim, &mut m, &mut FirstApplicable, 100);
+    sim.run_with(&mut rae, &mut m, &mut FirstApplicable, 100);
     assert_eq!(sim.outcomes(), (1, 0));
     assert_eq!(m.cost, 1 + FAILED_COMMAND_COST + 3 + 1);
     // One failed method replaced by another candidate: one retry, one pop.
@@ -59,7 +59,7 @@ fn metrics_as_the_authors_count_them() {
     let mut rae = Rae::<S, 1, 16>::new(start());
     let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script).unwrap();
     let mut rec = rae_host::render::Recorder::new();
-    run_with(&mut rae, &mut sim, &mut rec, &mut FirstApplicable, 100);
+    sim.run_with(&mut rae, &mut rec, &mut FirstApplicable, 100);
     let r = rec.metrics;
     assert_eq!((r.retried, r.retries, r.cost, r.commands), (1, 1, 25, 4));
     assert_eq!(r.authors_efficiency(), 1.0 / 25.0);
@@ -199,7 +199,7 @@ fn the_engine_hands_the_parents() {
     let mut rae = Rae::<S, 1, 16>::new(start());
     let mut sim: Sim<'_, S, _> = Sim::new(ModelWorld::new(start()), script).unwrap();
     let mut chooser = Where::default();
-    run_with(&mut rae, &mut sim, &mut (), &mut chooser, 100);
+    sim.run_with(&mut rae, &mut (), &mut chooser, 100);
     assert_eq!(sim.outcomes(), (1, 0));
     let seen: Vec<(&str, usize, u32)> =
         chooser.0.iter().map(|(t, n, c)| (&t[..], *n, *c)).collect();
@@ -364,7 +364,7 @@ fn the_charger_carried_powers_the_move() {
     )];
     let mut rae = Rae::<C, 2, 16>::new(s.clone());
     let mut sim: Sim<'_, C, _> = Sim::new(ModelWorld::new(s), Script::tasks(&tasks)).unwrap();
-    run_with(&mut rae, &mut sim, &mut (), &mut FirstApplicable, 100);
+    sim.run_with(&mut rae, &mut (), &mut FirstApplicable, 100);
     assert_eq!(sim.outcomes(), (1, 0));
     let xi = rae.state();
     assert_eq!(xi.loc(ch::R1), Some(ch::L3));
@@ -407,7 +407,7 @@ fn an_emergency_drops_the_load() {
     )];
     let mut rae = Rae::<C, 2, 16>::new(s.clone());
     let mut sim: Sim<'_, C, _> = Sim::new(ModelWorld::new(s), Script::tasks(&tasks)).unwrap();
-    run_with(&mut rae, &mut sim, &mut (), &mut FirstApplicable, 100);
+    sim.run_with(&mut rae, &mut (), &mut FirstApplicable, 100);
     assert_eq!(sim.outcomes(), (1, 0));
     let xi = rae.state();
     assert_eq!(xi.pos(ch::O1), Some(ch::L1));
@@ -456,14 +456,14 @@ fn a_body_fail_costs_as_a_failed_command() {
     let mut sim: Sim<'_, R, _> =
         Sim::new(ModelWorld::new(State::default()), script.clone()).unwrap();
     let mut m = Metrics::<R>::default();
-    run_with(&mut rae, &mut sim, &mut m, &mut FirstApplicable, 20);
+    sim.run_with(&mut rae, &mut m, &mut FirstApplicable, 20);
     assert_eq!(sim.outcomes(), (1, 0));
     assert_eq!(m.cost, FAILED_COMMAND_COST + 2);
 
     let mut rae = Rae::<R, 1, 4>::new(State::default());
     let mut sim: Sim<'_, R, _> = Sim::new(ModelWorld::new(State::default()), script).unwrap();
     let mut rec = rae_host::render::Recorder::new();
-    run_with(&mut rae, &mut sim, &mut rec, &mut FirstApplicable, 20);
+    sim.run_with(&mut rae, &mut rec, &mut FirstApplicable, 20);
     assert_eq!(rec.metrics.cost, FAILED_COMMAND_COST + 2);
     assert_eq!(
         rec.metrics.authors_efficiency(),

@@ -544,7 +544,7 @@ fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
     rx.extend(framed(&Message::Sync { step: 0, next: 0 }));
     rx.extend(framed(&Message::End));
     let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
-    let steps = rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ());
+    let steps = link.run_lockstep(&mut rae, &mut ());
     assert_eq!(steps, 1, "the step's Sync got through");
     assert_eq!(
         link.counters().dropped,

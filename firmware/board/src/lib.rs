@@ -16,8 +16,6 @@ pub mod stack;
 
 use core::mem::MaybeUninit;
 use embedded_io::{Read, ReadReady, Write};
-#[cfg(not(feature = "live"))]
-use rae_core::wire::free::free_run;
 use rae_core::wire::free::Clock;
 use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
@@ -179,9 +177,11 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
     let mut clock = Fed { clock, watchdog };
     #[cfg(feature = "live")]
     {
-        use rae_core::wire::live::{self, LiveTrace};
+        use rae_core::wire::live::LiveTrace;
         let mut events = LiveTrace::<D, LIVE_RING>::new(LIVE_BUDGET);
-        let steps = live::free_run(rae, &mut link, &mut events, trace, &mut clock);
+        let steps = link.run_ticks(&mut clock, |link| {
+            link.step_live(rae, &mut events, trace);
+        });
         // The last steps' events still in the ring go out before the run ends, a tick's
         // budget at a time: at most one flush per event the ring can hold.
         let mut now = rae_core::Platform::<D>::now(&link).unwrap_or(0);
@@ -197,7 +197,7 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
         steps
     }
     #[cfg(not(feature = "live"))]
-    free_run(rae, &mut link, trace, &mut clock)
+    link.run_free(rae, trace, &mut clock)
 }
 
 /// A board's whole firmware under QEMU: paints the stack, starts the board, acts in `D` until

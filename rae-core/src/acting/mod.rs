@@ -5,11 +5,13 @@
 //! - [`model`]: γ(s, a), a command's descriptive model applied to a state.
 //! - [`platform`]: the execution platform the engine acts through.
 //! - [`trace`]: every push, pop, command, status, retry and outcome, reported as it happens.
-//! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
+//! - `sim` (feature `harness`): a scripted, allocation-free simulated platform for domains'
+//!   simulators.
 
 pub mod domain;
 pub mod engine;
 pub mod model;
 pub mod platform;
+#[cfg(feature = "harness")]
 pub mod sim;
 pub mod trace;

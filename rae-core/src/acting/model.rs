@@ -1,6 +1,6 @@
 //! γ(s, a): a command's descriptive model applied to a state, written once for the planners
-//! ([`crate::plan`]) and the model world ([`crate::acting::sim::ModelWorld`]). It is part of the
-//! vocabulary, so the planners use it without the acting side knowing the planners.
+//! ([`crate::plan`]) and the model world (`acting::sim::ModelWorld`, feature `harness`). It is
+//! part of the vocabulary, so the planners use it without the acting side knowing the planners.
 //!
 //! The model's effects are all evaluated in the state before the command, so they are collected
 //! first and applied after: the state is changed in place and never copied.

@@ -1,7 +1,7 @@
 //! The execution platform: what the engine acts through.
 //!
-//! The in-process simulator ([`crate::acting::sim`]), a serial link and a CAN link are all
-//! implementations of [`Platform`]. The engine triggers commands with an id and learns, through
+//! The in-process simulator (`acting::sim`, feature `harness`), a serial link and a CAN link
+//! are all implementations of [`Platform`]. The engine triggers commands with an id and learns, through
 //! [`Platform::poll`], their status, the facts that keep ξ up to date, and the input stream of
 //! external tasks and events.
 

@@ -3,10 +3,10 @@
 //! [`Sim`] keeps the *true* world (a [`World`], written per domain) apart from the actor's ξ:
 //! the engine only learns what the world's sensors report, as facts. A [`Script`] says when each
 //! external task or event arrives, which command fails on which occurrence, and which exogenous
-//! facts happen when. Time is counted in ticks: [`run`] takes one engine step a tick.
+//! facts happen when. Time is counted in ticks: [`Sim::run`] takes one engine step a tick.
 
 use crate::acting::domain::Domain;
-use crate::acting::engine::{Choose, FirstApplicable, Rae};
+use crate::acting::engine::{Choose, Engine, FirstApplicable};
 use crate::acting::platform::{CommandId, ErrorKind, Input, Outcome, Platform, Reason, Status};
 use crate::acting::trace::Trace;
 use heapless::{Deque, Vec};
@@ -280,54 +280,37 @@ fn remove<T, const N: usize>(vec: &mut Vec<T, N, u8>, k: usize) -> Option<T> {
     vec.pop()
 }
 
-/// Runs `rae` against `sim` one step a tick until the agenda is empty and the script is played
-/// out, or `max_ticks` have passed. Returns the ticks used.
-pub fn run<
-    D: Domain,
-    W: World<D>,
-    T: Trace<D>,
-    const STACKS: usize,
-    const DEPTH: usize,
-    const TRIED: usize,
-    const COMMANDS: usize,
-    const INBOX: usize,
-    const RUNNING: usize,
->(
-    rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
-    sim: &mut Sim<'_, D, W, INBOX, RUNNING>,
-    trace: &mut T,
-    max_ticks: u32,
-) -> u32 {
-    run_with(rae, sim, trace, &mut FirstApplicable, max_ticks)
-}
+impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
+    Sim<'_, D, W, INBOX, RUNNING>
+{
+    /// Runs `engine` against this simulator one step a tick until the agenda is empty and the
+    /// script is played out, or `max_ticks` have passed. Returns the ticks used.
+    pub fn run(
+        &mut self,
+        engine: &mut impl Engine<D>,
+        trace: &mut impl Trace<D>,
+        max_ticks: u32,
+    ) -> u32 {
+        self.run_with(engine, trace, &mut FirstApplicable, max_ticks)
+    }
 
-/// [`run`], choosing method instances with `chooser`. The trace is told each tick.
-pub fn run_with<
-    D: Domain,
-    W: World<D>,
-    T: Trace<D>,
-    C: Choose<D>,
-    const STACKS: usize,
-    const DEPTH: usize,
-    const TRIED: usize,
-    const COMMANDS: usize,
-    const INBOX: usize,
-    const RUNNING: usize,
->(
-    rae: &mut Rae<D, STACKS, DEPTH, TRIED, COMMANDS>,
-    sim: &mut Sim<'_, D, W, INBOX, RUNNING>,
-    trace: &mut T,
-    chooser: &mut C,
-    max_ticks: u32,
-) -> u32 {
-    let start = sim.now();
-    loop {
-        trace.tick(sim.now());
-        rae.step_with(sim, trace, chooser);
-        if (rae.is_idle() && sim.is_finished()) || sim.now() - start >= max_ticks {
-            return sim.now() - start;
+    /// [`Sim::run`], choosing method instances with `chooser`. The trace is told each tick.
+    pub fn run_with(
+        &mut self,
+        engine: &mut impl Engine<D>,
+        trace: &mut impl Trace<D>,
+        chooser: &mut impl Choose<D>,
+        max_ticks: u32,
+    ) -> u32 {
+        let start = self.now();
+        loop {
+            trace.tick(self.now());
+            engine.step_with(self, trace, chooser);
+            if (engine.is_idle() && self.is_finished()) || self.now() - start >= max_ticks {
+                return self.now() - start;
+            }
+            self.tick();
         }
-        sim.tick();
     }
 }
 

@@ -24,8 +24,9 @@
 //!    every message it carries, with a MAC and a freshness counter, around any other.
 //! 7. The run loops: [`free`], the engine free-running on a board's clock; [`live`], the
 //!    engine's trace events sent over the link as they happen, unreliably and within a budget,
-//!    for a live view on the host (feature `live`); [`lockstep`], the deterministic harness that
-//!    steps the engine in time with a simulating peer.
+//!    for a live view on the host (feature `live`); `lockstep` (feature `harness`), the
+//!    deterministic harness that steps the engine in time with a simulating peer. Each is a
+//!    method of the [`link::Link`] (`run_free`, `step_live`, `run_lockstep`).
 
 #[cfg(feature = "secoc")]
 pub mod auth;
@@ -36,6 +37,7 @@ pub mod frame;
 pub mod free;
 pub mod link;
 pub mod live;
+#[cfg(feature = "harness")]
 pub mod lockstep;
 pub mod message;
 pub mod serial;

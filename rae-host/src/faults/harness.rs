@@ -358,7 +358,7 @@ impl<D: Domain, W: World<D> + Clone> Case<D, W> {
         let mut sim: Sim<'static, D, W> =
             Sim::new(world.clone(), copy(&script)).expect("scenario scripts hold few faults");
         let mut watch = Watch::default();
-        let ticks = rae_core::acting::sim::run(&mut rae, &mut sim, &mut watch, 200);
+        let ticks = sim.run(&mut rae, &mut watch, 200);
         Case {
             name,
             initial,

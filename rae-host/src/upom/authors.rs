@@ -6,7 +6,7 @@
 
 use super::{Metrics, Row, Timed};
 use domains::cr::{self, problems::Problem};
-use rae_core::acting::sim::{run_with, Script, Sim};
+use rae_core::acting::sim::{Script, Sim};
 use rae_core::plan::{Semantics, Upom, Utility};
 use rae_core::{Choose, Coroutine as _, InstanceId, Instances, Parents, Rae};
 use std::time::Duration;
@@ -61,7 +61,7 @@ pub fn run<C: Choose<cr::Domain>>(
     let mut rae = Rae::<cr::Domain, 2, 32>::new(xi);
     let mut sim: Sim<'_, cr::Domain, _> =
         Sim::new(problem.world(seed), Script::tasks(&tasks)).expect("no faults");
-    run_with(&mut rae, &mut sim, &mut metrics, chooser, TICKS);
+    sim.run_with(&mut rae, &mut metrics, chooser, TICKS);
     metrics
 }
 

@@ -19,7 +19,7 @@ use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::entry;
 use domains::fetch::{Domain as Fetch, State};
 use rae_core::wire::can::CanBus;
-use rae_core::wire::free::{free_run, Clock};
+use rae_core::wire::free::Clock;
 use rae_core::wire::link::Link;
 use rae_core::Rae;
 
@@ -92,7 +92,7 @@ fn main() -> ! {
     let bus = CanBus::new(can, ENGINE_NODE).only_from(&[HOST_NODE]);
     let mut rae: Rae<Fetch, 4, 16> = Rae::with_default_timeout(State::default(), COMMAND_TIMEOUT);
     let mut link: Link<Fetch, _, 32> = Link::new(bus).with_retransmit(2).with_silence(100);
-    free_run(&mut rae, &mut link, &mut (), &mut SysTick(syst));
+    link.run_free(&mut rae, &mut (), &mut SysTick(syst));
     // The host ended the run; a reset starts the next one.
     loop {
         cortex_m::asm::wfi();

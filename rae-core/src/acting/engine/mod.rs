@@ -25,7 +25,8 @@
 //! - `retry`: `Retry(stack)` and every path by which a step or a method fails;
 //! - `control`: what the platform asks from outside (cancel, suspend, resume, deadlines) and
 //!   the cancelling of commands;
-//! - `choose`: "arbitrarily choose m ∈ Candidates".
+//! - `choose`: "arbitrarily choose m ∈ Candidates";
+//! - `drive`: the [`Engine`] trait, `Rae` of any capacities as the run loops see it.
 //!
 //! What `Progress` needs from outside the engine (the platform, the trace and the chooser)
 //! travels as one `Context` value.
@@ -33,11 +34,13 @@
 pub mod bounds;
 mod choose;
 mod control;
+mod drive;
 mod progress;
 mod retry;
 mod step;
 
 pub use choose::{Choose, FirstApplicable, Frames, Parents};
+pub use drive::Engine;
 
 /// The most entries `Retry` pops in one `Progress` of a stack. A failure that unwinds deeper
 /// goes on at the stack's next `Progress`, in the state then current (as the slides' `Retry`

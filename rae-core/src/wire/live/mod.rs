@@ -30,7 +30,7 @@
 //! - `encoding`: their bytes, the [`Codec`](crate::wire::Codec) of a [`Live`] event.
 //! - `trace` (feature `live`): the ring, the budget and the [`Trace`](crate::Trace) that fills
 //!   them ([`LiveTrace`], [`Budget`], [`Flushed`]).
-//! - `run` (feature `live`): the engine's step and free run with a live trace.
+//! - `run` (feature `live`): the engine's step with a live trace (`Link::step_live`).
 
 // The trace's items are built with `live` only: without it, the links above name nothing.
 #![cfg_attr(not(feature = "live"), allow(rustdoc::broken_intra_doc_links))]
@@ -43,7 +43,5 @@ mod run;
 mod trace;
 
 pub use event::{live_event, Live, LiveEvent, LiveEventOf, Why, KIND_BITS, MAX_AFTER, UNNAMED};
-#[cfg(feature = "live")]
-pub use run::{free_run, step};
 #[cfg(feature = "live")]
 pub use trace::{Budget, Flushed, LiveTrace};
