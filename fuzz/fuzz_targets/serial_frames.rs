@@ -6,14 +6,15 @@ mod common;
 
 use domains::fetch::Domain as Fetch;
 use libfuzzer_sys::fuzz_target;
-use rae_core::wire::link::{self, Link};
+use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
+use rae_core::wire::transport;
 use rae_core::wire::Message;
 use rae_core::Platform;
 
 fuzz_target!(|data: &[u8]| {
     let mut serial: Serial<common::Bytes<'_>, 32> = Serial::new(common::Bytes(data));
-    while let Some(got) = link::receive::<Fetch, _>(&mut serial) {
+    while let Some(got) = transport::receive::<Fetch, _>(&mut serial) {
         if let Ok(m) = got {
             let mut buf = [0u8; 32];
             let n = m
