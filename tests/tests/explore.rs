@@ -104,3 +104,43 @@ fn a_task_sent_by_a_restarted_platform_before_it_knows_the_engine_runs_once_over
     );
     assert_eq!(broken(&run), None, "{run:?}");
 }
+
+#[test]
+#[ignore = "known defect, not fixed yet: the session is not reopened (see the comment)"]
+fn a_same_number_restart_then_an_old_hello_then_a_lost_hello_still_reopens_the_session() {
+    // What `explore --k 3` found on known-position (sensor-failure and goal-told have the
+    // like): the engine (1) restarts under its old number at tick 3; the platform's (2) first
+    // hello of the old session, hello(2, none), reaches the new engine, which takes 2 as its
+    // peer and answers hello(1, 2); its own hello(1, none), which would have told the platform
+    // of the restart (`Greeting::lost`), is lost. A sequenced frame of the old session (its tag
+    // is the same: the same two numbers) then confirms the new engine, which so stops saying
+    // hello, and acknowledges `next 0` for ever while the platform's window starts further on:
+    // the window never moves, and the platform loses the engine at the liveness bound (the host
+    // gives the run up). Confirming only on the frame expected next, and naming the peer in a
+    // hello only once confirmed, are the likely mends; both change the handshake of both ends.
+    let s = domains::fetch::sim::SCENARIOS
+        .iter()
+        .find(|s| s.name == "known-position")
+        .unwrap();
+    let case =
+        rae_host::faults::harness::Case::new(s.name, s.initial_state(), s.world(), s.script());
+    let schedule = [
+        (30, Placed::RestartSame),
+        (
+            31,
+            Placed::Stale {
+                to: Side::Engine,
+                first: true,
+            },
+        ),
+        (32, Placed::Lose),
+    ];
+    let (run, points) = play::<_, _, rae_host::faults::harness::SerialWire>(&case, &schedule);
+    assert!(
+        matches!(points[30], (3, Point::Tick { .. })),
+        "{:?}",
+        points[30]
+    );
+    assert_eq!(points[32], (4, Point::Send(Side::Engine)), "{points:?}");
+    assert_eq!(broken(&run), None, "{run:?}");
+}
