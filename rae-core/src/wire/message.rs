@@ -369,6 +369,8 @@ messages! {
     /// Either way: the run is over. The engine answers with its own and stops; the platform's
     /// end says it again until the answer comes (or the engine is gone).
     // Kind 0: a CAN identifier's four kind bits hold no other free one (15 is `auth`'s split).
+    // Not bound to the session, as the `Sync` that ended a run before was not: over CAN, a
+    // stranger's empty frame of kind 0 would end the run.
     END = 0 => End,
 }
 
