@@ -241,7 +241,9 @@ impl Unit for CanFrame {
         // message of ours (kind 0 is the end of a run, which has none; every other kind is a
         // message's).
         let id = StandardId::new(rng.below(0x80) as u16).unwrap_or(StandardId::ZERO);
-        let data: Vec<u8> = (0..1 + rng.below(8)).map(|_| rng.below(256) as u8).collect();
+        let data: Vec<u8> = (0..1 + rng.below(8))
+            .map(|_| rng.below(256) as u8)
+            .collect();
         CanFrame::new(id, &data).expect("at most 8 bytes")
     }
 
