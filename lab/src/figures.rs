@@ -2,7 +2,7 @@
 //! kind of message takes on the wire, as the README quotes them.
 
 use domains::fetch::{Command, Domain, Fact, Task, C2, LOC3, LOC4, R1};
-use rae_core::wire::link::Transport;
+use rae_core::wire::transport::Transport;
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Reason, Status, Trace};
 use std::fmt::Write as _;
@@ -153,7 +153,7 @@ struct Sizes {
 }
 
 impl Transport for Sizes {
-    const MAX_MESSAGE: usize = rae_core::wire::link::MAX_MESSAGE;
+    const MAX_MESSAGE: usize = rae_core::wire::transport::MAX_MESSAGE;
 
     fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
         let mut frame = [0u8; 64];

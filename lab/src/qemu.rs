@@ -3,8 +3,8 @@
 
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
-use rae_core::wire::link::{Dropped, Transport};
 use rae_core::wire::serial::Serial;
+use rae_core::wire::transport::{Dropped, Transport};
 use rae_core::wire::Message;
 use rae_core::{ErrorKind, Outcome, Reason};
 use rae_host::faults::stream::FaultyStream;

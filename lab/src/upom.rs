@@ -3,7 +3,7 @@
 //! lookahead and UPOM ([`rae_host::upom`]'s metrics and choosers); with `--authors`, the UPOM
 //! authors' own problems ([`authors`]).
 
-use rae_core::acting::sim::{run_with, Script, Sim};
+use rae_core::acting::sim::{Script, Sim};
 use rae_core::plan::no_sensing;
 use rae_core::Rae;
 use rae_host::upom::{chooser, row, Expected, Metrics, Row, Timed, CHOOSERS};
@@ -70,7 +70,7 @@ pub fn slippery_expected(k: usize, problems: u32, seed: u64) -> Expected {
                 inner: chooser::<S>(k, seed ^ p, no_sensing::<S>),
                 times: Vec::new(),
             };
-            run_with(&mut rae, &mut sim, &mut m, &mut c, 400);
+            sim.run_with(&mut rae, &mut m, &mut c, 400);
             let asked = sim.world().asked();
             // A draw past those given: branch on it (both outcomes), else this is a leaf.
             if let Some(&q) = asked.get(slips.len()) {

@@ -14,7 +14,6 @@ use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::World;
 use rae_core::acting::sim::{Script, Sim};
 use rae_core::wire::endpoint::{Endpoint, Event};
-use rae_core::wire::lockstep::END;
 use rae_core::wire::{Dropped, Message, Transport, WireDomain};
 use rae_core::{CommandId, Domain, ErrorKind, Input, Platform, Reason, Status};
 use std::io::{self, Read, Write};
@@ -176,6 +175,7 @@ const TICK: Duration = Duration::from_millis(50);
 enum Again {
     Hello,
     Sync(u32),
+    End,
 }
 
 /// How long the host waits for the engine's answer to the end of a run; it also stops
@@ -244,6 +244,7 @@ impl Wait {
                 sent(match self.again {
                     Again::Hello => end.hello(),
                     Again::Sync(step) => end.sync(step),
+                    Again::End => end.end(),
                 })?;
                 self.said = now;
             }
@@ -257,10 +258,10 @@ impl Wait {
 fn say_end<D: WireDomain, T: Transport, P: Platform<D>>(
     end: &mut Endpoint<D, T, P>,
 ) -> io::Result<()> {
-    sent(end.sync(END))?;
-    let mut wait = Wait::new(END_WAIT, Again::Sync(END)).or_gone(GONE);
+    sent(end.end())?;
+    let mut wait = Wait::new(END_WAIT, Again::End).or_gone(GONE);
     while let Ok(event) = wait.next(end) {
-        if matches!(event, Event::Sync { step: END }) {
+        if matches!(event, Event::End) {
             break;
         }
     }
@@ -642,7 +643,7 @@ where
                 .with_retransmit(2)
                 .with_silence(200);
         let mut clock = Wall(Instant::now());
-        rae_core::wire::free::free_run(&mut rae, &mut link, &mut (), &mut clock)
+        link.run_free(&mut rae, &mut (), &mut clock)
     });
     let report = serve_free(host, scenario, 500).expect("the host plays the scenario to its end");
     thread.join().expect("the engine thread ends");
@@ -687,7 +688,7 @@ where
             rae_core::Rae::with_default_timeout(Default::default(), COMMAND_TIMEOUT);
         let mut link: rae_core::wire::link::Link<Fetch, E, 32> =
             rae_core::wire::link::Link::new(engine);
-        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+        link.run_lockstep(&mut rae, &mut ())
     });
     let report = serve(host, scenario, 200).expect("the host plays the scenario to its end");
     let steps = thread.join().expect("the engine thread ends");
@@ -732,7 +733,7 @@ mod tests {
         const MAX_MESSAGE: usize = 32;
 
         fn send(&mut self, bytes: &[u8]) -> Result<(), rae_core::ErrorKind> {
-            if let Ok(Message::<Fetch>::Sync { step: END, .. }) = Message::decode(bytes) {
+            if let Ok(Message::<Fetch>::End) = Message::decode(bytes) {
                 self.ends.set(self.ends.get() + 1);
             }
             Ok(())
@@ -741,7 +742,7 @@ mod tests {
         fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
             let m: Message<Fetch> = if self.ends.get() >= 2 && !self.answered {
                 self.answered = true;
-                Message::Sync { step: END, next: 0 }
+                Message::End
             } else if self.beat.elapsed() >= FREE_TICK {
                 self.beat = Instant::now();
                 Message::Heartbeat { seq: 0 }

@@ -21,7 +21,7 @@
 //!   (`effTotal`) and divided by the tasks. Their methods may carry a cost of their own
 //!   (`m.cost`); none of their benchmark methods does, and ours have none.
 
-use rae_core::acting::sim::{run_with, Script, Sim};
+use rae_core::acting::sim::{Script, Sim};
 use rae_core::plan::{Lookahead, Rng, Upom, Utility};
 use rae_core::{
     Choose, CommandId, Domain, Event, Failure, InstanceId, Outcome, Parents, Rae, StackId, Status,
@@ -211,7 +211,7 @@ pub fn act_one<D: Domain, W: rae_core::acting::sim::World<D>, C: Choose<D>>(
     let mut metrics = Metrics::starting_in(xi.clone());
     let mut rae = Rae::<D, 2, 16>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, Script::tasks(tasks)).expect("no faults");
-    run_with(&mut rae, &mut sim, &mut metrics, chooser, 400);
+    sim.run_with(&mut rae, &mut metrics, chooser, 400);
     metrics
 }
 

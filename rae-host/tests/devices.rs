@@ -6,9 +6,10 @@
 use domains::fetch::Domain as Fetch;
 use domains::fetch::*;
 use rae_core::wire::can::CanBus;
-use rae_core::wire::link::{self, Link, Transport};
+use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::slcan::Slcan;
+use rae_core::wire::transport::{self, Transport};
 use rae_core::wire::Message;
 use rae_core::{CommandId, Outcome, Reason, Status};
 use rae_host::connect::port::{Port, ENGINE_NODE, HOST_NODE, READ_WAIT};
@@ -67,7 +68,7 @@ fn engine<T: Transport + Send + 'static>(wire: T) -> std::thread::JoinHandle<u32
         let mut rae: rae_core::Rae<Fetch, 4, 16> =
             rae_core::Rae::with_default_timeout(Default::default(), 50);
         let mut link: Link<Fetch, T, 32> = Link::new(wire);
-        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+        link.run_lockstep(&mut rae, &mut ())
     })
 }
 
@@ -124,7 +125,7 @@ fn send_three<T: Transport>(wire: &mut T, mut damage: impl FnMut()) {
         },
     ];
     for (k, m) in messages.iter().enumerate() {
-        link::send(wire, m).expect("sent");
+        transport::send(wire, m).expect("sent");
         if k == 0 {
             damage();
         }

@@ -32,7 +32,7 @@ fn the_binary_plays_the_slides_scenario_for_an_engine_over_tcp() {
         let mut rae: rae_core::Rae<Fetch, 4, 16> =
             rae_core::Rae::with_default_timeout(Default::default(), 50);
         let mut link: Link<Fetch, _, 32> = Link::new(serial(stream));
-        rae_core::wire::lockstep::lockstep(&mut rae, &mut link, &mut ())
+        link.run_lockstep(&mut rae, &mut ())
     });
     let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))
         .args(["platform", "--tcp", &addr, "sensor-failure"])
@@ -73,7 +73,7 @@ fn the_monitor_prints_what_the_engine_sends_and_counts_damaged_frames() {
             },
         ];
         for (k, m) in messages.iter().enumerate() {
-            rae_core::wire::link::send(&mut wire, m).expect("sent");
+            rae_core::wire::transport::send(&mut wire, m).expect("sent");
             if k == 0 {
                 // A frame whose check fails.
                 use std::io::Write;
@@ -116,7 +116,7 @@ fn the_monitor_says_a_hello_is_another_domains_and_names_it() {
             session: 1,
             peer: 0,
         };
-        rae_core::wire::link::send(&mut wire, &hello).expect("sent");
+        rae_core::wire::transport::send(&mut wire, &hello).expect("sent");
     });
     let o = Process::new(env!("CARGO_BIN_EXE_rae-host"))
         .args(["monitor", "--tcp", &addr, "--seconds", "20"])

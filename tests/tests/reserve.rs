@@ -162,7 +162,7 @@ fn act_in<D: Domain, W: World<D>, C: rae_core::Choose<D>>(
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).unwrap();
     let mut rae: Rae<D, 6, 4> = Rae::new(D::State::default());
     let mut rec = Recorder::new();
-    rae_core::acting::sim::run_with(&mut rae, &mut sim, &mut rec, chooser, 100);
+    sim.run_with(&mut rae, &mut rec, chooser, 100);
     let log = rec.stamped().iter().map(|(_, l)| l.clone()).collect();
     (log, rae)
 }
@@ -407,7 +407,7 @@ fn a_cancelled_task_releases_its_robot() {
     let mut sim: Sim<'_, Domain, Slow> = Sim::new(Slow, script).unwrap();
     let mut rae: Rae<Domain, 6, 4> = Rae::new(State::default());
     let mut rec = Recorder::new();
-    rae_core::acting::sim::run(&mut rae, &mut sim, &mut rec, 30);
+    sim.run(&mut rae, &mut rec, 30);
     let log: Vec<String> = rec.stamped().iter().map(|(_, l)| l.clone()).collect();
     assert!(has(&log, "s0 release r1 of m_deliver(r1, p1)"), "{log:#?}");
     // The robot of the cancelled task is free for the next.

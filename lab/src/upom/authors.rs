@@ -5,7 +5,7 @@
 //! ([`Metrics`]) over a number of seeds per problem.
 
 use domains::cr::{self, problems::Problem};
-use rae_core::acting::sim::{run_with, Script, Sim};
+use rae_core::acting::sim::{Script, Sim};
 use rae_core::plan::{Semantics, Upom, Utility};
 use rae_core::{Choose, Coroutine as _, InstanceId, Instances, Parents, Rae};
 use rae_host::upom::{Metrics, Row, Timed};
@@ -62,7 +62,7 @@ pub fn run<C: Choose<cr::Domain>>(
     let mut rae = Rae::<cr::Domain, 2, 32>::new(xi);
     let mut sim: Sim<'_, cr::Domain, _> =
         Sim::new(problem.world(seed), Script::tasks(&tasks)).expect("no faults");
-    run_with(&mut rae, &mut sim, &mut metrics, chooser, TICKS);
+    sim.run_with(&mut rae, &mut metrics, chooser, TICKS);
     metrics
 }
 

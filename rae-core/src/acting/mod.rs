@@ -7,7 +7,8 @@
 //! - [`platform`]: the execution platform the engine acts through.
 //! - [`trace`]: every push, pop, command, status, retry and outcome, reported as it happens.
 //! - [`reserve`]: objects a method instance claims while it runs (`reserves:`).
-//! - [`sim`]: a scripted, allocation-free simulated platform for domains' simulators.
+//! - `sim` (feature `harness`): a scripted, allocation-free simulated platform for domains'
+//!   simulators.
 
 pub mod bits;
 pub mod domain;
@@ -15,5 +16,6 @@ pub mod engine;
 pub mod model;
 pub mod platform;
 pub mod reserve;
+#[cfg(feature = "harness")]
 pub mod sim;
 pub mod trace;
