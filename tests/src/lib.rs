@@ -1,5 +1,7 @@
 //! Integration tests live in `tests/`; this library holds what several of them share.
 
+pub mod warehouse;
+
 use rae_core::wire::can::CanFrame;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};

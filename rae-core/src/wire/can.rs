@@ -1,17 +1,52 @@
-//! The CAN transport: one message per classic CAN data frame.
+//! The CAN transport: a message in one classic CAN data frame when it fits, else in a few.
 //!
-//! Identifier scheme (11-bit standard identifiers): the message kind in the top 4 bits, the
-//! sender's node number in the low 7, so lower kinds (hello, trigger, status) win arbitration.
-//! The payload is the message without its kind byte, at most 8 bytes: a domain whose largest
-//! message does not fit cannot be used with [`CanBus`] (a compile error where its link is built),
-//! and a message kind that does not fit the identifier's kind field is a compile error here.
-//! Multi-frame transfers are not implemented.
+//! # One frame
+//! A message of at most 9 bytes (its kind and 8 more) goes in one frame with an 11-bit standard
+//! identifier: the message kind in the top 4 bits, the sender's node number in the low 7, so
+//! lower kinds (hello, trigger, status) win arbitration. The data is the message without its
+//! kind byte. Every message of the shipped domains fits so, and goes as it always has.
+//!
+//! # Segments
+//! A longer message (a task or command of three objects and more: issue 20's warehouse) goes as
+//! [`Segment`]s: 2 to [`MAX_SEGMENTS`] frames with 29-bit extended identifiers, each of 8 data
+//! bytes but the last. Their top 11 bits are the standard identifier the message would have
+//! had (kind, then node), so a segmented message keeps its kind's place in arbitration (a
+//! standard frame wins a tie with an extended one); below them a 12-bit message counter of the
+//! sender's, the segment's index and the index of the last segment. The counter tells one
+//! message's segments from another's of the same kind: without it, the head of a message whose
+//! tail was lost could be completed by the tail of the next. It starts each session at the
+//! session key's low bits ([`Transport::bind`]), so a restarted sender does not number its
+//! messages as it did before its restart.
+//!
+//! Why this and not ISO-TP (ISO 15765-2) or J1939's transport: both add flow control (the
+//! receiver grants blocks of frames) and a connection per pair of nodes, for transfers of up to
+//! 4 KiB; the messages here are at most [`MAX_MESSAGE`] bytes, and the link above already numbers,
+//! acknowledges and resends every message that matters ([`crate::wire::session`]). So the
+//! receiver keeps no more than one message in assembly, in one buffer of [`MAX_MESSAGE`] bytes
+//! ([`Transport::MAX_MESSAGE`] of [`CanBus`]), and drops it, counted as [`Dropped::Corrupt`],
+//! when a segment shows it cannot be completed: a segment missing (one of the same message
+//! comes past the one expected), or the first segment of another message coming first (the
+//! newer is assembled). A segment of another message that is not its first is dropped and
+//! counted, and leaves the message in assembly as it was, so a second sender's traffic
+//! interleaved on the bus costs at most one of the two messages (and only on a bus of more than
+//! two nodes, where the link's peer should be named with [`CanBus::only_from`]). A segment
+//! received again (a frame the bus delivered twice) is ignored; one that claims more segments
+//! than the buffer holds is [`Dropped::Oversize`]. After a message is dropped or taken, the rest
+//! of its segments are ignored, so one loss is counted once. Every frame costs a fixed amount of
+//! work (at most 8 bytes copied or compared), and one [`Transport::receive`] reads at most
+//! [`FRAMES_PER_RECEIVE`] frames.
+//!
+//! Segments rely on the bus delivering one sender's frames in the order they were sent: one
+//! transmit at a time, as [`CanBus`] does, or mailboxes sent in the order they were filled (the
+//! STM32's bxCAN with `TXFP`). A message kind that does not fit the identifier's kind field is a
+//! compile error here; a domain whose largest message is longer than a link's buffer one where
+//! its link is built ([`crate::wire::link::check_fits`]).
 
 use crate::acting::platform::ErrorKind;
 use crate::wire::codec::TAG_SIZE;
-use crate::wire::link::{Dropped, Transport};
+use crate::wire::link::{Dropped, Transport, MAX_MESSAGE};
 use crate::wire::message::kind;
-use embedded_can::{Frame, Id, StandardId};
+use embedded_can::{ExtendedId, Frame, Id, StandardId};
 
 /// The data bytes of a classic CAN frame.
 pub const DATA_SIZE: usize = 8;
@@ -88,7 +123,7 @@ impl Frame for CanFrame {
     }
 }
 
-/// The identifier of a message of `kind` sent by `node` (0..=[`MAX_NODE`]).
+/// The identifier of a message of `kind` sent by `node` (0..=[`MAX_NODE`]) in one frame.
 pub fn identifier(kind: u8, node: u8) -> Option<StandardId> {
     if kind > MAX_KIND || node > MAX_NODE {
         return None;
@@ -96,19 +131,109 @@ pub fn identifier(kind: u8, node: u8) -> Option<StandardId> {
     StandardId::new(((kind as u16) << NODE_BITS) | node as u16)
 }
 
-/// The kind and sender of an identifier of the scheme.
+/// The kind and sender of an identifier of the scheme: a standard one's, or the top 11 bits of
+/// a segment's.
 pub fn split(id: Id) -> Option<(u8, u8)> {
-    match id {
-        Id::Standard(s) => Some((
-            (s.as_raw() >> NODE_BITS) as u8,
-            (s.as_raw() & MAX_NODE as u16) as u8,
-        )),
-        Id::Extended(_) => None,
+    let base = match id {
+        Id::Standard(s) => s.as_raw(),
+        Id::Extended(e) => (e.as_raw() >> SEGMENT_BITS) as u16,
+    };
+    Some(((base >> NODE_BITS) as u8, (base & MAX_NODE as u16) as u8))
+}
+
+/// The bits of a segment's identifier below the standard identifier it extends.
+const SEGMENT_BITS: u32 = 29 - 11;
+/// The bits of a segment's message counter.
+pub const COUNTER_BITS: u32 = 12;
+/// The bits of a segment's index, and of the index of its message's last segment.
+const INDEX_BITS: u32 = 3;
+/// The largest message counter.
+pub const MAX_COUNTER: u16 = (1 << COUNTER_BITS) - 1;
+/// The most segments of one message.
+pub const MAX_SEGMENTS: usize = 1 << INDEX_BITS;
+const INDEX_MASK: u32 = (1 << INDEX_BITS) - 1;
+
+// The fields fill the 18 bits below the standard identifier exactly.
+const _: () = assert!(COUNTER_BITS + 2 * INDEX_BITS == SEGMENT_BITS);
+// The buffer a message is assembled in must be reachable with the segments an identifier names.
+const _: () = assert!(MAX_MESSAGE - TAG_SIZE <= MAX_SEGMENTS * DATA_SIZE);
+
+/// One frame of a segmented message, as its extended identifier says.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Segment {
+    /// The message's kind.
+    pub kind: u8,
+    /// The sender's node number.
+    pub node: u8,
+    /// The sender's count of its segmented messages, modulo `MAX_COUNTER + 1`.
+    pub counter: u16,
+    /// This frame's place in the message, from 0.
+    pub index: u8,
+    /// The index of the message's last frame.
+    pub last: u8,
+}
+
+impl Segment {
+    /// Its identifier; `None` if a field is past its bits.
+    pub fn id(self) -> Option<ExtendedId> {
+        let base = identifier(self.kind, self.node)?.as_raw() as u32;
+        if self.counter > MAX_COUNTER
+            || self.index as u32 > INDEX_MASK
+            || self.last as u32 > INDEX_MASK
+        {
+            return None;
+        }
+        ExtendedId::new(
+            base << SEGMENT_BITS
+                | (self.counter as u32) << (2 * INDEX_BITS)
+                | (self.index as u32) << INDEX_BITS
+                | self.last as u32,
+        )
+    }
+
+    /// The segment an extended identifier names.
+    pub fn of(id: ExtendedId) -> Self {
+        let raw = id.as_raw();
+        let base = (raw >> SEGMENT_BITS) as u16;
+        Segment {
+            kind: (base >> NODE_BITS) as u8,
+            node: (base & MAX_NODE as u16) as u8,
+            counter: ((raw >> (2 * INDEX_BITS)) as u16) & MAX_COUNTER,
+            index: ((raw >> INDEX_BITS) & INDEX_MASK) as u8,
+            last: (raw & INDEX_MASK) as u8,
+        }
     }
 }
 
-/// The bytes of a whole message: its kind, then a frame's data.
-const MESSAGE_SIZE: usize = TAG_SIZE + DATA_SIZE;
+/// The bytes of a message in one frame: its kind, then a frame's data.
+const FRAME_MESSAGE: usize = TAG_SIZE + DATA_SIZE;
+
+/// The most frames one [`Transport::receive`] reads: the segments of two of the longest
+/// messages, so a whole message behind a dropped one is taken in the same call, and a flood of
+/// frames (echoes, segments ignored) cannot keep the caller in it.
+pub const FRAMES_PER_RECEIVE: usize = 2 * MAX_SEGMENTS;
+
+/// Where the assembly of a segmented message stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Assembly {
+    /// No message yet.
+    Idle,
+    /// The message whose identifier, its index cleared, is `key` has its segments before
+    /// `next` in the buffer.
+    Filling { key: u32, next: u8 },
+    /// The message `key` was taken or dropped: its further segments are ignored.
+    Past(u32),
+}
+
+/// What one segment made of the message in assembly.
+enum Step {
+    /// Nothing to report: more segments to come, or a segment ignored.
+    More,
+    /// The message is whole, this long, its kind byte included.
+    Whole(usize),
+    /// Something was dropped.
+    Dropped(Dropped),
+}
 
 /// Messages over the CAN controller `can`, sent as node `node`; frames from `node` itself (an
 /// echo) are skipped, and frames from a node not configured as a peer are dropped.
@@ -119,8 +244,13 @@ pub struct CanBus<C> {
     peers: u128,
     /// Frames dropped for coming from a node that is not a peer.
     strangers: u32,
-    /// The last message received, its kind byte restored from the identifier.
-    rx: [u8; MESSAGE_SIZE],
+    /// The counter of the next segmented message sent.
+    counter: u16,
+    assembly: Assembly,
+    /// The last message received in one frame, its kind byte restored from the identifier.
+    single: [u8; FRAME_MESSAGE],
+    /// The segmented message in assembly, its kind byte first.
+    rx: [u8; MAX_MESSAGE],
 }
 
 impl<C> CanBus<C> {
@@ -132,7 +262,10 @@ impl<C> CanBus<C> {
             node,
             peers: u128::MAX,
             strangers: 0,
-            rx: [0; MESSAGE_SIZE],
+            counter: 0,
+            assembly: Assembly::Idle,
+            single: [0; FRAME_MESSAGE],
+            rx: [0; MAX_MESSAGE],
         }
     }
 
@@ -159,17 +292,92 @@ impl<C> CanBus<C> {
     pub fn controller(&mut self) -> &mut C {
         &mut self.can
     }
+
+    /// Takes one segment with identifier `id` and `data` into the message in assembly.
+    fn segment(&mut self, id: ExtendedId, data: &[u8]) -> Step {
+        let seg = Segment::of(id);
+        let key = id.as_raw() & !(INDEX_MASK << INDEX_BITS);
+        let at = TAG_SIZE + seg.index as usize * DATA_SIZE;
+        let end = at + data.len();
+        // A message of one segment would have gone in a standard frame; one whose segments
+        // would not fit the buffer is refused before it displaces anything.
+        let full = seg.index == seg.last || data.len() == DATA_SIZE;
+        if seg.last == 0 || seg.index > seg.last || !full {
+            return Step::Dropped(Dropped::Corrupt);
+        }
+        if TAG_SIZE + seg.last as usize * DATA_SIZE >= MAX_MESSAGE || end > MAX_MESSAGE {
+            match self.assembly {
+                // The rest of a message already refused.
+                Assembly::Past(k) if k == key && seg.index > 0 => return Step::More,
+                Assembly::Filling { key: k, .. } if k != key => {}
+                _ => self.assembly = Assembly::Past(key),
+            }
+            return Step::Dropped(Dropped::Oversize);
+        }
+        let mut displaced = false;
+        match self.assembly {
+            Assembly::Filling { key: k, next } if k == key && seg.index < next => {
+                // A segment received again (the bus delivered a frame twice) is ignored.
+                if self.rx.get(at..end) == Some(data) {
+                    return Step::More;
+                }
+                // Otherwise it is another message under the same counter: a first segment
+                // starts it, any other leaves neither complete.
+                if seg.index != 0 {
+                    self.assembly = Assembly::Past(key);
+                    return Step::Dropped(Dropped::Corrupt);
+                }
+                displaced = true;
+            }
+            // A segment missing.
+            Assembly::Filling { key: k, next } if k == key && seg.index > next => {
+                self.assembly = Assembly::Past(key);
+                return Step::Dropped(Dropped::Corrupt);
+            }
+            // The segment expected.
+            Assembly::Filling { key: k, .. } if k == key => {}
+            // A first segment starts its message: the one in assembly, if any, cannot be
+            // completed now.
+            _ if seg.index == 0 => displaced = matches!(self.assembly, Assembly::Filling { .. }),
+            // The rest of a message taken or dropped.
+            Assembly::Past(k) if k == key => return Step::More,
+            // Not its first segment, of a message not in assembly: its head lost, or another
+            // sender's message. The message in assembly, if any, goes on.
+            Assembly::Filling { .. } => return Step::Dropped(Dropped::Corrupt),
+            Assembly::Idle | Assembly::Past(_) => {
+                self.assembly = Assembly::Past(key);
+                return Step::Dropped(Dropped::Corrupt);
+            }
+        }
+        if seg.index == 0 {
+            self.rx[0] = seg.kind;
+        }
+        let Some(slot) = self.rx.get_mut(at..end) else {
+            return Step::Dropped(Dropped::Oversize);
+        };
+        slot.copy_from_slice(data);
+        if seg.index == seg.last {
+            self.assembly = Assembly::Past(key);
+            return Step::Whole(end);
+        }
+        self.assembly = Assembly::Filling {
+            key,
+            next: seg.index + 1,
+        };
+        if displaced {
+            Step::Dropped(Dropped::Corrupt)
+        } else {
+            Step::More
+        }
+    }
 }
 
 /// How many times a send retries a controller whose mailboxes are full.
 const SEND_TRIES: u32 = 10_000;
 
-impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
-    const MAX_MESSAGE: usize = MESSAGE_SIZE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        let (&kind, data) = message.split_first().ok_or(ErrorKind::Other)?;
-        let id = identifier(kind, self.node).ok_or(ErrorKind::Other)?;
+impl<C: embedded_can::nb::Can> CanBus<C> {
+    /// Transmits one frame, retrying while the mailboxes are full.
+    fn transmit(&mut self, id: Id, data: &[u8]) -> Result<(), ErrorKind> {
         let frame = C::Frame::new(id, data).ok_or(ErrorKind::Other)?;
         for _ in 0..SEND_TRIES {
             match self.can.transmit(&frame) {
@@ -180,9 +388,45 @@ impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
         }
         Err(ErrorKind::Busy)
     }
+}
+
+impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
+    /// The buffer a segmented message is assembled in.
+    const MAX_MESSAGE: usize = MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        let (&kind, data) = message.split_first().ok_or(ErrorKind::Other)?;
+        if data.len() <= DATA_SIZE {
+            let id = identifier(kind, self.node).ok_or(ErrorKind::Other)?;
+            return self.transmit(Id::Standard(id), data);
+        }
+        if message.len() > MAX_MESSAGE {
+            return Err(ErrorKind::Other);
+        }
+        let counter = self.counter;
+        self.counter = (counter + 1) & MAX_COUNTER;
+        let last = ((data.len() - 1) / DATA_SIZE) as u8;
+        for (index, chunk) in data.chunks(DATA_SIZE).enumerate() {
+            let segment = Segment {
+                kind,
+                node: self.node,
+                counter,
+                index: index as u8,
+                last,
+            };
+            let id = segment.id().ok_or(ErrorKind::Other)?;
+            self.transmit(Id::Extended(id), chunk)?;
+        }
+        Ok(())
+    }
+
+    /// The counter of segmented messages starts the session at the key's low bits.
+    fn bind(&mut self, key: u16) {
+        self.counter = key & MAX_COUNTER;
+    }
 
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
-        loop {
+        for _ in 0..FRAMES_PER_RECEIVE {
             let frame = match self.can.receive() {
                 Err(nb::Error::WouldBlock) => return None,
                 Err(nb::Error::Other(_)) => return Some(Err(Dropped::Corrupt)),
@@ -200,13 +444,23 @@ impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
                 return Some(Err(Dropped::Unknown));
             }
             let data = frame.data();
-            let len = TAG_SIZE + data.len();
-            let Some(body) = self.rx.get_mut(TAG_SIZE..len) else {
-                return Some(Err(Dropped::Oversize));
-            };
-            body.copy_from_slice(data);
-            self.rx[0] = kind;
-            return Some(Ok(&self.rx[..len]));
+            match frame.id() {
+                Id::Standard(_) => {
+                    let len = TAG_SIZE + data.len();
+                    let Some(body) = self.single.get_mut(TAG_SIZE..len) else {
+                        return Some(Err(Dropped::Oversize));
+                    };
+                    body.copy_from_slice(data);
+                    self.single[0] = kind;
+                    return Some(Ok(&self.single[..len]));
+                }
+                Id::Extended(id) => match self.segment(id, data) {
+                    Step::More => {}
+                    Step::Whole(len) => return Some(Ok(self.rx.get(..len)?)),
+                    Step::Dropped(d) => return Some(Err(d)),
+                },
+            }
         }
+        None
     }
 }

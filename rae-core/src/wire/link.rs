@@ -114,16 +114,99 @@ pub fn receive_with<D: WireDomain, T: Transport>(transport: &mut T) -> Option<Re
     })
 }
 
-/// Fails to compile unless every message of `D` fits both a link's buffer and one frame of `T`.
+/// Fails to compile unless every message of `D` fits both a link's buffer and what `T` carries
+/// ([`Transport::MAX_MESSAGE`]); the error says how long the domain's messages are, the limit,
+/// and what to change.
 pub const fn check_fits<D: WireDomain, T: Transport>() {
-    assert!(
-        Message::<D>::MAX_SIZE <= MAX_MESSAGE,
-        "a message of this domain is longer than a link's buffer"
-    );
-    assert!(
-        Message::<D>::MAX_SIZE <= T::MAX_MESSAGE,
-        "a message of this domain does not fit one frame of this transport"
-    );
+    let size = Message::<D>::MAX_SIZE;
+    if size > MAX_MESSAGE {
+        too_long::<D>(
+            size,
+            MAX_MESSAGE,
+            "a link's buffer (rae_core::wire::link::MAX_MESSAGE)",
+        );
+    }
+    if size > T::MAX_MESSAGE {
+        too_long::<D>(
+            size,
+            T::MAX_MESSAGE,
+            "this transport's messages (its Transport::MAX_MESSAGE; a serial one's grows with \
+             its frame size N, Serial<_, N>)",
+        );
+    }
+}
+
+/// Stops the compile-time evaluation with a message naming the sizes of `D`'s messages.
+const fn too_long<D: WireDomain>(size: usize, limit: usize, what: &str) {
+    use crate::wire::codec::Codec;
+    let text = Text::new()
+        .put("the longest message of this domain takes ")
+        .number(size)
+        .put(" bytes, more than the ")
+        .number(limit)
+        .put(" of ")
+        .put(what)
+        .put("; its largest command takes ")
+        .number(<D::Command as Codec>::MAX_SIZE)
+        .put(" bytes, task ")
+        .number(<D::Task as Codec>::MAX_SIZE)
+        .put(", fact ")
+        .number(<D::Fact as Codec>::MAX_SIZE)
+        .put(
+            " (a variant byte and the parameters; a message carries one with 2 to 6 bytes more: \
+               its kind, its header, an id, a deadline): give the widest declaration fewer or \
+               smaller parameters, or split it",
+        );
+    let (head, _) = text.bytes.split_at(text.len);
+    match core::str::from_utf8(head) {
+        Ok(s) => panic!("{}", s),
+        Err(_) => panic!("a message of this domain is too long"),
+    }
+}
+
+/// A compile-time message: bytes written into a fixed buffer, cut at its end.
+struct Text {
+    bytes: [u8; 600],
+    len: usize,
+}
+
+impl Text {
+    const fn new() -> Self {
+        Text {
+            bytes: [0; 600],
+            len: 0,
+        }
+    }
+
+    const fn put(mut self, s: &str) -> Self {
+        let s = s.as_bytes();
+        let mut k = 0;
+        while k < s.len() && self.len < self.bytes.len() {
+            self.bytes[self.len] = s[k];
+            self.len += 1;
+            k += 1;
+        }
+        self
+    }
+
+    const fn number(mut self, mut n: usize) -> Self {
+        let mut digits = [0u8; 20];
+        let mut k = 0;
+        while k < digits.len() {
+            digits[k] = b'0' + (n % 10) as u8;
+            k += 1;
+            n /= 10;
+            if n == 0 {
+                break;
+            }
+        }
+        while k > 0 && self.len < self.bytes.len() {
+            k -= 1;
+            self.bytes[self.len] = digits[k];
+            self.len += 1;
+        }
+        self
+    }
 }
 
 /// Ticks without a frame from the peer after which the link counts the wire as silent: the
