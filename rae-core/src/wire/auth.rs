@@ -54,16 +54,17 @@
 //! 22 bytes keeps one frame, every message of the shipped domains among them (the fetch
 //! domain's trigger frames in 18 bytes instead of 12, its session header included). A classic
 //! CAN frame carries 8 data bytes beside the kind in its identifier, so only messages of at most
-//! 3 bytes (heartbeat, acknowledgement; a cancel, with its session header, is 4) fit with their
-//! trailer; a longer one (at most 9 bytes, as every message fits one CAN frame) is sent as two
-//! frames, as SecOC's secured PDU collection does: first a frame of kind [`SPLIT`] carrying only
-//! the trailer, then the message unchanged. The receiver keeps the trailer until a message checks
-//! against it, so a frame slipped between the halves does not lose it; a lost half, or a forged
-//! one that displaces the real (jamming, as garbling a frame is), leaves the message
-//! unverifiable, so it is dropped. Splitting
-//! relies on the bus delivering the two halves in order: one transmit at a time, as
-//! [`CanBus`](crate::wire::can::CanBus) does, or a FIFO mailbox. CAN FD (64-byte frames) would
-//! carry every message whole; it is not implemented.
+//! 3 bytes (heartbeat, acknowledgement; a cancel, with its session header, is 4) fit one with
+//! their trailer; [`CanBus`](crate::wire::can::CanBus) carries a longer one, up to its 32 bytes,
+//! as segments (two frames for every other message of the shipped domains). A message too long
+//! for the inner transport with its trailer is sent as two, as SecOC's secured PDU collection
+//! does: first a message of kind [`SPLIT`] carrying only the trailer, then the message
+//! unchanged. The receiver keeps the trailer until a message checks against it, so a frame
+//! slipped between the halves does not lose it; a lost half, or a forged one that displaces the
+//! real (jamming, as garbling a frame is), leaves the message unverifiable, so it is dropped.
+//! Splitting relies on the transport delivering the two halves in order: one transmit at a
+//! time, as [`CanBus`](crate::wire::can::CanBus) does, or a FIFO mailbox. CAN FD (64-byte
+//! frames) would carry every message in one frame; it is not implemented.
 
 use crate::acting::platform::ErrorKind;
 use crate::wire::can::MAX_KIND;

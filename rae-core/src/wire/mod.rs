@@ -12,7 +12,8 @@
 //! - [`frame`]: serial framing (COBS, CRC-16) with a fixed-size accumulator.
 //! - [`link`]: the engine's [`Platform`](crate::Platform) over a [`link::Transport`], a carrier
 //!   of encoded messages that knows no domain: [`serial`] frames over a byte stream, [`can`]
-//!   classic CAN frames, [`slcan`] CAN over a serial line.
+//!   classic CAN frames (a message longer than one in segments), [`slcan`] CAN over a serial
+//!   line.
 //! - `auth` (feature `secoc`): a transport that authenticates every message it carries, with a
 //!   MAC and a freshness counter, around any other.
 //! - [`endpoint`]: the platform's end of the same protocol, for any domain and any platform.

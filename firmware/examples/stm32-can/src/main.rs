@@ -1,5 +1,6 @@
 //! The fetch domain acting on an STM32F407 over CAN: rae-core's CAN transport
-//! ([`rae_core::wire::can::CanBus`], one message per classic frame) on the chip's bxCAN1,
+//! ([`rae_core::wire::can::CanBus`]: a message per classic frame, a longer one in segments) on
+//! the chip's bxCAN1,
 //! an `embedded-can` controller of our own ([`bxcan`]); SysTick on the 16 MHz internal
 //! oscillator as the clock. The host plays the platform from a CAN adapter:
 //! `rae-host platform --free --can slcan:/dev/ttyACM0 sensor-failure` (or `socketcan:can0`).

@@ -1,4 +1,5 @@
-//! A command whose message does not fit a classic CAN frame cannot go over `CanBus`.
+//! A command whose message is longer than a link's buffer cannot go over any transport, CAN's
+//! segments included: the error names the sizes and what to change.
 use rae_core::wire::link::Link;
 
 #[rae_macros::domain]
@@ -9,7 +10,14 @@ mod d {
     }
     action! {
         /// Move the joints to these angles.
-        pose(a: Arm, j1: i16 in -180..=180, j2: i16 in -180..=180, j3: i16 in -180..=180, j4: i16 in -180..=180);
+        pose(
+            a: Arm,
+            j1: i16 in -180..=180, j2: i16 in -180..=180, j3: i16 in -180..=180,
+            j4: i16 in -180..=180, j5: i16 in -180..=180, j6: i16 in -180..=180,
+            j7: i16 in -180..=180, j8: i16 in -180..=180, j9: i16 in -180..=180,
+            j10: i16 in -180..=180, j11: i16 in -180..=180, j12: i16 in -180..=180,
+            j13: i16 in -180..=180, j14: i16 in -180..=180
+        );
     }
 }
 
