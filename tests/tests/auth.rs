@@ -484,12 +484,76 @@ fn can_takes_frames_from_configured_nodes_only() {
     assert!(matches!(link::receive::<Fetch, _>(&mut open), Some(Ok(_))));
 }
 
+/// A transport that carries messages of at most 9 bytes (a kind and one classic CAN frame's
+/// data) over the loopback bus: CAN without its segments, where a message with its trailer is
+/// split.
+struct OneFrame(CanBus<rae_tests::Loopback>);
+
+impl Transport for OneFrame {
+    const MAX_MESSAGE: usize = 9;
+    fn send(&mut self, message: &[u8]) -> Result<(), rae_core::ErrorKind> {
+        self.0.send(message)
+    }
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.0.receive()
+    }
+}
+
+impl OneFrame {
+    fn controller(&mut self) -> &mut rae_tests::Loopback {
+        self.0.controller()
+    }
+}
+
+#[test]
+fn on_can_a_message_with_its_trailer_goes_as_segments_and_a_lost_one_is_dropped() {
+    let (a, b) = bus();
+    let mut tx = Authenticated::new(CanBus::new(a, 1), KEY, 1, 2, Freshness::default());
+    let mut rx = Authenticated::new(CanBus::new(b, 2), KEY, 2, 1, Freshness::default());
+    let long = Message::<Fetch>::Trigger {
+        id: CommandId(300),
+        command: Command::Take {
+            r: R1,
+            o: C2,
+            l: LOC3,
+        },
+    };
+    link::send(&mut tx, &long).unwrap();
+    let frames: Vec<CanFrame> = tx
+        .inner()
+        .controller()
+        .tx
+        .lock()
+        .unwrap()
+        .iter()
+        .copied()
+        .collect();
+    assert_eq!(
+        frames.len(),
+        2,
+        "one message in two segments, no split half"
+    );
+    assert!(frames.iter().all(|f| f.is_extended()));
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(long.clone())));
+    // A lost segment: the transport drops the message; nothing reaches the MAC's check.
+    link::send(&mut tx, &long).unwrap();
+    link::send(&mut tx, &long).unwrap();
+    let queue = Arc::clone(&tx.inner().controller().tx);
+    queue.lock().unwrap().pop_front();
+    assert_eq!(
+        link::receive::<Fetch, _>(&mut rx),
+        Some(Err(Dropped::Corrupt))
+    );
+    assert_eq!(link::receive::<Fetch, _>(&mut rx), Some(Ok(long)));
+    assert_eq!((rx.counters().forged, rx.counters().authentic), (0, 2));
+}
+
 #[test]
 fn on_can_a_message_too_long_for_its_trailer_is_split_and_checked_whole() {
     let (a, b) = bus();
-    let mut tx = Authenticated::new(CanBus::new(a, 1), KEY, 1, 2, Freshness::default());
+    let mut tx = Authenticated::new(OneFrame(CanBus::new(a, 1)), KEY, 1, 2, Freshness::default());
     let mut rx = Authenticated::new(
-        CanBus::new(b, 2).only_from(&[1]),
+        OneFrame(CanBus::new(b, 2).only_from(&[1])),
         KEY,
         2,
         1,
@@ -527,7 +591,13 @@ fn on_can_a_message_too_long_for_its_trailer_is_split_and_checked_whole() {
     assert_eq!(rx.counters().forged, 1);
     // A forged half between a real half and its message: the message is dropped, not misread.
     link::send(&mut tx, &long).unwrap();
-    let mut forger = Authenticated::new(CanBus::new(bus().0, 1), WRONG, 1, 2, Freshness::default());
+    let mut forger = Authenticated::new(
+        OneFrame(CanBus::new(bus().0, 1)),
+        WRONG,
+        1,
+        2,
+        Freshness::default(),
+    );
     link::send(&mut forger, &long).unwrap();
     let fake = forger
         .inner()

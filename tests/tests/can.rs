@@ -476,10 +476,9 @@ fn any_frame_at_all_is_read_without_a_panic() {
         };
         frames.push(CanFrame::new(id, &data).unwrap());
     }
-    for got in receive_into(&mut rx, &frames) {
-        if let Ok(m) = got {
-            assert!(m.len() <= link::MAX_MESSAGE);
-        }
+    // Each receive reads a bounded number of frames (checked in `receive_into`).
+    for m in receive_into(&mut rx, &frames).into_iter().flatten() {
+        assert!(m.len() <= link::MAX_MESSAGE);
     }
 }
 
@@ -488,10 +487,12 @@ fn the_warehouse_acts_over_can_and_slcan_as_over_serial_and_in_process() {
     use rae_host::faults::harness::{self, CanWire, SerialWire, SlcanWire, Verdict, HANG_LIMIT};
     use rae_host::faults::Fault;
     use rae_tests::warehouse;
-    assert!(
-        Message::<warehouse::Domain>::MAX_SIZE > 9,
-        "some of its messages need more than one frame"
-    );
+    const {
+        assert!(
+            Message::<warehouse::Domain>::MAX_SIZE > 1 + rae_core::wire::can::DATA_SIZE,
+            "some of its messages need more than one frame"
+        )
+    };
     for case in warehouse::cases() {
         let over = [
             harness::run::<_, _, SerialWire>(&case, Fault::Drop, 0.0, 1, HANG_LIMIT),
