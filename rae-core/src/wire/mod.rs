@@ -19,7 +19,8 @@
 //!    acknowledgement, retransmission), the same at both ends.
 //! 5. [`link`]: the engine's [`Platform`](crate::Platform) over a transport; [`endpoint`]: the
 //!    platform's end of the same protocol, for any domain and any platform.
-//! 6. The transports: [`serial`] frames over a byte stream, [`can`] classic CAN frames,
+//! 6. The transports: [`serial`] frames over a byte stream, [`can`] classic CAN frames
+//!    (a message longer than one in segments),
 //!    [`slcan`] CAN over a serial line, `auth` (feature `secoc`) a transport that authenticates
 //!    every message it carries, with a MAC and a freshness counter, around any other.
 //! 7. The run loops: [`free`], the engine free-running on a board's clock; [`live`], the
