@@ -1,7 +1,7 @@
 //! A command whose message is longer than a classic CAN frame goes over `CanBus` as segments:
 //! the link builds, and the trigger arrives whole at the other end.
 use rae_core::wire::can::{CanBus, CanFrame};
-use rae_core::wire::{link, Message};
+use rae_core::wire::{link, transport, Message};
 use rae_core::CommandId;
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -43,7 +43,7 @@ fn main() {
         id: CommandId(1),
         command: d::Command::Pose { a: d::A1, j1: -180, j2: 90, j3: 0, j4: 180 },
     };
-    link::send(&mut tx, &m).unwrap();
+    transport::send(&mut tx, &m).unwrap();
     assert!(wire.0.borrow().len() > 1, "more than one frame");
-    assert_eq!(link::receive::<d::Domain, _>(&mut rx), Some(Ok(m)));
+    assert_eq!(transport::receive::<d::Domain, _>(&mut rx), Some(Ok(m)));
 }
