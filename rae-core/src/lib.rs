@@ -28,7 +28,7 @@ pub use acting::domain::{
     Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, RangeError, Step,
 };
 pub use acting::engine::{
-    Choose, Counters, FirstApplicable, Frames, Parents, Rae, StackId, RETRY_POPS,
+    Choose, Counters, FirstApplicable, Frames, Parents, Rae, StackId, Waiting, RETRY_POPS,
 };
 pub use acting::platform::{
     CodeNames, CommandId, ErrorKind, Input, Named, Outcome, Platform, PlatformError, Reason, Status,

@@ -46,7 +46,11 @@
 //!   command the platform lied about still ends. An engine still acting then is counted as
 //!   *busy*, not as a violation: the facts of the hostile phase can leave ξ such that a
 //!   domain's method loops for ever (docks' `while top(p) != c` with a container said to sit
-//!   on itself), or a refinement that cannot succeed is explored to the end;
+//!   on itself), or a refinement that cannot succeed is explored to the end. One whose every
+//!   open stack waits at a `wait_until` whose test does not hold in ξ (or for the branches of
+//!   its `concurrent!`, themselves so waiting), as [`Rae::waiting`] tells by resuming a copy
+//!   of the top frame, is counted as *waiting*, not as a violation: a wait that only a fact
+//!   of the platform can end (a door to open) is the domain's right;
 //! - **lost**: the agenda emptied and a task read never got an outcome;
 //! - **leaked**: the agenda emptied and commands were still in flight (their slots would
 //!   never be given back).
@@ -60,7 +64,7 @@ use rae_core::plan::Rng;
 use rae_core::wire::{Reader, WireDomain};
 use rae_core::{
     CommandId, Domain, ErrorKind, Event, Input, Outcome, Platform, Rae, Reason, StackId, Status,
-    Trace,
+    Trace, Waiting,
 };
 use std::cell::Cell;
 use std::collections::{BTreeMap, HashMap, HashSet, VecDeque};
@@ -845,6 +849,19 @@ pub struct End {
     pub in_flight: usize,
     /// Steps since the engine last acted ([`Watch::acts`]).
     pub still: u32,
+    /// Every open stack waits at a `wait_until` whose test does not hold, or for its
+    /// branches, and one at least at a `wait_until` ([`waits_on_purpose`]).
+    pub waiting: bool,
+}
+
+/// Whether stacks that wait so (`waits`, from [`Rae::waiting`]) wait on purpose: each at a
+/// `wait_until` whose test does not hold or for its branches, one at least at a `wait_until`
+/// (a split whose branches are all gone is not waiting on anything).
+pub fn waits_on_purpose(waits: &[(StackId, Waiting)]) -> bool {
+    waits.iter().any(|(_, w)| *w == Waiting::Condition)
+        && waits
+            .iter()
+            .all(|(_, w)| matches!(w, Waiting::Condition | Waiting::Branches))
 }
 
 impl End {
@@ -853,13 +870,19 @@ impl End {
         self.agenda > 0 && self.still < STUCK
     }
 
+    /// Whether the engine had stopped acting with stacks open that wait on purpose: not a
+    /// violation either.
+    pub fn waits(&self) -> bool {
+        self.agenda > 0 && !self.busy() && self.waiting
+    }
+
     /// The violations of a run that ended so, whose events `watch` saw: a hang, or with the
     /// agenda empty, tasks without an outcome and commands left in flight; and what the
     /// events themselves broke.
     pub fn check(&self, watch: &Watch) -> Violations {
         let idle = self.agenda == 0;
         Violations {
-            hang: u32::from(!idle && !self.busy()),
+            hang: u32::from(!idle && !self.busy() && !self.waiting),
             lost: watch.lost + if idle { watch.unanswered() } else { 0 },
             leaked: u32::from(idle && self.in_flight > 0),
             twice: watch.twice,
@@ -887,6 +910,9 @@ pub struct Run {
     pub triggers: u32,
     /// The agenda was not empty at the end and the engine still acted.
     pub busy: bool,
+    /// The agenda was not empty at the end, the engine had stopped acting, and every open
+    /// stack waited on purpose ([`End::waits`]).
+    pub waiting: bool,
     /// What went wrong.
     pub violations: Violations,
 }
@@ -923,6 +949,10 @@ pub trait Driven<D: Domain>: Sized {
     fn agenda_len(&self) -> usize;
     /// [`Rae::commands_in_flight`].
     fn commands_in_flight(&self) -> usize;
+    /// Each stack on the agenda with what it waits for ([`Rae::waiting`]).
+    fn waits(&self) -> Vec<(StackId, Waiting)>;
+    /// A line per open stack ([`crate::run::open_stacks`]).
+    fn open_stacks(&self) -> Vec<String>;
 }
 
 impl<D: Domain, const S: usize, const DP: usize, const TR: usize, const C: usize> Driven<D>
@@ -950,6 +980,59 @@ impl<D: Domain, const S: usize, const DP: usize, const TR: usize, const C: usize
     }
     fn commands_in_flight(&self) -> usize {
         Rae::commands_in_flight(self)
+    }
+    fn waits(&self) -> Vec<(StackId, Waiting)> {
+        self.stacks()
+            .filter_map(|s| Some((s, self.waiting(s)?)))
+            .collect()
+    }
+    fn open_stacks(&self) -> Vec<String> {
+        crate::run::open_stacks(self)
+    }
+}
+
+/// Run `seed` of `case` on the engine of shape `shape` told in words: its log, then how it
+/// ended (steps, outcomes, busy, waiting, violations) and a line per stack still open, with
+/// what it waits for; what `hostile --run K` prints.
+pub fn replay<D: WireDomain, W: World<D>>(
+    case: &Case<D, W>,
+    config: &Config,
+    shape: Shape,
+    seed: u64,
+) -> String {
+    fn told<D: WireDomain, W: World<D>, E: Driven<D>>(
+        case: &Case<D, W>,
+        config: &Config,
+        seed: u64,
+    ) -> String {
+        let mut recorder = crate::render::Recorder::new();
+        let (run, rae) = case.run_traced::<E, _>(config, seed, &mut recorder);
+        let mut out = recorder.log();
+        out.push_str(&format!(
+            "-- {} steps, {} inputs, {} tasks read, {} outcomes ({} accomplished), {} commands; \
+             {}; violations: {}\n",
+            run.steps,
+            run.inputs,
+            run.reads,
+            run.outcomes,
+            run.accomplished,
+            run.triggers,
+            match (run.busy, run.waiting, rae.agenda_len()) {
+                (_, _, 0) => "the agenda emptied",
+                (true, _, _) => "busy: the engine still acted at the end",
+                (_, true, _) => "waiting: every open stack waits on purpose",
+                _ => "stuck: the engine had stopped acting",
+            },
+            run.violations
+        ));
+        for line in rae.open_stacks() {
+            out.push_str(&format!("   {line}\n"));
+        }
+        out
+    }
+    match shape {
+        Shape::Small => told::<D, W, Engine<D>>(case, config, seed),
+        Shape::Tight => told::<D, W, Tight<D>>(case, config, seed),
     }
 }
 
@@ -1003,8 +1086,10 @@ impl<D: WireDomain, W: World<D>> Case<D, W> {
             agenda: rae.agenda_len(),
             in_flight: rae.commands_in_flight(),
             still,
+            waiting: waits_on_purpose(&rae.waits()),
         };
         let busy = end.busy();
+        let waiting = end.waits();
         v.merge(&end.check(&watch));
         v.doubled += platform.doubled;
         // A stack that saw a command untracked which the platform never said was waited for a
@@ -1024,6 +1109,7 @@ impl<D: WireDomain, W: World<D>> Case<D, W> {
             accomplished: watch.accomplished,
             triggers: watch.triggers,
             busy,
+            waiting,
             violations: v,
         };
         (run, rae)
@@ -1084,6 +1170,8 @@ pub struct Tally {
     pub triggers: u64,
     /// Runs whose engine was still acting at the end of the quiet phase.
     pub busy: u32,
+    /// Runs that ended with every open stack waiting on purpose ([`Run::waiting`]).
+    pub waiting: u32,
     /// Runs with each violation.
     pub violations: Violations,
     /// The first run with a violation: its number and seed.
@@ -1101,6 +1189,7 @@ impl Tally {
         self.accomplished += u64::from(run.accomplished);
         self.triggers += u64::from(run.triggers);
         self.busy += u32::from(run.busy);
+        self.waiting += u32::from(run.waiting);
         self.violations.add_run(&run.violations);
         if run.violations.total() > 0 && self.first.is_none() {
             self.first = Some((k, seed));

@@ -138,3 +138,38 @@ pub fn blocked_dock(
         )
     }
 }
+
+/// One line per stack still on `rae`'s agenda: its number, the task it serves, its top
+/// entry's method and what that waits for ([`rae_core::Rae::waiting`]): a command, a
+/// `wait_until` whose test does not hold, its branches, a resume; and the goal it works
+/// towards, if one of its entries serves a goal not reached.
+pub fn open_stacks<D: Domain, const S: usize, const DP: usize, const TR: usize, const C: usize>(
+    rae: &Rae<D, S, DP, TR, C>,
+) -> Vec<String> {
+    use rae_core::{Coroutine, Kind, Waiting};
+    rae.stacks()
+        .map(|id| {
+            let entries: Vec<_> = rae.entries(id).collect();
+            let Some(top) = entries.first() else {
+                return format!("{id}: a branch of a concurrent!, between its subtasks");
+            };
+            let task = entries
+                .last()
+                .map_or(top.method.task(), |e| e.method.task());
+            let what = match rae.waiting(id) {
+                Some(Waiting::Command(c)) => format!("waits for its command #{}", c.0),
+                Some(Waiting::Condition) => "waits at a wait_until whose test does not hold".into(),
+                Some(Waiting::Branches) => "waits for the branches of its concurrent!".into(),
+                Some(Waiting::Suspended) => "is suspended, waiting for a resume".into(),
+                _ => "waits for nothing: its next step is due".into(),
+            };
+            let goal = entries
+                .iter()
+                .map(|e| e.method.task())
+                .find(|t| D::kind(t) == Kind::Goal && !D::holds(t, rae.state()))
+                .map(|g| format!(", towards goal {g} (not reached)"))
+                .unwrap_or_default();
+            format!("{id} {task}: {} {what}{goal}", top.method)
+        })
+        .collect()
+}

@@ -269,27 +269,48 @@ impl Cli {
             .into_iter()
             .filter(|s| slice.engine.is_empty() || slice.engine.iter().any(|e| e == s.name()))
             .collect();
+        if let Some(k) = slice.run {
+            for d in self.chosen(&slice.domain) {
+                for &shape in &shapes {
+                    let seed = hostile::run_seed(slice.seed, d.name(), shape, k);
+                    println!(
+                        "== hostile {} {}: run {k}, seed {seed:#x}",
+                        d.name(),
+                        shape.name()
+                    );
+                    print!("{}", d.hostile_replay(&config, shape, seed));
+                }
+            }
+            return 0;
+        }
         let start = std::time::Instant::now();
         println!("{}", hostile::heading());
         let mut total = hostile::Violations::default();
-        let mut runs = 0;
+        let (mut runs, mut waiting) = (0, 0);
         for d in self.chosen(&slice.domain) {
             let tallies = d.hostile(&config, &shapes, slice.seed, slice.runs);
             for (&shape, t) in shapes.iter().zip(&tallies) {
                 println!("{}", hostile::line(d.name(), shape, t));
                 if let Some((k, seed)) = t.first {
                     println!(
-                        "first violation: {} {}: run {k}, seed {seed:#x}",
+                        "first violation: {} {}: run {k}, seed {seed:#x} (replay: hostile \
+                         --domain {} --engine {} --seed {} --run {k})",
                         d.name(),
-                        shape.name()
+                        shape.name(),
+                        d.name(),
+                        shape.name(),
+                        slice.seed
                     );
                 }
                 total.merge(&t.violations);
                 runs += t.runs;
+                waiting += t.waiting;
             }
         }
         println!(
-            "hostile: runs {runs}, seed {}, violations: {total} ({:.1} s)",
+            "hostile: runs {runs}, seed {}, waiting {waiting} (every open stack at a \
+             wait_until whose test does not hold: not a violation), violations: {total} \
+             ({:.1} s)",
             slice.seed,
             start.elapsed().as_secs_f64()
         );
@@ -450,6 +471,8 @@ trait Tools {
         seed: u64,
         runs: u32,
     ) -> Vec<hostile::Tally>;
+    /// Run `seed` of the hostile campaign on `shape`, told in words ([`hostile::replay`]).
+    fn hostile_replay(&self, config: &Config, shape: Shape, seed: u64) -> String;
     /// Adds the scenarios to the fault campaign's.
     fn cases(&self, cases: &mut Cases);
     /// Plays scenario `name` for the engine at `peer`, if it is one of this domain's.
@@ -465,7 +488,17 @@ struct Registered<D: Domain, W> {
     believed: fn(&D::State) -> W,
 }
 
-impl<D: Domain, W> Registered<D, W> {
+impl<D: WireDomain, W> Registered<D, W> {
+    /// The domain as the hostile campaign plays it.
+    fn hostile_case(&self) -> hostile::Case<D, W> {
+        hostile::Case {
+            name: self.name,
+            xi: D::State::default(),
+            world: self.believed,
+            pool: Pool::new(),
+        }
+    }
+
     /// The scenarios `names` names, or every one.
     fn named<'a>(&'a self, names: &'a [String]) -> impl Iterator<Item = &'a Scenario<D, W>> {
         self.scenarios
@@ -539,16 +572,15 @@ where
         seed: u64,
         runs: u32,
     ) -> Vec<hostile::Tally> {
-        let case = hostile::Case {
-            name: self.name,
-            xi: D::State::default(),
-            world: self.believed,
-            pool: Pool::new(),
-        };
+        let case = self.hostile_case();
         shapes
             .iter()
             .map(|&shape| hostile::tally(&case, config, shape, seed, runs))
             .collect()
+    }
+
+    fn hostile_replay(&self, config: &Config, shape: Shape, seed: u64) -> String {
+        hostile::replay(&self.hostile_case(), config, shape, seed)
     }
 
     fn cases(&self, cases: &mut Cases) {

@@ -8,7 +8,10 @@
 use domains::fetch::sim::FetchWorld;
 use domains::fetch::{Command, Domain as Fetch, State, Task, C2, LOC1, R1};
 use lab::campaigns;
-use rae_core::{CommandId, Domain, ErrorKind, Event, Input, Outcome, Platform, StackId, Trace};
+use rae_core::acting::sim::{ModelWorld, World};
+use rae_core::{
+    CommandId, Domain, ErrorKind, Event, Input, Outcome, Platform, StackId, Trace, Waiting,
+};
 use rae_host::hostile::{self, Config, End, Engine, Hostile, Pool, Shape, Watch, STUCK};
 
 /// Runs per domain: a few hundred, well under a second each in a debug build.
@@ -172,6 +175,7 @@ fn the_watch_flags_a_second_outcome_and_a_trigger_after_the_first() {
         agenda: 0,
         in_flight: 0,
         still: 0,
+        waiting: false,
     }
     .check(&w);
     assert_eq!((v.twice, v.after, v.crossed), (2, 1, 1));
@@ -197,6 +201,7 @@ fn the_end_of_a_run_flags_a_task_without_outcome_and_a_command_left_in_flight() 
         agenda: 0,
         in_flight: 1,
         still: 0,
+        waiting: false,
     };
     let v = idle.check(&w);
     assert_eq!((v.lost, v.leaked, v.hang), (1, 1, 0));
@@ -206,6 +211,7 @@ fn the_end_of_a_run_flags_a_task_without_outcome_and_a_command_left_in_flight() 
         agenda: 1,
         in_flight: 1,
         still: STUCK - 1,
+        waiting: false,
     };
     assert!(acting.busy());
     assert_eq!(acting.check(&w).total(), 0);
@@ -244,11 +250,151 @@ fn an_engine_left_waiting_is_flagged_as_a_hang() {
         rae.step(&mut platform, &mut watch);
         still = if watch.acts == before { still + 1 } else { 0 };
     }
+    // Its stack waits for a command, not at a wait_until: not waiting on purpose.
+    let waits: Vec<_> = rae.stacks().map(|s| (s, rae.waiting(s).unwrap())).collect();
+    assert_eq!(waits, [(StackId(0), Waiting::Command(CommandId(0)))]);
     let end = End {
         agenda: rae.agenda_len(),
         in_flight: rae.commands_in_flight(),
         still,
+        waiting: hostile::waits_on_purpose(&waits),
     };
     assert_eq!((end.agenda, end.in_flight), (1, 1));
     assert_eq!(end.check(&watch).hang, 1);
+}
+
+/// A door only the platform opens: `enter` waits at a `wait_until` for a fact no command of
+/// the domain reports.
+#[rae_macros::domain]
+mod gate {
+    state! {
+        /// Doors.
+        type Door = { front };
+        /// Whether door `d` is open: a fact of the platform's, never a command's effect.
+        open(d: Door) -> bool = false;
+        /// Whether the robot went through `d`.
+        through(d: Door) -> bool = false;
+    }
+    action! {
+        /// Walk through `d`.
+        walk(d: Door)
+        eff { through(d) = true; }
+    }
+    task! {
+        /// Go through `d`.
+        enter(d: Door);
+    }
+    method! {
+        /// Wait for the door to open, then walk through.
+        m_enter(d: Door) for enter(d) {
+            wait_until(open(d));
+            walk(d)
+        }
+    }
+}
+
+fn gate_case() -> hostile::Case<gate::Domain, ModelWorld<gate::Domain>> {
+    hostile::Case {
+        name: "gate",
+        xi: gate::State::default(),
+        world: |xi| ModelWorld::new(xi.clone()),
+        pool: Pool::new(),
+    }
+}
+
+#[test]
+fn a_stack_at_a_wait_until_that_does_not_hold_is_waiting_not_a_hang() {
+    let (case, config) = (gate_case(), Config::default());
+    for shape in Shape::ALL {
+        let t = hostile::tally(&case, &config, shape, 1, 200);
+        // Some runs end with the door shut and `enter` at its wait_until: counted as waiting.
+        assert!(t.waiting > 0, "{}: {t:?}", shape.name());
+        assert_eq!(t.violations.hang, 0, "{}: {t:?}", shape.name());
+        assert_eq!(
+            t.violations.total(),
+            0,
+            "{}: {}",
+            shape.name(),
+            t.violations
+        );
+    }
+}
+
+#[test]
+fn the_engine_tells_a_wait_until_from_a_command_and_from_a_test_that_holds() {
+    use rae_core::acting::sim::{Script, Sim};
+    let tasks = [(0, gate::Task::Enter { d: gate::FRONT })];
+    let mut sim: Sim<'_, gate::Domain, _> = Sim::new(
+        ModelWorld::new(gate::State::default()),
+        Script::tasks(&tasks),
+    )
+    .unwrap();
+    let mut rae: Engine<gate::Domain> = Engine::new(gate::State::default());
+    for _ in 0..3 {
+        rae.step(&mut sim, &mut ());
+    }
+    let s = rae.stacks().next().expect("enter is open");
+    assert_eq!(rae.waiting(s), Some(Waiting::Condition));
+    // Asking changes nothing: asked again, the same.
+    assert_eq!(rae.waiting(s), Some(Waiting::Condition));
+    assert_eq!(rae.waiting(StackId(99)), None);
+    // The door opens: the wait is over; the next step walks, and the stack waits for `walk`.
+    let mut opened = gate::State::default();
+    gate::Domain::apply(
+        &mut opened,
+        &gate::Fact::Open {
+            d: gate::FRONT,
+            value: true,
+        },
+    )
+    .unwrap();
+    let mut rae2: Engine<gate::Domain> = Engine::new(opened);
+    rae2.step(&mut sim_with(&tasks), &mut ());
+    let s2 = rae2.stacks().next().expect("enter is open");
+    assert!(
+        matches!(rae2.waiting(s2), Some(Waiting::Command(_))),
+        "{:?}",
+        rae2.waiting(s2)
+    );
+}
+
+/// A simulator that sends `tasks` at tick 0; it answers a command at the step after its
+/// trigger, so just after one the stack waits for it.
+fn sim_with(tasks: &[(u32, gate::Task)]) -> rae_core::acting::sim::Sim<'_, gate::Domain, Done> {
+    rae_core::acting::sim::Sim::new(Done, rae_core::acting::sim::Script::tasks(tasks)).unwrap()
+}
+
+/// A world in which every command succeeds.
+struct Done;
+
+impl World<gate::Domain> for Done {
+    fn finish(
+        &mut self,
+        _: &gate::Command,
+        _: &mut dyn FnMut(gate::Fact),
+    ) -> Result<(), rae_core::Reason> {
+        Ok(())
+    }
+}
+
+#[test]
+fn hostile_replay_names_the_open_stack_and_its_wait() {
+    let (case, config) = (gate_case(), Config::default());
+    // The first run that ends waiting, replayed in words.
+    let seed = (0..200)
+        .map(|k| hostile::run_seed(1, case.name, Shape::Small, k))
+        .find(|&s| hostile::run(&case, &config, Shape::Small, s).waiting)
+        .expect("a run ends waiting");
+    let told = hostile::replay(&case, &config, Shape::Small, seed);
+    assert!(
+        told.contains("waiting: every open stack waits on purpose"),
+        "{told}"
+    );
+    assert!(
+        told.contains(
+            "enter(front): m_enter(front) waits at a wait_until whose test does not hold"
+        ),
+        "{told}"
+    );
+    assert!(told.contains("violations: none"), "{told}");
 }

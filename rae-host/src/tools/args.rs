@@ -158,4 +158,8 @@ pub struct Hostile {
     /// The most inputs the platform sends in one step of the hostile phase.
     #[arg(long, value_name = "N", default_value_t = crate::hostile::Config::default().inputs)]
     pub inputs: u32,
+    /// Replay only run K of each domain and engine (as `first violation: ... run K` names
+    /// it): its log, how it ended, and each stack still open with what it waits for.
+    #[arg(long, value_name = "K")]
+    pub run: Option<u32>,
 }

@@ -37,8 +37,10 @@ mod control;
 mod progress;
 mod retry;
 mod step;
+mod waiting;
 
 pub use choose::{Choose, FirstApplicable, Frames, Parents};
+pub use waiting::Waiting;
 
 /// The most entries `Retry` pops in one `Progress` of a stack. A failure that unwinds deeper
 /// goes on at the stack's next `Progress`, in the state then current (as the slides' `Retry`
