@@ -49,6 +49,24 @@ impl<D: Domain, W> Report<D, W> {
         )
     }
 
+    /// When the run stopped at `limit` ticks with stacks still open: a line saying so
+    /// (and how to give it more), then one per open stack with what it waits for
+    /// ([`open_stacks`]); else nothing.
+    pub fn limit_reached(&self, limit: u32) -> String {
+        if self.rae.is_idle() || self.ticks < limit {
+            return String::new();
+        }
+        let mut out = format!(
+            "-- the tick limit ({limit}) was reached with {} stacks open (`run --ticks N` gives \
+             more):\n",
+            self.rae.agenda_len()
+        );
+        for line in open_stacks(&self.rae) {
+            out.push_str(&format!("   {line}\n"));
+        }
+        out
+    }
+
     /// The run kept for a picture ([`crate::picture`]), titled `title`.
     pub fn picture(self, title: String) -> crate::picture::Run {
         crate::picture::Run {

@@ -19,6 +19,7 @@
 //! engine's world over to it).
 
 pub mod args;
+pub mod plan;
 
 use crate::faults::harness::Case;
 use crate::faults::{Cases, Fault, Plan, Tally, Wire, PROBABILITIES};
@@ -177,12 +178,19 @@ impl Cli {
 
     fn dispatch(&self, tool: Option<Tool>) -> u8 {
         match tool {
-            None => self.act(&[], &Pictures::default()),
+            None => self.act(&[], &Pictures::default(), MAX_TICKS),
             Some(Tool::Run {
                 scenarios,
                 pictures,
-            }) => self.act(&scenarios, &pictures),
-            Some(Tool::Plan { scenarios }) => ok(self.domains.iter().all(|d| d.plan(&scenarios))),
+                ticks,
+            }) => self.act(&scenarios, &pictures, ticks),
+            Some(Tool::Plan { scenarios, irt }) => {
+                let mut found = true;
+                for d in &self.domains {
+                    found &= d.plan(&scenarios, irt);
+                }
+                ok(found)
+            }
             Some(Tool::List) => {
                 for d in &self.domains {
                     for (name, about) in d.scenarios() {
@@ -250,11 +258,11 @@ impl Cli {
     }
 
     /// The scenarios named (every one when none is), acted in process and printed; the
-    /// pictures asked for drawn.
-    fn act(&self, names: &[String], pictures: &Pictures) -> u8 {
+    /// pictures asked for drawn; each run stops at `ticks`.
+    fn act(&self, names: &[String], pictures: &Pictures, ticks: u32) -> u8 {
         let mut runs = Vec::new();
         for d in &self.domains {
-            d.act(names, pictures.wanted().then_some(&mut runs));
+            d.act(names, ticks, pictures.wanted().then_some(&mut runs));
         }
         draw(pictures, self.name, &runs)
     }
@@ -350,13 +358,21 @@ enum Tool {
         /// Where to draw the runs.
         #[command(flatten)]
         pictures: Pictures,
+        /// The most ticks a run may take; one that reaches it with stacks still open says
+        /// what each waits for.
+        #[arg(long, value_name = "N", default_value_t = MAX_TICKS)]
+        ticks: u32,
     },
     /// SeRPE's plan for each task of the scenarios (all by default), each alone from the
-    /// scenario's initial state; exits 1 when one is not found.
+    /// scenario's initial state (IRT's where a `concurrent!` is met); when none is found, why,
+    /// and the partial plan marked so; exits 1 when one is not found.
     Plan {
         /// The scenarios, by name.
         #[arg(value_name = "SCENARIO")]
         scenarios: Vec<String>,
+        /// Plan with IRT (concurrent branches, their steps interleaved) from the start.
+        #[arg(long)]
+        irt: bool,
     },
     /// Name the scenarios, with their domain.
     List,
@@ -456,11 +472,12 @@ trait Tools {
     fn hash(&self) -> u32;
     /// Its scenarios: name and what each shows.
     fn scenarios(&self) -> Vec<(&'static str, &'static str)>;
-    /// Acts the scenarios named (all when none is) and prints each; keeps their runs for
-    /// pictures when asked.
-    fn act(&self, names: &[String], runs: Option<&mut Vec<Run>>);
-    /// Plans each task of the scenarios named; whether every plan was found.
-    fn plan(&self, names: &[String]) -> bool;
+    /// Acts the scenarios named (all when none is), each for at most `ticks`, and prints
+    /// each; keeps their runs for pictures when asked.
+    fn act(&self, names: &[String], ticks: u32, runs: Option<&mut Vec<Run>>);
+    /// Plans each task of the scenarios named (with IRT when `irt`); whether every plan was
+    /// found.
+    fn plan(&self, names: &[String], irt: bool) -> bool;
     /// The domain's work and memory figures.
     fn bounds(&self) -> crate::bounds::Row;
     /// The hostile campaign, a tally per shape.
@@ -507,8 +524,8 @@ impl<D: WireDomain, W> Registered<D, W> {
     }
 }
 
-/// Ticks an in-process run may take.
-const MAX_TICKS: u32 = 200;
+/// Ticks an in-process run may take unless `run --ticks` says otherwise.
+pub const MAX_TICKS: u32 = 200;
 
 impl<D, W> Tools for Registered<D, W>
 where
@@ -528,34 +545,27 @@ where
         self.scenarios.iter().map(|s| (s.name, s.about)).collect()
     }
 
-    fn act(&self, names: &[String], mut runs: Option<&mut Vec<Run>>) {
+    fn act(&self, names: &[String], ticks: u32, mut runs: Option<&mut Vec<Run>>) {
         for s in self.named(names) {
-            let report = s.act(&mut FirstApplicable, MAX_TICKS);
+            let report = s.act(&mut FirstApplicable, ticks);
             let title = format!("{} / {}: {}", self.name, s.name, s.about);
-            println!("{}", report.text(&title));
+            print!("{}", report.text(&title));
+            print!("{}", report.limit_reached(ticks));
+            println!();
             if let Some(runs) = runs.as_deref_mut() {
                 runs.push(report.picture(title));
             }
         }
     }
 
-    fn plan(&self, names: &[String]) -> bool {
-        use rae_core::plan::{PlanOutcome, Serpe};
+    fn plan(&self, names: &[String], irt: bool) -> bool {
         let mut found = true;
         for s in self.named(names) {
+            let heading = format!("{} / {}", self.name, s.name);
             for (_, task) in s.script.tasks {
-                let mut serpe: Box<Serpe<D, 16, 64>> = Box::new(Serpe::new());
-                let outcome = serpe.run(task, &s.initial_state(), &[], 10_000);
-                println!(
-                    "== {} / {}: SeRPE({task}): {outcome:?}, {} nodes",
-                    self.name,
-                    s.name,
-                    serpe.nodes()
-                );
-                for (k, command) in serpe.plan().iter().enumerate() {
-                    println!("{:>2}. {command}", k + 1);
-                }
-                found &= matches!(outcome, PlanOutcome::Found);
+                let (text, ok) = plan::plan::<D>(&heading, task, &s.initial_state(), irt);
+                print!("{text}");
+                found &= ok;
             }
         }
         found

@@ -142,3 +142,33 @@ fn platform_fails_for_an_engine_of_another_domain() {
     let status = cli().status_from(["doors", "platform", "--tcp", &addr, "toward-left"]);
     assert_eq!(status, 1, "a fetch engine's hello is refused");
 }
+
+#[test]
+fn a_run_cut_off_by_its_tick_limit_says_what_each_open_stack_waits_for() {
+    let s = &doors()[0];
+    let cut = s.act(&mut rae_core::FirstApplicable, 2);
+    let told = cut.limit_reached(2);
+    let open = cut.rae.agenda_len();
+    assert!(open > 0, "still acting after 2 ticks");
+    assert!(
+        told.starts_with(&format!(
+            "-- the tick limit (2) was reached with {open} stacks open"
+        )),
+        "{told}"
+    );
+    // A line per open stack, naming its number and what it waits for.
+    let lines: Vec<&str> = told.lines().skip(1).collect();
+    assert_eq!(lines.len(), open, "{told}");
+    for (line, id) in lines.iter().zip(cut.rae.stacks()) {
+        assert!(line.trim_start().starts_with(&format!("{id} ")), "{line}");
+        assert!(
+            line.contains(" waits ") || line.contains(" is suspended"),
+            "{line}"
+        );
+    }
+    // Given the ticks it needs, the same run says nothing of a limit.
+    let whole = s.act(&mut rae_core::FirstApplicable, rae_host::tools::MAX_TICKS);
+    assert!(whole.rae.is_idle());
+    assert_eq!(whole.limit_reached(rae_host::tools::MAX_TICKS), "");
+    assert_eq!(cli().status_from(["doors", "run", "--ticks", "2"]), 0);
+}

@@ -276,6 +276,9 @@ mod gate {
         through(d: Door) -> bool = false;
     }
     action! {
+        /// Knock on `d`: nothing changes.
+        knock(d: Door)
+        eff { }
         /// Walk through `d`.
         walk(d: Door)
         eff { through(d) = true; }
@@ -285,8 +288,9 @@ mod gate {
         enter(d: Door);
     }
     method! {
-        /// Wait for the door to open, then walk through.
+        /// Knock, wait for the door to open, then walk through.
         m_enter(d: Door) for enter(d) {
+            knock(d);
             wait_until(open(d));
             walk(d)
         }
@@ -322,23 +326,30 @@ fn a_stack_at_a_wait_until_that_does_not_hold_is_waiting_not_a_hang() {
 
 #[test]
 fn the_engine_tells_a_wait_until_from_a_command_and_from_a_test_that_holds() {
-    use rae_core::acting::sim::{Script, Sim};
     let tasks = [(0, gate::Task::Enter { d: gate::FRONT })];
-    let mut sim: Sim<'_, gate::Domain, _> = Sim::new(
-        ModelWorld::new(gate::State::default()),
-        Script::tasks(&tasks),
-    )
-    .unwrap();
-    let mut rae: Engine<gate::Domain> = Engine::new(gate::State::default());
-    for _ in 0..3 {
-        rae.step(&mut sim, &mut ());
-    }
-    let s = rae.stacks().next().expect("enter is open");
-    assert_eq!(rae.waiting(s), Some(Waiting::Condition));
-    // Asking changes nothing: asked again, the same.
-    assert_eq!(rae.waiting(s), Some(Waiting::Condition));
-    assert_eq!(rae.waiting(StackId(99)), None);
-    // The door opens: the wait is over; the next step walks, and the stack waits for `walk`.
+    // What stack s0 waits for after each step, until the agenda empties (20 steps at most).
+    let waits = |xi: gate::State| {
+        let mut sim = sim_with(&tasks);
+        let mut rae: Engine<gate::Domain> = Engine::new(xi);
+        let mut seen = Vec::new();
+        for _ in 0..20 {
+            rae.step(&mut sim, &mut ());
+            sim.tick();
+            let Some(s) = rae.stacks().next() else { break };
+            let w = rae.waiting(s).expect("a live stack");
+            // Asking changes nothing: asked again, the same.
+            assert_eq!(rae.waiting(s), Some(w));
+            seen.push(w);
+        }
+        assert_eq!(rae.waiting(StackId(99)), None);
+        seen
+    };
+    // The door shut: the knock's command, then the wait_until for good.
+    let shut = waits(gate::State::default());
+    assert!(matches!(shut[0], Waiting::Command(_)), "{shut:?}");
+    assert_eq!(shut.last(), Some(&Waiting::Condition), "{shut:?}");
+    assert_eq!(shut.len(), 20, "{shut:?}");
+    // The door open: the test holds, so never Condition; knock and walk, then done.
     let mut opened = gate::State::default();
     gate::Domain::apply(
         &mut opened,
@@ -348,18 +359,20 @@ fn the_engine_tells_a_wait_until_from_a_command_and_from_a_test_that_holds() {
         },
     )
     .unwrap();
-    let mut rae2: Engine<gate::Domain> = Engine::new(opened);
-    rae2.step(&mut sim_with(&tasks), &mut ());
-    let s2 = rae2.stacks().next().expect("enter is open");
+    let open = waits(opened);
+    assert!(open.len() < 20, "{open:?}");
+    assert!(!open.contains(&Waiting::Condition), "{open:?}");
     assert!(
-        matches!(rae2.waiting(s2), Some(Waiting::Command(_))),
-        "{:?}",
-        rae2.waiting(s2)
+        open.iter()
+            .filter(|w| matches!(w, Waiting::Command(_)))
+            .count()
+            >= 2,
+        "{open:?}"
     );
 }
 
-/// A simulator that sends `tasks` at tick 0; it answers a command at the step after its
-/// trigger, so just after one the stack waits for it.
+/// A simulator that sends `tasks` at tick 0; ticked, it answers the commands triggered, so
+/// just after a trigger the stack waits for its command.
 fn sim_with(tasks: &[(u32, gate::Task)]) -> rae_core::acting::sim::Sim<'_, gate::Domain, Done> {
     rae_core::acting::sim::Sim::new(Done, rae_core::acting::sim::Script::tasks(tasks)).unwrap()
 }
@@ -397,4 +410,54 @@ fn hostile_replay_names_the_open_stack_and_its_wait() {
         "{told}"
     );
     assert!(told.contains("violations: none"), "{told}");
+}
+
+#[test]
+fn plan_says_why_a_wait_until_has_no_plan_and_marks_the_partial_plan() {
+    let task = gate::Task::Enter { d: gate::FRONT };
+    let (text, found) = rae_host::tools::plan::plan::<gate::Domain>(
+        "gate / s",
+        &task,
+        &gate::State::default(),
+        false,
+    );
+    assert!(!found, "{text}");
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        lines[0].starts_with("== gate / s: SeRPE(enter(front)): NoPlan"),
+        "{text}"
+    );
+    assert!(
+        lines[1].starts_with(
+            "   no plan: every refinement failed; the deepest failed in m_enter(front)"
+        ),
+        "{text}"
+    );
+    assert!(
+        lines[1].contains("a wait_until whose test does not hold"),
+        "{text}"
+    );
+    assert!(lines[2].starts_with("   partial plan"), "{text}");
+    assert_eq!(lines[3], " 1. knock(front)", "{text}");
+    // With the door open the same search finds the plan, printed as before: no reason, no mark.
+    let mut open = gate::State::default();
+    gate::Domain::apply(
+        &mut open,
+        &gate::Fact::Open {
+            d: gate::FRONT,
+            value: true,
+        },
+    )
+    .unwrap();
+    let (text, found) =
+        rae_host::tools::plan::plan::<gate::Domain>("gate / s", &task, &open, false);
+    assert!(found, "{text}");
+    assert!(
+        !text.contains("no plan") && !text.contains("partial"),
+        "{text}"
+    );
+    assert!(
+        text.ends_with(" 1. knock(front)\n 2. walk(front)\n"),
+        "{text}"
+    );
 }

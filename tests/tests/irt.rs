@@ -61,3 +61,29 @@ fn too_few_threads_for_the_branches_is_the_threads_bound() {
         PlanOutcome::Found
     );
 }
+
+#[test]
+fn the_plan_command_plans_a_concurrent_with_irt_and_says_so() {
+    let (text, found) =
+        rae_host::tools::plan::plan::<slides::Domain>("slides / swap", &SWAP, &swap_s0(), false);
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("== slides / swap: SeRPE("), "{text}");
+    assert!(lines[0].contains("): Concurrent,"), "{text}");
+    assert!(
+        lines[1].contains("a concurrent!, which SeRPE does not plan (IRT does)"),
+        "{text}"
+    );
+    assert!(text.contains("planned with IRT instead"), "{text}");
+    let irt = lines
+        .iter()
+        .position(|l| l.contains(": IRT("))
+        .expect("an IRT heading");
+    assert!(lines[irt].contains("): Found,"), "{text}");
+    assert!(found, "{text}");
+    // The IRT plan is printed, numbered, and `--irt` gives the same without SeRPE's try.
+    assert!(lines[irt + 1].starts_with(" 1. "), "{text}");
+    let (direct, found) =
+        rae_host::tools::plan::plan::<slides::Domain>("slides / swap", &SWAP, &swap_s0(), true);
+    assert!(found);
+    assert_eq!(direct.lines().collect::<Vec<_>>(), lines[irt..], "{direct}");
+}
