@@ -108,6 +108,7 @@ fn first() -> u16 {
 /// Reads the scenario file at `path` ([`parse`]).
 pub fn read<D: WireDomain, W: World<D> + Clone>(
     path: &str,
+    domain: &str,
     believed: fn(&D::State) -> W,
 ) -> Result<Vec<Scenario<D, W>>, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error {
@@ -116,15 +117,17 @@ pub fn read<D: WireDomain, W: World<D> + Clone>(
         column: 0,
         message: e.to_string(),
     })?;
-    parse(&text, path, believed)
+    parse(&text, path, domain, believed)
 }
 
-/// The scenarios of `text`, the file `path` (named in errors), each world made from its
-/// truth by `believed`. The lists live as long as the program (a scenario's script borrows
-/// them for `'static`): read a file once.
+/// The scenarios of `text`, the file `path` (named in errors), of the domain the CLI calls
+/// `domain` (named in errors too), each world made from its truth by `believed`. The lists
+/// live as long as the program (a scenario's script borrows them for `'static`): read a file
+/// once.
 pub fn parse<D: WireDomain, W: World<D> + Clone>(
     text: &str,
     path: &str,
+    domain: &str,
     believed: fn(&D::State) -> W,
 ) -> Result<Vec<Scenario<D, W>>, Error> {
     let at = |span: std::ops::Range<usize>, message: String| {
@@ -142,7 +145,9 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
     let mut scenarios = Vec::new();
     for e in entries.scenario {
         let find = |kind: &str, s: &Spanned<String>| {
-            words.find(kind, s.get_ref()).map_err(|m| at(s.span(), m))
+            words
+                .find(domain, kind, s.get_ref())
+                .map_err(|m| at(s.span(), m))
         };
         let facts = |list: &[Spanned<String>]| -> Result<Vec<D::Fact>, Error> {
             list.iter()
@@ -201,6 +206,15 @@ enum Word<D: Domain> {
 type At<'a> = dyn Fn(std::ops::Range<usize>, String) -> Error + 'a;
 
 impl<D: Domain> Word<D> {
+    /// `task`, `fact` or `command`, as the errors name them.
+    fn kind(&self) -> &'static str {
+        match self {
+            Word::Task(_) => "task",
+            Word::Fact(_) => "fact",
+            Word::Command(_) => "command",
+        }
+    }
+
     fn task(&self, s: &Spanned<String>, at: &At<'_>) -> Result<D::Task, Error> {
         match self {
             Word::Task(t) => Ok(t.clone()),
@@ -260,34 +274,86 @@ impl<D: WireDomain> Words<D> {
         Words { by_text }
     }
 
-    /// The value written `text`, or why not: the values of the same name it could be.
-    fn find(&self, kind: &str, text: &str) -> Result<&Word<D>, String> {
+    /// The value written `text`, or why not, in the words of domain `domain` (its name as
+    /// the CLI calls it): the values of the kind asked nearest to it, by the edit distance of
+    /// their names first (a misspelled name), then of their whole text (a wrong argument).
+    fn find(&self, domain: &str, kind: &str, text: &str) -> Result<&Word<D>, String> {
         let k = key(text);
         if let Some(w) = self.by_text.get(&k) {
             return Ok(w);
         }
-        let name = k.split(['(', '=']).next().unwrap_or("");
+        let name_of = |t: &str| t.split(['(', '=']).next().unwrap_or("").to_string();
+        let name = name_of(&k);
         let mut like: Vec<&String> = self
             .by_text
-            .keys()
-            .filter(|t| t.split(['(', '=']).next() == Some(name))
+            .iter()
+            .filter(|(_, w)| w.kind() == kind)
+            .map(|(t, _)| t)
             .collect();
-        like.sort();
-        let hint = match like.len() {
-            0 => format!("the {} domain has no {kind} named `{name}`", D::NAME),
-            n => format!(
-                "no such {kind} of the {} domain; {} like it, such as {}",
-                D::NAME,
-                n,
-                like.iter()
-                    .take(3)
-                    .map(|s| format!("`{s}`"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+        like.sort_by_key(|t| (distance(&name_of(t), &name), distance(t, &k), t.as_str()));
+        let quoted = |list: &[&String]| {
+            list.iter()
+                .map(|s| format!("`{s}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let hint = match like.first() {
+            Some(near) if name_of(near) == name => {
+                let same: Vec<&String> = like
+                    .iter()
+                    .copied()
+                    .filter(|t| name_of(t) == name)
+                    .collect();
+                format!(
+                    "no such {kind} of the {domain} domain; {} like it, such as {}",
+                    same.len(),
+                    quoted(&same[..same.len().min(3)])
+                )
+            }
+            // A name a few letters away: a misspelling.
+            Some(near) if distance(&name_of(near), &name) <= (name.len() / 3).max(2) => format!(
+                "the {domain} domain has no {kind} named `{name}`; did you mean `{}` (such as \
+                 `{near}`)?",
+                name_of(near)
             ),
+            _ => {
+                let mut names: Vec<String> = like.iter().map(|t| name_of(t)).collect();
+                names.sort();
+                names.dedup();
+                let names: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+                format!(
+                    "the {domain} domain has no {kind} named `{name}`; its {kind}s: {}",
+                    if names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        names.join(", ")
+                    }
+                )
+            }
         };
         Err(format!("`{text}`: {hint}"))
     }
+}
+
+/// The edit distance between `a` and `b`: the fewest characters inserted, deleted, replaced
+/// or swapped with a neighbour to make one the other (`pakcing` is 1 from `packing`).
+fn distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    // Three rows of the table: two back, for a swap.
+    let mut before: Vec<usize> = vec![0; b.len() + 1];
+    let mut last: Vec<usize> = (0..=b.len()).collect();
+    for i in 1..=a.len() {
+        let mut row = vec![i; b.len() + 1];
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            row[j] = (last[j] + 1).min(row[j - 1] + 1).min(last[j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                row[j] = row[j].min(before[j - 2] + 1);
+            }
+        }
+        before = std::mem::replace(&mut last, row);
+    }
+    last[b.len()]
 }
 
 #[cfg(test)]
@@ -303,7 +369,7 @@ mod tests {
     }
 
     fn parsed(text: &str) -> Result<Vec<Scenario<Fetch, FetchWorld>>, Error> {
-        parse(text, "s.toml", believed)
+        parse(text, "s.toml", "fetching", believed)
     }
 
     /// The error reading `text` gives.
@@ -359,6 +425,36 @@ failures = [{ command = "perceive(loc1)", code = 9 }]
             error("[[scenario]]\nname = \"x\"\ntasks = [{ at = 0, task = \"fetc(r1, c1)\" }]\n");
         assert!(e.message.contains("no task named `fetc`"), "{e}");
         assert_eq!(e.line, 3, "{e}");
+    }
+
+    #[test]
+    fn a_misspelled_name_is_answered_with_the_nearest_name_and_the_clis_domain_name() {
+        // Two letters swapped: the name it was meant to be, not a value of another task.
+        let e =
+            error("[[scenario]]\nname = \"x\"\ntasks = [{ at = 0, task = \"fecth(r1, c2)\" }]\n");
+        assert!(
+            e.message.ends_with(
+                "the fetching domain has no task named `fecth`; did you mean `fetch` (such as \
+                 `fetch(r1,c2)`)?"
+            ),
+            "{e}"
+        );
+        // A wrong argument: the values of that name nearest to it first.
+        let e =
+            error("[[scenario]]\nname = \"x\"\ntasks = [{ at = 0, task = \"fetch(r1, c8)\" }]\n");
+        assert!(
+            e.message.contains("no such task of the fetching domain"),
+            "{e}"
+        );
+        // A name far from any: the task names listed.
+        let e =
+            error("[[scenario]]\nname = \"x\"\ntasks = [{ at = 0, task = \"zzzzzzzz(r1)\" }]\n");
+        assert!(e.message.contains("its tasks: `"), "{e}");
+        assert!(e.message.contains("`fetch`"), "{e}");
+        assert!(!e.message.contains("`pos`"), "facts are not tasks: {e}");
+        assert_eq!(distance("pakcing", "packing"), 1);
+        assert_eq!(distance("bring", "packing"), 4);
+        assert_eq!(distance("", "abc"), 3);
     }
 
     #[test]

@@ -23,7 +23,7 @@ fn scenarios() -> Vec<Scenario<Domain, Garden>> {
 fn main() -> ExitCode {
     // The scenarios written as data; each world is made from the file's truth.
     let text = include_str!("../scenarios.toml");
-    let written = match file::parse(text, "scenarios.toml", Garden::believing) {
+    let written = match file::parse(text, "scenarios.toml", "garden", Garden::believing) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("{e}");
