@@ -200,10 +200,18 @@ pub fn describe<D: WireDomain + std::fmt::Debug>(
                 None => "a domain this monitor does not know".to_string(),
             };
             format!(
-                "{message:?}: NOT the {ours} domain (hash {hash:#010x}, {ours}'s {:#010x}; \
+                "hello: NOT the {ours} domain (hash {hash:#010x}, {ours}'s {:#010x}; \
                  {whose}); what follows is another domain's, read here in {ours}'s words",
                 D::HASH
             )
+        }
+        Message::Hello { session, peer, .. } => {
+            let ours = name_of(D::HASH).unwrap_or(D::NAME);
+            let to = match peer {
+                0 => String::new(),
+                p => format!(", to peer {p}"),
+            };
+            format!("hello from the {ours} domain (hash matches), session {session}{to}")
         }
         Message::Trigger { id, command } => format!("trigger {command} {id}"),
         Message::Status { id, status } => format!("status {id} {status}"),
@@ -236,6 +244,84 @@ pub fn monitor<D: WireDomain + std::fmt::Debug>(
     })
 }
 
+/// What a watch prints of the messages that come again and again: a hello is printed once
+/// per session (an engine repeats it until a platform answers), a heartbeat is counted, and
+/// what was counted is printed at most once a second ([`Repeats::see`]).
+#[derive(Debug, Default)]
+pub struct Repeats {
+    /// The latest hello printed: its hash, session and peer.
+    hello: Option<(u32, u16, u16)>,
+    /// Hellos the same as it since the last line.
+    hellos: u32,
+    /// Heartbeats since the last line, and the first and latest sequence number.
+    beats: u32,
+    seq: (u16, u16),
+    /// When the last line of counts was printed, in seconds since the watch began.
+    told: f64,
+}
+
+impl Repeats {
+    /// Seconds between two lines of counts.
+    pub const EVERY: f64 = 1.0;
+
+    /// Message `m`, seen at `now` seconds: whether to print it, and the line of counts due
+    /// before it, if any (at most one a second, or before a message that is not a repeat).
+    pub fn see<D: WireDomain>(&mut self, m: &Message<D>, now: f64) -> (bool, Option<String>) {
+        let repeat = match *m {
+            Message::Heartbeat { seq } => {
+                if self.beats == 0 {
+                    self.seq.0 = seq;
+                }
+                self.seq.1 = seq;
+                self.beats += 1;
+                true
+            }
+            Message::Hello {
+                hash,
+                session,
+                peer,
+            } if self.hello == Some((hash, session, peer)) => {
+                self.hellos += 1;
+                true
+            }
+            Message::Hello {
+                hash,
+                session,
+                peer,
+            } => {
+                self.hello = Some((hash, session, peer));
+                false
+            }
+            _ => false,
+        };
+        let due = !repeat || now - self.told >= Self::EVERY;
+        (!repeat, if due { self.flush(now) } else { None })
+    }
+
+    /// The line of what was counted since the last one (none when nothing was), at `now`.
+    pub fn flush(&mut self, now: f64) -> Option<String> {
+        self.told = now;
+        let mut parts = Vec::new();
+        if self.beats > 0 {
+            let (a, b) = self.seq;
+            parts.push(format!(
+                "{} heartbeat{} (seq {a}..{b})",
+                self.beats,
+                if self.beats == 1 { "" } else { "s" }
+            ));
+        }
+        if self.hellos > 0 {
+            parts.push(format!(
+                "{} hello{} again",
+                self.hellos,
+                if self.hellos == 1 { "" } else { "s" }
+            ));
+        }
+        (self.beats, self.hellos) = (0, 0);
+        (!parts.is_empty()).then(|| parts.join(", "))
+    }
+}
+
 /// A watch of the wire, over whichever transport.
 struct Watch<'a, W, D> {
     duration: Duration,
@@ -251,6 +337,10 @@ impl<W: Write, D: WireDomain + std::fmt::Debug> Carry for Watch<'_, W, D> {
     fn carry<T: Transport>(self, mut transport: T) -> Self::Output {
         let start = Instant::now();
         let mut watched = Watched::default();
+        let mut repeats = Repeats::default();
+        let stamp = |out: &mut W, line: &str| {
+            writeln!(out, "[{:>8.3}s] {line}", start.elapsed().as_secs_f64())
+        };
         while start.elapsed() < self.duration {
             let line = match transport.receive() {
                 // The port's reads wait a little for a byte, so this loop does not spin.
@@ -266,6 +356,13 @@ impl<W: Write, D: WireDomain + std::fmt::Debug> Carry for Watch<'_, W, D> {
                                 transport.bind(rae_core::wire::session::key(session, peer));
                             }
                         }
+                        let (print, counts) = repeats.see(&m, start.elapsed().as_secs_f64());
+                        if let Some(counts) = counts {
+                            stamp(self.out, &counts)?;
+                        }
+                        if !print {
+                            continue;
+                        }
                         describe(&m, self.known)
                     }
                     Err(e) => {
@@ -278,7 +375,10 @@ impl<W: Write, D: WireDomain + std::fmt::Debug> Carry for Watch<'_, W, D> {
                     format!("dropped a frame: {e:?}")
                 }
             };
-            writeln!(self.out, "[{:>8.3}s] {line}", start.elapsed().as_secs_f64())?;
+            stamp(self.out, &line)?;
+        }
+        if let Some(counts) = repeats.flush(start.elapsed().as_secs_f64()) {
+            stamp(self.out, &counts)?;
         }
         Ok(watched)
     }
@@ -327,13 +427,52 @@ mod tests {
             other.contains(&format!("{:#010x}", Fetch::HASH ^ 1)),
             "{other}"
         );
-        let ours = describe(&hello(Fetch::HASH), &[]);
-        assert!(!ours.contains("NOT"), "{ours}");
+        let ours = describe(&hello(Fetch::HASH), &[("fetching", Fetch::HASH)]);
+        assert_eq!(
+            ours,
+            "hello from the fetching domain (hash matches), session 1"
+        );
         // A hello of a domain the monitor knows names it.
         let door = <domains::door::Domain as rae_core::Domain>::HASH;
         let named = describe(&hello(door), &[("fetch", Fetch::HASH), ("door", door)]);
         assert!(named.contains("NOT the fetch domain"), "{named}");
         assert!(named.contains("it is the door domain's"), "{named}");
+    }
+
+    #[test]
+    fn hellos_repeated_and_heartbeats_are_counted_a_line_a_second_at_most() {
+        use domains::fetch::Domain as Fetch;
+        use rae_core::Domain as _;
+        let hello = |session| Message::<Fetch>::Hello {
+            hash: Fetch::HASH,
+            session,
+            peer: 0,
+        };
+        let beat = |seq| Message::<Fetch>::Heartbeat { seq };
+        let mut r = Repeats::default();
+        // The first hello is printed; the same again is not.
+        assert_eq!(r.see(&hello(64), 0.0), (true, None));
+        assert_eq!(r.see(&hello(64), 0.01), (false, None));
+        // A heartbeat every quarter of a second for 2.5 s: none printed on its own, a line of
+        // counts at 1 s and at 2 s.
+        let mut lines = Vec::new();
+        for k in 0..10u16 {
+            let (print, counts) = r.see(&beat(k), f64::from(k + 1) * 0.25);
+            assert!(!print);
+            lines.extend(counts);
+        }
+        assert_eq!(
+            lines,
+            [
+                "4 heartbeats (seq 0..3), 1 hello again",
+                "4 heartbeats (seq 4..7)"
+            ]
+        );
+        // A new session's hello is printed, after the counts so far.
+        let (print, counts) = r.see(&hello(65), 2.6);
+        assert!(print);
+        assert_eq!(counts.as_deref(), Some("2 heartbeats (seq 8..9)"));
+        assert_eq!(r.flush(2.7), None);
     }
 
     #[test]
