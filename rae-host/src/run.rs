@@ -56,10 +56,11 @@ impl<D: Domain, W> Report<D, W> {
         if self.rae.is_idle() || self.ticks < limit {
             return String::new();
         }
+        let open = self.rae.agenda_len();
         let mut out = format!(
-            "-- the tick limit ({limit}) was reached with {} stacks open (`run --ticks N` gives \
-             more):\n",
-            self.rae.agenda_len()
+            "-- the tick limit ({limit}) was reached with {open} stack{} open (`run --ticks N` \
+             gives more):\n",
+            if open == 1 { "" } else { "s" }
         );
         for line in open_stacks(&self.rae) {
             out.push_str(&format!("   {line}\n"));

@@ -151,9 +151,12 @@ fn a_run_cut_off_by_its_tick_limit_says_what_each_open_stack_waits_for() {
     let open = cut.rae.agenda_len();
     assert!(open > 0, "still acting after 2 ticks");
     assert!(
-        told.starts_with(&format!(
-            "-- the tick limit (2) was reached with {open} stacks open"
-        )),
+        told.starts_with("-- the tick limit (2) was reached with ")
+            && told
+                .lines()
+                .next()
+                .unwrap()
+                .contains(&format!(" {open} stack")),
         "{told}"
     );
     // A line per open stack, naming its number and what it waits for.
