@@ -39,9 +39,11 @@ mod drive;
 mod progress;
 mod retry;
 mod step;
+mod waiting;
 
 pub use choose::{Choose, FirstApplicable, Frames, Parents};
 pub use drive::Engine;
+pub use waiting::Waiting;
 
 /// The most entries `Retry` pops in one `Progress` of a stack. A failure that unwinds deeper
 /// goes on at the stack's next `Progress`, in the state then current (as the slides' `Retry`
