@@ -52,6 +52,7 @@ fn a_slice_of_the_campaign_prints_its_rows_and_the_totals_last() {
             "runs",
             "same",
             "reported",
+            "retimed",
             "silent-wrong",
             "lost",
             "doubled",
@@ -61,9 +62,10 @@ fn a_slice_of_the_campaign_prints_its_rows_and_the_totals_last() {
         ]
     );
     assert_eq!(numbers[0], 30);
-    // same, reported, silent-wrong, hangs, panics: lost and doubled are counted beside them.
+    // same, reported, retimed, silent-wrong, hangs, panics: lost and doubled are counted
+    // beside them.
     assert_eq!(
-        [1, 2, 3, 6, 7].map(|k| numbers[k]).iter().sum::<u32>(),
+        [1, 2, 3, 4, 7, 8].map(|k| numbers[k]).iter().sum::<u32>(),
         30,
         "the verdicts share the runs out"
     );

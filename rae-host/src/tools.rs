@@ -684,7 +684,7 @@ pub fn faults(cases: &Cases, slice: &args::Faults) -> u8 {
         return 2;
     }
     if slice.run.is_some() || slice.hangs {
-        return faults_one_by_one(cases, &plan, slice.run);
+        return faults_one_by_one(cases, &plan, slice.run, slice.trace);
     }
     let start = std::time::Instant::now();
     let tallies = crate::faults::campaign(cases, &plan);
@@ -712,7 +712,7 @@ pub fn faults(cases: &Cases, slice: &args::Faults) -> u8 {
 
 /// The runs of `plan` one by one: run `only` of each row, its verdict printed, or every run,
 /// the hung ones printed.
-fn faults_one_by_one(cases: &Cases, plan: &Plan, only: Option<u32>) -> u8 {
+fn faults_one_by_one(cases: &Cases, plan: &Plan, only: Option<u32>, trace: bool) -> u8 {
     use crate::faults::campaign::{guarded, line, run_seed};
     use crate::faults::harness::Verdict;
     let mut total = Tally::default();
@@ -724,7 +724,11 @@ fn faults_one_by_one(cases: &Cases, plan: &Plan, only: Option<u32>) -> u8 {
         };
         for k in ks {
             let seed = run_seed(plan.seed, row, k);
-            let run = guarded(cases, *row, k, seed, plan.budget);
+            let play = || guarded(cases, *row, k, seed, plan.budget);
+            let run = match trace {
+                true => crate::faults::harness::traced(play),
+                false => play(),
+            };
             if only.is_some() || run.verdict == Verdict::Hang {
                 println!(
                     "{} {} {}%: run {k}, scenario {}, seed {seed:#x}: {:?}, stuck {:?}, {} ticks",

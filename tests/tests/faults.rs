@@ -274,3 +274,105 @@ fn an_outcome_that_never_gets_through_ends_the_run_reported_not_hung() {
         "ended within a few liveness bounds: {run:?}"
     );
 }
+
+/// A yard of one tap and two beds, the tap reserved by the bed it waters: the second bed's
+/// task, asked when the first is done in process, fails when a slow wire makes the two
+/// overlap (the tap is held, no other tap to choose). Its outcomes depend on when the tasks
+/// arrive, as the template's garden's do.
+#[rae_macros::domain]
+mod yard {
+    state! {
+        /// The taps.
+        type Tap = { tap };
+        /// The beds.
+        type Bed = { roses, herbs };
+        /// Whether bed `b` has been watered.
+        watered(b: Bed) -> bool = false;
+    }
+    action! {
+        /// Waters `b` from `t`.
+        pour(t: Tap, b: Bed)
+        pre: !watered(b)
+        eff { watered(b) = true; }
+    }
+    task! {
+        /// Water bed `b`.
+        water(b: Bed);
+    }
+    method! {
+        /// Pour from a tap, which waters one bed at a time.
+        m_water(t: Tap, b: Bed) for water(b)
+        reserves: t
+        pre: !watered(b)
+        { pour(t, b) }
+    }
+}
+
+/// The yard's world: a pour takes five ticks and waters its bed.
+#[derive(Clone)]
+struct Hose;
+
+impl rae_core::acting::sim::World<yard::Domain> for Hose {
+    fn duration(&self, _: &yard::Command) -> u32 {
+        5
+    }
+
+    fn finish(
+        &mut self,
+        command: &yard::Command,
+        observe: &mut dyn FnMut(yard::Fact),
+    ) -> Result<(), rae_core::Reason> {
+        let yard::Command::Pour { b, .. } = *command;
+        observe(yard::Fact::Watered { b, value: true });
+        Ok(())
+    }
+}
+
+/// The roses at tick 0, the herbs at 10: four ticks after the roses are done in process.
+const YARD: [(u32, yard::Task); 2] = [
+    (0, yard::Task::Water { b: yard::ROSES }),
+    (10, yard::Task::Water { b: yard::HERBS }),
+];
+
+#[test]
+fn a_run_carried_faithfully_but_later_is_retimed_not_silently_wrong() {
+    // What the template's garden showed: under a short partition or byte loss, a run whose
+    // tasks overlap ends with other outcomes though the wire carried every message once and
+    // in order. The engine did right by what it was told; the campaign counts it retimed.
+    let mut cases = Cases::new();
+    cases.push(harness::Case::new(
+        "yard",
+        yard::State::default(),
+        Hose,
+        rae_core::acting::sim::Script::tasks(&YARD),
+    ));
+    let plan = Plan {
+        rows: Plan::rows(&Wire::ALL, &[Fault::Drop, Fault::ShortPartition], &[0.05]),
+        runs: 40,
+        seed: 19,
+        budget: HANG_LIMIT,
+        threads: 1,
+    };
+    let mut total = Tally::default();
+    for (row, t) in plan.rows.iter().zip(campaign(&cases, &plan)) {
+        let line = rae_host::faults::campaign::line(row, &t);
+        assert_eq!(
+            (
+                t.silent_wrong,
+                t.hangs,
+                t.lost,
+                t.doubled,
+                t.panics,
+                t.forged
+            ),
+            (0, 0, 0, 0, 0, 0),
+            "{line}"
+        );
+        total.merge(&t);
+    }
+    assert!(total.same > 0, "{total}");
+    assert!(
+        total.retimed > 0,
+        "the yard's outcomes depend on timing: {total}"
+    );
+}

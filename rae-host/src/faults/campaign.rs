@@ -162,7 +162,11 @@ pub struct Tally {
     pub same: u32,
     /// Runs with other outcomes and a link failure reported.
     pub reported: u32,
-    /// Runs with other outcomes and nothing reported.
+    /// Runs with other outcomes, nothing reported, and everything carried exactly once and in
+    /// order, only later: the scenario's outcomes depend on timing ([`Verdict::Retimed`]).
+    pub retimed: u32,
+    /// Runs with other outcomes, nothing reported, and the wire not carrying exactly what each
+    /// end gave.
     pub silent_wrong: u32,
     /// Runs not over within the budget.
     pub hangs: u32,
@@ -188,6 +192,7 @@ impl Tally {
         match run.verdict {
             Verdict::Same => self.same += 1,
             Verdict::Reported => self.reported += 1,
+            Verdict::Retimed => self.retimed += 1,
             Verdict::SilentWrong => self.silent_wrong += 1,
             Verdict::Hang => self.hangs += 1,
             Verdict::Panic => self.panics += 1,
@@ -208,6 +213,7 @@ impl Tally {
         self.runs += other.runs;
         self.same += other.same;
         self.reported += other.reported;
+        self.retimed += other.retimed;
         self.silent_wrong += other.silent_wrong;
         self.hangs += other.hangs;
         self.panics += other.panics;
@@ -224,11 +230,12 @@ impl fmt::Display for Tally {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "runs {}, same {}, reported {}, silent-wrong {}, lost {}, doubled {}, hangs {}, \
-             panics {}, forged {}",
+            "runs {}, same {}, reported {}, retimed {}, silent-wrong {}, lost {}, doubled {}, \
+             hangs {}, panics {}, forged {}",
             self.runs,
             self.same,
             self.reported,
+            self.retimed,
             self.silent_wrong,
             self.lost,
             self.doubled,
@@ -360,13 +367,14 @@ pub fn campaign(cases: &Cases, plan: &Plan) -> Vec<Tally> {
 /// The table's heading.
 pub fn heading() -> String {
     format!(
-        "{:<7} {:<19} {:>6} {:>6} {:>6} {:>9} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
+        "{:<7} {:<19} {:>6} {:>6} {:>6} {:>9} {:>7} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
         "wire",
         "fault",
         "p",
         "runs",
         "same",
         "reported",
+        "retimed",
         "silent-wrong",
         "lost",
         "doubled",
@@ -379,13 +387,14 @@ pub fn heading() -> String {
 /// One row of the table.
 pub fn line(row: &Row, t: &Tally) -> String {
     format!(
-        "{:<7} {:<19} {:>5}% {:>6} {:>6} {:>9} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
+        "{:<7} {:<19} {:>5}% {:>6} {:>6} {:>9} {:>7} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
         row.wire.name(),
         row.fault.name(),
         row.p * 100.0,
         t.runs,
         t.same,
         t.reported,
+        t.retimed,
         t.silent_wrong,
         t.lost,
         t.doubled,

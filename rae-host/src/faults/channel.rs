@@ -681,6 +681,11 @@ impl<U: Unit> Channel<U> {
         self.now < self.boot_until[side.index()]
     }
 
+    /// The tick a cut or partition under way ends, if one is.
+    pub fn cut_until(&self) -> Option<u32> {
+        (self.now < self.cut_until).then_some(self.cut_until)
+    }
+
     /// The ticks the wire spent partitioned so far.
     pub fn parted(&self) -> u32 {
         self.parted

@@ -127,7 +127,7 @@ pub fn broken(run: &Run) -> Option<&'static str> {
         _ if run.forged > 0 => "forged",
         _ if run.gave_up => "gave up",
         Verdict::SilentWrong => "silent-wrong",
-        Verdict::Same | Verdict::Reported => return None,
+        Verdict::Same | Verdict::Reported | Verdict::Retimed => return None,
     })
 }
 

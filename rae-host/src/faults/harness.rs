@@ -198,6 +198,14 @@ impl<D, T> Tapped<D, T> {
             .insert(message.to_vec());
     }
 
+    /// Traces a message this end sends.
+    fn show(&self, verb: &str, message: &[u8])
+    where
+        D: WireDomain,
+    {
+        shown::<D>(self.side, verb, message);
+    }
+
     fn index(side: Side) -> usize {
         match side {
             Side::Engine => 0,
@@ -211,6 +219,7 @@ impl<D: WireDomain, T: Transport> Transport for Tapped<D, T> {
 
     fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
         self.tap(message);
+        self.show("sends", message);
         self.inner.send(message)
     }
 
@@ -220,6 +229,7 @@ impl<D: WireDomain, T: Transport> Transport for Tapped<D, T> {
 
     fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
         self.tap(message);
+        self.show("sends", message);
         self.inner.send_bound(message)
     }
 
@@ -228,8 +238,10 @@ impl<D: WireDomain, T: Transport> Transport for Tapped<D, T> {
     }
 
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        let side = self.side;
         let got = self.inner.receive();
         if let Some(Ok(bytes)) = &got {
+            shown::<D>(side, "takes", bytes);
             let other = 1 - Self::index(self.side);
             let never_sent = !self.taps.sent[other].borrow().contains(*bytes);
             if never_sent && Message::<D>::decode(bytes).is_ok() {
@@ -240,6 +252,43 @@ impl<D: WireDomain, T: Transport> Transport for Tapped<D, T> {
     }
 }
 
+/// Traces a message `side` sends or takes.
+fn shown<D: WireDomain>(side: Side, verb: &str, message: &[u8]) {
+    say(|| {
+        let who = match side {
+            Side::Engine => "engine  ",
+            Side::Platform => "platform",
+        };
+        format!("{who} {verb} {}", describe::<D>(message))
+    });
+}
+
+/// A message's bytes in words, for a trace: its kind, its header and the fields that say
+/// what it is about.
+fn describe<D: WireDomain>(bytes: &[u8]) -> String {
+    let (header, m) = match Message::<D>::decode_with(bytes) {
+        Ok(got) => got,
+        Err(e) => return format!("undecodable {e:?}"),
+    };
+    let header = header.map_or(String::new(), |h| format!(" [tag {} seq {}]", h.tag, h.seq));
+    let what = match &m {
+        Message::Hello { session, peer, .. } => format!("Hello {session:?} peer {peer:?}"),
+        Message::Trigger { id, command } => format!("Trigger {id:?} {command:?}"),
+        Message::Status { id, status } => format!("Status {id:?} {status:?}"),
+        Message::Fact(fact) => format!("Fact {fact:?}"),
+        Message::Task(task) => format!("Task {task:?}"),
+        Message::TaskAgain(task) => format!("TaskAgain {task:?}"),
+        Message::Outcome { outcome, task, why } => format!("Outcome {task:?} {outcome:?} {why:?}"),
+        Message::Ack { tag, next } => format!("Ack tag {tag} next {next}"),
+        Message::Cancel { id } => format!("Cancel {id:?}"),
+        Message::Heartbeat { seq } => format!("Heartbeat {seq}"),
+        Message::Control { control, task } => format!("Control {control:?} {task:?}"),
+        Message::Deadline { at, task } => format!("Deadline {at} {task:?}"),
+        _ => format!("kind {}", m.kind()),
+    };
+    what + &header
+}
+
 /// The platform's simulated world, with what the harness needs to know of it: the commands it
 /// runs (lost when it restarts) and the outcomes it was told.
 struct Served<D: Domain, W> {
@@ -248,6 +297,77 @@ struct Served<D: Domain, W> {
     outcomes: Vec<(D::Task, Outcome)>,
     /// Triggers of a command it was still running.
     doubled: u32,
+    /// What the world gave its end to send (inputs for the engine) and what it was asked to
+    /// do (triggers, cancels), in order: held against what the engine took and asked.
+    crossed: Crossed,
+}
+
+/// What crossed between the engine and the platform's world at one side of the wire, in
+/// order, each item in words: inputs for the engine (tasks, statuses, facts, controls), and
+/// the engine's requests (triggers, cancels).
+#[derive(Default, PartialEq, Eq)]
+struct Crossed {
+    inputs: Vec<String>,
+    requests: Vec<String>,
+}
+
+/// An input in words, to compare what one end gave with what the other took.
+fn input_words<D: Domain>(input: &Input<D>) -> String {
+    match input {
+        Input::Task(t) => format!("task {t:?}"),
+        Input::Status(id, status) => format!("status {id:?} {status:?}"),
+        Input::Fact(f) => format!("fact {f:?}"),
+        Input::Cancel(t) => format!("cancel {t:?}"),
+        Input::Suspend(t) => format!("suspend {t:?}"),
+        Input::Resume(t) => format!("resume {t:?}"),
+        Input::Deadline(t, at) => format!("deadline {at} {t:?}"),
+    }
+}
+
+/// The engine's platform (its link) as the engine sees it: what it takes and asks for is
+/// written down, to hold against what the world gave and was asked.
+struct Seen<'a, P> {
+    link: &'a mut P,
+    crossed: &'a mut Crossed,
+}
+
+impl<D: Domain, P: Platform<D>> Platform<D> for Seen<'_, P> {
+    type Error = P::Error;
+
+    fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), P::Error> {
+        let sent = self.link.trigger(id, command);
+        if sent.is_ok() {
+            self.crossed
+                .requests
+                .push(format!("trigger {id:?} {command:?}"));
+        }
+        sent
+    }
+
+    fn poll(&mut self) -> Option<Input<D>> {
+        let input = self.link.poll();
+        if let Some(i) = &input {
+            self.crossed.inputs.push(input_words(i));
+        }
+        input
+    }
+
+    fn now(&self) -> Option<u32> {
+        self.link.now()
+    }
+
+    fn cancel(&mut self, id: CommandId) {
+        self.crossed.requests.push(format!("cancel {id:?}"));
+        self.link.cancel(id);
+    }
+
+    fn report(&mut self, task: &D::Task, outcome: Outcome) {
+        self.link.report(task, outcome);
+    }
+
+    fn report_why(&mut self, task: &D::Task, outcome: Outcome, why: Option<Reason>) {
+        self.link.report_why(task, outcome, why);
+    }
 }
 
 /// A handle on the served world, so the platform's end can be rebuilt around it.
@@ -258,16 +378,30 @@ impl<D: Domain, W: World<D>> Platform<D> for Handle<D, W> {
 
     fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), ErrorKind> {
         let mut s = self.0.borrow_mut();
+        say(|| format!("platform trigger {id:?} {command:?}"));
         if s.running.contains(&id) {
             s.doubled += 1;
         }
         s.running.push(id);
+        s.crossed
+            .requests
+            .push(format!("trigger {id:?} {command:?}"));
         s.sim.trigger(id, command)
     }
 
     fn poll(&mut self) -> Option<Input<D>> {
         let mut s = self.0.borrow_mut();
         let input = s.sim.poll();
+        if let Some(input) = &input {
+            s.crossed.inputs.push(input_words(input));
+            let what = match input {
+                Input::Status(id, status) => format!("status {id:?} {status:?}"),
+                Input::Fact(fact) => format!("fact {fact:?}"),
+                Input::Task(task) => format!("task {task:?}"),
+                _ => "other".to_string(),
+            };
+            say(|| format!("platform world gives {what}"));
+        }
         if let Some(Input::Status(id, status)) = &input {
             if *status != Status::Running {
                 s.running.retain(|i| i != id);
@@ -281,16 +415,44 @@ impl<D: Domain, W: World<D>> Platform<D> for Handle<D, W> {
     }
 
     fn cancel(&mut self, id: CommandId) {
+        say(|| format!("platform cancel {id:?}"));
         let mut s = self.0.borrow_mut();
         s.running.retain(|i| *i != id);
+        s.crossed.requests.push(format!("cancel {id:?}"));
         s.sim.cancel(id);
     }
 
     fn report(&mut self, task: &D::Task, outcome: Outcome) {
+        say(|| format!("platform report {task:?} {outcome:?}"));
         let mut s = self.0.borrow_mut();
         s.outcomes.push((task.clone(), outcome));
         s.sim.report(task, outcome);
     }
+}
+
+thread_local! {
+    /// Set while one run is traced: each end's events are printed as they happen.
+    static TRACING: Cell<bool> = const { Cell::new(false) };
+    /// The tick the traced run is at.
+    static NOW: Cell<u32> = const { Cell::new(0) };
+}
+
+/// Prints `what` at the traced run's tick, when a run is traced on this thread.
+fn say(what: impl FnOnce() -> String) {
+    if TRACING.with(Cell::get) {
+        println!("{:>5} {}", NOW.with(Cell::get), what());
+    }
+}
+
+/// Runs `f` with every run it plays on this thread traced: each tick's events at both ends
+/// (what each end sends and takes, the engine's trace, what the platform's world is asked and
+/// answers, the wire's cuts and restarts) and, at the end, the outcomes against the
+/// in-process ones, printed on stdout.
+pub fn traced<R>(f: impl FnOnce() -> R) -> R {
+    TRACING.with(|t| t.set(true));
+    let r = f();
+    TRACING.with(|t| t.set(false));
+    r
 }
 
 /// What the engine's trace showed: the outcomes it reached, and whether the link told it of a
@@ -313,6 +475,7 @@ impl<D: Domain> Default for Watch<D> {
 
 impl<D: Domain> Trace<D> for Watch<D> {
     fn record(&mut self, event: &TraceEvent<'_, D>) {
+        say(|| format!("engine   {}", crate::render::describe(event)));
         match event {
             TraceEvent::Outcome { task, outcome, .. } => {
                 self.outcomes.push(((*task).clone(), *outcome))
@@ -392,7 +555,13 @@ pub enum Verdict {
     /// lost link, or a trigger found the link down) or the platform asked a task again after
     /// its restart (it may have run twice).
     Reported,
-    /// Other outcomes, and nothing reported.
+    /// Other outcomes, nothing reported, and every input and request carried exactly once and
+    /// in order: the engine acted on what the world said, only later than in-process. The
+    /// scenario's outcomes depend on when its messages arrive (two tasks that overlap when
+    /// the first is delayed and contend for a reserved object), not a fault of the link.
+    Retimed,
+    /// Other outcomes, nothing reported, and the wire did not carry exactly what each end
+    /// gave (an input lost, doubled, reordered or never given; a request likewise).
     SilentWrong,
     /// Not over within the tick budget: the engine still busy, or an outcome never told.
     Hang,
@@ -449,12 +618,19 @@ fn same_outcomes<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)]) -> b
 }
 
 /// The verdict of a run that ended: the outcomes the platform was told against the in-process
-/// ones, and whether the engine was told of a link failure.
-fn verdict<T: PartialEq>(want: &[(T, Outcome)], got: &[(T, Outcome)], reported: bool) -> Verdict {
-    match (same_outcomes(want, got), reported) {
-        (true, _) => Verdict::Same,
-        (false, true) => Verdict::Reported,
-        (false, false) => Verdict::SilentWrong,
+/// ones, whether a failure was reported, and whether the wire carried every input and request
+/// exactly once and in order (`faithful`).
+fn verdict<T: PartialEq>(
+    want: &[(T, Outcome)],
+    got: &[(T, Outcome)],
+    reported: bool,
+    faithful: bool,
+) -> Verdict {
+    match (same_outcomes(want, got), reported, faithful) {
+        (true, _, _) => Verdict::Same,
+        (false, true, _) => Verdict::Reported,
+        (false, false, true) => Verdict::Retimed,
+        (false, false, false) => Verdict::SilentWrong,
     }
 }
 
@@ -580,6 +756,7 @@ pub fn run_over<D: WireDomain, W: World<D> + Clone, M: Medium>(
             // The host gives the run up, reporting the link lost and the tasks still open.
             return trial.given_up(tick);
         }
+        NOW.with(|n| n.set(tick));
         let up = trial.restarts(tick, rig.ledger);
         trial.step(tick, up);
         let s = trial.served.borrow();
@@ -620,6 +797,8 @@ struct Trial<'c, D: WireDomain, W, M: Medium> {
     noticed: bool,
     /// The platform's restarts so far.
     boots: u32,
+    /// What the engine took from its link and asked of it, in order.
+    seen: Crossed,
 }
 
 impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
@@ -633,6 +812,7 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
             running: Vec::new(),
             outcomes: Vec::new(),
             doubled: 0,
+            crossed: Crossed::default(),
         }));
         let engine = EngineEnd::<D, M>::boot(case, &channel, &taps, ENGINE_SESSION);
         let end = Tapped::new(M::end(&channel, Side::Platform), Side::Platform, &taps);
@@ -648,6 +828,7 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
             down: [false; 2],
             noticed: false,
             boots: 0,
+            seen: Crossed::default(),
         }
     }
 
@@ -655,7 +836,16 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
     /// again once it is up; which ends are up (engine, platform). With `ledger` false a
     /// restarted platform forgets its open tasks.
     fn restarts(&mut self, tick: u32, ledger: bool) -> [bool; 2] {
-        match self.channel.borrow_mut().advance(tick) {
+        let was_cut = self.channel.borrow().cut_until();
+        let restarting = self.channel.borrow_mut().advance(tick);
+        let cut = self.channel.borrow().cut_until();
+        if cut.is_some() && cut != was_cut {
+            say(|| format!("wire     cut until tick {}", cut.unwrap_or(tick)));
+        }
+        if let Some(side) = restarting {
+            say(|| format!("wire     {side:?} restarts"));
+        }
+        match restarting {
             Some(Side::Platform) => {
                 restart(&self.served);
                 self.down[1] = true;
@@ -703,7 +893,11 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
         }
         self.watch.tick(tick);
         if up[0] {
-            self.engine.rae.step(&mut self.engine.link, &mut self.watch);
+            let mut seen = Seen {
+                link: &mut self.engine.link,
+                crossed: &mut self.seen,
+            };
+            self.engine.rae.step(&mut seen, &mut self.watch);
             self.engine.link.tick();
         }
         if up[1] {
@@ -765,7 +959,18 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
             || engine.link.counters().silences > 0
             || platform.losses() > 0
             || platform.restarts() > 0;
-        run.verdict = verdict(&self.case.reference, &s.outcomes, reported);
+        // Whether the wire carried everything exactly once and in order: the engine took
+        // what the world gave, the world was asked what the engine asked, and the platform
+        // was told the outcomes the engine reached.
+        let faithful = self.seen == s.crossed && same_outcomes(&self.watch.outcomes, &s.outcomes);
+        run.verdict = verdict(&self.case.reference, &s.outcomes, reported, faithful);
+        say(|| {
+            format!(
+                "end      in-process {:?}\n{:>5} end      told {:?}, reported {reported}, \
+                 carried faithfully {faithful}",
+                self.case.reference, "", s.outcomes
+            )
+        });
         run.ticks = ticks;
         run
     }
@@ -954,13 +1159,21 @@ mod tests {
     fn outcomes_compare_in_any_order_and_a_repeat_differs() {
         let (a, f) = (Outcome::Accomplished, Outcome::FailedToAccomplish);
         let want = [(1, a), (2, f)];
-        assert_eq!(verdict(&want, &[(2, f), (1, a)], false), Verdict::Same);
-        assert_eq!(verdict(&want, &[(1, a)], true), Verdict::Reported);
-        let twice = [(1, a), (2, f), (2, f)];
-        assert_eq!(verdict(&want, &twice, false), Verdict::SilentWrong);
         assert_eq!(
-            verdict(&want, &[(1, a), (2, a)], false),
+            verdict(&want, &[(2, f), (1, a)], false, false),
+            Verdict::Same
+        );
+        assert_eq!(verdict(&want, &[(1, a)], true, false), Verdict::Reported);
+        let twice = [(1, a), (2, f), (2, f)];
+        assert_eq!(verdict(&want, &twice, false, false), Verdict::SilentWrong);
+        assert_eq!(
+            verdict(&want, &[(1, a), (2, a)], false, false),
             Verdict::SilentWrong
+        );
+        // Carried faithfully, only later: the timing's, not the wire's.
+        assert_eq!(
+            verdict(&want, &[(1, a), (2, a)], false, true),
+            Verdict::Retimed
         );
     }
 }

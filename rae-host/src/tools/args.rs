@@ -131,6 +131,10 @@ pub struct Faults {
     /// Only run `K` of each row (its seed as in the whole campaign), its verdict printed.
     #[arg(long, value_name = "K")]
     pub run: Option<u32>,
+    /// With `--run`, prints that run's events at both ends, tick by tick, and its outcomes
+    /// against the in-process ones.
+    #[arg(long, requires = "run")]
+    pub trace: bool,
     /// Prints each run that hung: its row, its number and its scenario (runs on one thread).
     #[arg(long)]
     pub hangs: bool,
