@@ -14,8 +14,10 @@
 //! A run's verdict: *same* (the platform was told the in-process outcomes), *reported* (other
 //! outcomes, and a failure was told: the engine had a command fail by timeout or a lost link,
 //! or a trigger found the link down; an end lost the other under the liveness bound; the
-//! platform's end noticed the engine restart), *silent-wrong* (other outcomes, nothing
-//! reported), *hang* (not over within the tick budget, ten liveness bounds and the ticks the
+//! platform's end noticed the engine restart), *retimed* (other outcomes, nothing reported,
+//! and the wire carried every input and command exactly once and in order, only later: the
+//! scenario's outcomes depend on when its tasks arrive), *silent-wrong* (other outcomes,
+//! nothing reported, and what one end took is not what the other gave), *hang* (not over within the tick budget, ten liveness bounds and the ticks the
 //! wire was partitioned: a defect), *panic*. Counted beside these, on the platform's side (the
 //! world served, not the engine's counters): runs with a *lost* task (asked, never an
 //! outcome), runs *doubled* (a task with two outcomes, a command carried out while it was
