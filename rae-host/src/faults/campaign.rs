@@ -162,7 +162,11 @@ pub struct Tally {
     pub same: u32,
     /// Runs with other outcomes and a link failure reported.
     pub reported: u32,
-    /// Runs with other outcomes and nothing reported.
+    /// Runs with other outcomes, nothing reported, and everything carried exactly once and in
+    /// order, only later: the scenario's outcomes depend on timing ([`Verdict::Retimed`]).
+    pub retimed: u32,
+    /// Runs with other outcomes, nothing reported, and the wire not carrying exactly what each
+    /// end gave.
     pub silent_wrong: u32,
     /// Runs not over within the budget.
     pub hangs: u32,
@@ -188,6 +192,7 @@ impl Tally {
         match run.verdict {
             Verdict::Same => self.same += 1,
             Verdict::Reported => self.reported += 1,
+            Verdict::Retimed => self.retimed += 1,
             Verdict::SilentWrong => self.silent_wrong += 1,
             Verdict::Hang => self.hangs += 1,
             Verdict::Panic => self.panics += 1,
@@ -208,6 +213,7 @@ impl Tally {
         self.runs += other.runs;
         self.same += other.same;
         self.reported += other.reported;
+        self.retimed += other.retimed;
         self.silent_wrong += other.silent_wrong;
         self.hangs += other.hangs;
         self.panics += other.panics;
@@ -220,6 +226,21 @@ impl Tally {
     }
 }
 
+impl Tally {
+    /// The line printed before the last: the runs the verdict counts as retimed, which the
+    /// last line (`faults: runs N, same S, reported R, silent-wrong W, ...`, the issue's
+    /// format) leaves out, so that `runs = same + reported + retimed + silent-wrong`.
+    pub fn retimed_line(&self) -> String {
+        format!(
+            "retimed {} (carried faithfully both ways, each message once and in order, but later: \
+             outcomes that depend on when tasks arrive; not a fault of the wire)",
+            self.retimed
+        )
+    }
+}
+
+/// The campaign's last line, in the issue's words; the retimed runs are on
+/// [`Tally::retimed_line`].
 impl fmt::Display for Tally {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
@@ -360,13 +381,14 @@ pub fn campaign(cases: &Cases, plan: &Plan) -> Vec<Tally> {
 /// The table's heading.
 pub fn heading() -> String {
     format!(
-        "{:<7} {:<19} {:>6} {:>6} {:>6} {:>9} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
+        "{:<7} {:<19} {:>6} {:>6} {:>6} {:>9} {:>7} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
         "wire",
         "fault",
         "p",
         "runs",
         "same",
         "reported",
+        "retimed",
         "silent-wrong",
         "lost",
         "doubled",
@@ -379,13 +401,14 @@ pub fn heading() -> String {
 /// One row of the table.
 pub fn line(row: &Row, t: &Tally) -> String {
     format!(
-        "{:<7} {:<19} {:>5}% {:>6} {:>6} {:>9} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
+        "{:<7} {:<19} {:>5}% {:>6} {:>6} {:>9} {:>7} {:>12} {:>5} {:>7} {:>6} {:>7} {:>7}",
         row.wire.name(),
         row.fault.name(),
         row.p * 100.0,
         t.runs,
         t.same,
         t.reported,
+        t.retimed,
         t.silent_wrong,
         t.lost,
         t.doubled,
