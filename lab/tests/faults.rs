@@ -52,7 +52,6 @@ fn a_slice_of_the_campaign_prints_its_rows_and_the_totals_last() {
             "runs",
             "same",
             "reported",
-            "retimed",
             "silent-wrong",
             "lost",
             "doubled",
@@ -62,10 +61,17 @@ fn a_slice_of_the_campaign_prints_its_rows_and_the_totals_last() {
         ]
     );
     assert_eq!(numbers[0], 30);
-    // same, reported, retimed, silent-wrong, hangs, panics: lost and doubled are counted
-    // beside them.
+    // The line before the last counts the retimed runs, which the last leaves out.
+    let before = lines[lines.len() - 2];
+    let retimed: u32 = before
+        .strip_prefix("retimed ")
+        .and_then(|r| r.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{before}"));
+    // same, reported, silent-wrong, hangs, panics and the retimed: lost and doubled are
+    // counted beside them.
     assert_eq!(
-        [1, 2, 3, 4, 7, 8].map(|k| numbers[k]).iter().sum::<u32>(),
+        [1, 2, 3, 6, 7].map(|k| numbers[k]).iter().sum::<u32>() + retimed,
         30,
         "the verdicts share the runs out"
     );
