@@ -176,6 +176,30 @@ impl Cli {
             .filter(move |d| all || chosen.iter().any(|c| c == d.name()))
     }
 
+    /// The commands that print a table of the domains: `list`, `bounds`, `upom`.
+    fn tables(&self, tool: Tool) -> u8 {
+        match tool {
+            Tool::List => {
+                for d in &self.domains {
+                    for (name, about) in d.scenarios() {
+                        println!("{:<8} {name:<16} {about}", d.name());
+                    }
+                }
+            }
+            Tool::Bounds { domain } => {
+                let rows: Vec<_> = self.chosen(&domain).map(|d| d.bounds()).collect();
+                print!("{}", crate::bounds::table(&rows));
+            }
+            Tool::Upom { seeds, domain } => {
+                for d in self.chosen(&domain) {
+                    println!("{}", d.upom(seeds));
+                }
+            }
+            _ => {}
+        }
+        0
+    }
+
     fn dispatch(&self, tool: Option<Tool>) -> u8 {
         match tool {
             None => self.act(&[], &Pictures::default(), MAX_TICKS),
@@ -191,18 +215,8 @@ impl Cli {
                 }
                 ok(found)
             }
-            Some(Tool::List) => {
-                for d in &self.domains {
-                    for (name, about) in d.scenarios() {
-                        println!("{:<8} {name:<16} {about}", d.name());
-                    }
-                }
-                0
-            }
-            Some(Tool::Bounds { domain }) => {
-                let rows: Vec<_> = self.chosen(&domain).map(|d| d.bounds()).collect();
-                print!("{}", crate::bounds::table(&rows));
-                0
+            Some(tool @ (Tool::List | Tool::Bounds { .. } | Tool::Upom { .. })) => {
+                self.tables(tool)
             }
             Some(Tool::Hostile(slice)) => self.hostile(&slice),
             Some(Tool::Faults { slice, domain }) => {
@@ -383,6 +397,18 @@ enum Tool {
         #[arg(long, value_name = "NAME", value_delimiter = ',')]
         domain: Vec<String>,
     },
+    /// The choosers compared on the scenarios: first-applicable, SeRPE lookahead and UPOM
+    /// (5, 25 and 100 rollouts, by efficiency and by success), each scenario acted once per
+    /// seed; the UPOM authors' metrics (success ratio, retry ratio, efficiency) and the median
+    /// time per decision.
+    Upom {
+        /// Seeds per scenario (the choosers draw from them; the world is the scenario's).
+        #[arg(long, value_name = "N", default_value_t = 5)]
+        seeds: u32,
+        /// Only these domains.
+        #[arg(long, value_name = "NAME", value_delimiter = ',')]
+        domain: Vec<String>,
+    },
     /// The hostile-platform campaign: seeded runs of the engine in process against a platform
     /// that sends anything the wire can carry, then turns quiet; a row per domain and engine of
     /// the violations found. Exits 1 on any.
@@ -492,6 +518,8 @@ trait Tools {
     fn hostile_replay(&self, config: &Config, shape: Shape, seed: u64) -> String;
     /// Adds the scenarios to the fault campaign's.
     fn cases(&self, cases: &mut Cases);
+    /// Every chooser's metrics over the scenarios, `seeds` times each ([`crate::upom::scenario_table`]).
+    fn upom(&self, seeds: u32) -> String;
     /// Plays scenario `name` for the engine at `peer`, if it is one of this domain's.
     fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<u8>;
     /// Watches an engine of this domain.
@@ -573,6 +601,10 @@ where
 
     fn bounds(&self) -> crate::bounds::Row {
         crate::bounds::row::<D>(self.name)
+    }
+
+    fn upom(&self, seeds: u32) -> String {
+        crate::upom::scenario_table(self.name, &self.scenarios, seeds)
     }
 
     fn hostile(

@@ -288,6 +288,82 @@ pub fn chooser<D: Domain>(k: usize, seed: u64, sense: Sense<D>) -> Box<dyn Choos
     }
 }
 
+/// Chooser `k` of [`CHOOSERS`] over a user's `scenarios`, each acted `seeds` times (the chooser
+/// drawing from seed 1 to `seeds`; the world as the scenario gives it, whose draws are the same
+/// for every chooser): `upom` of a user's CLI ([`crate::tools::Cli`]). UPOM's rollouts use the
+/// command models alone ([`rae_core::plan::no_sensing`]).
+pub fn scenario_row<D: Domain, W: rae_core::acting::sim::World<D> + Clone>(
+    k: usize,
+    scenarios: &[crate::scenario::Scenario<D, W>],
+    seeds: u32,
+) -> Row {
+    let mut row = Row {
+        name: CHOOSERS[k].to_string(),
+        tasks: 0,
+        accomplished: 0,
+        retries: 0,
+        pops: 0,
+        efficiency_sum: 0.0,
+        median: Duration::ZERO,
+    };
+    let mut times = Vec::new();
+    for seed in 1..=u64::from(seeds.max(1)) {
+        let mut timed = Timed {
+            inner: chooser::<D>(k, seed, rae_core::plan::no_sensing::<D>),
+            times: Vec::new(),
+        };
+        for s in scenarios {
+            let mut metrics = Metrics::starting_in(s.initial_state());
+            let mut rae = Rae::<D, 2, 16>::new_narrow(s.initial_state());
+            let Ok(mut sim) = Sim::<'_, D, W>::new(s.world.clone(), s.script()) else {
+                continue;
+            };
+            sim.run_with(&mut rae, &mut metrics, &mut timed, 400);
+            let (accomplished, efficiency) = metrics.accomplished();
+            row.tasks += s.script.tasks.len() as u32;
+            row.accomplished += accomplished;
+            row.retries += metrics.retries;
+            row.pops += metrics.pops;
+            row.efficiency_sum += efficiency;
+        }
+        times.extend(timed.times);
+    }
+    times.sort();
+    row.median = times.get(times.len() / 2).copied().unwrap_or_default();
+    row
+}
+
+/// The rows of every chooser over `scenarios`, as `upom` of a user's CLI prints them.
+pub fn scenario_table<D: Domain, W: rae_core::acting::sim::World<D> + Clone>(
+    name: &str,
+    scenarios: &[crate::scenario::Scenario<D, W>],
+    seeds: u32,
+) -> String {
+    let mut out = format!(
+        "{name}, {} scenarios x {seeds} seeds\n{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
+        scenarios.len(),
+        "chooser",
+        "success",
+        "retry",
+        "efficiency",
+        "pops",
+        "median µs"
+    );
+    for k in 0..CHOOSERS.len() {
+        let r = scenario_row(k, scenarios, seeds);
+        out += &format!(
+            "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
+            r.name,
+            r.success_ratio(),
+            r.retry_ratio(),
+            r.efficiency(),
+            r.pops,
+            r.median.as_secs_f64() * 1e6
+        );
+    }
+    out
+}
+
 /// The expected metrics of one chooser over problems: each problem's, over every sequence of
 /// the world's draws, weighted by its chance, then summed over the problems.
 #[derive(Clone, Debug, PartialEq)]

@@ -51,7 +51,7 @@ fn the_command_line_is_consistent_and_lists_every_command() {
     command.clone().debug_assert();
     let help = command.render_long_help().to_string();
     for c in [
-        "run", "plan", "list", "bounds", "hostile", "faults", "platform", "monitor", "live",
+        "run", "plan", "list", "bounds", "upom", "hostile", "faults", "platform", "monitor", "live",
     ] {
         assert!(help.contains(&format!("\n  {c} ")), "{c} missing:\n{help}");
     }
@@ -174,4 +174,23 @@ fn a_run_cut_off_by_its_tick_limit_says_what_each_open_stack_waits_for() {
     assert!(whole.rae.is_idle());
     assert_eq!(whole.limit_reached(rae_host::tools::MAX_TICKS), "");
     assert_eq!(cli().status_from(["doors", "run", "--ticks", "2"]), 0);
+}
+
+#[test]
+fn upom_compares_every_chooser_on_the_users_scenarios() {
+    let table = rae_host::upom::scenario_table("door", &doors(), 1);
+    let rows: Vec<&str> = table.lines().skip(2).collect();
+    assert_eq!(rows.len(), rae_host::upom::CHOOSERS.len(), "{table}");
+    for (row, name) in rows.iter().zip(rae_host::upom::CHOOSERS) {
+        assert!(row.starts_with(name), "{table}");
+        // The authors' success ratio: a share of the tasks.
+        let success: f64 = row[18..]
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!((0.0..=1.0).contains(&success), "{row}");
+    }
+    assert_eq!(cli().status_from(["doors", "upom", "--seeds", "1"]), 0);
 }
