@@ -724,6 +724,7 @@ mod tests {
     /// it a second time (the first was lost); how often it was told.
     struct Beating {
         ends: Rc<Cell<u32>>,
+        key: u16,
         answered: bool,
         beat: Instant,
         buf: [u8; 32],
@@ -733,7 +734,9 @@ mod tests {
         const MAX_MESSAGE: usize = 32;
 
         fn send(&mut self, bytes: &[u8]) -> Result<(), rae_core::ErrorKind> {
-            if let Ok(Message::<Fetch>::End) = Message::decode(bytes) {
+            if let Ok(Message::<Fetch>::End { key }) = Message::decode(bytes) {
+                // Answered with the session's key, as an engine in the session would.
+                self.key = key;
                 self.ends.set(self.ends.get() + 1);
             }
             Ok(())
@@ -742,7 +745,7 @@ mod tests {
         fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
             let m: Message<Fetch> = if self.ends.get() >= 2 && !self.answered {
                 self.answered = true;
-                Message::End
+                Message::End { key: self.key }
             } else if self.beat.elapsed() >= FREE_TICK {
                 self.beat = Instant::now();
                 Message::Heartbeat { seq: 0 }
@@ -759,6 +762,7 @@ mod tests {
         let ends = Rc::new(Cell::new(0));
         let engine = Beating {
             ends: ends.clone(),
+            key: 0,
             answered: false,
             beat: Instant::now(),
             buf: [0; 32],

@@ -767,7 +767,7 @@ fn attack<const N: usize>(sender: u8, receiver: u8, header: Header) -> Vec<Vec<u
         next: 0,
     });
     messages.push(foreign_hello());
-    messages.push(Message::End);
+    messages.push(Message::End { key: 0x1234 });
     let mut signer = Authenticated::new(
         Capture::<N>::default(),
         WRONG,

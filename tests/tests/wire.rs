@@ -70,7 +70,7 @@ fn all_messages() -> Vec<Message<Fetch>> {
         Message::Cancel { id: CommandId(1) },
         Message::Heartbeat { seq: 5 },
         Message::Sync { step: 99, next: 4 },
-        Message::End,
+        Message::End { key: 0x1234 },
         Message::Deadline {
             at: 70_000,
             task: Task::Fetch { r: R1, c: C2 },
@@ -542,7 +542,8 @@ fn a_flood_of_inputs_before_a_sync_does_not_stall_the_lockstep_harness() {
     // The Sync comes after all 32: the engine steps on it though only 4 were taken, since
     // its inbox can take no more (the other 28 are not acknowledged, so they would come again).
     rx.extend(framed(&Message::Sync { step: 0, next: 0 }));
-    rx.extend(framed(&Message::End));
+    let key = session::key(1, 0x40);
+    rx.extend(remote.framed(&Message::End { key }));
     let mut rae: rae_core::Rae<Fetch, 4, 16> = rae_core::Rae::new(Default::default());
     let steps = link.run_lockstep(&mut rae, &mut ());
     assert_eq!(steps, 1, "the step's Sync got through");
@@ -1102,4 +1103,36 @@ fn the_modules_of_wire_import_no_circle() {
         .insert("link".into());
     assert!(a_circle(&circled).is_some(), "a circle added is found");
     assert_eq!(a_circle(&graph), None, "wire/ imports in a circle");
+}
+
+#[test]
+fn an_end_of_another_session_or_unbound_ends_no_run() {
+    let (mut link, mut remote) = accepted_link();
+    let rx = &mut link.transport().io().rx;
+    // Another session's key, framed under this session's: refused by what it carries.
+    rx.extend(remote.framed(&Message::End {
+        key: session::key(1, 0x41),
+    }));
+    // This session's key in a frame not bound to it (as a CAN frame is not): refused by the
+    // serial frame's check.
+    rx.extend(framed(&Message::End {
+        key: session::key(1, 0x40),
+    }));
+    let mut over = false;
+    link.pump_with(|m| {
+        over |= matches!(m, Message::End { .. });
+        false
+    });
+    assert!(!over, "an end not of this session was taken");
+    assert!(link.counters().stale >= 2, "{:?}", link.counters());
+    // The session's own end is taken.
+    let rx = &mut link.transport().io().rx;
+    rx.extend(remote.framed(&Message::End {
+        key: session::key(1, 0x40),
+    }));
+    link.pump_with(|m| {
+        over |= matches!(m, Message::End { .. });
+        over
+    });
+    assert!(over, "the session's end was not taken");
 }

@@ -329,7 +329,8 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
 
     /// Tells the engine the run is over ([`Message::End`]); it answers with the same.
     pub fn end(&mut self) -> Result<(), ErrorKind> {
-        self.send(&Message::End)
+        let key = self.session.key();
+        self.send(&Message::End { key })
     }
 
     /// Tells the engine this end is alive (a link with a silence limit needs one in time).
@@ -545,7 +546,9 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
                 return None;
             }
             Message::Sync { step, .. } => Event::Sync { step },
-            Message::End => Event::End,
+            // Of another session, or a stranger's: no end of this run.
+            Message::End { key } if key != self.session.key() => return None,
+            Message::End { .. } => Event::End,
             other => Event::Other(other),
         })
     }

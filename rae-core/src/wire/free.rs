@@ -41,7 +41,7 @@ impl<D: WireDomain, X: Transport, const INBOX: usize, const FLIGHT: usize, const
         loop {
             let mut over = false;
             self.pump_with(|m| {
-                over = matches!(m, Message::End);
+                over = matches!(m, Message::End { .. });
                 over
             });
             if over {

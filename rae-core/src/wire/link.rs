@@ -234,7 +234,8 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
 
     /// Says the run is over ([`Message::End`]): the answer to the peer's.
     pub fn end(&mut self) -> Result<(), ErrorKind> {
-        self.post(Message::End)
+        let key = self.session.key();
+        self.post(Message::End { key })
     }
 
     /// Sends every unacknowledged message again, oldest first.
@@ -442,7 +443,8 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
                 }
             }
             Message::Heartbeat { .. } => {}
-            Message::Sync { .. } | Message::End => return Some(m),
+            Message::End { key } if key != self.session.key() => self.counters.stale += 1,
+            Message::Sync { .. } | Message::End { .. } => return Some(m),
             _ => self.counters.refused += 1,
         }
         None

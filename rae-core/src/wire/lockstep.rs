@@ -39,7 +39,7 @@ impl<D: WireDomain, X: Transport, const INBOX: usize, const FLIGHT: usize, const
                         mark = Some(Some(*step));
                         true
                     }
-                    Message::End => {
+                    Message::End { .. } => {
                         mark = Some(None);
                         true
                     }

@@ -367,19 +367,24 @@ messages! {
     /// sequenced, acknowledged nor sent again. Written and read with the feature `live` only.
     TRACE = 13 => Trace(event: crate::wire::live::event::Live<D>),
     /// Either way: the run is over. The engine answers with its own and stops; the platform's
-    /// end says it again until the answer comes (or the engine is gone).
+    /// end says it again until the answer comes (or the engine is gone). It carries the
+    /// session's 16-bit key (and on serial its frame's check is bound to it too), so an end
+    /// from an earlier session, or a stranger's frame on a CAN bus, where frames carry only
+    /// the 3-bit tag, ends no run: one in 65,536 random ones could.
     // Kind 0: a CAN identifier's four kind bits hold no other free one (15 is `auth`'s split).
-    // Not bound to the session, as the `Sync` that ended a run before was not: over CAN, a
-    // stranger's empty frame of kind 0 would end the run.
-    END = 0 => End,
+    END = 0 => End {
+        /// The session's key ([`crate::wire::session::Session::key`]).
+        key: u16,
+    },
 }
 
 impl<D: WireDomain> Message<D> {
     /// Whether the message belongs to a session, so it is bound to the session's key on the
     /// wire ([`crate::wire::Transport::bind`]) and refused when it is not: a sequenced one or
-    /// an acknowledgement. Hellos, heartbeats, syncs and trace events are not.
+    /// an acknowledgement or the end of a run. Hellos, heartbeats, syncs and trace events are
+    /// not.
     pub fn is_session(&self) -> bool {
-        matches!(self, Message::Ack { .. }) || self.is_sequenced()
+        matches!(self, Message::Ack { .. } | Message::End { .. }) || self.is_sequenced()
     }
 }
 

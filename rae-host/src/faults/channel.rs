@@ -237,11 +237,11 @@ impl Unit for CanFrame {
 
     fn junk(rng: &mut Rng) -> Self {
         use embedded_can::{Frame, StandardId};
-        // Kind 0 with 1 to 8 data bytes, from any node: a stranger's traffic on the bus, no
-        // message of ours (kind 0 is the end of a run, which has none; every other kind is a
-        // message's).
+        // Kind 0 with 3 to 8 data bytes, from any node: a stranger's traffic on the bus, no
+        // message of ours (kind 0 is the end of a run, which has 2: the session's key, which a
+        // stranger's 2 bytes would match once in 65,536; every other kind is a message's).
         let id = StandardId::new(rng.below(0x80) as u16).unwrap_or(StandardId::ZERO);
-        let data: Vec<u8> = (0..1 + rng.below(8))
+        let data: Vec<u8> = (0..3 + rng.below(6))
             .map(|_| rng.below(256) as u8)
             .collect();
         CanFrame::new(id, &data).expect("at most 8 bytes")
