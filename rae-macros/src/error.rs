@@ -17,6 +17,7 @@ pub struct Warning {
 
 /// Every warning's item name: what `#[allow(..)]` on a declaration may name (see `allow`).
 pub const WARNINGS: &[&str] = &[
+    "concurrent_branches_that_are_the_same",
     "event_the_wire_refuses",
     "frame_that_is_large",
     "goal_that_nothing_can_make_hold",
@@ -25,6 +26,7 @@ pub const WARNINGS: &[&str] = &[
     "method_that_does_nothing",
     "new_symbol_near_a_known_one",
     "no_method_refines_this",
+    "parameter_that_nothing_reads",
     "priority_that_cannot_matter",
     "range_with_one_value",
     "recursion_without_a_way_out",

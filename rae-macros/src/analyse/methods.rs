@@ -15,6 +15,7 @@ impl Analyser {
         let mut shapes: BTreeMap<String, &Ident> = BTreeMap::new();
         for md in &d.methods {
             a.method_twice(md, &mut method_names, &mut shapes);
+            a.unread_params(md);
             a.method_name(md);
             let params = a.params(&md.params, &format!("method `{}`", md.name));
             let target = match a.m.callables.get(&md.target.to_string()).copied() {
@@ -104,6 +105,40 @@ impl Analyser {
                 span: md.name.span(),
                 item: "method_copies_another",
                 note: format!("method `{}` has the parameters, task, tests and body of method `{first}` ({}): it only runs the same steps again after `{first}` fails; remove the copy, or write the retry in one body", md.name, crate::suggest::first_at(first.span())),
+            });
+        }
+    }
+
+    /// A parameter that no clause and no step reads. One that RAE chooses is chosen for
+    /// nothing (each instance does the same); one the task binds may be ignored on purpose
+    /// (a method for the case where nothing is left to do), so it is warned only when another
+    /// parameter of its type is read: the sign of a copied line that names the other one.
+    fn unread_params(&mut self, md: &parse::MethodDecl) {
+        use quote::ToTokens;
+        let mut read = std::collections::BTreeSet::new();
+        let mut tokens = proc_macro2::TokenStream::new();
+        md.reserves.iter().for_each(|r| r.to_tokens(&mut tokens));
+        for e in [&md.pre, &md.stop].into_iter().flatten() {
+            e.to_tokens(&mut tokens);
+        }
+        md.body.iter().for_each(|s| s.to_tokens(&mut tokens));
+        idents(tokens, &mut read);
+        let is_read = |p: &parse::Param| read.contains(&p.name.to_string());
+        for p in md.params.iter().filter(|p| !is_read(p)) {
+            let bound = md.target_args.contains(&p.name);
+            let twin = md
+                .params
+                .iter()
+                .find(|q| is_read(q) && q.ty.text() == p.ty.text());
+            let why = match (bound, twin) {
+                (false, _) => "RAE tries an instance for each of its values, and every one does the same".to_string(),
+                (true, Some(q)) => format!("the method does the same whatever it is, while `{}` of the same type is read (is `{}` written where `{}` was meant?)", q.name, q.name, p.name),
+                (true, None) => continue,
+            };
+            self.m.warnings.push(crate::error::Warning {
+                span: p.name.span(),
+                item: "parameter_that_nothing_reads",
+                note: format!("parameter `{}` of method `{}` is read by no clause and no step: {why}; use it, or silence this with `#[allow(parameter_that_nothing_reads)]` on the method", p.name, md.name),
             });
         }
     }
@@ -217,6 +252,19 @@ impl Analyser {
 }
 
 /// A method's parameters, task, tests and body as text: what two copies share.
+/// Every identifier in `tokens`, nested groups included.
+fn idents(tokens: proc_macro2::TokenStream, out: &mut std::collections::BTreeSet<String>) {
+    for t in tokens {
+        match t {
+            proc_macro2::TokenTree::Ident(i) => {
+                out.insert(i.to_string());
+            }
+            proc_macro2::TokenTree::Group(g) => idents(g.stream(), out),
+            _ => {}
+        }
+    }
+}
+
 fn shape(md: &parse::MethodDecl) -> String {
     use quote::ToTokens;
     let mut out = String::new();

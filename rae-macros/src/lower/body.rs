@@ -203,6 +203,7 @@ impl Lower<'_> {
             self.err(mac.span(), "`concurrent!` takes at most 8 branches");
             return Some(cur);
         }
+        self.same_branches(&blocks);
         let entries: Vec<usize> = blocks.iter().map(|_| self.new_block()).collect();
         let next = self.new_block();
         self.end(
@@ -222,6 +223,25 @@ impl Lower<'_> {
         self.in_branch = false;
         self.loops = loops;
         Some(next)
+    }
+
+    /// Two branches written the same do the same twice side by side: most often a copied
+    /// branch whose argument was not changed. Warned at the copy.
+    fn same_branches(&mut self, blocks: &[syn::Block]) {
+        use quote::ToTokens;
+        let texts: Vec<String> = blocks
+            .iter()
+            .map(|b| b.to_token_stream().to_string())
+            .collect();
+        for (k, text) in texts.iter().enumerate() {
+            if let Some(first) = texts[..k].iter().position(|t| t == text) {
+                self.warnings.push(Warning {
+                    span: blocks[k].span(),
+                    item: "concurrent_branches_that_are_the_same",
+                    note: format!("branch {} of this `concurrent!` is the same as branch {} ({}), so both do the same side by side; change the argument that was meant to differ, or remove the copy", k + 1, first + 1, crate::suggest::first_at(blocks[first].span())),
+                });
+            }
+        }
     }
 
     pub(super) fn step(&mut self, e: &Expr, cur: usize) -> Option<usize> {
