@@ -47,6 +47,7 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
     );
     rewritten.set_span(group.span());
     let body = syn::parse2::<syn::Block>(proc_macro2::TokenTree::Group(rewritten).into())?.stmts;
+    clause_after_body(input, &name, &target)?;
     Ok(MethodDecl {
         docs,
         name,
@@ -58,6 +59,22 @@ pub(super) fn method(input: ParseStream) -> syn::Result<MethodDecl> {
         reserves,
         body,
     })
+}
+
+/// A clause written after the body would be read as the next method's name; say where it goes.
+fn clause_after_body(input: ParseStream, name: &Ident, target: &Ident) -> syn::Result<()> {
+    let fork = input.fork();
+    let Ok(word) = fork.parse::<Ident>() else {
+        return Ok(());
+    };
+    let clause = ["pre", "stop", "reserves"].contains(&word.to_string().as_str());
+    if clause && fork.peek(Token![:]) && !fork.peek(Token![::]) {
+        return Err(syn::Error::new(
+            word.span(),
+            format!("`{word}:` goes before the body: `{name}(..) for {target}(..) {word}: ... {{ ... }}`"),
+        ));
+    }
+    Ok(())
 }
 
 /// `reserves: a, b`, the first clause if it is there: the names, checked by the analysis.
