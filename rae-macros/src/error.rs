@@ -31,6 +31,7 @@ pub const WARNINGS: &[&str] = &[
     "range_with_one_value",
     "recursion_without_a_way_out",
     "state_that_is_large",
+    "step_after_its_goal_holds",
     "stop_that_nothing_can_change",
     "test_whose_value_is_fixed",
     "timeout_that_cannot_matter",

@@ -71,6 +71,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut warnings = lower::dead(&model, &lowered, &mut errors);
     warnings.extend(lower::fixed_tests(&model, &lowered, &goals));
     warnings.extend(lower::fixed_models(&model, &models));
+    warnings.extend(lower::after_goal(&model, &lowered, &goals, &models));
     warnings.extend(lower::degenerate(&model, &lowered));
     warnings.extend(lower::contradictions(&model));
     warnings.extend(codegen::size_warnings(&model));

@@ -32,7 +32,7 @@ pub use degenerate::degenerate;
 pub use function::{check_function, rounds};
 pub use ir::*;
 pub use truth::fixed_models;
-pub use writers::fixed_tests;
+pub use writers::{after_goal, fixed_tests};
 
 #[derive(Clone)]
 enum Binding {
@@ -75,6 +75,8 @@ struct Lower<'m> {
     tail: Vec<usize>,
     /// Tests whose value is fixed (see `degenerate`): warnings, kept with the method.
     warnings: Vec<Warning>,
+    /// Statements right after a command (see `Lowered::after_command`).
+    after_command: Vec<(usize, Vec<TExpr>, Span)>,
 }
 
 type R<T> = Result<T, Reported>;
@@ -103,6 +105,7 @@ impl<'m> Lower<'m> {
             recursion: Vec::new(),
             tail: Vec::new(),
             warnings: Vec::new(),
+            after_command: Vec::new(),
         }
     }
 
@@ -269,6 +272,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         locals: l.locals,
         blocks,
         warnings: l.warnings,
+        after_command: l.after_command,
     }
 }
 

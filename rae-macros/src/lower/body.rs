@@ -42,12 +42,24 @@ impl Lower<'_> {
     pub(super) fn stmts(&mut self, stmts: &[Stmt], cur: usize) -> Option<usize> {
         let mut cur = Some(cur);
         self.scopes.push(Vec::new());
+        // The block the statement before started in, to see whether it was a command.
+        let mut before: Option<usize> = None;
         for (k, s) in stmts.iter().enumerate() {
             let Some(c) = cur else {
                 let before = k.checked_sub(1).map(|p| &stmts[p]);
                 self.err(s.span(), unreachable_message(before));
                 break;
             };
+            if let Some(Some(Block {
+                term: Term::Command { cmd, args, next },
+                ..
+            })) = before.map(|b| &self.blocks[b])
+            {
+                if *next == c {
+                    self.after_command.push((*cmd, args.clone(), s.span()));
+                }
+            }
+            before = Some(c);
             cur = self.stmt(s, c);
         }
         self.scopes.pop();

@@ -149,6 +149,9 @@ pub struct Lowered {
     pub blocks: Vec<Block>,
     /// What lowering found that may be meant: tests whose value is fixed.
     pub warnings: Vec<crate::error::Warning>,
+    /// Each statement that directly follows a command in the same sequence: the command, its
+    /// arguments, and the statement's span (see `writers::after_goal`).
+    pub after_command: Vec<(usize, Vec<TExpr>, proc_macro2::Span)>,
 }
 
 /// A command's descriptive model, checked: its precondition and its effects (assignments to

@@ -107,21 +107,49 @@ pub(super) fn implies(m: &Model, a: &TExpr, b: &TExpr) -> bool {
 
 /// `e` with parameter `k` renamed `to[k]`: a goal's condition read with a method's parameters.
 pub(super) fn rename_params(e: &TExpr, to: &[usize]) -> TExpr {
-    let r = |x: &TExpr| Box::new(rename_params(x, to));
+    rewrite(e, &|x| match x.kind {
+        EKind::Param(k) => Some(TExpr {
+            kind: EKind::Param(to.get(k).copied().unwrap_or(k)),
+            ty: x.ty.clone(),
+        }),
+        _ => None,
+    })
+}
+
+/// Whether `e` holds in every state, as far as trying its atoms' values can tell.
+/// A comparison of a value with itself is settled first (`p == p` after an effect put `p`
+/// where the test read it).
+pub(super) fn always(m: &Model, e: &TExpr) -> bool {
+    let settled = rewrite(e, &|x| match &x.kind {
+        EKind::Cmp { op, a, b } if key(a) == key(b) => Some(TExpr {
+            kind: EKind::Const(Const::Bool(matches!(op, CmpOp::Eq | CmpOp::Le | CmpOp::Ge))),
+            ty: Ty::Bool,
+        }),
+        _ => None,
+    });
+    !contains_narrow(e) && value(m, &settled) == Some(true)
+}
+
+/// `e` with each part that `f` gives a replacement for replaced (outermost first).
+pub(super) fn rewrite(e: &TExpr, f: &dyn Fn(&TExpr) -> Option<TExpr>) -> TExpr {
+    if let Some(x) = f(e) {
+        return x;
+    }
+    let to = f;
+    let r = |x: &TExpr| Box::new(rewrite(x, to));
     let kind = match &e.kind {
-        EKind::Param(k) => EKind::Param(to.get(*k).copied().unwrap_or(*k)),
-        EKind::Const(_) | EKind::Local(_) | EKind::Bound(_) => e.kind.clone(),
+        EKind::Const(_) | EKind::Param(_) | EKind::Local(_) | EKind::Bound(_) => e.kind.clone(),
         EKind::Read { var, args } => EKind::Read {
             var: *var,
-            args: args.iter().map(|x| rename_params(x, to)).collect(),
+            args: args.iter().map(|x| rewrite(x, to)).collect(),
         },
         EKind::Rigid { rel, args } => EKind::Rigid {
             rel: *rel,
-            args: args.iter().map(|x| rename_params(x, to)).collect(),
+            args: args.iter().map(|x| rewrite(x, to)).collect(),
         },
         EKind::Call { f, args, again } => EKind::Call {
             f: *f,
-            args: args.iter().map(|x| rename_params(x, to)).collect(),
+            args: args.iter().map(|x| rewrite(x, to)).collect(),
             again: *again,
         },
         EKind::Cmp { op, a, b } => EKind::Cmp {

@@ -212,6 +212,76 @@ fn methods_that_need_their_goal(
         .collect()
 }
 
+/// Steps a goal's monitoring never lets run: in a method for a goal, the statement right after
+/// a command whose model's effects make the goal hold (whatever the state before). RAE ends the
+/// method as soon as its goal holds, so what follows is skipped whenever the command does what
+/// its model says.
+pub fn after_goal(
+    m: &Model,
+    lowered: &[Lowered],
+    goals: &[Option<TExpr>],
+    models: &[Option<LoweredModel>],
+) -> Vec<Warning> {
+    use super::truth::{always, rename_params, rewrite};
+    let key = |e: &TExpr| format!("{:?}", e.kind);
+    let mut out = Vec::new();
+    for (mi, l) in m.methods.iter().zip(lowered) {
+        let goal = &m.tasks[mi.target];
+        let Some(Some(cond)) = goals.get(mi.target) else {
+            continue;
+        };
+        if goal.kind != SigKind::Goal {
+            continue;
+        }
+        let cond = rename_params(cond, &mi.bound);
+        for (cmd, args, span) in &l.after_command {
+            let Some(Some(model)) = models.get(*cmd) else {
+                continue;
+            };
+            // The effects with the command's parameters read as this call's arguments.
+            let call = |e: &TExpr| {
+                rewrite(e, &|x| match x.kind {
+                    EKind::Param(k) => args.get(k).cloned(),
+                    _ => None,
+                })
+            };
+            let effects: Vec<(String, TExpr)> = model
+                .effects
+                .iter()
+                .map(|(var, eargs, value)| {
+                    let target = TExpr {
+                        kind: EKind::Read {
+                            var: *var,
+                            args: eargs.iter().map(call).collect(),
+                        },
+                        ty: value.ty.clone(),
+                    };
+                    (key(&target), call(value))
+                })
+                .collect();
+            let after = rewrite(&cond, &|x| match x.kind {
+                EKind::Read { .. } => {
+                    let k = key(x);
+                    effects
+                        .iter()
+                        .find(|(t, _)| *t == k)
+                        .map(|(_, v)| v.clone())
+                }
+                _ => None,
+            });
+            if key(&after) != key(&cond) && always(m, &after) {
+                let command = &m.commands[*cmd].name;
+                out.push(Warning {
+                    span: *span,
+                    item: "step_after_its_goal_holds",
+                    note: format!("this step never runs: the model of `{command}` makes goal `{}` hold, and the goal's monitoring ends method `{}` as soon as it holds; put the step before `{command}`, or in `{command}`'s effects", goal.name, mi.name),
+                });
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -367,5 +437,68 @@ mod tests {
             "{}",
             out[0].note
         );
+    }
+
+    /// The warnings `after_goal` gives for `methods` over a shelf domain.
+    fn after(methods: proc_macro2::TokenStream) -> Vec<String> {
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1 };
+                type Shelf = { s1 };
+                type Place = { home, packing };
+                shelf(s: Shelf) -> Place = home;
+                checked(s: Shelf) -> bool = false;
+                busy(r: Robot) -> bool = false;
+            }
+            action! {
+                put(r: Robot, s: Shelf, p: Place) eff { shelf(s) = p; }
+                check(r: Robot, s: Shelf) eff { checked(s) = true; }
+            }
+            task! { stow(s: Shelf, p: Place); }
+            goal! {
+                placed(s: Shelf, p: Place) = shelf(s) == p;
+                done(s: Shelf, p: Place) = shelf(s) == p && checked(s);
+            }
+            method! { #methods }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        let models: Vec<_> = (0..m.commands.len())
+            .map(|k| super::super::lower_model(&m, k, &mut errors))
+            .collect();
+        assert!(errors.is_empty(), "{errors:?}");
+        after_goal(&m, &lowered, &goals, &models)
+            .into_iter()
+            .map(|w| w.note)
+            .collect()
+    }
+
+    #[test]
+    fn a_step_after_the_command_that_makes_the_goal_hold_is_reported() {
+        let out = after(quote! {
+            m(s: Shelf, p: Place, r: Robot) for placed(s, p) pre: !busy(r) {
+                busy(r) = true; put(r, s, p); busy(r) = false;
+            }
+        });
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].contains("the model of `put` makes goal `placed` hold"),
+            "{}",
+            out[0]
+        );
+        // Near misses: part of the goal, another place, a task.
+        let out = after(quote! {
+            m1(s: Shelf, p: Place, r: Robot) for done(s, p) { put(r, s, p); check(r, s) }
+            m2(s: Shelf, p: Place, r: Robot) for placed(s, p) { put(r, s, home); put(r, s, p) }
+            m3(s: Shelf, p: Place, r: Robot) for stow(s, p) { put(r, s, p); busy(r) = false }
+        });
+        assert!(out.is_empty(), "{out:?}");
     }
 }
