@@ -33,6 +33,7 @@ pub const WARNINGS: &[&str] = &[
     "state_that_is_large",
     "step_after_its_goal_holds",
     "stop_that_nothing_can_change",
+    "wait_for_what_only_this_method_changes",
     "test_whose_value_is_fixed",
     "timeout_that_cannot_matter",
 ];

@@ -32,7 +32,7 @@ pub use degenerate::degenerate;
 pub use function::{check_function, rounds};
 pub use ir::*;
 pub use truth::fixed_models;
-pub use writers::{after_goal, fixed_tests};
+pub use writers::{after_goal, fixed_tests, self_deadlock};
 
 #[derive(Clone)]
 enum Binding {
@@ -77,6 +77,8 @@ struct Lower<'m> {
     warnings: Vec<Warning>,
     /// Statements right after a command (see `Lowered::after_command`).
     after_command: Vec<(usize, Vec<TExpr>, Span)>,
+    /// `wait_until` blocks and their tests' spans (see `Lowered::waits`).
+    waits: Vec<(usize, Span)>,
 }
 
 type R<T> = Result<T, Reported>;
@@ -106,6 +108,7 @@ impl<'m> Lower<'m> {
             tail: Vec::new(),
             warnings: Vec::new(),
             after_command: Vec::new(),
+            waits: Vec::new(),
         }
     }
 
@@ -273,6 +276,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         blocks,
         warnings: l.warnings,
         after_command: l.after_command,
+        waits: l.waits,
     }
 }
 

@@ -374,6 +374,7 @@ impl Lower<'_> {
         self.tests.insert(wait, spin::text(quote::quote!(#test)));
         self.end(cur, Term::Goto(wait));
         self.end(wait, Term::WaitUntil { cond, next });
+        self.waits.push((wait, test.span()));
         Some(next)
     }
 

@@ -152,6 +152,8 @@ pub struct Lowered {
     /// Each statement that directly follows a command in the same sequence: the command, its
     /// arguments, and the statement's span (see `writers::after_goal`).
     pub after_command: Vec<(usize, Vec<TExpr>, proc_macro2::Span)>,
+    /// Each `wait_until`: its block and its test's span (see `writers::self_deadlock`).
+    pub waits: Vec<(usize, proc_macro2::Span)>,
 }
 
 /// A command's descriptive model, checked: its precondition and its effects (assignments to

@@ -117,6 +117,14 @@ pub(super) fn rename_params(e: &TExpr, to: &[usize]) -> TExpr {
 }
 
 /// Whether `e` holds in every state, as far as trying its atoms' values can tell.
+/// The value of test `e` whatever the state, if it is fixed.
+pub(super) fn value_of(m: &Model, e: &TExpr) -> Option<bool> {
+    if contains_narrow(e) {
+        return None;
+    }
+    value(m, e)
+}
+
 /// A comparison of a value with itself is settled first (`p == p` after an effect put `p`
 /// where the test read it).
 pub(super) fn always(m: &Model, e: &TExpr) -> bool {

@@ -282,6 +282,193 @@ pub fn after_goal(
     out
 }
 
+/// The blocks each block goes on to.
+fn successors(t: &Term) -> Vec<usize> {
+    match t {
+        Term::Goto(n) => vec![*n],
+        Term::If { then, els, .. } | Term::IfExists { then, els, .. } => vec![*then, *els],
+        Term::Assign { next, .. }
+        | Term::Command { next, .. }
+        | Term::Task { next, .. }
+        | Term::Suspend { next }
+        | Term::WaitUntil { next, .. } => vec![*next],
+        Term::Concurrent { branches, next } => {
+            let mut v = branches.clone();
+            v.push(*next);
+            v
+        }
+        Term::Fail | Term::Done => Vec::new(),
+    }
+}
+
+/// Waits that only the waiting method could end: a `wait_until` whose test cannot hold while a
+/// state variable keeps the constant this method assigned it before the wait (on every way
+/// there), where no other method assigns that variable and every command whose model does is
+/// triggered only by this method, after the wait. Facts from the platform could still change
+/// it, so this is a warning.
+pub fn self_deadlock(
+    m: &Model,
+    lowered: &[Lowered],
+    models: &[Option<LoweredModel>],
+) -> Vec<Warning> {
+    let key = |e: &TExpr| format!("{:?}", e.kind);
+    let mut out = Vec::new();
+    for (k, (mi, l)) in m.methods.iter().zip(lowered).enumerate() {
+        if l.blocks
+            .iter()
+            .any(|b| matches!(b.term, Term::Concurrent { .. }))
+        {
+            continue;
+        }
+        let preds = predecessors(l);
+        for (wait, span) in &l.waits {
+            let Term::WaitUntil { cond, next } = &l.blocks[*wait].term else {
+                continue;
+            };
+            let after = reach(l, *next);
+            if after[*wait] {
+                continue; // in a loop: the steps after it come before it again
+            }
+            let Some((var, target, read, value)) = assigned_before(l, &preds, *wait, cond) else {
+                continue;
+            };
+            let held = super::truth::rewrite(cond, &|x| (key(x) == target).then(|| value.clone()));
+            if super::truth::value_of(m, &held) != Some(false) {
+                continue;
+            }
+            // Who else writes it: another method's assignment, or a command triggered elsewhere.
+            let writes = |c: usize| {
+                models
+                    .get(c)
+                    .and_then(|x| x.as_ref())
+                    .is_some_and(|md| md.effects.iter().any(|(v, _, _)| *v == var))
+            };
+            let elsewhere = m
+                .methods
+                .iter()
+                .zip(lowered)
+                .enumerate()
+                .any(|(j, (_, lj))| {
+                    lj.blocks
+                        .iter()
+                        .enumerate()
+                        .any(|(b, block)| match &block.term {
+                            Term::Assign { var: v, .. } => *v == var && j != k,
+                            Term::Command { cmd, .. } => writes(*cmd) && (j != k || !after[b]),
+                            _ => false,
+                        })
+                });
+            if elsewhere {
+                continue;
+            }
+            let shown = super::truth::show(
+                m,
+                &mi.params
+                    .iter()
+                    .map(|p| p.name.to_string())
+                    .collect::<Vec<_>>(),
+                &l.locals
+                    .iter()
+                    .map(|x| x.name.to_string())
+                    .collect::<Vec<_>>(),
+                &read,
+            );
+            out.push(Warning {
+                span: *span,
+                item: "wait_for_what_only_this_method_changes",
+                note: format!("this `wait_until` waits for ever: it cannot hold while `{shown}` keeps the value method `{}` gave it before the wait, and only this method's own steps after the wait change it (no other method, and no command triggered elsewhere); unless the platform reports `{shown}` changed, move the wait, or test what another stack changes", mi.name),
+            });
+        }
+    }
+    out
+}
+
+/// The blocks that go on to each block.
+fn predecessors(l: &Lowered) -> Vec<Vec<usize>> {
+    let n = l.blocks.len();
+    let mut preds = vec![Vec::new(); n];
+    for (b, block) in l.blocks.iter().enumerate() {
+        for s in successors(&block.term).into_iter().filter(|s| *s < n) {
+            preds[s].push(b);
+        }
+    }
+    preds
+}
+
+/// The blocks reachable from `from`, itself included.
+fn reach(l: &Lowered, from: usize) -> Vec<bool> {
+    let n = l.blocks.len();
+    let mut seen = vec![false; n];
+    let mut todo = vec![from];
+    while let Some(b) = todo.pop() {
+        if b < n && !std::mem::replace(&mut seen[b], true) {
+            todo.extend(successors(&l.blocks[b].term));
+        }
+    }
+    seen
+}
+
+/// Backwards from block `wait`, the first assignment of a constant to what `cond` reads, the
+/// same on every way there: its variable, the read's key, the read and the constant.
+fn assigned_before(
+    l: &Lowered,
+    preds: &[Vec<usize>],
+    wait: usize,
+    cond: &TExpr,
+) -> Option<(usize, String, TExpr, TExpr)> {
+    let key = |e: &TExpr| format!("{:?}", e.kind);
+    let n = l.blocks.len();
+    let mut found: Option<(usize, String, TExpr, TExpr)> = None;
+    let mut seen = vec![false; n];
+    let mut todo = preds[wait].clone();
+    if todo.is_empty() {
+        return None;
+    }
+    while let Some(b) = todo.pop() {
+        if std::mem::replace(&mut seen[b], true) {
+            continue;
+        }
+        if let Term::Assign {
+            var, args, value, ..
+        } = &l.blocks[b].term
+        {
+            if matches!(value.kind, EKind::Const(_)) {
+                let target = TExpr {
+                    kind: EKind::Read {
+                        var: *var,
+                        args: args.clone(),
+                    },
+                    ty: value.ty.clone(),
+                };
+                let same = found
+                    .as_ref()
+                    .is_none_or(|(_, t, _, v)| *t == key(&target) && key(v) == key(value));
+                if cond_reads(cond, &key(&target)) && same {
+                    found = Some((*var, key(&target), target, value.clone()));
+                    continue;
+                }
+            }
+        }
+        if b == 0 {
+            return None;
+        }
+        todo.extend(preds[b].iter().copied());
+    }
+    found
+}
+
+/// Whether `e` reads the state variable read keyed `target`.
+fn cond_reads(e: &TExpr, target: &str) -> bool {
+    let found = std::cell::Cell::new(false);
+    super::truth::rewrite(e, &|x| {
+        if format!("{:?}", x.kind) == target {
+            found.set(true);
+        }
+        None
+    });
+    found.get()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
