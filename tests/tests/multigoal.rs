@@ -38,7 +38,9 @@ mod depot {
                 carry(c, want(c))
             }
         }
-        /// Carry it there, then (needlessly) to every pile after: monitoring stops it.
+        /// Carry it there, then (needlessly) to every pile after: monitoring stops it, as the
+        /// warning this silences says.
+        #[allow(step_after_its_goal_holds)]
         m_placed_in(c: Container, p: Pile) for placed_in(c, p) {
             carry(c, p);
             carry(c, p3)
