@@ -104,21 +104,10 @@ pub fn table(problems: u32, seed: u64) -> String {
         ("fetch, unreliable sensing", sensing_row),
     ];
     for (name, f) in domains {
-        out += &format!(
-            "{name}, {problems} problems, seed {seed}\n{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
-            "chooser", "success", "retry", "efficiency", "pops", "median µs"
-        );
+        out += &format!("{name}, {problems} problems, seed {seed}\n");
+        out += &rae_host::upom::Row::heading();
         for k in 0..CHOOSERS.len() {
-            let r = f(k, problems, seed);
-            out += &format!(
-                "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
-                r.name,
-                r.success_ratio(),
-                r.retry_ratio(),
-                r.efficiency(),
-                r.pops,
-                r.median.as_secs_f64() * 1e6
-            );
+            out += &f(k, problems, seed).line();
         }
         out += "\n";
     }

@@ -186,6 +186,27 @@ pub struct Row {
 }
 
 impl Row {
+    /// The heading of a table of rows, as [`Row::line`] writes them.
+    pub fn heading() -> String {
+        format!(
+            "{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
+            "chooser", "success", "retry", "efficiency", "pops", "median µs"
+        )
+    }
+
+    /// The row as a line of a table under [`Row::heading`].
+    pub fn line(&self) -> String {
+        format!(
+            "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
+            self.name,
+            self.success_ratio(),
+            self.retry_ratio(),
+            self.efficiency(),
+            self.pops,
+            self.median.as_secs_f64() * 1e6
+        )
+    }
+
     /// Tasks accomplished / tasks.
     pub fn success_ratio(&self) -> f64 {
         f64::from(self.accomplished) / f64::from(self.tasks.max(1))
@@ -339,27 +360,10 @@ pub fn scenario_table<D: Domain, W: rae_core::acting::sim::World<D> + Clone>(
     scenarios: &[crate::scenario::Scenario<D, W>],
     seeds: u32,
 ) -> String {
-    let mut out = format!(
-        "{name}, {} scenarios x {seeds} seeds\n{:<18} {:>8} {:>8} {:>10} {:>8} {:>12}\n",
-        scenarios.len(),
-        "chooser",
-        "success",
-        "retry",
-        "efficiency",
-        "pops",
-        "median µs"
-    );
+    let mut out = format!("{name}, {} scenarios x {seeds} seeds\n", scenarios.len());
+    out += &Row::heading();
     for k in 0..CHOOSERS.len() {
-        let r = scenario_row(k, scenarios, seeds);
-        out += &format!(
-            "{:<18} {:>8.3} {:>8.3} {:>10.4} {:>8} {:>12.1}\n",
-            r.name,
-            r.success_ratio(),
-            r.retry_ratio(),
-            r.efficiency(),
-            r.pops,
-            r.median.as_secs_f64() * 1e6
-        );
+        out += &scenario_row(k, scenarios, seeds).line();
     }
     out
 }
