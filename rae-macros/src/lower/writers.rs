@@ -474,6 +474,38 @@ mod tests {
     use super::*;
     use quote::quote;
 
+    /// A domain's model, its methods' bodies, its goals and its commands' models, lowered, and
+    /// the errors met on the way.
+    struct Built {
+        m: Model,
+        lowered: Vec<crate::lower::Lowered>,
+        goals: Vec<Option<TExpr>>,
+        models: Vec<Option<crate::lower::LoweredModel>>,
+        errors: Vec<syn::Error>,
+    }
+
+    fn build(tokens: proc_macro2::TokenStream) -> Built {
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let goals = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        let models = (0..m.commands.len())
+            .map(|k| super::super::lower_model(&m, k, &mut errors))
+            .collect();
+        Built {
+            m,
+            lowered,
+            goals,
+            models,
+            errors,
+        }
+    }
+
     /// The errors and warnings of a domain whose method `m` has `stop` and `body`.
     fn report(stop: proc_macro2::TokenStream, body: proc_macro2::TokenStream) -> Vec<String> {
         let tokens = quote! { mod d {
@@ -491,18 +523,10 @@ mod tests {
                 mt(r: Robot) for there(r) { go(r) }
             }
         } };
-        let mut errors = Vec::new();
-        let d = crate::parse::domain(tokens, &mut errors).unwrap();
-        let m = crate::analyse::analyse(&d.decls, &mut errors);
-        let lowered: Vec<_> = (0..m.methods.len())
-            .map(|k| lower(&m, k, &mut errors))
-            .collect();
-        let goals: Vec<_> = (0..m.tasks.len())
-            .map(|k| lower_goal(&m, k, &mut errors))
-            .collect();
-        let mut out: Vec<String> = errors.iter().map(ToString::to_string).collect();
+        let b = build(tokens);
+        let mut out: Vec<String> = b.errors.iter().map(ToString::to_string).collect();
         out.extend(
-            fixed_tests(&m, &lowered, &goals)
+            fixed_tests(&b.m, &b.lowered, &b.goals)
                 .into_iter()
                 .map(|w| w.item.to_string()),
         );
@@ -564,17 +588,9 @@ mod tests {
             goal! { there(r: Robot, l: Location) = loc(r) == l && ready(r); }
             method! { #(#methods)* }
         } };
-        let mut errors = Vec::new();
-        let d = crate::parse::domain(tokens, &mut errors).unwrap();
-        let m = crate::analyse::analyse(&d.decls, &mut errors);
-        let lowered: Vec<_> = (0..m.methods.len())
-            .map(|k| lower(&m, k, &mut errors))
-            .collect();
-        let goals: Vec<_> = (0..m.tasks.len())
-            .map(|k| lower_goal(&m, k, &mut errors))
-            .collect();
-        assert!(errors.is_empty(), "{errors:?}");
-        fixed_tests(&m, &lowered, &goals)
+        let b = build(tokens);
+        assert!(b.errors.is_empty(), "{:?}", b.errors);
+        fixed_tests(&b.m, &b.lowered, &b.goals)
             .into_iter()
             .map(|w| w.note)
             .collect()
@@ -648,20 +664,9 @@ mod tests {
             }
             method! { #methods }
         } };
-        let mut errors = Vec::new();
-        let d = crate::parse::domain(tokens, &mut errors).unwrap();
-        let m = crate::analyse::analyse(&d.decls, &mut errors);
-        let lowered: Vec<_> = (0..m.methods.len())
-            .map(|k| lower(&m, k, &mut errors))
-            .collect();
-        let goals: Vec<_> = (0..m.tasks.len())
-            .map(|k| lower_goal(&m, k, &mut errors))
-            .collect();
-        let models: Vec<_> = (0..m.commands.len())
-            .map(|k| super::super::lower_model(&m, k, &mut errors))
-            .collect();
-        assert!(errors.is_empty(), "{errors:?}");
-        after_goal(&m, &lowered, &goals, &models)
+        let b = build(tokens);
+        assert!(b.errors.is_empty(), "{:?}", b.errors);
+        after_goal(&b.m, &b.lowered, &b.goals, &b.models)
             .into_iter()
             .map(|w| w.note)
             .collect()
