@@ -126,6 +126,23 @@ fn generated_problems_give_plans_that_replay_to_the_goal() {
     }
 }
 
+/// A generated problem whose task, putting container3 in pile11, recurses past `MIN_DEPTH`
+/// (3) on the way: a planner that deep runs out of depth on every line of refinement.
+fn deep_problem() -> (large::State, large::Task) {
+    let s = generate(Size {
+        containers: 48,
+        piles: 12,
+        docks: 6,
+        robots: 3,
+    })
+    .unwrap();
+    let task = large::Task::PutInPile {
+        c: large::Container::nth(3).unwrap(),
+        p: large::Pile::nth(11).unwrap(),
+    };
+    (s, task)
+}
+
 #[test]
 fn bounds_and_unknown_models_are_reported() {
     use slides::*;
@@ -136,17 +153,7 @@ fn bounds_and_unknown_models_are_reported() {
     );
     // A DEPTH below MIN_DEPTH does not compile; at MIN_DEPTH (3), uncovering container3 of a
     // generated problem recurses past it; a deeper planner is not stopped by its depth.
-    let s = generate(Size {
-        containers: 48,
-        piles: 12,
-        docks: 6,
-        robots: 3,
-    })
-    .unwrap();
-    let deep_task = large::Task::PutInPile {
-        c: large::Container::nth(3).unwrap(),
-        p: large::Pile::nth(11).unwrap(),
-    };
+    let (s, deep_task) = deep_problem();
     let mut shallow: Serpe<large::Domain, 3, 256> = Serpe::new();
     assert_eq!(
         shallow.run(&deep_task, &s, &[], 100_000),
@@ -396,17 +403,7 @@ fn swap_hands_back_the_fact_that_undoes_it() {
 fn an_exhausted_search_undoes_every_change() {
     // Too shallow for the task: every line of refinement fails, each after changing the state,
     // and the search goes back through all of its choice points.
-    let s = generate(Size {
-        containers: 48,
-        piles: 12,
-        docks: 6,
-        robots: 3,
-    })
-    .unwrap();
-    let task = large::Task::PutInPile {
-        c: large::Container::nth(3).unwrap(),
-        p: large::Pile::nth(11).unwrap(),
-    };
+    let (s, task) = deep_problem();
     let mut shallow: Serpe<large::Domain, 3, 256> = Serpe::new();
     assert_eq!(
         shallow.run(&task, &s, &[], 100_000),
