@@ -335,7 +335,8 @@ pub fn scenario_row<D: Domain, W: rae_core::acting::sim::World<D> + Clone>(
         };
         for s in scenarios {
             let mut metrics = Metrics::starting_in(s.initial_state());
-            let mut rae = Rae::<D, 2, 16>::new_narrow(s.initial_state());
+            // The engine `run` acts the scenarios with, so the two are compared like for like.
+            let mut rae = crate::run::HostRae::<D>::new(s.initial_state());
             let Ok(mut sim) = Sim::<'_, D, W>::new(s.world.clone(), s.script()) else {
                 continue;
             };
