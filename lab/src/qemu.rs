@@ -4,9 +4,7 @@
 use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::serial::Serial;
-use rae_core::wire::transport::{Dropped, Transport};
-use rae_core::wire::Message;
-use rae_core::{ErrorKind, Outcome, Reason};
+use rae_core::{Outcome, Reason};
 use rae_host::faults::stream::FaultyStream;
 use rae_host::live::LiveView;
 use rae_host::remote::{serve_free, wire_lines, StdIo, WireReport};
@@ -98,7 +96,7 @@ pub fn run_with(
 /// As [`run`], for an image built with the `live` feature ([`build_live_firmware`]): every
 /// trace message the firmware sends is handed to `view` as it arrives (a damaged frame is
 /// told it too), and `draw` is called with the view at most every `every` while new events
-/// come, and once at the end.
+/// come, and once at the end ([`rae_host::live::play`], what `platform --live` runs).
 pub fn run_live(
     image: &Path,
     scenario: &Scenario,
@@ -106,98 +104,11 @@ pub fn run_live(
     every: Duration,
     draw: &mut dyn FnMut(&LiveView<Fetch>),
 ) -> io::Result<(WireReport, i32)> {
-    let result = boot(image, |stream| {
-        let mut serial: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
-        let tap = Tap::new(&mut serial, &mut *view, &mut *draw, every);
-        let report = serve_free(tap, scenario, 1000);
-        let mut tap = Tap::new(&mut serial, &mut *view, &mut *draw, every);
-        // The firmware sends the events still in its ring after the run's end is agreed: read
-        // them until the wire has been quiet a while.
-        let (mut quiet, end) = (Instant::now(), Instant::now() + DRAIN_MAX);
-        while quiet.elapsed() < DRAIN_QUIET && Instant::now() < end {
-            match tap.receive() {
-                Some(_) => quiet = Instant::now(),
-                None => std::thread::sleep(Duration::from_millis(1)),
-            }
-        }
-        report
-    });
-    draw(view);
-    result
-}
-
-/// How long the wire must be quiet after a live run's end before the last events are taken as
-/// all in, and how long they are waited for at most.
-const DRAIN_QUIET: Duration = Duration::from_millis(200);
-const DRAIN_MAX: Duration = Duration::from_secs(2);
-
-/// A transport that hands the trace messages it receives to a live view on their way to the
-/// platform's end (which takes them for messages not its own, and passes them by).
-struct Tap<'a, T> {
-    inner: &'a mut T,
-    view: &'a mut LiveView<Fetch>,
-    draw: &'a mut dyn FnMut(&LiveView<Fetch>),
-    every: Duration,
-    drawn: Instant,
-    /// Events taken since the view was last drawn.
-    dirty: bool,
-}
-
-impl<'a, T> Tap<'a, T> {
-    fn new(
-        inner: &'a mut T,
-        view: &'a mut LiveView<Fetch>,
-        draw: &'a mut dyn FnMut(&LiveView<Fetch>),
-        every: Duration,
-    ) -> Self {
-        Tap {
-            inner,
-            view,
-            draw,
-            every,
-            drawn: Instant::now() - every,
-            dirty: false,
-        }
-    }
-}
-
-impl<T: Transport> Transport for Tap<'_, T> {
-    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.inner.send(message)
-    }
-
-    fn bind(&mut self, key: u16) {
-        self.inner.bind(key);
-    }
-
-    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.inner.send_bound(message)
-    }
-
-    fn bound(&self) -> bool {
-        self.inner.bound()
-    }
-
-    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
-        let got = self.inner.receive()?;
-        match &got {
-            Ok(bytes) => {
-                if let Ok((None, m @ Message::Trace(_))) = Message::<Fetch>::decode_with(bytes) {
-                    self.dirty |= self.view.message(&m);
-                }
-            }
-            Err(Dropped::Corrupt) => self.view.damaged(),
-            Err(_) => {}
-        }
-        if self.dirty && self.drawn.elapsed() >= self.every {
-            (self.draw)(self.view);
-            self.drawn = Instant::now();
-            self.dirty = false;
-        }
-        Some(got)
-    }
+    boot(image, |stream| {
+        let serial: Serial<StdIo<TcpStream>, 64> = Serial::new(StdIo::new(stream));
+        let scenario = rae_host::scenario::fetch(scenario);
+        rae_host::live::play(serial, &scenario, true, view, every, draw)
+    })
 }
 
 /// A local port for QEMU's UART to connect to, bound and listening before QEMU starts and for

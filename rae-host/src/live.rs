@@ -27,6 +27,9 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 pub use crate::history::Gap;
+pub use play::{platform_live_for, play, Draw, Tap};
+
+pub mod play;
 
 /// What the view counted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

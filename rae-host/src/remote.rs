@@ -391,6 +391,33 @@ pub fn serve_scenario<D: WireDomain, W: World<D> + Clone, T: Transport>(
 /// The host's tick in a free-running run.
 pub const FREE_TICK: Duration = Duration::from_millis(10);
 
+/// A free-running engine's clock on the host: a tick every [`FREE_TICK`] of the wall clock, as
+/// a board's timer ticks (for an engine run on a thread: a test's, or a simulated board's).
+pub struct WallClock(Instant);
+
+impl WallClock {
+    /// A clock whose first tick is [`FREE_TICK`] from now.
+    pub fn new() -> Self {
+        WallClock(Instant::now())
+    }
+}
+
+impl Default for WallClock {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl rae_core::wire::free::Clock for WallClock {
+    fn tick(&mut self) -> bool {
+        let due = self.0.elapsed() >= FREE_TICK;
+        if due {
+            self.0 += FREE_TICK;
+        }
+        due
+    }
+}
+
 #[cfg(feature = "domains")]
 /// Plays the fetch `scenario` for a free-running engine at the other end of `transport`
 /// ([`serve_free_scenario`]).
@@ -625,16 +652,6 @@ where
     E: Transport + Send + 'static,
     H: Transport,
 {
-    struct Wall(Instant);
-    impl rae_core::wire::free::Clock for Wall {
-        fn tick(&mut self) -> bool {
-            let due = self.0.elapsed() >= FREE_TICK;
-            if due {
-                self.0 += FREE_TICK;
-            }
-            due
-        }
-    }
     let thread = std::thread::spawn(move || {
         let mut rae: rae_core::Rae<Fetch, 4, 16> =
             rae_core::Rae::with_default_timeout(Default::default(), COMMAND_TIMEOUT);
@@ -642,8 +659,7 @@ where
             rae_core::wire::link::Link::new(engine)
                 .with_retransmit(2)
                 .with_silence(200);
-        let mut clock = Wall(Instant::now());
-        link.run_free(&mut rae, &mut (), &mut clock)
+        link.run_free(&mut rae, &mut (), &mut WallClock::new())
     });
     let report = serve_free(host, scenario, 500).expect("the host plays the scenario to its end");
     thread.join().expect("the engine thread ends");

@@ -10,7 +10,8 @@
 //! and `cargo run -- --help` lists the commands: `run` (the scenarios acted in process: log,
 //! refinement trees, metrics; `--html`, `--svg`, `--agenda-svg`), `plan` (SeRPE), `list`,
 //! `bounds`, `hostile`, `faults`, `platform` (over `--serial`, `--tcp` or `--can`, lockstep or
-//! `--free`), `monitor` and `live` (`monitor --live`: the trees from a live trace). With no command it
+//! `--free`; with `--live`, the trees drawn from the live trace on the same connection),
+//! `monitor` and `live` (`monitor --live`: the trees from a live trace). With no command it
 //! runs every scenario, as `run` does. The exit statuses are the project CLI's: 0 passed, 1 a
 //! run failed its check, 2 a usage error, 3 the engine could not be reached.
 //!
@@ -228,12 +229,12 @@ impl Cli {
             }
             Some(Tool::Platform {
                 peer,
-                free,
+                how,
                 scenario,
             }) => self
                 .domains
                 .iter()
-                .find_map(|d| d.platform(&peer, &scenario, free))
+                .find_map(|d| d.platform(&peer, &scenario, &how))
                 .unwrap_or(2),
             Some(Tool::Live {
                 peer,
@@ -426,15 +427,16 @@ enum Tool {
     },
     /// Play a scenario as the platform of an engine reached over a serial device, TCP or CAN,
     /// in lockstep, or in real time with `--free` for a free-running engine such as a board's
-    /// firmware; fails when the wire differs from the in-process run.
+    /// firmware; fails when the wire differs from the in-process run. With `--live`, the same
+    /// connection's live trace (an image built with rae's `live` feature) draws the engine's
+    /// trees as they grow, as `live` does, while the scenario is played.
     Platform {
         /// Where the engine is.
         #[command(flatten)]
         peer: Peer,
-        /// The engine runs free on its own clock: play in real time, and compare the commands
-        /// and outcomes, not their ticks.
-        #[arg(long)]
-        free: bool,
+        /// How to play: lockstep or free, with the live view or without.
+        #[command(flatten)]
+        how: args::Play,
         /// The scenario to play.
         #[arg(value_name = "SCENARIO")]
         scenario: String,
@@ -520,8 +522,9 @@ trait Tools {
     fn cases(&self, cases: &mut Cases);
     /// Every chooser's metrics over the scenarios, `seeds` times each ([`crate::upom::scenario_table`]).
     fn upom(&self, seeds: u32) -> String;
-    /// Plays scenario `name` for the engine at `peer`, if it is one of this domain's.
-    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<u8>;
+    /// Plays scenario `name` for the engine at `peer`, as `how` says, if it is one of this
+    /// domain's.
+    fn platform(&self, peer: &Peer, name: &str, how: &args::Play) -> Option<u8>;
     /// Watches an engine of this domain.
     fn monitor(&self, watch: &Watch<'_>) -> u8;
 }
@@ -631,23 +634,29 @@ where
         }
     }
 
-    fn platform(&self, peer: &Peer, name: &str, free: bool) -> Option<u8> {
+    fn platform(&self, peer: &Peer, name: &str, how: &args::Play) -> Option<u8> {
         let s = self.scenarios.iter().find(|s| s.name == name)?;
         let place = peer.place();
         println!("== platform for {place} / {}: {}", s.name, s.about);
-        let report = match crate::connect::platform_for(&place, s, &peer.options(), free) {
+        let local = s.act(&mut FirstApplicable, MAX_TICKS);
+        let played = if how.live {
+            let heading = format!("live: {} engine at {place} / {}", self.name, s.name);
+            play_live(&place, s, &peer.options(), how, &heading).map(|(r, v)| (r, Some(v)))
+        } else {
+            crate::connect::platform_for(&place, s, &peer.options(), how.free).map(|r| (r, None))
+        };
+        let (report, view) = match played {
             Ok(r) => r,
             Err(e) => return Some(unreachable_or_failed(&e)),
         };
         for (t, l) in &report.lines {
             println!("[t={t:>2}] {l}");
         }
-        let local = s.act(&mut FirstApplicable, MAX_TICKS);
-        let local = crate::remote::wire_lines(local.recorder.stamped());
-        let same = if free {
-            crate::remote::same_actions(&report.lines, &local, &s.script)
+        let wire = crate::remote::wire_lines(local.recorder.stamped());
+        let same = if how.free {
+            crate::remote::same_actions(&report.lines, &wire, &s.script)
         } else {
-            report.lines == local
+            report.lines == wire
         };
         println!(
             "-- {} steps; {}",
@@ -658,6 +667,9 @@ where
                 "DIFFERS from the in-process run"
             }
         );
+        if let Some(view) = view {
+            println!("{}", live_verdict(&view, &local.recorder));
+        }
         Some(ok(same))
     }
 
@@ -722,6 +734,77 @@ pub fn unreachable_or_failed(e: &std::io::Error) -> u8 {
         eprintln!("{e}");
         1
     }
+}
+
+/// `platform --live`: plays `s` for the engine at `place` while its live trace builds the view,
+/// redrawn on a terminal (printed once at the end otherwise) and written as a page to
+/// `--html` every second while events come and at the end.
+fn play_live<D: WireDomain, W: World<D> + Clone>(
+    place: &crate::connect::place::Where,
+    s: &Scenario<D, W>,
+    options: &crate::connect::port::Options,
+    how: &args::Play,
+    heading: &str,
+) -> std::io::Result<(crate::remote::WireReport, crate::live::LiveView<D>)> {
+    use crate::live::LiveView;
+    use std::io::{IsTerminal, Write};
+    use std::time::{Duration, Instant};
+    let terminal = std::io::stdout().is_terminal();
+    // The engine starts from its declared defaults and is told the scenario's known facts.
+    let mut view = LiveView::with(
+        crate::render::Recorder::new().with_code_names(W::code_name),
+        D::State::default(),
+    );
+    let mut written: Option<Instant> = None;
+    let mut draw = |v: &LiveView<D>| {
+        if terminal {
+            let mut out = std::io::stdout().lock();
+            let _ = out.write_all(v.screen(heading, 8).as_bytes());
+            let _ = out.flush();
+        }
+        if let Some(path) = &how.html {
+            if written.is_none_or(|w| w.elapsed() >= Duration::from_secs(1)) {
+                let _ = std::fs::write(path, v.page(heading));
+                written = Some(Instant::now());
+            }
+        }
+    };
+    let every = Duration::from_millis(100);
+    let report =
+        crate::live::platform_live_for(place, s, options, how.free, &mut view, every, &mut draw)?;
+    if !terminal {
+        print!("{}", view.text(heading, 0));
+    }
+    if let Some(path) = &how.html {
+        std::fs::write(path, view.page(heading))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok((report, view))
+}
+
+/// The live view's last line: what came, and whether the trees rebuilt from the engine's events
+/// are the in-process run's (`local`). A free run's may differ where the timing changes what the
+/// engine heard when; the verdict of `platform` is the wire's.
+fn live_verdict<D: WireDomain>(
+    view: &crate::live::LiveView<D>,
+    local: &crate::render::Recorder,
+) -> String {
+    let c = view.counts();
+    if c.events == 0 {
+        return "-- live: no trace event came (an image built without rae's `live` feature?)"
+            .to_string();
+    }
+    format!(
+        "-- live: {} trace events; dropped: {} by the engine, {} frames damaged; trees {}",
+        c.events,
+        c.lost,
+        c.damaged,
+        if view.recorder().tree() == local.tree() {
+            "the in-process run's"
+        } else {
+            "DIFFER from the in-process run's"
+        }
+    )
 }
 
 /// The fault campaign over `cases`, or the slice of it asked for: a row per transport × fault

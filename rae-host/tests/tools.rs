@@ -9,7 +9,10 @@ use domains::fetch::Domain as Fetch;
 use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::WireDomain;
-use rae_host::remote::StdIo;
+use rae_host::connect::place::{Stream, Where};
+use rae_host::connect::port::Options;
+use rae_host::live::LiveView;
+use rae_host::remote::{self, StdIo, WallClock};
 use rae_host::scenario::{self, Scenario};
 use rae_host::Cli;
 use std::net::{TcpListener, TcpStream};
@@ -141,6 +144,106 @@ fn platform_fails_for_an_engine_of_another_domain() {
     let (addr, _thread) = engine::<Fetch>();
     let status = cli().status_from(["doors", "platform", "--tcp", &addr, "toward-left"]);
     assert_eq!(status, 1, "a fetch engine's hello is refused");
+}
+
+/// An engine of domain `D` running free on the wall clock on a thread, listening on a loopback
+/// port, its events sent as live trace messages beside the link's own (as a board built with
+/// the `live` feature does); the engine's own trees come back when it ends.
+fn live_engine<D: WireDomain + Send + 'static>() -> (String, std::thread::JoinHandle<String>)
+where
+    D::State: Default,
+{
+    use rae_core::wire::live::{Budget, LiveTrace};
+    let listener = TcpListener::bind("127.0.0.1:0").expect("a loopback port");
+    let addr = listener.local_addr().unwrap().to_string();
+    let thread = std::thread::spawn(move || {
+        let (stream, _) = listener.accept().expect("the host connects");
+        let mut rae: rae_core::Rae<D, 4, 16> =
+            rae_core::Rae::with_default_timeout(Default::default(), 50);
+        let mut link: Link<D, _, 32> = Link::new(serial(stream))
+            .with_retransmit(2)
+            .with_silence(200);
+        // A small ring and a board's budget a tick: what is left at the end goes out after it.
+        let mut live = LiveTrace::<D, 256>::new(Budget {
+            events: 8,
+            bytes: 80,
+        });
+        let mut own = rae_host::history::Recording::new();
+        link.run_live(&mut rae, &mut live, &mut own, &mut WallClock::new());
+        assert_eq!(live.dropped(), 0, "the ring held every event");
+        own.finish().0.tree()
+    });
+    (addr, thread)
+}
+
+#[test]
+fn platform_live_plays_the_scenario_and_draws_the_trees_from_the_same_connection() {
+    let s = &doors()[0];
+    let (addr, engine) = live_engine::<Door>();
+    let mut view = LiveView::<Door>::new(Default::default());
+    let mut draws = 0;
+    let place = Where::Frames(Stream::Tcp(addr));
+    let every = std::time::Duration::from_millis(20);
+    let report = rae_host::live::platform_live_for(
+        &place,
+        s,
+        &Options::default(),
+        true,
+        &mut view,
+        every,
+        &mut |_| draws += 1,
+    )
+    .expect("the platform plays the scenario to its end");
+    let engines_own = engine.join().expect("the engine ends");
+    // The platform's outcomes and commands are the in-process run's...
+    let local = s.act(&mut rae_core::FirstApplicable, rae_host::tools::MAX_TICKS);
+    let wire = remote::wire_lines(local.recorder.stamped());
+    assert!(
+        remote::same_actions(&report.lines, &wire, &s.script),
+        "{:?} against {wire:?}",
+        report.lines
+    );
+    // ...and the view, fed by the same connection, has every event and the engine's trees,
+    // which are the in-process run's.
+    let c = view.counts();
+    assert!(c.events > 0, "no trace event came");
+    assert_eq!((c.lost, c.damaged, c.unplaced), (0, 0, 0));
+    assert!(!engines_own.is_empty());
+    assert_eq!(view.recorder().tree(), engines_own);
+    assert_eq!(view.recorder().tree(), local.recorder.tree());
+    assert!(draws >= 1, "drawn at least at the end");
+}
+
+#[test]
+fn the_clis_platform_live_writes_the_trees_it_drew_as_a_page() {
+    let (addr, engine) = live_engine::<Door>();
+    let dir = std::env::temp_dir().join(format!("rae-platform-live-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let page = dir.join("live.html");
+    let args = [
+        "doors",
+        "platform",
+        "--free",
+        "--live",
+        "--html",
+        page.to_str().unwrap(),
+        "--tcp",
+        &addr,
+        "toward-left",
+    ];
+    assert_eq!(two().status_from(args), 0, "the wire was the in-process run's");
+    let engines_own = engine.join().expect("the engine ends");
+    let html = std::fs::read_to_string(&page).expect("the page was written");
+    // The page holds the run rebuilt from the trace: the engine's method names are in it.
+    let method = engines_own
+        .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .find(|w| w.starts_with("m_"))
+        .expect("a method in the engine's trees");
+    assert!(html.contains(method), "{method} not in the page");
+    // `--html` without `--live` is a usage error.
+    let alone = ["doors", "platform", "--html", "x.html", "--tcp", &addr, "toward-left"];
+    assert_eq!(cli().status_from(alone), 2);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

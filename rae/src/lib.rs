@@ -73,6 +73,7 @@ mod tests {
             "src/world.rs",
             "src/main.rs",
             "board/src/main.rs",
+            "board-m4/src/main.rs",
         ]
         .iter()
         .map(|f| read(&format!("templates/robot/{f}")))
@@ -89,7 +90,7 @@ mod tests {
         for b in blocks(&guide, "text") {
             assert!(run.contains(&b), "not in expected.run:\n{b}");
         }
-        // TOML is a manifest's or the board's cargo configuration (but the paths to the
+        // TOML is a manifest's or a board's cargo configuration (but the paths to the
         // repository, `../rae/` from beside it, `../../` from the template inside it), or the
         // scenario file.
         let toml: Vec<String> = [
@@ -97,6 +98,8 @@ mod tests {
             "scenarios.toml",
             "board/Cargo.toml",
             "board/.cargo/config.toml",
+            "board-m4/Cargo.toml",
+            "board-m4/.cargo/config.toml",
         ]
         .iter()
         .map(|f| read(&format!("templates/robot/{f}")))
@@ -107,7 +110,7 @@ mod tests {
             let inside = b.replace("../rae/", "../../");
             assert!(
                 toml.iter().any(|t| t.contains(&inside)),
-                "not in the template's Cargo.toml, scenarios.toml, board/Cargo.toml nor board/.cargo/config.toml:\n{b}"
+                "not in the template's manifests, scenarios.toml nor its boards' .cargo/config.toml:\n{b}"
             );
         }
     }

@@ -175,26 +175,12 @@ pub fn act<B: Board, D: WireDomain, T: Trace<D>>(
         .with_retransmit(RETRANSMIT)
         .with_silence(SILENCE);
     let mut clock = Fed { clock, watchdog };
+    // With the live trace, the last steps' events still in its ring go out after the run's end,
+    // a tick's budget at a time (`Link::run_live`).
     #[cfg(feature = "live")]
     {
-        use rae_core::wire::live::LiveTrace;
-        let mut events = LiveTrace::<D, LIVE_RING>::new(LIVE_BUDGET);
-        let steps = link.run_ticks(&mut clock, |link| {
-            link.step_live(rae, &mut events, trace);
-        });
-        // The last steps' events still in the ring go out before the run ends, a tick's
-        // budget at a time: at most one flush per event the ring can hold.
-        let mut now = rae_core::Platform::<D>::now(&link).unwrap_or(0);
-        for _ in 0..LIVE_RING {
-            if events.waiting() == 0 {
-                break;
-            }
-            clock.watchdog.feed();
-            now = now.wrapping_add(1);
-            Trace::<D>::tick(&mut events, now);
-            events.flush(link.transport());
-        }
-        steps
+        let mut events = rae_core::wire::live::LiveTrace::<D, LIVE_RING>::new(LIVE_BUDGET);
+        link.run_live(rae, &mut events, trace, &mut clock)
     }
     #[cfg(not(feature = "live"))]
     link.run_free(rae, trace, &mut clock)

@@ -89,6 +89,25 @@ impl Peer {
     }
 }
 
+/// How `platform` plays: in lockstep or free-running, and whether it draws the live view too.
+#[derive(Debug, Default, Args)]
+pub struct Play {
+    /// The engine runs free on its own clock: play in real time, and compare the commands
+    /// and outcomes, not their ticks.
+    #[arg(long)]
+    pub free: bool,
+    /// Draw the engine's refinement trees as they grow, from the live trace it sends on the
+    /// same connection (an image built with rae's `live` feature), while the scenario is
+    /// played: redrawn on a terminal, printed at the end otherwise, then checked against the
+    /// in-process run's trees.
+    #[arg(long)]
+    pub live: bool,
+    /// With `--live`: write the trees as an HTML page too, again every second while events
+    /// come and when the run ends.
+    #[arg(long, value_name = "PATH", requires = "live")]
+    pub html: Option<PathBuf>,
+}
+
 /// An SLCAN bit rate: one of those the protocol has a code for.
 fn bitrate(text: &str) -> Result<u32, String> {
     let accepted = || {

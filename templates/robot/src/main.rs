@@ -1,8 +1,8 @@
 //! The garden on the PC: every host tool for it, in one call. `cargo run` acts every scenario
 //! in process against the simulated garden and prints the log, the refinement trees and the
 //! metrics; `cargo run -- --help` lists the rest: `run` (with `--html`/`--svg` pictures),
-//! `plan` (SeRPE), `bounds`, `hostile`, `faults`, `platform` and `monitor` (an engine over
-//! `--serial`, `--tcp` or `--can`: the garden on a board).
+//! `plan` (SeRPE), `bounds`, `hostile`, `faults`, `platform` (`--live`: its trees drawn as it
+//! acts) and `monitor` (an engine over `--serial`, `--tcp` or `--can`: the garden on a board).
 
 use rae::host::scenario::{file, Scenario};
 use robot::world::{self, Garden};

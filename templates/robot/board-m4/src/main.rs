@@ -1,6 +1,7 @@
 //! The garden robot's engine on QEMU's mps2-an386 (a Cortex-M4): the domain acting
 //! free-running on SysTick, over UART0, until the platform ends the run. On the PC, `cargo run
-//! -- platform --free` (the domain's crate) plays the platform: see `run-qemu`.
+//! -- platform --free` (the domain's crate) plays the platform: see
+//! `../run-qemu`.
 #![no_std]
 #![no_main]
 

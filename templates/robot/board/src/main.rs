@@ -1,6 +1,7 @@
 //! The garden robot's engine on the micro:bit: the domain acting free-running on the board's
 //! clock, over its UART, until the platform ends the run. On the PC, `cargo run --
-//! platform --free` (the domain's crate) plays the platform: see `run-qemu`.
+//! platform --free` (the domain's crate) plays the platform: see
+//! `../run-qemu`.
 #![no_std]
 #![no_main]
 
