@@ -231,7 +231,11 @@ fn the_clis_platform_live_writes_the_trees_it_drew_as_a_page() {
         &addr,
         "toward-left",
     ];
-    assert_eq!(two().status_from(args), 0, "the wire was the in-process run's");
+    assert_eq!(
+        two().status_from(args),
+        0,
+        "the wire was the in-process run's"
+    );
     let engines_own = engine.join().expect("the engine ends");
     let html = std::fs::read_to_string(&page).expect("the page was written");
     // The page holds the run rebuilt from the trace: the engine's method names are in it.
@@ -241,7 +245,15 @@ fn the_clis_platform_live_writes_the_trees_it_drew_as_a_page() {
         .expect("a method in the engine's trees");
     assert!(html.contains(method), "{method} not in the page");
     // `--html` without `--live` is a usage error.
-    let alone = ["doors", "platform", "--html", "x.html", "--tcp", &addr, "toward-left"];
+    let alone = [
+        "doors",
+        "platform",
+        "--html",
+        "x.html",
+        "--tcp",
+        &addr,
+        "toward-left",
+    ];
     assert_eq!(cli().status_from(alone), 2);
     let _ = std::fs::remove_dir_all(&dir);
 }
