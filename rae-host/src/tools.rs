@@ -465,7 +465,8 @@ enum Tool {
     },
     /// `monitor --live`: draw the trees of an engine reached over a serial device, TCP or CAN
     /// as they grow, from its live trace (a firmware built with rae's `live` feature),
-    /// redrawing the terminal.
+    /// redrawing the terminal. It only listens: for an engine whose one link is also its
+    /// platform's (a board's UART, QEMU's socket), `platform --live` plays and draws at once.
     Live {
         /// Where the engine is.
         #[command(flatten)]

@@ -98,8 +98,8 @@ pub struct Play {
     pub free: bool,
     /// Draw the engine's refinement trees as they grow, from the live trace it sends on the
     /// same connection (an image built with rae's `live` feature), while the scenario is
-    /// played: redrawn on a terminal, printed at the end otherwise, then checked against the
-    /// in-process run's trees.
+    /// played: redrawn on a terminal, printed at the end otherwise, then compared with the
+    /// in-process run's trees (the exit status stays the wire's).
     #[arg(long)]
     pub live: bool,
     /// With `--live`: write the trees as an HTML page too, again every second while events
