@@ -19,10 +19,10 @@ use std::time::{Duration, Instant};
 /// How long the wire must be quiet after the run's end before the engine's last trace events
 /// are taken as all in: it sends what its ring still holds once the end is agreed
 /// (`Link::run_live`), a tick's budget a tick.
-const DRAIN_QUIET: Duration = Duration::from_millis(200);
+pub const DRAIN_QUIET: Duration = Duration::from_millis(200);
 
 /// How long those last events are waited for at most.
-const DRAIN_MAX: Duration = Duration::from_secs(2);
+pub const DRAIN_MAX: Duration = Duration::from_secs(2);
 
 /// What draws a view: called with it at most every so often while new events come, and once at
 /// the end.
