@@ -1,10 +1,12 @@
 //! Reaching an engine that runs elsewhere: over a serial device, a TCP address (QEMU's
 //! `-serial tcp:...` socket, or a bridge from a serial line), or a CAN bus (an SLCAN adapter,
 //! or a Linux SocketCAN interface with the feature `socketcan`). [`place`] reads where the
-//! engine is, [`port`] opens it as a transport. The host either plays a scenario as the
+//! engine is, [`port`] opens it as a transport; [`bus`] serves several controllers on one CAN
+//! bus, one link each. The host either plays a scenario as the
 //! engine's platform ([`platform_for`]; a fetch scenario: `platform`), or only watches what
 //! the engine sends ([`monitor`]).
 
+pub mod bus;
 pub mod place;
 pub mod port;
 #[cfg(all(feature = "socketcan", target_os = "linux"))]

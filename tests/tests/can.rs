@@ -6,7 +6,10 @@
 use domains::fetch::sim::SCENARIOS;
 use domains::fetch::{Command, Domain as Fetch, Fact, Task, C2, LOC1, LOC3, R1};
 use embedded_can::{ExtendedId, Frame, Id, StandardId};
-use rae_core::wire::can::{identifier, split, CanBus, CanFrame, Segment, FRAMES_PER_RECEIVE};
+use rae_core::wire::can::{
+    bound_identifier, host_node, identifier, seal, split, CanBus, CanFrame, Segment,
+    FRAMES_PER_RECEIVE, MAX_CONTROLLER,
+};
 use rae_core::wire::slcan::{self, Slcan, SlcanError};
 use rae_core::wire::transport;
 use rae_core::wire::Message;
@@ -34,6 +37,142 @@ fn identifiers_carry_kind_and_node() {
         identifier(2, 0).unwrap().as_raw() < identifier(6, 0).unwrap().as_raw(),
         "triggers win over outcomes"
     );
+    // Any node's statuses and outcomes, bound or not, win over any node's trace events.
+    use rae_core::wire::kind;
+    let raw = |id: Id| match id {
+        Id::Standard(s) => (s.as_raw() as u32) << 18,
+        Id::Extended(e) => e.as_raw(),
+    };
+    for urgent in [kind::STATUS, kind::OUTCOME, kind::TRIGGER, kind::HELLO] {
+        let worst = raw(Id::Extended(
+            bound_identifier(urgent, 127, u16::MAX).unwrap(),
+        ));
+        let best_trace = raw(Id::Standard(identifier(kind::TRACE, 0).unwrap()));
+        assert!(worst < best_trace, "kind {urgent} wins over trace events");
+    }
+    // Each controller and its host end are a pair of nodes, every pair apart.
+    let mut nodes = std::collections::HashSet::new();
+    for n in 1..=MAX_CONTROLLER {
+        assert!(nodes.insert(n) && nodes.insert(host_node(n)));
+        assert!(host_node(n) <= rae_core::wire::can::MAX_NODE);
+    }
+}
+
+#[test]
+fn a_session_message_carries_its_key_in_the_identifier_and_only_its_session_takes_it() {
+    let (a, b) = bus();
+    let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));
+    let take = |rx: &mut CanBus<rae_tests::Loopback>| {
+        let got = rx.receive().map(|r| r.map(<[u8]>::to_vec));
+        (got, rx.bound())
+    };
+    for m in [message(3, 9, 0), message(6, 26, 1)] {
+        tx.bind(0x1234);
+        rx.bind(0x1234);
+        tx.send_bound(&m).unwrap();
+        let frames: Vec<CanFrame> = tx.controller().tx.lock().unwrap().clone().into();
+        for f in &frames {
+            let Id::Extended(id) = f.id() else {
+                panic!("a bound frame has an extended identifier")
+            };
+            match Segment::of(id) {
+                Some(seg) => assert_eq!(seg.seal, seal(0x1234)),
+                None => assert_eq!(id, bound_identifier(3, 1, 0x1234).unwrap()),
+            }
+            assert_eq!(
+                split(f.id()),
+                Some((m[0], 1)),
+                "the kind keeps its priority"
+            );
+        }
+        let send = |tx: &mut CanBus<rae_tests::Loopback>, bound: bool| {
+            tx.controller().tx.lock().unwrap().clear();
+            if bound {
+                tx.send_bound(&m).unwrap();
+            } else {
+                tx.send(&m).unwrap();
+            }
+            let frames: Vec<CanFrame> = tx.controller().tx.lock().unwrap().drain(..).collect();
+            frames
+        };
+        let frames = send(&mut tx, true);
+        rx.controller()
+            .rx
+            .lock()
+            .unwrap()
+            .extend(frames.iter().copied());
+        assert_eq!(take(&mut rx), (Some(Ok(m.clone())), true));
+        // The same frames in another session (a restart of either end since): taken, refused
+        // by the link as not bound.
+        rx.bind(0x4321);
+        rx.controller()
+            .rx
+            .lock()
+            .unwrap()
+            .extend(frames.iter().copied());
+        assert_eq!(take(&mut rx), (Some(Ok(m.clone())), false));
+        // Sent bound to no session: not bound to one; bound to none where none is.
+        let plain = send(&mut tx, false);
+        rx.controller()
+            .rx
+            .lock()
+            .unwrap()
+            .extend(plain.iter().copied());
+        assert_eq!(take(&mut rx), (Some(Ok(m.clone())), false));
+        rx.bind(0);
+        rx.controller()
+            .rx
+            .lock()
+            .unwrap()
+            .extend(plain.iter().copied());
+        assert_eq!(take(&mut rx), (Some(Ok(m.clone())), true));
+        tx.controller().tx.lock().unwrap().clear();
+    }
+    // An extended identifier that is neither a bound frame's nor a segment's is no one's.
+    let odd = ExtendedId::new(3 << 25 | 1 << 18 | 1 << 16).unwrap();
+    assert_eq!(
+        receive_all(&[CanFrame::new(odd, &[1]).unwrap()]),
+        vec![Err(Dropped::Unknown)]
+    );
+}
+
+#[test]
+fn a_frame_of_an_earlier_session_is_almost_never_taken_for_one_of_the_next() {
+    use rae_core::wire::session::{key, tag};
+    // One end restarts under another number; a frame of the old session, one frame or a
+    // segmented message, reaches the new one: taken only if bound to its key and under its tag.
+    let mut rng = Rng(0x57A1E);
+    let (a, b) = bus();
+    let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));
+    let tries = 100_000;
+    let (mut one, mut segmented) = (0u32, 0u32);
+    for _ in 0..tries {
+        let n = |rng: &mut Rng| (1 + rng.below(65_535)) as u16;
+        let (old, peer) = (n(&mut rng), n(&mut rng));
+        let new = loop {
+            let x = n(&mut rng);
+            if x != old {
+                break x;
+            }
+        };
+        tx.bind(key(old, peer));
+        rx.bind(key(new, peer));
+        let same_tag = tag(old, peer) == tag(new, peer);
+        for (m, count) in [
+            (message(3, 9, 0), &mut one),
+            (message(6, 26, 0), &mut segmented),
+        ] {
+            tx.send_bound(&m).unwrap();
+            let frames: Vec<CanFrame> = tx.controller().tx.lock().unwrap().drain(..).collect();
+            rx.controller().rx.lock().unwrap().extend(frames);
+            while let Some(got) = rx.receive() {
+                *count += (got.is_ok() && rx.bound() && same_tag) as u32;
+            }
+        }
+    }
+    println!("stale frames taken in {tries} restarts: one frame {one}, segmented {segmented}");
+    assert_eq!(one, 0, "a new number always changes the key");
+    assert!(segmented * 1000 < tries, "8 bits of seal and 3 of tag");
 }
 
 #[test]
@@ -244,7 +383,7 @@ fn a_message_longer_than_a_frame_goes_as_segments_and_one_that_fits_as_before() 
             let Id::Extended(id) = f.id() else {
                 panic!("a segment has an extended identifier")
             };
-            let seg = Segment::of(id);
+            let seg = Segment::of(id).unwrap();
             assert_eq!((seg.kind, seg.node, seg.index as usize), (6, 1, k));
             assert_eq!(seg.last as usize, frames.len() - 1);
             // The top 11 bits are the standard identifier: the kind keeps its priority.
@@ -352,6 +491,7 @@ fn a_segment_count_past_the_buffer_is_oversize_and_displaces_nothing() {
             kind: 6,
             node: 1,
             counter,
+            seal: 0,
             index,
             last,
         }
@@ -364,7 +504,7 @@ fn a_segment_count_past_the_buffer_is_oversize_and_displaces_nothing() {
     assert_eq!(receive_all(&too_many), vec![Err(Dropped::Oversize)]);
     let m = message(6, 30, 5);
     let mut frames = frames_of(&m);
-    frames.insert(1, seg(0, 7, 9));
+    frames.insert(1, seg(0, 7, 5));
     assert_eq!(
         receive_all(&frames),
         vec![Err(Dropped::Oversize), Ok(m)],
@@ -377,6 +517,7 @@ fn a_segment_count_past_the_buffer_is_oversize_and_displaces_nothing() {
             kind: 6,
             node: 1,
             counter: 0,
+            seal: 0,
             index: 0,
             last: 2,
         }
@@ -465,6 +606,7 @@ fn any_frame_at_all_is_read_without_a_panic() {
                     kind: rng.below(16) as u8,
                     node: rng.below(4) as u8,
                     counter: rng.below(3) as u16,
+                    seal: rng.below(2) as u8,
                     index: rng.below(8) as u8,
                     last: rng.below(8) as u8,
                 }

@@ -1,22 +1,57 @@
-//! The CAN transport: a message in one classic CAN data frame when it fits, else in a few.
+//! The CAN transport: a message in one classic CAN data frame when it fits, else in a few;
+//! the frames of a session bound to it in their identifiers; several nodes on one bus.
+//!
+//! # Identifiers
+//! Every identifier starts with the same 11 bits, the message kind in the top 4 and the
+//! sender's node number in the low 7. On a CAN bus the lowest identifier wins arbitration, so
+//! the kind is the priority: across all the bus's nodes, an end of run (0) goes first, then
+//! hellos (1), triggers (2), statuses (3), facts (4), tasks (5), outcomes (6), acknowledgements
+//! (7), cancels (8), heartbeats (9), syncs (10), controls (11), deadlines (12), tasks asked
+//! again (14), and last trace events (13) and the MAC's split trailers (15,
+//! [`crate::wire::auth`]): a live view can fill a bus and delay no status nor outcome. Within a
+//! kind the lower node wins. A standard and an extended frame with the same 11 bits: the
+//! standard one wins. Three shapes, told apart by the IDE bit and, in an extended identifier,
+//! bit 17:
+//!
+//! | frame | bits 28..18 (or 10..0) | bit 17 | bits 16..0 |
+//! |---|---|---|---|
+//! | standard, 11 bits: a message of no session | kind (4), node (7) | | |
+//! | extended: a message of a session, one frame | kind (4), node (7) | 0 | 0, the session key (16) |
+//! | extended: a segment of a longer message | kind (4), node (7) | 1 | counter (3), seal (8), index (3), last (3) |
 //!
 //! # One frame
-//! A message of at most 9 bytes (its kind and 8 more) goes in one frame with an 11-bit standard
-//! identifier: the message kind in the top 4 bits, the sender's node number in the low 7, so
-//! lower kinds (hello, trigger, status) win arbitration. The data is the message without its
-//! kind byte. Every message of the shipped domains fits so, and goes as it always has.
+//! A message of at most 9 bytes (its kind and 8 more) goes in one frame: the data is the message
+//! without its kind byte. Every message of the shipped domains fits so.
+//!
+//! # Bound to the session
+//! A message that belongs to a session (sequenced ones, acknowledgements, the end of a run:
+//! [`crate::wire::Message::is_session`]) is sent bound to the session's 16-bit key
+//! ([`Transport::bind`], [`crate::wire::session::key`], mixed from both ends' incarnations):
+//! in one frame the key fills the identifier's low 16 bits; in segments each carries the key's
+//! 8-bit seal. A receiver takes such a frame as bound ([`Transport::bound`]) only when it
+//! carries its own session's key, so a frame of an earlier session (either end restarted
+//! since) or of another pair of nodes' session is refused, as a serial frame's check bound to
+//! the key refuses it: beside the message's 3-bit tag, one frame carries 16 bits of the
+//! session's identity, a segment 8. A message of no session (a hello, a heartbeat, a trace
+//! event), or any message while no peer is known (key 0), goes in a standard frame as before.
+//! The identifier, not the data, because the data has no byte to spare (a trigger of three
+//! objects fills it), and the identifier costs no byte: an extended frame is 20 bits longer
+//! on the bus (128 bits instead of 108 for 8 data bytes, before stuffing), so a session's
+//! traffic takes about a fifth more of the bus's time; what it buys is a CAN bus of many nodes
+//! and restarts where the tag alone let one stale frame in eight pass.
 //!
 //! # Segments
 //! A longer message (a task or command of three objects and more: issue 20's warehouse) goes as
-//! [`Segment`]s: 2 to [`MAX_SEGMENTS`] frames with 29-bit extended identifiers, each of 8 data
-//! bytes but the last. Their top 11 bits are the standard identifier the message would have
-//! had (kind, then node), so a segmented message keeps its kind's place in arbitration (a
-//! standard frame wins a tie with an extended one); below them a 12-bit message counter of the
-//! sender's, the segment's index and the index of the last segment. The counter tells one
-//! message's segments from another's of the same kind: without it, the head of a message whose
-//! tail was lost could be completed by the tail of the next. It starts each session at the
-//! session key's low bits ([`Transport::bind`]), so a restarted sender does not number its
-//! messages as it did before its restart.
+//! [`Segment`]s: 2 to [`MAX_SEGMENTS`] frames with extended identifiers, each of 8 data bytes but
+//! the last. Their top 11 bits are the standard identifier the message would have had, so a
+//! segmented message keeps its kind's place in arbitration; below them a 3-bit message counter
+//! of the sender's, the session's seal, the segment's index and the index of the last segment.
+//! The counter tells one message's segments from another's of the same kind: without it, the
+//! head of a message whose tail was lost could be completed by the tail of the next. Three bits
+//! suffice because the receiver assembles one message at a time and every first segment
+//! displaces it: a tail could complete a wrong head only behind 8 segmented messages of the
+//! same sender whose first segments were all lost. The seal keeps a restarted sender's messages
+//! from being taken for its previous incarnation's.
 //!
 //! Why this and not ISO-TP (ISO 15765-2) or J1939's transport: both add flow control (the
 //! receiver grants blocks of frames) and a connection per pair of nodes, for transfers of up to
@@ -41,6 +76,19 @@
 //! STM32's bxCAN with `TXFP`). A message kind that does not fit the identifier's kind field is a
 //! compile error here; a domain whose largest message is longer than a link's buffer one where
 //! its link is built ([`crate::wire::link::check_fits`]).
+//!
+//! # Several controllers on one bus
+//! Each link is a pair of nodes: a controller numbered `n` in `1..=`[`MAX_CONTROLLER`] and the
+//! host's end of its link, node [`host_node`]`(n)` = `n + 64`, so one host serves up to 63
+//! controllers on one bus, and a controller's frames and its host end's differ in one bit (the
+//! controller's win a tie). Each end takes its peer's frames only ([`CanBus::only_from`]). A
+//! controller's acceptance filter should pass its peer's node only (the node field, bits 6..0
+//! of a standard identifier and 24..18 of an extended one: [`split`]), so the other links'
+//! traffic costs its link nothing: [`Transport::receive`] reads a bounded number of frames,
+//! and a stranger's frame counts against the link's reads. Each link has its own session, so
+//! its own key: a frame of another link that passes a filter is refused by
+//! [`CanBus::only_from`], and one of another session by its key. The host's side (`rae-host`'s
+//! `bus` module) shares one adapter among the links of all its controllers.
 
 use crate::acting::platform::ErrorKind;
 use crate::wire::codec::TAG_SIZE;
@@ -123,7 +171,17 @@ impl Frame for CanFrame {
     }
 }
 
-/// The identifier of a message of `kind` sent by `node` (0..=[`MAX_NODE`]) in one frame.
+/// The largest controller number: a host's end of a link takes the controller's number plus 64.
+pub const MAX_CONTROLLER: u8 = MAX_NODE >> 1;
+
+/// The node of the host's end of the link with controller `controller` (1..=[`MAX_CONTROLLER`];
+/// the number is taken modulo 64): the controller's number with the top node bit set.
+pub const fn host_node(controller: u8) -> u8 {
+    (controller & MAX_CONTROLLER) | (MAX_CONTROLLER + 1)
+}
+
+/// The identifier of a message of `kind` sent by `node` (0..=[`MAX_NODE`]) in one standard
+/// frame: a message of no session.
 pub fn identifier(kind: u8, node: u8) -> Option<StandardId> {
     if kind > MAX_KIND || node > MAX_NODE {
         return None;
@@ -131,20 +189,31 @@ pub fn identifier(kind: u8, node: u8) -> Option<StandardId> {
     StandardId::new(((kind as u16) << NODE_BITS) | node as u16)
 }
 
+/// The identifier of a message of `kind` sent by `node` in one extended frame, bound to the
+/// session key `key`.
+pub fn bound_identifier(kind: u8, node: u8, key: u16) -> Option<ExtendedId> {
+    let base = identifier(kind, node)?.as_raw() as u32;
+    ExtendedId::new(base << LOW_BITS | key as u32)
+}
+
 /// The kind and sender of an identifier of the scheme: a standard one's, or the top 11 bits of
-/// a segment's.
+/// an extended one's.
 pub fn split(id: Id) -> Option<(u8, u8)> {
     let base = match id {
         Id::Standard(s) => s.as_raw(),
-        Id::Extended(e) => (e.as_raw() >> SEGMENT_BITS) as u16,
+        Id::Extended(e) => (e.as_raw() >> LOW_BITS) as u16,
     };
     Some(((base >> NODE_BITS) as u8, (base & MAX_NODE as u16) as u8))
 }
 
-/// The bits of a segment's identifier below the standard identifier it extends.
-const SEGMENT_BITS: u32 = 29 - 11;
+/// The bits of an extended identifier below the standard identifier it extends.
+const LOW_BITS: u32 = 29 - 11;
+/// The bit of an extended identifier set in a segment's, clear in one bound frame's.
+const SEGMENTED: u32 = 1 << (LOW_BITS - 1);
 /// The bits of a segment's message counter.
-pub const COUNTER_BITS: u32 = 12;
+pub const COUNTER_BITS: u32 = 3;
+/// The bits of a segment's seal: its session key folded.
+pub const SEAL_BITS: u32 = 8;
 /// The bits of a segment's index, and of the index of its message's last segment.
 const INDEX_BITS: u32 = 3;
 /// The largest message counter.
@@ -152,11 +221,28 @@ pub const MAX_COUNTER: u16 = (1 << COUNTER_BITS) - 1;
 /// The most segments of one message.
 pub const MAX_SEGMENTS: usize = 1 << INDEX_BITS;
 const INDEX_MASK: u32 = (1 << INDEX_BITS) - 1;
+const SEAL_MASK: u16 = (1 << SEAL_BITS) - 1;
 
-// The fields fill the 18 bits below the standard identifier exactly.
-const _: () = assert!(COUNTER_BITS + 2 * INDEX_BITS == SEGMENT_BITS);
+// The fields and the segment bit fill the 18 bits below the standard identifier exactly; one
+// bound frame's key fits below the segment bit.
+const _: () = assert!(1 + COUNTER_BITS + SEAL_BITS + 2 * INDEX_BITS == LOW_BITS);
+const _: () = assert!(16 < LOW_BITS);
 // The buffer a message is assembled in must be reachable with the segments an identifier names.
 const _: () = assert!(MAX_MESSAGE - TAG_SIZE <= MAX_SEGMENTS * DATA_SIZE);
+
+/// The seal a segment bound to the session key `key` carries: the key folded into
+/// [`SEAL_BITS`], never 0 for a key (0: no session).
+pub const fn seal(key: u16) -> u8 {
+    if key == 0 {
+        return 0;
+    }
+    let folded = (key ^ (key >> SEAL_BITS)) & SEAL_MASK;
+    if folded == 0 {
+        1
+    } else {
+        folded as u8
+    }
+}
 
 /// One frame of a segmented message, as its extended identifier says.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -167,6 +253,8 @@ pub struct Segment {
     pub node: u8,
     /// The sender's count of its segmented messages, modulo `MAX_COUNTER + 1`.
     pub counter: u16,
+    /// The session's [`seal`] (0: a message of no session).
+    pub seal: u8,
     /// This frame's place in the message, from 0.
     pub index: u8,
     /// The index of the message's last frame.
@@ -184,24 +272,30 @@ impl Segment {
             return None;
         }
         ExtendedId::new(
-            base << SEGMENT_BITS
-                | (self.counter as u32) << (2 * INDEX_BITS)
+            base << LOW_BITS
+                | SEGMENTED
+                | (self.counter as u32) << (SEAL_BITS + 2 * INDEX_BITS)
+                | (self.seal as u32) << (2 * INDEX_BITS)
                 | (self.index as u32) << INDEX_BITS
                 | self.last as u32,
         )
     }
 
-    /// The segment an extended identifier names.
-    pub fn of(id: ExtendedId) -> Self {
+    /// The segment an extended identifier names; `None` for one bound frame's.
+    pub fn of(id: ExtendedId) -> Option<Self> {
         let raw = id.as_raw();
-        let base = (raw >> SEGMENT_BITS) as u16;
-        Segment {
+        if raw & SEGMENTED == 0 {
+            return None;
+        }
+        let base = (raw >> LOW_BITS) as u16;
+        Some(Segment {
             kind: (base >> NODE_BITS) as u8,
             node: (base & MAX_NODE as u16) as u8,
-            counter: ((raw >> (2 * INDEX_BITS)) as u16) & MAX_COUNTER,
+            counter: ((raw >> (SEAL_BITS + 2 * INDEX_BITS)) as u16) & MAX_COUNTER,
+            seal: ((raw >> (2 * INDEX_BITS)) as u16 & SEAL_MASK) as u8,
             index: ((raw >> INDEX_BITS) & INDEX_MASK) as u8,
             last: (raw & INDEX_MASK) as u8,
-        }
+        })
     }
 }
 
@@ -246,6 +340,10 @@ pub struct CanBus<C> {
     strangers: u32,
     /// The counter of the next segmented message sent.
     counter: u16,
+    /// The session key what is sent bound carries, and what is received must carry to be bound.
+    key: u16,
+    /// Whether the message last received carried the session key.
+    last_bound: bool,
     assembly: Assembly,
     /// The last message received in one frame, its kind byte restored from the identifier.
     single: [u8; FRAME_MESSAGE],
@@ -263,6 +361,8 @@ impl<C> CanBus<C> {
             peers: u128::MAX,
             strangers: 0,
             counter: 0,
+            key: 0,
+            last_bound: true,
             assembly: Assembly::Idle,
             single: [0; FRAME_MESSAGE],
             rx: [0; MAX_MESSAGE],
@@ -294,8 +394,7 @@ impl<C> CanBus<C> {
     }
 
     /// Takes one segment with identifier `id` and `data` into the message in assembly.
-    fn segment(&mut self, id: ExtendedId, data: &[u8]) -> Step {
-        let seg = Segment::of(id);
+    fn segment(&mut self, id: ExtendedId, seg: Segment, data: &[u8]) -> Step {
         let key = id.as_raw() & !(INDEX_MASK << INDEX_BITS);
         let at = TAG_SIZE + seg.index as usize * DATA_SIZE;
         let end = at + data.len();
@@ -358,6 +457,7 @@ impl<C> CanBus<C> {
         slot.copy_from_slice(data);
         if seg.index == seg.last {
             self.assembly = Assembly::Past(key);
+            self.last_bound = seg.seal == seal(self.key);
             return Step::Whole(end);
         }
         self.assembly = Assembly::Filling {
@@ -390,15 +490,16 @@ impl<C: embedded_can::nb::Can> CanBus<C> {
     }
 }
 
-impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
-    /// The buffer a segmented message is assembled in.
-    const MAX_MESSAGE: usize = MAX_MESSAGE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+impl<C: embedded_can::nb::Can> CanBus<C> {
+    /// Sends `message` bound to `key` (0: bound to no session).
+    fn send_keyed(&mut self, message: &[u8], key: u16) -> Result<(), ErrorKind> {
         let (&kind, data) = message.split_first().ok_or(ErrorKind::Other)?;
         if data.len() <= DATA_SIZE {
-            let id = identifier(kind, self.node).ok_or(ErrorKind::Other)?;
-            return self.transmit(Id::Standard(id), data);
+            let id = match key {
+                0 => Id::Standard(identifier(kind, self.node).ok_or(ErrorKind::Other)?),
+                _ => Id::Extended(bound_identifier(kind, self.node, key).ok_or(ErrorKind::Other)?),
+            };
+            return self.transmit(id, data);
         }
         if message.len() > MAX_MESSAGE {
             return Err(ErrorKind::Other);
@@ -411,6 +512,7 @@ impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
                 kind,
                 node: self.node,
                 counter,
+                seal: seal(key),
                 index: index as u8,
                 last,
             };
@@ -419,10 +521,28 @@ impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
         }
         Ok(())
     }
+}
 
-    /// The counter of segmented messages starts the session at the key's low bits.
+impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
+    /// The buffer a segmented message is assembled in.
+    const MAX_MESSAGE: usize = MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.send_keyed(message, 0)
+    }
+
+    /// Binds to the session key: carried in the identifier of what is sent bound, and asked of
+    /// what is received for it to be bound.
     fn bind(&mut self, key: u16) {
-        self.counter = key & MAX_COUNTER;
+        self.key = key;
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.send_keyed(message, self.key)
+    }
+
+    fn bound(&self) -> bool {
+        self.last_bound
     }
 
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
@@ -444,22 +564,28 @@ impl<C: embedded_can::nb::Can> Transport for CanBus<C> {
                 return Some(Err(Dropped::Unknown));
             }
             let data = frame.data();
-            match frame.id() {
-                Id::Standard(_) => {
-                    let len = TAG_SIZE + data.len();
-                    let Some(body) = self.single.get_mut(TAG_SIZE..len) else {
-                        return Some(Err(Dropped::Oversize));
-                    };
-                    body.copy_from_slice(data);
-                    self.single[0] = kind;
-                    return Some(Ok(&self.single[..len]));
-                }
-                Id::Extended(id) => match self.segment(id, data) {
-                    Step::More => {}
-                    Step::Whole(len) => return Some(Ok(self.rx.get(..len)?)),
-                    Step::Dropped(d) => return Some(Err(d)),
+            let key = match frame.id() {
+                Id::Extended(id) => match Segment::of(id) {
+                    Some(seg) => match self.segment(id, seg, data) {
+                        Step::More => continue,
+                        Step::Whole(len) => return Some(Ok(self.rx.get(..len)?)),
+                        Step::Dropped(d) => return Some(Err(d)),
+                    },
+                    // One bound frame: the key in its low 16 bits; the bit between them and
+                    // the segment bit is clear, else the frame is no one's.
+                    None if id.as_raw() & (SEGMENTED >> 1) == 0 => id.as_raw() as u16,
+                    None => return Some(Err(Dropped::Unknown)),
                 },
-            }
+                Id::Standard(_) => 0,
+            };
+            let len = TAG_SIZE + data.len();
+            let Some(body) = self.single.get_mut(TAG_SIZE..len) else {
+                return Some(Err(Dropped::Oversize));
+            };
+            body.copy_from_slice(data);
+            self.single[0] = kind;
+            self.last_bound = key == self.key;
+            return Some(Ok(&self.single[..len]));
         }
         None
     }

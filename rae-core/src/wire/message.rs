@@ -368,9 +368,9 @@ messages! {
     TRACE = 13 => Trace(event: crate::wire::live::event::Live<D>),
     /// Either way: the run is over. The engine answers with its own and stops; the platform's
     /// end says it again until the answer comes (or the engine is gone). It carries the
-    /// session's 16-bit key (and on serial its frame's check is bound to it too), so an end
-    /// from an earlier session, or a stranger's frame on a CAN bus, where frames carry only
-    /// the 3-bit tag, ends no run: one in 65,536 random ones could.
+    /// session's 16-bit key (and its frame is bound to it too: on serial its check, on CAN its
+    /// identifier), so an end from an earlier session, or a stranger's frame on a CAN bus,
+    /// ends no run: one in 65,536 random ones could.
     // Kind 0: a CAN identifier's four kind bits hold no other free one (15 is `auth`'s split).
     END = 0 => End {
         /// The session's key ([`crate::wire::session::Session::key`]).

@@ -32,9 +32,9 @@ pub trait Transport {
     fn receive(&mut self) -> Option<Result<&[u8], Dropped>>;
 
     /// Binds what is sent with [`Transport::send_bound`] and checked on receipt to the session
-    /// key `key` (0: none), where the transport has a check to fold it into (serial frames: no
-    /// byte more). A transport without one (CAN, whose check is the bus's) ignores it and
-    /// relies on the message's session tag alone.
+    /// key `key` (0: none), where the transport has room to carry it at no byte more (serial
+    /// frames: folded into the check; CAN: in the identifier). A transport without any ignores
+    /// it and relies on the message's session tag alone.
     fn bind(&mut self, key: u16) {
         let _ = key;
     }

@@ -24,11 +24,12 @@ const WRITE_PATIENCE: Duration = Duration::from_secs(5);
 /// device is reported within 2 s.
 pub const PATIENCE: Duration = Duration::from_millis(1500);
 
-/// This host's node number on a CAN bus.
-pub const HOST_NODE: u8 = 2;
-
 /// The controller's node number on a CAN bus: only its frames are taken.
 pub const ENGINE_NODE: u8 = 1;
+
+/// This host's node number on a CAN bus: its end of the link with controller [`ENGINE_NODE`]
+/// ([`rae_core::wire::can::host_node`]).
+pub const HOST_NODE: u8 = rae_core::wire::can::host_node(ENGINE_NODE);
 
 /// What opening a place needs beside the place itself.
 #[derive(Clone, Copy, Debug)]

@@ -212,8 +212,9 @@ impl Unit for Vec<u8> {
     }
 }
 
-/// The bytes of a classic CAN frame besides its data, roughly: identifier, control, CRC.
-const CAN_OVERHEAD: usize = 5;
+/// The bytes of a classic CAN frame besides its data, roughly: identifier, control, CRC; of a
+/// standard frame (44 bits) and of an extended one (64 bits: what a session's frames are).
+const CAN_OVERHEAD: [usize; 2] = [5, 8];
 
 impl Unit for CanFrame {
     type Piece = CanFrame;
@@ -222,7 +223,7 @@ impl Unit for CanFrame {
         use embedded_can::Frame;
         if matches!(fault, Fault::Drop | Fault::Flip) {
             // Any damaged byte costs the whole frame: the bus's CRC rejects it.
-            for _ in 0..self.dlc() + CAN_OVERHEAD {
+            for _ in 0..self.dlc() + CAN_OVERHEAD[self.is_extended() as usize] {
                 if rng.chance(p) {
                     return None;
                 }

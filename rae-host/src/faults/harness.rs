@@ -127,7 +127,7 @@ impl<M: Medium> Medium for Secured<M> {
 fn node(side: Side) -> u8 {
     match side {
         Side::Engine => 1,
-        Side::Platform => 2,
+        Side::Platform => rae_core::wire::can::host_node(1),
     }
 }
 

@@ -60,7 +60,7 @@ pub struct Place {
     pub tcp: Option<String>,
     /// A CAN bus: `slcan:/dev/ttyACM0` (an SLCAN adapter on a serial device, opened at
     /// `--bitrate`), `slcan:tcp:HOST:PORT` (SLCAN lines over TCP), or `socketcan:can0` (Linux,
-    /// a rae-host built with `--features socketcan`). This host is node 2 and takes only node
+    /// a rae-host built with `--features socketcan`). This host is node 65 and takes only node
     /// 1's frames.
     #[arg(long, value_name = "SPEC", value_parser = place::can)]
     pub can: Option<Where>,

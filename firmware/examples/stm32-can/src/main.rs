@@ -26,8 +26,8 @@ use rae_core::Rae;
 
 /// The engine's node number on the bus, as `rae-host` expects it.
 pub const ENGINE_NODE: u8 = 1;
-/// The host's node number on the bus.
-pub const HOST_NODE: u8 = 2;
+/// The host's node number on the bus: its end of this controller's link.
+pub const HOST_NODE: u8 = rae_core::wire::can::host_node(ENGINE_NODE);
 
 /// The core and bus clock after reset: the 16 MHz internal RC oscillator, no PLL.
 const CLOCK_HZ: u32 = 16_000_000;
