@@ -171,7 +171,7 @@ fn a_frame_of_an_earlier_session_is_almost_never_taken_for_one_of_the_next() {
         }
     }
     println!("stale frames taken in {tries} restarts: one frame {one}, segmented {segmented}");
-    assert_eq!(one, 0, "a new number always changes the key");
+    assert_eq!(one, 0, "a new number changes the key");
     assert!(segmented * 1000 < tries, "8 bits of seal and 3 of tag");
 }
 
