@@ -7,8 +7,8 @@
 //! the kind is the priority: across all the bus's nodes, an end of run (0) goes first, then
 //! hellos (1), triggers (2), statuses (3), facts (4), tasks (5), outcomes (6), acknowledgements
 //! (7), cancels (8), heartbeats (9), syncs (10), controls (11), deadlines (12), tasks asked
-//! again (14), and last trace events (13) and the MAC's split trailers (15,
-//! [`crate::wire::auth`]): a live view can fill a bus and delay no status nor outcome. Within a
+//! again (14), and last trace events (13) and the MAC's split trailers (15, `wire::auth`, feature
+//! `secoc`): a live view can fill a bus and delay no status nor outcome. Within a
 //! kind the lower node wins. A standard and an extended frame with the same 11 bits: the
 //! standard one wins. Three shapes, told apart by the IDE bit and, in an extended identifier,
 //! bit 17:
@@ -75,7 +75,7 @@
 //! transmit at a time, as [`CanBus`] does, or mailboxes sent in the order they were filled (the
 //! STM32's bxCAN with `TXFP`). A message kind that does not fit the identifier's kind field is a
 //! compile error here; a domain whose largest message is longer than a link's buffer one where
-//! its link is built ([`crate::wire::link::check_fits`]).
+//! its link is built ([`crate::wire::transport::check_fits`]).
 //!
 //! # Several controllers on one bus
 //! Each link is a pair of nodes: a controller numbered `n` in `1..=`[`MAX_CONTROLLER`] and the

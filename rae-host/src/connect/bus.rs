@@ -232,6 +232,8 @@ struct BusState {
 pub struct BusStats {
     /// Frames transmitted.
     pub sent: u64,
+    /// Of them, frames with an extended identifier (a session's, or segments).
+    pub extended: u64,
     /// Frames lost at a receiver by [`Faults::lose`].
     pub lost: u64,
     /// Frames delivered twice by [`Faults::twice`].
@@ -314,6 +316,7 @@ impl embedded_can::nb::Can for BusNode {
         let mut guard = lock(&self.bus.inner);
         let s = &mut *guard;
         s.stats.sent += 1;
+        s.stats.extended += frame.is_extended() as u64;
         let faults = s.faults;
         for k in 0..s.nodes.len() {
             let takes = match &s.nodes[k] {
