@@ -368,3 +368,76 @@ pub fn controller_end(bus: &VirtualBus, controller: u8) -> CanBus<BusNode> {
 
 // The pairing must leave every controller's node and its host end's on the bus.
 const _: () = assert!(host_node(MAX_CONTROLLER) <= MAX_NODE);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use embedded_can::nb::Can;
+    use embedded_can::StandardId;
+
+    fn frame(node: u8, kind: u8) -> CanFrame {
+        let id = StandardId::new(u16::from(kind) << 7 | u16::from(node)).unwrap();
+        CanFrame::new(id, &[kind]).unwrap()
+    }
+
+    #[test]
+    fn each_port_takes_only_its_filters_frames_and_the_rest_is_counted() {
+        let bus = VirtualBus::new();
+        let mut sender = bus.attach(Filter::From(0));
+        let adapter = Shared::new(bus.attach_all());
+        let (mut one, mut two) = (adapter.port(Filter::From(1)), adapter.port(Filter::From(2)));
+        for (node, kind) in [(1, 3), (2, 6), (3, 9), (1, 13), (2, 2)] {
+            sender.transmit(&frame(node, kind)).unwrap();
+        }
+        // Port two reads first: it hands port one its frames on the way.
+        assert_eq!(two.receive().unwrap(), frame(2, 6));
+        assert_eq!(two.receive().unwrap(), frame(2, 2));
+        assert!(matches!(two.receive(), Err(nb::Error::WouldBlock)));
+        assert_eq!(one.receive().unwrap(), frame(1, 3));
+        assert_eq!(one.receive().unwrap(), frame(1, 13));
+        assert!(matches!(one.receive(), Err(nb::Error::WouldBlock)));
+        assert_eq!(adapter.unclaimed(), 1, "node 3's frame is no port's");
+        // The sender's filter takes node 0's frames only, and the bus never echoes a frame.
+        assert!(matches!(sender.receive(), Err(nb::Error::WouldBlock)));
+    }
+
+    #[test]
+    fn a_port_never_read_queues_a_bounded_number_of_frames() {
+        let bus = VirtualBus::new();
+        let mut sender = bus.attach(Filter::From(0));
+        let adapter = Shared::new(bus.attach_all());
+        let (idle, mut busy) = (adapter.port(Filter::From(1)), adapter.port(Filter::From(2)));
+        for _ in 0..2 * QUEUED {
+            sender.transmit(&frame(1, 4)).unwrap();
+            sender.transmit(&frame(2, 4)).unwrap();
+            while busy.receive().is_ok() {}
+        }
+        assert_eq!(idle.overrun(), QUEUED as u64);
+        drop(idle);
+        sender.transmit(&frame(1, 4)).unwrap();
+        assert!(busy.receive().is_err());
+        assert_eq!(adapter.unclaimed(), 1, "a dropped port takes nothing more");
+    }
+
+    #[test]
+    fn a_faulty_bus_loses_and_doubles_at_the_rate_asked() {
+        let bus = VirtualBus::with_faults(Faults {
+            lose: 0.1,
+            twice: 0.05,
+            seed: 7,
+        });
+        let mut sender = bus.attach(Filter::From(0));
+        let mut receiver = bus.attach(Filter::From(1));
+        let mut got = 0;
+        for _ in 0..10_000 {
+            sender.transmit(&frame(1, 4)).unwrap();
+            while receiver.receive().is_ok() {
+                got += 1;
+            }
+        }
+        let s = bus.stats();
+        assert_eq!(got, 10_000 - s.lost + s.doubled);
+        assert!((900..1100).contains(&s.lost), "{s:?}");
+        assert!((350..600).contains(&s.doubled), "{s:?}");
+    }
+}
