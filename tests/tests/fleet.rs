@@ -1,7 +1,7 @@
 //! Several controllers behind one host (issue 23, item 1): four engines free-running at once,
 //! each with its own world and the host's own endpoint for it, on one CAN loopback bus (the
-//! host's four ends over one shared adapter: `rae_host::connect::bus`) and over four serial
-//! links. Each ends with its in-process outcomes, no link takes another's frame, and a restart
+//! host's four ends over one shared adapter: `rae_host::connect::bus`), behind one SLCAN line
+//! (both of its ends shared) and over four serial links. Each ends with its in-process outcomes, no link takes another's frame, and a restart
 //! of one controller mid-task ends each of its tasks once (an outcome, or `Restarted`) while
 //! the others go on as if alone. A small seeded campaign with faults on the shared bus prints
 //! its last line in the fault campaign's format.
@@ -15,7 +15,9 @@ use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::Transport;
 use rae_core::{CommandId, ErrorKind, Input, Outcome, Platform, Rae, Reason, Status};
-use rae_host::connect::bus::{controller_end, host_end, BusNode, Faults, Port, Shared, VirtualBus};
+use rae_host::connect::bus::{
+    controller_end, host_end, AnyCan, BusNode, Faults, Filter, Port, Shared, VirtualBus,
+};
 use rae_host::faults::harness::{Case, COMMAND_TIMEOUT, HANG_LIMIT, SILENCE};
 use std::collections::{HashSet, VecDeque};
 use std::sync::{Arc, Mutex};
@@ -655,4 +657,39 @@ fn a_seeded_campaign_of_faults_on_the_shared_bus_loses_and_doubles_nothing() {
         all.forged,
     );
     assert_eq!(bad, (0, 0, 0, 0, 0, 0), "{}", all.line());
+}
+
+#[test]
+fn four_engines_behind_one_slcan_line_each_act_as_alone() {
+    use rae_core::wire::can::host_node;
+    use rae_core::wire::slcan::Slcan;
+    use rae_host::remote::StdIo;
+    use std::os::unix::net::UnixStream;
+    // The host's adapter at one end of the line, the bus of four controllers at the other
+    // (an SLCAN adapter's far side), each side shared by its four links.
+    let (near, far) = UnixStream::pair().unwrap();
+    near.set_nonblocking(true).unwrap();
+    far.set_nonblocking(true).unwrap();
+    let adapter = Shared::new(AnyCan::new(Slcan::new(StdIo::new(near))));
+    let bus = Shared::new(AnyCan::new(Slcan::new(StdIo::new(far))));
+    let mut taps = Vec::new();
+    let mut nodes = Vec::new();
+    for (k, case) in cases().into_iter().enumerate() {
+        let n = k as u8 + 1;
+        let t = Taps::default();
+        let controller = bus.port(Filter::From(host_node(n)));
+        let e = t.engine(CanBus::new(controller, n).only_from(&[host_node(n)]));
+        nodes.push(Node::new(case, n, e, t.host(host_end(&adapter, n))));
+        taps.push(t);
+    }
+    assert!(play(&mut nodes, HANG_LIMIT, &mut |_, _| {}).is_some());
+    for (k, node) in nodes.iter_mut().enumerate() {
+        let name = node.case.name;
+        let v = verdict(node);
+        assert_eq!(taps[k].foreign(), 0, "{name}");
+        assert!(v.same && v.lost == 0 && v.doubled == 0, "{name}: {v:?}");
+        assert_eq!(node.end.transport().inner.strangers(), 0, "{name}");
+        assert_eq!(node.link.transport().inner.strangers(), 0, "{name}");
+    }
+    assert_eq!((adapter.unclaimed(), bus.unclaimed()), (0, 0));
 }

@@ -16,6 +16,11 @@
 //! - [`host_end`] and [`controller_end`] build the two `CanBus` transports of controller `n`'s
 //!   link; the host runs an `Endpoint` over each [`host_end`], one per controller, as it runs
 //!   one today. Over serial there is nothing to share: one serial transport per controller.
+//! - [`open`] opens a CAN place of the command line (`slcan:/dev/ttyACM0`, `slcan:tcp:HOST:PORT`,
+//!   `socketcan:can0`) as one [`Shared`] adapter of one type whatever the place ([`AnyCan`]),
+//!   for [`host_end`] to serve each controller over. A read of a real adapter waits a moment
+//!   for a frame (`port::READ_WAIT`) with the adapter locked, so links on several threads take
+//!   turns at it.
 //!
 //! ```
 //! use rae_host::connect::bus::{controller_end, host_end, Shared, VirtualBus};
@@ -30,9 +35,12 @@
 //! Each port, node and bus is `Send` (the state behind an `Arc<Mutex<_>>`), so the links may run
 //! on one thread or several.
 
-use embedded_can::{Frame, Id};
+use super::place::Where;
+use super::port::{Closed, Options};
+use embedded_can::{ErrorKind, Frame, Id};
 use rae_core::wire::can::{host_node, split, CanBus, CanFrame, MAX_NODE};
 use std::collections::VecDeque;
+use std::io;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 pub use rae_core::wire::can::MAX_CONTROLLER;
@@ -368,6 +376,91 @@ pub fn controller_end(bus: &VirtualBus, controller: u8) -> CanBus<BusNode> {
 
 // The pairing must leave every controller's node and its host end's on the bus.
 const _: () = assert!(host_node(MAX_CONTROLLER) <= MAX_NODE);
+
+/// Any `embedded-can` controller, its frames converted to rae-core's: what [`open`] gives for
+/// every kind of adapter, so a host's links have one type whatever carries them.
+pub struct AnyCan(Box<dyn embedded_can::nb::Can<Frame = CanFrame, Error = ErrorKind> + Send>);
+
+impl AnyCan {
+    /// `can`, behind one type.
+    pub fn new<C>(can: C) -> Self
+    where
+        C: embedded_can::nb::Can + Send + 'static,
+    {
+        AnyCan(Box::new(Converted(can)))
+    }
+}
+
+impl embedded_can::nb::Can for AnyCan {
+    type Frame = CanFrame;
+    type Error = ErrorKind;
+
+    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, ErrorKind> {
+        self.0.transmit(frame)
+    }
+
+    fn receive(&mut self) -> nb::Result<CanFrame, ErrorKind> {
+        self.0.receive()
+    }
+}
+
+/// A controller whose frames and errors are converted to rae-core's.
+struct Converted<C>(C);
+
+/// `frame` as a frame of type `G`; `None` for one it cannot hold (a remote frame).
+fn convert<F: Frame, G: Frame>(frame: &F) -> Option<G> {
+    G::new(frame.id(), frame.data())
+}
+
+impl<C: embedded_can::nb::Can> embedded_can::nb::Can for Converted<C> {
+    type Frame = CanFrame;
+    type Error = ErrorKind;
+
+    fn transmit(&mut self, frame: &CanFrame) -> nb::Result<Option<CanFrame>, ErrorKind> {
+        let theirs: C::Frame = convert(frame).ok_or(nb::Error::Other(ErrorKind::Other))?;
+        match self.0.transmit(&theirs) {
+            // A frame displaced from a mailbox is given back as ours.
+            Ok(back) => Ok(back.and_then(|f| convert(&f))),
+            Err(nb::Error::WouldBlock) => Err(nb::Error::WouldBlock),
+            Err(nb::Error::Other(e)) => Err(nb::Error::Other(embedded_can::Error::kind(&e))),
+        }
+    }
+
+    fn receive(&mut self) -> nb::Result<CanFrame, ErrorKind> {
+        match self.0.receive() {
+            Ok(f) => convert(&f).ok_or(nb::Error::Other(ErrorKind::Other)),
+            Err(nb::Error::WouldBlock) => Err(nb::Error::WouldBlock),
+            Err(nb::Error::Other(e)) => Err(nb::Error::Other(embedded_can::Error::kind(&e))),
+        }
+    }
+}
+
+/// Opens the CAN place `place` as one adapter for all of this host's links, and the flag set
+/// when its far end goes (an SLCAN line's; a SocketCAN interface has none). A serial place
+/// (`--tcp`, a plain device) is one controller's line, not a bus: an error.
+pub fn open(place: &Where, options: &Options) -> io::Result<(Shared<AnyCan>, Closed)> {
+    match place {
+        Where::Slcan(stream) => {
+            let mut port = super::port::open_stream(stream, options)?.bell_ends_line();
+            super::port::open_adapter(&mut port, options.bitrate)?;
+            let closed = port.closed();
+            let slcan = rae_core::wire::slcan::Slcan::plain(port);
+            Ok((Shared::new(AnyCan::new(slcan)), closed))
+        }
+        #[cfg(all(feature = "socketcan", target_os = "linux"))]
+        Where::SocketCan(iface) => {
+            let socket = super::socketcan::open(iface)?;
+            Ok((Shared::new(AnyCan::new(socket)), Closed::default()))
+        }
+        #[cfg(not(all(feature = "socketcan", target_os = "linux")))]
+        Where::SocketCan(iface) => Err(io::Error::other(format!(
+            "socketcan:{iface}: this rae-host was built without the `socketcan` feature"
+        ))),
+        Where::Frames(_) => Err(io::Error::other(
+            "a serial line carries one controller: open it with connect::port::open",
+        )),
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -224,7 +224,7 @@ pub const BITRATES: [u32; 9] = [
 
 /// Readies an SLCAN adapter: closes its channel (it may be open from a run before), sets the
 /// bit rate, opens it. An engine that reads SLCAN itself skips these lines as not frames.
-fn open_adapter(port: &mut Port, bitrate: u32) -> io::Result<()> {
+pub(crate) fn open_adapter(port: &mut Port, bitrate: u32) -> io::Result<()> {
     use embedded_io::Write as _;
     let code = BITRATES
         .iter()
