@@ -144,7 +144,11 @@ fn a_frame_of_an_earlier_session_is_almost_never_taken_for_one_of_the_next() {
     let mut rng = Rng(0x57A1E);
     let (a, b) = bus();
     let (mut tx, mut rx) = (CanBus::new(a, 1), CanBus::new(b, 2));
-    let tries = 100_000;
+    // RAE_STALE_TRIES for more.
+    let tries: u32 = std::env::var("RAE_STALE_TRIES")
+        .ok()
+        .and_then(|t| t.parse().ok())
+        .unwrap_or(100_000);
     let (mut one, mut segmented) = (0u32, 0u32);
     for _ in 0..tries {
         let n = |rng: &mut Rng| (1 + rng.below(65_535)) as u16;
