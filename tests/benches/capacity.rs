@@ -1,8 +1,10 @@
 //! A capacity domain against exactly-sized ones: SeRPE on the same random blocks-world problem
 //! (seed 1) of 10 and 100 blocks, planned in `blocks::b10` / `b100` (the type holds exactly that
 //! many blocks) and in `blocks::upto400` (`type Block = ..=400;`, the problem activating the
-//! first 10 or 100). The plans are the same; what differs is the price of the capacity: wider
-//! objects (`Obj(u16)` past 254), a state laid out for 400 blocks, scans bounded at run time.
+//! first 10 or 100; and 25, 50 and all 400 blocks, for the per-node cost and the ratio to
+//! GTPyhop at every size, `scripts/blocks/gtpyhop_bench.py`). The plans are the same; what
+//! differs is the price of the capacity: wider objects (`Obj(u16)` past 254), a state laid out
+//! for 400 blocks, scans bounded at run time.
 //! Medians are what to report (the ratio of the two at each size); nothing here asserts a time.
 
 use criterion::{BenchmarkId, Criterion, Throughput};
@@ -10,13 +12,16 @@ use domains::blocks::{b10, b100, upto400};
 use rae_core::plan::{PlanOutcome, Serpe};
 use std::hint::black_box;
 
-/// The four cases: the domain, a label, the blocks, the plan bound and the problem.
+/// The cases: the domain, a label, the blocks, the plan bound and the problem.
 macro_rules! cases {
     ($each:ident, $($arg:expr),*) => {
         $each!($($arg,)* b10, "exact", 10, 256, b10::problem(1));
         $each!($($arg,)* upto400, "upto400", 10, 256, upto400::problem::<10>(1).expect("10 blocks fit in 400"));
         $each!($($arg,)* b100, "exact", 100, 1024, b100::problem(1));
         $each!($($arg,)* upto400, "upto400", 100, 1024, upto400::problem::<100>(1).expect("100 blocks fit in 400"));
+        $each!($($arg,)* upto400, "upto400", 25, 256, upto400::problem::<25>(1).expect("25 blocks fit in 400"));
+        $each!($($arg,)* upto400, "upto400", 50, 512, upto400::problem::<50>(1).expect("50 blocks fit in 400"));
+        $each!($($arg,)* upto400, "upto400", 400, 4096, upto400::problem::<400>(1).expect("400 blocks fit in 400"));
     };
 }
 

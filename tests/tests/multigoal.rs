@@ -92,3 +92,87 @@ fn a_goal_ends_as_soon_as_it_holds() {
     let plan: Vec<String> = serpe.plan().iter().map(|c| c.to_string()).collect();
     assert_eq!(plan, ["carry(c2, p2)"], "the second carry is never planned");
 }
+
+/// Multigoals as task arguments, as GTPyhop passes them (`[('achieve', mg1), ('achieve',
+/// mg2)]`): each multigoal a set of facts `pos(c) = p` given with the problem, named by an
+/// object of a capacity type, so a task or a goal takes one as an argument and the task stays
+/// a few bytes on the agenda and on the wire.
+#[rae_macros::domain]
+mod depots {
+    state! {
+        type Container = { c1, c2, c3 };
+        type Pile = { p1, p2, p3 };
+        /// The multigoals a problem names.
+        type Goal = ..=4;
+        pos(c: Container) -> Pile = p1;
+        /// Multigoal `g`'s fact for `c`: where it wants `c`, or `any` where it says nothing.
+        rigid want(g: Goal, c: Container) -> Pile | any = any;
+    }
+    function! {
+        placed(g: Goal, c: Container) -> bool = want(g, c) == any || pos(c) == want(g, c);
+    }
+    action! {
+        carry(c: Container, p: Pile) pre: pos(c) != p eff { pos(c) = p; }
+    }
+    goal! {
+        /// Every fact of multigoal `g` holds.
+        placed_all(g: Goal) = forall(|c: Container| placed(g, c));
+    }
+    task! {
+        /// Multigoal `a`, then multigoal `b`.
+        both(a: Goal, b: Goal);
+    }
+    method! {
+        m_all(g: Goal) for placed_all(g) {
+            while exists(|c: Container| !placed(g, c)) {
+                carry(c, want(g, c))
+            }
+        }
+        m_both(a: Goal, b: Goal) for both(a, b) {
+            achieve(placed_all(a));
+            achieve(placed_all(b))
+        }
+    }
+}
+
+#[test]
+fn multigoals_are_task_arguments_given_with_the_problem() {
+    use depots::*;
+    let (g1, g2) = (Goal::nth(0).unwrap(), Goal::nth(1).unwrap());
+    let s = State::build(
+        Counts { goal: 2 },
+        &[
+            Given::Want {
+                g: g1,
+                c: C1,
+                value: P2,
+            },
+            Given::Want {
+                g: g1,
+                c: C3,
+                value: P3,
+            },
+            Given::Want {
+                g: g2,
+                c: C1,
+                value: P3,
+            },
+        ],
+    )
+    .unwrap();
+    assert!(!Domain::holds(&Task::PlacedAll { g: g1 }, &s));
+    let mut serpe: Serpe<depots::Domain, 4, 16> = Serpe::new();
+    assert_eq!(
+        serpe.run(&Task::Both { a: g1, b: g2 }, &s, &[], 1000),
+        PlanOutcome::Found
+    );
+    let plan: Vec<String> = serpe.plan().iter().map(|c| c.to_string()).collect();
+    assert_eq!(plan, ["carry(c1, p2)", "carry(c3, p3)", "carry(c1, p3)"]);
+    // The same goal with the other multigoal: only its own fact is planned for.
+    assert_eq!(
+        serpe.run(&Task::PlacedAll { g: g2 }, &s, &[], 1000),
+        PlanOutcome::Found
+    );
+    let plan: Vec<String> = serpe.plan().iter().map(|c| c.to_string()).collect();
+    assert_eq!(plan, ["carry(c1, p3)"]);
+}
