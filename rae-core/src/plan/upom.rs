@@ -58,6 +58,11 @@
 //!   on another stack is in neither's rollouts.
 //! - **The generator.** Theirs is numpy's and Python's; ours is [`Rng`], so seeds do not carry
 //!   over.
+//! - **Acting's timing** (not UPOM's, but it moves the comparison): their RAE refines a stack
+//!   down to its next command at once and a command lasts its duration, holding the robot's
+//!   locks; the simulated platform here takes a tick per step and per command. On their
+//!   problem 110 that decides whether the fetch or the emergency gets the robot (the README's
+//!   comparison with their code says how).
 
 use crate::acting::domain::RangeError;
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
