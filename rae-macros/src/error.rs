@@ -17,9 +17,11 @@ pub struct Warning {
 
 /// Every warning's item name: what `#[allow(..)]` on a declaration may name (see `allow`).
 pub const WARNINGS: &[&str] = &[
+    "command_that_cannot_apply_here",
     "concurrent_branches_that_are_the_same",
     "event_the_wire_refuses",
     "frame_that_is_large",
+    "goal_method_that_cannot_end_with_its_goal",
     "goal_that_nothing_can_make_hold",
     "method_copies_another",
     "method_that_needs_its_goal",

@@ -23,6 +23,7 @@ mod local_ty;
 mod narrow;
 mod operators;
 mod spin;
+mod symbolic;
 mod truth;
 mod writers;
 
@@ -31,6 +32,7 @@ pub use dead::{dead, Warning};
 pub use degenerate::degenerate;
 pub use function::{check_function, rounds};
 pub use ir::*;
+pub use symbolic::symbolic;
 pub use truth::fixed_models;
 pub use writers::{after_goal, fixed_tests, self_deadlock};
 
@@ -79,6 +81,8 @@ struct Lower<'m> {
     after_command: Vec<(usize, Vec<TExpr>, Span)>,
     /// `wait_until` blocks and their tests' spans (see `Lowered::waits`).
     waits: Vec<(usize, Span)>,
+    /// The statement each step's block ends with (see `Lowered::steps`).
+    steps: std::collections::BTreeMap<usize, Span>,
 }
 
 type R<T> = Result<T, Reported>;
@@ -109,6 +113,7 @@ impl<'m> Lower<'m> {
             warnings: Vec::new(),
             after_command: Vec::new(),
             waits: Vec::new(),
+            steps: std::collections::BTreeMap::new(),
         }
     }
 
@@ -277,6 +282,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         warnings: l.warnings,
         after_command: l.after_command,
         waits: l.waits,
+        steps: l.steps,
     }
 }
 

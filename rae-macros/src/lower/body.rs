@@ -61,6 +61,13 @@ impl Lower<'_> {
             }
             before = Some(c);
             cur = self.stmt(s, c);
+            if let Some(Some(Block {
+                term: Term::Assign { .. } | Term::Command { .. } | Term::Task { .. },
+                ..
+            })) = self.blocks.get(c)
+            {
+                self.steps.insert(c, s.span());
+            }
         }
         self.scopes.pop();
         cur

@@ -154,6 +154,9 @@ pub struct Lowered {
     pub after_command: Vec<(usize, Vec<TExpr>, proc_macro2::Span)>,
     /// Each `wait_until`: its block and its test's span (see `writers::self_deadlock`).
     pub waits: Vec<(usize, proc_macro2::Span)>,
+    /// The span of the statement each step (an assignment, a command, a subtask) was written
+    /// as, by the block it ends (see `symbolic`).
+    pub steps: std::collections::BTreeMap<usize, proc_macro2::Span>,
 }
 
 /// A command's descriptive model, checked: its precondition and its effects (assignments to

@@ -48,13 +48,28 @@ pub(super) fn fixed_part<'e>(m: &Model, e: &'e TExpr) -> Option<(&'e TExpr, bool
     }
 }
 
-/// Whether `e` is the same for every combination of its atoms' values.
+/// Whether `e` is the same for every combination of its atoms' values. Values compared with
+/// each other are tried at every member of their ranges where that is few enough (see
+/// `collect`); past `MOST` combinations they are taken as one test of their own instead.
 fn value(m: &Model, e: &TExpr) -> Option<bool> {
+    value_within(m, e, true).or_else(|| value_within(m, e, false))
+}
+
+/// `value`, with values compared with each other tried at their members (`members`) or as one
+/// test; `None` too past `MOST` combinations.
+fn value_within(m: &Model, e: &TExpr, members: bool) -> Option<bool> {
     let mut atoms = BTreeMap::new();
-    collect(e, &mut atoms);
+    collect_with(m, e, &mut atoms, members);
     let tried: Vec<(String, Vec<Val>)> = atoms
         .into_iter()
-        .map(|(k, (x, consts))| (k, values(m, &x.ty, &consts)))
+        .map(|(k, (x, consts, all))| {
+            let v = if all {
+                every_member(m, &x.ty)
+            } else {
+                values(m, &x.ty, &consts)
+            };
+            (k, v)
+        })
         .collect();
     let combos = tried
         .iter()
@@ -86,6 +101,51 @@ fn value(m: &Model, e: &TExpr) -> Option<bool> {
         }
     }
     first
+}
+
+/// Members an object value compared with another is tried at, at most: past it, the
+/// comparison is one test of its own.
+const FEW: u64 = 16;
+
+/// Every member of an object range of at most `FEW` members.
+fn every_member(m: &Model, ty: &Ty) -> Vec<Val> {
+    let Ty::Obj(set) = ty else { return Vec::new() };
+    let mut out: Vec<Val> = Vec::new();
+    if set.nil {
+        out.push(Val::C(Const::Obj(0)));
+    }
+    for t in &set.types {
+        let (first, end) = m.type_range(*t);
+        out.extend((first..end).map(|id| Val::C(Const::Obj(id))));
+    }
+    out.extend(set.syms.iter().map(|s| Val::C(Const::Obj(*s))));
+    out
+}
+
+/// Whether an object range has at most `FEW` members, none of a capacity type.
+fn few(m: &Model, ty: &Ty) -> bool {
+    let Ty::Obj(set) = ty else { return false };
+    let n: u64 = set
+        .types
+        .iter()
+        .map(|t| {
+            if m.types[*t].capacity {
+                FEW + 1
+            } else {
+                u64::from(m.types[*t].count)
+            }
+        })
+        .sum::<u64>()
+        + set.syms.len() as u64
+        + u64::from(set.nil);
+    n <= FEW
+}
+
+/// The atoms `e` reads, by their keys (see `collect`).
+pub(super) fn atom_keys(m: &Model, e: &TExpr) -> std::collections::BTreeSet<String> {
+    let mut atoms = BTreeMap::new();
+    collect_with(m, e, &mut atoms, true);
+    atoms.into_keys().collect()
 }
 
 /// Whether `a` implies `b` whatever the state, where `a` alone can hold: `a && !b` is never
@@ -240,29 +300,53 @@ fn values(m: &Model, ty: &Ty, consts: &[Const]) -> Vec<Val> {
 
 /// The atoms of `e` by their text: each with the constants it is compared with.
 fn collect<'e>(e: &'e TExpr, atoms: &mut BTreeMap<String, (&'e TExpr, Vec<Const>)>) {
+    let mut all = BTreeMap::new();
+    collect_inner(None, e, &mut all);
+    atoms.extend(all.into_iter().map(|(k, (x, c, _))| (k, (x, c))));
+}
+
+/// The atoms of `e`, each with the constants it is compared with and whether it is tried at
+/// every member (an object value compared with another, both of few members, when `members`).
+type Atoms<'e> = BTreeMap<String, (&'e TExpr, Vec<Const>, bool)>;
+
+fn collect_with<'e>(m: &Model, e: &'e TExpr, atoms: &mut Atoms<'e>, members: bool) {
+    collect_inner(members.then_some(m), e, atoms);
+}
+
+fn collect_inner<'e>(m: Option<&Model>, e: &'e TExpr, atoms: &mut Atoms<'e>) {
     match &e.kind {
         EKind::And(a, b) | EKind::Or(a, b) => {
-            collect(a, atoms);
-            collect(b, atoms);
+            collect_inner(m, a, atoms);
+            collect_inner(m, b, atoms);
         }
-        EKind::Not(a) => collect(a, atoms),
+        EKind::Not(a) => collect_inner(m, a, atoms),
         EKind::Const(_) => {}
-        EKind::Cmp { a, b, .. } => match (&a.kind, &b.kind) {
+        EKind::Cmp { op, a, b } => match (&a.kind, &b.kind) {
             (EKind::Const(_), EKind::Const(_)) => {}
             (EKind::Const(c), _) => note(b, Some(*c), atoms),
             (_, EKind::Const(c)) => note(a, Some(*c), atoms),
+            _ if matches!(op, CmpOp::Eq | CmpOp::Ne)
+                && m.is_some_and(|m| few(m, &a.ty) && few(m, &b.ty)) =>
+            {
+                for x in [a, b] {
+                    note(x, None, atoms);
+                    if let Some(entry) = atoms.get_mut(&key(x)) {
+                        entry.2 = true;
+                    }
+                }
+            }
             _ => {
                 atoms
                     .entry(opaque(e).unwrap_or_default().0)
-                    .or_insert((e, Vec::new()));
+                    .or_insert((e, Vec::new(), false));
             }
         },
         _ => note(e, None, atoms),
     }
 }
 
-fn note<'e>(x: &'e TExpr, c: Option<Const>, atoms: &mut BTreeMap<String, (&'e TExpr, Vec<Const>)>) {
-    let entry = atoms.entry(key(x)).or_insert((x, Vec::new()));
+fn note<'e>(x: &'e TExpr, c: Option<Const>, atoms: &mut Atoms<'e>) {
+    let entry = atoms.entry(key(x)).or_insert((x, Vec::new(), false));
     entry.1.extend(c);
 }
 
@@ -304,7 +388,11 @@ fn eval(e: &TExpr, env: &BTreeMap<&str, Val>) -> Option<bool> {
                 (_, EKind::Const(y)) => (atom(a)?, Val::C(*y)),
                 _ => {
                     let (k, negated) = opaque(e)?;
-                    return bool_of(*env.get(k.as_str())?).map(|v| v != negated);
+                    if let Some(v) = env.get(k.as_str()) {
+                        return bool_of(*v).map(|v| v != negated);
+                    }
+                    // Both tried at their members (see `collect`).
+                    (atom(a)?, atom(b)?)
                 }
             };
             compare(*op, x, y)

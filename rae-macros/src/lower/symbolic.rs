@@ -1,0 +1,1024 @@
+//! What the models say a body does: each method's body is followed over its commands'
+//! descriptive models, the way SeRPE would run it, keeping for every state variable read
+//! what it holds at each step (a value the method's `pre:`, an assignment, an effect or a
+//! subtask gave it, or what it held when the method began) and what the tests passed on the
+//! way say. Two things follow:
+//!
+//! - a command whose model's `pre:` cannot hold where the body triggers it (`lift` needs
+//!   `load(r) == nil` after a `pre:` that asked `load(r) == s`): in the models the method always
+//!   fails there, so a planner never goes past it;
+//! - a method for a goal that cannot end with its goal holding (`put`'s model forgets
+//!   `shelf(s) = p`, or the goal is written `shelf(s) != p`): its end always fails with
+//!   `GoalNotReached` in the models.
+//!
+//! What a step changes: an assignment and a command's effects their targets (and make every
+//! other cell of the same variable unknown: two arguments may name one object); a subtask
+//! whatever its methods can change, through every task they refine, and, where every method of
+//! the task ends with a variable holding the same value of the task's arguments (`goto(r, p)`
+//! ends with `at(r) == p`), that value; a `wait_until` what its test reads (it waits for
+//! another stack or the platform to change it); a command without a model, `suspend` and
+//! `concurrent!` anything. A value unknown is a fresh atom: tried at every value of its range.
+//! Loops are not followed: at a loop's head everything is unknown. Facts from the platform
+//! and other stacks are not in the models, so both findings are warnings.
+
+use super::truth;
+use super::*;
+use crate::analyse::SigKind;
+use std::cell::RefCell;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// Fresh atoms are numbered from here, far past any quantifier's bound variable.
+const FRESH: usize = 1 << 24;
+
+/// Where a cell's value came from.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum From {
+    /// A conjunct `x(..) == v` of the method's `pre:`.
+    Pre,
+    /// The step ending this block.
+    Step(usize),
+    /// Joined paths, a local's assignment.
+    Other,
+}
+
+#[derive(Clone)]
+struct Cell {
+    /// The state variable, or `None` for a local.
+    var: Option<usize>,
+    target: TExpr,
+    value: TExpr,
+    from: From,
+}
+
+/// What is known at a point of the body.
+#[derive(Clone)]
+struct St {
+    vals: BTreeMap<String, Cell>,
+    /// Variables every cell of which changed to something unknown, by generation.
+    var_gen: BTreeMap<usize, u32>,
+    /// Everything changed to something unknown, at this generation.
+    all_gen: Option<u32>,
+    /// Tests known to hold (conjuncts), and whether each comes from the method's `pre:`.
+    facts: Vec<(TExpr, bool)>,
+    /// The block whose step came last on every way here.
+    last: Option<usize>,
+}
+
+impl St {
+    fn havoc_all(&mut self, g: u32) {
+        self.vals.clear();
+        self.var_gen.clear();
+        self.all_gen = Some(g);
+    }
+
+    fn havoc_var(&mut self, var: usize, g: u32) {
+        self.vals.retain(|_, c| c.var != Some(var));
+        self.var_gen.insert(var, g);
+    }
+
+    fn fact(&mut self, e: TExpr, pre: bool) {
+        match e.kind {
+            EKind::And(a, b) => {
+                self.fact(*a, pre);
+                self.fact(*b, pre);
+            }
+            _ => self.facts.push((e, pre)),
+        }
+    }
+}
+
+/// What a task's methods can change: the variables, or `None` for anything.
+type Writes = Option<BTreeSet<usize>>;
+
+fn key(e: &TExpr) -> String {
+    format!("{:?}", e.kind)
+}
+
+fn local_key(k: usize) -> String {
+    format!("local {k}")
+}
+
+fn and(a: TExpr, b: TExpr) -> TExpr {
+    TExpr {
+        kind: EKind::And(Box::new(a), Box::new(b)),
+        ty: Ty::Bool,
+    }
+}
+
+fn not(a: TExpr) -> TExpr {
+    TExpr {
+        kind: EKind::Not(Box::new(a)),
+        ty: Ty::Bool,
+    }
+}
+
+fn truth_const(b: bool) -> TExpr {
+    TExpr {
+        kind: EKind::Const(crate::analyse::Const::Bool(b)),
+        ty: Ty::Bool,
+    }
+}
+
+/// `e` with the parameters of what it was written for read as `args`.
+fn with_args(e: &TExpr, args: &[TExpr]) -> TExpr {
+    truth::rewrite(e, &|x| match x.kind {
+        EKind::Param(k) => args.get(k).cloned(),
+        _ => None,
+    })
+}
+
+/// Whether `e` is made of parameters and constants only.
+fn plain(e: &TExpr) -> bool {
+    match &e.kind {
+        EKind::Const(_) | EKind::Param(_) => true,
+        EKind::Read { .. } => false,
+        _ => false,
+    }
+}
+
+/// A command triggered: its arguments as read at the step, and as written.
+struct Call<'a> {
+    cmd: usize,
+    args: &'a [TExpr],
+    written: &'a [TExpr],
+}
+
+struct Exec<'a> {
+    m: &'a Model,
+    lowered: &'a [Lowered],
+    models: &'a [Option<LoweredModel>],
+    goals: &'a [Option<TExpr>],
+    writes: Vec<Writes>,
+    /// By task: (target, value) in the task's parameters that every method ends with.
+    summaries: Vec<Vec<(TExpr, TExpr)>>,
+    fresh: RefCell<BTreeMap<String, usize>>,
+    gens: std::cell::Cell<u32>,
+}
+
+/// What one method's run found: the states at its ends, its findings.
+struct Run {
+    ends: Vec<St>,
+    warnings: Vec<Warning>,
+}
+
+impl Exec<'_> {
+    fn gen(&self) -> u32 {
+        let g = self.gens.get() + 1;
+        self.gens.set(g);
+        g
+    }
+
+    fn atom(&self, name: String, ty: &Ty) -> TExpr {
+        let mut f = self.fresh.borrow_mut();
+        let n = f.len();
+        let id = *f.entry(name).or_insert(n);
+        TExpr {
+            kind: EKind::Bound(FRESH + id),
+            ty: ty.clone(),
+        }
+    }
+
+    /// A value no other is known to equal.
+    fn unknown(&self, ty: &Ty) -> TExpr {
+        let g = self.gen();
+        self.atom(format!("unknown {g}"), ty)
+    }
+
+    fn is_fresh(e: &TExpr) -> bool {
+        let found = std::cell::Cell::new(false);
+        truth::rewrite(e, &|x| {
+            if matches!(x.kind, EKind::Bound(b) if b >= FRESH) {
+                found.set(true);
+            }
+            None
+        });
+        found.get()
+    }
+
+    /// `e` read in state `st`: each read replaced by what the cell holds there; the cells
+    /// used go to `used`.
+    fn cur(&self, st: &St, e: &TExpr, used: &RefCell<Vec<String>>) -> TExpr {
+        truth::rewrite(e, &|x| match &x.kind {
+            EKind::Read { var, args } => {
+                let args: Vec<TExpr> = args.iter().map(|a| self.cur(st, a, used)).collect();
+                let t = TExpr {
+                    kind: EKind::Read {
+                        var: *var,
+                        args: args.clone(),
+                    },
+                    ty: x.ty.clone(),
+                };
+                let k = key(&t);
+                if let Some(c) = st.vals.get(&k) {
+                    used.borrow_mut().push(k);
+                    return Some(c.value.clone());
+                }
+                if self.m.vars[*var].rigid.is_some() {
+                    return Some(t);
+                }
+                if args
+                    .iter()
+                    .any(|a| matches!(a.kind, EKind::Bound(b) if b < FRESH))
+                {
+                    // A cell that a quantifier picks: unknown once the variable changed.
+                    let changed = st.all_gen.is_some()
+                        || st.var_gen.contains_key(var)
+                        || st.vals.values().any(|c| c.var == Some(*var));
+                    return Some(if changed { self.unknown(&x.ty) } else { t });
+                }
+                match st.var_gen.get(var).copied().or(st.all_gen) {
+                    Some(g) => Some(self.atom(format!("{g} {k}"), &x.ty)),
+                    None => Some(t),
+                }
+            }
+            EKind::Local(k) => {
+                let lk = local_key(*k);
+                if let Some(c) = st.vals.get(&lk) {
+                    return Some(c.value.clone());
+                }
+                st.all_gen
+                    .map(|g| self.atom(format!("{g} {lk}"), &x.ty))
+                    .or_else(|| Some(x.clone()))
+            }
+            // A recursive function's loop reads the state as a whole.
+            EKind::Call { .. }
+                if st.all_gen.is_some() || !st.var_gen.is_empty() || !st.vals.is_empty() =>
+            {
+                Some(self.unknown(&x.ty))
+            }
+            _ => None,
+        })
+    }
+
+    /// Whether the facts of `st` that share atoms with `q` (through each other), with `q`, can
+    /// hold together; `None` when they cannot be tried.
+    fn can_hold(&self, st: &St, q: &TExpr, without_pre: bool) -> Option<bool> {
+        let mut keys = truth::atom_keys(self.m, q);
+        let facts: Vec<(BTreeSet<String>, &TExpr)> = st
+            .facts
+            .iter()
+            .filter(|(_, pre)| !(without_pre && *pre))
+            .map(|(f, _)| (truth::atom_keys(self.m, f), f))
+            .collect();
+        let mut taken = vec![false; facts.len()];
+        loop {
+            let mut grew = false;
+            for (i, (k, _)) in facts.iter().enumerate() {
+                if !taken[i] && !k.is_disjoint(&keys) {
+                    taken[i] = true;
+                    keys.extend(k.iter().cloned());
+                    grew = true;
+                }
+            }
+            if !grew {
+                break;
+            }
+        }
+        let rel = facts
+            .iter()
+            .zip(&taken)
+            .filter(|(_, t)| **t)
+            .fold(truth_const(true), |acc, ((_, f), _)| and(acc, (*f).clone()));
+        // Facts that cannot hold together mean a way the models cannot take: not judged.
+        if truth::value_of(self.m, &rel) == Some(false) {
+            return Some(true);
+        }
+        match truth::value_of(self.m, &and(q.clone(), rel)) {
+            Some(false) => Some(false),
+            _ => Some(true),
+        }
+    }
+
+    /// Whether the facts alone can hold: a way the models cannot take is not judged.
+    fn feasible(&self, st: &St) -> bool {
+        let all = st
+            .facts
+            .iter()
+            .fold(truth_const(true), |acc, (f, _)| and(acc, f.clone()));
+        truth::value_of(self.m, &all) != Some(false)
+    }
+
+    fn write(&self, st: &mut St, writes: Vec<(usize, TExpr, TExpr)>, from: From) {
+        let vars: BTreeSet<usize> = writes.iter().map(|w| w.0).collect();
+        for v in vars {
+            let g = self.gen();
+            st.havoc_var(v, g);
+        }
+        for (var, target, value) in writes {
+            st.vals.insert(
+                key(&target),
+                Cell {
+                    var: Some(var),
+                    target,
+                    value,
+                    from,
+                },
+            );
+        }
+    }
+
+    /// The state a method starts in: its `pre:` holds, and for a goal's method the goal does
+    /// not (a goal is refined only while it does not hold).
+    fn start(&self, k: usize) -> St {
+        let mi = &self.m.methods[k];
+        let l = &self.lowered[k];
+        let mut st = St {
+            vals: BTreeMap::new(),
+            var_gen: BTreeMap::new(),
+            all_gen: None,
+            facts: Vec::new(),
+            last: None,
+        };
+        if let Some(pre) = &l.pre {
+            st.fact(pre.clone(), true);
+            let mut conj = Vec::new();
+            conjuncts(pre, &mut conj);
+            for c in conj {
+                let EKind::Cmp {
+                    op: CmpOp::Eq,
+                    a,
+                    b,
+                } = &c.kind
+                else {
+                    continue;
+                };
+                for (x, v) in [(a, b), (b, a)] {
+                    if let EKind::Read { var, args } = &x.kind {
+                        if plain(v)
+                            && args.iter().all(plain)
+                            && self.m.vars[*var].rigid.is_none()
+                        {
+                            st.vals.insert(
+                                key(x),
+                                Cell {
+                                    var: Some(*var),
+                                    target: (**x).clone(),
+                                    value: (**v).clone(),
+                                    from: From::Pre,
+                                },
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        if self.m.tasks[mi.target].kind == SigKind::Goal {
+            if let Some(Some(cond)) = self.goals.get(mi.target) {
+                st.fact(not(truth::rename_params(cond, &mi.bound)), false);
+            }
+        }
+        st
+    }
+
+    /// Joins the states of the ways into a block.
+    fn join(&self, a: St, b: &St) -> St {
+        let mut out = a.clone();
+        out.last = if a.last == b.last { a.last } else { None };
+        let fb: BTreeSet<String> = b.facts.iter().map(|(f, _)| key(f)).collect();
+        out.facts.retain(|(f, _)| fb.contains(&key(f)));
+        if a.all_gen != b.all_gen {
+            let g = self.gen();
+            out.havoc_all(g);
+            return out;
+        }
+        let mut vars: BTreeSet<usize> = a.var_gen.keys().copied().collect();
+        vars.extend(b.var_gen.keys().copied());
+        let differ: Vec<usize> = vars
+            .into_iter()
+            .filter(|v| a.var_gen.get(v) != b.var_gen.get(v))
+            .collect();
+        for v in &differ {
+            let g = self.gen();
+            out.havoc_var(*v, g);
+        }
+        let mut keys: BTreeSet<String> = a.vals.keys().cloned().collect();
+        keys.extend(b.vals.keys().cloned());
+        for k in keys {
+            let (x, y) = (a.vals.get(&k), b.vals.get(&k));
+            let c = match (x, y) {
+                (Some(x), Some(y)) if key(&x.value) == key(&y.value) => continue,
+                (Some(c), _) | (None, Some(c)) => c.clone(),
+                (None, None) => continue,
+            };
+            if c.var.is_some_and(|v| differ.contains(&v)) {
+                continue;
+            }
+            let value = self.unknown(&c.target.ty);
+            out.vals.insert(
+                k,
+                Cell {
+                    value,
+                    from: From::Other,
+                    ..c
+                },
+            );
+        }
+        out
+    }
+
+    /// Runs method `k`: its states at each end, and its findings when `check`.
+    fn run(&self, k: usize, check: bool) -> Run {
+        let l = &self.lowered[k];
+        let n = l.blocks.len();
+        let mut run = Run {
+            ends: Vec::new(),
+            warnings: Vec::new(),
+        };
+        if n == 0 {
+            return run;
+        }
+        let order = rpo(l);
+        let heads = loop_heads(l);
+        let mut at: Vec<Option<St>> = vec![None; n];
+        at[0] = Some(self.start(k));
+        let mut goal_can_hold = false;
+        let mut goal_ends: Vec<St> = Vec::new();
+        for b in order {
+            let Some(mut st) = at[b].take() else { continue };
+            if heads[b] {
+                let g = self.gen();
+                st.havoc_all(g);
+                st.facts.clear();
+                st.last = None;
+            }
+            let used = RefCell::new(Vec::new());
+            for (local, e) in &l.blocks[b].ops {
+                let v = self.cur(&st, e, &used);
+                st.vals.insert(
+                    local_key(*local),
+                    Cell {
+                        var: None,
+                        target: e.clone(),
+                        value: v,
+                        from: From::Other,
+                    },
+                );
+            }
+            let go = |to: usize, s: St, at: &mut Vec<Option<St>>| {
+                if to < n {
+                    at[to] = Some(match at[to].take() {
+                        None => s,
+                        Some(prev) => self.join(prev, &s),
+                    });
+                }
+            };
+            match &l.blocks[b].term {
+                Term::Goto(to) => go(*to, st, &mut at),
+                Term::If { cond, then, els } => {
+                    let c = self.cur(&st, cond, &used);
+                    let mut t = st.clone();
+                    t.fact(c.clone(), false);
+                    let mut e = st;
+                    e.fact(not(c), false);
+                    go(*then, t, &mut at);
+                    go(*els, e, &mut at);
+                }
+                Term::IfExists {
+                    local,
+                    ty,
+                    cond,
+                    then,
+                    els,
+                } => {
+                    let mut t = st.clone();
+                    let ty = cond_local_ty(cond, *local).or_else(|| {
+                        Some(Ty::Obj(crate::analyse::ObjSet {
+                            types: [*ty].into(),
+                            ..Default::default()
+                        }))
+                    });
+                    if let Some(ty) = ty {
+                        let v = self.unknown(&ty);
+                        t.vals.insert(
+                            local_key(*local),
+                            Cell {
+                                var: None,
+                                target: v.clone(),
+                                value: v,
+                                from: From::Other,
+                            },
+                        );
+                        let c = self.cur(&t, cond, &used);
+                        t.fact(c, false);
+                    } else {
+                        let g = self.gen();
+                        t.havoc_all(g);
+                    }
+                    go(*then, t, &mut at);
+                    go(*els, st, &mut at);
+                }
+                Term::Assign {
+                    var,
+                    args,
+                    value,
+                    next,
+                } => {
+                    let target = TExpr {
+                        kind: EKind::Read {
+                            var: *var,
+                            args: args.iter().map(|a| self.cur(&st, a, &used)).collect(),
+                        },
+                        ty: self.m.vars[*var].ty.clone(),
+                    };
+                    let v = self.cur(&st, value, &used);
+                    self.write(&mut st, vec![(*var, target, v)], From::Step(b));
+                    st.last = Some(b);
+                    go(*next, st, &mut at);
+                }
+                Term::Command { cmd, args, next } => {
+                    let written = args;
+                    let args: Vec<TExpr> = args.iter().map(|a| self.cur(&st, a, &used)).collect();
+                    match self.models.get(*cmd).and_then(|x| x.as_ref()) {
+                        Some(model) => {
+                            if check {
+                                if let Some(pre) = &model.pre {
+                                    let call = Call { cmd: *cmd, args: &args, written };
+                                    run.warnings.extend(self.check_command(k, b, &st, &call, pre));
+                                }
+                            }
+                            let writes = model
+                                .effects
+                                .iter()
+                                .map(|(var, eargs, value)| {
+                                    let target = TExpr {
+                                        kind: EKind::Read {
+                                            var: *var,
+                                            args: eargs
+                                                .iter()
+                                                .map(|a| self.cur(&st, &with_args(a, &args), &used))
+                                                .collect(),
+                                        },
+                                        ty: self.m.vars[*var].ty.clone(),
+                                    };
+                                    let v = self.cur(&st, &with_args(value, &args), &used);
+                                    (*var, target, v)
+                                })
+                                .collect();
+                            self.write(&mut st, writes, From::Step(b));
+                        }
+                        None => {
+                            let g = self.gen();
+                            st.havoc_all(g);
+                        }
+                    }
+                    st.last = Some(b);
+                    go(*next, st, &mut at);
+                }
+                Term::Task { task, args, next } => {
+                    let args: Vec<TExpr> = args.iter().map(|a| self.cur(&st, a, &used)).collect();
+                    match &self.writes[*task] {
+                        None => {
+                            let g = self.gen();
+                            st.havoc_all(g);
+                        }
+                        Some(vars) => {
+                            for v in vars {
+                                let g = self.gen();
+                                st.havoc_var(*v, g);
+                            }
+                        }
+                    }
+                    if self.m.tasks[*task].kind == SigKind::Goal {
+                        if let Some(Some(cond)) = self.goals.get(*task) {
+                            let c = self.cur(&st, &with_args(cond, &args), &used);
+                            st.fact(c, false);
+                        }
+                    } else {
+                        let writes = self.summaries[*task]
+                            .iter()
+                            .map(|(t, v)| {
+                                let EKind::Read { var, .. } = t.kind else {
+                                    unreachable!("a summary's target is a read")
+                                };
+                                (var, with_args(t, &args), with_args(v, &args))
+                            })
+                            .collect::<Vec<_>>();
+                        for (var, target, value) in writes {
+                            st.vals.insert(
+                                key(&target),
+                                Cell {
+                                    var: Some(var),
+                                    target,
+                                    value,
+                                    from: From::Step(b),
+                                },
+                            );
+                        }
+                    }
+                    st.last = Some(b);
+                    go(*next, st, &mut at);
+                }
+                Term::WaitUntil { cond, next } => {
+                    let mut vars = BTreeSet::new();
+                    reads(cond, &mut vars);
+                    for v in vars {
+                        let g = self.gen();
+                        st.havoc_var(v, g);
+                    }
+                    let c = self.cur(&st, cond, &used);
+                    st.fact(c, false);
+                    go(*next, st, &mut at);
+                }
+                Term::Suspend { next } | Term::Concurrent { next, .. } => {
+                    let g = self.gen();
+                    st.havoc_all(g);
+                    go(*next, st, &mut at);
+                }
+                Term::Fail => {}
+                Term::Done => {
+                    if !self.feasible(&st) {
+                        continue;
+                    }
+                    if check {
+                        if let Some(g) = self.goal_at(k, &st) {
+                            if self.can_hold(&st, &g, false) == Some(false) {
+                                goal_ends.push(st.clone());
+                            } else {
+                                goal_can_hold = true;
+                            }
+                        }
+                    }
+                    run.ends.push(st);
+                }
+            }
+        }
+        if check && !goal_can_hold && !goal_ends.is_empty() {
+            run.warnings.extend(self.goal_warning(k, &goal_ends));
+        }
+        run
+    }
+
+    /// The condition of method `k`'s goal read at `st`, if it serves a goal.
+    fn goal_at(&self, k: usize, st: &St) -> Option<TExpr> {
+        let mi = &self.m.methods[k];
+        if self.m.tasks[mi.target].kind != SigKind::Goal {
+            return None;
+        }
+        let cond = self.goals.get(mi.target)?.as_ref()?;
+        let used = RefCell::new(Vec::new());
+        Some(self.cur(st, &truth::rename_params(cond, &mi.bound), &used))
+    }
+
+    /// The finding at a command whose model's `pre:` cannot hold where it is triggered.
+    fn check_command(
+        &self,
+        k: usize,
+        b: usize,
+        st: &St,
+        call: &Call,
+        pre: &TExpr,
+    ) -> Option<Warning> {
+        let (cmd, args) = (call.cmd, call.args);
+        if !self.feasible(st) {
+            return None;
+        }
+        let used = RefCell::new(Vec::new());
+        let q = self.cur(st, &with_args(pre, args), &used);
+        if self.can_hold(st, &q, false) != Some(false) {
+            return None;
+        }
+        // A model's `pre:` that never holds is reported by the check of fixed tests.
+        if truth::value_of(self.m, pre) == Some(false) {
+            return None;
+        }
+        let mi = &self.m.methods[k];
+        let l = &self.lowered[k];
+        let c = &self.m.commands[cmd];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        let pre_text = show(&with_args(pre, call.written));
+        let call_span = l.steps.get(&b).copied();
+        // Which cell's value the contradiction needs: forgetting it lets the `pre:` hold.
+        let mut cells: Vec<String> = used.into_inner();
+        cells.dedup();
+        let culprit = cells.iter().rev().find_map(|ck| {
+            let cell = st.vals.get(ck)?;
+            let mut forgot = st.clone();
+            let u = self.unknown(&cell.target.ty);
+            forgot.vals.get_mut(ck)?.value = u;
+            let q2 = self.cur(&forgot, &with_args(pre, args), &RefCell::new(Vec::new()));
+            (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| cell.clone())
+        });
+        let call = format!("{}({})", c.name, args_text(call.written, &show));
+        let model = format!("the model of `{}` needs `{pre_text}`", c.name);
+        match culprit {
+            Some(cell) if !Self::is_fresh(&cell.value) => {
+                let (t, v) = (show(&cell.target), show(&cell.value));
+                match cell.from {
+                    From::Step(s) => {
+                        let span = l.steps.get(&s).copied()?;
+                        Some(Warning {
+                            span,
+                            item: "command_that_cannot_apply_here",
+                            note: format!("after this step `{t}` is `{v}`, and `{call}`, which method `{}` triggers next, cannot apply: {model}, which cannot hold with `{t}` = `{v}` and what the tests before say; in the models the method always fails there and a planner finds no plan through it: was another argument meant here?", mi.name),
+                        })
+                    }
+                    From::Pre => Some(Warning {
+                        span: mi.pre.as_ref().map_or(mi.name.span(), |p| p.span()),
+                        item: "command_that_cannot_apply_here",
+                        note: format!("this `pre:` requires `{t} == {v}`, but `{call}`, which method `{}` triggers with nothing before it changing `{t}`, cannot apply then: {model}; in the models the method always fails there, so a planner (and RAE, unless another stack or the platform changes `{t}` first) never gets past it: test in `pre:` what the body's commands need", mi.name),
+                    }),
+                    From::Other => None,
+                }
+            }
+            _ => {
+                let span = if cells.is_empty() {
+                    mi.pre.as_ref().map(|p| p.span()).or(call_span)?
+                } else {
+                    call_span?
+                };
+                Some(Warning {
+                    span,
+                    item: "command_that_cannot_apply_here",
+                    note: format!("`{call}` cannot apply where method `{}` triggers it: {model}, which cannot hold with what the method's `pre:`, its goal not holding yet and the tests and steps before it say; in the models the method always fails there and a planner finds no plan through it", mi.name),
+                })
+            }
+        }
+    }
+
+    /// The finding at a method for a goal that cannot end with the goal holding.
+    fn goal_warning(&self, k: usize, ends: &[St]) -> Option<Warning> {
+        let mi = &self.m.methods[k];
+        let l = &self.lowered[k];
+        let goal = &self.m.tasks[mi.target];
+        let cond = self.goals.get(mi.target)?.as_ref()?;
+        let mut goal_vars = BTreeSet::new();
+        reads(cond, &mut goal_vars);
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        let renamed = truth::rename_params(cond, &mi.bound);
+        let cond_text = show(&renamed);
+        // What the goal reads at the end, where a step set it.
+        let st = &ends[0];
+        let used = RefCell::new(Vec::new());
+        self.cur(st, &renamed, &used);
+        let mut held: Vec<String> = used
+            .into_inner()
+            .iter()
+            .filter_map(|ck| st.vals.get(ck))
+            .filter(|c| !Self::is_fresh(&c.value))
+            .map(|c| format!("`{}` is `{}`", show(&c.target), show(&c.value)))
+            .collect();
+        held.dedup();
+        let there = if held.is_empty() {
+            String::new()
+        } else {
+            format!(" (there {})", held.join(", "))
+        };
+        let last = ends.iter().map(|s| s.last).reduce(|a, b| if a == b { a } else { None })?;
+        let last_cmd = last.and_then(|b| match &l.blocks[b].term {
+            Term::Command { cmd, .. } => Some(*cmd),
+            _ => None,
+        });
+        let consequence = "in the models every way to its end fails with `GoalNotReached`, so a planner finds no plan through its end (the method can succeed only where the goal comes to hold before it ends)";
+        if let Some(cmd) = last_cmd {
+            let c = &self.m.commands[cmd];
+            let model = self.models.get(cmd)?.as_ref()?;
+            let writes_goal = model.effects.iter().any(|(v, _, _)| goal_vars.contains(v));
+            if !writes_goal {
+                let span = c
+                    .eff
+                    .as_ref()
+                    .and_then(|e| e.first())
+                    .map_or(c.name.span(), |s| s.span());
+                let read: Vec<String> = goal_vars
+                    .iter()
+                    .map(|v| format!("`{}`", self.m.vars[*v].name))
+                    .collect();
+                return Some(Warning {
+                    span,
+                    item: "goal_method_that_cannot_end_with_its_goal",
+                    note: format!("method `{}` for goal `{}` ends with `{}`, whose effects write nothing the goal reads ({}), and `{cond_text}` cannot hold at the end{there}: {consequence}; do `{}`'s effects miss an assignment?", mi.name, goal.name, c.name, read.join(", "), c.name),
+                });
+            }
+        }
+        let span = goal.pre.as_ref().map_or(goal.name.span(), |p| p.span());
+        Some(Warning {
+            span,
+            item: "goal_method_that_cannot_end_with_its_goal",
+            note: format!("goal `{}` cannot hold at the end of its method `{}`: `{cond_text}` is false whatever the state there{there}; {consequence}; is the condition the opposite of what the method does?", goal.name, mi.name),
+        })
+    }
+}
+
+fn args_text(args: &[TExpr], show: &dyn Fn(&TExpr) -> String) -> String {
+    args.iter().map(show).collect::<Vec<_>>().join(", ")
+}
+
+/// The range of local `k` as `cond` reads it.
+fn cond_local_ty(cond: &TExpr, k: usize) -> Option<Ty> {
+    let found = RefCell::new(None);
+    truth::rewrite(cond, &|x| {
+        if matches!(x.kind, EKind::Local(j) if j == k) {
+            *found.borrow_mut() = Some(x.ty.clone());
+        }
+        None
+    });
+    found.into_inner()
+}
+
+/// The top-level conjuncts of `e`.
+fn conjuncts<'e>(e: &'e TExpr, out: &mut Vec<&'e TExpr>) {
+    match &e.kind {
+        EKind::And(a, b) => {
+            conjuncts(a, out);
+            conjuncts(b, out);
+        }
+        _ => out.push(e),
+    }
+}
+
+/// The state variables `e` reads.
+fn reads(e: &TExpr, out: &mut BTreeSet<usize>) {
+    let found = RefCell::new(BTreeSet::new());
+    truth::rewrite(e, &|x| {
+        if let EKind::Read { var, .. } = x.kind {
+            found.borrow_mut().insert(var);
+        }
+        None
+    });
+    out.extend(found.into_inner());
+}
+
+/// The blocks in reverse postorder from the entry.
+fn rpo(l: &Lowered) -> Vec<usize> {
+    let n = l.blocks.len();
+    let mut seen = vec![false; n];
+    let mut post = Vec::new();
+    let mut stack = vec![(0usize, 0usize)];
+    seen[0] = true;
+    while let Some((b, i)) = stack.pop() {
+        let succ = next_blocks(&l.blocks[b].term);
+        if let Some(&s) = succ.get(i) {
+            stack.push((b, i + 1));
+            if s < n && !seen[s] {
+                seen[s] = true;
+                stack.push((s, 0));
+            }
+        } else {
+            post.push(b);
+        }
+    }
+    post.reverse();
+    post
+}
+
+/// The blocks a block goes on to, as this run follows them: a `concurrent!`'s branches are not
+/// followed (their steps make everything unknown at its join).
+fn next_blocks(t: &Term) -> Vec<usize> {
+    match t {
+        Term::Concurrent { next, .. } => vec![*next],
+        Term::Goto(n) => vec![*n],
+        Term::If { then, els, .. } | Term::IfExists { then, els, .. } => vec![*then, *els],
+        Term::Assign { next, .. }
+        | Term::Command { next, .. }
+        | Term::Task { next, .. }
+        | Term::Suspend { next }
+        | Term::WaitUntil { next, .. } => vec![*next],
+        Term::Fail | Term::Done => Vec::new(),
+    }
+}
+
+/// The blocks that are on a cycle: a loop's way round comes back to them.
+fn loop_heads(l: &Lowered) -> Vec<bool> {
+    let n = l.blocks.len();
+    (0..n)
+        .map(|b| {
+            let mut seen = vec![false; n];
+            let mut todo = next_blocks(&l.blocks[b].term);
+            while let Some(x) = todo.pop() {
+                if x == b {
+                    return true;
+                }
+                if x < n && !std::mem::replace(&mut seen[x], true) {
+                    todo.extend(next_blocks(&l.blocks[x].term));
+                }
+            }
+            false
+        })
+        .collect()
+}
+
+/// What each task's methods can change, through every task they refine.
+fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Writes> {
+    let mut w: Vec<Writes> = vec![Some(BTreeSet::new()); m.tasks.len()];
+    loop {
+        let mut changed = false;
+        for (mi, l) in m.methods.iter().zip(lowered) {
+            let mut mine: Writes = w[mi.target].clone();
+            for b in &l.blocks {
+                let add: Writes = match &b.term {
+                    Term::Assign { var, .. } => Some([*var].into()),
+                    Term::Command { cmd, .. } => match models.get(*cmd).and_then(|x| x.as_ref()) {
+                        Some(md) => Some(md.effects.iter().map(|e| e.0).collect()),
+                        None => None,
+                    },
+                    Term::Task { task, .. } => w[*task].clone(),
+                    Term::Suspend { .. } => None,
+                    _ => Some(BTreeSet::new()),
+                };
+                mine = match (mine, add) {
+                    (Some(mut a), Some(b)) => {
+                        a.extend(b);
+                        Some(a)
+                    }
+                    _ => None,
+                };
+            }
+            if mine != w[mi.target] {
+                w[mi.target] = mine;
+                changed = true;
+            }
+        }
+        if !changed {
+            return w;
+        }
+    }
+}
+
+/// Findings of following every method over the commands' models (see the module's docs).
+pub fn symbolic(
+    m: &Model,
+    lowered: &[Lowered],
+    goals: &[Option<TExpr>],
+    models: &[Option<LoweredModel>],
+) -> Vec<Warning> {
+    if lowered.len() != m.methods.len() {
+        return Vec::new();
+    }
+    let mut exec = Exec {
+        m,
+        lowered,
+        models,
+        goals,
+        writes: task_writes(m, lowered, models),
+        summaries: vec![Vec::new(); m.tasks.len()],
+        fresh: RefCell::new(BTreeMap::new()),
+        gens: std::cell::Cell::new(0),
+    };
+    // What each task's methods all end with, in the task's parameters.
+    let mut summaries = vec![None::<Vec<(String, TExpr, TExpr)>>; m.tasks.len()];
+    let mut ended = vec![true; m.tasks.len()];
+    for (k, mi) in m.methods.iter().enumerate() {
+        if m.tasks[mi.target].kind == SigKind::Goal {
+            continue;
+        }
+        let run = exec.run(k, false);
+        let to_task = |e: &TExpr| -> Option<TExpr> {
+            let ok = RefCell::new(true);
+            let r = truth::rewrite(e, &|x| match x.kind {
+                EKind::Param(j) => match mi.bound.iter().position(|b| *b == j) {
+                    Some(i) => Some(TExpr {
+                        kind: EKind::Param(i),
+                        ty: x.ty.clone(),
+                    }),
+                    None => {
+                        *ok.borrow_mut() = false;
+                        None
+                    }
+                },
+                _ => None,
+            });
+            ok.into_inner().then_some(r)
+        };
+        if run.ends.is_empty() {
+            continue;
+        }
+        for st in &run.ends {
+            let here: Vec<(String, TExpr, TExpr)> = st
+                .vals
+                .values()
+                .filter(|c| c.var.is_some() && plain(&c.value))
+                .filter(|c| matches!(&c.target.kind, EKind::Read { args, .. } if args.iter().all(plain)))
+                .filter_map(|c| {
+                    let t = to_task(&c.target)?;
+                    let v = to_task(&c.value)?;
+                    Some((key(&t), t, v))
+                })
+                .collect();
+            let t = mi.target;
+            summaries[t] = Some(match summaries[t].take() {
+                None if ended[t] => here,
+                None => Vec::new(),
+                Some(prev) => prev
+                    .into_iter()
+                    .filter(|(k, _, v)| here.iter().any(|(k2, _, v2)| k == k2 && key(v) == key(v2)))
+                    .collect(),
+            });
+        }
+        ended[mi.target] = false;
+    }
+    // A task some method of which never ends keeps no summary from the others alone: it is
+    // the methods that do end that say what holds after it.
+    exec.summaries = summaries
+        .into_iter()
+        .map(|s| s.unwrap_or_default().into_iter().map(|(_, t, v)| (t, v)).collect())
+        .collect();
+    let mut out = Vec::new();
+    for k in 0..m.methods.len() {
+        out.extend(exec.run(k, true).warnings);
+    }
+    out
+}
