@@ -26,7 +26,8 @@ pub mod wire;
 
 pub use acting::bits::Bits;
 pub use acting::domain::{
-    Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, RangeError, Step,
+    AnyStacks, Coroutine, Domain, Failure, InstanceId, Instances, Kind, ModelError, RangeError,
+    StacksFit, Step,
 };
 pub use acting::engine::{
     Choose, Counters, Engine, FirstApplicable, Frames, Parents, Rae, StackId, Waiting, RETRY_POPS,

@@ -83,6 +83,8 @@ struct Lower<'m> {
     waits: Vec<(usize, Span)>,
     /// The statement each step's block ends with (see `Lowered::steps`).
     steps: std::collections::BTreeMap<usize, Span>,
+    /// Each `concurrent!`: its branches and its last branch's span (see `Lowered::concurrents`).
+    concurrents: Vec<(usize, Span)>,
 }
 
 type R<T> = Result<T, Reported>;
@@ -114,6 +116,7 @@ impl<'m> Lower<'m> {
             after_command: Vec::new(),
             waits: Vec::new(),
             steps: std::collections::BTreeMap::new(),
+            concurrents: Vec::new(),
         }
     }
 
@@ -283,6 +286,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         after_command: l.after_command,
         waits: l.waits,
         steps: l.steps,
+        concurrents: l.concurrents,
     }
 }
 

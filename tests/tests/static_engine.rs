@@ -75,6 +75,7 @@ impl Domain for Tiny {
     const MAX_EFFECTS: usize = 0;
     const MAX_RESUME_OPS: u32 = 1;
     const MAX_INSTANCES: u32 = 1;
+    type StacksFit<const STACKS: usize> = rae_core::AnyStacks<STACKS>;
     type State = Big;
     type Task = Unit;
     type Command = Unit;

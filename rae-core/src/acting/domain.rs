@@ -209,6 +209,13 @@ pub trait Domain: Sized + 'static {
     const RESERVES: bool = false;
     /// The size of the state ξ in bytes.
     const STATE_BYTES: usize = core::mem::size_of::<Self::State>();
+    /// The check [`Rae::new`] makes that an engine of `STACKS` stacks holds the domain's
+    /// widest `concurrent!` ([`Domain::MAX_BRANCHES`]): the macro writes it at that
+    /// `concurrent!`, so a failing one names the user's line, not the engine's. A domain
+    /// written by hand without `concurrent!` takes [`AnyStacks`].
+    ///
+    /// [`Rae::new`]: crate::Rae::new
+    type StacksFit<const STACKS: usize>: StacksFit;
     /// The state ξ: every state variable's value.
     type State: Clone + Default + PartialEq + fmt::Debug;
     /// External tasks, subtasks and events.
@@ -369,4 +376,18 @@ impl<D: Domain> Iterator for Instances<'_, D> {
             }
         }
     }
+}
+
+/// A compile-time check on an engine's stack count (see [`Domain::StacksFit`]): evaluating
+/// `OK` fails when the stacks are too few.
+pub trait StacksFit {
+    /// Evaluates to `()`, or fails to compile with what the domain needs.
+    const OK: ();
+}
+
+/// Every stack count fits: the check of a domain without `concurrent!`.
+pub struct AnyStacks<const STACKS: usize>;
+
+impl<const STACKS: usize> StacksFit for AnyStacks<STACKS> {
+    const OK: () = ();
 }

@@ -66,6 +66,7 @@ pub fn generate(
     let (frames, method_enum) = method_enum(&g, lowered);
 
     let domain_impl = domain_impl(&g, goals, max_effects, figures, &name, hash);
+    let stacks_fit = stacks_fit(lowered, figures.max_branches, &name);
     let core = core_path();
     let module: syn::ItemMod = syn::parse_quote! {
         #(#attrs)*
@@ -90,6 +91,7 @@ pub fn generate(
             pub struct Domain;
 
             #domain_impl
+            #stacks_fit
         }
     };
     module.into_token_stream()
@@ -312,8 +314,13 @@ fn domain_impl(
     let external_fn = external_fn(g);
     // The instance functions, and what each instance reserves.
     let instance_fns = [instance_fns(&instance_body), g.reserves_items()];
+    let stacks_fit = match figures.max_branches {
+        1.. => quote::quote!(__RaeStacksFit<STACKS>),
+        0 => quote::quote!(__rae_core::AnyStacks<STACKS>),
+    };
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
+            type StacksFit<const STACKS: usize> = #stacks_fit;
             const NAME: &'static str = #name;
             const HASH: u32 = #hash;
             const MIN_DEPTH: usize = #min_depth;
@@ -377,6 +384,32 @@ fn domain_impl(
             }
 
             fn swap(state: &mut State, fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> { __rae_swap(state, fact) }
+        }
+    }
+}
+
+/// The check of an engine's stacks against the widest `concurrent!`, spanned at its last
+/// branch so that an engine too small names the user's line (see `Domain::StacksFit`).
+pub(super) fn stacks_fit(lowered: &[Lowered], n: usize, name: &str) -> proc_macro2::TokenStream {
+    let widest = lowered
+        .iter()
+        .flat_map(|l| &l.concurrents)
+        .find(|(branches, _)| *branches == n);
+    let Some(&(_, span)) = widest else {
+        return proc_macro2::TokenStream::new();
+    };
+    let need = n + 1;
+    let msg = format!(
+        "an engine of domain `{name}` has fewer stacks than this `concurrent!` of {n} branches needs: {need} (the body's stack and one per branch); give the engine STACKS of {need} or more (`rae::host` runs `Rae<D, 4, 16>`: at most 3 branches), or fewer branches here; `Rae::new_narrow` builds it anyway, to see the split refused at run time"
+    );
+    let check = quote::quote_spanned! {span=>
+        ::core::assert!(STACKS > #n, #msg)
+    };
+    quote::quote! {
+        #[doc(hidden)]
+        pub struct __RaeStacksFit<const STACKS: usize>;
+        impl<const STACKS: usize> __rae_core::StacksFit for __RaeStacksFit<STACKS> {
+            const OK: () = #check;
         }
     }
 }

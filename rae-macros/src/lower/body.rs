@@ -223,6 +223,9 @@ impl Lower<'_> {
             return Some(cur);
         }
         self.same_branches(&blocks);
+        if let Some(last) = blocks.last() {
+            self.concurrents.push((blocks.len(), last.span()));
+        }
         let entries: Vec<usize> = blocks.iter().map(|_| self.new_block()).collect();
         let next = self.new_block();
         self.end(

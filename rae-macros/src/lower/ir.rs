@@ -157,6 +157,8 @@ pub struct Lowered {
     /// The span of the statement each step (an assignment, a command, a subtask) was written
     /// as, by the block it ends (see `symbolic`).
     pub steps: std::collections::BTreeMap<usize, proc_macro2::Span>,
+    /// Each `concurrent!`: how many branches it opens, and its last branch's span.
+    pub concurrents: Vec<(usize, proc_macro2::Span)>,
 }
 
 /// A command's descriptive model, checked: its precondition and its effects (assignments to

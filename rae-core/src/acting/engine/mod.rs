@@ -296,7 +296,15 @@ impl<
     };
 
     /// The agenda holds the domain's widest `concurrent!`: the body's stack and one per branch.
-    const BRANCHES_FIT: () = assert!(
+    /// The domain's own check comes first: it names the user's `concurrent!`.
+    const BRANCHES_FIT: () = {
+        #[allow(clippy::let_unit_value)]
+        let () = <D::StacksFit<STACKS> as crate::StacksFit>::OK;
+        Self::BRANCHES_FIT_ANY
+    };
+
+    /// The same for a domain written by hand, whose `StacksFit` checks nothing.
+    const BRANCHES_FIT_ANY: () = assert!(
         D::MAX_BRANCHES == 0 || STACKS > D::MAX_BRANCHES,
         "STACKS is below the domain's widest concurrent! (Domain::MAX_BRANCHES + 1: the body's stack and one per branch); Rae::new_narrow builds it anyway"
     );
