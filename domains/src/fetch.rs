@@ -116,6 +116,9 @@ pub mod model {
         }
 
         /// If not already handling an emergency: drop what you carry, go there, address it.
+        // The slides' method, claiming `r` by hand: two emergencies chosen in one tick would
+        // both take it (`reserves: r` would make the choice and the claim one step).
+        #[allow(claim_written_by_hand)]
         m_emergency(r: Robot, l: Location, i: u8 in 0..=255) for emergency(l, i)
         pre: emergency_handling(r) == false
         {

@@ -17,6 +17,7 @@ pub struct Warning {
 
 /// Every warning's item name: what `#[allow(..)]` on a declaration may name (see `allow`).
 pub const WARNINGS: &[&str] = &[
+    "claim_written_by_hand",
     "command_that_cannot_apply_here",
     "concurrent_branches_that_are_the_same",
     "event_the_wire_refuses",

@@ -170,7 +170,8 @@ pub fn domain_hash(m: &Model) -> u32 {
 }
 
 /// `hash` with the module's tokens folded in: every token but doc comments (`#[doc = ..]`,
-/// which `///` becomes), by kind and text, so spacing and spans do not count.
+/// which `///` becomes) and `#[allow(..)]`, by kind and text, so spacing and spans do not
+/// count.
 pub fn with_behaviour(hash: u32, module: &proc_macro2::TokenStream) -> u32 {
     let mut e = Encoder(hash.to_le_bytes().to_vec());
     tokens(&mut e, module.clone());
@@ -190,9 +191,10 @@ fn tokens(e: &mut Encoder, stream: proc_macro2::TokenStream) {
                     ahead.next();
                 }
                 if let Some(TokenTree::Group(g)) = ahead.peek() {
+                    // An `allow` silences a warning: no behaviour either.
                     let doc = g.delimiter() == Delimiter::Bracket
                         && matches!(g.stream().into_iter().next(),
-                            Some(TokenTree::Ident(i)) if i == "doc");
+                            Some(TokenTree::Ident(i)) if i == "doc" || i == "allow");
                     if doc {
                         ahead.next();
                         iter = ahead;
@@ -253,7 +255,7 @@ mod tests {
     }
 
     #[test]
-    fn a_method_or_an_effect_changes_the_behaviour_hash_but_docs_and_spacing_do_not() {
+    fn a_method_or_an_effect_changes_the_behaviour_hash_but_docs_allows_and_spacing_do_not() {
         let base = behaviour(quote! {
             state! { at(r: Robot) -> Option<Location> = nil; }
             method! { m_go(r: Robot, l: Location) for go(r, l) { move_to(r, l); } }
@@ -262,7 +264,7 @@ mod tests {
             /// Where each robot is.
             state! { at(r: Robot) -> Option<Location> = nil; }
             #[doc = "Goes."]
-            method! { m_go(r: Robot, l: Location) for go(r, l) {  move_to(r,l) ; } }
+            method! { #[allow(claim_written_by_hand)] m_go(r: Robot, l: Location) for go(r, l) {  move_to(r,l) ; } }
         });
         let another_method = behaviour(quote! {
             state! { at(r: Robot) -> Option<Location> = nil; }

@@ -12,6 +12,7 @@ use syn::{Expr, Stmt};
 
 mod body;
 mod check;
+mod claims;
 mod contradictions;
 mod control;
 mod dead;
@@ -27,6 +28,7 @@ mod symbolic;
 mod truth;
 mod writers;
 
+pub use claims::hand_claims;
 pub use contradictions::contradictions;
 pub use dead::{dead, Warning};
 pub use degenerate::degenerate;

@@ -27,7 +27,7 @@ mod d {
     }
     method! {
         /// Claim a free robot, put the shelf, free the robot.
-        m_place(s: Shelf, p: Place, r: Robot) for placed(s, p) pre: !busy(r) {
+        m_place(s: Shelf, p: Place, r: Robot) for placed(s, p) reserves: r pre: !busy(r) {
             busy(r) = true;
             put(r, s, p);
             busy(r) = false;

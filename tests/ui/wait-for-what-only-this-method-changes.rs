@@ -27,7 +27,7 @@ mod d {
     }
     method! {
         /// Claim, wait for the door, put.
-        m_bring(s: Shelf, p: Place, r: Robot) for bring(s, p) pre: !busy(r) {
+        m_bring(s: Shelf, p: Place, r: Robot) for bring(s, p) reserves: r pre: !busy(r) {
             busy(r) = true;
             wait_until(door_open() && !busy(r));
             put(r, s, p);

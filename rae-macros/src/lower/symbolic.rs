@@ -344,10 +344,7 @@ impl Exec<'_> {
                 };
                 for (x, v) in [(a, b), (b, a)] {
                     if let EKind::Read { var, args } = &x.kind {
-                        if plain(v)
-                            && args.iter().all(plain)
-                            && self.m.vars[*var].rigid.is_none()
-                        {
+                        if plain(v) && args.iter().all(plain) && self.m.vars[*var].rigid.is_none() {
                             st.vals.insert(
                                 key(x),
                                 Cell {
@@ -532,8 +529,13 @@ impl Exec<'_> {
                         Some(model) => {
                             if check {
                                 if let Some(pre) = &model.pre {
-                                    let call = Call { cmd: *cmd, args: &args, written };
-                                    run.warnings.extend(self.check_command(k, b, &st, &call, pre));
+                                    let call = Call {
+                                        cmd: *cmd,
+                                        args: &args,
+                                        written,
+                                    };
+                                    run.warnings
+                                        .extend(self.check_command(k, b, &st, &call, pre));
                                 }
                             }
                             let writes = model
@@ -767,7 +769,10 @@ impl Exec<'_> {
         } else {
             format!(" (there {})", held.join(", "))
         };
-        let last = ends.iter().map(|s| s.last).reduce(|a, b| if a == b { a } else { None })?;
+        let last = ends
+            .iter()
+            .map(|s| s.last)
+            .reduce(|a, b| if a == b { a } else { None })?;
         let last_cmd = last.and_then(|b| match &l.blocks[b].term {
             Term::Command { cmd, .. } => Some(*cmd),
             _ => None,
@@ -1014,11 +1019,149 @@ pub fn symbolic(
     // the methods that do end that say what holds after it.
     exec.summaries = summaries
         .into_iter()
-        .map(|s| s.unwrap_or_default().into_iter().map(|(_, t, v)| (t, v)).collect())
+        .map(|s| {
+            s.unwrap_or_default()
+                .into_iter()
+                .map(|(_, t, v)| (t, v))
+                .collect()
+        })
         .collect();
     let mut out = Vec::new();
     for k in 0..m.methods.len() {
         out.extend(exec.run(k, true).warnings);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    /// The items of the warnings `symbolic` gives for `methods` and `models` over a shelf domain.
+    fn findings(
+        models: proc_macro2::TokenStream,
+        methods: proc_macro2::TokenStream,
+    ) -> Vec<String> {
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1, r2 };
+                type Shelf = { s1 };
+                type Place = { home, aisle, packing };
+                at(r: Robot) -> Place = home;
+                shelf(s: Shelf) -> Place | Robot = aisle;
+                load(r: Robot) -> Shelf | nil = nil;
+                open() -> bool = false;
+            }
+            action! {
+                drive(r: Robot, p: Place) pre: at(r) != p eff { at(r) = p; }
+                lift(r: Robot, s: Shelf, p: Place)
+                pre: at(r) == p && shelf(s) == p && load(r) == nil
+                eff { load(r) = s; shelf(s) = r; }
+                pass(r: Robot) pre: open() eff { at(r) = packing; }
+                #models
+            }
+            task! { goto(r: Robot, p: Place); fetch(s: Shelf); }
+            goal! { placed(s: Shelf, p: Place) = shelf(s) == p; }
+            method! {
+                m_here(r: Robot, p: Place) for goto(r, p) pre: at(r) == p { }
+                m_drive(r: Robot, p: Place) for goto(r, p) pre: at(r) != p { drive(r, p) }
+                #methods
+            }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        let models: Vec<_> = (0..m.commands.len())
+            .map(|k| super::super::lower_model(&m, k, &mut errors))
+            .collect();
+        assert!(errors.is_empty(), "{errors:?}");
+        symbolic(&m, &lowered, &goals, &models)
+            .into_iter()
+            .map(|w| format!("{}: {}", w.item, w.note))
+            .collect()
+    }
+
+    #[test]
+    fn a_command_whose_model_cannot_apply_is_reported_at_what_decided_it() {
+        // The `pre:` asks for a load that `lift` cannot start from.
+        let out = findings(
+            quote!(),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s && at(r) == aisle {
+                    lift(r, s, aisle)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].contains("this `pre:` requires `load(r) == s`"),
+            "{}",
+            out[0]
+        );
+        // The subtask's end: every method of `goto(r, p)` ends with `at(r) == p`.
+        let out = findings(
+            quote!(),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == nil && shelf(s) == aisle {
+                    goto(r, packing);
+                    lift(r, s, aisle)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].contains("after this step `at(r)` is `packing`"),
+            "{}",
+            out[0]
+        );
+    }
+
+    #[test]
+    fn what_can_hold_is_not_reported() {
+        let out = findings(
+            quote!(),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == nil && shelf(s) == aisle {
+                    goto(r, aisle);
+                    lift(r, s, aisle)
+                }
+                // The wait is for another stack to open the door.
+                m_in(r: Robot) for goto(r, packing) pre: !open() { wait_until(open()); pass(r) }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn a_goal_method_that_cannot_end_with_its_goal_is_reported() {
+        // The last command writes nothing the goal reads: at its effects.
+        let out = findings(
+            quote!(put(r: Robot, s: Shelf, p: Place) eff { load(r) = nil; }),
+            quote! {
+                m(s: Shelf, p: Place, r: Robot) for placed(s, p) pre: at(r) == aisle && shelf(s) == aisle && load(r) == nil {
+                    lift(r, s, aisle); put(r, s, p)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].starts_with("goal_method_that_cannot_end_with_its_goal: method `m` for goal `placed` ends with `put`"), "{}", out[0]);
+        // Near misses: the goal holds at the end; the method ends with `achieve` of it.
+        let out = findings(
+            quote!(put(r: Robot, s: Shelf, p: Place) eff { load(r) = nil; shelf(s) = p; }),
+            quote! {
+                m(s: Shelf, p: Place, r: Robot) for placed(s, p) pre: at(r) == aisle && shelf(s) == aisle && load(r) == nil {
+                    lift(r, s, aisle); put(r, s, p)
+                }
+                m_later(s: Shelf, p: Place) for placed(s, p) { wait_until(open()); achieve(placed(s, p)) }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
 }

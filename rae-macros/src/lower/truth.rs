@@ -633,6 +633,8 @@ mod tests {
             quote!(loc(r) != l1 && loc(r) != l2 && loc(r) != l3),
             quote!(charge(r) > 50 && charge(r) < 51),
             quote!(ready(r) && !ready(r) && near(l1, l2)),
+            // Values compared with each other, tried at their members.
+            quote!(loc(r) == target(r) && target(r) == l2 && loc(r) == l3),
         ] {
             let out = notes(pre.clone());
             assert_eq!(out.len(), 1, "{pre}: {out:?}");

@@ -50,7 +50,7 @@ mod d {
             put(r, s, p);
         }
         /// A task: nothing ends it early.
-        m_stow(s: Shelf, p: Place, r: Robot) for stow(s, p) pre: !busy(r) {
+        m_stow(s: Shelf, p: Place, r: Robot) for stow(s, p) reserves: r pre: !busy(r) {
             busy(r) = true;
             put(r, s, p);
             busy(r) = false;
