@@ -277,16 +277,15 @@ fn external_fn(g: &Gen<'_>) -> Option<TokenStream> {
     })
 }
 
-/// `impl Domain for Domain`: the figures as constants, and the task, command and state
-/// functions the engine calls.
-fn domain_impl(
+/// The figures of `impl Domain` as its constants, and the check of an engine's stacks.
+fn figure_consts(
     g: &Gen<'_>,
     goals: &[Option<TExpr>],
     max_effects: usize,
     figures: &Bounds,
     name: &str,
     hash: u32,
-) -> syn::ItemImpl {
+) -> TokenStream {
     let (min_depth, max_branches) = (figures.min_depth, figures.max_branches);
     let depth_too_small = format!(
         "DEPTH is below MIN_DEPTH = {min_depth} of domain `{name}`, the longest chain of tasks its methods nest: give the engine or planner a DEPTH of {min_depth} or more"
@@ -304,6 +303,39 @@ fn domain_impl(
     let goal_ops = goals.iter().flatten().map(|e| crate::bounds::expr(g.m, e));
     let test_ops = goal_ops.fold(figures.test_ops, u64::max);
     let max_test_ops = u32::try_from(test_ops).unwrap_or(u32::MAX);
+    let stacks_fit = match figures.max_branches {
+        1.. => quote!(__RaeStacksFit<STACKS>),
+        0 => quote!(__rae_core::AnyStacks<STACKS>),
+    };
+    quote! {
+        type StacksFit<const STACKS: usize> = #stacks_fit;
+        const NAME: &'static str = #name;
+        const HASH: u32 = #hash;
+        const MIN_DEPTH: usize = #min_depth;
+        const DEPTH_TOO_SMALL: &'static str = #depth_too_small;
+        const MAX_BRANCHES: usize = #max_branches;
+        const MAX_EFFECTS: usize = #max_effects;
+        const MAX_RESUME_OPS: u32 = #max_resume_ops;
+        const MAX_INSTANCES: u32 = #max_instances;
+        const MAX_SCAN_OPS: u32 = #max_scan_ops;
+        const MAX_RESTART_OPS: u32 = #max_restart_ops;
+        const MAX_UNTRIED_RESTART_OPS: u32 = 0;
+        const TASK_INSTANCES: &'static [(&'static str, u32)] = &[#(#task_instances),*];
+        const MAX_TEST_OPS: u32 = #max_test_ops;
+    }
+}
+
+/// `impl Domain for Domain`: the figures as constants, and the task, command and state
+/// functions the engine calls.
+fn domain_impl(
+    g: &Gen<'_>,
+    goals: &[Option<TExpr>],
+    max_effects: usize,
+    figures: &Bounds,
+    name: &str,
+    hash: u32,
+) -> syn::ItemImpl {
+    let figure_consts = figure_consts(g, goals, max_effects, figures, name, hash);
     let TaskArms {
         instance_body,
         kind_body,
@@ -314,26 +346,9 @@ fn domain_impl(
     let external_fn = external_fn(g);
     // The instance functions, and what each instance reserves.
     let instance_fns = [instance_fns(&instance_body), g.reserves_items()];
-    let stacks_fit = match figures.max_branches {
-        1.. => quote::quote!(__RaeStacksFit<STACKS>),
-        0 => quote::quote!(__rae_core::AnyStacks<STACKS>),
-    };
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
-            type StacksFit<const STACKS: usize> = #stacks_fit;
-            const NAME: &'static str = #name;
-            const HASH: u32 = #hash;
-            const MIN_DEPTH: usize = #min_depth;
-            const DEPTH_TOO_SMALL: &'static str = #depth_too_small;
-            const MAX_BRANCHES: usize = #max_branches;
-            const MAX_EFFECTS: usize = #max_effects;
-            const MAX_RESUME_OPS: u32 = #max_resume_ops;
-            const MAX_INSTANCES: u32 = #max_instances;
-            const MAX_SCAN_OPS: u32 = #max_scan_ops;
-            const MAX_RESTART_OPS: u32 = #max_restart_ops;
-            const MAX_UNTRIED_RESTART_OPS: u32 = 0;
-            const TASK_INSTANCES: &'static [(&'static str, u32)] = &[#(#task_instances),*];
-            const MAX_TEST_OPS: u32 = #max_test_ops;
+            #figure_consts
             type State = State;
             type Task = Task;
             type Command = Command;

@@ -413,6 +413,236 @@ impl Exec<'_> {
         out
     }
 
+    /// The state in the then-branch of `if exists(|x| cond)`: local `local` is an object of
+    /// type `ty` for which `cond` holds.
+    fn bind_exists(&self, st: &St, local: usize, ty: usize, cond: &TExpr) -> St {
+        let mut t = st.clone();
+        let ty = cond_local_ty(cond, local).or_else(|| {
+            Some(Ty::Obj(crate::analyse::ObjSet {
+                types: [ty].into(),
+                ..Default::default()
+            }))
+        });
+        if let Some(ty) = ty {
+            let v = self.unknown(&ty);
+            t.vals.insert(
+                local_key(local),
+                Cell {
+                    var: None,
+                    target: v.clone(),
+                    value: v,
+                    from: From::Other,
+                },
+            );
+            let c = self.cur(&t, cond, &RefCell::new(Vec::new()));
+            t.fact(c, false);
+        } else {
+            let g = self.gen();
+            t.havoc_all(g);
+        }
+        t
+    }
+
+    /// A command triggered in block `b` of method `k`: its model's `pre:` judged when `check`,
+    /// its effects applied (anything may change after a command without a model).
+    fn command(
+        &self,
+        k: usize,
+        b: usize,
+        st: &mut St,
+        (cmd, written): (usize, &[TExpr]),
+        check: bool,
+        warnings: &mut Vec<Warning>,
+    ) {
+        let used = RefCell::new(Vec::new());
+        let args: Vec<TExpr> = written.iter().map(|a| self.cur(st, a, &used)).collect();
+        match self.models.get(cmd).and_then(|x| x.as_ref()) {
+            Some(model) => {
+                if check {
+                    if let Some(pre) = &model.pre {
+                        let call = Call {
+                            cmd,
+                            args: &args,
+                            written,
+                        };
+                        warnings.extend(self.check_command(k, b, st, &call, pre));
+                    }
+                }
+                let writes = model
+                    .effects
+                    .iter()
+                    .map(|(var, eargs, value)| {
+                        let target = TExpr {
+                            kind: EKind::Read {
+                                var: *var,
+                                args: eargs
+                                    .iter()
+                                    .map(|a| self.cur(st, &with_args(a, &args), &used))
+                                    .collect(),
+                            },
+                            ty: self.m.vars[*var].ty.clone(),
+                        };
+                        let v = self.cur(st, &with_args(value, &args), &used);
+                        (*var, target, v)
+                    })
+                    .collect();
+                self.write(st, writes, From::Step(b));
+            }
+            None => {
+                let g = self.gen();
+                st.havoc_all(g);
+            }
+        }
+    }
+
+    /// A subtask refined in block `b`: what its methods may change is unknown, except what
+    /// every one of them ends with; a goal holds after it.
+    fn subtask(&self, b: usize, st: &mut St, task: usize, args: &[TExpr]) {
+        let used = RefCell::new(Vec::new());
+        let args: Vec<TExpr> = args.iter().map(|a| self.cur(st, a, &used)).collect();
+        match &self.writes[task] {
+            None => {
+                let g = self.gen();
+                st.havoc_all(g);
+            }
+            Some(vars) => {
+                for v in vars {
+                    let g = self.gen();
+                    st.havoc_var(*v, g);
+                }
+            }
+        }
+        if self.m.tasks[task].kind == SigKind::Goal {
+            if let Some(Some(cond)) = self.goals.get(task) {
+                let c = self.cur(st, &with_args(cond, &args), &used);
+                st.fact(c, false);
+            }
+        } else {
+            let writes = self.summaries[task]
+                .iter()
+                .map(|(t, v)| {
+                    let EKind::Read { var, .. } = t.kind else {
+                        unreachable!("a summary's target is a read")
+                    };
+                    (var, with_args(t, &args), with_args(v, &args))
+                })
+                .collect::<Vec<_>>();
+            for (var, target, value) in writes {
+                st.vals.insert(
+                    key(&target),
+                    Cell {
+                        var: Some(var),
+                        target,
+                        value,
+                        from: From::Step(b),
+                    },
+                );
+            }
+        }
+    }
+
+    /// An assignment in block `b`.
+    fn assign(&self, b: usize, st: &mut St, var: usize, args: &[TExpr], value: &TExpr) {
+        let used = RefCell::new(Vec::new());
+        let target = TExpr {
+            kind: EKind::Read {
+                var,
+                args: args.iter().map(|a| self.cur(st, a, &used)).collect(),
+            },
+            ty: self.m.vars[var].ty.clone(),
+        };
+        let v = self.cur(st, value, &used);
+        self.write(st, vec![(var, target, v)], From::Step(b));
+    }
+
+    /// What block `b` of method `k` passes on to each block it goes to, from `st` (a `Fail`
+    /// or `Done` passes on nothing); findings into `warnings` when `check`.
+    fn transfer(
+        &self,
+        k: usize,
+        b: usize,
+        mut st: St,
+        check: bool,
+        warnings: &mut Vec<Warning>,
+    ) -> Vec<(usize, St)> {
+        let l = &self.lowered[k];
+        let used = RefCell::new(Vec::new());
+        for (local, e) in &l.blocks[b].ops {
+            let v = self.cur(&st, e, &used);
+            st.vals.insert(
+                local_key(*local),
+                Cell {
+                    var: None,
+                    target: e.clone(),
+                    value: v,
+                    from: From::Other,
+                },
+            );
+        }
+        let mut out = Vec::new();
+        match &l.blocks[b].term {
+            Term::Goto(to) => out.push((*to, st)),
+            Term::If { cond, then, els } => {
+                let c = self.cur(&st, cond, &used);
+                let mut t = st.clone();
+                t.fact(c.clone(), false);
+                let mut e = st;
+                e.fact(not(c), false);
+                out.push((*then, t));
+                out.push((*els, e));
+            }
+            Term::IfExists {
+                local,
+                ty,
+                cond,
+                then,
+                els,
+            } => {
+                let t = self.bind_exists(&st, *local, *ty, cond);
+                out.push((*then, t));
+                out.push((*els, st));
+            }
+            Term::Assign {
+                var,
+                args,
+                value,
+                next,
+            } => {
+                self.assign(b, &mut st, *var, args, value);
+                st.last = Some(b);
+                out.push((*next, st));
+            }
+            Term::Command { cmd, args, next } => {
+                self.command(k, b, &mut st, (*cmd, args), check, warnings);
+                st.last = Some(b);
+                out.push((*next, st));
+            }
+            Term::Task { task, args, next } => {
+                self.subtask(b, &mut st, *task, args);
+                st.last = Some(b);
+                out.push((*next, st));
+            }
+            Term::WaitUntil { cond, next } => {
+                let mut vars = BTreeSet::new();
+                reads(cond, &mut vars);
+                for v in vars {
+                    let g = self.gen();
+                    st.havoc_var(v, g);
+                }
+                let c = self.cur(&st, cond, &used);
+                st.fact(c, false);
+                out.push((*next, st));
+            }
+            Term::Suspend { next } | Term::Concurrent { next, .. } => {
+                let g = self.gen();
+                st.havoc_all(g);
+                out.push((*next, st));
+            }
+            Term::Fail | Term::Done => {}
+        }
+        out
+    }
+
     /// Runs method `k`: its states at each end, and its findings when `check`.
     fn run(&self, k: usize, check: bool) -> Run {
         let l = &self.lowered[k];
@@ -438,211 +668,31 @@ impl Exec<'_> {
                 st.facts.clear();
                 st.last = None;
             }
-            let used = RefCell::new(Vec::new());
-            for (local, e) in &l.blocks[b].ops {
-                let v = self.cur(&st, e, &used);
-                st.vals.insert(
-                    local_key(*local),
-                    Cell {
-                        var: None,
-                        target: e.clone(),
-                        value: v,
-                        from: From::Other,
-                    },
-                );
+            let term = &l.blocks[b].term;
+            if !matches!(term, Term::Done) {
+                for (to, s) in self.transfer(k, b, st, check, &mut run.warnings) {
+                    if to < n {
+                        at[to] = Some(match at[to].take() {
+                            None => s,
+                            Some(prev) => self.join(prev, &s),
+                        });
+                    }
+                }
+                continue;
             }
-            let go = |to: usize, s: St, at: &mut Vec<Option<St>>| {
-                if to < n {
-                    at[to] = Some(match at[to].take() {
-                        None => s,
-                        Some(prev) => self.join(prev, &s),
-                    });
-                }
-            };
-            match &l.blocks[b].term {
-                Term::Goto(to) => go(*to, st, &mut at),
-                Term::If { cond, then, els } => {
-                    let c = self.cur(&st, cond, &used);
-                    let mut t = st.clone();
-                    t.fact(c.clone(), false);
-                    let mut e = st;
-                    e.fact(not(c), false);
-                    go(*then, t, &mut at);
-                    go(*els, e, &mut at);
-                }
-                Term::IfExists {
-                    local,
-                    ty,
-                    cond,
-                    then,
-                    els,
-                } => {
-                    let mut t = st.clone();
-                    let ty = cond_local_ty(cond, *local).or_else(|| {
-                        Some(Ty::Obj(crate::analyse::ObjSet {
-                            types: [*ty].into(),
-                            ..Default::default()
-                        }))
-                    });
-                    if let Some(ty) = ty {
-                        let v = self.unknown(&ty);
-                        t.vals.insert(
-                            local_key(*local),
-                            Cell {
-                                var: None,
-                                target: v.clone(),
-                                value: v,
-                                from: From::Other,
-                            },
-                        );
-                        let c = self.cur(&t, cond, &used);
-                        t.fact(c, false);
+            if !self.feasible(&st) {
+                continue;
+            }
+            if check {
+                if let Some(g) = self.goal_at(k, &st) {
+                    if self.can_hold(&st, &g, false) == Some(false) {
+                        goal_ends.push(st.clone());
                     } else {
-                        let g = self.gen();
-                        t.havoc_all(g);
+                        goal_can_hold = true;
                     }
-                    go(*then, t, &mut at);
-                    go(*els, st, &mut at);
-                }
-                Term::Assign {
-                    var,
-                    args,
-                    value,
-                    next,
-                } => {
-                    let target = TExpr {
-                        kind: EKind::Read {
-                            var: *var,
-                            args: args.iter().map(|a| self.cur(&st, a, &used)).collect(),
-                        },
-                        ty: self.m.vars[*var].ty.clone(),
-                    };
-                    let v = self.cur(&st, value, &used);
-                    self.write(&mut st, vec![(*var, target, v)], From::Step(b));
-                    st.last = Some(b);
-                    go(*next, st, &mut at);
-                }
-                Term::Command { cmd, args, next } => {
-                    let written = args;
-                    let args: Vec<TExpr> = args.iter().map(|a| self.cur(&st, a, &used)).collect();
-                    match self.models.get(*cmd).and_then(|x| x.as_ref()) {
-                        Some(model) => {
-                            if check {
-                                if let Some(pre) = &model.pre {
-                                    let call = Call {
-                                        cmd: *cmd,
-                                        args: &args,
-                                        written,
-                                    };
-                                    run.warnings
-                                        .extend(self.check_command(k, b, &st, &call, pre));
-                                }
-                            }
-                            let writes = model
-                                .effects
-                                .iter()
-                                .map(|(var, eargs, value)| {
-                                    let target = TExpr {
-                                        kind: EKind::Read {
-                                            var: *var,
-                                            args: eargs
-                                                .iter()
-                                                .map(|a| self.cur(&st, &with_args(a, &args), &used))
-                                                .collect(),
-                                        },
-                                        ty: self.m.vars[*var].ty.clone(),
-                                    };
-                                    let v = self.cur(&st, &with_args(value, &args), &used);
-                                    (*var, target, v)
-                                })
-                                .collect();
-                            self.write(&mut st, writes, From::Step(b));
-                        }
-                        None => {
-                            let g = self.gen();
-                            st.havoc_all(g);
-                        }
-                    }
-                    st.last = Some(b);
-                    go(*next, st, &mut at);
-                }
-                Term::Task { task, args, next } => {
-                    let args: Vec<TExpr> = args.iter().map(|a| self.cur(&st, a, &used)).collect();
-                    match &self.writes[*task] {
-                        None => {
-                            let g = self.gen();
-                            st.havoc_all(g);
-                        }
-                        Some(vars) => {
-                            for v in vars {
-                                let g = self.gen();
-                                st.havoc_var(*v, g);
-                            }
-                        }
-                    }
-                    if self.m.tasks[*task].kind == SigKind::Goal {
-                        if let Some(Some(cond)) = self.goals.get(*task) {
-                            let c = self.cur(&st, &with_args(cond, &args), &used);
-                            st.fact(c, false);
-                        }
-                    } else {
-                        let writes = self.summaries[*task]
-                            .iter()
-                            .map(|(t, v)| {
-                                let EKind::Read { var, .. } = t.kind else {
-                                    unreachable!("a summary's target is a read")
-                                };
-                                (var, with_args(t, &args), with_args(v, &args))
-                            })
-                            .collect::<Vec<_>>();
-                        for (var, target, value) in writes {
-                            st.vals.insert(
-                                key(&target),
-                                Cell {
-                                    var: Some(var),
-                                    target,
-                                    value,
-                                    from: From::Step(b),
-                                },
-                            );
-                        }
-                    }
-                    st.last = Some(b);
-                    go(*next, st, &mut at);
-                }
-                Term::WaitUntil { cond, next } => {
-                    let mut vars = BTreeSet::new();
-                    reads(cond, &mut vars);
-                    for v in vars {
-                        let g = self.gen();
-                        st.havoc_var(v, g);
-                    }
-                    let c = self.cur(&st, cond, &used);
-                    st.fact(c, false);
-                    go(*next, st, &mut at);
-                }
-                Term::Suspend { next } | Term::Concurrent { next, .. } => {
-                    let g = self.gen();
-                    st.havoc_all(g);
-                    go(*next, st, &mut at);
-                }
-                Term::Fail => {}
-                Term::Done => {
-                    if !self.feasible(&st) {
-                        continue;
-                    }
-                    if check {
-                        if let Some(g) = self.goal_at(k, &st) {
-                            if self.can_hold(&st, &g, false) == Some(false) {
-                                goal_ends.push(st.clone());
-                            } else {
-                                goal_can_hold = true;
-                            }
-                        }
-                    }
-                    run.ends.push(st);
                 }
             }
+            run.ends.push(st);
         }
         if check && !goal_can_hold && !goal_ends.is_empty() {
             run.warnings.extend(self.goal_warning(k, &goal_ends));
@@ -916,10 +966,10 @@ fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) 
             for b in &l.blocks {
                 let add: Writes = match &b.term {
                     Term::Assign { var, .. } => Some([*var].into()),
-                    Term::Command { cmd, .. } => match models.get(*cmd).and_then(|x| x.as_ref()) {
-                        Some(md) => Some(md.effects.iter().map(|e| e.0).collect()),
-                        None => None,
-                    },
+                    Term::Command { cmd, .. } => models
+                        .get(*cmd)
+                        .and_then(|x| x.as_ref())
+                        .map(|md| md.effects.iter().map(|e| e.0).collect()),
                     Term::Task { task, .. } => w[*task].clone(),
                     Term::Suspend { .. } => None,
                     _ => Some(BTreeSet::new()),
@@ -1133,7 +1183,10 @@ mod tests {
                     lift(r, s, aisle)
                 }
                 // The wait is for another stack to open the door.
-                m_in(r: Robot) for goto(r, packing) pre: !open() { wait_until(open()); pass(r) }
+                m_in(r: Robot, p: Place) for goto(r, p) pre: p == packing && !open() {
+                wait_until(open());
+                pass(r)
+            }
             },
         );
         assert!(out.is_empty(), "{out:?}");
