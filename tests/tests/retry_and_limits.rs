@@ -60,6 +60,8 @@ mod shop {
             deep(n - 1)
         }
         /// Nests as deep as `deep(20)` goes.
+        // Only the depth it nests to matters here, not the goal.
+        #[allow(goal_method_that_cannot_end_with_its_goal)]
         m_opened(d: Door) for opened(d) {
             deep(20)
         }

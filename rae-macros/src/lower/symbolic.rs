@@ -789,6 +789,17 @@ impl Exec<'_> {
         }
     }
 
+    /// Whether no step on any way to the ends changed what `cond` (of variables `vars`) reads.
+    fn untouched(&self, ends: &[St], cond: &TExpr, vars: &BTreeSet<usize>) -> bool {
+        ends.iter().all(|st| {
+            let used = RefCell::new(Vec::new());
+            self.cur(st, cond, &used);
+            used.into_inner().is_empty()
+                && st.all_gen.is_none()
+                && vars.iter().all(|v| !st.var_gen.contains_key(v))
+        })
+    }
+
     /// The finding at a method for a goal that cannot end with the goal holding.
     fn goal_warning(&self, k: usize, ends: &[St]) -> Option<Warning> {
         let mi = &self.m.methods[k];
@@ -819,6 +830,19 @@ impl Exec<'_> {
         } else {
             format!(" (there {})", held.join(", "))
         };
+        let consequence = "in the models every way to its end fails with `GoalNotReached`, so a planner finds no plan through its end (the method can succeed only where the goal comes to hold before it ends)";
+        // Nothing the goal reads changed on any way to the end: the goal stays as it was, false.
+        if self.untouched(ends, &renamed, &goal_vars) {
+            let read: Vec<String> = goal_vars
+                .iter()
+                .map(|v| format!("`{}`", self.m.vars[*v].name))
+                .collect();
+            return Some(Warning {
+                span: mi.name.span(),
+                item: "goal_method_that_cannot_end_with_its_goal",
+                note: format!("method `{}` for goal `{}` changes nothing the goal reads ({}) in the models, so the goal stays false to its end (a goal is refined only while it does not hold): {consequence}; give it the steps that make `{cond_text}` hold", mi.name, goal.name, read.join(", ")),
+            });
+        }
         let last = ends
             .iter()
             .map(|s| s.last)
@@ -827,7 +851,6 @@ impl Exec<'_> {
             Term::Command { cmd, .. } => Some(*cmd),
             _ => None,
         });
-        let consequence = "in the models every way to its end fails with `GoalNotReached`, so a planner finds no plan through its end (the method can succeed only where the goal comes to hold before it ends)";
         if let Some(cmd) = last_cmd {
             let c = &self.m.commands[cmd];
             let model = self.models.get(cmd)?.as_ref()?;
@@ -1205,6 +1228,18 @@ mod tests {
         );
         assert_eq!(out.len(), 1, "{out:?}");
         assert!(out[0].starts_with("goal_method_that_cannot_end_with_its_goal: method `m` for goal `placed` ends with `put`"), "{}", out[0]);
+        // Nothing it does writes what the goal reads: at the method.
+        let out = findings(
+            quote!(),
+            quote!(m(s: Shelf, p: Place, r: Robot) for placed(s, p) { goto(r, p) }),
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0]
+                .contains("method `m` for goal `placed` changes nothing the goal reads (`shelf`)"),
+            "{}",
+            out[0]
+        );
         // Near misses: the goal holds at the end; the method ends with `achieve` of it.
         let out = findings(
             quote!(put(r: Robot, s: Shelf, p: Place) eff { load(r) = nil; shelf(s) = p; }),
