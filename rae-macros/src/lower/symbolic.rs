@@ -16,7 +16,8 @@
 //! whatever its methods can change, through every task they refine, and, where every method of
 //! the task ends with a variable holding the same value of the task's arguments (`goto(r, p)`
 //! ends with `at(r) == p`), that value; a `wait_until` what its test reads (it waits for
-//! another stack or the platform to change it); a command without a model, `suspend` and
+//! another stack or the platform to change it); a command without a model (or whose model has
+//! no `eff`: what a sensing command finds, the platform's facts bring), `suspend` and
 //! `concurrent!` anything. A value unknown is a fresh atom: tried at every value of its range.
 //! Loops are not followed: at a loop's head everything is unknown. Facts from the platform
 //! and other stacks are not in the models, so both findings are warnings.
@@ -456,18 +457,17 @@ impl Exec<'_> {
     ) {
         let used = RefCell::new(Vec::new());
         let args: Vec<TExpr> = written.iter().map(|a| self.cur(st, a, &used)).collect();
-        match self.models.get(cmd).and_then(|x| x.as_ref()) {
+        let pre = self.models.get(cmd).and_then(|x| x.as_ref()?.pre.as_ref());
+        if let (true, Some(pre)) = (check, pre) {
+            let call = Call {
+                cmd,
+                args: &args,
+                written,
+            };
+            warnings.extend(self.check_command(k, b, st, &call, pre));
+        }
+        match described(self.m, self.models, cmd) {
             Some(model) => {
-                if check {
-                    if let Some(pre) = &model.pre {
-                        let call = Call {
-                            cmd,
-                            args: &args,
-                            written,
-                        };
-                        warnings.extend(self.check_command(k, b, st, &call, pre));
-                    }
-                }
                 let writes = model
                     .effects
                     .iter()
@@ -979,6 +979,17 @@ fn loop_heads(l: &Lowered) -> Vec<bool> {
         .collect()
 }
 
+/// The model of command `cmd` when it says what the command does: a model with a `pre:` and
+/// no `eff` (a sensing command, whose outcome the platform's facts bring) says nothing of it.
+fn described<'a>(
+    m: &Model,
+    models: &'a [Option<LoweredModel>],
+    cmd: usize,
+) -> Option<&'a LoweredModel> {
+    let model = models.get(cmd)?.as_ref()?;
+    (m.commands[cmd].eff.is_some()).then_some(model)
+}
+
 /// What each task's methods can change, through every task they refine.
 fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Writes> {
     let mut w: Vec<Writes> = vec![Some(BTreeSet::new()); m.tasks.len()];
@@ -989,9 +1000,7 @@ fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) 
             for b in &l.blocks {
                 let add: Writes = match &b.term {
                     Term::Assign { var, .. } => Some([*var].into()),
-                    Term::Command { cmd, .. } => models
-                        .get(*cmd)
-                        .and_then(|x| x.as_ref())
+                    Term::Command { cmd, .. } => described(m, models, *cmd)
                         .map(|md| md.effects.iter().map(|e| e.0).collect()),
                     Term::Task { task, .. } => w[*task].clone(),
                     Term::Suspend { .. } => None,
