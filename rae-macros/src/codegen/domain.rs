@@ -66,6 +66,7 @@ pub fn generate(
     let (frames, method_enum) = method_enum(&g, lowered);
 
     let domain_impl = domain_impl(&g, goals, max_effects, figures, &name, hash);
+    let stacks_fit = stacks_fit(lowered, figures.max_branches, &name);
     let core = core_path();
     let module: syn::ItemMod = syn::parse_quote! {
         #(#attrs)*
@@ -90,6 +91,7 @@ pub fn generate(
             pub struct Domain;
 
             #domain_impl
+            #stacks_fit
         }
     };
     module.into_token_stream()
@@ -275,16 +277,15 @@ fn external_fn(g: &Gen<'_>) -> Option<TokenStream> {
     })
 }
 
-/// `impl Domain for Domain`: the figures as constants, and the task, command and state
-/// functions the engine calls.
-fn domain_impl(
+/// The figures of `impl Domain` as its constants, and the check of an engine's stacks.
+fn figure_consts(
     g: &Gen<'_>,
     goals: &[Option<TExpr>],
     max_effects: usize,
     figures: &Bounds,
     name: &str,
     hash: u32,
-) -> syn::ItemImpl {
+) -> TokenStream {
     let (min_depth, max_branches) = (figures.min_depth, figures.max_branches);
     let depth_too_small = format!(
         "DEPTH is below MIN_DEPTH = {min_depth} of domain `{name}`, the longest chain of tasks its methods nest: give the engine or planner a DEPTH of {min_depth} or more"
@@ -302,6 +303,39 @@ fn domain_impl(
     let goal_ops = goals.iter().flatten().map(|e| crate::bounds::expr(g.m, e));
     let test_ops = goal_ops.fold(figures.test_ops, u64::max);
     let max_test_ops = u32::try_from(test_ops).unwrap_or(u32::MAX);
+    let stacks_fit = match figures.max_branches {
+        1.. => quote!(__RaeStacksFit<STACKS>),
+        0 => quote!(__rae_core::AnyStacks<STACKS>),
+    };
+    quote! {
+        type StacksFit<const STACKS: usize> = #stacks_fit;
+        const NAME: &'static str = #name;
+        const HASH: u32 = #hash;
+        const MIN_DEPTH: usize = #min_depth;
+        const DEPTH_TOO_SMALL: &'static str = #depth_too_small;
+        const MAX_BRANCHES: usize = #max_branches;
+        const MAX_EFFECTS: usize = #max_effects;
+        const MAX_RESUME_OPS: u32 = #max_resume_ops;
+        const MAX_INSTANCES: u32 = #max_instances;
+        const MAX_SCAN_OPS: u32 = #max_scan_ops;
+        const MAX_RESTART_OPS: u32 = #max_restart_ops;
+        const MAX_UNTRIED_RESTART_OPS: u32 = 0;
+        const TASK_INSTANCES: &'static [(&'static str, u32)] = &[#(#task_instances),*];
+        const MAX_TEST_OPS: u32 = #max_test_ops;
+    }
+}
+
+/// `impl Domain for Domain`: the figures as constants, and the task, command and state
+/// functions the engine calls.
+fn domain_impl(
+    g: &Gen<'_>,
+    goals: &[Option<TExpr>],
+    max_effects: usize,
+    figures: &Bounds,
+    name: &str,
+    hash: u32,
+) -> syn::ItemImpl {
+    let figure_consts = figure_consts(g, goals, max_effects, figures, name, hash);
     let TaskArms {
         instance_body,
         kind_body,
@@ -314,19 +348,7 @@ fn domain_impl(
     let instance_fns = [instance_fns(&instance_body), g.reserves_items()];
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
-            const NAME: &'static str = #name;
-            const HASH: u32 = #hash;
-            const MIN_DEPTH: usize = #min_depth;
-            const DEPTH_TOO_SMALL: &'static str = #depth_too_small;
-            const MAX_BRANCHES: usize = #max_branches;
-            const MAX_EFFECTS: usize = #max_effects;
-            const MAX_RESUME_OPS: u32 = #max_resume_ops;
-            const MAX_INSTANCES: u32 = #max_instances;
-            const MAX_SCAN_OPS: u32 = #max_scan_ops;
-            const MAX_RESTART_OPS: u32 = #max_restart_ops;
-            const MAX_UNTRIED_RESTART_OPS: u32 = 0;
-            const TASK_INSTANCES: &'static [(&'static str, u32)] = &[#(#task_instances),*];
-            const MAX_TEST_OPS: u32 = #max_test_ops;
+            #figure_consts
             type State = State;
             type Task = Task;
             type Command = Command;
@@ -377,6 +399,32 @@ fn domain_impl(
             }
 
             fn swap(state: &mut State, fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> { __rae_swap(state, fact) }
+        }
+    }
+}
+
+/// The check of an engine's stacks against the widest `concurrent!`, spanned at its last
+/// branch so that an engine too small names the user's line (see `Domain::StacksFit`).
+pub(super) fn stacks_fit(lowered: &[Lowered], n: usize, name: &str) -> proc_macro2::TokenStream {
+    let widest = lowered
+        .iter()
+        .flat_map(|l| &l.concurrents)
+        .find(|(branches, _)| *branches == n);
+    let Some(&(_, span)) = widest else {
+        return proc_macro2::TokenStream::new();
+    };
+    let need = n + 1;
+    let msg = format!(
+        "an engine of domain `{name}` has fewer stacks than this `concurrent!` of {n} branches needs: {need} (the body's stack and one per branch); give the engine STACKS of {need} or more (`rae::host` runs `Rae<D, 4, 16>`: at most 3 branches), or fewer branches here; `Rae::new_narrow` builds it anyway, to see the split refused at run time"
+    );
+    let check = quote::quote_spanned! {span=>
+        ::core::assert!(STACKS > #n, #msg)
+    };
+    quote::quote! {
+        #[doc(hidden)]
+        pub struct __RaeStacksFit<const STACKS: usize>;
+        impl<const STACKS: usize> __rae_core::StacksFit for __RaeStacksFit<STACKS> {
+            const OK: () = #check;
         }
     }
 }

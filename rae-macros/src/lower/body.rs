@@ -61,6 +61,13 @@ impl Lower<'_> {
             }
             before = Some(c);
             cur = self.stmt(s, c);
+            if let Some(Some(Block {
+                term: Term::Assign { .. } | Term::Command { .. } | Term::Task { .. },
+                ..
+            })) = self.blocks.get(c)
+            {
+                self.steps.insert(c, s.span());
+            }
         }
         self.scopes.pop();
         cur
@@ -216,6 +223,9 @@ impl Lower<'_> {
             return Some(cur);
         }
         self.same_branches(&blocks);
+        if let Some(last) = blocks.last() {
+            self.concurrents.push((blocks.len(), last.span()));
+        }
         let entries: Vec<usize> = blocks.iter().map(|_| self.new_block()).collect();
         let next = self.new_block();
         self.end(
