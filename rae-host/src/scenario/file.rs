@@ -335,6 +335,32 @@ impl<D: WireDomain> Words<D> {
     }
 }
 
+/// Every task, fact and command of domain `D` found by its text, as a scenario file writes
+/// them (`fetch(r1, c2)`; spaces do not matter): for a tool that reads values at run time (the
+/// gateway's tasks), with the same nearest-name hints as a scenario file's errors.
+pub struct Lexicon<D: Domain>(Words<D>);
+
+impl<D: WireDomain> Lexicon<D> {
+    /// Every value the domain's wire codec decodes, by its text.
+    pub fn new() -> Self {
+        Lexicon(Words::new())
+    }
+
+    /// The task written `text`, or why not, in the words of the domain the CLI calls `domain`.
+    pub fn task(&self, domain: &str, text: &str) -> Result<D::Task, String> {
+        match self.0.find(domain, "task", text)? {
+            Word::Task(t) => Ok(t.clone()),
+            w => Err(format!("`{text}` is a {}, not a task", w.kind())),
+        }
+    }
+}
+
+impl<D: WireDomain> Default for Lexicon<D> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 /// The edit distance between `a` and `b`: the fewest characters inserted, deleted, replaced
 /// or swapped with a neighbour to make one the other (`pakcing` is 1 from `packing`).
 fn distance(a: &str, b: &str) -> usize {

@@ -1,0 +1,183 @@
+//! The command line, for any domain: `serve` runs controllers behind one Zenoh session;
+//! `bench` starts a `serve` of many and drives it from a Zenoh client over loopback.
+
+use crate::bridge::Bridge;
+use crate::fleet::{self, Local, Wants};
+use clap::{Parser, Subcommand};
+use rae_core::acting::sim::World;
+use rae_core::wire::WireDomain;
+use rae_host::scenario::Scenario;
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Duration;
+
+#[derive(Parser)]
+#[command(about = "Controllers' links bridged to Eclipse Zenoh (docs/gateway.md)")]
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Serves controllers (engines in process) on Zenoh: tasks on `rae/<robot>/tasks`, as a
+    /// query whose reply is the outcome or as a put; outcomes, commands, statuses, facts and
+    /// trace on `rae/<robot>/...`.
+    Serve(Serve),
+    /// Starts `serve` with many controllers and sends it tasks from a Zenoh client over
+    /// loopback; the last line counts round trips, latency, lost and doubled outcomes.
+    Bench(crate::bench::Bench),
+}
+
+/// What `serve` is told.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Serve {
+    /// How many controllers, named `robot0`, `robot1`, ...
+    #[arg(long, default_value_t = 4)]
+    pub controllers: usize,
+    /// The Zenoh endpoint to listen on.
+    #[arg(long, default_value = "tcp/127.0.0.1:7447")]
+    pub listen: String,
+    /// The scenario whose world and known facts each controller starts from (its tasks are
+    /// not played); the first by default.
+    #[arg(long)]
+    pub scenario: Option<String>,
+    /// Threads turning the controllers.
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    /// A Zenoh configuration file (JSON5): users and passwords, access control. `--listen`
+    /// and the gateway's mode are set on top of it; multicast scouting is off.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Stops after this many seconds (by default it serves until killed).
+    #[arg(long)]
+    pub seconds: Option<f64>,
+}
+
+/// A Zenoh configuration: `file` if given, in `mode`, listening on or connecting to
+/// `endpoint`, with multicast scouting off (only the endpoints given are reached).
+pub fn config(
+    file: Option<&std::path::Path>,
+    mode: &str,
+    listen: Option<&str>,
+    connect: Option<&str>,
+) -> Result<zenoh::Config, String> {
+    let mut c = match file {
+        Some(p) => zenoh::Config::from_file(p).map_err(|e| format!("{}: {e}", p.display()))?,
+        None => zenoh::Config::default(),
+    };
+    let mut set = |key: &str, value: String| {
+        c.insert_json5(key, &value)
+            .map_err(|e| format!("zenoh config `{key}`: {e}"))
+    };
+    set("mode", format!("{mode:?}"))?;
+    set("scouting/multicast/enabled", "false".into())?;
+    if let Some(l) = listen {
+        set("listen/endpoints", format!("[{l:?}]"))?;
+    }
+    if let Some(e) = connect {
+        set("connect/endpoints", format!("[{e:?}]"))?;
+    }
+    Ok(c)
+}
+
+/// The whole command line for domain `D`, called `name`, whose controllers start from one of
+/// `scenarios` (a world and what the engine knows).
+pub fn main<D, W>(name: &'static str, scenarios: Vec<Scenario<D, W>>) -> ExitCode
+where
+    D: WireDomain + 'static,
+    W: World<D> + Clone + Send + 'static,
+    D::Task: Send,
+    D::State: Send,
+    D::Method: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    let args = Args::parse();
+    let result = match args.command {
+        Command::Serve(s) => serve(name, &scenarios, &s),
+        Command::Bench(b) => crate::bench::run(name, &scenarios, &b),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("rae-gateway: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The scenario called `wanted`, or the first.
+pub fn scenario<'a, D: rae_core::Domain, W>(
+    scenarios: &'a [Scenario<D, W>],
+    wanted: Option<&str>,
+) -> Result<&'a Scenario<D, W>, String> {
+    match wanted {
+        None => scenarios
+            .first()
+            .ok_or_else(|| "the domain has no scenario".into()),
+        Some(n) => scenarios.iter().find(|s| s.name == n).ok_or_else(|| {
+            let names: Vec<_> = scenarios.iter().map(|s| s.name).collect();
+            format!("no scenario `{n}`; there are {}", names.join(", "))
+        }),
+    }
+}
+
+/// `serve`: the controllers and the bridge, until killed or `--seconds` pass.
+pub fn serve<D, W>(
+    name: &'static str,
+    scenarios: &[Scenario<D, W>],
+    s: &Serve,
+) -> Result<(), String>
+where
+    D: WireDomain + 'static,
+    W: World<D> + Clone + Send + 'static,
+    D::Task: Send,
+    D::State: Send,
+    D::Method: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    let start = scenario(scenarios, s.scenario.as_deref())?;
+    let names: Vec<String> = (0..s.controllers).map(|k| format!("robot{k}")).collect();
+    let controllers = (0..s.controllers)
+        .map(|_| Local::new(start.world.clone(), start.known))
+        .collect();
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .map_err(|e| e.to_string())?;
+    runtime.block_on(async {
+        let c = config(s.config.as_deref(), "router", Some(&s.listen), None)?;
+        let session = zenoh::open(c).await.map_err(|e| e.to_string())?;
+        let wants = Arc::new(Wants::new(s.controllers));
+        let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
+        let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx);
+        let mut bridge = Bridge::<D>::new(session, name, &names, wants).await?;
+        println!(
+            "gateway: serving {} controllers of {name} (rae/robot0 .. rae/robot{}) on {}, \
+             scenario {}",
+            s.controllers,
+            s.controllers.saturating_sub(1),
+            s.listen,
+            start.name
+        );
+        let _ = std::io::stdout().flush();
+        let serving = bridge.serve(&fleet, &mut rx);
+        match s.seconds {
+            Some(secs) => {
+                let _ = tokio::time::timeout(Duration::from_secs_f64(secs), serving).await;
+            }
+            None => serving.await,
+        }
+        let c = bridge.counts();
+        println!(
+            "gateway: tasks {}, outcomes {}, refused {}",
+            c.tasks, c.outcomes, c.refused
+        );
+        Ok(())
+    })
+}

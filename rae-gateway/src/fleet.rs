@@ -1,0 +1,501 @@
+//! The controllers behind the gateway, each over a link of its own, and the threads that
+//! drive them.
+//!
+//! A controller here is an engine in process: the engine's end of a link ([`Link`]) and the
+//! platform's end ([`Endpoint`], serving a [`Served`] world) joined by an in-memory transport
+//! ([`Mem`]), so everything the gateway sees crosses the same wire protocol a board's link
+//! carries (sessions, acknowledgements, each outcome once). One thread turns many controllers:
+//! a turn is one tick of both ends and one step of the engine, and only a controller with work
+//! (a task queued or open, a command running, a message unacknowledged) is turned; an idle one
+//! stands still on both ends at once, so no liveness bound lapses while it waits.
+//!
+//! **Exactly one outcome per task.** Each task carries the gateway's [`Ticket`]. A controller
+//! holds at most [`OPEN`] open at once (its engine's stacks) and never two equal tasks at once,
+//! so an outcome, which names its task, closes exactly one ticket; the rest wait in order.
+
+use crate::served::Served;
+use rae_core::acting::sim::World;
+use rae_core::wire::endpoint::{Endpoint, Event as End};
+use rae_core::wire::link::Link;
+use rae_core::wire::session::Peer;
+use rae_core::wire::{Dropped, Transport, WireDomain};
+use rae_core::{CommandId, Domain, ErrorKind, Event, Input, Outcome, Reason, Status, Trace};
+use rae_host::run::HostRae;
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+use tokio::sync::mpsc::UnboundedSender;
+
+/// The gateway's number for one task it was given, unique in its run.
+pub type Ticket = u64;
+
+/// The most tasks open on one controller at once: its engine's stacks (`HostRae`).
+pub const OPEN: usize = 4;
+
+/// Ticks a command may run before the engine fails it, when the domain declares no timeout.
+const COMMAND_TIMEOUT: u32 = rae_host::remote::COMMAND_TIMEOUT;
+
+/// One direction of an in-memory wire: whole messages, in order.
+type Queue = Arc<Mutex<VecDeque<Vec<u8>>>>;
+
+/// One end of an in-memory wire between two ends of a link in process.
+pub struct Mem {
+    tx: Queue,
+    rx: Queue,
+    /// The message last received, lent out by [`Transport::receive`].
+    current: Vec<u8>,
+}
+
+/// Both ends of a fresh in-memory wire.
+pub fn wire() -> (Mem, Mem) {
+    let (a, b) = (Queue::default(), Queue::default());
+    let end = |tx: &Queue, rx: &Queue| Mem {
+        tx: tx.clone(),
+        rx: rx.clone(),
+        current: Vec::new(),
+    };
+    (end(&a, &b), end(&b, &a))
+}
+
+impl Transport for Mem {
+    const MAX_MESSAGE: usize = 64;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        let mut q = self.tx.lock().map_err(|_| ErrorKind::Link)?;
+        q.push_back(message.to_vec());
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        let next = self.rx.lock().ok()?.pop_front()?;
+        self.current = next;
+        Some(Ok(&self.current))
+    }
+}
+
+/// What a controller did, for Zenoh.
+#[derive(Debug)]
+pub enum Out<D: Domain> {
+    /// A task's outcome.
+    Outcome {
+        /// The controller.
+        robot: usize,
+        /// The task's ticket.
+        ticket: Ticket,
+        /// The task.
+        task: D::Task,
+        /// What became of it.
+        outcome: Outcome,
+        /// Why its latest command failed, if one did.
+        why: Option<Reason>,
+    },
+    /// The engine triggered a command.
+    Command {
+        /// The controller.
+        robot: usize,
+        /// Its id.
+        id: CommandId,
+        /// The command.
+        command: D::Command,
+    },
+    /// The engine cancelled a command.
+    Cancel {
+        /// The controller.
+        robot: usize,
+        /// Its id.
+        id: CommandId,
+    },
+    /// The platform told the engine a command's status.
+    Status {
+        /// The controller.
+        robot: usize,
+        /// The command's id.
+        id: CommandId,
+        /// Its status.
+        status: Status,
+    },
+    /// The platform told the engine a fact.
+    Fact {
+        /// The controller.
+        robot: usize,
+        /// The fact.
+        fact: D::Fact,
+    },
+    /// A trace event of the engine, in the log's words.
+    Trace {
+        /// The controller.
+        robot: usize,
+        /// The event.
+        line: String,
+    },
+}
+
+/// The streams besides outcomes that a controller reports, each only while someone listens.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stream {
+    /// `commands`.
+    Commands = 0,
+    /// `statuses`.
+    Statuses = 1,
+    /// `facts`.
+    Facts = 2,
+    /// `trace`.
+    Trace = 3,
+}
+
+impl Stream {
+    /// All of them, in order.
+    pub const ALL: [Stream; 4] = [
+        Stream::Commands,
+        Stream::Statuses,
+        Stream::Facts,
+        Stream::Trace,
+    ];
+
+    /// The last part of its key expression.
+    pub fn key(self) -> &'static str {
+        match self {
+            Stream::Commands => "commands",
+            Stream::Statuses => "statuses",
+            Stream::Facts => "facts",
+            Stream::Trace => "trace",
+        }
+    }
+}
+
+/// For each controller and [`Stream`], whether someone listens (Zenoh's matching status): a
+/// stream nobody reads is not even formatted.
+pub struct Wants(Vec<[AtomicBool; 4]>);
+
+impl Wants {
+    /// Nothing wanted yet, for `robots` controllers.
+    pub fn new(robots: usize) -> Self {
+        Wants((0..robots).map(|_| Default::default()).collect())
+    }
+
+    /// Whether `stream` of `robot` is wanted.
+    pub fn get(&self, robot: usize, stream: Stream) -> bool {
+        self.0
+            .get(robot)
+            .is_some_and(|w| w[stream as usize].load(Ordering::Relaxed))
+    }
+
+    /// Says whether `stream` of `robot` is wanted.
+    pub fn set(&self, robot: usize, stream: Stream, on: bool) {
+        if let Some(w) = self.0.get(robot) {
+            w[stream as usize].store(on, Ordering::Relaxed);
+        }
+    }
+}
+
+/// The engine's trace events as lines, while they are wanted.
+struct Lines {
+    on: bool,
+    lines: Vec<String>,
+}
+
+impl<D: Domain> Trace<D> for Lines {
+    fn record(&mut self, event: &Event<'_, D>) {
+        if self.on {
+            self.lines.push(rae_host::render::describe(event));
+        }
+    }
+}
+
+/// An engine in process and the platform's end of its link, joined by [`Mem`].
+pub struct Local<D: WireDomain, W> {
+    engine: HostRae<D>,
+    link: Link<D, Mem, 32>,
+    trace: Lines,
+    end: Endpoint<D, Mem, Served<D, W>>,
+}
+
+impl<D: WireDomain, W: World<D>> Local<D, W> {
+    /// An engine that knows the declared defaults, its platform serving `world` and telling it
+    /// `known` once the session is open (as a board's platform does).
+    pub fn new(world: W, known: &[D::Fact]) -> Self {
+        let (engine_end, platform_end) = wire();
+        let mut link = Link::new(engine_end);
+        let _ = link.hello();
+        let mut end = Endpoint::new(platform_end, Served::new(world, known));
+        let _ = end.hello();
+        Local {
+            engine: HostRae::with_default_timeout(D::State::default(), COMMAND_TIMEOUT),
+            link,
+            trace: Lines {
+                on: false,
+                lines: Vec::new(),
+            },
+            end,
+        }
+    }
+}
+
+/// A request to a controller's thread.
+pub struct Task<D: Domain> {
+    /// The controller, by index.
+    pub robot: usize,
+    /// The ticket.
+    pub ticket: Ticket,
+    /// The task.
+    pub task: D::Task,
+}
+
+/// One controller as its thread keeps it.
+struct Slot<D: WireDomain, W> {
+    robot: usize,
+    c: Local<D, W>,
+    /// Tasks not yet handed to the engine, in arrival order.
+    queue: VecDeque<(Ticket, D::Task)>,
+    /// Tasks handed to the engine with no outcome yet.
+    open: Vec<(Ticket, D::Task)>,
+}
+
+impl<D: WireDomain, W: World<D>> Slot<D, W> {
+    /// Whether the controller has work: a turn would move something on.
+    fn busy(&mut self) -> bool {
+        !self.queue.is_empty()
+            || !self.open.is_empty()
+            || self.c.end.peer() != Peer::Accepted
+            || self.c.link.peer() != Peer::Accepted
+            || !self.c.end.session().is_settled()
+            || !self.c.link.session().is_settled()
+            || self.c.end.platform().busy()
+    }
+
+    /// Hands the engine the queued tasks it has room for, none equal to an open one.
+    fn hand(&mut self) {
+        let mut k = 0;
+        while self.open.len() < OPEN && k < self.queue.len() {
+            if self.open.iter().any(|(_, t)| *t == self.queue[k].1) {
+                k += 1;
+                continue;
+            }
+            let Some((ticket, task)) = self.queue.remove(k) else {
+                break;
+            };
+            self.c.end.platform().give(task.clone());
+            self.open.push((ticket, task));
+        }
+    }
+
+    /// One turn: one tick of both ends and one engine step.
+    fn turn(&mut self, wants: &Wants, out: &UnboundedSender<Out<D>>) {
+        let robot = self.robot;
+        self.hand();
+        let c = &mut self.c;
+        if c.end.peer() == Peer::Accepted {
+            let (statuses, facts) = (
+                wants.get(robot, Stream::Statuses),
+                wants.get(robot, Stream::Facts),
+            );
+            let _ = c.end.forward_with(|input| {
+                let _ = match input {
+                    Input::Status(id, status) if statuses => out.send(Out::Status {
+                        robot,
+                        id: *id,
+                        status: *status,
+                    }),
+                    Input::Fact(fact) if facts => out.send(Out::Fact {
+                        robot,
+                        fact: fact.clone(),
+                    }),
+                    _ => Ok(()),
+                };
+            });
+        }
+        c.trace.on = wants.get(robot, Stream::Trace);
+        c.link.pump();
+        c.engine.step(&mut c.link, &mut c.trace);
+        c.link.tick();
+        for line in c.trace.lines.drain(..) {
+            let _ = out.send(Out::Trace { robot, line });
+        }
+        let commands = wants.get(robot, Stream::Commands);
+        while let Some(event) = self.c.end.receive() {
+            match event {
+                End::Outcome { task, outcome, why } => {
+                    if let Some(k) = self.open.iter().position(|(_, t)| *t == task) {
+                        let (ticket, _) = self.open.remove(k);
+                        let _ = out.send(Out::Outcome {
+                            robot,
+                            ticket,
+                            task,
+                            outcome,
+                            why,
+                        });
+                    }
+                }
+                End::Trigger { id, command } if commands => {
+                    let _ = out.send(Out::Command { robot, id, command });
+                }
+                End::Cancel { id } if commands => {
+                    let _ = out.send(Out::Cancel { robot, id });
+                }
+                _ => {}
+            }
+        }
+        let _ = self.c.end.tick(2);
+        self.c.end.platform().tick();
+    }
+}
+
+/// How long an idle controller thread waits for a task before it looks again.
+const IDLE: Duration = Duration::from_millis(20);
+
+/// The controllers' threads: where a task for a controller goes.
+pub struct Fleet<D: Domain> {
+    shards: Vec<mpsc::Sender<Task<D>>>,
+}
+
+impl<D: Domain> Fleet<D> {
+    /// Gives `task` to its controller; `false` if its thread has ended.
+    pub fn give(&self, task: Task<D>) -> bool {
+        let shard = task.robot % self.shards.len().max(1);
+        self.shards.get(shard).is_some_and(|s| s.send(task).is_ok())
+    }
+}
+
+/// Starts `threads` threads (at least one) turning `controllers` (controller `k` on thread
+/// `k % threads`), reporting to `out`; each ends once the [`Fleet`] is dropped and its
+/// controllers are idle.
+pub fn spawn<D, W>(
+    controllers: Vec<Local<D, W>>,
+    threads: usize,
+    wants: Arc<Wants>,
+    out: UnboundedSender<Out<D>>,
+) -> Fleet<D>
+where
+    D: WireDomain + 'static,
+    W: World<D> + Send + 'static,
+    D::Task: Send,
+    D::State: Send,
+    D::Method: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    let threads = threads.max(1);
+    let mut groups: Vec<Vec<Slot<D, W>>> = (0..threads).map(|_| Vec::new()).collect();
+    for (robot, c) in controllers.into_iter().enumerate() {
+        groups[robot % threads].push(Slot {
+            robot,
+            c,
+            queue: VecDeque::new(),
+            open: Vec::new(),
+        });
+    }
+    let mut shards = Vec::new();
+    for (k, mut slots) in groups.into_iter().enumerate() {
+        let (tx, rx) = mpsc::channel::<Task<D>>();
+        shards.push(tx);
+        let (wants, out) = (wants.clone(), out.clone());
+        std::thread::Builder::new()
+            .name(format!("controllers-{k}"))
+            .spawn(move || run(&mut slots, threads, &rx, &wants, &out))
+            .expect("a thread for the controllers");
+    }
+    Fleet { shards }
+}
+
+/// A controller thread's loop: take the tasks that came, turn every busy controller, and wait
+/// for a task while none is busy.
+fn run<D: WireDomain, W: World<D>>(
+    slots: &mut [Slot<D, W>],
+    threads: usize,
+    rx: &mpsc::Receiver<Task<D>>,
+    wants: &Wants,
+    out: &UnboundedSender<Out<D>>,
+) {
+    let mut gone = false;
+    loop {
+        let busy = slots.iter_mut().any(|s| s.busy());
+        if !busy {
+            if gone {
+                return;
+            }
+            match rx.recv_timeout(IDLE) {
+                Ok(t) => take(slots, threads, t),
+                Err(RecvTimeoutError::Timeout) => continue,
+                Err(RecvTimeoutError::Disconnected) => return,
+            }
+        }
+        loop {
+            match rx.try_recv() {
+                Ok(t) => take(slots, threads, t),
+                Err(mpsc::TryRecvError::Empty) => break,
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    gone = true;
+                    break;
+                }
+            }
+        }
+        for slot in slots.iter_mut() {
+            if slot.busy() {
+                slot.turn(wants, out);
+            }
+        }
+    }
+}
+
+/// Queues task `t` on its controller (the `robot / threads`-th of this thread's).
+fn take<D: WireDomain, W>(slots: &mut [Slot<D, W>], threads: usize, t: Task<D>) {
+    if let Some(slot) = slots.get_mut(t.robot / threads) {
+        slot.queue.push_back((t.ticket, t.task));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domains::fetch::sim::SCENARIOS;
+    use domains::fetch::Domain as Fetch;
+    use rae_host::scenario::file::Lexicon;
+
+    #[test]
+    fn four_controllers_give_each_task_exactly_one_outcome() {
+        let s = SCENARIOS
+            .iter()
+            .find(|s| s.name == "known-position")
+            .unwrap();
+        let controllers: Vec<_> = (0..4).map(|_| Local::new(s.world(), s.known)).collect();
+        let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
+        let wants = Arc::new(Wants::new(4));
+        wants.set(1, Stream::Commands, true);
+        let fleet = spawn::<Fetch, _>(controllers, 2, wants, tx);
+        let lexicon = Lexicon::<Fetch>::new();
+        let tasks = ["fetch(r1, c1)", "fetch(r1, c2)", "fetch(r1, c3)"];
+        let mut ticket = 0;
+        for robot in 0..4 {
+            for t in tasks {
+                let task = lexicon.task("fetch", t).unwrap();
+                assert!(fleet.give(Task {
+                    robot,
+                    ticket,
+                    task
+                }));
+                ticket += 1;
+            }
+        }
+        drop(fleet);
+        let mut seen = vec![0u32; ticket as usize];
+        let mut commands = [0u32; 4];
+        while let Some(o) = rx.blocking_recv() {
+            match o {
+                Out::Outcome { robot, ticket, .. } => {
+                    assert_eq!(ticket as usize / tasks.len(), robot);
+                    seen[ticket as usize] += 1;
+                }
+                Out::Command { robot, .. } => commands[robot] += 1,
+                _ => {}
+            }
+        }
+        assert!(
+            seen.iter().all(|&n| n == 1),
+            "outcomes per ticket: {seen:?}"
+        );
+        // Commands only of the controller whose commands are wanted.
+        assert!(commands[1] > 0 && commands[0] + commands[2] + commands[3] == 0);
+    }
+}
