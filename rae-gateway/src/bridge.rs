@@ -59,6 +59,8 @@ struct Waiting {
 /// The bridge between `session` and the controllers: robots `names` (controller `k` is
 /// `names[k]`), tasks read with `lexicon` in the words of domain `domain`.
 pub struct Bridge<D: WireDomain> {
+    /// Kept open: the session closes with its last handle.
+    _session: Session,
     queries: Queryable<FifoChannelHandler<Query>>,
     puts: Subscriber<FifoChannelHandler<Sample>>,
     core: Core<D>,
@@ -122,6 +124,7 @@ impl<D: WireDomain> Bridge<D> {
         let queries = session.declare_queryable(&tasks).await.map_err(z)?;
         let puts = session.declare_subscriber(&tasks).await.map_err(z)?;
         Ok(Bridge {
+            _session: session,
             queries,
             puts,
             core: Core {
