@@ -174,9 +174,13 @@ where
             None => serving.await,
         }
         let c = bridge.counts();
-        println!(
+        // Whoever started it may have stopped reading: no panic on a closed stdout.
+        let _ = writeln!(
+            std::io::stdout(),
             "gateway: tasks {}, outcomes {}, refused {}",
-            c.tasks, c.outcomes, c.refused
+            c.tasks,
+            c.outcomes,
+            c.refused
         );
         Ok(())
     })

@@ -196,7 +196,7 @@ mod tests {
         let mut with_id = j.as_object().unwrap().clone();
         with_id.insert("id".into(), json!(7));
         let a = read(&Value::Object(with_id).to_string());
-        assert_eq!((a.task, a.id), (t.clone(), json!(7)));
+        assert_eq!((a.task, a.id), (t, json!(7)));
         assert_eq!(read("\"fetch(r1, c2)\"").task, t);
         assert_ne!(read("fetch(r1, c3)").task, t);
         let err = read_task(
