@@ -172,3 +172,46 @@ async fn every_task_to_four_controllers_has_exactly_one_outcome() {
         "{commands:?}"
     );
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_restarted_gateway_answers_again_and_a_task_in_flight_ends_at_most_once() {
+    let listen = "tcp/127.0.0.1:7465";
+    let first = gateway(listen);
+    let session = client(listen).await;
+    assert_eq!(ask(&session, 0, "fetch(r1, c1)").await.len(), 1);
+    // A task sent as the gateway stops: answered once or not at all, and the query ends (the
+    // client sees no reply: its failure, named by its own count) well before its timeout.
+    let replies = session
+        .get("rae/robot1/tasks")
+        .payload("fetch(r1, c2)")
+        .consolidation(ConsolidationMode::None)
+        .timeout(Duration::from_secs(20))
+        .await
+        .unwrap();
+    let sent = Instant::now();
+    drop(first);
+    let mut n = 0;
+    while let Ok(r) = replies.recv_async().await {
+        n += usize::from(r.result().is_ok());
+    }
+    assert!(n <= 1, "{n} replies");
+    assert!(
+        sent.elapsed() < Duration::from_secs(10),
+        "{:?}",
+        sent.elapsed()
+    );
+    // The gateway again, on the same endpoint: the client's session finds it by itself, and
+    // each task is answered once.
+    let _again = gateway(listen);
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let mut answered = Vec::new();
+    while Instant::now() < deadline {
+        answered = ask(&session, 2, "fetch(r1, c3)").await;
+        if !answered.is_empty() {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(200)).await;
+    }
+    assert_eq!(answered.len(), 1, "{answered:?}");
+    assert!(answered[0].is_ok());
+}
