@@ -190,6 +190,7 @@ impl<D: WireDomain> Core<D> {
     }
 
     /// Reads a task for `robot` and gives it to its controller, keeping `query` to answer.
+    // The query goes back with the refusal, to be answered with it: an error that is large.
     #[allow(clippy::result_large_err)]
     fn take(
         &mut self,
