@@ -106,7 +106,6 @@ fn a_task_sent_by_a_restarted_platform_before_it_knows_the_engine_runs_once_over
 }
 
 #[test]
-#[ignore = "known defect, not fixed yet: the session is not reopened (see the comment)"]
 fn a_same_number_restart_then_an_old_hello_then_a_lost_hello_still_reopens_the_session() {
     // What `explore --k 3` found on known-position (sensor-failure and goal-told have the
     // like): the engine (1) restarts under its old number at tick 3; the platform's (2) first
@@ -116,8 +115,9 @@ fn a_same_number_restart_then_an_old_hello_then_a_lost_hello_still_reopens_the_s
     // is the same: the same two numbers) then confirms the new engine, which so stops saying
     // hello, and acknowledges `next 0` for ever while the platform's window starts further on:
     // the window never moves, and the platform loses the engine at the liveness bound (the host
-    // gives the run up). Confirming only on the frame expected next, and naming the peer in a
-    // hello only once confirmed, are the likely mends; both change the handshake of both ends.
+    // gave the run up). Now the ends' numbering is seen to disagree (`Session::astray`: a
+    // quarter of the bound of the peer's numbered frames, none the one expected next), and the
+    // engine opens a new session, which the platform takes as a restart and tells it its tasks.
     let s = domains::fetch::sim::SCENARIOS
         .iter()
         .find(|s| s.name == "known-position")

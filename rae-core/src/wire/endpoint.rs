@@ -204,7 +204,8 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         self.dropped
     }
 
-    /// Times the engine started a new session (restarted).
+    /// Times the engine started a new session (restarted), or was found out of step with this
+    /// end ([`Session::astray`]: it restarted under its old number unnoticed).
     pub fn restarts(&self) -> u32 {
         self.restarts
     }
@@ -338,14 +339,23 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
         self.send(&Message::Heartbeat { seq })
     }
 
-    /// Moves this end's time on by one tick: an engine past the liveness bound is lost, the
+    /// Moves this end's time on by one tick: an engine past the liveness bound is lost (one out
+    /// of step opens a new session the same way, not counted as a loss), the
     /// window is sent again if it waited `retransmit` ticks, a hello goes out while the session
     /// is not open, and an acknowledgement of what arrived so far (it doubles as a heartbeat,
     /// and asks the engine for what is missing).
     pub fn tick(&mut self, retransmit: u32) -> Result<(), ErrorKind> {
         self.now = self.now.wrapping_add(1);
-        if self.session.lapsed(self.now, self.silence) {
+        let lapsed = self.session.lapsed(self.now, self.silence);
+        // Out of step, not lost: the engine restarted unnoticed ([`Session::astray`]).
+        let astray = !lapsed && self.session.astray(self.silence);
+        if lapsed {
             self.losses = self.losses.saturating_add(1);
+        }
+        if astray {
+            self.restarts = self.restarts.saturating_add(1);
+        }
+        if lapsed || astray {
             self.session.lose(self.now);
             self.transport.bind(self.session.key());
             self.resync();

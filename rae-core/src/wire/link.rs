@@ -53,7 +53,8 @@ pub struct LinkCounters {
     /// Statuses dropped because their command had already finished (a repeat, or a `failed`
     /// after `done`), and sequenced messages of another session.
     pub stale: u32,
-    /// Times the peer was taken as lost: silent, or not acknowledging, for the liveness bound.
+    /// Times the peer was taken as lost: silent, or not acknowledging, for the liveness bound,
+    /// or out of step with this end ([`crate::wire::session::Session::astray`]).
     pub silences: u32,
     /// Sequenced messages received again (or after a gap), dropped.
     pub repeats: u32,
@@ -276,7 +277,9 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         if self.session.silent_for(self.now) > QUIET {
             self.quiet = self.quiet.wrapping_add(1);
         }
-        if self.peer() == Peer::Accepted && self.session.lapsed(self.now, self.silence) {
+        if self.peer() == Peer::Accepted
+            && (self.session.lapsed(self.now, self.silence) || self.session.astray(self.silence))
+        {
             self.counters.silences += 1;
             self.session.lose(self.now);
             self.transport.bind(self.session.key());

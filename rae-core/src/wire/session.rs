@@ -145,6 +145,9 @@ pub struct Session<D: Domain, const WINDOW: usize> {
     theirs: Incarnation,
     /// Whether the peer has shown it knows this end's session.
     confirmed: bool,
+    /// Whether a sequenced message out of step (not the one expected next) arrived since the
+    /// last one in step: see [`Session::astray`].
+    astray: bool,
     next_tx: u8,
     next_rx: u8,
     ack_due: bool,
@@ -157,6 +160,9 @@ pub struct Session<D: Domain, const WINDOW: usize> {
     heard: u32,
     /// The tick the window last moved on (or had nothing waiting), or the wait began.
     progress: u32,
+    /// The tick the run of messages out of step began (the first of them, or the end of a
+    /// silence within it).
+    astray_at: u32,
     window: Deque<(u8, Message<D>), WINDOW>,
 }
 
@@ -174,6 +180,8 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             theirs: 0,
             peer: Peer::Unknown,
             confirmed: false,
+            astray: false,
+            astray_at: 0,
             next_tx: 0,
             window: Deque::new(),
             sent: 0,
@@ -197,6 +205,11 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     /// makes the next hello due at once: the backoff spares a line nobody answers on, not a
     /// peer that is talking (over a lossy line, each hello is one more chance to get through).
     pub fn hear(&mut self, now: u32) {
+        if now.wrapping_sub(self.heard) > 2 {
+            // A silence (the peer beats every tick) ends a run of messages out of step: only
+            // a peer heard all along while none of its messages fits counts as astray.
+            self.astray_at = now;
+        }
         self.heard = now;
         if !self.confirmed {
             self.hello_gap = 0;
@@ -210,6 +223,25 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     pub fn lapsed(&self, now: u32, bound: u32) -> bool {
         now.wrapping_sub(self.heard) >= bound
             || (!self.window.is_empty() && now.wrapping_sub(self.progress) >= bound)
+    }
+
+    /// Whether the two ends' numbering of the session disagree, under the liveness bound
+    /// `bound`: for a quarter of it the peer was heard and sent sequenced messages of the
+    /// session, and none was the one expected next. Both ends then hold the same numbers but
+    /// not the same session: one restarted under its old number and was taken for itself by a
+    /// frame of the earlier session (the old hello, the old numbered messages), so it told the
+    /// other nothing, and go-back-N never meets again (each end drops what the other sends, and
+    /// its acknowledgements fall outside the other's window). Found by `lab explore --k 3`: an
+    /// engine restarted under its number, the platform's old hello reaching it, its own lost.
+    /// The end that notices it first opens a new session ([`Session::lose`]), which the other
+    /// takes as a restart; a quarter, so the engine's end notices it (and the platform
+    /// renumbers) before the platform's window waits the whole bound and it loses the engine.
+    /// Over a line that loses frames, a run of messages out of step ends at the next one sent
+    /// again, a tick or two later.
+    pub fn astray(&self, bound: u32) -> bool {
+        // Heard, not now: a partition within the run (its end restarts the run, see
+        // [`Session::hear`]) is no sign of being astray.
+        self.astray && self.heard.wrapping_sub(self.astray_at) >= bound / 4
     }
 
     /// Ticks since the peer was last heard within the session, at `now`.
@@ -400,6 +432,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     /// ([`crate::Reason::LinkLost`]) or cancelled, the open tasks asked again.
     pub fn renumber(&mut self) {
         self.confirmed = false;
+        self.astray = false;
         self.next_rx = 0;
         self.next_tx = 0;
         for _ in 0..self.window.len() {
@@ -464,8 +497,14 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.confirmed = true;
         self.ack_due = true;
         if header.seq == self.next_rx {
+            self.astray = false;
             Arrival::Next
         } else {
+            if !self.astray {
+                self.astray = true;
+                // Heard just now ([`Session::hear`] comes first).
+                self.astray_at = self.heard;
+            }
             Arrival::Repeat
         }
     }
