@@ -6,7 +6,7 @@
 
 use rae_host::faults::channel::{Placed, Point, Side};
 use rae_host::faults::explore::{broken, explore, play, summary, Options, Searched};
-use rae_host::faults::harness::CanWire;
+use rae_host::faults::harness::{CanWire, SerialWire};
 use rae_host::faults::{Cases, Wire};
 
 fn search(cases: &Cases, k: usize, names: &[&str], ledger: bool) -> Vec<Searched> {
@@ -115,32 +115,39 @@ fn a_same_number_restart_then_an_old_hello_then_a_lost_hello_still_reopens_the_s
     // is the same: the same two numbers) then confirms the new engine, which so stops saying
     // hello, and acknowledges `next 0` for ever while the platform's window starts further on:
     // the window never moves, and the platform loses the engine at the liveness bound (the host
-    // gave the run up). Now the ends' numbering is seen to disagree (`Session::astray`: a
-    // quarter of the bound of the peer's numbered frames, none the one expected next), and the
-    // engine opens a new session, which the platform takes as a restart and tells it its tasks.
+    // gave the run up). Now the new engine's hellos name no peer until the platform's hello
+    // names it, and no frame of the old session confirms it (`Session::until_named`): its
+    // answer tells the platform it restarted. Where the numbering still disagrees, the ends
+    // see it (`Session::astray`) and the engine opens a new session.
     let s = domains::fetch::sim::SCENARIOS
         .iter()
         .find(|s| s.name == "known-position")
         .unwrap();
     let case =
         rae_host::faults::harness::Case::new(s.name, s.initial_state(), s.world(), s.script());
-    let schedule = [
-        (30, Placed::RestartSame),
-        (
-            31,
-            Placed::Stale {
-                to: Side::Engine,
-                first: true,
-            },
-        ),
-        (32, Placed::Lose),
-    ];
-    let (run, points) = play::<_, _, rae_host::faults::harness::SerialWire>(&case, &schedule);
-    assert!(
-        matches!(points[30], (3, Point::Tick { .. })),
-        "{:?}",
-        points[30]
+    // The points are found by what they are (the handshake decides how many come before).
+    let point = |placed: &[(u32, Placed)], hit: &dyn Fn(&(u32, Point)) -> bool| {
+        let (_, points) = play::<_, _, SerialWire>(&case, placed);
+        points.iter().position(hit).expect("no such point") as u32
+    };
+    let restart = point(&[], &|p| matches!(p, (3, Point::Tick { .. })));
+    let mut schedule = vec![(restart, Placed::RestartSame)];
+    let stale = point(
+        &schedule,
+        &|p| matches!(p, (4, Point::Tick { stale, .. }) if stale[0]),
     );
-    assert_eq!(points[32], (4, Point::Send(Side::Engine)), "{points:?}");
+    let old_hello = Placed::Stale {
+        to: Side::Engine,
+        first: true,
+    };
+    schedule.push((stale, old_hello));
+    let hello = point(&schedule, &|p| *p == (4, Point::Send(Side::Engine)));
+    schedule.push((hello, Placed::Lose));
+    let (run, points) = play::<_, _, SerialWire>(&case, &schedule);
+    assert!(
+        points.len() > hello as usize,
+        "{schedule:?} met only {} points",
+        points.len()
+    );
     assert_eq!(broken(&run), None, "{run:?}");
 }

@@ -346,16 +346,13 @@ impl<D: WireDomain, T: Transport, P: Platform<D>, const WINDOW: usize> Endpoint<
     /// and asks the engine for what is missing).
     pub fn tick(&mut self, retransmit: u32) -> Result<(), ErrorKind> {
         self.now = self.now.wrapping_add(1);
-        let lapsed = self.session.lapsed(self.now, self.silence);
-        // Out of step, not lost: the engine restarted unnoticed ([`Session::astray`]).
-        let astray = !lapsed && self.session.astray(self.silence);
-        if lapsed {
-            self.losses = self.losses.saturating_add(1);
-        }
-        if astray {
-            self.restarts = self.restarts.saturating_add(1);
-        }
-        if lapsed || astray {
+        if self.session.lapsed(self.now, self.silence) {
+            if self.session.astray(self.silence) {
+                // Out of step, not lost: the engine restarted unnoticed ([`Session::astray`]).
+                self.restarts = self.restarts.saturating_add(1);
+            } else {
+                self.losses = self.losses.saturating_add(1);
+            }
             self.session.lose(self.now);
             self.transport.bind(self.session.key());
             self.resync();

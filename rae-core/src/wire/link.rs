@@ -125,7 +125,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             flight: Vec::new(),
             finished: [None; FLIGHT],
             next_finished: 0,
-            session: Session::new(1),
+            session: Session::new(1).until_named(),
             now: 0,
             quiet: 0,
             retransmit: 1,
@@ -145,7 +145,8 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// The link with session number `session`, which must differ from the one before the
     /// last restart (a boot counter, a timer's value); 0 is taken as 1.
     pub fn with_session(mut self, session: Incarnation) -> Self {
-        self.session = Session::new(session);
+        // A board's number may repeat (no boot counter, no RNG): see `Session::until_named`.
+        self.session = Session::new(session).until_named();
         self.session.wait_from(self.now);
         self.transport.bind(self.session.key());
         self
@@ -277,9 +278,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         if self.session.silent_for(self.now) > QUIET {
             self.quiet = self.quiet.wrapping_add(1);
         }
-        if self.peer() == Peer::Accepted
-            && (self.session.lapsed(self.now, self.silence) || self.session.astray(self.silence))
-        {
+        if self.peer() == Peer::Accepted && self.session.lapsed(self.now, self.silence) {
             self.counters.silences += 1;
             self.session.lose(self.now);
             self.transport.bind(self.session.key());
@@ -296,7 +295,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         }
         // The heartbeat: an acknowledgement of what arrived so far while the peer is accepted
         // (the same three bytes, and a lost acknowledgement is repeated within a tick).
-        let beat = if self.peer() == Peer::Accepted {
+        let beat = if self.session.paired() {
             self.session.nudge()
         } else {
             Message::Heartbeat {

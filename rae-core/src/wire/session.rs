@@ -148,6 +148,9 @@ pub struct Session<D: Domain, const WINDOW: usize> {
     /// Whether a sequenced message out of step (not the one expected next) arrived since the
     /// last one in step: see [`Session::astray`].
     astray: bool,
+    /// Whether this end waits for a hello of the peer's that names it before it takes itself
+    /// as known ([`Session::until_named`]).
+    unnamed: bool,
     next_tx: u8,
     next_rx: u8,
     ack_due: bool,
@@ -181,6 +184,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             peer: Peer::Unknown,
             confirmed: false,
             astray: false,
+            unnamed: false,
             astray_at: 0,
             next_tx: 0,
             window: Deque::new(),
@@ -192,6 +196,22 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             heard: 0,
             progress: 0,
         }
+    }
+
+    /// The session of an end whose number may repeat across its restarts (a board with no
+    /// boot counter nor RNG to draw one from: the engine's end), in its first session: until
+    /// a hello of the peer's names it, its hellos name no peer and only such a hello confirms
+    /// it. A peer that still holds the session of its previous incarnation (the same two
+    /// numbers) so always hears from it that it knows no peer ([`Greeting::lost`]) and
+    /// renumbers, however the new incarnation came to know the peer's number (from the old
+    /// session's hello, come late), and no numbered frame or acknowledgement of the old
+    /// session, which the new one's look like, confirms it. Found by `lab explore --k 3`: an
+    /// engine restarted under its number just after it took a task, the platform's old hello
+    /// reached it and its own was lost; the platform's acknowledgement then confirmed it, and
+    /// the task, acknowledged by the old incarnation, was never told to the new one.
+    pub fn until_named(mut self) -> Self {
+        self.unnamed = true;
+        self
     }
 
     /// Starts the liveness clocks at `now`: the peer has [`Session::lapsed`]'s bound from here to
@@ -218,11 +238,12 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
 
     /// Whether the peer is overdue at `now` under the liveness bound `bound`: nothing heard
     /// from it for `bound` ticks, or messages waiting unacknowledged that long
-    /// with the window not moving on. Ages, not deadlines, are compared: right when the clock
+    /// with the window not moving on, or the ends out of step ([`Session::astray`]). Ages, not deadlines, are compared: right when the clock
     /// wraps.
     pub fn lapsed(&self, now: u32, bound: u32) -> bool {
         now.wrapping_sub(self.heard) >= bound
             || (!self.window.is_empty() && now.wrapping_sub(self.progress) >= bound)
+            || self.astray(bound)
     }
 
     /// Whether the two ends' numbering of the session disagree, under the liveness bound
@@ -259,12 +280,23 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             return true;
         }
         let tag = match (header, m) {
-            (_, Message::Hello { hash, .. }) => return *hash == D::HASH,
+            // Not one behind the peer's number: of an earlier session, or of a peer restarted
+            // under a number behind (its boot counter behind the numbers its last session
+            // opened after losses); either way not the session's peer, which must be heard to
+            // keep the session, so that it is lost within the bound and any number taken.
+            (_, Message::Hello { hash, session, .. }) => {
+                return *hash == D::HASH && !self.behind(*session)
+            }
             (Some(h), _) => h.tag,
             (None, Message::Ack { tag, .. }) => *tag,
             _ => return false,
         };
         tag == self.tag() && bound
+    }
+
+    /// Whether the peer's hello of number `session` is behind the number known for it.
+    fn behind(&self, session: Incarnation) -> bool {
+        self.theirs != 0 && session != self.theirs && !newer(session, self.theirs)
     }
 
     /// This end's session number.
@@ -297,7 +329,9 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     /// under tag(3, 0), which an engine still in session (1, 2) with its previous incarnation
     /// took, and took again when the session was renumbered.
     pub fn paired(&self) -> bool {
-        self.peer == Peer::Accepted && self.theirs != 0
+        // An end waiting to be named sends nothing of the session either: the peer then cannot
+        // take it as confirmed while its hellos still name no peer (which would read as a loss).
+        self.peer == Peer::Accepted && self.theirs != 0 && !self.unnamed
     }
 
     /// Whether both ends know each other's session.
@@ -324,13 +358,14 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         key(self.mine, self.theirs)
     }
 
-    /// This end's hello. While the peer is not accepted (never heard, or lost to silence) it
-    /// names no peer session, so the peer answers even if it still takes this end as known.
+    /// This end's hello. While the peer is not accepted (never heard, or lost to silence), or
+    /// has not named this end yet where it must ([`Session::until_named`]), it names no peer
+    /// session, so the peer answers even if it still takes this end as known.
     pub fn hello(&self) -> Message<D> {
         Message::Hello {
             hash: D::HASH,
             session: self.mine,
-            peer: if self.peer == Peer::Accepted {
+            peer: if self.peer == Peer::Accepted && !self.unnamed {
                 self.theirs
             } else {
                 0
@@ -369,11 +404,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             self.confirmed = false;
             return Greeting::default();
         }
-        if self.peer == Peer::Accepted
-            && self.theirs != 0
-            && !newer(session, self.theirs)
-            && session != self.theirs
-        {
+        if self.peer == Peer::Accepted && self.behind(session) {
             // A hello of an earlier session of the peer's (numbers only grow), come late.
             return Greeting {
                 stale: true,
@@ -402,6 +433,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         self.peer = Peer::Accepted;
         if peer == self.mine {
             self.confirmed = true;
+            self.unnamed = false;
         } else if self.confirmed {
             // The peer no longer knows this end (it lost it to silence): hello again, from
             // the shortest gap, until it shows it does.
@@ -493,9 +525,11 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
         if self.peer != Peer::Accepted || self.theirs == 0 || header.tag != self.tag() {
             return Arrival::Stale;
         }
-        // Only a peer that knows both numbers computes this tag.
-        self.confirmed = true;
-        self.ack_due = true;
+        // Only a peer that knows both numbers computes this tag (or its previous incarnation,
+        // of the same number: see [`Session::until_named`]).
+        self.confirmed |= !self.unnamed;
+        // Nor does an end waiting to be named acknowledge: the peer would take it as confirmed.
+        self.ack_due = !self.unnamed;
         if header.seq == self.next_rx {
             self.astray = false;
             Arrival::Next
@@ -535,7 +569,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             return false;
         }
         // Only a peer that knows both numbers computes this tag.
-        if self.peer == Peer::Accepted {
+        if self.peer == Peer::Accepted && !self.unnamed {
             self.confirmed = true;
         }
         let Some(&(oldest, _)) = self.window.front() else {
