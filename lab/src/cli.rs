@@ -73,6 +73,21 @@ pub enum Command {
     /// outcome, statuses crossed between stacks, hangs, lost outcomes, leaked commands).
     /// Exits 1 on any.
     Hostile(Hostile),
+    /// How often a frame recorded in an earlier session passes for one of the current
+    /// session after either end restarted (under a random other number, or the next), per
+    /// transport: `stale: WIRE DRAW tries N, accepted A`.
+    Stale(Stale),
+}
+
+/// How many stale frames to try.
+#[derive(Debug, Args)]
+pub struct Stale {
+    /// Tries per transport and draw.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub tries: u64,
+    /// The seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
 }
 
 /// The firmware under QEMU, one mode per subcommand.

@@ -19,5 +19,6 @@ pub mod figures_file;
 pub mod qemu;
 pub mod resets;
 pub mod screenshot;
+pub mod stale;
 pub mod tables;
 pub mod upom;

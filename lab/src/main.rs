@@ -45,6 +45,10 @@ fn main() -> ExitCode {
         Command::Faults(slice) => campaign::faults(&slice),
         Command::Explore(what) => campaign::explore(&what),
         Command::Hostile(slice) => campaign::hostile(&slice),
+        Command::Stale(s) => {
+            print!("{}", lab::stale::report(s.tries, s.seed));
+            ExitCode::SUCCESS
+        }
     }
 }
 

@@ -857,3 +857,14 @@ fn a_restarted_engine_is_told_again_the_latest_fact_of_each_variable_before_its_
         "the latest of each variable, then the task"
     );
 }
+
+#[test]
+fn a_frame_of_an_earlier_session_never_passes_on_serial_and_by_the_tag_alone_on_can() {
+    // `lab stale` in small: serial's frame check is bound to the session key; CAN's frames
+    // carry only the 3-bit tag, which one restart in eight leaves the same.
+    use lab::stale::{accepted, Draw};
+    use rae_host::faults::harness::{CanWire, SerialWire};
+    assert_eq!(accepted::<SerialWire>(20_000, Draw::Random, 3), 0);
+    let can = accepted::<CanWire>(20_000, Draw::Random, 3);
+    assert!((2_000..3_000).contains(&can), "{can} of 20000");
+}
