@@ -53,7 +53,8 @@ pub struct LinkCounters {
     /// Statuses dropped because their command had already finished (a repeat, or a `failed`
     /// after `done`), and sequenced messages of another session.
     pub stale: u32,
-    /// Times the peer was taken as lost: silent, or not acknowledging, for the liveness bound.
+    /// Times the peer was taken as lost: silent, or not acknowledging, for the liveness bound,
+    /// or out of step with this end ([`crate::wire::session::Session::astray`]).
     pub silences: u32,
     /// Sequenced messages received again (or after a gap), dropped.
     pub repeats: u32,
@@ -124,7 +125,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
             flight: Vec::new(),
             finished: [None; FLIGHT],
             next_finished: 0,
-            session: Session::new(1),
+            session: Session::new(1).until_named(),
             now: 0,
             quiet: 0,
             retransmit: 1,
@@ -144,7 +145,8 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
     /// The link with session number `session`, which must differ from the one before the
     /// last restart (a boot counter, a timer's value); 0 is taken as 1.
     pub fn with_session(mut self, session: Incarnation) -> Self {
-        self.session = Session::new(session);
+        // A board's number may repeat (no boot counter, no RNG): see `Session::until_named`.
+        self.session = Session::new(session).until_named();
         self.session.wait_from(self.now);
         self.transport.bind(self.session.key());
         self
@@ -293,7 +295,7 @@ impl<D: WireDomain, T: Transport, const INBOX: usize, const FLIGHT: usize, const
         }
         // The heartbeat: an acknowledgement of what arrived so far while the peer is accepted
         // (the same three bytes, and a lost acknowledgement is repeated within a tick).
-        let beat = if self.peer() == Peer::Accepted {
+        let beat = if self.session.paired() {
             self.session.nudge()
         } else {
             Message::Heartbeat {
