@@ -521,20 +521,13 @@ fn four_engines_over_four_serial_links_each_act_as_alone_and_a_restart_touches_o
     }
 }
 
-/// The fault campaign's tally, counted per controller's run.
+/// The fault campaign's tally (rae-host's own, so its line is the campaign's), counted per
+/// controller's run, and how hard the runs were tried.
 #[derive(Debug, Default)]
 struct Tally {
-    runs: u32,
-    same: u32,
-    reported: u32,
-    silent_wrong: u32,
-    lost: u32,
-    doubled: u32,
-    hangs: u32,
-    panics: u32,
-    forged: u32,
+    counts: rae_host::faults::Tally,
     /// Controllers restarted, and frames the bus lost or doubled at a receiver (not in the
-    /// line: how hard the runs were tried).
+    /// line).
     restarted: u32,
     bus_lost: u64,
     bus_doubled: u64,
@@ -543,19 +536,7 @@ struct Tally {
 impl Tally {
     /// Its line, in the fault campaign's words.
     fn line(&self) -> String {
-        format!(
-            "faults: runs {}, same {}, reported {}, silent-wrong {}, lost {}, doubled {}, \
-             hangs {}, panics {}, forged {}",
-            self.runs,
-            self.same,
-            self.reported,
-            self.silent_wrong,
-            self.lost,
-            self.doubled,
-            self.hangs,
-            self.panics,
-            self.forged
-        )
+        format!("faults: {}", self.counts)
     }
 
     /// One fleet run on a bus with `faults`, controller `restart` restarting once after the
@@ -583,24 +564,24 @@ impl Tally {
             (rows, stats)
         });
         let Ok((rows, stats)) = played else {
-            self.runs += 4;
-            self.panics += 4;
+            self.counts.runs += 4;
+            self.counts.panics += 4;
             return;
         };
         self.bus_lost += stats.lost;
         self.bus_doubled += stats.doubled;
         for (v, over, reported, foreign, boots) in rows {
-            self.runs += 1;
+            self.counts.runs += 1;
             self.restarted += boots as u32;
             match (over, v.same, reported) {
-                (false, _, _) => self.hangs += 1,
-                (true, true, _) => self.same += 1,
-                (true, false, true) => self.reported += 1,
-                (true, false, false) => self.silent_wrong += 1,
+                (false, _, _) => self.counts.hangs += 1,
+                (true, true, _) => self.counts.same += 1,
+                (true, false, true) => self.counts.reported += 1,
+                (true, false, false) => self.counts.silent_wrong += 1,
             }
-            self.lost += (v.lost > 0) as u32;
-            self.doubled += (v.doubled > 0) as u32;
-            self.forged += (foreign > 0) as u32;
+            self.counts.lost += (v.lost > 0) as u32;
+            self.counts.doubled += (v.doubled > 0) as u32;
+            self.counts.forged += (foreign > 0) as u32;
         }
     }
 }
@@ -633,28 +614,17 @@ fn a_seeded_campaign_of_faults_on_the_shared_bus_loses_and_doubles_nothing() {
             row.bus_doubled,
             row.line()
         );
-        for (a, b) in [
-            (&mut all.runs, row.runs),
-            (&mut all.same, row.same),
-            (&mut all.reported, row.reported),
-            (&mut all.silent_wrong, row.silent_wrong),
-            (&mut all.lost, row.lost),
-            (&mut all.doubled, row.doubled),
-            (&mut all.hangs, row.hangs),
-            (&mut all.panics, row.panics),
-            (&mut all.forged, row.forged),
-        ] {
-            *a += b;
-        }
+        all.counts.merge(&row.counts);
     }
     println!("{}", all.line());
+    let c = &all.counts;
     let bad = (
-        all.silent_wrong,
-        all.lost,
-        all.doubled,
-        all.hangs,
-        all.panics,
-        all.forged,
+        c.silent_wrong,
+        c.lost,
+        c.doubled,
+        c.hangs,
+        c.panics,
+        c.forged,
     );
     assert_eq!(bad, (0, 0, 0, 0, 0, 0), "{}", all.line());
 }
