@@ -859,12 +859,13 @@ fn a_restarted_engine_is_told_again_the_latest_fact_of_each_variable_before_its_
 }
 
 #[test]
-fn a_frame_of_an_earlier_session_never_passes_on_serial_and_by_the_tag_alone_on_can() {
-    // `lab stale` in small: serial's frame check is bound to the session key; CAN's frames
-    // carry only the 3-bit tag, which one restart in eight leaves the same.
+fn a_frame_of_an_earlier_session_never_passes_on_serial_nor_on_can() {
+    // `lab stale` in small: serial's frame check and a CAN frame's extended identifier are both
+    // bound to the session key, so a restart under a random other number refuses every frame
+    // recorded before it (by the 3-bit tag alone, one in eight would pass).
     use lab::stale::{accepted, Draw};
     use rae_host::faults::harness::{CanWire, SerialWire};
     assert_eq!(accepted::<SerialWire>(20_000, Draw::Random, 3), 0);
-    let can = accepted::<CanWire>(20_000, Draw::Random, 3);
-    assert!((2_000..3_000).contains(&can), "{can} of 20000");
+    assert_eq!(accepted::<CanWire>(20_000, Draw::Random, 3), 0);
+    assert_eq!(accepted::<CanWire>(20_000, Draw::Next, 3), 0);
 }
