@@ -18,9 +18,8 @@ use domains::fetch::sim::Scenario;
 use domains::fetch::Domain as Fetch;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::session::Incarnation;
-use rae_core::wire::transport::{Dropped, Transport};
+use rae_core::wire::transport::{Seen, Watched};
 use rae_core::wire::Message;
-use rae_core::ErrorKind;
 use rae_host::faults::channel::Rng;
 use rae_host::remote::{play_free_with, start, wire_lines, Paced, StdIo, WireReport};
 use std::cell::RefCell;
@@ -72,46 +71,6 @@ impl fmt::Display for ResetRun {
             write!(f, ", DOUBLED {}", self.doubled)?;
         }
         Ok(())
-    }
-}
-
-/// A transport that notes the session number of every hello the engine says, once per number
-/// in a row.
-struct Hellos<T> {
-    inner: T,
-    seen: Rc<RefCell<Vec<Incarnation>>>,
-}
-
-impl<T: Transport> Transport for Hellos<T> {
-    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.inner.send(message)
-    }
-
-    fn bind(&mut self, key: u16) {
-        self.inner.bind(key);
-    }
-
-    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.inner.send_bound(message)
-    }
-
-    fn bound(&self) -> bool {
-        self.inner.bound()
-    }
-
-    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
-        let got = self.inner.receive()?;
-        if let Ok(bytes) = &got {
-            if let Ok((_, Message::<Fetch>::Hello { session, .. })) = Message::decode_with(bytes) {
-                let mut seen = self.seen.borrow_mut();
-                if seen.last() != Some(&session) {
-                    seen.push(session);
-                }
-            }
-        }
-        Some(got)
     }
 }
 
@@ -173,10 +132,23 @@ pub fn reset_run(board: Board, image: &Path, scenario: &Scenario, seed: u64) -> 
     let seen = Rc::new(RefCell::new(Vec::new()));
     let mut reset = false;
     let played = boot(board, image).and_then(|(child, mut monitor, stream)| {
-        let transport = Hellos {
-            inner: Serial::<_, 64>::new(StdIo::new(stream)),
-            seen: seen.clone(),
-        };
+        // Notes the session number of every hello the engine says, once per number in a row.
+        let hellos = seen.clone();
+        let transport = Watched::new(
+            Serial::<_, 64>::new(StdIo::new(stream)),
+            move |got: Seen<'_>| {
+                if let Seen::Received(Ok(bytes)) = got {
+                    if let Ok((_, Message::<Fetch>::Hello { session, .. })) =
+                        Message::decode_with(bytes)
+                    {
+                        let mut seen = hellos.borrow_mut();
+                        if seen.last() != Some(&session) {
+                            seen.push(session);
+                        }
+                    }
+                }
+            },
+        );
         let fetch = rae_host::scenario::fetch(scenario);
         let report =
             start(Paced::new(transport), &fetch, Duration::from_secs(20)).and_then(|end| {

@@ -13,7 +13,7 @@ use rae_core::wire::can::CanBus;
 use rae_core::wire::endpoint::Endpoint;
 use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
-use rae_core::wire::Transport;
+use rae_core::wire::{Seen, Transport, Watch, Watched};
 use rae_core::{CommandId, ErrorKind, Input, Outcome, Platform, Rae, Reason, Status};
 use rae_host::connect::bus::{
     controller_end, host_end, AnyCan, BusNode, Faults, Filter, Port, Shared, VirtualBus,
@@ -170,42 +170,28 @@ type Sent = Arc<Mutex<HashSet<Vec<u8>>>>;
 
 /// A transport that records what its end sends and counts what it takes that its peer (any
 /// incarnation of it) never sent: a frame of another link, or one forged.
-struct Tap<T> {
-    inner: T,
+type Tap<T> = Watched<T, Tapping>;
+
+/// The watch of a [`Tap`]: what its end sent, what its peer sent, and the foreign count.
+struct Tapping {
     mine: Sent,
     peers: Sent,
     foreign: Arc<Mutex<u32>>,
 }
 
-impl<T: Transport> Transport for Tap<T> {
-    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.mine.lock().unwrap().insert(message.to_vec());
-        self.inner.send(message)
-    }
-
-    fn bind(&mut self, key: u16) {
-        self.inner.bind(key);
-    }
-
-    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.mine.lock().unwrap().insert(message.to_vec());
-        self.inner.send_bound(message)
-    }
-
-    fn bound(&self) -> bool {
-        self.inner.bound()
-    }
-
-    fn receive(&mut self) -> Option<Result<&[u8], rae_core::wire::Dropped>> {
-        let got = self.inner.receive();
-        if let Some(Ok(bytes)) = &got {
-            if !self.peers.lock().unwrap().contains(*bytes) {
-                *self.foreign.lock().unwrap() += 1;
+impl Watch for Tapping {
+    fn see(&mut self, seen: Seen<'_>) {
+        match seen {
+            Seen::Sent { bytes, .. } => {
+                self.mine.lock().unwrap().insert(bytes.to_vec());
             }
+            Seen::Received(Ok(bytes)) => {
+                if !self.peers.lock().unwrap().contains(bytes) {
+                    *self.foreign.lock().unwrap() += 1;
+                }
+            }
+            Seen::Received(Err(_)) => {}
         }
-        got
     }
 }
 
@@ -219,21 +205,25 @@ struct Taps {
 
 impl Taps {
     fn engine<T>(&self, inner: T) -> Tap<T> {
-        Tap {
+        Watched::new(
             inner,
-            mine: Arc::clone(&self.engine),
-            peers: Arc::clone(&self.host),
-            foreign: Arc::clone(&self.foreign),
-        }
+            Tapping {
+                mine: Arc::clone(&self.engine),
+                peers: Arc::clone(&self.host),
+                foreign: Arc::clone(&self.foreign),
+            },
+        )
     }
 
     fn host<T>(&self, inner: T) -> Tap<T> {
-        Tap {
+        Watched::new(
             inner,
-            mine: Arc::clone(&self.host),
-            peers: Arc::clone(&self.engine),
-            foreign: Arc::clone(&self.foreign),
-        }
+            Tapping {
+                mine: Arc::clone(&self.host),
+                peers: Arc::clone(&self.engine),
+                foreign: Arc::clone(&self.foreign),
+            },
+        )
     }
 
     fn foreign(&self) -> u32 {

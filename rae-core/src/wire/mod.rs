@@ -49,4 +49,4 @@ pub mod transport;
 pub use codec::{Codec, Full, Reader, Writer};
 pub use message::{kind, Control, DecodeError, Header, Message, WireDomain};
 pub use session::Peer;
-pub use transport::{Dropped, Transport};
+pub use transport::{Dropped, Seen, Transport, Watch, Watched};

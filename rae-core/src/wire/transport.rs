@@ -51,6 +51,110 @@ pub trait Transport {
     }
 }
 
+// A transport lent out stays the caller's: a tool wraps it for a run and reads on after.
+impl<T: Transport + ?Sized> Transport for &mut T {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        (**self).send(message)
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        (**self).receive()
+    }
+
+    fn bind(&mut self, key: u16) {
+        (**self).bind(key);
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        (**self).send_bound(message)
+    }
+
+    fn bound(&self) -> bool {
+        (**self).bound()
+    }
+}
+
+/// What a [`Watched`] transport saw pass: a message sent (bound to the session or not), or what
+/// the transport beneath handed back on receipt.
+#[derive(Clone, Copy, Debug)]
+pub enum Seen<'a> {
+    /// Bytes sent with [`Transport::send`] (`bound: false`) or [`Transport::send_bound`].
+    Sent {
+        /// The encoded message.
+        bytes: &'a [u8],
+        /// Whether it was sent bound to the session key.
+        bound: bool,
+    },
+    /// A message received, or what was dropped instead.
+    Received(Result<&'a [u8], Dropped>),
+}
+
+/// What looks at the messages passing a [`Watched`] transport: a closure, or a type of its own
+/// where the transport's type must be named.
+pub trait Watch {
+    /// Takes one message sent or received, before it goes on.
+    fn see(&mut self, seen: Seen<'_>);
+}
+
+impl<F: FnMut(Seen<'_>)> Watch for F {
+    fn see(&mut self, seen: Seen<'_>) {
+        self(seen);
+    }
+}
+
+/// A transport that shows its [`Watch`] everything passing through `inner` and changes nothing:
+/// the one wrapper behind every tool that only looks at a link (a live view fed from the
+/// wire, a harness counting what each end sent, a test noting hellos).
+pub struct Watched<T, W> {
+    /// The transport watched.
+    pub inner: T,
+    /// Shown each message sent and each one received.
+    pub watch: W,
+}
+
+impl<T, W> Watched<T, W> {
+    /// `inner`, watched by `watch`.
+    pub fn new(inner: T, watch: W) -> Self {
+        Watched { inner, watch }
+    }
+}
+
+impl<T: Transport, W: Watch> Transport for Watched<T, W> {
+    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.watch.see(Seen::Sent {
+            bytes: message,
+            bound: false,
+        });
+        self.inner.send(message)
+    }
+
+    fn bind(&mut self, key: u16) {
+        self.inner.bind(key);
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.watch.see(Seen::Sent {
+            bytes: message,
+            bound: true,
+        });
+        self.inner.send_bound(message)
+    }
+
+    fn bound(&self) -> bool {
+        self.inner.bound()
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        let got = self.inner.receive()?;
+        self.watch.see(Seen::Received(got));
+        Some(got)
+    }
+}
+
 /// Encodes `message` once and sends it over `transport` (a sequenced one with a zero header).
 pub fn send<D: WireDomain, T: Transport>(
     transport: &mut T,

@@ -22,8 +22,9 @@ use rae_core::wire::can::{CanBus, CanFrame};
 use rae_core::wire::endpoint::Endpoint;
 use rae_core::wire::serial::Serial;
 use rae_core::wire::slcan::Slcan;
+use rae_core::wire::transport::{Seen as Passed, Watch as Watches};
 use rae_core::wire::{link::Link, Peer};
-use rae_core::wire::{Dropped, Message, Transport, WireDomain};
+use rae_core::wire::{Message, Transport, Watched, WireDomain};
 use rae_core::{CommandId, Domain, ErrorKind, Input, Outcome, Platform, Rae, Reason, Status};
 use std::cell::{Cell, RefCell};
 use std::collections::HashSet;
@@ -174,81 +175,54 @@ struct Taps {
 
 /// A transport that records what its end sends and checks what it receives against what the
 /// other end sent: a message that decodes but was never sent got through damaged or forged.
-struct Tapped<D, T> {
-    inner: T,
+type Tapped<D, T> = Watched<T, Tapping<D>>;
+
+/// The watch of a [`Tapped`] transport: its end, and what both ends sent.
+struct Tapping<D> {
     side: Side,
     taps: Rc<Taps>,
     _domain: core::marker::PhantomData<D>,
 }
 
-impl<D, T> Tapped<D, T> {
-    fn new(inner: T, side: Side, taps: &Rc<Taps>) -> Self {
-        Tapped {
-            inner,
+/// `inner`, its end `side` sending into `taps` and checked against the other end's.
+fn tapped<D, T>(inner: T, side: Side, taps: &Rc<Taps>) -> Tapped<D, T> {
+    Watched::new(
+        inner,
+        Tapping {
             side,
             taps: Rc::clone(taps),
             _domain: core::marker::PhantomData,
-        }
-    }
+        },
+    )
+}
 
-    /// Records `message` as sent by this end.
-    fn tap(&self, message: &[u8]) {
-        self.taps.sent[Self::index(self.side)]
-            .borrow_mut()
-            .insert(message.to_vec());
-    }
-
-    /// Traces a message this end sends.
-    fn show(&self, verb: &str, message: &[u8])
-    where
-        D: WireDomain,
-    {
-        shown::<D>(self.side, verb, message);
-    }
-
-    fn index(side: Side) -> usize {
-        match side {
-            Side::Engine => 0,
-            Side::Platform => 1,
-        }
+/// Where `side`'s messages are kept in [`Taps::sent`].
+fn index(side: Side) -> usize {
+    match side {
+        Side::Engine => 0,
+        Side::Platform => 1,
     }
 }
 
-impl<D: WireDomain, T: Transport> Transport for Tapped<D, T> {
-    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.tap(message);
-        self.show("sends", message);
-        self.inner.send(message)
-    }
-
-    fn bind(&mut self, key: u16) {
-        self.inner.bind(key);
-    }
-
-    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.tap(message);
-        self.show("sends", message);
-        self.inner.send_bound(message)
-    }
-
-    fn bound(&self) -> bool {
-        self.inner.bound()
-    }
-
-    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
-        let side = self.side;
-        let got = self.inner.receive();
-        if let Some(Ok(bytes)) = &got {
-            shown::<D>(side, "takes", bytes);
-            let other = 1 - Self::index(self.side);
-            let never_sent = !self.taps.sent[other].borrow().contains(*bytes);
-            if never_sent && Message::<D>::decode(bytes).is_ok() {
-                self.taps.forged.set(self.taps.forged.get() + 1);
+impl<D: WireDomain> Watches for Tapping<D> {
+    fn see(&mut self, seen: Passed<'_>) {
+        match seen {
+            Passed::Sent { bytes, .. } => {
+                self.taps.sent[index(self.side)]
+                    .borrow_mut()
+                    .insert(bytes.to_vec());
+                shown::<D>(self.side, "sends", bytes);
             }
+            Passed::Received(Ok(bytes)) => {
+                shown::<D>(self.side, "takes", bytes);
+                let other = 1 - index(self.side);
+                let never_sent = !self.taps.sent[other].borrow().contains(bytes);
+                if never_sent && Message::<D>::decode(bytes).is_ok() {
+                    self.taps.forged.set(self.taps.forged.get() + 1);
+                }
+            }
+            Passed::Received(Err(_)) => {}
         }
-        got
     }
 }
 
@@ -815,7 +789,7 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
             crossed: Crossed::default(),
         }));
         let engine = EngineEnd::<D, M>::boot(case, &channel, &taps, ENGINE_SESSION);
-        let end = Tapped::new(M::end(&channel, Side::Platform), Side::Platform, &taps);
+        let end = tapped(M::end(&channel, Side::Platform), Side::Platform, &taps);
         let platform = PlatformEnd::boot(end, &served, 0);
         Trial {
             case,
@@ -867,7 +841,7 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
                 end.losses() > 0 || end.restarts() > 0 || end.open_tasks().next().is_some();
             self.boots += 1;
             let kept = M::reboot(&self.channel, Side::Platform, &mut end.transport().inner);
-            let transport = Tapped::new(kept, Side::Platform, &self.taps);
+            let transport = tapped(kept, Side::Platform, &self.taps);
             self.platform.reboot(transport, self.boots, ledger);
             self.down[1] = false;
         }
@@ -1057,7 +1031,7 @@ impl<D: WireDomain, M: Medium> EngineEnd<D, M> {
     /// The engine booted with session number `number`, its initial state, saying hello.
     fn boot<W>(case: &Case<D, W>, channel: &Shared<M::Unit>, taps: &Rc<Taps>, number: u16) -> Self {
         let rae = Rae::with_default_timeout(case.initial.clone(), COMMAND_TIMEOUT);
-        let end = Tapped::<D, _>::new(M::end(channel, Side::Engine), Side::Engine, taps);
+        let end = tapped::<D, _>(M::end(channel, Side::Engine), Side::Engine, taps);
         let mut link = Link::new(end)
             .with_session(number)
             .with_retransmit(RETRANSMIT)
@@ -1083,7 +1057,7 @@ fn strangers<D: WireDomain, M: Medium>(channel: &Shared<M::Unit>, taps: &Taps) {
         let mut buf = [0u8; rae_core::wire::transport::MAX_MESSAGE];
         if let Ok(n) = m.encode(&mut buf) {
             // Sent by a stranger, not forged on the way.
-            taps.sent[Tapped::<D, M::Transport>::index(from)]
+            taps.sent[index(from)]
                 .borrow_mut()
                 .insert(buf[..n].to_vec());
         }

@@ -10,9 +10,8 @@ use crate::connect::port::{self, Carry, Options};
 use crate::remote::{serve_free_scenario, serve_scenario, WireReport};
 use crate::scenario::Scenario;
 use rae_core::acting::sim::World;
-use rae_core::wire::transport::{Dropped, Transport};
+use rae_core::wire::transport::{Dropped, Seen, Transport, Watch, Watched};
 use rae_core::wire::{Message, WireDomain};
-use rae_core::ErrorKind;
 use std::io;
 use std::time::{Duration, Instant};
 
@@ -28,10 +27,10 @@ pub const DRAIN_MAX: Duration = Duration::from_secs(2);
 /// the end.
 pub type Draw<'a, D> = &'a mut dyn FnMut(&LiveView<D>);
 
-/// A transport that hands the trace messages it receives to a live view on their way (a damaged
-/// frame is told it too), and calls `draw` at most every `every` while new events come.
-pub struct Tap<'a, D: WireDomain, T> {
-    inner: &'a mut T,
+/// What hands the trace messages a link receives to a live view on their way (a damaged frame
+/// is told it too), and calls `draw` at most every `every` while new events come: the watch of
+/// a [`Watched`] transport.
+pub struct Tap<'a, D: WireDomain> {
     view: &'a mut LiveView<D>,
     draw: Draw<'a, D>,
     every: Duration,
@@ -40,16 +39,10 @@ pub struct Tap<'a, D: WireDomain, T> {
     dirty: bool,
 }
 
-impl<'a, D: WireDomain, T: Transport> Tap<'a, D, T> {
-    /// `inner`, its trace messages handed to `view`, drawn with `draw` at most every `every`.
-    pub fn new(
-        inner: &'a mut T,
-        view: &'a mut LiveView<D>,
-        draw: Draw<'a, D>,
-        every: Duration,
-    ) -> Self {
+impl<'a, D: WireDomain> Tap<'a, D> {
+    /// Trace messages handed to `view`, drawn with `draw` at most every `every`.
+    pub fn new(view: &'a mut LiveView<D>, draw: Draw<'a, D>, every: Duration) -> Self {
         Tap {
-            inner,
             view,
             draw,
             every,
@@ -57,57 +50,38 @@ impl<'a, D: WireDomain, T: Transport> Tap<'a, D, T> {
             dirty: false,
         }
     }
-
-    /// Reads what comes until the wire has been quiet for [`DRAIN_QUIET`] (at most
-    /// [`DRAIN_MAX`]): the events an engine sends after the run's end.
-    pub fn drain(&mut self) {
-        let (mut quiet, end) = (Instant::now(), Instant::now() + DRAIN_MAX);
-        while quiet.elapsed() < DRAIN_QUIET && Instant::now() < end {
-            match self.receive() {
-                Some(_) => quiet = Instant::now(),
-                None => std::thread::sleep(Duration::from_millis(1)),
-            }
-        }
-    }
 }
 
-impl<D: WireDomain, T: Transport> Transport for Tap<'_, D, T> {
-    const MAX_MESSAGE: usize = T::MAX_MESSAGE;
-
-    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.inner.send(message)
-    }
-
-    fn bind(&mut self, key: u16) {
-        self.inner.bind(key);
-    }
-
-    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
-        self.inner.send_bound(message)
-    }
-
-    fn bound(&self) -> bool {
-        self.inner.bound()
-    }
-
-    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
-        let got = self.inner.receive()?;
-        match &got {
+impl<D: WireDomain> Watch for Tap<'_, D> {
+    /// A trace message received goes to the view.
+    fn see(&mut self, seen: Seen<'_>) {
+        match seen {
             // Trace messages are not bound to the session: they are never acknowledged.
-            Ok(bytes) => {
+            Seen::Received(Ok(bytes)) => {
                 if let Ok((None, m @ Message::Trace(_))) = Message::<D>::decode_with(bytes) {
                     self.dirty |= self.view.message(&m);
                 }
             }
-            Err(Dropped::Corrupt) => self.view.damaged(),
-            Err(_) => {}
+            Seen::Received(Err(Dropped::Corrupt)) => self.view.damaged(),
+            _ => {}
         }
         if self.dirty && self.drawn.elapsed() >= self.every {
             (self.draw)(self.view);
             self.drawn = Instant::now();
             self.dirty = false;
         }
-        Some(got)
+    }
+}
+
+/// Reads what comes on `transport` until it has been quiet for [`DRAIN_QUIET`] (at most
+/// [`DRAIN_MAX`]): the events an engine sends after the run's end.
+pub fn drain<T: Transport>(transport: &mut T) {
+    let (mut quiet, end) = (Instant::now(), Instant::now() + DRAIN_MAX);
+    while quiet.elapsed() < DRAIN_QUIET && Instant::now() < end {
+        match transport.receive() {
+            Some(_) => quiet = Instant::now(),
+            None => std::thread::sleep(Duration::from_millis(1)),
+        }
     }
 }
 
@@ -123,13 +97,13 @@ pub fn play<D: WireDomain, W: World<D> + Clone, T: Transport>(
     every: Duration,
     draw: Draw<'_, D>,
 ) -> io::Result<WireReport> {
-    let tap = Tap::new(&mut transport, &mut *view, &mut *draw, every);
+    let mut watched = Watched::new(&mut transport, Tap::new(&mut *view, &mut *draw, every));
     let report = if free {
-        serve_free_scenario(tap, scenario, 1000)
+        serve_free_scenario(&mut watched, scenario, 1000)
     } else {
-        serve_scenario(tap, scenario, 500)
+        serve_scenario(&mut watched, scenario, 500)
     };
-    Tap::new(&mut transport, &mut *view, &mut *draw, every).drain();
+    drain(&mut watched);
     draw(view);
     report
 }
