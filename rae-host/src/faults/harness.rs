@@ -1129,6 +1129,36 @@ fn restart<D: Domain, W: World<D>>(served: &Rc<RefCell<Served<D, W>>>) {
 mod tests {
     use super::*;
 
+    #[cfg(feature = "domains")]
+    #[test]
+    fn a_message_its_peer_never_sent_counts_as_forged() {
+        use domains::fetch::Domain as Fetch;
+        let channel: Shared<Vec<u8>> = Rc::new(RefCell::new(Channel::new(Fault::Drop, 0.0, 1)));
+        let taps = Rc::new(Taps::default());
+        let mut platform = tapped::<Fetch, _>(
+            SerialWire::end(&channel, Side::Platform),
+            Side::Platform,
+            &taps,
+        );
+        let mut engine =
+            tapped::<Fetch, _>(SerialWire::end(&channel, Side::Engine), Side::Engine, &taps);
+        let beat = |seq| Message::<Fetch>::Heartbeat { seq };
+        rae_core::wire::transport::send(&mut platform, &beat(1)).unwrap();
+        assert!(matches!(
+            rae_core::wire::transport::receive::<Fetch, _>(&mut engine),
+            Some(Ok(_))
+        ));
+        assert_eq!(taps.forged.get(), 0, "sent through the platform's tap");
+        // The same wire, past the tap: bytes the platform's end never sent.
+        rae_core::wire::transport::send(&mut SerialWire::end(&channel, Side::Platform), &beat(2))
+            .unwrap();
+        assert!(matches!(
+            rae_core::wire::transport::receive::<Fetch, _>(&mut engine),
+            Some(Ok(_))
+        ));
+        assert_eq!(taps.forged.get(), 1);
+    }
+
     #[test]
     fn outcomes_compare_in_any_order_and_a_repeat_differs() {
         let (a, f) = (Outcome::Accomplished, Outcome::FailedToAccomplish);
