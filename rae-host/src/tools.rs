@@ -203,12 +203,16 @@ impl Cli {
 
     fn dispatch(&self, tool: Option<Tool>) -> u8 {
         match tool {
-            None => self.act(&[], &Pictures::default(), MAX_TICKS),
+            None => self.act(&[], &Pictures::default(), MAX_TICKS).0,
             Some(Tool::Run {
                 scenarios,
                 pictures,
                 ticks,
-            }) => self.act(&scenarios, &pictures, ticks),
+                strict,
+            }) => {
+                let (drawn, failed) = self.act(&scenarios, &pictures, ticks);
+                drawn.max(if strict { checked(&failed) } else { 0 })
+            }
             Some(Tool::Plan { scenarios, irt }) => {
                 let mut found = true;
                 for d in &self.domains {
@@ -273,13 +277,20 @@ impl Cli {
     }
 
     /// The scenarios named (every one when none is), acted in process and printed; the
-    /// pictures asked for drawn; each run stops at `ticks`.
-    fn act(&self, names: &[String], pictures: &Pictures, ticks: u32) -> u8 {
+    /// pictures asked for drawn; each run stops at `ticks`. The status of the drawing, and a
+    /// line for each run in which a task did not end accomplished.
+    fn act(&self, names: &[String], pictures: &Pictures, ticks: u32) -> (u8, Vec<String>) {
         let mut runs = Vec::new();
+        let mut failed = Vec::new();
         for d in &self.domains {
-            d.act(names, ticks, pictures.wanted().then_some(&mut runs));
+            d.act(
+                names,
+                ticks,
+                pictures.wanted().then_some(&mut runs),
+                &mut failed,
+            );
         }
-        draw(pictures, self.name, &runs)
+        (draw(pictures, self.name, &runs), failed)
     }
 
     fn hostile(&self, slice: &args::Hostile) -> u8 {
@@ -377,6 +388,10 @@ enum Tool {
         /// what each waits for.
         #[arg(long, value_name = "N", default_value_t = MAX_TICKS)]
         ticks: u32,
+        /// Exit 1 when a task of a run does not end accomplished (it failed, or was still
+        /// open at the tick limit), with a line per such run: a check for a script or CI.
+        #[arg(long)]
+        strict: bool,
     },
     /// SeRPE's plan for each task of the scenarios (all by default), each alone from the
     /// scenario's initial state (IRT's where a `concurrent!` is met); when none is found, why,
@@ -503,7 +518,14 @@ trait Tools {
     fn scenarios(&self) -> Vec<(&'static str, &'static str)>;
     /// Acts the scenarios named (all when none is), each for at most `ticks`, and prints
     /// each; keeps their runs for pictures when asked.
-    fn act(&self, names: &[String], ticks: u32, runs: Option<&mut Vec<Run>>);
+    /// Each run in which a task did not end accomplished adds a line to `failed`.
+    fn act(
+        &self,
+        names: &[String],
+        ticks: u32,
+        runs: Option<&mut Vec<Run>>,
+        failed: &mut Vec<String>,
+    );
     /// Plans each task of the scenarios named (with IRT when `irt`); whether every plan was
     /// found.
     fn plan(&self, names: &[String], irt: bool) -> bool;
@@ -577,13 +599,27 @@ where
         self.scenarios.iter().map(|s| (s.name, s.about)).collect()
     }
 
-    fn act(&self, names: &[String], ticks: u32, mut runs: Option<&mut Vec<Run>>) {
+    fn act(
+        &self,
+        names: &[String],
+        ticks: u32,
+        mut runs: Option<&mut Vec<Run>>,
+        failed: &mut Vec<String>,
+    ) {
         for s in self.named(names) {
             let report = s.act(&mut FirstApplicable, ticks);
             let title = format!("{} / {}: {}", self.name, s.name, s.about);
             print!("{}", report.text(&title));
             print!("{}", report.limit_reached(ticks));
             println!();
+            let (done, lost) = report.outcomes;
+            let open = (s.script.tasks.len() as u32).saturating_sub(done + lost);
+            if lost > 0 || open > 0 {
+                failed.push(format!(
+                    "{} / {}: {done} accomplished, {lost} failed, {open} without an outcome",
+                    self.name, s.name
+                ));
+            }
             if let Some(runs) = runs.as_deref_mut() {
                 runs.push(report.picture(title));
             }
@@ -704,6 +740,19 @@ where
             }
         }
     }
+}
+
+/// `run --strict`'s check: 1, with a line per run that `failed` it (a task of the run did not
+/// end accomplished: it failed, or was still open at the tick limit); 0 when none did.
+fn checked(failed: &[String]) -> u8 {
+    if failed.is_empty() {
+        return 0;
+    }
+    println!("-- run --strict: {} run(s) failed the check:", failed.len());
+    for line in failed {
+        println!("   {line}");
+    }
+    1
 }
 
 /// Writes the pictures asked for; the exit status: 1 when one could not be written, else 0.

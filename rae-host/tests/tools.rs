@@ -49,6 +49,21 @@ fn two() -> Cli {
 }
 
 #[test]
+fn run_strict_exits_1_when_a_task_fails_or_stays_open_and_0_when_all_are_accomplished() {
+    let run = |args: &[&str]| two().status_from(["doors", "run"].iter().chain(args));
+    // The slides' trace: fetch fails after the sensor failure; known-position accomplishes.
+    assert_eq!(
+        run(&["sensor-failure"]),
+        0,
+        "without --strict, a run is a show"
+    );
+    assert_eq!(run(&["--strict", "sensor-failure"]), 1);
+    assert_eq!(run(&["--strict", "known-position"]), 0);
+    // Stopped before its end: the task has no outcome yet.
+    assert_eq!(run(&["--strict", "--ticks", "1", "known-position"]), 1);
+}
+
+#[test]
 fn the_command_line_is_consistent_and_lists_every_command() {
     let mut command = two().command();
     command.clone().debug_assert();
