@@ -83,6 +83,7 @@ pub mod model {
 
         /// Look at what is at `l` (which the model cannot say: the world tells).
         perceive(l: Location) cost 3
+        senses: pos
         eff { view(l) = true; }
     }
 

@@ -74,6 +74,7 @@ pub mod model {
 
         /// Look at `l` (what it shows, the world tells; a rollout imagines it with [`sense`]).
         perceive(l: Location) cost duration(k_perceive)
+        senses: pos
         eff { view(l) = true; }
 
         /// `r` charges its battery full from `c`, there or carried.

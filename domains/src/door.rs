@@ -63,7 +63,7 @@ pub mod model {
         /// `r` pushes its arm forward by `dist` centimetres.
         push(r: Robot, dist: i16 in 0..=100);
         /// `r` keeps `door_status(d)` up to date until `end_monitor_status`.
-        monitor_status(r: Robot, d: Door);
+        monitor_status(r: Robot, d: Door) senses: door_status;
         /// `r` stops monitoring `d`.
         end_monitor_status(r: Robot, d: Door);
     }

@@ -38,8 +38,9 @@ pub mod model {
         take(r: Robot, o: Container, l: Location);
         /// `r` puts object `o` at location `l`.
         put(r: Robot, o: Container, l: Location);
-        /// The robot perceives what objects are at location `l`.
-        perceive(l: Location);
+        /// The robot perceives what objects are at location `l`: the platform reports where
+        /// the containers there are, and that `l` has been looked at.
+        perceive(l: Location) senses: pos, view;
         /// `r` moves to location `l`.
         move_to(r: Robot, l: Location);
         /// Do something about emergency `i` at `l`.

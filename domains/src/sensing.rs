@@ -39,10 +39,12 @@ pub mod model {
 
         /// The camera looks at `l`; one time in four it gives no answer.
         look(l: Location)
+        senses: pos
         eff 0.75 { view(l) = true; } | 0.25 fail
 
         /// The laser scans `l`: slow and sure.
         scan(l: Location) cost 3
+        senses: pos
         eff { view(l) = true; }
 
         /// `r` takes `c` at `l`.

@@ -23,6 +23,7 @@ mod ir;
 mod local_ty;
 mod narrow;
 mod operators;
+mod senses;
 mod spin;
 mod symbolic;
 mod truth;
@@ -142,7 +143,7 @@ pub fn lower_goal(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opti
 /// Checks and lowers the model of command `index`, if it has one.
 pub fn lower_model(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Option<LoweredModel> {
     let cmd = &m.commands[index];
-    if cmd.pre.is_none() && cmd.eff.is_none() {
+    if cmd.pre.is_none() && cmd.eff.is_none() && cmd.senses.is_none() {
         return None;
     }
     let mut l = Lower::new(m, &cmd.params);
@@ -174,7 +175,12 @@ pub fn lower_model(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Opt
         }
     }
     errors.append(&mut l.errors);
-    Some(LoweredModel { pre, effects })
+    let senses = senses::sensed(m, index, errors);
+    Some(LoweredModel {
+        pre,
+        effects,
+        senses,
+    })
 }
 
 /// Checks and lowers the cost expression of command `index`, if it has one: a whole number

@@ -168,6 +168,9 @@ pub struct Sig {
     pub params: Vec<Param>,
     /// A command's descriptive model: `pre: test` and `eff { assignments }`, for planning.
     pub pre: Option<Expr>,
+    /// `senses: x, y`: the state variables whose facts the platform sends when the command
+    /// ends (its keyword, then the names).
+    pub senses: Option<(Ident, Vec<Ident>)>,
     pub eff: Option<(Ident, Vec<Stmt>)>,
     /// A task's or event's priority on the agenda: `priority 3`.
     pub priority: Option<LitInt>,

@@ -168,6 +168,8 @@ pub struct Signature {
     /// The descriptive model of a command: its precondition and effects, unchecked yet.
     pub pre: Option<Expr>,
     pub eff: Option<Vec<Stmt>>,
+    /// `senses: x, y` of a command's model: its keyword and the names, unchecked yet.
+    pub senses: Option<(Ident, Vec<Ident>)>,
     /// Priority on the agenda (tasks and events), 0 by default.
     pub priority: u8,
     /// Ticks a command may run before it fails (commands only).

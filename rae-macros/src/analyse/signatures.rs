@@ -31,6 +31,7 @@ impl Analyser {
                     kind,
                     pre: s.pre.clone(),
                     eff: s.eff.as_ref().map(|(_, stmts)| stmts.clone()),
+                    senses: s.senses.clone(),
                     priority: match (&s.priority, kind) {
                         (None, _) => 0,
                         (Some(p), SigKind::Task | SigKind::Event) => match p.base10_parse::<u8>() {
@@ -89,6 +90,7 @@ impl Analyser {
                 .pre
                 .as_ref()
                 .map(syn::spanned::Spanned::span)
+                .or(s.senses.as_ref().map(|(kw, _)| kw.span()))
                 .or(s.eff.as_ref().map(|(kw, _)| kw.span()));
             if let Some(span) = model {
                 self.err(

@@ -56,6 +56,10 @@ impl Gen<'_> {
             let _ = c;
             let variant = camel(&sig.name);
             let names: Vec<Ident> = sig.params.iter().map(|p| p.name.clone()).collect();
+            // A model of `senses:` alone says nothing a planner could simulate.
+            let model = model
+                .as_ref()
+                .filter(|md| md.pre.is_some() || sig.eff.is_some());
             let Some(model) = model else {
                 arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
                 continue;

@@ -161,9 +161,11 @@ pub struct Lowered {
     pub concurrents: Vec<(usize, proc_macro2::Span)>,
 }
 
-/// A command's descriptive model, checked: its precondition and its effects (assignments to
-/// state variables, evaluated together in the state before the command).
+/// A command's descriptive model, checked: its precondition, its effects (assignments to
+/// state variables, evaluated together in the state before the command) and the variables
+/// whose facts the platform reports when it ends (`senses:`).
 pub struct LoweredModel {
     pub pre: Option<TExpr>,
     pub effects: Vec<(usize, Vec<TExpr>, TExpr)>,
+    pub senses: Vec<usize>,
 }

@@ -16,8 +16,9 @@
 //! whatever its methods can change, through every task they refine, and, where every method of
 //! the task ends with a variable holding the same value of the task's arguments (`goto(r, p)`
 //! ends with `at(r) == p`), that value; a `wait_until` what its test reads (it waits for
-//! another stack or the platform to change it); a command without a model (or whose model has
-//! no `eff`: what a sensing command finds, the platform's facts bring), `suspend` and
+//! another stack or the platform to change it); a command's model its effects and every cell of
+//! each variable its `senses:` names (the platform's facts bring what it finds: see `senses`),
+//! and nothing else (a `pre:` alone is a test); a command without a model, `suspend` and
 //! `concurrent!` anything. A value unknown is a fresh atom: tried at every value of its range.
 //! Loops are not followed: at a loop's head everything is unknown. Facts from the platform
 //! and other stacks are not in the models, so both findings are warnings.
@@ -63,6 +64,9 @@ struct St {
     facts: Vec<(TExpr, bool)>,
     /// The block whose step came last on every way here.
     last: Option<usize>,
+    /// Cells kept through a command whose model has neither effects nor `senses:`: the
+    /// command, the cell's key and its value's key then (for the advice to add `senses:`).
+    kept: Vec<(usize, String, String)>,
 }
 
 impl St {
@@ -150,6 +154,8 @@ struct Exec<'a> {
     models: &'a [Option<LoweredModel>],
     goals: &'a [Option<TExpr>],
     writes: Vec<Writes>,
+    /// By task: the commands whose model changes nothing that its methods reach.
+    quiet: Vec<BTreeSet<usize>>,
     /// By task: (target, value) in the task's parameters that every method ends with.
     summaries: Vec<Vec<(TExpr, TExpr)>>,
     fresh: RefCell<BTreeMap<String, usize>>,
@@ -163,6 +169,11 @@ struct Run {
 }
 
 impl Exec<'_> {
+    /// The domain as the advice to add `senses:` reads it.
+    fn domain(&self) -> (&Model, &[Lowered], &[Option<LoweredModel>]) {
+        (self.m, self.lowered, self.models)
+    }
+
     fn gen(&self) -> u32 {
         let g = self.gens.get() + 1;
         self.gens.set(g);
@@ -329,6 +340,7 @@ impl Exec<'_> {
             all_gen: None,
             facts: Vec::new(),
             last: None,
+            kept: Vec::new(),
         };
         if let Some(pre) = &l.pre {
             st.fact(pre.clone(), true);
@@ -372,6 +384,11 @@ impl Exec<'_> {
     fn join(&self, a: St, b: &St) -> St {
         let mut out = a.clone();
         out.last = if a.last == b.last { a.last } else { None };
+        for k in &b.kept {
+            if !out.kept.contains(k) {
+                out.kept.push(k.clone());
+            }
+        }
         let fb: BTreeSet<String> = b.facts.iter().map(|(f, _)| key(f)).collect();
         out.facts.retain(|(f, _)| fb.contains(&key(f)));
         if a.all_gen != b.all_gen {
@@ -445,7 +462,8 @@ impl Exec<'_> {
     }
 
     /// A command triggered in block `b` of method `k`: its model's `pre:` judged when `check`,
-    /// its effects applied (anything may change after a command without a model).
+    /// its effects applied and what it senses unknown (anything may change after a command
+    /// without a model).
     fn command(
         &self,
         k: usize,
@@ -466,7 +484,7 @@ impl Exec<'_> {
             };
             warnings.extend(self.check_command(k, b, st, &call, pre));
         }
-        match described(self.m, self.models, cmd) {
+        match described(self.models, cmd) {
             Some(model) => {
                 let writes = model
                     .effects
@@ -487,12 +505,60 @@ impl Exec<'_> {
                     })
                     .collect();
                 self.write(st, writes, From::Step(b));
+                for v in &model.senses {
+                    let g = self.gen();
+                    st.havoc_var(*v, g);
+                }
+                if senses::quiet(self.m, self.models, cmd) {
+                    Self::keep_through(st, cmd);
+                }
             }
             None => {
                 let g = self.gen();
                 st.havoc_all(g);
             }
         }
+    }
+
+    /// Records that the cells of `st` kept their values through quiet command `cmd`: the
+    /// command itself, then each cell.
+    fn keep_through(st: &mut St, cmd: usize) {
+        st.kept.push((cmd, String::new(), String::new()));
+        let kept: Vec<_> = st
+            .vals
+            .iter()
+            .filter(|(_, c)| c.var.is_some())
+            .map(|(k, c)| (cmd, k.clone(), key(&c.value)))
+            .collect();
+        st.kept.extend(kept);
+    }
+
+    /// The advice to add `senses:` for the first of `vars` that only the platform changes,
+    /// where the ways to `sts` pass commands whose model changes nothing.
+    fn quiet_advice(&self, vars: &BTreeSet<usize>, sts: &[St]) -> String {
+        let quiet: Vec<usize> = sts
+            .iter()
+            .flat_map(|e| e.kept.iter().map(|k| k.0))
+            .collect();
+        vars.iter()
+            .map(|v| senses::advice(self.domain(), *v, &quiet))
+            .find(|a| !a.is_empty())
+            .unwrap_or_default()
+    }
+
+    /// The advice to add `senses:` where `cell`, read at `st`, kept its value through commands
+    /// whose model changes nothing.
+    fn kept_advice(&self, st: &St, ck: &str, cell: &Cell) -> String {
+        let v = key(&cell.value);
+        let cmds: Vec<usize> = st
+            .kept
+            .iter()
+            .filter(|(_, k, x)| k == ck && *x == v)
+            .map(|(c, _, _)| *c)
+            .collect();
+        cell.var.map_or(String::new(), |var| {
+            senses::advice(self.domain(), var, &cmds)
+        })
     }
 
     /// A subtask refined in block `b`: what its methods may change is unknown, except what
@@ -509,6 +575,9 @@ impl Exec<'_> {
                 for v in vars {
                     let g = self.gen();
                     st.havoc_var(*v, g);
+                }
+                for cmd in &self.quiet[task] {
+                    Self::keep_through(st, *cmd);
                 }
             }
         }
@@ -750,31 +819,35 @@ impl Exec<'_> {
             let u = self.unknown(&cell.target.ty);
             forgot.vals.get_mut(ck)?.value = u;
             let q2 = self.cur(&forgot, &with_args(pre, args), &RefCell::new(Vec::new()));
-            (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| cell.clone())
+            (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| (ck, cell.clone()))
         });
         let call = format!("{}({})", c.name, args_text(call.written, &show));
         let model = format!("the model of `{}` needs `{pre_text}`", c.name);
         match culprit {
-            Some(cell) if !Self::is_fresh(&cell.value) => {
+            Some((ck, cell)) if !Self::is_fresh(&cell.value) => {
                 let (t, v) = (show(&cell.target), show(&cell.value));
+                let advice = self.kept_advice(st, ck, &cell);
                 match cell.from {
                     From::Step(s) => {
                         let span = l.steps.get(&s).copied()?;
                         Some(Warning {
                             span,
                             item: "command_that_cannot_apply_here",
-                            note: format!("after this step `{t}` is `{v}`, and `{call}`, which method `{}` triggers next, cannot apply: {model}, which cannot hold with `{t}` = `{v}` and what the tests before say; in the models the method always fails there and a planner finds no plan through it: was another argument meant here?", mi.name),
+                            note: format!("after this step `{t}` is `{v}`, and `{call}`, which method `{}` triggers next, cannot apply: {model}, which cannot hold with `{t}` = `{v}`{advice} and what the tests before say; in the models the method always fails there and a planner finds no plan through it: was another argument meant here?", mi.name),
                         })
                     }
                     From::Pre => Some(Warning {
                         span: mi.pre.as_ref().map_or(mi.name.span(), |p| p.span()),
                         item: "command_that_cannot_apply_here",
-                        note: format!("this `pre:` requires `{t} == {v}`, but `{call}`, which method `{}` triggers with nothing before it changing `{t}`, cannot apply then: {model}; in the models the method always fails there, so a planner (and RAE, unless another stack or the platform changes `{t}` first) never gets past it: test in `pre:` what the body's commands need", mi.name),
+                        note: format!("this `pre:` requires `{t} == {v}`, but `{call}`, which method `{}` triggers with nothing before it changing `{t}`{advice}, cannot apply then: {model}; in the models the method always fails there, so a planner (and RAE, unless another stack or the platform changes `{t}` first) never gets past it: test in `pre:` what the body's commands need", mi.name),
                     }),
                     From::Other => None,
                 }
             }
             _ => {
+                let mut vars = BTreeSet::new();
+                reads(pre, &mut vars);
+                let advice = self.quiet_advice(&vars, std::slice::from_ref(st));
                 let span = if cells.is_empty() {
                     mi.pre.as_ref().map(|p| p.span()).or(call_span)?
                 } else {
@@ -783,7 +856,7 @@ impl Exec<'_> {
                 Some(Warning {
                     span,
                     item: "command_that_cannot_apply_here",
-                    note: format!("`{call}` cannot apply where method `{}` triggers it: {model}, which cannot hold with what the method's `pre:`, its goal not holding yet and the tests and steps before it say; in the models the method always fails there and a planner finds no plan through it", mi.name),
+                    note: format!("`{call}` cannot apply where method `{}` triggers it: {model}, which cannot hold with what the method's `pre:`, its goal not holding yet and the tests and steps before it say{advice}; in the models the method always fails there and a planner finds no plan through it", mi.name),
                 })
             }
         }
@@ -837,10 +910,11 @@ impl Exec<'_> {
                 .iter()
                 .map(|v| format!("`{}`", self.m.vars[*v].name))
                 .collect();
+            let advice = self.quiet_advice(&goal_vars, ends);
             return Some(Warning {
                 span: mi.name.span(),
                 item: "goal_method_that_cannot_end_with_its_goal",
-                note: format!("method `{}` for goal `{}` changes nothing the goal reads ({}) in the models, so the goal stays false to its end (a goal is refined only while it does not hold): {consequence}; give it the steps that make `{cond_text}` hold", mi.name, goal.name, read.join(", ")),
+                note: format!("method `{}` for goal `{}` changes nothing the goal reads ({}) in the models{advice}, so the goal stays false to its end (a goal is refined only while it does not hold): {consequence}; give it the steps that make `{cond_text}` hold", mi.name, goal.name, read.join(", ")),
             });
         }
         let last = ends
@@ -979,18 +1053,15 @@ fn loop_heads(l: &Lowered) -> Vec<bool> {
         .collect()
 }
 
-/// The model of command `cmd` when it says what the command does: a model with a `pre:` and
-/// no `eff` (a sensing command, whose outcome the platform's facts bring) says nothing of it.
-fn described<'a>(
-    m: &Model,
-    models: &'a [Option<LoweredModel>],
-    cmd: usize,
-) -> Option<&'a LoweredModel> {
-    let model = models.get(cmd)?.as_ref()?;
-    (m.commands[cmd].eff.is_some()).then_some(model)
+/// The model of command `cmd`, which says all it changes: its effects and what it senses (a
+/// model of a `pre:` alone changes nothing); without one, the command may change anything.
+fn described(models: &[Option<LoweredModel>], cmd: usize) -> Option<&LoweredModel> {
+    models.get(cmd)?.as_ref()
 }
 
 /// What each task's methods can change, through every task they refine.
+/// A fixed point over the call graph: a task refined by its own methods (`goto` calling `goto`)
+/// grows until nothing more is added.
 fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Writes> {
     let mut w: Vec<Writes> = vec![Some(BTreeSet::new()); m.tasks.len()];
     loop {
@@ -1000,8 +1071,10 @@ fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) 
             for b in &l.blocks {
                 let add: Writes = match &b.term {
                     Term::Assign { var, .. } => Some([*var].into()),
-                    Term::Command { cmd, .. } => described(m, models, *cmd)
-                        .map(|md| md.effects.iter().map(|e| e.0).collect()),
+                    Term::Command { cmd, .. } => described(models, *cmd).map(|md| {
+                        let eff = md.effects.iter().map(|e| e.0);
+                        eff.chain(md.senses.iter().copied()).collect()
+                    }),
                     Term::Task { task, .. } => w[*task].clone(),
                     Term::Suspend { .. } => None,
                     _ => Some(BTreeSet::new()),
@@ -1041,6 +1114,7 @@ pub fn symbolic(
         models,
         goals,
         writes: task_writes(m, lowered, models),
+        quiet: senses::quiet_reached(m, lowered, models),
         summaries: vec![Vec::new(); m.tasks.len()],
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
@@ -1259,6 +1333,55 @@ mod tests {
                 m_later(s: Shelf, p: Place) for placed(s, p) { wait_until(open()); achieve(placed(s, p)) }
             },
         );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn a_model_without_effects_changes_only_what_it_senses() {
+        // `page` is a test only: `goto`'s methods, one of which pages and one of which calls
+        // `goto` again, change `at` alone, so `shelf(s)` is still `packing` at `lift`.
+        let methods = quote! {
+            m_page(r: Robot, p: Place) for goto(r, p) pre: at(r) != p && open() { page(r); drive(r, p) }
+            m_hop(r: Robot, p: Place) for goto(r, p) pre: at(r) != p && !open() { drive(r, home); goto(r, p) }
+            m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == nil && shelf(s) == packing {
+                goto(r, aisle);
+                lift(r, s, aisle)
+            }
+        };
+        let out = findings(quote!(page(r: Robot) pre: open();), methods.clone());
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].contains("this `pre:` requires `shelf(s) == packing`")
+                && !out[0].contains("senses:"),
+            "{}",
+            out[0]
+        );
+        // What it senses may change; without a model, anything may.
+        for model in [
+            quote!(page(r: Robot) pre: open() senses: at, shelf;),
+            quote!(page(r: Robot);),
+        ] {
+            let out = findings(model, methods.clone());
+            assert!(out.is_empty(), "{out:?}");
+        }
+        // Sensing another variable leaves `shelf` as it was.
+        let out = findings(quote!(page(r: Robot) senses: at;), methods);
+        assert_eq!(out.len(), 1, "{out:?}");
+        // What only the platform changes (no model writes `open`), kept through a page: the
+        // finding says which clause would let it change.
+        let methods = quote! {
+            m_in(r: Robot, p: Place) for goto(r, p) pre: p == packing && !open() { page(r); pass(r) }
+        };
+        let out = findings(quote!(page(r: Robot) pre: !open();), methods.clone());
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].contains(
+                "if the platform reports `open` after `page`, add `senses: open` to its model"
+            ),
+            "{}",
+            out[0]
+        );
+        let out = findings(quote!(page(r: Robot) pre: !open() senses: open;), methods);
         assert!(out.is_empty(), "{out:?}");
     }
 }

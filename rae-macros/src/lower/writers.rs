@@ -338,10 +338,9 @@ pub fn self_deadlock(
             }
             // Who else writes it: another method's assignment, or a command triggered elsewhere.
             let writes = |c: usize| {
-                models
-                    .get(c)
-                    .and_then(|x| x.as_ref())
-                    .is_some_and(|md| md.effects.iter().any(|(v, _, _)| *v == var))
+                models.get(c).and_then(|x| x.as_ref()).is_some_and(|md| {
+                    md.effects.iter().any(|(v, _, _)| *v == var) || md.senses.contains(&var)
+                })
             };
             let elsewhere = m
                 .methods
@@ -376,7 +375,7 @@ pub fn self_deadlock(
             out.push(Warning {
                 span: *span,
                 item: "wait_for_what_only_this_method_changes",
-                note: format!("this `wait_until` waits for ever: it cannot hold while `{shown}` keeps the value method `{}` gave it before the wait, and only this method's own steps after the wait change it (no other method, and no command triggered elsewhere); unless the platform reports `{shown}` changed, move the wait, or test what another stack changes", mi.name),
+                note: format!("this `wait_until` waits for ever: it cannot hold while `{shown}` keeps the value method `{}` gave it before the wait, and only this method's own steps after the wait change it (no other method, and no command triggered elsewhere); unless the platform reports `{shown}` changed (a command whose completion reports it says so with `senses: {}` in its model), move the wait, or test what another stack changes", mi.name, m.vars[var].name),
             });
         }
     }

@@ -7,15 +7,15 @@ use syn::parse::ParseStream;
 use syn::{braced, token, Attribute, Expr, Ident, LitFloat, LitInt, Token};
 
 /// The clauses of a signature, in their order (the first three in any order among them).
-const CLAUSES: [&str; 5] = ["priority", "timeout", "cost", "pre", "eff"];
+const CLAUSES: [&str; 6] = ["priority", "timeout", "cost", "pre", "senses", "eff"];
 
 /// The order, for messages.
-const CLAUSE_ORDER: &str = "a declaration's clauses come in the order `priority N`, `timeout N`, `cost N` (these three in any order), `pre: test`, `eff { .. }`, then `;`";
+const CLAUSE_ORDER: &str = "a declaration's clauses come in the order `priority N`, `timeout N`, `cost N` (these three in any order), `pre: test`, `senses: x, y`, `eff { .. }`, then `;`";
 
-/// A clause's keyword as it is written: `pre:`, `eff`, `cost`.
+/// A clause's keyword as it is written: `pre:`, `senses:`, `eff`, `cost`.
 fn shown(word: &str) -> String {
-    if word == "pre" {
-        "pre:".into()
+    if word == "pre" || word == "senses" {
+        format!("{word}:")
     } else {
         word.into()
     }
@@ -33,7 +33,7 @@ fn clause_word(input: ParseStream, after_eff: bool) -> Option<Ident> {
     let ahead = input.fork();
     ahead.parse::<Ident>().ok()?;
     let fits = match text.as_str() {
-        "pre" => ahead.peek(Token![:]),
+        "pre" | "senses" => ahead.peek(Token![:]),
         "eff" => ahead.peek(token::Brace) || ahead.peek(LitFloat),
         // A cost is a number or an expression over the parameters and rigid functions.
         "cost" => ahead.peek(LitInt) || ahead.peek(Ident) || ahead.peek(token::Paren),
@@ -75,7 +75,7 @@ fn number(input: ParseStream, word: &Ident) -> syn::Result<LitInt> {
     })
 }
 
-/// `name(params) [priority N] [timeout N] [cost N | cost expr] [pre: test] [eff [w] { assignments } [| w fail]];`
+/// `name(params) [priority N] [timeout N] [cost N | cost expr] [pre: test] [senses: x, y] [eff [w] { assignments } [| w fail]];`
 pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
     let (docs, external) = external(input.call(Attribute::parse_outer)?)?;
     let name: Ident = input.parse()?;
@@ -84,9 +84,10 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
     let mut timeout = None;
     let mut cost = None;
     let mut pre = None;
+    let mut senses = None;
     let (mut eff, mut odds) = (None, None);
     // Where each clause was given: `priority N`, `timeout N` and `cost N` in any order, then
-    // `pre: test`, then `eff { .. }`, each at most once.
+    // `pre: test`, then `senses: x, y`, then `eff { .. }`, each at most once.
     let mut given: Vec<(String, Span)> = Vec::new();
     while let Some(word) = clause_word(input, eff.is_some()) {
         let text = word.to_string();
@@ -98,6 +99,7 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
                 input.parse::<Token![:]>()?;
                 pre = Some(Expr::parse_without_eager_brace(input)?);
             }
+            "senses" => senses = Some(sensed(input)?),
             "eff" => (eff, odds) = effects(input)?,
             "cost" => {
                 input.parse::<Ident>()?;
@@ -137,6 +139,7 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
         name,
         params,
         pre,
+        senses,
         eff,
         priority,
         timeout,
@@ -144,6 +147,26 @@ pub(super) fn sig(input: ParseStream) -> syn::Result<Sig> {
         cost,
         odds,
     })
+}
+
+/// `senses: x, y`: the state variables whose facts the platform sends when the command ends.
+fn sensed(input: ParseStream) -> syn::Result<(Ident, Vec<Ident>)> {
+    let kw: Ident = input.parse()?;
+    input.parse::<Token![:]>()?;
+    let hint = "`senses:` names the state variables whose facts the platform reports when the command ends: `senses: pos, view`";
+    let mut names = Vec::new();
+    loop {
+        let name: Ident = input.parse().map_err(|e| syn::Error::new(e.span(), hint))?;
+        if input.peek(token::Paren) {
+            let msg = format!("`senses:` names whole state variables, not cells: write `senses: {name}` (any cell of `{name}` may change)");
+            return Err(syn::Error::new(name.span(), msg));
+        }
+        names.push(name);
+        if !input.peek(Token![,]) {
+            return Ok((kw, names));
+        }
+        input.parse::<Token![,]>()?;
+    }
 }
 
 /// `| 0.2 fail`: the weight of the failing outcome after a weighted `eff`.

@@ -22,6 +22,7 @@ pub(super) fn goal(input: ParseStream) -> syn::Result<Sig> {
         name,
         params,
         pre: Some(cond),
+        senses: None,
         eff: None,
         priority: None,
         timeout: None,

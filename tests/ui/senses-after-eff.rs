@@ -1,0 +1,21 @@
+//! `senses:` goes before `eff`: the error says the order.
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Places.
+        type Place = { dock, ward };
+        /// Carts.
+        type Cart = { c1 };
+        /// Where cart `c` is.
+        pos(c: Cart) -> Place | nil = nil;
+        /// Whether `p` has been looked at.
+        view(p: Place) -> bool = false;
+    }
+    action! {
+        /// Look at `p`.
+        look(p: Place) eff { view(p) = true; } senses: pos;
+    }
+}
+
+fn main() {}

@@ -1,0 +1,19 @@
+//! `sense:` for `senses:`: an unknown clause, with did you mean.
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Places.
+        type Place = { dock, ward };
+        /// Carts.
+        type Cart = { c1 };
+        /// Where cart `c` is.
+        pos(c: Cart) -> Place | nil = nil;
+    }
+    action! {
+        /// Look at `p`.
+        look(p: Place) sense: pos;
+    }
+}
+
+fn main() {}
