@@ -102,6 +102,61 @@ fn a_duplicated_task_frame_runs_once() {
 }
 
 #[test]
+fn one_repeated_frame_then_a_quiet_peer_that_only_acknowledges_keeps_the_session() {
+    // A task frame the wire doubled, then for twice the liveness bound a peer that has nothing
+    // new to send: it acknowledges each tick (a heartbeat) and sends no numbered frame. One
+    // repeat is no run of frames out of step, so the session stays, and so would a command.
+    let mut remote = Remote::new(0x40);
+    let mut link = link_with(&remote).with_silence(20);
+    let frame = remote.next(&Message::Task(Task::Fetch { r: R1, c: C2 }));
+    link.transport().io().rx.extend(&frame);
+    link.transport().io().rx.extend(&frame);
+    assert!(matches!(link.poll(), Some(Input::Task(_))));
+    assert_eq!(link.poll(), None);
+    assert_eq!(link.counters().repeats, 1);
+    // The peer's heartbeat once paired: an acknowledgement of all (the link sent nothing
+    // numbered).
+    let beat = remote.framed(&Message::Ack {
+        tag: session::tag(1, 0x40),
+        next: 0,
+    });
+    for _ in 0..40 {
+        link.transport().io().rx.extend(&beat);
+        link.pump();
+        link.tick();
+    }
+    assert_eq!(link.counters().silences, 0, "taken as lost, or as astray");
+    assert!(link.session().is_open());
+}
+
+#[test]
+fn frames_out_of_step_all_along_for_a_quarter_of_the_bound_reopen_the_session() {
+    // The other side of the rule: the same frame repeated at every tick (a peer whose window
+    // never moves on because the two ends number different sessions) is astray within a
+    // quarter of the bound, long before the bound itself.
+    let mut remote = Remote::new(0x40);
+    let mut link = link_with(&remote).with_silence(20);
+    let frame = remote.next(&Message::Task(Task::Fetch { r: R1, c: C2 }));
+    link.transport().io().rx.extend(&frame);
+    assert!(matches!(link.poll(), Some(Input::Task(_))));
+    let mut lost_at = None;
+    for tick in 1..=20 {
+        link.transport().io().rx.extend(&frame);
+        link.pump();
+        link.tick();
+        if link.counters().silences > 0 {
+            lost_at = Some(tick);
+            break;
+        }
+    }
+    let at = lost_at.expect("never taken as astray");
+    assert!(
+        (5..=7).contains(&at),
+        "astray at tick {at}, the bound's quarter is 5"
+    );
+}
+
+#[test]
 fn a_task_asked_again_is_taken_only_if_the_engine_no_longer_has_it() {
     let mut remote = Remote::new(0x40);
     let mut link = link_with(&remote);

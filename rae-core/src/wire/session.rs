@@ -166,6 +166,8 @@ pub struct Session<D: Domain, const WINDOW: usize> {
     /// The tick the run of messages out of step began (the first of them, or the end of a
     /// silence within it).
     astray_at: u32,
+    /// The tick the last message out of step arrived: a run lasts while they keep coming.
+    repeat_at: u32,
     window: Deque<(u8, Message<D>), WINDOW>,
 }
 
@@ -186,6 +188,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             astray: false,
             unnamed: false,
             astray_at: 0,
+            repeat_at: 0,
             next_tx: 0,
             window: Deque::new(),
             sent: 0,
@@ -229,6 +232,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
             // A silence (the peer beats every tick) ends a run of messages out of step: only
             // a peer heard all along while none of its messages fits counts as astray.
             self.astray_at = now;
+            self.repeat_at = now;
         }
         self.heard = now;
         if !self.confirmed {
@@ -260,9 +264,11 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
     /// Over a line that loses frames, a run of messages out of step ends at the next one sent
     /// again, a tick or two later.
     pub fn astray(&self, bound: u32) -> bool {
-        // Heard, not now: a partition within the run (its end restarts the run, see
-        // [`Session::hear`]) is no sign of being astray.
-        self.astray && self.heard.wrapping_sub(self.astray_at) >= bound / 4
+        // From the run's first message out of step to its last, not to now: a partition within
+        // the run (its end restarts the run, see [`Session::hear`]) is no sign of being astray,
+        // and neither is one frame repeated (a retransmission the wire doubled) followed by a
+        // peer that acknowledges and beats but has nothing new to send.
+        self.astray && self.repeat_at.wrapping_sub(self.astray_at) >= bound / 4
     }
 
     /// Ticks since the peer was last heard within the session, at `now`.
@@ -539,6 +545,7 @@ impl<D: WireDomain, const WINDOW: usize> Session<D, WINDOW> {
                 // Heard just now ([`Session::hear`] comes first).
                 self.astray_at = self.heard;
             }
+            self.repeat_at = self.heard;
             Arrival::Repeat
         }
     }
