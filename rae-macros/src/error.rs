@@ -20,6 +20,7 @@ pub const WARNINGS: &[&str] = &[
     "claim_written_by_hand",
     "command_that_cannot_apply_here",
     "concurrent_branches_that_are_the_same",
+    "detour_tried_first",
     "event_the_wire_refuses",
     "frame_that_is_large",
     "goal_method_that_cannot_end_with_its_goal",

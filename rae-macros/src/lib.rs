@@ -76,6 +76,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     warnings.extend(lower::self_deadlock(&model, &lowered, &models));
     warnings.extend(lower::symbolic(&model, &lowered, &goals, &models));
     warnings.extend(lower::hand_claims(&model, &lowered));
+    warnings.extend(lower::detours(&model, &lowered, &models));
     warnings.extend(lower::degenerate(&model, &lowered));
     warnings.extend(lower::contradictions(&model));
     warnings.extend(codegen::size_warnings(&model));
