@@ -75,6 +75,46 @@ impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
     }
 }
 
+impl<D: rae_core::wire::WireDomain, W: World<D> + Clone> Scenario<D, W> {
+    /// What in the scenario the engine cannot take as written, one line each: a task whose
+    /// argument is not of its parameter's type (`Task::Bring { s: PACKING, p: S1 }`, two
+    /// objects swapped: both are `Obj`, so rustc cannot tell; the engine would find no method
+    /// for it), or a fact whose value is outside its variable's range (`apply` refuses it).
+    /// A task is tried as the wire would carry it: its decoding checks every argument's type.
+    pub fn misfits(&self) -> Vec<String> {
+        use rae_core::wire::{Codec, Reader, Writer};
+        let mut out = Vec::new();
+        for (tick, task) in self.script.tasks {
+            let mut buf = vec![0u8; D::Task::MAX_SIZE];
+            let mut w = Writer::new(&mut buf);
+            let fits = task.encode(&mut w).is_ok() && {
+                let n = w.len();
+                D::Task::decode(&mut Reader::new(&buf[..n])).as_ref() == Some(task)
+            };
+            if !fits {
+                out.push(format!(
+                    "scenario `{}`: the task at tick {tick}, `{task}`, has an argument that is not of its parameter's type (objects swapped or of another type?): no method could take it",
+                    self.name
+                ));
+            }
+        }
+        // Each fact on the state the ones before it made, as the run applies them.
+        let mut xi = D::State::default();
+        let facts = self.known.iter().map(|f| (None, f));
+        let told = self.script.facts.iter().map(|(t, f)| (Some(*t), f));
+        for (tick, fact) in facts.chain(told) {
+            if D::apply(&mut xi, fact).is_err() {
+                let at = tick.map_or("known at the start".to_string(), |t| format!("at tick {t}"));
+                out.push(format!(
+                    "scenario `{}`: the fact {at}, `{fact}`, is outside its state variable's range: the engine refuses it",
+                    self.name
+                ));
+            }
+        }
+        out
+    }
+}
+
 #[cfg(feature = "domains")]
 /// A fetch scenario of `domains::fetch::sim` as a generic one.
 pub fn fetch(

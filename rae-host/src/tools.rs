@@ -57,6 +57,9 @@ where
 pub struct Cli {
     name: &'static str,
     domains: Vec<Box<dyn Tools>>,
+    /// What the scenarios hold that the engine cannot take ([`Scenario::misfits`]): any
+    /// makes every command a usage error, each named.
+    misfits: Vec<String>,
 }
 
 impl Cli {
@@ -65,6 +68,7 @@ impl Cli {
         Cli {
             name,
             domains: Vec::new(),
+            misfits: Vec::new(),
         }
     }
 
@@ -83,6 +87,8 @@ impl Cli {
         W: World<D> + Clone + 'static,
         Case<D, W>: Sync,
     {
+        self.misfits
+            .extend(scenarios.iter().flat_map(|s| s.misfits()));
         self.domains.push(Box::new(Registered {
             name,
             scenarios,
@@ -117,6 +123,12 @@ impl Cli {
             .try_get_matches_from(args)
             .and_then(|m| Args::from_arg_matches(&m));
         match parsed {
+            Ok(_) if !self.misfits.is_empty() => {
+                for m in &self.misfits {
+                    eprintln!("error: {m}");
+                }
+                2
+            }
             Ok(args) => self.dispatch(args.command),
             Err(e) => {
                 let _ = e.print();

@@ -14,9 +14,12 @@
 use super::*;
 use std::collections::BTreeSet;
 
-/// A method's steps in order, as (command or task, number, arguments in the task's
-/// parameters), when its body is only steps.
-fn steps(l: &Lowered, to: &[usize]) -> Option<Vec<(bool, usize, Vec<TExpr>)>> {
+/// One step of a body: whether it is a command (else a subtask), its number, its arguments in
+/// the task's parameters.
+type Step = (bool, usize, Vec<TExpr>);
+
+/// A method's steps in order, when its body is only steps.
+fn steps(l: &Lowered, to: &[usize]) -> Option<Vec<Step>> {
     let mut out = Vec::new();
     let mut b = 0;
     loop {
@@ -50,7 +53,7 @@ fn steps(l: &Lowered, to: &[usize]) -> Option<Vec<(bool, usize, Vec<TExpr>)>> {
     }
 }
 
-fn step_key(s: &(bool, usize, Vec<TExpr>)) -> String {
+fn step_key(s: &Step) -> String {
     format!(
         "{} {} {:?}",
         s.0,
@@ -79,7 +82,7 @@ fn later_can_apply(
     m: &Model,
     models: &[Option<LoweredModel>],
     pre: &TExpr,
-    later: &[(bool, usize, Vec<TExpr>)],
+    later: &[Step],
 ) -> bool {
     let mut written = BTreeSet::new();
     for (is_cmd, k, args) in later {
@@ -139,7 +142,7 @@ pub fn detours(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) 
         ty: Ty::Bool,
     };
     // Each method in the task's parameters: its `pre:` and its steps.
-    let shaped: Vec<Option<(TExpr, Vec<(bool, usize, Vec<TExpr>)>)>> = m
+    let shaped: Vec<Option<(TExpr, Vec<Step>)>> = m
         .methods
         .iter()
         .zip(lowered)

@@ -1,0 +1,59 @@
+//! A scenario written in Rust whose objects are swapped (`Task::Fetch { r: C2, c: R1 }`: both
+//! are `Obj`, so rustc cannot tell) or whose fact is out of its variable's range is refused
+//! before anything runs, each named with its tick, instead of a task with no candidate.
+
+use domains::fetch::sim::FetchWorld;
+use domains::fetch::{Domain as Fetch, Fact, Task, C2, LOC1, R1};
+use rae_core::acting::sim::Script;
+use rae_host::scenario::Scenario;
+use rae_host::tools::Cli;
+
+const GOOD: [(u32, Task); 1] = [(0, Task::Fetch { r: R1, c: C2 })];
+const SWAPPED: [(u32, Task); 2] = [
+    (0, Task::Fetch { r: R1, c: C2 }),
+    (3, Task::Fetch { r: C2, c: R1 }),
+];
+const WRONG_FACT: [(u32, Fact); 1] = [(5, Fact::Loc { r: R1, value: C2 })];
+
+fn scenario(
+    tasks: &'static [(u32, Task)],
+    facts: &'static [(u32, Fact)],
+) -> Scenario<Fetch, FetchWorld> {
+    let script = Script {
+        tasks,
+        faults: &[],
+        facts,
+        controls: &[],
+    };
+    Scenario::new("s", "a test", FetchWorld::new(&[(C2, LOC1)]), script)
+}
+
+#[test]
+fn swapped_objects_and_facts_out_of_range_are_named() {
+    assert!(scenario(&GOOD, &[]).misfits().is_empty());
+    let out = scenario(&SWAPPED, &WRONG_FACT).misfits();
+    assert_eq!(out.len(), 2, "{out:?}");
+    assert!(
+        out[0].starts_with("scenario `s`: the task at tick 3, `fetch(c2, r1)`, has an argument that is not of its parameter's type"),
+        "{}",
+        out[0]
+    );
+    assert!(
+        out[1].starts_with("scenario `s`: the fact at tick 5, ")
+            && out[1].contains("outside its state variable's range"),
+        "{}",
+        out[1]
+    );
+}
+
+#[test]
+fn a_cli_with_a_misfit_is_a_usage_error() {
+    let good = Cli::new("t").domain("fetch", vec![scenario(&GOOD, &[])], |xi| FetchWorld {
+        truth: xi.clone(),
+    });
+    assert_eq!(good.status_from(["t", "list"]), 0);
+    let bad = Cli::new("t").domain("fetch", vec![scenario(&SWAPPED, &[])], |xi| FetchWorld {
+        truth: xi.clone(),
+    });
+    assert_eq!(bad.status_from(["t", "list"]), 2);
+}
