@@ -159,7 +159,8 @@ pub fn blocked_dock(
 
 /// One line per stack still on `rae`'s agenda: its number, the task it serves, its top
 /// entry's method and what that waits for ([`rae_core::Rae::waiting`]): a command, a
-/// `wait_until` whose test does not hold, its branches, a resume; and the goal it works
+/// `wait_until` whose test does not hold (the test and what can write what it reads), its
+/// branches, a resume; and the goal it works
 /// towards, if one of its entries serves a goal not reached.
 pub fn open_stacks<D: Domain, const S: usize, const DP: usize, const TR: usize, const C: usize>(
     rae: &Rae<D, S, DP, TR, C>,
@@ -176,7 +177,17 @@ pub fn open_stacks<D: Domain, const S: usize, const DP: usize, const TR: usize, 
                 .map_or(top.method.task(), |e| e.method.task());
             let what = match rae.waiting(id) {
                 Some(Waiting::Command(c)) => format!("waits for its command #{}", c.0),
-                Some(Waiting::Condition) => "waits at a wait_until whose test does not hold".into(),
+                Some(Waiting::Condition) => {
+                    // The copy `waiting` resumed stands at the wait: what it waits for.
+                    let mut at = top.method.clone();
+                    let _ = at.resume(rae.state());
+                    match at.waits_for(0) {
+                        Some(why) => {
+                            format!("waits at a wait_until whose test does not hold: {why}")
+                        }
+                        None => "waits at a wait_until whose test does not hold".into(),
+                    }
+                }
                 Some(Waiting::Branches) => "waits for the branches of its concurrent!".into(),
                 Some(Waiting::Suspended) => "is suspended, waiting for a resume".into(),
                 _ => "waits for nothing: its next step is due".into(),

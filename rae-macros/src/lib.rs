@@ -57,12 +57,14 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
         model.functions[k].lowered = body;
     }
     let model = model;
-    let lowered: Vec<_> = (0..model.methods.len())
+    let mut lowered: Vec<_> = (0..model.methods.len())
         .map(|k| lower::lower(&model, k, &mut errors))
         .collect();
     let models: Vec<_> = (0..model.commands.len())
         .map(|k| lower::lower_model(&model, k, &mut errors))
         .collect();
+    lower::explain_waits(&model, &mut lowered, &models);
+    let lowered = lowered;
     let costs: Vec<_> = (0..model.commands.len())
         .map(|k| lower::lower_cost(&model, k, &mut errors))
         .collect();

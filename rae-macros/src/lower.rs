@@ -27,6 +27,7 @@ mod operators;
 mod spin;
 mod symbolic;
 mod truth;
+mod waits;
 mod writers;
 
 pub use claims::hand_claims;
@@ -38,6 +39,7 @@ pub use function::{check_function, rounds};
 pub use ir::*;
 pub use symbolic::symbolic;
 pub use truth::fixed_models;
+pub use waits::explain_waits;
 pub use writers::{after_goal, fixed_tests, self_deadlock};
 
 #[derive(Clone)]
@@ -291,6 +293,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         waits: l.waits,
         steps: l.steps,
         concurrents: l.concurrents,
+        wait_texts: Vec::new(),
     }
 }
 

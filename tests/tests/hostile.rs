@@ -405,7 +405,7 @@ fn hostile_replay_names_the_open_stack_and_its_wait() {
     );
     assert!(
         told.contains(
-            "enter(front): m_enter(front) waits at a wait_until whose test does not hold"
+            "enter(front): m_enter(front) waits at a wait_until whose test does not hold: `open(d)` (`open`: only a fact from the platform writes it)"
         ),
         "{told}"
     );

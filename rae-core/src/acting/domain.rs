@@ -144,6 +144,13 @@ pub trait Coroutine<D: Domain>: Clone {
     fn task(&self) -> D::Task;
     /// This instance's number.
     fn instance(&self) -> InstanceId;
+    /// What the `wait_until` that branch `branch` (0: the body) stands at waits for, in
+    /// words: its test as written and what can write each state variable it reads (the macro
+    /// writes it, for a run's report of the stacks still waiting); `None` elsewhere.
+    fn waits_for(&self, branch: u8) -> Option<&'static str> {
+        let _ = branch;
+        None
+    }
 }
 
 /// A planning and acting domain: implemented by the code that `#[rae_macros::domain]` generates.

@@ -127,6 +127,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
     };
     let task_of = method_match(quote!(task()));
     let instance = method_match(quote!(instance()));
+    let waits_for = method_match(quote!(waits_for(branch)));
     let fmt = if names.is_empty() {
         quote!(match *self {})
     } else {
@@ -144,6 +145,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
             fn has_stop(&self) -> bool { #has_stop }
             fn task(&self) -> Task { #task_of }
             fn instance(&self) -> __rae_core::InstanceId { #instance }
+            fn waits_for(&self, branch: u8) -> ::core::option::Option<&'static str> { #waits_for }
         }
 
         impl ::core::fmt::Display for Method {

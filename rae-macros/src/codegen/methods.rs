@@ -59,6 +59,11 @@ impl Gen<'_> {
         let plan = crate::scan::plan(self.m, mi, l.pre.as_ref());
         let scan = self.scan_fn(mi, &plan, &targs, &tstore, &frame, &build);
 
+        let wait_pcs = l
+            .wait_texts
+            .iter()
+            .map(|(b, _)| Literal::usize_unsuffixed(*b));
+        let wait_texts = l.wait_texts.iter().map(|(_, t)| t);
         let resume = resume_items(&frame, &arms);
         let frame_struct = self.frame_struct(mi, l, &lfields, branch_count);
         let task_and_display = self.task_and_display(mi, &frame, &pfields);
@@ -79,6 +84,17 @@ impl Gen<'_> {
 
                 fn instance(&self) -> __rae_core::InstanceId {
                     __rae_core::InstanceId(Self::OFFSET #(#id_terms)*)
+                }
+
+                fn waits_for(&self, branch: u8) -> ::core::option::Option<&'static str> {
+                    let pc = match (branch as usize).checked_sub(1) {
+                        ::core::option::Option::None => self.__rae_pc as usize,
+                        ::core::option::Option::Some(k) => *self.__rae_branch_pcs.get(k)? as usize,
+                    };
+                    match pc {
+                        #(#wait_pcs => ::core::option::Option::Some(#wait_texts),)*
+                        _ => ::core::option::Option::None,
+                    }
                 }
             }
             #resume

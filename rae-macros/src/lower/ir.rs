@@ -159,6 +159,8 @@ pub struct Lowered {
     pub steps: std::collections::BTreeMap<usize, proc_macro2::Span>,
     /// Each `concurrent!`: how many branches it opens, and its last branch's span.
     pub concurrents: Vec<(usize, proc_macro2::Span)>,
+    /// Each `wait_until`'s block and what it waits for, in words (see `waits`).
+    pub wait_texts: Vec<(usize, String)>,
 }
 
 /// A command's descriptive model, checked: its precondition and its effects (assignments to
