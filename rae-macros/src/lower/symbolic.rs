@@ -17,10 +17,12 @@
 //! the task ends with a variable holding the same value of the task's arguments (`goto(r, p)`
 //! ends with `at(r) == p`), that value; a `wait_until` what its test reads (it waits for
 //! another stack or the platform to change it); a command without a model (or whose model has
-//! no `eff`: what a sensing command finds, the platform's facts bring), `suspend` and
-//! `concurrent!` anything. A value unknown is a fresh atom: tried at every value of its range.
-//! Loops are not followed: at a loop's head everything is unknown. Facts from the platform
-//! and other stacks are not in the models, so both findings are warnings.
+//! no `eff`: what a sensing command finds, the platform's facts bring) and `suspend`
+//! anything, a `concurrent!` what its branches' steps may change. A value unknown is a fresh
+//! atom: tried at every value of its range. A loop's head stands for every round: what the
+//! steps on its way round may change is unknown there, the rest keeps what held on entry
+//! (the fixed point of "what may change", reached in one pass). Facts from the platform and
+//! other stacks are not in the models, so both findings are warnings.
 
 use super::truth;
 use super::*;
@@ -633,14 +635,104 @@ impl Exec<'_> {
                 st.fact(c, false);
                 out.push((*next, st));
             }
-            Term::Suspend { next } | Term::Concurrent { next, .. } => {
+            Term::Suspend { next } => {
                 let g = self.gen();
                 st.havoc_all(g);
+                out.push((*next, st));
+            }
+            Term::Concurrent { branches, next } => {
+                // The branches are not followed one by one; what their steps may change is
+                // unknown at the join.
+                let blocks = closure(l, branches);
+                match self.writes_of(l, &blocks) {
+                    Some((vars, locals)) => {
+                        for v in vars {
+                            let g = self.gen();
+                            st.havoc_var(v, g);
+                        }
+                        for (k, ty) in locals {
+                            let v = self.unknown(&ty);
+                            st.vals.insert(
+                                local_key(k),
+                                Cell {
+                                    var: None,
+                                    target: v.clone(),
+                                    value: v,
+                                    from: From::Other,
+                                },
+                            );
+                        }
+                        st.last = None;
+                    }
+                    None => {
+                        let g = self.gen();
+                        st.havoc_all(g);
+                    }
+                }
                 out.push((*next, st));
             }
             Term::Fail | Term::Done => {}
         }
         out
+    }
+
+    /// What the steps of `blocks` (and of the branches of any `concurrent!` among them) may
+    /// change: state variables, and locals with their types; `None` for anything (a command
+    /// without a model, a subtask whose methods may change anything, `suspend`, a local of a
+    /// type not known here).
+    fn writes_of(&self, l: &Lowered, blocks: &BTreeSet<usize>) -> Option<LoopWrites> {
+        let mut vars = BTreeSet::new();
+        let mut locals = BTreeMap::new();
+        for &b in blocks {
+            let block = l.blocks.get(b)?;
+            for (k, e) in &block.ops {
+                locals.insert(*k, e.ty.clone());
+            }
+            match &block.term {
+                Term::Assign { var, .. } => {
+                    vars.insert(*var);
+                }
+                Term::Command { cmd, .. } => {
+                    let model = described(self.m, self.models, *cmd)?;
+                    vars.extend(model.effects.iter().map(|(v, _, _)| *v));
+                }
+                Term::Task { task, .. } => vars.extend(self.writes.get(*task)?.as_ref()?),
+                Term::WaitUntil { cond, .. } => reads(cond, &mut vars),
+                Term::IfExists {
+                    local, ty, cond, ..
+                } => {
+                    let ty = cond_local_ty(cond, *local).unwrap_or_else(|| {
+                        Ty::Obj(crate::analyse::ObjSet {
+                            types: [*ty].into(),
+                            ..Default::default()
+                        })
+                    });
+                    locals.insert(*local, ty);
+                }
+                Term::Suspend { .. } => return None,
+                Term::Concurrent { branches, .. } => {
+                    let (v, k) = self.writes_of(l, &closure(l, branches))?;
+                    vars.extend(v);
+                    locals.extend(k);
+                }
+                Term::Goto(_) | Term::If { .. } | Term::Fail | Term::Done => {}
+            }
+        }
+        Some((vars, locals))
+    }
+
+    /// What the loop whose head is `h` may change round after round: the writes of the
+    /// blocks on a way from `h` back to it.
+    fn loop_writes(&self, l: &Lowered, h: usize) -> Option<LoopWrites> {
+        let n = l.blocks.len();
+        let from_h = closure(l, &next_blocks(&l.blocks[h].term));
+        let body: BTreeSet<usize> = from_h
+            .into_iter()
+            .filter(|&x| {
+                x < n && closure(l, &next_blocks(&l.blocks[x].term)).contains(&h) || x == h
+            })
+            .collect();
+        self.writes_of(l, &body)
     }
 
     /// Runs method `k`: its states at each end, and its findings when `check`.
@@ -663,9 +755,33 @@ impl Exec<'_> {
         for b in order {
             let Some(mut st) = at[b].take() else { continue };
             if heads[b] {
-                let g = self.gen();
-                st.havoc_all(g);
-                st.facts.clear();
+                // The head stands for every round: what the loop's steps may change is
+                // unknown there, and what they cannot change keeps what held on entry.
+                match self.loop_writes(l, b) {
+                    Some((vars, locals)) => {
+                        for v in vars {
+                            let g = self.gen();
+                            st.havoc_var(v, g);
+                        }
+                        for (k, ty) in locals {
+                            let v = self.unknown(&ty);
+                            st.vals.insert(
+                                local_key(k),
+                                Cell {
+                                    var: None,
+                                    target: v.clone(),
+                                    value: v,
+                                    from: From::Other,
+                                },
+                            );
+                        }
+                    }
+                    None => {
+                        let g = self.gen();
+                        st.havoc_all(g);
+                        st.facts.clear();
+                    }
+                }
                 st.last = None;
             }
             let term = &l.blocks[b].term;
@@ -959,6 +1075,23 @@ fn next_blocks(t: &Term) -> Vec<usize> {
     }
 }
 
+/// What a loop's or a `concurrent!`'s steps may change: state variables, and locals with
+/// their types.
+type LoopWrites = (BTreeSet<usize>, BTreeMap<usize, Ty>);
+
+/// The blocks reachable from `start` (themselves included) in the body's main flow.
+fn closure(l: &Lowered, start: &[usize]) -> BTreeSet<usize> {
+    let n = l.blocks.len();
+    let mut seen = BTreeSet::new();
+    let mut todo: Vec<usize> = start.to_vec();
+    while let Some(x) = todo.pop() {
+        if x < n && seen.insert(x) {
+            todo.extend(next_blocks(&l.blocks[x].term));
+        }
+    }
+    seen
+}
+
 /// The blocks that are on a cycle: a loop's way round comes back to them.
 fn loop_heads(l: &Lowered) -> Vec<bool> {
     let n = l.blocks.len();
@@ -1203,6 +1336,53 @@ mod tests {
             "{}",
             out[0]
         );
+    }
+
+    #[test]
+    fn a_loop_keeps_what_its_rounds_cannot_change() {
+        // The loop only drives: `load(r)` keeps the `pre:`'s value through it.
+        let out = findings(
+            quote!(),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s && at(r) == aisle {
+                    while at(r) != aisle { drive(r, aisle) }
+                    lift(r, s, aisle)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].contains("this `pre:` requires `load(r) == s`"),
+            "{}",
+            out[0]
+        );
+        // Near misses: the loop's round changes what the command needs (its `lift`), and a
+        // `concurrent!` branch lifts before the command after it.
+        let out = findings(
+            quote!(drop(r: Robot) eff { load(r) = nil; }),
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s && at(r) == aisle {
+                    while load(r) != nil { drop(r) }
+                    lift(r, s, aisle)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s && at(r) == aisle {
+                    concurrent! { { drop(r) } { goto(r, aisle) } }
+                    lift(r, s, aisle)
+                }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+        // What a branch cannot change keeps its value past the `concurrent!`.
+        let out = findings(
+            quote!(),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s && at(r) == aisle {
+                    concurrent! { { drive(r, home) } { drive(r, aisle) } }
+                    lift(r, s, aisle)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
     }
 
     #[test]
