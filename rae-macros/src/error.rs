@@ -34,6 +34,7 @@ pub const WARNINGS: &[&str] = &[
     "priority_that_cannot_matter",
     "range_with_one_value",
     "recursion_without_a_way_out",
+    "relation_that_always_holds",
     "state_that_is_large",
     "step_after_its_goal_holds",
     "stop_that_nothing_can_change",

@@ -105,9 +105,34 @@ pub fn degenerate(m: &Model, lowered: &[Lowered]) -> Vec<Warning> {
         out.extend(l.warnings.iter().cloned());
     }
     doing_nothing(m, &mut out);
+    full_relations(m, &mut out);
     priorities(m, &mut out);
     timeouts(m, lowered, &mut out);
     out
+}
+
+/// A relation fixed for the domain that holds for every tuple of its parameters' objects:
+/// every test of it is always true, so it chooses nothing (the tuples that should not hold
+/// left in: `serves` listing every robot with every shelf). A parameter of a type with one
+/// object is the usual "one robot for now", and such a relation is not reported.
+fn full_relations(m: &Model, out: &mut Vec<Warning>) {
+    for r in &m.rigids {
+        let one = r.params.iter().any(|p| values(m, &p.ty) <= 1);
+        if one || r.table.len() < 2 || !r.table.iter().all(|t| *t) {
+            continue;
+        }
+        let types: Vec<String> = r.params.iter().map(|p| m.describe(&p.ty)).collect();
+        out.push(Warning {
+            span: r.name.span(),
+            item: "relation_that_always_holds",
+            note: format!(
+                "relation `{}` holds for every ({}), all {} tuples, so every test of it is always true and chooses nothing; leave out the tuples that do not hold, or drop the relation and its tests",
+                r.name,
+                types.join(", "),
+                r.table.len()
+            ),
+        });
+    }
 }
 
 /// A state variable whose range has one value never changes; an integer parameter with one
