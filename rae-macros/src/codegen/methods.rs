@@ -59,11 +59,7 @@ impl Gen<'_> {
         let plan = crate::scan::plan(self.m, mi, l.pre.as_ref());
         let scan = self.scan_fn(mi, &plan, &targs, &tstore, &frame, &build);
 
-        let wait_pcs = l
-            .wait_texts
-            .iter()
-            .map(|(b, _)| Literal::usize_unsuffixed(*b));
-        let wait_texts = l.wait_texts.iter().map(|(_, t)| t);
+        let waits_for = waits_for(l);
         let resume = resume_items(&frame, &arms);
         let frame_struct = self.frame_struct(mi, l, &lfields, branch_count);
         let task_and_display = self.task_and_display(mi, &frame, &pfields);
@@ -86,16 +82,7 @@ impl Gen<'_> {
                     __rae_core::InstanceId(Self::OFFSET #(#id_terms)*)
                 }
 
-                fn waits_for(&self, branch: u8) -> ::core::option::Option<&'static str> {
-                    let pc = match (branch as usize).checked_sub(1) {
-                        ::core::option::Option::None => self.__rae_pc as usize,
-                        ::core::option::Option::Some(k) => *self.__rae_branch_pcs.get(k)? as usize,
-                    };
-                    match pc {
-                        #(#wait_pcs => ::core::option::Option::Some(#wait_texts),)*
-                        _ => ::core::option::Option::None,
-                    }
-                }
+                #waits_for
             }
             #resume
             #task_and_display
@@ -370,6 +357,27 @@ impl Gen<'_> {
 
 /// `resume` (one step of the body from `pc`) and `resume_branch` (the same arms run with a
 /// branch's own program counter).
+/// `waits_for`: the words for the `wait_until` the body or a branch stands at.
+fn waits_for(l: &Lowered) -> TokenStream {
+    let pcs = l
+        .wait_texts
+        .iter()
+        .map(|(b, _)| Literal::usize_unsuffixed(*b));
+    let texts = l.wait_texts.iter().map(|(_, t)| t);
+    quote! {
+        fn waits_for(&self, branch: u8) -> ::core::option::Option<&'static str> {
+            let pc = match (branch as usize).checked_sub(1) {
+                ::core::option::Option::None => self.__rae_pc as usize,
+                ::core::option::Option::Some(k) => *self.__rae_branch_pcs.get(k)? as usize,
+            };
+            match pc {
+                #(#pcs => ::core::option::Option::Some(#texts),)*
+                _ => ::core::option::Option::None,
+            }
+        }
+    }
+}
+
 fn resume_items(frame: &Ident, arms: &[TokenStream]) -> TokenStream {
     quote! {
         #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]

@@ -643,32 +643,7 @@ impl Exec<'_> {
             Term::Concurrent { branches, next } => {
                 // The branches are not followed one by one; what their steps may change is
                 // unknown at the join.
-                let blocks = closure(l, branches);
-                match self.writes_of(l, &blocks) {
-                    Some((vars, locals)) => {
-                        for v in vars {
-                            let g = self.gen();
-                            st.havoc_var(v, g);
-                        }
-                        for (k, ty) in locals {
-                            let v = self.unknown(&ty);
-                            st.vals.insert(
-                                local_key(k),
-                                Cell {
-                                    var: None,
-                                    target: v.clone(),
-                                    value: v,
-                                    from: From::Other,
-                                },
-                            );
-                        }
-                        st.last = None;
-                    }
-                    None => {
-                        let g = self.gen();
-                        st.havoc_all(g);
-                    }
-                }
+                self.forget(&mut st, self.writes_of(l, &closure(l, branches)), false);
                 out.push((*next, st));
             }
             Term::Fail | Term::Done => {}
@@ -721,6 +696,34 @@ impl Exec<'_> {
         Some((vars, locals))
     }
 
+    /// Makes what `writes` names unknown in `st` (everything, and with `clear` every fact,
+    /// when it is `None`); the last step is no longer one.
+    fn forget(&self, st: &mut St, writes: Option<LoopWrites>, clear: bool) {
+        st.last = None;
+        let Some((vars, locals)) = writes else {
+            let g = self.gen();
+            st.havoc_all(g);
+            if clear {
+                st.facts.clear();
+            }
+            return;
+        };
+        for v in vars {
+            let g = self.gen();
+            st.havoc_var(v, g);
+        }
+        for (k, ty) in locals {
+            let v = self.unknown(&ty);
+            let cell = Cell {
+                var: None,
+                target: v.clone(),
+                value: v,
+                from: From::Other,
+            };
+            st.vals.insert(local_key(k), cell);
+        }
+    }
+
     /// What the loop whose head is `h` may change round after round: the writes of the
     /// blocks on a way from `h` back to it.
     fn loop_writes(&self, l: &Lowered, h: usize) -> Option<LoopWrites> {
@@ -757,32 +760,7 @@ impl Exec<'_> {
             if heads[b] {
                 // The head stands for every round: what the loop's steps may change is
                 // unknown there, and what they cannot change keeps what held on entry.
-                match self.loop_writes(l, b) {
-                    Some((vars, locals)) => {
-                        for v in vars {
-                            let g = self.gen();
-                            st.havoc_var(v, g);
-                        }
-                        for (k, ty) in locals {
-                            let v = self.unknown(&ty);
-                            st.vals.insert(
-                                local_key(k),
-                                Cell {
-                                    var: None,
-                                    target: v.clone(),
-                                    value: v,
-                                    from: From::Other,
-                                },
-                            );
-                        }
-                    }
-                    None => {
-                        let g = self.gen();
-                        st.havoc_all(g);
-                        st.facts.clear();
-                    }
-                }
-                st.last = None;
+                self.forget(&mut st, self.loop_writes(l, b), true);
             }
             let term = &l.blocks[b].term;
             if !matches!(term, Term::Done) {
