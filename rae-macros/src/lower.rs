@@ -18,6 +18,7 @@ mod control;
 mod dead;
 mod degenerate;
 mod depth;
+mod detour;
 mod function;
 mod ir;
 mod local_ty;
@@ -27,16 +28,19 @@ mod senses;
 mod spin;
 mod symbolic;
 mod truth;
+mod waits;
 mod writers;
 
 pub use claims::hand_claims;
 pub use contradictions::contradictions;
 pub use dead::{dead, Warning};
 pub use degenerate::degenerate;
+pub use detour::detours;
 pub use function::{check_function, rounds};
 pub use ir::*;
 pub use symbolic::symbolic;
 pub use truth::fixed_models;
+pub use waits::explain_waits;
 pub use writers::{after_goal, fixed_tests, self_deadlock};
 
 #[derive(Clone)]
@@ -295,6 +299,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         waits: l.waits,
         steps: l.steps,
         concurrents: l.concurrents,
+        wait_texts: Vec::new(),
     }
 }
 
