@@ -11,10 +11,14 @@
 //!
 //! in the encoding of [`crate::json`]. A task that cannot be read, or names no robot of the
 //! gateway, is answered with an error reply (a query) or dropped and counted (a put), and
-//! reaches no controller.
+//! reaches no controller. A task for a robot that has as many tasks open and waiting as the
+//! gateway lets wait is refused with the outcome `busy` (on `outcomes`, and as a query's reply),
+//! and reaches no controller either. The [`Ledger`] keeps every task taken until it ends (in a
+//! journal, with `--journal`), so a task sent again with its id is not run twice.
 
-use crate::fleet::{Fleet, Out, Stream, Task, Ticket, Wants};
+use crate::fleet::{Fleet, Out, Refused, Stream, Task, Ticket, Wants};
 use crate::json;
+use crate::ledger::{Known, Ledger, Pending};
 use rae_core::wire::WireDomain;
 use rae_host::scenario::file::Lexicon;
 use serde_json::Value;
@@ -37,8 +41,10 @@ pub struct Counts {
     pub tasks: u64,
     /// Outcomes published.
     pub outcomes: u64,
-    /// Tasks refused: unreadable, or for no robot of this gateway.
+    /// Tasks refused: unreadable, for no robot of this gateway, or for a busy one.
     pub refused: u64,
+    /// Of those, refused because the robot was busy.
+    pub busy: u64,
 }
 
 /// A robot's publishers, one per key expression it writes.
@@ -50,10 +56,21 @@ struct Robot {
 
 /// A task taken, waiting for its outcome.
 struct Waiting {
-    /// The query to answer, for a task that came as one.
-    query: Option<Query>,
+    /// The queries to answer: the one it came as, and any that sent it again by its id.
+    queries: Vec<Query>,
     /// The client's id for it.
     id: Value,
+}
+
+/// What became of a task sent that was read and is not refused outright.
+enum Taken {
+    /// Given to its controller, or joined to its open twin (same robot and id).
+    Given,
+    /// Refused as `busy`: this is its one outcome, published and replied.
+    Busy(Value, Option<Query>),
+    /// Sent again after it ended: its recorded outcome, replied (a query) or published again
+    /// (a put).
+    Ended(Value, Option<Query>),
 }
 
 /// The bridge between `session` and the controllers: robots `names` (controller `k` is
@@ -75,6 +92,7 @@ struct Core<D: WireDomain> {
     waiting: HashMap<Ticket, Waiting>,
     next: Ticket,
     counts: Counts,
+    ledger: Ledger,
 }
 
 /// A Zenoh failure as a string.
@@ -135,8 +153,51 @@ impl<D: WireDomain> Bridge<D> {
                 waiting: HashMap::new(),
                 next: 0,
                 counts: Counts::default(),
+                ledger: Ledger::in_memory(),
             },
         })
+    }
+
+    /// Keeps its tasks in `ledger` from now on, and gives the controllers again the tasks
+    /// `pending` that a gateway before this one took and did not end (under their tickets:
+    /// their outcomes are published as any other's). Before [`Bridge::serve`].
+    pub fn replay(&mut self, ledger: Ledger, pending: Vec<Pending>, fleet: &Fleet<D>) {
+        let core = &mut self.core;
+        core.next = core.next.max(ledger.next_ticket());
+        core.ledger = ledger;
+        for p in pending {
+            let task = core
+                .index
+                .get(&p.robot)
+                .copied()
+                .ok_or_else(|| format!("no robot `{}` here", p.robot));
+            let task = task.and_then(|k| Ok((k, core.lexicon.task(core.domain, &p.task)?)));
+            let given = task.and_then(|(robot, task)| {
+                fleet
+                    .give(Task {
+                        robot,
+                        ticket: p.ticket,
+                        task,
+                    })
+                    .map_err(|r| format!("{r:?}"))
+            });
+            match given {
+                Ok(()) => {
+                    core.counts.tasks += 1;
+                    let w = Waiting {
+                        queries: Vec::new(),
+                        id: p.id,
+                    };
+                    core.waiting.insert(p.ticket, w);
+                }
+                // Ended for good, so that it is not tried at every start.
+                Err(why) => {
+                    eprintln!("rae-gateway: journal task {} `{}`: {why}", p.ticket, p.task);
+                    let o = serde_json::json!({ "robot": p.robot, "error": why });
+                    core.ledger.ended(p.ticket, &p.robot, &p.id, &o);
+                }
+            }
+        }
     }
 
     /// What was counted so far.
@@ -156,9 +217,7 @@ impl<D: WireDomain> Bridge<D> {
                     Ok(s) => {
                         let robot = robot_of(s.key_expr().as_str()).map(str::to_string);
                         let bytes = s.payload().to_bytes();
-                        if self.core.take(robot.as_deref(), &bytes, None, fleet).is_err() {
-                            self.core.counts.refused += 1;
-                        }
+                        self.core.task(robot.as_deref(), &bytes, None, fleet).await;
                     }
                     Err(_) => return,
                 },
@@ -172,20 +231,51 @@ impl<D: WireDomain> Bridge<D> {
 }
 
 impl<D: WireDomain> Core<D> {
-    /// A task that came as a query: given to its controller, or refused with an error reply.
+    /// A task that came as a query.
     async fn query(&mut self, q: Query, fleet: &Fleet<D>) {
         let robot = robot_of(q.key_expr().as_str()).map(str::to_string);
         let bytes = q
             .payload()
             .map(|p| p.to_bytes().into_owned())
             .unwrap_or_default();
-        if let Err((why, q)) = self.take(robot.as_deref(), &bytes, Some(q), fleet) {
-            self.counts.refused += 1;
-            if let Some(q) = q {
-                let _ = q
-                    .reply_err(serde_json::json!({ "error": why }).to_string())
-                    .await;
+        self.task(robot.as_deref(), &bytes, Some(q), fleet).await;
+    }
+
+    /// A task that came as a query (`query`) or a put: given to its controller, or refused
+    /// (an error reply to a query, counted for a put), or answered at once (`busy`, or sent
+    /// again after it ended).
+    async fn task(
+        &mut self,
+        robot: Option<&str>,
+        bytes: &[u8],
+        query: Option<Query>,
+        fleet: &Fleet<D>,
+    ) {
+        let (value, query, publish) = match self.take(robot, bytes, query, fleet) {
+            Ok(Taken::Given) => return,
+            Ok(Taken::Busy(v, q)) => (v, q, true),
+            Ok(Taken::Ended(v, q)) => {
+                let put = q.is_none();
+                (v, q, put)
             }
+            Err((why, q)) => {
+                self.counts.refused += 1;
+                if let Some(q) = q {
+                    let _ = q
+                        .reply_err(serde_json::json!({ "error": why }).to_string())
+                        .await;
+                }
+                return;
+            }
+        };
+        let text = value.to_string();
+        if let Some(q) = query {
+            let key = q.key_expr().clone();
+            let _ = q.reply(key, text.clone()).await;
+        }
+        let r = robot.and_then(|r| self.index.get(r)).copied();
+        if let Some(r) = r.and_then(|k| self.robots.get(k)).filter(|_| publish) {
+            let _ = r.outcomes.put(text).await;
         }
     }
 
@@ -198,8 +288,8 @@ impl<D: WireDomain> Core<D> {
         bytes: &[u8],
         query: Option<Query>,
         fleet: &Fleet<D>,
-    ) -> Result<(), (String, Option<Query>)> {
-        let Some(&k) = robot.and_then(|r| self.index.get(r)) else {
+    ) -> Result<Taken, (String, Option<Query>)> {
+        let (Some(name), Some(&k)) = (robot, robot.and_then(|r| self.index.get(r))) else {
             let why = format!("no robot `{}` here", robot.unwrap_or(""));
             return Err((why, query));
         };
@@ -207,24 +297,47 @@ impl<D: WireDomain> Core<D> {
             Ok(a) => a,
             Err(why) => return Err((why, query)),
         };
+        // Sent before with the same id: not run twice.
+        match self.ledger.known(name, &asked.id) {
+            Some(Known::Open(t)) => {
+                if let Some(w) = self.waiting.get_mut(t) {
+                    w.queries.extend(query);
+                }
+                return Ok(Taken::Given);
+            }
+            Some(Known::Ended(v)) => return Ok(Taken::Ended(v.clone(), query)),
+            None => {}
+        }
         let ticket = self.next;
-        self.next += 1;
-        if !fleet.give(Task {
+        let written = asked.task.to_string();
+        let busy = |waiting| json::busy::<D>(name, &asked.task, waiting, &asked.id);
+        match fleet.give(Task {
             robot: k,
             ticket,
-            task: asked.task,
+            task: asked.task.clone(),
         }) {
-            return Err(("the controllers have stopped".into(), query));
+            Ok(()) => {}
+            Err(Refused::Busy { waiting }) => {
+                self.counts.refused += 1;
+                self.counts.busy += 1;
+                return Ok(Taken::Busy(busy(waiting), query));
+            }
+            Err(Refused::Stopped) => {
+                return Err(("the controllers have stopped".into(), query));
+            }
         }
+        self.next += 1;
         self.counts.tasks += 1;
+        // Journaled before the loop reads anything more, so before its outcome can come.
+        self.ledger.taken(ticket, name, &written, &asked.id);
         self.waiting.insert(
             ticket,
             Waiting {
-                query,
+                queries: query.into_iter().collect(),
                 id: asked.id,
             },
         );
-        Ok(())
+        Ok(Taken::Given)
     }
 
     /// Publishes what a controller did; an outcome answers its query too.
@@ -242,9 +355,12 @@ impl<D: WireDomain> Core<D> {
                 };
                 let w = self.waiting.remove(&ticket);
                 let id = w.as_ref().map_or(Value::Null, |w| w.id.clone());
-                let text = json::outcome::<D>(&r.name, &task, outcome, why, &id).to_string();
+                let value = json::outcome::<D>(&r.name, &task, outcome, why, &id);
+                // Journaled before it goes out: once ended, never run again.
+                self.ledger.ended(ticket, &r.name, &id, &value);
+                let text = value.to_string();
                 self.counts.outcomes += 1;
-                if let Some(q) = w.and_then(|w| w.query) {
+                for q in w.map(|w| w.queries).unwrap_or_default() {
                     let key = q.key_expr().clone();
                     let _ = q.reply(key, text.clone()).await;
                 }

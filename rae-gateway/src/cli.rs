@@ -54,6 +54,14 @@ pub struct Serve {
     /// Stops after this many seconds (by default it serves until killed).
     #[arg(long)]
     pub seconds: Option<f64>,
+    /// The most tasks waiting for one controller beyond its open ones; one more is refused
+    /// as `busy`.
+    #[arg(long, default_value_t = fleet::QUEUE)]
+    pub queue: usize,
+    /// The task ledger's journal (created if absent): the tasks taken and not ended in it are
+    /// given to the controllers again when the gateway starts, and none is run twice.
+    #[arg(long)]
+    pub journal: Option<PathBuf>,
 }
 
 /// A Zenoh configuration: `file` if given, in `mode`, listening on or connecting to
@@ -155,8 +163,12 @@ where
         let session = zenoh::open(c).await.map_err(|e| e.to_string())?;
         let wants = Arc::new(Wants::new(s.controllers));
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
-        let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx);
+        let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx).with_queue(s.queue);
         let mut bridge = Bridge::<D>::new(session, name, &names, wants).await?;
+        if let Some(path) = &s.journal {
+            let (ledger, pending) = crate::ledger::Ledger::open(path)?;
+            bridge.replay(ledger, pending, &fleet);
+        }
         println!(
             "gateway: serving {} controllers of {name} (rae/robot0 .. rae/robot{}) on {}, \
              scenario {}",
@@ -177,10 +189,11 @@ where
         // Whoever started it may have stopped reading: no panic on a closed stdout.
         let _ = writeln!(
             std::io::stdout(),
-            "gateway: tasks {}, outcomes {}, refused {}",
+            "gateway: tasks {}, outcomes {}, refused {}, busy {}",
             c.tasks,
             c.outcomes,
-            c.refused
+            c.refused,
+            c.busy
         );
         Ok(())
     })

@@ -12,6 +12,11 @@
 //! **Exactly one outcome per task.** Each task carries the gateway's [`Ticket`]. A controller
 //! holds at most [`OPEN`] open at once (its engine's stacks) and never two equal tasks at once,
 //! so an outcome, which names its task, closes exactly one ticket; the rest wait in order.
+//!
+//! **A bounded wait.** At most [`QUEUE`] tasks (or the number [`Fleet::with_queue`] sets) wait
+//! for a controller beyond its open ones: [`Fleet::give`] refuses one more with
+//! [`Refused::Busy`] at once, so a client that sends faster than a robot ends tasks is told so
+//! instead of growing the gateway's memory, and the refused task reaches no controller.
 
 use crate::served::Served;
 use rae_core::acting::sim::World;
@@ -22,7 +27,7 @@ use rae_core::wire::{Dropped, Transport, WireDomain};
 use rae_core::{CommandId, Domain, ErrorKind, Event, Input, Outcome, Reason, Status, Trace};
 use rae_host::run::HostRae;
 use std::collections::VecDeque;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
@@ -33,6 +38,9 @@ pub type Ticket = u64;
 
 /// The most tasks open on one controller at once: its engine's stacks (`HostRae`).
 pub const OPEN: usize = 4;
+
+/// The most tasks waiting for one controller beyond its [`OPEN`] ones, by default.
+pub const QUEUE: usize = 64;
 
 /// Ticks a command may run before the engine fails it, when the domain declares no timeout.
 const COMMAND_TIMEOUT: u32 = rae_host::remote::COMMAND_TIMEOUT;
@@ -282,7 +290,7 @@ impl<D: WireDomain, W: World<D>> Slot<D, W> {
     }
 
     /// One turn: one tick of both ends and one engine step.
-    fn turn(&mut self, wants: &Wants, out: &UnboundedSender<Out<D>>) {
+    fn turn(&mut self, wants: &Wants, out: &Ends<D>) {
         let robot = self.robot;
         self.hand();
         let c = &mut self.c;
@@ -345,16 +353,53 @@ impl<D: WireDomain, W: World<D>> Slot<D, W> {
 /// How long an idle controller thread waits for a task before it looks again.
 const IDLE: Duration = Duration::from_millis(20);
 
+/// Why [`Fleet::give`] did not take a task.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Refused {
+    /// The controller has as many tasks not ended (open or waiting) as its bound allows.
+    Busy {
+        /// Its tasks not ended: the bound.
+        waiting: usize,
+    },
+    /// No such controller, or its thread has ended.
+    Stopped,
+}
+
 /// The controllers' threads: where a task for a controller goes.
 pub struct Fleet<D: Domain> {
     shards: Vec<mpsc::Sender<Task<D>>>,
+    /// Each controller's tasks given and not ended (open or waiting), kept by its thread.
+    pending: Arc<[AtomicUsize]>,
+    /// The most a controller may have: [`OPEN`] and the waiting bound.
+    limit: usize,
 }
 
 impl<D: Domain> Fleet<D> {
-    /// Gives `task` to its controller; `false` if its thread has ended.
-    pub fn give(&self, task: Task<D>) -> bool {
+    /// Lets at most `queue` tasks wait for each controller beyond its open ones (by default
+    /// [`QUEUE`]).
+    #[must_use]
+    pub fn with_queue(mut self, queue: usize) -> Self {
+        self.limit = OPEN.saturating_add(queue);
+        self
+    }
+
+    /// Gives `task` to its controller, or refuses it: [`Refused::Busy`] when the controller
+    /// has its bound of tasks not ended, [`Refused::Stopped`] when its thread has ended.
+    pub fn give(&self, task: Task<D>) -> Result<(), Refused> {
+        let pending = self.pending.get(task.robot).ok_or(Refused::Stopped)?;
+        // Only the bridge's one loop gives, so the count read here only falls before the add.
+        let waiting = pending.load(Ordering::Acquire);
+        if waiting >= self.limit {
+            return Err(Refused::Busy { waiting });
+        }
+        pending.fetch_add(1, Ordering::AcqRel);
         let shard = task.robot % self.shards.len().max(1);
-        self.shards.get(shard).is_some_and(|s| s.send(task).is_ok())
+        if self.shards.get(shard).is_some_and(|s| s.send(task).is_ok()) {
+            Ok(())
+        } else {
+            pending.fetch_sub(1, Ordering::AcqRel);
+            Err(Refused::Stopped)
+        }
     }
 }
 
@@ -386,17 +431,45 @@ where
             open: Vec::new(),
         });
     }
+    let pending: Arc<[AtomicUsize]> = groups
+        .iter()
+        .flatten()
+        .map(|_| AtomicUsize::new(0))
+        .collect();
     let mut shards = Vec::new();
     for (k, mut slots) in groups.into_iter().enumerate() {
         let (tx, rx) = mpsc::channel::<Task<D>>();
         shards.push(tx);
-        let (wants, out) = (wants.clone(), out.clone());
+        let (wants, out, pending) = (wants.clone(), out.clone(), pending.clone());
+        let ends = Ends { out, pending };
         std::thread::Builder::new()
             .name(format!("controllers-{k}"))
-            .spawn(move || run(&mut slots, threads, &rx, &wants, &out))
+            .spawn(move || run(&mut slots, threads, &rx, &wants, &ends))
             .expect("a thread for the controllers");
     }
-    Fleet { shards }
+    Fleet {
+        shards,
+        pending,
+        limit: OPEN + QUEUE,
+    }
+}
+
+/// Where a controller thread reports, and the counts of tasks not ended it keeps.
+struct Ends<D: Domain> {
+    out: UnboundedSender<Out<D>>,
+    pending: Arc<[AtomicUsize]>,
+}
+
+impl<D: Domain> Ends<D> {
+    /// Reports `o`; an outcome ends one of its controller's tasks.
+    fn send(&self, o: Out<D>) -> Result<(), ()> {
+        if let Out::Outcome { robot, .. } = o {
+            if let Some(p) = self.pending.get(robot) {
+                p.fetch_sub(1, Ordering::AcqRel);
+            }
+        }
+        self.out.send(o).map_err(|_| ())
+    }
 }
 
 /// A controller thread's loop: take the tasks that came, turn every busy controller, and wait
@@ -406,7 +479,7 @@ fn run<D: WireDomain, W: World<D>>(
     threads: usize,
     rx: &mpsc::Receiver<Task<D>>,
     wants: &Wants,
-    out: &UnboundedSender<Out<D>>,
+    out: &Ends<D>,
 ) {
     let mut gone = false;
     loop {
@@ -470,11 +543,13 @@ mod tests {
         for robot in 0..4 {
             for t in tasks {
                 let task = lexicon.task("fetch", t).unwrap();
-                assert!(fleet.give(Task {
-                    robot,
-                    ticket,
-                    task
-                }));
+                assert!(fleet
+                    .give(Task {
+                        robot,
+                        ticket,
+                        task
+                    })
+                    .is_ok());
                 ticket += 1;
             }
         }
@@ -497,5 +572,47 @@ mod tests {
         );
         // Commands only of the controller whose commands are wanted.
         assert!(commands[1] > 0 && commands[0] + commands[2] + commands[3] == 0);
+    }
+
+    #[test]
+    fn a_flooded_controller_refuses_past_its_bound_and_ends_every_task_it_took_once() {
+        let s = SCENARIOS
+            .iter()
+            .find(|s| s.name == "known-position")
+            .unwrap();
+        let controllers: Vec<_> = (0..2).map(|_| Local::new(s.world(), s.known)).collect();
+        let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
+        let fleet = spawn::<Fetch, _>(controllers, 1, Arc::new(Wants::new(2)), tx).with_queue(8);
+        let lexicon = Lexicon::<Fetch>::new();
+        let tasks = ["fetch(r1, c1)", "fetch(r1, c2)", "fetch(r1, c3)"];
+        let (mut taken, mut busy) = (Vec::new(), 0);
+        for ticket in 0..300 {
+            let task = lexicon.task("fetch", tasks[ticket as usize % 3]).unwrap();
+            match fleet.give(Task {
+                robot: 1,
+                ticket,
+                task,
+            }) {
+                Ok(()) => taken.push(ticket),
+                Err(Refused::Busy { waiting }) => {
+                    assert_eq!(waiting, OPEN + 8);
+                    busy += 1;
+                }
+                Err(Refused::Stopped) => panic!("the controller stopped"),
+            }
+        }
+        drop(fleet);
+        let mut seen = std::collections::HashMap::new();
+        while let Some(o) = rx.blocking_recv() {
+            if let Out::Outcome { robot, ticket, .. } = o {
+                assert_eq!(robot, 1);
+                *seen.entry(ticket).or_insert(0u32) += 1;
+            }
+        }
+        // 300 given at once to a controller that ends a task in a few turns: most refused.
+        assert!(busy > 0 && taken.len() >= OPEN + 8, "{busy} busy");
+        assert_eq!(taken.len() + busy, 300);
+        assert_eq!(seen.len(), taken.len(), "an outcome for each task taken");
+        assert!(taken.iter().all(|t| seen.get(t) == Some(&1)), "{seen:?}");
     }
 }

@@ -129,6 +129,22 @@ pub fn outcome<D: Domain>(
     })
 }
 
+/// The outcome word of a task refused because its robot has as many tasks open and waiting
+/// as the gateway lets wait: it reached no controller, and may be sent again later.
+pub const BUSY: &str = "busy";
+
+/// A task refused because its robot is busy, in an outcome's shape (published on `outcomes`
+/// and as a query's reply): `"outcome": "busy"`, `why` saying how many tasks the robot has.
+pub fn busy<D: Domain>(robot: &str, t: &D::Task, waiting: usize, id: &Value) -> Value {
+    json!({
+        "robot": robot,
+        "task": task::<D>(t),
+        "outcome": BUSY,
+        "why": format!("{robot} has {waiting} tasks open and waiting, its bound"),
+        "id": id,
+    })
+}
+
 /// What a client sent as a task, read: the task, and the id it gave (`null` if none).
 #[derive(Debug)]
 pub struct Asked<T> {

@@ -7,6 +7,7 @@
 //!   time);
 //! - [`bridge`]: the Zenoh session, its key expressions `rae/<robot>/...`;
 //! - [`json`]: the encoding, derived from the domain's own names;
+//! - [`ledger`]: the tasks taken and not ended, in a journal that outlives a restart;
 //! - [`cli`]: `serve` and `bench`, generic over the domain ([`main`]).
 //!
 //! A crate of its own so that the core CLI (`rae-host`) does not build Zenoh. The key
@@ -20,6 +21,7 @@ pub mod bridge;
 pub mod cli;
 pub mod fleet;
 pub mod json;
+pub mod ledger;
 pub mod served;
 
 pub use cli::main;

@@ -145,6 +145,6 @@ async fn only_the_manager_s_tasks_reach_a_controller() {
     // reached it).
     let last = lines.map(Result::unwrap).last().unwrap_or_default();
     let _ = gateway.wait();
-    assert_eq!(last, "gateway: tasks 1, outcomes 1, refused 0");
+    assert_eq!(last, "gateway: tasks 1, outcomes 1, refused 0, busy 0");
     let _ = std::fs::remove_dir_all(&dir);
 }
