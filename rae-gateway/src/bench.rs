@@ -1,8 +1,10 @@
 //! `bench`: a `serve` of many controllers in a process of its own (this program again), and a
 //! Zenoh client in this one that keeps `--window` tasks in flight per controller as queries
-//! over loopback until `--tasks` are done. Each query's replies are counted: none is a lost
-//! task, two or more a doubled one. The gateway's memory is its process's peak resident set
-//! (`VmHWM`), read before it is stopped.
+//! over loopback until `--tasks` are done (closed loop: latency at the rate the gateway
+//! sustains), or with `--rate R` sends R tasks a second in all whatever comes back (open loop:
+//! latency at that rate, each task's measured from when it was due, so a late send counts).
+//! Each query's replies are counted: none is a lost task, two or more a doubled one. The
+//! gateway's memory is its process's peak resident set (`VmHWM`), read before it is stopped.
 
 use crate::cli::{config, scenario};
 use rae_core::Domain;
@@ -39,6 +41,10 @@ pub struct Bench {
     /// Threads turning the controllers in the gateway.
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
+    /// Sends this many tasks a second in all (round the controllers), not `--window` per
+    /// controller waiting for each.
+    #[arg(long)]
+    pub rate: Option<f64>,
 }
 
 /// What the client saw.
@@ -48,6 +54,47 @@ struct Seen {
     lost: u64,
     doubled: u64,
     accomplished: u64,
+    busy: u64,
+}
+
+impl Seen {
+    /// Counts one query's replies: `n` of them, the first after `first`, the first's text.
+    fn count(&mut self, n: u32, first: Option<Duration>, text: &str) {
+        match first {
+            None => self.lost += 1,
+            Some(at) => self.latencies.push(at),
+        }
+        self.doubled += u64::from(n > 1);
+        self.accomplished += u64::from(text.contains("\"outcome\":\"accomplished\""));
+        self.busy += u64::from(text.contains("\"outcome\":\"busy\""));
+    }
+}
+
+/// Sends `task` to `key` as a query, and counts its replies into `seen`, the latency from
+/// `due`.
+async fn ask(session: &zenoh::Session, key: &str, task: &str, due: Instant, seen: &Mutex<Seen>) {
+    let replies = session
+        .get(key)
+        .payload(task)
+        .consolidation(ConsolidationMode::None)
+        .express(true)
+        .timeout(Duration::from_secs(10))
+        .await;
+    let (mut n, mut first, mut text) = (0u32, None, String::new());
+    if let Ok(replies) = replies {
+        while let Ok(r) = replies.recv_async().await {
+            if let Ok(sample) = r.result() {
+                n += 1;
+                first.get_or_insert_with(|| due.elapsed());
+                if n == 1 {
+                    text = sample.payload().try_to_string().unwrap_or_default().into();
+                }
+            }
+        }
+    }
+    seen.lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .count(n, first, &text);
 }
 
 /// Ends the gateway's process when the bench ends, however it ends.
@@ -129,7 +176,24 @@ async fn drive(b: &Bench, tasks: Arc<Vec<String>>) -> Result<(Seen, Duration), S
     let seen = Arc::new(Mutex::new(Seen::default()));
     let began = Instant::now();
     let mut workers = Vec::new();
-    for w in 0..b.controllers * b.window.max(1) {
+    if let Some(rate) = b.rate {
+        for k in 0..b.tasks {
+            let due = began + Duration::from_secs_f64(k as f64 / rate.max(1e-3));
+            tokio::time::sleep_until(due.into()).await;
+            let key = format!("rae/robot{}/tasks", k as usize % b.controllers.max(1));
+            let (session, seen, tasks) = (session.clone(), seen.clone(), tasks.clone());
+            workers.push(tokio::spawn(async move {
+                let task = &tasks[k as usize % tasks.len()];
+                ask(&session, &key, task, due, &seen).await;
+            }));
+        }
+    }
+    let closed = if b.rate.is_some() {
+        0
+    } else {
+        b.controllers * b.window.max(1)
+    };
+    for w in 0..closed {
         let key = format!("rae/robot{}/tasks", w % b.controllers);
         let (session, issued, seen, tasks, total) = (
             session.clone(),
@@ -145,31 +209,7 @@ async fn drive(b: &Bench, tasks: Arc<Vec<String>>) -> Result<(Seen, Duration), S
                     return;
                 }
                 let task = &tasks[k as usize % tasks.len()];
-                let sent = Instant::now();
-                let replies = session
-                    .get(&key)
-                    .payload(task.as_str())
-                    .consolidation(ConsolidationMode::None)
-                    .timeout(Duration::from_secs(10))
-                    .await;
-                let (mut n, mut first, mut ok) = (0u32, None, false);
-                if let Ok(replies) = replies {
-                    while let Ok(r) = replies.recv_async().await {
-                        if let Ok(sample) = r.result() {
-                            n += 1;
-                            first.get_or_insert_with(|| sent.elapsed());
-                            let text = sample.payload().try_to_string().unwrap_or_default();
-                            ok |= text.contains("\"outcome\":\"accomplished\"");
-                        }
-                    }
-                }
-                let mut s = seen.lock().unwrap_or_else(|p| p.into_inner());
-                match first {
-                    None => s.lost += 1,
-                    Some(at) => s.latencies.push(at),
-                }
-                s.doubled += u64::from(n > 1);
-                s.accomplished += u64::from(ok);
+                ask(&session, &key, task, Instant::now(), &seen).await;
             }
         }));
     }
@@ -190,14 +230,18 @@ fn report(name: &str, b: &Bench, seen: &Seen, took: Duration, rss: Option<u64>) 
             .map_or(0.0, |d| d.as_secs_f64() * 1e3)
     };
     let done = l.len() as u64;
+    let sending = match b.rate {
+        Some(r) => format!("{r} a second"),
+        None => format!("window {} per controller", b.window),
+    };
     println!(
-        "bench: domain {name}, scenario {}, window {} per controller, {} in {:.2} s; \
-         accomplished {} of {done}",
+        "bench: domain {name}, scenario {}, {sending}, {} in {:.2} s; accomplished {} of \
+         {done}, busy {}",
         b.scenario,
-        b.window,
         b.tasks,
         took.as_secs_f64(),
-        seen.accomplished
+        seen.accomplished,
+        seen.busy
     );
     match rss {
         Some(kib) => println!(

@@ -112,8 +112,12 @@ impl<D: WireDomain> Bridge<D> {
     ) -> Result<Self, String> {
         let mut robots = Vec::new();
         for (k, name) in names.iter().enumerate() {
+            // Express, as the replies: an outcome is sent at once, not held for a batch; and
+            // never dropped when the link is congested (Zenoh's default for a put): it waits.
             let outcomes = session
                 .declare_publisher(format!("{ROOT}/{name}/outcomes"))
+                .express(true)
+                .congestion_control(zenoh::qos::CongestionControl::Block)
                 .await
                 .map_err(z)?;
             let mut streams = Vec::new();
@@ -161,7 +165,39 @@ impl<D: WireDomain> Bridge<D> {
     /// Keeps its tasks in `ledger` from now on, and gives the controllers again the tasks
     /// `pending` that a gateway before this one took and did not end (under their tickets:
     /// their outcomes are published as any other's). Before [`Bridge::serve`].
-    pub fn replay(&mut self, ledger: Ledger, pending: Vec<Pending>, fleet: &Fleet<D>) {
+    ///
+    /// It first waits, at most `wait`, for someone to follow the outcomes of each robot
+    /// concerned: clients reconnect after a restart in their own time, and an outcome published
+    /// before they follow again would reach them only when they ask for it by its id.
+    pub async fn replay(
+        &mut self,
+        ledger: Ledger,
+        pending: Vec<Pending>,
+        fleet: &Fleet<D>,
+        wait: std::time::Duration,
+    ) {
+        let deadline = std::time::Instant::now() + wait;
+        while !pending.is_empty() && std::time::Instant::now() < deadline {
+            let mut followed = true;
+            for p in &pending {
+                let r = self
+                    .core
+                    .index
+                    .get(&p.robot)
+                    .and_then(|&k| self.core.robots.get(k));
+                if let Some(r) = r {
+                    followed &= r
+                        .outcomes
+                        .matching_status()
+                        .await
+                        .is_ok_and(|m| m.matching());
+                }
+            }
+            if followed {
+                break;
+            }
+            tokio::time::sleep(std::time::Duration::from_millis(50)).await;
+        }
         let core = &mut self.core;
         core.next = core.next.max(ledger.next_ticket());
         core.ledger = ledger;
@@ -271,7 +307,7 @@ impl<D: WireDomain> Core<D> {
         let text = value.to_string();
         if let Some(q) = query {
             let key = q.key_expr().clone();
-            let _ = q.reply(key, text.clone()).await;
+            let _ = q.reply(key, text.clone()).express(true).await;
         }
         let r = robot.and_then(|r| self.index.get(r)).copied();
         if let Some(r) = r.and_then(|k| self.robots.get(k)).filter(|_| publish) {
@@ -362,7 +398,7 @@ impl<D: WireDomain> Core<D> {
                 self.counts.outcomes += 1;
                 for q in w.map(|w| w.queries).unwrap_or_default() {
                     let key = q.key_expr().clone();
-                    let _ = q.reply(key, text.clone()).await;
+                    let _ = q.reply(key, text.clone()).express(true).await;
                 }
                 let _ = r.outcomes.put(text).await;
                 return;

@@ -31,6 +31,10 @@ enum Command {
     Bench(crate::bench::Bench),
 }
 
+/// How long a restarted gateway waits for clients to follow the outcomes of the tasks its
+/// journal gives again (Zenoh clients retry their connection within a few seconds).
+const REPLAY_WAIT: Duration = Duration::from_secs(5);
+
 /// What `serve` is told.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Serve {
@@ -165,13 +169,15 @@ where
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
         let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx).with_queue(s.queue);
         let mut bridge = Bridge::<D>::new(session, name, &names, wants).await?;
+        let mut again = String::new();
         if let Some(path) = &s.journal {
             let (ledger, pending) = crate::ledger::Ledger::open(path)?;
-            bridge.replay(ledger, pending, &fleet);
+            again = format!(", {} tasks again from the journal", pending.len());
+            bridge.replay(ledger, pending, &fleet, REPLAY_WAIT).await;
         }
         println!(
             "gateway: serving {} controllers of {name} (rae/robot0 .. rae/robot{}) on {}, \
-             scenario {}",
+             scenario {}{again}",
             s.controllers,
             s.controllers.saturating_sub(1),
             s.listen,
