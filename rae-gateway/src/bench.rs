@@ -45,6 +45,9 @@ pub struct Bench {
     /// controller waiting for each.
     #[arg(long)]
     pub rate: Option<f64>,
+    /// Queries and the gateway's replies go out express (Zenoh's QoS: not batched).
+    #[arg(long)]
+    pub express: bool,
 }
 
 /// What the client saw.
@@ -70,14 +73,19 @@ impl Seen {
     }
 }
 
-/// Sends `task` to `key` as a query, and counts its replies into `seen`, the latency from
-/// `due`.
-async fn ask(session: &zenoh::Session, key: &str, task: &str, due: Instant, seen: &Mutex<Seen>) {
+/// Sends `task` to `key` as a query (`express` or not), and counts its replies into `seen`,
+/// the latency from `due`.
+async fn ask(
+    session: &zenoh::Session,
+    (key, task, express): (&str, &str, bool),
+    due: Instant,
+    seen: &Mutex<Seen>,
+) {
     let replies = session
         .get(key)
         .payload(task)
         .consolidation(ConsolidationMode::None)
-        .express(true)
+        .express(express)
         .timeout(Duration::from_secs(10))
         .await;
     let (mut n, mut first, mut text) = (0u32, None, String::new());
@@ -114,6 +122,7 @@ fn start(b: &Bench) -> Result<Gateway, String> {
         .args(["serve", "--controllers", &b.controllers.to_string()])
         .args(["--listen", &b.listen, "--scenario", &b.scenario])
         .args(["--threads", &b.threads.to_string()])
+        .args(b.express.then_some("--express"))
         .stdout(Stdio::piped())
         .spawn()
         .map_err(|e| format!("starting the gateway: {e}"))?;
@@ -175,6 +184,7 @@ async fn drive(b: &Bench, tasks: Arc<Vec<String>>) -> Result<(Seen, Duration), S
     let issued = Arc::new(AtomicU64::new(0));
     let seen = Arc::new(Mutex::new(Seen::default()));
     let began = Instant::now();
+    let express = b.express;
     let mut workers = Vec::new();
     if let Some(rate) = b.rate {
         for k in 0..b.tasks {
@@ -184,7 +194,7 @@ async fn drive(b: &Bench, tasks: Arc<Vec<String>>) -> Result<(Seen, Duration), S
             let (session, seen, tasks) = (session.clone(), seen.clone(), tasks.clone());
             workers.push(tokio::spawn(async move {
                 let task = &tasks[k as usize % tasks.len()];
-                ask(&session, &key, task, due, &seen).await;
+                ask(&session, (&key, task, express), due, &seen).await;
             }));
         }
     }
@@ -209,7 +219,7 @@ async fn drive(b: &Bench, tasks: Arc<Vec<String>>) -> Result<(Seen, Duration), S
                     return;
                 }
                 let task = &tasks[k as usize % tasks.len()];
-                ask(&session, &key, task, Instant::now(), &seen).await;
+                ask(&session, (&key, task, express), Instant::now(), &seen).await;
             }
         }));
     }

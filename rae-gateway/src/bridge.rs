@@ -93,6 +93,8 @@ struct Core<D: WireDomain> {
     next: Ticket,
     counts: Counts,
     ledger: Ledger,
+    /// Whether replies go out express (not batched).
+    express: bool,
 }
 
 /// A Zenoh failure as a string.
@@ -112,11 +114,9 @@ impl<D: WireDomain> Bridge<D> {
     ) -> Result<Self, String> {
         let mut robots = Vec::new();
         for (k, name) in names.iter().enumerate() {
-            // Express, as the replies: an outcome is sent at once, not held for a batch; and
-            // never dropped when the link is congested (Zenoh's default for a put): it waits.
+            // Never dropped when the link is congested (Zenoh's default for a put): it waits.
             let outcomes = session
                 .declare_publisher(format!("{ROOT}/{name}/outcomes"))
-                .express(true)
                 .congestion_control(zenoh::qos::CongestionControl::Block)
                 .await
                 .map_err(z)?;
@@ -158,6 +158,7 @@ impl<D: WireDomain> Bridge<D> {
                 next: 0,
                 counts: Counts::default(),
                 ledger: Ledger::in_memory(),
+                express: false,
             },
         })
     }
@@ -236,6 +237,11 @@ impl<D: WireDomain> Bridge<D> {
         }
     }
 
+    /// Sends replies express (Zenoh's QoS: each at once, never held for a batch), or not.
+    pub fn set_express(&mut self, express: bool) {
+        self.core.express = express;
+    }
+
     /// What was counted so far.
     pub fn counts(&self) -> Counts {
         self.core.counts
@@ -307,7 +313,7 @@ impl<D: WireDomain> Core<D> {
         let text = value.to_string();
         if let Some(q) = query {
             let key = q.key_expr().clone();
-            let _ = q.reply(key, text.clone()).express(true).await;
+            let _ = q.reply(key, text.clone()).express(self.express).await;
         }
         let r = robot.and_then(|r| self.index.get(r)).copied();
         if let Some(r) = r.and_then(|k| self.robots.get(k)).filter(|_| publish) {
@@ -398,7 +404,7 @@ impl<D: WireDomain> Core<D> {
                 self.counts.outcomes += 1;
                 for q in w.map(|w| w.queries).unwrap_or_default() {
                     let key = q.key_expr().clone();
-                    let _ = q.reply(key, text.clone()).express(true).await;
+                    let _ = q.reply(key, text.clone()).express(self.express).await;
                 }
                 let _ = r.outcomes.put(text).await;
                 return;

@@ -66,6 +66,9 @@ pub struct Serve {
     /// given to the controllers again when the gateway starts, and none is run twice.
     #[arg(long)]
     pub journal: Option<PathBuf>,
+    /// Replies go out express (Zenoh's QoS: not batched).
+    #[arg(long)]
+    pub express: bool,
 }
 
 /// A Zenoh configuration: `file` if given, in `mode`, listening on or connecting to
@@ -169,6 +172,7 @@ where
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
         let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx).with_queue(s.queue);
         let mut bridge = Bridge::<D>::new(session, name, &names, wants).await?;
+        bridge.set_express(s.express);
         let mut again = String::new();
         if let Some(path) = &s.journal {
             let (ledger, pending) = crate::ledger::Ledger::open(path)?;
