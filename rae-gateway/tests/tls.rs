@@ -4,6 +4,7 @@
 //! stranger (a certificate of another authority), a client with none, and one speaking plain
 //! TCP are not let in; the manager's task is answered; the gateway, stopped, counts that only
 //! that task reached a controller.
+#![cfg(feature = "tls")]
 
 use serde_json::json;
 use std::io::{BufRead, BufReader};
