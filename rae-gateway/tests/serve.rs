@@ -1,7 +1,9 @@
 //! The gateway as a client sees it: `rae-gateway serve` with 4 controllers in its own process,
 //! and Zenoh clients over loopback that send tasks as queries and as puts, one of them gone
 //! before its task ends. Every task has exactly one outcome, on `outcomes` and (for a query)
-//! as its reply; a task the gateway cannot read reaches no controller.
+//! as its reply; a task the gateway cannot read reaches no controller. A flooded robot refuses
+//! as `busy` past its bound; a journal's tasks end once after a restart; and a campaign of
+//! gateway kills and clients gone, at seeded times, loses, doubles and hangs nothing.
 
 use serde_json::{json, Value};
 use std::collections::HashMap;
