@@ -31,6 +31,10 @@ enum Command {
     Bench(crate::bench::Bench),
 }
 
+/// How long a restarted gateway waits for clients to follow the outcomes of the tasks its
+/// journal gives again (Zenoh clients retry their connection within a few seconds).
+const REPLAY_WAIT: Duration = Duration::from_secs(5);
+
 /// What `serve` is told.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Serve {
@@ -54,6 +58,17 @@ pub struct Serve {
     /// Stops after this many seconds (by default it serves until killed).
     #[arg(long)]
     pub seconds: Option<f64>,
+    /// The most tasks waiting for one controller beyond its open ones; one more is refused
+    /// as `busy`.
+    #[arg(long, default_value_t = fleet::QUEUE)]
+    pub queue: usize,
+    /// The task ledger's journal (created if absent): the tasks taken and not ended in it are
+    /// given to the controllers again when the gateway starts, and none is run twice.
+    #[arg(long)]
+    pub journal: Option<PathBuf>,
+    /// Replies go out express (Zenoh's QoS: not batched).
+    #[arg(long)]
+    pub express: bool,
 }
 
 /// A Zenoh configuration: `file` if given, in `mode`, listening on or connecting to
@@ -155,11 +170,18 @@ where
         let session = zenoh::open(c).await.map_err(|e| e.to_string())?;
         let wants = Arc::new(Wants::new(s.controllers));
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
-        let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx);
+        let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx).with_queue(s.queue);
         let mut bridge = Bridge::<D>::new(session, name, &names, wants).await?;
+        bridge.set_express(s.express);
+        let mut again = String::new();
+        if let Some(path) = &s.journal {
+            let (ledger, pending) = crate::ledger::Ledger::open(path)?;
+            again = format!(", {} tasks again from the journal", pending.len());
+            bridge.replay(ledger, pending, &fleet, REPLAY_WAIT).await;
+        }
         println!(
             "gateway: serving {} controllers of {name} (rae/robot0 .. rae/robot{}) on {}, \
-             scenario {}",
+             scenario {}{again}",
             s.controllers,
             s.controllers.saturating_sub(1),
             s.listen,
@@ -177,10 +199,11 @@ where
         // Whoever started it may have stopped reading: no panic on a closed stdout.
         let _ = writeln!(
             std::io::stdout(),
-            "gateway: tasks {}, outcomes {}, refused {}",
+            "gateway: tasks {}, outcomes {}, refused {}, busy {}",
             c.tasks,
             c.outcomes,
-            c.refused
+            c.refused,
+            c.busy
         );
         Ok(())
     })
