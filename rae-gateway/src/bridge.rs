@@ -259,7 +259,21 @@ impl<D: WireDomain> Core<D> {
                 (robot, Stream::Statuses, json::status(id.0, status))
             }
             Out::Fact { robot, fact } => (robot, Stream::Facts, json::fact::<D>(&fact)),
-            Out::Trace { robot, line } => (robot, Stream::Trace, Value::String(line)),
+            Out::Trace { robot, line, live } => {
+                // The live trace's messages ride as the sample's attachment: a client that
+                // reads the line alone sees only the line.
+                if let Some(p) = self
+                    .robots
+                    .get(robot)
+                    .and_then(|r| r.streams.get(Stream::Trace as usize))
+                {
+                    let _ = p
+                        .put(Value::String(line).to_string())
+                        .attachment(live)
+                        .await;
+                }
+                return;
+            }
         };
         if let Some(p) = self
             .robots

@@ -2,7 +2,7 @@
 //! `bench` starts a `serve` of many and drives it from a Zenoh client over loopback.
 
 use crate::bridge::Bridge;
-use crate::fleet::{self, Local, Wants};
+use crate::fleet::{self, Controller, Local, Wants};
 use clap::{Parser, Subcommand};
 use rae_core::acting::sim::World;
 use rae_core::wire::WireDomain;
@@ -29,6 +29,9 @@ enum Command {
     /// Starts `serve` with many controllers and sends it tasks from a Zenoh client over
     /// loopback; the last line counts round trips, latency, lost and doubled outcomes.
     Bench(crate::bench::Bench),
+    /// Draws a controller's refinement trees from its trace on Zenoh (`rae/<robot>/trace`),
+    /// as `rae-host monitor --live` draws a board's from its link.
+    Live(crate::live::Watch),
 }
 
 /// What `serve` is told.
@@ -54,6 +57,12 @@ pub struct Serve {
     /// Stops after this many seconds (by default it serves until killed).
     #[arg(long)]
     pub seconds: Option<f64>,
+    /// A controller reached over a link, as `NAME=PLACE` with rae-host's places:
+    /// `arm=tcp:127.0.0.1:4444` (a board under QEMU), `base=serial:/dev/ttyUSB0`, and for node
+    /// N of a CAN bus `gripper=slcan:/dev/ttyACM0#N`; again for more. Served beside the
+    /// `--controllers` in process.
+    #[arg(long = "controller", value_name = "NAME=PLACE")]
+    pub remote: Vec<crate::remote::Spec>,
 }
 
 /// A Zenoh configuration: `file` if given, in `mode`, listening on or connecting to
@@ -99,6 +108,7 @@ where
     let result = match args.command {
         Command::Serve(s) => serve(name, &scenarios, &s),
         Command::Bench(b) => crate::bench::run(name, &scenarios, &b),
+        Command::Live(w) => crate::live::run(&scenarios, &w),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -125,6 +135,17 @@ pub fn scenario<'a, D: rae_core::Domain, W>(
     }
 }
 
+/// The robots' keys as `serve` names them: the first `local` as a range
+/// (`rae/robot0 .. rae/robot3`), then each over a link.
+fn robots(names: &[String], local: usize) -> String {
+    let mut parts = Vec::new();
+    if local > 0 {
+        parts.push(format!("rae/robot0 .. rae/robot{}", local - 1));
+    }
+    parts.extend(names[local..].iter().map(|n| format!("rae/{n}")));
+    parts.join(", ")
+}
+
 /// `serve`: the controllers and the bridge, until killed or `--seconds` pass.
 pub fn serve<D, W>(
     name: &'static str,
@@ -141,10 +162,22 @@ where
     D::Fact: Send,
 {
     let start = scenario(scenarios, s.scenario.as_deref())?;
-    let names: Vec<String> = (0..s.controllers).map(|k| format!("robot{k}")).collect();
-    let controllers = (0..s.controllers)
-        .map(|_| Local::new(start.world.clone(), start.known))
+    let mut names: Vec<String> = (0..s.controllers).map(|k| format!("robot{k}")).collect();
+    let mut controllers: Vec<Box<dyn Controller<D>>> = (0..s.controllers)
+        .map(|_| Box::new(Local::new(start.world.clone(), start.known)) as _)
         .collect();
+    let (remotes, notes) =
+        crate::remote::open(&s.remote, &start.world, start.known, Default::default())?;
+    for note in notes {
+        eprintln!("gateway: {note}");
+    }
+    for (spec, r) in s.remote.iter().zip(remotes) {
+        if names.contains(&spec.name) {
+            return Err(format!("two controllers are named `{}`", spec.name));
+        }
+        names.push(spec.name.clone());
+        controllers.push(Box::new(r));
+    }
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -153,15 +186,14 @@ where
     runtime.block_on(async {
         let c = config(s.config.as_deref(), "router", Some(&s.listen), None)?;
         let session = zenoh::open(c).await.map_err(|e| e.to_string())?;
-        let wants = Arc::new(Wants::new(s.controllers));
+        let wants = Arc::new(Wants::new(names.len()));
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
         let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx);
         let mut bridge = Bridge::<D>::new(session, name, &names, wants).await?;
         println!(
-            "gateway: serving {} controllers of {name} (rae/robot0 .. rae/robot{}) on {}, \
-             scenario {}",
-            s.controllers,
-            s.controllers.saturating_sub(1),
+            "gateway: serving {} controllers of {name} ({}) on {}, scenario {}",
+            names.len(),
+            robots(&names, s.controllers),
             s.listen,
             start.name
         );

@@ -17,6 +17,7 @@ use crate::served::Served;
 use rae_core::acting::sim::World;
 use rae_core::wire::endpoint::{Endpoint, Event as End};
 use rae_core::wire::link::Link;
+use rae_core::wire::live::{Budget, LiveTrace};
 use rae_core::wire::session::Peer;
 use rae_core::wire::{Dropped, Transport, WireDomain};
 use rae_core::{CommandId, Domain, ErrorKind, Event, Input, Outcome, Reason, Status, Trace};
@@ -129,6 +130,9 @@ pub enum Out<D: Domain> {
         robot: usize,
         /// The event.
         line: String,
+        /// The same event as the wire's live trace messages (`rae_core::wire::live`), each
+        /// behind its length byte: what `rae-gateway live` rebuilds the trees from.
+        live: Vec<u8>,
     },
 }
 
@@ -190,17 +194,43 @@ impl Wants {
     }
 }
 
-/// The engine's trace events as lines, while they are wanted.
-struct Lines {
+/// The engine's trace events as lines and as live trace messages, while they are wanted.
+struct Lines<D: WireDomain> {
     on: bool,
-    lines: Vec<String>,
+    lines: Vec<(String, Vec<u8>)>,
+    live: LiveTrace<D, 256>,
 }
 
-impl<D: Domain> Trace<D> for Lines {
+/// What a live trace sends, kept: each message behind its length byte.
+#[derive(Default)]
+struct Kept(Vec<u8>);
+
+impl Transport for Kept {
+    const MAX_MESSAGE: usize = rae_core::wire::transport::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.0.push(message.len() as u8);
+        self.0.extend_from_slice(message);
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        None
+    }
+}
+
+impl<D: WireDomain> Trace<D> for Lines<D> {
     fn record(&mut self, event: &Event<'_, D>) {
         if self.on {
-            self.lines.push(rae_host::render::describe(event));
+            self.live.record(event);
+            let mut kept = Kept::default();
+            self.live.flush(&mut kept);
+            self.lines.push((rae_host::render::describe(event), kept.0));
         }
+    }
+
+    fn tick(&mut self, now: u32) {
+        Trace::<D>::tick(&mut self.live, now);
     }
 }
 
@@ -208,7 +238,7 @@ impl<D: Domain> Trace<D> for Lines {
 pub struct Local<D: WireDomain, W> {
     engine: HostRae<D>,
     link: Link<D, Mem, 32>,
-    trace: Lines,
+    trace: Lines<D>,
     end: Endpoint<D, Mem, Served<D, W>>,
 }
 
@@ -227,6 +257,7 @@ impl<D: WireDomain, W: World<D>> Local<D, W> {
             trace: Lines {
                 on: false,
                 lines: Vec::new(),
+                live: LiveTrace::new(Budget::UNLIMITED),
             },
             end,
         }
@@ -244,25 +275,19 @@ pub struct Task<D: Domain> {
 }
 
 /// One controller as its thread keeps it.
-struct Slot<D: WireDomain, W> {
+struct Slot<D: Domain> {
     robot: usize,
-    c: Local<D, W>,
+    c: Box<dyn Controller<D>>,
     /// Tasks not yet handed to the engine, in arrival order.
     queue: VecDeque<(Ticket, D::Task)>,
     /// Tasks handed to the engine with no outcome yet.
     open: Vec<(Ticket, D::Task)>,
 }
 
-impl<D: WireDomain, W: World<D>> Slot<D, W> {
+impl<D: Domain> Slot<D> {
     /// Whether the controller has work: a turn would move something on.
     fn busy(&mut self) -> bool {
-        !self.queue.is_empty()
-            || !self.open.is_empty()
-            || self.c.end.peer() != Peer::Accepted
-            || self.c.link.peer() != Peer::Accepted
-            || !self.c.end.session().is_settled()
-            || !self.c.link.session().is_settled()
-            || self.c.end.platform().busy()
+        !self.queue.is_empty() || self.c.busy(!self.open.is_empty())
     }
 
     /// Hands the engine the queued tasks it has room for, none equal to an open one.
@@ -276,16 +301,82 @@ impl<D: WireDomain, W: World<D>> Slot<D, W> {
             let Some((ticket, task)) = self.queue.remove(k) else {
                 break;
             };
-            self.c.end.platform().give(task.clone());
+            self.c.give(task.clone());
             self.open.push((ticket, task));
         }
     }
 
-    /// One turn: one tick of both ends and one engine step.
+    /// One turn of the controller; each outcome closes the ticket of its task.
     fn turn(&mut self, wants: &Wants, out: &UnboundedSender<Out<D>>) {
         let robot = self.robot;
         self.hand();
-        let c = &mut self.c;
+        let open = &mut self.open;
+        self.c.turn(robot, wants, out, &mut |task, outcome, why| {
+            if let Some(k) = open.iter().position(|(_, t)| *t == task) {
+                let (ticket, _) = open.remove(k);
+                let _ = out.send(Out::Outcome {
+                    robot,
+                    ticket,
+                    task,
+                    outcome,
+                    why,
+                });
+            }
+        });
+    }
+}
+
+/// A controller behind the gateway, whatever carries its link: an engine in process
+/// ([`Local`]) or one reached over a serial line, TCP or a CAN bus (`crate::remote`). The
+/// gateway's thread keeps its tickets (which task is open, which waits) and asks the
+/// controller only to take a task, to say whether it has work, and to take a turn.
+pub trait Controller<D: Domain>: Send {
+    /// Hands the engine a new external task.
+    fn give(&mut self, task: D::Task);
+    /// Whether a turn would move something on, `open` saying whether a task of it is open.
+    fn busy(&mut self, open: bool) -> bool;
+    /// One turn: what `robot` did goes to `out` (each stream only while [`Wants`] says so),
+    /// and each task's end to `ended`, once.
+    fn turn(
+        &mut self,
+        robot: usize,
+        wants: &Wants,
+        out: &UnboundedSender<Out<D>>,
+        ended: &mut dyn FnMut(D::Task, Outcome, Option<Reason>),
+    );
+}
+
+impl<D, W> Controller<D> for Local<D, W>
+where
+    D: WireDomain,
+    W: World<D> + Send,
+    D::Task: Send,
+    D::State: Send,
+    D::Method: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    fn give(&mut self, task: D::Task) {
+        self.end.platform().give(task);
+    }
+
+    fn busy(&mut self, open: bool) -> bool {
+        open || self.end.peer() != Peer::Accepted
+            || self.link.peer() != Peer::Accepted
+            || !self.end.session().is_settled()
+            || !self.link.session().is_settled()
+            || self.end.platform().busy()
+    }
+
+    /// One tick of both ends and one engine step.
+    fn turn(
+        &mut self,
+        robot: usize,
+        wants: &Wants,
+        out: &UnboundedSender<Out<D>>,
+        ended: &mut dyn FnMut(D::Task, Outcome, Option<Reason>),
+    ) {
+        let c = self;
         if c.end.peer() == Peer::Accepted {
             let (statuses, facts) = (
                 wants.get(robot, Stream::Statuses),
@@ -310,24 +401,13 @@ impl<D: WireDomain, W: World<D>> Slot<D, W> {
         c.link.pump();
         c.engine.step(&mut c.link, &mut c.trace);
         c.link.tick();
-        for line in c.trace.lines.drain(..) {
-            let _ = out.send(Out::Trace { robot, line });
+        for (line, live) in c.trace.lines.drain(..) {
+            let _ = out.send(Out::Trace { robot, line, live });
         }
         let commands = wants.get(robot, Stream::Commands);
-        while let Some(event) = self.c.end.receive() {
+        while let Some(event) = c.end.receive() {
             match event {
-                End::Outcome { task, outcome, why } => {
-                    if let Some(k) = self.open.iter().position(|(_, t)| *t == task) {
-                        let (ticket, _) = self.open.remove(k);
-                        let _ = out.send(Out::Outcome {
-                            robot,
-                            ticket,
-                            task,
-                            outcome,
-                            why,
-                        });
-                    }
-                }
+                End::Outcome { task, outcome, why } => ended(task, outcome, why),
                 End::Trigger { id, command } if commands => {
                     let _ = out.send(Out::Command { robot, id, command });
                 }
@@ -337,8 +417,8 @@ impl<D: WireDomain, W: World<D>> Slot<D, W> {
                 _ => {}
             }
         }
-        let _ = self.c.end.tick(2);
-        self.c.end.platform().tick();
+        let _ = c.end.tick(2);
+        c.end.platform().tick();
     }
 }
 
@@ -361,23 +441,20 @@ impl<D: Domain> Fleet<D> {
 /// Starts `threads` threads (at least one) turning `controllers` (controller `k` on thread
 /// `k % threads`), reporting to `out`; each ends once the [`Fleet`] is dropped and its
 /// controllers are idle.
-pub fn spawn<D, W>(
-    controllers: Vec<Local<D, W>>,
+pub fn spawn<D>(
+    controllers: Vec<Box<dyn Controller<D>>>,
     threads: usize,
     wants: Arc<Wants>,
     out: UnboundedSender<Out<D>>,
 ) -> Fleet<D>
 where
-    D: WireDomain + 'static,
-    W: World<D> + Send + 'static,
+    D: Domain + 'static,
     D::Task: Send,
-    D::State: Send,
-    D::Method: Send,
-    D::Command: Send,
     D::Fact: Send,
+    D::Command: Send,
 {
     let threads = threads.max(1);
-    let mut groups: Vec<Vec<Slot<D, W>>> = (0..threads).map(|_| Vec::new()).collect();
+    let mut groups: Vec<Vec<Slot<D>>> = (0..threads).map(|_| Vec::new()).collect();
     for (robot, c) in controllers.into_iter().enumerate() {
         groups[robot % threads].push(Slot {
             robot,
@@ -401,8 +478,8 @@ where
 
 /// A controller thread's loop: take the tasks that came, turn every busy controller, and wait
 /// for a task while none is busy.
-fn run<D: WireDomain, W: World<D>>(
-    slots: &mut [Slot<D, W>],
+fn run<D: Domain>(
+    slots: &mut [Slot<D>],
     threads: usize,
     rx: &mpsc::Receiver<Task<D>>,
     wants: &Wants,
@@ -440,7 +517,7 @@ fn run<D: WireDomain, W: World<D>>(
 }
 
 /// Queues task `t` on its controller (the `robot / threads`-th of this thread's).
-fn take<D: WireDomain, W>(slots: &mut [Slot<D, W>], threads: usize, t: Task<D>) {
+fn take<D: Domain>(slots: &mut [Slot<D>], threads: usize, t: Task<D>) {
     if let Some(slot) = slots.get_mut(t.robot / threads) {
         slot.queue.push_back((t.ticket, t.task));
     }
@@ -459,11 +536,13 @@ mod tests {
             .iter()
             .find(|s| s.name == "known-position")
             .unwrap();
-        let controllers: Vec<_> = (0..4).map(|_| Local::new(s.world(), s.known)).collect();
+        let controllers: Vec<Box<dyn Controller<Fetch>>> = (0..4)
+            .map(|_| Box::new(Local::new(s.world(), s.known)) as _)
+            .collect();
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
         let wants = Arc::new(Wants::new(4));
         wants.set(1, Stream::Commands, true);
-        let fleet = spawn::<Fetch, _>(controllers, 2, wants, tx);
+        let fleet = spawn::<Fetch>(controllers, 2, wants, tx);
         let lexicon = Lexicon::<Fetch>::new();
         let tasks = ["fetch(r1, c1)", "fetch(r1, c2)", "fetch(r1, c3)"];
         let mut ticket = 0;

@@ -3,11 +3,14 @@
 //! watch outcomes, commands, statuses, facts and trace without our wire or codec.
 //!
 //! - [`fleet`]: the controllers, each an engine over a link of its own, turned by a few threads;
+//! - [`remote`]: controllers reached over a serial line, TCP or a CAN bus, each link served on
+//!   its own thread at a board's tick;
 //! - [`served`]: the platform each engine acts through (a simulated world, tasks given at run
 //!   time);
 //! - [`bridge`]: the Zenoh session, its key expressions `rae/<robot>/...`;
 //! - [`json`]: the encoding, derived from the domain's own names;
-//! - [`cli`]: `serve` and `bench`, generic over the domain ([`main`]).
+//! - [`live`]: a controller's trees drawn from its Zenoh trace;
+//! - [`cli`]: `serve`, `bench` and `live`, generic over the domain ([`main`]).
 //!
 //! A crate of its own so that the core CLI (`rae-host`) does not build Zenoh. The key
 //! expressions, the encoding and the figures are in `docs/gateway.md`.
@@ -20,6 +23,8 @@ pub mod bridge;
 pub mod cli;
 pub mod fleet;
 pub mod json;
+pub mod live;
+pub mod remote;
 pub mod served;
 
 pub use cli::main;

@@ -1,16 +1,25 @@
 """Interop with a real Zenoh client: Python's `eclipse-zenoh` against `rae-gateway serve`.
 
-Usage: python interop.py PATH/TO/rae-gateway [ROBOTS]
+Usage: python interop.py PATH/TO/rae-gateway [ROBOTS] [FIRMWARE]
 
-Starts the gateway with ROBOTS (4) controllers on a loopback port, then, as a Zenoh client:
+Starts the gateway with ROBOTS (4) controllers on a loopback port, the last of them the
+firmware (the mps2-an386 image FIRMWARE, by default the one `cd firmware && cargo build
+--release` builds) booted under QEMU and reached over its UART's TCP socket
+(`--controller robotN=tcp:...`), the others engines in process; without qemu-system-arm or the
+image, all of them in process, saying so (unless RAE_REQUIRE_QEMU=1: then that fails). Then, as
+a Zenoh client:
 sends every controller tasks as queries (each reply is its task's outcome) and as puts (their
 outcomes come on `rae/<robot>/outcomes`, with the id the client gave), and checks that every
 task has exactly one outcome; that a task the gateway cannot read is refused with an error
 reply; and that the commands and the trace of a controller someone listens to arrive, in the
-domain's names. Exits 1 on the first check that fails; prints `interop: N passed, 0 failed`.
+domain's names. With the firmware: the board is reset through QEMU's monitor
+(`system_reset`) while it acts on a task, and that task still has exactly one reply. Exits 1 on
+the first check that fails; prints `interop: N passed, 0 failed`.
 """
 
 import json
+import os
+import shutil
 import subprocess
 import sys
 import threading
@@ -19,6 +28,11 @@ import time
 import zenoh
 
 LISTEN = "tcp/127.0.0.1:7471"
+UART = 7472
+HERE = os.path.dirname(os.path.abspath(__file__))
+IMAGE = os.path.join(
+    HERE, "../../firmware/target/thumbv7em-none-eabihf/release/rae-firmware"
+)
 
 
 def config():
@@ -43,25 +57,51 @@ def check(what, ok, detail=""):
     print(f"ok  {what}")
 
 
+def qemu(image):
+    """The firmware booted under QEMU, its UART0 a TCP server on UART, its monitor on stdin;
+    None (saying why) where QEMU or the image is missing, unless RAE_REQUIRE_QEMU=1."""
+    missing = None
+    if shutil.which("qemu-system-arm") is None:
+        missing = "qemu-system-arm is not installed"
+    elif not os.path.exists(image):
+        missing = f"no firmware image at {image} (cd firmware && cargo build --release)"
+    if missing:
+        if os.environ.get("RAE_REQUIRE_QEMU") == "1":
+            check("the firmware under QEMU", False, missing)
+        print(f"interop: skipping the firmware under QEMU: {missing}")
+        return None
+    return subprocess.Popen(
+        ["qemu-system-arm", "-M", "mps2-an386", "-display", "none", "-monitor", "stdio",
+         "-semihosting-config", "enable=on,target=native",
+         "-serial", f"tcp:127.0.0.1:{UART},server=on,wait=off,nodelay=on",
+         "-kernel", image],
+        stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True,
+    )
+
+
 def main():
     exe = sys.argv[1]
     robots = int(sys.argv[2]) if len(sys.argv) > 2 else 4
-    gateway = subprocess.Popen(
-        [exe, "serve", "--controllers", str(robots), "--listen", LISTEN],
-        stdout=subprocess.PIPE,
-        text=True,
-    )
+    board = qemu(sys.argv[3] if len(sys.argv) > 3 else IMAGE)
+    local = robots - 1 if board else robots
+    args = [exe, "serve", "--controllers", str(local), "--listen", LISTEN]
+    if board:
+        args += ["--controller", f"robot{local}=tcp:127.0.0.1:{UART}"]
+    gateway = subprocess.Popen(args, stdout=subprocess.PIPE, text=True)
     try:
         line = gateway.stdout.readline()
         check("the gateway serves", line.startswith(f"gateway: serving {robots}"), line)
-        run(robots)
+        run(robots, board)
     finally:
         gateway.kill()
         gateway.wait()
+        if board:
+            board.kill()
+            board.wait()
     print(f"interop: {passed} passed, 0 failed")
 
 
-def run(robots):
+def run(robots, board):
     session = zenoh.open(config())
     outcomes, lock = [], threading.Lock()
 
@@ -82,6 +122,9 @@ def run(robots):
     ]
     # The gateway learns who listens from the router's matching status.
     time.sleep(0.5)
+    if board:
+        # First, while the board's robot is where it started (a task it acts on for a while).
+        reset(session, robots - 1, board, outcomes, lock)
 
     # Puts, each with an id the outcome echoes.
     puts = []
@@ -125,7 +168,7 @@ def run(robots):
         [b.err.payload.to_string() if b.err else b.ok for b in bad],
     )
 
-    expected = len(puts) + robots
+    expected = len(puts) + robots + (1 if board else 0)
     deadline = time.time() + 20
     while time.time() < deadline:
         with lock:
@@ -148,6 +191,48 @@ def run(robots):
     for s in subs:
         s.undeclare()
     session.close()
+
+
+def reset(session, r, board, outcomes, lock):
+    """The board reset while it acts on a task: the task still ends once."""
+    commands = []
+    sub = session.declare_subscriber(
+        f"rae/robot{r}/commands", lambda s: commands.append(json.loads(s.payload.to_string()))
+    )
+    time.sleep(0.5)
+    with lock:
+        before = len(outcomes)
+    replies = session.get(
+        f"rae/robot{r}/tasks",
+        payload=json.dumps({"task": "fetch", "args": ["r1", "c1"], "id": "reset"}),
+        consolidation=zenoh.ConsolidationMode.NONE,
+        timeout=30.0,
+    )
+    deadline = time.time() + 10
+    while not commands and time.time() < deadline:
+        time.sleep(0.01)
+    check(f"robot{r} (the firmware) acts on the task", len(commands) > 0, commands)
+    board.stdin.write("system_reset\n")
+    board.stdin.flush()
+    got = [reply.ok for reply in replies]
+    check(f"robot{r}: one reply across the board's reset", len(got) == 1 and got[0], got)
+    o = json.loads(got[0].payload.to_string())
+    check(
+        f"robot{r}: the reply is the task's end",
+        o["id"] == "reset" and o["outcome"] in (
+            "accomplished", "failed to address", "failed to accomplish"),
+        o,
+    )
+    print(f"    the reset task's end: {o['outcome']} (why: {o['why']})")
+    # A board starts numbering its commands again at each boot: an id triggered twice is the
+    # new incarnation acting on the task asked again.
+    ids = [c["id"] for c in commands if "command" in c]
+    check(f"robot{r}: the rebooted board acted on the task again", len(set(ids)) < len(ids), commands)
+    time.sleep(0.5)
+    with lock:
+        ids = [o["id"] for o in outcomes[before:]]
+    check("the reset task's outcome is published once", ids == ["reset"], ids)
+    sub.undeclare()
 
 
 if __name__ == "__main__":

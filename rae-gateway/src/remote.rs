@@ -1,0 +1,753 @@
+//! Controllers reached over a real link: a serial device, a TCP address (a board under QEMU,
+//! a serial-to-TCP bridge) or a node of a CAN bus (an SLCAN adapter, SocketCAN), named on the
+//! command line as rae-host names places (`connect::place`).
+//!
+//! Each such controller is an engine that runs elsewhere, free on its own clock; the gateway
+//! plays its platform: an [`Endpoint`] serving the scenario's world ([`Served`]) over the link,
+//! with a session of its own, turned at a board's tick ([`FREE_TICK`]) so that its liveness
+//! bounds are the board's, on a thread of its own (the links of one CAN adapter on one thread
+//! together, as they share the adapter). What the endpoint sees (each
+//! task's end, the triggers, the statuses, the facts, the live trace) waits in a mailbox for
+//! the fleet's thread, which hands it to Zenoh ([`Remote`] is its [`Controller`]).
+//!
+//! **Restarts, per link.** The endpoint is the durable side: when the engine restarts (a new
+//! incarnation's hello) or the two ends lose each other, it cancels the old session's commands,
+//! tells the facts again and asks every open task again, and gives a task up after
+//! [`rae_core::wire::endpoint::ASKS`] renumbered sessions with the named failure
+//! `engine restarted`. A stream place whose far end goes (the engine's process ended, a cable
+//! pulled) is dialled again every [`REDIAL`] ([`Redial`]), under the same endpoint, so the next
+//! incarnation finds its tasks. Every task's end is taken where the endpoint tells its
+//! platform (`report_why`), the engine's own outcomes and the endpoint's give-ups alike: so each
+//! task has exactly one end.
+
+use crate::fleet::{Controller, Out, Stream, Wants};
+use crate::served::Served;
+use rae_core::acting::sim::World;
+use rae_core::wire::endpoint::{Endpoint, Event as End};
+use rae_core::wire::live::Live;
+use rae_core::wire::transport::MAX_MESSAGE;
+use rae_core::wire::{Dropped, Message, Transport, WireDomain};
+use rae_core::{CommandId, Domain, ErrorKind, Input, Outcome, Platform, Reason, Status};
+use rae_host::connect::bus::{self, AnyCan, Shared};
+use rae_host::connect::place::{Stream as Bytes, Where};
+use rae_host::connect::port::{self, Closed, Opened, Options};
+use rae_host::remote::{fresh_session, Paced, FREE_TICK};
+use std::collections::{HashMap, VecDeque};
+use std::fmt;
+use std::str::FromStr;
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+use tokio::sync::mpsc::UnboundedSender;
+
+/// The most events one link's endpoint is asked for before the next link's turn.
+const EVENTS: usize = 16;
+
+/// How long a stream place whose far end went waits before it is dialled again.
+pub const REDIAL: Duration = Duration::from_millis(100);
+
+/// A controller on the command line: `NAME=PLACE`, and for a CAN bus `NAME=PLACE#NODE` (the
+/// controller's node number, 1 unless given).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Spec {
+    /// The robot's name, its key expressions' `rae/<name>/...`.
+    pub name: String,
+    /// Where its engine is.
+    pub place: Where,
+    /// Its node on a CAN bus (1 for a serial line, where it means nothing).
+    pub node: u8,
+}
+
+impl FromStr for Spec {
+    type Err = String;
+
+    fn from_str(spec: &str) -> Result<Self, String> {
+        let (name, rest) = spec
+            .split_once('=')
+            .ok_or_else(|| format!("`{spec}`: a controller is NAME=PLACE"))?;
+        if name.is_empty() || name.contains(['/', '*', '$', '?', '#']) {
+            return Err(format!(
+                "`{spec}`: `{name}` is not a robot's name (a key expression's chunk: no `/`, \
+                 `*`, `$`, `?`, `#`)"
+            ));
+        }
+        let (place, node) = match rest.rsplit_once('#') {
+            Some((place, node)) => {
+                let node = node
+                    .parse::<u8>()
+                    .ok()
+                    .filter(|n| (1..=bus::MAX_CONTROLLER).contains(n))
+                    .ok_or_else(|| {
+                        format!(
+                            "`{spec}`: the node is a number from 1 to {}",
+                            bus::MAX_CONTROLLER
+                        )
+                    })?;
+                (place, Some(node))
+            }
+            None => (rest, None),
+        };
+        let place: Where = place.parse().map_err(|e| format!("{e}"))?;
+        if node.is_some() && !place.is_can() {
+            return Err(format!("`{spec}`: only a CAN bus has nodes (`#N`)"));
+        }
+        Ok(Spec {
+            name: name.to_string(),
+            place,
+            node: node.unwrap_or(port::ENGINE_NODE),
+        })
+    }
+}
+
+impl fmt::Display for Spec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}={}", self.name, self.place)?;
+        if self.place.is_can() {
+            write!(f, "#{}", self.node)?;
+        }
+        Ok(())
+    }
+}
+
+/// Any transport, its type hidden, so that every kind of link is one type here ([`Any`]).
+trait Wire: Send {
+    fn put(&mut self, message: &[u8]) -> Result<(), ErrorKind>;
+    fn take(&mut self) -> Option<Result<&[u8], Dropped>>;
+    fn key(&mut self, key: u16);
+    fn put_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind>;
+    fn is_bound(&self) -> bool;
+}
+
+impl<T: Transport + Send> Wire for T {
+    fn put(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.send(message)
+    }
+    fn take(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.receive()
+    }
+    fn key(&mut self, key: u16) {
+        self.bind(key)
+    }
+    fn put_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.send_bound(message)
+    }
+    fn is_bound(&self) -> bool {
+        self.bound()
+    }
+}
+
+/// A boxed [`Wire`] as a transport of rae-core's largest message.
+struct Any(Box<dyn Wire>);
+
+impl Any {
+    fn new<T: Transport + Send + 'static>(t: T) -> Self {
+        // Every message of a domain fits a link's buffer; the transport must carry as much.
+        const { assert!(T::MAX_MESSAGE >= MAX_MESSAGE) };
+        Any(Box::new(t))
+    }
+}
+
+impl Transport for Any {
+    const MAX_MESSAGE: usize = MAX_MESSAGE;
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.0.put(message)
+    }
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        self.0.take()
+    }
+    fn bind(&mut self, key: u16) {
+        self.0.key(key)
+    }
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        self.0.put_bound(message)
+    }
+    fn bound(&self) -> bool {
+        self.0.is_bound()
+    }
+}
+
+/// How a link is (re)opened.
+enum Dial {
+    /// A stream place of its own: dialled again when its far end goes.
+    Place(Where, Options),
+    /// A node of a shared CAN adapter: opened once, with the adapter.
+    Bus,
+}
+
+/// A link's transport that opens its place again when the far end goes (see the
+/// [module](self)); while it is down, sends fail as [`ErrorKind::Link`] and nothing is
+/// received, so the endpoint's liveness bound runs as over a silent wire.
+pub struct Redial {
+    dial: Dial,
+    wire: Option<(Paced<Any>, Closed)>,
+    key: u16,
+    next: Instant,
+    dials: u32,
+}
+
+impl Redial {
+    /// Opens `place` for the first time, trying for `options.patience`; a place not there yet
+    /// is dialled again later. Says why it could not be opened, if it could not.
+    fn place(place: Where, options: Options) -> (Self, Option<String>) {
+        let mut r = Redial {
+            dial: Dial::Place(place, options),
+            wire: None,
+            key: 0,
+            next: Instant::now(),
+            dials: 0,
+        };
+        let why = r.open(options.patience).err();
+        (r, why)
+    }
+
+    /// Controller `node`'s end on the shared CAN adapter `shared`, whose far end's going
+    /// `closed` says.
+    fn bus(shared: &Shared<AnyCan>, node: u8, closed: Closed) -> Self {
+        Redial {
+            dial: Dial::Bus,
+            wire: Some((Paced::new(Any::new(bus::host_end(shared, node))), closed)),
+            key: 0,
+            next: Instant::now(),
+            dials: 1,
+        }
+    }
+
+    fn open(&mut self, patience: Duration) -> Result<(), String> {
+        let Dial::Place(place, options) = &self.dial else {
+            return Ok(());
+        };
+        let options = Options {
+            patience,
+            ..*options
+        };
+        let (opened, closed) = port::open(place, &options).map_err(|e| e.to_string())?;
+        let mut wire = match opened {
+            Opened::Frames(t) => Any::new(t),
+            Opened::Slcan(t) => Any::new(t),
+            #[allow(unreachable_patterns)]
+            _ => return Err(format!("{place}: not a kind of link the gateway opens")),
+        };
+        wire.bind(self.key);
+        self.wire = Some((Paced::new(wire), closed));
+        self.dials += 1;
+        Ok(())
+    }
+
+    /// Dials again if the link is down and it is time to.
+    fn redial(&mut self) {
+        if self.wire.is_none() && Instant::now() >= self.next {
+            self.next = Instant::now() + REDIAL;
+            let _ = self.open(Duration::ZERO);
+        }
+    }
+
+    /// Times the place was opened.
+    pub fn dials(&self) -> u32 {
+        self.dials
+    }
+}
+
+impl Transport for Redial {
+    const MAX_MESSAGE: usize = MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        match &mut self.wire {
+            Some((w, _)) => w.send(message),
+            None => Err(ErrorKind::Link),
+        }
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        if self.wire.as_ref().is_some_and(|(_, c)| c.get()) && matches!(self.dial, Dial::Place(..))
+        {
+            // The far end went: what it sent is gone with it; dial again after a pause.
+            self.wire = None;
+            self.next = Instant::now() + REDIAL;
+        }
+        self.wire.as_mut()?.0.receive()
+    }
+
+    fn bind(&mut self, key: u16) {
+        self.key = key;
+        if let Some((w, _)) = &mut self.wire {
+            w.bind(key);
+        }
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        match &mut self.wire {
+            Some((w, _)) => w.send_bound(message),
+            None => Err(ErrorKind::Link),
+        }
+    }
+
+    fn bound(&self) -> bool {
+        self.wire.as_ref().is_none_or(|(w, _)| w.bound())
+    }
+}
+
+/// The platform `P`, each task's end noted as the endpoint tells it: the engine's outcomes and
+/// the endpoint's give-ups alike.
+struct Reporting<D: Domain, P> {
+    inner: P,
+    ended: Vec<(D::Task, Outcome, Option<Reason>)>,
+}
+
+impl<D: Domain, P: Platform<D>> Platform<D> for Reporting<D, P> {
+    type Error = P::Error;
+
+    fn trigger(&mut self, id: CommandId, command: &D::Command) -> Result<(), P::Error> {
+        self.inner.trigger(id, command)
+    }
+    fn poll(&mut self) -> Option<Input<D>> {
+        self.inner.poll()
+    }
+    fn now(&self) -> Option<u32> {
+        self.inner.now()
+    }
+    fn cancel(&mut self, id: CommandId) {
+        self.inner.cancel(id)
+    }
+    fn report_why(&mut self, task: &D::Task, outcome: Outcome, why: Option<Reason>) {
+        self.ended.push((task.clone(), outcome, why));
+        self.inner.report_why(task, outcome, why);
+    }
+}
+
+/// What the link's thread saw, for the fleet's.
+enum Seen<D: Domain> {
+    Ended(D::Task, Outcome, Option<Reason>),
+    Trigger(CommandId, D::Command),
+    Cancel(CommandId),
+    Status(CommandId, Status),
+    Fact(D::Fact),
+    Trace(Live<D>),
+}
+
+/// Between the link's thread and the fleet's.
+struct Mailbox<D: Domain> {
+    tasks: Vec<D::Task>,
+    seen: VecDeque<Seen<D>>,
+    stop: bool,
+    /// The link's counts: sessions the engine restarted, losses, dials.
+    restarts: u32,
+    losses: u32,
+    dials: u32,
+}
+
+type Mail<D> = Arc<Mutex<Mailbox<D>>>;
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// What a remote controller's link counted so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LinkCounts {
+    /// Times the engine started a new session.
+    pub restarts: u32,
+    /// Times the engine was lost under the liveness bound.
+    pub losses: u32,
+    /// Times the place was opened.
+    pub dials: u32,
+}
+
+/// A controller over a link: the handle the fleet's thread turns; the link itself is served
+/// on a thread of its own, or, on a CAN bus, the thread of its adapter's links (see the
+/// [module](self)). Dropping it ends the run on the link (the engine is told, as a host ends a
+/// board's run); the last handle of a thread ends it.
+pub struct Remote<D: Domain> {
+    mail: Mail<D>,
+    thread: Arc<Mutex<Option<JoinHandle<()>>>>,
+}
+
+impl<D: Domain> Drop for Remote<D> {
+    fn drop(&mut self) {
+        lock(&self.mail).stop = true;
+        if Arc::strong_count(&self.thread) == 1 {
+            if let Some(t) = lock(&self.thread).take() {
+                let _ = t.join();
+            }
+        }
+    }
+}
+
+impl<D: Domain> Remote<D> {
+    /// What its link counted so far.
+    pub fn counts(&self) -> LinkCounts {
+        let m = lock(&self.mail);
+        LinkCounts {
+            restarts: m.restarts,
+            losses: m.losses,
+            dials: m.dials,
+        }
+    }
+}
+
+/// Links served by one thread: the CAN place they share (none for a stream place's link), and
+/// each link with its controller's place in the command line's order.
+type Group = (Option<String>, Vec<(usize, Redial)>);
+
+/// The remote controllers `specs`, each serving `world` and telling its engine `known`; the
+/// controllers on one CAN place share one adapter and one thread. A place that cannot be
+/// opened yet is dialled again while the gateway serves; what each first attempt met is in the
+/// second list.
+pub fn open<D, W>(
+    specs: &[Spec],
+    world: &W,
+    known: &[D::Fact],
+    options: Options,
+) -> Result<(Vec<Remote<D>>, Vec<String>), String>
+where
+    D: WireDomain + 'static,
+    W: World<D> + Clone + Send + 'static,
+    D::Task: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    // Each group is served by one thread: a stream place alone, a CAN place's links together
+    // (one adapter: its reads wait for a byte with it locked, so one thread takes them in turn).
+    let mut groups: Vec<Group> = Vec::new();
+    let mut adapters: HashMap<String, (Shared<AnyCan>, Closed)> = HashMap::new();
+    let mut nodes: HashMap<(String, u8), &str> = HashMap::new();
+    let mut notes = Vec::new();
+    for (k, s) in specs.iter().enumerate() {
+        if s.place.is_can() {
+            let at = s.place.to_string();
+            if let Some(other) = nodes.insert((at.clone(), s.node), &s.name) {
+                return Err(format!(
+                    "{} and {other} are both node {} of {at}",
+                    s.name, s.node
+                ));
+            }
+            if !adapters.contains_key(&at) {
+                let opened = open_bus(&s.place, &options).map_err(|e| format!("{s}: {e}"))?;
+                adapters.insert(at.clone(), opened);
+                groups.push((Some(at.clone()), Vec::new()));
+            }
+            let (shared, closed) = &adapters[&at];
+            let redial = Redial::bus(shared, s.node, closed.clone());
+            if let Some((_, g)) = groups.iter_mut().find(|(a, _)| a.as_ref() == Some(&at)) {
+                g.push((k, redial));
+            }
+        } else {
+            let (r, why) = Redial::place(s.place.clone(), options);
+            if let Some(why) = why {
+                notes.push(format!("{s}: {why}; dialling again every {REDIAL:?}"));
+            }
+            groups.push((None, vec![(k, r)]));
+        }
+    }
+    let mut remotes: Vec<Option<Remote<D>>> = specs.iter().map(|_| None).collect();
+    for (_, group) in groups {
+        let (order, links): (Vec<usize>, Vec<Redial>) = group.into_iter().unzip();
+        let served = links
+            .into_iter()
+            .map(|r| (r, Served::new(world.clone(), known)));
+        for (k, r) in order.into_iter().zip(start(served.collect())) {
+            remotes[k] = Some(r);
+        }
+    }
+    Ok((remotes.into_iter().flatten().collect(), notes))
+}
+
+/// Opens the CAN place `place` as one adapter for its links. An SLCAN adapter over TCP is read
+/// without waiting (a socket set non-blocking): `bus::open`'s port waits a millisecond for a
+/// byte at every read that finds none, and one thread polling several links in turn would
+/// spend its tick waiting (measured: 4 links, a tick every 400 ms instead of 10).
+fn open_bus(place: &Where, options: &Options) -> std::io::Result<(Shared<AnyCan>, Closed)> {
+    use embedded_io::Write as _;
+    let Where::Slcan(Bytes::Tcp(addr)) = place else {
+        return bus::open(place, options);
+    };
+    let socket = rae_host::connect::connect(addr, options.patience)?;
+    let mut port = port::Port::new(socket.try_clone()?).bell_ends_line();
+    // Close the channel (open from a run before), set the bit rate, open it: SLCAN's lines.
+    let code = port::BITRATES
+        .iter()
+        .position(|b| *b == options.bitrate)
+        .ok_or_else(|| {
+            std::io::Error::other(format!("SLCAN has no bit rate {}", options.bitrate))
+        })?;
+    port.write_all(format!("C\rS{code}\rO\r").as_bytes())
+        .map_err(|e| std::io::Error::other(format!("SLCAN adapter: {e:?}")))?;
+    socket.set_nonblocking(true)?;
+    let closed = port.closed();
+    let slcan = rae_core::wire::slcan::Slcan::plain(port);
+    Ok((Shared::new(AnyCan::new(slcan)), closed))
+}
+
+/// Serves each platform over its link, all of them on one thread of their own.
+fn start<D, W>(links: Vec<(Redial, Served<D, W>)>) -> Vec<Remote<D>>
+where
+    D: WireDomain + 'static,
+    W: World<D> + Send + 'static,
+    D::Task: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    let mut ends = Vec::new();
+    let mut mails = Vec::new();
+    for (redial, platform) in links {
+        let mail: Mail<D> = Arc::new(Mutex::new(Mailbox {
+            tasks: Vec::new(),
+            seen: VecDeque::new(),
+            stop: false,
+            restarts: 0,
+            losses: 0,
+            dials: redial.dials(),
+        }));
+        let reporting = Reporting {
+            inner: platform,
+            ended: Vec::new(),
+        };
+        ends.push((
+            Endpoint::new(redial, reporting).with_session(fresh_session()),
+            mail.clone(),
+        ));
+        mails.push(mail);
+    }
+    let thread = std::thread::Builder::new()
+        .name("links".into())
+        .spawn(move || serve(ends))
+        .expect("a thread for the links");
+    let thread = Arc::new(Mutex::new(Some(thread)));
+    mails
+        .into_iter()
+        .map(|mail| Remote {
+            mail,
+            thread: thread.clone(),
+        })
+        .collect()
+}
+
+/// The platform's end of one link, as its thread runs it.
+type LinkEnd<D, W> = Endpoint<D, Redial, Reporting<D, Served<D, W>>>;
+
+/// The links' loop: a tick every [`FREE_TICK`], the links read in between, each until told to
+/// stop (then the engine is told the run is over).
+fn serve<D: WireDomain, W: World<D>>(mut links: Vec<(LinkEnd<D, W>, Mail<D>)>) {
+    while !links.is_empty() {
+        let mut seen: Vec<Vec<Seen<D>>> = Vec::new();
+        links.retain_mut(|(end, mail)| {
+            let (tasks, stop) = {
+                let mut m = lock(mail);
+                (std::mem::take(&mut m.tasks), m.stop)
+            };
+            if stop {
+                let _ = end.end();
+            }
+            for t in tasks {
+                end.platform().inner.give(t);
+            }
+            !stop
+        });
+        for (end, _) in &mut links {
+            let mut s = Vec::new();
+            end.transport().redial();
+            let _ = end.forward_with(|input| match input {
+                Input::Status(id, status) => s.push(Seen::Status(*id, *status)),
+                Input::Fact(f) => s.push(Seen::Fact(f.clone())),
+                _ => {}
+            });
+            seen.push(s);
+        }
+        let due = Instant::now() + FREE_TICK;
+        while Instant::now() < due {
+            let mut quiet = true;
+            for ((end, _), s) in links.iter_mut().zip(&mut seen) {
+                // A bounded turn for each link, so that one busy link neither starves the
+                // others nor keeps its own tick from coming.
+                for _ in 0..EVENTS {
+                    let Some(event) = end.receive() else {
+                        break;
+                    };
+                    quiet = false;
+                    match event {
+                        End::Trigger { id, command } => s.push(Seen::Trigger(id, command)),
+                        End::Cancel { id } => s.push(Seen::Cancel(id)),
+                        End::Other(Message::Trace(live)) => s.push(Seen::Trace(live)),
+                        _ => {}
+                    }
+                }
+            }
+            if quiet {
+                // A stream's read waits a moment for a byte; a CAN node's does not.
+                std::thread::sleep(Duration::from_micros(500));
+            }
+        }
+        for ((end, mail), mut s) in links.iter_mut().zip(seen) {
+            let _ = end.tick(2);
+            end.platform().inner.tick();
+            let ended = std::mem::take(&mut end.platform().ended);
+            s.extend(ended.into_iter().map(|(t, o, w)| Seen::Ended(t, o, w)));
+            let dials = end.transport().dials();
+            let mut m = lock(mail);
+            m.seen.extend(s);
+            (m.restarts, m.losses, m.dials) = (end.restarts(), end.losses(), dials);
+        }
+    }
+}
+
+impl<D> Controller<D> for Remote<D>
+where
+    D: WireDomain,
+    D::Task: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    fn give(&mut self, task: D::Task) {
+        lock(&self.mail).tasks.push(task);
+    }
+
+    /// Only what the link's thread saw is work here: the link itself turns on its own.
+    fn busy(&mut self, _open: bool) -> bool {
+        !lock(&self.mail).seen.is_empty()
+    }
+
+    fn turn(
+        &mut self,
+        robot: usize,
+        wants: &Wants,
+        out: &UnboundedSender<Out<D>>,
+        ended: &mut dyn FnMut(D::Task, Outcome, Option<Reason>),
+    ) {
+        let seen = std::mem::take(&mut lock(&self.mail).seen);
+        let on = |s| wants.get(robot, s);
+        for s in seen {
+            let _ = match s {
+                Seen::Ended(t, o, w) => {
+                    ended(t, o, w);
+                    Ok(())
+                }
+                Seen::Trigger(id, command) if on(Stream::Commands) => {
+                    out.send(Out::Command { robot, id, command })
+                }
+                Seen::Cancel(id) if on(Stream::Commands) => out.send(Out::Cancel { robot, id }),
+                Seen::Status(id, status) if on(Stream::Statuses) => {
+                    out.send(Out::Status { robot, id, status })
+                }
+                Seen::Fact(fact) if on(Stream::Facts) => out.send(Out::Fact { robot, fact }),
+                Seen::Trace(live) if on(Stream::Trace) => {
+                    // The board sends the live trace only: its line is the event as it came.
+                    let line = format!("{:?}", live.event);
+                    let mut buf = [0u8; MAX_MESSAGE];
+                    let bytes = match Message::Trace(live).encode(&mut buf) {
+                        Ok(n) => buf.get(..n).unwrap_or(&[]),
+                        Err(_) => &[],
+                    };
+                    let mut live = vec![bytes.len() as u8];
+                    live.extend_from_slice(bytes);
+                    out.send(Out::Trace { robot, line, live })
+                }
+                _ => Ok(()),
+            };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use domains::fetch::sim::SCENARIOS;
+    use domains::fetch::Domain as Fetch;
+    use rae_core::wire::link::Link;
+    use rae_host::connect::bus::{controller_end, VirtualBus};
+    use rae_host::remote::WallClock;
+    use rae_host::run::HostRae;
+    use rae_host::scenario::file::Lexicon;
+
+    /// Engines `nodes` on `bus`, free-running on one thread for `secs` seconds.
+    fn engines(bus: &VirtualBus, nodes: &[u8], secs: u64) -> JoinHandle<()> {
+        let mut links: Vec<_> = nodes
+            .iter()
+            .map(|&n| {
+                let link: Link<Fetch, _, 32> = Link::new(controller_end(bus, n))
+                    .with_session(30 + u16::from(n))
+                    .with_silence(100);
+                let engine = HostRae::<Fetch>::with_default_timeout(Default::default(), 50);
+                (link, engine, WallClock::new())
+            })
+            .collect();
+        std::thread::spawn(move || {
+            let end = Instant::now() + Duration::from_secs(secs);
+            for (link, ..) in &mut links {
+                let _ = link.hello();
+            }
+            while Instant::now() < end {
+                for (link, engine, clock) in &mut links {
+                    link.pump();
+                    if rae_core::wire::free::Clock::tick(clock) {
+                        engine.step(link, &mut ());
+                        link.tick();
+                    }
+                }
+                std::thread::sleep(Duration::from_micros(300));
+            }
+        })
+    }
+
+    #[test]
+    fn four_engines_on_one_bus_each_end_their_task_once_through_one_shared_adapter() {
+        let s = SCENARIOS
+            .iter()
+            .find(|s| s.name == "known-position")
+            .unwrap();
+        let bus = VirtualBus::new();
+        let shared = Shared::new(AnyCan::new(bus.attach_all()));
+        let nodes = [1, 2, 3, 4];
+        let _engines = engines(&bus, &nodes, 20);
+        let links = nodes
+            .iter()
+            .map(|&n| {
+                (
+                    Redial::bus(&shared, n, Closed::default()),
+                    Served::new(s.world(), s.known),
+                )
+            })
+            .collect();
+        let mut remotes = start::<Fetch, _>(links);
+        let task = Lexicon::<Fetch>::new()
+            .task("fetch", "fetch(r1, c1)")
+            .unwrap();
+        for r in &mut remotes {
+            r.give(task);
+        }
+        let (tx, _rx) = tokio::sync::mpsc::unbounded_channel();
+        let wants = Wants::new(4);
+        let mut ends = vec![Vec::new(); 4];
+        let deadline = Instant::now() + Duration::from_secs(15);
+        while ends.iter().any(Vec::is_empty) && Instant::now() < deadline {
+            for (k, r) in remotes.iter_mut().enumerate() {
+                r.turn(k, &wants, &tx, &mut |t, o, w| ends[k].push((t, o, w)));
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        for (k, e) in ends.iter().enumerate() {
+            assert_eq!(e, &[(task, Outcome::Accomplished, None)], "node {}", k + 1);
+        }
+        assert!(remotes.iter().all(|r| r.counts().losses == 0));
+    }
+
+    #[test]
+    fn a_controller_reads_as_a_name_a_place_and_a_node() {
+        let s: Spec = "arm=tcp:127.0.0.1:7001".parse().unwrap();
+        assert_eq!(s.name, "arm");
+        assert_eq!(s.place, "tcp:127.0.0.1:7001".parse().unwrap());
+        let s: Spec = "gripper=slcan:tcp:127.0.0.1:9#3".parse().unwrap();
+        assert_eq!(
+            (s.node, s.to_string().as_str()),
+            (3, "gripper=slcan:tcp:127.0.0.1:9#3")
+        );
+        for (bad, why) in [
+            ("tcp:127.0.0.1:7001", "NAME=PLACE"),
+            ("a/b=tcp:127.0.0.1:1", "not a robot's name"),
+            ("arm=tcp:127.0.0.1:7001#2", "only a CAN bus"),
+            ("arm=slcan:/dev/ttyACM0#0", "node is a number"),
+            ("arm=usb:x", "not a kind of place"),
+        ] {
+            let e = bad.parse::<Spec>().unwrap_err();
+            assert!(e.contains(why), "{bad}: {e}");
+        }
+    }
+}
