@@ -57,7 +57,7 @@ async fn the_trees_drawn_from_the_zenoh_trace_are_the_in_process_runs() {
             "--scenario",
             scenario,
             "--seconds",
-            "5",
+            "3",
         ],
         "live: watching rae/robot0/trace",
     );
