@@ -19,7 +19,7 @@ use rae_core::wire::WireDomain;
 use rae_host::scenario::file::Lexicon;
 use serde_json::Value;
 use std::collections::HashMap;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use tokio::sync::mpsc::UnboundedReceiver;
 use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::{Publisher, Subscriber};
@@ -75,6 +75,8 @@ struct Core<D: WireDomain> {
     waiting: HashMap<Ticket, Waiting>,
     next: Ticket,
     counts: Counts,
+    /// The robots whose platform is on another machine: their statuses and facts are its.
+    outside: Vec<usize>,
 }
 
 /// A Zenoh failure as a string.
@@ -135,8 +137,57 @@ impl<D: WireDomain> Bridge<D> {
                 waiting: HashMap::new(),
                 next: 0,
                 counts: Counts::default(),
+                outside: Vec::new(),
             },
         })
+    }
+
+    /// Takes robot `robot`'s statuses and facts from a platform on another machine, which puts
+    /// them on `rae/<robot>/statuses` and `rae/<robot>/facts`, into `inbox` for its engine;
+    /// the gateway then publishes none of its own there (`crate::platform`).
+    pub async fn outside(
+        &mut self,
+        robot: usize,
+        inbox: crate::platform::Inbox<D>,
+    ) -> Result<(), String>
+    where
+        D::Task: Send,
+        D::Command: Send,
+        D::Fact: Send,
+    {
+        let name = self
+            .core
+            .robots
+            .get(robot)
+            .ok_or("no such robot")?
+            .name
+            .clone();
+        self.core.outside.push(robot);
+        let domain = self.core.domain;
+        for stream in ["statuses", "facts"] {
+            let lexicon = Mutex::new(Lexicon::<D>::new());
+            let (inbox, who) = (inbox.clone(), name.clone());
+            self._session
+                .declare_subscriber(format!("{ROOT}/{name}/{stream}"))
+                .callback(move |sample| {
+                    let Ok(lexicon) = lexicon.lock() else { return };
+                    let bytes = sample.payload().to_bytes();
+                    match crate::platform::take(&lexicon, domain, stream, &bytes) {
+                        Ok(input) => {
+                            if let Ok(mut q) = inbox.lock() {
+                                q.push_back(input);
+                            }
+                        }
+                        Err(why) => eprintln!("gateway: {who}'s {stream}: {why}"),
+                    }
+                })
+                // Its own puts on these keys (none for such a robot) are not an input.
+                .allowed_origin(zenoh::sample::Locality::Remote)
+                .background()
+                .await
+                .map_err(z)?;
+        }
+        Ok(())
     }
 
     /// What was counted so far.
@@ -255,6 +306,11 @@ impl<D: WireDomain> Core<D> {
                 (robot, Stream::Commands, json::command::<D>(id.0, &command))
             }
             Out::Cancel { robot, id } => (robot, Stream::Commands, json::cancel(id.0)),
+            Out::Status { robot, .. } | Out::Fact { robot, .. }
+                if self.outside.contains(&robot) =>
+            {
+                return;
+            }
             Out::Status { robot, id, status } => {
                 (robot, Stream::Statuses, json::status(id.0, status))
             }

@@ -32,6 +32,9 @@ enum Command {
     /// Draws a controller's refinement trees from its trace on Zenoh (`rae/<robot>/trace`),
     /// as `rae-host monitor --live` draws a board's from its link.
     Live(crate::live::Watch),
+    /// Serves a controller's platform over Zenoh, the scenario's world on this process:
+    /// answers `rae/<robot>/commands` with `statuses` and `facts`, for a `serve --outside`.
+    Platform(crate::platform::Simulate),
 }
 
 /// What `serve` is told.
@@ -63,6 +66,11 @@ pub struct Serve {
     /// `--controllers` in process.
     #[arg(long = "controller", value_name = "NAME=PLACE")]
     pub remote: Vec<crate::remote::Spec>,
+    /// The `--controllers`' platform is on another machine (`rae-gateway platform ROBOT`):
+    /// it answers `rae/<robot>/commands` with `statuses` and `facts`, and the gateway serves
+    /// no world of its own for them.
+    #[arg(long)]
+    pub outside: bool,
 }
 
 /// A Zenoh configuration: `file` if given, in `mode`, listening on or connecting to
@@ -109,6 +117,7 @@ where
         Command::Serve(s) => serve(name, &scenarios, &s),
         Command::Bench(b) => crate::bench::run(name, &scenarios, &b),
         Command::Live(w) => crate::live::run(&scenarios, &w),
+        Command::Platform(p) => crate::platform::run(name, &scenarios, &p),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -163,9 +172,16 @@ where
 {
     let start = scenario(scenarios, s.scenario.as_deref())?;
     let mut names: Vec<String> = (0..s.controllers).map(|k| format!("robot{k}")).collect();
-    let mut controllers: Vec<Box<dyn Controller<D>>> = (0..s.controllers)
-        .map(|_| Box::new(Local::new(start.world.clone(), start.known)) as _)
-        .collect();
+    let mut inboxes = Vec::new();
+    let mut controllers: Vec<Box<dyn Controller<D>>> = if s.outside {
+        let (engines, boxes) = crate::platform::outside::<D>(s.controllers);
+        inboxes = boxes;
+        engines.into_iter().map(|r| Box::new(r) as _).collect()
+    } else {
+        (0..s.controllers)
+            .map(|_| Box::new(Local::new(start.world.clone(), start.known)) as _)
+            .collect()
+    };
     let (remotes, notes) =
         crate::remote::open(&s.remote, &start.world, start.known, Default::default())?;
     for note in notes {
@@ -190,6 +206,9 @@ where
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
         let fleet = fleet::spawn(controllers, s.threads, wants.clone(), tx);
         let mut bridge = Bridge::<D>::new(session, name, &names, wants).await?;
+        for (k, inbox) in inboxes.into_iter().enumerate() {
+            bridge.outside(k, inbox).await?;
+        }
         println!(
             "gateway: serving {} controllers of {name} ({}) on {}, scenario {}",
             names.len(),

@@ -147,7 +147,10 @@ pub fn read_task<D: WireDomain>(
 ) -> Result<Asked<D::Task>, String> {
     let text = std::str::from_utf8(bytes).map_err(|_| "a task is UTF-8 text".to_string())?;
     let (written, id) = match serde_json::from_str::<Value>(text) {
-        Ok(Value::Object(m)) => (written_of(&m)?, m.get("id").cloned().unwrap_or(Value::Null)),
+        Ok(Value::Object(m)) => (
+            written_of(&m, "task")?,
+            m.get("id").cloned().unwrap_or(Value::Null),
+        ),
         Ok(Value::String(s)) => (s, Value::Null),
         Ok(_) => return Err("a task is an object {\"task\": name, \"args\": [...]}".into()),
         Err(_) => (text.to_string(), Value::Null),
@@ -156,12 +159,79 @@ pub fn read_task<D: WireDomain>(
     Ok(Asked { task, id })
 }
 
-/// The text of a task object: `name(arg, ...)`.
-fn written_of(m: &Map<String, Value>) -> Result<String, String> {
-    let name = m
-        .get("task")
-        .and_then(Value::as_str)
-        .ok_or("a task object names its task: {\"task\": name, \"args\": [...]}")?;
+/// Reads a command the engine triggered, `{"command": name, "args": [...], "id": n}`, as a
+/// platform on another machine takes it from `commands`: its id and the command; `None` for a
+/// cancellation (`{"cancel": n}`), given as the id alone.
+pub fn read_command<D: WireDomain>(
+    lexicon: &Lexicon<D>,
+    domain: &str,
+    v: &Value,
+) -> Result<(u16, Option<D::Command>), String> {
+    let id = |k: &str| {
+        v.get(k)
+            .and_then(Value::as_u64)
+            .and_then(|n| u16::try_from(n).ok())
+            .ok_or_else(|| format!("`{k}` is a command's id: {v}"))
+    };
+    if v.get("cancel").is_some() {
+        return Ok((id("cancel")?, None));
+    }
+    let m = v.as_object().ok_or("a command is an object")?;
+    let text = written_of(m, "command")?;
+    Ok((id("id")?, Some(lexicon.command(domain, &text)?)))
+}
+
+/// Reads a status a platform on another machine puts on `statuses`: `{"id": n, "status":
+/// "running" | "done" | "failed", "code": c}` (a failure's code, the platform's own; 0 unless
+/// given).
+pub fn read_status(v: &Value) -> Result<(u16, Status), String> {
+    let id = v
+        .get("id")
+        .and_then(Value::as_u64)
+        .and_then(|n| u16::try_from(n).ok())
+        .ok_or_else(|| format!("a status names its command's `id`: {v}"))?;
+    let code = v.get("code").and_then(Value::as_u64).unwrap_or(0);
+    let status = match v.get("status").and_then(Value::as_str) {
+        Some("running") => Status::Running,
+        Some("done") => Status::Done,
+        Some("failed") => Status::Failed(Reason::Platform(u8::try_from(code).unwrap_or(u8::MAX))),
+        _ => return Err(format!("a status is running, done or failed: {v}")),
+    };
+    Ok((id, status))
+}
+
+/// A command's status as a platform puts it on `statuses`: [`status`], a failure with its code.
+pub fn platform_status(id: u16, s: Status) -> Value {
+    let mut v = status(id, s);
+    if let Status::Failed(Reason::Platform(code)) = s {
+        v["code"] = code.into();
+    }
+    v
+}
+
+/// Reads a fact a platform on another machine puts on `facts`: `{"fact": name, "args": [...],
+/// "value": v}`, as [`fact`] writes it.
+pub fn read_fact<D: WireDomain>(
+    lexicon: &Lexicon<D>,
+    domain: &str,
+    v: &Value,
+) -> Result<D::Fact, String> {
+    let m = v.as_object().ok_or("a fact is an object")?;
+    let lhs = written_of(m, "fact")?;
+    let value = match m.get("value") {
+        Some(Value::String(s)) => s.clone(),
+        Some(Value::Number(n)) => n.to_string(),
+        Some(Value::Bool(b)) => b.to_string(),
+        _ => return Err(format!("a fact has a `value`: {v}")),
+    };
+    lexicon.fact(domain, &format!("{lhs} = {value}"))
+}
+
+/// The text of a task (or other `kind`) object: `name(arg, ...)`.
+fn written_of(m: &Map<String, Value>, kind: &str) -> Result<String, String> {
+    let name = m.get(kind).and_then(Value::as_str).ok_or_else(|| {
+        format!("a {kind} object names its {kind}: {{\"{kind}\": name, \"args\": [...]}}")
+    })?;
     let args = match m.get("args") {
         None => Vec::new(),
         Some(Value::Array(a)) => a

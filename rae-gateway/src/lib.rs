@@ -10,7 +10,8 @@
 //! - [`bridge`]: the Zenoh session, its key expressions `rae/<robot>/...`;
 //! - [`json`]: the encoding, derived from the domain's own names;
 //! - [`live`]: a controller's trees drawn from its Zenoh trace;
-//! - [`cli`]: `serve`, `bench` and `live`, generic over the domain ([`main`]).
+//! - [`platform`]: the platform's side served over Zenoh, from another machine;
+//! - [`cli`]: `serve`, `bench`, `live` and `platform`, generic over the domain ([`main`]).
 //!
 //! A crate of its own so that the core CLI (`rae-host`) does not build Zenoh. The key
 //! expressions, the encoding and the figures are in `docs/gateway.md`.
@@ -24,6 +25,7 @@ pub mod cli;
 pub mod fleet;
 pub mod json;
 pub mod live;
+pub mod platform;
 pub mod remote;
 pub mod served;
 

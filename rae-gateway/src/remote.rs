@@ -170,7 +170,7 @@ impl Transport for Any {
 enum Dial {
     /// A stream place of its own: dialled again when its far end goes.
     Place(Where, Options),
-    /// A node of a shared CAN adapter: opened once, with the adapter.
+    /// Opened once: a node of a shared CAN adapter (with the adapter), an in-memory wire.
     Bus,
 }
 
@@ -198,6 +198,17 @@ impl Redial {
         };
         let why = r.open(options.patience).err();
         (r, why)
+    }
+
+    /// A link over `transport`, opened once: an in-memory wire to an engine in process.
+    pub(crate) fn fixed<T: Transport + Send + 'static>(transport: T) -> Self {
+        Redial {
+            dial: Dial::Bus,
+            wire: Some((Paced::new(Any::new(transport)), Closed::default())),
+            key: 0,
+            next: Instant::now(),
+            dials: 1,
+        }
     }
 
     /// Controller `node`'s end on the shared CAN adapter `shared`, whose far end's going
@@ -283,6 +294,30 @@ impl Transport for Redial {
 
     fn bound(&self) -> bool {
         self.wire.as_ref().is_none_or(|(w, _)| w.bound())
+    }
+}
+
+/// The platform a link's endpoint serves: the scenario's world at the gateway ([`Served`]), or a
+/// platform on another machine over Zenoh (`crate::platform::Outside`). Its tasks are given at
+/// run time and its clock moves a tick at each of the link's.
+pub trait Serving<D: Domain>: Platform<D> + Send {
+    /// A new external task, for the engine.
+    fn give(&mut self, task: D::Task);
+    /// Moves time on by one tick.
+    fn tick(&mut self);
+}
+
+impl<D: Domain, W: World<D> + Send> Serving<D> for Served<D, W>
+where
+    D::Task: Send,
+    D::Command: Send,
+    D::Fact: Send,
+{
+    fn give(&mut self, task: D::Task) {
+        Served::give(self, task);
+    }
+    fn tick(&mut self) {
+        Served::tick(self);
     }
 }
 
@@ -478,10 +513,10 @@ fn open_bus(place: &Where, options: &Options) -> std::io::Result<(Shared<AnyCan>
 }
 
 /// Serves each platform over its link, all of them on one thread of their own.
-fn start<D, W>(links: Vec<(Redial, Served<D, W>)>) -> Vec<Remote<D>>
+pub(crate) fn start<D, P>(links: Vec<(Redial, P)>) -> Vec<Remote<D>>
 where
     D: WireDomain + 'static,
-    W: World<D> + Send + 'static,
+    P: Serving<D> + 'static,
     D::Task: Send,
     D::Command: Send,
     D::Fact: Send,
@@ -522,11 +557,11 @@ where
 }
 
 /// The platform's end of one link, as its thread runs it.
-type LinkEnd<D, W> = Endpoint<D, Redial, Reporting<D, Served<D, W>>>;
+type LinkEnd<D, P> = Endpoint<D, Redial, Reporting<D, P>>;
 
 /// The links' loop: a tick every [`FREE_TICK`], the links read in between, each until told to
 /// stop (then the engine is told the run is over).
-fn serve<D: WireDomain, W: World<D>>(mut links: Vec<(LinkEnd<D, W>, Mail<D>)>) {
+fn serve<D: WireDomain, P: Serving<D>>(mut links: Vec<(LinkEnd<D, P>, Mail<D>)>) {
     while !links.is_empty() {
         let mut seen: Vec<Vec<Seen<D>>> = Vec::new();
         links.retain_mut(|(end, mail)| {

@@ -353,6 +353,22 @@ impl<D: WireDomain> Lexicon<D> {
             w => Err(format!("`{text}` is a {}, not a task", w.kind())),
         }
     }
+
+    /// The command written `text` (`move_to(r1, loc2)`), or why not.
+    pub fn command(&self, domain: &str, text: &str) -> Result<D::Command, String> {
+        match self.0.find(domain, "command", text)? {
+            Word::Command(c) => Ok(c.clone()),
+            w => Err(format!("`{text}` is a {}, not a command", w.kind())),
+        }
+    }
+
+    /// The fact written `text` (`loc(r1) = loc2`), or why not.
+    pub fn fact(&self, domain: &str, text: &str) -> Result<D::Fact, String> {
+        match self.0.find(domain, "fact", text)? {
+            Word::Fact(f) => Ok(f.clone()),
+            w => Err(format!("`{text}` is a {}, not a fact", w.kind())),
+        }
+    }
 }
 
 impl<D: WireDomain> Default for Lexicon<D> {
