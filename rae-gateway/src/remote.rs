@@ -489,7 +489,8 @@ where
 /// Opens the CAN place `place` as one adapter for its links. An SLCAN adapter over TCP is read
 /// without waiting (a socket set non-blocking): `bus::open`'s port waits a millisecond for a
 /// byte at every read that finds none, and one thread polling several links in turn would
-/// spend its tick waiting (measured: 4 links, a tick every 400 ms instead of 10).
+/// spend its tick waiting (measured in `tests/can.rs`, 4 links: a tick every 0.06 to 4.6 s
+/// instead of 10 ms; `docs/gateway.md`).
 fn open_bus(place: &Where, options: &Options) -> std::io::Result<(Shared<AnyCan>, Closed)> {
     use embedded_io::Write as _;
     let Where::Slcan(Bytes::Tcp(addr)) = place else {
