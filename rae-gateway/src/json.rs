@@ -281,6 +281,29 @@ mod tests {
     }
 
     #[test]
+    fn a_platform_outside_reads_back_the_commands_and_the_gateway_its_statuses_and_facts() {
+        let lexicon = Lexicon::<Fetch>::new();
+        let c = lexicon.command("fetch", "move_to(r1, loc2)").unwrap();
+        let (id, back) = read_command(&lexicon, "fetch", &command::<Fetch>(7, &c)).unwrap();
+        assert_eq!((id, back), (7, Some(c)));
+        assert_eq!(
+            read_command(&lexicon, "fetch", &cancel(7)).unwrap(),
+            (7, None)
+        );
+        let f = lexicon.fact("fetch", "loc(r1) = loc2").unwrap();
+        assert_eq!(read_fact(&lexicon, "fetch", &fact::<Fetch>(&f)).unwrap(), f);
+        for st in [
+            Status::Running,
+            Status::Done,
+            Status::Failed(Reason::Platform(2)),
+        ] {
+            assert_eq!(read_status(&platform_status(3, st)).unwrap(), (3, st));
+        }
+        assert!(read_status(&json!({"id": 3, "status": "maybe"})).is_err());
+        assert!(read_command(&lexicon, "fetch", &json!({"command": "move_to"})).is_err());
+    }
+
+    #[test]
     fn a_call_splits_into_its_name_and_arguments_names_and_numbers() {
         assert_eq!(call("x"), ("x".to_string(), vec![]));
         assert_eq!(
