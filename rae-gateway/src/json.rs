@@ -163,7 +163,10 @@ pub fn read_task<D: WireDomain>(
 ) -> Result<Asked<D::Task>, String> {
     let text = std::str::from_utf8(bytes).map_err(|_| "a task is UTF-8 text".to_string())?;
     let (written, id) = match serde_json::from_str::<Value>(text) {
-        Ok(Value::Object(m)) => (written_of(&m)?, m.get("id").cloned().unwrap_or(Value::Null)),
+        Ok(Value::Object(m)) => (
+            written_of(&m, "task")?,
+            m.get("id").cloned().unwrap_or(Value::Null),
+        ),
         Ok(Value::String(s)) => (s, Value::Null),
         Ok(_) => return Err("a task is an object {\"task\": name, \"args\": [...]}".into()),
         Err(_) => (text.to_string(), Value::Null),
@@ -172,12 +175,79 @@ pub fn read_task<D: WireDomain>(
     Ok(Asked { task, id })
 }
 
-/// The text of a task object: `name(arg, ...)`.
-fn written_of(m: &Map<String, Value>) -> Result<String, String> {
-    let name = m
-        .get("task")
-        .and_then(Value::as_str)
-        .ok_or("a task object names its task: {\"task\": name, \"args\": [...]}")?;
+/// Reads a command the engine triggered, `{"command": name, "args": [...], "id": n}`, as a
+/// platform on another machine takes it from `commands`: its id and the command; `None` for a
+/// cancellation (`{"cancel": n}`), given as the id alone.
+pub fn read_command<D: WireDomain>(
+    lexicon: &Lexicon<D>,
+    domain: &str,
+    v: &Value,
+) -> Result<(u16, Option<D::Command>), String> {
+    let id = |k: &str| {
+        v.get(k)
+            .and_then(Value::as_u64)
+            .and_then(|n| u16::try_from(n).ok())
+            .ok_or_else(|| format!("`{k}` is a command's id: {v}"))
+    };
+    if v.get("cancel").is_some() {
+        return Ok((id("cancel")?, None));
+    }
+    let m = v.as_object().ok_or("a command is an object")?;
+    let text = written_of(m, "command")?;
+    Ok((id("id")?, Some(lexicon.command(domain, &text)?)))
+}
+
+/// Reads a status a platform on another machine puts on `statuses`: `{"id": n, "status":
+/// "running" | "done" | "failed", "code": c}` (a failure's code, the platform's own; 0 unless
+/// given).
+pub fn read_status(v: &Value) -> Result<(u16, Status), String> {
+    let id = v
+        .get("id")
+        .and_then(Value::as_u64)
+        .and_then(|n| u16::try_from(n).ok())
+        .ok_or_else(|| format!("a status names its command's `id`: {v}"))?;
+    let code = v.get("code").and_then(Value::as_u64).unwrap_or(0);
+    let status = match v.get("status").and_then(Value::as_str) {
+        Some("running") => Status::Running,
+        Some("done") => Status::Done,
+        Some("failed") => Status::Failed(Reason::Platform(u8::try_from(code).unwrap_or(u8::MAX))),
+        _ => return Err(format!("a status is running, done or failed: {v}")),
+    };
+    Ok((id, status))
+}
+
+/// A command's status as a platform puts it on `statuses`: [`status`], a failure with its code.
+pub fn platform_status(id: u16, s: Status) -> Value {
+    let mut v = status(id, s);
+    if let Status::Failed(Reason::Platform(code)) = s {
+        v["code"] = code.into();
+    }
+    v
+}
+
+/// Reads a fact a platform on another machine puts on `facts`: `{"fact": name, "args": [...],
+/// "value": v}`, as [`fact`] writes it.
+pub fn read_fact<D: WireDomain>(
+    lexicon: &Lexicon<D>,
+    domain: &str,
+    v: &Value,
+) -> Result<D::Fact, String> {
+    let m = v.as_object().ok_or("a fact is an object")?;
+    let lhs = written_of(m, "fact")?;
+    let value = match m.get("value") {
+        Some(Value::String(s)) => s.clone(),
+        Some(Value::Number(n)) => n.to_string(),
+        Some(Value::Bool(b)) => b.to_string(),
+        _ => return Err(format!("a fact has a `value`: {v}")),
+    };
+    lexicon.fact(domain, &format!("{lhs} = {value}"))
+}
+
+/// The text of a task (or other `kind`) object: `name(arg, ...)`.
+fn written_of(m: &Map<String, Value>, kind: &str) -> Result<String, String> {
+    let name = m.get(kind).and_then(Value::as_str).ok_or_else(|| {
+        format!("a {kind} object names its {kind}: {{\"{kind}\": name, \"args\": [...]}}")
+    })?;
     let args = match m.get("args") {
         None => Vec::new(),
         Some(Value::Array(a)) => a
@@ -224,6 +294,29 @@ mod tests {
         assert!(err.contains("did you mean `fetch`"), "{err}");
         assert!(read_task(&lexicon, "fetch", b"[1]").is_err());
         assert!(read_task(&lexicon, "fetch", br#"{"task": "fetch", "args": [[]]}"#).is_err());
+    }
+
+    #[test]
+    fn a_platform_outside_reads_back_the_commands_and_the_gateway_its_statuses_and_facts() {
+        let lexicon = Lexicon::<Fetch>::new();
+        let c = lexicon.command("fetch", "move_to(r1, loc2)").unwrap();
+        let (id, back) = read_command(&lexicon, "fetch", &command::<Fetch>(7, &c)).unwrap();
+        assert_eq!((id, back), (7, Some(c)));
+        assert_eq!(
+            read_command(&lexicon, "fetch", &cancel(7)).unwrap(),
+            (7, None)
+        );
+        let f = lexicon.fact("fetch", "loc(r1) = loc2").unwrap();
+        assert_eq!(read_fact(&lexicon, "fetch", &fact::<Fetch>(&f)).unwrap(), f);
+        for st in [
+            Status::Running,
+            Status::Done,
+            Status::Failed(Reason::Platform(2)),
+        ] {
+            assert_eq!(read_status(&platform_status(3, st)).unwrap(), (3, st));
+        }
+        assert!(read_status(&json!({"id": 3, "status": "maybe"})).is_err());
+        assert!(read_command(&lexicon, "fetch", &json!({"command": "move_to"})).is_err());
     }
 
     #[test]
