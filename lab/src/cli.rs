@@ -166,6 +166,21 @@ pub struct Upom {
     /// their 123).
     #[arg(long, value_delimiter = ',', requires = "authors")]
     pub only: Vec<String>,
+    /// With `--authors`, a part of their RAE's timing: within a tick a stack refines on to
+    /// its next command (ours: one step per stack and tick).
+    #[arg(long, requires = "authors")]
+    pub refine: bool,
+    /// With `--authors`, a part of their timing: a command lasts as many ticks as it costs
+    /// (ours: one tick).
+    #[arg(long, requires = "authors")]
+    pub durations: bool,
+    /// With `--authors`, a part of their timing: a robot's command waits while another of
+    /// the robot's runs, as their commands hold the robot's locks.
+    #[arg(long, requires = "authors")]
+    pub locks: bool,
+    /// With `--authors`: `--refine --durations --locks`.
+    #[arg(long, requires = "authors")]
+    pub their_timing: bool,
 }
 
 /// What the exhaustive search explores.

@@ -89,7 +89,16 @@ fn upom(upom: &Upom) -> ExitCode {
         };
         ns
     };
-    print!("{}", authors::table(&problems, upom.seeds, upom.seed));
+    let all = upom.their_timing;
+    let timing = authors::Timing {
+        refine: upom.refine || all,
+        durations: upom.durations || all,
+        locks: upom.locks || all,
+    };
+    print!(
+        "{}",
+        authors::table(&problems, upom.seeds, upom.seed, timing)
+    );
     ExitCode::SUCCESS
 }
 

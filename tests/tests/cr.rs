@@ -172,20 +172,70 @@ fn their_semantics_plan_only_between_two_candidates() {
     assert_eq!(ours.total_rollouts, 10);
 }
 
+/// The tick of each command trigger.
+#[derive(Default)]
+struct Triggers {
+    now: u32,
+    ticks: Vec<u32>,
+}
+
+impl rae_core::Trace<Cr> for Triggers {
+    fn record(&mut self, event: &rae_core::Event<'_, Cr>) {
+        if let rae_core::Event::Trigger { .. } = event {
+            self.ticks.push(self.now);
+        }
+    }
+
+    fn tick(&mut self, now: u32) {
+        self.now = now;
+    }
+}
+
+/// Under their timing a task's first command is triggered in the tick the task arrives (their
+/// stacks refine on to a command before handing over); stepped once a tick, some ticks later.
+#[test]
+fn their_timing_refines_to_the_first_command_within_the_arrival_tick() {
+    use rae_core::acting::sim::{Script, Sim};
+    let p = problems::get(3).unwrap();
+    let tasks = p.tasks();
+    let arrival = tasks[0].0;
+    let first = |theirs: bool| {
+        let mut rae = rae_core::Rae::<Cr, 2, 32>::new(p.state());
+        let mut sim: Sim<'_, Cr, _> = Sim::new(p.world(1), Script::tasks(&tasks)).unwrap();
+        let mut trace = Triggers::default();
+        let mut chooser = rae_core::FirstApplicable;
+        if theirs {
+            sim.run_with(
+                &mut authors::Refining(&mut rae),
+                &mut trace,
+                &mut chooser,
+                50,
+            );
+        } else {
+            sim.run_with(&mut rae, &mut trace, &mut chooser, 50);
+        }
+        trace.ticks[0]
+    };
+    assert_eq!(first(true), arrival);
+    assert!(first(false) > arrival, "stepped: {}", first(false));
+}
+
 #[test]
 fn every_run_ends_with_an_outcome_per_task() {
     for n in [3, 35, 110] {
         let p = problems::get(n).unwrap();
         for seed in 0..3 {
-            let mut plain = rae_core::FirstApplicable;
-            let m = authors::run(&p, &mut plain, seed);
-            assert_eq!(m.outcomes.len(), p.tasks.len(), "problem {n}, seed {seed}");
-            let mut upom = Upom::<Cr, 32, 4096>::new(25, Utility::Efficiency, seed);
-            upom.semantics = Semantics::AUTHORS;
-            upom.sense = cr::sense;
-            let m = authors::run(&p, &mut upom, seed);
-            assert_eq!(m.outcomes.len(), p.tasks.len(), "problem {n}, seed {seed}");
-            assert!(m.outcomes.iter().all(|(s, _)| s.is_some()));
+            for timing in [authors::Timing::THEIRS, authors::Timing::OURS] {
+                let mut plain = rae_core::FirstApplicable;
+                let m = authors::run(&p, &mut plain, seed, timing);
+                assert_eq!(m.outcomes.len(), p.tasks.len(), "problem {n}, seed {seed}");
+                let mut upom = Upom::<Cr, 32, 4096>::new(25, Utility::Efficiency, seed);
+                upom.semantics = Semantics::AUTHORS;
+                upom.sense = cr::sense;
+                let m = authors::run(&p, &mut upom, seed, timing);
+                assert_eq!(m.outcomes.len(), p.tasks.len(), "problem {n}, seed {seed}");
+                assert!(m.outcomes.iter().all(|(s, _)| s.is_some()));
+            }
         }
     }
 }
@@ -197,8 +247,8 @@ fn upom_beats_plain_rae_where_their_figures_say() {
     let seeds = 20;
     for (n, plain_at_most, upom_at_least) in [(3, 0.35, 0.7), (100, 0.0, 0.8)] {
         let p = problems::get(n).unwrap();
-        let plain = authors::row(&p, 0, seeds, 1);
-        let upom = authors::row(&p, 2, seeds, 1);
+        let plain = authors::row(&p, 0, seeds, 1, authors::Timing::OURS);
+        let upom = authors::row(&p, 2, seeds, 1, authors::Timing::OURS);
         for r in [&plain, &upom] {
             assert!((0.0..=1.0).contains(&r.success_ratio()));
             // A task's efficiency is at most 1 / its cheapest command.
@@ -217,7 +267,7 @@ fn upom_beats_plain_rae_where_their_figures_say() {
         );
         assert!(upom.efficiency() > plain.efficiency());
     }
-    let table = authors::table(&[35], 2, 1);
+    let table = authors::table(&[35], 2, 1, authors::Timing::OURS);
     assert_eq!(table.lines().count(), 2 + authors::CHOOSERS.len());
 }
 
@@ -306,4 +356,45 @@ fn a_rollout_cut_off_is_worth_what_the_heuristic_says() {
         (1..=4).any(|b| (rest - 1.0 / (5.0 * b as f32)).abs() < 1e-3),
         "{rest}"
     );
+}
+
+/// With the locks, a robot's second command starts when its first ends: both last their
+/// costs, one after the other; without them they run side by side.
+#[test]
+fn a_robots_commands_wait_for_its_lock() {
+    use rae_core::acting::sim::{Script, Sim};
+    use rae_core::{CommandId, Input, Platform as _, Status};
+    let p = problems::get(3).unwrap();
+    let at = p.state().loc(cr::R1).unwrap();
+    let ends = |locks: bool| {
+        let mut world = p.world(1);
+        world.durations = true;
+        let mut sim: Sim<'_, Cr, _> = Sim::new(world, Script::tasks(&[])).unwrap();
+        let mut locked = authors::Locked::new(&mut sim);
+        locked.off = !locks;
+        let first = Command::Stay { r: cr::R1, l: at };
+        let second = Command::StayForEmergency { r: cr::R1, l: at };
+        locked.trigger(CommandId(1), &first).unwrap();
+        locked.trigger(CommandId(2), &second).unwrap();
+        let mut ends = Vec::new();
+        for _ in 0..40 {
+            while let Some(input) = locked.poll() {
+                if let Input::Status(id, Status::Done) = input {
+                    ends.push((id.0, locked.now().unwrap()));
+                }
+            }
+            locked.inner.tick();
+        }
+        ends
+    };
+    let s = p.state();
+    let cost = |c: &Command| u32::from(<Cr as rae_core::Domain>::cost_in(c, &s));
+    let (a, b) = (
+        cost(&Command::Stay { r: cr::R1, l: at }),
+        cost(&Command::StayForEmergency { r: cr::R1, l: at }),
+    );
+    assert_eq!(ends(true), vec![(1, a), (2, a + b)]);
+    let mut side_by_side = ends(false);
+    side_by_side.sort_by_key(|e| e.1);
+    assert_eq!(side_by_side.iter().map(|e| e.1).max(), Some(a.max(b)));
 }

@@ -308,6 +308,7 @@ impl Problem {
                 .map(|&(l, o)| (Location::nth(l).unwrap_or(Obj::NIL), o))
                 .collect(),
             rng: Rng::new(seed),
+            durations: false,
         }
     }
 
@@ -325,6 +326,9 @@ pub struct CrWorld {
     /// Where the objects are, which `perceive` shows.
     pub containers: Vec<(Obj, Obj)>,
     rng: Rng,
+    /// Whether a command lasts as many ticks as it costs (their `DURATION.COUNTER`), as their
+    /// command threads run while the stacks go on; else each lasts one tick.
+    pub durations: bool,
 }
 
 impl CrWorld {
@@ -358,6 +362,14 @@ impl CrWorld {
 }
 
 impl World<Domain> for CrWorld {
+    fn duration(&self, command: &Command) -> u32 {
+        if self.durations {
+            u32::from(Domain::cost_in(command, &self.truth))
+        } else {
+            1
+        }
+    }
+
     fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
         match *command {
             // Their `wait` returns once the emergency is over; the method's `wait_until`
