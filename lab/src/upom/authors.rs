@@ -2,7 +2,10 @@
 //! ([`domains::cr`]), acted on by plain RAE (first applicable, their RAE without a planner)
 //! and by our UPOM with their semantics ([`Semantics::AUTHORS`]) and their utility
 //! (efficiency), at 5, 25 and 100 rollouts, with our semantics at 100 beside; their metrics
-//! ([`Metrics`]) over a number of seeds per problem.
+//! ([`Metrics`]) over a number of seeds per problem. The world's timing is ours by default
+//! (one refinement step per stack and tick, a command a tick); [`Timing`] takes parts of
+//! theirs, which runs each command in a thread of its own, so none of its parts is a fixed
+//! number of ticks there (the README's table says what each does to the six problems).
 
 use domains::cr::{self, problems::Problem};
 use rae_core::acting::sim::{Script, Sim};
