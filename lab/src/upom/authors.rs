@@ -83,7 +83,7 @@ impl Timing {
 /// methods takes between two commands, so a stack stops only at a command, a wait or its end.
 const STEPS_PER_TICK: u32 = 64;
 
-/// An engine stepped [`STEPS_PER_TICK`] times a tick: each stack refines to its next command
+/// An engine stepped 64 times a tick: each stack refines to its next command
 /// (a stack waiting for its command's end does nothing in the extra steps, and the world ends
 /// a command at the next tick).
 pub struct Refining<'a, E>(pub &'a mut E);
