@@ -84,8 +84,8 @@ impl Timing {
 const STEPS_PER_TICK: u32 = 64;
 
 /// An engine stepped 64 times a tick: each stack refines to its next command
-/// (a stack waiting for its command's end does nothing in the extra steps, and the world ends
-/// a command at the next tick).
+/// (a stack waiting for its command's end does nothing in the extra steps; the world ends
+/// a command a tick later at the soonest).
 pub struct Refining<'a, E>(pub &'a mut E);
 
 impl<E: Engine<cr::Domain>> Engine<cr::Domain> for Refining<'_, E> {
