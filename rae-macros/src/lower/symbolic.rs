@@ -1210,32 +1210,25 @@ fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) 
     }
 }
 
-/// Findings of following every method over the commands' models (see the module's docs).
-pub fn symbolic(
-    m: &Model,
-    lowered: &[Lowered],
-    goals: &[Option<TExpr>],
-    models: &[Option<LoweredModel>],
-) -> Vec<Warning> {
-    if lowered.len() != m.methods.len() {
-        return Vec::new();
-    }
-    let mut exec = Exec {
-        m,
-        lowered,
-        models,
-        goals,
-        writes: task_writes(m, lowered, models),
-        quiet: senses::quiet_reached(m, lowered, models),
-        summaries: vec![Vec::new(); m.tasks.len()],
-        fresh: RefCell::new(BTreeMap::new()),
-        gens: std::cell::Cell::new(0),
-    };
-    // What each task's methods all end with, in the task's parameters.
+/// Rounds of [`end_summaries`] before the summaries are taken as unknown.
+const SUMMARY_ROUNDS: usize = 16;
+
+/// Whether method body `l` refines a task anywhere.
+fn refines_a_task(l: &Lowered) -> bool {
+    l.blocks.iter().any(|b| matches!(b.term, Term::Task { .. }))
+}
+
+/// What each task's methods all end with (only those that refine no task when `base_only`),
+/// in the task's parameters, the subtasks of a body read with `exec`'s summaries.
+fn end_summaries(exec: &Exec<'_>, base_only: bool) -> Vec<Vec<(TExpr, TExpr)>> {
+    let m = exec.m;
     let mut summaries = vec![None::<Vec<(String, TExpr, TExpr)>>; m.tasks.len()];
     let mut ended = vec![true; m.tasks.len()];
     for (k, mi) in m.methods.iter().enumerate() {
         if m.tasks[mi.target].kind == SigKind::Goal {
+            continue;
+        }
+        if base_only && refines_a_task(&exec.lowered[k]) {
             continue;
         }
         let run = exec.run(k, false);
@@ -1285,7 +1278,7 @@ pub fn symbolic(
     }
     // A task some method of which never ends keeps no summary from the others alone: it is
     // the methods that do end that say what holds after it.
-    exec.summaries = summaries
+    summaries
         .into_iter()
         .map(|s| {
             s.unwrap_or_default()
@@ -1293,7 +1286,56 @@ pub fn symbolic(
                 .map(|(_, t, v)| (t, v))
                 .collect()
         })
-        .collect();
+        .collect()
+}
+
+/// Findings of following every method over the commands' models (see the module's docs).
+pub fn symbolic(
+    m: &Model,
+    lowered: &[Lowered],
+    goals: &[Option<TExpr>],
+    models: &[Option<LoweredModel>],
+) -> Vec<Warning> {
+    if lowered.len() != m.methods.len() {
+        return Vec::new();
+    }
+    let mut exec = Exec {
+        m,
+        lowered,
+        models,
+        goals,
+        writes: task_writes(m, lowered, models),
+        quiet: senses::quiet_reached(m, lowered, models),
+        summaries: vec![Vec::new(); m.tasks.len()],
+        fresh: RefCell::new(BTreeMap::new()),
+        gens: std::cell::Cell::new(0),
+    };
+    // What each task's methods all end with, in the task's parameters: a greatest fixed point,
+    // so a method that ends with its own task again (`goto` ending with `goto(r, p)`) keeps
+    // what the others end with. The first round takes only the methods that refine no task;
+    // each round after takes every method, the subtasks read with the round before's
+    // summaries, and can only drop what it cannot show again (true of every refinement that
+    // ends, by induction on its depth). Rounds are few; past the cap, nothing is assumed.
+    exec.summaries = end_summaries(&exec, true);
+    let mut settled = false;
+    for _ in 0..SUMMARY_ROUNDS {
+        let next = end_summaries(&exec, false);
+        let same = next.len() == exec.summaries.len()
+            && next.iter().zip(&exec.summaries).all(|(a, b)| {
+                a.len() == b.len()
+                    && a.iter()
+                        .zip(b)
+                        .all(|(x, y)| key(&x.0) == key(&y.0) && key(&x.1) == key(&y.1))
+            });
+        exec.summaries = next;
+        if same {
+            settled = true;
+            break;
+        }
+    }
+    if !settled {
+        exec.summaries = vec![Vec::new(); m.tasks.len()];
+    }
     let mut out = Vec::new();
     for k in 0..m.methods.len() {
         out.extend(exec.run(k, true).warnings);
