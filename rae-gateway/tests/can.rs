@@ -17,23 +17,18 @@ use rae_host::run::HostRae;
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader};
 use std::net::TcpListener;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 use zenoh::query::ConsolidationMode;
 
+mod common;
+/// The gateway's process, ended when the test ends.
+use common::Process as Gateway;
+
 const NAMES: [&str; 4] = ["arm", "base", "grip", "lift"];
-
-struct Gateway(Child);
-
-impl Drop for Gateway {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
 
 /// An SLCAN adapter on `bus`, served to the next connection to a local port until `stop`.
 fn adapter(bus: &VirtualBus, stop: Arc<AtomicBool>) -> u16 {

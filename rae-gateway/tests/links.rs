@@ -14,22 +14,16 @@ use rae_host::run::HostRae;
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader};
 use std::net::{TcpListener, TcpStream};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 use zenoh::query::ConsolidationMode;
 
+mod common;
 /// The gateway's process, ended when the test ends.
-struct Gateway(Child);
-
-impl Drop for Gateway {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
+use common::Process as Gateway;
 
 /// A simulated board: the fetch engine free-running on a thread (a step every 10 ms, as the
 /// firmware), its link over the next connection to `listener`, until stopped.

@@ -3,34 +3,12 @@
 //! are the in-process run's trees of the same scenario, and no event was lost or left unplaced.
 
 use domains::fetch::sim::SCENARIOS;
-use std::io::{BufRead, BufReader, Read};
-use std::process::{Child, Command, Stdio};
+use std::io::Read;
 use std::time::Duration;
 use zenoh::query::ConsolidationMode;
 
-/// A child process, ended when the test ends.
-struct Process(Child);
-
-impl Drop for Process {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-/// Starts `rae-gateway ARGS` and reads its first line, which must start with `first`.
-fn start(args: &[&str], first: &str) -> (Process, BufReader<std::process::ChildStdout>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rae-gateway"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("rae-gateway starts");
-    let mut out = BufReader::new(child.stdout.take().unwrap());
-    let mut line = String::new();
-    out.read_line(&mut line).unwrap();
-    assert!(line.starts_with(first), "{line}");
-    (Process(child), out)
-}
+mod common;
+use common::start;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_trees_drawn_from_the_zenoh_trace_are_the_in_process_runs() {

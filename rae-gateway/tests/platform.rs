@@ -4,33 +4,12 @@
 //! through it, every command it triggered answered with one status; robot1, whose platform
 //! nobody serves, ends its task with a named failure, once.
 
-use std::io::{BufRead, BufReader, Read};
-use std::process::{Child, ChildStdout, Command, Stdio};
+use std::io::Read;
 use std::time::Duration;
 use zenoh::query::ConsolidationMode;
 
-struct Process(Child);
-
-impl Drop for Process {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-/// Starts `rae-gateway ARGS` and reads its first line, which must start with `first`.
-fn start(args: &[&str], first: &str) -> (Process, BufReader<ChildStdout>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rae-gateway"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("rae-gateway starts");
-    let mut out = BufReader::new(child.stdout.take().unwrap());
-    let mut line = String::new();
-    out.read_line(&mut line).unwrap();
-    assert!(line.starts_with(first), "{line}");
-    (Process(child), out)
-}
+mod common;
+use common::start;
 
 async fn ask(session: &zenoh::Session, robot: &str) -> Vec<serde_json::Value> {
     let replies = session

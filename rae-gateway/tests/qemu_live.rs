@@ -6,33 +6,14 @@
 //! so, where QEMU or the image is missing, unless `RAE_REQUIRE_QEMU=1`.
 
 use domains::fetch::sim::SCENARIOS;
-use std::io::{BufRead, BufReader, Read};
+use std::io::Read;
 use std::path::Path;
-use std::process::{Child, ChildStdout, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::Duration;
 use zenoh::query::ConsolidationMode;
 
-struct Process(Child);
-
-impl Drop for Process {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn start(args: &[&str], first: &str) -> (Process, BufReader<ChildStdout>) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rae-gateway"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .spawn()
-        .expect("rae-gateway starts");
-    let mut out = BufReader::new(child.stdout.take().unwrap());
-    let mut line = String::new();
-    out.read_line(&mut line).unwrap();
-    assert!(line.starts_with(first), "{line}");
-    (Process(child), out)
-}
+mod common;
+use common::{start, Process};
 
 /// QEMU and the live image, or why not (a skip unless `RAE_REQUIRE_QEMU=1`).
 fn ready(image: &Path) -> Option<String> {

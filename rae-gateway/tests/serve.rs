@@ -8,22 +8,16 @@
 use serde_json::{json, Value};
 use std::collections::HashMap;
 use std::io::{BufRead, BufReader};
-use std::process::{Child, ChildStdout, Command, Stdio};
+use std::process::{ChildStdout, Command, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use zenoh::query::ConsolidationMode;
 
-const ROBOTS: usize = 4;
-
+mod common;
 /// The gateway's process, ended when the test ends.
-struct Gateway(Child);
+use common::Process as Gateway;
 
-impl Drop for Gateway {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
+const ROBOTS: usize = 4;
 
 fn gateway(listen: &str) -> Gateway {
     gateway_with(listen, &[]).0
