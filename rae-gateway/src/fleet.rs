@@ -605,15 +605,20 @@ mod tests {
     use domains::fetch::Domain as Fetch;
     use rae_host::scenario::file::Lexicon;
 
-    #[test]
-    fn four_controllers_give_each_task_exactly_one_outcome() {
+    /// `n` fetch engines in process, each in the world of scenario `known-position`.
+    fn known_position(n: usize) -> Vec<Box<dyn Controller<Fetch>>> {
         let s = SCENARIOS
             .iter()
             .find(|s| s.name == "known-position")
-            .unwrap();
-        let controllers: Vec<Box<dyn Controller<Fetch>>> = (0..4)
+            .expect("fetch has the scenario");
+        (0..n)
             .map(|_| Box::new(Local::new(s.world(), s.known)) as _)
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn four_controllers_give_each_task_exactly_one_outcome() {
+        let controllers = known_position(4);
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
         let wants = Arc::new(Wants::new(4));
         wants.set(1, Stream::Commands, true);
@@ -657,13 +662,7 @@ mod tests {
 
     #[test]
     fn a_flooded_controller_refuses_past_its_bound_and_ends_every_task_it_took_once() {
-        let s = SCENARIOS
-            .iter()
-            .find(|s| s.name == "known-position")
-            .unwrap();
-        let controllers: Vec<Box<dyn Controller<Fetch>>> = (0..2)
-            .map(|_| Box::new(Local::new(s.world(), s.known)) as _)
-            .collect();
+        let controllers = known_position(2);
         let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
         let fleet = spawn(controllers, 1, Arc::new(Wants::new(2)), tx).with_queue(8);
         let lexicon = Lexicon::<Fetch>::new();
