@@ -156,6 +156,9 @@ pub struct Recorder {
     names: Option<CodeNames>,
     /// The declared cost of each command in flight, for [`Metrics::cost`].
     costs: BTreeMap<(StackId, u16), u16>,
+    /// The scenario's own facts not yet seen, as printed: kept in the log even when the
+    /// platform's reports are left out, since a `wait_until` is often ended by one of them.
+    scripted: Vec<String>,
 }
 
 /// The figures of a run: the authors' (Patra et al.) success ratio, retry ratio and efficiency,
@@ -242,6 +245,13 @@ impl Recorder {
     /// `reason::name`).
     pub fn with_code_names(mut self, names: CodeNames) -> Self {
         self.names = Some(names);
+        self
+    }
+
+    /// This recorder, keeping in the log the facts `scripted` (a scenario's exogenous facts, as
+    /// printed), each the first time the engine reads it, marked `(from the scenario)`.
+    pub fn showing(mut self, scripted: impl IntoIterator<Item = String>) -> Self {
+        self.scripted = scripted.into_iter().collect();
         self
     }
 
@@ -571,8 +581,21 @@ impl<D: Domain> Trace<D> for Recorder {
             } => self.metrics.accomplished += 1,
             _ => {}
         }
-        if matches!(event, Event::Fact { result: Ok(()), .. }) && !self.facts_in_log {
-            return;
+        if let Event::Fact {
+            fact,
+            result: Ok(()),
+        } = event
+        {
+            if !self.facts_in_log {
+                let text = fact.to_string();
+                let Some(k) = self.scripted.iter().position(|s| *s == text) else {
+                    return;
+                };
+                self.scripted.remove(k);
+                self.lines
+                    .push((self.tick, format!("fact {text} (from the scenario)")));
+                return;
+            }
         }
         self.lines
             .push((self.tick, describe_named(event, self.names())));

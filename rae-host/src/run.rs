@@ -34,6 +34,8 @@ pub struct Report<D: Domain, W> {
     pub outcomes: (u32, u32),
     /// The simulator's true world at the end.
     pub world: W,
+    /// The scripted failures that never happened, each said in a line.
+    pub unfired: Vec<String>,
 }
 
 impl<D: Domain, W> Report<D, W> {
@@ -68,6 +70,16 @@ impl<D: Domain, W> Report<D, W> {
         out
     }
 
+    /// A line for each scripted failure the run never reached (its command was triggered fewer
+    /// times than the failure's occurrence): a script that names a command or an argument the
+    /// methods never use tests nothing; else nothing.
+    pub fn unfired(&self) -> String {
+        self.unfired
+            .iter()
+            .map(|line| format!("-- {line}\n"))
+            .collect()
+    }
+
     /// The run kept for a picture ([`crate::picture`]), titled `title`.
     pub fn picture(self, title: String) -> crate::picture::Run {
         crate::picture::Run {
@@ -88,9 +100,24 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     max_ticks: u32,
 ) -> Report<D, W> {
     let mut rae = HostRae::<D>::new(xi);
+    let scripted: Vec<String> = script.facts.iter().map(|(_, f)| f.to_string()).collect();
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
-    let mut recording = Recording::with(Recorder::new().with_code_names(W::code_name));
+    let recorder = Recorder::new()
+        .with_code_names(W::code_name)
+        .showing(scripted);
+    let mut recording = Recording::with(recorder);
     let ticks = sim.run_with(&mut rae, &mut recording, chooser, max_ticks);
+    let unfired = sim
+        .unfired()
+        .map(|(fault, hits)| {
+            format!(
+                "the scripted failure of `{}` (trigger {}) never happened: the run triggered it {hits} time{}",
+                fault.command,
+                fault.occurrence,
+                if hits == 1 { "" } else { "s" }
+            )
+        })
+        .collect();
     let (recorder, history) = recording.finish();
     Report {
         history,
@@ -99,6 +126,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
         world: sim.world().clone(),
         recorder,
         rae,
+        unfired,
     }
 }
 

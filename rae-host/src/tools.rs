@@ -623,6 +623,7 @@ where
             let title = format!("{} / {}: {}", self.name, s.name, s.about);
             print!("{}", report.text(&title));
             print!("{}", report.limit_reached(ticks));
+            print!("{}", report.unfired());
             println!();
             let (done, lost) = report.outcomes;
             let open = (s.script.tasks.len() as u32).saturating_sub(done + lost);

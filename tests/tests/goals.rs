@@ -69,9 +69,12 @@ fn an_exogenous_fact_ends_the_search_and_cancels_its_move() {
     let report = rae_host::run::fetch(&GOAL_TOLD, 100);
     let lines = report.recorder.lines();
     assert_eq!(
-        &lines[3..7],
+        &lines[3..8],
         [
             "s0 trigger move_to(r1, loc1) #0",
+            // The scenario's own fact is in the log (a sensor's reports are not), so a reader
+            // sees what ended the search.
+            "fact pos(c2) = loc4 (from the scenario)",
             "s0 cancel #0",
             "s0 goal known(c2) holds: accomplished",
             "s0 trigger move_to(r1, loc4) #1",

@@ -57,3 +57,54 @@ fn a_cli_with_a_misfit_is_a_usage_error() {
     });
     assert_eq!(bad.status_from(["t", "list"]), 2);
 }
+
+/// A scripted failure whose command the methods never trigger tests nothing: the run names it
+/// at its end, with how often the command was triggered, and names none that happened.
+#[test]
+fn a_scripted_failure_the_run_never_reaches_is_named_at_the_end() {
+    use domains::fetch::sim::{reason, FOUND_LATER};
+    use domains::fetch::{Command, LOC2, LOC3, LOC4};
+    use rae_core::acting::sim::Fault;
+    use rae_core::FirstApplicable;
+    static FAULTS: [Fault<Fetch>; 3] = [
+        // The last location the search perceives: reached.
+        Fault {
+            command: Command::Perceive { l: LOC3 },
+            occurrence: 1,
+            reason: reason::FAULT,
+        },
+        // A location this run never perceives.
+        Fault {
+            command: Command::Perceive { l: LOC4 },
+            occurrence: 1,
+            reason: reason::FAULT,
+        },
+        // Reached once, but its second trigger never comes.
+        Fault {
+            command: Command::Perceive { l: LOC2 },
+            occurrence: 2,
+            reason: reason::FAULT,
+        },
+    ];
+    let script = Script {
+        faults: &FAULTS,
+        ..FOUND_LATER.script()
+    };
+    let report = rae_host::run::act(
+        Default::default(),
+        FOUND_LATER.world(),
+        script,
+        &mut FirstApplicable,
+        200,
+    );
+    assert_eq!(
+        report.unfired,
+        [
+            "the scripted failure of `perceive(loc4)` (trigger 1) never happened: the run triggered it 0 times",
+            "the scripted failure of `perceive(loc2)` (trigger 2) never happened: the run triggered it 1 time",
+        ]
+    );
+    assert!(report
+        .unfired()
+        .starts_with("-- the scripted failure of `perceive(loc4)`"));
+}

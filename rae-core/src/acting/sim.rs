@@ -154,6 +154,18 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
         self.dropped
     }
 
+    /// The scripted faults that have not happened (yet): each with how many times its command
+    /// was triggered, fewer than its `occurrence`. At a run's end, a fault the script meant and
+    /// the run never reached (a command name or argument the methods never trigger).
+    pub fn unfired(&self) -> impl Iterator<Item = (&Fault<D>, u16)> + '_ {
+        self.script
+            .faults
+            .iter()
+            .zip(self.hits.iter())
+            .filter(|(f, hits)| **hits < f.occurrence)
+            .map(|(f, hits)| (f, *hits))
+    }
+
     /// External tasks reported accomplished, and reported failed (to address or accomplish).
     pub fn outcomes(&self) -> (u32, u32) {
         (self.accomplished, self.failed)

@@ -52,11 +52,14 @@ impl Garden {
         }
     }
 
-    /// `fact` becomes true, and the robot's sensors see it.
+    /// `fact` becomes true, and the robot's sensors see it. A fact the state cannot hold (a
+    /// value out of its range) is a bug of this simulator: stop and say which, rather than let
+    /// the run go on with a truth that silently stayed as it was.
     fn set(&mut self, fact: Fact, observe: &mut dyn FnMut(Fact)) {
-        if self.truth.apply(&fact).is_ok() {
-            observe(fact);
+        if let Err(e) = self.truth.apply(&fact) {
+            panic!("the simulated world cannot hold {fact}: {e}");
         }
+        observe(fact);
     }
 }
 
