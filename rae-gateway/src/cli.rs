@@ -77,9 +77,10 @@ pub struct Serve {
     pub express: bool,
     /// A controller reached over a link, as `NAME=PLACE` with rae-host's places:
     /// `arm=tcp:127.0.0.1:4444` (a board under QEMU), `base=serial:/dev/ttyUSB0`, and for node
-    /// N of a CAN bus `gripper=slcan:/dev/ttyACM0#N`; again for more. Served beside the
-    /// `--controllers` in process.
-    #[arg(long = "controller", value_name = "NAME=PLACE")]
+    /// N of a CAN bus `gripper=slcan:/dev/ttyACM0#N`; again for more. `,key=FILE` after it:
+    /// the link's frames are authenticated under the MAC key in FILE (32 hex digits, the file
+    /// readable by its owner only). Served beside the `--controllers` in process.
+    #[arg(long = "controller", value_name = "NAME=PLACE[,key=FILE]")]
     pub remote: Vec<crate::remote::Spec>,
     /// The `--controllers`' platform is on another machine (`rae-gateway platform ROBOT`):
     /// it answers `rae/<robot>/commands` with `statuses` and `facts`, and the gateway serves
@@ -202,11 +203,13 @@ where
     for note in notes {
         eprintln!("gateway: {note}");
     }
+    let mut links = Vec::new();
     for (spec, r) in s.remote.iter().zip(remotes) {
         if names.contains(&spec.name) {
             return Err(format!("two controllers are named `{}`", spec.name));
         }
         names.push(spec.name.clone());
+        links.push((spec.name.clone(), r.watch()));
         controllers.push(Box::new(r));
     }
     let runtime = tokio::runtime::Builder::new_multi_thread()
@@ -248,6 +251,9 @@ where
         }
         let c = bridge.counts();
         // Whoever started it may have stopped reading: no panic on a closed stdout.
+        for (name, counts) in &links {
+            let _ = writeln!(std::io::stdout(), "gateway: link {name}: {}", counts());
+        }
         let _ = writeln!(
             std::io::stdout(),
             "gateway: tasks {}, outcomes {}, refused {}, busy {}",

@@ -23,6 +23,7 @@
 use crate::fleet::{Controller, Out, Stream, Wants};
 use crate::served::Served;
 use rae_core::acting::sim::World;
+use rae_core::wire::auth::{AuthCounters, Authenticated, Freshness, Key};
 use rae_core::wire::endpoint::{Endpoint, Event as End};
 use rae_core::wire::live::Live;
 use rae_core::wire::transport::MAX_MESSAGE;
@@ -47,7 +48,8 @@ const EVENTS: usize = 16;
 pub const REDIAL: Duration = Duration::from_millis(100);
 
 /// A controller on the command line: `NAME=PLACE`, and for a CAN bus `NAME=PLACE#NODE` (the
-/// controller's node number, 1 unless given).
+/// controller's node number, 1 unless given); `,key=FILE` after it puts the link under the MAC
+/// key in FILE ([`LinkKey`]).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Spec {
     /// The robot's name, its key expressions' `rae/<name>/...`.
@@ -56,12 +58,80 @@ pub struct Spec {
     pub place: Where,
     /// Its node on a CAN bus (1 for a serial line, where it means nothing).
     pub node: u8,
+    /// The link's own MAC key, if its frames are authenticated.
+    pub key: Option<LinkKey>,
+}
+
+/// A link's MAC key (rae-core's `wire::auth`, SipHash-2-4 under 128 bits), read from a file of
+/// its own: 32 hex digits, and nothing else but blanks. A file, never the command line, where
+/// every user of the machine reads it (`ps`, `/proc/PID/cmdline`) and the shell's history keeps
+/// it; the file must not be readable by the group or others (as `ssh` asks of a private key).
+#[derive(Clone, PartialEq, Eq)]
+pub struct LinkKey {
+    /// The file it was read from.
+    pub file: std::path::PathBuf,
+    /// The key.
+    pub key: Key,
+}
+
+// The key itself is never printed, only where it came from.
+impl fmt::Debug for LinkKey {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "LinkKey({})", self.file.display())
+    }
+}
+
+impl LinkKey {
+    /// Reads the key in `file`; says what is wrong with it, if anything.
+    pub fn read(file: &std::path::Path) -> Result<LinkKey, String> {
+        let at = file.display();
+        let meta = std::fs::metadata(file).map_err(|e| format!("key file {at}: {e}"))?;
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            if meta.permissions().mode() & 0o077 != 0 {
+                return Err(format!(
+                    "key file {at} may be read by others (mode {:o}): `chmod 600` it",
+                    meta.permissions().mode() & 0o777
+                ));
+            }
+        }
+        #[cfg(not(unix))]
+        let _ = meta;
+        let text = std::fs::read_to_string(file).map_err(|e| format!("key file {at}: {e}"))?;
+        let hex: String = text.split_whitespace().collect();
+        let mut key = [0u8; 16];
+        let bad = || format!("key file {at}: a key is 32 hex digits (16 bytes)");
+        if hex.len() != 32 || !hex.is_ascii() {
+            return Err(bad());
+        }
+        for (k, byte) in key.iter_mut().enumerate() {
+            *byte = u8::from_str_radix(&hex[2 * k..2 * k + 2], 16).map_err(|_| bad())?;
+        }
+        Ok(LinkKey {
+            file: file.to_path_buf(),
+            key,
+        })
+    }
 }
 
 impl FromStr for Spec {
     type Err = String;
 
     fn from_str(spec: &str) -> Result<Self, String> {
+        let (spec, key) = match spec.split_once(',') {
+            Some((spec, option)) => match option.strip_prefix("key=") {
+                Some(file) if !file.is_empty() => {
+                    (spec, Some(LinkKey::read(std::path::Path::new(file))?))
+                }
+                _ => {
+                    return Err(format!(
+                        "`{option}`: the only option of a controller is `key=FILE`"
+                    ))
+                }
+            },
+            None => (spec, None),
+        };
         let (name, rest) = spec
             .split_once('=')
             .ok_or_else(|| format!("`{spec}`: a controller is NAME=PLACE"))?;
@@ -95,6 +165,7 @@ impl FromStr for Spec {
             name: name.to_string(),
             place,
             node: node.unwrap_or(port::ENGINE_NODE),
+            key,
         })
     }
 }
@@ -104,6 +175,9 @@ impl fmt::Display for Spec {
         write!(f, "{}={}", self.name, self.place)?;
         if self.place.is_can() {
             write!(f, "#{}", self.node)?;
+        }
+        if let Some(k) = &self.key {
+            write!(f, ",key={}", k.file.display())?;
         }
         Ok(())
     }
@@ -166,6 +240,120 @@ impl Transport for Any {
     }
 }
 
+/// The ids of a serial link's two ends in its frames' MACs: the engine 0, its platform 1, as
+/// the firmware built with `secoc` has them (`rae-board`'s `wire`). On a CAN bus they are the
+/// engine's node and its host's (`wire::can::host_node`).
+const ENGINE_ID: u8 = 0;
+const PLATFORM_ID: u8 = 1;
+
+/// A link's authentication: its key, the two ends' ids, and its freshness counters and
+/// counts, kept across the redials of its place (a new connection to the same engine must not
+/// send values the engine already took, nor take again what it took before).
+#[derive(Clone)]
+struct Seal {
+    key: Key,
+    me: u8,
+    peer: u8,
+    state: Arc<Mutex<Sealing>>,
+}
+
+#[derive(Clone, Copy, Default)]
+struct Sealing {
+    fresh: Freshness,
+    counters: AuthCounters,
+}
+
+impl Seal {
+    fn new(key: Key, me: u8, peer: u8) -> Self {
+        Seal {
+            key,
+            me,
+            peer,
+            state: Arc::default(),
+        }
+    }
+
+    /// `t` with every message authenticated, resumed where the link's last transport was.
+    fn wrap<T: Transport + Send + 'static>(&self, t: T) -> Any {
+        let s = *lock(&self.state);
+        Any::new(Sealed {
+            auth: Authenticated::new(t, self.key, self.me, self.peer, s.fresh),
+            state: self.state.clone(),
+            before: s.counters,
+            rx: [0; MAX_MESSAGE],
+        })
+    }
+}
+
+/// `t` as it is, or under the link's key.
+fn sealed<T: Transport + Send + 'static>(seal: &Option<Seal>, t: T) -> Any {
+    match seal {
+        Some(seal) => seal.wrap(t),
+        None => Any::new(t),
+    }
+}
+
+/// An authenticated transport that notes its counters for the link after each call.
+struct Sealed<T> {
+    auth: Authenticated<T>,
+    state: Arc<Mutex<Sealing>>,
+    /// What the link's transports before this one counted.
+    before: AuthCounters,
+    rx: [u8; MAX_MESSAGE],
+}
+
+impl<T: Transport> Sealed<T> {
+    fn note(&self) {
+        let (a, b) = (self.before, self.auth.counters());
+        *lock(&self.state) = Sealing {
+            fresh: self.auth.freshness(),
+            counters: AuthCounters {
+                authentic: a.authentic.saturating_add(b.authentic),
+                forged: a.forged.saturating_add(b.forged),
+                replayed: a.replayed.saturating_add(b.replayed),
+            },
+        };
+    }
+}
+
+impl<T: Transport> Transport for Sealed<T> {
+    const MAX_MESSAGE: usize = <Authenticated<T> as Transport>::MAX_MESSAGE;
+
+    fn send(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        let r = self.auth.send(message);
+        self.note();
+        r
+    }
+
+    fn receive(&mut self) -> Option<Result<&[u8], Dropped>> {
+        let got = match self.auth.receive() {
+            Some(Ok(m)) => {
+                let n = m.len().min(MAX_MESSAGE);
+                self.rx[..n].copy_from_slice(&m[..n]);
+                Some(Ok(n))
+            }
+            Some(Err(e)) => Some(Err(e)),
+            None => None,
+        };
+        self.note();
+        Some(got?.map(|n| &self.rx[..n]))
+    }
+
+    fn bind(&mut self, key: u16) {
+        self.auth.bind(key)
+    }
+
+    fn send_bound(&mut self, message: &[u8]) -> Result<(), ErrorKind> {
+        let r = self.auth.send_bound(message);
+        self.note();
+        r
+    }
+
+    fn bound(&self) -> bool {
+        self.auth.bound()
+    }
+}
+
 /// How a link is (re)opened.
 enum Dial {
     /// A stream place of its own: dialled again when its far end goes.
@@ -183,18 +371,21 @@ pub struct Redial {
     key: u16,
     next: Instant,
     dials: u32,
+    /// The link's MAC key, if it has one.
+    seal: Option<Seal>,
 }
 
 impl Redial {
     /// Opens `place` for the first time, trying for `options.patience`; a place not there yet
     /// is dialled again later. Says why it could not be opened, if it could not.
-    fn place(place: Where, options: Options) -> (Self, Option<String>) {
+    fn place(place: Where, options: Options, seal: Option<Seal>) -> (Self, Option<String>) {
         let mut r = Redial {
             dial: Dial::Place(place, options),
             wire: None,
             key: 0,
             next: Instant::now(),
             dials: 0,
+            seal,
         };
         let why = r.open(options.patience).err();
         (r, why)
@@ -208,18 +399,21 @@ impl Redial {
             key: 0,
             next: Instant::now(),
             dials: 1,
+            seal: None,
         }
     }
 
     /// Controller `node`'s end on the shared CAN adapter `shared`, whose far end's going
     /// `closed` says.
-    fn bus(shared: &Shared<AnyCan>, node: u8, closed: Closed) -> Self {
+    fn bus(shared: &Shared<AnyCan>, node: u8, closed: Closed, seal: Option<Seal>) -> Self {
+        let wire = sealed(&seal, bus::host_end(shared, node));
         Redial {
             dial: Dial::Bus,
-            wire: Some((Paced::new(Any::new(bus::host_end(shared, node))), closed)),
+            wire: Some((Paced::new(wire), closed)),
             key: 0,
             next: Instant::now(),
             dials: 1,
+            seal,
         }
     }
 
@@ -233,8 +427,8 @@ impl Redial {
         };
         let (opened, closed) = port::open(place, &options).map_err(|e| e.to_string())?;
         let mut wire = match opened {
-            Opened::Frames(t) => Any::new(t),
-            Opened::Slcan(t) => Any::new(t),
+            Opened::Frames(t) => sealed(&self.seal, t),
+            Opened::Slcan(t) => sealed(&self.seal, t),
             #[allow(unreachable_patterns)]
             _ => return Err(format!("{place}: not a kind of link the gateway opens")),
         };
@@ -255,6 +449,11 @@ impl Redial {
     /// Times the place was opened.
     pub fn dials(&self) -> u32 {
         self.dials
+    }
+
+    /// What its authentication counted, if it has a key.
+    fn auth(&self) -> Option<AuthCounters> {
+        self.seal.as_ref().map(|s| lock(&s.state).counters)
     }
 }
 
@@ -364,10 +563,11 @@ struct Mailbox<D: Domain> {
     tasks: Vec<D::Task>,
     seen: VecDeque<Seen<D>>,
     stop: bool,
-    /// The link's counts: sessions the engine restarted, losses, dials.
+    /// The link's counts: sessions the engine restarted, losses, dials, frames authenticated.
     restarts: u32,
     losses: u32,
     dials: u32,
+    auth: Option<AuthCounters>,
 }
 
 type Mail<D> = Arc<Mutex<Mailbox<D>>>;
@@ -385,6 +585,27 @@ pub struct LinkCounts {
     pub losses: u32,
     /// Times the place was opened.
     pub dials: u32,
+    /// With a MAC key: the engine's frames taken, and those dropped as forged (a wrong MAC:
+    /// another key, none, damage) or replayed. None of the dropped reached the endpoint.
+    pub auth: Option<AuthCounters>,
+}
+
+impl fmt::Display for LinkCounts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "dials {}, restarts {}, losses {}",
+            self.dials, self.restarts, self.losses
+        )?;
+        if let Some(a) = self.auth {
+            write!(
+                f,
+                ", frames authentic {}, forged {}, replayed {}",
+                a.authentic, a.forged, a.replayed
+            )?;
+        }
+        Ok(())
+    }
 }
 
 /// A controller over a link: the handle the fleet's thread turns; the link itself is served
@@ -415,6 +636,27 @@ impl<D: Domain> Remote<D> {
             restarts: m.restarts,
             losses: m.losses,
             dials: m.dials,
+            auth: m.auth,
+        }
+    }
+
+    /// Reads what its link counted, from another thread, after the handle is given away.
+    pub fn watch(&self) -> impl Fn() -> LinkCounts + Send + 'static
+    where
+        D: 'static,
+        D::Task: Send,
+        D::Command: Send,
+        D::Fact: Send,
+    {
+        let mail = self.mail.clone();
+        move || {
+            let m = lock(&mail);
+            LinkCounts {
+                restarts: m.restarts,
+                losses: m.losses,
+                dials: m.dials,
+                auth: m.auth,
+            }
         }
     }
 }
@@ -461,12 +703,20 @@ where
                 groups.push((Some(at.clone()), Vec::new()));
             }
             let (shared, closed) = &adapters[&at];
-            let redial = Redial::bus(shared, s.node, closed.clone());
+            let seal = s
+                .key
+                .as_ref()
+                .map(|k| Seal::new(k.key, rae_core::wire::can::host_node(s.node), s.node));
+            let redial = Redial::bus(shared, s.node, closed.clone(), seal);
             if let Some((_, g)) = groups.iter_mut().find(|(a, _)| a.as_ref() == Some(&at)) {
                 g.push((k, redial));
             }
         } else {
-            let (r, why) = Redial::place(s.place.clone(), options);
+            let seal = s
+                .key
+                .as_ref()
+                .map(|k| Seal::new(k.key, PLATFORM_ID, ENGINE_ID));
+            let (r, why) = Redial::place(s.place.clone(), options, seal);
             if let Some(why) = why {
                 notes.push(format!("{s}: {why}; dialling again every {REDIAL:?}"));
             }
@@ -532,6 +782,7 @@ where
             restarts: 0,
             losses: 0,
             dials: redial.dials(),
+            auth: redial.auth(),
         }));
         let reporting = Reporting {
             inner: platform,
@@ -621,6 +872,7 @@ fn serve<D: WireDomain, P: Serving<D>>(mut links: Vec<(LinkEnd<D, P>, Mail<D>)>)
             let mut m = lock(mail);
             m.seen.extend(s);
             (m.restarts, m.losses, m.dials) = (end.restarts(), end.losses(), dials);
+            m.auth = end.transport().auth();
         }
     }
 }
@@ -737,7 +989,7 @@ mod tests {
             .iter()
             .map(|&n| {
                 (
-                    Redial::bus(&shared, n, Closed::default()),
+                    Redial::bus(&shared, n, Closed::default(), None),
                     Served::new(s.world(), s.known),
                 )
             })
@@ -763,6 +1015,39 @@ mod tests {
             assert_eq!(e, &[(task, Outcome::Accomplished, None)], "node {}", k + 1);
         }
         assert!(remotes.iter().all(|r| r.counts().losses == 0));
+    }
+
+    #[test]
+    fn a_key_comes_from_a_file_of_its_owner_only_and_is_never_printed() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = std::env::temp_dir().join(format!("rae-gateway-key-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("arm.key");
+        let write = |text: &str, mode: u32| {
+            std::fs::write(&file, text).unwrap();
+            std::fs::set_permissions(&file, std::fs::Permissions::from_mode(mode)).unwrap();
+        };
+        let spec = format!("arm=tcp:127.0.0.1:7001,key={}", file.display());
+        write("000102030405060708090a0b0c0d0e0f\n", 0o600);
+        let s: Spec = spec.parse().unwrap();
+        let key = s.key.as_ref().unwrap();
+        assert_eq!(key.key, core::array::from_fn(|k| k as u8));
+        assert_eq!(s.to_string(), spec);
+        assert!(!format!("{s:?}").contains("0a0b"), "{s:?}");
+        for (text, mode, why) in [
+            ("000102030405060708090a0b0c0d0e0f", 0o644, "read by others"),
+            ("000102030405060708090a0b0c0d0e", 0o600, "32 hex digits"),
+            ("000102030405060708090a0b0c0d0e0g", 0o600, "32 hex digits"),
+        ] {
+            write(text, mode);
+            let e = spec.parse::<Spec>().unwrap_err();
+            assert!(e.contains(why), "{text} {mode:o}: {e}");
+        }
+        let e = "arm=tcp:127.0.0.1:7001,secret=x"
+            .parse::<Spec>()
+            .unwrap_err();
+        assert!(e.contains("key=FILE"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
