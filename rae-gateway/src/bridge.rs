@@ -15,6 +15,17 @@
 //! gateway lets wait is refused with the outcome `busy` (on `outcomes`, and as a query's reply),
 //! and reaches no controller either. The [`Ledger`] keeps every task taken until it ends (in a
 //! journal, with `--journal`), so a task sent again with its id is not run twice.
+//!
+//! **Nobody who stops reading holds the bridge back.** The loop that takes tasks and
+//! outcomes never waits on Zenoh's sending: outcomes and the streams are put by a task of each
+//! their own ([`Putter`], a thread), each behind a bounded queue, and each reply by a task of its own. An
+//! outcome waits for room on every link that follows it (Zenoh's blocking congestion control:
+//! never dropped while a follower is slow), so a follower that stops reading delays the
+//! outcomes' publishing, up to Zenoh's `wait_before_close` (5 s) after which Zenoh closes its
+//! link, but not the tasks, the replies or the other robots' engines; past [`OUTBOX`] outcomes
+//! waiting, one more is not published and is counted (it is in the ledger: asked for by its
+//! id, it is answered). The streams are lossy anyway (Zenoh's default, dropping): past
+//! [`STREAMS`] samples waiting, one more is dropped and counted.
 
 use crate::fleet::{Fleet, Out, Refused, Stream, Task, Ticket, Wants};
 use crate::json;
@@ -24,6 +35,7 @@ use rae_host::scenario::file::Lexicon;
 use serde_json::Value;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
+use std::time::Duration;
 use tokio::sync::mpsc::UnboundedReceiver;
 use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::{Publisher, Subscriber};
@@ -33,6 +45,82 @@ use zenoh::Session;
 
 /// The first part of every key expression.
 pub const ROOT: &str = "rae";
+
+/// The most outcomes waiting to be published (as many as the ledger keeps ended, so each
+/// one not published can still be asked for by its id).
+pub const OUTBOX: usize = crate::ledger::KEPT;
+
+/// The most stream samples (commands, statuses, facts, trace) waiting to be published.
+pub const STREAMS: usize = 4096;
+
+/// How long the bridge, stopping, waits for what it has yet to publish.
+const FLUSH: Duration = Duration::from_secs(6);
+
+/// A sample for one publisher.
+struct Put {
+    to: Arc<Publisher<'static>>,
+    payload: String,
+    attachment: Option<Vec<u8>>,
+}
+
+/// A thread that puts what it is given, in order, behind a queue of a bound; what finds the
+/// queue full is not put, and counted. A thread, not a task: Zenoh's put waits for room on a
+/// congested link by blocking the thread it runs on, which on the runtime's workers would stop
+/// the bridge's loop and the replies with it (measured: `tests/stall.rs`).
+struct Putter {
+    tx: Option<std::sync::mpsc::SyncSender<Put>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+    dropped: u64,
+}
+
+impl Putter {
+    fn spawn(name: &str, bound: usize) -> Self {
+        use zenoh::Wait as _;
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Put>(bound);
+        let thread = std::thread::Builder::new()
+            .name(name.into())
+            .spawn(move || {
+                while let Ok(p) = rx.recv() {
+                    let put = p.to.put(p.payload);
+                    let _ = match p.attachment {
+                        Some(a) => put.attachment(a).wait(),
+                        None => put.wait(),
+                    };
+                }
+            })
+            .expect("a thread for the bridge's publishers");
+        Putter {
+            tx: Some(tx),
+            thread: Some(thread),
+            dropped: 0,
+        }
+    }
+
+    fn put(&mut self, to: &Arc<Publisher<'static>>, payload: String, attachment: Option<Vec<u8>>) {
+        let p = Put {
+            to: to.clone(),
+            payload,
+            attachment,
+        };
+        if self.tx.as_ref().is_none_or(|tx| tx.try_send(p).is_err()) {
+            self.dropped += 1;
+        }
+    }
+
+    /// Puts what waits, for at most `wait`.
+    async fn close(&mut self, wait: Duration) {
+        self.tx = None;
+        let deadline = tokio::time::Instant::now() + wait;
+        while self.thread.as_ref().is_some_and(|t| !t.is_finished())
+            && tokio::time::Instant::now() < deadline
+        {
+            tokio::time::sleep(Duration::from_millis(5)).await;
+        }
+        if let Some(t) = self.thread.take().filter(|t| t.is_finished()) {
+            let _ = t.join();
+        }
+    }
+}
 
 /// What the bridge counted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -45,13 +133,18 @@ pub struct Counts {
     pub refused: u64,
     /// Of those, refused because the robot was busy.
     pub busy: u64,
+    /// Outcomes not published: [`OUTBOX`] were waiting (a follower stopped reading). Each is
+    /// in the ledger, and its query, if it came as one, was answered.
+    pub unpublished: u64,
+    /// Stream samples dropped: [`STREAMS`] were waiting.
+    pub dropped: u64,
 }
 
 /// A robot's publishers, one per key expression it writes.
 struct Robot {
     name: String,
-    outcomes: Publisher<'static>,
-    streams: Vec<Publisher<'static>>,
+    outcomes: Arc<Publisher<'static>>,
+    streams: Vec<Arc<Publisher<'static>>>,
 }
 
 /// A task taken, waiting for its outcome.
@@ -97,6 +190,9 @@ struct Core<D: WireDomain> {
     express: bool,
     /// The robots whose platform is on another machine: their statuses and facts are its.
     outside: Vec<usize>,
+    /// What puts the outcomes, and the streams.
+    outbox: Putter,
+    streams: Putter,
 }
 
 /// A Zenoh failure as a string.
@@ -134,11 +230,11 @@ impl<D: WireDomain> Bridge<D> {
                     .background()
                     .await
                     .map_err(z)?;
-                streams.push(p);
+                streams.push(Arc::new(p));
             }
             robots.push(Robot {
                 name: name.clone(),
-                outcomes,
+                outcomes: Arc::new(outcomes),
                 streams,
             });
         }
@@ -162,6 +258,8 @@ impl<D: WireDomain> Bridge<D> {
                 ledger: Ledger::in_memory(),
                 express: false,
                 outside: Vec::new(),
+                outbox: Putter::spawn("outcomes", OUTBOX),
+                streams: Putter::spawn("streams", STREAMS),
             },
         })
     }
@@ -295,7 +393,17 @@ impl<D: WireDomain> Bridge<D> {
 
     /// What was counted so far.
     pub fn counts(&self) -> Counts {
-        self.core.counts
+        Counts {
+            unpublished: self.core.outbox.dropped,
+            dropped: self.core.streams.dropped,
+            ..self.core.counts
+        }
+    }
+
+    /// Publishes what waits to be, giving it a few seconds: before the gateway stops.
+    pub async fn flush(&mut self) {
+        self.core.outbox.close(FLUSH).await;
+        self.core.streams.close(FLUSH).await;
     }
 
     /// Serves tasks to `fleet` and publishes what comes from `out`, until `out` closes.
@@ -354,21 +462,21 @@ impl<D: WireDomain> Core<D> {
             Err((why, q)) => {
                 self.counts.refused += 1;
                 if let Some(q) = q {
-                    let _ = q
-                        .reply_err(serde_json::json!({ "error": why }).to_string())
-                        .await;
+                    let why = serde_json::json!({ "error": why }).to_string();
+                    tokio::spawn(async move {
+                        let _ = q.reply_err(why).await;
+                    });
                 }
                 return;
             }
         };
         let text = value.to_string();
         if let Some(q) = query {
-            let key = q.key_expr().clone();
-            let _ = q.reply(key, text.clone()).express(self.express).await;
+            reply(q, text.clone(), self.express);
         }
         let r = robot.and_then(|r| self.index.get(r)).copied();
         if let Some(r) = r.and_then(|k| self.robots.get(k)).filter(|_| publish) {
-            let _ = r.outcomes.put(text).await;
+            self.outbox.put(&r.outcomes, text, None);
         }
     }
 
@@ -454,10 +562,10 @@ impl<D: WireDomain> Core<D> {
                 let text = value.to_string();
                 self.counts.outcomes += 1;
                 for q in w.map(|w| w.queries).unwrap_or_default() {
-                    let key = q.key_expr().clone();
-                    let _ = q.reply(key, text.clone()).express(self.express).await;
+                    reply(q, text.clone(), self.express);
                 }
-                let _ = r.outcomes.put(text).await;
+                let to = r.outcomes.clone();
+                self.outbox.put(&to, text, None);
                 return;
             }
             Out::Command { robot, id, command } => {
@@ -481,10 +589,8 @@ impl<D: WireDomain> Core<D> {
                     .get(robot)
                     .and_then(|r| r.streams.get(Stream::Trace as usize))
                 {
-                    let _ = p
-                        .put(Value::String(line).to_string())
-                        .attachment(live)
-                        .await;
+                    self.streams
+                        .put(p, Value::String(line).to_string(), Some(live));
                 }
                 return;
             }
@@ -494,9 +600,18 @@ impl<D: WireDomain> Core<D> {
             .get(robot)
             .and_then(|r| r.streams.get(stream as usize))
         {
-            let _ = p.put(value.to_string()).await;
+            self.streams.put(p, value.to_string(), None);
         }
     }
+}
+
+/// Answers `q` with `text` on a task of its own: a querier that stops reading holds up only
+/// its own reply (a reply waits for room on its link, as its query's congestion control says).
+fn reply(q: Query, text: String, express: bool) {
+    tokio::spawn(async move {
+        let key = q.key_expr().clone();
+        let _ = q.reply(key, text).express(express).await;
+    });
 }
 
 /// The robot a key expression `rae/<robot>/...` names.

@@ -35,6 +35,66 @@ enum Command {
     /// Serves a controller's platform over Zenoh, the scenario's world on this process:
     /// answers `rae/<robot>/commands` with `statuses` and `facts`, for a `serve --outside`.
     Platform(crate::platform::Simulate),
+    /// Prints each sample put on a key expression (every robot's outcomes unless told), a
+    /// line `KEY PAYLOAD` each, as a Zenoh client.
+    Follow(Follow),
+}
+
+/// What `follow` is told.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Follow {
+    /// The key expression followed.
+    #[arg(default_value = "rae/*/outcomes")]
+    pub key: String,
+    /// The gateway's endpoint.
+    #[arg(long, default_value = "tcp/127.0.0.1:7447")]
+    pub connect: String,
+    /// A Zenoh configuration file (JSON5): credentials, TLS.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Stops after this many seconds (by default it follows until killed).
+    #[arg(long)]
+    pub seconds: Option<f64>,
+}
+
+/// `follow`: prints `KEY PAYLOAD` for each sample on `f.key`, after a first line
+/// `follow: KEY` once subscribed.
+fn follow(f: &Follow) -> Result<(), String> {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()
+        .map_err(|e| e.to_string())?;
+    runtime.block_on(async {
+        let c = config(f.config.as_deref(), "client", None, Some(&f.connect))?;
+        let session = zenoh::open(c).await.map_err(|e| e.to_string())?;
+        let samples = session
+            .declare_subscriber(&f.key)
+            .await
+            .map_err(|e| e.to_string())?;
+        println!("follow: {}", f.key);
+        let _ = std::io::stdout().flush();
+        let follow = async {
+            while let Ok(s) = samples.recv_async().await {
+                let text = s.payload().try_to_string().unwrap_or_default().into_owned();
+                // Whoever started it may have stopped reading: then it stops too.
+                let mut out = std::io::stdout();
+                if writeln!(out, "{} {text}", s.key_expr())
+                    .and_then(|()| out.flush())
+                    .is_err()
+                {
+                    return;
+                }
+            }
+        };
+        match f.seconds {
+            Some(secs) => {
+                let _ = tokio::time::timeout(Duration::from_secs_f64(secs), follow).await;
+            }
+            None => follow.await,
+        }
+        Ok(())
+    })
 }
 
 /// How long a restarted gateway waits for clients to follow the outcomes of the tasks its
@@ -134,6 +194,7 @@ where
         Command::Bench(b) => crate::bench::run(name, &scenarios, &b),
         Command::Live(w) => crate::live::run(&scenarios, &w),
         Command::Platform(p) => crate::platform::run(name, &scenarios, &p),
+        Command::Follow(f) => follow(&f),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -249,11 +310,18 @@ where
             }
             None => serving.await,
         }
+        bridge.flush().await;
         let c = bridge.counts();
         // Whoever started it may have stopped reading: no panic on a closed stdout.
         for (name, counts) in &links {
             let _ = writeln!(std::io::stdout(), "gateway: link {name}: {}", counts());
         }
+        let _ = writeln!(
+            std::io::stdout(),
+            "gateway: outcomes not published {} (their queue full), stream samples dropped {}",
+            c.unpublished,
+            c.dropped
+        );
         let _ = writeln!(
             std::io::stdout(),
             "gateway: tasks {}, outcomes {}, refused {}, busy {}",
