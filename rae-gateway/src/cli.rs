@@ -232,6 +232,25 @@ fn robots(names: &[String], local: usize) -> String {
     parts.join(", ")
 }
 
+/// What `serve` counted, on its last lines: each link's, then the bridge's.
+fn report(links: &[(String, impl Fn() -> crate::remote::LinkCounts)], c: crate::bridge::Counts) {
+    // Whoever started it may have stopped reading: no panic on a closed stdout.
+    let mut out = std::io::stdout();
+    for (name, counts) in links {
+        let _ = writeln!(out, "gateway: link {name}: {}", counts());
+    }
+    let _ = writeln!(
+        out,
+        "gateway: outcomes not published {} (their queue full), stream samples dropped {}",
+        c.unpublished, c.dropped
+    );
+    let _ = writeln!(
+        out,
+        "gateway: tasks {}, outcomes {}, refused {}, busy {}",
+        c.tasks, c.outcomes, c.refused, c.busy
+    );
+}
+
 /// `serve`: the controllers and the bridge, until killed or `--seconds` pass.
 pub fn serve<D, W>(
     name: &'static str,
@@ -311,25 +330,7 @@ where
             None => serving.await,
         }
         bridge.flush().await;
-        let c = bridge.counts();
-        // Whoever started it may have stopped reading: no panic on a closed stdout.
-        for (name, counts) in &links {
-            let _ = writeln!(std::io::stdout(), "gateway: link {name}: {}", counts());
-        }
-        let _ = writeln!(
-            std::io::stdout(),
-            "gateway: outcomes not published {} (their queue full), stream samples dropped {}",
-            c.unpublished,
-            c.dropped
-        );
-        let _ = writeln!(
-            std::io::stdout(),
-            "gateway: tasks {}, outcomes {}, refused {}, busy {}",
-            c.tasks,
-            c.outcomes,
-            c.refused,
-            c.busy
-        );
+        report(&links, bridge.counts());
         Ok(())
     })
 }

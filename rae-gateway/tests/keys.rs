@@ -17,6 +17,7 @@ use rae_host::run::HostRae;
 use serde_json::Value;
 use std::io::BufRead;
 use std::net::{TcpListener, TcpStream};
+use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
@@ -221,5 +222,85 @@ async fn each_link_takes_only_frames_under_its_own_key_and_counts_the_rest() {
     // key reached no engine.
     assert!(b1.authentic > 0 && b1.forged == 0, "b1's engine: {b1:?}");
     assert!(b2.authentic == 0 && b2.forged > 0, "b2's engine: {b2:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The firmware (mps2-an386) built with `secoc`: its serial link under its fixed measuring key.
+const FIRMWARE_KEY: Key = *b"measurement only";
+
+/// The firmware built with `secoc` (`cd firmware && cargo build --release --features secoc
+/// --target-dir target/secoc`) under QEMU, behind `serve --controller board=tcp:...,key=FILE`
+/// with the board's key: its task is accomplished, once, every frame of the board's taken and
+/// none dropped. Skipped, saying so, where QEMU or that image is missing (CI builds the image
+/// without `secoc` only).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_firmware_under_qemu_answers_through_the_gateway_under_its_key() {
+    let image = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../firmware/target/secoc/thumbv7em-none-eabihf/release/rae-firmware");
+    let qemu = Command::new("qemu-system-arm")
+        .arg("--version")
+        .stdout(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !qemu || !image.exists() {
+        eprintln!(
+            "skipped: no qemu-system-arm, or no image at {}",
+            image.display()
+        );
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("rae-gateway-fwkey-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (uart, listen) = (7541, "tcp/127.0.0.1:7542");
+    let _qemu = common::Process(
+        Command::new("qemu-system-arm")
+            .args(["-M", "mps2-an386", "-display", "none", "-monitor", "none"])
+            .args(["-semihosting-config", "enable=on,target=native"])
+            .arg("-serial")
+            .arg(format!(
+                "tcp:127.0.0.1:{uart},server=on,wait=off,nodelay=on"
+            ))
+            .arg("-kernel")
+            .arg(&image)
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .expect("QEMU starts"),
+    );
+    std::thread::sleep(Duration::from_millis(300));
+    let board = format!(
+        "board=tcp:127.0.0.1:{uart},key={}",
+        key_file(&dir, "board.key", &FIRMWARE_KEY)
+    );
+    let args = [
+        "serve",
+        "--controllers",
+        "0",
+        "--controller",
+        &board,
+        "--scenario",
+        "known-position",
+        "--seconds",
+        "8",
+        "--listen",
+        listen,
+    ];
+    let (mut gateway, out) = common::start(&args, "gateway: serving 1 controllers");
+    let c = rae_gateway::cli::config(None, "client", None, Some(listen)).unwrap();
+    let session = zenoh::open(c).await.unwrap();
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let replies = ask(session, "board").await;
+    assert_eq!(replies.len(), 1, "{replies:?}");
+    assert_eq!(replies[0]["outcome"], "accomplished", "{replies:?}");
+    let lines: Vec<String> = out.lines().map(Result::unwrap).collect();
+    let _ = gateway.0.wait();
+    let line = lines
+        .iter()
+        .find(|l| l.starts_with("gateway: link board: "))
+        .unwrap_or_else(|| panic!("{lines:?}"));
+    eprintln!("{line}");
+    assert!(
+        line.ends_with(", forged 0, replayed 0") && !line.contains("authentic 0,"),
+        "{line}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
