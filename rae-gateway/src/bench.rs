@@ -38,7 +38,7 @@ pub struct Bench {
     /// The loopback endpoint the gateway listens on.
     #[arg(long, default_value = "tcp/127.0.0.1:7448")]
     pub listen: String,
-    /// Threads turning the controllers in the gateway.
+    /// Threads turning the controllers in the gateway; 0: none, the bridge's loop turns them.
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
     /// Sends this many tasks a second in all (round the controllers), not `--window` per

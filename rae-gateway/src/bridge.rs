@@ -407,9 +407,16 @@ impl<D: WireDomain> Bridge<D> {
     }
 
     /// Serves tasks to `fleet` and publishes what comes from `out`, until `out` closes.
+    /// A fleet with no threads ([`Fleet::turn`]) is turned here, between the tasks and
+    /// outcomes: while a controller has work, once a round; while none has, every
+    /// [`crate::fleet::IDLE`] (a controller over a link gets work from its own thread).
     pub async fn serve(&mut self, fleet: &Fleet<D>, out: &mut UnboundedReceiver<Out<D>>) {
+        let inline = fleet.is_inline();
         loop {
+            let busy = fleet.turn();
             tokio::select! {
+                () = std::future::ready(()), if busy => {}
+                () = tokio::time::sleep(crate::fleet::IDLE), if inline && !busy => {}
                 q = self.queries.recv_async() => match q {
                     Ok(q) => self.core.query(q, fleet).await,
                     Err(_) => return,

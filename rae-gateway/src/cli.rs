@@ -114,7 +114,7 @@ pub struct Serve {
     /// not played); the first by default.
     #[arg(long)]
     pub scenario: Option<String>,
-    /// Threads turning the controllers.
+    /// Threads turning the controllers; 0: none, the bridge's own loop turns them.
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
     /// A Zenoh configuration file (JSON5): users and passwords, access control. `--listen`

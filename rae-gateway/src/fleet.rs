@@ -433,7 +433,7 @@ where
 }
 
 /// How long an idle controller thread waits for a task before it looks again.
-const IDLE: Duration = Duration::from_millis(20);
+pub const IDLE: Duration = Duration::from_millis(20);
 
 /// Why [`Fleet::give`] did not take a task.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -450,6 +450,9 @@ pub enum Refused {
 /// The controllers' threads: where a task for a controller goes.
 pub struct Fleet<D: Domain> {
     shards: Vec<mpsc::Sender<Task<D>>>,
+    /// With no thread of their own: the controllers, turned by the bridge's loop
+    /// ([`Fleet::turn`]).
+    inline: Option<Mutex<Inline<D>>>,
     /// Each controller's tasks given and not ended (open or waiting), kept by its thread.
     pending: Arc<[AtomicUsize]>,
     /// The most a controller may have: [`OPEN`] and the waiting bound.
@@ -475,6 +478,15 @@ impl<D: Domain> Fleet<D> {
             return Err(Refused::Busy { waiting });
         }
         pending.fetch_add(1, Ordering::AcqRel);
+        if let Some(inline) = &self.inline {
+            let mut i = inline.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some(slot) = i.slots.get_mut(task.robot) {
+                slot.queue.push_back((task.ticket, task.task));
+                return Ok(());
+            }
+            pending.fetch_sub(1, Ordering::AcqRel);
+            return Err(Refused::Stopped);
+        }
         let shard = task.robot % self.shards.len().max(1);
         if self.shards.get(shard).is_some_and(|s| s.send(task).is_ok()) {
             Ok(())
@@ -485,9 +497,43 @@ impl<D: Domain> Fleet<D> {
     }
 }
 
-/// Starts `threads` threads (at least one) turning `controllers` (controller `k` on thread
-/// `k % threads`), reporting to `out`; each ends once the [`Fleet`] is dropped and its
-/// controllers are idle.
+/// The controllers a [`Fleet`] with no thread keeps, for its [`Fleet::turn`].
+struct Inline<D: Domain> {
+    slots: Vec<Slot<D>>,
+    wants: Arc<Wants>,
+    ends: Ends<D>,
+}
+
+impl<D: Domain> Fleet<D> {
+    /// Whether its controllers are turned by the caller's [`Fleet::turn`], not by threads.
+    pub fn is_inline(&self) -> bool {
+        self.inline.is_some()
+    }
+
+    /// With no thread of its own ([`spawn`] with `threads` 0): turns each controller that has
+    /// work once, and says whether any had (so is likely to have more). A fleet with threads
+    /// turns its own: nothing to do, `false`.
+    pub fn turn(&self) -> bool {
+        let Some(inline) = &self.inline else {
+            return false;
+        };
+        let mut i = inline.lock().unwrap_or_else(|e| e.into_inner());
+        let Inline { slots, wants, ends } = &mut *i;
+        let mut any = false;
+        for slot in slots.iter_mut() {
+            if slot.busy() {
+                slot.turn(wants, ends);
+                any = true;
+            }
+        }
+        any
+    }
+}
+
+/// Starts `threads` threads turning `controllers` (controller `k` on thread `k % threads`),
+/// reporting to `out`; each ends once the [`Fleet`] is dropped and its controllers are idle.
+/// With `threads` 0 it starts none: whoever gives the tasks turns the controllers too
+/// ([`Fleet::turn`]), so a task that ends at once crosses no thread.
 pub fn spawn<D>(
     controllers: Vec<Box<dyn Controller<D>>>,
     threads: usize,
@@ -500,7 +546,29 @@ where
     D::Fact: Send,
     D::Command: Send,
 {
-    let threads = threads.max(1);
+    if threads == 0 {
+        let slots: Vec<Slot<D>> = controllers
+            .into_iter()
+            .enumerate()
+            .map(|(robot, c)| Slot {
+                robot,
+                c,
+                queue: VecDeque::new(),
+                open: Vec::new(),
+            })
+            .collect();
+        let pending: Arc<[AtomicUsize]> = slots.iter().map(|_| AtomicUsize::new(0)).collect();
+        let ends = Ends {
+            out,
+            pending: pending.clone(),
+        };
+        return Fleet {
+            shards: Vec::new(),
+            inline: Some(Mutex::new(Inline { slots, wants, ends })),
+            pending,
+            limit: OPEN + QUEUE,
+        };
+    }
     let mut groups: Vec<Vec<Slot<D>>> = (0..threads).map(|_| Vec::new()).collect();
     for (robot, c) in controllers.into_iter().enumerate() {
         groups[robot % threads].push(Slot {
@@ -528,6 +596,7 @@ where
     }
     Fleet {
         shards,
+        inline: None,
         pending,
         limit: OPEN + QUEUE,
     }
@@ -658,6 +727,40 @@ mod tests {
         );
         // Commands only of the controller whose commands are wanted.
         assert!(commands[1] > 0 && commands[0] + commands[2] + commands[3] == 0);
+    }
+
+    #[test]
+    fn controllers_with_no_thread_are_turned_by_the_caller_and_end_each_task_once() {
+        let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel();
+        let fleet = spawn::<Fetch>(known_position(3), 0, Arc::new(Wants::new(3)), tx);
+        assert!(fleet.is_inline());
+        let lexicon = Lexicon::<Fetch>::new();
+        let tasks = ["fetch(r1, c1)", "fetch(r1, c2)", "fetch(r1, c3)"];
+        for ticket in 0..9 {
+            let task = lexicon.task("fetch", tasks[ticket as usize % 3]).unwrap();
+            let robot = ticket as usize / 3;
+            assert!(fleet
+                .give(Task {
+                    robot,
+                    ticket,
+                    task
+                })
+                .is_ok());
+        }
+        // Nothing moves until the caller turns them.
+        assert!(rx.try_recv().is_err());
+        let mut seen = [0u32; 9];
+        let mut turns = 0;
+        while fleet.turn() && turns < 100_000 {
+            turns += 1;
+            while let Ok(o) = rx.try_recv() {
+                if let Out::Outcome { robot, ticket, .. } = o {
+                    assert_eq!(ticket as usize / 3, robot);
+                    seen[ticket as usize] += 1;
+                }
+            }
+        }
+        assert!(seen.iter().all(|&n| n == 1), "{seen:?} after {turns} turns");
     }
 
     #[test]
