@@ -149,6 +149,9 @@ async fn each_link_takes_only_frames_under_its_own_key_and_counts_the_rest() {
         "known-position",
         "--seconds",
         "9",
+        // The links turned on the bridge's own loop (`Fleet::turn`), as `bench --threads 0`.
+        "--threads",
+        "0",
         "--listen",
         listen,
     ];
