@@ -945,12 +945,26 @@ mod tests {
     use rae_host::run::HostRae;
     use rae_host::scenario::file::Lexicon;
 
-    /// Engines `nodes` on `bus`, free-running on one thread for `secs` seconds.
+    /// The MAC key of node `n` in the bus test: nodes 2 and 4 have one each, 1 and 3 none.
+    fn node_key(n: u8) -> Option<Key> {
+        (n % 2 == 0).then_some([n; 16])
+    }
+
+    /// Engines `nodes` on `bus`, free-running on one thread for `secs` seconds, each under its
+    /// [`node_key`] (the engine's node and its host's in the MAC, as the gateway's CAN links).
     fn engines(bus: &VirtualBus, nodes: &[u8], secs: u64) -> JoinHandle<()> {
         let mut links: Vec<_> = nodes
             .iter()
             .map(|&n| {
-                let link: Link<Fetch, _, 32> = Link::new(controller_end(bus, n))
+                let end = controller_end(bus, n);
+                let wire = match node_key(n) {
+                    Some(key) => {
+                        let host = rae_core::wire::can::host_node(n);
+                        Any::new(Authenticated::new(end, key, n, host, Freshness::default()))
+                    }
+                    None => Any::new(end),
+                };
+                let link: Link<Fetch, _, 32> = Link::new(wire)
                     .with_session(30 + u16::from(n))
                     .with_silence(100);
                 let engine = HostRae::<Fetch>::with_default_timeout(Default::default(), 50);
@@ -976,7 +990,7 @@ mod tests {
     }
 
     #[test]
-    fn four_engines_on_one_bus_each_end_their_task_once_through_one_shared_adapter() {
+    fn four_engines_on_one_bus_two_under_keys_each_end_their_task_once_through_one_adapter() {
         let s = SCENARIOS
             .iter()
             .find(|s| s.name == "known-position")
@@ -988,8 +1002,10 @@ mod tests {
         let links = nodes
             .iter()
             .map(|&n| {
+                let host = rae_core::wire::can::host_node(n);
+                let seal = node_key(n).map(|k| Seal::new(k, host, n));
                 (
-                    Redial::bus(&shared, n, Closed::default(), None),
+                    Redial::bus(&shared, n, Closed::default(), seal),
                     Served::new(s.world(), s.known),
                 )
             })
@@ -1015,6 +1031,17 @@ mod tests {
             assert_eq!(e, &[(task, Outcome::Accomplished, None)], "node {}", k + 1);
         }
         assert!(remotes.iter().all(|r| r.counts().losses == 0));
+        // The keyed links took their engines' frames, every one authentic.
+        for (r, n) in remotes.iter().zip(nodes) {
+            let auth = r.counts().auth;
+            match node_key(n) {
+                Some(_) => assert!(
+                    auth.is_some_and(|a| a.authentic > 0 && a.forged == 0 && a.replayed == 0),
+                    "node {n}: {auth:?}"
+                ),
+                None => assert_eq!(auth, None, "node {n}"),
+            }
+        }
     }
 
     #[test]
