@@ -947,7 +947,7 @@ mod tests {
 
     /// The MAC key of node `n` in the bus test: nodes 2 and 4 have one each, 1 and 3 none.
     fn node_key(n: u8) -> Option<Key> {
-        (n % 2 == 0).then_some([n; 16])
+        n.is_multiple_of(2).then_some([n; 16])
     }
 
     /// Engines `nodes` on `bus`, free-running on one thread for `secs` seconds, each under its
