@@ -35,6 +35,66 @@ enum Command {
     /// Serves a controller's platform over Zenoh, the scenario's world on this process:
     /// answers `rae/<robot>/commands` with `statuses` and `facts`, for a `serve --outside`.
     Platform(crate::platform::Simulate),
+    /// Prints each sample put on a key expression (every robot's outcomes unless told), a
+    /// line `KEY PAYLOAD` each, as a Zenoh client.
+    Follow(Follow),
+}
+
+/// What `follow` is told.
+#[derive(clap::Args, Clone, Debug)]
+pub struct Follow {
+    /// The key expression followed.
+    #[arg(default_value = "rae/*/outcomes")]
+    pub key: String,
+    /// The gateway's endpoint.
+    #[arg(long, default_value = "tcp/127.0.0.1:7447")]
+    pub connect: String,
+    /// A Zenoh configuration file (JSON5): credentials, TLS.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Stops after this many seconds (by default it follows until killed).
+    #[arg(long)]
+    pub seconds: Option<f64>,
+}
+
+/// `follow`: prints `KEY PAYLOAD` for each sample on `f.key`, after a first line
+/// `follow: KEY` once subscribed.
+fn follow(f: &Follow) -> Result<(), String> {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()
+        .map_err(|e| e.to_string())?;
+    runtime.block_on(async {
+        let c = config(f.config.as_deref(), "client", None, Some(&f.connect))?;
+        let session = zenoh::open(c).await.map_err(|e| e.to_string())?;
+        let samples = session
+            .declare_subscriber(&f.key)
+            .await
+            .map_err(|e| e.to_string())?;
+        println!("follow: {}", f.key);
+        let _ = std::io::stdout().flush();
+        let follow = async {
+            while let Ok(s) = samples.recv_async().await {
+                let text = s.payload().try_to_string().unwrap_or_default().into_owned();
+                // Whoever started it may have stopped reading: then it stops too.
+                let mut out = std::io::stdout();
+                if writeln!(out, "{} {text}", s.key_expr())
+                    .and_then(|()| out.flush())
+                    .is_err()
+                {
+                    return;
+                }
+            }
+        };
+        match f.seconds {
+            Some(secs) => {
+                let _ = tokio::time::timeout(Duration::from_secs_f64(secs), follow).await;
+            }
+            None => follow.await,
+        }
+        Ok(())
+    })
 }
 
 /// How long a restarted gateway waits for clients to follow the outcomes of the tasks its
@@ -54,7 +114,7 @@ pub struct Serve {
     /// not played); the first by default.
     #[arg(long)]
     pub scenario: Option<String>,
-    /// Threads turning the controllers.
+    /// Threads turning the controllers; 0: none, the bridge's own loop turns them.
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
     /// A Zenoh configuration file (JSON5): users and passwords, access control. `--listen`
@@ -77,9 +137,10 @@ pub struct Serve {
     pub express: bool,
     /// A controller reached over a link, as `NAME=PLACE` with rae-host's places:
     /// `arm=tcp:127.0.0.1:4444` (a board under QEMU), `base=serial:/dev/ttyUSB0`, and for node
-    /// N of a CAN bus `gripper=slcan:/dev/ttyACM0#N`; again for more. Served beside the
-    /// `--controllers` in process.
-    #[arg(long = "controller", value_name = "NAME=PLACE")]
+    /// N of a CAN bus `gripper=slcan:/dev/ttyACM0#N`; again for more. `,key=FILE` after it:
+    /// the link's frames are authenticated under the MAC key in FILE (32 hex digits, the file
+    /// readable by its owner only). Served beside the `--controllers` in process.
+    #[arg(long = "controller", value_name = "NAME=PLACE[,key=FILE]")]
     pub remote: Vec<crate::remote::Spec>,
     /// The `--controllers`' platform is on another machine (`rae-gateway platform ROBOT`):
     /// it answers `rae/<robot>/commands` with `statuses` and `facts`, and the gateway serves
@@ -133,6 +194,7 @@ where
         Command::Bench(b) => crate::bench::run(name, &scenarios, &b),
         Command::Live(w) => crate::live::run(&scenarios, &w),
         Command::Platform(p) => crate::platform::run(name, &scenarios, &p),
+        Command::Follow(f) => follow(&f),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -170,6 +232,25 @@ fn robots(names: &[String], local: usize) -> String {
     parts.join(", ")
 }
 
+/// What `serve` counted, on its last lines: each link's, then the bridge's.
+fn report(links: &[(String, impl Fn() -> crate::remote::LinkCounts)], c: crate::bridge::Counts) {
+    // Whoever started it may have stopped reading: no panic on a closed stdout.
+    let mut out = std::io::stdout();
+    for (name, counts) in links {
+        let _ = writeln!(out, "gateway: link {name}: {}", counts());
+    }
+    let _ = writeln!(
+        out,
+        "gateway: outcomes not published {} (their queue full), stream samples dropped {}",
+        c.unpublished, c.dropped
+    );
+    let _ = writeln!(
+        out,
+        "gateway: tasks {}, outcomes {}, refused {}, busy {}",
+        c.tasks, c.outcomes, c.refused, c.busy
+    );
+}
+
 /// `serve`: the controllers and the bridge, until killed or `--seconds` pass.
 pub fn serve<D, W>(
     name: &'static str,
@@ -202,11 +283,13 @@ where
     for note in notes {
         eprintln!("gateway: {note}");
     }
+    let mut links = Vec::new();
     for (spec, r) in s.remote.iter().zip(remotes) {
         if names.contains(&spec.name) {
             return Err(format!("two controllers are named `{}`", spec.name));
         }
         names.push(spec.name.clone());
+        links.push((spec.name.clone(), r.watch()));
         controllers.push(Box::new(r));
     }
     let runtime = tokio::runtime::Builder::new_multi_thread()
@@ -246,16 +329,8 @@ where
             }
             None => serving.await,
         }
-        let c = bridge.counts();
-        // Whoever started it may have stopped reading: no panic on a closed stdout.
-        let _ = writeln!(
-            std::io::stdout(),
-            "gateway: tasks {}, outcomes {}, refused {}, busy {}",
-            c.tasks,
-            c.outcomes,
-            c.refused,
-            c.busy
-        );
+        bridge.flush().await;
+        report(&links, bridge.counts());
         Ok(())
     })
 }
