@@ -20,6 +20,7 @@ mod degenerate;
 mod depth;
 mod detour;
 mod function;
+mod intervals;
 mod ir;
 mod local_ty;
 mod narrow;

@@ -25,6 +25,7 @@
 //! (the fixed point of "what may change", reached in one pass). Facts from the platform and
 //! other stacks are not in the models, so both findings are warnings.
 
+use super::intervals;
 use super::truth;
 use super::*;
 use crate::analyse::SigKind;
@@ -160,6 +161,8 @@ struct Exec<'a> {
     quiet: Vec<BTreeSet<usize>>,
     /// By task: (target, value) in the task's parameters that every method ends with.
     summaries: Vec<Vec<(TExpr, TExpr)>>,
+    /// By task: which way its methods move each variable they write (`None`: anything).
+    dirs: Vec<Option<Dirs>>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -297,10 +300,20 @@ impl Exec<'_> {
         if truth::value_of(self.m, &rel) == Some(false) {
             return Some(true);
         }
-        match truth::value_of(self.m, &and(q.clone(), rel)) {
-            Some(false) => Some(false),
-            _ => Some(true),
+        if truth::value_of(self.m, &and(q.clone(), rel)) == Some(false) {
+            return Some(false);
         }
+        // The integers' bounds, from every fact (bounds are sound whatever facts they use).
+        let all: Vec<&TExpr> = st
+            .facts
+            .iter()
+            .filter(|(_, pre)| !(without_pre && *pre))
+            .map(|(f, _)| f)
+            .collect();
+        if !intervals::contradict(&all) && intervals::ruled_out(q, &all) {
+            return Some(false);
+        }
+        Some(true)
     }
 
     /// Whether the facts alone can hold: a way the models cannot take is not judged.
@@ -309,7 +322,8 @@ impl Exec<'_> {
             .facts
             .iter()
             .fold(truth_const(true), |acc, (f, _)| and(acc, f.clone()));
-        truth::value_of(self.m, &all) != Some(false)
+        let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
+        truth::value_of(self.m, &all) != Some(false) && !intervals::contradict(&facts)
     }
 
     fn write(&self, st: &mut St, writes: Vec<(usize, TExpr, TExpr)>, from: From) {
@@ -563,6 +577,72 @@ impl Exec<'_> {
         })
     }
 
+    /// The integer cells of `st` that steps moving variables by `dirs` only lower, raise or
+    /// keep: each cell, its value now, and the way.
+    fn monotone(&self, st: &St, dirs: &Dirs) -> Vec<(TExpr, TExpr, Dir)> {
+        let moved = |v: usize| {
+            dirs.get(&v)
+                .copied()
+                .filter(|d| *d != Dir::Any && matches!(self.m.vars[v].ty, Ty::Int { .. }))
+        };
+        let mut targets: BTreeMap<String, (TExpr, Dir)> = BTreeMap::new();
+        for c in st.vals.values() {
+            if let Some(d) = c.var.and_then(moved) {
+                targets.insert(key(&c.target), (c.target.clone(), d));
+            }
+        }
+        for (f, _) in &st.facts {
+            let mut found = Vec::new();
+            reads_of(f, &mut found);
+            for x in found {
+                let EKind::Read { var, args } = &x.kind else {
+                    continue;
+                };
+                let cell = args
+                    .iter()
+                    .all(|a| !matches!(a.kind, EKind::Bound(b) if b < FRESH));
+                if let (Some(d), true) = (moved(*var), cell) {
+                    targets.entry(key(&x)).or_insert((x.clone(), d));
+                }
+            }
+        }
+        let used = RefCell::new(Vec::new());
+        targets
+            .into_values()
+            .map(|(t, d)| {
+                let now = self.cur(st, &t, &used);
+                (t, now, d)
+            })
+            .collect()
+    }
+
+    /// After `st` forgot what some steps may change: what `kept` (from [`Exec::monotone`])
+    /// says of the cells' new values against their old ones.
+    fn restore(&self, st: &mut St, kept: Vec<(TExpr, TExpr, Dir)>) {
+        let used = RefCell::new(Vec::new());
+        for (t, old, d) in kept {
+            let new = self.cur(st, &t, &used);
+            if key(&new) == key(&old) {
+                continue;
+            }
+            let op = match d {
+                Dir::Down => CmpOp::Le,
+                Dir::Up => CmpOp::Ge,
+                Dir::Keep => CmpOp::Eq,
+                Dir::Any => continue,
+            };
+            let f = TExpr {
+                kind: EKind::Cmp {
+                    op,
+                    a: Box::new(new),
+                    b: Box::new(old),
+                },
+                ty: Ty::Bool,
+            };
+            st.fact(f, false);
+        }
+    }
+
     /// A subtask refined in block `b`: what its methods may change is unknown, except what
     /// every one of them ends with; a goal holds after it.
     fn subtask(&self, b: usize, st: &mut St, task: usize, args: &[TExpr]) {
@@ -574,10 +654,15 @@ impl Exec<'_> {
                 st.havoc_all(g);
             }
             Some(vars) => {
+                let kept = match &self.dirs[task] {
+                    Some(d) => self.monotone(st, d),
+                    None => Vec::new(),
+                };
                 for v in vars {
                     let g = self.gen();
                     st.havoc_var(*v, g);
                 }
+                self.restore(st, kept);
                 for cmd in &self.quiet[task] {
                     Self::keep_through(st, *cmd);
                 }
@@ -712,7 +797,9 @@ impl Exec<'_> {
             Term::Concurrent { branches, next } => {
                 // The branches are not followed one by one; what their steps may change is
                 // unknown at the join.
-                self.forget(&mut st, self.writes_of(l, &closure(l, branches)), false);
+                let blocks = closure(l, branches);
+                let dirs = dirs_of(self.models, &self.dirs, l, &blocks);
+                self.forget(&mut st, self.writes_of(l, &blocks), dirs, false);
                 out.push((*next, st));
             }
             Term::Fail | Term::Done => {}
@@ -768,8 +855,9 @@ impl Exec<'_> {
 
     /// Makes what `writes` names unknown in `st` (everything, and with `clear` every fact,
     /// when it is `None`); the last step is no longer one.
-    fn forget(&self, st: &mut St, writes: Option<LoopWrites>, clear: bool) {
+    fn forget(&self, st: &mut St, writes: Option<LoopWrites>, dirs: Option<Dirs>, clear: bool) {
         st.last = None;
+        let kept = dirs.map_or(Vec::new(), |d| self.monotone(st, &d));
         let Some((vars, locals)) = writes else {
             let g = self.gen();
             st.havoc_all(g);
@@ -792,11 +880,12 @@ impl Exec<'_> {
             };
             st.vals.insert(local_key(k), cell);
         }
+        self.restore(st, kept);
     }
 
     /// What the loop whose head is `h` may change round after round: the writes of the
     /// blocks on a way from `h` back to it.
-    fn loop_writes(&self, l: &Lowered, h: usize) -> Option<LoopWrites> {
+    fn loop_writes(&self, l: &Lowered, h: usize) -> (Option<LoopWrites>, Option<Dirs>) {
         let n = l.blocks.len();
         let from_h = closure(l, &next_blocks(&l.blocks[h].term));
         let body: BTreeSet<usize> = from_h
@@ -805,7 +894,10 @@ impl Exec<'_> {
                 x < n && closure(l, &next_blocks(&l.blocks[x].term)).contains(&h) || x == h
             })
             .collect();
-        self.writes_of(l, &body)
+        (
+            self.writes_of(l, &body),
+            dirs_of(self.models, &self.dirs, l, &body),
+        )
     }
 
     /// Runs method `k`: its states at each end, and its findings when `check`.
@@ -830,7 +922,8 @@ impl Exec<'_> {
             if heads[b] {
                 // The head stands for every round: what the loop's steps may change is
                 // unknown there, and what they cannot change keeps what held on entry.
-                self.forget(&mut st, self.loop_writes(l, b), true);
+                let (writes, dirs) = self.loop_writes(l, b);
+                self.forget(&mut st, writes, dirs, true);
             }
             let term = &l.blocks[b].term;
             if !matches!(term, Term::Done) {
@@ -1089,6 +1182,18 @@ fn reads(e: &TExpr, out: &mut BTreeSet<usize>) {
     out.extend(found.into_inner());
 }
 
+/// The reads of state variables in `e`, outermost first.
+fn reads_of(e: &TExpr, out: &mut Vec<TExpr>) {
+    let found = RefCell::new(Vec::new());
+    truth::rewrite(e, &|x| {
+        if matches!(x.kind, EKind::Read { .. }) {
+            found.borrow_mut().push(x.clone());
+        }
+        None
+    });
+    out.extend(found.into_inner());
+}
+
 /// The blocks in reverse postorder from the entry.
 fn rpo(l: &Lowered) -> Vec<usize> {
     let n = l.blocks.len();
@@ -1210,6 +1315,138 @@ fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) 
     }
 }
 
+/// Which way the writes of a step move an integer variable's cells: each write keeps the
+/// cell (`= x`), lowers it (`= x - d`, `d >= 0`), raises it, or sets it to anything else.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Dir {
+    Keep,
+    Down,
+    Up,
+    Any,
+}
+
+impl Dir {
+    fn join(self, o: Dir) -> Dir {
+        match (self, o) {
+            (a, b) if a == b => a,
+            (Dir::Keep, x) | (x, Dir::Keep) => x,
+            _ => Dir::Any,
+        }
+    }
+}
+
+/// By variable: which way some writes move it (a variable not named is not written).
+type Dirs = BTreeMap<usize, Dir>;
+
+fn add_dir(d: &mut Dirs, var: usize, dir: Dir) {
+    let e = d.entry(var).or_insert(Dir::Keep);
+    *e = e.join(dir);
+}
+
+/// Which way writing `value` to `var(args)` moves the cell.
+fn write_dir(var: usize, args: &[TExpr], value: &TExpr) -> Dir {
+    let same = |x: &TExpr| match &x.kind {
+        EKind::Read { var: v, args: a } => {
+            *v == var && a.len() == args.len() && a.iter().zip(args).all(|(p, q)| key(p) == key(q))
+        }
+        _ => false,
+    };
+    if same(value) {
+        return Dir::Keep;
+    }
+    let EKind::Arith { op, a, b } = &value.kind else {
+        return Dir::Any;
+    };
+    if !same(a) {
+        return Dir::Any;
+    }
+    let Some((lo, hi)) = intervals::bounds(b, &[]) else {
+        return Dir::Any;
+    };
+    match op {
+        ArithOp::Sub if lo >= 0 => Dir::Down,
+        ArithOp::Sub if hi <= 0 => Dir::Up,
+        ArithOp::Add if lo >= 0 => Dir::Up,
+        ArithOp::Add if hi <= 0 => Dir::Down,
+        _ => Dir::Any,
+    }
+}
+
+/// Which way the steps of `blocks` of `l` move each integer variable, the subtasks' by
+/// `tasks`; `None` where a step may change anything.
+fn dirs_of(
+    models: &[Option<LoweredModel>],
+    tasks: &[Option<Dirs>],
+    l: &Lowered,
+    blocks: &BTreeSet<usize>,
+) -> Option<Dirs> {
+    let mut d = Dirs::new();
+    for &b in blocks {
+        match &l.blocks.get(b)?.term {
+            Term::Assign {
+                var, args, value, ..
+            } => add_dir(&mut d, *var, write_dir(*var, args, value)),
+            Term::Command { cmd, .. } => {
+                let md = described(models, *cmd)?;
+                for (var, args, value) in &md.effects {
+                    add_dir(&mut d, *var, write_dir(*var, args, value));
+                }
+                for v in &md.senses {
+                    add_dir(&mut d, *v, Dir::Any);
+                }
+            }
+            Term::Task { task, .. } => {
+                for (v, x) in tasks.get(*task)?.as_ref()? {
+                    add_dir(&mut d, *v, *x);
+                }
+            }
+            Term::WaitUntil { cond, .. } => {
+                let mut vars = BTreeSet::new();
+                reads(cond, &mut vars);
+                for v in vars {
+                    add_dir(&mut d, v, Dir::Any);
+                }
+            }
+            Term::Suspend { .. } => return None,
+            Term::Concurrent { branches, .. } => {
+                for (v, x) in dirs_of(models, tasks, l, &closure(l, branches))? {
+                    add_dir(&mut d, v, x);
+                }
+            }
+            _ => {}
+        }
+    }
+    Some(d)
+}
+
+/// Which way each task's methods move each variable, through every task they refine (a
+/// fixed point over the calls: the lattice is finite and each round only climbs it).
+fn task_dirs(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Option<Dirs>> {
+    let mut out: Vec<Option<Dirs>> = vec![Some(Dirs::new()); m.tasks.len()];
+    loop {
+        let mut changed = false;
+        for (mi, l) in m.methods.iter().zip(lowered) {
+            let all: BTreeSet<usize> = (0..l.blocks.len()).collect();
+            let mine = match (out[mi.target].clone(), dirs_of(models, &out, l, &all)) {
+                (Some(mut a), Some(b)) => {
+                    for (v, x) in b {
+                        add_dir(&mut a, v, x);
+                    }
+                    Some(a)
+                }
+                _ => None,
+            };
+            if mine != out[mi.target] {
+                out[mi.target] = mine;
+                changed = true;
+            }
+        }
+        if !changed {
+            return out;
+        }
+    }
+}
+
 /// Rounds of [`end_summaries`] before the summaries are taken as unknown.
 const SUMMARY_ROUNDS: usize = 16;
 
@@ -1307,6 +1544,7 @@ pub fn symbolic(
         writes: task_writes(m, lowered, models),
         quiet: senses::quiet_reached(m, lowered, models),
         summaries: vec![Vec::new(); m.tasks.len()],
+        dirs: task_dirs(m, lowered, models),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
@@ -1362,6 +1600,7 @@ mod tests {
                 shelf(s: Shelf) -> Place | Robot = aisle;
                 load(r: Robot) -> Shelf | nil = nil;
                 open() -> bool = false;
+                battery(r: Robot) -> u8 in 0..=100 = 100;
             }
             action! {
                 drive(r: Robot, p: Place) pre: at(r) != p eff { at(r) = p; }
@@ -1371,7 +1610,7 @@ mod tests {
                 pass(r: Robot) pre: open() eff { at(r) = packing; }
                 #models
             }
-            task! { goto(r: Robot, p: Place); fetch(s: Shelf); }
+            task! { goto(r: Robot, p: Place); fetch(s: Shelf); tour(r: Robot); }
             goal! { placed(s: Shelf, p: Place) = shelf(s) == p; }
             method! {
                 m_here(r: Robot, p: Place) for goto(r, p) pre: at(r) == p { }
@@ -1583,6 +1822,58 @@ mod tests {
             out[0]
         );
         let out = findings(quote!(page(r: Robot) pre: !open() senses: open;), methods);
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn integers_are_followed_as_intervals() {
+        let models = quote! {
+            roll(r: Robot, p: Place) pre: at(r) != p && battery(r) >= 5
+                eff { at(r) = p; battery(r) = battery(r) - 5; }
+            sprint(r: Robot) pre: battery(r) == 100 eff { at(r) = packing; }
+            charge(r: Robot) eff { battery(r) = 100; }
+        };
+        // A low battery lowered again cannot be full; nor after a loop or a subtask that only
+        // lowers it.
+        let out = findings(
+            models.clone(),
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 && at(r) == home {
+                    roll(r, aisle); sprint(r)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 {
+                    while at(r) != aisle { roll(r, aisle) }
+                    sprint(r)
+                }
+                m3(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 {
+                    tour(r); sprint(r)
+                }
+                m_tour(r: Robot) for tour(r) pre: at(r) != home { roll(r, home) }
+                m_tour2(r: Robot) for tour(r) pre: at(r) == home { }
+            },
+        );
+        assert_eq!(out.len(), 3, "{out:?}");
+        assert!(
+            out.iter()
+                .all(|o| o.starts_with("command_that_cannot_apply_here")),
+            "{out:?}"
+        );
+        // Near misses: a charge between, a bound the test allows, a loop that may charge.
+        let out = findings(
+            models,
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 && at(r) == home {
+                    roll(r, aisle); charge(r); sprint(r)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: battery(r) > 90 {
+                    sprint(r)
+                }
+                m3(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 {
+                    while at(r) != aisle { roll(r, aisle); charge(r) }
+                    sprint(r)
+                }
+            },
+        );
         assert!(out.is_empty(), "{out:?}");
     }
 }
