@@ -41,4 +41,5 @@ pub const WARNINGS: &[&str] = &[
     "wait_for_what_only_this_method_changes",
     "test_whose_value_is_fixed",
     "timeout_that_cannot_matter",
+    "steps_in_the_wrong_order",
 ];

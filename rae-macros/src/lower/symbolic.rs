@@ -498,7 +498,11 @@ impl Exec<'_> {
                 args: &args,
                 written,
             };
-            warnings.extend(self.check_command(k, b, st, &call, pre));
+            let found = self.check_command(k, b, st, &call, pre);
+            if found.is_empty() {
+                warnings.extend(self.wrong_order(k, b, st, &call, pre));
+            }
+            warnings.extend(found);
         }
         match described(self.models, cmd) {
             Some(model) => {
@@ -969,26 +973,19 @@ impl Exec<'_> {
     }
 
     /// The finding at a command whose model's `pre:` cannot hold where it is triggered.
-    fn check_command(
-        &self,
-        k: usize,
-        b: usize,
-        st: &St,
-        call: &Call,
-        pre: &TExpr,
-    ) -> Option<Warning> {
+    fn check_command(&self, k: usize, b: usize, st: &St, call: &Call, pre: &TExpr) -> Vec<Warning> {
         let (cmd, args) = (call.cmd, call.args);
         if !self.feasible(st) {
-            return None;
+            return Vec::new();
         }
         let used = RefCell::new(Vec::new());
         let q = self.cur(st, &with_args(pre, args), &used);
         if self.can_hold(st, &q, false) != Some(false) {
-            return None;
+            return Vec::new();
         }
         // A model's `pre:` that never holds is reported by the check of fixed tests.
         if truth::value_of(self.m, pre) == Some(false) {
-            return None;
+            return Vec::new();
         }
         let mi = &self.m.methods[k];
         let l = &self.lowered[k];
@@ -1009,45 +1006,348 @@ impl Exec<'_> {
             let q2 = self.cur(&forgot, &with_args(pre, args), &RefCell::new(Vec::new()));
             (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| (ck, cell.clone()))
         });
+        let written_pre = with_args(pre, call.written);
+        let bounds = self.bounds_note(st, &written_pre, &show);
+        let call_line = line_of(call_span);
         let call = format!("{}({})", c.name, args_text(call.written, &show));
         let model = format!("the model of `{}` needs `{pre_text}`", c.name);
         match culprit {
             Some((ck, cell)) if !Self::is_fresh(&cell.value) => {
-                let (t, v) = (show(&cell.target), show(&cell.value));
+                let t = show(&cell.target);
+                let v = show(&cell.value);
+                let held = match self.cell_bounds(st, &cell) {
+                    Some((lo, hi)) if !plain(&cell.value) => format!("within {lo}..={hi}"),
+                    _ => format!("= `{v}`"),
+                };
                 let advice = self.kept_advice(st, ck, &cell);
                 match cell.from {
                     From::Step(s) => {
-                        let span = l.steps.get(&s).copied()?;
-                        Some(Warning {
-                            span,
+                        let Some(call_span) = call_span else {
+                            return Vec::new();
+                        };
+                        let earlier = self.step_text(k, s, &show);
+                        let earlier_span = l.steps.get(&s).copied();
+                        let at = line_of(earlier_span);
+                        let meant = self.meant(k, s, &cell, &written_pre, &show);
+                        let question = match &meant {
+                            Some((fixed, w)) => format!("was `{fixed}` meant (`{w}` for `{v}`)?"),
+                            None => "was another argument meant in one of the two steps?".to_string(),
+                        };
+                        let mut out = vec![Warning {
+                            span: call_span,
                             item: "command_that_cannot_apply_here",
-                            note: format!("after this step `{t}` is `{v}`, and `{call}`, which method `{}` triggers next, cannot apply: {model}, which cannot hold with `{t}` = `{v}`{advice} and what the tests before say; in the models the method always fails there and a planner finds no plan through it: was another argument meant here?", mi.name),
-                        })
+                            note: format!("`{call}` cannot apply here: {model}, which cannot hold with `{t}` {held}, as step `{earlier}`{at} left it{advice}, and what the tests before say; in the models method `{}` always fails here and a planner finds no plan through it: {question}", mi.name),
+                        }];
+                        // The earlier step is the likelier mistake where nothing after it
+                        // reads what it set but the step that cannot apply.
+                        if let (Some((fixed, w)), Some(span), Some(var)) = (&meant, earlier_span, cell.var) {
+                            if !self.read_later(k, s, b, var) {
+                                out.push(Warning {
+                                    span,
+                                    item: "command_that_cannot_apply_here",
+                                    note: format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{call_line}, and that needs `{t} == {w}`: was `{fixed}` meant?"),
+                                });
+                            }
+                        }
+                        out
                     }
-                    From::Pre => Some(Warning {
+                    From::Pre => vec![Warning {
                         span: mi.pre.as_ref().map_or(mi.name.span(), |p| p.span()),
                         item: "command_that_cannot_apply_here",
-                        note: format!("this `pre:` requires `{t} == {v}`, but `{call}`, which method `{}` triggers with nothing before it changing `{t}`{advice}, cannot apply then: {model}; in the models the method always fails there, so a planner (and RAE, unless another stack or the platform changes `{t}` first) never gets past it: test in `pre:` what the body's commands need", mi.name),
-                    }),
-                    From::Other => None,
+                        note: format!("this `pre:` requires `{t} == {v}`, but `{call}`{call_line}, which method `{}` triggers with nothing before it changing `{t}`{advice}, cannot apply then: {model}; in the models the method always fails there, so a planner (and RAE, unless another stack or the platform changes `{t}` first) never gets past it: test in `pre:` what the body's commands need", mi.name),
+                    }],
+                    From::Other => Vec::new(),
                 }
             }
             _ => {
                 let mut vars = BTreeSet::new();
                 reads(pre, &mut vars);
                 let advice = self.quiet_advice(&vars, std::slice::from_ref(st));
-                let span = if cells.is_empty() {
-                    mi.pre.as_ref().map(|p| p.span()).or(call_span)?
+                let span = if cells.is_empty() && bounds.is_empty() {
+                    mi.pre.as_ref().map(|p| p.span()).or(call_span)
                 } else {
-                    call_span?
+                    call_span
                 };
-                Some(Warning {
+                span.map(|span| Warning {
                     span,
                     item: "command_that_cannot_apply_here",
-                    note: format!("`{call}` cannot apply where method `{}` triggers it: {model}, which cannot hold with what the method's `pre:`, its goal not holding yet and the tests and steps before it say{advice}; in the models the method always fails there and a planner finds no plan through it", mi.name),
+                    note: format!("`{call}` cannot apply where method `{}` triggers it: {model}, which cannot hold with what the method's `pre:`, its goal not holding yet and the tests and steps before it say{bounds}{advice}; in the models the method always fails there and a planner finds no plan through it", mi.name),
                 })
+                .into_iter()
+                .collect()
             }
         }
+    }
+
+    /// The finding at a command whose model needs `x == e` where nothing before it makes that
+    /// hold (nothing wrote `x` since the method began, and its `pre:` and tests do not settle
+    /// it) while a later step of the method, which does not read what this command changes,
+    /// makes exactly `x == e` hold: the two may be in the wrong order. Not where the command, or
+    /// another needing the same, comes again after that step (a try, a repair, a retry).
+    fn wrong_order(
+        &self,
+        k: usize,
+        b: usize,
+        st: &St,
+        call: &Call,
+        pre: &TExpr,
+    ) -> Option<Warning> {
+        if !self.feasible(st) || st.all_gen.is_some() {
+            return None;
+        }
+        let l = &self.lowered[k];
+        let model = described(self.models, call.cmd)?;
+        let mine: BTreeSet<usize> = model.effects.iter().map(|e| e.0).collect();
+        let written_pre = with_args(pre, call.written);
+        let mut conj = Vec::new();
+        conjuncts(&written_pre, &mut conj);
+        let later = closure(l, &next_blocks(&l.blocks[b].term));
+        for c in conj {
+            let EKind::Cmp {
+                op: CmpOp::Eq,
+                a,
+                b: y,
+            } = &c.kind
+            else {
+                continue;
+            };
+            for (x, e) in [(a, y), (y, a)] {
+                let EKind::Read { var, args } = &x.kind else {
+                    continue;
+                };
+                let written_since =
+                    st.var_gen.contains_key(var) || st.vals.values().any(|c| c.var == Some(*var));
+                if self.m.vars[*var].rigid.is_some()
+                    || written_since
+                    || !matches!(e.kind, EKind::Const(_) | EKind::Param(_) | EKind::Local(_))
+                    || !args.iter().all(|a| {
+                        matches!(a.kind, EKind::Const(_) | EKind::Param(_) | EKind::Local(_))
+                    })
+                {
+                    continue;
+                }
+                let used = RefCell::new(Vec::new());
+                let q = self.cur(st, c, &used);
+                if self.can_hold(st, &not(q.clone()), false) == Some(false) {
+                    continue;
+                }
+                let Some(x_at) = later
+                    .iter()
+                    .copied()
+                    .find(|&s| s != b && self.makes(l, s, x, e, &mine))
+                else {
+                    continue;
+                };
+                // Tried again after the step that makes it hold: a repair, not a swap.
+                let again = closure(l, &next_blocks(&l.blocks[x_at].term)).into_iter().any(|s2| {
+                    matches!(&l.blocks[s2].term, Term::Command { cmd, .. } if *cmd == call.cmd)
+                });
+                if again {
+                    continue;
+                }
+                let mi = &self.m.methods[k];
+                let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+                let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+                let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+                let cname = &self.m.commands[call.cmd].name;
+                let callt = format!("{cname}({})", args_text(call.written, &show));
+                let step = self.step_text(k, x_at, &show);
+                let at = line_of(l.steps.get(&x_at).copied());
+                let need = format!("{} == {}", show(x), show(e));
+                return Some(Warning {
+                    span: l.steps.get(&b).copied()?,
+                    item: "steps_in_the_wrong_order",
+                    note: format!("the model of `{cname}` needs `{need}`, which nothing before `{callt}` in method `{}` makes hold (nor does its `pre:` say it), and step `{step}`{at}, after it, makes exactly `{need}` hold: are the two steps in the wrong order? (if this step only tries, and a later one repairs, silence this here)", mi.name),
+                });
+            }
+        }
+        None
+    }
+
+    /// Whether step `s` of `l` makes `x == e` hold (both as written in the method), reading
+    /// nothing of `mine` (what the command before it changes) in its model's `pre:`.
+    fn makes(&self, l: &Lowered, s: usize, x: &TExpr, e: &TExpr, mine: &BTreeSet<usize>) -> bool {
+        let EKind::Read { var, .. } = &x.kind else {
+            return false;
+        };
+        match &l.blocks[s].term {
+            Term::Command { cmd, args, .. } => {
+                let Some(md) = described(self.models, *cmd) else {
+                    return false;
+                };
+                let mut needs = BTreeSet::new();
+                if let Some(p) = &md.pre {
+                    reads(p, &mut needs);
+                }
+                needs.is_disjoint(mine)
+                    && md.effects.iter().any(|(v, eargs, value)| {
+                        let t = TExpr {
+                            kind: EKind::Read {
+                                var: *v,
+                                args: eargs.iter().map(|a| with_args(a, args)).collect(),
+                            },
+                            ty: x.ty.clone(),
+                        };
+                        v == var && key(&t) == key(x) && key(&with_args(value, args)) == key(e)
+                    })
+            }
+            Term::Assign {
+                var: v,
+                args,
+                value,
+                ..
+            } => {
+                let t = TExpr {
+                    kind: EKind::Read {
+                        var: *v,
+                        args: args.clone(),
+                    },
+                    ty: x.ty.clone(),
+                };
+                v == var && key(&t) == key(x) && key(value) == key(e)
+            }
+            _ => false,
+        }
+    }
+
+    /// The bounds of cell `cell`'s value at `st`, where it is an integer.
+    fn cell_bounds(&self, st: &St, cell: &Cell) -> Option<intervals::Iv> {
+        let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
+        intervals::bounds(&cell.value, &facts)
+    }
+
+    /// What the bounds say of the integer variables `pre` (as written) reads at `st`, where they
+    /// are narrower than their ranges: ` (there `battery(r)` is within 0..=24)`, or nothing.
+    fn bounds_note(&self, st: &St, pre: &TExpr, show: &dyn Fn(&TExpr) -> String) -> String {
+        let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
+        let mut found = Vec::new();
+        reads_of(pre, &mut found);
+        let mut parts: Vec<String> = Vec::new();
+        for r in found {
+            let Ty::Int { lo, hi } = r.ty else { continue };
+            let now = self.cur(st, &r, &RefCell::new(Vec::new()));
+            let Some((a, b)) = intervals::bounds(&now, &facts) else {
+                continue;
+            };
+            let p = format!("`{}` is within {a}..={b}", show(&r));
+            if (a, b) != (lo, hi) && a <= b && !parts.contains(&p) {
+                parts.push(p);
+            }
+        }
+        if parts.is_empty() {
+            String::new()
+        } else {
+            format!(" (there {})", parts.join(", "))
+        }
+    }
+
+    /// Step `s` of method `k` as written.
+    fn step_text(&self, k: usize, s: usize, show: &dyn Fn(&TExpr) -> String) -> String {
+        match &self.lowered[k].blocks[s].term {
+            Term::Command { cmd, args, .. } => {
+                format!("{}({})", self.m.commands[*cmd].name, args_text(args, show))
+            }
+            Term::Task { task, args, .. } => {
+                format!("{}({})", self.m.tasks[*task].name, args_text(args, show))
+            }
+            Term::Assign {
+                var, args, value, ..
+            } => format!(
+                "{}({}) = {}",
+                self.m.vars[*var].name,
+                args_text(args, show),
+                show(value)
+            ),
+            _ => "the step".to_string(),
+        }
+    }
+
+    /// Where step `s` of method `k` set `cell` from one of its arguments (a parameter or a
+    /// local), and `pre` (a model's, as written) compares the cell with another value of that
+    /// argument's type: the step with that value instead, and the value.
+    fn meant(
+        &self,
+        k: usize,
+        s: usize,
+        cell: &Cell,
+        pre: &TExpr,
+        show: &dyn Fn(&TExpr) -> String,
+    ) -> Option<(String, String)> {
+        let (name, args) = match &self.lowered[k].blocks[s].term {
+            Term::Command { cmd, args, .. } => (self.m.commands[*cmd].name.to_string(), args),
+            Term::Task { task, args, .. } => (self.m.tasks[*task].name.to_string(), args),
+            _ => return None,
+        };
+        if !matches!(cell.value.kind, EKind::Param(_) | EKind::Local(_)) {
+            return None;
+        }
+        let v = show(&cell.value);
+        let i = args.iter().position(|a| show(a) == v)?;
+        let t = show(&cell.target);
+        let mut conj = Vec::new();
+        conjuncts(pre, &mut conj);
+        let w = conj.iter().find_map(|c| {
+            let EKind::Cmp {
+                op: CmpOp::Eq,
+                a,
+                b,
+            } = &c.kind
+            else {
+                return None;
+            };
+            let other = if show(a) == t {
+                b
+            } else if show(b) == t {
+                a
+            } else {
+                return None;
+            };
+            let ok = matches!(other.kind, EKind::Param(_) | EKind::Local(_))
+                && show(other) != v
+                && self.m.subset(&other.ty, &args[i].ty);
+            ok.then(|| (**other).clone())
+        })?;
+        let fixed: Vec<String> = args
+            .iter()
+            .enumerate()
+            .map(|(j, a)| if j == i { show(&w) } else { show(a) })
+            .collect();
+        Some((format!("{name}({})", fixed.join(", ")), show(&w)))
+    }
+
+    /// Whether a test or step after step `s` of method `k`, other than the command in block
+    /// `b`, may read variable `var`: a command's model, a condition, a wait, a subtask, the goal.
+    fn read_later(&self, k: usize, s: usize, b: usize, var: usize) -> bool {
+        let l = &self.lowered[k];
+        let mi = &self.m.methods[k];
+        let reads_var = |e: &TExpr| {
+            let mut v = BTreeSet::new();
+            reads(e, &mut v);
+            v.contains(&var)
+        };
+        let goal = self.m.tasks[mi.target].kind == SigKind::Goal
+            && self
+                .goals
+                .get(mi.target)
+                .and_then(|g| g.as_ref())
+                .is_some_and(reads_var);
+        goal || closure(l, &next_blocks(&l.blocks[s].term))
+            .into_iter()
+            .any(|x| {
+                x != b
+                    && match &l.blocks[x].term {
+                        Term::Command { cmd, .. } => described(self.models, *cmd)
+                            .map_or(true, |md| md.pre.as_ref().is_some_and(reads_var)),
+                        Term::Task { .. } | Term::Concurrent { .. } | Term::Suspend { .. } => true,
+                        Term::If { cond, .. }
+                        | Term::IfExists { cond, .. }
+                        | Term::WaitUntil { cond, .. } => reads_var(cond),
+                        Term::Assign { value, args, .. } => {
+                            reads_var(value) || args.iter().any(reads_var)
+                        }
+                        Term::Goto(_) | Term::Fail | Term::Done => false,
+                    }
+            })
     }
 
     /// Whether no step on any way to the ends changed what `cond` (of variables `vars`) reads.
@@ -1141,6 +1441,12 @@ impl Exec<'_> {
             note: format!("goal `{}` cannot hold at the end of its method `{}`: `{cond_text}` is false whatever the state there{there}; {consequence}; is the condition the opposite of what the method does?", goal.name, mi.name),
         })
     }
+}
+
+/// ` on line N` for the statement at `span`, inside a macro expansion; nothing outside one.
+fn line_of(span: Option<proc_macro2::Span>) -> String {
+    span.and_then(crate::suggest::line)
+        .map_or(String::new(), |n| format!(" on line {n}"))
 }
 
 fn args_text(args: &[TExpr], show: &dyn Fn(&TExpr) -> String) -> String {
@@ -1666,9 +1972,31 @@ mod tests {
         );
         assert_eq!(out.len(), 1, "{out:?}");
         assert!(
-            out[0].contains("after this step `at(r)` is `packing`"),
+            out[0].contains("with `at(r)` = `packing`, as step `goto(r, packing)` left it"),
             "{}",
             out[0]
+        );
+        // The subtask's argument that was meant: a second warning at it, since nothing after
+        // it reads where the robot is.
+        let out = findings(
+            quote!(put(r: Robot, s: Shelf, p: Place) eff { shelf(s) = p; }),
+            quote! {
+                m(s: Shelf, p: Place, r: Robot) for placed(s, p) pre: load(r) == nil {
+                    if exists(|l: Place| shelf(s) == l) { goto(r, p); lift(r, s, l); } else { fail }
+                    put(r, s, p)
+                }
+            },
+        );
+        assert_eq!(out.len(), 2, "{out:?}");
+        assert!(
+            out[0].contains("was `goto(r, l)` meant (`l` for `p`)?"),
+            "{}",
+            out[0]
+        );
+        assert!(
+            out[1].starts_with("command_that_cannot_apply_here: this step leaves `at(r)` = `p`"),
+            "{}",
+            out[1]
         );
     }
 
@@ -1871,6 +2199,43 @@ mod tests {
                 m3(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 {
                     while at(r) != aisle { roll(r, aisle); charge(r) }
                     sprint(r)
+                }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn steps_in_the_wrong_order_are_reported() {
+        let out = findings(
+            quote!(),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    lift(r, s, aisle); drive(r, aisle)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].starts_with(
+                "steps_in_the_wrong_order: the model of `lift` needs `at(r) == aisle`"
+            ),
+            "{}",
+            out[0]
+        );
+        // Near misses: the order the model wants; a pick and a drop (the drop needs what the
+        // pick did); the command tried again after the repair.
+        let out = findings(
+            quote!(drop(r: Robot) pre: load(r) != nil eff { load(r) = nil; } try_lift(r: Robot, s: Shelf) pre: at(r) == aisle;),
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    drive(r, aisle); lift(r, s, aisle)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: at(r) == aisle && shelf(s) == aisle {
+                    lift(r, s, aisle); drop(r)
+                }
+                m3(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    try_lift(r, s); drive(r, aisle); try_lift(r, s)
                 }
             },
         );
