@@ -42,4 +42,5 @@ pub const WARNINGS: &[&str] = &[
     "test_whose_value_is_fixed",
     "timeout_that_cannot_matter",
     "steps_in_the_wrong_order",
+    "value_that_nothing_writes",
 ];

@@ -77,6 +77,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     warnings.extend(lower::after_goal(&model, &lowered, &goals, &models));
     warnings.extend(lower::self_deadlock(&model, &lowered, &models));
     warnings.extend(lower::symbolic(&model, &lowered, &goals, &models));
+    warnings.extend(lower::unwritten_values(&model, &lowered, &goals, &models));
     warnings.extend(lower::hand_claims(&model, &lowered));
     warnings.extend(lower::detours(&model, &lowered, &models));
     warnings.extend(lower::degenerate(&model, &lowered));

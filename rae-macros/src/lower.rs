@@ -29,6 +29,7 @@ mod senses;
 mod spin;
 mod symbolic;
 mod truth;
+mod values;
 mod waits;
 mod writers;
 
@@ -41,6 +42,7 @@ pub use function::{check_function, rounds};
 pub use ir::*;
 pub use symbolic::symbolic;
 pub use truth::fixed_models;
+pub use values::unwritten_values;
 pub use waits::explain_waits;
 pub use writers::{after_goal, fixed_tests, self_deadlock};
 

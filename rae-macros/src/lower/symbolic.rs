@@ -28,7 +28,7 @@
 use super::intervals;
 use super::truth;
 use super::*;
-use crate::analyse::SigKind;
+use crate::analyse::{Reserve, SigKind};
 use std::cell::RefCell;
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -163,6 +163,12 @@ struct Exec<'a> {
     summaries: Vec<Vec<(TExpr, TExpr)>>,
     /// By task: which way its methods move each variable they write (`None`: anything).
     dirs: Vec<Option<Dirs>>,
+    /// What other stacks may change while one waits (`None`: anything), and of it what a
+    /// reservation does not protect (see [`others`]).
+    others: (Writes, Writes),
+    /// By task: whether its methods may wait (`wait_until`, `suspend`), through every task
+    /// they refine.
+    waits: Vec<bool>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -647,6 +653,71 @@ impl Exec<'_> {
         }
     }
 
+    /// What method `k`'s stack forgets while it waits: what other stacks may change, except
+    /// the cells keyed by an object the method reserves (another stack could change them only
+    /// by a method holding that object, which the reservation forbids), unless the platform
+    /// reports the variable or a method no reservation binds writes it (see [`others`]).
+    fn meanwhile(&self, k: usize, st: &mut St) {
+        let (Some(others), unguarded) = &self.others else {
+            let g = self.gen();
+            st.havoc_all(g);
+            return;
+        };
+        let mi = &self.m.methods[k];
+        let reserved = |a: &TExpr| match a.kind {
+            EKind::Param(p) => mi.reserves.contains(&Reserve::Param(p)),
+            EKind::Const(crate::analyse::Const::Obj(id)) => {
+                mi.reserves.contains(&Reserve::Object(id))
+            }
+            _ => false,
+        };
+        let guarded = |var: usize, t: &TExpr| {
+            unguarded.as_ref().is_some_and(|u| !u.contains(&var))
+                && matches!(&t.kind, EKind::Read { args, .. } if args.iter().any(reserved))
+        };
+        // The cells kept: those the state holds, and those of the start the tests read.
+        let mut keep: Vec<(String, Cell)> = st
+            .vals
+            .iter()
+            .filter(|(_, c)| {
+                c.var
+                    .is_some_and(|v| others.contains(&v) && guarded(v, &c.target))
+            })
+            .map(|(k, c)| (k.clone(), c.clone()))
+            .collect();
+        let used = RefCell::new(Vec::new());
+        for (f, _) in &st.facts {
+            let mut found = Vec::new();
+            reads_of(f, &mut found);
+            for x in found {
+                let EKind::Read { var, .. } = x.kind else {
+                    continue;
+                };
+                let kx = key(&x);
+                if others.contains(&var)
+                    && guarded(var, &x)
+                    && !keep.iter().any(|(k2, _)| *k2 == kx)
+                {
+                    let value = self.cur(st, &x, &used);
+                    keep.push((
+                        kx,
+                        Cell {
+                            var: Some(var),
+                            target: x.clone(),
+                            value,
+                            from: From::Other,
+                        },
+                    ));
+                }
+            }
+        }
+        for v in others {
+            let g = self.gen();
+            st.havoc_var(*v, g);
+        }
+        st.vals.extend(keep);
+    }
+
     /// A subtask refined in block `b`: what its methods may change is unknown, except what
     /// every one of them ends with; a goal holds after it.
     fn subtask(&self, b: usize, st: &mut St, task: usize, args: &[TExpr]) {
@@ -778,6 +849,9 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::Task { task, args, next } => {
+                if self.waits[*task] {
+                    self.meanwhile(k, &mut st);
+                }
                 self.subtask(b, &mut st, *task, args);
                 st.last = Some(b);
                 out.push((*next, st));
@@ -789,6 +863,7 @@ impl Exec<'_> {
                     let g = self.gen();
                     st.havoc_var(v, g);
                 }
+                self.meanwhile(k, &mut st);
                 let c = self.cur(&st, cond, &used);
                 st.fact(c, false);
                 out.push((*next, st));
@@ -802,6 +877,13 @@ impl Exec<'_> {
                 // The branches are not followed one by one; what their steps may change is
                 // unknown at the join.
                 let blocks = closure(l, branches);
+                if blocks.iter().any(|x| match &l.blocks[*x].term {
+                    Term::WaitUntil { .. } => true,
+                    Term::Task { task, .. } => self.waits[*task],
+                    _ => false,
+                }) {
+                    self.meanwhile(k, &mut st);
+                }
                 let dirs = dirs_of(self.models, &self.dirs, l, &blocks);
                 self.forget(&mut st, self.writes_of(l, &blocks), dirs, false);
                 out.push((*next, st));
@@ -1753,6 +1835,84 @@ fn task_dirs(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) ->
     }
 }
 
+/// What other stacks may change while a stack waits, and of it what a reservation does not
+/// protect (`None`: anything). Other stacks change what any step of any method may change
+/// (`writes`, by task). A reservation protects a cell keyed by the reserved object from every
+/// stack whose methods take that object, so not a variable the platform reports (a command's
+/// `senses:`), nor one written by a method for an event or an `#[external]` task that reserves
+/// nothing (what arrives from outside binds no reservation).
+fn others(
+    m: &Model,
+    lowered: &[Lowered],
+    models: &[Option<LoweredModel>],
+    writes: &[Writes],
+) -> (Writes, Writes) {
+    let mut all = BTreeSet::new();
+    let mut unguarded = BTreeSet::new();
+    for md in models.iter().flatten() {
+        unguarded.extend(md.senses.iter().copied());
+    }
+    for w in writes {
+        all.extend(
+            w.as_ref()
+                .map_or_else(|| (0..m.vars.len()).collect(), Clone::clone),
+        );
+    }
+    if writes.iter().any(Option::is_none) {
+        return (None, None);
+    }
+    for (mi, l) in m.methods.iter().zip(lowered) {
+        let t = &m.tasks[mi.target];
+        if !(t.kind == SigKind::Event || t.external) || !mi.reserves.is_empty() {
+            continue;
+        }
+        for b in &l.blocks {
+            match &b.term {
+                Term::Assign { var, .. } => {
+                    unguarded.insert(*var);
+                }
+                Term::Command { cmd, .. } => match described(models, *cmd) {
+                    Some(md) => unguarded.extend(md.effects.iter().map(|e| e.0)),
+                    None => return (Some(all), None),
+                },
+                Term::Task { task, .. } => match &writes[*task] {
+                    Some(w) => unguarded.extend(w.iter().copied()),
+                    None => return (Some(all), None),
+                },
+                _ => {}
+            }
+        }
+    }
+    all.extend(unguarded.iter().copied());
+    (Some(all), Some(unguarded))
+}
+
+/// By task: whether its methods may wait (`wait_until`, `suspend`), through every task they
+/// refine (a fixed point over the calls).
+fn task_waits(m: &Model, lowered: &[Lowered]) -> Vec<bool> {
+    let mut out = vec![false; m.tasks.len()];
+    loop {
+        let mut changed = false;
+        for (mi, l) in m.methods.iter().zip(lowered) {
+            if out[mi.target] {
+                continue;
+            }
+            let waits = l.blocks.iter().any(|b| match &b.term {
+                Term::WaitUntil { .. } | Term::Suspend { .. } => true,
+                Term::Task { task, .. } => out[*task],
+                _ => false,
+            });
+            if waits {
+                out[mi.target] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            return out;
+        }
+    }
+}
+
 /// Rounds of [`end_summaries`] before the summaries are taken as unknown.
 const SUMMARY_ROUNDS: usize = 16;
 
@@ -1851,6 +2011,8 @@ pub fn symbolic(
         quiet: senses::quiet_reached(m, lowered, models),
         summaries: vec![Vec::new(); m.tasks.len()],
         dirs: task_dirs(m, lowered, models),
+        others: (None, None),
+        waits: task_waits(m, lowered),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
@@ -1860,6 +2022,7 @@ pub fn symbolic(
     // each round after takes every method, the subtasks read with the round before's
     // summaries, and can only drop what it cannot show again (true of every refinement that
     // ends, by induction on its depth). Rounds are few; past the cap, nothing is assumed.
+    exec.others = others(m, lowered, models, &exec.writes);
     exec.summaries = end_summaries(&exec, true);
     let mut settled = false;
     for _ in 0..SUMMARY_ROUNDS {

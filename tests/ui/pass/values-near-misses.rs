@@ -1,0 +1,62 @@
+//! What the check of values nothing writes must not report: a hold given back, a wait for a
+//! value a command's model writes, a variable a command senses, a variable only the platform
+//! reports (nothing in the domain writes it), and a `pre:` that reads a value only the initial
+//! state holds (what is not known yet).
+#![deny(warnings)]
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Robots.
+        type Robot = { r1, r2 };
+        /// Doors.
+        type Door = { d1 };
+        /// Who holds door `d`.
+        owner(d: Door) -> Robot | nil = nil;
+        /// Whether robot `r` is through.
+        through(r: Robot) -> bool = false;
+        /// What door `d` shows.
+        lamp(d: Door) -> { green, red, off } = off;
+        /// What the camera saw at door `d`.
+        seen(d: Door) -> { unknown, person, nobody } = unknown;
+        /// Whether door `d` is open: the platform reports it.
+        open(d: Door) -> bool = false;
+    }
+    action! {
+        /// `r` passes `d`, which it holds.
+        pass_door(r: Robot, d: Door)
+        pre: owner(d) == r
+        eff { through(r) = true; lamp(d) = green; }
+        /// The camera looks at `d`.
+        look(d: Door)
+        senses: seen;
+    }
+    task! {
+        /// `r` goes through `d`.
+        cross(r: Robot, d: Door);
+        /// Look at `d` once.
+        check(d: Door);
+    }
+    goal! {
+        /// The lamp of `d` is green.
+        lit(d: Door) = lamp(d) == green;
+    }
+    method! {
+        /// Wait for the door, take it, pass, give it back.
+        m_cross(r: Robot, d: Door) for cross(r, d) {
+            wait_until(owner(d) == nil && open(d));
+            owner(d) = r;
+            pass_door(r, d);
+            owner(d) = nil;
+        }
+        /// Look while nothing is known, then wait for nobody.
+        m_check(d: Door) for check(d) pre: seen(d) == unknown {
+            look(d);
+            wait_until(seen(d) == nobody);
+        }
+        /// Pass to light it.
+        m_lit(d: Door, r: Robot) for lit(d) pre: owner(d) == r { pass_door(r, d) }
+    }
+}
+
+fn main() {}
