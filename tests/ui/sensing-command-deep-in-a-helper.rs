@@ -2,6 +2,7 @@
 //! `page_nurse`, reached from `goto` through `enter` and its paging method (and `goto` calling
 //! itself), no longer makes `goto` forget the whole state, so the missing pick-up is caught:
 //! `give` needs the robot to carry the medicine, and `m_deliver`'s `pre:` asks it carries none.
+//! The robot is reserved, so what it carries is kept across the wait inside `goto`.
 #![deny(warnings)]
 
 #[rae_macros::domain]
@@ -73,7 +74,7 @@ mod d {
             pass(r, w)
         }
         /// Go and give it (the pick-up at the pharmacy is forgotten).
-        m_deliver(m: Med, w: Ward, r: Robot) for deliver(m, w) pre: carrying(r) == nil {
+        m_deliver(m: Med, w: Ward, r: Robot) for deliver(m, w) reserves: r pre: carrying(r) == nil {
             goto(r, w);
             give(r, m, w)
         }

@@ -1113,6 +1113,7 @@ impl Exec<'_> {
                         let meant = self.meant(k, s, &cell, &written_pre, &show);
                         let question = match &meant {
                             Some((fixed, w)) => format!("was `{fixed}` meant (`{w}` for `{v}`)?"),
+                            None if held.starts_with("within") => format!("is a step that changes `{t}` missing, or should the `pre:` test it?"),
                             None => "was another argument meant in one of the two steps?".to_string(),
                         };
                         let mut out = vec![Warning {
@@ -1295,7 +1296,12 @@ impl Exec<'_> {
     /// The bounds of cell `cell`'s value at `st`, where it is an integer.
     fn cell_bounds(&self, st: &St, cell: &Cell) -> Option<intervals::Iv> {
         let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
-        intervals::bounds(&cell.value, &facts)
+        let (lo, hi) = intervals::bounds(&cell.value, &facts)?;
+        // The value was stored: it lies in the cell's range.
+        Some(match cell.target.ty {
+            Ty::Int { lo: a, hi: b } => (lo.max(a), hi.min(b)),
+            _ => (lo, hi),
+        })
     }
 
     /// What the bounds say of the integer variables `pre` (as written) reads at `st`, where they

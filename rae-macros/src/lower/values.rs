@@ -22,6 +22,9 @@ struct Gives {
     who: String,
     /// An assignment in a body of a value not a constant: a hold taken by hand.
     by_hand: bool,
+    /// Where it is written: (method, block) of the assignment, or of each step triggering
+    /// the command.
+    sites: Vec<(usize, usize)>,
 }
 
 /// By variable: what its writers give; `None` for a variable that may take any value.
@@ -31,20 +34,30 @@ fn writers(
     models: &[Option<LoweredModel>],
 ) -> Vec<Option<Vec<Gives>>> {
     let mut out: Vec<Option<Vec<Gives>>> = (0..m.vars.len()).map(|_| Some(Vec::new())).collect();
-    let mut give = |var: usize, value: &TExpr, who: String, by_hand: bool| {
-        if let Some(Some(list)) = out.get_mut(var) {
-            let c = match value.kind {
-                EKind::Const(c) => Some(c),
-                _ => None,
-            };
-            list.push(Gives {
-                value: c,
-                ty: value.ty.clone(),
-                who,
-                by_hand: by_hand && c.is_none(),
-            });
+    let mut sites: Vec<Vec<(usize, usize)>> = vec![Vec::new(); m.commands.len()];
+    for (k, l) in lowered.iter().enumerate() {
+        for (b, block) in l.blocks.iter().enumerate() {
+            if let Term::Command { cmd, .. } = block.term {
+                sites[cmd].push((k, b));
+            }
         }
-    };
+    }
+    let mut give =
+        |var: usize, value: &TExpr, who: String, by_hand: bool, at: Vec<(usize, usize)>| {
+            if let Some(Some(list)) = out.get_mut(var) {
+                let c = match value.kind {
+                    EKind::Const(c) => Some(c),
+                    _ => None,
+                };
+                list.push(Gives {
+                    value: c,
+                    ty: value.ty.clone(),
+                    who,
+                    by_hand: by_hand && c.is_none(),
+                    sites: at,
+                });
+            }
+        };
     for (k, md) in models.iter().enumerate() {
         let Some(md) = md else { continue };
         for (var, _, value) in &md.effects {
@@ -53,16 +66,17 @@ fn writers(
                 value,
                 format!("command `{}`", m.commands[k].name),
                 false,
+                sites[k].clone(),
             );
         }
     }
-    for (mi, l) in m.methods.iter().zip(lowered) {
+    for (k, (mi, l)) in m.methods.iter().zip(lowered).enumerate() {
         let params: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
         let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
-        for b in &l.blocks {
+        for (b, block) in l.blocks.iter().enumerate() {
             if let Term::Assign {
                 var, args, value, ..
-            } = &b.term
+            } = &block.term
             {
                 let shown: Vec<String> = args
                     .iter()
@@ -75,7 +89,7 @@ fn writers(
                     shown.join(", "),
                     truth::show(m, &params, &locals, value)
                 );
-                give(*var, value, who, true);
+                give(*var, value, who, true, vec![(k, b)]);
             }
         }
     }
@@ -176,6 +190,160 @@ fn unwritten(
     })
 }
 
+/// The blocks block `t` goes on to.
+fn next(t: &Term) -> Vec<usize> {
+    match t {
+        Term::Goto(n) => vec![*n],
+        Term::If { then, els, .. } | Term::IfExists { then, els, .. } => vec![*then, *els],
+        Term::Assign { next, .. }
+        | Term::Command { next, .. }
+        | Term::Task { next, .. }
+        | Term::Suspend { next }
+        | Term::WaitUntil { next, .. } => vec![*next],
+        Term::Concurrent { branches, next } => {
+            let mut v = branches.clone();
+            v.push(*next);
+            v
+        }
+        Term::Fail | Term::Done => Vec::new(),
+    }
+}
+
+/// The note for wait `w` of method `k` right after a step of the method set a variable the
+/// wait needs at another value, where the writers that give the needed value are all this
+/// method's own steps after the wait while some other writer of the variable is elsewhere (the
+/// case where every writer is, `wait_for_what_only_this_method_changes` reports).
+#[allow(clippy::too_many_arguments)]
+fn after_own_step(
+    m: &Model,
+    models: &[Option<LoweredModel>],
+    gives: &[Option<Vec<Gives>>],
+    (k, l): (usize, &Lowered),
+    w: usize,
+    cond: &TExpr,
+    params: &[String],
+    locals: &[String],
+) -> Option<String> {
+    let key = |e: &TExpr| format!("{:?}", e.kind);
+    let preds: Vec<usize> = (0..l.blocks.len())
+        .filter(|&p| next(&l.blocks[p].term).contains(&w))
+        .collect();
+    let [p] = preds[..] else { return None };
+    // What the step right before set, to a constant: (target, value) as written.
+    let set: Vec<(TExpr, Const)> = match &l.blocks[p].term {
+        Term::Assign {
+            var, args, value, ..
+        } => match value.kind {
+            EKind::Const(c) => vec![(
+                TExpr {
+                    kind: EKind::Read {
+                        var: *var,
+                        args: args.clone(),
+                    },
+                    ty: value.ty.clone(),
+                },
+                c,
+            )],
+            _ => Vec::new(),
+        },
+        Term::Command { cmd, args, .. } => {
+            models
+                .get(*cmd)
+                .and_then(|x| x.as_ref())
+                .map_or(Vec::new(), |md| {
+                    md.effects
+                        .iter()
+                        .filter_map(|(var, eargs, value)| match value.kind {
+                            EKind::Const(c) => Some((
+                                TExpr {
+                                    kind: EKind::Read {
+                                        var: *var,
+                                        args: eargs
+                                            .iter()
+                                            .map(|a| {
+                                                super::truth::rewrite(a, &|x| match x.kind {
+                                                    EKind::Param(j) => args.get(j).cloned(),
+                                                    _ => None,
+                                                })
+                                            })
+                                            .collect(),
+                                    },
+                                    ty: value.ty.clone(),
+                                },
+                                c,
+                            )),
+                            _ => None,
+                        })
+                        .collect()
+                })
+        }
+        _ => Vec::new(),
+    };
+    // The blocks after the wait.
+    let mut after = vec![false; l.blocks.len()];
+    let mut todo = next(&l.blocks[w].term);
+    while let Some(x) = todo.pop() {
+        if x < after.len() && !std::mem::replace(&mut after[x], true) {
+            todo.extend(next(&l.blocks[x].term));
+        }
+    }
+    if after[w] {
+        return None; // in a loop: its later steps come before it again
+    }
+    let mut found = Vec::new();
+    needs(cond, &mut found);
+    for (read, a) in found {
+        let EKind::Read { var, .. } = read.kind else {
+            continue;
+        };
+        let Some((target, b)) = set.iter().find(|(t, _)| key(t) == key(&read)) else {
+            continue;
+        };
+        let list = gives.get(var)?.as_ref()?;
+        if *b == a {
+            continue;
+        }
+        let own =
+            |g: &Gives| !g.sites.is_empty() && g.sites.iter().all(|(j, x)| *j == k && after[*x]);
+        let giving: Vec<&Gives> = list
+            .iter()
+            .filter(|g| match g.value {
+                Some(v) => v == a,
+                None => holds(m, &g.ty, a),
+            })
+            .collect();
+        if giving.is_empty() || !giving.iter().all(|g| own(g)) || list.iter().all(own) {
+            continue;
+        }
+        let x = truth::show(m, params, locals, target);
+        let av = truth::show(
+            m,
+            params,
+            locals,
+            &TExpr {
+                kind: EKind::Const(a),
+                ty: read.ty.clone(),
+            },
+        );
+        let bv = truth::show(
+            m,
+            params,
+            locals,
+            &TExpr {
+                kind: EKind::Const(*b),
+                ty: read.ty.clone(),
+            },
+        );
+        let mut who: Vec<&str> = giving.iter().map(|g| g.who.as_str()).collect();
+        who.dedup();
+        return Some(format!(
+            "this `wait_until` waits for ever unless another stack writes `{x} = {av}`: the step right before it set `{x}` to `{bv}`, and the only steps that give `{x}` the value `{av}` are this method's own after the wait ({}), so only another stack running this method past its wait could end it; move the wait after them, or wait for what another stack changes",
+            who.join(", ")
+        ));
+    }
+    None
+}
+
 /// Waits and goals that need a value nothing writes (see the module's docs).
 pub fn unwritten_values(
     m: &Model,
@@ -188,7 +356,7 @@ pub fn unwritten_values(
     }
     let gives = writers(m, lowered, models);
     let mut out = Vec::new();
-    for (mi, l) in m.methods.iter().zip(lowered) {
+    for (k, (mi, l)) in m.methods.iter().zip(lowered).enumerate() {
         let params: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
         let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
         for (b, span) in &l.waits {
@@ -200,6 +368,14 @@ pub fn unwritten_values(
                     span: *span,
                     item: "value_that_nothing_writes",
                     note: format!("this `wait_until` needs `{need}`, but {why}: it holds only where the state began so, and once false the wait never ends{hold}"),
+                });
+            } else if let Some(note) =
+                after_own_step(m, models, &gives, (k, l), *b, cond, &params, &locals)
+            {
+                out.push(Warning {
+                    span: *span,
+                    item: "value_that_nothing_writes",
+                    note,
                 });
             }
         }

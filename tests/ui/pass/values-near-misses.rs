@@ -21,6 +21,8 @@ mod d {
         seen(d: Door) -> { unknown, person, nobody } = unknown;
         /// Whether door `d` is open: the platform reports it.
         open(d: Door) -> bool = false;
+        /// What door `d` is doing.
+        phase(d: Door) -> { idle, closing, opened } = idle;
     }
     action! {
         /// `r` passes `d`, which it holds.
@@ -30,12 +32,22 @@ mod d {
         /// The camera looks at `d`.
         look(d: Door)
         senses: seen;
+        /// Start closing `d`.
+        close_door(d: Door)
+        eff { phase(d) = closing; }
+        /// Open `d`.
+        open_it(d: Door)
+        eff { phase(d) = opened; }
     }
     task! {
         /// `r` goes through `d`.
         cross(r: Robot, d: Door);
         /// Look at `d` once.
         check(d: Door);
+        /// Close and reopen `d`.
+        cycle(d: Door);
+        /// Open `d`.
+        reopen(d: Door);
     }
     goal! {
         /// The lamp of `d` is green.
@@ -54,6 +66,14 @@ mod d {
             look(d);
             wait_until(seen(d) == nobody);
         }
+        /// Close, wait for another stack to open it (`m_reopen` does), open it again.
+        m_cycle(d: Door) for cycle(d) {
+            close_door(d);
+            wait_until(phase(d) == opened);
+            open_it(d);
+        }
+        /// Another stack opens it.
+        m_reopen(d: Door) for reopen(d) { open_it(d) }
         /// Pass to light it.
         m_lit(d: Door, r: Robot) for lit(d) pre: owner(d) == r { pass_door(r, d) }
     }
