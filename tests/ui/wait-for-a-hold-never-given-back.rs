@@ -6,6 +6,8 @@
 #[rae_macros::domain]
 mod d {
     state! {
+        /// The values of a `lamp`.
+        type Lamp = { green, red, off };
         /// Robots.
         type Robot = { r1, r2 };
         /// Doors.
@@ -15,7 +17,7 @@ mod d {
         /// Whether robot `r` is through.
         through(r: Robot) -> bool = false;
         /// What door `d` shows.
-        lamp(d: Door) -> { green, red, off } = off;
+        lamp(d: Door) -> Lamp = off;
     }
     action! {
         /// `r` passes `d`, which it holds.

@@ -6,10 +6,12 @@
 #[rae_macros::domain]
 mod d {
     state! {
+        /// The values of a `phase`.
+        type Phase = { idle, closing, open };
         /// Doors.
         type Door = { d1 };
         /// What door `d` is doing.
-        phase(d: Door) -> { idle, closing, open } = idle;
+        phase(d: Door) -> Phase = idle;
     }
     action! {
         /// Start closing `d`.

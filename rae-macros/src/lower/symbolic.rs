@@ -32,6 +32,17 @@ use crate::analyse::{Reserve, SigKind};
 use std::cell::RefCell;
 use std::collections::{BTreeMap, BTreeSet};
 
+/// What the finding at a command that cannot apply says, as written.
+struct Conflict<'a> {
+    call: &'a str,
+    model: &'a str,
+    held: &'a str,
+    advice: &'a str,
+    call_line: &'a str,
+    written_pre: &'a TExpr,
+    call_span: proc_macro2::Span,
+}
+
 /// Fresh atoms are numbered from here, far past any quantifier's bound variable.
 const FRESH: usize = 1 << 24;
 
@@ -857,15 +868,7 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::WaitUntil { cond, next } => {
-                let mut vars = BTreeSet::new();
-                reads(cond, &mut vars);
-                for v in vars {
-                    let g = self.gen();
-                    st.havoc_var(v, g);
-                }
-                self.meanwhile(k, &mut st);
-                let c = self.cur(&st, cond, &used);
-                st.fact(c, false);
+                self.wait(k, &mut st, cond);
                 out.push((*next, st));
             }
             Term::Suspend { next } => {
@@ -874,23 +877,44 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::Concurrent { branches, next } => {
-                // The branches are not followed one by one; what their steps may change is
-                // unknown at the join.
-                let blocks = closure(l, branches);
-                if blocks.iter().any(|x| match &l.blocks[*x].term {
-                    Term::WaitUntil { .. } => true,
-                    Term::Task { task, .. } => self.waits[*task],
-                    _ => false,
-                }) {
-                    self.meanwhile(k, &mut st);
-                }
-                let dirs = dirs_of(self.models, &self.dirs, l, &blocks);
-                self.forget(&mut st, self.writes_of(l, &blocks), dirs, false);
+                self.concurrent(k, &mut st, branches);
                 out.push((*next, st));
             }
             Term::Fail | Term::Done => {}
         }
         out
+    }
+
+    /// A `wait_until(cond)` of method `k`: what the test reads changes (it waits for another
+    /// stack or the platform to change it), as may what other stacks write meanwhile; then the
+    /// test holds.
+    fn wait(&self, k: usize, st: &mut St, cond: &TExpr) {
+        let mut vars = BTreeSet::new();
+        reads(cond, &mut vars);
+        for v in vars {
+            let g = self.gen();
+            st.havoc_var(v, g);
+        }
+        self.meanwhile(k, st);
+        let c = self.cur(st, cond, &RefCell::new(Vec::new()));
+        st.fact(c, false);
+    }
+
+    /// A `concurrent!` of method `k`: the branches are not followed one by one; what their
+    /// steps may change is unknown at the join, and what other stacks may change where a
+    /// branch may wait.
+    fn concurrent(&self, k: usize, st: &mut St, branches: &[usize]) {
+        let l = &self.lowered[k];
+        let blocks = closure(l, branches);
+        if blocks.iter().any(|x| match &l.blocks[*x].term {
+            Term::WaitUntil { .. } => true,
+            Term::Task { task, .. } => self.waits[*task],
+            _ => false,
+        }) {
+            self.meanwhile(k, st);
+        }
+        let dirs = dirs_of(self.models, &self.dirs, l, &blocks);
+        self.forget(st, self.writes_of(l, &blocks), dirs, false);
     }
 
     /// What the steps of `blocks` (and of the branches of any `concurrent!` among them) may
@@ -1080,14 +1104,7 @@ impl Exec<'_> {
         // Which cell's value the contradiction needs: forgetting it lets the `pre:` hold.
         let mut cells: Vec<String> = used.into_inner();
         cells.dedup();
-        let culprit = cells.iter().rev().find_map(|ck| {
-            let cell = st.vals.get(ck)?;
-            let mut forgot = st.clone();
-            let u = self.unknown(&cell.target.ty);
-            forgot.vals.get_mut(ck)?.value = u;
-            let q2 = self.cur(&forgot, &with_args(pre, args), &RefCell::new(Vec::new()));
-            (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| (ck, cell.clone()))
-        });
+        let culprit = self.culprit(st, &cells, &with_args(pre, args));
         let written_pre = with_args(pre, call.written);
         let bounds = self.bounds_note(st, &written_pre, &show);
         let call_line = line_of(call_span);
@@ -1107,32 +1124,16 @@ impl Exec<'_> {
                         let Some(call_span) = call_span else {
                             return Vec::new();
                         };
-                        let earlier = self.step_text(k, s, &show);
-                        let earlier_span = l.steps.get(&s).copied();
-                        let at = line_of(earlier_span);
-                        let meant = self.meant(k, s, &cell, &written_pre, &show);
-                        let question = match &meant {
-                            Some((fixed, w)) => format!("was `{fixed}` meant (`{w}` for `{v}`)?"),
-                            None if held.starts_with("within") => format!("is a step that changes `{t}` missing, or should the `pre:` test it?"),
-                            None => "was another argument meant in one of the two steps?".to_string(),
+                        let texts = Conflict {
+                            call: &call,
+                            model: &model,
+                            held: &held,
+                            advice: &advice,
+                            call_line: &call_line,
+                            written_pre: &written_pre,
+                            call_span,
                         };
-                        let mut out = vec![Warning {
-                            span: call_span,
-                            item: "command_that_cannot_apply_here",
-                            note: format!("`{call}` cannot apply here: {model}, which cannot hold with `{t}` {held}, as step `{earlier}`{at} left it{advice}, and what the tests before say; in the models method `{}` always fails here and a planner finds no plan through it: {question}", mi.name),
-                        }];
-                        // The earlier step is the likelier mistake where nothing after it
-                        // reads what it set but the step that cannot apply.
-                        if let (Some((fixed, w)), Some(span), Some(var)) = (&meant, earlier_span, cell.var) {
-                            if !self.read_later(k, s, b, var) {
-                                out.push(Warning {
-                                    span,
-                                    item: "command_that_cannot_apply_here",
-                                    note: format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{call_line}, and that needs `{t} == {w}`: was `{fixed}` meant?"),
-                                });
-                            }
-                        }
-                        out
+                        self.step_conflict(k, (s, b), &cell, &texts, &show)
                     }
                     From::Pre => vec![Warning {
                         span: mi.pre.as_ref().map_or(mi.name.span(), |p| p.span()),
@@ -1293,6 +1294,63 @@ impl Exec<'_> {
         }
     }
 
+    /// The cell of `cells` (the last first) whose value `pre` (read with the call's arguments)
+    /// cannot hold with at `st`: forgetting it lets the `pre:` hold.
+    fn culprit<'c>(&self, st: &St, cells: &'c [String], pre: &TExpr) -> Option<(&'c String, Cell)> {
+        cells.iter().rev().find_map(|ck| {
+            let cell = st.vals.get(ck)?;
+            let mut forgot = st.clone();
+            let u = self.unknown(&cell.target.ty);
+            forgot.vals.get_mut(ck)?.value = u;
+            let q2 = self.cur(&forgot, pre, &RefCell::new(Vec::new()));
+            (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| (ck, cell.clone()))
+        })
+    }
+
+    /// The findings where the command in block `b` of method `k` cannot apply because of the
+    /// value step `s` gave `cell`: at the command, naming the step; and at the step too, where
+    /// nothing after it reads what it set but the command and another argument was meant.
+    fn step_conflict(
+        &self,
+        k: usize,
+        (s, b): (usize, usize),
+        cell: &Cell,
+        x: &Conflict,
+        show: &dyn Fn(&TExpr) -> String,
+    ) -> Vec<Warning> {
+        let (t, v) = (show(&cell.target), show(&cell.value));
+        let (call, model, held, advice) = (x.call, x.model, x.held, x.advice);
+        let l = &self.lowered[k];
+        let earlier = self.step_text(k, s, show);
+        let earlier_span = l.steps.get(&s).copied();
+        let at = line_of(earlier_span);
+        let meant = self.meant(k, s, cell, x.written_pre, show);
+        let question = match &meant {
+            Some((fixed, w)) => format!("was `{fixed}` meant (`{w}` for `{v}`)?"),
+            None if held.starts_with("within") => {
+                format!("is a step that changes `{t}` missing, or should the `pre:` test it?")
+            }
+            None => "was another argument meant in one of the two steps?".to_string(),
+        };
+        let mut out = vec![Warning {
+            span: x.call_span,
+            item: "command_that_cannot_apply_here",
+            note: format!("`{call}` cannot apply here: {model}, which cannot hold with `{t}` {held}, as step `{earlier}`{at} left it{advice}, and what the tests before say; in the models method `{}` always fails here and a planner finds no plan through it: {question}", self.m.methods[k].name),
+        }];
+        // The earlier step is the likelier mistake where nothing after it reads what it set
+        // but the step that cannot apply.
+        if let (Some((fixed, w)), Some(span), Some(var)) = (&meant, earlier_span, cell.var) {
+            if !self.read_later(k, s, b, var) {
+                out.push(Warning {
+                    span,
+                    item: "command_that_cannot_apply_here",
+                    note: format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{}, and that needs `{t} == {w}`: was `{fixed}` meant?", x.call_line),
+                });
+            }
+        }
+        out
+    }
+
     /// The bounds of cell `cell`'s value at `st`, where it is an integer.
     fn cell_bounds(&self, st: &St, cell: &Cell) -> Option<intervals::Iv> {
         let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
@@ -1425,7 +1483,7 @@ impl Exec<'_> {
                 x != b
                     && match &l.blocks[x].term {
                         Term::Command { cmd, .. } => described(self.models, *cmd)
-                            .map_or(true, |md| md.pre.as_ref().is_some_and(reads_var)),
+                            .is_none_or(|md| md.pre.as_ref().is_some_and(reads_var)),
                         Term::Task { .. } | Term::Concurrent { .. } | Term::Suspend { .. } => true,
                         Term::If { cond, .. }
                         | Term::IfExists { cond, .. }

@@ -213,6 +213,58 @@ fn next(t: &Term) -> Vec<usize> {
 /// wait needs at another value, where the writers that give the needed value are all this
 /// method's own steps after the wait while some other writer of the variable is elsewhere (the
 /// case where every writer is, `wait_for_what_only_this_method_changes` reports).
+/// What step `t` sets to a constant: (target, value) as written.
+fn set_by(models: &[Option<LoweredModel>], t: &Term) -> Vec<(TExpr, Const)> {
+    let read = |var: usize, args: Vec<TExpr>, ty: &Ty| TExpr {
+        kind: EKind::Read { var, args },
+        ty: ty.clone(),
+    };
+    match t {
+        Term::Assign {
+            var, args, value, ..
+        } => match value.kind {
+            EKind::Const(c) => vec![(read(*var, args.clone(), &value.ty), c)],
+            _ => Vec::new(),
+        },
+        Term::Command { cmd, args, .. } => {
+            let Some(Some(md)) = models.get(*cmd) else {
+                return Vec::new();
+            };
+            md.effects
+                .iter()
+                .filter_map(|(var, eargs, value)| {
+                    let EKind::Const(c) = value.kind else {
+                        return None;
+                    };
+                    let written = eargs
+                        .iter()
+                        .map(|a| {
+                            truth::rewrite(a, &|x| match x.kind {
+                                EKind::Param(j) => args.get(j).cloned(),
+                                _ => None,
+                            })
+                        })
+                        .collect();
+                    Some((read(*var, written, &value.ty), c))
+                })
+                .collect()
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// The blocks of `l` after block `w`.
+fn after(l: &Lowered, w: usize) -> Vec<bool> {
+    let mut after = vec![false; l.blocks.len()];
+    let mut todo = next(&l.blocks[w].term);
+    while let Some(x) = todo.pop() {
+        if x < after.len() && !std::mem::replace(&mut after[x], true) {
+            todo.extend(next(&l.blocks[x].term));
+        }
+    }
+    after
+}
+
 #[allow(clippy::too_many_arguments)]
 fn after_own_step(
     m: &Model,
@@ -229,64 +281,8 @@ fn after_own_step(
         .filter(|&p| next(&l.blocks[p].term).contains(&w))
         .collect();
     let [p] = preds[..] else { return None };
-    // What the step right before set, to a constant: (target, value) as written.
-    let set: Vec<(TExpr, Const)> = match &l.blocks[p].term {
-        Term::Assign {
-            var, args, value, ..
-        } => match value.kind {
-            EKind::Const(c) => vec![(
-                TExpr {
-                    kind: EKind::Read {
-                        var: *var,
-                        args: args.clone(),
-                    },
-                    ty: value.ty.clone(),
-                },
-                c,
-            )],
-            _ => Vec::new(),
-        },
-        Term::Command { cmd, args, .. } => {
-            models
-                .get(*cmd)
-                .and_then(|x| x.as_ref())
-                .map_or(Vec::new(), |md| {
-                    md.effects
-                        .iter()
-                        .filter_map(|(var, eargs, value)| match value.kind {
-                            EKind::Const(c) => Some((
-                                TExpr {
-                                    kind: EKind::Read {
-                                        var: *var,
-                                        args: eargs
-                                            .iter()
-                                            .map(|a| {
-                                                super::truth::rewrite(a, &|x| match x.kind {
-                                                    EKind::Param(j) => args.get(j).cloned(),
-                                                    _ => None,
-                                                })
-                                            })
-                                            .collect(),
-                                    },
-                                    ty: value.ty.clone(),
-                                },
-                                c,
-                            )),
-                            _ => None,
-                        })
-                        .collect()
-                })
-        }
-        _ => Vec::new(),
-    };
-    // The blocks after the wait.
-    let mut after = vec![false; l.blocks.len()];
-    let mut todo = next(&l.blocks[w].term);
-    while let Some(x) = todo.pop() {
-        if x < after.len() && !std::mem::replace(&mut after[x], true) {
-            todo.extend(next(&l.blocks[x].term));
-        }
-    }
+    let set = set_by(models, &l.blocks[p].term);
+    let after = after(l, w);
     if after[w] {
         return None; // in a loop: its later steps come before it again
     }

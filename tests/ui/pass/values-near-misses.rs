@@ -7,6 +7,12 @@
 #[rae_macros::domain]
 mod d {
     state! {
+        /// What a camera sees.
+        type Sight = { unknown, person, nobody };
+        /// What a door does.
+        type Phase = { idle, closing, opened };
+        /// The values of a `lamp`.
+        type Lamp = { green, red, off };
         /// Robots.
         type Robot = { r1, r2 };
         /// Doors.
@@ -16,13 +22,13 @@ mod d {
         /// Whether robot `r` is through.
         through(r: Robot) -> bool = false;
         /// What door `d` shows.
-        lamp(d: Door) -> { green, red, off } = off;
+        lamp(d: Door) -> Lamp = off;
         /// What the camera saw at door `d`.
-        seen(d: Door) -> { unknown, person, nobody } = unknown;
+        seen(d: Door) -> Sight = unknown;
         /// Whether door `d` is open: the platform reports it.
         open(d: Door) -> bool = false;
         /// What door `d` is doing.
-        phase(d: Door) -> { idle, closing, opened } = idle;
+        phase(d: Door) -> Phase = idle;
     }
     action! {
         /// `r` passes `d`, which it holds.
