@@ -277,10 +277,20 @@ fn after_own_step(
     locals: &[String],
 ) -> Option<String> {
     let key = |e: &TExpr| format!("{:?}", e.kind);
-    let preds: Vec<usize> = (0..l.blocks.len())
-        .filter(|&p| next(&l.blocks[p].term).contains(&w))
-        .collect();
-    let [p] = preds[..] else { return None };
+    // The step right before: the one predecessor, through jumps.
+    let preds = |x: usize| -> Vec<usize> {
+        (0..l.blocks.len())
+            .filter(|&p| next(&l.blocks[p].term).contains(&x))
+            .collect()
+    };
+    let mut at = w;
+    let p = loop {
+        let [p] = preds(at)[..] else { return None };
+        if !matches!(l.blocks[p].term, Term::Goto(_)) || p == w {
+            break p;
+        }
+        at = p;
+    };
     let set = set_by(models, &l.blocks[p].term);
     let after = after(l, w);
     if after[w] {
@@ -388,4 +398,63 @@ pub fn unwritten_values(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    fn findings(tokens: proc_macro2::TokenStream) -> Vec<String> {
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let goals: Vec<_> = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        let models: Vec<_> = (0..m.commands.len())
+            .map(|k| super::super::lower_model(&m, k, &mut errors))
+            .collect();
+        assert!(errors.is_empty(), "{errors:?}");
+        unwritten_values(&m, &lowered, &goals, &models)
+            .into_iter()
+            .map(|w| w.note)
+            .collect()
+    }
+
+    #[test]
+    fn a_wait_right_after_the_method_set_another_value() {
+        let domain = |other: proc_macro2::TokenStream| {
+            quote! { mod d {
+                state! {
+                    type Door = { d1 };
+                    type Phase = { idle, closing, open };
+                    phase(d: Door) -> Phase = idle;
+                }
+                action! {
+                    close_door(d: Door) eff { phase(d) = closing; }
+                    settle(d: Door) eff { phase(d) = idle; }
+                    open_it(d: Door) eff { phase(d) = open; }
+                }
+                task! { cycle(d: Door); rest(d: Door); }
+                method! {
+                    m_cycle(d: Door) for cycle(d) {
+                        close_door(d);
+                        wait_until(phase(d) == open);
+                        open_it(d);
+                    }
+                    m_rest(d: Door) for rest(d) { settle(d) #other }
+                }
+            } }
+        };
+        let out = findings(domain(quote!()));
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].contains("the only steps that give `phase(d)` the value `open` are this method's own after the wait (command `open_it`)"), "{}", out[0]);
+        // Another method opens the door too.
+        let out = findings(domain(quote!(; open_it(d))));
+        assert!(out.is_empty(), "{out:?}");
+    }
 }
