@@ -318,7 +318,14 @@ fn after_own_step(
                 None => holds(m, &g.ty, a),
             })
             .collect();
-        if giving.is_empty() || !giving.iter().all(|g| own(g)) || list.iter().all(own) {
+        // Where this method's own assignments and the commands it triggers after the wait
+        // are the only writers, `wait_for_what_only_this_method_changes` reports it.
+        let only_here = |g: &Gives| {
+            g.sites
+                .iter()
+                .all(|(j, x)| *j == k && (after[*x] || g.who.starts_with("method")))
+        };
+        if giving.is_empty() || !giving.iter().all(|g| own(g)) || list.iter().all(only_here) {
             continue;
         }
         let x = truth::show(m, params, locals, target);
