@@ -12,7 +12,7 @@
 //! `lower/local_ty.rs`, derived functions inlined (or, where they call themselves, made loops) in `lower/function.rs`, dead declarations
 //! in `lower/dead.rs`, degenerate declarations in `lower/degenerate.rs`, declarations that
 //! contradict each other in `lower/contradictions.rs`, bodies followed over the commands' models
-//! in `lower/symbolic.rs` (what a command's `senses:` lets the platform change in `lower/senses.rs`), claims written by hand in `lower/claims.rs`) and `codegen` (Rust items; a file per generated family, warnings as
+//! in `lower/symbolic.rs` (what a command's `senses:` lets the platform change in `lower/senses.rs`, integers as intervals in `lower/intervals.rs`), values nothing writes in `lower/values.rs`, claims written by hand in `lower/claims.rs`) and `codegen` (Rust items; a file per generated family, warnings as
 //! deprecated constants in `codegen/warnings.rs`). Beside them, `scan` plans each method's
 //! instance enumeration (which free parameters a precondition fixes, where each conjunct is
 //! tested; written out by `codegen/scan.rs`), `bounds` computes the work per step and checks

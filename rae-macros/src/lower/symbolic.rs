@@ -24,6 +24,14 @@
 //! steps on its way round may change is unknown there, the rest keeps what held on entry
 //! (the fixed point of "what may change", reached in one pass). Facts from the platform and
 //! other stacks are not in the models, so both findings are warnings.
+//!
+//! Integers are bounded by the tests known to hold and their arithmetic (`intervals`), and a
+//! loop, subtask or `concurrent!` whose writes only lower (raise, keep) an integer leaves it no
+//! higher (lower, other) than before. While the stack waits (a `wait_until`, a subtask whose
+//! methods may wait) other stacks run: what any step may change is forgotten, except the cells
+//! keyed by an object the method reserves (see `meanwhile`). A conflict is reported at the step
+//! that cannot apply, naming the step that set the value; a command needing `x == e` that only a
+//! later, independent step makes hold is `steps_in_the_wrong_order`.
 
 use super::intervals;
 use super::truth;
