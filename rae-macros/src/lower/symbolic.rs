@@ -523,8 +523,10 @@ impl Exec<'_> {
                 args: &args,
                 written,
             };
-            let found = self.check_command(k, b, st, &call, pre);
-            if found.is_empty() {
+            let mut found = self.check_command(k, b, st, &call, pre);
+            if let Some(w) = found.first_mut() {
+                w.note.push_str(&self.later_note(k, b, st, &call, pre));
+            } else {
                 warnings.extend(self.wrong_order(k, b, st, &call, pre));
             }
             warnings.extend(found);
@@ -1193,7 +1195,6 @@ impl Exec<'_> {
         let written_pre = with_args(pre, call.written);
         let mut conj = Vec::new();
         conjuncts(&written_pre, &mut conj);
-        let later = closure(l, &next_blocks(&l.blocks[b].term));
         for c in conj {
             let EKind::Cmp {
                 op: CmpOp::Eq,
@@ -1223,20 +1224,9 @@ impl Exec<'_> {
                 if self.can_hold(st, &not(q.clone()), false) == Some(false) {
                     continue;
                 }
-                let Some(x_at) = later
-                    .iter()
-                    .copied()
-                    .find(|&s| s != b && self.makes(l, s, x, e, &mine))
-                else {
+                let Some(x_at) = self.maker_after(l, (b, call.cmd), (x, e), &mine) else {
                     continue;
                 };
-                // Tried again after the step that makes it hold: a repair, not a swap.
-                let again = closure(l, &next_blocks(&l.blocks[x_at].term)).into_iter().any(|s2| {
-                    matches!(&l.blocks[s2].term, Term::Command { cmd, .. } if *cmd == call.cmd)
-                });
-                if again {
-                    continue;
-                }
                 let mi = &self.m.methods[k];
                 let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
                 let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
@@ -1254,6 +1244,67 @@ impl Exec<'_> {
             }
         }
         None
+    }
+
+    /// The first step after block `b` (triggering command `cmd`) of `l` that makes `x == e`
+    /// hold and does not need what the command changes (`mine`), unless the command comes again
+    /// after it (tried again after a repair: not a swap).
+    fn maker_after(
+        &self,
+        l: &Lowered,
+        (b, cmd): (usize, usize),
+        (x, e): (&TExpr, &TExpr),
+        mine: &BTreeSet<usize>,
+    ) -> Option<usize> {
+        let x_at = closure(l, &next_blocks(&l.blocks[b].term))
+            .into_iter()
+            .find(|&s| s != b && self.makes(l, s, x, e, mine))?;
+        let again = closure(l, &next_blocks(&l.blocks[x_at].term))
+            .into_iter()
+            .any(|s2| matches!(&l.blocks[s2].term, Term::Command { cmd: c, .. } if *c == cmd));
+        (!again).then_some(x_at)
+    }
+
+    /// For a command that cannot apply: where a conjunct `x == e` of its model's `pre:` that
+    /// cannot hold there is made to hold by a later, independent step, the note naming it.
+    fn later_note(&self, k: usize, b: usize, st: &St, call: &Call, pre: &TExpr) -> String {
+        let l = &self.lowered[k];
+        let Some(model) = described(self.models, call.cmd) else {
+            return String::new();
+        };
+        let mine: BTreeSet<usize> = model.effects.iter().map(|e| e.0).collect();
+        let written_pre = with_args(pre, call.written);
+        let mut conj = Vec::new();
+        conjuncts(&written_pre, &mut conj);
+        let mi = &self.m.methods[k];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        for c in conj {
+            let EKind::Cmp {
+                op: CmpOp::Eq,
+                a,
+                b: y,
+            } = &c.kind
+            else {
+                continue;
+            };
+            let q = self.cur(st, c, &RefCell::new(Vec::new()));
+            if self.can_hold(st, &q, false) != Some(false) {
+                continue;
+            }
+            for (x, e) in [(a, y), (y, a)] {
+                if !matches!(x.kind, EKind::Read { .. }) {
+                    continue;
+                }
+                if let Some(x_at) = self.maker_after(l, (b, call.cmd), (x, e), &mine) {
+                    let step = self.step_text(k, x_at, &show);
+                    let at = line_of(l.steps.get(&x_at).copied());
+                    return format!(" (step `{step}`{at}, after it, makes `{} == {}` hold: are the two in the wrong order?)", show(x), show(e));
+                }
+            }
+        }
+        String::new()
     }
 
     /// Whether step `s` of `l` makes `x == e` hold (both as written in the method), reading
@@ -2475,5 +2526,19 @@ mod tests {
             },
         );
         assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn a_command_that_cannot_apply_names_the_later_step_that_would_make_it() {
+        let out = findings(
+            quote!(drop(r: Robot) eff { load(r) = nil; }),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s && at(r) == aisle && shelf(s) == aisle {
+                    lift(r, s, aisle); drop(r)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].ends_with("(step `drop(r)`, after it, makes `load(r) == nil` hold: are the two in the wrong order?)"), "{}", out[0]);
     }
 }
