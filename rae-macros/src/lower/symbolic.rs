@@ -24,12 +24,32 @@
 //! steps on its way round may change is unknown there, the rest keeps what held on entry
 //! (the fixed point of "what may change", reached in one pass). Facts from the platform and
 //! other stacks are not in the models, so both findings are warnings.
+//!
+//! Integers are bounded by the tests known to hold and their arithmetic (`intervals`), and a
+//! loop, subtask or `concurrent!` whose writes only lower (raise, keep) an integer leaves it no
+//! higher (lower, other) than before. While the stack waits (a `wait_until`, a subtask whose
+//! methods may wait) other stacks run: what any step may change is forgotten, except the cells
+//! keyed by an object the method reserves (see `meanwhile`). A conflict is reported at the step
+//! that cannot apply, naming the step that set the value; a command needing `x == e` that only a
+//! later, independent step makes hold is `steps_in_the_wrong_order`.
 
+use super::intervals;
 use super::truth;
 use super::*;
-use crate::analyse::SigKind;
+use crate::analyse::{Reserve, SigKind};
 use std::cell::RefCell;
 use std::collections::{BTreeMap, BTreeSet};
+
+/// What the finding at a command that cannot apply says, as written.
+struct Conflict<'a> {
+    call: &'a str,
+    model: &'a str,
+    held: &'a str,
+    advice: &'a str,
+    call_line: &'a str,
+    written_pre: &'a TExpr,
+    call_span: proc_macro2::Span,
+}
 
 /// Fresh atoms are numbered from here, far past any quantifier's bound variable.
 const FRESH: usize = 1 << 24;
@@ -160,6 +180,14 @@ struct Exec<'a> {
     quiet: Vec<BTreeSet<usize>>,
     /// By task: (target, value) in the task's parameters that every method ends with.
     summaries: Vec<Vec<(TExpr, TExpr)>>,
+    /// By task: which way its methods move each variable they write (`None`: anything).
+    dirs: Vec<Option<Dirs>>,
+    /// What other stacks may change while one waits (`None`: anything), and of it what a
+    /// reservation does not protect (see [`others`]).
+    others: (Writes, Writes),
+    /// By task: whether its methods may wait (`wait_until`, `suspend`), through every task
+    /// they refine.
+    waits: Vec<bool>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -297,10 +325,20 @@ impl Exec<'_> {
         if truth::value_of(self.m, &rel) == Some(false) {
             return Some(true);
         }
-        match truth::value_of(self.m, &and(q.clone(), rel)) {
-            Some(false) => Some(false),
-            _ => Some(true),
+        if truth::value_of(self.m, &and(q.clone(), rel)) == Some(false) {
+            return Some(false);
         }
+        // The integers' bounds, from every fact (bounds are sound whatever facts they use).
+        let all: Vec<&TExpr> = st
+            .facts
+            .iter()
+            .filter(|(_, pre)| !(without_pre && *pre))
+            .map(|(f, _)| f)
+            .collect();
+        if !intervals::contradict(&all) && intervals::ruled_out(q, &all) {
+            return Some(false);
+        }
+        Some(true)
     }
 
     /// Whether the facts alone can hold: a way the models cannot take is not judged.
@@ -309,7 +347,8 @@ impl Exec<'_> {
             .facts
             .iter()
             .fold(truth_const(true), |acc, (f, _)| and(acc, f.clone()));
-        truth::value_of(self.m, &all) != Some(false)
+        let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
+        truth::value_of(self.m, &all) != Some(false) && !intervals::contradict(&facts)
     }
 
     fn write(&self, st: &mut St, writes: Vec<(usize, TExpr, TExpr)>, from: From) {
@@ -484,7 +523,13 @@ impl Exec<'_> {
                 args: &args,
                 written,
             };
-            warnings.extend(self.check_command(k, b, st, &call, pre));
+            let mut found = self.check_command(k, b, st, &call, pre);
+            if let Some(w) = found.first_mut() {
+                w.note.push_str(&self.later_note(k, b, st, &call, pre));
+            } else {
+                warnings.extend(self.wrong_order(k, b, st, &call, pre));
+            }
+            warnings.extend(found);
         }
         match described(self.models, cmd) {
             Some(model) => {
@@ -563,6 +608,137 @@ impl Exec<'_> {
         })
     }
 
+    /// The integer cells of `st` that steps moving variables by `dirs` only lower, raise or
+    /// keep: each cell, its value now, and the way.
+    fn monotone(&self, st: &St, dirs: &Dirs) -> Vec<(TExpr, TExpr, Dir)> {
+        let moved = |v: usize| {
+            dirs.get(&v)
+                .copied()
+                .filter(|d| *d != Dir::Any && matches!(self.m.vars[v].ty, Ty::Int { .. }))
+        };
+        let mut targets: BTreeMap<String, (TExpr, Dir)> = BTreeMap::new();
+        for c in st.vals.values() {
+            if let Some(d) = c.var.and_then(moved) {
+                targets.insert(key(&c.target), (c.target.clone(), d));
+            }
+        }
+        for (f, _) in &st.facts {
+            let mut found = Vec::new();
+            reads_of(f, &mut found);
+            for x in found {
+                let EKind::Read { var, args } = &x.kind else {
+                    continue;
+                };
+                let cell = args
+                    .iter()
+                    .all(|a| !matches!(a.kind, EKind::Bound(b) if b < FRESH));
+                if let (Some(d), true) = (moved(*var), cell) {
+                    targets.entry(key(&x)).or_insert((x.clone(), d));
+                }
+            }
+        }
+        let used = RefCell::new(Vec::new());
+        targets
+            .into_values()
+            .map(|(t, d)| {
+                let now = self.cur(st, &t, &used);
+                (t, now, d)
+            })
+            .collect()
+    }
+
+    /// After `st` forgot what some steps may change: what `kept` (from [`Exec::monotone`])
+    /// says of the cells' new values against their old ones.
+    fn restore(&self, st: &mut St, kept: Vec<(TExpr, TExpr, Dir)>) {
+        let used = RefCell::new(Vec::new());
+        for (t, old, d) in kept {
+            let new = self.cur(st, &t, &used);
+            if key(&new) == key(&old) {
+                continue;
+            }
+            let op = match d {
+                Dir::Down => CmpOp::Le,
+                Dir::Up => CmpOp::Ge,
+                Dir::Keep => CmpOp::Eq,
+                Dir::Any => continue,
+            };
+            let f = TExpr {
+                kind: EKind::Cmp {
+                    op,
+                    a: Box::new(new),
+                    b: Box::new(old),
+                },
+                ty: Ty::Bool,
+            };
+            st.fact(f, false);
+        }
+    }
+
+    /// What method `k`'s stack forgets while it waits: what other stacks may change, except
+    /// the cells keyed by an object the method reserves (another stack could change them only
+    /// by a method holding that object, which the reservation forbids), unless the platform
+    /// reports the variable or a method no reservation binds writes it (see [`others`]).
+    fn meanwhile(&self, k: usize, st: &mut St) {
+        let (Some(others), unguarded) = &self.others else {
+            let g = self.gen();
+            st.havoc_all(g);
+            return;
+        };
+        let mi = &self.m.methods[k];
+        let reserved = |a: &TExpr| match a.kind {
+            EKind::Param(p) => mi.reserves.contains(&Reserve::Param(p)),
+            EKind::Const(crate::analyse::Const::Obj(id)) => {
+                mi.reserves.contains(&Reserve::Object(id))
+            }
+            _ => false,
+        };
+        let guarded = |var: usize, t: &TExpr| {
+            unguarded.as_ref().is_some_and(|u| !u.contains(&var))
+                && matches!(&t.kind, EKind::Read { args, .. } if args.iter().any(reserved))
+        };
+        // The cells kept: those the state holds, and those of the start the tests read.
+        let mut keep: Vec<(String, Cell)> = st
+            .vals
+            .iter()
+            .filter(|(_, c)| {
+                c.var
+                    .is_some_and(|v| others.contains(&v) && guarded(v, &c.target))
+            })
+            .map(|(k, c)| (k.clone(), c.clone()))
+            .collect();
+        let used = RefCell::new(Vec::new());
+        for (f, _) in &st.facts {
+            let mut found = Vec::new();
+            reads_of(f, &mut found);
+            for x in found {
+                let EKind::Read { var, .. } = x.kind else {
+                    continue;
+                };
+                let kx = key(&x);
+                if others.contains(&var)
+                    && guarded(var, &x)
+                    && !keep.iter().any(|(k2, _)| *k2 == kx)
+                {
+                    let value = self.cur(st, &x, &used);
+                    keep.push((
+                        kx,
+                        Cell {
+                            var: Some(var),
+                            target: x.clone(),
+                            value,
+                            from: From::Other,
+                        },
+                    ));
+                }
+            }
+        }
+        for v in others {
+            let g = self.gen();
+            st.havoc_var(*v, g);
+        }
+        st.vals.extend(keep);
+    }
+
     /// A subtask refined in block `b`: what its methods may change is unknown, except what
     /// every one of them ends with; a goal holds after it.
     fn subtask(&self, b: usize, st: &mut St, task: usize, args: &[TExpr]) {
@@ -574,10 +750,15 @@ impl Exec<'_> {
                 st.havoc_all(g);
             }
             Some(vars) => {
+                let kept = match &self.dirs[task] {
+                    Some(d) => self.monotone(st, d),
+                    None => Vec::new(),
+                };
                 for v in vars {
                     let g = self.gen();
                     st.havoc_var(*v, g);
                 }
+                self.restore(st, kept);
                 for cmd in &self.quiet[task] {
                     Self::keep_through(st, *cmd);
                 }
@@ -689,19 +870,15 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::Task { task, args, next } => {
+                if self.waits[*task] {
+                    self.meanwhile(k, &mut st);
+                }
                 self.subtask(b, &mut st, *task, args);
                 st.last = Some(b);
                 out.push((*next, st));
             }
             Term::WaitUntil { cond, next } => {
-                let mut vars = BTreeSet::new();
-                reads(cond, &mut vars);
-                for v in vars {
-                    let g = self.gen();
-                    st.havoc_var(v, g);
-                }
-                let c = self.cur(&st, cond, &used);
-                st.fact(c, false);
+                self.wait(k, &mut st, cond);
                 out.push((*next, st));
             }
             Term::Suspend { next } => {
@@ -710,14 +887,44 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::Concurrent { branches, next } => {
-                // The branches are not followed one by one; what their steps may change is
-                // unknown at the join.
-                self.forget(&mut st, self.writes_of(l, &closure(l, branches)), false);
+                self.concurrent(k, &mut st, branches);
                 out.push((*next, st));
             }
             Term::Fail | Term::Done => {}
         }
         out
+    }
+
+    /// A `wait_until(cond)` of method `k`: what the test reads changes (it waits for another
+    /// stack or the platform to change it), as may what other stacks write meanwhile; then the
+    /// test holds.
+    fn wait(&self, k: usize, st: &mut St, cond: &TExpr) {
+        let mut vars = BTreeSet::new();
+        reads(cond, &mut vars);
+        for v in vars {
+            let g = self.gen();
+            st.havoc_var(v, g);
+        }
+        self.meanwhile(k, st);
+        let c = self.cur(st, cond, &RefCell::new(Vec::new()));
+        st.fact(c, false);
+    }
+
+    /// A `concurrent!` of method `k`: the branches are not followed one by one; what their
+    /// steps may change is unknown at the join, and what other stacks may change where a
+    /// branch may wait.
+    fn concurrent(&self, k: usize, st: &mut St, branches: &[usize]) {
+        let l = &self.lowered[k];
+        let blocks = closure(l, branches);
+        if blocks.iter().any(|x| match &l.blocks[*x].term {
+            Term::WaitUntil { .. } => true,
+            Term::Task { task, .. } => self.waits[*task],
+            _ => false,
+        }) {
+            self.meanwhile(k, st);
+        }
+        let dirs = dirs_of(self.models, &self.dirs, l, &blocks);
+        self.forget(st, self.writes_of(l, &blocks), dirs, false);
     }
 
     /// What the steps of `blocks` (and of the branches of any `concurrent!` among them) may
@@ -768,8 +975,9 @@ impl Exec<'_> {
 
     /// Makes what `writes` names unknown in `st` (everything, and with `clear` every fact,
     /// when it is `None`); the last step is no longer one.
-    fn forget(&self, st: &mut St, writes: Option<LoopWrites>, clear: bool) {
+    fn forget(&self, st: &mut St, writes: Option<LoopWrites>, dirs: Option<Dirs>, clear: bool) {
         st.last = None;
+        let kept = dirs.map_or(Vec::new(), |d| self.monotone(st, &d));
         let Some((vars, locals)) = writes else {
             let g = self.gen();
             st.havoc_all(g);
@@ -792,11 +1000,12 @@ impl Exec<'_> {
             };
             st.vals.insert(local_key(k), cell);
         }
+        self.restore(st, kept);
     }
 
     /// What the loop whose head is `h` may change round after round: the writes of the
     /// blocks on a way from `h` back to it.
-    fn loop_writes(&self, l: &Lowered, h: usize) -> Option<LoopWrites> {
+    fn loop_writes(&self, l: &Lowered, h: usize) -> (Option<LoopWrites>, Option<Dirs>) {
         let n = l.blocks.len();
         let from_h = closure(l, &next_blocks(&l.blocks[h].term));
         let body: BTreeSet<usize> = from_h
@@ -805,7 +1014,10 @@ impl Exec<'_> {
                 x < n && closure(l, &next_blocks(&l.blocks[x].term)).contains(&h) || x == h
             })
             .collect();
-        self.writes_of(l, &body)
+        (
+            self.writes_of(l, &body),
+            dirs_of(self.models, &self.dirs, l, &body),
+        )
     }
 
     /// Runs method `k`: its states at each end, and its findings when `check`.
@@ -830,7 +1042,8 @@ impl Exec<'_> {
             if heads[b] {
                 // The head stands for every round: what the loop's steps may change is
                 // unknown there, and what they cannot change keeps what held on entry.
-                self.forget(&mut st, self.loop_writes(l, b), true);
+                let (writes, dirs) = self.loop_writes(l, b);
+                self.forget(&mut st, writes, dirs, true);
             }
             let term = &l.blocks[b].term;
             if !matches!(term, Term::Done) {
@@ -876,26 +1089,19 @@ impl Exec<'_> {
     }
 
     /// The finding at a command whose model's `pre:` cannot hold where it is triggered.
-    fn check_command(
-        &self,
-        k: usize,
-        b: usize,
-        st: &St,
-        call: &Call,
-        pre: &TExpr,
-    ) -> Option<Warning> {
+    fn check_command(&self, k: usize, b: usize, st: &St, call: &Call, pre: &TExpr) -> Vec<Warning> {
         let (cmd, args) = (call.cmd, call.args);
         if !self.feasible(st) {
-            return None;
+            return Vec::new();
         }
         let used = RefCell::new(Vec::new());
         let q = self.cur(st, &with_args(pre, args), &used);
         if self.can_hold(st, &q, false) != Some(false) {
-            return None;
+            return Vec::new();
         }
         // A model's `pre:` that never holds is reported by the check of fixed tests.
         if truth::value_of(self.m, pre) == Some(false) {
-            return None;
+            return Vec::new();
         }
         let mi = &self.m.methods[k];
         let l = &self.lowered[k];
@@ -908,53 +1114,445 @@ impl Exec<'_> {
         // Which cell's value the contradiction needs: forgetting it lets the `pre:` hold.
         let mut cells: Vec<String> = used.into_inner();
         cells.dedup();
-        let culprit = cells.iter().rev().find_map(|ck| {
-            let cell = st.vals.get(ck)?;
-            let mut forgot = st.clone();
-            let u = self.unknown(&cell.target.ty);
-            forgot.vals.get_mut(ck)?.value = u;
-            let q2 = self.cur(&forgot, &with_args(pre, args), &RefCell::new(Vec::new()));
-            (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| (ck, cell.clone()))
-        });
+        let culprit = self.culprit(st, &cells, &with_args(pre, args));
+        let written_pre = with_args(pre, call.written);
+        let bounds = self.bounds_note(st, &written_pre, &show);
+        let call_line = line_of(call_span);
         let call = format!("{}({})", c.name, args_text(call.written, &show));
         let model = format!("the model of `{}` needs `{pre_text}`", c.name);
         match culprit {
             Some((ck, cell)) if !Self::is_fresh(&cell.value) => {
-                let (t, v) = (show(&cell.target), show(&cell.value));
+                let t = show(&cell.target);
+                let v = show(&cell.value);
+                let held = match self.cell_bounds(st, &cell) {
+                    Some((lo, hi)) if !plain(&cell.value) => format!("within {lo}..={hi}"),
+                    _ => format!("= `{v}`"),
+                };
                 let advice = self.kept_advice(st, ck, &cell);
                 match cell.from {
                     From::Step(s) => {
-                        let span = l.steps.get(&s).copied()?;
-                        Some(Warning {
-                            span,
-                            item: "command_that_cannot_apply_here",
-                            note: format!("after this step `{t}` is `{v}`, and `{call}`, which method `{}` triggers next, cannot apply: {model}, which cannot hold with `{t}` = `{v}`{advice} and what the tests before say; in the models the method always fails there and a planner finds no plan through it: was another argument meant here?", mi.name),
-                        })
+                        let Some(call_span) = call_span else {
+                            return Vec::new();
+                        };
+                        let texts = Conflict {
+                            call: &call,
+                            model: &model,
+                            held: &held,
+                            advice: &advice,
+                            call_line: &call_line,
+                            written_pre: &written_pre,
+                            call_span,
+                        };
+                        self.step_conflict(k, (s, b), &cell, &texts, &show)
                     }
-                    From::Pre => Some(Warning {
+                    From::Pre => vec![Warning {
                         span: mi.pre.as_ref().map_or(mi.name.span(), |p| p.span()),
                         item: "command_that_cannot_apply_here",
-                        note: format!("this `pre:` requires `{t} == {v}`, but `{call}`, which method `{}` triggers with nothing before it changing `{t}`{advice}, cannot apply then: {model}; in the models the method always fails there, so a planner (and RAE, unless another stack or the platform changes `{t}` first) never gets past it: test in `pre:` what the body's commands need", mi.name),
-                    }),
-                    From::Other => None,
+                        note: format!("this `pre:` requires `{t} == {v}`, but `{call}`{call_line}, which method `{}` triggers with nothing before it changing `{t}`{advice}, cannot apply then: {model}; in the models the method always fails there, so a planner (and RAE, unless another stack or the platform changes `{t}` first) never gets past it: test in `pre:` what the body's commands need", mi.name),
+                    }],
+                    From::Other => Vec::new(),
                 }
             }
             _ => {
                 let mut vars = BTreeSet::new();
                 reads(pre, &mut vars);
                 let advice = self.quiet_advice(&vars, std::slice::from_ref(st));
-                let span = if cells.is_empty() {
-                    mi.pre.as_ref().map(|p| p.span()).or(call_span)?
+                let span = if cells.is_empty() && bounds.is_empty() {
+                    mi.pre.as_ref().map(|p| p.span()).or(call_span)
                 } else {
-                    call_span?
+                    call_span
                 };
-                Some(Warning {
+                span.map(|span| Warning {
                     span,
                     item: "command_that_cannot_apply_here",
-                    note: format!("`{call}` cannot apply where method `{}` triggers it: {model}, which cannot hold with what the method's `pre:`, its goal not holding yet and the tests and steps before it say{advice}; in the models the method always fails there and a planner finds no plan through it", mi.name),
+                    note: format!("`{call}` cannot apply where method `{}` triggers it: {model}, which cannot hold with what the method's `pre:`, its goal not holding yet and the tests and steps before it say{bounds}{advice}; in the models the method always fails there and a planner finds no plan through it", mi.name),
                 })
+                .into_iter()
+                .collect()
             }
         }
+    }
+
+    /// The finding at a command whose model needs `x == e` where nothing before it makes that
+    /// hold (nothing wrote `x` since the method began, and its `pre:` and tests do not settle
+    /// it) while a later step of the method, which does not read what this command changes,
+    /// makes exactly `x == e` hold: the two may be in the wrong order. Not where the command, or
+    /// another needing the same, comes again after that step (a try, a repair, a retry).
+    fn wrong_order(
+        &self,
+        k: usize,
+        b: usize,
+        st: &St,
+        call: &Call,
+        pre: &TExpr,
+    ) -> Option<Warning> {
+        if !self.feasible(st) || st.all_gen.is_some() {
+            return None;
+        }
+        let l = &self.lowered[k];
+        let model = described(self.models, call.cmd)?;
+        let mine: BTreeSet<usize> = model.effects.iter().map(|e| e.0).collect();
+        let written_pre = with_args(pre, call.written);
+        let mut conj = Vec::new();
+        conjuncts(&written_pre, &mut conj);
+        for c in conj {
+            let EKind::Cmp {
+                op: CmpOp::Eq,
+                a,
+                b: y,
+            } = &c.kind
+            else {
+                continue;
+            };
+            for (x, e) in [(a, y), (y, a)] {
+                let EKind::Read { var, args } = &x.kind else {
+                    continue;
+                };
+                let written_since =
+                    st.var_gen.contains_key(var) || st.vals.values().any(|c| c.var == Some(*var));
+                if self.m.vars[*var].rigid.is_some()
+                    || written_since
+                    || !matches!(e.kind, EKind::Const(_) | EKind::Param(_) | EKind::Local(_))
+                    || !args.iter().all(|a| {
+                        matches!(a.kind, EKind::Const(_) | EKind::Param(_) | EKind::Local(_))
+                    })
+                {
+                    continue;
+                }
+                let used = RefCell::new(Vec::new());
+                let q = self.cur(st, c, &used);
+                if self.can_hold(st, &not(q.clone()), false) == Some(false) {
+                    continue;
+                }
+                let Some(x_at) = self.maker_after(l, (b, call.cmd), (x, e), &mine) else {
+                    continue;
+                };
+                let mi = &self.m.methods[k];
+                let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+                let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+                let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+                let cname = &self.m.commands[call.cmd].name;
+                let callt = format!("{cname}({})", args_text(call.written, &show));
+                let step = self.step_text(k, x_at, &show);
+                let at = line_of(l.steps.get(&x_at).copied());
+                let need = format!("{} == {}", show(x), show(e));
+                return Some(Warning {
+                    span: l.steps.get(&b).copied()?,
+                    item: "steps_in_the_wrong_order",
+                    note: format!("the model of `{cname}` needs `{need}`, which nothing before `{callt}` in method `{}` makes hold (nor does its `pre:` say it), and step `{step}`{at}, after it, makes exactly `{need}` hold: are the two steps in the wrong order? (if this step only tries, and a later one repairs, silence this here)", mi.name),
+                });
+            }
+        }
+        None
+    }
+
+    /// The first step after block `b` (triggering command `cmd`) of `l` that makes `x == e`
+    /// hold and does not need what the command changes (`mine`), unless the command comes again
+    /// after it (tried again after a repair: not a swap).
+    fn maker_after(
+        &self,
+        l: &Lowered,
+        (b, cmd): (usize, usize),
+        (x, e): (&TExpr, &TExpr),
+        mine: &BTreeSet<usize>,
+    ) -> Option<usize> {
+        let x_at = closure(l, &next_blocks(&l.blocks[b].term))
+            .into_iter()
+            .find(|&s| s != b && self.makes(l, s, x, e, mine))?;
+        let again = closure(l, &next_blocks(&l.blocks[x_at].term))
+            .into_iter()
+            .any(|s2| matches!(&l.blocks[s2].term, Term::Command { cmd: c, .. } if *c == cmd));
+        (!again).then_some(x_at)
+    }
+
+    /// For a command that cannot apply: where a conjunct `x == e` of its model's `pre:` that
+    /// cannot hold there is made to hold by a later, independent step, the note naming it.
+    fn later_note(&self, k: usize, b: usize, st: &St, call: &Call, pre: &TExpr) -> String {
+        let l = &self.lowered[k];
+        let Some(model) = described(self.models, call.cmd) else {
+            return String::new();
+        };
+        let mine: BTreeSet<usize> = model.effects.iter().map(|e| e.0).collect();
+        let written_pre = with_args(pre, call.written);
+        let mut conj = Vec::new();
+        conjuncts(&written_pre, &mut conj);
+        let mi = &self.m.methods[k];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        for c in conj {
+            let EKind::Cmp {
+                op: CmpOp::Eq,
+                a,
+                b: y,
+            } = &c.kind
+            else {
+                continue;
+            };
+            let q = self.cur(st, c, &RefCell::new(Vec::new()));
+            if self.can_hold(st, &q, false) != Some(false) {
+                continue;
+            }
+            for (x, e) in [(a, y), (y, a)] {
+                if !matches!(x.kind, EKind::Read { .. }) {
+                    continue;
+                }
+                if let Some(x_at) = self.maker_after(l, (b, call.cmd), (x, e), &mine) {
+                    let step = self.step_text(k, x_at, &show);
+                    let at = line_of(l.steps.get(&x_at).copied());
+                    return format!(" (step `{step}`{at}, after it, makes `{} == {}` hold: are the two in the wrong order?)", show(x), show(e));
+                }
+            }
+        }
+        String::new()
+    }
+
+    /// Whether step `s` of `l` makes `x == e` hold (both as written in the method), reading
+    /// nothing of `mine` (what the command before it changes) in its model's `pre:`.
+    fn makes(&self, l: &Lowered, s: usize, x: &TExpr, e: &TExpr, mine: &BTreeSet<usize>) -> bool {
+        let EKind::Read { var, .. } = &x.kind else {
+            return false;
+        };
+        match &l.blocks[s].term {
+            Term::Command { cmd, args, .. } => {
+                let Some(md) = described(self.models, *cmd) else {
+                    return false;
+                };
+                let mut needs = BTreeSet::new();
+                if let Some(p) = &md.pre {
+                    reads(p, &mut needs);
+                }
+                needs.is_disjoint(mine)
+                    && md.effects.iter().any(|(v, eargs, value)| {
+                        let t = TExpr {
+                            kind: EKind::Read {
+                                var: *v,
+                                args: eargs.iter().map(|a| with_args(a, args)).collect(),
+                            },
+                            ty: x.ty.clone(),
+                        };
+                        v == var && key(&t) == key(x) && key(&with_args(value, args)) == key(e)
+                    })
+            }
+            Term::Assign {
+                var: v,
+                args,
+                value,
+                ..
+            } => {
+                let t = TExpr {
+                    kind: EKind::Read {
+                        var: *v,
+                        args: args.clone(),
+                    },
+                    ty: x.ty.clone(),
+                };
+                v == var && key(&t) == key(x) && key(value) == key(e)
+            }
+            _ => false,
+        }
+    }
+
+    /// The cell of `cells` (the last first) whose value `pre` (read with the call's arguments)
+    /// cannot hold with at `st`: forgetting it lets the `pre:` hold.
+    fn culprit<'c>(&self, st: &St, cells: &'c [String], pre: &TExpr) -> Option<(&'c String, Cell)> {
+        cells.iter().rev().find_map(|ck| {
+            let cell = st.vals.get(ck)?;
+            let mut forgot = st.clone();
+            let u = self.unknown(&cell.target.ty);
+            forgot.vals.get_mut(ck)?.value = u;
+            let q2 = self.cur(&forgot, pre, &RefCell::new(Vec::new()));
+            (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| (ck, cell.clone()))
+        })
+    }
+
+    /// The findings where the command in block `b` of method `k` cannot apply because of the
+    /// value step `s` gave `cell`: at the command, naming the step; and at the step too, where
+    /// nothing after it reads what it set but the command and another argument was meant.
+    fn step_conflict(
+        &self,
+        k: usize,
+        (s, b): (usize, usize),
+        cell: &Cell,
+        x: &Conflict,
+        show: &dyn Fn(&TExpr) -> String,
+    ) -> Vec<Warning> {
+        let (t, v) = (show(&cell.target), show(&cell.value));
+        let (call, model, held, advice) = (x.call, x.model, x.held, x.advice);
+        let l = &self.lowered[k];
+        let earlier = self.step_text(k, s, show);
+        let earlier_span = l.steps.get(&s).copied();
+        let at = line_of(earlier_span);
+        let meant = self.meant(k, s, cell, x.written_pre, show);
+        let question = match &meant {
+            Some((fixed, w)) => format!("was `{fixed}` meant (`{w}` for `{v}`)?"),
+            None if held.starts_with("within") => {
+                format!("is a step that changes `{t}` missing, or should the `pre:` test it?")
+            }
+            None => "was another argument meant in one of the two steps?".to_string(),
+        };
+        let mut out = vec![Warning {
+            span: x.call_span,
+            item: "command_that_cannot_apply_here",
+            note: format!("`{call}` cannot apply here: {model}, which cannot hold with `{t}` {held}, as step `{earlier}`{at} left it{advice}, and what the tests before say; in the models method `{}` always fails here and a planner finds no plan through it: {question}", self.m.methods[k].name),
+        }];
+        // The earlier step is the likelier mistake where nothing after it reads what it set
+        // but the step that cannot apply.
+        if let (Some((fixed, w)), Some(span), Some(var)) = (&meant, earlier_span, cell.var) {
+            if !self.read_later(k, s, b, var) {
+                out.push(Warning {
+                    span,
+                    item: "command_that_cannot_apply_here",
+                    note: format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{}, and that needs `{t} == {w}`: was `{fixed}` meant?", x.call_line),
+                });
+            }
+        }
+        out
+    }
+
+    /// The bounds of cell `cell`'s value at `st`, where it is an integer.
+    fn cell_bounds(&self, st: &St, cell: &Cell) -> Option<intervals::Iv> {
+        let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
+        let (lo, hi) = intervals::bounds(&cell.value, &facts)?;
+        // The value was stored: it lies in the cell's range.
+        Some(match cell.target.ty {
+            Ty::Int { lo: a, hi: b } => (lo.max(a), hi.min(b)),
+            _ => (lo, hi),
+        })
+    }
+
+    /// What the bounds say of the integer variables `pre` (as written) reads at `st`, where they
+    /// are narrower than their ranges: ` (there `battery(r)` is within 0..=24)`, or nothing.
+    fn bounds_note(&self, st: &St, pre: &TExpr, show: &dyn Fn(&TExpr) -> String) -> String {
+        let facts: Vec<&TExpr> = st.facts.iter().map(|(f, _)| f).collect();
+        let mut found = Vec::new();
+        reads_of(pre, &mut found);
+        let mut parts: Vec<String> = Vec::new();
+        for r in found {
+            let Ty::Int { lo, hi } = r.ty else { continue };
+            let now = self.cur(st, &r, &RefCell::new(Vec::new()));
+            let Some((a, b)) = intervals::bounds(&now, &facts) else {
+                continue;
+            };
+            let p = format!("`{}` is within {a}..={b}", show(&r));
+            if (a, b) != (lo, hi) && a <= b && !parts.contains(&p) {
+                parts.push(p);
+            }
+        }
+        if parts.is_empty() {
+            String::new()
+        } else {
+            format!(" (there {})", parts.join(", "))
+        }
+    }
+
+    /// Step `s` of method `k` as written.
+    fn step_text(&self, k: usize, s: usize, show: &dyn Fn(&TExpr) -> String) -> String {
+        match &self.lowered[k].blocks[s].term {
+            Term::Command { cmd, args, .. } => {
+                format!("{}({})", self.m.commands[*cmd].name, args_text(args, show))
+            }
+            Term::Task { task, args, .. } => {
+                format!("{}({})", self.m.tasks[*task].name, args_text(args, show))
+            }
+            Term::Assign {
+                var, args, value, ..
+            } => format!(
+                "{}({}) = {}",
+                self.m.vars[*var].name,
+                args_text(args, show),
+                show(value)
+            ),
+            _ => "the step".to_string(),
+        }
+    }
+
+    /// Where step `s` of method `k` set `cell` from one of its arguments (a parameter or a
+    /// local), and `pre` (a model's, as written) compares the cell with another value of that
+    /// argument's type: the step with that value instead, and the value.
+    fn meant(
+        &self,
+        k: usize,
+        s: usize,
+        cell: &Cell,
+        pre: &TExpr,
+        show: &dyn Fn(&TExpr) -> String,
+    ) -> Option<(String, String)> {
+        let (name, args) = match &self.lowered[k].blocks[s].term {
+            Term::Command { cmd, args, .. } => (self.m.commands[*cmd].name.to_string(), args),
+            Term::Task { task, args, .. } => (self.m.tasks[*task].name.to_string(), args),
+            _ => return None,
+        };
+        if !matches!(cell.value.kind, EKind::Param(_) | EKind::Local(_)) {
+            return None;
+        }
+        let v = show(&cell.value);
+        let i = args.iter().position(|a| show(a) == v)?;
+        let t = show(&cell.target);
+        let mut conj = Vec::new();
+        conjuncts(pre, &mut conj);
+        let w = conj.iter().find_map(|c| {
+            let EKind::Cmp {
+                op: CmpOp::Eq,
+                a,
+                b,
+            } = &c.kind
+            else {
+                return None;
+            };
+            let other = if show(a) == t {
+                b
+            } else if show(b) == t {
+                a
+            } else {
+                return None;
+            };
+            let ok = matches!(other.kind, EKind::Param(_) | EKind::Local(_))
+                && show(other) != v
+                && self.m.subset(&other.ty, &args[i].ty);
+            ok.then(|| (**other).clone())
+        })?;
+        let fixed: Vec<String> = args
+            .iter()
+            .enumerate()
+            .map(|(j, a)| if j == i { show(&w) } else { show(a) })
+            .collect();
+        Some((format!("{name}({})", fixed.join(", ")), show(&w)))
+    }
+
+    /// Whether a test or step after step `s` of method `k`, other than the command in block
+    /// `b`, may read variable `var`: a command's model, a condition, a wait, a subtask, the goal.
+    fn read_later(&self, k: usize, s: usize, b: usize, var: usize) -> bool {
+        let l = &self.lowered[k];
+        let mi = &self.m.methods[k];
+        let reads_var = |e: &TExpr| {
+            let mut v = BTreeSet::new();
+            reads(e, &mut v);
+            v.contains(&var)
+        };
+        let goal = self.m.tasks[mi.target].kind == SigKind::Goal
+            && self
+                .goals
+                .get(mi.target)
+                .and_then(|g| g.as_ref())
+                .is_some_and(reads_var);
+        goal || closure(l, &next_blocks(&l.blocks[s].term))
+            .into_iter()
+            .any(|x| {
+                x != b
+                    && match &l.blocks[x].term {
+                        Term::Command { cmd, .. } => described(self.models, *cmd)
+                            .is_none_or(|md| md.pre.as_ref().is_some_and(reads_var)),
+                        Term::Task { .. } | Term::Concurrent { .. } | Term::Suspend { .. } => true,
+                        Term::If { cond, .. }
+                        | Term::IfExists { cond, .. }
+                        | Term::WaitUntil { cond, .. } => reads_var(cond),
+                        Term::Assign { value, args, .. } => {
+                            reads_var(value) || args.iter().any(reads_var)
+                        }
+                        Term::Goto(_) | Term::Fail | Term::Done => false,
+                    }
+            })
     }
 
     /// Whether no step on any way to the ends changed what `cond` (of variables `vars`) reads.
@@ -1050,6 +1648,12 @@ impl Exec<'_> {
     }
 }
 
+/// ` on line N` for the statement at `span`, inside a macro expansion; nothing outside one.
+fn line_of(span: Option<proc_macro2::Span>) -> String {
+    span.and_then(crate::suggest::line)
+        .map_or(String::new(), |n| format!(" on line {n}"))
+}
+
 fn args_text(args: &[TExpr], show: &dyn Fn(&TExpr) -> String) -> String {
     args.iter().map(show).collect::<Vec<_>>().join(", ")
 }
@@ -1083,6 +1687,18 @@ fn reads(e: &TExpr, out: &mut BTreeSet<usize>) {
     truth::rewrite(e, &|x| {
         if let EKind::Read { var, .. } = x.kind {
             found.borrow_mut().insert(var);
+        }
+        None
+    });
+    out.extend(found.into_inner());
+}
+
+/// The reads of state variables in `e`, outermost first.
+fn reads_of(e: &TExpr, out: &mut Vec<TExpr>) {
+    let found = RefCell::new(Vec::new());
+    truth::rewrite(e, &|x| {
+        if matches!(x.kind, EKind::Read { .. }) {
+            found.borrow_mut().push(x.clone());
         }
         None
     });
@@ -1210,6 +1826,216 @@ fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) 
     }
 }
 
+/// Which way the writes of a step move an integer variable's cells: each write keeps the
+/// cell (`= x`), lowers it (`= x - d`, `d >= 0`), raises it, or sets it to anything else.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Dir {
+    Keep,
+    Down,
+    Up,
+    Any,
+}
+
+impl Dir {
+    fn join(self, o: Dir) -> Dir {
+        match (self, o) {
+            (a, b) if a == b => a,
+            (Dir::Keep, x) | (x, Dir::Keep) => x,
+            _ => Dir::Any,
+        }
+    }
+}
+
+/// By variable: which way some writes move it (a variable not named is not written).
+type Dirs = BTreeMap<usize, Dir>;
+
+fn add_dir(d: &mut Dirs, var: usize, dir: Dir) {
+    let e = d.entry(var).or_insert(Dir::Keep);
+    *e = e.join(dir);
+}
+
+/// Which way writing `value` to `var(args)` moves the cell.
+fn write_dir(var: usize, args: &[TExpr], value: &TExpr) -> Dir {
+    let same = |x: &TExpr| match &x.kind {
+        EKind::Read { var: v, args: a } => {
+            *v == var && a.len() == args.len() && a.iter().zip(args).all(|(p, q)| key(p) == key(q))
+        }
+        _ => false,
+    };
+    if same(value) {
+        return Dir::Keep;
+    }
+    let EKind::Arith { op, a, b } = &value.kind else {
+        return Dir::Any;
+    };
+    if !same(a) {
+        return Dir::Any;
+    }
+    let Some((lo, hi)) = intervals::bounds(b, &[]) else {
+        return Dir::Any;
+    };
+    match op {
+        ArithOp::Sub if lo >= 0 => Dir::Down,
+        ArithOp::Sub if hi <= 0 => Dir::Up,
+        ArithOp::Add if lo >= 0 => Dir::Up,
+        ArithOp::Add if hi <= 0 => Dir::Down,
+        _ => Dir::Any,
+    }
+}
+
+/// Which way the steps of `blocks` of `l` move each integer variable, the subtasks' by
+/// `tasks`; `None` where a step may change anything.
+fn dirs_of(
+    models: &[Option<LoweredModel>],
+    tasks: &[Option<Dirs>],
+    l: &Lowered,
+    blocks: &BTreeSet<usize>,
+) -> Option<Dirs> {
+    let mut d = Dirs::new();
+    for &b in blocks {
+        match &l.blocks.get(b)?.term {
+            Term::Assign {
+                var, args, value, ..
+            } => add_dir(&mut d, *var, write_dir(*var, args, value)),
+            Term::Command { cmd, .. } => {
+                let md = described(models, *cmd)?;
+                for (var, args, value) in &md.effects {
+                    add_dir(&mut d, *var, write_dir(*var, args, value));
+                }
+                for v in &md.senses {
+                    add_dir(&mut d, *v, Dir::Any);
+                }
+            }
+            Term::Task { task, .. } => {
+                for (v, x) in tasks.get(*task)?.as_ref()? {
+                    add_dir(&mut d, *v, *x);
+                }
+            }
+            Term::WaitUntil { cond, .. } => {
+                let mut vars = BTreeSet::new();
+                reads(cond, &mut vars);
+                for v in vars {
+                    add_dir(&mut d, v, Dir::Any);
+                }
+            }
+            Term::Suspend { .. } => return None,
+            Term::Concurrent { branches, .. } => {
+                for (v, x) in dirs_of(models, tasks, l, &closure(l, branches))? {
+                    add_dir(&mut d, v, x);
+                }
+            }
+            _ => {}
+        }
+    }
+    Some(d)
+}
+
+/// Which way each task's methods move each variable, through every task they refine (a
+/// fixed point over the calls: the lattice is finite and each round only climbs it).
+fn task_dirs(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Option<Dirs>> {
+    let mut out: Vec<Option<Dirs>> = vec![Some(Dirs::new()); m.tasks.len()];
+    loop {
+        let mut changed = false;
+        for (mi, l) in m.methods.iter().zip(lowered) {
+            let all: BTreeSet<usize> = (0..l.blocks.len()).collect();
+            let mine = match (out[mi.target].clone(), dirs_of(models, &out, l, &all)) {
+                (Some(mut a), Some(b)) => {
+                    for (v, x) in b {
+                        add_dir(&mut a, v, x);
+                    }
+                    Some(a)
+                }
+                _ => None,
+            };
+            if mine != out[mi.target] {
+                out[mi.target] = mine;
+                changed = true;
+            }
+        }
+        if !changed {
+            return out;
+        }
+    }
+}
+
+/// What other stacks may change while a stack waits, and of it what a reservation does not
+/// protect (`None`: anything). Other stacks change what any step of any method may change
+/// (`writes`, by task). A reservation protects a cell keyed by the reserved object from every
+/// stack whose methods take that object, so not a variable the platform reports (a command's
+/// `senses:`), nor one written by a method for an event or an `#[external]` task that reserves
+/// nothing (what arrives from outside binds no reservation).
+fn others(
+    m: &Model,
+    lowered: &[Lowered],
+    models: &[Option<LoweredModel>],
+    writes: &[Writes],
+) -> (Writes, Writes) {
+    let mut all = BTreeSet::new();
+    let mut unguarded = BTreeSet::new();
+    for md in models.iter().flatten() {
+        unguarded.extend(md.senses.iter().copied());
+    }
+    for w in writes {
+        all.extend(
+            w.as_ref()
+                .map_or_else(|| (0..m.vars.len()).collect(), Clone::clone),
+        );
+    }
+    if writes.iter().any(Option::is_none) {
+        return (None, None);
+    }
+    for (mi, l) in m.methods.iter().zip(lowered) {
+        let t = &m.tasks[mi.target];
+        if !(t.kind == SigKind::Event || t.external) || !mi.reserves.is_empty() {
+            continue;
+        }
+        for b in &l.blocks {
+            match &b.term {
+                Term::Assign { var, .. } => {
+                    unguarded.insert(*var);
+                }
+                Term::Command { cmd, .. } => match described(models, *cmd) {
+                    Some(md) => unguarded.extend(md.effects.iter().map(|e| e.0)),
+                    None => return (Some(all), None),
+                },
+                Term::Task { task, .. } => match &writes[*task] {
+                    Some(w) => unguarded.extend(w.iter().copied()),
+                    None => return (Some(all), None),
+                },
+                _ => {}
+            }
+        }
+    }
+    all.extend(unguarded.iter().copied());
+    (Some(all), Some(unguarded))
+}
+
+/// By task: whether its methods may wait (`wait_until`, `suspend`), through every task they
+/// refine (a fixed point over the calls).
+fn task_waits(m: &Model, lowered: &[Lowered]) -> Vec<bool> {
+    let mut out = vec![false; m.tasks.len()];
+    loop {
+        let mut changed = false;
+        for (mi, l) in m.methods.iter().zip(lowered) {
+            if out[mi.target] {
+                continue;
+            }
+            let waits = l.blocks.iter().any(|b| match &b.term {
+                Term::WaitUntil { .. } | Term::Suspend { .. } => true,
+                Term::Task { task, .. } => out[*task],
+                _ => false,
+            });
+            if waits {
+                out[mi.target] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            return out;
+        }
+    }
+}
+
 /// Rounds of [`end_summaries`] before the summaries are taken as unknown.
 const SUMMARY_ROUNDS: usize = 16;
 
@@ -1307,6 +2133,9 @@ pub fn symbolic(
         writes: task_writes(m, lowered, models),
         quiet: senses::quiet_reached(m, lowered, models),
         summaries: vec![Vec::new(); m.tasks.len()],
+        dirs: task_dirs(m, lowered, models),
+        others: (None, None),
+        waits: task_waits(m, lowered),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
@@ -1316,6 +2145,7 @@ pub fn symbolic(
     // each round after takes every method, the subtasks read with the round before's
     // summaries, and can only drop what it cannot show again (true of every refinement that
     // ends, by induction on its depth). Rounds are few; past the cap, nothing is assumed.
+    exec.others = others(m, lowered, models, &exec.writes);
     exec.summaries = end_summaries(&exec, true);
     let mut settled = false;
     for _ in 0..SUMMARY_ROUNDS {
@@ -1362,6 +2192,7 @@ mod tests {
                 shelf(s: Shelf) -> Place | Robot = aisle;
                 load(r: Robot) -> Shelf | nil = nil;
                 open() -> bool = false;
+                battery(r: Robot) -> u8 in 0..=100 = 100;
             }
             action! {
                 drive(r: Robot, p: Place) pre: at(r) != p eff { at(r) = p; }
@@ -1371,7 +2202,7 @@ mod tests {
                 pass(r: Robot) pre: open() eff { at(r) = packing; }
                 #models
             }
-            task! { goto(r: Robot, p: Place); fetch(s: Shelf); }
+            task! { goto(r: Robot, p: Place); fetch(s: Shelf); tour(r: Robot); }
             goal! { placed(s: Shelf, p: Place) = shelf(s) == p; }
             method! {
                 m_here(r: Robot, p: Place) for goto(r, p) pre: at(r) == p { }
@@ -1427,9 +2258,31 @@ mod tests {
         );
         assert_eq!(out.len(), 1, "{out:?}");
         assert!(
-            out[0].contains("after this step `at(r)` is `packing`"),
+            out[0].contains("with `at(r)` = `packing`, as step `goto(r, packing)` left it"),
             "{}",
             out[0]
+        );
+        // The subtask's argument that was meant: a second warning at it, since nothing after
+        // it reads where the robot is.
+        let out = findings(
+            quote!(put(r: Robot, s: Shelf, p: Place) eff { shelf(s) = p; }),
+            quote! {
+                m(s: Shelf, p: Place, r: Robot) for placed(s, p) pre: load(r) == nil {
+                    if exists(|l: Place| shelf(s) == l) { goto(r, p); lift(r, s, l); } else { fail }
+                    put(r, s, p)
+                }
+            },
+        );
+        assert_eq!(out.len(), 2, "{out:?}");
+        assert!(
+            out[0].contains("was `goto(r, l)` meant (`l` for `p`)?"),
+            "{}",
+            out[0]
+        );
+        assert!(
+            out[1].starts_with("command_that_cannot_apply_here: this step leaves `at(r)` = `p`"),
+            "{}",
+            out[1]
         );
     }
 
@@ -1584,5 +2437,108 @@ mod tests {
         );
         let out = findings(quote!(page(r: Robot) pre: !open() senses: open;), methods);
         assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn integers_are_followed_as_intervals() {
+        let models = quote! {
+            roll(r: Robot, p: Place) pre: at(r) != p && battery(r) >= 5
+                eff { at(r) = p; battery(r) = battery(r) - 5; }
+            sprint(r: Robot) pre: battery(r) == 100 eff { at(r) = packing; }
+            charge(r: Robot) eff { battery(r) = 100; }
+        };
+        // A low battery lowered again cannot be full; nor after a loop or a subtask that only
+        // lowers it.
+        let out = findings(
+            models.clone(),
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 && at(r) == home {
+                    roll(r, aisle); sprint(r)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 {
+                    while at(r) != aisle { roll(r, aisle) }
+                    sprint(r)
+                }
+                m3(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 {
+                    tour(r); sprint(r)
+                }
+                m_tour(r: Robot) for tour(r) pre: at(r) != home { roll(r, home) }
+                m_tour2(r: Robot) for tour(r) pre: at(r) == home { }
+            },
+        );
+        assert_eq!(out.len(), 3, "{out:?}");
+        assert!(
+            out.iter()
+                .all(|o| o.starts_with("command_that_cannot_apply_here")),
+            "{out:?}"
+        );
+        // Near misses: a charge between, a bound the test allows, a loop that may charge.
+        let out = findings(
+            models,
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 && at(r) == home {
+                    roll(r, aisle); charge(r); sprint(r)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: battery(r) > 90 {
+                    sprint(r)
+                }
+                m3(s: Shelf, r: Robot) for fetch(s) pre: battery(r) < 30 {
+                    while at(r) != aisle { roll(r, aisle); charge(r) }
+                    sprint(r)
+                }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn steps_in_the_wrong_order_are_reported() {
+        let out = findings(
+            quote!(),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    lift(r, s, aisle); drive(r, aisle)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].starts_with(
+                "steps_in_the_wrong_order: the model of `lift` needs `at(r) == aisle`"
+            ),
+            "{}",
+            out[0]
+        );
+        // Near misses: the order the model wants; a pick and a drop (the drop needs what the
+        // pick did); the command tried again after the repair.
+        let out = findings(
+            quote!(drop(r: Robot) pre: load(r) != nil eff { load(r) = nil; } try_lift(r: Robot, s: Shelf) pre: at(r) == aisle;),
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    drive(r, aisle); lift(r, s, aisle)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: at(r) == aisle && shelf(s) == aisle {
+                    lift(r, s, aisle); drop(r)
+                }
+                m3(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    try_lift(r, s); drive(r, aisle); try_lift(r, s)
+                }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn a_command_that_cannot_apply_names_the_later_step_that_would_make_it() {
+        let out = findings(
+            quote!(drop(r: Robot) eff { load(r) = nil; }),
+            quote! {
+                m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s && at(r) == aisle && shelf(s) == aisle {
+                    lift(r, s, aisle); drop(r)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].ends_with("(step `drop(r)`, after it, makes `load(r) == nil` hold: are the two in the wrong order?)"), "{}", out[0]);
     }
 }
