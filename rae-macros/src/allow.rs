@@ -54,6 +54,10 @@ impl Allows {
             sigs.iter_mut().for_each(|d| note(&mut d.docs, &d.name));
         }
         decls
+            .functions
+            .iter_mut()
+            .for_each(|d| note(&mut d.docs, &d.name));
+        decls
             .methods
             .iter_mut()
             .for_each(|d| note(&mut d.docs, &d.name));

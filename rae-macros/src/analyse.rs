@@ -16,6 +16,7 @@ mod objects;
 mod reserves;
 mod signatures;
 mod state;
+mod unread;
 
 pub use model::*;
 pub use reserves::RESERVE_MAX;
@@ -368,6 +369,7 @@ pub fn analyse(d: &parse::Decls, errors: &mut Vec<syn::Error>) -> Model {
     a.signatures(d);
     a.functions(d);
     a.method_headers(d);
+    a.unread_elsewhere(d);
     a.m.hash = crate::hash::domain_hash(&a.m);
     errors.append(&mut a.errors);
     a.m

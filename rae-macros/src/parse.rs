@@ -69,6 +69,7 @@ pub struct Decls {
 
 /// `name(params) -> range = expression;`: a derived function.
 pub struct FunctionDecl {
+    pub docs: Vec<Attribute>,
     pub name: Ident,
     pub params: Vec<Param>,
     pub range: TypeExpr,

@@ -38,7 +38,7 @@ mod d {
     }
     method! {
         /// Fetch it.
-        m_fetch(r: Robot, c: Container) for fetch(r, c) { move_to(r, loc1) }
+        m_fetch(r: Robot, c: Container) for fetch(r, c) { take(r, c, loc1) }
         /// Answer the alarm.
         m_alarm(r: Robot, l: Location) for alarm(l) { move_to(r, l) }
     }

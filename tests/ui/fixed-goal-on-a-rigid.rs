@@ -37,7 +37,7 @@ mod d {
     method! {
         /// Fetch it.
         m_fetch(r: Robot, c: Container) for fetch(r, c) {
-            move_to(r, loc1);
+            take(r, c, loc1);
             achieve(linked(loc1, loc2));
         }
     }

@@ -35,7 +35,7 @@ mod d {
         m_fetch(r: Robot, c: Container) for fetch(r, c)
         stop: !adjacent(loc1, loc2)
         {
-            move_to(r, loc1);
+            take(r, c, loc1);
         }
     }
 }

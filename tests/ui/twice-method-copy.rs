@@ -33,11 +33,11 @@ mod d {
     method! {
         /// Fetch it.
         m_fetch(r: Robot, c: Container) for fetch(r, c) {
-            move_to(r, loc1);
+            take(r, c, loc1);
         }
         /// Fetch it again.
         m_fetch_again(r: Robot, c: Container) for fetch(r, c) {
-            move_to(r, loc1);
+            take(r, c, loc1);
         }
     }
 }

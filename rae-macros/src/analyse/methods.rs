@@ -114,15 +114,7 @@ impl Analyser {
     /// (a method for the case where nothing is left to do), so it is warned only when another
     /// parameter of its type is read: the sign of a copied line that names the other one.
     fn unread_params(&mut self, md: &parse::MethodDecl) {
-        use quote::ToTokens;
-        let mut read = std::collections::BTreeSet::new();
-        let mut tokens = proc_macro2::TokenStream::new();
-        md.reserves.iter().for_each(|r| r.to_tokens(&mut tokens));
-        for e in [&md.pre, &md.stop].into_iter().flatten() {
-            e.to_tokens(&mut tokens);
-        }
-        md.body.iter().for_each(|s| s.to_tokens(&mut tokens));
-        idents(tokens, &mut read);
+        let read = super::unread::method_reads(md);
         let is_read = |p: &parse::Param| read.contains(&p.name.to_string());
         for p in md.params.iter().filter(|p| !is_read(p)) {
             let bound = md.target_args.contains(&p.name);
@@ -252,19 +244,6 @@ impl Analyser {
 }
 
 /// A method's parameters, task, tests and body as text: what two copies share.
-/// Every identifier in `tokens`, nested groups included.
-fn idents(tokens: proc_macro2::TokenStream, out: &mut std::collections::BTreeSet<String>) {
-    for t in tokens {
-        match t {
-            proc_macro2::TokenTree::Ident(i) => {
-                out.insert(i.to_string());
-            }
-            proc_macro2::TokenTree::Group(g) => idents(g.stream(), out),
-            _ => {}
-        }
-    }
-}
-
 fn shape(md: &parse::MethodDecl) -> String {
     use quote::ToTokens;
     let mut out = String::new();

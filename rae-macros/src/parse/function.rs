@@ -6,8 +6,9 @@ use syn::{Attribute, Expr, Ident, Token};
 
 /// `name(params) -> range = expression;`
 pub(super) fn function(input: ParseStream) -> syn::Result<FunctionDecl> {
-    // Doc comments are for the reader: a derived function generates no item.
-    input.call(Attribute::parse_outer)?;
+    // Doc comments are for the reader: a derived function generates no item; an `allow` of
+    // this macro's warnings is taken out by `allow`.
+    let docs = input.call(Attribute::parse_outer)?;
     let name: Ident = input.parse()?;
     let params = params(input)?;
     input.parse::<Token![->]>().map_err(|e| {
@@ -21,6 +22,7 @@ pub(super) fn function(input: ParseStream) -> syn::Result<FunctionDecl> {
     let body: Expr = input.parse()?;
     input.parse::<Token![;]>()?;
     Ok(FunctionDecl {
+        docs,
         name,
         params,
         range,
