@@ -249,6 +249,12 @@ impl Recorder {
         self.names.unwrap_or(no_names)
     }
 
+    /// Adds `line` to the log at the current tick: what a watcher beside the engine saw
+    /// (see `run::diverge`).
+    pub fn note(&mut self, line: String) {
+        self.lines.push((self.tick, line));
+    }
+
     /// The log lines, without ticks.
     pub fn lines(&self) -> Vec<&str> {
         self.lines.iter().map(|(_, l)| l.as_str()).collect()

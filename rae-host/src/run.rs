@@ -11,7 +11,10 @@ use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::{Script, Sim, World};
 #[cfg(feature = "domains")]
 use rae_core::FirstApplicable;
-use rae_core::{Choose, Domain, Rae};
+use rae_core::{Choose, Domain, Engine, Rae, Trace};
+use std::collections::BTreeSet;
+
+pub mod diverge;
 
 /// The engine the host runs domains with: 4 stacks of depth 16.
 pub type HostRae<D> = Rae<D, 4, 16>;
@@ -34,14 +37,28 @@ pub struct Report<D: Domain, W> {
     pub outcomes: (u32, u32),
     /// The simulator's true world at the end.
     pub world: W,
+    /// Notes of where the engine's beliefs and the world parted ([`diverge`]).
+    pub divergences: u32,
+    /// The state variables some fact named in the run: told by the script or reported by the
+    /// platform (by the name a fact is written with).
+    pub facts_of: BTreeSet<String>,
+    /// The variables the script's facts name, whether or not the run reached them.
+    pub script_facts: BTreeSet<String>,
 }
 
 impl<D: Domain, W> Report<D, W> {
     /// The run as a reader sees it: `== title`, the log in the slides' words, the refinement
     /// trees, and the ticks with the metrics.
     pub fn text(&self, title: &str) -> String {
+        let parted = match self.divergences {
+            0 => String::new(),
+            n => format!(
+                "; {n} note{} of beliefs and the world parting",
+                if n == 1 { "" } else { "s" }
+            ),
+        };
         format!(
-            "== {title}\n{}-- refinement trees\n{}-- {} ticks; {}\n",
+            "== {title}\n{}-- refinement trees\n{}-- {} ticks; {}{parted}\n",
             self.recorder.log(),
             self.recorder.tree(),
             self.ticks,
@@ -78,6 +95,13 @@ impl<D: Domain, W> Report<D, W> {
     }
 }
 
+/// The state variable a fact assigns, by its written form `name(args) = value`.
+fn var_of<D: Domain>(fact: &D::Fact) -> String {
+    let text = fact.to_string();
+    let end = text.find(['(', ' ']).unwrap_or(text.len());
+    text[..end].to_string()
+}
+
 /// Acts from `xi` in `world` as `script` says, choosing methods with `chooser`, for at most
 /// `max_ticks`.
 pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
@@ -87,11 +111,28 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     chooser: &mut C,
     max_ticks: u32,
 ) -> Report<D, W> {
+    let script_facts: BTreeSet<String> = script.facts.iter().map(|(_, f)| var_of::<D>(f)).collect();
     let mut rae = HostRae::<D>::new(xi);
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
     let mut recording = Recording::with(Recorder::new().with_code_names(W::code_name));
-    let ticks = sim.run_with(&mut rae, &mut recording, chooser, max_ticks);
+    let mut watch = diverge::Watch::<D>::default();
+    let mut facts_of = BTreeSet::new();
+    // `Sim::run_with`'s loop, with the watcher looking between steps.
+    let start = sim.now();
+    Trace::<D>::tick(&mut recording, start);
+    watch.start(rae.state(), sim.world(), &mut recording.recorder);
+    let ticks = loop {
+        Trace::<D>::tick(&mut recording, sim.now());
+        rae.step_with(&mut sim, &mut (&mut recording, &mut watch), chooser);
+        facts_of.extend(watch.told().map(var_of::<D>));
+        watch.after_step(rae.state(), sim.world(), &mut recording.recorder);
+        if (Engine::is_idle(&rae) && sim.is_finished()) || sim.now() - start >= max_ticks {
+            break sim.now() - start;
+        }
+        sim.tick();
+    };
     let (recorder, history) = recording.finish();
+    facts_of.extend(script_facts.iter().cloned());
     Report {
         history,
         ticks,
@@ -99,6 +140,9 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
         world: sim.world().clone(),
         recorder,
         rae,
+        divergences: watch.notes,
+        facts_of,
+        script_facts,
     }
 }
 

@@ -215,14 +215,15 @@ impl Cli {
 
     fn dispatch(&self, tool: Option<Tool>) -> u8 {
         match tool {
-            None => self.act(&[], &Pictures::default(), MAX_TICKS).0,
+            None => self.act(&[], &Pictures::default(), MAX_TICKS, false).0,
             Some(Tool::Run {
                 scenarios,
                 pictures,
                 ticks,
                 strict,
+                beliefs,
             }) => {
-                let (drawn, failed) = self.act(&scenarios, &pictures, ticks);
+                let (drawn, failed) = self.act(&scenarios, &pictures, ticks, beliefs);
                 drawn.max(if strict { checked(&failed) } else { 0 })
             }
             Some(Tool::Plan { scenarios, irt }) => {
@@ -290,8 +291,15 @@ impl Cli {
 
     /// The scenarios named (every one when none is), acted in process and printed; the
     /// pictures asked for drawn; each run stops at `ticks`. The status of the drawing, and a
-    /// line for each run in which a task did not end accomplished.
-    fn act(&self, names: &[String], pictures: &Pictures, ticks: u32) -> (u8, Vec<String>) {
+    /// line for each run in which a task did not end accomplished (or, with `beliefs`, in which
+    /// the engine's beliefs and the world parted).
+    fn act(
+        &self,
+        names: &[String],
+        pictures: &Pictures,
+        ticks: u32,
+        beliefs: bool,
+    ) -> (u8, Vec<String>) {
         let mut runs = Vec::new();
         let mut failed = Vec::new();
         for d in &self.domains {
@@ -300,6 +308,7 @@ impl Cli {
                 ticks,
                 pictures.wanted().then_some(&mut runs),
                 &mut failed,
+                beliefs,
             );
         }
         (draw(pictures, self.name, &runs), failed)
@@ -404,6 +413,11 @@ enum Tool {
         /// open at the tick limit), with a line per such run: a check for a script or CI.
         #[arg(long)]
         strict: bool,
+        /// With `--strict`, a run in which the engine's beliefs and the simulated world parted
+        /// (the `note:` lines: what the scenario did not tell the engine, a command whose
+        /// report left its model unmet, a told fact the world did not take) fails it too.
+        #[arg(long, requires = "strict")]
+        beliefs: bool,
     },
     /// SeRPE's plan for each task of the scenarios (all by default), each alone from the
     /// scenario's initial state (IRT's where a `concurrent!` is met); when none is found, why,
@@ -530,13 +544,15 @@ trait Tools {
     fn scenarios(&self) -> Vec<(&'static str, &'static str)>;
     /// Acts the scenarios named (all when none is), each for at most `ticks`, and prints
     /// each; keeps their runs for pictures when asked.
-    /// Each run in which a task did not end accomplished adds a line to `failed`.
+    /// Each run in which a task did not end accomplished adds a line to `failed`; with
+    /// `beliefs`, so does each run with notes of the engine's beliefs and the world parting.
     fn act(
         &self,
         names: &[String],
         ticks: u32,
         runs: Option<&mut Vec<Run>>,
         failed: &mut Vec<String>,
+        beliefs: bool,
     );
     /// Plans each task of the scenarios named (with IRT when `irt`); whether every plan was
     /// found.
@@ -617,6 +633,7 @@ where
         ticks: u32,
         mut runs: Option<&mut Vec<Run>>,
         failed: &mut Vec<String>,
+        beliefs: bool,
     ) {
         for s in self.named(names) {
             let report = s.act(&mut FirstApplicable, ticks);
@@ -630,6 +647,12 @@ where
                 failed.push(format!(
                     "{} / {}: {done} accomplished, {lost} failed, {open} without an outcome",
                     self.name, s.name
+                ));
+            }
+            if beliefs && report.divergences > 0 {
+                failed.push(format!(
+                    "{} / {}: {} note(s) of the engine's beliefs and the world parting",
+                    self.name, s.name, report.divergences
                 ));
             }
             if let Some(runs) = runs.as_deref_mut() {

@@ -33,6 +33,10 @@ impl ChargerWorld {
 }
 
 impl World<Domain> for ChargerWorld {
+    fn truth(&self) -> Option<&State> {
+        Some(&self.truth)
+    }
+
     fn finish(&mut self, command: &Command, observe: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
         let failed = match rae_core::acting::model::effects::<Domain>(command, &self.truth) {
             Err(_) => Err(Reason::Precondition),

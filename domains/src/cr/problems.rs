@@ -362,6 +362,10 @@ impl CrWorld {
 }
 
 impl World<Domain> for CrWorld {
+    fn truth(&self) -> Option<&State> {
+        Some(&self.truth)
+    }
+
     fn duration(&self, command: &Command) -> u32 {
         if self.durations {
             u32::from(Domain::cost_in(command, &self.truth))

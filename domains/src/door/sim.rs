@@ -81,6 +81,10 @@ impl DoorWorld {
 }
 
 impl World<Domain> for DoorWorld {
+    fn truth(&self) -> Option<&State> {
+        Some(&self.truth)
+    }
+
     fn code_name(code: u8) -> Option<&'static str> {
         reason::name(code)
     }

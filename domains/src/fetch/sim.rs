@@ -54,6 +54,10 @@ impl FetchWorld {
 }
 
 impl World<Domain> for FetchWorld {
+    fn truth(&self) -> Option<&State> {
+        Some(&self.truth)
+    }
+
     fn code_name(code: u8) -> Option<&'static str> {
         reason::name(code)
     }

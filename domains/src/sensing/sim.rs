@@ -28,6 +28,10 @@ impl SensingWorld {
 }
 
 impl World<Domain> for SensingWorld {
+    fn truth(&self) -> Option<&State> {
+        Some(&self.truth)
+    }
+
     fn code_name(code: u8) -> Option<&'static str> {
         (code == NO_ANSWER).then_some("no answer")
     }

@@ -71,6 +71,10 @@ impl SlipperyWorld {
 }
 
 impl World<Domain> for SlipperyWorld {
+    fn truth(&self) -> Option<&State> {
+        Some(&self.truth)
+    }
+
     fn code_name(code: u8) -> Option<&'static str> {
         (code == SLIPPED).then_some("slipped")
     }

@@ -237,6 +237,14 @@ pub trait Domain: Sized + 'static {
     /// Whether `task` is a task, an event or a goal.
     fn kind(task: &Self::Task) -> Kind;
 
+    /// Calls `each` with every cell of `state`'s variables (rigid ones aside) as the fact that
+    /// holds its value, and whether a command's `senses:` names its variable (its value is
+    /// the platform's to tell, and may be unknown to the engine until then). For the host's
+    /// comparison of beliefs with a simulated world; a hand-written domain calls nothing.
+    fn each_fact(state: &Self::State, each: &mut dyn FnMut(&Self::Fact, bool)) {
+        let _ = (state, each);
+    }
+
     /// Whether `task` may come from the wire: a task, event or goal declared `#[external]`. A
     /// domain that declares none external accepts every one (this default).
     fn external(task: &Self::Task) -> bool {

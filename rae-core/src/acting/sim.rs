@@ -42,6 +42,12 @@ pub trait World<D: Domain> {
     fn exogenous(&mut self, fact: &D::Fact) {
         let _ = fact;
     }
+
+    /// The true state, where the world keeps one as a `D::State`: the host compares it with
+    /// the engine's beliefs to say where they part. By default the world shows none.
+    fn truth(&self) -> Option<&D::State> {
+        None
+    }
 }
 
 /// A scripted command failure: the `occurrence`-th trigger (1-based) of exactly `command` fails
@@ -335,6 +341,10 @@ impl<D: Domain> ModelWorld<D> {
 }
 
 impl<D: Domain> World<D> for ModelWorld<D> {
+    fn truth(&self) -> Option<&D::State> {
+        Some(&self.truth)
+    }
+
     fn exogenous(&mut self, fact: &D::Fact) {
         let _ = D::apply(&mut self.truth, fact);
     }

@@ -346,6 +346,7 @@ fn domain_impl(
         timeout_arms,
     } = task_arms(g, goals);
     let external_fn = external_fn(g);
+    let each_fact = g.each_fact_body();
     // The instance functions, and what each instance reserves.
     let instance_fns = [instance_fns(&instance_body), g.reserves_items()];
     syn::parse_quote! {
@@ -358,6 +359,9 @@ fn domain_impl(
             type Method = Method;
 
             fn kind(task: &Task) -> __rae_core::Kind { #kind_body }
+
+            #[allow(unused_variables, clippy::all)]
+            fn each_fact(__rae_s: &State, __rae_each: &mut dyn FnMut(&Fact, bool)) { #each_fact }
 
             #external_fn
 

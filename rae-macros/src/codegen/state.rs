@@ -101,6 +101,45 @@ impl Gen<'_> {
         })
     }
 
+    /// `Domain::each_fact`'s body: a loop over each variable's cells (every object of each
+    /// parameter's types), calling `__rae_each` with the fact of the cell's value and whether a
+    /// command's `senses:` names the variable.
+    pub(super) fn each_fact_body(&self) -> TokenStream {
+        let sensed: std::collections::BTreeSet<String> = self
+            .m
+            .commands
+            .iter()
+            .flat_map(|c| c.senses.iter().flat_map(|(_, names)| names.iter()))
+            .map(ToString::to_string)
+            .collect();
+        let mut loops = Vec::new();
+        for v in self.m.vars.iter().filter(|v| v.rigid.is_none()) {
+            let name = &v.name;
+            let variant = camel(name);
+            let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+            let is_sensed = sensed.contains(&name.to_string());
+            let value = match &v.storage {
+                Storage::Int(_) => quote!(__rae_v as i32),
+                _ => quote!(__rae_v),
+            };
+            let mut body = quote! {
+                if let ::core::option::Option::Some(__rae_v) = __rae_s.#name(#(#pnames),*) {
+                    __rae_each(&Fact::#variant { #(#pnames,)* value: #value }, #is_sensed);
+                }
+            };
+            for p in v.params.iter().rev() {
+                let pname = &p.name;
+                let Ty::Obj(set) = &p.ty else { continue };
+                let types = set.types.iter().map(|&t| &self.m.types[t].name);
+                body = quote! {
+                    for #pname in ::core::iter::empty() #(.chain(#types::iter()))* { #body }
+                };
+            }
+            loops.push(body);
+        }
+        quote!(#(#loops)*)
+    }
+
     /// Variable `v`'s field of the state, its initial value, and its getter's read of cell `i`:
     /// an array of its values, or [`rae_core::Bits`] for a large `bool` relation.
     fn var_field(&self, v: &crate::analyse::Var) -> (TokenStream, TokenStream, TokenStream) {

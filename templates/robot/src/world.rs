@@ -61,6 +61,10 @@ impl Garden {
 }
 
 impl World<Domain> for Garden {
+    fn truth(&self) -> Option<&State> {
+        Some(&self.truth)
+    }
+
     fn duration(&self, command: &Command) -> u32 {
         match command {
             Command::Drive { .. } => 3,

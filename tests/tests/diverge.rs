@@ -1,0 +1,170 @@
+//! Where the engine's beliefs and a simulated world part (`rae_host::run::diverge`): a note at
+//! the start for what the scenario did not tell the engine, after a command whose report left
+//! a variable other than its model says, and after a told fact the world did not take; none
+//! where the two agree, for a variable a command senses, or on the sensing domains' problems.
+
+use rae_core::acting::sim::{ModelWorld, Script, World};
+use rae_core::{FirstApplicable, Reason};
+
+#[rae_macros::domain]
+mod yard {
+    state! {
+        /// Robots.
+        type Robot = { r1 };
+        /// Places.
+        type Place = { l1, l2 };
+        /// Where robot `r` is.
+        loc(r: Robot) -> Place = l1;
+        /// Whether something lies at `l`: the camera's to tell.
+        seen(l: Place) -> bool = false;
+    }
+    action! {
+        /// Move `r` to `l`.
+        move_to(r: Robot, l: Place) pre: true eff { loc(r) = l; }
+        /// Look at `l`.
+        look(l: Place) senses: seen;
+    }
+    task! {
+        /// Bring `r` to `l`.
+        go(r: Robot, l: Place);
+    }
+    method! {
+        /// Move there.
+        m_go(r: Robot, l: Place) for go(r, l) { move_to(r, l) }
+    }
+}
+
+use yard::*;
+
+/// A world whose commands change nothing and report nothing, and which ignores told facts.
+#[derive(Clone)]
+struct Deaf(State);
+
+impl World<Domain> for Deaf {
+    fn finish(&mut self, _: &Command, _: &mut dyn FnMut(Fact)) -> Result<(), Reason> {
+        Ok(())
+    }
+
+    fn truth(&self) -> Option<&State> {
+        Some(&self.0)
+    }
+}
+
+const GO: &[(u32, Task)] = &[(0, Task::Go { r: R1, l: L2 })];
+const TOLD: &[(u32, Fact)] = &[(1, Fact::Loc { r: R1, value: L2 })];
+
+fn notes<W: World<Domain> + Clone>(
+    xi: State,
+    world: W,
+    script: Script<'_, Domain>,
+) -> (u32, Vec<String>) {
+    let report = rae_host::run::act(xi, world, script, &mut FirstApplicable, 50);
+    let lines = report
+        .recorder
+        .lines()
+        .iter()
+        .filter(|l| l.starts_with("note:"))
+        .map(|l| l.to_string())
+        .collect();
+    (report.divergences, lines)
+}
+
+#[test]
+fn a_world_that_agrees_gives_no_note() {
+    let (n, lines) = notes(
+        State::default(),
+        ModelWorld::new(State::default()),
+        Script::tasks(GO),
+    );
+    assert_eq!((n, lines.len()), (0, 0), "{lines:?}");
+}
+
+#[test]
+fn what_the_scenario_did_not_tell_is_noted_at_the_start_and_a_sensed_variable_is_not() {
+    let mut truth = State::default();
+    truth.apply(&Fact::Loc { r: R1, value: L2 }).unwrap();
+    truth.apply(&Fact::Seen { l: L2, value: true }).unwrap();
+    let (n, lines) = notes(State::default(), ModelWorld::new(truth), Script::tasks(&[]));
+    assert_eq!(n, 1, "{lines:?}");
+    assert!(
+        lines[0].starts_with(
+            "note: at the start the engine believed loc(r1) = l1, the world has loc(r1) = l2"
+        ),
+        "{lines:?}"
+    );
+}
+
+#[test]
+fn a_command_whose_report_leaves_its_model_unmet_is_noted() {
+    let (n, lines) = notes(State::default(), Deaf(State::default()), Script::tasks(GO));
+    assert_eq!(n, 1, "{lines:?}");
+    assert!(
+        lines[0].starts_with("note: move_to(r1, l2) ended and its model said loc(r1) = l2; the platform reported otherwise: believed loc(r1) = l1, the world has loc(r1) = l1"),
+        "{lines:?}"
+    );
+}
+
+#[test]
+fn a_told_fact_the_world_ignores_is_noted() {
+    let script = Script {
+        facts: TOLD,
+        ..Script::tasks(&[])
+    };
+    let (n, lines) = notes(State::default(), Deaf(State::default()), script);
+    assert_eq!(n, 1, "{lines:?}");
+    assert!(
+        lines[0].starts_with(
+            "note: the fact loc(r1) = l2 was told and believed, the world has loc(r1) = l1"
+        ),
+        "{lines:?}"
+    );
+    // The world that takes it (ModelWorld's `exogenous`) is quiet.
+    let script = Script {
+        facts: TOLD,
+        ..Script::tasks(&[])
+    };
+    let (n, lines) = notes(State::default(), ModelWorld::new(State::default()), script);
+    assert_eq!(n, 0, "{lines:?}");
+}
+
+/// The sensing domains' problems: the engine does not know where the containers are (`pos`,
+/// sensed), the world does; the commands' reports are the truth. No note on any.
+#[test]
+fn the_sensing_domains_problems_give_no_note() {
+    let mut unknown = 0;
+    for seed in 0..20 {
+        use domains::{charger, sensing, slippery};
+        let (known, truth, task) = sensing::sim::generate(seed);
+        unknown += u32::from(known != truth);
+        let tasks = [(0, task)];
+        let r = rae_host::run::act(
+            known,
+            sensing::sim::SensingWorld::new(truth, seed),
+            Script::tasks(&tasks),
+            &mut FirstApplicable,
+            200,
+        );
+        assert_eq!(r.divergences, 0, "sensing {seed}:\n{}", r.recorder.log());
+        let (known, truth, tasks) = charger::sim::generate(seed);
+        let r = rae_host::run::act(
+            known,
+            charger::sim::ChargerWorld::new(truth, seed),
+            Script::tasks(&tasks),
+            &mut FirstApplicable,
+            200,
+        );
+        assert_eq!(r.divergences, 0, "charger {seed}:\n{}", r.recorder.log());
+        let (s, task) = slippery::sim::generate(seed);
+        let tasks = [(0, task)];
+        let r = rae_host::run::act(
+            s.clone(),
+            slippery::sim::SlipperyWorld::new(s, seed),
+            Script::tasks(&tasks),
+            &mut FirstApplicable,
+            200,
+        );
+        assert_eq!(r.divergences, 0, "slippery {seed}:\n{}", r.recorder.log());
+    }
+    // The beliefs did differ from the world: in the sensed variable only.
+    assert_eq!(unknown, 20);
+}
