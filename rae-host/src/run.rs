@@ -68,8 +68,9 @@ impl<D: Domain, W> Report<D, W> {
 
     /// When the run stopped at `limit` ticks with stacks still open: a line saying so
     /// (and how to give it more), then one per open stack with what it waits for
-    /// ([`open_stacks`]); else nothing.
-    pub fn limit_reached(&self, limit: u32) -> String {
+    /// ([`open_stacks`]), and, for a wait that nothing in scenario `scenario` can end
+    /// ([`Report::nothing_ends`]), that it is so; else nothing.
+    pub fn limit_reached(&self, limit: u32, scenario: &str) -> String {
         if self.rae.is_idle() || self.ticks < limit {
             return String::new();
         }
@@ -81,8 +82,35 @@ impl<D: Domain, W> Report<D, W> {
         );
         for line in open_stacks(&self.rae) {
             out.push_str(&format!("   {line}\n"));
+            if let Some(names) = self.nothing_ends(&line) {
+                out.push_str(&format!(
+                    "     nothing in scenario {scenario} can end this wait: {names} only a fact \
+                     writes, and no fact of the script names, nor did the platform report one\n"
+                ));
+            }
         }
         out
+    }
+
+    /// For an open stack's line that waits at a `wait_until`: the variables its test reads
+    /// (as [`open_stacks`] names them with their writers), when each is written by facts
+    /// only (no command's model, no method) and no fact of it was told by the script or
+    /// reported by the platform in the run. `None` when something could write one.
+    pub fn nothing_ends(&self, line: &str) -> Option<String> {
+        const ONLY: &str = ": only a fact from the platform writes it";
+        let (_, writers) = line.split_once("whose test does not hold: ")?;
+        let (_, list) = writers.split_once("` (")?;
+        let list = list.split(", towards goal").next().unwrap_or(list);
+        let list = list.strip_suffix(')').unwrap_or(list);
+        let mut names = Vec::new();
+        for part in list.split("; ") {
+            let name = part.strip_suffix(ONLY)?.trim_matches('`');
+            if self.facts_of.contains(name) {
+                return None;
+            }
+            names.push(format!("`{name}`"));
+        }
+        (!names.is_empty()).then(|| names.join(", "))
     }
 
     /// The run kept for a picture ([`crate::picture`]), titled `title`.

@@ -639,7 +639,7 @@ where
             let report = s.act(&mut FirstApplicable, ticks);
             let title = format!("{} / {}: {}", self.name, s.name, s.about);
             print!("{}", report.text(&title));
-            print!("{}", report.limit_reached(ticks));
+            print!("{}", report.limit_reached(ticks, s.name));
             println!();
             let (done, lost) = report.outcomes;
             let open = (s.script.tasks.len() as u32).saturating_sub(done + lost);

@@ -277,7 +277,7 @@ fn the_clis_platform_live_writes_the_trees_it_drew_as_a_page() {
 fn a_run_cut_off_by_its_tick_limit_says_what_each_open_stack_waits_for() {
     let s = &doors()[0];
     let cut = s.act(&mut rae_core::FirstApplicable, 2);
-    let told = cut.limit_reached(2);
+    let told = cut.limit_reached(2, s.name);
     let open = cut.rae.agenda_len();
     assert!(open > 0, "still acting after 2 ticks");
     assert!(
@@ -302,7 +302,7 @@ fn a_run_cut_off_by_its_tick_limit_says_what_each_open_stack_waits_for() {
     // Given the ticks it needs, the same run says nothing of a limit.
     let whole = s.act(&mut rae_core::FirstApplicable, rae_host::tools::MAX_TICKS);
     assert!(whole.rae.is_idle());
-    assert_eq!(whole.limit_reached(rae_host::tools::MAX_TICKS), "");
+    assert_eq!(whole.limit_reached(rae_host::tools::MAX_TICKS, s.name), "");
     assert_eq!(cli().status_from(["doors", "run", "--ticks", "2"]), 0);
 }
 
@@ -323,4 +323,17 @@ fn upom_compares_every_chooser_on_the_users_scenarios() {
         assert!((0.0..=1.0).contains(&success), "{row}");
     }
     assert_eq!(cli().status_from(["doors", "upom", "--seeds", "1"]), 0);
+}
+
+#[test]
+fn run_strict_beliefs_fails_no_more_runs_where_beliefs_and_the_world_agree_and_needs_strict() {
+    // Some door and fetch scenarios fail on purpose (a door that sticks); none parts from its
+    // world (what the engine does not know at the start is sensed: `door_status`, `pos`), so
+    // `--beliefs` adds no failure. Without `--strict` it is a usage error.
+    let strict = two().status_from(["doors", "run", "--strict"]);
+    assert_eq!(
+        two().status_from(["doors", "run", "--strict", "--beliefs"]),
+        strict
+    );
+    assert_eq!(two().status_from(["doors", "run", "--beliefs"]), 2);
 }

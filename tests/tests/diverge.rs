@@ -168,3 +168,120 @@ fn the_sensing_domains_problems_give_no_note() {
     // The beliefs did differ from the world: in the sensed variable only.
     assert_eq!(unknown, 20);
 }
+
+#[rae_macros::domain]
+mod gate {
+    state! {
+        /// Gates.
+        type Gate = { front };
+        /// Whether gate `g` is open: only the platform says.
+        open(g: Gate) -> bool = false;
+        /// Whether the gate's light is on.
+        lit(g: Gate) -> bool = false;
+    }
+    action! {
+        /// Walk through `g`.
+        pass(g: Gate);
+        /// Switch the light of `g` on.
+        light(g: Gate) pre: true eff { lit(g) = true; }
+    }
+    task! {
+        /// Go through `g` once it opens.
+        enter(g: Gate);
+        /// Wait for the light.
+        watch(g: Gate);
+    }
+    method! {
+        /// Wait, then pass.
+        m_enter(g: Gate) for enter(g) {
+            wait_until(open(g));
+            pass(g)
+        }
+        /// Wait for the light, which a command's model writes.
+        m_watch(g: Gate) for watch(g) {
+            wait_until(lit(g));
+            pass(g)
+        }
+    }
+}
+
+/// A world in which every command succeeds and reports nothing.
+#[derive(Clone)]
+struct Quiet;
+
+impl World<gate::Domain> for Quiet {
+    fn finish(&mut self, _: &gate::Command, _: &mut dyn FnMut(gate::Fact)) -> Result<(), Reason> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_wait_nothing_in_the_scenario_can_end_is_named_so() {
+    let enter = [(0, gate::Task::Enter { g: gate::FRONT })];
+    let report = rae_host::run::act(
+        gate::State::default(),
+        Quiet,
+        Script::tasks(&enter),
+        &mut FirstApplicable,
+        20,
+    );
+    let text = report.limit_reached(20, "s");
+    assert!(
+        text.contains("nothing in scenario s can end this wait: `open` only a fact writes"),
+        "{text}"
+    );
+    // A fact of `open` in the script, even past the limit, could end it.
+    let later = [(
+        40,
+        gate::Fact::Open {
+            g: gate::FRONT,
+            value: true,
+        },
+    )];
+    let script = Script {
+        facts: &later,
+        ..Script::tasks(&enter)
+    };
+    let report = rae_host::run::act(
+        gate::State::default(),
+        Quiet,
+        script,
+        &mut FirstApplicable,
+        20,
+    );
+    let text = report.limit_reached(20, "s");
+    assert!(text.contains("waits at a wait_until"), "{text}");
+    assert!(!text.contains("nothing in scenario"), "{text}");
+    // A command's model writes `lit`: the wait is not said to be without end.
+    let watch = [(0, gate::Task::Watch { g: gate::FRONT })];
+    let report = rae_host::run::act(
+        gate::State::default(),
+        Quiet,
+        Script::tasks(&watch),
+        &mut FirstApplicable,
+        20,
+    );
+    let text = report.limit_reached(20, "s");
+    assert!(text.contains("waits at a wait_until"), "{text}");
+    assert!(!text.contains("nothing in scenario"), "{text}");
+}
+
+/// The repository's scenarios of fetch and door: beliefs and the world agree but for what a
+/// command senses.
+#[test]
+fn the_fetch_and_door_scenarios_give_no_note() {
+    for s in domains::fetch::sim::SCENARIOS {
+        let r = rae_host::scenario::fetch(s).act(&mut FirstApplicable, 200);
+        assert_eq!(
+            r.divergences,
+            0,
+            "fetch / {}:\n{}",
+            s.name,
+            r.recorder.log()
+        );
+    }
+    for s in domains::door::sim::SCENARIOS {
+        let r = rae_host::run::door(s);
+        assert_eq!(r.divergences, 0, "door / {}:\n{}", s.name, r.recorder.log());
+    }
+}
