@@ -35,6 +35,7 @@ pub const WARNINGS: &[&str] = &[
     "range_with_one_value",
     "recursion_without_a_way_out",
     "relation_that_always_holds",
+    "rigid_data_that_looks_half_edited",
     "state_that_is_large",
     "step_after_its_goal_holds",
     "stop_that_nothing_can_change",
