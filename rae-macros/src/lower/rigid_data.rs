@@ -42,77 +42,116 @@ pub fn rigid_data(m: &Model) -> Vec<Warning> {
         if tuples.is_empty() {
             continue;
         }
-        let name = |t: usize, k: usize| {
-            m.objects[(m.types[t].first + k as u32) as usize - 1]
-                .name
-                .clone()
+        let rel = Rel {
+            r,
+            dims: &dims,
+            counts: &counts,
+            tuples: &tuples,
         };
-        // A lookup from column `key`: one entry per key, but for one with two and one with none.
-        // A relation between objects of one type is a graph (roads, neighbours), whose hubs
-        // have many entries: no lookup.
-        let mut told = Vec::new();
-        for key in 0..2 {
-            if dims.len() != 2 || dims[0] == dims[1] {
-                break;
-            }
-            let t = dims[key];
-            if m.types[t].count < 3 {
-                continue;
-            }
-            let mut per = vec![0usize; counts[key]];
-            tuples.iter().for_each(|tu| per[tu[key]] += 1);
-            let twice: Vec<usize> = (0..per.len()).filter(|&k| per[k] == 2).collect();
-            let none: Vec<usize> = (0..per.len()).filter(|&k| per[k] == 0).collect();
-            let ones = per.iter().filter(|&&n| n == 1).count();
-            if let ([two], [zero]) = (&twice[..], &none[..]) {
-                if ones + 2 == per.len() {
-                    told.push((t, *zero));
-                    let param = &r.params[key].name;
-                    out.push(Warning {
-                        span: r.name.span(),
-                        item: ITEM,
-                        note: format!(
-                            "relation `{}` gives one entry for each `{param}` but `{}`, which has two, and `{}`, which has none: is `{}` written in a tuple where `{}` was meant? Silence this with `#[allow({ITEM})]` on the relation",
-                            r.name, name(t, *two), name(t, *zero), name(t, *two), name(t, *zero)
-                        ),
-                    });
-                }
-            }
+        let told = lookups(m, &rel, &mut out);
+        uncovered(m, &rel, &told, &mut out);
+    }
+    out
+}
+
+/// A relation's data, read off its table.
+struct Rel<'a> {
+    r: &'a crate::analyse::Rigid,
+    /// Each column's type.
+    dims: &'a [usize],
+    /// How many objects each column's type has.
+    counts: &'a [usize],
+    /// The tuples, as indexes into each column's type.
+    tuples: &'a [Vec<usize>],
+}
+
+/// The name of object `k` of type `t`.
+fn name(m: &Model, t: usize, k: usize) -> String {
+    m.objects[(m.types[t].first + k as u32) as usize - 1]
+        .name
+        .clone()
+}
+
+/// The lookup notes; the (type, object) of each key they say has no entry.
+fn lookups(m: &Model, rel: &Rel<'_>, out: &mut Vec<Warning>) -> Vec<(usize, usize)> {
+    let Rel {
+        r,
+        dims,
+        counts,
+        tuples,
+    } = *rel;
+    // A lookup from column `key`: one entry per key, but for one with two and one with none.
+    // A relation between objects of one type is a graph (roads, neighbours), whose hubs
+    // have many entries: no lookup.
+    let mut told = Vec::new();
+    for key in 0..2 {
+        if dims.len() != 2 || dims[0] == dims[1] {
+            break;
         }
-        // Each type the columns range over: the objects no column of that type names.
-        let mut seen_types = Vec::new();
-        for &t in &dims {
-            if seen_types.contains(&t) || m.types[t].count < 3 {
-                continue;
-            }
-            seen_types.push(t);
-            let named: std::collections::BTreeSet<usize> = tuples
-                .iter()
-                .flat_map(|tu| {
-                    tu.iter()
-                        .zip(&dims)
-                        .filter(|(_, d)| **d == t)
-                        .map(|(k, _)| *k)
-                })
-                .collect();
-            let missing: Vec<usize> = (0..m.types[t].count as usize)
-                .filter(|k| !named.contains(k))
-                .collect();
-            if let [k] = missing[..] {
-                // Said already, and better, as the lookup's key without an entry.
-                if told.contains(&(t, k)) {
-                    continue;
-                }
+        let t = dims[key];
+        if m.types[t].count < 3 {
+            continue;
+        }
+        let mut per = vec![0usize; counts[key]];
+        tuples.iter().for_each(|tu| per[tu[key]] += 1);
+        let twice: Vec<usize> = (0..per.len()).filter(|&k| per[k] == 2).collect();
+        let none: Vec<usize> = (0..per.len()).filter(|&k| per[k] == 0).collect();
+        let ones = per.iter().filter(|&&n| n == 1).count();
+        if let ([two], [zero]) = (&twice[..], &none[..]) {
+            if ones + 2 == per.len() {
+                told.push((t, *zero));
+                let param = &r.params[key].name;
                 out.push(Warning {
-                    span: r.name.span(),
-                    item: ITEM,
-                    note: format!(
-                        "`{}` is the one {} that no tuple of relation `{}` names, while every other {} is named: is a tuple with `{}` missing? Silence this with `#[allow({ITEM})]` on the relation",
-                        name(t, k), m.types[t].name, r.name, m.types[t].name, name(t, k)
-                    ),
-                });
+            span: r.name.span(),
+            item: ITEM,
+            note: format!(
+                "relation `{}` gives one entry for each `{param}` but `{}`, which has two, and `{}`, which has none: is `{}` written in a tuple where `{}` was meant? Silence this with `#[allow({ITEM})]` on the relation",
+                r.name, name(m, t, *two), name(m, t, *zero), name(m, t, *two), name(m, t, *zero)
+            ),
+            });
             }
         }
     }
-    out
+    told
+}
+
+/// The note of an object no tuple names, unless `told` says it already.
+fn uncovered(m: &Model, rel: &Rel<'_>, told: &[(usize, usize)], out: &mut Vec<Warning>) {
+    let Rel {
+        r, dims, tuples, ..
+    } = *rel;
+    // Each type the columns range over: the objects no column of that type names.
+    let mut seen_types = Vec::new();
+    for &t in dims {
+        if seen_types.contains(&t) || m.types[t].count < 3 {
+            continue;
+        }
+        seen_types.push(t);
+        let named: std::collections::BTreeSet<usize> = tuples
+            .iter()
+            .flat_map(|tu| {
+                tu.iter()
+                    .zip(dims)
+                    .filter(|(_, d)| **d == t)
+                    .map(|(k, _)| *k)
+            })
+            .collect();
+        let missing: Vec<usize> = (0..m.types[t].count as usize)
+            .filter(|k| !named.contains(k))
+            .collect();
+        if let [k] = missing[..] {
+            // Said already, and better, as the lookup's key without an entry.
+            if told.contains(&(t, k)) {
+                continue;
+            }
+            out.push(Warning {
+            span: r.name.span(),
+            item: ITEM,
+            note: format!(
+            "`{}` is the one {} that no tuple of relation `{}` names, while every other {} is named: is a tuple with `{}` missing? Silence this with `#[allow({ITEM})]` on the relation",
+            name(m, t, k), m.types[t].name, r.name, m.types[t].name, name(m, t, k)
+            ),
+        });
+        }
+    }
 }
