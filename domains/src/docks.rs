@@ -77,6 +77,10 @@ macro_rules! docks {
 
                 /// A robot with free hands fetches `c` from pile `from` at dock `d` and brings it
                 /// to pile `p` at dock `e`.
+                // Both branches of `m_both` may choose the same robot (or pile, or dock on the
+                // way): the race the check names is real, and left as the slides write it; IRT
+                // plans the branches' interleaving, and acting retries the one that loses.
+                #[allow(race_between_concurrent_branches)]
                 m2_put_in_pile(r: Robot, c: Container, from: Pile, d: Dock, p: Pile, e: Dock) for put_in_pile(c, p)
                 pre: pile(c) == from && at(from) == d && at(p) == e && from != p && cargo(r) == nil
                 {
@@ -102,6 +106,10 @@ macro_rules! docks {
                 { }
 
                 /// Move what is on `c` to another pile at the same dock.
+                // Both branches of `m_both` may choose the same robot (or pile, or dock on the
+                // way): the race the check names is real, and left as the slides write it; IRT
+                // plans the branches' interleaving, and acting retries the one that loses.
+                #[allow(race_between_concurrent_branches)]
                 m2_uncover(r: Robot, c: Container, p: Pile, other: Pile, d: Dock) for uncover(c)
                 pre: pile(c) == p && top(p) != c && at(p) == d && at(other) == d && other != p
                     && loc(r) == d && cargo(r) == nil
@@ -135,6 +143,10 @@ macro_rules! docks {
                 }
 
                 /// Go through `via`, then on.
+                // Both branches of `m_both` may choose the same robot (or pile, or dock on the
+                // way): the race the check names is real, and left as the slides write it; IRT
+                // plans the branches' interleaving, and acting retries the one that loses.
+                #[allow(race_between_concurrent_branches)]
                 m3_navigate(r: Robot, via: Dock, d: Dock) for navigate(r, d)
                 pre: loc(r) != d && via != d && loc(r) != nil && adjacent(loc(r), via)
                 {

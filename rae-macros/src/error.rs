@@ -32,6 +32,7 @@ pub const WARNINGS: &[&str] = &[
     "no_method_refines_this",
     "parameter_that_nothing_reads",
     "priority_that_cannot_matter",
+    "race_between_concurrent_branches",
     "range_with_one_value",
     "recursion_without_a_way_out",
     "relation_that_always_holds",

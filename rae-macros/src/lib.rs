@@ -82,6 +82,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     warnings.extend(lower::degenerate(&model, &lowered));
     warnings.extend(lower::contradictions(&model));
     warnings.extend(lower::rigid_data(&model));
+    warnings.extend(lower::races(&model, &lowered, &models));
     warnings.extend(codegen::size_warnings(&model));
     warnings.extend(codegen::frame_warnings(&model, &lowered));
     if !errors.is_empty() {

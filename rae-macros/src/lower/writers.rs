@@ -283,7 +283,7 @@ pub fn after_goal(
 }
 
 /// The blocks each block goes on to.
-fn successors(t: &Term) -> Vec<usize> {
+pub(super) fn successors(t: &Term) -> Vec<usize> {
     match t {
         Term::Goto(n) => vec![*n],
         Term::If { then, els, .. } | Term::IfExists { then, els, .. } => vec![*then, *els],

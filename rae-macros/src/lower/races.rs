@@ -1,0 +1,172 @@
+//! Races between the branches of a `concurrent!`: a method that both branches can reach
+//! (directly, or through subtasks and goals) and that chooses a parameter freely (the task does
+//! not bind it, nor does its precondition fix it from others as `pos(c) == r`) and changes state keyed by it, by an assignment or a command whose model does,
+//! without `reserves:` for it. Both branches may choose the same object, and change its state
+//! at once (two robots sent to one shelf). A warning at the parameter, naming the
+//! `concurrent!` and the variables; `reserves:` makes the engine give each object to one
+//! instance at a time.
+
+use super::*;
+use crate::analyse::Reserve;
+use std::collections::BTreeSet;
+
+const ITEM: &str = "race_between_concurrent_branches";
+
+/// The warnings of every `concurrent!` of the domain.
+pub fn races(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Warning> {
+    let keyed: Vec<Vec<(usize, BTreeSet<String>)>> = (0..m.methods.len())
+        .map(|k| free_keyed(m, k, &lowered[k], models))
+        .collect();
+    let mut out = Vec::new();
+    let mut said = BTreeSet::new();
+    for (owner, l) in lowered.iter().enumerate() {
+        for (at, block) in l.blocks.iter().enumerate() {
+            let Term::Concurrent { branches, .. } = &block.term else {
+                continue;
+            };
+            let reach: Vec<BTreeSet<usize>> = branches
+                .iter()
+                .map(|&entry| {
+                    let mut methods = BTreeSet::new();
+                    for t in tasks_from(l, entry) {
+                        reach_task(m, lowered, t, &mut methods);
+                    }
+                    methods
+                })
+                .collect();
+            for (i, a) in reach.iter().enumerate() {
+                for b in &reach[i + 1..] {
+                    for &k in a.intersection(b) {
+                        for (p, vars) in &keyed[k] {
+                            if !said.insert((owner, at, k, *p)) {
+                                continue;
+                            }
+                            out.push(warning(m, owner, l, at, k, *p, vars));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn warning(
+    m: &Model,
+    owner: usize,
+    l: &Lowered,
+    at: usize,
+    k: usize,
+    p: usize,
+    vars: &BTreeSet<String>,
+) -> Warning {
+    let method = &m.methods[k];
+    let param = &method.params[p].name;
+    // The `concurrent!` by its line: the lowering kept each one's span in the order of their
+    // blocks (they do not nest).
+    let nth = l.blocks[..at]
+        .iter()
+        .filter(|b| matches!(b.term, Term::Concurrent { .. }))
+        .count();
+    let line = l
+        .concurrents
+        .get(nth)
+        .and_then(|(_, s)| crate::suggest::line(*s))
+        .map_or(String::new(), |n| format!(" (its last branch on line {n})"));
+    let vars: Vec<String> = vars.iter().map(|v| format!("`{v}`")).collect();
+    Warning {
+        span: param.span(),
+        item: ITEM,
+        note: format!(
+            "method `{}` may run in two branches of the `concurrent!` of method `{}`{line} at once, each choosing `{param}` for itself: both may choose the same object and change {} of it side by side; add `reserves: {param}` to the method, or silence this with `#[allow({ITEM})]` on it",
+            method.name,
+            m.methods[owner].name,
+            vars.join(", ")
+        ),
+    }
+}
+
+/// Method `k`'s free parameters without `reserves:` and, for each, the variables it changes
+/// keyed by it: assignments with the parameter among their arguments, and commands given it
+/// whose models change a variable keyed by that argument.
+fn free_keyed(
+    m: &Model,
+    k: usize,
+    l: &Lowered,
+    models: &[Option<LoweredModel>],
+) -> Vec<(usize, BTreeSet<String>)> {
+    let method = &m.methods[k];
+    // A parameter the precondition fixes from others (`pos(c) == r`) is what the state says
+    // for them, not a choice.
+    let fixed: BTreeSet<usize> = crate::scan::plan(m, method, l.pre.as_ref())
+        .steps
+        .iter()
+        .filter_map(|s| match s {
+            crate::scan::ScanStep::Bind { param, .. } => Some(*param),
+            _ => None,
+        })
+        .collect();
+    let is_param = |e: &TExpr, p: usize| matches!(e.kind, EKind::Param(q) if q == p);
+    let mut out = Vec::new();
+    for &p in &method.free {
+        if method.reserves.contains(&Reserve::Param(p))
+            || fixed.contains(&p)
+            || !matches!(method.params[p].ty, crate::analyse::Ty::Obj(_))
+        {
+            continue;
+        }
+        let mut vars = BTreeSet::new();
+        for b in &l.blocks {
+            match &b.term {
+                Term::Assign { var, args, .. } if args.iter().any(|a| is_param(a, p)) => {
+                    vars.insert(m.vars[*var].name.to_string());
+                }
+                Term::Command { cmd, args, .. } => {
+                    let Some(model) = &models[*cmd] else { continue };
+                    for (j, _) in args.iter().enumerate().filter(|(_, a)| is_param(a, p)) {
+                        for (var, eargs, _) in &model.effects {
+                            if eargs.iter().any(|e| is_param(e, j)) {
+                                vars.insert(m.vars[*var].name.to_string());
+                            }
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        if !vars.is_empty() {
+            out.push((p, vars));
+        }
+    }
+    out
+}
+
+/// The tasks (and goals) a branch from block `entry` calls.
+fn tasks_from(l: &Lowered, entry: usize) -> BTreeSet<usize> {
+    let mut seen = BTreeSet::new();
+    let mut todo = vec![entry];
+    let mut tasks = BTreeSet::new();
+    while let Some(b) = todo.pop() {
+        if b >= l.blocks.len() || !seen.insert(b) {
+            continue;
+        }
+        if let Term::Task { task, .. } = &l.blocks[b].term {
+            tasks.insert(*task);
+        }
+        todo.extend(super::writers::successors(&l.blocks[b].term));
+    }
+    tasks
+}
+
+/// Adds to `methods` every method that refining task `t` may run, subtasks' included.
+fn reach_task(m: &Model, lowered: &[Lowered], t: usize, methods: &mut BTreeSet<usize>) {
+    for (k, method) in m.methods.iter().enumerate() {
+        if method.target != t || !methods.insert(k) {
+            continue;
+        }
+        let l = &lowered[k];
+        for sub in tasks_from(l, 0) {
+            reach_task(m, lowered, sub, methods);
+        }
+    }
+}
