@@ -32,8 +32,10 @@ mod d {
     method! {
         /// Already there: the robot does not matter.
         m_there(r: Robot, s: Shelf, p: Place) for bring(r, s, p) pre: shelf(s) == p { }
-        /// Carry it.
-        m_bring(r: Robot, s: Shelf, p: Place) for bring(r, s, p) pre: shelf(s) != p { carry(s, p) }
+        /// Carry it, when the robot is free (a task's parameter no method read would be warned).
+        m_bring(r: Robot, s: Shelf, p: Place) for bring(r, s, p) pre: shelf(s) != p && free(r) {
+            carry(s, p)
+        }
         /// Side by side, with any free robot.
         m_two(a: Shelf, b: Shelf, r: Robot) for bring_two(a, b) pre: free(r) {
             concurrent! {
