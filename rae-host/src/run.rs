@@ -42,8 +42,8 @@ pub struct Report<D: Domain, W> {
     /// The state variables some fact named in the run: told by the script or reported by the
     /// platform (by the name a fact is written with).
     pub facts_of: BTreeSet<String>,
-    /// The variables the script's facts name, whether or not the run reached them.
-    pub script_facts: BTreeSet<String>,
+    /// The scripted failures that never happened, each said in a line.
+    pub unfired: Vec<String>,
 }
 
 impl<D: Domain, W> Report<D, W> {
@@ -113,6 +113,16 @@ impl<D: Domain, W> Report<D, W> {
         (!names.is_empty()).then(|| names.join(", "))
     }
 
+    /// A line for each scripted failure the run never reached (its command was triggered fewer
+    /// times than the failure's occurrence): a script that names a command or an argument the
+    /// methods never use tests nothing; else nothing.
+    pub fn unfired(&self) -> String {
+        self.unfired
+            .iter()
+            .map(|line| format!("-- {line}\n"))
+            .collect()
+    }
+
     /// The run kept for a picture ([`crate::picture`]), titled `title`.
     pub fn picture(self, title: String) -> crate::picture::Run {
         crate::picture::Run {
@@ -139,12 +149,15 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     chooser: &mut C,
     max_ticks: u32,
 ) -> Report<D, W> {
-    let script_facts: BTreeSet<String> = script.facts.iter().map(|(_, f)| var_of::<D>(f)).collect();
+    let mut facts_of: BTreeSet<String> = script.facts.iter().map(|(_, f)| var_of::<D>(f)).collect();
     let mut rae = HostRae::<D>::new(xi);
+    let scripted: Vec<String> = script.facts.iter().map(|(_, f)| f.to_string()).collect();
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
-    let mut recording = Recording::with(Recorder::new().with_code_names(W::code_name));
+    let recorder = Recorder::new()
+        .with_code_names(W::code_name)
+        .showing(scripted);
+    let mut recording = Recording::with(recorder);
     let mut watch = diverge::Watch::<D>::default();
-    let mut facts_of = BTreeSet::new();
     // `Sim::run_with`'s loop, with the watcher looking between steps.
     let start = sim.now();
     Trace::<D>::tick(&mut recording, start);
@@ -159,8 +172,18 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
         }
         sim.tick();
     };
+    let unfired = sim
+        .unfired()
+        .map(|(fault, hits)| {
+            format!(
+                "the scripted failure of `{}` (trigger {}) never happened: the run triggered it {hits} time{}",
+                fault.command,
+                fault.occurrence,
+                if hits == 1 { "" } else { "s" }
+            )
+        })
+        .collect();
     let (recorder, history) = recording.finish();
-    facts_of.extend(script_facts.iter().cloned());
     Report {
         history,
         ticks,
@@ -170,7 +193,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
         rae,
         divergences: watch.notes,
         facts_of,
-        script_facts,
+        unfired,
     }
 }
 
