@@ -170,3 +170,66 @@ fn reach_task(m: &Model, lowered: &[Lowered], t: usize, methods: &mut BTreeSet<u
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    /// The notes `races` gives for a domain whose methods are `methods`.
+    fn warned(methods: proc_macro2::TokenStream) -> Vec<String> {
+        let tokens = quote! { mod d {
+            state! {
+                type Robot = { r1, r2 };
+                type Shelf = { s1, s2 };
+                holding(r: Robot) -> Shelf | nil = nil;
+            }
+            action! { pick(r: Robot, s: Shelf) pre: true eff { holding(r) = s; } }
+            task! { fetch(s: Shelf); both(); }
+            method! { #methods }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered: Vec<_> = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let models: Vec<_> = (0..m.commands.len())
+            .map(|k| lower_model(&m, k, &mut errors))
+            .collect();
+        assert!(
+            errors.is_empty(),
+            "{:?}",
+            errors.iter().map(ToString::to_string).collect::<Vec<_>>()
+        );
+        races(&m, &lowered, &models)
+            .into_iter()
+            .map(|w| w.note)
+            .collect()
+    }
+
+    #[test]
+    fn a_free_robot_changed_in_two_branches_is_a_race_and_a_reserved_one_is_not() {
+        let both = quote! {
+            m_both() for both() { concurrent! { { fetch(s1) } { fetch(s2) } } }
+        };
+        let free = warned(quote! { m_fetch(s: Shelf, r: Robot) for fetch(s) { pick(r, s) } #both });
+        assert_eq!(free.len(), 1, "{free:?}");
+        assert!(
+            free[0].starts_with(
+                "method `m_fetch` may run in two branches of the `concurrent!` of method `m_both`"
+            ) && free[0].contains("each choosing `r` for itself")
+                && free[0].contains("change `holding` of it"),
+            "{free:?}"
+        );
+        let held = warned(
+            quote! { m_fetch(s: Shelf, r: Robot) for fetch(s) reserves: r { pick(r, s) } #both },
+        );
+        assert!(held.is_empty(), "{held:?}");
+        let one = warned(quote! {
+            m_fetch(s: Shelf, r: Robot) for fetch(s) { pick(r, s) }
+            m_both() for both() { concurrent! { { fetch(s1) } { pick(r1, s2) } } }
+        });
+        assert!(one.is_empty(), "{one:?}");
+    }
+}

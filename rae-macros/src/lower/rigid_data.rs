@@ -155,3 +155,43 @@ fn uncovered(m: &Model, rel: &Rel<'_>, told: &[(usize, usize)], out: &mut Vec<Wa
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quote::quote;
+
+    /// The notes `rigid_data` gives for the relation `rel` over docks d1..d4 and robots r1..r3.
+    fn notes(rel: proc_macro2::TokenStream) -> Vec<String> {
+        let tokens = quote! { mod d {
+            state! {
+                type Dock = { d1, d2, d3, d4 };
+                type Robot = { r1, r2, r3 };
+                #rel
+            }
+        } };
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        assert!(errors.is_empty());
+        rigid_data(&m).into_iter().map(|w| w.note).collect()
+    }
+
+    #[test]
+    fn an_object_left_out_and_a_key_given_twice_are_noted_and_a_chain_is_not() {
+        let out =
+            notes(quote! { rigid road(a: Dock, b: Dock) = { (d1, d2), (d2, d3), (d3, d1) }; });
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].starts_with("`d4` is the one Dock"), "{out:?}");
+        let out =
+            notes(quote! { rigid home(r: Robot, d: Dock) = { (r1, d1), (r2, d2), (r2, d3) }; });
+        assert!(
+            out.iter()
+                .any(|n| n.contains("but `r2`, which has two, and `r3`, which has none")),
+            "{out:?}"
+        );
+        let out =
+            notes(quote! { rigid next(a: Dock, b: Dock) = { (d1, d2), (d2, d3), (d3, d4) }; });
+        assert!(out.is_empty(), "{out:?}");
+    }
+}
