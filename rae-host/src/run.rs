@@ -11,7 +11,10 @@ use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::{Script, Sim, World};
 #[cfg(feature = "domains")]
 use rae_core::FirstApplicable;
-use rae_core::{Choose, Domain, Rae};
+use rae_core::{Choose, Domain, Engine, Rae, Trace};
+use std::collections::BTreeSet;
+
+pub mod diverge;
 
 /// The engine the host runs domains with: 4 stacks of depth 16.
 pub type HostRae<D> = Rae<D, 4, 16>;
@@ -34,6 +37,11 @@ pub struct Report<D: Domain, W> {
     pub outcomes: (u32, u32),
     /// The simulator's true world at the end.
     pub world: W,
+    /// Notes of where the engine's beliefs and the world parted ([`diverge`]).
+    pub divergences: u32,
+    /// The state variables some fact named in the run: told by the script or reported by the
+    /// platform (by the name a fact is written with).
+    pub facts_of: BTreeSet<String>,
     /// The scripted failures that never happened, each said in a line.
     pub unfired: Vec<String>,
 }
@@ -42,8 +50,15 @@ impl<D: Domain, W> Report<D, W> {
     /// The run as a reader sees it: `== title`, the log in the slides' words, the refinement
     /// trees, and the ticks with the metrics.
     pub fn text(&self, title: &str) -> String {
+        let parted = match self.divergences {
+            0 => String::new(),
+            n => format!(
+                "; {n} note{} of beliefs and the world parting",
+                if n == 1 { "" } else { "s" }
+            ),
+        };
         format!(
-            "== {title}\n{}-- refinement trees\n{}-- {} ticks; {}\n",
+            "== {title}\n{}-- refinement trees\n{}-- {} ticks; {}{parted}\n",
             self.recorder.log(),
             self.recorder.tree(),
             self.ticks,
@@ -53,8 +68,9 @@ impl<D: Domain, W> Report<D, W> {
 
     /// When the run stopped at `limit` ticks with stacks still open: a line saying so
     /// (and how to give it more), then one per open stack with what it waits for
-    /// ([`open_stacks`]); else nothing.
-    pub fn limit_reached(&self, limit: u32) -> String {
+    /// ([`open_stacks`]), and, for a wait that nothing in scenario `scenario` can end
+    /// ([`Report::nothing_ends`]), that it is so; else nothing.
+    pub fn limit_reached(&self, limit: u32, scenario: &str) -> String {
         if self.rae.is_idle() || self.ticks < limit {
             return String::new();
         }
@@ -66,8 +82,35 @@ impl<D: Domain, W> Report<D, W> {
         );
         for line in open_stacks(&self.rae) {
             out.push_str(&format!("   {line}\n"));
+            if let Some(names) = self.nothing_ends(&line) {
+                out.push_str(&format!(
+                    "     nothing in scenario {scenario} can end this wait: {names} only a fact \
+                     writes, and no fact of the script names, nor did the platform report one\n"
+                ));
+            }
         }
         out
+    }
+
+    /// For an open stack's line that waits at a `wait_until`: the variables its test reads
+    /// (as [`open_stacks`] names them with their writers), when each is written by facts
+    /// only (no command's model, no method) and no fact of it was told by the script or
+    /// reported by the platform in the run. `None` when something could write one.
+    pub fn nothing_ends(&self, line: &str) -> Option<String> {
+        const ONLY: &str = ": only a fact from the platform writes it";
+        let (_, writers) = line.split_once("whose test does not hold: ")?;
+        let (_, list) = writers.split_once("` (")?;
+        let list = list.split(", towards goal").next().unwrap_or(list);
+        let list = list.strip_suffix(')').unwrap_or(list);
+        let mut names = Vec::new();
+        for part in list.split("; ") {
+            let name = part.strip_suffix(ONLY)?.trim_matches('`');
+            if self.facts_of.contains(name) {
+                return None;
+            }
+            names.push(format!("`{name}`"));
+        }
+        (!names.is_empty()).then(|| names.join(", "))
     }
 
     /// A line for each scripted failure the run never reached (its command was triggered fewer
@@ -90,6 +133,13 @@ impl<D: Domain, W> Report<D, W> {
     }
 }
 
+/// The state variable a fact assigns, by its written form `name(args) = value`.
+fn var_of<D: Domain>(fact: &D::Fact) -> String {
+    let text = fact.to_string();
+    let end = text.find(['(', ' ']).unwrap_or(text.len());
+    text[..end].to_string()
+}
+
 /// Acts from `xi` in `world` as `script` says, choosing methods with `chooser`, for at most
 /// `max_ticks`.
 pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
@@ -99,6 +149,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     chooser: &mut C,
     max_ticks: u32,
 ) -> Report<D, W> {
+    let mut facts_of: BTreeSet<String> = script.facts.iter().map(|(_, f)| var_of::<D>(f)).collect();
     let mut rae = HostRae::<D>::new(xi);
     let scripted: Vec<String> = script.facts.iter().map(|(_, f)| f.to_string()).collect();
     let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
@@ -106,7 +157,21 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
         .with_code_names(W::code_name)
         .showing(scripted);
     let mut recording = Recording::with(recorder);
-    let ticks = sim.run_with(&mut rae, &mut recording, chooser, max_ticks);
+    let mut watch = diverge::Watch::<D>::default();
+    // `Sim::run_with`'s loop, with the watcher looking between steps.
+    let start = sim.now();
+    Trace::<D>::tick(&mut recording, start);
+    watch.start(rae.state(), sim.world(), &mut recording.recorder);
+    let ticks = loop {
+        Trace::<D>::tick(&mut recording, sim.now());
+        rae.step_with(&mut sim, &mut (&mut recording, &mut watch), chooser);
+        facts_of.extend(watch.told().map(var_of::<D>));
+        watch.after_step(rae.state(), sim.world(), &mut recording.recorder);
+        if (Engine::is_idle(&rae) && sim.is_finished()) || sim.now() - start >= max_ticks {
+            break sim.now() - start;
+        }
+        sim.tick();
+    };
     let unfired = sim
         .unfired()
         .map(|(fault, hits)| {
@@ -126,6 +191,8 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
         world: sim.world().clone(),
         recorder,
         rae,
+        divergences: watch.notes,
+        facts_of,
         unfired,
     }
 }
