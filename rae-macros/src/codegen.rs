@@ -15,6 +15,7 @@ mod codec;
 mod domain;
 mod expr;
 mod functions;
+mod kept;
 mod methods;
 mod models;
 mod reserves;
@@ -80,6 +81,8 @@ struct Gen<'m> {
     m: &'m Model,
     /// How an object number is stored.
     repr: IntKind,
+    /// The quantifiers of the bodies whose witnesses are kept in the state.
+    conds: Vec<kept::KeptCond>,
 }
 
 /// How an expression reacts to a value it cannot use: in a body the method fails, in a

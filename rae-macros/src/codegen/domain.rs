@@ -30,7 +30,12 @@ pub fn generate(
     } else {
         IntKind::U16
     };
-    let g = Gen { m, repr };
+    let mut g = Gen {
+        m,
+        repr,
+        conds: Vec::new(),
+    };
+    g.conds = g.kept_conds(lowered);
     let state_budget = state_budget(m, budget);
     let attrs = &d.attrs;
     let vis = &d.vis;

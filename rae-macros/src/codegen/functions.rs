@@ -102,6 +102,17 @@ impl Gen<'_> {
             .map(|(a, p)| self.stored(a, &p.storage, ctx))
             .collect();
         let fail = self.fail_range(ctx, &func.name.to_string(), quote!(-1));
+        // Outside the function's own loops, a kept function is read where it is current.
+        if ctx.mode != Mode::Function && self.is_kept(f) {
+            let get = format_ident!("__rae_kept_{}", func.name);
+            return quote!({
+                let __rae_a = #(#values),*;
+                match __rae_s.#get(__rae_a).unwrap_or_else(|| #name(__rae_s, __rae_a)) {
+                    ::core::option::Option::Some(__rae_v) => __rae_v,
+                    ::core::option::Option::None => { #fail }
+                }
+            });
+        }
         quote!(match #name(__rae_s, #(#values),*) { ::core::option::Option::Some(__rae_v) => __rae_v, ::core::option::Option::None => { #fail } })
     }
 

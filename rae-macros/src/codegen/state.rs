@@ -16,7 +16,7 @@ impl Gen<'_> {
         let mut fact_fmt = Vec::new();
         let mut apply = Vec::new();
         let mut swap = Vec::new();
-        for v in &self.m.vars {
+        for (var, v) in self.m.vars.iter().enumerate() {
             let name = &v.name;
             let store = self.storage(&v.storage);
             let (field, default, read) = self.var_field(v);
@@ -40,8 +40,8 @@ impl Gen<'_> {
             let (variant, fmt) = self.fact_variant(v);
             fact_variants.push(variant);
             fact_fmt.push(fmt);
-            apply.push(self.apply_arm(v, &index, false));
-            swap.push(self.apply_arm(v, &index, true));
+            apply.push(self.apply_arm(var, &index, false));
+            swap.push(self.apply_arm(var, &index, true));
         }
         let rigids = self.rigid_items();
         let fact_codec = self.fact_codec();
@@ -49,6 +49,12 @@ impl Gen<'_> {
         let (active_field, active_default) = self.active_field();
         fields.push(active_field);
         defaults.push(active_default);
+        let kept_field = self.kept_field();
+        if let Some((field, default)) = &kept_field {
+            fields.push(field.clone());
+            defaults.push(default.clone());
+        }
+        let kept_items = self.kept_items();
         let (derive_clone, clone_impl) = self.clone_items();
         let apply_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &apply);
         let swap_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &swap);
@@ -98,6 +104,7 @@ impl Gen<'_> {
                 #swap_body
             }
             #(#rigids)*
+            #kept_items
         })
     }
 
@@ -211,7 +218,8 @@ impl Gen<'_> {
     /// `__rae_apply`'s arm for variable `v`: the slot found, the value checked, then stored.
     /// With `swap`, `__rae_swap`'s: the fact with the slot's old value is returned too (a value
     /// once stored is in range, so applying it cannot fail).
-    fn apply_arm(&self, v: &crate::analyse::Var, index: &Ident, swap: bool) -> TokenStream {
+    fn apply_arm(&self, var: usize, index: &Ident, swap: bool) -> TokenStream {
+        let v = &self.m.vars[var];
         let name = &v.name;
         let variant = camel(name);
         let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
@@ -273,6 +281,11 @@ impl Gen<'_> {
                 ::core::result::Result::Ok(())
             }
         };
+        // The kept functions that read the variable follow the change.
+        let kept = match pnames.as_slice() {
+            [k] => self.kept_around(var, k, store),
+            _ => store,
+        };
         quote! {
             Fact::#variant { #(#pnames,)* value } => {
                 let ::core::option::Option::Some(__rae_i) = State::#index(#(#pnames),*) else {
@@ -284,7 +297,7 @@ impl Gen<'_> {
                 if !(#test #live_value) {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
                 }
-                #store
+                #kept
             }
         }
     }
@@ -315,16 +328,24 @@ impl Gen<'_> {
         }
         let names: Vec<&Ident> = self.m.vars.iter().map(|v| &v.name).collect();
         let copies: Vec<TokenStream> = self.m.vars.iter().map(|v| self.copy_active(v)).collect();
+        let (kept, kept_copy) = match self.kept_field() {
+            Some(_) => (
+                quote!(__rae_kept: self.__rae_kept,),
+                quote!(self.__rae_kept = source.__rae_kept;),
+            ),
+            None => (quote!(), quote!()),
+        };
         let clone_impl = quote! {
             impl ::core::clone::Clone for State {
                 fn clone(&self) -> Self {
-                    State { #(#names: self.#names,)* __rae_active: self.__rae_active }
+                    State { #(#names: self.#names,)* __rae_active: self.__rae_active, #kept }
                 }
                 /// Copies the slots of objects active in `source` or in `self`: the cost of
                 /// the active count, not of the capacity.
                 fn clone_from(&mut self, source: &Self) {
                     #(#copies)*
                     self.__rae_active = source.__rae_active;
+                    #kept_copy
                 }
             }
         };
