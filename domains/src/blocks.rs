@@ -9,6 +9,11 @@
 //! not done, a block the methods may move. A problem gives the start (`pos`, `clear`) and the
 //! goal, `goal(b)`, a state variable that no command changes.
 //!
+//! The macro keeps `done` in the state (a value per block, updated where a fact changes a
+//! block's place), and, past 64 blocks, the witnesses of `m_move_blocks`' two quantifiers (a
+//! bit per block), so a move no longer scans the blocks from the first: a node costs about the
+//! same at 100 and at 400 blocks (the README's figures).
+//!
 //! A counted type's size is a constant of the domain, so the declarations are compiled once
 //! per size: [`b10`], [`b100`], [`b400`]. [`upto400`] is compiled once for every size up to 400:
 //! its `Block` is a capacity type (`type Block = ..=400;`) and each problem sets how many blocks

@@ -1,9 +1,10 @@
 //! Kept derived functions (`rae-macros/src/codegen/kept.rs`): the blocks world's recursive
 //! `done(b)`, kept in the state as a value per block, agrees with its loop after every fact:
 //! the facts of a plan, arbitrary ones (goals that cycle, blocks on themselves), a fact and the
-//! one that undoes it, and in a capacity type with only some blocks active.
+//! one that undoes it, and in a capacity type with only some blocks active. Ten blocks keep
+//! nothing (a word of objects or fewer).
 
-use domains::blocks::{b10, upto400, Xorshift};
+use domains::blocks::{b100, upto400, Xorshift};
 use rae_core::Domain;
 
 /// Applies `steps` random facts to `s` (any block, any value of its range, so towers that
@@ -48,9 +49,9 @@ macro_rules! walk {
 #[test]
 fn kept_values_follow_every_fact() {
     let mut rng = Xorshift::new(11);
-    for seed in 1..=20 {
-        let mut s = b10::problem(seed);
-        walk!(b10, &mut s, 10, &mut rng, 400);
+    for seed in 1..=10 {
+        let mut s = b100::problem(seed);
+        walk!(b100, &mut s, 100, &mut rng, 400);
     }
 }
 
@@ -66,10 +67,10 @@ fn kept_values_follow_every_fact_in_a_capacity_type() {
 #[test]
 fn a_state_no_fact_touched_reads_the_loops() {
     // `State::INITIAL` keeps nothing yet: the loops answer until a fact recomputes them all.
-    let mut s = b10::State::INITIAL;
+    let mut s = b100::State::INITIAL;
     assert!(!s.__rae_kept_current());
-    let b = b10::Block::nth(0).expect("a block");
-    s.apply(&b10::Fact::Clear { b, value: true })
+    let b = b100::Block::nth(0).expect("a block");
+    s.apply(&b100::Fact::Clear { b, value: true })
         .expect("in range");
     assert!(s.__rae_kept_current());
     assert!(s.__rae_kept_agree());

@@ -256,25 +256,7 @@ impl Gen<'_> {
                 // Where the state keeps the condition's witnesses, the first is read; a
                 // first that cannot be evaluated is left to the scan, which fails there.
                 match self.kept_cond(*local, *ty, cond) {
-                    Some(j) => {
-                        let exists = format_ident!("__rae_exists_{}", j);
-                        quote! {
-                            match __rae_s.#exists() {
-                                ::core::option::Option::Some(::core::option::Option::Some((__rae_o, 1))) => {
-                                    self.#f = __rae_o;
-                                    self.__rae_pc = #t;
-                                }
-                                ::core::option::Option::Some(::core::option::Option::None) => {
-                                    // Where the scan leaves the local: at the last object.
-                                    if let ::core::option::Option::Some(__rae_o) = #tn::count(__rae_s).checked_sub(1).and_then(#tn::nth) {
-                                        self.#f = __rae_o;
-                                    }
-                                    self.__rae_pc = #e;
-                                }
-                                _ => { #scan }
-                            }
-                        }
-                    }
+                    Some(j) => Self::kept_exists(j, f, tn, &t, &e, &scan),
                     None => scan,
                 }
             }

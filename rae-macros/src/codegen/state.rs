@@ -49,12 +49,8 @@ impl Gen<'_> {
         let (active_field, active_default) = self.active_field();
         fields.push(active_field);
         defaults.push(active_default);
-        let kept_field = self.kept_field();
-        if let Some((field, default)) = &kept_field {
-            fields.push(field.clone());
-            defaults.push(default.clone());
-        }
         let kept_items = self.kept_items();
+        (fields, defaults) = self.with_kept_field(fields, defaults);
         let (derive_clone, clone_impl) = self.clone_items();
         let apply_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &apply);
         let swap_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &swap);
