@@ -59,9 +59,26 @@ fn kept_values_follow_every_fact() {
 fn kept_values_follow_every_fact_in_a_capacity_type() {
     let mut rng = Xorshift::new(12);
     for seed in 1..=5 {
-        let mut s = upto400::problem::<25>(seed).expect("25 blocks fit in 400");
-        walk!(upto400, &mut s, 25, &mut rng, 400);
+        let mut s = upto400::problem::<100>(seed).expect("100 blocks fit in 400");
+        walk!(upto400, &mut s, 100, &mut rng, 400);
     }
+}
+
+#[test]
+fn a_problem_of_a_word_of_blocks_or_fewer_keeps_nothing() {
+    // 25 of the 400: the loops and scans are short, so the state keeps nothing, and stays so.
+    let mut s = upto400::problem::<25>(1).expect("25 blocks fit in 400");
+    assert!(!s.__rae_kept_current());
+    let b = upto400::Block::nth(3).expect("a block");
+    s.apply(&upto400::Fact::Pos {
+        b,
+        value: upto400::TABLE,
+    })
+    .expect("in range");
+    assert!(!s.__rae_kept_current());
+    assert!(upto400::problem::<65>(1)
+        .expect("65 blocks fit in 400")
+        .__rae_kept_current());
 }
 
 #[test]

@@ -13,6 +13,11 @@
 //! values stale, and calls walk the loop again until the next fact recomputes them all. A
 //! state not yet touched by a fact (`State::INITIAL`, `State::build`) is stale too.
 //!
+//! A problem whose kept types have 64 active objects or fewer (a capacity type's problem
+//! of a few objects) keeps nothing at all: its first fact marks the kept values off, and its
+//! walks and scans, short there, run as they did (measured on the blocks world: keeping costs
+//! more per node than it saves at 50 blocks, less at 100).
+//!
 //! Where a recursive call's argument is a variable at the parameter (`goal(b)`), that variable
 //! is kept inverted too (a list per object of the objects whose `goal` it is), so the objects
 //! calling one that changed are found without a scan.
@@ -258,7 +263,7 @@ impl Gen<'_> {
         quote! {
             #was
             let __rae_r = { #store };
-            if __rae_r.is_ok() {
+            if __rae_r.is_ok() && !__rae_s.__rae_kept.off {
                 if !__rae_s.__rae_kept.ok {
                     __rae_keep_all(__rae_s);
                 } else {
@@ -460,6 +465,11 @@ impl Gen<'_> {
             queries,
         } = p;
         let kept_type = Self::kept_type(&fields, &stale);
+        let mut types: Vec<usize> = kept.iter().map(|k| k.ty).collect();
+        types.extend(self.conds.iter().map(|c| c.ty));
+        types.sort_unstable();
+        types.dedup();
+        let big: Vec<&Ident> = types.iter().map(|t| &self.m.types[*t].name).collect();
         quote! {
             #(#cond_items)*
             #kept_type
@@ -486,6 +496,12 @@ impl Gen<'_> {
             #[allow(unused_parens, clippy::all)]
             fn __rae_keep_all(__rae_s: &mut State) {
                 __rae_s.__rae_kept.ok = false;
+                // A problem of a word of objects or fewer (of a capacity type) keeps nothing:
+                // its walks and scans are short, and keeping costs more.
+                if !(false #(|| #big::count(__rae_s) > 64)*) {
+                    __rae_s.__rae_kept.off = true;
+                    return;
+                }
                 #(#rebuilds)*
                 #(#alls)*
                 #(#cond_alls)*
@@ -704,7 +720,9 @@ impl Gen<'_> {
             #[allow(unused_parens, non_snake_case, clippy::all)]
             fn #keep(__rae_s: &mut State, __rae_k: Obj) {
                 if !__rae_s.__rae_kept.ok {
-                    __rae_keep_all(__rae_s);
+                    if !__rae_s.__rae_kept.off {
+                        __rae_keep_all(__rae_s);
+                    }
                     return;
                 }
                 let mut __rae_work: [Obj; #work] = [__rae_k; #work];
@@ -880,11 +898,12 @@ impl Gen<'_> {
             #[allow(dead_code)]
             struct __RaeKept {
                 ok: bool,
+                off: bool,
                 #(#fields,)*
             }
             #[allow(dead_code)]
             impl __RaeKept {
-                const STALE: __RaeKept = __RaeKept { ok: false, #(#stale,)* };
+                const STALE: __RaeKept = __RaeKept { ok: false, off: false, #(#stale,)* };
                 #[inline]
                 fn code(v: ::core::option::Option<bool>) -> u8 {
                     match v {
