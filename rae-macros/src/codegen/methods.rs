@@ -245,13 +245,19 @@ impl Gen<'_> {
                     Literal::usize_unsuffixed(*then),
                     Literal::usize_unsuffixed(*els),
                 );
-                quote! {
+                let scan = quote! {
                     let mut __rae_found = false;
                     for __rae_o in #tn::active(__rae_s) {
                         self.#f = __rae_o;
                         if #c { __rae_found = true; break; }
                     }
                     self.__rae_pc = if __rae_found { #t } else { #e };
+                };
+                // Where the state keeps the condition's witnesses, the first is read; a
+                // first that cannot be evaluated is left to the scan, which fails there.
+                match self.kept_cond(*local, *ty, cond) {
+                    Some(j) => Self::kept_exists(j, f, tn, &t, &e, &scan),
+                    None => scan,
                 }
             }
             Term::Assign {
