@@ -1354,16 +1354,29 @@ impl Exec<'_> {
     }
 
     /// The cell of `cells` (the last first) whose value `pre` (read with the call's arguments)
-    /// cannot hold with at `st`: forgetting it lets the `pre:` hold.
+    /// cannot hold with at `st`: forgetting it lets the `pre:` hold. A cell a step set comes
+    /// before one the method's `pre:` set: the `pre:` states what the author meant to hold,
+    /// a step is what changed it, and forgetting any cell may leave the contradiction
+    /// undecided (the other conjunct's proof needed the forgotten one), not only resolved.
     fn culprit<'c>(&self, st: &St, cells: &'c [String], pre: &TExpr) -> Option<(&'c String, Cell)> {
-        cells.iter().rev().find_map(|ck| {
+        let lets_hold = |ck: &'c String| {
             let cell = st.vals.get(ck)?;
             let mut forgot = st.clone();
             let u = self.unknown(&cell.target.ty);
             forgot.vals.get_mut(ck)?.value = u;
             let q2 = self.cur(&forgot, pre, &RefCell::new(Vec::new()));
             (self.can_hold(&forgot, &q2, false) != Some(false)).then(|| (ck, cell.clone()))
-        })
+        };
+        let by_step = cells
+            .iter()
+            .rev()
+            .filter(|ck| {
+                st.vals
+                    .get(*ck)
+                    .is_some_and(|c| matches!(c.from, From::Step(_)))
+            })
+            .find_map(lets_hold);
+        by_step.or_else(|| cells.iter().rev().find_map(lets_hold))
     }
 
     /// The findings where the command in block `b` of method `k` cannot apply because of the
