@@ -1409,16 +1409,22 @@ impl Exec<'_> {
             item: "command_that_cannot_apply_here",
             note: format!("`{call}` cannot apply here: {model}, which cannot hold with `{t}` {held}, as step `{earlier}`{at} left it{advice}, and what the tests before say; in the models method `{}` always fails here and a planner finds no plan through it: {question}", self.m.methods[k].name),
         }];
-        // The earlier step is the likelier mistake where nothing after it reads what it set
-        // but the step that cannot apply.
+        // Where another argument of the earlier step would settle the conflict, either step
+        // may be the mistake (`goto(r, p)` for `goto(r, from)`, or `unload(r, i, from)` for
+        // `unload(r, i, p)`): the macro cannot tell which, so the earlier step is warned too,
+        // each warning naming the other. Where nothing after it reads what it set but the
+        // step that cannot apply, it is the likelier mistake, and says so.
         if let (Some((fixed, w)), Some(span), Some(var)) = (&meant, earlier_span, cell.var) {
-            if !self.read_later(k, s, b, var) {
-                out.push(Warning {
-                    span,
-                    item: "command_that_cannot_apply_here",
-                    note: format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{}, and that needs `{t} == {w}`: was `{fixed}` meant?", x.call_line),
-                });
-            }
+            let note = if self.read_later(k, s, b, var) {
+                format!("this step leaves `{t}` = `{v}`, and `{call}`{}, a later step, needs `{t} == {w}`: was `{fixed}` meant, or is the later step's argument the mistake?", x.call_line)
+            } else {
+                format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{}, and that needs `{t} == {w}`: was `{fixed}` meant?", x.call_line)
+            };
+            out.push(Warning {
+                span,
+                item: "command_that_cannot_apply_here",
+                note,
+            });
         }
         out
     }
