@@ -188,6 +188,9 @@ struct Exec<'a> {
     /// By task: whether its methods may wait (`wait_until`, `suspend`), through every task
     /// they refine.
     waits: Vec<bool>,
+    /// By task and parameter: whether every call passes an object its caller holds (see
+    /// [`held_params`]).
+    held: Vec<Vec<bool>>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -685,8 +688,12 @@ impl Exec<'_> {
             return;
         };
         let mi = &self.m.methods[k];
+        let held = &self.held[mi.target];
         let reserved = |a: &TExpr| match a.kind {
-            EKind::Param(p) => mi.reserves.contains(&Reserve::Param(p)),
+            EKind::Param(p) => {
+                mi.reserves.contains(&Reserve::Param(p))
+                    || mi.bound.iter().zip(held).any(|(b, h)| *b == p && *h)
+            }
             EKind::Const(crate::analyse::Const::Obj(id)) => {
                 mi.reserves.contains(&Reserve::Object(id))
             }
@@ -2036,6 +2043,62 @@ fn task_waits(m: &Model, lowered: &[Lowered]) -> Vec<bool> {
     }
 }
 
+/// By task and parameter: whether the parameter is *held at every call*: the task is called
+/// somewhere, arrives neither from the wire (`#[external]`) nor as an event, and every call
+/// passes there an object the calling method reserves, or a parameter of the caller's task
+/// that is itself held at every call (a greatest fixed point over the calls). A helper task's
+/// method that reserves nothing then still knows that no other stack changes the cells keyed
+/// by such a parameter while it waits: only a method holding the object could.
+fn held_params(m: &Model, lowered: &[Lowered]) -> Vec<Vec<bool>> {
+    let mut called = vec![false; m.tasks.len()];
+    for l in lowered {
+        for b in &l.blocks {
+            if let Term::Task { task, .. } = &b.term {
+                called[*task] = true;
+            }
+        }
+    }
+    let mut held: Vec<Vec<bool>> = m
+        .tasks
+        .iter()
+        .zip(&called)
+        .map(|(t, c)| vec![*c && !t.external && t.kind != SigKind::Event; t.params.len()])
+        .collect();
+    loop {
+        let mut changed = false;
+        for (mi, l) in m.methods.iter().zip(lowered) {
+            let passes = |a: &TExpr, held: &[Vec<bool>]| match a.kind {
+                EKind::Param(p) => {
+                    mi.reserves.contains(&Reserve::Param(p))
+                        || mi
+                            .bound
+                            .iter()
+                            .zip(&held[mi.target])
+                            .any(|(b, h)| *b == p && *h)
+                }
+                EKind::Const(crate::analyse::Const::Obj(id)) => {
+                    mi.reserves.contains(&Reserve::Object(id))
+                }
+                _ => false,
+            };
+            for b in &l.blocks {
+                let Term::Task { task, args, .. } = &b.term else {
+                    continue;
+                };
+                for (i, a) in args.iter().enumerate() {
+                    if held[*task].get(i).copied().unwrap_or(false) && !passes(a, &held) {
+                        held[*task][i] = false;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        if !changed {
+            return held;
+        }
+    }
+}
+
 /// Rounds of [`end_summaries`] before the summaries are taken as unknown.
 const SUMMARY_ROUNDS: usize = 16;
 
@@ -2136,6 +2199,7 @@ pub fn symbolic(
         dirs: task_dirs(m, lowered, models),
         others: (None, None),
         waits: task_waits(m, lowered),
+        held: held_params(m, lowered),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
