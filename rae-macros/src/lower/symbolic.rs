@@ -1701,7 +1701,7 @@ fn reads(e: &TExpr, out: &mut BTreeSet<usize>) {
 }
 
 /// The reads of state variables in `e`, outermost first.
-fn reads_of(e: &TExpr, out: &mut Vec<TExpr>) {
+pub(super) fn reads_of(e: &TExpr, out: &mut Vec<TExpr>) {
     let found = RefCell::new(Vec::new());
     truth::rewrite(e, &|x| {
         if matches!(x.kind, EKind::Read { .. }) {

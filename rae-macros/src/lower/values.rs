@@ -357,6 +357,76 @@ fn after_own_step(
     None
 }
 
+/// The top-level conjuncts of `e` that need a state variable at the value of an expression
+/// that reads no state (a parameter): (the read, that expression).
+fn typed_needs(e: &TExpr, out: &mut Vec<(TExpr, TExpr)>) {
+    let stateless = |x: &TExpr| {
+        let mut r = Vec::new();
+        super::symbolic::reads_of(x, &mut r);
+        r.is_empty() && !matches!(x.kind, EKind::Const(_))
+    };
+    match &e.kind {
+        EKind::And(a, b) => {
+            typed_needs(a, out);
+            typed_needs(b, out);
+        }
+        EKind::Cmp {
+            op: CmpOp::Eq,
+            a,
+            b,
+        } => match (&a.kind, &b.kind) {
+            (EKind::Read { .. }, _) if stateless(b) => out.push(((**a).clone(), (**b).clone())),
+            (_, EKind::Read { .. }) if stateless(a) => out.push(((**b).clone(), (**a).clone())),
+            _ => {}
+        },
+        _ => {}
+    }
+}
+
+/// The finding for command `c`'s `pre:`, if it needs a variable the domain writes at the value
+/// of a parameter while no writer gives it a value of that parameter's range (a `grasp` whose
+/// effect forgot `holding(a) = t`, so `place`'s `pre: holding(a) == t` never holds after a
+/// step). A constant the `pre:` needs is left alone: a problem's initial state may hold it.
+fn unwritten_pre(m: &Model, gives: &[Option<Vec<Gives>>], c: usize, pre: &TExpr) -> Option<String> {
+    let params: Vec<String> = m.commands[c]
+        .params
+        .iter()
+        .map(|p| p.name.to_string())
+        .collect();
+    let mut found = Vec::new();
+    typed_needs(pre, &mut found);
+    found.into_iter().find_map(|(read, want)| {
+        let EKind::Read { var, .. } = read.kind else {
+            return None;
+        };
+        if m.vars[var].rigid.is_some() {
+            return None;
+        }
+        let list = gives.get(var)?.as_ref()?;
+        if list.is_empty()
+            || list.iter().any(|g| match g.value {
+                Some(v) => holds(m, &want.ty, v),
+                None => m.overlap(&g.ty, &want.ty),
+            })
+        {
+            return None;
+        }
+        let (x, v) = (
+            truth::show(m, &params, &[], &read),
+            truth::show(m, &params, &[], &want),
+        );
+        let mut who: Vec<&str> = list.iter().map(|g| g.who.as_str()).collect();
+        who.dedup();
+        Some(format!(
+            "the model of `{}` needs `{x} == {v}`, but no step of the domain gives `{x}` a value `{v}` could be (it is written only by {}, and no command senses `{}`): it holds only where the state began so, and once a writer has run `{}` cannot apply; is an effect missing (`{x} = {v}` where it is taken)?",
+            m.commands[c].name,
+            who.join(", "),
+            m.vars[var].name,
+            m.commands[c].name
+        ))
+    })
+}
+
 /// Waits and goals that need a value nothing writes (see the module's docs).
 pub fn unwritten_values(
     m: &Model,
@@ -391,6 +461,21 @@ pub fn unwritten_values(
                     note,
                 });
             }
+        }
+    }
+    for (c, md) in models.iter().enumerate() {
+        let Some(pre) = md.as_ref().and_then(|md| md.pre.as_ref()) else {
+            continue;
+        };
+        if let Some(note) = unwritten_pre(m, &gives, c, pre) {
+            out.push(Warning {
+                span: m.commands[c]
+                    .pre
+                    .as_ref()
+                    .map_or(m.commands[c].name.span(), |p| p.span()),
+                item: "value_that_nothing_writes",
+                note,
+            });
         }
     }
     for (t, goal) in m.tasks.iter().zip(goals) {
