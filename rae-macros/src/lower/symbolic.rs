@@ -191,6 +191,8 @@ struct Exec<'a> {
     /// By task and parameter: whether every call passes an object its caller holds (see
     /// [`held_params`]).
     held: Vec<Vec<bool>>,
+    /// By task: what each of its methods needs on entry (see [`entry_needs`]).
+    needs: Vec<Option<Vec<Need>>>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -877,6 +879,9 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::Task { task, args, next } => {
+                if check {
+                    warnings.extend(self.check_subtask(k, b, &st, *task, args));
+                }
                 if self.waits[*task] {
                     self.meanwhile(k, &mut st);
                 }
@@ -1178,6 +1183,96 @@ impl Exec<'_> {
                 .collect()
             }
         }
+    }
+
+    /// The finding at subtask `task` called with `written` in block `b` of method `k`, where
+    /// every method of the task needs on entry what cannot hold with what is known there.
+    fn check_subtask(
+        &self,
+        k: usize,
+        b: usize,
+        st: &St,
+        task: usize,
+        written: &[TExpr],
+    ) -> Option<Warning> {
+        let needs = self.needs.get(task)?.as_ref()?;
+        if needs.is_empty() || !self.feasible(st) {
+            return None;
+        }
+        let used = RefCell::new(Vec::new());
+        let args: Vec<TExpr> = written.iter().map(|a| self.cur(st, a, &used)).collect();
+        for n in needs {
+            let q = self.cur(st, &with_args(&n.cond, &args), &used);
+            if self.can_hold(st, &q, false) != Some(false) {
+                return None;
+            }
+        }
+        let mi = &self.m.methods[k];
+        let l = &self.lowered[k];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        let span = l.steps.get(&b).copied()?;
+        let tname = &self.m.tasks[task].name;
+        let call = format!("{tname}({})", args_text(written, &show));
+        // Of each need, the conjuncts that cannot hold alone (all of it where none does).
+        let failing = |cond: &TExpr| -> String {
+            let (at_args, as_written) = (with_args(cond, &args), with_args(cond, written));
+            let (mut c, mut w) = (Vec::new(), Vec::new());
+            conjuncts(&at_args, &mut c);
+            conjuncts(&as_written, &mut w);
+            let mut shown: Vec<String> = Vec::new();
+            for (x, xw) in c.iter().zip(&w) {
+                let q = self.cur(st, x, &RefCell::new(Vec::new()));
+                let text = show(xw);
+                if self.can_hold(st, &q, false) == Some(false) && !shown.contains(&text) {
+                    shown.push(text);
+                }
+            }
+            if shown.is_empty() {
+                show(&as_written)
+            } else {
+                shown.join(" && ")
+            }
+        };
+        let each: Vec<String> = needs
+            .iter()
+            .map(|n| {
+                format!(
+                    "`{}` needs `{}` ({})",
+                    self.m.methods[n.method].name,
+                    failing(&n.cond),
+                    n.why
+                )
+            })
+            .collect();
+        let mut cells: Vec<String> = used.into_inner();
+        cells.dedup();
+        let first = with_args(&needs[0].cond, &args);
+        let why = match self.culprit(st, &cells, &first) {
+            Some((_, cell)) if !Self::is_fresh(&cell.value) => {
+                let (t, v) = (show(&cell.target), show(&cell.value));
+                match cell.from {
+                    From::Step(s) => format!(
+                        "; `{}`{} set `{t}` to `{v}` before it",
+                        self.step_text(k, s, &show),
+                        line_of(l.steps.get(&s).copied())
+                    ),
+                    From::Pre => format!("; the method's `pre:` requires `{t} == {v}`"),
+                    From::Other => String::new(),
+                }
+            }
+            _ => String::new(),
+        };
+        Some(Warning {
+            span,
+            item: "command_that_cannot_apply_here",
+            note: format!(
+                "`{call}` cannot be refined where method `{}` calls it: every method of `{tname}` needs on entry what cannot hold there ({}){why}; in the models the subtask always fails there and a planner finds no plan through it",
+                mi.name,
+                each.join("; ")
+            ),
+        })
     }
 
     /// The finding at a command whose model needs `x == e` where nothing before it makes that
@@ -2099,6 +2194,162 @@ fn held_params(m: &Model, lowered: &[Lowered]) -> Vec<Vec<bool>> {
     }
 }
 
+/// What one method needs on entry, in its task's parameters: its `pre:` and its first step's
+/// need, where they read only the task's parameters.
+#[derive(Clone)]
+struct Need {
+    method: usize,
+    cond: TExpr,
+    /// Where it comes from, for the note: "its `pre:`", "the model of `grasp`".
+    why: String,
+}
+
+/// Rounds of [`entry_needs`] through subtasks that come first.
+const NEED_ROUNDS: usize = 4;
+
+/// By task: what each of its methods needs of the state before it writes any (`None`: not
+/// known for some method, or a goal): the conjuncts of its `pre:` and of its first step's need
+/// (a command's model `pre:`, or a subtask's needs, one of which must hold), kept where they
+/// read only parameters the task binds. A fixed point over the calls, from "needs nothing".
+fn entry_needs(
+    m: &Model,
+    lowered: &[Lowered],
+    models: &[Option<LoweredModel>],
+) -> Vec<Option<Vec<Need>>> {
+    let mut out: Vec<Option<Vec<Need>>> = vec![None; m.tasks.len()];
+    for _ in 0..NEED_ROUNDS {
+        let mut next: Vec<Option<Vec<Need>>> = (0..m.tasks.len())
+            .map(|t| (m.tasks[t].kind != SigKind::Goal).then(Vec::new))
+            .collect();
+        let mut any = vec![false; m.tasks.len()];
+        for (k, (mi, l)) in m.methods.iter().zip(lowered).enumerate() {
+            let t = mi.target;
+            any[t] = true;
+            if next[t].is_none() {
+                continue;
+            }
+            match method_need(m, (k, l), models, &out) {
+                Some(n) => next[t].get_or_insert_with(Vec::new).push(n),
+                // This method needs nothing known: the task's need is not judged.
+                None => next[t] = None,
+            }
+        }
+        for (t, a) in any.iter().enumerate() {
+            if !a {
+                next[t] = None;
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+/// `e`, in method `mi`'s parameters, in its task's (`None`: it reads another, or a local).
+fn in_task_params(mi: &crate::analyse::MethodInfo, e: &TExpr) -> Option<TExpr> {
+    let ok = std::cell::Cell::new(true);
+    let r = truth::rewrite(e, &|x| match x.kind {
+        EKind::Param(j) => match mi.bound.iter().position(|b| *b == j) {
+            Some(i) => Some(TExpr {
+                kind: EKind::Param(i),
+                ty: x.ty.clone(),
+            }),
+            None => {
+                ok.set(false);
+                None
+            }
+        },
+        EKind::Bound(_) => {
+            ok.set(false);
+            None
+        }
+        _ => None,
+    });
+    ok.get().then_some(r)
+}
+
+/// What method `k` (body `l`) needs on entry, the subtasks read with `subs` (`None`: nothing
+/// known).
+fn method_need(
+    m: &Model,
+    (k, l): (usize, &Lowered),
+    models: &[Option<LoweredModel>],
+    subs: &[Option<Vec<Need>>],
+) -> Option<Need> {
+    let mi = &m.methods[k];
+    let to_task = |e: &TExpr| in_task_params(mi, e);
+    let mut parts: Vec<(TExpr, String)> = Vec::new();
+    let mut whys: Vec<String> = Vec::new();
+    if let Some(pre) = &l.pre {
+        let mut c = Vec::new();
+        conjuncts(pre, &mut c);
+        let kept: Vec<TExpr> = c.into_iter().filter_map(to_task).collect();
+        if !kept.is_empty() {
+            whys.push("its `pre:`".to_string());
+        }
+        parts.extend(kept.into_iter().map(|e| (e, String::new())));
+    }
+    // The first step, through jumps; a block that binds locals first is left alone.
+    let mut at = 0;
+    let mut seen = BTreeSet::new();
+    while let Term::Goto(n) = l.blocks.get(at).map(|x| &x.term).unwrap_or(&Term::Done) {
+        if !seen.insert(at) {
+            break;
+        }
+        at = *n;
+    }
+    match l.blocks.get(at).map(|x| &x.term) {
+        Some(Term::Command { cmd, args, .. }) if l.blocks[at].ops.is_empty() => {
+            if let Some(pre) = models.get(*cmd).and_then(|x| x.as_ref()?.pre.as_ref()) {
+                let mut c = Vec::new();
+                let p = with_args(pre, args);
+                conjuncts(&p, &mut c);
+                let kept: Vec<TExpr> = c.into_iter().filter_map(to_task).collect();
+                if !kept.is_empty() {
+                    whys.push(format!(
+                        "the model of `{}`, its first step",
+                        m.commands[*cmd].name
+                    ));
+                }
+                parts.extend(kept.into_iter().map(|e| (e, String::new())));
+            }
+        }
+        Some(Term::Task { task, args, .. }) if l.blocks[at].ops.is_empty() => {
+            if let Some(Some(sub)) = subs.get(*task) {
+                if !sub.is_empty() {
+                    let either =
+                        sub.iter()
+                            .map(|n| with_args(&n.cond, args))
+                            .reduce(|a, b| TExpr {
+                                kind: EKind::Or(Box::new(a), Box::new(b)),
+                                ty: Ty::Bool,
+                            });
+                    if let Some(e) = either.as_ref().and_then(to_task) {
+                        whys.push(format!(
+                            "what every method of `{}`, its first step, needs",
+                            m.tasks[*task].name
+                        ));
+                        parts.push((e, String::new()));
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+    if parts.is_empty() {
+        return None;
+    }
+    let cond = parts
+        .into_iter()
+        .map(|(e, _)| e)
+        .reduce(and)
+        .unwrap_or_else(|| truth_const(true));
+    Some(Need {
+        method: k,
+        cond,
+        why: whys.join(" and "),
+    })
+}
+
 /// Rounds of [`end_summaries`] before the summaries are taken as unknown.
 const SUMMARY_ROUNDS: usize = 16;
 
@@ -2200,6 +2451,7 @@ pub fn symbolic(
         others: (None, None),
         waits: task_waits(m, lowered),
         held: held_params(m, lowered),
+        needs: Vec::new(),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
@@ -2230,6 +2482,7 @@ pub fn symbolic(
     if !settled {
         exec.summaries = vec![Vec::new(); m.tasks.len()];
     }
+    exec.needs = entry_needs(m, lowered, models);
     let mut out = Vec::new();
     for k in 0..m.methods.len() {
         out.extend(exec.run(k, true).warnings);
