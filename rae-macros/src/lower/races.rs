@@ -1,7 +1,7 @@
 //! Races between the branches of a `concurrent!`: a method that both branches can reach
 //! (directly, or through subtasks and goals) and that chooses a parameter freely (the task does
 //! not bind it, nor does its precondition fix it from others as `pos(c) == r`) and changes state keyed by it, by an assignment or a command whose model does,
-//! without `reserves:` for it. Both branches may choose the same object, and change its state
+//! or through the subtasks it passes it to, without `reserves:` for it. Both branches may choose the same object, and change its state
 //! at once (two robots sent to one shelf). A warning at the parameter, naming the
 //! `concurrent!` and the variables; `reserves:` makes the engine give each object to one
 //! instance at a time.
@@ -14,8 +14,9 @@ const ITEM: &str = "race_between_concurrent_branches";
 
 /// The warnings of every `concurrent!` of the domain.
 pub fn races(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Warning> {
+    let by_task = task_keyed(m, lowered, models);
     let keyed: Vec<Vec<(usize, BTreeSet<String>)>> = (0..m.methods.len())
-        .map(|k| free_keyed(m, k, &lowered[k], models))
+        .map(|k| free_keyed(m, k, &lowered[k], models, &by_task))
         .collect();
     let mut out = Vec::new();
     let mut said = BTreeSet::new();
@@ -87,13 +88,13 @@ fn warning(
 }
 
 /// Method `k`'s free parameters without `reserves:` and, for each, the variables it changes
-/// keyed by it: assignments with the parameter among their arguments, and commands given it
-/// whose models change a variable keyed by that argument.
+/// keyed by it (see [`keyed_by`]).
 fn free_keyed(
     m: &Model,
     k: usize,
     l: &Lowered,
     models: &[Option<LoweredModel>],
+    by_task: &[Vec<BTreeSet<String>>],
 ) -> Vec<(usize, BTreeSet<String>)> {
     let method = &m.methods[k];
     // A parameter the precondition fixes from others (`pos(c) == r`) is what the state says
@@ -106,7 +107,6 @@ fn free_keyed(
             _ => None,
         })
         .collect();
-    let is_param = |e: &TExpr, p: usize| matches!(e.kind, EKind::Param(q) if q == p);
     let mut out = Vec::new();
     for &p in &method.free {
         if method.reserves.contains(&Reserve::Param(p))
@@ -115,30 +115,85 @@ fn free_keyed(
         {
             continue;
         }
-        let mut vars = BTreeSet::new();
-        for b in &l.blocks {
-            match &b.term {
-                Term::Assign { var, args, .. } if args.iter().any(|a| is_param(a, p)) => {
-                    vars.insert(m.vars[*var].name.to_string());
-                }
-                Term::Command { cmd, args, .. } => {
-                    let Some(model) = &models[*cmd] else { continue };
-                    for (j, _) in args.iter().enumerate().filter(|(_, a)| is_param(a, p)) {
-                        for (var, eargs, _) in &model.effects {
-                            if eargs.iter().any(|e| is_param(e, j)) {
-                                vars.insert(m.vars[*var].name.to_string());
-                            }
-                        }
-                    }
-                }
-                _ => {}
-            }
-        }
+        let vars = keyed_by(m, l, models, by_task, p);
         if !vars.is_empty() {
             out.push((p, vars));
         }
     }
     out
+}
+
+/// The variables body `l` changes keyed by its parameter `p`: assignments with the parameter
+/// among their arguments, commands given it whose models change a variable keyed by that
+/// argument, and subtasks given it that change what is keyed by theirs (`by_task`).
+fn keyed_by(
+    m: &Model,
+    l: &Lowered,
+    models: &[Option<LoweredModel>],
+    by_task: &[Vec<BTreeSet<String>>],
+    p: usize,
+) -> BTreeSet<String> {
+    let is_param = |e: &TExpr, p: usize| matches!(e.kind, EKind::Param(q) if q == p);
+    let mut vars = BTreeSet::new();
+    for b in &l.blocks {
+        match &b.term {
+            Term::Assign { var, args, .. } if args.iter().any(|a| is_param(a, p)) => {
+                vars.insert(m.vars[*var].name.to_string());
+            }
+            Term::Command { cmd, args, .. } => {
+                let Some(model) = &models[*cmd] else { continue };
+                for (j, _) in args.iter().enumerate().filter(|(_, a)| is_param(a, p)) {
+                    for (var, eargs, _) in &model.effects {
+                        if eargs.iter().any(|e| is_param(e, j)) {
+                            vars.insert(m.vars[*var].name.to_string());
+                        }
+                    }
+                }
+            }
+            Term::Task { task, args, .. } => {
+                for (j, _) in args.iter().enumerate().filter(|(_, a)| is_param(a, p)) {
+                    if let Some(v) = by_task.get(*task).and_then(|t| t.get(j)) {
+                        vars.extend(v.iter().cloned());
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    vars
+}
+
+/// By task and parameter: the variables its methods change keyed by the object passed there,
+/// through the subtasks they pass it to (a parameter passed down keeps its key), except in a
+/// method that reserves it. A least fixed point over the calls.
+fn task_keyed(
+    m: &Model,
+    lowered: &[Lowered],
+    models: &[Option<LoweredModel>],
+) -> Vec<Vec<BTreeSet<String>>> {
+    let mut out: Vec<Vec<BTreeSet<String>>> = m
+        .tasks
+        .iter()
+        .map(|t| vec![BTreeSet::new(); t.params.len()])
+        .collect();
+    loop {
+        let mut changed = false;
+        for (method, l) in m.methods.iter().zip(lowered) {
+            for (i, &p) in method.bound.iter().enumerate() {
+                if method.reserves.contains(&Reserve::Param(p)) {
+                    continue;
+                }
+                let vars = keyed_by(m, l, models, &out, p);
+                let have = &mut out[method.target][i];
+                let before = have.len();
+                have.extend(vars);
+                changed |= have.len() != before;
+            }
+        }
+        if !changed {
+            return out;
+        }
+    }
 }
 
 /// The tasks (and goals) a branch from block `entry` calls.
