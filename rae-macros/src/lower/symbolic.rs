@@ -457,7 +457,15 @@ impl Exec<'_> {
         for k in keys {
             let (x, y) = (a.vals.get(&k), b.vals.get(&k));
             let c = match (x, y) {
-                (Some(x), Some(y)) if key(&x.value) == key(&y.value) => continue,
+                // The same value on both ways holds after the join, even where the variable's
+                // other cells differ (both branches call the same subtask, which ends so): the
+                // first way's cell, with its step, is kept.
+                (Some(x), Some(y)) if key(&x.value) == key(&y.value) => {
+                    if x.var.is_some_and(|v| differ.contains(&v)) {
+                        out.vals.insert(k, x.clone());
+                    }
+                    continue;
+                }
                 (Some(c), _) | (None, Some(c)) => c.clone(),
                 (None, None) => continue,
             };

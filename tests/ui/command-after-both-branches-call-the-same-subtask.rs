@@ -1,0 +1,65 @@
+//! A command after an `if`/`else` both of whose branches call the same subtask is judged against
+//! what the subtask ends with: every method of `pick` ends holding the thing, so `place`, whose
+//! model needs an empty hand, cannot apply after either branch.
+#![deny(warnings)]
+
+#[rae_macros::domain]
+mod d {
+    state! {
+        /// Arms.
+        type Arm = { a1 };
+        /// Things.
+        type Thing = { t1 };
+        /// Places.
+        type Place = { fridge, table };
+        /// Whether arm `a` reaches the fridge's door.
+        near(a: Arm) -> bool = true;
+        /// Whether the fridge is open.
+        fridge_open() -> bool = false;
+        /// What arm `a` holds.
+        holding(a: Arm) -> Thing | nil = nil;
+        /// Where thing `t` is: at a place, or in an arm.
+        at(t: Thing) -> Place | Arm = fridge;
+    }
+    action! {
+        /// `a` opens the fridge.
+        open_fridge(a: Arm)
+        pre: near(a)
+        eff { fridge_open() = true; }
+        /// `a` closes the fridge.
+        close_fridge(a: Arm)
+        pre: near(a)
+        eff { fridge_open() = false; }
+        /// `a` grasps `t` at `p`, in the fridge only while it is open.
+        grasp(a: Arm, t: Thing, p: Place)
+        pre: at(t) == p && (p != fridge || fridge_open())
+        eff { holding(a) = t; at(t) = a; }
+        /// `a` puts `t` at `p`: the model wrongly asks for an empty hand.
+        place(a: Arm, t: Thing, p: Place)
+        pre: holding(a) == nil
+        eff { holding(a) = nil; at(t) = p; }
+    }
+    task! {
+        /// `a` picks `t` at `p`.
+        pick(a: Arm, t: Thing, p: Place);
+        /// `t` is moved from `from` to `p`.
+        move_it(t: Thing, from: Place, p: Place);
+    }
+    method! {
+        /// Grasps.
+        m_pick(a: Arm, t: Thing, p: Place) for pick(a, t, p) { grasp(a, t, p) }
+        /// Picks, opening the fridge around it where the thing is there, then places.
+        m_move(t: Thing, from: Place, p: Place, a: Arm) for move_it(t, from, p) reserves: a {
+            if from == fridge {
+                open_fridge(a);
+                pick(a, t, from);
+                close_fridge(a);
+            } else {
+                pick(a, t, from);
+            }
+            place(a, t, p)
+        }
+    }
+}
+
+fn main() {}
