@@ -25,6 +25,9 @@ mod d {
         place(a: Arm, t: Thing, p: Place)
         pre: holding(a) == t && tool_on(a)
         eff { holding(a) = nil; }
+        /// `a` grasps `t`.
+        grasp(a: Arm, t: Thing)
+        eff { holding(a) = t; }
         /// `a` mounts the tool.
         mount(a: Arm)
         eff { tool_on(a) = true; }
@@ -43,6 +46,8 @@ mod d {
         take(t: Thing);
         /// The tool is made ready.
         tool();
+        /// `a` holds `t`.
+        hold(a: Arm, t: Thing);
     }
     method! {
         /// Holds an arm and has it bring the thing.
@@ -56,6 +61,8 @@ mod d {
         }
         /// Waits for the tool, then mounts it.
         m_fit(a: Arm) for fit(a) { wait_until(ready()); mount(a) }
+        /// Grasps with an arm it holds.
+        m_hold(a: Arm, t: Thing) for hold(a, t) reserves: a { grasp(a, t) }
         /// Another stack readies the tool.
         m_tool(a: Arm) for tool() reserves: a { prepare(a) }
     }

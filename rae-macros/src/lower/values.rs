@@ -386,7 +386,8 @@ fn typed_needs(e: &TExpr, out: &mut Vec<(TExpr, TExpr)>) {
 /// The finding for command `c`'s `pre:`, if it needs a variable the domain writes at the value
 /// of a parameter while no writer gives it a value of that parameter's range (a `grasp` whose
 /// effect forgot `holding(a) = t`, so `place`'s `pre: holding(a) == t` never holds after a
-/// step). A constant the `pre:` needs is left alone: a problem's initial state may hold it.
+/// step). A constant the `pre:` needs is left alone, as is a variable whose declared start is
+/// of that range: a problem's initial state may hold it.
 fn unwritten_pre(m: &Model, gives: &[Option<Vec<Gives>>], c: usize, pre: &TExpr) -> Option<String> {
     let params: Vec<String> = m.commands[c]
         .params
@@ -399,7 +400,9 @@ fn unwritten_pre(m: &Model, gives: &[Option<Vec<Gives>>], c: usize, pre: &TExpr)
         let EKind::Read { var, .. } = read.kind else {
             return None;
         };
-        if m.vars[var].rigid.is_some() {
+        // The declared start of a value of that range is the initial state's own knowledge
+        // (`shelf(s) == p` of shelves that start at a place and are only ever lifted).
+        if m.vars[var].rigid.is_some() || holds(m, &want.ty, m.vars[var].default) {
             return None;
         }
         let list = gives.get(var)?.as_ref()?;
