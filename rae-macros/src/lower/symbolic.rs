@@ -2866,4 +2866,35 @@ mod tests {
         assert_eq!(out.len(), 1, "{out:?}");
         assert!(out[0].ends_with("(step `drop(r)`, after it, makes `load(r) == nil` hold: are the two in the wrong order?)"), "{}", out[0]);
     }
+
+    #[test]
+    fn a_subtask_none_of_whose_methods_can_start_is_reported() {
+        let models = quote!();
+        let out = findings(
+            models.clone(),
+            quote! {
+                m_tour(r: Robot) for tour(r) { pass(r) }
+                m_fetch(s: Shelf, r: Robot) for fetch(s) pre: !open() { tour(r) }
+            },
+        );
+        assert!(
+            out.iter().any(|w| w
+                .contains("`tour(r)` cannot be refined where method `m_fetch` calls it")
+                && w.contains("`m_tour` needs `open()` (the model of `pass`, its first step)")),
+            "{out:?}"
+        );
+        // Another method of `tour`, whose need can hold there: not reported.
+        let out = findings(
+            models,
+            quote! {
+                m_tour(r: Robot) for tour(r) { pass(r) }
+                m_tour_home(r: Robot) for tour(r) { drive(r, home) }
+                m_fetch(s: Shelf, r: Robot) for fetch(s) pre: !open() { tour(r) }
+            },
+        );
+        assert!(
+            !out.iter().any(|w| w.contains("cannot be refined")),
+            "{out:?}"
+        );
+    }
 }
