@@ -1526,9 +1526,9 @@ impl Exec<'_> {
         // step that cannot apply, it is the likelier mistake, and says so.
         if let (Some((fixed, w)), Some(span), Some(var)) = (&meant, earlier_span, cell.var) {
             let note = if self.read_later(k, s, b, var) {
-                format!("this step leaves `{t}` = `{v}`, and `{call}`{}, a later step, needs `{t} == {w}`: was `{fixed}` meant, or is the later step's argument the mistake?", x.call_line)
+                format!("this step leaves `{t}` = `{v}`, so `{call}`{}, a later step, cannot apply: it needs `{t} == {w}`; was `{fixed}` meant, or is the later step's argument the mistake?", x.call_line)
             } else {
-                format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{}, and that needs `{t} == {w}`: was `{fixed}` meant?", x.call_line)
+                format!("this step leaves `{t}` = `{v}`, which no step after it reads but `{call}`{}, and that cannot apply: it needs `{t} == {w}`; was `{fixed}` meant?", x.call_line)
             };
             out.push(Warning {
                 span,
