@@ -310,6 +310,55 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
     }
 }
 
+/// A domain lowered for the analyses' unit tests: one place that parses, analyses and lowers.
+#[cfg(test)]
+pub(crate) mod built {
+    use super::{lower, lower_goal, lower_model, Lowered, LoweredModel, TExpr};
+    use crate::analyse::Model;
+
+    /// A domain's model, its methods' bodies, its goals and its commands' models, lowered, and
+    /// the errors met on the way.
+    pub(crate) struct Built {
+        pub(crate) m: Model,
+        pub(crate) lowered: Vec<Lowered>,
+        pub(crate) goals: Vec<Option<TExpr>>,
+        pub(crate) models: Vec<Option<LoweredModel>>,
+        pub(crate) errors: Vec<syn::Error>,
+    }
+
+    /// `tokens` (a `mod` of the DSL) parsed, analysed and lowered.
+    pub(crate) fn build(tokens: proc_macro2::TokenStream) -> Built {
+        let mut errors = Vec::new();
+        let d = crate::parse::domain(tokens, &mut errors).unwrap();
+        let m = crate::analyse::analyse(&d.decls, &mut errors);
+        let lowered = (0..m.methods.len())
+            .map(|k| lower(&m, k, &mut errors))
+            .collect();
+        let goals = (0..m.tasks.len())
+            .map(|k| lower_goal(&m, k, &mut errors))
+            .collect();
+        let models = (0..m.commands.len())
+            .map(|k| lower_model(&m, k, &mut errors))
+            .collect();
+        Built {
+            m,
+            lowered,
+            goals,
+            models,
+            errors,
+        }
+    }
+
+    impl Built {
+        /// Panics with the errors met, if any: a test's domain must lower cleanly.
+        pub(crate) fn clean(self) -> Self {
+            let texts: Vec<String> = self.errors.iter().map(ToString::to_string).collect();
+            assert!(texts.is_empty(), "{texts:?}");
+            self
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -240,17 +240,8 @@ mod tests {
             task! { goto(r: Robot, p: Place); }
             method! { #methods }
         } };
-        let mut errors = Vec::new();
-        let d = crate::parse::domain(tokens, &mut errors).unwrap();
-        let m = crate::analyse::analyse(&d.decls, &mut errors);
-        let lowered: Vec<_> = (0..m.methods.len())
-            .map(|k| lower(&m, k, &mut errors))
-            .collect();
-        let models: Vec<_> = (0..m.commands.len())
-            .map(|k| lower_model(&m, k, &mut errors))
-            .collect();
-        assert!(errors.is_empty(), "{errors:?}");
-        detours(&m, &lowered, &models)
+        let b = crate::lower::built::build(tokens).clean();
+        detours(&b.m, &b.lowered, &b.models)
             .into_iter()
             .map(|w| w.note)
             .collect()

@@ -501,20 +501,8 @@ mod tests {
     use quote::quote;
 
     fn findings(tokens: proc_macro2::TokenStream) -> Vec<String> {
-        let mut errors = Vec::new();
-        let d = crate::parse::domain(tokens, &mut errors).unwrap();
-        let m = crate::analyse::analyse(&d.decls, &mut errors);
-        let lowered: Vec<_> = (0..m.methods.len())
-            .map(|k| lower(&m, k, &mut errors))
-            .collect();
-        let goals: Vec<_> = (0..m.tasks.len())
-            .map(|k| lower_goal(&m, k, &mut errors))
-            .collect();
-        let models: Vec<_> = (0..m.commands.len())
-            .map(|k| super::super::lower_model(&m, k, &mut errors))
-            .collect();
-        assert!(errors.is_empty(), "{errors:?}");
-        unwritten_values(&m, &lowered, &goals, &models)
+        let b = crate::lower::built::build(tokens).clean();
+        unwritten_values(&b.m, &b.lowered, &b.goals, &b.models)
             .into_iter()
             .map(|w| w.note)
             .collect()

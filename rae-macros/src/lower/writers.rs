@@ -473,37 +473,7 @@ mod tests {
     use super::*;
     use quote::quote;
 
-    /// A domain's model, its methods' bodies, its goals and its commands' models, lowered, and
-    /// the errors met on the way.
-    struct Built {
-        m: Model,
-        lowered: Vec<crate::lower::Lowered>,
-        goals: Vec<Option<TExpr>>,
-        models: Vec<Option<crate::lower::LoweredModel>>,
-        errors: Vec<syn::Error>,
-    }
-
-    fn build(tokens: proc_macro2::TokenStream) -> Built {
-        let mut errors = Vec::new();
-        let d = crate::parse::domain(tokens, &mut errors).unwrap();
-        let m = crate::analyse::analyse(&d.decls, &mut errors);
-        let lowered = (0..m.methods.len())
-            .map(|k| lower(&m, k, &mut errors))
-            .collect();
-        let goals = (0..m.tasks.len())
-            .map(|k| lower_goal(&m, k, &mut errors))
-            .collect();
-        let models = (0..m.commands.len())
-            .map(|k| super::super::lower_model(&m, k, &mut errors))
-            .collect();
-        Built {
-            m,
-            lowered,
-            goals,
-            models,
-            errors,
-        }
-    }
+    use crate::lower::built::build;
 
     /// The errors and warnings of a domain whose method `m` has `stop` and `body`.
     fn report(stop: proc_macro2::TokenStream, body: proc_macro2::TokenStream) -> Vec<String> {
