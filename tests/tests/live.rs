@@ -191,8 +191,16 @@ fn a_tiny_budget_drops_events_counts_and_marks_them_and_the_engine_acts_the_same
             bytes: 16,
         };
         let run = run_live::<24>(s.name, budget);
-        // The trace never changes what the engine does.
-        assert_eq!(run.own.log(), plain.recorder.log(), "{}", s.name);
+        // The trace never changes what the engine does. (The in-process run's log also
+        // shows the scenario's own facts, which the host, not the engine, adds.)
+        let engine_lines: String = plain
+            .recorder
+            .log()
+            .lines()
+            .filter(|l| !l.ends_with("(from the scenario)"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert_eq!(run.own.log(), engine_lines, "{}", s.name);
         assert_eq!(run.outcomes, plain.outcomes, "{}", s.name);
         assert_eq!(&run.state, plain.rae.state(), "{}", s.name);
         // Each tick sends within the budget.
