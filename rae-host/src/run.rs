@@ -11,7 +11,7 @@ use domains::fetch::Domain as Fetch;
 use rae_core::acting::sim::{Script, Sim, World};
 #[cfg(feature = "domains")]
 use rae_core::FirstApplicable;
-use rae_core::{Choose, Domain, Engine, Rae, Trace};
+use rae_core::{Choose, Domain, Rae, Trace};
 use std::collections::BTreeSet;
 
 pub mod diverge;
@@ -152,26 +152,26 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
     let mut facts_of: BTreeSet<String> = script.facts.iter().map(|(_, f)| var_of::<D>(f)).collect();
     let mut rae = HostRae::<D>::new(xi);
     let scripted: Vec<String> = script.facts.iter().map(|(_, f)| f.to_string()).collect();
-    let mut sim: Sim<'_, D, W> = Sim::new(world, script).expect("scenario scripts hold few faults");
+    // The simulator plays at most `MAX_FAULTS` failures: the rest are named at the end (the
+    // command-line tools refuse such a scenario before it runs, `Scenario::misfits`).
+    let (mut sim, past): (Sim<'_, D, W>, _) = Sim::fitting(world, script);
     let recorder = Recorder::new()
         .with_code_names(W::code_name)
         .showing(scripted);
     let mut recording = Recording::with(recorder);
     let mut watch = diverge::Watch::<D>::default();
-    // `Sim::run_with`'s loop, with the watcher looking between steps.
-    let start = sim.now();
-    Trace::<D>::tick(&mut recording, start);
+    Trace::<D>::tick(&mut recording, sim.now());
     watch.start(rae.state(), sim.world(), &mut recording.recorder);
-    let ticks = loop {
-        Trace::<D>::tick(&mut recording, sim.now());
-        rae.step_with(&mut sim, &mut (&mut recording, &mut watch), chooser);
-        facts_of.extend(watch.told().map(var_of::<D>));
-        watch.after_step(rae.state(), sim.world(), &mut recording.recorder);
-        if (Engine::is_idle(&rae) && sim.is_finished()) || sim.now() - start >= max_ticks {
-            break sim.now() - start;
-        }
-        sim.tick();
-    };
+    let ticks = sim.run_watching(
+        &mut rae,
+        &mut (&mut recording, &mut watch),
+        chooser,
+        max_ticks,
+        |rae, sim, (recording, watch)| {
+            facts_of.extend(watch.told().map(var_of::<D>));
+            watch.after_step(rae.state(), sim.world(), &mut recording.recorder);
+        },
+    );
     let unfired = sim
         .unfired()
         .map(|(fault, hits)| {
@@ -182,6 +182,14 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
                 if hits == 1 { "" } else { "s" }
             )
         })
+        .chain(past.iter().map(|fault| {
+            format!(
+                "the scripted failure of `{}` (trigger {}) was not played: a scenario holds at most {} failures",
+                fault.command,
+                fault.occurrence,
+                rae_core::acting::sim::MAX_FAULTS
+            )
+        }))
         .collect();
     let (recorder, history) = recording.finish();
     Report {

@@ -98,6 +98,15 @@ impl<D: rae_core::wire::WireDomain, W: World<D> + Clone> Scenario<D, W> {
                 ));
             }
         }
+        let limit = rae_core::acting::sim::MAX_FAULTS;
+        if self.script.faults.len() > limit {
+            out.push(format!(
+                "scenario `{}`: {} scripted failures, more than the {limit} a scenario may hold: the simulator would not play `{}` and those after it",
+                self.name,
+                self.script.faults.len(),
+                self.script.faults[limit].command
+            ));
+        }
         // Each fact on the state the ones before it made, as the run applies them.
         let mut xi = D::State::default();
         let facts = self.known.iter().map(|f| (None, f));

@@ -108,3 +108,54 @@ fn a_scripted_failure_the_run_never_reaches_is_named_at_the_end() {
         .unfired()
         .starts_with("-- the scripted failure of `perceive(loc4)`"));
 }
+
+/// More scripted failures than the simulator plays: the tools refuse the scenario (a usage
+/// error), and acting it from Rust plays the first `MAX_FAULTS`, naming the rest at the end,
+/// instead of stopping the program.
+#[test]
+fn more_failures_than_the_simulator_plays_are_refused_and_named() {
+    use domains::fetch::sim::{reason, FOUND_LATER};
+    use domains::fetch::{Command, LOC1};
+    use rae_core::acting::sim::{Fault, MAX_FAULTS};
+    use rae_core::FirstApplicable;
+    let many: &'static [Fault<Fetch>] = Box::leak(
+        (1..=MAX_FAULTS as u16 + 1)
+            .map(|occurrence| Fault {
+                command: Command::Perceive { l: LOC1 },
+                occurrence,
+                reason: reason::FAULT,
+            })
+            .collect::<Vec<_>>()
+            .into_boxed_slice(),
+    );
+    let script = Script {
+        faults: many,
+        ..FOUND_LATER.script()
+    };
+    let s = || Scenario::new("many", "a test", FOUND_LATER.world(), script.clone());
+    let out = s().misfits();
+    assert_eq!(out.len(), 1, "{out:?}");
+    assert!(
+        out[0].starts_with(&format!(
+            "scenario `many`: {} scripted failures, more than the {MAX_FAULTS} a scenario may hold",
+            MAX_FAULTS + 1
+        )),
+        "{}",
+        out[0]
+    );
+    let cli = Cli::new("t").domain("fetch", vec![s()], |xi| FetchWorld { truth: xi.clone() });
+    assert_eq!(cli.status_from(["t", "list"]), 2);
+    // From Rust: the run ends, and says which failure it did not play.
+    let report = rae_host::run::act(
+        Default::default(),
+        FOUND_LATER.world(),
+        script,
+        &mut FirstApplicable,
+        200,
+    );
+    let last = format!(
+        "the scripted failure of `perceive(loc1)` (trigger {}) was not played: a scenario holds at most {MAX_FAULTS} failures",
+        MAX_FAULTS + 1
+    );
+    assert_eq!(report.unfired.last(), Some(&last), "{:?}", report.unfired);
+}

@@ -118,15 +118,30 @@ pub struct Sim<'a, D: Domain, W, const INBOX: usize = 32, const RUNNING: usize =
 impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
     Sim<'a, D, W, INBOX, RUNNING>
 {
-    /// A simulator of `world` playing `script` from tick 0.
+    /// A simulator of `world` playing `script` from tick 0; more than [`MAX_FAULTS`] faults
+    /// are an error.
     pub fn new(world: W, script: Script<'a, D>) -> Result<Self, ScriptError> {
-        let mut hits = Vec::new();
-        for _ in script.faults {
-            hits.push(0).map_err(|_| ScriptError::TooManyFaults)?;
+        match Self::fitting(world, script) {
+            (sim, []) => Ok(sim),
+            _ => Err(ScriptError::TooManyFaults),
         }
-        Ok(Sim {
+    }
+
+    /// A simulator of `world` playing `script` from tick 0 with its first [`MAX_FAULTS`]
+    /// faults, and the faults past them, which it does not play.
+    pub fn fitting(world: W, script: Script<'a, D>) -> (Self, &'a [Fault<D>]) {
+        let (played, past) = script.faults.split_at(script.faults.len().min(MAX_FAULTS));
+        let mut hits = Vec::new();
+        for _ in played {
+            // Cannot fail: `played` holds at most `MAX_FAULTS`.
+            let _ = hits.push(0);
+        }
+        let sim = Sim {
             world,
-            script,
+            script: Script {
+                faults: played,
+                ..script
+            },
             now: 0,
             next_task: 0,
             next_fact: 0,
@@ -137,7 +152,8 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
             dropped: 0,
             accomplished: 0,
             failed: 0,
-        })
+        };
+        (sim, past)
     }
 
     /// The current tick.
@@ -320,10 +336,24 @@ impl<D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
         chooser: &mut impl Choose<D>,
         max_ticks: u32,
     ) -> u32 {
+        self.run_watching(engine, trace, chooser, max_ticks, |_, _, _| {})
+    }
+
+    /// [`Sim::run_with`], calling `between` after each step with the engine, this simulator
+    /// and the trace: where a watcher compares the engine's beliefs with the true world.
+    pub fn run_watching<E: Engine<D>, T: Trace<D>>(
+        &mut self,
+        engine: &mut E,
+        trace: &mut T,
+        chooser: &mut impl Choose<D>,
+        max_ticks: u32,
+        mut between: impl FnMut(&E, &Self, &mut T),
+    ) -> u32 {
         let start = self.now();
         loop {
             trace.tick(self.now());
             engine.step_with(self, trace, chooser);
+            between(engine, self, trace);
             if (engine.is_idle() && self.is_finished()) || self.now() - start >= max_ticks {
                 return self.now() - start;
             }

@@ -170,6 +170,17 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
         // The simulator plays each list in tick order.
         tasks.sort_by_key(|(t, _)| *t);
         told.sort_by_key(|(t, _)| *t);
+        let limit = rae_core::acting::sim::MAX_FAULTS;
+        if let Some(f) = e.failures.get(limit) {
+            return Err(at(
+                f.command.span(),
+                format!(
+                    "scenario `{}` scripts {} failures, more than the {limit} a scenario may hold: this one and those after it would never be played",
+                    e.name.get_ref(),
+                    e.failures.len()
+                ),
+            ));
+        }
         let mut faults = Vec::new();
         for f in &e.failures {
             faults.push(Fault {
@@ -497,6 +508,35 @@ failures = [{ command = "perceive(loc1)", code = 9 }]
         assert_eq!(distance("pakcing", "packing"), 1);
         assert_eq!(distance("bring", "packing"), 4);
         assert_eq!(distance("", "abc"), 3);
+    }
+
+    #[test]
+    fn more_failures_than_the_simulator_plays_is_an_error_at_the_first_too_many() {
+        let limit = rae_core::acting::sim::MAX_FAULTS;
+        let list = |n: usize| -> String {
+            (1..=n)
+                .map(|k| {
+                    format!("  {{ command = \"perceive(loc1)\", occurrence = {k}, code = 9 }},\n")
+                })
+                .collect()
+        };
+        let text = |n| {
+            format!(
+                "[[scenario]]\nname = \"many\"\nfailures = [\n{}]\n",
+                list(n)
+            )
+        };
+        assert_eq!(parsed(&text(limit)).unwrap()[0].script.faults.len(), limit);
+        let e = error(&text(limit + 1));
+        // The failures start on line 4: the first one too many is on line 4 + limit.
+        assert_eq!(e.line, 4 + limit, "{e}");
+        assert!(
+            e.message.starts_with(&format!(
+                "scenario `many` scripts {} failures, more than the {limit} a scenario may hold",
+                limit + 1
+            )),
+            "{e}"
+        );
     }
 
     #[test]
