@@ -492,8 +492,9 @@ impl<D: Domain, W: World<D> + Clone> Case<D, W> {
         script: Script<'static, D>,
     ) -> Self {
         let mut rae: Rae<D, 4, 16> = Rae::new(initial.clone());
-        let mut sim: Sim<'static, D, W> =
-            Sim::new(world.clone(), copy(&script)).expect("scenario scripts hold few faults");
+        // Past `MAX_FAULTS` a scenario is refused by the tools before it runs
+        // (`Scenario::misfits`); here the first ones are played, at both ends alike.
+        let (mut sim, _): (Sim<'static, D, W>, _) = Sim::fitting(world.clone(), copy(&script));
         let mut watch = Watch::default();
         let ticks = sim.run(&mut rae, &mut watch, 200);
         Case {
@@ -780,7 +781,7 @@ impl<'c, D: WireDomain, W: World<D> + Clone, M: Medium> Trial<'c, D, W, M> {
     fn new(case: &'c Case<D, W>, channel: &Shared<M::Unit>) -> Self {
         let channel = Rc::clone(channel);
         let taps = Rc::new(Taps::default());
-        let sim = Sim::new(case.world.clone(), copy(&case.script)).expect("few faults");
+        let (sim, _) = Sim::fitting(case.world.clone(), copy(&case.script));
         let served = Rc::new(RefCell::new(Served {
             sim,
             running: Vec::new(),
