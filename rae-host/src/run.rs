@@ -80,9 +80,10 @@ impl<D: Domain, W> Report<D, W> {
              gives more):\n",
             if open == 1 { "" } else { "s" }
         );
-        for line in open_stacks(&self.rae) {
+        let ends = self.nothing_ends();
+        for (line, nothing) in open_stacks(&self.rae).into_iter().zip(ends) {
             out.push_str(&format!("   {line}\n"));
-            if let Some(names) = self.nothing_ends(&line) {
+            if let Some(names) = nothing {
                 out.push_str(&format!(
                     "     nothing in scenario {scenario} can end this wait: {names} only a fact \
                      writes, and no fact of the script names, nor did the platform report one\n"
@@ -92,25 +93,31 @@ impl<D: Domain, W> Report<D, W> {
         out
     }
 
-    /// For an open stack's line that waits at a `wait_until`: the variables its test reads
-    /// (as [`open_stacks`] names them with their writers), when each is written by facts
-    /// only (no command's model, no method) and no fact of it was told by the script or
-    /// reported by the platform in the run. `None` when something could write one.
-    pub fn nothing_ends(&self, line: &str) -> Option<String> {
-        const ONLY: &str = ": only a fact from the platform writes it";
-        let (_, writers) = line.split_once("whose test does not hold: ")?;
-        let (_, list) = writers.split_once("` (")?;
-        let list = list.split(", towards goal").next().unwrap_or(list);
-        let list = list.strip_suffix(')').unwrap_or(list);
-        let mut names = Vec::new();
-        for part in list.split("; ") {
-            let name = part.strip_suffix(ONLY)?.trim_matches('`');
-            if self.facts_of.contains(name) {
-                return None;
-            }
-            names.push(format!("`{name}`"));
-        }
-        (!names.is_empty()).then(|| names.join(", "))
+    /// For each open stack, in [`open_stacks`]'s order: when its top entry waits at a
+    /// `wait_until` whose variables only facts write
+    /// ([`Coroutine::waits_on_facts`](rae_core::Coroutine::waits_on_facts)) and no fact of any
+    /// of them was told by the script or reported by the platform in the run, their names;
+    /// `None` when something could end the wait.
+    pub fn nothing_ends(&self) -> Vec<Option<String>> {
+        use rae_core::{Coroutine, Waiting};
+        self.rae
+            .stacks()
+            .map(|id| {
+                let top = self.rae.entries(id).next()?;
+                if !matches!(self.rae.waiting(id), Some(Waiting::Condition)) {
+                    return None;
+                }
+                // The copy `waiting` resumed stands at the wait, as in `open_stacks`.
+                let mut at = top.method.clone();
+                let _ = at.resume(self.rae.state());
+                let vars = at.waits_on_facts(0)?;
+                if vars.iter().any(|v| self.facts_of.contains(*v)) {
+                    return None;
+                }
+                let names: Vec<String> = vars.iter().map(|v| format!("`{v}`")).collect();
+                Some(names.join(", "))
+            })
+            .collect()
     }
 
     /// A line for each scripted failure the run never reached (its command was triggered fewer

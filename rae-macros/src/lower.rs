@@ -307,6 +307,7 @@ pub fn lower(m: &Model, index: usize, errors: &mut Vec<syn::Error>) -> Lowered {
         steps: l.steps,
         concurrents: l.concurrents,
         wait_texts: Vec::new(),
+        wait_facts: Vec::new(),
     }
 }
 

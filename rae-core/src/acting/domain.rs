@@ -151,6 +151,14 @@ pub trait Coroutine<D: Domain>: Clone {
         let _ = branch;
         None
     }
+    /// The state variables the `wait_until` that branch `branch` (0: the body) stands at
+    /// reads, when only the platform's facts write each of them (no command's model, no
+    /// method): then nothing but a fact can end the wait. `None` elsewhere, or when something
+    /// else may write one (the macro writes it, for a run's report of the stacks still waiting).
+    fn waits_on_facts(&self, branch: u8) -> Option<&'static [&'static str]> {
+        let _ = branch;
+        None
+    }
 }
 
 /// A planning and acting domain: implemented by the code that `#[rae_macros::domain]` generates.

@@ -133,6 +133,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
     let task_of = method_match(quote!(task()));
     let instance = method_match(quote!(instance()));
     let waits_for = method_match(quote!(waits_for(branch)));
+    let waits_on_facts = method_match(quote!(waits_on_facts(branch)));
     let fmt = if names.is_empty() {
         quote!(match *self {})
     } else {
@@ -151,6 +152,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
             fn task(&self) -> Task { #task_of }
             fn instance(&self) -> __rae_core::InstanceId { #instance }
             fn waits_for(&self, branch: u8) -> ::core::option::Option<&'static str> { #waits_for }
+            fn waits_on_facts(&self, branch: u8) -> ::core::option::Option<&'static [&'static str]> { #waits_on_facts }
         }
 
         impl ::core::fmt::Display for Method {

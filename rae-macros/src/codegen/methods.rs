@@ -363,13 +363,19 @@ impl Gen<'_> {
 
 /// `resume` (one step of the body from `pc`) and `resume_branch` (the same arms run with a
 /// branch's own program counter).
-/// `waits_for`: the words for the `wait_until` the body or a branch stands at.
+/// `waits_for`: the words for the `wait_until` the body or a branch stands at;
+/// `waits_on_facts`: the variables it reads when only facts write them.
 fn waits_for(l: &Lowered) -> TokenStream {
     let pcs = l
         .wait_texts
         .iter()
         .map(|(b, _)| Literal::usize_unsuffixed(*b));
     let texts = l.wait_texts.iter().map(|(_, t)| t);
+    let fact_pcs = l
+        .wait_facts
+        .iter()
+        .map(|(b, _)| Literal::usize_unsuffixed(*b));
+    let fact_names = l.wait_facts.iter().map(|(_, names)| names);
     quote! {
         fn waits_for(&self, branch: u8) -> ::core::option::Option<&'static str> {
             let pc = match (branch as usize).checked_sub(1) {
@@ -378,6 +384,17 @@ fn waits_for(l: &Lowered) -> TokenStream {
             };
             match pc {
                 #(#pcs => ::core::option::Option::Some(#texts),)*
+                _ => ::core::option::Option::None,
+            }
+        }
+
+        fn waits_on_facts(&self, branch: u8) -> ::core::option::Option<&'static [&'static str]> {
+            let pc = match (branch as usize).checked_sub(1) {
+                ::core::option::Option::None => self.__rae_pc as usize,
+                ::core::option::Option::Some(k) => *self.__rae_branch_pcs.get(k)? as usize,
+            };
+            match pc {
+                #(#fact_pcs => ::core::option::Option::Some(&[#(#fact_names),*]),)*
                 _ => ::core::option::Option::None,
             }
         }

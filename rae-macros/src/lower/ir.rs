@@ -161,6 +161,9 @@ pub struct Lowered {
     pub concurrents: Vec<(usize, proc_macro2::Span)>,
     /// Each `wait_until`'s block and what it waits for, in words (see `waits`).
     pub wait_texts: Vec<(usize, String)>,
+    /// Each `wait_until`'s block whose test reads only variables the platform's facts alone
+    /// write, with their names (see `waits`).
+    pub wait_facts: Vec<(usize, Vec<String>)>,
 }
 
 /// A command's descriptive model, checked: its precondition, its effects (assignments to

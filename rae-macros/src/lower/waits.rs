@@ -46,6 +46,7 @@ pub fn explain_waits(m: &Model, lowered: &mut [Lowered], models: &[Option<Lowere
         let names: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
         let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
         let mut texts = Vec::new();
+        let mut only_facts = Vec::new();
         for (b, block) in l.blocks.iter().enumerate() {
             let Term::WaitUntil { cond, .. } = &block.term else {
                 continue;
@@ -64,6 +65,15 @@ pub fn explain_waits(m: &Model, lowered: &mut [Lowered], models: &[Option<Lowere
                     }
                 })
                 .collect();
+            let changing: Vec<usize> = vars
+                .iter()
+                .copied()
+                .filter(|v| m.vars[*v].rigid.is_none())
+                .collect();
+            if !changing.is_empty() && changing.iter().all(|v| by[*v].is_empty()) {
+                let names = changing.iter().map(|v| m.vars[*v].name.to_string());
+                only_facts.push((b, names.collect()));
+            }
             let test = truth::show(m, &names, &locals, cond);
             let text = if who.is_empty() {
                 format!("`{test}`, which reads nothing that changes")
@@ -73,5 +83,6 @@ pub fn explain_waits(m: &Model, lowered: &mut [Lowered], models: &[Option<Lowere
             texts.push((b, text));
         }
         l.wait_texts = texts;
+        l.wait_facts = only_facts;
     }
 }
