@@ -42,7 +42,8 @@ pub struct Report<D: Domain, W> {
     /// The state variables some fact named in the run: told by the script or reported by the
     /// platform (by the name a fact is written with).
     pub facts_of: BTreeSet<String>,
-    /// The scripted failures that never happened, each said in a line.
+    /// What the script held that never came to pass, each said in a line: failures that never
+    /// happened, tasks and facts timed after the run stopped.
     pub unfired: Vec<String>,
 }
 
@@ -188,6 +189,14 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
                 fault.occurrence,
                 if hits == 1 { "" } else { "s" }
             )
+        })
+        .chain({
+            // What the script times after the run stopped never reached the engine.
+            let (tasks, facts) = sim.undelivered();
+            let end = sim.now();
+            let tasks = tasks.iter().map(move |(at, t)| format!("the scenario's task `{t}` at tick {at} was never given: the run ended at tick {end} (`run --ticks N` gives more)"));
+            let facts = facts.iter().map(move |(at, f)| format!("the scenario's fact `{f}` at tick {at} was never told: the run ended at tick {end} (`run --ticks N` gives more)"));
+            tasks.chain(facts)
         })
         .chain(past.iter().map(|fault| {
             format!(

@@ -64,6 +64,15 @@ impl Analyser {
     fn ty(&mut self, te: &TypeExpr) -> Option<(Ty, Storage)> {
         let mut set = ObjSet::default();
         let mut scalar = None;
+        // Names listed side by side in one range are all meant (`ripe | unripe`).
+        let listed: Vec<String> = te
+            .alts
+            .iter()
+            .filter_map(|a| match a {
+                Alt::Name(i) => Some(i.to_string()),
+                _ => None,
+            })
+            .collect();
         for alt in &te.alts {
             match alt {
                 Alt::Name(i) => {
@@ -87,7 +96,7 @@ impl Analyser {
                     } else if let Some(id) = self.m.object_names.get(&name) {
                         set.syms.insert(*id);
                     } else {
-                        self.new_symbol(i);
+                        self.new_symbol(i, &listed);
                         let id = self.declare_object(Some(i.clone()), name, None);
                         set.syms.insert(id);
                     }
@@ -136,14 +145,15 @@ impl Analyser {
 
     /// A symbol a range names for the first time: if it is near a symbol or object already
     /// declared, it is likely a misspelling of it that would silently make a new value, so it is
-    /// warned about (two near names may both be meant: `open`, `opened`).
-    fn new_symbol(&mut self, i: &Ident) {
+    /// warned about (two near names may both be meant: `open`, `opened`). Not a name `listed`
+    /// beside it in the same range: those are meant together (`ripe | unripe`).
+    fn new_symbol(&mut self, i: &Ident, listed: &[String]) {
         let name = i.to_string();
         let known = self
             .m
             .objects
             .iter()
-            .filter(|o| o.ident.is_some())
+            .filter(|o| o.ident.is_some() && !listed.contains(&o.name))
             .map(|o| o.name.as_str());
         if let Some(near) = suggest::closest(&name, known) {
             let what = match self

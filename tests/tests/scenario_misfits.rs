@@ -159,3 +159,47 @@ fn more_failures_than_the_simulator_plays_are_refused_and_named() {
     );
     assert_eq!(report.unfired.last(), Some(&last), "{:?}", report.unfired);
 }
+
+/// A task or fact the scenario times after the run stops never reaches the engine: the run
+/// says so at its end, with the tick it ended at.
+#[test]
+fn what_the_script_times_after_the_run_stops_is_named_at_the_end() {
+    use domains::fetch::sim::FOUND_LATER;
+    use domains::fetch::LOC3;
+    use rae_core::FirstApplicable;
+    const LATE_TASK: [(u32, Task); 2] = [
+        (0, Task::Fetch { r: R1, c: C2 }),
+        (900, Task::Fetch { r: R1, c: C2 }),
+    ];
+    const LATE_FACT: [(u32, Fact); 1] = [(950, Fact::Pos { c: C2, value: LOC3 })];
+    let script = Script {
+        tasks: &LATE_TASK,
+        facts: &LATE_FACT,
+        ..FOUND_LATER.script()
+    };
+    let report = rae_host::run::act(
+        Default::default(),
+        FOUND_LATER.world(),
+        script,
+        &mut FirstApplicable,
+        200,
+    );
+    let end = report.ticks;
+    assert!(end <= 200, "{end}");
+    assert_eq!(
+        report.unfired,
+        [
+            format!("the scenario's task `fetch(r1, c2)` at tick 900 was never given: the run ended at tick {end} (`run --ticks N` gives more)"),
+            format!("the scenario's fact `pos(c2) = loc3` at tick 950 was never told: the run ended at tick {end} (`run --ticks N` gives more)"),
+        ]
+    );
+    // In time, nothing is said.
+    let report = rae_host::run::act(
+        Default::default(),
+        FOUND_LATER.world(),
+        FOUND_LATER.script(),
+        &mut FirstApplicable,
+        200,
+    );
+    assert!(report.unfired.is_empty(), "{:?}", report.unfired);
+}

@@ -188,6 +188,14 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
             .map(|(f, hits)| (f, *hits))
     }
 
+    /// The scripted tasks and facts not delivered (yet), each at its tick: at a run's end,
+    /// those timed after the run stopped.
+    pub fn undelivered(&self) -> (&'a [(u32, D::Task)], &'a [(u32, D::Fact)]) {
+        let tasks = self.script.tasks.get(self.next_task..).unwrap_or(&[]);
+        let facts = self.script.facts.get(self.next_fact..).unwrap_or(&[]);
+        (tasks, facts)
+    }
+
     /// External tasks reported accomplished, and reported failed (to address or accomplish).
     pub fn outcomes(&self) -> (u32, u32) {
         (self.accomplished, self.failed)

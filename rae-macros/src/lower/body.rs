@@ -371,6 +371,9 @@ impl Lower<'_> {
             self.err(call.span(), "write `wait_until(test)`");
             return Some(cur);
         };
+        // The test is evaluated again while other stacks and the platform act: what a test
+        // before the wait found (`if ripeness(s) == green`) no longer holds when it passes.
+        self.forget();
         let Ok(cond) = self.test(test, "`wait_until` test") else {
             return Some(cur);
         };

@@ -341,4 +341,48 @@ mod tests {
         assert_eq!(holding(0, 100, CmpOp::Eq, 3), r(3, 3));
         assert_eq!(flip(CmpOp::Le), CmpOp::Ge, "`50 <= b` is `b >= 50`");
     }
+
+    /// The settled-comparison warnings of a method body `body` (one robot, two places, a
+    /// ripeness the platform reports).
+    fn settled(body: proc_macro2::TokenStream) -> usize {
+        let b = crate::lower::built::build(quote::quote! { mod d {
+            state! {
+                type Row = { a1 };
+                ripeness(s: Row) -> ripe | green | unknown = unknown;
+                battery() -> u8 in 0..=100 = 100;
+            }
+            action! { pick(s: Row); }
+            task! { go(s: Row); }
+            method! { m(s: Row) for go(s) { #body } }
+        } })
+        .clean();
+        b.lowered[0]
+            .warnings
+            .iter()
+            .filter(|w| w.item == "test_whose_value_is_fixed")
+            .count()
+    }
+
+    #[test]
+    fn a_wait_is_for_the_value_a_test_before_it_found_missing() {
+        assert_eq!(
+            settled(quote::quote! {
+                if ripeness(s) == green { wait_until(ripeness(s) == ripe); pick(s) }
+            }),
+            0
+        );
+        assert_eq!(
+            settled(quote::quote! {
+                if battery() < 20 { wait_until(battery() > 50); pick(s) }
+            }),
+            0
+        );
+        // Without the wait, the same test is settled.
+        assert_eq!(
+            settled(quote::quote! {
+                if ripeness(s) == green { if ripeness(s) == ripe { pick(s) } }
+            }),
+            1
+        );
+    }
 }

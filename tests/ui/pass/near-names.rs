@@ -1,5 +1,6 @@
 //! Under `#![deny(warnings)]`: names that are near each other but all meant compile without a
-//! word: symbols far from every object, a command named like a clause right after a model
+//! word: symbols far from every object, near symbols listed side by side in one range
+//! (`ripe | unripe`), a command named like a clause right after a model
 //! without `;`, the numbered clauses in any order, two methods of one task that differ, and
 //! a macro of the author's own beside the declarations.
 #![deny(warnings)]
@@ -15,6 +16,8 @@ mod d {
         loc(r: Robot) -> Location | lost | unknown = unknown;
         /// Whether `l` was seen.
         view(l: Location) -> bool = false;
+        /// What is known of the fruit at `l`: both near names meant, side by side.
+        fruit(l: Location) -> ripe | unripe | unknown = unknown;
     }
     action! {
         /// Look at `l`.

@@ -1,5 +1,6 @@
 //! Near-misses of the settled-comparison warning: either of two, a step between two tests, a
-//! `!=` that only spells a case out, a test of another expression, integer windows and ends.
+//! `!=` that only spells a case out, a test of another expression, integer windows and ends, a
+//! `wait_until` for the value an `if` found missing (the wait is for it to change).
 #![deny(warnings)]
 
 #[rae_macros::domain]
@@ -48,6 +49,20 @@ mod d {
         m_ends(r: Robot, l: Location) for go(r, l)
         pre: battery(r) < 10 || battery(r) > 90
         { move_to(r, l) }
+        /// Not there yet: wait until someone else brings it (only a wait between the tests).
+        m_wait(r: Robot, l: Location) for go(r, l) {
+            if loc(r2) == l1 {
+                wait_until(loc(r2) == l2);
+                move_to(r, l)
+            }
+        }
+        /// The same with a charge.
+        m_charge(r: Robot, l: Location) for go(r, l) {
+            if battery(r) < 20 {
+                wait_until(battery(r) > 50);
+                move_to(r, l)
+            }
+        }
         /// Two robots' places.
         m_two(r: Robot, l: Location) for go(r, l)
         pre: loc(r) == l1 && loc(r2) == l2
