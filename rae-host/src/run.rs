@@ -192,7 +192,7 @@ pub fn act<D: Domain, W: World<D> + Clone, C: Choose<D>>(
         })
         .chain({
             // What the script times after the run stopped never reached the engine.
-            let (tasks, facts) = sim.undelivered();
+            let Script { tasks, facts, .. } = sim.undelivered();
             let end = sim.now();
             let tasks = tasks.iter().map(move |(at, t)| format!("the scenario's task `{t}` at tick {at} was never given: the run ended at tick {end} (`run --ticks N` gives more)"));
             let facts = facts.iter().map(move |(at, f)| format!("the scenario's fact `{f}` at tick {at} was never told: the run ended at tick {end} (`run --ticks N` gives more)"));

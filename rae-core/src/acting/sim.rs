@@ -188,12 +188,15 @@ impl<'a, D: Domain, W: World<D>, const INBOX: usize, const RUNNING: usize>
             .map(|(f, hits)| (f, *hits))
     }
 
-    /// The scripted tasks and facts not delivered (yet), each at its tick: at a run's end,
-    /// those timed after the run stopped.
-    pub fn undelivered(&self) -> (&'a [(u32, D::Task)], &'a [(u32, D::Fact)]) {
-        let tasks = self.script.tasks.get(self.next_task..).unwrap_or(&[]);
-        let facts = self.script.facts.get(self.next_fact..).unwrap_or(&[]);
-        (tasks, facts)
+    /// The part of the script not delivered (yet): its tasks, facts and controls, each at its
+    /// tick (no faults). At a run's end, what the script timed after the run stopped.
+    pub fn undelivered(&self) -> Script<'a, D> {
+        Script {
+            tasks: self.script.tasks.get(self.next_task..).unwrap_or(&[]),
+            faults: &[],
+            facts: self.script.facts.get(self.next_fact..).unwrap_or(&[]),
+            controls: self.script.controls.get(self.next_control..).unwrap_or(&[]),
+        }
     }
 
     /// External tasks reported accomplished, and reported failed (to address or accomplish).
