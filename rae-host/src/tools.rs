@@ -410,7 +410,9 @@ enum Tool {
         #[arg(long, value_name = "N", default_value_t = MAX_TICKS)]
         ticks: u32,
         /// Exit 1 when a task of a run does not end accomplished (it failed, or was still
-        /// open at the tick limit), with a line per such run: a check for a script or CI.
+        /// open at the tick limit), or when a part of its script never came to pass (a
+        /// scripted failure never reached, a task or fact timed after the run stopped), with
+        /// a line per such run: a check for a script or CI.
         #[arg(long)]
         strict: bool,
         /// With `--strict`, a run in which the engine's beliefs and the simulated world parted
@@ -650,6 +652,14 @@ where
                     self.name, s.name
                 ));
             }
+            if !report.unfired.is_empty() {
+                failed.push(format!(
+                    "{} / {}: {} part(s) of the script never came to pass (the `--` lines above)",
+                    self.name,
+                    s.name,
+                    report.unfired.len()
+                ));
+            }
             if beliefs && report.divergences > 0 {
                 failed.push(format!(
                     "{} / {}: {} note(s) of the engine's beliefs and the world parting",
@@ -779,7 +789,8 @@ where
 }
 
 /// `run --strict`'s check: 1, with a line per run that `failed` it (a task of the run did not
-/// end accomplished: it failed, or was still open at the tick limit); 0 when none did.
+/// end accomplished: it failed, or was still open at the tick limit; or a part of its script
+/// never came to pass); 0 when none did.
 fn checked(failed: &[String]) -> u8 {
     if failed.is_empty() {
         return 0;

@@ -203,3 +203,28 @@ fn what_the_script_times_after_the_run_stops_is_named_at_the_end() {
     );
     assert!(report.unfired.is_empty(), "{:?}", report.unfired);
 }
+
+/// `run --strict` fails a run whose script did not come to pass in full (here a scripted
+/// failure of a location the search never perceives); plain `run` shows it and exits 0.
+#[test]
+fn strict_fails_a_run_whose_scripted_failure_never_happened() {
+    use domains::fetch::sim::{reason, FOUND_LATER};
+    use domains::fetch::{Command, LOC4};
+    use rae_core::acting::sim::Fault;
+    static NEVER: [Fault<Fetch>; 1] = [Fault {
+        command: Command::Perceive { l: LOC4 },
+        occurrence: 1,
+        reason: reason::FAULT,
+    }];
+    let cli = |faults: &'static [Fault<Fetch>]| {
+        let script = Script {
+            faults,
+            ..FOUND_LATER.script()
+        };
+        let s = Scenario::new("s", "a test", FOUND_LATER.world(), script);
+        Cli::new("t").domain("fetch", vec![s], |xi| FetchWorld { truth: xi.clone() })
+    };
+    assert_eq!(cli(&[]).status_from(["t", "run", "--strict"]), 0);
+    assert_eq!(cli(&NEVER).status_from(["t", "run", "--strict"]), 1);
+    assert_eq!(cli(&NEVER).status_from(["t", "run"]), 0);
+}
