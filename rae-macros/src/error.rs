@@ -28,6 +28,7 @@ pub const WARNINGS: &[&str] = &[
     "method_copies_another",
     "method_that_needs_its_goal",
     "method_that_does_nothing",
+    "method_that_hides_a_later_one",
     "new_symbol_near_a_known_one",
     "no_method_refines_this",
     "parameter_that_nothing_reads",

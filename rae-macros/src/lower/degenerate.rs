@@ -105,6 +105,7 @@ pub fn degenerate(m: &Model, lowered: &[Lowered]) -> Vec<Warning> {
         out.extend(l.warnings.iter().cloned());
     }
     doing_nothing(m, &mut out);
+    hiding(m, lowered, &mut out);
     full_relations(m, &mut out);
     priorities(m, &mut out);
     timeouts(m, lowered, &mut out);
@@ -214,6 +215,76 @@ fn doing_nothing(m: &Model, out: &mut Vec<Warning>) {
     }
 }
 
+/// A method with an empty body and a `pre:` (the "already done" case) before another of the
+/// same task whose `pre:` implies its own: wherever the later one applies the empty one does
+/// too, and RAE, trying methods in declaration order, takes it and is done (an empty body cannot
+/// fail, so `Retry` never reaches the later one). The usual cause is the empty method's test
+/// written the wrong way round (`battery(r) < 40` for `>= 40`). Tests are compared in the
+/// task's arguments; an empty method whose `pre:` reads a parameter the task does not bind,
+/// or that reserves, is left alone.
+fn hiding(m: &Model, lowered: &[Lowered], out: &mut Vec<Warning>) {
+    // Method `k`'s `pre:` read in its task's arguments (its other parameters after them).
+    let in_task = |k: usize| -> Option<(TExpr, bool)> {
+        let mi = &m.methods[k];
+        let pre = lowered.get(k)?.pre.as_ref()?;
+        let arity = mi.bound.len();
+        let mut free = false;
+        let to: Vec<usize> = (0..mi.params.len())
+            .map(|p| match mi.bound.iter().position(|&b| b == p) {
+                Some(j) => j,
+                None => {
+                    free = true;
+                    arity + k * 64 + p
+                }
+            })
+            .collect();
+        let reads_free = free && {
+            let unbound = std::cell::Cell::new(false);
+            truth::rewrite(pre, &|x| {
+                if let EKind::Param(p) = x.kind {
+                    unbound.set(unbound.get() || !mi.bound.contains(&p));
+                }
+                None
+            });
+            unbound.get()
+        };
+        Some((truth::rename_params(pre, &to), reads_free))
+    };
+    for (k, mi) in m.methods.iter().enumerate() {
+        if m.tasks[mi.target].kind == SigKind::Goal
+            || !mi.body.is_empty()
+            || mi.stop.is_some()
+            || !mi.reserves.is_empty()
+        {
+            continue;
+        }
+        let Some((mine, false)) = in_task(k) else {
+            continue;
+        };
+        for (j, later) in m.methods.iter().enumerate().skip(k + 1) {
+            if later.target != mi.target {
+                continue;
+            }
+            let Some((theirs, _)) = in_task(j) else {
+                continue;
+            };
+            if !truth::implies(m, &theirs, &mine) {
+                continue;
+            }
+            let span = mi.pre.as_ref().map_or(mi.name.span(), |p| p.span());
+            out.push(Warning {
+                span,
+                item: "method_that_hides_a_later_one",
+                note: format!(
+                    "method `{}` does nothing, and its `pre:` holds wherever that of `{}` (after it, for `{}`) does: RAE tries methods in declaration order and an empty body cannot fail, so `{}` is never taken; is this test the wrong way round?",
+                    mi.name, later.name, m.tasks[mi.target].name, later.name
+                ),
+            });
+            break;
+        }
+    }
+}
+
 /// A priority ranks a stack by the task or event at its root: a task that cannot start a
 /// stack (the domain marks others `#[external]`, not it) is only ever a subtask, whose
 /// priority is never read; and one priority given to every root changes no order.
@@ -302,6 +373,28 @@ mod tests {
         let mut out: Vec<String> = errors.iter().map(ToString::to_string).collect();
         out.extend(degenerate(&m, &lowered).iter().map(|w| w.item.to_string()));
         out
+    }
+
+    #[test]
+    fn an_empty_method_whose_test_holds_wherever_a_later_ones_does_hides_it() {
+        let with = |first: proc_macro2::TokenStream| {
+            report(quote! {
+                state! { battery(r: Robot) -> u8 in 0..=100 = 100; }
+                action! { plug(r: Robot); }
+                task! { recharge(r: Robot); }
+                method! {
+                    m_charged(r: Robot) for recharge(r) pre: #first { }
+                    m_recharge(x: Robot) for recharge(x) pre: battery(x) < 40 { plug(x) }
+                }
+            })
+        };
+        // Inverted: the empty method takes every case the working one is for.
+        assert_eq!(with(quote!(battery(r) < 40)), ["method_that_hides_a_later_one"]);
+        assert_eq!(with(quote!(battery(r) < 50)), ["method_that_hides_a_later_one"]);
+        // As meant, or overlapping only in part: the later one runs where the first does not.
+        assert!(with(quote!(battery(r) >= 40)).is_empty());
+        assert!(with(quote!(battery(r) < 30)).is_empty());
+        assert!(with(quote!(loc(r) == l1)).is_empty());
     }
 
     #[test]
