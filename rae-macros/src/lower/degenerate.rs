@@ -389,8 +389,14 @@ mod tests {
             })
         };
         // Inverted: the empty method takes every case the working one is for.
-        assert_eq!(with(quote!(battery(r) < 40)), ["method_that_hides_a_later_one"]);
-        assert_eq!(with(quote!(battery(r) < 50)), ["method_that_hides_a_later_one"]);
+        assert_eq!(
+            with(quote!(battery(r) < 40)),
+            ["method_that_hides_a_later_one"]
+        );
+        assert_eq!(
+            with(quote!(battery(r) < 50)),
+            ["method_that_hides_a_later_one"]
+        );
         // As meant, or overlapping only in part: the later one runs where the first does not.
         assert!(with(quote!(battery(r) >= 40)).is_empty());
         assert!(with(quote!(battery(r) < 30)).is_empty());

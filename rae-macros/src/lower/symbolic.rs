@@ -1057,6 +1057,9 @@ impl Exec<'_> {
         at[0] = Some(self.start(k));
         let mut goal_can_hold = false;
         let mut goal_ends: Vec<St> = Vec::new();
+        // The states of the ways into a command (an `if` before it), kept apart: the join
+        // forgets what one way alone leaves (`if at(r) != depot { drive(r, dock) } unload(r)`).
+        let mut ways: Vec<Vec<St>> = vec![Vec::new(); n];
         for b in order {
             let Some(mut st) = at[b].take() else { continue };
             if heads[b] {
@@ -1067,13 +1070,22 @@ impl Exec<'_> {
             }
             let term = &l.blocks[b].term;
             if !matches!(term, Term::Done) {
+                let before = run.warnings.len();
+                let way_states = std::mem::take(&mut ways[b]);
                 for (to, s) in self.transfer(k, b, st, check, &mut run.warnings) {
                     if to < n {
+                        let command = matches!(l.blocks[to].term, Term::Command { .. });
+                        if check && command && !heads[to] && ways[to].len() < 4 {
+                            ways[to].push(s.clone());
+                        }
                         at[to] = Some(match at[to].take() {
                             None => s,
                             Some(prev) => self.join(prev, &s),
                         });
                     }
+                }
+                if run.warnings.len() == before && way_states.len() > 1 {
+                    run.warnings.extend(self.one_way(k, b, way_states));
                 }
                 continue;
             }
@@ -1095,6 +1107,33 @@ impl Exec<'_> {
             run.warnings.extend(self.goal_warning(k, &goal_ends));
         }
         run
+    }
+
+    /// The finding at command block `b` of method `k` on one of the ways into it
+    /// (`ways`, the states the blocks before it leave) where the join of them gives none: the
+    /// command cannot apply after that way alone (a branch that drives to the wrong place).
+    fn one_way(&self, k: usize, b: usize, ways: Vec<St>) -> Vec<Warning> {
+        let Term::Command { cmd, args, .. } = &self.lowered[k].blocks[b].term else {
+            return Vec::new();
+        };
+        let Some(pre) = self.models.get(*cmd).and_then(|x| x.as_ref()?.pre.as_ref()) else {
+            return Vec::new();
+        };
+        for st in ways {
+            let used = RefCell::new(Vec::new());
+            let at_way: Vec<TExpr> = args.iter().map(|a| self.cur(&st, a, &used)).collect();
+            let call = Call {
+                cmd: *cmd,
+                args: &at_way,
+                written: args,
+            };
+            let mut found = self.check_command(k, b, &st, &call, pre);
+            if let Some(w) = found.last_mut() {
+                w.note.push_str("; this is so on one of the ways into this step (after an `if` before it), not on every one");
+                return found;
+            }
+        }
+        Vec::new()
     }
 
     /// The condition of method `k`'s goal read at `st`, if it serves a goal.
@@ -2559,6 +2598,32 @@ mod tests {
             .into_iter()
             .map(|w| format!("{}: {}", w.item, w.note))
             .collect()
+    }
+
+    #[test]
+    fn a_command_that_cannot_apply_after_one_way_into_it_is_reported() {
+        let with = |then: proc_macro2::TokenStream| {
+            findings(
+                quote!(drop(r: Robot, s: Shelf) pre: at(r) == packing && load(r) == s eff { load(r) = nil; }),
+                quote! {
+                    m(s: Shelf, r: Robot) for fetch(s) pre: load(r) == s {
+                        if at(r) != packing { #then }
+                        drop(r, s)
+                    }
+                },
+            )
+        };
+        // The branch drives to the wrong place: the join alone does not know where it is.
+        let out = with(quote!(drive(r, aisle)));
+        assert!(!out.is_empty(), "{out:?}");
+        assert!(
+            out.iter().any(|w| w.ends_with(
+                "on one of the ways into this step (after an `if` before it), not on every one"
+            )),
+            "{out:?}"
+        );
+        // As meant: either way the robot is at packing.
+        assert!(with(quote!(drive(r, packing))).is_empty());
     }
 
     #[test]

@@ -1,5 +1,7 @@
-//! A command after an `if`/`else` whose branches end with different values is not judged
-//! against either: one branch ends holding the thing, the other says nothing of the hand.
+//! A command after an `if`/`else` whose branches end with different values, and whose model
+//! holds on each way: one branch ends holding the thing, the other says nothing of the hand.
+//! (With `place`'s model asking for an empty hand, it cannot apply after the first way, and is
+//! warned so: `tests/ui/models-command-after-one-way.rs`.)
 #![deny(warnings)]
 
 #[rae_macros::domain]
@@ -33,9 +35,9 @@ mod d {
         grasp(a: Arm, t: Thing, p: Place)
         pre: at(t) == p && (p != fridge || fridge_open())
         eff { holding(a) = t; at(t) = a; }
-        /// `a` puts `t` at `p`: the model wrongly asks for an empty hand.
+        /// `a` puts `t` at `p`, holding it.
         place(a: Arm, t: Thing, p: Place)
-        pre: holding(a) == nil
+        pre: holding(a) == t
         eff { holding(a) = nil; at(t) = p; }
     }
     task! {
