@@ -1128,8 +1128,10 @@ impl Exec<'_> {
                 written: args,
             };
             let mut found = self.check_command(k, b, &st, &call, pre);
-            if let Some(w) = found.last_mut() {
-                w.note.push_str("; this is so on one of the ways into this step (after an `if` before it), not on every one");
+            if !found.is_empty() {
+                for w in &mut found {
+                    w.note.push_str("; this is so on one of the ways into this step (after an `if` before it), not on every one");
+                }
                 return found;
             }
         }
@@ -1651,7 +1653,15 @@ impl Exec<'_> {
             Term::Task { task, args, .. } => (self.m.tasks[*task].name.to_string(), args),
             _ => return None,
         };
-        if !matches!(cell.value.kind, EKind::Param(_) | EKind::Local(_)) {
+        // A variable or an object written as an argument: another of the same type may be meant
+        // (`goto(r, from)` for `goto(r, p)`, `drive(r, dock)` for `drive(r, depot)`).
+        let named = |e: &TExpr| {
+            matches!(
+                e.kind,
+                EKind::Param(_) | EKind::Local(_) | EKind::Const(crate::analyse::Const::Obj(_))
+            )
+        };
+        if !named(&cell.value) {
             return None;
         }
         let v = show(&cell.value);
@@ -1675,9 +1685,7 @@ impl Exec<'_> {
             } else {
                 return None;
             };
-            let ok = matches!(other.kind, EKind::Param(_) | EKind::Local(_))
-                && show(other) != v
-                && self.m.subset(&other.ty, &args[i].ty);
+            let ok = named(other) && show(other) != v && self.m.subset(&other.ty, &args[i].ty);
             ok.then(|| (**other).clone())
         })?;
         let fixed: Vec<String> = args
@@ -2653,11 +2661,17 @@ mod tests {
                 }
             },
         );
-        assert_eq!(out.len(), 1, "{out:?}");
+        assert_eq!(out.len(), 2, "{out:?}");
         assert!(
             out[0].contains("with `at(r)` = `packing`, as step `goto(r, packing)` left it"),
             "{}",
             out[0]
+        );
+        // The other object of the type that settles it, at the earlier step too.
+        assert!(
+            out[1].ends_with("was `goto(r, aisle)` meant?"),
+            "{}",
+            out[1]
         );
         // The subtask's argument that was meant: a second warning at it, since nothing after
         // it reads where the robot is.
