@@ -111,6 +111,10 @@ struct Ctx<'a> {
     params: &'a [Ident],
     locals: &'a [Ident],
     in_self: bool,
+    /// Kept functions are called by their loops, not read from the state: in the scan an
+    /// `if exists` runs where its witnesses are not kept current (or the first has no value),
+    /// where a kept value would be stale or cost a test per object for nothing.
+    loops: bool,
 }
 
 impl Gen<'_> {

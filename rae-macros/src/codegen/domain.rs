@@ -210,6 +210,7 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
                 params: &names,
                 locals: &[],
                 in_self: false,
+                loops: false,
             };
             let c = g.expr(cond, ctx);
             holds_arms.push(quote!(Task::#variant { #(#fields),* } => #c));

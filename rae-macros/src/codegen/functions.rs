@@ -25,6 +25,7 @@ impl Gen<'_> {
                 params: &names,
                 locals: &[],
                 in_self: false,
+                loops: false,
             };
             let round = self.tail(k, body, ctx);
             let rounds = crate::lower::rounds(self.m, k) as u32;
@@ -103,7 +104,7 @@ impl Gen<'_> {
             .collect();
         let fail = self.fail_range(ctx, &func.name.to_string(), quote!(-1));
         // Outside the function's own loops, a kept function is read where it is current.
-        if ctx.mode != Mode::Function && self.is_kept(f) {
+        if ctx.mode != Mode::Function && !ctx.loops && self.is_kept(f) {
             let get = format_ident!("__rae_kept_{}", func.name);
             return quote!({
                 let __rae_a = #(#values),*;

@@ -642,6 +642,7 @@ impl Gen<'_> {
             params: &params,
             locals: &[],
             in_self: false,
+            loops: false,
         };
         let push = quote! {
             match __rae_work.get_mut(__rae_n) {
@@ -782,6 +783,7 @@ impl Gen<'_> {
             params: &params,
             locals: &[],
             in_self: false,
+            loops: false,
         };
         let e = self.expr(&c.cond, ctx);
         p.cond_items.push(quote! {

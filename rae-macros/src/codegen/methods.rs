@@ -40,6 +40,7 @@ impl Gen<'_> {
             params: &pfields,
             locals: &lfields,
             in_self: true,
+            loops: false,
         };
         let pre_ctx = Ctx {
             mode: Mode::Pre,
@@ -240,7 +241,14 @@ impl Gen<'_> {
             } => {
                 let f = &lfields[*local];
                 let tn = &self.m.types[*ty].name;
-                let c = self.expr(cond, body_ctx);
+                let j = self.kept_cond(*local, *ty, cond);
+                let c = self.expr(
+                    cond,
+                    Ctx {
+                        loops: j.is_some(),
+                        ..body_ctx
+                    },
+                );
                 let (t, e) = (
                     Literal::usize_unsuffixed(*then),
                     Literal::usize_unsuffixed(*els),
@@ -255,7 +263,7 @@ impl Gen<'_> {
                 };
                 // Where the state keeps the condition's witnesses, the first is read; a
                 // first that cannot be evaluated is left to the scan, which fails there.
-                match self.kept_cond(*local, *ty, cond) {
+                match j {
                     Some(j) => Self::kept_exists(j, f, tn, &t, &e, &scan),
                     None => scan,
                 }

@@ -23,6 +23,7 @@ impl Gen<'_> {
                         params: &names,
                         locals: &[],
                         in_self: false,
+                        loops: false,
                     };
                     let v = self.expr(e, ctx);
                     // Without a state to read the rigid functions in, the least cost.
@@ -69,6 +70,7 @@ impl Gen<'_> {
                 params: &names,
                 locals: &[],
                 in_self: false,
+                loops: false,
             };
             let eff_ctx = Ctx {
                 mode: Mode::ModelEff,

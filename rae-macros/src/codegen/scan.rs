@@ -48,6 +48,7 @@ impl Gen<'_> {
             params: &locals,
             locals: &[],
             in_self: false,
+            loops: false,
         };
         // The parameters the task binds, from its arguments.
         let head: Vec<TokenStream> = mi
