@@ -307,6 +307,22 @@ pub trait Domain: Sized + 'static {
         emit: &mut dyn FnMut(Self::Fact),
     ) -> Result<(), ModelError>;
 
+    /// `command`'s model applied to `state` in place: its precondition checked, then each of
+    /// its effects, all evaluated in `state` before the first is applied, passed to `put`
+    /// (which applies it, and may record what it replaced); the first error of `put` stops
+    /// there. By default the effects are collected with [`Domain::model`] first; the generated
+    /// one keeps them in locals, with no buffer and no call through a pointer per effect.
+    fn model_apply<F>(
+        command: &Self::Command,
+        state: &mut Self::State,
+        put: F,
+    ) -> Result<(), ModelError>
+    where
+        F: FnMut(&mut Self::State, &Self::Fact) -> Result<(), RangeError>,
+    {
+        crate::acting::model::apply_collected::<Self>(command, state, put)
+    }
+
     /// Applies `fact` to `state` if its value is in the variable's range; else leaves `state`
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;

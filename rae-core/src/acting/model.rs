@@ -39,6 +39,16 @@ pub fn apply<D: Domain>(command: &D::Command, state: &mut D::State) -> Result<()
 pub fn apply_with<D: Domain>(
     command: &D::Command,
     state: &mut D::State,
+    put: impl FnMut(&mut D::State, &D::Fact) -> Result<(), crate::acting::domain::RangeError>,
+) -> Result<(), ModelError> {
+    D::model_apply(command, state, put)
+}
+
+/// [`apply_with`] through [`Domain::model`]: the effects collected in a buffer, then applied
+/// (the default of [`Domain::model_apply`]).
+pub(crate) fn apply_collected<D: Domain>(
+    command: &D::Command,
+    state: &mut D::State,
     mut put: impl FnMut(&mut D::State, &D::Fact) -> Result<(), crate::acting::domain::RangeError>,
 ) -> Result<(), ModelError> {
     // Filled here rather than returned: the buffer is not moved for every command planned.

@@ -406,6 +406,13 @@ fn domain_impl(
                 __rae_model(command, state, emit)
             }
 
+            fn model_apply<F>(command: &Command, state: &mut State, put: F) -> ::core::result::Result<(), __rae_core::ModelError>
+            where
+                F: FnMut(&mut State, &Fact) -> ::core::result::Result<(), __rae_core::RangeError>,
+            {
+                __rae_model_apply(command, state, put)
+            }
+
             fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
                 __rae_apply(state, fact)
             }

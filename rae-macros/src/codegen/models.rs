@@ -53,6 +53,7 @@ impl Gen<'_> {
         costs: &[Option<TExpr>],
     ) -> Vec<syn::Item> {
         let mut arms = Vec::new();
+        let mut apply_arms = Vec::new();
         for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
             let _ = c;
             let variant = camel(&sig.name);
@@ -63,6 +64,7 @@ impl Gen<'_> {
                 .filter(|md| md.pre.is_some() || sig.eff.is_some());
             let Some(model) = model else {
                 arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
+                apply_arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
                 continue;
             };
             let pre_ctx = Ctx {
@@ -85,6 +87,8 @@ impl Gen<'_> {
             };
             let mut lets = Vec::new();
             let mut emits = Vec::new();
+            let mut puts = Vec::new();
+            let mut es = Vec::new();
             for (k, (var, args, value)) in model.effects.iter().enumerate() {
                 let v = &self.m.vars[*var];
                 let fv = camel(&v.name);
@@ -94,13 +98,31 @@ impl Gen<'_> {
                 let e = format_ident!("__rae_e{}", k);
                 lets.push(quote!(let #e = Fact::#fv { #(#pn: #av,)* value: #val };));
                 emits.push(quote!(__rae_emit(#e);));
+                puts.push(quote!(__rae_put(__rae_m, &#e).map_err(__rae_core::ModelError::Range)?;));
+                es.push(e);
             }
             arms.push(quote!(Command::#variant { #(#names),* } => { #pre #(#lets)* #(#emits)* ::core::result::Result::Ok(()) }));
+            // Every effect is evaluated in the state before the command, then applied.
+            apply_arms.push(quote!(Command::#variant { #(#names),* } => {
+                let (#(#es,)*) = {
+                    let __rae_s: &State = &*__rae_m;
+                    #pre
+                    #(#lets)*
+                    (#(#es,)*)
+                };
+                #(#puts)*
+                ::core::result::Result::Ok(())
+            }));
         }
         let body = if arms.is_empty() {
             quote!(match *command {})
         } else {
             quote!(match *command { #(#arms,)* })
+        };
+        let apply_body = if apply_arms.is_empty() {
+            quote!(match *command {})
+        } else {
+            quote!(match *command { #(#apply_arms,)* })
         };
         let (costs, failures) = self.odds(costs);
         items(quote! {
@@ -111,6 +133,15 @@ impl Gen<'_> {
             #[allow(unused_variables, unreachable_code, clippy::all)]
             fn __rae_model(command: &Command, __rae_s: &State, __rae_emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
                 #body
+            }
+            /// `__rae_model` with its effects applied to the state through `put`.
+            #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
+            #[inline]
+            fn __rae_model_apply<F>(command: &Command, __rae_m: &mut State, mut __rae_put: F) -> ::core::result::Result<(), __rae_core::ModelError>
+            where
+                F: FnMut(&mut State, &Fact) -> ::core::result::Result<(), __rae_core::RangeError>,
+            {
+                #apply_body
             }
         })
     }
