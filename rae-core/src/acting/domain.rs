@@ -214,6 +214,9 @@ pub trait Domain: Sized + 'static {
     /// Whether any method reserves objects (`reserves:`): the engine and the planners look at
     /// claims only then, so a domain without reservations pays nothing for them.
     const RESERVES: bool = false;
+    /// Whether any task is a goal or any method has a `stop:` condition: the planners watch
+    /// the frames between steps only then (a domain by hand keeps `true`).
+    const MONITORS: bool = true;
     /// The size of the state ξ in bytes.
     const STATE_BYTES: usize = core::mem::size_of::<Self::State>();
     /// The check [`Rae::new`] makes that an engine of `STACKS` stacks holds the domain's

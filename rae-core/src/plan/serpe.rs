@@ -263,6 +263,9 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
             }
             Err(b) => return PlanOutcome::Bound(b),
         }
+        if self.interleave.is_none() && !D::MONITORS {
+            return self.search_line(tried, max_nodes);
+        }
         loop {
             if self.nodes > max_nodes {
                 return PlanOutcome::Bound(Bound::Nodes);
@@ -287,6 +290,28 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
             } else {
                 // Nothing can move: a thread waits for branches that cannot run.
                 Next::Fail
+            };
+            if matches!(next, Next::Fail) && !self.backtrack(tried) {
+                return self.exhausted();
+            }
+        }
+    }
+
+    /// The search loop of SeRPE where nothing watches the frames between steps (no goal, no
+    /// `stop:`): one line of refinement, its top frame resumed step after step, without the
+    /// monitor and the choice of a thread.
+    fn search_line(&mut self, tried: &[InstanceId], max_nodes: u32) -> PlanOutcome<D> {
+        loop {
+            if self.nodes > max_nodes {
+                return PlanOutcome::Bound(Bound::Nodes);
+            }
+            let Some(top) = self.threads.first_mut().and_then(|t| t.frames.last_mut()) else {
+                return PlanOutcome::Found;
+            };
+            let step = top.resume(&self.state);
+            let next = match self.after(0, step, false) {
+                Ok(n) => n,
+                Err(outcome) => return outcome,
             };
             if matches!(next, Next::Fail) && !self.backtrack(tried) {
                 return self.exhausted();
@@ -386,6 +411,18 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
                 None => return Ok(Next::Fail),
             }
         };
+        self.after(t, step, virtual_level)
+    }
+
+    /// What thread `t`'s step `step` does to the search (`virtual_level`: a branch thread
+    /// without frames of its own ran it).
+    #[inline(always)]
+    fn after(
+        &mut self,
+        t: usize,
+        step: Step<D>,
+        virtual_level: bool,
+    ) -> Result<Next, PlanOutcome<D>> {
         match step {
             Step::Assign(fact) => match self.change(&fact) {
                 Ok(Ok(())) => Ok(Next::Go),

@@ -315,8 +315,11 @@ fn figure_consts(
         1.. => quote!(__RaeStacksFit<STACKS>),
         0 => quote!(__rae_core::AnyStacks<STACKS>),
     };
+    let monitors = g.m.tasks.iter().any(|t| matches!(t.kind, SigKind::Goal))
+        || g.m.methods.iter().any(|m| m.stop.is_some());
     quote! {
         type StacksFit<const STACKS: usize> = #stacks_fit;
+        const MONITORS: bool = #monitors;
         const NAME: &'static str = #name;
         const HASH: u32 = #hash;
         const MIN_DEPTH: usize = #min_depth;
