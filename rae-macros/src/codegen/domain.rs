@@ -140,7 +140,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
     };
     let items = items(quote! {
         /// A method instance, with its coroutine frame.
-        #[derive(Clone, Debug, PartialEq)]
+        #[derive(Clone, Copy, Debug, PartialEq)]
         pub enum Method { #(#variants,)* }
 
         impl __rae_core::Coroutine<Domain> for Method {

@@ -118,7 +118,9 @@ impl Gen<'_> {
         };
         let header = quote_spanned! {mi.name.span()=>
             #(#docs)*
-            #[derive(Clone, Debug, PartialEq)]
+            // Plain data: a copy (a refinement kept in the plan's tree, a choice point's
+            // frames) is a move of bytes.
+            #[derive(Clone, Copy, Debug, PartialEq)]
             pub struct
         };
         quote! {
