@@ -46,12 +46,8 @@ impl Gen<'_> {
         )
     }
 
-    /// `__rae_model(command, s, emit)`: the descriptive models of the commands.
-    pub(super) fn models(
-        &self,
-        models: &[Option<LoweredModel>],
-        costs: &[Option<TExpr>],
-    ) -> Vec<syn::Item> {
+    /// Each command's arm of `__rae_model` and of `__rae_model_apply`.
+    fn model_arms(&self, models: &[Option<LoweredModel>]) -> (Vec<TokenStream>, Vec<TokenStream>) {
         let mut arms = Vec::new();
         let mut apply_arms = Vec::new();
         for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
@@ -114,6 +110,17 @@ impl Gen<'_> {
                 ::core::result::Result::Ok(())
             }));
         }
+        (arms, apply_arms)
+    }
+
+    /// `__rae_model(command, s, emit)`: the descriptive models of the commands, and
+    /// `__rae_model_apply`, the same applied to the state in place.
+    pub(super) fn models(
+        &self,
+        models: &[Option<LoweredModel>],
+        costs: &[Option<TExpr>],
+    ) -> Vec<syn::Item> {
+        let (arms, apply_arms) = self.model_arms(models);
         let body = if arms.is_empty() {
             quote!(match *command {})
         } else {
