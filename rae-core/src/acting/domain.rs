@@ -222,6 +222,9 @@ pub trait Domain: Sized + 'static {
     /// Whether any method reserves objects (`reserves:`): the engine and the planners look at
     /// claims only then, so a domain without reservations pays nothing for them.
     const RESERVES: bool = false;
+    /// Whether any task is a goal or any method has a `stop:` condition: the planners watch
+    /// the frames between steps only then (a domain by hand keeps `true`).
+    const MONITORS: bool = true;
     /// The size of the state ξ in bytes.
     const STATE_BYTES: usize = core::mem::size_of::<Self::State>();
     /// The check [`Rae::new`] makes that an engine of `STACKS` stacks holds the domain's
@@ -314,6 +317,22 @@ pub trait Domain: Sized + 'static {
         state: &Self::State,
         emit: &mut dyn FnMut(Self::Fact),
     ) -> Result<(), ModelError>;
+
+    /// `command`'s model applied to `state` in place: its precondition checked, then each of
+    /// its effects, all evaluated in `state` before the first is applied, passed to `put`
+    /// (which applies it, and may record what it replaced); the first error of `put` stops
+    /// there. By default the effects are collected with [`Domain::model`] first; the generated
+    /// one keeps them in locals, with no buffer and no call through a pointer per effect.
+    fn model_apply<F>(
+        command: &Self::Command,
+        state: &mut Self::State,
+        put: F,
+    ) -> Result<(), ModelError>
+    where
+        F: FnMut(&mut Self::State, &Self::Fact) -> Result<(), RangeError>,
+    {
+        crate::acting::model::apply_collected::<Self>(command, state, put)
+    }
 
     /// Applies `fact` to `state` if its value is in the variable's range; else leaves `state`
     /// as it was.

@@ -141,7 +141,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
     };
     let items = items(quote! {
         /// A method instance, with its coroutine frame.
-        #[derive(Clone, Debug, PartialEq)]
+        #[derive(Clone, Copy, Debug, PartialEq)]
         pub enum Method { #(#variants,)* }
 
         impl __rae_core::Coroutine<Domain> for Method {
@@ -212,6 +212,7 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
                 params: &names,
                 locals: &[],
                 in_self: false,
+                loops: false,
             };
             let c = g.expr(cond, ctx);
             holds_arms.push(quote!(Task::#variant { #(#fields),* } => #c));
@@ -316,8 +317,11 @@ fn figure_consts(
         1.. => quote!(__RaeStacksFit<STACKS>),
         0 => quote!(__rae_core::AnyStacks<STACKS>),
     };
+    let monitors = g.m.tasks.iter().any(|t| matches!(t.kind, SigKind::Goal))
+        || g.m.methods.iter().any(|m| m.stop.is_some());
     quote! {
         type StacksFit<const STACKS: usize> = #stacks_fit;
+        const MONITORS: bool = #monitors;
         const NAME: &'static str = #name;
         const HASH: u32 = #hash;
         const MIN_DEPTH: usize = #min_depth;
@@ -405,6 +409,13 @@ fn domain_impl(
 
             fn model(command: &Command, state: &State, emit: &mut dyn FnMut(Fact)) -> ::core::result::Result<(), __rae_core::ModelError> {
                 __rae_model(command, state, emit)
+            }
+
+            fn model_apply<F>(command: &Command, state: &mut State, put: F) -> ::core::result::Result<(), __rae_core::ModelError>
+            where
+                F: FnMut(&mut State, &Fact) -> ::core::result::Result<(), __rae_core::RangeError>,
+            {
+                __rae_model_apply(command, state, put)
             }
 
             fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
