@@ -248,7 +248,8 @@ const PLATFORM_ID: u8 = 1;
 
 /// A link's authentication: its key, the two ends' ids, and its freshness counters and
 /// counts, kept across the redials of its place (a new connection to the same engine must not
-/// send values the engine already took, nor take again what it took before).
+/// send values the engine already took, nor take again what it took before), and across the
+/// gateway's restarts in the link's freshness file ([`Store`]).
 #[derive(Clone)]
 struct Seal {
     key: Key,
@@ -257,13 +258,112 @@ struct Seal {
     state: Arc<Mutex<Sealing>>,
 }
 
-#[derive(Clone, Copy, Default)]
+#[derive(Default)]
 struct Sealing {
     fresh: Freshness,
     counters: AuthCounters,
+    store: Option<Store>,
+}
+
+/// How many values a link's freshness file reserves ahead of the last one sent: it is written
+/// once every `STEP / 2` messages or so, and a restarted gateway skips at most `STEP` values,
+/// well inside the window of 65,535 the receiver tolerates (`rae_core::wire::auth`).
+const STEP: u64 = 1024;
+
+/// A keyed link's freshness counters kept across the gateway's restarts, as rae-core's
+/// `wire::auth` asks of a board: in `FILE.fresh` beside the key file `FILE`, its text
+/// `sent S accepted A`. `S` is reserved ahead ([`STEP`]): every value the gateway sent is at
+/// most `S`, so a restarted gateway resumes its sending at `S` and the board, which kept its
+/// own counters, takes its frames. `A` is the last value taken from the board when the file was
+/// written, so frames of the board older than that are refused as replays; those it sent
+/// between that write and the restart are covered by the session key (the restarted gateway
+/// opens a new session, so its sequenced messages of the old one fail their MAC).
+#[derive(Debug)]
+struct Store {
+    path: std::path::PathBuf,
+    /// The value of `sent` in the file.
+    reserved: u64,
+    /// A failure to write is said once.
+    failed: bool,
+}
+
+impl Store {
+    /// The file beside `key`.
+    fn path(key: &LinkKey) -> std::path::PathBuf {
+        let mut name = key.file.as_os_str().to_owned();
+        name.push(".fresh");
+        name.into()
+    }
+
+    /// The counters in `key`'s freshness file (zero if there is none yet), and the store, its
+    /// reservation already moved on past them; says what is wrong with the file, if anything.
+    fn open(key: &LinkKey) -> Result<(Freshness, Store), String> {
+        let path = Self::path(key);
+        let at = path.display().to_string();
+        let fresh = match std::fs::read_to_string(&path) {
+            Ok(text) => parse_fresh(&text)
+                .ok_or_else(|| format!("freshness file {at}: not `sent N accepted N`"))?,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Freshness::default(),
+            Err(e) => return Err(format!("freshness file {at}: {e}")),
+        };
+        let mut store = Store {
+            path,
+            reserved: fresh.sent,
+            failed: false,
+        };
+        // Reserved before the first frame goes: a restart before the next write still skips
+        // every value this run could have sent.
+        store.write(fresh);
+        if store.failed {
+            return Err(format!("freshness file {at}: cannot be written"));
+        }
+        Ok((fresh, store))
+    }
+
+    /// Writes the counters again if the last value sent nears the reservation.
+    fn keep(&mut self, fresh: Freshness) {
+        if fresh.sent.saturating_add(STEP / 2) >= self.reserved {
+            self.write(fresh);
+        }
+    }
+
+    /// Writes `fresh` with `STEP` values reserved ahead, whole (written aside and renamed, so a
+    /// gateway killed mid-write leaves the file before or after, never half of it).
+    fn write(&mut self, fresh: Freshness) {
+        let reserved = fresh.sent.saturating_add(STEP);
+        let text = format!("sent {reserved} accepted {}\n", fresh.accepted);
+        let mut aside = self.path.as_os_str().to_owned();
+        aside.push(".new");
+        let aside = std::path::PathBuf::from(aside);
+        match std::fs::write(&aside, text).and_then(|()| std::fs::rename(&aside, &self.path)) {
+            Ok(()) => self.reserved = reserved,
+            Err(e) => {
+                if !self.failed {
+                    eprintln!("rae-gateway: freshness file {}: {e}", self.path.display());
+                }
+                self.failed = true;
+            }
+        }
+    }
+}
+
+/// The counters of a freshness file's text, `sent S accepted A`.
+fn parse_fresh(text: &str) -> Option<Freshness> {
+    let mut words = text.split_whitespace();
+    let mut field = |name: &str| -> Option<u64> {
+        (words.next()? == name).then_some(())?;
+        words.next()?.parse().ok()
+    };
+    let fresh = Freshness {
+        sent: field("sent")?,
+        accepted: field("accepted")?,
+    };
+    words.next().is_none().then_some(fresh)
 }
 
 impl Seal {
+    /// A seal whose counters start at zero and are kept in memory only.
+    #[cfg(test)]
     fn new(key: Key, me: u8, peer: u8) -> Self {
         Seal {
             key,
@@ -273,13 +373,31 @@ impl Seal {
         }
     }
 
+    /// The seal of a link under `key`, the ids `me` and `peer` in its MACs, its counters
+    /// resumed from its freshness file.
+    fn open(key: &LinkKey, me: u8, peer: u8) -> Result<Self, String> {
+        let (fresh, store) = Store::open(key)?;
+        Ok(Seal {
+            key: key.key,
+            me,
+            peer,
+            state: Arc::new(Mutex::new(Sealing {
+                fresh,
+                counters: AuthCounters::default(),
+                store: Some(store),
+            })),
+        })
+    }
+
     /// `t` with every message authenticated, resumed where the link's last transport was.
     fn wrap<T: Transport + Send + 'static>(&self, t: T) -> Any {
-        let s = *lock(&self.state);
+        let s = lock(&self.state);
+        let (fresh, before) = (s.fresh, s.counters);
+        drop(s);
         Any::new(Sealed {
-            auth: Authenticated::new(t, self.key, self.me, self.peer, s.fresh),
+            auth: Authenticated::new(t, self.key, self.me, self.peer, fresh),
             state: self.state.clone(),
-            before: s.counters,
+            before,
             rx: [0; MAX_MESSAGE],
         })
     }
@@ -305,14 +423,17 @@ struct Sealed<T> {
 impl<T: Transport> Sealed<T> {
     fn note(&self) {
         let (a, b) = (self.before, self.auth.counters());
-        *lock(&self.state) = Sealing {
-            fresh: self.auth.freshness(),
-            counters: AuthCounters {
-                authentic: a.authentic.saturating_add(b.authentic),
-                forged: a.forged.saturating_add(b.forged),
-                replayed: a.replayed.saturating_add(b.replayed),
-            },
+        let mut s = lock(&self.state);
+        s.fresh = self.auth.freshness();
+        s.counters = AuthCounters {
+            authentic: a.authentic.saturating_add(b.authentic),
+            forged: a.forged.saturating_add(b.forged),
+            replayed: a.replayed.saturating_add(b.replayed),
         };
+        let fresh = s.fresh;
+        if let Some(store) = &mut s.store {
+            store.keep(fresh);
+        }
     }
 }
 
@@ -687,8 +808,19 @@ where
     let mut groups: Vec<Group> = Vec::new();
     let mut adapters: HashMap<String, (Shared<AnyCan>, Closed)> = HashMap::new();
     let mut nodes: HashMap<(String, u8), &str> = HashMap::new();
+    let mut keys: HashMap<&std::path::Path, &str> = HashMap::new();
     let mut notes = Vec::new();
     for (k, s) in specs.iter().enumerate() {
+        if let Some(key) = &s.key {
+            // One freshness file a key file: two links under one would spend the same values.
+            if let Some(other) = keys.insert(&key.file, &s.name) {
+                return Err(format!(
+                    "{} and {other} share the key file {}: each link has a key of its own",
+                    s.name,
+                    key.file.display()
+                ));
+            }
+        }
         if s.place.is_can() {
             let at = s.place.to_string();
             if let Some(other) = nodes.insert((at.clone(), s.node), &s.name) {
@@ -706,7 +838,9 @@ where
             let seal = s
                 .key
                 .as_ref()
-                .map(|k| Seal::new(k.key, rae_core::wire::can::host_node(s.node), s.node));
+                .map(|k| Seal::open(k, rae_core::wire::can::host_node(s.node), s.node))
+                .transpose()
+                .map_err(|e| format!("{s}: {e}"))?;
             let redial = Redial::bus(shared, s.node, closed.clone(), seal);
             if let Some((_, g)) = groups.iter_mut().find(|(a, _)| a.as_ref() == Some(&at)) {
                 g.push((k, redial));
@@ -715,7 +849,9 @@ where
             let seal = s
                 .key
                 .as_ref()
-                .map(|k| Seal::new(k.key, PLATFORM_ID, ENGINE_ID));
+                .map(|k| Seal::open(k, PLATFORM_ID, ENGINE_ID))
+                .transpose()
+                .map_err(|e| format!("{s}: {e}"))?;
             let (r, why) = Redial::place(s.place.clone(), options, seal);
             if let Some(why) = why {
                 notes.push(format!("{s}: {why}; dialling again every {REDIAL:?}"));
@@ -1042,6 +1178,40 @@ mod tests {
                 None => assert_eq!(auth, None, "node {n}"),
             }
         }
+    }
+
+    #[test]
+    fn a_links_freshness_file_resumes_its_sending_past_every_value_sent_before() {
+        let dir = std::env::temp_dir().join(format!("rae-gateway-fresh-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let key = LinkKey {
+            file: dir.join("arm.key"),
+            key: [7; 16],
+        };
+        let _ = std::fs::remove_file(Store::path(&key));
+        // None yet: from zero, the first values reserved at once.
+        let (fresh, mut store) = Store::open(&key).unwrap();
+        assert_eq!(fresh, Freshness::default());
+        let on_disk = || parse_fresh(&std::fs::read_to_string(Store::path(&key)).unwrap());
+        assert_eq!(on_disk().unwrap().sent, STEP);
+        // Sending on: the file is kept ahead of every value sent.
+        let mut last = Freshness::default();
+        for sent in 1..=5 * STEP {
+            last = Freshness {
+                sent,
+                accepted: sent / 2,
+            };
+            store.keep(last);
+            assert!(on_disk().unwrap().sent > sent, "{sent}");
+        }
+        let (resumed, _) = Store::open(&key).unwrap();
+        assert!(resumed.sent > last.sent && resumed.sent <= last.sent + STEP);
+        assert!(resumed.accepted <= last.accepted && resumed.accepted + STEP >= last.accepted);
+        std::fs::write(Store::path(&key), "sent 12 taken 3\n").unwrap();
+        assert!(Store::open(&key)
+            .unwrap_err()
+            .contains("not `sent N accepted N`"));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
