@@ -34,6 +34,7 @@ use rae_core::wire::WireDomain;
 use rae_host::scenario::file::Lexicon;
 use serde_json::Value;
 use std::collections::HashMap;
+use std::sync::atomic::Ordering;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 use tokio::sync::mpsc::UnboundedReceiver;
@@ -144,6 +145,10 @@ pub struct Counts {
 struct Robot {
     name: String,
     outcomes: Arc<Publisher<'static>>,
+    /// Whether anyone follows its outcomes (Zenoh's matching status): if not, an outcome is
+    /// not handed to the publishing thread, a wake-up and a put to no one saved per task (it
+    /// is in the ledger all the same, and its query answered).
+    followed: Arc<std::sync::atomic::AtomicBool>,
     streams: Vec<Arc<Publisher<'static>>>,
 }
 
@@ -232,9 +237,21 @@ impl<D: WireDomain> Bridge<D> {
                     .map_err(z)?;
                 streams.push(Arc::new(p));
             }
+            let followed = Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let f = followed.clone();
+            outcomes
+                .matching_listener()
+                .callback(move |m| f.store(m.matching(), Ordering::Relaxed))
+                .background()
+                .await
+                .map_err(z)?;
+            // Those who followed before the listener was declared.
+            let now = outcomes.matching_status().await.map_err(z)?.matching();
+            followed.fetch_or(now, Ordering::Relaxed);
             robots.push(Robot {
                 name: name.clone(),
                 outcomes: Arc::new(outcomes),
+                followed,
                 streams,
             });
         }
@@ -483,7 +500,9 @@ impl<D: WireDomain> Core<D> {
         }
         let r = robot.and_then(|r| self.index.get(r)).copied();
         if let Some(r) = r.and_then(|k| self.robots.get(k)).filter(|_| publish) {
-            self.outbox.put(&r.outcomes, text, None);
+            if r.followed.load(Ordering::Relaxed) {
+                self.outbox.put(&r.outcomes, text, None);
+            }
         }
     }
 
@@ -517,7 +536,6 @@ impl<D: WireDomain> Core<D> {
             None => {}
         }
         let ticket = self.next;
-        let written = asked.task.to_string();
         let busy = |waiting| json::busy::<D>(name, &asked.task, waiting, &asked.id);
         match fleet.give(Task {
             robot: k,
@@ -537,7 +555,7 @@ impl<D: WireDomain> Core<D> {
         self.next += 1;
         self.counts.tasks += 1;
         // Journaled before the loop reads anything more, so before its outcome can come.
-        self.ledger.taken(ticket, name, &written, &asked.id);
+        self.ledger.taken(ticket, name, &asked.task, &asked.id);
         self.waiting.insert(
             ticket,
             Waiting {
@@ -571,8 +589,10 @@ impl<D: WireDomain> Core<D> {
                 for q in w.map(|w| w.queries).unwrap_or_default() {
                     reply(q, text.clone(), self.express);
                 }
-                let to = r.outcomes.clone();
-                self.outbox.put(&to, text, None);
+                if r.followed.load(Ordering::Relaxed) {
+                    let to = r.outcomes.clone();
+                    self.outbox.put(&to, text, None);
+                }
                 return;
             }
             Out::Command { robot, id, command } => {

@@ -27,6 +27,7 @@
 use crate::fleet::Ticket;
 use serde_json::{json, Value};
 use std::collections::{BTreeMap, HashMap, VecDeque};
+use std::fmt;
 use std::fs::{File, OpenOptions};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -149,15 +150,22 @@ impl Ledger {
     }
 
     /// Records task `ticket` taken for `robot`, written `task`, with the client's `id`.
-    pub fn taken(&mut self, ticket: Ticket, robot: &str, task: &str, id: &Value) {
+    pub fn taken(&mut self, ticket: Ticket, robot: &str, task: impl fmt::Display, id: &Value) {
         self.next = self.next.max(ticket + 1);
         self.remember(robot, id, Known::Open(ticket));
-        self.write(&take_record(ticket, robot, task, id));
+        // The record is made only for a journal: a round trip's work without one.
+        if self.file.is_some() {
+            let record = take_record(ticket, robot, &task.to_string(), id);
+            self.write(&record);
+        }
     }
 
     /// Records task `ticket` of `robot` ended with `outcome`, before it is published.
     pub fn ended(&mut self, ticket: Ticket, robot: &str, id: &Value, outcome: &Value) {
-        self.write(&end_record(ticket, robot, id, outcome));
+        if self.file.is_some() {
+            let record = end_record(ticket, robot, id, outcome);
+            self.write(&record);
+        }
         self.remember(robot, id, Known::Ended(outcome.clone()));
     }
 

@@ -154,10 +154,13 @@ async fn a_querier_that_stops_reading_holds_no_other_clients_round_trips_back() 
     for c in clients {
         trips.extend(c.await.unwrap());
     }
+    // Read to its end (its test harness's lines too, so that none meets a closed pipe).
+    let said: Vec<String> = said.map_while(Result::ok).collect();
     let last = said
-        .map_while(Result::ok)
+        .iter()
         .find(|l| l.starts_with("querier: trips"))
-        .expect("the querier's count");
+        .expect("the querier's count")
+        .clone();
     let _ = q.0.wait();
     let _ = gateway.0.wait();
     let lines = lines.join().unwrap();
