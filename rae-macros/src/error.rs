@@ -25,6 +25,7 @@ pub const WARNINGS: &[&str] = &[
     "frame_that_is_large",
     "goal_method_that_cannot_end_with_its_goal",
     "goal_that_nothing_can_make_hold",
+    "method_after_which_its_caller_cannot_go_on",
     "method_copies_another",
     "method_that_needs_its_goal",
     "method_that_does_nothing",

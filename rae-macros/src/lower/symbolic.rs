@@ -193,6 +193,9 @@ struct Exec<'a> {
     held: Vec<Vec<bool>>,
     /// By task: what each of its methods needs on entry (see [`entry_needs`]).
     needs: Vec<Option<Vec<Need>>>,
+    /// By method: the states at its ends, for what its callers' next steps need (see
+    /// [`Exec::after_call`]); empty until the summaries are settled.
+    ends: Vec<Vec<St>>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -887,14 +890,7 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::Task { task, args, next } => {
-                if check {
-                    warnings.extend(self.check_subtask(k, b, &st, *task, args));
-                }
-                if self.waits[*task] {
-                    self.meanwhile(k, &mut st);
-                }
-                self.subtask(b, &mut st, *task, args);
-                st.last = Some(b);
+                self.task_step(k, b, &mut st, (*task, args, *next), check, warnings);
                 out.push((*next, st));
             }
             Term::WaitUntil { cond, next } => {
@@ -913,6 +909,31 @@ impl Exec<'_> {
             Term::Fail | Term::Done => {}
         }
         out
+    }
+
+    /// Subtask `task` refined with `args` in block `b` of method `k`, going on to `next`: its
+    /// findings when `check`, then what it leaves.
+    fn task_step(
+        &self,
+        k: usize,
+        b: usize,
+        st: &mut St,
+        (task, args, next): (usize, &[TExpr], usize),
+        check: bool,
+        warnings: &mut Vec<Warning>,
+    ) {
+        let before = check.then(|| st.clone());
+        if check {
+            warnings.extend(self.check_subtask(k, b, st, task, args));
+        }
+        if self.waits[task] {
+            self.meanwhile(k, st);
+        }
+        self.subtask(b, st, task, args);
+        if let Some(before) = &before {
+            warnings.extend(self.after_call(k, next, (before, st), task, args));
+        }
+        st.last = Some(b);
     }
 
     /// A `wait_until(cond)` of method `k`: what the test reads changes (it waits for another
@@ -1649,6 +1670,280 @@ impl Exec<'_> {
         Some((format!("{name}({})", fixed.join(", ")), show(&w)))
     }
 
+    /// What method `j` ends with at `end`, in its task's parameters, each with where it comes
+    /// from: a cell the `pre:` or a step left at a parameter or a constant (`tool(a) == k`),
+    /// and a test known there that reads only cells no step changed (`tool(a) != k` of its
+    /// `pre:`, still true at the end).
+    fn end_facts(&self, j: usize, end: &St) -> Vec<(TExpr, From)> {
+        let mi = &self.m.methods[j];
+        let mut out = Vec::new();
+        for c in end.vals.values() {
+            let plain_target =
+                matches!(&c.target.kind, EKind::Read { args, .. } if args.iter().all(plain));
+            if c.var.is_none() || !plain_target || !plain(&c.value) {
+                continue;
+            }
+            let eq = TExpr {
+                kind: EKind::Cmp {
+                    op: CmpOp::Eq,
+                    a: Box::new(c.target.clone()),
+                    b: Box::new(c.value.clone()),
+                },
+                ty: Ty::Bool,
+            };
+            if let Some(e) = in_task_params(mi, &eq) {
+                out.push((e, c.from));
+            }
+        }
+        for (f, pre) in &end.facts {
+            if Self::is_fresh(f) || has_local(f) {
+                continue;
+            }
+            // Every cell it reads still holds what it held when the method began.
+            if key(&self.cur(end, f, &RefCell::new(Vec::new()))) != key(f) {
+                continue;
+            }
+            if let Some(e) = in_task_params(mi, f) {
+                out.push((e, if *pre { From::Pre } else { From::Other }));
+            }
+        }
+        out
+    }
+
+    /// The findings after subtask `task`, called with `written` in method `k` (`before` and
+    /// `after` the states around the call), where the step right after the call (in block
+    /// `next`, through jumps) can go on with what the join over the task's methods leaves, but
+    /// not after one of them: that method can start at the call, and at each of its ends what
+    /// it leaves (see [`Exec::end_facts`]) contradicts what the step needs (a command's model
+    /// `pre:`, a subtask's entry needs). Reported at that method (see [`Exec::stuck_warning`]).
+    fn after_call(
+        &self,
+        k: usize,
+        next: usize,
+        (before, after): (&St, &St),
+        task: usize,
+        written: &[TExpr],
+    ) -> Vec<Warning> {
+        let l = &self.lowered[k];
+        if self.ends.is_empty() || !self.feasible(before) || !self.feasible(after) {
+            return Vec::new();
+        }
+        let mi = &self.m.methods[k];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        let Some((at, needs, what)) = self.next_needs(k, next, after, &show) else {
+            return Vec::new();
+        };
+        let blocked = |st: &St| {
+            self.feasible(st)
+                && needs.iter().all(|n| {
+                    let q = self.cur(st, n, &RefCell::new(Vec::new()));
+                    self.can_hold(st, &q, false) == Some(false)
+                })
+        };
+        if blocked(after) {
+            return Vec::new();
+        }
+        let used = RefCell::new(Vec::new());
+        let args: Vec<TExpr> = written.iter().map(|a| self.cur(before, a, &used)).collect();
+        let with = |facts: &[&TExpr]| {
+            let mut st = after.clone();
+            for f in facts {
+                let c = self.cur(after, &with_args(f, &args), &RefCell::new(Vec::new()));
+                st.fact(c, false);
+            }
+            st
+        };
+        let call = format!("{}({})", self.m.tasks[task].name, args_text(written, &show));
+        let step = self.step_text(k, at, &show);
+        let step_at = line_of(l.steps.get(&at).copied());
+        let mut out = Vec::new();
+        for j in (0..self.m.methods.len()).filter(|&j| self.m.methods[j].target == task) {
+            if !self.can_start(j, before, &args) || self.ends[j].is_empty() {
+                continue;
+            }
+            let facts: Vec<Vec<(TExpr, From)>> =
+                self.ends[j].iter().map(|e| self.end_facts(j, e)).collect();
+            let all_blocked = facts
+                .iter()
+                .all(|fs| blocked(&with(&fs.iter().map(|f| &f.0).collect::<Vec<_>>())));
+            // The fact that alone stops the step.
+            let Some(fact) = facts[0]
+                .iter()
+                .find(|(f, _)| all_blocked && blocked(&with(&[f])))
+            else {
+                continue;
+            };
+            let left = show(&with_args(&fact.0, written));
+            let tail = format!("then `{step}`{step_at}, the step after `{call}` in method `{}`, cannot go on: {what}; in the models `{}` fails there whenever `{}` takes method `{}`", mi.name, mi.name, self.m.tasks[task].name, self.m.methods[j].name);
+            let said = format!("`{left}` (as method `{}` calls `{call}`)", mi.name);
+            out.push(self.stuck_warning(j, fact, &said, &tail));
+        }
+        out
+    }
+
+    /// The step right after the call whose next block is `next` in method `k` (through jumps),
+    /// what it needs at `after` (one of them must hold) and that in words.
+    fn next_needs(
+        &self,
+        k: usize,
+        next: usize,
+        after: &St,
+        show: &dyn Fn(&TExpr) -> String,
+    ) -> Option<(usize, Vec<TExpr>, String)> {
+        let l = &self.lowered[k];
+        let mut at = next;
+        let mut seen = BTreeSet::new();
+        while let Some(Term::Goto(n)) = l.blocks.get(at).map(|x| &x.term) {
+            if !seen.insert(at) {
+                return None;
+            }
+            at = *n;
+        }
+        let block = l.blocks.get(at).filter(|x| x.ops.is_empty())?;
+        let used = RefCell::new(Vec::new());
+        match &block.term {
+            Term::Command { cmd, args, .. } => {
+                let pre = self.models.get(*cmd)?.as_ref()?.pre.as_ref()?;
+                let a2: Vec<TExpr> = args.iter().map(|a| self.cur(after, a, &used)).collect();
+                let text = show(&with_args(pre, args));
+                let name = &self.m.commands[*cmd].name;
+                let what = format!("the model of `{name}` needs `{text}`");
+                Some((at, vec![with_args(pre, &a2)], what))
+            }
+            Term::Task { task, args, .. } => {
+                let ns = self.needs.get(*task)?.as_ref()?;
+                if ns.is_empty() {
+                    return None;
+                }
+                let a2: Vec<TExpr> = args.iter().map(|a| self.cur(after, a, &used)).collect();
+                let name = &self.m.tasks[*task].name;
+                let what = format!("every method of `{name}` needs on entry what cannot hold then");
+                Some((
+                    at,
+                    ns.iter().map(|n| with_args(&n.cond, &a2)).collect(),
+                    what,
+                ))
+            }
+            _ => None,
+        }
+    }
+
+    /// Whether method `j` may be chosen at `st` for its task's arguments `args`: the part of its
+    /// `pre:` in the task's parameters can hold there.
+    fn can_start(&self, j: usize, st: &St, args: &[TExpr]) -> bool {
+        let Some(pre) = &self.lowered[j].pre else {
+            return true;
+        };
+        let mut c = Vec::new();
+        conjuncts(pre, &mut c);
+        let entry = c
+            .into_iter()
+            .filter_map(|e| in_task_params(&self.m.methods[j], e))
+            .reduce(and);
+        entry.is_none_or(|e| {
+            let q = self.cur(st, &with_args(&e, args), &RefCell::new(Vec::new()));
+            self.can_hold(st, &q, false) != Some(false)
+        })
+    }
+
+    /// The warning at method `j`, which ends with `fact` (`said` in the caller's words) where
+    /// the caller cannot go on (`tail`): at a command of it whose model's effects write nothing
+    /// to what `fact` reads while its sibling methods' commands write it (a command copied from
+    /// another, its effect forgotten), else at its `pre:` or the step that left the value, else
+    /// at its name.
+    fn stuck_warning(
+        &self,
+        j: usize,
+        (fact, from): &(TExpr, From),
+        said: &str,
+        tail: &str,
+    ) -> Warning {
+        let mj = &self.m.methods[j];
+        let lj = &self.lowered[j];
+        let item = "method_after_which_its_caller_cannot_go_on";
+        let mut vars = BTreeSet::new();
+        reads(fact, &mut vars);
+        let forgot = vars.iter().find_map(|v| {
+            if self.steps_write(lj, *v) {
+                return None;
+            }
+            let others: Vec<String> = (0..self.m.methods.len())
+                .filter(|&s| s != j && self.m.methods[s].target == mj.target)
+                .flat_map(|s| self.commands_writing(&self.lowered[s], *v))
+                .collect();
+            let cmd = lj.blocks.iter().rev().find_map(|x| match &x.term {
+                Term::Command { cmd, .. }
+                    if described(self.models, *cmd).is_some_and(|d| !d.effects.is_empty()) =>
+                {
+                    Some(*cmd)
+                }
+                _ => None,
+            })?;
+            (!others.is_empty()).then_some((cmd, *v, others))
+        });
+        if let Some((cmd, v, others)) = forgot {
+            let c = &self.m.commands[cmd];
+            let span = c
+                .eff
+                .as_ref()
+                .and_then(|e| e.first())
+                .map_or(c.name.span(), |s| s.span());
+            return Warning {
+                span,
+                item,
+                note: format!("the effects of `{}` write nothing to `{}`, which the other methods of `{}` set with their commands (`{}`), so method `{}` ends with {said}, and {tail}: do `{}`'s effects miss an assignment (a command copied from another)?", c.name, self.m.vars[v].name, self.m.tasks[mj.target].name, others.join("`, `"), mj.name, c.name),
+            };
+        }
+        match from {
+            From::Pre => Warning {
+                span: mj.pre.as_ref().map_or(mj.name.span(), |p| p.span()),
+                item,
+                note: format!("this `pre:` chooses method `{}` where {said}, and the method ends with it still so: {tail}; is the test the opposite of what was meant?", mj.name),
+            },
+            From::Step(s) => Warning {
+                span: lj.steps.get(s).copied().unwrap_or(mj.name.span()),
+                item,
+                note: format!("this step leaves {said} at the end of method `{}`, and {tail}; is another value meant here?", mj.name),
+            },
+            From::Other => Warning {
+                span: mj.name.span(),
+                item,
+                note: format!("method `{}` ends with {said}, and {tail}", mj.name),
+            },
+        }
+    }
+
+    /// Whether a step of body `l` may write variable `var`: an assignment, a command's model,
+    /// a subtask (or a command without a model, `suspend`: anything).
+    fn steps_write(&self, l: &Lowered, var: usize) -> bool {
+        l.blocks.iter().any(|x| match &x.term {
+            Term::Assign { var: v, .. } => *v == var,
+            Term::Command { cmd, .. } => described(self.models, *cmd)
+                .is_none_or(|d| d.effects.iter().any(|e| e.0 == var) || d.senses.contains(&var)),
+            Term::Task { task, .. } => self.writes[*task].as_ref().is_none_or(|w| w.contains(&var)),
+            Term::Suspend { .. } | Term::Concurrent { .. } => true,
+            _ => false,
+        })
+    }
+
+    /// The commands of body `l` whose model's effects write `var`, by name.
+    fn commands_writing(&self, l: &Lowered, var: usize) -> Vec<String> {
+        l.blocks
+            .iter()
+            .filter_map(|x| match &x.term {
+                Term::Command { cmd, .. }
+                    if described(self.models, *cmd)
+                        .is_some_and(|d| d.effects.iter().any(|e| e.0 == var)) =>
+                {
+                    Some(self.m.commands[*cmd].name.to_string())
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Whether a test or step after step `s` of method `k`, other than the command in block
     /// `b`, may read variable `var`: a command's model, a condition, a wait, a subtask, the goal.
     fn read_later(&self, k: usize, s: usize, b: usize, var: usize) -> bool {
@@ -1785,6 +2080,18 @@ fn line_of(span: Option<proc_macro2::Span>) -> String {
 
 fn args_text(args: &[TExpr], show: &dyn Fn(&TExpr) -> String) -> String {
     args.iter().map(show).collect::<Vec<_>>().join(", ")
+}
+
+/// Whether `e` reads a local.
+fn has_local(e: &TExpr) -> bool {
+    let found = std::cell::Cell::new(false);
+    truth::rewrite(e, &|x| {
+        if matches!(x.kind, EKind::Local(_)) {
+            found.set(true);
+        }
+        None
+    });
+    found.get()
 }
 
 /// The range of local `k` as `cond` reads it.
@@ -2479,6 +2786,7 @@ pub fn symbolic(
         waits: task_waits(m, lowered),
         held: held_params(m, lowered),
         needs: Vec::new(),
+        ends: Vec::new(),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
@@ -2510,6 +2818,9 @@ pub fn symbolic(
         exec.summaries = vec![Vec::new(); m.tasks.len()];
     }
     exec.needs = entry_needs(m, lowered, models);
+    exec.ends = (0..m.methods.len())
+        .map(|k| exec.run(k, false).ends)
+        .collect();
     let mut out = Vec::new();
     for k in 0..m.methods.len() {
         out.extend(exec.run(k, true).warnings);
@@ -2902,6 +3213,32 @@ mod tests {
         assert!(
             !out.iter().any(|w| w.contains("cannot be refined")),
             "{out:?}"
+        );
+    }
+
+    #[test]
+    fn a_method_after_which_the_caller_cannot_go_on_is_reported() {
+        let caller = quote! {
+            m(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                goto(r, aisle);
+                lift(r, s, aisle)
+            }
+        };
+        // Every method of `goto` ends at `p`: the caller goes on.
+        assert!(findings(quote!(), caller.clone()).is_empty());
+        // One more, chosen away from `p`, that does nothing: its inverted `pre:` is reported.
+        let out = findings(
+            quote!(),
+            quote! {
+                m_stay(r: Robot, p: Place) for goto(r, p) pre: at(r) != p { }
+                #caller
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].starts_with("method_after_which_its_caller_cannot_go_on: this `pre:` chooses method `m_stay` where `at(r) != aisle`"),
+            "{}",
+            out[0]
         );
     }
 }
