@@ -25,6 +25,9 @@ pub const WARNINGS: &[&str] = &[
     "frame_that_is_large",
     "goal_method_that_cannot_end_with_its_goal",
     "goal_that_nothing_can_make_hold",
+    "goal_whose_callers_need_its_opposite",
+    "hold_taken_and_not_given_back",
+    "hold_taken_without_waiting",
     "method_after_which_its_caller_cannot_go_on",
     "method_copies_another",
     "method_that_needs_its_goal",
@@ -46,4 +49,5 @@ pub const WARNINGS: &[&str] = &[
     "timeout_that_cannot_matter",
     "steps_in_the_wrong_order",
     "value_that_nothing_writes",
+    "wait_that_only_its_own_later_steps_end",
 ];

@@ -12,7 +12,7 @@
 //! `lower/local_ty.rs`, derived functions inlined (or, where they call themselves, made loops) in `lower/function.rs`, dead declarations
 //! in `lower/dead.rs`, degenerate declarations in `lower/degenerate.rs`, declarations that
 //! contradict each other in `lower/contradictions.rs`, bodies followed over the commands' models
-//! in `lower/symbolic.rs` (what a command's `senses:` lets the platform change in `lower/senses.rs`, integers as intervals in `lower/intervals.rs`), values nothing writes in `lower/values.rs`, claims written by hand in `lower/claims.rs`) and `codegen` (Rust items; a file per generated family, warnings as
+//! in `lower/symbolic.rs` (what a command's `senses:` lets the platform change in `lower/senses.rs`, integers as intervals in `lower/intervals.rs`), values nothing writes in `lower/values.rs`, holds written by hand in `lower/holds.rs`, claims written by hand in `lower/claims.rs`) and `codegen` (Rust items; a file per generated family, warnings as
 //! deprecated constants in `codegen/warnings.rs`). Beside them, `scan` plans each method's
 //! instance enumeration (which free parameters a precondition fixes, where each conjunct is
 //! tested; written out by `codegen/scan.rs`), `bounds` computes the work per step and checks
@@ -78,6 +78,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     warnings.extend(lower::self_deadlock(&model, &lowered, &models));
     warnings.extend(lower::symbolic(&model, &lowered, &goals, &models));
     warnings.extend(lower::unwritten_values(&model, &lowered, &goals, &models));
+    warnings.extend(lower::hand_holds(&model, &lowered, &models));
     warnings.extend(lower::hand_claims(&model, &lowered));
     warnings.extend(lower::detours(&model, &lowered, &models));
     warnings.extend(lower::degenerate(&model, &lowered));
