@@ -196,6 +196,12 @@ struct Exec<'a> {
     /// By method: the states at its ends, for what its callers' next steps need (see
     /// [`Exec::after_call`]); empty until the summaries are settled.
     ends: Vec<Vec<St>>,
+    /// Calls (method, block) after which a goal's method ends and every method of the called
+    /// task that can start leaves the goal false: the note naming them (see [`Exec::after_call`]).
+    stuck_calls: RefCell<BTreeMap<(usize, usize), String>>,
+    /// Goal methods at every end of which the goal is false: `None` where the method's own
+    /// ends say so, the note of a stuck call where it ends after one.
+    stuck_goals: RefCell<BTreeMap<usize, Option<String>>>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -931,7 +937,8 @@ impl Exec<'_> {
         }
         self.subtask(b, st, task, args);
         if let Some(before) = &before {
-            warnings.extend(self.after_call(k, next, (before, st), task, args));
+            warnings.extend(self.after_call(k, (b, next), (before, st), task, args));
+            warnings.extend(self.goal_held_at_start(k, next, st, task));
         }
         st.last = Some(b);
     }
@@ -1078,6 +1085,7 @@ impl Exec<'_> {
         at[0] = Some(self.start(k));
         let mut goal_can_hold = false;
         let mut goal_ends: Vec<St> = Vec::new();
+        let mut via_call: Vec<String> = Vec::new();
         for b in order {
             let Some(mut st) = at[b].take() else { continue };
             if heads[b] {
@@ -1103,8 +1111,13 @@ impl Exec<'_> {
             }
             if check {
                 if let Some(g) = self.goal_at(k, &st) {
+                    let stuck = st
+                        .last
+                        .and_then(|b| self.stuck_calls.borrow().get(&(k, b)).cloned());
                     if self.can_hold(&st, &g, false) == Some(false) {
                         goal_ends.push(st.clone());
+                    } else if let Some(note) = stuck {
+                        via_call.push(note);
                     } else {
                         goal_can_hold = true;
                     }
@@ -1112,8 +1125,13 @@ impl Exec<'_> {
             }
             run.ends.push(st);
         }
-        if check && !goal_can_hold && !goal_ends.is_empty() {
+        if check && !goal_can_hold && !goal_ends.is_empty() && via_call.is_empty() {
             run.warnings.extend(self.goal_warning(k, &goal_ends));
+        }
+        if check && !goal_can_hold && (!goal_ends.is_empty() || !via_call.is_empty()) {
+            self.stuck_goals
+                .borrow_mut()
+                .insert(k, via_call.into_iter().next());
         }
         run
     }
@@ -1719,7 +1737,7 @@ impl Exec<'_> {
     fn after_call(
         &self,
         k: usize,
-        next: usize,
+        (b, next): (usize, usize),
         (before, after): (&St, &St),
         task: usize,
         written: &[TExpr],
@@ -1759,10 +1777,14 @@ impl Exec<'_> {
         let step = self.step_text(k, at, &show);
         let step_at = line_of(l.steps.get(&at).copied());
         let mut out = Vec::new();
+        let goal_end = matches!(l.blocks[at].term, Term::Done);
+        let mut left_by: Vec<String> = Vec::new();
+        let mut startable = 0;
         for j in (0..self.m.methods.len()).filter(|&j| self.m.methods[j].target == task) {
             if !self.can_start(j, before, &args) || self.ends[j].is_empty() {
                 continue;
             }
+            startable += 1;
             let facts: Vec<Vec<(TExpr, From)>> =
                 self.ends[j].iter().map(|e| self.end_facts(j, e)).collect();
             let all_blocked = facts
@@ -1776,11 +1798,76 @@ impl Exec<'_> {
                 continue;
             };
             let left = show(&with_args(&fact.0, written));
+            if goal_end {
+                left_by.push(format!("`{}` leaves `{left}`", self.m.methods[j].name));
+                continue;
+            }
             let tail = format!("then `{step}`{step_at}, the step after `{call}` in method `{}`, cannot go on: {what}; in the models `{}` fails there whenever `{}` takes method `{}`", mi.name, mi.name, self.m.tasks[task].name, self.m.methods[j].name);
             let said = format!("`{left}` (as method `{}` calls `{call}`)", mi.name);
             out.push(self.stuck_warning(j, fact, &said, &tail));
         }
+        if goal_end && startable > 0 && left_by.len() == startable {
+            let note = format!(
+                "method `{}` ends with `{call}`, and each method of `{}` that can start there leaves what the goal cannot hold with ({})",
+                mi.name,
+                self.m.tasks[task].name,
+                left_by.join("; ")
+            );
+            self.stuck_calls.borrow_mut().insert((k, b), note);
+        }
         out
+    }
+
+    /// The finding at goal `task`, achieved in method `k` right before the block `next`, where
+    /// the goal's condition holds in the declared start state and the step after the call (the
+    /// goal holding) cannot go on: `achieve` does nothing there, and the caller then needs the
+    /// goal's opposite.
+    fn goal_held_at_start(
+        &self,
+        k: usize,
+        next: usize,
+        after: &St,
+        task: usize,
+    ) -> Option<Warning> {
+        let goal = &self.m.tasks[task];
+        if goal.kind != SigKind::Goal || !self.feasible(after) {
+            return None;
+        }
+        let cond = self.goals.get(task)?.as_ref()?;
+        let at_start = truth::rewrite(cond, &|x| match &x.kind {
+            EKind::Read { var, .. } if self.m.vars[*var].rigid.is_none() => Some(TExpr {
+                kind: EKind::Const(self.m.vars[*var].default),
+                ty: x.ty.clone(),
+            }),
+            _ => None,
+        });
+        if truth::value_of(self.m, &at_start) != Some(true) {
+            return None;
+        }
+        let mi = &self.m.methods[k];
+        let l = &self.lowered[k];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        let (at, needs, what) = self.next_needs(k, next, after, &show)?;
+        if matches!(l.blocks[at].term, Term::Done) {
+            return None;
+        }
+        let blocked = needs.iter().all(|n| {
+            let q = self.cur(after, n, &RefCell::new(Vec::new()));
+            self.can_hold(after, &q, false) == Some(false)
+        });
+        if !blocked {
+            return None;
+        }
+        let gparams: Vec<String> = goal.params.iter().map(|p| p.name.to_string()).collect();
+        let text = truth::show(self.m, &gparams, &[], cond);
+        let step = self.step_text(k, at, &show);
+        Some(Warning {
+            span: goal.pre.as_ref().map_or(goal.name.span(), |p| p.span()),
+            item: "goal_whose_callers_need_its_opposite",
+            note: format!("goal `{}` (`{text}`) holds in the declared start state, so `achieve` there does nothing, and where it holds `{step}`{}, the step after it in method `{}`, cannot go on: {what}; is the condition the opposite of what is meant?", goal.name, line_of(l.steps.get(&at).copied()), mi.name),
+        })
     }
 
     /// The step right after the call whose next block is `next` in method `k` (through jumps),
@@ -1812,6 +1899,16 @@ impl Exec<'_> {
                 let what = format!("the model of `{name}` needs `{text}`");
                 Some((at, vec![with_args(pre, &a2)], what))
             }
+            Term::Done if self.ends_the_method(k, at) => {
+                let mi = &self.m.methods[k];
+                let goal = &self.m.tasks[mi.target];
+                if goal.kind != SigKind::Goal {
+                    return None;
+                }
+                let cond = truth::rename_params(self.goals.get(mi.target)?.as_ref()?, &mi.bound);
+                let what = format!("goal `{}` needs `{}` at the end", goal.name, show(&cond));
+                Some((at, vec![cond], what))
+            }
             Term::Task { task, args, .. } => {
                 let ns = self.needs.get(*task)?.as_ref()?;
                 if ns.is_empty() {
@@ -1828,6 +1925,15 @@ impl Exec<'_> {
             }
             _ => None,
         }
+    }
+
+    /// Whether block `at` of method `k`, a `Done`, ends the method (not a `concurrent!` branch).
+    fn ends_the_method(&self, k: usize, at: usize) -> bool {
+        let l = &self.lowered[k];
+        !l.blocks.iter().any(|x| match &x.term {
+            Term::Concurrent { branches, .. } => closure(l, branches).contains(&at),
+            _ => false,
+        })
     }
 
     /// Whether method `j` may be chosen at `st` for its task's arguments `args`: the part of its
@@ -2787,6 +2893,8 @@ pub fn symbolic(
         held: held_params(m, lowered),
         needs: Vec::new(),
         ends: Vec::new(),
+        stuck_calls: RefCell::new(BTreeMap::new()),
+        stuck_goals: RefCell::new(BTreeMap::new()),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
@@ -2824,6 +2932,48 @@ pub fn symbolic(
     let mut out = Vec::new();
     for k in 0..m.methods.len() {
         out.extend(exec.run(k, true).warnings);
+    }
+    out.extend(unreachable_goals(&exec));
+    // A declaration's finding once, whatever the number of callers that lead to it.
+    let mut seen = BTreeSet::new();
+    out.retain(|w| seen.insert((w.item, format!("{:?}", w.span), w.note.clone())));
+    out
+}
+
+/// Goals no method of which can end with the goal holding, where some method ends after a
+/// call each of whose called methods leaves the goal false (see [`Exec::after_call`]; a
+/// method whose own ends say so is warned at by [`Exec::goal_warning`]).
+fn unreachable_goals(exec: &Exec<'_>) -> Vec<Warning> {
+    let m = exec.m;
+    let stuck = exec.stuck_goals.borrow();
+    let mut out = Vec::new();
+    for (t, goal) in m.tasks.iter().enumerate() {
+        let methods: Vec<usize> = (0..m.methods.len())
+            .filter(|&k| m.methods[k].target == t)
+            .collect();
+        if goal.kind != SigKind::Goal || methods.is_empty() {
+            continue;
+        }
+        if !methods.iter().all(|k| stuck.contains_key(k)) {
+            continue;
+        }
+        let notes: Vec<String> = methods
+            .iter()
+            .filter_map(|k| stuck.get(k).cloned().flatten())
+            .collect();
+        if notes.is_empty() {
+            continue;
+        }
+        let Some(Some(cond)) = exec.goals.get(t) else {
+            continue;
+        };
+        let gparams: Vec<String> = goal.params.iter().map(|p| p.name.to_string()).collect();
+        let text = truth::show(m, &gparams, &[], cond);
+        out.push(Warning {
+            span: goal.pre.as_ref().map_or(goal.name.span(), |p| p.span()),
+            item: "goal_that_nothing_can_make_hold",
+            note: format!("no method of goal `{}` can end with `{text}` holding in the models: {}; `achieve` then fails with `GoalNotReached` wherever the goal does not hold already: is the condition the opposite of what its methods do?", goal.name, notes.join("; ")),
+        });
     }
     out
 }
