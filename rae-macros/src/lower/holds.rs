@@ -16,6 +16,7 @@
 //! A wait and the assignment right after it are one step for the other stacks (a wait that holds
 //! goes on in the same resume), so the wait is the guard; a `pre:` is not.
 
+use super::symbolic::fixed_point;
 use super::writers::successors;
 use super::*;
 use crate::analyse::{Const, Reserve, SigKind};
@@ -114,22 +115,21 @@ fn tasks_giving_back(
     lock: Lock,
 ) -> Vec<bool> {
     let mut out = vec![false; m.tasks.len()];
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            if !out[mi.target]
-                && l.blocks
+    fixed_point(
+        &mut out,
+        usize::MAX,
+        |a, b| a == b,
+        |out| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let gives = l
+                    .blocks
                     .iter()
-                    .any(|b| gives_back(models, &out, lock, &b.term, None))
-            {
-                out[mi.target] = true;
-                changed = true;
+                    .any(|b| gives_back(models, out, lock, &b.term, None));
+                out[mi.target] |= gives;
             }
-        }
-        if !changed {
-            return out;
-        }
-    }
+        },
+    );
+    out
 }
 
 /// The blocks of each `concurrent!`'s branches, and the `concurrent!`'s block, by block.
@@ -194,25 +194,24 @@ fn concurrent_tasks(m: &Model, lowered: &[Lowered]) -> Vec<bool> {
             }
         }
     }
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            if !out[mi.target] {
-                continue;
-            }
-            for b in &l.blocks {
-                if let Term::Task { task, .. } = b.term {
-                    if !out[task] {
+    fixed_point(
+        &mut out,
+        usize::MAX,
+        |a, b| a == b,
+        |out| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                if !out[mi.target] {
+                    continue;
+                }
+                for b in &l.blocks {
+                    if let Term::Task { task, .. } = b.term {
                         out[task] = true;
-                        changed = true;
                     }
                 }
             }
-        }
-        if !changed {
-            return out;
-        }
-    }
+        },
+    );
+    out
 }
 
 /// Findings of the holds written by hand (see the module's docs).

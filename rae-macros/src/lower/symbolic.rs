@@ -2329,43 +2329,63 @@ fn described(models: &[Option<LoweredModel>], cmd: usize) -> Option<&LoweredMode
     models.get(cmd)?.as_ref()
 }
 
+/// A fixed point over the calls: runs `round` on `v` (a round may read what it has already
+/// changed) until a round leaves `v` the same by `same`, or `cap` rounds have run; whether it
+/// settled. Every computation by task here is one (what tasks write, which way they move
+/// integers, whether they wait, held parameters, end summaries, entry needs; and `holds`').
+pub(super) fn fixed_point<T: Clone>(
+    v: &mut T,
+    cap: usize,
+    same: impl Fn(&T, &T) -> bool,
+    mut round: impl FnMut(&mut T),
+) -> bool {
+    for _ in 0..cap {
+        let before = v.clone();
+        round(v);
+        if same(v, &before) {
+            return true;
+        }
+    }
+    false
+}
+
 /// What each task's methods can change, through every task they refine.
 /// A fixed point over the call graph: a task refined by its own methods (`goto` calling `goto`)
 /// grows until nothing more is added.
 fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Writes> {
     let mut w: Vec<Writes> = vec![Some(BTreeSet::new()); m.tasks.len()];
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            let mut mine: Writes = w[mi.target].clone();
-            for b in &l.blocks {
-                let add: Writes = match &b.term {
-                    Term::Assign { var, .. } => Some([*var].into()),
-                    Term::Command { cmd, .. } => described(models, *cmd).map(|md| {
-                        let eff = md.effects.iter().map(|e| e.0);
-                        eff.chain(md.senses.iter().copied()).collect()
-                    }),
-                    Term::Task { task, .. } => w[*task].clone(),
-                    Term::Suspend { .. } => None,
-                    _ => Some(BTreeSet::new()),
-                };
-                mine = match (mine, add) {
-                    (Some(mut a), Some(b)) => {
-                        a.extend(b);
-                        Some(a)
-                    }
-                    _ => None,
-                };
-            }
-            if mine != w[mi.target] {
+    // The lattice is finite and each round only climbs it: no cap needed.
+    fixed_point(
+        &mut w,
+        usize::MAX,
+        |a, b| a == b,
+        |w| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let mut mine: Writes = w[mi.target].clone();
+                for b in &l.blocks {
+                    let add: Writes = match &b.term {
+                        Term::Assign { var, .. } => Some([*var].into()),
+                        Term::Command { cmd, .. } => described(models, *cmd).map(|md| {
+                            let eff = md.effects.iter().map(|e| e.0);
+                            eff.chain(md.senses.iter().copied()).collect()
+                        }),
+                        Term::Task { task, .. } => w[*task].clone(),
+                        Term::Suspend { .. } => None,
+                        _ => Some(BTreeSet::new()),
+                    };
+                    mine = match (mine, add) {
+                        (Some(mut a), Some(b)) => {
+                            a.extend(b);
+                            Some(a)
+                        }
+                        _ => None,
+                    };
+                }
                 w[mi.target] = mine;
-                changed = true;
             }
-        }
-        if !changed {
-            return w;
-        }
-    }
+        },
+    );
+    w
 }
 
 /// Which way the writes of a step move an integer variable's cells: each write keeps the
@@ -2476,28 +2496,27 @@ fn dirs_of(
 /// fixed point over the calls: the lattice is finite and each round only climbs it).
 fn task_dirs(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Option<Dirs>> {
     let mut out: Vec<Option<Dirs>> = vec![Some(Dirs::new()); m.tasks.len()];
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            let all: BTreeSet<usize> = (0..l.blocks.len()).collect();
-            let mine = match (out[mi.target].clone(), dirs_of(models, &out, l, &all)) {
-                (Some(mut a), Some(b)) => {
-                    for (v, x) in b {
-                        add_dir(&mut a, v, x);
+    fixed_point(
+        &mut out,
+        usize::MAX,
+        |a, b| a == b,
+        |out| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let all: BTreeSet<usize> = (0..l.blocks.len()).collect();
+                let mine = match (out[mi.target].clone(), dirs_of(models, out, l, &all)) {
+                    (Some(mut a), Some(b)) => {
+                        for (v, x) in b {
+                            add_dir(&mut a, v, x);
+                        }
+                        Some(a)
                     }
-                    Some(a)
-                }
-                _ => None,
-            };
-            if mine != out[mi.target] {
+                    _ => None,
+                };
                 out[mi.target] = mine;
-                changed = true;
             }
-        }
-        if !changed {
-            return out;
-        }
-    }
+        },
+    );
+    out
 }
 
 /// What other stacks may change while a stack waits, and of it what a reservation does not
@@ -2556,26 +2575,22 @@ fn others(
 /// refine (a fixed point over the calls).
 fn task_waits(m: &Model, lowered: &[Lowered]) -> Vec<bool> {
     let mut out = vec![false; m.tasks.len()];
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            if out[mi.target] {
-                continue;
+    fixed_point(
+        &mut out,
+        usize::MAX,
+        |a, b| a == b,
+        |out| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let waits = l.blocks.iter().any(|b| match &b.term {
+                    Term::WaitUntil { .. } | Term::Suspend { .. } => true,
+                    Term::Task { task, .. } => out[*task],
+                    _ => false,
+                });
+                out[mi.target] |= waits;
             }
-            let waits = l.blocks.iter().any(|b| match &b.term {
-                Term::WaitUntil { .. } | Term::Suspend { .. } => true,
-                Term::Task { task, .. } => out[*task],
-                _ => false,
-            });
-            if waits {
-                out[mi.target] = true;
-                changed = true;
-            }
-        }
-        if !changed {
-            return out;
-        }
-    }
+        },
+    );
+    out
 }
 
 /// By task and parameter: whether the parameter is *held at every call*: the task is called
@@ -2599,39 +2614,40 @@ fn held_params(m: &Model, lowered: &[Lowered]) -> Vec<Vec<bool>> {
         .zip(&called)
         .map(|(t, c)| vec![*c && !t.external && t.kind != SigKind::Event; t.params.len()])
         .collect();
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            let passes = |a: &TExpr, held: &[Vec<bool>]| match a.kind {
-                EKind::Param(p) => {
-                    mi.reserves.contains(&Reserve::Param(p))
-                        || mi
-                            .bound
-                            .iter()
-                            .zip(&held[mi.target])
-                            .any(|(b, h)| *b == p && *h)
-                }
-                EKind::Const(crate::analyse::Const::Obj(id)) => {
-                    mi.reserves.contains(&Reserve::Object(id))
-                }
-                _ => false,
-            };
-            for b in &l.blocks {
-                let Term::Task { task, args, .. } = &b.term else {
-                    continue;
+    fixed_point(
+        &mut held,
+        usize::MAX,
+        |a, b| a == b,
+        |held| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let passes = |a: &TExpr, held: &[Vec<bool>]| match a.kind {
+                    EKind::Param(p) => {
+                        mi.reserves.contains(&Reserve::Param(p))
+                            || mi
+                                .bound
+                                .iter()
+                                .zip(&held[mi.target])
+                                .any(|(b, h)| *b == p && *h)
+                    }
+                    EKind::Const(crate::analyse::Const::Obj(id)) => {
+                        mi.reserves.contains(&Reserve::Object(id))
+                    }
+                    _ => false,
                 };
-                for (i, a) in args.iter().enumerate() {
-                    if held[*task].get(i).copied().unwrap_or(false) && !passes(a, &held) {
-                        held[*task][i] = false;
-                        changed = true;
+                for b in &l.blocks {
+                    let Term::Task { task, args, .. } = &b.term else {
+                        continue;
+                    };
+                    for (i, a) in args.iter().enumerate() {
+                        if held[*task].get(i).copied().unwrap_or(false) && !passes(a, held) {
+                            held[*task][i] = false;
+                        }
                     }
                 }
             }
-        }
-        if !changed {
-            return held;
-        }
-    }
+        },
+    );
+    held
 }
 
 /// What one method needs on entry, in its task's parameters: its `pre:` and its first step's
@@ -2657,7 +2673,20 @@ fn entry_needs(
     models: &[Option<LoweredModel>],
 ) -> Vec<Option<Vec<Need>>> {
     let mut out: Vec<Option<Vec<Need>>> = vec![None; m.tasks.len()];
-    for _ in 0..NEED_ROUNDS {
+    let same = |a: &Vec<Option<Vec<Need>>>, b: &Vec<Option<Vec<Need>>>| {
+        let keys = |v: &Vec<Option<Vec<Need>>>| -> Vec<Option<Vec<(usize, String)>>> {
+            v.iter()
+                .map(|t| {
+                    t.as_ref()
+                        .map(|ns| ns.iter().map(|n| (n.method, key(&n.cond))).collect())
+                })
+                .collect()
+        };
+        keys(a) == keys(b)
+    };
+    // Past the cap (a task whose first step refines it again unfolds for ever), the last
+    // round's needs: each round's are needed, one unfolding deeper.
+    fixed_point(&mut out, NEED_ROUNDS, same, |out| {
         let mut next: Vec<Option<Vec<Need>>> = (0..m.tasks.len())
             .map(|t| (m.tasks[t].kind != SigKind::Goal).then(Vec::new))
             .collect();
@@ -2668,7 +2697,7 @@ fn entry_needs(
             if next[t].is_none() {
                 continue;
             }
-            match method_need(m, (k, l), models, &out) {
+            match method_need(m, (k, l), models, out) {
                 Some(n) => next[t].get_or_insert_with(Vec::new).push(n),
                 // This method needs nothing known: the task's need is not judged.
                 None => next[t] = None,
@@ -2679,8 +2708,8 @@ fn entry_needs(
                 next[t] = None;
             }
         }
-        out = next;
-    }
+        *out = next;
+    });
     out
 }
 
@@ -2790,6 +2819,9 @@ fn method_need(
     })
 }
 
+/// By task: (target, value) in the task's parameters that every method ends with.
+type Summaries = Vec<Vec<(TExpr, TExpr)>>;
+
 /// Rounds of [`end_summaries`] before the summaries are taken as unknown.
 const SUMMARY_ROUNDS: usize = 16;
 
@@ -2800,7 +2832,7 @@ fn refines_a_task(l: &Lowered) -> bool {
 
 /// What each task's methods all end with (only those that refine no task when `base_only`),
 /// in the task's parameters, the subtasks of a body read with `exec`'s summaries.
-fn end_summaries(exec: &Exec<'_>, base_only: bool) -> Vec<Vec<(TExpr, TExpr)>> {
+fn end_summaries(exec: &Exec<'_>, base_only: bool) -> Summaries {
     let m = exec.m;
     let mut summaries = vec![None::<Vec<(String, TExpr, TExpr)>>; m.tasks.len()];
     let mut ended = vec![true; m.tasks.len()];
@@ -2905,26 +2937,25 @@ pub fn symbolic(
     // summaries, and can only drop what it cannot show again (true of every refinement that
     // ends, by induction on its depth). Rounds are few; past the cap, nothing is assumed.
     exec.others = others(m, lowered, models, &exec.writes);
-    exec.summaries = end_summaries(&exec, true);
-    let mut settled = false;
-    for _ in 0..SUMMARY_ROUNDS {
-        let next = end_summaries(&exec, false);
-        let same = next.len() == exec.summaries.len()
-            && next.iter().zip(&exec.summaries).all(|(a, b)| {
+    let mut summaries = end_summaries(&exec, true);
+    let same = |a: &Summaries, b: &Summaries| {
+        a.len() == b.len()
+            && a.iter().zip(b).all(|(a, b)| {
                 a.len() == b.len()
                     && a.iter()
                         .zip(b)
                         .all(|(x, y)| key(&x.0) == key(&y.0) && key(&x.1) == key(&y.1))
-            });
-        exec.summaries = next;
-        if same {
-            settled = true;
-            break;
-        }
-    }
-    if !settled {
-        exec.summaries = vec![Vec::new(); m.tasks.len()];
-    }
+            })
+    };
+    let settled = fixed_point(&mut summaries, SUMMARY_ROUNDS, same, |s| {
+        exec.summaries = std::mem::take(s);
+        *s = end_summaries(&exec, false);
+    });
+    exec.summaries = if settled {
+        summaries
+    } else {
+        vec![Vec::new(); m.tasks.len()]
+    };
     exec.needs = entry_needs(m, lowered, models);
     exec.ends = (0..m.methods.len())
         .map(|k| exec.run(k, false).ends)
@@ -3390,5 +3421,27 @@ mod tests {
             "{}",
             out[0]
         );
+    }
+
+    #[test]
+    fn a_fixed_point_settles_or_says_it_did_not() {
+        // Reachability along 0 -> 1 -> 2, a round reading what it has already changed.
+        let mut v = vec![true, false, false];
+        let settled = fixed_point(
+            &mut v,
+            usize::MAX,
+            |a, b| a == b,
+            |v| {
+                for i in 1..v.len() {
+                    v[i] |= v[i - 1];
+                }
+            },
+        );
+        assert!(settled);
+        assert_eq!(v, [true, true, true]);
+        // A count that always grows does not settle within its cap.
+        let mut n = 0;
+        assert!(!fixed_point(&mut n, 4, |a, b| a == b, |n| *n += 1));
+        assert_eq!(n, 4);
     }
 }
