@@ -1,7 +1,9 @@
 //! What compiles beside `method-after-which-its-caller-cannot-go-on*.rs`: a "nothing to do"
 //! method whose `pre:` says the tool is on; a method that ends elsewhere but cannot start at the
-//! call (the caller's `pre:` rules it out); a method whose end the next step does not read; a
-//! method that never ends (every way fails); a caller that fits the tool itself after the call.
+//! call (the caller's `pre:` rules it out); a method whose end the next step does not read
+//! (`tidy` before `rest`); a method that never ends (every way fails); and a method that leaves
+//! the tool wrong on purpose, silenced with
+//! `#[allow(method_after_which_its_caller_cannot_go_on)]`.
 
 #[rae_macros::domain]
 mod d {
@@ -59,6 +61,9 @@ mod d {
         }
         /// The knife is on: not chosen where the arm is bare.
         m_knife(a: Arm, k: Tool) for fit(a, k) pre: tool(a) == knife && k == whisk { wash(a) }
+        /// Chosen away from `k` and does nothing, on purpose: silenced at its site.
+        #[allow(method_after_which_its_caller_cannot_go_on)]
+        m_later(a: Arm, k: Tool) for fit(a, k) pre: tool(a) != k && clean(a) {}
         /// Gives up on a dirty arm.
         m_dirty(a: Arm, k: Tool) for fit(a, k) pre: !clean(a) { wash(a); fail; }
         /// Fits the tool, then bakes.

@@ -2,7 +2,8 @@
 //! hold given back on every way (one through a subtask); a hold taken by one task and given back
 //! by another (`board` then `leave`); a take without a wait in a task that runs on one stack
 //! only; a take after the wait in a task from outside; a wait for the lift to be the robot's
-//! where another method, which does not reserve the robot, may give it.
+//! where another method, which does not reserve the robot, may give it; a hold kept on one way
+//! on purpose, silenced with `#[allow(hold_taken_and_not_given_back)]`.
 
 #[rae_macros::domain]
 mod d {
@@ -59,6 +60,15 @@ mod d {
             wait_until(lift_user() == r);
             ride(r, f);
             lift_user() = nil;
+        }
+        /// Keeps the lift on one way, on purpose: silenced at its site.
+        #[allow(hold_taken_and_not_given_back)]
+        m_keep(r: Robot) for leave(r) reserves: r {
+            wait_until(lift_user() == nil);
+            lift_user() = r;
+            if at(r) == f1 {
+                lift_user() = nil;
+            }
         }
         /// Sends the lift for `r`, which it does not hold.
         m_send(r: Robot) for send(r) { lift_user() = r; }
