@@ -1753,13 +1753,8 @@ impl Exec<'_> {
         let Some((at, needs, what)) = self.next_needs(k, next, after, &show) else {
             return Vec::new();
         };
-        let blocked = |st: &St| {
-            self.feasible(st)
-                && needs.iter().all(|n| {
-                    let q = self.cur(st, n, &RefCell::new(Vec::new()));
-                    self.can_hold(st, &q, false) == Some(false)
-                })
-        };
+        let waits = matches!(l.blocks[at].term, Term::WaitUntil { .. });
+        let blocked = |st: &St| self.stopped(k, st, &needs, waits);
         if blocked(after) {
             return Vec::new();
         }
@@ -1774,8 +1769,16 @@ impl Exec<'_> {
             st
         };
         let call = format!("{}({})", self.m.tasks[task].name, args_text(written, &show));
-        let step = self.step_text(k, at, &show);
-        let step_at = line_of(l.steps.get(&at).copied());
+        let (step, step_at) = match &l.blocks[at].term {
+            Term::WaitUntil { cond, .. } => (
+                format!("wait_until({})", show(cond)),
+                line_of(l.waits.iter().find(|w| w.0 == at).map(|w| w.1)),
+            ),
+            _ => (
+                self.step_text(k, at, &show),
+                line_of(l.steps.get(&at).copied()),
+            ),
+        };
         let mut out = Vec::new();
         let goal_end = matches!(l.blocks[at].term, Term::Done);
         let mut left_by: Vec<String> = Vec::new();
@@ -1899,6 +1902,10 @@ impl Exec<'_> {
                 let what = format!("the model of `{name}` needs `{text}`");
                 Some((at, vec![with_args(pre, &a2)], what))
             }
+            Term::WaitUntil { cond, .. } => {
+                let what = format!("it waits for `{}`, which no other stack can make hold there (what it reads is kept by a reservation), so it waits for ever", show(cond));
+                Some((at, vec![cond.clone()], what))
+            }
             Term::Done if self.ends_the_method(k, at) => {
                 let mi = &self.m.methods[k];
                 let goal = &self.m.tasks[mi.target];
@@ -1925,6 +1932,60 @@ impl Exec<'_> {
             }
             _ => None,
         }
+    }
+
+    /// Whether none of `needs` can hold at `st` of method `k` (a feasible state); for a wait
+    /// (`waits`), once other stacks have run: a wait goes on when another stack changes what it
+    /// reads, so only the cells a reservation protects keep their values.
+    fn stopped(&self, k: usize, st: &St, needs: &[TExpr], waits: bool) -> bool {
+        let kept;
+        let st = if waits {
+            kept = self.others_run(k, st, needs);
+            &kept
+        } else {
+            st
+        };
+        self.feasible(st)
+            && needs.iter().all(|n| {
+                let q = self.cur(st, n, &RefCell::new(Vec::new()));
+                self.can_hold(st, &q, false) == Some(false)
+            })
+    }
+
+    /// `st` of method `k` once other stacks have run (see [`Exec::meanwhile`]), where the cells
+    /// `tests` read keep what they hold at `st` if a reservation protects them.
+    fn others_run(&self, k: usize, st: &St, tests: &[TExpr]) -> St {
+        let mut s = st.clone();
+        let used = RefCell::new(Vec::new());
+        for t in tests {
+            let mut found = Vec::new();
+            reads_of(t, &mut found);
+            for x in found {
+                let EKind::Read { var, args } = &x.kind else {
+                    continue;
+                };
+                let target = TExpr {
+                    kind: EKind::Read {
+                        var: *var,
+                        args: args.iter().map(|a| self.cur(st, a, &used)).collect(),
+                    },
+                    ty: x.ty.clone(),
+                };
+                if self.m.vars[*var].rigid.is_some() || s.vals.contains_key(&key(&target)) {
+                    continue;
+                }
+                let value = self.cur(st, &target, &used);
+                let cell = Cell {
+                    var: Some(*var),
+                    target: target.clone(),
+                    value,
+                    from: From::Other,
+                };
+                s.vals.insert(key(&target), cell);
+            }
+        }
+        self.meanwhile(k, &mut s);
+        s
     }
 
     /// Whether block `at` of method `k`, a `Done`, ends the method (not a `concurrent!` branch).

@@ -1,7 +1,8 @@
 //! What compiles beside `method-after-which-its-caller-cannot-go-on*.rs`: a "nothing to do"
 //! method whose `pre:` says the tool is on; a method that ends elsewhere but cannot start at the
 //! call (the caller's `pre:` rules it out); a method whose end the next step does not read
-//! (`tidy` before `rest`); a method that never ends (every way fails); and a method that leaves
+//! (`tidy` before `rest`); a wait after the call for what another stack may change (the arm not
+//! reserved); a method that never ends (every way fails); and a method that leaves
 //! the tool wrong on purpose, silenced with
 //! `#[allow(method_after_which_its_caller_cannot_go_on)]`.
 
@@ -46,6 +47,8 @@ mod d {
         tidy(a: Arm);
         /// `a` bakes with `k`.
         make(a: Arm, k: Tool);
+        /// `a` bakes with `k`, waiting for the tool.
+        make_waiting(a: Arm, k: Tool);
         /// `a` bakes with the whisk from a bare arm.
         make_bare(a: Arm);
         /// `a` tidies, then rests.
@@ -69,6 +72,12 @@ mod d {
         /// Fits the tool, then bakes.
         m_make(a: Arm, k: Tool) for make(a, k) reserves: a {
             fit(a, k);
+            bake(a, k);
+        }
+        /// Fits the tool and waits for it, the arm not reserved: another stack may fit it.
+        m_make_waiting(a: Arm, k: Tool) for make_waiting(a, k) {
+            fit(a, k);
+            wait_until(tool(a) == k);
             bake(a, k);
         }
         /// From a bare arm.
