@@ -193,6 +193,15 @@ struct Exec<'a> {
     held: Vec<Vec<bool>>,
     /// By task: what each of its methods needs on entry (see [`entry_needs`]).
     needs: Vec<Option<Vec<Need>>>,
+    /// By method: the states at its ends, for what its callers' next steps need (see
+    /// [`Exec::after_call`]); empty until the summaries are settled.
+    ends: Vec<Vec<St>>,
+    /// Calls (method, block) after which a goal's method ends and every method of the called
+    /// task that can start leaves the goal false: the note naming them (see [`Exec::after_call`]).
+    stuck_calls: RefCell<BTreeMap<(usize, usize), String>>,
+    /// Goal methods at every end of which the goal is false: `None` where the method's own
+    /// ends say so, the note of a stuck call where it ends after one.
+    stuck_goals: RefCell<BTreeMap<usize, Option<String>>>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
 }
@@ -887,14 +896,7 @@ impl Exec<'_> {
                 out.push((*next, st));
             }
             Term::Task { task, args, next } => {
-                if check {
-                    warnings.extend(self.check_subtask(k, b, &st, *task, args));
-                }
-                if self.waits[*task] {
-                    self.meanwhile(k, &mut st);
-                }
-                self.subtask(b, &mut st, *task, args);
-                st.last = Some(b);
+                self.task_step(k, b, &mut st, (*task, args, *next), check, warnings);
                 out.push((*next, st));
             }
             Term::WaitUntil { cond, next } => {
@@ -913,6 +915,32 @@ impl Exec<'_> {
             Term::Fail | Term::Done => {}
         }
         out
+    }
+
+    /// Subtask `task` refined with `args` in block `b` of method `k`, going on to `next`: its
+    /// findings when `check`, then what it leaves.
+    fn task_step(
+        &self,
+        k: usize,
+        b: usize,
+        st: &mut St,
+        (task, args, next): (usize, &[TExpr], usize),
+        check: bool,
+        warnings: &mut Vec<Warning>,
+    ) {
+        let before = check.then(|| st.clone());
+        if check {
+            warnings.extend(self.check_subtask(k, b, st, task, args));
+        }
+        if self.waits[task] {
+            self.meanwhile(k, st);
+        }
+        self.subtask(b, st, task, args);
+        if let Some(before) = &before {
+            warnings.extend(self.after_call(k, (b, next), (before, st), task, args));
+            warnings.extend(self.goal_held_at_start(k, next, st, task));
+        }
+        st.last = Some(b);
     }
 
     /// A `wait_until(cond)` of method `k`: what the test reads changes (it waits for another
@@ -1060,6 +1088,7 @@ impl Exec<'_> {
         // The states of the ways into a command (an `if` before it), kept apart: the join
         // forgets what one way alone leaves (`if at(r) != depot { drive(r, dock) } unload(r)`).
         let mut ways: Vec<Vec<St>> = vec![Vec::new(); n];
+        let mut via_call: Vec<String> = Vec::new();
         for b in order {
             let Some(mut st) = at[b].take() else { continue };
             if heads[b] {
@@ -1094,8 +1123,13 @@ impl Exec<'_> {
             }
             if check {
                 if let Some(g) = self.goal_at(k, &st) {
+                    let stuck = st
+                        .last
+                        .and_then(|b| self.stuck_calls.borrow().get(&(k, b)).cloned());
                     if self.can_hold(&st, &g, false) == Some(false) {
                         goal_ends.push(st.clone());
+                    } else if let Some(note) = stuck {
+                        via_call.push(note);
                     } else {
                         goal_can_hold = true;
                     }
@@ -1103,8 +1137,13 @@ impl Exec<'_> {
             }
             run.ends.push(st);
         }
-        if check && !goal_can_hold && !goal_ends.is_empty() {
+        if check && !goal_can_hold && !goal_ends.is_empty() && via_call.is_empty() {
             run.warnings.extend(self.goal_warning(k, &goal_ends));
+        }
+        if check && !goal_can_hold && (!goal_ends.is_empty() || !via_call.is_empty()) {
+            self.stuck_goals
+                .borrow_mut()
+                .insert(k, via_call.into_iter().next());
         }
         run
     }
@@ -1696,6 +1735,429 @@ impl Exec<'_> {
         Some((format!("{name}({})", fixed.join(", ")), show(&w)))
     }
 
+    /// What method `j` ends with at `end`, in its task's parameters, each with where it comes
+    /// from: a cell the `pre:` or a step left at a parameter or a constant (`tool(a) == k`),
+    /// and a test known there that reads only cells no step changed (`tool(a) != k` of its
+    /// `pre:`, still true at the end).
+    fn end_facts(&self, j: usize, end: &St) -> Vec<(TExpr, From)> {
+        let mi = &self.m.methods[j];
+        let mut out = Vec::new();
+        for c in end.vals.values() {
+            let plain_target =
+                matches!(&c.target.kind, EKind::Read { args, .. } if args.iter().all(plain));
+            if c.var.is_none() || !plain_target || !plain(&c.value) {
+                continue;
+            }
+            let eq = TExpr {
+                kind: EKind::Cmp {
+                    op: CmpOp::Eq,
+                    a: Box::new(c.target.clone()),
+                    b: Box::new(c.value.clone()),
+                },
+                ty: Ty::Bool,
+            };
+            if let Some(e) = in_task_params(mi, &eq) {
+                out.push((e, c.from));
+            }
+        }
+        for (f, pre) in &end.facts {
+            if Self::is_fresh(f) || has_local(f) {
+                continue;
+            }
+            // Every cell it reads still holds what it held when the method began.
+            if key(&self.cur(end, f, &RefCell::new(Vec::new()))) != key(f) {
+                continue;
+            }
+            if let Some(e) = in_task_params(mi, f) {
+                out.push((e, if *pre { From::Pre } else { From::Other }));
+            }
+        }
+        out
+    }
+
+    /// The findings after subtask `task`, called with `written` in method `k` (`before` and
+    /// `after` the states around the call), where the step right after the call (in block
+    /// `next`, through jumps) can go on with what the join over the task's methods leaves, but
+    /// not after one of them: that method can start at the call, and at each of its ends what
+    /// it leaves (see [`Exec::end_facts`]) contradicts what the step needs (a command's model
+    /// `pre:`, a subtask's entry needs). Reported at that method (see [`Exec::stuck_warning`]).
+    fn after_call(
+        &self,
+        k: usize,
+        (b, next): (usize, usize),
+        (before, after): (&St, &St),
+        task: usize,
+        written: &[TExpr],
+    ) -> Vec<Warning> {
+        let l = &self.lowered[k];
+        if self.ends.is_empty() || !self.feasible(before) || !self.feasible(after) {
+            return Vec::new();
+        }
+        let mi = &self.m.methods[k];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        let Some((at, needs, what)) = self.next_needs(k, next, after, &show) else {
+            return Vec::new();
+        };
+        let waits = matches!(l.blocks[at].term, Term::WaitUntil { .. });
+        let blocked = |st: &St| self.stopped(k, st, &needs, waits);
+        if blocked(after) {
+            return Vec::new();
+        }
+        let used = RefCell::new(Vec::new());
+        let args: Vec<TExpr> = written.iter().map(|a| self.cur(before, a, &used)).collect();
+        let with = |facts: &[&TExpr]| {
+            let mut st = after.clone();
+            for f in facts {
+                let c = self.cur(after, &with_args(f, &args), &RefCell::new(Vec::new()));
+                st.fact(c, false);
+            }
+            st
+        };
+        let call = format!("{}({})", self.m.tasks[task].name, args_text(written, &show));
+        let (step, step_at) = match &l.blocks[at].term {
+            Term::WaitUntil { cond, .. } => (
+                format!("wait_until({})", show(cond)),
+                line_of(l.waits.iter().find(|w| w.0 == at).map(|w| w.1)),
+            ),
+            _ => (
+                self.step_text(k, at, &show),
+                line_of(l.steps.get(&at).copied()),
+            ),
+        };
+        let mut out = Vec::new();
+        let goal_end = matches!(l.blocks[at].term, Term::Done);
+        let mut left_by: Vec<String> = Vec::new();
+        let mut startable = 0;
+        for j in (0..self.m.methods.len()).filter(|&j| self.m.methods[j].target == task) {
+            if !self.can_start(j, before, &args) || self.ends[j].is_empty() {
+                continue;
+            }
+            startable += 1;
+            let facts: Vec<Vec<(TExpr, From)>> =
+                self.ends[j].iter().map(|e| self.end_facts(j, e)).collect();
+            let all_blocked = facts
+                .iter()
+                .all(|fs| blocked(&with(&fs.iter().map(|f| &f.0).collect::<Vec<_>>())));
+            // The fact that alone stops the step.
+            let Some(fact) = facts[0]
+                .iter()
+                .find(|(f, _)| all_blocked && blocked(&with(&[f])))
+            else {
+                continue;
+            };
+            let left = show(&with_args(&fact.0, written));
+            if goal_end {
+                left_by.push(format!("`{}` leaves `{left}`", self.m.methods[j].name));
+                continue;
+            }
+            let tail = format!("then `{step}`{step_at}, the step after `{call}` in method `{}`, cannot go on: {what}; in the models `{}` fails there whenever `{}` takes method `{}`", mi.name, mi.name, self.m.tasks[task].name, self.m.methods[j].name);
+            let said = format!("`{left}` (as method `{}` calls `{call}`)", mi.name);
+            out.push(self.stuck_warning(j, fact, &said, &tail));
+        }
+        if goal_end && startable > 0 && left_by.len() == startable {
+            let note = format!(
+                "method `{}` ends with `{call}`, and each method of `{}` that can start there leaves what the goal cannot hold with ({})",
+                mi.name,
+                self.m.tasks[task].name,
+                left_by.join("; ")
+            );
+            self.stuck_calls.borrow_mut().insert((k, b), note);
+        }
+        out
+    }
+
+    /// The finding at goal `task`, achieved in method `k` right before the block `next`, where
+    /// the goal's condition holds in the declared start state and the step after the call (the
+    /// goal holding) cannot go on: `achieve` does nothing there, and the caller then needs the
+    /// goal's opposite.
+    fn goal_held_at_start(
+        &self,
+        k: usize,
+        next: usize,
+        after: &St,
+        task: usize,
+    ) -> Option<Warning> {
+        let goal = &self.m.tasks[task];
+        if goal.kind != SigKind::Goal || !self.feasible(after) {
+            return None;
+        }
+        let cond = self.goals.get(task)?.as_ref()?;
+        let at_start = truth::rewrite(cond, &|x| match &x.kind {
+            EKind::Read { var, .. } if self.m.vars[*var].rigid.is_none() => Some(TExpr {
+                kind: EKind::Const(self.m.vars[*var].default),
+                ty: x.ty.clone(),
+            }),
+            _ => None,
+        });
+        if truth::value_of(self.m, &at_start) != Some(true) {
+            return None;
+        }
+        let mi = &self.m.methods[k];
+        let l = &self.lowered[k];
+        let mparams: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let show = |e: &TExpr| truth::show(self.m, &mparams, &locals, e);
+        let (at, needs, what) = self.next_needs(k, next, after, &show)?;
+        if matches!(l.blocks[at].term, Term::Done) {
+            return None;
+        }
+        let blocked = needs.iter().all(|n| {
+            let q = self.cur(after, n, &RefCell::new(Vec::new()));
+            self.can_hold(after, &q, false) == Some(false)
+        });
+        if !blocked {
+            return None;
+        }
+        let gparams: Vec<String> = goal.params.iter().map(|p| p.name.to_string()).collect();
+        let text = truth::show(self.m, &gparams, &[], cond);
+        let step = self.step_text(k, at, &show);
+        Some(Warning {
+            span: goal.pre.as_ref().map_or(goal.name.span(), |p| p.span()),
+            item: "goal_whose_callers_need_its_opposite",
+            note: format!("goal `{}` (`{text}`) holds in the declared start state, so `achieve` there does nothing, and where it holds `{step}`{}, the step after it in method `{}`, cannot go on: {what}; is the condition the opposite of what is meant?", goal.name, line_of(l.steps.get(&at).copied()), mi.name),
+        })
+    }
+
+    /// The step right after the call whose next block is `next` in method `k` (through jumps),
+    /// what it needs at `after` (one of them must hold) and that in words.
+    fn next_needs(
+        &self,
+        k: usize,
+        next: usize,
+        after: &St,
+        show: &dyn Fn(&TExpr) -> String,
+    ) -> Option<(usize, Vec<TExpr>, String)> {
+        let l = &self.lowered[k];
+        let mut at = next;
+        let mut seen = BTreeSet::new();
+        while let Some(Term::Goto(n)) = l.blocks.get(at).map(|x| &x.term) {
+            if !seen.insert(at) {
+                return None;
+            }
+            at = *n;
+        }
+        let block = l.blocks.get(at).filter(|x| x.ops.is_empty())?;
+        let used = RefCell::new(Vec::new());
+        match &block.term {
+            Term::Command { cmd, args, .. } => {
+                let pre = self.models.get(*cmd)?.as_ref()?.pre.as_ref()?;
+                let a2: Vec<TExpr> = args.iter().map(|a| self.cur(after, a, &used)).collect();
+                let text = show(&with_args(pre, args));
+                let name = &self.m.commands[*cmd].name;
+                let what = format!("the model of `{name}` needs `{text}`");
+                Some((at, vec![with_args(pre, &a2)], what))
+            }
+            Term::WaitUntil { cond, .. } => {
+                let what = format!("it waits for `{}`, which no other stack can make hold there (what it reads is kept by a reservation), so it waits for ever", show(cond));
+                Some((at, vec![cond.clone()], what))
+            }
+            Term::Done if self.ends_the_method(k, at) => {
+                let mi = &self.m.methods[k];
+                let goal = &self.m.tasks[mi.target];
+                if goal.kind != SigKind::Goal {
+                    return None;
+                }
+                let cond = truth::rename_params(self.goals.get(mi.target)?.as_ref()?, &mi.bound);
+                let what = format!("goal `{}` needs `{}` at the end", goal.name, show(&cond));
+                Some((at, vec![cond], what))
+            }
+            Term::Task { task, args, .. } => {
+                let ns = self.needs.get(*task)?.as_ref()?;
+                if ns.is_empty() {
+                    return None;
+                }
+                let a2: Vec<TExpr> = args.iter().map(|a| self.cur(after, a, &used)).collect();
+                let name = &self.m.tasks[*task].name;
+                let what = format!("every method of `{name}` needs on entry what cannot hold then");
+                Some((
+                    at,
+                    ns.iter().map(|n| with_args(&n.cond, &a2)).collect(),
+                    what,
+                ))
+            }
+            _ => None,
+        }
+    }
+
+    /// Whether none of `needs` can hold at `st` of method `k` (a feasible state); for a wait
+    /// (`waits`), once other stacks have run: a wait goes on when another stack changes what it
+    /// reads, so only the cells a reservation protects keep their values.
+    fn stopped(&self, k: usize, st: &St, needs: &[TExpr], waits: bool) -> bool {
+        let kept;
+        let st = if waits {
+            kept = self.others_run(k, st, needs);
+            &kept
+        } else {
+            st
+        };
+        self.feasible(st)
+            && needs.iter().all(|n| {
+                let q = self.cur(st, n, &RefCell::new(Vec::new()));
+                self.can_hold(st, &q, false) == Some(false)
+            })
+    }
+
+    /// `st` of method `k` once other stacks have run (see [`Exec::meanwhile`]), where the cells
+    /// `tests` read keep what they hold at `st` if a reservation protects them.
+    fn others_run(&self, k: usize, st: &St, tests: &[TExpr]) -> St {
+        let mut s = st.clone();
+        let used = RefCell::new(Vec::new());
+        for t in tests {
+            let mut found = Vec::new();
+            reads_of(t, &mut found);
+            for x in found {
+                let EKind::Read { var, args } = &x.kind else {
+                    continue;
+                };
+                let target = TExpr {
+                    kind: EKind::Read {
+                        var: *var,
+                        args: args.iter().map(|a| self.cur(st, a, &used)).collect(),
+                    },
+                    ty: x.ty.clone(),
+                };
+                if self.m.vars[*var].rigid.is_some() || s.vals.contains_key(&key(&target)) {
+                    continue;
+                }
+                let value = self.cur(st, &target, &used);
+                let cell = Cell {
+                    var: Some(*var),
+                    target: target.clone(),
+                    value,
+                    from: From::Other,
+                };
+                s.vals.insert(key(&target), cell);
+            }
+        }
+        self.meanwhile(k, &mut s);
+        s
+    }
+
+    /// Whether block `at` of method `k`, a `Done`, ends the method (not a `concurrent!` branch).
+    fn ends_the_method(&self, k: usize, at: usize) -> bool {
+        let l = &self.lowered[k];
+        !l.blocks.iter().any(|x| match &x.term {
+            Term::Concurrent { branches, .. } => closure(l, branches).contains(&at),
+            _ => false,
+        })
+    }
+
+    /// Whether method `j` may be chosen at `st` for its task's arguments `args`: the part of its
+    /// `pre:` in the task's parameters can hold there.
+    fn can_start(&self, j: usize, st: &St, args: &[TExpr]) -> bool {
+        let Some(pre) = &self.lowered[j].pre else {
+            return true;
+        };
+        let mut c = Vec::new();
+        conjuncts(pre, &mut c);
+        let entry = c
+            .into_iter()
+            .filter_map(|e| in_task_params(&self.m.methods[j], e))
+            .reduce(and);
+        entry.is_none_or(|e| {
+            let q = self.cur(st, &with_args(&e, args), &RefCell::new(Vec::new()));
+            self.can_hold(st, &q, false) != Some(false)
+        })
+    }
+
+    /// The warning at method `j`, which ends with `fact` (`said` in the caller's words) where
+    /// the caller cannot go on (`tail`): at a command of it whose model's effects write nothing
+    /// to what `fact` reads while its sibling methods' commands write it (a command copied from
+    /// another, its effect forgotten), else at its `pre:` or the step that left the value, else
+    /// at its name.
+    fn stuck_warning(
+        &self,
+        j: usize,
+        (fact, from): &(TExpr, From),
+        said: &str,
+        tail: &str,
+    ) -> Warning {
+        let mj = &self.m.methods[j];
+        let lj = &self.lowered[j];
+        let item = "method_after_which_its_caller_cannot_go_on";
+        let mut vars = BTreeSet::new();
+        reads(fact, &mut vars);
+        let forgot = vars.iter().find_map(|v| {
+            if self.steps_write(lj, *v) {
+                return None;
+            }
+            let others: Vec<String> = (0..self.m.methods.len())
+                .filter(|&s| s != j && self.m.methods[s].target == mj.target)
+                .flat_map(|s| self.commands_writing(&self.lowered[s], *v))
+                .collect();
+            let cmd = lj.blocks.iter().rev().find_map(|x| match &x.term {
+                Term::Command { cmd, .. }
+                    if described(self.models, *cmd).is_some_and(|d| !d.effects.is_empty()) =>
+                {
+                    Some(*cmd)
+                }
+                _ => None,
+            })?;
+            (!others.is_empty()).then_some((cmd, *v, others))
+        });
+        if let Some((cmd, v, others)) = forgot {
+            let c = &self.m.commands[cmd];
+            let span = c
+                .eff
+                .as_ref()
+                .and_then(|e| e.first())
+                .map_or(c.name.span(), |s| s.span());
+            return Warning {
+                span,
+                item,
+                note: format!("the effects of `{}` write nothing to `{}`, which the other methods of `{}` set with their commands (`{}`), so method `{}` ends with {said}, and {tail}: do `{}`'s effects miss an assignment (a command copied from another)?", c.name, self.m.vars[v].name, self.m.tasks[mj.target].name, others.join("`, `"), mj.name, c.name),
+            };
+        }
+        match from {
+            From::Pre => Warning {
+                span: mj.pre.as_ref().map_or(mj.name.span(), |p| p.span()),
+                item,
+                note: format!("this `pre:` chooses method `{}` where {said}, and the method ends with it still so: {tail}; is the test the opposite of what was meant?", mj.name),
+            },
+            From::Step(s) => Warning {
+                span: lj.steps.get(s).copied().unwrap_or(mj.name.span()),
+                item,
+                note: format!("this step leaves {said} at the end of method `{}`, and {tail}; is another value meant here?", mj.name),
+            },
+            From::Other => Warning {
+                span: mj.name.span(),
+                item,
+                note: format!("method `{}` ends with {said}, and {tail}", mj.name),
+            },
+        }
+    }
+
+    /// Whether a step of body `l` may write variable `var`: an assignment, a command's model,
+    /// a subtask (or a command without a model, `suspend`: anything).
+    fn steps_write(&self, l: &Lowered, var: usize) -> bool {
+        l.blocks.iter().any(|x| match &x.term {
+            Term::Assign { var: v, .. } => *v == var,
+            Term::Command { cmd, .. } => described(self.models, *cmd)
+                .is_none_or(|d| d.effects.iter().any(|e| e.0 == var) || d.senses.contains(&var)),
+            Term::Task { task, .. } => self.writes[*task].as_ref().is_none_or(|w| w.contains(&var)),
+            Term::Suspend { .. } | Term::Concurrent { .. } => true,
+            _ => false,
+        })
+    }
+
+    /// The commands of body `l` whose model's effects write `var`, by name.
+    fn commands_writing(&self, l: &Lowered, var: usize) -> Vec<String> {
+        l.blocks
+            .iter()
+            .filter_map(|x| match &x.term {
+                Term::Command { cmd, .. }
+                    if described(self.models, *cmd)
+                        .is_some_and(|d| d.effects.iter().any(|e| e.0 == var)) =>
+                {
+                    Some(self.m.commands[*cmd].name.to_string())
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Whether a test or step after step `s` of method `k`, other than the command in block
     /// `b`, may read variable `var`: a command's model, a condition, a wait, a subtask, the goal.
     fn read_later(&self, k: usize, s: usize, b: usize, var: usize) -> bool {
@@ -1834,6 +2296,18 @@ fn args_text(args: &[TExpr], show: &dyn Fn(&TExpr) -> String) -> String {
     args.iter().map(show).collect::<Vec<_>>().join(", ")
 }
 
+/// Whether `e` reads a local.
+fn has_local(e: &TExpr) -> bool {
+    let found = std::cell::Cell::new(false);
+    truth::rewrite(e, &|x| {
+        if matches!(x.kind, EKind::Local(_)) {
+            found.set(true);
+        }
+        None
+    });
+    found.get()
+}
+
 /// The range of local `k` as `cond` reads it.
 fn cond_local_ty(cond: &TExpr, k: usize) -> Option<Ty> {
     let found = RefCell::new(None);
@@ -1963,43 +2437,63 @@ fn described(models: &[Option<LoweredModel>], cmd: usize) -> Option<&LoweredMode
     models.get(cmd)?.as_ref()
 }
 
+/// A fixed point over the calls: runs `round` on `v` (a round may read what it has already
+/// changed) until a round leaves `v` the same by `same`, or `cap` rounds have run; whether it
+/// settled. Every computation by task here is one (what tasks write, which way they move
+/// integers, whether they wait, held parameters, end summaries, entry needs; and `holds`').
+pub(super) fn fixed_point<T: Clone>(
+    v: &mut T,
+    cap: usize,
+    same: impl Fn(&T, &T) -> bool,
+    mut round: impl FnMut(&mut T),
+) -> bool {
+    for _ in 0..cap {
+        let before = v.clone();
+        round(v);
+        if same(v, &before) {
+            return true;
+        }
+    }
+    false
+}
+
 /// What each task's methods can change, through every task they refine.
 /// A fixed point over the call graph: a task refined by its own methods (`goto` calling `goto`)
 /// grows until nothing more is added.
 fn task_writes(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Writes> {
     let mut w: Vec<Writes> = vec![Some(BTreeSet::new()); m.tasks.len()];
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            let mut mine: Writes = w[mi.target].clone();
-            for b in &l.blocks {
-                let add: Writes = match &b.term {
-                    Term::Assign { var, .. } => Some([*var].into()),
-                    Term::Command { cmd, .. } => described(models, *cmd).map(|md| {
-                        let eff = md.effects.iter().map(|e| e.0);
-                        eff.chain(md.senses.iter().copied()).collect()
-                    }),
-                    Term::Task { task, .. } => w[*task].clone(),
-                    Term::Suspend { .. } => None,
-                    _ => Some(BTreeSet::new()),
-                };
-                mine = match (mine, add) {
-                    (Some(mut a), Some(b)) => {
-                        a.extend(b);
-                        Some(a)
-                    }
-                    _ => None,
-                };
-            }
-            if mine != w[mi.target] {
+    // The lattice is finite and each round only climbs it: no cap needed.
+    fixed_point(
+        &mut w,
+        usize::MAX,
+        |a, b| a == b,
+        |w| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let mut mine: Writes = w[mi.target].clone();
+                for b in &l.blocks {
+                    let add: Writes = match &b.term {
+                        Term::Assign { var, .. } => Some([*var].into()),
+                        Term::Command { cmd, .. } => described(models, *cmd).map(|md| {
+                            let eff = md.effects.iter().map(|e| e.0);
+                            eff.chain(md.senses.iter().copied()).collect()
+                        }),
+                        Term::Task { task, .. } => w[*task].clone(),
+                        Term::Suspend { .. } => None,
+                        _ => Some(BTreeSet::new()),
+                    };
+                    mine = match (mine, add) {
+                        (Some(mut a), Some(b)) => {
+                            a.extend(b);
+                            Some(a)
+                        }
+                        _ => None,
+                    };
+                }
                 w[mi.target] = mine;
-                changed = true;
             }
-        }
-        if !changed {
-            return w;
-        }
-    }
+        },
+    );
+    w
 }
 
 /// Which way the writes of a step move an integer variable's cells: each write keeps the
@@ -2110,28 +2604,27 @@ fn dirs_of(
 /// fixed point over the calls: the lattice is finite and each round only climbs it).
 fn task_dirs(m: &Model, lowered: &[Lowered], models: &[Option<LoweredModel>]) -> Vec<Option<Dirs>> {
     let mut out: Vec<Option<Dirs>> = vec![Some(Dirs::new()); m.tasks.len()];
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            let all: BTreeSet<usize> = (0..l.blocks.len()).collect();
-            let mine = match (out[mi.target].clone(), dirs_of(models, &out, l, &all)) {
-                (Some(mut a), Some(b)) => {
-                    for (v, x) in b {
-                        add_dir(&mut a, v, x);
+    fixed_point(
+        &mut out,
+        usize::MAX,
+        |a, b| a == b,
+        |out| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let all: BTreeSet<usize> = (0..l.blocks.len()).collect();
+                let mine = match (out[mi.target].clone(), dirs_of(models, out, l, &all)) {
+                    (Some(mut a), Some(b)) => {
+                        for (v, x) in b {
+                            add_dir(&mut a, v, x);
+                        }
+                        Some(a)
                     }
-                    Some(a)
-                }
-                _ => None,
-            };
-            if mine != out[mi.target] {
+                    _ => None,
+                };
                 out[mi.target] = mine;
-                changed = true;
             }
-        }
-        if !changed {
-            return out;
-        }
-    }
+        },
+    );
+    out
 }
 
 /// What other stacks may change while a stack waits, and of it what a reservation does not
@@ -2190,26 +2683,22 @@ fn others(
 /// refine (a fixed point over the calls).
 fn task_waits(m: &Model, lowered: &[Lowered]) -> Vec<bool> {
     let mut out = vec![false; m.tasks.len()];
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            if out[mi.target] {
-                continue;
+    fixed_point(
+        &mut out,
+        usize::MAX,
+        |a, b| a == b,
+        |out| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let waits = l.blocks.iter().any(|b| match &b.term {
+                    Term::WaitUntil { .. } | Term::Suspend { .. } => true,
+                    Term::Task { task, .. } => out[*task],
+                    _ => false,
+                });
+                out[mi.target] |= waits;
             }
-            let waits = l.blocks.iter().any(|b| match &b.term {
-                Term::WaitUntil { .. } | Term::Suspend { .. } => true,
-                Term::Task { task, .. } => out[*task],
-                _ => false,
-            });
-            if waits {
-                out[mi.target] = true;
-                changed = true;
-            }
-        }
-        if !changed {
-            return out;
-        }
-    }
+        },
+    );
+    out
 }
 
 /// By task and parameter: whether the parameter is *held at every call*: the task is called
@@ -2233,39 +2722,40 @@ fn held_params(m: &Model, lowered: &[Lowered]) -> Vec<Vec<bool>> {
         .zip(&called)
         .map(|(t, c)| vec![*c && !t.external && t.kind != SigKind::Event; t.params.len()])
         .collect();
-    loop {
-        let mut changed = false;
-        for (mi, l) in m.methods.iter().zip(lowered) {
-            let passes = |a: &TExpr, held: &[Vec<bool>]| match a.kind {
-                EKind::Param(p) => {
-                    mi.reserves.contains(&Reserve::Param(p))
-                        || mi
-                            .bound
-                            .iter()
-                            .zip(&held[mi.target])
-                            .any(|(b, h)| *b == p && *h)
-                }
-                EKind::Const(crate::analyse::Const::Obj(id)) => {
-                    mi.reserves.contains(&Reserve::Object(id))
-                }
-                _ => false,
-            };
-            for b in &l.blocks {
-                let Term::Task { task, args, .. } = &b.term else {
-                    continue;
+    fixed_point(
+        &mut held,
+        usize::MAX,
+        |a, b| a == b,
+        |held| {
+            for (mi, l) in m.methods.iter().zip(lowered) {
+                let passes = |a: &TExpr, held: &[Vec<bool>]| match a.kind {
+                    EKind::Param(p) => {
+                        mi.reserves.contains(&Reserve::Param(p))
+                            || mi
+                                .bound
+                                .iter()
+                                .zip(&held[mi.target])
+                                .any(|(b, h)| *b == p && *h)
+                    }
+                    EKind::Const(crate::analyse::Const::Obj(id)) => {
+                        mi.reserves.contains(&Reserve::Object(id))
+                    }
+                    _ => false,
                 };
-                for (i, a) in args.iter().enumerate() {
-                    if held[*task].get(i).copied().unwrap_or(false) && !passes(a, &held) {
-                        held[*task][i] = false;
-                        changed = true;
+                for b in &l.blocks {
+                    let Term::Task { task, args, .. } = &b.term else {
+                        continue;
+                    };
+                    for (i, a) in args.iter().enumerate() {
+                        if held[*task].get(i).copied().unwrap_or(false) && !passes(a, held) {
+                            held[*task][i] = false;
+                        }
                     }
                 }
             }
-        }
-        if !changed {
-            return held;
-        }
-    }
+        },
+    );
+    held
 }
 
 /// What one method needs on entry, in its task's parameters: its `pre:` and its first step's
@@ -2291,7 +2781,20 @@ fn entry_needs(
     models: &[Option<LoweredModel>],
 ) -> Vec<Option<Vec<Need>>> {
     let mut out: Vec<Option<Vec<Need>>> = vec![None; m.tasks.len()];
-    for _ in 0..NEED_ROUNDS {
+    let same = |a: &Vec<Option<Vec<Need>>>, b: &Vec<Option<Vec<Need>>>| {
+        let keys = |v: &Vec<Option<Vec<Need>>>| -> Vec<Option<Vec<(usize, String)>>> {
+            v.iter()
+                .map(|t| {
+                    t.as_ref()
+                        .map(|ns| ns.iter().map(|n| (n.method, key(&n.cond))).collect())
+                })
+                .collect()
+        };
+        keys(a) == keys(b)
+    };
+    // Past the cap (a task whose first step refines it again unfolds for ever), the last
+    // round's needs: each round's are needed, one unfolding deeper.
+    fixed_point(&mut out, NEED_ROUNDS, same, |out| {
         let mut next: Vec<Option<Vec<Need>>> = (0..m.tasks.len())
             .map(|t| (m.tasks[t].kind != SigKind::Goal).then(Vec::new))
             .collect();
@@ -2302,7 +2805,7 @@ fn entry_needs(
             if next[t].is_none() {
                 continue;
             }
-            match method_need(m, (k, l), models, &out) {
+            match method_need(m, (k, l), models, out) {
                 Some(n) => next[t].get_or_insert_with(Vec::new).push(n),
                 // This method needs nothing known: the task's need is not judged.
                 None => next[t] = None,
@@ -2313,8 +2816,8 @@ fn entry_needs(
                 next[t] = None;
             }
         }
-        out = next;
-    }
+        *out = next;
+    });
     out
 }
 
@@ -2424,6 +2927,9 @@ fn method_need(
     })
 }
 
+/// By task: (target, value) in the task's parameters that every method ends with.
+type Summaries = Vec<Vec<(TExpr, TExpr)>>;
+
 /// Rounds of [`end_summaries`] before the summaries are taken as unknown.
 const SUMMARY_ROUNDS: usize = 16;
 
@@ -2434,7 +2940,7 @@ fn refines_a_task(l: &Lowered) -> bool {
 
 /// What each task's methods all end with (only those that refine no task when `base_only`),
 /// in the task's parameters, the subtasks of a body read with `exec`'s summaries.
-fn end_summaries(exec: &Exec<'_>, base_only: bool) -> Vec<Vec<(TExpr, TExpr)>> {
+fn end_summaries(exec: &Exec<'_>, base_only: bool) -> Summaries {
     let m = exec.m;
     let mut summaries = vec![None::<Vec<(String, TExpr, TExpr)>>; m.tasks.len()];
     let mut ended = vec![true; m.tasks.len()];
@@ -2526,6 +3032,9 @@ pub fn symbolic(
         waits: task_waits(m, lowered),
         held: held_params(m, lowered),
         needs: Vec::new(),
+        ends: Vec::new(),
+        stuck_calls: RefCell::new(BTreeMap::new()),
+        stuck_goals: RefCell::new(BTreeMap::new()),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
     };
@@ -2536,30 +3045,74 @@ pub fn symbolic(
     // summaries, and can only drop what it cannot show again (true of every refinement that
     // ends, by induction on its depth). Rounds are few; past the cap, nothing is assumed.
     exec.others = others(m, lowered, models, &exec.writes);
-    exec.summaries = end_summaries(&exec, true);
-    let mut settled = false;
-    for _ in 0..SUMMARY_ROUNDS {
-        let next = end_summaries(&exec, false);
-        let same = next.len() == exec.summaries.len()
-            && next.iter().zip(&exec.summaries).all(|(a, b)| {
+    let mut summaries = end_summaries(&exec, true);
+    let same = |a: &Summaries, b: &Summaries| {
+        a.len() == b.len()
+            && a.iter().zip(b).all(|(a, b)| {
                 a.len() == b.len()
                     && a.iter()
                         .zip(b)
                         .all(|(x, y)| key(&x.0) == key(&y.0) && key(&x.1) == key(&y.1))
-            });
-        exec.summaries = next;
-        if same {
-            settled = true;
-            break;
-        }
-    }
-    if !settled {
-        exec.summaries = vec![Vec::new(); m.tasks.len()];
-    }
+            })
+    };
+    let settled = fixed_point(&mut summaries, SUMMARY_ROUNDS, same, |s| {
+        exec.summaries = std::mem::take(s);
+        *s = end_summaries(&exec, false);
+    });
+    exec.summaries = if settled {
+        summaries
+    } else {
+        vec![Vec::new(); m.tasks.len()]
+    };
     exec.needs = entry_needs(m, lowered, models);
+    exec.ends = (0..m.methods.len())
+        .map(|k| exec.run(k, false).ends)
+        .collect();
     let mut out = Vec::new();
     for k in 0..m.methods.len() {
         out.extend(exec.run(k, true).warnings);
+    }
+    out.extend(unreachable_goals(&exec));
+    // A declaration's finding once, whatever the number of callers that lead to it.
+    let mut seen = BTreeSet::new();
+    out.retain(|w| seen.insert((w.item, format!("{:?}", w.span), w.note.clone())));
+    out
+}
+
+/// Goals no method of which can end with the goal holding, where some method ends after a
+/// call each of whose called methods leaves the goal false (see [`Exec::after_call`]; a
+/// method whose own ends say so is warned at by [`Exec::goal_warning`]).
+fn unreachable_goals(exec: &Exec<'_>) -> Vec<Warning> {
+    let m = exec.m;
+    let stuck = exec.stuck_goals.borrow();
+    let mut out = Vec::new();
+    for (t, goal) in m.tasks.iter().enumerate() {
+        let methods: Vec<usize> = (0..m.methods.len())
+            .filter(|&k| m.methods[k].target == t)
+            .collect();
+        if goal.kind != SigKind::Goal || methods.is_empty() {
+            continue;
+        }
+        if !methods.iter().all(|k| stuck.contains_key(k)) {
+            continue;
+        }
+        let notes: Vec<String> = methods
+            .iter()
+            .filter_map(|k| stuck.get(k).cloned().flatten())
+            .collect();
+        if notes.is_empty() {
+            continue;
+        }
+        let Some(Some(cond)) = exec.goals.get(t) else {
+            continue;
+        };
+        let gparams: Vec<String> = goal.params.iter().map(|p| p.name.to_string()).collect();
+        let text = truth::show(m, &gparams, &[], cond);
+        out.push(Warning {
+            span: goal.pre.as_ref().map_or(goal.name.span(), |p| p.span()),
+            item: "goal_that_nothing_can_make_hold",
+            note: format!("no method of goal `{}` can end with `{text}` holding in the models: {}; `achieve` then fails with `GoalNotReached` wherever the goal does not hold already: is the condition the opposite of what its methods do?", goal.name, notes.join("; ")),
+        });
     }
     out
 }
@@ -2982,5 +3535,53 @@ mod tests {
             !out.iter().any(|w| w.contains("cannot be refined")),
             "{out:?}"
         );
+    }
+
+    #[test]
+    fn a_method_after_which_the_caller_cannot_go_on_is_reported() {
+        let caller = quote! {
+            m(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                goto(r, aisle);
+                lift(r, s, aisle)
+            }
+        };
+        // Every method of `goto` ends at `p`: the caller goes on.
+        assert!(findings(quote!(), caller.clone()).is_empty());
+        // One more, chosen away from `p`, that does nothing: its inverted `pre:` is reported.
+        let out = findings(
+            quote!(),
+            quote! {
+                m_stay(r: Robot, p: Place) for goto(r, p) pre: at(r) != p { }
+                #caller
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(
+            out[0].starts_with("method_after_which_its_caller_cannot_go_on: this `pre:` chooses method `m_stay` where `at(r) != aisle`"),
+            "{}",
+            out[0]
+        );
+    }
+
+    #[test]
+    fn a_fixed_point_settles_or_says_it_did_not() {
+        // Reachability along 0 -> 1 -> 2, a round reading what it has already changed.
+        let mut v = vec![true, false, false];
+        let settled = fixed_point(
+            &mut v,
+            usize::MAX,
+            |a, b| a == b,
+            |v| {
+                for i in 1..v.len() {
+                    v[i] |= v[i - 1];
+                }
+            },
+        );
+        assert!(settled);
+        assert_eq!(v, [true, true, true]);
+        // A count that always grows does not settle within its cap.
+        let mut n = 0;
+        assert!(!fixed_point(&mut n, 4, |a, b| a == b, |n| *n += 1));
+        assert_eq!(n, 4);
     }
 }
