@@ -330,6 +330,8 @@ pub fn self_deadlock(
                 continue; // in a loop: the steps after it come before it again
             }
             let Some((var, target, read, value)) = assigned_before(l, &preds, *wait, cond) else {
+                let at = (k, *wait, *span);
+                out.extend(waits_for_its_own_step(m, lowered, at, cond, &after, models));
                 continue;
             };
             let held = super::truth::rewrite(cond, &|x| (key(x) == target).then(|| value.clone()));
@@ -380,6 +382,97 @@ pub fn self_deadlock(
         }
     }
     out
+}
+
+/// A wait of method `k` (block `wait`, test `cond`) for a value of a variable that starts at its
+/// declared value, where the test cannot hold: the only writes of the variable in the domain
+/// are this method's own steps after the wait (no other method, no command's model), and one of
+/// them gives a value the test needs. Every stack of the method waits there before any gives it:
+/// `wait_until(dock_user() != nil); dock_user() = r` for `== nil`. Facts from the platform and
+/// a problem's initial state could still change it, so this is a warning.
+fn waits_for_its_own_step(
+    m: &Model,
+    lowered: &[Lowered],
+    (k, wait, span): (usize, usize, proc_macro2::Span),
+    cond: &TExpr,
+    after: &[bool],
+    models: &[Option<LoweredModel>],
+) -> Option<Warning> {
+    let (mi, l) = (&m.methods[k], &lowered[k]);
+    // A test of a parameter the method reserves is `wait_that_only_its_own_later_steps_end`'s.
+    let reserved = std::cell::Cell::new(false);
+    super::truth::rewrite(cond, &|x| {
+        if let EKind::Param(p) = x.kind {
+            let held = mi.reserves.contains(&crate::analyse::Reserve::Param(p));
+            reserved.set(reserved.get() || held);
+        }
+        None
+    });
+    if reserved.get() {
+        return None;
+    }
+    let with = |var: usize, by: &TExpr| {
+        super::truth::rewrite(cond, &|x| match &x.kind {
+            EKind::Read { var: v, .. } if *v == var => Some(by.clone()),
+            _ => None,
+        })
+    };
+    let vars = std::cell::RefCell::new(std::collections::BTreeSet::new());
+    super::truth::rewrite(cond, &|x| {
+        if let EKind::Read { var, .. } = x.kind {
+            vars.borrow_mut().insert(var);
+        }
+        None
+    });
+    for var in vars.into_inner() {
+        let v = &m.vars[var];
+        let by_model = models
+            .iter()
+            .flatten()
+            .any(|md| md.effects.iter().any(|(x, _, _)| *x == var) || md.senses.contains(&var));
+        let mut own = Vec::new();
+        let mut elsewhere = by_model || v.rigid.is_some();
+        for (j, lj) in lowered.iter().enumerate() {
+            for (b, block) in lj.blocks.iter().enumerate() {
+                if let Term::Assign { var: x, value, .. } = &block.term {
+                    if *x == var {
+                        if j == k && after[b] && b != wait {
+                            own.push(value.clone());
+                        } else {
+                            elsewhere = true;
+                        }
+                    }
+                }
+            }
+        }
+        if elsewhere || own.is_empty() {
+            continue;
+        }
+        let start = TExpr {
+            kind: EKind::Const(v.default.clone()),
+            ty: v.ty.clone(),
+        };
+        if super::truth::value_of(m, &with(var, &start)) != Some(false) {
+            continue;
+        }
+        let Some(gives) = own
+            .iter()
+            .find(|value| super::truth::value_of(m, &with(var, value)) == Some(true))
+        else {
+            continue;
+        };
+        let names: Vec<String> = mi.params.iter().map(|p| p.name.to_string()).collect();
+        let locals: Vec<String> = l.locals.iter().map(|x| x.name.to_string()).collect();
+        let test = super::truth::show(m, &names, &locals, cond);
+        let given = super::truth::show(m, &names, &locals, gives);
+        let first = super::truth::show(m, &names, &locals, &start);
+        return Some(Warning {
+            span,
+            item: "wait_for_what_only_this_method_changes",
+            note: format!("this `wait_until({test})` waits for ever: `{}` starts at `{first}`, and the only step of the domain that gives it a value the test needs is method `{}`'s own after the wait (`{} = {given}`), so every stack of the method waits here before any gives it; was the opposite test meant? (unless the platform reports `{}` changed)", v.name, mi.name, v.name, v.name),
+        });
+    }
+    None
 }
 
 /// The blocks that go on to each block.
