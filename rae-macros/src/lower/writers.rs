@@ -449,7 +449,7 @@ fn waits_for_its_own_step(
             continue;
         }
         let start = TExpr {
-            kind: EKind::Const(v.default.clone()),
+            kind: EKind::Const(v.default),
             ty: v.ty.clone(),
         };
         if super::truth::value_of(m, &with(var, &start)) != Some(false) {
