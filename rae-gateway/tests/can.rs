@@ -14,7 +14,7 @@ use rae_host::connect::bus::{controller_end, VirtualBus};
 use rae_host::connect::port::Port;
 use rae_host::remote::WallClock;
 use rae_host::run::HostRae;
-use serde_json::{json, Value};
+use serde_json::json;
 use std::io::{BufRead, BufReader};
 use std::net::TcpListener;
 use std::process::{Command, Stdio};
@@ -22,7 +22,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
-use zenoh::query::ConsolidationMode;
 
 mod common;
 /// The gateway's process, ended when the test ends.
@@ -107,22 +106,6 @@ impl Drop for Engine {
     }
 }
 
-async fn ask(session: &zenoh::Session, robot: &str, task: &str) -> Vec<Value> {
-    let replies = session
-        .get(format!("rae/{robot}/tasks"))
-        .payload(task)
-        .consolidation(ConsolidationMode::None)
-        .timeout(Duration::from_secs(30))
-        .await
-        .unwrap();
-    let mut got = Vec::new();
-    while let Ok(r) = replies.recv_async().await {
-        let s = r.result().expect("an outcome, not an error");
-        got.push(serde_json::from_str(&s.payload().try_to_string().unwrap()).unwrap());
-    }
-    got
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn four_controllers_on_one_can_bus_each_end_their_tasks_once_across_a_nodes_restart() {
     let bus = VirtualBus::new();
@@ -172,7 +155,12 @@ async fn four_controllers_on_one_can_bus_each_end_their_tasks_once_across_a_node
         .iter()
         .map(|r| {
             let s = session.clone();
-            tokio::spawn(async move { (r, ask(&s, r, "fetch(r1, c1)").await) })
+            tokio::spawn(async move {
+                (
+                    r,
+                    common::ask(&s, r, "fetch(r1, c1)", Duration::from_secs(30)).await,
+                )
+            })
         })
         .collect();
     for a in asks {
@@ -190,7 +178,9 @@ async fn four_controllers_on_one_can_bus_each_end_their_tasks_once_across_a_node
     // Node 2 (`base`) restarts at its next task's first command.
     let before = *commands.lock().unwrap();
     let s = session.clone();
-    let asked = tokio::spawn(async move { ask(&s, "base", "fetch(r1, c2)").await });
+    let asked = tokio::spawn(async move {
+        common::ask(&s, "base", "fetch(r1, c2)", Duration::from_secs(30)).await
+    });
     let deadline = Instant::now() + Duration::from_secs(10);
     while *commands.lock().unwrap() == before && Instant::now() < deadline {
         tokio::time::sleep(Duration::from_millis(5)).await;
@@ -199,7 +189,7 @@ async fn four_controllers_on_one_can_bus_each_end_their_tasks_once_across_a_node
     engines[1].take().unwrap().halt();
     engines[1] = Some(Engine::boot(&bus, 2, 99));
     // Meanwhile another node's task goes on as before.
-    let other = ask(&session, "lift", "fetch(r1, c2)").await;
+    let other = common::ask(&session, "lift", "fetch(r1, c2)", Duration::from_secs(30)).await;
     let replies = asked.await.unwrap();
     assert_eq!(replies.len(), 1, "base across its restart: {replies:?}");
     assert_eq!(

@@ -12,14 +12,12 @@ use rae_core::wire::link::Link;
 use rae_core::wire::serial::Serial;
 use rae_host::remote::{StdIo, WallClock};
 use rae_host::run::HostRae;
-use serde_json::Value;
 use std::collections::VecDeque;
 use std::io::{BufRead, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-use zenoh::query::ConsolidationMode;
 
 mod common;
 
@@ -95,23 +93,6 @@ impl Write for Line {
     fn flush(&mut self) -> std::io::Result<()> {
         Ok(())
     }
-}
-
-/// The replies to `fetch(r1, c1)` sent as a query to `b`.
-async fn ask(session: &zenoh::Session) -> Vec<Value> {
-    let replies = session
-        .get("rae/b/tasks")
-        .payload("fetch(r1, c1)")
-        .consolidation(ConsolidationMode::None)
-        .timeout(Duration::from_secs(8))
-        .await
-        .unwrap();
-    let mut got = Vec::new();
-    while let Ok(r) = replies.recv_async().await {
-        let s = r.result().expect("an outcome, not an error");
-        got.push(serde_json::from_str(&s.payload().try_to_string().unwrap()).unwrap());
-    }
-    got
 }
 
 fn gateway(port: u16, key: &str, listen: &str, seconds: &str) -> common::Process {
@@ -227,7 +208,7 @@ async fn a_restarted_gateway_resumes_a_keyed_links_freshness_and_old_frames_stay
         .await
         .unwrap();
     tokio::time::sleep(Duration::from_millis(300)).await;
-    let replies = ask(&session).await;
+    let replies = common::ask(&session, "b", "fetch(r1, c1)", Duration::from_secs(8)).await;
     assert_eq!(replies.len(), 1, "{replies:?}");
     assert_eq!(replies[0]["outcome"], "accomplished", "{replies:?}");
     tokio::time::sleep(Duration::from_millis(300)).await;

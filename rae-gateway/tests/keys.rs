@@ -14,7 +14,6 @@ use rae_core::wire::serial::Serial;
 use rae_core::wire::Transport;
 use rae_host::remote::{StdIo, WallClock};
 use rae_host::run::HostRae;
-use serde_json::Value;
 use std::io::BufRead;
 use std::net::{TcpListener, TcpStream};
 use std::process::Command;
@@ -22,7 +21,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
-use zenoh::query::ConsolidationMode;
 
 mod common;
 
@@ -98,23 +96,6 @@ fn key_file(dir: &std::path::Path, name: &str, key: &Key) -> String {
     path.display().to_string()
 }
 
-/// The replies to `fetch(r1, c1)` sent as a query to `robot`.
-async fn ask(session: zenoh::Session, robot: &'static str) -> Vec<Value> {
-    let replies = session
-        .get(format!("rae/{robot}/tasks"))
-        .payload("fetch(r1, c1)")
-        .consolidation(ConsolidationMode::None)
-        .timeout(Duration::from_secs(8))
-        .await
-        .unwrap();
-    let mut got = Vec::new();
-    while let Ok(r) = replies.recv_async().await {
-        let s = r.result().expect("an outcome, not an error");
-        got.push(serde_json::from_str(&s.payload().try_to_string().unwrap()).unwrap());
-    }
-    got
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn each_link_takes_only_frames_under_its_own_key_and_counts_the_rest() {
     let dir = std::env::temp_dir().join(format!("rae-gateway-keys-{}", std::process::id()));
@@ -172,7 +153,12 @@ async fn each_link_takes_only_frames_under_its_own_key_and_counts_the_rest() {
     tokio::time::sleep(Duration::from_millis(300)).await;
     let asks: Vec<_> = ["b1", "b2", "b3"]
         .into_iter()
-        .map(|r| tokio::spawn(ask(session.clone(), r)))
+        .map(|r| {
+            let session = session.clone();
+            tokio::spawn(async move {
+                common::ask(&session, r, "fetch(r1, c1)", Duration::from_secs(8)).await
+            })
+        })
         .collect();
     let mut replies = Vec::new();
     for a in asks {
@@ -291,7 +277,7 @@ async fn the_firmware_under_qemu_answers_through_the_gateway_under_its_key() {
     let c = rae_gateway::cli::config(None, "client", None, Some(listen)).unwrap();
     let session = zenoh::open(c).await.unwrap();
     tokio::time::sleep(Duration::from_millis(300)).await;
-    let replies = ask(session, "board").await;
+    let replies = common::ask(&session, "board", "fetch(r1, c1)", Duration::from_secs(8)).await;
     assert_eq!(replies.len(), 1, "{replies:?}");
     assert_eq!(replies[0]["outcome"], "accomplished", "{replies:?}");
     let lines: Vec<String> = out.lines().map(Result::unwrap).collect();

@@ -30,3 +30,26 @@ pub fn start(args: &[&str], first: &str) -> (Process, BufReader<ChildStdout>) {
     assert!(line.starts_with(first), "{line}");
     (Process(child), out)
 }
+
+/// The replies to `task` sent as a query to `robot` within `wait`, each an outcome (a reply
+/// that is an error fails the test).
+pub async fn ask(
+    session: &zenoh::Session,
+    robot: &str,
+    task: &str,
+    wait: std::time::Duration,
+) -> Vec<serde_json::Value> {
+    let replies = session
+        .get(format!("rae/{robot}/tasks"))
+        .payload(task)
+        .consolidation(zenoh::query::ConsolidationMode::None)
+        .timeout(wait)
+        .await
+        .unwrap();
+    let mut got = Vec::new();
+    while let Ok(r) = replies.recv_async().await {
+        let s = r.result().expect("an outcome, not an error");
+        got.push(serde_json::from_str(&s.payload().try_to_string().unwrap()).unwrap());
+    }
+    got
+}
