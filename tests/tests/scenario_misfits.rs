@@ -15,6 +15,18 @@ const SWAPPED: [(u32, Task); 2] = [
 ];
 const WRONG_FACT: [(u32, Fact); 1] = [(5, Fact::Loc { r: R1, value: C2 })];
 
+/// `script` acted from the declared start in the world of the fetch scenario `found-later`
+/// (c2 at loc3), for at most 200 ticks.
+fn found_later(script: Script<'static, Fetch>) -> rae_host::run::Report<Fetch, FetchWorld> {
+    rae_host::run::act(
+        Default::default(),
+        domains::fetch::sim::FOUND_LATER.world(),
+        script,
+        &mut rae_core::FirstApplicable,
+        200,
+    )
+}
+
 fn scenario(
     tasks: &'static [(u32, Task)],
     facts: &'static [(u32, Fact)],
@@ -65,7 +77,6 @@ fn a_scripted_failure_the_run_never_reaches_is_named_at_the_end() {
     use domains::fetch::sim::{reason, FOUND_LATER};
     use domains::fetch::{Command, LOC2, LOC3, LOC4};
     use rae_core::acting::sim::Fault;
-    use rae_core::FirstApplicable;
     static FAULTS: [Fault<Fetch>; 3] = [
         // The last location the search perceives: reached.
         Fault {
@@ -90,13 +101,7 @@ fn a_scripted_failure_the_run_never_reaches_is_named_at_the_end() {
         faults: &FAULTS,
         ..FOUND_LATER.script()
     };
-    let report = rae_host::run::act(
-        Default::default(),
-        FOUND_LATER.world(),
-        script,
-        &mut FirstApplicable,
-        200,
-    );
+    let report = found_later(script);
     assert_eq!(
         report.unfired,
         [
@@ -117,7 +122,6 @@ fn more_failures_than_the_simulator_plays_are_refused_and_named() {
     use domains::fetch::sim::{reason, FOUND_LATER};
     use domains::fetch::{Command, LOC1};
     use rae_core::acting::sim::{Fault, MAX_FAULTS};
-    use rae_core::FirstApplicable;
     let many: &'static [Fault<Fetch>] = Box::leak(
         (1..=MAX_FAULTS as u16 + 1)
             .map(|occurrence| Fault {
@@ -146,13 +150,7 @@ fn more_failures_than_the_simulator_plays_are_refused_and_named() {
     let cli = Cli::new("t").domain("fetch", vec![s()], |xi| FetchWorld { truth: xi.clone() });
     assert_eq!(cli.status_from(["t", "list"]), 2);
     // From Rust: the run ends, and says which failure it did not play.
-    let report = rae_host::run::act(
-        Default::default(),
-        FOUND_LATER.world(),
-        script,
-        &mut FirstApplicable,
-        200,
-    );
+    let report = found_later(script);
     let last = format!(
         "the scripted failure of `perceive(loc1)` (trigger {}) was not played: a scenario holds at most {MAX_FAULTS} failures",
         MAX_FAULTS + 1
@@ -166,7 +164,6 @@ fn more_failures_than_the_simulator_plays_are_refused_and_named() {
 fn what_the_script_times_after_the_run_stops_is_named_at_the_end() {
     use domains::fetch::sim::FOUND_LATER;
     use domains::fetch::LOC3;
-    use rae_core::FirstApplicable;
     const LATE_TASK: [(u32, Task); 2] = [
         (0, Task::Fetch { r: R1, c: C2 }),
         (900, Task::Fetch { r: R1, c: C2 }),
@@ -177,13 +174,7 @@ fn what_the_script_times_after_the_run_stops_is_named_at_the_end() {
         facts: &LATE_FACT,
         ..FOUND_LATER.script()
     };
-    let report = rae_host::run::act(
-        Default::default(),
-        FOUND_LATER.world(),
-        script,
-        &mut FirstApplicable,
-        200,
-    );
+    let report = found_later(script);
     let end = report.ticks;
     assert!(end <= 200, "{end}");
     assert_eq!(
@@ -194,13 +185,7 @@ fn what_the_script_times_after_the_run_stops_is_named_at_the_end() {
         ]
     );
     // In time, nothing is said.
-    let report = rae_host::run::act(
-        Default::default(),
-        FOUND_LATER.world(),
-        FOUND_LATER.script(),
-        &mut FirstApplicable,
-        200,
-    );
+    let report = found_later(FOUND_LATER.script());
     assert!(report.unfired.is_empty(), "{:?}", report.unfired);
 }
 
