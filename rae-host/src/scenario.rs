@@ -9,7 +9,7 @@
 pub mod file;
 
 use rae_core::acting::sim::{Script, World};
-use rae_core::{Choose, Domain};
+use rae_core::{Choose, Domain, Kind};
 
 /// One scenario of domain `D` in world `W`.
 pub struct Scenario<D: Domain, W> {
@@ -24,6 +24,34 @@ pub struct Scenario<D: Domain, W> {
     pub world: W,
     /// What happens when.
     pub script: Script<'static, D>,
+    /// Where its entries were written, for the messages that name one (empty for a scenario
+    /// written in Rust: they name the scenario).
+    pub lines: Lines,
+}
+
+/// Where a scenario's entries were written: the file, and the line of each task and told fact
+/// in the script's order (tick order).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Lines {
+    /// The file, as it was named; empty for a scenario written in Rust.
+    pub file: &'static str,
+    /// The line of each fact known at the start, from 1.
+    pub known: &'static [usize],
+    /// The line of each of the script's tasks.
+    pub tasks: &'static [usize],
+    /// The line of each of the script's told facts.
+    pub facts: &'static [usize],
+}
+
+/// An entry of a script, for [`Scenario::at`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Entry {
+    /// The fact known at the start of this number.
+    Known(usize),
+    /// The script's task of this number (in tick order).
+    Task(usize),
+    /// The script's told fact of this number.
+    Fact(usize),
 }
 
 impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
@@ -40,7 +68,45 @@ impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
             known: &[],
             world,
             script,
+            lines: Lines::default(),
         }
+    }
+
+    /// Where `entry` was written, to begin a message: `FILE:LINE: scenario `NAME``, or
+    /// `scenario `NAME`` for a scenario written in Rust.
+    pub fn at(&self, entry: Entry) -> String {
+        let line = match entry {
+            Entry::Known(i) => self.lines.known.get(i),
+            Entry::Task(i) => self.lines.tasks.get(i),
+            Entry::Fact(i) => self.lines.facts.get(i),
+        };
+        match line {
+            Some(l) if !self.lines.file.is_empty() => {
+                format!("{}:{l}: scenario `{}`", self.lines.file, self.name)
+            }
+            _ => format!("scenario `{}`", self.name),
+        }
+    }
+
+    /// What the script times at or after tick `ticks`, where a run of at most `ticks` ticks
+    /// stops: a task given then cannot end within the run, a fact is never told. One line
+    /// each, naming where it was written.
+    pub fn too_late(&self, ticks: u32) -> Vec<String> {
+        let tasks = self.script.tasks.iter().enumerate();
+        let late_tasks = tasks.filter(|(_, (t, _))| *t >= ticks).map(|(i, (t, task))| {
+            format!(
+                "{}: the task `{task}` at tick {t} comes when a run of {ticks} ticks stops: it could not end within the run (raise `--ticks`, or were seconds written for ticks?)",
+                self.at(Entry::Task(i))
+            )
+        });
+        let facts = self.script.facts.iter().enumerate();
+        let late_facts = facts.filter(|(_, (t, _))| *t >= ticks).map(|(i, (t, fact))| {
+            format!(
+                "{}: the fact `{fact}` at tick {t} comes when a run of {ticks} ticks stops: it would never be told (raise `--ticks`, or were seconds written for ticks?)",
+                self.at(Entry::Fact(i))
+            )
+        });
+        late_tasks.chain(late_facts).collect()
     }
 
     /// The actor's ξ at the start: the declared defaults with [`Scenario::known`] applied.
@@ -84,7 +150,8 @@ impl<D: rae_core::wire::WireDomain, W: World<D> + Clone> Scenario<D, W> {
     pub fn misfits(&self) -> Vec<String> {
         use rae_core::wire::{Codec, Reader, Writer};
         let mut out = Vec::new();
-        for (tick, task) in self.script.tasks {
+        let initial = self.initial_state();
+        for (i, (tick, task)) in self.script.tasks.iter().enumerate() {
             let mut buf = vec![0u8; D::Task::MAX_SIZE];
             let mut w = Writer::new(&mut buf);
             let fits = task.encode(&mut w).is_ok() && {
@@ -93,8 +160,14 @@ impl<D: rae_core::wire::WireDomain, W: World<D> + Clone> Scenario<D, W> {
             };
             if !fits {
                 out.push(format!(
-                    "scenario `{}`: the task at tick {tick}, `{task}`, has an argument that is not of its parameter's type (objects swapped or of another type?): no method could take it",
-                    self.name
+                    "{}: the task at tick {tick}, `{task}`, has an argument that is not of its parameter's type (objects swapped or of another type?): no method could take it",
+                    self.at(Entry::Task(i))
+                ));
+            } else if D::kind(task) != Kind::Goal && !D::admits(task, &initial) {
+                // A goal may hold by the time it comes, and then needs no method.
+                out.push(format!(
+                    "{}: the task at tick {tick}, `{task}`: no method could take it in any state the run reaches: each method's precondition has a test that fails on these arguments alone (objects given twice, or swapped?)",
+                    self.at(Entry::Task(i))
                 ));
             }
         }
@@ -109,14 +182,19 @@ impl<D: rae_core::wire::WireDomain, W: World<D> + Clone> Scenario<D, W> {
         }
         // Each fact on the state the ones before it made, as the run applies them.
         let mut xi = D::State::default();
-        let facts = self.known.iter().map(|f| (None, f));
-        let told = self.script.facts.iter().map(|(t, f)| (Some(*t), f));
-        for (tick, fact) in facts.chain(told) {
+        let known = self
+            .known
+            .iter()
+            .enumerate()
+            .map(|(i, f)| (Entry::Known(i), None, f));
+        let told = self.script.facts.iter().enumerate();
+        let told = told.map(|(i, (t, f))| (Entry::Fact(i), Some(*t), f));
+        for (entry, tick, fact) in known.chain(told) {
             if D::apply(&mut xi, fact).is_err() {
+                let place = self.at(entry);
                 let at = tick.map_or("known at the start".to_string(), |t| format!("at tick {t}"));
                 out.push(format!(
-                    "scenario `{}`: the fact {at}, `{fact}`, is outside its state variable's range: the engine refuses it",
-                    self.name
+                    "{place}: the fact {at}, `{fact}`, is outside its state variable's range: the engine refuses it"
                 ));
             }
         }
@@ -135,6 +213,7 @@ pub fn fetch(
         known: s.known,
         world: s.world(),
         script: s.script(),
+        lines: Lines::default(),
     }
 }
 

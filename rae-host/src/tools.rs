@@ -290,7 +290,8 @@ impl Cli {
     }
 
     /// The scenarios named (every one when none is), acted in process and printed; the
-    /// pictures asked for drawn; each run stops at `ticks`. The status of the drawing, and a
+    /// pictures asked for drawn; each run stops at `ticks`. The status of the drawing (2,
+    /// nothing run, when a scenario times a task or fact where its run would stop), and a
     /// line for each run in which a task did not end accomplished (or, with `beliefs`, in which
     /// the engine's beliefs and the world parted).
     fn act(
@@ -300,6 +301,18 @@ impl Cli {
         ticks: u32,
         beliefs: bool,
     ) -> (u8, Vec<String>) {
+        // A script timed past the run's end is a usage error before anything runs.
+        let late: Vec<String> = self
+            .domains
+            .iter()
+            .flat_map(|d| d.too_late(names, ticks))
+            .collect();
+        if !late.is_empty() {
+            for l in &late {
+                eprintln!("error: {l}");
+            }
+            return (2, Vec::new());
+        }
         let mut runs = Vec::new();
         let mut failed = Vec::new();
         for d in &self.domains {
@@ -556,6 +569,9 @@ trait Tools {
         failed: &mut Vec<String>,
         beliefs: bool,
     );
+    /// What the scenarios named (all when none is) time where a run of `ticks` stops, one
+    /// line each ([`Scenario::too_late`]).
+    fn too_late(&self, names: &[String], ticks: u32) -> Vec<String>;
     /// Plans each task of the scenarios named (with IRT when `irt`); whether every plan was
     /// found.
     fn plan(&self, names: &[String], irt: bool) -> bool;
@@ -670,6 +686,10 @@ where
                 runs.push(report.picture(title));
             }
         }
+    }
+
+    fn too_late(&self, names: &[String], ticks: u32) -> Vec<String> {
+        self.named(names).flat_map(|s| s.too_late(ticks)).collect()
     }
 
     fn plan(&self, names: &[String], irt: bool) -> bool {

@@ -234,6 +234,41 @@ pub fn cost(m: &Model, mi: &MethodInfo, plan: &Plan) -> (u64, u64, u64) {
     (full.saturating_add(1), restart.saturating_add(1), leaves)
 }
 
+/// The conjuncts a method's scan tests before it sets any free parameter and whose value
+/// nothing a run does can change: they read only the task's arguments, constants, rigid
+/// relations and variables given per problem (`rigid`). When one is false for a task's
+/// arguments in a problem's initial state, the method can take that task in no state the run
+/// reaches (`Domain::admits`).
+pub fn fixed_tests<'p>(m: &Model, plan: &'p Plan) -> Vec<&'p TExpr> {
+    plan.steps
+        .iter()
+        .take_while(|s| matches!(s, ScanStep::Test(_)))
+        .filter_map(|s| match s {
+            ScanStep::Test(e) if !changes(m, e) => Some(e),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Whether `e` reads something a run may change: a state variable not given per problem, or a
+/// derived function (which may read one).
+fn changes(m: &Model, e: &TExpr) -> bool {
+    match &e.kind {
+        EKind::Const(_) | EKind::Param(_) | EKind::Bound(_) => false,
+        EKind::Local(_) | EKind::Call { .. } => true,
+        EKind::Read { var, args } => {
+            m.vars[*var].rigid.is_none() || args.iter().any(|a| changes(m, a))
+        }
+        EKind::Rigid { args, .. } => args.iter().any(|a| changes(m, a)),
+        EKind::Cmp { a, b, .. }
+        | EKind::Arith { a, b, .. }
+        | EKind::And(a, b)
+        | EKind::Or(a, b) => changes(m, a) || changes(m, b),
+        EKind::Not(a) | EKind::Narrow { inner: a, .. } => changes(m, a),
+        EKind::Quant { body, .. } => changes(m, body),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

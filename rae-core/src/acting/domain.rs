@@ -278,6 +278,16 @@ pub trait Domain: Sized + 'static {
         from: u16,
     ) -> Option<(InstanceId, Self::Method)>;
 
+    /// Whether some method could take `task` in a state a run from `initial` reaches: `false`
+    /// when each of the task's methods has a test in its precondition that fails on the task's
+    /// arguments alone, whatever the run does (it reads only the arguments, constants, rigid
+    /// relations and variables given per problem), or names an object not active in `initial`.
+    /// For checking a scenario before it runs; by default (a hand-written domain) `true`.
+    fn admits(task: &Self::Task, initial: &Self::State) -> bool {
+        let _ = (task, initial);
+        true
+    }
+
     /// The first applicable instance for `task` in `state` whose number is at least `from` and
     /// is not in `tried`, in the order of [`Domain::next_instance`]: `Instances(M, τ, ξ) \
     /// tried`'s first. By default, [`Domain::next_instance`] started again past each tried one;

@@ -19,7 +19,7 @@
 //! function the CLI is given for the hostile campaign (`believed`). An error names the file,
 //! the line and the column.
 
-use super::Scenario;
+use super::{Lines, Scenario};
 use crate::hostile::enumerate;
 use rae_core::acting::sim::{Fault, Script, World};
 use rae_core::wire::{Codec, WireDomain};
@@ -130,15 +130,7 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
     domain: &str,
     believed: fn(&D::State) -> W,
 ) -> Result<Vec<Scenario<D, W>>, Error> {
-    let at = |span: std::ops::Range<usize>, message: String| {
-        let before = &text[..span.start.min(text.len())];
-        Error {
-            path: path.to_string(),
-            line: before.matches('\n').count() + 1,
-            column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
-            message,
-        }
-    };
+    let at = located(text, path);
     let entries: Entries = toml::from_str(text)
         .map_err(|e| at(e.span().unwrap_or(0..0), e.message().trim_end().to_string()))?;
     let words = Words::<D>::new();
@@ -159,17 +151,23 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
             D::apply(&mut truth, f).map_err(|r| at(s.span(), format!("{r:?}")))?;
         }
         let known = facts(&e.known)?;
-        let mut tasks = Vec::new();
-        for t in &e.tasks {
-            tasks.push((t.at, find("task", &t.task)?.task(&t.task, &at)?));
-        }
-        let mut told = Vec::new();
-        for f in &e.facts {
-            told.push((f.at, find("fact", &f.fact)?.fact(&f.fact, &at)?));
-        }
-        // The simulator plays each list in tick order.
-        tasks.sort_by_key(|(t, _)| *t);
-        told.sort_by_key(|(t, _)| *t);
+        let line = |s: &Spanned<String>| at(s.span(), String::new()).line;
+        let tasks = e.tasks.iter().map(|t| {
+            let task = find("task", &t.task)?.task(&t.task, &at)?;
+            Ok((t.at, task, line(&t.task)))
+        });
+        let (tasks, task_lines) = in_tick_order(tasks)?;
+        let told = e.facts.iter().map(|f| {
+            let fact = find("fact", &f.fact)?.fact(&f.fact, &at)?;
+            Ok((f.at, fact, line(&f.fact)))
+        });
+        let (told, fact_lines) = in_tick_order(told)?;
+        let lines = Lines {
+            file: Box::leak(path.to_string().into_boxed_str()),
+            known: leak(e.known.iter().map(line).collect()),
+            tasks: task_lines,
+            facts: fact_lines,
+        };
         let limit = rae_core::acting::sim::MAX_FAULTS;
         if let Some(f) = e.failures.get(limit) {
             return Err(at(
@@ -194,17 +192,53 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
         scenarios.push(Scenario {
             name,
             about,
-            known: Box::leak(known.into_boxed_slice()),
+            known: leak(known),
             world: believed(&truth),
             script: Script {
-                tasks: Box::leak(tasks.into_boxed_slice()),
-                faults: Box::leak(faults.into_boxed_slice()),
-                facts: Box::leak(told.into_boxed_slice()),
+                tasks,
+                faults: leak(faults),
+                facts: told,
                 controls: &[],
             },
+            lines,
         });
     }
     Ok(scenarios)
+}
+
+/// The error `message` at `span` of `text`, the file `path`: its line and column.
+fn located<'t>(
+    text: &'t str,
+    path: &'t str,
+) -> impl Fn(std::ops::Range<usize>, String) -> Error + 't {
+    move |span, message| {
+        let before = &text[..span.start.min(text.len())];
+        Error {
+            path: path.to_string(),
+            line: before.matches('\n').count() + 1,
+            column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
+            message,
+        }
+    }
+}
+
+/// A timed list as the simulator plays it, in tick order (a stable sort: the file's order at a
+/// tick), and the line of each entry; or the first entry's error.
+type Timed<T> = (&'static [(u32, T)], &'static [usize]);
+
+fn in_tick_order<T>(
+    entries: impl Iterator<Item = Result<(u32, T, usize), Error>>,
+) -> Result<Timed<T>, Error> {
+    let mut list = entries.collect::<Result<Vec<_>, _>>()?;
+    list.sort_by_key(|(t, ..)| *t);
+    let lines = list.iter().map(|(.., l)| *l).collect();
+    let list = list.into_iter().map(|(t, x, _)| (t, x)).collect();
+    Ok((leak(list), leak(lines)))
+}
+
+/// A list that lives as long as the program, as a scenario's script borrows its lists.
+fn leak<T>(list: Vec<T>) -> &'static [T] {
+    Box::leak(list.into_boxed_slice())
 }
 
 /// One value found by its text.
@@ -461,6 +495,27 @@ failures = [{ command = "perceive(loc1)", code = 9 }]
         let report = s.act(&mut rae_core::FirstApplicable, 200);
         assert_eq!(report.outcomes, (0, 1), "{}", report.recorder.log());
         assert!(report.recorder.log().contains("failure"));
+    }
+
+    #[test]
+    fn a_late_entry_and_a_bad_fact_name_their_lines_in_tick_order() {
+        // Tasks are played in tick order, and each keeps its own line through the sort.
+        let text = "[[scenario]]\nname = \"x\"\ntasks = [\n  { at = 300, task = \"fetch(r1, c2)\" },\n  { at = 0, task = \"fetch(r1, c1)\" },\n]\nfacts = [\n  { at = 5, fact = \"loc(r1) = c2\" },\n]\n";
+        let s = &parsed(text).unwrap()[0];
+        let late = s.too_late(200);
+        assert_eq!(late.len(), 1, "{late:?}");
+        assert!(
+            late[0].starts_with("s.toml:4: scenario `x`: the task `fetch(r1, c2)` at tick 300"),
+            "{}",
+            late[0]
+        );
+        let misfits = s.misfits();
+        assert_eq!(misfits.len(), 1, "{misfits:?}");
+        assert!(
+            misfits[0].starts_with("s.toml:8: scenario `x`: the fact at tick 5"),
+            "{}",
+            misfits[0]
+        );
     }
 
     #[test]

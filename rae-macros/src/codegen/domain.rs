@@ -252,6 +252,21 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     }
 }
 
+/// `Domain::admits`: per task, whether any of its methods admits the arguments.
+fn admits_body(g: &Gen<'_>) -> TokenStream {
+    let m = g.m;
+    let arms = m.tasks.iter().enumerate().map(|(t, sig)| {
+        let variant = camel(&sig.name);
+        let fields: Vec<&Ident> = sig.params.iter().map(|p| &p.name).collect();
+        let admits = m.methods.iter().filter(|mi| mi.target == t).map(|mi| {
+            let frame = camel(&mi.name);
+            quote!(#frame::admits(__rae_state, #(#fields),*))
+        });
+        quote!(Task::#variant { #(#fields),* } => false #(|| #admits)*)
+    });
+    quote!(match *task { #(#arms,)* })
+}
+
 /// `next_instance` and `first_untried`: one walk of the task's scans, which pass over the
 /// instances in `tried` where they find them (none for `next_instance`).
 fn instance_fns(instance_body: &TokenStream) -> TokenStream {
@@ -349,6 +364,7 @@ fn domain_impl(
     hash: u32,
 ) -> syn::ItemImpl {
     let figure_consts = figure_consts(g, goals, max_effects, figures, name, hash);
+    let admits_body = admits_body(g);
     let TaskArms {
         instance_body,
         kind_body,
@@ -393,6 +409,9 @@ fn domain_impl(
             }
 
             #(#instance_fns)*
+
+            #[allow(unused_variables, clippy::all)]
+            fn admits(task: &Task, __rae_state: &State) -> bool { #admits_body }
 
             #[allow(unreachable_code)]
             fn timeout(command: &Command) -> ::core::option::Option<u32> {

@@ -59,6 +59,7 @@ impl Gen<'_> {
         let build = quote!(#frame { #(#pfields: #plocals,)* #(#lfields: #linit,)* __rae_pc: 0, __rae_branch_pcs: [#done_lit; #branch_count] });
         let plan = crate::scan::plan(self.m, mi, l.pre.as_ref());
         let scan = self.scan_fn(mi, &plan, &targs, &tstore, &frame, &build);
+        let admits = self.admits_fn(mi, &plan, &targs, &tstore);
 
         let waits_for = waits_for(l);
         let resume = resume_items(&frame, &arms);
@@ -78,6 +79,8 @@ impl Gen<'_> {
                 const HAS_STOP: bool = #has_stop;
 
                 #scan
+
+                #admits
 
                 fn instance(&self) -> __rae_core::InstanceId {
                     __rae_core::InstanceId(Self::OFFSET #(#id_terms)*)

@@ -50,27 +50,7 @@ impl Gen<'_> {
             in_self: false,
             loops: false,
         };
-        // The parameters the task binds, from its arguments.
-        let head: Vec<TokenStream> = mi
-            .bound
-            .iter()
-            .zip(targs)
-            .map(|(j, t)| {
-                let f = &locals[*j];
-                let store = self.storage(&mi.params[*j].storage);
-                match &mi.params[*j].storage {
-                    Storage::Int(i) => quote!(let #f: #store = #t as #i;),
-                    _ => quote!(let #f: #store = #t;),
-                }
-            })
-            .collect();
-        // Arguments naming an object past its type's active count have no instance.
-        let bound_live: Vec<&Ident> = mi
-            .bound
-            .iter()
-            .filter(|j| self.has_capacity(&mi.params[**j].ty))
-            .map(|j| &locals[*j])
-            .collect();
+        let (head, bound_live) = self.scan_head(mi, targs, &locals);
         let w = Writer {
             mi,
             ctx,
@@ -93,6 +73,70 @@ impl Gen<'_> {
                 ::core::option::Option::None
             }
         }
+    }
+
+    /// `admits(s, t0, t1, ...)`: whether the method could take the task whose arguments are
+    /// `t0, t1, ...` in some state of a problem whose initial state is `s`: its arguments name
+    /// active objects, and the tests of its precondition that nothing a run does can change
+    /// ([`crate::scan::fixed_tests`]) hold. For a scenario's check before it runs.
+    pub(super) fn admits_fn(
+        &self,
+        mi: &MethodInfo,
+        plan: &Plan,
+        targs: &[Ident],
+        tstore: &[TokenStream],
+    ) -> TokenStream {
+        let locals: Vec<Ident> = mi.params.iter().map(|p| param_local(&p.name)).collect();
+        let ctx = Ctx {
+            mode: Mode::Pre,
+            params: &locals,
+            locals: &[],
+            in_self: false,
+            loops: false,
+        };
+        let (head, bound_live) = self.scan_head(mi, targs, &locals);
+        let tests = crate::scan::fixed_tests(self.m, plan)
+            .into_iter()
+            .map(|e| self.expr(e, ctx));
+        quote! {
+            fn admits(__rae_s: &State, #(#targs: #tstore),*) -> bool {
+                #(#head)*
+                #(if !__rae_s.__rae_live(#bound_live) { return false; })*
+                #(if !(|| -> bool { #tests })() { return false; })*
+                true
+            }
+        }
+    }
+
+    /// The start of a scan: the parameters the task binds, from its arguments, and those of
+    /// them whose type has a capacity (an argument past its type's active count has no
+    /// instance).
+    fn scan_head<'l>(
+        &self,
+        mi: &MethodInfo,
+        targs: &[Ident],
+        locals: &'l [Ident],
+    ) -> (Vec<TokenStream>, Vec<&'l Ident>) {
+        let head = mi
+            .bound
+            .iter()
+            .zip(targs)
+            .map(|(j, t)| {
+                let f = &locals[*j];
+                let store = self.storage(&mi.params[*j].storage);
+                match &mi.params[*j].storage {
+                    Storage::Int(i) => quote!(let #f: #store = #t as #i;),
+                    _ => quote!(let #f: #store = #t;),
+                }
+            })
+            .collect();
+        let bound_live = mi
+            .bound
+            .iter()
+            .filter(|j| self.has_capacity(&mi.params[**j].ty))
+            .map(|j| &locals[*j])
+            .collect();
+        (head, bound_live)
     }
 
     /// The steps from `steps` on, with the free parameters in `set` already set inside `depth`
