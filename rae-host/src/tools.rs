@@ -221,9 +221,9 @@ impl Cli {
                 pictures,
                 ticks,
                 strict,
-                beliefs,
+                beliefs_may_part,
             }) => {
-                let (drawn, failed) = self.act(&scenarios, &pictures, ticks, beliefs);
+                let (drawn, failed) = self.act(&scenarios, &pictures, ticks, !beliefs_may_part);
                 drawn.max(if strict { checked(&failed) } else { 0 })
             }
             Some(Tool::Plan { scenarios, irt }) => {
@@ -423,16 +423,17 @@ enum Tool {
         #[arg(long, value_name = "N", default_value_t = MAX_TICKS)]
         ticks: u32,
         /// Exit 1 when a task of a run does not end accomplished (it failed, or was still
-        /// open at the tick limit), or when a part of its script never came to pass (a
-        /// scripted failure never reached, a task or fact timed after the run stopped), with
-        /// a line per such run: a check for a script or CI.
+        /// open at the tick limit), when a part of its script never came to pass (a
+        /// scripted failure never reached), or when the engine's beliefs and the simulated
+        /// world parted (the `note:` lines: what the scenario did not tell the engine, a
+        /// command whose report left its model unmet, a told fact the world did not take),
+        /// with a line per such run: a check for a script or CI.
         #[arg(long)]
         strict: bool,
-        /// With `--strict`, a run in which the engine's beliefs and the simulated world parted
-        /// (the `note:` lines: what the scenario did not tell the engine, a command whose
-        /// report left its model unmet, a told fact the world did not take) fails it too.
+        /// With `--strict`, notes of the engine's beliefs and the world parting do not fail
+        /// a run (a world that misreports on purpose).
         #[arg(long, requires = "strict")]
-        beliefs: bool,
+        beliefs_may_part: bool,
     },
     /// SeRPE's plan for each task of the scenarios (all by default), each alone from the
     /// scenario's initial state (IRT's where a `concurrent!` is met); when none is found, why,

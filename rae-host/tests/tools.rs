@@ -326,14 +326,14 @@ fn upom_compares_every_chooser_on_the_users_scenarios() {
 }
 
 #[test]
-fn run_strict_beliefs_fails_no_more_runs_where_beliefs_and_the_world_agree_and_needs_strict() {
+fn run_strict_fails_no_more_runs_where_beliefs_and_the_world_agree() {
     // Some door and fetch scenarios fail on purpose (a door that sticks); none parts from its
     // world (what the engine does not know at the start is sensed: `door_status`, `pos`), so
-    // `--beliefs` adds no failure. Without `--strict` it is a usage error.
+    // letting beliefs part changes nothing. Without `--strict` that is a usage error.
     let strict = two().status_from(["doors", "run", "--strict"]);
     assert_eq!(
-        two().status_from(["doors", "run", "--strict", "--beliefs"]),
+        two().status_from(["doors", "run", "--strict", "--beliefs-may-part"]),
         strict
     );
-    assert_eq!(two().status_from(["doors", "run", "--beliefs"]), 2);
+    assert_eq!(two().status_from(["doors", "run", "--beliefs-may-part"]), 2);
 }

@@ -285,3 +285,27 @@ fn the_fetch_and_door_scenarios_give_no_note() {
         assert_eq!(r.divergences, 0, "door / {}:\n{}", s.name, r.recorder.log());
     }
 }
+
+/// `run --strict` fails a run whose beliefs and world part, as it fails one whose task fails;
+/// `--beliefs-may-part` lets a world misreport on purpose.
+#[test]
+fn run_strict_fails_a_run_whose_beliefs_and_world_part() {
+    use rae_host::scenario::Scenario;
+    use rae_host::tools::Cli;
+    let cli = |world: fn(&State) -> Deaf| {
+        let s = Scenario::new(
+            "deaf",
+            "a world that reports nothing",
+            world(&State::default()),
+            Script::tasks(GO),
+        );
+        Cli::new("t").domain("yard", vec![s], world)
+    };
+    let deaf = cli(|xi| Deaf(xi.clone()));
+    assert_eq!(deaf.status_from(["t", "run"]), 0);
+    assert_eq!(deaf.status_from(["t", "run", "--strict"]), 1);
+    assert_eq!(
+        deaf.status_from(["t", "run", "--strict", "--beliefs-may-part"]),
+        0
+    );
+}
