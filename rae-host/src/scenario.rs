@@ -35,6 +35,9 @@ pub struct Scenario<D: Domain, W> {
 pub struct Lines {
     /// The file, as it was named; empty for a scenario written in Rust.
     pub file: &'static str,
+    /// The line where what the engine knows at the start is written: its first `known` fact,
+    /// or the scenario's name when it has none.
+    pub start: usize,
     /// The line of each fact known at the start, from 1.
     pub known: &'static [usize],
     /// The line of each of the script's tasks.
@@ -46,6 +49,8 @@ pub struct Lines {
 /// An entry of a script, for [`Scenario::at`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Entry {
+    /// What the engine knows at the start, as a whole.
+    Start,
     /// The fact known at the start of this number.
     Known(usize),
     /// The script's task of this number (in tick order).
@@ -76,6 +81,7 @@ impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
     /// `scenario `NAME`` for a scenario written in Rust.
     pub fn at(&self, entry: Entry) -> String {
         let line = match entry {
+            Entry::Start => Some(&self.lines.start).filter(|l| **l > 0),
             Entry::Known(i) => self.lines.known.get(i),
             Entry::Task(i) => self.lines.tasks.get(i),
             Entry::Fact(i) => self.lines.facts.get(i),
@@ -86,6 +92,22 @@ impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
             }
             _ => format!("scenario `{}`", self.name),
         }
+    }
+
+    /// Where the engine would start believing other than its world has, on a variable no
+    /// command senses (so it is not the platform's to tell): one line each, naming where what
+    /// the engine knows is written. For a world that keeps its truth ([`World::truth`]).
+    pub fn untold(&self) -> Vec<String> {
+        let parted = crate::run::diverge::parted_at_start(&self.initial_state(), &self.world);
+        parted
+            .into_iter()
+            .map(|(b, t)| {
+                format!(
+                    "{}: the world starts with {t}, the engine would believe {b}, and no command senses it: did the scenario forget to tell the engine (`known`)?",
+                    self.at(Entry::Start)
+                )
+            })
+            .collect()
     }
 
     /// What the script times at or after tick `ticks`, where a run of at most `ticks` ticks

@@ -223,7 +223,8 @@ impl Cli {
                 strict,
                 beliefs_may_part,
             }) => {
-                let (drawn, failed) = self.act(&scenarios, &pictures, ticks, !beliefs_may_part);
+                let beliefs = strict && !beliefs_may_part;
+                let (drawn, failed) = self.act(&scenarios, &pictures, ticks, beliefs);
                 drawn.max(if strict { checked(&failed) } else { 0 })
             }
             Some(Tool::Plan { scenarios, irt }) => {
@@ -291,9 +292,9 @@ impl Cli {
 
     /// The scenarios named (every one when none is), acted in process and printed; the
     /// pictures asked for drawn; each run stops at `ticks`. The status of the drawing (2,
-    /// nothing run, when a scenario times a task or fact where its run would stop), and a
-    /// line for each run in which a task did not end accomplished (or, with `beliefs`, in which
-    /// the engine's beliefs and the world parted).
+    /// nothing run, when a scenario cannot run as written: [`Tools::unfit`]), and a line for
+    /// each run in which a task did not end accomplished (or, with `beliefs`, in which the
+    /// engine's beliefs and the world parted).
     fn act(
         &self,
         names: &[String],
@@ -301,14 +302,14 @@ impl Cli {
         ticks: u32,
         beliefs: bool,
     ) -> (u8, Vec<String>) {
-        // A script timed past the run's end is a usage error before anything runs.
-        let late: Vec<String> = self
+        // A scenario that cannot run as written is a usage error before anything runs.
+        let unfit: Vec<String> = self
             .domains
             .iter()
-            .flat_map(|d| d.too_late(names, ticks))
+            .flat_map(|d| d.unfit(names, ticks, beliefs))
             .collect();
-        if !late.is_empty() {
-            for l in &late {
+        if !unfit.is_empty() {
+            for l in &unfit {
                 eprintln!("error: {l}");
             }
             return (2, Vec::new());
@@ -570,9 +571,11 @@ trait Tools {
         failed: &mut Vec<String>,
         beliefs: bool,
     );
-    /// What the scenarios named (all when none is) time where a run of `ticks` stops, one
-    /// line each ([`Scenario::too_late`]).
-    fn too_late(&self, names: &[String], ticks: u32) -> Vec<String>;
+    /// What keeps the scenarios named (all when none is) from running as written, one line
+    /// each: what they time where a run of `ticks` stops ([`Scenario::too_late`]) and, with
+    /// `beliefs`, what the engine would start believing other than its world
+    /// ([`Scenario::untold`]).
+    fn unfit(&self, names: &[String], ticks: u32, beliefs: bool) -> Vec<String>;
     /// Plans each task of the scenarios named (with IRT when `irt`); whether every plan was
     /// found.
     fn plan(&self, names: &[String], irt: bool) -> bool;
@@ -689,8 +692,11 @@ where
         }
     }
 
-    fn too_late(&self, names: &[String], ticks: u32) -> Vec<String> {
-        self.named(names).flat_map(|s| s.too_late(ticks)).collect()
+    fn unfit(&self, names: &[String], ticks: u32, beliefs: bool) -> Vec<String> {
+        let untold = move |s: &Scenario<D, W>| if beliefs { s.untold() } else { Vec::new() };
+        self.named(names)
+            .flat_map(|s| [s.too_late(ticks), untold(s)].concat())
+            .collect()
     }
 
     fn plan(&self, names: &[String], irt: bool) -> bool {

@@ -309,3 +309,52 @@ fn run_strict_fails_a_run_whose_beliefs_and_world_part() {
         0
     );
 }
+
+/// With `--strict`, a scenario whose engine would start believing other than its world, on a
+/// variable no command senses, is refused before it runs (the note the run would give at its
+/// start, as a usage error naming the scenario); a sensed variable is not.
+#[test]
+fn run_strict_refuses_a_scenario_that_did_not_tell_the_engine_what_it_knows() {
+    use rae_host::scenario::Scenario;
+    use rae_host::tools::Cli;
+    fn world(xi: &State) -> ModelWorld<Domain> {
+        ModelWorld::new(xi.clone())
+    }
+    let mut truth = State::default();
+    truth.apply(&Fact::Loc { r: R1, value: L2 }).unwrap();
+    let s = Scenario::new("moved", "r1 is at l2", world(&truth), Script::tasks(GO));
+    let untold = s.untold();
+    assert_eq!(untold.len(), 1, "{untold:?}");
+    assert!(
+        untold[0].starts_with("scenario `moved`: the world starts with loc(r1) = l2, the engine would believe loc(r1) = l1"),
+        "{}",
+        untold[0]
+    );
+    let cli = Cli::new("t").domain("yard", vec![s], world);
+    assert_eq!(cli.status_from(["t", "run", "--strict"]), 2);
+    assert_eq!(
+        cli.status_from(["t", "run", "--strict", "--beliefs-may-part"]),
+        0
+    );
+    assert_eq!(cli.status_from(["t", "run"]), 0);
+    // Told, or on a sensed variable, nothing is refused.
+    let mut seen = State::default();
+    seen.apply(&Fact::Seen { l: L2, value: true }).unwrap();
+    let s = Scenario::new(
+        "seen",
+        "l2 holds something",
+        world(&seen),
+        Script::tasks(GO),
+    );
+    assert!(s.untold().is_empty());
+    let told = Scenario {
+        known: &[Fact::Loc { r: R1, value: L2 }],
+        ..Scenario::new(
+            "told",
+            "r1 is at l2, and knows",
+            world(&truth),
+            Script::tasks(GO),
+        )
+    };
+    assert!(told.untold().is_empty());
+}

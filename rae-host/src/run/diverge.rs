@@ -66,6 +66,27 @@ impl<D: Domain> Trace<D> for Watch<D> {
     }
 }
 
+/// Each cell (sensed variables aside) where `belief` and the world's truth differ: what the
+/// engine believes there, and what the world has. None for a world that keeps no truth.
+pub fn parted_at_start<D: Domain, W: World<D>>(
+    belief: &D::State,
+    world: &W,
+) -> Vec<(D::Fact, D::Fact)> {
+    let Some(truth) = world.truth() else {
+        return Vec::new();
+    };
+    let mut believed = Vec::new();
+    D::each_fact(belief, &mut |f, sensed| believed.push((f.clone(), sensed)));
+    let mut true_facts = Vec::new();
+    D::each_fact(truth, &mut |f, _| true_facts.push(f.clone()));
+    believed
+        .into_iter()
+        .zip(true_facts)
+        .filter(|((b, sensed), t)| b != t && !sensed)
+        .map(|((b, _), t)| (b, t))
+        .collect()
+}
+
 /// The value `state` holds at `fact`'s cell, as a fact of that cell.
 fn held<D: Domain>(state: &D::State, fact: &D::Fact) -> Option<D::Fact> {
     let mut copy = state.clone();
@@ -76,15 +97,8 @@ impl<D: Domain> Watch<D> {
     /// At the start: a note per cell (sensed variables aside) where `belief` and the world's
     /// truth differ.
     pub fn start<W: World<D>>(&mut self, belief: &D::State, world: &W, log: &mut Recorder) {
-        let Some(truth) = world.truth() else { return };
-        let mut believed = Vec::new();
-        D::each_fact(belief, &mut |f, sensed| believed.push((f.clone(), sensed)));
-        let mut true_facts = Vec::new();
-        D::each_fact(truth, &mut |f, _| true_facts.push(f.clone()));
-        for ((b, sensed), t) in believed.iter().zip(&true_facts) {
-            if b != t && !sensed {
-                self.note(log, format!("note: at the start the engine believed {b}, the world has {t} (did the scenario forget to tell the engine what it knows?)"));
-            }
+        for (b, t) in parted_at_start(belief, world) {
+            self.note(log, format!("note: at the start the engine believed {b}, the world has {t} (did the scenario forget to tell the engine what it knows?)"));
         }
     }
 

@@ -164,6 +164,7 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
         let (told, fact_lines) = in_tick_order(told)?;
         let lines = Lines {
             file: Box::leak(path.to_string().into_boxed_str()),
+            start: e.known.first().map_or_else(|| line(&e.name), line),
             known: leak(e.known.iter().map(line).collect()),
             tasks: task_lines,
             facts: fact_lines,
@@ -516,6 +517,22 @@ failures = [{ command = "perceive(loc1)", code = 9 }]
             "{}",
             misfits[0]
         );
+    }
+
+    #[test]
+    fn what_the_engine_is_not_told_is_named_where_it_would_be() {
+        let text = "[[scenario]]\nname = \"x\"\ntruth = [\"loc(r1) = loc2\"]\n";
+        let s = &parsed(text).unwrap()[0];
+        let untold = s.untold();
+        assert_eq!(untold.len(), 1, "{untold:?}");
+        assert!(
+            untold[0].starts_with("s.toml:2: scenario `x`: the world starts with loc(r1) = loc2"),
+            "{}",
+            untold[0]
+        );
+        let text = "[[scenario]]\nname = \"x\"\ntruth = [\"loc(r1) = loc2\"]\nknown = [\n  \"pos(c1) = loc1\",\n]\n";
+        let untold = parsed(text).unwrap()[0].untold();
+        assert!(untold[0].starts_with("s.toml:5: "), "{untold:?}");
     }
 
     #[test]
