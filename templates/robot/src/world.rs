@@ -54,7 +54,9 @@ impl Garden {
 
     /// `fact` becomes true, and the robot's sensors see it. A fact the state cannot hold (a
     /// value out of its range) is a bug of this simulator: stop and say which, rather than let
-    /// the run go on with a truth that silently stayed as it was.
+    /// the run go on with a truth that silently stayed as it was. The panic names the line
+    /// that asked for it (`track_caller`), not this one.
+    #[track_caller]
     fn set(&mut self, fact: Fact, observe: &mut dyn FnMut(Fact)) {
         if let Err(e) = self.truth.apply(&fact) {
             panic!("the simulated world cannot hold {fact}: {e}");
