@@ -40,6 +40,8 @@ pub struct Lines {
     pub start: usize,
     /// The line of each fact known at the start, from 1.
     pub known: &'static [usize],
+    /// Each fact of the true world's start as written (in the log's words) and its line.
+    pub truth: &'static [(&'static str, usize)],
     /// The line of each of the script's tasks.
     pub tasks: &'static [usize],
     /// The line of each of the script's told facts.
@@ -95,16 +97,22 @@ impl<D: Domain, W: World<D> + Clone> Scenario<D, W> {
     }
 
     /// Where the engine would start believing other than its world has, on a variable no
-    /// command senses (so it is not the platform's to tell): one line each, naming where what
-    /// the engine knows is written. For a world that keeps its truth ([`World::truth`]).
+    /// command senses (so it is not the platform's to tell): one line each, naming where the
+    /// world's value is written (its `truth` line), else where what the engine knows is. For a
+    /// world that keeps its truth ([`World::truth`]).
     pub fn untold(&self) -> Vec<String> {
         let parted = crate::run::diverge::parted_at_start(&self.initial_state(), &self.world);
         parted
             .into_iter()
             .map(|(b, t)| {
+                let text = t.to_string();
+                let written = self.lines.truth.iter().rev().find(|(f, _)| *f == text);
+                let place = match written {
+                    Some((_, line)) => format!("{}:{line}: scenario `{}`", self.lines.file, self.name),
+                    None => self.at(Entry::Start),
+                };
                 format!(
-                    "{}: the world starts with {t}, the engine would believe {b}, and no command senses it: did the scenario forget to tell the engine (`known`)?",
-                    self.at(Entry::Start)
+                    "{place}: the world starts with {t}, the engine would believe {b}, and no command senses it: did the scenario forget to tell the engine (`known`)?"
                 )
             })
             .collect()

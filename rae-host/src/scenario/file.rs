@@ -147,8 +147,11 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
                 .collect()
         };
         let mut truth = D::State::default();
+        let mut truth_lines = Vec::new();
         for (f, s) in facts(&e.truth)?.iter().zip(&e.truth) {
             D::apply(&mut truth, f).map_err(|r| at(s.span(), format!("{r:?}")))?;
+            let text: &'static str = Box::leak(f.to_string().into_boxed_str());
+            truth_lines.push((text, at(s.span(), String::new()).line));
         }
         let known = facts(&e.known)?;
         let line = |s: &Spanned<String>| at(s.span(), String::new()).line;
@@ -166,6 +169,7 @@ pub fn parse<D: WireDomain, W: World<D> + Clone>(
             file: Box::leak(path.to_string().into_boxed_str()),
             start: e.known.first().map_or_else(|| line(&e.name), line),
             known: leak(e.known.iter().map(line).collect()),
+            truth: leak(truth_lines),
             tasks: task_lines,
             facts: fact_lines,
         };
@@ -526,12 +530,14 @@ failures = [{ command = "perceive(loc1)", code = 9 }]
         let untold = s.untold();
         assert_eq!(untold.len(), 1, "{untold:?}");
         assert!(
-            untold[0].starts_with("s.toml:2: scenario `x`: the world starts with loc(r1) = loc2"),
+            untold[0].starts_with("s.toml:3: scenario `x`: the world starts with loc(r1) = loc2"),
             "{}",
             untold[0]
         );
-        let text = "[[scenario]]\nname = \"x\"\ntruth = [\"loc(r1) = loc2\"]\nknown = [\n  \"pos(c1) = loc1\",\n]\n";
+        // Named at the truth's line that gives the value.
+        let text = "[[scenario]]\nname = \"x\"\ntruth = [\n  \"pos(c1) = loc1\",\n  \"loc(r1) = loc2\",\n]\n";
         let untold = parsed(text).unwrap()[0].untold();
+        assert_eq!(untold.len(), 1, "{untold:?}");
         assert!(untold[0].starts_with("s.toml:5: "), "{untold:?}");
     }
 
