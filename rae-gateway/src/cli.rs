@@ -188,6 +188,7 @@ where
     D::Command: Send,
     D::Fact: Send,
 {
+    zenoh_threads();
     let args = Args::parse();
     let result = match args.command {
         Command::Serve(s) => serve(name, &scenarios, &s),
@@ -202,6 +203,24 @@ where
             eprintln!("rae-gateway: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// Zenoh's runtimes as the gateway runs them, unless `ZENOH_RUNTIME` says otherwise: one pool
+/// of two threads for all of Zenoh's work (its receiving, sending, accepting and network tasks
+/// handed over to the application's), not six threads in five pools. On two cores, under a
+/// gateway and its clients, a sample's hops from one pool to the next waited in the run queue
+/// behind the other pools' threads (docs/gateway.md, "The tail": p99 from about 35 to 21 ms at
+/// load 7, the bench's 64 controllers).
+pub const ZENOH_THREADS: &str = "(rx: (handover: app), acc: (handover: app), \
+     tx: (handover: app), net: (handover: app), app: (worker_threads: 2))";
+
+/// Sets [`ZENOH_THREADS`] for this process and those it starts, where `ZENOH_RUNTIME` is not
+/// set. Called first in [`main`], before any thread (the environment is read once, when Zenoh
+/// first runs something).
+fn zenoh_threads() {
+    if std::env::var_os("ZENOH_RUNTIME").is_none() {
+        std::env::set_var("ZENOH_RUNTIME", ZENOH_THREADS);
     }
 }
 
