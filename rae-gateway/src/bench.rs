@@ -48,6 +48,10 @@ pub struct Bench {
     /// Queries and the gateway's replies go out express (Zenoh's QoS: not batched).
     #[arg(long)]
     pub express: bool,
+    /// The gateway keeps its tasks in this journal (`serve --journal`, emptied first): the
+    /// cost of its records and their `fdatasync`.
+    #[arg(long)]
+    pub journal: Option<std::path::PathBuf>,
 }
 
 /// What the client saw.
@@ -118,11 +122,22 @@ impl Drop for Gateway {
 /// Starts this program's `serve` for the bench and waits for it to say it serves.
 fn start(b: &Bench) -> Result<Gateway, String> {
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let mut journal = Vec::new();
+    if let Some(path) = &b.journal {
+        // The bench's own tasks only: none of a run before given again.
+        match std::fs::remove_file(path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(format!("{}: {e}", path.display()));
+            }
+            _ => journal.extend(["--journal".into(), path.clone().into_os_string()]),
+        }
+    }
     let mut child = Command::new(exe)
         .args(["serve", "--controllers", &b.controllers.to_string()])
         .args(["--listen", &b.listen, "--scenario", &b.scenario])
         .args(["--threads", &b.threads.to_string()])
         .args(b.express.then_some("--express"))
+        .args(journal)
         .stdout(Stdio::piped())
         .spawn()
         .map_err(|e| format!("starting the gateway: {e}"))?;

@@ -198,7 +198,22 @@ struct Core<D: WireDomain> {
     /// What puts the outcomes, and the streams.
     outbox: Putter,
     streams: Putter,
+    /// Replies and outcomes that follow from journal records not yet on the disk: they go
+    /// out at [`Core::settle`], after [`Ledger::sync`].
+    held: Vec<Held>,
 }
+
+/// Something held until the journal's records are on the disk.
+enum Held {
+    /// A reply to a query.
+    Reply(Query, String),
+    /// An outcome for robot `.0`'s followers.
+    Outcome(usize, String),
+}
+
+/// The most tasks, or outcomes, a round of the bridge's loop takes together when it has a
+/// journal: their records put on the disk by one `fdatasync`.
+const ROUND: usize = 64;
 
 /// A Zenoh failure as a string.
 fn z(e: zenoh::Error) -> String {
@@ -277,6 +292,7 @@ impl<D: WireDomain> Bridge<D> {
                 outside: Vec::new(),
                 outbox: Putter::spawn("outcomes", OUTBOX),
                 streams: Putter::spawn("streams", STREAMS),
+                held: Vec::new(),
             },
         })
     }
@@ -419,6 +435,7 @@ impl<D: WireDomain> Bridge<D> {
 
     /// Publishes what waits to be, giving it a few seconds: before the gateway stops.
     pub async fn flush(&mut self) {
+        self.core.settle();
         self.core.outbox.close(FLUSH).await;
         self.core.streams.close(FLUSH).await;
     }
@@ -427,15 +444,31 @@ impl<D: WireDomain> Bridge<D> {
     /// A fleet with no threads ([`Fleet::turn`]) is turned here, between the tasks and
     /// outcomes: while a controller has work, once a round; while none has, every
     /// [`crate::fleet::IDLE`] (a controller over a link gets work from its own thread).
+    ///
+    /// With a journal, a round takes what else is ready of the same kind (up to [`ROUND`]
+    /// tasks or outcomes), then puts the round's records on the disk at once before its
+    /// replies and outcomes go out ([`Core::settle`]).
     pub async fn serve(&mut self, fleet: &Fleet<D>, out: &mut UnboundedReceiver<Out<D>>) {
         let inline = fleet.is_inline();
         loop {
+            self.core.settle();
             let busy = fleet.turn();
+            let more = if self.core.ledger.is_journaled() {
+                ROUND
+            } else {
+                0
+            };
             tokio::select! {
                 () = std::future::ready(()), if busy => {}
                 () = tokio::time::sleep(crate::fleet::IDLE), if inline && !busy => {}
                 q = self.queries.recv_async() => match q {
-                    Ok(q) => self.core.query(q, fleet).await,
+                    Ok(q) => {
+                        self.core.query(q, fleet).await;
+                        for _ in 0..more {
+                            let Ok(Some(q)) = self.queries.try_recv() else { break };
+                            self.core.query(q, fleet).await;
+                        }
+                    }
                     Err(_) => return,
                 },
                 s = self.puts.recv_async() => match s {
@@ -447,8 +480,17 @@ impl<D: WireDomain> Bridge<D> {
                     Err(_) => return,
                 },
                 o = out.recv() => match o {
-                    Some(o) => self.core.publish(o).await,
-                    None => return,
+                    Some(o) => {
+                        self.core.publish(o).await;
+                        for _ in 0..more {
+                            let Ok(o) = out.try_recv() else { break };
+                            self.core.publish(o).await;
+                        }
+                    }
+                    None => {
+                        self.core.settle();
+                        return;
+                    }
                 },
             }
         }
@@ -456,6 +498,26 @@ impl<D: WireDomain> Bridge<D> {
 }
 
 impl<D: WireDomain> Core<D> {
+    /// Puts the journal's records on the disk, then sends what was held for them.
+    fn settle(&mut self) {
+        if self.held.is_empty() {
+            return;
+        }
+        self.ledger.sync();
+        for h in std::mem::take(&mut self.held) {
+            match h {
+                Held::Reply(q, text) => reply(q, text, self.express),
+                Held::Outcome(k, text) => {
+                    if let Some(r) = self.robots.get(k) {
+                        if r.followed.load(Ordering::Relaxed) {
+                            self.outbox.put(&r.outcomes, text, None);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// A task that came as a query.
     async fn query(&mut self, q: Query, fleet: &Fleet<D>) {
         let robot = robot_of(q.key_expr().as_str()).map(str::to_string);
@@ -496,13 +558,11 @@ impl<D: WireDomain> Core<D> {
         };
         let text = value.to_string();
         if let Some(q) = query {
-            reply(q, text.clone(), self.express);
+            self.held.push(Held::Reply(q, text.clone()));
         }
         let r = robot.and_then(|r| self.index.get(r)).copied();
-        if let Some(r) = r.and_then(|k| self.robots.get(k)).filter(|_| publish) {
-            if r.followed.load(Ordering::Relaxed) {
-                self.outbox.put(&r.outcomes, text, None);
-            }
+        if let Some(k) = r.filter(|_| publish) {
+            self.held.push(Held::Outcome(k, text));
         }
     }
 
@@ -587,12 +647,9 @@ impl<D: WireDomain> Core<D> {
                 let text = value.to_string();
                 self.counts.outcomes += 1;
                 for q in w.map(|w| w.queries).unwrap_or_default() {
-                    reply(q, text.clone(), self.express);
+                    self.held.push(Held::Reply(q, text.clone()));
                 }
-                if r.followed.load(Ordering::Relaxed) {
-                    let to = r.outcomes.clone();
-                    self.outbox.put(&to, text, None);
-                }
+                self.held.push(Held::Outcome(robot, text));
                 return;
             }
             Out::Command { robot, id, command } => {

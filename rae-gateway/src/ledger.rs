@@ -21,8 +21,11 @@
 //!
 //! The journal is compacted when opened (the takes of ended tasks dropped, at most [`KEPT`] ends
 //! kept for their ids). It survives the gateway's process ending however it ends: each record is
-//! one `write` to the file, which the kernel keeps; not a power loss (no `fsync`). A torn last
-//! line (the process killed in the middle of a write) is skipped.
+//! one `write` to the file, which the kernel keeps. It survives a power loss too for what went
+//! out: [`Ledger::sync`] puts the records written on the disk (`fdatasync`), and the bridge
+//! calls it before any reply or outcome that follows from them goes out, once for all the
+//! records of a round of its loop (docs/gateway.md has the cost). A torn last line (the
+//! process killed in the middle of a write) is skipped.
 
 use crate::fleet::Ticket;
 use serde_json::{json, Value};
@@ -68,6 +71,8 @@ pub struct Ledger {
     ended: VecDeque<(String, String)>,
     /// The ticket after every one the journal holds.
     next: Ticket,
+    /// Records written since the last [`Ledger::sync`].
+    unsynced: bool,
 }
 
 /// A task's key in the ledger: its robot and its id as JSON text; none without an id.
@@ -132,11 +137,15 @@ impl Ledger {
             ledger.remember(&p.robot, &p.id, Known::Open(p.ticket));
         }
         let aside = path.with_extension("compacting");
-        std::fs::write(&aside, fresh).map_err(err)?;
-        std::fs::rename(&aside, path).map_err(err)?;
+        durable_replace(&aside, path, fresh.as_bytes()).map_err(err)?;
         let file = OpenOptions::new().append(true).open(path).map_err(err)?;
         ledger.file = Some((path.to_path_buf(), file));
         Ok((ledger, open.into_values().collect()))
+    }
+
+    /// Whether it writes a journal.
+    pub fn is_journaled(&self) -> bool {
+        self.file.is_some()
     }
 
     /// The first ticket not in the journal.
@@ -189,8 +198,38 @@ impl Ledger {
             if let Err(e) = f.write_all(record.as_bytes()) {
                 eprintln!("rae-gateway: journal {}: {e}", path.display());
             }
+            self.unsynced = true;
         }
     }
+
+    /// Puts the records written since the last call on the disk (`fdatasync`): after it, a
+    /// power loss loses none of them. Nothing to do without a journal or a record.
+    pub fn sync(&mut self) {
+        if !std::mem::take(&mut self.unsynced) {
+            return;
+        }
+        if let Some((path, f)) = &self.file {
+            if let Err(e) = f.sync_data() {
+                eprintln!("rae-gateway: journal {}: {e}", path.display());
+            }
+        }
+    }
+}
+
+/// Writes `bytes` to `aside`, puts it on the disk and renames it over `path`, the directory's
+/// entry put on the disk too: after a kill or a power loss at any point, `path` is the old text
+/// or the new, whole.
+pub fn durable_replace(aside: &Path, path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut f = File::create(aside)?;
+    f.write_all(bytes)?;
+    f.sync_all()?;
+    drop(f);
+    std::fs::rename(aside, path)?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    File::open(dir)?.sync_all()
 }
 
 fn take_record(ticket: Ticket, robot: &str, task: &str, id: &Value) -> String {

@@ -327,15 +327,16 @@ impl Store {
         }
     }
 
-    /// Writes `fresh` with `STEP` values reserved ahead, whole (written aside and renamed, so a
-    /// gateway killed mid-write leaves the file before or after, never half of it).
+    /// Writes `fresh` with `STEP` values reserved ahead, whole and on the disk (written aside,
+    /// synced and renamed: a gateway killed or a power lost mid-write leaves the file before or
+    /// after, never half of it, and never behind a value sent, which the board would refuse).
     fn write(&mut self, fresh: Freshness) {
         let reserved = fresh.sent.saturating_add(STEP);
         let text = format!("sent {reserved} accepted {}\n", fresh.accepted);
         let mut aside = self.path.as_os_str().to_owned();
         aside.push(".new");
         let aside = std::path::PathBuf::from(aside);
-        match std::fs::write(&aside, text).and_then(|()| std::fs::rename(&aside, &self.path)) {
+        match crate::ledger::durable_replace(&aside, &self.path, text.as_bytes()) {
             Ok(()) => self.reserved = reserved,
             Err(e) => {
                 if !self.failed {
