@@ -225,11 +225,15 @@ pub fn durable_replace(aside: &Path, path: &Path, bytes: &[u8]) -> std::io::Resu
     f.sync_all()?;
     drop(f);
     std::fs::rename(aside, path)?;
-    let dir = match path.parent() {
+    File::open(directory(path))?.sync_all()
+}
+
+/// The directory whose entry names `path` (`.` for a bare name).
+fn directory(path: &Path) -> &Path {
+    match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
-    };
-    File::open(dir)?.sync_all()
+    }
 }
 
 fn take_record(ticket: Ticket, robot: &str, task: &str, id: &Value) -> String {
@@ -285,6 +289,21 @@ mod tests {
         drop(l);
         let (_, again) = Ledger::open(&path).unwrap();
         assert_eq!(again, pending);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_durable_replace_leaves_the_new_text_alone_and_syncs_the_directory_that_names_it() {
+        let dir = std::env::temp_dir().join(format!("rae-replace-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (path, aside) = (dir.join("f"), dir.join("f.new"));
+        std::fs::write(&path, "old\n").unwrap();
+        durable_replace(&aside, &path, b"new\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new\n");
+        assert!(!aside.exists());
+        // A bare name's parent is "": its directory is the current one, synced as such.
+        assert_eq!(directory(Path::new("journal")), Path::new("."));
+        assert_eq!(directory(&path), dir.as_path());
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
