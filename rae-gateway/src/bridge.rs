@@ -18,7 +18,7 @@
 //!
 //! **Nobody who stops reading holds the bridge back.** The loop that takes tasks and
 //! outcomes never waits on Zenoh's sending: outcomes and the streams are put by a task of each
-//! their own ([`Putter`], a thread), each behind a bounded queue, and each reply by a task of its own. An
+//! their own (`Putter`, a thread), each behind a bounded queue, and each reply by a task of its own. An
 //! outcome waits for room on every link that follows it (Zenoh's blocking congestion control:
 //! never dropped while a follower is slow), so a follower that stops reading delays the
 //! outcomes' publishing, up to Zenoh's `wait_before_close` (5 s) after which Zenoh closes its
@@ -445,9 +445,9 @@ impl<D: WireDomain> Bridge<D> {
     /// outcomes: while a controller has work, once a round; while none has, every
     /// [`crate::fleet::IDLE`] (a controller over a link gets work from its own thread).
     ///
-    /// With a journal, a round takes what else is ready of the same kind (up to [`ROUND`]
+    /// With a journal, a round takes what else is ready of the same kind (up to `ROUND`, 64,
     /// tasks or outcomes), then puts the round's records on the disk at once before its
-    /// replies and outcomes go out ([`Core::settle`]).
+    /// replies and outcomes go out (`Core::settle`).
     pub async fn serve(&mut self, fleet: &Fleet<D>, out: &mut UnboundedReceiver<Out<D>>) {
         let inline = fleet.is_inline();
         loop {

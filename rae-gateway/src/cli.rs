@@ -210,8 +210,8 @@ where
 /// of two threads for all of Zenoh's work (its receiving, sending, accepting and network tasks
 /// handed over to the application's), not six threads in five pools. On two cores, under a
 /// gateway and its clients, a sample's hops from one pool to the next waited in the run queue
-/// behind the other pools' threads (docs/gateway.md, "The tail": p99 from about 35 to 21 ms at
-/// load 7, the bench's 64 controllers).
+/// behind the other pools' threads (docs/gateway.md, "The tail": the bench's 64 controllers,
+/// p99 median 31 to 22 ms at load 9, 13 to 7 ms at load 5).
 pub const ZENOH_THREADS: &str = "(rx: (handover: app), acc: (handover: app), \
      tx: (handover: app), net: (handover: app), app: (worker_threads: 2))";
 
