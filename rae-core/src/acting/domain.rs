@@ -334,6 +334,27 @@ pub trait Domain: Sized + 'static {
         crate::acting::model::apply_collected::<Self>(command, state, put)
     }
 
+    /// `command`'s model applied to `state` in place as [`Domain::model_apply`] applies it,
+    /// each effect by the domain itself ([`Domain::swap`]'s checks and store), and the fact
+    /// that undoes it handed to `record` (a planner's undo trail, or nothing); the first
+    /// effect out of range stops there, the ones before it applied and recorded. By default
+    /// through [`Domain::model_apply`] and [`Domain::swap`]; the generated one sets each
+    /// variable through its own setter, with no `Fact` matched and a model's constant values
+    /// tested where the compiler folds them.
+    fn model_swap<R>(
+        command: &Self::Command,
+        state: &mut Self::State,
+        mut record: R,
+    ) -> Result<(), ModelError>
+    where
+        R: FnMut(Self::Fact),
+    {
+        Self::model_apply(command, state, |s, fact| {
+            record(Self::swap(s, fact)?);
+            Ok(())
+        })
+    }
+
     /// Applies `fact` to `state` if its value is in the variable's range; else leaves `state`
     /// as it was.
     fn apply(state: &mut Self::State, fact: &Self::Fact) -> Result<(), RangeError>;

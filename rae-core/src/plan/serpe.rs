@@ -495,12 +495,10 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
         let trail = &mut self.trail;
         let mut full = false;
         let applied = if self.choices.is_empty() {
-            model::apply::<D>(&command, &mut self.state)
+            D::model_swap(&command, &mut self.state, |_| {})
         } else {
-            model::apply_with::<D>(&command, &mut self.state, |s, fact| {
-                let undo = D::swap(s, fact)?;
+            D::model_swap(&command, &mut self.state, |undo| {
                 full |= trail.push(undo).is_err();
-                Ok(())
             })
         };
         if full {

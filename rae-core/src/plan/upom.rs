@@ -67,7 +67,6 @@
 use crate::acting::domain::RangeError;
 use crate::acting::domain::{Coroutine, Domain, InstanceId, Instances, Kind, Step};
 use crate::acting::engine::{Choose, FirstApplicable, Parents};
-use crate::acting::model;
 use crate::acting::reserve::{self, Held};
 use heapless::vec::VecView;
 use heapless::Vec;
@@ -238,12 +237,10 @@ impl<'a, D: Domain> Imagined<'a, D> {
         let (trail, lost) = (&mut *self.trail, &mut self.lost);
         let applied = if trail.capacity() == 0 {
             *lost = true;
-            model::apply::<D>(command, self.state)
+            D::model_swap(command, self.state, |_| {})
         } else {
-            model::apply_with::<D>(command, self.state, |s, fact| {
-                let undo = D::swap(s, fact)?;
+            D::model_swap(command, self.state, |undo| {
                 *lost |= trail.push(undo).is_err();
-                Ok(())
             })
         };
         matches!(

@@ -418,6 +418,13 @@ fn domain_impl(
                 __rae_model_apply(command, state, put)
             }
 
+            fn model_swap<R>(command: &Command, state: &mut State, record: R) -> ::core::result::Result<(), __rae_core::ModelError>
+            where
+                R: FnMut(Fact),
+            {
+                __rae_model_swap(command, state, record)
+            }
+
             fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
                 __rae_apply(state, fact)
             }

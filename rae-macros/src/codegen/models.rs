@@ -46,10 +46,11 @@ impl Gen<'_> {
         )
     }
 
-    /// Each command's arm of `__rae_model` and of `__rae_model_apply`.
-    fn model_arms(&self, models: &[Option<LoweredModel>]) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    /// Each command's arm of `__rae_model`, of `__rae_model_apply` and of `__rae_model_swap`.
+    fn model_arms(&self, models: &[Option<LoweredModel>]) -> [Vec<TokenStream>; 3] {
         let mut arms = Vec::new();
         let mut apply_arms = Vec::new();
+        let mut swap_arms = Vec::new();
         for (c, (sig, model)) in self.m.commands.iter().zip(models).enumerate() {
             let _ = c;
             let variant = camel(&sig.name);
@@ -61,6 +62,7 @@ impl Gen<'_> {
             let Some(model) = model else {
                 arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
                 apply_arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
+                swap_arms.push(quote!(Command::#variant { .. } => ::core::result::Result::Err(__rae_core::ModelError::NoModel)));
                 continue;
             };
             let pre_ctx = Ctx {
@@ -85,6 +87,8 @@ impl Gen<'_> {
             let mut emits = Vec::new();
             let mut puts = Vec::new();
             let mut es = Vec::new();
+            let mut parts = Vec::new();
+            let mut sets = Vec::new();
             for (k, (var, args, value)) in model.effects.iter().enumerate() {
                 let v = &self.m.vars[*var];
                 let fv = camel(&v.name);
@@ -95,6 +99,17 @@ impl Gen<'_> {
                 lets.push(quote!(let #e = Fact::#fv { #(#pn: #av,)* value: #val };));
                 emits.push(quote!(__rae_emit(#e);));
                 puts.push(quote!(__rae_put(__rae_m, &#e).map_err(__rae_core::ModelError::Range)?;));
+                // The swap's effect as its parts, set through the variable's own setter.
+                let an: Vec<Ident> = (0..pn.len())
+                    .map(|j| format_ident!("__rae_a{}", j))
+                    .collect();
+                let set = format_ident!("__rae_set_{}", v.name);
+                parts.push(quote!(let #e = (#(#av,)* #val);));
+                sets.push(quote! {{
+                    let (#(#an,)* __rae_v) = #e;
+                    let __rae_old = #set(__rae_m, #(#an,)* __rae_v).map_err(__rae_core::ModelError::Range)?;
+                    __rae_record(Fact::#fv { #(#pn: #an,)* value: __rae_old });
+                }});
                 es.push(e);
             }
             arms.push(quote!(Command::#variant { #(#names),* } => { #pre #(#lets)* #(#emits)* ::core::result::Result::Ok(()) }));
@@ -109,8 +124,18 @@ impl Gen<'_> {
                 #(#puts)*
                 ::core::result::Result::Ok(())
             }));
+            swap_arms.push(quote!(Command::#variant { #(#names),* } => {
+                let (#(#es,)*) = {
+                    let __rae_s: &State = &*__rae_m;
+                    #pre
+                    #(#parts)*
+                    (#(#es,)*)
+                };
+                #(#sets)*
+                ::core::result::Result::Ok(())
+            }));
         }
-        (arms, apply_arms)
+        [arms, apply_arms, swap_arms]
     }
 
     /// `__rae_model(command, s, emit)`: the descriptive models of the commands, and
@@ -120,17 +145,13 @@ impl Gen<'_> {
         models: &[Option<LoweredModel>],
         costs: &[Option<TExpr>],
     ) -> Vec<syn::Item> {
-        let (arms, apply_arms) = self.model_arms(models);
-        let body = if arms.is_empty() {
-            quote!(match *command {})
-        } else {
-            quote!(match *command { #(#arms,)* })
-        };
-        let apply_body = if apply_arms.is_empty() {
-            quote!(match *command {})
-        } else {
-            quote!(match *command { #(#apply_arms,)* })
-        };
+        let [body, apply_body, swap_body] = self.model_arms(models).map(|arms| {
+            if arms.is_empty() {
+                quote!(match *command {})
+            } else {
+                quote!(match *command { #(#arms,)* })
+            }
+        });
         let (costs, failures) = self.odds(costs);
         items(quote! {
             #[allow(unused_variables, unreachable_code, clippy::all)]
@@ -149,6 +170,16 @@ impl Gen<'_> {
                 F: FnMut(&mut State, &Fact) -> ::core::result::Result<(), __rae_core::RangeError>,
             {
                 #apply_body
+            }
+            /// `__rae_model` applied in place, each effect through its variable's setter and
+            /// the fact that undoes it handed to `record`.
+            #[allow(unused_variables, unused_mut, unreachable_code, clippy::all)]
+            #[inline]
+            fn __rae_model_swap<R>(command: &Command, __rae_m: &mut State, mut __rae_record: R) -> ::core::result::Result<(), __rae_core::ModelError>
+            where
+                R: FnMut(Fact),
+            {
+                #swap_body
             }
         })
     }

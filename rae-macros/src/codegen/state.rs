@@ -7,6 +7,17 @@ use crate::bounds::Budget;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote, quote_spanned};
 
+/// What [`Gen::apply_arm`] writes for a variable.
+#[derive(Clone, Copy)]
+enum Write {
+    /// `__rae_apply`'s arm.
+    Apply,
+    /// `__rae_swap`'s arm.
+    Swap,
+    /// The variable's own setter, `__rae_set_<v>`.
+    Set,
+}
+
 impl Gen<'_> {
     pub(super) fn state_items(&self) -> Vec<syn::Item> {
         let mut fields = Vec::new();
@@ -16,6 +27,7 @@ impl Gen<'_> {
         let mut fact_fmt = Vec::new();
         let mut apply = Vec::new();
         let mut swap = Vec::new();
+        let mut setters = Vec::new();
         for (var, v) in self.m.vars.iter().enumerate() {
             let name = &v.name;
             let store = self.storage(&v.storage);
@@ -40,8 +52,9 @@ impl Gen<'_> {
             let (variant, fmt) = self.fact_variant(v);
             fact_variants.push(variant);
             fact_fmt.push(fmt);
-            apply.push(self.apply_arm(var, &index, false));
-            swap.push(self.apply_arm(var, &index, true));
+            apply.push(self.apply_arm(var, &index, Write::Apply));
+            swap.push(self.apply_arm(var, &index, Write::Swap));
+            setters.push(self.apply_arm(var, &index, Write::Set));
         }
         let rigids = self.rigid_items();
         let fact_codec = self.fact_codec();
@@ -99,6 +112,7 @@ impl Gen<'_> {
             fn __rae_swap(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<Fact, __rae_core::RangeError> {
                 #swap_body
             }
+            #(#setters)*
             #(#rigids)*
             #kept_items
         })
@@ -251,9 +265,14 @@ impl Gen<'_> {
     }
 
     /// `__rae_apply`'s arm for variable `v`: the slot found, the value checked, then stored.
-    /// With `swap`, `__rae_swap`'s: the fact with the slot's old value is returned too (a value
-    /// once stored is in range, so applying it cannot fail).
-    fn apply_arm(&self, var: usize, index: &Ident, swap: bool) -> TokenStream {
+    /// With [`Write::Swap`], `__rae_swap`'s: the fact with the slot's old value is returned too
+    /// (a value once stored is in range, so applying it cannot fail). With [`Write::Set`],
+    /// `__rae_set_<v>`: the same checks and store for the variable alone, its arguments and
+    /// value as parameters and its old value returned, for the models applied in place (a
+    /// model's constant values are then tested where the compiler folds them, and no `Fact` is
+    /// matched).
+    fn apply_arm(&self, var: usize, index: &Ident, write: Write) -> TokenStream {
+        let swap = !matches!(write, Write::Apply);
         let v = &self.m.vars[var];
         let name = &v.name;
         let variant = camel(name);
@@ -282,7 +301,21 @@ impl Gen<'_> {
             quote!()
         };
         let bits = packed_bytes(self.m, v).is_some();
-        let store = if bits && swap {
+        let wide = self.wide(&v.ty);
+        let store = if bits && matches!(write, Write::Set) {
+            // Not in the bits (the index is in range): the value stays, as if it were old.
+            quote!(::core::result::Result::Ok(__rae_s.#name.replace(__rae_i, value).unwrap_or(value)))
+        } else if matches!(write, Write::Set) {
+            quote! {
+                match __rae_s.#name.get_mut(__rae_i) {
+                    ::core::option::Option::Some(__rae_slot) => {
+                        let __rae_old = ::core::mem::replace(__rae_slot, #store_value);
+                        ::core::result::Result::Ok(#old_value)
+                    }
+                    ::core::option::Option::None => ::core::result::Result::Ok(value),
+                }
+            }
+        } else if bits && swap {
             quote! {
                 match __rae_s.#name.replace(__rae_i, value) {
                     ::core::option::Option::Some(__rae_old) => {
@@ -321,8 +354,7 @@ impl Gen<'_> {
             [k] => self.kept_around(var, k, store),
             _ => store,
         };
-        quote! {
-            Fact::#variant { #(#pnames,)* value } => {
+        let checks = quote! {
                 let ::core::option::Option::Some(__rae_i) = State::#index(#(#pnames),*) else {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #first_arg });
                 };
@@ -332,6 +364,21 @@ impl Gen<'_> {
                 if !(#test #live_value) {
                     return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
                 }
+        };
+        if matches!(write, Write::Set) {
+            let set = format_ident!("__rae_set_{}", name);
+            return quote! {
+                #[allow(dead_code, unused_variables)]
+                #[inline(always)]
+                fn #set(__rae_s: &mut State, #(#pnames: Obj,)* value: #wide) -> ::core::result::Result<#wide, __rae_core::RangeError> {
+                    #checks
+                    #kept
+                }
+            };
+        }
+        quote! {
+            Fact::#variant { #(#pnames,)* value } => {
+                #checks
                 #kept
             }
         }
@@ -522,6 +569,7 @@ impl Gen<'_> {
 
                 /// Whether `o` is `nil`, a symbol, or an active object (see [`State::build`]).
                 #[allow(unused_variables)]
+                #[inline]
                 fn __rae_live(&self, o: Obj) -> bool {
                     #(#lives)*
                     true
