@@ -298,6 +298,14 @@ pub trait Domain: Sized + 'static {
         None
     }
 
+    /// One past the largest number any instance of `task` can have: a search for its
+    /// instances from there on finds none, so a planner asks for a second candidate only
+    /// below it. By default `u32::MAX` (ask always).
+    fn instances_end(task: &Self::Task) -> u32 {
+        let _ = task;
+        u32::MAX
+    }
+
     /// The objects `method` reserves while it is on a stack (`reserves: r` in `method!`):
     /// none by default. See [`crate::acting::reserve`].
     fn reserved(method: &Self::Method) -> crate::acting::reserve::Reserved {

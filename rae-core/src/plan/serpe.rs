@@ -449,9 +449,11 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
             Step::Done if virtual_level => Ok(self.branch_done(t)),
             Step::Done => {
                 // A goal's body that ends without the goal fails.
-                let done = self.threads[t].frames.last().map(|m| m.task());
-                let missed =
-                    done.is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, &self.state));
+                // Without goals (`Domain::MONITORS`) no body ends one.
+                let done = self.threads[t].frames.last().filter(|_| D::MONITORS);
+                let missed = done
+                    .map(|m| m.task())
+                    .is_some_and(|t| D::kind(&t) == Kind::Goal && !D::holds(&t, &self.state));
                 if missed {
                     self.note(t, Why::Body(Failure::GoalNotReached));
                 }
@@ -564,13 +566,22 @@ impl<D: Domain, const DEPTH: usize, const LEN: usize, const THREADS: usize, cons
     /// be popped untouched by [`Self::backtrack`], and while it stood every change would be
     /// recorded on the trail for nothing.
     fn branch(&mut self, t: usize, task: &D::Task, exclude: &[InstanceId]) -> Result<bool, Bound> {
-        let threads = &self.threads;
-        let mut candidates = Instances::<D>::new(task, &self.state)
-            .filter(|m| !exclude.contains(&m.instance()) && Self::free_for(threads, t, m));
-        let Some(method) = candidates.next() else {
+        // The domain's scan passes over `exclude` where it finds it, and over the instances
+        // another thread holds; no iterator or filter around it.
+        let held = Lines {
+            threads: &self.threads,
+            own: t,
+        };
+        let first = |from| reserve::first_free::<D>(task, &self.state, from, exclude, &held);
+        let Some((id, method)) = first(0) else {
             return Ok(false);
         };
-        if let Some(next) = candidates.next().map(|second| second.instance().0) {
+        let second =
+            id.0.checked_add(1)
+                .filter(|&from| u32::from(from) < D::instances_end(task))
+                .and_then(first)
+                .map(|(second, _)| second.0);
+        if let Some(next) = second {
             let choice = Choice {
                 threads: self.threads.clone(),
                 plan_len: self.plan.len() as u16,

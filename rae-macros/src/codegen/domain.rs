@@ -165,6 +165,7 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
 /// Per task: `next_instance`'s scans, `kind`, `holds` (goals) and `priority` arms.
 struct TaskArms {
     instance_body: TokenStream,
+    end_body: TokenStream,
     kind_body: TokenStream,
     holds_arms: Vec<TokenStream>,
     priority_arms: Vec<TokenStream>,
@@ -176,6 +177,7 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     let m = g.m;
     // Instances: per task, its methods in declaration order.
     let mut instance_arms = Vec::new();
+    let mut end_arms = Vec::new();
     let mut kind_arms = Vec::new();
     let mut holds_arms = Vec::new();
     let mut priority_arms = Vec::new();
@@ -200,6 +202,15 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
         instance_arms.push(
             quote!(Task::#variant { #(#fields),* } => { #(#scans)* ::core::option::Option::None }),
         );
+        // Numbers grow in declaration order: the task's last method ends its instances.
+        let end = match m.methods.iter().rev().find(|mi| mi.target == t) {
+            Some(mi) => {
+                let frame = camel(&mi.name);
+                quote!(#frame::OFFSET as u32 + #frame::COUNT as u32)
+            }
+            None => quote!(0),
+        };
+        end_arms.push(quote!(Task::#variant { .. } => #end));
         let kind = match sig.kind {
             SigKind::Event => quote!(Event),
             SigKind::Goal => quote!(Goal),
@@ -238,6 +249,11 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     } else {
         quote!(match *task { #(#instance_arms)* })
     };
+    let end_body = if end_arms.is_empty() {
+        quote!(match *task {})
+    } else {
+        quote!(match *task { #(#end_arms,)* })
+    };
     let kind_body = if kind_arms.is_empty() {
         quote!(match *task {})
     } else {
@@ -245,6 +261,7 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     };
     TaskArms {
         instance_body,
+        end_body,
         kind_body,
         holds_arms,
         priority_arms,
@@ -253,9 +270,14 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
 }
 
 /// `next_instance` and `first_untried`: one walk of the task's scans, which pass over the
-/// instances in `tried` where they find them (none for `next_instance`).
-fn instance_fns(instance_body: &TokenStream) -> TokenStream {
+/// instances in `tried` where they find them (none for `next_instance`); and `instances_end`.
+fn instance_fns(instance_body: &TokenStream, end_body: &TokenStream) -> TokenStream {
     quote! {
+        #[inline]
+        fn instances_end(task: &Task) -> u32 {
+            #end_body
+        }
+
         #[allow(unused_variables)]
         fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
             <Self as __rae_core::Domain>::first_untried(task, state, from, &[])
@@ -351,6 +373,7 @@ fn domain_impl(
     let figure_consts = figure_consts(g, goals, max_effects, figures, name, hash);
     let TaskArms {
         instance_body,
+        end_body,
         kind_body,
         holds_arms,
         priority_arms,
@@ -359,7 +382,7 @@ fn domain_impl(
     let external_fn = external_fn(g);
     let each_fact = g.each_fact_body();
     // The instance functions, and what each instance reserves.
-    let instance_fns = [instance_fns(&instance_body), g.reserves_items()];
+    let instance_fns = [instance_fns(&instance_body, &end_body), g.reserves_items()];
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
             #figure_consts
