@@ -165,7 +165,6 @@ fn method_enum(g: &Gen<'_>, lowered: &[Lowered]) -> (Vec<syn::Item>, Vec<syn::It
 /// Per task: `next_instance`'s scans, `kind`, `holds` (goals) and `priority` arms.
 struct TaskArms {
     instance_body: TokenStream,
-    end_body: TokenStream,
     kind_body: TokenStream,
     holds_arms: Vec<TokenStream>,
     priority_arms: Vec<TokenStream>,
@@ -177,7 +176,6 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     let m = g.m;
     // Instances: per task, its methods in declaration order.
     let mut instance_arms = Vec::new();
-    let mut end_arms = Vec::new();
     let mut kind_arms = Vec::new();
     let mut holds_arms = Vec::new();
     let mut priority_arms = Vec::new();
@@ -202,15 +200,6 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
         instance_arms.push(
             quote!(Task::#variant { #(#fields),* } => { #(#scans)* ::core::option::Option::None }),
         );
-        // Numbers grow in declaration order: the task's last method ends its instances.
-        let end = match m.methods.iter().rev().find(|mi| mi.target == t) {
-            Some(mi) => {
-                let frame = camel(&mi.name);
-                quote!(#frame::OFFSET as u32 + #frame::COUNT as u32)
-            }
-            None => quote!(0),
-        };
-        end_arms.push(quote!(Task::#variant { .. } => #end));
         let kind = match sig.kind {
             SigKind::Event => quote!(Event),
             SigKind::Goal => quote!(Goal),
@@ -249,11 +238,6 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     } else {
         quote!(match *task { #(#instance_arms)* })
     };
-    let end_body = if end_arms.is_empty() {
-        quote!(match *task {})
-    } else {
-        quote!(match *task { #(#end_arms,)* })
-    };
     let kind_body = if kind_arms.is_empty() {
         quote!(match *task {})
     } else {
@@ -261,11 +245,37 @@ fn task_arms(g: &Gen<'_>, goals: &[Option<TExpr>]) -> TaskArms {
     };
     TaskArms {
         instance_body,
-        end_body,
         kind_body,
         holds_arms,
         priority_arms,
         timeout_arms,
+    }
+}
+
+/// `instances_end`'s body: per task, one past its last method's instances (numbers grow in
+/// declaration order), 0 for a task without a method.
+fn end_body(g: &Gen<'_>) -> TokenStream {
+    let m = g.m;
+    let arms: Vec<TokenStream> = m
+        .tasks
+        .iter()
+        .enumerate()
+        .map(|(t, sig)| {
+            let variant = camel(&sig.name);
+            let end = match m.methods.iter().rev().find(|mi| mi.target == t) {
+                Some(mi) => {
+                    let frame = camel(&mi.name);
+                    quote!(#frame::OFFSET as u32 + #frame::COUNT as u32)
+                }
+                None => quote!(0),
+            };
+            quote!(Task::#variant { .. } => #end)
+        })
+        .collect();
+    if arms.is_empty() {
+        quote!(match *task {})
+    } else {
+        quote!(match *task { #(#arms,)* })
     }
 }
 
@@ -373,7 +383,6 @@ fn domain_impl(
     let figure_consts = figure_consts(g, goals, max_effects, figures, name, hash);
     let TaskArms {
         instance_body,
-        end_body,
         kind_body,
         holds_arms,
         priority_arms,
@@ -382,7 +391,10 @@ fn domain_impl(
     let external_fn = external_fn(g);
     let each_fact = g.each_fact_body();
     // The instance functions, and what each instance reserves.
-    let instance_fns = [instance_fns(&instance_body, &end_body), g.reserves_items()];
+    let instance_fns = [
+        instance_fns(&instance_body, &end_body(g)),
+        g.reserves_items(),
+    ];
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
             #figure_consts

@@ -99,17 +99,9 @@ impl Gen<'_> {
                 lets.push(quote!(let #e = Fact::#fv { #(#pn: #av,)* value: #val };));
                 emits.push(quote!(__rae_emit(#e);));
                 puts.push(quote!(__rae_put(__rae_m, &#e).map_err(__rae_core::ModelError::Range)?;));
-                // The swap's effect as its parts, set through the variable's own setter.
-                let an: Vec<Ident> = (0..pn.len())
-                    .map(|j| format_ident!("__rae_a{}", j))
-                    .collect();
-                let set = format_ident!("__rae_set_{}", v.name);
-                parts.push(quote!(let #e = (#(#av,)* #val);));
-                sets.push(quote! {{
-                    let (#(#an,)* __rae_v) = #e;
-                    let __rae_old = #set(__rae_m, #(#an,)* __rae_v).map_err(__rae_core::ModelError::Range)?;
-                    __rae_record(Fact::#fv { #(#pn: #an,)* value: __rae_old });
-                }});
+                let (part, set) = self.swap_effect(&e, *var, &av, &val);
+                parts.push(part);
+                sets.push(set);
                 es.push(e);
             }
             arms.push(quote!(Command::#variant { #(#names),* } => { #pre #(#lets)* #(#emits)* ::core::result::Result::Ok(()) }));
@@ -136,6 +128,32 @@ impl Gen<'_> {
             }));
         }
         [arms, apply_arms, swap_arms]
+    }
+
+    /// `__rae_model_swap`'s effect `e` on variable `var`: its arguments and value computed
+    /// in the state before the command, then set through the variable's own setter and the
+    /// fact with the old value recorded.
+    fn swap_effect(
+        &self,
+        e: &Ident,
+        var: usize,
+        args: &[TokenStream],
+        value: &TokenStream,
+    ) -> (TokenStream, TokenStream) {
+        let v = &self.m.vars[var];
+        let fv = camel(&v.name);
+        let pn: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let an: Vec<Ident> = (0..pn.len())
+            .map(|j| format_ident!("__rae_a{}", j))
+            .collect();
+        let set = format_ident!("__rae_set_{}", v.name);
+        let part = quote!(let #e = (#(#args,)* #value););
+        let put = quote! {{
+            let (#(#an,)* __rae_v) = #e;
+            let __rae_old = #set(__rae_m, #(#an,)* __rae_v).map_err(__rae_core::ModelError::Range)?;
+            __rae_record(Fact::#fv { #(#pn: #an,)* value: __rae_old });
+        }};
+        (part, put)
     }
 
     /// `__rae_model(command, s, emit)`: the descriptive models of the commands, and

@@ -26,8 +26,6 @@ impl Gen<'_> {
         let mut fact_variants = Vec::new();
         let mut fact_fmt = Vec::new();
         let mut apply = Vec::new();
-        let mut swap = Vec::new();
-        let mut setters = Vec::new();
         for (var, v) in self.m.vars.iter().enumerate() {
             let name = &v.name;
             let store = self.storage(&v.storage);
@@ -53,8 +51,6 @@ impl Gen<'_> {
             fact_variants.push(variant);
             fact_fmt.push(fmt);
             apply.push(self.apply_arm(var, &index, Write::Apply));
-            swap.push(self.apply_arm(var, &index, Write::Swap));
-            setters.push(self.apply_arm(var, &index, Write::Set));
         }
         let rigids = self.rigid_items();
         let fact_codec = self.fact_codec();
@@ -66,7 +62,7 @@ impl Gen<'_> {
         (fields, defaults) = self.with_kept_field(fields, defaults);
         let (derive_clone, clone_impl) = self.clone_items();
         let apply_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &apply);
-        let swap_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &swap);
+        let swap_items = self.swap_items();
         let fact_fmt_body = match_arms(quote!(self), quote!(*self), &fact_fmt);
         items(quote! {
             /// The state ξ: the value of every state variable.
@@ -106,6 +102,26 @@ impl Gen<'_> {
             fn __rae_apply(__rae_s: &mut State, __rae_fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
                 #apply_body
             }
+            #swap_items
+            #(#rigids)*
+            #kept_items
+        })
+    }
+
+    /// `__rae_swap`, and each variable's setter `__rae_set_<v>`: the writes of the planners.
+    fn swap_items(&self) -> TokenStream {
+        let mut swap = Vec::new();
+        let mut setters = Vec::new();
+        for (var, v) in self.m.vars.iter().enumerate() {
+            if v.rigid.is_some() {
+                continue;
+            }
+            let index = format_ident!("{}_index", v.name);
+            swap.push(self.apply_arm(var, &index, Write::Swap));
+            setters.push(self.apply_arm(var, &index, Write::Set));
+        }
+        let swap_body = match_arms(quote!(*__rae_fact), quote!(*__rae_fact), &swap);
+        quote! {
             // Apart from `__rae_apply`, which acting calls at every fact: that one reads no old
             // value, and an image that never plans links no `__rae_swap`.
             /// Applies a fact and returns the one that undoes it: the same slot, its old value.
@@ -113,9 +129,7 @@ impl Gen<'_> {
                 #swap_body
             }
             #(#setters)*
-            #(#rigids)*
-            #kept_items
-        })
+        }
     }
 
     /// `Domain::each_fact`'s body: a loop over each variable's cells (every object of each
@@ -272,22 +286,48 @@ impl Gen<'_> {
     /// model's constant values are then tested where the compiler folds them, and no `Fact` is
     /// matched).
     fn apply_arm(&self, var: usize, index: &Ident, write: Write) -> TokenStream {
-        let swap = !matches!(write, Write::Apply);
         let v = &self.m.vars[var];
         let name = &v.name;
         let variant = camel(name);
         let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
-        let what = name.to_string();
+        let checks = self.write_checks(v, index);
+        let store = self.write_store(v, write);
+        // The kept functions that read the variable follow the change.
+        let kept = match pnames.as_slice() {
+            [k] => self.kept_around(var, k, store),
+            _ => store,
+        };
+        if matches!(write, Write::Set) {
+            let set = format_ident!("__rae_set_{}", name);
+            let wide = self.wide(&v.ty);
+            return quote! {
+                #[allow(dead_code, unused_variables)]
+                #[inline(always)]
+                fn #set(__rae_s: &mut State, #(#pnames: Obj,)* value: #wide) -> ::core::result::Result<#wide, __rae_core::RangeError> {
+                    #checks
+                    #kept
+                }
+            };
+        }
+        quote! {
+            Fact::#variant { #(#pnames,)* value } => {
+                #checks
+                #kept
+            }
+        }
+    }
+
+    /// A write's checks of variable `v` at `(pnames) = value`: the slot found as `__rae_i`,
+    /// the arguments active, the value in range and active.
+    fn write_checks(&self, v: &crate::analyse::Var, index: &Ident) -> TokenStream {
+        let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let what = v.name.to_string();
         let test = self.member(&v.ty, &quote!(value));
         let value_i32 = self.as_i32(&v.ty, quote!(value));
         let first_arg = pnames
             .first()
             .map(|p| quote!(#p.0 as i32))
             .unwrap_or(quote!(-1));
-        let (store_value, old_value) = match &v.storage {
-            Storage::Int(i) => (quote!(value as #i), quote!(__rae_old as i32)),
-            _ => (quote!(value), quote!(__rae_old)),
-        };
         // An object past its type's active count is no object of this problem.
         let live_params: Vec<&Ident> = v
             .params
@@ -300,9 +340,32 @@ impl Gen<'_> {
         } else {
             quote!()
         };
+        quote! {
+            let ::core::option::Option::Some(__rae_i) = State::#index(#(#pnames),*) else {
+                return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #first_arg });
+            };
+            #(if !__rae_s.__rae_live(#live_params) {
+                return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #live_params.0 as i32 });
+            })*
+            if !(#test #live_value) {
+                return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
+            }
+        }
+    }
+
+    /// A write's store of `value` at slot `__rae_i` of variable `v`, and what it returns:
+    /// nothing ([`Write::Apply`]), the fact that undoes it ([`Write::Swap`]) or the old value
+    /// ([`Write::Set`]).
+    fn write_store(&self, v: &crate::analyse::Var, write: Write) -> TokenStream {
+        let name = &v.name;
+        let variant = camel(name);
+        let pnames: Vec<&Ident> = v.params.iter().map(|p| &p.name).collect();
+        let (store_value, old_value) = match &v.storage {
+            Storage::Int(i) => (quote!(value as #i), quote!(__rae_old as i32)),
+            _ => (quote!(value), quote!(__rae_old)),
+        };
         let bits = packed_bytes(self.m, v).is_some();
-        let wide = self.wide(&v.ty);
-        let store = if bits && matches!(write, Write::Set) {
+        if bits && matches!(write, Write::Set) {
             // Not in the bits (the index is in range): the value stays, as if it were old.
             quote!(::core::result::Result::Ok(__rae_s.#name.replace(__rae_i, value).unwrap_or(value)))
         } else if matches!(write, Write::Set) {
@@ -315,7 +378,7 @@ impl Gen<'_> {
                     ::core::option::Option::None => ::core::result::Result::Ok(value),
                 }
             }
-        } else if bits && swap {
+        } else if bits && matches!(write, Write::Swap) {
             quote! {
                 match __rae_s.#name.replace(__rae_i, value) {
                     ::core::option::Option::Some(__rae_old) => {
@@ -329,7 +392,7 @@ impl Gen<'_> {
                 __rae_s.#name.replace(__rae_i, value);
                 ::core::result::Result::Ok(())
             }
-        } else if swap {
+        } else if matches!(write, Write::Swap) {
             quote! {
                 match __rae_s.#name.get_mut(__rae_i) {
                     ::core::option::Option::Some(__rae_slot) => {
@@ -347,39 +410,6 @@ impl Gen<'_> {
                     *__rae_slot = #store_value;
                 }
                 ::core::result::Result::Ok(())
-            }
-        };
-        // The kept functions that read the variable follow the change.
-        let kept = match pnames.as_slice() {
-            [k] => self.kept_around(var, k, store),
-            _ => store,
-        };
-        let checks = quote! {
-                let ::core::option::Option::Some(__rae_i) = State::#index(#(#pnames),*) else {
-                    return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #first_arg });
-                };
-                #(if !__rae_s.__rae_live(#live_params) {
-                    return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #live_params.0 as i32 });
-                })*
-                if !(#test #live_value) {
-                    return ::core::result::Result::Err(__rae_core::RangeError { what: #what, value: #value_i32 });
-                }
-        };
-        if matches!(write, Write::Set) {
-            let set = format_ident!("__rae_set_{}", name);
-            return quote! {
-                #[allow(dead_code, unused_variables)]
-                #[inline(always)]
-                fn #set(__rae_s: &mut State, #(#pnames: Obj,)* value: #wide) -> ::core::result::Result<#wide, __rae_core::RangeError> {
-                    #checks
-                    #kept
-                }
-            };
-        }
-        quote! {
-            Fact::#variant { #(#pnames,)* value } => {
-                #checks
-                #kept
             }
         }
     }
