@@ -2,8 +2,9 @@
 //! methods have free parameters that preconditions fix by equalities, `pile(c) == from`), in
 //! many random states, `Instances` hands out exactly the ground instances whose precondition
 //! holds, in instance-number order; a walk started past an instance (how a planner resumes and
-//! how a planner skips a tried one) hands out the rest, and `first_untried` (how
-//! `FirstApplicable` chooses) hands out the first not in a given `tried`.
+//! how a planner skips a tried one) hands out the rest, every number is below the task's
+//! `instances_end`, and `first_untried` (how `FirstApplicable` chooses) hands out the first not
+//! in a given `tried`.
 //!
 //! The oracle enumerates every ground instance in mixed radix over the free parameters (the
 //! first the most significant), as the numbering is defined, and tests the preconditions as
@@ -217,6 +218,9 @@ macro_rules! check_module {
                     for (k, m) in got.iter().enumerate() {
                         let id = m.instance();
                         assert_eq!(m.task(), *task);
+                        // Below the end a planner stops asking for a second candidate at.
+                        let end = <d::Domain as Domain>::instances_end(task);
+                        assert!(u32::from(id.0) < end, "{task}: {id:?} past {end}");
                         let rest: Vec<String> =
                             Instances::<d::Domain>::starting_at(task, &s, id.0 + 1)
                                 .map(|m| m.to_string())
