@@ -267,10 +267,42 @@ fn admits_body(g: &Gen<'_>) -> TokenStream {
     quote!(match *task { #(#arms,)* })
 }
 
+/// `instances_end`'s body: per task, one past its last method's instances (numbers grow in
+/// declaration order), 0 for a task without a method.
+fn end_body(g: &Gen<'_>) -> TokenStream {
+    let m = g.m;
+    let arms: Vec<TokenStream> = m
+        .tasks
+        .iter()
+        .enumerate()
+        .map(|(t, sig)| {
+            let variant = camel(&sig.name);
+            let end = match m.methods.iter().rev().find(|mi| mi.target == t) {
+                Some(mi) => {
+                    let frame = camel(&mi.name);
+                    quote!(#frame::OFFSET as u32 + #frame::COUNT as u32)
+                }
+                None => quote!(0),
+            };
+            quote!(Task::#variant { .. } => #end)
+        })
+        .collect();
+    if arms.is_empty() {
+        quote!(match *task {})
+    } else {
+        quote!(match *task { #(#arms,)* })
+    }
+}
+
 /// `next_instance` and `first_untried`: one walk of the task's scans, which pass over the
-/// instances in `tried` where they find them (none for `next_instance`).
-fn instance_fns(instance_body: &TokenStream) -> TokenStream {
+/// instances in `tried` where they find them (none for `next_instance`); and `instances_end`.
+fn instance_fns(instance_body: &TokenStream, end_body: &TokenStream) -> TokenStream {
     quote! {
+        #[inline]
+        fn instances_end(task: &Task) -> u32 {
+            #end_body
+        }
+
         #[allow(unused_variables)]
         fn next_instance(task: &Task, state: &State, from: u16) -> ::core::option::Option<(__rae_core::InstanceId, Method)> {
             <Self as __rae_core::Domain>::first_untried(task, state, from, &[])
@@ -375,7 +407,10 @@ fn domain_impl(
     let external_fn = external_fn(g);
     let each_fact = g.each_fact_body();
     // The instance functions, and what each instance reserves.
-    let instance_fns = [instance_fns(&instance_body), g.reserves_items()];
+    let instance_fns = [
+        instance_fns(&instance_body, &end_body(g)),
+        g.reserves_items(),
+    ];
     syn::parse_quote! {
         impl __rae_core::Domain for Domain {
             #figure_consts
@@ -435,6 +470,13 @@ fn domain_impl(
                 F: FnMut(&mut State, &Fact) -> ::core::result::Result<(), __rae_core::RangeError>,
             {
                 __rae_model_apply(command, state, put)
+            }
+
+            fn model_swap<R>(command: &Command, state: &mut State, record: R) -> ::core::result::Result<(), __rae_core::ModelError>
+            where
+                R: FnMut(Fact),
+            {
+                __rae_model_swap(command, state, record)
             }
 
             fn apply(state: &mut State, fact: &Fact) -> ::core::result::Result<(), __rae_core::RangeError> {
