@@ -23,6 +23,7 @@ mod function;
 mod holds;
 mod intervals;
 mod ir;
+mod last_step;
 mod local_ty;
 mod narrow;
 mod operators;

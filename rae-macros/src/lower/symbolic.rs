@@ -204,6 +204,9 @@ struct Exec<'a> {
     stuck_goals: RefCell<BTreeMap<usize, Option<String>>>,
     fresh: RefCell<BTreeMap<String, usize>>,
     gens: std::cell::Cell<u32>,
+    /// Goal methods whose last step's model changes nothing the goal reads: warned at by
+    /// `last_step`, so not again at their ends.
+    last_step: BTreeSet<usize>,
 }
 
 /// What one method's run found: the states at its ends, its findings.
@@ -1137,7 +1140,12 @@ impl Exec<'_> {
             }
             run.ends.push(st);
         }
-        if check && !goal_can_hold && !goal_ends.is_empty() && via_call.is_empty() {
+        if check
+            && !goal_can_hold
+            && !goal_ends.is_empty()
+            && via_call.is_empty()
+            && !self.last_step.contains(&k)
+        {
             run.warnings.extend(self.goal_warning(k, &goal_ends));
         }
         if check && !goal_can_hold && (!goal_ends.is_empty() || !via_call.is_empty()) {
@@ -1398,10 +1406,16 @@ impl Exec<'_> {
                 let EKind::Read { var, args } = &x.kind else {
                     continue;
                 };
-                let written_since =
-                    st.var_gen.contains_key(var) || st.vals.values().any(|c| c.var == Some(*var));
+                // An earlier step may have written `x` (a subtask on one way, behind an `if`):
+                // what matters is that nothing before settles `x == e`, which the test of its
+                // negation below says, and that no earlier step makes exactly it hold.
+                let made_before = l.blocks.iter().enumerate().any(|(s, _)| {
+                    s != b
+                        && closure(l, &next_blocks(&l.blocks[s].term)).contains(&b)
+                        && self.makes(l, s, x, e, &BTreeSet::new())
+                });
                 if self.m.vars[*var].rigid.is_some()
-                    || written_since
+                    || made_before
                     || !matches!(e.kind, EKind::Const(_) | EKind::Param(_) | EKind::Local(_))
                     || !args.iter().all(|a| {
                         matches!(a.kind, EKind::Const(_) | EKind::Param(_) | EKind::Local(_))
@@ -1538,6 +1552,25 @@ impl Exec<'_> {
                     ty: x.ty.clone(),
                 };
                 v == var && key(&t) == key(x) && key(value) == key(e)
+            }
+            // A subtask every method of which ends with `x == e` (its end summary, read with
+            // the call's arguments), none of which needs on entry what the command changes.
+            Term::Task { task, args, .. } => {
+                let independent =
+                    self.needs
+                        .get(*task)
+                        .and_then(Option::as_ref)
+                        .is_some_and(|ns| {
+                            ns.iter().all(|n| {
+                                let mut r = BTreeSet::new();
+                                reads(&n.cond, &mut r);
+                                r.is_disjoint(mine)
+                            })
+                        });
+                independent
+                    && self.summaries[*task].iter().any(|(t, v)| {
+                        key(&with_args(t, args)) == key(x) && key(&with_args(v, args)) == key(e)
+                    })
             }
             _ => false,
         }
@@ -3019,6 +3052,7 @@ pub fn symbolic(
     if lowered.len() != m.methods.len() {
         return Vec::new();
     }
+    let (last, last_step) = super::last_step::last_steps(m, lowered, goals, models);
     let mut exec = Exec {
         m,
         lowered,
@@ -3037,6 +3071,7 @@ pub fn symbolic(
         stuck_goals: RefCell::new(BTreeMap::new()),
         fresh: RefCell::new(BTreeMap::new()),
         gens: std::cell::Cell::new(0),
+        last_step,
     };
     // What each task's methods all end with, in the task's parameters: a greatest fixed point,
     // so a method that ends with its own task again (`goto` ending with `goto(r, p)`) keeps
@@ -3068,7 +3103,7 @@ pub fn symbolic(
     exec.ends = (0..m.methods.len())
         .map(|k| exec.run(k, false).ends)
         .collect();
-    let mut out = Vec::new();
+    let mut out = last;
     for k in 0..m.methods.len() {
         out.extend(exec.run(k, true).warnings);
     }
@@ -3119,6 +3154,31 @@ fn unreachable_goals(exec: &Exec<'_>) -> Vec<Warning> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn scratch_outside_file() {
+        let Ok(path) = std::env::var("SCRATCH_DOMAIN") else {
+            return;
+        };
+        let text = std::fs::read_to_string(path).unwrap();
+        let file: syn::File = syn::parse_str(&text).unwrap();
+        for item in file.items {
+            if let syn::Item::Mod(mut m) = item {
+                if m.content.is_none() {
+                    continue;
+                }
+                m.attrs.clear();
+                let b = crate::lower::built::build(quote!(#m));
+                eprintln!("MOD {} {}", m.ident, b.m.methods.len());
+                for e in &b.errors {
+                    eprintln!("ERR {e}");
+                }
+                for w in symbolic(&b.m, &b.lowered, &b.goals, &b.models) {
+                    eprintln!("W {}: {}", w.item, w.note);
+                }
+            }
+        }
+    }
+
     use super::*;
     use quote::quote;
 
@@ -3486,6 +3546,88 @@ mod tests {
                 }
                 m3(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
                     try_lift(r, s); drive(r, aisle); try_lift(r, s)
+                }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn steps_in_the_wrong_order_are_reported_after_an_if_and_before_a_subtask() {
+        // A subtask behind an `if` may have moved the robot; a later subtask makes the need.
+        let out = findings(
+            quote!(),
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    if open() { goto(r, home) }
+                    lift(r, s, aisle);
+                    drive(r, aisle)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    lift(r, s, aisle);
+                    goto(r, aisle)
+                }
+            },
+        );
+        assert_eq!(out.len(), 2, "{out:?}");
+        assert!(
+            out[0].contains("method `m1`") && out[0].contains("step `drive(r, aisle)`"),
+            "{}",
+            out[0]
+        );
+        assert!(
+            out[1].contains("method `m2`") && out[1].contains("step `goto(r, aisle)`"),
+            "{}",
+            out[1]
+        );
+        // Near misses: the step behind the `if` makes the need; a later subtask needs the load.
+        let out = findings(
+            quote!(),
+            quote! {
+                m1(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    if at(r) != aisle { drive(r, aisle) }
+                    lift(r, s, aisle);
+                    drive(r, home);
+                    drive(r, aisle)
+                }
+                m2(s: Shelf, r: Robot) for fetch(s) pre: shelf(s) == aisle && load(r) == nil {
+                    lift(r, s, aisle);
+                    tour(r)
+                }
+                m_tour(r: Robot) for tour(r) pre: load(r) != nil { drive(r, home); drive(r, aisle) }
+            },
+        );
+        assert!(out.is_empty(), "{out:?}");
+    }
+
+    #[test]
+    fn a_goal_method_whose_last_step_writes_nothing_the_goal_reads_is_reported() {
+        // A wait lets other stacks run before `put`: the state there is not known, and the
+        // finding needs none of it.
+        let out = findings(
+            quote!(put(r: Robot, s: Shelf, p: Place) pre: load(r) == s eff { load(r) = nil; }),
+            quote! {
+                m(s: Shelf, p: Place, r: Robot) for placed(s, p) {
+                    lift(r, s, aisle); wait_until(open()); put(r, s, p)
+                }
+            },
+        );
+        assert_eq!(out.len(), 1, "{out:?}");
+        assert!(out[0].starts_with("goal_method_that_cannot_end_with_its_goal: method `m` for goal `placed` ends with `put`, whose effects write nothing the goal reads (`shelf`)"), "{}", out[0]);
+        // Near misses: the last command writes the goal's variable; it senses it; the command
+        // before it makes the goal hold (the last never runs: another finding's).
+        let out = findings(
+            quote!(
+                put(r: Robot, s: Shelf, p: Place) pre: load(r) == s eff { shelf(s) = p; load(r) = nil; }
+                look(r: Robot) senses: shelf;
+            ),
+            quote! {
+                m1(s: Shelf, p: Place, r: Robot) for placed(s, p) {
+                    lift(r, s, aisle); wait_until(open()); put(r, s, p)
+                }
+                m2(s: Shelf, p: Place, r: Robot) for placed(s, p) { look(r) }
+                m3(s: Shelf, p: Place, r: Robot) for placed(s, p) {
+                    lift(r, s, aisle); put(r, s, p); drive(r, home)
                 }
             },
         );

@@ -222,8 +222,6 @@ pub fn after_goal(
     goals: &[Option<TExpr>],
     models: &[Option<LoweredModel>],
 ) -> Vec<Warning> {
-    use super::truth::{always, rename_params, rewrite};
-    let key = |e: &TExpr| format!("{:?}", e.kind);
     let mut out = Vec::new();
     for (mi, l) in m.methods.iter().zip(lowered) {
         let goal = &m.tasks[mi.target];
@@ -233,43 +231,12 @@ pub fn after_goal(
         if goal.kind != SigKind::Goal {
             continue;
         }
-        let cond = rename_params(cond, &mi.bound);
+        let cond = super::truth::rename_params(cond, &mi.bound);
         for (cmd, args, span) in &l.after_command {
             let Some(Some(model)) = models.get(*cmd) else {
                 continue;
             };
-            // The effects with the command's parameters read as this call's arguments.
-            let call = |e: &TExpr| {
-                rewrite(e, &|x| match x.kind {
-                    EKind::Param(k) => args.get(k).cloned(),
-                    _ => None,
-                })
-            };
-            let effects: Vec<(String, TExpr)> = model
-                .effects
-                .iter()
-                .map(|(var, eargs, value)| {
-                    let target = TExpr {
-                        kind: EKind::Read {
-                            var: *var,
-                            args: eargs.iter().map(call).collect(),
-                        },
-                        ty: value.ty.clone(),
-                    };
-                    (key(&target), call(value))
-                })
-                .collect();
-            let after = rewrite(&cond, &|x| match x.kind {
-                EKind::Read { .. } => {
-                    let k = key(x);
-                    effects
-                        .iter()
-                        .find(|(t, _)| *t == k)
-                        .map(|(_, v)| v.clone())
-                }
-                _ => None,
-            });
-            if key(&after) != key(&cond) && always(m, &after) {
+            if makes_goal_hold(m, &cond, model, args) {
                 let command = &m.commands[*cmd].name;
                 out.push(Warning {
                     span: *span,
@@ -280,6 +247,51 @@ pub fn after_goal(
         }
     }
     out
+}
+
+/// Whether the effects of `model`, triggered with `args`, make goal condition `cond` (in the
+/// method's terms) hold whatever the state before: they are put in place of the reads they
+/// assign, and the condition is then tried as a test.
+pub(super) fn makes_goal_hold(
+    m: &Model,
+    cond: &TExpr,
+    model: &LoweredModel,
+    args: &[TExpr],
+) -> bool {
+    use super::truth::{always, rewrite};
+    let key = |e: &TExpr| format!("{:?}", e.kind);
+    // The effects with the command's parameters read as this call's arguments.
+    let call = |e: &TExpr| {
+        rewrite(e, &|x| match x.kind {
+            EKind::Param(k) => args.get(k).cloned(),
+            _ => None,
+        })
+    };
+    let effects: Vec<(String, TExpr)> = model
+        .effects
+        .iter()
+        .map(|(var, eargs, value)| {
+            let target = TExpr {
+                kind: EKind::Read {
+                    var: *var,
+                    args: eargs.iter().map(call).collect(),
+                },
+                ty: value.ty.clone(),
+            };
+            (key(&target), call(value))
+        })
+        .collect();
+    let after = rewrite(cond, &|x| match x.kind {
+        EKind::Read { .. } => {
+            let k = key(x);
+            effects
+                .iter()
+                .find(|(t, _)| *t == k)
+                .map(|(_, v)| v.clone())
+        }
+        _ => None,
+    });
+    key(&after) != key(cond) && always(m, &after)
 }
 
 /// The blocks each block goes on to.
