@@ -21,6 +21,7 @@ pub const WARNINGS: &[&str] = &[
     "command_that_cannot_apply_here",
     "concurrent_branches_that_are_the_same",
     "detour_tried_first",
+    "effect_that_its_pre_makes_void",
     "event_the_wire_refuses",
     "frame_that_is_large",
     "goal_method_that_cannot_end_with_its_goal",

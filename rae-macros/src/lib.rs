@@ -74,6 +74,7 @@ pub fn domain(attr: TokenStream, item: TokenStream) -> TokenStream {
     let mut warnings = lower::dead(&model, &lowered, &mut errors);
     warnings.extend(lower::fixed_tests(&model, &lowered, &goals));
     warnings.extend(lower::fixed_models(&model, &models));
+    warnings.extend(lower::void_effects(&model, &models));
     warnings.extend(lower::after_goal(&model, &lowered, &goals, &models));
     warnings.extend(lower::self_deadlock(&model, &lowered, &models));
     warnings.extend(lower::symbolic(&model, &lowered, &goals, &models));

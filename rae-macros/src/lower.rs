@@ -34,6 +34,7 @@ mod spin;
 mod symbolic;
 mod truth;
 mod values;
+mod void_effects;
 mod waits;
 mod writers;
 
@@ -50,6 +51,7 @@ pub use rigid_data::rigid_data;
 pub use symbolic::symbolic;
 pub use truth::fixed_models;
 pub use values::unwritten_values;
+pub use void_effects::void_effects;
 pub use waits::explain_waits;
 pub use writers::{after_goal, fixed_tests, self_deadlock};
 

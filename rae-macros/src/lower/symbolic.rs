@@ -3172,7 +3172,10 @@ mod tests {
                 for e in &b.errors {
                     eprintln!("ERR {e}");
                 }
-                for w in symbolic(&b.m, &b.lowered, &b.goals, &b.models) {
+                for w in symbolic(&b.m, &b.lowered, &b.goals, &b.models)
+                    .into_iter()
+                    .chain(crate::lower::void_effects(&b.m, &b.models))
+                {
                     eprintln!("W {}: {}", w.item, w.note);
                 }
             }
