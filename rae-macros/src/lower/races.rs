@@ -75,11 +75,16 @@ fn warning(
         .and_then(|(_, s)| crate::suggest::line(*s))
         .map_or(String::new(), |n| format!(" (its last branch on line {n})"));
     let vars: Vec<String> = vars.iter().map(|v| format!("`{v}`")).collect();
+    // Where the missing clause goes: `reserves:` comes right before the `pre:`.
+    let (span, place) = match &method.pre {
+        Some(pre) => (pre.span(), " (before its `pre:`)"),
+        None => (param.span(), ""),
+    };
     Warning {
-        span: param.span(),
+        span,
         item: ITEM,
         note: format!(
-            "method `{}` may run in two branches of the `concurrent!` of method `{}`{line} at once, each choosing `{param}` for itself: both may choose the same object and change {} of it side by side; add `reserves: {param}` to the method, or silence this with `#[allow({ITEM})]` on it",
+            "method `{}` may run in two branches of the `concurrent!` of method `{}`{line} at once, each choosing `{param}` for itself: both may choose the same object and change {} of it side by side; add `reserves: {param}` to the method{place}, or silence this with `#[allow({ITEM})]` on it",
             method.name,
             m.methods[owner].name,
             vars.join(", ")
