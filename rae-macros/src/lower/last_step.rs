@@ -64,73 +64,86 @@ pub fn last_steps(
             }
         }
     }
-    let mut out = Vec::new();
-    let mut methods = BTreeSet::new();
-    for (cmd, ends) in by_cmd {
-        let c = &m.commands[cmd];
-        let span = c
-            .eff
-            .as_ref()
-            .and_then(|e| e.first())
-            .map_or(c.name.span(), syn::spanned::Spanned::span);
-        let mut read = BTreeSet::new();
-        let mut names = Vec::new();
-        for (k, vars) in &ends {
-            methods.insert(*k);
-            read.extend(vars.iter().copied());
-            let mi = &m.methods[*k];
-            names.push(format!(
-                "`{}` for goal `{}`",
-                mi.name, m.tasks[mi.target].name
-            ));
-        }
-        // What no model writes may come from the platform alone: its model should say so.
-        let unwritten: Vec<String> = read
-            .iter()
-            .filter(|v| {
-                models
-                    .iter()
-                    .flatten()
-                    .all(|md| md.effects.iter().all(|e| e.0 != **v) && !md.senses.contains(*v))
-            })
-            .map(|v| m.vars[*v].name.to_string())
-            .collect();
-        let platform = if unwritten.is_empty() {
-            String::new()
-        } else {
-            format!(
-                " (no model writes `{}`: if the platform reports it after `{}`, add `senses: {}` to its model)",
-                unwritten.join("`, `"),
-                c.name,
-                unwritten.join(", ")
-            )
-        };
-        let read: Vec<String> = read
-            .iter()
-            .map(|v| format!("`{}`", m.vars[*v].name))
-            .collect();
-        let what = if c.eff.is_some() {
-            "whose effects write"
-        } else {
-            "whose model has no effects and writes"
-        };
-        out.push(Warning {
-            span,
-            item: "goal_method_that_cannot_end_with_its_goal",
-            note: format!(
-                "{} with `{}`, {what} nothing the goal reads ({}): the goal is false when that last step runs (a goal's method ends as soon as its goal holds), so it is still false after it, and in the models the method fails with `GoalNotReached` there (a planner finds no plan through it); do `{}`'s effects miss an assignment{platform}, or does the method miss its last step?",
-                if names.len() == 1 {
-                    format!("method {} ends", names[0])
-                } else {
-                    format!("methods {} end", names.join(" and "))
-                },
-                c.name,
-                read.join(", "),
-                c.name
-            ),
-        });
-    }
+    let methods = by_cmd
+        .values()
+        .flat_map(|ends| ends.iter().map(|e| e.0))
+        .collect();
+    let out = by_cmd
+        .into_iter()
+        .map(|(cmd, ends)| finding(m, models, cmd, &ends))
+        .collect();
     (out, methods)
+}
+
+/// The finding at command `cmd`'s model, which methods `ends` (with what their goals read) end
+/// with.
+fn finding(
+    m: &Model,
+    models: &[Option<LoweredModel>],
+    cmd: usize,
+    ends: &[(usize, BTreeSet<usize>)],
+) -> Warning {
+    let c = &m.commands[cmd];
+    let span = c
+        .eff
+        .as_ref()
+        .and_then(|e| e.first())
+        .map_or(c.name.span(), syn::spanned::Spanned::span);
+    let mut read = BTreeSet::new();
+    let mut names = Vec::new();
+    for (k, vars) in ends {
+        read.extend(vars.iter().copied());
+        let mi = &m.methods[*k];
+        names.push(format!(
+            "`{}` for goal `{}`",
+            mi.name, m.tasks[mi.target].name
+        ));
+    }
+    // What no model writes may come from the platform alone: its model should say so.
+    let unwritten: Vec<String> = read
+        .iter()
+        .filter(|v| {
+            models
+                .iter()
+                .flatten()
+                .all(|md| md.effects.iter().all(|e| e.0 != **v) && !md.senses.contains(*v))
+        })
+        .map(|v| m.vars[*v].name.to_string())
+        .collect();
+    let platform = if unwritten.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " (no model writes `{}`: if the platform reports it after `{}`, add `senses: {}` to its model)",
+            unwritten.join("`, `"),
+            c.name,
+            unwritten.join(", ")
+        )
+    };
+    let read: Vec<String> = read
+        .iter()
+        .map(|v| format!("`{}`", m.vars[*v].name))
+        .collect();
+    let what = if c.eff.is_some() {
+        "whose effects write"
+    } else {
+        "whose model has no effects and writes"
+    };
+    Warning {
+        span,
+        item: "goal_method_that_cannot_end_with_its_goal",
+        note: format!(
+            "{} with `{}`, {what} nothing the goal reads ({}): the goal is false when that last step runs (a goal's method ends as soon as its goal holds), so it is still false after it, and in the models the method fails with `GoalNotReached` there (a planner finds no plan through it); do `{}`'s effects miss an assignment{platform}, or does the method miss its last step?",
+            if names.len() == 1 {
+                format!("method {} ends", names[0])
+            } else {
+                format!("methods {} end", names.join(" and "))
+            },
+            c.name,
+            read.join(", "),
+            c.name
+        ),
+    }
 }
 
 /// The state variables goal `cond` reads, through the derived functions it calls; `None`

@@ -3154,34 +3154,6 @@ fn unreachable_goals(exec: &Exec<'_>) -> Vec<Warning> {
 
 #[cfg(test)]
 mod tests {
-    #[test]
-    fn scratch_outside_file() {
-        let Ok(path) = std::env::var("SCRATCH_DOMAIN") else {
-            return;
-        };
-        let text = std::fs::read_to_string(path).unwrap();
-        let file: syn::File = syn::parse_str(&text).unwrap();
-        for item in file.items {
-            if let syn::Item::Mod(mut m) = item {
-                if m.content.is_none() {
-                    continue;
-                }
-                m.attrs.clear();
-                let b = crate::lower::built::build(quote!(#m));
-                eprintln!("MOD {} {}", m.ident, b.m.methods.len());
-                for e in &b.errors {
-                    eprintln!("ERR {e}");
-                }
-                for w in symbolic(&b.m, &b.lowered, &b.goals, &b.models)
-                    .into_iter()
-                    .chain(crate::lower::void_effects(&b.m, &b.models))
-                {
-                    eprintln!("W {}: {}", w.item, w.note);
-                }
-            }
-        }
-    }
-
     use super::*;
     use quote::quote;
 
