@@ -23,6 +23,7 @@ mod function;
 mod holds;
 mod intervals;
 mod ir;
+mod last_step;
 mod local_ty;
 mod narrow;
 mod operators;
@@ -33,6 +34,7 @@ mod spin;
 mod symbolic;
 mod truth;
 mod values;
+mod void_effects;
 mod waits;
 mod writers;
 
@@ -49,6 +51,7 @@ pub use rigid_data::rigid_data;
 pub use symbolic::symbolic;
 pub use truth::fixed_models;
 pub use values::unwritten_values;
+pub use void_effects::void_effects;
 pub use waits::explain_waits;
 pub use writers::{after_goal, fixed_tests, self_deadlock};
 
