@@ -215,7 +215,10 @@ impl Cli {
 
     fn dispatch(&self, tool: Option<Tool>) -> u8 {
         match tool {
-            None => self.act(&[], &Pictures::default(), MAX_TICKS, false).0,
+            None => {
+                self.unfit(&[], MAX_TICKS, false, false);
+                self.act(&[], &Pictures::default(), MAX_TICKS, false).0
+            }
             Some(Tool::Run {
                 scenarios,
                 pictures,
@@ -224,6 +227,9 @@ impl Cli {
                 beliefs_may_part,
             }) => {
                 let beliefs = strict && !beliefs_may_part;
+                if self.unfit(&scenarios, ticks, strict, beliefs) {
+                    return 2;
+                }
                 let (drawn, failed) = self.act(&scenarios, &pictures, ticks, beliefs);
                 drawn.max(if strict { checked(&failed) } else { 0 })
             }
@@ -290,11 +296,26 @@ impl Cli {
         }
     }
 
+    /// What keeps the scenarios named (every one when none is) from running as written
+    /// ([`Tools::unfit`]), a line each on stderr: errors when `strict` (then `true`: nothing
+    /// may run), else warnings before the runs (a run cut short by `--ticks` on purpose).
+    fn unfit(&self, names: &[String], ticks: u32, strict: bool, beliefs: bool) -> bool {
+        let unfit = self
+            .domains
+            .iter()
+            .flat_map(|d| d.unfit(names, ticks, beliefs));
+        let mut any = false;
+        for line in unfit {
+            eprintln!("{}: {line}", if strict { "error" } else { "warning" });
+            any = true;
+        }
+        strict && any
+    }
+
     /// The scenarios named (every one when none is), acted in process and printed; the
-    /// pictures asked for drawn; each run stops at `ticks`. The status of the drawing (2,
-    /// nothing run, when a scenario cannot run as written: [`Tools::unfit`]), and a line for
-    /// each run in which a task did not end accomplished (or, with `beliefs`, in which the
-    /// engine's beliefs and the world parted).
+    /// pictures asked for drawn; each run stops at `ticks`. The status of the drawing, and a
+    /// line for each run in which a task did not end accomplished (or, with `beliefs`, in which
+    /// the engine's beliefs and the world parted).
     fn act(
         &self,
         names: &[String],
@@ -302,18 +323,6 @@ impl Cli {
         ticks: u32,
         beliefs: bool,
     ) -> (u8, Vec<String>) {
-        // A scenario that cannot run as written is a usage error before anything runs.
-        let unfit: Vec<String> = self
-            .domains
-            .iter()
-            .flat_map(|d| d.unfit(names, ticks, beliefs))
-            .collect();
-        if !unfit.is_empty() {
-            for l in &unfit {
-                eprintln!("error: {l}");
-            }
-            return (2, Vec::new());
-        }
         let mut runs = Vec::new();
         let mut failed = Vec::new();
         for d in &self.domains {
@@ -428,7 +437,9 @@ enum Tool {
         /// scripted failure never reached), or when the engine's beliefs and the simulated
         /// world parted (the `note:` lines: what the scenario did not tell the engine, a
         /// command whose report left its model unmet, a told fact the world did not take),
-        /// with a line per such run: a check for a script or CI.
+        /// with a line per such run: a check for a script or CI. A scenario that cannot
+        /// pass it as written is refused before anything runs (status 2): a task or fact
+        /// timed at or after `--ticks`, an engine not told what its world starts with.
         #[arg(long)]
         strict: bool,
         /// With `--strict`, notes of the engine's beliefs and the world parting do not fail

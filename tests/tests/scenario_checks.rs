@@ -1,7 +1,8 @@
 //! A scenario is checked against its domain before anything runs: a task that no method could
 //! take in any state the run reaches (each method's precondition has a test that fails on the
 //! task's arguments alone: objects given twice, a pair a rigid relation does not hold) is
-//! refused and named, and so is a task or fact the script times where the run stops. Tasks
+//! refused and named, and under `--strict` so is a task or fact the script times where the run
+//! stops (said, and run, without it). Tasks
 //! whose methods' tests read the state are left to the run, which may make them hold.
 
 use rae_core::acting::sim::{ModelWorld, Script};
@@ -130,6 +131,11 @@ fn what_the_script_times_where_the_run_stops_is_refused() {
     let cli = Cli::new("t").domain("rows", vec![scenario(LATE)], |xi| {
         ModelWorld::new(xi.clone())
     });
-    assert_eq!(cli.status_from(["t", "run"]), 2);
-    assert_eq!(cli.status_from(["t", "run", "--ticks", "500"]), 0);
+    assert_eq!(cli.status_from(["t", "run", "--strict"]), 2);
+    assert_eq!(
+        cli.status_from(["t", "run", "--strict", "--ticks", "500"]),
+        0
+    );
+    // Without `--strict` it is said and the run goes on: a run cut short on purpose.
+    assert_eq!(cli.status_from(["t", "run"]), 0);
 }

@@ -18,6 +18,17 @@ pub(super) fn param_local(name: &Ident) -> Ident {
     format_ident!("__rae_p_{}", name)
 }
 
+/// How a scan writes expressions: a precondition's, over the parameters' locals.
+fn scan_ctx(locals: &[Ident]) -> Ctx<'_> {
+    Ctx {
+        mode: Mode::Pre,
+        params: locals,
+        locals: &[],
+        in_self: false,
+        loops: false,
+    }
+}
+
 /// What the steps of a scan are written with.
 struct Writer<'a> {
     mi: &'a MethodInfo,
@@ -43,13 +54,7 @@ impl Gen<'_> {
         build: &TokenStream,
     ) -> TokenStream {
         let locals: Vec<Ident> = mi.params.iter().map(|p| param_local(&p.name)).collect();
-        let ctx = Ctx {
-            mode: Mode::Pre,
-            params: &locals,
-            locals: &[],
-            in_self: false,
-            loops: false,
-        };
+        let ctx = scan_ctx(&locals);
         let (head, bound_live) = self.scan_head(mi, targs, &locals);
         let w = Writer {
             mi,
@@ -87,13 +92,7 @@ impl Gen<'_> {
         tstore: &[TokenStream],
     ) -> TokenStream {
         let locals: Vec<Ident> = mi.params.iter().map(|p| param_local(&p.name)).collect();
-        let ctx = Ctx {
-            mode: Mode::Pre,
-            params: &locals,
-            locals: &[],
-            in_self: false,
-            loops: false,
-        };
+        let ctx = scan_ctx(&locals);
         let (head, bound_live) = self.scan_head(mi, targs, &locals);
         let tests = crate::scan::fixed_tests(self.m, plan)
             .into_iter()
